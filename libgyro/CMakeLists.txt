@@ -1,0 +1,55 @@
+# libgyro: the installable library. Every module is a header in
+# include/gyro/ and (unless header-only) one .cpp in src/.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+
+# Sources are globbed so that a module is one header + one source file and
+# nothing else to register.
+file(GLOB GYRO_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+file(GLOB GYRO_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/gyro/*.h")
+
+add_library(gyro ${GYRO_SOURCES} ${GYRO_HEADERS})
+add_library(gyro::gyro ALIAS gyro)
+set_target_properties(gyro PROPERTIES
+  OUTPUT_NAME gyro
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME gyro)
+target_compile_features(gyro PUBLIC cxx_std_20)
+target_include_directories(gyro PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt)
+target_compile_definitions(gyro PRIVATE GYRO_VERSION_STRING="${PROJECT_VERSION}")
+gyro_target_warnings(gyro)
+
+# --- install: headers, library, CMake package, pkg-config ---------------------
+include(CMakePackageConfigHelpers)
+set(GYRO_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/libgyro")
+
+install(TARGETS gyro EXPORT libgyroTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/gyro DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT libgyroTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
+
+configure_package_config_file(
+  "${PROJECT_SOURCE_DIR}/cmake/libgyroConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
+  INSTALL_DESTINATION ${GYRO_CMAKE_DIR})
+write_basic_package_version_file(
+  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
+  DESTINATION ${GYRO_CMAKE_DIR})
+
+file(RELATIVE_PATH GYRO_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file("${PROJECT_SOURCE_DIR}/cmake/libgyro.pc.in"
+               "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

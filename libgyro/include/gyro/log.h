@@ -1,0 +1,145 @@
+// gyro/log.h: the run log (DESIGN.md section 2), read and written as a stream.
+//
+// One CSV file per run: `# key: value` metadata lines (`samples` and `round`
+// required, every other key kept and passed on), a header row naming the
+// columns (`t_s` and `yaw_deg` required, `seq` written by gyro-capture, any
+// other column ignored by readers), then one row per reading:
+//
+//   # gyro-drift log v1
+//   # samples: 100
+//   # round: 3
+//   # interval_ms: 15
+//   seq,t_s,yaw_deg
+//   0,0.000000,0.000000
+//
+// Reading never holds the whole file: LogReader hands out rows in batches.
+// A last line without '\n' (a capture cut short) is dropped with a warning;
+// anything else malformed is an Error whose message names file:line and what
+// was expected there.
+//
+//   auto reader = gyro::LogReader::open("runs/n10_r1.csv");
+//   if (!reader) return fail(reader.error());
+//   for (;;) {
+//     auto batch = reader->next_batch();
+//     if (!batch) return fail(batch.error());
+//     if (batch->empty()) break;
+//     for (const gyro::LogRow& row : *batch) use(row.t_s, row.yaw_deg);
+//   }
+//   for (const std::string& w : reader->warnings()) warn(w);
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "gyro/result.h"
+
+namespace gyro {
+
+/// The first line of every log this version writes.
+inline constexpr std::string_view kLogMagic = "# gyro-drift log v1";
+
+/// What a log says about itself: its metadata and its columns.
+struct LogInfo {
+  std::string source;   ///< the file name as given (or a label for in-memory text)
+  int samples = 0;      ///< N used for the bias estimate (>= 1), from `# samples:`
+  int round = 0;        ///< round number (>= 1), from `# round:`
+  /// Every metadata entry in file order, `samples` and `round` included
+  /// (keys and values with surrounding blanks trimmed).
+  std::vector<std::pair<std::string, std::string>> metadata;
+  /// The header row's column names, in order.
+  std::vector<std::string> columns;
+
+  /// The value of a metadata key, if present.
+  [[nodiscard]] std::optional<std::string_view> get(std::string_view key) const;
+};
+
+/// One reading of a run.
+struct LogRow {
+  double t_s;      ///< seconds since the run's first reading
+  double yaw_deg;  ///< integrated yaw, degrees
+};
+
+/// Streams the rows of one log. Move-only.
+class LogReader {
+ public:
+  /// Opens `path` and reads its metadata and header row. Fails with
+  /// io_error (cannot open/read), parse_error (malformed metadata or header,
+  /// with file:line), missing_metadata (`samples` or `round` absent, or a
+  /// required column absent; the message names which).
+  static Result<LogReader> open(const std::filesystem::path& path);
+
+  /// The same over text already in memory (tests, fuzzing); `source` names it
+  /// in messages. The text must outlive the reader.
+  static Result<LogReader> from_text(std::string source, std::string_view text);
+
+  LogReader(LogReader&&) noexcept;
+  LogReader& operator=(LogReader&&) noexcept;
+  ~LogReader();
+
+  /// The metadata and columns.
+  [[nodiscard]] const LogInfo& info() const noexcept;
+
+  /// The next rows (a batch of up to a few thousand); an empty span at the end
+  /// of the log. The span is valid until the next call. A malformed row is a
+  /// parse_error naming file:line, the column and what was found.
+  Result<std::span<const LogRow>> next_batch();
+
+  /// Number of rows handed out so far.
+  [[nodiscard]] std::uint64_t rows_read() const noexcept;
+
+  /// Warnings so far (e.g. "runs/a.csv:4003: last line has no line end
+  /// (capture cut short?): dropped"), each naming file:line.
+  [[nodiscard]] const std::vector<std::string>& warnings() const noexcept;
+
+ private:
+  struct Impl;
+  explicit LogReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Writes one log, row by row, with buffered I/O. Move-only; the destructor
+/// closes the file (errors at that point are lost: call close()).
+class LogWriter {
+ public:
+  /// Creates (truncates) `path` and writes the magic line, the metadata
+  /// (`samples` and `round` first, then `extra_metadata` in order) and the
+  /// header row `seq,t_s,yaw_deg` followed by `extra_columns`. Fails with
+  /// invalid_argument (samples or round < 1, a key or value with a newline or
+  /// ':' in a key) or io_error.
+  static Result<LogWriter> create(const std::filesystem::path& path, int samples, int round,
+                                  const std::vector<std::pair<std::string, std::string>>& extra_metadata = {},
+                                  const std::vector<std::string>& extra_columns = {});
+
+  LogWriter(LogWriter&&) noexcept;
+  LogWriter& operator=(LogWriter&&) noexcept;
+  ~LogWriter();
+
+  /// Appends a row: seq, t_s and yaw_deg with 6 decimals, then the extra
+  /// values (as many as extra_columns, 6 decimals). io_error on a failed
+  /// write (disk full), invalid_argument on a wrong count of extras.
+  Result<void> write_row(std::uint64_t seq, double t_s, double yaw_deg, std::span<const double> extra = {});
+
+  /// Pushes buffered rows to the operating system (and fsync when `durable`).
+  Result<void> flush(bool durable = false);
+
+  /// Flushes and closes; io_error if anything failed.
+  Result<void> close();
+
+  /// The path being written.
+  [[nodiscard]] const std::filesystem::path& path() const noexcept;
+
+ private:
+  struct Impl;
+  explicit LogWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gyro
