@@ -1,0 +1,118 @@
+// gyro/fit.h: ordinary least squares of y on t (a straight line), in one
+// batch or streamed one point at a time.
+//
+// The paper fits, per run, the drift error (deg) against time (s):
+//
+//   y ~ intercept + slope * t        minimising SS_res = sum (y - fit)^2
+//   R^2 = 1 - SS_res / SS_tot        SS_tot = sum (y - mean y)^2
+//
+// Both forms centre the data (the sums are of t - mean t and y - mean y), so
+// they stay accurate when t is large (a run that starts at t = 1e6 s) and
+// when there are many points (1e8): tests/unit/test_fit.cpp checks 1e-9
+// relative agreement with exact references in both regimes.
+//
+// - fit_line(t, y) takes the whole series (spans of equal length). It uses a
+//   corrected two-pass centring and Eigen's vectorised reductions in blocks
+//   whose partial sums are added with compensation.
+// - StreamingLineFit takes points one at a time in O(1) memory, so a long
+//   log never has to be held: points are gathered in small blocks (sums of
+//   offsets from the block's first point, exact enough for a block of a few
+//   hundred points), and each full block is merged into the running centred
+//   moments with the pairwise update of Chan, Golub and LeVeque. Two
+//   streaming fits can be merged too (e.g. one per thread).
+//
+// Failure cases (an Error, never a garbage number):
+// - fewer than 2 points: Errc::too_few_points;
+// - all t equal (a vertical line, the design matrix has rank 1):
+//   Errc::rank_deficient;
+// - a NaN or infinite value among the points (or sums that overflow):
+//   Errc::invalid_argument;
+// - spans of different lengths: Errc::invalid_argument.
+//
+// R^2 when SS_tot = 0 (every y equal): the flat line fits with no residual
+// at all, so R^2 = 1 (nothing is left unexplained). This is a decision, not
+// a limit of the formula (which would give 0/0); it is tested.
+//
+//   gyro::StreamingLineFit f;
+//   for (auto [t_s, e_deg] : points) f.add(t_s, e_deg);
+//   gyro::Result<gyro::LinearFit> r = f.result();
+//   if (r) use(r->slope);  // deg/s when t is in s and y in deg
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "gyro/result.h"
+
+namespace gyro {
+
+/// A fitted line y = intercept + slope * t.
+struct LinearFit {
+  double intercept;      ///< y at t = 0 (units of y; deg for drift error)
+  double slope;          ///< dy/dt (units of y per unit of t; deg/s for drift error)
+  double r2;             ///< coefficient of determination 1 - SS_res/SS_tot, in [0, 1]; 1 when SS_tot = 0
+  std::uint64_t points;  ///< number of (t, y) points fitted
+};
+
+/// Fits y on t by ordinary least squares. `t` and `y` are the same length.
+/// Fails with too_few_points (< 2 points), rank_deficient (all t equal),
+/// invalid_argument (lengths differ, or a value is NaN/infinite).
+[[nodiscard]] Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y);
+
+/// The same fit with the points pushed one at a time, in O(1) memory.
+/// Copyable; cheap (a few dozen doubles).
+class StreamingLineFit {
+ public:
+  /// Adds one point (t, y). Never fails here: a NaN or infinite value is
+  /// remembered and reported by result().
+  void add(double t, double y) noexcept {
+    if (block_n_ == 0) {
+      block_t0_ = t;
+      block_y0_ = y;
+    }
+    const double dt = t - block_t0_;
+    const double dy = y - block_y0_;
+    s_t_ += dt;
+    s_y_ += dy;
+    s_tt_ += dt * dt;
+    s_yy_ += dy * dy;
+    s_ty_ += dt * dy;
+    if (++block_n_ == kBlockSize) flush_block();
+  }
+
+  /// Adds every point of another streaming fit (as if its points had been
+  /// added here, in any order).
+  void merge(const StreamingLineFit& other) noexcept;
+
+  /// Number of points added so far.
+  [[nodiscard]] std::uint64_t points() const noexcept { return total_.n + block_n_; }
+
+  /// Forgets every point.
+  void reset() noexcept { *this = StreamingLineFit{}; }
+
+  /// The fit of the points added so far. Fails like fit_line: too_few_points
+  /// (< 2 points), rank_deficient (all t equal), invalid_argument (a NaN or
+  /// infinite value was added, or the sums overflowed).
+  [[nodiscard]] Result<LinearFit> result() const;
+
+ private:
+  /// Centred moments of a set of points: count, means, and sums of centred
+  /// squares and products.
+  struct Moments {
+    std::uint64_t n = 0;
+    double mean_t = 0.0, mean_y = 0.0;
+    double m_tt = 0.0, m_yy = 0.0, m_ty = 0.0;
+    void merge(const Moments& b) noexcept;
+  };
+  static constexpr std::uint64_t kBlockSize = 256;
+
+  void flush_block() noexcept;
+  [[nodiscard]] Moments block_moments() const noexcept;
+
+  Moments total_;
+  std::uint64_t block_n_ = 0;
+  double block_t0_ = 0.0, block_y0_ = 0.0;
+  double s_t_ = 0.0, s_y_ = 0.0, s_tt_ = 0.0, s_yy_ = 0.0, s_ty_ = 0.0;
+};
+
+}  // namespace gyro
