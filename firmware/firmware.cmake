@@ -1,0 +1,73 @@
+# firmware.cmake: the firmware's part of the top-level build (included by the
+# root CMakeLists.txt).
+#   gyro_firmware_core   host library of the portable core
+#                        (firmware/gyro_drift/src), linked by tests/firmware
+#   gyro_firmware_sketch exports the self-contained Arduino sketch folder to
+#                        ${GYRO_FIRMWARE_SKETCH_DIR} (open that in the IDE)
+#   gyro_firmware_avr    (GYRO_BUILD_FIRMWARE and avr-gcc found) the AVR image,
+#                        an ExternalProject of firmware/CMakeLists.txt, built
+#                        by default; results in the variables
+#                          GYRO_FIRMWARE_ELF, GYRO_FIRMWARE_HEX  full paths
+#                          GYRO_FIRMWARE_TARGET  the target to depend on
+#                          GYRO_FIRMWARE_FOUND   ON when the image is built
+#                        and the ctest test firmware_size.
+set(GYRO_FIRMWARE_DIR "${CMAKE_CURRENT_LIST_DIR}")
+set(GYRO_FIRMWARE_SKETCH_SRC "${GYRO_FIRMWARE_DIR}/gyro_drift")
+set(GYRO_FIRMWARE_SKETCH_DIR "${CMAKE_BINARY_DIR}/firmware/sketch/gyro_drift")
+
+# --- the portable core on the host ----------------------------------------------
+file(GLOB GYRO_FIRMWARE_CORE_SOURCES CONFIGURE_DEPENDS "${GYRO_FIRMWARE_SKETCH_SRC}/src/*.cpp")
+add_library(gyro_firmware_core STATIC ${GYRO_FIRMWARE_CORE_SOURCES})
+target_include_directories(gyro_firmware_core PUBLIC "${GYRO_FIRMWARE_SKETCH_SRC}/src")
+# gyro::gyro provides the include path of gyro/wire.h.
+target_link_libraries(gyro_firmware_core PUBLIC gyro::gyro)
+gyro_target_warnings(gyro_firmware_core)
+
+# --- the exported sketch folder (Arduino IDE / arduino-cli) ---------------------
+add_custom_target(gyro_firmware_sketch ALL
+  COMMAND "${CMAKE_COMMAND}"
+          -DSKETCH_DIR=${GYRO_FIRMWARE_SKETCH_SRC}
+          -DWIRE_H=${PROJECT_SOURCE_DIR}/libgyro/include/gyro/wire.h
+          -DOUT=${GYRO_FIRMWARE_SKETCH_DIR}
+          -P "${GYRO_FIRMWARE_DIR}/cmake/export-sketch.cmake"
+  COMMENT "Exporting the Arduino sketch folder to ${GYRO_FIRMWARE_SKETCH_DIR}"
+  VERBATIM)
+
+# --- the AVR image ---------------------------------------------------------------
+set(GYRO_FIRMWARE_FOUND OFF)
+if(GYRO_BUILD_FIRMWARE)
+  find_program(GYRO_AVR_GCC avr-gcc)
+  find_program(GYRO_AVR_SIZE avr-size)
+  if(GYRO_AVR_GCC AND GYRO_AVR_SIZE)
+    include(ExternalProject)
+    set(GYRO_FIRMWARE_BINARY_DIR "${CMAKE_BINARY_DIR}/firmware/avr")
+    set(GYRO_FIRMWARE_ELF "${GYRO_FIRMWARE_BINARY_DIR}/gyro_drift.elf")
+    set(GYRO_FIRMWARE_HEX "${GYRO_FIRMWARE_BINARY_DIR}/gyro_drift.hex")
+    set(GYRO_FIRMWARE_TARGET gyro_firmware_avr)
+    ExternalProject_Add(gyro_firmware_avr
+      SOURCE_DIR "${GYRO_FIRMWARE_DIR}"
+      BINARY_DIR "${GYRO_FIRMWARE_BINARY_DIR}"
+      PREFIX "${CMAKE_BINARY_DIR}/firmware/avr-ep"
+      CMAKE_ARGS
+        -DCMAKE_TOOLCHAIN_FILE=${GYRO_FIRMWARE_DIR}/cmake/avr-toolchain.cmake
+        -DCMAKE_BUILD_TYPE=MinSizeRel
+        -DGYRO_SKETCH_DIR=${GYRO_FIRMWARE_SKETCH_DIR}
+      BUILD_COMMAND "${CMAKE_COMMAND}" --build <BINARY_DIR> --parallel 2
+      INSTALL_COMMAND ""
+      BUILD_ALWAYS ON
+      BUILD_BYPRODUCTS "${GYRO_FIRMWARE_ELF}" "${GYRO_FIRMWARE_HEX}"
+      DEPENDS gyro_firmware_sketch)
+    set(GYRO_FIRMWARE_FOUND ON)
+    message(STATUS "gyro firmware: AVR image ${GYRO_FIRMWARE_ELF}")
+  else()
+    message(STATUS "gyro firmware: avr-gcc not found, the AVR image is not built")
+  endif()
+endif()
+
+if(GYRO_BUILD_TESTS AND GYRO_FIRMWARE_FOUND)
+  enable_testing()
+  add_test(NAME firmware_size
+    COMMAND "${CMAKE_COMMAND}" -DELF=${GYRO_FIRMWARE_ELF} -DAVR_SIZE=${GYRO_AVR_SIZE}
+            -DFLASH_LIMIT=30720 -DRAM_LIMIT=1536
+            -P "${GYRO_FIRMWARE_DIR}/cmake/check-size.cmake")
+endif()

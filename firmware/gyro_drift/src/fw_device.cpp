@@ -1,0 +1,243 @@
+// fw_device.cpp: see fw_device.h.
+#include "fw_device.h"
+
+#include "fw_version.h"
+
+namespace gyro {
+namespace fw {
+
+namespace {
+const uint32_t kCommandTimeoutUs = static_cast<uint32_t>(wire::kCommandTimeoutMs) * 1000u;
+
+// True when time `t` has been reached at `now` (both micros(); valid while
+// they are less than 2^31 us = 35 minutes apart).
+bool reached(uint32_t now, uint32_t t) { return static_cast<int32_t>(now - t) >= 0; }
+}  // namespace
+
+Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
+    : out_(out),
+      sensor_(bus),
+      config_(config),
+      pending_len_(0),
+      pending_start_us_(0),
+      next_sample_us_(0),
+      cal_samples_(wire::kDefaultSamples),
+      cal_interval_us_(wire::kDefaultIntervalUs),
+      calibrating_(false),
+      report_calibration_(false),
+      calibrated_(false),
+      sensor_fault_(false),
+      seq_(0) {
+  for (size_t i = 0; i < wire::kCalibrateCommandSize; ++i) pending_[i] = 0;
+}
+
+void Device::init_sensor() { sensor_fault_ = sensor_.begin(config_) != kMpu6050Ok; }
+
+void Device::begin(uint32_t now_us) {
+  init_sensor();
+  start_calibration(wire::kDefaultSamples, wire::kDefaultIntervalUs, now_us + kStartupSettleUs,
+                    false);
+}
+
+uint8_t Device::flags() const {
+  uint8_t f = 0;
+  if (calibrating_) f = static_cast<uint8_t>(f | wire::kFlagCalibrating);
+  if (sensor_fault_) f = static_cast<uint8_t>(f | wire::kFlagSensorFault);
+  if (calibrated_ && !calibrating_ && integrator_.saturated()) {
+    f = static_cast<uint8_t>(f | wire::kFlagYawSaturated);
+  }
+  if (!calibrated_) f = static_cast<uint8_t>(f | wire::kFlagUncalibrated);
+  return f;
+}
+
+// --- calibration ----------------------------------------------------------------
+
+void Device::start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us,
+                               bool report) {
+  cal_samples_ = samples;
+  cal_interval_us_ = interval_us;
+  report_calibration_ = report;
+  calibrated_ = false;
+  calibrating_ = true;
+  bias_.start(samples);
+  next_sample_us_ = first_sample_us;
+  if (sensor_fault_) finish_calibration(wire::kStatusSensorFault, first_sample_us);
+}
+
+void Device::finish_calibration(uint8_t status, uint32_t now_us) {
+  calibrating_ = false;
+  const bool ok = status == wire::kStatusOk;
+  calibrated_ = ok;
+  if (ok) {
+    // "store the time": the first dt of equation (3) starts here.
+    integrator_.reset(bias_.sum(), bias_.samples(), now_us, config_.fs_sel);
+  }
+  if (!report_calibration_) return;
+  wire::CalibrationFrame f;
+  f.status = status;
+  f.samples = cal_samples_;
+  f.interval_us = cal_interval_us_;
+  f.bias_sum = ok ? bias_.sum() : 0;
+  f.spread_mlsb = ok ? bias_.spread_mlsb() : 0;
+  uint8_t buf[wire::kCalibrationFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+}
+
+// --- main loop ------------------------------------------------------------------
+
+void Device::poll(uint32_t now_us) {
+  if (pending_len_ != 0 && now_us - pending_start_us_ > kCommandTimeoutUs) {
+    const uint8_t command = pending_[0];
+    pending_len_ = 0;
+    send_ack(command, wire::kStatusTruncated);
+  }
+
+  if (calibrating_) {
+    if (!reached(now_us, next_sample_us_)) return;
+    int16_t raw = 0;
+    if (!sensor_.read_gyro_z(raw)) {
+      sensor_fault_ = true;
+      finish_calibration(wire::kStatusSensorFault, now_us);
+      return;
+    }
+    if (bias_.add(raw)) {
+      finish_calibration(wire::kStatusOk, now_us);
+      return;
+    }
+    // Fixed spacing on average; after a stall, resume one interval from now
+    // instead of bursting samples to catch up.
+    next_sample_us_ += cal_interval_us_;
+    if (reached(now_us, next_sample_us_)) next_sample_us_ = now_us + cal_interval_us_;
+    return;
+  }
+
+  if (!calibrated_ || sensor_fault_) return;
+  int16_t raw = 0;
+  if (!sensor_.read_gyro_z(raw)) {
+    sensor_fault_ = true;
+    return;
+  }
+  integrator_.step(raw, now_us);
+}
+
+// --- commands -------------------------------------------------------------------
+
+void Device::on_byte(uint8_t byte, uint32_t now_us) {
+  if (pending_len_ != 0) {
+    if (now_us - pending_start_us_ > kCommandTimeoutUs) {
+      // The old command timed out before this byte: answer it, then treat
+      // this byte as the start of a new command.
+      const uint8_t command = pending_[0];
+      pending_len_ = 0;
+      send_ack(command, wire::kStatusTruncated);
+    } else {
+      pending_[pending_len_] = byte;
+      ++pending_len_;
+      if (pending_len_ == wire::kCalibrateCommandSize) {
+        pending_len_ = 0;
+        handle_calibrate_command(now_us);
+      }
+      return;
+    }
+  }
+  const size_t size = wire::command_size(byte);
+  if (size == 0) {
+    send_ack(byte, wire::kStatusUnknownCommand);
+  } else if (size == 1) {
+    dispatch(byte, now_us);
+  } else {
+    pending_[0] = byte;
+    pending_len_ = 1;
+    pending_start_us_ = now_us;
+  }
+}
+
+void Device::dispatch(uint8_t command, uint32_t now_us) {
+  switch (command) {
+    case wire::kRequestPaper: send_paper(); break;
+    case wire::kRequestExtended: send_extended(now_us); break;
+    case wire::kCommandIdentify: send_identity(); break;
+    case wire::kCommandZero:
+      integrator_.zero();
+      send_ack(command, wire::kStatusOk);
+      break;
+    default: send_ack(command, wire::kStatusUnknownCommand); break;
+  }
+}
+
+void Device::handle_calibrate_command(uint32_t now_us) {
+  const uint8_t command = pending_[0];
+  if (wire::crc8(pending_, wire::kCalibrateCommandSize - 1) !=
+      pending_[wire::kCalibrateCommandSize - 1]) {
+    send_ack(command, wire::kStatusBadCrc);
+    return;
+  }
+  const uint16_t samples = wire::get_u16(pending_ + 1);
+  const uint16_t interval_us = wire::get_u16(pending_ + 3);
+  if (samples < wire::kMinSamples || interval_us < wire::kMinIntervalUs ||
+      interval_us > wire::kMaxIntervalUs) {
+    send_ack(command, wire::kStatusOutOfRange);
+    return;
+  }
+  if (calibrating_) {
+    send_ack(command, wire::kStatusBusy);
+    return;
+  }
+  send_ack(command, wire::kStatusOk);
+  if (sensor_fault_) init_sensor();
+  // First sample one interval from now, like every later one.
+  start_calibration(samples, interval_us, now_us + interval_us, true);
+}
+
+// --- replies --------------------------------------------------------------------
+
+void Device::send_ack(uint8_t command, uint8_t status) {
+  wire::AckFrame f;
+  f.command = command;
+  f.status = status;
+  uint8_t buf[wire::kAckFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+}
+
+void Device::send_paper() {
+  wire::PaperFrame f;
+  const bool valid = calibrated_ && !calibrating_ && !sensor_fault_;
+  f.yaw_binary16 = valid ? wire::binary16_from_float(integrator_.yaw_deg()) : wire::kBinary16QuietNaN;
+  uint8_t buf[wire::kPaperFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+}
+
+void Device::send_extended(uint32_t now_us) {
+  wire::ExtendedFrame f;
+  f.seq = seq_;
+  ++seq_;
+  const bool integrating = calibrated_ && !calibrating_;
+  f.t_us = integrating && integrator_.steps() != 0 ? integrator_.last_us() : now_us;
+  f.yaw_udeg = integrating ? integrator_.yaw_udeg() : 0;
+  f.flags = flags();
+  uint8_t buf[wire::kExtendedFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+}
+
+void Device::send_identity() {
+  wire::IdentityFrame f;
+  f.fw_major = kVersionMajor;
+  f.fw_minor = kVersionMinor;
+  f.fw_patch = kVersionPatch;
+  f.samples = cal_samples_;
+  f.interval_us = cal_interval_us_;
+  f.fs_sel = config_.fs_sel;
+  f.dlpf_cfg = config_.dlpf_cfg;
+  f.who_am_i = sensor_.who_am_i();
+  f.flags = flags();
+  uint8_t buf[wire::kIdentityFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+}
+
+}  // namespace fw
+}  // namespace gyro

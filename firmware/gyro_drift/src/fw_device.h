@@ -1,0 +1,145 @@
+// fw_device.h: the whole firmware behaviour (paper Fig. 2 plus the extended
+// protocol of gyro/wire.h), as one object with no Arduino headers: the
+// sketch feeds it the received bytes and the time, and gives it an I2cBus
+// and an Output; the host tests do the same with fakes.
+//
+// Life cycle:
+//   begin(now)  initialise the MPU6050 (fw_mpu6050.h); start the boot
+//               calibration (N = 10, 5 ms: the paper's defaults) after a
+//               kStartupSettleUs settling time (gyro start-up is 30 ms typ.).
+//               A missing sensor does not stop the device: it stays
+//               uncalibrated, flags kFlagSensorFault and keeps answering.
+//   on_byte(b, now)  one received byte: the command parser (below).
+//   poll(now)   call as often as possible (the sketch's loop()):
+//               - a command whose payload did not complete within
+//                 kCommandTimeoutMs of its first byte is answered
+//                 Ack(kStatusTruncated) and dropped;
+//               - calibrating: one sample every interval_us (a state
+//                 machine: the protocol keeps answering meanwhile); when the
+//                 N-th sample is in, store the time, Yaw = 0, integrate from
+//                 there; a calibration started by 'C' then sends its
+//                 CalibrationFrame (the boot calibration sends nothing, so a
+//                 paper-mode PC only ever sees its 3-byte replies);
+//               - calibrated: read Z and integrate (fw_integrator.h), one
+//                 step per poll, dt from the times given.
+// All times are micros() values; every comparison is an unsigned
+// difference, so the 71.6-minute wrap is harmless.
+//
+// Commands (gyro/wire.h has the bytes, docs/protocol.md the tables):
+//   'R' -> PaperFrame: the yaw as binary16; NaN (kBinary16QuietNaN) while
+//          calibrating, before any calibration completed, or after a sensor
+//          fault (there is no trustworthy yaw then).
+//   'X' -> ExtendedFrame: seq, t_us (the time of the last integration step,
+//          or of the reply while no step has happened since the calibration
+//          started), yaw_udeg (0 while calibrating or uncalibrated), flags.
+//   'I' -> IdentityFrame: version, N and interval of the latest calibration
+//          (running or done), FS_SEL, DLPF_CFG, WHO_AM_I read at the last
+//          sensor initialisation (0 when unreadable), flags.
+//   'Z' -> Yaw = 0 (bias kept), Ack(kStatusOk). While calibrating also
+//          kStatusOk: the yaw starts from 0 anyway when the bias is done.
+//   'C' N interval crc8 -> Ack: kStatusBadCrc, kStatusOutOfRange (N = 0 or
+//          interval outside kMinIntervalUs..kMaxIntervalUs), kStatusBusy
+//          (calibrating), or kStatusOk and a calibration starts now (the
+//          sensor is re-initialised first when it had faulted); when it ends
+//          a CalibrationFrame (kStatusOk with bias_sum and spread, or
+//          kStatusSensorFault with zeros, after which the device is
+//          uncalibrated).
+//   any other byte -> Ack(that byte, kStatusUnknownCommand).
+// An I2C failure while integrating sets kFlagSensorFault (sticky until a
+// recalibration re-initialises the sensor) and skips that step.
+//
+// Freestanding C++11, no Arduino headers.
+#ifndef GYRO_FW_DEVICE_H
+#define GYRO_FW_DEVICE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fw_bias.h"
+#include "fw_i2c.h"
+#include "fw_integrator.h"
+#include "fw_mpu6050.h"
+#include "gyro/wire.h"
+
+namespace gyro {
+namespace fw {
+
+/// Where the device's reply bytes go (the UART on the Nano).
+class Output {
+ public:
+  /// Sends `n` bytes (one whole frame). May block while the UART drains.
+  virtual void write(const uint8_t* data, size_t n) = 0;
+
+ protected:
+  ~Output() {}
+};
+
+/// The firmware; see the file comment.
+class Device {
+ public:
+  /// Time between begin() and the first boot calibration sample (us).
+  static const uint32_t kStartupSettleUs = 100000;
+
+  /// A device on `bus` answering through `out`, with the sensor settings
+  /// `config`. Does no I/O until begin().
+  Device(I2cBus& bus, Output& out, const Mpu6050Config& config = kDefaultMpu6050Config);
+
+  /// Initialises the sensor and schedules the boot calibration with the
+  /// paper's defaults (wire::kDefaultSamples, wire::kDefaultIntervalUs).
+  void begin(uint32_t now_us);
+
+  /// Handles one received byte that arrived at `now_us`.
+  void on_byte(uint8_t byte, uint32_t now_us);
+
+  /// Runs the timers, the calibration state machine and one integration
+  /// step; call continuously.
+  void poll(uint32_t now_us);
+
+  /// The kFlag* bits as sent in ExtendedFrame and IdentityFrame.
+  uint8_t flags() const;
+  /// True while a bias estimate runs.
+  bool calibrating() const { return calibrating_; }
+  /// The integrator (for tests and diagnostics).
+  const Integrator& integrator() const { return integrator_; }
+  /// The bias estimator of the latest calibration.
+  const BiasEstimator& bias() const { return bias_; }
+
+ private:
+  void dispatch(uint8_t command, uint32_t now_us);
+  void handle_calibrate_command(uint32_t now_us);
+  void start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us,
+                         bool report);
+  void finish_calibration(uint8_t status, uint32_t now_us);
+  void init_sensor();
+  void send_ack(uint8_t command, uint8_t status);
+  void send_paper();
+  void send_extended(uint32_t now_us);
+  void send_identity();
+
+  Output& out_;
+  Mpu6050 sensor_;
+  Mpu6050Config config_;
+  BiasEstimator bias_;
+  Integrator integrator_;
+
+  // Command parser: the bytes of a command being received.
+  uint8_t pending_[wire::kCalibrateCommandSize];
+  uint8_t pending_len_;
+  uint32_t pending_start_us_;
+
+  // Calibration state machine.
+  uint32_t next_sample_us_;
+  uint16_t cal_samples_;
+  uint16_t cal_interval_us_;
+  bool calibrating_;
+  bool report_calibration_;
+
+  bool calibrated_;
+  bool sensor_fault_;
+  uint16_t seq_;
+};
+
+}  // namespace fw
+}  // namespace gyro
+
+#endif  // GYRO_FW_DEVICE_H
