@@ -1,0 +1,201 @@
+// gyro/mpu6050.h: a simulated MPU6050 on an I2C bus, the register file the
+// firmware and the common Arduino libraries use, driven by the seeded physics
+// of gyro/sensor_noise.h. Pure: no clock, no I/O, no simavr. The virtual rig
+// drives it from simavr's TWI IRQs, the firmware's host tests from a fake
+// bus, the report's Monte Carlo directly -- all through the same calls:
+//
+//   gyro::Mpu6050 mpu(gyro::SensorConfig{}, /*seed=*/1);
+//   mpu.advance_to(0.1);                        // simulated seconds
+//   mpu.start(0x68, false); mpu.write_byte(0x6B); mpu.write_byte(0x00);
+//   mpu.stop();                                  // wake up (PWR_MGMT_1 = 0)
+//   mpu.advance_to(0.2);
+//   mpu.start(0x68, false); mpu.write_byte(0x47); // register pointer: GYRO_ZOUT_H
+//   mpu.start(0x68, true);                        // repeated start, read
+//   uint8_t hi = mpu.read_byte(true), lo = mpu.read_byte(false);
+//   mpu.stop();
+//   int16_t z_raw = static_cast<int16_t>((hi << 8) | lo);
+//
+// Register semantics (MPU-6000/6050 register map rev. 4.2):
+// * I2C address 0x68 (AD0 low; 0x69 with ad0_high). Other addresses NACK.
+// * Write transaction: the first byte sets the register pointer, each further
+//   byte writes the register at the pointer, which then increments.
+//   Read transaction: each byte reads the register at the pointer, which then
+//   increments (wrapping 0x7F -> 0x00).
+// * Power-on / reset values: every register 0 except PWR_MGMT_1 = 0x40
+//   (SLEEP) and WHO_AM_I = 0x68. Writing PWR_MGMT_1 with bit 7
+//   (DEVICE_RESET) restores them (the bit reads back 0).
+// * While SLEEP is set the output registers hold their last values (all 0
+//   after power-on). Awake, they are refreshed at the sample rate:
+//   gyro output rate (8 kHz when DLPF_CFG is 0 or 7, else 1 kHz) divided by
+//   (1 + SMPLRT_DIV).
+// * GYRO_CONFIG.FS_SEL (bits 4:3): +-250/500/1000/2000 deg/s, 131/65.5/32.8/
+//   16.4 LSB per deg/s. ACCEL_CONFIG.AFS_SEL (bits 4:3): +-2/4/8/16 g,
+//   16384/8192/4096/2048 LSB per g. Outputs are rounded to nearest and
+//   saturate at the int16 range.
+// * Outputs are big-endian (high byte at the lower address). TEMP_OUT =
+//   (T - 36.53) * 340.
+// * Burst consistency: a read transaction sees the 14 output bytes
+//   (0x3B..0x48) as they were when it started (the real part's shadow
+//   registers), so a multi-byte read never mixes two samples.
+// * WHO_AM_I and the output registers are read-only (writes are ACKed and
+//   ignored). Other registers store what is written.
+// * Fault injection: set_responding(false) makes the device NACK its address
+//   (and any byte of a transaction in progress) until set_responding(true).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "gyro/sensor_noise.h"
+
+namespace gyro {
+
+/// The MPU6050 registers this model gives meaning to.
+enum class Register : std::uint8_t {
+  smplrt_div = 0x19,    ///< sample rate divider
+  config = 0x1A,        ///< bits 2:0 DLPF_CFG
+  gyro_config = 0x1B,   ///< bits 4:3 FS_SEL
+  accel_config = 0x1C,  ///< bits 4:3 AFS_SEL
+  fifo_en = 0x23,
+  int_pin_cfg = 0x37,
+  int_enable = 0x38,
+  int_status = 0x3A,
+  accel_xout_h = 0x3B,  ///< first of the 14 output bytes
+  accel_xout_l = 0x3C,
+  accel_yout_h = 0x3D,
+  accel_yout_l = 0x3E,
+  accel_zout_h = 0x3F,
+  accel_zout_l = 0x40,
+  temp_out_h = 0x41,
+  temp_out_l = 0x42,
+  gyro_xout_h = 0x43,
+  gyro_xout_l = 0x44,
+  gyro_yout_h = 0x45,
+  gyro_yout_l = 0x46,
+  gyro_zout_h = 0x47,
+  gyro_zout_l = 0x48,   ///< last of the 14 output bytes
+  signal_path_reset = 0x68,
+  user_ctrl = 0x6A,
+  pwr_mgmt_1 = 0x6B,    ///< bit 7 DEVICE_RESET, bit 6 SLEEP
+  pwr_mgmt_2 = 0x6C,
+  who_am_i = 0x75,      ///< reads 0x68
+};
+
+/// The register number of `r`.
+constexpr std::uint8_t reg(Register r) noexcept { return static_cast<std::uint8_t>(r); }
+
+/// The default 7-bit I2C address (AD0 low).
+inline constexpr std::uint8_t kMpu6050Address = 0x68;
+/// What WHO_AM_I reads.
+inline constexpr std::uint8_t kMpu6050WhoAmI = 0x68;
+/// PWR_MGMT_1 bits.
+inline constexpr std::uint8_t kPwrDeviceReset = 0x80;
+inline constexpr std::uint8_t kPwrSleep = 0x40;
+
+/// Gyro sensitivity for FS_SEL 0..3, LSB per deg/s (131, 65.5, 32.8, 16.4).
+double gyro_lsb_per_dps(std::uint8_t fs_sel) noexcept;
+/// Accelerometer sensitivity for AFS_SEL 0..3, LSB per g.
+double accel_lsb_per_g(std::uint8_t afs_sel) noexcept;
+/// Rounds to nearest (ties away from zero) and saturates to int16.
+std::int16_t quantise_int16(double lsb) noexcept;
+
+/// One output sample as latched into the output registers: what the sensor
+/// said, and the truth behind it (for the rig's --truth log and for tests).
+struct Mpu6050Sample {
+  std::uint64_t t_ns = 0;                 ///< simulated time of the latch, ns
+  std::uint64_t index = 0;                ///< counts latches since power-on
+  std::array<std::int16_t, 3> gyro_raw{}; ///< GYRO_XOUT..ZOUT, LSB
+  std::array<std::int16_t, 3> accel_raw{};///< ACCEL_XOUT..ZOUT, LSB
+  std::int16_t temp_raw = 0;              ///< TEMP_OUT, LSB
+  std::array<double, 3> true_rate_dps{};  ///< commanded rate, deg/s
+  std::array<double, 3> bias_dps{};       ///< total bias (no white noise), deg/s
+  std::array<double, 3> measured_dps{};   ///< DLPF output before quantisation, deg/s
+  double lsb_per_dps = 131.0;             ///< gyro sensitivity in force, LSB/(deg/s)
+};
+
+/// Counters of the bus traffic, for statistics and tests.
+struct Mpu6050Counters {
+  std::uint64_t transactions_acked = 0;   ///< starts addressed to us and ACKed
+  std::uint64_t transactions_nacked = 0;  ///< starts addressed to us, NACKed (fault)
+  std::uint64_t bytes_written = 0;        ///< data bytes written (pointer included)
+  std::uint64_t bytes_read = 0;           ///< data bytes read
+  std::uint64_t burst_reads = 0;          ///< read transactions (snapshots taken)
+};
+
+/// The simulated device. Not thread-safe; copyable.
+class Mpu6050 {
+ public:
+  /// A device at power-on (t = 0, asleep) with physics `config` and `seed`;
+  /// `ad0_high` moves it to address 0x69.
+  explicit Mpu6050(SensorConfig config = {}, std::uint64_t seed = 1, bool ad0_high = false);
+
+  // --- time -------------------------------------------------------------------
+  /// Advances simulated time to t_ns, latching every output sample due on the
+  /// way. An earlier time than now is ignored.
+  void advance_to_ns(std::uint64_t t_ns) noexcept;
+  /// advance_to_ns for seconds (negative: 0).
+  void advance_to(double t_s) noexcept;
+
+  // --- I2C transactions (the bus master's view) -------------------------------
+  /// START (or repeated START) with a 7-bit address and the direction; true
+  /// when the device ACKs (our address and responding). A read start takes
+  /// the burst snapshot of the output registers.
+  bool start(std::uint8_t address7, bool read) noexcept;
+  /// A byte written by the master in a write transaction; true = ACK. False
+  /// when no write transaction of ours is open or the device stopped
+  /// responding.
+  bool write_byte(std::uint8_t value) noexcept;
+  /// The next byte of a read transaction; `master_ack` is the master's ACK
+  /// after it (false on the last byte). Returns 0xFF (the idle bus) when no
+  /// read transaction of ours is open or the device stopped responding.
+  std::uint8_t read_byte(bool master_ack) noexcept;
+  /// STOP: ends the transaction.
+  void stop() noexcept;
+
+  // --- direct access (tests, truth) -------------------------------------------
+  /// The live value of a register (no side effect, no snapshot).
+  [[nodiscard]] std::uint8_t peek(std::uint8_t address) const noexcept;
+  [[nodiscard]] std::uint8_t peek(Register r) const noexcept { return peek(reg(r)); }
+  /// The last latched sample.
+  [[nodiscard]] const Mpu6050Sample& latest() const noexcept { return latest_; }
+  /// The sample the current (or last) read transaction's snapshot holds.
+  [[nodiscard]] const Mpu6050Sample& snapshot() const noexcept { return snapshot_sample_; }
+  /// The physics (read-only).
+  [[nodiscard]] const SensorNoise& physics() const noexcept { return physics_; }
+  /// Bus counters.
+  [[nodiscard]] const Mpu6050Counters& counters() const noexcept { return counters_; }
+  /// Sample period in force, ns (gyro output rate / (1 + SMPLRT_DIV)).
+  [[nodiscard]] std::uint64_t sample_period_ns() const noexcept;
+  /// True while PWR_MGMT_1.SLEEP is set.
+  [[nodiscard]] bool asleep() const noexcept;
+
+  // --- fault injection ----------------------------------------------------------
+  /// false: the device stops answering (NACKs everything) until set true.
+  void set_responding(bool responding) noexcept { responding_ = responding; }
+  [[nodiscard]] bool responding() const noexcept { return responding_; }
+
+  /// The 7-bit address the device answers to.
+  [[nodiscard]] std::uint8_t address() const noexcept { return address_; }
+
+ private:
+  void reset_registers() noexcept;
+  void write_register(std::uint8_t address, std::uint8_t value) noexcept;
+  void latch() noexcept;
+  void write_outputs(const Mpu6050Sample& s, std::array<std::uint8_t, 14>& out) const noexcept;
+
+  enum class Mode : std::uint8_t { idle, write_first, write_data, read };
+
+  SensorNoise physics_;
+  std::array<std::uint8_t, 128> regs_{};
+  std::array<std::uint8_t, 14> shadow_{};  // burst snapshot of 0x3B..0x48
+  Mpu6050Sample latest_{};
+  Mpu6050Sample snapshot_sample_{};
+  Mpu6050Counters counters_{};
+  std::uint64_t next_latch_ns_ = 0;
+  std::uint8_t address_ = kMpu6050Address;
+  std::uint8_t pointer_ = 0;
+  Mode mode_ = Mode::idle;
+  bool responding_ = true;
+};
+
+}  // namespace gyro

@@ -1,0 +1,201 @@
+// gyro/sensor_noise.h: the physics of a simulated MPU6050, seeded and
+// reproducible. One model, three users: the virtual rig (apps/gyro-rig), the
+// firmware's host tests and the report's Monte Carlo prediction. Pure: no
+// clock, no I/O; time is simulated time handed in by the caller.
+//
+// What the sensor measures on each gyro axis (deg/s), before quantisation:
+//
+//   measured(t) = DLPF[ true_rate(t) + bias(t) + white(t) ]
+//   bias(t)     = raw_bias + instability(t) + random_walk(t)
+//                 + temp_coeff * (temperature(t) - temp_ref)
+//
+// * raw_bias: a constant offset per axis. Defaults from a real MPU6050 kept
+//   still for 655 s (DESIGN.md section 5, sensor-fusion data set 2):
+//   X +4.535, Y +0.047, Z +1.122 deg/s.
+// * white: rate noise of density noise_density_dps_rthz (datasheet value
+//   0.005 deg/s/sqrt(Hz)) band-limited by the DLPF. The stationary standard
+//   deviation of the DLPF output is density * sqrt(bandwidth), the
+//   datasheet's own convention (its "total RMS noise" of 0.05 deg/s at
+//   DLPF_CFG=2, 100 Hz, is 0.005 * sqrt(100)). At the power-on DLPF_CFG=0
+//   (256 Hz) that is 0.080 deg/s per sample (10.5 LSB at +-250 deg/s), near
+//   the real part's 0.113; samples 5 ms apart are independent.
+// * instability: a first-order Gauss-Markov process per axis (standard
+//   deviation bias_instability_dps, correlation time bias_tau_s). It is the
+//   floor the paper sees at large N: the bias during a run differs from the
+//   one averaged at calibration. Default 0.004 deg/s (14 deg/h, inside the
+//   10-20 deg/h quoted for MPU6050-class parts) with tau 30 s.
+// * random_walk: rate random walk, rate_random_walk_dps_rts deg/s/sqrt(s).
+//   Default 5e-5: over the real part's 655 s it moves the rate by ~1e-3
+//   deg/s, the order of its measured trend (-2.5e-6 deg/s per s).
+// * temperature: temp_ambient_c + (temp_start_c - temp_ambient_c) *
+//   exp(-t / temp_tau_s) (a warm-up); bias coefficient temp_coeff_dps_per_c.
+//   Default: constant 25.3 C and coefficient 0 (no temperature drift).
+// * true_rate: the commanded rotation profile, a list of segments of
+//   constant rate (empty by default: the sensor never moves).
+// * DLPF: a first-order low-pass at the bandwidth of DLPF_CFG (256, 188, 98,
+//   42, 20, 10, 5 Hz for 0..6; 3600 Hz for 7), run at the 8 kHz internal
+//   rate. The slow processes (instability, random walk) step every 1 ms.
+// * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
+//   at the same bandwidth, drawn fresh for each output sample.
+//
+// With these defaults the paper's protocol (bias from N samples 5 ms apart,
+// then 4000 readings 15 ms apart, slope of |yaw|) lands near the paper's
+// average slopes: about 0.02 deg/s at N = 10 and about 0.003-0.004 at
+// N = 1000 (tests/unit/test_mpu6050.cpp runs that Monte Carlo).
+//
+// Reproducibility: the generator is our own (xoshiro256** seeded through
+// splitmix64), normals come from the Marsaglia polar method and log/exp are
+// computed here with + - * / and sqrt only (IEEE exact), so the same seed
+// gives the same numbers with any compiler and standard library (as long as
+// the compiler does not fuse multiply-adds: GCC's ISO C++ mode does not;
+// Clang is told not to by a pragma in the source).
+//
+//   gyro::SensorNoise s(gyro::SensorConfig{}, /*seed=*/42);
+//   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
+//   double z_dps = s.measured_dps(2);    // DLPF output, deg/s
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace gyro {
+
+/// Small, fast, reproducible random numbers: xoshiro256** (Blackman and
+/// Vigna) seeded through splitmix64. Bit-identical on every platform.
+class Rng {
+ public:
+  /// Seeds the state from `seed` (any value, 0 included).
+  explicit Rng(std::uint64_t seed) noexcept;
+  /// The next 64 random bits.
+  std::uint64_t next_u64() noexcept;
+  /// Uniform in [0, 1), 53 bits of resolution.
+  double uniform() noexcept;
+  /// Standard normal (mean 0, standard deviation 1), polar method.
+  double normal() noexcept;
+
+  /// One step of splitmix64 on `state` (advances it, returns the output);
+  /// public so tests can check it against the reference values.
+  static std::uint64_t splitmix64(std::uint64_t& state) noexcept;
+
+ private:
+  std::array<std::uint64_t, 4> s_{};
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+/// Natural logarithm of x > 0 from + - * / only (reproducible everywhere);
+/// accurate to a few ulp. Returns -inf for 0 and NaN for x < 0 or NaN.
+double det_log(double x) noexcept;
+/// e^x from + - * / only (reproducible everywhere); accurate to a few ulp
+/// for |x| < 700; 0 below -745, +inf above 709.
+double det_exp(double x) noexcept;
+
+/// One segment of the commanded rotation: rate_dps on each axis (X, Y, Z)
+/// for start_s <= t < end_s (simulated seconds). Overlapping segments add.
+struct RotationSegment {
+  double start_s = 0.0;                   ///< segment start, s
+  double end_s = 0.0;                     ///< segment end (exclusive), s
+  std::array<double, 3> rate_dps{};       ///< true angular rate, deg/s
+};
+
+/// Every parameter of the sensor's physics, with the documented defaults
+/// (see the header comment for why each default is what it is).
+struct SensorConfig {
+  /// Constant zero-rate offset per axis (X, Y, Z), deg/s.
+  std::array<double, 3> raw_bias_dps{4.535, 0.047, 1.122};
+  /// White rate-noise density, deg/s/sqrt(Hz) (datasheet: 0.005).
+  double noise_density_dps_rthz = 0.005;
+  /// Standard deviation of the Gauss-Markov bias instability, deg/s.
+  double bias_instability_dps = 0.004;
+  /// Correlation time of the bias instability, s (> 0).
+  double bias_tau_s = 30.0;
+  /// Rate random walk, deg/s/sqrt(s).
+  double rate_random_walk_dps_rts = 5e-5;
+  /// Die temperature far from power-on, deg C.
+  double temp_ambient_c = 25.3;
+  /// Die temperature at t = 0, deg C (equal to ambient: no warm-up).
+  double temp_start_c = 25.3;
+  /// Warm-up time constant, s (> 0).
+  double temp_tau_s = 120.0;
+  /// Bias change per degree C away from temp_ref_c, deg/s/C (same on all axes).
+  double temp_coeff_dps_per_c = 0.0;
+  /// Temperature at which raw_bias_dps holds, deg C.
+  double temp_ref_c = 25.3;
+  /// Accelerometer white-noise density, g/sqrt(Hz) (datasheet: 400e-6).
+  double accel_noise_density_g_rthz = 400e-6;
+  /// Gravity as the accelerometer sees it at rest, g (X, Y, Z).
+  std::array<double, 3> gravity_g{0.0, 0.0, 1.0};
+  /// The commanded rotation (empty: still).
+  std::vector<RotationSegment> rotation;
+};
+
+/// DLPF bandwidth of the gyro for CONFIG.DLPF_CFG (0..7, higher bits
+/// ignored), Hz: 256, 188, 98, 42, 20, 10, 5, 3600.
+double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept;
+
+/// The sensor's physical state over simulated time. Time starts at 0 and only
+/// moves forward; every 125 us (the 8 kHz internal rate) the DLPF takes one
+/// step. Copyable (a copy continues the same random sequence).
+class SensorNoise {
+ public:
+  /// The internal rate's period, ns (8 kHz).
+  static constexpr std::uint64_t kTickNs = 125'000;
+  /// Period of the slow processes (instability, random walk), ns.
+  static constexpr std::uint64_t kSlowTickNs = 1'000'000;
+
+  /// A sensor with `config` and `seed`, at t = 0, DLPF_CFG = 0. Parameters
+  /// outside their domain (negative noise, tau <= 0) are clamped to the
+  /// nearest valid value (0 noise, tau = 1e-3 s).
+  SensorNoise(SensorConfig config, std::uint64_t seed);
+
+  /// Sets the DLPF configuration (CONFIG.DLPF_CFG, 0..7); takes effect from
+  /// the next internal step.
+  void set_dlpf(std::uint8_t dlpf_cfg) noexcept;
+  /// The DLPF configuration in use.
+  [[nodiscard]] std::uint8_t dlpf() const noexcept { return dlpf_cfg_; }
+
+  /// Advances simulated time to t_ns (nanoseconds since t = 0), stepping the
+  /// internal rate. An earlier time than now is ignored.
+  void advance_to_ns(std::uint64_t t_ns) noexcept;
+  /// advance_to_ns for seconds (t_s rounded to the nearest ns; negative: 0).
+  void advance_to(double t_s) noexcept;
+  /// Simulated time of the last internal step, ns.
+  [[nodiscard]] std::uint64_t now_ns() const noexcept { return tick_ * kTickNs; }
+
+  /// DLPF output of gyro axis 0..2 (X, Y, Z) at the last step, deg/s.
+  [[nodiscard]] double measured_dps(int axis) const noexcept;
+  /// True (commanded) rate of an axis at the last step, deg/s.
+  [[nodiscard]] double true_rate_dps(int axis) const noexcept;
+  /// Total bias of an axis at the last step (raw + instability + random
+  /// walk + temperature), deg/s, without white noise.
+  [[nodiscard]] double bias_dps(int axis) const noexcept;
+  /// Die temperature at the last step, deg C.
+  [[nodiscard]] double temperature_c() const noexcept;
+  /// One fresh accelerometer reading of axis 0..2 (gravity + white noise at
+  /// the DLPF bandwidth), g. Draws from the generator (not const).
+  double draw_accel_g(int axis) noexcept;
+
+  /// The configuration in use.
+  [[nodiscard]] const SensorConfig& config() const noexcept { return config_; }
+
+ private:
+  void step() noexcept;
+  void update_filter_constants() noexcept;
+
+  SensorConfig config_;
+  Rng rng_;
+  std::uint64_t tick_ = 0;
+  std::uint8_t dlpf_cfg_ = 0;
+  double alpha_ = 0.0;     // filter pole
+  double sigma_in_ = 0.0;  // input white-noise sd per tick
+  double gm_phi_ = 0.0;    // Gauss-Markov decay per slow tick
+  double gm_sigma_ = 0.0;  // Gauss-Markov innovation sd per slow tick
+  double rw_sigma_ = 0.0;  // random-walk step sd per slow tick
+  std::array<double, 3> filtered_{};
+  std::array<double, 3> instability_{};
+  std::array<double, 3> walk_{};
+  std::array<double, 3> true_rate_{};
+};
+
+}  // namespace gyro

@@ -1,0 +1,228 @@
+// Tests of gyro/sensor_noise.h: the generator, the deterministic log/exp and
+// the statistics of the sensor physics (white noise at the DLPF bandwidth,
+// bias instability, random walk, temperature, rotation, reproducibility).
+#include "gyro/sensor_noise.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace {
+
+struct Moments {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+
+Moments moments(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  const double mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / static_cast<double>(v.size() - 1))};
+}
+
+gyro::SensorConfig white_only() {
+  gyro::SensorConfig c;
+  c.bias_instability_dps = 0.0;
+  c.rate_random_walk_dps_rts = 0.0;
+  return c;
+}
+
+}  // namespace
+
+TEST(SensorNoise, Splitmix64MatchesPublishedSequence) {
+  // Setup: the reference sequence for seed 1234567 (Vigna's splitmix64, as
+  // published on Rosetta Code's "Pseudo-random numbers/Splitmix64").
+  std::uint64_t state = 1234567;
+  const std::uint64_t expected[] = {6457827717110365317ull, 3203168211198807973ull,
+                                    9817491932198370423ull, 4593380528125082431ull,
+                                    16408922859458223821ull};
+  // Act / check
+  for (std::uint64_t e : expected) EXPECT_EQ(gyro::Rng::splitmix64(state), e);
+}
+
+TEST(SensorNoise, RngIsReproducibleBySeed) {
+  gyro::Rng a(42), b(42), c(43);
+  bool differs = false;
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint64_t x = a.next_u64();
+    EXPECT_EQ(x, b.next_u64());
+    if (x != c.next_u64()) differs = true;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(SensorNoise, UniformAndNormalHaveTheRightMoments) {
+  gyro::Rng rng(7);
+  const int n = 200000;
+  std::vector<double> u, z;
+  int tails = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.uniform();
+    ASSERT_GE(x, 0.0);
+    ASSERT_LT(x, 1.0);
+    u.push_back(x);
+    const double y = rng.normal();
+    z.push_back(y);
+    if (std::fabs(y) > 1.959964) ++tails;
+  }
+  const Moments mu = moments(u), mz = moments(z);
+  EXPECT_NEAR(mu.mean, 0.5, 5 * 0.2887 / std::sqrt(n));
+  EXPECT_NEAR(mz.mean, 0.0, 5.0 / std::sqrt(n));
+  EXPECT_NEAR(mz.sd, 1.0, 0.01);
+  EXPECT_NEAR(static_cast<double>(tails) / n, 0.05, 0.003);
+}
+
+TEST(SensorNoise, DeterministicLogAndExpMatchTheLibrary) {
+  for (double x = 1e-300; x < 1e300; x *= 1.7) {
+    EXPECT_NEAR(gyro::det_log(x), std::log(x), 4e-16 * std::fabs(std::log(x)) + 1e-300) << x;
+  }
+  for (double x = -700; x < 700; x += 0.37) {
+    EXPECT_NEAR(gyro::det_exp(x), std::exp(x), 4e-15 * std::exp(x)) << x;
+  }
+  EXPECT_EQ(gyro::det_exp(0.0), 1.0);
+  EXPECT_EQ(gyro::det_log(1.0), 0.0);
+  EXPECT_TRUE(std::isnan(gyro::det_log(-1.0)));
+  EXPECT_TRUE(std::isinf(gyro::det_log(0.0)));
+  EXPECT_EQ(gyro::det_exp(-1000.0), 0.0);
+}
+
+TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
+  // Setup: no slow processes; samples far apart compared with the filter's
+  // time constant, so they are independent.
+  for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{3}}) {
+    gyro::SensorNoise s(white_only(), 11);
+    s.set_dlpf(cfg);
+    const double bw = gyro::dlpf_bandwidth_hz(cfg);
+    const std::uint64_t step_ns = cfg == 0 ? 5'000'000 : 50'000'000;
+    std::vector<double> z;
+    // Act
+    for (int i = 1; i <= 10000; ++i) {
+      s.advance_to_ns(static_cast<std::uint64_t>(i) * step_ns);
+      z.push_back(s.measured_dps(2));
+    }
+    // Check: sd = 0.005 * sqrt(B) within 4 % (SE of an sd with n = 1e4 is 0.7 %).
+    const Moments m = moments(z);
+    const double expected_sd = 0.005 * std::sqrt(bw);
+    EXPECT_NEAR(m.sd, expected_sd, 0.04 * expected_sd) << "DLPF_CFG " << int(cfg);
+    EXPECT_NEAR(m.mean, 1.122, 5 * expected_sd / 100.0) << "DLPF_CFG " << int(cfg);
+  }
+}
+
+TEST(SensorNoise, FilterLimitsTheBandwidth) {
+  // Consecutive 125 us steps at DLPF 6 (5 Hz) are almost equal; at DLPF 7
+  // (3600 Hz) they are nearly independent.
+  auto lag1_corr = [](std::uint8_t cfg) {
+    gyro::SensorNoise s(white_only(), 5);
+    s.set_dlpf(cfg);
+    std::vector<double> v;
+    for (int i = 1; i <= 20000; ++i) {
+      s.advance_to_ns(static_cast<std::uint64_t>(i) * gyro::SensorNoise::kTickNs);
+      v.push_back(s.measured_dps(0));
+    }
+    const Moments m = moments(v);
+    double c = 0.0;
+    for (std::size_t i = 1; i < v.size(); ++i) c += (v[i] - m.mean) * (v[i - 1] - m.mean);
+    return c / (static_cast<double>(v.size() - 1) * m.sd * m.sd);
+  };
+  EXPECT_GT(lag1_corr(6), 0.99);
+  EXPECT_LT(lag1_corr(7), 0.2);
+}
+
+TEST(SensorNoise, SameSeedSameSensorDifferentSeedDifferent) {
+  gyro::SensorNoise a(gyro::SensorConfig{}, 99), b(gyro::SensorConfig{}, 99), c(gyro::SensorConfig{}, 100);
+  bool differs = false;
+  for (int i = 1; i <= 2000; ++i) {
+    const auto t = static_cast<std::uint64_t>(i) * 1'000'000u;
+    a.advance_to_ns(t);
+    b.advance_to_ns(t);
+    c.advance_to_ns(t);
+    ASSERT_EQ(a.measured_dps(2), b.measured_dps(2)) << i;
+    if (a.measured_dps(2) != c.measured_dps(2)) differs = true;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(SensorNoise, BiasInstabilityHasItsConfiguredSpread) {
+  gyro::SensorConfig c;
+  c.noise_density_dps_rthz = 0.0;
+  c.rate_random_walk_dps_rts = 0.0;
+  c.bias_instability_dps = 0.01;
+  c.bias_tau_s = 0.05;
+  gyro::SensorNoise s(c, 3);
+  std::vector<double> b;
+  for (int i = 1; i <= 3000; ++i) {  // 0.5 s apart: 10 tau, independent
+    s.advance_to_ns(static_cast<std::uint64_t>(i) * 500'000'000u);
+    b.push_back(s.bias_dps(2) - 1.122);
+  }
+  const Moments m = moments(b);
+  EXPECT_NEAR(m.sd, 0.01, 0.001);
+  EXPECT_NEAR(m.mean, 0.0, 5 * 0.01 / std::sqrt(3000.0));
+}
+
+TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
+  gyro::SensorConfig c;
+  c.noise_density_dps_rthz = 0.0;
+  c.bias_instability_dps = 0.0;
+  c.rate_random_walk_dps_rts = 1e-3;
+  std::vector<double> end;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    gyro::SensorNoise s(c, seed);
+    s.advance_to(2.0);
+    end.push_back(s.bias_dps(2) - 1.122);
+  }
+  // Check: sd = K sqrt(t) = 1e-3 * sqrt(2) within 15 % (SE ~4 %).
+  EXPECT_NEAR(moments(end).sd, 1e-3 * std::sqrt(2.0), 0.15e-3 * std::sqrt(2.0));
+}
+
+TEST(SensorNoise, TemperatureWarmUpMovesTheBias) {
+  gyro::SensorConfig c = white_only();
+  c.noise_density_dps_rthz = 0.0;
+  c.temp_start_c = 35.0;
+  c.temp_ambient_c = 25.0;
+  c.temp_ref_c = 25.0;
+  c.temp_tau_s = 2.0;
+  c.temp_coeff_dps_per_c = 0.01;
+  gyro::SensorNoise s(c, 1);
+  EXPECT_NEAR(s.temperature_c(), 35.0, 1e-9);
+  EXPECT_NEAR(s.bias_dps(2), 1.122 + 0.1, 1e-9);
+  s.advance_to(2.0);
+  EXPECT_NEAR(s.temperature_c(), 25.0 + 10.0 / std::exp(1.0), 1e-6);
+  s.advance_to(40.0);
+  EXPECT_NEAR(s.bias_dps(2), 1.122, 1e-6);
+  EXPECT_NEAR(s.measured_dps(2), 1.122, 1e-6);
+}
+
+TEST(SensorNoise, RotationProfileIsMeasured) {
+  gyro::SensorConfig c = white_only();
+  c.rotation.push_back({1.0, 2.0, {0.0, 0.0, 90.0}});
+  gyro::SensorNoise s(c, 1);
+  // Integrate the measured rate over 3 s at the internal rate: the bias
+  // contributes 1.122 * 3 deg, the rotation 90 deg.
+  double angle = 0.0;
+  for (std::uint64_t t = gyro::SensorNoise::kTickNs; t <= 3'000'000'000u; t += gyro::SensorNoise::kTickNs) {
+    s.advance_to_ns(t);
+    angle += s.measured_dps(2) * 125e-6;
+    if (t == 1'500'000'000u) {
+      EXPECT_EQ(s.true_rate_dps(2), 90.0);
+    }
+  }
+  EXPECT_EQ(s.true_rate_dps(2), 0.0);
+  EXPECT_NEAR(angle, 90.0 + 3 * 1.122, 0.02);
+}
+
+TEST(SensorNoise, BadParametersAreClamped) {
+  gyro::SensorConfig c;
+  c.noise_density_dps_rthz = -1.0;
+  c.bias_tau_s = 0.0;
+  c.bias_instability_dps = NAN;
+  gyro::SensorNoise s(c, 1);
+  s.advance_to(0.1);
+  EXPECT_TRUE(std::isfinite(s.measured_dps(2)));
+  EXPECT_EQ(s.config().noise_density_dps_rthz, 0.0);
+  EXPECT_GT(s.config().bias_tau_s, 0.0);
+}
