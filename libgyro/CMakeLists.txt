@@ -2,6 +2,7 @@
 # include/gyro/ and (unless header-only) one .cpp in src/.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
+find_package(FastFloat CONFIG REQUIRED)  # header-only, the log reader's number parser
 
 # Sources are globbed so that a module is one header + one source file and
 # nothing else to register.
@@ -20,7 +21,7 @@ target_compile_features(gyro PUBLIC cxx_std_20)
 target_include_directories(gyro PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt)
+target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt FastFloat::fast_float)
 target_compile_definitions(gyro PRIVATE GYRO_VERSION_STRING="${PROJECT_VERSION}")
 gyro_target_warnings(gyro)
 

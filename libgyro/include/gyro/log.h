@@ -17,6 +17,36 @@
 // anything else malformed is an Error whose message names file:line and what
 // was expected there.
 //
+// The reader's decisions on what the contract leaves open:
+// - Line ends: '\n'; a '\r' just before it is dropped too, so a log saved
+//   by a spreadsheet with "\r\n" reads the same. A UTF-8 byte order mark at
+//   the very start of the file is skipped for the same reason.
+// - The magic line `# gyro-drift log v1` is accepted anywhere among the
+//   metadata (LogWriter writes it first) and is not required. Another
+//   version (`# gyro-drift log v2`) is a parse_error. Every other `#` line
+//   before the header row must be `# key: value` (key non-empty, no ':' in
+//   it; both trimmed of blanks): a `#` line of any other form, a duplicate
+//   key, a `samples` or `round` value that is not an integer in
+//   [1, INT_MAX] are parse_errors.
+// - Blank lines (empty, or only "\r") anywhere are skipped, as pandas does,
+//   and never silently: at the end of the log one warning names the first
+//   one's line and how many there were.
+// - The header row's names are taken as written (no trimming); an empty or
+//   a duplicate name is a parse_error.
+// - In a row: exactly as many fields as the header has columns; t_s and
+//   yaw_deg are finite decimal numbers ("-1.25", "3", "1.5E-05"; no blanks,
+//   no '+', no nan/inf); seq, when present, is an unsigned integer; other
+//   columns are not looked at. The first bad field is a parse_error naming
+//   file:line, the column and what was found.
+// - Reading stops at the first error: later next_batch() calls repeat it.
+//
+// Speed: the file is read with read(2) in blocks (1 MiB by default, never
+// the whole file), lines are found in the block, and numbers of the common
+// `-?digits.digits` form (at most 19 digits) are converted exactly by hand
+// (Clinger's exact case: mantissa <= 2^53 divided by a power of ten <=
+// 1e22, one correctly rounded IEEE division); anything else goes to
+// fast_float, which is exact too. bench/ measures it.
+//
 //   auto reader = gyro::LogReader::open("runs/n10_r1.csv");
 //   if (!reader) return fail(reader.error());
 //   for (;;) {
@@ -28,6 +58,7 @@
 //   for (const std::string& w : reader->warnings()) warn(w);
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +98,27 @@ struct LogRow {
   double yaw_deg;  ///< integrated yaw, degrees
 };
 
+/// Rows per batch a LogReader hands out by default.
+inline constexpr std::size_t kLogBatchRows = 4096;
+
+/// How a LogReader reads (defaults suit every real log; tests use tiny
+/// values to exercise the edges of blocks and batches).
+struct LogReadOptions {
+  /// Bytes read per read(2) call (file logs only). A line longer than the
+  /// block grows it, up to 64 MiB; a longer line is a parse_error. Values
+  /// below 64 are taken as 64.
+  std::size_t block_bytes = std::size_t{1} << 20;
+  /// Most rows per next_batch() (values below 1 are taken as 1).
+  std::size_t batch_rows = kLogBatchRows;
+};
+
+/// Parses the whole of `text` as a finite decimal number the way the log
+/// reader does: `[-]digits[.digits][(e|E)[+-]digits]` (also `.5` and `5.`),
+/// correctly rounded to the nearest double, as strtod would. Nothing else
+/// is accepted: no blanks, no leading '+', no hexadecimal, no nan or inf,
+/// no value that overflows a double. Returns nullopt for anything else.
+[[nodiscard]] std::optional<double> parse_log_number(std::string_view text) noexcept;
+
 /// Streams the rows of one log. Move-only.
 class LogReader {
  public:
@@ -79,6 +131,14 @@ class LogReader {
   /// The same over text already in memory (tests, fuzzing); `source` names it
   /// in messages. The text must outlive the reader.
   static Result<LogReader> from_text(std::string source, std::string_view text);
+
+  /// open() with explicit read options.
+  static Result<LogReader> open(const std::filesystem::path& path, const LogReadOptions& options);
+
+  /// from_text() with explicit read options (block_bytes is unused: the
+  /// text is already in memory).
+  static Result<LogReader> from_text(std::string source, std::string_view text,
+                                     const LogReadOptions& options);
 
   LogReader(LogReader&&) noexcept;
   LogReader& operator=(LogReader&&) noexcept;
@@ -111,9 +171,13 @@ class LogWriter {
  public:
   /// Creates (truncates) `path` and writes the magic line, the metadata
   /// (`samples` and `round` first, then `extra_metadata` in order) and the
-  /// header row `seq,t_s,yaw_deg` followed by `extra_columns`. Fails with
-  /// invalid_argument (samples or round < 1, a key or value with a newline or
-  /// ':' in a key) or io_error.
+  /// header row `seq,t_s,yaw_deg` followed by `extra_columns`. Nothing is
+  /// written to the file before the first flush (rows are buffered, 64 KiB).
+  /// Fails with invalid_argument (samples or round < 1; a metadata key that
+  /// is empty, `samples`, `round`, repeated, or has ':'; a key or value with
+  /// a line end or surrounding blanks, which the reader would trim; a column
+  /// name that is empty, repeated, one of seq/t_s/yaw_deg, or has one of
+  /// `,#"` or a line end) or io_error (cannot create the file).
   static Result<LogWriter> create(const std::filesystem::path& path, int samples, int round,
                                   const std::vector<std::pair<std::string, std::string>>& extra_metadata = {},
                                   const std::vector<std::string>& extra_columns = {});
@@ -124,13 +188,16 @@ class LogWriter {
 
   /// Appends a row: seq, t_s and yaw_deg with 6 decimals, then the extra
   /// values (as many as extra_columns, 6 decimals). io_error on a failed
-  /// write (disk full), invalid_argument on a wrong count of extras.
+  /// write (disk full; only seen when the buffer is pushed out), after which
+  /// every call fails the same way; invalid_argument on a wrong count of
+  /// extras or a NaN/infinite value (nothing is written then).
   Result<void> write_row(std::uint64_t seq, double t_s, double yaw_deg, std::span<const double> extra = {});
 
   /// Pushes buffered rows to the operating system (and fsync when `durable`).
   Result<void> flush(bool durable = false);
 
-  /// Flushes and closes; io_error if anything failed.
+  /// Flushes and closes; io_error if anything failed (now or before).
+  /// Calling it again returns the same outcome; write_row then fails.
   Result<void> close();
 
   /// The path being written.
