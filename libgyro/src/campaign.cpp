@@ -11,8 +11,8 @@
 
 namespace gyro {
 
-Run Run::from_fit(int samples, int round, const LinearFit& fit, std::string source) {
-  Run r;
+RunFit RunFit::from_fit(int samples, int round, const LinearFit& fit, std::string source) {
+  RunFit r;
   r.samples = samples;
   r.round = round;
   r.intercept_deg = fit.intercept;
@@ -25,7 +25,7 @@ Run Run::from_fit(int samples, int round, const LinearFit& fit, std::string sour
 
 namespace {
 
-Result<void> check_run(const Run& r) {
+Result<void> check_run(const RunFit& r) {
   if (r.samples < 1 || r.round < 1) {
     return make_error(Errc::invalid_argument,
                       fmt::format("{}: samples and round must be >= 1, got samples {} round {}", r.source, r.samples,
@@ -39,12 +39,12 @@ Result<void> check_run(const Run& r) {
   return {};
 }
 
-Result<Condition> aggregate_condition(int samples, std::vector<Run> runs) {
+Result<Condition> aggregate_condition(int samples, std::vector<RunFit> runs) {
   Condition c;
   c.samples = samples;
   c.runs = std::move(runs);
   std::vector<double> intercept, slope, r2;
-  for (const Run& r : c.runs) {
+  for (const RunFit& r : c.runs) {
     intercept.push_back(r.intercept_deg);
     slope.push_back(r.slope_dps);
     r2.push_back(r.r2);
@@ -65,14 +65,14 @@ Result<Condition> aggregate_condition(int samples, std::vector<Run> runs) {
 
 }  // namespace
 
-Result<Campaign> build_campaign(std::vector<Run> runs) {
+Result<Campaign> build_campaign(std::vector<RunFit> runs) {
   if (runs.empty()) return make_error(Errc::too_few_points, "a campaign needs at least one run, got none");
-  for (const Run& r : runs) {
+  for (const RunFit& r : runs) {
     if (auto ok = check_run(r); !ok) return ok.error();
   }
   // Stable: equal keys keep their input order, so a duplicate's message names
   // the sources in the order they were given.
-  std::stable_sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+  std::stable_sort(runs.begin(), runs.end(), [](const RunFit& a, const RunFit& b) {
     return std::tie(a.samples, a.round) < std::tie(b.samples, b.round);
   });
   for (std::size_t i = 1; i < runs.size(); ++i) {
@@ -87,7 +87,7 @@ Result<Campaign> build_campaign(std::vector<Run> runs) {
   for (std::size_t begin = 0; begin < runs.size();) {
     std::size_t end = begin;
     while (end < runs.size() && runs[end].samples == runs[begin].samples) ++end;
-    std::vector<Run> group(std::make_move_iterator(runs.begin() + static_cast<std::ptrdiff_t>(begin)),
+    std::vector<RunFit> group(std::make_move_iterator(runs.begin() + static_cast<std::ptrdiff_t>(begin)),
                            std::make_move_iterator(runs.begin() + static_cast<std::ptrdiff_t>(end)));
     const int samples = group.front().samples;
     auto cond = aggregate_condition(samples, std::move(group));

@@ -15,7 +15,7 @@
 //   4. the reduction in percent of the average slope and of the maximum slope
 //      from the smallest N to the largest N, absent with one condition.
 //
-//   std::vector<gyro::Run> runs = ...;           // from logs or a rounds CSV
+//   std::vector<gyro::RunFit> runs = ...;           // from logs or a rounds CSV
 //   auto c = gyro::build_campaign(std::move(runs));
 //   if (!c) return fail(c.error());
 //   for (const gyro::Condition& cond : c->conditions) print(cond);
@@ -33,7 +33,7 @@
 namespace gyro {
 
 /// One run's fitted drift line and where it came from.
-struct Run {
+struct RunFit {
   int samples = 0;                      ///< N used for the bias estimate (>= 1)
   int round = 0;                        ///< round number within its condition (>= 1)
   double intercept_deg = 0.0;           ///< drift error at t = 0, deg
@@ -43,7 +43,7 @@ struct Run {
   std::string source;                   ///< where it came from, for messages (a file, or file:line)
 
   /// A run from a fitted line: coefficients and points taken from `fit`.
-  static Run from_fit(int samples, int round, const LinearFit& fit, std::string source);
+  static RunFit from_fit(int samples, int round, const LinearFit& fit, std::string source);
 };
 
 /// Intercept (deg), slope (deg/s) and R^2 together: one row of a table.
@@ -56,7 +56,7 @@ struct Coefficients {
 /// All runs with one N, aggregated.
 struct Condition {
   int samples = 0;                              ///< N
-  std::vector<Run> runs;                        ///< sorted by round
+  std::vector<RunFit> runs;                        ///< sorted by round
   Coefficients average;                         ///< mean over runs of each coefficient
   std::optional<Coefficients> standard_error;   ///< sample sd / sqrt(n) of each; absent with one run
   double max_slope_dps = 0.0;                   ///< the largest slope, deg/s
@@ -81,6 +81,6 @@ struct Campaign {
 /// reduction from an average or maximum slope of 0; the message names the
 /// run's source), duplicate_run (two runs with the same samples and round;
 /// the message names both sources).
-[[nodiscard]] Result<Campaign> build_campaign(std::vector<Run> runs);
+[[nodiscard]] Result<Campaign> build_campaign(std::vector<RunFit> runs);
 
 }  // namespace gyro
