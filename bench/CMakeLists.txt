@@ -1,0 +1,5 @@
+# Benchmarks: built by default (GYRO_BUILD_BENCH), never run by ctest.
+# Run them by hand; bench/README.md says how and records the numbers.
+add_executable(gyro-bench-log bench_log.cpp)
+target_link_libraries(gyro-bench-log PRIVATE gyro::gyro)
+gyro_target_warnings(gyro-bench-log)
