@@ -1,0 +1,444 @@
+// Overlapping Allan deviation with pooled segments and chi-squared intervals
+// (see gyro/allan.h for the definitions).
+#include "gyro/allan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Core>
+#include <fmt/format.h>
+
+namespace gyro {
+namespace {
+
+/// A run of consecutive usable values inside the caller's buffer.
+struct Segment {
+  std::size_t begin = 0;  ///< index of the first value
+  std::size_t size = 0;   ///< number of values
+};
+
+/// Phase points of a segment: an angle segment has `size` points; a rate
+/// segment integrates to size + 1 points (x_0 = 0 implicit).
+std::size_t phase_points(const Segment& s, bool implicit_zero) { return s.size + (implicit_zero ? 1 : 0); }
+
+/// sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2, vectorised by Eigen.
+double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
+  if (count == 0) return 0.0;
+  const auto n = static_cast<Eigen::Index>(count);
+  Eigen::Map<const Eigen::ArrayXd> x0(p, n);
+  Eigen::Map<const Eigen::ArrayXd> x1(p + m, n);
+  Eigen::Map<const Eigen::ArrayXd> x2(p + 2 * m, n);
+  return (x2 - 2.0 * x1 + x0).square().sum();
+}
+
+/// Sum of squared second differences of one segment's phase at factor m and
+/// the number of terms (0 when the segment is too short).
+struct Pooled {
+  double sum = 0;
+  std::uint64_t terms = 0;
+};
+
+Pooled segment_sum(const double* base, const Segment& s, std::size_t m, bool implicit_zero) {
+  const std::size_t n = phase_points(s, implicit_zero);
+  if (n < 2 * m + 1) return {};
+  const double* p = base + s.begin;
+  Pooled out;
+  out.terms = n - 2 * m;
+  if (implicit_zero) {
+    // Logical phase [0, p0, p1, ...]: the i = 0 term involves x_0 = 0, the
+    // rest is the plain kernel on p with one term fewer.
+    const double d = p[2 * m - 1] - 2.0 * p[m - 1];
+    out.sum = d * d + second_difference_sum(p, s.size - 2 * m, m);
+  } else {
+    out.sum = second_difference_sum(p, n - 2 * m, m);
+  }
+  return out;
+}
+
+Result<void> check_options(const AllanOptions& o) {
+  if (o.spacing == TauSpacing::per_decade && (o.per_decade < 1 || o.per_decade > 1000))
+    return make_error(Errc::invalid_argument, fmt::format("per_decade must be in 1..1000, got {}", o.per_decade));
+  if (!(o.max_m_fraction > 0.0 && o.max_m_fraction <= 0.5))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("max_m_fraction must be in (0, 0.5], got {}", o.max_m_fraction));
+  if (!(o.confidence > 0.0 && o.confidence < 1.0))
+    return make_error(Errc::invalid_argument, fmt::format("confidence must be in (0, 1), got {}", o.confidence));
+  if (!(o.gap_factor > 1.0) || !std::isfinite(o.gap_factor))
+    return make_error(Errc::invalid_argument, fmt::format("gap_factor must be > 1, got {}", o.gap_factor));
+  return {};
+}
+
+Result<void> check_tau0(double tau0_s) {
+  if (!(std::isfinite(tau0_s) && tau0_s > 0.0))
+    return make_error(Errc::invalid_argument, fmt::format("tau0_s must be finite and > 0, got {}", tau0_s));
+  return {};
+}
+
+/// Splits at non-finite values. Counts the dropped values.
+std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_finite) {
+  std::vector<Segment> segs;
+  Segment cur;
+  bool open = false;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v[i])) {
+      if (!open) {
+        cur = Segment{i, 0};
+        open = true;
+      }
+      ++cur.size;
+    } else {
+      ++non_finite;
+      if (open) segs.push_back(cur);
+      open = false;
+    }
+  }
+  if (open) segs.push_back(cur);
+  return segs;
+}
+
+std::string split_note(const AllanCurve& c) {
+  std::string why;
+  if (c.non_finite > 0) why += fmt::format("{} non-finite value(s)", c.non_finite);
+  if (c.time_gaps > 0) {
+    if (!why.empty()) why += " and ";
+    why += fmt::format("{} time gap(s)", c.time_gaps);
+  }
+  if (why.empty()) why = "nothing";
+  return fmt::format("split into {} segment(s) at {}", c.segments, why);
+}
+
+/// The shared core: segments of phase (or rate already integrated in place,
+/// implicit_zero) inside `base`.
+Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool implicit_zero, double tau0_s,
+                           const AllanOptions& options, AllanCurve curve) {
+  curve.tau0_s = tau0_s;
+  const std::size_t min_points = 3;
+  std::vector<Segment> used;
+  for (const Segment& s : segs) {
+    if (phase_points(s, implicit_zero) >= min_points) {
+      used.push_back(s);
+      curve.samples_used += s.size;
+    } else {
+      ++curve.short_segments;
+    }
+  }
+  if (used.empty())
+    return make_error(Errc::too_few_points,
+                      fmt::format("no stretch of at least {} usable {} (got {} segment(s), {} non-finite value(s))",
+                                  implicit_zero ? 2 : 3, implicit_zero ? "rate samples" : "angle points",
+                                  segs.size(), curve.non_finite));
+  curve.segments = used.size();
+  std::size_t longest = 0;
+  for (const Segment& s : used) longest = std::max(longest, phase_points(s, implicit_zero));
+
+  const std::vector<std::uint64_t> factors = allan_factors(longest, options);
+  if (factors.empty())
+    return make_error(Errc::too_few_points, fmt::format("{} points allow no averaging time", longest));
+
+  curve.points.reserve(factors.size());
+  for (std::uint64_t m64 : factors) {
+    const auto m = static_cast<std::size_t>(m64);
+    Pooled total;
+    for (const Segment& s : used) {
+      const Pooled p = segment_sum(base, s, m, implicit_zero);
+      total.sum += p.sum;
+      total.terms += p.terms;
+    }
+    if (total.terms == 0) continue;
+    AllanPoint pt;
+    pt.m = m64;
+    pt.tau_s = static_cast<double>(m64) * tau0_s;
+    pt.terms = total.terms;
+    pt.adev_dps = std::sqrt(total.sum / (2.0 * static_cast<double>(total.terms))) / pt.tau_s;
+    curve.points.push_back(pt);
+  }
+
+  // Noise type per tau (given, or from the local slope), EDF, interval.
+  const std::size_t np = curve.points.size();
+  for (std::size_t i = 0; i < np; ++i) {
+    AllanPoint& pt = curve.points[i];
+    if (options.auto_noise) {
+      // Neighbours at least a factor 2 away on each side (clamped at the ends).
+      std::size_t lo = i, hi = i;
+      while (lo > 0 && curve.points[lo].tau_s > pt.tau_s / 2.0) --lo;
+      while (hi + 1 < np && curve.points[hi].tau_s < pt.tau_s * 2.0) ++hi;
+      double slope = -0.5;
+      const AllanPoint& a = curve.points[lo];
+      const AllanPoint& b = curve.points[hi];
+      if (hi != lo && a.adev_dps > 0 && b.adev_dps > 0)
+        slope = std::log(b.adev_dps / a.adev_dps) / std::log(b.tau_s / a.tau_s);
+      pt.noise = noise_from_adev_slope(slope);
+    } else {
+      pt.noise = options.noise;
+    }
+    double edf = 0;
+    for (const Segment& s : used) edf += allan_edf(phase_points(s, implicit_zero), pt.m, pt.noise);
+    pt.edf = edf;
+    const double tail = std::min(options.confidence, 1.0 - options.confidence) / 2.0;
+    auto chi_lo = chi2_quantile(tail, edf);
+    auto chi_hi = chi2_quantile(1.0 - tail, edf);
+    if (!chi_lo || !chi_hi || !(*chi_lo > 0.0)) {
+      pt.ci_low_dps = 0.0;
+      pt.ci_high_dps = std::numeric_limits<double>::infinity();
+    } else {
+      pt.ci_low_dps = pt.adev_dps * std::sqrt(edf / *chi_hi);
+      pt.ci_high_dps = pt.adev_dps * std::sqrt(edf / *chi_lo);
+    }
+  }
+  if (curve.split()) curve.notes.push_back(split_note(curve));
+  if (curve.short_segments > 0)
+    curve.notes.push_back(fmt::format("{} segment(s) too short to use were ignored", curve.short_segments));
+  return curve;
+}
+
+/// Integrates each rate segment in place: mean removed, x_k = tau0 * sum.
+void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, double tau0_s) {
+  for (const Segment& s : segs) {
+    double* p = v.data() + s.begin;
+    double mean = 0;
+    for (std::size_t i = 0; i < s.size; ++i) mean += p[i];
+    mean /= static_cast<double>(s.size);
+    // Kahan-compensated running sum of (y - mean).
+    double sum = 0, comp = 0;
+    for (std::size_t i = 0; i < s.size; ++i) {
+      const double y = (p[i] - mean) - comp;
+      const double t = sum + y;
+      comp = (t - sum) - y;
+      sum = t;
+      p[i] = sum * tau0_s;
+    }
+  }
+}
+
+// --- incomplete gamma ---------------------------------------------------------
+
+double gamma_p_series(double a, double x, double gln) {
+  double ap = a, del = 1.0 / a, sum = del;
+  const int max_iter = 1000 + static_cast<int>(20.0 * std::sqrt(a));
+  for (int n = 0; n < max_iter; ++n) {
+    ap += 1.0;
+    del *= x / ap;
+    sum += del;
+    if (std::fabs(del) < std::fabs(sum) * 1e-16) break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - gln);
+}
+
+double gamma_q_fraction(double a, double x, double gln) {
+  // Modified Lentz evaluation of the continued fraction for Q(a, x).
+  const double tiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+  const int max_iter = 1000 + static_cast<int>(20.0 * std::sqrt(a));
+  for (int i = 1; i < max_iter; ++i) {
+    const double an = -static_cast<double>(i) * (static_cast<double>(i) - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < 1e-16) break;
+  }
+  return std::exp(-x + a * std::log(x) - gln) * h;
+}
+
+}  // namespace
+
+double regularized_gamma_p(double a, double x) noexcept {
+  if (!(a > 0.0) || !(x >= 0.0) || !std::isfinite(a)) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0.0) return 0.0;
+  if (std::isinf(x)) return 1.0;
+  const double gln = std::lgamma(a);
+  if (x < a + 1.0) return gamma_p_series(a, x, gln);
+  return 1.0 - gamma_q_fraction(a, x, gln);
+}
+
+Result<double> chi2_quantile(double p, double dof) {
+  if (!(p > 0.0 && p < 1.0))
+    return make_error(Errc::invalid_argument, fmt::format("chi2 quantile: p must be in (0, 1), got {}", p));
+  if (!(dof > 0.0) || !std::isfinite(dof))
+    return make_error(Errc::invalid_argument, fmt::format("chi2 quantile: dof must be finite and > 0, got {}", dof));
+  // Inverse of P(a, x) = p with a = dof/2, then chi2 = 2x: Halley iterations
+  // from a Wilson-Hilferty start (Numerical Recipes 3rd ed., 6.2.1).
+  const double a = dof / 2.0;
+  const double a1 = a - 1.0;
+  const double gln = std::lgamma(a);
+  double lna1 = 0, afac = 0, x = 0;
+  if (a > 1.0) {
+    lna1 = std::log(a1);
+    afac = std::exp(a1 * (lna1 - 1.0) - gln);
+    const double pp = p < 0.5 ? p : 1.0 - p;
+    const double t = std::sqrt(-2.0 * std::log(pp));
+    double z = (2.30753 + t * 0.27061) / (1.0 + t * (0.99229 + t * 0.04481)) - t;
+    if (p < 0.5) z = -z;
+    x = std::max(1e-3, a * std::pow(1.0 - 1.0 / (9.0 * a) - z / (3.0 * std::sqrt(a)), 3));
+  } else {
+    const double t = 1.0 - a * (0.253 + a * 0.12);
+    x = p < t ? std::pow(p / t, 1.0 / a) : 1.0 - std::log(1.0 - (p - t) / (1.0 - t));
+  }
+  for (int j = 0; j < 100; ++j) {
+    if (x <= 0.0) break;
+    const double err = regularized_gamma_p(a, x) - p;
+    const double dens = a > 1.0 ? afac * std::exp(-(x - a1) + a1 * (std::log(x) - lna1))
+                                : std::exp(-x + a1 * std::log(x) - gln);
+    if (!(dens > 0.0) || !std::isfinite(dens)) break;
+    const double u = err / dens;
+    const double t = u / (1.0 - 0.5 * std::min(1.0, u * (a1 / x - 1.0)));
+    x -= t;
+    if (x <= 0.0) x = 0.5 * (x + t);
+    if (std::fabs(t) < 1e-14 * x) break;
+  }
+  if (!(x > 0.0) || !std::isfinite(x))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("chi2 quantile did not converge for p = {}, dof = {}", p, dof));
+  return 2.0 * x;
+}
+
+PowerLawNoise noise_from_adev_slope(double slope) noexcept {
+  if (slope <= -0.75) return PowerLawNoise::white_phase;
+  if (slope < -0.25) return PowerLawNoise::white_rate;
+  if (slope < 0.25) return PowerLawNoise::flicker_rate;
+  return PowerLawNoise::random_walk_rate;
+}
+
+double allan_edf(std::size_t points, std::uint64_t m_int, PowerLawNoise noise) noexcept {
+  if (m_int == 0 || points < 2 * m_int + 1) return 0.0;
+  const double n = static_cast<double>(points);
+  const double m = static_cast<double>(m_int);
+  double edf = 0;
+  switch (noise) {
+    case PowerLawNoise::white_phase: edf = (n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m)); break;
+    case PowerLawNoise::white_rate:
+      edf = (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * (4.0 * m * m / (4.0 * m * m + 5.0));
+      break;
+    case PowerLawNoise::flicker_phase: {
+      const double a = (n - 1.0) / (2.0 * m);
+      const double b = (2.0 * m + 1.0) * (n - 1.0) / 4.0;
+      edf = std::exp(std::sqrt(std::log(a) * std::log(b)));
+      break;
+    }
+    case PowerLawNoise::flicker_rate:
+      edf = m_int == 1 ? 2.0 * (n - 2.0) / (2.3 * n - 4.9) : 5.0 * n * n / (4.0 * m * (n + 3.0 * m));
+      break;
+    case PowerLawNoise::random_walk_rate: {
+      const double a = (n - 2.0) / (m * (n - 3.0) * (n - 3.0));
+      edf = a * ((n - 1.0) * (n - 1.0) - 3.0 * m * (n - 1.0) + 4.0 * m * m);
+      break;
+    }
+  }
+  // The table's formulas break down for the shortest series (e.g. n = 3 for
+  // random-walk noise divides by zero): fall back to one degree of freedom.
+  if (!std::isfinite(edf) || edf <= 0.0) edf = 1.0;
+  return edf;
+}
+
+std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions& options) {
+  std::vector<std::uint64_t> out;
+  if (points < 3) return out;
+  const std::uint64_t limit = (points - 1) / 2;  // n >= 2m + 1
+  auto max_m = static_cast<std::uint64_t>(std::floor(options.max_m_fraction * static_cast<double>(points - 1)));
+  max_m = std::clamp<std::uint64_t>(max_m, 1, limit);
+  switch (options.spacing) {
+    case TauSpacing::all:
+      for (std::uint64_t m = 1; m <= max_m; ++m) out.push_back(m);
+      break;
+    case TauSpacing::octave:
+      for (std::uint64_t m = 1; m <= max_m; m *= 2) out.push_back(m);
+      break;
+    case TauSpacing::per_decade: {
+      const double pd = static_cast<double>(std::max(1, options.per_decade));
+      for (int k = 0;; ++k) {
+        const double mv = std::round(std::pow(10.0, static_cast<double>(k) / pd));
+        if (mv > static_cast<double>(max_m)) break;
+        const auto m = static_cast<std::uint64_t>(mv);
+        if (out.empty() || out.back() != m) out.push_back(m);
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double tau0_s, const AllanOptions& options) {
+  if (auto r = check_tau0(tau0_s); !r) return r.error();
+  if (auto r = check_options(options); !r) return r.error();
+  AllanCurve curve;
+  std::vector<Segment> segs = split_finite(rate_dps, curve.non_finite);
+  // A rate segment of one sample still gives 2 phase points: too short.
+  integrate_in_place(rate_dps, segs, tau0_s);
+  return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
+}
+
+Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0_s, const AllanOptions& options) {
+  if (auto r = check_tau0(tau0_s); !r) return r.error();
+  if (auto r = check_options(options); !r) return r.error();
+  std::vector<double> copy(rate_dps.begin(), rate_dps.end());
+  return allan_from_rate_in_place(copy, tau0_s, options);
+}
+
+Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double tau0_s, const AllanOptions& options) {
+  if (auto r = check_tau0(tau0_s); !r) return r.error();
+  if (auto r = check_options(options); !r) return r.error();
+  AllanCurve curve;
+  std::vector<Segment> segs = split_finite(angle_deg, curve.non_finite);
+  return compute(angle_deg.data(), std::move(segs), false, tau0_s, options, std::move(curve));
+}
+
+Result<AllanCurve> allan_from_timed_angle(std::span<const double> t_s, std::span<const double> yaw_deg,
+                                          const AllanOptions& options) {
+  if (t_s.size() != yaw_deg.size())
+    return make_error(Errc::invalid_argument,
+                      fmt::format("t_s has {} values but yaw_deg has {}", t_s.size(), yaw_deg.size()));
+  if (auto r = check_options(options); !r) return r.error();
+  // Nominal step: the median of the positive finite steps.
+  std::vector<double> steps;
+  steps.reserve(t_s.size());
+  for (std::size_t i = 1; i < t_s.size(); ++i) {
+    const double dt = t_s[i] - t_s[i - 1];
+    if (std::isfinite(dt) && dt > 0.0) steps.push_back(dt);
+  }
+  if (steps.size() < 2)
+    return make_error(Errc::too_few_points,
+                      fmt::format("need at least 3 increasing timestamps, got {} value(s)", t_s.size()));
+  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  const double tau0 = *mid;
+  steps.clear();
+  steps.shrink_to_fit();
+
+  AllanCurve curve;
+  std::vector<Segment> segs;
+  Segment cur;
+  bool open = false;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    const bool finite = std::isfinite(t_s[i]) && std::isfinite(yaw_deg[i]);
+    if (!finite) {
+      ++curve.non_finite;
+      if (open) segs.push_back(cur);
+      open = false;
+      continue;
+    }
+    if (open) {
+      const double dt = t_s[i] - t_s[cur.begin + cur.size - 1];
+      if (!(dt >= tau0 / options.gap_factor && dt <= tau0 * options.gap_factor)) {
+        ++curve.time_gaps;
+        segs.push_back(cur);
+        open = false;
+      }
+    }
+    if (!open) {
+      cur = Segment{i, 0};
+      open = true;
+    }
+    ++cur.size;
+  }
+  if (open) segs.push_back(cur);
+  return compute(yaw_deg.data(), std::move(segs), false, tau0, options, std::move(curve));
+}
+
+}  // namespace gyro

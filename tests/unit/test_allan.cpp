@@ -1,0 +1,259 @@
+// test_allan.cpp: the Allan deviation against allantools and scipy (fixtures
+// from tests/fixtures/allan/make_reference.py), against the statistics of
+// generated noise with known parameters, and its handling of gaps and NaN.
+#include "gyro/allan.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "allan_testdata.h"
+
+namespace {
+
+using gyro::AllanCurve;
+using gyro::AllanOptions;
+using gyro::PowerLawNoise;
+
+std::vector<std::vector<std::string>> read_csv(const std::string& name) {
+  std::ifstream in(std::string(GYRO_FIXTURES_DIR) + "/allan/" + name);
+  EXPECT_TRUE(in.good()) << "missing fixture " << name;
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+AllanOptions white_rate_ci() {
+  AllanOptions o;
+  o.auto_noise = false;
+  o.noise = PowerLawNoise::white_rate;
+  return o;
+}
+
+void expect_matches_reference(const AllanCurve& curve, const std::string& case_name) {
+  std::size_t matched = 0;
+  std::size_t expected = 0;
+  for (const auto& row : read_csv("adev_reference.csv")) {
+    if (row[0] != case_name) continue;
+    ++expected;
+    const auto m = std::stoull(row[2]);
+    for (const auto& p : curve.points) {
+      if (p.m != m) continue;
+      ++matched;
+      EXPECT_NEAR(p.tau_s, std::stod(row[3]), 1e-12) << case_name << " m=" << m;
+      EXPECT_NEAR(p.adev_dps / std::stod(row[4]), 1.0, 1e-9) << case_name << " m=" << m;
+      EXPECT_EQ(p.terms, std::stoull(row[5])) << case_name << " m=" << m;
+      EXPECT_NEAR(p.edf / std::stod(row[6]), 1.0, 1e-12) << case_name << " m=" << m;
+      EXPECT_NEAR(p.ci_low_dps / std::stod(row[7]), 1.0, 1e-8) << case_name << " m=" << m;
+      EXPECT_NEAR(p.ci_high_dps / std::stod(row[8]), 1.0, 1e-8) << case_name << " m=" << m;
+    }
+  }
+  EXPECT_GT(expected, 50u);
+  EXPECT_EQ(matched, expected) << "every reference tau must be computed, and no other";
+  EXPECT_EQ(curve.points.size(), expected);
+}
+
+TEST(Allan, RateSeriesMatchesAllantoolsOadevFreq) {
+  const auto rate = gyro::testdata::rate_series(20000, 42, 0.07, 2e-4);
+  auto curve = gyro::allan_from_rate(rate, 0.005, white_rate_ci());
+  ASSERT_TRUE(curve) << curve.error().message;
+  EXPECT_EQ(curve->segments, 1u);
+  EXPECT_FALSE(curve->split());
+  expect_matches_reference(*curve, "rate");
+}
+
+TEST(Allan, AngleSeriesMatchesAllantoolsOadevPhase) {
+  const auto angle = gyro::testdata::angle_series(20000, 7, 1e-3, 0.005 / std::sqrt(0.005), 0.005);
+  auto curve = gyro::allan_from_angle(angle, 0.005, white_rate_ci());
+  ASSERT_TRUE(curve) << curve.error().message;
+  expect_matches_reference(*curve, "angle");
+}
+
+TEST(Allan, InPlaceEqualsCopying) {
+  auto rate = gyro::testdata::rate_series(5000, 3, 0.07, 1e-4);
+  auto copy = gyro::allan_from_rate(rate, 0.01);
+  auto in_place = gyro::allan_from_rate_in_place(rate, 0.01);
+  ASSERT_TRUE(copy && in_place);
+  ASSERT_EQ(copy->points.size(), in_place->points.size());
+  for (std::size_t i = 0; i < copy->points.size(); ++i)
+    EXPECT_EQ(copy->points[i].adev_dps, in_place->points[i].adev_dps);
+}
+
+TEST(Allan, Chi2QuantileMatchesScipy) {
+  const auto rows = read_csv("chi2_reference.csv");
+  ASSERT_GT(rows.size(), 60u);
+  for (const auto& row : rows) {
+    const double p = std::stod(row[0]), dof = std::stod(row[1]), want = std::stod(row[2]);
+    auto got = gyro::chi2_quantile(p, dof);
+    ASSERT_TRUE(got) << got.error().message;
+    EXPECT_NEAR(*got / want, 1.0, 1e-9) << "p=" << p << " dof=" << dof;
+  }
+}
+
+TEST(Allan, Chi2QuantileKnownTableValues) {
+  // Printed tables (e.g. NIST/SEMATECH e-Handbook 1.3.6.7.4).
+  EXPECT_NEAR(*gyro::chi2_quantile(0.95, 1), 3.841, 5e-4);
+  EXPECT_NEAR(*gyro::chi2_quantile(0.05, 10), 3.940, 5e-4);
+  EXPECT_NEAR(*gyro::chi2_quantile(0.99, 30), 50.892, 5e-4);
+  EXPECT_NEAR(*gyro::chi2_quantile(0.5, 2), 2.0 * std::log(2.0), 1e-12);  // exponential median
+}
+
+TEST(Allan, Chi2QuantileRejectsItsDomain) {
+  EXPECT_FALSE(gyro::chi2_quantile(0.0, 3));
+  EXPECT_FALSE(gyro::chi2_quantile(1.0, 3));
+  EXPECT_FALSE(gyro::chi2_quantile(0.5, 0));
+  EXPECT_FALSE(gyro::chi2_quantile(0.5, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(gyro::chi2_quantile(0.5, -1).error().code, gyro::Errc::invalid_argument);
+}
+
+TEST(Allan, EdfMatchesAllantoolsEdfSimple) {
+  const auto rows = read_csv("edf_reference.csv");
+  ASSERT_EQ(rows.size(), 30u);
+  for (const auto& row : rows) {
+    const auto n = std::stoull(row[0]);
+    const auto m = std::stoull(row[1]);
+    const auto alpha = static_cast<PowerLawNoise>(std::stoi(row[2]));
+    EXPECT_NEAR(gyro::allan_edf(n, m, alpha) / std::stod(row[3]), 1.0, 1e-12)
+        << "n=" << n << " m=" << m << " alpha=" << row[2];
+  }
+}
+
+TEST(Allan, WhiteRateNoiseRecoversItsDensity) {
+  // White rate noise of density N: sd N / sqrt(tau0) per sample, and
+  // sigma(tau) = N / sqrt(tau).
+  const double tau0 = 0.005, density = 0.005;
+  auto rate = gyro::testdata::rate_series(200000, 11, density / std::sqrt(tau0), 0.0);
+  auto curve = gyro::allan_from_rate(rate, tau0);
+  ASSERT_TRUE(curve);
+  for (const auto& p : curve->points) {
+    if (p.tau_s > 5.0) break;  // keep to taus with tight intervals
+    EXPECT_NEAR(p.adev_dps * std::sqrt(p.tau_s) / density, 1.0, 0.10) << "tau " << p.tau_s;
+    EXPECT_EQ(p.noise, PowerLawNoise::white_rate) << "tau " << p.tau_s;
+  }
+}
+
+TEST(Allan, RateRandomWalkRecoversK) {
+  // Rate random walk K: increments K sqrt(tau0) per sample, sigma(tau) = K sqrt(tau / 3).
+  const double tau0 = 0.01, k = 1e-3;
+  auto rate = gyro::testdata::rate_series(400000, 5, 0.0, k * std::sqrt(tau0));
+  auto curve = gyro::allan_from_rate(rate, tau0);
+  ASSERT_TRUE(curve);
+  int checked = 0;
+  for (const auto& p : curve->points) {
+    if (p.tau_s < 0.5 || p.tau_s > 20.0) continue;
+    ++checked;
+    EXPECT_NEAR(p.adev_dps / (k * std::sqrt(p.tau_s / 3.0)), 1.0, 0.10) << "tau " << p.tau_s;
+    EXPECT_EQ(p.noise, PowerLawNoise::random_walk_rate) << "tau " << p.tau_s;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(Allan, ConfidenceIntervalsCoverAtTheirLevel) {
+  // 300 independent white-noise series: the one-sigma interval at m = 16
+  // must contain the true sigma = s / sqrt(m) in about 68 % of them.
+  const double s = 1.0;
+  const std::uint64_t m = 16;
+  int covered = 0;
+  const int trials = 300;
+  for (int t = 0; t < trials; ++t) {
+    auto rate = gyro::testdata::rate_series(1000, 100 + static_cast<std::uint64_t>(t), s, 0.0);
+    auto curve = gyro::allan_from_rate(rate, 1.0, white_rate_ci());
+    ASSERT_TRUE(curve);
+    for (const auto& p : curve->points)
+      if (p.m == m) covered += (p.ci_low_dps <= s / 4.0 && s / 4.0 <= p.ci_high_dps) ? 1 : 0;
+  }
+  const double frac = covered / static_cast<double>(trials);
+  EXPECT_NEAR(frac, 0.683, 0.08) << covered << " of " << trials;
+}
+
+TEST(Allan, NanSplitsAndPoolsInsteadOfPoisoning) {
+  auto rate = gyro::testdata::rate_series(6000, 9, 0.07, 0.0);
+  std::vector<double> a(rate.begin(), rate.begin() + 3000);
+  std::vector<double> b(rate.begin() + 3001, rate.end());
+  rate[3000] = std::numeric_limits<double>::quiet_NaN();
+  AllanOptions o;
+  o.spacing = gyro::TauSpacing::octave;
+  auto whole = gyro::allan_from_rate(rate, 0.005, o);
+  auto ca = gyro::allan_from_rate(a, 0.005, o);
+  auto cb = gyro::allan_from_rate(b, 0.005, o);
+  ASSERT_TRUE(whole && ca && cb);
+  EXPECT_EQ(whole->segments, 2u);
+  EXPECT_EQ(whole->non_finite, 1u);
+  EXPECT_TRUE(whole->split());
+  ASSERT_FALSE(whole->notes.empty());
+  EXPECT_NE(whole->notes[0].find("2 segment"), std::string::npos) << whole->notes[0];
+  for (const auto& p : whole->points) {
+    ASSERT_TRUE(std::isfinite(p.adev_dps) && std::isfinite(p.ci_low_dps) && std::isfinite(p.ci_high_dps));
+    // Pooled: sigma^2 * terms adds over the segments.
+    double num = 0, den = 0;
+    for (const auto* c : {&*ca, &*cb})
+      for (const auto& q : c->points)
+        if (q.m == p.m) {
+          num += q.adev_dps * q.adev_dps * static_cast<double>(q.terms);
+          den += static_cast<double>(q.terms);
+        }
+    EXPECT_EQ(static_cast<double>(p.terms), den);
+    EXPECT_NEAR(p.adev_dps, std::sqrt(num / den), 1e-12 * p.adev_dps) << "m=" << p.m;
+  }
+}
+
+TEST(Allan, TimedAngleSplitsAtGapsAndTakesTheMedianStep) {
+  auto angle = gyro::testdata::angle_series(4000, 21, 0.0, 0.07, 0.015);
+  std::vector<double> t(angle.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.015 * static_cast<double>(i) + (i >= 2000 ? 3.0 : 0.0);
+  t[100] += 0.002;  // jitter inside the band is not a gap
+  auto curve = gyro::allan_from_timed_angle(t, angle);
+  ASSERT_TRUE(curve) << curve.error().message;
+  EXPECT_NEAR(curve->tau0_s, 0.015, 1e-12);
+  EXPECT_EQ(curve->time_gaps, 1u);
+  EXPECT_EQ(curve->segments, 2u);
+  // Same as the two halves pooled through NaN splitting of an angle series.
+  std::vector<double> split(angle);
+  split.insert(split.begin() + 2000, std::numeric_limits<double>::quiet_NaN());
+  auto ref = gyro::allan_from_angle(split, 0.015);
+  ASSERT_TRUE(ref);
+  ASSERT_EQ(ref->points.size(), curve->points.size());
+  // (tau0 here is the median of rounded steps, 0.015 to ~1e-15.)
+  for (std::size_t i = 0; i < ref->points.size(); ++i)
+    EXPECT_NEAR(curve->points[i].adev_dps / ref->points[i].adev_dps, 1.0, 1e-9);
+}
+
+TEST(Allan, FactorsFollowTheSpacing) {
+  AllanOptions o;
+  o.spacing = gyro::TauSpacing::octave;
+  EXPECT_EQ(gyro::allan_factors(1001, o), (std::vector<std::uint64_t>{1, 2, 4, 8, 16, 32, 64, 128}));
+  o.spacing = gyro::TauSpacing::per_decade;
+  o.per_decade = 3;
+  EXPECT_EQ(gyro::allan_factors(1001, o), (std::vector<std::uint64_t>{1, 2, 5, 10, 22, 46, 100, 215}));
+  EXPECT_TRUE(gyro::allan_factors(2, o).empty());
+}
+
+TEST(Allan, FailuresAreErrorsNotNumbers) {
+  std::vector<double> nan3(3, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(gyro::allan_from_rate(nan3, 0.01).error().code, gyro::Errc::too_few_points);
+  EXPECT_EQ(gyro::allan_from_rate(std::vector<double>{1.0}, 0.01).error().code, gyro::Errc::too_few_points);
+  EXPECT_EQ(gyro::allan_from_angle(std::vector<double>{1.0, 2.0}, 0.01).error().code, gyro::Errc::too_few_points);
+  std::vector<double> ok(100, 1.0);
+  EXPECT_EQ(gyro::allan_from_rate(ok, 0.0).error().code, gyro::Errc::invalid_argument);
+  EXPECT_EQ(gyro::allan_from_rate(ok, -1.0).error().code, gyro::Errc::invalid_argument);
+  AllanOptions bad;
+  bad.confidence = 1.0;
+  EXPECT_EQ(gyro::allan_from_rate(ok, 0.01, bad).error().code, gyro::Errc::invalid_argument);
+  std::vector<double> t{0.0, 0.1};
+  EXPECT_EQ(gyro::allan_from_timed_angle(t, ok).error().code, gyro::Errc::invalid_argument);
+}
+
+}  // namespace
