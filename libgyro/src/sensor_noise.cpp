@@ -20,6 +20,7 @@ constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kLn2 = 0.69314718055994530942;
 constexpr double kSqrtHalf = 0.70710678118654752440;
 constexpr double kTwoPi = 6.28318530717958647693;
+constexpr double kPi = 3.14159265358979323846;
 
 std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
 
@@ -128,6 +129,10 @@ double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept {
   }
 }
 
+double white_sd_dps(double density_dps_rthz, std::uint8_t dlpf_cfg) noexcept {
+  return density_dps_rthz * std::sqrt(2.0 * dlpf_bandwidth_hz(dlpf_cfg));
+}
+
 namespace {
 
 SensorConfig clamped(SensorConfig c) {
@@ -157,7 +162,7 @@ SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
   update_filter_constants();
   // Start in the stationary state: no filter transient, the instability
   // already at its steady spread.
-  const double sigma_out = config_.noise_density_dps_rthz * std::sqrt(dlpf_bandwidth_hz(dlpf_cfg_));
+  const double sigma_out = white_sd_dps(config_.noise_density_dps_rthz, dlpf_cfg_);
   for (int a = 0; a < 3; ++a) {
     const auto i = static_cast<std::size_t>(a);
     instability_[i] = config_.bias_instability_dps * rng_.normal();
@@ -173,11 +178,16 @@ SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
 }
 
 void SensorNoise::update_filter_constants() noexcept {
+  // A first-order low-pass whose equivalent noise bandwidth (pi/2 times its
+  // corner) is the DLPF bandwidth B: corner 2B/pi. Fed with white noise of
+  // two-sided density Nd^2, its output has variance Nd^2 * 2B and its
+  // low-frequency density stays Nd^2 (so the angle random walk is Nd).
   const double bw_hz = dlpf_bandwidth_hz(dlpf_cfg_);
   const double fs_hz = 1e9 / static_cast<double>(kTickNs);
-  alpha_ = det_exp(-kTwoPi * bw_hz / fs_hz);
-  // First-order filter y += (1 - a)(x - y): Var(y) = Var(x) (1 - a) / (1 + a).
-  const double sigma_out = config_.noise_density_dps_rthz * std::sqrt(bw_hz);
+  const double corner_hz = 2.0 * bw_hz / kPi;
+  alpha_ = det_exp(-kTwoPi * corner_hz / fs_hz);
+  // y += (1 - a)(x - y): Var(y) = Var(x) (1 - a) / (1 + a).
+  const double sigma_out = white_sd_dps(config_.noise_density_dps_rthz, dlpf_cfg_);
   sigma_in_ = sigma_out * std::sqrt((1.0 + alpha_) / (1.0 - alpha_));
 }
 
@@ -243,7 +253,7 @@ double SensorNoise::bias_dps(int axis) const noexcept {
 
 double SensorNoise::draw_accel_g(int axis) noexcept {
   const auto i = static_cast<std::size_t>(axis % 3);
-  const double sigma = config_.accel_noise_density_g_rthz * std::sqrt(dlpf_bandwidth_hz(dlpf_cfg_));
+  const double sigma = white_sd_dps(config_.accel_noise_density_g_rthz, dlpf_cfg_);
   return config_.gravity_g[i] + sigma * rng_.normal();
 }
 

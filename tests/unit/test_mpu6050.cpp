@@ -113,7 +113,7 @@ TEST(Mpu6050, BurstReadAutoIncrementsOverAllOutputs) {
   const gyro::Mpu6050Sample& s = m.snapshot();
   EXPECT_EQ(be16(b[0], b[1]), s.accel_raw[0]);
   EXPECT_EQ(be16(b[4], b[5]), s.accel_raw[2]);
-  EXPECT_NEAR(be16(b[4], b[5]), 16384, 600);  // 1 g on Z, noise sd 105 LSB
+  EXPECT_NEAR(be16(b[4], b[5]), 16384, 800);  // 1 g on Z, noise sd 148 LSB
   EXPECT_EQ(be16(b[6], b[7]), s.temp_raw);
   EXPECT_EQ(be16(b[6], b[7]), std::lround((25.3 - 36.53) * 340.0));  // big-endian, negative
   EXPECT_EQ(be16(b[8], b[9]), s.gyro_raw[0]);
@@ -235,7 +235,8 @@ TEST(Mpu6050, SameSeedSameReadings) {
 }
 
 // --- Monte Carlo of the paper's protocol -----------------------------------------
-// Per run: wake the sensor, wait 0.2 s, bias = mean of N raw Z samples 5 ms
+// Per run: configure the sensor as the firmware does (PLL clock, DLPF_CFG = 2,
+// SMPLRT_DIV = 0, FS_SEL = 0), wait 0.2 s, bias = mean of N raw Z samples 5 ms
 // apart, then integrate (raw - bias) / 131 every 5 ms and record |yaw| every
 // 15 ms for 4000 readings; slope of the least-squares line of |yaw| on t.
 
@@ -243,7 +244,8 @@ namespace {
 
 double protocol_slope(int n_samples, std::uint64_t seed) {
   Mpu6050 m({}, seed);
-  wake(m);
+  EXPECT_TRUE(write_regs(m, reg(Register::smplrt_div), {0, 2, 0}));
+  EXPECT_TRUE(write_regs(m, reg(Register::pwr_mgmt_1), {0x03}));
   double t = 0.2;
   long long sum = 0;
   for (int i = 0; i < n_samples; ++i) {
@@ -280,14 +282,15 @@ double mean_slope(int n_samples, int runs) {
 
 TEST(Mpu6050, PaperProtocolLandsNearThePaperMagnitudes) {
   // Paper: average slope 0.0198 deg/s at N = 10, 0.0033 at N = 1000 (5 runs
-  // each, standard errors 0.014 and 0.001). Here 16 runs each; bounds are a
-  // factor of ~1.6 around the expectation of the model.
-  const double n10 = mean_slope(10, 16);
-  const double n1000 = mean_slope(1000, 16);
+  // each, standard errors 0.014 and 0.001). The model expects about 0.018
+  // and 0.0035 (sd of one run's slope about equal to its mean); here 24 runs
+  // each, bounds about 2.5 standard errors wide.
+  const double n10 = mean_slope(10, 24);
+  const double n1000 = mean_slope(1000, 24);
   std::printf("mean slope: N=10 %.4f deg/s, N=1000 %.4f deg/s (paper 0.0198, 0.0033)\n", n10, n1000);
-  EXPECT_GT(n10, 0.012);
-  EXPECT_LT(n10, 0.032);
+  EXPECT_GT(n10, 0.011);
+  EXPECT_LT(n10, 0.028);
   EXPECT_GT(n1000, 0.0020);
-  EXPECT_LT(n1000, 0.0060);
+  EXPECT_LT(n1000, 0.0055);
   EXPECT_GT(n10 / n1000, 3.0);
 }

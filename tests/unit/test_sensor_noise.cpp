@@ -105,11 +105,31 @@ TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
       s.advance_to_ns(static_cast<std::uint64_t>(i) * step_ns);
       z.push_back(s.measured_dps(2));
     }
-    // Check: sd = 0.005 * sqrt(B) within 4 % (SE of an sd with n = 1e4 is 0.7 %).
+    // Check: sd = 0.005 * sqrt(2 B) within 4 % (SE of an sd with n = 1e4 is 0.7 %).
     const Moments m = moments(z);
-    const double expected_sd = 0.005 * std::sqrt(bw);
+    const double expected_sd = 0.005 * std::sqrt(2.0 * bw);
+    EXPECT_DOUBLE_EQ(gyro::white_sd_dps(0.005, cfg), expected_sd);
     EXPECT_NEAR(m.sd, expected_sd, 0.04 * expected_sd) << "DLPF_CFG " << int(cfg);
     EXPECT_NEAR(m.mean, 1.122, 5 * expected_sd / 100.0) << "DLPF_CFG " << int(cfg);
+  }
+}
+
+TEST(SensorNoise, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
+  // Var(angle after t) = density^2 t, whatever the DLPF (DESIGN.md section 5).
+  for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{2}}) {
+    std::vector<double> angle;
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+      gyro::SensorNoise s(white_only(), seed);
+      s.set_dlpf(cfg);
+      double a = 0.0;
+      for (std::uint64_t k = 1; k <= 8000; ++k) {  // 1 s
+        s.advance_to_ns(k * gyro::SensorNoise::kTickNs);
+        a += (s.measured_dps(2) - 1.122) * 125e-6;
+      }
+      angle.push_back(a);
+    }
+    // Check: sd = 0.005 deg within 15 % (SE of the sd with n = 200 is 5 %).
+    EXPECT_NEAR(moments(angle).sd, 0.005, 0.00075) << "DLPF_CFG " << int(cfg);
   }
 }
 

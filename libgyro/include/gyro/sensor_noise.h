@@ -13,12 +13,17 @@
 //   still for 655 s (DESIGN.md section 5, sensor-fusion data set 2):
 //   X +4.535, Y +0.047, Z +1.122 deg/s.
 // * white: rate noise of density noise_density_dps_rthz (datasheet value
-//   0.005 deg/s/sqrt(Hz)) band-limited by the DLPF. The stationary standard
-//   deviation of the DLPF output is density * sqrt(bandwidth), the
-//   datasheet's own convention (its "total RMS noise" of 0.05 deg/s at
-//   DLPF_CFG=2, 100 Hz, is 0.005 * sqrt(100)). At the power-on DLPF_CFG=0
-//   (256 Hz) that is 0.080 deg/s per sample (10.5 LSB at +-250 deg/s), near
-//   the real part's 0.113; samples 5 ms apart are independent.
+//   0.005 deg/s/sqrt(Hz)) band-limited by the DLPF. The density is taken as
+//   DESIGN.md section 5 takes it, as the angle random walk: integrating the
+//   rate for t seconds gives Var(angle) = density^2 * t, and an average over
+//   T seconds has variance density^2 / T. Through a DLPF of bandwidth B
+//   (its equivalent noise bandwidth) one output sample then has standard
+//   deviation density * sqrt(2 B): 0.070 deg/s at DLPF_CFG = 2 (98 Hz, the
+//   firmware's choice; 5 ms bias samples are nearly independent) and 0.113
+//   deg/s at the power-on DLPF_CFG = 0 (256 Hz), which is exactly the real
+//   part's measured 0.113. (The datasheet's "total RMS noise" line, 0.05
+//   deg/s at 100 Hz, reads the density one-sided; it is sqrt(2) lower than
+//   both the real part and the paper's N = 10 result.)
 // * instability: a first-order Gauss-Markov process per axis (standard
 //   deviation bias_instability_dps, correlation time bias_tau_s). It is the
 //   floor the paper sees at large N: the bias during a run differs from the
@@ -32,16 +37,21 @@
 //   Default: constant 25.3 C and coefficient 0 (no temperature drift).
 // * true_rate: the commanded rotation profile, a list of segments of
 //   constant rate (empty by default: the sensor never moves).
-// * DLPF: a first-order low-pass at the bandwidth of DLPF_CFG (256, 188, 98,
-//   42, 20, 10, 5 Hz for 0..6; 3600 Hz for 7), run at the 8 kHz internal
-//   rate. The slow processes (instability, random walk) step every 1 ms.
+// * DLPF: a first-order low-pass whose equivalent noise bandwidth is the
+//   bandwidth of DLPF_CFG (256, 188, 98, 42, 20, 10, 5 Hz for 0..6; 3600 Hz
+//   for 7), i.e. its corner is 2B/pi, run at the 8 kHz internal rate. The
+//   slow processes (instability, random walk) step every 1 ms.
 // * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
-//   at the same bandwidth, drawn fresh for each output sample.
+//   at the same bandwidth (sd = density * sqrt(2 B)), drawn fresh for each
+//   output sample.
 //
-// With these defaults the paper's protocol (bias from N samples 5 ms apart,
-// then 4000 readings 15 ms apart, slope of |yaw|) lands near the paper's
-// average slopes: about 0.02 deg/s at N = 10 and about 0.003-0.004 at
-// N = 1000 (tests/unit/test_mpu6050.cpp runs that Monte Carlo).
+// With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
+// (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
+// |yaw|) gives mean slopes of about 0.019, 0.011, 0.0076, 0.0043 and 0.0035
+// deg/s for N = 10, 50, 100, 500, 1000 (40 runs each); the paper has 0.0198,
+// 0.0193, 0.0072, 0.0053, 0.0033. White noise alone would give 0.0018 at
+// N = 1000: the instability is the floor. tests/unit/test_mpu6050.cpp runs
+// that Monte Carlo through the registers.
 //
 // Reproducibility: the generator is our own (xoshiro256** seeded through
 // splitmix64), normals come from the Marsaglia polar method and log/exp are
@@ -133,6 +143,10 @@ struct SensorConfig {
 /// DLPF bandwidth of the gyro for CONFIG.DLPF_CFG (0..7, higher bits
 /// ignored), Hz: 256, 188, 98, 42, 20, 10, 5, 3600.
 double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept;
+
+/// Standard deviation of one DLPF output sample of white noise of density
+/// `density_dps_rthz` at DLPF_CFG `dlpf_cfg`: density * sqrt(2 B), deg/s.
+double white_sd_dps(double density_dps_rthz, std::uint8_t dlpf_cfg) noexcept;
 
 /// The sensor's physical state over simulated time. Time starts at 0 and only
 /// moves forward; every 125 us (the 8 kHz internal rate) the DLPF takes one
