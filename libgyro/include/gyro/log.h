@@ -149,7 +149,9 @@ class LogReader {
 
   /// The next rows (a batch of up to a few thousand); an empty span at the end
   /// of the log. The span is valid until the next call. A malformed row is a
-  /// parse_error naming file:line, the column and what was found.
+  /// parse_error naming file:line, the column and what was found (the rows
+  /// of that batch before it are not handed out; every later call returns
+  /// the same error). io_error if the file cannot be read.
   Result<std::span<const LogRow>> next_batch();
 
   /// Number of rows handed out so far.
