@@ -1,0 +1,133 @@
+// gyro/noise_terms.h: the IEEE Std 952 noise terms of a gyro, fitted to an
+// Allan deviation curve, and the units people quote them in.
+//
+// The model (IEEE 952-1997 annex C; sigma in deg/s, tau in s):
+//
+//   sigma^2(tau) = 3 Q^2 / tau^2          quantisation         Q, deg
+//                + N^2 / tau              angle random walk    N, deg/s/sqrt(Hz) = deg/sqrt(s)
+//                + (2 ln 2 / pi) B^2      bias instability     B, deg/s
+//                + K^2 tau / 3            rate random walk     K, deg/s/sqrt(s) = deg/s^2/sqrt(Hz)
+//                + R^2 tau^2 / 2          rate ramp            R, deg/s^2
+//
+// The fit is linear in the squared coefficients c = (Q^2, N^2, B^2, K^2, R^2),
+// which must be >= 0: a non-negative weighted least squares on sigma^2
+// (Lawson-Hanson active set, columns scaled to unit norm). A sigma^2
+// estimate with EDF nu has variance ~ 2 sigma^4 / nu, so each point is
+// weighted by nu / (2 model^2), the model being re-evaluated for three
+// rounds (iteratively reweighted, so that a point that happens to fall low
+// is not trusted more than its neighbours). A term whose coefficient is at
+// the bound 0 is "not resolved": the data say it is below what they can see
+// (its value is 0 and `resolved` says so). Standard errors come from the
+// active set's covariance scaled by the reduced chi-squared when > 1; they
+// are approximate, since overlapping ADEV values at neighbouring taus are
+// correlated.
+//
+// The bias instability term is the flat part of the curve; for a first-order
+// Gauss-Markov bias (the rig's model) the curve is not exactly this
+// shape, and B is then the best flat level in the least-squares sense.
+//
+// Units users know (user_units()): ARW in deg/sqrt(h) (= N * 60), bias
+// instability in deg/h (= B * 3600), rate random walk in deg/h/sqrt(h)
+// (= K * 3600^1.5), and the Kalibr imu.yaml names in rad units:
+// gyroscope_noise_density (rad/s/sqrt(Hz), from N) and
+// gyroscope_random_walk (rad/s^2/sqrt(Hz), from K). Bias instability is not
+// a Kalibr parameter, and is never called a random walk here.
+//
+//   auto curve = gyro::allan_from_rate(rate_dps, 0.005);
+//   auto fit = gyro::fit_noise_terms(curve->points);
+//   if (!fit) return fail(fit.error());
+//   for (const gyro::LabelledValue& v : gyro::describe(fit->terms)) print(v.label, v.value, v.unit);
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyro/allan.h"
+#include "gyro/result.h"
+
+namespace gyro {
+
+/// The five IEEE 952 terms, in deg and s units (see the file comment).
+struct NoiseTerms {
+  double quantization_deg = 0;            ///< Q, deg
+  double angle_random_walk_dps_rthz = 0;  ///< N, deg/s/sqrt(Hz) (= deg/sqrt(s))
+  double bias_instability_dps = 0;        ///< B, deg/s
+  double rate_random_walk_dps_rts = 0;    ///< K, deg/s/sqrt(s) (= deg/s^2/sqrt(Hz))
+  double rate_ramp_dps2 = 0;              ///< R, deg/s^2
+};
+
+/// Index of each term in arrays of five (fit masks, standard errors).
+enum class NoiseTerm : int { quantization = 0, angle_random_walk, bias_instability, rate_random_walk, rate_ramp };
+
+/// The model's Allan deviation at tau_s > 0 (deg/s); NaN for tau_s <= 0.
+double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept;
+
+/// The model's contribution of one term alone at tau_s (deg/s), for plotting
+/// the fitted lines.
+double noise_term_adev(const NoiseTerms& terms, NoiseTerm term, double tau_s) noexcept;
+
+/// Options of the fit.
+struct NoiseFitOptions {
+  /// Which terms to fit (index by NoiseTerm); an unfitted term stays 0.
+  std::array<bool, 5> fit{true, true, true, true, true};
+  double tau_min_s = 0;  ///< points with tau below are ignored, s
+  double tau_max_s = std::numeric_limits<double>::infinity();  ///< points with tau above are ignored, s
+  /// Weight by each point's EDF (when given and > 0); otherwise every point
+  /// has the same relative weight (1 / model^2).
+  bool use_edf = true;
+};
+
+/// The fitted terms and how well they are known.
+struct NoiseFit {
+  NoiseTerms terms;                      ///< fitted values (0 when not resolved)
+  std::array<double, 5> standard_error{};///< of each term, in its own unit (0 when not resolved)
+  std::array<bool, 5> resolved{};        ///< coefficient > 0 (index by NoiseTerm)
+  double reduced_chi2 = 0;               ///< weighted residual sum / (points - resolved terms)
+  std::size_t points_used = 0;           ///< curve points inside the tau window
+};
+
+/// Fits the terms to an Allan curve (tau_s, adev_dps, edf of each point).
+/// Fails with too_few_points (fewer than 2 usable points, or fewer points
+/// than terms to fit), invalid_argument (non-positive or non-finite tau or
+/// adev, no term selected, spans of unequal length), rank_deficient (the
+/// points cannot separate the terms, e.g. all at one tau).
+Result<NoiseFit> fit_noise_terms(std::span<const AllanPoint> points, const NoiseFitOptions& options = {});
+
+/// The same from plain arrays; `edf` may be empty (equal relative weights).
+Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
+                                 std::span<const double> edf, const NoiseFitOptions& options = {});
+
+/// The terms in the units people quote.
+struct NoiseTermsUserUnits {
+  double angle_random_walk_deg_per_sqrt_h = 0;       ///< N * 60
+  double bias_instability_deg_per_h = 0;             ///< B * 3600
+  double rate_random_walk_deg_per_h_per_sqrt_h = 0;  ///< K * 3600^1.5
+  double quantization_arcsec = 0;                    ///< Q * 3600
+  double rate_ramp_deg_per_h2 = 0;                   ///< R * 3600^2
+  double kalibr_gyroscope_noise_density = 0;         ///< N * pi/180, rad/s/sqrt(Hz)
+  double kalibr_gyroscope_random_walk = 0;           ///< K * pi/180, rad/s^2/sqrt(Hz)
+};
+
+/// Converts the terms (exact factors, see NoiseTermsUserUnits).
+NoiseTermsUserUnits user_units(const NoiseTerms& terms) noexcept;
+
+/// One value with a stable machine name, a label for a person and its unit.
+struct LabelledValue {
+  std::string_view name;   ///< e.g. "angle_random_walk_deg_per_sqrt_h" (JSON key)
+  std::string_view label;  ///< e.g. "angle random walk (white rate noise)"
+  double value = 0;        ///< in `unit`
+  std::string_view unit;   ///< e.g. "deg/sqrt(h)"
+};
+
+/// Every term in every unit above, labelled, in a fixed order: the SI-ish
+/// terms first, then the user units, then the two Kalibr names. The names
+/// include `angle_random_walk_deg_per_sqrt_h`, `bias_instability_deg_per_h`
+/// and `rate_random_walk_deg_per_h_per_sqrt_h`.
+std::vector<LabelledValue> describe(const NoiseTerms& terms);
+
+}  // namespace gyro

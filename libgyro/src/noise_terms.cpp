@@ -1,0 +1,257 @@
+// IEEE 952 terms by non-negative, iteratively reweighted least squares on
+// sigma^2 (see gyro/noise_terms.h).
+#include "gyro/noise_terms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+namespace gyro {
+namespace {
+
+constexpr double kFlicker = 2.0 * std::numbers::ln2 / std::numbers::pi;
+
+/// Basis of sigma^2 for the squared coefficients (Q^2, N^2, B^2, K^2, R^2).
+double basis(int j, double tau) {
+  switch (j) {
+    case 0: return 3.0 / (tau * tau);
+    case 1: return 1.0 / tau;
+    case 2: return kFlicker;
+    case 3: return tau / 3.0;
+    default: return tau * tau / 2.0;
+  }
+}
+
+std::array<double, 5> coefficients(const NoiseTerms& t) {
+  return {t.quantization_deg * t.quantization_deg, t.angle_random_walk_dps_rthz * t.angle_random_walk_dps_rthz,
+          t.bias_instability_dps * t.bias_instability_dps, t.rate_random_walk_dps_rts * t.rate_random_walk_dps_rts,
+          t.rate_ramp_dps2 * t.rate_ramp_dps2};
+}
+
+/// Lawson-Hanson non-negative least squares: min |A x - b|, x >= 0.
+/// Returns false when a subproblem is rank deficient.
+bool nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, std::vector<bool>& active) {
+  const Eigen::Index n = a.cols();
+  x = Eigen::VectorXd::Zero(n);
+  active.assign(static_cast<std::size_t>(n), false);
+  const double tol = 1e-12 * a.norm() * b.norm();
+  for (int outer = 0; outer < 50; ++outer) {
+    const Eigen::VectorXd w = a.transpose() * (b - a * x);
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!active[static_cast<std::size_t>(j)] && w(j) > tol && (best < 0 || w(j) > w(best))) best = j;
+    if (best < 0) return true;
+    active[static_cast<std::size_t>(best)] = true;
+    for (int inner = 0; inner < 50; ++inner) {
+      std::vector<Eigen::Index> idx;
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (active[static_cast<std::size_t>(j)]) idx.push_back(j);
+      Eigen::MatrixXd ap(a.rows(), static_cast<Eigen::Index>(idx.size()));
+      for (std::size_t k = 0; k < idx.size(); ++k) ap.col(static_cast<Eigen::Index>(k)) = a.col(idx[k]);
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(ap);
+      qr.setThreshold(1e-10);
+      if (qr.rank() < ap.cols()) return false;
+      const Eigen::VectorXd zp = qr.solve(b);
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+      for (std::size_t k = 0; k < idx.size(); ++k) z(idx[k]) = zp(static_cast<Eigen::Index>(k));
+      bool feasible = true;
+      for (Eigen::Index j : idx) feasible = feasible && z(j) > 0.0;
+      if (feasible) {
+        x = z;
+        break;
+      }
+      double step = 1.0;
+      for (Eigen::Index j : idx)
+        if (z(j) <= 0.0) step = std::min(step, x(j) / (x(j) - z(j)));
+      x += step * (z - x);
+      for (Eigen::Index j : idx)
+        if (x(j) <= 1e-300) {
+          x(j) = 0.0;
+          active[static_cast<std::size_t>(j)] = false;
+        }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+double noise_term_adev(const NoiseTerms& terms, NoiseTerm term, double tau_s) noexcept {
+  if (!(tau_s > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const int j = static_cast<int>(term);
+  return std::sqrt(coefficients(terms)[static_cast<std::size_t>(j)] * basis(j, tau_s));
+}
+
+double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept {
+  if (!(tau_s > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const auto c = coefficients(terms);
+  double v = 0;
+  for (int j = 0; j < 5; ++j) v += c[static_cast<std::size_t>(j)] * basis(j, tau_s);
+  return std::sqrt(v);
+}
+
+Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
+                                 std::span<const double> edf, const NoiseFitOptions& options) {
+  if (tau_s.size() != adev_dps.size() || (!edf.empty() && edf.size() != tau_s.size()))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("noise fit: {} taus, {} deviations, {} EDFs", tau_s.size(), adev_dps.size(),
+                                  edf.size()));
+  std::vector<int> cols;
+  for (int j = 0; j < 5; ++j)
+    if (options.fit[static_cast<std::size_t>(j)]) cols.push_back(j);
+  if (cols.empty()) return make_error(Errc::invalid_argument, "noise fit: no term selected");
+
+  std::vector<std::size_t> use;
+  for (std::size_t i = 0; i < tau_s.size(); ++i) {
+    if (!(std::isfinite(tau_s[i]) && tau_s[i] > 0.0 && std::isfinite(adev_dps[i]) && adev_dps[i] > 0.0))
+      return make_error(Errc::invalid_argument,
+                        fmt::format("noise fit: point {} has tau {} s and deviation {} deg/s (both must be > 0)", i,
+                                    tau_s[i], adev_dps[i]));
+    if (tau_s[i] >= options.tau_min_s && tau_s[i] <= options.tau_max_s) use.push_back(i);
+  }
+  if (use.size() < 2 || use.size() < cols.size())
+    return make_error(Errc::too_few_points,
+                      fmt::format("noise fit: {} point(s) in the tau window for {} term(s)", use.size(), cols.size()));
+
+  const auto rows = static_cast<Eigen::Index>(use.size());
+  const auto ncol = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd f(rows, ncol);
+  Eigen::VectorXd y(rows), nu(rows);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const std::size_t i = use[static_cast<std::size_t>(r)];
+    for (Eigen::Index c = 0; c < ncol; ++c) f(r, c) = basis(cols[static_cast<std::size_t>(c)], tau_s[i]);
+    y(r) = adev_dps[i] * adev_dps[i];
+    nu(r) = (options.use_edf && !edf.empty() && edf[i] > 0.0 && std::isfinite(edf[i])) ? edf[i] : 2.0;
+  }
+
+  {
+    // The selected terms must be separable on these taus (full column rank
+    // of the relative design), whatever the active set ends up being.
+    Eigen::MatrixXd rel = f;
+    for (Eigen::Index r = 0; r < rows; ++r) rel.row(r) /= y(r);
+    for (Eigen::Index c = 0; c < ncol; ++c) rel.col(c) /= rel.col(c).norm();
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rel);
+    qr.setThreshold(1e-9);
+    if (qr.rank() < ncol)
+      return make_error(Errc::rank_deficient,
+                        fmt::format("noise fit: {} point(s) at these taus cannot separate the {} selected terms "
+                                    "(rank-deficient design)",
+                                    use.size(), cols.size()));
+  }
+  Eigen::VectorXd model = y;  // first round: weights from the data
+  Eigen::VectorXd x;
+  std::vector<bool> active;
+  Eigen::MatrixXd a(rows, ncol);
+  Eigen::VectorXd b(rows);
+  Eigen::VectorXd scale(ncol);
+  for (int round = 0; round < 4; ++round) {
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const double sd = model(r) * std::sqrt(2.0 / nu(r));  // sd of the sigma^2 estimate
+      a.row(r) = f.row(r) / sd;
+      b(r) = y(r) / sd;
+    }
+    for (Eigen::Index c = 0; c < ncol; ++c) {
+      scale(c) = a.col(c).norm();
+      a.col(c) /= scale(c);
+    }
+    if (!nnls(a, b, x, active))
+      return make_error(Errc::rank_deficient,
+                        "noise fit: the taus cannot separate the selected terms (rank-deficient design)");
+    model = f * x.cwiseQuotient(scale);
+    for (Eigen::Index r = 0; r < rows; ++r) model(r) = std::max(model(r), 1e-6 * y(r));  // keep weights finite
+  }
+  const Eigen::VectorXd coef = x.cwiseQuotient(scale);
+
+  NoiseFit out;
+  out.points_used = use.size();
+  std::array<double, 5> c5{};
+  std::size_t resolved = 0;
+  for (Eigen::Index c = 0; c < ncol; ++c) {
+    const auto j = static_cast<std::size_t>(cols[static_cast<std::size_t>(c)]);
+    c5[j] = coef(c);
+    out.resolved[j] = active[static_cast<std::size_t>(c)] && coef(c) > 0.0;
+    if (out.resolved[j]) ++resolved;
+  }
+  out.terms.quantization_deg = std::sqrt(c5[0]);
+  out.terms.angle_random_walk_dps_rthz = std::sqrt(c5[1]);
+  out.terms.bias_instability_dps = std::sqrt(c5[2]);
+  out.terms.rate_random_walk_dps_rts = std::sqrt(c5[3]);
+  out.terms.rate_ramp_dps2 = std::sqrt(c5[4]);
+
+  const double ss = (a * x - b).squaredNorm();
+  const double dof = static_cast<double>(use.size()) - static_cast<double>(resolved);
+  out.reduced_chi2 = dof > 0 ? ss / dof : 0.0;
+  // Standard errors from the active set's covariance (scaled columns).
+  std::vector<Eigen::Index> idx;
+  for (Eigen::Index c = 0; c < ncol; ++c)
+    if (out.resolved[static_cast<std::size_t>(cols[static_cast<std::size_t>(c)])]) idx.push_back(c);
+  if (!idx.empty()) {
+    Eigen::MatrixXd ap(rows, static_cast<Eigen::Index>(idx.size()));
+    for (std::size_t k = 0; k < idx.size(); ++k) ap.col(static_cast<Eigen::Index>(k)) = a.col(idx[k]);
+    const Eigen::MatrixXd cov = (ap.transpose() * ap).inverse() * std::max(1.0, out.reduced_chi2);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const auto kk = static_cast<Eigen::Index>(k);
+      const auto j = static_cast<std::size_t>(cols[static_cast<std::size_t>(idx[k])]);
+      const double se_c = std::sqrt(std::max(0.0, cov(kk, kk))) / scale(idx[k]);
+      out.standard_error[j] = se_c / (2.0 * std::sqrt(c5[j]));  // d sqrt(c) = dc / (2 sqrt c)
+    }
+  }
+  return out;
+}
+
+Result<NoiseFit> fit_noise_terms(std::span<const AllanPoint> points, const NoiseFitOptions& options) {
+  std::vector<double> tau, dev, edf;
+  tau.reserve(points.size());
+  dev.reserve(points.size());
+  edf.reserve(points.size());
+  for (const AllanPoint& p : points) {
+    tau.push_back(p.tau_s);
+    dev.push_back(p.adev_dps);
+    edf.push_back(p.edf);
+  }
+  return fit_noise_terms(tau, dev, edf, options);
+}
+
+NoiseTermsUserUnits user_units(const NoiseTerms& t) noexcept {
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  NoiseTermsUserUnits u;
+  u.angle_random_walk_deg_per_sqrt_h = t.angle_random_walk_dps_rthz * 60.0;
+  u.bias_instability_deg_per_h = t.bias_instability_dps * 3600.0;
+  u.rate_random_walk_deg_per_h_per_sqrt_h = t.rate_random_walk_dps_rts * 3600.0 * 60.0;
+  u.quantization_arcsec = t.quantization_deg * 3600.0;
+  u.rate_ramp_deg_per_h2 = t.rate_ramp_dps2 * 3600.0 * 3600.0;
+  u.kalibr_gyroscope_noise_density = t.angle_random_walk_dps_rthz * kDegToRad;
+  u.kalibr_gyroscope_random_walk = t.rate_random_walk_dps_rts * kDegToRad;
+  return u;
+}
+
+std::vector<LabelledValue> describe(const NoiseTerms& t) {
+  const NoiseTermsUserUnits u = user_units(t);
+  return {
+      {"quantization_deg", "quantisation noise Q", t.quantization_deg, "deg"},
+      {"angle_random_walk_dps_per_sqrt_hz", "angle random walk N (white rate noise density)",
+       t.angle_random_walk_dps_rthz, "deg/s/sqrt(Hz)"},
+      {"bias_instability_dps", "bias instability B (flicker floor, not a random walk)", t.bias_instability_dps,
+       "deg/s"},
+      {"rate_random_walk_dps_per_sqrt_s", "rate random walk K (random walk of the bias)",
+       t.rate_random_walk_dps_rts, "deg/s/sqrt(s)"},
+      {"rate_ramp_dps2", "rate ramp R", t.rate_ramp_dps2, "deg/s^2"},
+      {"angle_random_walk_deg_per_sqrt_h", "angle random walk N", u.angle_random_walk_deg_per_sqrt_h,
+       "deg/sqrt(h)"},
+      {"bias_instability_deg_per_h", "bias instability B", u.bias_instability_deg_per_h, "deg/h"},
+      {"rate_random_walk_deg_per_h_per_sqrt_h", "rate random walk K", u.rate_random_walk_deg_per_h_per_sqrt_h,
+       "deg/h/sqrt(h)"},
+      {"quantization_arcsec", "quantisation noise Q", u.quantization_arcsec, "arcsec"},
+      {"rate_ramp_deg_per_h2", "rate ramp R", u.rate_ramp_deg_per_h2, "deg/h^2"},
+      {"gyroscope_noise_density", "Kalibr gyroscope_noise_density (from N)", u.kalibr_gyroscope_noise_density,
+       "rad/s/sqrt(Hz)"},
+      {"gyroscope_random_walk", "Kalibr gyroscope_random_walk (from K)", u.kalibr_gyroscope_random_walk,
+       "rad/s^2/sqrt(Hz)"},
+  };
+}
+
+}  // namespace gyro

@@ -1,0 +1,176 @@
+// test_noise_terms.cpp: the IEEE 952 fit recovers known parameters from
+// generated series and from exact model curves; the unit conversions.
+#include "gyro/noise_terms.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "allan_testdata.h"
+
+namespace {
+
+using gyro::NoiseTerm;
+using gyro::NoiseTerms;
+
+std::size_t idx(NoiseTerm t) { return static_cast<std::size_t>(t); }
+
+TEST(NoiseTerms, RecoversWhiteNoiseAndRateRandomWalkFromAGeneratedSeries) {
+  // Setup: white rate N = 0.005 deg/s/sqrt(Hz) and rate random walk K = 2e-4
+  // deg/s/sqrt(s), 2e6 samples at 100 Hz (5.5 h).
+  const double tau0 = 0.01, n_true = 0.005, k_true = 2e-4;
+  const auto rate =
+      gyro::testdata::rate_series(2'000'000, 77, n_true / std::sqrt(tau0), k_true * std::sqrt(tau0));
+  auto curve = gyro::allan_from_rate(rate, tau0);
+  ASSERT_TRUE(curve);
+  // Act
+  auto fit = gyro::fit_noise_terms(curve->points);
+  ASSERT_TRUE(fit) << fit.error().message;
+  // Check: each known parameter within 10 %, the absent ones small.
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / n_true, 1.0, 0.10);
+  EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / k_true, 1.0, 0.10);
+  EXPECT_TRUE(fit->resolved[idx(NoiseTerm::angle_random_walk)]);
+  EXPECT_TRUE(fit->resolved[idx(NoiseTerm::rate_random_walk)]);
+  // A flat floor this data does not have: far below the curve's minimum.
+  double min_adev = 1e9;
+  for (const auto& p : curve->points) min_adev = std::min(min_adev, p.adev_dps);
+  EXPECT_LT(fit->terms.bias_instability_dps, 0.3 * min_adev);
+  EXPECT_GT(fit->standard_error[idx(NoiseTerm::angle_random_walk)], 0.0);
+}
+
+TEST(NoiseTerms, RecoversQuantisationFromWhiteAngleNoise) {
+  // White angle noise of sd s gives sigma^2 = 3 s^2 / tau^2 exactly: Q = s.
+  const double tau0 = 0.005, q_true = 2e-3, n_true = 0.005;
+  const auto angle = gyro::testdata::angle_series(400'000, 3, q_true, n_true / std::sqrt(tau0), tau0);
+  auto curve = gyro::allan_from_angle(angle, tau0);
+  ASSERT_TRUE(curve);
+  gyro::NoiseFitOptions o;
+  o.fit = {true, true, true, false, false};
+  auto fit = gyro::fit_noise_terms(curve->points, o);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_NEAR(fit->terms.quantization_deg / q_true, 1.0, 0.10);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / n_true, 1.0, 0.10);
+  EXPECT_EQ(fit->terms.rate_random_walk_dps_rts, 0.0);  // not fitted
+}
+
+TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
+  NoiseTerms truth;
+  truth.quantization_deg = 1e-4;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.bias_instability_dps = 0.004;
+  truth.rate_random_walk_dps_rts = 5e-5;
+  truth.rate_ramp_dps2 = 1e-7;
+  std::vector<double> tau, dev;
+  for (double lt = -3; lt <= 5.0; lt += 0.05) {
+    tau.push_back(std::pow(10.0, lt));
+    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
+  }
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_NEAR(fit->terms.quantization_deg / truth.quantization_deg, 1.0, 1e-6);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / truth.angle_random_walk_dps_rthz, 1.0, 1e-6);
+  EXPECT_NEAR(fit->terms.bias_instability_dps / truth.bias_instability_dps, 1.0, 1e-6);
+  EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / truth.rate_random_walk_dps_rts, 1.0, 1e-6);
+  EXPECT_NEAR(fit->terms.rate_ramp_dps2 / truth.rate_ramp_dps2, 1.0, 1e-6);
+  for (bool r : fit->resolved) EXPECT_TRUE(r);
+}
+
+TEST(NoiseTerms, NegativeCoefficientsAreClampedNotReported) {
+  // A pure white-noise curve: the other four terms must come out 0 and
+  // unresolved, never negative or NaN.
+  NoiseTerms truth;
+  truth.angle_random_walk_dps_rthz = 0.01;
+  std::vector<double> tau, dev;
+  for (double lt = -2; lt <= 2.0; lt += 0.1) {
+    tau.push_back(std::pow(10.0, lt));
+    // +-3 % deterministic wiggle so the unconstrained fit would go negative somewhere.
+    dev.push_back(gyro::noise_model_adev(truth, tau.back()) * (1.0 + 0.03 * std::sin(7.0 * lt)));
+  }
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / 0.01, 1.0, 0.03);
+  for (double v : {fit->terms.quantization_deg, fit->terms.bias_instability_dps, fit->terms.rate_random_walk_dps_rts,
+                   fit->terms.rate_ramp_dps2}) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_TRUE(std::isfinite(v));
+  }
+  EXPECT_TRUE(fit->resolved[idx(NoiseTerm::angle_random_walk)]);
+}
+
+TEST(NoiseTerms, TauWindowSelectsPoints) {
+  NoiseTerms truth;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.rate_random_walk_dps_rts = 1e-4;
+  std::vector<double> tau, dev;
+  for (int k = -20; k <= 30; ++k) {
+    tau.push_back(std::pow(10.0, k / 10.0));
+    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
+  }
+  gyro::NoiseFitOptions o;
+  o.tau_max_s = 10.0;
+  auto fit = gyro::fit_noise_terms(tau, dev, {}, o);
+  ASSERT_TRUE(fit);
+  EXPECT_EQ(fit->points_used, 31u);
+}
+
+TEST(NoiseTerms, FailuresAreErrors) {
+  std::vector<double> one{1.0}, dev1{0.01};
+  EXPECT_EQ(gyro::fit_noise_terms(one, dev1, {}).error().code, gyro::Errc::too_few_points);
+  std::vector<double> same{1.0, 1.0, 1.0}, dev3{0.01, 0.011, 0.009};
+  gyro::NoiseFitOptions two;
+  two.fit = {false, true, true, false, false};
+  EXPECT_EQ(gyro::fit_noise_terms(same, dev3, {}, two).error().code, gyro::Errc::rank_deficient);
+  std::vector<double> neg{0.1, 1.0, 10.0}, devneg{0.01, -0.01, 0.01};
+  EXPECT_EQ(gyro::fit_noise_terms(neg, devneg, {}).error().code, gyro::Errc::invalid_argument);
+  gyro::NoiseFitOptions none;
+  none.fit = {false, false, false, false, false};
+  EXPECT_EQ(gyro::fit_noise_terms(neg, dev3, {}, none).error().code, gyro::Errc::invalid_argument);
+  EXPECT_EQ(gyro::fit_noise_terms(neg, dev1, {}).error().code, gyro::Errc::invalid_argument);
+}
+
+TEST(NoiseTerms, UserUnitsAndKalibrNames) {
+  NoiseTerms t;
+  t.angle_random_walk_dps_rthz = 0.005;  // datasheet density
+  t.bias_instability_dps = 0.004;
+  t.rate_random_walk_dps_rts = 5e-5;
+  t.quantization_deg = 1e-3;
+  t.rate_ramp_dps2 = 1e-6;
+  const auto u = gyro::user_units(t);
+  EXPECT_DOUBLE_EQ(u.angle_random_walk_deg_per_sqrt_h, 0.3);          // 0.005 deg/sqrt(s) * sqrt(3600)
+  EXPECT_DOUBLE_EQ(u.bias_instability_deg_per_h, 14.4);
+  EXPECT_NEAR(u.rate_random_walk_deg_per_h_per_sqrt_h, 10.8, 1e-12);  // 5e-5 * 3600^1.5
+  EXPECT_NEAR(u.quantization_arcsec, 3.6, 1e-12);
+  EXPECT_NEAR(u.rate_ramp_deg_per_h2, 12.96, 1e-12);
+  EXPECT_NEAR(u.kalibr_gyroscope_noise_density, 8.726646259971648e-05, 1e-18);
+  EXPECT_NEAR(u.kalibr_gyroscope_random_walk, 8.726646259971648e-07, 1e-20);
+  const auto d = gyro::describe(t);
+  auto find = [&](std::string_view name) {
+    for (const auto& v : d)
+      if (v.name == name) return v.value;
+    ADD_FAILURE() << "missing " << name;
+    return 0.0;
+  };
+  EXPECT_DOUBLE_EQ(find("angle_random_walk_deg_per_sqrt_h"), 0.3);
+  EXPECT_DOUBLE_EQ(find("bias_instability_deg_per_h"), 14.4);
+  EXPECT_NEAR(find("rate_random_walk_deg_per_h_per_sqrt_h"), 10.8, 1e-12);
+  EXPECT_NEAR(find("gyroscope_noise_density"), 8.726646259971648e-05, 1e-18);
+  EXPECT_NEAR(find("gyroscope_random_walk"), 8.726646259971648e-07, 1e-20);
+}
+
+TEST(NoiseTerms, ModelAdevAddsTheTermsInQuadrature) {
+  NoiseTerms t;
+  t.angle_random_walk_dps_rthz = 0.005;
+  t.rate_random_walk_dps_rts = 1e-4;
+  const double tau = 4.0;
+  const double n = gyro::noise_term_adev(t, NoiseTerm::angle_random_walk, tau);
+  const double k = gyro::noise_term_adev(t, NoiseTerm::rate_random_walk, tau);
+  EXPECT_DOUBLE_EQ(n, 0.005 / 2.0);
+  EXPECT_DOUBLE_EQ(k, 1e-4 * std::sqrt(4.0 / 3.0));
+  EXPECT_DOUBLE_EQ(gyro::noise_model_adev(t, tau), std::sqrt(n * n + k * k));
+  EXPECT_TRUE(std::isnan(gyro::noise_model_adev(t, 0.0)));
+}
+
+}  // namespace
