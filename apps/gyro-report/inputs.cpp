@@ -1,0 +1,226 @@
+// gyro-report's inputs: finding logs, fitting them as streams, and reading
+// given per-round coefficients.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <system_error>
+
+#include "gyro/drift.h"
+#include "gyro/fit.h"
+#include "gyro/log.h"
+#include "report.h"
+
+namespace gyro::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths, bool include_partial,
+                                           const Diagnostics& diag) {
+  std::vector<fs::path> logs;
+  auto take = [&](const fs::path& p) {
+    const std::string name = p.filename().string();
+    if (ends_with(name, ".partial")) {
+      if (!include_partial) {
+        diag.note(fmt::format("note: skipping {} (a run cut short; --include-partial reads it)", p.generic_string()));
+        return;
+      }
+      logs.push_back(p);
+    } else if (ends_with(name, ".csv")) {
+      logs.push_back(p);
+    }
+  };
+  for (const std::string& arg : paths) {
+    const fs::path p(arg);
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (ec || !fs::exists(st)) {
+      return make_error(Errc::io_error, fmt::format("{}: no such file or directory", arg));
+    }
+    if (fs::is_directory(st)) {
+      std::vector<fs::path> found;
+      fs::recursive_directory_iterator it(p, fs::directory_options::follow_directory_symlink, ec), end;
+      for (; !ec && it != end; it.increment(ec)) {
+        if (it->is_regular_file(ec)) found.push_back(it->path());
+      }
+      if (ec) return make_error(Errc::io_error, fmt::format("{}: cannot read directory: {}", arg, ec.message()));
+      std::sort(found.begin(), found.end());
+      for (const auto& f : found) take(f);
+    } else if (ends_with(p.filename().string(), ".partial")) {
+      take(p);
+    } else {
+      logs.push_back(p);  // a file named explicitly is read whatever its extension
+    }
+  }
+  if (logs.empty()) {
+    std::string all;
+    for (const auto& a : paths) all += (all.empty() ? "" : ", ") + a;
+    return make_error(Errc::not_found, fmt::format("no run logs (*.csv) found in {}", all));
+  }
+  return logs;
+}
+
+Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg, const Diagnostics& diag) {
+  std::vector<RunFit> runs;
+  runs.reserve(logs.size());
+  using clock = std::chrono::steady_clock;
+  auto last_progress = clock::now();
+  bool progress_shown = false;
+  std::uintmax_t bytes_done = 0;
+  std::uintmax_t bytes_total = 0;
+  if (diag.progress) {
+    for (const auto& p : logs) {
+      std::error_code ec;
+      const auto size = fs::file_size(p, ec);
+      if (!ec) bytes_total += size;
+    }
+  }
+  auto show = [&](std::size_t index, std::uint64_t rows, bool force) {
+    if (!diag.progress) return;
+    const auto now = clock::now();
+    if (!force && now - last_progress < std::chrono::milliseconds(200)) return;
+    last_progress = now;
+    progress_shown = true;
+    fmt::print(stderr, "\r\x1b[Kreading log {}/{} ({:.0f}/{:.0f} MB), {} rows of {}", index + 1, logs.size(),
+               static_cast<double>(bytes_done) / 1e6, static_cast<double>(bytes_total) / 1e6, rows,
+               logs[index].filename().string());
+    std::fflush(stderr);
+  };
+
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    const std::string source = logs[i].generic_string();
+    auto reader = LogReader::open(logs[i]);
+    if (!reader) return std::move(reader).error();
+    StreamingLineFit fit;
+    show(i, 0, false);
+    for (;;) {
+      auto batch = reader->next_batch();
+      if (!batch) return std::move(batch).error();
+      if (batch->empty()) break;
+      for (const LogRow& row : *batch) fit.add(row.t_s, drift_error_deg(row.yaw_deg, target_deg));
+      show(i, reader->rows_read(), false);
+    }
+    if (progress_shown) fmt::print(stderr, "\r\x1b[K");
+    for (const std::string& w : reader->warnings()) diag.note("warning: " + w);
+    auto line = fit.result();
+    if (!line) {
+      return make_error(line.error().code, fmt::format("{}: cannot fit the drift error: {}", source,
+                                                       line.error().message));
+    }
+    const LogInfo& info = reader->info();
+    runs.push_back(RunFit::from_fit(info.samples, info.round, *line, source));
+    std::error_code ec;
+    const auto size = fs::file_size(logs[i], ec);
+    if (!ec) bytes_done += size;
+  }
+  if (progress_shown) {
+    fmt::print(stderr, "\r\x1b[Kread {} logs ({:.0f} MB)\n", logs.size(), static_cast<double>(bytes_done) / 1e6);
+  }
+  return runs;
+}
+
+namespace {
+
+std::vector<std::string> split_fields(std::string_view line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string_view f = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
+    while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
+    out.emplace_back(f);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+template <typename T>
+bool parse_whole(const std::string& s, T& out) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;  // from_chars does not take a leading '+'
+  const auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last && first != last;
+}
+
+}  // namespace
+
+Result<std::vector<RunFit>> read_rounds(const fs::path& path) {
+  const std::string name = path.generic_string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", name));
+  std::string line;
+  std::size_t line_no = 0;
+  // header
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line.front() == '#') continue;
+    header = split_fields(line);
+    break;
+  }
+  if (header.empty()) {
+    return make_error(Errc::parse_error,
+                      fmt::format("{}:{}: expected a header row (samples,round,intercept_deg,slope_deg_per_s,r2), "
+                                  "got the end of the file",
+                                  name, line_no + 1));
+  }
+  static constexpr std::string_view kColumns[] = {"samples", "round", "intercept_deg", "slope_deg_per_s", "r2"};
+  std::size_t col[5];
+  for (std::size_t k = 0; k < 5; ++k) {
+    const auto it = std::find(header.begin(), header.end(), kColumns[k]);
+    if (it == header.end()) {
+      return make_error(Errc::missing_metadata,
+                        fmt::format("{}:{}: header row has no column '{}' (needs samples, round, intercept_deg, "
+                                    "slope_deg_per_s, r2)",
+                                    name, line_no, kColumns[k]));
+    }
+    col[k] = static_cast<std::size_t>(it - header.begin());
+  }
+  std::vector<RunFit> runs;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line.front() == '#') continue;
+    const auto fields = split_fields(line);
+    if (fields.size() != header.size()) {
+      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, got {}: '{}'", name, line_no,
+                                                       header.size(), fields.size(), line));
+    }
+    RunFit r;
+    r.source = fmt::format("{}:{}", name, line_no);
+    int* ints[2] = {&r.samples, &r.round};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (!parse_whole(fields[col[k]], *ints[k]) || *ints[k] < 1) {
+        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected an integer >= 1, got '{}'", name,
+                                                         line_no, kColumns[k], fields[col[k]]));
+      }
+    }
+    double* reals[3] = {&r.intercept_deg, &r.slope_dps, &r.r2};
+    for (std::size_t k = 2; k < 5; ++k) {
+      if (!parse_whole(fields[col[k]], *reals[k - 2]) || !std::isfinite(*reals[k - 2])) {
+        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected a number, got '{}'", name,
+                                                         line_no, kColumns[k], fields[col[k]]));
+      }
+    }
+    runs.push_back(std::move(r));
+  }
+  if (in.bad()) return make_error(Errc::io_error, fmt::format("{}: read failed", name));
+  if (runs.empty()) return make_error(Errc::too_few_points, fmt::format("{}: no rounds after the header row", name));
+  return runs;
+}
+
+}  // namespace gyro::report

@@ -1,0 +1,172 @@
+// gyro-report: the paper's Tables 3-7 from run logs.
+//
+// Reads run logs (DESIGN.md section 2) or per-round coefficients, fits the
+// drift error of every run, groups the runs by N and prints the tables; can
+// write the JSON contract (section 3), CSV and Markdown. Exit codes: 0
+// success, 1 bad input (the message on stderr), 2 usage error.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "report.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+constexpr const char* kDescription = R"(gyro-report: drift-error tables from gyro-drift run logs.
+
+For every run log it fits the drift error |yaw_deg - target| against t_s by
+least squares (intercept deg, slope deg/s, R^2), groups the runs by their
+'# samples:' metadata (N) and orders them by '# round:' (never by file name),
+then prints for each N a table like the paper's Tables 3-7 (one row a round,
+then Average and Standard error = sample sd / sqrt(n)), a summary over N
+(average slope +- standard error, maximum slope) and the reductions from the
+smallest to the largest N.
+
+A PATH is a log file or a directory searched recursively for *.csv; a
+*.partial file (a run cut short) is skipped with a note unless
+--include-partial.
+
+Examples:
+  gyro-report examples/campaign
+  gyro-report runs/ --json report.json --markdown report.md
+  gyro-report --rounds regression_rounds.csv      # the paper's own rounds
+
+Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
+
+int run(int argc, char** argv) {
+  CLI::App app{kDescription, "gyro-report"};
+  app.get_formatter()->column_width(30);
+
+  std::vector<std::string> paths;
+  std::string json_path, csv_path, markdown_path, rounds_path;
+  double target_deg = 0.0;
+  bool include_partial = false;
+  bool quiet = false;
+  int decimals = 4;
+
+  app.add_option("PATH", paths, "run logs, or directories searched recursively for *.csv");
+  app.add_option("--json", json_path, "write the JSON report (DESIGN.md section 3) to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")->type_name("FILE|-");
+  app.add_option("--markdown", markdown_path, "write the tables as Markdown to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--rounds", rounds_path,
+                 "aggregate per-round coefficients from FILE.csv (columns samples,round,intercept_deg,"
+                 "slope_deg_per_s,r2) instead of fitting logs")
+      ->type_name("FILE.csv");
+  app.add_option("--target-deg", target_deg, "the angle the sensor should report, deg (drift error = |yaw - target|)")
+      ->default_val(0.0);
+  app.add_option("--decimals", decimals, "decimals in the text and Markdown tables")
+      ->default_val(4)
+      ->check(CLI::Range(0, 17));
+  app.add_flag("--include-partial", include_partial, "also read *.partial logs (runs cut short)");
+  app.add_flag("-q,--quiet", quiet, "no notes or progress on stderr (errors are still printed)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return kExitUsage;
+  }
+
+  auto usage = [](const std::string& message) {
+    fmt::print(stderr, "gyro-report: {}\nRun with --help for more information.\n", message);
+    return kExitUsage;
+  };
+  if (rounds_path.empty() && paths.empty()) return usage("give at least one PATH (or --rounds FILE.csv)");
+  if (!rounds_path.empty() && !paths.empty()) return usage("--rounds takes no PATH arguments");
+  if (!rounds_path.empty() && (include_partial || target_deg != 0.0)) {
+    return usage("--include-partial and --target-deg apply to logs, not to --rounds");
+  }
+  int to_stdout = 0;
+  for (const std::string* p : {&json_path, &csv_path, &markdown_path}) to_stdout += *p == "-" ? 1 : 0;
+  if (to_stdout > 1) return usage("only one of --json, --csv, --markdown can write to stdout ('-')");
+
+  gyro::report::Diagnostics diag;
+  diag.note = [quiet](const std::string& line) {
+    if (!quiet) fmt::print(stderr, "gyro-report: {}\n", line);
+  };
+  diag.progress = !quiet && isatty(STDERR_FILENO) == 1;
+
+  auto fail = [](const gyro::Error& e) {
+    fmt::print(stderr, "gyro-report: error: {}\n", e.message);
+    return kExitBadInput;
+  };
+
+  std::vector<gyro::RunFit> runs;
+  if (!rounds_path.empty()) {
+    auto r = gyro::report::read_rounds(rounds_path);
+    if (!r) return fail(r.error());
+    runs = std::move(*r);
+  } else {
+    auto logs = gyro::report::collect_logs(paths, include_partial, diag);
+    if (!logs) return fail(logs.error());
+    if (logs->size() < 20) diag.progress = false;  // a few small logs: no progress needed
+    if (!diag.progress && !quiet && isatty(STDERR_FILENO) == 1) {
+      // still show progress for a few large logs (> 64 MB in total)
+      std::uintmax_t total = 0;
+      for (const auto& p : *logs) {
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(p, ec);
+        if (!ec) total += size;
+      }
+      diag.progress = total > (64u << 20);
+    }
+    auto r = gyro::report::fit_logs(*logs, target_deg, diag);
+    if (!r) return fail(r.error());
+    runs = std::move(*r);
+  }
+
+  auto campaign = gyro::build_campaign(std::move(runs));
+  if (!campaign) return fail(campaign.error());
+
+  gyro::report::OutputOptions opt;
+  opt.decimals = decimals;
+  opt.with_sources = rounds_path.empty();
+
+  if (to_stdout == 0) {
+    if (auto w = gyro::report::write_output("-", gyro::report::format_text(*campaign, opt)); !w) return fail(w.error());
+  }
+  if (!json_path.empty()) {
+    if (auto w = gyro::report::write_output(json_path, gyro::report::format_json(*campaign, opt)); !w) {
+      return fail(w.error());
+    }
+  }
+  if (!csv_path.empty()) {
+    if (auto w = gyro::report::write_output(csv_path, gyro::report::format_csv(*campaign, opt)); !w) {
+      return fail(w.error());
+    }
+  }
+  if (!markdown_path.empty()) {
+    if (auto w = gyro::report::write_output(markdown_path, gyro::report::format_markdown(*campaign, opt)); !w) {
+      return fail(w.error());
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gyro-report: error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "gyro-report: error: unexpected failure\n");
+  }
+  return kExitBadInput;
+}

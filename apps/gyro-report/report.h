@@ -1,0 +1,64 @@
+// gyro-report's internals: reading the inputs (logs or a rounds CSV) into
+// runs, and writing the campaign as text tables, JSON, CSV and Markdown.
+// Only main.cpp touches the command line and the process's streams.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gyro/campaign.h"
+#include "gyro/result.h"
+
+namespace gyro::report {
+
+/// Where notes, warnings and progress go (stderr in the program).
+struct Diagnostics {
+  std::function<void(const std::string&)> note;  ///< one line, no '\n'
+  bool progress = false;                         ///< show progress (stderr is a terminal)
+};
+
+/// The log files under `paths`: files as given, directories searched
+/// recursively for `*.csv` (and `*.partial` files, a run cut short, which are
+/// skipped with a note unless `include_partial`). Sorted, so the reading order
+/// does not depend on the file system. io_error for a path that does not
+/// exist; not_found when no log is found at all.
+Result<std::vector<std::filesystem::path>> collect_logs(const std::vector<std::string>& paths, bool include_partial,
+                                                        const Diagnostics& diag);
+
+/// Fits every log (streamed: rows are never held): drift error
+/// |yaw_deg - target_deg| against t_s. Errors name file:line.
+Result<std::vector<RunFit>> fit_logs(const std::vector<std::filesystem::path>& logs, double target_deg,
+                                     const Diagnostics& diag);
+
+/// Reads per-round coefficients from a CSV with the columns samples, round,
+/// intercept_deg, slope_deg_per_s, r2 (any order, more columns ignored).
+/// Errors name file:line.
+Result<std::vector<RunFit>> read_rounds(const std::filesystem::path& path);
+
+/// How to print.
+struct OutputOptions {
+  int decimals = 4;           ///< decimals in text and Markdown tables
+  bool with_sources = true;   ///< false for --rounds: no points, no sources
+};
+
+/// The text report (tables like the paper's, a summary, the reductions).
+std::string format_text(const Campaign& c, const OutputOptions& opt);
+/// The JSON contract of DESIGN.md section 3, full double precision.
+std::string format_json(const Campaign& c, const OutputOptions& opt);
+/// One tidy CSV table of the same numbers, full double precision.
+std::string format_csv(const Campaign& c, const OutputOptions& opt);
+/// The same tables in Markdown.
+std::string format_markdown(const Campaign& c, const OutputOptions& opt);
+
+/// The note on rounding: when the average-slope reduction computed from the
+/// averages rounded to `decimals` differs (at 2 decimals) from the exact
+/// one, a sentence saying both (the paper prints the rounded one); else empty.
+std::string rounding_note(const Campaign& c, int decimals);
+
+/// Writes `text` to `path` ("-" = stdout). io_error naming the path.
+Result<void> write_output(const std::string& path, const std::string& text);
+
+}  // namespace gyro::report
