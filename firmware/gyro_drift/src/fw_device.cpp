@@ -14,6 +14,8 @@ const uint32_t kCommandTimeoutUs = static_cast<uint32_t>(wire::kCommandTimeoutMs
 bool reached(uint32_t now, uint32_t t) { return static_cast<int32_t>(now - t) >= 0; }
 }  // namespace
 
+const uint32_t Device::kStartupSettleUs;
+
 Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
     : out_(out),
       sensor_(bus),

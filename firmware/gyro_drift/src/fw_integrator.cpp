@@ -13,6 +13,11 @@ const int32_t kInt32Max = 2147483647;
 const int64_t kAccYawLimit = static_cast<int64_t>(1) << 59;
 }  // namespace
 
+// Definitions of the in-class constants (needed when they are bound to a
+// reference, e.g. by a test's EXPECT_EQ).
+const uint32_t Integrator::kMaxStepUs;
+const int64_t Integrator::kAccLimit;
+
 Integrator::Integrator()
     : acc_(0),
       bias_sum_(0),

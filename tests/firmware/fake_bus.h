@@ -1,0 +1,150 @@
+// fake_bus.h: test doubles for the firmware core's seams (fw_i2c.h,
+// fw_device.h's Output), shared by the tests/firmware suites.
+//   RegisterBus  a bare 128-byte register file at one address, with
+//                auto-increment, a scripted GYRO_ZOUT (a queue of raw values,
+//                or a constant), fault injection and a log of writes. No
+//                noise: for tests that need exact, known data.
+//   ModelBus     the shared MPU6050 model (gyro/mpu6050.h) on the same seam,
+//                with the simulated time set by the test.
+//   CaptureOut   collects the device's reply bytes and splits them into
+//                frames with the wire decoders.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <utility>
+#include <vector>
+
+#include "fw_device.h"
+#include "fw_i2c.h"
+#include "fw_mpu6050.h"
+#include "gyro/mpu6050.h"
+#include "gyro/wire.h"
+
+namespace gyro::fw::test {
+
+/// A register-file I2C device with exact, scripted gyro Z data.
+class RegisterBus : public I2cBus {
+ public:
+  /// A device at `address` whose WHO_AM_I reads `who_am_i`.
+  explicit RegisterBus(std::uint8_t address = mpu6050::kAddressAd0Low, std::uint8_t who_am_i = 0x68)
+      : address_(address) {
+    regs_[mpu6050::kRegWhoAmI] = who_am_i;
+    regs_[mpu6050::kRegPwrMgmt1] = 0x40;  // SLEEP at power-on
+  }
+
+  bool write_registers(std::uint8_t address, std::uint8_t reg, const std::uint8_t* data,
+                       std::uint8_t n) override {
+    if (!ok(address)) return false;
+    for (std::uint8_t i = 0; i < n; ++i) {
+      const auto r = static_cast<std::uint8_t>((reg + i) & 0x7F);
+      writes.emplace_back(r, data[i]);
+      if (r != mpu6050::kRegWhoAmI && !ignore_writes) regs_[r] = data[i];
+    }
+    return true;
+  }
+
+  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
+                      std::uint8_t n) override {
+    if (!ok(address)) return false;
+    if (reg == mpu6050::kRegGyroZoutH && n == 2) {
+      ++z_reads;
+      std::int16_t z = z_constant;
+      if (!z_queue.empty()) {
+        z = z_queue.front();
+        z_queue.pop_front();
+      }
+      const auto u = static_cast<std::uint16_t>(z);
+      out[0] = static_cast<std::uint8_t>(u >> 8);
+      out[1] = static_cast<std::uint8_t>(u & 0xFF);
+      return true;
+    }
+    for (std::uint8_t i = 0; i < n; ++i) out[i] = regs_[static_cast<std::size_t>((reg + i) & 0x7F)];
+    return true;
+  }
+
+  /// The live value of a register.
+  [[nodiscard]] std::uint8_t reg(std::uint8_t r) const { return regs_[r & 0x7F]; }
+
+  bool responding = true;       ///< false: every transfer fails (missing sensor)
+  bool ignore_writes = false;   ///< true: writes ACKed but not stored (bad part)
+  std::int16_t z_constant = 0;  ///< GYRO_ZOUT when the queue is empty
+  std::deque<std::int16_t> z_queue;  ///< GYRO_ZOUT values, one per read
+  std::size_t z_reads = 0;      ///< GYRO_ZOUT reads so far
+  std::vector<std::pair<std::uint8_t, std::uint8_t>> writes;  ///< (register, value)
+
+ private:
+  [[nodiscard]] bool ok(std::uint8_t address) const { return responding && address == address_; }
+  std::uint8_t address_;
+  std::array<std::uint8_t, 128> regs_{};
+};
+
+/// The shared MPU6050 model (gyro::Mpu6050) behind the I2cBus seam. The test
+/// moves simulated time with set_time_us() before each device call.
+class ModelBus : public I2cBus {
+ public:
+  explicit ModelBus(gyro::Mpu6050& model) : model_(model) {}
+
+  /// Simulated time in us since power-on (64-bit: never wraps).
+  void set_time_us(std::uint64_t t_us) { model_.advance_to_ns(t_us * 1000u); }
+
+  bool write_registers(std::uint8_t address, std::uint8_t reg, const std::uint8_t* data,
+                       std::uint8_t n) override {
+    bool ok = model_.start(address, false) && model_.write_byte(reg);
+    for (std::uint8_t i = 0; ok && i < n; ++i) ok = model_.write_byte(data[i]);
+    model_.stop();
+    return ok;
+  }
+  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
+                      std::uint8_t n) override {
+    const bool ok = model_.start(address, false) && model_.write_byte(reg) && model_.start(address, true);
+    if (ok) {
+      for (std::uint8_t i = 0; i < n; ++i) out[i] = model_.read_byte(i + 1 < n);
+      if (reg == mpu6050::kRegGyroZoutH) z_reads.push_back(model_.snapshot());
+    }
+    model_.stop();
+    return ok && model_.responding();
+  }
+
+  /// The model's sample (with its truth) behind every GYRO_ZOUT read.
+  std::vector<gyro::Mpu6050Sample> z_reads;
+
+ private:
+  gyro::Mpu6050& model_;
+};
+
+/// Collects reply bytes; frames() splits them with gyro/wire.h.
+class CaptureOut : public Output {
+ public:
+  void write(const std::uint8_t* data, std::size_t n) override {
+    bytes.insert(bytes.end(), data, data + n);
+    ++writes;
+  }
+  /// Splits `bytes` into frames by header (frame_size); an unknown header or
+  /// a short tail ends the split and leaves `rest` non-empty.
+  [[nodiscard]] std::vector<std::vector<std::uint8_t>> frames() {
+    std::vector<std::vector<std::uint8_t>> out;
+    std::size_t i = 0;
+    while (i < bytes.size()) {
+      const std::size_t n = gyro::wire::frame_size(bytes[i]);
+      if (n == 0 || i + n > bytes.size()) break;
+      out.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(i),
+                       bytes.begin() + static_cast<std::ptrdiff_t>(i + n));
+      i += n;
+    }
+    rest.assign(bytes.begin() + static_cast<std::ptrdiff_t>(i), bytes.end());
+    return out;
+  }
+  void clear() {
+    bytes.clear();
+    rest.clear();
+    writes = 0;
+  }
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint8_t> rest;
+  std::size_t writes = 0;
+};
+
+}  // namespace gyro::fw::test

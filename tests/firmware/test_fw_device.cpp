@@ -1,0 +1,502 @@
+// Tests of fw_device.h: the firmware's behaviour through its protocol, on a
+// register-file fake of the MPU6050 with exact, scripted data. Every command,
+// every malformed command, answers while calibrating, a missing or failing
+// sensor, the micros() wrap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "fake_bus.h"
+#include "fw_device.h"
+#include "fw_version.h"
+#include "gyro/wire.h"
+
+namespace gyro::fw {
+namespace {
+
+namespace w = gyro::wire;
+using test::CaptureOut;
+using test::RegisterBus;
+using Frame = std::vector<std::uint8_t>;
+
+w::AckFrame as_ack(const Frame& f) {
+  w::AckFrame a{};
+  EXPECT_EQ(f.size(), w::kAckFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), a)) << "not a valid ack frame";
+  return a;
+}
+w::ExtendedFrame as_extended(const Frame& f) {
+  w::ExtendedFrame x{};
+  EXPECT_EQ(f.size(), w::kExtendedFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), x)) << "not a valid extended frame";
+  return x;
+}
+w::IdentityFrame as_identity(const Frame& f) {
+  w::IdentityFrame x{};
+  EXPECT_EQ(f.size(), w::kIdentityFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), x)) << "not a valid identity frame";
+  return x;
+}
+w::CalibrationFrame as_calibration(const Frame& f) {
+  w::CalibrationFrame x{};
+  EXPECT_EQ(f.size(), w::kCalibrationFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), x)) << "not a valid calibration frame";
+  return x;
+}
+std::uint16_t as_paper(const Frame& f) {
+  w::PaperFrame p{};
+  EXPECT_EQ(f.size(), w::kPaperFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), p)) << "not a paper frame";
+  return p.yaw_binary16;
+}
+
+class FwDevice : public ::testing::Test {
+ protected:
+  // From begin() to the poll that takes the 10th boot sample (the first one
+  // is taken kStartupSettleUs after begin(), then one every 5 ms).
+  static constexpr std::uint32_t kBootLastSampleUs = Device::kStartupSettleUs + 9 * 5000;
+  static constexpr std::uint32_t kBootDoneUs = kBootLastSampleUs + 5000;
+
+  explicit FwDevice(std::uint32_t start_us = 1000) : start(start_us), now(start_us) {}
+
+  // Polls every `step_us` for `us` microseconds.
+  void advance(std::uint32_t us, std::uint32_t step_us = 1000) {
+    for (std::uint32_t done = 0; done < us; done += step_us) {
+      now += step_us;
+      dev.poll(now);
+    }
+  }
+  void send(std::initializer_list<std::uint8_t> bytes) {
+    for (auto b : bytes) dev.on_byte(b, now);
+  }
+  void send_calibrate(std::uint16_t samples, std::uint16_t interval_us) {
+    std::uint8_t cmd[w::kCalibrateCommandSize];
+    w::encode_calibrate_command(samples, interval_us, cmd);
+    for (auto b : cmd) dev.on_byte(b, now);
+  }
+  // The frames sent since the last take(); fails on trailing garbage.
+  std::vector<Frame> take() {
+    auto f = out.frames();
+    EXPECT_TRUE(out.rest.empty()) << "bytes that are no frame";
+    out.clear();
+    return f;
+  }
+  Frame take_one() {
+    auto f = take();
+    EXPECT_EQ(f.size(), 1u);
+    return f.empty() ? Frame{} : f.front();
+  }
+  // Boots and runs the boot calibration (10 samples, 5 ms) to its end.
+  void boot(std::int16_t z = 0) {
+    bus.z_constant = z;
+    dev.begin(now);
+    advance(kBootDoneUs + 1000);
+    ASSERT_FALSE(dev.calibrating());
+    ASSERT_EQ(dev.flags(), 0) << "calibrated, no fault";
+  }
+
+  RegisterBus bus;
+  CaptureOut out;
+  Device dev{bus, out};
+  std::uint32_t start;  // the time of begin()
+  std::uint32_t now;
+};
+
+// --- start-up -------------------------------------------------------------------
+
+TEST_F(FwDevice, BeginConfiguresTheSensor) {
+  dev.begin(now);
+  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03) << "awake, PLL with Z gyro";
+  EXPECT_EQ(bus.reg(mpu6050::kRegConfig), 2) << "DLPF_CFG 2 (98 Hz)";
+  EXPECT_EQ(bus.reg(mpu6050::kRegSmplrtDiv), 0) << "1 kHz output";
+  EXPECT_EQ(bus.reg(mpu6050::kRegGyroConfig), 0) << "+-250 deg/s";
+  EXPECT_TRUE(dev.calibrating());
+  EXPECT_EQ(dev.flags(), w::kFlagCalibrating | w::kFlagUncalibrated);
+  EXPECT_TRUE(take().empty()) << "the device speaks only when asked";
+}
+
+TEST_F(FwDevice, IdentifyReportsVersionSettingsAndSensor) {
+  dev.begin(now);
+  send({w::kCommandIdentify});
+  const auto id = as_identity(take_one());
+  const std::string version = std::to_string(id.fw_major) + "." + std::to_string(id.fw_minor) + "." +
+                              std::to_string(id.fw_patch);
+  EXPECT_EQ(version, GYRO_PROJECT_VERSION) << "fw_version.h must follow the project version";
+  EXPECT_EQ(id.samples, w::kDefaultSamples);
+  EXPECT_EQ(id.interval_us, w::kDefaultIntervalUs);
+  EXPECT_EQ(id.fs_sel, 0);
+  EXPECT_EQ(id.dlpf_cfg, 2);
+  EXPECT_EQ(id.who_am_i, 0x68);
+  EXPECT_EQ(id.flags, w::kFlagCalibrating | w::kFlagUncalibrated);
+}
+
+TEST_F(FwDevice, BootCalibrationSamplesEvery5msAfterSettlingAndSendsNothing) {
+  bus.z_queue = {140, 150, 145, 151, 146, 139, 155, 147, 148, 149};  // sum 1470
+  bus.z_constant = 1000;  // never read during the boot calibration
+  dev.begin(now);
+  advance(Device::kStartupSettleUs - 1000);
+  EXPECT_EQ(bus.z_reads, 0u) << "no sample while the sensor settles";
+  advance(9 * 5000 + 1000);
+  EXPECT_EQ(bus.z_reads, 10u) << "samples at 0, 5, ..., 45 ms after settling";
+  EXPECT_TRUE(dev.calibrating() == false);
+  EXPECT_EQ(dev.bias().sum(), 1470);
+  EXPECT_EQ(dev.integrator().bias_sum(), 1470);
+  EXPECT_EQ(dev.integrator().samples(), 10);
+  EXPECT_TRUE(take().empty()) << "the boot calibration is silent (paper mode)";
+}
+
+// --- paper mode -----------------------------------------------------------------
+
+TEST_F(FwDevice, PaperRequestWhileCalibratingIsNaN) {
+  dev.begin(now);
+  send({w::kRequestPaper});
+  EXPECT_EQ(as_paper(take_one()), w::kBinary16QuietNaN);
+}
+
+TEST_F(FwDevice, PaperRequestReturnsTheYawAsBinary16) {
+  boot(131 + 131);  // bias 262 LSB
+  bus.z_constant = 262 + 131 * 2;  // +2 deg/s relative to the bias
+  advance(1000000);
+  send({w::kRequestPaper});
+  const float yaw = w::float_from_binary16(as_paper(take_one()));
+  EXPECT_NEAR(yaw, 2.0f, 0.002f) << "2 deg/s for 1 s";
+  // Exactly the binary16 of the integrator's yaw.
+  send({w::kRequestPaper});
+  EXPECT_EQ(as_paper(take_one()), w::binary16_from_float(dev.integrator().yaw_deg()));
+}
+
+TEST_F(FwDevice, YawFollowsEquationsTwoToFourWithExactBias) {
+  bus.z_queue = {140, 150, 145, 151, 146, 139, 155, 147, 148, 149};  // bias 147.0
+  bus.z_constant = 150;  // after the bias samples: 3 LSB above the bias
+  dev.begin(now);
+  advance(kBootDoneUs);
+  ASSERT_FALSE(dev.calibrating());
+  advance(2000000, 500);
+  // 3 LSB / 131 for the time since the 10th sample ("store the time").
+  const std::uint32_t integrated_us = now - (start + kBootLastSampleUs);
+  EXPECT_EQ(dev.integrator().yaw_udeg(),
+            static_cast<std::int32_t>(std::llround(3.0L / 131 * integrated_us)));
+}
+
+// --- extended request -------------------------------------------------------------
+
+TEST_F(FwDevice, ExtendedFrameCarriesSeqTimeYawAndFlags) {
+  boot(131);
+  bus.z_constant = 131 + 13;
+  advance(10000);
+  send({w::kRequestExtended});
+  const auto a = as_extended(take_one());
+  EXPECT_EQ(a.seq, 0);
+  EXPECT_EQ(a.t_us, now) << "time of the last integration step";
+  EXPECT_EQ(a.yaw_udeg, dev.integrator().yaw_udeg());
+  EXPECT_NE(a.yaw_udeg, 0);
+  EXPECT_EQ(a.flags, 0);
+  advance(3000);
+  send({w::kRequestExtended, w::kRequestExtended});
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(as_extended(frames[0]).seq, 1);
+  EXPECT_EQ(as_extended(frames[1]).seq, 2);
+  EXPECT_GT(as_extended(frames[1]).yaw_udeg, a.yaw_udeg);
+}
+
+TEST_F(FwDevice, ExtendedWhileCalibratingFlagsItWithZeroYaw) {
+  dev.begin(now);
+  advance(5000);
+  send({w::kRequestExtended});
+  const auto a = as_extended(take_one());
+  EXPECT_EQ(a.flags, w::kFlagCalibrating | w::kFlagUncalibrated);
+  EXPECT_EQ(a.yaw_udeg, 0);
+  EXPECT_EQ(a.t_us, now) << "no integration step yet: the reply's time";
+}
+
+TEST_F(FwDevice, ExtendedRequestFlagsSaturation) {
+  boot(0);
+  bus.z_constant = 32767;  // 250 deg/s: 2147 deg after 8.6 s
+  advance(9000000, 10000);
+  send({w::kRequestExtended});
+  const auto a = as_extended(take_one());
+  EXPECT_EQ(a.yaw_udeg, 2147483647);
+  EXPECT_EQ(a.flags, w::kFlagYawSaturated);
+}
+
+// --- zero ---------------------------------------------------------------------------
+
+TEST_F(FwDevice, ZeroResetsTheYawAndKeepsTheBias) {
+  boot(100);
+  bus.z_constant = 100 + 131;
+  advance(1000000);
+  EXPECT_NEAR(dev.integrator().yaw_udeg(), 1000000, 1);
+  send({w::kCommandZero});
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandZero);
+  EXPECT_EQ(a.status, w::kStatusOk);
+  EXPECT_EQ(dev.integrator().yaw_udeg(), 0);
+  advance(500000);
+  EXPECT_NEAR(dev.integrator().yaw_udeg(), 500000, 1);
+  EXPECT_EQ(dev.integrator().bias_sum(), 1000);
+}
+
+TEST_F(FwDevice, ZeroWhileCalibratingIsAcknowledged) {
+  dev.begin(now);
+  send({w::kCommandZero});
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  EXPECT_TRUE(dev.calibrating());
+}
+
+// --- recalibrate ----------------------------------------------------------------------
+
+TEST_F(FwDevice, RecalibrateAcksThenReportsTheEstimate) {
+  boot(0);
+  const std::int16_t xs[] = {10, 12, 14, 16};  // sum 52, sd 2.5819889 LSB
+  for (auto x : xs) bus.z_queue.push_back(x);
+  bus.z_constant = 13;
+  send_calibrate(4, 2000);
+  const auto ack = as_ack(take_one());
+  EXPECT_EQ(ack.command, w::kCommandCalibrate);
+  EXPECT_EQ(ack.status, w::kStatusOk);
+  EXPECT_TRUE(dev.calibrating());
+  const std::size_t reads_before = bus.z_reads;
+  advance(7000);
+  EXPECT_EQ(bus.z_reads - reads_before, 3u) << "samples at 2, 4, 6 ms";
+  EXPECT_TRUE(take().empty());
+  advance(1000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.status, w::kStatusOk);
+  EXPECT_EQ(cal.samples, 4);
+  EXPECT_EQ(cal.interval_us, 2000);
+  EXPECT_EQ(cal.bias_sum, 52);
+  EXPECT_EQ(cal.spread_mlsb, 2581u);
+  EXPECT_FALSE(dev.calibrating());
+  EXPECT_EQ(dev.integrator().yaw_udeg(), 0) << "Yaw(0) = 0 after a calibration";
+  send({w::kCommandIdentify});
+  const auto id = as_identity(take_one());
+  EXPECT_EQ(id.samples, 4);
+  EXPECT_EQ(id.interval_us, 2000);
+  EXPECT_EQ(id.flags, 0);
+}
+
+TEST_F(FwDevice, RecalibrateWithOneSample) {
+  boot(0);
+  bus.z_queue = {-32768};
+  send_calibrate(1, w::kMinIntervalUs);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(1000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.samples, 1);
+  EXPECT_EQ(cal.bias_sum, -32768);
+  EXPECT_EQ(cal.spread_mlsb, 0u);
+}
+
+TEST_F(FwDevice, RecalibrateWith65535SamplesAtTheExtreme) {
+  boot(0);
+  bus.z_constant = 32767;
+  send_calibrate(65535, w::kMinIntervalUs);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(65534u * 1000u);
+  EXPECT_TRUE(dev.calibrating());
+  send({w::kRequestPaper});
+  EXPECT_EQ(as_paper(take_one()), w::kBinary16QuietNaN) << "still calibrating";
+  advance(1000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.samples, 65535);
+  EXPECT_EQ(cal.bias_sum, 32767 * 65535);
+  EXPECT_EQ(cal.spread_mlsb, 0u);
+  bus.z_constant = 32767 - 131;  // -1 deg/s
+  advance(1000000);
+  EXPECT_NEAR(dev.integrator().yaw_udeg(), -1000000, 1);
+}
+
+TEST_F(FwDevice, RecalibrateWhileCalibratingIsBusy) {
+  dev.begin(now);
+  send_calibrate(10, 5000);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandCalibrate);
+  EXPECT_EQ(a.status, w::kStatusBusy);
+  advance(kBootDoneUs);
+  EXPECT_FALSE(dev.calibrating()) << "the running calibration went on";
+  EXPECT_TRUE(take().empty());
+}
+
+TEST_F(FwDevice, RecalibrateParametersOutOfRange) {
+  boot(0);
+  const std::uint16_t bad[][2] = {{0, 5000}, {10, w::kMinIntervalUs - 1}, {10, w::kMaxIntervalUs + 1}, {10, 0}};
+  for (const auto& p : bad) {
+    send_calibrate(p[0], p[1]);
+    const auto a = as_ack(take_one());
+    EXPECT_EQ(a.status, w::kStatusOutOfRange) << "N " << p[0] << " interval " << p[1];
+    EXPECT_FALSE(dev.calibrating());
+  }
+  send_calibrate(w::kMaxSamples, w::kMaxIntervalUs);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk) << "the limits are inclusive";
+}
+
+TEST_F(FwDevice, RecalibrateWithBadCrcIsRefused) {
+  boot(0);
+  std::uint8_t cmd[w::kCalibrateCommandSize];
+  w::encode_calibrate_command(100, 5000, cmd);
+  cmd[5] = static_cast<std::uint8_t>(cmd[5] ^ 0x01);
+  for (auto b : cmd) dev.on_byte(b, now);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandCalibrate);
+  EXPECT_EQ(a.status, w::kStatusBadCrc);
+  EXPECT_FALSE(dev.calibrating());
+}
+
+TEST_F(FwDevice, PayloadBytesAreNotCommands) {
+  boot(0);
+  // N = 0x5252 ('R' 'R'), interval 0x1388 (5000): the 'R' bytes are payload.
+  send_calibrate(0x5252, 5000);
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(as_ack(frames[0]).status, w::kStatusOk);
+}
+
+// --- malformed input --------------------------------------------------------------
+
+TEST_F(FwDevice, UnknownBytesAreAnsweredWithTheirValue) {
+  boot(0);
+  for (const std::uint8_t b : {std::uint8_t{0x00}, std::uint8_t{0xFF}, std::uint8_t{'r'},
+                               std::uint8_t{w::kHeaderPaper}}) {
+    dev.on_byte(b, now);
+    const auto a = as_ack(take_one());
+    EXPECT_EQ(a.command, b);
+    EXPECT_EQ(a.status, w::kStatusUnknownCommand);
+  }
+}
+
+TEST_F(FwDevice, CommandCutShortTimesOutAsTruncated) {
+  boot(0);
+  send({w::kCommandCalibrate, 0x10, 0x00});
+  advance(w::kCommandTimeoutMs * 1000u);
+  EXPECT_TRUE(take().empty()) << "exactly 50 ms: still waiting";
+  advance(1000);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandCalibrate);
+  EXPECT_EQ(a.status, w::kStatusTruncated);
+  EXPECT_FALSE(dev.calibrating());
+  send({w::kRequestPaper});
+  EXPECT_NE(as_paper(take_one()), w::kBinary16QuietNaN) << "the parser is back to idle";
+}
+
+TEST_F(FwDevice, ByteAfterTheTimeoutStartsANewCommand) {
+  boot(0);
+  send({w::kCommandCalibrate, 0x10});
+  now += w::kCommandTimeoutMs * 1000u + 1;  // no poll in between
+  send({w::kRequestPaper});
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(as_ack(frames[0]).status, w::kStatusTruncated);
+  EXPECT_EQ(frames[1][0], w::kHeaderPaper);
+}
+
+// --- sensor faults ----------------------------------------------------------------
+
+TEST_F(FwDevice, MissingSensorIsReportedNotWaitedFor) {
+  bus.responding = false;
+  dev.begin(now);
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
+  advance(kBootDoneUs + 10000);
+  send({w::kRequestPaper, w::kRequestExtended, w::kCommandIdentify});
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(as_paper(frames[0]), w::kBinary16QuietNaN);
+  EXPECT_EQ(as_extended(frames[1]).flags, w::kFlagSensorFault | w::kFlagUncalibrated);
+  EXPECT_EQ(as_identity(frames[2]).who_am_i, 0) << "unreadable";
+  // A recalibration is accepted, then reports the fault.
+  send_calibrate(10, 5000);
+  const auto f2 = take();
+  ASSERT_EQ(f2.size(), 2u);
+  EXPECT_EQ(as_ack(f2[0]).status, w::kStatusOk);
+  const auto cal = as_calibration(f2[1]);
+  EXPECT_EQ(cal.status, w::kStatusSensorFault);
+  EXPECT_EQ(cal.bias_sum, 0);
+  // Plugged in again: the next recalibration re-initialises the sensor.
+  bus.responding = true;
+  bus.z_constant = 50;
+  send_calibrate(10, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03);
+  advance(50000);
+  const auto ok = as_calibration(take_one());
+  EXPECT_EQ(ok.status, w::kStatusOk);
+  EXPECT_EQ(ok.bias_sum, 500);
+  EXPECT_EQ(dev.flags(), 0);
+}
+
+TEST_F(FwDevice, WrongWhoAmIIsASensorFault) {
+  RegisterBus other(mpu6050::kAddressAd0Low, 0x70);  // an MPU6500's id
+  CaptureOut o;
+  Device d(other, o);
+  d.begin(now);
+  EXPECT_EQ(d.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
+  d.on_byte(w::kCommandIdentify, now);
+  const auto frames = o.frames();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(as_identity(frames[0]).who_am_i, 0x70);
+  EXPECT_EQ(other.reg(mpu6050::kRegPwrMgmt1), 0x40) << "an unknown part is not configured";
+}
+
+TEST_F(FwDevice, RegistersThatDoNotReadBackAreASensorFault) {
+  bus.ignore_writes = true;
+  dev.begin(now);
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
+}
+
+TEST_F(FwDevice, SensorLostWhileIntegratingStopsTheYaw) {
+  boot(0);
+  bus.z_constant = 131;
+  advance(1000000);
+  bus.responding = false;
+  advance(1000);
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault);
+  const std::int32_t yaw = dev.integrator().yaw_udeg();
+  advance(100000);
+  EXPECT_EQ(dev.integrator().yaw_udeg(), yaw);
+  send({w::kRequestPaper, w::kRequestExtended});
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(as_paper(frames[0]), w::kBinary16QuietNaN) << "no trustworthy yaw";
+  EXPECT_EQ(as_extended(frames[1]).flags, w::kFlagSensorFault);
+}
+
+TEST_F(FwDevice, SensorLostWhileCalibratingEndsTheCalibration) {
+  boot(0);
+  send_calibrate(100, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(20000);
+  bus.responding = false;
+  advance(5000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.status, w::kStatusSensorFault);
+  EXPECT_FALSE(dev.calibrating());
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
+}
+
+// --- time -----------------------------------------------------------------------------
+
+class FwDeviceNearWrap : public FwDevice {
+ protected:
+  FwDeviceNearWrap() : FwDevice(0xFFFFFFFFu - 120000u) {}  // the wrap falls in the boot calibration
+};
+
+TEST_F(FwDeviceNearWrap, CalibrationAndIntegrationSurviveTheMicrosWrap) {
+  bus.z_queue = {140, 150, 145, 151, 146, 139, 155, 147, 148, 149};
+  bus.z_constant = 147 + 131;
+  dev.begin(now);
+  advance(kBootDoneUs);
+  ASSERT_FALSE(dev.calibrating());
+  EXPECT_EQ(dev.bias().sum(), 1470);
+  EXPECT_LT(now, 1000000u) << "the wrap happened";
+  advance(2000000);
+  const std::uint32_t integrated_us = now - (start + kBootLastSampleUs);  // wraps correctly
+  EXPECT_EQ(integrated_us, 2005000u);
+  EXPECT_NEAR(dev.integrator().yaw_udeg(), integrated_us, 1) << "1 deg/s";
+}
+
+}  // namespace
+}  // namespace gyro::fw
