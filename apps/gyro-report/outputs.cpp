@@ -85,11 +85,12 @@ std::string markdown_table(const std::vector<std::string>& head, const std::vect
   std::string out = "|";
   for (const auto& h : head) out += " " + h + " |";
   out += "\n|";
-  for (std::size_t i = 0; i < head.size(); ++i) out += i == 0 ? ":---|" : "---:|";
+  // Numbers right-aligned; the first column and a Source column left-aligned.
+  for (std::size_t i = 0; i < head.size(); ++i) out += (i == 0 || head[i] == "Source") ? ":---|" : "---:|";
   out += "\n";
   for (const auto& r : rows) {
     out += "|";
-    for (const auto& c : r) out += " " + c + " |";
+    for (std::size_t i = 0; i < head.size(); ++i) out += " " + (i < r.size() ? r[i] : std::string()) + " |";
     out += "\n";
   }
   return out;

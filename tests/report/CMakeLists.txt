@@ -1,0 +1,20 @@
+# Process-level tests of gyro-report: the built program run on the fixtures
+# in tests/fixtures/ (made by tests/fixtures/generate.py, expected values
+# computed there with exact rational arithmetic). One ctest test per case;
+# check_report.py lists the cases.
+if(NOT TARGET gyro-report)
+  message(STATUS "tests/report: gyro-report is not built (GYRO_BUILD_APPS=OFF): its process tests are skipped")
+  return()
+endif()
+
+set(GYRO_REPORT_CASES
+  json_campaign json_partial json_target json_file_equals_stdout truncated_warning
+  rounds_paper rounds_one_condition text_tables csv_markdown
+  error_bad_number error_missing_samples error_missing_yaw error_duplicate error_rounds_bad_number
+  error_missing_path error_empty_dir usage_errors help)
+foreach(case ${GYRO_REPORT_CASES})
+  add_test(NAME report.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
+                   --exe $<TARGET_FILE:gyro-report> --fixtures ${GYRO_FIXTURES_DIR} ${case})
+  set_tests_properties(report.${case} PROPERTIES LABELS "report;process" TIMEOUT 120)
+endforeach()

@@ -1,0 +1,342 @@
+#!/usr/bin/python3
+"""Process-level tests of gyro-report: runs the real program on the fixtures
+and checks its JSON (1e-9 relative against the exact expected values written
+by tests/fixtures/generate.py), its tables, --rounds on the paper's CSV, its
+CSV and Markdown files, its notes, error messages and exit codes.
+
+    check_report.py --exe build/.../gyro-report --fixtures tests/fixtures CASE
+
+Standard library only (Debian's /usr/bin/python3). Exit 0 when the case
+passes; otherwise a message saying what differed.
+"""
+
+import argparse
+import csv
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+REL = 1e-9
+EXE = FIX = None
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, message):
+    if not cond:
+        raise Failure(message)
+
+
+def run(*args, cwd=None):
+    """Runs gyro-report in the fixtures folder; returns (rc, stdout, stderr)."""
+    p = subprocess.run([EXE, *args], cwd=cwd or FIX, capture_output=True, text=True, timeout=60)
+    return p.returncode, p.stdout, p.stderr
+
+
+def run_ok(*args):
+    rc, out, err = run(*args)
+    check(rc == 0, f"gyro-report {' '.join(args)}: exit {rc}, expected 0; stderr:\n{err}")
+    return out, err
+
+
+def load(name):
+    with open(os.path.join(FIX, name)) as f:
+        return json.load(f)
+
+
+def close(got, want, path):
+    check(isinstance(got, (int, float)) and not isinstance(got, bool), f"{path}: expected a number, got {got!r}")
+    tol = REL * abs(want) if want != 0 else 1e-15
+    check(abs(got - want) <= tol, f"{path}: got {got!r}, expected {want!r} (relative 1e-9)")
+
+
+def compare(got, want, path="$"):
+    """Same keys, same strings/ints/nulls, numbers within 1e-9 relative."""
+    if isinstance(want, dict):
+        check(isinstance(got, dict), f"{path}: expected an object, got {got!r}")
+        check(set(got) >= set(want), f"{path}: missing keys {sorted(set(want) - set(got))}")
+        extra = set(got) - set(want)
+        check(not extra, f"{path}: unexpected keys {sorted(extra)}")
+        for k in want:
+            compare(got[k], want[k], f"{path}.{k}")
+    elif isinstance(want, list):
+        check(isinstance(got, list) and len(got) == len(want),
+              f"{path}: expected a list of {len(want)}, got {got!r:.200}")
+        for i, (g, w) in enumerate(zip(got, want)):
+            compare(g, w, f"{path}[{i}]")
+    elif want is None or isinstance(want, (str, bool)):
+        check(got == want, f"{path}: got {got!r}, expected {want!r}")
+    elif isinstance(want, int) and not isinstance(want, bool) and path.split(".")[-1] in (
+            "samples", "round", "points", "from_samples", "to_samples"):
+        check(got == want and isinstance(got, int), f"{path}: got {got!r}, expected the integer {want!r}")
+    else:
+        close(got, want, path)
+
+
+def json_of(*args):
+    out, err = run_ok(*args, "--json", "-")
+    try:
+        return json.loads(out), err
+    except json.JSONDecodeError as e:
+        raise Failure(f"--json - is not valid JSON ({e}):\n{out[:500]}")
+
+
+# --- cases ---------------------------------------------------------------------
+
+def case_json_campaign():
+    got, err = json_of("campaign")
+    compare(got, load("campaign.expected.json"))
+    check("campaign/n10/r4.csv.partial" in err and "--include-partial" in err,
+          f"the skipped .partial file is not noted on stderr:\n{err}")
+    # the one-run condition: standard_error is null
+    check(got["conditions"][-1]["standard_error"] is None, "one-run condition: standard_error is not null")
+
+
+def case_json_partial():
+    got, err = json_of("campaign", "--include-partial")
+    compare(got, load("campaign.expected_partial.json"))
+    check("skipping" not in err, f"--include-partial still skips:\n{err}")
+
+
+def case_json_target():
+    got, _ = json_of("campaign", "--target-deg", "0.5")
+    compare(got, load("campaign.expected_target.json"))
+
+
+def case_json_file_equals_stdout():
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "r.json")
+        out, _ = run_ok("campaign/n100", "campaign/n10/z_first.csv", "--json", path)
+        check("Drift error fit, N = 10" in out, "tables are not on stdout when --json writes a file")
+        with open(path) as f:
+            in_file = json.load(f)
+    on_stdout, _ = json_of("campaign/n100", "campaign/n10/z_first.csv")
+    check(in_file == on_stdout, "--json FILE and --json - differ")
+    check([c["samples"] for c in in_file["conditions"]] == [10, 100], "PATH files and directories mixed")
+
+
+def case_truncated_warning():
+    got, err = json_of("truncated")
+    compare(got, load("truncated.expected.json"))
+    check("truncated/run.csv:504" in err and "warning" in err,
+          f"the dropped last line is not warned about with file:line:\n{err}")
+
+
+def paper_rounds():
+    rounds = {}
+    with open(os.path.join(FIX, "paper", "regression_rounds.csv")) as f:
+        for row in csv.DictReader(f):
+            rounds.setdefault(int(row["samples"]), []).append(row)
+    return rounds
+
+
+def case_rounds_paper():
+    got, _ = json_of("--rounds", "paper/regression_rounds.csv")
+    conds = {c["samples"]: c for c in got["conditions"]}
+    check(sorted(conds) == [10, 50, 100, 500, 1000], f"conditions {sorted(conds)}")
+    with open(os.path.join(FIX, "paper", "regression_summary.csv")) as f:
+        summary = list(csv.DictReader(f))
+    check(len(summary) == 10, "paper summary rows")
+    for row in summary:
+        c = conds[int(row["samples"])]
+        block = c["average"] if row["statistic"] == "average" else c["standard_error"]
+        for key, col in (("intercept", "intercept_deg"), ("slope", "slope_deg_per_s"), ("r2", "r2")):
+            check(abs(block[key] - float(row[col])) <= 1e-4 + 1e-12,
+                  f"N={row['samples']} {row['statistic']} {key}: {block[key]} vs the paper's {row[col]}")
+    for n, rows in paper_rounds().items():
+        want = max(float(r["slope_deg_per_s"]) for r in rows)
+        close(conds[n]["max_slope"], want, f"N={n} max_slope")
+        for run_ in conds[n]["runs"]:
+            check("points" not in run_ and "source" not in run_, f"--rounds run has points/source: {run_}")
+        check([r["round"] for r in conds[n]["runs"]] == [1, 2, 3, 4, 5], f"N={n} rounds not sorted")
+    red = got["reduction"]
+    check(red["from_samples"] == 10 and red["to_samples"] == 1000, f"reduction between {red}")
+    check(round(red["average_slope_percent"], 2) == 83.22, f"average reduction {red['average_slope_percent']}")
+    check(round(red["max_slope_percent"], 2) == 90.73, f"max reduction {red['max_slope_percent']}")
+    check(conds[10]["max_slope"] == 0.0755 and conds[1000]["max_slope"] == 0.007, "headline maximum slopes")
+    # the text report: the reductions and the note on the paper's rounded 83.33 %
+    out, _ = run_ok("--rounds", "paper/regression_rounds.csv")
+    check("83.22 %" in out and "90.73 %" in out, f"reductions not in the text report:\n{out[-600:]}")
+    check("83.33 %" in out and "Note" in out, f"no note on the paper's 83.33 %:\n{out[-600:]}")
+    check("0.0366" in out and "0.0223" in out and "0.9891" in out, "N=10 Average/Standard error rows")
+
+
+def case_rounds_one_condition():
+    got, _ = json_of("--rounds", "rounds/one_condition.csv")
+    compare(got, load("one_condition.expected.json"))
+    check("reduction" not in got, "reduction present with one condition")
+    out, _ = run_ok("--rounds", "rounds/one_condition.csv")
+    check("Reduction" not in out, "text report shows a reduction with one condition")
+
+
+def table_of(out, samples):
+    """The lines of the table for one N in the text report."""
+    lines = out.splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith(f"Drift error fit, N = {samples} "))
+    block = []
+    for l in lines[start + 3:]:
+        if not l.strip():
+            break
+        block.append(l.split())
+    return block
+
+
+def case_text_tables():
+    out, _ = run_ok("campaign")
+    want = load("campaign.expected.json")
+    for cond in want["conditions"]:
+        rows = table_of(out, cond["samples"])
+        check(len(rows) == len(cond["runs"]) + 2, f"N={cond['samples']}: {len(rows)} rows")
+        for row, r in zip(rows, cond["runs"]):
+            check(row[0] == str(r["round"]), f"N={cond['samples']}: rows not in round order: {row}")
+            for cell, key in zip(row[1:4], ("intercept", "slope", "r2")):
+                check(abs(float(cell) - r[key]) <= 0.5e-4 + 1e-12, f"N={cond['samples']} round {r['round']} {key}: "
+                      f"{cell} vs {r[key]}")
+            check(row[4] == str(r["points"]) and row[5] == r["source"], f"points/source cells: {row}")
+        avg = rows[-2]
+        check(avg[0] == "Average", f"no Average row: {avg}")
+        for cell, key in zip(avg[1:4], ("intercept", "slope", "r2")):
+            check(abs(float(cell) - cond["average"][key]) <= 0.5e-4 + 1e-12, f"Average {key}: {cell}")
+        se = rows[-1]
+        check(se[:2] == ["Standard", "error"], f"no Standard error row: {se}")
+        if cond["standard_error"] is None:
+            check(se[2:] == ["-", "-", "-"], f"one-run Standard error row: {se}")
+        else:
+            for cell, key in zip(se[2:5], ("intercept", "slope", "r2")):
+                check(abs(float(cell) - cond["standard_error"][key]) <= 0.5e-4 + 1e-12, f"SE {key}: {cell}")
+    check("Summary over N" in out, "no summary table")
+    red = want["reduction"]
+    check(f"average slope {red['average_slope_percent']:.2f} %" in out, "average reduction in text")
+    check(f"maximum slope {red['max_slope_percent']:.2f} %" in out, "max reduction in text")
+    # stdout carries only the report: notes go to stderr
+    check("skipping" not in out, "notes on stdout")
+
+
+def case_csv_markdown():
+    want = load("campaign.expected.json")
+    with tempfile.TemporaryDirectory() as d:
+        csv_path, md_path = os.path.join(d, "r.csv"), os.path.join(d, "r.md")
+        run_ok("campaign", "--csv", csv_path, "--markdown", md_path)
+        with open(csv_path) as f:
+            rows = list(csv.DictReader(f))
+        with open(md_path) as f:
+            md = f.read()
+    by = {}
+    for r in rows:
+        by.setdefault((int(r["samples"]), r["statistic"]), []).append(r)
+    for cond in want["conditions"]:
+        n = cond["samples"]
+        runs = by[(n, "run")]
+        check([int(r["round"]) for r in runs] == [r["round"] for r in cond["runs"]], f"CSV N={n} rounds")
+        for r, w in zip(runs, cond["runs"]):
+            for col, key in (("intercept_deg", "intercept"), ("slope_deg_per_s", "slope"), ("r2", "r2")):
+                close(float(r[col]), w[key], f"CSV N={n} round {w['round']} {col}")
+            check(int(r["points"]) == w["points"] and r["source"] == w["source"], f"CSV points/source {r}")
+        avg = by[(n, "average")][0]
+        close(float(avg["slope_deg_per_s"]), cond["average"]["slope"], f"CSV N={n} average slope")
+        se = by[(n, "standard_error")][0]
+        if cond["standard_error"] is None:
+            check(se["slope_deg_per_s"] == "", f"CSV one-run standard error should be empty: {se}")
+        else:
+            close(float(se["r2"]), cond["standard_error"]["r2"], f"CSV N={n} standard error r2")
+        close(float(by[(n, "max_slope")][0]["slope_deg_per_s"]), cond["max_slope"], f"CSV N={n} max slope")
+        check(f"## N = {n}" in md, f"Markdown has no table for N={n}")
+    red = by[(10, "average_slope_reduction")][0]
+    check(int(red["to_samples"]) == 1000, "CSV reduction to_samples")
+    close(float(red["percent"]), want["reduction"]["average_slope_percent"], "CSV average reduction")
+    close(float(by[(10, "max_slope_reduction")][0]["percent"]), want["reduction"]["max_slope_percent"],
+          "CSV max reduction")
+    check("| **Average** |" in md and "| **Standard error** |" in md, "Markdown Average/Standard error rows")
+    check("|:---|---:|" in md, "Markdown alignment row")
+    first = want["conditions"][0]["runs"][0]
+    check(f"| 1 | {first['intercept']:.4f} | {first['slope']:.4f} | {first['r2']:.4f} |" in md,
+          "Markdown round row")
+
+
+def expect_error(args, fragments, code=1):
+    rc, out, err = run(*args)
+    check(rc == code, f"gyro-report {' '.join(args)}: exit {rc}, expected {code}; stderr:\n{err}")
+    for frag in fragments:
+        check(frag in err, f"gyro-report {' '.join(args)}: stderr does not name {frag!r}:\n{err}")
+    if code == 1:
+        check(out == "", f"gyro-report {' '.join(args)}: printed a report despite the error:\n{out[:300]}")
+    return err
+
+
+def case_error_bad_number():
+    bad = load("bad.expected.json")["bad_number.csv"]
+    expect_error(["bad/bad_number.csv"], [f"bad/bad_number.csv:{bad['line']}", bad["fragment"], "0.01x3"])
+    # the same inside a directory: the whole report fails
+    expect_error(["bad"], ["bad/"])
+
+
+def case_error_missing_samples():
+    expect_error(["bad/missing_samples.csv"], ["bad/missing_samples.csv", "samples"])
+
+
+def case_error_missing_yaw():
+    expect_error(["bad/missing_yaw.csv"], ["bad/missing_yaw.csv", "yaw_deg"])
+
+
+def case_error_duplicate():
+    err = expect_error(["duplicate"], ["duplicate/first.csv", "duplicate/second.csv", "samples 50", "round 2"])
+    check("two runs" in err, err)
+
+
+def case_error_rounds_bad_number():
+    expect_error(["--rounds", "rounds/bad_number.csv"], ["rounds/bad_number.csv:4", "intercept_deg", "0.01a45"])
+
+
+def case_error_missing_path():
+    expect_error(["no/such/dir"], ["no/such/dir"])
+    expect_error(["--rounds", "no_such_rounds.csv"], ["no_such_rounds.csv"])
+
+
+def case_error_empty_dir():
+    with tempfile.TemporaryDirectory() as d:
+        with open(os.path.join(d, "notes.txt"), "w") as f:
+            f.write("not a log\n")
+        expect_error([d], ["no run logs"])
+
+
+def case_usage_errors():
+    expect_error(["--no-such-option", "campaign"], [], code=2)
+    expect_error([], ["PATH"], code=2)
+    expect_error(["--target-deg", "abc", "campaign"], [], code=2)
+    expect_error(["--rounds", "paper/regression_rounds.csv", "campaign"], [], code=2)
+    expect_error(["campaign", "--json", "-", "--csv", "-"], [], code=2)
+
+
+def case_help():
+    rc, out, err = run("--help")
+    check(rc == 0, f"--help: exit {rc}")
+    for frag in ("Examples:", "--json", "--rounds", "--include-partial", "--target-deg", "Exit status"):
+        check(frag in out, f"--help does not mention {frag!r}")
+
+
+def main():
+    global EXE, FIX
+    cases = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", required=True)
+    ap.add_argument("--fixtures", required=True)
+    ap.add_argument("case", choices=sorted(cases))
+    a = ap.parse_args()
+    EXE, FIX = os.path.abspath(a.exe), os.path.abspath(a.fixtures)
+    try:
+        cases[a.case]()
+    except Failure as e:
+        print(f"FAIL {a.case}: {e}", file=sys.stderr)
+        return 1
+    print(f"ok {a.case}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
