@@ -1,0 +1,168 @@
+// gyro/prediction.h: what drift slope the paper's protocol should measure,
+// given the gyro's noise, and which N (and sample interval) to choose.
+//
+// The protocol (DriftProtocol, defaults = the paper's Table 2): the bias is
+// the mean of `samples` readings `sample_interval_s` apart (a wait of
+// T = samples * sample_interval_s); then the bias-corrected rate is
+// integrated and `readings` yaw values are taken `reading_interval_s` apart
+// (t_i = i * reading_interval_s, i = 1..readings); the measured drift slope
+// is the least-squares slope of |yaw| against t.
+//
+// Closed form (predict_slope_closed_form). With white rate noise N
+// (deg/s/sqrt(Hz), the angle random walk: Var(angle) = N^2 t), rate random
+// walk K and rate ramp R the yaw is Gaussian:
+//
+//   Var(yaw(t)) = N^2 t + (Var_bias_white + K^2 T/3) t^2 + K^2 t^3 / 3 + Q^2
+//   E[yaw(t)]   = R (t^2 / 2 + T t / 2)
+//
+// where Var_bias_white = N^2 / T for independent samples (DESIGN.md section
+// 5) or, with the DLPF in the model (dlpf_bandwidth_hz > 0: a first-order
+// filter of equivalent noise bandwidth B, as gyro/sensor_noise.h models it:
+// sample variance 2 B N^2, correlation rho = exp(-4 B dt) between samples dt
+// apart), the exact variance of the mean of correlated samples,
+//   (2 B N^2 / n^2) (n + 2 sum_{k=1}^{n-1} (n - k) rho^k).
+// That is the answer to the paper's question of a shorter sample interval:
+// once dt is shorter than about 1/(4B), more samples in the same wait no
+// longer help; the wait T does. Q (deg) enters as white noise on each yaw
+// reading.
+// E|yaw| is the folded normal mean (sqrt(2/pi) sd when R = 0). The slope is
+// a LINEAR functional of |yaw|, slope = sum_i c_i |yaw(t_i)| with
+// c_i = (t_i - mean t) / S_tt, so E[slope] = sum_i c_i E|yaw(t_i)| is exact
+// (not an approximation) for a Gaussian yaw. Its standard deviation is exact
+// too (R = 0): Cov(|X|, |Y|) of a centred Gaussian pair with correlation r is
+// (2/pi) sx sy (sqrt(1 - r^2) + r asin r - 1). What is approximate: bias
+// instability B (flicker) has no Gaussian closed form here; it is treated as
+// a random constant rate error of variance (4 ln 2 / pi) B^2 (twice the
+// Allan variance floor), and `approximate` is then set. The expected
+// maximum over `rounds` runs needs the slope's distribution (not Gaussian:
+// near half-normal when the bias error dominates), so it comes from the
+// Monte Carlo.
+//
+// Monte Carlo (predict_slope_monte_carlo): the shared sensor physics
+// (gyro::SensorNoise, the same model the virtual rig and the firmware tests
+// use), seeded, with int16 quantisation at the configured full scale, run
+// through the protocol as the firmware does it: a settle time, the bias from
+// quantised raw samples, then integration of (raw - bias) every
+// integration_step_s, |yaw| taken every reading_interval_s. Every run r uses
+// seed + r, so the result is reproducible. The expected maximum over
+// `rounds` runs is the exact expectation of the maximum of `rounds` draws
+// without replacement from the simulated runs (order statistics), which uses
+// every run, not just groups of five.
+//
+//   gyro::NoiseTerms datasheet;                      // or a fit
+//   datasheet.angle_random_walk_dps_rthz = 0.005;
+//   gyro::DriftProtocol p;  p.samples = 10;
+//   auto s = gyro::predict_slope_closed_form(datasheet, p);   // mean 0.0178 deg/s
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "gyro/noise_terms.h"
+#include "gyro/result.h"
+#include "gyro/sensor_noise.h"
+
+namespace gyro {
+
+/// The paper's measurement protocol (Table 2 defaults).
+struct DriftProtocol {
+  int samples = 100;                 ///< N, readings averaged for the bias (>= 1)
+  double sample_interval_s = 0.005;  ///< spacing of the bias readings, s (> 0)
+  int readings = 4000;               ///< yaw readings per run (>= 2)
+  double reading_interval_s = 0.015; ///< spacing of the yaw readings, s (> 0)
+  int rounds = 5;                    ///< runs per N, for the expected maximum (>= 1)
+  /// Equivalent noise bandwidth of the DLPF, Hz; 0 = bias samples are
+  /// independent averages over their interval (variance N^2 / dt each).
+  double dlpf_bandwidth_hz = 0.0;
+};
+
+/// The slope's distribution from the closed form.
+struct SlopeMoments {
+  double mean_dps = 0;                ///< E[slope], deg/s
+  std::optional<double> sd_dps;       ///< its standard deviation, deg/s (absent when R != 0 or not asked)
+  double bias_error_sd_dps = 0;       ///< sd of the bias estimate's error (all terms), deg/s
+  bool approximate = false;           ///< true when B > 0 (see the file comment)
+};
+
+/// Closed-form mean (and, with `with_sd`, standard deviation: O(readings^2))
+/// of the drift slope. Fails with invalid_argument (protocol out of its
+/// domain, negative or non-finite terms).
+Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
+                                               bool with_sd = false);
+
+/// E|yaw(t)| under the closed form's model, deg, for t_s >= 0 (the curve the
+/// slope is fitted to; useful to plot against Fig. 3-7).
+Result<double> expected_abs_yaw_deg(const NoiseTerms& terms, const DriftProtocol& protocol, double t_s);
+
+/// Options of the Monte Carlo.
+struct MonteCarloOptions {
+  std::uint64_t seed = 1;            ///< run r uses seed + r
+  int runs = 200;                    ///< simulated runs (>= protocol.rounds)
+  double settle_s = 0.2;             ///< still time before the first bias sample, s
+  double integration_step_s = 0.001; ///< the firmware loop's step, s (> 0); readings fall on multiples of it
+  std::uint8_t dlpf_cfg = 2;         ///< CONFIG.DLPF_CFG (the firmware's choice: 98 Hz)
+  std::uint8_t fs_sel = 0;           ///< GYRO_CONFIG.FS_SEL (0: 131 LSB per deg/s)
+  int axis = 2;                      ///< gyro axis (2 = Z, the paper's yaw)
+};
+
+/// The slope's distribution from simulated runs.
+struct SlopeDistribution {
+  double mean_dps = 0;               ///< mean slope, deg/s
+  double sd_dps = 0;                 ///< sample standard deviation of the slopes, deg/s
+  double standard_error_dps = 0;     ///< of the mean: sd / sqrt(runs)
+  double expected_max_dps = 0;       ///< E[max of `rounds` runs], deg/s
+  std::vector<double> slopes_dps;    ///< every run's slope, in run order
+};
+
+/// Monte Carlo of the protocol on the shared sensor model `sensor`. Fails
+/// with invalid_argument (protocol or options out of domain, e.g. a reading
+/// interval that is not a whole number of integration steps).
+Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, const DriftProtocol& protocol,
+                                                    const MonteCarloOptions& options = {});
+
+/// A sensor configuration whose physics has these terms: white density N,
+/// rate random walk K; bias instability B as the Gauss-Markov process of
+/// gyro/sensor_noise.h with correlation time `bias_tau_s` and sd 1.52 B (a
+/// Gauss-Markov ADEV peaks at 0.437 sd, which the flicker floor 0.664 B
+/// matches). Q and R have no counterpart there and are ignored (quantisation
+/// comes from the int16 output). Other fields are taken from `base`.
+SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base = {}, double bias_tau_s = 30.0);
+
+/// The datasheet's noise: N = 0.005 deg/s/sqrt(Hz) and nothing else.
+NoiseTerms datasheet_noise_terms() noexcept;
+
+/// What to ask of recommend_protocol().
+struct RecommendRequest {
+  std::optional<double> max_wait_s;          ///< longest still wait allowed for the bias, s
+  std::optional<double> target_slope_dps;    ///< slope to reach, deg/s
+  /// Candidate sample intervals, s (e.g. the sensor's output periods).
+  std::vector<double> sample_intervals_s{0.001, 0.002, 0.005, 0.010};
+  int max_samples = 100000;                  ///< largest N considered
+  DriftProtocol protocol;                    ///< readings, reading interval, DLPF (samples/interval are chosen)
+};
+
+/// The choice and why.
+struct Recommendation {
+  int samples = 0;                 ///< N to use
+  double sample_interval_s = 0;    ///< interval to use, s
+  double wait_s = 0;               ///< N * interval, s
+  double expected_slope_dps = 0;   ///< closed-form mean slope with that choice, deg/s
+  bool target_reached = false;     ///< when a target was given: expected <= target
+  /// T* = sqrt(3) N / K: the wait that minimises the bias error (white
+  /// noise averages down, rate random walk grows); infinite when K = 0.
+  double best_wait_s = 0;
+  /// Slope with an unlimited wait at the best interval (the floor set by B
+  /// and K), deg/s.
+  double floor_slope_dps = 0;
+  bool approximate = false;        ///< the closed form was approximate (B > 0)
+};
+
+/// Chooses N and the sample interval: with only max_wait_s, the smallest
+/// expected slope within the wait; with a target, the shortest wait that
+/// reaches it (within max_wait_s if given; else the best possible, with
+/// target_reached false). Fails with invalid_argument (neither given, or
+/// bad values).
+Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& request);
+
+}  // namespace gyro

@@ -1,0 +1,332 @@
+// Drift-slope prediction: closed form, Monte Carlo on the shared sensor
+// model, and the choice of N (see gyro/prediction.h).
+#include "gyro/prediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "gyro/mpu6050.h"
+
+namespace gyro {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+
+Result<void> check_terms(const NoiseTerms& t) {
+  for (double v : {t.quantization_deg, t.angle_random_walk_dps_rthz, t.bias_instability_dps,
+                   t.rate_random_walk_dps_rts, t.rate_ramp_dps2})
+    if (!finite_nonneg(v)) return make_error(Errc::invalid_argument, "noise terms must be finite and >= 0");
+  return {};
+}
+
+Result<void> check_protocol(const DriftProtocol& p) {
+  if (p.samples < 1) return make_error(Errc::invalid_argument, fmt::format("samples must be >= 1, got {}", p.samples));
+  if (p.readings < 2)
+    return make_error(Errc::invalid_argument, fmt::format("readings must be >= 2, got {}", p.readings));
+  if (p.rounds < 1) return make_error(Errc::invalid_argument, fmt::format("rounds must be >= 1, got {}", p.rounds));
+  if (!(std::isfinite(p.sample_interval_s) && p.sample_interval_s > 0.0) ||
+      !(std::isfinite(p.reading_interval_s) && p.reading_interval_s > 0.0))
+    return make_error(Errc::invalid_argument, "sample and reading intervals must be finite and > 0");
+  if (!finite_nonneg(p.dlpf_bandwidth_hz))
+    return make_error(Errc::invalid_argument, "dlpf_bandwidth_hz must be finite and >= 0");
+  return {};
+}
+
+/// Variance of the bias estimate's error from white noise alone, (deg/s)^2.
+double white_bias_variance(double n_coef, double samples, double dt, double bw_hz) {
+  const double wait = samples * dt;
+  if (bw_hz <= 0.0) return n_coef * n_coef / wait;
+  // Mean of n samples of an exponentially correlated process:
+  // var_s / n^2 * (n + 2 sum_{k=1}^{n-1} (n - k) rho^k), rho = exp(-4 B dt).
+  const double x = 4.0 * bw_hz * dt;
+  const double rho = std::exp(-x);
+  const double one_minus_rho = -std::expm1(-x);
+  const double one_minus_rho_n = -std::expm1(-x * samples);
+  const double sum = rho * (samples * one_minus_rho - one_minus_rho_n) / (one_minus_rho * one_minus_rho);
+  const double var_s = 2.0 * bw_hz * n_coef * n_coef;
+  return var_s / (samples * samples) * (samples + 2.0 * sum);
+}
+
+/// The Gaussian model of yaw(t): error-rate variance, and the pieces of
+/// Var(yaw) and E[yaw].
+struct YawModel {
+  double n2 = 0, k2 = 0, q2 = 0, r = 0, wait = 0;
+  double var_e = 0;  ///< variance of the constant rate error after calibration
+  double mean(double t) const { return r * (t * t / 2.0 + wait * t / 2.0); }
+  double var(double t) const { return n2 * t + var_e * t * t + k2 * t * t * t / 3.0 + q2; }
+  /// Cov(yaw(s), yaw(t)) for s <= t, s != t (no Q: readings are independent).
+  double cov(double s, double t) const { return var_e * s * t + n2 * s + k2 * (s * s * t / 2.0 - s * s * s / 6.0); }
+};
+
+YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p) {
+  YawModel m;
+  const double n = terms.angle_random_walk_dps_rthz;
+  const double k = terms.rate_random_walk_dps_rts;
+  const double b = terms.bias_instability_dps;
+  m.n2 = n * n;
+  m.k2 = k * k;
+  m.q2 = terms.quantization_deg * terms.quantization_deg;
+  m.r = terms.rate_ramp_dps2;
+  m.wait = static_cast<double>(p.samples) * p.sample_interval_s;
+  m.var_e = white_bias_variance(n, static_cast<double>(p.samples), p.sample_interval_s, p.dlpf_bandwidth_hz) +
+            m.k2 * m.wait / 3.0 + 4.0 * std::numbers::ln2 / kPi * b * b;
+  return m;
+}
+
+/// Folded-normal mean E|X|, X ~ N(mu, var).
+double folded_mean(double mu, double var) {
+  if (var <= 0.0) return std::fabs(mu);
+  const double sd = std::sqrt(var);
+  return sd * std::sqrt(2.0 / kPi) * std::exp(-mu * mu / (2.0 * var)) + mu * std::erf(mu / (sd * std::sqrt(2.0)));
+}
+
+/// Least-squares slope weights c_i for t_i = i * dt, i = 1..m.
+std::vector<double> slope_weights(int m, double dt) {
+  std::vector<double> c(static_cast<std::size_t>(m));
+  const double mean_i = (static_cast<double>(m) + 1.0) / 2.0;
+  double sxx = 0;
+  for (int i = 1; i <= m; ++i) sxx += (i - mean_i) * (i - mean_i);
+  for (int i = 1; i <= m; ++i) c[static_cast<std::size_t>(i - 1)] = (i - mean_i) / (sxx * dt);
+  return c;
+}
+
+double mean_slope(const YawModel& model, const DriftProtocol& p, const std::vector<double>& c) {
+  double s = 0;
+  for (int i = 1; i <= p.readings; ++i) {
+    const double t = i * p.reading_interval_s;
+    s += c[static_cast<std::size_t>(i - 1)] * folded_mean(model.mean(t), model.var(t));
+  }
+  return s;
+}
+
+}  // namespace
+
+NoiseTerms datasheet_noise_terms() noexcept {
+  NoiseTerms t;
+  t.angle_random_walk_dps_rthz = 0.005;
+  return t;
+}
+
+Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol, bool with_sd) {
+  if (auto r = check_terms(terms); !r) return r.error();
+  if (auto r = check_protocol(protocol); !r) return r.error();
+  const YawModel model = make_model(terms, protocol);
+  const std::vector<double> c = slope_weights(protocol.readings, protocol.reading_interval_s);
+  SlopeMoments out;
+  out.mean_dps = mean_slope(model, protocol, c);
+  out.bias_error_sd_dps = std::sqrt(model.var_e);
+  out.approximate = terms.bias_instability_dps > 0.0;
+  if (with_sd && model.r == 0.0) {
+    const auto m = static_cast<std::size_t>(protocol.readings);
+    std::vector<double> t(m), sd(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      t[i] = static_cast<double>(i + 1) * protocol.reading_interval_s;
+      sd[i] = std::sqrt(model.var(t[i]));
+    }
+    double var = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      var += c[i] * c[i] * sd[i] * sd[i] * (1.0 - 2.0 / kPi);
+      if (sd[i] == 0.0) continue;
+      double row = 0;
+      for (std::size_t j = i + 1; j < m; ++j) {
+        if (sd[j] == 0.0) continue;
+        const double r = std::clamp(model.cov(t[i], t[j]) / (sd[i] * sd[j]), -1.0, 1.0);
+        row += c[j] * sd[j] * (std::sqrt(1.0 - r * r) + r * std::asin(r) - 1.0);
+      }
+      var += 2.0 * c[i] * sd[i] * (2.0 / kPi) * row;
+    }
+    out.sd_dps = std::sqrt(std::max(0.0, var));
+  }
+  return out;
+}
+
+Result<double> expected_abs_yaw_deg(const NoiseTerms& terms, const DriftProtocol& protocol, double t_s) {
+  if (auto r = check_terms(terms); !r) return r.error();
+  if (auto r = check_protocol(protocol); !r) return r.error();
+  if (!finite_nonneg(t_s)) return make_error(Errc::invalid_argument, "t_s must be finite and >= 0");
+  const YawModel model = make_model(terms, protocol);
+  return folded_mean(model.mean(t_s), model.var(t_s));
+}
+
+SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base, double bias_tau_s) {
+  base.noise_density_dps_rthz = terms.angle_random_walk_dps_rthz;
+  base.rate_random_walk_dps_rts = terms.rate_random_walk_dps_rts;
+  base.bias_instability_dps = 1.52 * terms.bias_instability_dps;
+  base.bias_tau_s = bias_tau_s;
+  return base;
+}
+
+Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, const DriftProtocol& protocol,
+                                                    const MonteCarloOptions& options) {
+  if (auto r = check_protocol(protocol); !r) return r.error();
+  if (options.runs < protocol.rounds || options.runs < 2)
+    return make_error(Errc::invalid_argument,
+                      fmt::format("runs ({}) must be >= 2 and >= rounds ({})", options.runs, protocol.rounds));
+  if (!(std::isfinite(options.integration_step_s) && options.integration_step_s > 0.0) ||
+      !finite_nonneg(options.settle_s) || options.axis < 0 || options.axis > 2 || options.dlpf_cfg > 7 ||
+      options.fs_sel > 3)
+    return make_error(Errc::invalid_argument, "Monte Carlo options out of their domain");
+  const auto ns = [](double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); };
+  const std::uint64_t step_ns = ns(options.integration_step_s);
+  const std::uint64_t reading_ns = ns(protocol.reading_interval_s);
+  if (step_ns == 0 || reading_ns % step_ns != 0)
+    return make_error(Errc::invalid_argument,
+                      fmt::format("reading interval {} s is not a whole number of integration steps of {} s",
+                                  protocol.reading_interval_s, options.integration_step_s));
+  const std::uint64_t steps_per_reading = reading_ns / step_ns;
+  const std::uint64_t sample_ns = ns(protocol.sample_interval_s);
+  const std::uint64_t settle_ns = ns(options.settle_s);
+  const double lsb = gyro_lsb_per_dps(options.fs_sel);
+  const double step_s = static_cast<double>(step_ns) * 1e-9;
+  const std::vector<double> c = slope_weights(protocol.readings, static_cast<double>(reading_ns) * 1e-9);
+
+  SlopeDistribution out;
+  out.slopes_dps.reserve(static_cast<std::size_t>(options.runs));
+  for (int run = 0; run < options.runs; ++run) {
+    SensorNoise s(sensor, options.seed + static_cast<std::uint64_t>(run));
+    s.set_dlpf(options.dlpf_cfg);
+    auto raw = [&](std::uint64_t t_ns) {
+      s.advance_to_ns(t_ns);
+      return static_cast<double>(quantise_int16(s.measured_dps(options.axis) * lsb));
+    };
+    double bias_sum = 0;
+    std::uint64_t t_ns = settle_ns;
+    for (int k = 0; k < protocol.samples; ++k) {
+      bias_sum += raw(t_ns);
+      if (k + 1 < protocol.samples) t_ns += sample_ns;
+    }
+    const double bias = bias_sum / protocol.samples;
+    const std::uint64_t t0 = t_ns;  // the firmware stores the time after the last bias sample
+    double yaw_deg = 0, slope = 0;
+    std::uint64_t k = 0;
+    for (int i = 0; i < protocol.readings; ++i) {
+      for (std::uint64_t j = 0; j < steps_per_reading; ++j) {
+        ++k;
+        yaw_deg += (raw(t0 + k * step_ns) - bias) / lsb * step_s;
+      }
+      slope += c[static_cast<std::size_t>(i)] * std::fabs(yaw_deg);
+    }
+    out.slopes_dps.push_back(slope);
+  }
+  const double n = static_cast<double>(out.slopes_dps.size());
+  double sum = 0;
+  for (double v : out.slopes_dps) sum += v;
+  out.mean_dps = sum / n;
+  double ss = 0;
+  for (double v : out.slopes_dps) ss += (v - out.mean_dps) * (v - out.mean_dps);
+  out.sd_dps = std::sqrt(ss / (n - 1.0));
+  out.standard_error_dps = out.sd_dps / std::sqrt(n);
+  // E[max of r draws without replacement] = sum_i C(i-1, r-1) / C(K, r) x_(i).
+  std::vector<double> sorted = out.slopes_dps;
+  std::sort(sorted.begin(), sorted.end());
+  const int r = protocol.rounds;
+  const auto kk = static_cast<int>(sorted.size());
+  const double log_ckr = std::lgamma(kk + 1.0) - std::lgamma(r + 1.0) - std::lgamma(kk - r + 1.0);
+  double emax = 0;
+  for (int i = r; i <= kk; ++i) {
+    const double log_w = std::lgamma(static_cast<double>(i)) - std::lgamma(static_cast<double>(r)) -
+                         std::lgamma(static_cast<double>(i - r + 1)) - log_ckr;
+    emax += std::exp(log_w) * sorted[static_cast<std::size_t>(i - 1)];
+  }
+  out.expected_max_dps = emax;
+  return out;
+}
+
+Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& req) {
+  if (auto r = check_terms(terms); !r) return r.error();
+  if (!req.max_wait_s && !req.target_slope_dps)
+    return make_error(Errc::invalid_argument, "recommend: give a maximum wait, a target slope, or both");
+  if (req.max_wait_s && !(std::isfinite(*req.max_wait_s) && *req.max_wait_s > 0.0))
+    return make_error(Errc::invalid_argument, "recommend: max_wait_s must be finite and > 0");
+  if (req.target_slope_dps && !(std::isfinite(*req.target_slope_dps) && *req.target_slope_dps > 0.0))
+    return make_error(Errc::invalid_argument, "recommend: target_slope_dps must be finite and > 0");
+  if (req.sample_intervals_s.empty() || req.max_samples < 1)
+    return make_error(Errc::invalid_argument, "recommend: need sample intervals and max_samples >= 1");
+  for (double dt : req.sample_intervals_s)
+    if (!(std::isfinite(dt) && dt > 0.0)) return make_error(Errc::invalid_argument, "recommend: bad interval");
+  DriftProtocol base = req.protocol;
+  base.samples = 1;
+  base.sample_interval_s = req.sample_intervals_s.front();
+  if (auto r = check_protocol(base); !r) return r.error();
+
+  const std::vector<double> c = slope_weights(base.readings, base.reading_interval_s);
+  auto slope_at = [&](int n, double dt) {
+    DriftProtocol p = base;
+    p.samples = n;
+    p.sample_interval_s = dt;
+    return mean_slope(make_model(terms, p), p, c);
+  };
+
+  const double k = terms.rate_random_walk_dps_rts;
+  Recommendation best;
+  best.best_wait_s = k > 0 ? std::sqrt(3.0) * terms.angle_random_walk_dps_rthz / k
+                           : std::numeric_limits<double>::infinity();
+  best.approximate = terms.bias_instability_dps > 0.0;
+  bool have = false;
+  for (double dt : req.sample_intervals_s) {
+    int n_cap = req.max_samples;
+    if (req.max_wait_s) n_cap = static_cast<int>(std::min<double>(n_cap, std::floor(*req.max_wait_s / dt + 1e-9)));
+    if (n_cap < 1) continue;
+    // A geometric grid of N (60 per decade) plus the cap.
+    std::vector<int> grid;
+    for (int i = 0;; ++i) {
+      const double v = std::round(std::pow(10.0, i / 60.0));
+      if (v > n_cap) break;
+      if (grid.empty() || grid.back() != static_cast<int>(v)) grid.push_back(static_cast<int>(v));
+    }
+    if (grid.empty() || grid.back() != n_cap) grid.push_back(n_cap);
+    int prev_n = 0;
+    for (int n : grid) {
+      const double s = slope_at(n, dt);
+      const double wait = n * dt;
+      bool take = false;
+      bool reached = req.target_slope_dps && s <= *req.target_slope_dps;
+      if (reached) {
+        // Refine: the smallest N in (prev_n, n] that still reaches the target.
+        int lo = prev_n, hi = n;
+        while (hi - lo > 1) {
+          const int mid = lo + (hi - lo) / 2;
+          if (slope_at(mid, dt) <= *req.target_slope_dps) hi = mid;
+          else lo = mid;
+        }
+        const double s_hi = slope_at(hi, dt);
+        if (!have || !best.target_reached || hi * dt < best.wait_s) {
+          best.samples = hi;
+          best.sample_interval_s = dt;
+          best.wait_s = hi * dt;
+          best.expected_slope_dps = s_hi;
+          best.target_reached = true;
+          have = true;
+        }
+        break;  // longer waits at this interval only cost time
+      }
+      if (!have || (!best.target_reached && s < best.expected_slope_dps)) take = true;
+      if (take) {
+        best.samples = n;
+        best.sample_interval_s = dt;
+        best.wait_s = wait;
+        best.expected_slope_dps = s;
+        have = true;
+      }
+      prev_n = n;
+    }
+  }
+  if (!have)
+    return make_error(Errc::invalid_argument,
+                      fmt::format("recommend: no sample interval fits in a wait of {} s", req.max_wait_s.value_or(0)));
+  // The floor: the best interval with the wait T* (or 1000 s without random walk).
+  const double floor_wait = std::min(best.best_wait_s, 1000.0);
+  const double dt = best.sample_interval_s;
+  const int n_floor = static_cast<int>(std::clamp(std::round(floor_wait / dt), 1.0, 1e9));
+  best.floor_slope_dps = slope_at(n_floor, dt);
+  return best;
+}
+
+}  // namespace gyro

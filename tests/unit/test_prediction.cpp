@@ -1,0 +1,179 @@
+// test_prediction.cpp: the closed form against DESIGN.md's independent Monte
+// Carlo numbers and against the shared sensor model's Monte Carlo; the
+// order-statistic maximum; the choice of N.
+#include "gyro/prediction.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace {
+
+using gyro::DriftProtocol;
+using gyro::NoiseTerms;
+
+TEST(Prediction, ClosedFormReproducesDesignWhiteNoiseNumbers) {
+  // DESIGN.md section 5: a Monte Carlo of the protocol with white noise alone
+  // at 0.005 deg/s/sqrt(Hz) gives these mean slopes (4 significant digits).
+  const NoiseTerms datasheet = gyro::datasheet_noise_terms();
+  const int n[] = {10, 50, 100, 500, 1000};
+  const double want[] = {0.0176, 0.0080, 0.0059, 0.0025, 0.0018};
+  for (int i = 0; i < 5; ++i) {
+    DriftProtocol p;
+    p.samples = n[i];
+    auto s = gyro::predict_slope_closed_form(datasheet, p);
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_NEAR(s->mean_dps / want[i], 1.0, 0.05) << "N=" << n[i] << " got " << s->mean_dps;
+    EXPECT_FALSE(s->approximate);
+  }
+}
+
+TEST(Prediction, ClosedFormMatchesTheSensorModelMonteCarlo) {
+  // White noise through the firmware's DLPF (98 Hz), quantised: the closed
+  // form with the DLPF in it must agree with the shared model's simulation.
+  gyro::SensorConfig cfg;
+  cfg.bias_instability_dps = 0.0;
+  cfg.rate_random_walk_dps_rts = 0.0;
+  NoiseTerms terms = gyro::datasheet_noise_terms();
+  for (int n : {10, 1000}) {
+    DriftProtocol p;
+    p.samples = n;
+    p.readings = 2000;  // 30 s keeps the test fast
+    p.dlpf_bandwidth_hz = gyro::dlpf_bandwidth_hz(2);
+    gyro::MonteCarloOptions mc;
+    mc.runs = 40;
+    mc.seed = 7;
+    auto sim = gyro::predict_slope_monte_carlo(cfg, p, mc);
+    ASSERT_TRUE(sim) << sim.error().message;
+    auto cf = gyro::predict_slope_closed_form(terms, p, /*with_sd=*/true);
+    ASSERT_TRUE(cf && cf->sd_dps);
+    EXPECT_NEAR(sim->mean_dps, cf->mean_dps, 3.5 * cf->sd_dps.value() / std::sqrt(40.0) + 0.03 * cf->mean_dps)
+        << "N=" << n;
+    EXPECT_NEAR(sim->sd_dps / *cf->sd_dps, 1.0, 0.35) << "N=" << n;
+  }
+}
+
+TEST(Prediction, ClosedFormStandardDeviationMatchesAGaussianCheck) {
+  // When the bias error dominates, slope ~ |e| (1 + small): sd ~ sqrt(1 - 2/pi) sd(e).
+  NoiseTerms t = gyro::datasheet_noise_terms();
+  DriftProtocol p;
+  p.samples = 10;
+  auto s = gyro::predict_slope_closed_form(t, p, true);
+  ASSERT_TRUE(s && s->sd_dps);
+  EXPECT_NEAR(*s->sd_dps / (std::sqrt(1.0 - 2.0 / M_PI) * s->bias_error_sd_dps), 1.0, 0.05);
+  EXPECT_NEAR(s->bias_error_sd_dps, 0.005 / std::sqrt(0.05), 1e-12);
+}
+
+TEST(Prediction, MonteCarloIsReproducibleAndItsMaximumIsAnOrderStatistic) {
+  gyro::SensorConfig cfg;
+  DriftProtocol p;
+  p.samples = 10;
+  p.readings = 200;
+  gyro::MonteCarloOptions mc;
+  mc.runs = 12;
+  auto a = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  auto b = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->slopes_dps, b->slopes_dps);
+  const double mx = *std::max_element(a->slopes_dps.begin(), a->slopes_dps.end());
+  EXPECT_GT(a->expected_max_dps, a->mean_dps);
+  EXPECT_LT(a->expected_max_dps, mx);
+  p.rounds = 1;  // the max of one draw is the mean
+  auto one = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  ASSERT_TRUE(one);
+  EXPECT_NEAR(one->expected_max_dps, one->mean_dps, 1e-12);
+  p.rounds = 12;  // the max of all draws is the maximum
+  auto all = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  ASSERT_TRUE(all);
+  EXPECT_NEAR(all->expected_max_dps, mx, 1e-12);
+}
+
+TEST(Prediction, RateRandomWalkMatchesTheVarianceFormula) {
+  // E|yaw(t)| = sqrt(2/pi) sqrt(N^2 t + (N^2/T + K^2 T/3) t^2 + K^2 t^3 / 3).
+  NoiseTerms t;
+  t.angle_random_walk_dps_rthz = 0.005;
+  t.rate_random_walk_dps_rts = 1e-4;
+  DriftProtocol p;
+  p.samples = 200;
+  const double wait = 1.0, tt = 30.0, n2 = 0.005 * 0.005, k2 = 1e-8;
+  const double var = n2 * tt + (n2 / wait + k2 * wait / 3.0) * tt * tt + k2 * tt * tt * tt / 3.0;
+  auto e = gyro::expected_abs_yaw_deg(t, p, tt);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(*e, std::sqrt(2.0 / M_PI * var), 1e-12);
+}
+
+TEST(Prediction, RecommendWithinAWaitAndForATarget) {
+  const NoiseTerms datasheet = gyro::datasheet_noise_terms();
+  gyro::RecommendRequest req;
+  req.max_wait_s = 1.0;
+  req.sample_intervals_s = {0.005};
+  auto r = gyro::recommend_protocol(datasheet, req);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->samples, 200);  // white noise only: use the whole wait
+  DriftProtocol p;
+  p.samples = 200;
+  EXPECT_NEAR(r->expected_slope_dps, gyro::predict_slope_closed_form(datasheet, p)->mean_dps, 1e-15);
+  EXPECT_TRUE(std::isinf(r->best_wait_s));
+
+  gyro::RecommendRequest target;
+  target.target_slope_dps = 0.004;
+  target.sample_intervals_s = {0.005};
+  auto q = gyro::recommend_protocol(datasheet, target);
+  ASSERT_TRUE(q);
+  EXPECT_TRUE(q->target_reached);
+  EXPECT_LE(q->expected_slope_dps, 0.004);
+  p.samples = q->samples - 1;
+  EXPECT_GT(gyro::predict_slope_closed_form(datasheet, p)->mean_dps, 0.004) << "N must be the smallest";
+}
+
+TEST(Prediction, RateRandomWalkSetsTheBestWait) {
+  NoiseTerms t;
+  t.angle_random_walk_dps_rthz = 0.005;
+  t.rate_random_walk_dps_rts = 2e-3;  // large, so T* = sqrt(3) N / K = 4.3 s falls inside the wait
+  gyro::RecommendRequest req;
+  req.max_wait_s = 60.0;
+  req.sample_intervals_s = {0.005};
+  auto r = gyro::recommend_protocol(t, req);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->best_wait_s, std::sqrt(3.0) * 0.005 / 2e-3, 1e-12);
+  EXPECT_LT(r->wait_s, 30.0) << "waiting longer must stop helping";
+  EXPECT_GT(r->wait_s, 0.5);
+}
+
+TEST(Prediction, DlpfMakesShorterIntervalsStopHelping) {
+  // The paper's open question: more samples in the same 0.5 s wait. With
+  // independent samples the bias error falls as 1/sqrt(n); through the
+  // 98 Hz DLPF, samples 1 ms apart are correlated and gain little.
+  const NoiseTerms datasheet = gyro::datasheet_noise_terms();
+  auto slope = [&](double dt, double bw) {
+    DriftProtocol p;
+    p.samples = static_cast<int>(std::lround(0.5 / dt));
+    p.sample_interval_s = dt;
+    p.dlpf_bandwidth_hz = bw;
+    return gyro::predict_slope_closed_form(datasheet, p)->bias_error_sd_dps;
+  };
+  const double ratio_dlpf = slope(0.001, 98.0) / slope(0.005, 98.0);
+  const double ratio_indep = slope(0.001, 0.0) / slope(0.005, 0.0);
+  EXPECT_NEAR(ratio_indep, 1.0, 1e-12);  // DESIGN's convention: the wait alone counts
+  EXPECT_GT(ratio_dlpf, 0.8);
+  EXPECT_LT(ratio_dlpf, 0.97);
+  // A wide DLPF aliases: 5 ms samples at 256 Hz are worse than the wait's N^2/T.
+  EXPECT_GT(slope(0.005, 256.0), 1.5 * slope(0.005, 0.0));
+}
+
+TEST(Prediction, FailuresAreErrors) {
+  NoiseTerms bad;
+  bad.angle_random_walk_dps_rthz = -1.0;
+  EXPECT_EQ(gyro::predict_slope_closed_form(bad, {}).error().code, gyro::Errc::invalid_argument);
+  DriftProtocol p;
+  p.samples = 0;
+  EXPECT_FALSE(gyro::predict_slope_closed_form(gyro::datasheet_noise_terms(), p));
+  gyro::RecommendRequest none;
+  EXPECT_FALSE(gyro::recommend_protocol(gyro::datasheet_noise_terms(), none));
+  gyro::MonteCarloOptions mc;
+  mc.integration_step_s = 0.004;  // 15 ms is not a multiple
+  EXPECT_FALSE(gyro::predict_slope_monte_carlo({}, {}, mc));
+}
+
+}  // namespace
