@@ -166,7 +166,7 @@ inline uint8_t crc8(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     crc = static_cast<uint8_t>(crc ^ data[i]);
     for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x80u) ? static_cast<uint8_t>((crc << 1) ^ 0x07u) : static_cast<uint8_t>(crc << 1);
+      crc = (crc & 0x80u) ? static_cast<uint8_t>(static_cast<unsigned>(crc << 1) ^ 0x07u) : static_cast<uint8_t>(crc << 1);
     }
   }
   return crc;
@@ -179,7 +179,7 @@ inline uint16_t crc16(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     crc = static_cast<uint16_t>(crc ^ static_cast<uint16_t>(data[i] << 8));
     for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x8000u) ? static_cast<uint16_t>((crc << 1) ^ 0x1021u)
+      crc = (crc & 0x8000u) ? static_cast<uint16_t>(static_cast<unsigned>(crc << 1) ^ 0x1021u)
                             : static_cast<uint16_t>(crc << 1);
     }
   }
