@@ -1,7 +1,19 @@
+# tests/report: the analysis chain's slow unit check and gyro-report's
+# process-level tests.
+
+# The fit's 1e8-point accuracy check: a unit test, but a binary of its own so
+# that it can carry the "slow" label (several seconds under ASan; ~0.3 s
+# optimised). It still runs in every ctest; `ctest -LE slow` skips it.
+add_executable(test_fit_large ${CMAKE_CURRENT_SOURCE_DIR}/fit_large.cpp)
+target_link_libraries(test_fit_large PRIVATE gyro::gyro GTest::gtest_main)
+gyro_target_warnings(test_fit_large)
+add_test(NAME FitLarge.HundredMillionStreamedPointsMatchClosedForm COMMAND test_fit_large)
+set_tests_properties(FitLarge.HundredMillionStreamedPointsMatchClosedForm PROPERTIES LABELS "slow;unit" TIMEOUT 600)
+
 # Process-level tests of gyro-report: the built program run on the fixtures
 # in tests/fixtures/ (made by tests/fixtures/generate.py, expected values
 # computed there with exact rational arithmetic). One ctest test per case;
-# check_report.py lists the cases.
+# check_report.py holds the cases.
 if(NOT TARGET gyro-report)
   message(STATUS "tests/report: gyro-report is not built (GYRO_BUILD_APPS=OFF): its process tests are skipped")
   return()

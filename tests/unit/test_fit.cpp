@@ -1,6 +1,8 @@
 // fit: ordinary least squares of y on t, batch and streaming, against exact
 // references (closed forms with exactly representable data, and long-double
-// two-pass sums), including t up to ~1.6e6 s and 1e8 points.
+// two-pass sums), including t up to 1e6 s. The 1e8-point check is its own
+// binary (tests/report/fit_large.cpp, ctest label "slow"): it takes ~0.3 s
+// optimised but several seconds in a Debug+ASan build.
 #include "gyro/fit.h"
 
 #include <gtest/gtest.h>
@@ -164,28 +166,6 @@ TEST(Fit, NoisyDataMatchesLongDoubleReference) {
     EXPECT_GT(f->r2, 0.0);
     EXPECT_LT(f->r2, 1.0);
   }
-}
-
-TEST(Fit, HundredMillionStreamedPointsMatchClosedForm) {
-  // setup: 1e8 points 15 ms apart (t up to 1.5e6 s), paper-like line
-  // y = 0.0366 + 0.0198 t with +-0.07 deg alternating noise. The doubles fed
-  // to the fit are the exact values rounded once (relative 1e-16), far below
-  // the 1e-9 checked here.
-  const AlternatingLine line{0.0L, 0.015L, 0.0366L, 0.0198L, 0.07L, 100'000'000};
-  const auto exact = line.exact();
-  // act
-  gyro::StreamingLineFit s;
-  for (std::uint64_t i = 0; i < line.n; ++i) {
-    const double ti = 0.015 * static_cast<double>(i);
-    s.add(ti, 0.0366 + 0.0198 * ti + ((i & 1u) ? -0.07 : 0.07));
-  }
-  const LinearFit f = must(s.result());
-  // check: the intercept is the difference of values ~ slope * tbar.
-  const long double scale = std::fabs(exact.slope * 0.75e6L);
-  EXPECT_TRUE(near_rel("slope", f.slope, exact.slope, 1e-9));
-  EXPECT_TRUE(near_rel("intercept", f.intercept, exact.intercept, 1e-9, scale));
-  EXPECT_TRUE(near_rel("r2", f.r2, exact.r2, 1e-9));
-  EXPECT_EQ(f.points, line.n);
 }
 
 TEST(Fit, StreamingEqualsBatchAcrossBlockBoundaries) {
