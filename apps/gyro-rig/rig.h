@@ -1,0 +1,153 @@
+// rig.h: the virtual rig -- the real firmware ELF running in simavr
+// (ATmega328P at 16 MHz), the shared MPU6050 model (gyro/mpu6050.h) on its
+// TWI bus at 0x68, and UART0 bridged to a pseudo-terminal by our own bridge.
+//
+// How the pieces meet:
+// * TWI: the model hangs on simavr's TWI IRQs the way simavr's i2c_eeprom
+//   part does. Every bus message first advances the model to the AVR's
+//   simulated time (cycle / 16 MHz), so the sensor's sample clock and noise
+//   follow simulated time exactly.
+// * UART0 -> PC: every byte the firmware writes to UDR0 (UART_IRQ_OUTPUT)
+//   is queued and written to the pty master; a full pty keeps it queued,
+//   nothing is dropped.
+// * PC -> UART0: bytes read from the pty wait in a queue and are handed to
+//   the AVR's receiver only when it can take them: receiver enabled (RXEN0;
+//   simavr silently drops bytes before Serial.begin), not XOFF, and fewer
+//   than kMaxInFlight bytes in simavr's 64-byte input FIFO (it overwrites
+//   when full). Each hand-over is checked (FIFO grew by one) and a byte
+//   simavr did not take is counted as dropped.
+// * Time: the simulation runs in slices of 100 us of simulated time; every
+//   1 ms of simulated time the rig services its descriptors and, at
+//   speed K > 0, sleeps (in ppoll, so a byte from the PC wakes it) until the
+//   wall clock reaches simulated time / K. Speed 0 never sleeps.
+// * Faults (faults.h): from a schedule in simulated time and from a control
+//   FIFO.
+#pragma once
+
+#include <simavr/avr_twi.h>
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_irq.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "faults.h"
+#include "gyro/mpu6050.h"
+#include "gyro/result.h"
+#include "pty.h"
+
+namespace gyro::rig {
+
+/// Everything the rig is told on its command line.
+struct RigOptions {
+  std::string firmware;            ///< the ELF to run
+  std::string link;                ///< symlink to the pty ("" for none)
+  double speed = 1.0;              ///< simulated / wall time; 0 = unpaced
+  double duration_s = 0.0;         ///< stop after this simulated time; 0 = never
+  std::uint64_t seed = 1;          ///< the sensor's (and garbage's) seed
+  std::string truth_path;          ///< truth CSV ("" for none)
+  std::vector<ScheduledFault> faults;  ///< the fault schedule
+  std::string control_path;        ///< control FIFO ("" for none)
+  SensorConfig sensor;             ///< the sensor's physics
+};
+
+/// Counters for the stats line.
+struct RigStats {
+  double sim_s = 0.0;                    ///< simulated seconds run
+  double wall_s = 0.0;                   ///< wall seconds since start
+  std::uint64_t pc_to_dev = 0;           ///< bytes handed to the AVR's receiver
+  std::uint64_t dev_to_pc = 0;           ///< bytes written to the pty (garbage included)
+  std::uint64_t dropped = 0;             ///< bytes lost without a fault asking for it
+  std::uint64_t discarded_by_fault = 0;  ///< bytes lost to a disconnect
+  std::uint64_t garbage = 0;             ///< garbage bytes injected
+  std::uint64_t pending_to_dev = 0;      ///< bytes from the PC not yet delivered at exit
+  std::uint64_t pending_to_pc = 0;       ///< bytes from the AVR not yet written at exit
+  std::uint64_t i2c_transactions = 0;    ///< MPU6050 transactions ACKed
+  std::uint64_t i2c_nacked = 0;          ///< MPU6050 transactions NACKed (fault)
+};
+
+/// Why run() returned.
+enum class RigEnd { duration, signal, firmware_done, firmware_crashed, io_error };
+
+/// The rig. Only one per process (simavr's IRQ callbacks carry a pointer
+/// to it). Not copyable.
+class Rig {
+ public:
+  /// Loads the firmware, builds the AVR and the sensor, opens the pty (and
+  /// link, control FIFO, truth file). io_error / invalid_argument with a
+  /// message on failure.
+  static Result<std::unique_ptr<Rig>> create(RigOptions options);
+  ~Rig();
+  Rig(const Rig&) = delete;
+  Rig& operator=(const Rig&) = delete;
+
+  /// The pty's slave path.
+  [[nodiscard]] const std::string& pty_path() const noexcept { return pty_.slave_path(); }
+
+  /// Runs until the duration, `stop` becoming non-zero, or the firmware's
+  /// end. Messages (faults applied, reconnects) go to stdout.
+  RigEnd run(const volatile std::sig_atomic_t& stop);
+
+  /// The counters now.
+  [[nodiscard]] RigStats stats() const;
+  /// One line: "gyro-rig: stats sim_s=... wall_s=... speed=... ...".
+  [[nodiscard]] std::string stats_line() const;
+
+ private:
+  explicit Rig(RigOptions options);
+
+  static void on_twi(avr_irq_t* irq, std::uint32_t value, void* param);
+  static void on_uart_out(avr_irq_t* irq, std::uint32_t value, void* param);
+  static void on_uart_xon(avr_irq_t* irq, std::uint32_t value, void* param);
+  static void on_uart_xoff(avr_irq_t* irq, std::uint32_t value, void* param);
+
+  [[nodiscard]] std::uint64_t sim_ns() const noexcept;
+  [[nodiscard]] double wall_s() const noexcept;
+  void feed_uart();
+  bool service_io(double timeout_s);
+  void apply(const FaultCommand& c);
+  void read_control();
+  void write_truth();
+
+  RigOptions opt_;
+  avr_t* avr_ = nullptr;
+  avr_uart_t* uart_ = nullptr;
+  avr_irq_t* uart_in_ = nullptr;
+  avr_irq_t* twi_irq_ = nullptr;
+  Mpu6050 mpu_;
+  bool twi_selected_ = false;
+  bool uart_xoff_ = false;
+
+  Pty pty_;
+  std::string to_pc_;               // queued for the pty
+  std::vector<std::uint8_t> to_dev_;  // queued for the AVR
+  std::size_t to_dev_head_ = 0;
+
+  std::FILE* truth_ = nullptr;
+  std::uint64_t truth_last_index_ = 0;
+
+  int control_fd_ = -1;
+  int control_keepalive_fd_ = -1;
+  bool control_created_ = false;
+  std::string control_buf_;
+
+  std::size_t next_fault_ = 0;
+  Rng garbage_rng_;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point wall_start_;
+  double paused_s_ = 0.0;           // wall time spent stalled (pacing shift)
+  double stall_start_s_ = 0.0;      // wall time the current stall began
+  double stall_until_s_ = -1.0;     // wall time a stall ends (< 0: none)
+  double reconnect_at_s_ = -1.0;    // wall time the pty returns (< 0: connected)
+  std::uint64_t i2c_on_at_ns_ = 0;  // simulated time the sensor answers again (0: none)
+
+  RigStats st_;
+};
+
+}  // namespace gyro::rig
