@@ -7,7 +7,9 @@
 //   read+fit:  the same, each row's drift error fed to gyro::StreamingLineFit;
 //   raw read:  read(2) in 1 MiB blocks counting '\n' with memchr (the
 //              ceiling: what the disk cache and memory give any parser);
-// and prints MB/s (10^6 bytes), rows/s and the peak resident memory
+// and prints MB/s (10^6 bytes) and rows/s of the best and the median pass
+// by wall time, the best by CPU time (the fair figure on a shared, busy
+// machine: other processes' time is not counted), and the peak resident memory
 // (getrusage ru_maxrss) against the targets (>= 1000 MB/s parse, <= 64 MiB).
 // The temporary directory is removed afterwards unless --keep.
 // --file PATH times an existing log instead (never deleted).
@@ -16,6 +18,7 @@
 // numbers (as for the peers quoted in bench/README.md).
 #include <fcntl.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -93,6 +96,14 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// CPU seconds of this (single-threaded) process: unlike wall time, it does
+/// not count the time other processes on a shared machine took.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
 double peak_rss_mib() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -125,6 +136,7 @@ bool generate(const fs::path& path, std::uint64_t rows) {
 
 struct Pass {
   double seconds = 0.0;
+  double cpu = 0.0;
   std::uint64_t rows = 0;
   double checksum = 0.0;  // keeps the work observable
   bool ok = false;
@@ -133,6 +145,7 @@ struct Pass {
 Pass time_read(const fs::path& path, bool fit) {
   Pass p;
   const auto start = Clock::now();
+  const double cpu_start = cpu_seconds();
   auto reader = gyro::LogReader::open(path);
   if (!reader) {
     std::fprintf(stderr, "gyro-bench-log: %s\n", reader.error().message.c_str());
@@ -162,6 +175,7 @@ Pass time_read(const fs::path& path, bool fit) {
     sum = result->slope;
   }
   p.seconds = seconds_since(start);
+  p.cpu = cpu_seconds() - cpu_start;
   p.rows = reader->rows_read();
   p.checksum = sum;
   p.ok = true;
@@ -171,6 +185,7 @@ Pass time_read(const fs::path& path, bool fit) {
 Pass time_raw(const fs::path& path) {
   Pass p;
   const auto start = Clock::now();
+  const double cpu_start = cpu_seconds();
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return p;
   std::vector<char> buf(std::size_t{1} << 20);
@@ -187,6 +202,7 @@ Pass time_raw(const fs::path& path) {
   }
   ::close(fd);
   p.seconds = seconds_since(start);
+  p.cpu = cpu_seconds() - cpu_start;
   p.rows = lines;
   p.ok = true;
   return p;
@@ -196,9 +212,11 @@ void report(const char* what, std::vector<Pass> passes, double bytes) {
   std::sort(passes.begin(), passes.end(), [](const Pass& a, const Pass& b) { return a.seconds < b.seconds; });
   const Pass& best = passes.front();
   const Pass& median = passes[passes.size() / 2];
-  std::printf("%-10s best %7.3f s  %8.0f MB/s  %6.1f M rows/s   median %7.3f s  %8.0f MB/s\n", what,
-              best.seconds, bytes / 1e6 / best.seconds, static_cast<double>(best.rows) / 1e6 / best.seconds,
-              median.seconds, bytes / 1e6 / median.seconds);
+  double best_cpu = best.cpu;
+  for (const Pass& p : passes) best_cpu = std::min(best_cpu, p.cpu);
+  std::printf("%-9s %7.3f s %6.0f MB/s %5.1f Mrows/s | median %7.3f s %6.0f MB/s | cpu %7.3f s %6.0f MB/s\n",
+              what, best.seconds, bytes / 1e6 / best.seconds, static_cast<double>(best.rows) / 1e6 / best.seconds,
+              median.seconds, bytes / 1e6 / median.seconds, best_cpu, bytes / 1e6 / best_cpu);
 }
 
 }  // namespace
@@ -246,6 +264,7 @@ int main(int argc, char** argv) {
     ok = raw.back().ok && read.back().ok && fit.back().ok;
   }
   if (ok) {
+    std::printf("pass       best wall, MB/s, rows/s | median wall, MB/s | best CPU time, MB/s\n");
     report("raw read", raw, bytes);
     report("read", read, bytes);
     report("read+fit", fit, bytes);

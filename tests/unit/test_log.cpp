@@ -534,6 +534,57 @@ TEST(LogTest, NumberParserAgreesWithStrtodOnAMillionRandomDecimals) {
   EXPECT_EQ(mismatches, 0u);
 }
 
+/// A random number text of the shapes a log may hold (fast and slow paths).
+std::string random_number(std::mt19937_64& rng) {
+  std::string s;
+  if (rng() % 2) s += '-';
+  const auto digits = [&](std::size_t n) {
+    std::string d;
+    for (std::size_t i = 0; i < n; ++i) d += static_cast<char>('0' + rng() % 10);
+    return d;
+  };
+  switch (rng() % 4) {
+    case 0: s += digits(1 + rng() % 7) + "." + digits(6); break;             // what LogWriter writes
+    case 1: s += digits(1 + rng() % 12) + "." + digits(1 + rng() % 12); break;  // up to 24 digits
+    case 2: s += digits(1 + rng() % 20); break;                               // integers
+    default: s += digits(1 + rng() % 3) + "." + digits(rng() % 5) + "e-" + std::to_string(rng() % 30); break;
+  }
+  if (s == "-" || s.back() == '.') s += '0';
+  return s;
+}
+
+TEST(LogTest, ReaderAgreesWithStrtodOnRandomRowsInBothLayouts) {
+  TempDir dir;
+  std::mt19937_64 rng(7);
+  for (const bool standard : {true, false}) {
+    std::string text = "# samples: 3\n# round: 1\n";
+    text += standard ? "seq,t_s,yaw_deg\n" : "x,yaw_deg,t_s\n";
+    std::vector<std::pair<double, double>> expected;  // t, yaw
+    for (std::size_t i = 0; i < 200'000; ++i) {
+      const std::string t = random_number(rng);
+      const std::string y = random_number(rng);
+      expected.emplace_back(std::strtod(t.c_str(), nullptr), std::strtod(y.c_str(), nullptr));
+      text += standard ? std::to_string(i) + "," + t + "," + y : "a" + std::to_string(i) + "," + y + "," + t;
+      text += i % 3 == 0 ? "\r\n" : "\n";
+    }
+    const fs::path p = dir.path() / "random.csv";
+    write_file(p, text);
+    auto f = gyro::LogReader::open(p, {.block_bytes = 4096, .batch_rows = 1000});
+    auto m = gyro::LogReader::from_text("mem", text);
+    ASSERT_TRUE(f) << f.error().message;
+    ASSERT_TRUE(m) << m.error().message;
+    for (gyro::LogReader* r : {&*f, &*m}) {
+      const ReadAll all = read_all(*r);
+      ASSERT_FALSE(all.error) << all.error->message;
+      ASSERT_EQ(all.rows.size(), expected.size());
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        ASSERT_EQ(all.rows[i].t_s, expected[i].first) << "row " << i;
+        ASSERT_EQ(all.rows[i].yaw_deg, expected[i].second) << "row " << i;
+      }
+    }
+  }
+}
+
 TEST(LogTest, NumberParserRejectsWhatIsNotAPlainFiniteDecimal) {
   for (const std::string bad : {"", "-", ".", "+1", " 1", "1 ", "1e", "1e+", "0x1p3", "nan", "inf", "infinity",
                                 "1e400", "-1e309", "1..2", "1.2.3", "1,2", "\xEF\xBB\xBF" "1"}) {
