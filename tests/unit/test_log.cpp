@@ -331,7 +331,8 @@ TEST(LogTest, MissingFileIsIoError) {
 // --- line ends, blank lines, truncation ---------------------------------------------------
 
 TEST(LogTest, TruncatedLastLineIsDroppedWithAWarning) {
-  auto r = gyro::LogReader::from_text("runs/a.csv", kHead + "0,0,0\n1,0.1,0.1\n2,0.2,0.");
+  const std::string text = kHead + "0,0,0\n1,0.1,0.1\n2,0.2,0.";  // outlives the reader
+  auto r = gyro::LogReader::from_text("runs/a.csv", text);
   ASSERT_TRUE(r);
   const ReadAll all = read_all(*r);
   ASSERT_FALSE(all.error);
