@@ -7,9 +7,11 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <utility>
 #include <unistd.h>
 #include <vector>
 
@@ -91,6 +93,7 @@ int run(int argc, char** argv) {
   if (!rounds_path.empty() && (include_partial || target_deg != 0.0)) {
     return usage("--include-partial and --target-deg apply to logs, not to --rounds");
   }
+  if (!std::isfinite(target_deg)) return usage("--target-deg must be a finite angle in degrees");
   int to_stdout = 0;
   for (const std::string* p : {&json_path, &csv_path, &markdown_path}) to_stdout += *p == "-" ? 1 : 0;
   if (to_stdout > 1) return usage("only one of --json, --csv, --markdown can write to stdout ('-')");
@@ -137,24 +140,21 @@ int run(int argc, char** argv) {
   opt.decimals = decimals;
   opt.with_sources = rounds_path.empty();
 
-  if (to_stdout == 0) {
-    if (auto w = gyro::report::write_output("-", gyro::report::format_text(*campaign, opt)); !w) return fail(w.error());
-  }
-  if (!json_path.empty()) {
-    if (auto w = gyro::report::write_output(json_path, gyro::report::format_json(*campaign, opt)); !w) {
+  // Files first, stdout last: a failed write leaves no half report on stdout.
+  std::string stdout_text = to_stdout == 0 ? gyro::report::format_text(*campaign, opt) : std::string();
+  const std::pair<const std::string*, std::string (*)(const gyro::Campaign&, const gyro::report::OutputOptions&)>
+      outputs[] = {{&json_path, &gyro::report::format_json},
+                   {&csv_path, &gyro::report::format_csv},
+                   {&markdown_path, &gyro::report::format_markdown}};
+  for (const auto& [path, format] : outputs) {
+    if (path->empty()) continue;
+    if (*path == "-") {
+      stdout_text = format(*campaign, opt);
+    } else if (auto w = gyro::report::write_output(*path, format(*campaign, opt)); !w) {
       return fail(w.error());
     }
   }
-  if (!csv_path.empty()) {
-    if (auto w = gyro::report::write_output(csv_path, gyro::report::format_csv(*campaign, opt)); !w) {
-      return fail(w.error());
-    }
-  }
-  if (!markdown_path.empty()) {
-    if (auto w = gyro::report::write_output(markdown_path, gyro::report::format_markdown(*campaign, opt)); !w) {
-      return fail(w.error());
-    }
-  }
+  if (auto w = gyro::report::write_output("-", stdout_text); !w) return fail(w.error());
   return kExitOk;
 }
 

@@ -1,7 +1,9 @@
 // gyro-report's outputs: text tables, JSON, CSV, Markdown.
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iterator>
 
@@ -277,10 +279,14 @@ Result<void> write_output(const std::string& path, const std::string& text) {
     return {};
   }
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return make_error(Errc::io_error, fmt::format("{}: cannot create", path));
+  if (f == nullptr) return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", path, std::strerror(errno)));
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const int write_errno = errno;
   const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) return make_error(Errc::io_error, fmt::format("{}: write failed", path));
+  if (!ok || !closed) {
+    return make_error(Errc::io_error,
+                      fmt::format("{}: write failed: {}", path, std::strerror(ok ? errno : write_errno)));
+  }
   return {};
 }
 

@@ -48,7 +48,14 @@ struct OutputOptions {
 std::string format_text(const Campaign& c, const OutputOptions& opt);
 /// The JSON contract of DESIGN.md section 3, full double precision.
 std::string format_json(const Campaign& c, const OutputOptions& opt);
-/// One tidy CSV table of the same numbers, full double precision.
+/// One tidy CSV table of the same numbers, full double precision. Columns
+/// samples,statistic,round,intercept_deg,slope_deg_per_s,r2,points,source,
+/// to_samples,percent; `statistic` is `run` (one a round: round, the three
+/// coefficients, points and source), `average`, `standard_error` (empty
+/// cells with one run), `max_slope` (slope column), and after the conditions
+/// `average_slope_reduction` / `max_slope_reduction` (samples = the smallest
+/// N, to_samples = the largest, percent). points/source are empty with
+/// --rounds.
 std::string format_csv(const Campaign& c, const OutputOptions& opt);
 /// The same tables in Markdown.
 std::string format_markdown(const Campaign& c, const OutputOptions& opt);

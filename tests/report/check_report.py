@@ -298,6 +298,10 @@ def case_error_missing_path():
     expect_error(["--rounds", "no_such_rounds.csv"], ["no_such_rounds.csv"])
 
 
+def case_error_unwritable_output():
+    expect_error(["campaign", "--json", "no/such/dir/r.json"], ["no/such/dir/r.json", "cannot create"])
+
+
 def case_error_empty_dir():
     with tempfile.TemporaryDirectory() as d:
         with open(os.path.join(d, "notes.txt"), "w") as f:
@@ -309,6 +313,8 @@ def case_usage_errors():
     expect_error(["--no-such-option", "campaign"], [], code=2)
     expect_error([], ["PATH"], code=2)
     expect_error(["--target-deg", "abc", "campaign"], [], code=2)
+    expect_error(["--target-deg", "nan", "campaign"], ["--target-deg"], code=2)
+    expect_error(["--decimals", "40", "campaign"], [], code=2)
     expect_error(["--rounds", "paper/regression_rounds.csv", "campaign"], [], code=2)
     expect_error(["campaign", "--json", "-", "--csv", "-"], [], code=2)
 
