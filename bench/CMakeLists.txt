@@ -3,3 +3,6 @@
 add_executable(gyro-bench-log bench_log.cpp)
 target_link_libraries(gyro-bench-log PRIVATE gyro::gyro)
 gyro_target_warnings(gyro-bench-log)
+add_executable(gyro-bench-allan allan_bench.cpp)
+target_link_libraries(gyro-bench-allan PRIVATE gyro::gyro)
+gyro_target_warnings(gyro-bench-allan)

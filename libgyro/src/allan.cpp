@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Core>
 #include <fmt/format.h>
 
 namespace gyro {
@@ -24,14 +24,45 @@ struct Segment {
 /// segment integrates to size + 1 points (x_0 = 0 implicit).
 std::size_t phase_points(const Segment& s, bool implicit_zero) { return s.size + (implicit_zero ? 1 : 0); }
 
-/// sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2, vectorised by Eigen.
+// The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 4-wide
+// vectors (GCC/Clang vector extension, four independent accumulators). On
+// x86-64 it is also compiled for AVX2 and picked at load time (ifunc), since
+// the project's flags target baseline x86-64.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define GYRO_ALLAN_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef GYRO_ALLAN_CLONES
+#define GYRO_ALLAN_CLONES
+#endif
+
+typedef double v4d __attribute__((vector_size(32)));  // NOLINT: GNU vector extension
+
+GYRO_ALLAN_CLONES
 double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
-  if (count == 0) return 0.0;
-  const auto n = static_cast<Eigen::Index>(count);
-  Eigen::Map<const Eigen::ArrayXd> x0(p, n);
-  Eigen::Map<const Eigen::ArrayXd> x1(p + m, n);
-  Eigen::Map<const Eigen::ArrayXd> x2(p + 2 * m, n);
-  return (x2 - 2.0 * x1 + x0).square().sum();
+  const double* p1 = p + m;
+  const double* p2 = p + 2 * m;
+  v4d acc[4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+  const v4d two = {2, 2, 2, 2};
+  std::size_t k = 0;
+  for (; k + 16 <= count; k += 16) {
+    for (std::size_t u = 0; u < 4; ++u) {
+      v4d x0, x1, x2;
+      std::memcpy(&x0, p + k + 4 * u, sizeof x0);
+      std::memcpy(&x1, p1 + k + 4 * u, sizeof x1);
+      std::memcpy(&x2, p2 + k + 4 * u, sizeof x2);
+      const v4d d = x2 - two * x1 + x0;
+      acc[u] += d * d;
+    }
+  }
+  const v4d total = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  double sum = (total[0] + total[1]) + (total[2] + total[3]);
+  for (; k < count; ++k) {
+    const double d = p2[k] - 2.0 * p1[k] + p[k];
+    sum += d * d;
+  }
+  return sum;
 }
 
 /// Sum of squared second differences of one segment's phase at factor m and
@@ -41,21 +72,39 @@ struct Pooled {
   std::uint64_t terms = 0;
 };
 
-Pooled segment_sum(const double* base, const Segment& s, std::size_t m, bool implicit_zero) {
+/// Indices (into the phase of a segment) are visited in blocks of this many
+/// points for every factor m in turn, so that the block and its neighbours
+/// stay in cache across the factors: the small factors then cost no memory
+/// traffic and close large factors share theirs.
+constexpr std::size_t kBlock = 4096;
+
+/// Adds one segment's sums for every factor to `pooled` (same order as `ms`).
+void add_segment(const double* base, const Segment& s, const std::vector<std::uint64_t>& ms, bool implicit_zero,
+                 std::vector<Pooled>& pooled) {
   const std::size_t n = phase_points(s, implicit_zero);
-  if (n < 2 * m + 1) return {};
   const double* p = base + s.begin;
-  Pooled out;
-  out.terms = n - 2 * m;
-  if (implicit_zero) {
-    // Logical phase [0, p0, p1, ...]: the i = 0 term involves x_0 = 0, the
-    // rest is the plain kernel on p with one term fewer.
-    const double d = p[2 * m - 1] - 2.0 * p[m - 1];
-    out.sum = d * d + second_difference_sum(p, s.size - 2 * m, m);
-  } else {
-    out.sum = second_difference_sum(p, n - 2 * m, m);
+  // Kernel counts: terms on the stored values (one fewer with implicit zero).
+  std::vector<std::size_t> count(ms.size(), 0);
+  std::size_t longest = 0;
+  for (std::size_t j = 0; j < ms.size(); ++j) {
+    const auto m = static_cast<std::size_t>(ms[j]);
+    if (n < 2 * m + 1) continue;
+    pooled[j].terms += n - 2 * m;
+    count[j] = implicit_zero ? s.size - 2 * m : n - 2 * m;
+    if (implicit_zero) {
+      // Logical phase [0, p0, p1, ...]: the i = 0 term involves x_0 = 0.
+      const double d = p[2 * m - 1] - 2.0 * p[m - 1];
+      pooled[j].sum += d * d;
+    }
+    longest = std::max(longest, count[j]);
   }
-  return out;
+  for (std::size_t b = 0; b < longest; b += kBlock) {
+    for (std::size_t j = 0; j < ms.size(); ++j) {
+      if (count[j] <= b) continue;
+      const std::size_t len = std::min(kBlock, count[j] - b);
+      pooled[j].sum += second_difference_sum(p + b, len, static_cast<std::size_t>(ms[j]));
+    }
+  }
 }
 
 Result<void> check_options(const AllanOptions& o) {
@@ -138,21 +187,16 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
   if (factors.empty())
     return make_error(Errc::too_few_points, fmt::format("{} points allow no averaging time", longest));
 
+  std::vector<Pooled> pooled(factors.size());
+  for (const Segment& s : used) add_segment(base, s, factors, implicit_zero, pooled);
   curve.points.reserve(factors.size());
-  for (std::uint64_t m64 : factors) {
-    const auto m = static_cast<std::size_t>(m64);
-    Pooled total;
-    for (const Segment& s : used) {
-      const Pooled p = segment_sum(base, s, m, implicit_zero);
-      total.sum += p.sum;
-      total.terms += p.terms;
-    }
-    if (total.terms == 0) continue;
+  for (std::size_t j = 0; j < factors.size(); ++j) {
+    if (pooled[j].terms == 0) continue;
     AllanPoint pt;
-    pt.m = m64;
-    pt.tau_s = static_cast<double>(m64) * tau0_s;
-    pt.terms = total.terms;
-    pt.adev_dps = std::sqrt(total.sum / (2.0 * static_cast<double>(total.terms))) / pt.tau_s;
+    pt.m = factors[j];
+    pt.tau_s = static_cast<double>(factors[j]) * tau0_s;
+    pt.terms = pooled[j].terms;
+    pt.adev_dps = std::sqrt(pooled[j].sum / (2.0 * static_cast<double>(pt.terms))) / pt.tau_s;
     curve.points.push_back(pt);
   }
 
@@ -195,20 +239,40 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
 }
 
 /// Integrates each rate segment in place: mean removed, x_k = tau0 * sum.
+/// (allantools' frequency2phase, less its leading 0.) The running sum is cut
+/// into four stretches summed side by side (four independent dependency
+/// chains), then each stretch gets the totals before it: the same plain
+/// double sums, about four times faster than one chain.
 void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, double tau0_s) {
   for (const Segment& s : segs) {
     double* p = v.data() + s.begin;
-    double mean = 0;
-    for (std::size_t i = 0; i < s.size; ++i) mean += p[i];
-    mean /= static_cast<double>(s.size);
-    // Kahan-compensated running sum of (y - mean).
-    double sum = 0, comp = 0;
-    for (std::size_t i = 0; i < s.size; ++i) {
-      const double y = (p[i] - mean) - comp;
-      const double t = sum + y;
-      comp = (t - sum) - y;
-      sum = t;
-      p[i] = sum * tau0_s;
+    const std::size_t n = s.size;
+    double m0 = 0, m1 = 0, m2 = 0, m3 = 0;
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      m0 += p[i];
+      m1 += p[i + 1];
+      m2 += p[i + 2];
+      m3 += p[i + 3];
+    }
+    for (; i < n; ++i) m0 += p[i];
+    const double mean = ((m0 + m1) + (m2 + m3)) / static_cast<double>(n);
+    const std::size_t q = n / 4;
+    const std::size_t start[5] = {0, q, 2 * q, 3 * q, n};
+    double run[4] = {0, 0, 0, 0};
+    for (std::size_t k = 0; k < q; ++k)
+      for (std::size_t c = 0; c < 4; ++c) {
+        run[c] += p[start[c] + k] - mean;
+        p[start[c] + k] = run[c];
+      }
+    for (std::size_t k = start[3] + q; k < n; ++k) {
+      run[3] += p[k] - mean;
+      p[k] = run[3];
+    }
+    double offset = 0;
+    for (std::size_t c = 0; c < 4; ++c) {
+      for (std::size_t k = start[c]; k < start[c + 1]; ++k) p[k] = (p[k] + offset) * tau0_s;
+      offset += run[c];
     }
   }
 }
