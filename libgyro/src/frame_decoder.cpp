@@ -1,0 +1,256 @@
+// The streaming frame decoder (rules in gyro/frame_decoder.h).
+#include "gyro/frame_decoder.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cstring>
+
+#include "gyro/binary16.h"
+
+namespace gyro {
+
+namespace {
+
+constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
+    wire::kPaperFrameSize, wire::kExtendedFrameSize, wire::kIdentityFrameSize, wire::kCalibrationFrameSize,
+    wire::kAckFrameSize};
+
+// The outcome of walking the chain of frames that starts at a position.
+// strong_crc: reached a CRC frame whose CRC matches; strong_end: ended exactly
+// at the last byte of a burst.
+enum class Walk : std::uint8_t { need_more, rejected, weak, strong_crc, strong_end };
+
+bool is_strong(Walk w) { return w == Walk::strong_crc || w == Walk::strong_end; }
+
+// Walks frames f0..fD (D = kPaperLookahead) from b[0], with n bytes present.
+// f0 may be any frame (a rival's walk starts with a CRC frame sometimes).
+Walk walk(const std::uint8_t* b, std::size_t n, bool at_end) {
+  std::size_t q = 0;
+  for (std::size_t i = 0; i <= FrameDecoder::kPaperLookahead; ++i) {
+    if (q == n) {
+      if (!at_end) return Walk::need_more;
+      return i == 0 ? Walk::rejected : Walk::strong_end;  // ends right where the line went quiet
+    }
+    const std::uint8_t h = b[q];
+    const std::size_t s = wire::frame_size(h);
+    if (s == 0) return Walk::rejected;
+    if (q + s > n) return at_end ? Walk::rejected : Walk::need_more;
+    if (h != wire::kHeaderPaper) return wire::crc_ok(b + q) ? Walk::strong_crc : Walk::rejected;
+    q += s;
+  }
+  if (at_end && q == n) return Walk::strong_end;
+  return Walk::weak;
+}
+
+Frame decode_frame(const std::uint8_t* b) {
+  switch (b[0]) {
+    case wire::kHeaderExtended: {
+      wire::ExtendedFrame f{};
+      wire::decode(b, f);
+      return f;
+    }
+    case wire::kHeaderIdentity: {
+      wire::IdentityFrame f{};
+      wire::decode(b, f);
+      return f;
+    }
+    case wire::kHeaderCalibration: {
+      wire::CalibrationFrame f{};
+      wire::decode(b, f);
+      return f;
+    }
+    case wire::kHeaderAck: {
+      wire::AckFrame f{};
+      wire::decode(b, f);
+      return f;
+    }
+    default: {
+      wire::PaperFrame f{};
+      wire::decode(b, f);
+      return f;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t DecodedFrame::size() const noexcept { return kSizes[frame.index()]; }
+
+std::size_t encode_frame(const Frame& f, std::uint8_t* out) noexcept {
+  std::visit([out](const auto& frame) { wire::encode(frame, out); }, f);
+  return kSizes[f.index()];
+}
+
+double yaw_deg(const wire::PaperFrame& f) noexcept { return binary16_to_double(f.yaw_binary16); }
+double yaw_deg(const wire::ExtendedFrame& f) noexcept { return static_cast<double>(f.yaw_udeg) / 1e6; }
+
+std::uint64_t FrameDecoderStats::frames_total() const noexcept {
+  std::uint64_t sum = 0;
+  for (std::uint64_t c : frames) sum += c;
+  return sum;
+}
+
+void FrameDecoder::skip(std::uint64_t& counter) {
+  ++counter;
+  ++stats_.bytes_skipped;
+  if (!skipping_) {
+    ++stats_.resyncs;
+    skipping_ = true;
+  }
+  synced_ = false;
+}
+
+std::size_t FrameDecoder::run(const std::uint8_t* p, std::size_t n, std::uint64_t base, bool at_end,
+                              Sink sink) {
+  std::uint64_t garbage = 0;  // skipped bytes that are no header: counted in bytes_skipped only
+  std::size_t i = 0;
+  while (i < n) {
+    const std::uint8_t* b = p + i;
+    const std::size_t m = n - i;
+    const std::uint64_t pos = base + i;
+    const std::uint8_t h = b[0];
+    const std::size_t s = wire::frame_size(h);
+    if (s == 0) {  // rule 1
+      skip(garbage);
+      ++i;
+      continue;
+    }
+    if (m < s) {  // rule 4: wait, or drop at a burst end
+      if (!at_end) break;
+      if (h != wire::kHeaderPaper && synced_) crc_suspect_end_ = base + n;  // rule 2b
+      skip(stats_.truncated);
+      ++i;
+      continue;
+    }
+    if (h != wire::kHeaderPaper) {  // rule 2
+      if (!wire::crc_ok(b)) {
+        if (synced_) crc_suspect_end_ = pos + s;  // rule 2b
+        skip(stats_.crc_failures);
+        ++i;
+        continue;
+      }
+      crc_suspect_end_ = 0;  // aligned here: nothing before is suspect any more
+    } else {               // rule 3
+      if (pos < crc_suspect_end_) {  // rule 2b: maybe the remains of a damaged frame
+        skip(stats_.paper_rejected);
+        ++i;
+        continue;
+      }
+      const Walk w = walk(b, m, at_end);
+      if (w == Walk::need_more) break;
+      if (w == Walk::rejected) {
+        paper_suspect_end_ = pos + s;  // rule 3b
+        skip(stats_.paper_rejected);
+        ++i;
+        continue;
+      }
+      if (pos < paper_suspect_end_ && w != Walk::strong_end) {  // rule 3b, not extended
+        skip(stats_.paper_rejected);
+        ++i;
+        continue;
+      }
+      // Rivals (rule 3c). A weak candidate: the other two alignments, each
+      // tried from the candidate's next byte and from the same place in the
+      // next frame (a frame that lost its header); synced, the hi bytes'
+      // alignment (+2) is no rival. A strong candidate: a strong walk 1 or
+      // 2 bytes later.
+      static constexpr std::size_t kRivalsHunting[] = {1, 2, 4, 5};
+      static constexpr std::size_t kRivalsSynced[] = {1, 4};
+      static constexpr std::size_t kRivalsStrong[] = {1, 2};
+      std::span<const std::size_t> rivals = kRivalsStrong;
+      if (w == Walk::weak) rivals = synced_ ? std::span<const std::size_t>(kRivalsSynced) : kRivalsHunting;
+      bool need_more = false;
+      bool rival_strong = false;
+      bool rival_weak = false;
+      for (const std::size_t r : rivals) {
+        if (r >= m) {  // only when the candidate is weak: m >= 3 * (kPaperLookahead + 1)
+          need_more = need_more || !at_end;
+          continue;
+        }
+        const Walk rw = walk(b + r, m - r, at_end);
+        need_more = need_more || rw == Walk::need_more;
+        rival_strong = rival_strong || is_strong(rw);
+        rival_weak = rival_weak || rw == Walk::weak;
+      }
+      if (need_more) break;  // decide with every rival known, so chunking never matters
+      if (rival_strong || (w == Walk::weak && rival_weak)) {
+        paper_suspect_end_ = pos + s;  // rule 3b
+        skip(rival_strong ? stats_.paper_rejected : stats_.ambiguous);
+        ++i;
+        continue;
+      }
+    }
+    // Take the frame.
+    const DecodedFrame frame{decode_frame(b), pos};
+    ++stats_.frames[frame.frame.index()];
+    stats_.bytes_in_frames += s;
+    synced_ = true;
+    skipping_ = false;
+    sink.call(sink.ctx, frame);
+    i += s;
+  }
+  assert(at_end ? i == n : n - i < kWindow);
+  return i;
+}
+
+void FrameDecoder::feed_impl(std::span<const std::uint8_t> bytes, Sink sink) {
+  stats_.bytes_fed += bytes.size();
+  const std::uint8_t* in = bytes.data();
+  const std::size_t n = bytes.size();
+  std::size_t i = 0;
+  // Bytes left from the last call: top the buffer up and decide there until
+  // every old byte is decided, then go on in the caller's bytes (no copy).
+  while (len_ > 0 && i < n) {
+    const std::size_t old = len_;
+    const std::size_t take = std::min(kBufferSize - len_, n - i);
+    std::memcpy(buf_.data() + len_, in + i, take);
+    len_ += take;
+    i += take;
+    const std::size_t used = run(buf_.data(), len_, stats_.bytes_in_frames + stats_.bytes_skipped, false, sink);
+    if (used >= old) {
+      i -= len_ - used;  // the undecided rest of the buffer is the caller's bytes before `i`
+      len_ = 0;
+      break;
+    }
+    std::memmove(buf_.data(), buf_.data() + used, len_ - used);
+    len_ -= used;
+  }
+  if (len_ == 0 && i < n) {
+    i += run(in + i, n - i, stats_.bytes_in_frames + stats_.bytes_skipped, false, sink);
+    const std::size_t rest = n - i;  // < kWindow <= kBufferSize
+    std::memcpy(buf_.data(), in + i, rest);
+    len_ = rest;
+  }
+}
+
+void FrameDecoder::burst_impl(Sink sink) {
+  const std::size_t used = run(buf_.data(), len_, stats_.bytes_in_frames + stats_.bytes_skipped, true, sink);
+  (void)used;
+  assert(used == len_);
+  len_ = 0;
+  synced_ = true;
+  skipping_ = false;
+  ++stats_.bursts;
+}
+
+namespace {
+struct Append {
+  std::vector<DecodedFrame>* out;
+  void operator()(const DecodedFrame& f) const { out->push_back(f); }
+};
+}  // namespace
+
+void FrameDecoder::feed(std::span<const std::uint8_t> bytes, std::vector<DecodedFrame>& out) {
+  Append a{&out};
+  feed(bytes, a);
+}
+void FrameDecoder::end_of_burst(std::vector<DecodedFrame>& out) {
+  Append a{&out};
+  end_of_burst(a);
+}
+void FrameDecoder::finish(std::vector<DecodedFrame>& out) {
+  Append a{&out};
+  finish(a);
+}
+
+}  // namespace gyro
