@@ -145,7 +145,7 @@ inline void put_u32(uint8_t* p, uint32_t v) {
 }
 inline void put_i32(uint8_t* p, int32_t v) { put_u32(p, static_cast<uint32_t>(v)); }
 inline uint16_t get_u16(const uint8_t* p) {
-  return static_cast<uint16_t>(static_cast<uint16_t>(p[0]) | static_cast<uint16_t>(p[1] << 8));
+  return static_cast<uint16_t>(static_cast<uint16_t>(p[0]) | static_cast<uint16_t>(static_cast<uint16_t>(p[1]) << 8));
 }
 inline uint32_t get_u32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
@@ -177,7 +177,7 @@ inline uint8_t crc8(const uint8_t* data, size_t n) {
 inline uint16_t crc16(const uint8_t* data, size_t n) {
   uint16_t crc = 0xFFFFu;
   for (size_t i = 0; i < n; ++i) {
-    crc = static_cast<uint16_t>(crc ^ static_cast<uint16_t>(data[i] << 8));
+    crc = static_cast<uint16_t>(crc ^ static_cast<uint16_t>(static_cast<uint16_t>(data[i]) << 8));
     for (int b = 0; b < 8; ++b) {
       crc = (crc & 0x8000u) ? static_cast<uint16_t>(static_cast<unsigned>(crc << 1) ^ 0x1021u)
                             : static_cast<uint16_t>(crc << 1);
@@ -219,8 +219,10 @@ inline uint16_t binary16_from_binary32_bits(uint32_t f) {
   man |= 0x800000u;  // implicit bit
   const uint32_t shift = static_cast<uint32_t>(-e - 1);  // 14..24 dropped bits
   uint32_t half = man >> shift;
-  const uint32_t rest = man & ((1u << shift) - 1u);
-  const uint32_t halfway = 1u << (shift - 1u);
+  // uint32_t shifts: 1u is 16 bits on the AVR, and shift reaches 24.
+  const uint32_t one = 1u;
+  const uint32_t rest = man & ((one << shift) - 1u);
+  const uint32_t halfway = one << (shift - 1u);
   if (rest > halfway || (rest == halfway && (half & 1u))) ++half;
   return static_cast<uint16_t>(sign | half);
 }
