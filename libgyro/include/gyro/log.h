@@ -40,6 +40,14 @@
 //   file:line, the column and what was found.
 // - Reading stops at the first error: later next_batch() calls repeat it.
 //
+// Writing: LogWriter writes exactly the form above (the magic line first,
+// then samples, round, the extra keys in order, the header row and one row
+// per reading with 6 decimals), buffered, and refuses what its own reader
+// or pandas `read_csv(comment='#')` would misread: keys or values with line
+// ends or surrounding blanks, column names with ',' '#' '"', NaN or
+// infinite values. A full disk is an io_error from write_row (when the
+// buffer goes out), flush or close.
+//
 // Speed: the file is read with read(2) in blocks (1 MiB by default, never
 // the whole file), lines are found in the block, and numbers of the common
 // `-?digits.digits` form (at most 19 digits) are converted exactly by hand
