@@ -131,6 +131,16 @@ void StreamingLineFit::Moments::merge(const Moments& b) noexcept {
   n += b.n;
 }
 
+void StreamingLineFit::start_block(double t, double y) noexcept {
+  if (!has_origin_) {
+    has_origin_ = true;
+    origin_t_ = t;
+    origin_y_ = y;
+  }
+  block_t0_ = t;
+  block_y0_ = y;
+}
+
 StreamingLineFit::Moments StreamingLineFit::block_moments() const noexcept {
   Moments m;
   if (block_n_ == 0) return m;
@@ -138,8 +148,8 @@ StreamingLineFit::Moments StreamingLineFit::block_moments() const noexcept {
   m.n = block_n_;
   // Offsets from the block's first point keep these sums small; the
   // one-pass formulas are then safe for a block of kBlockSize points.
-  m.mean_t = block_t0_ + s_t_ / nb;
-  m.mean_y = block_y0_ + s_y_ / nb;
+  m.mean_t = (block_t0_ - origin_t_) + s_t_ / nb;
+  m.mean_y = (block_y0_ - origin_y_) + s_y_ / nb;
   // Clamped at 0 (rounding); written so that a NaN stays a NaN.
   const double m_tt = s_tt_ - s_t_ * (s_t_ / nb);
   const double m_yy = s_yy_ - s_y_ * (s_y_ / nb);
@@ -149,21 +159,62 @@ StreamingLineFit::Moments StreamingLineFit::block_moments() const noexcept {
   return m;
 }
 
+void StreamingLineFit::carry_in(Moments m, int level) noexcept {
+  for (int k = level; k < kLevels; ++k) {
+    Moments& slot = levels_[k];
+    if (slot.n == 0) {
+      slot = m;
+      return;
+    }
+    if (k == kLevels - 1) {  // beyond 2^47 blocks: the top level just accumulates
+      slot.merge(m);
+      return;
+    }
+    slot.merge(m);
+    m = slot;
+    slot = Moments{};
+  }
+}
+
 void StreamingLineFit::flush_block() noexcept {
-  total_.merge(block_moments());
+  flushed_n_ += block_n_;
+  carry_in(block_moments(), 0);
   block_n_ = 0;
   s_t_ = s_y_ = s_tt_ = s_yy_ = s_ty_ = 0.0;
 }
 
 void StreamingLineFit::merge(const StreamingLineFit& other) noexcept {
-  total_.merge(other.total_);
-  total_.merge(other.block_moments());
+  if (other.points() == 0) return;
+  if (!has_origin_) {
+    has_origin_ = true;
+    origin_t_ = other.origin_t_;
+    origin_y_ = other.origin_y_;
+  }
+  // The other fit's means are relative to its own origin.
+  const double shift_t = other.origin_t_ - origin_t_;
+  const double shift_y = other.origin_y_ - origin_y_;
+  auto shifted = [&](Moments m) {
+    m.mean_t += shift_t;
+    m.mean_y += shift_y;
+    return m;
+  };
+  for (int k = 0; k < kLevels; ++k) {
+    if (other.levels_[k].n != 0) carry_in(shifted(other.levels_[k]), k);
+  }
+  if (other.block_n_ != 0) carry_in(shifted(other.block_moments()), 0);
+  flushed_n_ += other.points();
+}
+
+StreamingLineFit::Moments StreamingLineFit::total() const noexcept {
+  Moments m;
+  for (const Moments& level : levels_) m.merge(level);  // smallest (latest) first
+  m.merge(block_moments());
+  return m;
 }
 
 Result<LinearFit> StreamingLineFit::result() const {
-  Moments m = total_;
-  m.merge(block_moments());
-  return fit_from_moments(m.n, m.mean_t, m.mean_y, m.m_tt, m.m_yy, m.m_ty);
+  const Moments m = total();
+  return fit_from_moments(m.n, m.mean_t + origin_t_, m.mean_y + origin_y_, m.m_tt, m.m_yy, m.m_ty);
 }
 
 }  // namespace gyro

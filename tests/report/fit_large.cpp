@@ -13,10 +13,9 @@ namespace {
 
 using gyro::LinearFit;
 
-/// |actual - expected| <= rel * scale, with a message.
-::testing::AssertionResult near_rel(const char* what, double actual, long double expected, double rel,
-                                    long double scale = 0.0L) {
-  const long double s = scale > 0.0L ? scale : std::fabs(expected);
+/// |actual - expected| <= rel * |expected|, with a message.
+::testing::AssertionResult near_rel(const char* what, double actual, long double expected, double rel) {
+  const long double s = std::fabs(expected);
   const long double err = std::fabs(static_cast<long double>(actual) - expected);
   if (err <= static_cast<long double>(rel) * s) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << what << ": got " << actual << ", expected " << static_cast<double>(expected)
@@ -72,10 +71,9 @@ TEST(FitLarge, HundredMillionStreamedPointsMatchClosedForm) {
     s.add(ti, 0.0366 + 0.0198 * ti + ((i & 1u) ? -0.07 : 0.07));
   }
   const LinearFit f = must(s.result());
-  // check: the intercept is the difference of values ~ slope * tbar.
-  const long double scale = std::fabs(exact.slope * 0.75e6L);
+  // check
   EXPECT_TRUE(near_rel("slope", f.slope, exact.slope, 1e-9));
-  EXPECT_TRUE(near_rel("intercept", f.intercept, exact.intercept, 1e-9, scale));
+  EXPECT_TRUE(near_rel("intercept", f.intercept, exact.intercept, 1e-9));
   EXPECT_TRUE(near_rel("r2", f.r2, exact.r2, 1e-9));
   EXPECT_EQ(f.points, line.n);
 }

@@ -18,10 +18,9 @@ namespace {
 using gyro::Errc;
 using gyro::LinearFit;
 
-/// |actual - expected| <= rel * scale, with a message.
-::testing::AssertionResult near_rel(const char* what, double actual, long double expected, double rel,
-                                    long double scale = 0.0L) {
-  const long double s = scale > 0.0L ? scale : std::fabs(expected);
+/// |actual - expected| <= rel * |expected|, with a message.
+::testing::AssertionResult near_rel(const char* what, double actual, long double expected, double rel) {
+  const long double s = std::fabs(expected);
   const long double err = std::fabs(static_cast<long double>(actual) - expected);
   if (err <= static_cast<long double>(rel) * s) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << what << ": got " << actual << ", expected " << static_cast<double>(expected)
@@ -128,12 +127,10 @@ TEST(Fit, AlternatingNoiseAtLargeTimesMatchesClosedForm) {
   gyro::StreamingLineFit s;
   for (std::size_t i = 0; i < t.size(); ++i) s.add(t[i], y[i]);
   const LinearFit stream = must(s.result());
-  // check: the intercept is extrapolated 1e6 s back, so its error is measured
-  // on the scale of the values it is the difference of (|slope * tbar|).
-  const long double scale = std::fabs(exact.slope * 1.0e6L);
+  // check (the intercept is extrapolated 1e6 s back: still 1e-9 relative)
   for (const LinearFit* f : {&batch, &stream}) {
     EXPECT_TRUE(near_rel("slope", f->slope, exact.slope, 1e-9));
-    EXPECT_TRUE(near_rel("intercept", f->intercept, exact.intercept, 1e-9, scale));
+    EXPECT_TRUE(near_rel("intercept", f->intercept, exact.intercept, 1e-9));
     EXPECT_TRUE(near_rel("r2", f->r2, exact.r2, 1e-9));
     EXPECT_EQ(f->points, 4000u);
   }
@@ -158,10 +155,9 @@ TEST(Fit, NoisyDataMatchesLongDoubleReference) {
   for (std::size_t i = 0; i < t.size(); ++i) s.add(t[i], y[i]);
   const LinearFit stream = must(s.result());
   // check
-  const long double scale = std::fabs(ref.slope * ref.mean_t) + std::fabs(ref.mean_y);
   for (const LinearFit* f : {&batch, &stream}) {
     EXPECT_TRUE(near_rel("slope", f->slope, ref.slope, 1e-9));
-    EXPECT_TRUE(near_rel("intercept", f->intercept, ref.intercept, 1e-9, scale));
+    EXPECT_TRUE(near_rel("intercept", f->intercept, ref.intercept, 1e-9));
     EXPECT_TRUE(near_rel("r2", f->r2, ref.r2, 1e-9));
     EXPECT_GT(f->r2, 0.0);
     EXPECT_LT(f->r2, 1.0);
@@ -170,7 +166,7 @@ TEST(Fit, NoisyDataMatchesLongDoubleReference) {
 
 TEST(Fit, StreamingEqualsBatchAcrossBlockBoundaries) {
   // setup: sizes around the streaming block length (256)
-  for (int n : {2, 3, 255, 256, 257, 511, 512, 513, 1000}) {
+  for (int n : {2, 3, 255, 256, 257, 511, 512, 513, 1000, 100000}) {
     std::vector<double> t, y;
     for (int i = 0; i < n; ++i) {
       t.push_back(0.015 * i);
@@ -208,6 +204,30 @@ TEST(Fit, MergedStreamsEqualOneStream) {
   EXPECT_TRUE(near_rel("r2", b.r2, a.r2, 1e-12));
   EXPECT_EQ(b.points, 1000u);
   EXPECT_EQ(first.points(), 1000u);
+}
+
+TEST(Fit, MergeIntoEmptyAndOfEmpty) {
+  // setup: a fit of 600 points starting at t = 1e6, an empty fit
+  gyro::StreamingLineFit full, empty, target;
+  for (int i = 0; i < 600; ++i) full.add(1.0e6 + 0.015 * i, 0.25 + 0.003 * i + ((i % 3) - 1) * 0.01);
+  // act
+  target.merge(full);   // into an empty fit: adopts the points
+  target.merge(empty);  // an empty fit: changes nothing
+  // check
+  const LinearFit a = must(full.result());
+  const LinearFit b = must(target.result());
+  EXPECT_EQ(b.points, 600u);
+  EXPECT_TRUE(near_rel("slope", b.slope, a.slope, 1e-15));
+  EXPECT_TRUE(near_rel("intercept", b.intercept, a.intercept, 1e-12));
+  EXPECT_TRUE(near_rel("r2", b.r2, a.r2, 1e-15));
+}
+
+TEST(Fit, StreamingStateIsSmallAndFixed) {
+  // O(1) memory: the state is a fixed-size object, whatever the point count
+  static_assert(sizeof(gyro::StreamingLineFit) < 4096, "StreamingLineFit should stay a few KB");
+  gyro::StreamingLineFit s;
+  for (int i = 0; i < 5000; ++i) s.add(i, i);
+  EXPECT_EQ(s.points(), 5000u);
 }
 
 TEST(Fit, FlatLineHasSlopeZeroAndR2One) {

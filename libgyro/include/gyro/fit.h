@@ -17,9 +17,10 @@
 // - StreamingLineFit takes points one at a time in O(1) memory, so a long
 //   log never has to be held: points are gathered in small blocks (sums of
 //   offsets from the block's first point, exact enough for a block of a few
-//   hundred points), and each full block is merged into the running centred
-//   moments with the pairwise update of Chan, Golub and LeVeque. Two
-//   streaming fits can be merged too (e.g. one per thread).
+//   hundred points); full blocks are combined pairwise, like a binary
+//   counter, with the centred-moment update of Chan, Golub and LeVeque, so
+//   rounding grows with log(n). Means are kept relative to the first point.
+//   Two streaming fits can be merged too (e.g. one per thread).
 //
 // Failure cases (an Error, never a garbage number):
 // - fewer than 2 points: Errc::too_few_points;
@@ -59,17 +60,14 @@ struct LinearFit {
 /// invalid_argument (lengths differ, or a value is NaN/infinite).
 [[nodiscard]] Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y);
 
-/// The same fit with the points pushed one at a time, in O(1) memory.
-/// Copyable; cheap (a few dozen doubles).
+/// The same fit with the points pushed one at a time, in O(1) memory
+/// (about 2.5 KB whatever the count). Copyable.
 class StreamingLineFit {
  public:
   /// Adds one point (t, y). Never fails here: a NaN or infinite value is
   /// remembered and reported by result().
   void add(double t, double y) noexcept {
-    if (block_n_ == 0) {
-      block_t0_ = t;
-      block_y0_ = y;
-    }
+    if (block_n_ == 0) start_block(t, y);
     const double dt = t - block_t0_;
     const double dy = y - block_y0_;
     s_t_ += dt;
@@ -85,7 +83,7 @@ class StreamingLineFit {
   void merge(const StreamingLineFit& other) noexcept;
 
   /// Number of points added so far.
-  [[nodiscard]] std::uint64_t points() const noexcept { return total_.n + block_n_; }
+  [[nodiscard]] std::uint64_t points() const noexcept { return flushed_n_ + block_n_; }
 
   /// Forgets every point.
   void reset() noexcept { *this = StreamingLineFit{}; }
@@ -96,8 +94,8 @@ class StreamingLineFit {
   [[nodiscard]] Result<LinearFit> result() const;
 
  private:
-  /// Centred moments of a set of points: count, means, and sums of centred
-  /// squares and products.
+  /// Centred moments of a set of points: count, means (relative to the
+  /// fit's origin, its first point) and sums of centred squares and products.
   struct Moments {
     std::uint64_t n = 0;
     double mean_t = 0.0, mean_y = 0.0;
@@ -105,11 +103,21 @@ class StreamingLineFit {
     void merge(const Moments& b) noexcept;
   };
   static constexpr std::uint64_t kBlockSize = 256;
+  /// Full blocks are combined like a binary counter: level k holds 2^k
+  /// blocks (or nothing), so every point passes through at most ~log2(n)
+  /// merges and rounding grows with log n, not with n.
+  static constexpr int kLevels = 48;
 
+  void start_block(double t, double y) noexcept;
   void flush_block() noexcept;
+  void carry_in(Moments m, int level) noexcept;
   [[nodiscard]] Moments block_moments() const noexcept;
+  [[nodiscard]] Moments total() const noexcept;
 
-  Moments total_;
+  Moments levels_[kLevels];
+  std::uint64_t flushed_n_ = 0;
+  bool has_origin_ = false;
+  double origin_t_ = 0.0, origin_y_ = 0.0;
   std::uint64_t block_n_ = 0;
   double block_t0_ = 0.0, block_y0_ = 0.0;
   double s_t_ = 0.0, s_y_ = 0.0, s_tt_ = 0.0, s_yy_ = 0.0, s_ty_ = 0.0;
