@@ -2,10 +2,10 @@
 // paper's Fig. 2, plus the extended protocol of gyro/wire.h).
 //
 // This file only binds the portable core (src/fw_device.h: bias estimate,
-// fixed-point integrator, protocol) to the board: Wire for I2C (400 kHz,
-// with Wire's timeout so a missing or stuck sensor is reported, not waited
-// for) and Serial for the PC (115200 8N1). Everything else is in src/ and is
-// tested on the host (tests/firmware).
+// fixed-point integrator, protocol) to the board (board_io.h: Wire at
+// 400 kHz with a timeout, Serial at 115200 8N1). Everything else is in src/
+// and is tested on the host (tests/firmware). Keep function bodies other
+// than setup() and loop() out of this file (see board_io.h).
 //
 // Wiring (docs/firmware.md): MPU6050 VCC to 5V (modules with a regulator) or
 // 3.3V (bare modules), GND to GND, SDA to A4, SCL to A5, AD0 to GND (0x68).
@@ -17,59 +17,18 @@
 // once in libgyro/include/gyro/wire.h.
 #include <Wire.h>
 
+#include "board_io.h"
 #include "src/fw_device.h"
 
-namespace {
-
-// Wire's timeout for one transfer, us; the bus is reset when it fires.
-const uint32_t kI2cTimeoutUs = 3000;
-const uint32_t kI2cClockHz = 400000;
-const unsigned long kUartBaud = 115200;
-
-// I2cBus over Arduino's Wire library.
-class WireBus : public gyro::fw::I2cBus {
- public:
-  bool write_registers(uint8_t address, uint8_t reg, const uint8_t* data, uint8_t n) override {
-    Wire.beginTransmission(address);
-    Wire.write(reg);
-    Wire.write(data, n);
-    return Wire.endTransmission(true) == 0 && !timed_out();
-  }
-  bool read_registers(uint8_t address, uint8_t reg, uint8_t* out, uint8_t n) override {
-    Wire.beginTransmission(address);
-    Wire.write(reg);
-    if (Wire.endTransmission(false) != 0 || timed_out()) return false;
-    const uint8_t got = Wire.requestFrom(address, n, static_cast<uint8_t>(true));
-    if (got != n || timed_out()) return false;
-    for (uint8_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(Wire.read());
-    return true;
-  }
-
- private:
-  static bool timed_out() {
-    if (!Wire.getWireTimeoutFlag()) return false;
-    Wire.clearWireTimeoutFlag();
-    return true;
-  }
-};
-
-// Output over the UART.
-class SerialOut : public gyro::fw::Output {
- public:
-  void write(const uint8_t* data, size_t n) override { Serial.write(data, n); }
-};
-
-WireBus bus;
-SerialOut out;
+gyro::board::WireBus bus;
+gyro::board::SerialOut out;
 gyro::fw::Device device(bus, out);
 
-}  // namespace
-
 void setup() {
-  Serial.begin(kUartBaud);
+  Serial.begin(gyro::board::kUartBaud);
   Wire.begin();
-  Wire.setClock(kI2cClockHz);
-  Wire.setWireTimeout(kI2cTimeoutUs, true);
+  Wire.setClock(gyro::board::kI2cClockHz);
+  Wire.setWireTimeout(gyro::board::kI2cTimeoutUs, true);
   device.begin(micros());
 }
 
