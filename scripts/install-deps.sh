@@ -12,7 +12,7 @@ packages=(
   # fuzzing and sanitizers (libFuzzer ships in clang's runtime package)
   clang libclang-rt-14-dev
   # firmware: avr-gcc and Debian's Arduino core
-  gcc-avr binutils-avr avr-libc arduino-core-avr
+  gcc-avr binutils-avr avr-libc arduino-core-avr arduino-builder
   # virtual rig
   libsimavr-dev libelf-dev
   # capture terminal UI, report figures
