@@ -273,11 +273,18 @@ int main(int argc, char** argv) {
   }
   const double rss = peak_rss_mib();
   double best_read = read.empty() ? 0.0 : read.front().seconds;
-  for (const Pass& p : read) best_read = std::min(best_read, p.seconds);
+  double best_read_cpu = read.empty() ? 0.0 : read.front().cpu;
+  for (const Pass& p : read) {
+    best_read = std::min(best_read, p.seconds);
+    best_read_cpu = std::min(best_read_cpu, p.cpu);
+  }
   std::printf("peak resident memory: %.1f MiB (ru_maxrss)\n", rss);
   if (ok) {
-    std::printf("targets: parse >= 1000 MB/s: %s (%.0f); resident <= 64 MiB: %s\n",
-                bytes / 1e6 / best_read >= 1000.0 ? "met" : "NOT met", bytes / 1e6 / best_read,
+    const double wall_mbs = bytes / 1e6 / best_read;
+    const double cpu_mbs = bytes / 1e6 / best_read_cpu;
+    std::printf("targets: parse >= 1000 MB/s: %s by wall time (%.0f), %s by CPU time (%.0f); "
+                "resident <= 64 MiB: %s\n",
+                wall_mbs >= 1000.0 ? "met" : "NOT met", wall_mbs, cpu_mbs >= 1000.0 ? "met" : "NOT met", cpu_mbs,
                 rss <= 64.0 ? "met" : "NOT met");
   }
   if (!dir.empty()) {
