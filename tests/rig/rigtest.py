@@ -1,0 +1,219 @@
+"""Helpers for the gyro-rig process tests: start a rig, talk to it over its
+pty with pyserial (Debian's python3-serial, an independent client), encode
+commands and decode frames with our own small implementation of the wire
+protocol (docs/protocol.md), independent of libgyro."""
+
+import os
+import re
+import signal
+import struct
+import subprocess
+import tempfile
+import threading
+import time
+
+import serial
+
+RIG = os.environ.get("GYRO_RIG", "gyro-rig")
+FIRMWARE = os.environ.get("GYRO_FIRMWARE_ELF", "")
+
+# --- the wire protocol, written from docs/protocol.md -----------------------------
+
+HEADERS = {0xA5: 3, 0xA6: 14, 0xA7: 14, 0xA8: 16, 0xA9: 5}
+
+
+def crc8(data):
+    crc = 0
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc
+
+
+def crc16(data):
+    crc = 0xFFFF
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+def calibrate_command(samples, interval_us):
+    body = bytes([0x43]) + struct.pack("<HH", samples, interval_us)
+    return body + bytes([crc8(body)])
+
+
+def check_crc(frame):
+    if len(frame) != HEADERS[frame[0]]:
+        raise AssertionError("short frame %s" % frame.hex())
+    if frame[0] != 0xA5 and struct.unpack("<H", frame[-2:])[0] != crc16(frame[:-2]):
+        raise AssertionError("bad CRC in %s" % frame.hex())
+
+
+def parse(frame):
+    """A dict of the frame's fields (CRC checked)."""
+    check_crc(frame)
+    h = frame[0]
+    if h == 0xA5:
+        return {"kind": "paper", "yaw_deg": struct.unpack("<e", frame[1:3])[0]}
+    if h == 0xA6:
+        seq, t_us, yaw_udeg, flags = struct.unpack("<HIiB", frame[1:12])
+        return {"kind": "extended", "seq": seq, "t_us": t_us, "yaw_deg": yaw_udeg / 1e6, "flags": flags}
+    if h == 0xA7:
+        ma, mi, pa, n, iv, fs, dl, who, flags = struct.unpack("<BBBHHBBBB", frame[1:12])
+        return {"kind": "identity", "version": (ma, mi, pa), "samples": n, "interval_us": iv,
+                "fs_sel": fs, "dlpf_cfg": dl, "who_am_i": who, "flags": flags}
+    if h == 0xA8:
+        status, n, iv, bias_sum, spread = struct.unpack("<BHHiI", frame[1:14])
+        return {"kind": "calibration", "status": status, "samples": n, "interval_us": iv,
+                "bias_sum": bias_sum, "spread_mlsb": spread}
+    if h == 0xA9:
+        return {"kind": "ack", "command": frame[1], "status": frame[2]}
+    raise AssertionError("unknown header %02x" % h)
+
+
+FLAG_CALIBRATING = 0x01
+FLAG_SENSOR_FAULT = 0x02
+STATUS_OK = 0
+STATUS_SENSOR_FAULT = 6
+
+
+class Port:
+    """A pyserial port with frame reading."""
+
+    def __init__(self, path, timeout=2.0):
+        self.s = serial.Serial(path, 115200, timeout=timeout)
+        self.sent = 0
+        self.received = 0
+
+    def close(self):
+        self.s.close()
+
+    def write(self, data):
+        self.s.write(data)
+        self.s.flush()
+        self.sent += len(data)
+
+    def read_exact(self, n, timeout=5.0):
+        out = b""
+        end = time.monotonic() + timeout
+        while len(out) < n and time.monotonic() < end:
+            out += self.s.read(n - len(out))
+        self.received += len(out)
+        return out
+
+    def read_frame(self, timeout=5.0):
+        h = self.read_exact(1, timeout)
+        if not h:
+            raise AssertionError("no reply within %.1f s" % timeout)
+        if h[0] not in HEADERS:
+            raise AssertionError("not a header: %02x" % h[0])
+        rest = self.read_exact(HEADERS[h[0]] - 1, timeout)
+        return parse(h + rest)
+
+    def request(self, cmd, timeout=5.0):
+        self.write(cmd)
+        return self.read_frame(timeout)
+
+    def wait_calibrated(self, timeout=30.0):
+        """Polls 'X' until the calibrating flag is clear."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            f = self.request(b"X")
+            if not f["flags"] & FLAG_CALIBRATING:
+                return f
+            time.sleep(0.01)
+        raise AssertionError("still calibrating after %.0f s" % timeout)
+
+
+STATS_RE = re.compile(r"gyro-rig: stats (.*)$")
+
+
+class Rig:
+    """A gyro-rig process: started in __init__, stopped by stop() (SIGTERM),
+    which parses its stats line into self.stats."""
+
+    def __init__(self, *args, link=True, seed=1, truth=True, ready_timeout=20.0):
+        self.dir = tempfile.TemporaryDirectory(prefix="gyro-rig-test-")
+        self.link = os.path.join(self.dir.name, "tty") if link else None
+        self.truth = os.path.join(self.dir.name, "truth.csv") if truth else None
+        cmd = [RIG, "--seed", str(seed)]
+        if FIRMWARE:
+            cmd += ["--firmware", FIRMWARE]
+        if self.link:
+            cmd += ["--link", self.link]
+        if self.truth:
+            cmd += ["--truth", self.truth]
+        cmd += list(args)
+        self.cmd = cmd
+        self.cpu_s = None
+        self.lines = []
+        self.stats = None
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+        end = time.monotonic() + ready_timeout
+        while not any(l.startswith("gyro-rig: ready") for l in list(self.lines)):
+            if self.proc.poll() is not None or time.monotonic() > end:
+                self._reader.join(2)
+                raise AssertionError("gyro-rig did not start: %s\n%s" % (cmd, "\n".join(self.lines)))
+            time.sleep(0.01)
+        self.pty = next(l.split()[2] for l in self.lines if l.startswith("gyro-rig: pty "))
+
+    def _read(self):
+        for line in self.proc.stdout:
+            line = line.rstrip("\n")
+            self.lines.append(line)
+            m = STATS_RE.match(line)
+            if m:
+                self.stats = {k: float(v) for k, v in (kv.split("=") for kv in m.group(1).split())}
+
+    def path(self):
+        return self.link or self.pty
+
+    def open(self, timeout=2.0):
+        return Port(self.path(), timeout)
+
+    def wait(self, timeout=120.0):
+        """Waits for the process to end by itself (--duration); returns its
+        exit code. self.cpu_s is then the CPU time it used (user + system)."""
+        end = time.monotonic() + timeout
+        while self.proc.returncode is None:
+            pid, status, usage = os.wait4(self.proc.pid, os.WNOHANG)
+            if pid == self.proc.pid:
+                self.proc.returncode = os.waitstatus_to_exitcode(status)
+                self.cpu_s = usage.ru_utime + usage.ru_stime
+                break
+            if time.monotonic() > end:
+                raise subprocess.TimeoutExpired(self.cmd, timeout)
+            time.sleep(0.02)
+        self._reader.join(5)
+        self.proc.stdout.close()
+        return self.proc.returncode
+
+    def stop(self):
+        if self.proc.returncode is None:
+            self.proc.send_signal(signal.SIGTERM)
+        rc = self.wait(30)
+        return rc
+
+    def truth_rows(self):
+        rows = []
+        with open(self.truth) as f:
+            for line in f:
+                if line.startswith("#") or line.startswith("t_s"):
+                    continue
+                t, idx, raw, meas, true_rate, bias, lsb = line.strip().split(",")
+                rows.append((float(t), int(idx), int(raw), float(meas), float(true_rate), float(bias), float(lsb)))
+        return rows
+
+    def cleanup(self):
+        if self.proc.returncode is None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        if not self.proc.stdout.closed:
+            self._reader.join(5)
+            self.proc.stdout.close()
+        self.dir.cleanup()

@@ -1,0 +1,352 @@
+"""Process-level tests of gyro-rig: the real firmware ELF in simavr, talked
+to over the pty by pyserial. Run: GYRO_RIG=... GYRO_FIRMWARE_ELF=...
+/usr/bin/python3 -m unittest tests/rig/test_rig.py (ctest does it)."""
+
+import math
+import os
+import signal
+import statistics
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rigtest  # noqa: E402
+from rigtest import Rig, calibrate_command  # noqa: E402
+
+LSB_PER_DPS = 131.0
+WHITE_SD_DPS = 0.005 * math.sqrt(2 * 98)  # the model's per-sample sd at the firmware's DLPF_CFG = 2
+
+
+class RigTestCase(unittest.TestCase):
+    def start(self, *args, **kw):
+        rig = Rig(*args, **kw)
+        self.addCleanup(rig.cleanup)
+        return rig
+
+    def assert_clean_stats(self, rig, sent=None, received=None):
+        self.assertIsNotNone(rig.stats, "no stats line:\n" + "\n".join(rig.lines))
+        self.assertEqual(rig.stats["dropped"], 0)
+        if sent is not None:
+            self.assertEqual(rig.stats["pc_to_dev"] + rig.stats["pending_to_dev"], sent)
+        if received is not None:
+            self.assertEqual(rig.stats["dev_to_pc"], received)
+
+
+class PaperExchange(RigTestCase):
+    def test_paper_requests_every_15_ms_get_three_byte_replies(self):
+        rig = self.start()  # --speed 1: paced like the real thing
+        port = rig.open()
+        port.wait_calibrated()
+        yaws = []
+        for _ in range(200):
+            port.write(b"R")
+            raw = port.read_exact(3)
+            self.assertEqual(len(raw), 3)
+            self.assertEqual(raw[0], 0xA5)
+            yaws.append(rigtest.parse(raw)["yaw_deg"])
+            time.sleep(0.015)
+        port.close()
+        rig.stop()
+        self.assertTrue(all(math.isfinite(y) for y in yaws))
+        # Still sensor, 3 s: the yaw stays small (bias error of N = 10 is
+        # ~0.02 deg/s; 1 deg would take a 10-sigma estimate).
+        self.assertLess(max(abs(y) for y in yaws), 1.0)
+        self.assertGreater(len(set(yaws)), 1, "the yaw never moved")
+        self.assert_clean_stats(rig, sent=port.sent, received=port.received)
+        self.assertGreater(rig.stats["sim_s"], 2.5)
+        # Paced: simulated time follows the wall clock.
+        self.assertLess(abs(rig.stats["sim_s"] / rig.stats["wall_s"] - 1.0), 0.2)
+
+
+class Identify(RigTestCase):
+    def test_identity_frame_describes_firmware_and_sensor(self):
+        rig = self.start("--speed", "0")
+        port = rig.open()
+        f = port.request(b"I")
+        port.close()
+        rig.stop()
+        self.assertEqual(f["kind"], "identity")
+        self.assertEqual(f["who_am_i"], 0x68)
+        self.assertEqual(f["fs_sel"], 0)
+        self.assertEqual(f["dlpf_cfg"], 2)
+        self.assertEqual(f["samples"], 10)
+        self.assertEqual(f["interval_us"], 5000)
+        self.assertFalse(f["flags"] & rigtest.FLAG_SENSOR_FAULT)
+        self.assert_clean_stats(rig)
+
+
+class ExtendedFrame(RigTestCase):
+    def test_sequence_and_device_time_advance(self):
+        rig = self.start("--speed", "0")
+        port = rig.open()
+        port.wait_calibrated()
+        frames = [port.request(b"X") for _ in range(50)]
+        port.close()
+        rig.stop()
+        for a, b in zip(frames, frames[1:]):
+            self.assertEqual((a["seq"] + 1) % 65536, b["seq"])
+            self.assertGreaterEqual(b["t_us"], a["t_us"])
+        self.assertGreater(frames[-1]["t_us"], frames[0]["t_us"])
+        self.assertTrue(all(f["flags"] & (rigtest.FLAG_CALIBRATING | rigtest.FLAG_SENSOR_FAULT) == 0 for f in frames))
+        # Device time is simulated time: it cannot exceed what the rig ran.
+        self.assertLessEqual(frames[-1]["t_us"] / 1e6, rig.stats["sim_s"] + 1e-3)
+        self.assert_clean_stats(rig)
+
+
+class Recalibration(RigTestCase):
+    def test_bias_estimates_match_the_model_for_several_n(self):
+        rig = self.start("--speed", "0")
+        port = rig.open()
+        port.wait_calibrated()
+        results = []
+        for n in (10, 100, 1000):
+            ack = port.request(calibrate_command(n, 5000))
+            self.assertEqual(ack, {"kind": "ack", "command": 0x43, "status": rigtest.STATUS_OK})
+            cal = port.read_frame(timeout=30)
+            self.assertEqual(cal["kind"], "calibration")
+            self.assertEqual(cal["status"], rigtest.STATUS_OK)
+            self.assertEqual(cal["samples"], n)
+            self.assertEqual(cal["interval_us"], 5000)
+            t_end = port.request(b"X")["t_us"] / 1e6
+            results.append((n, cal, t_end))
+        ident = port.request(b"I")
+        self.assertEqual(ident["samples"], 1000)
+        port.close()
+        rig.stop()
+        self.assert_clean_stats(rig, sent=port.sent, received=port.received)
+
+        truth = rig.truth_rows()
+        for n, cal, t_end in results:
+            bias_dps = cal["bias_sum"] / n / LSB_PER_DPS
+            # The model's own bias (no white noise) over the calibration window.
+            window = [r[5] for r in truth if t_end - n * 0.005 - 0.01 <= r[0] <= t_end]
+            self.assertTrue(window, "no truth rows for N=%d" % n)
+            model = statistics.fmean(window)
+            # Statistical error of a mean of N samples 5 ms apart, plus the
+            # quantisation (1/131 deg/s, uniform) and a small allowance for
+            # the instability moving during the window.
+            sigma = math.sqrt(WHITE_SD_DPS ** 2 / n + (1 / LSB_PER_DPS) ** 2 / 12 / n + 0.0003 ** 2)
+            self.assertLess(abs(bias_dps - model), 4.5 * sigma,
+                            "N=%d: firmware %.5f deg/s, model %.5f, sigma %.5f" % (n, bias_dps, model, sigma))
+            # The firmware's spread is the sample sd of its N samples (milli-LSB).
+            if n >= 100:
+                spread_dps = cal["spread_mlsb"] / 1000 / LSB_PER_DPS
+                self.assertLess(abs(spread_dps - WHITE_SD_DPS) / WHITE_SD_DPS, 0.25)
+
+
+class StillMinute(RigTestCase):
+    def test_yaw_drift_over_a_still_minute_follows_the_model(self):
+        rig = self.start("--speed", "0", "--duration", "70", seed=7)
+        port = rig.open()
+        first = port.wait_calibrated()
+        cal_bias = None
+        frames = []
+        deadline = time.monotonic() + 100
+        while time.monotonic() < deadline:
+            try:
+                f = port.request(b"X", timeout=1.0)
+            except AssertionError:
+                break  # the rig ended (--duration)
+            frames.append(f)
+            if f["t_us"] > first["t_us"] + 60e6:
+                break
+            time.sleep(0.002)
+        ident = port.request(b"I") if rig.proc.poll() is None else None
+        port.close()
+        rig.stop()
+        self.assertIsNotNone(ident)
+        self.assertGreater(frames[-1]["t_us"] - frames[0]["t_us"], 59e6)
+        truth = rig.truth_rows()
+        # The firmware's bias: the mean of its N = 10 boot samples. Recover
+        # it from the drift itself: yaw(t1) - yaw(t0) = sum((raw - bias) dt).
+        t0, t1 = frames[0]["t_us"] / 1e6, frames[-1]["t_us"] / 1e6
+        rows = [r for r in truth if t0 < r[0] <= t1]
+        dt = 1e-3  # the sample clock (1 kHz at DLPF_CFG = 2)
+        raw_sum_deg = sum(r[2] for r in rows) / LSB_PER_DPS * dt
+        yaw_change = frames[-1]["yaw_deg"] - frames[0]["yaw_deg"]
+        implied_bias_dps = (raw_sum_deg - yaw_change) / (t1 - t0)
+        # The implied bias is the one the firmware estimated from 10 samples:
+        # close to the model's bias at boot within 10-sample statistics.
+        boot_bias = statistics.fmean(r[5] for r in truth[:100])
+        sigma10 = WHITE_SD_DPS / math.sqrt(10)
+        self.assertLess(abs(implied_bias_dps - boot_bias), 4.5 * sigma10 + 0.001)
+        # And the yaw at every frame is what the samples integrate to with
+        # that bias (sample-and-hold timing: a few millidegrees).
+        worst = 0.0
+        j = 0
+        acc = 0.0
+        for f in frames[1:]:
+            t = f["t_us"] / 1e6
+            while j < len(rows) and rows[j][0] <= t:
+                acc += (rows[j][2] / LSB_PER_DPS - implied_bias_dps) * dt
+                j += 1
+            worst = max(worst, abs(frames[0]["yaw_deg"] + acc - f["yaw_deg"]))
+        self.assertLess(worst, 0.02, "integrated truth and device yaw differ by %.4f deg" % worst)
+        # Drift over the minute: consistent with the bias error (the white
+        # noise's random walk over 60 s is 0.039 deg).
+        model_mean_bias = statistics.fmean(r[5] for r in rows)
+        expected_change = (model_mean_bias - implied_bias_dps) * (t1 - t0)
+        self.assertLess(abs(yaw_change - expected_change), 4 * 0.005 * math.sqrt(t1 - t0) + 0.01)
+        self.assert_clean_stats(rig)
+
+
+class Bridge(RigTestCase):
+    def test_bursts_of_requests_lose_no_byte(self):
+        rig = self.start("--speed", "0")
+        port = rig.open()
+        port.wait_calibrated()
+        for _ in range(100):
+            port.write(b"R" * 16)
+            raw = port.read_exact(48)
+            self.assertEqual(len(raw), 48)
+            for i in range(0, 48, 3):
+                self.assertEqual(raw[i], 0xA5)
+        port.close()
+        rig.stop()
+        self.assert_clean_stats(rig, sent=port.sent, received=port.received)
+        self.assertEqual(rig.stats["pending_to_dev"], 0)
+
+    def test_pty_survives_client_close_and_reopen(self):
+        rig = self.start("--speed", "0")
+        for _ in range(3):
+            port = rig.open()
+            self.assertEqual(port.request(b"I")["kind"], "identity")
+            port.close()
+        rig.stop()
+        self.assert_clean_stats(rig)
+
+    def test_without_link_the_pty_path_is_printed(self):
+        rig = self.start("--speed", "0", link=False)
+        self.assertTrue(rig.pty.startswith("/dev/pts/"), rig.pty)
+        port = rig.open()
+        self.assertEqual(port.request(b"I")["kind"], "identity")
+        port.close()
+        rig.stop()
+
+    def test_link_is_a_symlink_and_removed_at_exit(self):
+        rig = self.start("--speed", "0")
+        self.assertTrue(os.path.islink(rig.link))
+        self.assertEqual(os.path.realpath(rig.link), os.path.realpath(rig.pty))
+        rig.stop()
+        self.assertFalse(os.path.lexists(rig.link))
+
+    def test_two_rigs_run_at_once(self):
+        a = self.start("--speed", "0", seed=1)
+        b = self.start("--speed", "0", seed=2)
+        pa, pb = a.open(), b.open()
+        self.assertEqual(pa.request(b"I")["kind"], "identity")
+        self.assertEqual(pb.request(b"I")["kind"], "identity")
+        pa.close()
+        pb.close()
+
+    def test_duration_and_sigint_print_stats(self):
+        rig = self.start("--speed", "0", "--duration", "2")
+        self.assertEqual(rig.wait(60), 0)
+        self.assertAlmostEqual(rig.stats["sim_s"], 2.0, delta=0.01)
+        rig2 = self.start()
+        time.sleep(0.5)
+        rig2.proc.send_signal(signal.SIGINT)
+        self.assertEqual(rig2.wait(30), 0)
+        self.assertIsNotNone(rig2.stats)
+
+
+class Faults(RigTestCase):
+    def test_scheduled_i2c_fault_and_garbage(self):
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".faults", delete=False) as f:
+            f.write("# test schedule\n1.0 i2c-off\n3.0 i2c-on\n")
+            sched = f.name
+        self.addCleanup(os.unlink, sched)
+        rig = self.start("--speed", "1", "--faults", sched)
+        port = rig.open()
+        port.wait_calibrated()
+        time.sleep(1.5)  # past 1.0 s simulated: the sensor stopped answering
+        ext = port.request(b"X")
+        self.assertTrue(ext["flags"] & rigtest.FLAG_SENSOR_FAULT, ext)
+        port.write(calibrate_command(10, 5000))
+        ack = port.read_frame()
+        self.assertEqual(ack["kind"], "ack")
+        if ack["status"] == rigtest.STATUS_OK:
+            cal = port.read_frame(timeout=5)
+            self.assertEqual(cal["status"], rigtest.STATUS_SENSOR_FAULT)
+        else:
+            self.assertEqual(ack["status"], rigtest.STATUS_SENSOR_FAULT)
+        time.sleep(2.0)  # past 3.0 s: it answers again
+        port.write(calibrate_command(10, 5000))
+        self.assertEqual(port.read_frame()["status"], rigtest.STATUS_OK)
+        cal = port.read_frame(timeout=5)
+        self.assertEqual(cal["status"], rigtest.STATUS_OK)
+        ext = port.request(b"X")
+        self.assertFalse(ext["flags"] & rigtest.FLAG_SENSOR_FAULT, ext)
+        port.close()
+        rig.stop()
+        self.assertGreater(rig.stats["i2c_nacked"], 0)
+        self.assert_clean_stats(rig)
+
+    def test_control_fifo_garbage_stall_disconnect(self):
+        import tempfile
+        tmp = tempfile.TemporaryDirectory(prefix="gyro-rig-control-")
+        self.addCleanup(tmp.cleanup)
+        ctl = os.path.join(tmp.name, "control")
+        rig = self.start("--speed", "1", "--control", ctl)
+        port = rig.open()
+        port.wait_calibrated()
+        port.s.reset_input_buffer()
+
+        def command(text):
+            with open(ctl, "w") as c:
+                c.write(text + "\n")
+
+        command("garbage 7")
+        junk = port.read_exact(7, timeout=3)
+        self.assertEqual(len(junk), 7)
+        self.assertEqual(port.request(b"I")["kind"], "identity")
+
+        command("stall 1.0")
+        time.sleep(0.2)
+        t = time.monotonic()
+        port.write(b"R")
+        raw = port.read_exact(3, timeout=5)
+        waited = time.monotonic() - t
+        self.assertEqual(len(raw), 3)
+        self.assertEqual(raw[0], 0xA5)
+        self.assertGreater(waited, 0.5, "no stall seen")
+
+        command("disconnect 1.0")
+        time.sleep(0.3)
+        self.assertFalse(os.path.lexists(rig.link))
+        port.close()
+        end = time.monotonic() + 5
+        while not os.path.lexists(rig.link) and time.monotonic() < end:
+            time.sleep(0.05)
+        self.assertTrue(os.path.lexists(rig.link), "the link did not come back")
+        port = rig.open()
+        self.assertEqual(port.request(b"I")["kind"], "identity")
+        port.close()
+        rig.stop()
+        self.assertEqual(rig.stats["garbage"], 7)
+        self.assert_clean_stats(rig)
+        self.assertFalse(os.path.exists(ctl), "the control FIFO is left behind")
+
+
+class Speed(RigTestCase):
+    def test_sixty_simulated_seconds_unpaced_in_under_30_s(self):
+        rig = self.start("--speed", "0", "--duration", "60", truth=False)
+        t = time.monotonic()
+        self.assertEqual(rig.wait(120), 0)
+        wall = time.monotonic() - t
+        factor = rig.stats["sim_s"] / rig.stats["wall_s"]
+        load = os.getloadavg()[0]
+        print("\ngyro-rig speed: 60 simulated s in %.1f s wall (x%.2f), %.1f s CPU (x%.2f), load %.1f"
+              % (wall, factor, rig.cpu_s, 60.0 / rig.cpu_s, load), file=sys.stderr)
+        # What the rig itself costs, whatever else runs on the machine.
+        self.assertLess(rig.cpu_s, 30.0)
+        if wall >= 30.0 and load > (os.cpu_count() or 1):
+            self.skipTest("machine overloaded (load %.1f on %d cores): wall %.1f s not judged"
+                          % (load, os.cpu_count() or 1, wall))
+        self.assertLess(wall, 30.0)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,233 @@
+// Process-level test of gyro-rig with libgyro's own decoder (gyro/frame_decoder.h):
+// start the rig, open its link as a serial port (termios, raw), send the
+// protocol's commands and decode every reply with FrameDecoder. The rig's
+// path and the firmware come from compile definitions (tests/rig/CMakeLists.txt).
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gyro/frame_decoder.h"
+#include "gyro/wire.h"
+
+extern char** environ;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace wire = gyro::wire;
+
+// A gyro-rig child with its stdout on a pipe.
+class RigProcess {
+ public:
+  explicit RigProcess(const std::string& link) {
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+    posix_spawn_file_actions_addclose(&fa, fds[0]);
+    std::vector<std::string> args = {GYRO_RIG_EXE, "--firmware", GYRO_RIG_FIRMWARE, "--speed", "0",
+                                     "--seed",     "3",          "--link",          link};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, GYRO_RIG_EXE, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(fds[1]);
+    out_ = fds[0];
+  }
+  ~RigProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (out_ >= 0) ::close(out_);
+  }
+  // Reads stdout until a line starting with `prefix` (or timeout); returns it.
+  std::string wait_line(const std::string& prefix, double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    for (;;) {
+      std::size_t nl;
+      while ((nl = text_.find('\n')) != std::string::npos) {
+        std::string line = text_.substr(0, nl);
+        text_.erase(0, nl + 1);
+        if (line.rfind(prefix, 0) == 0) return line;
+      }
+      if (Clock::now() > end) return {};
+      pollfd p{out_, POLLIN, 0};
+      if (::poll(&p, 1, 50) > 0) {
+        char buf[512];
+        const ssize_t n = ::read(out_, buf, sizeof buf);
+        if (n <= 0) return {};
+        text_.append(buf, static_cast<std::size_t>(n));
+      }
+    }
+  }
+  // SIGTERM and wait; returns the exit status.
+  int stop() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return status;
+  }
+  [[nodiscard]] bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string text_;
+};
+
+// A raw serial port on the rig's link, and libgyro's decoder behind it.
+class Client {
+ public:
+  explicit Client(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY);
+    if (fd_ < 0) return;
+    termios t{};
+    ::tcgetattr(fd_, &t);
+    ::cfmakeraw(&t);
+    ::cfsetspeed(&t, B115200);
+    ::tcsetattr(fd_, TCSANOW, &t);
+  }
+  ~Client() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] bool ok() const { return fd_ >= 0; }
+  void send(const std::uint8_t* p, std::size_t n) {
+    ASSERT_EQ(::write(fd_, p, n), static_cast<ssize_t>(n));
+    sent += n;
+  }
+  void send(std::uint8_t b) { send(&b, 1); }
+  // Reads until `count` frames are decoded or `timeout_s`; a 30 ms quiet gap
+  // ends a burst (the decoder's end_of_burst()).
+  std::vector<gyro::DecodedFrame> frames(std::size_t count, double timeout_s = 10.0) {
+    std::vector<gyro::DecodedFrame> out;
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (out.size() < count && Clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 30) > 0) {
+        std::uint8_t buf[256];
+        const ssize_t n = ::read(fd_, buf, sizeof buf);
+        if (n <= 0) break;
+        received += static_cast<std::size_t>(n);
+        dec.feed(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)), out);
+      } else {
+        dec.end_of_burst(out);
+      }
+    }
+    return out;
+  }
+  gyro::FrameDecoder dec;
+  std::size_t sent = 0, received = 0;
+
+ private:
+  int fd_ = -1;
+};
+
+std::uint64_t stat_value(const std::string& line, const std::string& key) {
+  const auto at = line.find(" " + key + "=");
+  if (at == std::string::npos) return ~0ull;
+  return std::strtoull(line.c_str() + at + key.size() + 2, nullptr, 10);
+}
+
+}  // namespace
+
+TEST(RigDecoder, EveryCommandDecodesWithLibgyro) {
+  // Setup
+  const auto dir = std::filesystem::temp_directory_path() / ("gyro-rig-dec-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string link = (dir / "tty").string();
+  RigProcess rig(link);
+  ASSERT_TRUE(rig.started());
+  ASSERT_FALSE(rig.wait_line("gyro-rig: ready", 20).empty());
+  Client c(link);
+  ASSERT_TRUE(c.ok());
+
+  // Act / check: identify.
+  c.send(wire::kCommandIdentify);
+  auto f = c.frames(1);
+  ASSERT_EQ(f.size(), 1u);
+  ASSERT_EQ(f[0].kind(), gyro::FrameKind::identity);
+  const auto& id = std::get<wire::IdentityFrame>(f[0].frame);
+  EXPECT_EQ(id.who_am_i, 0x68);
+  EXPECT_EQ(id.flags & wire::kFlagSensorFault, 0);
+
+  // Wait for the boot calibration (N = 10) to end: a recalibrate before
+  // that is refused as busy.
+  bool calibrating = true;
+  for (int i = 0; i < 500 && calibrating; ++i) {
+    c.send(wire::kRequestExtended);
+    auto x = c.frames(1);
+    ASSERT_EQ(x.size(), 1u);
+    ASSERT_EQ(x[0].kind(), gyro::FrameKind::extended);
+    calibrating = (std::get<wire::ExtendedFrame>(x[0].frame).flags & wire::kFlagCalibrating) != 0;
+  }
+  ASSERT_FALSE(calibrating);
+
+  // Recalibrate with N = 200: an ack now, the calibration frame 1 s later.
+  std::uint8_t cmd[wire::kCalibrateCommandSize];
+  wire::encode_calibrate_command(200, 5000, cmd);
+  c.send(cmd, sizeof cmd);
+  f = c.frames(2, 20.0);
+  ASSERT_EQ(f.size(), 2u);
+  ASSERT_EQ(f[0].kind(), gyro::FrameKind::ack);
+  EXPECT_EQ(std::get<wire::AckFrame>(f[0].frame).status, wire::kStatusOk);
+  ASSERT_EQ(f[1].kind(), gyro::FrameKind::calibration);
+  const auto& cal = std::get<wire::CalibrationFrame>(f[1].frame);
+  EXPECT_EQ(cal.samples, 200);
+  // The model's default Z bias is 1.122 deg/s; 200 samples of 0.070 deg/s
+  // white noise and 0.004 deg/s of instability: 5 sigma is 0.03 deg/s.
+  EXPECT_NEAR(cal.bias_sum / 200.0 / 131.0, 1.122, 0.03);
+
+  // Extended and paper requests, interleaved, in one burst.
+  for (int i = 0; i < 10; ++i) {
+    c.send(wire::kRequestExtended);
+    c.send(wire::kRequestPaper);
+  }
+  f = c.frames(20);
+  ASSERT_EQ(f.size(), 20u);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (i % 2 == 0) {
+      ASSERT_EQ(f[i].kind(), gyro::FrameKind::extended) << i;
+      EXPECT_LT(std::fabs(gyro::yaw_deg(std::get<wire::ExtendedFrame>(f[i].frame))), 1.0);
+    } else {
+      ASSERT_EQ(f[i].kind(), gyro::FrameKind::paper) << i;
+      EXPECT_TRUE(std::isfinite(gyro::yaw_deg(std::get<wire::PaperFrame>(f[i].frame))));
+    }
+  }
+  EXPECT_EQ(c.dec.stats().bytes_skipped, 0u);
+
+  // Zero: acknowledged.
+  c.send(wire::kCommandZero);
+  f = c.frames(1);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].kind(), gyro::FrameKind::ack);
+
+  // The rig lost nothing and counted what we counted.
+  const std::size_t sent = c.sent, received = c.received;
+  const int status = rig.stop();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const std::string stats = rig.wait_line("gyro-rig: stats", 10);
+  ASSERT_FALSE(stats.empty());
+  EXPECT_EQ(stat_value(stats, "dropped"), 0u) << stats;
+  EXPECT_EQ(stat_value(stats, "pc_to_dev"), sent) << stats;
+  EXPECT_EQ(stat_value(stats, "dev_to_pc"), received) << stats;
+  std::filesystem::remove_all(dir);
+}

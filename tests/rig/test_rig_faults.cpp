@@ -1,0 +1,63 @@
+// Tests of gyro-rig's fault command and schedule parsing (apps/gyro-rig/faults.h).
+#include "faults.h"
+
+#include <gtest/gtest.h>
+
+using gyro::rig::FaultKind;
+using gyro::rig::parse_fault_command;
+using gyro::rig::parse_fault_schedule;
+
+TEST(RigFaults, ParsesEveryCommand) {
+  auto d = parse_fault_command("disconnect 2.5");
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_EQ(d->kind, FaultKind::disconnect);
+  EXPECT_EQ(d->arg, 2.5);
+  auto g = parse_fault_command("  garbage\t16 ");
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->kind, FaultKind::garbage);
+  EXPECT_EQ(g->arg, 16.0);
+  auto s = parse_fault_command("stall 0.5");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->kind, FaultKind::stall);
+  auto off = parse_fault_command("i2c-off");
+  ASSERT_TRUE(off);
+  EXPECT_EQ(off->kind, FaultKind::i2c_off);
+  EXPECT_EQ(off->arg, 0.0);
+  auto off2 = parse_fault_command("i2c-off 3");
+  ASSERT_TRUE(off2);
+  EXPECT_EQ(off2->arg, 3.0);
+  auto on = parse_fault_command("i2c-on\r");
+  ASSERT_TRUE(on);
+  EXPECT_EQ(on->kind, FaultKind::i2c_on);
+}
+
+TEST(RigFaults, RejectsMalformedCommands) {
+  for (const char* bad : {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5",
+                          "garbage 70000", "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf"}) {
+    auto r = parse_fault_command(bad);
+    EXPECT_FALSE(r) << "'" << bad << "' was accepted";
+    if (!r) {
+      EXPECT_EQ(r.error().code, gyro::Errc::parse_error);
+    }
+  }
+}
+
+TEST(RigFaults, ScheduleIsSortedAndCommentsSkipped) {
+  auto s = parse_fault_schedule("# faults\n\n5 i2c-on\n1.5 i2c-off   # sensor gone\n3 garbage 4\n", "f.txt");
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->size(), 3u);
+  EXPECT_EQ((*s)[0].at_s, 1.5);
+  EXPECT_EQ((*s)[0].command.kind, FaultKind::i2c_off);
+  EXPECT_EQ((*s)[1].at_s, 3.0);
+  EXPECT_EQ((*s)[1].command.arg, 4.0);
+  EXPECT_EQ((*s)[2].command.kind, FaultKind::i2c_on);
+}
+
+TEST(RigFaults, ScheduleErrorsNameFileAndLine) {
+  auto s = parse_fault_schedule("1 i2c-off\nsoon stall 1\n", "f.txt");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("f.txt:2"), std::string::npos) << s.error().message;
+  auto t = parse_fault_schedule("1 i2c-off\n2 stall\n", "g.txt");
+  ASSERT_FALSE(t);
+  EXPECT_NE(t.error().message.find("g.txt:2"), std::string::npos) << t.error().message;
+}
