@@ -35,6 +35,9 @@ constexpr std::array<double, 23> kPow10 = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1
                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 constexpr std::uint64_t kTwoTo53 = std::uint64_t{1} << 53;
 constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;
+/// Most metadata lines and most columns (keeps the duplicate checks, which
+/// are linear searches, and the memory of a hostile file bounded).
+constexpr std::size_t kMaxNames = 4096;
 
 inline unsigned digit_value(char c) noexcept { return static_cast<unsigned>(static_cast<unsigned char>(c)) - '0'; }
 inline bool is_digit(char c) noexcept { return digit_value(c) < 10u; }
@@ -301,9 +304,12 @@ Result<void> LogReader::Impl::parse_metadata_line(std::string_view line_text, st
   }
   for (std::size_t i = 0; i < info.metadata.size(); ++i) {
     if (info.metadata[i].first == key) {
-      return fail(Errc::parse_error, fmt::format("{}: duplicate metadata key '{}' (first given on line {})",
-                                                 where(line), key, key_lines[i]));
+      return fail(Errc::parse_error, fmt::format("{}: duplicate metadata key {} (first given on line {})",
+                                                 where(line), quote_text(key), key_lines[i]));
     }
+  }
+  if (info.metadata.size() == kMaxNames) {
+    return fail(Errc::parse_error, fmt::format("{}: more than {} metadata lines", where(line), kMaxNames));
   }
   info.metadata.emplace_back(std::string(key), std::string(value));
   key_lines.push_back(line);
@@ -320,7 +326,11 @@ Result<void> LogReader::Impl::parse_header(std::string_view text) {
                                                  info.columns.size() + 1, quote_text(text)));
     }
     if (std::find(info.columns.begin(), info.columns.end(), name) != info.columns.end()) {
-      return fail(Errc::parse_error, fmt::format("{}: header row: column '{}' named twice", where(line), name));
+      return fail(Errc::parse_error,
+                  fmt::format("{}: header row: column {} named twice", where(line), quote_text(name)));
+    }
+    if (info.columns.size() == kMaxNames) {
+      return fail(Errc::parse_error, fmt::format("{}: header row: more than {} columns", where(line), kMaxNames));
     }
     info.columns.emplace_back(name);
     Column kind = Column::ignored;

@@ -270,6 +270,11 @@ TEST(LogTest, DuplicateMetadataKey) {
   ASSERT_TRUE(e);
   EXPECT_EQ(e->code, gyro::Errc::parse_error);
   EXPECT_EQ(e->message, "runs/a.csv:3: duplicate metadata key 'samples' (first given on line 1)");
+  std::string many = "# samples: 1\n# round: 1\n";
+  for (int i = 0; i < 5000; ++i) many += "# k" + std::to_string(i) + ": v\n";
+  const auto too_many = error_of(many + "t_s,yaw_deg\n");
+  ASSERT_TRUE(too_many);
+  EXPECT_EQ(too_many->message, "runs/a.csv:4097: more than 4096 metadata lines");
 }
 
 TEST(LogTest, HashLinesThatAreNotMetadata) {
@@ -296,6 +301,11 @@ TEST(LogTest, HeaderRowProblems) {
   const auto twice = error_of("# samples: 1\n# round: 1\nt_s,yaw_deg,t_s\n");
   ASSERT_TRUE(twice);
   EXPECT_EQ(twice->message, "runs/a.csv:3: header row: column 't_s' named twice");
+  std::string wide = "# samples: 1\n# round: 1\nt_s,yaw_deg";
+  for (int i = 0; i < 5000; ++i) wide += ",c" + std::to_string(i);
+  const auto too_wide = error_of(wide + "\n");
+  ASSERT_TRUE(too_wide);
+  EXPECT_EQ(too_wide->message, "runs/a.csv:3: header row: more than 4096 columns");
   const auto blank = error_of("# samples: 1\n# round: 1\nt_s,,yaw_deg\n");
   ASSERT_TRUE(blank);
   EXPECT_EQ(blank->message.rfind("runs/a.csv:3: header row: column 2 has an empty name", 0), 0u);

@@ -32,7 +32,8 @@
 //   and never silently: at the end of the log one warning names the first
 //   one's line and how many there were.
 // - The header row's names are taken as written (no trimming); an empty or
-//   a duplicate name is a parse_error.
+//   a duplicate name is a parse_error. At most 4096 metadata lines and 4096
+//   columns (more is a parse_error: no real log comes near).
 // - In a row: exactly as many fields as the header has columns; t_s and
 //   yaw_deg are finite decimal numbers ("-1.25", "3", "1.5E-05"; no blanks,
 //   no '+', no nan/inf); seq, when present, is an unsigned integer; other
