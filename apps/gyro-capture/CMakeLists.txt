@@ -1,0 +1,23 @@
+# gyro-capture: the serial capture daemon. The protocol logic is a sans-IO
+# library (gyro_capture_core: the session state machine, the poll schedule,
+# the reply decoder adapter, the run files, the replay driver), tested
+# without a port or a clock; the executable wires it to I/O.
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_library(gyro_capture_core STATIC
+  src/capture_host.cpp
+  src/options.cpp
+  src/replay.cpp
+  src/reply_decoder.cpp
+  src/run_files.cpp
+  src/session.cpp)
+target_include_directories(gyro_capture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
+gyro_target_warnings(gyro_capture_core)
+
+add_executable(gyro-capture src/main.cpp)
+target_link_libraries(gyro-capture PRIVATE gyro_capture_core)
+gyro_target_warnings(gyro-capture)
+
+install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

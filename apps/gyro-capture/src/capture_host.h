@@ -1,0 +1,67 @@
+// capture_host.h: the SessionHost of the real program: logs through
+// RunFiles, bytes through callbacks (the port, or nothing for a replay),
+// messages to a line printer (stderr or the UI).
+#pragma once
+
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "run_files.h"
+#include "session.h"
+
+namespace gyro::capture {
+
+/// Appends every received byte to a file (--raw-out), unbuffered enough
+/// that a crash loses at most what the OS has not written.
+class RawRecorder {
+ public:
+  RawRecorder() = default;
+  RawRecorder(const RawRecorder&) = delete;
+  RawRecorder& operator=(const RawRecorder&) = delete;
+  ~RawRecorder();
+  /// Creates (truncates) `path`; io_error when it cannot.
+  Result<void> open(const std::string& path);
+  /// Appends bytes (no-op when not open); io_error on a failed write.
+  Result<void> append(std::span<const std::uint8_t> bytes);
+  /// Flushes and closes; io_error when that fails.
+  Result<void> close();
+  [[nodiscard]] bool is_open() const noexcept { return file_ != nullptr; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+};
+
+/// SessionHost over RunFiles and callbacks.
+class CaptureHost : public SessionHost {
+ public:
+  std::function<void(std::span<const std::uint8_t>)> on_send;  ///< bytes to the device
+  std::function<void()> on_flush;                              ///< discard the port's input
+  std::function<void(std::string_view)> on_prompt;             ///< ask the operator
+  std::function<void(std::string_view)> on_note;               ///< a message line
+
+  explicit CaptureHost(RunFiles& files) : files_(files) {}
+
+  void flush_input() override {
+    if (on_flush) on_flush();
+  }
+  void send(std::span<const std::uint8_t> bytes) override {
+    if (on_send) on_send(bytes);
+  }
+  Result<void> begin_run(const RunStart& run) override;
+  Result<void> write_reading(const Reading& reading) override { return files_.write(reading); }
+  Result<void> end_run(bool completed, std::string_view reason) override;
+  void prompt(std::string_view text) override {
+    if (on_prompt) on_prompt(text);
+  }
+  void note(std::string_view text) override {
+    if (on_note) on_note(text);
+  }
+
+ private:
+  RunFiles& files_;
+};
+
+}  // namespace gyro::capture

@@ -1,0 +1,126 @@
+// gyro-capture: runs the paper's campaign against a device (or a recorded
+// byte stream) and writes one run log per (N, round). See docs/capture.md.
+//
+// Exit codes: 0 every run of the campaign complete; 1 an error (the message
+// says which); 2 bad command line; 3 stopped before the end (signal, `q`,
+// the end of a replayed stream): the logs written so far are valid and the
+// run cut short keeps its .partial.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capture_host.h"
+#include "options.h"
+#include "replay.h"
+#include "run_files.h"
+#include "session.h"
+
+namespace {
+
+using namespace gyro::capture;
+
+int exit_code(const Session& s) {
+  switch (s.outcome()) {
+    case Outcome::completed: return 0;
+    case Outcome::stopped: return 3;
+    default: return 1;
+  }
+}
+
+void print_summary(const Session& s) {
+  const SessionStats st = s.stats();
+  std::fprintf(stderr,
+               "gyro-capture: %d/%d runs complete, %llu readings, %llu requests, %llu timeouts, %llu resyncs, "
+               "%llu CRC failures, %llu invalid replies, %llu stale bytes\n",
+               st.runs_done, st.runs_total, static_cast<unsigned long long>(st.readings),
+               static_cast<unsigned long long>(st.requests), static_cast<unsigned long long>(st.timeouts),
+               static_cast<unsigned long long>(st.decoder.resyncs),
+               static_cast<unsigned long long>(st.decoder.crc_failures),
+               static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes));
+  if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", s.message().c_str());
+}
+
+int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
+  std::ifstream in(opt.replay, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "gyro-capture: %s: cannot open the replay file\n", opt.replay.c_str());
+    return 1;
+  }
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    std::fprintf(stderr, "gyro-capture: %s: read error\n", opt.replay.c_str());
+    return 1;
+  }
+  auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
+  if (!planned) {
+    std::fprintf(stderr, "gyro-capture: %s\n", planned.error().message.c_str());
+    return 1;
+  }
+  if (planned->empty()) {
+    std::fprintf(stderr, "gyro-capture: every run of the campaign is in %s already\n", opt.out.c_str());
+    return 0;
+  }
+  config.runs = *planned;
+  config.flush_before_request = false;
+
+  RunFiles files(opt.out, {{"port", fmt::format("replay:{}", opt.replay)},
+                           {"baud", fmt::format("{}", opt.baud)}});
+  CaptureHost host(files);
+  host.on_note = [](std::string_view text) { std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data()); };
+  host.on_prompt = [](std::string_view text) {
+    std::fprintf(stderr, "gyro-capture: %.*s -- replay: taken as confirmed\n", static_cast<int>(text.size()),
+                 text.data());
+  };
+  RawRecorder raw;
+  if (!opt.raw_out.empty()) {
+    if (auto ok = raw.open(opt.raw_out); !ok) {
+      std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
+      return 1;
+    }
+  }
+  Session session(config, host);
+  std::optional<gyro::Error> raw_error;
+  run_replay(session, bytes, [&](std::span<const std::uint8_t> b) {
+    if (raw_error) return;
+    if (auto ok = raw.append(b); !ok) {
+      raw_error = ok.error();
+      session.stop(ok.error().message);
+    }
+  });
+  if (auto ok = raw.close(); !ok && !raw_error) raw_error = ok.error();
+  print_summary(session);
+  if (raw_error) {
+    std::fprintf(stderr, "gyro-capture: %s\n", raw_error->message.c_str());
+    return 1;
+  }
+  return exit_code(session);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CaptureOptions opt;
+  CLI::App app{"gyro-capture: runs the gyro-drift campaign and writes one log per run"};
+  add_options(app, opt);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  auto config = make_config(opt);
+  if (!config) {
+    std::fprintf(stderr, "gyro-capture: %s\n", config.error().message.c_str());
+    return 2;
+  }
+  if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
+  std::fprintf(stderr, "gyro-capture: --port is not available in this build yet; use --replay FILE\n");
+  return 2;
+}

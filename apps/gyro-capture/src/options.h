@@ -1,0 +1,55 @@
+// options.h: gyro-capture's command line -> a SessionConfig.
+//
+// The defaults are the paper's protocol: --samples 10,50,100,500,1000
+// --rounds 5 --readings 4000 --interval-ms 15 --baud 115200, request byte
+// 0x52 ('R'), header byte 0xA5.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyro/result.h"
+#include "session.h"
+
+namespace CLI {
+class App;
+}
+
+namespace gyro::capture {
+
+/// Everything the command line says.
+struct CaptureOptions {
+  std::string port;     ///< --port PATH (a serial device or the rig's link)
+  std::string replay;   ///< --replay FILE (a recorded byte stream)
+  std::string out = "runs";  ///< --out DIR
+  std::string raw_out;  ///< --raw-out FILE (every byte received)
+  std::vector<int> samples{10, 50, 100, 500, 1000};
+  int rounds = 5;
+  int readings = 4000;
+  double interval_ms = 15;
+  double reply_timeout_ms = 10;
+  int baud = 115200;
+  std::string request_byte = "0x52";
+  std::string header_byte = "0xA5";
+  bool paper_firmware = false;
+  std::string frame = "auto";
+  bool resume = false;
+  int max_timeouts = 40;
+  int calibration_interval_us = 5000;
+};
+
+/// Parses a byte value: "0x52", "82", or one character "R". nullopt when
+/// it is none of these or above 255.
+std::optional<std::uint8_t> parse_byte(std::string_view text);
+
+/// Declares the options on `app`, bound to `opt`.
+void add_options(CLI::App& app, CaptureOptions& opt);
+
+/// The session configuration the options describe; invalid_argument naming
+/// the option when one is out of its domain.
+Result<SessionConfig> make_config(const CaptureOptions& opt);
+
+}  // namespace gyro::capture

@@ -1,0 +1,78 @@
+// run_files.h: the campaign's log files on disk.
+//
+// One log per run, named n<N>_r<round>.csv in the output directory, in the
+// contract of DESIGN.md section 2 (written by gyro::LogWriter). A run is
+// written as NAME.partial and renamed to NAME (atomically, same directory)
+// only when it has all its readings, after an fsync; a run cut short (stop,
+// failure, signal, power loss) keeps its .partial with every reading
+// received, flushed to the OS row by row so that even SIGKILL loses
+// nothing already acknowledged by a write.
+//
+// --resume: the runs whose final log exists are done; the campaign restarts
+// at the first missing one. A .partial left by an earlier attempt is never
+// overwritten: it is moved aside to NAME.partial.K (the first free K >= 1).
+// Without --resume an existing final log of the campaign is an error (a
+// campaign never silently replaces data).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gyro/log.h"
+#include "gyro/result.h"
+#include "session.h"
+
+namespace gyro::capture {
+
+/// The final file name of a run's log ("n10_r1.csv").
+std::string run_file_name(int samples, int round);
+
+/// Prepares `dir` (created if missing) for the runs `runs`: fails with
+/// io_error when it cannot be created or is not a writable directory; with
+/// invalid_argument naming the file when, without `resume`, a final log of
+/// one of the runs exists already. With `resume` it returns the runs whose
+/// final log is missing (in order), otherwise `runs` unchanged.
+Result<std::vector<std::pair<int, int>>> plan_runs(const std::filesystem::path& dir,
+                                                   const std::vector<std::pair<int, int>>& runs, bool resume);
+
+/// Writes the runs' logs: a SessionHost's begin/write/end, on disk.
+class RunFiles {
+ public:
+  /// Logs go to `dir`; `metadata` (port, baud, ...) is added to every log
+  /// after the session's keys, and `started_at` (ISO 8601 UTC, at the run's
+  /// start) last.
+  RunFiles(std::filesystem::path dir, std::vector<std::pair<std::string, std::string>> metadata);
+
+  /// Opens NAME.partial for `run` (moving an older .partial aside).
+  /// io_error when the file cannot be created.
+  Result<void> begin(const RunStart& run);
+  /// Appends one reading (and pushes it to the OS). io_error on a failed
+  /// write (disk full: the .partial stays, with what was written).
+  Result<void> write(const Reading& reading);
+  /// Closes the log; when `completed`, fsyncs it and renames it to its final
+  /// name. io_error when closing or renaming fails (the .partial stays).
+  Result<void> end(bool completed);
+
+  /// The path being written, if a run is open.
+  [[nodiscard]] std::optional<std::filesystem::path> current() const;
+  /// Paths of the final logs written so far.
+  [[nodiscard]] const std::vector<std::filesystem::path>& finished() const noexcept { return finished_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<std::pair<std::string, std::string>> metadata_;
+  std::optional<LogWriter> writer_;
+  std::filesystem::path partial_;
+  std::filesystem::path final_;
+  bool extended_ = false;
+  std::vector<std::filesystem::path> finished_;
+};
+
+/// The current UTC time as ISO 8601 with seconds ("2026-12-13T03:04:05Z").
+std::string utc_now_iso8601();
+
+}  // namespace gyro::capture

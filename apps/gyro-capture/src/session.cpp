@@ -1,0 +1,633 @@
+#include "session.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gyro::capture {
+namespace {
+
+constexpr int kMaxCalibrateAttempts = 3;
+constexpr int kMaxBusyRetries = 50;
+constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
+constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
+constexpr int kMaxRestarts = 3;  // device restarts tolerated in one run
+
+double seconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
+
+std::string status_name(std::uint8_t status) {
+  switch (status) {
+    case wire::kStatusOk: return "ok";
+    case wire::kStatusUnknownCommand: return "unknown command";
+    case wire::kStatusBadCrc: return "bad CRC";
+    case wire::kStatusTruncated: return "command cut short";
+    case wire::kStatusOutOfRange: return "parameter out of range";
+    case wire::kStatusBusy: return "busy";
+    case wire::kStatusSensorFault: return "sensor fault";
+    default: return fmt::format("status {}", status);
+  }
+}
+
+std::string format_ms(Duration d) {
+  const auto ns = d.count();
+  if (ns % 1000000 == 0) return fmt::format("{}", ns / 1000000);
+  return fmt::format("{:.6g}", static_cast<double>(ns) * 1e-6);
+}
+
+}  // namespace
+
+std::string_view phase_name(Phase phase) noexcept {
+  switch (phase) {
+    case Phase::idle: return "idle";
+    case Phase::identifying: return "identifying";
+    case Phase::calibrate_ack: return "calibrate-ack";
+    case Phase::calibrating: return "calibrating";
+    case Phase::busy_wait: return "busy-wait";
+    case Phase::prompting: return "prompting";
+    case Phase::polling: return "polling";
+    case Phase::finished: return "finished";
+  }
+  return "unknown";
+}
+
+Result<void> validate(const SessionConfig& c) {
+  auto bad = [](std::string m) { return make_error(Errc::invalid_argument, std::move(m)); };
+  if (c.runs.empty()) {
+    if (c.samples.empty()) return bad("--samples: at least one N is needed");
+    if (c.rounds < 1) return bad(fmt::format("--rounds: must be >= 1, got {}", c.rounds));
+    if (c.first_round < 1) return bad(fmt::format("first round must be >= 1, got {}", c.first_round));
+  }
+  for (int n : c.samples) {
+    if (n < wire::kMinSamples || n > wire::kMaxSamples) {
+      return bad(fmt::format("--samples: N must be in {}..{}, got {}", wire::kMinSamples, wire::kMaxSamples, n));
+    }
+  }
+  for (auto [n, r] : c.runs) {
+    if (n < wire::kMinSamples || n > wire::kMaxSamples || r < 1) {
+      return bad(fmt::format("run list: bad run N={} round={}", n, r));
+    }
+  }
+  if (c.readings < 1) return bad(fmt::format("--readings: must be >= 1, got {}", c.readings));
+  if (c.interval <= Duration::zero()) return bad("--interval-ms: must be > 0");
+  if (c.reply_timeout <= Duration::zero()) return bad("--reply-timeout-ms: must be > 0");
+  if (c.reply_timeout > c.interval) {
+    return bad(fmt::format("--reply-timeout-ms ({}) must not exceed --interval-ms ({})", format_ms(c.reply_timeout),
+                           format_ms(c.interval)));
+  }
+  if (c.quiet_gap <= Duration::zero()) return bad("quiet gap must be > 0");
+  if (c.command_timeout <= Duration::zero()) return bad("command timeout must be > 0");
+  if (c.calibration_interval_us < wire::kMinIntervalUs || c.calibration_interval_us > wire::kMaxIntervalUs) {
+    return bad(fmt::format("calibration interval must be in {}..{} us, got {}", wire::kMinIntervalUs,
+                           wire::kMaxIntervalUs, c.calibration_interval_us));
+  }
+  if (c.max_consecutive_timeouts < 1) return bad("--max-timeouts: must be >= 1");
+  if (c.identify_attempts < 1) return bad("identify attempts must be >= 1");
+  if (c.paper_firmware && c.frame == FrameChoice::extended) {
+    return bad("--frame extended needs our firmware; the paper's firmware only answers the paper request");
+  }
+  if (c.header_byte != wire::kHeaderPaper) {
+    if (!c.paper_firmware) {
+      return bad("--header-byte other than 0xA5 is for a device speaking only the paper protocol: add --paper-firmware");
+    }
+  }
+  return {};
+}
+
+std::vector<std::pair<int, int>> campaign_runs(const SessionConfig& c) {
+  if (!c.runs.empty()) return c.runs;
+  std::vector<std::pair<int, int>> runs;
+  for (int n : c.samples) {
+    for (int r = 0; r < c.rounds; ++r) runs.emplace_back(n, c.first_round + r);
+  }
+  return runs;
+}
+
+Session::Session(SessionConfig config, SessionHost& host)
+    : config_(std::move(config)), host_(host), decoder_(config_.header_byte) {
+  runs_ = campaign_runs(config_);
+  stats_.runs_total = static_cast<int>(runs_.size());
+}
+
+SessionStats Session::stats() const {
+  SessionStats s = stats_;
+  s.decoder = decoder_.counts();
+  if (schedule_) s.skipped_slots = schedule_->skipped() + stats_.skipped_slots;
+  return s;
+}
+
+void Session::start(Time now) {
+  if (phase_ != Phase::idle) return;
+  if (auto ok = validate(config_); !ok) {
+    fail(ok.error().message);
+    return;
+  }
+  if (config_.paper_firmware) {
+    extended_ = false;
+    next_run(now);
+  } else {
+    attempts_ = 0;
+    send_identify(now);
+  }
+}
+
+void Session::send_identify(Time now) {
+  if (config_.flush_before_request) {
+    host_.flush_input();
+    decoder_.reset();
+  }
+  const std::uint8_t cmd = wire::kCommandIdentify;
+  host_.send(std::span<const std::uint8_t>(&cmd, 1));
+  ++attempts_;
+  phase_ = Phase::identifying;
+  phase_deadline_ = now + config_.command_timeout;
+}
+
+void Session::next_run(Time now) {
+  ++stats_.run_index;
+  if (stats_.run_index >= static_cast<int>(runs_.size())) {
+    phase_ = Phase::finished;
+    outcome_ = Outcome::completed;
+    return;
+  }
+  const auto [n, r] = runs_[static_cast<std::size_t>(stats_.run_index)];
+  stats_.samples = n;
+  stats_.round = r;
+  stats_.run_readings = 0;
+  calibration_.reset();
+  if (config_.paper_firmware) {
+    phase_ = Phase::prompting;
+    host_.prompt(fmt::format(
+        "run {}/{}: reset the board (its firmware must use N = {}), keep the sensor still, then confirm "
+        "(round {})",
+        stats_.run_index + 1, runs_.size(), n, r));
+    return;
+  }
+  attempts_ = 0;
+  send_calibrate(now);
+}
+
+void Session::send_calibrate(Time now) {
+  if (config_.flush_before_request) {
+    host_.flush_input();
+    decoder_.reset();
+  }
+  std::uint8_t cmd[wire::kCalibrateCommandSize];
+  wire::encode_calibrate_command(static_cast<std::uint16_t>(stats_.samples), config_.calibration_interval_us, cmd);
+  host_.send(cmd);
+  ++attempts_;
+  phase_ = Phase::calibrate_ack;
+  phase_deadline_ = now + config_.command_timeout;
+  host_.note(fmt::format("N={} round {}: recalibrating ({} samples, {} us apart)", stats_.samples, stats_.round,
+                         stats_.samples, config_.calibration_interval_us));
+}
+
+void Session::confirm(Time now) {
+  if (phase_ != Phase::prompting) return;
+  begin_polling(now);
+}
+
+std::vector<std::pair<std::string, std::string>> Session::run_metadata() const {
+  std::vector<std::pair<std::string, std::string>> m;
+  m.emplace_back("interval_ms", format_ms(config_.interval));
+  m.emplace_back("frame", extended_ ? "extended" : "paper");
+  if (!extended_) {
+    m.emplace_back("request_byte", fmt::format("0x{:02X}", config_.request_byte));
+    m.emplace_back("header_byte", fmt::format("0x{:02X}", config_.header_byte));
+  }
+  if (identity_) {
+    const auto& id = *identity_;
+    m.emplace_back("firmware", fmt::format("gyro-drift {}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch));
+    m.emplace_back("who_am_i", fmt::format("0x{:02X}", id.who_am_i));
+    m.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
+    m.emplace_back("dlpf_cfg", fmt::format("{}", id.dlpf_cfg));
+  } else {
+    m.emplace_back("firmware", config_.paper_firmware ? "paper (unidentified; N confirmed by the operator)"
+                                                      : "unidentified");
+  }
+  if (calibration_) {
+    const auto& c = *calibration_;
+    const double n = c.samples > 0 ? static_cast<double>(c.samples) : 1.0;
+    const double bias_lsb = static_cast<double>(c.bias_sum) / n;
+    const double spread_lsb = static_cast<double>(c.spread_mlsb) * 1e-3;
+    m.emplace_back("calibration_interval_us", fmt::format("{}", c.interval_us));
+    m.emplace_back("bias_sum_lsb", fmt::format("{}", c.bias_sum));
+    m.emplace_back("bias_lsb", fmt::format("{:.6f}", bias_lsb));
+    m.emplace_back("stillness_sd_lsb", fmt::format("{:.3f}", spread_lsb));
+    if (identity_) {
+      const double sens = static_cast<double>(wire::sensitivity_x10(identity_->fs_sel)) / 10.0;
+      m.emplace_back("bias_dps", fmt::format("{:.6f}", bias_lsb / sens));
+      m.emplace_back("stillness_sd_dps", fmt::format("{:.6f}", spread_lsb / sens));
+    }
+  }
+  return m;
+}
+
+void Session::begin_polling(Time now) {
+  RunStart run;
+  run.samples = stats_.samples;
+  run.round = stats_.round;
+  run.extended = extended_;
+  run.metadata = run_metadata();
+  if (auto ok = host_.begin_run(run); !ok) {
+    fail(ok.error().message);
+    return;
+  }
+  run_open_ = true;
+  have_first_ = false;
+  dev_us_ = 0;
+  stats_.consecutive_timeouts = 0;
+  stats_.run_readings = 0;
+  if (schedule_) stats_.skipped_slots += schedule_->skipped();
+  schedule_.emplace(now, config_.interval);
+  phase_ = Phase::polling;
+  window_open_ = false;
+  quiet_at_.reset();
+  send_poll(now);
+}
+
+void Session::send_poll(Time now) {
+  if (window_open_) close_window_as_timeout(now);
+  if (phase_ != Phase::polling) return;
+  if (config_.flush_before_request) {
+    host_.flush_input();
+    decoder_.reset();
+  }
+  quiet_at_.reset();
+  const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
+  host_.send(std::span<const std::uint8_t>(&req, 1));
+  ++stats_.requests;
+  window_open_ = true;
+  window_sent_ = now;
+  window_end_ = now + config_.reply_timeout;
+  schedule_->advance(now);
+  if (!backlog_.empty()) {
+    std::vector<Frame> backlog;
+    backlog.swap(backlog_);
+    frames_.insert(frames_.begin(), backlog.begin(), backlog.end());
+    handle_frames(now);
+  }
+}
+
+void Session::close_window_as_timeout(Time now) {
+  // The line has been quiet until the window's end: a paper frame that ends
+  // the buffered bytes is confirmed by that silence.
+  decoder_.end_of_burst(frames_);
+  handle_frames(now);
+  if (!window_open_ || phase_ != Phase::polling) return;
+  window_open_ = false;
+  quiet_at_.reset();
+  ++stats_.timeouts;
+  ++stats_.consecutive_timeouts;
+  if (stats_.consecutive_timeouts >= config_.max_consecutive_timeouts) {
+    fail(fmt::format("N={} round {}: the device stopped answering ({} requests in a row without a reply)",
+                     stats_.samples, stats_.round, stats_.consecutive_timeouts));
+  }
+}
+
+void Session::on_bytes(std::span<const std::uint8_t> bytes, Time now) {
+  if (bytes.empty()) return;
+  const bool listening = phase_ == Phase::identifying || phase_ == Phase::calibrate_ack ||
+                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_open_);
+  if (!listening) {
+    stats_.stale_bytes += bytes.size();
+    return;
+  }
+  decoder_.feed(bytes, frames_);
+  handle_frames(now);
+  if (phase_ == Phase::polling && window_open_) quiet_at_ = now + config_.quiet_gap;
+}
+
+void Session::handle_frames(Time now) {
+  if (frames_.empty()) return;
+  std::vector<Frame> frames;
+  frames.swap(frames_);
+  for (const Frame& frame : frames) {
+    if (phase_ == Phase::finished) return;
+    handle_frame(frame, now);
+  }
+}
+
+void Session::handle_frame(const Frame& frame, Time now) {
+  const bool replay = !config_.flush_before_request;
+  // A continuous stream (replay): a reply decoded before its request was
+  // sent (the decoder confirms paper frames by the ones after them) is kept
+  // for that request.
+  const bool poll_frame = extended_ ? std::holds_alternative<wire::ExtendedFrame>(frame)
+                                    : std::holds_alternative<wire::PaperFrame>(frame);
+  if (replay && poll_frame && (phase_ == Phase::prompting || (phase_ == Phase::polling && !window_open_))) {
+    backlog_.push_back(frame);
+    return;
+  }
+  switch (phase_) {
+    case Phase::identifying:
+      if (const auto* id = std::get_if<wire::IdentityFrame>(&frame)) {
+        identity_ = *id;
+        extended_ = config_.frame != FrameChoice::paper;
+        host_.note(fmt::format("device: gyro-drift firmware {}.{}.{}, WHO_AM_I 0x{:02X}, N={}, fs_sel {}, "
+                               "dlpf {}; polling with the {} frame",
+                               id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
+                               id->dlpf_cfg, extended_ ? "extended" : "paper"));
+        if (id->flags & wire::kFlagSensorFault) {
+          fail("the device reports a sensor fault (MPU6050 missing or not answering on I2C)");
+          return;
+        }
+        next_run(now);
+      } else {
+        ++stats_.unexpected_frames;
+      }
+      return;
+    case Phase::calibrate_ack:
+      if (const auto* ack = std::get_if<wire::AckFrame>(&frame); ack && ack->command == wire::kCommandCalibrate) {
+        if (ack->status == wire::kStatusOk) {
+          phase_ = Phase::calibrating;
+          const auto wait = std::chrono::microseconds(static_cast<std::int64_t>(stats_.samples) *
+                                                      config_.calibration_interval_us * 3 / 2);
+          phase_deadline_ = now + wait + kCalibrationMargin;
+        } else if (ack->status == wire::kStatusBusy && attempts_ < kMaxBusyRetries) {
+          phase_ = Phase::busy_wait;
+          phase_deadline_ = now + kBusyRetry;
+        } else {
+          fail(fmt::format("N={} round {}: the device refused to recalibrate: {}", stats_.samples, stats_.round,
+                           status_name(ack->status)));
+        }
+      } else if (std::holds_alternative<wire::CalibrationFrame>(frame)) {
+        // The ack was lost on the line; the report says it all.
+        phase_ = Phase::calibrating;
+        handle_frame(frame, now);
+      } else {
+        ++stats_.unexpected_frames;
+      }
+      return;
+    case Phase::calibrating:
+      if (const auto* cal = std::get_if<wire::CalibrationFrame>(&frame)) {
+        if (cal->status != wire::kStatusOk) {
+          fail(fmt::format("N={} round {}: calibration failed: {}", stats_.samples, stats_.round,
+                           status_name(cal->status)));
+          return;
+        }
+        if (cal->samples != stats_.samples) {
+          fail(fmt::format("N={} round {}: the device calibrated with N={}", stats_.samples, stats_.round,
+                           cal->samples));
+          return;
+        }
+        calibration_ = *cal;
+        host_.note(fmt::format("N={} round {}: calibrated, bias {:.3f} LSB, stillness sd {:.3f} LSB",
+                               stats_.samples, stats_.round,
+                               static_cast<double>(cal->bias_sum) / static_cast<double>(cal->samples),
+                               static_cast<double>(cal->spread_mlsb) * 1e-3));
+        begin_polling(now);
+      } else {
+        ++stats_.unexpected_frames;
+      }
+      return;
+    case Phase::polling: {
+      const auto* ack = std::get_if<wire::AckFrame>(&frame);
+      if (replay && ((ack && ack->command == wire::kCommandCalibrate) ||
+                     std::holds_alternative<wire::CalibrationFrame>(frame))) {
+        // The recording moves on to the next calibration. The replies
+        // decoded ahead are this run's: take them first, each at its slot.
+        while (!backlog_.empty() && phase_ == Phase::polling) send_poll(std::max(now, schedule_->deadline()));
+        if (phase_ != Phase::polling) {  // they completed the run
+          if (phase_ == Phase::calibrate_ack) handle_frame(frame, now);
+          return;
+        }
+        // Else this run ends here, short; the frame starts the next run.
+        finish_run(false,
+                   fmt::format("the recorded stream moves on to the next run after {} readings",
+                               stats_.run_readings),
+                   now);
+        if (phase_ == Phase::finished) return;
+        next_run(now);
+        if (phase_ == Phase::calibrate_ack) handle_frame(frame, now);
+        return;
+      }
+      if (window_open_) {
+        handle_poll_reply(frame, now);
+      } else {
+        ++stats_.unexpected_frames;
+      }
+      return;
+    }
+    default: ++stats_.unexpected_frames; return;
+  }
+}
+
+void Session::handle_poll_reply(const Frame& frame, Time now) {
+  double yaw_deg = 0;
+  std::optional<std::uint32_t> t_us;
+  if (extended_) {
+    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
+    if (!ext) {
+      ++stats_.unexpected_frames;
+      return;
+    }
+    window_open_ = false;
+    quiet_at_.reset();
+    stats_.consecutive_timeouts = 0;
+    if (ext->flags & wire::kFlagSensorFault) {
+      ++stats_.invalid_replies;
+      fail(fmt::format("N={} round {}: the device reports a sensor fault", stats_.samples, stats_.round));
+      return;
+    }
+    if (ext->flags & (wire::kFlagCalibrating | wire::kFlagUncalibrated)) {
+      ++stats_.invalid_replies;
+      // Calibrating again, or no bias at all, after this run's readings: the
+      // device restarted under us.
+      if (have_first_) device_restarted("the device restarted (calibrating / uncalibrated flag)", now);
+      return;
+    }
+    if (ext->flags & wire::kFlagYawSaturated) {
+      ++stats_.invalid_replies;
+      return;
+    }
+    yaw_deg = static_cast<double>(ext->yaw_udeg) * 1e-6;
+    t_us = ext->t_us;
+  } else {
+    const auto* paper = std::get_if<wire::PaperFrame>(&frame);
+    if (!paper) {
+      ++stats_.unexpected_frames;
+      return;
+    }
+    window_open_ = false;
+    quiet_at_.reset();
+    stats_.consecutive_timeouts = 0;
+    const float yaw = wire::float_from_binary16(paper->yaw_binary16);
+    if (!std::isfinite(yaw)) {  // NaN: calibrating; inf: out of binary16's range
+      ++stats_.invalid_replies;
+      // NaN after this run's readings: the board was reset (it calibrates).
+      if (std::isnan(yaw) && have_first_) device_restarted("the device restarted (NaN replies: calibrating)", now);
+      return;
+    }
+    yaw_deg = static_cast<double>(yaw);
+  }
+
+  Reading reading;
+  if (!have_first_) {
+    have_first_ = true;
+    first_sent_ = window_sent_;
+    if (t_us) first_t_us_ = last_t_us_ = *t_us;
+  }
+  if (t_us) {
+    dev_us_ += static_cast<std::uint32_t>(*t_us - last_t_us_);  // modular: right across the wrap
+    last_t_us_ = *t_us;
+    reading.t_dev_s = static_cast<double>(dev_us_) * 1e-6;
+  }
+  reading.seq = stats_.run_readings;
+  reading.t_s = seconds(window_sent_ - first_sent_);
+  reading.yaw_deg = yaw_deg;
+  if (auto ok = host_.write_reading(reading); !ok) {
+    fail(ok.error().message);
+    return;
+  }
+  ++stats_.run_readings;
+  ++stats_.readings;
+  stats_.last_t_s = reading.t_s;
+  stats_.last_yaw_deg = reading.yaw_deg;
+  if (stats_.run_readings >= static_cast<std::uint64_t>(config_.readings)) {
+    finish_run(true, {}, now);
+    if (phase_ == Phase::finished) return;
+    next_run(now);
+  }
+}
+
+void Session::device_restarted(std::string reason, Time now) {
+  const bool replay = !config_.flush_before_request;
+  finish_run(false, reason, now);
+  if (phase_ == Phase::finished) return;
+  if (replay) {
+    // A recording: the restart is where the next run begins.
+    next_run(now);
+    return;
+  }
+  ++restarts_;
+  if (restarts_ > kMaxRestarts) {
+    fail(fmt::format("N={} round {}: {} restarts of the device in this run; giving up", stats_.samples,
+                     stats_.round, restarts_ - 1));
+    return;
+  }
+  host_.note(fmt::format("N={} round {}: {}; the run starts again (the readings so far stay in the .partial)",
+                         stats_.samples, stats_.round, reason));
+  --stats_.run_index;  // the same run again, from its calibration
+  next_run(now);
+}
+
+void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
+  window_open_ = false;
+  quiet_at_.reset();
+  if (!run_open_) return;
+  run_open_ = false;
+  if (auto ok = host_.end_run(completed, reason); !ok) {
+    fail(ok.error().message);
+    return;
+  }
+  if (completed) {
+    ++stats_.runs_done;
+    restarts_ = 0;
+    host_.note(fmt::format("N={} round {}: complete, {} readings, {} timeouts so far", stats_.samples,
+                           stats_.round, stats_.run_readings, stats_.timeouts));
+  }
+}
+
+void Session::fail(std::string message) {
+  if (phase_ == Phase::finished) return;
+  phase_ = Phase::finished;
+  outcome_ = Outcome::failed;
+  message_ = std::move(message);
+  if (run_open_) {
+    run_open_ = false;
+    (void)host_.end_run(false, message_);
+  }
+  window_open_ = false;
+  quiet_at_.reset();
+}
+
+void Session::stop(std::string_view reason) {
+  if (phase_ == Phase::finished) return;
+  finish_run(false, std::string(reason), Time{});
+  if (phase_ == Phase::finished) return;  // closing failed
+  phase_ = Phase::finished;
+  outcome_ = Outcome::stopped;
+  message_ = std::string(reason);
+}
+
+void Session::on_end_of_stream(Time now) {
+  if (phase_ == Phase::finished) return;
+  decoder_.end_of_burst(frames_);
+  handle_frames(now);
+  if (phase_ == Phase::finished) return;
+  // Replies decoded ahead of their requests are still to be taken: the
+  // driver goes on (the next request takes the next one) and calls again.
+  if (!backlog_.empty() && !awaiting_bytes()) return;
+  stop("the byte stream ended before the campaign did");
+}
+
+std::optional<Time> Session::next_deadline() const {
+  switch (phase_) {
+    case Phase::identifying:
+    case Phase::calibrate_ack:
+    case Phase::calibrating:
+    case Phase::busy_wait: return phase_deadline_;
+    case Phase::polling: {
+      Time t = schedule_->deadline();
+      if (window_open_) t = std::min(t, window_end_);
+      if (quiet_at_) t = std::min(t, *quiet_at_);
+      return t;
+    }
+    default: return std::nullopt;
+  }
+}
+
+bool Session::awaiting_bytes() const noexcept {
+  return phase_ == Phase::identifying || phase_ == Phase::calibrate_ack || phase_ == Phase::calibrating ||
+         (phase_ == Phase::polling && window_open_);
+}
+
+void Session::on_timer(Time now) {
+  switch (phase_) {
+    case Phase::identifying:
+      if (now < phase_deadline_) return;
+      if (attempts_ < config_.identify_attempts) {
+        send_identify(now);
+      } else {
+        fail(fmt::format("no answer to identify after {} attempts: is the device running the gyro-drift firmware "
+                         "(for the paper's firmware use --paper-firmware)?",
+                         attempts_));
+      }
+      return;
+    case Phase::calibrate_ack:
+      if (now < phase_deadline_) return;
+      if (attempts_ < kMaxCalibrateAttempts) {
+        send_calibrate(now);
+      } else {
+        fail(fmt::format("N={} round {}: no answer to the recalibrate command after {} attempts", stats_.samples,
+                         stats_.round, attempts_));
+      }
+      return;
+    case Phase::calibrating:
+      if (now < phase_deadline_) return;
+      fail(fmt::format("N={} round {}: the device did not report the end of its calibration in time", stats_.samples,
+                       stats_.round));
+      return;
+    case Phase::busy_wait:
+      if (now < phase_deadline_) return;
+      send_calibrate(now);
+      return;
+    case Phase::polling:
+      if (quiet_at_ && now >= *quiet_at_) {
+        quiet_at_.reset();
+        decoder_.end_of_burst(frames_);
+        handle_frames(now);
+        if (phase_ != Phase::polling) return;
+      }
+      if (window_open_ && now >= window_end_) {
+        close_window_as_timeout(now);
+        if (phase_ != Phase::polling) return;
+      }
+      if (now >= schedule_->deadline()) send_poll(now);
+      return;
+    default: return;
+  }
+}
+
+}  // namespace gyro::capture

@@ -1,0 +1,258 @@
+// session.h: the capture campaign as a sans-IO state machine.
+//
+// The paper's protocol, for each N in `samples` and each round 1..rounds:
+//   1. (our firmware) ask the device to recalibrate with N samples
+//      ('C' N interval_us crc8), wait for its AckFrame, then for its
+//      CalibrationFrame (the bias and the stillness it measured);
+//      (--paper-firmware) ask the operator to reset the board with N and
+//      confirm; the device answers NaN while it calibrates, those replies
+//      are skipped;
+//   2. poll: one request every interval on the drift-free PollSchedule,
+//      stale input flushed before each request, each reply decoded by the
+//      ReplyDecoder, a reply window of reply_timeout (a missing reply is a
+//      timeout, counted; max_consecutive_timeouts in a row fail the run);
+//   3. after `readings` readings the run is complete; the next one starts.
+// Before the first run (our firmware) the device is identified ('I'); its
+// IdentityFrame names the firmware in the logs' metadata and, with
+// FrameChoice::automatic, selects the extended frame (a t_dev_s column).
+//
+// The machine touches no port, file or clock. It is driven by three calls:
+// start(now), on_bytes(bytes, now) and on_timer(now) (call it when
+// next_deadline() is reached), plus confirm() for the operator and stop()
+// for a signal or the `q` key. It acts through a SessionHost: send bytes,
+// flush input, open / write / close the run's log, prompt, note. Tests drive
+// it with a fake clock and a fake host; the Asio edge and the replay driver
+// drive it for real.
+//
+// Readings: seq counts the run's readings from 0; t_s is the time the
+// reading's request was sent, minus that of the run's first reading; yaw_deg
+// from the frame (binary16 exactly, or micro-degrees); t_dev_s (extended
+// frame) is the device clock, unwrapped, minus its value at the first
+// reading. A reply that is no valid reading (NaN while calibrating, a
+// calibrating or sensor-fault flag, infinity) writes no row.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "gyro/result.h"
+#include "reply_decoder.h"
+#include "schedule.h"
+
+namespace gyro::capture {
+
+/// Which reply frame the poll uses.
+enum class FrameChoice {
+  automatic,  ///< extended when the device answered identify, else paper
+  paper,      ///< always the paper's 3-byte frame (request byte, header byte)
+  extended,   ///< always the extended frame ('X'); needs our firmware
+};
+
+/// Everything that defines a campaign.
+struct SessionConfig {
+  std::vector<int> samples{10, 50, 100, 500, 1000};  ///< N of each condition, in order
+  int rounds = 5;                                   ///< runs per N (>= 1)
+  int first_round = 1;                              ///< round number of the first run of each N
+  int readings = 4000;                              ///< readings per run (>= 1)
+  Duration interval = std::chrono::milliseconds(15);       ///< poll period
+  Duration reply_timeout = std::chrono::milliseconds(10);  ///< reply window after a request
+  /// Silence after the last byte that confirms a pending paper frame.
+  Duration quiet_gap = std::chrono::milliseconds(2);
+  Duration command_timeout = std::chrono::milliseconds(500);  ///< identify / ack wait
+  std::uint16_t calibration_interval_us = wire::kDefaultIntervalUs;  ///< N samples this far apart
+  std::uint8_t request_byte = wire::kRequestPaper;  ///< the paper request byte
+  std::uint8_t header_byte = wire::kHeaderPaper;    ///< the paper reply header
+  bool paper_firmware = false;  ///< device knows only the paper request: poll only, ask the operator
+  FrameChoice frame = FrameChoice::automatic;
+  int max_consecutive_timeouts = 40;  ///< a run fails after this many missing replies in a row
+  int identify_attempts = 3;          ///< identify requests before giving up
+  /// Flush input and drop half-received bytes before each request (live
+  /// ports). The replay driver turns it off: a recorded stream has no gaps.
+  bool flush_before_request = true;
+  /// The runs to do, in order; empty means every (N, round) of the campaign.
+  /// --resume fills it with the missing ones.
+  std::vector<std::pair<int, int>> runs;
+};
+
+/// Checks a configuration; invalid_argument names the offending option.
+Result<void> validate(const SessionConfig& config);
+
+/// The runs (samples, round) a configuration asks for, in campaign order.
+std::vector<std::pair<int, int>> campaign_runs(const SessionConfig& config);
+
+/// One reading of a run.
+struct Reading {
+  std::uint64_t seq = 0;          ///< index of the reading in its run, from 0
+  double t_s = 0;                 ///< PC time since the run's first reading, s
+  double yaw_deg = 0;             ///< yaw, degrees
+  std::optional<double> t_dev_s;  ///< device time since the first reading, s (extended frame)
+};
+
+/// What the session knows about a run when it starts.
+struct RunStart {
+  int samples = 0;  ///< N
+  int round = 0;    ///< round number
+  bool extended = false;  ///< readings carry t_dev_s
+  /// Metadata the session knows (interval_ms, firmware, bias, ...), in
+  /// order; the host adds its own (port, baud, started_at).
+  std::vector<std::pair<std::string, std::string>> metadata;
+};
+
+/// The outside world, as the session sees it.
+class SessionHost {
+ public:
+  virtual ~SessionHost() = default;
+  /// Discard whatever the port has buffered but not yet delivered.
+  virtual void flush_input() = 0;
+  /// Send bytes to the device.
+  virtual void send(std::span<const std::uint8_t> bytes) = 0;
+  /// A run starts: open its log. An error fails the campaign.
+  virtual Result<void> begin_run(const RunStart& run) = 0;
+  /// Append a reading to the open log. An error fails the campaign.
+  virtual Result<void> write_reading(const Reading& reading) = 0;
+  /// The run ends: close the log; `completed` says whether it has all its
+  /// readings (then it gets its final name) or was cut short (`reason`).
+  virtual Result<void> end_run(bool completed, std::string_view reason) = 0;
+  /// The operator must do something and then call Session::confirm().
+  virtual void prompt(std::string_view text) = 0;
+  /// A message for the operator or the journal.
+  virtual void note(std::string_view text) = 0;
+};
+
+/// Where the session is.
+enum class Phase {
+  idle,           ///< start() not called yet
+  identifying,    ///< waiting for the IdentityFrame
+  calibrate_ack,  ///< recalibrate sent, waiting for its AckFrame
+  calibrating,    ///< waiting for the CalibrationFrame
+  busy_wait,      ///< the device said busy; resending soon
+  prompting,      ///< waiting for the operator's confirm()
+  polling,        ///< the run's readings
+  finished,       ///< done (see outcome())
+};
+
+/// A short name of a phase ("polling").
+std::string_view phase_name(Phase phase) noexcept;
+
+/// How the campaign ended.
+enum class Outcome {
+  running,    ///< not finished
+  completed,  ///< every run complete
+  stopped,    ///< stop() or the end of a replayed stream before the end
+  failed,     ///< an error (message())
+};
+
+/// Counters for the UI, the journal and the tests.
+struct SessionStats {
+  std::uint64_t requests = 0;         ///< poll requests sent (campaign)
+  std::uint64_t readings = 0;         ///< readings written (campaign)
+  std::uint64_t timeouts = 0;         ///< poll requests without a reply (campaign)
+  std::uint64_t invalid_replies = 0;  ///< replies that were no reading (NaN, flags)
+  std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
+  std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window
+  std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
+  int consecutive_timeouts = 0;       ///< in the current run
+  int runs_done = 0;                  ///< runs completed
+  int runs_total = 0;                 ///< runs of this campaign (this invocation)
+  int run_index = -1;                 ///< index into the run list of the current run
+  int samples = 0;                    ///< N of the current run
+  int round = 0;                      ///< round of the current run
+  std::uint64_t run_readings = 0;     ///< readings of the current run
+  double last_t_s = 0;                ///< t_s of the last reading
+  double last_yaw_deg = 0;            ///< yaw of the last reading
+  DecoderCounts decoder;              ///< the decoder's counters
+};
+
+/// The campaign state machine.
+class Session {
+ public:
+  /// A session over `host` (which must outlive it). The configuration must
+  /// pass validate().
+  Session(SessionConfig config, SessionHost& host);
+
+  /// Starts the campaign at `now`.
+  void start(Time now);
+  /// Bytes arrived from the device at `now`.
+  void on_bytes(std::span<const std::uint8_t> bytes, Time now);
+  /// The time next_deadline() said has come (calling it early is harmless).
+  void on_timer(Time now);
+  /// The operator confirmed the prompt.
+  void confirm(Time now);
+  /// Stop now (signal, `q`): the current run is closed as cut short.
+  void stop(std::string_view reason);
+  /// The byte stream ended (a replayed file): a pending paper frame is
+  /// confirmed; the campaign stops unless replies decoded ahead of their
+  /// requests remain (then the driver goes on and calls again).
+  void on_end_of_stream(Time now);
+
+  /// When on_timer() wants to be called next; nullopt when nothing is timed
+  /// (finished, or waiting for the operator).
+  [[nodiscard]] std::optional<Time> next_deadline() const;
+  /// True while the session waits for device bytes (a reply window or a
+  /// command answer); the replay driver feeds bytes only then.
+  [[nodiscard]] bool awaiting_bytes() const noexcept;
+
+  [[nodiscard]] Phase phase() const noexcept { return phase_; }
+  [[nodiscard]] Outcome outcome() const noexcept { return outcome_; }
+  /// Why the campaign failed or stopped (empty while running / completed).
+  [[nodiscard]] const std::string& message() const noexcept { return message_; }
+  [[nodiscard]] SessionStats stats() const;
+  /// The identity the device gave, if any.
+  [[nodiscard]] const std::optional<wire::IdentityFrame>& identity() const noexcept { return identity_; }
+  /// True when polls use the extended frame.
+  [[nodiscard]] bool extended() const noexcept { return extended_; }
+
+ private:
+  void send_identify(Time now);
+  void begin_condition(Time now);
+  void send_calibrate(Time now);
+  void begin_polling(Time now);
+  void send_poll(Time now);
+  void close_window_as_timeout(Time now);
+  void handle_frames(Time now);
+  void handle_frame(const Frame& frame, Time now);
+  void device_restarted(std::string reason, Time now);
+  void handle_poll_reply(const Frame& frame, Time now);
+  void finish_run(bool completed, std::string reason, Time now);
+  void fail(std::string message);
+  void next_run(Time now);
+  std::vector<std::pair<std::string, std::string>> run_metadata() const;
+
+  SessionConfig config_;
+  SessionHost& host_;
+  ReplyDecoder decoder_;
+  std::vector<std::pair<int, int>> runs_;
+  std::vector<Frame> frames_;
+  std::vector<Frame> backlog_;  ///< replies decoded ahead of their request (replay)
+
+  Phase phase_ = Phase::idle;
+  Outcome outcome_ = Outcome::running;
+  std::string message_;
+  SessionStats stats_;
+  bool run_open_ = false;
+  bool extended_ = false;
+  std::optional<wire::IdentityFrame> identity_;
+  std::optional<wire::CalibrationFrame> calibration_;
+
+  // Timers.
+  Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
+  int attempts_ = 0;
+  int restarts_ = 0;  ///< device restarts in the current run
+  std::optional<PollSchedule> schedule_;
+  bool window_open_ = false;
+  Time window_sent_{};      ///< when the open window's request was sent
+  Time window_end_{};       ///< reply timeout of the open window
+  std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
+  bool have_first_ = false;
+  Time first_sent_{};
+  std::uint32_t first_t_us_ = 0;
+  std::uint32_t last_t_us_ = 0;
+  std::uint64_t dev_us_ = 0;  ///< unwrapped device time since the first reading
+};
+
+}  // namespace gyro::capture

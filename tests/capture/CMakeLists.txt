@@ -1,0 +1,29 @@
+# gyro-capture's tests: the session state machine with a fake clock and a
+# fake device, the replay path on generated and committed byte streams, and
+# process-level tests of the real program.
+if(NOT TARGET gyro_capture_core)
+  return()
+endif()
+
+gyro_add_gtest(test_capture_session SOURCES test_session.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_capture_replay PRIVATE
+  GYRO_CAPTURE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# The fixture generator (its output is committed in fixtures/).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(capture_make_stream make_stream.cpp)
+target_link_libraries(capture_make_stream PRIVATE gyro::gyro CLI11::CLI11)
+target_include_directories(capture_make_stream PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gyro_target_warnings(capture_make_stream)
+
+# Process-level: the real gyro-capture over the committed fixtures.
+add_test(NAME capture_replay_cli
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_replay_cli.py
+          --capture $<TARGET_FILE:gyro-capture>
+          --make-stream $<TARGET_FILE:capture_make_stream>
+          --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)

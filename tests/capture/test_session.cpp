@@ -1,0 +1,411 @@
+// Session (the campaign state machine) and PollSchedule, with a fake clock
+// and a fake device (sim.h).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "options.h"
+#include "schedule.h"
+#include "session.h"
+#include "sim.h"
+
+namespace gyro::capture {
+namespace {
+
+using namespace std::chrono_literals;
+using sim::FakeDevice;
+using sim::FakeHost;
+
+SessionConfig small_config() {
+  SessionConfig c;
+  c.samples = {10, 100};
+  c.rounds = 2;
+  c.readings = 20;
+  return c;
+}
+
+TEST(PollSchedule, DeadlinesAreT0PlusKIntervalsWhateverTheWakeUps) {
+  // Setup: a 15 ms schedule woken up late by varying amounts.
+  PollSchedule s(Time{1'000'000}, 15ms);
+  // Act / check: after each late advance the deadline is still t0 + k*15ms.
+  for (int k = 1; k <= 100; ++k) {
+    const Time woke = s.deadline() + std::chrono::microseconds((k * 37) % 900);
+    EXPECT_EQ(s.advance(woke), 0u);
+    EXPECT_EQ(s.deadline(), Time{1'000'000} + 15ms * k) << "slot " << k;
+  }
+}
+
+TEST(PollSchedule, SkipsSlotsMoreThanAnIntervalOverdue) {
+  PollSchedule s(Time{0}, 10ms);
+  // Woken 35 ms after slot 0: slots 1, 2 are more than an interval overdue
+  // (35-10 = 25, 35-20 = 15 >= 10), slot 3 (30 ms) is 5 ms late: sent.
+  EXPECT_EQ(s.advance(Time{35ms}), 2u);
+  EXPECT_EQ(s.slot(), 3u);
+  EXPECT_EQ(s.deadline(), Time{30ms});
+  EXPECT_EQ(s.skipped(), 2u);
+}
+
+TEST(Session, OurFirmwareCampaignCalibratesEachNAndPollsOnTheSchedule) {
+  // Setup
+  FakeHost host;
+  FakeDevice dev;
+  Session s(small_config(), host);
+  // Act: wake-ups 300 us late, like a loaded machine.
+  sim::run(s, host, dev, Time{60s}, 300us);
+  // Check
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 4u);
+  const std::vector<std::pair<int, int>> expected{{10, 1}, {10, 2}, {100, 1}, {100, 2}};
+  std::vector<double> logged;
+  for (std::size_t i = 0; i < host.runs.size(); ++i) {
+    const auto& run = host.runs[i];
+    EXPECT_EQ(run.start.samples, expected[i].first);
+    EXPECT_EQ(run.start.round, expected[i].second);
+    EXPECT_TRUE(run.start.extended);
+    ASSERT_EQ(run.readings.size(), 20u);
+    EXPECT_EQ(run.completed, std::optional<bool>(true));
+    for (std::size_t k = 0; k < run.readings.size(); ++k) {
+      EXPECT_EQ(run.readings[k].seq, k);
+      // t_s: request times on the drift-free schedule, the first at 0.
+      // (each wake-up 300 us late; request 0 goes out on the calibration report)
+      EXPECT_NEAR(run.readings[k].t_s, 0.015 * static_cast<double>(k) + (k > 0 ? 0.0003 : 0.0), 1e-9)
+          << "run " << i << " k " << k;
+      ASSERT_TRUE(run.readings[k].t_dev_s.has_value());
+      // The fake device ticks 15000 us per poll, across the u32 wrap.
+      EXPECT_NEAR(*run.readings[k].t_dev_s, 0.015 * static_cast<double>(k), 1e-9);
+      logged.push_back(run.readings[k].yaw_deg);
+    }
+    // Metadata from the identify and the calibration frames.
+    auto find = [&](const std::string& key) -> std::string {
+      for (const auto& [k, v] : run.start.metadata)
+        if (k == key) return v;
+      return "<absent>";
+    };
+    EXPECT_EQ(find("interval_ms"), "15");
+    EXPECT_EQ(find("firmware"), "gyro-drift 1.0.0");
+    EXPECT_EQ(find("frame"), "extended");
+    EXPECT_EQ(find("bias_lsb"), "150.000000");
+    EXPECT_EQ(find("stillness_sd_lsb"), "900.000");
+    EXPECT_EQ(find("bias_dps"), fmt::format("{:.6f}", 150.0 / 131.0));
+  }
+  EXPECT_EQ(logged, dev.sent_yaw);
+  // The recalibrate commands carried each run's N.
+  std::vector<int> calibrated;
+  for (const auto& [t, bytes] : host.sends)
+    if (bytes.size() == wire::kCalibrateCommandSize) calibrated.push_back(wire::get_u16(bytes.data() + 1));
+  EXPECT_EQ(calibrated, (std::vector<int>{10, 10, 100, 100}));
+  // Input flushed right before every request.
+  EXPECT_GE(host.flushes.size(), host.sends.size());
+  EXPECT_EQ(s.stats().timeouts, 0u);
+  EXPECT_EQ(s.stats().readings, 80u);
+}
+
+TEST(Session, RequestTimesStayOnTheScheduleWhenWakeUpsAreLate) {
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 200;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s}, 700us);
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto t = host.poll_times(wire::kRequestExtended);
+  ASSERT_EQ(t.size(), 200u);
+  // Each request is 700 us after its planned slot: the error never grows.
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    // (request 0 goes out at once when the calibration report arrives.)
+    const auto planned = t[0] + 15ms * static_cast<std::int64_t>(k) + (k > 0 ? Duration{700us} : Duration{0});
+    EXPECT_EQ(t[k], planned) << "request " << k;
+  }
+}
+
+TEST(Session, PaperFrameIsConfirmedByTheQuietGap) {
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.frame = FrameChoice::paper;
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 30;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 1u);
+  EXPECT_FALSE(host.runs[0].start.extended);
+  std::vector<double> logged;
+  for (const auto& r : host.runs[0].readings) {
+    EXPECT_FALSE(r.t_dev_s.has_value());
+    logged.push_back(r.yaw_deg);
+  }
+  EXPECT_EQ(logged, dev.sent_yaw);
+  EXPECT_EQ(host.poll_times(wire::kRequestPaper).size(), 30u);
+}
+
+TEST(Session, MissingRepliesAreTimeoutsAndNeverShiftValues) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.silent = [](int k) { return k % 7 == 3; };
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 50;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto& run = host.runs.at(0);
+  ASSERT_EQ(run.readings.size(), 50u);
+  std::vector<double> logged;
+  for (const auto& r : run.readings) logged.push_back(r.yaw_deg);
+  EXPECT_EQ(logged, dev.sent_yaw);
+  const auto requests = host.poll_times(wire::kRequestExtended).size();
+  EXPECT_EQ(s.stats().timeouts, requests - 50u);
+  EXPECT_GT(s.stats().timeouts, 5u);
+  // A timed-out slot shows as a gap in t_s: never two readings 15 ms apart
+  // when a reply between them was missing.
+  double max_gap = 0;
+  for (std::size_t k = 1; k < run.readings.size(); ++k)
+    max_gap = std::max(max_gap, run.readings[k].t_s - run.readings[k - 1].t_s);
+  EXPECT_NEAR(max_gap, 0.030, 1e-9);
+}
+
+TEST(Session, LateRepliesAreStaleAndNeverTakenForTheNextRequest) {
+  // Setup: every 4th reply arrives after its window (12 ms after the
+  // request, the window is 10 ms) and before the next request at 15 ms.
+  FakeHost host;
+  FakeDevice dev;
+  dev.late = [](int k) { return k % 4 == 1; };
+  dev.late_by = 11ms;
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 40;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  // Check: the late values are not in the log; everything in it was answered
+  // to its own request, in order.
+  std::vector<double> on_time;
+  for (std::size_t k = 0; k < dev.sent_yaw.size(); ++k)
+    if (k % 4 != 1) on_time.push_back(dev.sent_yaw[k]);
+  std::vector<double> logged;
+  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  ASSERT_EQ(logged.size(), 40u);
+  EXPECT_TRUE(std::equal(logged.begin(), logged.end(), on_time.begin()));
+  EXPECT_GT(s.stats().stale_bytes, 0u);
+  EXPECT_EQ(s.stats().stale_bytes % wire::kExtendedFrameSize, 0u);
+  EXPECT_GE(s.stats().timeouts, 10u);
+}
+
+void noisy_line_case(FrameChoice frame, std::uint8_t garbage) {
+  // Setup: a line that corrupts every other reply in one of three ways.
+  FakeHost host;
+  FakeDevice dev;
+  dev.garbage = garbage;
+  dev.corrupt = [](int k) { return k % 2 == 0 ? (k / 2) % 4 : 0; };
+  auto c = small_config();
+  c.frame = frame;
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 120;
+  Session s(c, host);
+  // Act
+  sim::run(s, host, dev, Time{60s});
+  // Check: every logged value was sent whole, in order; lost replies are
+  // timeouts; the glitches are counted.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  std::vector<double> logged;
+  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  std::size_t j = 0;
+  for (double v : logged) {
+    while (j < dev.sent_yaw.size() && dev.sent_yaw[j] != v) ++j;
+    ASSERT_LT(j, dev.sent_yaw.size()) << "logged " << v << " was never sent whole";
+    ++j;
+  }
+  const auto st = s.stats();
+  EXPECT_GT(st.timeouts, 0u);
+  EXPECT_GT(st.decoder.skipped_bytes + st.decoder.dropped_bytes + st.stale_bytes, 0u);
+  // Garbage before a reply is skipped and the reply still taken: at most the
+  // lost-byte and garbage-after replies are missed.
+  EXPECT_LE(st.timeouts, st.requests / 4 + 2);
+}
+
+TEST(Session, NoisyLineNeverYieldsAWrongPaperValue) {
+  noisy_line_case(FrameChoice::paper, 0xA5);
+  noisy_line_case(FrameChoice::paper, 0x17);
+}
+TEST(Session, NoisyLineNeverYieldsAWrongExtendedValue) {
+  noisy_line_case(FrameChoice::extended, 0xA6);
+  noisy_line_case(FrameChoice::extended, 0x00);
+}
+
+TEST(Session, DuplicateRepliesAreCountedNotLogged) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.twice = [](int k) { return k % 3 == 0; };
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 30;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  std::vector<double> logged;
+  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  EXPECT_EQ(logged, dev.sent_yaw);
+  EXPECT_EQ(s.stats().stale_bytes, 10u * wire::kExtendedFrameSize);
+}
+
+TEST(Session, DeviceThatStopsAnsweringFailsTheRunWithAClearMessage) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.silent = [](int k) { return k >= 25; };
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 100;
+  c.max_consecutive_timeouts = 12;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  EXPECT_EQ(s.outcome(), Outcome::failed);
+  EXPECT_NE(s.message().find("stopped answering (12 requests in a row"), std::string::npos) << s.message();
+  ASSERT_EQ(host.runs.size(), 1u);
+  EXPECT_EQ(host.runs[0].readings.size(), 25u);
+  EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
+  EXPECT_EQ(s.stats().timeouts, 12u);
+}
+
+TEST(Session, NoIdentifyAnswerFailsAndSuggestsPaperFirmware) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.paper_only = true;
+  Session s(small_config(), host);
+  sim::run(s, host, dev, Time{60s});
+  EXPECT_EQ(s.outcome(), Outcome::failed);
+  EXPECT_NE(s.message().find("--paper-firmware"), std::string::npos) << s.message();
+  EXPECT_EQ(host.sends.size(), 3u);  // three identify attempts
+  EXPECT_TRUE(host.runs.empty());
+}
+
+TEST(Session, PaperFirmwarePromptsPerRunAndSkipsNanWhileCalibrating) {
+  FakeDevice dev;
+  dev.paper_only = true;
+  dev.nan_polls = 9;
+  dev.header = 0x5B;
+  auto c = small_config();
+  c.paper_firmware = true;
+  c.header_byte = 0x5B;
+  c.request_byte = 0x72;  // 'r'
+  c.samples = {10};
+  c.rounds = 2;
+  c.readings = 15;
+  // The fake device knows 0x52 only: translate the configured 'r' for it.
+  FakeHost host2;
+  FakeDevice dev2 = dev;
+  Session s2(c, host2);
+  host2.device = [&](std::span<const std::uint8_t> b) {
+    const std::uint8_t r = b[0] == 0x72 ? wire::kRequestPaper : 0x00;
+    dev2.on_receive(std::span<const std::uint8_t>(&r, 1), host2.now);
+  };
+  sim::run(s2, host2, dev2, Time{60s});
+  ASSERT_EQ(s2.outcome(), Outcome::completed) << s2.message();
+  ASSERT_EQ(host2.prompts.size(), 2u);
+  EXPECT_NE(host2.prompts[0].find("N = 10"), std::string::npos);
+  ASSERT_EQ(host2.runs.size(), 2u);
+  std::vector<double> logged;
+  for (const auto& run : host2.runs) {
+    ASSERT_EQ(run.readings.size(), 15u);
+    EXPECT_DOUBLE_EQ(run.readings[0].t_s, 0.0);  // t from the first real reading
+    for (const auto& r : run.readings) logged.push_back(r.yaw_deg);
+  }
+  EXPECT_EQ(logged, dev2.sent_yaw);
+  EXPECT_EQ(s2.stats().invalid_replies, 18u);
+  for (const auto& [t, b] : host2.sends) EXPECT_EQ(b, std::vector<std::uint8_t>{0x72});
+}
+
+TEST(Session, BusyDeviceIsAskedAgain) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.busy_answers = 2;
+  auto c = small_config();
+  c.samples = {50};
+  c.rounds = 1;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  int calibrates = 0;
+  for (const auto& [t, b] : host.sends) calibrates += b.size() == wire::kCalibrateCommandSize;
+  EXPECT_EQ(calibrates, 3);
+}
+
+TEST(Session, CalibrationWithAnotherNFails) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.report_samples = 11;
+  Session s(small_config(), host);
+  sim::run(s, host, dev, Time{60s});
+  EXPECT_EQ(s.outcome(), Outcome::failed);
+  EXPECT_NE(s.message().find("calibrated with N=11"), std::string::npos) << s.message();
+  EXPECT_TRUE(host.runs.empty());
+}
+
+TEST(Session, WriteErrorFailsTheCampaignAndClosesTheRunAsCutShort) {
+  FakeHost host;
+  FakeDevice dev;
+  host.fail_write_after = 5;
+  Session s(small_config(), host);
+  sim::run(s, host, dev, Time{60s});
+  EXPECT_EQ(s.outcome(), Outcome::failed);
+  EXPECT_NE(s.message().find("No space left"), std::string::npos);
+  ASSERT_EQ(host.runs.size(), 1u);
+  EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
+}
+
+TEST(Session, StopClosesTheCurrentRunAsCutShort) {
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.readings = 1000;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{3s});
+  ASSERT_EQ(s.phase(), Phase::polling);
+  s.stop("SIGTERM");
+  EXPECT_EQ(s.outcome(), Outcome::stopped);
+  ASSERT_EQ(host.runs.size(), 1u);
+  EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
+  EXPECT_EQ(host.runs[0].reason, "SIGTERM");
+  EXPECT_GT(host.runs[0].readings.size(), 100u);
+}
+
+TEST(Session, ValidateNamesTheOption) {
+  SessionConfig c;
+  c.readings = 0;
+  auto r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--readings"), std::string::npos);
+  c = SessionConfig{};
+  c.header_byte = 0x5B;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--paper-firmware"), std::string::npos);
+  c = SessionConfig{};
+  c.samples = {0};
+  EXPECT_FALSE(validate(c));
+}
+
+TEST(Options, ParseByte) {
+  EXPECT_EQ(parse_byte("0x52"), std::optional<std::uint8_t>(0x52));
+  EXPECT_EQ(parse_byte("0XA5"), std::optional<std::uint8_t>(0xA5));
+  EXPECT_EQ(parse_byte("82"), std::optional<std::uint8_t>(82));
+  EXPECT_EQ(parse_byte("R"), std::optional<std::uint8_t>('R'));
+  EXPECT_EQ(parse_byte("7"), std::optional<std::uint8_t>(7));
+  EXPECT_FALSE(parse_byte("256"));
+  EXPECT_FALSE(parse_byte("0x1FF"));
+  EXPECT_FALSE(parse_byte("RR"));
+  EXPECT_FALSE(parse_byte(""));
+}
+
+}  // namespace
+}  // namespace gyro::capture
