@@ -37,6 +37,14 @@ A PATH is a log file or a directory searched recursively for *.csv; a
 *.partial file (a run cut short) is skipped with a note unless
 --include-partial.
 
+The tables go to stdout (unless an output below is '-'). --json writes the
+contract of DESIGN.md section 3 (full double precision; standard_error null
+with one run; no reduction with one condition). --csv writes one tidy table:
+samples,statistic,round,intercept_deg,slope_deg_per_s,r2,points,source,
+to_samples,percent with statistic = run | average | standard_error |
+max_slope | average_slope_reduction | max_slope_reduction. --markdown writes
+the tables as Markdown. Notes, warnings and progress go to stderr.
+
 Examples:
   gyro-report examples/campaign
   gyro-report runs/ --json report.json --markdown report.md
