@@ -464,6 +464,39 @@ TEST(LogTest, SmallBlocksAndBatchesSplitLinesEverywhere) {
   }
 }
 
+TEST(LogTest, FileSizesExactlyAtTheDefaultBlockBoundary) {
+  TempDir dir;
+  const std::size_t block = gyro::LogReadOptions{}.block_bytes;
+  // Rows of 16 bytes ("000123,5.250000\n"), padded by a metadata value so
+  // that the file ends exactly at the block's end (then one byte past it:
+  // a complete row, or a truncated one).
+  for (const std::size_t size : {block, 2 * block, block + 16, block + 1}) {
+    const std::size_t rows = (size - 4096) / 16;
+    std::string body;
+    for (std::size_t i = 0; i < rows; ++i) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%06zu,5.250000\n", i % 1000000);
+      body += buf;
+    }
+    const std::string fixed = "# samples: 1\n# round: 1\n# pad: \nt_s,yaw_deg\n";
+    const bool truncated = size % 16 != 0;
+    const std::string tail = truncated ? "7" : "";
+    const std::size_t pad = size - fixed.size() - body.size() - tail.size();
+    const std::string text = "# samples: 1\n# round: 1\n# pad: " + std::string(pad, 'p') + "\nt_s,yaw_deg\n" + body + tail;
+    ASSERT_EQ(text.size(), size);
+    const fs::path p = dir.path() / "block.csv";
+    write_file(p, text);
+    auto f = gyro::LogReader::open(p);
+    ASSERT_TRUE(f) << f.error().message;
+    const ReadAll all = read_all(*f);
+    ASSERT_FALSE(all.error) << all.error->message;
+    ASSERT_EQ(all.rows.size(), rows) << size;
+    EXPECT_EQ(all.rows.back().t_s, static_cast<double>((rows - 1) % 1000000));
+    EXPECT_EQ(all.rows.back().yaw_deg, 5.25);
+    EXPECT_EQ(f->warnings().size(), truncated ? 1u : 0u) << size;
+  }
+}
+
 TEST(LogTest, LineLongerThanTheBlockGrowsIt) {
   TempDir dir;
   const fs::path p = dir.path() / "run.csv";
