@@ -8,3 +8,8 @@ foreach(module bias integrator mpu6050 device model)
   target_include_directories(test_fw_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 target_compile_definitions(test_fw_device PRIVATE GYRO_PROJECT_VERSION="${PROJECT_VERSION}")
+
+# docs/protocol.md against gyro/wire.h.
+gyro_add_gtest(test_fw_protocol_doc
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_fw_protocol_doc.cpp)
+target_compile_definitions(test_fw_protocol_doc PRIVATE GYRO_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
