@@ -38,7 +38,9 @@ set(GYRO_FIRMWARE_FOUND OFF)
 if(GYRO_BUILD_FIRMWARE)
   find_program(GYRO_AVR_GCC avr-gcc)
   find_program(GYRO_AVR_SIZE avr-size)
-  if(GYRO_AVR_GCC AND GYRO_AVR_SIZE)
+  set(GYRO_ARDUINO_AVR "/usr/share/arduino/hardware/arduino/avr" CACHE PATH
+      "Arduino AVR platform (Debian's arduino-core-avr)")
+  if(GYRO_AVR_GCC AND GYRO_AVR_SIZE AND EXISTS "${GYRO_ARDUINO_AVR}/cores/arduino/Arduino.h")
     include(ExternalProject)
     set(GYRO_FIRMWARE_BINARY_DIR "${CMAKE_BINARY_DIR}/firmware/avr")
     set(GYRO_FIRMWARE_ELF "${GYRO_FIRMWARE_BINARY_DIR}/gyro_drift.elf")
@@ -52,6 +54,7 @@ if(GYRO_BUILD_FIRMWARE)
         -DCMAKE_TOOLCHAIN_FILE=${GYRO_FIRMWARE_DIR}/cmake/avr-toolchain.cmake
         -DCMAKE_BUILD_TYPE=MinSizeRel
         -DGYRO_SKETCH_DIR=${GYRO_FIRMWARE_SKETCH_DIR}
+        -DGYRO_ARDUINO_AVR=${GYRO_ARDUINO_AVR}
       BUILD_COMMAND "${CMAKE_COMMAND}" --build <BINARY_DIR> --parallel 2
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON
@@ -60,7 +63,8 @@ if(GYRO_BUILD_FIRMWARE)
     set(GYRO_FIRMWARE_FOUND ON)
     message(STATUS "gyro firmware: AVR image ${GYRO_FIRMWARE_ELF}")
   else()
-    message(STATUS "gyro firmware: avr-gcc not found, the AVR image is not built")
+    message(STATUS "gyro firmware: avr-gcc, avr-size or the Arduino core (${GYRO_ARDUINO_AVR}) "
+                   "not found, the AVR image is not built (scripts/install-deps.sh installs them)")
   endif()
 endif()
 
@@ -73,8 +77,11 @@ if(GYRO_BUILD_TESTS AND GYRO_FIRMWARE_FOUND)
   # arduino-builder, in scripts/install-deps.sh); skipped without it.
   find_program(GYRO_ARDUINO_BUILDER arduino-builder)
   if(GYRO_ARDUINO_BUILDER)
+    # .../hardware/arduino/avr -> .../hardware
+    get_filename_component(GYRO_ARDUINO_HARDWARE "${GYRO_ARDUINO_AVR}/../.." ABSOLUTE)
     add_test(NAME firmware_arduino_ide
       COMMAND "${CMAKE_COMMAND}" -DARDUINO_BUILDER=${GYRO_ARDUINO_BUILDER}
+              -DHARDWARE_DIR=${GYRO_ARDUINO_HARDWARE}
               -DSKETCH=${GYRO_FIRMWARE_SKETCH_DIR}/gyro_drift.ino
               -DBUILD_PATH=${CMAKE_BINARY_DIR}/firmware/arduino-builder
               -P "${GYRO_FIRMWARE_DIR}/cmake/arduino-builder-check.cmake")

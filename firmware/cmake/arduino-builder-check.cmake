@@ -3,9 +3,10 @@
 # 1.8 (Debian's arduino-builder package): the IDE's own .ino preprocessing
 # (ctags prototype generation), library discovery (Wire) and src/ handling,
 # so a sketch that the IDE or arduino-cli would refuse fails here.
-# Usage: cmake -DARDUINO_BUILDER=... -DSKETCH=.../gyro_drift.ino -DBUILD_PATH=... -P arduino-builder-check.cmake
+# Usage: cmake -DARDUINO_BUILDER=... -DHARDWARE_DIR=/usr/share/arduino/hardware
+#          -DSKETCH=.../gyro_drift.ino -DBUILD_PATH=... -P arduino-builder-check.cmake
 cmake_minimum_required(VERSION 3.25)
-foreach(var ARDUINO_BUILDER SKETCH BUILD_PATH)
+foreach(var ARDUINO_BUILDER HARDWARE_DIR SKETCH BUILD_PATH)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "arduino-builder-check.cmake: -D${var}=... is required")
   endif()
@@ -17,7 +18,7 @@ file(REMOVE_RECURSE "${BUILD_PATH}")
 file(MAKE_DIRECTORY "${BUILD_PATH}")
 execute_process(
   COMMAND "${ARDUINO_BUILDER}" -compile
-          -hardware /usr/share/arduino/hardware -hardware /usr/share/arduino-builder
+          -hardware "${HARDWARE_DIR}" -hardware /usr/share/arduino-builder
           -tools /usr/share/arduino-builder
           -fqbn arduino:avr:nano:cpu=atmega328 -ide-version 10819
           -build-path "${BUILD_PATH}"
