@@ -59,13 +59,36 @@ double white_bias_variance(double n_coef, double samples, double dt, double bw_h
 struct YawModel {
   double n2 = 0, k2 = 0, q2 = 0, r = 0, wait = 0;
   double var_e = 0;  ///< variance of the constant rate error after calibration
+  double gm_var = 0, gm_tau = 1;  ///< Gauss-Markov bias: sd^2, correlation time
   double mean(double t) const { return r * (t * t / 2.0 + wait * t / 2.0); }
-  double var(double t) const { return n2 * t + var_e * t * t + k2 * t * t * t / 3.0 + q2; }
+  double var(double t) const { return n2 * t + var_e * t * t + k2 * t * t * t / 3.0 + q2 + gm_cov(t, t); }
   /// Cov(yaw(s), yaw(t)) for s <= t, s != t (no Q: readings are independent).
-  double cov(double s, double t) const { return var_e * s * t + n2 * s + k2 * (s * s * t / 2.0 - s * s * s / 6.0); }
+  double cov(double s, double t) const {
+    return var_e * s * t + n2 * s + k2 * (s * s * t / 2.0 - s * s * s / 6.0) + gm_cov(s, t);
+  }
+  /// Var(g(0) - g_hat): the Gauss-Markov part of the rate error at t = 0.
+  double gm_rate_error_var() const {
+    if (gm_var <= 0.0) return 0.0;
+    const double tau = gm_tau, tt = wait;
+    const double var_hat = 2.0 * tau * tau * (tt / tau + std::expm1(-tt / tau)) / (tt * tt);
+    return gm_var * (1.0 - 2.0 * tau * -std::expm1(-tt / tau) / tt + var_hat);
+  }
+  /// Gauss-Markov part of Cov(yaw(a), yaw(b)), a <= b: yaw gets
+  /// int_0^t (g(s) - g_hat) ds with g_hat the average of g over [-T, 0].
+  double gm_cov(double a, double b) const {
+    if (gm_var <= 0.0) return 0.0;
+    const double tau = gm_tau, tt = wait;
+    const double ea = std::exp(-a / tau), eb = std::exp(-b / tau), eba = std::exp(-(b - a) / tau);
+    const double c_ab = 2.0 * tau * a - tau * tau * (1.0 - ea - eb + eba);  // int_0^a int_0^b e^-|s-u|/tau
+    const double eT = -std::expm1(-tt / tau);                                 // 1 - e^{-T/tau}
+    const double var_hat = 2.0 * tau * tau * (tt / tau + std::expm1(-tt / tau)) / (tt * tt);
+    const double cross_a = tau * tau * (1.0 - ea) * eT / tt;  // Cov(int_0^a g, g_hat) / sd^2
+    const double cross_b = tau * tau * (1.0 - eb) * eT / tt;
+    return gm_var * (c_ab - b * cross_a - a * cross_b + a * b * var_hat);
+  }
 };
 
-YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p) {
+YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p, const GaussMarkovBias& gm = {}) {
   YawModel m;
   const double n = terms.angle_random_walk_dps_rthz;
   const double k = terms.rate_random_walk_dps_rts;
@@ -77,6 +100,8 @@ YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p) {
   m.wait = static_cast<double>(p.samples) * p.sample_interval_s;
   m.var_e = white_bias_variance(n, static_cast<double>(p.samples), p.sample_interval_s, p.dlpf_bandwidth_hz) +
             m.k2 * m.wait / 3.0 + 4.0 * std::numbers::ln2 / kPi * b * b;
+  m.gm_var = gm.sd_dps * gm.sd_dps;
+  m.gm_tau = gm.tau_s > 0.0 ? gm.tau_s : 1.0;
   return m;
 }
 
@@ -114,14 +139,17 @@ NoiseTerms datasheet_noise_terms() noexcept {
   return t;
 }
 
-Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol, bool with_sd) {
+Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol, bool with_sd,
+                                               const GaussMarkovBias& gm) {
   if (auto r = check_terms(terms); !r) return r.error();
   if (auto r = check_protocol(protocol); !r) return r.error();
-  const YawModel model = make_model(terms, protocol);
+  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
+    return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
+  const YawModel model = make_model(terms, protocol, gm);
   const std::vector<double> c = slope_weights(protocol.readings, protocol.reading_interval_s);
   SlopeMoments out;
   out.mean_dps = mean_slope(model, protocol, c);
-  out.bias_error_sd_dps = std::sqrt(model.var_e);
+  out.bias_error_sd_dps = std::sqrt(model.var_e + model.gm_rate_error_var());
   out.approximate = terms.bias_instability_dps > 0.0;
   if (with_sd && model.r == 0.0) {
     const auto m = static_cast<std::size_t>(protocol.readings);
@@ -153,6 +181,16 @@ Result<double> expected_abs_yaw_deg(const NoiseTerms& terms, const DriftProtocol
   if (!finite_nonneg(t_s)) return make_error(Errc::invalid_argument, "t_s must be finite and >= 0");
   const YawModel model = make_model(terms, protocol);
   return folded_mean(model.mean(t_s), model.var(t_s));
+}
+
+ClosedFormInputs closed_form_inputs(const SensorConfig& sensor, std::uint8_t dlpf_cfg) noexcept {
+  ClosedFormInputs in;
+  in.terms.angle_random_walk_dps_rthz = sensor.noise_density_dps_rthz;
+  in.terms.rate_random_walk_dps_rts = sensor.rate_random_walk_dps_rts;
+  in.gauss_markov.sd_dps = sensor.bias_instability_dps;
+  in.gauss_markov.tau_s = sensor.bias_tau_s;
+  in.dlpf_bandwidth_hz = dlpf_bandwidth_hz(dlpf_cfg);
+  return in;
 }
 
 SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base, double bias_tau_s) {
@@ -251,6 +289,9 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
     return make_error(Errc::invalid_argument, "recommend: need sample intervals and max_samples >= 1");
   for (double dt : req.sample_intervals_s)
     if (!(std::isfinite(dt) && dt > 0.0)) return make_error(Errc::invalid_argument, "recommend: bad interval");
+  if (!finite_nonneg(req.gauss_markov.sd_dps) ||
+      (req.gauss_markov.sd_dps > 0.0 && !(std::isfinite(req.gauss_markov.tau_s) && req.gauss_markov.tau_s > 0.0)))
+    return make_error(Errc::invalid_argument, "recommend: Gauss-Markov bias needs sd >= 0 and tau_s > 0");
   DriftProtocol base = req.protocol;
   base.samples = 1;
   base.sample_interval_s = req.sample_intervals_s.front();
@@ -261,7 +302,7 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
     DriftProtocol p = base;
     p.samples = n;
     p.sample_interval_s = dt;
-    return mean_slope(make_model(terms, p), p, c);
+    return mean_slope(make_model(terms, p, req.gauss_markov), p, c);
   };
 
   const double k = terms.rate_random_walk_dps_rts;

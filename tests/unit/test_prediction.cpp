@@ -177,3 +177,47 @@ TEST(Prediction, FailuresAreErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Prediction, ClosedFormOfTheRigDefaultsMatchesItsMonteCarlo) {
+  // The rig's default physics (white N, Gauss-Markov bias 0.004 deg/s over
+  // 30 s, rate random walk 5e-5) taken exactly by the closed form.
+  const gyro::SensorConfig cfg;
+  const gyro::ClosedFormInputs in = gyro::closed_form_inputs(cfg, 2);
+  gyro::DriftProtocol p;
+  p.samples = 1000;
+  p.readings = 2000;
+  p.dlpf_bandwidth_hz = in.dlpf_bandwidth_hz;
+  auto cf = gyro::predict_slope_closed_form(in.terms, p, true, in.gauss_markov);
+  ASSERT_TRUE(cf && cf->sd_dps) << (cf ? "" : cf.error().message);
+  EXPECT_FALSE(cf->approximate);
+  gyro::MonteCarloOptions mc;
+  mc.runs = 40;
+  mc.seed = 99;
+  auto sim = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  ASSERT_TRUE(sim);
+  EXPECT_NEAR(sim->mean_dps, cf->mean_dps, 3.5 * *cf->sd_dps / std::sqrt(40.0) + 0.03 * cf->mean_dps);
+  // And without the Gauss-Markov part the prediction is clearly lower: it is the floor.
+  auto white = gyro::predict_slope_closed_form(in.terms, p);
+  ASSERT_TRUE(white);
+  EXPECT_LT(white->mean_dps, 0.8 * cf->mean_dps);
+}
+
+TEST(Prediction, GaussMarkovClosedFormAgreesWithItsLimits) {
+  // tau much longer than the run: the Gauss-Markov bias is a random walk of
+  // the rate with K^2 = 2 sd^2 / tau over the calibration and the run.
+  gyro::DriftProtocol p;
+  p.samples = 1000;
+  const double sd = 0.01, tau = 1e6;
+  gyro::NoiseTerms none;
+  gyro::NoiseTerms rrw;
+  rrw.rate_random_walk_dps_rts = sd * std::sqrt(2.0 / tau);
+  auto gm = gyro::predict_slope_closed_form(none, p, false, {sd, tau});
+  auto rw = gyro::predict_slope_closed_form(rrw, p);
+  ASSERT_TRUE(gm && rw);
+  EXPECT_NEAR(gm->mean_dps / rw->mean_dps, 1.0, 0.01);
+  EXPECT_FALSE(gyro::predict_slope_closed_form(none, p, false, {0.01, 0.0}));
+}
+
+}  // namespace

@@ -33,7 +33,9 @@
 // (2/pi) sx sy (sqrt(1 - r^2) + r asin r - 1). What is approximate: bias
 // instability B (flicker) has no Gaussian closed form here; it is treated as
 // a random constant rate error of variance (4 ln 2 / pi) B^2 (twice the
-// Allan variance floor), and `approximate` is then set. The expected
+// Allan variance floor), and `approximate` is then set. A first-order
+// Gauss-Markov bias (GaussMarkovBias, what gyro/sensor_noise.h simulates) is
+// Gaussian and enters exactly; closed_form_inputs() maps a SensorConfig. The expected
 // maximum over `rounds` runs needs the slope's distribution (not Gaussian:
 // near half-normal when the bias error dominates), so it comes from the
 // Monte Carlo.
@@ -77,6 +79,27 @@ struct DriftProtocol {
   double dlpf_bandwidth_hz = 0.0;
 };
 
+/// A first-order Gauss-Markov bias (the bias instability of
+/// gyro/sensor_noise.h): stationary sd and correlation time. Gaussian, so
+/// the closed form takes it exactly (Cov(g(s), g(u)) = sd^2 e^{-|s-u|/tau};
+/// the calibration average is taken as continuous over the wait).
+struct GaussMarkovBias {
+  double sd_dps = 0;  ///< stationary standard deviation, deg/s (0: none)
+  double tau_s = 0;   ///< correlation time, s (> 0 when sd_dps > 0)
+};
+
+/// The closed form's inputs that describe a sensor configuration exactly
+/// (up to quantisation and the discrete calibration samples).
+struct ClosedFormInputs {
+  NoiseTerms terms;             ///< N and K of the sensor (Q, B, R zero)
+  GaussMarkovBias gauss_markov; ///< its bias instability process
+  double dlpf_bandwidth_hz = 0; ///< of the DLPF setting asked for, Hz
+};
+
+/// The sensor model's noise as closed-form inputs, for DLPF_CFG `dlpf_cfg`
+/// (put dlpf_bandwidth_hz into DriftProtocol).
+ClosedFormInputs closed_form_inputs(const SensorConfig& sensor, std::uint8_t dlpf_cfg) noexcept;
+
 /// The slope's distribution from the closed form.
 struct SlopeMoments {
   double mean_dps = 0;                ///< E[slope], deg/s
@@ -86,10 +109,11 @@ struct SlopeMoments {
 };
 
 /// Closed-form mean (and, with `with_sd`, standard deviation: O(readings^2))
-/// of the drift slope. Fails with invalid_argument (protocol out of its
-/// domain, negative or non-finite terms).
+/// of the drift slope, optionally with a Gauss-Markov bias `gm` on top of
+/// the terms. Fails with invalid_argument (protocol out of its domain,
+/// negative or non-finite terms, gm.sd_dps > 0 with tau_s <= 0).
 Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
-                                               bool with_sd = false);
+                                               bool with_sd = false, const GaussMarkovBias& gm = {});
 
 /// E|yaw(t)| under the closed form's model, deg, for t_s >= 0 (the curve the
 /// slope is fitted to; useful to plot against Fig. 3-7).
@@ -140,6 +164,7 @@ struct RecommendRequest {
   std::vector<double> sample_intervals_s{0.001, 0.002, 0.005, 0.010};
   int max_samples = 100000;                  ///< largest N considered
   DriftProtocol protocol;                    ///< readings, reading interval, DLPF (samples/interval are chosen)
+  GaussMarkovBias gauss_markov;              ///< a Gauss-Markov bias on top of the terms (none by default)
 };
 
 /// The choice and why.
