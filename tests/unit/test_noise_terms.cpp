@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "allan_testdata.h"
+#include "gyro/prediction.h"
+#include "gyro/sensor_noise.h"
 
 namespace {
 
@@ -39,6 +41,56 @@ TEST(NoiseTerms, RecoversWhiteNoiseAndRateRandomWalkFromAGeneratedSeries) {
   for (const auto& p : curve->points) min_adev = std::min(min_adev, p.adev_dps);
   EXPECT_LT(fit->terms.bias_instability_dps, 0.3 * min_adev);
   EXPECT_GT(fit->standard_error[idx(NoiseTerm::angle_random_walk)], 0.0);
+}
+
+std::vector<double> sensor_rate(std::uint64_t step_ns, std::size_t n) {
+  gyro::SensorConfig cfg;
+  cfg.bias_instability_dps = 0.0;
+  cfg.rate_random_walk_dps_rts = 0.0;
+  gyro::SensorNoise s(cfg, 5);
+  s.set_dlpf(2);
+  std::vector<double> rate;
+  rate.reserve(n);
+  for (std::uint64_t k = 1; k <= n; ++k) {
+    s.advance_to_ns(k * step_ns);
+    rate.push_back(s.measured_dps(2));
+  }
+  return rate;
+}
+
+TEST(NoiseTerms, RecoversTheSharedSensorModelsDensity) {
+  // One model, three users: the rig's physics at the firmware's DLPF (98 Hz)
+  // and output rate (1 kHz), 200 s, must show its configured density as the
+  // angle random walk (the convention DESIGN.md and the prediction use).
+  const auto rate = sensor_rate(1'000'000, 200'000);
+  auto curve = gyro::allan_from_rate(rate, 0.001);
+  ASSERT_TRUE(curve);
+  gyro::NoiseFitOptions o;
+  o.tau_min_s = 0.02;  // well above the DLPF's correlation time (2.6 ms)
+  auto fit = gyro::fit_noise_terms(curve->points, o);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / 0.005, 1.0, 0.10);
+}
+
+TEST(NoiseTerms, PointSamplesFarApartAliasAsThePredictionSays) {
+  // Samples 5 ms apart of the same 98 Hz DLPF output are only weakly
+  // correlated: their averages wander more than N^2/T. The prediction's
+  // correlated-sample variance says by how much; the Allan fit must see it.
+  const auto rate = sensor_rate(5'000'000, 80'000);
+  auto curve = gyro::allan_from_rate(rate, 0.005);
+  ASSERT_TRUE(curve);
+  gyro::NoiseFitOptions o;
+  o.tau_min_s = 0.05;
+  auto fit = gyro::fit_noise_terms(curve->points, o);
+  ASSERT_TRUE(fit);
+  gyro::DriftProtocol p;
+  p.samples = 1000;  // a 5 s average
+  p.dlpf_bandwidth_hz = gyro::dlpf_bandwidth_hz(2);
+  auto pred = gyro::predict_slope_closed_form(gyro::datasheet_noise_terms(), p);
+  ASSERT_TRUE(pred);
+  const double effective = pred->bias_error_sd_dps * std::sqrt(5.0);  // N_eff = sd(mean) sqrt(T)
+  EXPECT_GT(effective / 0.005, 1.1);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / effective, 1.0, 0.06);
 }
 
 TEST(NoiseTerms, RecoversQuantisationFromWhiteAngleNoise) {
