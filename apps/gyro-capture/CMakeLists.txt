@@ -4,10 +4,13 @@
 # without a port or a clock; the executable wires it to I/O.
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(Boost 1.74 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(gyro_capture_core STATIC
   src/capture_host.cpp
   src/options.cpp
+  src/port.cpp
   src/replay.cpp
   src/reply_decoder.cpp
   src/run_files.cpp
@@ -16,8 +19,9 @@ target_include_directories(gyro_capture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
 gyro_target_warnings(gyro_capture_core)
 
-add_executable(gyro-capture src/main.cpp)
-target_link_libraries(gyro-capture PRIVATE gyro_capture_core)
+# The Asio edge: the port, the timers, the signals.
+add_executable(gyro-capture src/main.cpp src/live.cpp)
+target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads)
 gyro_target_warnings(gyro-capture)
 
 install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

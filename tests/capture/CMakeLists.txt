@@ -27,3 +27,10 @@ add_test(NAME capture_replay_cli
           --make-stream $<TARGET_FILE:capture_make_stream>
           --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)
+
+# Process-level: the real gyro-capture on a pty with a fake device
+# (fake_device.py): campaign, lock, SIGTERM/SIGKILL, silent device, garbage,
+# the port vanishing.
+add_test(NAME capture_live_cli
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
+set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)

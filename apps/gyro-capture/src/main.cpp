@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "capture_host.h"
+#include "live.h"
 #include "options.h"
 #include "replay.h"
 #include "run_files.h"
@@ -121,6 +122,5 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
-  std::fprintf(stderr, "gyro-capture: --port is not available in this build yet; use --replay FILE\n");
-  return 2;
+  return run_live(opt, std::move(*config));
 }

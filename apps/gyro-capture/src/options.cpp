@@ -55,6 +55,10 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
   app.add_option("--calibration-interval-us", opt.calibration_interval_us,
                  "interval between the N calibration samples, us")
       ->capture_default_str();
+  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
+  app.add_flag("--no-prompt", opt.no_prompt,
+               "--paper-firmware: do not wait for the operator (the board is reset by other means)");
+  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
 }
 
 Result<SessionConfig> make_config(const CaptureOptions& opt) {

@@ -39,6 +39,9 @@ struct CaptureOptions {
   bool resume = false;
   int max_timeouts = 40;
   int calibration_interval_us = 5000;
+  std::string lock_dir = "/run/lock";  ///< --lock-dir: where LCK..<port> lives
+  bool no_prompt = false;              ///< --no-prompt: the paper firmware's resets need no confirmation
+  double progress_s = 5;               ///< --progress-s: seconds between progress lines (0: none)
 };
 
 /// Parses a byte value: "0x52", "82", or one character "R". nullopt when

@@ -1,0 +1,271 @@
+// <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode
+// (DESIGN.md section 5).
+#include <utility>
+
+#include "live.h"
+
+#include <fmt/format.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/read_until.hpp>
+#include <boost/asio/serial_port.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/streambuf.hpp>
+#include <boost/asio/write.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "capture_host.h"
+#include "port.h"
+#include "run_files.h"
+
+namespace gyro::capture {
+namespace {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+
+Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
+Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
+
+void line(std::string_view text) {
+  std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data());
+  std::fflush(stderr);
+}
+
+std::string progress_line(const Session& s, const SessionConfig& c) {
+  const SessionStats st = s.stats();
+  const double interval_s = static_cast<double>(c.interval.count()) * 1e-9;
+  const auto left_in_run = static_cast<double>(static_cast<std::uint64_t>(c.readings) - st.run_readings);
+  return fmt::format(
+      "run {}/{} N={} round {} [{}]: {}/{} readings, yaw {:.4f} deg at {:.2f} s, {} timeouts, {} resyncs, "
+      "~{:.0f} s left in the run",
+      st.run_index + 1, st.runs_total, st.samples, st.round, phase_name(s.phase()), st.run_readings, c.readings,
+      st.last_yaw_deg, st.last_t_s, st.timeouts, st.decoder.resyncs, left_in_run * interval_s);
+}
+
+class LiveCapture {
+ public:
+  LiveCapture(const CaptureOptions& opt, SessionConfig config, LockedPort port, RunFiles& files)
+      : opt_(opt),
+        config_(std::move(config)),
+        port_(std::move(port)),
+        serial_(io_),
+        timer_(io_),
+        progress_(io_),
+        signals_(io_, SIGINT, SIGTERM),
+        stdin_(io_),
+        host_(files),
+        session_(config_, host_) {
+    serial_.assign(port_.release_fd());
+    host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
+    host_.on_flush = [this] { ::tcflush(serial_.native_handle(), TCIFLUSH); };
+    host_.on_note = [](std::string_view text) { line(text); };
+    host_.on_prompt = [this](std::string_view text) { prompt(text); };
+  }
+
+  Result<void> open_raw(const std::string& path) { return raw_.open(path); }
+
+  int run() {
+    signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
+      if (ec) return;
+      line(fmt::format("{}: stopping; the current run keeps its .partial", signo == SIGINT ? "SIGINT" : "SIGTERM"));
+      session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM");
+      after();
+    });
+    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_.device(), opt_.baud,
+                     opt_.out, port_.lock_path()));
+    start_read();
+    arm_progress();
+    session_.start(now_time());
+    after();
+    io_.run();
+    (void)raw_.close();
+    const SessionStats st = session_.stats();
+    line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} resyncs, {} CRC failures, "
+                     "{} invalid replies, {} stale bytes, {} skipped slots",
+                     st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.decoder.resyncs,
+                     st.decoder.crc_failures, st.invalid_replies, st.stale_bytes, st.skipped_slots));
+    if (!session_.message().empty()) line(session_.message());
+    if (port_error_) {
+      line(*port_error_);
+      return 1;
+    }
+    switch (session_.outcome()) {
+      case Outcome::completed: return 0;
+      case Outcome::stopped: return 3;
+      default: return 1;
+    }
+  }
+
+ private:
+  void send(std::span<const std::uint8_t> bytes) {
+    boost::system::error_code ec;
+    asio::write(serial_, asio::buffer(bytes.data(), bytes.size()), ec);
+    if (ec && !port_error_) port_error_ = fmt::format("{}: write failed: {}", opt_.port, ec.message());
+  }
+
+  void start_read() {
+    serial_.async_read_some(asio::buffer(buf_), [this](const boost::system::error_code& ec, std::size_t n) {
+      if (ec) {
+        if (ec == asio::error::operation_aborted) return;
+        if (session_.phase() != Phase::finished) {
+          port_error_ = fmt::format("{}: the port is gone ({})", opt_.port, ec.message());
+          session_.stop("port lost");
+        }
+        after();
+        return;
+      }
+      const std::span<const std::uint8_t> bytes(buf_.data(), n);
+      if (auto ok = raw_.append(bytes); !ok && !port_error_) {
+        port_error_ = ok.error().message;
+        session_.stop("--raw-out failed");
+      }
+      session_.on_bytes(bytes, now_time());
+      after();
+      if (session_.phase() != Phase::finished) start_read();
+    });
+  }
+
+  // After every call into the session: re-arm the timer, or wind down.
+  void after() {
+    if (port_error_ && session_.phase() != Phase::finished) session_.stop("port error");
+    if (session_.phase() == Phase::finished) {
+      shutdown();
+      return;
+    }
+    const auto deadline = session_.next_deadline();
+    if (!deadline) {
+      if (armed_) timer_.cancel();
+      armed_ = false;
+      return;
+    }
+    if (armed_ && *deadline == armed_at_) return;
+    armed_ = true;
+    armed_at_ = *deadline;
+    const std::uint64_t gen = ++generation_;
+    timer_.expires_at(to_clock(*deadline));
+    timer_.async_wait([this, gen](const boost::system::error_code& ec) {
+      if (ec || gen != generation_) return;
+      armed_ = false;
+      session_.on_timer(now_time());
+      after();
+    });
+  }
+
+  void arm_progress() {
+    if (opt_.progress_s <= 0) return;
+    progress_.expires_after(std::chrono::milliseconds(static_cast<long>(opt_.progress_s * 1000)));
+    progress_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || session_.phase() == Phase::finished) return;
+      line(progress_line(session_, config_));
+      arm_progress();
+    });
+  }
+
+  void prompt(std::string_view text) {
+    line(text);
+    if (opt_.no_prompt) {
+      line("--no-prompt: taken as confirmed");
+      asio::post(io_, [this] {
+        session_.confirm(now_time());
+        after();
+      });
+      return;
+    }
+    line("press Enter when ready");
+    if (!stdin_.is_open()) {
+      const int fd = ::dup(STDIN_FILENO);
+      if (fd < 0) {
+        session_.stop("no operator: cannot read stdin");
+        after();
+        return;
+      }
+      stdin_.assign(fd);
+    }
+    asio::async_read_until(stdin_, stdin_buf_, '\n', [this](const boost::system::error_code& ec, std::size_t n) {
+      if (ec) {
+        if (ec == asio::error::operation_aborted) return;
+        session_.stop("no operator: stdin closed at the prompt");
+        after();
+        return;
+      }
+      stdin_buf_.consume(n);
+      session_.confirm(now_time());
+      after();
+    });
+  }
+
+  void shutdown() {
+    if (down_) return;
+    down_ = true;
+    boost::system::error_code ec;
+    timer_.cancel();
+    progress_.cancel();
+    signals_.cancel(ec);
+    serial_.cancel(ec);
+    if (stdin_.is_open()) stdin_.cancel(ec);
+    io_.stop();
+  }
+
+  const CaptureOptions& opt_;
+  SessionConfig config_;
+  LockedPort port_;
+  asio::io_context io_;
+  asio::serial_port serial_;
+  asio::steady_timer timer_;
+  asio::steady_timer progress_;
+  asio::signal_set signals_;
+  asio::posix::stream_descriptor stdin_;
+  asio::streambuf stdin_buf_;
+  CaptureHost host_;
+  Session session_;
+  RawRecorder raw_;
+  std::array<std::uint8_t, 4096> buf_{};
+  std::optional<std::string> port_error_;
+  bool armed_ = false;
+  Time armed_at_{};
+  std::uint64_t generation_ = 0;
+  bool down_ = false;
+};
+
+}  // namespace
+
+int run_live(const CaptureOptions& opt, SessionConfig config) {
+  auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
+  if (!planned) {
+    line(planned.error().message);
+    return 1;
+  }
+  if (planned->empty()) {
+    line(fmt::format("every run of the campaign is in {} already", opt.out));
+    return 0;
+  }
+  config.runs = *planned;
+  config.flush_before_request = true;
+  auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
+  if (!port) {
+    line(port.error().message);
+    return 1;
+  }
+  RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
+  auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
+  if (!opt.raw_out.empty()) {
+    if (auto ok = capture->open_raw(opt.raw_out); !ok) {
+      line(ok.error().message);
+      return 1;
+    }
+  }
+  return capture->run();
+}
+
+}  // namespace gyro::capture

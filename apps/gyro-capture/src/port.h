@@ -1,0 +1,65 @@
+// port.h: opening a serial port for exclusive use.
+//
+// Only one process at a time owns a port. Two locks, because each alone has
+// a hole:
+//   1. a lock file, LCK..<name> in the lock directory (/run/lock by default,
+//      the FHS place, as minicom and the UUCP tools use), holding the owner's
+//      pid in ASCII and held with flock(): a second gyro-capture is refused
+//      with a message naming the holder's pid; a stale file left by a killed
+//      process is not a lock (flock dies with its owner) and is taken over;
+//   2. TIOCEXCL on the open tty: any other program's open() then fails with
+//      EBUSY (root is exempt from TIOCEXCL: the lock file still stops a
+//      second gyro-capture run as root).
+// The port is put in raw mode (cfmakeraw: 8N1, no echo, no flow control, no
+// line discipline) at the requested baud rate, CLOCAL and CREAD set, VMIN 1 (non-blocking reads: EAGAIN, never 0, when no data).
+// A symlink (the virtual rig's --link) is resolved first, so the lock names
+// the real device whatever path was given.
+#pragma once
+
+#include <string>
+
+#include "gyro/result.h"
+
+namespace gyro::capture {
+
+/// An open, locked, raw serial port. Move-only; closing releases both locks.
+class LockedPort {
+ public:
+  /// Opens `path` at `baud` (one of the termios rates: 9600 ... 4000000),
+  /// locked as described above, with the lock file in `lock_dir`. Fails
+  /// with: not_found (no such port), invalid_argument (unsupported baud, not
+  /// a tty), io_error (permission, EBUSY, the lock held: the message names
+  /// the holder's pid and the lock file).
+  static Result<LockedPort> open(const std::string& path, int baud, const std::string& lock_dir);
+
+  LockedPort(LockedPort&& other) noexcept;
+  LockedPort& operator=(LockedPort&& other) noexcept;
+  LockedPort(const LockedPort&) = delete;
+  LockedPort& operator=(const LockedPort&) = delete;
+  ~LockedPort();
+
+  /// The tty's file descriptor (non-blocking). The LockedPort keeps owning
+  /// it unless release_fd() is called.
+  [[nodiscard]] int fd() const noexcept { return fd_; }
+  /// Hands the descriptor over (e.g. to an Asio serial_port, which closes it
+  /// then); the lock file stays held by this object.
+  int release_fd() noexcept;
+  /// The resolved device path.
+  [[nodiscard]] const std::string& device() const noexcept { return device_; }
+  /// The lock file's path.
+  [[nodiscard]] const std::string& lock_path() const noexcept { return lock_path_; }
+
+ private:
+  LockedPort() = default;
+  void close_all() noexcept;
+  int fd_ = -1;
+  int lock_fd_ = -1;
+  std::string device_;
+  std::string lock_path_;
+};
+
+/// The lock file name for a device path ("/dev/ttyUSB0" -> "LCK..ttyUSB0",
+/// "/dev/pts/3" -> "LCK..pts_3").
+std::string lock_file_name(const std::string& device);
+
+}  // namespace gyro::capture

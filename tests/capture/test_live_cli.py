@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""Process-level tests of gyro-capture on a real (pseudo) serial port.
+
+The device is fake_device.py behind a pty (the same --link idea as the
+virtual rig). Checks: a small campaign gives the right logs (values the
+device sent, on the 15 ms schedule), the lock refuses a second process
+naming the holder's pid, SIGTERM and SIGKILL mid-run leave valid .partial
+files, a device that stops answering fails the run with a clear message, a
+garbage byte on the line is resynced and counted, the port vanishing ends
+the capture with an error, progress lines appear without a terminal.
+"""
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FAILS = []
+
+
+def check(cond, what):
+    if not cond:
+        FAILS.append(what)
+        print("FAIL:", what)
+    else:
+        print("ok:", what)
+
+
+def read_log(path):
+    meta, rows, header = {}, [], None
+    with open(path, newline="") as f:
+        text = f.read()
+    lines = text.split("\n")
+    complete = text.endswith("\n")
+    if complete:
+        lines = lines[:-1]
+    for line in lines:
+        if line.startswith("#"):
+            k, _, v = line[1:].partition(":")
+            meta[k.strip()] = v.strip()
+        elif header is None:
+            header = line.split(",")
+        else:
+            rows.append(dict(zip(header, line.split(","))))
+    return meta, header, rows, complete
+
+
+class Device:
+    def __init__(self, tmp, name, *args):
+        self.link = os.path.join(tmp, name)
+        self.sent = os.path.join(tmp, name + ".sent")
+        ready = os.path.join(tmp, name + ".ready")
+        self.p = subprocess.Popen([sys.executable, os.path.join(HERE, "fake_device.py"), "--link", self.link,
+                                   "--sent", self.sent, "--ready", ready, *args])
+        for _ in range(100):
+            if os.path.exists(ready):
+                break
+            time.sleep(0.05)
+
+    def stop(self):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGTERM)
+            self.p.wait(timeout=10)
+        with open(self.sent) as f:
+            return [float(x) for x in f.read().split()]
+
+
+def capture(exe, tmp, link, out, *args, wait=True):
+    cmd = [exe, "--port", link, "--out", os.path.join(tmp, out), "--lock-dir", tmp, "--progress-s", "0.5", *args]
+    p = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if not wait:
+        return p
+    _, err = p.communicate(timeout=120)
+    return p.returncode, err
+
+
+def wait_for_rows(path, n, timeout=20):
+    end = time.time() + timeout
+    while time.time() < end:
+        if os.path.exists(path):
+            _, _, rows, _ = read_log(path)
+            if len(rows) >= n:
+                return True
+        time.sleep(0.05)
+    return False
+
+
+def subsequence(got, sent, tol=5.1e-7):
+    j = 0
+    for g in got:
+        while j < len(sent) and abs(sent[j] - g) > tol:
+            j += 1
+        if j == len(sent):
+            return False
+        j += 1
+    return True
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--capture", required=True)
+    exe = ap.parse_args().capture
+    with tempfile.TemporaryDirectory() as tmp:
+        # 1. A small campaign, extended frames (our firmware offers them).
+        dev = Device(tmp, "tty1")
+        rc, err = capture(exe, tmp, dev.link, "c1", "--samples", "10,100", "--rounds", "1", "--readings", "150")
+        sent = dev.stop()
+        check(rc == 0, f"campaign completes (rc {rc})")
+        got = []
+        for n in (10, 100):
+            path = os.path.join(tmp, "c1", f"n{n}_r1.csv")
+            check(os.path.exists(path), f"{path} written")
+            meta, header, rows, complete = read_log(path)
+            check(complete and len(rows) == 150, f"n={n}: 150 complete rows, got {len(rows)}")
+            check(meta.get("samples") == str(n) and meta.get("frame") == "extended", f"n={n}: metadata")
+            check(meta.get("firmware") == "gyro-drift 0.9.0", f"n={n}: firmware identity")
+            check(header == ["seq", "t_s", "yaw_deg", "t_dev_s"], f"n={n}: t_dev_s column")
+            ts = [float(r["t_s"]) for r in rows]
+            # Drift-free: request k within a few ms of k * 15 ms, never accumulating.
+            # (A shared 2-core machine may wake us late now and then: the
+            # median is the schedule, the last one shows there is no drift.)
+            errs = sorted(abs(t - 0.015 * k) for k, t in enumerate(ts))
+            median, last = errs[len(errs) // 2], abs(ts[-1] - 0.015 * (len(ts) - 1))
+            check(median < 0.001 and last < 0.005,
+                  f"n={n}: t_s on the 15 ms schedule (median {median * 1e3:.3f} ms, last {last * 1e3:.3f} ms, "
+                  f"worst {errs[-1] * 1e3:.2f} ms)")
+            got += [float(r["yaw_deg"]) for r in rows]
+        check(subsequence(got, sent) and len(got) == 300, "every logged yaw is one the device sent, in order")
+        check("readings" in err and "run 1/2" in err, "plain progress lines on stderr without a terminal")
+
+        # 2. Paper frames, the paper's firmware (no identify, no recalibrate).
+        dev = Device(tmp, "tty2", "--paper-only")
+        rc, err = capture(exe, tmp, dev.link, "c2", "--samples", "10", "--rounds", "2", "--readings", "60",
+                          "--paper-firmware", "--no-prompt")
+        sent = dev.stop()
+        check(rc == 0, f"paper firmware campaign completes (rc {rc}): {err[-300:]}")
+        got = []
+        for r in (1, 2):
+            meta, header, rows, _ = read_log(os.path.join(tmp, "c2", f"n10_r{r}.csv"))
+            check(len(rows) == 60 and header == ["seq", "t_s", "yaw_deg"], f"paper round {r}: 60 rows")
+            check(meta.get("frame") == "paper", f"paper round {r}: frame paper")
+            got += [float(x["yaw_deg"]) for x in rows]
+        check(subsequence(got, sent), "paper values were sent")
+        check("reset the board" in err, "the operator is asked to reset the board")
+
+        # 3. The lock: a second capture on the same port is refused with the pid.
+        dev = Device(tmp, "tty3")
+        first = capture(exe, tmp, dev.link, "c3", "--samples", "10", "--rounds", "1", "--readings", "4000",
+                        wait=False)
+        partial = os.path.join(tmp, "c3", "n10_r1.csv.partial")
+        check(wait_for_rows(partial, 20), "first capture is polling")
+        rc, err = capture(exe, tmp, dev.link, "c3b", "--samples", "10", "--rounds", "1", "--readings", "10")
+        check(rc == 1 and f"in use by process {first.pid}" in err, f"second capture refused naming pid {first.pid}: {err}")
+        # 4. SIGTERM mid-run: clean finish, exit 3, the .partial is valid.
+        first.send_signal(signal.SIGTERM)
+        _, err = first.communicate(timeout=10)
+        check(first.returncode == 3, f"SIGTERM: exit 3 (campaign not complete), got {first.returncode}")
+        meta, header, rows, complete = read_log(partial)
+        check(complete and len(rows) >= 20 and meta.get("samples") == "10", f"SIGTERM: .partial valid ({len(rows)} rows)")
+        check(not os.path.exists(os.path.join(tmp, "c3", "n10_r1.csv")), "SIGTERM: no final log for the cut run")
+        check(not os.path.exists(os.path.join(tmp, "LCK.." + os.path.realpath(dev.link)[5:].replace("/", "_"))),
+              "lock file removed on exit")
+        # 5. SIGKILL mid-run: every line written so far is whole.
+        kill = capture(exe, tmp, dev.link, "c4", "--samples", "10", "--rounds", "1", "--readings", "4000",
+                       wait=False)
+        partial = os.path.join(tmp, "c4", "n10_r1.csv.partial")
+        check(wait_for_rows(partial, 30), "capture polling before SIGKILL")
+        kill.kill()
+        kill.wait(timeout=10)
+        meta, header, rows, complete = read_log(partial)
+        check(complete and len(rows) >= 30, f"SIGKILL: .partial has only whole lines ({len(rows)} rows)")
+        check(all(len(r) == 4 for r in rows), "SIGKILL: every row has its 4 fields")
+        # A new capture takes over the stale lock of the killed process.
+        rc, err = capture(exe, tmp, dev.link, "c5", "--samples", "10", "--rounds", "1", "--readings", "20")
+        check(rc == 0, f"the lock of a killed capture is not a lock (rc {rc}): {err[-200:]}")
+        dev.stop()
+
+        # 6. A device that stops answering: timeouts, then a clear failure.
+        dev = Device(tmp, "tty6", "--silent-after", "40")
+        rc, err = capture(exe, tmp, dev.link, "c6", "--samples", "10", "--rounds", "1", "--readings", "100",
+                          "--max-timeouts", "10")
+        dev.stop()
+        check(rc == 1 and "stopped answering" in err, f"silent device: exit 1 with a clear message: {err[-300:]}")
+        meta, header, rows, _ = read_log(os.path.join(tmp, "c6", "n10_r1.csv.partial"))
+        check(len(rows) == 40, f"silent device: the 40 readings kept in the .partial, got {len(rows)}")
+
+        # 7. Garbage on the line: resynced, counted, never a wrong value.
+        dev = Device(tmp, "tty7", "--garbage-every", "7")
+        rc, err = capture(exe, tmp, dev.link, "c7", "--samples", "10", "--rounds", "1", "--readings", "200",
+                          "--frame", "paper")
+        sent = dev.stop()
+        check(rc == 0, f"garbage: campaign completes (rc {rc})")
+        _, _, rows, _ = read_log(os.path.join(tmp, "c7", "n10_r1.csv"))
+        check(subsequence([float(r["yaw_deg"]) for r in rows], sent), "garbage: every logged value was sent")
+        summary = [l for l in err.splitlines() if "runs complete" in l][-1]
+        resyncs = int(summary.split(" resyncs")[0].split()[-1])
+        check(resyncs > 0, f"garbage: resyncs counted ({summary})")
+
+        # 8. The port disappears (the device process dies): an error, the .partial stays.
+        dev = Device(tmp, "tty8")
+        p = capture(exe, tmp, dev.link, "c8", "--samples", "10", "--rounds", "1", "--readings", "4000", wait=False)
+        partial = os.path.join(tmp, "c8", "n10_r1.csv.partial")
+        check(wait_for_rows(partial, 20), "capture polling before the port vanishes")
+        dev.p.kill()
+        dev.p.wait()
+        _, err = p.communicate(timeout=20)
+        check(p.returncode == 1 and "port is gone" in err, f"port gone: exit 1 and a message: {err[-200:]}")
+        _, _, rows, complete = read_log(partial)
+        check(complete and len(rows) >= 20, "port gone: .partial valid")
+    if FAILS:
+        print(f"{len(FAILS)} check(s) failed")
+        return 1
+    print("capture live CLI: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
