@@ -279,6 +279,19 @@ void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, d
 
 // --- incomplete gamma ---------------------------------------------------------
 
+/// x^a e^{-x} / Gamma(a), computed without the cancellation of
+/// a ln x - x - lgamma(a) when a is large: with lambda = x / a it is
+/// sqrt(a / 2 pi) e^{-a (lambda - 1 - ln lambda)} / Gamma*(a), Gamma*(a) =
+/// e^{1/(12a) - 1/(360a^3) + 1/(1260a^5)} (Stirling, exact to 1e-16 for a >= 10).
+double gamma_prefactor(double a, double x, double gln) {
+  if (a < 10.0) return std::exp(-x + a * std::log(x) - gln);
+  const double lm1 = x / a - 1.0;
+  const double d = lm1 > -0.5 && lm1 < 1.0 ? lm1 - std::log1p(lm1) : x / a - 1.0 - std::log(x / a);
+  const double a2 = a * a;
+  const double stirling = 1.0 / (12.0 * a) - 1.0 / (360.0 * a * a2) + 1.0 / (1260.0 * a * a2 * a2);
+  return std::sqrt(a / (2.0 * std::numbers::pi)) * std::exp(-a * d - stirling);
+}
+
 double gamma_p_series(double a, double x, double gln) {
   double ap = a, del = 1.0 / a, sum = del;
   const int max_iter = 1000 + static_cast<int>(20.0 * std::sqrt(a));
@@ -288,7 +301,7 @@ double gamma_p_series(double a, double x, double gln) {
     sum += del;
     if (std::fabs(del) < std::fabs(sum) * 1e-16) break;
   }
-  return sum * std::exp(-x + a * std::log(x) - gln);
+  return sum * gamma_prefactor(a, x, gln);
 }
 
 double gamma_q_fraction(double a, double x, double gln) {
@@ -308,7 +321,34 @@ double gamma_q_fraction(double a, double x, double gln) {
     h *= del;
     if (std::fabs(del - 1.0) < 1e-16) break;
   }
-  return std::exp(-x + a * std::log(x) - gln) * h;
+  return gamma_prefactor(a, x, gln) * h;
+}
+
+}  // namespace
+
+namespace {
+
+/// P(a, x) for large a by Temme's uniform asymptotic expansion (DLMF 8.12.3,
+/// 8.12.9-10): P = erfc(-eta sqrt(a/2)) / 2 - R, R = e^{-a eta^2/2} /
+/// sqrt(2 pi a) (c0 + c1 / a), lambda = x / a, eta^2 / 2 = lambda - 1 -
+/// ln lambda. The next term is O(a^-2) relative to R: about 1e-13 of P for
+/// a > 1e5. (The series and continued fraction need O(sqrt a) terms there.)
+double gamma_p_temme(double a, double x) {
+  const double lambda = x / a;
+  const double lm1 = lambda - 1.0;
+  // lambda - 1 - ln(lambda), accurate near lambda = 1.
+  const double half_eta2 = lm1 - std::log1p(lm1);
+  const double eta = std::copysign(std::sqrt(2.0 * std::max(0.0, half_eta2)), lm1);
+  double c0 = 0, c1 = 0;
+  if (std::fabs(lm1) < 1e-3) {
+    c0 = -1.0 / 3.0 + eta / 12.0 - 2.0 * eta * eta / 135.0;
+    c1 = -1.0 / 540.0 - eta / 288.0;
+  } else {
+    c0 = 1.0 / lm1 - 1.0 / eta;
+    c1 = 1.0 / (eta * eta * eta) - 1.0 / (lm1 * lm1 * lm1) - 1.0 / (lm1 * lm1) - 1.0 / (12.0 * lm1);
+  }
+  const double r = std::exp(-a * half_eta2) / std::sqrt(2.0 * std::numbers::pi * a) * (c0 + c1 / a);
+  return 0.5 * std::erfc(-eta * std::sqrt(a / 2.0)) - r;
 }
 
 }  // namespace
@@ -317,6 +357,7 @@ double regularized_gamma_p(double a, double x) noexcept {
   if (!(a > 0.0) || !(x >= 0.0) || !std::isfinite(a)) return std::numeric_limits<double>::quiet_NaN();
   if (x == 0.0) return 0.0;
   if (std::isinf(x)) return 1.0;
+  if (a > 1e5) return gamma_p_temme(a, x);
   const double gln = std::lgamma(a);
   if (x < a + 1.0) return gamma_p_series(a, x, gln);
   return 1.0 - gamma_q_fraction(a, x, gln);

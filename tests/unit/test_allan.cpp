@@ -94,12 +94,30 @@ TEST(Allan, InPlaceEqualsCopying) {
 
 TEST(Allan, Chi2QuantileMatchesScipy) {
   const auto rows = read_csv("chi2_reference.csv");
-  ASSERT_GT(rows.size(), 60u);
+  ASSERT_GT(rows.size(), 90u);
   for (const auto& row : rows) {
     const double p = std::stod(row[0]), dof = std::stod(row[1]), want = std::stod(row[2]);
     auto got = gyro::chi2_quantile(p, dof);
     ASSERT_TRUE(got) << got.error().message;
     EXPECT_NEAR(*got / want, 1.0, 1e-9) << "p=" << p << " dof=" << dof;
+  }
+}
+
+TEST(Allan, IncompleteGammaIsContinuousWhereTheMethodChanges) {
+  // Series/continued fraction below a = 1e5, Temme's expansion above.
+  for (double dz : {-3.0, -1.0, 0.0, 0.5, 2.0}) {
+    const double below = 1e5 * (1.0 - 1e-15), above = 1e5 * (1.0 + 1e-15);  // dP/da is ~1e-5
+    const double x = 1e5 + dz * std::sqrt(1e5);
+    EXPECT_NEAR(gyro::regularized_gamma_p(below, x), gyro::regularized_gamma_p(above, x), 1e-12) << "x=" << x;
+  }
+}
+
+TEST(Allan, IncompleteGammaMatchesScipy) {
+  const auto rows = read_csv("gamma_reference.csv");
+  ASSERT_GT(rows.size(), 30u);
+  for (const auto& row : rows) {
+    const double a = std::stod(row[0]), x = std::stod(row[1]), want = std::stod(row[2]);
+    EXPECT_NEAR(gyro::regularized_gamma_p(a, x) / want, 1.0, 1e-12) << "a=" << a << " x=" << x;
   }
 }
 
