@@ -183,7 +183,9 @@ void SensorNoise::update_filter_constants() noexcept {
   // two-sided density Nd^2, its output has variance Nd^2 * 2B and its
   // low-frequency density stays Nd^2 (so the angle random walk is Nd).
   const double bw_hz = dlpf_bandwidth_hz(dlpf_cfg_);
-  const double fs_hz = 1e9 / static_cast<double>(kTickNs);
+  // The gyro's internal rate: 8 kHz without the DLPF (0 and 7), else 1 kHz.
+  ticks_per_step_ = (dlpf_cfg_ == 0 || dlpf_cfg_ == 7) ? 1u : 8u;
+  const double fs_hz = 1e9 / static_cast<double>(kTickNs * ticks_per_step_);
   const double corner_hz = 2.0 * bw_hz / kPi;
   alpha_ = det_exp(-kTwoPi * corner_hz / fs_hz);
   // y += (1 - a)(x - y): Var(y) = Var(x) (1 - a) / (1 + a).
@@ -199,7 +201,9 @@ void SensorNoise::set_dlpf(std::uint8_t dlpf_cfg) noexcept {
 void SensorNoise::step() noexcept {
   ++tick_;
   const std::uint64_t t_ns = tick_ * kTickNs;
-  if (t_ns % kSlowTickNs == 0) {
+  const bool slow = t_ns % kSlowTickNs == 0;
+  if (!slow && tick_ % ticks_per_step_ != 0) return;  // between two internal samples
+  if (slow) {
     for (std::size_t i = 0; i < 3; ++i) {
       instability_[i] = gm_phi_ * instability_[i] + gm_sigma_ * rng_.normal();
       walk_[i] += rw_sigma_ * rng_.normal();

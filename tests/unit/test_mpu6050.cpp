@@ -282,15 +282,15 @@ double mean_slope(int n_samples, int runs) {
 
 TEST(Mpu6050, PaperProtocolLandsNearThePaperMagnitudes) {
   // Paper: average slope 0.0198 deg/s at N = 10, 0.0033 at N = 1000 (5 runs
-  // each, standard errors 0.014 and 0.001). The model expects about 0.018
-  // and 0.0035 (sd of one run's slope about equal to its mean); here 24 runs
-  // each, bounds about 2.5 standard errors wide.
-  const double n10 = mean_slope(10, 24);
-  const double n1000 = mean_slope(1000, 24);
+  // each, standard errors 0.014 and 0.001). The model gives 0.0196 and
+  // 0.0034 over 200 runs (sd of one run's slope 0.015 and 0.0028); here 40
+  // runs each (standard errors 0.0023 and 0.00044), bounds >= 3 of them wide.
+  const double n10 = mean_slope(10, 40);
+  const double n1000 = mean_slope(1000, 40);
   std::printf("mean slope: N=10 %.4f deg/s, N=1000 %.4f deg/s (paper 0.0198, 0.0033)\n", n10, n1000);
-  EXPECT_GT(n10, 0.011);
+  EXPECT_GT(n10, 0.012);
   EXPECT_LT(n10, 0.028);
   EXPECT_GT(n1000, 0.0020);
-  EXPECT_LT(n1000, 0.0055);
+  EXPECT_LT(n1000, 0.0050);
   EXPECT_GT(n10 / n1000, 3.0);
 }

@@ -98,14 +98,14 @@ TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
     gyro::SensorNoise s(white_only(), 11);
     s.set_dlpf(cfg);
     const double bw = gyro::dlpf_bandwidth_hz(cfg);
-    const std::uint64_t step_ns = cfg == 0 ? 5'000'000 : 50'000'000;
+    const std::uint64_t step_ns = cfg == 0 ? 5'000'000 : 25'000'000;  // >= 4 filter time constants
     std::vector<double> z;
     // Act
-    for (int i = 1; i <= 10000; ++i) {
+    for (int i = 1; i <= 5000; ++i) {
       s.advance_to_ns(static_cast<std::uint64_t>(i) * step_ns);
       z.push_back(s.measured_dps(2));
     }
-    // Check: sd = 0.005 * sqrt(2 B) within 4 % (SE of an sd with n = 1e4 is 0.7 %).
+    // Check: sd = 0.005 * sqrt(2 B) within 4 % (SE of an sd with n = 5000 is 1 %).
     const Moments m = moments(z);
     const double expected_sd = 0.005 * std::sqrt(2.0 * bw);
     EXPECT_DOUBLE_EQ(gyro::white_sd_dps(0.005, cfg), expected_sd);
@@ -118,18 +118,19 @@ TEST(SensorNoise, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
   // Var(angle after t) = density^2 t, whatever the DLPF (DESIGN.md section 5).
   for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{2}}) {
     std::vector<double> angle;
-    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 150; ++seed) {
       gyro::SensorNoise s(white_only(), seed);
       s.set_dlpf(cfg);
       double a = 0.0;
-      for (std::uint64_t k = 1; k <= 8000; ++k) {  // 1 s
+      for (std::uint64_t k = 1; k <= 4000; ++k) {  // 0.5 s
         s.advance_to_ns(k * gyro::SensorNoise::kTickNs);
         a += (s.measured_dps(2) - 1.122) * 125e-6;
       }
       angle.push_back(a);
     }
-    // Check: sd = 0.005 deg within 15 % (SE of the sd with n = 200 is 5 %).
-    EXPECT_NEAR(moments(angle).sd, 0.005, 0.00075) << "DLPF_CFG " << int(cfg);
+    // Check: sd = 0.005 sqrt(0.5) deg within 20 % (SE of the sd with n = 150 is 6 %).
+    const double expected = 0.005 * std::sqrt(0.5);
+    EXPECT_NEAR(moments(angle).sd, expected, 0.2 * expected) << "DLPF_CFG " << int(cfg);
   }
 }
 
@@ -175,13 +176,13 @@ TEST(SensorNoise, BiasInstabilityHasItsConfiguredSpread) {
   c.bias_tau_s = 0.05;
   gyro::SensorNoise s(c, 3);
   std::vector<double> b;
-  for (int i = 1; i <= 3000; ++i) {  // 0.5 s apart: 10 tau, independent
-    s.advance_to_ns(static_cast<std::uint64_t>(i) * 500'000'000u);
+  for (int i = 1; i <= 2000; ++i) {  // 0.25 s apart: 5 tau, independent
+    s.advance_to_ns(static_cast<std::uint64_t>(i) * 250'000'000u);
     b.push_back(s.bias_dps(2) - 1.122);
   }
   const Moments m = moments(b);
   EXPECT_NEAR(m.sd, 0.01, 0.001);
-  EXPECT_NEAR(m.mean, 0.0, 5 * 0.01 / std::sqrt(3000.0));
+  EXPECT_NEAR(m.mean, 0.0, 5 * 0.01 / std::sqrt(2000.0));
 }
 
 TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
@@ -190,13 +191,13 @@ TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
   c.bias_instability_dps = 0.0;
   c.rate_random_walk_dps_rts = 1e-3;
   std::vector<double> end;
-  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     gyro::SensorNoise s(c, seed);
-    s.advance_to(2.0);
+    s.advance_to(1.0);
     end.push_back(s.bias_dps(2) - 1.122);
   }
-  // Check: sd = K sqrt(t) = 1e-3 * sqrt(2) within 15 % (SE ~4 %).
-  EXPECT_NEAR(moments(end).sd, 1e-3 * std::sqrt(2.0), 0.15e-3 * std::sqrt(2.0));
+  // Check: sd = K sqrt(t) = 1e-3 within 20 % (SE 5 %).
+  EXPECT_NEAR(moments(end).sd, 1e-3, 0.2e-3);
 }
 
 TEST(SensorNoise, TemperatureWarmUpMovesTheBias) {

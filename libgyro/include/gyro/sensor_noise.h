@@ -39,17 +39,19 @@
 //   constant rate (empty by default: the sensor never moves).
 // * DLPF: a first-order low-pass whose equivalent noise bandwidth is the
 //   bandwidth of DLPF_CFG (256, 188, 98, 42, 20, 10, 5 Hz for 0..6; 3600 Hz
-//   for 7), i.e. its corner is 2B/pi, run at the 8 kHz internal rate. The
-//   slow processes (instability, random walk) step every 1 ms.
+//   for 7), i.e. its corner is 2B/pi, run at the gyro's internal rate: 8 kHz
+//   for DLPF_CFG 0 and 7, 1 kHz otherwise (the datasheet's gyroscope output
+//   rate). The slow processes (instability, random walk) step every 1 ms.
 // * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
 //   at the same bandwidth (sd = density * sqrt(2 B)), drawn fresh for each
 //   output sample.
 //
 // With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
 // (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
-// |yaw|) gives mean slopes of about 0.019, 0.011, 0.0076, 0.0043 and 0.0035
-// deg/s for N = 10, 50, 100, 500, 1000 (40 runs each); the paper has 0.0198,
-// 0.0193, 0.0072, 0.0053, 0.0033. White noise alone would give 0.0018 at
+// |yaw|) gives mean slopes of 0.0196, 0.0103, 0.0073, 0.0040 and 0.0034
+// deg/s for N = 10, 50, 100, 500, 1000 (200 runs each; sd of one run's
+// slope about 0.8 times its mean); the paper has 0.0198, 0.0193, 0.0072,
+// 0.0053, 0.0033 from 5 runs each. White noise alone would give 0.0018 at
 // N = 1000: the instability is the floor. tests/unit/test_mpu6050.cpp runs
 // that Monte Carlo through the registers.
 //
@@ -149,8 +151,9 @@ double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept;
 double white_sd_dps(double density_dps_rthz, std::uint8_t dlpf_cfg) noexcept;
 
 /// The sensor's physical state over simulated time. Time starts at 0 and only
-/// moves forward; every 125 us (the 8 kHz internal rate) the DLPF takes one
-/// step. Copyable (a copy continues the same random sequence).
+/// moves forward in ticks of 125 us; the DLPF takes one step every tick (8 kHz,
+/// DLPF_CFG 0 and 7) or every 8 ticks (1 kHz, the others). Copyable (a copy
+/// continues the same random sequence).
 class SensorNoise {
  public:
   /// The internal rate's period, ns (8 kHz).
@@ -201,6 +204,7 @@ class SensorNoise {
   Rng rng_;
   std::uint64_t tick_ = 0;
   std::uint8_t dlpf_cfg_ = 0;
+  std::uint64_t ticks_per_step_ = 1;  // 1 (8 kHz) or 8 (1 kHz)
   double alpha_ = 0.0;     // filter pole
   double sigma_in_ = 0.0;  // input white-noise sd per tick
   double gm_phi_ = 0.0;    // Gauss-Markov decay per slow tick
