@@ -16,6 +16,32 @@ constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
     wire::kAckFrameSize};
 
 // The outcome of walking the chain of frames that starts at a position.
+// wire::crc16 (CRC-16/CCITT-FALSE) a byte at a time from a table: the same
+// function, 8x fewer steps (the decoder checks every header-like byte).
+constexpr std::array<std::uint16_t, 256> make_crc16_table() {
+  std::array<std::uint16_t, 256> t{};
+  for (unsigned i = 0; i < 256; ++i) {
+    auto c = static_cast<std::uint16_t>(i << 8);
+    for (int b = 0; b < 8; ++b) {
+      c = (c & 0x8000u) ? static_cast<std::uint16_t>((c << 1) ^ 0x1021u) : static_cast<std::uint16_t>(c << 1);
+    }
+    t[i] = c;
+  }
+  return t;
+}
+constexpr std::array<std::uint16_t, 256> kCrc16Table = make_crc16_table();
+
+std::uint16_t crc16(const std::uint8_t* data, std::size_t n) {
+  std::uint16_t crc = 0xFFFFu;
+  for (std::size_t i = 0; i < n; ++i) {
+    crc = static_cast<std::uint16_t>((crc << 8) ^ kCrc16Table[((crc >> 8) ^ data[i]) & 0xFFu]);
+  }
+  return crc;
+}
+
+// wire::crc_ok for a CRC frame (header known, s = its size, all present).
+bool crc_ok(const std::uint8_t* b, std::size_t s) { return wire::get_u16(b + s - 2) == crc16(b, s - 2); }
+
 // strong_crc: reached a CRC frame whose CRC matches; strong_end: ended exactly
 // at the last byte of a burst.
 enum class Walk : std::uint8_t { need_more, rejected, weak, strong_crc, strong_end };
@@ -35,40 +61,27 @@ Walk walk(const std::uint8_t* b, std::size_t n, bool at_end) {
     const std::size_t s = wire::frame_size(h);
     if (s == 0) return Walk::rejected;
     if (q + s > n) return at_end ? Walk::rejected : Walk::need_more;
-    if (h != wire::kHeaderPaper) return wire::crc_ok(b + q) ? Walk::strong_crc : Walk::rejected;
+    if (h != wire::kHeaderPaper) return crc_ok(b + q, s) ? Walk::strong_crc : Walk::rejected;
     q += s;
   }
   if (at_end && q == n) return Walk::strong_end;
   return Walk::weak;
 }
 
+// The fields of a whole frame whose CRC was checked already: the byte
+// layouts of wire.h's decode() functions (which check the CRC once more).
+// The tests re-encode every decoded frame and compare with the bytes sent.
 Frame decode_frame(const std::uint8_t* b) {
   switch (b[0]) {
-    case wire::kHeaderExtended: {
-      wire::ExtendedFrame f{};
-      wire::decode(b, f);
-      return f;
-    }
-    case wire::kHeaderIdentity: {
-      wire::IdentityFrame f{};
-      wire::decode(b, f);
-      return f;
-    }
-    case wire::kHeaderCalibration: {
-      wire::CalibrationFrame f{};
-      wire::decode(b, f);
-      return f;
-    }
-    case wire::kHeaderAck: {
-      wire::AckFrame f{};
-      wire::decode(b, f);
-      return f;
-    }
-    default: {
-      wire::PaperFrame f{};
-      wire::decode(b, f);
-      return f;
-    }
+    case wire::kHeaderExtended:
+      return wire::ExtendedFrame{wire::get_u16(b + 1), wire::get_u32(b + 3), wire::get_i32(b + 7), b[11]};
+    case wire::kHeaderIdentity:
+      return wire::IdentityFrame{b[1], b[2], b[3], wire::get_u16(b + 4), wire::get_u16(b + 6), b[8], b[9], b[10], b[11]};
+    case wire::kHeaderCalibration:
+      return wire::CalibrationFrame{b[1], wire::get_u16(b + 2), wire::get_u16(b + 4), wire::get_i32(b + 6),
+                                    wire::get_u32(b + 10)};
+    case wire::kHeaderAck: return wire::AckFrame{b[1], b[2]};
+    default: return wire::PaperFrame{wire::get_u16(b + 1)};
   }
 }
 
@@ -123,7 +136,7 @@ std::size_t FrameDecoder::run(const std::uint8_t* p, std::size_t n, std::uint64_
       continue;
     }
     if (h != wire::kHeaderPaper) {  // rule 2
-      if (!wire::crc_ok(b)) {
+      if (!crc_ok(b, s)) {
         if (synced_) crc_suspect_end_ = pos + s;  // rule 2b
         skip(stats_.crc_failures);
         ++i;
