@@ -72,11 +72,23 @@ bool write_raw(const std::string& path, const std::vector<double>& v) {
   return static_cast<bool>(out);
 }
 
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec) + static_cast<double>(u.ru_utime.tv_usec) * 1e-6 +
+         static_cast<double>(u.ru_stime.tv_sec) + static_cast<double>(u.ru_stime.tv_usec) * 1e-6;
+}
+
+/// Wall-clock seconds of f(); the CPU seconds (user + system) go to *cpu:
+/// on a shared machine the CPU time is the steadier measure.
 template <typename F>
-double seconds(F&& f) {
+double seconds(F&& f, double* cpu) {
+  const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  *cpu = cpu_seconds() - c0;
+  return wall;
 }
 
 }  // namespace
@@ -121,13 +133,15 @@ int main(int argc, char** argv) {
     o.max_m_fraction = 0.5;  // allantools computes up to m < n; we stop at the estimator's limit
     std::size_t points = 0;
     bool ok = false;
+    double cpu = 0;
     const double s = seconds([&] {
       auto c = gyro::allan_from_rate_in_place(rate, tau0, o);  // the buffer becomes the angle
       ok = static_cast<bool>(c);
       if (ok) points = c->points.size();
-    });
+    }, &cpu);
     if (!ok) return 1;
-    std::printf("%s seconds=%.4f taus=%zu peak_rss_mib=%.1f\n", name, s, points, peak_rss_mib());
+    std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu peak_rss_mib=%.1f\n", name, s, cpu, points,
+                peak_rss_mib());
     return 0;
   };
   if (what == "adev-octave" || what == "all")
@@ -140,12 +154,12 @@ int main(int argc, char** argv) {
     // y = the series, t = i * tau0 (the peers fit the same pair).
     std::vector<double> t(n);
     for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * tau0;
-    double slope = 0;
+    double slope = 0, cpu = 0;
     const double s = seconds([&] {
       auto f = gyro::fit_line(t, rate);
       if (f) slope = f->slope;
-    });
-    std::printf("fit seconds=%.4f slope=%.3e peak_rss_mib=%.1f\n", s, slope, peak_rss_mib());
+    }, &cpu);
+    std::printf("fit seconds=%.4f cpu_seconds=%.4f slope=%.3e peak_rss_mib=%.1f\n", s, cpu, slope, peak_rss_mib());
   }
   std::printf("peak_rss_mib=%.1f ratio_to_input=%.2f\n", peak_rss_mib(), peak_rss_mib() / input_mib);
   return 0;

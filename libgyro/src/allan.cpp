@@ -18,6 +18,7 @@ namespace {
 struct Segment {
   std::size_t begin = 0;  ///< index of the first value
   std::size_t size = 0;   ///< number of values
+  double sum = 0;         ///< sum of the values (split_finite only)
 };
 
 /// Phase points of a segment: an angle segment has `size` points; a rate
@@ -126,25 +127,37 @@ Result<void> check_tau0(double tau0_s) {
   return {};
 }
 
-/// Splits at non-finite values. Counts the dropped values.
+/// Splits at non-finite values (counting them) and sums each segment, in
+/// one pass: four values at a time while all four are finite (x - x is 0
+/// exactly for finite x, NaN otherwise), four partial sums.
 std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_finite) {
   std::vector<Segment> segs;
-  Segment cur;
-  bool open = false;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (std::isfinite(v[i])) {
-      if (!open) {
-        cur = Segment{i, 0};
-        open = true;
-      }
-      ++cur.size;
-    } else {
+  const std::size_t n = v.size();
+  const double* p = v.data();
+  std::size_t i = 0;
+  while (i < n) {
+    if (!std::isfinite(p[i])) {
       ++non_finite;
-      if (open) segs.push_back(cur);
-      open = false;
+      ++i;
+      continue;
     }
+    Segment cur;
+    cur.begin = i;
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    while (i + 4 <= n) {
+      const double x0 = p[i], x1 = p[i + 1], x2 = p[i + 2], x3 = p[i + 3];
+      if (!(((x0 - x0) + (x1 - x1)) + ((x2 - x2) + (x3 - x3)) == 0.0)) break;
+      a0 += x0;
+      a1 += x1;
+      a2 += x2;
+      a3 += x3;
+      i += 4;
+    }
+    while (i < n && std::isfinite(p[i])) a0 += p[i++];
+    cur.size = i - cur.begin;
+    cur.sum = (a0 + a1) + (a2 + a3);
+    segs.push_back(cur);
   }
-  if (open) segs.push_back(cur);
   return segs;
 }
 
@@ -247,16 +260,7 @@ void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, d
   for (const Segment& s : segs) {
     double* p = v.data() + s.begin;
     const std::size_t n = s.size;
-    double m0 = 0, m1 = 0, m2 = 0, m3 = 0;
-    std::size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-      m0 += p[i];
-      m1 += p[i + 1];
-      m2 += p[i + 2];
-      m3 += p[i + 3];
-    }
-    for (; i < n; ++i) m0 += p[i];
-    const double mean = ((m0 + m1) + (m2 + m3)) / static_cast<double>(n);
+    const double mean = s.sum / static_cast<double>(n);
     const std::size_t q = n / 4;
     const std::size_t start[5] = {0, q, 2 * q, 3 * q, n};
     double run[4] = {0, 0, 0, 0};
