@@ -487,6 +487,49 @@ TEST(FrameDecoder, PaperStreamWithoutBurstsWaitsForItsLookahead) {
   EXPECT_EQ(dec.stats().bytes_skipped, 0u);
 }
 
+TEST(FrameDecoder, AmbiguousAlignmentIsDroppedUntilTheEndAnchorsIt) {
+  // A stray byte, then 8 frames "A5 lo A5" (hi bytes all 0xA5). Resynchronising,
+  // the chain through the hi bytes is as consistent as the true one, so the
+  // first frames are dropped as ambiguous (their hi-byte rivals refused as
+  // suspect, rule 3b); the end of the stream then tells the alignments apart
+  // (the true chain ends exactly there) and the rest are taken.
+  Stream s;
+  s.junk({0x00});
+  for (std::uint16_t k = 0; k < 8; ++k) s.frame(w::PaperFrame{static_cast<std::uint16_t>(0xA510 + k)});
+  gyro::FrameDecoder dec;
+  std::vector<gyro::DecodedFrame> out;
+  dec.feed(s.data, out);
+  EXPECT_EQ(out.size(), 0u);
+  EXPECT_EQ(dec.stats().ambiguous, 2u);  // frame 2's rival 5 bytes later is not complete yet
+  dec.finish(out);
+  ASSERT_EQ(out.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(out[i].offset, s.sent[3 + i].offset);
+    EXPECT_EQ(bytes_of(out[i].frame), s.sent[3 + i].bytes);
+  }
+  const auto& st = dec.stats();
+  EXPECT_EQ(st.ambiguous, 3u);       // frames 0, 1, 2
+  EXPECT_EQ(st.paper_rejected, 3u);  // the hi bytes of frames 0, 1, 2 (suspect)
+  EXPECT_EQ(st.bytes_skipped, 10u);
+  EXPECT_EQ(st.resyncs, 1u);
+  EXPECT_EQ(st.bytes_in_frames, 15u);
+}
+
+TEST(FrameDecoder, SyncedStreamIgnoresTheHiByteChain) {
+  // The same frames without the stray byte: synced from the start, every
+  // frame is taken as soon as its lookahead is in.
+  Stream s;
+  for (std::uint16_t k = 0; k < 8; ++k) s.frame(w::PaperFrame{static_cast<std::uint16_t>(0xA510 + k)});
+  gyro::FrameDecoder dec;
+  std::vector<gyro::DecodedFrame> out;
+  dec.feed(s.data, out);
+  EXPECT_EQ(out.size(), 4u);  // frames 0..3 have 4 frames after them (rival walks at +1/+4 reject at once)
+  dec.finish(out);
+  EXPECT_EQ(out.size(), 8u);
+  EXPECT_EQ(dec.stats().bytes_skipped, 0u);
+  EXPECT_EQ(dec.stats().ambiguous, 0u);
+}
+
 TEST(FrameDecoder, PaperFrameConfirmedAtOnceByAFollowingCrcFrame) {
   Stream s;
   s.frame(w::PaperFrame{0x1234});

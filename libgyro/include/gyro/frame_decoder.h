@@ -172,12 +172,6 @@ class FrameDecoder {
   static constexpr std::size_t kBufferSize = 3 * wire::kMaxFrameSize;
   static_assert(kWindow <= kBufferSize, "a decision must fit in the buffer");
 
-  /// A function_ref to the frame callback (called once per frame, in order).
-  struct Sink {
-    void* ctx;
-    void (*call)(void* ctx, const DecodedFrame& frame);
-  };
-
   /// Decodes `bytes` (any size, any split), calling `on_frame(const
   /// DecodedFrame&)` for every frame taken, in stream order. Bytes that cannot
   /// be decided yet stay buffered (at most kBufferSize).
@@ -216,6 +210,11 @@ class FrameDecoder {
   void reset() noexcept { *this = FrameDecoder{}; }
 
  private:
+  // A function_ref to the frame callback: no allocation, no std::function.
+  struct Sink {
+    void* ctx;
+    void (*call)(void* ctx, const DecodedFrame& frame);
+  };
   template <typename F>
   static Sink make_sink(F& f) {
     using Fn = std::remove_reference_t<F>;
