@@ -114,6 +114,13 @@ TEST(Session, RequestTimesStayOnTheScheduleWhenWakeUpsAreLate) {
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
   const auto t = host.poll_times(wire::kRequestExtended);
   ASSERT_EQ(t.size(), 200u);
+  // The session's own measure of it: |actual - planned| is 700 us (0 for
+  // request 0, sent at once).
+  ASSERT_TRUE(s.schedule_error(0.5).has_value());
+  EXPECT_EQ(*s.schedule_error(0.5), Duration{700us});
+  EXPECT_EQ(*s.schedule_error(0.0), Duration{0});
+  EXPECT_EQ(*s.schedule_error(1.0), Duration{700us});
+  EXPECT_FALSE(s.schedule_error(1.5).has_value());
   // Each request is 700 us after its planned slot: the error never grows.
   for (std::size_t k = 0; k < t.size(); ++k) {
     // (request 0 goes out at once when the calibration report arrives.)
@@ -285,7 +292,7 @@ TEST(Session, NoIdentifyAnswerFailsAndSuggestsPaperFirmware) {
   sim::run(s, host, dev, Time{60s});
   EXPECT_EQ(s.outcome(), Outcome::failed);
   EXPECT_NE(s.message().find("--paper-firmware"), std::string::npos) << s.message();
-  EXPECT_EQ(host.sends.size(), 3u);  // three identify attempts
+  EXPECT_EQ(host.sends.size(), 8u);  // eight identify attempts
   EXPECT_TRUE(host.runs.empty());
 }
 
@@ -377,6 +384,49 @@ TEST(Session, StopClosesTheCurrentRunAsCutShort) {
   EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
   EXPECT_EQ(host.runs[0].reason, "SIGTERM");
   EXPECT_GT(host.runs[0].readings.size(), 100u);
+}
+
+TEST(Session, LostLinkCutsTheRunAndRestartsItFromItsCalibration) {
+  // Setup: a run in progress.
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.samples = {10, 50};
+  c.rounds = 1;
+  c.readings = 100;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{1s});
+  ASSERT_EQ(s.phase(), Phase::polling);
+  const auto before = host.runs.at(0).readings.size();
+  ASSERT_GT(before, 10u);
+  // Act: the port vanishes (what was in flight is lost) and comes back.
+  s.link_lost("port lost");
+  dev.pending.clear();
+  EXPECT_EQ(s.phase(), Phase::disconnected);
+  EXPECT_FALSE(s.next_deadline().has_value());
+  EXPECT_EQ(host.runs.at(0).completed, std::optional<bool>(false));
+  const auto sends_before = host.sends.size();
+  host.now += 5s;
+  s.link_restored(host.now);
+  ASSERT_GT(host.sends.size(), sends_before);
+  EXPECT_EQ(host.sends[sends_before].second, std::vector<std::uint8_t>{wire::kCommandIdentify});
+  sim::run(s, host, dev, Time{120s});
+  // Check: the same run again from its calibration, in a log of its own; never
+  // readings from both sides of the gap in one log.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 3u);
+  EXPECT_EQ(host.runs[1].start.samples, 10);
+  EXPECT_EQ(host.runs[1].start.round, 1);
+  EXPECT_EQ(host.runs[1].completed, std::optional<bool>(true));
+  EXPECT_EQ(host.runs[1].readings.size(), 100u);
+  EXPECT_DOUBLE_EQ(host.runs[1].readings[0].t_s, 0.0);
+  EXPECT_EQ(host.runs[2].start.samples, 50);
+  EXPECT_EQ(s.stats().disconnects, 1u);
+  EXPECT_EQ(s.stats().runs_done, 2);
+  int calibrations_n10 = 0;
+  for (const auto& [t, b] : host.sends)
+    if (b.size() == wire::kCalibrateCommandSize && wire::get_u16(b.data() + 1) == 10) ++calibrations_n10;
+  EXPECT_EQ(calibrations_n10, 2);
 }
 
 TEST(Session, ValidateNamesTheOption) {

@@ -62,11 +62,12 @@ class LiveCapture {
         serial_(io_),
         timer_(io_),
         progress_(io_),
+        reconnect_(io_),
         signals_(io_, SIGINT, SIGTERM),
         stdin_(io_),
         host_(files),
         session_(config_, host_) {
-    serial_.assign(port_.release_fd());
+    serial_.assign(port_->release_fd());
     host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
     host_.on_flush = [this] { ::tcflush(serial_.native_handle(), TCIFLUSH); };
     host_.on_note = [](std::string_view text) { line(text); };
@@ -82,8 +83,8 @@ class LiveCapture {
       session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM");
       after();
     });
-    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_.device(), opt_.baud,
-                     opt_.out, port_.lock_path()));
+    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_->device(), opt_.baud,
+                     opt_.out, port_->lock_path()));
     start_read();
     arm_progress();
     session_.start(now_time());
@@ -95,6 +96,13 @@ class LiveCapture {
                      "{} invalid replies, {} stale bytes, {} skipped slots",
                      st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.decoder.resyncs,
                      st.decoder.crc_failures, st.invalid_replies, st.stale_bytes, st.skipped_slots));
+    if (const auto p50 = session_.schedule_error(0.5)) {
+      line(fmt::format("schedule error |actual - planned| over {} requests: p50 {:.1f} us, p99 {:.1f} us, max "
+                       "{:.1f} us",
+                       st.requests, static_cast<double>(p50->count()) * 1e-3,
+                       static_cast<double>(session_.schedule_error(0.99)->count()) * 1e-3,
+                       static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
+    }
     if (!session_.message().empty()) line(session_.message());
     if (port_error_) {
       line(*port_error_);
@@ -119,7 +127,20 @@ class LiveCapture {
       if (ec) {
         if (ec == asio::error::operation_aborted) return;
         if (session_.phase() != Phase::finished) {
-          port_error_ = fmt::format("{}: the port is gone ({})", opt_.port, ec.message());
+          const std::string why = fmt::format("{}: the port is gone ({})", opt_.port, ec.message());
+          if (opt_.reconnect_s > 0) {
+            line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
+            session_.link_lost("port lost");
+            lost_at_ = Clock::now();
+            backoff_ = std::chrono::milliseconds(100);
+            boost::system::error_code ignored;
+            serial_.close(ignored);
+            port_.reset();  // release the lock file too: the reopen takes it again
+            schedule_reconnect();
+            after();
+            return;
+          }
+          port_error_ = why;
           session_.stop("port lost");
         }
         after();
@@ -158,6 +179,41 @@ class LiveCapture {
       if (ec || gen != generation_) return;
       armed_ = false;
       session_.on_timer(now_time());
+      after();
+    });
+  }
+
+  void schedule_reconnect() {
+    reconnect_.expires_after(backoff_);
+    reconnect_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || session_.phase() == Phase::finished) return;
+      auto port = LockedPort::open(opt_.port, opt_.baud, opt_.lock_dir);
+      if (!port) {
+        const auto gone = Clock::now() - lost_at_;
+        if (gone > std::chrono::duration<double>(opt_.reconnect_s)) {
+          port_error_ = fmt::format("{}: gone for more than {} s ({}); giving up", opt_.port, opt_.reconnect_s,
+                                    port.error().message);
+          session_.stop("port lost");
+          after();
+          return;
+        }
+        backoff_ = std::min(backoff_ * 2, std::chrono::milliseconds(2000));
+        schedule_reconnect();
+        return;
+      }
+      port_.emplace(std::move(*port));
+      boost::system::error_code aec;
+      serial_.assign(port_->release_fd(), aec);
+      if (aec) {
+        port_error_ = fmt::format("{}: {}", opt_.port, aec.message());
+        session_.stop("port error");
+        after();
+        return;
+      }
+      line(fmt::format("reconnected to {} ({}) after {:.1f} s", opt_.port, port_->device(),
+                       std::chrono::duration<double>(Clock::now() - lost_at_).count()));
+      start_read();
+      session_.link_restored(now_time());
       after();
     });
   }
@@ -211,6 +267,7 @@ class LiveCapture {
     boost::system::error_code ec;
     timer_.cancel();
     progress_.cancel();
+    reconnect_.cancel();
     signals_.cancel(ec);
     serial_.cancel(ec);
     if (stdin_.is_open()) stdin_.cancel(ec);
@@ -219,11 +276,14 @@ class LiveCapture {
 
   const CaptureOptions& opt_;
   SessionConfig config_;
-  LockedPort port_;
+  std::optional<LockedPort> port_;
   asio::io_context io_;
   asio::serial_port serial_;
   asio::steady_timer timer_;
   asio::steady_timer progress_;
+  asio::steady_timer reconnect_;
+  Clock::time_point lost_at_{};
+  std::chrono::milliseconds backoff_{100};
   asio::signal_set signals_;
   asio::posix::stream_descriptor stdin_;
   asio::streambuf stdin_buf_;

@@ -58,6 +58,9 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
   app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
   app.add_flag("--no-prompt", opt.no_prompt,
                "--paper-firmware: do not wait for the operator (the board is reset by other means)");
+  app.add_option("--reconnect-s", opt.reconnect_s,
+                 "when the port vanishes, try to reopen it for this long (0: fail at once); the run starts over")
+      ->capture_default_str();
   app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
 }
 

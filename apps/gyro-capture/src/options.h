@@ -41,6 +41,7 @@ struct CaptureOptions {
   int calibration_interval_us = 5000;
   std::string lock_dir = "/run/lock";  ///< --lock-dir: where LCK..<port> lives
   bool no_prompt = false;              ///< --no-prompt: the paper firmware's resets need no confirmation
+  double reconnect_s = 60;             ///< --reconnect-s: how long to wait for a vanished port (0: fail at once)
   double progress_s = 5;               ///< --progress-s: seconds between progress lines (0: none)
 };
 

@@ -12,7 +12,8 @@ constexpr int kMaxCalibrateAttempts = 3;
 constexpr int kMaxBusyRetries = 50;
 constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
 constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
-constexpr int kMaxRestarts = 3;  // device restarts tolerated in one run
+constexpr int kMaxRestarts = 3;
+constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles  // device restarts tolerated in one run
 
 double seconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
 
@@ -46,6 +47,7 @@ std::string_view phase_name(Phase phase) noexcept {
     case Phase::busy_wait: return "busy-wait";
     case Phase::prompting: return "prompting";
     case Phase::polling: return "polling";
+    case Phase::disconnected: return "disconnected";
     case Phase::finished: return "finished";
   }
   return "unknown";
@@ -255,6 +257,9 @@ void Session::send_poll(Time now) {
   }
   quiet_at_.reset();
   const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
+  if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
+    schedule_errors_ns_.push_back((now - schedule_->deadline()).count());
+  }
   host_.send(std::span<const std::uint8_t>(&req, 1));
   ++stats_.requests;
   window_open_ = true;
@@ -551,6 +556,33 @@ void Session::stop(std::string_view reason) {
   message_ = std::string(reason);
 }
 
+void Session::link_lost(std::string_view reason) {
+  if (phase_ == Phase::finished || phase_ == Phase::disconnected || phase_ == Phase::idle) return;
+  finish_run(false, std::string(reason), Time{});
+  if (phase_ == Phase::finished) return;
+  ++stats_.disconnects;
+  window_open_ = false;
+  quiet_at_.reset();
+  backlog_.clear();
+  phase_ = Phase::disconnected;
+}
+
+void Session::link_restored(Time now) {
+  if (phase_ != Phase::disconnected) return;
+  decoder_.reset();
+  host_.note(fmt::format("the port is back; run {} (N={} round {}) starts over", stats_.run_index + 1,
+                         stats_.samples, stats_.round));
+  // The interrupted run (or the one about to start) is done again from its
+  // calibration; a board that was reset or replugged is identified anew.
+  if (stats_.run_index >= 0) --stats_.run_index;
+  if (config_.paper_firmware) {
+    next_run(now);
+  } else {
+    attempts_ = 0;
+    send_identify(now);
+  }
+}
+
 void Session::on_end_of_stream(Time now) {
   if (phase_ == Phase::finished) return;
   decoder_.end_of_burst(frames_);
@@ -560,6 +592,15 @@ void Session::on_end_of_stream(Time now) {
   // driver goes on (the next request takes the next one) and calls again.
   if (!backlog_.empty() && !awaiting_bytes()) return;
   stop("the byte stream ended before the campaign did");
+}
+
+std::optional<Duration> Session::schedule_error(double p) const {
+  if (schedule_errors_ns_.empty() || !(p >= 0.0 && p <= 1.0)) return std::nullopt;
+  std::vector<std::int64_t> v = schedule_errors_ns_;
+  for (auto& e : v) e = e < 0 ? -e : e;
+  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return Duration{v[k]};
 }
 
 std::optional<Time> Session::next_deadline() const {

@@ -70,7 +70,9 @@ struct SessionConfig {
   bool paper_firmware = false;  ///< device knows only the paper request: poll only, ask the operator
   FrameChoice frame = FrameChoice::automatic;
   int max_consecutive_timeouts = 40;  ///< a run fails after this many missing replies in a row
-  int identify_attempts = 3;          ///< identify requests before giving up
+  /// Identify requests before giving up (8 x 500 ms: a Nano opened over USB
+  /// resets itself through DTR and its bootloader takes 1-2 s).
+  int identify_attempts = 8;
   /// Flush input and drop half-received bytes before each request (live
   /// ports). The replay driver turns it off: a recorded stream has no gaps.
   bool flush_before_request = true;
@@ -133,6 +135,7 @@ enum class Phase {
   busy_wait,      ///< the device said busy; resending soon
   prompting,      ///< waiting for the operator's confirm()
   polling,        ///< the run's readings
+  disconnected,   ///< the port is gone; waiting for link_restored()
   finished,       ///< done (see outcome())
 };
 
@@ -156,6 +159,7 @@ struct SessionStats {
   std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
   std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window
   std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
+  std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
   int consecutive_timeouts = 0;       ///< in the current run
   int runs_done = 0;                  ///< runs completed
   int runs_total = 0;                 ///< runs of this campaign (this invocation)
@@ -185,6 +189,14 @@ class Session {
   void confirm(Time now);
   /// Stop now (signal, `q`): the current run is closed as cut short.
   void stop(std::string_view reason);
+  /// The port went away (USB unplugged, the rig's disconnect): a run in
+  /// progress is closed as cut short (its .partial keeps what arrived) and
+  /// the session waits in Phase::disconnected.
+  void link_lost(std::string_view reason);
+  /// The port is back: the device is identified again (our firmware) or the
+  /// operator prompted (paper firmware), and the interrupted run starts
+  /// over from its calibration: data is never merged across the gap.
+  void link_restored(Time now);
   /// The byte stream ended (a replayed file): a pending paper frame is
   /// confirmed; the campaign stops unless replies decoded ahead of their
   /// requests remain (then the driver goes on and calls again).
@@ -204,6 +216,10 @@ class Session {
   [[nodiscard]] SessionStats stats() const;
   /// The identity the device gave, if any.
   [[nodiscard]] const std::optional<wire::IdentityFrame>& identity() const noexcept { return identity_; }
+  /// The p-quantile (0..1, nearest rank) of |actual - planned| request
+  /// times over the campaign's poll requests so far (the first million);
+  /// nullopt before the first request or for p outside [0, 1].
+  [[nodiscard]] std::optional<Duration> schedule_error(double p) const;
   /// True when polls use the extended frame.
   [[nodiscard]] bool extended() const noexcept { return extended_; }
 
@@ -228,6 +244,7 @@ class Session {
   ReplyDecoder decoder_;
   std::vector<std::pair<int, int>> runs_;
   std::vector<Frame> frames_;
+  std::vector<std::int64_t> schedule_errors_ns_;  ///< actual - planned of each poll request
   std::vector<Frame> backlog_;  ///< replies decoded ahead of their request (replay)
 
   Phase phase_ = Phase::idle;
