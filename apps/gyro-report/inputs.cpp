@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <system_error>
 
 #include "gyro/drift.h"
@@ -70,7 +71,8 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
   return logs;
 }
 
-Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg, const Diagnostics& diag) {
+Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg, const Diagnostics& diag,
+                                     std::vector<RunTrace>* traces) {
   std::vector<RunFit> runs;
   runs.reserve(logs.size());
   using clock = std::chrono::steady_clock;
@@ -102,12 +104,17 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     auto reader = LogReader::open(logs[i]);
     if (!reader) return std::move(reader).error();
     StreamingLineFit fit;
+    std::optional<MinMaxDecimator> trace;
+    if (traces != nullptr) trace.emplace(kTracePoints);
     show(i, 0, false);
     for (;;) {
       auto batch = reader->next_batch();
       if (!batch) return std::move(batch).error();
       if (batch->empty()) break;
       for (const LogRow& row : *batch) fit.add(row.t_s, drift_error_deg(row.yaw_deg, target_deg));
+      if (trace) {
+        for (const LogRow& row : *batch) trace->add(row.t_s, row.yaw_deg);
+      }
       show(i, reader->rows_read(), false);
     }
     if (progress_shown) fmt::print(stderr, "\r\x1b[K");
@@ -119,6 +126,7 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     }
     const LogInfo& info = reader->info();
     runs.push_back(RunFit::from_fit(info.samples, info.round, *line, source));
+    if (trace) traces->push_back(RunTrace{info.samples, info.round, source, trace->points()});
     std::error_code ec;
     const auto size = fs::file_size(logs[i], ec);
     if (!ec) bytes_done += size;

@@ -15,6 +15,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "figures.h"
+#include "html.h"
 #include "report.h"
 
 namespace {
@@ -45,9 +47,19 @@ to_samples,percent with statistic = run | average | standard_error |
 max_slope | average_slope_reduction | max_slope_reduction. --markdown writes
 the tables as Markdown. Notes, warnings and progress go to stderr.
 
+--plots DIR writes the paper's figures into DIR (created if missing), in
+each format of --plot-format (default png,svg,pdf): yaw_n<N> (yaw against
+time, every round of one N; paper Fig. 3-7), average_slope (average slope
++- standard error against N, log axis; Fig. 8) and max_slope (Fig. 9).
+--html FILE writes one self-contained page (tables and inline SVG figures,
+nothing fetched) that a browser opens. With --rounds there are no logs, so
+only Fig. 8 and 9 are drawn. The yaw figures keep at most 2000 points a run
+(min/max per bucket, so spikes show); logs are still streamed, never held.
+
 Examples:
   gyro-report examples/campaign
   gyro-report runs/ --json report.json --markdown report.md
+  gyro-report examples/campaign --plots out/figures --html out/report.html
   gyro-report --rounds regression_rounds.csv      # the paper's own rounds
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
@@ -58,6 +70,7 @@ int run(int argc, char** argv) {
 
   std::vector<std::string> paths;
   std::string json_path, csv_path, markdown_path, rounds_path;
+  std::string plots_dir, plot_formats = "png,svg,pdf", html_path;
   double target_deg = 0.0;
   bool include_partial = false;
   bool quiet = false;
@@ -69,6 +82,12 @@ int run(int argc, char** argv) {
   app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")->type_name("FILE|-");
   app.add_option("--markdown", markdown_path, "write the tables as Markdown to FILE, '-' for stdout")
       ->type_name("FILE|-");
+  app.add_option("--plots", plots_dir, "write the paper's figures (Fig. 3-9) into DIR")->type_name("DIR");
+  app.add_option("--plot-format", plot_formats, "figure formats for --plots, comma-separated: png, svg, pdf")
+      ->type_name("LIST")
+      ->default_val("png,svg,pdf");
+  app.add_option("--html", html_path, "write a self-contained HTML report (tables + inline SVG figures) to FILE")
+      ->type_name("FILE");
   app.add_option("--rounds", rounds_path,
                  "aggregate per-round coefficients from FILE.csv (columns samples,round,intercept_deg,"
                  "slope_deg_per_s,r2) instead of fitting logs")
@@ -105,6 +124,10 @@ int run(int argc, char** argv) {
   int to_stdout = 0;
   for (const std::string* p : {&json_path, &csv_path, &markdown_path}) to_stdout += *p == "-" ? 1 : 0;
   if (to_stdout > 1) return usage("only one of --json, --csv, --markdown can write to stdout ('-')");
+  auto formats = gyro::report::parse_plot_formats(plot_formats);
+  if (!formats) return usage(formats.error().message);
+  if (html_path == "-") return usage("--html needs a FILE (not '-')");
+  const bool figures_wanted = !plots_dir.empty() || !html_path.empty();
 
   gyro::report::Diagnostics diag;
   diag.note = [quiet](const std::string& line) {
@@ -118,6 +141,7 @@ int run(int argc, char** argv) {
   };
 
   std::vector<gyro::RunFit> runs;
+  std::vector<gyro::report::RunTrace> traces;  // decimated yaw, for Fig. 3-7
   if (!rounds_path.empty()) {
     auto r = gyro::report::read_rounds(rounds_path);
     if (!r) return fail(r.error());
@@ -136,7 +160,7 @@ int run(int argc, char** argv) {
       }
       diag.progress = total > (64u << 20);
     }
-    auto r = gyro::report::fit_logs(*logs, target_deg, diag);
+    auto r = gyro::report::fit_logs(*logs, target_deg, diag, figures_wanted ? &traces : nullptr);
     if (!r) return fail(r.error());
     runs = std::move(*r);
   }
@@ -160,6 +184,32 @@ int run(int argc, char** argv) {
       stdout_text = format(*campaign, opt);
     } else if (auto w = gyro::report::write_output(*path, format(*campaign, opt)); !w) {
       return fail(w.error());
+    }
+  }
+  if (figures_wanted) {
+    std::vector<std::string> notes;
+    if (!rounds_path.empty()) {
+      notes.emplace_back(
+          "--rounds gives per-round coefficients only: Fig. 3-7 (yaw against time) need the run logs and are not "
+          "drawn; Fig. 8 and 9 are.");
+      diag.note("note: " + notes.back());
+    }
+    const auto figures = gyro::report::campaign_figures(*campaign, traces);
+    if (!plots_dir.empty()) {
+      auto written = gyro::report::write_figures(plots_dir, figures, *formats);
+      if (!written) return fail(written.error());
+      diag.note(fmt::format("wrote {} figure files into {}", written->size(), plots_dir));
+    }
+    if (!html_path.empty()) {
+      std::vector<gyro::report::HtmlFigure> inline_figures;
+      for (const auto& fig : figures) {
+        auto svg = gyro::report::render(fig.plot, gyro::report::PlotFormat::svg);
+        if (!svg) return fail(svg.error());
+        inline_figures.push_back({fig.stem, fig.caption, gyro::report::inline_svg(*svg, fig.stem + "-")});
+      }
+      const std::string page = gyro::report::format_html(*campaign, opt, inline_figures, notes);
+      if (auto w = gyro::report::write_output(html_path, page); !w) return fail(w.error());
+      diag.note(fmt::format("wrote the HTML report {}", html_path));
     }
   }
   if (auto w = gyro::report::write_output("-", stdout_text); !w) return fail(w.error());

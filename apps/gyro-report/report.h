@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gyro/campaign.h"
+#include "gyro/decimate.h"
 #include "gyro/result.h"
 
 namespace gyro::report {
@@ -28,10 +29,23 @@ struct Diagnostics {
 Result<std::vector<std::filesystem::path>> collect_logs(const std::vector<std::string>& paths, bool include_partial,
                                                         const Diagnostics& diag);
 
+/// One run's yaw against time for Fig. 3-7, decimated while streaming
+/// (gyro/decimate.h): at most kTracePoints points, spikes kept.
+struct RunTrace {
+  int samples = 0;                 ///< N
+  int round = 0;                   ///< round number
+  std::string source;              ///< the log file
+  std::vector<XYPoint> points;     ///< (t_s, yaw_deg), in file order
+};
+
+/// Points kept per run for the yaw figures.
+inline constexpr std::size_t kTracePoints = 2000;
+
 /// Fits every log (streamed: rows are never held): drift error
-/// |yaw_deg - target_deg| against t_s. Errors name file:line.
+/// |yaw_deg - target_deg| against t_s. Errors name file:line. When `traces`
+/// is given, also appends each run's decimated yaw to it (same order).
 Result<std::vector<RunFit>> fit_logs(const std::vector<std::filesystem::path>& logs, double target_deg,
-                                     const Diagnostics& diag);
+                                     const Diagnostics& diag, std::vector<RunTrace>* traces = nullptr);
 
 /// Reads per-round coefficients from a CSV with the columns samples, round,
 /// intercept_deg, slope_deg_per_s, r2 (any order, more columns ignored).
