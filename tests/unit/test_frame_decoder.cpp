@@ -429,6 +429,39 @@ TEST(FrameDecoder, FrameHiddenInsideACorruptOneIsFound) {
   EXPECT_EQ(d.stats.resyncs, 1u);
 }
 
+TEST(FrameDecoder, TailOfADamagedFrameIsNotReadAsAPaperFrame) {
+  // An extended frame whose flags byte is 0xA5 loses a byte: its last 3 bytes
+  // now read "A5 crc_lo crc_hi", right before a valid ack that would vouch
+  // for them. Rule 2b refuses them (the damaged frame's bytes are suspect).
+  Bytes ext = bytes_of(w::ExtendedFrame{0x0102, 0x03040506, 0x0708090A, 0xA5});
+  for (std::size_t i = 1; i < ext.size(); ++i) {
+    if (i != 11) {
+      ASSERT_FALSE(ext[i] >= 0xA5 && ext[i] <= 0xA9) << "test precondition, byte " << i;
+    }
+  }
+  ext.erase(ext.begin() + 5);
+  const Bytes ack = bytes_of(w::AckFrame{'X', 0});
+  Bytes data = ext;
+  data.insert(data.end(), ack.begin(), ack.end());
+  const Decoded d = decode_whole(data);
+  ASSERT_EQ(d.frames.size(), 1u);
+  EXPECT_EQ(d.frames[0].kind(), gyro::FrameKind::ack);
+  EXPECT_EQ(d.frames[0].offset, 13u);
+  EXPECT_EQ(d.stats.crc_failures, 1u);
+  EXPECT_EQ(d.stats.paper_rejected, 1u);
+  EXPECT_EQ(d.stats.bytes_skipped, 13u);
+
+  // The same damaged frame alone in a reply window: cut short at the burst
+  // end, and its tail ends exactly there. Still refused.
+  gyro::FrameDecoder dec;
+  std::vector<gyro::DecodedFrame> out;
+  dec.feed(ext, out);
+  dec.end_of_burst(out);
+  EXPECT_EQ(out.size(), 0u);
+  EXPECT_EQ(dec.stats().truncated, 1u);
+  EXPECT_EQ(dec.stats().paper_rejected, 1u);
+}
+
 TEST(FrameDecoder, TruncatedFrameAtTheEnd) {
   Bytes data = bytes_of(w::AckFrame{'Z', 0});
   const Bytes ext = bytes_of(w::ExtendedFrame{0x0102, 0x03040506, 0x0708090A, 0x01});
