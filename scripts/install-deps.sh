@@ -18,7 +18,7 @@ packages=(
   # capture terminal UI, report figures
   libncurses-dev libplplot-dev plplot-driver-cairo
   # process-level tests: an independent serial client, a real terminal
-  python3 python3-serial tmux
+  python3 python3-serial tmux chromium
 )
 
 missing=()

@@ -30,3 +30,18 @@ foreach(case ${GYRO_REPORT_CASES})
                    --exe $<TARGET_FILE:gyro-report> --fixtures ${GYRO_FIXTURES_DIR} ${case})
   set_tests_properties(report.${case} PROPERTIES LABELS "report;process" TIMEOUT 120)
 endforeach()
+
+# Figures (--plots, --plot-format) and the HTML report (--html): files for
+# every figure and format, decoded/parsed; the page self-contained and
+# rendered by headless Chromium (skipped, exit 77, when it is not installed).
+set(GYRO_FIGURE_CASES
+  plots_all_formats plot_format_subset rounds_plots plots_unwritable
+  html_self_contained html_rounds_note html_chromium)
+foreach(case ${GYRO_FIGURE_CASES})
+  add_test(NAME report.figures.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_figures.py
+                   --exe $<TARGET_FILE:gyro-report> --fixtures ${GYRO_FIXTURES_DIR}
+                   --examples ${PROJECT_SOURCE_DIR}/examples/campaign ${case})
+  set_tests_properties(report.figures.${case} PROPERTIES LABELS "report;process;figures" TIMEOUT 300
+                       SKIP_RETURN_CODE 77)
+endforeach()

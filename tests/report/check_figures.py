@@ -1,0 +1,387 @@
+#!/usr/bin/python3
+"""Process-level tests of gyro-report's figures (--plots, --plot-format) and
+HTML report (--html): runs the real program and checks the files it writes.
+
+    check_figures.py --exe build/.../gyro-report --fixtures tests/fixtures \
+                     --examples examples/campaign CASE
+
+- PNGs are decoded here (zlib + the five PNG row filters, standard library
+  only): the expected 1000 x 680 size, a white background, several colours.
+- SVGs parse as XML, have a <title> and a <desc> naming the axis labels.
+- PDFs start with %PDF- and end with %%EOF.
+- The HTML parses, holds the tables and one inline <svg> per figure, and
+  refers to nothing outside itself (no http(s), no src=, only #fragment
+  hrefs and url(#...)); headless Chromium renders it to a screenshot of the
+  asked size that is not blank, and its rendered DOM holds the tables and SVGs.
+
+Standard library only (Debian's /usr/bin/python3). Exit 0 when the case
+passes, 77 (skipped) when Chromium is not installed for the Chromium case,
+otherwise 1 with a message saying what differed.
+"""
+
+import argparse
+import html.parser
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zlib
+
+EXE = FIX = EXAMPLES = None
+SKIP = 77
+PAGE = (1000, 680)
+EXAMPLE_NS = [10, 50, 100, 500, 1000]
+SVG_NS = "{http://www.w3.org/2000/svg}"
+
+
+class Failure(Exception):
+    pass
+
+
+class Skipped(Exception):
+    pass
+
+
+def check(cond, message):
+    if not cond:
+        raise Failure(message)
+
+
+def run(*args):
+    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def run_ok(*args):
+    rc, out, err = run(*args)
+    check(rc == 0, f"gyro-report {' '.join(args)}: exit {rc}, expected 0; stderr:\n{err}")
+    return out, err
+
+
+# --- PNG ----------------------------------------------------------------------
+
+def decode_png(path):
+    """Returns (width, height, rows) with rows a list of bytes, RGB(A) 8-bit."""
+    with open(path, "rb") as f:
+        data = f.read()
+    check(data[:8] == b"\x89PNG\r\n\x1a\n", f"{path}: not a PNG signature")
+    pos, idat, ihdr = 8, b"", None
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos:pos + 4])
+        kind = data[pos + 4:pos + 8]
+        body = data[pos + 8:pos + 8 + length]
+        (crc,) = struct.unpack(">I", data[pos + 8 + length:pos + 12 + length])
+        check(zlib.crc32(kind + body) == crc, f"{path}: bad CRC in chunk {kind!r}")
+        if kind == b"IHDR":
+            ihdr = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        elif kind == b"IEND":
+            break
+        pos += 12 + length
+    check(ihdr is not None, f"{path}: no IHDR")
+    width, height, depth, colour, _, _, interlace = ihdr
+    check(depth == 8 and colour in (2, 6) and interlace == 0,
+          f"{path}: expected 8-bit RGB/RGBA non-interlaced, got depth {depth} colour type {colour}")
+    bpp = 3 if colour == 2 else 4
+    raw = zlib.decompress(idat)
+    stride = width * bpp
+    check(len(raw) == height * (stride + 1), f"{path}: image data has {len(raw)} bytes, expected "
+          f"{height * (stride + 1)}")
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        ftype = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b = prev[i]
+            c = prev[i - bpp] if i >= bpp else 0
+            if ftype == 1:
+                line[i] = (line[i] + a) & 255
+            elif ftype == 2:
+                line[i] = (line[i] + b) & 255
+            elif ftype == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif ftype == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[i] = (line[i] + pred) & 255
+            else:
+                check(ftype == 0, f"{path}: unknown filter {ftype} on row {y}")
+        rows.append(bytes(line))
+        prev = line
+    return width, height, bpp, rows
+
+
+def png_stats(path):
+    """(width, height, corner RGB, distinct colours, fraction of non-white pixels)."""
+    width, height, bpp, rows = decode_png(path)
+    colours, non_white, total = set(), 0, 0
+    for y in range(0, height, 2):
+        row = rows[y]
+        for x in range(0, width, 2):
+            px = row[x * bpp:x * bpp + 3]
+            colours.add(px)
+            total += 1
+            if px != b"\xff\xff\xff":
+                non_white += 1
+    return width, height, tuple(rows[0][0:3]), len(colours), non_white / total
+
+
+def check_png(path):
+    w, h, corner, ncol, ink = png_stats(path)
+    check((w, h) == PAGE, f"{path}: {w}x{h}, expected {PAGE[0]}x{PAGE[1]}")
+    check(corner == (255, 255, 255), f"{path}: corner pixel {corner}, expected a white page")
+    check(ncol >= 20, f"{path}: only {ncol} distinct colours: blank or unstyled?")
+    check(0.01 < ink < 0.5, f"{path}: {ink:.1%} of the page is ink: blank or a dark page?")
+
+
+# --- SVG / PDF ------------------------------------------------------------------
+
+def check_svg(path, labels):
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        raise Failure(f"{path}: not XML: {e}")
+    check(root.tag == SVG_NS + "svg", f"{path}: root element {root.tag}, expected svg")
+    title = root.find(SVG_NS + "title")
+    desc = root.find(SVG_NS + "desc")
+    check(title is not None and title.text, f"{path}: no <title>")
+    check(desc is not None and desc.text, f"{path}: no <desc>")
+    for label in labels:
+        check(label in desc.text or label in title.text, f"{path}: '{label}' not in title/desc: {desc.text!r}")
+    drawn = sum(1 for el in root.iter() if el.tag in (SVG_NS + "path", SVG_NS + "use"))
+    check(drawn > 50, f"{path}: only {drawn} path/use elements: nothing drawn?")
+    return title.text
+
+
+def check_pdf(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    check(data.startswith(b"%PDF-"), f"{path}: does not start with %PDF-")
+    check(data.rstrip().endswith(b"%%EOF"), f"{path}: does not end with %%EOF")
+    check(b"/Page" in data, f"{path}: no page object")
+
+
+YAW_LABELS = ["Time since the first reading, t (s)", "Yaw (deg)"]
+AVG_LABELS = ["Samples for the bias estimate, N (log scale)", "Average drift slope (deg/s)"]
+MAX_LABELS = ["Samples for the bias estimate, N (log scale)", "Maximum drift slope (deg/s)"]
+
+
+def expected_figures(ns):
+    figs = {f"yaw_n{n}": YAW_LABELS for n in ns}
+    figs["average_slope"] = AVG_LABELS
+    figs["max_slope"] = MAX_LABELS
+    return figs
+
+
+# --- cases ------------------------------------------------------------------------
+
+def case_plots_all_formats():
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "new", "figures")  # created by gyro-report
+        _, err = run_ok(EXAMPLES, "--plots", out, "-q")
+        check(err == "", f"-q: expected a quiet stderr, got {err!r}")
+        figs = expected_figures(EXAMPLE_NS)
+        want = {f"{stem}.{ext}" for stem in figs for ext in ("png", "svg", "pdf")}
+        got = set(os.listdir(out))
+        check(got == want, f"files: missing {sorted(want - got)}, unexpected {sorted(got - want)}")
+        for stem, labels in figs.items():
+            check_png(os.path.join(out, stem + ".png"))
+            title = check_svg(os.path.join(out, stem + ".svg"), labels)
+            check_pdf(os.path.join(out, stem + ".pdf"))
+            if stem.startswith("yaw_n"):
+                n = int(stem[5:])
+                check(f"N = {n}," in title, f"{stem}.svg: title {title!r} does not name N = {n}")
+                fig = 3 + EXAMPLE_NS.index(n)
+                check(f"paper Fig. {fig}" in title, f"{stem}.svg: title {title!r}: expected paper Fig. {fig}")
+                desc = ET.parse(os.path.join(out, stem + ".svg")).getroot().find(SVG_NS + "desc").text
+                for r in range(1, 6):
+                    check(f"Round {r}" in desc, f"{stem}.svg: legend lacks 'Round {r}': {desc!r}")
+
+
+def case_plot_format_subset():
+    with tempfile.TemporaryDirectory() as tmp:
+        run_ok(os.path.join(FIX, "campaign"), "--plots", tmp, "--plot-format", "SVG, png", "-q")
+        got = sorted(os.listdir(tmp))
+        want = sorted(f"{s}.{e}" for s in ("yaw_n10", "yaw_n100", "yaw_n1000", "average_slope", "max_slope")
+                      for e in ("svg", "png"))
+        check(got == want, f"--plot-format svg,png: files {got}, expected {want}")
+    for bad, what in (("png,gif", "'gif'"), ("png,png", "twice"), ("", "''")):
+        rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", "unused", "--plot-format", bad)
+        check(rc == 2, f"--plot-format {bad!r}: exit {rc}, expected 2 (usage)")
+        check(what in err, f"--plot-format {bad!r}: stderr does not say {what}: {err!r}")
+
+
+def case_rounds_plots():
+    with tempfile.TemporaryDirectory() as tmp:
+        _, err = run_ok("--rounds", os.path.join(FIX, "paper", "regression_rounds.csv"), "--plots", tmp,
+                        "--plot-format", "svg")
+        got = sorted(os.listdir(tmp))
+        check(got == ["average_slope.svg", "max_slope.svg"], f"--rounds: files {got}, expected Fig. 8 and 9 only")
+        check("Fig. 3-7" in err and "not" in err, f"--rounds: no note that Fig. 3-7 are not drawn: {err!r}")
+        check_svg(os.path.join(tmp, "average_slope.svg"), AVG_LABELS)
+
+
+def case_plots_unwritable():
+    with tempfile.TemporaryDirectory() as tmp:
+        blocker = os.path.join(tmp, "file")
+        open(blocker, "w").close()
+        rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", os.path.join(blocker, "sub"))
+        check(rc == 1, f"--plots under a file: exit {rc}, expected 1")
+        check("cannot create the plots directory" in err, f"--plots under a file: message {err!r}")
+
+
+class PageParser(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.tags, self.attrs, self.text = {}, [], []
+        self.svg_titles, self._in_title_of_svg, self._svg_depth = [], False, 0
+
+    def handle_starttag(self, tag, attrs):
+        self.tags[tag] = self.tags.get(tag, 0) + 1
+        self.attrs.extend((tag, k, v or "") for k, v in attrs)
+        if tag == "svg":
+            self._svg_depth += 1
+        if tag == "title" and self._svg_depth:
+            self._in_title_of_svg = True
+
+    def handle_endtag(self, tag):
+        if tag == "svg":
+            self._svg_depth -= 1
+        if tag == "title":
+            self._in_title_of_svg = False
+
+    def handle_data(self, data):
+        self.text.append(data)
+        if self._in_title_of_svg:
+            self.svg_titles.append(data)
+
+
+def check_self_contained(page, path):
+    for bad in ("http://", "https://", "//cdn", "<script", "<link", "<img", "<iframe", "@import"):
+        check(bad not in page, f"{path}: contains {bad!r}: not self-contained")
+    p = PageParser()
+    p.feed(page)
+    for tag, key, value in p.attrs:
+        check(key != "src", f"{path}: <{tag} src={value!r}>: refers to another file")
+        if key in ("href", "xlink:href"):
+            check(value.startswith("#"), f"{path}: <{tag} {key}={value!r}>: not a fragment of the page")
+    for ref in re.findall(r"url\(([^)]*)\)", page):
+        check(ref.startswith("#"), f"{path}: url({ref}) refers outside the page")
+    ids = re.findall(r'\bid="([^"]+)"', page)
+    dup = sorted({i for i in ids if ids.count(i) > 1})
+    check(not dup, f"{path}: duplicate ids {dup[:5]} (figures would share glyphs/clips)")
+    return p
+
+
+def make_html(tmp):
+    page_path = os.path.join(tmp, "report.html")
+    run_ok(EXAMPLES, "--html", page_path, "-q")
+    with open(page_path, encoding="utf-8") as f:
+        return page_path, f.read()
+
+
+def case_html_self_contained():
+    with tempfile.TemporaryDirectory() as tmp:
+        path, page = make_html(tmp)
+        check(page.startswith("<!DOCTYPE html>"), f"{path}: no doctype")
+        p = check_self_contained(page, path)
+        check(p.tags.get("svg", 0) == len(EXAMPLE_NS) + 2,
+              f"{path}: {p.tags.get('svg', 0)} inline SVGs, expected {len(EXAMPLE_NS) + 2}")
+        check(p.tags.get("table", 0) == len(EXAMPLE_NS) + 1,
+              f"{path}: {p.tags.get('table', 0)} tables, expected {len(EXAMPLE_NS) + 1} (summary + one per N)")
+        text = "".join(p.text)
+        for n in EXAMPLE_NS:
+            check(f"N = {n} (5 runs)" in text, f"{path}: no section for N = {n}")
+        check("Average drift slope against N (paper Fig. 8)" in p.svg_titles, f"{path}: Fig. 8 missing")
+        check("Maximum drift slope against N (paper Fig. 9)" in p.svg_titles, f"{path}: Fig. 9 missing")
+        # the numbers of the tables are the JSON report's, at 4 decimals
+        import json
+        out, _ = run_ok(EXAMPLES, "--json", "-", "-q")
+        report = json.loads(out)
+        for cond in report["conditions"]:
+            for key in ("slope", "intercept"):
+                cell = f"{cond['average'][key]:.4f}"
+                check(cell in text, f"{path}: average {key} {cell} of N = {cond['samples']} not in the page")
+            check(f"{cond['max_slope']:.4f}" in text, f"{path}: max slope of N = {cond['samples']} not in the page")
+        red = report["reduction"]
+        check(f"{red['average_slope_percent']:.2f} %" in text, f"{path}: the average-slope reduction is missing")
+
+
+def case_html_rounds_note():
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "r.html")
+        run_ok("--rounds", os.path.join(FIX, "paper", "regression_rounds.csv"), "--html", path, "-q")
+        with open(path, encoding="utf-8") as f:
+            page = f.read()
+        p = check_self_contained(page, path)
+        check(p.tags.get("svg", 0) == 2, f"{path}: {p.tags.get('svg', 0)} SVGs, expected Fig. 8 and 9 only")
+        check("Fig. 3-7" in "".join(p.text), f"{path}: no note that Fig. 3-7 need logs")
+        check("0.0198" in page and "83.33 %" in page, f"{path}: the paper's 0.0198 / 83.33 % are not on the page")
+
+
+def chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        exe = shutil.which(name)
+        if exe:
+            return exe
+    raise Skipped("Chromium is not installed (Debian package chromium; scripts/install-deps.sh installs it)")
+
+
+def chromium_args(profile):
+    return ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync",
+            f"--user-data-dir={profile}"]
+
+
+def case_html_chromium():
+    exe = chromium()
+    with tempfile.TemporaryDirectory() as tmp:
+        path, _ = make_html(tmp)
+        url = "file://" + os.path.abspath(path)
+        shot = os.path.join(tmp, "out.png")
+        p = subprocess.run([exe, *chromium_args(os.path.join(tmp, "profile1")), f"--screenshot={shot}",
+                            "--window-size=1200,2000", url], capture_output=True, text=True, timeout=120)
+        check(os.path.exists(shot), f"chromium wrote no screenshot (exit {p.returncode}):\n{p.stderr[-2000:]}")
+        w, h, corner, ncol, ink = png_stats(shot)
+        check((w, h) == (1200, 2000), f"screenshot is {w}x{h}, expected 1200x2000")
+        check(ncol >= 50, f"screenshot has only {ncol} distinct colours: blank page?")
+        check(ink > 0.05, f"screenshot is {ink:.1%} ink: blank page?")
+        p = subprocess.run([exe, *chromium_args(os.path.join(tmp, "profile2")), "--dump-dom", url],
+                           capture_output=True, text=True, timeout=120)
+        dom = p.stdout
+        check(dom.count("<table") == len(EXAMPLE_NS) + 1, f"rendered DOM: {dom.count('<table')} tables")
+        check(dom.count("<svg") == len(EXAMPLE_NS) + 2, f"rendered DOM: {dom.count('<svg')} SVGs")
+        check("Summary over N" in dom, "rendered DOM: no summary heading")
+
+
+def main():
+    global EXE, FIX, EXAMPLES
+    cases = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", required=True)
+    ap.add_argument("--fixtures", required=True)
+    ap.add_argument("--examples", required=True, help="examples/campaign (5 N x 5 rounds)")
+    ap.add_argument("case", choices=sorted(cases))
+    a = ap.parse_args()
+    EXE, FIX, EXAMPLES = os.path.abspath(a.exe), os.path.abspath(a.fixtures), os.path.abspath(a.examples)
+    try:
+        cases[a.case]()
+    except Skipped as e:
+        print(f"SKIP {a.case}: {e}", file=sys.stderr)
+        return SKIP
+    except Failure as e:
+        print(f"FAIL {a.case}: {e}", file=sys.stderr)
+        return 1
+    print(f"ok {a.case}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
