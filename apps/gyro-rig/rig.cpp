@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fmt/format.h>
 #include <utility>
@@ -40,10 +41,28 @@ avr_uart_t* find_uart(avr_t* avr, char name) {
   return nullptr;
 }
 
+// The last terminated AVR (see ~Rig).
+avr_t* volatile g_terminated_avr = nullptr;  // volatile: the store must happen
+
 // Bytes waiting in simavr's UART input FIFO (its ring: read/write cursors).
 unsigned fifo_used(const uart_fifo_t& f) {
   const unsigned size = uart_fifo_fifo_size;
   return (static_cast<unsigned>(f.write) + size - static_cast<unsigned>(f.read)) & (size - 1u);
+}
+
+// elf_read_firmware() mallocs the sections and symbols; avr_load_firmware()
+// copies what it keeps (this simavr is built without CONFIG_SIMAVR_TRACE,
+// the only user of the symbols), so they are freed after the load.
+void free_firmware(elf_firmware_t& fw) {
+  std::free(fw.flash);
+  std::free(fw.eeprom);
+  std::free(fw.fuse);
+  std::free(fw.lockbits);
+#if ELF_SYMBOLS
+  for (std::uint32_t i = 0; i < fw.symbolcount; ++i) std::free(fw.symbol[i]);
+  std::free(fw.symbol);
+#endif
+  fw.flash = fw.eeprom = fw.fuse = fw.lockbits = nullptr;
 }
 
 }  // namespace
@@ -68,6 +87,7 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   elf_firmware_t fw;
   std::memset(&fw, 0, sizeof fw);
   if (elf_read_firmware(r->opt_.firmware.c_str(), &fw) != 0) {
+    free_firmware(fw);
     return make_error(Errc::io_error, fmt::format("firmware '{}': not a readable AVR ELF", r->opt_.firmware));
   }
   std::snprintf(fw.mmcu, sizeof fw.mmcu, "%s", "atmega328p");
@@ -77,6 +97,7 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   avr_init(r->avr_);
   r->avr_->frequency = kCpuHz;
   avr_load_firmware(r->avr_, &fw);
+  free_firmware(fw);
   r->avr_->frequency = kCpuHz;
   r->avr_->sleep = no_sleep;
 
@@ -142,7 +163,13 @@ Rig::~Rig() {
   if (control_keepalive_fd_ >= 0) ::close(control_keepalive_fd_);
   if (control_created_) ::unlink(opt_.control_path.c_str());
   pty_.close();
-  if (avr_ != nullptr) avr_terminate(avr_);
+  if (avr_ != nullptr) {
+    // simavr 1.6 cannot free all it allocated (IRQ names, notify hooks hang
+    // off the avr_t): terminate it and keep it reachable until exit rather
+    // than leave its pieces dangling.
+    avr_terminate(avr_);
+    g_terminated_avr = avr_;
+  }
 }
 
 std::uint64_t Rig::sim_ns() const noexcept { return avr_->cycle * 125u / 2u; }  // 62.5 ns a cycle
