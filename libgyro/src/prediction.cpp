@@ -348,7 +348,12 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
         }
         break;  // longer waits at this interval only cost time
       }
-      if (!have || (!best.target_reached && s < best.expected_slope_dps)) take = true;
+      // Smaller expected slope wins; a tie (within 1e-9) goes to fewer samples.
+      if (!have) take = true;
+      else if (!best.target_reached) {
+        const double tie = 1e-9 * best.expected_slope_dps;
+        take = s < best.expected_slope_dps - tie || (s <= best.expected_slope_dps + tie && n < best.samples);
+      }
       if (take) {
         best.samples = n;
         best.sample_interval_s = dt;

@@ -127,6 +127,24 @@ TEST(Prediction, RecommendWithinAWaitAndForATarget) {
   EXPECT_GT(gyro::predict_slope_closed_form(datasheet, p)->mean_dps, 0.004) << "N must be the smallest";
 }
 
+TEST(Prediction, IndependentSamplesTieAndFewerSamplesWin) {
+  // Without the DLPF in the model only the wait counts: every interval gives
+  // the same slope for a 1 s wait, so the longest interval (fewest samples) wins.
+  gyro::RecommendRequest req;
+  req.max_wait_s = 1.0;
+  req.sample_intervals_s = {0.001, 0.002, 0.005, 0.010};
+  auto r = gyro::recommend_protocol(gyro::datasheet_noise_terms(), req);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->samples, 100);
+  EXPECT_DOUBLE_EQ(r->sample_interval_s, 0.010);
+  // With the 98 Hz DLPF the 1 ms interval is best (its samples still add information).
+  req.protocol.dlpf_bandwidth_hz = 98.0;
+  auto d = gyro::recommend_protocol(gyro::datasheet_noise_terms(), req);
+  ASSERT_TRUE(d);
+  EXPECT_DOUBLE_EQ(d->sample_interval_s, 0.001);
+  EXPECT_EQ(d->samples, 1000);
+}
+
 TEST(Prediction, RateRandomWalkSetsTheBestWait) {
   NoiseTerms t;
   t.angle_random_walk_dps_rthz = 0.005;

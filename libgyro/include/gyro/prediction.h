@@ -184,9 +184,9 @@ struct Recommendation {
 };
 
 /// Chooses N and the sample interval: with only max_wait_s, the smallest
-/// expected slope within the wait; with a target, the shortest wait that
-/// reaches it (within max_wait_s if given; else the best possible, with
-/// target_reached false). Fails with invalid_argument (neither given, or
+/// expected slope within the wait (a tie goes to fewer samples); with a
+/// target, the shortest wait that reaches it (within max_wait_s if given;
+/// else the best possible, with target_reached false). Fails with invalid_argument (neither given, or
 /// bad values).
 Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& request);
 
