@@ -44,7 +44,7 @@ std::uint16_t binary16_from_double(double x) noexcept {
   std::uint64_t frac = bits & kDoubleFracMask;
   if (exp == 0x7FF) {
     if (frac == 0) return static_cast<std::uint16_t>(sign | 0x7C00u);  // +-inf
-    return static_cast<std::uint16_t>(sign | 0x7E00u);  // the quiet NaN, as wire.h does
+    return static_cast<std::uint16_t>(sign | 0x7E00u);                 // the quiet NaN, as wire.h does
   }
   const std::int32_t e = exp - 1023;  // unbiased; double subnormals are far below 2^-25
   if (e > 15) return static_cast<std::uint16_t>(sign | 0x7C00u);

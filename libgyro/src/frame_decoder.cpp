@@ -76,12 +76,15 @@ Frame decode_frame(const std::uint8_t* b) {
     case wire::kHeaderExtended:
       return wire::ExtendedFrame{wire::get_u16(b + 1), wire::get_u32(b + 3), wire::get_i32(b + 7), b[11]};
     case wire::kHeaderIdentity:
-      return wire::IdentityFrame{b[1], b[2], b[3], wire::get_u16(b + 4), wire::get_u16(b + 6), b[8], b[9], b[10], b[11]};
+      return wire::IdentityFrame{b[1], b[2],  b[3], wire::get_u16(b + 4), wire::get_u16(b + 6), b[8],
+                                 b[9], b[10], b[11]};
     case wire::kHeaderCalibration:
       return wire::CalibrationFrame{b[1], wire::get_u16(b + 2), wire::get_u16(b + 4), wire::get_i32(b + 6),
                                     wire::get_u32(b + 10)};
-    case wire::kHeaderAck: return wire::AckFrame{b[1], b[2]};
-    default: return wire::PaperFrame{wire::get_u16(b + 1)};
+    case wire::kHeaderAck:
+      return wire::AckFrame{b[1], b[2]};
+    default:
+      return wire::PaperFrame{wire::get_u16(b + 1)};
   }
 }
 
@@ -142,8 +145,8 @@ std::size_t FrameDecoder::run(const std::uint8_t* p, std::size_t n, std::uint64_
         ++i;
         continue;
       }
-      crc_suspect_end_ = 0;  // aligned here: nothing before is suspect any more
-    } else {               // rule 3
+      crc_suspect_end_ = 0;          // aligned here: nothing before is suspect any more
+    } else {                         // rule 3
       if (pos < crc_suspect_end_) {  // rule 2b: maybe the remains of a damaged frame
         skip(stats_.paper_rejected);
         ++i;
@@ -219,7 +222,8 @@ void FrameDecoder::feed_impl(std::span<const std::uint8_t> bytes, Sink sink) {
     std::memcpy(buf_.data() + len_, in + i, take);
     len_ += take;
     i += take;
-    const std::size_t used = run(buf_.data(), len_, stats_.bytes_in_frames + stats_.bytes_skipped, false, sink);
+    const std::size_t used =
+        run(buf_.data(), len_, stats_.bytes_in_frames + stats_.bytes_skipped, false, sink);
     if (used >= old) {
       i -= len_ - used;  // the undecided rest of the buffer is the caller's bytes before `i`
       len_ = 0;

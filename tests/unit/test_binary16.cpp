@@ -1,7 +1,5 @@
 // Tests of gyro/binary16.h (host, exact) and of wire.h's binary32 helpers
 // (the firmware's), against an independent formula and against each other.
-#include "gyro/binary16.h"
-
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -10,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "gyro/binary16.h"
 #include "gyro/wire.h"
 
 namespace {
@@ -47,8 +46,8 @@ TEST(Binary16, EveryPatternDecodesToTheFieldFormula) {
       ASSERT_NE(bits_of(got) & (std::uint64_t{1} << 51), 0u) << "pattern 0x" << std::hex << i;
     } else {
       // Bit equality also checks the sign of zero.
-      ASSERT_EQ(bits_of(got), bits_of(want)) << "pattern 0x" << std::hex << i << " got " << got
-                                             << " want " << want;
+      ASSERT_EQ(bits_of(got), bits_of(want))
+          << "pattern 0x" << std::hex << i << " got " << got << " want " << want;
     }
   }
 }

@@ -3,8 +3,6 @@
 // Streams are built from frames whose bytes and stream offsets the test
 // records itself, so every frame the decoder hands out is checked against
 // what was really sent (bytes and position), never against the decoder.
-#include "gyro/frame_decoder.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +12,8 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include "gyro/frame_decoder.h"
 
 namespace w = gyro::wire;
 
@@ -71,11 +71,16 @@ gyro::Frame random_frame(std::mt19937_64& rng, unsigned kinds) {
   auto u16 = [&] { return static_cast<std::uint16_t>(rng()); };
   auto u32 = [&] { return static_cast<std::uint32_t>(rng()); };
   switch (k) {
-    case 0: return w::PaperFrame{u16()};
-    case 1: return w::ExtendedFrame{u16(), u32(), static_cast<std::int32_t>(u32()), u8()};
-    case 2: return w::IdentityFrame{u8(), u8(), u8(), u16(), u16(), u8(), u8(), u8(), u8()};
-    case 3: return w::CalibrationFrame{u8(), u16(), u16(), static_cast<std::int32_t>(u32()), u32()};
-    default: return w::AckFrame{u8(), u8()};
+    case 0:
+      return w::PaperFrame{u16()};
+    case 1:
+      return w::ExtendedFrame{u16(), u32(), static_cast<std::int32_t>(u32()), u8()};
+    case 2:
+      return w::IdentityFrame{u8(), u8(), u8(), u16(), u16(), u8(), u8(), u8(), u8()};
+    case 3:
+      return w::CalibrationFrame{u8(), u16(), u16(), static_cast<std::int32_t>(u32()), u32()};
+    default:
+      return w::AckFrame{u8(), u8()};
   }
 }
 
@@ -85,7 +90,8 @@ Bytes random_garbage(std::mt19937_64& rng, std::size_t max_len, double header_sh
   Bytes g(1 + rng() % max_len);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (auto& b : g) {
-    b = (u(rng) < header_share) ? static_cast<std::uint8_t>(0xA5 + rng() % 5) : static_cast<std::uint8_t>(rng());
+    b = (u(rng) < header_share) ? static_cast<std::uint8_t>(0xA5 + rng() % 5)
+                                : static_cast<std::uint8_t>(rng());
   }
   return g;
 }
@@ -119,8 +125,10 @@ Decoded decode_whole(const Bytes& data) {
   return decode(data, [&] { return data.size(); });
 }
 
-void expect_same_stats(const gyro::FrameDecoderStats& a, const gyro::FrameDecoderStats& b, const std::string& what) {
-  for (std::size_t k = 0; k < gyro::kFrameKindCount; ++k) EXPECT_EQ(a.frames[k], b.frames[k]) << what << " kind " << k;
+void expect_same_stats(const gyro::FrameDecoderStats& a, const gyro::FrameDecoderStats& b,
+                       const std::string& what) {
+  for (std::size_t k = 0; k < gyro::kFrameKindCount; ++k)
+    EXPECT_EQ(a.frames[k], b.frames[k]) << what << " kind " << k;
   EXPECT_EQ(a.bytes_fed, b.bytes_fed) << what;
   EXPECT_EQ(a.bytes_in_frames, b.bytes_in_frames) << what;
   EXPECT_EQ(a.bytes_skipped, b.bytes_skipped) << what;
@@ -190,7 +198,8 @@ std::size_t check_only_sent(const Decoded& d, const Stream& s, std::size_t* from
       if (e + 30 > f.offset && b < f.offset + 30) marks += " g" + std::to_string(b) + "-" + std::to_string(e);
     }
     ADD_FAILURE() << "frame at offset " << f.offset << " (kind " << static_cast<int>(f.kind())
-                  << ") was never sent; bytes from " << from << ": " << ctx << "; frames/garbage near:" << marks;
+                  << ") was never sent; bytes from " << from << ": " << ctx
+                  << "; frames/garbage near:" << marks;
     return recovered;
   }
   if (from_garbage) *from_garbage = garbage_frames;
@@ -293,7 +302,8 @@ TEST(FrameDecoder, RandomChunkingNeverChangesTheResult) {
     std::mt19937_64 chunks(seed * 977);
     expect_same(whole, decode(s.data, [&] { return std::size_t{1} + chunks() % 40; }),
                 "seed " + std::to_string(seed));
-    expect_same(whole, decode(s.data, [] { return std::size_t{1}; }), "bytewise seed " + std::to_string(seed));
+    expect_same(whole, decode(s.data, [] { return std::size_t{1}; }),
+                "bytewise seed " + std::to_string(seed));
   }
 }
 
@@ -305,7 +315,7 @@ TEST(FrameDecoder, GarbageA5BeforeAPaperReply) {
   std::vector<gyro::DecodedFrame> out;
   const Bytes burst = {0xA5, 0xA5, 0x66, 0x2E};  // yaw 0x2E66 = 0.0998535 deg
   dec.feed(burst, out);
-  EXPECT_TRUE(out.empty());  // the first candidate is refused at once (0x2E is no header)
+  EXPECT_TRUE(out.empty());       // the first candidate is refused at once (0x2E is no header)
   EXPECT_EQ(dec.buffered(), 3u);  // the second waits for the line to go quiet
   dec.end_of_burst(out);
   ASSERT_EQ(out.size(), 1u);
@@ -766,8 +776,10 @@ TEST(FrameDecoder, StationaryStreamWithAGlitchDropsRatherThanGuesses) {
         s.data.erase(s.data.begin() + static_cast<std::ptrdiff_t>(at),
                      s.data.begin() + static_cast<std::ptrdiff_t>(at + n));
         for (const auto& f : s.sent) {
-          if (f.offset + 3 <= at) kept.push_back(f);
-          else if (f.offset >= at + n) kept.push_back({f.bytes, f.offset - n});
+          if (f.offset + 3 <= at)
+            kept.push_back(f);
+          else if (f.offset >= at + n)
+            kept.push_back({f.bytes, f.offset - n});
         }
       }
       s.sent = kept;

@@ -1,8 +1,6 @@
 // Tests of gyro/wire.h: checksums, byte order, every frame's bytes, command
 // tables. Expected bytes are written out by hand from the layout tables in
 // wire.h's comments, never produced by the encoder under test.
-#include "gyro/wire.h"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,6 +8,8 @@
 #include <cstring>
 #include <limits>
 #include <vector>
+
+#include "gyro/wire.h"
 
 namespace w = gyro::wire;
 
@@ -174,8 +174,8 @@ TEST(Wire, ExtendedFrameBytes) {
   EXPECT_EQ(b[12], crc & 0xFF);
   EXPECT_EQ(b[13], crc >> 8);
 
-  for (std::int32_t yaw : {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max(),
-                           0, -1, 1}) {
+  for (std::int32_t yaw :
+       {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max(), 0, -1, 1}) {
     for (std::uint32_t t : {0u, 0xFFFFFFFFu, 0x80000000u}) {
       const w::ExtendedFrame in{0xFFFF, t, yaw, 0xFF};
       w::encode(in, b);
@@ -221,8 +221,8 @@ TEST(Wire, CalibrationFrameBytes) {
   for (int i = 0; i < 14; ++i) EXPECT_EQ(b[i], want[i]) << "byte " << i;
   EXPECT_EQ(w::get_u16(b + 14), crc_reference(want, 14, 16, 0x1021, 0xFFFF));
 
-  for (std::int32_t sum : {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max(),
-                           -32768 * 1000}) {
+  for (std::int32_t sum :
+       {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max(), -32768 * 1000}) {
     const w::CalibrationFrame in{w::kStatusOk, 0xFFFF, 0xFFFF, sum, 0xFFFFFFFFu};
     w::encode(in, b);
     w::CalibrationFrame out{};

@@ -117,7 +117,7 @@ using Frame = std::variant<wire::PaperFrame, wire::ExtendedFrame, wire::Identity
 
 /// A frame and where it was in the stream.
 struct DecodedFrame {
-  Frame frame;              ///< the fields
+  Frame frame;               ///< the fields
   std::uint64_t offset = 0;  ///< stream position of its first byte (bytes fed before it, from 0)
 
   /// Which frame this is.
@@ -140,22 +140,24 @@ double yaw_deg(const wire::ExtendedFrame& f) noexcept;
 /// bytes_fed == bytes_in_frames + bytes_skipped + FrameDecoder::buffered().
 struct FrameDecoderStats {
   std::array<std::uint64_t, kFrameKindCount> frames{};  ///< frames handed out, per FrameKind
-  std::uint64_t bytes_fed = 0;        ///< every byte given to feed()
-  std::uint64_t bytes_in_frames = 0;  ///< bytes of the frames handed out
-  std::uint64_t bytes_skipped = 0;    ///< bytes dropped (garbage, rejected or cut frames)
-  std::uint64_t resyncs = 0;          ///< runs of consecutive skipped bytes (losses of alignment)
-  std::uint64_t crc_failures = 0;     ///< complete CRC frames whose CRC-16 did not match
-  std::uint64_t paper_rejected = 0;   ///< paper candidates refused: walk rejected (3), suspect
-                                      ///< (2b, 3b), or a strong rival (3c)
-  std::uint64_t ambiguous = 0;        ///< weak paper candidates refused because a rival alignment
-                                      ///< was as consistent (3c)
-  std::uint64_t truncated = 0;        ///< frames incomplete at a burst end or finish()
-  std::uint64_t bursts = 0;           ///< end_of_burst() and finish() calls
+  std::uint64_t bytes_fed = 0;                          ///< every byte given to feed()
+  std::uint64_t bytes_in_frames = 0;                    ///< bytes of the frames handed out
+  std::uint64_t bytes_skipped = 0;                      ///< bytes dropped (garbage, rejected or cut frames)
+  std::uint64_t resyncs = 0;         ///< runs of consecutive skipped bytes (losses of alignment)
+  std::uint64_t crc_failures = 0;    ///< complete CRC frames whose CRC-16 did not match
+  std::uint64_t paper_rejected = 0;  ///< paper candidates refused: walk rejected (3), suspect
+                                     ///< (2b, 3b), or a strong rival (3c)
+  std::uint64_t ambiguous = 0;       ///< weak paper candidates refused because a rival alignment
+                                     ///< was as consistent (3c)
+  std::uint64_t truncated = 0;       ///< frames incomplete at a burst end or finish()
+  std::uint64_t bursts = 0;          ///< end_of_burst() and finish() calls
 
   /// Sum of `frames`.
   [[nodiscard]] std::uint64_t frames_total() const noexcept;
   /// Frames of one kind.
-  [[nodiscard]] std::uint64_t count(FrameKind k) const noexcept { return frames[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] std::uint64_t count(FrameKind k) const noexcept {
+    return frames[static_cast<std::size_t>(k)];
+  }
 };
 
 /// The streaming decoder (rules in the comment at the top of this header).
