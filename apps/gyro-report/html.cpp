@@ -41,12 +41,13 @@ p.sub { color: #555; margin-top: 0; }
 table { border-collapse: collapse; margin: 10px 0 6px; font-variant-numeric: tabular-nums; font-size: .95em; }
 th, td { padding: 5px 12px; border-bottom: 1px solid #e3e6eb; }
 th { background: #eef2f7; text-align: right; font-weight: 600; }
-th:first-child, td:first-child { text-align: left; }
+th:first-child, td:first-child, th.src { text-align: left; }
 td { text-align: right; }
 td.src { text-align: left; font-family: "DejaVu Sans Mono", monospace; font-size: .85em; color: #555; }
 tbody tr:nth-child(even) { background: #f8f9fb; }
 tr.agg td { font-weight: 600; background: #eef6fb; }
 figure { margin: 14px 0 22px; }
+figure.wide { max-width: 900px; }
 figure svg { width: 100%; height: auto; display: block; border: 1px solid #e3e6eb; border-radius: 4px; }
 figcaption { color: #444; font-size: .92em; margin-top: 6px; }
 .pair { display: grid; grid-template-columns: repeat(auto-fit, minmax(460px, 1fr)); gap: 18px; }
@@ -55,9 +56,9 @@ footer { margin-top: 2.5em; color: #555; font-size: .9em; border-top: 1px solid 
 code { font-family: "DejaVu Sans Mono", monospace; font-size: .9em; }
 )";
 
-std::string figure_html(const HtmlFigure& f) {
-  return fmt::format("<figure id=\"fig-{}\">\n{}\n<figcaption>{}</figcaption>\n</figure>\n", esc(f.stem), f.svg,
-                     esc(f.caption));
+std::string figure_html(const HtmlFigure& f, bool wide) {
+  return fmt::format("<figure id=\"fig-{}\"{}>\n{}\n<figcaption>{}</figcaption>\n</figure>\n", esc(f.stem),
+                     wide ? " class=\"wide\"" : "", f.svg, esc(f.caption));
 }
 
 const HtmlFigure* find_figure(const std::vector<HtmlFigure>& figures, std::string_view stem) {
@@ -119,8 +120,8 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   const HtmlFigure* mx = find_figure(figures, "max_slope");
   if (avg != nullptr || mx != nullptr) {
     out += "<div class=\"pair\">\n";
-    if (avg != nullptr) out += figure_html(*avg);
-    if (mx != nullptr) out += figure_html(*mx);
+    if (avg != nullptr) out += figure_html(*avg, false);
+    if (mx != nullptr) out += figure_html(*mx, false);
     out += "</div>\n";
   }
   out += "</section>\n";
@@ -132,7 +133,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     out += fmt::format("<section id=\"n{0}\">\n<h2>N = {0} ({1} run{2})</h2>\n", cond.samples, cond.runs.size(),
                        cond.runs.size() == 1 ? "" : "s");
     out += "<table>\n<thead><tr><th>Round</th><th>Intercept (deg)</th><th>Slope (deg/s)</th><th>R&sup2;</th>";
-    if (opt.with_sources) out += "<th>Points</th><th>Source</th>";
+    if (opt.with_sources) out += "<th>Points</th><th class=\"src\">Source</th>";
     out += "</tr></thead>\n<tbody>\n";
     for (const RunFit& r : cond.runs) {
       out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", r.round, fixed(r.intercept_deg, d),
@@ -157,7 +158,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     }
     out += "</tbody>\n</table>\n";
     if (const HtmlFigure* f = find_figure(figures, fmt::format("yaw_n{}", cond.samples)); f != nullptr) {
-      out += figure_html(*f);
+      out += figure_html(*f, true);
     }
     out += "</section>\n";
   }

@@ -35,7 +35,7 @@ endforeach()
 # every figure and format, decoded/parsed; the page self-contained and
 # rendered by headless Chromium (skipped, exit 77, when it is not installed).
 set(GYRO_FIGURE_CASES
-  plots_all_formats plot_format_subset rounds_plots plots_unwritable
+  plots_all_formats plot_format_subset rounds_plots plots_unwritable large_log_streamed
   html_self_contained html_rounds_note html_chromium)
 foreach(case ${GYRO_FIGURE_CASES})
   add_test(NAME report.figures.${case}

@@ -21,6 +21,7 @@ otherwise 1 with a message saying what differed.
 
 import argparse
 import html.parser
+import math
 import os
 import re
 import shutil
@@ -235,6 +236,33 @@ def case_plots_unwritable():
         rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", os.path.join(blocker, "sub"))
         check(rc == 1, f"--plots under a file: exit {rc}, expected 1")
         check("cannot create the plots directory" in err, f"--plots under a file: message {err!r}")
+
+
+def sanitized():
+    """True when gyro-report is an ASan build (its memory use is not comparable)."""
+    with open(EXE, "rb") as f:
+        return b"__asan_init" in f.read()
+
+
+def case_large_log_streamed():
+    # A 2e6-row log (~55 MB): holding its rows (16 bytes each) or its text
+    # would pass 45 MB of peak memory; streaming + decimation stays far under.
+    import resource
+    with tempfile.TemporaryDirectory() as tmp:
+        log = os.path.join(tmp, "big.csv")
+        with open(log, "w") as f:
+            f.write("# gyro-drift log v1\n# samples: 100\n# round: 1\nseq,t_s,yaw_deg\n")
+            step = 200000
+            for start in range(0, 2000000, step):
+                f.write("".join(f"{i},{i * 0.015:.6f},{0.3 * math.sin(i / 50000.0):.6f}\n"
+                                for i in range(start, start + step)))
+        out = os.path.join(tmp, "fig")
+        run_ok(log, "--plots", out, "--plot-format", "png", "-q")
+        check_png(os.path.join(out, "yaw_n100.png"))
+        peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        if not sanitized():
+            check(peak_mb < 45, f"peak memory {peak_mb:.0f} MB for a {os.path.getsize(log) / 1e6:.0f} MB log: "
+                  "rows held instead of streamed?")
 
 
 class PageParser(html.parser.HTMLParser):
