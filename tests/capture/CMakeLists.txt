@@ -34,3 +34,15 @@ set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)
 add_test(NAME capture_live_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)
+
+# Against the virtual rig (the real firmware in simavr), when it is built.
+if(TARGET gyro-rig)
+  set(_capture_report_arg "")
+  if(TARGET gyro-report)
+    set(_capture_report_arg --report $<TARGET_FILE:gyro-report>)
+  endif()
+  add_test(NAME capture_rig_campaign
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_campaign.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
+  set_tests_properties(capture_rig_campaign PROPERTIES TIMEOUT 400)
+endif()

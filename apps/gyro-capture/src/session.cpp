@@ -212,6 +212,7 @@ std::vector<std::pair<std::string, std::string>> Session::run_metadata() const {
     const double n = c.samples > 0 ? static_cast<double>(c.samples) : 1.0;
     const double bias_lsb = static_cast<double>(c.bias_sum) / n;
     const double spread_lsb = static_cast<double>(c.spread_mlsb) * 1e-3;
+    m.emplace_back("device_samples", fmt::format("{}", c.samples));  // N the firmware says it used
     m.emplace_back("calibration_interval_us", fmt::format("{}", c.interval_us));
     m.emplace_back("bias_sum_lsb", fmt::format("{}", c.bias_sum));
     m.emplace_back("bias_lsb", fmt::format("{:.6f}", bias_lsb));

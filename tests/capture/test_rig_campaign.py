@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""gyro-capture against the virtual rig (the real firmware in simavr).
+
+1. A small campaign (N = 10, 100, 1000; 2 rounds; 400 readings): six logs
+   with 400 rows and their metadata, the firmware's N changed between runs
+   (its calibration report says so), and gyro-report reads them.
+2. Faults through the rig's control FIFO during a run: garbage bytes
+   (resynced and counted, the run completes), a stall (timeouts counted,
+   the run completes), a disconnect (the capture reconnects and does the
+   cut run again in a log of its own).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+FAILS = []
+
+
+def check(cond, what):
+    print(("ok: " if cond else "FAIL: ") + what)
+    if not cond:
+        FAILS.append(what)
+
+
+def read_log(path):
+    meta, rows, header = {}, [], None
+    with open(path) as f:
+        for line in f.read().splitlines():
+            if line.startswith("#"):
+                k, _, v = line[1:].partition(":")
+                meta[k.strip()] = v.strip()
+            elif header is None:
+                header = line.split(",")
+            else:
+                rows.append(dict(zip(header, line.split(","))))
+    return meta, header, rows
+
+
+class Rig:
+    def __init__(self, rig, tmp, name):
+        self.link = os.path.join(tmp, name)
+        self.ctl = os.path.join(tmp, name + ".ctl")
+        self.err = open(os.path.join(tmp, name + ".log"), "w")
+        self.p = subprocess.Popen([rig, "--link", self.link, "--control", self.ctl], stdout=self.err,
+                                  stderr=subprocess.STDOUT)
+        for _ in range(200):
+            if os.path.islink(self.link) and os.path.exists(self.ctl):
+                break
+            time.sleep(0.05)
+
+    def fault(self, command):
+        with open(self.ctl, "w") as f:
+            f.write(command + "\n")
+
+    def stop(self):
+        self.p.terminate()
+        self.p.wait(timeout=20)
+        self.err.close()
+
+
+def capture(exe, tmp, rig, out, *args):
+    cmd = [exe, "--port", rig.link, "--out", os.path.join(tmp, out), "--lock-dir", tmp, "--progress-s", "2", *args]
+    p = subprocess.run(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=300)
+    return p.returncode, p.stderr
+
+
+def summary_count(err, what):
+    line = [l for l in err.splitlines() if "runs complete" in l][-1]
+    return int(line.split(" " + what)[0].split()[-1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--capture", required=True)
+    ap.add_argument("--rig", required=True)
+    ap.add_argument("--report", default="")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        # 1. The small campaign.
+        rig = Rig(a.rig, tmp, "rig1")
+        rc, err = capture(a.capture, tmp, rig, "runs", "--samples", "10,100,1000", "--rounds", "2",
+                          "--readings", "400")
+        rig.stop()
+        check(rc == 0, f"campaign on the rig completes (rc {rc}): {err[-500:]}")
+        biases = {}
+        for n in (10, 100, 1000):
+            for r in (1, 2):
+                path = os.path.join(tmp, "runs", f"n{n}_r{r}.csv")
+                if not os.path.exists(path):
+                    check(False, f"{path} exists")
+                    continue
+                meta, header, rows = read_log(path)
+                check(len(rows) == 400, f"N={n} r={r}: 400 rows, got {len(rows)}")
+                check(meta.get("samples") == str(n) and meta.get("round") == str(r), f"N={n} r={r}: samples/round")
+                check(meta.get("device_samples") == str(n), f"N={n} r={r}: the firmware calibrated with N={n}")
+                check(meta.get("firmware", "").startswith("gyro-drift "), f"N={n} r={r}: firmware identity")
+                check(header[-1] == "t_dev_s", f"N={n} r={r}: t_dev_s column")
+                biases[(n, r)] = float(meta["bias_dps"])
+                t_dev = [float(x["t_dev_s"]) for x in rows]
+                check(all(b > a_ for a_, b in zip(t_dev, t_dev[1:])), f"N={n} r={r}: device time increases")
+        # The rig's default Z bias is about +1.12 deg/s; larger N, a tighter estimate.
+        check(all(0.9 < b < 1.35 for b in biases.values()), f"bias estimates plausible: {biases}")
+        if a.report:
+            p = subprocess.run([a.report, os.path.join(tmp, "runs"), "--json", "-", "-q"], capture_output=True,
+                               text=True, timeout=60)
+            check(p.returncode == 0, f"gyro-report reads the logs (rc {p.returncode}): {p.stderr[-300:]}")
+            if p.returncode == 0:
+                rep = json.loads(p.stdout)
+                conds = rep["conditions"]
+                check([c["samples"] for c in conds] == [10, 100, 1000], "report: three conditions")
+                check(all(len(c["runs"]) == 2 and all(r["points"] == 400 for r in c["runs"]) for c in conds),
+                      "report: two runs of 400 points each")
+
+        # 2. Faults during a run.
+        rig = Rig(a.rig, tmp, "rig2")
+
+        def inject():
+            time.sleep(2.0)
+            rig.fault("garbage 40")
+            time.sleep(1.0)
+            rig.fault("stall 0.3")
+            time.sleep(1.5)
+            rig.fault("disconnect 1")
+
+        t = threading.Thread(target=inject)
+        t.start()
+        rc, err = capture(a.capture, tmp, rig, "faults", "--samples", "10", "--rounds", "1", "--readings", "500",
+                          "--reconnect-s", "15")
+        t.join()
+        rig.stop()
+        check(rc == 0, f"faults: the campaign still completes (rc {rc}): {err[-600:]}")
+        check(summary_count(err, "resyncs") > 0, "faults: garbage resynced and counted")
+        check(summary_count(err, "timeouts") > 0, "faults: the stall's missing replies counted as timeouts")
+        check("reconnected" in err, "faults: reconnected after the disconnect")
+        meta, _, rows = read_log(os.path.join(tmp, "faults", "n10_r1.csv"))
+        check(len(rows) == 500 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
+        aside = os.path.join(tmp, "faults", "n10_r1.csv.partial.1")
+        check(os.path.exists(aside), "faults: the cut attempt kept aside as .partial.1")
+    if FAILS:
+        print(f"{len(FAILS)} check(s) failed")
+        return 1
+    print("capture on the rig: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
