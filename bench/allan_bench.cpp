@@ -99,12 +99,17 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
-    if (a == "--samples") n = std::stoull(next());
-    else if (a == "--data") data = next();
-    else if (a == "--write") write = next();
-    else if (a == "--what") what = next();
+    if (a == "--samples")
+      n = std::stoull(next());
+    else if (a == "--data")
+      data = next();
+    else if (a == "--write")
+      write = next();
+    else if (a == "--what")
+      what = next();
     else {
-      std::fprintf(stderr, "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART]\n");
+      std::fprintf(stderr,
+                   "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART]\n");
       return 2;
     }
   }
@@ -134,11 +139,13 @@ int main(int argc, char** argv) {
     std::size_t points = 0;
     bool ok = false;
     double cpu = 0;
-    const double s = seconds([&] {
-      auto c = gyro::allan_from_rate_in_place(rate, tau0, o);  // the buffer becomes the angle
-      ok = static_cast<bool>(c);
-      if (ok) points = c->points.size();
-    }, &cpu);
+    const double s = seconds(
+        [&] {
+          auto c = gyro::allan_from_rate_in_place(rate, tau0, o);  // the buffer becomes the angle
+          ok = static_cast<bool>(c);
+          if (ok) points = c->points.size();
+        },
+        &cpu);
     if (!ok) return 1;
     std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu peak_rss_mib=%.1f\n", name, s, cpu, points,
                 peak_rss_mib());
@@ -155,11 +162,14 @@ int main(int argc, char** argv) {
     std::vector<double> t(n);
     for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * tau0;
     double slope = 0, cpu = 0;
-    const double s = seconds([&] {
-      auto f = gyro::fit_line(t, rate);
-      if (f) slope = f->slope;
-    }, &cpu);
-    std::printf("fit seconds=%.4f cpu_seconds=%.4f slope=%.3e peak_rss_mib=%.1f\n", s, cpu, slope, peak_rss_mib());
+    const double s = seconds(
+        [&] {
+          auto f = gyro::fit_line(t, rate);
+          if (f) slope = f->slope;
+        },
+        &cpu);
+    std::printf("fit seconds=%.4f cpu_seconds=%.4f slope=%.3e peak_rss_mib=%.1f\n", s, cpu, slope,
+                peak_rss_mib());
   }
   std::printf("peak_rss_mib=%.1f ratio_to_input=%.2f\n", peak_rss_mib(), peak_rss_mib() / input_mib);
   return 0;

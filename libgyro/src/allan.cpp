@@ -2,14 +2,14 @@
 // (see gyro/allan.h for the definitions).
 #include "gyro/allan.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numbers>
 #include <vector>
-
-#include <fmt/format.h>
 
 namespace gyro {
 namespace {
@@ -80,8 +80,8 @@ struct Pooled {
 constexpr std::size_t kBlock = 4096;
 
 /// Adds one segment's sums for every factor to `pooled` (same order as `ms`).
-void add_segment(const double* base, const Segment& s, const std::vector<std::uint64_t>& ms, bool implicit_zero,
-                 std::vector<Pooled>& pooled) {
+void add_segment(const double* base, const Segment& s, const std::vector<std::uint64_t>& ms,
+                 bool implicit_zero, std::vector<Pooled>& pooled) {
   const std::size_t n = phase_points(s, implicit_zero);
   const double* p = base + s.begin;
   // Kernel counts: terms on the stored values (one fewer with implicit zero).
@@ -110,12 +110,14 @@ void add_segment(const double* base, const Segment& s, const std::vector<std::ui
 
 Result<void> check_options(const AllanOptions& o) {
   if (o.spacing == TauSpacing::per_decade && (o.per_decade < 1 || o.per_decade > 1000))
-    return make_error(Errc::invalid_argument, fmt::format("per_decade must be in 1..1000, got {}", o.per_decade));
+    return make_error(Errc::invalid_argument,
+                      fmt::format("per_decade must be in 1..1000, got {}", o.per_decade));
   if (!(o.max_m_fraction > 0.0 && o.max_m_fraction <= 0.5))
     return make_error(Errc::invalid_argument,
                       fmt::format("max_m_fraction must be in (0, 0.5], got {}", o.max_m_fraction));
   if (!(o.confidence > 0.0 && o.confidence < 1.0))
-    return make_error(Errc::invalid_argument, fmt::format("confidence must be in (0, 1), got {}", o.confidence));
+    return make_error(Errc::invalid_argument,
+                      fmt::format("confidence must be in (0, 1), got {}", o.confidence));
   if (!(o.gap_factor > 1.0) || !std::isfinite(o.gap_factor))
     return make_error(Errc::invalid_argument, fmt::format("gap_factor must be > 1, got {}", o.gap_factor));
   return {};
@@ -188,10 +190,11 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
     }
   }
   if (used.empty())
-    return make_error(Errc::too_few_points,
-                      fmt::format("no stretch of at least {} usable {} (got {} segment(s), {} non-finite value(s))",
-                                  implicit_zero ? 2 : 3, implicit_zero ? "rate samples" : "angle points",
-                                  segs.size(), curve.non_finite));
+    return make_error(
+        Errc::too_few_points,
+        fmt::format("no stretch of at least {} usable {} (got {} segment(s), {} non-finite value(s))",
+                    implicit_zero ? 2 : 3, implicit_zero ? "rate samples" : "angle points", segs.size(),
+                    curve.non_finite));
   curve.segments = used.size();
   std::size_t longest = 0;
   for (const Segment& s : used) longest = std::max(longest, phase_points(s, implicit_zero));
@@ -371,7 +374,8 @@ Result<double> chi2_quantile(double p, double dof) {
   if (!(p > 0.0 && p < 1.0))
     return make_error(Errc::invalid_argument, fmt::format("chi2 quantile: p must be in (0, 1), got {}", p));
   if (!(dof > 0.0) || !std::isfinite(dof))
-    return make_error(Errc::invalid_argument, fmt::format("chi2 quantile: dof must be finite and > 0, got {}", dof));
+    return make_error(Errc::invalid_argument,
+                      fmt::format("chi2 quantile: dof must be finite and > 0, got {}", dof));
   // Inverse of P(a, x) = p with a = dof/2, then chi2 = 2x: Halley iterations
   // from a Wilson-Hilferty start (Numerical Recipes 3rd ed., 6.2.1).
   const double a = dof / 2.0;
@@ -421,7 +425,9 @@ double allan_edf(std::size_t points, std::uint64_t m_int, PowerLawNoise noise) n
   const double m = static_cast<double>(m_int);
   double edf = 0;
   switch (noise) {
-    case PowerLawNoise::white_phase: edf = (n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m)); break;
+    case PowerLawNoise::white_phase:
+      edf = (n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m));
+      break;
     case PowerLawNoise::white_rate:
       edf = (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * (4.0 * m * m / (4.0 * m * m + 5.0));
       break;
@@ -450,7 +456,8 @@ std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions&
   std::vector<std::uint64_t> out;
   if (points < 3) return out;
   const std::uint64_t limit = (points - 1) / 2;  // n >= 2m + 1
-  auto max_m = static_cast<std::uint64_t>(std::floor(options.max_m_fraction * static_cast<double>(points - 1)));
+  auto max_m =
+      static_cast<std::uint64_t>(std::floor(options.max_m_fraction * static_cast<double>(points - 1)));
   max_m = std::clamp<std::uint64_t>(max_m, 1, limit);
   switch (options.spacing) {
     case TauSpacing::all:
@@ -473,7 +480,8 @@ std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions&
   return out;
 }
 
-Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double tau0_s, const AllanOptions& options) {
+Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double tau0_s,
+                                            const AllanOptions& options) {
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;
@@ -483,14 +491,16 @@ Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double t
   return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
 }
 
-Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0_s, const AllanOptions& options) {
+Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0_s,
+                                   const AllanOptions& options) {
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   std::vector<double> copy(rate_dps.begin(), rate_dps.end());
   return allan_from_rate_in_place(copy, tau0_s, options);
 }
 
-Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double tau0_s, const AllanOptions& options) {
+Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double tau0_s,
+                                    const AllanOptions& options) {
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;

@@ -2,13 +2,13 @@
 // sigma^2 (see gyro/noise_terms.h).
 #include "gyro/noise_terms.h"
 
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <Eigen/Dense>
-#include <fmt/format.h>
 
 namespace gyro {
 namespace {
@@ -18,18 +18,24 @@ constexpr double kFlicker = 2.0 * std::numbers::ln2 / std::numbers::pi;
 /// Basis of sigma^2 for the squared coefficients (Q^2, N^2, B^2, K^2, R^2).
 double basis(int j, double tau) {
   switch (j) {
-    case 0: return 3.0 / (tau * tau);
-    case 1: return 1.0 / tau;
-    case 2: return kFlicker;
-    case 3: return tau / 3.0;
-    default: return tau * tau / 2.0;
+    case 0:
+      return 3.0 / (tau * tau);
+    case 1:
+      return 1.0 / tau;
+    case 2:
+      return kFlicker;
+    case 3:
+      return tau / 3.0;
+    default:
+      return tau * tau / 2.0;
   }
 }
 
 std::array<double, 5> coefficients(const NoiseTerms& t) {
-  return {t.quantization_deg * t.quantization_deg, t.angle_random_walk_dps_rthz * t.angle_random_walk_dps_rthz,
-          t.bias_instability_dps * t.bias_instability_dps, t.rate_random_walk_dps_rts * t.rate_random_walk_dps_rts,
-          t.rate_ramp_dps2 * t.rate_ramp_dps2};
+  return {t.quantization_deg * t.quantization_deg,
+          t.angle_random_walk_dps_rthz * t.angle_random_walk_dps_rthz,
+          t.bias_instability_dps * t.bias_instability_dps,
+          t.rate_random_walk_dps_rts * t.rate_random_walk_dps_rts, t.rate_ramp_dps2 * t.rate_ramp_dps2};
 }
 
 /// Lawson-Hanson non-negative least squares: min |A x - b|, x >= 0.
@@ -97,9 +103,8 @@ double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept {
 Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
                                  std::span<const double> edf, const NoiseFitOptions& options) {
   if (tau_s.size() != adev_dps.size() || (!edf.empty() && edf.size() != tau_s.size()))
-    return make_error(Errc::invalid_argument,
-                      fmt::format("noise fit: {} taus, {} deviations, {} EDFs", tau_s.size(), adev_dps.size(),
-                                  edf.size()));
+    return make_error(Errc::invalid_argument, fmt::format("noise fit: {} taus, {} deviations, {} EDFs",
+                                                          tau_s.size(), adev_dps.size(), edf.size()));
   std::vector<int> cols;
   for (int j = 0; j < 5; ++j)
     if (options.fit[static_cast<std::size_t>(j)]) cols.push_back(j);
@@ -108,14 +113,16 @@ Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const 
   std::vector<std::size_t> use;
   for (std::size_t i = 0; i < tau_s.size(); ++i) {
     if (!(std::isfinite(tau_s[i]) && tau_s[i] > 0.0 && std::isfinite(adev_dps[i]) && adev_dps[i] > 0.0))
-      return make_error(Errc::invalid_argument,
-                        fmt::format("noise fit: point {} has tau {} s and deviation {} deg/s (both must be > 0)", i,
-                                    tau_s[i], adev_dps[i]));
+      return make_error(
+          Errc::invalid_argument,
+          fmt::format("noise fit: point {} has tau {} s and deviation {} deg/s (both must be > 0)", i,
+                      tau_s[i], adev_dps[i]));
     if (tau_s[i] >= options.tau_min_s && tau_s[i] <= options.tau_max_s) use.push_back(i);
   }
   if (use.size() < 2 || use.size() < cols.size())
-    return make_error(Errc::too_few_points,
-                      fmt::format("noise fit: {} point(s) in the tau window for {} term(s)", use.size(), cols.size()));
+    return make_error(
+        Errc::too_few_points,
+        fmt::format("noise fit: {} point(s) in the tau window for {} term(s)", use.size(), cols.size()));
 
   const auto rows = static_cast<Eigen::Index>(use.size());
   const auto ncol = static_cast<Eigen::Index>(cols.size());
@@ -137,10 +144,11 @@ Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const 
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(rel);
     qr.setThreshold(1e-9);
     if (qr.rank() < ncol)
-      return make_error(Errc::rank_deficient,
-                        fmt::format("noise fit: {} point(s) at these taus cannot separate the {} selected terms "
-                                    "(rank-deficient design)",
-                                    use.size(), cols.size()));
+      return make_error(
+          Errc::rank_deficient,
+          fmt::format("noise fit: {} point(s) at these taus cannot separate the {} selected terms "
+                      "(rank-deficient design)",
+                      use.size(), cols.size()));
   }
   Eigen::VectorXd model = y;  // first round: weights from the data
   Eigen::VectorXd x;
@@ -162,7 +170,8 @@ Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const 
       return make_error(Errc::rank_deficient,
                         "noise fit: the taus cannot separate the selected terms (rank-deficient design)");
     model = f * x.cwiseQuotient(scale);
-    for (Eigen::Index r = 0; r < rows; ++r) model(r) = std::max(model(r), 1e-6 * y(r));  // keep weights finite
+    for (Eigen::Index r = 0; r < rows; ++r)
+      model(r) = std::max(model(r), 1e-6 * y(r));  // keep weights finite
   }
   const Eigen::VectorXd coef = x.cwiseQuotient(scale);
 
@@ -235,8 +244,8 @@ std::vector<LabelledValue> describe(const NoiseTerms& t) {
       {"quantization_deg", "quantisation noise Q", t.quantization_deg, "deg"},
       {"angle_random_walk_dps_per_sqrt_hz", "angle random walk N (white rate noise density)",
        t.angle_random_walk_dps_rthz, "deg/s/sqrt(Hz)"},
-      {"bias_instability_dps", "bias instability B (flicker floor, not a random walk)", t.bias_instability_dps,
-       "deg/s"},
+      {"bias_instability_dps", "bias instability B (flicker floor, not a random walk)",
+       t.bias_instability_dps, "deg/s"},
       {"rate_random_walk_dps_per_sqrt_s", "rate random walk K (random walk of the bias)",
        t.rate_random_walk_dps_rts, "deg/s/sqrt(s)"},
       {"rate_ramp_dps2", "rate ramp R", t.rate_ramp_dps2, "deg/s^2"},

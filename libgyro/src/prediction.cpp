@@ -2,13 +2,13 @@
 // model, and the choice of N (see gyro/prediction.h).
 #include "gyro/prediction.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "gyro/mpu6050.h"
 
@@ -27,10 +27,12 @@ Result<void> check_terms(const NoiseTerms& t) {
 }
 
 Result<void> check_protocol(const DriftProtocol& p) {
-  if (p.samples < 1) return make_error(Errc::invalid_argument, fmt::format("samples must be >= 1, got {}", p.samples));
+  if (p.samples < 1)
+    return make_error(Errc::invalid_argument, fmt::format("samples must be >= 1, got {}", p.samples));
   if (p.readings < 2)
     return make_error(Errc::invalid_argument, fmt::format("readings must be >= 2, got {}", p.readings));
-  if (p.rounds < 1) return make_error(Errc::invalid_argument, fmt::format("rounds must be >= 1, got {}", p.rounds));
+  if (p.rounds < 1)
+    return make_error(Errc::invalid_argument, fmt::format("rounds must be >= 1, got {}", p.rounds));
   if (!(std::isfinite(p.sample_interval_s) && p.sample_interval_s > 0.0) ||
       !(std::isfinite(p.reading_interval_s) && p.reading_interval_s > 0.0))
     return make_error(Errc::invalid_argument, "sample and reading intervals must be finite and > 0");
@@ -58,7 +60,7 @@ double white_bias_variance(double n_coef, double samples, double dt, double bw_h
 /// Var(yaw) and E[yaw].
 struct YawModel {
   double n2 = 0, k2 = 0, q2 = 0, r = 0, wait = 0;
-  double var_e = 0;  ///< variance of the constant rate error after calibration
+  double var_e = 0;               ///< variance of the constant rate error after calibration
   double gm_var = 0, gm_tau = 1;  ///< Gauss-Markov bias: sd^2, correlation time
   double mean(double t) const { return r * (t * t / 2.0 + wait * t / 2.0); }
   double var(double t) const { return n2 * t + var_e * t * t + k2 * t * t * t / 3.0 + q2 + gm_cov(t, t); }
@@ -80,7 +82,7 @@ struct YawModel {
     const double tau = gm_tau, tt = wait;
     const double ea = std::exp(-a / tau), eb = std::exp(-b / tau), eba = std::exp(-(b - a) / tau);
     const double c_ab = 2.0 * tau * a - tau * tau * (1.0 - ea - eb + eba);  // int_0^a int_0^b e^-|s-u|/tau
-    const double eT = -std::expm1(-tt / tau);                                 // 1 - e^{-T/tau}
+    const double eT = -std::expm1(-tt / tau);                               // 1 - e^{-T/tau}
     const double var_hat = 2.0 * tau * tau * (tt / tau + std::expm1(-tt / tau)) / (tt * tt);
     const double cross_a = tau * tau * (1.0 - ea) * eT / tt;  // Cov(int_0^a g, g_hat) / sd^2
     const double cross_b = tau * tau * (1.0 - eb) * eT / tt;
@@ -109,7 +111,8 @@ YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p, const Gauss
 double folded_mean(double mu, double var) {
   if (var <= 0.0) return std::fabs(mu);
   const double sd = std::sqrt(var);
-  return sd * std::sqrt(2.0 / kPi) * std::exp(-mu * mu / (2.0 * var)) + mu * std::erf(mu / (sd * std::sqrt(2.0)));
+  return sd * std::sqrt(2.0 / kPi) * std::exp(-mu * mu / (2.0 * var)) +
+         mu * std::erf(mu / (sd * std::sqrt(2.0)));
 }
 
 /// Least-squares slope weights c_i for t_i = i * dt, i = 1..m.
@@ -139,8 +142,8 @@ NoiseTerms datasheet_noise_terms() noexcept {
   return t;
 }
 
-Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol, bool with_sd,
-                                               const GaussMarkovBias& gm) {
+Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
+                                               bool with_sd, const GaussMarkovBias& gm) {
   if (auto r = check_terms(terms); !r) return r.error();
   if (auto r = check_protocol(protocol); !r) return r.error();
   if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
@@ -205,8 +208,8 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
                                                     const MonteCarloOptions& options) {
   if (auto r = check_protocol(protocol); !r) return r.error();
   if (options.runs < protocol.rounds || options.runs < 2)
-    return make_error(Errc::invalid_argument,
-                      fmt::format("runs ({}) must be >= 2 and >= rounds ({})", options.runs, protocol.rounds));
+    return make_error(Errc::invalid_argument, fmt::format("runs ({}) must be >= 2 and >= rounds ({})",
+                                                          options.runs, protocol.rounds));
   if (!(std::isfinite(options.integration_step_s) && options.integration_step_s > 0.0) ||
       !finite_nonneg(options.settle_s) || options.axis < 0 || options.axis > 2 || options.dlpf_cfg > 7 ||
       options.fs_sel > 3)
@@ -288,9 +291,11 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
   if (req.sample_intervals_s.empty() || req.max_samples < 1)
     return make_error(Errc::invalid_argument, "recommend: need sample intervals and max_samples >= 1");
   for (double dt : req.sample_intervals_s)
-    if (!(std::isfinite(dt) && dt > 0.0)) return make_error(Errc::invalid_argument, "recommend: bad interval");
+    if (!(std::isfinite(dt) && dt > 0.0))
+      return make_error(Errc::invalid_argument, "recommend: bad interval");
   if (!finite_nonneg(req.gauss_markov.sd_dps) ||
-      (req.gauss_markov.sd_dps > 0.0 && !(std::isfinite(req.gauss_markov.tau_s) && req.gauss_markov.tau_s > 0.0)))
+      (req.gauss_markov.sd_dps > 0.0 &&
+       !(std::isfinite(req.gauss_markov.tau_s) && req.gauss_markov.tau_s > 0.0)))
     return make_error(Errc::invalid_argument, "recommend: Gauss-Markov bias needs sd >= 0 and tau_s > 0");
   DriftProtocol base = req.protocol;
   base.samples = 1;
@@ -307,13 +312,14 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
 
   const double k = terms.rate_random_walk_dps_rts;
   Recommendation best;
-  best.best_wait_s = k > 0 ? std::sqrt(3.0) * terms.angle_random_walk_dps_rthz / k
-                           : std::numeric_limits<double>::infinity();
+  best.best_wait_s =
+      k > 0 ? std::sqrt(3.0) * terms.angle_random_walk_dps_rthz / k : std::numeric_limits<double>::infinity();
   best.approximate = terms.bias_instability_dps > 0.0;
   bool have = false;
   for (double dt : req.sample_intervals_s) {
     int n_cap = req.max_samples;
-    if (req.max_wait_s) n_cap = static_cast<int>(std::min<double>(n_cap, std::floor(*req.max_wait_s / dt + 1e-9)));
+    if (req.max_wait_s)
+      n_cap = static_cast<int>(std::min<double>(n_cap, std::floor(*req.max_wait_s / dt + 1e-9)));
     if (n_cap < 1) continue;
     // A geometric grid of N (60 per decade) plus the cap.
     std::vector<int> grid;
@@ -334,8 +340,10 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
         int lo = prev_n, hi = n;
         while (hi - lo > 1) {
           const int mid = lo + (hi - lo) / 2;
-          if (slope_at(mid, dt) <= *req.target_slope_dps) hi = mid;
-          else lo = mid;
+          if (slope_at(mid, dt) <= *req.target_slope_dps)
+            hi = mid;
+          else
+            lo = mid;
         }
         const double s_hi = slope_at(hi, dt);
         if (!have || !best.target_reached || hi * dt < best.wait_s) {
@@ -349,7 +357,8 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
         break;  // longer waits at this interval only cost time
       }
       // Smaller expected slope wins; a tie (within 1e-9) goes to fewer samples.
-      if (!have) take = true;
+      if (!have)
+        take = true;
       else if (!best.target_reached) {
         const double tie = 1e-9 * best.expected_slope_dps;
         take = s < best.expected_slope_dps - tie || (s <= best.expected_slope_dps + tie && n < best.samples);
@@ -365,8 +374,9 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
     }
   }
   if (!have)
-    return make_error(Errc::invalid_argument,
-                      fmt::format("recommend: no sample interval fits in a wait of {} s", req.max_wait_s.value_or(0)));
+    return make_error(
+        Errc::invalid_argument,
+        fmt::format("recommend: no sample interval fits in a wait of {} s", req.max_wait_s.value_or(0)));
   // The floor: the best interval with the wait T* (or 1000 s without random walk).
   const double floor_wait = std::min(best.best_wait_s, 1000.0);
   const double dt = best.sample_interval_s;

@@ -54,8 +54,8 @@ inline std::vector<double> rate_series(std::size_t n, std::uint64_t seed, double
 
 /// make_reference.py's angle_series: white angle noise (sd `white_angle`, deg)
 /// on the integral of a white rate (sd `white_rate` per sample).
-inline std::vector<double> angle_series(std::size_t n, std::uint64_t seed, double white_angle, double white_rate,
-                                        double tau0) {
+inline std::vector<double> angle_series(std::size_t n, std::uint64_t seed, double white_angle,
+                                        double white_rate, double tau0) {
   SplitMix g(seed);
   std::vector<double> out;
   out.reserve(n);

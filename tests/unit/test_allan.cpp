@@ -1,8 +1,6 @@
 // test_allan.cpp: the Allan deviation against allantools and scipy (fixtures
 // from tests/fixtures/allan/make_reference.py), against the statistics of
 // generated noise with known parameters, and its handling of gaps and NaN.
-#include "gyro/allan.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "allan_testdata.h"
+#include "gyro/allan.h"
 
 namespace {
 
@@ -263,7 +262,8 @@ TEST(Allan, FailuresAreErrorsNotNumbers) {
   std::vector<double> nan3(3, std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(gyro::allan_from_rate(nan3, 0.01).error().code, gyro::Errc::too_few_points);
   EXPECT_EQ(gyro::allan_from_rate(std::vector<double>{1.0}, 0.01).error().code, gyro::Errc::too_few_points);
-  EXPECT_EQ(gyro::allan_from_angle(std::vector<double>{1.0, 2.0}, 0.01).error().code, gyro::Errc::too_few_points);
+  EXPECT_EQ(gyro::allan_from_angle(std::vector<double>{1.0, 2.0}, 0.01).error().code,
+            gyro::Errc::too_few_points);
   std::vector<double> ok(100, 1.0);
   EXPECT_EQ(gyro::allan_from_rate(ok, 0.0).error().code, gyro::Errc::invalid_argument);
   EXPECT_EQ(gyro::allan_from_rate(ok, -1.0).error().code, gyro::Errc::invalid_argument);

@@ -1,7 +1,5 @@
 // test_noise_terms.cpp: the IEEE 952 fit recovers known parameters from
 // generated series and from exact model curves; the unit conversions.
-#include "gyro/noise_terms.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "allan_testdata.h"
+#include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
 
@@ -144,8 +143,8 @@ TEST(NoiseTerms, NegativeCoefficientsAreClampedNotReported) {
   auto fit = gyro::fit_noise_terms(tau, dev, {});
   ASSERT_TRUE(fit);
   EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / 0.01, 1.0, 0.03);
-  for (double v : {fit->terms.quantization_deg, fit->terms.bias_instability_dps, fit->terms.rate_random_walk_dps_rts,
-                   fit->terms.rate_ramp_dps2}) {
+  for (double v : {fit->terms.quantization_deg, fit->terms.bias_instability_dps,
+                   fit->terms.rate_random_walk_dps_rts, fit->terms.rate_ramp_dps2}) {
     EXPECT_GE(v, 0.0);
     EXPECT_TRUE(std::isfinite(v));
   }
@@ -191,7 +190,7 @@ TEST(NoiseTerms, UserUnitsAndKalibrNames) {
   t.quantization_deg = 1e-3;
   t.rate_ramp_dps2 = 1e-6;
   const auto u = gyro::user_units(t);
-  EXPECT_DOUBLE_EQ(u.angle_random_walk_deg_per_sqrt_h, 0.3);          // 0.005 deg/sqrt(s) * sqrt(3600)
+  EXPECT_DOUBLE_EQ(u.angle_random_walk_deg_per_sqrt_h, 0.3);  // 0.005 deg/sqrt(s) * sqrt(3600)
   EXPECT_DOUBLE_EQ(u.bias_instability_deg_per_h, 14.4);
   EXPECT_NEAR(u.rate_random_walk_deg_per_h_per_sqrt_h, 10.8, 1e-12);  // 5e-5 * 3600^1.5
   EXPECT_NEAR(u.quantization_arcsec, 3.6, 1e-12);

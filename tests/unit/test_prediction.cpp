@@ -1,12 +1,12 @@
 // test_prediction.cpp: the closed form against DESIGN.md's independent Monte
 // Carlo numbers and against the shared sensor model's Monte Carlo; the
 // order-statistic maximum; the choice of N.
-#include "gyro/prediction.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "gyro/prediction.h"
 
 namespace {
 

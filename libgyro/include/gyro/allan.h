@@ -70,7 +70,7 @@ enum class TauSpacing {
 /// Options of the Allan deviation.
 struct AllanOptions {
   TauSpacing spacing = TauSpacing::per_decade;  ///< how the taus are chosen
-  int per_decade = 20;  ///< taus per decade for TauSpacing::per_decade (1..1000)
+  int per_decade = 20;                          ///< taus per decade for TauSpacing::per_decade (1..1000)
   /// Largest m as a fraction of the longest segment's points: m <= (n-1)/2 is
   /// the estimator's limit; the default keeps at least ~4 independent
   /// windows (allantools' "stop ratio" for oadev is 4). In (0, 0.5].
@@ -88,25 +88,25 @@ struct AllanOptions {
 
 /// One tau of the curve.
 struct AllanPoint {
-  double tau_s = 0;            ///< averaging time m * tau0, seconds
-  std::uint64_t m = 0;         ///< averaging factor (tau / tau0)
-  double adev_dps = 0;         ///< overlapping Allan deviation, deg/s
-  double ci_low_dps = 0;       ///< lower end of the confidence interval, deg/s
-  double ci_high_dps = 0;      ///< upper end of the confidence interval, deg/s
-  double edf = 0;              ///< equivalent degrees of freedom (summed over segments)
-  std::uint64_t terms = 0;     ///< second differences pooled (summed over segments)
+  double tau_s = 0;                                 ///< averaging time m * tau0, seconds
+  std::uint64_t m = 0;                              ///< averaging factor (tau / tau0)
+  double adev_dps = 0;                              ///< overlapping Allan deviation, deg/s
+  double ci_low_dps = 0;                            ///< lower end of the confidence interval, deg/s
+  double ci_high_dps = 0;                           ///< upper end of the confidence interval, deg/s
+  double edf = 0;                                   ///< equivalent degrees of freedom (summed over segments)
+  std::uint64_t terms = 0;                          ///< second differences pooled (summed over segments)
   PowerLawNoise noise = PowerLawNoise::white_rate;  ///< noise type the EDF assumed
 };
 
 /// A whole curve and how the input was cut.
 struct AllanCurve {
-  double tau0_s = 0;                 ///< sample period used, seconds
-  std::vector<AllanPoint> points;    ///< increasing tau
-  std::size_t segments = 0;          ///< segments the input was split into (>= 1)
-  std::size_t samples_used = 0;      ///< input values inside the segments used
-  std::size_t non_finite = 0;        ///< NaN/inf values dropped (each ends a segment)
-  std::size_t time_gaps = 0;         ///< timestamp steps that ended a segment
-  std::size_t short_segments = 0;    ///< segments too short for even m = 1 (ignored)
+  double tau0_s = 0;               ///< sample period used, seconds
+  std::vector<AllanPoint> points;  ///< increasing tau
+  std::size_t segments = 0;        ///< segments the input was split into (>= 1)
+  std::size_t samples_used = 0;    ///< input values inside the segments used
+  std::size_t non_finite = 0;      ///< NaN/inf values dropped (each ends a segment)
+  std::size_t time_gaps = 0;       ///< timestamp steps that ended a segment
+  std::size_t short_segments = 0;  ///< segments too short for even m = 1 (ignored)
   /// True when the input was split (segments > 1, or values were dropped).
   [[nodiscard]] bool split() const noexcept { return segments > 1 || non_finite > 0 || time_gaps > 0; }
   /// Human-readable notes on the splitting ("split into 3 segments at 2 NaN and 1 time gap").
@@ -139,8 +139,7 @@ Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double ta
 /// non-finite angle split the series. Steps inside the band are treated as
 /// exactly tau0 (jitter is ignored). Fails with invalid_argument (sizes
 /// differ, bad options), too_few_points (fewer than 3 usable points).
-Result<AllanCurve> allan_from_timed_angle(std::span<const double> t_s,
-                                          std::span<const double> yaw_deg,
+Result<AllanCurve> allan_from_timed_angle(std::span<const double> t_s, std::span<const double> yaw_deg,
                                           const AllanOptions& options = {});
 
 /// The averaging factors m for a series of `points` angle points (the

@@ -62,7 +62,13 @@ struct NoiseTerms {
 };
 
 /// Index of each term in arrays of five (fit masks, standard errors).
-enum class NoiseTerm : int { quantization = 0, angle_random_walk, bias_instability, rate_random_walk, rate_ramp };
+enum class NoiseTerm : int {
+  quantization = 0,
+  angle_random_walk,
+  bias_instability,
+  rate_random_walk,
+  rate_ramp
+};
 
 /// The model's Allan deviation at tau_s > 0 (deg/s); NaN for tau_s <= 0.
 double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept;
@@ -75,7 +81,7 @@ double noise_term_adev(const NoiseTerms& terms, NoiseTerm term, double tau_s) no
 struct NoiseFitOptions {
   /// Which terms to fit (index by NoiseTerm); an unfitted term stays 0.
   std::array<bool, 5> fit{true, true, true, true, true};
-  double tau_min_s = 0;  ///< points with tau below are ignored, s
+  double tau_min_s = 0;                                        ///< points with tau below are ignored, s
   double tau_max_s = std::numeric_limits<double>::infinity();  ///< points with tau above are ignored, s
   /// Weight by each point's EDF (when given and > 0); otherwise every point
   /// has the same relative weight (1 / model^2).
@@ -84,11 +90,11 @@ struct NoiseFitOptions {
 
 /// The fitted terms and how well they are known.
 struct NoiseFit {
-  NoiseTerms terms;                      ///< fitted values (0 when not resolved)
-  std::array<double, 5> standard_error{};///< of each term, in its own unit (0 when not resolved)
-  std::array<bool, 5> resolved{};        ///< coefficient > 0 (index by NoiseTerm)
-  double reduced_chi2 = 0;               ///< weighted residual sum / (points - resolved terms)
-  std::size_t points_used = 0;           ///< curve points inside the tau window
+  NoiseTerms terms;                        ///< fitted values (0 when not resolved)
+  std::array<double, 5> standard_error{};  ///< of each term, in its own unit (0 when not resolved)
+  std::array<bool, 5> resolved{};          ///< coefficient > 0 (index by NoiseTerm)
+  double reduced_chi2 = 0;                 ///< weighted residual sum / (points - resolved terms)
+  std::size_t points_used = 0;             ///< curve points inside the tau window
 };
 
 /// Fits the terms to an Allan curve (tau_s, adev_dps, edf of each point).

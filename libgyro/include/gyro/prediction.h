@@ -69,11 +69,11 @@ namespace gyro {
 
 /// The paper's measurement protocol (Table 2 defaults).
 struct DriftProtocol {
-  int samples = 100;                 ///< N, readings averaged for the bias (>= 1)
-  double sample_interval_s = 0.005;  ///< spacing of the bias readings, s (> 0)
-  int readings = 4000;               ///< yaw readings per run (>= 2)
-  double reading_interval_s = 0.015; ///< spacing of the yaw readings, s (> 0)
-  int rounds = 5;                    ///< runs per N, for the expected maximum (>= 1)
+  int samples = 100;                  ///< N, readings averaged for the bias (>= 1)
+  double sample_interval_s = 0.005;   ///< spacing of the bias readings, s (> 0)
+  int readings = 4000;                ///< yaw readings per run (>= 2)
+  double reading_interval_s = 0.015;  ///< spacing of the yaw readings, s (> 0)
+  int rounds = 5;                     ///< runs per N, for the expected maximum (>= 1)
   /// Equivalent noise bandwidth of the DLPF, Hz; 0 = bias samples are
   /// independent averages over their interval (variance N^2 / dt each).
   double dlpf_bandwidth_hz = 0.0;
@@ -91,9 +91,9 @@ struct GaussMarkovBias {
 /// The closed form's inputs that describe a sensor configuration exactly
 /// (up to quantisation and the discrete calibration samples).
 struct ClosedFormInputs {
-  NoiseTerms terms;             ///< N and K of the sensor (Q, B, R zero)
-  GaussMarkovBias gauss_markov; ///< its bias instability process
-  double dlpf_bandwidth_hz = 0; ///< of the DLPF setting asked for, Hz
+  NoiseTerms terms;              ///< N and K of the sensor (Q, B, R zero)
+  GaussMarkovBias gauss_markov;  ///< its bias instability process
+  double dlpf_bandwidth_hz = 0;  ///< of the DLPF setting asked for, Hz
 };
 
 /// The sensor model's noise as closed-form inputs, for DLPF_CFG `dlpf_cfg`
@@ -102,10 +102,10 @@ ClosedFormInputs closed_form_inputs(const SensorConfig& sensor, std::uint8_t dlp
 
 /// The slope's distribution from the closed form.
 struct SlopeMoments {
-  double mean_dps = 0;                ///< E[slope], deg/s
-  std::optional<double> sd_dps;       ///< its standard deviation, deg/s (absent when R != 0 or not asked)
-  double bias_error_sd_dps = 0;       ///< sd of the bias estimate's error (all terms), deg/s
-  bool approximate = false;           ///< true when B > 0 (see the file comment)
+  double mean_dps = 0;           ///< E[slope], deg/s
+  std::optional<double> sd_dps;  ///< its standard deviation, deg/s (absent when R != 0 or not asked)
+  double bias_error_sd_dps = 0;  ///< sd of the bias estimate's error (all terms), deg/s
+  bool approximate = false;      ///< true when B > 0 (see the file comment)
 };
 
 /// Closed-form mean (and, with `with_sd`, standard deviation: O(readings^2))
@@ -121,22 +121,22 @@ Result<double> expected_abs_yaw_deg(const NoiseTerms& terms, const DriftProtocol
 
 /// Options of the Monte Carlo.
 struct MonteCarloOptions {
-  std::uint64_t seed = 1;            ///< run r uses seed + r
-  int runs = 200;                    ///< simulated runs (>= protocol.rounds)
-  double settle_s = 0.2;             ///< still time before the first bias sample, s
-  double integration_step_s = 0.001; ///< the firmware loop's step, s (> 0); readings fall on multiples of it
-  std::uint8_t dlpf_cfg = 2;         ///< CONFIG.DLPF_CFG (the firmware's choice: 98 Hz)
-  std::uint8_t fs_sel = 0;           ///< GYRO_CONFIG.FS_SEL (0: 131 LSB per deg/s)
-  int axis = 2;                      ///< gyro axis (2 = Z, the paper's yaw)
+  std::uint64_t seed = 1;             ///< run r uses seed + r
+  int runs = 200;                     ///< simulated runs (>= protocol.rounds)
+  double settle_s = 0.2;              ///< still time before the first bias sample, s
+  double integration_step_s = 0.001;  ///< the firmware loop's step, s (> 0); readings fall on multiples of it
+  std::uint8_t dlpf_cfg = 2;          ///< CONFIG.DLPF_CFG (the firmware's choice: 98 Hz)
+  std::uint8_t fs_sel = 0;            ///< GYRO_CONFIG.FS_SEL (0: 131 LSB per deg/s)
+  int axis = 2;                       ///< gyro axis (2 = Z, the paper's yaw)
 };
 
 /// The slope's distribution from simulated runs.
 struct SlopeDistribution {
-  double mean_dps = 0;               ///< mean slope, deg/s
-  double sd_dps = 0;                 ///< sample standard deviation of the slopes, deg/s
-  double standard_error_dps = 0;     ///< of the mean: sd / sqrt(runs)
-  double expected_max_dps = 0;       ///< E[max of `rounds` runs], deg/s
-  std::vector<double> slopes_dps;    ///< every run's slope, in run order
+  double mean_dps = 0;             ///< mean slope, deg/s
+  double sd_dps = 0;               ///< sample standard deviation of the slopes, deg/s
+  double standard_error_dps = 0;   ///< of the mean: sd / sqrt(runs)
+  double expected_max_dps = 0;     ///< E[max of `rounds` runs], deg/s
+  std::vector<double> slopes_dps;  ///< every run's slope, in run order
 };
 
 /// Monte Carlo of the protocol on the shared sensor model `sensor`. Fails
@@ -151,36 +151,37 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
 /// Gauss-Markov ADEV peaks at 0.437 sd, which the flicker floor 0.664 B
 /// matches). Q and R have no counterpart there and are ignored (quantisation
 /// comes from the int16 output). Other fields are taken from `base`.
-SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base = {}, double bias_tau_s = 30.0);
+SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base = {},
+                                      double bias_tau_s = 30.0);
 
 /// The datasheet's noise: N = 0.005 deg/s/sqrt(Hz) and nothing else.
 NoiseTerms datasheet_noise_terms() noexcept;
 
 /// What to ask of recommend_protocol().
 struct RecommendRequest {
-  std::optional<double> max_wait_s;          ///< longest still wait allowed for the bias, s
-  std::optional<double> target_slope_dps;    ///< slope to reach, deg/s
+  std::optional<double> max_wait_s;        ///< longest still wait allowed for the bias, s
+  std::optional<double> target_slope_dps;  ///< slope to reach, deg/s
   /// Candidate sample intervals, s (e.g. the sensor's output periods).
   std::vector<double> sample_intervals_s{0.001, 0.002, 0.005, 0.010};
-  int max_samples = 100000;                  ///< largest N considered
-  DriftProtocol protocol;                    ///< readings, reading interval, DLPF (samples/interval are chosen)
-  GaussMarkovBias gauss_markov;              ///< a Gauss-Markov bias on top of the terms (none by default)
+  int max_samples = 100000;      ///< largest N considered
+  DriftProtocol protocol;        ///< readings, reading interval, DLPF (samples/interval are chosen)
+  GaussMarkovBias gauss_markov;  ///< a Gauss-Markov bias on top of the terms (none by default)
 };
 
 /// The choice and why.
 struct Recommendation {
-  int samples = 0;                 ///< N to use
-  double sample_interval_s = 0;    ///< interval to use, s
-  double wait_s = 0;               ///< N * interval, s
-  double expected_slope_dps = 0;   ///< closed-form mean slope with that choice, deg/s
-  bool target_reached = false;     ///< when a target was given: expected <= target
+  int samples = 0;                ///< N to use
+  double sample_interval_s = 0;   ///< interval to use, s
+  double wait_s = 0;              ///< N * interval, s
+  double expected_slope_dps = 0;  ///< closed-form mean slope with that choice, deg/s
+  bool target_reached = false;    ///< when a target was given: expected <= target
   /// T* = sqrt(3) N / K: the wait that minimises the bias error (white
   /// noise averages down, rate random walk grows); infinite when K = 0.
   double best_wait_s = 0;
   /// Slope with an unlimited wait at the best interval (the floor set by B
   /// and K), deg/s.
   double floor_slope_dps = 0;
-  bool approximate = false;        ///< the closed form was approximate (B > 0)
+  bool approximate = false;  ///< the closed form was approximate (B > 0)
 };
 
 /// Chooses N and the sample interval: with only max_wait_s, the smallest
