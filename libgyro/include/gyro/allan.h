@@ -29,7 +29,15 @@
 //   lo = sigma sqrt(edf / chi2_{(1+c)/2}(edf)),
 //   hi = sigma sqrt(edf / chi2_{(1-c)/2}(edf))     (allantools' confidence_interval)
 // chi2_quantile() is an inverse regularised incomplete gamma function
-// (Halley iterations from a Wilson-Hilferty start), exact to ~1e-12.
+// (Halley iterations from a Wilson-Hilferty start; P(a, x) by its series or
+// continued fraction, by Temme's uniform expansion above a = 1e5); the tests
+// hold it to scipy's chi2.ppf and gammainc within 1e-9 and 1e-12 relative,
+// for 0.3 <= dof <= 1.3e7.
+//
+// Speed: the taus are computed together in one blocked pass (each block of
+// the series visited for every m while it is in cache), with a 4-wide
+// kernel (and an AVX2 clone on x86-64): 10^7 samples at 20 taus per decade
+// take about 0.6 s of CPU (bench/allan.md).
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
