@@ -370,7 +370,9 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
       }
       feed_uart();
     }
-    if (!stalled && ++slices % kSlicesPerService != 0) continue;
+    // Service every 1 ms of simulated time, and at once when the firmware
+    // has sent something (so a reply leaves within one slice).
+    if (!stalled && ++slices % kSlicesPerService != 0 && to_pc_.empty()) continue;
 
     // Timed faults.
     const std::uint64_t now_ns = sim_ns();

@@ -17,7 +17,8 @@
 //   when full). Each hand-over is checked (FIFO grew by one) and a byte
 //   simavr did not take is counted as dropped.
 // * Time: the simulation runs in slices of 100 us of simulated time; every
-//   1 ms of simulated time the rig services its descriptors and, at
+//   1 ms of simulated time (and after any slice in which the firmware sent
+//   bytes) the rig services its descriptors and, at
 //   speed K > 0, sleeps (in ppoll, so a byte from the PC wakes it) until the
 //   wall clock reaches simulated time / K. Speed 0 never sleeps.
 // * Faults (faults.h): from a schedule in simulated time and from a control
