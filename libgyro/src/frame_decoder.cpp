@@ -21,22 +21,19 @@ constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
 constexpr std::array<std::uint16_t, 256> make_crc16_table() {
   std::array<std::uint16_t, 256> t{};
   for (unsigned i = 0; i < 256; ++i) {
-    auto c = static_cast<std::uint16_t>(i << 8);
-    for (int b = 0; b < 8; ++b) {
-      c = (c & 0x8000u) ? static_cast<std::uint16_t>((c << 1) ^ 0x1021u) : static_cast<std::uint16_t>(c << 1);
-    }
-    t[i] = c;
+    unsigned c = i << 8;
+    for (int b = 0; b < 8; ++b) c = (c & 0x8000u) ? ((c << 1) ^ 0x1021u) : (c << 1);
+    t[i] = static_cast<std::uint16_t>(c & 0xFFFFu);
   }
   return t;
 }
 constexpr std::array<std::uint16_t, 256> kCrc16Table = make_crc16_table();
 
 std::uint16_t crc16(const std::uint8_t* data, std::size_t n) {
-  std::uint16_t crc = 0xFFFFu;
-  for (std::size_t i = 0; i < n; ++i) {
-    crc = static_cast<std::uint16_t>((crc << 8) ^ kCrc16Table[((crc >> 8) ^ data[i]) & 0xFFu]);
-  }
-  return crc;
+  unsigned crc = 0xFFFFu;
+  for (std::size_t i = 0; i < n; ++i)
+    crc = ((crc << 8) & 0xFFFFu) ^ kCrc16Table[((crc >> 8) ^ data[i]) & 0xFFu];
+  return static_cast<std::uint16_t>(crc);
 }
 
 // wire::crc_ok for a CRC frame (header known, s = its size, all present).
