@@ -5,7 +5,10 @@
 #include <limits>
 #include <utility>
 
-// Reproducibility needs every multiply and add rounded on its own.
+// Reproducibility needs every multiply and add rounded on its own:
+// libgyro/CMakeLists.txt compiles this file with -ffp-contract=off (GCC
+// fuses across statements whatever the language mode; a pragma is not
+// enough), and the pragma covers Clang builds that bypass it.
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
 #endif

@@ -261,7 +261,19 @@ class Faults(RigTestCase):
         rig = self.start("--speed", "1", "--faults", sched)
         port = rig.open()
         port.wait_calibrated()
-        time.sleep(1.5)  # past 1.0 s simulated: the sensor stopped answering
+
+        def wait_rig_line(prefix):
+            # The rig prints each fault as it applies it (in simulated time,
+            # which a loaded machine may run a little slower than the wall).
+            end = time.monotonic() + 30
+            while time.monotonic() < end:
+                if any(l.startswith(prefix) for l in list(rig.lines)):
+                    return
+                time.sleep(0.02)
+            raise AssertionError("no '%s' line:\n%s" % (prefix, "\n".join(rig.lines)))
+
+        wait_rig_line("gyro-rig: fault i2c-off")
+        time.sleep(0.1)  # the firmware's next read fails
         ext = port.request(b"X")
         self.assertTrue(ext["flags"] & rigtest.FLAG_SENSOR_FAULT, ext)
         port.write(calibrate_command(10, 5000))
@@ -272,7 +284,7 @@ class Faults(RigTestCase):
             self.assertEqual(cal["status"], rigtest.STATUS_SENSOR_FAULT)
         else:
             self.assertEqual(ack["status"], rigtest.STATUS_SENSOR_FAULT)
-        time.sleep(2.0)  # past 3.0 s: it answers again
+        wait_rig_line("gyro-rig: fault i2c-on")
         port.write(calibrate_command(10, 5000))
         self.assertEqual(port.read_frame()["status"], rigtest.STATUS_OK)
         cal = port.read_frame(timeout=5)

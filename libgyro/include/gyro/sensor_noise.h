@@ -58,9 +58,9 @@
 // Reproducibility: the generator is our own (xoshiro256** seeded through
 // splitmix64), normals come from the Marsaglia polar method and log/exp are
 // computed here with + - * / and sqrt only (IEEE exact), so the same seed
-// gives the same numbers with any compiler and standard library (as long as
-// the compiler does not fuse multiply-adds: GCC's ISO C++ mode does not;
-// Clang is told not to by a pragma in the source).
+// gives the same numbers with any compiler, standard library and -march
+// (the sources are compiled with -ffp-contract=off: no fused multiply-adds;
+// checked with GCC 12 and Clang 14, with and without -march=native).
 //
 //   gyro::SensorNoise s(gyro::SensorConfig{}, /*seed=*/42);
 //   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
