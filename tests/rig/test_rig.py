@@ -240,6 +240,14 @@ class Bridge(RigTestCase):
         pa.close()
         pb.close()
 
+    def test_speed_k_paces_k_times_faster(self):
+        rig = self.start("--speed", "2", "--duration", "2", truth=False)
+        self.assertEqual(rig.wait(60), 0)
+        # Paced: never ahead of simulated time / K (1 s); the upper bound only
+        # catches a rig that ignores K (an idle machine does 2x easily).
+        self.assertGreaterEqual(rig.stats["wall_s"], 0.99)
+        self.assertLess(rig.stats["wall_s"], 1.9)
+
     def test_duration_and_sigint_print_stats(self):
         rig = self.start("--speed", "0", "--duration", "2")
         self.assertEqual(rig.wait(60), 0)
