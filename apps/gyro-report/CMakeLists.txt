@@ -10,7 +10,8 @@ find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
-add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp)
+add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
+               allan_command.cpp recommend_command.cpp subcommand_util.cpp)
 target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 

@@ -11,12 +11,15 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <unistd.h>
 #include <vector>
 
+#include "allan_command.h"
 #include "figures.h"
 #include "html.h"
+#include "recommend_command.h"
 #include "report.h"
 
 namespace {
@@ -61,6 +64,11 @@ Examples:
   gyro-report runs/ --json report.json --markdown report.md
   gyro-report examples/campaign --plots out/figures --html out/report.html
   gyro-report --rounds regression_rounds.csv      # the paper's own rounds
+
+Subcommands (each has its own --help):
+  gyro-report allan FILE...   Allan deviation + IEEE 952 noise terms of a still recording
+  gyro-report recommend       the N and sample interval to use for a wait or a target slope
+  gyro-report predict         predicted mean/max slope for the paper's N beside its measurements
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
@@ -220,6 +228,9 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string_view(argv[1]) == "allan") return gyro::report::run_allan(argc - 1, argv + 1);
+    if (argc > 1 && std::string_view(argv[1]) == "recommend") return gyro::report::run_recommend(argc - 1, argv + 1);
+    if (argc > 1 && std::string_view(argv[1]) == "predict") return gyro::report::run_predict(argc - 1, argv + 1);
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gyro-report: error: %s\n", e.what());

@@ -1,0 +1,580 @@
+// gyro-report allan (see allan_command.h).
+#include "allan_command.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "figures.h"
+#include "gyro/allan.h"
+#include "gyro/log.h"
+#include "gyro/noise_terms.h"
+#include "report.h"
+#include "subcommand_util.h"
+
+namespace gyro::report {
+namespace {
+
+constexpr const char* kAllanHelp = R"(gyro-report allan: overlapping Allan deviation of a still recording.
+
+Keep the sensor perfectly still (on a table, away from fans and footsteps)
+and record for a long time: the longest tau shown is a quarter of the
+recording, so an hour of data reaches about 15 minutes.
+
+FILE is either
+  - a run log (DESIGN.md section 2, what gyro-capture writes): the yaw angle
+    yaw_deg is used directly as the Allan "phase" data; tau0 is the median
+    step of t_s, and a step outside [tau0/G, tau0*G] (G = --gap-factor)
+    splits the series;
+  - a raw rate stream: a CSV with a header row naming the columns t_s
+    (seconds) and rate_dps (deg/s), any order, other columns ignored, '#'
+    lines before the header skipped, a value 'nan' allowed (it is dropped and
+    splits the series). The firmware does not send a raw rate stream yet, so
+    today such files come from elsewhere (another logger, a simulation).
+The kind is told by the header row (rate_dps present = rate stream). Several
+files of one kind are pooled into one curve, each file a segment of its own.
+
+Output: a table (tau, the Allan deviation, its confidence interval from the
+equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
+the IEEE 952 terms fitted to the curve, in deg/s units and in the units
+users quote (deg/sqrt(h), deg/h, deg/h/sqrt(h), and Kalibr's rad units).
+Bias instability (the flat floor of the curve, deg/h) is not a random walk:
+the two random walks are the angle random walk (white rate noise, the -1/2
+slope) and the rate random walk (the +1/2 slope). A term the data cannot
+see is printed as "not resolved" (its value 0).
+
+--json FILE|- writes the curve (tau_s, adev_dps, ci_low_dps, ci_high_dps,
+edf) and the terms under "noise_terms" (e.g. angle_random_walk_deg_per_sqrt_h,
+bias_instability_deg_per_h, rate_random_walk_deg_per_h_per_sqrt_h);
+'gyro-report recommend --allan-json FILE' reads it. --plot FILE draws the
+curve, its intervals and the fitted lines on log-log axes (PNG, SVG or PDF
+by the extension).
+
+Examples:
+  gyro-report allan still.csv
+  gyro-report allan still.csv --json allan.json --plot allan.svg
+  gyro-report allan rate.csv --taus octave --json -
+
+Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
+
+enum class InputKind { angle, rate };
+
+/// Everything read from the files, pooled (NaN separators between files).
+struct Pooled {
+  InputKind kind = InputKind::angle;
+  std::vector<double> t_s;    ///< angle logs only
+  std::vector<double> value;  ///< yaw_deg or rate_dps
+  std::size_t file_boundaries = 0;
+  std::size_t rate_time_gaps = 0;  ///< rate streams: gaps found here
+  double rate_tau0_s = 0;          ///< rate streams: median step over all files
+  std::vector<std::string> warnings;
+};
+
+/// Splits a CSV line (no quoting: our files have none) into fields.
+std::vector<std::string_view> split_csv(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string_view chomp(std::string_view s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
+  return s;
+}
+
+/// The header row (first line that is neither blank nor '#'), to tell the kind.
+Result<InputKind> sniff(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string_view l = chomp(line);
+    if (l.empty() || l.front() == '#') continue;
+    for (std::string_view f : split_csv(l)) {
+      if (f == "rate_dps") return InputKind::rate;
+    }
+    return InputKind::angle;
+  }
+  return make_error(Errc::parse_error, fmt::format("{}: no header row (empty file?)", path));
+}
+
+/// Appends one run log's t_s and yaw_deg (streamed in batches).
+Result<void> read_angle_log(const std::string& path, Pooled& out) {
+  auto reader = LogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    for (const LogRow& row : *batch) {
+      out.t_s.push_back(row.t_s);
+      out.value.push_back(row.yaw_deg);
+    }
+  }
+  for (const std::string& w : reader->warnings()) out.warnings.push_back(w);
+  return {};
+}
+
+/// Reads one rate stream's t_s and rate_dps; t_s goes to `t_s` (this file only).
+Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
+  std::string line;
+  std::size_t line_no = 0, t_col = 0, r_col = 0, columns = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string_view l = chomp(line);
+    if (l.empty()) continue;
+    if (!header) {
+      if (l.front() == '#') continue;
+      const auto names = split_csv(l);
+      bool have_t = false, have_r = false;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i] == "t_s") t_col = i, have_t = true;
+        if (names[i] == "rate_dps") r_col = i, have_r = true;
+      }
+      if (!have_t || !have_r) {
+        return make_error(Errc::missing_metadata,
+                          fmt::format("{}:{}: a rate stream needs the columns t_s and rate_dps", path, line_no));
+      }
+      columns = names.size();
+      header = true;
+      continue;
+    }
+    const auto fields = split_csv(l);
+    if (fields.size() != columns) {
+      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, found {}", path, line_no, columns,
+                                                       fields.size()));
+    }
+    const auto t = parse_log_number(fields[t_col]);
+    if (!t) {
+      return make_error(Errc::parse_error,
+                        fmt::format("{}:{}: t_s is '{}', not a finite number", path, line_no, fields[t_col]));
+    }
+    const std::string_view rv = fields[r_col];
+    double r = std::numeric_limits<double>::quiet_NaN();
+    if (rv != "nan" && rv != "NaN" && rv != "NAN") {
+      const auto parsed = parse_log_number(rv);
+      if (!parsed) {
+        return make_error(Errc::parse_error,
+                          fmt::format("{}:{}: rate_dps is '{}', not a number or nan", path, line_no, rv));
+      }
+      r = *parsed;
+    }
+    t_s.push_back(*t);
+    rate_dps.push_back(r);
+  }
+  if (in.bad()) return make_error(Errc::io_error, fmt::format("{}: read failed", path));
+  if (!header) return make_error(Errc::parse_error, fmt::format("{}: no header row", path));
+  return {};
+}
+
+double median_step(const std::vector<std::vector<double>>& times) {
+  std::vector<double> steps;
+  for (const auto& t : times) {
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      const double dt = t[i] - t[i - 1];
+      if (std::isfinite(dt) && dt > 0.0) steps.push_back(dt);
+    }
+  }
+  if (steps.empty()) return 0.0;
+  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
+}
+
+std::string files_text(const std::vector<std::string>& files) {
+  std::string s;
+  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
+  return s;
+}
+
+Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor) {
+  Pooled p;
+  std::vector<InputKind> kinds;
+  for (const std::string& f : files) {
+    auto k = sniff(f);
+    if (!k) return std::move(k).error();
+    kinds.push_back(*k);
+  }
+  for (std::size_t i = 1; i < kinds.size(); ++i) {
+    if (kinds[i] != kinds[0]) {
+      return make_error(Errc::invalid_argument,
+                        fmt::format("{} is a {} but {} is a {}: give files of one kind", files[i],
+                                    kinds[i] == InputKind::rate ? "rate stream" : "run log", files[0],
+                                    kinds[0] == InputKind::rate ? "rate stream" : "run log"));
+    }
+  }
+  p.kind = kinds.front();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (p.kind == InputKind::angle) {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (i > 0) {  // a NaN ends the previous file's segment
+        p.t_s.push_back(kNaN);
+        p.value.push_back(kNaN);
+        ++p.file_boundaries;
+      }
+      if (auto r = read_angle_log(files[i], p); !r) return r.error();
+    }
+    return p;
+  }
+  std::vector<std::vector<double>> times(files.size());
+  std::vector<std::vector<double>> rates(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (auto r = read_rate_csv(files[i], times[i], rates[i]); !r) return r.error();
+  }
+  p.rate_tau0_s = median_step(times);
+  if (!(p.rate_tau0_s > 0.0)) {
+    return make_error(Errc::too_few_points,
+                      fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i > 0) {
+      p.value.push_back(kNaN);
+      ++p.file_boundaries;
+    }
+    for (std::size_t j = 0; j < rates[i].size(); ++j) {
+      if (j > 0) {
+        const double dt = times[i][j] - times[i][j - 1];
+        if (!(dt >= p.rate_tau0_s / gap_factor && dt <= p.rate_tau0_s * gap_factor)) {
+          p.value.push_back(kNaN);  // a time gap: end the segment here
+          ++p.rate_time_gaps;
+        }
+      }
+      p.value.push_back(rates[i][j]);
+    }
+  }
+  return p;
+}
+
+std::string_view noise_name(PowerLawNoise n) {
+  switch (n) {
+    case PowerLawNoise::white_phase: return "white_phase";
+    case PowerLawNoise::flicker_phase: return "flicker_phase";
+    case PowerLawNoise::white_rate: return "white_rate";
+    case PowerLawNoise::flicker_rate: return "flicker_rate";
+    case PowerLawNoise::random_walk_rate: return "random_walk_rate";
+  }
+  return "unknown";
+}
+
+/// Which fitted term a describe() name belongs to.
+NoiseTerm term_of(std::string_view name) {
+  if (name.starts_with("quantization")) return NoiseTerm::quantization;
+  if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density") return NoiseTerm::angle_random_walk;
+  if (name.starts_with("bias_instability")) return NoiseTerm::bias_instability;
+  if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk") return NoiseTerm::rate_random_walk;
+  return NoiseTerm::rate_ramp;
+}
+
+constexpr std::array<std::string_view, 5> kTermKeys{"quantization", "angle_random_walk", "bias_instability",
+                                                    "rate_random_walk", "rate_ramp"};
+constexpr std::array<std::string_view, 5> kTermSiUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
+                                                       "deg/s^2"};
+
+/// What the split notes say, with our file boundaries told apart.
+struct SplitSummary {
+  std::size_t segments = 0, file_boundaries = 0, time_gaps = 0, non_finite = 0, short_segments = 0;
+  std::vector<std::string> notes;
+};
+
+SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
+  SplitSummary s;
+  s.segments = c.segments;
+  s.file_boundaries = p.file_boundaries;
+  s.short_segments = c.short_segments;
+  if (p.kind == InputKind::angle) {
+    s.time_gaps = c.time_gaps;
+    s.non_finite = c.non_finite >= p.file_boundaries ? c.non_finite - p.file_boundaries : 0;
+  } else {
+    s.time_gaps = p.rate_time_gaps;
+    const std::size_t separators = p.file_boundaries + p.rate_time_gaps;
+    s.non_finite = c.non_finite >= separators ? c.non_finite - separators : 0;
+  }
+  if (s.time_gaps > 0 || s.non_finite > 0 || s.file_boundaries > 0) {
+    std::vector<std::string> why;
+    if (s.time_gaps > 0) why.push_back(fmt::format("{} time gap(s)", s.time_gaps));
+    if (s.non_finite > 0) why.push_back(fmt::format("{} NaN value(s), dropped", s.non_finite));
+    if (s.file_boundaries > 0) why.push_back(fmt::format("{} file boundary(ies)", s.file_boundaries));
+    std::string text;
+    for (std::size_t i = 0; i < why.size(); ++i) text += (i == 0 ? "" : i + 1 == why.size() ? " and " : ", ") + why[i];
+    s.notes.push_back(fmt::format("the series was split into {} segment(s) at {}; each segment is used on its "
+                                  "own and the results pooled (nothing spans a gap)",
+                                  c.segments, text));
+  }
+  if (c.short_segments > 0) {
+    s.notes.push_back(fmt::format("{} segment(s) too short to use (fewer than 3 points) were ignored",
+                                  c.short_segments));
+  }
+  return s;
+}
+
+std::string format_text(const std::vector<std::string>& files, const Pooled& p, const AllanCurve& c,
+                        const SplitSummary& split, const NoiseFit& fit, double confidence) {
+  std::string out;
+  out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
+  out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
+                     p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s, c.samples_used,
+                     c.segments);
+  for (const auto& n : split.notes) out += "note: " + n + "\n";
+  out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
+                     fmt::format("ci_low({:.0f}%)", confidence * 100), fmt::format("ci_high({:.0f}%)", confidence * 100),
+                     "edf", "noise (for the EDF)");
+  for (const AllanPoint& pt : c.points) {
+    out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m, pt.adev_dps,
+                       pt.ci_low_dps, pt.ci_high_dps, pt.edf, noise_name(pt.noise));
+  }
+  out += fmt::format("\nIEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
+                     fit.points_used, fit.reduced_chi2);
+  for (const LabelledValue& v : describe(fit.terms)) {
+    const auto idx = static_cast<std::size_t>(term_of(v.name));
+    std::string value = fit.resolved[idx] ? fmt::format("{:.6g} {}", v.value, v.unit)
+                                          : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
+    out += fmt::format("  {:<58} {}\n", v.label, value);
+    if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
+  }
+  out += "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
+  return out;
+}
+
+std::string format_json(const std::vector<std::string>& files, const Pooled& p, const AllanCurve& c,
+                        const SplitSummary& split, const NoiseFit& fit, const AllanOptions& opt,
+                        std::string_view taus) {
+  std::string o = "{\n  \"files\": [";
+  for (std::size_t i = 0; i < files.size(); ++i) o += (i ? ", " : "") + json_quote(files[i]);
+  o += "],\n";
+  o += fmt::format("  \"input\": {},\n", json_quote(p.kind == InputKind::angle ? "angle" : "rate"));
+  o += fmt::format("  \"tau0_s\": {},\n  \"samples_used\": {},\n", json_number(c.tau0_s), c.samples_used);
+  o += fmt::format(
+      "  \"split\": {{\"split\": {}, \"segments\": {}, \"time_gaps\": {}, \"non_finite\": {}, \"file_boundaries\": {}, "
+      "\"short_segments\": {}}},\n",
+      split.notes.empty() ? "false" : "true", split.segments, split.time_gaps, split.non_finite, split.file_boundaries,
+      split.short_segments);
+  o += "  \"notes\": [";
+  for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
+  o += "],\n";
+  o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
+  auto array = [&](std::string_view name, auto get, bool last = false) {
+    o += fmt::format("    \"{}\": [", name);
+    for (std::size_t i = 0; i < c.points.size(); ++i) o += (i ? ", " : "") + get(c.points[i]);
+    o += last ? "]\n" : "],\n";
+  };
+  o += "  \"curve\": {\n";
+  array("tau_s", [](const AllanPoint& q) { return json_number(q.tau_s); });
+  array("m", [](const AllanPoint& q) { return fmt::format("{}", q.m); });
+  array("adev_dps", [](const AllanPoint& q) { return json_number(q.adev_dps); });
+  array("ci_low_dps", [](const AllanPoint& q) { return json_number(q.ci_low_dps); });
+  array("ci_high_dps", [](const AllanPoint& q) { return json_number(q.ci_high_dps); });
+  array("edf", [](const AllanPoint& q) { return json_number(q.edf); });
+  array("terms", [](const AllanPoint& q) { return fmt::format("{}", q.terms); });
+  array("noise", [](const AllanPoint& q) { return json_quote(noise_name(q.noise)); }, true);
+  o += "  },\n";
+  const auto described = describe(fit.terms);
+  o += "  \"noise_terms\": {\n";
+  for (std::size_t i = 0; i < described.size(); ++i) {
+    o += fmt::format("    {}: {}{}\n", json_quote(described[i].name), json_number(described[i].value),
+                     i + 1 < described.size() ? "," : "");
+  }
+  o += "  },\n  \"noise_terms_labelled\": [\n";
+  for (std::size_t i = 0; i < described.size(); ++i) {
+    const LabelledValue& v = described[i];
+    o += fmt::format("    {{\"name\": {}, \"label\": {}, \"value\": {}, \"unit\": {}, \"resolved\": {}}}{}\n",
+                     json_quote(v.name), json_quote(v.label), json_number(v.value), json_quote(v.unit),
+                     fit.resolved[static_cast<std::size_t>(term_of(v.name))] ? "true" : "false",
+                     i + 1 < described.size() ? "," : "");
+  }
+  o += "  ],\n  \"fit\": {\n    \"resolved\": {";
+  for (std::size_t i = 0; i < 5; ++i) {
+    o += fmt::format("{}\"{}\": {}", i ? ", " : "", kTermKeys[i], fit.resolved[i] ? "true" : "false");
+  }
+  o += "},\n    \"standard_error\": {";
+  for (std::size_t i = 0; i < 5; ++i) {
+    o += fmt::format("{}\"{}\": {}", i ? ", " : "", kTermKeys[i], json_number(fit.standard_error[i]));
+  }
+  o += "},\n    \"standard_error_units\": {";
+  for (std::size_t i = 0; i < 5; ++i) o += fmt::format("{}\"{}\": \"{}\"", i ? ", " : "", kTermKeys[i], kTermSiUnits[i]);
+  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n}}\n", json_number(fit.reduced_chi2),
+                   fit.points_used);
+  return o;
+}
+
+/// The log-log figure, drawn with the report's renderer on log10 values
+/// (figures.h has a log x axis only for Fig. 8/9's N ticks).
+Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
+  Plot plot;
+  plot.title = "Overlapping Allan deviation and the fitted IEEE 952 terms";
+  plot.x_label = "log10 of averaging time tau (s)";
+  plot.y_label = "log10 of Allan deviation (deg/s)";
+  Series bars, data, model;
+  bars.label = fmt::format("{:.0f} % interval (EDF)", confidence * 100);
+  bars.line = false;
+  data.label = "Allan deviation";
+  data.markers = true;
+  data.line = false;
+  model.label = "fitted model (sum)";
+  for (const AllanPoint& p : c.points) {
+    if (!(p.adev_dps > 0.0) || !(p.tau_s > 0.0)) continue;
+    const double x = std::log10(p.tau_s);
+    data.x.push_back(x);
+    data.y.push_back(std::log10(p.adev_dps));
+    if (p.ci_low_dps > 0.0 && p.ci_high_dps > 0.0) {
+      const double lo = std::log10(p.ci_low_dps), hi = std::log10(p.ci_high_dps);
+      bars.x.push_back(x);
+      bars.y.push_back(0.5 * (lo + hi));
+      bars.y_err.push_back(0.5 * (hi - lo));
+    }
+    const double m = noise_model_adev(fit.terms, p.tau_s);
+    if (m > 0.0) {
+      model.x.push_back(x);
+      model.y.push_back(std::log10(m));
+    }
+  }
+  if (!bars.x.empty()) plot.series.push_back(std::move(bars));
+  plot.series.push_back(std::move(data));
+  if (!model.x.empty()) plot.series.push_back(std::move(model));
+  constexpr std::array<std::string_view, 5> kNames{"quantisation Q", "angle random walk N", "bias instability B",
+                                                   "rate random walk K", "rate ramp R"};
+  for (std::size_t k = 0; k < 5; ++k) {
+    if (!fit.resolved[k]) continue;
+    Series s;
+    s.label = std::string(kNames[k]);
+    for (const AllanPoint& p : c.points) {
+      const double v = noise_term_adev(fit.terms, static_cast<NoiseTerm>(k), p.tau_s);
+      if (v > 0.0 && p.tau_s > 0.0) {
+        s.x.push_back(std::log10(p.tau_s));
+        s.y.push_back(std::log10(v));
+      }
+    }
+    if (!s.x.empty()) plot.series.push_back(std::move(s));
+  }
+  return plot;
+}
+
+Result<PlotFormat> plot_format_of(const std::string& path) {
+  const auto dot = path.rfind('.');
+  std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == "png") return PlotFormat::png;
+  if (ext == "svg") return PlotFormat::svg;
+  if (ext == "pdf") return PlotFormat::pdf;
+  return make_error(Errc::invalid_argument, fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
+}
+
+}  // namespace
+
+int run_allan(int argc, char** argv) {
+  CLI::App app{kAllanHelp, "gyro-report allan"};
+  app.get_formatter()->column_width(30);
+  std::vector<std::string> files;
+  std::string taus = "decade20", json_path, plot_path;
+  double gap_factor = 1.5, confidence = AllanOptions{}.confidence;
+  bool quiet = false;
+  app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
+  app.add_option("--taus", taus, "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
+      ->default_val("decade20");
+  app.add_option("--json", json_path, "write the curve and the fitted terms as JSON to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")->type_name("FILE");
+  app.add_option("--gap-factor", gap_factor, "a time step outside [tau0/G, tau0*G] splits the series")
+      ->default_val(1.5)
+      ->check(CLI::Range(1.000001, 1e6));
+  app.add_option("--confidence", confidence, "confidence level of the intervals (default one sigma, 0.683)")
+      ->check(CLI::Range(0.01, 0.9999));
+  app.add_flag("-q,--quiet", quiet, "no notes on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return kSubExitUsage;
+  }
+  auto usage = [](const std::string& m) {
+    fmt::print(stderr, "gyro-report allan: {}\nRun with --help for more information.\n", m);
+    return kSubExitUsage;
+  };
+  auto fail = [](const std::string& m) {
+    fmt::print(stderr, "gyro-report allan: error: {}\n", m);
+    return kSubExitBadInput;
+  };
+
+  AllanOptions opt;
+  opt.confidence = confidence;
+  opt.gap_factor = gap_factor;
+  if (taus == "octave") {
+    opt.spacing = TauSpacing::octave;
+  } else if (taus == "all") {
+    opt.spacing = TauSpacing::all;
+  } else if (taus.starts_with("decade")) {
+    const auto k = parse_log_number(std::string_view(taus).substr(6));
+    if (!k || *k != std::floor(*k) || *k < 1 || *k > 1000) return usage("--taus: decadeK needs K in 1..1000");
+    opt.spacing = TauSpacing::per_decade;
+    opt.per_decade = static_cast<int>(*k);
+  } else {
+    return usage(fmt::format("--taus: '{}' is not decade20, decadeK, octave or all", taus));
+  }
+  std::optional<PlotFormat> plot_format;
+  if (!plot_path.empty()) {
+    auto f = plot_format_of(plot_path);
+    if (!f) return usage(f.error().message);
+    plot_format = *f;
+  }
+
+  auto pooled = read_inputs(files, gap_factor);
+  if (!pooled) return fail(pooled.error().message);
+  for (const auto& w : pooled->warnings) {
+    if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", w);
+  }
+  Result<AllanCurve> curve = pooled->kind == InputKind::angle
+                                 ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
+                                 : allan_from_rate_in_place(pooled->value, pooled->rate_tau0_s, opt);
+  if (!curve) return fail(fmt::format("{}: not enough data: {}", files_text(files), curve.error().message));
+  if (curve->points.empty()) {
+    return fail(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
+                            files_text(files), curve->samples_used));
+  }
+  auto fit = fit_noise_terms(curve->points);
+  if (!fit) {
+    return fail(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", files_text(files),
+                            curve->points.size(), fit.error().message));
+  }
+  const SplitSummary split = summarise_split(*curve, *pooled);
+  if (!quiet) {
+    for (const auto& n : split.notes) fmt::print(stderr, "gyro-report allan: note: {}\n", n);
+  }
+
+  std::string stdout_text = format_text(files, *pooled, *curve, split, *fit, opt.confidence);
+  if (!json_path.empty()) {
+    std::string json = format_json(files, *pooled, *curve, split, *fit, opt, taus);
+    if (json_path == "-") {
+      stdout_text = std::move(json);
+    } else if (auto w = write_output(json_path, json); !w) {
+      return fail(w.error().message);
+    }
+  }
+  if (plot_format) {
+    auto bytes = render(allan_plot(*curve, *fit, opt.confidence), *plot_format);
+    if (!bytes) return fail(bytes.error().message);
+    if (auto w = write_output(plot_path, *bytes); !w) return fail(w.error().message);
+    if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", plot_path);
+  }
+  if (auto w = write_output("-", stdout_text); !w) return fail(w.error().message);
+  return kSubExitOk;
+}
+
+}  // namespace gyro::report

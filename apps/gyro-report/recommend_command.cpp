@@ -1,0 +1,454 @@
+// gyro-report recommend / predict (see recommend_command.h).
+#include "recommend_command.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyro/log.h"
+#include "gyro/noise_terms.h"
+#include "gyro/prediction.h"
+#include "gyro/sensor_noise.h"
+#include "report.h"
+#include "subcommand_util.h"
+
+namespace gyro::report {
+namespace {
+
+constexpr const char* kNoiseHelp = R"(Noise terms: --allan-json FILE (the output of 'gyro-report allan --json'),
+else --rig-model (the virtual rig's sensor: white 0.005 deg/s/sqrt(Hz), a
+Gauss-Markov bias instability of 0.004 deg/s over 30 s, rate random walk
+5e-5 deg/s/sqrt(s)), else the datasheet (white noise 0.005 deg/s/sqrt(Hz)
+only). --arw (deg/sqrt(h)), --bias-instability (deg/h) and --rrw
+(deg/h/sqrt(h)) override one term of any of them. Bias instability enters
+the closed form as a random constant (approximate; said so in the output);
+the Monte Carlo simulates it as a Gauss-Markov bias (tau 30 s).
+
+The DLPF is in the model: --dlpf-cfg (MPU6050 CONFIG.DLPF_CFG, default 2 =
+98 Hz, the firmware's choice) sets the equivalent noise bandwidth B, so bias
+samples closer than about 1/(4B) are correlated and more of them in the
+same wait stop helping.)";
+
+constexpr const char* kRecommendHelp = R"(gyro-report recommend: the N and sample interval to use for the bias.
+
+Give --max-wait-s (the longest still wait you can ask for, e.g. 1 s on a
+person) and/or --target-slope-dps (the drift slope to reach). With only the
+wait: the smallest expected slope within it. With a target: the shortest
+wait that reaches it (within --max-wait-s if given). Printed: N, the sample
+interval and the wait; the expected slope (closed-form mean, and the Monte
+Carlo mean and expected maximum over --rounds runs); T* = sqrt(3) N/K, the
+wait past which waiting longer stops helping (rate random walk K undoes what
+white noise N averages away); the floor slope with an unlimited wait; and
+for the same wait, the slope at each candidate interval with the interval
+below which more samples stop helping (the DLPF's correlation).
+)";
+
+constexpr const char* kPredictHelp = R"(gyro-report predict: the slope the paper's protocol should measure.
+
+For each N (--samples, default the paper's 10,50,100,500,1000) at the
+sample interval --interval-s (default 5 ms), 4000 readings 15 ms apart:
+the closed-form mean slope, the Monte Carlo mean and expected maximum over
+5 rounds, beside the paper's measured average and maximum slopes (Tables
+3-7) when N is one of its.
+)";
+
+/// The paper's measured average and maximum slope (deg/s) by N (Tables 3-7).
+struct PaperRow {
+  int samples;
+  double average_dps, max_dps;
+};
+constexpr std::array<PaperRow, 5> kPaper{{{10, 0.0198, 0.0755},
+                                          {50, 0.0193, 0.0307},
+                                          {100, 0.0072, 0.0196},
+                                          {500, 0.0053, 0.0104},
+                                          {1000, 0.0033, 0.0070}}};
+
+/// The noise options both commands take.
+struct NoiseOptions {
+  std::string allan_json;
+  bool rig_model = false;
+  std::optional<double> arw_deg_rth, bi_deg_h, rrw_deg_h_rth;
+  int dlpf_cfg = 2;
+  bool no_dlpf = false;  ///< closed form: independent bias samples (no DLPF correlation)
+  int mc_runs = 200;
+  std::uint64_t seed = 1;
+  int rounds = 5;
+  int readings = 4000;
+  double reading_interval_s = 0.015;
+  std::string json_path;
+};
+
+void add_noise_options(CLI::App& app, NoiseOptions& o) {
+  app.add_option("--allan-json", o.allan_json, "noise terms from the JSON of 'gyro-report allan --json'")
+      ->type_name("FILE");
+  app.add_flag("--rig-model", o.rig_model, "noise of the virtual rig's sensor model instead of the datasheet");
+  app.add_option("--arw", o.arw_deg_rth, "angle random walk, deg/sqrt(h) (overrides)")->check(CLI::NonNegativeNumber);
+  app.add_option("--bias-instability", o.bi_deg_h, "bias instability, deg/h (overrides)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rrw", o.rrw_deg_h_rth, "rate random walk, deg/h/sqrt(h) (overrides)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--dlpf-cfg", o.dlpf_cfg, "MPU6050 DLPF_CFG 0..6 (bandwidth 256..5 Hz)")
+      ->default_val(2)
+      ->check(CLI::Range(0, 6));
+  app.add_flag("--no-dlpf", o.no_dlpf,
+               "closed form without the DLPF: bias samples independent (variance N^2/dt each), as DESIGN.md 5");
+  app.add_option("--rounds", o.rounds, "runs per N for the expected maximum")->default_val(5)->check(CLI::Range(1, 100));
+  app.add_option("--readings", o.readings, "yaw readings per run")->default_val(4000)->check(CLI::Range(2, 1000000));
+  app.add_option("--reading-interval-s", o.reading_interval_s, "spacing of the yaw readings, s")
+      ->default_val(0.015)
+      ->check(CLI::Range(0.001, 10.0));
+  app.add_option("--mc-runs", o.mc_runs, "Monte Carlo runs (0: no Monte Carlo)")
+      ->default_val(200)
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--seed", o.seed, "Monte Carlo seed (run r uses seed + r)")->default_val(1);
+  app.add_option("--json", o.json_path, "write the answer as JSON to FILE, '-' for stdout")->type_name("FILE|-");
+}
+
+/// The terms, the Gauss-Markov bias and the simulated sensor they stand for.
+struct NoiseModel {
+  NoiseTerms terms;
+  GaussMarkovBias gm;      ///< exact Gauss-Markov bias (rig model only)
+  SensorConfig sensor;     ///< what the Monte Carlo simulates
+  std::string source;      ///< where the terms came from
+};
+
+Result<NoiseModel> noise_model(const NoiseOptions& o) {
+  NoiseModel m;
+  const auto cfg = static_cast<std::uint8_t>(o.dlpf_cfg);
+  if (!o.allan_json.empty()) {
+    auto t = read_allan_json_terms(o.allan_json);
+    if (!t) return std::move(t).error();
+    m.terms = *t;
+    m.source = "fitted (" + o.allan_json + ")";
+  } else if (o.rig_model) {
+    const ClosedFormInputs in = closed_form_inputs(SensorConfig{}, cfg);
+    m.terms = in.terms;
+    m.gm = in.gauss_markov;
+    m.sensor = SensorConfig{};
+    m.source = "the virtual rig's sensor model";
+  } else {
+    m.terms = datasheet_noise_terms();
+    m.source = "datasheet (white noise only)";
+  }
+  const bool overridden = o.arw_deg_rth || o.bi_deg_h || o.rrw_deg_h_rth;
+  if (o.arw_deg_rth) m.terms.angle_random_walk_dps_rthz = *o.arw_deg_rth / 60.0;
+  if (o.bi_deg_h) {
+    m.terms.bias_instability_dps = *o.bi_deg_h / 3600.0;
+    m.gm = {};  // the given B replaces the rig's Gauss-Markov process
+  }
+  if (o.rrw_deg_h_rth) m.terms.rate_random_walk_dps_rts = *o.rrw_deg_h_rth / std::pow(3600.0, 1.5);
+  if (overridden) m.source += ", with terms given on the command line";
+  if (!o.rig_model || overridden || !o.allan_json.empty()) {
+    SensorConfig base;
+    if (o.rig_model && !o.bi_deg_h) {
+      base = SensorConfig{};
+      base.noise_density_dps_rthz = m.terms.angle_random_walk_dps_rthz;
+      base.rate_random_walk_dps_rts = m.terms.rate_random_walk_dps_rts;
+      m.sensor = base;
+    } else {
+      m.sensor = sensor_config_from_terms(m.terms);
+    }
+  }
+  return m;
+}
+
+std::string terms_text(const NoiseModel& m) {
+  const NoiseTermsUserUnits u = user_units(m.terms);
+  std::string s = fmt::format("noise terms: {}\n", m.source);
+  s += fmt::format("  angle random walk N    {:.6g} deg/sqrt(h)  ({:.6g} deg/s/sqrt(Hz))\n",
+                   u.angle_random_walk_deg_per_sqrt_h, m.terms.angle_random_walk_dps_rthz);
+  if (m.gm.sd_dps > 0.0) {
+    s += fmt::format("  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s (exact in the model)\n",
+                     m.gm.sd_dps, m.gm.tau_s);
+  } else {
+    s += fmt::format("  bias instability B     {:.6g} deg/h  (flicker floor, not a random walk)\n",
+                     u.bias_instability_deg_per_h);
+  }
+  s += fmt::format("  rate random walk K     {:.6g} deg/h/sqrt(h)  ({:.6g} deg/s/sqrt(s))\n",
+                   u.rate_random_walk_deg_per_h_per_sqrt_h, m.terms.rate_random_walk_dps_rts);
+  return s;
+}
+
+std::string terms_json(const NoiseModel& m) {
+  const NoiseTermsUserUnits u = user_units(m.terms);
+  return fmt::format(
+      "{{\"source\": {}, \"angle_random_walk_deg_per_sqrt_h\": {}, \"bias_instability_deg_per_h\": {}, "
+      "\"rate_random_walk_deg_per_h_per_sqrt_h\": {}, \"angle_random_walk_dps_per_sqrt_hz\": {}, "
+      "\"bias_instability_dps\": {}, \"rate_random_walk_dps_per_sqrt_s\": {}, \"gauss_markov_sd_dps\": {}, "
+      "\"gauss_markov_tau_s\": {}}}",
+      json_quote(m.source), json_number(u.angle_random_walk_deg_per_sqrt_h), json_number(u.bias_instability_deg_per_h),
+      json_number(u.rate_random_walk_deg_per_h_per_sqrt_h), json_number(m.terms.angle_random_walk_dps_rthz),
+      json_number(m.terms.bias_instability_dps), json_number(m.terms.rate_random_walk_dps_rts),
+      json_number(m.gm.sd_dps), json_number(m.gm.tau_s));
+}
+
+DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s) {
+  DriftProtocol p;
+  p.samples = samples;
+  p.sample_interval_s = interval_s;
+  p.readings = o.readings;
+  p.reading_interval_s = o.reading_interval_s;
+  p.rounds = o.rounds;
+  p.dlpf_bandwidth_hz = o.no_dlpf ? 0.0 : dlpf_bandwidth_hz(static_cast<std::uint8_t>(o.dlpf_cfg));
+  return p;
+}
+
+Result<std::optional<SlopeDistribution>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
+                                                     const DriftProtocol& p) {
+  if (o.mc_runs == 0) return std::optional<SlopeDistribution>();
+  MonteCarloOptions mc;
+  mc.seed = o.seed;
+  mc.runs = std::max(o.mc_runs, p.rounds);
+  mc.dlpf_cfg = static_cast<std::uint8_t>(o.dlpf_cfg);
+  auto d = predict_slope_monte_carlo(m.sensor, p, mc);
+  if (!d) return std::move(d).error();
+  return std::optional<SlopeDistribution>(std::move(*d));
+}
+
+int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return kSubExitUsage;
+  }
+  return -1;
+}
+
+int fail(std::string_view cmd, const std::string& m) {
+  fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, m);
+  return kSubExitBadInput;
+}
+
+int usage(std::string_view cmd, const std::string& m) {
+  fmt::print(stderr, "gyro-report {}: {}\nRun with --help for more information.\n", cmd, m);
+  return kSubExitUsage;
+}
+
+Result<std::vector<double>> parse_list(const std::string& text, std::string_view what) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item =
+        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto v = parse_log_number(item);
+    if (!v || !(*v > 0.0)) return make_error(Errc::invalid_argument, fmt::format("{}: '{}' is not a positive number", what, item));
+    out.push_back(*v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// Emits text or JSON to stdout / a file: JSON replaces stdout text with '-'.
+int emit(std::string_view cmd, const NoiseOptions& o, const std::string& text, const std::string& json) {
+  std::string out = text;
+  if (!o.json_path.empty()) {
+    if (o.json_path == "-") {
+      out = json;
+    } else if (auto w = write_output(o.json_path, json); !w) {
+      return fail(cmd, w.error().message);
+    }
+  }
+  if (auto w = write_output("-", out); !w) return fail(cmd, w.error().message);
+  return kSubExitOk;
+}
+
+}  // namespace
+
+int run_recommend(int argc, char** argv) {
+  CLI::App app{std::string(kRecommendHelp) + "\n" + kNoiseHelp, "gyro-report recommend"};
+  app.get_formatter()->column_width(32);
+  NoiseOptions o;
+  std::optional<double> max_wait_s, target_dps;
+  std::string intervals = "0.001,0.002,0.005,0.01";
+  int max_samples = 100000;
+  app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")->check(CLI::PositiveNumber);
+  app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
+  app.add_option("--intervals", intervals, "candidate sample intervals, s, comma-separated")
+      ->default_val("0.001,0.002,0.005,0.01");
+  app.add_option("--max-samples", max_samples, "largest N considered")->default_val(100000)->check(CLI::Range(1, 10000000));
+  add_noise_options(app, o);
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  constexpr std::string_view cmd = "recommend";
+  if (!max_wait_s && !target_dps) return usage(cmd, "give --max-wait-s, --target-slope-dps or both");
+  auto dts = parse_list(intervals, "--intervals");
+  if (!dts) return usage(cmd, dts.error().message);
+  auto model = noise_model(o);
+  if (!model) return fail(cmd, model.error().message);
+
+  RecommendRequest req;
+  req.max_wait_s = max_wait_s;
+  req.target_slope_dps = target_dps;
+  req.sample_intervals_s = *dts;
+  req.max_samples = max_samples;
+  req.protocol = protocol_of(o, 1, dts->front());
+  req.gauss_markov = model->gm;
+  auto rec = recommend_protocol(model->terms, req);
+  if (!rec) return fail(cmd, rec.error().message);
+  const DriftProtocol chosen = protocol_of(o, rec->samples, rec->sample_interval_s);
+  auto mc = monte_carlo(o, *model, chosen);
+  if (!mc) return fail(cmd, mc.error().message);
+
+  // The same wait at every candidate interval: where more samples stop helping.
+  const double bandwidth_hz = chosen.dlpf_bandwidth_hz;
+  const double knee_s = bandwidth_hz > 0.0 ? 1.0 / (4.0 * bandwidth_hz) : 0.0;
+  const double wait_for_table = max_wait_s.value_or(rec->wait_s);
+  struct Row {
+    double dt;
+    int n;
+    double slope;
+  };
+  std::vector<Row> rows;
+  for (double dt : *dts) {
+    const int n = static_cast<int>(std::floor(wait_for_table / dt + 1e-9));
+    if (n < 1) continue;
+    auto s = predict_slope_closed_form(model->terms, protocol_of(o, n, dt), false, model->gm);
+    if (!s) return fail(cmd, s.error().message);
+    rows.push_back({dt, n, s->mean_dps});
+  }
+
+  std::string t = terms_text(*model);
+  t += fmt::format("\nask: {}{}{}\n", max_wait_s ? fmt::format("wait at most {:.4g} s", *max_wait_s) : "",
+                   max_wait_s && target_dps ? ", " : "",
+                   target_dps ? fmt::format("reach a slope of {:.4g} deg/s", *target_dps) : "");
+  t += fmt::format("recommended: N = {} samples, {:.4g} ms apart: a still wait of {:.4g} s\n", rec->samples,
+                   rec->sample_interval_s * 1e3, rec->wait_s);
+  t += fmt::format("expected drift slope: {:.4g} deg/s mean (closed form{})\n", rec->expected_slope_dps,
+                   rec->approximate ? ", approximate: bias instability as a random constant" : "");
+  if (*mc) {
+    t += fmt::format("  Monte Carlo ({} runs): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n",
+                     (*mc)->slopes_dps.size(), (*mc)->mean_dps, o.rounds, (*mc)->expected_max_dps);
+  }
+  if (target_dps) {
+    t += rec->target_reached ? fmt::format("target {:.4g} deg/s: reached\n", *target_dps)
+                             : fmt::format("target {:.4g} deg/s: NOT reached; this is the best possible{}\n",
+                                           *target_dps, max_wait_s ? " within the wait" : "");
+  }
+  if (std::isfinite(rec->best_wait_s)) {
+    t += fmt::format("waiting longer stops helping past T* = sqrt(3) N/K = {:.4g} s (rate random walk)\n",
+                     rec->best_wait_s);
+  } else {
+    t += "no rate random walk in the terms: T* is unlimited (a longer wait always helps, ever more slowly)\n";
+  }
+  t += fmt::format("floor: {:.4g} deg/s, the best slope at any wait (at T*, or 1000 s without rate random walk)\n",
+                   rec->floor_slope_dps);
+  t += o.no_dlpf ? fmt::format("\nshorter sample interval? same wait of {:.4g} s, no DLPF in the model:\n",
+                               wait_for_table)
+                 : fmt::format("\nshorter sample interval? same wait of {:.4g} s, DLPF_CFG {} ({:.0f} Hz):\n",
+                               wait_for_table, o.dlpf_cfg, bandwidth_hz);
+  t += fmt::format("  {:>12} {:>8} {:>14}\n", "interval_ms", "N", "slope_dps");
+  for (const Row& r : rows) t += fmt::format("  {:>12.4g} {:>8} {:>14.4g}\n", r.dt * 1e3, r.n, r.slope);
+  if (o.no_dlpf) {
+    t += "  without the DLPF every sample is independent, so a shorter interval always helps (add the DLPF "
+         "with --dlpf-cfg to see where it stops)\n";
+  } else {
+    t += fmt::format(
+      "  below about {:.3g} ms (1/(4B), B = {:.0f} Hz) the DLPF makes samples correlated: more samples in the same "
+      "wait stop helping; only a longer wait does\n",
+      knee_s * 1e3, bandwidth_hz);
+  }
+
+  std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
+  j += fmt::format("  \"max_wait_s\": {},\n  \"target_slope_dps\": {},\n",
+                   max_wait_s ? json_number(*max_wait_s) : "null", target_dps ? json_number(*target_dps) : "null");
+  j += fmt::format(
+      "  \"recommendation\": {{\"samples\": {}, \"sample_interval_s\": {}, \"wait_s\": {}, "
+      "\"expected_slope_dps\": {}, \"target_reached\": {}, \"best_wait_s\": {}, \"floor_slope_dps\": {}, "
+      "\"approximate\": {}}},\n",
+      rec->samples, json_number(rec->sample_interval_s), json_number(rec->wait_s),
+      json_number(rec->expected_slope_dps), rec->target_reached ? "true" : "false", json_number(rec->best_wait_s),
+      json_number(rec->floor_slope_dps), rec->approximate ? "true" : "false");
+  if (*mc) {
+    j += fmt::format("  \"monte_carlo\": {{\"runs\": {}, \"seed\": {}, \"mean_slope_dps\": {}, \"sd_slope_dps\": {}, "
+                     "\"rounds\": {}, \"expected_max_slope_dps\": {}}},\n",
+                     (*mc)->slopes_dps.size(), o.seed, json_number((*mc)->mean_dps), json_number((*mc)->sd_dps),
+                     o.rounds, json_number((*mc)->expected_max_dps));
+  } else {
+    j += "  \"monte_carlo\": null,\n";
+  }
+  j += fmt::format("  \"dlpf\": {{\"dlpf_cfg\": {}, \"bandwidth_hz\": {}, \"correlated_below_interval_s\": {}}},\n",
+                   o.no_dlpf ? std::string("null") : fmt::format("{}", o.dlpf_cfg), json_number(bandwidth_hz),
+                   o.no_dlpf ? std::string("null") : json_number(knee_s));
+  j += fmt::format("  \"same_wait\": {{\"wait_s\": {}, \"intervals\": [", json_number(wait_for_table));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    j += fmt::format("{}{{\"sample_interval_s\": {}, \"samples\": {}, \"expected_slope_dps\": {}}}", i ? ", " : "",
+                     json_number(rows[i].dt), rows[i].n, json_number(rows[i].slope));
+  }
+  j += "]}\n}\n";
+  return emit(cmd, o, t, j);
+}
+
+int run_predict(int argc, char** argv) {
+  CLI::App app{std::string(kPredictHelp) + "\n" + kNoiseHelp, "gyro-report predict"};
+  app.get_formatter()->column_width(32);
+  NoiseOptions o;
+  std::string samples_text = "10,50,100,500,1000";
+  double interval_s = 0.005;
+  app.add_option("--samples", samples_text, "the N to predict, comma-separated")->default_val("10,50,100,500,1000");
+  app.add_option("--interval-s", interval_s, "sample interval of the bias readings, s")
+      ->default_val(0.005)
+      ->check(CLI::Range(0.001, 1.0));
+  add_noise_options(app, o);
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  constexpr std::string_view cmd = "predict";
+  auto ns = parse_list(samples_text, "--samples");
+  if (!ns) return usage(cmd, ns.error().message);
+  for (double n : *ns) {
+    if (n != std::floor(n) || n > 1e7) return usage(cmd, fmt::format("--samples: {} is not a whole N", n));
+  }
+  auto model = noise_model(o);
+  if (!model) return fail(cmd, model.error().message);
+
+  std::string t = terms_text(*model);
+  t += fmt::format("\nprotocol: bias from N samples {:.4g} ms apart, {} readings {:.4g} ms apart, DLPF_CFG {}\n",
+                   interval_s * 1e3, o.readings, o.reading_interval_s * 1e3, o.dlpf_cfg);
+  t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "N", "closed_mean", "mc_mean",
+                   fmt::format("mc_max_of_{}", o.rounds), "paper_average", "paper_max");
+  std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
+  j += fmt::format("  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"predictions\": [\n", json_number(interval_s),
+                   o.rounds);
+  bool approximate = false;
+  for (std::size_t i = 0; i < ns->size(); ++i) {
+    const int n = static_cast<int>((*ns)[i]);
+    const DriftProtocol p = protocol_of(o, n, interval_s);
+    auto cf = predict_slope_closed_form(model->terms, p, false, model->gm);
+    if (!cf) return fail(cmd, cf.error().message);
+    approximate = approximate || cf->approximate;
+    auto mc = monte_carlo(o, *model, p);
+    if (!mc) return fail(cmd, mc.error().message);
+    const PaperRow* paper = nullptr;
+    for (const PaperRow& r : kPaper) {
+      if (r.samples == n && std::fabs(interval_s - 0.005) < 1e-12) paper = &r;
+    }
+    auto cell = [](std::optional<double> v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
+    const std::optional<double> mc_mean = *mc ? std::optional<double>((*mc)->mean_dps) : std::nullopt;
+    const std::optional<double> mc_max = *mc ? std::optional<double>((*mc)->expected_max_dps) : std::nullopt;
+    const std::optional<double> pa = paper ? std::optional<double>(paper->average_dps) : std::nullopt;
+    const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
+    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(cf->mean_dps), cell(mc_mean), cell(mc_max),
+                     cell(pa), cell(pm));
+    auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
+    j += fmt::format(
+        "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
+        "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, \"paper_max_slope_dps\": {}}}{}\n",
+        n, json_number(cf->mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm), i + 1 < ns->size() ? "," : "");
+  }
+  j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
+  t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
+  if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
+  return emit(cmd, o, t, j);
+}
+
+}  // namespace gyro::report

@@ -1,0 +1,35 @@
+// Small helpers shared by gyro-report's subcommands (`allan`, `recommend`,
+// `predict`): JSON literals, exit codes, and the reader of the noise terms an
+// `allan --json` run wrote.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "gyro/noise_terms.h"
+#include "gyro/result.h"
+
+namespace gyro::report {
+
+/// Exit codes of every gyro-report command.
+inline constexpr int kSubExitOk = 0;        ///< success
+inline constexpr int kSubExitBadInput = 1;  ///< bad input (message on stderr)
+inline constexpr int kSubExitUsage = 2;     ///< usage error
+
+/// A JSON string literal (quotes and escapes added).
+std::string json_quote(std::string_view s);
+
+/// A JSON number in shortest round-trip form; `null` for NaN or infinity.
+std::string json_number(double v);
+
+/// Reads the IEEE 952 terms from the `"noise_terms"` object of a JSON file
+/// that `gyro-report allan --json` wrote (keys quantization_deg,
+/// angle_random_walk_dps_per_sqrt_hz, bias_instability_dps,
+/// rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2; a null or missing key
+/// is 0). Not a general JSON parser: it finds those keys inside that object.
+/// io_error naming the file when it cannot be read; parse_error naming the
+/// file when there is no "noise_terms" object or a value is not a number.
+Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path);
+
+}  // namespace gyro::report
