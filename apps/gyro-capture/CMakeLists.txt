@@ -9,6 +9,7 @@ find_package(Threads REQUIRED)
 
 add_library(gyro_capture_core STATIC
   src/capture_host.cpp
+  src/live_view.cpp
   src/options.cpp
   src/port.cpp
   src/replay.cpp
@@ -20,8 +21,14 @@ target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
 gyro_target_warnings(gyro_capture_core)
 
 # The Asio edge: the port, the timers, the signals.
-add_executable(gyro-capture src/main.cpp src/live.cpp)
-target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads)
+# The terminal UI: ncursesw.
+set(CURSES_NEED_WIDE TRUE)
+set(CURSES_NEED_NCURSES TRUE)
+find_package(Curses REQUIRED)
+add_executable(gyro-capture src/main.cpp src/live.cpp src/tui.cpp)
+target_include_directories(gyro-capture PRIVATE ${CURSES_INCLUDE_DIRS})
+target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
+target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads ${CURSES_LIBRARIES})
 gyro_target_warnings(gyro-capture)
 
 install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -46,3 +46,8 @@ if(TARGET gyro-rig)
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
   set_tests_properties(capture_rig_campaign PROPERTIES TIMEOUT 400)
 endif()
+
+# The terminal UI in a real terminal (tmux).
+add_test(NAME capture_tui
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_tui.py --capture $<TARGET_FILE:gyro-capture>)
+set_tests_properties(capture_tui PROPERTIES TIMEOUT 120)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "live_view.h"
 #include "options.h"
 #include "schedule.h"
 #include "session.h"
@@ -429,6 +430,34 @@ TEST(Session, LostLinkCutsTheRunAndRestartsItFromItsCalibration) {
   EXPECT_EQ(calibrations_n10, 2);
 }
 
+TEST(Session, PauseSendsNothingAndLeavesAGapInTime) {
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = 100;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{1s});
+  ASSERT_EQ(s.phase(), Phase::polling);
+  const auto before = host.runs.at(0).readings.size();
+  const auto requests = s.stats().requests;
+  s.set_paused(true);
+  sim::run(s, host, dev, host.now + 300ms);
+  EXPECT_EQ(s.stats().requests, requests);
+  // (the reply to a request already sent may still arrive)
+  const auto during = host.runs.at(0).readings.size();
+  EXPECT_LE(during, before + 1);
+  EXPECT_GE(s.stats().paused_slots, 19u);
+  s.set_paused(false);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto& r = host.runs.at(0).readings;
+  ASSERT_EQ(r.size(), 100u);
+  EXPECT_GT(r[during].t_s - r[during - 1].t_s, 0.28);  // the pause, visible in t_s
+  EXPECT_EQ(s.stats().timeouts, 0u);
+}
+
 TEST(Session, ValidateNamesTheOption) {
   SessionConfig c;
   c.readings = 0;
@@ -443,6 +472,38 @@ TEST(Session, ValidateNamesTheOption) {
   c = SessionConfig{};
   c.samples = {0};
   EXPECT_FALSE(validate(c));
+}
+
+TEST(LiveView, SlopeRatesAndFinishedRuns) {
+  // Setup: a run whose |yaw| grows 0.02 deg/s exactly, 66 readings a second.
+  LiveView v;
+  v.run_started(100, 2);
+  Time now{0};
+  for (int k = 0; k < 200; ++k) {
+    Reading r;
+    r.seq = static_cast<std::uint64_t>(k);
+    r.t_s = 0.015 * k;
+    r.yaw_deg = -0.02 * r.t_s;  // negative yaw: the slope is of |yaw|
+    now = Time{15ms * k};
+    v.reading(r, now);
+  }
+  // Check
+  ASSERT_TRUE(v.slope_dps().has_value());
+  EXPECT_NEAR(*v.slope_dps(), 0.02, 1e-12);
+  EXPECT_EQ(v.replies_per_s(now), 67u);  // readings within the last second, both ends included
+  EXPECT_EQ(v.points().size(), 200u);
+  v.run_ended(true);
+  ASSERT_EQ(v.finished().size(), 1u);
+  EXPECT_EQ(v.finished()[0].samples, 100);
+  EXPECT_EQ(v.finished()[0].round, 2);
+  EXPECT_EQ(v.finished()[0].readings, 200u);
+  EXPECT_NEAR(*v.finished()[0].slope_dps, 0.02, 1e-12);
+  EXPECT_TRUE(v.finished()[0].completed);
+  v.run_started(100, 3);
+  EXPECT_FALSE(v.slope_dps().has_value());
+  for (int i = 0; i < 10; ++i) v.note(std::to_string(i));
+  EXPECT_EQ(v.notes().size(), LiveView::kNotes);
+  EXPECT_EQ(v.notes().back(), "9");
 }
 
 TEST(Options, ParseByte) {

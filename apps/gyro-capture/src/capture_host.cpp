@@ -35,6 +35,7 @@ Result<void> RawRecorder::close() {
 
 Result<void> CaptureHost::begin_run(const RunStart& run) {
   if (auto ok = files_.begin(run); !ok) return ok;
+  if (on_begin) on_begin(run);
   if (on_note) on_note(fmt::format("N={} round {}: writing {}", run.samples, run.round, files_.current()->string()));
   return {};
 }
@@ -42,6 +43,7 @@ Result<void> CaptureHost::begin_run(const RunStart& run) {
 Result<void> CaptureHost::end_run(bool completed, std::string_view reason) {
   const auto partial = files_.current();
   auto ok = files_.end(completed);
+  if (on_end) on_end(completed && ok);
   if (on_note && partial) {
     if (!ok) {
       on_note(fmt::format("{}: {}", partial->string(), ok.error().message));

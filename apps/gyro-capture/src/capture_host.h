@@ -41,6 +41,9 @@ class CaptureHost : public SessionHost {
   std::function<void()> on_flush;                              ///< discard the port's input
   std::function<void(std::string_view)> on_prompt;             ///< ask the operator
   std::function<void(std::string_view)> on_note;               ///< a message line
+  std::function<void(const RunStart&)> on_begin;               ///< a run's log was opened
+  std::function<void(const Reading&)> on_reading;              ///< a reading was written
+  std::function<void(bool)> on_end;                            ///< a run ended (completed?)
 
   explicit CaptureHost(RunFiles& files) : files_(files) {}
 
@@ -51,7 +54,11 @@ class CaptureHost : public SessionHost {
     if (on_send) on_send(bytes);
   }
   Result<void> begin_run(const RunStart& run) override;
-  Result<void> write_reading(const Reading& reading) override { return files_.write(reading); }
+  Result<void> write_reading(const Reading& reading) override {
+    auto ok = files_.write(reading);
+    if (ok && on_reading) on_reading(reading);
+    return ok;
+  }
   Result<void> end_run(bool completed, std::string_view reason) override;
   void prompt(std::string_view text) override {
     if (on_prompt) on_prompt(text);

@@ -27,6 +27,7 @@
 #include "capture_host.h"
 #include "port.h"
 #include "run_files.h"
+#include "tui.h"
 
 namespace gyro::capture {
 namespace {
@@ -63,6 +64,7 @@ class LiveCapture {
         timer_(io_),
         progress_(io_),
         reconnect_(io_),
+        ui_timer_(io_),
         signals_(io_, SIGINT, SIGTERM),
         stdin_(io_),
         host_(files),
@@ -70,8 +72,18 @@ class LiveCapture {
     serial_.assign(port_->release_fd());
     host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
     host_.on_flush = [this] { ::tcflush(serial_.native_handle(), TCIFLUSH); };
-    host_.on_note = [](std::string_view text) { line(text); };
+    host_.on_note = [this](std::string_view text) {
+      if (tui_) {
+        view_.note(text);
+      } else {
+        line(text);
+      }
+    };
     host_.on_prompt = [this](std::string_view text) { prompt(text); };
+    host_.on_begin = [this](const RunStart& r) { view_.run_started(r.samples, r.round); };
+    host_.on_reading = [this](const Reading& r) { view_.reading(r, now_time()); };
+    host_.on_end = [this](bool completed) { view_.run_ended(completed); };
+    if (opt_.tui) tui_.emplace(fmt::format("{} -> {}", opt_.port, opt_.out));
   }
 
   Result<void> open_raw(const std::string& path) { return raw_.open(path); }
@@ -86,10 +98,21 @@ class LiveCapture {
     line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_->device(), opt_.baud,
                      opt_.out, port_->lock_path()));
     start_read();
-    arm_progress();
+    if (tui_) {
+      arm_ui();
+    } else {
+      arm_progress();
+    }
     session_.start(now_time());
     after();
     io_.run();
+    if (tui_) {
+      tui_.reset();  // give the terminal back before the summary
+      for (const auto& r : view_.finished()) {
+        line(fmt::format("N={} round {}: {} readings, slope {} deg/s{}", r.samples, r.round, r.readings,
+                         r.slope_dps ? fmt::format("{:.5f}", *r.slope_dps) : "-", r.completed ? "" : " (cut short)"));
+      }
+    }
     (void)raw_.close();
     const SessionStats st = session_.stats();
     line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} resyncs, {} CRC failures, "
@@ -228,7 +251,62 @@ class LiveCapture {
     });
   }
 
+  void arm_ui() {
+    ui_timer_.expires_after(std::chrono::milliseconds(100));
+    ui_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || !tui_ || session_.phase() == Phase::finished) return;
+      for (UiKey k; (k = tui_->poll_key()) != UiKey::none;) {
+        if (k == UiKey::quit) {
+          session_.stop("q pressed");
+          after();
+          return;
+        }
+        if (k == UiKey::pause) {
+          session_.set_paused(!session_.paused());
+          view_.note(session_.paused() ? "paused (p resumes)" : "resumed");
+        }
+        if (k == UiKey::confirm && session_.phase() == Phase::prompting) {
+          session_.confirm(now_time());
+          after();
+        }
+      }
+      draw();
+      arm_ui();
+    });
+  }
+
+  void draw() {
+    const SessionStats st = session_.stats();
+    const double interval_s = static_cast<double>(config_.interval.count()) * 1e-9;
+    const double run_left =
+        static_cast<double>(static_cast<std::uint64_t>(config_.readings) - std::min<std::uint64_t>(
+                                                                               st.run_readings, static_cast<std::uint64_t>(config_.readings))) *
+        interval_s;
+    double campaign_left = run_left;
+    for (std::size_t i = static_cast<std::size_t>(std::max(0, st.run_index + 1)); i < config_.runs.size(); ++i) {
+      campaign_left += config_.readings * interval_s +
+                       config_.runs[i].first * config_.calibration_interval_us * 1e-6 + 0.1;
+    }
+    const double run_fraction = static_cast<double>(st.run_readings) / std::max(1, config_.readings);
+    const double fraction =
+        st.runs_total > 0 ? (st.runs_done + (session_.phase() == Phase::polling ? run_fraction : 0.0)) / st.runs_total
+                          : 0.0;
+    tui_->draw(session_, config_, view_, now_time(), run_left, campaign_left, fraction);
+  }
+
   void prompt(std::string_view text) {
+    if (tui_) {
+      view_.note(text);
+      if (opt_.no_prompt) {
+        asio::post(io_, [this] {
+          session_.confirm(now_time());
+          after();
+        });
+      } else {
+        view_.note("press Enter when ready");
+      }
+      return;
+    }
     line(text);
     if (opt_.no_prompt) {
       line("--no-prompt: taken as confirmed");
@@ -268,6 +346,7 @@ class LiveCapture {
     timer_.cancel();
     progress_.cancel();
     reconnect_.cancel();
+    ui_timer_.cancel();
     signals_.cancel(ec);
     serial_.cancel(ec);
     if (stdin_.is_open()) stdin_.cancel(ec);
@@ -282,6 +361,9 @@ class LiveCapture {
   asio::steady_timer timer_;
   asio::steady_timer progress_;
   asio::steady_timer reconnect_;
+  asio::steady_timer ui_timer_;
+  LiveView view_;
+  std::optional<Tui> tui_;
   Clock::time_point lost_at_{};
   std::chrono::milliseconds backoff_{100};
   asio::signal_set signals_;

@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -122,5 +124,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
+  opt.tui = !opt.no_tui && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
   return run_live(opt, std::move(*config));
 }

@@ -252,6 +252,11 @@ void Session::begin_polling(Time now) {
 void Session::send_poll(Time now) {
   if (window_open_) close_window_as_timeout(now);
   if (phase_ != Phase::polling) return;
+  if (paused_) {
+    ++stats_.paused_slots;
+    schedule_->advance(now);
+    return;
+  }
   if (config_.flush_before_request) {
     host_.flush_input();
     decoder_.reset();

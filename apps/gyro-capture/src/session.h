@@ -160,6 +160,7 @@ struct SessionStats {
   std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window
   std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
   std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
+  std::uint64_t paused_slots = 0;     ///< poll slots not used while paused
   int consecutive_timeouts = 0;       ///< in the current run
   int runs_done = 0;                  ///< runs completed
   int runs_total = 0;                 ///< runs of this campaign (this invocation)
@@ -189,6 +190,12 @@ class Session {
   void confirm(Time now);
   /// Stop now (signal, `q`): the current run is closed as cut short.
   void stop(std::string_view reason);
+  /// Pauses (true) or resumes (false) the polling: while paused no request
+  /// is sent and the schedule's slots pass unused (counted in
+  /// paused_slots); the run's t_s keeps counting, so the pause shows as a
+  /// gap in its log. Commands and calibrations are not paused.
+  void set_paused(bool paused) noexcept { paused_ = paused; }
+  [[nodiscard]] bool paused() const noexcept { return paused_; }
   /// The port went away (USB unplugged, the rig's disconnect): a run in
   /// progress is closed as cut short (its .partial keeps what arrived) and
   /// the session waits in Phase::disconnected.
@@ -259,7 +266,8 @@ class Session {
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
   int attempts_ = 0;
-  int restarts_ = 0;  ///< device restarts in the current run
+  int restarts_ = 0;
+  bool paused_ = false;  ///< device restarts in the current run
   std::optional<PollSchedule> schedule_;
   bool window_open_ = false;
   Time window_sent_{};      ///< when the open window's request was sent
