@@ -537,7 +537,9 @@ std::string inline_svg(std::string_view svg, std::string_view id_prefix) {
 // fontconfig, pango and libltdl (plplot's driver loader) keep caches for the
 // life of the process that LeakSanitizer reports as leaks at exit; they are
 // not ours and not growing, so a sanitizer build of gyro-report ignores them.
-extern "C" const char* __lsan_default_suppressions();  // NOLINT: the sanitizer's hook
+extern "C" const char* __lsan_default_suppressions();  // NOLINT: the sanitizer's hooks
+extern "C" const char* __lsan_default_options();        // NOLINT
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
 extern "C" const char* __lsan_default_suppressions() {
   return "leak:libfontconfig.so\nleak:libpango\nleak:libltdl.so\nleak:libcairo.so\nleak:libglib-2.0.so\n"
          "leak:libharfbuzz.so\nleak:libfreetype.so\n";
