@@ -37,8 +37,11 @@
 // * Burst consistency: a read transaction sees the 14 output bytes
 //   (0x3B..0x48) as they were when it started (the real part's shadow
 //   registers), so a multi-byte read never mixes two samples.
-// * WHO_AM_I and the output registers are read-only (writes are ACKed and
-//   ignored). Other registers store what is written.
+// * WHO_AM_I, INT_STATUS and the output registers are read-only (writes are
+//   ACKed and ignored). INT_STATUS.DATA_RDY (bit 0) is set by each new
+//   sample and cleared by reading INT_STATUS. Other registers store what is
+//   written (CONFIG also sets the physics' DLPF; CONFIG and SMPLRT_DIV
+//   restart the sample clock).
 // * Fault injection: set_responding(false) makes the device NACK its address
 //   (and any byte of a transaction in progress) until set_responding(true).
 #pragma once
