@@ -294,3 +294,14 @@ TEST(Mpu6050, PaperProtocolLandsNearThePaperMagnitudes) {
   EXPECT_LT(n1000, 0.0050);
   EXPECT_GT(n10 / n1000, 3.0);
 }
+
+TEST(Mpu6050, DataReadyIsSetBySamplesAndClearedByReading) {
+  Mpu6050 m;
+  ASSERT_EQ(read_regs(m, reg(Register::int_status), 1), std::vector<std::uint8_t>{0x00});  // asleep: no sample
+  wake(m);
+  m.advance_to(0.01);
+  EXPECT_EQ(read_regs(m, reg(Register::int_status), 1), std::vector<std::uint8_t>{0x01});
+  EXPECT_EQ(read_regs(m, reg(Register::int_status), 1), std::vector<std::uint8_t>{0x00});  // cleared, no new sample
+  m.advance_to(0.011);
+  EXPECT_EQ(read_regs(m, reg(Register::int_status), 1), std::vector<std::uint8_t>{0x01});
+}
