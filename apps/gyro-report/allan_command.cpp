@@ -5,10 +5,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -495,6 +497,15 @@ int run_allan(int argc, char** argv) {
       ->check(CLI::Range(1.000001, 1e6));
   app.add_option("--confidence", confidence, "confidence level of the intervals (default one sigma, 0.683)")
       ->check(CLI::Range(0.01, 0.9999));
+  std::string fit_terms = "q,arw,bi,rrw,ramp";
+  double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
+  app.add_option("--fit", fit_terms,
+                 "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
+                 "rrw (rate random walk), ramp (rate ramp)")
+      ->default_val("q,arw,bi,rrw,ramp");
+  app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
   try {
     app.parse(argc, argv);
@@ -528,6 +539,24 @@ int run_allan(int argc, char** argv) {
   } else {
     return usage(fmt::format("--taus: '{}' is not decade20, decadeK, octave or all", taus));
   }
+  NoiseFitOptions fit_opt;
+  fit_opt.fit = {false, false, false, false, false};
+  fit_opt.tau_min_s = fit_tau_min_s;
+  fit_opt.tau_max_s = fit_tau_max_s;
+  {
+    std::string_view rest = fit_terms;
+    for (;;) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view item = rest.substr(0, comma);
+      constexpr std::array<std::string_view, 5> kShort{"q", "arw", "bi", "rrw", "ramp"};
+      const auto it = std::find(kShort.begin(), kShort.end(), item);
+      if (it == kShort.end()) return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
+      fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+  }
+  if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
   std::optional<PlotFormat> plot_format;
   if (!plot_path.empty()) {
     auto f = plot_format_of(plot_path);
@@ -548,7 +577,7 @@ int run_allan(int argc, char** argv) {
     return fail(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
                             files_text(files), curve->samples_used));
   }
-  auto fit = fit_noise_terms(curve->points);
+  auto fit = fit_noise_terms(curve->points, fit_opt);
   if (!fit) {
     return fail(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", files_text(files),
                             curve->points.size(), fit.error().message));

@@ -45,3 +45,16 @@ foreach(case ${GYRO_FIGURE_CASES})
   set_tests_properties(report.figures.${case} PROPERTIES LABELS "report;process;figures" TIMEOUT 300
                        SKIP_RETURN_CODE 77)
 endforeach()
+
+# gyro-report allan / recommend / predict: generated still recordings with
+# known noise (seeded, in the script), the ADEV against NIST SP 1065's
+# definition, recommend's answer against the closed form (check_allan_cli.py).
+set(GYRO_ALLAN_CLI_CASES
+  angle_log_terms rate_stream_terms adev_definition split_at_gap plot errors usage
+  recommend_consistency recommend_from_allan predict help)
+foreach(case ${GYRO_ALLAN_CLI_CASES})
+  add_test(NAME report.allan.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_allan_cli.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
