@@ -28,23 +28,24 @@ constexpr PLINT kPageHeight = 680;
 // cmap0 indices.
 constexpr PLINT kWhite = 0, kBlack = 1, kGrid = 2, kMidGrey = 3, kFirstSeries = 4;
 // Okabe & Ito's colour-blind-safe palette (yellow left out: unreadable on white).
-constexpr std::array<std::array<PLINT, 3>, 7> kSeriesRgb{{{0, 114, 178},
-                                                          {213, 94, 0},
-                                                          {0, 158, 115},
-                                                          {204, 121, 167},
-                                                          {230, 159, 0},
-                                                          {86, 180, 233},
-                                                          {0, 0, 0}}};
+constexpr std::array<std::array<PLINT, 3>, 7> kSeriesRgb{
+    {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}, {0, 0, 0}}};
 
 /// The paper's figure number for a yaw plot of N, 0 when N is not one of its.
 int paper_yaw_figure(int samples) {
   switch (samples) {
-    case 10: return 3;
-    case 50: return 4;
-    case 100: return 5;
-    case 500: return 6;
-    case 1000: return 7;
-    default: return 0;
+    case 10:
+      return 3;
+    case 50:
+      return 4;
+    case 100:
+      return 5;
+    case 500:
+      return 6;
+    case 1000:
+      return 7;
+    default:
+      return 0;
   }
 }
 
@@ -95,9 +96,12 @@ struct MemBuffer {
 
 std::string_view format_name(PlotFormat f) noexcept {
   switch (f) {
-    case PlotFormat::png: return "png";
-    case PlotFormat::svg: return "svg";
-    case PlotFormat::pdf: return "pdf";
+    case PlotFormat::png:
+      return "png";
+    case PlotFormat::svg:
+      return "svg";
+    case PlotFormat::pdf:
+      return "pdf";
   }
   return "?";
 }
@@ -107,7 +111,8 @@ Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = list.find(',', start);
-    std::string item(list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    std::string item(
+        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     for (char& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     while (!item.empty() && item.front() == ' ') item.erase(item.begin());
     while (!item.empty() && item.back() == ' ') item.pop_back();
@@ -116,8 +121,9 @@ Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
       if (item == format_name(candidate)) f = candidate;
     }
     if (!f) {
-      return make_error(Errc::invalid_argument,
-                        fmt::format("--plot-format: '{}' is not a format (give png, svg, pdf, comma-separated)", item));
+      return make_error(
+          Errc::invalid_argument,
+          fmt::format("--plot-format: '{}' is not a format (give png, svg, pdf, comma-separated)", item));
     }
     if (std::find(out.begin(), out.end(), *f) != out.end()) {
       return make_error(Errc::invalid_argument, fmt::format("--plot-format: '{}' given twice", item));
@@ -135,13 +141,14 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
   std::map<int, std::vector<const RunTrace*>> by_n;
   for (const RunTrace& t : traces) by_n[t.samples].push_back(&t);
   for (auto& [n, runs] : by_n) {
-    std::sort(runs.begin(), runs.end(), [](const RunTrace* a, const RunTrace* b) { return a->round < b->round; });
+    std::sort(runs.begin(), runs.end(),
+              [](const RunTrace* a, const RunTrace* b) { return a->round < b->round; });
     Figure fig;
     fig.stem = fmt::format("yaw_n{}", n);
     const int number = paper_yaw_figure(n);
     const std::string paper = number > 0 ? fmt::format(" (paper Fig. {})", number) : std::string();
-    fig.plot.title = fmt::format("Yaw against time, N = {}, {} round{}{}", n, runs.size(), runs.size() == 1 ? "" : "s",
-                                 paper);
+    fig.plot.title = fmt::format("Yaw against time, N = {}, {} round{}{}", n, runs.size(),
+                                 runs.size() == 1 ? "" : "s", paper);
     fig.plot.x_label = "Time since the first reading, t (s)";
     fig.plot.y_label = "Yaw (deg)";
     fig.plot.zero_line = true;
@@ -155,7 +162,8 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
       fig.plot.series.push_back(std::move(s));
     }
     fig.caption = fmt::format(
-        "Integrated yaw of the still sensor against time for N = {} ({} round{}, one line each; at most {} points a "
+        "Integrated yaw of the still sensor against time for N = {} ({} round{}, one line each; at most {} "
+        "points a "
         "run, min/max kept per bucket so spikes show). The ideal angle is 0 deg (dashed).",
         n, runs.size(), runs.size() == 1 ? "" : "s", kTracePoints);
     figures.push_back(std::move(fig));
@@ -222,8 +230,8 @@ Result<Extent> data_extent(const Plot& plot) {
   Extent e;
   for (const Series& s : plot.series) {
     if (s.x.size() != s.y.size() || (!s.y_err.empty() && s.y_err.size() != s.y.size())) {
-      return make_error(Errc::invalid_argument, fmt::format("plot '{}': series '{}' has mismatched lengths",
-                                                            plot.title, s.label));
+      return make_error(Errc::invalid_argument,
+                        fmt::format("plot '{}': series '{}' has mismatched lengths", plot.title, s.label));
     }
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
@@ -242,18 +250,21 @@ Result<Extent> data_extent(const Plot& plot) {
 
 const char* device_name(PlotFormat f) {
   switch (f) {
-    case PlotFormat::png: return "pngcairo";
-    case PlotFormat::svg: return "svgcairo";
-    case PlotFormat::pdf: return "pdfcairo";
+    case PlotFormat::png:
+      return "pngcairo";
+    case PlotFormat::svg:
+      return "svgcairo";
+    case PlotFormat::pdf:
+      return "pdfcairo";
   }
   return "pngcairo";
 }
 
 /// The whole drawing, on an initialised stream.
 void draw(plstream& pls, const Plot& plot, const Extent& ext) {
-  const bool legend = std::any_of(plot.series.begin(), plot.series.end(),
-                                  [](const Series& s) { return !s.label.empty(); }) &&
-                      plot.series.size() > 1;
+  const bool legend =
+      std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return !s.label.empty(); }) &&
+      plot.series.size() > 1;
   pls.adv(0);
   pls.schr(0.0, 1.15);
   // Viewport (normalised page coordinates): room for labels, and on the
@@ -269,7 +280,8 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     const double mid = 0.5 * (xr.lo + xr.hi);
     xr = Range{mid - 0.5, mid + 0.5};
   }
-  const bool values = std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return s.values; });
+  const bool values =
+      std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return s.values; });
   yr = padded(yr, values ? 0.10 : 0.06);  // room for the value labels
   if (plot.y_from_zero && ext.y.lo >= 0.0) yr.lo = 0.0;
   pls.wind(xr.lo, xr.hi, yr.lo, yr.hi);
@@ -392,7 +404,8 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     const auto nl = static_cast<PLINT>(in_legend.size());
     std::vector<PLINT> opts(in_legend.size(), PL_LEGEND_LINE), text_colors(in_legend.size(), kBlack),
         line_colors(in_legend.size()), line_styles(in_legend.size()), box_colors(in_legend.size(), 0),
-        box_patterns(in_legend.size(), 0), symbol_colors(in_legend.size(), 0), symbol_numbers(in_legend.size(), 0);
+        box_patterns(in_legend.size(), 0), symbol_colors(in_legend.size(), 0),
+        symbol_numbers(in_legend.size(), 0);
     std::vector<PLFLT> line_widths(in_legend.size(), 2.5), box_scales(in_legend.size(), 0.0),
         box_line_widths(in_legend.size(), 0.0), symbol_scales(in_legend.size(), 0.0);
     std::vector<std::string> texts;
@@ -407,10 +420,11 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     PLFLT w = 0.0, h = 0.0;
     pls.schr(0.0, 1.05);
     pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
-               0.015, 0.0, 0.05, kWhite, kGrid, 1, 0, 0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0, text_colors.data(),
-               text_ptrs.data(), box_colors.data(), box_patterns.data(), box_scales.data(), box_line_widths.data(),
-               line_colors.data(), line_styles.data(), line_widths.data(), symbol_colors.data(),
-               symbol_scales.data(), symbol_numbers.data(), symbols.data());
+               0.015, 0.0, 0.05, kWhite, kGrid, 1, 0, 0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0,
+               text_colors.data(), text_ptrs.data(), box_colors.data(), box_patterns.data(),
+               box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
+               line_widths.data(), symbol_colors.data(), symbol_scales.data(), symbol_numbers.data(),
+               symbols.data());
   }
 }
 
@@ -418,11 +432,20 @@ std::string xml_escape(std::string_view s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -433,7 +456,8 @@ Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
   const std::size_t root = svg.find("<svg");
   const std::size_t close = root == std::string::npos ? std::string::npos : svg.find('>', root);
   if (close == std::string::npos) {
-    return make_error(Errc::io_error, fmt::format("plot '{}': the SVG driver wrote no <svg> element", plot.title));
+    return make_error(Errc::io_error,
+                      fmt::format("plot '{}': the SVG driver wrote no <svg> element", plot.title));
   }
   std::string desc = "x axis: " + plot.x_label + "; y axis: " + plot.y_label;
   std::string labels;
@@ -441,7 +465,8 @@ Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
     if (!s.label.empty()) labels += (labels.empty() ? "" : ", ") + s.label;
   }
   if (!labels.empty()) desc += "; series: " + labels;
-  svg.insert(close + 1, "\n<title>" + xml_escape(plot.title) + "</title>\n<desc>" + xml_escape(desc) + "</desc>");
+  svg.insert(close + 1,
+             "\n<title>" + xml_escape(plot.title) + "</title>\n<desc>" + xml_escape(desc) + "</desc>");
   return svg;
 }
 
@@ -472,8 +497,9 @@ Result<std::string> render(const Plot& plot, PlotFormat f) {
     draw(pls, plot, *ext);
   }  // ~plstream: plend1 finishes the page and closes `out`
   std::string bytes(buf.data == nullptr ? "" : std::string(buf.data, buf.size));
-  if (bytes.empty()) return make_error(Errc::io_error, fmt::format("plot '{}': the {} driver wrote nothing",
-                                                                   plot.title, format_name(f)));
+  if (bytes.empty())
+    return make_error(Errc::io_error,
+                      fmt::format("plot '{}': the {} driver wrote nothing", plot.title, format_name(f)));
   if (f == PlotFormat::svg) return annotate_svg(std::move(bytes), plot);
   return bytes;
 }
@@ -484,8 +510,9 @@ Result<std::vector<std::filesystem::path>> write_figures(const std::filesystem::
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
-    return make_error(Errc::io_error, fmt::format("{}: cannot create the plots directory{}", dir.generic_string(),
-                                                  ec ? ": " + ec.message() : std::string()));
+    return make_error(Errc::io_error,
+                      fmt::format("{}: cannot create the plots directory{}", dir.generic_string(),
+                                  ec ? ": " + ec.message() : std::string()));
   }
   std::vector<std::filesystem::path> written;
   for (const Figure& fig : figures) {
@@ -538,7 +565,7 @@ std::string inline_svg(std::string_view svg, std::string_view id_prefix) {
 // life of the process that LeakSanitizer reports as leaks at exit; they are
 // not ours and not growing, so a sanitizer build of gyro-report ignores them.
 extern "C" const char* __lsan_default_suppressions();  // NOLINT: the sanitizer's hooks
-extern "C" const char* __lsan_default_options();        // NOLINT
+extern "C" const char* __lsan_default_options();       // NOLINT
 extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
 extern "C" const char* __lsan_default_suppressions() {
   return "leak:libfontconfig.so\nleak:libpango\nleak:libltdl.so\nleak:libcairo.so\nleak:libglib-2.0.so\n"

@@ -58,10 +58,10 @@ struct Series {
 
 /// A figure as data: what render() draws.
 struct Plot {
-  std::string title;    ///< one line over the plot
-  std::string x_label;  ///< with its unit, e.g. "Time t (s)"
-  std::string y_label;  ///< with its unit, e.g. "Yaw (deg)"
-  bool log_x = false;   ///< log10 x axis, ticks labelled at every distinct x of the data
+  std::string title;         ///< one line over the plot
+  std::string x_label;       ///< with its unit, e.g. "Time t (s)"
+  std::string y_label;       ///< with its unit, e.g. "Yaw (deg)"
+  bool log_x = false;        ///< log10 x axis, ticks labelled at every distinct x of the data
   bool y_from_zero = false;  ///< the y range includes 0
   bool zero_line = false;    ///< a dashed line at y = 0
   std::vector<Series> series;

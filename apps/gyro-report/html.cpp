@@ -12,12 +12,23 @@ std::string esc(std::string_view s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -79,10 +90,12 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   std::string out;
   out += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  out += "<title>Gyro drift report</title>\n<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n<main>\n";
+  out += "<title>Gyro drift report</title>\n<style>" + std::string(kStyle) +
+         "</style>\n</head>\n<body>\n<main>\n";
   out += "<h1>Gyro drift report</h1>\n";
   out += fmt::format(
-      "<p class=\"sub\">Drift error |yaw &minus; target| of a still gyro, fitted against time for every run: {} "
+      "<p class=\"sub\">Drift error |yaw &minus; target| of a still gyro, fitted against time for every run: "
+      "{} "
       "run{} over {} value{} of N (samples averaged for the bias estimate).</p>\n",
       run_count, run_count == 1 ? "" : "s", c.conditions.size(), c.conditions.size() == 1 ? "" : "s");
 
@@ -92,21 +105,26 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     const Condition& hi = c.conditions.back();
     out += "<div class=\"headline\">\n";
     out += fmt::format(
-        "<div class=\"card\"><div class=\"big\">{:.2f} %</div><div class=\"what\">lower average drift slope from "
+        "<div class=\"card\"><div class=\"big\">{:.2f} %</div><div class=\"what\">lower average drift slope "
+        "from "
         "N = {} ({} deg/s) to N = {} ({} deg/s)</div></div>\n",
         r.average_slope_percent, r.from_samples, fixed(lo.average.slope_dps, d), r.to_samples,
         fixed(hi.average.slope_dps, d));
     out += fmt::format(
-        "<div class=\"card\"><div class=\"big\">{:.2f} %</div><div class=\"what\">lower maximum drift slope from "
+        "<div class=\"card\"><div class=\"big\">{:.2f} %</div><div class=\"what\">lower maximum drift slope "
+        "from "
         "N = {} ({} deg/s) to N = {} ({} deg/s)</div></div>\n",
-        r.max_slope_percent, r.from_samples, fixed(lo.max_slope_dps, d), r.to_samples, fixed(hi.max_slope_dps, d));
+        r.max_slope_percent, r.from_samples, fixed(lo.max_slope_dps, d), r.to_samples,
+        fixed(hi.max_slope_dps, d));
     out += "</div>\n";
   }
 
   // Summary over N, with Fig. 8 and 9.
-  out += "<section id=\"summary\">\n<h2>Summary over N</h2>\n<table>\n<thead><tr><th>N</th><th>Runs</th>"
-         "<th>Average slope (deg/s)</th><th>Standard error (deg/s)</th><th>Maximum slope (deg/s)</th></tr></thead>\n"
-         "<tbody>\n";
+  out +=
+      "<section id=\"summary\">\n<h2>Summary over N</h2>\n<table>\n<thead><tr><th>N</th><th>Runs</th>"
+      "<th>Average slope (deg/s)</th><th>Standard error (deg/s)</th><th>Maximum slope "
+      "(deg/s)</th></tr></thead>\n"
+      "<tbody>\n";
   for (const Condition& cond : c.conditions) {
     out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cond.samples,
                        cond.runs.size(), fixed(cond.average.slope_dps, d),
@@ -130,17 +148,17 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
 
   // One section per N.
   for (const Condition& cond : c.conditions) {
-    out += fmt::format("<section id=\"n{0}\">\n<h2>N = {0} ({1} run{2})</h2>\n", cond.samples, cond.runs.size(),
-                       cond.runs.size() == 1 ? "" : "s");
+    out += fmt::format("<section id=\"n{0}\">\n<h2>N = {0} ({1} run{2})</h2>\n", cond.samples,
+                       cond.runs.size(), cond.runs.size() == 1 ? "" : "s");
     out += "<table>\n<thead><tr><th>Round</th><th>Intercept (deg)</th><th>Slope (deg/s)</th><th>R&sup2;</th>";
     if (opt.with_sources) out += "<th>Points</th><th class=\"src\">Source</th>";
     out += "</tr></thead>\n<tbody>\n";
     for (const RunFit& r : cond.runs) {
-      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", r.round, fixed(r.intercept_deg, d),
-                         fixed(r.slope_dps, d), fixed(r.r2, d));
+      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", r.round,
+                         fixed(r.intercept_deg, d), fixed(r.slope_dps, d), fixed(r.r2, d));
       if (opt.with_sources) {
-        out += fmt::format("<td>{}</td><td class=\"src\">{}</td>", r.points ? std::to_string(*r.points) : "&ndash;",
-                           esc(r.source));
+        out += fmt::format("<td>{}</td><td class=\"src\">{}</td>",
+                           r.points ? std::to_string(*r.points) : "&ndash;", esc(r.source));
       }
       out += "</tr>\n";
     }
@@ -149,12 +167,13 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
                        fixed(cond.average.intercept_deg, d), fixed(cond.average.slope_dps, d),
                        fixed(cond.average.r2, d), blanks);
     if (cond.standard_error) {
-      out += fmt::format("<tr class=\"agg\"><td>Standard error</td><td>{}</td><td>{}</td><td>{}</td>{}</tr>\n",
-                         fixed(cond.standard_error->intercept_deg, d), fixed(cond.standard_error->slope_dps, d),
-                         fixed(cond.standard_error->r2, d), blanks);
+      out +=
+          fmt::format("<tr class=\"agg\"><td>Standard error</td><td>{}</td><td>{}</td><td>{}</td>{}</tr>\n",
+                      fixed(cond.standard_error->intercept_deg, d), fixed(cond.standard_error->slope_dps, d),
+                      fixed(cond.standard_error->r2, d), blanks);
     } else {
-      out += "<tr class=\"agg\"><td>Standard error</td><td>&ndash;</td><td>&ndash;</td><td>&ndash;</td>" + blanks +
-             "</tr>\n";
+      out += "<tr class=\"agg\"><td>Standard error</td><td>&ndash;</td><td>&ndash;</td><td>&ndash;</td>" +
+             blanks + "</tr>\n";
     }
     out += "</tbody>\n</table>\n";
     if (const HtmlFigure* f = find_figure(figures, fmt::format("yaw_n{}", cond.samples)); f != nullptr) {
@@ -164,9 +183,12 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   }
 
   out += fmt::format(
-      "<footer>Per run: ordinary least squares of the drift error |yaw &minus; target| (deg) on t (s): intercept "
-      "(deg), slope (deg/s), R&sup2; = 1 &minus; SS<sub>res</sub>/SS<sub>tot</sub>. Per N: the average of the runs "
-      "and the standard error = sample standard deviation (n &minus; 1) / &radic;n; the maximum slope. Reductions "
+      "<footer>Per run: ordinary least squares of the drift error |yaw &minus; target| (deg) on t (s): "
+      "intercept "
+      "(deg), slope (deg/s), R&sup2; = 1 &minus; SS<sub>res</sub>/SS<sub>tot</sub>. Per N: the average of "
+      "the runs "
+      "and the standard error = sample standard deviation (n &minus; 1) / &radic;n; the maximum slope. "
+      "Reductions "
       "compare the smallest and the largest N. Made by gyro-report (libgyro {}).</footer>\n",
       esc(gyro::version()));
   out += "</main>\n</body>\n</html>\n";

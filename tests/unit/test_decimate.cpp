@@ -2,8 +2,6 @@
 // whole stream held in memory (fixed buckets of width() points), plus the
 // properties a plot relies on: bounded size, stream order, spikes, the first
 // and last point, non-finite input skipped.
-#include "gyro/decimate.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +10,8 @@
 #include <limits>
 #include <random>
 #include <vector>
+
+#include "gyro/decimate.h"
 
 namespace {
 
