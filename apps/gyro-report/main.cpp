@@ -90,10 +90,12 @@ int run(int argc, char** argv) {
   app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")->type_name("FILE|-");
   app.add_option("--markdown", markdown_path, "write the tables as Markdown to FILE, '-' for stdout")
       ->type_name("FILE|-");
-  app.add_option("--plots", plots_dir, "write the paper's figures (Fig. 3-9) into DIR")->type_name("DIR");
+  auto* plots_opt =
+      app.add_option("--plots", plots_dir, "write the paper's figures (Fig. 3-9) into DIR")->type_name("DIR");
   app.add_option("--plot-format", plot_formats, "figure formats for --plots, comma-separated: png, svg, pdf")
       ->type_name("LIST")
-      ->default_val("png,svg,pdf");
+      ->default_val("png,svg,pdf")
+      ->needs(plots_opt);
   app.add_option("--html", html_path, "write a self-contained HTML report (tables + inline SVG figures) to FILE")
       ->type_name("FILE");
   app.add_option("--rounds", rounds_path,

@@ -213,6 +213,8 @@ def case_plot_format_subset():
         want = sorted(f"{s}.{e}" for s in ("yaw_n10", "yaw_n100", "yaw_n1000", "average_slope", "max_slope")
                       for e in ("svg", "png"))
         check(got == want, f"--plot-format svg,png: files {got}, expected {want}")
+    rc, _, err = run(os.path.join(FIX, "campaign"), "--plot-format", "png")
+    check(rc == 2 and "--plots" in err, f"--plot-format without --plots: exit {rc}, expected 2; {err!r}")
     for bad, what in (("png,gif", "'gif'"), ("png,png", "twice"), ("", "''")):
         rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", "unused", "--plot-format", bad)
         check(rc == 2, f"--plot-format {bad!r}: exit {rc}, expected 2 (usage)")
