@@ -419,16 +419,16 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
 /// (figures.h has a log x axis only for Fig. 8/9's N ticks).
 Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
   Plot plot;
-  plot.title = "Overlapping Allan deviation and the fitted IEEE 952 terms";
+  plot.title = "Allan deviation (overlapping) and the fitted IEEE 952 terms";
   plot.x_label = "log10 of averaging time tau (s)";
   plot.y_label = "log10 of Allan deviation (deg/s)";
   Series bars, data, model;
-  bars.label = fmt::format("{:.0f} % interval (EDF)", confidence * 100);
+  bars.label = fmt::format("{:.0f}% CI", confidence * 100);
   bars.line = false;
-  data.label = "Allan deviation";
+  data.label = "ADEV";
   data.markers = true;
   data.line = false;
-  model.label = "fitted model (sum)";
+  model.label = "fit";
   for (const AllanPoint& p : c.points) {
     if (!(p.adev_dps > 0.0) || !(p.tau_s > 0.0)) continue;
     const double x = std::log10(p.tau_s);
@@ -449,15 +449,20 @@ Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
   if (!bars.x.empty()) plot.series.push_back(std::move(bars));
   plot.series.push_back(std::move(data));
   if (!model.x.empty()) plot.series.push_back(std::move(model));
-  constexpr std::array<std::string_view, 5> kNames{"quantisation Q", "angle random walk N", "bias instability B",
-                                                   "rate random walk K", "rate ramp R"};
+  // Short legend names (the legend box is narrow); the caption and docs spell them out.
+  constexpr std::array<std::string_view, 5> kNames{"Q", "ARW N", "BI B", "RRW K", "ramp R"};
+  // Term lines are clipped to a decade below the data so the axis stays on the data.
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const AllanPoint& p : c.points) {
+    if (p.adev_dps > 0.0) lowest = std::min(lowest, p.adev_dps);
+  }
   for (std::size_t k = 0; k < 5; ++k) {
     if (!fit.resolved[k]) continue;
     Series s;
     s.label = std::string(kNames[k]);
     for (const AllanPoint& p : c.points) {
       const double v = noise_term_adev(fit.terms, static_cast<NoiseTerm>(k), p.tau_s);
-      if (v > 0.0 && p.tau_s > 0.0) {
+      if (v > 0.1 * lowest && p.tau_s > 0.0) {
         s.x.push_back(std::log10(p.tau_s));
         s.y.push_back(std::log10(v));
       }

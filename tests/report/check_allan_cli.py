@@ -204,7 +204,7 @@ def case_plot():
             data = f.read()
         check(data.startswith(head) and len(data) > 1000, f"{out}: not a {ext} figure ({len(data)} bytes)")
         if ext == "svg":
-            check(b"Allan deviation" in data and b"angle random walk" in data, "svg lacks title/legend")
+            check(b"Allan deviation" in data and b"ARW N" in data, "svg lacks title/legend")
 
 
 def case_errors():
