@@ -454,7 +454,7 @@ std::string xml_escape(std::string_view s) {
 /// Adds <title> and <desc> right after the root <svg ...> tag.
 Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
   const std::size_t root = svg.find("<svg");
-  const std::size_t close = root == std::string::npos ? std::string::npos : svg.find('>', root);
+  std::size_t close = root == std::string::npos ? std::string::npos : svg.find('>', root);
   if (close == std::string::npos) {
     return make_error(Errc::io_error,
                       fmt::format("plot '{}': the SVG driver wrote no <svg> element", plot.title));
@@ -465,6 +465,16 @@ Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
     if (!s.label.empty()) labels += (labels.empty() ? "" : ", ") + s.label;
   }
   if (!labels.empty()) desc += "; series: " + labels;
+  // cairo sizes the page in pt; in px it opens at the PNG's size (the
+  // viewBox is the same, so only the default display size changes).
+  for (const std::string_view attr : {"width=\"", "height=\""}) {
+    const std::size_t a = svg.find(attr, root);
+    const std::size_t e = a == std::string::npos ? std::string::npos : svg.find('"', a + attr.size());
+    if (e != std::string::npos && e < close && e >= 2 && svg.compare(e - 2, 2, "pt") == 0) {
+      svg.erase(e - 2, 2);
+      close -= 2;
+    }
+  }
   svg.insert(close + 1,
              "\n<title>" + xml_escape(plot.title) + "</title>\n<desc>" + xml_escape(desc) + "</desc>");
   return svg;

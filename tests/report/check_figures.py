@@ -150,6 +150,8 @@ def check_svg(path, labels):
     except ET.ParseError as e:
         raise Failure(f"{path}: not XML: {e}")
     check(root.tag == SVG_NS + "svg", f"{path}: root element {root.tag}, expected svg")
+    size = (root.get("width"), root.get("height"))
+    check(size == tuple(str(v) for v in PAGE), f"{path}: size {size}, expected {PAGE} (px, as the PNG)")
     title = root.find(SVG_NS + "title")
     desc = root.find(SVG_NS + "desc")
     check(title is not None and title.text, f"{path}: no <title>")
