@@ -21,7 +21,8 @@
 namespace gyro::report {
 namespace {
 
-// Page size: pixels for PNG, points for SVG and PDF (cairo's units).
+// Page size: pixels for PNG, points for SVG and PDF (cairo's units; the SVG
+// root is then relabelled px, see annotate_svg()).
 constexpr PLINT kPageWidth = 1000;
 constexpr PLINT kPageHeight = 680;
 

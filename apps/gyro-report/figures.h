@@ -13,7 +13,7 @@
 //   - Fig. 9: maximum drift slope (deg/s) against N, log N axis
 //     (max_slope.<ext>).
 // render() draws one Plot in one format into memory: a white page 1000 x 680
-// (pixels for PNG, points for SVG and PDF), black axes, a light grid and the
+// (pixels for PNG and SVG, points for PDF), black axes, a light grid and the
 // Okabe-Ito colour-blind-safe palette (plplot's default is a black page with
 // red lines). Text is drawn by pango through cairo (DejaVu Sans on Debian),
 // so every format looks the same; cairo's SVG draws glyphs as paths, so
