@@ -51,3 +51,8 @@ endif()
 add_test(NAME capture_tui
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_tui.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_tui PROPERTIES TIMEOUT 120)
+
+# The daemon: JSON lines on a Unix socket, several clients, attach in tmux.
+add_test(NAME capture_daemon
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py --capture $<TARGET_FILE:gyro-capture>)
+set_tests_properties(capture_daemon PROPERTIES TIMEOUT 180)

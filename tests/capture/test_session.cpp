@@ -506,6 +506,49 @@ TEST(LiveView, SlopeRatesAndFinishedRuns) {
   EXPECT_EQ(v.notes().back(), "9");
 }
 
+TEST(LiveView, SnapshotJsonRoundTrip) {
+  // Setup: a snapshot from a real session mid-run.
+  FakeHost host;
+  FakeDevice dev;
+  auto c = small_config();
+  c.samples = {10, 50};
+  c.rounds = 1;
+  c.readings = 100;
+  LiveView view;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{1200ms});
+  ASSERT_EQ(s.phase(), Phase::polling);
+  view.run_started(10, 1);
+  for (const auto& r : host.runs.at(0).readings) view.reading(r, host.now);
+  view.note("a \"quoted\" note\twith a tab");
+  UiSnapshot a = make_snapshot(s, c, view, host.now, "port -> runs");
+  a.finished.push_back(RunSummary{10, 1, 100, 0.0125, std::nullopt, false});
+  // Act
+  const std::string text = to_json(a);
+  auto b = snapshot_from_json(text);
+  // Check
+  ASSERT_TRUE(b) << b.error().message << "\n" << text;
+  EXPECT_EQ(b->title, a.title);
+  EXPECT_EQ(b->phase, "polling");
+  EXPECT_EQ(b->samples, 10);
+  EXPECT_EQ(b->runs_total, 2);
+  EXPECT_EQ(b->run_readings, a.run_readings);
+  EXPECT_GT(b->run_readings, 10u);
+  EXPECT_EQ(b->last_yaw_deg, a.last_yaw_deg);  // full precision
+  EXPECT_EQ(b->slope_dps, a.slope_dps);
+  EXPECT_EQ(b->points, a.points);
+  EXPECT_LE(a.points.size(), kSnapshotPoints + 1);
+  ASSERT_EQ(b->finished.size(), 1u);
+  EXPECT_EQ(b->finished[0].slope_dps, std::optional<double>(0.0125));
+  EXPECT_FALSE(b->finished[0].r2.has_value());
+  EXPECT_EQ(b->notes, a.notes);
+  // The time left: the rest of this run plus the whole next one.
+  EXPECT_NEAR(a.campaign_left_s - a.run_left_s, 100 * 0.015 + 50 * 0.005 + 0.1, 1e-9);
+  EXPECT_FALSE(snapshot_from_json("{\"phase\": 3"));
+  EXPECT_FALSE(snapshot_from_json("[1,2]"));
+  EXPECT_FALSE(snapshot_from_json("{\"phase\":\"x\"} trailing"));
+}
+
 TEST(Options, ParseByte) {
   EXPECT_EQ(parse_byte("0x52"), std::optional<std::uint8_t>(0x52));
   EXPECT_EQ(parse_byte("0XA5"), std::optional<std::uint8_t>(0xA5));

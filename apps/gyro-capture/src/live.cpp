@@ -10,6 +10,7 @@
 
 #include <array>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/read_until.hpp>
@@ -20,6 +21,7 @@
 #include <boost/asio/write.hpp>
 #include <chrono>
 #include <cstdio>
+#include <list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,7 +85,8 @@ class LiveCapture {
     host_.on_begin = [this](const RunStart& r) { view_.run_started(r.samples, r.round); };
     host_.on_reading = [this](const Reading& r) { view_.reading(r, now_time()); };
     host_.on_end = [this](bool completed) { view_.run_ended(completed); };
-    if (opt_.tui) tui_.emplace(fmt::format("{} -> {}", opt_.port, opt_.out));
+    title_ = fmt::format("{} -> {}", opt_.port, opt_.out);
+    if (opt_.tui) tui_.emplace();
   }
 
   Result<void> open_raw(const std::string& path) { return raw_.open(path); }
@@ -97,6 +100,12 @@ class LiveCapture {
     });
     line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_->device(), opt_.baud,
                      opt_.out, port_->lock_path()));
+    if (!opt_.socket.empty()) {
+      if (auto ok = open_socket(); !ok) {
+        line(ok.error().message);
+        return 1;
+      }
+    }
     start_read();
     if (tui_) {
       arm_ui();
@@ -275,23 +284,101 @@ class LiveCapture {
     });
   }
 
-  void draw() {
-    const SessionStats st = session_.stats();
-    const double interval_s = static_cast<double>(config_.interval.count()) * 1e-9;
-    const double run_left =
-        static_cast<double>(static_cast<std::uint64_t>(config_.readings) - std::min<std::uint64_t>(
-                                                                               st.run_readings, static_cast<std::uint64_t>(config_.readings))) *
-        interval_s;
-    double campaign_left = run_left;
-    for (std::size_t i = static_cast<std::size_t>(std::max(0, st.run_index + 1)); i < config_.runs.size(); ++i) {
-      campaign_left += config_.readings * interval_s +
-                       config_.runs[i].first * config_.calibration_interval_us * 1e-6 + 0.1;
+  void draw() { tui_->draw(make_snapshot(session_, config_, view_, now_time(), title_)); }
+
+  // --- the daemon's socket: JSON lines of the live state, any number of
+  // clients, none of which can slow the capture (a client still busy with
+  // the previous line skips this one; one that fails is dropped).
+  struct Client {
+    explicit Client(asio::io_context& io) : sock(io) {}
+    asio::local::stream_protocol::socket sock;
+    bool busy = false;
+    std::array<char, 256> scratch{};
+  };
+
+  Result<void> open_socket() {
+    ::unlink(opt_.socket.c_str());
+    boost::system::error_code ec;
+    acceptor_.emplace(io_);
+    acceptor_->open(asio::local::stream_protocol(), ec);
+    if (!ec) acceptor_->bind(asio::local::stream_protocol::endpoint(opt_.socket), ec);
+    if (!ec) acceptor_->listen(asio::socket_base::max_listen_connections, ec);
+    if (ec) return make_error(Errc::io_error, fmt::format("{}: cannot listen: {}", opt_.socket, ec.message()));
+    line(fmt::format("publishing the live state as JSON lines on {}", opt_.socket));
+    accept();
+    arm_publish();
+    return {};
+  }
+
+  void accept() {
+    auto client = std::make_shared<Client>(io_);
+    acceptor_->async_accept(client->sock, [this, client](const boost::system::error_code& ec) {
+      if (ec) return;
+      clients_.push_back(client);
+      watch(client);
+      publish_to(client, std::make_shared<std::string>(state_line()));
+      accept();
+    });
+  }
+
+  // Reads (and ignores) what a client sends, to notice when it leaves.
+  void watch(const std::shared_ptr<Client>& c) {
+    c->sock.async_read_some(asio::buffer(c->scratch), [this, c](const boost::system::error_code& ec, std::size_t) {
+      if (ec) {
+        drop(c);
+        return;
+      }
+      watch(c);
+    });
+  }
+
+  void drop(const std::shared_ptr<Client>& c) {
+    boost::system::error_code ignored;
+    c->sock.close(ignored);
+    clients_.remove(c);
+  }
+
+  std::string state_line() { return to_json(make_snapshot(session_, config_, view_, now_time(), title_)) + "\n"; }
+
+  void publish_to(const std::shared_ptr<Client>& c, const std::shared_ptr<std::string>& text) {
+    if (c->busy) return;
+    c->busy = true;
+    asio::async_write(c->sock, asio::buffer(*text), [this, c, text](const boost::system::error_code& ec, std::size_t) {
+      c->busy = false;
+      if (ec) drop(c);
+    });
+  }
+
+  void arm_publish() {
+    publish_timer_.expires_after(std::chrono::milliseconds(250));
+    publish_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || session_.phase() == Phase::finished) return;
+      publish_all();
+      arm_publish();
+    });
+  }
+
+  void publish_all() {
+    if (clients_.empty()) return;
+    const auto text = std::make_shared<std::string>(state_line());
+    for (auto it = clients_.begin(); it != clients_.end();) {
+      auto c = *it++;  // publish_to may drop c
+      publish_to(c, text);
     }
-    const double run_fraction = static_cast<double>(st.run_readings) / std::max(1, config_.readings);
-    const double fraction =
-        st.runs_total > 0 ? (st.runs_done + (session_.phase() == Phase::polling ? run_fraction : 0.0)) / st.runs_total
-                          : 0.0;
-    tui_->draw(session_, config_, view_, now_time(), run_left, campaign_left, fraction);
+  }
+
+  void close_socket() {
+    if (!acceptor_) return;
+    // The last state (finished) goes out synchronously, then everyone is closed.
+    const std::string last = state_line();
+    boost::system::error_code ec;
+    for (auto& c : clients_) {
+      asio::write(c->sock, asio::buffer(last), ec);
+      c->sock.close(ec);
+    }
+    clients_.clear();
+    acceptor_->close(ec);
+    ::unlink(opt_.socket.c_str());
   }
 
   void prompt(std::string_view text) {
@@ -347,6 +434,8 @@ class LiveCapture {
     progress_.cancel();
     reconnect_.cancel();
     ui_timer_.cancel();
+    publish_timer_.cancel();
+    close_socket();
     signals_.cancel(ec);
     serial_.cancel(ec);
     if (stdin_.is_open()) stdin_.cancel(ec);
@@ -363,6 +452,10 @@ class LiveCapture {
   asio::steady_timer reconnect_;
   asio::steady_timer ui_timer_;
   LiveView view_;
+  std::string title_;
+  asio::steady_timer publish_timer_{io_};
+  std::optional<asio::local::stream_protocol::acceptor> acceptor_;
+  std::list<std::shared_ptr<Client>> clients_;
   std::optional<Tui> tui_;
   Clock::time_point lost_at_{};
   std::chrono::milliseconds backoff_{100};

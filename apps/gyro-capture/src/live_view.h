@@ -68,4 +68,41 @@ class LiveView {
   std::deque<std::string> notes_;
 };
 
+/// Everything one frame of the UI shows: made from the session and the
+/// view (make_snapshot), drawn by the Tui, and sent as one JSON line to the
+/// daemon's socket clients (`gyro-capture attach`).
+struct UiSnapshot {
+  std::string title;
+  std::string phase;  ///< phase_name()
+  bool paused = false;
+  bool prompting = false;
+  int run_index = -1, runs_total = 0, runs_done = 0, samples = 0, round = 0;
+  std::uint64_t run_readings = 0;
+  int readings = 0;  ///< readings per run
+  double last_t_s = 0, last_yaw_deg = 0;
+  std::optional<double> slope_dps;
+  std::uint64_t replies_per_s = 0;
+  std::uint64_t timeouts = 0, resyncs = 0, crc_failures = 0, invalid = 0, stale_bytes = 0, disconnects = 0;
+  double run_left_s = 0, campaign_left_s = 0, campaign_fraction = 0;
+  std::vector<std::pair<double, double>> points;  ///< (t_s, yaw_deg), at most kSnapshotPoints
+  std::vector<RunSummary> finished;
+  std::vector<std::string> notes;
+};
+
+/// Points a snapshot keeps (the run's readings, evenly thinned).
+inline constexpr std::size_t kSnapshotPoints = 240;
+
+/// The snapshot of `session` + `view` at `now`; `config` gives the run
+/// list for the time left.
+UiSnapshot make_snapshot(const Session& session, const SessionConfig& config, const LiveView& view, Time now,
+                         std::string title);
+
+/// One JSON object, no line end (numbers with full precision, strings
+/// escaped).
+std::string to_json(const UiSnapshot& s);
+
+/// Parses what to_json() wrote; invalid_argument naming what is wrong for
+/// anything else.
+Result<UiSnapshot> snapshot_from_json(std::string_view text);
+
 }  // namespace gyro::capture

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "capture_host.h"
+#include "attach.h"
 #include "live.h"
 #include "options.h"
 #include "replay.h"
@@ -109,6 +110,13 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string_view(argv[1]) == "attach") {
+    if (argc != 3) {
+      std::fprintf(stderr, "usage: gyro-capture attach SOCKET\n");
+      return 2;
+    }
+    return run_attach(argv[2]);
+  }
   CaptureOptions opt;
   CLI::App app{"gyro-capture: runs the gyro-drift campaign and writes one log per run"};
   add_options(app, opt);
@@ -124,6 +132,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
-  opt.tui = !opt.no_tui && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
+  opt.tui = !opt.daemon && !opt.no_tui && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
   return run_live(opt, std::move(*config));
 }

@@ -61,6 +61,8 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
   app.add_option("--reconnect-s", opt.reconnect_s,
                  "when the port vanishes, try to reopen it for this long (0: fail at once); the run starts over")
       ->capture_default_str();
+  app.add_flag("--daemon", opt.daemon, "no terminal UI; one line per event on stderr (for journald)");
+  app.add_option("--socket", opt.socket, "publish the live state as JSON lines on this Unix socket");
   app.add_flag("--no-tui", opt.no_tui, "plain progress lines even on a terminal");
   app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
 }

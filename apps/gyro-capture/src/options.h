@@ -42,6 +42,8 @@ struct CaptureOptions {
   std::string lock_dir = "/run/lock";  ///< --lock-dir: where LCK..<port> lives
   bool no_prompt = false;              ///< --no-prompt: the paper firmware's resets need no confirmation
   double reconnect_s = 60;             ///< --reconnect-s: how long to wait for a vanished port (0: fail at once)
+  bool daemon = false;                 ///< --daemon: no UI, journal-friendly lines
+  std::string socket;                  ///< --socket PATH: JSON lines of the live state
   bool no_tui = false;                 ///< --no-tui: plain progress lines even on a terminal
   bool tui = false;                    ///< set by main: show the UI (a terminal and not --no-tui)
   double progress_s = 5;               ///< --progress-s: seconds between progress lines (0: none)

@@ -35,7 +35,7 @@ void put(int y, int x, const std::string& text) {
 
 }  // namespace
 
-Tui::Tui(std::string title) : title_(std::move(title)) {
+Tui::Tui() {
   std::setlocale(LC_ALL, "");
   initscr();
   cbreak();
@@ -57,35 +57,31 @@ UiKey Tui::poll_key() {
   }
 }
 
-void Tui::draw(const Session& s, const SessionConfig& c, const LiveView& view, Time now, double run_left_s,
-               double campaign_left_s, double campaign_fraction) {
+void Tui::draw(const UiSnapshot& st) {
   erase();
-  const SessionStats st = s.stats();
   int y = 0;
   attron(A_BOLD);
-  put(y, 0, fmt::format("gyro-capture  {}  [{}]{}", title_, phase_name(s.phase()), s.paused() ? "  PAUSED" : ""));
+  put(y, 0, fmt::format("gyro-capture  {}  [{}]{}", st.title, st.phase, st.paused ? "  PAUSED" : ""));
   attroff(A_BOLD);
   y += 2;
   const double run_fraction =
-      c.readings > 0 ? static_cast<double>(st.run_readings) / static_cast<double>(c.readings) : 0.0;
+      st.readings > 0 ? static_cast<double>(st.run_readings) / static_cast<double>(st.readings) : 0.0;
   put(y++, 0, fmt::format("run {}/{}  N={}  round {}   readings {}/{} {} {:3.0f}%  left {}", st.run_index + 1,
-                          st.runs_total, st.samples, st.round, st.run_readings, c.readings, bar(run_fraction, 20),
-                          run_fraction * 100, duration_text(run_left_s)));
+                          st.runs_total, st.samples, st.round, st.run_readings, st.readings, bar(run_fraction, 20),
+                          run_fraction * 100, duration_text(st.run_left_s)));
   put(y++, 0, fmt::format("campaign {}/{} runs done {} {:3.0f}%  left {}", st.runs_done, st.runs_total,
-                          bar(campaign_fraction, 20), campaign_fraction * 100, duration_text(campaign_left_s)));
-  const auto slope = view.slope_dps();
+                          bar(st.campaign_fraction, 20), st.campaign_fraction * 100, duration_text(st.campaign_left_s)));
   put(y++, 0, fmt::format("yaw {:+.4f} deg at {:.2f} s   slope {} deg/s   replies/s {}", st.last_yaw_deg, st.last_t_s,
-                          slope ? fmt::format("{:.5f}", *slope) : std::string("-"), view.replies_per_s(now)));
+                          st.slope_dps ? fmt::format("{:.5f}", *st.slope_dps) : std::string("-"), st.replies_per_s));
   put(y++, 0, fmt::format("timeouts {}  resyncs {}  CRC failures {}  invalid {}  stale bytes {}  disconnects {}",
-                          st.timeouts, st.decoder.resyncs, st.decoder.crc_failures, st.invalid_replies,
-                          st.stale_bytes, st.disconnects));
+                          st.timeouts, st.resyncs, st.crc_failures, st.invalid, st.stale_bytes, st.disconnects));
   ++y;
 
   // The live yaw against time.
   const int plot_h = std::max(4, std::min(12, LINES - y - 12));
   const int label_w = 11;
   const int plot_w = std::max(10, COLS - label_w - 1);
-  const auto& pts = view.points();
+  const auto& pts = st.points;
   if (!pts.empty()) {
     double lo = pts.front().second, hi = lo;
     for (const auto& p : pts) {
@@ -120,7 +116,7 @@ void Tui::draw(const Session& s, const SessionConfig& c, const LiveView& view, T
 
   // Finished runs.
   put(y++, 0, "   N  round  readings  slope deg/s      R^2");
-  const auto& fin = view.finished();
+  const auto& fin = st.finished;
   const int rows = std::max(0, std::min(static_cast<int>(fin.size()), LINES - y - 3 - 2));
   for (int i = static_cast<int>(fin.size()) - rows; i < static_cast<int>(fin.size()); ++i) {
     const auto& r = fin[static_cast<std::size_t>(i)];
@@ -129,12 +125,12 @@ void Tui::draw(const Session& s, const SessionConfig& c, const LiveView& view, T
                             r.r2 ? fmt::format("{:.4f}", *r.r2) : "-", r.completed ? "" : "  (cut short)"));
   }
   ++y;
-  for (const auto& n : view.notes()) {
+  for (const auto& n : st.notes) {
     if (y >= LINES - 1) break;
     put(y++, 0, n);
   }
   put(LINES - 1, 0,
-      s.phase() == Phase::prompting ? "Enter: confirm   q: quit" : "q: quit (the current run stays .partial)   p: pause");
+      st.prompting ? "Enter: confirm   q: quit" : "q: quit (the current run stays .partial)   p: pause");
   refresh();
 }
 

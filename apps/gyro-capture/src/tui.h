@@ -21,21 +21,17 @@ enum class UiKey { none, quit, pause, confirm };
 /// The ncurses screen. One at a time; the destructor restores the terminal.
 class Tui {
  public:
-  /// Takes over the terminal (initscr); `title` heads the screen.
-  explicit Tui(std::string title);
+  /// Takes over the terminal (initscr).
+  Tui();
   Tui(const Tui&) = delete;
   Tui& operator=(const Tui&) = delete;
   ~Tui();
 
-  /// Redraws everything. `seconds_left` is the campaign's estimated
-  /// remaining time.
-  void draw(const Session& session, const SessionConfig& config, const LiveView& view, Time now,
-            double run_seconds_left, double campaign_seconds_left, double campaign_fraction);
+  /// Redraws everything from a snapshot (make_snapshot(), or one received
+  /// from a daemon by `gyro-capture attach`).
+  void draw(const UiSnapshot& snapshot);
   /// The next key press, if any (never blocks).
   UiKey poll_key();
-
- private:
-  std::string title_;
 };
 
 }  // namespace gyro::capture

@@ -1,0 +1,109 @@
+// <utility> before any Boost.Asio header (DESIGN.md section 5).
+#include <utility>
+
+#include "attach.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/read_until.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/buffers_iterator.hpp>
+#include <boost/asio/streambuf.hpp>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <istream>
+#include <optional>
+#include <string>
+
+#include "live_view.h"
+#include "tui.h"
+
+namespace gyro::capture {
+
+int run_attach(const char* socket_path) {
+  namespace asio = boost::asio;
+  asio::io_context io;
+  asio::local::stream_protocol::socket sock(io);
+  boost::system::error_code ec;
+  sock.connect(asio::local::stream_protocol::endpoint(socket_path), ec);
+  if (ec) {
+    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, ec.message().c_str());
+    return 1;
+  }
+  const bool terminal = ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
+  std::optional<Tui> tui;
+  if (terminal) tui.emplace();
+  asio::streambuf buf;
+  asio::steady_timer keys(io);
+  std::optional<UiSnapshot> last;
+  std::string error;
+  bool left = false;
+  auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+
+  std::function<void()> read_next = [&] {
+    asio::async_read_until(sock, buf, '\n', [&](const boost::system::error_code& rec, std::size_t n) {
+      if (rec) {
+        io.stop();
+        return;
+      }
+      std::string text(asio::buffers_begin(buf.data()), asio::buffers_begin(buf.data()) + static_cast<std::ptrdiff_t>(n - 1));
+      buf.consume(n);
+      auto snap = snapshot_from_json(text);
+      if (!snap) {
+        error = snap.error().message;
+        io.stop();
+        return;
+      }
+      snap->title = fmt::format("attached to {}: {}", socket_path, snap->title);
+      last = std::move(*snap);
+      if (tui) {
+        tui->draw(*last);
+      } else if (std::chrono::steady_clock::now() - last_print >= std::chrono::seconds(1)) {
+        last_print = std::chrono::steady_clock::now();
+        std::printf("run %d/%d N=%d round %d [%s]: %llu/%d readings, yaw %.4f deg, %llu timeouts, %llu resyncs\n",
+                    last->run_index + 1, last->runs_total, last->samples, last->round, last->phase.c_str(),
+                    static_cast<unsigned long long>(last->run_readings), last->readings, last->last_yaw_deg,
+                    static_cast<unsigned long long>(last->timeouts), static_cast<unsigned long long>(last->resyncs));
+        std::fflush(stdout);
+      }
+      read_next();
+    });
+  };
+  std::function<void()> poll_keys = [&] {
+    keys.expires_after(std::chrono::milliseconds(100));
+    keys.async_wait([&](const boost::system::error_code& kec) {
+      if (kec) return;
+      if (tui && tui->poll_key() == UiKey::quit) {
+        left = true;
+        boost::system::error_code ignored;
+        sock.close(ignored);
+        io.stop();
+        return;
+      }
+      poll_keys();
+    });
+  };
+  read_next();
+  poll_keys();
+  io.run();
+  tui.reset();
+  if (!error.empty()) {
+    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, error.c_str());
+    return 1;
+  }
+  if (left) {
+    std::fprintf(stderr, "gyro-capture attach: left %s; the daemon goes on\n", socket_path);
+  } else if (last) {
+    std::fprintf(stderr, "gyro-capture attach: the daemon ended (%d/%d runs complete, phase %s)\n", last->runs_done,
+                 last->runs_total, last->phase.c_str());
+  } else {
+    std::fprintf(stderr, "gyro-capture attach: the daemon closed the connection\n");
+  }
+  return 0;
+}
+
+}  // namespace gyro::capture
