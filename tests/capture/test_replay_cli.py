@@ -153,6 +153,13 @@ def main():
         open(blocker, "w").close()
         rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--out", blocker, "--frame", "paper")
         check(rc == 1 and "blocker" in err, f"unwritable output (rc {rc}): {err}")
+        # 8. The disk full (for --raw-out, /dev/full): a clear error, exit 1.
+        rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--out", os.path.join(tmp, "full"),
+                      "--samples", "10,100", "--rounds", "2", "--readings", "100", "--frame", "paper",
+                      "--raw-out", "/dev/full")
+        check(rc == 1 and "No space left on device" in err, f"disk full: exit 1 and the reason (rc {rc}): {err[-200:]}")
+        check(not any(f.endswith(".csv") for f in os.listdir(os.path.join(tmp, "full"))),
+              "disk full: no log passes for complete")
     if FAILS:
         print(f"{len(FAILS)} check(s) failed")
         return 1
