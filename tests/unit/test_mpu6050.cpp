@@ -282,8 +282,8 @@ double mean_slope(int n_samples, int runs) {
 
 TEST(Mpu6050, PaperProtocolLandsNearThePaperMagnitudes) {
   // Paper: average slope 0.0198 deg/s at N = 10, 0.0033 at N = 1000 (5 runs
-  // each, standard errors 0.014 and 0.001). The model gives 0.0196 and
-  // 0.0034 over 200 runs (sd of one run's slope 0.015 and 0.0028); here 40
+  // each, standard errors 0.014 and 0.001). The model gives 0.0199 and
+  // 0.0036 over 200 runs (sd of one run's slope 0.016 and 0.0026); here 40
   // runs each (standard errors 0.0023 and 0.00044), bounds >= 3 of them wide.
   const double n10 = mean_slope(10, 40);
   const double n1000 = mean_slope(1000, 40);

@@ -41,14 +41,15 @@
 //   bandwidth of DLPF_CFG (256, 188, 98, 42, 20, 10, 5 Hz for 0..6; 3600 Hz
 //   for 7), i.e. its corner is 2B/pi, run at the gyro's internal rate: 8 kHz
 //   for DLPF_CFG 0 and 7, 1 kHz otherwise (the datasheet's gyroscope output
-//   rate). The slow processes (instability, random walk) step every 1 ms.
+//   rate). The slow processes (instability, random walk; exact discrete
+//   steps, so the step size changes nothing but cost) step every 10 ms.
 // * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
 //   at the same bandwidth (sd = density * sqrt(2 B)), drawn fresh for each
 //   output sample.
 //
 // With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
 // (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
-// |yaw|) gives mean slopes of 0.0196, 0.0103, 0.0073, 0.0040 and 0.0034
+// |yaw|) gives mean slopes of 0.0199, 0.0095, 0.0071, 0.0038 and 0.0036
 // deg/s for N = 10, 50, 100, 500, 1000 (200 runs each; sd of one run's
 // slope about 0.8 times its mean); the paper has 0.0198, 0.0193, 0.0072,
 // 0.0053, 0.0033 from 5 runs each. White noise alone would give 0.0018 at
@@ -159,7 +160,7 @@ class SensorNoise {
   /// The internal rate's period, ns (8 kHz).
   static constexpr std::uint64_t kTickNs = 125'000;
   /// Period of the slow processes (instability, random walk), ns.
-  static constexpr std::uint64_t kSlowTickNs = 1'000'000;
+  static constexpr std::uint64_t kSlowTickNs = 10'000'000;
 
   /// A sensor with `config` and `seed`, at t = 0, DLPF_CFG = 0. Parameters
   /// outside their domain (negative noise, tau <= 0) are clamped to the
