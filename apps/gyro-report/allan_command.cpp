@@ -1,9 +1,9 @@
 // gyro-report allan (see allan_command.h).
 #include "allan_command.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -86,7 +86,8 @@ std::vector<std::string_view> split_csv(std::string_view line) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    out.push_back(
+        line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -151,8 +152,9 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
         if (names[i] == "rate_dps") r_col = i, have_r = true;
       }
       if (!have_t || !have_r) {
-        return make_error(Errc::missing_metadata,
-                          fmt::format("{}:{}: a rate stream needs the columns t_s and rate_dps", path, line_no));
+        return make_error(
+            Errc::missing_metadata,
+            fmt::format("{}:{}: a rate stream needs the columns t_s and rate_dps", path, line_no));
       }
       columns = names.size();
       header = true;
@@ -160,8 +162,8 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
     }
     const auto fields = split_csv(l);
     if (fields.size() != columns) {
-      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, found {}", path, line_no, columns,
-                                                       fields.size()));
+      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, found {}", path, line_no,
+                                                       columns, fields.size()));
     }
     const auto t = parse_log_number(fields[t_col]);
     if (!t) {
@@ -242,8 +244,9 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
   }
   p.rate_tau0_s = median_step(times);
   if (!(p.rate_tau0_s > 0.0)) {
-    return make_error(Errc::too_few_points,
-                      fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
+    return make_error(
+        Errc::too_few_points,
+        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (i > 0) {
@@ -266,11 +269,16 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
 
 std::string_view noise_name(PowerLawNoise n) {
   switch (n) {
-    case PowerLawNoise::white_phase: return "white_phase";
-    case PowerLawNoise::flicker_phase: return "flicker_phase";
-    case PowerLawNoise::white_rate: return "white_rate";
-    case PowerLawNoise::flicker_rate: return "flicker_rate";
-    case PowerLawNoise::random_walk_rate: return "random_walk_rate";
+    case PowerLawNoise::white_phase:
+      return "white_phase";
+    case PowerLawNoise::flicker_phase:
+      return "flicker_phase";
+    case PowerLawNoise::white_rate:
+      return "white_rate";
+    case PowerLawNoise::flicker_rate:
+      return "flicker_rate";
+    case PowerLawNoise::random_walk_rate:
+      return "random_walk_rate";
   }
   return "unknown";
 }
@@ -278,9 +286,11 @@ std::string_view noise_name(PowerLawNoise n) {
 /// Which fitted term a describe() name belongs to.
 NoiseTerm term_of(std::string_view name) {
   if (name.starts_with("quantization")) return NoiseTerm::quantization;
-  if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density") return NoiseTerm::angle_random_walk;
+  if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density")
+    return NoiseTerm::angle_random_walk;
   if (name.starts_with("bias_instability")) return NoiseTerm::bias_instability;
-  if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk") return NoiseTerm::rate_random_walk;
+  if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk")
+    return NoiseTerm::rate_random_walk;
   return NoiseTerm::rate_ramp;
 }
 
@@ -314,14 +324,16 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
     if (s.non_finite > 0) why.push_back(fmt::format("{} NaN value(s), dropped", s.non_finite));
     if (s.file_boundaries > 0) why.push_back(fmt::format("{} file boundary(ies)", s.file_boundaries));
     std::string text;
-    for (std::size_t i = 0; i < why.size(); ++i) text += (i == 0 ? "" : i + 1 == why.size() ? " and " : ", ") + why[i];
-    s.notes.push_back(fmt::format("the series was split into {} segment(s) at {}; each segment is used on its "
-                                  "own and the results pooled (nothing spans a gap)",
-                                  c.segments, text));
+    for (std::size_t i = 0; i < why.size(); ++i)
+      text += (i == 0 ? "" : i + 1 == why.size() ? " and " : ", ") + why[i];
+    s.notes.push_back(
+        fmt::format("the series was split into {} segment(s) at {}; each segment is used on its "
+                    "own and the results pooled (nothing spans a gap)",
+                    c.segments, text));
   }
   if (c.short_segments > 0) {
-    s.notes.push_back(fmt::format("{} segment(s) too short to use (fewer than 3 points) were ignored",
-                                  c.short_segments));
+    s.notes.push_back(
+        fmt::format("{} segment(s) too short to use (fewer than 3 points) were ignored", c.short_segments));
   }
   return s;
 }
@@ -331,26 +343,28 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   std::string out;
   out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
   out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
-                     p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s, c.samples_used,
-                     c.segments);
+                     p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
+                     c.samples_used, c.segments);
   for (const auto& n : split.notes) out += "note: " + n + "\n";
   out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
-                     fmt::format("ci_low({:.0f}%)", confidence * 100), fmt::format("ci_high({:.0f}%)", confidence * 100),
-                     "edf", "noise (for the EDF)");
+                     fmt::format("ci_low({:.0f}%)", confidence * 100),
+                     fmt::format("ci_high({:.0f}%)", confidence * 100), "edf", "noise (for the EDF)");
   for (const AllanPoint& pt : c.points) {
-    out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m, pt.adev_dps,
-                       pt.ci_low_dps, pt.ci_high_dps, pt.edf, noise_name(pt.noise));
+    out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m,
+                       pt.adev_dps, pt.ci_low_dps, pt.ci_high_dps, pt.edf, noise_name(pt.noise));
   }
   out += fmt::format("\nIEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
   for (const LabelledValue& v : describe(fit.terms)) {
     const auto idx = static_cast<std::size_t>(term_of(v.name));
-    std::string value = fit.resolved[idx] ? fmt::format("{:.6g} {}", v.value, v.unit)
-                                          : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
+    std::string value = fit.resolved[idx]
+                            ? fmt::format("{:.6g} {}", v.value, v.unit)
+                            : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
     out += fmt::format("  {:<58} {}\n", v.label, value);
     if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
   }
-  out += "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
+  out +=
+      "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
   return out;
 }
 
@@ -363,10 +377,11 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   o += fmt::format("  \"input\": {},\n", json_quote(p.kind == InputKind::angle ? "angle" : "rate"));
   o += fmt::format("  \"tau0_s\": {},\n  \"samples_used\": {},\n", json_number(c.tau0_s), c.samples_used);
   o += fmt::format(
-      "  \"split\": {{\"split\": {}, \"segments\": {}, \"time_gaps\": {}, \"non_finite\": {}, \"file_boundaries\": {}, "
+      "  \"split\": {{\"split\": {}, \"segments\": {}, \"time_gaps\": {}, \"non_finite\": {}, "
+      "\"file_boundaries\": {}, "
       "\"short_segments\": {}}},\n",
-      split.notes.empty() ? "false" : "true", split.segments, split.time_gaps, split.non_finite, split.file_boundaries,
-      split.short_segments);
+      split.notes.empty() ? "false" : "true", split.segments, split.time_gaps, split.non_finite,
+      split.file_boundaries, split.short_segments);
   o += "  \"notes\": [";
   for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
   o += "],\n";
@@ -384,7 +399,8 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   array("ci_high_dps", [](const AllanPoint& q) { return json_number(q.ci_high_dps); });
   array("edf", [](const AllanPoint& q) { return json_number(q.edf); });
   array("terms", [](const AllanPoint& q) { return fmt::format("{}", q.terms); });
-  array("noise", [](const AllanPoint& q) { return json_quote(noise_name(q.noise)); }, true);
+  array(
+      "noise", [](const AllanPoint& q) { return json_quote(noise_name(q.noise)); }, true);
   o += "  },\n";
   const auto described = describe(fit.terms);
   o += "  \"noise_terms\": {\n";
@@ -409,9 +425,10 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
     o += fmt::format("{}\"{}\": {}", i ? ", " : "", kTermKeys[i], json_number(fit.standard_error[i]));
   }
   o += "},\n    \"standard_error_units\": {";
-  for (std::size_t i = 0; i < 5; ++i) o += fmt::format("{}\"{}\": \"{}\"", i ? ", " : "", kTermKeys[i], kTermSiUnits[i]);
-  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n}}\n", json_number(fit.reduced_chi2),
-                   fit.points_used);
+  for (std::size_t i = 0; i < 5; ++i)
+    o += fmt::format("{}\"{}\": \"{}\"", i ? ", " : "", kTermKeys[i], kTermSiUnits[i]);
+  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n}}\n",
+                   json_number(fit.reduced_chi2), fit.points_used);
   return o;
 }
 
@@ -479,7 +496,8 @@ Result<PlotFormat> plot_format_of(const std::string& path) {
   if (ext == "png") return PlotFormat::png;
   if (ext == "svg") return PlotFormat::svg;
   if (ext == "pdf") return PlotFormat::pdf;
-  return make_error(Errc::invalid_argument, fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
+  return make_error(Errc::invalid_argument,
+                    fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
 }
 
 }  // namespace
@@ -492,11 +510,13 @@ int run_allan(int argc, char** argv) {
   double gap_factor = 1.5, confidence = AllanOptions{}.confidence;
   bool quiet = false;
   app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
-  app.add_option("--taus", taus, "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
+  app.add_option("--taus", taus,
+                 "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
       ->default_val("decade20");
   app.add_option("--json", json_path, "write the curve and the fitted terms as JSON to FILE, '-' for stdout")
       ->type_name("FILE|-");
-  app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")->type_name("FILE");
+  app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")
+      ->type_name("FILE");
   app.add_option("--gap-factor", gap_factor, "a time step outside [tau0/G, tau0*G] splits the series")
       ->default_val(1.5)
       ->check(CLI::Range(1.000001, 1e6));
@@ -504,9 +524,10 @@ int run_allan(int argc, char** argv) {
       ->check(CLI::Range(0.01, 0.9999));
   std::string fit_terms = "q,arw,bi,rrw,ramp";
   double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
-  app.add_option("--fit", fit_terms,
-                 "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
-                 "rrw (rate random walk), ramp (rate ramp)")
+  app.add_option(
+         "--fit", fit_terms,
+         "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
+         "rrw (rate random walk), ramp (rate ramp)")
       ->default_val("q,arw,bi,rrw,ramp");
   app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
       ->check(CLI::NonNegativeNumber);
@@ -555,7 +576,8 @@ int run_allan(int argc, char** argv) {
       const std::string_view item = rest.substr(0, comma);
       constexpr std::array<std::string_view, 5> kShort{"q", "arw", "bi", "rrw", "ramp"};
       const auto it = std::find(kShort.begin(), kShort.end(), item);
-      if (it == kShort.end()) return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
+      if (it == kShort.end())
+        return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
       fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
       if (comma == std::string_view::npos) break;
       rest.remove_prefix(comma + 1);

@@ -1,9 +1,9 @@
 // gyro-report recommend / predict (see recommend_command.h).
 #include "recommend_command.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -23,7 +23,8 @@
 namespace gyro::report {
 namespace {
 
-constexpr const char* kNoiseHelp = R"(Noise terms: --allan-json FILE (the output of 'gyro-report allan --json'),
+constexpr const char* kNoiseHelp =
+    R"(Noise terms: --allan-json FILE (the output of 'gyro-report allan --json'),
 else --rig-model (the virtual rig's sensor: white 0.005 deg/s/sqrt(Hz), a
 Gauss-Markov bias instability of 0.004 deg/s over 30 s, rate random walk
 5e-5 deg/s/sqrt(s)), else the datasheet (white noise 0.005 deg/s/sqrt(Hz)
@@ -37,7 +38,8 @@ The DLPF is in the model: --dlpf-cfg (MPU6050 CONFIG.DLPF_CFG, default 2 =
 samples closer than about 1/(4B) are correlated and more of them in the
 same wait stop helping.)";
 
-constexpr const char* kRecommendHelp = R"(gyro-report recommend: the N and sample interval to use for the bias.
+constexpr const char* kRecommendHelp =
+    R"(gyro-report recommend: the N and sample interval to use for the bias.
 
 Give --max-wait-s (the longest still wait you can ask for, e.g. 1 s on a
 person) and/or --target-slope-dps (the drift slope to reach). With only the
@@ -89,8 +91,10 @@ struct NoiseOptions {
 void add_noise_options(CLI::App& app, NoiseOptions& o) {
   app.add_option("--allan-json", o.allan_json, "noise terms from the JSON of 'gyro-report allan --json'")
       ->type_name("FILE");
-  app.add_flag("--rig-model", o.rig_model, "noise of the virtual rig's sensor model instead of the datasheet");
-  app.add_option("--arw", o.arw_deg_rth, "angle random walk, deg/sqrt(h) (overrides)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--rig-model", o.rig_model,
+               "noise of the virtual rig's sensor model instead of the datasheet");
+  app.add_option("--arw", o.arw_deg_rth, "angle random walk, deg/sqrt(h) (overrides)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--bias-instability", o.bi_deg_h, "bias instability, deg/h (overrides)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--rrw", o.rrw_deg_h_rth, "rate random walk, deg/h/sqrt(h) (overrides)")
@@ -98,10 +102,15 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
   app.add_option("--dlpf-cfg", o.dlpf_cfg, "MPU6050 DLPF_CFG 0..6 (bandwidth 256..5 Hz)")
       ->default_val(2)
       ->check(CLI::Range(0, 6));
-  app.add_flag("--no-dlpf", o.no_dlpf,
-               "closed form without the DLPF: bias samples independent (variance N^2/dt each), as DESIGN.md 5");
-  app.add_option("--rounds", o.rounds, "runs per N for the expected maximum")->default_val(5)->check(CLI::Range(1, 100));
-  app.add_option("--readings", o.readings, "yaw readings per run")->default_val(4000)->check(CLI::Range(2, 1000000));
+  app.add_flag(
+      "--no-dlpf", o.no_dlpf,
+      "closed form without the DLPF: bias samples independent (variance N^2/dt each), as DESIGN.md 5");
+  app.add_option("--rounds", o.rounds, "runs per N for the expected maximum")
+      ->default_val(5)
+      ->check(CLI::Range(1, 100));
+  app.add_option("--readings", o.readings, "yaw readings per run")
+      ->default_val(4000)
+      ->check(CLI::Range(2, 1000000));
   app.add_option("--reading-interval-s", o.reading_interval_s, "spacing of the yaw readings, s")
       ->default_val(0.015)
       ->check(CLI::Range(0.001, 10.0));
@@ -109,15 +118,16 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
       ->default_val(200)
       ->check(CLI::Range(0, 100000));
   app.add_option("--seed", o.seed, "Monte Carlo seed (run r uses seed + r)")->default_val(1);
-  app.add_option("--json", o.json_path, "write the answer as JSON to FILE, '-' for stdout")->type_name("FILE|-");
+  app.add_option("--json", o.json_path, "write the answer as JSON to FILE, '-' for stdout")
+      ->type_name("FILE|-");
 }
 
 /// The terms, the Gauss-Markov bias and the simulated sensor they stand for.
 struct NoiseModel {
   NoiseTerms terms;
-  GaussMarkovBias gm;      ///< exact Gauss-Markov bias (rig model only)
-  SensorConfig sensor;     ///< what the Monte Carlo simulates
-  std::string source;      ///< where the terms came from
+  GaussMarkovBias gm;   ///< exact Gauss-Markov bias (rig model only)
+  SensorConfig sensor;  ///< what the Monte Carlo simulates
+  std::string source;   ///< where the terms came from
 };
 
 Result<NoiseModel> noise_model(const NoiseOptions& o) {
@@ -166,8 +176,9 @@ std::string terms_text(const NoiseModel& m) {
   s += fmt::format("  angle random walk N    {:.6g} deg/sqrt(h)  ({:.6g} deg/s/sqrt(Hz))\n",
                    u.angle_random_walk_deg_per_sqrt_h, m.terms.angle_random_walk_dps_rthz);
   if (m.gm.sd_dps > 0.0) {
-    s += fmt::format("  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s (exact in the model)\n",
-                     m.gm.sd_dps, m.gm.tau_s);
+    s += fmt::format(
+        "  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s (exact in the model)\n",
+        m.gm.sd_dps, m.gm.tau_s);
   } else {
     s += fmt::format("  bias instability B     {:.6g} deg/h  (flicker floor, not a random walk)\n",
                      u.bias_instability_deg_per_h);
@@ -184,10 +195,10 @@ std::string terms_json(const NoiseModel& m) {
       "\"rate_random_walk_deg_per_h_per_sqrt_h\": {}, \"angle_random_walk_dps_per_sqrt_hz\": {}, "
       "\"bias_instability_dps\": {}, \"rate_random_walk_dps_per_sqrt_s\": {}, \"gauss_markov_sd_dps\": {}, "
       "\"gauss_markov_tau_s\": {}}}",
-      json_quote(m.source), json_number(u.angle_random_walk_deg_per_sqrt_h), json_number(u.bias_instability_deg_per_h),
-      json_number(u.rate_random_walk_deg_per_h_per_sqrt_h), json_number(m.terms.angle_random_walk_dps_rthz),
-      json_number(m.terms.bias_instability_dps), json_number(m.terms.rate_random_walk_dps_rts),
-      json_number(m.gm.sd_dps), json_number(m.gm.tau_s));
+      json_quote(m.source), json_number(u.angle_random_walk_deg_per_sqrt_h),
+      json_number(u.bias_instability_deg_per_h), json_number(u.rate_random_walk_deg_per_h_per_sqrt_h),
+      json_number(m.terms.angle_random_walk_dps_rthz), json_number(m.terms.bias_instability_dps),
+      json_number(m.terms.rate_random_walk_dps_rts), json_number(m.gm.sd_dps), json_number(m.gm.tau_s));
 }
 
 DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s) {
@@ -243,7 +254,8 @@ Result<std::vector<double>> parse_list(const std::string& text, std::string_view
     const std::string_view item =
         std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto v = parse_log_number(item);
-    if (!v || !(*v > 0.0)) return make_error(Errc::invalid_argument, fmt::format("{}: '{}' is not a positive number", what, item));
+    if (!v || !(*v > 0.0))
+      return make_error(Errc::invalid_argument, fmt::format("{}: '{}' is not a positive number", what, item));
     out.push_back(*v);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -274,11 +286,14 @@ int run_recommend(int argc, char** argv) {
   std::optional<double> max_wait_s, target_dps;
   std::string intervals = "0.001,0.002,0.005,0.01";
   int max_samples = 100000;
-  app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")->check(CLI::PositiveNumber);
+  app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")
+      ->check(CLI::PositiveNumber);
   app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
   app.add_option("--intervals", intervals, "candidate sample intervals, s, comma-separated")
       ->default_val("0.001,0.002,0.005,0.01");
-  app.add_option("--max-samples", max_samples, "largest N considered")->default_val(100000)->check(CLI::Range(1, 10000000));
+  app.add_option("--max-samples", max_samples, "largest N considered")
+      ->default_val(100000)
+      ->check(CLI::Range(1, 10000000));
   add_noise_options(app, o);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   constexpr std::string_view cmd = "recommend";
@@ -328,8 +343,9 @@ int run_recommend(int argc, char** argv) {
   t += fmt::format("expected drift slope: {:.4g} deg/s mean (closed form{})\n", rec->expected_slope_dps,
                    rec->approximate ? ", approximate: bias instability as a random constant" : "");
   if (*mc) {
-    t += fmt::format("  Monte Carlo ({} runs): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n",
-                     (*mc)->slopes_dps.size(), (*mc)->mean_dps, o.rounds, (*mc)->expected_max_dps);
+    t += fmt::format(
+        "  Monte Carlo ({} runs): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n",
+        (*mc)->slopes_dps.size(), (*mc)->mean_dps, o.rounds, (*mc)->expected_max_dps);
   }
   if (target_dps) {
     t += rec->target_reached ? fmt::format("target {:.4g} deg/s: reached\n", *target_dps)
@@ -342,8 +358,9 @@ int run_recommend(int argc, char** argv) {
   } else {
     t += "no rate random walk in the terms: T* is unlimited (a longer wait always helps, ever more slowly)\n";
   }
-  t += fmt::format("floor: {:.4g} deg/s, the best slope at any wait (at T*, or 1000 s without rate random walk)\n",
-                   rec->floor_slope_dps);
+  t += fmt::format(
+      "floor: {:.4g} deg/s, the best slope at any wait (at T*, or 1000 s without rate random walk)\n",
+      rec->floor_slope_dps);
   t += o.no_dlpf ? fmt::format("\nshorter sample interval? same wait of {:.4g} s, no DLPF in the model:\n",
                                wait_for_table)
                  : fmt::format("\nshorter sample interval? same wait of {:.4g} s, DLPF_CFG {} ({:.0f} Hz):\n",
@@ -355,36 +372,40 @@ int run_recommend(int argc, char** argv) {
          "with --dlpf-cfg to see where it stops)\n";
   } else {
     t += fmt::format(
-      "  below about {:.3g} ms (1/(4B), B = {:.0f} Hz) the DLPF makes samples correlated: more samples in the same "
-      "wait stop helping; only a longer wait does\n",
-      knee_s * 1e3, bandwidth_hz);
+        "  below about {:.3g} ms (1/(4B), B = {:.0f} Hz) the DLPF makes samples correlated: more samples in "
+        "the same "
+        "wait stop helping; only a longer wait does\n",
+        knee_s * 1e3, bandwidth_hz);
   }
 
   std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
   j += fmt::format("  \"max_wait_s\": {},\n  \"target_slope_dps\": {},\n",
-                   max_wait_s ? json_number(*max_wait_s) : "null", target_dps ? json_number(*target_dps) : "null");
+                   max_wait_s ? json_number(*max_wait_s) : "null",
+                   target_dps ? json_number(*target_dps) : "null");
   j += fmt::format(
       "  \"recommendation\": {{\"samples\": {}, \"sample_interval_s\": {}, \"wait_s\": {}, "
       "\"expected_slope_dps\": {}, \"target_reached\": {}, \"best_wait_s\": {}, \"floor_slope_dps\": {}, "
       "\"approximate\": {}}},\n",
       rec->samples, json_number(rec->sample_interval_s), json_number(rec->wait_s),
-      json_number(rec->expected_slope_dps), rec->target_reached ? "true" : "false", json_number(rec->best_wait_s),
-      json_number(rec->floor_slope_dps), rec->approximate ? "true" : "false");
+      json_number(rec->expected_slope_dps), rec->target_reached ? "true" : "false",
+      json_number(rec->best_wait_s), json_number(rec->floor_slope_dps), rec->approximate ? "true" : "false");
   if (*mc) {
-    j += fmt::format("  \"monte_carlo\": {{\"runs\": {}, \"seed\": {}, \"mean_slope_dps\": {}, \"sd_slope_dps\": {}, "
-                     "\"rounds\": {}, \"expected_max_slope_dps\": {}}},\n",
-                     (*mc)->slopes_dps.size(), o.seed, json_number((*mc)->mean_dps), json_number((*mc)->sd_dps),
-                     o.rounds, json_number((*mc)->expected_max_dps));
+    j += fmt::format(
+        "  \"monte_carlo\": {{\"runs\": {}, \"seed\": {}, \"mean_slope_dps\": {}, \"sd_slope_dps\": {}, "
+        "\"rounds\": {}, \"expected_max_slope_dps\": {}}},\n",
+        (*mc)->slopes_dps.size(), o.seed, json_number((*mc)->mean_dps), json_number((*mc)->sd_dps), o.rounds,
+        json_number((*mc)->expected_max_dps));
   } else {
     j += "  \"monte_carlo\": null,\n";
   }
-  j += fmt::format("  \"dlpf\": {{\"dlpf_cfg\": {}, \"bandwidth_hz\": {}, \"correlated_below_interval_s\": {}}},\n",
-                   o.no_dlpf ? std::string("null") : fmt::format("{}", o.dlpf_cfg), json_number(bandwidth_hz),
-                   o.no_dlpf ? std::string("null") : json_number(knee_s));
+  j += fmt::format(
+      "  \"dlpf\": {{\"dlpf_cfg\": {}, \"bandwidth_hz\": {}, \"correlated_below_interval_s\": {}}},\n",
+      o.no_dlpf ? std::string("null") : fmt::format("{}", o.dlpf_cfg), json_number(bandwidth_hz),
+      o.no_dlpf ? std::string("null") : json_number(knee_s));
   j += fmt::format("  \"same_wait\": {{\"wait_s\": {}, \"intervals\": [", json_number(wait_for_table));
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    j += fmt::format("{}{{\"sample_interval_s\": {}, \"samples\": {}, \"expected_slope_dps\": {}}}", i ? ", " : "",
-                     json_number(rows[i].dt), rows[i].n, json_number(rows[i].slope));
+    j += fmt::format("{}{{\"sample_interval_s\": {}, \"samples\": {}, \"expected_slope_dps\": {}}}",
+                     i ? ", " : "", json_number(rows[i].dt), rows[i].n, json_number(rows[i].slope));
   }
   j += "]}\n}\n";
   return emit(cmd, o, t, j);
@@ -396,7 +417,8 @@ int run_predict(int argc, char** argv) {
   NoiseOptions o;
   std::string samples_text = "10,50,100,500,1000";
   double interval_s = 0.005;
-  app.add_option("--samples", samples_text, "the N to predict, comma-separated")->default_val("10,50,100,500,1000");
+  app.add_option("--samples", samples_text, "the N to predict, comma-separated")
+      ->default_val("10,50,100,500,1000");
   app.add_option("--interval-s", interval_s, "sample interval of the bias readings, s")
       ->default_val(0.005)
       ->check(CLI::Range(0.001, 1.0));
@@ -412,13 +434,14 @@ int run_predict(int argc, char** argv) {
   if (!model) return fail(cmd, model.error().message);
 
   std::string t = terms_text(*model);
-  t += fmt::format("\nprotocol: bias from N samples {:.4g} ms apart, {} readings {:.4g} ms apart, DLPF_CFG {}\n",
-                   interval_s * 1e3, o.readings, o.reading_interval_s * 1e3, o.dlpf_cfg);
+  t += fmt::format(
+      "\nprotocol: bias from N samples {:.4g} ms apart, {} readings {:.4g} ms apart, DLPF_CFG {}\n",
+      interval_s * 1e3, o.readings, o.reading_interval_s * 1e3, o.dlpf_cfg);
   t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "N", "closed_mean", "mc_mean",
                    fmt::format("mc_max_of_{}", o.rounds), "paper_average", "paper_max");
   std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
-  j += fmt::format("  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"predictions\": [\n", json_number(interval_s),
-                   o.rounds);
+  j += fmt::format("  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"predictions\": [\n",
+                   json_number(interval_s), o.rounds);
   bool approximate = false;
   for (std::size_t i = 0; i < ns->size(); ++i) {
     const int n = static_cast<int>((*ns)[i]);
@@ -437,12 +460,13 @@ int run_predict(int argc, char** argv) {
     const std::optional<double> mc_max = *mc ? std::optional<double>((*mc)->expected_max_dps) : std::nullopt;
     const std::optional<double> pa = paper ? std::optional<double>(paper->average_dps) : std::nullopt;
     const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
-    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(cf->mean_dps), cell(mc_mean), cell(mc_max),
-                     cell(pa), cell(pm));
+    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(cf->mean_dps), cell(mc_mean),
+                     cell(mc_max), cell(pa), cell(pm));
     auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
     j += fmt::format(
         "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
-        "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, \"paper_max_slope_dps\": {}}}{}\n",
+        "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, "
+        "\"paper_max_slope_dps\": {}}}{}\n",
         n, json_number(cf->mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm), i + 1 < ns->size() ? "," : "");
   }
   j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");

@@ -17,11 +17,21 @@ std::string json_quote(std::string_view s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
@@ -45,8 +55,9 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
   const std::size_t open = key == std::string::npos ? std::string::npos : text.find('{', key);
   const std::size_t close = open == std::string::npos ? std::string::npos : text.find('}', open);
   if (close == std::string::npos) {
-    return make_error(Errc::parse_error,
-                      fmt::format("{}: no \"noise_terms\" object (is it the output of gyro-report allan --json?)", name));
+    return make_error(
+        Errc::parse_error,
+        fmt::format("{}: no \"noise_terms\" object (is it the output of gyro-report allan --json?)", name));
   }
   const std::string_view obj(text.data() + open, close - open);
   auto get = [&](std::string_view k, double& out) -> Result<void> {
@@ -57,7 +68,8 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
       return {};
     }
     std::size_t p = obj.find(':', at + quoted.size());
-    if (p == std::string_view::npos) return make_error(Errc::parse_error, fmt::format("{}: {} has no value", name, k));
+    if (p == std::string_view::npos)
+      return make_error(Errc::parse_error, fmt::format("{}: {} has no value", name, k));
     ++p;
     while (p < obj.size() && (obj[p] == ' ' || obj[p] == '\n' || obj[p] == '\t' || obj[p] == '\r')) ++p;
     std::size_t e = p;
