@@ -134,7 +134,10 @@ def main():
         t.join()
         rig.stop()
         check(rc == 0, f"faults: the campaign still completes (rc {rc}): {err[-600:]}")
-        check(summary_count(err, "resyncs") > 0, "faults: garbage resynced and counted")
+        # (Garbage inside a reply window is resynced; between windows it is
+        # stale input, flushed: both are counted.)
+        check(summary_count(err, "resyncs") + summary_count(err, "stale bytes") > 0,
+              "faults: garbage resynced or flushed, and counted")
         check(summary_count(err, "timeouts") > 0, "faults: the stall's missing replies counted as timeouts")
         check("reconnected" in err, "faults: reconnected after the disconnect")
         meta, _, rows = read_log(os.path.join(tmp, "faults", "n10_r1.csv"))
