@@ -14,6 +14,8 @@
 #include <boost/asio/streambuf.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 #include <functional>
 #include <istream>
 #include <optional>
@@ -34,7 +36,9 @@ int run_attach(const char* socket_path) {
     std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, ec.message().c_str());
     return 1;
   }
-  const bool terminal = ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
+  const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal
+  const bool terminal = term && *term && std::string_view(term) != "dumb" && ::isatty(STDIN_FILENO) &&
+                        ::isatty(STDOUT_FILENO);
   std::optional<Tui> tui;
   if (terminal) tui.emplace();
   asio::streambuf buf;

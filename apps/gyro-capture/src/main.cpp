@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -132,6 +133,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
-  opt.tui = !opt.daemon && !opt.no_tui && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
+  const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal
+  const bool usable_term = term && *term && std::string_view(term) != "dumb";
+  opt.tui = !opt.daemon && !opt.no_tui && usable_term && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
   return run_live(opt, std::move(*config));
 }
