@@ -532,6 +532,11 @@ int run_allan(int argc, char** argv) {
   app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
+  std::string edf_noise = "auto";
+  app.add_option("--edf-noise", edf_noise,
+                 "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
+                 "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
+      ->default_val("auto");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
   try {
     app.parse(argc, argv);
@@ -584,6 +589,18 @@ int run_allan(int argc, char** argv) {
     }
   }
   if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
+  if (edf_noise != "auto") {
+    constexpr std::array<PowerLawNoise, 4> kTypes{PowerLawNoise::white_phase, PowerLawNoise::white_rate,
+                                                  PowerLawNoise::flicker_rate, PowerLawNoise::random_walk_rate};
+    const auto it = std::find_if(kTypes.begin(), kTypes.end(),
+                                 [&](PowerLawNoise n) { return noise_name(n) == edf_noise; });
+    if (it == kTypes.end()) {
+      return usage(fmt::format(
+          "--edf-noise: '{}' is not auto, white_phase, white_rate, flicker_rate or random_walk_rate", edf_noise));
+    }
+    opt.auto_noise = false;
+    opt.noise = *it;
+  }
   std::optional<PlotFormat> plot_format;
   if (!plot_path.empty()) {
     auto f = plot_format_of(plot_path);

@@ -50,7 +50,7 @@ endforeach()
 # known noise (seeded, in the script), the ADEV against NIST SP 1065's
 # definition, recommend's answer against the closed form (check_allan_cli.py).
 set(GYRO_ALLAN_CLI_CASES
-  angle_log_terms rate_stream_terms adev_definition split_at_gap plot errors usage
+  angle_log_terms rate_stream_terms quantisation_terms adev_definition split_at_gap plot errors usage
   recommend_consistency recommend_from_allan predict help)
 foreach(case ${GYRO_ALLAN_CLI_CASES})
   add_test(NAME report.allan.${case}

@@ -139,6 +139,28 @@ def case_rate_stream_terms():
     check("split into 2 segment(s)" in proc.stderr and "NaN" in proc.stderr, f"no split note: {proc.stderr}")
 
 
+def case_quantisation_terms():
+    # White angle noise of sd Q on the yaw (6-decimal log, Q >> 1e-6) on top of
+    # white rate noise N: sigma^2 = 3 Q^2 / tau^2 + N^2 / tau.
+    q_true, tau0, rows = 2e-3, 0.005, 200_000
+    r = random.Random(2)
+    p = path("quant.csv")
+    x = 0.0
+    with open(p, "w") as f:
+        f.write("# samples: 10\n# round: 1\nt_s,yaw_deg\n")
+        for k in range(rows):
+            f.write(f"{k * tau0:.6f},{x + q_true * r.gauss(0.0, 1.0):.6f}\n")
+            x += N_TRUE / math.sqrt(tau0) * r.gauss(0.0, 1.0) * tau0
+    # The EDF's noise type fixed (auto identification reads the noisy last
+    # taus of this seed as white phase; see docs/allan.md).
+    doc = allan_json(p, "--fit", "q,arw", "--edf-noise", "white_rate")
+    near(term(doc, "quantization_deg"), q_true, 0.10, "quantisation Q")
+    near(term(doc, "quantization_arcsec"), q_true * 3600, 0.10, "Q in arcsec")
+    near(term(doc, "angle_random_walk_dps_per_sqrt_hz"), N_TRUE, 0.10, "ARW N beside Q")
+    check(set(doc["curve"]["noise"]) == {"white_rate"}, f"--edf-noise not applied: {set(doc['curve']['noise'])}")
+    check(term(doc, "rate_random_walk_dps_per_sqrt_s") == 0, "K was not fitted, so it must be 0")
+
+
 def oadev_phase(x, tau0, m):
     """NIST SP 1065 eq. (11), allantools oadev on phase data."""
     n = len(x)
@@ -234,7 +256,7 @@ def case_errors():
 def case_usage():
     log = write_log("u.csv", simulate(1000, TAU0, N_TRUE, 0.0, 1), TAU0)
     for args in (["allan"], ["allan", log, "--taus", "weekly"], ["allan", log, "--plot", "x.gif"],
-                 ["allan", log, "--fit", "arw,foo"], ["allan", log, "--bogus"],
+                 ["allan", log, "--fit", "arw,foo"], ["allan", log, "--edf-noise", "pink"], ["allan", log, "--bogus"],
                  ["recommend"], ["recommend", "--max-wait-s", "-1"], ["recommend", "--max-wait-s", "1", "--intervals", "0,1"],
                  ["predict", "--samples", "ten"]):
         p = run(*args, expect=2)
