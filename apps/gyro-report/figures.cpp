@@ -220,6 +220,34 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
   return figures;
 }
 
+void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p) {
+  for (Figure& fig : figures) {
+    const bool avg = fig.stem == "average_slope", mx = fig.stem == "max_slope";
+    if (!avg && !mx) continue;
+    const std::vector<double>& y = avg ? p.mean_dps : p.expected_max_dps;
+    if (y.empty() || y.size() != p.samples.size()) continue;
+    if (!fig.plot.series.empty()) {
+      fig.plot.series.front().label =
+          avg ? (fig.plot.series.front().y_err.empty() ? "measured (mean)" : "measured (mean +- 1 SE)")
+              : "measured (largest round)";
+    }
+    fig.plot.legend_inside = true;
+    Series s;
+    s.label = fmt::format("predicted (model {})", p.model);
+    s.x = p.samples;
+    s.y = y;
+    s.markers = true;
+    fig.plot.series.push_back(std::move(s));
+    fig.caption += avg ? fmt::format(
+                             " The second line is the predicted mean slope from the noise model ({}; closed form).",
+                             p.model)
+                       : fmt::format(
+                             " The second line is the predicted expected maximum over {} rounds from the noise "
+                             "model ({}; Monte Carlo).",
+                             p.rounds, p.model);
+  }
+}
+
 namespace {
 
 /// The plot's data ranges (x in log10 when log_x). Error bars widen y.
@@ -270,7 +298,7 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
   pls.schr(0.0, 1.15);
   // Viewport (normalised page coordinates): room for labels, and on the
   // right for the legend when there is one.
-  const PLFLT vx_lo = 0.12, vx_hi = legend ? 0.81 : 0.96, vy_lo = 0.125, vy_hi = 0.905;
+  const PLFLT vx_lo = 0.12, vx_hi = legend && !plot.legend_inside ? 0.81 : 0.96, vy_lo = 0.125, vy_hi = 0.905;
   pls.vpor(vx_lo, vx_hi, vy_lo, vy_hi);
 
   Range xr = ext.x, yr = ext.y;
@@ -396,7 +424,7 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     }
   }
 
-  // Legend outside the frame, top right.
+  // Legend outside the frame, top right (or inside the frame, top right).
   std::vector<const Series*> in_legend;
   for (const Series& s : plot.series) {
     if (!s.label.empty()) in_legend.push_back(&s);
@@ -420,8 +448,10 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     for (const auto& t : texts) text_ptrs.push_back(t.c_str());
     PLFLT w = 0.0, h = 0.0;
     pls.schr(0.0, 1.05);
-    pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
-               0.015, 0.0, 0.05, kWhite, kGrid, 1, 0, 0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0,
+    const PLINT position = plot.legend_inside ? PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE
+                                              : PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
+    pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, plot.legend_inside ? 0.02 : 0.015,
+               plot.legend_inside ? 0.03 : 0.0, 0.05, kWhite, kGrid, 1, 0, 0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0,
                text_colors.data(), text_ptrs.data(), box_colors.data(), box_patterns.data(),
                box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
                line_widths.data(), symbol_colors.data(), symbol_scales.data(), symbol_numbers.data(),

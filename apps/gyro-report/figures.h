@@ -12,6 +12,8 @@
 //     standard error, log N axis (average_slope.<ext>).
 //   - Fig. 9: maximum drift slope (deg/s) against N, log N axis
 //     (max_slope.<ext>).
+//   overlay_prediction() adds the predicted mean (Fig. 8) and expected
+//   maximum (Fig. 9) from gyro/prediction.h as a second series.
 // render() draws one Plot in one format into memory: a white page 1000 x 680
 // (pixels for PNG and SVG, points for PDF), black axes, a light grid and the
 // Okabe-Ito colour-blind-safe palette (plplot's default is a black page with
@@ -64,6 +66,7 @@ struct Plot {
   bool log_x = false;        ///< log10 x axis, ticks labelled at every distinct x of the data
   bool y_from_zero = false;  ///< the y range includes 0
   bool zero_line = false;    ///< a dashed line at y = 0
+  bool legend_inside = false;  ///< the legend in the frame's top right corner (else outside, right)
   std::vector<Series> series;
 };
 
@@ -77,6 +80,22 @@ struct Figure {
 /// The paper's figures for `c`: Fig. 3-7 from `traces` (one per N that has
 /// traces; none when `traces` is empty, e.g. with --rounds), then Fig. 8 and 9.
 std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTrace>& traces);
+
+/// A prediction to draw over Fig. 8 and 9 (gyro-report --predict).
+struct PredictionOverlay {
+  std::string model;                  ///< short model name for the legend, e.g. "datasheet"
+  int rounds = 5;                     ///< rounds of the expected maximum
+  std::vector<double> samples;        ///< N
+  std::vector<double> mean_dps;       ///< predicted mean slope per N, deg/s
+  std::vector<double> expected_max_dps;  ///< predicted E[max over rounds] per N, deg/s (empty: none)
+};
+
+/// Adds `p` to the figures "average_slope" (the predicted mean) and
+/// "max_slope" (the predicted expected maximum) as a line labelled
+/// "predicted (model ...)", labels the measured series "measured (...)" and
+/// puts the legend inside the frame. Other figures are untouched;
+/// an overlay whose lengths do not match its samples is ignored for that figure.
+void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p);
 
 /// Draws `plot` as a complete file in format `f` (the bytes of the PNG, SVG
 /// or PDF). invalid_argument for a plot with no finite point or mismatched

@@ -82,7 +82,7 @@ const HtmlFigure* find_figure(const std::vector<HtmlFigure>& figures, std::strin
 }  // namespace
 
 std::string format_html(const Campaign& c, const OutputOptions& opt, const std::vector<HtmlFigure>& figures,
-                        const std::vector<std::string>& notes) {
+                        const std::vector<std::string>& notes, const ReportPrediction* prediction) {
   const int d = opt.decimals;
   std::size_t run_count = 0;
   for (const Condition& cond : c.conditions) run_count += cond.runs.size();
@@ -132,6 +132,33 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
                        fixed(cond.max_slope_dps, d));
   }
   out += "</tbody>\n</table>\n";
+  if (prediction != nullptr) {
+    out += fmt::format(
+        "<table id=\"prediction\">\n<thead><tr><th>N</th><th>Measured average (deg/s)</th><th>Predicted mean "
+        "(deg/s)</th><th>Measured maximum (deg/s)</th><th>Predicted E[max of {}] (deg/s)</th></tr></thead>\n"
+        "<tbody>\n",
+        prediction->rounds);
+    for (const Condition& cond : c.conditions) {
+      for (const ReportPrediction::Row& r : prediction->rows) {
+        if (r.samples != cond.samples) continue;
+        out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cond.samples,
+                           fixed(cond.average.slope_dps, d), fixed(r.closed_form_mean_dps, d),
+                           fixed(cond.max_slope_dps, d),
+                           r.mc_expected_max_dps ? fixed(*r.mc_expected_max_dps, d) : "&ndash;");
+      }
+    }
+    out += "</tbody>\n</table>\n";
+    out += "<p class=\"note\">" +
+           esc(fmt::format("Predicted (model {}): noise terms from {}; mean slope by the closed form{}, expected "
+                           "maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the shared sensor "
+                           "model; bias samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
+                           prediction->model, prediction->source,
+                           prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
+                           prediction->rounds, prediction->mc_runs, prediction->seed,
+                           prediction->sample_interval_s * 1e3, prediction->readings,
+                           prediction->reading_interval_s * 1e3)) +
+           "</p>\n";
+  }
   const std::string rounding = rounding_note(c, d);
   if (!rounding.empty()) out += "<p class=\"note\">" + esc(rounding) + "</p>\n";
   const HtmlFigure* avg = find_figure(figures, "average_slope");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gyro/campaign.h"
+#include "recommend_command.h"
 #include "report.h"
 
 namespace gyro::report {
@@ -22,7 +23,10 @@ struct HtmlFigure {
 /// and 9, then one section per N with its table and its yaw figure (matched
 /// by stem "yaw_n<N>"), then `notes` (plain text, one paragraph each) and how
 /// the numbers are computed. All text is HTML-escaped.
+/// With `prediction` (gyro-report --predict; its rows in the order of the
+/// conditions), the summary is followed by a table of measured against
+/// predicted slopes per N and where the noise terms came from.
 std::string format_html(const Campaign& c, const OutputOptions& opt, const std::vector<HtmlFigure>& figures,
-                        const std::vector<std::string>& notes);
+                        const std::vector<std::string>& notes, const ReportPrediction* prediction = nullptr);
 
 }  // namespace gyro::report

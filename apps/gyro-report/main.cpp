@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -59,6 +62,15 @@ nothing fetched) that a browser opens. With --rounds there are no logs, so
 only Fig. 8 and 9 are drawn. The yaw figures keep at most 2000 points a run
 (min/max per bucket, so spikes show); logs are still streamed, never held.
 
+--predict adds what the noise model predicts for the N present (the same
+computation as 'gyro-report predict': bias samples 5 ms apart, as many
+readings 15 ms apart as the shortest run has, 4000 with --rounds): the
+closed-form mean slope on Fig. 8 and the expected maximum over the rounds
+present (a seeded Monte Carlo of --predict-runs runs) on Fig. 9, as a table
+after the summary, as "prediction" in the JSON and in the HTML. The noise
+terms are the datasheet's, or --rig-model's, or --allan-json FILE's (the
+output of 'gyro-report allan --json').
+
 Examples:
   gyro-report examples/campaign
   gyro-report runs/ --json report.json --markdown report.md
@@ -72,6 +84,36 @@ Subcommands (each has its own --help):
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
+/// The prediction beside the measured summary, for stdout.
+std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportPrediction& p, int d) {
+  std::string t = fmt::format("\nPrediction (model {}: {}), slopes in deg/s\n", p.model, p.source);
+  t += fmt::format("{:>8} {:>16} {:>16} {:>16} {:>18}\n", "N", "measured_average", "predicted_mean",
+                   "measured_max", fmt::format("predicted_max_of_{}", p.rounds));
+  for (const auto& cond : c.conditions) {
+    for (const auto& r : p.rows) {
+      if (r.samples != cond.samples) continue;
+      t += fmt::format("{:>8} {:>16.{}f} {:>16.{}f} {:>16.{}f} {:>18}\n", cond.samples, cond.average.slope_dps, d,
+                       r.closed_form_mean_dps, d, cond.max_slope_dps, d,
+                       r.mc_expected_max_dps ? fmt::format("{:.{}f}", *r.mc_expected_max_dps, d) : "-");
+    }
+  }
+  t += fmt::format(
+      "predicted mean: closed form{}; maximum: Monte Carlo, {} runs, seed {}; bias samples {:.4g} ms apart, {} "
+      "readings {:.4g} ms apart\n",
+      p.approximate ? " (approximate: bias instability as a random constant)" : "", p.mc_runs, p.seed,
+      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3);
+  return t;
+}
+
+/// `json` (format_json's object) with a top-level "prediction" key added last.
+std::string with_prediction_json(std::string json, const gyro::report::ReportPrediction& p) {
+  const std::size_t end = json.rfind('}');
+  if (end == std::string::npos) return json;
+  std::size_t last = end;
+  while (last > 0 && (json[last - 1] == '\n' || json[last - 1] == ' ')) --last;
+  return json.substr(0, last) + ",\n  \"prediction\": " + gyro::report::prediction_json(p) + "\n}\n";
+}
+
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "gyro-report"};
   app.get_formatter()->column_width(30);
@@ -83,6 +125,10 @@ int run(int argc, char** argv) {
   bool include_partial = false;
   bool quiet = false;
   int decimals = 4;
+  bool predict = false, rig_model = false;
+  std::string allan_json;
+  int predict_runs = 40;
+  std::uint64_t seed = 1;
 
   app.add_option("PATH", paths, "run logs, or directories searched recursively for *.csv");
   app.add_option("--json", json_path, "write the JSON report (DESIGN.md section 3) to FILE, '-' for stdout")
@@ -108,6 +154,20 @@ int run(int argc, char** argv) {
       ->default_val(4)
       ->check(CLI::Range(0, 17));
   app.add_flag("--include-partial", include_partial, "also read *.partial logs (runs cut short)");
+  auto* predict_opt =
+      app.add_flag("--predict", predict, "overlay the noise model's predicted mean/max slope (Fig. 8, 9, tables)");
+  app.add_option("--allan-json", allan_json, "--predict: noise terms from 'gyro-report allan --json' FILE")
+      ->type_name("FILE")
+      ->needs(predict_opt);
+  app.add_flag("--rig-model", rig_model, "--predict: the virtual rig's sensor model instead of the datasheet")
+      ->needs(predict_opt);
+  app.add_option("--predict-runs", predict_runs, "--predict: Monte Carlo runs per N (>= the rounds)")
+      ->default_val(40)
+      ->check(CLI::Range(1, 100000))
+      ->needs(predict_opt);
+  app.add_option("--seed", seed, "--predict: Monte Carlo seed (run r uses seed + r)")
+      ->default_val(1)
+      ->needs(predict_opt);
   app.add_flag("-q,--quiet", quiet, "no notes or progress on stderr (errors are still printed)");
 
   try {
@@ -182,17 +242,49 @@ int run(int argc, char** argv) {
   opt.decimals = decimals;
   opt.with_sources = rounds_path.empty();
 
+  std::optional<gyro::report::ReportPrediction> prediction;
+  if (predict) {
+    gyro::report::ReportPredictionOptions po;
+    po.allan_json = allan_json;
+    po.rig_model = rig_model;
+    po.mc_runs = predict_runs;
+    po.seed = seed;
+    std::vector<int> ns;
+    std::size_t rounds = 1;
+    bool uneven = false;
+    std::optional<std::uint64_t> fewest_points;  // the readings of the shortest run (logs only)
+    for (const auto& cond : campaign->conditions) {
+      ns.push_back(cond.samples);
+      for (const auto& r : cond.runs) {
+        if (r.points) fewest_points = std::min(fewest_points.value_or(*r.points), *r.points);
+      }
+      uneven = uneven || (rounds > 1 && cond.runs.size() != rounds);
+      rounds = std::max(rounds, cond.runs.size());
+    }
+    po.rounds = static_cast<int>(rounds);
+    if (fewest_points && *fewest_points >= 2 && *fewest_points <= 1000000) {
+      po.readings = static_cast<int>(*fewest_points);
+    }
+    if (uneven) diag.note(fmt::format("note: the N have different numbers of rounds; predicting the maximum of {}", rounds));
+    auto p = gyro::report::predict_for_report(po, ns);
+    if (!p) return fail(p.error());
+    prediction = std::move(*p);
+  }
+
   // Files first, stdout last: a failed write leaves no half report on stdout.
   std::string stdout_text = to_stdout == 0 ? gyro::report::format_text(*campaign, opt) : std::string();
+  if (prediction && to_stdout == 0) stdout_text += prediction_text(*campaign, *prediction, decimals);
   const std::pair<const std::string*, std::string (*)(const gyro::Campaign&, const gyro::report::OutputOptions&)>
       outputs[] = {{&json_path, &gyro::report::format_json},
                    {&csv_path, &gyro::report::format_csv},
                    {&markdown_path, &gyro::report::format_markdown}};
   for (const auto& [path, format] : outputs) {
     if (path->empty()) continue;
+    std::string text = format(*campaign, opt);
+    if (prediction && path == &json_path) text = with_prediction_json(std::move(text), *prediction);
     if (*path == "-") {
-      stdout_text = format(*campaign, opt);
-    } else if (auto w = gyro::report::write_output(*path, format(*campaign, opt)); !w) {
+      stdout_text = std::move(text);
+    } else if (auto w = gyro::report::write_output(*path, text); !w) {
       return fail(w.error());
     }
   }
@@ -204,7 +296,18 @@ int run(int argc, char** argv) {
           "drawn; Fig. 8 and 9 are.");
       diag.note("note: " + notes.back());
     }
-    const auto figures = gyro::report::campaign_figures(*campaign, traces);
+    auto figures = gyro::report::campaign_figures(*campaign, traces);
+    if (prediction) {
+      gyro::report::PredictionOverlay overlay;
+      overlay.model = prediction->model;
+      overlay.rounds = prediction->rounds;
+      for (const auto& r : prediction->rows) {
+        overlay.samples.push_back(r.samples);
+        overlay.mean_dps.push_back(r.closed_form_mean_dps);
+        if (r.mc_expected_max_dps) overlay.expected_max_dps.push_back(*r.mc_expected_max_dps);
+      }
+      gyro::report::overlay_prediction(figures, overlay);
+    }
     if (!plots_dir.empty()) {
       auto written = gyro::report::write_figures(plots_dir, figures, *formats);
       if (!written) return fail(written.error());
@@ -217,7 +320,8 @@ int run(int argc, char** argv) {
         if (!svg) return fail(svg.error());
         inline_figures.push_back({fig.stem, fig.caption, gyro::report::inline_svg(*svg, fig.stem + "-")});
       }
-      const std::string page = gyro::report::format_html(*campaign, opt, inline_figures, notes);
+      const std::string page = gyro::report::format_html(*campaign, opt, inline_figures, notes,
+                                                           prediction ? &*prediction : nullptr);
       if (auto w = gyro::report::write_output(html_path, page); !w) return fail(w.error());
       diag.note(fmt::format("wrote the HTML report {}", html_path));
     }

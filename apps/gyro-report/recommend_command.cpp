@@ -224,6 +224,30 @@ Result<std::optional<SlopeDistribution>> monte_carlo(const NoiseOptions& o, cons
   return std::optional<SlopeDistribution>(std::move(*d));
 }
 
+/// One N's predicted slopes: the closed-form mean and the Monte Carlo (what
+/// `predict` prints and the main report's --predict overlays).
+struct PredictedRow {
+  ReportPrediction::Row row;
+  bool approximate = false;
+};
+
+Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int samples, double interval_s) {
+  const DriftProtocol p = protocol_of(o, samples, interval_s);
+  auto cf = predict_slope_closed_form(m.terms, p, false, m.gm);
+  if (!cf) return std::move(cf).error();
+  auto mc = monte_carlo(o, m, p);
+  if (!mc) return std::move(mc).error();
+  PredictedRow r;
+  r.row.samples = samples;
+  r.row.closed_form_mean_dps = cf->mean_dps;
+  r.approximate = cf->approximate;
+  if (*mc) {
+    r.row.mc_mean_dps = (*mc)->mean_dps;
+    r.row.mc_expected_max_dps = (*mc)->expected_max_dps;
+  }
+  return r;
+}
+
 int parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
@@ -445,34 +469,86 @@ int run_predict(int argc, char** argv) {
   bool approximate = false;
   for (std::size_t i = 0; i < ns->size(); ++i) {
     const int n = static_cast<int>((*ns)[i]);
-    const DriftProtocol p = protocol_of(o, n, interval_s);
-    auto cf = predict_slope_closed_form(model->terms, p, false, model->gm);
-    if (!cf) return fail(cmd, cf.error().message);
-    approximate = approximate || cf->approximate;
-    auto mc = monte_carlo(o, *model, p);
-    if (!mc) return fail(cmd, mc.error().message);
+    auto pr = predict_row(o, *model, n, interval_s);
+    if (!pr) return fail(cmd, pr.error().message);
+    approximate = approximate || pr->approximate;
     const PaperRow* paper = nullptr;
     for (const PaperRow& r : kPaper) {
       if (r.samples == n && std::fabs(interval_s - 0.005) < 1e-12) paper = &r;
     }
     auto cell = [](std::optional<double> v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
-    const std::optional<double> mc_mean = *mc ? std::optional<double>((*mc)->mean_dps) : std::nullopt;
-    const std::optional<double> mc_max = *mc ? std::optional<double>((*mc)->expected_max_dps) : std::nullopt;
+    const std::optional<double> mc_mean = pr->row.mc_mean_dps;
+    const std::optional<double> mc_max = pr->row.mc_expected_max_dps;
     const std::optional<double> pa = paper ? std::optional<double>(paper->average_dps) : std::nullopt;
     const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
-    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(cf->mean_dps), cell(mc_mean),
+    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(pr->row.closed_form_mean_dps), cell(mc_mean),
                      cell(mc_max), cell(pa), cell(pm));
     auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
     j += fmt::format(
         "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
         "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, "
         "\"paper_max_slope_dps\": {}}}{}\n",
-        n, json_number(cf->mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm), i + 1 < ns->size() ? "," : "");
+        n, json_number(pr->row.closed_form_mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm), i + 1 < ns->size() ? "," : "");
   }
   j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
   if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
   return emit(cmd, o, t, j);
+}
+
+Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options, const std::vector<int>& samples) {
+  if (options.rounds < 1 || options.mc_runs < 0 || !(options.sample_interval_s > 0.0) || options.readings < 2 ||
+      !(options.reading_interval_s > 0.0)) {
+    return make_error(Errc::invalid_argument,
+                      "prediction: rounds >= 1, runs >= 0, readings >= 2 and positive intervals needed");
+  }
+  NoiseOptions o;  // predict's defaults (readings, reading interval, DLPF) but for these
+  o.allan_json = options.allan_json;
+  o.rig_model = options.rig_model;
+  o.rounds = options.rounds;
+  o.mc_runs = options.mc_runs;
+  o.seed = options.seed;
+  o.readings = options.readings;
+  o.reading_interval_s = options.reading_interval_s;
+  auto model = noise_model(o);
+  if (!model) return std::move(model).error();
+  ReportPrediction out;
+  out.model = !o.allan_json.empty() ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";
+  out.source = model->source;
+  out.rounds = o.rounds;
+  out.mc_runs = o.mc_runs == 0 ? 0 : std::max(o.mc_runs, o.rounds);
+  out.seed = o.seed;
+  out.sample_interval_s = options.sample_interval_s;
+  out.readings = o.readings;
+  out.reading_interval_s = o.reading_interval_s;
+  for (int n : samples) {
+    if (n < 1) return make_error(Errc::invalid_argument, fmt::format("prediction: N = {} is not >= 1", n));
+    auto pr = predict_row(o, *model, n, options.sample_interval_s);
+    if (!pr) return std::move(pr).error();
+    out.approximate = out.approximate || pr->approximate;
+    out.rows.push_back(pr->row);
+  }
+  return out;
+}
+
+std::string prediction_json(const ReportPrediction& p) {
+  auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
+  std::string j = fmt::format(
+      "{{\"model\": {}, \"source\": {}, \"rounds\": {}, \"monte_carlo_runs\": {}, \"seed\": {}, "
+      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"closed_form_approximate\": {},"
+      "\n    \"slopes\": [",
+      json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed, json_number(p.sample_interval_s),
+      p.readings, json_number(p.reading_interval_s),
+      p.approximate ? "true" : "false");
+  for (std::size_t i = 0; i < p.rows.size(); ++i) {
+    const ReportPrediction::Row& r = p.rows[i];
+    j += fmt::format(
+        "{}\n      {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
+        "\"monte_carlo_expected_max_slope_dps\": {}}}",
+        i ? "," : "", r.samples, json_number(r.closed_form_mean_dps), jn(r.mc_mean_dps), jn(r.mc_expected_max_dps));
+  }
+  j += "]}";
+  return j;
 }
 
 }  // namespace gyro::report

@@ -58,3 +58,15 @@ foreach(case ${GYRO_ALLAN_CLI_CASES})
                    --exe $<TARGET_FILE:gyro-report> ${case})
   set_tests_properties(report.allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
+
+# gyro-report --predict: the noise model's prediction on Fig. 8/9, the text
+# summary, the JSON ("prediction", equal to 'gyro-report predict --json') and
+# the HTML (check_prediction.py).
+set(GYRO_PREDICTION_CASES json_matches_predict rounds_and_models text_summary figures_and_html errors)
+foreach(case ${GYRO_PREDICTION_CASES})
+  add_test(NAME report.prediction.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_prediction.py
+                   --exe $<TARGET_FILE:gyro-report> --fixtures ${GYRO_FIXTURES_DIR}
+                   --examples ${PROJECT_SOURCE_DIR}/examples/campaign ${case})
+  set_tests_properties(report.prediction.${case} PROPERTIES LABELS "report;process;figures" TIMEOUT 300)
+endforeach()
