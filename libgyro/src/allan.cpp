@@ -163,6 +163,69 @@ std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_fi
   return segs;
 }
 
+/// Local log-log slope at point i: a weighted least-squares line through the
+/// points within a factor kSlopeSpan of its tau on either side (at least one
+/// neighbour each side where there is one), each weighted by its number of
+/// independent tau-length intervals (terms / m), so that the few noisy
+/// points at the longest taus move the slope little. -0.5 when the window
+/// holds one tau only.
+constexpr double kSlopeSpan = 4.0;
+
+double local_slope(const std::vector<AllanPoint>& pts, std::size_t i) {
+  const std::size_t np = pts.size();
+  std::size_t lo = i, hi = i;
+  while (lo > 0 && (lo == i || pts[lo - 1].tau_s >= pts[i].tau_s / kSlopeSpan)) --lo;
+  while (hi + 1 < np && (hi == i || pts[hi + 1].tau_s <= pts[i].tau_s * kSlopeSpan)) ++hi;
+  double sw = 0, sx = 0, sy = 0;
+  for (std::size_t j = lo; j <= hi; ++j) {
+    if (!(pts[j].adev_dps > 0.0)) continue;
+    const double w = static_cast<double>(pts[j].terms) / static_cast<double>(pts[j].m);
+    sw += w;
+    sx += w * std::log(pts[j].tau_s);
+    sy += w * std::log(pts[j].adev_dps);
+  }
+  if (!(sw > 0.0)) return -0.5;
+  const double mx = sx / sw, my = sy / sw;
+  double sxx = 0, sxy = 0;
+  for (std::size_t j = lo; j <= hi; ++j) {
+    if (!(pts[j].adev_dps > 0.0)) continue;
+    const double w = static_cast<double>(pts[j].terms) / static_cast<double>(pts[j].m);
+    const double dx = std::log(pts[j].tau_s) - mx;
+    sxx += w * dx * dx;
+    sxy += w * dx * (std::log(pts[j].adev_dps) - my);
+  }
+  if (!(sxx > 0.0)) return -0.5;
+  return sxy / sxx;
+}
+
+/// The noise type of every point from the curve itself (AllanOptions::auto_noise):
+///  1. the type each smoothed local slope points to (local_slope);
+///  2. a type that differs from both its neighbours while they agree takes
+///     theirs (no lone jumps);
+///  3. white phase noise only at the short end: the ADEV of a sum of
+///     power-law noises has a log-log slope that never decreases with tau
+///     (ln sigma^2 is a log-sum-exp of linear functions of ln tau, so
+///     convex), and -1 is the steepest any of them has, so once a longer
+///     noise type has shown, a later "white phase" is a chance slope of the
+///     noisy long taus, read as white rate instead. (Its EDF, about n/2 at
+///     every tau, would otherwise swamp a fit with a few such points.)
+void identify_noise(std::vector<AllanPoint>& pts) {
+  const std::size_t np = pts.size();
+  std::vector<PowerLawNoise> raw(np);
+  for (std::size_t i = 0; i < np; ++i) raw[i] = noise_from_adev_slope(local_slope(pts, i));
+  for (std::size_t i = 0; i < np; ++i) {
+    pts[i].noise = raw[i];
+    if (i > 0 && i + 1 < np && raw[i - 1] == raw[i + 1]) pts[i].noise = raw[i - 1];
+  }
+  bool past_phase = false;
+  for (AllanPoint& p : pts) {
+    if (p.noise != PowerLawNoise::white_phase)
+      past_phase = true;
+    else if (past_phase)
+      p.noise = PowerLawNoise::white_rate;
+  }
+}
+
 std::string split_note(const AllanCurve& c) {
   std::string why;
   if (c.non_finite > 0) why += fmt::format("{} non-finite value(s)", c.non_finite);
@@ -218,22 +281,10 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
 
   // Noise type per tau (given, or from the local slope), EDF, interval.
   const std::size_t np = curve.points.size();
+  if (options.auto_noise) identify_noise(curve.points);
   for (std::size_t i = 0; i < np; ++i) {
     AllanPoint& pt = curve.points[i];
-    if (options.auto_noise) {
-      // Neighbours at least a factor 2 away on each side (clamped at the ends).
-      std::size_t lo = i, hi = i;
-      while (lo > 0 && curve.points[lo].tau_s > pt.tau_s / 2.0) --lo;
-      while (hi + 1 < np && curve.points[hi].tau_s < pt.tau_s * 2.0) ++hi;
-      double slope = -0.5;
-      const AllanPoint& a = curve.points[lo];
-      const AllanPoint& b = curve.points[hi];
-      if (hi != lo && a.adev_dps > 0 && b.adev_dps > 0)
-        slope = std::log(b.adev_dps / a.adev_dps) / std::log(b.tau_s / a.tau_s);
-      pt.noise = noise_from_adev_slope(slope);
-    } else {
-      pt.noise = options.noise;
-    }
+    if (!options.auto_noise) pt.noise = options.noise;
     double edf = 0;
     for (const Segment& s : used) edf += allan_edf(phase_points(s, implicit_zero), pt.m, pt.noise);
     pt.edf = edf;

@@ -12,6 +12,7 @@
 
 #include "allan_testdata.h"
 #include "gyro/allan.h"
+#include "gyro/noise_terms.h"
 
 namespace {
 
@@ -176,6 +177,60 @@ TEST(Allan, RateRandomWalkRecoversK) {
     EXPECT_EQ(p.noise, PowerLawNoise::random_walk_rate) << "tau " << p.tau_s;
   }
   EXPECT_GT(checked, 20);
+}
+
+TEST(Allan, AutoNoiseTypeKeepsTheFitOnWhiteRateRecords) {
+  // Setup: ten seeded white-rate records (N = 0.005 deg/s/sqrt(Hz), 500 s at
+  // 200 Hz). Their last few taus are noisy; read as white phase, those points
+  // get an EDF near the sample count and drag the five-term fit (several of
+  // these seeds gave N 17 % low that way).
+  const double tau0 = 0.005, density = 0.005;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto rate = gyro::testdata::rate_series(100000, seed, density / std::sqrt(tau0), 0.0);
+    // Act: the noise type identified per tau (the default), all five terms fitted.
+    auto curve = gyro::allan_from_rate(rate, tau0);
+    ASSERT_TRUE(curve) << curve.error().message;
+    auto fit = gyro::fit_noise_terms(curve->points);
+    ASSERT_TRUE(fit) << fit.error().message;
+    // Check
+    EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / density, 1.0, 0.10) << "seed " << seed;
+    for (const auto& p : curve->points)
+      EXPECT_NE(p.noise, PowerLawNoise::white_phase) << "seed " << seed << " tau " << p.tau_s;
+  }
+}
+
+TEST(Allan, AutoNoiseTypeSeesWhitePhaseOnlyAtTheShortEnd) {
+  // Setup: white angle noise Q = 2e-3 deg on white rate noise N = 0.005
+  // deg/s/sqrt(Hz): sigma^2 = 3 Q^2 / tau^2 + N^2 / tau, slope -1 below
+  // tau = 3 Q^2 / N^2 = 0.48 s, -1/2 above.
+  const double tau0 = 0.005, density = 0.005, q = 2e-3;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto angle = gyro::testdata::angle_series(200000, seed, q, density / std::sqrt(tau0), tau0);
+    // Act
+    auto curve = gyro::allan_from_angle(angle, tau0);
+    ASSERT_TRUE(curve) << curve.error().message;
+    gyro::NoiseFitOptions o;
+    o.fit = {true, true, false, false, false};
+    auto fit = gyro::fit_noise_terms(curve->points, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    // Check: white phase well below the corner, white rate well above it,
+    // and never white phase again once another type has shown.
+    bool past_phase = false;
+    for (const auto& p : curve->points) {
+      if (p.tau_s < 0.1) {
+        EXPECT_EQ(p.noise, PowerLawNoise::white_phase) << "seed " << seed << " tau " << p.tau_s;
+      }
+      if (p.tau_s > 2.0 && p.tau_s < 50.0) {
+        EXPECT_EQ(p.noise, PowerLawNoise::white_rate) << "seed " << seed << " tau " << p.tau_s;
+      }
+      if (past_phase) {
+        EXPECT_NE(p.noise, PowerLawNoise::white_phase) << "seed " << seed << " tau " << p.tau_s;
+      }
+      past_phase = past_phase || p.noise != PowerLawNoise::white_phase;
+    }
+    EXPECT_NEAR(fit->terms.quantization_deg / q, 1.0, 0.10) << "seed " << seed;
+    EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / density, 1.0, 0.10) << "seed " << seed;
+  }
 }
 
 TEST(Allan, ConfidenceIntervalsCoverAtTheirLevel) {

@@ -25,7 +25,14 @@
 // Confidence intervals: chi-squared with the equivalent degrees of freedom
 // (EDF) of NIST SP 1065 Table 5 ("simple" formulas, allantools'
 // ci.edf_simple) for the power-law noise type alpha at that tau, either
-// given or identified from the local log-log slope of the curve:
+// given or identified from the curve: the slope of a weighted least-squares
+// line of ln sigma on ln tau over a factor 4 either side of the tau (each
+// point weighted by its independent tau-length intervals, terms / m), a lone
+// type between two agreeing neighbours takes theirs, and white phase noise
+// is accepted only at the short end (the slope of a sum of power-law noises
+// never decreases with tau, and -1 is the steepest), so that a chance steep
+// slope at the noisy longest taus cannot claim white phase's EDF (about n/2
+// at every tau) and swamp a fit. The intervals are then:
 //   lo = sigma sqrt(edf / chi2_{(1+c)/2}(edf)),
 //   hi = sigma sqrt(edf / chi2_{(1-c)/2}(edf))     (allantools' confidence_interval)
 // chi2_quantile() is an inverse regularised incomplete gamma function
@@ -85,8 +92,9 @@ struct AllanOptions {
   double max_m_fraction = 0.25;
   /// Confidence level of the intervals, in (0, 1); default one sigma (erf(1/sqrt 2)).
   double confidence = 0.6826894921370859;
-  /// Noise type used for every tau's EDF; when unset (`auto_noise`), it is
-  /// identified per tau from the curve's local log-log slope.
+  /// When true, each tau's EDF noise type is identified from the curve (its
+  /// smoothed local log-log slope, no lone jumps, white phase only at the
+  /// short end; see the file comment); when false, `noise` is used for every tau.
   bool auto_noise = true;
   PowerLawNoise noise = PowerLawNoise::white_rate;  ///< used when !auto_noise
   /// Timestamped input only: a step dt outside [tau0/gap_factor, tau0*gap_factor]
