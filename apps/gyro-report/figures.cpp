@@ -238,13 +238,14 @@ void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p
     s.y = y;
     s.markers = true;
     fig.plot.series.push_back(std::move(s));
-    fig.caption += avg ? fmt::format(
-                             " The second line is the predicted mean slope from the noise model ({}; closed form).",
-                             p.model)
-                       : fmt::format(
-                             " The second line is the predicted expected maximum over {} rounds from the noise "
-                             "model ({}; Monte Carlo).",
-                             p.rounds, p.model);
+    fig.caption +=
+        avg ? fmt::format(
+                  " The second line is the predicted mean slope from the noise model ({}; closed form).",
+                  p.model)
+            : fmt::format(
+                  " The second line is the predicted expected maximum over {} rounds from the noise "
+                  "model ({}; Monte Carlo).",
+                  p.rounds, p.model);
   }
 }
 
@@ -450,12 +451,12 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     pls.schr(0.0, 1.05);
     const PLINT position = plot.legend_inside ? PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE
                                               : PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
-    pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, plot.legend_inside ? 0.02 : 0.015,
-               plot.legend_inside ? 0.03 : 0.0, 0.05, kWhite, kGrid, 1, 0, 0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0,
-               text_colors.data(), text_ptrs.data(), box_colors.data(), box_patterns.data(),
-               box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
-               line_widths.data(), symbol_colors.data(), symbol_scales.data(), symbol_numbers.data(),
-               symbols.data());
+    pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position,
+               plot.legend_inside ? 0.02 : 0.015, plot.legend_inside ? 0.03 : 0.0, 0.05, kWhite, kGrid, 1, 0,
+               0, nl, opts.data(), 0.8, 0.95, 2.0, 0.0, text_colors.data(), text_ptrs.data(),
+               box_colors.data(), box_patterns.data(), box_scales.data(), box_line_widths.data(),
+               line_colors.data(), line_styles.data(), line_widths.data(), symbol_colors.data(),
+               symbol_scales.data(), symbol_numbers.data(), symbols.data());
   }
 }
 

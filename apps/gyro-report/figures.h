@@ -83,10 +83,10 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
 
 /// A prediction to draw over Fig. 8 and 9 (gyro-report --predict).
 struct PredictionOverlay {
-  std::string model;                  ///< short model name for the legend, e.g. "datasheet"
-  int rounds = 5;                     ///< rounds of the expected maximum
-  std::vector<double> samples;        ///< N
-  std::vector<double> mean_dps;       ///< predicted mean slope per N, deg/s
+  std::string model;                     ///< short model name for the legend, e.g. "datasheet"
+  int rounds = 5;                        ///< rounds of the expected maximum
+  std::vector<double> samples;           ///< N
+  std::vector<double> mean_dps;          ///< predicted mean slope per N, deg/s
   std::vector<double> expected_max_dps;  ///< predicted E[max over rounds] per N, deg/s (empty: none)
 };
 

@@ -149,14 +149,14 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     }
     out += "</tbody>\n</table>\n";
     out += "<p class=\"note\">" +
-           esc(fmt::format("Predicted (model {}): noise terms from {}; mean slope by the closed form{}, expected "
-                           "maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the shared sensor "
-                           "model; bias samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
-                           prediction->model, prediction->source,
-                           prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
-                           prediction->rounds, prediction->mc_runs, prediction->seed,
-                           prediction->sample_interval_s * 1e3, prediction->readings,
-                           prediction->reading_interval_s * 1e3)) +
+           esc(fmt::format(
+               "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, expected "
+               "maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the shared sensor "
+               "model; bias samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
+               prediction->model, prediction->source,
+               prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
+               prediction->rounds, prediction->mc_runs, prediction->seed, prediction->sample_interval_s * 1e3,
+               prediction->readings, prediction->reading_interval_s * 1e3)) +
            "</p>\n";
   }
   const std::string rounding = rounding_note(c, d);

@@ -4,19 +4,19 @@
 // drift error of every run, groups the runs by N and prints the tables; can
 // write the JSON contract (section 3), CSV and Markdown. Exit codes: 0
 // success, 1 bad input (the message on stderr), 2 usage error.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
-#include <unistd.h>
 #include <vector>
 
 #include "allan_command.h"
@@ -92,13 +92,14 @@ std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportP
   for (const auto& cond : c.conditions) {
     for (const auto& r : p.rows) {
       if (r.samples != cond.samples) continue;
-      t += fmt::format("{:>8} {:>16.{}f} {:>16.{}f} {:>16.{}f} {:>18}\n", cond.samples, cond.average.slope_dps, d,
-                       r.closed_form_mean_dps, d, cond.max_slope_dps, d,
+      t += fmt::format("{:>8} {:>16.{}f} {:>16.{}f} {:>16.{}f} {:>18}\n", cond.samples,
+                       cond.average.slope_dps, d, r.closed_form_mean_dps, d, cond.max_slope_dps, d,
                        r.mc_expected_max_dps ? fmt::format("{:.{}f}", *r.mc_expected_max_dps, d) : "-");
     }
   }
   t += fmt::format(
-      "predicted mean: closed form{}; maximum: Monte Carlo, {} runs, seed {}; bias samples {:.4g} ms apart, {} "
+      "predicted mean: closed form{}; maximum: Monte Carlo, {} runs, seed {}; bias samples {:.4g} ms apart, "
+      "{} "
       "readings {:.4g} ms apart\n",
       p.approximate ? " (approximate: bias instability as a random constant)" : "", p.mc_runs, p.seed,
       p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3);
@@ -154,8 +155,8 @@ int run(int argc, char** argv) {
       ->default_val(4)
       ->check(CLI::Range(0, 17));
   app.add_flag("--include-partial", include_partial, "also read *.partial logs (runs cut short)");
-  auto* predict_opt =
-      app.add_flag("--predict", predict, "overlay the noise model's predicted mean/max slope (Fig. 8, 9, tables)");
+  auto* predict_opt = app.add_flag("--predict", predict,
+                                   "overlay the noise model's predicted mean/max slope (Fig. 8, 9, tables)");
   app.add_option("--allan-json", allan_json, "--predict: noise terms from 'gyro-report allan --json' FILE")
       ->type_name("FILE")
       ->needs(predict_opt);
@@ -265,7 +266,9 @@ int run(int argc, char** argv) {
     if (fewest_points && *fewest_points >= 2 && *fewest_points <= 1000000) {
       po.readings = static_cast<int>(*fewest_points);
     }
-    if (uneven) diag.note(fmt::format("note: the N have different numbers of rounds; predicting the maximum of {}", rounds));
+    if (uneven)
+      diag.note(
+          fmt::format("note: the N have different numbers of rounds; predicting the maximum of {}", rounds));
     auto p = gyro::report::predict_for_report(po, ns);
     if (!p) return fail(p.error());
     prediction = std::move(*p);
@@ -321,7 +324,7 @@ int run(int argc, char** argv) {
         inline_figures.push_back({fig.stem, fig.caption, gyro::report::inline_svg(*svg, fig.stem + "-")});
       }
       const std::string page = gyro::report::format_html(*campaign, opt, inline_figures, notes,
-                                                           prediction ? &*prediction : nullptr);
+                                                         prediction ? &*prediction : nullptr);
       if (auto w = gyro::report::write_output(html_path, page); !w) return fail(w.error());
       diag.note(fmt::format("wrote the HTML report {}", html_path));
     }

@@ -481,14 +481,15 @@ int run_predict(int argc, char** argv) {
     const std::optional<double> mc_max = pr->row.mc_expected_max_dps;
     const std::optional<double> pa = paper ? std::optional<double>(paper->average_dps) : std::nullopt;
     const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
-    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(pr->row.closed_form_mean_dps), cell(mc_mean),
-                     cell(mc_max), cell(pa), cell(pm));
+    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(pr->row.closed_form_mean_dps),
+                     cell(mc_mean), cell(mc_max), cell(pa), cell(pm));
     auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
     j += fmt::format(
         "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
         "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, "
         "\"paper_max_slope_dps\": {}}}{}\n",
-        n, json_number(pr->row.closed_form_mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm), i + 1 < ns->size() ? "," : "");
+        n, json_number(pr->row.closed_form_mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm),
+        i + 1 < ns->size() ? "," : "");
   }
   j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
@@ -496,9 +497,10 @@ int run_predict(int argc, char** argv) {
   return emit(cmd, o, t, j);
 }
 
-Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options, const std::vector<int>& samples) {
-  if (options.rounds < 1 || options.mc_runs < 0 || !(options.sample_interval_s > 0.0) || options.readings < 2 ||
-      !(options.reading_interval_s > 0.0)) {
+Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options,
+                                            const std::vector<int>& samples) {
+  if (options.rounds < 1 || options.mc_runs < 0 || !(options.sample_interval_s > 0.0) ||
+      options.readings < 2 || !(options.reading_interval_s > 0.0)) {
     return make_error(Errc::invalid_argument,
                       "prediction: rounds >= 1, runs >= 0, readings >= 2 and positive intervals needed");
   }
@@ -535,17 +537,20 @@ std::string prediction_json(const ReportPrediction& p) {
   auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
   std::string j = fmt::format(
       "{{\"model\": {}, \"source\": {}, \"rounds\": {}, \"monte_carlo_runs\": {}, \"seed\": {}, "
-      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"closed_form_approximate\": {},"
+      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"closed_form_approximate\": "
+      "{},"
       "\n    \"slopes\": [",
-      json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed, json_number(p.sample_interval_s),
-      p.readings, json_number(p.reading_interval_s),
+      json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed,
+      json_number(p.sample_interval_s), p.readings, json_number(p.reading_interval_s),
       p.approximate ? "true" : "false");
   for (std::size_t i = 0; i < p.rows.size(); ++i) {
     const ReportPrediction::Row& r = p.rows[i];
     j += fmt::format(
-        "{}\n      {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
+        "{}\n      {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": "
+        "{}, "
         "\"monte_carlo_expected_max_slope_dps\": {}}}",
-        i ? "," : "", r.samples, json_number(r.closed_form_mean_dps), jn(r.mc_mean_dps), jn(r.mc_expected_max_dps));
+        i ? "," : "", r.samples, json_number(r.closed_form_mean_dps), jn(r.mc_mean_dps),
+        jn(r.mc_expected_max_dps));
   }
   j += "]}";
   return j;

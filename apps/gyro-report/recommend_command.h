@@ -34,13 +34,13 @@ int run_predict(int argc, char** argv);
 /// The prediction overlaid on the main report (`gyro-report --predict`):
 /// where the noise comes from and how the Monte Carlo runs.
 struct ReportPredictionOptions {
-  std::string allan_json;         ///< noise terms from `gyro-report allan --json` (empty: not used)
-  bool rig_model = false;         ///< the virtual rig's sensor model (else the datasheet)
-  int rounds = 5;                 ///< rounds for the expected maximum (>= 1)
-  int mc_runs = 40;               ///< Monte Carlo runs per N (>= rounds; 0: no expected maximum)
-  std::uint64_t seed = 1;         ///< run r uses seed + r
-  double sample_interval_s = 0.005;  ///< bias sample interval, s (the paper's 5 ms)
-  int readings = 4000;               ///< yaw readings per run (>= 2; the paper's 4000)
+  std::string allan_json;             ///< noise terms from `gyro-report allan --json` (empty: not used)
+  bool rig_model = false;             ///< the virtual rig's sensor model (else the datasheet)
+  int rounds = 5;                     ///< rounds for the expected maximum (>= 1)
+  int mc_runs = 40;                   ///< Monte Carlo runs per N (>= rounds; 0: no expected maximum)
+  std::uint64_t seed = 1;             ///< run r uses seed + r
+  double sample_interval_s = 0.005;   ///< bias sample interval, s (the paper's 5 ms)
+  int readings = 4000;                ///< yaw readings per run (>= 2; the paper's 4000)
   double reading_interval_s = 0.015;  ///< their spacing, s (the paper's 15 ms)
 };
 
@@ -48,27 +48,28 @@ struct ReportPredictionOptions {
 /// computes them (the same code path, so the numbers are identical for the
 /// same options).
 struct ReportPrediction {
-  std::string model;        ///< short model name for legends: "datasheet", "rig model" or "Allan fit"
-  std::string source;       ///< where the noise terms came from (a sentence)
-  int rounds = 5;           ///< rounds of the expected maximum
-  int mc_runs = 0;          ///< Monte Carlo runs per N (0: none)
-  std::uint64_t seed = 1;   ///< the Monte Carlo seed
-  double sample_interval_s = 0.005;  ///< s
-  int readings = 4000;               ///< yaw readings per run
+  std::string model;       ///< short model name for legends: "datasheet", "rig model" or "Allan fit"
+  std::string source;      ///< where the noise terms came from (a sentence)
+  int rounds = 5;          ///< rounds of the expected maximum
+  int mc_runs = 0;         ///< Monte Carlo runs per N (0: none)
+  std::uint64_t seed = 1;  ///< the Monte Carlo seed
+  double sample_interval_s = 0.005;   ///< s
+  int readings = 4000;                ///< yaw readings per run
   double reading_interval_s = 0.015;  ///< s
-  bool approximate = false;  ///< the closed form was approximate (bias instability)
+  bool approximate = false;           ///< the closed form was approximate (bias instability)
   struct Row {
-    int samples = 0;                              ///< N
-    double closed_form_mean_dps = 0;              ///< closed-form mean slope, deg/s
-    std::optional<double> mc_mean_dps;            ///< Monte Carlo mean slope, deg/s (absent: no MC)
-    std::optional<double> mc_expected_max_dps;    ///< Monte Carlo E[max over rounds], deg/s
+    int samples = 0;                            ///< N
+    double closed_form_mean_dps = 0;            ///< closed-form mean slope, deg/s
+    std::optional<double> mc_mean_dps;          ///< Monte Carlo mean slope, deg/s (absent: no MC)
+    std::optional<double> mc_expected_max_dps;  ///< Monte Carlo E[max over rounds], deg/s
   };
   std::vector<Row> rows;  ///< one per N asked, in that order
 };
 
 /// Predicts the slope for each N in `samples` (each >= 1). Fails with the
 /// Allan JSON's read error, or invalid_argument from the prediction.
-Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options, const std::vector<int>& samples);
+Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options,
+                                            const std::vector<int>& samples);
 
 /// The prediction as a JSON object (one line per row): model, source,
 /// rounds, runs, seed, sample_interval_s, closed_form_approximate and
