@@ -8,8 +8,9 @@
 #      1000), shortened by default to 3 rounds x 400 readings at 15 ms so it
 #      finishes in about two minutes; --full runs the paper's whole protocol
 #      (5 rounds x 4000 readings, about 25 minutes);
-#   3. gyro-report: the paper's Tables 3-7 from the logs, the summary over N,
-#      the figures (Fig. 3-9) and one self-contained HTML report.
+#   3. gyro-report: the paper's Tables 3-7 from the logs, the summary over N
+#      beside the noise model's prediction, the figures (Fig. 3-9) and one
+#      self-contained HTML report.
 #
 # Usage: scripts/demo.sh [--full] [--seed N] [OUT_DIR]   (default OUT_DIR: out/demo)
 set -euo pipefail
@@ -68,7 +69,7 @@ grep '^gyro-rig: stats' "$out/rig.log" || true
 echo
 "$bin/gyro-report/gyro-report" "$out/runs" \
   --json "$out/report.json" --csv "$out/report.csv" --markdown "$out/report.md" \
-  --plots "$out/figures" --html "$out/report.html"
+  --plots "$out/figures" --html "$out/report.html" --predict
 echo
 echo "demo: logs in $out/runs/, figures in $out/figures/"
 echo "demo: report: $(realpath "$out/report.html")"

@@ -1,6 +1,6 @@
 # gyro-report: the offline report generator. Reads run logs (or given
 # per-round coefficients), fits, aggregates, and prints the paper's tables;
-# writes the JSON contract of DESIGN.md section 3, CSV and Markdown, the
+# writes the JSON report of docs/formats.md, CSV and Markdown, the
 # paper's figures (PNG/SVG/PDF) and a self-contained HTML report.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
@@ -11,7 +11,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
-               allan_command.cpp recommend_command.cpp subcommand_util.cpp)
+               allan_command.cpp recommend_command.cpp subcommand_util.cpp escape.cpp)
 target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 

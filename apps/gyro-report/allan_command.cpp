@@ -32,7 +32,7 @@ and record for a long time: the longest tau shown is a quarter of the
 recording, so an hour of data reaches about 15 minutes.
 
 FILE is either
-  - a run log (DESIGN.md section 2, what gyro-capture writes): the yaw angle
+  - a run log (docs/formats.md, what gyro-capture writes): the yaw angle
     yaw_deg is used directly as the Allan "phase" data; tau0 is the median
     step of t_s, and a step outside [tau0/G, tau0*G] (G = --gap-factor)
     splits the series;

@@ -1,7 +1,7 @@
 // gyro-report allan: the overlapping Allan deviation of still recordings and
 // the IEEE 952 noise terms fitted to it (gyro/allan.h, gyro/noise_terms.h).
 //
-// Input files are either run logs (DESIGN.md section 2: the yaw angle, with
+// Input files are either run logs (docs/formats.md: the yaw angle, with
 // t_s giving tau0 and the gaps) or raw rate streams, CSV files with a header
 // row naming t_s and rate_dps columns (other columns ignored, `#` lines
 // before the header skipped, a value may be `nan`). The kind is told by the

@@ -2,6 +2,8 @@
 // plplot/cairo renderer into memory.
 #include "figures.h"
 
+#include "escape.h"
+
 #include <fmt/format.h>
 #include <plstream.h>
 
@@ -458,29 +460,6 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
                line_colors.data(), line_styles.data(), line_widths.data(), symbol_colors.data(),
                symbol_scales.data(), symbol_numbers.data(), symbols.data());
   }
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 /// Adds <title> and <desc> right after the root <svg ...> tag.

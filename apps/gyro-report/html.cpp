@@ -1,38 +1,14 @@
 // gyro-report's HTML page (see html.h).
 #include "html.h"
 
+#include "escape.h"
+
 #include <fmt/format.h>
 
 #include "gyro/version.h"
 
 namespace gyro::report {
 namespace {
-
-std::string esc(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
 
@@ -68,8 +44,8 @@ code { font-family: "DejaVu Sans Mono", monospace; font-size: .9em; }
 )";
 
 std::string figure_html(const HtmlFigure& f, bool wide) {
-  return fmt::format("<figure id=\"fig-{}\"{}>\n{}\n<figcaption>{}</figcaption>\n</figure>\n", esc(f.stem),
-                     wide ? " class=\"wide\"" : "", f.svg, esc(f.caption));
+  return fmt::format("<figure id=\"fig-{}\"{}>\n{}\n<figcaption>{}</figcaption>\n</figure>\n", xml_escape(f.stem),
+                     wide ? " class=\"wide\"" : "", f.svg, xml_escape(f.caption));
 }
 
 const HtmlFigure* find_figure(const std::vector<HtmlFigure>& figures, std::string_view stem) {
@@ -149,7 +125,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     }
     out += "</tbody>\n</table>\n";
     out += "<p class=\"note\">" +
-           esc(fmt::format(
+           xml_escape(fmt::format(
                "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, expected "
                "maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the shared sensor "
                "model; bias samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
@@ -160,7 +136,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
            "</p>\n";
   }
   const std::string rounding = rounding_note(c, d);
-  if (!rounding.empty()) out += "<p class=\"note\">" + esc(rounding) + "</p>\n";
+  if (!rounding.empty()) out += "<p class=\"note\">" + xml_escape(rounding) + "</p>\n";
   const HtmlFigure* avg = find_figure(figures, "average_slope");
   const HtmlFigure* mx = find_figure(figures, "max_slope");
   if (avg != nullptr || mx != nullptr) {
@@ -171,7 +147,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   }
   out += "</section>\n";
 
-  for (const std::string& n : notes) out += "<p class=\"note\">" + esc(n) + "</p>\n";
+  for (const std::string& n : notes) out += "<p class=\"note\">" + xml_escape(n) + "</p>\n";
 
   // One section per N.
   for (const Condition& cond : c.conditions) {
@@ -185,7 +161,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
                          fixed(r.intercept_deg, d), fixed(r.slope_dps, d), fixed(r.r2, d));
       if (opt.with_sources) {
         out += fmt::format("<td>{}</td><td class=\"src\">{}</td>",
-                           r.points ? std::to_string(*r.points) : "&ndash;", esc(r.source));
+                           r.points ? std::to_string(*r.points) : "&ndash;", xml_escape(r.source));
       }
       out += "</tr>\n";
     }
@@ -217,7 +193,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
       "and the standard error = sample standard deviation (n &minus; 1) / &radic;n; the maximum slope. "
       "Reductions "
       "compare the smallest and the largest N. Made by gyro-report (libgyro {}).</footer>\n",
-      esc(gyro::version()));
+      xml_escape(gyro::version()));
   out += "</main>\n</body>\n</html>\n";
   return out;
 }

@@ -1,6 +1,6 @@
 // gyro-report: the paper's Tables 3-7 from run logs.
 //
-// Reads run logs (DESIGN.md section 2) or per-round coefficients, fits the
+// Reads run logs (docs/formats.md) or per-round coefficients, fits the
 // drift error of every run, groups the runs by N and prints the tables; can
 // write the JSON contract (section 3), CSV and Markdown. Exit codes: 0
 // success, 1 bad input (the message on stderr), 2 usage error.
@@ -46,7 +46,7 @@ A PATH is a log file or a directory searched recursively for *.csv; a
 --include-partial.
 
 The tables go to stdout (unless an output below is '-'). --json writes the
-contract of DESIGN.md section 3 (full double precision; standard_error null
+contract of docs/formats.md (full double precision; standard_error null
 with one run; no reduction with one condition). --csv writes one tidy table:
 samples,statistic,round,intercept_deg,slope_deg_per_s,r2,points,source,
 to_samples,percent with statistic = run | average | standard_error |
@@ -132,7 +132,7 @@ int run(int argc, char** argv) {
   std::uint64_t seed = 1;
 
   app.add_option("PATH", paths, "run logs, or directories searched recursively for *.csv");
-  app.add_option("--json", json_path, "write the JSON report (DESIGN.md section 3) to FILE, '-' for stdout")
+  app.add_option("--json", json_path, "write the JSON report (docs/formats.md) to FILE, '-' for stdout")
       ->type_name("FILE|-");
   app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")->type_name("FILE|-");
   app.add_option("--markdown", markdown_path, "write the tables as Markdown to FILE, '-' for stdout")

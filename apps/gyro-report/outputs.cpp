@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "gyro/aggregate.h"
+#include "escape.h"
 #include "report.h"
 
 namespace gyro::report {
@@ -15,28 +16,6 @@ namespace {
 
 /// A table cell with fixed decimals.
 std::string fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
-
-/// A JSON string literal.
-std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 /// A CSV field, quoted when it needs to be.
 std::string csv_field(std::string_view s) {
@@ -220,7 +199,7 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
       if (opt.with_sources && r.points) out += fmt::format(", \"points\": {}", *r.points);
       out += fmt::format(", \"intercept\": {}, \"slope\": {}, \"r2\": {}", full(r.intercept_deg), full(r.slope_dps),
                          full(r.r2));
-      if (opt.with_sources) out += ", \"source\": " + json_string(r.source);
+      if (opt.with_sources) out += ", \"source\": " + json_quote(r.source);
       out += j + 1 < cond.runs.size() ? "},\n" : "}\n";
     }
     out += "      ],\n";

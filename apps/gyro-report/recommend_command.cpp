@@ -104,7 +104,7 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
       ->check(CLI::Range(0, 6));
   app.add_flag(
       "--no-dlpf", o.no_dlpf,
-      "closed form without the DLPF: bias samples independent (variance N^2/dt each), as DESIGN.md 5");
+      "closed form without the DLPF: bias samples independent (variance N^2/dt each)");
   app.add_option("--rounds", o.rounds, "runs per N for the expected maximum")
       ->default_val(5)
       ->check(CLI::Range(1, 100));

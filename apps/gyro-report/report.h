@@ -60,7 +60,7 @@ struct OutputOptions {
 
 /// The text report (tables like the paper's, a summary, the reductions).
 std::string format_text(const Campaign& c, const OutputOptions& opt);
-/// The JSON contract of DESIGN.md section 3, full double precision.
+/// The JSON contract of docs/formats.md, full double precision.
 std::string format_json(const Campaign& c, const OutputOptions& opt);
 /// One tidy CSV table of the same numbers, full double precision. Columns
 /// samples,statistic,round,intercept_deg,slope_deg_per_s,r2,points,source,

@@ -1,5 +1,5 @@
 // Small helpers shared by gyro-report's subcommands (`allan`, `recommend`,
-// `predict`): JSON literals, exit codes, and the reader of the noise terms an
+// `predict`): JSON numbers, exit codes, and the reader of the noise terms an
 // `allan --json` run wrote.
 #pragma once
 
@@ -9,6 +9,7 @@
 
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
+#include "escape.h"
 
 namespace gyro::report {
 
@@ -16,9 +17,6 @@ namespace gyro::report {
 inline constexpr int kSubExitOk = 0;        ///< success
 inline constexpr int kSubExitBadInput = 1;  ///< bad input (message on stderr)
 inline constexpr int kSubExitUsage = 2;     ///< usage error
-
-/// A JSON string literal (quotes and escapes added).
-std::string json_quote(std::string_view s);
 
 /// A JSON number in shortest round-trip form; `null` for NaN or infinity.
 std::string json_number(double v);
