@@ -35,8 +35,9 @@ add_test(NAME capture_live_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)
 
-# Against the virtual rig (the real firmware in simavr), when it is built.
-if(TARGET gyro-rig)
+# Against the virtual rig (the real firmware in simavr), when both are built
+# (the asan preset builds no firmware image).
+if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
   set(_capture_report_arg "")
   if(TARGET gyro-report)
     set(_capture_report_arg --report $<TARGET_FILE:gyro-report>)
