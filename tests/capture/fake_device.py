@@ -24,23 +24,9 @@ import sys
 import time
 import tty
 
-
-def crc16(data):
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
-
-
-def crc8(data):
-    crc = 0
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
+# The checksums: one definition, next to the rig tests' protocol client.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "rig"))
+from wirecrc import crc16, crc8  # noqa: E402
 
 
 def with_crc(body):
@@ -67,7 +53,7 @@ def main():
     # Keep our slave fd open so the pty survives the client's close/reopen.
     sent = []
     state = {"cal_until": 0.0, "cal_n": 10, "cal_iv": 5000, "t0": time.monotonic(), "polls": 0, "seq": 0,
-             "pending_cal": None}
+             "pending_cal": None, "replies": 0}
     running = [True]
 
     def stop(*_):
@@ -84,8 +70,16 @@ def main():
     def half(x):
         return struct.unpack("<H", struct.pack("<e", x))[0]
 
+    def take_poll(garbage):
+        """Counts a poll: None when the device is silent by now, else what
+        goes before the reply (the garbage byte on every garbage_every-th)."""
+        state["polls"] += 1
+        if 0 <= a.silent_after < state["polls"]:
+            return None
+        state["replies"] += 1
+        return garbage if a.garbage_every and state["replies"] % a.garbage_every == 0 else b""
+
     buf = b""
-    replies = 0
     while running[0]:
         now = time.monotonic()
         timeout = 0.05
@@ -113,12 +107,10 @@ def main():
             calibrating = state["pending_cal"] is not None
             if c == 0x52:  # 'R'
                 buf = buf[1:]
-                state["polls"] += 1
-                if 0 <= a.silent_after < state["polls"]:
+                before = take_poll(b"\xa5")
+                if before is None:
                     continue
-                replies += 1
-                if a.garbage_every and replies % a.garbage_every == 0:
-                    out += b"\xa5"
+                out += before
                 if calibrating:
                     out += struct.pack("<BH", 0xA5, 0x7E00)
                 else:
@@ -129,12 +121,10 @@ def main():
                 buf = buf[1:]
             elif c == 0x58:  # 'X'
                 buf = buf[1:]
-                state["polls"] += 1
-                if 0 <= a.silent_after < state["polls"]:
+                before = take_poll(b"\xa6")
+                if before is None:
                     continue
-                replies += 1
-                if a.garbage_every and replies % a.garbage_every == 0:
-                    out += b"\xa6"
+                out += before
                 flags = 0x01 if calibrating else 0
                 udeg = 0 if calibrating else int(round(yaw_now() * 1e6))
                 if not calibrating:

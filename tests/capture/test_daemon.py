@@ -2,7 +2,6 @@
 """gyro-capture --daemon --socket: the live state as JSON lines on a Unix
 socket for any number of clients, and `gyro-capture attach` (in tmux) that
 shows the UI and leaves without disturbing the daemon."""
-import argparse
 import json
 import os
 import re
@@ -13,14 +12,7 @@ import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAIL: ") + what)
-    if not cond:
-        FAILS.append(what)
+from captest import capture_arg, check, finish, start_fake_device, wait_for_file_text, wait_for_path
 
 
 def read_lines(sock, n, timeout=10):
@@ -38,26 +30,16 @@ def read_lines(sock, n, timeout=10):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--capture", required=True)
-    exe = ap.parse_args().capture
+    exe = capture_arg()
     with tempfile.TemporaryDirectory() as tmp:
         link, ready = os.path.join(tmp, "tty"), os.path.join(tmp, "ready")
-        dev = subprocess.Popen([sys.executable, os.path.join(HERE, "fake_device.py"), "--link", link, "--ready",
-                                ready])
-        for _ in range(100):
-            if os.path.exists(ready):
-                break
-            time.sleep(0.05)
+        dev = start_fake_device(link, ready)
         sock_path = os.path.join(tmp, "capture.sock")
         daemon = subprocess.Popen([exe, "--daemon", "--socket", sock_path, "--port", link, "--out",
                                    os.path.join(tmp, "runs"), "--lock-dir", tmp, "--samples", "10", "--rounds", "2",
                                    "--readings", "400", "--progress-s", "1"], stdin=subprocess.DEVNULL,
                                   stderr=subprocess.PIPE, text=True)
-        for _ in range(100):
-            if os.path.exists(sock_path):
-                break
-            time.sleep(0.05)
+        wait_for_path(sock_path)
         try:
             # Two clients at once.
             a = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -94,10 +76,7 @@ def main():
                 check("attached to" in screen and re.search(r"readings \d+/400", screen) is not None,
                       "attach shows the daemon's UI")
                 subprocess.run(tmux + ["send-keys", "-t", "t", "q"], check=True)
-                end = time.time() + 10
-                while time.time() < end and not os.path.exists(rc_file):
-                    time.sleep(0.1)
-                rc = open(rc_file).read().strip() if os.path.exists(rc_file) else "none"
+                rc = wait_for_file_text(rc_file)
                 check(rc == "0", f"attach leaves with q (exit {rc})")
                 subprocess.run(tmux + ["kill-server"], capture_output=True)
             check(daemon.poll() is None, "the daemon goes on after the clients leave")
@@ -114,11 +93,7 @@ def main():
                 daemon.kill()
             dev.terminate()
             dev.wait(timeout=10)
-    if FAILS:
-        print(f"{len(FAILS)} check(s) failed")
-        return 1
-    print("capture daemon: all checks passed")
-    return 0
+    return finish("capture daemon")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ files, a device that stops answering fails the run with a clear message, a
 garbage byte on the line is resynced and counted, the port vanishing ends
 the capture with an error, progress lines appear without a terminal.
 """
-import argparse
 import os
 import signal
 import subprocess
@@ -17,16 +16,7 @@ import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-FAILS = []
-
-
-def check(cond, what):
-    if not cond:
-        FAILS.append(what)
-        print("FAIL:", what)
-    else:
-        print("ok:", what)
+from captest import capture_arg, check, finish, start_fake_device, subsequence, summary_line
 
 
 def read_log(path):
@@ -52,13 +42,7 @@ class Device:
     def __init__(self, tmp, name, *args):
         self.link = os.path.join(tmp, name)
         self.sent = os.path.join(tmp, name + ".sent")
-        ready = os.path.join(tmp, name + ".ready")
-        self.p = subprocess.Popen([sys.executable, os.path.join(HERE, "fake_device.py"), "--link", self.link,
-                                   "--sent", self.sent, "--ready", ready, *args])
-        for _ in range(100):
-            if os.path.exists(ready):
-                break
-            time.sleep(0.05)
+        self.p = start_fake_device(self.link, os.path.join(tmp, name + ".ready"), "--sent", self.sent, *args)
 
     def stop(self):
         if self.p.poll() is None:
@@ -88,21 +72,8 @@ def wait_for_rows(path, n, timeout=20):
     return False
 
 
-def subsequence(got, sent, tol=5.1e-7):
-    j = 0
-    for g in got:
-        while j < len(sent) and abs(sent[j] - g) > tol:
-            j += 1
-        if j == len(sent):
-            return False
-        j += 1
-    return True
-
-
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--capture", required=True)
-    exe = ap.parse_args().capture
+    exe = capture_arg()
     with tempfile.TemporaryDirectory() as tmp:
         # 1. A small campaign, extended frames (our firmware offers them).
         dev = Device(tmp, "tty1")
@@ -201,7 +172,7 @@ def main():
         check(rc == 0, f"garbage: campaign completes (rc {rc})")
         _, _, rows, _ = read_log(os.path.join(tmp, "c7", "n10_r1.csv"))
         check(subsequence([float(r["yaw_deg"]) for r in rows], sent), "garbage: every logged value was sent")
-        summary = [l for l in err.splitlines() if "runs complete" in l][-1]
+        summary = summary_line(err)
         resyncs = int(summary.split(" resyncs")[0].split()[-1])
         check(resyncs > 0, f"garbage: resyncs counted ({summary})")
 
@@ -236,11 +207,7 @@ def main():
         meta, _, rows, complete = read_log(os.path.join(tmp, "c9", "n10_r1.csv"))
         check(len(first) >= 40, f"reconnect: the cut attempt kept aside ({len(first)} rows)")
         check(complete and len(rows) == 200 and float(rows[0]["t_s"]) == 0.0, "reconnect: the run done again whole")
-    if FAILS:
-        print(f"{len(FAILS)} check(s) failed")
-        return 1
-    print("capture live CLI: all checks passed")
-    return 0
+    return finish("capture live CLI")
 
 
 if __name__ == "__main__":

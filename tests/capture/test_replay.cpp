@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capture_host.h"
@@ -181,27 +182,51 @@ TEST(Replay, ExtendedStreamHasTDevColumnAcrossTheClockWrap) {
   EXPECT_GT(d.t_dev_s.back(), 5.9);
 }
 
+// A seeded noisy stream of our firmware: the runs, `readings` each, the
+// faults (garbage_every, drop_every) left for the caller to set.
+StreamSpec seeded_spec(bool extended, std::uint64_t seed, std::vector<std::pair<int, int>> runs, int readings) {
+  StreamSpec spec;
+  spec.extended = extended;
+  spec.runs = std::move(runs);
+  spec.readings = readings;
+  spec.seed = seed;
+  return spec;
+}
+
+// Names a seeded case in failure messages.
+std::string case_name(std::uint64_t seed, bool extended) {
+  return fmt::format("seed {} {}", seed, extended ? "extended" : "paper");
+}
+
+// The yaw of every intact reading in the stream, in order.
+std::vector<double> sent_yaw(const testgen::Stream& stream) {
+  std::vector<double> sent;
+  for (const auto& v : stream.truth) sent.push_back(v.yaw_deg);
+  return sent;
+}
+
+// The log of run (n, round) in dir: its final name, else its .partial name.
+fs::path run_log_path(const fs::path& dir, int n, int round) {
+  fs::path p = dir / run_file_name(n, round);
+  if (!fs::exists(p)) p += ".partial";
+  return p;
+}
+
 void garbage_case(bool extended) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     {
       TempDir tmp;
-      StreamSpec spec;
-      spec.extended = extended;
-      spec.runs = {{10, 1}, {1000, 1}};
-      spec.readings = 300;
+      StreamSpec spec = seeded_spec(extended, seed, {{10, 1}, {1000, 1}}, 300);
       spec.garbage_every = 9;
-      spec.seed = seed;
       const auto stream = make_stream(spec);
       const auto r = replay(tmp.path, stream.bytes, config_for(spec));
-      const std::string what = fmt::format("seed {} {}", seed, extended ? "extended" : "paper");
+      const std::string what = case_name(seed, extended);
       EXPECT_GT(r.stats.decoder.resyncs + r.stats.decoder.crc_failures, 0u) << what;
-      std::vector<double> sent;
-      for (const auto& v : stream.truth) sent.push_back(v.yaw_deg);
+      const std::vector<double> sent = sent_yaw(stream);
       std::vector<double> got;
       std::size_t total = 0;
       for (auto [n, round] : spec.runs) {
-        fs::path p = tmp.path / run_file_name(n, round);
-        if (!fs::exists(p)) p += ".partial";
+        const fs::path p = run_log_path(tmp.path, n, round);
         ASSERT_TRUE(fs::exists(p)) << what << " " << p;
         const LogData d = read_log(p);
         for (const auto& row : d.rows) got.push_back(row.yaw_deg);
@@ -218,21 +243,15 @@ void lost_byte_case(bool extended) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     {
       TempDir tmp;
-      StreamSpec spec;
-      spec.extended = extended;
-      spec.runs = {{100, 1}, {100, 2}};
-      spec.readings = 250;
+      StreamSpec spec = seeded_spec(extended, seed, {{100, 1}, {100, 2}}, 250);
       spec.drop_every = 11;
-      spec.seed = seed;
       const auto stream = make_stream(spec);
       const auto r = replay(tmp.path, stream.bytes, config_for(spec));
-      const std::string what = fmt::format("seed {} {}", seed, extended ? "extended" : "paper");
-      std::vector<double> sent;
-      for (const auto& v : stream.truth) sent.push_back(v.yaw_deg);
+      const std::string what = case_name(seed, extended);
+      const std::vector<double> sent = sent_yaw(stream);
       std::vector<double> got;
       for (auto [n, round] : spec.runs) {
-        fs::path p = tmp.path / run_file_name(n, round);
-        if (!fs::exists(p)) p += ".partial";
+        const fs::path p = run_log_path(tmp.path, n, round);
         ASSERT_TRUE(fs::exists(p)) << what;
         const LogData d = read_log(p);
         EXPECT_EQ(d.info.samples, n);

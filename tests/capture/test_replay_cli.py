@@ -13,13 +13,7 @@ import subprocess
 import sys
 import tempfile
 
-FAILS = []
-
-
-def check(cond, what):
-    if not cond:
-        FAILS.append(what)
-        print("FAIL:", what)
+from captest import check, finish, subsequence
 
 
 def run(capture, *args):
@@ -47,17 +41,6 @@ def read_log(path):
 def read_truth(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def subsequence(got, sent, tol=5.1e-7):
-    j = 0
-    for g in got:
-        while j < len(sent) and abs(sent[j] - g) > tol:
-            j += 1
-        if j == len(sent):
-            return False
-        j += 1
-    return True
 
 
 def main():
@@ -160,11 +143,7 @@ def main():
         check(rc == 1 and "No space left on device" in err, f"disk full: exit 1 and the reason (rc {rc}): {err[-200:]}")
         check(not any(f.endswith(".csv") for f in os.listdir(os.path.join(tmp, "full"))),
               "disk full: no log passes for complete")
-    if FAILS:
-        print(f"{len(FAILS)} check(s) failed")
-        return 1
-    print("capture replay CLI: all checks passed")
-    return 0
+    return finish("capture replay CLI")
 
 
 if __name__ == "__main__":

@@ -18,13 +18,7 @@ import tempfile
 import threading
 import time
 
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAIL: ") + what)
-    if not cond:
-        FAILS.append(what)
+from captest import check, finish, summary_count
 
 
 def read_log(path):
@@ -67,11 +61,6 @@ def capture(exe, tmp, rig, out, *args):
     cmd = [exe, "--port", rig.link, "--out", os.path.join(tmp, out), "--lock-dir", tmp, "--progress-s", "2", *args]
     p = subprocess.run(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=300)
     return p.returncode, p.stderr
-
-
-def summary_count(err, what):
-    line = [l for l in err.splitlines() if "runs complete" in l][-1]
-    return int(line.split(" " + what)[0].split()[-1])
 
 
 def main():
@@ -144,11 +133,7 @@ def main():
         check(len(rows) == 500 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
         aside = os.path.join(tmp, "faults", "n10_r1.csv.partial.1")
         check(os.path.exists(aside), "faults: the cut attempt kept aside as .partial.1")
-    if FAILS:
-        print(f"{len(FAILS)} check(s) failed")
-        return 1
-    print("capture on the rig: all checks passed")
-    return 0
+    return finish("capture on the rig")
 
 
 if __name__ == "__main__":

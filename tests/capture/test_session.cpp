@@ -27,6 +27,22 @@ SessionConfig small_config() {
   return c;
 }
 
+// One run of N = 10 (one round) of `readings` readings, the rest as small_config().
+SessionConfig one_run(int readings) {
+  auto c = small_config();
+  c.samples = {10};
+  c.rounds = 1;
+  c.readings = readings;
+  return c;
+}
+
+// The yaw of every reading of a recorded run, in order.
+std::vector<double> logged_yaw(const sim::RecordedRun& run) {
+  std::vector<double> logged;
+  for (const auto& r : run.readings) logged.push_back(r.yaw_deg);
+  return logged;
+}
+
 TEST(PollSchedule, DeadlinesAreT0PlusKIntervalsWhateverTheWakeUps) {
   // Setup: a 15 ms schedule woken up late by varying amounts.
   PollSchedule s(Time{1'000'000}, 15ms);
@@ -106,10 +122,7 @@ TEST(Session, OurFirmwareCampaignCalibratesEachNAndPollsOnTheSchedule) {
 TEST(Session, RequestTimesStayOnTheScheduleWhenWakeUpsAreLate) {
   FakeHost host;
   FakeDevice dev;
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 200;
+  auto c = one_run(200);
   Session s(c, host);
   sim::run(s, host, dev, Time{60s}, 700us);
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
@@ -133,11 +146,8 @@ TEST(Session, RequestTimesStayOnTheScheduleWhenWakeUpsAreLate) {
 TEST(Session, PaperFrameIsConfirmedByTheQuietGap) {
   FakeHost host;
   FakeDevice dev;
-  auto c = small_config();
+  auto c = one_run(30);
   c.frame = FrameChoice::paper;
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 30;
   Session s(c, host);
   sim::run(s, host, dev, Time{60s});
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
@@ -156,18 +166,13 @@ TEST(Session, MissingRepliesAreTimeoutsAndNeverShiftValues) {
   FakeHost host;
   FakeDevice dev;
   dev.silent = [](int k) { return k % 7 == 3; };
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 50;
+  auto c = one_run(50);
   Session s(c, host);
   sim::run(s, host, dev, Time{60s});
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
   const auto& run = host.runs.at(0);
   ASSERT_EQ(run.readings.size(), 50u);
-  std::vector<double> logged;
-  for (const auto& r : run.readings) logged.push_back(r.yaw_deg);
-  EXPECT_EQ(logged, dev.sent_yaw);
+  EXPECT_EQ(logged_yaw(run), dev.sent_yaw);
   const auto requests = host.poll_times(wire::kRequestExtended).size();
   EXPECT_EQ(s.stats().timeouts, requests - 50u);
   EXPECT_GT(s.stats().timeouts, 5u);
@@ -186,10 +191,7 @@ TEST(Session, LateRepliesAreStaleAndNeverTakenForTheNextRequest) {
   FakeDevice dev;
   dev.late = [](int k) { return k % 4 == 1; };
   dev.late_by = 11ms;
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 40;
+  auto c = one_run(40);
   Session s(c, host);
   sim::run(s, host, dev, Time{60s});
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
@@ -198,8 +200,7 @@ TEST(Session, LateRepliesAreStaleAndNeverTakenForTheNextRequest) {
   std::vector<double> on_time;
   for (std::size_t k = 0; k < dev.sent_yaw.size(); ++k)
     if (k % 4 != 1) on_time.push_back(dev.sent_yaw[k]);
-  std::vector<double> logged;
-  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  const std::vector<double> logged = logged_yaw(host.runs.at(0));
   ASSERT_EQ(logged.size(), 40u);
   EXPECT_TRUE(std::equal(logged.begin(), logged.end(), on_time.begin()));
   EXPECT_GT(s.stats().stale_bytes, 0u);
@@ -213,19 +214,15 @@ void noisy_line_case(FrameChoice frame, std::uint8_t garbage) {
   FakeDevice dev;
   dev.garbage = garbage;
   dev.corrupt = [](int k) { return k % 2 == 0 ? (k / 2) % 4 : 0; };
-  auto c = small_config();
+  auto c = one_run(120);
   c.frame = frame;
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 120;
   Session s(c, host);
   // Act
   sim::run(s, host, dev, Time{60s});
   // Check: every logged value was sent whole, in order; lost replies are
   // timeouts; the glitches are counted.
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
-  std::vector<double> logged;
-  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  const std::vector<double> logged = logged_yaw(host.runs.at(0));
   std::size_t j = 0;
   for (double v : logged) {
     while (j < dev.sent_yaw.size() && dev.sent_yaw[j] != v) ++j;
@@ -253,15 +250,11 @@ TEST(Session, DuplicateRepliesAreCountedNotLogged) {
   FakeHost host;
   FakeDevice dev;
   dev.twice = [](int k) { return k % 3 == 0; };
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 30;
+  auto c = one_run(30);
   Session s(c, host);
   sim::run(s, host, dev, Time{60s});
   ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
-  std::vector<double> logged;
-  for (const auto& r : host.runs.at(0).readings) logged.push_back(r.yaw_deg);
+  const std::vector<double> logged = logged_yaw(host.runs.at(0));
   EXPECT_EQ(logged, dev.sent_yaw);
   EXPECT_EQ(s.stats().stale_bytes, 10u * wire::kExtendedFrameSize);
 }
@@ -270,10 +263,7 @@ TEST(Session, DeviceThatStopsAnsweringFailsTheRunWithAClearMessage) {
   FakeHost host;
   FakeDevice dev;
   dev.silent = [](int k) { return k >= 25; };
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 100;
+  auto c = one_run(100);
   c.max_consecutive_timeouts = 12;
   Session s(c, host);
   sim::run(s, host, dev, Time{60s});
@@ -433,10 +423,7 @@ TEST(Session, LostLinkCutsTheRunAndRestartsItFromItsCalibration) {
 TEST(Session, PauseSendsNothingAndLeavesAGapInTime) {
   FakeHost host;
   FakeDevice dev;
-  auto c = small_config();
-  c.samples = {10};
-  c.rounds = 1;
-  c.readings = 100;
+  auto c = one_run(100);
   Session s(c, host);
   sim::run(s, host, dev, Time{1s});
   ASSERT_EQ(s.phase(), Phase::polling);

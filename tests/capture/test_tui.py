@@ -6,7 +6,6 @@ Checks: the current N and round, the progress, the yaw and slope, replies
 per second appear and move; a finished run shows in the table with its
 slope; p pauses (PAUSED on screen, no new readings); q stops cleanly (exit
 3, the current run stays .partial)."""
-import argparse
 import os
 import re
 import shutil
@@ -15,20 +14,11 @@ import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAIL: ") + what)
-    if not cond:
-        FAILS.append(what)
+from captest import capture_arg, check, finish, start_fake_device, wait_for_file_text
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--capture", required=True)
-    exe = ap.parse_args().capture
+    exe = capture_arg()
     if not shutil.which("tmux"):
         print("tmux not installed: cannot test the terminal UI")
         return 1
@@ -37,12 +27,7 @@ def main():
         tmux = ["tmux", "-L", sock, "-f", "/dev/null"]
         link = os.path.join(tmp, "tty")
         ready = os.path.join(tmp, "ready")
-        dev = subprocess.Popen([sys.executable, os.path.join(HERE, "fake_device.py"), "--link", link, "--ready",
-                                ready])
-        for _ in range(100):
-            if os.path.exists(ready):
-                break
-            time.sleep(0.05)
+        dev = start_fake_device(link, ready)
         rcfile = os.path.join(tmp, "rc")
         cmd = (f"{exe} --port {link} --out {tmp}/runs --lock-dir {tmp} --samples 10 --rounds 2 --readings 250; "
                f"echo $? > {rcfile}; sleep 30")
@@ -85,10 +70,7 @@ def main():
             time.sleep(0.5)
             # q: a clean stop.
             subprocess.run(tmux + ["send-keys", "-t", "t", "q"], check=True)
-            end = time.time() + 10
-            while time.time() < end and not os.path.exists(rcfile):
-                time.sleep(0.1)
-            rc = open(rcfile).read().strip() if os.path.exists(rcfile) else "none"
+            rc = wait_for_file_text(rcfile)
             check(rc == "3", f"q: exit 3 (stopped before the end), got {rc}")
             check(os.path.exists(os.path.join(tmp, "runs", "n10_r1.csv")), "q: the finished run kept")
             check(os.path.exists(os.path.join(tmp, "runs", "n10_r2.csv.partial")), "q: the current run stays .partial")
@@ -96,11 +78,7 @@ def main():
             subprocess.run(tmux + ["kill-server"], capture_output=True)
             dev.terminate()
             dev.wait(timeout=10)
-    if FAILS:
-        print(f"{len(FAILS)} check(s) failed")
-        return 1
-    print("capture TUI: all checks passed")
-    return 0
+    return finish("capture TUI")
 
 
 if __name__ == "__main__":

@@ -8,11 +8,15 @@ import re
 import signal
 import struct
 import subprocess
+import sys
 import tempfile
 import threading
 import time
 
 import serial
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wirecrc import crc16, crc8  # noqa: E402
 
 RIG = os.environ.get("GYRO_RIG", "gyro-rig")
 FIRMWARE = os.environ.get("GYRO_FIRMWARE_ELF", "")
@@ -20,24 +24,6 @@ FIRMWARE = os.environ.get("GYRO_FIRMWARE_ELF", "")
 # --- the wire protocol, written from docs/protocol.md -----------------------------
 
 HEADERS = {0xA5: 3, 0xA6: 14, 0xA7: 14, 0xA8: 16, 0xA9: 5}
-
-
-def crc8(data):
-    crc = 0
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
-
-
-def crc16(data):
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
 
 
 def calibrate_command(samples, interval_us):
