@@ -9,7 +9,7 @@
 #      finishes in about two minutes; --full runs the paper's whole protocol
 #      (5 rounds x 4000 readings, about 25 minutes);
 #   3. gyro-report: the paper's Tables 3-7 from the logs, the summary over N
-#      beside the noise model's prediction, the figures (Fig. 3-9) and one
+#      beside the rig's noise model's prediction, the figures (Fig. 3-9) and one
 #      self-contained HTML report.
 #
 # Usage: scripts/demo.sh [--full] [--seed N] [OUT_DIR]   (default OUT_DIR: out/demo)
@@ -69,7 +69,7 @@ grep '^gyro-rig: stats' "$out/rig.log" || true
 echo
 "$bin/gyro-report/gyro-report" "$out/runs" \
   --json "$out/report.json" --csv "$out/report.csv" --markdown "$out/report.md" \
-  --plots "$out/figures" --html "$out/report.html" --predict
+  --plots "$out/figures" --html "$out/report.html" --predict --rig-model
 echo
 echo "demo: logs in $out/runs/, figures in $out/figures/"
 echo "demo: report: $(realpath "$out/report.html")"
