@@ -3,6 +3,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(FastFloat CONFIG REQUIRED)  # header-only, the log reader's number parser
+find_package(Threads REQUIRED)           # the Allan deviation shares its chunks among threads
 
 # Sources are globbed so that a module is one header + one source file and
 # nothing else to register.
@@ -21,7 +22,7 @@ target_compile_features(gyro PUBLIC cxx_std_20)
 target_include_directories(gyro PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt FastFloat::fast_float)
+target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt FastFloat::fast_float Threads::Threads)
 target_compile_definitions(gyro PRIVATE GYRO_VERSION_STRING="${PROJECT_VERSION}")
 gyro_target_warnings(gyro)
 # The sensor model must give the same numbers for a seed with every compiler

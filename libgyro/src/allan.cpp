@@ -5,10 +5,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 namespace gyro {
@@ -24,6 +27,39 @@ struct Segment {
 /// Phase points of a segment: an angle segment has `size` points; a rate
 /// segment integrates to size + 1 points (x_0 = 0 implicit).
 std::size_t phase_points(const Segment& s, bool implicit_zero) { return s.size + (implicit_zero ? 1 : 0); }
+
+/// The number of threads `requested` means (0: one per hardware thread),
+/// never more than `items` (work items) and never 0.
+unsigned thread_count(unsigned requested, std::size_t items) {
+  unsigned t = requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+  if (items < t) t = static_cast<unsigned>(std::max<std::size_t>(1, items));
+  return t;
+}
+
+/// Calls work(i) for every i in [0, items), on `threads` threads (this one
+/// included) that take the next item from a shared counter. Every item
+/// writes only its own outputs, so the caller combines them in item order
+/// and the result does not depend on the thread count. When a thread cannot
+/// be started, the threads already running (at least this one) do the work.
+template <typename Work>
+void parallel_for(std::size_t items, unsigned threads, const Work& work) {
+  std::atomic<std::size_t> next{0};
+  auto drain = [&] {
+    for (std::size_t i = next.fetch_add(1, std::memory_order_relaxed); i < items;
+         i = next.fetch_add(1, std::memory_order_relaxed))
+      work(i);
+  };
+  std::vector<std::jthread> helpers;
+  if (threads > 1) {
+    helpers.reserve(threads - 1);
+    try {
+      for (unsigned k = 1; k < threads; ++k) helpers.emplace_back(drain);
+    } catch (const std::system_error&) {
+      // Fewer threads than asked: the rest of the work is shared by those running.
+    }
+  }
+  drain();
+}  // the jthreads join here
 
 // The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 4-wide
 // vectors (GCC/Clang vector extension, four independent accumulators). On
@@ -44,20 +80,26 @@ GYRO_ALLAN_CLONES
 double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
   const double* p1 = p + m;
   const double* p2 = p + 2 * m;
-  v4d acc[4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+  // Four named accumulators, not an array: an array indexed in an inner
+  // loop was kept in memory, and every add then waited on a store.
+  v4d acc0 = {0, 0, 0, 0}, acc1 = acc0, acc2 = acc0, acc3 = acc0;
   const v4d two = {2, 2, 2, 2};
+  auto add = [&](v4d& acc, std::size_t k) {
+    v4d x0, x1, x2;
+    std::memcpy(&x0, p + k, sizeof x0);
+    std::memcpy(&x1, p1 + k, sizeof x1);
+    std::memcpy(&x2, p2 + k, sizeof x2);
+    const v4d d = x2 - two * x1 + x0;
+    acc += d * d;
+  };
   std::size_t k = 0;
   for (; k + 16 <= count; k += 16) {
-    for (std::size_t u = 0; u < 4; ++u) {
-      v4d x0, x1, x2;
-      std::memcpy(&x0, p + k + 4 * u, sizeof x0);
-      std::memcpy(&x1, p1 + k + 4 * u, sizeof x1);
-      std::memcpy(&x2, p2 + k + 4 * u, sizeof x2);
-      const v4d d = x2 - two * x1 + x0;
-      acc[u] += d * d;
-    }
+    add(acc0, k);
+    add(acc1, k + 4);
+    add(acc2, k + 8);
+    add(acc3, k + 12);
   }
-  const v4d total = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  const v4d total = (acc0 + acc1) + (acc2 + acc3);
   double sum = (total[0] + total[1]) + (total[2] + total[3]);
   for (; k < count; ++k) {
     const double d = p2[k] - 2.0 * p1[k] + p[k];
@@ -79,33 +121,66 @@ struct Pooled {
 /// traffic and close large factors share theirs.
 constexpr std::size_t kBlock = 4096;
 
-/// Adds one segment's sums for every factor to `pooled` (same order as `ms`).
-void add_segment(const double* base, const Segment& s, const std::vector<std::uint64_t>& ms,
-                 bool implicit_zero, std::vector<Pooled>& pooled) {
-  const std::size_t n = phase_points(s, implicit_zero);
-  const double* p = base + s.begin;
-  // Kernel counts: terms on the stored values (one fewer with implicit zero).
-  std::vector<std::size_t> count(ms.size(), 0);
-  std::size_t longest = 0;
-  for (std::size_t j = 0; j < ms.size(); ++j) {
-    const auto m = static_cast<std::size_t>(ms[j]);
-    if (n < 2 * m + 1) continue;
-    pooled[j].terms += n - 2 * m;
-    count[j] = implicit_zero ? s.size - 2 * m : n - 2 * m;
-    if (implicit_zero) {
-      // Logical phase [0, p0, p1, ...]: the i = 0 term involves x_0 = 0.
-      const double d = p[2 * m - 1] - 2.0 * p[m - 1];
-      pooled[j].sum += d * d;
-    }
-    longest = std::max(longest, count[j]);
-  }
-  for (std::size_t b = 0; b < longest; b += kBlock) {
+/// The unit of work shared among threads: a chunk of this many indices of
+/// one segment, for every factor. Its sums are kept apart and added in chunk
+/// order, so the result is the same for any number of threads.
+constexpr std::size_t kChunk = 64 * kBlock;
+
+/// What one segment needs of every factor: the kernel's term count on the
+/// stored values (0 when the segment is too short for that m).
+struct SegmentPlan {
+  const double* p = nullptr;        ///< the segment's first stored value
+  std::vector<std::size_t> count;   ///< per factor
+  std::size_t longest = 0;          ///< max of count
+};
+
+/// Pools every segment's squared second differences for every factor into
+/// `pooled` (same order as `ms`), the chunks shared among `threads` threads.
+void pool_segments(const double* base, const std::vector<Segment>& segs, const std::vector<std::uint64_t>& ms,
+                   bool implicit_zero, unsigned threads, std::vector<Pooled>& pooled) {
+  std::vector<SegmentPlan> plans(segs.size());
+  struct Chunk {
+    std::size_t segment = 0;
+    std::size_t begin = 0;
+  };
+  std::vector<Chunk> chunks;
+  for (std::size_t si = 0; si < segs.size(); ++si) {
+    const Segment& s = segs[si];
+    SegmentPlan& plan = plans[si];
+    const std::size_t n = phase_points(s, implicit_zero);
+    plan.p = base + s.begin;
+    plan.count.assign(ms.size(), 0);
     for (std::size_t j = 0; j < ms.size(); ++j) {
-      if (count[j] <= b) continue;
-      const std::size_t len = std::min(kBlock, count[j] - b);
-      pooled[j].sum += second_difference_sum(p + b, len, static_cast<std::size_t>(ms[j]));
+      const auto m = static_cast<std::size_t>(ms[j]);
+      if (n < 2 * m + 1) continue;
+      pooled[j].terms += n - 2 * m;
+      plan.count[j] = implicit_zero ? s.size - 2 * m : n - 2 * m;
+      if (implicit_zero) {
+        // Logical phase [0, p0, p1, ...]: the i = 0 term involves x_0 = 0.
+        const double d = plan.p[2 * m - 1] - 2.0 * plan.p[m - 1];
+        pooled[j].sum += d * d;
+      }
+      plan.longest = std::max(plan.longest, plan.count[j]);
     }
+    for (std::size_t b = 0; b < plan.longest; b += kChunk) chunks.push_back({si, b});
   }
+  const std::size_t nf = ms.size();
+  std::vector<double> partial(chunks.size() * nf, 0.0);
+  parallel_for(chunks.size(), thread_count(threads, chunks.size()), [&](std::size_t c) {
+    const SegmentPlan& plan = plans[chunks[c].segment];
+    const std::size_t begin = chunks[c].begin;
+    const std::size_t end = std::min(begin + kChunk, plan.longest);
+    double* out = partial.data() + c * nf;
+    for (std::size_t b = begin; b < end; b += kBlock) {
+      for (std::size_t j = 0; j < nf; ++j) {
+        if (plan.count[j] <= b) continue;
+        const std::size_t len = std::min(kBlock, plan.count[j] - b);
+        out[j] += second_difference_sum(plan.p + b, len, static_cast<std::size_t>(ms[j]));
+      }
+    }
+  });
+  for (std::size_t c = 0; c < chunks.size(); ++c)
+    for (std::size_t j = 0; j < nf; ++j) pooled[j].sum += partial[c * nf + j];
 }
 
 Result<void> check_options(const AllanOptions& o) {
@@ -267,7 +342,7 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
     return make_error(Errc::too_few_points, fmt::format("{} points allow no averaging time", longest));
 
   std::vector<Pooled> pooled(factors.size());
-  for (const Segment& s : used) add_segment(base, s, factors, implicit_zero, pooled);
+  pool_segments(base, used, factors, implicit_zero, options.threads, pooled);
   curve.points.reserve(factors.size());
   for (std::size_t j = 0; j < factors.size(); ++j) {
     if (pooled[j].terms == 0) continue;
@@ -333,6 +408,99 @@ void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, d
       offset += run[c];
     }
   }
+}
+
+/// The rate series is integrated in pieces of this many samples, shared
+/// among threads (see integrate_finite_in_place).
+constexpr std::size_t kPiece = 16384;
+
+/// Sum of a piece and whether all its values are finite (x - x is 0 exactly
+/// for a finite x, NaN for NaN and inf, and a NaN stays a NaN in a sum).
+struct PieceScan {
+  double sum = 0;
+  bool finite = true;
+};
+
+PieceScan scan_piece(const double* p, std::size_t n) {
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0, check = 0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const double x0 = p[i], x1 = p[i + 1], x2 = p[i + 2], x3 = p[i + 3];
+    a0 += x0;
+    a1 += x1;
+    a2 += x2;
+    a3 += x3;
+    check += ((x0 - x0) + (x1 - x1)) + ((x2 - x2) + (x3 - x3));
+  }
+  for (; i < n; ++i) {
+    a0 += p[i];
+    check += p[i] - p[i];
+  }
+  return {(a0 + a1) + (a2 + a3), check == 0.0};
+}
+
+/// One chain of the running sum: x_k = tau0 * (run + sum_{j<=k} (y_j - mean)).
+void integrate_run(double* p, std::size_t n, double run, double mean, double tau0_s) {
+  for (std::size_t k = 0; k < n; ++k) {
+    run += p[k] - mean;
+    p[k] = run * tau0_s;
+  }
+}
+
+/// The common case, a rate series with no NaN/inf, integrated in place in
+/// two parallel passes: each piece's sum (read only), then, with the sums of
+/// the pieces before it as its start, each piece's running sum, four pieces
+/// side by side (four independent dependency chains). Pieces and their
+/// order are fixed, so the result does not depend on the thread count.
+/// Returns false, with the buffer untouched, when a value is not finite
+/// (the caller then splits the series into segments).
+bool integrate_finite_in_place(std::span<double> v, double tau0_s, unsigned threads, Segment& whole) {
+  double* p = v.data();
+  const std::size_t n = v.size();
+  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  auto piece_len = [&](std::size_t q) { return std::min(kPiece, n - q * kPiece); };
+  std::vector<PieceScan> scans(pieces);
+  parallel_for(pieces, thread_count(threads, pieces / 4),
+               [&](std::size_t q) { scans[q] = scan_piece(p + q * kPiece, piece_len(q)); });
+  double total = 0;
+  for (const PieceScan& sc : scans) {
+    if (!sc.finite) return false;
+    total += sc.sum;
+  }
+  if (n == 0) return false;
+  const double mean = total / static_cast<double>(n);
+  std::vector<double> start(pieces);
+  double run = 0;
+  for (std::size_t q = 0; q < pieces; ++q) {
+    start[q] = run;
+    run += scans[q].sum - mean * static_cast<double>(piece_len(q));
+  }
+  const std::size_t groups = (pieces + 3) / 4;
+  parallel_for(groups, thread_count(threads, groups), [&](std::size_t g) {
+    const std::size_t q0 = 4 * g;
+    if (q0 + 4 > pieces || piece_len(q0 + 3) != kPiece) {
+      for (std::size_t q = q0; q < std::min(q0 + 4, pieces); ++q)
+        integrate_run(p + q * kPiece, piece_len(q), start[q], mean, tau0_s);
+      return;
+    }
+    double* c0 = p + q0 * kPiece;
+    double* c1 = c0 + kPiece;
+    double* c2 = c1 + kPiece;
+    double* c3 = c2 + kPiece;
+    double r0 = start[q0], r1 = start[q0 + 1], r2 = start[q0 + 2], r3 = start[q0 + 3];
+    for (std::size_t k = 0; k < kPiece; ++k) {
+      r0 += c0[k] - mean;
+      r1 += c1[k] - mean;
+      r2 += c2[k] - mean;
+      r3 += c3[k] - mean;
+      c0[k] = r0 * tau0_s;
+      c1[k] = r1 * tau0_s;
+      c2[k] = r2 * tau0_s;
+      c3[k] = r3 * tau0_s;
+    }
+  });
+  whole = Segment{0, n, total};
+  return true;
 }
 
 // --- incomplete gamma ---------------------------------------------------------
@@ -536,9 +704,13 @@ Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double t
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;
-  std::vector<Segment> segs = split_finite(rate_dps, curve.non_finite);
-  // A rate segment of one sample still gives 2 phase points: too short.
-  integrate_in_place(rate_dps, segs, tau0_s);
+  std::vector<Segment> segs(1);
+  if (!integrate_finite_in_place(rate_dps, tau0_s, options.threads, segs[0])) {
+    // NaN or inf inside: split into segments and integrate each (serially).
+    // A rate segment of one sample still gives 2 phase points: too short.
+    segs = split_finite(rate_dps, curve.non_finite);
+    integrate_in_place(rate_dps, segs, tau0_s);
+  }
   return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
 }
 

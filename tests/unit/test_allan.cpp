@@ -92,6 +92,87 @@ TEST(Allan, InPlaceEqualsCopying) {
     EXPECT_EQ(copy->points[i].adev_dps, in_place->points[i].adev_dps);
 }
 
+/// The overlapping ADEV of a rate series by the textbook formula, in long
+/// double: integrate (mean removed, x_0 = 0), then sum the squared second
+/// differences of each m directly. The reference for series long enough to
+/// cross the implementation's pieces (16384) and chunks (262144 points).
+std::vector<long double> direct_oadev(const std::vector<double>& rate, double tau0,
+                                      const std::vector<std::uint64_t>& ms) {
+  long double mean = 0;
+  for (double r : rate) mean += r;
+  mean /= static_cast<long double>(rate.size());
+  std::vector<long double> x(rate.size() + 1, 0.0L);
+  for (std::size_t k = 0; k < rate.size(); ++k) x[k + 1] = x[k] + (rate[k] - mean) * tau0;
+  std::vector<long double> out;
+  for (std::uint64_t m : ms) {
+    long double sum = 0;
+    const std::size_t terms = x.size() - 2 * m;
+    for (std::size_t i = 0; i < terms; ++i) {
+      const long double d = x[i + 2 * m] - 2 * x[i + m] + x[i];
+      sum += d * d;
+    }
+    const long double tau = static_cast<long double>(m) * tau0;
+    out.push_back(std::sqrt(sum / (2.0L * static_cast<long double>(terms))) / tau);
+  }
+  return out;
+}
+
+// 5 groups of 4 pieces, a partial group, two chunks, and taus whose 2m
+// reaches across chunks.
+constexpr std::size_t kLongSeries = 20 * 16384 + 777;
+
+TEST(Allan, LongRateSeriesMatchesTheDirectSum) {
+  const auto rate = gyro::testdata::rate_series(kLongSeries, 11, 0.07, 1e-4);
+  AllanOptions o;
+  o.spacing = gyro::TauSpacing::octave;
+  auto curve = gyro::allan_from_rate(rate, 0.005, o);
+  ASSERT_TRUE(curve) << curve.error().message;
+  std::vector<std::uint64_t> ms;
+  for (const auto& p : curve->points) ms.push_back(p.m);
+  ASSERT_GE(ms.size(), 17u);
+  EXPECT_EQ(ms.back(), 65536u);
+  const auto ref = direct_oadev(rate, 0.005, ms);
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    EXPECT_NEAR(curve->points[i].adev_dps / static_cast<double>(ref[i]), 1.0, 1e-9) << "m=" << ms[i];
+}
+
+TEST(Allan, ThreadCountDoesNotChangeTheCurve) {
+  auto rate = gyro::testdata::rate_series(kLongSeries, 12, 0.07, 1e-4);
+  auto with_nan = rate;
+  with_nan[kLongSeries / 3] = std::numeric_limits<double>::quiet_NaN();  // the segmented path
+  std::vector<double> angle(rate.size());
+  double sum = 0;
+  for (std::size_t k = 0; k < rate.size(); ++k) angle[k] = (sum += rate[k]) * 0.005;
+  auto run = [](auto compute) {
+    std::vector<std::vector<double>> curves;
+    for (unsigned threads : {1u, 2u, 3u, 8u}) {
+      AllanOptions o;
+      o.threads = threads;
+      auto c = compute(o);
+      EXPECT_TRUE(c) << c.error().message;
+      if (!c) return;
+      std::vector<double> adev;
+      for (const auto& p : c->points) adev.push_back(p.adev_dps);
+      curves.push_back(adev);
+    }
+    ASSERT_GT(curves[0].size(), 80u);
+    for (std::size_t k = 1; k < curves.size(); ++k) EXPECT_EQ(curves[k], curves[0]) << "thread set " << k;
+  };
+  run([&](const AllanOptions& o) { return gyro::allan_from_rate(rate, 0.005, o); });
+  run([&](const AllanOptions& o) { return gyro::allan_from_rate(with_nan, 0.005, o); });
+  run([&](const AllanOptions& o) { return gyro::allan_from_angle(angle, 0.005, o); });
+}
+
+TEST(Allan, NanInTheLastPieceSplitsTheLongSeries) {
+  auto rate = gyro::testdata::rate_series(kLongSeries, 13, 0.07, 0.0);
+  rate.back() = std::numeric_limits<double>::infinity();
+  auto curve = gyro::allan_from_rate(rate, 0.005);
+  ASSERT_TRUE(curve) << curve.error().message;
+  EXPECT_EQ(curve->non_finite, 1u);
+  EXPECT_EQ(curve->samples_used, kLongSeries - 1);
+  for (const auto& p : curve->points) EXPECT_TRUE(std::isfinite(p.adev_dps)) << "m=" << p.m;
+}
+
 TEST(Allan, Chi2QuantileMatchesScipy) {
   const auto rows = read_csv("chi2_reference.csv");
   ASSERT_GT(rows.size(), 90u);

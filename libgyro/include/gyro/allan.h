@@ -43,8 +43,11 @@
 //
 // Speed: the taus are computed together in one blocked pass (each block of
 // the series visited for every m while it is in cache), with a 4-wide
-// kernel (and an AVX2 clone on x86-64): 10^7 samples at 20 taus per decade
-// take about 0.6 s of CPU (bench/allan.md).
+// kernel (and an AVX2 clone on x86-64), the series cut into fixed chunks
+// that AllanOptions::threads threads share (the chunk sums are added in
+// order: the same curve for any thread count). A NaN-free rate series is
+// integrated in place the same way, in two parallel passes. 10^7 samples
+// at 20 taus per decade take about 0.45 s of CPU (bench/allan.md).
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
@@ -100,6 +103,10 @@ struct AllanOptions {
   /// Timestamped input only: a step dt outside [tau0/gap_factor, tau0*gap_factor]
   /// ends a segment (tau0 = the median step). > 1.
   double gap_factor = 1.5;
+  /// Threads to compute with: 0 = one per hardware thread. The series is cut
+  /// into fixed chunks whose sums are added in order, so the curve is the
+  /// same, bit for bit, for every thread count.
+  unsigned threads = 0;
 };
 
 /// One tau of the curve.
