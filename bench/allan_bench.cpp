@@ -8,6 +8,7 @@
 //   --data FILE   read the rate series (raw little-endian float64) instead of generating it
 //   --write FILE  write the generated series there and exit (for the peers)
 //   --what adev-octave|adev-decade|fit|all   run one part only (default all)
+//   --threads T   the ADEV's AllanOptions::threads (default 0: one per hardware thread)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -96,6 +97,7 @@ double seconds(F&& f, double* cpu) {
 int main(int argc, char** argv) {
   std::size_t n = 10'000'000;
   std::string data, write, what = "all";
+  unsigned threads = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
@@ -107,9 +109,11 @@ int main(int argc, char** argv) {
       write = next();
     else if (a == "--what")
       what = next();
+    else if (a == "--threads")
+      threads = static_cast<unsigned>(std::stoul(next()));
     else {
       std::fprintf(stderr,
-                   "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART]\n");
+                   "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART] [--threads T]\n");
       return 2;
     }
   }
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
     gyro::AllanOptions o;
     o.spacing = spacing;
     o.max_m_fraction = 0.5;  // allantools computes up to m < n; we stop at the estimator's limit
+    o.threads = threads;
     std::size_t points = 0;
     bool ok = false;
     double cpu = 0;
@@ -147,8 +152,8 @@ int main(int argc, char** argv) {
         },
         &cpu);
     if (!ok) return 1;
-    std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu peak_rss_mib=%.1f\n", name, s, cpu, points,
-                peak_rss_mib());
+    std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu threads=%u peak_rss_mib=%.1f\n", name, s, cpu,
+                points, threads, peak_rss_mib());
     return 0;
   };
   if (what == "adev-octave" || what == "all")
