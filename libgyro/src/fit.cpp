@@ -1,44 +1,125 @@
-// Ordinary least squares of y on t: the batch form (Eigen) and the streaming
-// form (blocks merged with Chan-Golub-LeVeque updates). See gyro/fit.h.
+// Ordinary least squares of y on t: centred moments of blocks merged with
+// the Chan-Golub-LeVeque update in a binary carry tree, filled either one
+// point at a time (StreamingLineFit::add) or a whole series at once in
+// cache-sized blocks (fit_line). See gyro/fit.h.
 #include "gyro/fit.h"
 
-#include <Eigen/Core>
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <fmt/format.h>
+#include <cstring>
 
 namespace gyro {
 namespace {
 
-/// Neumaier's compensated sum of a sequence of partial sums.
-class CompensatedSum {
- public:
-  void add(double x) noexcept {
-    const double t = sum_ + x;
-    if (std::fabs(sum_) >= std::fabs(x)) {
-      comp_ += (sum_ - t) + x;
-    } else {
-      comp_ += (x - t) + sum_;
-    }
-    sum_ = t;
-  }
-  [[nodiscard]] double value() const noexcept { return sum_ + comp_; }
+// The block kernel is written in 4-wide vectors (GCC/Clang vector
+// extension). On x86-64 it is also compiled for AVX2 and picked at load time
+// (ifunc), since the project's flags target baseline x86-64; not under ASan,
+// whose instrumentation and ifunc resolvers do not mix. AVX2 alone brings no
+// fused multiply-add, so both versions round every operation alike and give
+// the same bits.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define GYRO_FIT_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef GYRO_FIT_CLONES
+#define GYRO_FIT_CLONES
+#endif
 
- private:
-  double sum_ = 0.0;
-  double comp_ = 0.0;
+typedef double v4d __attribute__((vector_size(32)));  // NOLINT: GNU vector extension
+
+/// Sums of one block of points about a centre close to the block's mean.
+struct CentredSums {
+  double centre_t = 0, centre_y = 0;  ///< the centre: first point + mean offset from it
+  double c_t = 0, c_y = 0;            ///< sums of t - centre_t and y - centre_y (~0: the correction)
+  double c_tt = 0, c_yy = 0, c_ty = 0;  ///< sums of their squares and products
 };
 
-/// Sums `block(offset, length)` (an Eigen array expression reduced with
-/// .sum()) over [0, n) in blocks, adding the block sums with compensation:
-/// the rounding error grows with the block length, not with n.
-template <typename BlockSum>
-double blocked_sum(Eigen::Index n, BlockSum block) {
-  constexpr Eigen::Index kBlock = 4096;
-  CompensatedSum total;
-  for (Eigen::Index i = 0; i < n; i += kBlock) total.add(block(i, std::min(kBlock, n - i)));
-  return total.value();
+/// Two passes over one block of n >= 1 points (small enough to stay in L1,
+/// so the second pass reads no memory): the mean offset from the block's
+/// first point, then the sums about the centre first point + that offset.
+/// An all-equal t (or y) gives offsets of exactly 0, the centre is the value
+/// itself and every centred sum is exactly 0.
+GYRO_FIT_CLONES
+void centred_sums(const double* t, const double* y, std::size_t n, CentredSums& out) noexcept {
+  const double t0 = t[0];
+  const double y0 = y[0];
+  // Helpers take and fill vectors by reference: passing or returning one by
+  // value changes the ABI between the clones (GCC's -Wpsabi).
+  v4d a, b, c, d;
+  auto load = [](v4d& v, const double* p) { std::memcpy(&v, p, sizeof v); };
+  // Pass 1: the offsets' sums. Named accumulators, not an array (an array
+  // is kept in memory and every add waits on a store; see allan.cpp).
+  const v4d vt0 = {t0, t0, t0, t0};
+  const v4d vy0 = {y0, y0, y0, y0};
+  v4d st0 = {0, 0, 0, 0}, st1 = st0, sy0 = st0, sy1 = st0;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    load(a, t + k);
+    load(b, t + k + 4);
+    load(c, y + k);
+    load(d, y + k + 4);
+    st0 += a - vt0;
+    st1 += b - vt0;
+    sy0 += c - vy0;
+    sy1 += d - vy0;
+  }
+  a = st0 + st1;
+  c = sy0 + sy1;
+  double off_t = (a[0] + a[1]) + (a[2] + a[3]);
+  double off_y = (c[0] + c[1]) + (c[2] + c[3]);
+  for (std::size_t i = k; i < n; ++i) {
+    off_t += t[i] - t0;
+    off_y += y[i] - y0;
+  }
+  const double nb = static_cast<double>(n);
+  const double ct = t0 + off_t / nb;
+  const double cy = y0 + off_y / nb;
+
+  // Pass 2: centred sums, two sets of accumulators to hide the add latency.
+  const v4d vct = {ct, ct, ct, ct};
+  const v4d vcy = {cy, cy, cy, cy};
+  v4d at0 = {0, 0, 0, 0}, at1 = at0, ay0 = at0, ay1 = at0;
+  v4d att0 = at0, att1 = at0, ayy0 = at0, ayy1 = at0, aty0 = at0, aty1 = at0;
+  for (k = 0; k + 8 <= n; k += 8) {
+    load(a, t + k);
+    load(b, t + k + 4);
+    load(c, y + k);
+    load(d, y + k + 4);
+    const v4d dt0 = a - vct;
+    const v4d dt1 = b - vct;
+    const v4d dy0 = c - vcy;
+    const v4d dy1 = d - vcy;
+    at0 += dt0;
+    ay0 += dy0;
+    att0 += dt0 * dt0;
+    ayy0 += dy0 * dy0;
+    aty0 += dt0 * dy0;
+    at1 += dt1;
+    ay1 += dy1;
+    att1 += dt1 * dt1;
+    ayy1 += dy1 * dy1;
+    aty1 += dt1 * dy1;
+  }
+  auto hsum = [](const v4d& x, const v4d& z) {
+    const v4d s = x + z;
+    return (s[0] + s[1]) + (s[2] + s[3]);
+  };
+  double c_t = hsum(at0, at1), c_y = hsum(ay0, ay1);
+  double c_tt = hsum(att0, att1), c_yy = hsum(ayy0, ayy1), c_ty = hsum(aty0, aty1);
+  for (std::size_t i = k; i < n; ++i) {
+    const double dt = t[i] - ct;
+    const double dy = y[i] - cy;
+    c_t += dt;
+    c_y += dy;
+    c_tt += dt * dt;
+    c_yy += dy * dy;
+    c_ty += dt * dy;
+  }
+  out = CentredSums{ct, cy, c_t, c_y, c_tt, c_yy, c_ty};
 }
 
 /// The fit from centred moments, with every failure case checked.
@@ -71,6 +152,9 @@ Result<LinearFit> fit_from_moments(std::uint64_t n, double mean_t, double mean_y
   return fit;
 }
 
+/// x clamped at 0 from below (rounding), written so that a NaN stays a NaN.
+double non_negative(double x) noexcept { return x < 0.0 ? 0.0 : x; }
+
 }  // namespace
 
 Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y) {
@@ -78,37 +162,39 @@ Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y)
     return make_error(Errc::invalid_argument,
                       fmt::format("a line fit needs as many t as y values, got {} and {}", t.size(), y.size()));
   }
-  const auto n = static_cast<Eigen::Index>(t.size());
-  if (n < 2) return fit_from_moments(static_cast<std::uint64_t>(n), 0, 0, 0, 0, 0);
-  const Eigen::Map<const Eigen::ArrayXd> tv(t.data(), n);
-  const Eigen::Map<const Eigen::ArrayXd> yv(y.data(), n);
-  const auto dn = static_cast<double>(n);
+  StreamingLineFit fit;
+  fit.add_series(t.data(), y.data(), t.size());
+  return fit.result();
+}
 
-  // Means by the corrected two-pass method: mean, then the mean of the
-  // deviations from it (which removes most of the first pass's rounding).
-  // A constant series keeps its exact value, so all-equal t is detected
-  // exactly as a zero spread.
-  auto mean_of = [&](const Eigen::Map<const Eigen::ArrayXd>& v) {
-    if ((v == v(0)).all()) return v(0);
-    const double m0 = blocked_sum(n, [&](Eigen::Index i, Eigen::Index len) { return v.segment(i, len).sum(); }) / dn;
-    const double corr =
-        blocked_sum(n, [&](Eigen::Index i, Eigen::Index len) { return (v.segment(i, len) - m0).sum(); }) / dn;
-    return m0 + corr;
+void StreamingLineFit::add_series(const double* t, const double* y, std::size_t n) noexcept {
+  // Complete a block that add() has started, so that blocks stay whole.
+  for (; n > 0 && block_n_ != 0; --n) add(*t++, *y++);
+  if (n == 0) return;
+  if (!has_origin_) {
+    has_origin_ = true;
+    origin_t_ = t[0];
+    origin_y_ = y[0];
+  }
+  auto carry = [&](const double* bt, const double* by, std::size_t len, int level) {
+    CentredSums s;
+    centred_sums(bt, by, len, s);
+    const double nb = static_cast<double>(len);
+    Moments m;
+    m.n = len;
+    m.mean_t = (s.centre_t - origin_t_) + s.c_t / nb;
+    m.mean_y = (s.centre_y - origin_y_) + s.c_y / nb;
+    // The corrected two-pass form: exact for any centre, and the
+    // correction is tiny because the centre is close to the mean.
+    m.m_tt = non_negative(s.c_tt - s.c_t * (s.c_t / nb));
+    m.m_yy = non_negative(s.c_yy - s.c_y * (s.c_y / nb));
+    m.m_ty = s.c_ty - s.c_t * (s.c_y / nb);
+    carry_in(m, level);
+    flushed_n_ += len;
   };
-  const double mean_t = mean_of(tv);
-  const double mean_y = mean_of(yv);
-
-  // Centred second moments. The centred design [1, t - mean t] has
-  // orthogonal columns, so the least-squares normal equations decouple:
-  // slope = m_ty / m_tt and intercept = mean y - slope * mean t.
-  const double m_tt = blocked_sum(
-      n, [&](Eigen::Index i, Eigen::Index len) { return (tv.segment(i, len) - mean_t).square().sum(); });
-  const double m_yy = blocked_sum(
-      n, [&](Eigen::Index i, Eigen::Index len) { return (yv.segment(i, len) - mean_y).square().sum(); });
-  const double m_ty = blocked_sum(n, [&](Eigen::Index i, Eigen::Index len) {
-    return ((tv.segment(i, len) - mean_t) * (yv.segment(i, len) - mean_y)).sum();
-  });
-  return fit_from_moments(static_cast<std::uint64_t>(n), mean_t, mean_y, m_tt, m_yy, m_ty);
+  std::size_t i = 0;
+  for (; i + kSeriesBlock <= n; i += kSeriesBlock) carry(t + i, y + i, kSeriesBlock, kSeriesLevel);
+  if (i < n) carry(t + i, y + i, n - i, 0);
 }
 
 void StreamingLineFit::Moments::merge(const Moments& b) noexcept {
@@ -150,11 +236,8 @@ StreamingLineFit::Moments StreamingLineFit::block_moments() const noexcept {
   // one-pass formulas are then safe for a block of kBlockSize points.
   m.mean_t = (block_t0_ - origin_t_) + s_t_ / nb;
   m.mean_y = (block_y0_ - origin_y_) + s_y_ / nb;
-  // Clamped at 0 (rounding); written so that a NaN stays a NaN.
-  const double m_tt = s_tt_ - s_t_ * (s_t_ / nb);
-  const double m_yy = s_yy_ - s_y_ * (s_y_ / nb);
-  m.m_tt = m_tt < 0.0 ? 0.0 : m_tt;
-  m.m_yy = m_yy < 0.0 ? 0.0 : m_yy;
+  m.m_tt = non_negative(s_tt_ - s_t_ * (s_t_ / nb));
+  m.m_yy = non_negative(s_yy_ - s_y_ * (s_y_ / nb));
   m.m_ty = s_ty_ - s_t_ * (s_y_ / nb);
   return m;
 }

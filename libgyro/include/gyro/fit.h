@@ -45,6 +45,7 @@
 //   if (r) use(r->slope);  // deg/s when t is in s and y in deg
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -112,6 +113,16 @@ class StreamingLineFit {
   /// blocks (or nothing), so every point passes through at most ~log2(n)
   /// merges and rounding grows with log n, not with n.
   static constexpr int kLevels = 48;
+  /// fit_line's blocks: 2^kSeriesLevel streaming blocks, so they enter the
+  /// counter at that level (t and y of one block are 32 KB: they stay in L1
+  /// for the block's second pass).
+  static constexpr int kSeriesLevel = 3;
+  static constexpr std::size_t kSeriesBlock = std::size_t{kBlockSize} << kSeriesLevel;
+
+  friend Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y);
+  /// Adds the n points (t[i], y[i]) in blocks of kSeriesBlock, each by two
+  /// passes centred on its own mean (fit_line's fast path).
+  void add_series(const double* t, const double* y, std::size_t n) noexcept;
 
   void start_block(double t, double y) noexcept;
   void flush_block() noexcept;
