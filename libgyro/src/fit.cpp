@@ -170,15 +170,17 @@ Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y)
 void StreamingLineFit::add_series(const double* t, const double* y, std::size_t n) noexcept {
   // Complete a block that add() has started, so that blocks stay whole.
   for (; n > 0 && block_n_ != 0; --n) add(*t++, *y++);
-  if (n == 0) return;
-  if (!has_origin_) {
-    has_origin_ = true;
-    origin_t_ = t[0];
-    origin_y_ = y[0];
-  }
   auto carry = [&](const double* bt, const double* by, std::size_t len, int level) {
     CentredSums s;
     centred_sums(bt, by, len, s);
+    if (!has_origin_) {
+      // The first block's centre, not its first point: the means are then
+      // kept relative to a point near the data even when the first point is
+      // an outlier (and an all-equal series is still at exactly 0 from it).
+      has_origin_ = true;
+      origin_t_ = s.centre_t;
+      origin_y_ = s.centre_y;
+    }
     const double nb = static_cast<double>(len);
     Moments m;
     m.n = len;
@@ -193,7 +195,7 @@ void StreamingLineFit::add_series(const double* t, const double* y, std::size_t 
     flushed_n_ += len;
   };
   std::size_t i = 0;
-  for (; i + kSeriesBlock <= n; i += kSeriesBlock) carry(t + i, y + i, kSeriesBlock, kSeriesLevel);
+  for (; i + kFitLineBlock <= n; i += kFitLineBlock) carry(t + i, y + i, kFitLineBlock, kSeriesLevel);
   if (i < n) carry(t + i, y + i, n - i, 0);
 }
 

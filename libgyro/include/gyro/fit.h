@@ -6,26 +6,37 @@
 //   y ~ intercept + slope * t        minimising SS_res = sum (y - fit)^2
 //   R^2 = 1 - SS_res / SS_tot        SS_tot = sum (y - mean y)^2
 //
-// Both forms centre the data (the sums are of t - mean t and y - mean y), so
-// they stay accurate when t is large (a run that starts at t = 1e6 s) and
-// when there are many points (1e8): tests/unit/test_fit.cpp and
-// tests/report/fit_large.cpp (1e8 points) check 1e-9 relative agreement of
-// slope, intercept and R^2 with exact references in both regimes (measured:
-// ~1e-16 on the slope, ~1e-11 on the intercept at 1e8 points).
+// Both forms work with centred moments (sums of t - mean t and y - mean y)
+// of blocks of points, kept relative to the first point of the series, and
+// combine the blocks pairwise, like a binary counter, with the update of
+// Chan, Golub and LeVeque (counts, means and centred sums of two sets give
+// those of their union), so rounding grows with log(n), not with n. They
+// stay accurate when t is large (a run that starts at t = 1e9 s) and when
+// there are many points (1e8): tests/unit/test_fit.cpp (both forms, up to
+// 1e6 points) and tests/report/fit_large.cpp (1e8 streamed points) check
+// slope, intercept and R^2 against exact references in both regimes (1e-9
+// relative at 1e8 points; measured: ~1e-16 on the slope, ~1e-11 on the
+// intercept).
 //
-// Speed: the streaming add() is a handful of multiply-adds with no division
-// (a merge every 256 points), cheap next to parsing a CSV row.
-//
-// - fit_line(t, y) takes the whole series (spans of equal length). It uses a
-//   corrected two-pass centring and Eigen's vectorised reductions in blocks
-//   whose partial sums are added with compensation.
+// - fit_line(t, y) takes the whole series (spans of equal length) and reads
+//   it from memory once, in blocks of kFitLineBlock points (32 KB of t and
+//   y, which stay in the L1 cache): a first pass sums the offsets from the
+//   block's first point, giving the centre = first point + mean offset; a
+//   second pass, from cache, sums the deviations from that centre, their
+//   squares and products (the corrected two-pass form, exact whatever the
+//   centre). The kernel is 4-wide vector code with independent
+//   accumulators, built for AVX2 as well on x86-64 and picked at load time.
+//   10^7 points take about as long as reading their 160 MB once (~15 ms on
+//   one core here; bench/peers_allan.py). An all-equal t or y gives offsets of exactly 0 in every
+//   block, so a vertical line is detected exactly (rank_deficient) and a
+//   flat one has exactly zero spread.
 // - StreamingLineFit takes points one at a time in O(1) memory, so a long
-//   log never has to be held: points are gathered in small blocks (sums of
-//   offsets from the block's first point, exact enough for a block of a few
-//   hundred points); full blocks are combined pairwise, like a binary
-//   counter, with the centred-moment update of Chan, Golub and LeVeque, so
-//   rounding grows with log(n). Means are kept relative to the first point.
-//   Two streaming fits can be merged too (e.g. one per thread).
+//   log never has to be held: points are gathered in small blocks (one-pass
+//   sums of offsets from the block's first point, exact enough for a block
+//   of a few hundred points), which enter the same carry tree. Two streaming
+//   fits can be merged too (e.g. one per thread). Its add() is a handful of
+//   multiply-adds with no division (a merge every 256 points), cheap next to
+//   parsing a CSV row.
 //
 // Failure cases (an Error, never a garbage number):
 // - fewer than 2 points: Errc::too_few_points;
@@ -60,6 +71,11 @@ struct LinearFit {
   double r2;             ///< coefficient of determination 1 - SS_res/SS_tot, in [0, 1]; 1 when SS_tot = 0
   std::uint64_t points;  ///< number of (t, y) points fitted
 };
+
+/// Points per block of fit_line (see above): each block is read from memory
+/// once and centred on its own mean in cache. Public so that tests can aim
+/// at its boundaries.
+inline constexpr std::size_t kFitLineBlock = 2048;
 
 /// Fits y on t by ordinary least squares. `t` and `y` are the same length.
 /// Fails with too_few_points (< 2 points), rank_deficient (all t equal),
@@ -113,14 +129,13 @@ class StreamingLineFit {
   /// blocks (or nothing), so every point passes through at most ~log2(n)
   /// merges and rounding grows with log n, not with n.
   static constexpr int kLevels = 48;
-  /// fit_line's blocks: 2^kSeriesLevel streaming blocks, so they enter the
-  /// counter at that level (t and y of one block are 32 KB: they stay in L1
-  /// for the block's second pass).
+  /// fit_line's blocks are 2^kSeriesLevel streaming blocks long, so they
+  /// enter the counter at that level.
   static constexpr int kSeriesLevel = 3;
-  static constexpr std::size_t kSeriesBlock = std::size_t{kBlockSize} << kSeriesLevel;
+  static_assert(kFitLineBlock == std::size_t{kBlockSize} << kSeriesLevel);
 
   friend Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y);
-  /// Adds the n points (t[i], y[i]) in blocks of kSeriesBlock, each by two
+  /// Adds the n points (t[i], y[i]) in blocks of kFitLineBlock, each by two
   /// passes centred on its own mean (fit_line's fast path).
   void add_series(const double* t, const double* y, std::size_t n) noexcept;
 
