@@ -13,7 +13,7 @@ namespace {
 
 constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
     wire::kPaperFrameSize, wire::kExtendedFrameSize, wire::kIdentityFrameSize, wire::kCalibrationFrameSize,
-    wire::kAckFrameSize};
+    wire::kAckFrameSize,   wire::kRateFrameSize};
 
 // The outcome of walking the chain of frames that starts at a position.
 // wire::crc16 (CRC-16/CCITT-FALSE) a byte at a time from a table: the same
@@ -80,6 +80,8 @@ Frame decode_frame(const std::uint8_t* b) {
                                     wire::get_u32(b + 10)};
     case wire::kHeaderAck:
       return wire::AckFrame{b[1], b[2]};
+    case wire::kHeaderRate:
+      return wire::RateFrame{wire::get_u16(b + 1), wire::get_i16(b + 3)};
     default:
       return wire::PaperFrame{wire::get_u16(b + 1)};
   }

@@ -54,6 +54,13 @@ std::uint16_t as_paper(const Frame& f) {
   return p.yaw_binary16;
 }
 
+w::RateFrame as_rate(const Frame& f) {
+  w::RateFrame r{};
+  EXPECT_EQ(f.size(), w::kRateFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), r)) << "not a valid rate frame";
+  return r;
+}
+
 class FwDevice : public ::testing::Test {
  protected:
   // From begin() to the poll that takes the 10th boot sample (the first one
@@ -72,6 +79,11 @@ class FwDevice : public ::testing::Test {
   }
   void send(std::initializer_list<std::uint8_t> bytes) {
     for (auto b : bytes) dev.on_byte(b, now);
+  }
+  void send_stream(std::uint16_t interval_us) {
+    std::uint8_t cmd[w::kStreamCommandSize];
+    w::encode_stream_command(interval_us, cmd);
+    for (auto b : cmd) dev.on_byte(b, now);
   }
   void send_calibrate(std::uint16_t samples, std::uint16_t interval_us) {
     std::uint8_t cmd[w::kCalibrateCommandSize];
@@ -475,6 +487,127 @@ TEST_F(FwDevice, SensorLostWhileCalibratingEndsTheCalibration) {
   EXPECT_EQ(cal.status, w::kStatusSensorFault);
   EXPECT_FALSE(dev.calibrating());
   EXPECT_EQ(dev.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
+}
+
+// --- rate stream ------------------------------------------------------------------
+
+TEST_F(FwDevice, RateStreamSendsTheRawSampleOfEverySlot) {
+  boot(0);
+  bus.z_constant = 147;
+  send_stream(5000);
+  const auto ack = as_ack(take_one());
+  EXPECT_EQ(ack.command, w::kCommandStream);
+  EXPECT_EQ(ack.status, w::kStatusOk);
+  EXPECT_EQ(dev.flags(), w::kFlagStreaming);
+  advance(4000);
+  EXPECT_TRUE(take().empty()) << "slot 0 is due one interval after the command";
+  for (std::uint16_t k = 0; k < 20; ++k) {
+    bus.z_constant = static_cast<std::int16_t>(-300 + 37 * k);
+    advance(1000);
+    const auto r = as_rate(take_one());
+    EXPECT_EQ(r.seq, k);
+    EXPECT_EQ(r.raw_z, -300 + 37 * k) << "the raw sample, no bias removed";
+    advance(4000);
+    EXPECT_TRUE(take().empty()) << "one frame per slot";
+  }
+}
+
+TEST_F(FwDevice, RateStreamSkipsTheSlotsOfALateLoop) {
+  boot(0);
+  send_stream(2000);
+  take();
+  advance(2000, 2000);  // slot 0 on time
+  advance(7000, 7000);  // slots 1..3 due at 4, 6, 8 ms, polled at 9 ms
+  advance(2000, 2000);
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(as_rate(frames[0]).seq, 0);
+  EXPECT_EQ(as_rate(frames[1]).seq, 3) << "slots 1 and 2 are gone, their numbers with them";
+  EXPECT_EQ(as_rate(frames[2]).seq, 4) << "back on the schedule";
+}
+
+TEST_F(FwDevice, RateStreamStopsAndRestartsFromSeqZero) {
+  boot(0);
+  send_stream(1000);
+  take();
+  advance(10000);
+  EXPECT_EQ(take().size(), 10u);
+  send_stream(0);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  EXPECT_EQ(dev.flags(), 0);
+  advance(10000);
+  EXPECT_TRUE(take().empty()) << "stopped";
+  send_stream(3000);
+  take();
+  advance(3000);
+  EXPECT_EQ(as_rate(take_one()).seq, 0);
+  send_stream(1000);  // a new interval while running: a new stream
+  take();
+  advance(1000);
+  EXPECT_EQ(as_rate(take_one()).seq, 0);
+}
+
+TEST_F(FwDevice, RateStreamRunsBesideRequestsIntegrationAndCalibration) {
+  boot(100);
+  bus.z_constant = 100 + 131;  // 1 deg/s above the bias
+  send_stream(5000);
+  take();
+  advance(1000000);
+  const auto frames = take();
+  EXPECT_EQ(frames.size(), 200u);
+  EXPECT_NEAR(dev.integrator().yaw_udeg(), 1000000, 6000) << "the yaw is still integrated";
+  send({w::kRequestExtended});
+  const auto x = as_extended(take_one());
+  EXPECT_EQ(x.flags, w::kFlagStreaming);
+  send_calibrate(10, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(60000);
+  std::size_t rate = 0, calibration = 0;
+  for (const auto& f : take()) {
+    if (f[0] == w::kHeaderRate) ++rate;
+    if (f[0] == w::kHeaderCalibration) ++calibration;
+  }
+  EXPECT_EQ(rate, 12u);
+  EXPECT_EQ(calibration, 1u) << "the calibration ends while the stream goes on";
+}
+
+TEST_F(FwDevice, RateStreamRefusesBadCommands) {
+  boot(0);
+  std::uint8_t cmd[w::kStreamCommandSize];
+  w::encode_stream_command(5000, cmd);
+  cmd[3] ^= 0x01;
+  for (auto b : cmd) dev.on_byte(b, now);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusBadCrc);
+  send_stream(999);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOutOfRange);
+  send_stream(60001);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOutOfRange);
+  send({w::kCommandStream, 0x88});
+  advance(w::kCommandTimeoutMs * 1000u + 1000);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandStream);
+  EXPECT_EQ(a.status, w::kStatusTruncated);
+  EXPECT_EQ(dev.flags(), 0) << "no stream started";
+  send({w::kCommandStream, 0x52, 0x00, 0x00});  // a payload byte 'R' is no request
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusBadCrc);
+}
+
+TEST_F(FwDevice, RateStreamEndsOnASensorFault) {
+  boot(0);
+  send_stream(1000);
+  take();
+  advance(3000);
+  EXPECT_EQ(take().size(), 3u);
+  bus.responding = false;
+  advance(1000);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandStream);
+  EXPECT_EQ(a.status, w::kStatusSensorFault);
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault);
+  advance(5000);
+  EXPECT_TRUE(take().empty()) << "the stream ended";
+  send_stream(1000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusSensorFault) << "cannot start on a faulted sensor";
 }
 
 // --- time -----------------------------------------------------------------------------

@@ -62,8 +62,8 @@ TEST(FwProtocolDoc, EveryExampleIsAWellFormedFrameOrCommand) {
     const std::string text = (*it)[1];
     const auto bytes = parse_hex(text);
     SCOPED_TRACE(text);
-    if (bytes[0] == w::kCommandCalibrate) {
-      ASSERT_EQ(bytes.size(), w::kCalibrateCommandSize);
+    if (bytes[0] == w::kCommandCalibrate || bytes[0] == w::kCommandStream) {
+      ASSERT_EQ(bytes.size(), w::command_size(bytes[0]));
       EXPECT_EQ(w::crc8(bytes.data(), bytes.size() - 1), bytes.back()) << "CRC-8";
     } else {
       ASSERT_NE(w::frame_size(bytes[0]), 0u) << "first byte is no header";
@@ -112,14 +112,19 @@ TEST(FwProtocolDoc, FrameTablesAddUpToTheFrameSizes) {
     EXPECT_EQ(next_offset, size) << "the rows cover the frame";
     ++frames;
   }
-  EXPECT_EQ(frames, 5) << "paper, extended, identity, calibration, ack";
-  // The recalibrate command's table.
-  const std::string cmd = section(doc, "### Recalibrate `C`");
-  std::size_t end = 0;
-  for (auto r = std::sregex_iterator(cmd.begin(), cmd.end(), row); r != std::sregex_iterator(); ++r) {
-    end = std::stoul((*r)[1]) + std::stoul((*r)[2]);
+  EXPECT_EQ(frames, 6) << "paper, extended, identity, calibration, ack, rate";
+  // The tables of the commands with a payload.
+  for (const auto& [title, size] : {std::pair<std::string, std::size_t>{"### Recalibrate `C`", w::kCalibrateCommandSize},
+                                      {"### Rate stream `S`", w::kStreamCommandSize}}) {
+    SCOPED_TRACE(title);
+    const std::string cmd = section(doc, title);
+    ASSERT_FALSE(cmd.empty());
+    std::size_t end = 0;
+    for (auto r = std::sregex_iterator(cmd.begin(), cmd.end(), row); r != std::sregex_iterator(); ++r) {
+      end = std::stoul((*r)[1]) + std::stoul((*r)[2]);
+    }
+    EXPECT_EQ(end, size);
   }
-  EXPECT_EQ(end, w::kCalibrateCommandSize);
 }
 
 TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
@@ -144,7 +149,8 @@ TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
   const std::map<std::string, int> flags = {{"calibrating", w::kFlagCalibrating},
                                             {"sensor fault", w::kFlagSensorFault},
                                             {"yaw saturated", w::kFlagYawSaturated},
-                                            {"uncalibrated", w::kFlagUncalibrated}};
+                                            {"uncalibrated", w::kFlagUncalibrated},
+                                            {"streaming", w::kFlagStreaming}};
   const std::string flag_section = section(doc, "## Flags");
   const std::regex flag_row("\\n\\| 0x([0-9A-F]{2}) \\| ([a-z ]+) \\|");
   found = 0;
@@ -163,7 +169,8 @@ TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
   const std::string commands = section(doc, "## Commands (PC -> device)");
   const std::map<std::uint8_t, std::size_t> expected = {{w::kRequestPaper, 1},    {w::kRequestExtended, 1},
                                                         {w::kCommandIdentify, 1}, {w::kCommandZero, 1},
-                                                        {w::kCommandCalibrate, w::kCalibrateCommandSize}};
+                                                        {w::kCommandCalibrate, w::kCalibrateCommandSize},
+                                                        {w::kCommandStream, w::kStreamCommandSize}};
   const std::regex row("\\n\\| `([0-9A-F]{2})` `'(.)'` \\| [a-z ]+ \\| ([0-9]+) \\|");
   int found = 0;
   for (auto r = std::sregex_iterator(commands.begin(), commands.end(), row); r != std::sregex_iterator(); ++r) {
@@ -175,7 +182,7 @@ TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
     EXPECT_EQ(w::command_size(byte), it->second);
     ++found;
   }
-  EXPECT_EQ(found, 5);
+  EXPECT_EQ(found, 6);
 }
 
 }  // namespace

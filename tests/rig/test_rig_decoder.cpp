@@ -147,17 +147,27 @@ std::uint64_t stat_value(const std::string& line, const std::string& key) {
   return std::strtoull(line.c_str() + at + key.size() + 2, nullptr, 10);
 }
 
+// A rig on a link in a fresh temporary directory (removed at the end).
+struct RigSession {
+  explicit RigSession(const std::string& name)
+      : dir(std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()))),
+        link((std::filesystem::create_directories(dir), (dir / "tty").string())),
+        rig(link) {}
+  ~RigSession() { std::filesystem::remove_all(dir); }
+  std::filesystem::path dir;
+  std::string link;
+  RigProcess rig;
+};
+
 }  // namespace
 
 TEST(RigDecoder, EveryCommandDecodesWithLibgyro) {
   // Setup
-  const auto dir = std::filesystem::temp_directory_path() / ("gyro-rig-dec-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string link = (dir / "tty").string();
-  RigProcess rig(link);
+  RigSession session("gyro-rig-dec-");
+  RigProcess& rig = session.rig;
   ASSERT_TRUE(rig.started());
   ASSERT_FALSE(rig.wait_line("gyro-rig: ready", 20).empty());
-  Client c(link);
+  Client c(session.link);
   ASSERT_TRUE(c.ok());
 
   // Act / check: identify.
@@ -229,5 +239,68 @@ TEST(RigDecoder, EveryCommandDecodesWithLibgyro) {
   EXPECT_EQ(stat_value(stats, "dropped"), 0u) << stats;
   EXPECT_EQ(stat_value(stats, "pc_to_dev"), sent) << stats;
   EXPECT_EQ(stat_value(stats, "dev_to_pc"), received) << stats;
-  std::filesystem::remove_all(dir);
+}
+
+TEST(RigDecoder, RateStreamCarriesTheSensorsRawRate) {
+  // Setup
+  RigSession session("gyro-rig-rate-");
+  ASSERT_TRUE(session.rig.started());
+  ASSERT_FALSE(session.rig.wait_line("gyro-rig: ready", 20).empty());
+  Client c(session.link);
+  ASSERT_TRUE(c.ok());
+
+  // Act: a stream every 5 ms, with paper requests in the middle of it.
+  std::uint8_t cmd[wire::kStreamCommandSize];
+  wire::encode_stream_command(5000, cmd);
+  c.send(cmd, sizeof cmd);
+  std::vector<gyro::DecodedFrame> all;
+  std::vector<wire::RateFrame> rates;
+  std::size_t papers = 0, requested = 0;
+  while (rates.size() < 600) {
+    if (rates.size() / 100 > requested) {
+      c.send(wire::kRequestPaper);
+      ++requested;
+    }
+    auto got = c.frames(1, 5.0);
+    ASSERT_FALSE(got.empty()) << "the stream stalled after " << rates.size() << " frames";
+    for (const auto& g : got) {
+      all.push_back(g);
+      if (g.kind() == gyro::FrameKind::rate) rates.push_back(std::get<wire::RateFrame>(g.frame));
+      if (g.kind() == gyro::FrameKind::paper) ++papers;
+    }
+  }
+  ASSERT_EQ(all[0].kind(), gyro::FrameKind::ack) << "the answer comes before the first sample";
+  EXPECT_EQ(std::get<wire::AckFrame>(all[0].frame).command, wire::kCommandStream);
+  EXPECT_EQ(std::get<wire::AckFrame>(all[0].frame).status, wire::kStatusOk);
+  wire::encode_stream_command(0, cmd);
+  c.send(cmd, sizeof cmd);
+  bool stopped = false;
+  for (int i = 0; i < 50 && !stopped; ++i) {
+    for (const auto& g : c.frames(1, 2.0)) {
+      if (g.kind() == gyro::FrameKind::ack) stopped = std::get<wire::AckFrame>(g.frame).status == wire::kStatusOk;
+    }
+  }
+  ASSERT_TRUE(stopped);
+  const auto after = c.frames(1, 0.3);
+
+  // Check: every slot, in order; the model's bias (1.122 deg/s) and white
+  // noise (0.070 deg/s per sample at 5 ms, DLPF 98 Hz) in the raw values;
+  // nothing after the stop.
+  for (std::size_t i = 0; i < rates.size(); ++i) ASSERT_EQ(rates[i].seq, i) << "a slot was skipped";
+  double sum = 0, sum2 = 0;
+  for (const auto& r : rates) {
+    const double dps = r.raw_z / 131.0;
+    sum += dps;
+    sum2 += dps * dps;
+  }
+  const double n = static_cast<double>(rates.size());
+  const double mean = sum / n;
+  const double sd = std::sqrt((sum2 - n * mean * mean) / (n - 1));
+  EXPECT_NEAR(mean, 1.122, 0.03);
+  EXPECT_GT(sd, 0.04);
+  EXPECT_LT(sd, 0.11);
+  EXPECT_EQ(papers, requested) << "requests are answered while streaming";
+  EXPECT_GE(requested, 5u);
+  EXPECT_TRUE(after.empty()) << "a frame after the stop was acknowledged";
+  EXPECT_EQ(c.dec.stats().bytes_skipped, 0u);
 }

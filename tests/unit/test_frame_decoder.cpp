@@ -57,13 +57,14 @@ enum KindMask : unsigned {
   kIdentity = 4,
   kCalibration = 8,
   kAck = 16,
-  kAllKinds = 31,
-  kCrcKinds = 30
+  kRate = 32,
+  kAllKinds = 63,
+  kCrcKinds = 62
 };
 
 gyro::Frame random_frame(std::mt19937_64& rng, unsigned kinds) {
   std::vector<int> allowed;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     if (kinds & (1u << k)) allowed.push_back(k);
   }
   const int k = allowed[rng() % allowed.size()];
@@ -79,18 +80,20 @@ gyro::Frame random_frame(std::mt19937_64& rng, unsigned kinds) {
       return w::IdentityFrame{u8(), u8(), u8(), u16(), u16(), u8(), u8(), u8(), u8()};
     case 3:
       return w::CalibrationFrame{u8(), u16(), u16(), static_cast<std::int32_t>(u32()), u32()};
-    default:
+    case 4:
       return w::AckFrame{u8(), u8()};
+    default:
+      return w::RateFrame{u16(), static_cast<std::int16_t>(u16() - 32768)};
   }
 }
 
 // Garbage of 1..max_len bytes. `header_share` of them are header bytes
-// (0xA5..0xA9), the rest uniform: 5/256 is line noise, 1/3 is adversarial.
+// (0xA5..0xAA), the rest uniform: 6/256 is line noise, 1/3 is adversarial.
 Bytes random_garbage(std::mt19937_64& rng, std::size_t max_len, double header_share = 1.0 / 3) {
   Bytes g(1 + rng() % max_len);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (auto& b : g) {
-    b = (u(rng) < header_share) ? static_cast<std::uint8_t>(0xA5 + rng() % 5)
+    b = (u(rng) < header_share) ? static_cast<std::uint8_t>(0xA5 + rng() % 6)
                                 : static_cast<std::uint8_t>(rng());
   }
   return g;
@@ -238,8 +241,9 @@ TEST(FrameDecoder, CleanMixedStreamKeepsKindsAndFields) {
   s.frame(w::CalibrationFrame{0, 10, 5000, INT32_MAX, 123});
   s.frame(w::AckFrame{'C', w::kStatusBusy});
   s.frame(w::PaperFrame{w::kBinary16QuietNaN});
+  s.frame(w::RateFrame{258, -12});
   const Decoded d = decode_whole(s.data);
-  ASSERT_EQ(d.frames.size(), 6u);
+  ASSERT_EQ(d.frames.size(), 7u);
   EXPECT_EQ(d.frames[0].kind(), gyro::FrameKind::paper);
   EXPECT_EQ(gyro::yaw_deg(std::get<w::PaperFrame>(d.frames[0].frame)), 1.0);
   EXPECT_EQ(d.frames[1].kind(), gyro::FrameKind::extended);
@@ -259,6 +263,10 @@ TEST(FrameDecoder, CleanMixedStreamKeepsKindsAndFields) {
   EXPECT_EQ(d.stats.count(gyro::FrameKind::extended), 1u);
   EXPECT_EQ(d.stats.count(gyro::FrameKind::ack), 1u);
   EXPECT_EQ(d.frames[5].offset, 3u + 14 + 14 + 16 + 5);
+  EXPECT_EQ(d.frames[6].kind(), gyro::FrameKind::rate);
+  EXPECT_EQ(std::get<w::RateFrame>(d.frames[6].frame).seq, 258u);
+  EXPECT_EQ(std::get<w::RateFrame>(d.frames[6].frame).raw_z, -12);
+  EXPECT_EQ(d.stats.count(gyro::FrameKind::rate), 1u);
 }
 
 TEST(FrameDecoder, EverySplitPointAndOneByteAtATimeGiveTheSameResult) {
@@ -405,7 +413,7 @@ TEST(FrameDecoder, GarbageBeforeACrcFrame) {
 TEST(FrameDecoder, BadCrcSkipsOneByteAndRescans) {
   Bytes ext = bytes_of(w::ExtendedFrame{0x0102, 0x03040506, 0x0708090A, 0x01});
   for (std::size_t i = 1; i < ext.size(); ++i) {
-    ASSERT_FALSE(ext[i] >= 0xA5 && ext[i] <= 0xA9) << "test precondition: no header inside, byte " << i;
+    ASSERT_FALSE(ext[i] >= 0xA5 && ext[i] <= 0xAA) << "test precondition: no header inside, byte " << i;
   }
   ext[5] ^= 0x10;  // corrupt the payload
   Bytes data = ext;
@@ -446,7 +454,7 @@ TEST(FrameDecoder, TailOfADamagedFrameIsNotReadAsAPaperFrame) {
   Bytes ext = bytes_of(w::ExtendedFrame{0x0102, 0x03040506, 0x0708090A, 0xA5});
   for (std::size_t i = 1; i < ext.size(); ++i) {
     if (i != 11) {
-      ASSERT_FALSE(ext[i] >= 0xA5 && ext[i] <= 0xA9) << "test precondition, byte " << i;
+      ASSERT_FALSE(ext[i] >= 0xA5 && ext[i] <= 0xAA) << "test precondition, byte " << i;
     }
   }
   ext.erase(ext.begin() + 5);

@@ -93,6 +93,7 @@ TEST(Wire, FrameSizeTable) {
   EXPECT_EQ(w::frame_size(0xA7), 14u);
   EXPECT_EQ(w::frame_size(0xA8), 16u);
   EXPECT_EQ(w::frame_size(0xA9), 5u);
+  EXPECT_EQ(w::frame_size(0xAA), 7u);
   int known = 0;
   std::size_t largest = 0;
   for (int b = 0; b < 256; ++b) {
@@ -100,7 +101,7 @@ TEST(Wire, FrameSizeTable) {
     if (n != 0) ++known;
     if (n > largest) largest = n;
   }
-  EXPECT_EQ(known, 5);
+  EXPECT_EQ(known, 6);
   EXPECT_EQ(largest, w::kMaxFrameSize);
 }
 
@@ -110,11 +111,16 @@ TEST(Wire, CommandSizeTable) {
   EXPECT_EQ(w::command_size('I'), 1u);
   EXPECT_EQ(w::command_size('Z'), 1u);
   EXPECT_EQ(w::command_size('C'), 6u);
+  EXPECT_EQ(w::command_size('S'), 4u);
   int known = 0;
+  std::size_t longest = 0;
   for (int b = 0; b < 256; ++b) {
-    if (w::command_size(static_cast<std::uint8_t>(b)) != 0) ++known;
+    const std::size_t n = w::command_size(static_cast<std::uint8_t>(b));
+    if (n != 0) ++known;
+    if (n > longest) longest = n;
   }
-  EXPECT_EQ(known, 5);
+  EXPECT_EQ(known, 6);
+  EXPECT_EQ(longest, w::kMaxCommandSize);
   EXPECT_EQ(w::kRequestPaper, 0x52);
   EXPECT_EQ(w::kHeaderPaper, 0xA5);
 }
@@ -141,6 +147,31 @@ TEST(Wire, CalibrateCommandBytes) {
   EXPECT_EQ(c[1], 0xFF);
   EXPECT_EQ(c[4], 0xFF);
   EXPECT_EQ(w::crc8(c, 6), 0x00u);
+}
+
+TEST(Wire, StreamCommandBytes) {
+  std::uint8_t c[w::kStreamCommandSize] = {};
+  w::encode_stream_command(5000, c);
+  EXPECT_EQ(c[0], 0x53);
+  EXPECT_EQ(c[1], 0x88);  // 5000 = 0x1388
+  EXPECT_EQ(c[2], 0x13);
+  EXPECT_EQ(c[3], crc_reference(c, 3, 8, 0x07, 0x00));
+  w::encode_stream_command(0, c);
+  EXPECT_EQ(c[1], 0x00);
+  EXPECT_EQ(c[2], 0x00);
+  EXPECT_EQ(w::crc8(c, 4), 0x00u);
+}
+
+TEST(Wire, Int16ByteOrder) {
+  std::uint8_t b[2];
+  for (int v : {0, 1, -1, 147, -12, 32767, -32768, 256, -256}) {
+    w::put_i16(b, static_cast<std::int16_t>(v));
+    EXPECT_EQ(w::get_i16(b), v);
+    EXPECT_EQ(w::get_u16(b), static_cast<std::uint16_t>(static_cast<std::int16_t>(v)));
+  }
+  b[0] = 0xF4;
+  b[1] = 0xFF;
+  EXPECT_EQ(w::get_i16(b), -12);
 }
 
 TEST(Wire, PaperFrameBytes) {
@@ -248,6 +279,22 @@ TEST(Wire, AckFrameBytes) {
   EXPECT_EQ(out.status, 0xFF);
 }
 
+TEST(Wire, RateFrameBytes) {
+  std::uint8_t b[w::kRateFrameSize] = {};
+  w::encode(w::RateFrame{258, -12}, b);
+  const std::uint8_t want[5] = {0xAA, 0x02, 0x01, 0xF4, 0xFF};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(b[i], want[i]) << "byte " << i;
+  EXPECT_EQ(w::get_u16(b + 5), crc_reference(want, 5, 16, 0x1021, 0xFFFF));
+  w::RateFrame out{};
+  ASSERT_TRUE(w::decode(b, out));
+  EXPECT_EQ(out.seq, 258);
+  EXPECT_EQ(out.raw_z, -12);
+  w::encode(w::RateFrame{65535, -32768}, b);
+  ASSERT_TRUE(w::decode(b, out));
+  EXPECT_EQ(out.seq, 65535);
+  EXPECT_EQ(out.raw_z, -32768);
+}
+
 // Every single-bit flip of every CRC frame is caught, and the decoder leaves
 // its output alone.
 template <typename Frame>
@@ -281,12 +328,13 @@ TEST(Wire, FlippedBitFailsTheCrc) {
   expect_every_bit_flip_fails(w::IdentityFrame{1, 0, 0, 10, 5000, 0, 3, 0x68, 0}, w::kIdentityFrameSize);
   expect_every_bit_flip_fails(w::CalibrationFrame{0, 10, 5000, -1234, 5678}, w::kCalibrationFrameSize);
   expect_every_bit_flip_fails(w::AckFrame{'Z', 0}, w::kAckFrameSize);
+  expect_every_bit_flip_fails(w::RateFrame{9, -300}, w::kRateFrameSize);
 }
 
 TEST(Wire, CrcOkRefusesUnknownHeaders) {
   std::uint8_t b[w::kMaxFrameSize] = {0x00};
   EXPECT_FALSE(w::crc_ok(b));
-  b[0] = 0xAA;
+  b[0] = 0xAB;
   EXPECT_FALSE(w::crc_ok(b));
 }
 

@@ -21,6 +21,7 @@ Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
       sensor_(bus),
       config_(config),
       pending_len_(0),
+      pending_size_(0),
       pending_start_us_(0),
       next_sample_us_(0),
       cal_samples_(wire::kDefaultSamples),
@@ -29,8 +30,12 @@ Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
       report_calibration_(false),
       calibrated_(false),
       sensor_fault_(false),
-      seq_(0) {
-  for (size_t i = 0; i < wire::kCalibrateCommandSize; ++i) pending_[i] = 0;
+      seq_(0),
+      streaming_(false),
+      stream_interval_us_(0),
+      next_stream_us_(0),
+      stream_seq_(0) {
+  for (size_t i = 0; i < wire::kMaxCommandSize; ++i) pending_[i] = 0;
 }
 
 void Device::init_sensor() { sensor_fault_ = sensor_.begin(config_) != kMpu6050Ok; }
@@ -49,6 +54,7 @@ uint8_t Device::flags() const {
     f = static_cast<uint8_t>(f | wire::kFlagYawSaturated);
   }
   if (!calibrated_) f = static_cast<uint8_t>(f | wire::kFlagUncalibrated);
+  if (streaming_) f = static_cast<uint8_t>(f | wire::kFlagStreaming);
   return f;
 }
 
@@ -94,6 +100,7 @@ void Device::poll(uint32_t now_us) {
     pending_len_ = 0;
     send_ack(command, wire::kStatusTruncated);
   }
+  if (poll_stream(now_us)) return;
 
   if (calibrating_) {
     if (!reached(now_us, next_sample_us_)) return;
@@ -123,6 +130,33 @@ void Device::poll(uint32_t now_us) {
   integrator_.step(raw, now_us);
 }
 
+// One slot of the rate stream when it is due; true when it took this poll.
+bool Device::poll_stream(uint32_t now_us) {
+  if (!streaming_ || !reached(now_us, next_stream_us_)) return false;
+  // Late by whole intervals (a long I2C transaction, a burst of commands):
+  // skip those slots, so seq keeps counting time.
+  while (reached(now_us, next_stream_us_ + stream_interval_us_)) {
+    next_stream_us_ += stream_interval_us_;
+    ++stream_seq_;
+  }
+  int16_t raw = 0;
+  if (!sensor_.read_gyro_z(raw)) {
+    sensor_fault_ = true;
+    streaming_ = false;
+    send_ack(wire::kCommandStream, wire::kStatusSensorFault);
+    return true;
+  }
+  wire::RateFrame f;
+  f.seq = stream_seq_;
+  f.raw_z = raw;
+  uint8_t buf[wire::kRateFrameSize];
+  wire::encode(f, buf);
+  out_.write(buf, sizeof buf);
+  ++stream_seq_;
+  next_stream_us_ += stream_interval_us_;
+  return true;
+}
+
 // --- commands -------------------------------------------------------------------
 
 void Device::on_byte(uint8_t byte, uint32_t now_us) {
@@ -136,9 +170,13 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
     } else {
       pending_[pending_len_] = byte;
       ++pending_len_;
-      if (pending_len_ == wire::kCalibrateCommandSize) {
+      if (pending_len_ == pending_size_) {
         pending_len_ = 0;
-        handle_calibrate_command(now_us);
+        if (pending_[0] == wire::kCommandStream) {
+          handle_stream_command(now_us);
+        } else {
+          handle_calibrate_command(now_us);
+        }
       }
       return;
     }
@@ -151,6 +189,7 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
   } else {
     pending_[0] = byte;
     pending_len_ = 1;
+    pending_size_ = static_cast<uint8_t>(size);
     pending_start_us_ = now_us;
   }
 }
@@ -190,6 +229,32 @@ void Device::handle_calibrate_command(uint32_t now_us) {
   if (sensor_fault_) init_sensor();
   // First sample one interval from now, like every later one.
   start_calibration(samples, interval_us, now_us + interval_us, true);
+}
+
+void Device::handle_stream_command(uint32_t now_us) {
+  if (wire::crc8(pending_, wire::kStreamCommandSize - 1) != pending_[wire::kStreamCommandSize - 1]) {
+    send_ack(wire::kCommandStream, wire::kStatusBadCrc);
+    return;
+  }
+  const uint16_t interval_us = wire::get_u16(pending_ + 1);
+  if (interval_us == 0) {
+    streaming_ = false;
+    send_ack(wire::kCommandStream, wire::kStatusOk);
+    return;
+  }
+  if (interval_us < wire::kMinIntervalUs || interval_us > wire::kMaxIntervalUs) {
+    send_ack(wire::kCommandStream, wire::kStatusOutOfRange);
+    return;
+  }
+  if (sensor_fault_) {
+    send_ack(wire::kCommandStream, wire::kStatusSensorFault);
+    return;
+  }
+  send_ack(wire::kCommandStream, wire::kStatusOk);
+  streaming_ = true;
+  stream_interval_us_ = interval_us;
+  stream_seq_ = 0;
+  next_stream_us_ = now_us + interval_us;
 }
 
 // --- replies --------------------------------------------------------------------

@@ -20,6 +20,10 @@
 //                 there; a calibration started by 'C' then sends its
 //                 CalibrationFrame (the boot calibration sends nothing, so a
 //                 paper-mode PC only ever sees its 3-byte replies);
+//               - streaming: when a slot of the rate stream is due, read Z
+//                 and send it in a RateFrame (before anything else, so the
+//                 slots keep their times; a slot missed because the loop
+//                 was late is skipped, its seq with it);
 //               - calibrated: read Z and integrate (fw_integrator.h), one
 //                 step per poll, dt from the times given.
 // All times are micros() values; every comparison is an unsigned
@@ -44,6 +48,14 @@
 //          a CalibrationFrame (kStatusOk with bias_sum and spread, or
 //          kStatusSensorFault with zeros, after which the device is
 //          uncalibrated).
+//   'S' interval crc8 -> Ack('S'): kStatusBadCrc, kStatusOutOfRange
+//          (interval not 0 and outside kMinIntervalUs..kMaxIntervalUs),
+//          kStatusSensorFault (cannot start: the sensor has faulted), or
+//          kStatusOk: interval 0 stops the stream; any other starts it (or
+//          restarts it, seq from 0), slot k due (k+1) * interval after the
+//          command. The stream runs beside everything else (calibration
+//          included) until stopped; a failed read ends it with
+//          Ack('S', kStatusSensorFault).
 //   any other byte -> Ack(that byte, kStatusUnknownCommand).
 // An I2C failure while integrating sets kFlagSensorFault (sticky until a
 // recalibration re-initialises the sensor) and skips that step.
@@ -107,6 +119,8 @@ class Device {
  private:
   void dispatch(uint8_t command, uint32_t now_us);
   void handle_calibrate_command(uint32_t now_us);
+  void handle_stream_command(uint32_t now_us);
+  bool poll_stream(uint32_t now_us);
   void start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us,
                          bool report);
   void finish_calibration(uint8_t status, uint32_t now_us);
@@ -123,8 +137,9 @@ class Device {
   Integrator integrator_;
 
   // Command parser: the bytes of a command being received.
-  uint8_t pending_[wire::kCalibrateCommandSize];
+  uint8_t pending_[wire::kMaxCommandSize];
   uint8_t pending_len_;
+  uint8_t pending_size_;
   uint32_t pending_start_us_;
 
   // Calibration state machine.
@@ -137,6 +152,12 @@ class Device {
   bool calibrated_;
   bool sensor_fault_;
   uint16_t seq_;
+
+  // Rate stream.
+  bool streaming_;
+  uint16_t stream_interval_us_;
+  uint32_t next_stream_us_;
+  uint16_t stream_seq_;
 };
 
 }  // namespace fw

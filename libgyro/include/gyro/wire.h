@@ -15,7 +15,7 @@
 //   * Every multi-byte value is little-endian and decoded with shifts.
 //   * Commands with a payload end in a CRC-8 over the command byte and the
 //     payload; replies other than the paper frame end in a CRC-16.
-//   * Device -> PC headers are 0xA5..0xA9; a byte that starts no known frame
+//   * Device -> PC headers are 0xA5..0xAA; a byte that starts no known frame
 //     is garbage to a decoder, which skips it and counts a resync.
 //
 //   command                          bytes (PC -> device)             reply
@@ -26,6 +26,9 @@
 //   recalibrate          'C' 0x43    1 + N u16 + interval_us u16      AckFrame now, then
 //                                    + crc8  = 6                      CalibrationFrame (16)
 //                                                                     when done
+//   rate stream          'S' 0x53    1 + interval_us u16 + crc8 = 4   AckFrame now, then a
+//                                    (interval 0 stops the stream)    RateFrame (7) every
+//                                                                     interval_us
 // A command cut short (its payload not complete within
 // kCommandTimeoutMs of its first byte), a bad CRC-8, an unknown command byte,
 // an out-of-range parameter, or a recalibrate while calibrating is answered
@@ -54,6 +57,15 @@ const uint8_t kCommandZero = 0x5A;      // 'Z'
 const uint8_t kCommandCalibrate = 0x43;  // 'C'
 /// Size of the whole recalibrate command, CRC included.
 const size_t kCalibrateCommandSize = 6;
+/// Rate stream: 'S', interval_us u16, crc8. interval_us in
+/// kMinIntervalUs..kMaxIntervalUs starts (or restarts) a stream of raw Z
+/// samples, one RateFrame every interval_us; 0 stops it. Answered by an
+/// AckFrame.
+const uint8_t kCommandStream = 0x53;  // 'S'
+/// Size of the whole rate stream command, CRC included.
+const size_t kStreamCommandSize = 4;
+/// The longest command, for the device's receive buffer.
+const size_t kMaxCommandSize = 6;
 
 /// Time a command's payload may take to arrive after its first byte; after
 /// that the device drops it and answers Status::truncated.
@@ -80,6 +92,8 @@ const uint8_t kHeaderIdentity = 0xA7;
 const uint8_t kHeaderCalibration = 0xA8;
 /// Header of a command acknowledgement (or refusal).
 const uint8_t kHeaderAck = 0xA9;
+/// Header of a raw rate sample of the rate stream.
+const uint8_t kHeaderRate = 0xAA;
 
 /// Sizes of the frames, header and CRC included.
 const size_t kPaperFrameSize = 3;
@@ -87,6 +101,7 @@ const size_t kExtendedFrameSize = 14;
 const size_t kIdentityFrameSize = 14;
 const size_t kCalibrationFrameSize = 16;
 const size_t kAckFrameSize = 5;
+const size_t kRateFrameSize = 7;
 /// The largest frame, for buffers.
 const size_t kMaxFrameSize = 16;
 
@@ -98,6 +113,7 @@ inline size_t frame_size(uint8_t header) {
     case kHeaderIdentity: return kIdentityFrameSize;
     case kHeaderCalibration: return kCalibrationFrameSize;
     case kHeaderAck: return kAckFrameSize;
+    case kHeaderRate: return kRateFrameSize;
     default: return 0;
   }
 }
@@ -118,6 +134,7 @@ const uint8_t kFlagCalibrating = 0x01;   ///< a bias estimate is running (yaw he
 const uint8_t kFlagSensorFault = 0x02;   ///< WHO_AM_I wrong or I2C not answering
 const uint8_t kFlagYawSaturated = 0x04;  ///< |yaw| exceeded the int32 micro-degree range
 const uint8_t kFlagUncalibrated = 0x08;  ///< no bias estimate has completed yet
+const uint8_t kFlagStreaming = 0x10;     ///< a rate stream is running
 
 /// Full-scale codes (MPU6050 GYRO_CONFIG FS_SEL) and their sensitivity.
 /// 0: +-250 deg/s, 131 LSB/(deg/s); 1: 500, 65.5; 2: 1000, 32.8; 3: 2000, 16.4.
@@ -144,6 +161,7 @@ inline void put_u32(uint8_t* p, uint32_t v) {
   p[3] = static_cast<uint8_t>(v >> 24);
 }
 inline void put_i32(uint8_t* p, int32_t v) { put_u32(p, static_cast<uint32_t>(v)); }
+inline void put_i16(uint8_t* p, int16_t v) { put_u16(p, static_cast<uint16_t>(v)); }
 inline uint16_t get_u16(const uint8_t* p) {
   return static_cast<uint16_t>(static_cast<uint16_t>(p[0]) | static_cast<uint16_t>(static_cast<uint16_t>(p[1]) << 8));
 }
@@ -155,6 +173,10 @@ inline uint32_t get_u32(const uint8_t* p) {
 inline int32_t get_i32(const uint8_t* p) {
   const uint32_t u = get_u32(p);
   return (u & 0x80000000u) ? -static_cast<int32_t>(~u) - 1 : static_cast<int32_t>(u);
+}
+inline int16_t get_i16(const uint8_t* p) {
+  const int32_t u = static_cast<int32_t>(get_u16(p));
+  return static_cast<int16_t>(u >= 32768 ? u - 65536L : u);
 }
 
 // --- checksums ----------------------------------------------------------------
@@ -316,6 +338,17 @@ struct AckFrame {
   uint8_t status;
 };
 
+/// Rate frame (the rate stream, one per slot): [0] 0xAA, [1..2] seq u16
+/// (the slot's number since the stream started, wraps at 65536: a slot the
+/// device could not sample in time is skipped, so a gap in seq is a gap in
+/// time; slot k is sampled k+1 intervals after the 'S' command),
+/// [3..4] raw_z i16 (GYRO_ZOUT in LSB, no bias removed; deg/s = raw_z /
+/// sensitivity of the fs_sel in the IdentityFrame), [5..6] CRC-16 of [0..4].
+struct RateFrame {
+  uint16_t seq;   ///< slot number since the stream started (wraps)
+  int16_t raw_z;  ///< raw Z rate, LSB
+};
+
 inline void encode(const PaperFrame& f, uint8_t* out) {
   out[0] = kHeaderPaper;
   put_u16(out + 1, f.yaw_binary16);
@@ -355,6 +388,12 @@ inline void encode(const AckFrame& f, uint8_t* out) {
   out[1] = f.command;
   out[2] = f.status;
   put_u16(out + 3, crc16(out, 3));
+}
+inline void encode(const RateFrame& f, uint8_t* out) {
+  out[0] = kHeaderRate;
+  put_u16(out + 1, f.seq);
+  put_i16(out + 3, f.raw_z);
+  put_u16(out + 5, crc16(out, 5));
 }
 
 /// True when `in` (frame_size(in[0]) bytes) ends in the right CRC-16.
@@ -409,6 +448,12 @@ inline bool decode(const uint8_t* in, AckFrame& f) {
   f.status = in[2];
   return true;
 }
+inline bool decode(const uint8_t* in, RateFrame& f) {
+  if (in[0] != kHeaderRate || !crc_ok(in)) return false;
+  f.seq = get_u16(in + 1);
+  f.raw_z = get_i16(in + 3);
+  return true;
+}
 
 /// Writes the recalibrate command (kCalibrateCommandSize bytes) into `out`.
 inline void encode_calibrate_command(uint16_t samples, uint16_t interval_us, uint8_t* out) {
@@ -416,6 +461,14 @@ inline void encode_calibrate_command(uint16_t samples, uint16_t interval_us, uin
   put_u16(out + 1, samples);
   put_u16(out + 3, interval_us);
   out[5] = crc8(out, 5);
+}
+
+/// Writes the rate stream command (kStreamCommandSize bytes) into `out`;
+/// interval_us 0 stops the stream.
+inline void encode_stream_command(uint16_t interval_us, uint8_t* out) {
+  out[0] = kCommandStream;
+  put_u16(out + 1, interval_us);
+  out[3] = crc8(out, 3);
 }
 
 /// Size of a command for its first byte (1 for the single-byte ones), or 0
@@ -427,6 +480,7 @@ inline size_t command_size(uint8_t first) {
     case kCommandIdentify:
     case kCommandZero: return 1;
     case kCommandCalibrate: return kCalibrateCommandSize;
+    case kCommandStream: return kStreamCommandSize;
     default: return 0;
   }
 }
