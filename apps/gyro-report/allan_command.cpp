@@ -432,38 +432,34 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   return o;
 }
 
-/// The log-log figure, drawn with the report's renderer on log10 values
-/// (figures.h has a log x axis only for Fig. 8/9's N ticks).
+/// The log-log figure: the curve with its confidence intervals as bars, the
+/// fitted model and each resolved term alone, on log axes (decades 10^k).
 Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
   Plot plot;
   plot.title = "Allan deviation (overlapping) and the fitted IEEE 952 terms";
-  plot.x_label = "log10 of averaging time tau (s)";
-  plot.y_label = "log10 of Allan deviation (deg/s)";
-  Series bars, data, model;
-  bars.label = fmt::format("{:.0f}% CI", confidence * 100);
-  bars.line = false;
-  data.label = "ADEV";
+  plot.x_label = "Averaging time tau (s)";
+  plot.y_label = "Allan deviation sigma(tau) (deg/s)";
+  plot.log_x = true;
+  plot.log_y = true;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  Series data, model;
+  data.label = fmt::format("ADEV ({:.0f}% CI)", confidence * 100);
   data.markers = true;
   data.line = false;
   model.label = "fit";
   for (const AllanPoint& p : c.points) {
     if (!(p.adev_dps > 0.0) || !(p.tau_s > 0.0)) continue;
-    const double x = std::log10(p.tau_s);
-    data.x.push_back(x);
-    data.y.push_back(std::log10(p.adev_dps));
-    if (p.ci_low_dps > 0.0 && p.ci_high_dps > 0.0) {
-      const double lo = std::log10(p.ci_low_dps), hi = std::log10(p.ci_high_dps);
-      bars.x.push_back(x);
-      bars.y.push_back(0.5 * (lo + hi));
-      bars.y_err.push_back(0.5 * (hi - lo));
-    }
+    data.x.push_back(p.tau_s);
+    data.y.push_back(p.adev_dps);
+    const bool ci = p.ci_low_dps > 0.0 && p.ci_high_dps > 0.0;
+    data.y_low.push_back(ci ? p.ci_low_dps : kNaN);
+    data.y_high.push_back(ci ? p.ci_high_dps : kNaN);
     const double m = noise_model_adev(fit.terms, p.tau_s);
     if (m > 0.0) {
-      model.x.push_back(x);
-      model.y.push_back(std::log10(m));
+      model.x.push_back(p.tau_s);
+      model.y.push_back(m);
     }
   }
-  if (!bars.x.empty()) plot.series.push_back(std::move(bars));
   plot.series.push_back(std::move(data));
   if (!model.x.empty()) plot.series.push_back(std::move(model));
   // Short legend names (the legend box is narrow); the caption and docs spell them out.
@@ -480,8 +476,8 @@ Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
     for (const AllanPoint& p : c.points) {
       const double v = noise_term_adev(fit.terms, static_cast<NoiseTerm>(k), p.tau_s);
       if (v > 0.1 * lowest && p.tau_s > 0.0) {
-        s.x.push_back(std::log10(p.tau_s));
-        s.y.push_back(std::log10(v));
+        s.x.push_back(p.tau_s);
+        s.y.push_back(v);
       }
     }
     if (!s.x.empty()) plot.series.push_back(std::move(s));

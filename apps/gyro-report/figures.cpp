@@ -2,8 +2,6 @@
 // plplot/cairo renderer into memory.
 #include "figures.h"
 
-#include "escape.h"
-
 #include <fmt/format.h>
 #include <plstream.h>
 
@@ -19,6 +17,9 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <tuple>
+
+#include "escape.h"
 
 namespace gyro::report {
 namespace {
@@ -29,10 +30,13 @@ constexpr PLINT kPageWidth = 1000;
 constexpr PLINT kPageHeight = 680;
 
 // cmap0 indices.
-constexpr PLINT kWhite = 0, kBlack = 1, kGrid = 2, kMidGrey = 3, kFirstSeries = 4;
 // Okabe & Ito's colour-blind-safe palette (yellow left out: unreadable on white).
 constexpr std::array<std::array<PLINT, 3>, 7> kSeriesRgb{
     {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}, {0, 0, 0}}};
+constexpr PLINT kWhite = 0, kBlack = 1, kGrid = 2, kMidGrey = 3, kFirstSeries = 4;
+constexpr auto kFirstBand = kFirstSeries + static_cast<PLINT>(kSeriesRgb.size());  ///< the palette's tints
+constexpr auto kColours = kFirstBand + static_cast<PLINT>(kSeriesRgb.size());
+constexpr double kBandTint = 0.25;  ///< a band's colour: this much of the series colour, the rest white
 
 /// The paper's figure number for a yaw plot of N, 0 when N is not one of its.
 int paper_yaw_figure(int samples) {
@@ -179,6 +183,7 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
   avg.plot.x_label = "Samples for the bias estimate, N (log scale)";
   avg.plot.y_label = "Average drift slope (deg/s)";
   avg.plot.log_x = true;
+  avg.plot.x_ticks_at_data = true;
   avg.plot.y_from_zero = true;
   Series a;
   a.label = "Average of the rounds +- 1 standard error";
@@ -207,6 +212,7 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
   mx.plot.x_label = "Samples for the bias estimate, N (log scale)";
   mx.plot.y_label = "Maximum drift slope (deg/s)";
   mx.plot.log_x = true;
+  mx.plot.x_ticks_at_data = true;
   mx.plot.y_from_zero = true;
   Series m;
   m.label = "Largest slope of the rounds";
@@ -228,32 +234,73 @@ void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p
     if (!avg && !mx) continue;
     const std::vector<double>& y = avg ? p.mean_dps : p.expected_max_dps;
     if (y.empty() || y.size() != p.samples.size()) continue;
+    const std::vector<double>& lo = avg ? p.mean_low_dps : p.max_low_dps;
+    const std::vector<double>& hi = avg ? p.mean_high_dps : p.max_high_dps;
+    const bool band = lo.size() == y.size() && hi.size() == y.size() &&
+                      std::any_of(lo.begin(), lo.end(), [](double v) { return std::isfinite(v); });
     if (!fig.plot.series.empty()) {
-      fig.plot.series.front().label =
-          avg ? (fig.plot.series.front().y_err.empty() ? "measured (mean)" : "measured (mean +- 1 SE)")
-              : "measured (largest round)";
+      Series& measured = fig.plot.series.front();
+      measured.label = avg ? (measured.y_err.empty() ? "measured (mean)" : "measured (mean +- 1 SE)")
+                           : "measured (largest round)";
+      measured.colour = 0;  // its colour without the prediction
     }
     fig.plot.legend_inside = true;
     Series s;
-    s.label = fmt::format("predicted (model {})", p.model);
+    const std::string rounds = fmt::format("{} round{}", p.rounds, p.rounds == 1 ? "" : "s");
+    if (avg) {
+      s.label = band ? fmt::format("predicted (model {}) mean, band +- 1 SE of a {}-round average", p.model,
+                                   p.rounds)
+                     : fmt::format("predicted (model {}) mean", p.model);
+    } else {
+      s.label = band ? fmt::format("predicted (model {}) max of {}, band {:.0f}-{:.0f} %", p.model, rounds,
+                                   100 * p.max_low_probability, 100 * p.max_high_probability)
+                     : fmt::format("predicted (model {}) expected max of {}", p.model, rounds);
+    }
+    s.colour = 1;
     s.x = p.samples;
     s.y = y;
     s.markers = true;
-    fig.plot.series.push_back(std::move(s));
-    fig.caption +=
-        avg ? fmt::format(
-                  " The second line is the predicted mean slope from the noise model ({}; closed form).",
-                  p.model)
-            : fmt::format(
-                  " The second line is the predicted expected maximum over {} rounds from the noise "
-                  "model ({}; Monte Carlo).",
-                  p.rounds, p.model);
+    if (band) {
+      s.band = true;
+      s.y_low = lo;
+      s.y_high = hi;
+    }
+    // Behind the measured points: the prediction goes first.
+    fig.plot.series.insert(fig.plot.series.begin(), std::move(s));
+    if (avg) {
+      fig.caption += fmt::format(
+          " The line is the predicted mean slope from the noise model ({}; closed form){}.", p.model,
+          band ? fmt::format("; the shaded band is the mean +- the standard error of an average over {} "
+                             "(the closed form's standard deviation of one run's slope / sqrt({})), the "
+                             "spread the measured average should show",
+                             rounds, p.rounds)
+               : "");
+    } else {
+      fig.caption += fmt::format(
+          " The line is the predicted expected maximum over {} from the noise model ({}; Monte Carlo){}.",
+          rounds, p.model,
+          band ? fmt::format(
+                     "; the shaded band holds the maximum of {} with {:.0f} % probability (its {:.0f} % "
+                     "to {:.0f} % quantiles)",
+                     rounds, 100 * (p.max_high_probability - p.max_low_probability),
+                     100 * p.max_low_probability, 100 * p.max_high_probability)
+               : "");
+    }
   }
 }
 
 namespace {
 
-/// The plot's data ranges (x in log10 when log_x). Error bars widen y.
+/// log10 of v on a log axis (nullopt for v <= 0 or non-finite), v itself on a linear one.
+std::optional<double> axis_value(double v, bool log) {
+  if (!std::isfinite(v)) return std::nullopt;
+  if (!log) return v;
+  if (!(v > 0.0)) return std::nullopt;
+  return std::log10(v);
+}
+
+/// The plot's data ranges, in axis units (log10 on a log axis). Error bars
+/// and bands widen y.
 struct Extent {
   Range x, y;
 };
@@ -261,23 +308,122 @@ struct Extent {
 Result<Extent> data_extent(const Plot& plot) {
   Extent e;
   for (const Series& s : plot.series) {
-    if (s.x.size() != s.y.size() || (!s.y_err.empty() && s.y_err.size() != s.y.size())) {
+    const bool have_ends = !s.y_low.empty() || !s.y_high.empty();
+    if (s.x.size() != s.y.size() || (!s.y_err.empty() && s.y_err.size() != s.y.size()) ||
+        (have_ends && (s.y_low.size() != s.y.size() || s.y_high.size() != s.y.size()))) {
       return make_error(Errc::invalid_argument,
                         fmt::format("plot '{}': series '{}' has mismatched lengths", plot.title, s.label));
     }
+    if (have_ends && !s.y_err.empty()) {
+      return make_error(Errc::invalid_argument,
+                        fmt::format("plot '{}': series '{}' has both symmetric and asymmetric error bars",
+                                    plot.title, s.label));
+    }
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      if (plot.log_x && !(s.x[i] > 0.0)) continue;
-      e.x.add(plot.log_x ? std::log10(s.x[i]) : s.x[i]);
+      const auto x = axis_value(s.x[i], plot.log_x);
+      const auto y = axis_value(s.y[i], plot.log_y);
+      if (!x || !y) continue;
+      e.x.add(*x);
+      e.y.add(*y);
       const double err = s.y_err.empty() || !std::isfinite(s.y_err[i]) ? 0.0 : std::fabs(s.y_err[i]);
-      e.y.add(s.y[i] - err);
-      e.y.add(s.y[i] + err);
+      if (err > 0.0) {
+        for (const double end : {s.y[i] - err, s.y[i] + err}) {
+          if (const auto v = axis_value(end, plot.log_y)) e.y.add(*v);
+        }
+      }
+      if (have_ends) {
+        for (const double end : {s.y_low[i], s.y_high[i]}) {
+          if (const auto v = axis_value(end, plot.log_y)) e.y.add(*v);
+        }
+      }
     }
   }
   if (e.x.empty() || e.y.empty()) {
-    return make_error(Errc::invalid_argument, fmt::format("plot '{}': no finite point to draw", plot.title));
+    return make_error(Errc::invalid_argument,
+                      fmt::format("plot '{}': no finite point to draw{}", plot.title,
+                                  plot.log_x || plot.log_y ? " (a log axis needs positive values)" : ""));
   }
   return e;
+}
+
+/// One labelled tick: where (axis units) and its text for plplot and for people.
+struct Tick {
+  double at = 0;
+  std::string pl_text;     ///< with plplot's escapes (#u superscript, #d back)
+  std::string plain_text;  ///< e.g. "10^-2"
+};
+
+/// The axes' ranges (axis units) and the ticks labelled by the renderer
+/// itself (log axes; a linear axis leaves its labels to plplot).
+struct Layout {
+  Range x, y;
+  std::vector<Tick> x_ticks, y_ticks;
+  double x_decade_step = 1, y_decade_step = 1;  ///< log axes: decades between labelled ticks
+};
+
+/// A log axis range: padded a little, and out to the neighbouring decades
+/// when it would otherwise hold fewer than two of them.
+Range log_range(Range r) {
+  const double span = r.hi - r.lo;
+  Range p = span > 0.0 ? Range{r.lo - 0.03 * span, r.hi + 0.03 * span} : Range{r.lo - 0.5, r.hi + 0.5};
+  if (std::floor(p.hi) - std::ceil(p.lo) < 1.0) {
+    p.lo = std::floor(p.lo);
+    p.hi = std::ceil(p.hi);
+    if (p.hi - p.lo < 1.0) p.hi = p.lo + 1.0;
+  }
+  return p;
+}
+
+/// The decades inside `r` (log10 units), at most about 8 labelled.
+std::vector<Tick> decade_ticks(Range r, double& step) {
+  const double first = std::ceil(r.lo - 1e-9), last = std::floor(r.hi + 1e-9);
+  const double count = last - first + 1.0;
+  step = std::max(1.0, std::ceil(count / 8.0));
+  std::vector<Tick> ticks;
+  for (double k = first; k <= last + 1e-9; k += step) {
+    const int e = static_cast<int>(std::lround(k));
+    ticks.push_back(Tick{k, fmt::format("10#u{}#d", e), fmt::format("10^{}", e)});
+  }
+  return ticks;
+}
+
+Layout layout_of(const Plot& plot, const Extent& ext) {
+  Layout l;
+  Range xr = ext.x, yr = ext.y;
+  if (plot.log_x && plot.x_ticks_at_data) {
+    xr = padded(xr, 0.08);
+    if (xr.hi - xr.lo < 1.0) {  // at least a decade across
+      const double mid = 0.5 * (xr.lo + xr.hi);
+      xr = Range{mid - 0.5, mid + 0.5};
+    }
+    std::set<double> xs;
+    for (const Series& s : plot.series) {
+      for (double x : s.x) {
+        if (std::isfinite(x) && x > 0.0) xs.insert(x);
+      }
+    }
+    for (double x : xs)
+      l.x_ticks.push_back(Tick{std::log10(x), fmt::format("{:g}", x), fmt::format("{:g}", x)});
+  } else if (plot.log_x) {
+    xr = log_range(xr);
+    l.x_ticks = decade_ticks(xr, l.x_decade_step);
+  } else {
+    xr = xr.hi > xr.lo ? xr : padded(xr, 0.05);
+  }
+  if (plot.log_y) {
+    yr = log_range(yr);
+    l.y_ticks = decade_ticks(yr, l.y_decade_step);
+  } else {
+    if (plot.y_from_zero) yr.add(0.0);
+    if (plot.zero_line) yr.add(0.0);
+    const bool values =
+        std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return s.values; });
+    yr = padded(yr, values ? 0.10 : 0.06);  // room for the value labels
+    if (plot.y_from_zero && ext.y.lo >= 0.0) yr.lo = 0.0;
+  }
+  l.x = xr;
+  l.y = yr;
+  return l;
 }
 
 const char* device_name(PlotFormat f) {
@@ -292,30 +438,81 @@ const char* device_name(PlotFormat f) {
   return "pngcairo";
 }
 
+/// cmap0 index of series k's colour and of its band tint.
+PLINT series_colour(std::size_t k) { return kFirstSeries + static_cast<PLINT>(k % kSeriesRgb.size()); }
+PLINT band_colour(std::size_t k) { return kFirstBand + static_cast<PLINT>(k % kSeriesRgb.size()); }
+
+/// Series `s` in axis units, points with a non-finite or (log axis)
+/// non-positive x or y left out; `lo`/`hi` are the bar or band ends (NaN:
+/// none at that point; on a log axis an end <= 0 is clipped to `floor`).
+struct AxisSeries {
+  std::vector<PLFLT> x, y, lo, hi;
+};
+
+AxisSeries axis_series(const Series& s, const Plot& plot, double floor) {
+  AxisSeries a;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    const auto x = axis_value(s.x[i], plot.log_x);
+    const auto y = axis_value(s.y[i], plot.log_y);
+    if (!x || !y) continue;
+    a.x.push_back(*x);
+    a.y.push_back(*y);
+    double lo = kNaN, hi = kNaN;
+    if (!s.y_err.empty() && std::isfinite(s.y_err[i]) && s.y_err[i] != 0.0) {
+      lo = s.y[i] - std::fabs(s.y_err[i]);
+      hi = s.y[i] + std::fabs(s.y_err[i]);
+    } else if (!s.y_low.empty() && std::isfinite(s.y_low[i]) && std::isfinite(s.y_high[i])) {
+      lo = s.y_low[i];
+      hi = s.y_high[i];
+    }
+    if (std::isfinite(lo) && std::isfinite(hi) && plot.log_y) {
+      hi = hi > 0.0 ? std::log10(hi) : kNaN;
+      lo = std::isfinite(hi) ? (lo > 0.0 ? std::log10(lo) : floor) : kNaN;
+    }
+    a.lo.push_back(lo);
+    a.hi.push_back(hi);
+  }
+  return a;
+}
+
+/// Series k's palette slot: its own colour, or its position.
+std::size_t palette_slot(const Plot& plot, std::size_t k) {
+  const int c = plot.series[k].colour;
+  return c >= 0 ? static_cast<std::size_t>(c) : k;
+}
+
+/// Line style of a palette slot: solid for the first palette, then dashes.
+PLINT slot_style(std::size_t slot) { return 1 + static_cast<PLINT>((slot / kSeriesRgb.size()) % 8); }
+
+/// Draws `ticks` as labels along a log axis ("b" bottom or "lv" left).
+void label_ticks(plstream& pls, const std::vector<Tick>& ticks, Range r, bool x_axis) {
+  for (const Tick& t : ticks) {
+    const double pos = (t.at - r.lo) / (r.hi - r.lo);
+    if (x_axis) {
+      pls.mtex("b", 1.6, pos, 0.5, t.pl_text.c_str());
+    } else {
+      pls.mtex("lv", 0.8, pos, 1.0, t.pl_text.c_str());
+    }
+  }
+}
+
 /// The whole drawing, on an initialised stream.
-void draw(plstream& pls, const Plot& plot, const Extent& ext) {
+void draw(plstream& pls, const Plot& plot, const Layout& lay) {
   const bool legend =
       std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return !s.label.empty(); }) &&
       plot.series.size() > 1;
   pls.adv(0);
   pls.schr(0.0, 1.15);
   // Viewport (normalised page coordinates): room for labels, and on the
-  // right for the legend when there is one.
-  const PLFLT vx_lo = 0.12, vx_hi = legend && !plot.legend_inside ? 0.81 : 0.96, vy_lo = 0.125, vy_hi = 0.905;
+  // right for the legend when there is one (wider for labels over 8 characters).
+  std::size_t longest = 0;
+  for (const Series& s : plot.series) longest = std::max(longest, s.label.size());
+  const PLFLT legend_room = 0.015 * static_cast<double>(longest > 8 ? longest - 8 : 0);
+  const PLFLT vx_lo = 0.12, vx_hi = legend && !plot.legend_inside ? 0.81 - legend_room : 0.96, vy_lo = 0.125,
+              vy_hi = 0.905;
   pls.vpor(vx_lo, vx_hi, vy_lo, vy_hi);
-
-  Range xr = ext.x, yr = ext.y;
-  if (plot.y_from_zero) yr.add(0.0);
-  if (plot.zero_line) yr.add(0.0);
-  xr = plot.log_x ? padded(xr, 0.08) : (xr.hi > xr.lo ? xr : padded(xr, 0.05));
-  if (plot.log_x && xr.hi - xr.lo < 1.0) {  // at least a decade across
-    const double mid = 0.5 * (xr.lo + xr.hi);
-    xr = Range{mid - 0.5, mid + 0.5};
-  }
-  const bool values =
-      std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return s.values; });
-  yr = padded(yr, values ? 0.10 : 0.06);  // room for the value labels
-  if (plot.y_from_zero && ext.y.lo >= 0.0) yr.lo = 0.0;
+  const Range xr = lay.x, yr = lay.y;
   pls.wind(xr.lo, xr.hi, yr.lo, yr.hi);
 
   // Page size in mm, to turn millimetres into world units.
@@ -324,47 +521,72 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
   const double mm_x = (xr.hi - xr.lo) / ((vx_hi - vx_lo) * (px_hi - px_lo));
   const double mm_y = (yr.hi - yr.lo) / ((vy_hi - vy_lo) * (py_hi - py_lo));
 
-  // Grid first (light grey), then the frame, ticks and numbers (black).
+  // The series in axis units (a bar end <= 0 on a log axis reaches the bottom).
+  std::vector<AxisSeries> data;
+  for (const Series& s : plot.series) data.push_back(axis_series(s, plot, yr.lo));
+
+  // Bands first, behind the grid and everything else: one polygon per run of
+  // points with both edges.
+  for (std::size_t k = 0; k < plot.series.size(); ++k) {
+    if (!plot.series[k].band) continue;
+    const AxisSeries& a = data[k];
+    pls.col0(band_colour(palette_slot(plot, k)));
+    std::size_t i = 0;
+    while (i < a.x.size()) {
+      std::vector<PLFLT> px, py;
+      std::size_t j = i;
+      for (; j < a.x.size() && std::isfinite(a.lo[j]) && std::isfinite(a.hi[j]); ++j) {
+        px.push_back(a.x[j]);
+        py.push_back(a.hi[j]);
+      }
+      for (std::size_t m = j; m > i; --m) {
+        px.push_back(a.x[m - 1]);
+        py.push_back(a.lo[m - 1]);
+      }
+      if (j - i >= 2) pls.fill(static_cast<PLINT>(px.size()), px.data(), py.data());
+      i = j + 1;
+    }
+  }
+
+  // Grid (light grey), then the frame, ticks and numbers (black). A log axis
+  // has a grid line at every labelled decade, the N axis at every N.
   pls.width(1.0);
   pls.col0(kGrid);
-  std::vector<double> tick_x;  // log axis: a labelled tick at every distinct N
-  if (plot.log_x) {
-    std::set<double> xs;
-    for (const Series& s : plot.series) {
-      for (double x : s.x) {
-        if (std::isfinite(x) && x > 0.0) xs.insert(x);
-      }
-    }
-    tick_x.assign(xs.begin(), xs.end());
-    for (double x : tick_x) pls.join(std::log10(x), yr.lo, std::log10(x), yr.hi);
-    pls.box("", 0.0, 0, "g", 0.0, 0);
-  } else {
-    pls.box("g", 0.0, 0, "g", 0.0, 0);
+  const bool x_custom = plot.log_x && plot.x_ticks_at_data;
+  if (x_custom) {
+    for (const Tick& t : lay.x_ticks) pls.join(t.at, yr.lo, t.at, yr.hi);
   }
-  if (plot.zero_line && yr.lo < 0.0 && yr.hi > 0.0) {
+  pls.box(x_custom ? "" : "g", plot.log_x ? lay.x_decade_step : 0.0, 0, "g",
+          plot.log_y ? lay.y_decade_step : 0.0, 0);
+  if (!plot.log_y && plot.zero_line && yr.lo < 0.0 && yr.hi > 0.0) {
     pls.col0(kMidGrey);
     pls.lsty(2);
     pls.join(xr.lo, 0.0, xr.hi, 0.0);
     pls.lsty(1);
   }
   pls.col0(kBlack);
-  if (plot.log_x) {
-    pls.box("bcstl", 0.0, 0, "bcnstvf", 0.0, 0);
-    for (double x : tick_x) {
-      const double pos = (std::log10(x) - xr.lo) / (xr.hi - xr.lo);
-      pls.mtex("b", 1.6, pos, 0.5, fmt::format("{:g}", x).c_str());
+  // Log axes: plplot ticks the decades ("l": minor ticks at 2..9 x 10^k);
+  // the labels are ours, so the SVG's <desc> can list exactly what is drawn.
+  pls.box(plot.log_x ? "bcstl" : "bcnstf", plot.log_x ? (x_custom ? 1.0 : lay.x_decade_step) : 0.0, 0,
+          plot.log_y ? "bcstvl" : "bcnstvf", plot.log_y ? lay.y_decade_step : 0.0, 0);
+  if (plot.log_x) label_ticks(pls, lay.x_ticks, xr, true);
+  if (plot.log_y) label_ticks(pls, lay.y_ticks, yr, false);
+  pls.mtex("b", 3.2, 0.5, 0.5, pl_text(plot.x_label).c_str());
+  // The y label clears the widest tick label (on a linear axis estimated
+  // like plplot's fixed-point labels: decimals from a step of about a fifth
+  // of the range; on a log axis "10" and a superscript exponent).
+  double chars = 0;
+  if (plot.log_y) {
+    for (const Tick& t : lay.y_ticks) {
+      chars = std::max(chars, 3.2 + 0.9 * static_cast<double>(t.plain_text.size() - 3));
     }
   } else {
-    pls.box("bcnstf", 0.0, 0, "bcnstvf", 0.0, 0);
+    const double step = (yr.hi - yr.lo) / 5.0;
+    const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step))));
+    chars = static_cast<double>(std::max(fmt::format("{:.{}f}", yr.lo, decimals).size(),
+                                         fmt::format("{:.{}f}", yr.hi, decimals).size()));
   }
-  pls.mtex("b", 3.2, 0.5, 0.5, pl_text(plot.x_label).c_str());
-  // The y label clears the widest tick number (estimated like plplot's
-  // fixed-point labels: decimals from a step of about a fifth of the range).
-  const double step = (yr.hi - yr.lo) / 5.0;
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step))));
-  const std::size_t chars = std::max(fmt::format("{:.{}f}", yr.lo, decimals).size(),
-                                     fmt::format("{:.{}f}", yr.hi, decimals).size());
-  pls.mtex("l", 2.0 + 0.62 * static_cast<double>(chars), 0.5, 0.5, pl_text(plot.y_label).c_str());
+  pls.mtex("l", 2.0 + 0.62 * chars, 0.5, 0.5, pl_text(plot.y_label).c_str());
   pls.schr(0.0, 1.3);
   pls.mtex("t", 1.6, 0.5, 0.5, pl_text(plot.title).c_str());
   pls.schr(0.0, 1.15);
@@ -372,24 +594,17 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
   // The data, clipped to the viewport.
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const Series& s = plot.series[k];
-    const PLINT colour = kFirstSeries + static_cast<PLINT>(k % kSeriesRgb.size());
-    const PLINT style = 1 + static_cast<PLINT>((k / kSeriesRgb.size()) % 8);
-    std::vector<PLFLT> x, y, err;
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (plot.log_x && !(s.x[i] > 0.0))) continue;
-      x.push_back(plot.log_x ? std::log10(s.x[i]) : s.x[i]);
-      y.push_back(s.y[i]);
-      err.push_back(s.y_err.empty() || !std::isfinite(s.y_err[i]) ? 0.0 : std::fabs(s.y_err[i]));
-    }
-    const auto n = static_cast<PLINT>(x.size());
-    pls.col0(colour);
-    if (!s.y_err.empty()) {
+    const AxisSeries& a = data[k];
+    const std::size_t slot = palette_slot(plot, k);
+    const auto n = static_cast<PLINT>(a.x.size());
+    pls.col0(series_colour(slot));
+    if (!s.band) {
       std::vector<PLFLT> bx, lo, hi;  // only the bars with a length
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        if (!(err[i] > 0.0)) continue;
-        bx.push_back(x[i]);
-        lo.push_back(y[i] - err[i]);
-        hi.push_back(y[i] + err[i]);
+      for (std::size_t i = 0; i < a.x.size(); ++i) {
+        if (!std::isfinite(a.lo[i]) || !(a.hi[i] > a.lo[i])) continue;
+        bx.push_back(a.x[i]);
+        lo.push_back(a.lo[i]);
+        hi.push_back(a.hi[i]);
       }
       pls.width(1.5);
       pls.smin(0.0, 2.5);  // error-bar cap length
@@ -397,19 +612,19 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     }
     if (s.line && n > 1) {
       pls.width(s.markers ? 1.8 : 1.6);
-      pls.lsty(style);
-      pls.line(n, x.data(), y.data());
+      pls.lsty(slot_style(slot));
+      pls.line(n, a.x.data(), a.y.data());
       pls.lsty(1);
     }
     if (s.markers) {
       constexpr int kSides = 24;
       constexpr double kRadiusMm = 1.3;
-      for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t i = 0; i < a.x.size(); ++i) {
         std::array<PLFLT, kSides> cx{}, cy{};
         for (int j = 0; j < kSides; ++j) {
-          const double a = 2.0 * std::numbers::pi * j / kSides;
-          cx[static_cast<std::size_t>(j)] = x[i] + kRadiusMm * mm_x * std::cos(a);
-          cy[static_cast<std::size_t>(j)] = y[i] + kRadiusMm * mm_y * std::sin(a);
+          const double ang = 2.0 * std::numbers::pi * j / kSides;
+          cx[static_cast<std::size_t>(j)] = a.x[i] + kRadiusMm * mm_x * std::cos(ang);
+          cy[static_cast<std::size_t>(j)] = a.y[i] + kRadiusMm * mm_y * std::sin(ang);
         }
         pls.fill(kSides, cx.data(), cy.data());
       }
@@ -417,20 +632,22 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     if (s.values) {
       pls.col0(kBlack);
       pls.schr(0.0, 0.95);
-      for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t i = 0; i < a.x.size(); ++i) {
         // right of the point, or left of it near the right edge
-        const bool left = x[i] > xr.lo + 0.8 * (xr.hi - xr.lo);
-        pls.ptex(x[i] + (left ? -2.2 : 2.2) * mm_x, y[i] + 1.6 * mm_y, 1.0, 0.0, left ? 1.0 : 0.0,
-                 value_text(y[i]).c_str());
+        const bool left = a.x[i] > xr.lo + 0.8 * (xr.hi - xr.lo);
+        const double value = plot.log_y ? std::pow(10.0, a.y[i]) : a.y[i];
+        pls.ptex(a.x[i] + (left ? -2.2 : 2.2) * mm_x, a.y[i] + 1.6 * mm_y, 1.0, 0.0, left ? 1.0 : 0.0,
+                 value_text(value).c_str());
       }
       pls.schr(0.0, 1.15);
     }
   }
 
-  // Legend outside the frame, top right (or inside the frame, top right).
-  std::vector<const Series*> in_legend;
-  for (const Series& s : plot.series) {
-    if (!s.label.empty()) in_legend.push_back(&s);
+  // Legend outside the frame, top right (or inside the frame, top right). A
+  // band shows as a tinted box behind its line.
+  std::vector<std::size_t> in_legend;
+  for (std::size_t k = 0; k < plot.series.size(); ++k) {
+    if (!plot.series[k].label.empty()) in_legend.push_back(k);
   }
   if (legend && !in_legend.empty()) {
     const auto nl = static_cast<PLINT>(in_legend.size());
@@ -443,10 +660,16 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
     std::vector<std::string> texts;
     std::vector<const char*> text_ptrs, symbols(in_legend.size(), "");
     for (std::size_t k = 0; k < in_legend.size(); ++k) {
-      const auto idx = static_cast<std::size_t>(in_legend[k] - plot.series.data());
-      line_colors[k] = kFirstSeries + static_cast<PLINT>(idx % kSeriesRgb.size());
-      line_styles[k] = 1 + static_cast<PLINT>((idx / kSeriesRgb.size()) % 8);
-      texts.push_back(pl_text(in_legend[k]->label));
+      const std::size_t idx = in_legend[k];
+      const std::size_t slot = palette_slot(plot, idx);
+      line_colors[k] = series_colour(slot);
+      line_styles[k] = slot_style(slot);
+      if (plot.series[idx].band) {
+        opts[k] = PL_LEGEND_COLOR_BOX | (plot.series[idx].line ? PL_LEGEND_LINE : 0);
+        box_colors[k] = band_colour(slot);
+        box_scales[k] = 1.0;
+      }
+      texts.push_back(pl_text(plot.series[idx].label));
     }
     for (const auto& t : texts) text_ptrs.push_back(t.c_str());
     PLFLT w = 0.0, h = 0.0;
@@ -463,7 +686,7 @@ void draw(plstream& pls, const Plot& plot, const Extent& ext) {
 }
 
 /// Adds <title> and <desc> right after the root <svg ...> tag.
-Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
+Result<std::string> annotate_svg(std::string svg, const Plot& plot, const Layout& lay) {
   const std::size_t root = svg.find("<svg");
   std::size_t close = root == std::string::npos ? std::string::npos : svg.find('>', root);
   if (close == std::string::npos) {
@@ -476,6 +699,13 @@ Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
     if (!s.label.empty()) labels += (labels.empty() ? "" : ", ") + s.label;
   }
   if (!labels.empty()) desc += "; series: " + labels;
+  for (const auto& [name, ticks, log] :
+       {std::tuple{"x", &lay.x_ticks, plot.log_x}, std::tuple{"y", &lay.y_ticks, plot.log_y}}) {
+    if (!log || ticks->empty()) continue;
+    std::string list;
+    for (const Tick& t : *ticks) list += (list.empty() ? "" : ", ") + t.plain_text;
+    desc += fmt::format("; {} axis (log) ticks: {}", name, list);
+  }
   // cairo sizes the page in pt; in px it opens at the PNG's size (the
   // viewBox is the same, so only the default display size changes).
   for (const std::string_view attr : {"width=\"", "height=\""}) {
@@ -496,6 +726,7 @@ Result<std::string> annotate_svg(std::string svg, const Plot& plot) {
 Result<std::string> render(const Plot& plot, PlotFormat f) {
   auto ext = data_extent(plot);
   if (!ext) return std::move(ext).error();
+  const Layout lay = layout_of(plot, *ext);
   MemBuffer buf;
   std::FILE* out = open_memstream(&buf.data, &buf.size);
   if (out == nullptr) return make_error(Errc::io_error, "cannot open an in-memory stream for the figure");
@@ -508,20 +739,24 @@ Result<std::string> render(const Plot& plot, PlotFormat f) {
     pls.setopt("text_anti_aliasing", "2");
     pls.setopt("graphics_anti_aliasing", "2");
     pls.init();
+    pls.scmap0n(kColours);
     pls.scol0(kWhite, 255, 255, 255);
     pls.scol0(kBlack, 0, 0, 0);
     pls.scol0(kGrid, 222, 222, 222);
     pls.scol0(kMidGrey, 140, 140, 140);
     for (std::size_t k = 0; k < kSeriesRgb.size(); ++k) {
-      pls.scol0(kFirstSeries + static_cast<PLINT>(k), kSeriesRgb[k][0], kSeriesRgb[k][1], kSeriesRgb[k][2]);
+      const auto& rgb = kSeriesRgb[k];
+      pls.scol0(kFirstSeries + static_cast<PLINT>(k), rgb[0], rgb[1], rgb[2]);
+      auto tint = [](PLINT c) { return static_cast<PLINT>(std::lround(255.0 - kBandTint * (255.0 - c))); };
+      pls.scol0(kFirstBand + static_cast<PLINT>(k), tint(rgb[0]), tint(rgb[1]), tint(rgb[2]));
     }
-    draw(pls, plot, *ext);
+    draw(pls, plot, lay);
   }  // ~plstream: plend1 finishes the page and closes `out`
   std::string bytes(buf.data == nullptr ? "" : std::string(buf.data, buf.size));
   if (bytes.empty())
     return make_error(Errc::io_error,
                       fmt::format("plot '{}': the {} driver wrote nothing", plot.title, format_name(f)));
-  if (f == PlotFormat::svg) return annotate_svg(std::move(bytes), plot);
+  if (f == PlotFormat::svg) return annotate_svg(std::move(bytes), plot, lay);
   return bytes;
 }
 

@@ -9,17 +9,26 @@
 //     overlaid, a legend by round (file yaw_n<N>.<ext>). The paper's numbers
 //     (3..7) are used when N is one of its 10, 50, 100, 500, 1000.
 //   - Fig. 8: average drift slope (deg/s) against N, error bars of one
-//     standard error, log N axis (average_slope.<ext>).
+//     standard error, log N axis labelled at every N (average_slope.<ext>).
 //   - Fig. 9: maximum drift slope (deg/s) against N, log N axis
 //     (max_slope.<ext>).
-//   overlay_prediction() adds the predicted mean (Fig. 8) and expected
-//   maximum (Fig. 9) from gyro/prediction.h as a second series.
+//   overlay_prediction() adds the prediction from gyro/prediction.h as a
+//   shaded band with its centre line, behind the measured points: on Fig. 8
+//   the predicted mean +- the standard error of a `rounds`-run average, on
+//   Fig. 9 the expected maximum over `rounds` runs inside the 10-90 % range
+//   of that maximum.
+// Axes are linear or logarithmic (Plot::log_x, log_y). A log axis takes the
+// data in its natural unit; the renderer plots log10 values, ticks the
+// decades labelled 10^k (plplot's superscript) with minor ticks at 2..9 x
+// 10^k, and drops values <= 0. Fig. 8/9's N axis is a log axis labelled at
+// every N instead (x_ticks_at_data).
 // render() draws one Plot in one format into memory: a white page 1000 x 680
 // (pixels for PNG and SVG, points for PDF), black axes, a light grid and the
 // Okabe-Ito colour-blind-safe palette (plplot's default is a black page with
-// red lines). Text is drawn by pango through cairo (DejaVu Sans on Debian),
-// so every format looks the same; cairo's SVG draws glyphs as paths, so
-// render() adds a <title> and a <desc> (title, axis labels, legend) to every
+// red lines); a band is a light tint of its series' colour. Text is drawn by
+// pango through cairo (DejaVu Sans on Debian), so every format looks the
+// same; cairo's SVG draws glyphs as paths, so render() adds a <title> and a
+// <desc> (title, axis labels, the tick labels of log axes, legend) to every
 // SVG for screen readers and searches.
 //
 // plplot calls exit() on internal errors; the renderer keeps it away from
@@ -47,12 +56,21 @@ std::string_view format_name(PlotFormat f) noexcept;
 /// case, no repeats). invalid_argument naming the bad entry.
 Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list);
 
-/// One data series of a plot.
+/// One data series of a plot. Values are in the axes' natural units (also
+/// on a log axis: the renderer takes the log10).
 struct Series {
   std::string label;          ///< legend text (empty: not in the legend)
   std::vector<double> x;      ///< abscissae, in the plot's x unit
   std::vector<double> y;      ///< ordinates, in the plot's y unit
   std::vector<double> y_err;  ///< half-length of a vertical error bar per point (empty: none)
+  /// Lower and upper end per point of an asymmetric error bar, or of the
+  /// band when `band` (both empty: none; else both as long as y, and y_err
+  /// empty). A non-finite end leaves that point out of the bars or band.
+  std::vector<double> y_low, y_high;
+  /// Draw y_low..y_high as a shaded band (a tint of the series colour)
+  /// behind every series, instead of as bars.
+  bool band = false;
+  int colour = -1;            ///< palette slot (0 = the first colour); -1: the series' position in the plot
   bool line = true;           ///< join the points
   bool markers = false;       ///< a filled circle on every point
   bool values = false;        ///< print each y value next to its point
@@ -63,7 +81,12 @@ struct Plot {
   std::string title;         ///< one line over the plot
   std::string x_label;       ///< with its unit, e.g. "Time t (s)"
   std::string y_label;       ///< with its unit, e.g. "Yaw (deg)"
-  bool log_x = false;        ///< log10 x axis, ticks labelled at every distinct x of the data
+  /// Logarithmic x axis: decades labelled 10^k, minor ticks at 2..9 x 10^k,
+  /// x <= 0 not drawn.
+  bool log_x = false;
+  bool log_y = false;  ///< logarithmic y axis, as log_x (y_from_zero and zero_line ignored)
+  /// With log_x: a labelled tick at every distinct x of the data instead of the decades.
+  bool x_ticks_at_data = false;
   bool y_from_zero = false;  ///< the y range includes 0
   bool zero_line = false;    ///< a dashed line at y = 0
   bool legend_inside = false;  ///< the legend in the frame's top right corner (else outside, right)
@@ -81,25 +104,38 @@ struct Figure {
 /// traces; none when `traces` is empty, e.g. with --rounds), then Fig. 8 and 9.
 std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTrace>& traces);
 
-/// A prediction to draw over Fig. 8 and 9 (gyro-report --predict).
+/// A prediction to draw over Fig. 8 and 9 (gyro-report --predict). Every
+/// vector is per N, in the order of `samples`; a band edge that is NaN
+/// leaves that N out of the band.
 struct PredictionOverlay {
   std::string model;                     ///< short model name for the legend, e.g. "datasheet"
-  int rounds = 5;                        ///< rounds of the expected maximum
+  int rounds = 5;                        ///< rounds of the average and of the maximum
   std::vector<double> samples;           ///< N
   std::vector<double> mean_dps;          ///< predicted mean slope per N, deg/s
+  std::vector<double> mean_low_dps;      ///< mean band's lower edge, deg/s (empty: no band)
+  std::vector<double> mean_high_dps;     ///< mean band's upper edge, deg/s (empty: no band)
   std::vector<double> expected_max_dps;  ///< predicted E[max over rounds] per N, deg/s (empty: none)
+  std::vector<double> max_low_dps;   ///< lower edge of the maximum's band (e.g. 10 %), deg/s (empty: no band)
+  std::vector<double> max_high_dps;  ///< upper edge (e.g. 90 %), deg/s (empty: no band)
+  double max_low_probability = 0.1;  ///< the quantile max_low_dps is, for the legend
+  double max_high_probability = 0.9;  ///< the quantile max_high_dps is
 };
 
-/// Adds `p` to the figures "average_slope" (the predicted mean) and
-/// "max_slope" (the predicted expected maximum) as a line labelled
-/// "predicted (model ...)", labels the measured series "measured (...)" and
-/// puts the legend inside the frame. Other figures are untouched;
-/// an overlay whose lengths do not match its samples is ignored for that figure.
+/// Adds `p` to the figures "average_slope" (the predicted mean, in the band
+/// of mean +- the standard error of a `rounds`-run average) and "max_slope"
+/// (the predicted expected maximum, in its quantile band) as a series drawn
+/// behind the measured points, with a legend entry saying what the line and
+/// the band are; labels the measured series "measured (...)" and puts the
+/// legend inside the frame. Other figures are untouched; an overlay whose
+/// line does not match its samples in length is ignored for that figure,
+/// and band edges that do not match leave the line without a band.
 void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p);
 
 /// Draws `plot` as a complete file in format `f` (the bytes of the PNG, SVG
-/// or PDF). invalid_argument for a plot with no finite point or mismatched
-/// series lengths; io_error if the in-memory stream cannot be made.
+/// or PDF). invalid_argument for a plot with no finite point (on a log axis:
+/// no positive one), mismatched series lengths, or both y_err and
+/// y_low/y_high on one series; io_error if the in-memory stream cannot be
+/// made.
 Result<std::string> render(const Plot& plot, PlotFormat f);
 
 /// Renders every figure in every format into `dir` (created when missing)

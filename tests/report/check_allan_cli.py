@@ -15,9 +15,14 @@ import json
 import math
 import os
 import random
+import re
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_figures as cf  # noqa: E402  (the PNG decoder and SVG checks)
 
 EXE = None
 TMP = None
@@ -216,6 +221,11 @@ def case_split_at_gap():
         near(b, a, 1e-9, "pooled copy")
 
 
+def decades_within(lo, hi):
+    """The powers of ten k with lo <= 10^k <= hi."""
+    return list(range(math.ceil(math.log10(lo) - 1e-9), math.floor(math.log10(hi) + 1e-9) + 1))
+
+
 def case_plot():
     log = write_log("plot.csv", simulate(20_000, TAU0, N_TRUE, 1e-3, 9), TAU0)
     magic = {"png": b"\x89PNG\r\n\x1a\n", "pdf": b"%PDF-", "svg": b"<?xml"}
@@ -225,8 +235,40 @@ def case_plot():
         with open(out, "rb") as f:
             data = f.read()
         check(data.startswith(head) and len(data) > 1000, f"{out}: not a {ext} figure ({len(data)} bytes)")
-        if ext == "svg":
-            check(b"Allan deviation" in data and b"ARW N" in data, "svg lacks title/legend")
+    # The PNG decodes: a white 1000 x 680 page with ink in several colours.
+    cf.check_png(path("allan.png"))
+    # Real log-log axes: labelled in natural units (no "log10" left), and the
+    # decade ticks 10^k that the data span, on both axes (cairo draws glyphs
+    # as paths, so the tick labels are read from the SVG's <desc>, which the
+    # renderer writes from the labels it draws).
+    cf.check_svg(path("allan.svg"), ["Allan deviation", "Averaging time tau (s)",
+                                     "Allan deviation sigma(tau) (deg/s)", "ARW N", "ADEV (68% CI)"])
+    root = ET.parse(path("allan.svg")).getroot()
+    desc = root.find(cf.SVG_NS + "desc").text
+    title = root.find(cf.SVG_NS + "title").text
+    check("log10" not in desc and "log10" not in title, f"'log10' left in the figure's labels: {desc!r}")
+    doc = allan_json(log)
+    c = doc["curve"]
+    ticks = {}
+    for axis in ("x", "y"):
+        m = re.search(axis + r" axis \(log\) ticks: ([^;]*)", desc)
+        check(m is not None, f"no {axis} log ticks in the SVG's desc: {desc!r}")
+        ticks[axis] = [int(t.strip()[3:]) for t in m.group(1).split(",")]
+        check(all(t.strip().startswith("10^") for t in m.group(1).split(",")),
+              f"{axis} ticks not 10^k: {m.group(1)}")
+    want_x = decades_within(min(c["tau_s"]), max(c["tau_s"]))
+    want_y = decades_within(min(c["adev_dps"]), max(c["adev_dps"]))
+    check(len(want_x) >= 2 and set(want_x) <= set(ticks["x"]),
+          f"x decades {want_x} of tau {min(c['tau_s'])}..{max(c['tau_s'])} not all ticked: {ticks['x']}")
+    check(set(want_y) <= set(ticks["y"]) and len(ticks["y"]) >= 1,
+          f"y decades {want_y} of the ADEV not all ticked: {ticks['y']}")
+    # No tick far outside the data (at most one decade of margin each side).
+    check(min(ticks["x"]) >= want_x[0] - 1 and max(ticks["x"]) <= want_x[-1] + 1,
+          f"x ticks {ticks['x']} off the data")
+    # The same input draws the same SVG, byte for byte.
+    run("allan", log, "--plot", path("allan2.svg"), "-q")
+    with open(path("allan.svg"), "rb") as f1, open(path("allan2.svg"), "rb") as f2:
+        check(f1.read() == f2.read(), "the figure is not deterministic")
 
 
 def case_errors():

@@ -206,6 +206,11 @@ def case_plots_all_formats():
                 desc = ET.parse(os.path.join(out, stem + ".svg")).getroot().find(SVG_NS + "desc").text
                 for r in range(1, 6):
                     check(f"Round {r}" in desc, f"{stem}.svg: legend lacks 'Round {r}': {desc!r}")
+            else:
+                # Fig. 8/9: a log N axis labelled at every N of the campaign.
+                desc = ET.parse(os.path.join(out, stem + ".svg")).getroot().find(SVG_NS + "desc").text
+                ticks = ", ".join(str(n) for n in EXAMPLE_NS)
+                check(f"x axis (log) ticks: {ticks}" in desc, f"{stem}.svg: N ticks {ticks} not in {desc!r}")
 
 
 def case_plot_format_subset():
