@@ -10,6 +10,8 @@
 // either accepts the row or says exactly what is wrong with it.
 #include "gyro/log.h"
 
+#include "text_file_writer.h"
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -133,7 +135,7 @@ std::string join_names(const std::vector<std::string>& names) {
   return out;
 }
 
-std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
+using detail::errno_text;
 
 enum class Column : std::uint8_t { ignored, seq, t_s, yaw_deg };
 
@@ -591,8 +593,6 @@ const std::vector<std::string>& LogReader::warnings() const noexcept { return im
 // --- writer -------------------------------------------------------------------
 
 namespace {
-constexpr std::size_t kWriteBufferBytes = std::size_t{64} << 10;
-
 bool has_line_end(std::string_view s) noexcept {
   return s.find('\n') != std::string_view::npos || s.find('\r') != std::string_view::npos;
 }
@@ -600,39 +600,9 @@ bool has_surrounding_blanks(std::string_view s) noexcept { return trim_blanks(s)
 }  // namespace
 
 struct LogWriter::Impl {
-  std::filesystem::path path;
-  int fd = -1;
-  bool closed = false;
+  explicit Impl(detail::TextFileWriter f) : file(std::move(f)) {}
+  detail::TextFileWriter file;
   std::size_t extra_columns = 0;
-  std::string buffer;
-  std::optional<Error> failure;
-
-  Impl() = default;
-  Impl(const Impl&) = delete;
-  Impl& operator=(const Impl&) = delete;
-  ~Impl() {
-    if (fd >= 0) {
-      (void)push();
-      ::close(fd);
-    }
-  }
-
-  /// Writes the buffer out; false (and failure set) on an error.
-  bool push() {
-    if (failure) return false;
-    std::size_t done = 0;
-    while (done < buffer.size()) {
-      const ssize_t n = ::write(fd, buffer.data() + done, buffer.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        failure = Error{Errc::io_error, fmt::format("{}: write failed: {}", path.string(), errno_text(errno))};
-        return false;
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    buffer.clear();
-    return true;
-  }
 };
 
 LogWriter::LogWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -674,76 +644,45 @@ Result<LogWriter> LogWriter::create(const std::filesystem::path& path, int sampl
     }
   }
 
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
+  auto file = detail::TextFileWriter::create(path);
+  if (!file) return file.error();
+  auto impl = std::make_unique<Impl>(std::move(*file));
   impl->extra_columns = extra_columns.size();
-  impl->fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (impl->fd < 0) {
-    const int err = errno;
-    return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", path.string(), errno_text(err)));
-  }
-  impl->buffer.reserve(kWriteBufferBytes + 4096);
-  auto out = std::back_inserter(impl->buffer);
+  std::string& buffer = impl->file.buffer();
+  auto out = std::back_inserter(buffer);
   fmt::format_to(out, "{}\n# samples: {}\n# round: {}\n", kLogMagic, samples, round);
   for (const auto& [key, value] : extra_metadata) fmt::format_to(out, "# {}: {}\n", key, value);
-  impl->buffer += "seq,t_s,yaw_deg";
+  buffer += "seq,t_s,yaw_deg";
   for (const auto& name : extra_columns) fmt::format_to(out, ",{}", name);
-  impl->buffer += '\n';
+  buffer += '\n';
   return LogWriter(std::move(impl));
 }
 
 Result<void> LogWriter::write_row(std::uint64_t seq, double t_s, double yaw_deg, std::span<const double> extra) {
   Impl& w = *impl_;
-  if (w.failure) return *w.failure;
-  if (w.closed) return make_error(Errc::io_error, fmt::format("{}: write after close", w.path.string()));
+  if (auto bad = w.file.unusable()) return *bad;
   if (extra.size() != w.extra_columns) {
     return make_error(Errc::invalid_argument,
-                      fmt::format("{}: row {} has {} extra values, the log has {} extra columns", w.path.string(),
-                                  seq, extra.size(), w.extra_columns));
+                      fmt::format("{}: row {} has {} extra values, the log has {} extra columns",
+                                  w.file.path().string(), seq, extra.size(), w.extra_columns));
   }
   bool finite = std::isfinite(t_s) && std::isfinite(yaw_deg);
   for (const double v : extra) finite = finite && std::isfinite(v);
   if (!finite) {
     return make_error(Errc::invalid_argument,
-                      fmt::format("{}: row {} has a NaN or infinite value", w.path.string(), seq));
+                      fmt::format("{}: row {} has a NaN or infinite value", w.file.path().string(), seq));
   }
-  auto out = std::back_inserter(w.buffer);
+  auto out = std::back_inserter(w.file.buffer());
   fmt::format_to(out, "{},{:.6f},{:.6f}", seq, t_s, yaw_deg);
   for (const double v : extra) fmt::format_to(out, ",{:.6f}", v);
-  w.buffer += '\n';
-  if (w.buffer.size() >= kWriteBufferBytes && !w.push()) return *w.failure;
-  return {};
+  w.file.buffer() += '\n';
+  return w.file.push_if_full();
 }
 
-Result<void> LogWriter::flush(bool durable) {
-  Impl& w = *impl_;
-  if (w.failure) return *w.failure;
-  if (w.closed) return {};
-  if (!w.push()) return *w.failure;
-  if (durable && ::fsync(w.fd) != 0) {
-    w.failure = Error{Errc::io_error, fmt::format("{}: fsync failed: {}", w.path.string(), errno_text(errno))};
-    return *w.failure;
-  }
-  return {};
-}
+Result<void> LogWriter::flush(bool durable) { return impl_->file.flush(durable); }
 
-Result<void> LogWriter::close() {
-  Impl& w = *impl_;
-  if (w.closed) {
-    if (w.failure) return *w.failure;
-    return {};
-  }
-  w.closed = true;
-  (void)w.push();
-  const int fd = w.fd;
-  w.fd = -1;
-  if (::close(fd) != 0 && !w.failure) {
-    w.failure = Error{Errc::io_error, fmt::format("{}: close failed: {}", w.path.string(), errno_text(errno))};
-  }
-  if (w.failure) return *w.failure;
-  return {};
-}
+Result<void> LogWriter::close() { return impl_->file.close(); }
 
-const std::filesystem::path& LogWriter::path() const noexcept { return impl_->path; }
+const std::filesystem::path& LogWriter::path() const noexcept { return impl_->file.path(); }
 
 }  // namespace gyro

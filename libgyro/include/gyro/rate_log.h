@@ -1,0 +1,129 @@
+// gyro/rate_log.h: the firmware's raw rate stream, from frames to a file
+// that `gyro-report allan` reads.
+//
+// The device sends one wire::RateFrame per slot of its stream (the 'S'
+// command, docs/protocol.md): a u16 seq that numbers the slot since the
+// stream started (a slot the device could not sample in time is skipped
+// with its number) and the raw Z rate in LSB. RateStreamAssembler turns the
+// frames into samples on the device's time base: it unwraps seq (mod 2^16),
+// so slot k is at t_s = k * interval (seconds since the first slot), and
+// every slot that did not arrive (skipped by the device, or its frame lost
+// on the line) becomes a sample marked lost, with a NaN rate, so that no
+// gap is hidden and the Allan deviation splits there. A frame whose seq is
+// behind the expected one (a duplicate, or a stray frame of a stream that was
+// restarted) is dropped and counted: a jump forward of 2^15 slots or more
+// cannot be told from that, so the PC must restart a stream that has been
+// silent that long (at 1 ms, 33 s).
+//
+// RateLogWriter writes the samples as CSV, the file format of a rate
+// stream (docs/formats.md), with the same metadata style as the run log:
+//
+//   # gyro-drift rate stream v1
+//   # interval_us: 5000
+//   # sensitivity_lsb_per_dps: 131
+//   # port: /dev/ttyUSB0            (any further key: value lines)
+//   seq,t_s,rate_dps,raw_lsb
+//   0,0.000000,1.129771,148
+//   1,0.005000,nan,nan              (a lost slot)
+//
+// `rate_dps` = raw_lsb / sensitivity, no bias removed (the Allan deviation
+// ignores a constant). Writes are buffered; the first I/O failure is kept
+// and returned by every later call.
+//
+//   gyro::RateStreamAssembler a(5000, 131.0);
+//   auto w = gyro::RateLogWriter::create("still.csv", 5000, 131.0, {{"port", port}});
+//   decoder.feed(bytes, [&](const gyro::DecodedFrame& f) {
+//     if (auto* r = std::get_if<gyro::wire::RateFrame>(&f.frame))
+//       for (const auto& s : a.add(*r)) w->write(s);
+//   });
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gyro/result.h"
+#include "gyro/wire.h"
+
+namespace gyro {
+
+/// The first line of a rate stream file.
+inline constexpr std::string_view kRateLogMagic = "# gyro-drift rate stream v1";
+
+/// One slot of the stream.
+struct RateSample {
+  std::uint64_t seq = 0;     ///< slot number since the stream started (unwrapped)
+  double t_s = 0;            ///< seq * interval, seconds (device time base)
+  double rate_dps = 0;       ///< raw_lsb / sensitivity, deg/s; NaN when lost
+  std::int16_t raw_lsb = 0;  ///< GYRO_ZOUT, LSB (0 when lost)
+  bool lost = false;         ///< the slot's frame never arrived
+};
+
+/// Frames -> samples (see the file comment). Not thread-safe.
+class RateStreamAssembler {
+ public:
+  /// A stream of `interval_us` (> 0) slots at `lsb_per_dps` (> 0, e.g. 131
+  /// at FS_SEL 0).
+  RateStreamAssembler(std::uint32_t interval_us, double lsb_per_dps);
+
+  /// The samples one frame brings, in order: a lost sample for each slot
+  /// skipped before it, then its own. Empty for a frame behind the expected
+  /// seq (counted in stale()).
+  std::vector<RateSample> add(const wire::RateFrame& frame);
+
+  /// Frames taken.
+  [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
+  /// Slots that never arrived, before the last frame taken.
+  [[nodiscard]] std::uint64_t lost() const noexcept { return lost_; }
+  /// Frames dropped because their seq was behind the expected one.
+  [[nodiscard]] std::uint64_t stale() const noexcept { return stale_; }
+  /// The next slot expected (the number of slots accounted for).
+  [[nodiscard]] std::uint64_t next_slot() const noexcept { return next_; }
+
+ private:
+  double interval_s_;
+  double lsb_per_dps_;
+  std::uint64_t next_ = 0;
+  std::uint64_t received_ = 0;
+  std::uint64_t lost_ = 0;
+  std::uint64_t stale_ = 0;
+};
+
+/// Writes a rate stream file (see the file comment).
+class RateLogWriter {
+ public:
+  /// Creates (truncates) `path` and writes the magic line, interval_us,
+  /// sensitivity_lsb_per_dps, then `extra_metadata` in order, and the header
+  /// row. Fails with invalid_argument (interval_us 0, lsb_per_dps not > 0,
+  /// a metadata key that is empty, repeated, interval_us or
+  /// sensitivity_lsb_per_dps, or has ':'; a key or value with a line end)
+  /// or io_error (cannot create the file).
+  static Result<RateLogWriter> create(const std::filesystem::path& path, std::uint32_t interval_us,
+                                      double lsb_per_dps,
+                                      const std::vector<std::pair<std::string, std::string>>& extra_metadata = {});
+
+  RateLogWriter(RateLogWriter&&) noexcept;
+  RateLogWriter& operator=(RateLogWriter&&) noexcept;
+  ~RateLogWriter();
+
+  /// Appends a row (seq, t_s with 6 decimals, rate_dps with 6 decimals or
+  /// nan, raw_lsb or nan). io_error on a failed write, after which every
+  /// call fails the same way.
+  Result<void> write(const RateSample& sample);
+  /// Pushes buffered rows to the operating system (and fsync when `durable`).
+  Result<void> flush(bool durable = false);
+  /// Flushes and closes; io_error if anything failed (now or before).
+  Result<void> close();
+  /// The path being written.
+  [[nodiscard]] const std::filesystem::path& path() const noexcept;
+
+ private:
+  struct Impl;
+  explicit RateLogWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gyro
