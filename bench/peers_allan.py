@@ -4,7 +4,9 @@
 numpy.polyfit (degree 1) on 10^7 points. Each measurement runs in its own
 process so that its peak memory (ru_maxrss) is its own.
 
-  python3 bench/peers_allan.py BUILD/bench/gyro-bench-allan [--samples N]
+  python3 bench/peers_allan.py BUILD/bench/gyro-bench-allan [--samples N] [--what PART]
+
+--what adev-octave|adev-decade|fit|all runs one part only (default all).
 
 Needs allantools (pip install allantools; brings numpy and scipy).
 """
@@ -63,6 +65,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("bench")
     ap.add_argument("--samples", type=int, default=10_000_000)
+    ap.add_argument("--what", choices=["adev-octave", "adev-decade", "fit", "all"], default="all")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "rate.f64")
@@ -76,6 +79,8 @@ def main():
                 ("fit", "fit", "linregress", 2),
                 ("fit", "fit", "polyfit", 2)]
         for what, key, peer, inputs in rows:
+            if a.what not in ("all", what):
+                continue
             g = [parse(l) for l in run([a.bench, "--data", data, "--what", what]).splitlines() if l.startswith(key)][0]
             p = parse(run([sys.executable, "-c", PEER, peer, data, str(a.samples)]))
             label = what if peer.startswith("adev") else f"fit vs {peer}"

@@ -33,8 +33,8 @@ typedef double v4d __attribute__((vector_size(32)));  // NOLINT: GNU vector exte
 
 /// Sums of one block of points about a centre close to the block's mean.
 struct CentredSums {
-  double centre_t = 0, centre_y = 0;  ///< the centre: first point + mean offset from it
-  double c_t = 0, c_y = 0;            ///< sums of t - centre_t and y - centre_y (~0: the correction)
+  double centre_t = 0, centre_y = 0;    ///< the centre: first point + mean offset from it
+  double c_t = 0, c_y = 0;              ///< sums of t - centre_t and y - centre_y (~0: the correction)
   double c_tt = 0, c_yy = 0, c_ty = 0;  ///< sums of their squares and products
 };
 

@@ -296,7 +296,8 @@ TEST(Fit, ResetForgetsPoints) {
 constexpr std::size_t kB = gyro::kFitLineBlock;
 
 /// A noisy drift-like series of n points (fixed seed), t from t0 s.
-void noisy_series(std::size_t n, double t0, std::vector<double>& t, std::vector<double>& y, std::uint64_t seed) {
+void noisy_series(std::size_t n, double t0, std::vector<double>& t, std::vector<double>& y,
+                  std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.07);
   t.clear();
@@ -458,9 +459,12 @@ TEST(Fit, FitLineNonFiniteInAnyBlockIsAnError) {
     bool in_t;
     double value;
   };
-  const Case cases[] = {{3 * kB + 100, 3 * kB + 99, false, nan}, {3 * kB, 3 * kB - 1, false, nan},
-                        {3 * kB, 2 * kB, true, nan},            {3 * kB + 1, 3 * kB, true, inf},
-                        {2 * kB + 50, kB + 8, false, -inf},     {kB, 0, true, inf}};
+  const Case cases[] = {{3 * kB + 100, 3 * kB + 99, false, nan},
+                        {3 * kB, 3 * kB - 1, false, nan},
+                        {3 * kB, 2 * kB, true, nan},
+                        {3 * kB + 1, 3 * kB, true, inf},
+                        {2 * kB + 50, kB + 8, false, -inf},
+                        {kB, 0, true, inf}};
   for (const Case& c : cases) {
     std::vector<double> t, y;
     noisy_series(c.n, 0.0, t, y, 3);

@@ -7,7 +7,8 @@
 //   R^2 = 1 - SS_res / SS_tot        SS_tot = sum (y - mean y)^2
 //
 // Both forms work with centred moments (sums of t - mean t and y - mean y)
-// of blocks of points, kept relative to the first point of the series, and
+// of blocks of points, with means kept relative to an origin at the start
+// of the series (its first point, or fit_line's first block's centre), and
 // combine the blocks pairwise, like a binary counter, with the update of
 // Chan, Golub and LeVeque (counts, means and centred sums of two sets give
 // those of their union), so rounding grows with log(n), not with n. They
@@ -21,15 +22,17 @@
 // - fit_line(t, y) takes the whole series (spans of equal length) and reads
 //   it from memory once, in blocks of kFitLineBlock points (32 KB of t and
 //   y, which stay in the L1 cache): a first pass sums the offsets from the
-//   block's first point, giving the centre = first point + mean offset; a
+//   block's first point, giving its centre = first point + mean offset; a
 //   second pass, from cache, sums the deviations from that centre, their
 //   squares and products (the corrected two-pass form, exact whatever the
-//   centre). The kernel is 4-wide vector code with independent
-//   accumulators, built for AVX2 as well on x86-64 and picked at load time.
-//   10^7 points take about as long as reading their 160 MB once (~15 ms on
-//   one core here; bench/peers_allan.py). An all-equal t or y gives offsets of exactly 0 in every
-//   block, so a vertical line is detected exactly (rank_deficient) and a
-//   flat one has exactly zero spread.
+//   centre). The means are kept relative to the first block's centre. The
+//   kernel is 4-wide vector code with independent accumulators, also built
+//   for AVX2 on x86-64 and picked at load time (no FMA: both builds give
+//   the same bits). 10^7 points take about as long as reading their 160 MB
+//   once (~15 ms on one core here; bench/peers_allan.py --what fit). An
+//   all-equal t or y gives offsets of exactly 0 in every block, so a
+//   vertical line is detected exactly (rank_deficient) and a flat one has
+//   exactly zero spread.
 // - StreamingLineFit takes points one at a time in O(1) memory, so a long
 //   log never has to be held: points are gathered in small blocks (one-pass
 //   sums of offsets from the block's first point, exact enough for a block
