@@ -15,7 +15,8 @@ add_library(gyro_capture_core STATIC
   src/replay.cpp
   src/reply_decoder.cpp
   src/run_files.cpp
-  src/session.cpp)
+  src/session.cpp
+  src/stream_session.cpp)
 target_include_directories(gyro_capture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
 gyro_target_warnings(gyro_capture_core)
@@ -25,7 +26,7 @@ gyro_target_warnings(gyro_capture_core)
 set(CURSES_NEED_WIDE TRUE)
 set(CURSES_NEED_NCURSES TRUE)
 find_package(Curses REQUIRED)
-add_executable(gyro-capture src/main.cpp src/live.cpp src/attach.cpp src/tui.cpp)
+add_executable(gyro-capture src/main.cpp src/live.cpp src/attach.cpp src/tui.cpp src/stream_live.cpp)
 target_include_directories(gyro-capture PRIVATE ${CURSES_INCLUDE_DIRS})
 target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
 target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads ${CURSES_LIBRARIES})

@@ -8,6 +8,8 @@ endif()
 gyro_add_gtest(test_capture_session SOURCES test_session.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
+
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_capture_replay PRIVATE
@@ -46,6 +48,10 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_campaign.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
   set_tests_properties(capture_rig_campaign PROPERTIES TIMEOUT 400)
+  add_test(NAME capture_stream_cli
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
+  set_tests_properties(capture_stream_cli PROPERTIES TIMEOUT 240)
 endif()
 
 # The terminal UI in a real terminal (tmux).

@@ -26,6 +26,7 @@
 #include "replay.h"
 #include "run_files.h"
 #include "session.h"
+#include "stream_live.h"
 
 namespace {
 
@@ -111,6 +112,7 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string_view(argv[1]) == "stream") return stream_main(argc - 1, argv + 1);
   if (argc >= 2 && std::string_view(argv[1]) == "attach") {
     if (argc != 3) {
       std::fprintf(stderr, "usage: gyro-capture attach SOCKET\n");

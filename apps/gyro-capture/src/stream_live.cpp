@@ -1,0 +1,280 @@
+// <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode
+// (DESIGN.md section 5).
+#include <utility>
+
+#include "stream_live.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "port.h"
+#include "run_files.h"
+#include "stream_session.h"
+
+namespace gyro::capture {
+namespace {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+
+struct StreamOptions {
+  std::string port = "/dev/ttyUSB0";
+  int baud = 115200;
+  std::string out;
+  std::string lock_dir = "/run/lock";
+  double progress_s = 1.0;
+  StreamConfig config;
+};
+
+void line(std::string_view text) {
+  std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data());
+  std::fflush(stderr);
+}
+
+Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
+Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
+
+/// The file side: FILE.partial through RateLogWriter, renamed when complete.
+class StreamFiles : public StreamHost {
+ public:
+  StreamFiles(const StreamOptions& opt, std::function<void(std::span<const std::uint8_t>)> send)
+      : opt_(opt), send_(std::move(send)) {}
+
+  void send(std::span<const std::uint8_t> bytes) override { send_(bytes); }
+  Result<void> begin(const StreamStart& s) override {
+    const wire::IdentityFrame& id = s.identity;
+    auto w = RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps,
+                                   {{"port", opt_.port},
+                                    {"baud", fmt::format("{}", opt_.baud)},
+                                    {"firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch)},
+                                    {"fs_sel", fmt::format("{}", id.fs_sel)},
+                                    {"dlpf_cfg", fmt::format("{}", id.dlpf_cfg)},
+                                    {"started_at", utc_now_iso8601()}});
+    if (!w) return w.error();
+    writer_.emplace(std::move(*w));
+    return {};
+  }
+  Result<void> write(const RateSample& sample) override { return writer_->write(sample); }
+  Result<void> end(bool completed, std::string_view) override {
+    if (!writer_) return {};
+    if (auto ok = writer_->close(); !ok) return ok;
+    if (!completed) return {};
+    std::error_code ec;
+    std::filesystem::rename(partial_path(), opt_.out, ec);
+    if (ec)
+      return make_error(Errc::io_error,
+                        fmt::format("{}: cannot rename to {}: {}", partial_path(), opt_.out, ec.message()));
+    return {};
+  }
+  void note(std::string_view text) override { line(text); }
+  Result<void> flush() { return writer_ ? writer_->flush() : Result<void>{}; }
+  [[nodiscard]] std::string partial_path() const { return opt_.out + ".partial"; }
+
+ private:
+  const StreamOptions& opt_;
+  std::function<void(std::span<const std::uint8_t>)> send_;
+  std::optional<RateLogWriter> writer_;
+};
+
+class LiveStream {
+ public:
+  LiveStream(const StreamOptions& opt, LockedPort port)
+      : opt_(opt),
+        port_(std::move(port)),
+        serial_(io_),
+        timer_(io_),
+        progress_(io_),
+        signals_(io_, SIGINT, SIGTERM),
+        files_(opt_, [this](std::span<const std::uint8_t> b) { send(b); }),
+        session_(opt_.config, files_) {
+    serial_.assign(port_.release_fd());
+  }
+
+  int run() {
+    signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
+      if (ec) return;
+      session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM", now_time());
+      after();
+    });
+    line(fmt::format("recording the rate stream of {} ({}) at {} baud into {}; lock {}", opt_.port,
+                     port_.device(), opt_.baud, opt_.out, port_.lock_path()));
+    start_read();
+    arm_progress();
+    session_.start(now_time());
+    after();
+    io_.run();
+    const StreamStats st = session_.stats();
+    line(fmt::format("{} of {} slots ({:.1f} s), {} received, {} lost, {} stale, {} resyncs, {} CRC failures",
+                     st.slots, st.target, static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6,
+                     st.received, st.lost, st.stale, st.decoder.resyncs, st.decoder.crc_failures));
+    if (!session_.message().empty()) line(session_.message());
+    if (port_error_) line(*port_error_);
+    switch (session_.outcome()) {
+      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return 0;
+      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return 3;
+      default:
+        if (std::filesystem::exists(files_.partial_path())) line(fmt::format("kept {}", files_.partial_path()));
+        return 1;
+    }
+  }
+
+ private:
+  void send(std::span<const std::uint8_t> bytes) {
+    boost::system::error_code ec;
+    asio::write(serial_, asio::buffer(bytes.data(), bytes.size()), ec);
+    if (ec && !port_error_) port_error_ = fmt::format("{}: write failed: {}", opt_.port, ec.message());
+  }
+
+  void start_read() {
+    serial_.async_wait(asio::posix::descriptor_base::wait_read, [this](const boost::system::error_code& ec) {
+      if (ec) {
+        if (ec != asio::error::operation_aborted) failed(ec.message());
+        return;
+      }
+      std::vector<std::uint8_t> bytes;
+      std::optional<std::string> error;
+      for (;;) {
+        const ssize_t n = ::read(serial_.native_handle(), buf_.data(), buf_.size());
+        if (n > 0) {
+          bytes.insert(bytes.end(), buf_.begin(), buf_.begin() + n);
+          continue;
+        }
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+        error = n == 0 ? std::string("end of file") : std::string(std::strerror(errno));
+        break;
+      }
+      if (!bytes.empty()) session_.on_bytes(bytes, now_time());
+      if (error) {
+        failed(*error);
+        return;
+      }
+      after();
+      if (session_.phase() != StreamPhase::finished) start_read();
+    });
+  }
+
+  void failed(const std::string& what) {
+    if (!port_error_) port_error_ = fmt::format("{}: the port is gone ({})", opt_.port, what);
+    session_.stop("port lost", now_time());
+    after();
+  }
+
+  void after() {
+    if (port_error_ && session_.phase() != StreamPhase::finished) session_.stop("port error", now_time());
+    if (session_.phase() == StreamPhase::finished) {
+      boost::system::error_code ignored;
+      timer_.cancel();
+      progress_.cancel();
+      signals_.cancel(ignored);
+      serial_.close(ignored);
+      return;
+    }
+    const auto deadline = session_.next_deadline();
+    if (!deadline) return;
+    timer_.expires_at(to_clock(*deadline));
+    timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      session_.on_timer(now_time());
+      after();
+    });
+  }
+
+  void arm_progress() {
+    progress_.expires_after(std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(opt_.progress_s > 0 ? opt_.progress_s : 1.0)));
+    progress_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || session_.phase() == StreamPhase::finished) return;
+      if (auto ok = files_.flush(); !ok) {
+        port_error_ = ok.error().message;
+        after();
+        return;
+      }
+      if (opt_.progress_s > 0) {
+        const StreamStats st = session_.stats();
+        line(fmt::format("stream: {:.1f} of {:.1f} s ({} slots), {} lost, {} stale, {} resyncs",
+                         static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6, opt_.config.seconds,
+                         st.slots, st.lost, st.stale, st.decoder.resyncs));
+      }
+      arm_progress();
+    });
+  }
+
+  const StreamOptions& opt_;
+  LockedPort port_;
+  asio::io_context io_;
+  asio::posix::stream_descriptor serial_;
+  asio::steady_timer timer_;
+  asio::steady_timer progress_;
+  asio::signal_set signals_;
+  StreamFiles files_;
+  StreamSession session_;
+  std::optional<std::string> port_error_;
+  std::array<std::uint8_t, 4096> buf_{};
+};
+
+}  // namespace
+
+int stream_main(int argc, char** argv) {
+  StreamOptions opt;
+  CLI::App app{
+      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
+      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)"};
+  app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")->capture_default_str();
+  app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
+  app.add_option("--out", opt.out, "the file to write (FILE.partial until complete; never overwritten)")
+      ->required();
+  app.add_option("--seconds", opt.config.seconds, "length of the recording, device time (warm the sensor up first)")
+      ->capture_default_str();
+  app.add_option("--stream-interval-us", opt.config.interval_us,
+                 "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
+      ->capture_default_str();
+  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
+  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (auto ok = validate(opt.config); !ok) {
+    line(ok.error().message);
+    return 2;
+  }
+  if (opt.baud <= 0) {
+    line(fmt::format("--baud: must be > 0, got {}", opt.baud));
+    return 2;
+  }
+  for (const std::string& p : {opt.out, opt.out + ".partial"}) {
+    if (std::filesystem::exists(p)) {
+      line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
+      return 1;
+    }
+  }
+  auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
+  if (!port) {
+    line(port.error().message);
+    return 1;
+  }
+  LiveStream live(opt, std::move(*port));
+  return live.run();
+}
+
+}  // namespace gyro::capture

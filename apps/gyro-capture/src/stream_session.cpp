@@ -1,0 +1,208 @@
+// The rate stream recording state machine (see stream_session.h).
+#include "stream_session.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace gyro::capture {
+namespace {
+
+std::string status_text(std::uint8_t status) {
+  switch (status) {
+    case wire::kStatusOk: return "ok";
+    case wire::kStatusUnknownCommand: return "unknown command (firmware without a rate stream?)";
+    case wire::kStatusBadCrc: return "bad CRC";
+    case wire::kStatusTruncated: return "truncated";
+    case wire::kStatusOutOfRange: return "interval out of range";
+    case wire::kStatusBusy: return "busy";
+    case wire::kStatusSensorFault: return "sensor fault (the MPU6050 does not answer on I2C)";
+    default: return fmt::format("status {}", status);
+  }
+}
+
+}  // namespace
+
+Result<void> validate(const StreamConfig& c) {
+  if (c.interval_us < wire::kMinIntervalUs || c.interval_us > wire::kMaxIntervalUs)
+    return make_error(Errc::invalid_argument, fmt::format("--stream-interval-us must be in {}..{}, got {}",
+                                                          wire::kMinIntervalUs, wire::kMaxIntervalUs,
+                                                          c.interval_us));
+  if (!(c.seconds > 0.0) || !std::isfinite(c.seconds) || c.seconds > 1e7)
+    return make_error(Errc::invalid_argument, fmt::format("--seconds must be in (0, 1e7], got {}", c.seconds));
+  if (c.identify_attempts < 1)
+    return make_error(Errc::invalid_argument, "identify_attempts must be >= 1");
+  if (c.command_timeout <= Duration::zero() || c.silence_limit <= Duration::zero())
+    return make_error(Errc::invalid_argument, "timeouts must be > 0");
+  return {};
+}
+
+StreamSession::StreamSession(StreamConfig config, StreamHost& host) : config_(config), host_(host) {
+  target_ = static_cast<std::uint64_t>(
+      std::llround(config_.seconds * 1e6 / static_cast<double>(config_.interval_us)));
+  if (target_ == 0) target_ = 1;
+}
+
+void StreamSession::start(Time now) { send_identify(now); }
+
+void StreamSession::send_identify(Time now) {
+  ++identify_sent_;
+  const std::uint8_t b = wire::kCommandIdentify;
+  host_.send(std::span<const std::uint8_t>(&b, 1));
+  deadline_ = now + config_.command_timeout;
+}
+
+void StreamSession::send_stream_command(std::uint16_t interval_us, Time now) {
+  std::uint8_t cmd[wire::kStreamCommandSize];
+  wire::encode_stream_command(interval_us, cmd);
+  host_.send(cmd);
+  deadline_ = now + config_.command_timeout;
+}
+
+void StreamSession::on_bytes(std::span<const std::uint8_t> bytes, Time now) {
+  if (phase_ == StreamPhase::finished) return;
+  decoder_.feed(bytes, [&](const DecodedFrame& f) { on_frame(f, now); });
+}
+
+void StreamSession::on_frame(const DecodedFrame& f, Time now) {
+  if (phase_ == StreamPhase::finished) return;
+  switch (phase_) {
+    case StreamPhase::identifying:
+      if (const auto* id = std::get_if<wire::IdentityFrame>(&f.frame)) {
+        if (id->flags & wire::kFlagSensorFault) {
+          fail("the device reports a sensor fault (the MPU6050 does not answer on I2C): check the wiring");
+          return;
+        }
+        StreamStart s;
+        s.interval_us = config_.interval_us;
+        s.lsb_per_dps = static_cast<double>(wire::sensitivity_x10(id->fs_sel)) / 10.0;
+        s.identity = *id;
+        assembler_.emplace(config_.interval_us, s.lsb_per_dps);
+        if (auto ok = host_.begin(s); !ok) {
+          fail(ok.error().message);
+          return;
+        }
+        begun_ = true;
+        host_.note(fmt::format("firmware {}.{}.{}, FS_SEL {} ({} LSB per deg/s): streaming every {} us for {} s",
+                               id->fw_major, id->fw_minor, id->fw_patch, id->fs_sel, s.lsb_per_dps,
+                               config_.interval_us, config_.seconds));
+        phase_ = StreamPhase::starting;
+        send_stream_command(config_.interval_us, now);
+      }
+      return;
+    case StreamPhase::starting:
+      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == wire::kCommandStream) {
+        if (a->status != wire::kStatusOk) {
+          fail(fmt::format("the device refused the rate stream: {}", status_text(a->status)));
+          return;
+        }
+        phase_ = StreamPhase::streaming;
+        last_frame_ = now;
+        deadline_ = now + config_.silence_limit;
+      }
+      return;  // rate frames before the ack are an older stream's
+    case StreamPhase::streaming:
+      if (const auto* r = std::get_if<wire::RateFrame>(&f.frame)) {
+        take(*r, now);
+      } else if (const auto* a = std::get_if<wire::AckFrame>(&f.frame);
+                 a && a->command == wire::kCommandStream && a->status == wire::kStatusSensorFault) {
+        fail(fmt::format("the stream ended after {} slots: {}", slots_, status_text(a->status)));
+      }
+      return;
+    case StreamPhase::stopping:
+      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == wire::kCommandStream) {
+        finish(StreamOutcome::completed, {});
+      }
+      return;  // frames after the last slot are not recorded
+    case StreamPhase::finished: return;
+  }
+}
+
+void StreamSession::take(const wire::RateFrame& r, Time now) {
+  last_frame_ = now;
+  deadline_ = now + config_.silence_limit;
+  for (const RateSample& s : assembler_->add(r)) {
+    if (s.seq >= target_) break;
+    if (auto ok = host_.write(s); !ok) {
+      fail(ok.error().message);
+      return;
+    }
+    ++slots_;
+    if (s.lost) ++lost_;
+  }
+  if (slots_ >= target_) {
+    phase_ = StreamPhase::stopping;
+    send_stream_command(0, now);
+  }
+}
+
+void StreamSession::on_timer(Time now) {
+  if (!deadline_ || now < *deadline_) return;
+  switch (phase_) {
+    case StreamPhase::identifying:
+      if (identify_sent_ >= config_.identify_attempts) {
+        fail(fmt::format("no answer to identify after {} tries: is it this project's firmware, at this baud?",
+                         identify_sent_));
+        return;
+      }
+      send_identify(now);
+      return;
+    case StreamPhase::starting:
+      fail("the device did not answer the rate stream command (firmware without a rate stream?)");
+      return;
+    case StreamPhase::streaming:
+      fail(fmt::format("the device stopped streaming: no rate frame for {} ms after {} slots",
+                       std::chrono::duration_cast<std::chrono::milliseconds>(config_.silence_limit).count(), slots_));
+      return;
+    case StreamPhase::stopping:
+      host_.note("the device did not acknowledge the end of the stream; the recording is complete anyway");
+      finish(StreamOutcome::completed, {});
+      return;
+    case StreamPhase::finished: return;
+  }
+}
+
+void StreamSession::stop(std::string_view reason, Time now) {
+  if (phase_ == StreamPhase::finished) return;
+  if (phase_ == StreamPhase::streaming || phase_ == StreamPhase::starting) send_stream_command(0, now);
+  finish(StreamOutcome::stopped, fmt::format("stopped ({}) after {} of {} slots", reason, slots_, target_));
+}
+
+void StreamSession::fail(std::string message) { finish(StreamOutcome::failed, std::move(message)); }
+
+void StreamSession::finish(StreamOutcome outcome, std::string message) {
+  const bool was_streaming = phase_ == StreamPhase::streaming || phase_ == StreamPhase::starting;
+  phase_ = StreamPhase::finished;
+  outcome_ = outcome;
+  message_ = std::move(message);
+  deadline_.reset();
+  if (outcome == StreamOutcome::failed && was_streaming) {
+    // Leave the device quiet for whoever opens the port next.
+    std::uint8_t cmd[wire::kStreamCommandSize];
+    wire::encode_stream_command(0, cmd);
+    host_.send(cmd);
+  }
+  if (begun_) {
+    if (auto ok = host_.end(outcome == StreamOutcome::completed, message_); !ok && outcome_ == StreamOutcome::completed) {
+      outcome_ = StreamOutcome::failed;
+      message_ = ok.error().message;
+    }
+  }
+}
+
+std::optional<Time> StreamSession::next_deadline() const { return deadline_; }
+
+StreamStats StreamSession::stats() const {
+  StreamStats s;
+  s.slots = slots_;
+  s.target = target_;
+  s.lost = lost_;
+  if (assembler_) {
+    s.received = assembler_->received();
+    s.stale = assembler_->stale();
+  }
+  s.decoder = decoder_.stats();
+  return s;
+}
+
+}  // namespace gyro::capture

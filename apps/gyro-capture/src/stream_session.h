@@ -1,0 +1,133 @@
+// stream_session.h: recording the firmware's raw rate stream, as a sans-IO
+// state machine (the `gyro-capture stream` subcommand; the Allan deviation
+// of the sensor itself, docs/allan.md).
+//
+//   1. identify ('I', retried: a Nano opened over USB resets and its
+//      bootloader takes 1-2 s): the IdentityFrame gives the firmware version
+//      and FS_SEL, hence the sensitivity (131 LSB per deg/s at FS_SEL 0); a
+//      device that reports a sensor fault is refused with that message;
+//   2. start the stream ('S' interval crc8) and wait for its AckFrame (a
+//      refusal names the status); RateFrames that arrive before the ack
+//      belong to an older stream and are ignored;
+//   3. record: every RateFrame goes through gyro::RateStreamAssembler (slot
+//      numbers unwrapped, lost slots as NaN rows, stale frames dropped) to the
+//      host, until `seconds` worth of slots are accounted for;
+//   4. stop the stream ('S' 0) and wait for its ack (or the command timeout),
+//      then the run ends complete.
+// It fails with a message when the device stops streaming (no RateFrame for
+// `silence_limit`), when it reports a sensor fault (Ack 'S' status 6), or when
+// identify or the start is never answered. stop() (a signal, the operator)
+// sends 'S' 0 and ends the run as not complete, so the file stays .partial.
+//
+// Driven like Session (session.h): start(now), on_bytes(bytes, now),
+// on_timer(now) when next_deadline() is reached, stop(reason, now). It acts
+// through a StreamHost: send bytes, begin / write / end the file, note.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "gyro/frame_decoder.h"
+#include "gyro/rate_log.h"
+#include "gyro/result.h"
+#include "schedule.h"
+
+namespace gyro::capture {
+
+/// Everything that defines a rate stream recording.
+struct StreamConfig {
+  std::uint16_t interval_us = 5000;  ///< slot interval, wire::kMinIntervalUs..kMaxIntervalUs
+  double seconds = 600;              ///< length of the recording (device time), > 0
+  Duration command_timeout = std::chrono::milliseconds(500);  ///< identify / ack wait
+  int identify_attempts = 8;                                  ///< identify requests before giving up
+  /// The stream has stopped when no RateFrame arrives for this long.
+  Duration silence_limit = std::chrono::seconds(1);
+};
+
+/// Checks a configuration; invalid_argument names the offending option.
+Result<void> validate(const StreamConfig& config);
+
+/// What the host needs to open the file.
+struct StreamStart {
+  std::uint16_t interval_us = 0;
+  double lsb_per_dps = 0;  ///< from FS_SEL
+  wire::IdentityFrame identity{};
+};
+
+/// The side effects of a StreamSession.
+class StreamHost {
+ public:
+  virtual void send(std::span<const std::uint8_t> bytes) = 0;
+  virtual Result<void> begin(const StreamStart& start) = 0;
+  virtual Result<void> write(const RateSample& sample) = 0;
+  /// The recording ended; `completed` false keeps it partial.
+  virtual Result<void> end(bool completed, std::string_view reason) = 0;
+  virtual void note(std::string_view text) = 0;
+
+ protected:
+  ~StreamHost() = default;
+};
+
+/// Where the recording is.
+enum class StreamPhase { identifying, starting, streaming, stopping, finished };
+/// How it ended.
+enum class StreamOutcome { none, completed, stopped, failed };
+
+/// Counters for progress lines and the summary.
+struct StreamStats {
+  std::uint64_t slots = 0;     ///< slots written (received + lost)
+  std::uint64_t target = 0;    ///< slots the recording needs
+  std::uint64_t received = 0;  ///< RateFrames taken
+  std::uint64_t lost = 0;      ///< slots written as lost (their frame never arrived)
+  std::uint64_t stale = 0;     ///< RateFrames behind the expected slot
+  FrameDecoderStats decoder;   ///< resyncs, CRC failures, ...
+};
+
+class StreamSession {
+ public:
+  StreamSession(StreamConfig config, StreamHost& host);
+
+  void start(Time now);
+  void on_bytes(std::span<const std::uint8_t> bytes, Time now);
+  void on_timer(Time now);
+  /// Ends early (signal, operator): asks the device to stop, the file stays partial.
+  void stop(std::string_view reason, Time now);
+
+  /// When on_timer must be called next (nullopt once finished).
+  [[nodiscard]] std::optional<Time> next_deadline() const;
+  [[nodiscard]] StreamPhase phase() const noexcept { return phase_; }
+  [[nodiscard]] StreamOutcome outcome() const noexcept { return outcome_; }
+  /// Why it failed or stopped (empty when it completed).
+  [[nodiscard]] const std::string& message() const noexcept { return message_; }
+  [[nodiscard]] StreamStats stats() const;
+
+ private:
+  void on_frame(const DecodedFrame& f, Time now);
+  void send_identify(Time now);
+  void send_stream_command(std::uint16_t interval_us, Time now);
+  void take(const wire::RateFrame& r, Time now);
+  void finish(StreamOutcome outcome, std::string message);
+  void fail(std::string message);
+
+  StreamConfig config_;
+  StreamHost& host_;
+  FrameDecoder decoder_;
+  std::optional<RateStreamAssembler> assembler_;
+  StreamPhase phase_ = StreamPhase::identifying;
+  StreamOutcome outcome_ = StreamOutcome::none;
+  std::string message_;
+  std::optional<Time> deadline_;
+  int identify_sent_ = 0;
+  bool begun_ = false;
+  std::uint64_t slots_ = 0;
+  std::uint64_t lost_ = 0;
+  std::uint64_t target_ = 0;
+  Time last_frame_{};
+};
+
+}  // namespace gyro::capture

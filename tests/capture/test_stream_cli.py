@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""`gyro-capture stream` against the virtual rig (the real firmware in simavr,
+unpaced: about 4x real time).
+
+1. 30 s of the raw rate stream at 5 ms: a complete file with every slot, the
+   metadata, no lost slot, and `gyro-report allan` on it finds the rig's
+   angle random walk (0.005 deg/s/sqrt(Hz), DLPF 98 Hz) within 15 %.
+2. SIGTERM in the middle: exit 3, the .partial keeps every row received, no
+   final file; a second recording into the same --out is refused (nothing is
+   overwritten).
+3. The sensor stops answering (the rig's i2c-off): exit 1 naming the sensor
+   fault, the .partial kept.
+4. Bad options: an interval out of range is a command-line error (2).
+"""
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+from captest import check, finish
+
+
+class Rig:
+    """gyro-rig on a link in `tmp`, unpaced, with a control FIFO."""
+
+    def __init__(self, rig, tmp, name):
+        self.link = os.path.join(tmp, name)
+        self.ctl = os.path.join(tmp, name + ".ctl")
+        self.log = open(os.path.join(tmp, name + ".log"), "w")
+        self.p = subprocess.Popen([rig, "--speed", "0", "--seed", "5", "--link", self.link, "--control", self.ctl],
+                                  stdout=self.log, stderr=subprocess.STDOUT)
+        for _ in range(200):
+            if os.path.islink(self.link) and os.path.exists(self.ctl):
+                break
+            time.sleep(0.05)
+
+    def fault(self, command):
+        with open(self.ctl, "w") as f:
+            f.write(command + "\n")
+
+    def stop(self):
+        self.p.terminate()
+        self.p.wait(timeout=20)
+        self.log.close()
+
+
+def read_rate_file(path):
+    meta, rows, header = {}, [], None
+    with open(path) as f:
+        for line in f.read().splitlines():
+            if line.startswith("#"):
+                k, _, v = line[1:].partition(":")
+                meta[k.strip()] = v.strip()
+            elif header is None:
+                header = line.split(",")
+            else:
+                rows.append(dict(zip(header, line.split(","))))
+    return meta, header, rows
+
+
+def stream_cmd(exe, rig, tmp, out, *args):
+    return [exe, "stream", "--port", rig.link, "--out", os.path.join(tmp, out), "--lock-dir", tmp,
+            "--progress-s", "0.5", *args]
+
+
+def start_and_wait_for_progress(cmd):
+    """Starts the recording and returns it once it has printed a progress line."""
+    p = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in p.stderr:
+        seen.append(line)
+        if "stream: " in line:
+            break
+    return p, seen
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--capture", required=True)
+    ap.add_argument("--rig", required=True)
+    ap.add_argument("--report", default="")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        rig = Rig(a.rig, tmp, "rig")
+        try:
+            # 1. A complete recording.
+            p = subprocess.run(stream_cmd(a.capture, rig, tmp, "still.csv", "--seconds", "30"),
+                               stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120)
+            check(p.returncode == 0, f"a 30 s recording completes (rc {p.returncode}: {p.stderr[-400:]})")
+            path = os.path.join(tmp, "still.csv")
+            check(os.path.exists(path) and not os.path.exists(path + ".partial"), "renamed from .partial")
+            meta, header, rows = read_rate_file(path)
+            check(header == ["seq", "t_s", "rate_dps", "raw_lsb"], f"the columns ({header})")
+            check(meta.get("interval_us") == "5000" and meta.get("sensitivity_lsb_per_dps") == "131",
+                  f"interval and sensitivity in the metadata ({meta})")
+            check(meta.get("firmware") == "0.1.0" and meta.get("fs_sel") == "0" and "started_at" in meta,
+                  "firmware, fs_sel, started_at in the metadata")
+            check(len(rows) == 6000, f"6000 slots of 5 ms ({len(rows)})")
+            check([int(r["seq"]) for r in rows] == list(range(len(rows))), "every slot, in order")
+            check(all(r["rate_dps"] != "nan" for r in rows), "no slot lost")
+            mean = sum(float(r["rate_dps"]) for r in rows) / max(1, len(rows))
+            check(abs(mean - 1.122) < 0.03, f"the rig's bias in the raw rate ({mean:.4f} deg/s)")
+            check("6000 of 6000 slots" in p.stderr and "0 lost" in p.stderr, "the summary line")
+            if a.report:
+                r = subprocess.run([a.report, "allan", path, "--json", "-"], stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, timeout=120)
+                check(r.returncode == 0, f"gyro-report allan reads it (rc {r.returncode}: {r.stderr[-300:]})")
+                if r.returncode == 0:
+                    terms = json.loads(r.stdout).get("noise_terms", {})
+                    n = terms.get("angle_random_walk_dps_per_sqrt_hz")
+                    check(n is not None and abs(n - 0.005) < 0.15 * 0.005,
+                          f"the rig's angle random walk, 0.005 deg/s/sqrt(Hz) within 15 % ({n})")
+
+            # 2. SIGTERM in the middle.
+            p, _ = start_and_wait_for_progress(stream_cmd(a.capture, rig, tmp, "cut.csv", "--seconds", "600"))
+            p.send_signal(signal.SIGTERM)
+            _, err = p.communicate(timeout=30)
+            cut = os.path.join(tmp, "cut.csv")
+            check(p.returncode == 3, f"SIGTERM: exit 3 ({p.returncode})")
+            check(os.path.exists(cut + ".partial") and not os.path.exists(cut), "the .partial is kept, no final file")
+            if os.path.exists(cut + ".partial"):
+                _, _, rows = read_rate_file(cut + ".partial")
+                check(len(rows) > 0 and [int(r["seq"]) for r in rows] == list(range(len(rows))),
+                      f"the .partial holds the slots received, in order ({len(rows)})")
+            again = subprocess.run(stream_cmd(a.capture, rig, tmp, "cut.csv", "--seconds", "1"),
+                                   stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=30)
+            check(again.returncode == 1 and "exists already" in again.stderr,
+                  f"a .partial is never overwritten (rc {again.returncode}: {again.stderr.strip()})")
+
+            # 3. The sensor stops answering.
+            p, _ = start_and_wait_for_progress(stream_cmd(a.capture, rig, tmp, "fault.csv", "--seconds", "600"))
+            rig.fault("i2c-off")
+            _, err = p.communicate(timeout=30)
+            rig.fault("i2c-on")
+            check(p.returncode == 1, f"a sensor fault fails the recording (rc {p.returncode})")
+            check("sensor fault" in err, f"the message names the sensor fault ({err.strip()[-300:]})")
+            check(os.path.exists(os.path.join(tmp, "fault.csv.partial")), "its .partial is kept")
+        finally:
+            rig.stop()
+
+        # 4. Bad options.
+        bad = subprocess.run([a.capture, "stream", "--port", "/nonexistent", "--out", os.path.join(tmp, "x.csv"),
+                              "--stream-interval-us", "999"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             text=True, timeout=30)
+        check(bad.returncode == 2 and "--stream-interval-us" in bad.stderr,
+              f"an interval out of range is refused (rc {bad.returncode}: {bad.stderr.strip()})")
+        help_ = subprocess.run([a.capture, "stream", "--help"], stdout=subprocess.PIPE, text=True, timeout=30)
+        check(help_.returncode == 0 and "--seconds" in help_.stdout and "gyro-report allan" in help_.stdout,
+              "stream --help explains the subcommand")
+    return finish("test_stream_cli")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

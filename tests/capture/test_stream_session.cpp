@@ -1,0 +1,253 @@
+// test_stream_session.cpp: the rate stream recording state machine
+// (apps/gyro-capture/src/stream_session.h) with a fake clock and a fake host:
+// identify, start, record with lost and stale frames, stop, and every way
+// it fails.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gyro/wire.h"
+#include "stream_session.h"
+
+namespace gyro::capture {
+namespace {
+
+namespace w = gyro::wire;
+using std::chrono::milliseconds;
+
+using Bytes = std::vector<std::uint8_t>;
+
+class FakeStreamHost : public StreamHost {
+ public:
+  void send(std::span<const std::uint8_t> bytes) override { sent.emplace_back(bytes.begin(), bytes.end()); }
+  Result<void> begin(const StreamStart& s) override {
+    ++begins;
+    start = s;
+    return {};
+  }
+  Result<void> write(const RateSample& s) override {
+    if (fail_write_at && samples.size() == *fail_write_at)
+      return make_error(Errc::io_error, "runs/still.csv.partial: write failed: No space left on device");
+    samples.push_back(s);
+    return {};
+  }
+  Result<void> end(bool c, std::string_view) override {
+    ++ends;
+    completed = c;
+    return {};
+  }
+  void note(std::string_view text) override { notes.emplace_back(text); }
+
+  std::vector<Bytes> sent;
+  std::vector<RateSample> samples;
+  std::vector<std::string> notes;
+  StreamStart start{};
+  int begins = 0, ends = 0;
+  bool completed = false;
+  std::optional<std::size_t> fail_write_at;
+};
+
+template <typename Frame>
+Bytes bytes_of(const Frame& f, std::size_t size) {
+  Bytes b(size);
+  w::encode(f, b.data());
+  return b;
+}
+Bytes identity(std::uint8_t flags = 0, std::uint8_t fs_sel = 0) {
+  return bytes_of(w::IdentityFrame{0, 1, 0, 10, 5000, fs_sel, 2, 0x68, flags}, w::kIdentityFrameSize);
+}
+Bytes ack(std::uint8_t status) { return bytes_of(w::AckFrame{w::kCommandStream, status}, w::kAckFrameSize); }
+Bytes rate(std::uint16_t seq, std::int16_t raw) { return bytes_of(w::RateFrame{seq, raw}, w::kRateFrameSize); }
+Bytes stream_command(std::uint16_t interval_us) {
+  Bytes b(w::kStreamCommandSize);
+  w::encode_stream_command(interval_us, b.data());
+  return b;
+}
+
+class StreamSessionTest : public ::testing::Test {
+ protected:
+  StreamSessionTest() { config.seconds = 1.0; }  // 200 slots at 5 ms
+
+  void feed(const Bytes& b) { session->on_bytes(b, now); }
+  void tick(Duration d) {
+    now += d;
+    session->on_timer(now);
+  }
+  // Runs identify and the start to the point where frames are recorded.
+  void start_streaming() {
+    session.emplace(config, host);
+    session->start(now);
+    ASSERT_EQ(host.sent.size(), 1u);
+    EXPECT_EQ(host.sent[0], Bytes{w::kCommandIdentify});
+    feed(identity());
+    ASSERT_EQ(host.sent.size(), 2u);
+    EXPECT_EQ(host.sent[1], stream_command(config.interval_us));
+    feed(ack(w::kStatusOk));
+    ASSERT_EQ(session->phase(), StreamPhase::streaming);
+  }
+
+  StreamConfig config;
+  FakeStreamHost host;
+  std::optional<StreamSession> session;
+  Time now{std::chrono::seconds(100)};
+};
+
+TEST_F(StreamSessionTest, RecordsEverySlotThenStopsTheStream) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(rate(77, 5));  // an older stream's frame before the ack: not recorded
+  feed(ack(w::kStatusOk));
+  for (std::uint16_t k = 0; k < 200; ++k) {
+    now += milliseconds(5);
+    feed(rate(k, static_cast<std::int16_t>(147 + (k % 3))));
+  }
+  EXPECT_EQ(host.start.lsb_per_dps, 131.0);
+  EXPECT_EQ(host.start.interval_us, 5000);
+  ASSERT_EQ(host.samples.size(), 200u);
+  EXPECT_EQ(host.samples.front().raw_lsb, 147);
+  EXPECT_DOUBLE_EQ(host.samples.back().t_s, 0.995);
+  EXPECT_EQ(session->phase(), StreamPhase::stopping);
+  EXPECT_EQ(host.sent.back(), stream_command(0)) << "the stream is stopped after the last slot";
+  feed(rate(200, 1));  // in flight: not recorded
+  feed(ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_EQ(host.samples.size(), 200u);
+  EXPECT_EQ(host.ends, 1);
+  EXPECT_TRUE(host.completed);
+  EXPECT_FALSE(session->next_deadline());
+}
+
+TEST_F(StreamSessionTest, LostAndStaleFramesAreCountedAndLostSlotsWritten) {
+  start_streaming();
+  for (std::uint16_t k = 0; k < 10; ++k) feed(rate(k, 1));
+  feed(rate(13, 1));  // 10..12 lost
+  feed(rate(12, 1));  // late: stale
+  const StreamStats st = session->stats();
+  EXPECT_EQ(st.slots, 14u);
+  EXPECT_EQ(st.lost, 3u);
+  EXPECT_EQ(st.stale, 1u);
+  ASSERT_EQ(host.samples.size(), 14u);
+  EXPECT_TRUE(host.samples[11].lost);
+  EXPECT_TRUE(std::isnan(host.samples[11].rate_dps));
+}
+
+TEST_F(StreamSessionTest, AFrameBeyondTheEndWritesOnlyUpToTheEnd) {
+  start_streaming();
+  feed(rate(0, 1));
+  feed(rate(250, 1));  // 1..249 lost, but the recording has 200 slots
+  EXPECT_EQ(host.samples.size(), 200u);
+  EXPECT_EQ(host.samples.back().seq, 199u);
+  EXPECT_EQ(session->phase(), StreamPhase::stopping);
+}
+
+TEST_F(StreamSessionTest, IdentifyIsRetriedThenFailsWithAMessage) {
+  session.emplace(config, host);
+  session->start(now);
+  for (int i = 1; i < config.identify_attempts; ++i) tick(config.command_timeout);
+  EXPECT_EQ(host.sent.size(), static_cast<std::size_t>(config.identify_attempts));
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("no answer to identify after 8 tries"), std::string::npos)
+      << session->message();
+  EXPECT_EQ(host.begins, 0) << "no file for a device that never answered";
+}
+
+TEST_F(StreamSessionTest, ASensorFaultAtIdentifyIsRefused) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity(w::kFlagSensorFault));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("sensor fault"), std::string::npos);
+  EXPECT_EQ(host.begins, 0);
+}
+
+TEST_F(StreamSessionTest, TheFullScaleSetsTheSensitivity) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity(0, 3));
+  EXPECT_DOUBLE_EQ(host.start.lsb_per_dps, 16.4);
+}
+
+TEST_F(StreamSessionTest, ARefusedStartNamesTheStatus) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(ack(w::kStatusUnknownCommand));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("unknown command"), std::string::npos) << session->message();
+  EXPECT_EQ(host.ends, 1);
+  EXPECT_FALSE(host.completed) << "the empty file stays partial";
+}
+
+TEST_F(StreamSessionTest, AnUnansweredStartFails) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("did not answer the rate stream command"), std::string::npos);
+}
+
+TEST_F(StreamSessionTest, SilenceFailsTheRecordingAndKeepsItPartial) {
+  start_streaming();
+  for (std::uint16_t k = 0; k < 50; ++k) feed(rate(k, 1));
+  tick(config.silence_limit - milliseconds(1));
+  EXPECT_EQ(session->phase(), StreamPhase::streaming);
+  tick(milliseconds(1));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("stopped streaming"), std::string::npos) << session->message();
+  EXPECT_NE(session->message().find("after 50 slots"), std::string::npos) << session->message();
+  EXPECT_EQ(host.sent.back(), stream_command(0)) << "the device is asked to stop";
+  EXPECT_FALSE(host.completed);
+  EXPECT_EQ(host.samples.size(), 50u) << "everything received is kept";
+}
+
+TEST_F(StreamSessionTest, ASensorFaultMidStreamFails) {
+  start_streaming();
+  feed(rate(0, 1));
+  feed(ack(w::kStatusSensorFault));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("sensor fault"), std::string::npos);
+  EXPECT_NE(session->message().find("after 1 slots"), std::string::npos) << session->message();
+}
+
+TEST_F(StreamSessionTest, StopKeepsThePartialAndStopsTheDevice) {
+  start_streaming();
+  for (std::uint16_t k = 0; k < 20; ++k) feed(rate(k, 1));
+  session->stop("SIGTERM", now);
+  EXPECT_EQ(session->outcome(), StreamOutcome::stopped);
+  EXPECT_EQ(host.sent.back(), stream_command(0));
+  EXPECT_FALSE(host.completed);
+  EXPECT_NE(session->message().find("SIGTERM"), std::string::npos);
+  feed(rate(20, 1));
+  EXPECT_EQ(host.samples.size(), 20u) << "nothing after the stop";
+}
+
+TEST_F(StreamSessionTest, AWriteFailureFailsWithTheFilesMessage) {
+  host.fail_write_at = 5;
+  start_streaming();
+  for (std::uint16_t k = 0; k < 10; ++k) feed(rate(k, 1));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("No space left"), std::string::npos);
+  EXPECT_EQ(host.samples.size(), 5u);
+}
+
+TEST(StreamConfig, ValidateNamesTheOption) {
+  StreamConfig c;
+  c.interval_us = 999;
+  auto r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--stream-interval-us"), std::string::npos);
+  c = StreamConfig{};
+  c.seconds = 0;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--seconds"), std::string::npos);
+  EXPECT_TRUE(validate(StreamConfig{}));
+}
+
+}  // namespace
+}  // namespace gyro::capture
