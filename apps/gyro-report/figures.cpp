@@ -248,13 +248,12 @@ void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p
     Series s;
     const std::string rounds = fmt::format("{} round{}", p.rounds, p.rounds == 1 ? "" : "s");
     if (avg) {
-      s.label = band ? fmt::format("predicted (model {}) mean, band +- 1 SE of a {}-round average", p.model,
-                                   p.rounds)
-                     : fmt::format("predicted (model {}) mean", p.model);
+      s.label = band ? fmt::format("predicted (model {}): mean +- 1 SE of {}", p.model, rounds)
+                     : fmt::format("predicted (model {}): mean", p.model);
     } else {
-      s.label = band ? fmt::format("predicted (model {}) max of {}, band {:.0f}-{:.0f} %", p.model, rounds,
+      s.label = band ? fmt::format("predicted (model {}): max of {}, {:.0f}-{:.0f} % band", p.model, p.rounds,
                                    100 * p.max_low_probability, 100 * p.max_high_probability)
-                     : fmt::format("predicted (model {}) expected max of {}", p.model, rounds);
+                     : fmt::format("predicted (model {}): expected max of {}", p.model, p.rounds);
     }
     s.colour = 1;
     s.x = p.samples;
@@ -420,6 +419,7 @@ Layout layout_of(const Plot& plot, const Extent& ext) {
         std::any_of(plot.series.begin(), plot.series.end(), [](const Series& s) { return s.values; });
     yr = padded(yr, values ? 0.10 : 0.06);  // room for the value labels
     if (plot.y_from_zero && ext.y.lo >= 0.0) yr.lo = 0.0;
+    if (plot.legend_inside) yr.hi += 0.15 * (yr.hi - yr.lo);  // room for the legend over the data
   }
   l.x = xr;
   l.y = yr;

@@ -1,10 +1,12 @@
 // gyro-report's HTML page (see html.h).
 #include "html.h"
 
-#include "escape.h"
-
 #include <fmt/format.h>
 
+#include <optional>
+#include <string>
+
+#include "escape.h"
 #include "gyro/version.h"
 
 namespace gyro::report {
@@ -111,27 +113,38 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   if (prediction != nullptr) {
     out += fmt::format(
         "<table id=\"prediction\">\n<thead><tr><th>N</th><th>Measured average (deg/s)</th><th>Predicted mean "
-        "(deg/s)</th><th>Measured maximum (deg/s)</th><th>Predicted E[max of {}] (deg/s)</th></tr></thead>\n"
+        "(deg/s)</th><th>Mean band, +- 1 SE of {} rounds (deg/s)</th><th>Measured maximum (deg/s)</th>"
+        "<th>Predicted E[max of {}] (deg/s)</th><th>Max band, {:.0f}-{:.0f} % (deg/s)</th></tr></thead>\n"
         "<tbody>\n",
-        prediction->rounds);
+        prediction->rounds, prediction->rounds, 100 * prediction->max_band_low_probability,
+        100 * prediction->max_band_high_probability);
+    auto band = [d](std::optional<double> lo, std::optional<double> hi) {
+      return lo && hi ? fixed(*lo, d) + " &ndash; " + fixed(*hi, d) : std::string("&ndash;");
+    };
     for (const Condition& cond : c.conditions) {
       for (const ReportPrediction::Row& r : prediction->rows) {
         if (r.samples != cond.samples) continue;
-        out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", cond.samples,
-                           fixed(cond.average.slope_dps, d), fixed(r.closed_form_mean_dps, d),
-                           fixed(cond.max_slope_dps, d),
-                           r.mc_expected_max_dps ? fixed(*r.mc_expected_max_dps, d) : "&ndash;");
+        out += fmt::format(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            cond.samples, fixed(cond.average.slope_dps, d), fixed(r.closed_form_mean_dps, d),
+            band(r.mean_band_low_dps, r.mean_band_high_dps), fixed(cond.max_slope_dps, d),
+            r.mc_expected_max_dps ? fixed(*r.mc_expected_max_dps, d) : "&ndash;",
+            band(r.max_band_low_dps, r.max_band_high_dps));
       }
     }
     out += "</tbody>\n</table>\n";
     out += "<p class=\"note\">" +
            xml_escape(fmt::format(
-               "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, expected "
-               "maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the shared sensor "
-               "model; bias samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
+               "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, its band "
+               "the mean +- the standard error of a {}-round average (the closed form's sd of one run / "
+               "sqrt({})); expected maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the "
+               "shared sensor model, its band the {:.0f} % to {:.0f} % quantiles of that maximum; bias "
+               "samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
                prediction->model, prediction->source,
                prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
-               prediction->rounds, prediction->mc_runs, prediction->seed, prediction->sample_interval_s * 1e3,
+               prediction->rounds, prediction->rounds, prediction->rounds, prediction->mc_runs,
+               prediction->seed, 100 * prediction->max_band_low_probability,
+               100 * prediction->max_band_high_probability, prediction->sample_interval_s * 1e3,
                prediction->readings, prediction->reading_interval_s * 1e3)) +
            "</p>\n";
   }

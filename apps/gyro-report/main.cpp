@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -87,21 +88,30 @@ Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 /// The prediction beside the measured summary, for stdout.
 std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportPrediction& p, int d) {
   std::string t = fmt::format("\nPrediction (model {}: {}), slopes in deg/s\n", p.model, p.source);
-  t += fmt::format("{:>8} {:>16} {:>16} {:>16} {:>18}\n", "N", "measured_average", "predicted_mean",
-                   "measured_max", fmt::format("predicted_max_of_{}", p.rounds));
+  auto band = [d](std::optional<double> lo, std::optional<double> hi) {
+    return lo && hi ? fmt::format("{:.{}f}..{:.{}f}", *lo, d, *hi, d) : std::string("-");
+  };
+  t +=
+      fmt::format("{:>8} {:>16} {:>16} {:>16} {:>16} {:>18} {:>16}\n", "N", "measured_average",
+                  "predicted_mean", "mean_band", "measured_max", fmt::format("predicted_max_of_{}", p.rounds),
+                  fmt::format("max_band_{:.0f}_{:.0f}", 100 * p.max_band_low_probability,
+                              100 * p.max_band_high_probability));
   for (const auto& cond : c.conditions) {
     for (const auto& r : p.rows) {
       if (r.samples != cond.samples) continue;
-      t += fmt::format("{:>8} {:>16.{}f} {:>16.{}f} {:>16.{}f} {:>18}\n", cond.samples,
-                       cond.average.slope_dps, d, r.closed_form_mean_dps, d, cond.max_slope_dps, d,
-                       r.mc_expected_max_dps ? fmt::format("{:.{}f}", *r.mc_expected_max_dps, d) : "-");
+      t += fmt::format("{:>8} {:>16.{}f} {:>16.{}f} {:>16} {:>16.{}f} {:>18} {:>16}\n", cond.samples,
+                       cond.average.slope_dps, d, r.closed_form_mean_dps, d,
+                       band(r.mean_band_low_dps, r.mean_band_high_dps), cond.max_slope_dps, d,
+                       r.mc_expected_max_dps ? fmt::format("{:.{}f}", *r.mc_expected_max_dps, d) : "-",
+                       band(r.max_band_low_dps, r.max_band_high_dps));
     }
   }
   t += fmt::format(
-      "predicted mean: closed form{}; maximum: Monte Carlo, {} runs, seed {}; bias samples {:.4g} ms apart, "
-      "{} "
-      "readings {:.4g} ms apart\n",
-      p.approximate ? " (approximate: bias instability as a random constant)" : "", p.mc_runs, p.seed,
+      "predicted mean: closed form{}; mean_band: mean +- 1 standard error of a {}-round average (sd of one "
+      "run / sqrt({})); maximum: Monte Carlo, {} runs, seed {}, max_band its {:.0f} % to {:.0f} % quantiles; "
+      "bias samples {:.4g} ms apart, {} readings {:.4g} ms apart\n",
+      p.approximate ? " (approximate: bias instability as a random constant)" : "", p.rounds, p.rounds,
+      p.mc_runs, p.seed, 100 * p.max_band_low_probability, 100 * p.max_band_high_probability,
       p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3);
   return t;
 }
@@ -304,10 +314,19 @@ int run(int argc, char** argv) {
       gyro::report::PredictionOverlay overlay;
       overlay.model = prediction->model;
       overlay.rounds = prediction->rounds;
+      overlay.max_low_probability = prediction->max_band_low_probability;
+      overlay.max_high_probability = prediction->max_band_high_probability;
+      constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
       for (const auto& r : prediction->rows) {
         overlay.samples.push_back(r.samples);
         overlay.mean_dps.push_back(r.closed_form_mean_dps);
+        overlay.mean_low_dps.push_back(r.mean_band_low_dps.value_or(kNaN));
+        overlay.mean_high_dps.push_back(r.mean_band_high_dps.value_or(kNaN));
         if (r.mc_expected_max_dps) overlay.expected_max_dps.push_back(*r.mc_expected_max_dps);
+        if (r.max_band_low_dps && r.max_band_high_dps) {
+          overlay.max_low_dps.push_back(*r.max_band_low_dps);
+          overlay.max_high_dps.push_back(*r.max_band_high_dps);
+        }
       }
       gyro::report::overlay_prediction(figures, overlay);
     }

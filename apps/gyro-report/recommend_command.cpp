@@ -59,7 +59,10 @@ For each N (--samples, default the paper's 10,50,100,500,1000) at the
 sample interval --interval-s (default 5 ms), 4000 readings 15 ms apart:
 the closed-form mean slope, the Monte Carlo mean and expected maximum over
 5 rounds, beside the paper's measured average and maximum slopes (Tables
-3-7) when N is one of its.
+3-7) when N is one of its. --json adds the spreads gyro-report --predict
+draws as bands: the closed form's sd of one run's slope, the mean +- the
+standard error of a --rounds average, and the 10 % / 90 % quantiles of the
+maximum over --rounds runs (docs/allan.md).
 )";
 
 /// The paper's measured average and maximum slope (deg/s) by N (Tables 3-7).
@@ -231,21 +234,56 @@ struct PredictedRow {
   bool approximate = false;
 };
 
+/// The quantiles of the maximum over the rounds that bound its band.
+constexpr double kMaxBandLow = 0.1, kMaxBandHigh = 0.9;
+
 Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int samples, double interval_s) {
   const DriftProtocol p = protocol_of(o, samples, interval_s);
-  auto cf = predict_slope_closed_form(m.terms, p, false, m.gm);
+  auto cf = predict_slope_closed_form(m.terms, p, /*with_sd=*/true, m.gm);
   if (!cf) return std::move(cf).error();
   auto mc = monte_carlo(o, m, p);
   if (!mc) return std::move(mc).error();
   PredictedRow r;
   r.row.samples = samples;
   r.row.closed_form_mean_dps = cf->mean_dps;
+  r.row.closed_form_sd_dps = cf->sd_dps;
   r.approximate = cf->approximate;
   if (*mc) {
     r.row.mc_mean_dps = (*mc)->mean_dps;
     r.row.mc_expected_max_dps = (*mc)->expected_max_dps;
+    auto lo = max_of_rounds_quantile((*mc)->slopes_dps, p.rounds, kMaxBandLow);
+    auto hi = max_of_rounds_quantile((*mc)->slopes_dps, p.rounds, kMaxBandHigh);
+    if (!lo) return std::move(lo).error();
+    if (!hi) return std::move(hi).error();
+    r.row.max_band_low_dps = *lo;
+    r.row.max_band_high_dps = *hi;
+  }
+  // The average of `rounds` runs: the mean +- one standard error.
+  const std::optional<double> sd =
+      cf->sd_dps ? cf->sd_dps : (*mc ? std::optional<double>((*mc)->sd_dps) : std::nullopt);
+  if (sd) {
+    const double se = *sd / std::sqrt(static_cast<double>(p.rounds));
+    r.row.mean_band_low_dps = cf->mean_dps - se;
+    r.row.mean_band_high_dps = cf->mean_dps + se;
+    r.row.mean_band_from = cf->sd_dps ? "closed_form" : "monte_carlo";
   }
   return r;
+}
+
+/// The band keys of one row, for both JSON writers (after the existing keys).
+std::string band_json(const ReportPrediction::Row& r) {
+  auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
+  return fmt::format(
+      "\"closed_form_sd_slope_dps\": {}, \"mean_band_low_slope_dps\": {}, \"mean_band_high_slope_dps\": {}, "
+      "\"mean_band_from\": {}, \"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}",
+      jn(r.closed_form_sd_dps), jn(r.mean_band_low_dps), jn(r.mean_band_high_dps),
+      r.mean_band_from.empty() ? std::string("null") : json_quote(r.mean_band_from), jn(r.max_band_low_dps),
+      jn(r.max_band_high_dps));
+}
+
+/// The JSON array of the maximum band's probabilities.
+std::string band_probabilities_json() {
+  return fmt::format("[{}, {}]", json_number(kMaxBandLow), json_number(kMaxBandHigh));
 }
 
 int parse(CLI::App& app, int argc, char** argv) {
@@ -464,8 +502,11 @@ int run_predict(int argc, char** argv) {
   t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "N", "closed_mean", "mc_mean",
                    fmt::format("mc_max_of_{}", o.rounds), "paper_average", "paper_max");
   std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
-  j += fmt::format("  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"predictions\": [\n",
-                   json_number(interval_s), o.rounds);
+  j += fmt::format(
+      "  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"max_band_probabilities\": {},\n  "
+      "\"predictions\": "
+      "[\n",
+      json_number(interval_s), o.rounds, band_probabilities_json());
   bool approximate = false;
   for (std::size_t i = 0; i < ns->size(); ++i) {
     const int n = static_cast<int>((*ns)[i]);
@@ -487,9 +528,9 @@ int run_predict(int argc, char** argv) {
     j += fmt::format(
         "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
         "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, "
-        "\"paper_max_slope_dps\": {}}}{}\n",
+        "\"paper_max_slope_dps\": {}, {}}}{}\n",
         n, json_number(pr->row.closed_form_mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm),
-        i + 1 < ns->size() ? "," : "");
+        band_json(pr->row), i + 1 < ns->size() ? "," : "");
   }
   j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
@@ -523,6 +564,8 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
   out.sample_interval_s = options.sample_interval_s;
   out.readings = o.readings;
   out.reading_interval_s = o.reading_interval_s;
+  out.max_band_low_probability = kMaxBandLow;
+  out.max_band_high_probability = kMaxBandHigh;
   for (int n : samples) {
     if (n < 1) return make_error(Errc::invalid_argument, fmt::format("prediction: N = {} is not >= 1", n));
     auto pr = predict_row(o, *model, n, options.sample_interval_s);
@@ -538,19 +581,21 @@ std::string prediction_json(const ReportPrediction& p) {
   std::string j = fmt::format(
       "{{\"model\": {}, \"source\": {}, \"rounds\": {}, \"monte_carlo_runs\": {}, \"seed\": {}, "
       "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"closed_form_approximate\": "
-      "{},"
+      "{}, \"max_band_probabilities\": {},"
       "\n    \"slopes\": [",
       json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed,
       json_number(p.sample_interval_s), p.readings, json_number(p.reading_interval_s),
-      p.approximate ? "true" : "false");
+      p.approximate ? "true" : "false",
+      fmt::format("[{}, {}]", json_number(p.max_band_low_probability),
+                  json_number(p.max_band_high_probability)));
   for (std::size_t i = 0; i < p.rows.size(); ++i) {
     const ReportPrediction::Row& r = p.rows[i];
     j += fmt::format(
         "{}\n      {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": "
         "{}, "
-        "\"monte_carlo_expected_max_slope_dps\": {}}}",
+        "\"monte_carlo_expected_max_slope_dps\": {}, {}}}",
         i ? "," : "", r.samples, json_number(r.closed_form_mean_dps), jn(r.mc_mean_dps),
-        jn(r.mc_expected_max_dps));
+        jn(r.mc_expected_max_dps), band_json(r));
   }
   j += "]}";
   return j;

@@ -57,11 +57,25 @@ struct ReportPrediction {
   int readings = 4000;                ///< yaw readings per run
   double reading_interval_s = 0.015;  ///< s
   bool approximate = false;           ///< the closed form was approximate (bias instability)
+  double max_band_low_probability = 0.1;   ///< the quantile of the maximum's band's lower edge
+  double max_band_high_probability = 0.9;  ///< and of its upper edge
+  /// One N's prediction. The mean band is where the average of `rounds`
+  /// runs is expected: mean +- sd / sqrt(rounds), sd the closed form's
+  /// standard deviation of one run's slope (the Monte Carlo's when the
+  /// closed form has none, i.e. with a rate ramp). The maximum's band holds
+  /// the maximum over `rounds` runs between its max_band_*_probability
+  /// quantiles (gyro::max_of_rounds_quantile on the Monte Carlo's runs).
   struct Row {
     int samples = 0;                            ///< N
     double closed_form_mean_dps = 0;            ///< closed-form mean slope, deg/s
+    std::optional<double> closed_form_sd_dps;   ///< closed-form sd of one run's slope, deg/s
     std::optional<double> mc_mean_dps;          ///< Monte Carlo mean slope, deg/s (absent: no MC)
     std::optional<double> mc_expected_max_dps;  ///< Monte Carlo E[max over rounds], deg/s
+    std::optional<double> mean_band_low_dps;    ///< mean - sd / sqrt(rounds), deg/s (absent: no sd)
+    std::optional<double> mean_band_high_dps;   ///< mean + sd / sqrt(rounds), deg/s
+    std::string mean_band_from;                 ///< "closed_form" or "monte_carlo" (empty: no band)
+    std::optional<double> max_band_low_dps;   ///< low quantile of the max over rounds, deg/s (absent: no MC)
+    std::optional<double> max_band_high_dps;  ///< high quantile of the max over rounds, deg/s
   };
   std::vector<Row> rows;  ///< one per N asked, in that order
 };
@@ -72,9 +86,13 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
                                             const std::vector<int>& samples);
 
 /// The prediction as a JSON object (one line per row): model, source,
-/// rounds, runs, seed, sample_interval_s, closed_form_approximate and
-/// "slopes": [{samples, closed_form_mean_slope_dps, monte_carlo_mean_slope_dps,
-/// monte_carlo_expected_max_slope_dps}] (null where there is no MC).
+/// rounds, runs, seed, sample_interval_s, readings, reading_interval_s,
+/// closed_form_approximate, max_band_probabilities and "slopes":
+/// [{samples, closed_form_mean_slope_dps, monte_carlo_mean_slope_dps,
+/// monte_carlo_expected_max_slope_dps, closed_form_sd_slope_dps,
+/// mean_band_low_slope_dps, mean_band_high_slope_dps, mean_band_from,
+/// max_band_low_slope_dps, max_band_high_slope_dps}] (null where there is
+/// no MC or no sd).
 std::string prediction_json(const ReportPrediction& p);
 
 }  // namespace gyro::report

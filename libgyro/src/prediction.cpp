@@ -280,6 +280,23 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
   return out;
 }
 
+Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int rounds, double probability) {
+  if (slopes_dps.size() < 2 || rounds < 1 || !(probability >= 0.0 && probability <= 1.0))
+    return make_error(Errc::invalid_argument,
+                      "max_of_rounds_quantile: need >= 2 runs, rounds >= 1 and a probability in [0, 1]");
+  std::vector<double> sorted = slopes_dps;
+  for (double v : sorted)
+    if (!std::isfinite(v))
+      return make_error(Errc::invalid_argument, "max_of_rounds_quantile: a slope is not finite");
+  std::sort(sorted.begin(), sorted.end());
+  // P(max of r <= x) = F(x)^r: the max's q quantile is F's q^(1/r) quantile.
+  const double p = std::pow(probability, 1.0 / rounds);
+  const double h = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
 Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& req) {
   if (auto r = check_terms(terms); !r) return r.error();
   if (!req.max_wait_s && !req.target_slope_dps)

@@ -52,6 +52,58 @@ def check_matches(pred, ref, what):
                   f"{what}: N={n} {key} = {a}, gyro-report predict says {b}")
 
 
+BAND_KEYS = ("closed_form_sd_slope_dps", "mean_band_low_slope_dps", "mean_band_high_slope_dps",
+             "max_band_low_slope_dps", "max_band_high_slope_dps")
+
+
+def check_bands(pred, ref, what):
+    """The bands' edges in the report's JSON: present, around their lines, as
+    documented (mean +- sd / sqrt(rounds)), and equal to predict's."""
+    check(pred["max_band_probabilities"] == [0.1, 0.9], f"{what}: max_band_probabilities "
+          f"{pred.get('max_band_probabilities')}")
+    rounds = pred["rounds"]
+    for s in pred["slopes"]:
+        n = s["samples"]
+        for key in BAND_KEYS:
+            check(isinstance(s.get(key), float), f"{what}: N={n} {key} = {s.get(key)!r}, expected a number")
+            check(math.isclose(s[key], ref[n][key], rel_tol=1e-12, abs_tol=0.0),
+                  f"{what}: N={n} {key} = {s[key]}, gyro-report predict says {ref[n][key]}")
+        check(s["mean_band_from"] == "closed_form" == ref[n]["mean_band_from"],
+              f"{what}: N={n} mean_band_from {s['mean_band_from']!r}")
+        mean, sd = s["closed_form_mean_slope_dps"], s["closed_form_sd_slope_dps"]
+        se = sd / math.sqrt(rounds)
+        check(s["mean_band_low_slope_dps"] < mean < s["mean_band_high_slope_dps"],
+              f"{what}: N={n} mean {mean} outside its band")
+        check(math.isclose(s["mean_band_low_slope_dps"], mean - se, rel_tol=1e-12) and
+              math.isclose(s["mean_band_high_slope_dps"], mean + se, rel_tol=1e-12),
+              f"{what}: N={n} mean band is not mean +- sd/sqrt({rounds})")
+        # White noise with the bias error dominant: the slope is nearly a
+        # half-normal variable, sd / mean = sqrt(pi/2 - 1) = 0.756.
+        check(0.6 < sd / mean < 0.9, f"{what}: N={n} sd/mean = {sd / mean:.3f}, a half-normal has 0.756")
+        mx = s["monte_carlo_expected_max_slope_dps"]
+        check(s["max_band_low_slope_dps"] < mx < s["max_band_high_slope_dps"],
+              f"{what}: N={n} expected max {mx} outside its band "
+              f"{s['max_band_low_slope_dps']}..{s['max_band_high_slope_dps']}")
+
+
+def tinted_pixels(path, rgb, tol=3):
+    """The fraction of (sampled) pixels of colour rgb, within tol per channel."""
+    width, height, bpp, rows = cf.decode_png(path)
+    hits = total = 0
+    for y in range(0, height, 2):
+        row = rows[y]
+        for x in range(0, width, 2):
+            total += 1
+            if all(abs(row[x * bpp + c] - rgb[c]) <= tol for c in range(3)):
+                hits += 1
+    return hits / total
+
+
+# The band's fill: a quarter of the palette's second colour (Okabe-Ito
+# vermilion, 213,94,0), the rest white.
+BAND_RGB = (245, 215, 191)
+
+
 def case_json_matches_predict():
     plain = report_json()
     with_pred = report_json("--predict")
@@ -76,6 +128,7 @@ def case_json_matches_predict():
         check(rough / 2 < got < rough * 2, f"N={n}: predicted mean {got} far from the rough {rough}")
         mx = slopes[n]["monte_carlo_expected_max_slope_dps"]
         check(mx > slopes[n]["monte_carlo_mean_slope_dps"], f"N={n}: expected max {mx} not above the mean")
+    check_bands(pred, ref, "report --predict")
     # A different seed and run count reach predict the same way.
     pred2 = report_json("--predict", "--seed", "7", "--predict-runs", "20")["prediction"]
     ref2 = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", "20", "--seed", "7")
@@ -90,6 +143,7 @@ def case_rounds_and_models():
     check(pred["readings"] == 4000, f"--rounds has no points: readings {pred['readings']}, expected 4000")
     ref = predict_json("--rig-model", "--mc-runs", str(MC_RUNS))
     check_matches(pred, ref, "--rounds --predict --rig-model")
+    check_bands(pred, ref, "--rounds --predict --rig-model")
     with tempfile.TemporaryDirectory() as tmp:
         allan = os.path.join(tmp, "allan.json")
         with open(allan, "w") as f:
@@ -99,6 +153,23 @@ def case_rounds_and_models():
         check(pred["model"] == "Allan fit", f"model {pred['model']!r}")
         ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
         check_matches(pred, ref, "--predict --allan-json")
+        check_bands(pred, ref, "--predict --allan-json")
+        # A rate ramp leaves the closed form without a standard deviation:
+        # the mean band then takes the Monte Carlo's, and says so.
+        with open(allan, "w") as f:
+            json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.005, "rate_ramp_dps2": 1e-6}}, f)
+        pred = report_json("--predict", "--allan-json", allan)["prediction"]
+        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
+        for s in pred["slopes"]:
+            n = s["samples"]
+            check(s["mean_band_from"] == "monte_carlo" and s["closed_form_sd_slope_dps"] is None,
+                  f"rate ramp: N={n} band from {s['mean_band_from']!r}, sd {s['closed_form_sd_slope_dps']!r}")
+            half = s["mean_band_high_slope_dps"] - s["closed_form_mean_slope_dps"]
+            check(half > 0 and math.isclose(s["mean_band_low_slope_dps"], s["closed_form_mean_slope_dps"] - half,
+                                            rel_tol=1e-9),
+                  f"rate ramp: N={n} band not symmetric about the mean")
+            for key in BAND_KEYS[1:]:
+                check(math.isclose(s[key], ref[n][key], rel_tol=1e-12), f"rate ramp: N={n} {key} differs from predict")
 
 
 def case_text_summary():
@@ -108,17 +179,25 @@ def case_text_summary():
     plain = report_json()
     measured = {c["samples"]: c for c in plain["conditions"]}
     lines = out[out.index("Prediction (model"):].splitlines()
+    check(lines[1].split() == ["N", "measured_average", "predicted_mean", "mean_band", "measured_max",
+                               "predicted_max_of_5", "max_band_10_90"], f"prediction table header {lines[1]!r}")
     rows = {}
     for line in lines[2:]:
         parts = line.split()
-        if len(parts) == 5 and parts[0].isdigit():
-            rows[int(parts[0])] = [float(v) for v in parts[1:]]
+        if len(parts) == 7 and parts[0].isdigit():
+            rows[int(parts[0])] = parts[1:]
     check(sorted(rows) == EXAMPLE_NS, f"prediction table rows for N {sorted(rows)}")
-    for n, (avg, mean, mx, pmax) in rows.items():
+    for n, (avg, mean, mband, mx, pmax, xband) in rows.items():
+        avg, mean, mx, pmax = float(avg), float(mean), float(mx), float(pmax)
         check(abs(avg - measured[n]["average"]["slope"]) <= 5e-5, f"N={n}: measured average {avg}")
         check(abs(mx - measured[n]["max_slope"]) <= 5e-5, f"N={n}: measured max {mx}")
         check(abs(mean - ref[n]["closed_form_mean_slope_dps"]) <= 5e-5, f"N={n}: predicted mean {mean}")
         check(abs(pmax - ref[n]["monte_carlo_expected_max_slope_dps"]) <= 5e-5, f"N={n}: predicted max {pmax}")
+        for text, lo_key, hi_key in ((mband, "mean_band_low_slope_dps", "mean_band_high_slope_dps"),
+                                     (xband, "max_band_low_slope_dps", "max_band_high_slope_dps")):
+            lo, hi = (float(v) for v in text.split(".."))
+            check(abs(lo - ref[n][lo_key]) <= 5e-5 and abs(hi - ref[n][hi_key]) <= 5e-5,
+                  f"N={n}: band {text}, predict says {ref[n][lo_key]}..{ref[n][hi_key]}")
     plain_out, _ = cf.run_ok(cf.EXAMPLES, "-q")
     check("Prediction" not in plain_out, "the prediction is printed without --predict")
 
@@ -128,9 +207,14 @@ def case_figures_and_html():
         figs = os.path.join(tmp, "fig")
         page = os.path.join(tmp, "report.html")
         cf.run_ok(cf.EXAMPLES, "-q", "--predict", "--plots", figs, "--plot-format", "png,svg", "--html", page)
-        for stem in ("average_slope", "max_slope"):
+        legends = {"average_slope": "predicted (model datasheet): mean +- 1 SE of 5 rounds",
+                   "max_slope": "predicted (model datasheet): max of 5, 10-90 % band"}
+        for stem, legend in legends.items():
             cf.check_png(os.path.join(figs, stem + ".png"))
-            cf.check_svg(os.path.join(figs, stem + ".svg"), ["measured", "predicted (model datasheet)"])
+            cf.check_svg(os.path.join(figs, stem + ".svg"), ["measured", legend])
+            # The band is drawn: a shaded area of its tint (a few per cent of the page).
+            shaded = tinted_pixels(os.path.join(figs, stem + ".png"), BAND_RGB)
+            check(shaded > 0.02, f"{stem}.png: only {shaded:.2%} of the page in the band's tint {BAND_RGB}")
         cf.check_svg(os.path.join(figs, "yaw_n10.svg"), ["Round 1"])
         with open(page, encoding="utf-8") as f:
             text = f.read()
@@ -146,6 +230,12 @@ def case_figures_and_html():
         cf.run_ok(cf.EXAMPLES, "-q", "--plots", plain, "--plot-format", "svg")
         with open(os.path.join(plain, "average_slope.svg"), encoding="utf-8") as f:
             check("predicted" not in f.read(), "prediction drawn without --predict")
+        cf.run_ok(cf.EXAMPLES, "-q", "--plots", plain, "--plot-format", "png")
+        shaded = tinted_pixels(os.path.join(plain, "average_slope.png"), BAND_RGB)
+        check(shaded < 0.001, f"a band's tint covers {shaded:.2%} of the page without --predict")
+        for n in EXAMPLE_NS:
+            cell = f"{ref[n]['mean_band_low_slope_dps']:.4f} &ndash; {ref[n]['mean_band_high_slope_dps']:.4f}"
+            check(cell in text, f"HTML: N={n} mean band {cell} missing")
 
 
 def case_errors():

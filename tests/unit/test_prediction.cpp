@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "gyro/prediction.h"
 
@@ -236,6 +238,77 @@ TEST(Prediction, GaussMarkovClosedFormAgreesWithItsLimits) {
   ASSERT_TRUE(gm && rw);
   EXPECT_NEAR(gm->mean_dps / rw->mean_dps, 1.0, 0.01);
   EXPECT_FALSE(gyro::predict_slope_closed_form(none, p, false, {0.01, 0.0}));
+}
+
+TEST(Prediction, MaxOfRoundsQuantileIsTheRootQuantileOfOneRun) {
+  // Runs on an even grid of [0, 1] (shuffled): linear interpolation between
+  // them is the uniform distribution's quantile, so the max of r runs has
+  // the q quantile q^(1/r) exactly.
+  std::vector<double> grid;
+  for (int i = 0; i <= 400; ++i) grid.push_back((i * 173 % 401) / 400.0);
+  for (int rounds : {1, 2, 5}) {
+    for (double q : {0.0, 0.1, 0.5, 0.9, 1.0}) {
+      auto v = gyro::max_of_rounds_quantile(grid, rounds, q);
+      ASSERT_TRUE(v) << v.error().message;
+      EXPECT_NEAR(*v, std::pow(q, 1.0 / rounds), 1e-12) << "rounds " << rounds << " q " << q;
+    }
+  }
+  // One round: the ordinary median of the runs.
+  auto median = gyro::max_of_rounds_quantile({5.0, 1.0, 4.0, 2.0, 3.0}, 1, 0.5);
+  ASSERT_TRUE(median);
+  EXPECT_DOUBLE_EQ(*median, 3.0);
+}
+
+TEST(Prediction, MaxOfRoundsQuantileMatchesSimulatedMaxima) {
+  // Setup: exponential runs (mean 1). Act: the estimate from 20000 runs.
+  // Check: against the empirical quantiles of 20000 maxima of 5 fresh runs
+  // each, and against the exact -ln(1 - q^(1/5)).
+  std::mt19937_64 rng(42);
+  std::exponential_distribution<double> draw(1.0);
+  std::vector<double> runs(20000), maxima(20000);
+  for (double& r : runs) r = draw(rng);
+  for (double& m : maxima) {
+    m = 0.0;
+    for (int k = 0; k < 5; ++k) m = std::max(m, draw(rng));
+  }
+  std::sort(maxima.begin(), maxima.end());
+  for (double q : {0.1, 0.5, 0.9}) {
+    auto v = gyro::max_of_rounds_quantile(runs, 5, q);
+    ASSERT_TRUE(v);
+    const double simulated = maxima[static_cast<std::size_t>(q * static_cast<double>(maxima.size() - 1))];
+    const double exact = -std::log(1.0 - std::pow(q, 0.2));
+    EXPECT_NEAR(*v / exact, 1.0, 0.04) << "q " << q;
+    EXPECT_NEAR(*v / simulated, 1.0, 0.05) << "q " << q;
+  }
+}
+
+TEST(Prediction, MaxOfRoundsQuantileBracketsTheMonteCarloExpectedMaximum) {
+  gyro::SensorConfig cfg;
+  DriftProtocol p;
+  p.samples = 10;
+  p.readings = 200;
+  gyro::MonteCarloOptions mc;
+  mc.runs = 60;
+  auto d = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  ASSERT_TRUE(d);
+  auto lo = gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.1);
+  auto hi = gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.9);
+  ASSERT_TRUE(lo && hi);
+  EXPECT_LT(*lo, d->expected_max_dps);
+  EXPECT_GT(*hi, d->expected_max_dps);
+  EXPECT_GT(*lo, d->mean_dps) << "the max of 5 is rarely below one run's mean";
+}
+
+TEST(Prediction, MaxOfRoundsQuantileRejectsBadInput) {
+  const std::vector<double> ok{1.0, 2.0, 3.0};
+  EXPECT_FALSE(gyro::max_of_rounds_quantile({1.0}, 5, 0.5)) << "one run";
+  EXPECT_FALSE(gyro::max_of_rounds_quantile(ok, 0, 0.5)) << "no rounds";
+  EXPECT_FALSE(gyro::max_of_rounds_quantile(ok, 5, 1.5)) << "probability above 1";
+  EXPECT_FALSE(gyro::max_of_rounds_quantile(ok, 5, -0.1)) << "probability below 0";
+  EXPECT_FALSE(gyro::max_of_rounds_quantile({1.0, std::nan("")}, 5, 0.5)) << "NaN slope";
+  auto e = gyro::max_of_rounds_quantile(ok, 5, std::nan(""));
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().code, gyro::Errc::invalid_argument);
 }
 
 }  // namespace

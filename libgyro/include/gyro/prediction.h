@@ -49,7 +49,10 @@
 // seed + r, so the result is reproducible. The expected maximum over
 // `rounds` runs is the exact expectation of the maximum of `rounds` draws
 // without replacement from the simulated runs (order statistics), which uses
-// every run, not just groups of five.
+// every run, not just groups of five. max_of_rounds_quantile() gives the
+// spread of that maximum: the maximum of `rounds` independent runs is below
+// x with probability F(x)^rounds (F the distribution of one run's slope), so
+// its q quantile is F's q^(1/rounds) quantile, read off the sorted runs.
 //
 //   gyro::NoiseTerms datasheet;                      // or a fit
 //   datasheet.angle_random_walk_dps_rthz = 0.005;
@@ -144,6 +147,16 @@ struct SlopeDistribution {
 /// interval that is not a whole number of integration steps).
 Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, const DriftProtocol& protocol,
                                                     const MonteCarloOptions& options = {});
+
+/// The `probability` quantile of the maximum slope over `rounds`
+/// independent runs, estimated from simulated runs `slopes_dps` (e.g. a
+/// SlopeDistribution's), deg/s: the probability^(1/rounds) quantile of one
+/// run's slope, from the sorted runs with linear interpolation between order
+/// statistics (Hyndman & Fan's type 7, numpy's default: position
+/// p (runs - 1) from 0). O(runs log runs). Fails with invalid_argument:
+/// fewer than 2 runs, rounds < 1, probability outside [0, 1], or a
+/// non-finite slope.
+Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int rounds, double probability);
 
 /// A sensor configuration whose physics has these terms: white density N,
 /// rate random walk K; bias instability B as the Gauss-Markov process of
