@@ -42,7 +42,10 @@ class FakeHost : public SessionHost {
   Time now{0};
   int fail_write_after = -1;  ///< write_reading fails after this many (disk full)
 
-  void flush_input() override { flushes.push_back(now); }
+  std::size_t flush_input() override {
+    flushes.push_back(now);
+    return 0;
+  }
   void send(std::span<const std::uint8_t> bytes) override {
     sends.emplace_back(now, std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
     if (device) device(bytes);
@@ -80,9 +83,12 @@ class FakeDevice {
  public:
   Duration latency = 1ms;        ///< request -> reply
   Duration late_by = 0ms;        ///< extra delay on the replies `late` selects
-  std::function<bool(int)> silent = [](int) { return false; };  ///< poll k gets no reply
+  std::function<bool(int)> silent = [](int) { return false; };  ///< poll k's reply is lost on the line
   std::function<bool(int)> late = [](int) { return false; };    ///< poll k answered late_by later
   std::function<bool(int)> twice = [](int) { return false; };   ///< poll k answered twice
+  /// Poll k never reaches the device (no reply, its seq does not advance).
+  std::function<bool(int)> deaf = [](int) { return false; };
+  std::uint16_t seq = 0;       ///< seq of the next extended reply (counts replies sent, wraps)
   /// Line fault on poll k's reply: 0 none, 1 a garbage byte before it, 2 one
   /// of its bytes lost, 3 a garbage byte after it.
   std::function<int(int)> corrupt = [](int) { return 0; };
@@ -97,6 +103,7 @@ class FakeDevice {
   int polls = 0;               ///< polls seen
   int polls_this_run = 0;
   std::vector<double> sent_yaw;  ///< every yaw value answered, in order
+  std::map<Time, double> yaw_by_request;  ///< the yaw answered to the request sent at that time
 
   /// Deliveries not yet made: time -> bytes.
   std::multimap<Time, std::vector<std::uint8_t>> pending;
@@ -109,8 +116,12 @@ class FakeDevice {
     };
     if (c == wire::kRequestPaper || c == wire::kRequestExtended) {
       const int k = polls++;
+      if (deaf(k)) return;
       const int kr = polls_this_run++;
-      if (silent(k)) return;
+      if (silent(k)) {
+        ++seq;  // sent, lost on the line
+        return;
+      }
       const Duration extra = late(k) ? late_by : 0ms;
       t_us += 15000;
       std::size_t n = 0;
@@ -121,6 +132,7 @@ class FakeDevice {
           yaw_deg += 0.25;
           const std::uint16_t h = wire::binary16_from_float(static_cast<float>(yaw_deg));
           sent_yaw.push_back(static_cast<double>(wire::float_from_binary16(h)));
+          yaw_by_request[now] = sent_yaw.back();
           wire::encode(wire::PaperFrame{h}, f);
         }
         f[0] = header;
@@ -130,7 +142,8 @@ class FakeDevice {
         yaw_deg += 0.01;
         const auto udeg = static_cast<std::int32_t>(std::lround(yaw_deg * 1e6));
         sent_yaw.push_back(static_cast<double>(udeg) * 1e-6);
-        wire::encode(wire::ExtendedFrame{static_cast<std::uint16_t>(k), t_us, udeg, 0}, f);
+        yaw_by_request[now] = sent_yaw.back();
+        wire::encode(wire::ExtendedFrame{seq++, t_us, udeg, 0}, f);
         n = wire::kExtendedFrameSize;
       }
       std::vector<std::uint8_t> wire_bytes(f, f + n);

@@ -208,6 +208,124 @@ TEST(Session, LateRepliesAreStaleAndNeverTakenForTheNextRequest) {
   EXPECT_GE(s.stats().timeouts, 10u);
 }
 
+// Every reading of `run` is the answer to the request sent at its t_s: the
+// request of reading k went out at first + t_s(k), where first is the
+// request whose answer reading 0 holds.
+void expect_values_at_their_times(const sim::RecordedRun& run, const FakeDevice& dev) {
+  ASSERT_FALSE(run.readings.empty());
+  std::optional<Time> first;
+  for (const auto& [t, yaw] : dev.yaw_by_request)
+    if (yaw == run.readings[0].yaw_deg) first = t;
+  ASSERT_TRUE(first.has_value()) << "reading 0 was never sent";
+  for (const auto& r : run.readings) {
+    const Time sent = *first + Duration{std::llround(r.t_s * 1e9)};
+    const auto it = dev.yaw_by_request.find(sent);
+    ASSERT_NE(it, dev.yaw_by_request.end()) << "reading " << r.seq << ": no request answered at t_s " << r.t_s;
+    EXPECT_EQ(it->second, r.yaw_deg) << "reading " << r.seq << " at t_s " << r.t_s << " holds another request's value";
+  }
+}
+
+TEST(Session, LateExtendedReplyInTheNextWindowIsAStaleReplyByItsSeq) {
+  // Setup: replies 3, 13, 23 arrive 15.5 ms after their request: 0.5 ms
+  // into the next request's window, before that request's own reply (1 ms).
+  FakeHost host;
+  FakeDevice dev;
+  dev.late = [](int k) { return k % 10 == 3; };
+  dev.late_by = 14500us;
+  Session s(one_run(40), host);
+  // Act
+  sim::run(s, host, dev, Time{60s});
+  // Check: the late values are in no row, every row holds the answer to its
+  // own request, each late reply was counted once, and the run went on.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto& run = host.runs.at(0);
+  ASSERT_EQ(run.readings.size(), 40u);
+  expect_values_at_their_times(run, dev);
+  const auto st = s.stats();
+  const std::uint64_t late = 5;  // polls 3, 13, 23, 33, 43 of 45 requests
+  EXPECT_EQ(st.requests, 40u + late);
+  EXPECT_EQ(st.timeouts, late);
+  EXPECT_EQ(st.stale_replies, late);
+  EXPECT_EQ(st.out_of_step, 0u);
+}
+
+TEST(Session, SeqWrapAtSixtyFiveThousandFiveHundredThirtySixIsNoStep) {
+  // Setup: the device's seq wraps during the run, and the reply with seq
+  // 65535 is the late one (the window after it expects 0).
+  FakeHost host;
+  FakeDevice dev;
+  dev.seq = 65530;
+  dev.late = [](int k) { return k == 5 || k == 12; };
+  dev.late_by = 14500us;
+  Session s(one_run(30), host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  expect_values_at_their_times(host.runs.at(0), dev);
+  EXPECT_EQ(host.runs.at(0).readings.size(), 30u);
+  EXPECT_EQ(s.stats().stale_replies, 2u);
+  EXPECT_EQ(s.stats().timeouts, 2u);
+}
+
+TEST(Session, ExtendedReplyAfterLostRepliesIsTakenWithItsNewerSeq) {
+  // Setup: replies lost on the line (the device counted them): the next
+  // reply's seq jumps ahead; it is taken, not dropped.
+  FakeHost host;
+  FakeDevice dev;
+  dev.silent = [](int k) { return k % 9 == 4 || k % 9 == 5; };
+  Session s(one_run(40), host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  expect_values_at_their_times(host.runs.at(0), dev);
+  EXPECT_EQ(s.stats().stale_replies, 0u);
+  EXPECT_GT(s.stats().timeouts, 5u);
+}
+
+TEST(Session, DeviceSeqBehindForGoodCutsTheRunAndDoesItAgain) {
+  // Setup: request 6 never reaches the device, so from then on its replies
+  // carry the seq the session expected one window earlier: indistinguishable
+  // from replies one interval late.
+  FakeHost host;
+  FakeDevice dev;
+  dev.deaf = [](int k) { return k == 6; };
+  Session s(one_run(30), host);
+  sim::run(s, host, dev, Time{60s});
+  // Check: the first attempt is cut after kOutOfStepWindows stale-only
+  // windows, with its 6 good rows; the second attempt is whole; no row of
+  // either holds a value at the wrong time.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 2u);
+  EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
+  EXPECT_NE(host.runs[0].reason.find("behind the requests"), std::string::npos) << host.runs[0].reason;
+  EXPECT_EQ(host.runs[0].readings.size(), 6u);
+  expect_values_at_their_times(host.runs[0], dev);
+  EXPECT_EQ(host.runs[1].completed, std::optional<bool>(true));
+  EXPECT_EQ(host.runs[1].readings.size(), 30u);
+  expect_values_at_their_times(host.runs[1], dev);
+  const auto st = s.stats();
+  EXPECT_EQ(st.out_of_step, 1u);
+  EXPECT_EQ(st.stale_replies, static_cast<std::uint64_t>(kOutOfStepWindows));
+}
+
+TEST(Session, SecondPaperFrameInAWindowShowsTheFirstWasLate) {
+  // Setup: paper replies 3, 13, 23 arrive 0.5 ms into the next window, before
+  // that request's own reply: two frames in one window.
+  FakeHost host;
+  FakeDevice dev;
+  dev.late = [](int k) { return k % 10 == 3; };
+  dev.late_by = 14500us;
+  auto c = one_run(30);
+  c.frame = FrameChoice::paper;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  // Check: the window takes the later frame (its own reply); the late one
+  // is a stale reply.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.at(0).readings.size(), 30u);
+  expect_values_at_their_times(host.runs.at(0), dev);
+  EXPECT_EQ(s.stats().stale_replies, 3u);
+  EXPECT_EQ(s.stats().timeouts, 3u);
+}
+
 void noisy_line_case(FrameChoice frame, std::uint8_t garbage) {
   // Setup: a line that corrupts every other reply in one of three ways.
   FakeHost host;

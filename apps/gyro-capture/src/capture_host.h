@@ -38,7 +38,7 @@ class RawRecorder {
 class CaptureHost : public SessionHost {
  public:
   std::function<void(std::span<const std::uint8_t>)> on_send;  ///< bytes to the device
-  std::function<void()> on_flush;                              ///< discard the port's input
+  std::function<std::size_t()> on_flush;                       ///< discard the port's input; bytes discarded
   std::function<void(std::string_view)> on_prompt;             ///< ask the operator
   std::function<void(std::string_view)> on_note;               ///< a message line
   std::function<void(const RunStart&)> on_begin;               ///< a run's log was opened
@@ -47,9 +47,7 @@ class CaptureHost : public SessionHost {
 
   explicit CaptureHost(RunFiles& files) : files_(files) {}
 
-  void flush_input() override {
-    if (on_flush) on_flush();
-  }
+  std::size_t flush_input() override { return on_flush ? on_flush() : 0; }
   void send(std::span<const std::uint8_t> bytes) override {
     if (on_send) on_send(bytes);
   }

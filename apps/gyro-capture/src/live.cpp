@@ -9,12 +9,13 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/read_until.hpp>
-#include <boost/asio/serial_port.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/streambuf.hpp>
@@ -25,6 +26,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "capture_host.h"
 #include "port.h"
@@ -50,10 +52,10 @@ std::string progress_line(const Session& s, const SessionConfig& c) {
   const double interval_s = static_cast<double>(c.interval.count()) * 1e-9;
   const auto left_in_run = static_cast<double>(static_cast<std::uint64_t>(c.readings) - st.run_readings);
   return fmt::format(
-      "run {}/{} N={} round {} [{}]: {}/{} readings, yaw {:.4f} deg at {:.2f} s, {} timeouts, {} resyncs, "
-      "~{:.0f} s left in the run",
+      "run {}/{} N={} round {} [{}]: {}/{} readings, yaw {:.4f} deg at {:.2f} s, {} timeouts, {} stale replies, "
+      "{} resyncs, ~{:.0f} s left in the run",
       st.run_index + 1, st.runs_total, st.samples, st.round, phase_name(s.phase()), st.run_readings, c.readings,
-      st.last_yaw_deg, st.last_t_s, st.timeouts, st.decoder.resyncs, left_in_run * interval_s);
+      st.last_yaw_deg, st.last_t_s, st.timeouts, st.stale_replies, st.decoder.resyncs, left_in_run * interval_s);
 }
 
 class LiveCapture {
@@ -73,7 +75,7 @@ class LiveCapture {
         session_(config_, host_) {
     serial_.assign(port_->release_fd());
     host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
-    host_.on_flush = [this] { ::tcflush(serial_.native_handle(), TCIFLUSH); };
+    host_.on_flush = [this] { return flush_port(); };
     host_.on_note = [this](std::string_view text) {
       if (tui_) {
         view_.note(text);
@@ -124,10 +126,11 @@ class LiveCapture {
     }
     (void)raw_.close();
     const SessionStats st = session_.stats();
-    line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} resyncs, {} CRC failures, "
-                     "{} invalid replies, {} stale bytes, {} skipped slots",
-                     st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.decoder.resyncs,
-                     st.decoder.crc_failures, st.invalid_replies, st.stale_bytes, st.skipped_slots));
+    line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} stale replies, {} resyncs, "
+                     "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of step",
+                     st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.stale_replies,
+                     st.decoder.resyncs, st.decoder.crc_failures, st.invalid_replies, st.stale_bytes,
+                     st.skipped_slots, st.out_of_step));
     if (const auto p50 = session_.schedule_error(0.5)) {
       line(fmt::format("schedule error |actual - planned| over {} requests: p50 {:.1f} us, p99 {:.1f} us, max "
                        "{:.1f} us",
@@ -154,39 +157,96 @@ class LiveCapture {
     if (ec && !port_error_) port_error_ = fmt::format("{}: write failed: {}", opt_.port, ec.message());
   }
 
+  // The port is read here only, synchronously, when the reactor says it is
+  // readable (async_wait) and before every timer is handed to the session
+  // (drain()). So no byte ever waits in a completion handler the session
+  // has not seen: a reply that reached the port before its window's timer
+  // fired is taken, and a flush (flush_port) sees everything that came
+  // before the request it precedes.
   void start_read() {
-    serial_.async_read_some(asio::buffer(buf_), [this](const boost::system::error_code& ec, std::size_t n) {
+    serial_.async_wait(asio::posix::descriptor_base::wait_read, [this](const boost::system::error_code& ec) {
       if (ec) {
         if (ec == asio::error::operation_aborted) return;
-        if (session_.phase() != Phase::finished) {
-          const std::string why = fmt::format("{}: the port is gone ({})", opt_.port, ec.message());
-          if (opt_.reconnect_s > 0) {
-            line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
-            session_.link_lost("port lost");
-            lost_at_ = Clock::now();
-            backoff_ = std::chrono::milliseconds(100);
-            boost::system::error_code ignored;
-            serial_.close(ignored);
-            port_.reset();  // release the lock file too: the reopen takes it again
-            schedule_reconnect();
-            after();
-            return;
-          }
-          port_error_ = why;
-          session_.stop("port lost");
-        }
-        after();
+        port_failed(ec.message());
         return;
       }
-      const std::span<const std::uint8_t> bytes(buf_.data(), n);
-      if (auto ok = raw_.append(bytes); !ok && !port_error_) {
-        port_error_ = ok.error().message;
-        session_.stop("--raw-out failed");
-      }
-      session_.on_bytes(bytes, now_time());
+      if (!drain()) return;
       after();
       if (session_.phase() != Phase::finished) start_read();
     });
+  }
+
+  // Appends what the port holds to `out` without blocking; the error when
+  // the port failed (the bytes read before it are in `out`).
+  std::optional<std::string> read_now(std::vector<std::uint8_t>& out) {
+    for (;;) {
+      const ssize_t n = ::read(serial_.native_handle(), buf_.data(), buf_.size());
+      if (n > 0) {
+        out.insert(out.end(), buf_.begin(), buf_.begin() + n);
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return std::nullopt;
+      return n == 0 ? std::string("end of file") : std::string(std::strerror(errno));
+    }
+  }
+
+  // Records bytes for --raw-out (a failure stops the campaign).
+  void record(std::span<const std::uint8_t> bytes) {
+    if (bytes.empty()) return;
+    if (auto ok = raw_.append(bytes); !ok && !port_error_) {
+      port_error_ = ok.error().message;
+      session_.stop("--raw-out failed");
+    }
+  }
+
+  // Hands what the port holds to the session. False when the port failed.
+  bool drain() {
+    if (!serial_.is_open() || session_.phase() == Phase::finished) return true;
+    std::vector<std::uint8_t> bytes;
+    const auto error = read_now(bytes);
+    record(bytes);
+    if (!bytes.empty() && session_.phase() != Phase::finished) session_.on_bytes(bytes, now_time());
+    if (error) {
+      port_failed(*error);
+      return false;
+    }
+    return true;
+  }
+
+  // SessionHost::flush_input: what the port holds now is stale (it came
+  // before the request about to be sent): read it (recorded for --raw-out,
+  // counted), then drop what the driver still buffers. Called from inside
+  // the session: a failed port is left to the next read (start_read).
+  std::size_t flush_port() {
+    if (!serial_.is_open()) return 0;
+    std::vector<std::uint8_t> bytes;
+    if (!read_now(bytes)) ::tcflush(serial_.native_handle(), TCIFLUSH);
+    if (auto ok = raw_.append(bytes); !ok && !port_error_) port_error_ = ok.error().message;  // after() stops
+    return bytes.size();
+  }
+
+  void port_failed(const std::string& what) {
+    if (session_.phase() == Phase::finished || !serial_.is_open()) {
+      after();
+      return;
+    }
+    const std::string why = fmt::format("{}: the port is gone ({})", opt_.port, what);
+    if (opt_.reconnect_s > 0) {
+      line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
+      boost::system::error_code ignored;
+      serial_.close(ignored);
+      port_.reset();  // release the lock file too: the reopen takes it again
+      session_.link_lost("port lost");
+      lost_at_ = Clock::now();
+      backoff_ = std::chrono::milliseconds(100);
+      schedule_reconnect();
+      after();
+      return;
+    }
+    port_error_ = why;
+    session_.stop("port lost");
+    after();
   }
 
   // After every call into the session: re-arm the timer, or wind down.
@@ -210,6 +270,13 @@ class LiveCapture {
     timer_.async_wait([this, gen](const boost::system::error_code& ec) {
       if (ec || gen != generation_) return;
       armed_ = false;
+      // Bytes that reached the port before this wake-up belong to the time
+      // before it (a reply at the end of its window, not a timeout).
+      if (!drain()) return;
+      if (session_.phase() == Phase::finished) {
+        after();
+        return;
+      }
       session_.on_timer(now_time());
       after();
     });
@@ -446,7 +513,7 @@ class LiveCapture {
   SessionConfig config_;
   std::optional<LockedPort> port_;
   asio::io_context io_;
-  asio::serial_port serial_;
+  asio::posix::stream_descriptor serial_;  // the tty (termios set by LockedPort)
   asio::steady_timer timer_;
   asio::steady_timer progress_;
   asio::steady_timer reconnect_;

@@ -135,7 +135,7 @@ void Session::start(Time now) {
 
 void Session::send_identify(Time now) {
   if (config_.flush_before_request) {
-    host_.flush_input();
+    stats_.stale_bytes += host_.flush_input();
     decoder_.reset();
   }
   const std::uint8_t cmd = wire::kCommandIdentify;
@@ -171,7 +171,7 @@ void Session::next_run(Time now) {
 
 void Session::send_calibrate(Time now) {
   if (config_.flush_before_request) {
-    host_.flush_input();
+    stats_.stale_bytes += host_.flush_input();
     decoder_.reset();
   }
   std::uint8_t cmd[wire::kCalibrateCommandSize];
@@ -246,6 +246,12 @@ void Session::begin_polling(Time now) {
   phase_ = Phase::polling;
   window_open_ = false;
   quiet_at_.reset();
+  held_.reset();
+  // The run's first extended reply teaches the seq (a device that restarted
+  // since the last run counts from 0 again).
+  expected_seq_.reset();
+  streak_lag_.reset();
+  out_of_step_streak_ = 0;
   send_poll(now);
 }
 
@@ -258,10 +264,13 @@ void Session::send_poll(Time now) {
     return;
   }
   if (config_.flush_before_request) {
-    host_.flush_input();
+    stats_.stale_bytes += host_.flush_input();
     decoder_.reset();
   }
   quiet_at_.reset();
+  held_.reset();
+  stale_lag_.reset();
+  stale_mixed_ = false;
   const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
     schedule_errors_ns_.push_back((now - schedule_->deadline()).count());
@@ -286,13 +295,43 @@ void Session::close_window_as_timeout(Time now) {
   decoder_.end_of_burst(frames_);
   handle_frames(now);
   if (!window_open_ || phase_ != Phase::polling) return;
+  if (held_) {  // the window's paper reply, kept until now
+    const Frame frame = *held_;
+    held_.reset();
+    take_poll_reply(frame, now);
+    return;
+  }
   window_open_ = false;
   quiet_at_.reset();
   ++stats_.timeouts;
   ++stats_.consecutive_timeouts;
+  // The device counted the reply it sent for this request, even if it never
+  // arrives here (or arrives late: then its seq is older than the next one).
+  if (expected_seq_) expected_seq_ = static_cast<std::uint16_t>(*expected_seq_ + 1u);
+  if (stale_lag_ && !stale_mixed_) {
+    if (streak_lag_ == stale_lag_) {
+      ++out_of_step_streak_;
+    } else {
+      streak_lag_ = stale_lag_;
+      out_of_step_streak_ = 1;
+    }
+  } else {
+    streak_lag_.reset();
+    out_of_step_streak_ = 0;
+  }
   if (stats_.consecutive_timeouts >= config_.max_consecutive_timeouts) {
     fail(fmt::format("N={} round {}: the device stopped answering ({} requests in a row without a reply)",
                      stats_.samples, stats_.round, stats_.consecutive_timeouts));
+    return;
+  }
+  if (out_of_step_streak_ >= kOutOfStepWindows) {
+    ++stats_.out_of_step;
+    const int lag = *streak_lag_;
+    out_of_step_streak_ = 0;
+    device_restarted(fmt::format("the device's replies stay {} behind the requests ({} windows in a row with only "
+                                 "stale replies: a request it never got, or replies slower than the interval)",
+                                 lag, kOutOfStepWindows),
+                     now);
   }
 }
 
@@ -424,15 +463,60 @@ void Session::handle_frame(const Frame& frame, Time now) {
   }
 }
 
+bool Session::stale_by_seq(const wire::ExtendedFrame& ext) {
+  if (!expected_seq_) return false;
+  // Modulo 2^16: 65535 is one before 0, not 65535 after it.
+  const auto ahead = static_cast<std::int16_t>(static_cast<std::uint16_t>(ext.seq - *expected_seq_));
+  if (ahead >= 0) return false;
+  ++stats_.stale_replies;
+  const auto lag = static_cast<std::uint16_t>(*expected_seq_ - ext.seq);
+  if (!stale_lag_) {
+    stale_lag_ = lag;
+  } else if (*stale_lag_ != lag) {
+    stale_mixed_ = true;
+  }
+  return true;
+}
+
 void Session::handle_poll_reply(const Frame& frame, Time now) {
-  double yaw_deg = 0;
-  std::optional<std::uint32_t> t_us;
   if (extended_) {
     const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
     if (!ext) {
       ++stats_.unexpected_frames;
       return;
     }
+    // A late reply to an earlier request: dropped, the window stays open.
+    // (A reply with a restart or fault flag is never a late one of this run:
+    // the device was calibrated when it answered the run's requests.)
+    const bool alarm = (ext->flags & (wire::kFlagSensorFault | wire::kFlagCalibrating | wire::kFlagUncalibrated)) != 0;
+    if (!alarm && stale_by_seq(*ext)) return;
+    take_poll_reply(frame, now);
+    return;
+  }
+  if (!std::holds_alternative<wire::PaperFrame>(frame)) {
+    ++stats_.unexpected_frames;
+    return;
+  }
+  if (config_.flush_before_request) {
+    // Live: keep it until the window closes. One request gets one reply, so
+    // a second paper frame in the same window means this one was a late
+    // reply to an earlier request.
+    if (held_) ++stats_.stale_replies;
+    held_ = frame;
+    return;
+  }
+  take_poll_reply(frame, now);
+}
+
+void Session::take_poll_reply(const Frame& frame, Time now) {
+  double yaw_deg = 0;
+  std::optional<std::uint32_t> t_us;
+  if (extended_) {
+    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
+    if (!ext) return;  // (handle_poll_reply checked)
+    expected_seq_ = static_cast<std::uint16_t>(ext->seq + 1u);
+    streak_lag_.reset();
+    out_of_step_streak_ = 0;
     window_open_ = false;
     quiet_at_.reset();
     stats_.consecutive_timeouts = 0;
@@ -456,10 +540,7 @@ void Session::handle_poll_reply(const Frame& frame, Time now) {
     t_us = ext->t_us;
   } else {
     const auto* paper = std::get_if<wire::PaperFrame>(&frame);
-    if (!paper) {
-      ++stats_.unexpected_frames;
-      return;
-    }
+    if (!paper) return;  // (handle_poll_reply checked)
     window_open_ = false;
     quiet_at_.reset();
     stats_.consecutive_timeouts = 0;
@@ -526,6 +607,7 @@ void Session::device_restarted(std::string reason, Time now) {
 void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
   window_open_ = false;
   quiet_at_.reset();
+  held_.reset();
   if (!run_open_) return;
   run_open_ = false;
   if (auto ok = host_.end_run(completed, reason); !ok) {
@@ -551,6 +633,7 @@ void Session::fail(std::string message) {
   }
   window_open_ = false;
   quiet_at_.reset();
+  held_.reset();
 }
 
 void Session::stop(std::string_view reason) {

@@ -30,8 +30,31 @@
 // frame) is the device clock, unwrapped, minus its value at the first
 // reading. A reply that is no valid reading (NaN while calibrating, a
 // calibrating or sensor-fault flag, infinity) writes no row.
+//
+// Late replies. A reply that arrives after its window has closed must never
+// be taken for a later request's:
+// - extended frame: its seq counts the replies the device sent. The session
+//   expects, in each window, the seq after the last one it accepted plus
+//   one for every window that timed out since (the device counted a reply
+//   that timed out at the PC too); the first reply of a run teaches it.
+//   A reply whose seq is older (a difference modulo 2^16 below 0, so the
+//   wrap at 65536 is no step) is a stale reply: counted, dropped, and the
+//   window stays open for the real one. A newer seq is taken (replies were
+//   lost) and becomes the reference. When the device's count falls behind
+//   the session's and stays there (the same lag in kOutOfStepWindows
+//   windows in a row that timed out with only stale replies: a request the
+//   device never got, or a device slower than the interval), the run is cut
+//   and done again from its calibration: nothing is ever logged at the
+//   wrong time.
+// - paper frame (no seq): bytes still in the input before a request are
+//   flushed (counted as stale bytes), and in live mode a window keeps its
+//   reply until it closes: if a second paper frame arrives in the same
+//   window, the earlier one was a late reply to an earlier request (counted
+//   as a stale reply) and the later one is taken. docs/capture.md says
+//   what remains.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -109,8 +132,9 @@ struct RunStart {
 class SessionHost {
  public:
   virtual ~SessionHost() = default;
-  /// Discard whatever the port has buffered but not yet delivered.
-  virtual void flush_input() = 0;
+  /// Discard whatever the port has buffered but not yet delivered; returns
+  /// how many bytes were discarded, when the host can tell (0 otherwise).
+  virtual std::size_t flush_input() = 0;
   /// Send bytes to the device.
   virtual void send(std::span<const std::uint8_t> bytes) = 0;
   /// A run starts: open its log. An error fails the campaign.
@@ -157,7 +181,9 @@ struct SessionStats {
   std::uint64_t timeouts = 0;         ///< poll requests without a reply (campaign)
   std::uint64_t invalid_replies = 0;  ///< replies that were no reading (NaN, flags)
   std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
-  std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window
+  std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window, or flushed
+  std::uint64_t stale_replies = 0;    ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
+  std::uint64_t out_of_step = 0;      ///< runs cut because the device's seq fell behind for good
   std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
   std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
   std::uint64_t paused_slots = 0;     ///< poll slots not used while paused
@@ -172,6 +198,10 @@ struct SessionStats {
   double last_yaw_deg = 0;            ///< yaw of the last reading
   DecoderCounts decoder;              ///< the decoder's counters
 };
+
+/// Windows in a row that time out with only stale replies of one lag
+/// before the run is cut as out of step (see the file comment).
+inline constexpr int kOutOfStepWindows = 8;
 
 /// The campaign state machine.
 class Session {
@@ -241,6 +271,8 @@ class Session {
   void handle_frame(const Frame& frame, Time now);
   void device_restarted(std::string reason, Time now);
   void handle_poll_reply(const Frame& frame, Time now);
+  void take_poll_reply(const Frame& frame, Time now);
+  bool stale_by_seq(const wire::ExtendedFrame& ext);
   void finish_run(bool completed, std::string reason, Time now);
   void fail(std::string message);
   void next_run(Time now);
@@ -273,6 +305,12 @@ class Session {
   Time window_sent_{};      ///< when the open window's request was sent
   Time window_end_{};       ///< reply timeout of the open window
   std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
+  std::optional<Frame> held_;     ///< paper reply kept until its window closes (live)
+  std::optional<std::uint16_t> expected_seq_;  ///< seq the open window's reply should carry
+  std::optional<std::uint16_t> stale_lag_;     ///< lag of this window's stale replies (one lag seen)
+  bool stale_mixed_ = false;                   ///< this window saw stale replies of different lags
+  std::optional<std::uint16_t> streak_lag_;    ///< lag of the windows counted in out_of_step_streak_
+  int out_of_step_streak_ = 0;                 ///< windows in a row timed out with only stale replies
   bool have_first_ = false;
   Time first_sent_{};
   std::uint32_t first_t_us_ = 0;
