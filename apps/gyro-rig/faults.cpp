@@ -38,6 +38,7 @@ std::string_view fault_name(FaultKind kind) noexcept {
     case FaultKind::stall: return "stall";
     case FaultKind::i2c_off: return "i2c-off";
     case FaultKind::i2c_on: return "i2c-on";
+    case FaultKind::delay: return "delay";
   }
   return "?";
 }
@@ -59,11 +60,13 @@ Result<FaultCommand> parse_fault_command(std::string_view line) {
   } else if (w[0] == "i2c-off") {
     c.kind = FaultKind::i2c_off;
     arg_optional = true;
+  } else if (w[0] == "delay") {
+    c.kind = FaultKind::delay;
   } else if (w[0] == "i2c-on") {
     c.kind = FaultKind::i2c_on;
     needs_arg = false;
   } else {
-    return bad("unknown action (expected disconnect, garbage, stall, i2c-off or i2c-on)");
+    return bad("unknown action (expected disconnect, garbage, stall, delay, i2c-off or i2c-on)");
   }
   const std::size_t max_words = needs_arg ? 2 : 1;
   if (w.size() > max_words) return bad("too many words");

@@ -11,6 +11,10 @@
 //   i2c-off [<s>]    the MPU6050 stops answering on I2C (NACKs its address)
 //                    for <s> simulated seconds, or until i2c-on
 //   i2c-on           the MPU6050 answers again
+//   delay <s>        the device's next reply is late: from the next byte the
+//                    firmware sends, the PC-bound stream is held back for <s>
+//                    wall seconds (what it sends meanwhile waits behind it),
+//                    then flows again in order, nothing lost
 // A schedule file (--faults FILE) has one `<at_s> <action> [argument]` per
 // line, at_s in simulated seconds; '#' starts a comment; blank lines are
 // skipped. The control FIFO (--control PATH) takes bare commands, applied at
@@ -26,7 +30,7 @@
 namespace gyro::rig {
 
 /// What a fault does (see the file comment).
-enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on };
+enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on, delay };
 
 /// One command: its kind and argument (seconds, or a byte count for
 /// garbage; 0 when absent).

@@ -217,6 +217,10 @@ void Rig::on_uart_out(avr_irq_t*, std::uint32_t value, void* param) {
     return;
   }
   r.to_pc_.push_back(static_cast<char>(value & 0xFFu));
+  if (r.delay_armed_s_ >= 0.0 && r.hold_until_s_ < 0.0) {  // `delay`: this byte starts the late reply
+    r.hold_until_s_ = r.wall_s() + r.delay_armed_s_;
+    r.delay_armed_s_ = -1.0;
+  }
 }
 
 void Rig::on_uart_xon(avr_irq_t*, std::uint32_t, void* param) { static_cast<Rig*>(param)->uart_xoff_ = false; }
@@ -281,6 +285,7 @@ void Rig::apply(const FaultCommand& c) {
       mpu_.set_responding(true);
       i2c_on_at_ns_ = 0;
       break;
+    case FaultKind::delay: delay_armed_s_ = c.arg; break;
   }
 }
 
@@ -309,9 +314,10 @@ bool Rig::service_io(double timeout_s) {
   pollfd fds[2];
   nfds_t n = 0;
   int pty_index = -1, control_index = -1;
+  const bool holding = hold_until_s_ >= 0.0;  // a `delay` holds the PC-bound bytes back
   if (pty_.is_open()) {
     pty_index = static_cast<int>(n);
-    fds[n++] = {pty_.master_fd(), static_cast<short>(POLLIN | (to_pc_.empty() ? 0 : POLLOUT)), 0};
+    fds[n++] = {pty_.master_fd(), static_cast<short>(POLLIN | (to_pc_.empty() || holding ? 0 : POLLOUT)), 0};
   }
   if (control_fd_ >= 0) {
     control_index = static_cast<int>(n);
@@ -334,7 +340,7 @@ bool Rig::service_io(double timeout_s) {
         to_dev_.insert(to_dev_.end(), buf, buf + got);
       }
     }
-    if (!to_pc_.empty()) {
+    if (!to_pc_.empty() && !holding) {
       const ssize_t w = ::write(pty_.master_fd(), to_pc_.data(), to_pc_.size());
       if (w > 0) {
         st_.dev_to_pc += static_cast<std::uint64_t>(w);
@@ -391,6 +397,10 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
       stall_until_s_ = -1.0;
       fmt::print("gyro-rig: stall over\n");
     }
+    if (hold_until_s_ >= 0.0 && now >= hold_until_s_) {
+      hold_until_s_ = -1.0;
+      fmt::print("gyro-rig: delay over\n");
+    }
     if (reconnect_at_s_ >= 0.0 && now >= reconnect_at_s_) {
       auto p = Pty::open(opt_.link);
       if (!p) {
@@ -412,6 +422,7 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
       timeout = std::min(target_wall - now, 0.05);
     }
     if (reconnect_at_s_ >= 0.0) timeout = std::min(timeout, std::max(0.0, reconnect_at_s_ - now));
+    if (hold_until_s_ >= 0.0) timeout = std::min(timeout, std::max(0.0, hold_until_s_ - now));
     if (!service_io(std::max(0.0, timeout))) {
       fmt::print(stderr, "gyro-rig: poll: {}\n", std::strerror(errno));
       return RigEnd::io_error;

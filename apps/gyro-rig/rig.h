@@ -146,6 +146,8 @@ class Rig {
   double stall_start_s_ = 0.0;      // wall time the current stall began
   double stall_until_s_ = -1.0;     // wall time a stall ends (< 0: none)
   double reconnect_at_s_ = -1.0;    // wall time the pty returns (< 0: connected)
+  double delay_armed_s_ = -1.0;     // a `delay` waiting for the firmware's next byte (< 0: none)
+  double hold_until_s_ = -1.0;      // wall time the held PC-bound bytes go out (< 0: not held)
   std::uint64_t i2c_on_at_ns_ = 0;  // simulated time the sensor answers again (0: none)
 
   RigStats st_;

@@ -8,6 +8,12 @@
    (resynced and counted, the run completes), a stall (timeouts counted,
    the run completes), a disconnect (the capture reconnects and does the
    cut run again in a log of its own).
+3. A late reply (the rig's `delay 0.02`: one reply held back 20 ms, so it
+   arrives in the next request's window together with that request's own
+   reply): with the extended frame it is a stale reply by its seq, counted,
+   and no row holds a value at the wrong time (across the gap its timeout
+   leaves, the device clock advances as much as the PC's); with the paper
+   frame the window takes the later of the two frames. The run goes on.
 """
 import argparse
 import json
@@ -133,6 +139,46 @@ def main():
         check(len(rows) == 500 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
         aside = os.path.join(tmp, "faults", "n10_r1.csv.partial.1")
         check(os.path.exists(aside), "faults: the cut attempt kept aside as .partial.1")
+
+        # 3. A late reply.
+        for frame in ("extended", "paper"):
+            rig = Rig(a.rig, tmp, "rig3" + frame)
+
+            def late():
+                time.sleep(2.5)
+                rig.fault("delay 0.02")
+
+            t = threading.Thread(target=late)
+            t.start()
+            out = "late_" + frame
+            rc, err = capture(a.capture, tmp, rig, out, "--samples", "10", "--rounds", "1", "--readings", "400",
+                              "--frame", frame)
+            t.join()
+            rig.stop()
+            check(rc == 0, f"late {frame}: the run completes (rc {rc}): {err[-400:]}")
+            if rc != 0:
+                continue
+            stale, timeouts = summary_count(err, "stale replies"), summary_count(err, "timeouts")
+            # The delayed reply times out and then arrives as a stale reply; a
+            # loaded machine may add late replies of its own, each a timeout too.
+            check(stale >= 1 and stale <= timeouts and (timeouts > 1 or stale == 1),
+                  f"late {frame}: the late reply counted once as stale ({stale} stale, {timeouts} timeouts)")
+            _, header, rows = read_log(os.path.join(tmp, out, "n10_r1.csv"))
+            check(len(rows) == 400, f"late {frame}: 400 rows, got {len(rows)}")
+            if frame != "extended":
+                continue
+            # A late reply taken for the next request would show as a gap of two
+            # intervals in t_s over which the device clock moved only one.
+            gaps = 0
+            for r0, r1 in zip(rows, rows[1:]):
+                dt = float(r1["t_s"]) - float(r0["t_s"])
+                if dt > 0.0225:
+                    gaps += 1
+                    ddev = float(r1["t_dev_s"]) - float(r0["t_dev_s"])
+                    check(abs(dt - ddev) < 0.0075,
+                          f"late extended: across the gap at t_s {r0['t_s']} the device clock moved {ddev:.4f} s, "
+                          f"the PC's {dt:.4f} s")
+            check(gaps >= 1, "late extended: the delayed reply left a gap in t_s")
     return finish("capture on the rig")
 
 

@@ -29,11 +29,17 @@ TEST(RigFaults, ParsesEveryCommand) {
   auto on = parse_fault_command("i2c-on\r");
   ASSERT_TRUE(on);
   EXPECT_EQ(on->kind, FaultKind::i2c_on);
+  auto delay = parse_fault_command("delay 0.02");
+  ASSERT_TRUE(delay) << delay.error().message;
+  EXPECT_EQ(delay->kind, FaultKind::delay);
+  EXPECT_EQ(delay->arg, 0.02);
+  EXPECT_EQ(gyro::rig::fault_name(FaultKind::delay), "delay");
 }
 
 TEST(RigFaults, RejectsMalformedCommands) {
   for (const char* bad : {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5",
-                          "garbage 70000", "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf"}) {
+                          "garbage 70000", "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01",
+                          "delay 1 2"}) {
     auto r = parse_fault_command(bad);
     EXPECT_FALSE(r) << "'" << bad << "' was accepted";
     if (!r) {
