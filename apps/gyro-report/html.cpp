@@ -133,20 +133,23 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
       }
     }
     out += "</tbody>\n</table>\n";
-    out += "<p class=\"note\">" +
-           xml_escape(fmt::format(
-               "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, its band "
-               "the mean +- the standard error of a {}-round average (the closed form's sd of one run / "
-               "sqrt({})); expected maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the "
-               "shared sensor model, its band the {:.0f} % to {:.0f} % quantiles of that maximum; bias "
-               "samples {:.4g} ms apart, {} readings {:.4g} ms apart.",
-               prediction->model, prediction->source,
-               prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
-               prediction->rounds, prediction->rounds, prediction->rounds, prediction->mc_runs,
-               prediction->seed, 100 * prediction->max_band_low_probability,
-               100 * prediction->max_band_high_probability, prediction->sample_interval_s * 1e3,
-               prediction->readings, prediction->reading_interval_s * 1e3)) +
-           "</p>\n";
+    out +=
+        "<p class=\"note\">" +
+        xml_escape(fmt::format(
+            "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, its band "
+            "the mean +- the standard error of a {}-round average (the closed form's sd of one run / "
+            "sqrt({})); expected maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the "
+            "shared sensor model, its band the {:.0f} % to {:.0f} % quantiles of that maximum; bias "
+            "samples {:.4g} ms apart, {} readings {:.4g} ms apart ({}).",
+            prediction->model, prediction->source,
+            prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
+            prediction->rounds, prediction->rounds, prediction->rounds, prediction->mc_runs, prediction->seed,
+            100 * prediction->max_band_low_probability, 100 * prediction->max_band_high_probability,
+            prediction->sample_interval_s * 1e3, prediction->readings, prediction->reading_interval_s * 1e3,
+            prediction->reading_interval_from_logs
+                ? std::string("the logs' interval_ms")
+                : "the paper's interval; " + prediction->reading_interval_note)) +
+        "</p>\n";
   }
   const std::string rounding = rounding_note(c, d);
   if (!rounding.empty()) out += "<p class=\"note\">" + xml_escape(rounding) + "</p>\n";

@@ -71,8 +71,9 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
   return logs;
 }
 
-Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg, const Diagnostics& diag,
-                                     std::vector<RunTrace>* traces) {
+Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg,
+                                     const Diagnostics& diag, std::vector<RunTrace>* traces,
+                                     std::vector<RunInterval>* intervals) {
   std::vector<RunFit> runs;
   runs.reserve(logs.size());
   using clock = std::chrono::steady_clock;
@@ -127,6 +128,10 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     const LogInfo& info = reader->info();
     runs.push_back(RunFit::from_fit(info.samples, info.round, *line, source));
     if (trace) traces->push_back(RunTrace{info.samples, info.round, source, trace->points()});
+    if (intervals != nullptr) {
+      const auto ms = info.get("interval_ms");
+      intervals->push_back(RunInterval{source, ms ? std::optional<std::string>(*ms) : std::nullopt});
+    }
     std::error_code ec;
     const auto size = fs::file_size(logs[i], ec);
     if (!ec) bytes_done += size;
@@ -135,6 +140,57 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     fmt::print(stderr, "\r\x1b[Kread {} logs ({:.0f} MB)\n", logs.size(), static_cast<double>(bytes_done) / 1e6);
   }
   return runs;
+}
+
+ReadingIntervalChoice choose_reading_interval(const std::vector<RunInterval>& runs, double step_s) {
+  ReadingIntervalChoice c;
+  const std::string fallback = fmt::format("the paper's {:g} ms is used", kPaperReadingIntervalS * 1e3);
+  if (runs.empty()) {
+    c.note = "no run logs (--rounds): " + fallback;
+    return c;
+  }
+  std::size_t missing = 0;
+  const RunInterval* first_missing = nullptr;
+  for (const RunInterval& r : runs) {
+    if (!r.interval_ms) {
+      ++missing;
+      if (first_missing == nullptr) first_missing = &r;
+    }
+  }
+  if (missing > 0) {
+    c.note = fmt::format("{} of {} logs have no interval_ms metadata (e.g. {}): {}", missing, runs.size(),
+                         first_missing->source, fallback);
+    return c;
+  }
+  std::optional<double> first_ms;
+  const RunInterval* first_run = nullptr;
+  for (const RunInterval& r : runs) {
+    const auto ms = parse_log_number(*r.interval_ms);
+    if (!ms || !(*ms > 0.0) || *ms > 10000.0) {
+      c.note = fmt::format("{}: interval_ms '{}' is not a number of milliseconds in (0, 10000]: {}", r.source,
+                           *r.interval_ms, fallback);
+      return c;
+    }
+    if (!first_ms) {
+      first_ms = *ms;
+      first_run = &r;
+    } else if (std::fabs(*ms - *first_ms) > 1e-9 * *first_ms) {
+      c.note = fmt::format("the logs disagree on interval_ms ({} in {}, {} in {}): {}",
+                           *first_run->interval_ms, first_run->source, *r.interval_ms, r.source, fallback);
+      return c;
+    }
+  }
+  const double interval_s = *first_ms * 1e-3;
+  const double steps = interval_s / step_s;
+  if (std::fabs(steps - std::round(steps)) > 1e-6) {
+    c.note = fmt::format(
+        "the logs' interval_ms {} is not a whole number of the Monte Carlo's {:g} ms integration steps: {}",
+        *first_run->interval_ms, step_s * 1e3, fallback);
+    return c;
+  }
+  c.interval_s = interval_s;
+  c.from_logs = true;
+  return c;
 }
 
 namespace {

@@ -65,12 +65,15 @@ only Fig. 8 and 9 are drawn. The yaw figures keep at most 2000 points a run
 
 --predict adds what the noise model predicts for the N present (the same
 computation as 'gyro-report predict': bias samples 5 ms apart, as many
-readings 15 ms apart as the shortest run has, 4000 with --rounds): the
-closed-form mean slope on Fig. 8 and the expected maximum over the rounds
-present (a seeded Monte Carlo of --predict-runs runs) on Fig. 9, as a table
-after the summary, as "prediction" in the JSON and in the HTML. The noise
-terms are the datasheet's, or --rig-model's, or --allan-json FILE's (the
-output of 'gyro-report allan --json').
+readings as the shortest run has, 4000 with --rounds, spaced by the logs'
+'# interval_ms:' when every log has the same one, else the paper's 15 ms
+with a note): the closed-form mean slope on Fig. 8 in a band of +- the
+standard error of an average over the rounds present, and the expected
+maximum over the rounds (a seeded Monte Carlo of --predict-runs runs) on
+Fig. 9 in the band of its 10-90 % quantiles; also a table after the
+summary, "prediction" in the JSON and the HTML, each saying which reading
+interval was used. The noise terms are the datasheet's, or --rig-model's,
+or --allan-json FILE's (the output of 'gyro-report allan --json').
 
 Examples:
   gyro-report examples/campaign
@@ -84,6 +87,12 @@ Subcommands (each has its own --help):
   gyro-report predict         predicted mean/max slope for the paper's N beside its measurements
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
+
+/// Where the reading interval of `p` came from, in a few words.
+std::string reading_interval_text(const gyro::report::ReportPrediction& p) {
+  return p.reading_interval_from_logs ? "the logs' interval_ms"
+                                      : "the paper's interval; " + p.reading_interval_note;
+}
 
 /// The prediction beside the measured summary, for stdout.
 std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportPrediction& p, int d) {
@@ -109,10 +118,10 @@ std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportP
   t += fmt::format(
       "predicted mean: closed form{}; mean_band: mean +- 1 standard error of a {}-round average (sd of one "
       "run / sqrt({})); maximum: Monte Carlo, {} runs, seed {}, max_band its {:.0f} % to {:.0f} % quantiles; "
-      "bias samples {:.4g} ms apart, {} readings {:.4g} ms apart\n",
+      "bias samples {:.4g} ms apart, {} readings {:.4g} ms apart ({})\n",
       p.approximate ? " (approximate: bias instability as a random constant)" : "", p.rounds, p.rounds,
       p.mc_runs, p.seed, 100 * p.max_band_low_probability, 100 * p.max_band_high_probability,
-      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3);
+      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3, reading_interval_text(p));
   return t;
 }
 
@@ -222,7 +231,8 @@ int run(int argc, char** argv) {
   };
 
   std::vector<gyro::RunFit> runs;
-  std::vector<gyro::report::RunTrace> traces;  // decimated yaw, for Fig. 3-7
+  std::vector<gyro::report::RunTrace> traces;        // decimated yaw, for Fig. 3-7
+  std::vector<gyro::report::RunInterval> intervals;  // each log's interval_ms, for --predict
   if (!rounds_path.empty()) {
     auto r = gyro::report::read_rounds(rounds_path);
     if (!r) return fail(r.error());
@@ -241,7 +251,8 @@ int run(int argc, char** argv) {
       }
       diag.progress = total > (64u << 20);
     }
-    auto r = gyro::report::fit_logs(*logs, target_deg, diag, figures_wanted ? &traces : nullptr);
+    auto r = gyro::report::fit_logs(*logs, target_deg, diag, figures_wanted ? &traces : nullptr,
+                                    predict ? &intervals : nullptr);
     if (!r) return fail(r.error());
     runs = std::move(*r);
   }
@@ -279,6 +290,12 @@ int run(int argc, char** argv) {
     if (uneven)
       diag.note(
           fmt::format("note: the N have different numbers of rounds; predicting the maximum of {}", rounds));
+    // The readings' spacing: the logs' interval_ms when they all say the same.
+    const gyro::report::ReadingIntervalChoice interval = gyro::report::choose_reading_interval(intervals);
+    po.reading_interval_s = interval.interval_s;
+    po.reading_interval_from_logs = interval.from_logs;
+    po.reading_interval_note = interval.note;
+    if (!interval.from_logs && rounds_path.empty()) diag.note("note: --predict: " + interval.note);
     auto p = gyro::report::predict_for_report(po, ns);
     if (!p) return fail(p.error());
     prediction = std::move(*p);

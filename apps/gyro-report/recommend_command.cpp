@@ -564,6 +564,8 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
   out.sample_interval_s = options.sample_interval_s;
   out.readings = o.readings;
   out.reading_interval_s = o.reading_interval_s;
+  out.reading_interval_from_logs = options.reading_interval_from_logs;
+  out.reading_interval_note = options.reading_interval_note;
   out.max_band_low_probability = kMaxBandLow;
   out.max_band_high_probability = kMaxBandHigh;
   for (int n : samples) {
@@ -580,11 +582,15 @@ std::string prediction_json(const ReportPrediction& p) {
   auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
   std::string j = fmt::format(
       "{{\"model\": {}, \"source\": {}, \"rounds\": {}, \"monte_carlo_runs\": {}, \"seed\": {}, "
-      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"closed_form_approximate\": "
+      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"reading_interval_from\": "
+      "{}, "
+      "\"reading_interval_note\": {}, \"closed_form_approximate\": "
       "{}, \"max_band_probabilities\": {},"
       "\n    \"slopes\": [",
       json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed,
       json_number(p.sample_interval_s), p.readings, json_number(p.reading_interval_s),
+      json_quote(p.reading_interval_from_logs ? "logs" : "paper_default"),
+      p.reading_interval_from_logs ? std::string("null") : json_quote(p.reading_interval_note),
       p.approximate ? "true" : "false",
       fmt::format("[{}, {}]", json_number(p.max_band_low_probability),
                   json_number(p.max_band_high_probability)));

@@ -42,6 +42,8 @@ struct ReportPredictionOptions {
   double sample_interval_s = 0.005;   ///< bias sample interval, s (the paper's 5 ms)
   int readings = 4000;                ///< yaw readings per run (>= 2; the paper's 4000)
   double reading_interval_s = 0.015;  ///< their spacing, s (the paper's 15 ms)
+  bool reading_interval_from_logs = false;  ///< reading_interval_s is the logs' interval_ms (for the output)
+  std::string reading_interval_note;        ///< why it is not (empty when it is), for the output
 };
 
 /// The predicted slopes for the N of a report, as `gyro-report predict`
@@ -56,6 +58,8 @@ struct ReportPrediction {
   double sample_interval_s = 0.005;   ///< s
   int readings = 4000;                ///< yaw readings per run
   double reading_interval_s = 0.015;  ///< s
+  bool reading_interval_from_logs = false;  ///< taken from the logs' interval_ms (else the paper's default)
+  std::string reading_interval_note;        ///< why the logs' interval was not used (empty: it was)
   bool approximate = false;           ///< the closed form was approximate (bias instability)
   double max_band_low_probability = 0.1;   ///< the quantile of the maximum's band's lower edge
   double max_band_high_probability = 0.9;  ///< and of its upper edge
@@ -87,7 +91,9 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
 
 /// The prediction as a JSON object (one line per row): model, source,
 /// rounds, runs, seed, sample_interval_s, readings, reading_interval_s,
-/// closed_form_approximate, max_band_probabilities and "slopes":
+/// reading_interval_from ("logs" or "paper_default"), reading_interval_note
+/// (null when from the logs), closed_form_approximate,
+/// max_band_probabilities and "slopes":
 /// [{samples, closed_form_mean_slope_dps, monte_carlo_mean_slope_dps,
 /// monte_carlo_expected_max_slope_dps, closed_form_sd_slope_dps,
 /// mean_band_low_slope_dps, mean_band_high_slope_dps, mean_band_from,

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,11 +42,37 @@ struct RunTrace {
 /// Points kept per run for the yaw figures.
 inline constexpr std::size_t kTracePoints = 2000;
 
+/// What one run log says about the spacing of its readings (for --predict).
+struct RunInterval {
+  std::string source;                      ///< the log file
+  std::optional<std::string> interval_ms;  ///< its `# interval_ms:` value as written (absent: no such key)
+};
+
 /// Fits every log (streamed: rows are never held): drift error
 /// |yaw_deg - target_deg| against t_s. Errors name file:line. When `traces`
-/// is given, also appends each run's decimated yaw to it (same order).
+/// is given, also appends each run's decimated yaw to it (same order); when
+/// `intervals` is given, each run's interval_ms metadata.
 Result<std::vector<RunFit>> fit_logs(const std::vector<std::filesystem::path>& logs, double target_deg,
-                                     const Diagnostics& diag, std::vector<RunTrace>* traces = nullptr);
+                                     const Diagnostics& diag, std::vector<RunTrace>* traces = nullptr,
+                                     std::vector<RunInterval>* intervals = nullptr);
+
+/// The paper's reading interval, s (15 ms), used when the logs do not say.
+inline constexpr double kPaperReadingIntervalS = 0.015;
+
+/// The reading interval to predict with, and where it came from.
+struct ReadingIntervalChoice {
+  double interval_s = kPaperReadingIntervalS;  ///< s
+  bool from_logs = false;                      ///< the logs' interval_ms (else the paper's 15 ms)
+  std::string note;                            ///< why the logs' value was not used (empty when it was)
+};
+
+/// The logs' common `interval_ms` when every log has one, all agree (within
+/// 1e-9 relative) and it is a whole number of `step_s` (the Monte Carlo's
+/// integration step; > 0) in (0, 10 s]; otherwise the paper's 15 ms with a
+/// note naming the first log that is missing it, the values that disagree,
+/// or the value that cannot be used. No logs (--rounds): the paper's 15 ms
+/// with a note.
+ReadingIntervalChoice choose_reading_interval(const std::vector<RunInterval>& runs, double step_s = 0.001);
 
 /// Reads per-round coefficients from a CSV with the columns samples, round,
 /// intercept_deg, slope_deg_per_s, r2 (any order, more columns ignored).

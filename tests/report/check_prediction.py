@@ -20,6 +20,7 @@ import argparse
 import json
 import math
 import os
+import random
 import sys
 import tempfile
 
@@ -236,6 +237,91 @@ def case_figures_and_html():
         for n in EXAMPLE_NS:
             cell = f"{ref[n]['mean_band_low_slope_dps']:.4f} &ndash; {ref[n]['mean_band_high_slope_dps']:.4f}"
             check(cell in text, f"HTML: N={n} mean band {cell} missing")
+
+
+def write_campaign(folder, interval_ms, ns=(10, 100), rounds=2, rows=400, seed=5):
+    """Run logs (DESIGN.md section 2) of a still gyro read every interval_ms
+    (None: no interval_ms line; a dict N -> value sets it per N): white-noise
+    yaw, seeded. Returns the folder."""
+    r = random.Random(seed)
+    for n in ns:
+        ms = interval_ms.get(n) if isinstance(interval_ms, dict) else interval_ms
+        for k in range(1, rounds + 1):
+            os.makedirs(os.path.join(folder, f"n{n}"), exist_ok=True)
+            with open(os.path.join(folder, f"n{n}", f"round{k}.csv"), "w") as f:
+                f.write(f"# gyro-drift log v1\n# samples: {n}\n# round: {k}\n")
+                if ms is not None:
+                    f.write(f"# interval_ms: {ms}\n")
+                f.write("seq,t_s,yaw_deg\n")
+                bias, yaw = r.gauss(0.0, 0.02), 0.0
+                dt = (ms if isinstance(ms, (int, float)) else 15) / 1000.0
+                for i in range(rows):
+                    f.write(f"{i},{i * dt:.6f},{yaw:.6f}\n")
+                    yaw += bias * dt + r.gauss(0.0, 0.005 * math.sqrt(dt))
+    return folder
+
+
+def prediction_of(folder, *extra):
+    rc, out, err = cf.run(folder, "--json", "-", "--predict", *extra)
+    check(rc == 0, f"gyro-report {folder} --predict: exit {rc}; stderr:\n{err}")
+    return json.loads(out)["prediction"], err
+
+
+def case_reading_interval():
+    with tempfile.TemporaryDirectory() as tmp:
+        # Every log at 10 ms: the prediction is for 10 ms readings, as many
+        # as the logs have, and equals predict's for those options.
+        ten = write_campaign(os.path.join(tmp, "ten"), 10)
+        pred, err = prediction_of(ten)
+        check(pred["reading_interval_s"] == 0.01 and pred["reading_interval_from"] == "logs" and
+              pred["reading_interval_note"] is None,
+              f"10 ms logs: reading interval {pred['reading_interval_s']} from {pred['reading_interval_from']!r}, "
+              f"note {pred['reading_interval_note']!r}")
+        check(pred["readings"] == 400, f"readings {pred['readings']}, the logs have 400")
+        check("interval" not in err, f"a note about the interval although the logs agree: {err!r}")
+        out, _ = cf.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
+                           "--reading-interval-s", "0.01", "--mc-runs", str(MC_RUNS), "--json", "-")
+        ref = {p["samples"]: p for p in json.loads(out)["predictions"]}
+        at15, _ = cf.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
+                            "--mc-runs", str(MC_RUNS), "--json", "-")
+        ref15 = {p["samples"]: p for p in json.loads(at15)["predictions"]}
+        for s in pred["slopes"]:
+            n = s["samples"]
+            for key in ("closed_form_mean_slope_dps", "monte_carlo_expected_max_slope_dps", *BAND_KEYS):
+                check(math.isclose(s[key], ref[n][key], rel_tol=1e-12),
+                      f"10 ms: N={n} {key} = {s[key]}, predict --reading-interval-s 0.01 says {ref[n][key]}")
+            check(not math.isclose(s["closed_form_mean_slope_dps"], ref15[n]["closed_form_mean_slope_dps"],
+                                   rel_tol=1e-9), f"N={n}: the 10 ms prediction equals the 15 ms one")
+        text, _ = cf.run_ok(ten, "--predict", "-q")
+        check("400 readings 10 ms apart (the logs' interval_ms)" in text, "stdout does not say 10 ms from the logs")
+        page = os.path.join(tmp, "report.html")
+        cf.run_ok(ten, "--predict", "-q", "--html", page)
+        with open(page, encoding="utf-8") as f:
+            html_text = f.read()
+        check(any(f"10 ms apart (the logs{q} interval_ms)" in html_text for q in ("'", "&#39;", "&apos;")),
+              "the HTML does not say the interval came from the logs")
+        # Fallbacks to the paper's 15 ms, each with a note saying why.
+        cases = {
+            "missing": ({10: 10, 100: None}, "no interval_ms"),
+            "disagree": ({10: 10, 100: 15}, "disagree on interval_ms"),
+            "fraction": (12.5, "not a whole number"),
+            "garbage": ("fast", "not a number of milliseconds"),
+        }
+        for name, (ms, why) in cases.items():
+            folder = write_campaign(os.path.join(tmp, name), ms)
+            pred, err = prediction_of(folder)
+            check(pred["reading_interval_s"] == 0.015 and pred["reading_interval_from"] == "paper_default",
+                  f"{name}: reading interval {pred['reading_interval_s']} from {pred['reading_interval_from']!r}")
+            check(why in pred["reading_interval_note"] and "15 ms" in pred["reading_interval_note"],
+                  f"{name}: note {pred['reading_interval_note']!r} does not say '{why}' and 15 ms")
+            check(why in err, f"{name}: no note on stderr: {err!r}")
+            text, _ = cf.run_ok(folder, "--predict", "-q")
+            check("15 ms apart (the paper's interval; " in text, f"{name}: stdout does not say the paper's 15 ms")
+        rounds = os.path.join(cf.FIX, "paper", "regression_rounds.csv")
+        out, _ = cf.run_ok("--rounds", rounds, "--json", "-", "--predict", "-q")
+        pred = json.loads(out)["prediction"]
+        check(pred["reading_interval_from"] == "paper_default" and "--rounds" in pred["reading_interval_note"],
+              f"--rounds: {pred['reading_interval_from']!r}, {pred['reading_interval_note']!r}")
 
 
 def case_errors():
