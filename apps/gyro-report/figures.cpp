@@ -298,6 +298,40 @@ std::optional<double> axis_value(double v, bool log) {
   return std::log10(v);
 }
 
+/// Series `s` in axis units, points with a non-finite or (log axis)
+/// non-positive x or y left out; `lo`/`hi` are the bar or band ends (NaN:
+/// none at that point; on a log axis an end <= 0 is clipped to `floor`).
+struct AxisSeries {
+  std::vector<PLFLT> x, y, lo, hi;
+};
+
+AxisSeries axis_series(const Series& s, const Plot& plot, double floor) {
+  AxisSeries a;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    const auto x = axis_value(s.x[i], plot.log_x);
+    const auto y = axis_value(s.y[i], plot.log_y);
+    if (!x || !y) continue;
+    a.x.push_back(*x);
+    a.y.push_back(*y);
+    double lo = kNaN, hi = kNaN;
+    if (!s.y_err.empty() && std::isfinite(s.y_err[i]) && s.y_err[i] != 0.0) {
+      lo = s.y[i] - std::fabs(s.y_err[i]);
+      hi = s.y[i] + std::fabs(s.y_err[i]);
+    } else if (!s.y_low.empty() && std::isfinite(s.y_low[i]) && std::isfinite(s.y_high[i])) {
+      lo = s.y_low[i];
+      hi = s.y_high[i];
+    }
+    if (std::isfinite(lo) && std::isfinite(hi) && plot.log_y) {
+      hi = hi > 0.0 ? std::log10(hi) : kNaN;
+      lo = std::isfinite(hi) ? (lo > 0.0 ? std::log10(lo) : floor) : kNaN;
+    }
+    a.lo.push_back(lo);
+    a.hi.push_back(hi);
+  }
+  return a;
+}
+
 /// The plot's data ranges, in axis units (log10 on a log axis). Error bars
 /// and bands widen y.
 struct Extent {
@@ -318,23 +352,13 @@ Result<Extent> data_extent(const Plot& plot) {
                         fmt::format("plot '{}': series '{}' has both symmetric and asymmetric error bars",
                                     plot.title, s.label));
     }
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      const auto x = axis_value(s.x[i], plot.log_x);
-      const auto y = axis_value(s.y[i], plot.log_y);
-      if (!x || !y) continue;
-      e.x.add(*x);
-      e.y.add(*y);
-      const double err = s.y_err.empty() || !std::isfinite(s.y_err[i]) ? 0.0 : std::fabs(s.y_err[i]);
-      if (err > 0.0) {
-        for (const double end : {s.y[i] - err, s.y[i] + err}) {
-          if (const auto v = axis_value(end, plot.log_y)) e.y.add(*v);
-        }
-      }
-      if (have_ends) {
-        for (const double end : {s.y_low[i], s.y_high[i]}) {
-          if (const auto v = axis_value(end, plot.log_y)) e.y.add(*v);
-        }
-      }
+    // A bar end <= 0 on a log axis does not widen the range (NaN floor).
+    const AxisSeries a = axis_series(s, plot, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < a.x.size(); ++i) {
+      e.x.add(a.x[i]);
+      e.y.add(a.y[i]);
+      e.y.add(a.lo[i]);  // Range::add skips NaN
+      e.y.add(a.hi[i]);
     }
   }
   if (e.x.empty() || e.y.empty()) {
@@ -441,40 +465,6 @@ const char* device_name(PlotFormat f) {
 /// cmap0 index of series k's colour and of its band tint.
 PLINT series_colour(std::size_t k) { return kFirstSeries + static_cast<PLINT>(k % kSeriesRgb.size()); }
 PLINT band_colour(std::size_t k) { return kFirstBand + static_cast<PLINT>(k % kSeriesRgb.size()); }
-
-/// Series `s` in axis units, points with a non-finite or (log axis)
-/// non-positive x or y left out; `lo`/`hi` are the bar or band ends (NaN:
-/// none at that point; on a log axis an end <= 0 is clipped to `floor`).
-struct AxisSeries {
-  std::vector<PLFLT> x, y, lo, hi;
-};
-
-AxisSeries axis_series(const Series& s, const Plot& plot, double floor) {
-  AxisSeries a;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    const auto x = axis_value(s.x[i], plot.log_x);
-    const auto y = axis_value(s.y[i], plot.log_y);
-    if (!x || !y) continue;
-    a.x.push_back(*x);
-    a.y.push_back(*y);
-    double lo = kNaN, hi = kNaN;
-    if (!s.y_err.empty() && std::isfinite(s.y_err[i]) && s.y_err[i] != 0.0) {
-      lo = s.y[i] - std::fabs(s.y_err[i]);
-      hi = s.y[i] + std::fabs(s.y_err[i]);
-    } else if (!s.y_low.empty() && std::isfinite(s.y_low[i]) && std::isfinite(s.y_high[i])) {
-      lo = s.y_low[i];
-      hi = s.y_high[i];
-    }
-    if (std::isfinite(lo) && std::isfinite(hi) && plot.log_y) {
-      hi = hi > 0.0 ? std::log10(hi) : kNaN;
-      lo = std::isfinite(hi) ? (lo > 0.0 ? std::log10(lo) : floor) : kNaN;
-    }
-    a.lo.push_back(lo);
-    a.hi.push_back(hi);
-  }
-  return a;
-}
 
 /// Series k's palette slot: its own colour, or its position.
 std::size_t palette_slot(const Plot& plot, std::size_t k) {

@@ -10,35 +10,25 @@ closed-form slope of DESIGN.md section 5.
 
 Usage: check_allan_cli.py --exe PATH/gyro-report CASE
 """
-import argparse
 import json
 import math
 import os
 import random
 import re
-import subprocess
 import sys
-import tempfile
 import xml.etree.ElementTree as ET
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import check_figures as cf  # noqa: E402  (the PNG decoder and SVG checks)
-
-EXE = None
-TMP = None
+import check_figures as cf  # the PNG decoder and SVG checks
+import reporttest as rt
+from reporttest import check
 
 
 def run(*args, expect=0):
-    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=300)
-    if p.returncode != expect:
-        raise AssertionError(f"{' '.join(args)}: exit {p.returncode}, expected {expect}\n"
-                             f"stdout: {p.stdout[:2000]}\nstderr: {p.stderr[:2000]}")
+    """gyro-report with args, which must exit `expect`; returns rt.Ran."""
+    p = rt.run(*args)
+    check(p.returncode == expect, f"{' '.join(args)}: exit {p.returncode}, expected {expect}\n"
+          f"stdout: {p.stdout[:2000]}\nstderr: {p.stderr[:2000]}")
     return p
-
-
-def check(cond, what):
-    if not cond:
-        raise AssertionError(what)
 
 
 def near(value, truth, rel, what):
@@ -46,7 +36,7 @@ def near(value, truth, rel, what):
 
 
 def path(name):
-    return os.path.join(TMP, name)
+    return os.path.join(rt.TMP, name)
 
 
 def simulate(n, tau0, n_dps_rthz, k_dps_rts, seed):
@@ -404,26 +394,5 @@ def case_help():
         check(cmd in p.stdout, f"main --help does not mention {cmd}")
 
 
-CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
-
-
-def main():
-    global EXE, TMP
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--exe", required=True)
-    ap.add_argument("case", choices=sorted(CASES))
-    a = ap.parse_args()
-    EXE = a.exe
-    with tempfile.TemporaryDirectory(prefix="allan_cli_") as d:
-        TMP = d
-        try:
-            CASES[a.case]()
-        except AssertionError as e:
-            print(f"FAIL {a.case}: {e}", file=sys.stderr)
-            return 1
-    print(f"ok {a.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="allan_cli_"))

@@ -19,7 +19,6 @@ passes, 77 (skipped) when Chromium is not installed for the Chromium case,
 otherwise 1 with a message saying what differed.
 """
 
-import argparse
 import html.parser
 import math
 import os
@@ -32,35 +31,12 @@ import tempfile
 import xml.etree.ElementTree as ET
 import zlib
 
-EXE = FIX = EXAMPLES = None
-SKIP = 77
+import reporttest as rt
+from reporttest import Failure, Skipped, check, run, run_ok  # noqa: F401  (check_prediction.py uses them too)
+
 PAGE = (1000, 680)
 EXAMPLE_NS = [10, 50, 100, 500, 1000]
 SVG_NS = "{http://www.w3.org/2000/svg}"
-
-
-class Failure(Exception):
-    pass
-
-
-class Skipped(Exception):
-    pass
-
-
-def check(cond, message):
-    if not cond:
-        raise Failure(message)
-
-
-def run(*args):
-    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120)
-    return p.returncode, p.stdout, p.stderr
-
-
-def run_ok(*args):
-    rc, out, err = run(*args)
-    check(rc == 0, f"gyro-report {' '.join(args)}: exit {rc}, expected 0; stderr:\n{err}")
-    return out, err
 
 
 # --- PNG ----------------------------------------------------------------------
@@ -188,7 +164,7 @@ def expected_figures(ns):
 def case_plots_all_formats():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "new", "figures")  # created by gyro-report
-        _, err = run_ok(EXAMPLES, "--plots", out, "-q")
+        _, err = run_ok(rt.EXAMPLES, "--plots", out, "-q")
         check(err == "", f"-q: expected a quiet stderr, got {err!r}")
         figs = expected_figures(EXAMPLE_NS)
         want = {f"{stem}.{ext}" for stem in figs for ext in ("png", "svg", "pdf")}
@@ -215,22 +191,22 @@ def case_plots_all_formats():
 
 def case_plot_format_subset():
     with tempfile.TemporaryDirectory() as tmp:
-        run_ok(os.path.join(FIX, "campaign"), "--plots", tmp, "--plot-format", "SVG, png", "-q")
+        run_ok(os.path.join(rt.FIX, "campaign"), "--plots", tmp, "--plot-format", "SVG, png", "-q")
         got = sorted(os.listdir(tmp))
         want = sorted(f"{s}.{e}" for s in ("yaw_n10", "yaw_n100", "yaw_n1000", "average_slope", "max_slope")
                       for e in ("svg", "png"))
         check(got == want, f"--plot-format svg,png: files {got}, expected {want}")
-    rc, _, err = run(os.path.join(FIX, "campaign"), "--plot-format", "png")
+    rc, _, err = run(os.path.join(rt.FIX, "campaign"), "--plot-format", "png")
     check(rc == 2 and "--plots" in err, f"--plot-format without --plots: exit {rc}, expected 2; {err!r}")
     for bad, what in (("png,gif", "'gif'"), ("png,png", "twice"), ("", "''")):
-        rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", "unused", "--plot-format", bad)
+        rc, _, err = run(os.path.join(rt.FIX, "campaign"), "--plots", "unused", "--plot-format", bad)
         check(rc == 2, f"--plot-format {bad!r}: exit {rc}, expected 2 (usage)")
         check(what in err, f"--plot-format {bad!r}: stderr does not say {what}: {err!r}")
 
 
 def case_rounds_plots():
     with tempfile.TemporaryDirectory() as tmp:
-        _, err = run_ok("--rounds", os.path.join(FIX, "paper", "regression_rounds.csv"), "--plots", tmp,
+        _, err = run_ok("--rounds", os.path.join(rt.FIX, "paper", "regression_rounds.csv"), "--plots", tmp,
                         "--plot-format", "svg")
         got = sorted(os.listdir(tmp))
         check(got == ["average_slope.svg", "max_slope.svg"], f"--rounds: files {got}, expected Fig. 8 and 9 only")
@@ -242,14 +218,14 @@ def case_plots_unwritable():
     with tempfile.TemporaryDirectory() as tmp:
         blocker = os.path.join(tmp, "file")
         open(blocker, "w").close()
-        rc, _, err = run(os.path.join(FIX, "campaign"), "--plots", os.path.join(blocker, "sub"))
+        rc, _, err = run(os.path.join(rt.FIX, "campaign"), "--plots", os.path.join(blocker, "sub"))
         check(rc == 1, f"--plots under a file: exit {rc}, expected 1")
         check("cannot create the plots directory" in err, f"--plots under a file: message {err!r}")
 
 
 def sanitized():
     """True when gyro-report is an ASan build (its memory use is not comparable)."""
-    with open(EXE, "rb") as f:
+    with open(rt.EXE, "rb") as f:
         return b"__asan_init" in f.read()
 
 
@@ -319,7 +295,7 @@ def check_self_contained(page, path):
 
 def make_html(tmp):
     page_path = os.path.join(tmp, "report.html")
-    run_ok(EXAMPLES, "--html", page_path, "-q")
+    run_ok(rt.EXAMPLES, "--html", page_path, "-q")
     with open(page_path, encoding="utf-8") as f:
         return page_path, f.read()
 
@@ -340,7 +316,7 @@ def case_html_self_contained():
         check("Maximum drift slope against N (paper Fig. 9)" in p.svg_titles, f"{path}: Fig. 9 missing")
         # the numbers of the tables are the JSON report's, at 4 decimals
         import json
-        out, _ = run_ok(EXAMPLES, "--json", "-", "-q")
+        out, _ = run_ok(rt.EXAMPLES, "--json", "-", "-q")
         report = json.loads(out)
         for cond in report["conditions"]:
             for key in ("slope", "intercept"):
@@ -354,7 +330,7 @@ def case_html_self_contained():
 def case_html_rounds_note():
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "r.html")
-        run_ok("--rounds", os.path.join(FIX, "paper", "regression_rounds.csv"), "--html", path, "-q")
+        run_ok("--rounds", os.path.join(rt.FIX, "paper", "regression_rounds.csv"), "--html", path, "-q")
         with open(path, encoding="utf-8") as f:
             page = f.read()
         p = check_self_contained(page, path)
@@ -398,27 +374,5 @@ def case_html_chromium():
         check("Summary over N" in dom, "rendered DOM: no summary heading")
 
 
-def main():
-    global EXE, FIX, EXAMPLES
-    cases = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", required=True)
-    ap.add_argument("--fixtures", required=True)
-    ap.add_argument("--examples", required=True, help="examples/campaign (5 N x 5 rounds)")
-    ap.add_argument("case", choices=sorted(cases))
-    a = ap.parse_args()
-    EXE, FIX, EXAMPLES = os.path.abspath(a.exe), os.path.abspath(a.fixtures), os.path.abspath(a.examples)
-    try:
-        cases[a.case]()
-    except Skipped as e:
-        print(f"SKIP {a.case}: {e}", file=sys.stderr)
-        return SKIP
-    except Failure as e:
-        print(f"FAIL {a.case}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {a.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(rt.main(__doc__, globals(), folders=("fixtures", "examples")))

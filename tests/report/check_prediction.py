@@ -16,7 +16,6 @@ series. Standard library only (Debian's /usr/bin/python3). Exit 0 when the
 case passes, otherwise 1 with a message.
 """
 
-import argparse
 import json
 import math
 import os
@@ -24,9 +23,9 @@ import random
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import check_figures as cf  # noqa: E402  (the PNG decoder, SVG checks, run helpers)
-from check_figures import Failure, check  # noqa: E402
+import check_figures as cf  # the PNG decoder and SVG checks
+import reporttest as rt
+from reporttest import check
 
 EXAMPLE_NS = [10, 50, 100, 500, 1000]
 EXAMPLE_READINGS = 3000  # rows per log in examples/campaign
@@ -34,12 +33,12 @@ MC_RUNS = 40             # --predict-runs default
 
 
 def predict_json(*extra):
-    out, _ = cf.run_ok("predict", "--samples", ",".join(str(n) for n in EXAMPLE_NS), "--json", "-", *extra)
+    out, _ = rt.run_ok("predict", "--samples", ",".join(str(n) for n in EXAMPLE_NS), "--json", "-", *extra)
     return {p["samples"]: p for p in json.loads(out)["predictions"]}
 
 
 def report_json(*extra):
-    out, _ = cf.run_ok(cf.EXAMPLES, "-q", "--json", "-", *extra)
+    out, _ = rt.run_ok(rt.EXAMPLES, "-q", "--json", "-", *extra)
     return json.loads(out)
 
 
@@ -137,8 +136,8 @@ def case_json_matches_predict():
 
 
 def case_rounds_and_models():
-    rounds = os.path.join(cf.FIX, "paper", "regression_rounds.csv")
-    out, _ = cf.run_ok("--rounds", rounds, "--json", "-", "--predict", "--rig-model", "-q")
+    rounds = os.path.join(rt.FIX, "paper", "regression_rounds.csv")
+    out, _ = rt.run_ok("--rounds", rounds, "--json", "-", "--predict", "--rig-model", "-q")
     pred = json.loads(out)["prediction"]
     check(pred["model"] == "rig model", f"model {pred['model']!r}")
     check(pred["readings"] == 4000, f"--rounds has no points: readings {pred['readings']}, expected 4000")
@@ -174,7 +173,7 @@ def case_rounds_and_models():
 
 
 def case_text_summary():
-    out, _ = cf.run_ok(cf.EXAMPLES, "-q", "--predict")
+    out, _ = rt.run_ok(rt.EXAMPLES, "-q", "--predict")
     check("Prediction (model datasheet" in out, "no prediction table on stdout")
     ref = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
     plain = report_json()
@@ -199,7 +198,7 @@ def case_text_summary():
             lo, hi = (float(v) for v in text.split(".."))
             check(abs(lo - ref[n][lo_key]) <= 5e-5 and abs(hi - ref[n][hi_key]) <= 5e-5,
                   f"N={n}: band {text}, predict says {ref[n][lo_key]}..{ref[n][hi_key]}")
-    plain_out, _ = cf.run_ok(cf.EXAMPLES, "-q")
+    plain_out, _ = rt.run_ok(rt.EXAMPLES, "-q")
     check("Prediction" not in plain_out, "the prediction is printed without --predict")
 
 
@@ -207,7 +206,7 @@ def case_figures_and_html():
     with tempfile.TemporaryDirectory() as tmp:
         figs = os.path.join(tmp, "fig")
         page = os.path.join(tmp, "report.html")
-        cf.run_ok(cf.EXAMPLES, "-q", "--predict", "--plots", figs, "--plot-format", "png,svg", "--html", page)
+        rt.run_ok(rt.EXAMPLES, "-q", "--predict", "--plots", figs, "--plot-format", "png,svg", "--html", page)
         legends = {"average_slope": "predicted (model datasheet): mean +- 1 SE of 5 rounds",
                    "max_slope": "predicted (model datasheet): max of 5, 10-90 % band"}
         for stem, legend in legends.items():
@@ -228,10 +227,10 @@ def case_figures_and_html():
             check(f"<tr><td>{n}</td>" in text and cell in text, f"HTML: N={n} predicted mean {cell} missing")
         # Without --predict the figures carry no prediction.
         plain = os.path.join(tmp, "plain")
-        cf.run_ok(cf.EXAMPLES, "-q", "--plots", plain, "--plot-format", "svg")
+        rt.run_ok(rt.EXAMPLES, "-q", "--plots", plain, "--plot-format", "svg")
         with open(os.path.join(plain, "average_slope.svg"), encoding="utf-8") as f:
             check("predicted" not in f.read(), "prediction drawn without --predict")
-        cf.run_ok(cf.EXAMPLES, "-q", "--plots", plain, "--plot-format", "png")
+        rt.run_ok(rt.EXAMPLES, "-q", "--plots", plain, "--plot-format", "png")
         shaded = tinted_pixels(os.path.join(plain, "average_slope.png"), BAND_RGB)
         check(shaded < 0.001, f"a band's tint covers {shaded:.2%} of the page without --predict")
         for n in EXAMPLE_NS:
@@ -262,7 +261,7 @@ def write_campaign(folder, interval_ms, ns=(10, 100), rounds=2, rows=400, seed=5
 
 
 def prediction_of(folder, *extra):
-    rc, out, err = cf.run(folder, "--json", "-", "--predict", *extra)
+    rc, out, err = rt.run(folder, "--json", "-", "--predict", *extra)
     check(rc == 0, f"gyro-report {folder} --predict: exit {rc}; stderr:\n{err}")
     return json.loads(out)["prediction"], err
 
@@ -279,10 +278,10 @@ def case_reading_interval():
               f"note {pred['reading_interval_note']!r}")
         check(pred["readings"] == 400, f"readings {pred['readings']}, the logs have 400")
         check("interval" not in err, f"a note about the interval although the logs agree: {err!r}")
-        out, _ = cf.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
+        out, _ = rt.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
                            "--reading-interval-s", "0.01", "--mc-runs", str(MC_RUNS), "--json", "-")
         ref = {p["samples"]: p for p in json.loads(out)["predictions"]}
-        at15, _ = cf.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
+        at15, _ = rt.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
                             "--mc-runs", str(MC_RUNS), "--json", "-")
         ref15 = {p["samples"]: p for p in json.loads(at15)["predictions"]}
         for s in pred["slopes"]:
@@ -292,10 +291,10 @@ def case_reading_interval():
                       f"10 ms: N={n} {key} = {s[key]}, predict --reading-interval-s 0.01 says {ref[n][key]}")
             check(not math.isclose(s["closed_form_mean_slope_dps"], ref15[n]["closed_form_mean_slope_dps"],
                                    rel_tol=1e-9), f"N={n}: the 10 ms prediction equals the 15 ms one")
-        text, _ = cf.run_ok(ten, "--predict", "-q")
+        text, _ = rt.run_ok(ten, "--predict", "-q")
         check("400 readings 10 ms apart (the logs' interval_ms)" in text, "stdout does not say 10 ms from the logs")
         page = os.path.join(tmp, "report.html")
-        cf.run_ok(ten, "--predict", "-q", "--html", page)
+        rt.run_ok(ten, "--predict", "-q", "--html", page)
         with open(page, encoding="utf-8") as f:
             html_text = f.read()
         check(any(f"10 ms apart (the logs{q} interval_ms)" in html_text for q in ("'", "&#39;", "&apos;")),
@@ -315,10 +314,10 @@ def case_reading_interval():
             check(why in pred["reading_interval_note"] and "15 ms" in pred["reading_interval_note"],
                   f"{name}: note {pred['reading_interval_note']!r} does not say '{why}' and 15 ms")
             check(why in err, f"{name}: no note on stderr: {err!r}")
-            text, _ = cf.run_ok(folder, "--predict", "-q")
+            text, _ = rt.run_ok(folder, "--predict", "-q")
             check("15 ms apart (the paper's interval; " in text, f"{name}: stdout does not say the paper's 15 ms")
-        rounds = os.path.join(cf.FIX, "paper", "regression_rounds.csv")
-        out, _ = cf.run_ok("--rounds", rounds, "--json", "-", "--predict", "-q")
+        rounds = os.path.join(rt.FIX, "paper", "regression_rounds.csv")
+        out, _ = rt.run_ok("--rounds", rounds, "--json", "-", "--predict", "-q")
         pred = json.loads(out)["prediction"]
         check(pred["reading_interval_from"] == "paper_default" and "--rounds" in pred["reading_interval_note"],
               f"--rounds: {pred['reading_interval_from']!r}, {pred['reading_interval_note']!r}")
@@ -326,31 +325,13 @@ def case_reading_interval():
 
 def case_errors():
     for args in (["--allan-json", "x.json"], ["--rig-model"], ["--predict-runs", "5"], ["--seed", "3"]):
-        rc, _, err = cf.run(cf.EXAMPLES, *args)
+        rc, _, err = rt.run(rt.EXAMPLES, *args)
         check(rc == 2 and "--predict" in err, f"{args} without --predict: exit {rc}, stderr {err!r}")
-    rc, out, err = cf.run(cf.EXAMPLES, "-q", "--predict", "--allan-json", "/nonexistent/allan.json")
+    rc, out, err = rt.run(rt.EXAMPLES, "-q", "--predict", "--allan-json", "/nonexistent/allan.json")
     check(rc == 1 and "allan.json" in err and out == "", f"missing Allan JSON: exit {rc}, stderr {err!r}")
-    rc, _, err = cf.run(cf.EXAMPLES, "--predict", "--predict-runs", "0")
+    rc, _, err = rt.run(rt.EXAMPLES, "--predict", "--predict-runs", "0")
     check(rc == 2, f"--predict-runs 0: exit {rc}, expected 2")
 
 
-def main():
-    cases = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", required=True)
-    ap.add_argument("--fixtures", required=True)
-    ap.add_argument("--examples", required=True, help="examples/campaign (5 N x 5 rounds, 3000 rows a log)")
-    ap.add_argument("case", choices=sorted(cases))
-    a = ap.parse_args()
-    cf.EXE, cf.FIX, cf.EXAMPLES = os.path.abspath(a.exe), os.path.abspath(a.fixtures), os.path.abspath(a.examples)
-    try:
-        cases[a.case]()
-    except Failure as e:
-        print(f"FAIL {a.case}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {a.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(rt.main(__doc__, globals(), folders=("fixtures", "examples")))

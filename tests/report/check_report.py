@@ -10,43 +10,22 @@ Standard library only (Debian's /usr/bin/python3). Exit 0 when the case
 passes; otherwise a message saying what differed.
 """
 
-import argparse
 import csv
 import io
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
+import reporttest as rt
+from reporttest import Failure, check, run, run_ok
+
 REL = 1e-9
-EXE = FIX = None
-
-
-class Failure(Exception):
-    pass
-
-
-def check(cond, message):
-    if not cond:
-        raise Failure(message)
-
-
-def run(*args, cwd=None):
-    """Runs gyro-report in the fixtures folder; returns (rc, stdout, stderr)."""
-    p = subprocess.run([EXE, *args], cwd=cwd or FIX, capture_output=True, text=True, timeout=60)
-    return p.returncode, p.stdout, p.stderr
-
-
-def run_ok(*args):
-    rc, out, err = run(*args)
-    check(rc == 0, f"gyro-report {' '.join(args)}: exit {rc}, expected 0; stderr:\n{err}")
-    return out, err
 
 
 def load(name):
-    with open(os.path.join(FIX, name)) as f:
+    with open(os.path.join(rt.FIX, name)) as f:
         return json.load(f)
 
 
@@ -130,7 +109,7 @@ def case_truncated_warning():
 
 def paper_rounds():
     rounds = {}
-    with open(os.path.join(FIX, "paper", "regression_rounds.csv")) as f:
+    with open(os.path.join(rt.FIX, "paper", "regression_rounds.csv")) as f:
         for row in csv.DictReader(f):
             rounds.setdefault(int(row["samples"]), []).append(row)
     return rounds
@@ -140,7 +119,7 @@ def case_rounds_paper():
     got, _ = json_of("--rounds", "paper/regression_rounds.csv")
     conds = {c["samples"]: c for c in got["conditions"]}
     check(sorted(conds) == [10, 50, 100, 500, 1000], f"conditions {sorted(conds)}")
-    with open(os.path.join(FIX, "paper", "regression_summary.csv")) as f:
+    with open(os.path.join(rt.FIX, "paper", "regression_summary.csv")) as f:
         summary = list(csv.DictReader(f))
     check(len(summary) == 10, "paper summary rows")
     for row in summary:
@@ -326,23 +305,6 @@ def case_help():
         check(frag in out, f"--help does not mention {frag!r}")
 
 
-def main():
-    global EXE, FIX
-    cases = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", required=True)
-    ap.add_argument("--fixtures", required=True)
-    ap.add_argument("case", choices=sorted(cases))
-    a = ap.parse_args()
-    EXE, FIX = os.path.abspath(a.exe), os.path.abspath(a.fixtures)
-    try:
-        cases[a.case]()
-    except Failure as e:
-        print(f"FAIL {a.case}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {a.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    # gyro-report runs in the fixtures folder, so cases can name files relative to it.
+    sys.exit(rt.main(__doc__, globals(), folders=("fixtures",), run_in_fixtures=True, timeout_s=60))

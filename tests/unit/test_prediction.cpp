@@ -283,13 +283,8 @@ TEST(Prediction, MaxOfRoundsQuantileMatchesSimulatedMaxima) {
 }
 
 TEST(Prediction, MaxOfRoundsQuantileBracketsTheMonteCarloExpectedMaximum) {
-  gyro::SensorConfig cfg;
-  DriftProtocol p;
-  p.samples = 10;
-  p.readings = 200;
-  gyro::MonteCarloOptions mc;
-  mc.runs = 60;
-  auto d = gyro::predict_slope_monte_carlo(cfg, p, mc);
+  const DriftProtocol p{.samples = 10, .readings = 200};
+  auto d = gyro::predict_slope_monte_carlo(gyro::SensorConfig{}, p, {.runs = 60});
   ASSERT_TRUE(d);
   auto lo = gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.1);
   auto hi = gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.9);
