@@ -31,95 +31,95 @@ namespace {
 
 typedef double v4d __attribute__((vector_size(32)));  // NOLINT: GNU vector extension
 
-/// Sums of one block of points about a centre close to the block's mean.
+/// Pass 1 of a block: sums of the offsets from its first point (t0, y0).
+struct OffsetSums {
+  double t0 = 0, y0 = 0;        ///< the block's first point
+  double off_t = 0, off_y = 0;  ///< sums of t - t0 and y - y0
+};
+
+/// Pass 2 of a block: sums about its centre (ct, cy) = first point + mean
+/// offset, which is close to the block's mean.
 struct CentredSums {
-  double centre_t = 0, centre_y = 0;    ///< the centre: first point + mean offset from it
-  double c_t = 0, c_y = 0;              ///< sums of t - centre_t and y - centre_y (~0: the correction)
+  double c_t = 0, c_y = 0;              ///< sums of t - ct and y - cy (~0: the correction)
   double c_tt = 0, c_yy = 0, c_ty = 0;  ///< sums of their squares and products
 };
 
-/// Two passes over one block of n >= 1 points (small enough to stay in L1,
-/// so the second pass reads no memory): the mean offset from the block's
-/// first point, then the sums about the centre first point + that offset.
-/// An all-equal t (or y) gives offsets of exactly 0, the centre is the value
-/// itself and every centred sum is exactly 0.
-GYRO_FIT_CLONES
-void centred_sums(const double* t, const double* y, std::size_t n, CentredSums& out) noexcept {
-  const double t0 = t[0];
-  const double y0 = y[0];
-  // Helpers take and fill vectors by reference: passing or returning one by
-  // value changes the ABI between the clones (GCC's -Wpsabi).
-  v4d a, b, c, d;
-  auto load = [](v4d& v, const double* p) { std::memcpy(&v, p, sizeof v); };
-  // Pass 1: the offsets' sums. Named accumulators, not an array (an array
-  // is kept in memory and every add waits on a store; see allan.cpp).
-  const v4d vt0 = {t0, t0, t0, t0};
-  const v4d vy0 = {y0, y0, y0, y0};
-  v4d st0 = {0, 0, 0, 0}, st1 = st0, sy0 = st0, sy1 = st0;
-  std::size_t k = 0;
-  for (; k + 8 <= n; k += 8) {
-    load(a, t + k);
-    load(b, t + k + 4);
-    load(c, y + k);
-    load(d, y + k + 4);
-    st0 += a - vt0;
-    st1 += b - vt0;
-    sy0 += c - vy0;
-    sy1 += d - vy0;
-  }
-  a = st0 + st1;
-  c = sy0 + sy1;
-  double off_t = (a[0] + a[1]) + (a[2] + a[3]);
-  double off_y = (c[0] + c[1]) + (c[2] + c[3]);
-  for (std::size_t i = k; i < n; ++i) {
-    off_t += t[i] - t0;
-    off_y += y[i] - y0;
-  }
-  const double nb = static_cast<double>(n);
-  const double ct = t0 + off_t / nb;
-  const double cy = y0 + off_y / nb;
+/// How far ahead of pass 1 the sweep asks for data (points: 2 KB of each
+/// of t and y). With the hardware prefetcher alone (which stops at 4 KB
+/// page boundaries, while the sweep's arithmetic keeps fewer loads in
+/// flight than a bare loop would) the sweep took ~30 % longer than a bare
+/// sum of the same arrays; with it, 5-10 % (10^7 points, measured here).
+constexpr std::size_t kPrefetchAhead = 256;
 
-  // Pass 2: centred sums, two sets of accumulators to hide the add latency.
-  const v4d vct = {ct, ct, ct, ct};
-  const v4d vcy = {cy, cy, cy, cy};
-  v4d at0 = {0, 0, 0, 0}, at1 = at0, ay0 = at0, ay1 = at0;
-  v4d att0 = at0, att1 = at0, ayy0 = at0, ayy1 = at0, aty0 = at0, aty1 = at0;
-  for (k = 0; k + 8 <= n; k += 8) {
-    load(a, t + k);
-    load(b, t + k + 4);
-    load(c, y + k);
-    load(d, y + k + 4);
-    const v4d dt0 = a - vct;
-    const v4d dt1 = b - vct;
-    const v4d dy0 = c - vcy;
-    const v4d dy1 = d - vcy;
-    at0 += dt0;
-    ay0 += dy0;
-    att0 += dt0 * dt0;
-    ayy0 += dy0 * dy0;
-    aty0 += dt0 * dy0;
-    at1 += dt1;
-    ay1 += dy1;
-    att1 += dt1 * dt1;
-    ayy1 += dy1 * dy1;
-    aty1 += dt1 * dy1;
-  }
-  auto hsum = [](const v4d& x, const v4d& z) {
-    const v4d s = x + z;
-    return (s[0] + s[1]) + (s[2] + s[3]);
+/// One sweep that runs pass 2 of block A (na points, centre ct, cy: read
+/// from cache, since its pass 1 has just read it) side by side with pass 1
+/// of the next block B (nb points, read from memory), so that B's loads
+/// overlap A's arithmetic. Either count may be 0; tb and yb may be read
+/// (prefetched) up to `readable` >= nb points. An all-equal t (or y) gives
+/// offsets of exactly 0, so the centre is the value itself and every
+/// centred sum is exactly 0.
+GYRO_FIT_CLONES
+void sweep(const double* ta, const double* ya, std::size_t na, double ct, double cy, const double* tb,
+           const double* yb, std::size_t nb, std::size_t readable, CentredSums& a, OffsetSums& b) noexcept {
+  const double t0 = nb != 0 ? tb[0] : 0.0;
+  const double y0 = nb != 0 ? yb[0] : 0.0;
+  // Vectors are taken and filled by reference: passing or returning one by
+  // value changes the ABI between the clones (GCC's -Wpsabi). Accumulators
+  // are named variables, not an array (an array is kept in memory and every
+  // add waits on a store; see allan.cpp).
+  const v4d vt0 = {t0, t0, t0, t0}, vy0 = {y0, y0, y0, y0};
+  const v4d vct = {ct, ct, ct, ct}, vcy = {cy, cy, cy, cy};
+  v4d st = {0, 0, 0, 0}, sy = st;                         // pass 1
+  v4d at = st, ay = st, att = st, ayy = st, aty = st;  // pass 2
+  auto pass1 = [&](std::size_t k) {
+    v4d x, z;
+    std::memcpy(&x, tb + k, sizeof x);
+    std::memcpy(&z, yb + k, sizeof z);
+    st += x - vt0;
+    sy += z - vy0;
   };
-  double c_t = hsum(at0, at1), c_y = hsum(ay0, ay1);
-  double c_tt = hsum(att0, att1), c_yy = hsum(ayy0, ayy1), c_ty = hsum(aty0, aty1);
-  for (std::size_t i = k; i < n; ++i) {
-    const double dt = t[i] - ct;
-    const double dy = y[i] - cy;
-    c_t += dt;
-    c_y += dy;
-    c_tt += dt * dt;
-    c_yy += dy * dy;
-    c_ty += dt * dy;
+  auto pass2 = [&](std::size_t k) {
+    v4d x, z;
+    std::memcpy(&x, ta + k, sizeof x);
+    std::memcpy(&z, ya + k, sizeof z);
+    x -= vct;
+    z -= vcy;
+    at += x;
+    ay += z;
+    att += x * x;
+    ayy += z * z;
+    aty += x * z;
+  };
+  const std::size_t va = na & ~std::size_t{3}, vb = nb & ~std::size_t{3};
+  const std::size_t both = std::min(va, vb) & ~std::size_t{7};
+  for (std::size_t k = 0; k < both; k += 8) {  // 8 doubles: one cache line of t and one of y
+    if (k + kPrefetchAhead < readable) {
+      __builtin_prefetch(tb + k + kPrefetchAhead);
+      __builtin_prefetch(yb + k + kPrefetchAhead);
+    }
+    pass1(k);
+    pass2(k);
+    pass1(k + 4);
+    pass2(k + 4);
   }
-  out = CentredSums{ct, cy, c_t, c_y, c_tt, c_yy, c_ty};
+  for (std::size_t k = both; k < va; k += 4) pass2(k);
+  for (std::size_t k = both; k < vb; k += 4) pass1(k);
+  auto hsum = [](const v4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); };
+  b = OffsetSums{t0, y0, hsum(st), hsum(sy)};
+  for (std::size_t i = vb; i < nb; ++i) {
+    b.off_t += tb[i] - t0;
+    b.off_y += yb[i] - y0;
+  }
+  a = CentredSums{hsum(at), hsum(ay), hsum(att), hsum(ayy), hsum(aty)};
+  for (std::size_t i = va; i < na; ++i) {
+    const double dt = ta[i] - ct;
+    const double dy = ya[i] - cy;
+    a.c_t += dt;
+    a.c_y += dy;
+    a.c_tt += dt * dt;
+    a.c_yy += dy * dy;
+    a.c_ty += dt * dy;
+  }
 }
 
 /// The fit from centred moments, with every failure case checked.
@@ -170,33 +170,42 @@ Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y)
 void StreamingLineFit::add_series(const double* t, const double* y, std::size_t n) noexcept {
   // Complete a block that add() has started, so that blocks stay whole.
   for (; n > 0 && block_n_ != 0; --n) add(*t++, *y++);
-  auto carry = [&](const double* bt, const double* by, std::size_t len, int level) {
-    CentredSums s;
-    centred_sums(bt, by, len, s);
+  if (n == 0) return;
+  // Block j is [j * kFitLineBlock, ...), the last one possibly shorter. Its
+  // pass 1 runs in the sweep of block j - 1 (block 0's in a sweep of its own).
+  auto length = [&](std::size_t start) { return std::min(kFitLineBlock, n - start); };
+  CentredSums centred;
+  OffsetSums offsets;
+  sweep(nullptr, nullptr, 0, 0.0, 0.0, t, y, length(0), n, centred, offsets);
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t len = length(i);
+    const std::size_t next = i + len;
+    const double nb = static_cast<double>(len);
+    const double ct = offsets.t0 + offsets.off_t / nb;
+    const double cy = offsets.y0 + offsets.off_y / nb;
+    sweep(t + i, y + i, len, ct, cy, t + next, y + next, next < n ? length(next) : 0, n - next, centred,
+          offsets);
     if (!has_origin_) {
       // The first block's centre, not its first point: the means are then
       // kept relative to a point near the data even when the first point is
       // an outlier (and an all-equal series is still at exactly 0 from it).
       has_origin_ = true;
-      origin_t_ = s.centre_t;
-      origin_y_ = s.centre_y;
+      origin_t_ = ct;
+      origin_y_ = cy;
     }
-    const double nb = static_cast<double>(len);
     Moments m;
     m.n = len;
-    m.mean_t = (s.centre_t - origin_t_) + s.c_t / nb;
-    m.mean_y = (s.centre_y - origin_y_) + s.c_y / nb;
+    m.mean_t = (ct - origin_t_) + centred.c_t / nb;
+    m.mean_y = (cy - origin_y_) + centred.c_y / nb;
     // The corrected two-pass form: exact for any centre, and the
     // correction is tiny because the centre is close to the mean.
-    m.m_tt = non_negative(s.c_tt - s.c_t * (s.c_t / nb));
-    m.m_yy = non_negative(s.c_yy - s.c_y * (s.c_y / nb));
-    m.m_ty = s.c_ty - s.c_t * (s.c_y / nb);
-    carry_in(m, level);
+    m.m_tt = non_negative(centred.c_tt - centred.c_t * (centred.c_t / nb));
+    m.m_yy = non_negative(centred.c_yy - centred.c_y * (centred.c_y / nb));
+    m.m_ty = centred.c_ty - centred.c_t * (centred.c_y / nb);
+    carry_in(m, len == kFitLineBlock ? kSeriesLevel : 0);
     flushed_n_ += len;
-  };
-  std::size_t i = 0;
-  for (; i + kFitLineBlock <= n; i += kFitLineBlock) carry(t + i, y + i, kFitLineBlock, kSeriesLevel);
-  if (i < n) carry(t + i, y + i, n - i, 0);
+    i = next;
+  }
 }
 
 void StreamingLineFit::Moments::merge(const Moments& b) noexcept {

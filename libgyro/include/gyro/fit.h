@@ -21,17 +21,19 @@
 //
 // - fit_line(t, y) takes the whole series (spans of equal length) and reads
 //   it from memory once, in blocks of kFitLineBlock points (32 KB of t and
-//   y, which stay in the L1 cache): a first pass sums the offsets from the
-//   block's first point, giving its centre = first point + mean offset; a
-//   second pass, from cache, sums the deviations from that centre, their
-//   squares and products (the corrected two-pass form, exact whatever the
-//   centre). The means are kept relative to the first block's centre. The
-//   kernel is 4-wide vector code with independent accumulators, also built
-//   for AVX2 on x86-64 and picked at load time (no FMA: both builds give
-//   the same bits). 10^7 points take about as long as reading their 160 MB
-//   once (~15 ms on one core here; bench/peers_allan.py --what fit). An
-//   all-equal t or y gives offsets of exactly 0 in every block, so a
-//   vertical line is detected exactly (rank_deficient) and a flat one has
+//   y, which stay in cache): a first pass sums the offsets from the block's
+//   first point, giving its centre = first point + mean offset; a second
+//   pass, from cache, sums the deviations from that centre, their squares
+//   and products (the corrected two-pass form, exact whatever the centre).
+//   One sweep runs the second pass of a block beside the first pass of the
+//   next (prefetched 2 KB ahead), so that the arithmetic hides under the
+//   memory reads. The means are kept relative to the first block's centre.
+//   The kernel is 4-wide vector code with independent accumulators, also
+//   built for AVX2 on x86-64 and picked at load time (no FMA: both builds
+//   give the same bits). 10^7 points take about as long as a bare sum of
+//   their 160 MB (~12 ms on one core here; bench/peers_allan.py --what
+//   fit). An all-equal t or y gives offsets of exactly 0 in every block, so
+//   a vertical line is detected exactly (rank_deficient) and a flat one has
 //   exactly zero spread.
 // - StreamingLineFit takes points one at a time in O(1) memory, so a long
 //   log never has to be held: points are gathered in small blocks (one-pass
