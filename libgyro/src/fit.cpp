@@ -69,7 +69,7 @@ void sweep(const double* ta, const double* ya, std::size_t na, double ct, double
   // add waits on a store; see allan.cpp).
   const v4d vt0 = {t0, t0, t0, t0}, vy0 = {y0, y0, y0, y0};
   const v4d vct = {ct, ct, ct, ct}, vcy = {cy, cy, cy, cy};
-  v4d st = {0, 0, 0, 0}, sy = st;                         // pass 1
+  v4d st = {0, 0, 0, 0}, sy = st;                      // pass 1
   v4d at = st, ay = st, att = st, ayy = st, aty = st;  // pass 2
   auto pass1 = [&](std::size_t k) {
     v4d x, z;
