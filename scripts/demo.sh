@@ -8,7 +8,10 @@
 #      1000), shortened by default to 3 rounds x 400 readings at 15 ms so it
 #      finishes in about two minutes; --full runs the paper's whole protocol
 #      (5 rounds x 4000 readings, about 25 minutes);
-#   3. gyro-report: the paper's Tables 3-7 from the logs, the summary over N
+#   3. gyro-capture stream: 60 s of the firmware's raw rate stream from the
+#      still sensor (the rig unpaced: about 15 s), and gyro-report allan on
+#      it: the Allan deviation, its figure and the fitted noise terms;
+#   4. gyro-report: the paper's Tables 3-7 from the logs, the summary over N
 #      beside the rig's noise model's prediction, the figures (Fig. 3-9) and one
 #      self-contained HTML report.
 #
@@ -21,7 +24,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --full) rounds=5 readings=4000 ;;
     --seed) seed="$2"; shift ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "demo: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) out="$1" ;;
   esac
@@ -67,9 +70,25 @@ rig_pid=""
 grep '^gyro-rig: stats' "$out/rig.log" || true
 
 echo
+echo "demo: 60 s of the raw rate stream from the still sensor (rig unpaced), then its Allan deviation"
+"$bin/gyro-rig/gyro-rig" --link "$work/gyro1" --seed "$seed" --speed 0 >"$out/rig-stream.log" 2>&1 &
+rig_pid=$!
+for _ in $(seq 100); do
+  grep -q '^gyro-rig: ready' "$out/rig-stream.log" 2>/dev/null && break
+  sleep 0.1
+done
+rm -f "$out/still.csv" "$out/still.csv.partial"
+"$bin/gyro-capture/gyro-capture" stream --port "$work/gyro1" --seconds 60 --out "$out/still.csv" \
+  --lock-dir "$work" --progress-s 5
+kill -TERM "$rig_pid" && wait "$rig_pid" || true
+rig_pid=""
+"$bin/gyro-report/gyro-report" allan "$out/still.csv" --json "$out/allan.json" --plot "$out/allan.svg" |
+  sed -n '/noise terms fitted/,$p'
+
+echo
 "$bin/gyro-report/gyro-report" "$out/runs" \
   --json "$out/report.json" --csv "$out/report.csv" --markdown "$out/report.md" \
   --plots "$out/figures" --html "$out/report.html" --predict --rig-model
 echo
-echo "demo: logs in $out/runs/, figures in $out/figures/"
+echo "demo: logs in $out/runs/, figures in $out/figures/, Allan deviation in $out/allan.svg and $out/allan.json"
 echo "demo: report: $(realpath "$out/report.html")"
