@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # gyro-capture against the virtual rig. Not run by ctest.
 #
-#   bench/capture_bench.sh BUILD_DIR [READINGS]
+#   bench/capture_bench.sh [--rt] BUILD_DIR [READINGS]
 #     The rig paced to the wall clock (--speed 1): the poll schedule's error
 #     at 15 ms (p50/p99 of |actual - planned| request times, from
 #     gyro-capture's summary line), shorter intervals with paper frames, and
 #     the CPU the capture uses (user + system time over wall time, from
-#     /proc/PID/stat ticks).
+#     /proc/PID/stat ticks). --rt runs the rig and the capture under
+#     chrt -f 10 (SCHED_FIFO; needs root or CAP_SYS_NICE): other processes
+#     no longer delay them, the kernel's pty work still runs as an ordinary
+#     thread.
 #
 #   bench/capture_bench.sh --unpaced [--rt] BUILD_DIR [READINGS] [INTERVALS_MS...]
 #     The highest poll rate without a lost reply: the rig unpaced
@@ -41,9 +44,10 @@ tmp="$(mktemp -d)"
 rigpid=""
 trap '[ -n "$rigpid" ] && kill "$rigpid" 2>/dev/null; rm -rf "$tmp"' EXIT
 
-start_rig() {  # start_rig ARGS...: a rig behind $tmp/tty
+rigrt=()
+start_rig() {  # start_rig ARGS...: a rig behind $tmp/tty (under ${rigrt[@]})
   rm -f "$tmp/tty"
-  "$rig" --link "$tmp/tty" "$@" >"$tmp/rig.log" 2>&1 &
+  "${rigrt[@]}" "$rig" --link "$tmp/tty" "$@" >"$tmp/rig.log" 2>&1 &
   rigpid=$!
   for _ in $(seq 100); do [ -L "$tmp/tty" ] && break; sleep 0.05; done
 }
@@ -102,11 +106,12 @@ if [ "$unpaced" = 1 ]; then
 fi
 
 readings="${2:-2000}"
+rigrt=("${rt[@]}")  # a paced rig sleeps: it can run under SCHED_FIFO too
 start_rig
 hz=$(getconf CLK_TCK)
 run() {  # run NAME ARGS...: one capture, prints its summary and CPU use
   local name="$1"; shift
-  "$cap" --port "$tmp/tty" --out "$tmp/$name" --lock-dir "$tmp" --no-tui --progress-s 0 \
+  "${rt[@]}" "$cap" --port "$tmp/tty" --out "$tmp/$name" --lock-dir "$tmp" --no-tui --progress-s 0 \
          --samples 10 --rounds 1 --readings "$readings" "$@" 2>"$tmp/$name.err" &
   local pid=$! t0 t1 ticks=0
   t0=$(date +%s.%N)
@@ -123,7 +128,7 @@ run() {  # run NAME ARGS...: one capture, prints its summary and CPU use
     "$(echo "$ticks / $hz / ($t1 - $t0) * 100" | bc -l)" "$(echo "$t1 - $t0" | bc -l)"
 }
 
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores${rt:+; rig and capture under ${rt[*]}}"
 run interval_15ms_ext --interval-ms 15
 run interval_15ms_paper --interval-ms 15 --frame paper
 for iv in 5 2 1 0.5; do

@@ -326,6 +326,26 @@ TEST(Session, SecondPaperFrameInAWindowShowsTheFirstWasLate) {
   EXPECT_EQ(s.stats().timeouts, 3u);
 }
 
+TEST(Session, PollRequestTimeIsTheHostClockWhenItHasOne) {
+  // Setup: a host whose clock runs 2 ms ahead of the times the session is
+  // called with (as if writing the previous row took 2 ms), and a device
+  // answering 11 ms after the call: outside a 10 ms window counted from the
+  // call, inside one counted from the real send.
+  struct LateClockHost : FakeHost {
+    std::optional<Time> clock() override { return now + 2ms; }
+  } host;
+  FakeDevice dev;
+  dev.latency = 11ms;
+  Session s(one_run(20), host);
+  sim::run(s, host, dev, Time{60s});
+  // Check: no timeout; the schedule error is the clock's 2 ms (the first
+  // request, sent at once when the calibration report arrives, too).
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  EXPECT_EQ(s.stats().timeouts, 0u);
+  EXPECT_EQ(*s.schedule_error(0.5), Duration{2ms});
+  EXPECT_EQ(host.runs.at(0).readings.size(), 20u);
+}
+
 void noisy_line_case(FrameChoice frame, std::uint8_t garbage) {
   // Setup: a line that corrupts every other reply in one of three ways.
   FakeHost host;

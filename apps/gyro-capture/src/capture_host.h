@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -44,6 +45,7 @@ class CaptureHost : public SessionHost {
   std::function<void(const RunStart&)> on_begin;               ///< a run's log was opened
   std::function<void(const Reading&)> on_reading;              ///< a reading was written
   std::function<void(bool)> on_end;                            ///< a run ended (completed?)
+  std::function<Time()> on_clock;                              ///< the live clock (unset: none)
 
   explicit CaptureHost(RunFiles& files) : files_(files) {}
 
@@ -63,6 +65,10 @@ class CaptureHost : public SessionHost {
   }
   void note(std::string_view text) override {
     if (on_note) on_note(text);
+  }
+  std::optional<Time> clock() override {
+    if (on_clock) return on_clock();
+    return std::nullopt;
   }
 
  private:

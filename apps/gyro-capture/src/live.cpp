@@ -76,6 +76,7 @@ class LiveCapture {
     serial_.assign(port_->release_fd());
     host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
     host_.on_flush = [this] { return flush_port(); };
+    host_.on_clock = [] { return now_time(); };
     host_.on_note = [this](std::string_view text) {
       if (tui_) {
         view_.note(text);

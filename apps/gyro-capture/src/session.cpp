@@ -272,15 +272,18 @@ void Session::send_poll(Time now) {
   stale_lag_.reset();
   stale_mixed_ = false;
   const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
+  // When the request really leaves: closing the previous window (a row
+  // written to disk) may have taken a while since `now`.
+  const Time sent = std::max(now, host_.clock().value_or(now));
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
-    schedule_errors_ns_.push_back((now - schedule_->deadline()).count());
+    schedule_errors_ns_.push_back((sent - schedule_->deadline()).count());
   }
   host_.send(std::span<const std::uint8_t>(&req, 1));
   ++stats_.requests;
   window_open_ = true;
-  window_sent_ = now;
-  window_end_ = now + config_.reply_timeout;
-  schedule_->advance(now);
+  window_sent_ = sent;
+  window_end_ = sent + config_.reply_timeout;
+  schedule_->advance(sent);
   if (!backlog_.empty()) {
     std::vector<Frame> backlog;
     backlog.swap(backlog_);

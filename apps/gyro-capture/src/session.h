@@ -148,6 +148,11 @@ class SessionHost {
   virtual void prompt(std::string_view text) = 0;
   /// A message for the operator or the journal.
   virtual void note(std::string_view text) = 0;
+  /// The host's clock now (the timeline of start/on_bytes/on_timer), for
+  /// the send time of a poll request, which closing the previous window
+  /// (writing its row) can delay; nullopt (the default) when the host has
+  /// no clock of its own (tests, replay): the call's `now` is used.
+  virtual std::optional<Time> clock() { return std::nullopt; }
 };
 
 /// Where the session is.
