@@ -29,6 +29,10 @@ gyro_target_warnings(gyro)
 # and -march (gyro/sensor_noise.h): no fused multiply-adds in its sources.
 set_source_files_properties(src/sensor_noise.cpp src/mpu6050.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
+# The Allan deviation's kernel clones for FMA targets fuse d * d + acc (see
+# allan.cpp); the baseline build has no FMA, so nothing else changes.
+set_source_files_properties(src/allan.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=fast>")
 
 # --- install: headers, library, CMake package, pkg-config ---------------------
 include(CMakePackageConfigHelpers)

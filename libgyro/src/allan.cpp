@@ -61,48 +61,48 @@ void parallel_for(std::size_t items, unsigned threads, const Work& work) {
   drain();
 }  // the jthreads join here
 
-// The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 4-wide
-// vectors (GCC/Clang vector extension, four independent accumulators). On
-// x86-64 it is also compiled for AVX2 and picked at load time (ifunc), since
-// the project's flags target baseline x86-64.
+// The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 8-wide
+// vectors (GCC/Clang vector extension, two independent accumulators). On
+// x86-64 it is also compiled for x86-64-v3 (AVX2 + FMA) and x86-64-v4
+// (AVX-512) and picked at load time (ifunc), since the project's flags
+// target baseline x86-64; allan.cpp is compiled with -ffp-contract=fast, so
+// those clones fuse d * d + acc (the baseline has no FMA and is unchanged).
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-#define GYRO_ALLAN_CLONES __attribute__((target_clones("avx2", "default")))
+#define GYRO_ALLAN_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 #endif
 #ifndef GYRO_ALLAN_CLONES
 #define GYRO_ALLAN_CLONES
 #endif
 
-typedef double v4d __attribute__((vector_size(32)));  // NOLINT: GNU vector extension
+typedef double v8d __attribute__((vector_size(64)));  // NOLINT: GNU vector extension
 
 GYRO_ALLAN_CLONES
 double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
   const double* p1 = p + m;
   const double* p2 = p + 2 * m;
-  // Four named accumulators, not an array: an array indexed in an inner
-  // loop was kept in memory, and every add then waited on a store.
-  v4d acc0 = {0, 0, 0, 0}, acc1 = acc0, acc2 = acc0, acc3 = acc0;
-  const v4d two = {2, 2, 2, 2};
-  auto add = [&](v4d& acc, std::size_t k) {
-    v4d x0, x1, x2;
+  // Named accumulators, not an array: an array indexed in an inner loop was
+  // kept in memory, and every add then waited on a store.
+  v8d acc0 = {0, 0, 0, 0, 0, 0, 0, 0}, acc1 = acc0;
+  const v8d two = {2, 2, 2, 2, 2, 2, 2, 2};
+  auto add = [&](v8d& acc, std::size_t k) {
+    v8d x0, x1, x2;
     std::memcpy(&x0, p + k, sizeof x0);
     std::memcpy(&x1, p1 + k, sizeof x1);
     std::memcpy(&x2, p2 + k, sizeof x2);
-    const v4d d = x2 - two * x1 + x0;
+    const v8d d = (x2 + x0) - two * x1;
     acc += d * d;
   };
   std::size_t k = 0;
   for (; k + 16 <= count; k += 16) {
     add(acc0, k);
-    add(acc1, k + 4);
-    add(acc2, k + 8);
-    add(acc3, k + 12);
+    add(acc1, k + 8);
   }
-  const v4d total = (acc0 + acc1) + (acc2 + acc3);
-  double sum = (total[0] + total[1]) + (total[2] + total[3]);
+  const v8d total = acc0 + acc1;
+  double sum = ((total[0] + total[1]) + (total[2] + total[3])) + ((total[4] + total[5]) + (total[6] + total[7]));
   for (; k < count; ++k) {
-    const double d = p2[k] - 2.0 * p1[k] + p[k];
+    const double d = (p2[k] + p[k]) - 2.0 * p1[k];
     sum += d * d;
   }
   return sum;
@@ -119,12 +119,12 @@ struct Pooled {
 /// points for every factor m in turn, so that the block and its neighbours
 /// stay in cache across the factors: the small factors then cost no memory
 /// traffic and close large factors share theirs.
-constexpr std::size_t kBlock = 4096;
+constexpr std::size_t kBlock = 2048;
 
 /// The unit of work shared among threads: a chunk of this many indices of
 /// one segment, for every factor. Its sums are kept apart and added in chunk
 /// order, so the result is the same for any number of threads.
-constexpr std::size_t kChunk = 64 * kBlock;
+constexpr std::size_t kChunk = 128 * kBlock;
 
 /// What one segment needs of every factor: the kernel's term count on the
 /// stored values (0 when the segment is too short for that m).

@@ -42,12 +42,14 @@
 // for 0.3 <= dof <= 1.3e7.
 //
 // Speed: the taus are computed together in one blocked pass (each block of
-// the series visited for every m while it is in cache), with a 4-wide
-// kernel (and an AVX2 clone on x86-64), the series cut into fixed chunks
-// that AllanOptions::threads threads share (the chunk sums are added in
-// order: the same curve for any thread count). A NaN-free rate series is
-// integrated in place the same way, in two parallel passes. 10^7 samples
-// at 20 taus per decade take about 0.45 s of CPU (bench/allan.md).
+// the series visited for every m while it is in cache), with an 8-wide
+// kernel (and x86-64-v3 and -v4 clones: AVX2 + FMA, AVX-512), the series cut
+// into fixed chunks that AllanOptions::threads threads share (the chunk sums
+// are added in order: the same curve for any thread count on a machine; the
+// FMA clones round differently from the baseline in the last bits). A
+// NaN-free rate series is integrated in place the same way, in two parallel
+// passes. 10^7 samples at 20 taus per decade take about 0.35 s of CPU
+// (bench/allan.md).
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
