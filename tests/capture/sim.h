@@ -88,7 +88,7 @@ class FakeDevice {
   std::function<bool(int)> twice = [](int) { return false; };   ///< poll k answered twice
   /// Poll k never reaches the device (no reply, its seq does not advance).
   std::function<bool(int)> deaf = [](int) { return false; };
-  std::uint16_t seq = 0;       ///< seq of the next extended reply (counts replies sent, wraps)
+  std::uint16_t seq = 0;  ///< seq of the next extended reply (counts replies sent, wraps)
   /// Line fault on poll k's reply: 0 none, 1 a garbage byte before it, 2 one
   /// of its bytes lost, 3 a garbage byte after it.
   std::function<int(int)> corrupt = [](int) { return 0; };

@@ -220,8 +220,10 @@ void expect_values_at_their_times(const sim::RecordedRun& run, const FakeDevice&
   for (const auto& r : run.readings) {
     const Time sent = *first + Duration{std::llround(r.t_s * 1e9)};
     const auto it = dev.yaw_by_request.find(sent);
-    ASSERT_NE(it, dev.yaw_by_request.end()) << "reading " << r.seq << ": no request answered at t_s " << r.t_s;
-    EXPECT_EQ(it->second, r.yaw_deg) << "reading " << r.seq << " at t_s " << r.t_s << " holds another request's value";
+    ASSERT_NE(it, dev.yaw_by_request.end())
+        << "reading " << r.seq << ": no request answered at t_s " << r.t_s;
+    EXPECT_EQ(it->second, r.yaw_deg) << "reading " << r.seq << " at t_s " << r.t_s
+                                     << " holds another request's value";
   }
 }
 

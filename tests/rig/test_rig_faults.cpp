@@ -37,9 +37,9 @@ TEST(RigFaults, ParsesEveryCommand) {
 }
 
 TEST(RigFaults, RejectsMalformedCommands) {
-  for (const char* bad : {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5",
-                          "garbage 70000", "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01",
-                          "delay 1 2"}) {
+  for (const char* bad :
+       {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5", "garbage 70000",
+        "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01", "delay 1 2"}) {
     auto r = parse_fault_command(bad);
     EXPECT_FALSE(r) << "'" << bad << "' was accepted";
     if (!r) {

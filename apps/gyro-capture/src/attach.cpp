@@ -68,13 +68,14 @@ int run_attach(const char* socket_path) {
         tui->draw(*last);
       } else if (std::chrono::steady_clock::now() - last_print >= std::chrono::seconds(1)) {
         last_print = std::chrono::steady_clock::now();
-        std::printf("run %d/%d N=%d round %d [%s]: %llu/%d readings, yaw %.4f deg, %llu timeouts, %llu stale "
-                    "replies, %llu resyncs\n",
-                    last->run_index + 1, last->runs_total, last->samples, last->round, last->phase.c_str(),
-                    static_cast<unsigned long long>(last->run_readings), last->readings, last->last_yaw_deg,
-                    static_cast<unsigned long long>(last->timeouts),
-                    static_cast<unsigned long long>(last->stale_replies),
-                    static_cast<unsigned long long>(last->resyncs));
+        std::printf(
+            "run %d/%d N=%d round %d [%s]: %llu/%d readings, yaw %.4f deg, %llu timeouts, %llu stale "
+            "replies, %llu resyncs\n",
+            last->run_index + 1, last->runs_total, last->samples, last->round, last->phase.c_str(),
+            static_cast<unsigned long long>(last->run_readings), last->readings, last->last_yaw_deg,
+            static_cast<unsigned long long>(last->timeouts),
+            static_cast<unsigned long long>(last->stale_replies),
+            static_cast<unsigned long long>(last->resyncs));
         std::fflush(stdout);
       }
       read_next();

@@ -323,10 +323,10 @@ std::string to_json(const UiSnapshot& s) {
       "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},\"disconnects\":{},"
       "\"run_left_s\":{},"
       "\"campaign_left_s\":{},\"campaign_fraction\":{}",
-      quote(s.title), quote(s.phase), s.paused, s.prompting, s.run_index, s.runs_total, s.runs_done, s.samples,
-      s.round, s.run_readings, s.readings, num(s.last_t_s), num(s.last_yaw_deg), opt_num(s.slope_dps),
-      s.replies_per_s, s.timeouts, s.resyncs, s.crc_failures, s.invalid, s.stale_bytes, s.stale_replies, s.disconnects,
-      num(s.run_left_s), num(s.campaign_left_s), num(s.campaign_fraction));
+      quote(s.title), quote(s.phase), s.paused, s.prompting, s.run_index, s.runs_total, s.runs_done,
+      s.samples, s.round, s.run_readings, s.readings, num(s.last_t_s), num(s.last_yaw_deg),
+      opt_num(s.slope_dps), s.replies_per_s, s.timeouts, s.resyncs, s.crc_failures, s.invalid, s.stale_bytes,
+      s.stale_replies, s.disconnects, num(s.run_left_s), num(s.campaign_left_s), num(s.campaign_fraction));
   out += ",\"points\":[";
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     out += fmt::format("{}[{},{}]", i ? "," : "", num(s.points[i].first), num(s.points[i].second));

@@ -42,15 +42,15 @@ int exit_code(const Session& s) {
 
 void print_summary(const Session& s) {
   const SessionStats st = s.stats();
-  std::fprintf(stderr,
-               "gyro-capture: %d/%d runs complete, %llu readings, %llu requests, %llu timeouts, %llu stale replies, "
-               "%llu resyncs, %llu CRC failures, %llu invalid replies, %llu stale bytes\n",
-               st.runs_done, st.runs_total, static_cast<unsigned long long>(st.readings),
-               static_cast<unsigned long long>(st.requests), static_cast<unsigned long long>(st.timeouts),
-               static_cast<unsigned long long>(st.stale_replies),
-               static_cast<unsigned long long>(st.decoder.resyncs),
-               static_cast<unsigned long long>(st.decoder.crc_failures),
-               static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes));
+  std::fprintf(
+      stderr,
+      "gyro-capture: %d/%d runs complete, %llu readings, %llu requests, %llu timeouts, %llu stale replies, "
+      "%llu resyncs, %llu CRC failures, %llu invalid replies, %llu stale bytes\n",
+      st.runs_done, st.runs_total, static_cast<unsigned long long>(st.readings),
+      static_cast<unsigned long long>(st.requests), static_cast<unsigned long long>(st.timeouts),
+      static_cast<unsigned long long>(st.stale_replies), static_cast<unsigned long long>(st.decoder.resyncs),
+      static_cast<unsigned long long>(st.decoder.crc_failures),
+      static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes));
   if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", s.message().c_str());
 }
 

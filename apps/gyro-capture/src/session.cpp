@@ -331,10 +331,11 @@ void Session::close_window_as_timeout(Time now) {
     ++stats_.out_of_step;
     const int lag = *streak_lag_;
     out_of_step_streak_ = 0;
-    device_restarted(fmt::format("the device's replies stay {} behind the requests ({} windows in a row with only "
-                                 "stale replies: a request it never got, or replies slower than the interval)",
-                                 lag, kOutOfStepWindows),
-                     now);
+    device_restarted(
+        fmt::format("the device's replies stay {} behind the requests ({} windows in a row with only "
+                    "stale replies: a request it never got, or replies slower than the interval)",
+                    lag, kOutOfStepWindows),
+        now);
   }
 }
 
@@ -491,7 +492,8 @@ void Session::handle_poll_reply(const Frame& frame, Time now) {
     // A late reply to an earlier request: dropped, the window stays open.
     // (A reply with a restart or fault flag is never a late one of this run:
     // the device was calibrated when it answered the run's requests.)
-    const bool alarm = (ext->flags & (wire::kFlagSensorFault | wire::kFlagCalibrating | wire::kFlagUncalibrated)) != 0;
+    const bool alarm =
+        (ext->flags & (wire::kFlagSensorFault | wire::kFlagCalibrating | wire::kFlagUncalibrated)) != 0;
     if (!alarm && stale_by_seq(*ext)) return;
     take_poll_reply(frame, now);
     return;

@@ -186,9 +186,10 @@ struct SessionStats {
   std::uint64_t timeouts = 0;         ///< poll requests without a reply (campaign)
   std::uint64_t invalid_replies = 0;  ///< replies that were no reading (NaN, flags)
   std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
-  std::uint64_t stale_bytes = 0;      ///< bytes that arrived outside a reply window, or flushed
-  std::uint64_t stale_replies = 0;    ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
-  std::uint64_t out_of_step = 0;      ///< runs cut because the device's seq fell behind for good
+  std::uint64_t stale_bytes = 0;        ///< bytes that arrived outside a reply window, or flushed
+  std::uint64_t stale_replies =
+      0;                          ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
+  std::uint64_t out_of_step = 0;  ///< runs cut because the device's seq fell behind for good
   std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
   std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
   std::uint64_t paused_slots = 0;     ///< poll slots not used while paused

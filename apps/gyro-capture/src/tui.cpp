@@ -73,10 +73,11 @@ void Tui::draw(const UiSnapshot& st) {
                           bar(st.campaign_fraction, 20), st.campaign_fraction * 100, duration_text(st.campaign_left_s)));
   put(y++, 0, fmt::format("yaw {:+.4f} deg at {:.2f} s   slope {} deg/s   replies/s {}", st.last_yaw_deg, st.last_t_s,
                           st.slope_dps ? fmt::format("{:.5f}", *st.slope_dps) : std::string("-"), st.replies_per_s));
-  put(y++, 0, fmt::format("timeouts {}  stale replies {}  resyncs {}  CRC failures {}  invalid {}  stale bytes {}  "
-                          "disconnects {}",
-                          st.timeouts, st.stale_replies, st.resyncs, st.crc_failures, st.invalid, st.stale_bytes,
-                          st.disconnects));
+  put(y++, 0,
+      fmt::format("timeouts {}  stale replies {}  resyncs {}  CRC failures {}  invalid {}  stale bytes {}  "
+                  "disconnects {}",
+                  st.timeouts, st.stale_replies, st.resyncs, st.crc_failures, st.invalid, st.stale_bytes,
+                  st.disconnects));
   ++y;
 
   // The live yaw against time.
