@@ -248,12 +248,12 @@ void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p
     Series s;
     const std::string rounds = fmt::format("{} round{}", p.rounds, p.rounds == 1 ? "" : "s");
     if (avg) {
-      s.label = band ? fmt::format("predicted (model {}): mean +- 1 SE of {}", p.model, rounds)
-                     : fmt::format("predicted (model {}): mean", p.model);
+      s.label = band ? fmt::format("predicted ({}): mean +- 1 SE of {}", p.model, rounds)
+                     : fmt::format("predicted ({}): mean", p.model);
     } else {
-      s.label = band ? fmt::format("predicted (model {}): max of {}, {:.0f}-{:.0f} % band", p.model, p.rounds,
+      s.label = band ? fmt::format("predicted ({}): max of {}, {:.0f}-{:.0f} % band", p.model, p.rounds,
                                    100 * p.max_low_probability, 100 * p.max_high_probability)
-                     : fmt::format("predicted (model {}): expected max of {}", p.model, p.rounds);
+                     : fmt::format("predicted ({}): expected max of {}", p.model, p.rounds);
     }
     s.colour = 1;
     s.x = p.samples;

@@ -136,7 +136,7 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
     out +=
         "<p class=\"note\">" +
         xml_escape(fmt::format(
-            "Predicted (model {}): noise terms from {}; mean slope by the closed form{}, its band "
+            "Predicted ({}): noise terms from {}; mean slope by the closed form{}, its band "
             "the mean +- the standard error of a {}-round average (the closed form's sd of one run / "
             "sqrt({})); expected maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the "
             "shared sensor model, its band the {:.0f} % to {:.0f} % quantiles of that maximum; bias "

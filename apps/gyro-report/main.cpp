@@ -96,7 +96,7 @@ std::string reading_interval_text(const gyro::report::ReportPrediction& p) {
 
 /// The prediction beside the measured summary, for stdout.
 std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportPrediction& p, int d) {
-  std::string t = fmt::format("\nPrediction (model {}: {}), slopes in deg/s\n", p.model, p.source);
+  std::string t = fmt::format("\nPrediction ({}: {}), slopes in deg/s\n", p.model, p.source);
   auto band = [d](std::optional<double> lo, std::optional<double> hi) {
     return lo && hi ? fmt::format("{:.{}f}..{:.{}f}", *lo, d, *hi, d) : std::string("-");
   };

@@ -11,7 +11,7 @@ The predicted numbers are checked against the separate `gyro-report predict
 code path, same seed: equal to the last bit), and for sanity against the
 DESIGN.md section 5 closed form for white noise only; the existing JSON keys
 must be unchanged by --predict. Figures: the PNG decodes (check_figures.py's
-decoder), the SVG's <desc> names the "measured" and "predicted (model ...)"
+decoder), the SVG's <desc> names the "measured" and "predicted (...)"
 series. Standard library only (Debian's /usr/bin/python3). Exit 0 when the
 case passes, otherwise 1 with a message.
 """
@@ -174,11 +174,11 @@ def case_rounds_and_models():
 
 def case_text_summary():
     out, _ = rt.run_ok(rt.EXAMPLES, "-q", "--predict")
-    check("Prediction (model datasheet" in out, "no prediction table on stdout")
+    check("Prediction (datasheet" in out, "no prediction table on stdout")
     ref = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
     plain = report_json()
     measured = {c["samples"]: c for c in plain["conditions"]}
-    lines = out[out.index("Prediction (model"):].splitlines()
+    lines = out[out.index("Prediction ("):].splitlines()
     check(lines[1].split() == ["N", "measured_average", "predicted_mean", "mean_band", "measured_max",
                                "predicted_max_of_5", "max_band_10_90"], f"prediction table header {lines[1]!r}")
     rows = {}
@@ -207,8 +207,8 @@ def case_figures_and_html():
         figs = os.path.join(tmp, "fig")
         page = os.path.join(tmp, "report.html")
         rt.run_ok(rt.EXAMPLES, "-q", "--predict", "--plots", figs, "--plot-format", "png,svg", "--html", page)
-        legends = {"average_slope": "predicted (model datasheet): mean +- 1 SE of 5 rounds",
-                   "max_slope": "predicted (model datasheet): max of 5, 10-90 % band"}
+        legends = {"average_slope": "predicted (datasheet): mean +- 1 SE of 5 rounds",
+                   "max_slope": "predicted (datasheet): max of 5, 10-90 % band"}
         for stem, legend in legends.items():
             cf.check_png(os.path.join(figs, stem + ".png"))
             cf.check_svg(os.path.join(figs, stem + ".svg"), ["measured", legend])
@@ -220,7 +220,7 @@ def case_figures_and_html():
             text = f.read()
         cf.check_self_contained(text, page)
         check('<table id="prediction">' in text, "no prediction table in the HTML")
-        check(text.count("predicted (model datasheet)") >= 2, "the inline SVGs do not name the prediction")
+        check(text.count("predicted (datasheet)") >= 2, "the inline SVGs do not name the prediction")
         ref = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
         for n in EXAMPLE_NS:
             cell = f"{ref[n]['closed_form_mean_slope_dps']:.4f}"
