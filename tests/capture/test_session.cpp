@@ -637,6 +637,8 @@ TEST(LiveView, SnapshotJsonRoundTrip) {
   // Setup: a snapshot from a real session mid-run.
   FakeHost host;
   FakeDevice dev;
+  dev.late = [](int k) { return k == 4; };  // one stale reply, to see it counted
+  dev.late_by = 14500us;
   auto c = small_config();
   c.samples = {10, 50};
   c.rounds = 1;
@@ -669,6 +671,9 @@ TEST(LiveView, SnapshotJsonRoundTrip) {
   EXPECT_EQ(b->finished[0].slope_dps, std::optional<double>(0.0125));
   EXPECT_FALSE(b->finished[0].r2.has_value());
   EXPECT_EQ(b->notes, a.notes);
+  EXPECT_EQ(a.stale_replies, 1u);
+  EXPECT_EQ(b->stale_replies, 1u);
+  EXPECT_EQ(b->timeouts, a.timeouts);
   // The time left: the rest of this run plus the whole next one.
   EXPECT_NEAR(a.campaign_left_s - a.run_left_s, 100 * 0.015 + 50 * 0.005 + 0.1, 1e-9);
   EXPECT_FALSE(snapshot_from_json("{\"phase\": 3"));
