@@ -1,5 +1,6 @@
 """Shared helpers of gyro-capture's process tests (test_live_cli.py,
-test_replay_cli.py, test_daemon.py, test_tui.py, test_rig_campaign.py).
+test_replay_cli.py, test_daemon.py, test_tui.py, test_rig_campaign.py,
+test_stream_cli.py).
 
 The scripts run as `/usr/bin/python3 tests/capture/X.py`, so this folder is
 on sys.path and `import captest` finds this file. Each script records its
@@ -88,3 +89,50 @@ def summary_line(err):
 def summary_count(err, what):
     """The count before `what` (e.g. "resyncs") in the summary line."""
     return int(summary_line(err).split(" " + what)[0].split()[-1])
+
+
+def read_log(path):
+    """A capture file (run log or rate stream): (metadata, header, rows as
+    dicts, complete), complete = the file ends with a line end (a last line
+    without one is still returned, as the reader's warning case)."""
+    meta, rows, header = {}, [], None
+    with open(path, newline="") as f:
+        text = f.read()
+    complete = text.endswith("\n")
+    lines = text.split("\n")
+    if complete:
+        lines = lines[:-1]
+    for line in lines:
+        if line.startswith("#"):
+            k, _, v = line[1:].partition(":")
+            meta[k.strip()] = v.strip()
+        elif header is None:
+            header = line.split(",")
+        else:
+            rows.append(dict(zip(header, line.split(","))))
+    return meta, header, rows, complete
+
+
+class Rig:
+    """gyro-rig on a link in `tmp` with a control FIFO (`fault()` writes a
+    command to it); `args` are more rig options (e.g. --speed 0)."""
+
+    def __init__(self, rig, tmp, name, *args):
+        self.link = os.path.join(tmp, name)
+        self.ctl = os.path.join(tmp, name + ".ctl")
+        self.err = open(os.path.join(tmp, name + ".log"), "w")
+        self.p = subprocess.Popen([rig, "--link", self.link, "--control", self.ctl, *args], stdout=self.err,
+                                  stderr=subprocess.STDOUT)
+        for _ in range(200):
+            if os.path.islink(self.link) and os.path.exists(self.ctl):
+                break
+            time.sleep(0.05)
+
+    def fault(self, command):
+        with open(self.ctl, "w") as f:
+            f.write(command + "\n")
+
+    def stop(self):
+        self.p.terminate()
+        self.p.wait(timeout=20)
+        self.err.close()

@@ -16,26 +16,7 @@ import sys
 import tempfile
 import time
 
-from captest import capture_arg, check, finish, start_fake_device, subsequence, summary_line
-
-
-def read_log(path):
-    meta, rows, header = {}, [], None
-    with open(path, newline="") as f:
-        text = f.read()
-    lines = text.split("\n")
-    complete = text.endswith("\n")
-    if complete:
-        lines = lines[:-1]
-    for line in lines:
-        if line.startswith("#"):
-            k, _, v = line[1:].partition(":")
-            meta[k.strip()] = v.strip()
-        elif header is None:
-            header = line.split(",")
-        else:
-            rows.append(dict(zip(header, line.split(","))))
-    return meta, header, rows, complete
+from captest import capture_arg, check, finish, read_log, start_fake_device, subsequence, summary_line
 
 
 class Device:

@@ -13,29 +13,12 @@ import subprocess
 import sys
 import tempfile
 
-from captest import check, finish, subsequence
+from captest import check, finish, read_log, subsequence
 
 
 def run(capture, *args):
     p = subprocess.run([capture, *args], capture_output=True, text=True, timeout=60)
     return p.returncode, p.stderr
-
-
-def read_log(path):
-    meta, rows, header = {}, [], None
-    with open(path, newline="") as f:
-        for line in f:
-            line = line.rstrip("\n")
-            if line.startswith("#"):
-                if ":" in line:
-                    k, v = line[1:].split(":", 1)
-                    meta[k.strip()] = v.strip()
-                continue
-            if header is None:
-                header = line.split(",")
-                continue
-            rows.append(dict(zip(header, line.split(","))))
-    return meta, header, rows
 
 
 def read_truth(path):
@@ -66,7 +49,7 @@ def main():
                 check(os.path.exists(path), f"{path} exists")
                 if not os.path.exists(path):
                     continue
-                meta, header, rows = read_log(path)
+                meta, header, rows, _ = read_log(path)
                 check(meta.get("samples") == str(n) and meta.get("round") == str(r), f"{path}: samples/round")
                 check(meta.get("interval_ms") == "15", f"{path}: interval_ms")
                 check(meta.get("firmware") == "gyro-drift 1.2.3", f"{path}: firmware")
@@ -100,7 +83,7 @@ def main():
             if not os.path.exists(path):
                 path += ".partial"
             check(os.path.exists(path), f"{path} exists")
-            meta, header, rows = read_log(path)
+            meta, header, rows, _ = read_log(path)
             check(header == ["seq", "t_s", "yaw_deg", "t_dev_s"], f"{path}: header {header}")
             check(meta.get("frame") == "extended", f"{path}: frame extended")
             got += [float(r["yaw_deg"]) for r in rows]
@@ -112,7 +95,7 @@ def main():
         rc, err = run(a.capture, "--replay", f"{fx}/paperfw_5b.bin", "--out", out, "--samples", "10", "--rounds",
                       "1", "--readings", "50", "--paper-firmware", "--header-byte", "0x5B")
         check(rc == 0, f"paper firmware replay exit 0, got {rc}: {err}")
-        meta, header, rows = read_log(os.path.join(out, "n10_r1.csv"))
+        meta, header, rows, _ = read_log(os.path.join(out, "n10_r1.csv"))
         truth = [float(t["yaw_deg"]) for t in read_truth(f"{fx}/paperfw_5b.truth.csv")]
         vals = [float(r["yaw_deg"]) for r in rows]
         check(len(vals) == len(truth) and all(abs(x - y) < 5.1e-7 for x, y in zip(vals, truth)),
@@ -124,7 +107,7 @@ def main():
                       "1", "--readings", "80", "--paper-firmware", "--header-byte", "0x5B")
         check(rc == 3, f"short stream exit 3, got {rc}")
         check(not os.path.exists(os.path.join(out, "n10_r1.csv")), "no final log for a short run")
-        meta, header, rows = read_log(os.path.join(out, "n10_r1.csv.partial"))
+        meta, header, rows, _ = read_log(os.path.join(out, "n10_r1.csv.partial"))
         check(len(rows) == 50, f"partial keeps the 50 readings, got {len(rows)}")
         # 6. Bad command lines: exit 2 with a message naming the option.
         rc, err = run(a.capture, "--replay", f"{fx}/paperfw_5b.bin", "--request-byte", "0x1FF")

@@ -24,43 +24,7 @@ import tempfile
 import threading
 import time
 
-from captest import check, finish, summary_count
-
-
-def read_log(path):
-    meta, rows, header = {}, [], None
-    with open(path) as f:
-        for line in f.read().splitlines():
-            if line.startswith("#"):
-                k, _, v = line[1:].partition(":")
-                meta[k.strip()] = v.strip()
-            elif header is None:
-                header = line.split(",")
-            else:
-                rows.append(dict(zip(header, line.split(","))))
-    return meta, header, rows
-
-
-class Rig:
-    def __init__(self, rig, tmp, name):
-        self.link = os.path.join(tmp, name)
-        self.ctl = os.path.join(tmp, name + ".ctl")
-        self.err = open(os.path.join(tmp, name + ".log"), "w")
-        self.p = subprocess.Popen([rig, "--link", self.link, "--control", self.ctl], stdout=self.err,
-                                  stderr=subprocess.STDOUT)
-        for _ in range(200):
-            if os.path.islink(self.link) and os.path.exists(self.ctl):
-                break
-            time.sleep(0.05)
-
-    def fault(self, command):
-        with open(self.ctl, "w") as f:
-            f.write(command + "\n")
-
-    def stop(self):
-        self.p.terminate()
-        self.p.wait(timeout=20)
-        self.err.close()
+from captest import Rig, check, finish, read_log, summary_count
 
 
 def capture(exe, tmp, rig, out, *args):
@@ -89,7 +53,7 @@ def main():
                 if not os.path.exists(path):
                     check(False, f"{path} exists")
                     continue
-                meta, header, rows = read_log(path)
+                meta, header, rows, _ = read_log(path)
                 check(len(rows) == 400, f"N={n} r={r}: 400 rows, got {len(rows)}")
                 check(meta.get("samples") == str(n) and meta.get("round") == str(r), f"N={n} r={r}: samples/round")
                 check(meta.get("device_samples") == str(n), f"N={n} r={r}: the firmware calibrated with N={n}")
@@ -135,7 +99,7 @@ def main():
               "faults: garbage resynced or flushed, and counted")
         check(summary_count(err, "timeouts") > 0, "faults: the stall's missing replies counted as timeouts")
         check("reconnected" in err, "faults: reconnected after the disconnect")
-        meta, _, rows = read_log(os.path.join(tmp, "faults", "n10_r1.csv"))
+        meta, _, rows, _ = read_log(os.path.join(tmp, "faults", "n10_r1.csv"))
         check(len(rows) == 500 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
         aside = os.path.join(tmp, "faults", "n10_r1.csv.partial.1")
         check(os.path.exists(aside), "faults: the cut attempt kept aside as .partial.1")
@@ -163,7 +127,7 @@ def main():
             # loaded machine may add late replies of its own, each a timeout too.
             check(stale >= 1 and stale <= timeouts and (timeouts > 1 or stale == 1),
                   f"late {frame}: the late reply counted once as stale ({stale} stale, {timeouts} timeouts)")
-            _, header, rows = read_log(os.path.join(tmp, out, "n10_r1.csv"))
+            _, header, rows, _ = read_log(os.path.join(tmp, out, "n10_r1.csv"))
             check(len(rows) == 400, f"late {frame}: 400 rows, got {len(rows)}")
             if frame != "extended":
                 continue

@@ -19,47 +19,8 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 
-from captest import check, finish
-
-
-class Rig:
-    """gyro-rig on a link in `tmp`, unpaced, with a control FIFO."""
-
-    def __init__(self, rig, tmp, name):
-        self.link = os.path.join(tmp, name)
-        self.ctl = os.path.join(tmp, name + ".ctl")
-        self.log = open(os.path.join(tmp, name + ".log"), "w")
-        self.p = subprocess.Popen([rig, "--speed", "0", "--seed", "5", "--link", self.link, "--control", self.ctl],
-                                  stdout=self.log, stderr=subprocess.STDOUT)
-        for _ in range(200):
-            if os.path.islink(self.link) and os.path.exists(self.ctl):
-                break
-            time.sleep(0.05)
-
-    def fault(self, command):
-        with open(self.ctl, "w") as f:
-            f.write(command + "\n")
-
-    def stop(self):
-        self.p.terminate()
-        self.p.wait(timeout=20)
-        self.log.close()
-
-
-def read_rate_file(path):
-    meta, rows, header = {}, [], None
-    with open(path) as f:
-        for line in f.read().splitlines():
-            if line.startswith("#"):
-                k, _, v = line[1:].partition(":")
-                meta[k.strip()] = v.strip()
-            elif header is None:
-                header = line.split(",")
-            else:
-                rows.append(dict(zip(header, line.split(","))))
-    return meta, header, rows
+from captest import Rig, check, finish, read_log
 
 
 def stream_cmd(exe, rig, tmp, out, *args):
@@ -85,7 +46,7 @@ def main():
     ap.add_argument("--report", default="")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        rig = Rig(a.rig, tmp, "rig")
+        rig = Rig(a.rig, tmp, "rig", "--speed", "0", "--seed", "5")
         try:
             # 1. A complete recording.
             p = subprocess.run(stream_cmd(a.capture, rig, tmp, "still.csv", "--seconds", "30"),
@@ -93,7 +54,7 @@ def main():
             check(p.returncode == 0, f"a 30 s recording completes (rc {p.returncode}: {p.stderr[-400:]})")
             path = os.path.join(tmp, "still.csv")
             check(os.path.exists(path) and not os.path.exists(path + ".partial"), "renamed from .partial")
-            meta, header, rows = read_rate_file(path)
+            meta, header, rows, _ = read_log(path)
             check(header == ["seq", "t_s", "rate_dps", "raw_lsb"], f"the columns ({header})")
             check(meta.get("interval_us") == "5000" and meta.get("sensitivity_lsb_per_dps") == "131",
                   f"interval and sensitivity in the metadata ({meta})")
@@ -123,7 +84,7 @@ def main():
             check(p.returncode == 3, f"SIGTERM: exit 3 ({p.returncode})")
             check(os.path.exists(cut + ".partial") and not os.path.exists(cut), "the .partial is kept, no final file")
             if os.path.exists(cut + ".partial"):
-                _, _, rows = read_rate_file(cut + ".partial")
+                _, _, rows, _ = read_log(cut + ".partial")
                 check(len(rows) > 0 and [int(r["seq"]) for r in rows] == list(range(len(rows))),
                       f"the .partial holds the slots received, in order ({len(rows)})")
             again = subprocess.run(stream_cmd(a.capture, rig, tmp, "cut.csv", "--seconds", "1"),

@@ -180,16 +180,7 @@ class LiveCapture {
   // Appends what the port holds to `out` without blocking; the error when
   // the port failed (the bytes read before it are in `out`).
   std::optional<std::string> read_now(std::vector<std::uint8_t>& out) {
-    for (;;) {
-      const ssize_t n = ::read(serial_.native_handle(), buf_.data(), buf_.size());
-      if (n > 0) {
-        out.insert(out.end(), buf_.begin(), buf_.begin() + n);
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return std::nullopt;
-      return n == 0 ? std::string("end of file") : std::string(std::strerror(errno));
-    }
+    return read_available(serial_.native_handle(), out);
   }
 
   // Records bytes for --raw-out (a failure stops the campaign).
@@ -533,7 +524,6 @@ class LiveCapture {
   CaptureHost host_;
   Session session_;
   RawRecorder raw_;
-  std::array<std::uint8_t, 4096> buf_{};
   std::optional<std::string> port_error_;
   bool armed_ = false;
   Time armed_at_{};

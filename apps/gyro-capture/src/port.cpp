@@ -171,4 +171,18 @@ void LockedPort::close_all() noexcept {
   }
 }
 
+std::optional<std::string> read_available(int fd, std::vector<std::uint8_t>& out) {
+  std::array<std::uint8_t, 4096> buf{};
+  for (;;) {
+    const ssize_t n = ::read(fd, buf.data(), buf.size());
+    if (n > 0) {
+      out.insert(out.end(), buf.begin(), buf.begin() + n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return std::nullopt;
+    return n == 0 ? std::string("end of file") : std::string(std::strerror(errno));
+  }
+}
+
 }  // namespace gyro::capture

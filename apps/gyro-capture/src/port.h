@@ -16,7 +16,10 @@
 // the real device whatever path was given.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "gyro/result.h"
 
@@ -57,6 +60,12 @@ class LockedPort {
   std::string device_;
   std::string lock_path_;
 };
+
+/// Appends everything a non-blocking descriptor holds now to `out` (reads
+/// until EAGAIN, retrying EINTR). Returns nullopt when the port is still
+/// fine, else why it failed ("end of file", the errno text); the bytes read
+/// before the failure are in `out` either way.
+std::optional<std::string> read_available(int fd, std::vector<std::uint8_t>& out);
 
 /// The lock file name for a device path ("/dev/ttyUSB0" -> "LCK..ttyUSB0",
 /// "/dev/pts/3" -> "LCK..pts_3").

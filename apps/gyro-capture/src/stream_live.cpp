@@ -8,16 +8,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <array>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -149,18 +146,7 @@ class LiveStream {
         return;
       }
       std::vector<std::uint8_t> bytes;
-      std::optional<std::string> error;
-      for (;;) {
-        const ssize_t n = ::read(serial_.native_handle(), buf_.data(), buf_.size());
-        if (n > 0) {
-          bytes.insert(bytes.end(), buf_.begin(), buf_.begin() + n);
-          continue;
-        }
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
-        error = n == 0 ? std::string("end of file") : std::string(std::strerror(errno));
-        break;
-      }
+      const std::optional<std::string> error = read_available(serial_.native_handle(), bytes);
       if (!bytes.empty()) session_.on_bytes(bytes, now_time());
       if (error) {
         failed(*error);
@@ -227,7 +213,6 @@ class LiveStream {
   StreamFiles files_;
   StreamSession session_;
   std::optional<std::string> port_error_;
-  std::array<std::uint8_t, 4096> buf_{};
 };
 
 }  // namespace
