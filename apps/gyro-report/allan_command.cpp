@@ -39,8 +39,10 @@ FILE is either
   - a raw rate stream: a CSV with a header row naming the columns t_s
     (seconds) and rate_dps (deg/s), any order, other columns ignored, '#'
     lines before the header skipped, a value 'nan' allowed (it is dropped and
-    splits the series). The firmware does not send a raw rate stream yet, so
-    today such files come from elsewhere (another logger, a simulation).
+    splits the series). That is what 'gyro-capture stream' records from the
+    firmware's raw rate stream (docs/formats.md); its '# interval_us: N'
+    line, when every file has the same one, is tau0 exactly (else the
+    median step of t_s). Files from another logger or a simulation work too.
 The kind is told by the header row (rate_dps present = rate stream). Several
 files of one kind are pooled into one curve, each file a segment of its own.
 
@@ -132,8 +134,24 @@ Result<void> read_angle_log(const std::string& path, Pooled& out) {
   return {};
 }
 
-/// Reads one rate stream's t_s and rate_dps; t_s goes to `t_s` (this file only).
-Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps) {
+/// The value of a "# interval_us: N" metadata line (N > 0), if `l` is one.
+std::optional<double> interval_us_line(std::string_view l) {
+  constexpr std::string_view key = "interval_us:";
+  l.remove_prefix(1);  // '#'
+  while (!l.empty() && l.front() == ' ') l.remove_prefix(1);
+  if (l.substr(0, key.size()) != key) return std::nullopt;
+  l.remove_prefix(key.size());
+  while (!l.empty() && l.front() == ' ') l.remove_prefix(1);
+  while (!l.empty() && l.back() == ' ') l.remove_suffix(1);
+  const auto v = parse_log_number(l);
+  if (!v || !(*v > 0.0)) return std::nullopt;
+  return *v;
+}
+
+/// Reads one rate stream's t_s and rate_dps; t_s goes to `t_s` (this file
+/// only), a "# interval_us: N" line before the header to `interval_us`.
+Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps,
+                           std::optional<double>& interval_us) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
   std::string line;
@@ -144,7 +162,10 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
     const std::string_view l = chomp(line);
     if (l.empty()) continue;
     if (!header) {
-      if (l.front() == '#') continue;
+      if (l.front() == '#') {
+        if (auto v = interval_us_line(l)) interval_us = v;
+        continue;
+      }
       const auto names = split_csv(l);
       bool have_t = false, have_r = false;
       for (std::size_t i = 0; i < names.size(); ++i) {
@@ -239,10 +260,20 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
   }
   std::vector<std::vector<double>> times(files.size());
   std::vector<std::vector<double>> rates(files.size());
+  std::vector<std::optional<double>> intervals_us(files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (auto r = read_rate_csv(files[i], times[i], rates[i]); !r) return r.error();
+    if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i]); !r) return r.error();
   }
   p.rate_tau0_s = median_step(times);
+  // The device's interval, when every file states the same one and the
+  // timestamps agree with it (t_s is written with 6 decimals, so its median
+  // step is 0.004999999999999 s for 5 ms).
+  const bool same_interval =
+      intervals_us[0] && std::all_of(intervals_us.begin(), intervals_us.end(),
+                                     [&](const std::optional<double>& v) { return v && *v == *intervals_us[0]; });
+  if (same_interval && std::fabs(*intervals_us[0] * 1e-6 - p.rate_tau0_s) <= 1e-3 * p.rate_tau0_s) {
+    p.rate_tau0_s = *intervals_us[0] * 1e-6;
+  }
   if (!(p.rate_tau0_s > 0.0)) {
     return make_error(
         Errc::too_few_points,

@@ -66,10 +66,13 @@ def write_log(name, rates, tau0, gap_after=None, gap_s=10.0):
     return p
 
 
-def write_rate(name, rates, tau0, nan_at=None):
+def write_rate(name, rates, tau0, nan_at=None, interval_us=None):
     p = path(name)
     with open(p, "w") as f:
-        f.write("# a raw rate stream\nt_s,rate_dps,temp_c\n")
+        f.write("# a raw rate stream\n")
+        if interval_us is not None:
+            f.write(f"# interval_us: {interval_us}\n")
+        f.write("t_s,rate_dps,temp_c\n")
         for k, rate in enumerate(rates):
             v = "nan" if nan_at is not None and k == nan_at else repr(rate)
             f.write(f"{k * tau0:.6f},{v},25.0\n")
@@ -132,6 +135,18 @@ def case_rate_stream_terms():
     check(doc["split"]["non_finite"] == 1 and doc["split"]["segments"] == 2,
           f"NaN split: {doc['split']}")
     check("split into 2 segment(s)" in proc.stderr and "NaN" in proc.stderr, f"no split note: {proc.stderr}")
+    check(doc["tau0_s"] != TAU0 and abs(doc["tau0_s"] - TAU0) < 1e-9,
+          f"without interval_us, tau0 is the median step of the 6-decimal t_s ({doc['tau0_s']!r})")
+    # gyro-capture stream's metadata: the device's interval is tau0 exactly,
+    # when every file states the same one and the timestamps agree.
+    a = write_rate("rate_a.csv", rates[:5000], TAU0, interval_us=20000)
+    b = write_rate("rate_b.csv", rates[5000:10000], TAU0, interval_us=20000)
+    check(allan_json(a, b)["tau0_s"] == TAU0, "tau0 from the files' interval_us")
+    c = write_rate("rate_c.csv", rates[:5000], TAU0, interval_us=10000)
+    check(allan_json(a, c)["tau0_s"] != TAU0 and abs(allan_json(a, c)["tau0_s"] - TAU0) < 1e-9,
+          "files that disagree: the median step")
+    d = write_rate("rate_d.csv", rates[:5000], TAU0, interval_us=5000)
+    check(abs(allan_json(d)["tau0_s"] - TAU0) < 1e-9, "an interval_us the timestamps contradict is not taken")
 
 
 def case_quantisation_terms():
@@ -388,7 +403,8 @@ def case_help():
         p = run(cmd, "--help")
         check("Usage" in p.stdout or "usage" in p.stdout.lower(), f"{cmd} --help")
     p = run("allan", "--help")
-    check("rate_dps" in p.stdout and "does not send a raw rate stream" in p.stdout, "allan --help: rate format")
+    check("rate_dps" in p.stdout and "gyro-capture stream" in p.stdout and "interval_us" in p.stdout,
+          "allan --help: rate format")
     p = run("--help")
     for cmd in ("gyro-report allan", "gyro-report recommend", "gyro-report predict"):
         check(cmd in p.stdout, f"main --help does not mention {cmd}")
