@@ -348,6 +348,35 @@ TEST(Session, PollRequestTimeIsTheHostClockWhenItHasOne) {
   EXPECT_EQ(host.runs.at(0).readings.size(), 20u);
 }
 
+TEST(Session, ASlowLogOpenDoesNotShiftTheRunsSchedule) {
+  // Setup: opening the run's log takes 3 ms (the host's clock runs 3 ms
+  // ahead from begin_run until the first request has left), as a slow disk
+  // or a sanitizer build does; every later call is on time.
+  struct SlowOpenHost : FakeHost {
+    Duration lag{0};
+    Result<void> begin_run(const RunStart& run) override {
+      lag = 3ms;
+      return FakeHost::begin_run(run);
+    }
+    void send(std::span<const std::uint8_t> bytes) override {
+      FakeHost::send(bytes);
+      lag = Duration{0};
+    }
+    std::optional<Time> clock() override { return now + lag; }
+  } host;
+  FakeDevice dev;
+  Session s(one_run(20), host);
+  sim::run(s, host, dev, Time{60s});
+  // Check: slot 0 is the first request's real send time, so every reading
+  // is k intervals after the first and no request is off its slot.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto& readings = host.runs.at(0).readings;
+  ASSERT_EQ(readings.size(), 20u);
+  for (std::size_t k = 0; k < readings.size(); ++k)
+    EXPECT_NEAR(readings[k].t_s, 0.015 * static_cast<double>(k), 1e-9) << "reading " << k;
+  EXPECT_EQ(*s.schedule_error(1.0), Duration{0});
+}
+
 void noisy_line_case(FrameChoice frame, std::uint8_t garbage) {
   // Setup: a line that corrupts every other reply in one of three ways.
   FakeHost host;

@@ -242,6 +242,10 @@ void Session::begin_polling(Time now) {
   stats_.consecutive_timeouts = 0;
   stats_.run_readings = 0;
   if (schedule_) stats_.skipped_slots += schedule_->skipped();
+  // Slot 0 is when the run really starts: opening its log (begin_run) may
+  // have taken a while since `now`, and a schedule anchored before that
+  // would leave every later request early against the first one.
+  now = std::max(now, host_.clock().value_or(now));
   schedule_.emplace(now, config_.interval);
   phase_ = Phase::polling;
   window_open_ = false;
