@@ -565,14 +565,7 @@ int run_allan(int argc, char** argv) {
                  "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
       ->default_val("auto");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return kSubExitUsage;
-  }
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   auto usage = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: {}\nRun with --help for more information.\n", m);
     return kSubExitUsage;

@@ -25,6 +25,7 @@
 #include "html.h"
 #include "recommend_command.h"
 #include "report.h"
+#include "subcommand_util.h"
 
 namespace {
 
@@ -190,16 +191,7 @@ int run(int argc, char** argv) {
       ->needs(predict_opt);
   app.add_flag("-q,--quiet", quiet, "no notes or progress on stderr (errors are still printed)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return kExitUsage;
-  }
+  if (const int rc = gyro::report::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   auto usage = [](const std::string& message) {
     fmt::print(stderr, "gyro-report: {}\nRun with --help for more information.\n", message);

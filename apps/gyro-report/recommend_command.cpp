@@ -286,18 +286,6 @@ std::string band_probabilities_json() {
   return fmt::format("[{}, {}]", json_number(kMaxBandLow), json_number(kMaxBandHigh));
 }
 
-int parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return kSubExitUsage;
-  }
-  return -1;
-}
-
 int fail(std::string_view cmd, const std::string& m) {
   fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, m);
   return kSubExitBadInput;
@@ -357,7 +345,7 @@ int run_recommend(int argc, char** argv) {
       ->default_val(100000)
       ->check(CLI::Range(1, 10000000));
   add_noise_options(app, o);
-  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   constexpr std::string_view cmd = "recommend";
   if (!max_wait_s && !target_dps) return usage(cmd, "give --max-wait-s, --target-slope-dps or both");
   auto dts = parse_list(intervals, "--intervals");
@@ -485,7 +473,7 @@ int run_predict(int argc, char** argv) {
       ->default_val(0.005)
       ->check(CLI::Range(0.001, 1.0));
   add_noise_options(app, o);
-  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   constexpr std::string_view cmd = "predict";
   auto ns = parse_list(samples_text, "--samples");
   if (!ns) return usage(cmd, ns.error().message);

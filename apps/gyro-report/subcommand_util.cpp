@@ -67,4 +67,14 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
   return t;
 }
 
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // app.exit prints the help or the error; it returns 0 for a help request.
+    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
+  }
+  return -1;
+}
+
 }  // namespace gyro::report

@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include <CLI/CLI.hpp>
+
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
 #include "escape.h"
@@ -17,6 +19,12 @@ namespace gyro::report {
 inline constexpr int kSubExitOk = 0;        ///< success
 inline constexpr int kSubExitBadInput = 1;  ///< bad input (message on stderr)
 inline constexpr int kSubExitUsage = 2;     ///< usage error
+
+/// Parses a command line (the main command's or a subcommand's). Returns -1
+/// when the command should run, else its exit code: kSubExitOk after
+/// --help / --help-all, kSubExitUsage after a parse error (CLI11 has printed
+/// the message either way).
+int parse_command_line(CLI::App& app, int argc, char** argv);
 
 /// A JSON number in shortest round-trip form; `null` for NaN or infinity.
 std::string json_number(double v);
