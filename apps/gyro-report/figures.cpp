@@ -177,18 +177,29 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
   }
 
   // Fig. 8: average slope with standard-error bars; Fig. 9: maximum slope.
-  Figure avg;
-  avg.stem = "average_slope";
-  avg.plot.title = "Average drift slope against N (paper Fig. 8)";
-  avg.plot.x_label = "Samples for the bias estimate, N (log scale)";
-  avg.plot.y_label = "Average drift slope (deg/s)";
-  avg.plot.log_x = true;
-  avg.plot.x_ticks_at_data = true;
-  avg.plot.y_from_zero = true;
-  Series a;
-  a.label = "Average of the rounds +- 1 standard error";
-  a.markers = true;
-  a.values = true;
+  // Both on a log N axis ticked at the N measured, y from 0, points
+  // marked and labelled with their values.
+  auto slope_against_n = [](std::string stem, std::string title, std::string y_label) {
+    Figure f;
+    f.stem = std::move(stem);
+    f.plot.title = std::move(title);
+    f.plot.x_label = "Samples for the bias estimate, N (log scale)";
+    f.plot.y_label = std::move(y_label);
+    f.plot.log_x = true;
+    f.plot.x_ticks_at_data = true;
+    f.plot.y_from_zero = true;
+    return f;
+  };
+  auto marked = [](std::string label) {
+    Series se;
+    se.label = std::move(label);
+    se.markers = true;
+    se.values = true;
+    return se;
+  };
+  Figure avg = slope_against_n("average_slope", "Average drift slope against N (paper Fig. 8)",
+                               "Average drift slope (deg/s)");
+  Series a = marked("Average of the rounds +- 1 standard error");
   bool any_se = false;
   for (const Condition& cond : c.conditions) {
     a.x.push_back(cond.samples);
@@ -206,18 +217,9 @@ std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTra
       "deviation / sqrt(rounds)).";
   figures.push_back(std::move(avg));
 
-  Figure mx;
-  mx.stem = "max_slope";
-  mx.plot.title = "Maximum drift slope against N (paper Fig. 9)";
-  mx.plot.x_label = "Samples for the bias estimate, N (log scale)";
-  mx.plot.y_label = "Maximum drift slope (deg/s)";
-  mx.plot.log_x = true;
-  mx.plot.x_ticks_at_data = true;
-  mx.plot.y_from_zero = true;
-  Series m;
-  m.label = "Largest slope of the rounds";
-  m.markers = true;
-  m.values = true;
+  Figure mx = slope_against_n("max_slope", "Maximum drift slope against N (paper Fig. 9)",
+                              "Maximum drift slope (deg/s)");
+  Series m = marked("Largest slope of the rounds");
   for (const Condition& cond : c.conditions) {
     m.x.push_back(cond.samples);
     m.y.push_back(cond.max_slope_dps);
