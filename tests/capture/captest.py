@@ -39,6 +39,16 @@ def capture_arg():
     return ap.parse_args().capture
 
 
+def rig_args():
+    """--capture PATH --rig PATH [--report PATH]: the scripts that run the
+    virtual rig (gyro-report, when given, reads what they capture)."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--capture", required=True)
+    ap.add_argument("--rig", required=True)
+    ap.add_argument("--report", default="")
+    return ap.parse_args()
+
+
 def wait_for_path(path, tries=100, step_s=0.05):
     """Waits until path exists, at most tries * step_s seconds; True if it does."""
     for _ in range(tries):

@@ -15,7 +15,6 @@
    leaves, the device clock advances as much as the PC's); with the paper
    frame the window takes the later of the two frames. The run goes on.
 """
-import argparse
 import json
 import os
 import subprocess
@@ -24,7 +23,7 @@ import tempfile
 import threading
 import time
 
-from captest import Rig, check, finish, read_log, summary_count
+from captest import Rig, check, finish, read_log, rig_args, summary_count
 
 
 def capture(exe, tmp, rig, out, *args):
@@ -34,11 +33,7 @@ def capture(exe, tmp, rig, out, *args):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--capture", required=True)
-    ap.add_argument("--rig", required=True)
-    ap.add_argument("--report", default="")
-    a = ap.parse_args()
+    a = rig_args()
     with tempfile.TemporaryDirectory() as tmp:
         # 1. The small campaign.
         rig = Rig(a.rig, tmp, "rig1")

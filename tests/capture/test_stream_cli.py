@@ -12,7 +12,6 @@ unpaced: about 4x real time).
    fault, the .partial kept.
 4. Bad options: an interval out of range is a command-line error (2).
 """
-import argparse
 import json
 import os
 import signal
@@ -20,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-from captest import Rig, check, finish, read_log
+from captest import Rig, check, finish, read_log, rig_args
 
 
 def stream_cmd(exe, rig, tmp, out, *args):
@@ -40,11 +39,7 @@ def start_and_wait_for_progress(cmd):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--capture", required=True)
-    ap.add_argument("--rig", required=True)
-    ap.add_argument("--report", default="")
-    a = ap.parse_args()
+    a = rig_args()
     with tempfile.TemporaryDirectory() as tmp:
         rig = Rig(a.rig, tmp, "rig", "--speed", "0", "--seed", "5")
         try:
