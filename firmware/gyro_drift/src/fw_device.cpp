@@ -87,9 +87,7 @@ void Device::finish_calibration(uint8_t status, uint32_t now_us) {
   f.interval_us = cal_interval_us_;
   f.bias_sum = ok ? bias_.sum() : 0;
   f.spread_mlsb = ok ? bias_.spread_mlsb() : 0;
-  uint8_t buf[wire::kCalibrationFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kCalibrationFrameSize);
 }
 
 // --- main loop ------------------------------------------------------------------
@@ -149,9 +147,7 @@ bool Device::poll_stream(uint32_t now_us) {
   wire::RateFrame f;
   f.seq = stream_seq_;
   f.raw_z = raw;
-  uint8_t buf[wire::kRateFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kRateFrameSize);
   ++stream_seq_;
   next_stream_us_ += stream_interval_us_;
   return true;
@@ -263,18 +259,14 @@ void Device::send_ack(uint8_t command, uint8_t status) {
   wire::AckFrame f;
   f.command = command;
   f.status = status;
-  uint8_t buf[wire::kAckFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kAckFrameSize);
 }
 
 void Device::send_paper() {
   wire::PaperFrame f;
   const bool valid = calibrated_ && !calibrating_ && !sensor_fault_;
   f.yaw_binary16 = valid ? wire::binary16_from_float(integrator_.yaw_deg()) : wire::kBinary16QuietNaN;
-  uint8_t buf[wire::kPaperFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kPaperFrameSize);
 }
 
 void Device::send_extended(uint32_t now_us) {
@@ -285,9 +277,7 @@ void Device::send_extended(uint32_t now_us) {
   f.t_us = integrating && integrator_.steps() != 0 ? integrator_.last_us() : now_us;
   f.yaw_udeg = integrating ? integrator_.yaw_udeg() : 0;
   f.flags = flags();
-  uint8_t buf[wire::kExtendedFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kExtendedFrameSize);
 }
 
 void Device::send_identity() {
@@ -301,9 +291,7 @@ void Device::send_identity() {
   f.dlpf_cfg = config_.dlpf_cfg;
   f.who_am_i = sensor_.who_am_i();
   f.flags = flags();
-  uint8_t buf[wire::kIdentityFrameSize];
-  wire::encode(f, buf);
-  out_.write(buf, sizeof buf);
+  send_frame(f, wire::kIdentityFrameSize);
 }
 
 }  // namespace fw

@@ -126,6 +126,13 @@ class Device {
   void finish_calibration(uint8_t status, uint32_t now_us);
   void init_sensor();
   void send_ack(uint8_t command, uint8_t status);
+  /// Encodes a frame (`size` bytes, its kXxxFrameSize) and writes it out.
+  template <typename Frame>
+  void send_frame(const Frame& f, size_t size) {
+    uint8_t buf[wire::kMaxFrameSize];
+    wire::encode(f, buf);
+    out_.write(buf, size);
+  }
   void send_paper();
   void send_extended(uint32_t now_us);
   void send_identity();
