@@ -12,6 +12,7 @@ add_library(gyro_capture_core STATIC
   src/live_view.cpp
   src/options.cpp
   src/port.cpp
+  src/port_lock.cpp
   src/replay.cpp
   src/reply_decoder.cpp
   src/run_files.cpp

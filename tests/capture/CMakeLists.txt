@@ -8,6 +8,8 @@ endif()
 gyro_add_gtest(test_capture_session SOURCES test_session.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+gyro_add_gtest(test_capture_port_lock SOURCES test_port_lock.cpp LIBS gyro_capture_core)
+
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)

@@ -102,6 +102,48 @@ def main():
         check(subsequence(got, sent), "paper values were sent")
         check("reset the board" in err, "the operator is asked to reset the board")
 
+        # 3a. Refused instances never touch the holder's lock: a second and a
+        # third capture (root here, as in CI) are refused, the lock file keeps
+        # its inode, and the holder's campaign completes with every row.
+        dev = Device(tmp, "tty3a")
+        holder = capture(exe, tmp, dev.link, "c3a", "--samples", "10", "--rounds", "1", "--readings", "400",
+                         wait=False)
+        lock = os.path.join(tmp, "LCK.." + os.path.realpath(dev.link)[5:].replace("/", "_"))
+        check(wait_for_rows(os.path.join(tmp, "c3a", "n10_r1.csv.partial"), 10), "holder is polling")
+        ino = os.stat(lock).st_ino
+        for who in ("second", "third"):
+            rc, err = capture(exe, tmp, dev.link, "c3a_" + who, "--samples", "10", "--rounds", "1", "--readings", "10")
+            check(rc == 1 and f"in use by process {holder.pid}" in err, f"{who} capture refused: {err[-300:]}")
+            check(os.path.exists(lock) and os.stat(lock).st_ino == ino,
+                  f"the {who} refused capture left the holder's lock file as it was")
+            check(not os.path.exists(os.path.join(tmp, "c3a_" + who, "n10_r1.csv.partial")),
+                  f"the {who} refused capture wrote no run")
+        _, err = holder.communicate(timeout=60)
+        sent = dev.stop()
+        check(holder.returncode == 0, f"the holder completes (rc {holder.returncode}): {err[-300:]}")
+        _, _, rows, complete = read_log(os.path.join(tmp, "c3a", "n10_r1.csv"))
+        check(complete and len(rows) == 400, f"the holder's run has every row ({len(rows)} of 400)")
+        check(subsequence([float(r["yaw_deg"]) for r in rows], sent), "the holder's rows are the device's values")
+
+        # 3b. The UUCP convention: a lock file with a live pid and no flock
+        # (what minicom, cu and picocom write) is respected, naming the program.
+        dev = Device(tmp, "tty3b")
+        lock = os.path.join(tmp, "LCK.." + os.path.realpath(dev.link)[5:].replace("/", "_"))
+        other = subprocess.Popen(["sleep", "30"])
+        with open(lock, "w") as f:
+            f.write(f"{other.pid:>10}\n")
+        rc, err = capture(exe, tmp, dev.link, "c3u", "--samples", "10", "--rounds", "1", "--readings", "10")
+        check(rc == 1 and f"in use by process {other.pid} (sleep)" in err,
+              f"a pid-only lock of a live program is respected: {err[-300:]}")
+        with open(lock) as f:
+            check(f.read() == f"{other.pid:>10}\n", "the other program's lock file is left as it was")
+        other.kill()
+        other.wait()
+        # Its owner gone, the lock is stale: taken over, saying so.
+        rc, err = capture(exe, tmp, dev.link, "c3v", "--samples", "10", "--rounds", "1", "--readings", "10")
+        check(rc == 0 and f"stale lock of process {other.pid}" in err, f"a dead owner's lock is taken over: {err[-300:]}")
+        dev.stop()
+
         # 3. The lock: a second capture on the same port is refused with the pid.
         dev = Device(tmp, "tty3")
         first = capture(exe, tmp, dev.link, "c3", "--samples", "10", "--rounds", "1", "--readings", "4000",

@@ -550,6 +550,7 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
     line(port.error().message);
     return 1;
   }
+  for (const std::string& note : port->notes()) line(note);
   RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
   if (!opt.raw_out.empty()) {

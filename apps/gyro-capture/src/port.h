@@ -2,18 +2,18 @@
 //
 // Only one process at a time owns a port. Two locks, because each alone has
 // a hole:
-//   1. a lock file, LCK..<name> in the lock directory (/run/lock by default,
-//      the FHS place, as minicom and the UUCP tools use), holding the owner's
-//      pid in ASCII and held with flock(): a second gyro-capture is refused
-//      with a message naming the holder's pid; a stale file left by a killed
-//      process is not a lock (flock dies with its owner) and is taken over;
+//   1. the UUCP lock file, LCK..<name> in the lock directory (/run/lock by
+//      default, the FHS place minicom and the UUCP tools use), with the
+//      owner's pid, held with flock() (port_lock.h): a second gyro-capture,
+//      or a minicom that wrote its pid there, is refused by name; a lock
+//      whose owner is gone is taken over;
 //   2. TIOCEXCL on the open tty: any other program's open() then fails with
 //      EBUSY (root is exempt from TIOCEXCL: the lock file still stops a
 //      second gyro-capture run as root).
 // The port is put in raw mode (cfmakeraw: 8N1, no echo, no flow control, no
-// line discipline) at the requested baud rate, CLOCAL and CREAD set, VMIN 1 (non-blocking reads: EAGAIN, never 0, when no data).
-// A symlink (the virtual rig's --link) is resolved first, so the lock names
-// the real device whatever path was given.
+// line discipline) at the requested baud rate, CLOCAL and CREAD set, VMIN 1 (non-blocking reads: EAGAIN,
+// never 0, when no data). A symlink (the virtual rig's --link) is resolved first, so the lock names the real
+// device whatever path was given.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "gyro/result.h"
+#include "port_lock.h"
 
 namespace gyro::capture {
 
@@ -31,8 +32,8 @@ class LockedPort {
   /// Opens `path` at `baud` (one of the termios rates: 9600 ... 4000000),
   /// locked as described above, with the lock file in `lock_dir`. Fails
   /// with: not_found (no such port), invalid_argument (unsupported baud, not
-  /// a tty), io_error (permission, EBUSY, the lock held: the message names
-  /// the holder's pid and the lock file).
+  /// a tty), io_error (permission, EBUSY, the lock held or refused: the
+  /// message starts with `path` and names the holder and the lock file).
   static Result<LockedPort> open(const std::string& path, int baud, const std::string& lock_dir);
 
   LockedPort(LockedPort&& other) noexcept;
@@ -51,12 +52,17 @@ class LockedPort {
   [[nodiscard]] const std::string& device() const noexcept { return device_; }
   /// The lock file's path.
   [[nodiscard]] const std::string& lock_path() const noexcept { return lock_path_; }
+  /// What taking the lock had to say (a stale lock taken over), one line
+  /// each, for the caller to print.
+  [[nodiscard]] std::vector<std::string> notes() const {
+    return lock_ ? lock_->notes() : std::vector<std::string>{};
+  }
 
  private:
   LockedPort() = default;
   void close_all() noexcept;
   int fd_ = -1;
-  int lock_fd_ = -1;
+  std::optional<PortLockFile> lock_;
   std::string device_;
   std::string lock_path_;
 };

@@ -258,6 +258,7 @@ int stream_main(int argc, char** argv) {
     line(port.error().message);
     return 1;
   }
+  for (const std::string& note : port->notes()) line(note);
   LiveStream live(opt, std::move(*port));
   return live.run();
 }
