@@ -59,7 +59,15 @@ add_test(NAME capture_tui
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_tui.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_tui PROPERTIES TIMEOUT 120)
 
-# The daemon: JSON lines on a Unix socket, several clients, attach in tmux.
+# The daemon: JSON lines on a Unix socket, several clients, attach in tmux;
+# the socket's path, mode, --max-clients and a low RLIMIT_NOFILE.
 add_test(NAME capture_daemon
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_daemon PROPERTIES TIMEOUT 180)
+
+# The daemon's clients that stop reading (dropped; never delay SIGTERM or the
+# end of a campaign): waits for the kernel's socket buffers to fill.
+add_test(NAME capture_daemon_stuck
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py --capture $<TARGET_FILE:gyro-capture>
+          --part stuck)
+set_tests_properties(capture_daemon_stuck PROPERTIES TIMEOUT 180)
