@@ -8,11 +8,9 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include <array>
 #include <cerrno>
 #include <cstring>
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/read_until.hpp>
@@ -22,13 +20,14 @@
 #include <boost/asio/write.hpp>
 #include <chrono>
 #include <cstdio>
-#include <list>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "capture_host.h"
+#include "live_socket.h"
+#include "options.h"
 #include "port.h"
 #include "run_files.h"
 #include "tui.h"
@@ -345,99 +344,46 @@ class LiveCapture {
 
   void draw() { tui_->draw(make_snapshot(session_, config_, view_, now_time(), title_)); }
 
-  // --- the daemon's socket: JSON lines of the live state, any number of
-  // clients, none of which can slow the capture (a client still busy with
-  // the previous line skips this one; one that fails is dropped).
-  struct Client {
-    explicit Client(asio::io_context& io) : sock(io) {}
-    asio::local::stream_protocol::socket sock;
-    bool busy = false;
-    std::array<char, 256> scratch{};
-  };
-
+  // --- the daemon's socket (live_socket.h): the state every 250 ms.
   Result<void> open_socket() {
-    ::unlink(opt_.socket.c_str());
-    boost::system::error_code ec;
-    acceptor_.emplace(io_);
-    acceptor_->open(asio::local::stream_protocol(), ec);
-    if (!ec) acceptor_->bind(asio::local::stream_protocol::endpoint(opt_.socket), ec);
-    if (!ec) acceptor_->listen(asio::socket_base::max_listen_connections, ec);
-    if (ec) return make_error(Errc::io_error, fmt::format("{}: cannot listen: {}", opt_.socket, ec.message()));
-    line(fmt::format("publishing the live state as JSON lines on {}", opt_.socket));
-    accept();
+    LiveSocketOptions o;
+    o.path = opt_.socket;
+    o.mode = static_cast<mode_t>(parse_mode(opt_.socket_mode).value_or(0660));  // checked by the parser
+    o.max_clients = opt_.max_clients;
+    socket_.emplace(
+        io_, std::move(o), [this] { return state_line(); },
+        [this](std::string_view text) {
+          if (tui_) {
+            view_.note(text);
+          } else {
+            line(text);
+          }
+        });
+    if (auto ok = socket_->open(); !ok) {
+      socket_.reset();
+      return ok;
+    }
+    line(fmt::format("publishing the live state as JSON lines on {} (mode {:04o}, at most {} clients)", opt_.socket,
+                     parse_mode(opt_.socket_mode).value_or(0660), opt_.max_clients));
     arm_publish();
     return {};
   }
 
-  void accept() {
-    auto client = std::make_shared<Client>(io_);
-    acceptor_->async_accept(client->sock, [this, client](const boost::system::error_code& ec) {
-      if (ec) return;
-      clients_.push_back(client);
-      watch(client);
-      publish_to(client, std::make_shared<std::string>(state_line()));
-      accept();
-    });
-  }
-
-  // Reads (and ignores) what a client sends, to notice when it leaves.
-  void watch(const std::shared_ptr<Client>& c) {
-    c->sock.async_read_some(asio::buffer(c->scratch), [this, c](const boost::system::error_code& ec, std::size_t) {
-      if (ec) {
-        drop(c);
-        return;
-      }
-      watch(c);
-    });
-  }
-
-  void drop(const std::shared_ptr<Client>& c) {
-    boost::system::error_code ignored;
-    c->sock.close(ignored);
-    clients_.remove(c);
-  }
-
   std::string state_line() { return to_json(make_snapshot(session_, config_, view_, now_time(), title_)) + "\n"; }
-
-  void publish_to(const std::shared_ptr<Client>& c, const std::shared_ptr<std::string>& text) {
-    if (c->busy) return;
-    c->busy = true;
-    asio::async_write(c->sock, asio::buffer(*text), [this, c, text](const boost::system::error_code& ec, std::size_t) {
-      c->busy = false;
-      if (ec) drop(c);
-    });
-  }
 
   void arm_publish() {
     publish_timer_.expires_after(std::chrono::milliseconds(250));
     publish_timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (ec || session_.phase() == Phase::finished) return;
-      publish_all();
+      if (ec || session_.phase() == Phase::finished || !socket_) return;
+      if (socket_->clients() > 0) socket_->publish(state_line());
       arm_publish();
     });
   }
 
-  void publish_all() {
-    if (clients_.empty()) return;
-    const auto text = std::make_shared<std::string>(state_line());
-    for (auto it = clients_.begin(); it != clients_.end();) {
-      auto c = *it++;  // publish_to may drop c
-      publish_to(c, text);
-    }
-  }
-
+  // The last state (finished) to every client that takes it within the
+  // linger (at most 0.5 s in all), then everyone is closed.
   void close_socket() {
-    if (!acceptor_) return;
-    // The last state (finished) goes out synchronously, then everyone is closed.
-    const std::string last = state_line();
-    boost::system::error_code ec;
-    for (auto& c : clients_) {
-      asio::write(c->sock, asio::buffer(last), ec);
-      c->sock.close(ec);
-    }
-    clients_.clear();
-    acceptor_->close(ec);
-    ::unlink(opt_.socket.c_str());
+    if (socket_) socket_->close(state_line());
   }
 
   void prompt(std::string_view text) {
@@ -513,8 +459,7 @@ class LiveCapture {
   LiveView view_;
   std::string title_;
   asio::steady_timer publish_timer_{io_};
-  std::optional<asio::local::stream_protocol::acceptor> acceptor_;
-  std::list<std::shared_ptr<Client>> clients_;
+  std::optional<LiveSocket> socket_;
   std::optional<Tui> tui_;
   Clock::time_point lost_at_{};
   std::chrono::milliseconds backoff_{100};

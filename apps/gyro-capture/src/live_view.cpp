@@ -352,6 +352,10 @@ Result<UiSnapshot> snapshot_from_json(std::string_view text) {
   p.ws();
   if (p.i != text.size()) return make_error(Errc::invalid_argument, "snapshot JSON: trailing bytes");
   if (!std::holds_alternative<std::map<std::string, Json>>(root.v) || !field(root, "phase")) {
+    // A daemon that turns a client away says why in one {"error": ...} line.
+    if (const std::string why = get_str(root, "error"); !why.empty()) {
+      return make_error(Errc::io_error, "the daemon refused: " + why);
+    }
     return make_error(Errc::invalid_argument, "snapshot JSON: not a gyro-capture state object");
   }
   UiSnapshot s;

@@ -102,8 +102,9 @@ UiSnapshot make_snapshot(const Session& session, const SessionConfig& config, co
 /// escaped).
 std::string to_json(const UiSnapshot& s);
 
-/// Parses what to_json() wrote; invalid_argument naming what is wrong for
-/// anything else.
+/// Parses what to_json() wrote; io_error "the daemon refused: ..." for the
+/// daemon's {"error": "..."} line (a client turned away), invalid_argument
+/// naming what is wrong for anything else.
 Result<UiSnapshot> snapshot_from_json(std::string_view text);
 
 }  // namespace gyro::capture

@@ -25,6 +25,14 @@ std::optional<std::uint8_t> parse_byte(std::string_view text) {
   return static_cast<std::uint8_t>(value);
 }
 
+std::optional<unsigned> parse_mode(std::string_view text) {
+  if (text.empty() || text.size() > 4) return std::nullopt;
+  unsigned value = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value, 8);
+  if (ec != std::errc{} || ptr != text.data() + text.size() || value > 0777) return std::nullopt;
+  return value;
+}
+
 void add_options(CLI::App& app, CaptureOptions& opt) {
   auto* source = app.add_option_group("source", "where the bytes come from");
   source->add_option("--port", opt.port, "serial device or the virtual rig's link (e.g. /dev/ttyUSB0)");
@@ -62,7 +70,24 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
                  "when the port vanishes, try to reopen it for this long (0: fail at once); the run starts over")
       ->capture_default_str();
   app.add_flag("--daemon", opt.daemon, "no terminal UI; one line per event on stderr (for journald)");
-  app.add_option("--socket", opt.socket, "publish the live state as JSON lines on this Unix socket");
+  auto* socket =
+      app.add_option("--socket", opt.socket,
+                     "publish the live state as JSON lines on this Unix socket (refused when the path "
+                     "exists and is not a socket, or another daemon serves it)");
+  app.add_option("--socket-mode", opt.socket_mode,
+                 "the socket's permissions, octal (0660: its group can attach)")
+      ->check([](const std::string& v) {
+        return parse_mode(v) ? std::string()
+                             : "expected an octal mode from 0 to 0777 (e.g. 0660), got '" + v + "'";
+      })
+      ->needs(socket)
+      ->capture_default_str();
+  app.add_option(
+         "--max-clients", opt.max_clients,
+         "socket clients served at once (fewer if RLIMIT_NOFILE is low); the next is told so and closed")
+      ->check(CLI::Range(1, 4096))
+      ->needs(socket)
+      ->capture_default_str();
   app.add_flag("--no-tui", opt.no_tui, "plain progress lines even on a terminal");
   app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
 }

@@ -44,6 +44,8 @@ struct CaptureOptions {
   double reconnect_s = 60;             ///< --reconnect-s: how long to wait for a vanished port (0: fail at once)
   bool daemon = false;                 ///< --daemon: no UI, journal-friendly lines
   std::string socket;                  ///< --socket PATH: JSON lines of the live state
+  std::string socket_mode = "0660";    ///< --socket-mode: the socket's permissions (octal, parse_mode)
+  int max_clients = 32;                ///< --max-clients: socket clients served at once
   bool no_tui = false;                 ///< --no-tui: plain progress lines even on a terminal
   bool tui = false;                    ///< set by main: show the UI (a terminal and not --no-tui)
   double progress_s = 5;               ///< --progress-s: seconds between progress lines (0: none)
@@ -52,6 +54,10 @@ struct CaptureOptions {
 /// Parses a byte value: "0x52", "82", or one character "R". nullopt when
 /// it is none of these or above 255.
 std::optional<std::uint8_t> parse_byte(std::string_view text);
+
+/// Parses an octal permission mode ("0660", "660"): 0 to 0777, octal
+/// digits only. nullopt for anything else ("0o660", "999", setuid bits).
+std::optional<unsigned> parse_mode(std::string_view text);
 
 /// Declares the options on `app`, bound to `opt`.
 void add_options(CLI::App& app, CaptureOptions& opt);
