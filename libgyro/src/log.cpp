@@ -612,7 +612,7 @@ LogWriter::~LogWriter() = default;
 
 Result<LogWriter> LogWriter::create(const std::filesystem::path& path, int samples, int round,
                                     const std::vector<std::pair<std::string, std::string>>& extra_metadata,
-                                    const std::vector<std::string>& extra_columns) {
+                                    const std::vector<std::string>& extra_columns, CreateMode mode) {
   const auto invalid = [](std::string message) { return make_error(Errc::invalid_argument, std::move(message)); };
   if (samples < 1) return invalid(fmt::format("samples must be >= 1, got {}", samples));
   if (round < 1) return invalid(fmt::format("round must be >= 1, got {}", round));
@@ -644,7 +644,7 @@ Result<LogWriter> LogWriter::create(const std::filesystem::path& path, int sampl
     }
   }
 
-  auto file = detail::TextFileWriter::create(path);
+  auto file = detail::TextFileWriter::create(path, mode);
   if (!file) return file.error();
   auto impl = std::make_unique<Impl>(std::move(*file));
   impl->extra_columns = extra_columns.size();

@@ -55,9 +55,9 @@ RateLogWriter::RateLogWriter(RateLogWriter&&) noexcept = default;
 RateLogWriter& RateLogWriter::operator=(RateLogWriter&&) noexcept = default;
 RateLogWriter::~RateLogWriter() = default;
 
-Result<RateLogWriter> RateLogWriter::create(const std::filesystem::path& path, std::uint32_t interval_us,
-                                            double lsb_per_dps,
-                                            const std::vector<std::pair<std::string, std::string>>& extra_metadata) {
+Result<RateLogWriter> RateLogWriter::create(
+    const std::filesystem::path& path, std::uint32_t interval_us, double lsb_per_dps,
+    const std::vector<std::pair<std::string, std::string>>& extra_metadata, CreateMode mode) {
   const auto invalid = [](std::string message) { return make_error(Errc::invalid_argument, std::move(message)); };
   if (interval_us == 0) return invalid("a rate stream needs an interval > 0 us");
   if (!(lsb_per_dps > 0.0) || !std::isfinite(lsb_per_dps))
@@ -74,7 +74,7 @@ Result<RateLogWriter> RateLogWriter::create(const std::filesystem::path& path, s
     for (std::size_t j = 0; j < i; ++j)
       if (extra_metadata[j].first == key) return invalid(fmt::format("metadata key '{}' given twice", key));
   }
-  auto file = detail::TextFileWriter::create(path);
+  auto file = detail::TextFileWriter::create(path, mode);
   if (!file) return file.error();
   auto impl = std::make_unique<Impl>(std::move(*file));
   auto out = std::back_inserter(impl->file.buffer());

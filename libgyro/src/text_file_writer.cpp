@@ -13,12 +13,20 @@ namespace gyro::detail {
 
 std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
 
-Result<TextFileWriter> TextFileWriter::create(const std::filesystem::path& path) {
+Result<TextFileWriter> TextFileWriter::create(const std::filesystem::path& path, CreateMode mode) {
   TextFileWriter w;
   w.path_ = path;
-  w.fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // exclusive: O_EXCL makes the kernel refuse any existing entry, a symlink
+  // too (O_EXCL never follows one); O_NOFOLLOW says so once more.
+  const int how = mode == CreateMode::exclusive ? O_EXCL | O_NOFOLLOW : O_TRUNC;
+  w.fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | how, 0644);
   if (w.fd_ < 0) {
     const int err = errno;
+    if (err == EEXIST || err == ELOOP) {
+      return make_error(
+          Errc::io_error,
+          fmt::format("{}: exists already (a file or a symlink): not overwritten", path.string()));
+    }
     return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", path.string(), errno_text(err)));
   }
   w.buffer_.reserve(kBufferBytes + 4096);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "gyro/create_mode.h"
 #include "gyro/result.h"
 
 namespace gyro::detail {
@@ -19,8 +20,11 @@ class TextFileWriter {
   /// Bytes buffered before push_if_full() writes them out.
   static constexpr std::size_t kBufferBytes = std::size_t{64} << 10;
 
-  /// Creates (truncates) `path`, mode 0644. io_error when it cannot.
-  static Result<TextFileWriter> create(const std::filesystem::path& path);
+  /// Creates `path`, mode 0644, as `mode` says (truncating, or exclusive:
+  /// io_error "exists already" when anything, a symlink included, is there).
+  /// io_error when it cannot.
+  static Result<TextFileWriter> create(const std::filesystem::path& path,
+                                       CreateMode mode = CreateMode::truncate);
 
   TextFileWriter(TextFileWriter&& other) noexcept;
   TextFileWriter& operator=(TextFileWriter&& other) noexcept;

@@ -10,6 +10,12 @@ target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_D
 
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
 
+# The run logs on disk: no-replace publish, no symlink followed, the fsyncs
+# (fsync() is interposed in this executable).
+gyro_add_gtest(test_capture_run_files SOURCES test_run_files.cpp LIBS gyro_capture_core)
+
+gyro_add_gtest(test_capture_file_publish SOURCES test_file_publish.cpp LIBS gyro_capture_core)
+
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_capture_replay PRIVATE

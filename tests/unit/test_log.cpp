@@ -682,6 +682,27 @@ TEST(LogTest, WriterCannotCreateIsIoError) {
   EXPECT_EQ(w.error().code, gyro::Errc::io_error);
 }
 
+// CreateMode::exclusive never truncates a file nor writes through a symlink.
+TEST(LogTest, ExclusiveCreateRefusesAnExistingFileAndASymlink) {
+  TempDir dir;
+  const fs::path p = dir.path() / "x.csv";
+  write_file(p, "keep\n");
+  auto w = gyro::LogWriter::create(p, 1, 1, {}, {}, gyro::CreateMode::exclusive);
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.error().code, gyro::Errc::io_error);
+  EXPECT_NE(w.error().message.find("exists already"), std::string::npos) << w.error().message;
+  EXPECT_EQ(read_file(p), "keep\n");
+  const fs::path link = dir.path() / "link.csv";
+  fs::create_symlink(dir.path() / "target.csv", link);
+  EXPECT_FALSE(gyro::LogWriter::create(link, 1, 1, {}, {}, gyro::CreateMode::exclusive));
+  EXPECT_FALSE(fs::exists(dir.path() / "target.csv")) << "the dangling symlink was not followed";
+  auto fresh = gyro::LogWriter::create(dir.path() / "new.csv", 1, 1, {}, {}, gyro::CreateMode::exclusive);
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  EXPECT_TRUE(fresh->close());
+  EXPECT_EQ(read_file(dir.path() / "new.csv"),
+            "# gyro-drift log v1\n# samples: 1\n# round: 1\nseq,t_s,yaw_deg\n");
+}
+
 TEST(LogTest, FullDiskIsIoErrorFromWriteRowFlushAndClose) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   {

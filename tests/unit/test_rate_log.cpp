@@ -145,6 +145,19 @@ TEST(RateLogWriter, RefusesBadArgumentsBeforeCreatingTheFile) {
   EXPECT_NE(missing.error().message.find("/nonexistent-dir/x.csv"), std::string::npos);
 }
 
+TEST(RateLogWriter, ExclusiveCreateRefusesAnExistingFile) {
+  const auto path = temp_path("gyro-rate-excl-");
+  {
+    std::ofstream out(path);
+    out << "keep\n";
+  }
+  auto w = gyro::RateLogWriter::create(path, 5000, 131.0, {}, gyro::CreateMode::exclusive);
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.error().code, gyro::Errc::io_error);
+  EXPECT_EQ(read_text(path), "keep\n");
+  std::filesystem::remove(path);
+}
+
 TEST(RateLogWriter, ADiskFullIsAnErrorOnEveryLaterCall) {
   auto w = gyro::RateLogWriter::create("/dev/full", 1000, 131.0);
   ASSERT_TRUE(w) << w.error().message;

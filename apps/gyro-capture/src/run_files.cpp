@@ -1,6 +1,7 @@
 #include "run_files.h"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -8,6 +9,8 @@
 #include <cstring>
 #include <ctime>
 #include <system_error>
+
+#include "file_publish.h"
 
 namespace gyro::capture {
 namespace fs = std::filesystem;
@@ -23,8 +26,7 @@ std::string utc_now_iso8601() {
   return std::string(buf.data(), n);
 }
 
-Result<std::vector<std::pair<int, int>>> plan_runs(const fs::path& dir, const std::vector<std::pair<int, int>>& runs,
-                                                   bool resume) {
+Result<void> prepare_out_dir(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return make_error(Errc::io_error, fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
@@ -35,6 +37,14 @@ Result<std::vector<std::pair<int, int>>> plan_runs(const fs::path& dir, const st
     return make_error(Errc::io_error,
                       fmt::format("{}: the output directory is not writable: {}", dir.string(), std::strerror(errno)));
   }
+  return {};
+}
+
+Result<std::vector<std::pair<int, int>>> plan_runs(const fs::path& dir,
+                                                   const std::vector<std::pair<int, int>>& runs,
+                                                   bool resume) {
+  if (auto ok = prepare_out_dir(dir); !ok) return ok.error();
+  std::error_code ec;
   std::vector<std::pair<int, int>> todo;
   for (const auto& run : runs) {
     const fs::path final_path = dir / run_file_name(run.first, run.second);
@@ -47,6 +57,32 @@ Result<std::vector<std::pair<int, int>>> plan_runs(const fs::path& dir, const st
     if (!exists) todo.push_back(run);
   }
   return todo;
+}
+
+Result<void> RunFiles::move_aside(const fs::path& partial) {
+  struct stat st {};
+  if (::lstat(partial.c_str(), &st) != 0) {
+    if (errno == ENOENT) return {};
+    return make_error(Errc::io_error, fmt::format("{}: {}", partial.string(), std::strerror(errno)));
+  }
+  // Only an earlier attempt (a regular file) is moved: anything else was not
+  // made by gyro-capture and is left alone for the operator to look at.
+  if (!S_ISREG(st.st_mode)) {
+    return make_error(Errc::io_error,
+                      fmt::format("{}: not a regular file (a symlink?): refused, nothing is written "
+                                  "through it; remove it to run this campaign here",
+                                  partial.string()));
+  }
+  for (int k = 1;; ++k) {
+    fs::path aside = partial;
+    aside += fmt::format(".{}", k);
+    const int err = rename_no_replace(partial, aside);
+    if (err == 0) return sync_directory(dir_);
+    if (err != EEXIST) {
+      return make_error(Errc::io_error, fmt::format("{}: cannot move the earlier attempt aside to {}: {}",
+                                                    partial.string(), aside.string(), std::strerror(err)));
+    }
+  }
 }
 
 RunFiles::RunFiles(fs::path dir, std::vector<std::pair<std::string, std::string>> metadata)
@@ -62,31 +98,21 @@ Result<void> RunFiles::begin(const RunStart& run) {
   final_ = dir_ / run_file_name(run.samples, run.round);
   partial_ = final_;
   partial_ += ".partial";
-  std::error_code ec;
-  if (fs::exists(partial_, ec)) {
-    for (int k = 1;; ++k) {
-      fs::path aside = partial_;
-      aside += fmt::format(".{}", k);
-      if (!fs::exists(aside, ec)) {
-        fs::rename(partial_, aside, ec);
-        if (ec) {
-          return make_error(Errc::io_error, fmt::format("{}: cannot move the earlier attempt aside: {}",
-                                                        partial_.string(), ec.message()));
-        }
-        break;
-      }
-    }
-  }
+  if (auto ok = move_aside(partial_); !ok) return ok;
   std::vector<std::pair<std::string, std::string>> meta = run.metadata;
   meta.insert(meta.end(), metadata_.begin(), metadata_.end());
   meta.emplace_back("started_at", utc_now_iso8601());
   std::vector<std::string> columns;
   if (run.extended) columns.emplace_back("t_dev_s");
   extended_ = run.extended;
-  auto writer = LogWriter::create(partial_, run.samples, run.round, meta, columns);
+  // exclusive: whatever appeared at the name since move_aside (a symlink
+  // planted there) is refused, never followed or truncated.
+  auto writer = LogWriter::create(partial_, run.samples, run.round, meta, columns, CreateMode::exclusive);
   if (!writer) return std::move(writer).error();
-  if (auto ok = writer->flush(); !ok) return ok;
+  if (auto ok = writer->flush(true); !ok) return ok;
+  if (auto ok = sync_directory(dir_); !ok) return ok;
   writer_.emplace(std::move(*writer));
+  sync_.emplace(kSyncRows, kSyncAge, SyncPolicy::Clock::now());
   return {};
 }
 
@@ -96,23 +122,25 @@ Result<void> RunFiles::write(const Reading& reading) {
   std::span<const double> extras;
   if (extended_) extras = extra;
   if (auto ok = writer_->write_row(reading.seq, reading.t_s, reading.yaw_deg, extras); !ok) return ok;
-  return writer_->flush();
+  const auto now = SyncPolicy::Clock::now();
+  const bool durable = sync_->row_written(now);
+  if (auto ok = writer_->flush(durable); !ok) return ok;
+  if (durable) sync_->synced(now);
+  return {};
 }
 
 Result<void> RunFiles::end(bool completed) {
   if (!writer_) return {};
-  Result<void> closed = completed ? writer_->flush(true) : Result<void>{};
+  // fsync before the rename (and for a run cut short, so that its .partial
+  // keeps what was received).
+  Result<void> synced = writer_->flush(true);
   Result<void> c = writer_->close();
   writer_.reset();
-  if (!closed) return closed;
+  sync_.reset();
+  if (!synced) return synced;
   if (!c) return c;
   if (!completed) return {};
-  std::error_code ec;
-  fs::rename(partial_, final_, ec);
-  if (ec) {
-    return make_error(Errc::io_error,
-                      fmt::format("{}: cannot rename to {}: {}", partial_.string(), final_.string(), ec.message()));
-  }
+  if (auto ok = publish_no_replace(partial_, final_); !ok) return ok;
   finished_.push_back(final_);
   return {};
 }

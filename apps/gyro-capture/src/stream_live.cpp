@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "file_publish.h"
 #include "port.h"
 #include "run_files.h"
 #include "stream_session.h"
@@ -48,7 +49,9 @@ void line(std::string_view text) {
 Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
 Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
 
-/// The file side: FILE.partial through RateLogWriter, renamed when complete.
+/// The file side: FILE.partial through RateLogWriter (created exclusively,
+/// fsynced every second), published as FILE when complete, never over a
+/// file there (file_publish.h).
 class StreamFiles : public StreamHost {
  public:
   StreamFiles(const StreamOptions& opt, std::function<void(std::span<const std::uint8_t>)> send)
@@ -57,37 +60,52 @@ class StreamFiles : public StreamHost {
   void send(std::span<const std::uint8_t> bytes) override { send_(bytes); }
   Result<void> begin(const StreamStart& s) override {
     const wire::IdentityFrame& id = s.identity;
-    auto w = RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps,
-                                   {{"port", opt_.port},
-                                    {"baud", fmt::format("{}", opt_.baud)},
-                                    {"firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch)},
-                                    {"fs_sel", fmt::format("{}", id.fs_sel)},
-                                    {"dlpf_cfg", fmt::format("{}", id.dlpf_cfg)},
-                                    {"started_at", utc_now_iso8601()}});
+    auto w =
+        RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps,
+                              {{"port", opt_.port},
+                               {"baud", fmt::format("{}", opt_.baud)},
+                               {"firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch)},
+                               {"fs_sel", fmt::format("{}", id.fs_sel)},
+                               {"dlpf_cfg", fmt::format("{}", id.dlpf_cfg)},
+                               {"started_at", utc_now_iso8601()}},
+                              CreateMode::exclusive);
     if (!w) return w.error();
+    if (auto ok = w->flush(true); !ok) return ok;
+    if (auto ok = sync_directory(std::filesystem::path(opt_.out).parent_path()); !ok) return ok;
     writer_.emplace(std::move(*w));
+    sync_.emplace(0, kSyncAge, SyncPolicy::Clock::now());
     return {};
   }
-  Result<void> write(const RateSample& sample) override { return writer_->write(sample); }
+  Result<void> write(const RateSample& sample) override {
+    if (auto ok = writer_->write(sample); !ok) return ok;
+    const auto now = SyncPolicy::Clock::now();
+    if (!sync_->row_written(now)) return {};
+    if (auto ok = writer_->flush(true); !ok) return ok;
+    sync_->synced(now);
+    return {};
+  }
   Result<void> end(bool completed, std::string_view) override {
     if (!writer_) return {};
+    // fsync before the rename, and for a recording cut short too.
+    Result<void> synced = writer_->flush(true);
     if (auto ok = writer_->close(); !ok) return ok;
+    if (!synced) return synced;
     if (!completed) return {};
-    std::error_code ec;
-    std::filesystem::rename(partial_path(), opt_.out, ec);
-    if (ec)
-      return make_error(Errc::io_error,
-                        fmt::format("{}: cannot rename to {}: {}", partial_path(), opt_.out, ec.message()));
-    return {};
+    return publish_no_replace(partial_path(), opt_.out);
   }
   void note(std::string_view text) override { line(text); }
   Result<void> flush() { return writer_ ? writer_->flush() : Result<void>{}; }
   [[nodiscard]] std::string partial_path() const { return opt_.out + ".partial"; }
 
  private:
+  // A power cut loses at most the slots of the last second (the rate
+  // stream has many rows a second: no row limit, unlike a run log).
+  static constexpr std::chrono::seconds kSyncAge{1};
+
   const StreamOptions& opt_;
   std::function<void(std::span<const std::uint8_t>)> send_;
   std::optional<RateLogWriter> writer_;
+  std::optional<SyncPolicy> sync_;
 };
 
 class LiveStream {
@@ -248,7 +266,8 @@ int stream_main(int argc, char** argv) {
     return 2;
   }
   for (const std::string& p : {opt.out, opt.out + ".partial"}) {
-    if (std::filesystem::exists(p)) {
+    std::error_code ec;
+    if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) {  // a dangling symlink too
       line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
       return 1;
     }

@@ -79,6 +79,7 @@
 #include <utility>
 #include <vector>
 
+#include "gyro/create_mode.h"
 #include "gyro/result.h"
 
 namespace gyro {
@@ -180,7 +181,8 @@ class LogReader {
 /// closes the file (errors at that point are lost: call close()).
 class LogWriter {
  public:
-  /// Creates (truncates) `path` and writes the magic line, the metadata
+  /// Creates `path` (truncating it, or with CreateMode::exclusive failing
+  /// when anything is there, gyro/create_mode.h) and writes the magic line, the metadata
   /// (`samples` and `round` first, then `extra_metadata` in order) and the
   /// header row `seq,t_s,yaw_deg` followed by `extra_columns`. Nothing is
   /// written to the file before the first flush (rows are buffered, 64 KiB).
@@ -191,7 +193,8 @@ class LogWriter {
   /// `,#"` or a line end) or io_error (cannot create the file).
   static Result<LogWriter> create(const std::filesystem::path& path, int samples, int round,
                                   const std::vector<std::pair<std::string, std::string>>& extra_metadata = {},
-                                  const std::vector<std::string>& extra_columns = {});
+                                  const std::vector<std::string>& extra_columns = {},
+                                  CreateMode mode = CreateMode::truncate);
 
   LogWriter(LogWriter&&) noexcept;
   LogWriter& operator=(LogWriter&&) noexcept;

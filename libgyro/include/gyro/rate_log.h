@@ -45,6 +45,7 @@
 #include <utility>
 #include <vector>
 
+#include "gyro/create_mode.h"
 #include "gyro/result.h"
 #include "gyro/wire.h"
 
@@ -95,15 +96,17 @@ class RateStreamAssembler {
 /// Writes a rate stream file (see the file comment).
 class RateLogWriter {
  public:
-  /// Creates (truncates) `path` and writes the magic line, interval_us,
+  /// Creates `path` (truncating it, or with CreateMode::exclusive failing
+  /// when anything is there, gyro/create_mode.h) and writes the magic line, interval_us,
   /// sensitivity_lsb_per_dps, then `extra_metadata` in order, and the header
   /// row. Fails with invalid_argument (interval_us 0, lsb_per_dps not > 0,
   /// a metadata key that is empty, repeated, interval_us or
   /// sensitivity_lsb_per_dps, or has ':'; a key or value with a line end)
   /// or io_error (cannot create the file).
-  static Result<RateLogWriter> create(const std::filesystem::path& path, std::uint32_t interval_us,
-                                      double lsb_per_dps,
-                                      const std::vector<std::pair<std::string, std::string>>& extra_metadata = {});
+  static Result<RateLogWriter> create(
+      const std::filesystem::path& path, std::uint32_t interval_us, double lsb_per_dps,
+      const std::vector<std::pair<std::string, std::string>>& extra_metadata = {},
+      CreateMode mode = CreateMode::truncate);
 
   RateLogWriter(RateLogWriter&&) noexcept;
   RateLogWriter& operator=(RateLogWriter&&) noexcept;
