@@ -9,6 +9,7 @@ find_package(Threads REQUIRED)
 
 add_library(gyro_capture_core STATIC
   src/capture_host.cpp
+  src/dir_lock.cpp
   src/file_publish.cpp
   src/live_view.cpp
   src/options.cpp

@@ -16,6 +16,8 @@ gyro_add_gtest(test_capture_run_files SOURCES test_run_files.cpp LIBS gyro_captu
 
 gyro_add_gtest(test_capture_file_publish SOURCES test_file_publish.cpp LIBS gyro_capture_core)
 
+gyro_add_gtest(test_capture_dir_lock SOURCES test_dir_lock.cpp LIBS gyro_capture_core)
+
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_capture_replay PRIVATE
@@ -42,6 +44,13 @@ set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)
 add_test(NAME capture_live_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)
+
+# Process-level: the files' rules (one campaign per --out directory,
+# --raw-out with --resume keeping the earlier recording).
+add_test(NAME capture_files_cli
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_files_cli.py --capture $<TARGET_FILE:gyro-capture>
+          --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+set_tests_properties(capture_files_cli PROPERTIES TIMEOUT 120)
 
 # Against the virtual rig (the real firmware in simavr), when both are built
 # (the asan preset builds no firmware image).

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "capture_host.h"
+#include "dir_lock.h"
 #include "port.h"
 #include "run_files.h"
 #include "tui.h"
@@ -534,6 +535,21 @@ class LiveCapture {
 }  // namespace
 
 int run_live(const CaptureOptions& opt, SessionConfig config) {
+  // One campaign per output directory, whatever its port, held until the
+  // end (dir_lock.h).
+  if (auto ok = prepare_out_dir(opt.out); !ok) {
+    line(ok.error().message);
+    return 1;
+  }
+  auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
+  if (!out_lock) {
+    line(out_lock.error().message);
+    return 1;
+  }
+  if (!out_lock->taken_over().empty()) {
+    line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)", out_lock->path().string(),
+                     out_lock->taken_over()));
+  }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
     line(planned.error().message);

@@ -21,6 +21,7 @@
 
 #include "capture_host.h"
 #include "attach.h"
+#include "dir_lock.h"
 #include "live.h"
 #include "options.h"
 #include "replay.h"
@@ -64,6 +65,20 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   if (in.bad()) {
     std::fprintf(stderr, "gyro-capture: %s: read error\n", opt.replay.c_str());
     return 1;
+  }
+  // One campaign per output directory, held until the end (dir_lock.h).
+  if (auto ok = prepare_out_dir(opt.out); !ok) {
+    std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
+    return 1;
+  }
+  auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
+  if (!out_lock) {
+    std::fprintf(stderr, "gyro-capture: %s\n", out_lock.error().message.c_str());
+    return 1;
+  }
+  if (!out_lock->taken_over().empty()) {
+    std::fprintf(stderr, "gyro-capture: %s: took over a stale lock (\"%s\": that process is gone)\n",
+                 out_lock->path().c_str(), out_lock->taken_over().c_str());
   }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
