@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Process-level tests of gyro-capture's files (docs/capture.md "Files and
---resume"): one campaign per --out directory, whatever ports they use.
+--resume"): one campaign per --out directory, whatever ports they use, and
+--raw-out with --resume never truncating the earlier recording.
 
 The holder is a live campaign on fake_device.py behind a pty; the refused
 ones are a replay of a committed fixture and a live campaign on a second
@@ -94,6 +95,33 @@ def out_dir_lock(capture, fixtures, tmp):
     check(not os.path.exists(os.path.join(stale, LOCK)), "the stale lock is gone after the campaign")
 
 
+def raw_out_resume(capture, fixtures, tmp):
+    """--raw-out with --resume: the earlier recording stays, byte for byte; the
+    resumed campaign records into FILE.1, the next into FILE.2."""
+    full = read_bytes(f"{fixtures}/clean_paper.bin")
+    short = os.path.join(tmp, "short.bin")
+    with open(short, "wb") as f:
+        f.write(full[: len(full) // 2])
+    out = os.path.join(tmp, "resumed")
+    raw = os.path.join(tmp, "resumed.raw")
+    common = ["--out", out, "--samples", "10,100", "--rounds", "2", "--readings", "100", "--frame", "paper",
+              "--raw-out", raw]
+    rc, err = run(capture, "--replay", short, *common)
+    check(rc == 3, f"a recording cut in the middle: exit 3 (rc {rc}): {err.strip()[-200:]}")
+    first = read_bytes(raw)
+    check(len(first) > 0 and full.startswith(first), f"--raw-out holds the first attempt's bytes ({len(first)})")
+    rc, err = run(capture, "--replay", f"{fixtures}/clean_paper.bin", *common, "--resume")
+    check(rc in (0, 1, 3), f"the resumed campaign ran (rc {rc}): {err.strip()[-200:]}")
+    check(read_bytes(raw) == first, "--resume kept the earlier recording byte for byte")
+    second = read_bytes(raw + ".1") if os.path.exists(raw + ".1") else b""
+    check(len(second) > 0 and full.startswith(second), f"the resumed attempt recorded into {raw}.1 ({len(second)})")
+    check(f"{raw}.1" in err, f"and said where: {err.strip()[:300]}")
+    rc, err = run(capture, "--replay", f"{fixtures}/clean_paper.bin", *common, "--resume")
+    check(read_bytes(raw) == first and os.path.exists(raw + ".1") and read_bytes(raw + ".1") == second,
+          "a second --resume keeps both earlier recordings")
+    check(rc == 0 or os.path.exists(raw + ".2"), f"... and records into {raw}.2 when it has bytes to record")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--capture", required=True)
@@ -101,6 +129,7 @@ def main():
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         out_dir_lock(a.capture, a.fixtures, tmp)
+        raw_out_resume(a.capture, a.fixtures, tmp)
     return finish("capture files CLI")
 
 

@@ -1,6 +1,8 @@
 #include "capture_host.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -9,12 +11,35 @@ namespace gyro::capture {
 
 RawRecorder::~RawRecorder() { (void)close(); }
 
-Result<void> RawRecorder::open(const std::string& path) {
+Result<std::string> RawRecorder::open(const std::string& path, bool keep_existing) {
   (void)close();
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", path, std::strerror(errno)));
-  path_ = path;
-  return {};
+  if (!keep_existing) {
+    file_ = std::fopen(path.c_str(), "wbe");
+    if (!file_)
+      return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", path, std::strerror(errno)));
+    path_ = path;
+    sync_.synced(SyncPolicy::Clock::now());
+    return path_;
+  }
+  // The first name that can be created: O_EXCL makes taking it atomic, so
+  // two campaigns never share one, and never follows a symlink.
+  for (int k = 0;; ++k) {
+    const std::string name = k == 0 ? path : fmt::format("{}.{}", path, k);
+    const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      if (errno == EEXIST) continue;
+      return make_error(Errc::io_error, fmt::format("{}: cannot create: {}", name, std::strerror(errno)));
+    }
+    file_ = ::fdopen(fd, "wb");
+    if (!file_) {
+      const int err = errno;
+      ::close(fd);
+      return make_error(Errc::io_error, fmt::format("{}: cannot open: {}", name, std::strerror(err)));
+    }
+    path_ = name;
+    sync_.synced(SyncPolicy::Clock::now());
+    return path_;
+  }
 }
 
 Result<void> RawRecorder::append(std::span<const std::uint8_t> bytes) {
@@ -22,14 +47,31 @@ Result<void> RawRecorder::append(std::span<const std::uint8_t> bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() || std::fflush(file_) != 0) {
     return make_error(Errc::io_error, fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
   }
+  const auto now = SyncPolicy::Clock::now();
+  if (sync_.row_written(now)) {
+    // EINVAL: a device or a pipe (/dev/full, a FIFO), which cannot be synced.
+    if (::fsync(::fileno(file_)) != 0 && errno != EINVAL) {
+      return make_error(Errc::io_error, fmt::format("{}: fsync failed: {}", path_, std::strerror(errno)));
+    }
+    sync_.synced(now);
+  }
   return {};
 }
 
 Result<void> RawRecorder::close() {
   if (!file_) return {};
-  const int rc = std::fclose(file_);
+  // fsync: the recording survives a power cut once the campaign is over.
+  // EINVAL: a device or a pipe (/dev/full, a FIFO), which cannot be synced.
+  int rc = std::fflush(file_);
+  if (rc == 0 && ::fsync(::fileno(file_)) != 0 && errno != EINVAL) rc = -1;
+  int err = errno;
+  if (std::fclose(file_) != 0 && rc == 0) {
+    rc = -1;
+    err = errno;
+  }
   file_ = nullptr;
-  if (rc != 0) return make_error(Errc::io_error, fmt::format("{}: close failed: {}", path_, std::strerror(errno)));
+  if (rc != 0)
+    return make_error(Errc::io_error, fmt::format("{}: close failed: {}", path_, std::strerror(err)));
   return {};
 }
 

@@ -9,30 +9,40 @@
 #include <string>
 #include <string_view>
 
+#include "file_publish.h"
 #include "run_files.h"
 #include "session.h"
 
 namespace gyro::capture {
 
-/// Appends every received byte to a file (--raw-out), unbuffered enough
-/// that a crash loses at most what the OS has not written.
+/// Appends every received byte to a file (--raw-out), pushed to the OS at
+/// each append (a crash of the program loses nothing) and fsynced at the
+/// first append a second or more after the last fsync and at close (a power
+/// cut loses at most about a second of bytes). With --resume an earlier recording is never truncated: the
+/// resumed campaign records into the first free FILE.K (K >= 1), so each
+/// attempt's file stays exactly the bytes that attempt received, a
+/// recording `--replay` can read on its own.
 class RawRecorder {
  public:
   RawRecorder() = default;
   RawRecorder(const RawRecorder&) = delete;
   RawRecorder& operator=(const RawRecorder&) = delete;
   ~RawRecorder();
-  /// Creates (truncates) `path`; io_error when it cannot.
-  Result<void> open(const std::string& path);
+  /// Creates `path`, truncating it; with `keep_existing` (--resume) a file
+  /// (or anything) at `path` is kept and the first free `path`.K (K >= 1)
+  /// is created instead (exclusively: never through a symlink). Returns the
+  /// path recorded into; io_error when it cannot be created.
+  Result<std::string> open(const std::string& path, bool keep_existing = false);
   /// Appends bytes (no-op when not open); io_error on a failed write.
   Result<void> append(std::span<const std::uint8_t> bytes);
-  /// Flushes and closes; io_error when that fails.
+  /// Flushes, fsyncs and closes; io_error when that fails.
   Result<void> close();
   [[nodiscard]] bool is_open() const noexcept { return file_ != nullptr; }
 
  private:
   std::FILE* file_ = nullptr;
   std::string path_;
+  SyncPolicy sync_{0, std::chrono::seconds(1), SyncPolicy::Clock::now()};
 };
 
 /// SessionHost over RunFiles and callbacks.

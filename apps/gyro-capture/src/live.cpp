@@ -93,7 +93,9 @@ class LiveCapture {
     if (opt_.tui) tui_.emplace();
   }
 
-  Result<void> open_raw(const std::string& path) { return raw_.open(path); }
+  Result<std::string> open_raw(const std::string& path, bool keep_existing) {
+    return raw_.open(path, keep_existing);
+  }
 
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
@@ -569,10 +571,12 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
   if (!opt.raw_out.empty()) {
-    if (auto ok = capture->open_raw(opt.raw_out); !ok) {
+    auto ok = capture->open_raw(opt.raw_out, opt.resume);
+    if (!ok) {
       line(ok.error().message);
       return 1;
     }
+    if (*ok != opt.raw_out) line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
   }
   return capture->run();
 }

@@ -102,9 +102,14 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   };
   RawRecorder raw;
   if (!opt.raw_out.empty()) {
-    if (auto ok = raw.open(opt.raw_out); !ok) {
+    auto ok = raw.open(opt.raw_out, opt.resume);
+    if (!ok) {
       std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
       return 1;
+    }
+    if (*ok != opt.raw_out) {
+      std::fprintf(stderr, "gyro-capture: --resume: %s is kept; recording into %s\n", opt.raw_out.c_str(),
+                   ok->c_str());
     }
   }
   Session session(config, host);
