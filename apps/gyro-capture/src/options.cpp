@@ -31,8 +31,11 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
   source->add_option("--replay", opt.replay, "read the device's bytes from a recorded stream instead of a port")
       ->check(CLI::ExistingFile);
   source->require_option(1);
-  app.add_option("--out", opt.out, "directory of the run logs")->capture_default_str();
-  app.add_option("--raw-out", opt.raw_out, "record every byte received to this file");
+  app.add_option("--out", opt.out, "directory of the run logs (one campaign at a time in it)")
+      ->capture_default_str();
+  app.add_option(
+      "--raw-out", opt.raw_out,
+      "record every byte received to this file (with --resume an existing FILE is kept: into FILE.1, ...)");
   app.add_option("--samples", opt.samples, "N of each condition, comma-separated")
       ->delimiter(',')
       ->capture_default_str();
