@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "capture_host.h"
+#include "dir_lock.h"
 #include "live_socket.h"
 #include "options.h"
 #include "port.h"
@@ -91,7 +92,9 @@ class LiveCapture {
     if (opt_.tui) tui_.emplace();
   }
 
-  Result<void> open_raw(const std::string& path) { return raw_.open(path); }
+  Result<std::string> open_raw(const std::string& path, bool keep_existing) {
+    return raw_.open(path, keep_existing);
+  }
 
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
@@ -479,6 +482,21 @@ class LiveCapture {
 }  // namespace
 
 int run_live(const CaptureOptions& opt, SessionConfig config) {
+  // One campaign per output directory, whatever its port, held until the
+  // end (dir_lock.h).
+  if (auto ok = prepare_out_dir(opt.out); !ok) {
+    line(ok.error().message);
+    return 1;
+  }
+  auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
+  if (!out_lock) {
+    line(out_lock.error().message);
+    return 1;
+  }
+  if (!out_lock->taken_over().empty()) {
+    line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)", out_lock->path().string(),
+                     out_lock->taken_over()));
+  }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
     line(planned.error().message);
@@ -499,10 +517,12 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
   if (!opt.raw_out.empty()) {
-    if (auto ok = capture->open_raw(opt.raw_out); !ok) {
+    auto ok = capture->open_raw(opt.raw_out, opt.resume);
+    if (!ok) {
       line(ok.error().message);
       return 1;
     }
+    if (*ok != opt.raw_out) line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
   }
   return capture->run();
 }
