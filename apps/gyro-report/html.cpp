@@ -35,6 +35,8 @@ td { text-align: right; }
 td.src { text-align: left; font-family: "DejaVu Sans Mono", monospace; font-size: .85em; color: #555; }
 tbody tr:nth-child(even) { background: #f8f9fb; }
 tr.agg td { font-weight: 600; background: #eef6fb; }
+tr.flag td { background: #fde8e4; }
+td.flag { color: #b0301c; font-weight: 600; text-align: left; }
 figure { margin: 14px 0 22px; }
 figure.wide { max-width: 900px; }
 figure svg { width: 100%; height: auto; display: block; border: 1px solid #e3e6eb; border-radius: 4px; }
@@ -164,24 +166,49 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
   out += "</section>\n";
 
   for (const std::string& n : notes) out += "<p class=\"note\">" + xml_escape(n) + "</p>\n";
+  if (opt.stillness != nullptr && opt.stillness->any_stillness) {
+    const auto flagged = opt.stillness->flagged();
+    std::string which;
+    for (const StillnessVerdict* v : flagged) {
+      which += fmt::format("{}N = {} round {}", which.empty() ? "" : ", ", v->samples, v->round);
+    }
+    out += "<p class=\"note\" id=\"stillness\">" +
+           xml_escape(flagged.empty() ? "No run has a moving calibration. " + stillness_rule_text()
+                                      : fmt::format("{} run{} flagged for a moving calibration ({}). {}",
+                                                    flagged.size(), flagged.size() == 1 ? "" : "s", which,
+                                                    stillness_rule_text())) +
+           "</p>\n";
+  }
 
   // One section per N.
   for (const Condition& cond : c.conditions) {
     out += fmt::format("<section id=\"n{0}\">\n<h2>N = {0} ({1} run{2})</h2>\n", cond.samples,
                        cond.runs.size(), cond.runs.size() == 1 ? "" : "s");
+    const bool still_cols = opt.stillness != nullptr && opt.stillness->any_stillness;
     out += "<table>\n<thead><tr><th>Round</th><th>Intercept (deg)</th><th>Slope (deg/s)</th><th>R&sup2;</th>";
     if (opt.with_sources) out += "<th>Points</th><th class=\"src\">Source</th>";
+    if (still_cols) out += "<th>Stillness sd (deg/s)</th><th class=\"src\">Calibration</th>";
     out += "</tr></thead>\n<tbody>\n";
     for (const RunFit& r : cond.runs) {
-      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", r.round,
-                         fixed(r.intercept_deg, d), fixed(r.slope_dps, d), fixed(r.r2, d));
+      const StillnessVerdict* v = still_cols ? opt.stillness->find(cond.samples, r.round) : nullptr;
+      const bool flagged = v != nullptr && v->flagged;
+      out += fmt::format("<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td>",
+                         flagged ? " class=\"flag\"" : "", r.round, fixed(r.intercept_deg, d),
+                         fixed(r.slope_dps, d), fixed(r.r2, d));
       if (opt.with_sources) {
         out += fmt::format("<td>{}</td><td class=\"src\">{}</td>",
                            r.points ? std::to_string(*r.points) : "&ndash;", xml_escape(r.source));
       }
+      if (still_cols) {
+        out += fmt::format("<td>{}</td><td class=\"flag\">{}</td>",
+                           v && v->sd_dps ? fixed(*v->sd_dps, d) : "&ndash;",
+                           flagged ? fmt::format("moved? {:.1f} &times; the others", v->ratio.value_or(0.0))
+                                   : std::string());
+      }
       out += "</tr>\n";
     }
-    const std::string blanks = opt.with_sources ? "<td></td><td></td>" : "";
+    const std::string blanks =
+        std::string(opt.with_sources ? "<td></td><td></td>" : "") + (still_cols ? "<td></td><td></td>" : "");
     out += fmt::format("<tr class=\"agg\"><td>Average</td><td>{}</td><td>{}</td><td>{}</td>{}</tr>\n",
                        fixed(cond.average.intercept_deg, d), fixed(cond.average.slope_dps, d),
                        fixed(cond.average.r2, d), blanks);
@@ -195,6 +222,13 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
              blanks + "</tr>\n";
     }
     out += "</tbody>\n</table>\n";
+    if (still_cols) {
+      for (const StillnessVerdict* v : opt.stillness->flagged()) {
+        if (v->samples == cond.samples) {
+          out += "<p class=\"note flag\">" + xml_escape(stillness_sentence(*v) + ".") + "</p>\n";
+        }
+      }
+    }
     if (const HtmlFigure* f = find_figure(figures, fmt::format("yaw_n{}", cond.samples)); f != nullptr) {
       out += figure_html(*f, true);
     }

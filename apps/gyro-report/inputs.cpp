@@ -73,7 +73,7 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
 
 Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg,
                                      const Diagnostics& diag, std::vector<RunTrace>* traces,
-                                     std::vector<RunInterval>* intervals) {
+                                     std::vector<RunInterval>* intervals, std::vector<RunStillness>* stillness) {
   std::vector<RunFit> runs;
   runs.reserve(logs.size());
   using clock = std::chrono::steady_clock;
@@ -131,6 +131,11 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     if (intervals != nullptr) {
       const auto ms = info.get("interval_ms");
       intervals->push_back(RunInterval{source, ms ? std::optional<std::string>(*ms) : std::nullopt});
+    }
+    if (stillness != nullptr) {
+      std::optional<double> sd;
+      if (const auto v = info.get("stillness_sd_dps")) sd = parse_log_number(*v);
+      stillness->push_back(RunStillness{info.samples, info.round, source, sd});
     }
     std::error_code ec;
     const auto size = fs::file_size(logs[i], ec);

@@ -76,6 +76,12 @@ summary, "prediction" in the JSON and the HTML, each saying which reading
 interval was used. The noise terms are the datasheet's, or --rig-model's,
 or --allan-json FILE's (the output of 'gyro-report allan --json').
 
+Moving calibrations: when the logs carry '# stillness_sd_dps:' (gyro-capture
+with our firmware), a run whose calibration stillness sd is at least 3 x the
+median of the other runs of its N (N >= 10) is flagged as a probable moving
+calibration in the tables, the Markdown, the JSON ("moving_calibration",
+"stillness") and the HTML, and warned about on stderr; it is never dropped.
+
 Examples:
   gyro-report examples/campaign
   gyro-report runs/ --json report.json --markdown report.md
@@ -225,6 +231,7 @@ int run(int argc, char** argv) {
   std::vector<gyro::RunFit> runs;
   std::vector<gyro::report::RunTrace> traces;        // decimated yaw, for Fig. 3-7
   std::vector<gyro::report::RunInterval> intervals;  // each log's interval_ms, for --predict
+  std::vector<gyro::report::RunStillness> stillness;  // each log's calibration stillness
   if (!rounds_path.empty()) {
     auto r = gyro::report::read_rounds(rounds_path);
     if (!r) return fail(r.error());
@@ -244,7 +251,7 @@ int run(int argc, char** argv) {
       diag.progress = total > (64u << 20);
     }
     auto r = gyro::report::fit_logs(*logs, target_deg, diag, figures_wanted ? &traces : nullptr,
-                                    predict ? &intervals : nullptr);
+                                    predict ? &intervals : nullptr, &stillness);
     if (!r) return fail(r.error());
     runs = std::move(*r);
   }
@@ -255,6 +262,11 @@ int run(int argc, char** argv) {
   gyro::report::OutputOptions opt;
   opt.decimals = decimals;
   opt.with_sources = rounds_path.empty();
+  const gyro::report::StillnessReview stillness_review = gyro::report::review_stillness(stillness);
+  opt.stillness = &stillness_review;
+  for (const gyro::report::StillnessVerdict* v : stillness_review.flagged()) {
+    diag.note("warning: " + gyro::report::stillness_sentence(*v));
+  }
 
   std::optional<gyro::report::ReportPrediction> prediction;
   if (predict) {

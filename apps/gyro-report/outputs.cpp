@@ -77,6 +77,28 @@ std::string markdown_table(const std::vector<std::string>& head, const std::vect
   return out;
 }
 
+/// True when the tables carry the stillness columns.
+bool shows_stillness(const OutputOptions& opt) {
+  return opt.stillness != nullptr && opt.stillness->any_stillness;
+}
+
+/// The stillness columns' heads, appended after the others.
+void add_stillness_head(std::vector<std::string>& head, const OutputOptions& opt, std::string_view sd_head) {
+  if (!shows_stillness(opt)) return;
+  head.emplace_back(sd_head);
+  head.emplace_back("Calibration");
+}
+
+/// The sentences on the flagged runs of condition `samples` (none: empty).
+std::vector<std::string> stillness_notes(const OutputOptions& opt, int samples) {
+  std::vector<std::string> out;
+  if (!shows_stillness(opt)) return out;
+  for (const StillnessVerdict* v : opt.stillness->flagged()) {
+    if (v->samples == samples) out.push_back(stillness_sentence(*v) + ".");
+  }
+  return out;
+}
+
 /// The rows of one condition's table: a row a round, then Average and
 /// Standard error.
 std::vector<std::vector<std::string>> condition_rows(const Condition& c, const OutputOptions& opt, bool sources,
@@ -88,6 +110,11 @@ std::vector<std::vector<std::string>> condition_rows(const Condition& c, const O
     if (sources) {
       row.push_back(r.points ? std::to_string(*r.points) : absent);
       row.push_back(r.source);
+    }
+    if (shows_stillness(opt)) {
+      const StillnessVerdict* v = opt.stillness->find(c.samples, r.round);
+      row.push_back(v && v->sd_dps ? fixed(*v->sd_dps, opt.decimals) : absent);
+      row.push_back(v && v->flagged ? fmt::format("MOVED? {:.1f} x", v->ratio.value_or(0.0)) : std::string());
     }
     rows.push_back(std::move(row));
   }
@@ -144,10 +171,12 @@ std::string format_text(const Campaign& c, const OutputOptions& opt) {
     head.emplace_back("Points");
     head.emplace_back("Source");
   }
+  add_stillness_head(head, opt, "Stillness sd (deg/s)");
   for (const Condition& cond : c.conditions) {
     out += fmt::format("Drift error fit, N = {} ({} run{})\n", cond.samples, cond.runs.size(),
                        cond.runs.size() == 1 ? "" : "s");
     out += text_table(head, condition_rows(cond, opt, opt.with_sources, "-"));
+    for (const std::string& n : stillness_notes(opt, cond.samples)) out += "Flag: " + n + "\n";
     out += "\n";
   }
   out += "Summary over N\n";
@@ -158,6 +187,7 @@ std::string format_text(const Campaign& c, const OutputOptions& opt) {
     const std::string note = rounding_note(c, opt.decimals);
     if (!note.empty()) out += note + "\n";
   }
+  if (shows_stillness(opt)) out += "\n" + stillness_rule_text() + "\n";
   return out;
 }
 
@@ -168,6 +198,7 @@ std::string format_markdown(const Campaign& c, const OutputOptions& opt) {
     head.emplace_back("Points");
     head.emplace_back("Source");
   }
+  add_stillness_head(head, opt, "Stillness sd (deg/s)");
   for (const Condition& cond : c.conditions) {
     out += fmt::format("## N = {}\n\n", cond.samples);
     auto rows = condition_rows(cond, opt, opt.with_sources, "–");
@@ -176,6 +207,7 @@ std::string format_markdown(const Campaign& c, const OutputOptions& opt) {
       if (opt.with_sources && row.size() > 5) row[5] = "`" + row[5] + "`";
     }
     out += markdown_table(head, rows) + "\n";
+    for (const std::string& n : stillness_notes(opt, cond.samples)) out += "**Flag:** " + n + "\n\n";
   }
   out += "## Summary over N\n\n";
   out += markdown_table({"N", "Runs", "Average slope (deg/s)", "Standard error", "Maximum slope (deg/s)"},
@@ -185,6 +217,7 @@ std::string format_markdown(const Campaign& c, const OutputOptions& opt) {
     const std::string note = rounding_note(c, opt.decimals);
     if (!note.empty()) out += "\n" + note + "\n";
   }
+  if (shows_stillness(opt)) out += "\n" + stillness_rule_text() + "\n";
   return out;
 }
 
@@ -200,6 +233,13 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
       out += fmt::format(", \"intercept\": {}, \"slope\": {}, \"r2\": {}", full(r.intercept_deg), full(r.slope_dps),
                          full(r.r2));
       if (opt.with_sources) out += ", \"source\": " + json_quote(r.source);
+      if (shows_stillness(opt)) {
+        const StillnessVerdict* v = opt.stillness->find(cond.samples, r.round);
+        auto opt_num = [](std::optional<double> x) { return x ? full(*x) : std::string("null"); };
+        out += fmt::format(", \"stillness_sd_dps\": {}, \"stillness_ratio\": {}, \"moving_calibration\": {}",
+                           opt_num(v ? v->sd_dps : std::nullopt), opt_num(v ? v->ratio : std::nullopt),
+                           v && v->flagged ? "true" : "false");
+      }
       out += j + 1 < cond.runs.size() ? "},\n" : "}\n";
     }
     out += "      ],\n";
@@ -216,6 +256,17 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
         ",\n  \"reduction\": {{\"from_samples\": {}, \"to_samples\": {}, \"average_slope_percent\": {}, "
         "\"max_slope_percent\": {}}}",
         r.from_samples, r.to_samples, full(r.average_slope_percent), full(r.max_slope_percent));
+  }
+  if (shows_stillness(opt)) {
+    out += fmt::format(
+        ",\n  \"stillness\": {{\"ratio_threshold\": {}, \"min_samples\": {}, \"rule\": {}, \"flagged\": [",
+        full(kStillnessRatio), kStillnessMinSamples, json_quote(stillness_rule_text()));
+    const auto flagged = opt.stillness->flagged();
+    for (std::size_t i = 0; i < flagged.size(); ++i) {
+      out += fmt::format("{}{{\"samples\": {}, \"round\": {}}}", i ? ", " : "", flagged[i]->samples,
+                         flagged[i]->round);
+    }
+    out += "]}";
   }
   out += "\n}\n";
   return out;

@@ -13,6 +13,7 @@
 #include "gyro/campaign.h"
 #include "gyro/decimate.h"
 #include "gyro/result.h"
+#include "stillness.h"
 
 namespace gyro::report {
 
@@ -51,10 +52,12 @@ struct RunInterval {
 /// Fits every log (streamed: rows are never held): drift error
 /// |yaw_deg - target_deg| against t_s. Errors name file:line. When `traces`
 /// is given, also appends each run's decimated yaw to it (same order); when
-/// `intervals` is given, each run's interval_ms metadata.
+/// `intervals` is given, each run's interval_ms metadata; when `stillness`
+/// is given, each run's calibration stillness (stillness_sd_dps).
 Result<std::vector<RunFit>> fit_logs(const std::vector<std::filesystem::path>& logs, double target_deg,
                                      const Diagnostics& diag, std::vector<RunTrace>* traces = nullptr,
-                                     std::vector<RunInterval>* intervals = nullptr);
+                                     std::vector<RunInterval>* intervals = nullptr,
+                                     std::vector<RunStillness>* stillness = nullptr);
 
 /// The paper's reading interval, s (15 ms), used when the logs do not say.
 inline constexpr double kPaperReadingIntervalS = 0.015;
@@ -83,6 +86,9 @@ Result<std::vector<RunFit>> read_rounds(const std::filesystem::path& path);
 struct OutputOptions {
   int decimals = 4;           ///< decimals in text and Markdown tables
   bool with_sources = true;   ///< false for --rounds: no points, no sources
+  /// Moving-calibration flags (stillness.h); null, or no stillness in any
+  /// log: the outputs have no stillness column.
+  const StillnessReview* stillness = nullptr;
 };
 
 /// The text report (tables like the paper's, a summary, the reductions).

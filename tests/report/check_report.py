@@ -238,6 +238,48 @@ def case_csv_markdown():
           "Markdown round row")
 
 
+def case_stillness_flag():
+    """stillness/ has a planted log (N = 100 round 3) whose calibration moved:
+    flagged in the JSON, the tables and the HTML, and still counted."""
+    got, err = json_of("stillness")
+    conds = {c["samples"]: c for c in got["conditions"]}
+    n100 = conds[100]["runs"]
+    check([r["round"] for r in n100] == [1, 2, 3, 4], f"N=100 runs not all kept: {[r['round'] for r in n100]}")
+    flags = {(n, r["round"]): r["moving_calibration"] for n, c in conds.items() for r in c["runs"]}
+    check(flags == {(10, 1): False, (10, 2): False, (10, 3): False,
+                    (100, 1): False, (100, 2): False, (100, 3): True, (100, 4): False}, f"flags: {flags}")
+    moved = n100[2]
+    close(moved["stillness_sd_dps"], 0.960105, "N=100 round 3 stillness_sd_dps")
+    # the median of the other three: 0.069950
+    close(moved["stillness_ratio"], 0.960105 / 0.069950, "N=100 round 3 stillness_ratio")
+    check(got["stillness"]["flagged"] == [{"samples": 100, "round": 3}], f"stillness.flagged: {got['stillness']}")
+    check(got["stillness"]["ratio_threshold"] == 3, f"threshold: {got['stillness']}")
+    # the flagged run stays in the average
+    slopes = [r["slope"] for r in n100]
+    close(conds[100]["average"]["slope"], sum(slopes) / 4, "N=100 average with the flagged run")
+    check("N = 100 round 3" in err and "moved" in err, f"no warning on stderr:\n{err}")
+
+    out, _ = run_ok("stillness")
+    rows = table_of(out, 100)
+    check(rows[2][0] == "3" and "MOVED?" in rows[2], f"text row of round 3 not flagged: {rows[2]}")
+    check(all("MOVED?" not in r for i, r in enumerate(rows) if i != 2), "another text row is flagged")
+    check("Flag: N = 100 round 3" in out, f"no flag sentence under the N = 100 table:\n{out}")
+    with tempfile.TemporaryDirectory() as d:
+        html_path, md_path = os.path.join(d, "r.html"), os.path.join(d, "r.md")
+        run_ok("stillness", "--html", html_path, "--markdown", md_path)
+        with open(html_path) as f:
+            html = f.read()
+        with open(md_path) as f:
+            md = f.read()
+    check(html.count('<tr class="flag">') == 1, "HTML: not exactly one flagged row")
+    check("1 run flagged for a moving calibration (N = 100 round 3)" in html, "HTML: no stillness summary note")
+    check("MOVED?" in md and "**Flag:** N = 100 round 3" in md, "Markdown: no flag")
+    # logs without stillness (older logs, the paper's firmware): no stillness keys at all
+    plain, _ = json_of("campaign")
+    check("stillness" not in plain and all("moving_calibration" not in r for c in plain["conditions"]
+                                           for r in c["runs"]), "stillness keys without any stillness")
+
+
 def expect_error(args, fragments, code=1):
     rc, out, err = run(*args)
     check(rc == code, f"gyro-report {' '.join(args)}: exit {rc}, expected {code}; stderr:\n{err}")
