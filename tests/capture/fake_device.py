@@ -95,7 +95,8 @@ def main():
             n, iv = state["pending_cal"]
             state["pending_cal"] = None
             state["t0"] = now
-            out += with_crc(struct.pack("<BBHHiI", 0xA8, 0, n, iv, 150 * n, 900000))
+            # stillness 9 LSB: a still MPU6050 (gyro-capture rejects a moving one)
+            out += with_crc(struct.pack("<BBHHiI", 0xA8, 0, n, iv, 150 * n, 9000))
         if r:
             try:
                 data = os.read(master, 4096)

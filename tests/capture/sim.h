@@ -97,6 +97,10 @@ class FakeDevice {
   int busy_answers = 0;        ///< first recalibrates answered busy
   int report_samples = -1;     ///< CalibrationFrame's N (-1: the one asked)
   int nan_polls = 0;           ///< first polls of each run answered NaN (paper)
+  /// The stillness (spread_mlsb) of calibration k (0, 1, ...): 9 LSB, a still
+  /// MPU6050 at its DLPF, unless a test makes the sensor move.
+  std::function<std::uint32_t(int)> spread_mlsb = [](int) { return 9000u; };
+  int calibrations = 0;        ///< calibration reports sent
   std::uint8_t header = wire::kHeaderPaper;
   std::uint32_t t_us = 0xFFFFF000u;  ///< device clock (wraps soon)
   double yaw_deg = 0;          ///< increases 0.01 per poll answered
@@ -175,7 +179,7 @@ class FakeDevice {
       reply(wire::kAckFrameSize);
       const auto reported = static_cast<std::uint16_t>(report_samples >= 0 ? report_samples : n);
       wire::encode(wire::CalibrationFrame{wire::kStatusOk, reported, wire::get_u16(bytes.data() + 3),
-                                          static_cast<std::int32_t>(150 * n), 900000},
+                                          static_cast<std::int32_t>(150 * n), spread_mlsb(calibrations++)},
                    f);
       pending.emplace(now + latency + std::chrono::microseconds(5000LL * n), std::vector<std::uint8_t>(f, f + 16));
       polls_this_run = 0;

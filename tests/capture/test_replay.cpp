@@ -150,6 +150,10 @@ TEST(Replay, CleanPaperStreamGivesCompleteLogsWithTheirMetadata) {
     EXPECT_EQ(meta(d, "port"), "replay:test");
     EXPECT_EQ(meta(d, "bias_sum_lsb"), std::to_string(testgen::bias_sum_for(n)));
     EXPECT_EQ(meta(d, "stillness_sd_lsb"), fmt::format("{:.3f}", (850000.0 + n) * 1e-3));
+    // 850 LSB is far above the stillness limit, but the recording went on
+    // polling with it (made without the check): replayed as recorded, said so.
+    EXPECT_EQ(meta(d, "stillness_check"), "over the limit, replayed as recorded");
+    EXPECT_EQ(meta(d, "calibration_rejections"), "0");
     EXPECT_NE(meta(d, "started_at"), "<absent>");
     ASSERT_EQ(d.rows.size(), 120u);
     for (std::size_t k = 0; k < d.rows.size(); ++k, ++t) {

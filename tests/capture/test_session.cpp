@@ -11,6 +11,7 @@
 #include "schedule.h"
 #include "session.h"
 #include "sim.h"
+#include "stillness.h"
 
 namespace gyro::capture {
 namespace {
@@ -104,7 +105,7 @@ TEST(Session, OurFirmwareCampaignCalibratesEachNAndPollsOnTheSchedule) {
     EXPECT_EQ(find("firmware"), "gyro-drift 1.0.0");
     EXPECT_EQ(find("frame"), "extended");
     EXPECT_EQ(find("bias_lsb"), "150.000000");
-    EXPECT_EQ(find("stillness_sd_lsb"), "900.000");
+    EXPECT_EQ(find("stillness_sd_lsb"), "9.000");
     EXPECT_EQ(find("bias_dps"), fmt::format("{:.6f}", 150.0 / 131.0));
   }
   EXPECT_EQ(logged, dev.sent_yaw);
@@ -518,6 +519,143 @@ TEST(Session, CalibrationWithAnotherNFails) {
   EXPECT_TRUE(host.runs.empty());
 }
 
+// The value of `key` in a recorded run's metadata ("<absent>" if none).
+std::string meta(const sim::RecordedRun& run, const std::string& key) {
+  for (const auto& [k, v] : run.start.metadata)
+    if (k == key) return v;
+  return "<absent>";
+}
+
+// The N of every recalibrate command sent.
+std::vector<int> calibrate_commands(const FakeHost& host) {
+  std::vector<int> n;
+  for (const auto& [t, b] : host.sends)
+    if (b.size() == wire::kCalibrateCommandSize) n.push_back(wire::get_u16(b.data() + 1));
+  return n;
+}
+
+// 130 LSB: the sd of a calibration during which the sensor turned at 5 deg/s
+// for a few per cent of the samples (0.99 deg/s at 131 LSB per deg/s).
+constexpr std::uint32_t kMovingSpreadMlsb = 130000;
+
+TEST(Session, MovingCalibrationIsRejectedAndRetried) {
+  // Setup: the first calibration moved, the second was still.
+  FakeHost host;
+  FakeDevice dev;
+  dev.spread_mlsb = [](int k) { return k == 0 ? kMovingSpreadMlsb : 9000u; };
+  Session s(one_run(20), host);
+  // Act
+  sim::run(s, host, dev, Time{60s});
+  // Check: calibrated twice, one run, logged with the still calibration.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  EXPECT_EQ(calibrate_commands(host), (std::vector<int>{10, 10}));
+  ASSERT_EQ(host.runs.size(), 1u);
+  const auto& run = host.runs[0];
+  EXPECT_EQ(run.readings.size(), 20u);
+  EXPECT_EQ(meta(run, "stillness_sd_lsb"), "9.000");
+  EXPECT_EQ(meta(run, "calibration_rejections"), "1");
+  // The sim's identity says DLPF_CFG 1 (188 Hz): 4 x 0.005 x sqrt(376).
+  EXPECT_EQ(meta(run, "max_stillness_sd_dps"), fmt::format("{:.6f}", 4 * 0.005 * std::sqrt(376.0)));
+  const bool noted = std::any_of(host.notes.begin(), host.notes.end(), [](const std::string& n) {
+    return n.find("calibration rejected") != std::string::npos && n.find("0.992") != std::string::npos;
+  });
+  EXPECT_TRUE(noted);
+}
+
+TEST(Session, SensorThatNeverHoldsStillFailsTheRun) {
+  // Setup: every calibration moves.
+  FakeHost host;
+  FakeDevice dev;
+  dev.spread_mlsb = [](int) { return kMovingSpreadMlsb; };
+  Session s(one_run(20), host);
+  // Act
+  sim::run(s, host, dev, Time{60s});
+  // Check: the first calibration and 3 retries, then a clear failure, no log.
+  EXPECT_EQ(s.outcome(), Outcome::failed);
+  EXPECT_EQ(calibrate_commands(host), (std::vector<int>{10, 10, 10, 10}));
+  EXPECT_NE(s.message().find("never held still"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("--max-stillness-sd-dps"), std::string::npos) << s.message();
+  EXPECT_TRUE(host.runs.empty());
+}
+
+TEST(Session, StillnessLimitCanBeSetOrTurnedOff) {
+  // 130 LSB = 0.992 deg/s: over a limit of 0.5, under one of 2, unchecked with 0.
+  for (const auto& [limit, rejected] :
+       std::vector<std::pair<double, bool>>{{0.5, true}, {2.0, false}, {0.0, false}}) {
+    FakeHost host;
+    FakeDevice dev;
+    dev.spread_mlsb = [](int k) { return k == 0 ? kMovingSpreadMlsb : 9000u; };
+    auto c = one_run(5);
+    c.max_stillness_sd_dps = limit;
+    Session s(c, host);
+    sim::run(s, host, dev, Time{60s});
+    ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+    EXPECT_EQ(calibrate_commands(host).size(), rejected ? 2u : 1u) << "limit " << limit;
+    EXPECT_EQ(s.stats().calibrations_rejected, rejected ? 1u : 0u) << "limit " << limit;
+    ASSERT_EQ(host.runs.size(), 1u);
+    EXPECT_EQ(meta(host.runs[0], "stillness_sd_lsb"), rejected ? "9.000" : "130.000");
+    EXPECT_EQ(meta(host.runs[0], "max_stillness_sd_dps"), limit == 0.0 ? "off" : fmt::format("{:.6f}", limit));
+  }
+}
+
+TEST(Session, RetriesAreCountedPerRunAndZeroRetriesFailsAtOnce) {
+  // Two runs, the first calibration of each moves: each run's log counts its own.
+  FakeHost host;
+  FakeDevice dev;
+  dev.spread_mlsb = [](int k) { return k % 2 == 0 ? kMovingSpreadMlsb : 9000u; };
+  auto c = one_run(5);
+  c.rounds = 2;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 2u);
+  EXPECT_EQ(meta(host.runs[0], "calibration_rejections"), "1");
+  EXPECT_EQ(meta(host.runs[1], "calibration_rejections"), "1");
+  EXPECT_EQ(s.stats().calibrations_rejected, 2u);
+  // --calibration-retries 0: the first moving calibration fails the run.
+  FakeHost host0;
+  FakeDevice dev0;
+  dev0.spread_mlsb = [](int) { return kMovingSpreadMlsb; };
+  auto c0 = one_run(5);
+  c0.calibration_retries = 0;
+  Session s0(c0, host0);
+  sim::run(s0, host0, dev0, Time{60s});
+  EXPECT_EQ(s0.outcome(), Outcome::failed);
+  EXPECT_EQ(calibrate_commands(host0).size(), 1u);
+  EXPECT_NE(s0.message().find("1 calibration in a row"), std::string::npos) << s0.message();
+}
+
+TEST(Session, PaperFirmwareSaysOnceThatNoCalibrationIsChecked) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.paper_only = true;
+  auto c = one_run(5);
+  c.paper_firmware = true;
+  c.rounds = 3;
+  Session s(c, host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  const auto said = std::count_if(host.notes.begin(), host.notes.end(), [](const std::string& n) {
+    return n.find("reports no calibration stillness") != std::string::npos;
+  });
+  EXPECT_EQ(said, 1);
+  ASSERT_EQ(host.runs.size(), 3u);
+  EXPECT_EQ(meta(host.runs[2], "max_stillness_sd_dps"), "unchecked (the paper firmware reports no stillness)");
+  EXPECT_EQ(meta(host.runs[2], "calibration_rejections"), "<absent>");
+}
+
+TEST(Stillness, DefaultLimitIsFourTimesTheNoiseAtTheDlpf) {
+  // DLPF_CFG 2 (98 Hz, the firmware's): 0.005 x sqrt(196) = 0.070 deg/s still.
+  EXPECT_NEAR(expected_still_sd_dps(2), 0.07, 1e-12);
+  EXPECT_NEAR(default_max_stillness_sd_dps(2), 0.28, 1e-12);
+  EXPECT_NEAR(default_max_stillness_sd_dps(0), 4 * 0.005 * std::sqrt(512.0), 1e-12);
+  // The fs_sel sensitivity converts the firmware's milli-LSB.
+  wire::CalibrationFrame cal{};
+  cal.spread_mlsb = 131000;
+  EXPECT_NEAR(stillness_sd_dps(cal, 0), 1.0, 1e-12);
+  EXPECT_NEAR(stillness_sd_dps(cal, 1), 2.0, 1e-12);
+}
+
 TEST(Session, WriteErrorFailsTheCampaignAndClosesTheRunAsCutShort) {
   FakeHost host;
   FakeDevice dev;
@@ -628,6 +766,18 @@ TEST(Session, ValidateNamesTheOption) {
   c = SessionConfig{};
   c.samples = {0};
   EXPECT_FALSE(validate(c));
+  c = SessionConfig{};
+  c.max_stillness_sd_dps = -0.1;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--max-stillness-sd-dps"), std::string::npos);
+  c.max_stillness_sd_dps = std::nan("");
+  EXPECT_FALSE(validate(c));
+  c = SessionConfig{};
+  c.calibration_retries = -1;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--calibration-retries"), std::string::npos);
 }
 
 TEST(LiveView, SlopeRatesAndFinishedRuns) {
@@ -668,6 +818,7 @@ TEST(LiveView, SnapshotJsonRoundTrip) {
   FakeDevice dev;
   dev.late = [](int k) { return k == 4; };  // one stale reply, to see it counted
   dev.late_by = 14500us;
+  dev.spread_mlsb = [](int k) { return k == 0 ? kMovingSpreadMlsb : 9000u; };  // one calibration rejected
   auto c = small_config();
   c.samples = {10, 50};
   c.rounds = 1;
@@ -702,6 +853,9 @@ TEST(LiveView, SnapshotJsonRoundTrip) {
   EXPECT_EQ(b->notes, a.notes);
   EXPECT_EQ(a.stale_replies, 1u);
   EXPECT_EQ(b->stale_replies, 1u);
+  EXPECT_EQ(a.calibrations_rejected, 1u);
+  EXPECT_EQ(b->calibrations_rejected, 1u);
+  EXPECT_NE(text.find("\"calibrations_rejected\":1"), std::string::npos);
   EXPECT_EQ(b->timeouts, a.timeouts);
   // The time left: the rest of this run plus the whole next one.
   EXPECT_NEAR(a.campaign_left_s - a.run_left_s, 100 * 0.015 + 50 * 0.005 + 0.1, 1e-9);

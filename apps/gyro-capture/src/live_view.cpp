@@ -94,6 +94,7 @@ UiSnapshot make_snapshot(const Session& session, const SessionConfig& config, co
   s.invalid = st.invalid_replies;
   s.stale_bytes = st.stale_bytes;
   s.stale_replies = st.stale_replies;
+  s.calibrations_rejected = st.calibrations_rejected;
   s.disconnects = st.disconnects;
   const double interval_s = static_cast<double>(config.interval.count()) * 1e-9;
   const auto per_run = static_cast<std::uint64_t>(std::max(0, config.readings));
@@ -320,13 +321,15 @@ std::string to_json(const UiSnapshot& s) {
       "\"title\":{},\"phase\":{},\"paused\":{},\"prompting\":{},\"run_index\":{},\"runs_total\":{},"
       "\"runs_done\":{},\"samples\":{},\"round\":{},\"run_readings\":{},\"readings\":{},\"last_t_s\":{},"
       "\"last_yaw_deg\":{},\"slope_dps\":{},\"replies_per_s\":{},\"timeouts\":{},\"resyncs\":{},"
-      "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},\"disconnects\":{},"
+      "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},\"calibrations_rejected\":{},"
+      "\"disconnects\":{},"
       "\"run_left_s\":{},"
       "\"campaign_left_s\":{},\"campaign_fraction\":{}",
       quote(s.title), quote(s.phase), s.paused, s.prompting, s.run_index, s.runs_total, s.runs_done,
       s.samples, s.round, s.run_readings, s.readings, num(s.last_t_s), num(s.last_yaw_deg),
       opt_num(s.slope_dps), s.replies_per_s, s.timeouts, s.resyncs, s.crc_failures, s.invalid, s.stale_bytes,
-      s.stale_replies, s.disconnects, num(s.run_left_s), num(s.campaign_left_s), num(s.campaign_fraction));
+      s.stale_replies, s.calibrations_rejected, s.disconnects, num(s.run_left_s), num(s.campaign_left_s),
+      num(s.campaign_fraction));
   out += ",\"points\":[";
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     out += fmt::format("{}[{},{}]", i ? "," : "", num(s.points[i].first), num(s.points[i].second));
@@ -376,6 +379,7 @@ Result<UiSnapshot> snapshot_from_json(std::string_view text) {
   s.invalid = static_cast<std::uint64_t>(get_num(root, "invalid"));
   s.stale_bytes = static_cast<std::uint64_t>(get_num(root, "stale_bytes"));
   s.stale_replies = static_cast<std::uint64_t>(get_num(root, "stale_replies"));
+  s.calibrations_rejected = static_cast<std::uint64_t>(get_num(root, "calibrations_rejected"));
   s.disconnects = static_cast<std::uint64_t>(get_num(root, "disconnects"));
   s.run_left_s = get_num(root, "run_left_s");
   s.campaign_left_s = get_num(root, "campaign_left_s");

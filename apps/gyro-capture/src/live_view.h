@@ -84,6 +84,7 @@ struct UiSnapshot {
   std::uint64_t replies_per_s = 0;
   std::uint64_t timeouts = 0, resyncs = 0, crc_failures = 0, invalid = 0, stale_bytes = 0, disconnects = 0;
   std::uint64_t stale_replies = 0;  ///< late replies to an earlier request, dropped (SessionStats)
+  std::uint64_t calibrations_rejected = 0;  ///< calibrations too unsteady to use (SessionStats)
   double run_left_s = 0, campaign_left_s = 0, campaign_fraction = 0;
   std::vector<std::pair<double, double>> points;  ///< (t_s, yaw_deg), at most kSnapshotPoints
   std::vector<RunSummary> finished;

@@ -45,12 +45,13 @@ void print_summary(const Session& s) {
   std::fprintf(
       stderr,
       "gyro-capture: %d/%d runs complete, %llu readings, %llu requests, %llu timeouts, %llu stale replies, "
-      "%llu resyncs, %llu CRC failures, %llu invalid replies, %llu stale bytes\n",
+      "%llu resyncs, %llu CRC failures, %llu invalid replies, %llu stale bytes, %llu calibrations rejected\n",
       st.runs_done, st.runs_total, static_cast<unsigned long long>(st.readings),
       static_cast<unsigned long long>(st.requests), static_cast<unsigned long long>(st.timeouts),
       static_cast<unsigned long long>(st.stale_replies), static_cast<unsigned long long>(st.decoder.resyncs),
       static_cast<unsigned long long>(st.decoder.crc_failures),
-      static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes));
+      static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes),
+      static_cast<unsigned long long>(st.calibrations_rejected));
   if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", s.message().c_str());
 }
 

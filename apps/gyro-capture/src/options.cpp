@@ -55,6 +55,12 @@ void add_options(CLI::App& app, CaptureOptions& opt) {
   app.add_option("--calibration-interval-us", opt.calibration_interval_us,
                  "interval between the N calibration samples, us")
       ->capture_default_str();
+  app.add_option("--max-stillness-sd-dps", opt.max_stillness_sd_dps,
+                 "reject a calibration whose stillness sd is above this, deg/s (default: 4 x the sensor's "
+                 "noise at its DLPF setting, 0.28 at DLPF 98 Hz; 0: no check)");
+  app.add_option("--calibration-retries", opt.calibration_retries,
+                 "recalibrations after a rejected calibration before the run fails")
+      ->capture_default_str();
   app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
   app.add_flag("--no-prompt", opt.no_prompt,
                "--paper-firmware: do not wait for the operator (the board is reset by other means)");
@@ -97,6 +103,8 @@ Result<SessionConfig> make_config(const CaptureOptions& opt) {
     return bad(fmt::format("--calibration-interval-us: out of range: {}", opt.calibration_interval_us));
   }
   c.calibration_interval_us = static_cast<std::uint16_t>(opt.calibration_interval_us);
+  c.max_stillness_sd_dps = opt.max_stillness_sd_dps;
+  c.calibration_retries = opt.calibration_retries;
   if (opt.baud <= 0) return bad(fmt::format("--baud: must be > 0, got {}", opt.baud));
   if (auto ok = validate(c); !ok) return ok.error();
   return c;

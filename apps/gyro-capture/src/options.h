@@ -39,6 +39,8 @@ struct CaptureOptions {
   bool resume = false;
   int max_timeouts = 40;
   int calibration_interval_us = 5000;
+  std::optional<double> max_stillness_sd_dps;  ///< --max-stillness-sd-dps (unset: from the DLPF; 0: off)
+  int calibration_retries = 3;                 ///< --calibration-retries
   std::string lock_dir = "/run/lock";  ///< --lock-dir: where LCK..<port> lives
   bool no_prompt = false;              ///< --no-prompt: the paper firmware's resets need no confirmation
   double reconnect_s = 60;             ///< --reconnect-s: how long to wait for a vanished port (0: fail at once)

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stillness.h"
+
 namespace gyro::capture {
 namespace {
 
@@ -84,6 +86,13 @@ Result<void> validate(const SessionConfig& c) {
                            wire::kMaxIntervalUs, c.calibration_interval_us));
   }
   if (c.max_consecutive_timeouts < 1) return bad("--max-timeouts: must be >= 1");
+  if (c.max_stillness_sd_dps && !(*c.max_stillness_sd_dps >= 0.0 && std::isfinite(*c.max_stillness_sd_dps))) {
+    return bad(fmt::format("--max-stillness-sd-dps: must be >= 0 deg/s (0: no check), got {}",
+                           *c.max_stillness_sd_dps));
+  }
+  if (c.calibration_retries < 0) {
+    return bad(fmt::format("--calibration-retries: must be >= 0, got {}", c.calibration_retries));
+  }
   if (c.identify_attempts < 1) return bad("identify attempts must be >= 1");
   if (c.paper_firmware && c.frame == FrameChoice::extended) {
     return bad("--frame extended needs our firmware; the paper's firmware only answers the paper request");
@@ -126,6 +135,9 @@ void Session::start(Time now) {
   }
   if (config_.paper_firmware) {
     extended_ = false;
+    host_.note(
+        "the paper's firmware reports no calibration stillness: no calibration is checked for motion "
+        "(--max-stillness-sd-dps does not apply); keep the sensor still while it calibrates");
     next_run(now);
   } else {
     attempts_ = 0;
@@ -157,6 +169,9 @@ void Session::next_run(Time now) {
   stats_.round = r;
   stats_.run_readings = 0;
   calibration_.reset();
+  rejections_ = 0;
+  rejected_sd_dps_.clear();
+  over_limit_replayed_ = false;
   if (config_.paper_firmware) {
     phase_ = Phase::prompting;
     host_.prompt(fmt::format(
@@ -223,7 +238,48 @@ std::vector<std::pair<std::string, std::string>> Session::run_metadata() const {
       m.emplace_back("stillness_sd_dps", fmt::format("{:.6f}", spread_lsb / sens));
     }
   }
+  if (config_.paper_firmware) {
+    m.emplace_back("max_stillness_sd_dps", "unchecked (the paper firmware reports no stillness)");
+  } else {
+    const auto limit = stillness_limit_dps();
+    m.emplace_back("max_stillness_sd_dps", limit ? fmt::format("{:.6f}", *limit) : std::string("off"));
+    m.emplace_back("calibration_rejections", fmt::format("{}", rejections_));
+    if (over_limit_replayed_) m.emplace_back("stillness_check", "over the limit, replayed as recorded");
+  }
   return m;
+}
+
+std::optional<double> Session::stillness_limit_dps() const {
+  if (config_.paper_firmware || !identity_) return std::nullopt;
+  const double limit = config_.max_stillness_sd_dps.value_or(default_max_stillness_sd_dps(identity_->dlpf_cfg));
+  if (limit == 0.0) return std::nullopt;  // --max-stillness-sd-dps 0: no check
+  return limit;
+}
+
+bool Session::reject_unsteady_calibration(const wire::CalibrationFrame& cal, Time now) {
+  const auto limit = stillness_limit_dps();
+  if (!limit) return false;
+  const double sd = stillness_sd_dps(cal, identity_->fs_sel);
+  if (sd <= *limit) return false;
+  ++stats_.calibrations_rejected;
+  ++rejections_;
+  rejected_sd_dps_.push_back(sd);
+  // (A replay never fails here: what the recording does next tells.)
+  if (rejections_ > config_.calibration_retries && config_.flush_before_request) {
+    std::string sds;
+    for (double v : rejected_sd_dps_) sds += fmt::format("{}{:.3f}", sds.empty() ? "" : ", ", v);
+    fail(fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a stillness sd "
+                     "above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, or raise "
+                     "--max-stillness-sd-dps (0: no check)",
+                     stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
+    return true;
+  }
+  host_.note(fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} deg/s "
+                         "(the sensor moved); retry {} of {}",
+                         stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
+  attempts_ = 0;
+  send_calibrate(now);
+  return true;
 }
 
 void Session::begin_polling(Time now) {
@@ -413,6 +469,17 @@ void Session::handle_frame(const Frame& frame, Time now) {
         // The ack was lost on the line; the report says it all.
         phase_ = Phase::calibrating;
         handle_frame(frame, now);
+      } else if (replay && poll_frame && rejections_ > 0 && calibration_) {
+        // A recording made without this check (or a looser limit) went on
+        // polling with the calibration just rejected: replay it as recorded.
+        --rejections_;
+        --stats_.calibrations_rejected;
+        over_limit_replayed_ = true;
+        host_.note(fmt::format("N={} round {}: the recording polls after that calibration (it was made without "
+                               "the stillness check, or a looser --max-stillness-sd-dps): replayed as recorded",
+                               stats_.samples, stats_.round));
+        begin_polling(now);
+        if (phase_ == Phase::polling) handle_frame(frame, now);
       } else {
         ++stats_.unexpected_frames;
       }
@@ -434,6 +501,7 @@ void Session::handle_frame(const Frame& frame, Time now) {
                                stats_.samples, stats_.round,
                                static_cast<double>(cal->bias_sum) / static_cast<double>(cal->samples),
                                static_cast<double>(cal->spread_mlsb) * 1e-3));
+        if (reject_unsteady_calibration(*cal, now)) return;
         begin_polling(now);
       } else {
         ++stats_.unexpected_frames;

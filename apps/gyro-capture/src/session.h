@@ -12,6 +12,11 @@
 //      ReplyDecoder, a reply window of reply_timeout (a missing reply is a
 //      timeout, counted; max_consecutive_timeouts in a row fail the run);
 //   3. after `readings` readings the run is complete; the next one starts.
+// A calibration whose stillness (the sd of its N samples) is above the limit
+// (SessionConfig::max_stillness_sd_dps; stillness.h) moved: it is rejected,
+// counted, and the device recalibrates, up to calibration_retries times;
+// then the run fails ("the sensor never held still"). The paper's firmware
+// reports no stillness: nothing is checked (noted once).
 // Before the first run (our firmware) the device is identified ('I'); its
 // IdentityFrame names the firmware in the logs' metadata and, with
 // FrameChoice::automatic, selects the extended frame (a t_dev_s column).
@@ -99,6 +104,12 @@ struct SessionConfig {
   /// Flush input and drop half-received bytes before each request (live
   /// ports). The replay driver turns it off: a recorded stream has no gaps.
   bool flush_before_request = true;
+  /// Largest stillness sd (deg/s) a calibration may have: nullopt is the
+  /// default, derived from the DLPF setting the device identifies
+  /// (default_max_stillness_sd_dps, stillness.h); 0 turns the check off.
+  std::optional<double> max_stillness_sd_dps;
+  /// Calibrations rejected in a row for a run before it fails (>= 0).
+  int calibration_retries = 3;
   /// The runs to do, in order; empty means every (N, round) of the campaign.
   /// --resume fills it with the missing ones.
   std::vector<std::pair<int, int>> runs;
@@ -190,6 +201,7 @@ struct SessionStats {
   std::uint64_t stale_replies =
       0;                          ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
   std::uint64_t out_of_step = 0;  ///< runs cut because the device's seq fell behind for good
+  std::uint64_t calibrations_rejected = 0;  ///< calibrations too unsteady to use (campaign)
   std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
   std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
   std::uint64_t paused_slots = 0;     ///< poll slots not used while paused
@@ -283,6 +295,8 @@ class Session {
   void fail(std::string message);
   void next_run(Time now);
   std::vector<std::pair<std::string, std::string>> run_metadata() const;
+  std::optional<double> stillness_limit_dps() const;
+  bool reject_unsteady_calibration(const wire::CalibrationFrame& cal, Time now);
 
   SessionConfig config_;
   SessionHost& host_;
@@ -300,6 +314,9 @@ class Session {
   bool extended_ = false;
   std::optional<wire::IdentityFrame> identity_;
   std::optional<wire::CalibrationFrame> calibration_;
+  int rejections_ = 0;                  ///< calibrations rejected for the current run
+  std::vector<double> rejected_sd_dps_;  ///< their stillness, for the failure message
+  bool over_limit_replayed_ = false;    ///< replay: the recording polled after a rejected calibration
 
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
