@@ -26,14 +26,18 @@ gyro::fw::Device device(bus, out);
 
 void setup() {
   Serial.begin(gyro::board::kUartBaud);
-  Wire.begin();
-  Wire.setClock(gyro::board::kI2cClockHz);
-  Wire.setWireTimeout(gyro::board::kI2cTimeoutUs, true);
-  device.begin(micros());
+  gyro::board::start_wire();
+  device.begin(micros(), gyro::board::watchdog_reset());
+  // The watchdog from here on (begin() has started the boot calibration): a
+  // hang in the loop becomes a reset within about 1 s, which the next boot
+  // reports in its frames' flags (kFlagWatchdogReset).
+  gyro::board::start_watchdog();
 }
 
 void loop() {
-  while (Serial.available() > 0) {
+  gyro::board::feed_watchdog();
+  // A bounded batch, so that poll() runs however fast bytes arrive.
+  for (uint8_t i = 0; i < gyro::board::kMaxBytesPerLoop && Serial.available() > 0; ++i) {
     device.on_byte(static_cast<uint8_t>(Serial.read()), micros());
   }
   device.poll(micros());

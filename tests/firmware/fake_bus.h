@@ -2,8 +2,9 @@
 // fw_device.h's Output), shared by the tests/firmware suites.
 //   RegisterBus  a bare 128-byte register file at one address, with
 //                auto-increment, a scripted GYRO_ZOUT (a queue of raw values,
-//                or a constant), fault injection and a log of writes. No
-//                noise: for tests that need exact, known data.
+//                or a constant), fault injection (no answer; SDA held low
+//                until clocked free, behind the real recover_i2c_bus()) and
+//                a log of writes. No noise: for tests that need exact, known data.
 //   ModelBus     the shared MPU6050 model (gyro/mpu6050.h) on the same seam,
 //                with the simulated time set by the test.
 //   CaptureOut   collects the device's reply bytes and splits them into
@@ -19,6 +20,7 @@
 
 #include "fw_device.h"
 #include "fw_i2c.h"
+#include "fw_i2c_recovery.h"
 #include "fw_mpu6050.h"
 #include "gyro/mpu6050.h"
 #include "gyro/wire.h"
@@ -65,6 +67,21 @@ class RegisterBus : public I2cBus {
     return true;
   }
 
+  /// Frees the bus with the firmware's own recover_i2c_bus() on simulated
+  /// lines: the device releases SDA after the clocks hold_sda_low() asked for.
+  I2cRecovery recover() override {
+    ++recoveries;
+    Lines lines(*this);
+    const I2cRecovery r = recover_i2c_bus(lines);
+    clocks = r.clocks;
+    stopped = lines.stop_seen;
+    return r;
+  }
+
+  /// From now on the device holds SDA low (every transfer fails) until SCL
+  /// has risen `clocks_needed` times.
+  void hold_sda_low(unsigned clocks_needed) { sda_hold_clocks_ = clocks_needed; }
+
   /// The live value of a register.
   [[nodiscard]] std::uint8_t reg(std::uint8_t r) const { return regs_[r & 0x7F]; }
 
@@ -74,9 +91,39 @@ class RegisterBus : public I2cBus {
   std::deque<std::int16_t> z_queue;  ///< GYRO_ZOUT values, one per read
   std::size_t z_reads = 0;      ///< GYRO_ZOUT reads so far
   std::vector<std::pair<std::uint8_t, std::uint8_t>> writes;  ///< (register, value)
+  std::size_t recoveries = 0;                                 ///< recover() calls
+  unsigned clocks = 0;                                        ///< SCL clocks of the last recover()
+  bool stopped = false;                                       ///< the last recover() ended in a STOP
 
  private:
-  [[nodiscard]] bool ok(std::uint8_t address) const { return responding && address == address_; }
+  // The two lines as the master drives them, and the device's hold on SDA.
+  class Lines : public I2cLines {
+   public:
+    explicit Lines(RegisterBus& bus) : bus_(bus) {}
+    void pull_scl_low(bool low) override {
+      if (!low && scl_low_ && bus_.sda_hold_clocks_ > 0) --bus_.sda_hold_clocks_;  // a rising edge
+      scl_low_ = low;
+    }
+    void pull_sda_low(bool low) override {
+      if (!low && sda_low_ && !scl_low_) stop_seen = true;  // SDA rising, SCL high
+      if (low && !scl_low_) stop_seen = false;              // a START, not a STOP
+      sda_low_ = low;
+    }
+    bool scl_high() override { return !scl_low_; }
+    bool sda_high() override { return !sda_low_ && bus_.sda_hold_clocks_ == 0; }
+    void half_period() override {}
+    bool stop_seen = false;
+
+   private:
+    RegisterBus& bus_;
+    bool scl_low_ = false;
+    bool sda_low_ = false;
+  };
+
+  [[nodiscard]] bool ok(std::uint8_t address) const {
+    return responding && sda_hold_clocks_ == 0 && address == address_;
+  }
+  unsigned sda_hold_clocks_ = 0;
   std::uint8_t address_;
   std::array<std::uint8_t, 128> regs_{};
 };
@@ -106,6 +153,14 @@ class ModelBus : public I2cBus {
     }
     model_.stop();
     return ok && model_.responding();
+  }
+
+  /// The model never holds SDA: the bus is always idle.
+  I2cRecovery recover() override {
+    I2cRecovery r;
+    r.status = kI2cBusIdle;
+    r.clocks = 0;
+    return r;
   }
 
   /// The model's sample (with its truth) behind every GYRO_ZOUT read.

@@ -85,6 +85,11 @@ class FwDevice : public ::testing::Test {
     w::encode_stream_command(interval_us, cmd);
     for (auto b : cmd) dev.on_byte(b, now);
   }
+  void send_zero() {
+    std::uint8_t cmd[w::kZeroCommandSize];
+    w::encode_zero_command(cmd);
+    for (auto b : cmd) dev.on_byte(b, now);
+  }
   void send_calibrate(std::uint16_t samples, std::uint16_t interval_us) {
     std::uint8_t cmd[w::kCalibrateCommandSize];
     w::encode_calibrate_command(samples, interval_us, cmd);
@@ -243,7 +248,7 @@ TEST_F(FwDevice, ZeroResetsTheYawAndKeepsTheBias) {
   bus.z_constant = 100 + 131;
   advance(1000000);
   EXPECT_NEAR(dev.integrator().yaw_udeg(), 1000000, 1);
-  send({w::kCommandZero});
+  send_zero();
   const auto a = as_ack(take_one());
   EXPECT_EQ(a.command, w::kCommandZero);
   EXPECT_EQ(a.status, w::kStatusOk);
@@ -255,9 +260,30 @@ TEST_F(FwDevice, ZeroResetsTheYawAndKeepsTheBias) {
 
 TEST_F(FwDevice, ZeroWhileCalibratingIsAcknowledged) {
   dev.begin(now);
-  send({w::kCommandZero});
+  send_zero();
   EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
   EXPECT_TRUE(dev.calibrating());
+}
+
+// A stray 'Z' (line noise, a modem probe's "ATZ") must not zero a running
+// campaign's yaw: without its CRC-8 it is refused, and said so.
+TEST_F(FwDevice, StrayZeroWithoutItsCrcDoesNotZeroTheYaw) {
+  boot(0);
+  bus.z_constant = 131;
+  advance(1000000);
+  const std::int32_t before = dev.integrator().yaw_udeg();
+  ASSERT_NEAR(before, 1000000, 1);
+  send({w::kCommandZero, w::kRequestExtended});  // 'Z' then a request: the 'X' is its (wrong) CRC
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandZero);
+  EXPECT_EQ(a.status, w::kStatusBadCrc);
+  EXPECT_EQ(dev.integrator().yaw_udeg(), before);
+  send({w::kCommandZero});  // a lone 'Z': truncated after 50 ms
+  advance(w::kCommandTimeoutMs * 1000u + 1000u);
+  const auto t = as_ack(take_one());
+  EXPECT_EQ(t.command, w::kCommandZero);
+  EXPECT_EQ(t.status, w::kStatusTruncated);
+  EXPECT_GT(dev.integrator().yaw_udeg(), before) << "still integrating, never zeroed";
 }
 
 // --- recalibrate ----------------------------------------------------------------------
@@ -378,7 +404,39 @@ TEST_F(FwDevice, UnknownBytesAreAnsweredWithTheirValue) {
     const auto a = as_ack(take_one());
     EXPECT_EQ(a.command, b);
     EXPECT_EQ(a.status, w::kStatusUnknownCommand);
+    advance(Device::kUnknownAckIntervalUs);  // one answer per interval at most
   }
+}
+
+// A flood of unknown bytes at the full line rate (one byte every 87 us at
+// 115200 baud) gets at most one AckFrame per kUnknownAckIntervalUs back: the
+// device never sends more than it receives (its UART never backs up), and
+// its loop keeps integrating and answering.
+TEST_F(FwDevice, UnknownByteFloodSendsLessThanItReceives) {
+  boot(0);
+  bus.z_constant = 131;  // 1 deg/s
+  const std::uint32_t t0 = now;
+  const std::int32_t yaw0 = dev.integrator().yaw_udeg();
+  std::size_t received = 0, sent = 0, acks = 0;
+  for (int i = 0; i < 20000; ++i) {  // 1.74 s of line time
+    now += 87;
+    dev.on_byte(static_cast<std::uint8_t>(0x80 + i % 32), now);  // none is a command
+    ++received;
+    dev.poll(now);
+    for (const auto& f : take()) {
+      sent += f.size();
+      const auto a = as_ack(f);
+      EXPECT_EQ(a.status, w::kStatusUnknownCommand);
+      ++acks;
+    }
+  }
+  EXPECT_LT(sent, received / 50) << "acks: " << acks;
+  EXPECT_GE(acks, 2u) << "still answered now and then";
+  EXPECT_LE(acks, (now - t0) / Device::kUnknownAckIntervalUs + 1);
+  EXPECT_NEAR(dev.integrator().yaw_udeg() - yaw0, static_cast<double>(now - t0), 200.0)
+      << "integration went on";
+  send({w::kRequestExtended});
+  EXPECT_EQ(as_extended(take_one()).flags, 0) << "commands still answered at once";
 }
 
 TEST_F(FwDevice, CommandCutShortTimesOutAsTruncated) {
@@ -404,6 +462,30 @@ TEST_F(FwDevice, ByteAfterTheTimeoutStartsANewCommand) {
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(as_ack(frames[0]).status, w::kStatusTruncated);
   EXPECT_EQ(frames[1][0], w::kHeaderPaper);
+}
+
+// --- watchdog --------------------------------------------------------------------
+
+TEST_F(FwDevice, FramesSayTheLastResetWasTheWatchdogs) {
+  bus.z_constant = 0;
+  dev.begin(now, true);
+  advance(kBootDoneUs + 1000);
+  EXPECT_EQ(dev.flags(), w::kFlagWatchdogReset) << "calibrated, after a watchdog reset";
+  send({w::kCommandIdentify, w::kRequestExtended});
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(as_identity(frames[0]).flags, w::kFlagWatchdogReset);
+  EXPECT_EQ(as_extended(frames[1]).flags, w::kFlagWatchdogReset);
+  send_calibrate(10, 5000);
+  advance(60000);
+  take();
+  EXPECT_EQ(dev.flags(), w::kFlagWatchdogReset) << "until the next reset";
+}
+
+TEST_F(FwDevice, AnOrdinaryResetHasNoWatchdogFlag) {
+  boot(0);
+  send({w::kCommandIdentify});
+  EXPECT_EQ(as_identity(take_one()).flags & w::kFlagWatchdogReset, 0);
 }
 
 // --- sensor faults ----------------------------------------------------------------
@@ -438,6 +520,45 @@ TEST_F(FwDevice, MissingSensorIsReportedNotWaitedFor) {
   EXPECT_EQ(ok.status, w::kStatusOk);
   EXPECT_EQ(ok.bias_sum, 500);
   EXPECT_EQ(dev.flags(), 0);
+}
+
+// A sensor cut off mid-byte (a reset or a glitch during a read) holds SDA
+// low until it has clocked out its byte: every transfer fails until the bus
+// is freed. Each sensor initialisation (boot, and `C` after a fault) frees
+// it first, so the recalibration succeeds.
+TEST_F(FwDevice, SensorHoldingSdaLowIsFreedBeforeTheReinit) {
+  boot(0);
+  bus.z_constant = 131;
+  advance(100000);
+  bus.hold_sda_low(5);  // the rest of a byte
+  advance(1000);
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault);
+  EXPECT_EQ(bus.recoveries, 1u) << "only at boot so far";
+  send_calibrate(10, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  EXPECT_EQ(bus.recoveries, 2u);
+  EXPECT_EQ(bus.clocks, 5u) << "clocked until SDA was released";
+  EXPECT_TRUE(bus.stopped) << "then a STOP";
+  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03) << "re-initialised";
+  bus.z_constant = 50;
+  advance(50000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.status, w::kStatusOk);
+  EXPECT_EQ(cal.bias_sum, 500);
+  EXPECT_EQ(dev.flags(), 0);
+}
+
+TEST_F(FwDevice, BusStuckAfterNineClocksStaysASensorFault) {
+  boot(0);
+  bus.hold_sda_low(1000);  // never lets go
+  advance(1000);
+  send_calibrate(10, 5000);
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(as_ack(frames[0]).status, w::kStatusOk);
+  EXPECT_EQ(as_calibration(frames[1]).status, w::kStatusSensorFault);
+  EXPECT_EQ(bus.clocks, 9u) << "gives up after 9 clocks";
+  EXPECT_EQ(dev.flags(), w::kFlagSensorFault | w::kFlagUncalibrated);
 }
 
 TEST_F(FwDevice, WrongWhoAmIIsASensorFault) {

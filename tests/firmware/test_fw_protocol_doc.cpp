@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "fw_device.h"
 #include "gyro/wire.h"
 
 namespace {
@@ -150,7 +152,8 @@ TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
                                             {"sensor fault", w::kFlagSensorFault},
                                             {"yaw saturated", w::kFlagYawSaturated},
                                             {"uncalibrated", w::kFlagUncalibrated},
-                                            {"streaming", w::kFlagStreaming}};
+                                            {"streaming", w::kFlagStreaming},
+                                            {"watchdog reset", w::kFlagWatchdogReset}};
   const std::string flag_section = section(doc, "## Flags");
   const std::regex flag_row("\\n\\| 0x([0-9A-F]{2}) \\| ([a-z ]+) \\|");
   found = 0;
@@ -168,7 +171,8 @@ TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
   const std::string doc = read_doc();
   const std::string commands = section(doc, "## Commands (PC -> device)");
   const std::map<std::uint8_t, std::size_t> expected = {{w::kRequestPaper, 1},    {w::kRequestExtended, 1},
-                                                        {w::kCommandIdentify, 1}, {w::kCommandZero, 1},
+                                                        {w::kCommandIdentify, 1},
+                                                        {w::kCommandZero, w::kZeroCommandSize},
                                                         {w::kCommandCalibrate, w::kCalibrateCommandSize},
                                                         {w::kCommandStream, w::kStreamCommandSize}};
   const std::regex row("\\n\\| `([0-9A-F]{2})` `'(.)'` \\| [a-z ]+ \\| ([0-9]+) \\|");
@@ -183,6 +187,28 @@ TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
     ++found;
   }
   EXPECT_EQ(found, 6);
+}
+
+// `Z` carries a CRC-8 like `C` and `S`: the doc's bytes are the encoder's.
+TEST(FwProtocolDoc, ZeroCommandBytesAreTheEncoders) {
+  const std::string zero = section(read_doc(), "### Zero `Z`");
+  ASSERT_FALSE(zero.empty());
+  std::uint8_t cmd[w::kZeroCommandSize] = {};
+  w::encode_zero_command(cmd);
+  char text[8];
+  std::snprintf(text, sizeof text, "`%02X %02X`", cmd[0], cmd[1]);
+  EXPECT_NE(zero.find(text), std::string::npos) << "the section shows " << text;
+  EXPECT_EQ(w::crc8(cmd, 1), cmd[1]);
+  EXPECT_NE(zero.find("bad CRC"), std::string::npos) << "says what a stray `Z` gets";
+}
+
+// What the device does with a flood of unknown bytes is documented, with
+// the firmware's interval.
+TEST(FwProtocolDoc, UnknownByteRateLimitIsDocumented) {
+  const std::string doc = read_doc();
+  const std::string rule = "at most one unknown-command AckFrame every " +
+                           std::to_string(gyro::fw::Device::kUnknownAckIntervalUs / 1000u) + " ms";
+  EXPECT_NE(doc.find(rule), std::string::npos) << rule;
 }
 
 }  // namespace

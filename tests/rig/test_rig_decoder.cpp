@@ -224,11 +224,14 @@ TEST(RigDecoder, EveryCommandDecodesWithLibgyro) {
   }
   EXPECT_EQ(c.dec.stats().bytes_skipped, 0u);
 
-  // Zero: acknowledged.
-  c.send(wire::kCommandZero);
+  // Zero (with its CRC-8): acknowledged.
+  std::uint8_t zero[wire::kZeroCommandSize];
+  wire::encode_zero_command(zero);
+  c.send(zero, sizeof zero);
   f = c.frames(1);
   ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0].kind(), gyro::FrameKind::ack);
+  ASSERT_EQ(f[0].kind(), gyro::FrameKind::ack);
+  EXPECT_EQ(std::get<wire::AckFrame>(f[0].frame).status, wire::kStatusOk);
 
   // The rig lost nothing and counted what we counted.
   const std::size_t sent = c.sent, received = c.received;

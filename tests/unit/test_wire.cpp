@@ -109,7 +109,7 @@ TEST(Wire, CommandSizeTable) {
   EXPECT_EQ(w::command_size('R'), 1u);
   EXPECT_EQ(w::command_size('X'), 1u);
   EXPECT_EQ(w::command_size('I'), 1u);
-  EXPECT_EQ(w::command_size('Z'), 1u);
+  EXPECT_EQ(w::command_size('Z'), 2u);  // 'Z' + CRC-8: a stray 'Z' zeroes nothing
   EXPECT_EQ(w::command_size('C'), 6u);
   EXPECT_EQ(w::command_size('S'), 4u);
   int known = 0;
@@ -160,6 +160,14 @@ TEST(Wire, StreamCommandBytes) {
   EXPECT_EQ(c[1], 0x00);
   EXPECT_EQ(c[2], 0x00);
   EXPECT_EQ(w::crc8(c, 4), 0x00u);
+}
+
+TEST(Wire, ZeroCommandBytes) {
+  std::uint8_t c[w::kZeroCommandSize] = {};
+  w::encode_zero_command(c);
+  EXPECT_EQ(c[0], 0x5A);
+  EXPECT_EQ(c[1], crc_reference(c, 1, 8, 0x07, 0x00));
+  EXPECT_EQ(c[1], 0x81);  // docs/protocol.md's `5A 81`
 }
 
 TEST(Wire, Int16ByteOrder) {

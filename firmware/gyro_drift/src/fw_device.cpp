@@ -15,9 +15,11 @@ bool reached(uint32_t now, uint32_t t) { return static_cast<int32_t>(now - t) >=
 }  // namespace
 
 const uint32_t Device::kStartupSettleUs;
+const uint32_t Device::kUnknownAckIntervalUs;
 
 Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
-    : out_(out),
+    : bus_(bus),
+      out_(out),
       sensor_(bus),
       config_(config),
       pending_len_(0),
@@ -30,7 +32,10 @@ Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
       report_calibration_(false),
       calibrated_(false),
       sensor_fault_(false),
+      watchdog_reset_(false),
       seq_(0),
+      unknown_acked_(false),
+      unknown_ack_us_(0),
       streaming_(false),
       stream_interval_us_(0),
       next_stream_us_(0),
@@ -38,9 +43,18 @@ Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
   for (size_t i = 0; i < wire::kMaxCommandSize; ++i) pending_[i] = 0;
 }
 
-void Device::init_sensor() { sensor_fault_ = sensor_.begin(config_) != kMpu6050Ok; }
+void Device::init_sensor() {
+  // A sensor left mid-byte (by a reset, or a glitch) holds SDA low and no
+  // transfer can start until it is clocked free.
+  if (bus_.recover().status == kI2cBusStuck) {
+    sensor_fault_ = true;
+    return;
+  }
+  sensor_fault_ = sensor_.begin(config_) != kMpu6050Ok;
+}
 
-void Device::begin(uint32_t now_us) {
+void Device::begin(uint32_t now_us, bool watchdog_reset) {
+  watchdog_reset_ = watchdog_reset;
   init_sensor();
   start_calibration(wire::kDefaultSamples, wire::kDefaultIntervalUs, now_us + kStartupSettleUs,
                     false);
@@ -55,6 +69,7 @@ uint8_t Device::flags() const {
   }
   if (!calibrated_) f = static_cast<uint8_t>(f | wire::kFlagUncalibrated);
   if (streaming_) f = static_cast<uint8_t>(f | wire::kFlagStreaming);
+  if (watchdog_reset_) f = static_cast<uint8_t>(f | wire::kFlagWatchdogReset);
   return f;
 }
 
@@ -170,6 +185,8 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
         pending_len_ = 0;
         if (pending_[0] == wire::kCommandStream) {
           handle_stream_command(now_us);
+        } else if (pending_[0] == wire::kCommandZero) {
+          handle_zero_command();
         } else {
           handle_calibrate_command(now_us);
         }
@@ -179,7 +196,7 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
   }
   const size_t size = wire::command_size(byte);
   if (size == 0) {
-    send_ack(byte, wire::kStatusUnknownCommand);
+    send_unknown_ack(byte, now_us);
   } else if (size == 1) {
     dispatch(byte, now_us);
   } else {
@@ -195,12 +212,27 @@ void Device::dispatch(uint8_t command, uint32_t now_us) {
     case wire::kRequestPaper: send_paper(); break;
     case wire::kRequestExtended: send_extended(now_us); break;
     case wire::kCommandIdentify: send_identity(); break;
-    case wire::kCommandZero:
-      integrator_.zero();
-      send_ack(command, wire::kStatusOk);
-      break;
-    default: send_ack(command, wire::kStatusUnknownCommand); break;
+    default: send_unknown_ack(command, now_us); break;
   }
+}
+
+void Device::send_unknown_ack(uint8_t byte, uint32_t now_us) {
+  // Rate-limited: a flood (line noise, a modem probe, a wrong baud rate)
+  // must neither make the device send more than it receives nor fill the
+  // UART's buffer, whose write would then block the loop.
+  if (unknown_acked_ && now_us - unknown_ack_us_ < kUnknownAckIntervalUs) return;
+  unknown_acked_ = true;
+  unknown_ack_us_ = now_us;
+  send_ack(byte, wire::kStatusUnknownCommand);
+}
+
+void Device::handle_zero_command() {
+  if (wire::crc8(pending_, wire::kZeroCommandSize - 1) != pending_[wire::kZeroCommandSize - 1]) {
+    send_ack(wire::kCommandZero, wire::kStatusBadCrc);
+    return;
+  }
+  integrator_.zero();
+  send_ack(wire::kCommandZero, wire::kStatusOk);
 }
 
 void Device::handle_calibrate_command(uint32_t now_us) {

@@ -4,11 +4,14 @@
 // and an Output; the host tests do the same with fakes.
 //
 // Life cycle:
-//   begin(now)  initialise the MPU6050 (fw_mpu6050.h); start the boot
+//   begin(now, watchdog_reset)  free the I2C bus if a device holds SDA low
+//               (fw_i2c_recovery.h), initialise the MPU6050 (fw_mpu6050.h); start the boot
 //               calibration (N = 10, 5 ms: the paper's defaults) after a
 //               kStartupSettleUs settling time (gyro start-up is 30 ms typ.).
 //               A missing sensor does not stop the device: it stays
 //               uncalibrated, flags kFlagSensorFault and keeps answering.
+//               watchdog_reset (MCUSR's WDRF, read by the sketch at boot)
+//               sets kFlagWatchdogReset until the next reset.
 //   on_byte(b, now)  one received byte: the command parser (below).
 //   poll(now)   call as often as possible (the sketch's loop()):
 //               - a command whose payload did not complete within
@@ -39,12 +42,14 @@
 //   'I' -> IdentityFrame: version, N and interval of the latest calibration
 //          (running or done), FS_SEL, DLPF_CFG, WHO_AM_I read at the last
 //          sensor initialisation (0 when unreadable), flags.
-//   'Z' -> Yaw = 0 (bias kept), Ack(kStatusOk). While calibrating also
-//          kStatusOk: the yaw starts from 0 anyway when the bias is done.
+//   'Z' crc8 -> Yaw = 0 (bias kept), Ack(kStatusOk); a wrong CRC-8 is
+//          Ack(kStatusBadCrc) and zeroes nothing (a stray 'Z' never zeroes a
+//          running yaw). While calibrating also kStatusOk: the yaw starts
+//          from 0 anyway when the bias is done.
 //   'C' N interval crc8 -> Ack: kStatusBadCrc, kStatusOutOfRange (N = 0 or
 //          interval outside kMinIntervalUs..kMaxIntervalUs), kStatusBusy
 //          (calibrating), or kStatusOk and a calibration starts now (the
-//          sensor is re-initialised first when it had faulted); when it ends
+//          sensor is re-initialised, after a bus recovery, first when it had faulted); when it ends
 //          a CalibrationFrame (kStatusOk with bias_sum and spread, or
 //          kStatusSensorFault with zeros, after which the device is
 //          uncalibrated).
@@ -56,7 +61,10 @@
 //          command. The stream runs beside everything else (calibration
 //          included) until stopped; a failed read ends it with
 //          Ack('S', kStatusSensorFault).
-//   any other byte -> Ack(that byte, kStatusUnknownCommand).
+//   any other byte -> Ack(that byte, kStatusUnknownCommand), at most one
+//          such Ack per kUnknownAckIntervalUs (the others go unanswered), so
+//          a flood of unknown bytes gets back far less than it sends and
+//          never fills the UART's transmit buffer.
 // An I2C failure while integrating sets kFlagSensorFault (sticky until a
 // recalibration re-initialises the sensor) and skips that step.
 //
@@ -91,6 +99,8 @@ class Device {
  public:
   /// Time between begin() and the first boot calibration sample (us).
   static const uint32_t kStartupSettleUs = 100000;
+  /// Shortest time between two Acks of unknown bytes (us).
+  static const uint32_t kUnknownAckIntervalUs = 50000;
 
   /// A device on `bus` answering through `out`, with the sensor settings
   /// `config`. Does no I/O until begin().
@@ -98,7 +108,8 @@ class Device {
 
   /// Initialises the sensor and schedules the boot calibration with the
   /// paper's defaults (wire::kDefaultSamples, wire::kDefaultIntervalUs).
-  void begin(uint32_t now_us);
+  /// `watchdog_reset`: the reset that started this run was the watchdog's.
+  void begin(uint32_t now_us, bool watchdog_reset = false);
 
   /// Handles one received byte that arrived at `now_us`.
   void on_byte(uint8_t byte, uint32_t now_us);
@@ -120,6 +131,8 @@ class Device {
   void dispatch(uint8_t command, uint32_t now_us);
   void handle_calibrate_command(uint32_t now_us);
   void handle_stream_command(uint32_t now_us);
+  void handle_zero_command();
+  void send_unknown_ack(uint8_t byte, uint32_t now_us);
   bool poll_stream(uint32_t now_us);
   void start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us,
                          bool report);
@@ -137,6 +150,7 @@ class Device {
   void send_extended(uint32_t now_us);
   void send_identity();
 
+  I2cBus& bus_;
   Output& out_;
   Mpu6050 sensor_;
   Mpu6050Config config_;
@@ -158,7 +172,12 @@ class Device {
 
   bool calibrated_;
   bool sensor_fault_;
+  bool watchdog_reset_;
   uint16_t seq_;
+
+  // Rate limit of the Acks of unknown bytes.
+  bool unknown_acked_;
+  uint32_t unknown_ack_us_;
 
   // Rate stream.
   bool streaming_;

@@ -4,7 +4,8 @@
 // (with Wire's timeout, so a stuck bus returns false instead of hanging), and
 // the host tests implement it with a fake register file or the shared MPU6050
 // model. Register-oriented on purpose: the MPU6050 is a register device, and
-// the two operations below are all it needs.
+// the two operations below are all it needs, plus recover() for a device
+// that holds SDA low (fw_i2c_recovery.h).
 //
 // Freestanding C++11 (the Arduino IDE compiles with -std=gnu++11): no
 // standard library beyond <stdint.h>, no Arduino headers.
@@ -12,6 +13,8 @@
 #define GYRO_FW_I2C_H
 
 #include <stdint.h>
+
+#include "fw_i2c_recovery.h"
 
 namespace gyro {
 namespace fw {
@@ -29,6 +32,10 @@ class I2cBus {
   /// the device did not acknowledge, returned fewer bytes, or the bus timed
   /// out.
   virtual bool read_registers(uint8_t address, uint8_t reg, uint8_t* out, uint8_t n) = 0;
+  /// Frees the bus when a device holds SDA low (recover_i2c_bus() on the
+  /// bus's lines, the I2C peripheral switched off meanwhile), and leaves it
+  /// ready for the next transfer. Call before (re-)initialising a device.
+  virtual I2cRecovery recover() = 0;
 
  protected:
   // Not deleted through the interface (no heap on the AVR).

@@ -22,7 +22,7 @@
 //   paper request        'R' 0x52    1                                PaperFrame (3)
 //   extended request     'X' 0x58    1                                ExtendedFrame (14)
 //   identify             'I' 0x49    1                                IdentityFrame (14)
-//   zero yaw             'Z' 0x5A    1                                AckFrame (5)
+//   zero yaw             'Z' 0x5A    1 + crc8 = 2                     AckFrame (5)
 //   recalibrate          'C' 0x43    1 + N u16 + interval_us u16      AckFrame now, then
 //                                    + crc8  = 6                      CalibrationFrame (16)
 //                                                                     when done
@@ -50,8 +50,12 @@ const uint8_t kRequestPaper = 0x52;     // 'R'
 const uint8_t kRequestExtended = 0x58;  // 'X'
 /// Identify: answered by an IdentityFrame.
 const uint8_t kCommandIdentify = 0x49;  // 'I'
-/// Zero the yaw (Yaw = 0 now, keep the bias): answered by an AckFrame.
+/// Zero the yaw (Yaw = 0 now, keep the bias): 'Z', crc8 (so that a stray
+/// 'Z' from line noise or a modem probe's "ATZ" never zeroes a running yaw).
+/// Answered by an AckFrame.
 const uint8_t kCommandZero = 0x5A;      // 'Z'
+/// Size of the whole zero command, CRC included.
+const size_t kZeroCommandSize = 2;
 /// Recalibrate: 'C', samples u16, interval_us u16, crc8. Answered by an
 /// AckFrame at once and a CalibrationFrame when the estimate is done.
 const uint8_t kCommandCalibrate = 0x43;  // 'C'
@@ -135,6 +139,9 @@ const uint8_t kFlagSensorFault = 0x02;   ///< WHO_AM_I wrong or I2C not answerin
 const uint8_t kFlagYawSaturated = 0x04;  ///< |yaw| exceeded the int32 micro-degree range
 const uint8_t kFlagUncalibrated = 0x08;  ///< no bias estimate has completed yet
 const uint8_t kFlagStreaming = 0x10;     ///< a rate stream is running
+/// The device's last reset was the watchdog's (its loop hung for about 1 s);
+/// set from boot until the next reset. Old decoders ignore the bit.
+const uint8_t kFlagWatchdogReset = 0x20;
 
 /// Full-scale codes (MPU6050 GYRO_CONFIG FS_SEL) and their sensitivity.
 /// 0: +-250 deg/s, 131 LSB/(deg/s); 1: 500, 65.5; 2: 1000, 32.8; 3: 2000, 16.4.
@@ -463,6 +470,12 @@ inline void encode_calibrate_command(uint16_t samples, uint16_t interval_us, uin
   out[5] = crc8(out, 5);
 }
 
+/// Writes the zero command (kZeroCommandSize bytes) into `out`.
+inline void encode_zero_command(uint8_t* out) {
+  out[0] = kCommandZero;
+  out[1] = crc8(out, 1);
+}
+
 /// Writes the rate stream command (kStreamCommandSize bytes) into `out`;
 /// interval_us 0 stops the stream.
 inline void encode_stream_command(uint16_t interval_us, uint8_t* out) {
@@ -477,8 +490,8 @@ inline size_t command_size(uint8_t first) {
   switch (first) {
     case kRequestPaper:
     case kRequestExtended:
-    case kCommandIdentify:
-    case kCommandZero: return 1;
+    case kCommandIdentify: return 1;
+    case kCommandZero: return kZeroCommandSize;
     case kCommandCalibrate: return kCalibrateCommandSize;
     case kCommandStream: return kStreamCommandSize;
     default: return 0;
