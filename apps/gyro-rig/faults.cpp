@@ -39,6 +39,7 @@ std::string_view fault_name(FaultKind kind) noexcept {
     case FaultKind::i2c_off: return "i2c-off";
     case FaultKind::i2c_on: return "i2c-on";
     case FaultKind::delay: return "delay";
+    case FaultKind::sda_low: return "sda-low";
   }
   return "?";
 }
@@ -62,11 +63,15 @@ Result<FaultCommand> parse_fault_command(std::string_view line) {
     arg_optional = true;
   } else if (w[0] == "delay") {
     c.kind = FaultKind::delay;
+  } else if (w[0] == "sda-low") {
+    c.kind = FaultKind::sda_low;
+    c.arg = kDefaultSdaLowClocks;
+    arg_optional = true;
   } else if (w[0] == "i2c-on") {
     c.kind = FaultKind::i2c_on;
     needs_arg = false;
   } else {
-    return bad("unknown action (expected disconnect, garbage, stall, delay, i2c-off or i2c-on)");
+    return bad("unknown action (expected disconnect, garbage, stall, delay, i2c-off, i2c-on or sda-low)");
   }
   const std::size_t max_words = needs_arg ? 2 : 1;
   if (w.size() > max_words) return bad("too many words");
@@ -76,6 +81,9 @@ Result<FaultCommand> parse_fault_command(std::string_view line) {
     if (c.kind == FaultKind::garbage &&
         (c.arg < 1.0 || c.arg > 65536.0 || std::floor(c.arg) != c.arg)) {
       return bad("garbage count must be a whole number in 1..65536");
+    }
+    if (c.kind == FaultKind::sda_low && (c.arg < 1.0 || c.arg > 100.0 || std::floor(c.arg) != c.arg)) {
+      return bad("sda-low clock count must be a whole number in 1..100");
     }
   }
   return c;

@@ -11,6 +11,11 @@
 //   i2c-off [<s>]    the MPU6050 stops answering on I2C (NACKs its address)
 //                    for <s> simulated seconds, or until i2c-on
 //   i2c-on           the MPU6050 answers again
+//   sda-low [<n>]    the MPU6050 holds SDA low, as a sensor cut off in the
+//                    middle of a byte does: no transfer can start (every one
+//                    fails) until the firmware has clocked SCL <n> times
+//                    (default 9, 1..100; more than 9 is a bus no recovery
+//                    frees) with the TWI unit off; then it lets go
 //   delay <s>        the device's next reply is late: from the next byte the
 //                    firmware sends, the PC-bound stream is held back for <s>
 //                    wall seconds (what it sends meanwhile waits behind it),
@@ -30,7 +35,7 @@
 namespace gyro::rig {
 
 /// What a fault does (see the file comment).
-enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on, delay };
+enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on, delay, sda_low };
 
 /// One command: its kind and argument (seconds, or a byte count for
 /// garbage; 0 when absent).
@@ -45,12 +50,17 @@ struct ScheduledFault {
   FaultCommand command;
 };
 
+/// The clocks an `sda-low` without a count needs (the most a recovery gives).
+inline constexpr double kDefaultSdaLowClocks = 9.0;
+
 /// The command's name as written in files ("i2c-off").
 std::string_view fault_name(FaultKind kind) noexcept;
 
 /// Parses `<action> [argument]`. parse_error (with the text) on an unknown
 /// action, a missing or malformed argument, a negative or non-finite value,
-/// a garbage count that is not a whole number in 1..65536, or extra words.
+/// a garbage count that is not a whole number in 1..65536, an sda-low clock
+/// count that is not a whole number in 1..100, or extra words. sda-low
+/// without a count holds for kDefaultSdaLowClocks.
 Result<FaultCommand> parse_fault_command(std::string_view line);
 
 /// Parses a schedule (see the file comment); the result is sorted by time

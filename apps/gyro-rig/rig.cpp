@@ -106,6 +106,10 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   avr_irq_register_notify(r->twi_irq_ + TWI_IRQ_OUTPUT, &Rig::on_twi, r.get());
   avr_connect_irq(r->twi_irq_ + TWI_IRQ_INPUT, avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
   avr_connect_irq(avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), r->twi_irq_ + TWI_IRQ_OUTPUT);
+  // The bus lines themselves, for the sda-low fault: DDRC writes (SCL
+  // clocks by hand) and SDA's input value.
+  avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_IOPORT_GETIRQ('C'), IOPORT_IRQ_DIRECTION_ALL),
+                          &Rig::on_portc_ddr, r.get());
 
   // --- UART0 ----------------------------------------------------------------------
   r->uart_ = find_uart(r->avr_, '0');
@@ -190,6 +194,11 @@ void Rig::on_twi(avr_irq_t*, std::uint32_t value, void* param) {
     r.twi_selected_ = false;
   }
   if ((msg & TWI_COND_START) != 0) {
+    if (r.sda_hold_clocks_ > 0) {  // SDA held low: no START reaches anyone
+      r.twi_selected_ = false;
+      ++r.st_.i2c_sda_held;
+      return;
+    }
     const bool read = (addr & 1u) != 0;
     r.twi_selected_ = r.mpu_.start(static_cast<std::uint8_t>(addr >> 1), read);
     if (r.twi_selected_) {
@@ -207,6 +216,40 @@ void Rig::on_twi(avr_irq_t*, std::uint32_t value, void* param) {
   if ((msg & TWI_COND_READ) != 0) {
     const std::uint8_t data = r.mpu_.read_byte((msg & TWI_COND_ACK) != 0);
     avr_raise_irq(r.twi_irq_ + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_READ, addr, data));
+  }
+}
+
+namespace {
+constexpr std::uint8_t kSdaBit = 1u << 4;  // PC4 = A4
+constexpr std::uint8_t kSclBit = 1u << 5;  // PC5 = A5
+}  // namespace
+
+void Rig::on_portc_ddr(avr_irq_t*, std::uint32_t value, void* param) {
+  Rig& r = *static_cast<Rig*>(param);
+  const auto ddr = static_cast<std::uint8_t>(value & 0xFFu);
+  const bool scl_released = (r.portc_ddr_ & kSclBit) != 0 && (ddr & kSclBit) == 0;
+  r.portc_ddr_ = ddr;
+  if (!scl_released) return;
+  ++r.st_.scl_clocks;
+  if (r.sda_hold_clocks_ == 0) return;
+  ++r.sda_clocks_seen_;
+  if (--r.sda_hold_clocks_ == 0) {
+    r.set_sda_external(true);
+    fmt::print("gyro-rig: SDA released after {} SCL clocks at sim {:.3f} s\n", r.sda_clocks_seen_,
+               static_cast<double>(r.sim_ns()) / 1e9);
+  }
+}
+
+// What SDA reads while the AVR does not drive it: low while the sensor holds
+// it, else the pull-up.
+void Rig::set_sda_external(bool high) {
+  avr_ioport_external_t ext{};
+  ext.name = 'C';
+  ext.mask = kSdaBit;
+  ext.value = high ? kSdaBit : 0;
+  avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('C'), &ext);
+  if ((portc_ddr_ & kSdaBit) == 0) {
+    avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('C'), 4), high ? 1u : 0u);
   }
 }
 
@@ -286,6 +329,11 @@ void Rig::apply(const FaultCommand& c) {
       i2c_on_at_ns_ = 0;
       break;
     case FaultKind::delay: delay_armed_s_ = c.arg; break;
+    case FaultKind::sda_low:
+      sda_hold_clocks_ = static_cast<unsigned>(c.arg);
+      sda_clocks_seen_ = 0;
+      set_sda_external(false);
+      break;
   }
 }
 
@@ -445,9 +493,11 @@ std::string Rig::stats_line() const {
   const RigStats s = stats();
   return fmt::format(
       "gyro-rig: stats sim_s={:.3f} wall_s={:.3f} speed={:.2f} pc_to_dev={} dev_to_pc={} dropped={} "
-      "discarded_by_fault={} garbage={} pending_to_dev={} pending_to_pc={} i2c_transactions={} i2c_nacked={}",
+      "discarded_by_fault={} garbage={} pending_to_dev={} pending_to_pc={} i2c_transactions={} i2c_nacked={} "
+      "i2c_sda_held={} scl_clocks={}",
       s.sim_s, s.wall_s, s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0, s.pc_to_dev, s.dev_to_pc, s.dropped,
-      s.discarded_by_fault, s.garbage, s.pending_to_dev, s.pending_to_pc, s.i2c_transactions, s.i2c_nacked);
+      s.discarded_by_fault, s.garbage, s.pending_to_dev, s.pending_to_pc, s.i2c_transactions, s.i2c_nacked,
+      s.i2c_sda_held, s.scl_clocks);
 }
 
 }  // namespace gyro::rig

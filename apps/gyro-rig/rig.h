@@ -23,8 +23,15 @@
 //   wall clock reaches simulated time / K. Speed 0 never sleeps.
 // * Faults (faults.h): from a schedule in simulated time and from a control
 //   FIFO.
+// * SDA held low (the sda-low fault): the sensor answers no START, and
+//   port C's pin 4 (SDA, A4) reads low while an input (simavr's "external"
+//   pin value). The firmware's bus recovery drives the pins itself, as
+//   open-drain lines: SCL (PC5) released is DDRC bit 5 going from 1 to 0,
+//   which the rig counts as a rising clock edge; after the fault's count of
+//   clocks the sensor lets go of SDA.
 #pragma once
 
+#include <simavr/avr_ioport.h>
 #include <simavr/avr_twi.h>
 #include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
@@ -71,6 +78,8 @@ struct RigStats {
   std::uint64_t pending_to_pc = 0;       ///< bytes from the AVR not yet written at exit
   std::uint64_t i2c_transactions = 0;    ///< MPU6050 transactions ACKed
   std::uint64_t i2c_nacked = 0;          ///< MPU6050 transactions NACKed (fault)
+  std::uint64_t i2c_sda_held = 0;        ///< STARTs refused while the sensor held SDA low
+  std::uint64_t scl_clocks = 0;          ///< SCL clocks the firmware gave by hand (bus recovery)
 };
 
 /// Why run() returned.
@@ -104,6 +113,7 @@ class Rig {
   explicit Rig(RigOptions options);
 
   static void on_twi(avr_irq_t* irq, std::uint32_t value, void* param);
+  static void on_portc_ddr(avr_irq_t* irq, std::uint32_t value, void* param);
   static void on_uart_out(avr_irq_t* irq, std::uint32_t value, void* param);
   static void on_uart_xon(avr_irq_t* irq, std::uint32_t value, void* param);
   static void on_uart_xoff(avr_irq_t* irq, std::uint32_t value, void* param);
@@ -115,6 +125,7 @@ class Rig {
   void apply(const FaultCommand& c);
   void read_control();
   void write_truth();
+  void set_sda_external(bool high);
 
   RigOptions opt_;
   avr_t* avr_ = nullptr;
@@ -123,6 +134,9 @@ class Rig {
   avr_irq_t* twi_irq_ = nullptr;
   Mpu6050 mpu_;
   bool twi_selected_ = false;
+  unsigned sda_hold_clocks_ = 0;  // sda-low: rising SCL edges until SDA is let go (0: not held)
+  unsigned sda_clocks_seen_ = 0;  // clocks given during the current hold
+  std::uint8_t portc_ddr_ = 0;    // DDRC as last written
   bool uart_xoff_ = false;
 
   Pty pty_;

@@ -98,6 +98,9 @@ class FakeDevice {
   int report_samples = -1;     ///< CalibrationFrame's N (-1: the one asked)
   int nan_polls = 0;           ///< first polls of each run answered NaN (paper)
   std::uint8_t header = wire::kHeaderPaper;
+  std::uint8_t identity_flags = 0;  ///< flags of the IdentityFrame
+  /// Flags of poll k's extended reply (a sensor fault, a restart).
+  std::function<std::uint8_t(int)> extended_flags = [](int) { return std::uint8_t{0}; };
   std::uint32_t t_us = 0xFFFFF000u;  ///< device clock (wraps soon)
   double yaw_deg = 0;          ///< increases 0.01 per poll answered
   int polls = 0;               ///< polls seen
@@ -143,7 +146,7 @@ class FakeDevice {
         const auto udeg = static_cast<std::int32_t>(std::lround(yaw_deg * 1e6));
         sent_yaw.push_back(static_cast<double>(udeg) * 1e-6);
         yaw_by_request[now] = sent_yaw.back();
-        wire::encode(wire::ExtendedFrame{seq++, t_us, udeg, 0}, f);
+        wire::encode(wire::ExtendedFrame{seq++, t_us, udeg, extended_flags(k)}, f);
         n = wire::kExtendedFrameSize;
       }
       std::vector<std::uint8_t> wire_bytes(f, f + n);
@@ -161,7 +164,7 @@ class FakeDevice {
     }
     if (paper_only) return;
     if (c == wire::kCommandIdentify) {
-      wire::encode(wire::IdentityFrame{1, 0, 0, 10, 5000, 0, 1, 0x68, 0}, f);
+      wire::encode(wire::IdentityFrame{1, 0, 0, 10, 5000, 0, 1, 0x68, identity_flags}, f);
       reply(wire::kIdentityFrameSize);
     } else if (c == wire::kCommandCalibrate && bytes.size() == wire::kCalibrateCommandSize) {
       const std::uint16_t n = wire::get_u16(bytes.data() + 1);

@@ -14,6 +14,10 @@
    and no row holds a value at the wrong time (across the gap its timeout
    leaves, the device clock advances as much as the PC's); with the paper
    frame the window takes the later of the two frames. The run goes on.
+4. An I2C fault (the rig's `sda-low 5`: the sensor holds SDA low): the
+   capture reports the sensor fault, cuts the run and does it again; the
+   firmware's `C` clocks the bus free and re-initialises the sensor, and the
+   campaign completes.
 """
 import json
 import os
@@ -138,6 +142,28 @@ def main():
                           f"late extended: across the gap at t_s {r0['t_s']} the device clock moved {ddev:.4f} s, "
                           f"the PC's {dt:.4f} s")
             check(gaps >= 1, "late extended: the delayed reply left a gap in t_s")
+
+        # 4. A sensor holding SDA low during a run.
+        rig = Rig(a.rig, tmp, "rig4")
+
+        def hold_sda():
+            time.sleep(2.5)
+            rig.fault("sda-low 5")
+
+        t = threading.Thread(target=hold_sda)
+        t.start()
+        rc, err = capture(a.capture, tmp, rig, "i2c", "--samples", "10", "--rounds", "1", "--readings", "300")
+        t.join()
+        rig.stop()
+        check(rc == 0, f"sda-low: the campaign goes on and completes (rc {rc}): {err[-600:]}")
+        check("sensor fault" in err, f"sda-low: the capture reports the sensor fault ({err[-400:]})")
+        with open(os.path.join(tmp, "rig4.log")) as f:
+            rig_out = f.read()
+        check("gyro-rig: SDA released after 5 SCL clocks" in rig_out, "sda-low: the firmware clocked the bus free")
+        _, _, rows, _ = read_log(os.path.join(tmp, "i2c", "n10_r1.csv"))
+        check(len(rows) == 300, f"sda-low: the run done again whole, 300 rows, got {len(rows)}")
+        check(os.path.exists(os.path.join(tmp, "i2c", "n10_r1.csv.partial.1")),
+              "sda-low: the cut attempt kept aside as .partial.1")
     return finish("capture on the rig")
 
 

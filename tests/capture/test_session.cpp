@@ -308,6 +308,62 @@ TEST(Session, DeviceSeqBehindForGoodCutsTheRunAndDoesItAgain) {
   EXPECT_EQ(st.stale_replies, static_cast<std::uint64_t>(kOutOfStepWindows));
 }
 
+TEST(Session, SensorFaultInARunIsReportedAndTheRunDoneAgain) {
+  // Setup: poll 5 answers with the sensor-fault flag (an I2C fault: a
+  // sensor holding SDA low). The `C` of the run's next attempt frees the bus
+  // and re-initialises the sensor in the firmware.
+  FakeHost host;
+  FakeDevice dev;
+  dev.extended_flags = [](int k) { return k == 5 ? wire::kFlagSensorFault : std::uint8_t{0}; };
+  Session s(one_run(30), host);
+  sim::run(s, host, dev, Time{60s});
+  // Check: reported, the attempt cut with its 5 good rows, the run done again.
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 2u);
+  EXPECT_EQ(host.runs[0].completed, std::optional<bool>(false));
+  EXPECT_NE(host.runs[0].reason.find("sensor fault"), std::string::npos) << host.runs[0].reason;
+  EXPECT_EQ(host.runs[0].readings.size(), 5u);
+  EXPECT_EQ(host.runs[1].completed, std::optional<bool>(true));
+  EXPECT_EQ(host.runs[1].readings.size(), 30u);
+  bool noted = false;
+  for (const auto& n : host.notes) noted = noted || n.find("sensor fault") != std::string::npos;
+  EXPECT_TRUE(noted) << "a line in the output";
+}
+
+TEST(Session, WatchdogResetIsReportedInTheOutputAndTheMetadata) {
+  for (const bool watchdog : {true, false}) {
+    SCOPED_TRACE(watchdog);
+    FakeHost host;
+    FakeDevice dev;
+    dev.identity_flags = watchdog ? wire::kFlagWatchdogReset : std::uint8_t{0};
+    Session s(one_run(5), host);
+    sim::run(s, host, dev, Time{60s});
+    ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+    ASSERT_EQ(host.runs.size(), 1u);
+    std::string last_reset = "<absent>";
+    for (const auto& [k, v] : host.runs[0].start.metadata)
+      if (k == "last_reset") last_reset = v;
+    EXPECT_EQ(last_reset, watchdog ? "watchdog" : "not the watchdog");
+    bool noted = false;
+    for (const auto& n : host.notes) noted = noted || n.find("watchdog reset") != std::string::npos;
+    EXPECT_EQ(noted, watchdog);
+  }
+}
+
+TEST(Session, RestartByTheWatchdogSaysSo) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.extended_flags = [](int k) {
+    return k == 4 ? static_cast<std::uint8_t>(wire::kFlagUncalibrated | wire::kFlagWatchdogReset)
+                  : std::uint8_t{0};
+  };
+  Session s(one_run(20), host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(s.outcome(), Outcome::completed) << s.message();
+  ASSERT_EQ(host.runs.size(), 2u);
+  EXPECT_NE(host.runs[0].reason.find("watchdog"), std::string::npos) << host.runs[0].reason;
+}
+
 TEST(Session, SecondPaperFrameInAWindowShowsTheFirstWasLate) {
   // Setup: paper replies 3, 13, 23 arrive 0.5 ms into the next window, before
   // that request's own reply: two frames in one window.

@@ -304,6 +304,59 @@ class Faults(RigTestCase):
         self.assertGreater(rig.stats["i2c_nacked"], 0)
         self.assert_clean_stats(rig)
 
+    def test_sda_held_low_is_clocked_free_before_the_reinit(self):
+        # A sensor holding SDA low (cut off mid-byte): every transfer fails,
+        # the firmware flags a sensor fault; the next `C` frees the bus (SCL
+        # clocks by hand, then a STOP), re-initialises the sensor and
+        # calibrates. A bus that 9 clocks cannot free stays a sensor fault.
+        import tempfile
+        tmp = tempfile.TemporaryDirectory(prefix="gyro-rig-sda-")
+        self.addCleanup(tmp.cleanup)
+        ctl = os.path.join(tmp.name, "control")
+        rig = self.start("--speed", "1", "--control", ctl)
+        port = rig.open()
+        port.wait_calibrated()
+
+        def command(text):
+            with open(ctl, "w") as c:
+                c.write(text + "\n")
+
+        def wait_rig_line(prefix):
+            end = time.monotonic() + 30
+            while time.monotonic() < end:
+                for l in list(rig.lines):
+                    if l.startswith(prefix):
+                        return l
+                time.sleep(0.02)
+            raise AssertionError("no '%s' line:\n%s" % (prefix, "\n".join(rig.lines)))
+
+        command("sda-low 5")
+        wait_rig_line("gyro-rig: fault sda-low")
+        time.sleep(0.1)
+        ext = port.request(b"X")
+        self.assertTrue(ext["flags"] & rigtest.FLAG_SENSOR_FAULT, ext)
+        port.write(calibrate_command(10, 5000))
+        self.assertEqual(port.read_frame()["status"], rigtest.STATUS_OK)
+        cal = port.read_frame(timeout=5)
+        self.assertEqual(cal["kind"], "calibration")
+        self.assertEqual(cal["status"], rigtest.STATUS_OK, "the bus was freed and the sensor re-initialised")
+        self.assertEqual(wait_rig_line("gyro-rig: SDA released").split()[4], "5")
+        ext = port.request(b"X")
+        self.assertFalse(ext["flags"] & rigtest.FLAG_SENSOR_FAULT, ext)
+
+        command("sda-low 50")  # beyond any recovery
+        wait_rig_line("gyro-rig: fault sda-low 50")
+        time.sleep(0.1)
+        port.write(calibrate_command(10, 5000))
+        self.assertEqual(port.read_frame()["status"], rigtest.STATUS_OK)
+        cal = port.read_frame(timeout=5)
+        self.assertEqual(cal["status"], rigtest.STATUS_SENSOR_FAULT)
+        port.close()
+        rig.stop()
+        self.assertGreater(rig.stats["i2c_sda_held"], 0)
+        self.assertGreaterEqual(rig.stats["scl_clocks"], 5 + 9)
+        self.assert_clean_stats(rig)
+
     def test_control_fifo_garbage_stall_disconnect(self):
         import tempfile
         tmp = tempfile.TemporaryDirectory(prefix="gyro-rig-control-")

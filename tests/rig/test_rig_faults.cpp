@@ -34,12 +34,21 @@ TEST(RigFaults, ParsesEveryCommand) {
   EXPECT_EQ(delay->kind, FaultKind::delay);
   EXPECT_EQ(delay->arg, 0.02);
   EXPECT_EQ(gyro::rig::fault_name(FaultKind::delay), "delay");
+  auto sda = parse_fault_command("sda-low 4");
+  ASSERT_TRUE(sda) << sda.error().message;
+  EXPECT_EQ(sda->kind, FaultKind::sda_low);
+  EXPECT_EQ(sda->arg, 4.0);
+  auto sda_default = parse_fault_command("sda-low");
+  ASSERT_TRUE(sda_default) << sda_default.error().message;
+  EXPECT_EQ(sda_default->arg, 9.0) << "the most a recovery gives";
+  EXPECT_EQ(gyro::rig::fault_name(FaultKind::sda_low), "sda-low");
 }
 
 TEST(RigFaults, RejectsMalformedCommands) {
   for (const char* bad :
        {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5", "garbage 70000",
-        "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01", "delay 1 2"}) {
+        "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01", "delay 1 2",
+        "sda-low 0", "sda-low 2.5", "sda-low 101", "sda-low 3 4"}) {
     auto r = parse_fault_command(bad);
     EXPECT_FALSE(r) << "'" << bad << "' was accepted";
     if (!r) {

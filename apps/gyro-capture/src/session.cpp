@@ -203,6 +203,7 @@ std::vector<std::pair<std::string, std::string>> Session::run_metadata() const {
     m.emplace_back("who_am_i", fmt::format("0x{:02X}", id.who_am_i));
     m.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
     m.emplace_back("dlpf_cfg", fmt::format("{}", id.dlpf_cfg));
+    m.emplace_back("last_reset", (id.flags & wire::kFlagWatchdogReset) ? "watchdog" : "not the watchdog");
   } else {
     m.emplace_back("firmware", config_.paper_firmware ? "paper (unidentified; N confirmed by the operator)"
                                                       : "unidentified");
@@ -386,6 +387,9 @@ void Session::handle_frame(const Frame& frame, Time now) {
                                "dlpf {}; polling with the {} frame",
                                id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
                                id->dlpf_cfg, extended_ ? "extended" : "paper"));
+        if (id->flags & wire::kFlagWatchdogReset) {
+          host_.note("device: its last reset was a watchdog reset (the firmware hung for about 1 s)");
+        }
         if (id->flags & wire::kFlagSensorFault) {
           fail("the device reports a sensor fault (MPU6050 missing or not answering on I2C)");
           return;
@@ -531,14 +535,23 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
     stats_.consecutive_timeouts = 0;
     if (ext->flags & wire::kFlagSensorFault) {
       ++stats_.invalid_replies;
-      fail(fmt::format("N={} round {}: the device reports a sensor fault", stats_.samples, stats_.round));
+      // An I2C fault (a sensor that stopped answering or holds SDA low): the
+      // run's next attempt recalibrates, and its `C` frees the bus and
+      // re-initialises the sensor; a sensor really gone fails that
+      // calibration.
+      device_restarted("the device reports a sensor fault (I2C)", now);
       return;
     }
     if (ext->flags & (wire::kFlagCalibrating | wire::kFlagUncalibrated)) {
       ++stats_.invalid_replies;
       // Calibrating again, or no bias at all, after this run's readings: the
       // device restarted under us.
-      if (have_first_) device_restarted("the device restarted (calibrating / uncalibrated flag)", now);
+      if (have_first_) {
+        device_restarted((ext->flags & wire::kFlagWatchdogReset)
+                             ? "the device restarted after a watchdog reset (its firmware hung)"
+                             : "the device restarted (calibrating / uncalibrated flag)",
+                         now);
+      }
       return;
     }
     if (ext->flags & wire::kFlagYawSaturated) {
