@@ -33,3 +33,5 @@ target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Thre
 gyro_target_warnings(gyro-capture)
 
 install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The systemd unit (naming that binary) and the udev rule.
+include(GyroDeployFiles)
