@@ -16,7 +16,8 @@ add_library(gyro_capture_core STATIC
   src/reply_decoder.cpp
   src/run_files.cpp
   src/session.cpp
-  src/stream_session.cpp)
+  src/stream_session.cpp
+  src/usb_adapter.cpp)
 target_include_directories(gyro_capture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
 gyro_target_warnings(gyro_capture_core)

@@ -10,6 +10,8 @@ target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_D
 
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
 
+gyro_add_gtest(test_capture_usb_adapter SOURCES test_usb_adapter.cpp LIBS gyro_capture_core)
+
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_capture_replay PRIVATE
@@ -36,6 +38,12 @@ set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)
 add_test(NAME capture_live_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
 set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)
+
+# Process-level: the USB adapter report on a fake sysfs tree (a latency
+# timer it cannot lower stops the capture before the first run).
+add_test(NAME capture_adapter_cli
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_adapter_cli.py --capture $<TARGET_FILE:gyro-capture>)
+set_tests_properties(capture_adapter_cli PROPERTIES TIMEOUT 120)
 
 # Against the virtual rig (the real firmware in simavr), when both are built
 # (the asan preset builds no firmware image).

@@ -32,6 +32,7 @@
 #include "port.h"
 #include "run_files.h"
 #include "tui.h"
+#include "usb_adapter.h"
 
 namespace gyro::capture {
 namespace {
@@ -93,6 +94,8 @@ class LiveCapture {
   }
 
   Result<void> open_raw(const std::string& path) { return raw_.open(path); }
+  /// The adapter's one-line description (usb_adapter.h), shown in the TUI's title.
+  void set_adapter(const std::string& text) { title_ += fmt::format(" [{}]", text); }
 
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
@@ -292,6 +295,7 @@ class LiveCapture {
         schedule_reconnect();
         return;
       }
+      (void)request_low_latency(port->fd());  // a replugged adapter starts at its default timer
       port_.emplace(std::move(*port));
       boost::system::error_code aec;
       serial_.assign(port_->release_fd(), aec);
@@ -550,8 +554,19 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
     line(port.error().message);
     return 1;
   }
-  RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
+  // The USB adapter: ask for low latency, and stop before the first run
+  // when its latency timer would still make replies miss their window.
+  const UsbAdapter adapter = probe_usb_adapter(port->device(), sysfs_root(), request_low_latency(port->fd()));
+  line(fmt::format("adapter {}", describe(adapter)));
+  if (auto problem = latency_problem(adapter, config.reply_timeout, config.interval)) {
+    line(*problem);
+    return 1;
+  }
+  std::vector<std::pair<std::string, std::string>> meta{{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}};
+  for (auto& kv : adapter_metadata(adapter)) meta.push_back(std::move(kv));
+  RunFiles files(opt.out, std::move(meta));
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
+  capture->set_adapter(describe(adapter));
   if (!opt.raw_out.empty()) {
     if (auto ok = capture->open_raw(opt.raw_out); !ok) {
       line(ok.error().message);

@@ -24,6 +24,7 @@
 #include "port.h"
 #include "run_files.h"
 #include "stream_session.h"
+#include "usb_adapter.h"
 
 namespace gyro::capture {
 namespace {
@@ -32,6 +33,7 @@ namespace asio = boost::asio;
 using Clock = std::chrono::steady_clock;
 
 struct StreamOptions {
+  std::vector<std::pair<std::string, std::string>> adapter;  ///< adapter_metadata() of the port
   std::string port = "/dev/ttyUSB0";
   int baud = 115200;
   std::string out;
@@ -57,13 +59,14 @@ class StreamFiles : public StreamHost {
   void send(std::span<const std::uint8_t> bytes) override { send_(bytes); }
   Result<void> begin(const StreamStart& s) override {
     const wire::IdentityFrame& id = s.identity;
-    auto w = RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps,
-                                   {{"port", opt_.port},
-                                    {"baud", fmt::format("{}", opt_.baud)},
-                                    {"firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch)},
-                                    {"fs_sel", fmt::format("{}", id.fs_sel)},
-                                    {"dlpf_cfg", fmt::format("{}", id.dlpf_cfg)},
-                                    {"started_at", utc_now_iso8601()}});
+    std::vector<std::pair<std::string, std::string>> meta{{"port", opt_.port},
+                                                          {"baud", fmt::format("{}", opt_.baud)}};
+    meta.insert(meta.end(), opt_.adapter.begin(), opt_.adapter.end());
+    meta.emplace_back("firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch));
+    meta.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
+    meta.emplace_back("dlpf_cfg", fmt::format("{}", id.dlpf_cfg));
+    meta.emplace_back("started_at", utc_now_iso8601());
+    auto w = RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps, meta);
     if (!w) return w.error();
     writer_.emplace(std::move(*w));
     return {};
@@ -258,6 +261,10 @@ int stream_main(int argc, char** argv) {
     line(port.error().message);
     return 1;
   }
+  // The stream has no reply window: the adapter is reported, never refused.
+  const UsbAdapter adapter = probe_usb_adapter(port->device(), sysfs_root(), request_low_latency(port->fd()));
+  line(fmt::format("adapter {}", describe(adapter)));
+  opt.adapter = adapter_metadata(adapter);
   LiveStream live(opt, std::move(*port));
   return live.run();
 }
