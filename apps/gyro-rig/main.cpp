@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   gyro::SensorConfig& s = opt.sensor;
   std::string faults_path;
   std::vector<std::string> rotations;
+  std::string adapter = "ideal";
 
   CLI::App app{"gyro-rig: the gyro-drift firmware in simavr with a simulated MPU6050, on a pty"};
   app.add_option("--firmware", opt.firmware, "firmware ELF (default: the installed or built gyro_drift.elf)");
@@ -81,6 +82,10 @@ int main(int argc, char** argv) {
   app.add_option("--truth", opt.truth_path, "write each new sample the firmware read (CSV) to FILE");
   app.add_option("--faults", faults_path, "fault schedule: lines '<sim_s> <action> [arg]' (docs/rig.md)")
       ->check(CLI::ExistingFile);
+  app.add_option("--adapter", adapter,
+                 "USB-serial chip between the UART and the pty: ideal, ch340, ftdi or ftdi:LATENCY_MS (FT232R, "
+                 "latency timer 1..255 ms, 16 by default) (docs/rig.md)")
+      ->capture_default_str();
   app.add_option("--control", opt.control_path, "FIFO (created if absent) taking fault commands at run time");
   auto* sensor = app.add_option_group("Sensor", "the MPU6050 model's physics (defaults: gyro/sensor_noise.h)");
   sensor->add_option("--bias-z", s.raw_bias_dps[2], "constant Z bias, deg/s")->default_val(s.raw_bias_dps[2]);
@@ -110,6 +115,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     s.rotation.push_back(seg);
+  }
+  if (auto spec = gyro::rig::parse_adapter(adapter); spec) {
+    opt.adapter = *spec;
+  } else {
+    fmt::print(stderr, "gyro-rig: {}\n", spec.error().message);
+    return 1;
   }
   if (!faults_path.empty()) {
     std::ifstream in(faults_path);
@@ -146,6 +157,7 @@ int main(int argc, char** argv) {
   fmt::print("gyro-rig: firmware {}\n", opt.firmware);
   fmt::print("gyro-rig: pty {}\n", r.pty_path());
   if (!opt.link.empty()) fmt::print("gyro-rig: link {} -> {}\n", opt.link, r.pty_path());
+  fmt::print("gyro-rig: adapter {}\n", gyro::rig::adapter_name(opt.adapter));
   fmt::print("gyro-rig: ready\n");
 
   const gyro::rig::RigEnd end = r.run(g_stop);

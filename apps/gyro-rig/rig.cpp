@@ -70,6 +70,7 @@ void free_firmware(elf_firmware_t& fw) {
 Rig::Rig(RigOptions options)
     : opt_(std::move(options)),
       mpu_(opt_.sensor, opt_.seed),
+      adapter_(opt_.adapter),
       garbage_rng_(opt_.seed ^ 0x6A09E667F3BCC908ull) {}
 
 Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
@@ -176,6 +177,10 @@ std::uint64_t Rig::sim_ns() const noexcept { return avr_->cycle * 125u / 2u; }  
 
 double Rig::wall_s() const noexcept { return std::chrono::duration<double>(Clock::now() - wall_start_).count(); }
 
+std::int64_t Rig::wall_ns() const noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall_start_).count();
+}
+
 // --- simavr callbacks ----------------------------------------------------------------
 
 void Rig::on_twi(avr_irq_t*, std::uint32_t value, void* param) {
@@ -216,7 +221,11 @@ void Rig::on_uart_out(avr_irq_t*, std::uint32_t value, void* param) {
     ++r.st_.discarded_by_fault;
     return;
   }
-  r.to_pc_.push_back(static_cast<char>(value & 0xFFu));
+  if (r.adapter_.spec().kind == AdapterKind::ideal) {
+    r.to_pc_.push_back(static_cast<char>(value & 0xFFu));
+  } else {
+    r.adapter_.from_device(static_cast<std::uint8_t>(value & 0xFFu), r.wall_ns());
+  }
   if (r.delay_armed_s_ >= 0.0 && r.hold_until_s_ < 0.0) {  // `delay`: this byte starts the late reply
     r.hold_until_s_ = r.wall_s() + r.delay_armed_s_;
     r.delay_armed_s_ = -1.0;
@@ -230,6 +239,25 @@ void Rig::on_uart_xoff(avr_irq_t*, std::uint32_t value, void* param) {
 }
 
 // --- the bridge ------------------------------------------------------------------------
+
+// Moves what the adapter has let through by now into the rig's queues.
+void Rig::pull_adapter() {
+  if (adapter_.spec().kind == AdapterKind::ideal) return;
+  const std::int64_t now = wall_ns();
+  if (adapter_.held_for_pc() > 0) to_pc_ += adapter_.take_for_pc(now);
+  if (adapter_.held_for_device() > 0) {
+    const std::vector<std::uint8_t> b = adapter_.take_for_device(now);
+    to_dev_.insert(to_dev_.end(), b.begin(), b.end());
+  }
+}
+
+bool Rig::adapter_due() const noexcept {
+  if (adapter_.spec().kind == AdapterKind::ideal) return false;
+  const std::int64_t now = wall_ns();
+  const auto pc = adapter_.next_for_pc();
+  const auto dev = adapter_.next_for_device();
+  return (pc && *pc <= now) || (dev && *dev <= now);
+}
 
 void Rig::feed_uart() {
   while (to_dev_head_ < to_dev_.size()) {
@@ -261,7 +289,7 @@ void Rig::apply(const FaultCommand& c) {
   switch (c.kind) {
     case FaultKind::disconnect:
       if (pty_.is_open()) {
-        st_.discarded_by_fault += to_pc_.size();
+        st_.discarded_by_fault += to_pc_.size() + adapter_.discard();
         to_pc_.clear();
         pty_.close();
       }
@@ -315,6 +343,7 @@ bool Rig::service_io(double timeout_s) {
   nfds_t n = 0;
   int pty_index = -1, control_index = -1;
   const bool holding = hold_until_s_ >= 0.0;  // a `delay` holds the PC-bound bytes back
+  pull_adapter();
   if (pty_.is_open()) {
     pty_index = static_cast<int>(n);
     fds[n++] = {pty_.master_fd(), static_cast<short>(POLLIN | (to_pc_.empty() || holding ? 0 : POLLOUT)), 0};
@@ -337,9 +366,14 @@ bool Rig::service_io(double timeout_s) {
       for (;;) {
         const ssize_t got = ::read(pty_.master_fd(), buf, sizeof buf);
         if (got <= 0) break;
-        to_dev_.insert(to_dev_.end(), buf, buf + got);
+        if (adapter_.spec().kind == AdapterKind::ideal) {
+          to_dev_.insert(to_dev_.end(), buf, buf + got);
+        } else {
+          adapter_.from_pc(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(got)), wall_ns());
+        }
       }
     }
+    pull_adapter();
     if (!to_pc_.empty() && !holding) {
       const ssize_t w = ::write(pty_.master_fd(), to_pc_.data(), to_pc_.size());
       if (w > 0) {
@@ -374,11 +408,12 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
         if (state == cpu_Done) return RigEnd::firmware_done;
         if (state == cpu_Crashed) return RigEnd::firmware_crashed;
       }
+      pull_adapter();
       feed_uart();
     }
     // Service every 1 ms of simulated time, and at once when the firmware
     // has sent something (so a reply leaves within one slice).
-    if (!stalled && ++slices % kSlicesPerService != 0 && to_pc_.empty()) continue;
+    if (!stalled && ++slices % kSlicesPerService != 0 && to_pc_.empty() && !adapter_due()) continue;
 
     // Timed faults.
     const std::uint64_t now_ns = sim_ns();
@@ -423,6 +458,12 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
     }
     if (reconnect_at_s_ >= 0.0) timeout = std::min(timeout, std::max(0.0, reconnect_at_s_ - now));
     if (hold_until_s_ >= 0.0) timeout = std::min(timeout, std::max(0.0, hold_until_s_ - now));
+    // Wake for the adapter's next packet either way.
+    for (const auto next : {adapter_.next_for_pc(), adapter_.next_for_device()}) {
+      if (next && adapter_.spec().kind != AdapterKind::ideal) {
+        timeout = std::min(timeout, std::max(0.0, static_cast<double>(*next) / 1e9 - now));
+      }
+    }
     if (!service_io(std::max(0.0, timeout))) {
       fmt::print(stderr, "gyro-rig: poll: {}\n", std::strerror(errno));
       return RigEnd::io_error;
@@ -434,8 +475,8 @@ RigStats Rig::stats() const {
   RigStats s = st_;
   s.sim_s = static_cast<double>(sim_ns()) / 1e9;
   s.wall_s = wall_s();
-  s.pending_to_dev = to_dev_.size() - to_dev_head_;
-  s.pending_to_pc = to_pc_.size();
+  s.pending_to_dev = to_dev_.size() - to_dev_head_ + adapter_.held_for_device();
+  s.pending_to_pc = to_pc_.size() + adapter_.held_for_pc();
   s.i2c_transactions = mpu_.counters().transactions_acked;
   s.i2c_nacked = mpu_.counters().transactions_nacked;
   return s;

@@ -21,6 +21,10 @@
 //   bytes) the rig services its descriptors and, at
 //   speed K > 0, sleeps (in ppoll, so a byte from the PC wakes it) until the
 //   wall clock reaches simulated time / K. Speed 0 never sleeps.
+// * USB adapter (usb_adapter_model.h, --adapter): between the UART and the
+//   pty, both ways, on the wall clock (the PC's): bytes the firmware sends
+//   wait in the model until the chip would hand them to the PC, bytes from
+//   the PC until the USB frame that carries them. `ideal` passes them at once.
 // * Faults (faults.h): from a schedule in simulated time and from a control
 //   FIFO.
 #pragma once
@@ -42,6 +46,7 @@
 #include "gyro/mpu6050.h"
 #include "gyro/result.h"
 #include "pty.h"
+#include "usb_adapter_model.h"
 
 namespace gyro::rig {
 
@@ -56,6 +61,7 @@ struct RigOptions {
   std::vector<ScheduledFault> faults;  ///< the fault schedule
   std::string control_path;        ///< control FIFO ("" for none)
   SensorConfig sensor;             ///< the sensor's physics
+  AdapterSpec adapter;             ///< the USB-serial chip between UART and pty
 };
 
 /// Counters for the stats line.
@@ -110,6 +116,9 @@ class Rig {
 
   [[nodiscard]] std::uint64_t sim_ns() const noexcept;
   [[nodiscard]] double wall_s() const noexcept;
+  [[nodiscard]] std::int64_t wall_ns() const noexcept;
+  void pull_adapter();
+  [[nodiscard]] bool adapter_due() const noexcept;
   void feed_uart();
   bool service_io(double timeout_s);
   void apply(const FaultCommand& c);
@@ -126,6 +135,7 @@ class Rig {
   bool uart_xoff_ = false;
 
   Pty pty_;
+  UsbAdapterModel adapter_;  // holds bytes between the UART and the pty (--adapter)
   std::string to_pc_;               // queued for the pty
   std::vector<std::uint8_t> to_dev_;  // queued for the AVR
   std::size_t to_dev_head_ = 0;

@@ -9,6 +9,7 @@ if(NOT TARGET gyro-rig)
 endif()
 
 gyro_add_gtest(test_rig_faults SOURCES test_rig_faults.cpp LIBS gyro_rig_core)
+gyro_add_gtest(test_rig_adapter_model SOURCES test_rig_adapter_model.cpp LIBS gyro_rig_core)
 
 if(NOT GYRO_FIRMWARE_ELF)
   message(STATUS "tests/rig: no firmware image, the process-level rig tests are skipped")
