@@ -56,6 +56,11 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_campaign.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
   set_tests_properties(capture_rig_campaign PROPERTIES TIMEOUT 400)
+  # Simulated USB adapters (gyro-rig --adapter): ftdi:16, ftdi:1, ch340.
+  add_test(NAME capture_rig_adapters
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_adapters.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
+  set_tests_properties(capture_rig_adapters PROPERTIES TIMEOUT 300)
   add_test(NAME capture_stream_cli
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})

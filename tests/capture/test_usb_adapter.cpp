@@ -178,5 +178,24 @@ TEST(UsbAdapter, SysfsRootComesFromTheEnvironment) {
   ::unsetenv("GYRO_CAPTURE_SYSFS_ROOT");
 }
 
+TEST(UsbAdapter, LateRepliesHintWhenTheLinkHoldsReplies) {
+  UsbAdapter pty;
+  pty.tty = "5";
+  // A healthy campaign, and one with a few late replies of a busy machine.
+  EXPECT_FALSE(late_replies_hint(pty, {4000, 0, 0, 0}).has_value());
+  EXPECT_FALSE(late_replies_hint(pty, {441, 241, 12, 0}).has_value());
+  EXPECT_FALSE(late_replies_hint(pty, {10, 5, 5, 0}).has_value());  // too few requests to tell
+  // A tenth of the requests answered late (an FTDI at 16 ms, paper frame).
+  const auto paper = late_replies_hint(pty, {148, 48, 24, 0});
+  ASSERT_TRUE(paper.has_value());
+  EXPECT_NE(paper->find("48 of 148 requests timed out, 24 replies arrived late"), std::string::npos) << *paper;
+  EXPECT_NE(paper->find("ATTR{device/latency_timer}=\"1\""), std::string::npos) << *paper;
+  EXPECT_NE(paper->find("5: no USB adapter known to sysfs"), std::string::npos) << *paper;
+  // Runs cut out of step (the extended frame's seq saw the replies stay behind).
+  const auto ext = late_replies_hint(pty, {406, 340, 190, 4});
+  ASSERT_TRUE(ext.has_value());
+  EXPECT_NE(ext->find("4 runs cut because the replies stayed behind"), std::string::npos) << *ext;
+}
+
 }  // namespace
 }  // namespace gyro::capture

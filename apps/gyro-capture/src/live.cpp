@@ -94,8 +94,12 @@ class LiveCapture {
   }
 
   Result<void> open_raw(const std::string& path) { return raw_.open(path); }
-  /// The adapter's one-line description (usb_adapter.h), shown in the TUI's title.
-  void set_adapter(const std::string& text) { title_ += fmt::format(" [{}]", text); }
+  /// The port's adapter (usb_adapter.h): in the TUI's title, and named when
+  /// replies came late.
+  void set_adapter(const UsbAdapter& adapter) {
+    adapter_ = adapter;
+    title_ += fmt::format(" [{}]", describe(adapter));
+  }
 
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
@@ -143,6 +147,9 @@ class LiveCapture {
                        static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
     }
     if (!session_.message().empty()) line(session_.message());
+    if (auto hint = late_replies_hint(adapter_, {st.requests, st.timeouts, st.stale_replies, st.out_of_step})) {
+      line(*hint);
+    }
     if (port_error_) {
       line(*port_error_);
       return 1;
@@ -529,6 +536,7 @@ class LiveCapture {
   Session session_;
   RawRecorder raw_;
   std::optional<std::string> port_error_;
+  UsbAdapter adapter_;
   bool armed_ = false;
   Time armed_at_{};
   std::uint64_t generation_ = 0;
@@ -566,7 +574,7 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   for (auto& kv : adapter_metadata(adapter)) meta.push_back(std::move(kv));
   RunFiles files(opt.out, std::move(meta));
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
-  capture->set_adapter(describe(adapter));
+  capture->set_adapter(adapter);
   if (!opt.raw_out.empty()) {
     if (auto ok = capture->open_raw(opt.raw_out); !ok) {
       line(ok.error().message);

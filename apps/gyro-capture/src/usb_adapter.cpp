@@ -173,4 +173,18 @@ std::optional<std::string> latency_problem(const UsbAdapter& a, Duration reply_t
   return text;
 }
 
+std::optional<std::string> late_replies_hint(const UsbAdapter& a, const LateReplies& seen) {
+  const bool many_late = seen.requests >= 20 && seen.stale_replies * 10 >= seen.requests;
+  if (seen.out_of_step == 0 && !many_late) return std::nullopt;
+  return fmt::format(
+      "replies came after their window: {} of {} requests timed out, {} replies arrived late{}. The link "
+      "holds them back: {}. A USB adapter does this when it keeps short replies for a latency timer longer "
+      "than the window (an FTDI chip at its default 16 ms): lower the timer to 1 ms (a udev rule "
+      "ATTR{{device/latency_timer}}=\"1\", docs/capture.md \"USB adapters\") or widen --reply-timeout-ms (and "
+      "--interval-ms) past it; an overloaded PC or device does it too",
+      seen.timeouts, seen.requests, seen.stale_replies,
+      seen.out_of_step > 0 ? fmt::format(", {} runs cut because the replies stayed behind", seen.out_of_step) : "",
+      describe(a));
+}
+
 }  // namespace gyro::capture
