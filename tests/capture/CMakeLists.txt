@@ -10,6 +10,9 @@ target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_D
 
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
 
+gyro_add_gtest(test_capture_session_adapters SOURCES test_session_adapters.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_session_adapters PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 gyro_add_gtest(test_capture_usb_adapter SOURCES test_usb_adapter.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
