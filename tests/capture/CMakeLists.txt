@@ -19,6 +19,10 @@ gyro_add_gtest(test_capture_run_files SOURCES test_run_files.cpp LIBS gyro_captu
 gyro_add_gtest(test_capture_file_publish SOURCES test_file_publish.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_dir_lock SOURCES test_dir_lock.cpp LIBS gyro_capture_core)
+gyro_add_gtest(test_capture_session_adapters SOURCES test_session_adapters.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_session_adapters PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+gyro_add_gtest(test_capture_usb_adapter SOURCES test_usb_adapter.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_replay SOURCES test_replay.cpp LIBS gyro_capture_core)
 target_include_directories(test_capture_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -53,6 +57,11 @@ add_test(NAME capture_files_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_files_cli.py --capture $<TARGET_FILE:gyro-capture>
           --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set_tests_properties(capture_files_cli PROPERTIES TIMEOUT 120)
+# Process-level: the USB adapter report on a fake sysfs tree (a latency
+# timer it cannot lower stops the capture before the first run).
+add_test(NAME capture_adapter_cli
+  COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_adapter_cli.py --capture $<TARGET_FILE:gyro-capture>)
+set_tests_properties(capture_adapter_cli PROPERTIES TIMEOUT 120)
 
 # Against the virtual rig (the real firmware in simavr), when both are built
 # (the asan preset builds no firmware image).
@@ -69,6 +78,11 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_stillness.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
   set_tests_properties(capture_rig_stillness PROPERTIES TIMEOUT 180)
+  # Simulated USB adapters (gyro-rig --adapter): ftdi:16, ftdi:1, ch340.
+  add_test(NAME capture_rig_adapters
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_adapters.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
+  set_tests_properties(capture_rig_adapters PROPERTIES TIMEOUT 300)
   add_test(NAME capture_stream_cli
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})

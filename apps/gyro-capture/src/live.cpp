@@ -32,6 +32,7 @@
 #include "port.h"
 #include "run_files.h"
 #include "tui.h"
+#include "usb_adapter.h"
 
 namespace gyro::capture {
 namespace {
@@ -96,6 +97,12 @@ class LiveCapture {
   Result<std::string> open_raw(const std::string& path, bool keep_existing) {
     return raw_.open(path, keep_existing);
   }
+  /// The port's adapter (usb_adapter.h): in the TUI's title, and named when
+  /// replies came late.
+  void set_adapter(const UsbAdapter& adapter) {
+    adapter_ = adapter;
+    title_ += fmt::format(" [{}]", describe(adapter));
+  }
 
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
@@ -144,6 +151,9 @@ class LiveCapture {
                        static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
     }
     if (!session_.message().empty()) line(session_.message());
+    if (auto hint = late_replies_hint(adapter_, {st.requests, st.timeouts, st.stale_replies, st.out_of_step})) {
+      line(*hint);
+    }
     if (port_error_) {
       line(*port_error_);
       return 1;
@@ -296,6 +306,7 @@ class LiveCapture {
         schedule_reconnect();
         return;
       }
+      (void)request_low_latency(port->fd());  // a replugged adapter starts at its default timer
       port_.emplace(std::move(*port));
       boost::system::error_code aec;
       serial_.assign(port_->release_fd(), aec);
@@ -475,6 +486,7 @@ class LiveCapture {
   Session session_;
   RawRecorder raw_;
   std::optional<std::string> port_error_;
+  UsbAdapter adapter_;
   bool armed_ = false;
   Time armed_at_{};
   std::uint64_t generation_ = 0;
@@ -516,8 +528,19 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
     return 1;
   }
   for (const std::string& note : port->notes()) line(note);
-  RunFiles files(opt.out, {{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}});
+  // The USB adapter: ask for low latency, and stop before the first run
+  // when its latency timer would still make replies miss their window.
+  const UsbAdapter adapter = probe_usb_adapter(port->device(), sysfs_root(), request_low_latency(port->fd()));
+  line(fmt::format("adapter {}", describe(adapter)));
+  if (auto problem = latency_problem(adapter, config.reply_timeout, config.interval)) {
+    line(*problem);
+    return 1;
+  }
+  std::vector<std::pair<std::string, std::string>> meta{{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}};
+  for (auto& kv : adapter_metadata(adapter)) meta.push_back(std::move(kv));
+  RunFiles files(opt.out, std::move(meta));
   auto capture = std::make_unique<LiveCapture>(opt, std::move(config), std::move(*port), files);
+  capture->set_adapter(adapter);
   if (!opt.raw_out.empty()) {
     auto ok = capture->open_raw(opt.raw_out, opt.resume);
     if (!ok) {
