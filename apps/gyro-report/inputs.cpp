@@ -73,7 +73,8 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
 
 Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double target_deg,
                                      const Diagnostics& diag, std::vector<RunTrace>* traces,
-                                     std::vector<RunInterval>* intervals, std::vector<RunStillness>* stillness) {
+                                     std::vector<RunInterval>* intervals,
+                                     std::vector<RunStillness>* stillness) {
   std::vector<RunFit> runs;
   runs.reserve(logs.size());
   using clock = std::chrono::steady_clock;

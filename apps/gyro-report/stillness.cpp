@@ -80,8 +80,8 @@ std::string stillness_sentence(const StillnessVerdict& v) {
 
 std::string stillness_rule_text() {
   return fmt::format(
-      "A run is flagged (moving calibration) when its calibration stillness sd is at least {:g} x the median of "
-      "the other runs with the same N (N >= {}); flagged runs are kept in the averages.",
+      "A run is flagged (moving calibration) when its calibration stillness sd is at least {:g} x the "
+      "median of the other runs with the same N (N >= {}); flagged runs are kept in the averages.",
       kStillnessRatio, kStillnessMinSamples);
 }
 

@@ -594,7 +594,8 @@ TEST(Session, StillnessLimitCanBeSetOrTurnedOff) {
     EXPECT_EQ(s.stats().calibrations_rejected, rejected ? 1u : 0u) << "limit " << limit;
     ASSERT_EQ(host.runs.size(), 1u);
     EXPECT_EQ(meta(host.runs[0], "stillness_sd_lsb"), rejected ? "9.000" : "130.000");
-    EXPECT_EQ(meta(host.runs[0], "max_stillness_sd_dps"), limit == 0.0 ? "off" : fmt::format("{:.6f}", limit));
+    EXPECT_EQ(meta(host.runs[0], "max_stillness_sd_dps"),
+              limit == 0.0 ? "off" : fmt::format("{:.6f}", limit));
   }
 }
 
@@ -640,7 +641,8 @@ TEST(Session, PaperFirmwareSaysOnceThatNoCalibrationIsChecked) {
   });
   EXPECT_EQ(said, 1);
   ASSERT_EQ(host.runs.size(), 3u);
-  EXPECT_EQ(meta(host.runs[2], "max_stillness_sd_dps"), "unchecked (the paper firmware reports no stillness)");
+  EXPECT_EQ(meta(host.runs[2], "max_stillness_sd_dps"),
+            "unchecked (the paper firmware reports no stillness)");
   EXPECT_EQ(meta(host.runs[2], "calibration_rejections"), "<absent>");
 }
 

@@ -55,8 +55,8 @@ std::string progress_line(const Session& s, const SessionConfig& c) {
       "run {}/{} N={} round {} [{}]: {}/{} readings, yaw {:.4f} deg at {:.2f} s, {} timeouts, {} stale replies, "
       "{} resyncs, {} calibrations rejected, ~{:.0f} s left in the run",
       st.run_index + 1, st.runs_total, st.samples, st.round, phase_name(s.phase()), st.run_readings, c.readings,
-      st.last_yaw_deg, st.last_t_s, st.timeouts, st.stale_replies, st.decoder.resyncs, st.calibrations_rejected,
-      left_in_run * interval_s);
+      st.last_yaw_deg, st.last_t_s, st.timeouts, st.stale_replies, st.decoder.resyncs,
+      st.calibrations_rejected, left_in_run * interval_s);
 }
 
 class LiveCapture {
@@ -129,8 +129,8 @@ class LiveCapture {
     (void)raw_.close();
     const SessionStats st = session_.stats();
     line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} stale replies, {} resyncs, "
-                     "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of step, "
-                     "{} calibrations rejected",
+                     "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of "
+                     "step, {} calibrations rejected",
                      st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.stale_replies,
                      st.decoder.resyncs, st.decoder.crc_failures, st.invalid_replies, st.stale_bytes,
                      st.skipped_slots, st.out_of_step, st.calibrations_rejected));

@@ -321,8 +321,8 @@ std::string to_json(const UiSnapshot& s) {
       "\"title\":{},\"phase\":{},\"paused\":{},\"prompting\":{},\"run_index\":{},\"runs_total\":{},"
       "\"runs_done\":{},\"samples\":{},\"round\":{},\"run_readings\":{},\"readings\":{},\"last_t_s\":{},"
       "\"last_yaw_deg\":{},\"slope_dps\":{},\"replies_per_s\":{},\"timeouts\":{},\"resyncs\":{},"
-      "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},\"calibrations_rejected\":{},"
-      "\"disconnects\":{},"
+      "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},"
+      "\"calibrations_rejected\":{},\"disconnects\":{},"
       "\"run_left_s\":{},"
       "\"campaign_left_s\":{},\"campaign_fraction\":{}",
       quote(s.title), quote(s.phase), s.paused, s.prompting, s.run_index, s.runs_total, s.runs_done,

@@ -251,7 +251,8 @@ std::vector<std::pair<std::string, std::string>> Session::run_metadata() const {
 
 std::optional<double> Session::stillness_limit_dps() const {
   if (config_.paper_firmware || !identity_) return std::nullopt;
-  const double limit = config_.max_stillness_sd_dps.value_or(default_max_stillness_sd_dps(identity_->dlpf_cfg));
+  const double limit =
+      config_.max_stillness_sd_dps.value_or(default_max_stillness_sd_dps(identity_->dlpf_cfg));
   if (limit == 0.0) return std::nullopt;  // --max-stillness-sd-dps 0: no check
   return limit;
 }
@@ -268,14 +269,14 @@ bool Session::reject_unsteady_calibration(const wire::CalibrationFrame& cal, Tim
   if (rejections_ > config_.calibration_retries && config_.flush_before_request) {
     std::string sds;
     for (double v : rejected_sd_dps_) sds += fmt::format("{}{:.3f}", sds.empty() ? "" : ", ", v);
-    fail(fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a stillness sd "
-                     "above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, or raise "
-                     "--max-stillness-sd-dps (0: no check)",
+    fail(fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a "
+                     "stillness sd above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, "
+                     "or raise --max-stillness-sd-dps (0: no check)",
                      stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
     return true;
   }
-  host_.note(fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} deg/s "
-                         "(the sensor moved); retry {} of {}",
+  host_.note(fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} "
+                         "deg/s (the sensor moved); retry {} of {}",
                          stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
   attempts_ = 0;
   send_calibrate(now);
@@ -475,8 +476,9 @@ void Session::handle_frame(const Frame& frame, Time now) {
         --rejections_;
         --stats_.calibrations_rejected;
         over_limit_replayed_ = true;
-        host_.note(fmt::format("N={} round {}: the recording polls after that calibration (it was made without "
-                               "the stillness check, or a looser --max-stillness-sd-dps): replayed as recorded",
+        host_.note(fmt::format("N={} round {}: the recording polls after that calibration (it was made "
+                               "without the stillness check, or a looser --max-stillness-sd-dps): replayed "
+                               "as recorded",
                                stats_.samples, stats_.round));
         begin_polling(now);
         if (phase_ == Phase::polling) handle_frame(frame, now);
