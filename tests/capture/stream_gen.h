@@ -45,6 +45,13 @@ struct StreamSpec {
   int garbage_every = 0;     ///< garbage (1..2 random bytes) after every k-th reply; 0: none
   int drop_every = 0;        ///< lose one byte of every k-th reply; 0: none
   int extra_replies = 0;     ///< replies appended after the last run (stale device chatter)
+  /// Our firmware: calibrations of a moving sensor (stillness 130 LSB, which
+  /// gyro-capture rejects) recorded before each run's used one, as a capture
+  /// that retried them records them.
+  int moving_calibrations = 0;
+  /// Stillness of each run's used calibration, milli-LSB; 0: 850000 + N (the
+  /// committed fixtures', recorded before gyro-capture checked it).
+  std::uint32_t still_spread_mlsb = 0;
   std::uint32_t t_us_start = 0xFFFF0000u;  ///< device clock of the first reply (near the wrap)
   std::uint64_t seed = 1;
 };
@@ -108,13 +115,18 @@ inline Stream make_stream(const StreamSpec& spec) {
   };
   for (auto [n, round] : spec.runs) {
     if (spec.our_firmware) {
-      wire::AckFrame ack{wire::kCommandCalibrate, wire::kStatusOk};
-      wire::encode(ack, buf);
-      put(buf, wire::kAckFrameSize);
-      wire::CalibrationFrame cal{wire::kStatusOk, static_cast<std::uint16_t>(n), 5000, bias_sum_for(n),
-                                 static_cast<std::uint32_t>(850000 + n)};
-      wire::encode(cal, buf);
-      put(buf, wire::kCalibrationFrameSize);
+      for (int m = 0; m <= spec.moving_calibrations; ++m) {
+        const bool used = m == spec.moving_calibrations;
+        wire::AckFrame ack{wire::kCommandCalibrate, wire::kStatusOk};
+        wire::encode(ack, buf);
+        put(buf, wire::kAckFrameSize);
+        const std::uint32_t spread = !used                      ? 130000u
+                                     : spec.still_spread_mlsb > 0 ? spec.still_spread_mlsb
+                                                                  : static_cast<std::uint32_t>(850000 + n);
+        wire::CalibrationFrame cal{wire::kStatusOk, static_cast<std::uint16_t>(n), 5000, bias_sum_for(n), spread};
+        wire::encode(cal, buf);
+        put(buf, wire::kCalibrationFrameSize);
+      }
     }
     for (int i = 0; i < spec.nan_replies; ++i) {
       wire::encode(wire::PaperFrame{wire::kBinary16QuietNaN}, buf);

@@ -164,6 +164,35 @@ TEST(Replay, CleanPaperStreamGivesCompleteLogsWithTheirMetadata) {
   EXPECT_EQ(r.stats.decoder.resyncs, 0u);
 }
 
+TEST(Replay, RecordedRetryOfAMovingCalibrationReplaysAsItRan) {
+  // Setup: a capture that rejected one moving calibration per run and used
+  // the still one after it (9 LSB).
+  TempDir tmp;
+  StreamSpec spec;
+  spec.extended = true;
+  spec.runs = {{10, 1}, {100, 1}};
+  spec.readings = 50;
+  spec.moving_calibrations = 1;
+  spec.still_spread_mlsb = 9000;
+  const auto stream = make_stream(spec);
+  // Act
+  const auto r = replay(tmp.path, stream.bytes, config_for(spec));
+  // Check: each moving one rejected again, each run logged whole with its still one.
+  ASSERT_EQ(r.outcome, Outcome::completed) << r.message;
+  EXPECT_EQ(r.stats.calibrations_rejected, 2u);
+  std::size_t t = 0;
+  for (auto [n, round] : spec.runs) {
+    const LogData d = read_log(tmp.path / run_file_name(n, round));
+    EXPECT_EQ(meta(d, "stillness_sd_lsb"), "9.000");
+    EXPECT_EQ(meta(d, "calibration_rejections"), "1");
+    EXPECT_EQ(meta(d, "stillness_check"), "<absent>");
+    ASSERT_EQ(d.rows.size(), 50u);
+    for (std::size_t k = 0; k < d.rows.size(); ++k, ++t) {
+      EXPECT_NEAR(d.rows[k].yaw_deg, stream.truth[t].yaw_deg, 5.1e-7) << "N=" << n << " k=" << k;
+    }
+  }
+}
+
 TEST(Replay, ExtendedStreamHasTDevColumnAcrossTheClockWrap) {
   TempDir tmp;
   StreamSpec spec;
