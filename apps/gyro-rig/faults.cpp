@@ -40,6 +40,7 @@ std::string_view fault_name(FaultKind kind) noexcept {
     case FaultKind::i2c_on: return "i2c-on";
     case FaultKind::delay: return "delay";
     case FaultKind::sda_low: return "sda-low";
+    case FaultKind::hang: return "hang";
   }
   return "?";
 }
@@ -70,8 +71,11 @@ Result<FaultCommand> parse_fault_command(std::string_view line) {
   } else if (w[0] == "i2c-on") {
     c.kind = FaultKind::i2c_on;
     needs_arg = false;
+  } else if (w[0] == "hang") {
+    c.kind = FaultKind::hang;
+    needs_arg = false;
   } else {
-    return bad("unknown action (expected disconnect, garbage, stall, delay, i2c-off, i2c-on or sda-low)");
+    return bad("unknown action (expected disconnect, garbage, stall, delay, i2c-off, i2c-on, sda-low or hang)");
   }
   const std::size_t max_words = needs_arg ? 2 : 1;
   if (w.size() > max_words) return bad("too many words");

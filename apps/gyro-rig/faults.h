@@ -20,6 +20,10 @@
 //                    firmware sends, the PC-bound stream is held back for <s>
 //                    wall seconds (what it sends meanwhile waits behind it),
 //                    then flows again in order, nothing lost
+//   hang             the firmware hangs: its CPU is sent to avr-libc's
+//                    end-of-program loop (`__stop_program: rjmp .`, with
+//                    interrupts still on), as a stuck loop would; only the
+//                    AVR's watchdog gets it out (a reset)
 // A schedule file (--faults FILE) has one `<at_s> <action> [argument]` per
 // line, at_s in simulated seconds; '#' starts a comment; blank lines are
 // skipped. The control FIFO (--control PATH) takes bare commands, applied at
@@ -35,7 +39,7 @@
 namespace gyro::rig {
 
 /// What a fault does (see the file comment).
-enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on, delay, sda_low };
+enum class FaultKind { disconnect, garbage, stall, i2c_off, i2c_on, delay, sda_low, hang };
 
 /// One command: its kind and argument (seconds, or a byte count for
 /// garbage; 0 when absent).

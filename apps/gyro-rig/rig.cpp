@@ -99,6 +99,15 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   avr_load_firmware(r->avr_, &fw);
   free_firmware(fw);
   r->avr_->frequency = kCpuHz;
+  // The hang fault's target: avr-libc's `_exit: cli; __stop_program: rjmp .`
+  // (f8 94 ff cf), entered at the rjmp so that interrupts stay on.
+  for (std::uint32_t a = 0; a + 4 <= r->avr_->flashend + 1u; a += 2) {
+    const std::uint8_t* f = r->avr_->flash + a;
+    if (f[0] == 0xF8 && f[1] == 0x94 && f[2] == 0xFF && f[3] == 0xCF) {
+      r->stop_pc_ = a + 2;
+      break;
+    }
+  }
   r->avr_->sleep = no_sleep;
 
   // --- TWI: the MPU6050 ---------------------------------------------------------
@@ -329,6 +338,13 @@ void Rig::apply(const FaultCommand& c) {
       i2c_on_at_ns_ = 0;
       break;
     case FaultKind::delay: delay_armed_s_ = c.arg; break;
+    case FaultKind::hang:
+      if (stop_pc_ == 0) {
+        fmt::print(stderr, "gyro-rig: hang: this firmware has no end-of-program loop; ignored\n");
+        break;
+      }
+      avr_->pc = stop_pc_;
+      break;
     case FaultKind::sda_low:
       sda_hold_clocks_ = static_cast<unsigned>(c.arg);
       sda_clocks_seen_ = 0;

@@ -137,6 +137,7 @@ class Rig {
   unsigned sda_hold_clocks_ = 0;  // sda-low: rising SCL edges until SDA is let go (0: not held)
   unsigned sda_clocks_seen_ = 0;  // clocks given during the current hold
   std::uint8_t portc_ddr_ = 0;    // DDRC as last written
+  avr_flashaddr_t stop_pc_ = 0;   // avr-libc's __stop_program loop (the hang fault; 0: none)
   bool uart_xoff_ = false;
 
   Pty pty_;

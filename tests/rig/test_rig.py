@@ -357,6 +357,41 @@ class Faults(RigTestCase):
         self.assertGreaterEqual(rig.stats["scl_clocks"], 5 + 9)
         self.assert_clean_stats(rig)
 
+    def test_hang_is_reset_by_the_watchdog_and_reported(self):
+        # The firmware's CPU stuck in a loop: no replies, until the watchdog
+        # (about 1 s) resets the chip; the firmware that boots then says in
+        # its frames that the last reset was the watchdog's.
+        import tempfile
+        tmp = tempfile.TemporaryDirectory(prefix="gyro-rig-hang-")
+        self.addCleanup(tmp.cleanup)
+        ctl = os.path.join(tmp.name, "control")
+        rig = self.start("--speed", "1", "--control", ctl)
+        port = rig.open()
+        port.wait_calibrated()
+        self.assertFalse(port.request(b"I")["flags"] & rigtest.FLAG_WATCHDOG_RESET, "an ordinary boot")
+        with open(ctl, "w") as c:
+            c.write("hang\n")
+        time.sleep(0.2)
+        port.s.reset_input_buffer()
+        port.write(b"I")
+        self.assertEqual(port.read_exact(1, timeout=0.3), b"", "a hung firmware answers nothing")
+        ident = None
+        end = time.monotonic() + 30
+        while time.monotonic() < end:
+            port.s.reset_input_buffer()
+            port.write(b"I")
+            raw = port.read_exact(rigtest.HEADERS[0xA7], timeout=0.5)
+            if len(raw) == rigtest.HEADERS[0xA7] and raw[0] == 0xA7:
+                ident = rigtest.parse(raw)
+                break
+        self.assertIsNotNone(ident, "the watchdog reset the device:\n" + "\n".join(rig.lines))
+        self.assertTrue(ident["flags"] & rigtest.FLAG_WATCHDOG_RESET, ident)
+        ext = port.wait_calibrated()
+        self.assertTrue(ext["flags"] & rigtest.FLAG_WATCHDOG_RESET, ext)
+        port.close()
+        rig.stop()
+        self.assertEqual(rig.stats["dropped"], 0)
+
     def test_control_fifo_garbage_stall_disconnect(self):
         import tempfile
         tmp = tempfile.TemporaryDirectory(prefix="gyro-rig-control-")

@@ -42,13 +42,17 @@ TEST(RigFaults, ParsesEveryCommand) {
   ASSERT_TRUE(sda_default) << sda_default.error().message;
   EXPECT_EQ(sda_default->arg, 9.0) << "the most a recovery gives";
   EXPECT_EQ(gyro::rig::fault_name(FaultKind::sda_low), "sda-low");
+  auto hang = parse_fault_command("hang");
+  ASSERT_TRUE(hang) << hang.error().message;
+  EXPECT_EQ(hang->kind, FaultKind::hang);
+  EXPECT_EQ(gyro::rig::fault_name(FaultKind::hang), "hang");
 }
 
 TEST(RigFaults, RejectsMalformedCommands) {
   for (const char* bad :
        {"", "explode 1", "disconnect", "stall -1", "stall abc", "garbage 0", "garbage 1.5", "garbage 70000",
         "i2c-on 3", "disconnect 1 2", "stall nan", "stall inf", "delay", "delay -0.01", "delay 1 2",
-        "sda-low 0", "sda-low 2.5", "sda-low 101", "sda-low 3 4"}) {
+        "sda-low 0", "sda-low 2.5", "sda-low 101", "sda-low 3 4", "hang 1"}) {
     auto r = parse_fault_command(bad);
     EXPECT_FALSE(r) << "'" << bad << "' was accepted";
     if (!r) {
