@@ -371,7 +371,11 @@ class Faults(RigTestCase):
         self.assertFalse(port.request(b"I")["flags"] & rigtest.FLAG_WATCHDOG_RESET, "an ordinary boot")
         with open(ctl, "w") as c:
             c.write("hang\n")
-        time.sleep(0.2)
+        end = time.monotonic() + 30
+        while not any(l.startswith("gyro-rig: fault hang") for l in list(rig.lines)):
+            self.assertLess(time.monotonic(), end, "no 'fault hang' line:\n" + "\n".join(rig.lines))
+            time.sleep(0.02)
+        time.sleep(0.05)  # replies already on their way drain
         port.s.reset_input_buffer()
         port.write(b"I")
         self.assertEqual(port.read_exact(1, timeout=0.3), b"", "a hung firmware answers nothing")
