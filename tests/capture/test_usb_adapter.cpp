@@ -74,6 +74,7 @@ TEST_F(FakeSysfs, Ft232rAtTheDefault16MsCannotBeLoweredAndSaysWhatToDo) {
   EXPECT_NE(describe(a).find("FT232R (0403:6001, ftdi_sio), latency timer 16 ms, low latency not available"),
             std::string::npos)
       << describe(a);
+  EXPECT_EQ(brief(a), "FT232R 16 ms");
   const auto m = adapter_metadata(a);
   ASSERT_EQ(m.size(), 3u);
   EXPECT_EQ(m[0], (std::pair<std::string, std::string>{"adapter", "FT232R"}));
@@ -122,6 +123,7 @@ TEST_F(FakeSysfs, Ch340HasNoLatencyTimer) {
   EXPECT_NE(describe(a).find("CH340 (1a86:7523, ch341), no latency timer"), std::string::npos) << describe(a);
   EXPECT_FALSE(latency_problem(a, milliseconds(10), milliseconds(15)).has_value());
   EXPECT_EQ(adapter_metadata(a).size(), 2u);
+  EXPECT_EQ(brief(a), "CH340");
 }
 
 TEST_F(FakeSysfs, Cp210xAndNativeCdcAcm) {
@@ -143,6 +145,7 @@ TEST_F(FakeSysfs, NoSysfsEntryIsNoUsbAdapter) {
   EXPECT_TRUE(a.chip.empty());
   EXPECT_FALSE(a.latency_timer_ms.has_value());
   EXPECT_NE(describe(a).find("no USB adapter"), std::string::npos);
+  EXPECT_EQ(brief(a), "");
   EXPECT_EQ(adapter_metadata(a), (std::vector<std::pair<std::string, std::string>>{{"adapter", "none"}}));
   EXPECT_FALSE(latency_problem(a, milliseconds(1), milliseconds(15)).has_value());
 }

@@ -98,7 +98,7 @@ class LiveCapture {
   /// replies came late.
   void set_adapter(const UsbAdapter& adapter) {
     adapter_ = adapter;
-    title_ += fmt::format(" [{}]", describe(adapter));
+    if (const std::string b = brief(adapter); !b.empty()) title_ += fmt::format(" ({})", b);
   }
 
   int run() {

@@ -130,6 +130,11 @@ std::string describe(const UsbAdapter& a) {
   return fmt::format("{}: {}", a.tty, text);
 }
 
+std::string brief(const UsbAdapter& a) {
+  if (a.chip.empty()) return {};
+  return a.latency_timer_ms ? fmt::format("{} {} ms", a.chip, *a.latency_timer_ms) : a.chip;
+}
+
 std::vector<std::pair<std::string, std::string>> adapter_metadata(const UsbAdapter& a) {
   std::vector<std::pair<std::string, std::string>> m;
   m.emplace_back("adapter", a.chip.empty() ? "none" : a.chip);

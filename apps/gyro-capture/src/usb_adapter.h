@@ -65,6 +65,10 @@ UsbAdapter probe_usb_adapter(const std::string& device, const std::string& sysfs
 /// on-board UART)".
 std::string describe(const UsbAdapter& adapter);
 
+/// A few words for a title line: "FT232R 16 ms", "CH340"; empty when the
+/// tty is no USB adapter (nothing worth the space).
+std::string brief(const UsbAdapter& adapter);
+
 /// The log metadata keys: adapter, usb_id, latency_timer_ms (the ones known).
 std::vector<std::pair<std::string, std::string>> adapter_metadata(const UsbAdapter& adapter);
 
