@@ -52,7 +52,8 @@ int readings_at_the_wrong_time(const sim::RecordedRun& run, const FakeDevice& de
   if (!first) return static_cast<int>(run.readings.size());
   int wrong = 0;
   for (const auto& r : run.readings) {
-    const auto it = dev.yaw_by_request.find(*first + Duration{std::llround(r.t_s * 1e9)});
+    const auto it =
+        dev.yaw_by_request.find(*first + Duration{std::llround((r.t_s - run.readings[0].t_s) * 1e9)});
     if (it == dev.yaw_by_request.end() || it->second != r.yaw_deg) ++wrong;
   }
   return wrong;
@@ -92,6 +93,41 @@ TEST(SessionOnFtdi16, PaperFrameNeverTakesALateReply) {
               static_cast<unsigned long long>(st.stale_replies));
   EXPECT_EQ(wrong, 0) << rows << " rows, " << st.timeouts << " timeouts, " << st.stale_replies
                       << " stale replies";
+}
+
+// The extended frame's seq is learned from the run's first reply. Behind a
+// 16 ms FTDI that reply answers the request before it: learned from it, the
+// seq would accept every later reply one window late, a whole run of rows
+// one interval off. A window with no request tells a late reply from a lost
+// one; then the seq rejects the late replies and the run is cut, never
+// written at the wrong time.
+TEST(SessionOnFtdi16, ExtendedFrameNeverTakesALateReply) {
+  int wrong = 0;
+  SessionStats st;
+  std::size_t rows = 0;
+  ftdi_case(FrameChoice::extended, wrong, st, rows);
+  EXPECT_GT(st.stale_replies, 0u);
+  EXPECT_EQ(wrong, 0) << rows << " rows, " << st.timeouts << " timeouts, " << st.stale_replies
+                      << " stale replies, " << st.out_of_step << " runs out of step";
+}
+
+// A lost first reply on an ideal link: the window without a request stays
+// quiet, the seq learned stands, and the run goes on with every later row.
+TEST(SessionOnIdealLink, LostFirstReplyCostsOneRowNotTheRun) {
+  FakeHost host;
+  FakeDevice dev;
+  dev.latency = 1ms;
+  int requests = 0;
+  host.device = [&](std::span<const std::uint8_t> b) {
+    dev.on_receive(b, host.now);
+    if (b.size() == 1 && b[0] == wire::kRequestExtended && ++requests == 1) dev.pending.clear();  // lost
+  };
+  Session s(run_of(50, FrameChoice::extended), host);
+  sim::run(s, host, dev, Time{60s});
+  ASSERT_EQ(host.runs.size(), 1u);
+  EXPECT_EQ(host.runs[0].readings.size(), 50u);
+  EXPECT_EQ(readings_at_the_wrong_time(host.runs[0], dev), 0);
+  EXPECT_EQ(s.stats().out_of_step, 0u);
 }
 
 }  // namespace

@@ -312,6 +312,9 @@ void Session::begin_polling(Time now) {
   // The run's first extended reply teaches the seq (a device that restarted
   // since the last run counts from 0 again).
   expected_seq_.reset();
+  unanchored_timeouts_ = 0;
+  probe_next_ = false;
+  probe_window_ = false;
   streak_lag_.reset();
   out_of_step_streak_ = 0;
   send_poll(now);
@@ -337,6 +340,16 @@ void Session::send_poll(Time now) {
   // When the request really leaves: closing the previous window (a row
   // written to disk) may have taken a while since `now`.
   const Time sent = std::max(now, host_.clock().value_or(now));
+  if (probe_next_) {
+    // A window with no request: a reply in it answers an earlier request.
+    probe_next_ = false;
+    probe_window_ = true;
+    window_open_ = true;
+    window_sent_ = sent;
+    window_end_ = sent + config_.reply_timeout;
+    schedule_->advance(sent);
+    return;
+  }
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
     schedule_errors_ns_.push_back((sent - schedule_->deadline()).count());
   }
@@ -368,8 +381,14 @@ void Session::close_window_as_timeout(Time now) {
   }
   window_open_ = false;
   quiet_at_.reset();
+  if (probe_window_) {
+    // Quiet without a request: the reply that taught the seq was on time.
+    probe_window_ = false;
+    return;
+  }
   ++stats_.timeouts;
   ++stats_.consecutive_timeouts;
+  if (!expected_seq_) ++unanchored_timeouts_;
   // The device counted the reply it sent for this request, even if it never
   // arrives here (or arrives late: then its seq is older than the next one).
   if (expected_seq_) expected_seq_ = static_cast<std::uint16_t>(*expected_seq_ + 1u);
@@ -597,7 +616,22 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
   if (extended_) {
     const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
     if (!ext) return;  // (handle_poll_reply checked)
+    const bool anchored = expected_seq_.has_value();
     expected_seq_ = static_cast<std::uint16_t>(ext->seq + 1u);
+    if (probe_window_) {
+      // A reply where no request was sent: the device's replies come later
+      // than the reply window. The seq, now right, rejects them from here
+      // on (the run is then cut as out of step), instead of taking each
+      // one for the next request's.
+      probe_window_ = false;
+      window_open_ = false;
+      quiet_at_.reset();
+      ++stats_.stale_replies;
+      host_.note(fmt::format("N={} round {}: a reply came in a window with no request: the device's replies "
+                             "arrive later than the reply window",
+                             stats_.samples, stats_.round));
+      return;
+    }
     streak_lag_.reset();
     out_of_step_streak_ = 0;
     window_open_ = false;
@@ -626,6 +660,14 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
     }
     if (ext->flags & wire::kFlagYawSaturated) {
       ++stats_.invalid_replies;
+      return;
+    }
+    if (!anchored && unanchored_timeouts_ > 0 && config_.flush_before_request) {
+      // The run's first reply came after timed-out windows: it may answer
+      // an earlier request, and a seq learned from it would then put every
+      // row of the run one interval off. Not taken; the next slot sends no
+      // request, and whether a reply comes in it tells which.
+      probe_next_ = true;
       return;
     }
     yaw_deg = static_cast<double>(ext->yaw_udeg) * 1e-6;

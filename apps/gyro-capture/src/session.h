@@ -330,6 +330,9 @@ class Session {
   std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
   std::optional<Frame> held_;     ///< paper reply kept until its window closes (live)
   std::optional<std::uint16_t> expected_seq_;  ///< seq the open window's reply should carry
+  int unanchored_timeouts_ = 0;  ///< windows of this run timed out before its seq was known
+  bool probe_next_ = false;      ///< the next slot sends no request (probe_window_)
+  bool probe_window_ = false;    ///< the open window had no request: a reply in it is late
   std::optional<std::uint16_t> stale_lag_;     ///< lag of this window's stale replies (one lag seen)
   bool stale_mixed_ = false;                   ///< this window saw stale replies of different lags
   std::optional<std::uint16_t> streak_lag_;    ///< lag of the windows counted in out_of_step_streak_
