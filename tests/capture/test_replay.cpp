@@ -310,6 +310,32 @@ TEST(Replay, NoisyPaperFirmwareStreamKeepsTheConfirmingFrames) {
       << got_total << " of " << sent_total << " intact readings replayed";
 }
 
+// The paper's firmware never answers identify: replayed without
+// --paper-firmware its recording gives no reading, and the replay says why.
+TEST(Replay, PaperOnlyStreamWithoutPaperFirmwareSaysToUseIt) {
+  TempDir tmp;
+  StreamSpec spec;
+  spec.our_firmware = false;
+  spec.readings = 50;
+  const auto stream = make_stream(spec);
+  auto c = config_for(spec);
+  c.paper_firmware = false;
+  RunFiles files(tmp.path, {{"port", "replay:test"}});
+  CaptureHost host(files);
+  Session s(c, host);
+  run_replay(s, stream.bytes);
+  EXPECT_EQ(s.stats().readings, 0u);
+  const auto hint = replay_hint(stream.bytes, c, s.stats());
+  ASSERT_TRUE(hint);
+  EXPECT_NE(hint->find("--paper-firmware"), std::string::npos) << *hint;
+  EXPECT_NE(hint->find("50 paper frames"), std::string::npos) << *hint;
+  // No hint with --paper-firmware, nor for a stream of our firmware.
+  EXPECT_FALSE(replay_hint(stream.bytes, config_for(spec), s.stats()));
+  StreamSpec ours;
+  ours.readings = 50;
+  EXPECT_FALSE(replay_hint(make_stream(ours).bytes, c, s.stats()));
+}
+
 TEST(Replay, PaperFirmwareWithAnotherHeaderByteAndNanWhileCalibrating) {
   TempDir tmp;
   StreamSpec spec;

@@ -101,6 +101,18 @@ def main():
         check(len(vals) == len(truth) and all(abs(x - y) < 5.1e-7 for x, y in zip(vals, truth)),
               "paper firmware values")
         check(meta.get("header_byte") == "0x5B", "header_byte metadata")
+        # 4b. A recording of the paper's firmware replayed without --paper-firmware:
+        # no reading (it never answers identify), and the replay says what to use.
+        paper_bin = os.path.join(tmp, "paper_a5.bin")
+        subprocess.run([a.make_stream, "--out", paper_bin, "--paper-firmware", "--samples", "10", "--readings", "40"],
+                       check=True, capture_output=True, timeout=60)
+        rc, err = run(a.capture, "--replay", paper_bin, "--out", os.path.join(tmp, "nofw"), "--samples", "10",
+                      "--rounds", "1", "--readings", "40")
+        check(rc == 3 and "0 readings" in err, f"paper stream without --paper-firmware: exit 3, 0 readings (rc {rc})")
+        check("replay it with --paper-firmware" in err, f"paper stream: the hint names --paper-firmware: {err}")
+        rc, err = run(a.capture, "--replay", paper_bin, "--out", os.path.join(tmp, "withfw"), "--samples", "10",
+                      "--rounds", "1", "--readings", "40", "--paper-firmware")
+        check(rc == 0 and "replay it with" not in err, f"the same with --paper-firmware: exit 0, no hint (rc {rc}): {err}")
         # 5. A stream that ends before the run: exit 3, the .partial keeps every line.
         out = os.path.join(tmp, "short")
         rc, err = run(a.capture, "--replay", f"{fx}/paperfw_5b.bin", "--out", out, "--samples", "10", "--rounds",

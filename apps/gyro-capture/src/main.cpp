@@ -103,6 +103,7 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   });
   if (auto ok = raw.close(); !ok && !raw_error) raw_error = ok.error();
   print_summary(session);
+  if (auto hint = replay_hint(bytes, config, session.stats())) std::fprintf(stderr, "gyro-capture: %s\n", hint->c_str());
   if (raw_error) {
     std::fprintf(stderr, "gyro-capture: %s\n", raw_error->message.c_str());
     return 1;

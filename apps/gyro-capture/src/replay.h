@@ -13,7 +13,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
+#include <string>
 
 #include "session.h"
 
@@ -24,5 +26,14 @@ namespace gyro::capture {
 /// order (for --raw-out). Returns the number of bytes delivered.
 std::size_t run_replay(Session& session, std::span<const std::uint8_t> stream,
                        const std::function<void(std::span<const std::uint8_t>)>& received = {});
+
+/// Why a replay gave no reading, when the stream says: a recording that
+/// holds paper frames and no frame of our firmware, replayed without
+/// `paper_firmware`, was made from the paper's firmware (which never
+/// answers identify). A sentence naming --paper-firmware, or nullopt (a
+/// reading was taken, --paper-firmware was given, or the stream has frames
+/// of our firmware or none at all).
+std::optional<std::string> replay_hint(std::span<const std::uint8_t> stream, const SessionConfig& config,
+                                       const SessionStats& stats);
 
 }  // namespace gyro::capture
