@@ -19,6 +19,8 @@
 #include "gyro/allan.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
+#include "gyro/text_escape.h"
+#include "gyro/text_lines.h"
 #include "report.h"
 #include "subcommand_util.h"
 
@@ -106,7 +108,11 @@ Result<InputKind> sniff(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
   std::string line;
-  while (std::getline(in, line)) {
+  LineReader lines(in, path);
+  for (;;) {
+    auto more = lines.next(line);
+    if (!more) return std::move(more).error();
+    if (!*more) break;
     const std::string_view l = chomp(line);
     if (l.empty() || l.front() == '#') continue;
     for (std::string_view f : split_csv(l)) {
@@ -157,8 +163,12 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
   std::string line;
   std::size_t line_no = 0, t_col = 0, r_col = 0, columns = 0;
   bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
+  LineReader lines(in, path);
+  for (;;) {
+    auto more = lines.next(line);
+    if (!more) return std::move(more).error();
+    if (!*more) break;
+    line_no = lines.line_no();
     const std::string_view l = chomp(line);
     if (l.empty()) continue;
     if (!header) {
@@ -189,7 +199,7 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
     const auto t = parse_log_number(fields[t_col]);
     if (!t) {
       return make_error(Errc::parse_error,
-                        fmt::format("{}:{}: t_s is '{}', not a finite number", path, line_no, fields[t_col]));
+                        fmt::format("{}:{}: t_s is {}, not a finite number", path, line_no, quoted_excerpt(fields[t_col])));
     }
     const std::string_view rv = fields[r_col];
     double r = std::numeric_limits<double>::quiet_NaN();
@@ -197,7 +207,7 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
       const auto parsed = parse_log_number(rv);
       if (!parsed) {
         return make_error(Errc::parse_error,
-                          fmt::format("{}:{}: rate_dps is '{}', not a number or nan", path, line_no, rv));
+                          fmt::format("{}:{}: rate_dps is {}, not a number or nan", path, line_no, quoted_excerpt(rv)));
       }
       r = *parsed;
     }
@@ -571,7 +581,7 @@ int run_allan(int argc, char** argv) {
     return kSubExitUsage;
   };
   auto fail = [](const std::string& m) {
-    fmt::print(stderr, "gyro-report allan: error: {}\n", m);
+    fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
     return kSubExitBadInput;
   };
 
@@ -631,7 +641,7 @@ int run_allan(int argc, char** argv) {
   auto pooled = read_inputs(files, gap_factor);
   if (!pooled) return fail(pooled.error().message);
   for (const auto& w : pooled->warnings) {
-    if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", w);
+    if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
   Result<AllanCurve> curve = pooled->kind == InputKind::angle
                                  ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
@@ -648,7 +658,7 @@ int run_allan(int argc, char** argv) {
   }
   const SplitSummary split = summarise_split(*curve, *pooled);
   if (!quiet) {
-    for (const auto& n : split.notes) fmt::print(stderr, "gyro-report allan: note: {}\n", n);
+    for (const auto& n : split.notes) fmt::print(stderr, "gyro-report allan: note: {}\n", escape_control(n));
   }
 
   std::string stdout_text = format_text(files, *pooled, *curve, split, *fit, opt.confidence);
@@ -664,7 +674,7 @@ int run_allan(int argc, char** argv) {
     auto bytes = render(allan_plot(*curve, *fit, opt.confidence), *plot_format);
     if (!bytes) return fail(bytes.error().message);
     if (auto w = write_output(plot_path, *bytes); !w) return fail(w.error().message);
-    if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", plot_path);
+    if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(plot_path));
   }
   if (auto w = write_output("-", stdout_text); !w) return fail(w.error().message);
   return kSubExitOk;

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include "gyro/text_escape.h"
+
 namespace gyro::report {
 
 std::string json_quote(std::string_view s) {
@@ -56,7 +58,12 @@ std::string xml_escape(std::string_view s) {
         out += "&#39;";
         break;
       default:
-        out += c;
+        // XML 1.0 has no C0 controls but tab and line ends: shown escaped.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
+          out += escape_control(std::string_view(&c, 1));
+        } else {
+          out += c;
+        }
     }
   }
   return out;

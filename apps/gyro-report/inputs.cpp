@@ -13,6 +13,8 @@
 #include "gyro/drift.h"
 #include "gyro/fit.h"
 #include "gyro/log.h"
+#include "gyro/text_escape.h"
+#include "gyro/text_lines.h"
 #include "report.h"
 
 namespace gyro::report {
@@ -227,15 +229,26 @@ Result<std::vector<RunFit>> read_rounds(const fs::path& path) {
   if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", name));
   std::string line;
   std::size_t line_no = 0;
+  LineReader lines(in, name);
+  // The next line into `line` (false at the end), or the reader's error.
+  std::optional<Error> read_error;
+  auto next = [&] {
+    auto more = lines.next(line);
+    if (!more) {
+      read_error = more.error();
+      return false;
+    }
+    line_no = lines.line_no();
+    return *more;
+  };
   // header
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (next()) {
     if (line.empty() || line.front() == '#') continue;
     header = split_fields(line);
     break;
   }
+  if (read_error) return *read_error;
   if (header.empty()) {
     return make_error(Errc::parse_error,
                       fmt::format("{}:{}: expected a header row (samples,round,intercept_deg,slope_deg_per_s,r2), "
@@ -255,33 +268,32 @@ Result<std::vector<RunFit>> read_rounds(const fs::path& path) {
     col[k] = static_cast<std::size_t>(it - header.begin());
   }
   std::vector<RunFit> runs;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (next()) {
     if (line.empty() || line.front() == '#') continue;
     const auto fields = split_fields(line);
     if (fields.size() != header.size()) {
-      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, got {}: '{}'", name, line_no,
-                                                       header.size(), fields.size(), line));
+      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, got {}: {}", name, line_no,
+                                                       header.size(), fields.size(), quoted_excerpt(line)));
     }
     RunFit r;
     r.source = fmt::format("{}:{}", name, line_no);
     int* ints[2] = {&r.samples, &r.round};
     for (std::size_t k = 0; k < 2; ++k) {
       if (!parse_whole(fields[col[k]], *ints[k]) || *ints[k] < 1) {
-        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected an integer >= 1, got '{}'", name,
-                                                         line_no, kColumns[k], fields[col[k]]));
+        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected an integer >= 1, got {}", name,
+                                                         line_no, kColumns[k], quoted_excerpt(fields[col[k]])));
       }
     }
     double* reals[3] = {&r.intercept_deg, &r.slope_dps, &r.r2};
     for (std::size_t k = 2; k < 5; ++k) {
       if (!parse_whole(fields[col[k]], *reals[k - 2]) || !std::isfinite(*reals[k - 2])) {
-        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected a number, got '{}'", name,
-                                                         line_no, kColumns[k], fields[col[k]]));
+        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected a number, got {}", name,
+                                                         line_no, kColumns[k], quoted_excerpt(fields[col[k]])));
       }
     }
     runs.push_back(std::move(r));
   }
+  if (read_error) return *read_error;
   if (in.bad()) return make_error(Errc::io_error, fmt::format("{}: read failed", name));
   if (runs.empty()) return make_error(Errc::too_few_points, fmt::format("{}: no rounds after the header row", name));
   return runs;

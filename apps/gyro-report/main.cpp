@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "allan_command.h"
+#include "gyro/text_escape.h"
 #include "figures.h"
 #include "html.h"
 #include "recommend_command.h"
@@ -97,7 +98,8 @@ std::string reading_interval_text(const gyro::report::ReportPrediction& p) {
 
 /// The prediction beside the measured summary, for stdout.
 std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportPrediction& p, int d) {
-  std::string t = fmt::format("\nPrediction ({}: {}), slopes in deg/s\n", p.model, p.source);
+  std::string t =
+      fmt::format("\nPrediction ({}: {}), slopes in deg/s\n", p.model, gyro::escape_control(p.source));
   auto band = [d](std::optional<double> lo, std::optional<double> hi) {
     return lo && hi ? fmt::format("{:.{}f}..{:.{}f}", *lo, d, *hi, d) : std::string("-");
   };
@@ -122,7 +124,8 @@ std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportP
       "bias samples {:.4g} ms apart, {} readings {:.4g} ms apart ({})\n",
       p.approximate ? " (approximate: bias instability as a random constant)" : "", p.rounds, p.rounds,
       p.mc_runs, p.seed, 100 * p.max_band_low_probability, 100 * p.max_band_high_probability,
-      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3, reading_interval_text(p));
+      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3,
+      gyro::escape_control(reading_interval_text(p)));  // the note quotes the logs' interval_ms
   return t;
 }
 
@@ -213,12 +216,12 @@ int run(int argc, char** argv) {
 
   gyro::report::Diagnostics diag;
   diag.note = [quiet](const std::string& line) {
-    if (!quiet) fmt::print(stderr, "gyro-report: {}\n", line);
+    if (!quiet) fmt::print(stderr, "gyro-report: {}\n", gyro::escape_control(line));  // notes echo file names
   };
   diag.progress = !quiet && isatty(STDERR_FILENO) == 1;
 
   auto fail = [](const gyro::Error& e) {
-    fmt::print(stderr, "gyro-report: error: {}\n", e.message);
+    fmt::print(stderr, "gyro-report: error: {}\n", gyro::escape_control(e.message));
     return kExitBadInput;
   };
 

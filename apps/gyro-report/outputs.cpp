@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "gyro/aggregate.h"
+#include "gyro/text_escape.h"
 #include "escape.h"
 #include "report.h"
 
@@ -16,17 +17,6 @@ namespace {
 
 /// A table cell with fixed decimals.
 std::string fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
-
-/// A CSV field, quoted when it needs to be.
-std::string csv_field(std::string_view s) {
-  if (s.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(s);
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
-}
 
 /// Shortest round-trip form of a double (fmt's "{}").
 std::string full(double v) { return fmt::format("{}", v); }
@@ -78,16 +68,18 @@ std::string markdown_table(const std::vector<std::string>& head, const std::vect
 }
 
 /// The rows of one condition's table: a row a round, then Average and
-/// Standard error.
+/// Standard error. `source_cell` writes a run's source (a file name: input,
+/// escaped for the output it goes to).
 std::vector<std::vector<std::string>> condition_rows(const Condition& c, const OutputOptions& opt, bool sources,
-                                                     const std::string& absent) {
+                                                     const std::string& absent,
+                                                     std::string (*source_cell)(std::string_view)) {
   std::vector<std::vector<std::string>> rows;
   for (const RunFit& r : c.runs) {
     std::vector<std::string> row{std::to_string(r.round), fixed(r.intercept_deg, opt.decimals),
                                  fixed(r.slope_dps, opt.decimals), fixed(r.r2, opt.decimals)};
     if (sources) {
       row.push_back(r.points ? std::to_string(*r.points) : absent);
-      row.push_back(r.source);
+      row.push_back(source_cell(r.source));
     }
     rows.push_back(std::move(row));
   }
@@ -147,7 +139,7 @@ std::string format_text(const Campaign& c, const OutputOptions& opt) {
   for (const Condition& cond : c.conditions) {
     out += fmt::format("Drift error fit, N = {} ({} run{})\n", cond.samples, cond.runs.size(),
                        cond.runs.size() == 1 ? "" : "s");
-    out += text_table(head, condition_rows(cond, opt, opt.with_sources, "-"));
+    out += text_table(head, condition_rows(cond, opt, opt.with_sources, "-", escape_control));
     out += "\n";
   }
   out += "Summary over N\n";
@@ -170,10 +162,9 @@ std::string format_markdown(const Campaign& c, const OutputOptions& opt) {
   }
   for (const Condition& cond : c.conditions) {
     out += fmt::format("## N = {}\n\n", cond.samples);
-    auto rows = condition_rows(cond, opt, opt.with_sources, "–");
+    auto rows = condition_rows(cond, opt, opt.with_sources, "–", markdown_code_cell);
     for (auto& row : rows) {
       if (row[0] == "Average" || row[0] == "Standard error") row[0] = "**" + row[0] + "**";
-      if (opt.with_sources && row.size() > 5) row[5] = "`" + row[5] + "`";
     }
     out += markdown_table(head, rows) + "\n";
   }
@@ -228,7 +219,7 @@ std::string format_csv(const Campaign& c, const OutputOptions& opt) {
       out += fmt::format("{},run,{},{},{},{},{},{},,\n", cond.samples, r.round, full(r.intercept_deg),
                          full(r.slope_dps), full(r.r2),
                          opt.with_sources && r.points ? std::to_string(*r.points) : std::string(),
-                         opt.with_sources ? csv_field(r.source) : std::string());
+                         opt.with_sources ? csv_text_cell(r.source) : std::string());
     }
     out += fmt::format("{},average,,{},{},{},,,,\n", cond.samples, full(cond.average.intercept_deg),
                        full(cond.average.slope_dps), full(cond.average.r2));

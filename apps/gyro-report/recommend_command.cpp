@@ -17,6 +17,7 @@
 #include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
+#include "gyro/text_escape.h"
 #include "report.h"
 #include "subcommand_util.h"
 
@@ -287,7 +288,7 @@ std::string band_probabilities_json() {
 }
 
 int fail(std::string_view cmd, const std::string& m) {
-  fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, m);
+  fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, escape_control(m));
   return kSubExitBadInput;
 }
 

@@ -9,6 +9,8 @@
 // (an exponent, an error, a long number) to a slow, careful row parser that
 // either accepts the row or says exactly what is wrong with it.
 #include "gyro/log.h"
+#include "gyro/text_escape.h"
+#include "gyro/text_lines.h"  // kMaxLineBytes, the cap every line reader shares
 
 #include "text_file_writer.h"
 
@@ -36,7 +38,6 @@ constexpr std::array<double, 23> kPow10 = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1
                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 constexpr std::uint64_t kTwoTo53 = std::uint64_t{1} << 53;
-constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;
 /// Most metadata lines and most columns (keeps the duplicate checks, which
 /// are linear searches, and the memory of a hostile file bounded).
 constexpr std::size_t kMaxNames = 4096;
@@ -110,21 +111,8 @@ std::string_view trim_blanks(std::string_view s) noexcept {
 }
 
 /// Text quoted for a message: printable ASCII as is, other bytes as \xNN,
-/// cut after 60 bytes.
-std::string quote_text(std::string_view s) {
-  constexpr std::size_t kMax = 60;
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\'' && c != '\\') {
-      out += static_cast<char>(c);
-    } else {
-      out += fmt::format("\\x{:02x}", c);
-    }
-  }
-  out += s.size() > kMax ? "'..." : "'";
-  return out;
-}
+/// cut after 60 bytes (gyro/text_escape.h).
+std::string quote_text(std::string_view s) { return quoted_excerpt(s); }
 
 std::string join_names(const std::vector<std::string>& names) {
   std::string out;

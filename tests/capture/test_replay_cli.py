@@ -126,6 +126,9 @@ def main():
         check(rc == 2 and "--request-byte" in err, f"bad request byte (rc {rc}): {err}")
         rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--header-byte", "0x5B")
         check(rc == 2 and "--paper-firmware" in err, f"header byte without --paper-firmware (rc {rc}): {err}")
+        # 6b. A file name with terminal controls is echoed escaped, never raw.
+        rc, err = run(a.capture, "--replay", os.path.join(tmp, "no\x1b[2Jsuch.bin"), "--out", os.path.join(tmp, "x"))
+        check(rc == 2 and "\x1b" not in err and "no\\x1b[2Jsuch.bin" in err, f"escaped file name (rc {rc}): {err!r}")
         # 7. The output directory is a file: a clear error, exit 1.
         blocker = os.path.join(tmp, "blocker")
         open(blocker, "w").close()

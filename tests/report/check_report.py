@@ -15,6 +15,7 @@ import io
 import json
 import math
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -236,6 +237,78 @@ def case_csv_markdown():
     first = want["conditions"][0]["runs"][0]
     check(f"| 1 | {first['intercept']:.4f} | {first['slope']:.4f} | {first['r2']:.4f} |" in md,
           "Markdown round row")
+
+
+HOSTILE_NAME = "=cmd|x`y\x1b[31m\r.csv"  # a file name with a formula, a pipe, a backtick, ESC and a CR
+HOSTILE_INTERVAL = "1|5`\x1b[2J=cmd\\n"   # interval_ms metadata with the same (and a literal \\n)
+
+
+def write_log(path, samples, interval, slope):
+    with open(path, "wb") as f:
+        f.write(f"# samples: {samples}\n# round: 1\n# interval_ms: {interval}\nt_s,yaw_deg\n".encode())
+        for k in range(50):
+            f.write(f"{0.015 * k:.3f},{-0.5 - slope * 0.015 * k + 1e-4 * (k % 3):.6f}\n".encode())
+
+
+def run_bytes(*args, cwd):
+    p = subprocess.run([rt.EXE, *args], cwd=cwd, capture_output=True, timeout=60)
+    return p.returncode, p.stdout, p.stderr
+
+
+def case_hostile_input_escaped():
+    # A planted log whose name and metadata hold Markdown, CSV and terminal
+    # controls: every output shows them escaped, none sends them raw.
+    with tempfile.TemporaryDirectory() as d:
+        write_log(os.path.join(d, HOSTILE_NAME), 10, HOSTILE_INTERVAL, 0.05)
+        write_log(os.path.join(d, "n100.csv"), 100, "15", 0.01)
+        rc, out, err = run_bytes(HOSTILE_NAME, "n100.csv", "--markdown", "r.md", "--csv", "r.csv", "--predict",
+                                 "--predict-runs", "20", cwd=d)
+        check(rc == 0, f"exit {rc}: {err!r}")
+        with open(os.path.join(d, "r.md"), "rb") as f:
+            md = f.read()
+        with open(os.path.join(d, "r.csv"), "rb") as f:
+            csv_bytes = f.read()
+    for what, data in (("stdout", out), ("stderr", err), ("Markdown", md), ("CSV", csv_bytes)):
+        check(b"\x1b" not in data, f"{what} carries a raw ESC byte: {data[:400]!r}")
+        check(b"\r" not in data, f"{what} carries a raw CR: {data[:400]!r}")
+    out, err, md, text = out.decode(), err.decode(), md.decode(), csv_bytes.decode()
+    # Terminal: the text table and the note on the bad interval_ms show the controls escaped.
+    check("=cmd|x`y\\x1b[31m\\r.csv" in out, f"text table source not escaped:\n{out}")
+    check("\\x1b[2J" in err, f"note on interval_ms not escaped:\n{err}")
+    # Markdown: the source is one code span in one cell, its pipe escaped.
+    row = next((l for l in md.splitlines() if "cmd" in l), None)
+    check(row is not None, f"Markdown has no row for the planted log:\n{md}")
+    cells = [c for c in row.replace("\\|", "").split("|")][1:-1]
+    check(len(cells) == 6, f"Markdown row split into {len(cells)} cells, expected 6: {row}")
+    check(" ``=cmd\\|x`y\\x1b[31m\\r.csv`` |" in row, f"Markdown source cell: {row!r}")
+    # CSV: one row per run, the text cell neutralised (leading '), numbers left as numbers.
+    rows = list(csv.DictReader(io.StringIO(text)))
+    planted = [r for r in rows if r["statistic"] == "run" and r["samples"] == "10"]
+    check(len(planted) == 1, f"CSV rows for the planted log: {planted}")
+    check(planted[0]["source"] == "'=cmd|x`y\\x1b[31m\\r.csv", f"CSV source cell: {planted[0]['source']!r}")
+    for r in rows:  # numbers (negative ones too) stay numbers
+        for col in ("intercept_deg", "slope_deg_per_s", "r2"):
+            check(r[col] == "" or math.isfinite(float(r[col])), f"CSV {col} is no number: {r}")
+
+
+def case_rounds_line_cap():
+    # --rounds reads lines with the log reader's cap (64 MiB): a longer line is
+    # an error naming file:line, and a bad line is echoed as a short excerpt.
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "rounds.csv")
+        with open(path, "wb") as f:
+            f.write(b"samples,round,intercept_deg,slope_deg_per_s,r2\n10,1,0.1,0.01,0.9\n")
+            f.write(b"1" * ((64 << 20) + 1) + b"\n")
+        rc, out, err = run_bytes("--rounds", path, cwd=d)
+        err = err.decode()
+        check(rc == 1 and f"{path}:3: line longer than 67108864 bytes" in err, f"line cap (rc {rc}): {err[:300]}")
+        check(len(err) < 500, f"the error echoes the long line ({len(err)} bytes)")
+        with open(path, "wb") as f:
+            f.write(b"samples,round,intercept_deg,slope_deg_per_s,r2\n10,1,0.1,0.01\x1b[2J" + b"x" * 5000 + b"\n")
+        rc, out, err = run_bytes("--rounds", path, cwd=d)
+        err = err.decode()
+        check(rc == 1 and f"{path}:2: expected 5 fields, got 4" in err, f"bad line (rc {rc}): {err[:300]}")
+        check("\x1b" not in err and len(err) < 300, f"the bad line is echoed raw or whole: {err[:300]!r}")
 
 
 def expect_error(args, fragments, code=1):

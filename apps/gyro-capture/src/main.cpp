@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "capture_host.h"
+#include "gyro/text_escape.h"
 #include "attach.h"
 #include "live.h"
 #include "options.h"
@@ -51,23 +52,23 @@ void print_summary(const Session& s) {
       static_cast<unsigned long long>(st.stale_replies), static_cast<unsigned long long>(st.decoder.resyncs),
       static_cast<unsigned long long>(st.decoder.crc_failures),
       static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes));
-  if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", s.message().c_str());
+  if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(s.message()).c_str());
 }
 
 int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   std::ifstream in(opt.replay, std::ios::binary);
   if (!in) {
-    std::fprintf(stderr, "gyro-capture: %s: cannot open the replay file\n", opt.replay.c_str());
+    std::fprintf(stderr, "gyro-capture: %s: cannot open the replay file\n", gyro::escape_control(opt.replay).c_str());
     return 1;
   }
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
-    std::fprintf(stderr, "gyro-capture: %s: read error\n", opt.replay.c_str());
+    std::fprintf(stderr, "gyro-capture: %s: read error\n", gyro::escape_control(opt.replay).c_str());
     return 1;
   }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
-    std::fprintf(stderr, "gyro-capture: %s\n", planned.error().message.c_str());
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(planned.error().message).c_str());
     return 1;
   }
   if (planned->empty()) {
@@ -80,7 +81,9 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   RunFiles files(opt.out, {{"port", fmt::format("replay:{}", opt.replay)},
                            {"baud", fmt::format("{}", opt.baud)}});
   CaptureHost host(files);
-  host.on_note = [](std::string_view text) { std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data()); };
+  host.on_note = [](std::string_view text) {
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(text).c_str());  // notes name files
+  };
   host.on_prompt = [](std::string_view text) {
     std::fprintf(stderr, "gyro-capture: %.*s -- replay: taken as confirmed\n", static_cast<int>(text.size()),
                  text.data());
@@ -128,8 +131,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // The message may quote an argument (a file name): shown escaped.
+    std::fprintf(stderr, "%s\nRun with --help for more information.\n", gyro::escape_control(e.what()).c_str());
+    return 2;
   }
   auto config = make_config(opt);
   if (!config) {
