@@ -8,6 +8,9 @@ unpaced: about 4x real time).
 2. SIGTERM in the middle: exit 3, the .partial keeps every row received, no
    final file; a second recording into the same --out is refused (nothing is
    overwritten).
+2b. FILE made by another process during the recording: exit 1, that file
+   kept as it was, the slots in the .partial; a dangling symlink at FILE is
+   refused up front and never followed.
 3. The sensor stops answering (the rig's i2c-off): exit 1 naming the sensor
    fault, the .partial kept.
 4. Bad options: an interval out of range is a command-line error (2).
@@ -86,6 +89,30 @@ def main():
                                    stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=30)
             check(again.returncode == 1 and "exists already" in again.stderr,
                   f"a .partial is never overwritten (rc {again.returncode}: {again.stderr.strip()})")
+
+            # 2b. Another process makes FILE while we record: never replaced.
+            raced = os.path.join(tmp, "raced.csv")
+            p, _ = start_and_wait_for_progress(stream_cmd(a.capture, rig, tmp, "raced.csv", "--seconds", "20"))
+            with open(raced, "w") as f:
+                f.write("precious\n")
+            _, err = p.communicate(timeout=60)
+            with open(raced) as f:
+                kept = f.read()
+            check(p.returncode == 1 and "exists already" in err,
+                  f"FILE made during the recording: exit 1 naming it (rc {p.returncode}: {err.strip()[-300:]})")
+            check(kept == "precious\n", "the other process's FILE is kept as it was")
+            if os.path.exists(raced + ".partial"):
+                _, _, rows, complete = read_log(raced + ".partial")
+                check(complete and len(rows) == 4000, f"the recording stays in the .partial ({len(rows)} slots)")
+            else:
+                check(False, "the recording stays in the .partial")
+            link = os.path.join(tmp, "link.csv")
+            os.symlink(os.path.join(tmp, "elsewhere.csv"), link)
+            p = subprocess.run(stream_cmd(a.capture, rig, tmp, "link.csv", "--seconds", "1"),
+                               stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=30)
+            check(p.returncode == 1 and "exists already" in p.stderr and os.path.islink(link)
+                  and not os.path.exists(os.path.join(tmp, "elsewhere.csv")),
+                  f"a dangling symlink at FILE is refused, not followed (rc {p.returncode}: {p.stderr.strip()})")
 
             # 3. The sensor stops answering.
             p, _ = start_and_wait_for_progress(stream_cmd(a.capture, rig, tmp, "fault.csv", "--seconds", "600"))
