@@ -146,3 +146,16 @@ class Rig:
         self.p.terminate()
         self.p.wait(timeout=20)
         self.err.close()
+
+
+def wait_for_rows(path, n, timeout=20):
+    """True once the log at `path` holds at least n rows (polled for at most
+    `timeout` seconds), else False."""
+    end = time.time() + timeout
+    while time.time() < end:
+        if os.path.exists(path):
+            _, _, rows, _ = read_log(path)
+            if len(rows) >= n:
+                return True
+        time.sleep(0.05)
+    return False

@@ -14,35 +14,17 @@
 #include <string>
 
 #include "dir_lock.h"
+#include "temp_files.h"
 
 namespace gyro::capture {
 namespace {
 
+using test::inode;
+using test::read_file;
+using test::TempDir;
+using test::write_file;
+
 namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "gyro-dir-lock-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-ino_t inode(const fs::path& p) {
-  struct stat st {};
-  return ::lstat(p.c_str(), &st) == 0 ? st.st_ino : 0;
-}
 
 TEST(DirLock, HolderNamesItselfInTheLockFile) {
   TempDir tmp;

@@ -11,36 +11,18 @@
 #include <string>
 
 #include "file_publish.h"
+#include "temp_files.h"
 
 namespace gyro::capture {
 namespace {
 
+using test::inode;
+using test::read_file;
+using test::TempDir;
+using test::write_file;
+
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "gyro-publish-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 TEST(FilePublish, RenameNoReplaceMovesToAFreeName) {
   TempDir tmp;

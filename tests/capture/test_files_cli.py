@@ -13,9 +13,8 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 
-from captest import check, finish, read_log, start_fake_device
+from captest import check, finish, read_log, start_fake_device, wait_for_rows
 
 LOCK = ".gyro-capture.lock"
 
@@ -23,17 +22,6 @@ LOCK = ".gyro-capture.lock"
 def run(capture, *args):
     p = subprocess.run([capture, *args], stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
     return p.returncode, p.stderr
-
-
-def wait_for_rows(path, n, timeout=20):
-    end = time.time() + timeout
-    while time.time() < end:
-        if os.path.exists(path):
-            _, _, rows, _ = read_log(path)
-            if len(rows) >= n:
-                return True
-        time.sleep(0.05)
-    return False
 
 
 def read_bytes(path):

@@ -16,7 +16,8 @@ import sys
 import tempfile
 import time
 
-from captest import capture_arg, check, finish, read_log, start_fake_device, subsequence, summary_line
+from captest import (capture_arg, check, finish, read_log, start_fake_device, subsequence, summary_line,
+                     wait_for_rows)
 
 
 class Device:
@@ -40,17 +41,6 @@ def capture(exe, tmp, link, out, *args, wait=True):
         return p
     _, err = p.communicate(timeout=120)
     return p.returncode, err
-
-
-def wait_for_rows(path, n, timeout=20):
-    end = time.time() + timeout
-    while time.time() < end:
-        if os.path.exists(path):
-            _, _, rows, _ = read_log(path)
-            if len(rows) >= n:
-                return True
-        time.sleep(0.05)
-    return False
 
 
 def main():

@@ -17,6 +17,7 @@
 
 #include "port.h"
 #include "port_lock.h"
+#include "temp_files.h"
 
 namespace fs = std::filesystem;
 using gyro::capture::LockedPort;
@@ -24,33 +25,11 @@ using gyro::capture::PortLockFile;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "gyro-lock-XXXXXX").string();
-    path_ = ::mkdtemp(tmpl.data());
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  [[nodiscard]] std::string file(const std::string& name) const { return (fs::path(path_) / name).string(); }
+using gyro::capture::test::inode;
+using gyro::capture::test::TempDir;
+using gyro::capture::test::write_file;
 
- private:
-  std::string path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-ino_t inode(const std::string& path) {
-  struct stat st {};
-  EXPECT_EQ(::lstat(path.c_str(), &st), 0) << path;
-  return st.st_ino;
-}
+std::string slurp(const std::string& path) { return gyro::capture::test::read_file(path); }
 
 std::string uucp(long pid) {
   char buf[32];

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "run_files.h"
+#include "temp_files.h"
 
 namespace {
 
@@ -48,29 +49,10 @@ extern "C" int fsync(int fd) {
 namespace gyro::capture {
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "gyro-run-files-test-XXXXXX").string();
-    path = fs::canonical(::mkdtemp(t.data()));
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using test::inode;
+using test::read_file;
+using test::TempDir;
+using test::write_file;
 
 RunStart run_10_1() {
   RunStart run;
