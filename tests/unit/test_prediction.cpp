@@ -307,3 +307,97 @@ TEST(Prediction, MaxOfRoundsQuantileRejectsBadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// Coverage of the report's bands (issue 16): campaigns of `rounds` runs are
+// simulated from the model itself and the bands must hold what they claim.
+// The model: white rate noise through the firmware's DLPF, the closed form's
+// Gaussian yaw, yaw(t) = e t + N W(t), e ~ N(0, bias_error_sd^2), sampled
+// exactly at the reading times here (independently of libgyro's code).
+struct Campaigns {
+  std::vector<double> maxima, averages;  ///< one per simulated campaign
+};
+
+Campaigns simulate_campaigns(const DriftProtocol& p, double bias_error_sd, int campaigns,
+                             std::uint64_t seed) {
+  const double n_coef = gyro::datasheet_noise_terms().angle_random_walk_dps_rthz;
+  const double dt = p.reading_interval_s;
+  const double mean_i = (p.readings + 1.0) / 2.0;
+  double sxx = 0;
+  for (int i = 1; i <= p.readings; ++i) sxx += (i - mean_i) * (i - mean_i);
+  gyro::Rng rng(seed);
+  Campaigns out;
+  for (int c = 0; c < campaigns; ++c) {
+    double mx = 0, sum = 0;
+    for (int r = 0; r < p.rounds; ++r) {
+      const double e = bias_error_sd * rng.normal();
+      double w = 0, slope = 0;
+      for (int i = 1; i <= p.readings; ++i) {
+        w += n_coef * std::sqrt(dt) * rng.normal();
+        slope += (i - mean_i) / (sxx * dt) * std::fabs(e * i * dt + w);
+      }
+      mx = std::max(mx, slope);
+      sum += slope;
+    }
+    out.maxima.push_back(mx);
+    out.averages.push_back(sum / p.rounds);
+  }
+  return out;
+}
+
+/// The band the report draws for the maximum over the rounds, by the
+/// report's default: the 10 % / 90 % quantiles from 40 sensor-model runs.
+std::pair<double, double> report_max_band(const DriftProtocol& p) {
+  gyro::SensorConfig white;
+  white.bias_instability_dps = 0.0;
+  white.rate_random_walk_dps_rts = 0.0;
+  gyro::MonteCarloOptions mc;
+  mc.runs = std::max(40, p.rounds);
+  mc.seed = 1000 + static_cast<std::uint64_t>(p.samples);
+  auto d = gyro::predict_slope_monte_carlo(white, p, mc);
+  EXPECT_TRUE(d);
+  if (!d) return {0, 0};
+  return {*gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.1),
+          *gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.9)};
+}
+
+TEST(PredictionCoverage, BandsHoldTheirPromiseOverSimulatedCampaigns) {
+  // Tolerance: coverage over C campaigns per N (pooled over the N) is
+  // binomial, sd sqrt(q (1 - q) / C_total); each band's own Monte Carlo
+  // error is promised below 0.03 in coverage (1 sd), averaged over the
+  // independent bands of the N. The check allows 3.5 sd of the sum.
+  const int campaigns = 600;
+  const int ns[] = {10, 100};
+  const double band_sd = 0.03;
+  for (int rounds : {3, 5, 20}) {
+    int max_hits = 0, mean_hits = 0, total = 0;
+    for (int n : ns) {
+      DriftProtocol p;
+      p.samples = n;
+      p.readings = 200;
+      p.rounds = rounds;
+      p.dlpf_bandwidth_hz = gyro::dlpf_bandwidth_hz(2);
+      auto cf = gyro::predict_slope_closed_form(gyro::datasheet_noise_terms(), p, /*with_sd=*/true);
+      ASSERT_TRUE(cf && cf->sd_dps);
+      const auto [lo, hi] = report_max_band(p);
+      const double se = *cf->sd_dps / std::sqrt(static_cast<double>(rounds));
+      const Campaigns sim = simulate_campaigns(p, cf->bias_error_sd_dps, campaigns,
+                                               77 + static_cast<std::uint64_t>(n * rounds));
+      for (std::size_t c = 0; c < sim.maxima.size(); ++c) {
+        max_hits += sim.maxima[c] >= lo && sim.maxima[c] <= hi;
+        mean_hits += std::fabs(sim.averages[c] - cf->mean_dps) <= se;
+        ++total;
+      }
+    }
+    const double k = static_cast<double>(std::size(ns));
+    const auto tol = [&](double q) { return 3.5 * std::sqrt(q * (1 - q) / total + band_sd * band_sd / k); };
+    const double max_cov = static_cast<double>(max_hits) / total;
+    const double mean_cov = static_cast<double>(mean_hits) / total;
+    EXPECT_NEAR(max_cov, 0.8, tol(0.8)) << "R = " << rounds << ": the 10-90 % band of the maximum";
+    EXPECT_NEAR(mean_cov, 0.6827, 3.5 * std::sqrt(0.6827 * 0.3173 / total))
+        << "R = " << rounds << ": the mean +- 1 SE band";
+  }
+}
+
+}  // namespace
