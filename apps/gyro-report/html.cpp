@@ -46,8 +46,8 @@ code { font-family: "DejaVu Sans Mono", monospace; font-size: .9em; }
 )";
 
 std::string figure_html(const HtmlFigure& f, bool wide) {
-  return fmt::format("<figure id=\"fig-{}\"{}>\n{}\n<figcaption>{}</figcaption>\n</figure>\n", xml_escape(f.stem),
-                     wide ? " class=\"wide\"" : "", f.svg, xml_escape(f.caption));
+  return fmt::format("<figure id=\"fig-{}\"{}>\n{}\n<figcaption>{}</figcaption>\n</figure>\n",
+                     xml_escape(f.stem), wide ? " class=\"wide\"" : "", f.svg, xml_escape(f.caption));
 }
 
 const HtmlFigure* find_figure(const std::vector<HtmlFigure>& figures, std::string_view stem) {
@@ -138,13 +138,17 @@ std::string format_html(const Campaign& c, const OutputOptions& opt, const std::
         xml_escape(fmt::format(
             "Predicted ({}): noise terms from {}; mean slope by the closed form{}, its band "
             "the mean +- the standard error of a {}-round average (the closed form's sd of one run / "
-            "sqrt({})); expected maximum over {} rounds by a Monte Carlo of {} runs (seed {}) on the "
-            "shared sensor model, its band the {:.0f} % to {:.0f} % quantiles of that maximum; bias "
-            "samples {:.4g} ms apart, {} readings {:.4g} ms apart ({}).",
+            "sqrt({})), which holds the average with 68 %; expected maximum over {} rounds by a Monte Carlo "
+            "of {} runs{} (seed {}) of the same model, its band the {:.0f} % to {:.0f} % quantiles of "
+            "that maximum, which holds it with {:.0f} % (+- {:.3f} / {:.3f} at its edges, 1 sd, from the "
+            "finite runs); bias samples {:.4g} ms apart, {} readings {:.4g} ms apart ({}).",
             prediction->model, prediction->source,
             prediction->approximate ? " (approximate: bias instability as a random constant)" : "",
-            prediction->rounds, prediction->rounds, prediction->rounds, prediction->mc_runs, prediction->seed,
+            prediction->rounds, prediction->rounds, prediction->rounds, prediction->mc_runs,
+            prediction->mc_runs_automatic ? ", enough for that band" : " (--predict-runs)", prediction->seed,
             100 * prediction->max_band_low_probability, 100 * prediction->max_band_high_probability,
+            100 * (prediction->max_band_high_probability - prediction->max_band_low_probability),
+            prediction->max_band_low_coverage_sd, prediction->max_band_high_coverage_sd,
             prediction->sample_interval_s * 1e3, prediction->readings, prediction->reading_interval_s * 1e3,
             prediction->reading_interval_from_logs
                 ? std::string("the logs' interval_ms")

@@ -70,8 +70,10 @@ readings as the shortest run has, 4000 with --rounds, spaced by the logs'
 '# interval_ms:' when every log has the same one, else the paper's 15 ms
 with a note): the closed-form mean slope on Fig. 8 in a band of +- the
 standard error of an average over the rounds present, and the expected
-maximum over the rounds (a seeded Monte Carlo of --predict-runs runs) on
-Fig. 9 in the band of its 10-90 % quantiles; also a table after the
+maximum over the rounds (a seeded Monte Carlo of the same model, by default
+with as many runs as that band needs for the rounds present: each edge's
+coverage within 0.02, 1 sd; --predict-runs overrides) on Fig. 9 in the band
+of its 10-90 % quantiles; also a table after the
 summary, "prediction" in the JSON and the HTML, each saying which reading
 interval was used. The noise terms are the datasheet's, or --rig-model's,
 or --allan-json FILE's (the output of 'gyro-report allan --json').
@@ -118,11 +120,22 @@ std::string prediction_text(const gyro::Campaign& c, const gyro::report::ReportP
   }
   t += fmt::format(
       "predicted mean: closed form{}; mean_band: mean +- 1 standard error of a {}-round average (sd of one "
-      "run / sqrt({})); maximum: Monte Carlo, {} runs, seed {}, max_band its {:.0f} % to {:.0f} % quantiles; "
+      "run / sqrt({})), holds the average with 68 %; maximum: Monte Carlo, {} runs{}, seed {}, max_band its "
+      "{:.0f} % to {:.0f} % quantiles, holds the maximum with {:.0f} % (+- {:.3f} / {:.3f} at its edges, 1 "
+      "sd); "
       "bias samples {:.4g} ms apart, {} readings {:.4g} ms apart ({})\n",
       p.approximate ? " (approximate: bias instability as a random constant)" : "", p.rounds, p.rounds,
-      p.mc_runs, p.seed, 100 * p.max_band_low_probability, 100 * p.max_band_high_probability,
-      p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3, reading_interval_text(p));
+      p.mc_runs, p.mc_runs_automatic ? " (enough for that band)" : " (--predict-runs)", p.seed,
+      100 * p.max_band_low_probability, 100 * p.max_band_high_probability,
+      100 * (p.max_band_high_probability - p.max_band_low_probability), p.max_band_low_coverage_sd,
+      p.max_band_high_coverage_sd, p.sample_interval_s * 1e3, p.readings, p.reading_interval_s * 1e3,
+      reading_interval_text(p));
+  t += "max_band edges' Monte Carlo standard errors (deg/s):";
+  for (const auto& r : p.rows) {
+    if (r.max_band_low_se_dps && r.max_band_high_se_dps)
+      t += fmt::format(" N={} {:.2g}/{:.2g}", r.samples, *r.max_band_low_se_dps, *r.max_band_high_se_dps);
+  }
+  t += "\n";
   return t;
 }
 
@@ -148,13 +161,14 @@ int run(int argc, char** argv) {
   int decimals = 4;
   bool predict = false, rig_model = false;
   std::string allan_json;
-  int predict_runs = 40;
+  std::optional<int> predict_runs;  // unset: as many as the band of the maximum needs
   std::uint64_t seed = 1;
 
   app.add_option("PATH", paths, "run logs, or directories searched recursively for *.csv");
   app.add_option("--json", json_path, "write the JSON report (docs/formats.md) to FILE, '-' for stdout")
       ->type_name("FILE|-");
-  app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")->type_name("FILE|-");
+  app.add_option("--csv", csv_path, "write the tables as one CSV table to FILE, '-' for stdout")
+      ->type_name("FILE|-");
   app.add_option("--markdown", markdown_path, "write the tables as Markdown to FILE, '-' for stdout")
       ->type_name("FILE|-");
   auto* plots_opt =
@@ -163,13 +177,15 @@ int run(int argc, char** argv) {
       ->type_name("LIST")
       ->default_val("png,svg,pdf")
       ->needs(plots_opt);
-  app.add_option("--html", html_path, "write a self-contained HTML report (tables + inline SVG figures) to FILE")
+  app.add_option("--html", html_path,
+                 "write a self-contained HTML report (tables + inline SVG figures) to FILE")
       ->type_name("FILE");
   app.add_option("--rounds", rounds_path,
                  "aggregate per-round coefficients from FILE.csv (columns samples,round,intercept_deg,"
                  "slope_deg_per_s,r2) instead of fitting logs")
       ->type_name("FILE.csv");
-  app.add_option("--target-deg", target_deg, "the angle the sensor should report, deg (drift error = |yaw - target|)")
+  app.add_option("--target-deg", target_deg,
+                 "the angle the sensor should report, deg (drift error = |yaw - target|)")
       ->default_val(0.0);
   app.add_option("--decimals", decimals, "decimals in the text and Markdown tables")
       ->default_val(4)
@@ -182,9 +198,10 @@ int run(int argc, char** argv) {
       ->needs(predict_opt);
   app.add_flag("--rig-model", rig_model, "--predict: the virtual rig's sensor model instead of the datasheet")
       ->needs(predict_opt);
-  app.add_option("--predict-runs", predict_runs, "--predict: Monte Carlo runs per N (>= the rounds)")
-      ->default_val(40)
-      ->check(CLI::Range(1, 100000))
+  app.add_option("--predict-runs", predict_runs,
+                 "--predict: Monte Carlo runs per N (default: enough for the 10-90 % band of the maximum "
+                 "over the rounds, 1079 for 5 rounds, 4279 for 20)")
+      ->check(CLI::Range(1, 1000000))
       ->needs(predict_opt);
   app.add_option("--seed", seed, "--predict: Monte Carlo seed (run r uses seed + r)")
       ->default_val(1)
@@ -296,7 +313,8 @@ int run(int argc, char** argv) {
   // Files first, stdout last: a failed write leaves no half report on stdout.
   std::string stdout_text = to_stdout == 0 ? gyro::report::format_text(*campaign, opt) : std::string();
   if (prediction && to_stdout == 0) stdout_text += prediction_text(*campaign, *prediction, decimals);
-  const std::pair<const std::string*, std::string (*)(const gyro::Campaign&, const gyro::report::OutputOptions&)>
+  const std::pair<const std::string*,
+                  std::string (*)(const gyro::Campaign&, const gyro::report::OutputOptions&)>
       outputs[] = {{&json_path, &gyro::report::format_json},
                    {&csv_path, &gyro::report::format_csv},
                    {&markdown_path, &gyro::report::format_markdown}};
@@ -314,7 +332,8 @@ int run(int argc, char** argv) {
     std::vector<std::string> notes;
     if (!rounds_path.empty()) {
       notes.emplace_back(
-          "--rounds gives per-round coefficients only: Fig. 3-7 (yaw against time) need the run logs and are not "
+          "--rounds gives per-round coefficients only: Fig. 3-7 (yaw against time) need the run logs and are "
+          "not "
           "drawn; Fig. 8 and 9 are.");
       diag.note("note: " + notes.back());
     }
@@ -366,8 +385,10 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     if (argc > 1 && std::string_view(argv[1]) == "allan") return gyro::report::run_allan(argc - 1, argv + 1);
-    if (argc > 1 && std::string_view(argv[1]) == "recommend") return gyro::report::run_recommend(argc - 1, argv + 1);
-    if (argc > 1 && std::string_view(argv[1]) == "predict") return gyro::report::run_predict(argc - 1, argv + 1);
+    if (argc > 1 && std::string_view(argv[1]) == "recommend")
+      return gyro::report::run_recommend(argc - 1, argv + 1);
+    if (argc > 1 && std::string_view(argv[1]) == "predict")
+      return gyro::report::run_predict(argc - 1, argv + 1);
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gyro-report: error: %s\n", e.what());

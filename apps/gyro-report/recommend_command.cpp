@@ -30,8 +30,11 @@ Gauss-Markov bias instability of 0.004 deg/s over 30 s, rate random walk
 5e-5 deg/s/sqrt(s)), else the datasheet (white noise 0.005 deg/s/sqrt(Hz)
 only). --arw (deg/sqrt(h)), --bias-instability (deg/h) and --rrw
 (deg/h/sqrt(h)) override one term of any of them. Bias instability enters
-the closed form as a random constant (approximate; said so in the output);
-the Monte Carlo simulates it as a Gauss-Markov bias (tau 30 s).
+the closed form as a random constant (approximate; said so in the output).
+The Monte Carlo draws runs from the closed form's own model, exactly at the
+reading times; by default as many as the 10-90 % band of the maximum over
+--rounds needs (each edge's coverage within 0.02, 1 sd: 1079 runs for 5
+rounds, 4279 for 20; docs/allan.md).
 
 The DLPF is in the model: --dlpf-cfg (MPU6050 CONFIG.DLPF_CFG, default 2 =
 98 Hz, the firmware's choice) sets the equivalent noise bandwidth B, so bias
@@ -46,7 +49,8 @@ person) and/or --target-slope-dps (the drift slope to reach). With only the
 wait: the smallest expected slope within it. With a target: the shortest
 wait that reaches it (within --max-wait-s if given). Printed: N, the sample
 interval and the wait; the expected slope (closed-form mean, and the Monte
-Carlo mean and expected maximum over --rounds runs); T* = sqrt(3) N/K, the
+Carlo mean and expected maximum over --rounds runs, with the band that
+holds that maximum with 80 % probability); T* = sqrt(3) N/K, the
 wait past which waiting longer stops helping (rate random walk K undoes what
 white noise N averages away); the floor slope with an unlimited wait; and
 for the same wait, the slope at each candidate interval with the interval
@@ -62,7 +66,8 @@ the closed-form mean slope, the Monte Carlo mean and expected maximum over
 3-7) when N is one of its. --json adds the spreads gyro-report --predict
 draws as bands: the closed form's sd of one run's slope, the mean +- the
 standard error of a --rounds average, and the 10 % / 90 % quantiles of the
-maximum over --rounds runs (docs/allan.md).
+maximum over --rounds runs (docs/allan.md), with the Monte Carlo standard
+error of each edge.
 )";
 
 /// The paper's measured average and maximum slope (deg/s) by N (Tables 3-7).
@@ -82,8 +87,8 @@ struct NoiseOptions {
   bool rig_model = false;
   std::optional<double> arw_deg_rth, bi_deg_h, rrw_deg_h_rth;
   int dlpf_cfg = 2;
-  bool no_dlpf = false;  ///< closed form: independent bias samples (no DLPF correlation)
-  int mc_runs = 200;
+  bool no_dlpf = false;        ///< closed form: independent bias samples (no DLPF correlation)
+  std::optional<int> mc_runs;  ///< Monte Carlo runs (unset: gyro::max_band_runs(rounds); 0: none)
   std::uint64_t seed = 1;
   int rounds = 5;
   int readings = 4000;
@@ -105,9 +110,8 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
   app.add_option("--dlpf-cfg", o.dlpf_cfg, "MPU6050 DLPF_CFG 0..6 (bandwidth 256..5 Hz)")
       ->default_val(2)
       ->check(CLI::Range(0, 6));
-  app.add_flag(
-      "--no-dlpf", o.no_dlpf,
-      "closed form without the DLPF: bias samples independent (variance N^2/dt each)");
+  app.add_flag("--no-dlpf", o.no_dlpf,
+               "closed form without the DLPF: bias samples independent (variance N^2/dt each)");
   app.add_option("--rounds", o.rounds, "runs per N for the expected maximum")
       ->default_val(5)
       ->check(CLI::Range(1, 100));
@@ -117,9 +121,10 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
   app.add_option("--reading-interval-s", o.reading_interval_s, "spacing of the yaw readings, s")
       ->default_val(0.015)
       ->check(CLI::Range(0.001, 10.0));
-  app.add_option("--mc-runs", o.mc_runs, "Monte Carlo runs (0: no Monte Carlo)")
-      ->default_val(200)
-      ->check(CLI::Range(0, 100000));
+  app.add_option("--mc-runs", o.mc_runs,
+                 "Monte Carlo runs (default: as many as the 10-90 % band of the maximum over --rounds needs, "
+                 "1079 for 5 rounds; 0: no Monte Carlo)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--seed", o.seed, "Monte Carlo seed (run r uses seed + r)")->default_val(1);
   app.add_option("--json", o.json_path, "write the answer as JSON to FILE, '-' for stdout")
       ->type_name("FILE|-");
@@ -128,9 +133,8 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
 /// The terms, the Gauss-Markov bias and the simulated sensor they stand for.
 struct NoiseModel {
   NoiseTerms terms;
-  GaussMarkovBias gm;   ///< exact Gauss-Markov bias (rig model only)
-  SensorConfig sensor;  ///< what the Monte Carlo simulates
-  std::string source;   ///< where the terms came from
+  GaussMarkovBias gm;  ///< exact Gauss-Markov bias (rig model only)
+  std::string source;  ///< where the terms came from
 };
 
 Result<NoiseModel> noise_model(const NoiseOptions& o) {
@@ -145,7 +149,6 @@ Result<NoiseModel> noise_model(const NoiseOptions& o) {
     const ClosedFormInputs in = closed_form_inputs(SensorConfig{}, cfg);
     m.terms = in.terms;
     m.gm = in.gauss_markov;
-    m.sensor = SensorConfig{};
     m.source = "the virtual rig's sensor model";
   } else {
     m.terms = datasheet_noise_terms();
@@ -159,17 +162,6 @@ Result<NoiseModel> noise_model(const NoiseOptions& o) {
   }
   if (o.rrw_deg_h_rth) m.terms.rate_random_walk_dps_rts = *o.rrw_deg_h_rth / std::pow(3600.0, 1.5);
   if (overridden) m.source += ", with terms given on the command line";
-  if (!o.rig_model || overridden || !o.allan_json.empty()) {
-    SensorConfig base;
-    if (o.rig_model && !o.bi_deg_h) {
-      base = SensorConfig{};
-      base.noise_density_dps_rthz = m.terms.angle_random_walk_dps_rthz;
-      base.rate_random_walk_dps_rts = m.terms.rate_random_walk_dps_rts;
-      m.sensor = base;
-    } else {
-      m.sensor = sensor_config_from_terms(m.terms);
-    }
-  }
   return m;
 }
 
@@ -215,17 +207,21 @@ DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s)
   return p;
 }
 
-Result<std::optional<SlopeDistribution>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
-                                                     const DriftProtocol& p) {
-  if (o.mc_runs == 0) return std::optional<SlopeDistribution>();
-  MonteCarloOptions mc;
-  mc.seed = o.seed;
-  mc.runs = std::max(o.mc_runs, p.rounds);
-  mc.dlpf_cfg = static_cast<std::uint8_t>(o.dlpf_cfg);
-  auto d = predict_slope_monte_carlo(m.sensor, p, mc);
-  if (!d) return std::move(d).error();
-  return std::optional<SlopeDistribution>(std::move(*d));
+/// The Monte Carlo: draws of one run's slope from the closed form's model
+/// (gyro::sample_slopes), summarised, with the band of the maximum.
+struct MonteCarlo {
+  SlopeDistribution d;
+  MaxBand max_band;
+};
+
+/// The runs the Monte Carlo uses for `rounds`: the option, or enough for the
+/// band of the maximum (never fewer than the rounds and 2).
+int monte_carlo_runs(const NoiseOptions& o, int rounds) {
+  return std::max({o.mc_runs.value_or(max_band_runs(rounds)), rounds, 2});
 }
+
+Result<std::optional<MonteCarlo>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
+                                              const DriftProtocol& p);
 
 /// One N's predicted slopes: the closed-form mean and the Monte Carlo (what
 /// `predict` prints and the main report's --predict overlays).
@@ -236,6 +232,29 @@ struct PredictedRow {
 
 /// The quantiles of the maximum over the rounds that bound its band.
 constexpr double kMaxBandLow = 0.1, kMaxBandHigh = 0.9;
+
+Result<std::optional<MonteCarlo>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
+                                              const DriftProtocol& p) {
+  if (o.mc_runs == 0) return std::optional<MonteCarlo>();
+  auto slopes = sample_slopes(m.terms, p, monte_carlo_runs(o, p.rounds), o.seed, m.gm);
+  if (!slopes) return std::move(slopes).error();
+  MonteCarlo mc;
+  const double n = static_cast<double>(slopes->size());
+  double sum = 0, ss = 0;
+  for (double v : *slopes) sum += v;
+  mc.d.mean_dps = sum / n;
+  for (double v : *slopes) ss += (v - mc.d.mean_dps) * (v - mc.d.mean_dps);
+  mc.d.sd_dps = std::sqrt(ss / (n - 1.0));
+  mc.d.standard_error_dps = mc.d.sd_dps / std::sqrt(n);
+  auto emax = expected_max_of_rounds(*slopes, p.rounds);
+  if (!emax) return std::move(emax).error();
+  mc.d.expected_max_dps = *emax;
+  auto band = max_of_rounds_band(*slopes, p.rounds, kMaxBandLow, kMaxBandHigh);
+  if (!band) return std::move(band).error();
+  mc.max_band = *band;
+  mc.d.slopes_dps = std::move(*slopes);
+  return std::optional<MonteCarlo>(std::move(mc));
+}
 
 Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int samples, double interval_s) {
   const DriftProtocol p = protocol_of(o, samples, interval_s);
@@ -249,18 +268,16 @@ Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int
   r.row.closed_form_sd_dps = cf->sd_dps;
   r.approximate = cf->approximate;
   if (*mc) {
-    r.row.mc_mean_dps = (*mc)->mean_dps;
-    r.row.mc_expected_max_dps = (*mc)->expected_max_dps;
-    auto lo = max_of_rounds_quantile((*mc)->slopes_dps, p.rounds, kMaxBandLow);
-    auto hi = max_of_rounds_quantile((*mc)->slopes_dps, p.rounds, kMaxBandHigh);
-    if (!lo) return std::move(lo).error();
-    if (!hi) return std::move(hi).error();
-    r.row.max_band_low_dps = *lo;
-    r.row.max_band_high_dps = *hi;
+    r.row.mc_mean_dps = (*mc)->d.mean_dps;
+    r.row.mc_expected_max_dps = (*mc)->d.expected_max_dps;
+    r.row.max_band_low_dps = (*mc)->max_band.low_dps;
+    r.row.max_band_high_dps = (*mc)->max_band.high_dps;
+    r.row.max_band_low_se_dps = (*mc)->max_band.low_se_dps;
+    r.row.max_band_high_se_dps = (*mc)->max_band.high_se_dps;
   }
   // The average of `rounds` runs: the mean +- one standard error.
   const std::optional<double> sd =
-      cf->sd_dps ? cf->sd_dps : (*mc ? std::optional<double>((*mc)->sd_dps) : std::nullopt);
+      cf->sd_dps ? cf->sd_dps : (*mc ? std::optional<double>((*mc)->d.sd_dps) : std::nullopt);
   if (sd) {
     const double se = *sd / std::sqrt(static_cast<double>(p.rounds));
     r.row.mean_band_low_dps = cf->mean_dps - se;
@@ -275,15 +292,29 @@ std::string band_json(const ReportPrediction::Row& r) {
   auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
   return fmt::format(
       "\"closed_form_sd_slope_dps\": {}, \"mean_band_low_slope_dps\": {}, \"mean_band_high_slope_dps\": {}, "
-      "\"mean_band_from\": {}, \"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}",
+      "\"mean_band_from\": {}, \"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}, "
+      "\"max_band_low_se_slope_dps\": {}, \"max_band_high_se_slope_dps\": {}",
       jn(r.closed_form_sd_dps), jn(r.mean_band_low_dps), jn(r.mean_band_high_dps),
       r.mean_band_from.empty() ? std::string("null") : json_quote(r.mean_band_from), jn(r.max_band_low_dps),
-      jn(r.max_band_high_dps));
+      jn(r.max_band_high_dps), jn(r.max_band_low_se_dps), jn(r.max_band_high_se_dps));
 }
 
 /// The JSON array of the maximum band's probabilities.
 std::string band_probabilities_json() {
   return fmt::format("[{}, {}]", json_number(kMaxBandLow), json_number(kMaxBandHigh));
+}
+
+/// The runs and what they give the band's edges, for every output:
+/// "monte_carlo_runs", "monte_carlo_runs_from" and
+/// "max_band_edge_coverage_sd" (null without a Monte Carlo).
+std::string runs_json(int runs, bool automatic, int rounds) {
+  const std::string sd =
+      runs > 0 ? fmt::format("[{}, {}]", json_number(max_band_edge_coverage_sd(rounds, kMaxBandLow, runs)),
+                             json_number(max_band_edge_coverage_sd(rounds, kMaxBandHigh, runs)))
+               : std::string("null");
+  return fmt::format(
+      "\"monte_carlo_runs\": {}, \"monte_carlo_runs_from\": {}, \"max_band_edge_coverage_sd\": {}", runs,
+      json_quote(automatic ? "automatic" : "option"), sd);
 }
 
 int fail(std::string_view cmd, const std::string& m) {
@@ -393,9 +424,14 @@ int run_recommend(int argc, char** argv) {
   t += fmt::format("expected drift slope: {:.4g} deg/s mean (closed form{})\n", rec->expected_slope_dps,
                    rec->approximate ? ", approximate: bias instability as a random constant" : "");
   if (*mc) {
+    const MaxBand& b = (*mc)->max_band;
     t += fmt::format(
-        "  Monte Carlo ({} runs): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n",
-        (*mc)->slopes_dps.size(), (*mc)->mean_dps, o.rounds, (*mc)->expected_max_dps);
+        "  Monte Carlo ({} runs{}): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n"
+        "  the maximum over {} rounds falls in {:.4g}..{:.4g} deg/s with 80 % probability (its 10 % and 90 % "
+        "quantiles; edges +- {:.2g} / {:.2g} deg/s, their coverage +- {:.3f} / {:.3f}, 1 sd)\n",
+        b.runs, o.mc_runs ? ", --mc-runs" : ", enough for that band", (*mc)->d.mean_dps, o.rounds,
+        (*mc)->d.expected_max_dps, o.rounds, b.low_dps, b.high_dps, b.low_se_dps, b.high_se_dps,
+        b.low_coverage_sd, b.high_coverage_sd);
   }
   if (target_dps) {
     t += rec->target_reached ? fmt::format("target {:.4g} deg/s: reached\n", *target_dps)
@@ -441,10 +477,17 @@ int run_recommend(int argc, char** argv) {
       json_number(rec->best_wait_s), json_number(rec->floor_slope_dps), rec->approximate ? "true" : "false");
   if (*mc) {
     j += fmt::format(
-        "  \"monte_carlo\": {{\"runs\": {}, \"seed\": {}, \"mean_slope_dps\": {}, \"sd_slope_dps\": {}, "
-        "\"rounds\": {}, \"expected_max_slope_dps\": {}}},\n",
-        (*mc)->slopes_dps.size(), o.seed, json_number((*mc)->mean_dps), json_number((*mc)->sd_dps), o.rounds,
-        json_number((*mc)->expected_max_dps));
+        "  \"monte_carlo\": {{\"runs\": {}, \"runs_from\": {}, \"seed\": {}, \"mean_slope_dps\": {}, "
+        "\"sd_slope_dps\": {}, \"rounds\": {}, \"expected_max_slope_dps\": {}, \"max_band_probabilities\": "
+        "{}, "
+        "\"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}, \"max_band_low_se_slope_dps\": {}, "
+        "\"max_band_high_se_slope_dps\": {}, \"max_band_edge_coverage_sd\": [{}, {}]}},\n",
+        (*mc)->max_band.runs, json_quote(o.mc_runs ? "option" : "automatic"), o.seed,
+        json_number((*mc)->d.mean_dps), json_number((*mc)->d.sd_dps), o.rounds,
+        json_number((*mc)->d.expected_max_dps), band_probabilities_json(),
+        json_number((*mc)->max_band.low_dps), json_number((*mc)->max_band.high_dps),
+        json_number((*mc)->max_band.low_se_dps), json_number((*mc)->max_band.high_se_dps),
+        json_number((*mc)->max_band.low_coverage_sd), json_number((*mc)->max_band.high_coverage_sd));
   } else {
     j += "  \"monte_carlo\": null,\n";
   }
@@ -491,10 +534,11 @@ int run_predict(int argc, char** argv) {
                    fmt::format("mc_max_of_{}", o.rounds), "paper_average", "paper_max");
   std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
   j += fmt::format(
-      "  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"max_band_probabilities\": {},\n  "
+      "  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"max_band_probabilities\": {},\n  {},\n  "
       "\"predictions\": "
       "[\n",
-      json_number(interval_s), o.rounds, band_probabilities_json());
+      json_number(interval_s), o.rounds, band_probabilities_json(),
+      runs_json(o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds), !o.mc_runs, o.rounds));
   bool approximate = false;
   for (std::size_t i = 0; i < ns->size(); ++i) {
     const int n = static_cast<int>((*ns)[i]);
@@ -522,13 +566,23 @@ int run_predict(int argc, char** argv) {
   }
   j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
+  if (o.mc_runs != 0) {
+    const int runs = monte_carlo_runs(o, o.rounds);
+    t += fmt::format(
+        "Monte Carlo: {} runs of the closed form's model{} (seed {}); the 10-90 % band of the maximum over "
+        "{} "
+        "(--json) then holds it with 80 % +- {:.3f} / {:.3f} at its edges (1 sd)\n",
+        runs, o.mc_runs ? " (--mc-runs)" : ", enough for that band", o.seed, o.rounds,
+        max_band_edge_coverage_sd(o.rounds, kMaxBandLow, runs),
+        max_band_edge_coverage_sd(o.rounds, kMaxBandHigh, runs));
+  }
   if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
   return emit(cmd, o, t, j);
 }
 
 Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options,
                                             const std::vector<int>& samples) {
-  if (options.rounds < 1 || options.mc_runs < 0 || !(options.sample_interval_s > 0.0) ||
+  if (options.rounds < 1 || options.mc_runs.value_or(0) < 0 || !(options.sample_interval_s > 0.0) ||
       options.readings < 2 || !(options.reading_interval_s > 0.0)) {
     return make_error(Errc::invalid_argument,
                       "prediction: rounds >= 1, runs >= 0, readings >= 2 and positive intervals needed");
@@ -547,7 +601,12 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
   out.model = !o.allan_json.empty() ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";
   out.source = model->source;
   out.rounds = o.rounds;
-  out.mc_runs = o.mc_runs == 0 ? 0 : std::max(o.mc_runs, o.rounds);
+  out.mc_runs = o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds);
+  out.mc_runs_automatic = !o.mc_runs;
+  if (out.mc_runs > 0) {
+    out.max_band_low_coverage_sd = max_band_edge_coverage_sd(o.rounds, kMaxBandLow, out.mc_runs);
+    out.max_band_high_coverage_sd = max_band_edge_coverage_sd(o.rounds, kMaxBandHigh, out.mc_runs);
+  }
   out.seed = o.seed;
   out.sample_interval_s = options.sample_interval_s;
   out.readings = o.readings;
@@ -569,14 +628,15 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
 std::string prediction_json(const ReportPrediction& p) {
   auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
   std::string j = fmt::format(
-      "{{\"model\": {}, \"source\": {}, \"rounds\": {}, \"monte_carlo_runs\": {}, \"seed\": {}, "
+      "{{\"model\": {}, \"source\": {}, \"rounds\": {}, {}, \"seed\": {}, "
       "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"reading_interval_from\": "
       "{}, "
       "\"reading_interval_note\": {}, \"closed_form_approximate\": "
       "{}, \"max_band_probabilities\": {},"
       "\n    \"slopes\": [",
-      json_quote(p.model), json_quote(p.source), p.rounds, p.mc_runs, p.seed,
-      json_number(p.sample_interval_s), p.readings, json_number(p.reading_interval_s),
+      json_quote(p.model), json_quote(p.source), p.rounds,
+      runs_json(p.mc_runs, p.mc_runs_automatic, p.rounds), p.seed, json_number(p.sample_interval_s),
+      p.readings, json_number(p.reading_interval_s),
       json_quote(p.reading_interval_from_logs ? "logs" : "paper_default"),
       p.reading_interval_from_logs ? std::string("null") : json_quote(p.reading_interval_note),
       p.approximate ? "true" : "false",

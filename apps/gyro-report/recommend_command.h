@@ -7,7 +7,9 @@
 // or the virtual rig's sensor model (`--rig-model`), with any of
 // `--arw/--bias-instability/--rrw` (deg/sqrt(h), deg/h, deg/h/sqrt(h))
 // overriding one term. The mean slope is the closed form; the expected
-// maximum over the rounds is a seeded Monte Carlo on the shared sensor model.
+// maximum over the rounds and its band are a seeded Monte Carlo of the closed
+// form's model (gyro::sample_slopes) with as many runs as the band needs
+// (gyro::max_band_runs) unless --mc-runs / --predict-runs say otherwise.
 //
 // predict_for_report() is predict's computation for the main report's
 // --predict overlay (Fig. 8 and 9, the summary, the JSON and the HTML).
@@ -34,14 +36,16 @@ int run_predict(int argc, char** argv);
 /// The prediction overlaid on the main report (`gyro-report --predict`):
 /// where the noise comes from and how the Monte Carlo runs.
 struct ReportPredictionOptions {
-  std::string allan_json;             ///< noise terms from `gyro-report allan --json` (empty: not used)
-  bool rig_model = false;             ///< the virtual rig's sensor model (else the datasheet)
-  int rounds = 5;                     ///< rounds for the expected maximum (>= 1)
-  int mc_runs = 40;                   ///< Monte Carlo runs per N (>= rounds; 0: no expected maximum)
-  std::uint64_t seed = 1;             ///< run r uses seed + r
-  double sample_interval_s = 0.005;   ///< bias sample interval, s (the paper's 5 ms)
-  int readings = 4000;                ///< yaw readings per run (>= 2; the paper's 4000)
-  double reading_interval_s = 0.015;  ///< their spacing, s (the paper's 15 ms)
+  std::string allan_json;  ///< noise terms from `gyro-report allan --json` (empty: not used)
+  bool rig_model = false;  ///< the virtual rig's sensor model (else the datasheet)
+  int rounds = 5;          ///< rounds for the expected maximum (>= 1)
+  /// Monte Carlo runs per N (unset: gyro::max_band_runs(rounds), enough for
+  /// the band of the maximum; 0: no expected maximum and no band).
+  std::optional<int> mc_runs;
+  std::uint64_t seed = 1;                   ///< run r uses seed + r
+  double sample_interval_s = 0.005;         ///< bias sample interval, s (the paper's 5 ms)
+  int readings = 4000;                      ///< yaw readings per run (>= 2; the paper's 4000)
+  double reading_interval_s = 0.015;        ///< their spacing, s (the paper's 15 ms)
   bool reading_interval_from_logs = false;  ///< reading_interval_s is the logs' interval_ms (for the output)
   std::string reading_interval_note;        ///< why it is not (empty when it is), for the output
 };
@@ -50,19 +54,23 @@ struct ReportPredictionOptions {
 /// computes them (the same code path, so the numbers are identical for the
 /// same options).
 struct ReportPrediction {
-  std::string model;       ///< short model name for legends: "datasheet", "rig model" or "Allan fit"
-  std::string source;      ///< where the noise terms came from (a sentence)
-  int rounds = 5;          ///< rounds of the expected maximum
-  int mc_runs = 0;         ///< Monte Carlo runs per N (0: none)
-  std::uint64_t seed = 1;  ///< the Monte Carlo seed
-  double sample_interval_s = 0.005;   ///< s
-  int readings = 4000;                ///< yaw readings per run
-  double reading_interval_s = 0.015;  ///< s
+  std::string model;              ///< short model name for legends: "datasheet", "rig model" or "Allan fit"
+  std::string source;             ///< where the noise terms came from (a sentence)
+  int rounds = 5;                 ///< rounds of the expected maximum
+  int mc_runs = 0;                ///< Monte Carlo runs per N (0: none)
+  bool mc_runs_automatic = true;  ///< mc_runs from gyro::max_band_runs (else the option)
+  /// The sd of the probability that the maximum stays below each edge of its
+  /// band, from the finite runs (gyro::max_band_edge_coverage_sd); 0 without.
+  double max_band_low_coverage_sd = 0, max_band_high_coverage_sd = 0;
+  std::uint64_t seed = 1;                   ///< the Monte Carlo seed
+  double sample_interval_s = 0.005;         ///< s
+  int readings = 4000;                      ///< yaw readings per run
+  double reading_interval_s = 0.015;        ///< s
   bool reading_interval_from_logs = false;  ///< taken from the logs' interval_ms (else the paper's default)
   std::string reading_interval_note;        ///< why the logs' interval was not used (empty: it was)
-  bool approximate = false;           ///< the closed form was approximate (bias instability)
-  double max_band_low_probability = 0.1;   ///< the quantile of the maximum's band's lower edge
-  double max_band_high_probability = 0.9;  ///< and of its upper edge
+  bool approximate = false;                 ///< the closed form was approximate (bias instability)
+  double max_band_low_probability = 0.1;    ///< the quantile of the maximum's band's lower edge
+  double max_band_high_probability = 0.9;   ///< and of its upper edge
   /// One N's prediction. The mean band is where the average of `rounds`
   /// runs is expected: mean +- sd / sqrt(rounds), sd the closed form's
   /// standard deviation of one run's slope (the Monte Carlo's when the
@@ -80,6 +88,8 @@ struct ReportPrediction {
     std::string mean_band_from;                 ///< "closed_form" or "monte_carlo" (empty: no band)
     std::optional<double> max_band_low_dps;   ///< low quantile of the max over rounds, deg/s (absent: no MC)
     std::optional<double> max_band_high_dps;  ///< high quantile of the max over rounds, deg/s
+    std::optional<double> max_band_low_se_dps;   ///< Monte Carlo standard error of the low edge, deg/s
+    std::optional<double> max_band_high_se_dps;  ///< and of the high edge, deg/s
   };
   std::vector<Row> rows;  ///< one per N asked, in that order
 };
@@ -90,14 +100,15 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
                                             const std::vector<int>& samples);
 
 /// The prediction as a JSON object (one line per row): model, source,
-/// rounds, runs, seed, sample_interval_s, readings, reading_interval_s,
-/// reading_interval_from ("logs" or "paper_default"), reading_interval_note
-/// (null when from the logs), closed_form_approximate,
-/// max_band_probabilities and "slopes":
+/// rounds, monte_carlo_runs, monte_carlo_runs_from ("automatic" or
+/// "option"), max_band_edge_coverage_sd ([low, high] or null), seed, sample_interval_s, readings,
+/// reading_interval_s, reading_interval_from ("logs" or "paper_default"), reading_interval_note (null when
+/// from the logs), closed_form_approximate, max_band_probabilities and "slopes":
 /// [{samples, closed_form_mean_slope_dps, monte_carlo_mean_slope_dps,
 /// monte_carlo_expected_max_slope_dps, closed_form_sd_slope_dps,
 /// mean_band_low_slope_dps, mean_band_high_slope_dps, mean_band_from,
-/// max_band_low_slope_dps, max_band_high_slope_dps}] (null where there is
+/// max_band_low_slope_dps, max_band_high_slope_dps, max_band_low_se_slope_dps,
+/// max_band_high_se_slope_dps}] (null where there is
 /// no MC or no sd).
 std::string prediction_json(const ReportPrediction& p);
 

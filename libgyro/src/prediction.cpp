@@ -62,11 +62,18 @@ struct YawModel {
   double n2 = 0, k2 = 0, q2 = 0, r = 0, wait = 0;
   double var_e = 0;               ///< variance of the constant rate error after calibration
   double gm_var = 0, gm_tau = 1;  ///< Gauss-Markov bias: sd^2, correlation time
+  /// 1 - e^{-T/tau} and Var(g_hat) / sd^2 (constants of every gm_cov pair).
+  double gm_one_minus_eT = 0, gm_var_hat = 0;
   double mean(double t) const { return r * (t * t / 2.0 + wait * t / 2.0); }
   double var(double t) const { return n2 * t + var_e * t * t + k2 * t * t * t / 3.0 + q2 + gm_cov(t, t); }
   /// Cov(yaw(s), yaw(t)) for s <= t, s != t (no Q: readings are independent).
   double cov(double s, double t) const {
     return var_e * s * t + n2 * s + k2 * (s * s * t / 2.0 - s * s * s / 6.0) + gm_cov(s, t);
+  }
+  /// cov(s, t) with es = e^{-s/tau}, et = e^{-t/tau} given (no exp per pair:
+  /// the closed form's sd takes readings^2 / 2 of them).
+  double cov(double s, double t, double es, double et) const {
+    return var_e * s * t + n2 * s + k2 * (s * s * t / 2.0 - s * s * s / 6.0) + gm_cov(s, t, es, et);
   }
   /// Var(g(0) - g_hat): the Gauss-Markov part of the rate error at t = 0.
   double gm_rate_error_var() const {
@@ -79,11 +86,14 @@ struct YawModel {
   /// int_0^t (g(s) - g_hat) ds with g_hat the average of g over [-T, 0].
   double gm_cov(double a, double b) const {
     if (gm_var <= 0.0) return 0.0;
+    return gm_cov(a, b, std::exp(-a / gm_tau), std::exp(-b / gm_tau));
+  }
+  double gm_cov(double a, double b, double ea, double eb) const {
+    if (gm_var <= 0.0) return 0.0;
     const double tau = gm_tau, tt = wait;
-    const double ea = std::exp(-a / tau), eb = std::exp(-b / tau), eba = std::exp(-(b - a) / tau);
+    const double eba = ea > 1e-200 ? eb / ea : std::exp(-(b - a) / tau);
     const double c_ab = 2.0 * tau * a - tau * tau * (1.0 - ea - eb + eba);  // int_0^a int_0^b e^-|s-u|/tau
-    const double eT = -std::expm1(-tt / tau);                               // 1 - e^{-T/tau}
-    const double var_hat = 2.0 * tau * tau * (tt / tau + std::expm1(-tt / tau)) / (tt * tt);
+    const double eT = gm_one_minus_eT, var_hat = gm_var_hat;
     const double cross_a = tau * tau * (1.0 - ea) * eT / tt;  // Cov(int_0^a g, g_hat) / sd^2
     const double cross_b = tau * tau * (1.0 - eb) * eT / tt;
     return gm_var * (c_ab - b * cross_a - a * cross_b + a * b * var_hat);
@@ -104,6 +114,11 @@ YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p, const Gauss
             m.k2 * m.wait / 3.0 + 4.0 * std::numbers::ln2 / kPi * b * b;
   m.gm_var = gm.sd_dps * gm.sd_dps;
   m.gm_tau = gm.tau_s > 0.0 ? gm.tau_s : 1.0;
+  if (m.wait > 0.0) {
+    m.gm_one_minus_eT = -std::expm1(-m.wait / m.gm_tau);
+    m.gm_var_hat =
+        2.0 * m.gm_tau * m.gm_tau * (m.wait / m.gm_tau + std::expm1(-m.wait / m.gm_tau)) / (m.wait * m.wait);
+  }
   return m;
 }
 
@@ -134,6 +149,47 @@ double mean_slope(const YawModel& model, const DriftProtocol& p, const std::vect
   return s;
 }
 
+/// The type-7 quantile (linear between order statistics) of sorted values.
+double sorted_quantile(const std::vector<double>& sorted, double p) {
+  const double h = std::clamp(p, 0.0, 1.0) * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+/// E[max of r draws without replacement] from sorted values:
+/// sum_i C(i-1, r-1) / C(K, r) x_(i).
+double sorted_expected_max(const std::vector<double>& sorted, int r) {
+  const auto kk = static_cast<int>(sorted.size());
+  const double log_ckr = std::lgamma(kk + 1.0) - std::lgamma(r + 1.0) - std::lgamma(kk - r + 1.0);
+  double emax = 0;
+  for (int i = r; i <= kk; ++i) {
+    const double log_w = std::lgamma(static_cast<double>(i)) - std::lgamma(static_cast<double>(r)) -
+                         std::lgamma(static_cast<double>(i - r + 1)) - log_ckr;
+    emax += std::exp(log_w) * sorted[static_cast<std::size_t>(i - 1)];
+  }
+  return emax;
+}
+
+/// One exact step of length dt of a Gauss-Markov process g (sd^2 var, time
+/// constant tau) and of its integral over the step, given g at the start:
+/// the innovations h(dt) and int_0^dt h are jointly Gaussian.
+struct GaussMarkovStep {
+  double phi = 1, one_minus_phi = 0, tau = 1;  ///< e^{-dt/tau}, 1 - phi
+  double sd_g = 0, gain = 0, sd_i = 0;         ///< sd of h(dt); E[int h | h(dt)] / h(dt); residual sd
+  GaussMarkovStep(double var, double tau_s, double dt) : tau(tau_s) {
+    one_minus_phi = -std::expm1(-dt / tau);
+    phi = 1.0 - one_minus_phi;
+    const double vg = var * one_minus_phi * (1.0 + phi);
+    const double vi =
+        var * (2.0 * tau * dt - 2.0 * tau * tau * one_minus_phi - tau * tau * one_minus_phi * one_minus_phi);
+    const double c = var * tau * one_minus_phi * one_minus_phi;
+    sd_g = std::sqrt(std::max(0.0, vg));
+    gain = vg > 0.0 ? c / vg : 0.0;
+    sd_i = std::sqrt(std::max(0.0, vi - gain * c));
+  }
+};
+
 }  // namespace
 
 NoiseTerms datasheet_noise_terms() noexcept {
@@ -156,10 +212,11 @@ Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const Dr
   out.approximate = terms.bias_instability_dps > 0.0;
   if (with_sd && model.r == 0.0) {
     const auto m = static_cast<std::size_t>(protocol.readings);
-    std::vector<double> t(m), sd(m);
+    std::vector<double> t(m), sd(m), ex(m);
     for (std::size_t i = 0; i < m; ++i) {
       t[i] = static_cast<double>(i + 1) * protocol.reading_interval_s;
       sd[i] = std::sqrt(model.var(t[i]));
+      ex[i] = std::exp(-t[i] / model.gm_tau);
     }
     double var = 0;
     for (std::size_t i = 0; i < m; ++i) {
@@ -168,7 +225,7 @@ Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const Dr
       double row = 0;
       for (std::size_t j = i + 1; j < m; ++j) {
         if (sd[j] == 0.0) continue;
-        const double r = std::clamp(model.cov(t[i], t[j]) / (sd[i] * sd[j]), -1.0, 1.0);
+        const double r = std::clamp(model.cov(t[i], t[j], ex[i], ex[j]) / (sd[i] * sd[j]), -1.0, 1.0);
         row += c[j] * sd[j] * (std::sqrt(1.0 - r * r) + r * std::asin(r) - 1.0);
       }
       var += 2.0 * c[i] * sd[i] * (2.0 / kPi) * row;
@@ -264,19 +321,9 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
   for (double v : out.slopes_dps) ss += (v - out.mean_dps) * (v - out.mean_dps);
   out.sd_dps = std::sqrt(ss / (n - 1.0));
   out.standard_error_dps = out.sd_dps / std::sqrt(n);
-  // E[max of r draws without replacement] = sum_i C(i-1, r-1) / C(K, r) x_(i).
   std::vector<double> sorted = out.slopes_dps;
   std::sort(sorted.begin(), sorted.end());
-  const int r = protocol.rounds;
-  const auto kk = static_cast<int>(sorted.size());
-  const double log_ckr = std::lgamma(kk + 1.0) - std::lgamma(r + 1.0) - std::lgamma(kk - r + 1.0);
-  double emax = 0;
-  for (int i = r; i <= kk; ++i) {
-    const double log_w = std::lgamma(static_cast<double>(i)) - std::lgamma(static_cast<double>(r)) -
-                         std::lgamma(static_cast<double>(i - r + 1)) - log_ckr;
-    emax += std::exp(log_w) * sorted[static_cast<std::size_t>(i - 1)];
-  }
-  out.expected_max_dps = emax;
+  out.expected_max_dps = sorted_expected_max(sorted, protocol.rounds);
   return out;
 }
 
@@ -290,11 +337,129 @@ Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int
       return make_error(Errc::invalid_argument, "max_of_rounds_quantile: a slope is not finite");
   std::sort(sorted.begin(), sorted.end());
   // P(max of r <= x) = F(x)^r: the max's q quantile is F's q^(1/r) quantile.
+  return sorted_quantile(sorted, std::pow(probability, 1.0 / rounds));
+}
+
+Result<std::vector<double>> sample_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
+                                          std::uint64_t seed, const GaussMarkovBias& gm) {
+  if (auto r = check_terms(terms); !r) return r.error();
+  if (auto r = check_protocol(protocol); !r) return r.error();
+  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
+    return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
+  if (runs < 1) return make_error(Errc::invalid_argument, fmt::format("runs must be >= 1, got {}", runs));
+  const YawModel m = make_model(terms, protocol, gm);
+  const double dt = protocol.reading_interval_s;
+  const std::vector<double> c = slope_weights(protocol.readings, dt);
+  const double sd_e = std::sqrt(m.var_e);
+  const double k = std::sqrt(m.k2);
+  // Rate random walk B(t): increment sd sqrt(dt); int of (B - B(start)) over
+  // a step: mean dB dt / 2, residual variance dt^3 / 12.
+  const double sd_db = std::sqrt(dt);
+  const double q = std::sqrt(m.q2);
+  const bool with_gm = m.gm_var > 0.0;
+  const GaussMarkovStep gm_step(m.gm_var, m.gm_tau, dt);
+  // The integrals' residuals (given the processes' own steps) are
+  // independent of everything else, as is the white noise's increment: one
+  // normal of their summed variance draws all three exactly.
+  const double sd_w =
+      std::sqrt(m.n2 * dt + m.k2 * dt * dt * dt / 12.0 + (with_gm ? gm_step.sd_i * gm_step.sd_i : 0.0));
+  // The calibration's estimate g_hat (a continuous mean over the wait) and
+  // g(0): Var(g_hat) = var * var_hat, Cov(g_hat, g(0)) = var tau (1 - e^{-T/tau}) / T.
+  double hat_gain = 0, hat_sd = 0;
+  if (with_gm) {
+    const double tau = m.gm_tau, tt = m.wait;
+    const double var_hat = 2.0 * tau * tau * (tt / tau + std::expm1(-tt / tau)) / (tt * tt);
+    hat_gain = tau * -std::expm1(-tt / tau) / tt;
+    hat_sd = std::sqrt(std::max(0.0, m.gm_var * (var_hat - hat_gain * hat_gain)));
+  }
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(runs));
+  for (int run = 0; run < runs; ++run) {
+    Rng rng(seed + static_cast<std::uint64_t>(run));
+    const double e = sd_e * rng.normal();
+    double g = 0, g_hat = 0;
+    if (with_gm) {
+      g = std::sqrt(m.gm_var) * rng.normal();
+      g_hat = hat_gain * g + hat_sd * rng.normal();
+    }
+    double w = 0, b = 0, ib = 0, ig = 0, slope = 0;
+    for (int i = 1; i <= protocol.readings; ++i) {
+      const double t = i * dt;
+      w += sd_w * rng.normal();
+      if (k > 0.0) {
+        const double db = sd_db * rng.normal();
+        ib += b * dt + db * dt / 2.0;
+        b += db;
+      }
+      if (with_gm) {
+        const double h = gm_step.sd_g * rng.normal();
+        ig += g * m.gm_tau * gm_step.one_minus_phi + gm_step.gain * h;
+        g = gm_step.phi * g + h;
+      }
+      double yaw = e * t + w + k * ib + ig - g_hat * t + m.mean(t);
+      if (q > 0.0) yaw += q * rng.normal();
+      slope += c[static_cast<std::size_t>(i - 1)] * std::fabs(yaw);
+    }
+    out.push_back(slope);
+  }
+  return out;
+}
+
+Result<double> expected_max_of_rounds(const std::vector<double>& slopes_dps, int rounds) {
+  if (rounds < 1 || slopes_dps.size() < static_cast<std::size_t>(rounds))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("expected_max_of_rounds: need rounds >= 1 and >= {} runs, got {}", rounds,
+                                  slopes_dps.size()));
+  for (double v : slopes_dps)
+    if (!std::isfinite(v))
+      return make_error(Errc::invalid_argument, "expected_max_of_rounds: a slope is not finite");
+  std::vector<double> sorted = slopes_dps;
+  std::sort(sorted.begin(), sorted.end());
+  return sorted_expected_max(sorted, rounds);
+}
+
+double max_band_edge_coverage_sd(int rounds, double probability, int runs) noexcept {
+  if (rounds < 1 || runs < 1 || !(probability > 0.0 && probability < 1.0))
+    return std::numeric_limits<double>::quiet_NaN();
   const double p = std::pow(probability, 1.0 / rounds);
-  const double h = p * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= sorted.size()) return sorted.back();
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+  return rounds * std::pow(p, rounds - 1) * std::sqrt(p * (1.0 - p) / runs);
+}
+
+int max_band_runs(int rounds, double p_low, double p_high, double coverage_sd) noexcept {
+  if (rounds < 1 || !(coverage_sd > 0.0)) return 0;
+  double need = 2.0;
+  for (double q : {p_low, p_high}) {
+    const double sd1 = max_band_edge_coverage_sd(rounds, q, 1);  // sd with one run; falls as 1/sqrt(runs)
+    if (std::isfinite(sd1))
+      need = std::max(need, std::ceil((sd1 / coverage_sd) * (sd1 / coverage_sd) - 1e-9));
+  }
+  return static_cast<int>(std::max<double>(need, rounds));
+}
+
+Result<MaxBand> max_of_rounds_band(const std::vector<double>& slopes_dps, int rounds, double p_low,
+                                   double p_high) {
+  auto lo = max_of_rounds_quantile(slopes_dps, rounds, p_low);
+  if (!lo) return lo.error();
+  auto hi = max_of_rounds_quantile(slopes_dps, rounds, p_high);
+  if (!hi) return hi.error();
+  std::vector<double> sorted = slopes_dps;
+  std::sort(sorted.begin(), sorted.end());
+  const auto n = static_cast<double>(sorted.size());
+  auto se = [&](double q) {
+    const double p = std::pow(q, 1.0 / rounds);
+    const double s = std::sqrt(p * (1.0 - p) / n);
+    return (sorted_quantile(sorted, p + s) - sorted_quantile(sorted, p - s)) / 2.0;
+  };
+  MaxBand band;
+  band.low_dps = *lo;
+  band.high_dps = *hi;
+  band.low_se_dps = se(p_low);
+  band.high_se_dps = se(p_high);
+  const int runs = static_cast<int>(sorted.size());
+  band.low_coverage_sd = max_band_edge_coverage_sd(rounds, p_low, runs);
+  band.high_coverage_sd = max_band_edge_coverage_sd(rounds, p_high, runs);
+  band.runs = runs;
+  return band;
 }
 
 Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& req) {

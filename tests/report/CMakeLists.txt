@@ -63,7 +63,7 @@ endforeach()
 # summary, the JSON ("prediction", equal to 'gyro-report predict --json') and
 # the HTML (check_prediction.py).
 set(GYRO_PREDICTION_CASES json_matches_predict rounds_and_models text_summary figures_and_html reading_interval
-  errors)
+  errors recommend_band)
 foreach(case ${GYRO_PREDICTION_CASES})
   add_test(NAME report.prediction.${case}
            COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_prediction.py

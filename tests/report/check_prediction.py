@@ -29,7 +29,7 @@ from reporttest import check
 
 EXAMPLE_NS = [10, 50, 100, 500, 1000]
 EXAMPLE_READINGS = 3000  # rows per log in examples/campaign
-MC_RUNS = 40             # --predict-runs default
+MC_RUNS = 1079           # --predict-runs default for 5 rounds: gyro::max_band_runs(5)
 
 
 def predict_json(*extra):
@@ -53,7 +53,8 @@ def check_matches(pred, ref, what):
 
 
 BAND_KEYS = ("closed_form_sd_slope_dps", "mean_band_low_slope_dps", "mean_band_high_slope_dps",
-             "max_band_low_slope_dps", "max_band_high_slope_dps")
+             "max_band_low_slope_dps", "max_band_high_slope_dps", "max_band_low_se_slope_dps",
+             "max_band_high_se_slope_dps")
 
 
 def check_bands(pred, ref, what):
@@ -80,6 +81,10 @@ def check_bands(pred, ref, what):
         # White noise with the bias error dominant: the slope is nearly a
         # half-normal variable, sd / mean = sqrt(pi/2 - 1) = 0.756.
         check(0.6 < sd / mean < 0.9, f"{what}: N={n} sd/mean = {sd / mean:.3f}, a half-normal has 0.756")
+        width = s["max_band_high_slope_dps"] - s["max_band_low_slope_dps"]
+        for edge in ("low", "high"):
+            se = s[f"max_band_{edge}_se_slope_dps"]
+            check(0 < se < 0.2 * width, f"{what}: N={n} the {edge} edge's standard error {se} vs width {width}")
         mx = s["monte_carlo_expected_max_slope_dps"]
         check(s["max_band_low_slope_dps"] < mx < s["max_band_high_slope_dps"],
               f"{what}: N={n} expected max {mx} outside its band "
@@ -114,8 +119,13 @@ def case_json_matches_predict():
     check(pred["model"] == "datasheet", f"model {pred['model']!r}, expected 'datasheet'")
     check(pred["rounds"] == 5 and pred["monte_carlo_runs"] == MC_RUNS and pred["seed"] == 1,
           f"rounds/runs/seed {pred['rounds']}/{pred['monte_carlo_runs']}/{pred['seed']}")
+    # The runs follow from the band of the maximum: each edge's coverage
+    # within 0.02 (1 sd), said in the JSON.
+    check(pred["monte_carlo_runs_from"] == "automatic", f"runs from {pred['monte_carlo_runs_from']!r}")
+    cov = pred["max_band_edge_coverage_sd"]
+    check(len(cov) == 2 and all(0 < v <= 0.02 for v in cov), f"max_band_edge_coverage_sd {cov}")
     check(pred["readings"] == EXAMPLE_READINGS, f"readings {pred['readings']}, the logs have {EXAMPLE_READINGS}")
-    ref = predict_json("--readings", str(EXAMPLE_READINGS), "--rounds", "5", "--mc-runs", str(MC_RUNS))
+    ref = predict_json("--readings", str(EXAMPLE_READINGS), "--rounds", "5")
     check_matches(pred, ref, "report --predict")
     # White noise only, independent samples would give sd = N/sqrt(T) for the
     # bias error; the mean slope is sqrt(2/pi) of it, to within the DLPF's
@@ -133,6 +143,10 @@ def case_json_matches_predict():
     pred2 = report_json("--predict", "--seed", "7", "--predict-runs", "20")["prediction"]
     ref2 = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", "20", "--seed", "7")
     check_matches(pred2, ref2, "report --predict --seed 7 --predict-runs 20")
+    check(pred2["monte_carlo_runs"] == 20 and pred2["monte_carlo_runs_from"] == "option" and
+          pred2["max_band_edge_coverage_sd"][1] > 0.1,
+          f"--predict-runs 20: runs {pred2['monte_carlo_runs']} from {pred2['monte_carlo_runs_from']!r}, "
+          f"coverage sd {pred2['max_band_edge_coverage_sd']} (20 runs cannot resolve the 90 % edge)")
 
 
 def case_rounds_and_models():
@@ -141,7 +155,7 @@ def case_rounds_and_models():
     pred = json.loads(out)["prediction"]
     check(pred["model"] == "rig model", f"model {pred['model']!r}")
     check(pred["readings"] == 4000, f"--rounds has no points: readings {pred['readings']}, expected 4000")
-    ref = predict_json("--rig-model", "--mc-runs", str(MC_RUNS))
+    ref = predict_json("--rig-model")
     check_matches(pred, ref, "--rounds --predict --rig-model")
     check_bands(pred, ref, "--rounds --predict --rig-model")
     with tempfile.TemporaryDirectory() as tmp:
@@ -151,7 +165,7 @@ def case_rounds_and_models():
                                        "rate_random_walk_dps_per_sqrt_s": 2e-4}}, f)
         pred = report_json("--predict", "--allan-json", allan)["prediction"]
         check(pred["model"] == "Allan fit", f"model {pred['model']!r}")
-        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
+        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS))
         check_matches(pred, ref, "--predict --allan-json")
         check_bands(pred, ref, "--predict --allan-json")
         # A rate ramp leaves the closed form without a standard deviation:
@@ -159,7 +173,7 @@ def case_rounds_and_models():
         with open(allan, "w") as f:
             json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.005, "rate_ramp_dps2": 1e-6}}, f)
         pred = report_json("--predict", "--allan-json", allan)["prediction"]
-        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
+        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS))
         for s in pred["slopes"]:
             n = s["samples"]
             check(s["mean_band_from"] == "monte_carlo" and s["closed_form_sd_slope_dps"] is None,
@@ -175,7 +189,7 @@ def case_rounds_and_models():
 def case_text_summary():
     out, _ = rt.run_ok(rt.EXAMPLES, "-q", "--predict")
     check("Prediction (datasheet" in out, "no prediction table on stdout")
-    ref = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
+    ref = predict_json("--readings", str(EXAMPLE_READINGS))
     plain = report_json()
     measured = {c["samples"]: c for c in plain["conditions"]}
     lines = out[out.index("Prediction ("):].splitlines()
@@ -198,6 +212,9 @@ def case_text_summary():
             lo, hi = (float(v) for v in text.split(".."))
             check(abs(lo - ref[n][lo_key]) <= 5e-5 and abs(hi - ref[n][hi_key]) <= 5e-5,
                   f"N={n}: band {text}, predict says {ref[n][lo_key]}..{ref[n][hi_key]}")
+    check(f"Monte Carlo, {MC_RUNS} runs (enough for that band)" in out and "holds the maximum with 80 %" in out,
+          "the summary does not say how many runs and what the band holds")
+    check("max_band edges' Monte Carlo standard errors (deg/s): N=10 " in out, "no edge standard errors")
     plain_out, _ = rt.run_ok(rt.EXAMPLES, "-q")
     check("Prediction" not in plain_out, "the prediction is printed without --predict")
 
@@ -221,7 +238,7 @@ def case_figures_and_html():
         cf.check_self_contained(text, page)
         check('<table id="prediction">' in text, "no prediction table in the HTML")
         check(text.count("predicted (datasheet)") >= 2, "the inline SVGs do not name the prediction")
-        ref = predict_json("--readings", str(EXAMPLE_READINGS), "--mc-runs", str(MC_RUNS))
+        ref = predict_json("--readings", str(EXAMPLE_READINGS))
         for n in EXAMPLE_NS:
             cell = f"{ref[n]['closed_form_mean_slope_dps']:.4f}"
             check(f"<tr><td>{n}</td>" in text and cell in text, f"HTML: N={n} predicted mean {cell} missing")
@@ -279,10 +296,10 @@ def case_reading_interval():
         check(pred["readings"] == 400, f"readings {pred['readings']}, the logs have 400")
         check("interval" not in err, f"a note about the interval although the logs agree: {err!r}")
         out, _ = rt.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
-                           "--reading-interval-s", "0.01", "--mc-runs", str(MC_RUNS), "--json", "-")
+                           "--reading-interval-s", "0.01", "--json", "-")
         ref = {p["samples"]: p for p in json.loads(out)["predictions"]}
         at15, _ = rt.run_ok("predict", "--samples", "10,100", "--rounds", "2", "--readings", "400",
-                            "--mc-runs", str(MC_RUNS), "--json", "-")
+                            "--json", "-")
         ref15 = {p["samples"]: p for p in json.loads(at15)["predictions"]}
         for s in pred["slopes"]:
             n = s["samples"]
@@ -331,6 +348,24 @@ def case_errors():
     check(rc == 1 and "allan.json" in err and out == "", f"missing Allan JSON: exit {rc}, stderr {err!r}")
     rc, _, err = rt.run(rt.EXAMPLES, "--predict", "--predict-runs", "0")
     check(rc == 2, f"--predict-runs 0: exit {rc}, expected 2")
+
+
+def case_recommend_band():
+    """recommend's band of the maximum: as many runs as its rounds need
+    (gyro::max_band_runs: 4279 for 20), said in the JSON and the text, the
+    expected maximum inside, each edge's accuracy stated; --mc-runs
+    overrides and the coarser accuracy is said."""
+    out, _ = rt.run_ok("recommend", "--max-wait-s", "0.5", "--rounds", "20", "--readings", "400", "--json", "-")
+    mc = json.loads(out)["monte_carlo"]
+    check(mc["runs"] == 4279 and mc["runs_from"] == "automatic", f"recommend runs {mc['runs']} from {mc['runs_from']!r}")
+    check(mc["max_band_low_slope_dps"] < mc["expected_max_slope_dps"] < mc["max_band_high_slope_dps"],
+          f"recommend: expected max {mc['expected_max_slope_dps']} outside its band")
+    check(all(0 < v <= 0.02 for v in mc["max_band_edge_coverage_sd"]), f"coverage sd {mc['max_band_edge_coverage_sd']}")
+    width = mc["max_band_high_slope_dps"] - mc["max_band_low_slope_dps"]
+    check(0 < mc["max_band_high_se_slope_dps"] < 0.2 * width, f"upper edge se {mc['max_band_high_se_slope_dps']}")
+    text, _ = rt.run_ok("recommend", "--max-wait-s", "0.5", "--rounds", "20", "--readings", "400", "--mc-runs", "40")
+    check("Monte Carlo (40 runs, --mc-runs)" in text and "falls in" in text, f"recommend text: {text!r}")
+    check("coverage +- " in text, "recommend does not say the band's accuracy")
 
 
 if __name__ == "__main__":

@@ -346,27 +346,27 @@ Campaigns simulate_campaigns(const DriftProtocol& p, double bias_error_sd, int c
   return out;
 }
 
-/// The band the report draws for the maximum over the rounds, by the
-/// report's default: the 10 % / 90 % quantiles from 40 sensor-model runs.
-std::pair<double, double> report_max_band(const DriftProtocol& p) {
-  gyro::SensorConfig white;
-  white.bias_instability_dps = 0.0;
-  white.rate_random_walk_dps_rts = 0.0;
-  gyro::MonteCarloOptions mc;
-  mc.runs = std::max(40, p.rounds);
-  mc.seed = 1000 + static_cast<std::uint64_t>(p.samples);
-  auto d = gyro::predict_slope_monte_carlo(white, p, mc);
+/// The band the report draws for the maximum over the rounds: the 10 % / 90 %
+/// quantiles from as many runs of the model as max_band_runs asks for.
+gyro::MaxBand report_max_band(const DriftProtocol& p) {
+  const int runs = gyro::max_band_runs(p.rounds);
+  auto d = gyro::sample_slopes(gyro::datasheet_noise_terms(), p, runs,
+                               1000 + static_cast<std::uint64_t>(p.samples));
   EXPECT_TRUE(d);
-  if (!d) return {0, 0};
-  return {*gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.1),
-          *gyro::max_of_rounds_quantile(d->slopes_dps, p.rounds, 0.9)};
+  if (!d) return {};
+  auto band = gyro::max_of_rounds_band(*d, p.rounds, 0.1, 0.9);
+  EXPECT_TRUE(band);
+  return band ? *band : gyro::MaxBand{};
 }
 
 TEST(PredictionCoverage, BandsHoldTheirPromiseOverSimulatedCampaigns) {
   // Tolerance: coverage over C campaigns per N (pooled over the N) is
   // binomial, sd sqrt(q (1 - q) / C_total); each band's own Monte Carlo
-  // error is promised below 0.03 in coverage (1 sd), averaged over the
-  // independent bands of the N. The check allows 3.5 sd of the sum.
+  // error is promised below 0.03 in coverage (1 sd; max_band_runs gives
+  // 0.02 per edge), averaged over the independent bands of the N. The check
+  // allows 3.5 sd of the sum: +-0.085 around 80 %; the mean band has no
+  // Monte Carlo in it (closed form), so +-0.066 around 68.3 %. Today's
+  // failure it guards against: 40 runs gave 68 % (R = 5) and 36 % (R = 20).
   const int campaigns = 600;
   const int ns[] = {10, 100};
   const double band_sd = 0.03;
@@ -380,7 +380,10 @@ TEST(PredictionCoverage, BandsHoldTheirPromiseOverSimulatedCampaigns) {
       p.dlpf_bandwidth_hz = gyro::dlpf_bandwidth_hz(2);
       auto cf = gyro::predict_slope_closed_form(gyro::datasheet_noise_terms(), p, /*with_sd=*/true);
       ASSERT_TRUE(cf && cf->sd_dps);
-      const auto [lo, hi] = report_max_band(p);
+      const gyro::MaxBand band = report_max_band(p);
+      EXPECT_LE(band.high_coverage_sd, band_sd) << "R = " << rounds << ": the band's promised accuracy";
+      EXPECT_LE(band.low_coverage_sd, band_sd) << "R = " << rounds;
+      const double lo = band.low_dps, hi = band.high_dps;
       const double se = *cf->sd_dps / std::sqrt(static_cast<double>(rounds));
       const Campaigns sim = simulate_campaigns(p, cf->bias_error_sd_dps, campaigns,
                                                77 + static_cast<std::uint64_t>(n * rounds));
@@ -398,6 +401,111 @@ TEST(PredictionCoverage, BandsHoldTheirPromiseOverSimulatedCampaigns) {
     EXPECT_NEAR(mean_cov, 0.6827, 3.5 * std::sqrt(0.6827 * 0.3173 / total))
         << "R = " << rounds << ": the mean +- 1 SE band";
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(PredictionSampler, MatchesTheClosedFormMeanAndSd) {
+  // The sampler draws from the closed form's model: its mean and sd must be
+  // the closed form's within their Monte Carlo errors, for white noise
+  // through the DLPF, the rig's rate random walk and Gauss-Markov bias, and
+  // a rate ramp with quantisation noise (mean only: no closed-form sd).
+  const gyro::ClosedFormInputs rig = gyro::closed_form_inputs(gyro::SensorConfig{}, 2);
+  NoiseTerms ramp = gyro::datasheet_noise_terms();
+  ramp.rate_ramp_dps2 = 2e-4;
+  ramp.quantization_deg = 0.01;
+  struct Case {
+    const char* name;
+    NoiseTerms terms;
+    gyro::GaussMarkovBias gm;
+    int samples;
+  };
+  const Case cases[] = {{"datasheet", gyro::datasheet_noise_terms(), {}, 10},
+                        {"rig", rig.terms, rig.gauss_markov, 1000},
+                        {"ramp", ramp, {}, 100}};
+  const int runs = 3000;
+  for (const Case& c : cases) {
+    DriftProtocol p;
+    p.samples = c.samples;
+    p.readings = 400;
+    p.dlpf_bandwidth_hz = rig.dlpf_bandwidth_hz;
+    auto cf = gyro::predict_slope_closed_form(c.terms, p, true, c.gm);
+    auto s = gyro::sample_slopes(c.terms, p, runs, 5, c.gm);
+    ASSERT_TRUE(cf && s) << c.name;
+    double sum = 0, ss = 0;
+    for (double v : *s) sum += v;
+    const double mean = sum / runs;
+    for (double v : *s) ss += (v - mean) * (v - mean);
+    const double sd = std::sqrt(ss / (runs - 1));
+    EXPECT_NEAR(mean, cf->mean_dps, 4.0 * sd / std::sqrt(runs)) << c.name;
+    if (cf->sd_dps) {
+      EXPECT_NEAR(sd / *cf->sd_dps, 1.0, 0.06) << c.name;  // sd of an sd: ~2 % here
+    }
+  }
+}
+
+TEST(PredictionSampler, IsReproducibleAndRejectsBadInput) {
+  DriftProtocol p;
+  p.readings = 50;
+  auto a = gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 20, 3);
+  auto b = gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 20, 3);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(*a, *b);
+  auto c = gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 20, 4);
+  ASSERT_TRUE(c);
+  EXPECT_EQ((*a)[1], (*c)[0]) << "run r uses seed + r";
+  EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 0, 1));
+  EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 5, 1, {0.01, 0.0}));
+  p.samples = 0;
+  EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 5, 1));
+}
+
+TEST(PredictionSampler, RunsForTheBandFollowTheRounds) {
+  // Each edge's coverage sd at the chosen runs is at most 0.02, and one run
+  // fewer would not do for the binding (upper) edge.
+  for (int rounds : {1, 3, 5, 20, 100}) {
+    const int n = gyro::max_band_runs(rounds);
+    EXPECT_LE(gyro::max_band_edge_coverage_sd(rounds, 0.9, n), 0.02) << rounds;
+    EXPECT_LE(gyro::max_band_edge_coverage_sd(rounds, 0.1, n), 0.02) << rounds;
+    EXPECT_GT(gyro::max_band_edge_coverage_sd(rounds, 0.9, n - 1), 0.02) << rounds;
+  }
+  EXPECT_EQ(gyro::max_band_runs(1), 225);  // 0.3 / 0.02, squared
+  EXPECT_EQ(gyro::max_band_runs(3), 652);
+  EXPECT_EQ(gyro::max_band_runs(5), 1079);
+  EXPECT_EQ(gyro::max_band_runs(20), 4279);
+  // 40 runs (the old default) at R = 20: the upper edge's coverage scatters by 0.2.
+  EXPECT_GT(gyro::max_band_edge_coverage_sd(20, 0.9, 40), 0.2);
+  EXPECT_TRUE(std::isnan(gyro::max_band_edge_coverage_sd(0, 0.9, 40)));
+}
+
+TEST(PredictionSampler, BandEdgesCarryTheirStandardErrors) {
+  // Exponential runs: the edge's sd over repeated estimates must match the
+  // standard error the band reports (within 25 %: 60 repeats).
+  std::mt19937_64 rng(11);
+  std::exponential_distribution<double> draw(1.0);
+  const int runs = 1080, repeats = 60;
+  std::vector<double> edges;
+  double se_sum = 0;
+  for (int k = 0; k < repeats; ++k) {
+    std::vector<double> v(runs);
+    for (double& x : v) x = draw(rng);
+    auto band = gyro::max_of_rounds_band(v, 5, 0.1, 0.9);
+    ASSERT_TRUE(band);
+    EXPECT_EQ(band->runs, runs);
+    edges.push_back(band->high_dps);
+    se_sum += band->high_se_dps;
+  }
+  double mean = 0, ss = 0;
+  for (double e : edges) mean += e / repeats;
+  for (double e : edges) ss += (e - mean) * (e - mean);
+  EXPECT_NEAR(std::sqrt(ss / (repeats - 1)) / (se_sum / repeats), 1.0, 0.25);
+  EXPECT_NEAR(mean, -std::log(1.0 - std::pow(0.9, 0.2)), 3.0 * se_sum / repeats / std::sqrt(repeats));
+  auto emax = gyro::expected_max_of_rounds({1.0, 2.0, 3.0}, 3);
+  ASSERT_TRUE(emax);
+  EXPECT_DOUBLE_EQ(*emax, 3.0);
+  EXPECT_FALSE(gyro::expected_max_of_rounds({1.0, 2.0}, 3));
 }
 
 }  // namespace

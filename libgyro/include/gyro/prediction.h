@@ -158,6 +158,56 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
 /// non-finite slope.
 Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int rounds, double probability);
 
+/// Draws of one run's slope from the closed form's own Gaussian model (the
+/// model predict_slope_closed_form takes the mean of, with `gm` on top),
+/// sampled exactly at the reading times: the constant rate error after
+/// calibration, the white noise's angle random walk, the rate random walk
+/// and the Gauss-Markov bias (each by its exact discrete step), Q on each
+/// reading and the rate ramp's mean. No quantisation and no integration step:
+/// a few normals per reading, about 100 times cheaper than
+/// predict_slope_monte_carlo, so the thousands of runs a band of the maximum
+/// over many rounds needs take seconds. Run r uses the generator
+/// gyro::Rng(seed + r): reproducible on every platform. Fails with
+/// invalid_argument (terms, protocol or gm out of domain, runs < 1).
+Result<std::vector<double>> sample_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
+                                          std::uint64_t seed, const GaussMarkovBias& gm = {});
+
+/// E[max of `rounds` draws without replacement] from the runs `slopes_dps`
+/// (order statistics; every run counts), deg/s. Needs rounds >= 1 and at
+/// least `rounds` finite slopes (else invalid_argument).
+Result<double> expected_max_of_rounds(const std::vector<double>& slopes_dps, int rounds);
+
+/// How far off the coverage of a band edge estimated from `runs` simulated
+/// runs is: the edge at the max's `probability` quantile is one run's
+/// p = probability^(1/rounds) quantile; its true distribution value F(edge)
+/// scatters like a uniform order statistic, sd sqrt(p (1 - p) / runs), so
+/// P(max <= edge) = F(edge)^rounds scatters with sd
+/// rounds p^(rounds - 1) sqrt(p (1 - p) / runs). Distribution-free. For
+/// rounds >= 1, runs >= 1, probability in (0, 1) (else NaN).
+double max_band_edge_coverage_sd(int rounds, double probability, int runs) noexcept;
+
+/// The smallest number of runs for which both edges (the max's p_low and
+/// p_high quantiles) have max_band_edge_coverage_sd <= `coverage_sd`, and at
+/// least `rounds` and 2: 225 for 1 round, 652 for 3, 1079 for 5, 4279 for 20
+/// with the defaults (it grows like rounds: the 0.9^(1/R) quantile moves
+/// into the tail). Arguments as max_band_edge_coverage_sd, coverage_sd > 0.
+int max_band_runs(int rounds, double p_low = 0.1, double p_high = 0.9, double coverage_sd = 0.02) noexcept;
+
+/// The band of the maximum over `rounds` runs with its own accuracy.
+struct MaxBand {
+  double low_dps = 0, high_dps = 0;                  ///< the max's p_low / p_high quantiles, deg/s
+  double low_se_dps = 0, high_se_dps = 0;            ///< Monte Carlo standard error of each edge, deg/s
+  double low_coverage_sd = 0, high_coverage_sd = 0;  ///< max_band_edge_coverage_sd of each edge
+  int runs = 0;                                      ///< simulated runs it comes from
+};
+
+/// The band from simulated runs: edges by max_of_rounds_quantile; each
+/// edge's standard error the half-distance between the runs' quantiles at
+/// p -+ sqrt(p (1 - p) / runs) (the order statistics one binomial sd either
+/// side, distribution-free). Fails as max_of_rounds_quantile.
+Result<MaxBand> max_of_rounds_band(const std::vector<double>& slopes_dps, int rounds, double p_low = 0.1,
+                                   double p_high = 0.9);
+
 /// A sensor configuration whose physics has these terms: white density N,
 /// rate random walk K; bias instability B as the Gauss-Markov process of
 /// gyro/sensor_noise.h with correlation time `bias_tau_s` and sd 1.52 B (a
