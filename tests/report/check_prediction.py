@@ -149,13 +149,20 @@ def case_json_matches_predict():
           f"coverage sd {pred2['max_band_edge_coverage_sd']} (20 runs cannot resolve the 90 % edge)")
 
 
+LIGHT_REPORT = ("--predict-runs", "300")
+LIGHT_PREDICT = ("--mc-runs", "300")
+
+
 def case_rounds_and_models():
+    # 300 runs on both sides: this case is about the noise models and the
+    # rounds, not the run count (json_matches_predict checks the automatic
+    # runs), and 300 keep its ASan run well inside the timeout.
     rounds = os.path.join(rt.FIX, "paper", "regression_rounds.csv")
-    out, _ = rt.run_ok("--rounds", rounds, "--json", "-", "--predict", "--rig-model", "-q")
+    out, _ = rt.run_ok("--rounds", rounds, "--json", "-", "--predict", "--rig-model", "-q", *LIGHT_REPORT)
     pred = json.loads(out)["prediction"]
     check(pred["model"] == "rig model", f"model {pred['model']!r}")
     check(pred["readings"] == 4000, f"--rounds has no points: readings {pred['readings']}, expected 4000")
-    ref = predict_json("--rig-model")
+    ref = predict_json("--rig-model", *LIGHT_PREDICT)
     check_matches(pred, ref, "--rounds --predict --rig-model")
     check_bands(pred, ref, "--rounds --predict --rig-model")
     with tempfile.TemporaryDirectory() as tmp:
@@ -163,17 +170,17 @@ def case_rounds_and_models():
         with open(allan, "w") as f:
             json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.01,
                                        "rate_random_walk_dps_per_sqrt_s": 2e-4}}, f)
-        pred = report_json("--predict", "--allan-json", allan)["prediction"]
+        pred = report_json("--predict", "--allan-json", allan, *LIGHT_REPORT)["prediction"]
         check(pred["model"] == "Allan fit", f"model {pred['model']!r}")
-        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS))
+        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), *LIGHT_PREDICT)
         check_matches(pred, ref, "--predict --allan-json")
         check_bands(pred, ref, "--predict --allan-json")
         # A rate ramp leaves the closed form without a standard deviation:
         # the mean band then takes the Monte Carlo's, and says so.
         with open(allan, "w") as f:
             json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.005, "rate_ramp_dps2": 1e-6}}, f)
-        pred = report_json("--predict", "--allan-json", allan)["prediction"]
-        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS))
+        pred = report_json("--predict", "--allan-json", allan, *LIGHT_REPORT)["prediction"]
+        ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), *LIGHT_PREDICT)
         for s in pred["slopes"]:
             n = s["samples"]
             check(s["mean_band_from"] == "monte_carlo" and s["closed_form_sd_slope_dps"] is None,
