@@ -130,7 +130,7 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
       ->type_name("FILE|-");
 }
 
-/// The terms, the Gauss-Markov bias and the simulated sensor they stand for.
+/// The terms and the Gauss-Markov bias (what the closed form and the Monte Carlo take).
 struct NoiseModel {
   NoiseTerms terms;
   GaussMarkovBias gm;  ///< exact Gauss-Markov bias (rig model only)
