@@ -99,14 +99,14 @@ TEST(SessionOnFtdi16, PaperFrameNeverTakesALateReply) {
 // 16 ms FTDI that reply answers the request before it: learned from it, the
 // seq would accept every later reply one window late, a whole run of rows
 // one interval off. A window with no request tells a late reply from a lost
-// one; then the seq rejects the late replies and the run is cut, never
-// written at the wrong time.
+// one; late, the run is cut (and the campaign gives up), never written at
+// the wrong time.
 TEST(SessionOnFtdi16, ExtendedFrameNeverTakesALateReply) {
   int wrong = 0;
   SessionStats st;
   std::size_t rows = 0;
   ftdi_case(FrameChoice::extended, wrong, st, rows);
-  EXPECT_GT(st.stale_replies, 0u);
+  EXPECT_GT(st.out_of_step, 0u);  // the late replies were seen, and the runs cut
   EXPECT_EQ(wrong, 0) << rows << " rows, " << st.timeouts << " timeouts, " << st.stale_replies
                       << " stale replies, " << st.out_of_step << " runs out of step";
 }

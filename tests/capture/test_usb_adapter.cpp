@@ -194,6 +194,10 @@ TEST(UsbAdapter, LateRepliesHintWhenTheLinkHoldsReplies) {
   EXPECT_NE(paper->find("48 of 148 requests timed out, 24 replies arrived late"), std::string::npos) << *paper;
   EXPECT_NE(paper->find("ATTR{device/latency_timer}=\"1\""), std::string::npos) << *paper;
   EXPECT_NE(paper->find("5: no USB adapter known to sysfs"), std::string::npos) << *paper;
+  // Paper frame on the rig's ftdi:16: few late frames decoded, most flushed
+  // between windows (300 bytes: 100 frames).
+  EXPECT_TRUE(late_replies_hint(pty, {324, 124, 20, 0, 300}).has_value());
+  EXPECT_FALSE(late_replies_hint(pty, {441, 241, 12, 0, 9}).has_value());
   // Runs cut out of step (the extended frame's seq saw the replies stay behind).
   const auto ext = late_replies_hint(pty, {406, 340, 190, 4});
   ASSERT_TRUE(ext.has_value());

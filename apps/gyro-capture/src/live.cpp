@@ -151,7 +151,7 @@ class LiveCapture {
                        static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
     }
     if (!session_.message().empty()) line(session_.message());
-    if (auto hint = late_replies_hint(adapter_, {st.requests, st.timeouts, st.stale_replies, st.out_of_step})) {
+    if (auto hint = late_replies_hint(adapter_, {st.requests, st.timeouts, st.stale_replies, st.out_of_step, st.stale_bytes})) {
       line(*hint);
     }
     if (port_error_) {

@@ -346,8 +346,10 @@ void Session::send_poll(Time now) {
     probe_window_ = true;
     window_open_ = true;
     window_sent_ = sent;
-    window_end_ = sent + config_.reply_timeout;
     schedule_->advance(sent);
+    // Listen for the whole slot: a late reply may come any time before the
+    // next request (which closes this window first).
+    window_end_ = std::max(sent + config_.reply_timeout, schedule_->deadline() - std::chrono::microseconds(100));
     return;
   }
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
@@ -382,8 +384,11 @@ void Session::close_window_as_timeout(Time now) {
   window_open_ = false;
   quiet_at_.reset();
   if (probe_window_) {
-    // Quiet without a request: the reply that taught the seq was on time.
     probe_window_ = false;
+    // Bytes flushed or dropped since the probe was decided are a reply to
+    // the request before it: late. Quiet: the reply that taught the seq
+    // was on time.
+    if (stats_.stale_bytes > probe_stale_mark_) replies_late(now);
     return;
   }
   ++stats_.timeouts;
@@ -619,17 +624,10 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
     const bool anchored = expected_seq_.has_value();
     expected_seq_ = static_cast<std::uint16_t>(ext->seq + 1u);
     if (probe_window_) {
-      // A reply where no request was sent: the device's replies come later
-      // than the reply window. The seq, now right, rejects them from here
-      // on (the run is then cut as out of step), instead of taking each
-      // one for the next request's.
+      // A reply where no request was sent: late.
       probe_window_ = false;
-      window_open_ = false;
-      quiet_at_.reset();
       ++stats_.stale_replies;
-      host_.note(fmt::format("N={} round {}: a reply came in a window with no request: the device's replies "
-                             "arrive later than the reply window",
-                             stats_.samples, stats_.round));
+      replies_late(now);
       return;
     }
     streak_lag_.reset();
@@ -668,6 +666,7 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
       // row of the run one interval off. Not taken; the next slot sends no
       // request, and whether a reply comes in it tells which.
       probe_next_ = true;
+      probe_stale_mark_ = stats_.stale_bytes;
       return;
     }
     yaw_deg = static_cast<double>(ext->yaw_udeg) * 1e-6;
@@ -715,6 +714,17 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
     if (phase_ == Phase::finished) return;
     next_run(now);
   }
+}
+
+void Session::replies_late(Time now) {
+  // How late is not known (a seq learned now could still be off by the
+  // replies in flight), so no row of this attempt can be trusted to its
+  // time: the run is cut and done again, and the campaign gives up after
+  // kMaxRestarts with the reason (and the adapter hint, live.cpp).
+  ++stats_.out_of_step;
+  device_restarted("a reply came in a window with no request: the device's replies arrive later than the reply "
+                   "window (a USB adapter's latency timer, or a slow link)",
+                   now);
 }
 
 void Session::device_restarted(std::string reason, Time now) {

@@ -333,6 +333,8 @@ class Session {
   int unanchored_timeouts_ = 0;  ///< windows of this run timed out before its seq was known
   bool probe_next_ = false;      ///< the next slot sends no request (probe_window_)
   bool probe_window_ = false;    ///< the open window had no request: a reply in it is late
+  std::uint64_t probe_stale_mark_ = 0;  ///< stats_.stale_bytes when the probe was decided
+  void replies_late(Time now);
   std::optional<std::uint16_t> stale_lag_;     ///< lag of this window's stale replies (one lag seen)
   bool stale_mixed_ = false;                   ///< this window saw stale replies of different lags
   std::optional<std::uint16_t> streak_lag_;    ///< lag of the windows counted in out_of_step_streak_

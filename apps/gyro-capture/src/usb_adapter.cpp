@@ -42,9 +42,9 @@ struct KnownChip {
 
 // USB ids of the adapters found on Arduino boards and their clones.
 constexpr KnownChip kChips[] = {
-    {0x1a86, 0x7523, "CH340"},  {0x1a86, 0x5523, "CH341"},   {0x1a86, 0x55d4, "CH9102"},
-    {0x0403, 0x6001, "FT232R"}, {0x0403, 0x6015, "FT231X"},  {0x0403, 0x6014, "FT232H"},
-    {0x0403, 0x6010, "FT2232"}, {0x10c4, 0xea60, "CP210x"},  {0x10c4, 0xea70, "CP2105"},
+    {0x1a86, 0x7523, "CH340"},  {0x1a86, 0x5523, "CH341"},  {0x1a86, 0x55d4, "CH9102"},
+    {0x0403, 0x6001, "FT232R"}, {0x0403, 0x6015, "FT231X"}, {0x0403, 0x6014, "FT232H"},
+    {0x0403, 0x6010, "FT2232"}, {0x10c4, 0xea60, "CP210x"}, {0x10c4, 0xea70, "CP2105"},
 };
 
 std::string chip_name(std::optional<std::uint16_t> vendor, std::optional<std::uint16_t> product,
@@ -118,8 +118,8 @@ std::string describe(const UsbAdapter& a) {
   }
   std::string text = a.chip;
   if (a.vendor && a.product) {
-    text += fmt::format(" ({:04x}:{:04x}{}{})", *a.vendor, *a.product, a.driver.empty() ? "" : ", ",
-                        a.driver);
+    text +=
+        fmt::format(" ({:04x}:{:04x}{}{})", *a.vendor, *a.product, a.driver.empty() ? "" : ", ", a.driver);
   }
   if (a.latency_timer_ms) {
     text += fmt::format(", latency timer {} ms", *a.latency_timer_ms);
@@ -157,10 +157,12 @@ std::optional<std::string> latency_problem(const UsbAdapter& a, Duration reply_t
       "{}: the {} holds a short reply up to its latency timer, {} ms, longer than the {:g} ms reply window "
       "(--reply-timeout-ms): most replies would arrive after their window{}. Fix it before the campaign: "
       "lower the timer now (as root: echo 1 > {}), and for good with a udev rule, e.g. "
-      "/etc/udev/rules.d/99-gyro-latency.rules: ACTION==\"add\", SUBSYSTEM==\"tty\", ATTRS{{idVendor}}==\"{}\", "
+      "/etc/udev/rules.d/99-gyro-latency.rules: ACTION==\"add\", SUBSYSTEM==\"tty\", "
+      "ATTRS{{idVendor}}==\"{}\", "
       "ATTRS{{idProduct}}==\"{}\", ATTR{{device/latency_timer}}=\"1\" (then unplug and replug the board)",
       a.tty, a.chip, latency, window_ms, a.low_latency ? "" : " (the driver did not take low latency)",
-      a.latency_timer_path.empty() ? "/sys/class/tty/" + a.tty + "/device/latency_timer" : a.latency_timer_path,
+      a.latency_timer_path.empty() ? "/sys/class/tty/" + a.tty + "/device/latency_timer"
+                                   : a.latency_timer_path,
       vid, pid);
   const double wide_ms = latency + 1.0;
   if (std::chrono::milliseconds(latency + 1) <= interval) {
@@ -179,16 +181,21 @@ std::optional<std::string> latency_problem(const UsbAdapter& a, Duration reply_t
 }
 
 std::optional<std::string> late_replies_hint(const UsbAdapter& a, const LateReplies& seen) {
-  const bool many_late = seen.requests >= 20 && seen.stale_replies * 10 >= seen.requests;
+  // A late paper reply mostly lands between two windows and is flushed
+  // before the next request: count those bytes as 3-byte frames too.
+  const bool many_late =
+      seen.requests >= 20 && (seen.stale_replies + seen.stale_bytes / 3) * 10 >= seen.requests;
   if (seen.out_of_step == 0 && !many_late) return std::nullopt;
   return fmt::format(
       "replies came after their window: {} of {} requests timed out, {} replies arrived late{}. The link "
       "holds them back: {}. A USB adapter does this when it keeps short replies for a latency timer longer "
       "than the window (an FTDI chip at its default 16 ms): lower the timer to 1 ms (a udev rule "
-      "ATTR{{device/latency_timer}}=\"1\", docs/capture.md \"USB adapters\") or widen --reply-timeout-ms (and "
+      "ATTR{{device/latency_timer}}=\"1\", docs/capture.md \"USB adapters\") or widen --reply-timeout-ms "
+      "(and "
       "--interval-ms) past it; an overloaded PC or device does it too",
       seen.timeouts, seen.requests, seen.stale_replies,
-      seen.out_of_step > 0 ? fmt::format(", {} runs cut because the replies stayed behind", seen.out_of_step) : "",
+      seen.out_of_step > 0 ? fmt::format(", {} runs cut because the replies stayed behind", seen.out_of_step)
+                           : "",
       describe(a));
 }
 

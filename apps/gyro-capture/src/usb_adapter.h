@@ -76,7 +76,8 @@ std::vector<std::pair<std::string, std::string>> adapter_metadata(const UsbAdapt
 /// the reply window `reply_timeout`, the message that says so and how to fix
 /// it (the udev rule, writing the timer now, or a wider --reply-timeout-ms
 /// within `interval` and what that costs); nullopt when it fits.
-std::optional<std::string> latency_problem(const UsbAdapter& adapter, Duration reply_timeout, Duration interval);
+std::optional<std::string> latency_problem(const UsbAdapter& adapter, Duration reply_timeout,
+                                           Duration interval);
 
 /// What a campaign saw of late replies (SessionStats' counters).
 struct LateReplies {
@@ -84,13 +85,14 @@ struct LateReplies {
   std::uint64_t timeouts = 0;
   std::uint64_t stale_replies = 0;  ///< replies that came after their window
   std::uint64_t out_of_step = 0;    ///< runs cut because the replies stayed behind
+  std::uint64_t stale_bytes = 0;    ///< bytes flushed before a request (replies that came between windows)
 };
 
 /// After a campaign: when replies came late often enough to blame the link
 /// (a run cut out of step, or at least 20 requests of which a tenth or more
-/// got a late reply), the message naming the adapter (`adapter`, as sysfs
-/// knew it) and the fixes; nullopt otherwise. For adapters sysfs cannot
-/// name (the latency_problem() check before the first run needs a timer).
+/// got a late reply, counting the flushed bytes as paper frames of 3 bytes), the message naming the adapter
+/// (`adapter`, as sysfs knew it) and the fixes; nullopt otherwise. For adapters sysfs cannot name (the
+/// latency_problem() check before the first run needs a timer).
 std::optional<std::string> late_replies_hint(const UsbAdapter& adapter, const LateReplies& seen);
 
 }  // namespace gyro::capture
