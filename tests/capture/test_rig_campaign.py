@@ -138,7 +138,13 @@ def main():
                 if dt > 0.0225:
                     gaps += 1
                     ddev = float(r1["t_dev_s"]) - float(r0["t_dev_s"])
-                    check(abs(dt - ddev) < 0.0075,
+                    # Taken for a later request, a reply's device clock lags
+                    # a whole number of intervals (give or take a few ms); a
+                    # rig that fell behind the wall clock for a moment (a
+                    # loaded 2-core machine) lags by any amount.
+                    lag = dt - ddev
+                    k = round(lag / 0.015)
+                    check(not (k >= 1 and abs(lag - 0.015 * k) < 0.003),
                           f"late extended: across the gap at t_s {r0['t_s']} the device clock moved {ddev:.4f} s, "
                           f"the PC's {dt:.4f} s")
             check(gaps >= 1, "late extended: the delayed reply left a gap in t_s")

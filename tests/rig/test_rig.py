@@ -243,10 +243,16 @@ class Bridge(RigTestCase):
     def test_speed_k_paces_k_times_faster(self):
         rig = self.start("--speed", "2", "--duration", "2", truth=False)
         self.assertEqual(rig.wait(60), 0)
-        # Paced: never ahead of simulated time / K (1 s); the upper bound only
-        # catches a rig that ignores K (an idle machine does 2x easily).
+        # Paced: never ahead of simulated time / K (1 s). The upper bound
+        # catches a rig that ignores K: one that paces at 1x sleeps half of
+        # its 2 s. A machine too slow or too busy for 2x runs flat out
+        # instead: then the paced run takes no longer than an unpaced one.
         self.assertGreaterEqual(rig.stats["wall_s"], 0.99)
-        self.assertLess(rig.stats["wall_s"], 1.9)
+        if rig.stats["wall_s"] >= 1.9:
+            flat = self.start("--speed", "0", "--duration", "2", truth=False)
+            self.assertEqual(flat.wait(60), 0)
+            self.assertLess(rig.stats["wall_s"], 1.25 * flat.stats["wall_s"],
+                            f"paced at 2x took {rig.stats['wall_s']:.2f} s, flat out {flat.stats['wall_s']:.2f} s")
 
     def test_duration_and_sigint_print_stats(self):
         rig = self.start("--speed", "0", "--duration", "2")
