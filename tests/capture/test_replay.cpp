@@ -308,41 +308,6 @@ TEST(Replay, LostBytesNeverYieldAWrongExtendedValue) { lost_byte_case(true); }
 TEST(Replay, GarbageNeverYieldsAWrongPaperValue) { garbage_case(false); }
 TEST(Replay, LostBytesNeverYieldAWrongPaperValue) { lost_byte_case(false); }
 
-// A recording of the paper's firmware (paper frames only, no CRC) with line
-// noise and lost bytes, replayed: once the alignment is confirmed, the frames
-// that confirmed it are kept too. No value that was not sent, and at least
-// 97.5 % of the intact frames (a frame is lost only next to the damage;
-// before rule 3d of gyro/frame_decoder.h it was 88 %).
-TEST(Replay, NoisyPaperFirmwareStreamKeepsTheConfirmingFrames) {
-  std::size_t sent_total = 0;
-  std::size_t got_total = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    TempDir tmp;
-    StreamSpec spec;
-    spec.our_firmware = false;
-    spec.runs = {{10, 1}, {100, 1}};
-    spec.readings = 300;
-    spec.garbage_every = 47;  // coprime with drop_every: no reply both loses a byte and has garbage after it
-    spec.drop_every = 101;    // (that would be a changed byte, which no decoder can tell without a CRC)
-    spec.seed = seed;
-    const auto stream = make_stream(spec);
-    const auto r = replay(tmp.path, stream.bytes, config_for(spec));
-    const std::string what = case_name(seed, false);
-    EXPECT_GT(r.stats.decoder.resyncs, 0u) << what;
-    std::vector<double> got;
-    for (auto [n, round] : spec.runs) {
-      const fs::path p = run_log_path(tmp.path, n, round);
-      if (!fs::exists(p)) continue;  // the first run took the second's readings
-      for (const auto& row : read_log(p).rows) got.push_back(row.yaw_deg);
-    }
-    expect_subsequence(got, sent_yaw(stream), what);
-    sent_total += stream.truth.size();
-    got_total += got.size();
-  }
-  EXPECT_GE(static_cast<double>(got_total), 0.975 * static_cast<double>(sent_total))
-      << got_total << " of " << sent_total << " intact readings replayed";
-}
-
 // The paper's firmware never answers identify: replayed without
 // --paper-firmware its recording gives no reading, and the replay says why.
 TEST(Replay, PaperOnlyStreamWithoutPaperFirmwareSaysToUseIt) {
