@@ -1,4 +1,4 @@
-// <utility> before any Boost.Asio header (DESIGN.md section 5).
+// <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode.
 #include <utility>
 
 #include "attach.h"

@@ -1,5 +1,5 @@
 // <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode
-// (DESIGN.md section 5).
+// (its headers do not compile there without it).
 // clang-format off
 #include <utility>
 // clang-format on

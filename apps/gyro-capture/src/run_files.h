@@ -1,7 +1,7 @@
 // run_files.h: the campaign's log files on disk.
 //
 // One log per run, named n<N>_r<round>.csv in the output directory, in the
-// contract of DESIGN.md section 2 (written by gyro::LogWriter). A run is
+// contract of docs/formats.md (written by gyro::LogWriter). A run is
 // written as NAME.partial (created exclusively: never through a symlink,
 // never over a file) and published as NAME only when it has all its
 // readings, after an fsync, with a rename that never replaces a file
