@@ -342,7 +342,10 @@ std::string to_json(const UiSnapshot& s) {
                        r.completed);
   }
   out += "],\"notes\":[";
-  for (std::size_t i = 0; i < s.notes.size(); ++i) out += (i ? "," : "") + quote(s.notes[i]);
+  for (std::size_t i = 0; i < s.notes.size(); ++i) {
+    if (i) out += ',';  // (appended apart: GCC 12 -O3 warns falsely on "," + std::string)
+    out += quote(s.notes[i]);
+  }
   out += "]}";
   return out;
 }
