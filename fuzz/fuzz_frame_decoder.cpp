@@ -108,7 +108,10 @@ void check_frames(const Run& run, const std::uint8_t* data, std::size_t n,
       const std::uint64_t after = f.offset + size;
       const bool at_burst_end =
           after == n || std::find(burst_ends.begin(), burst_ends.end(), after) != burst_ends.end();
-      check(at_burst_end || gyro::wire::frame_size(data[after]) != 0);
+      // What follows a taken paper frame (gyro/frame_decoder.h): a header, a
+      // burst end, or (rule 3d) garbage with a header 1 or 2 bytes later.
+      auto header_at = [&](std::uint64_t k) { return k < n && gyro::wire::frame_size(data[k]) != 0; };
+      check(at_burst_end || header_at(after) || header_at(after + 1) || header_at(after + 2));
     }
     next_free = f.offset + size;
     in_frames += size;

@@ -47,9 +47,10 @@ bool is_strong(Walk w) { return w == Walk::strong_crc || w == Walk::strong_end; 
 
 // Walks frames f0..fD (D = kPaperLookahead) from b[0], with n bytes present.
 // f0 may be any frame (a rival's walk starts with a CRC frame sometimes).
-Walk walk(const std::uint8_t* b, std::size_t n, bool at_end) {
+Walk walk(const std::uint8_t* b, std::size_t n, bool at_end, std::size_t* lined_up = nullptr) {
   std::size_t q = 0;
   for (std::size_t i = 0; i <= FrameDecoder::kPaperLookahead; ++i) {
+    if (lined_up != nullptr) *lined_up = i;
     if (q == n) {
       if (!at_end) return Walk::need_more;
       return i == 0 ? Walk::rejected : Walk::strong_end;  // ends right where the line went quiet
@@ -63,6 +64,46 @@ Walk walk(const std::uint8_t* b, std::size_t n, bool at_end) {
   }
   if (at_end && q == n) return Walk::strong_end;
   return Walk::weak;
+}
+
+enum class Keep : std::uint8_t { need_more, no, yes };
+
+// Rule 3d: a synced paper frame whose own walk broke after it lined up with
+// the next frame is kept when no lost byte inside it explains the break:
+// the walks that start 1 and 2 bytes later (where the next frame would start
+// had it lost 2 or 1 bytes) both break at once (at most their first frame).
+Keep keep_in_confirmed_chain(const std::uint8_t* b, std::size_t m, bool at_end, std::size_t lined_up_own) {
+  if (lined_up_own < 2) {
+    // Broken right after it: kept only when the next byte is no header (a
+    // failed CRC frame there makes what follows suspect, rule 2b) and the
+    // stream goes on as a chain of its own 1 or 2 bytes after its end
+    // (garbage after it).
+    if (m <= wire::kPaperFrameSize) return at_end ? Keep::no : Keep::need_more;
+    if (wire::frame_size(b[wire::kPaperFrameSize]) != 0) return Keep::no;
+    bool resumes = false;
+    for (const std::size_t r : {std::size_t{4}, std::size_t{5}}) {
+      if (r >= m) {
+        if (!at_end) return Keep::need_more;
+        continue;
+      }
+      std::size_t lined_up = 0;
+      const Walk rw = walk(b + r, m - r, at_end, &lined_up);
+      if (rw == Walk::need_more) return Keep::need_more;
+      resumes = resumes || rw != Walk::rejected || lined_up >= 3;
+    }
+    if (!resumes) return Keep::no;
+  }
+  for (const std::size_t r : {std::size_t{1}, std::size_t{2}}) {
+    if (r >= m) {
+      if (!at_end) return Keep::need_more;
+      continue;
+    }
+    std::size_t lined_up = 0;
+    const Walk rw = walk(b + r, m - r, at_end, &lined_up);
+    if (rw == Walk::need_more) return Keep::need_more;
+    if (rw != Walk::rejected || lined_up > 1) return Keep::no;
+  }
+  return Keep::yes;
 }
 
 // The fields of a whole frame whose CRC was checked already: the byte
@@ -151,9 +192,16 @@ std::size_t FrameDecoder::run(const std::uint8_t* p, std::size_t n, std::uint64_
         ++i;
         continue;
       }
-      const Walk w = walk(b, m, at_end);
+      std::size_t lined_up = 0;
+      const Walk w = walk(b, m, at_end, &lined_up);
       if (w == Walk::need_more) break;
-      if (w == Walk::rejected) {
+      bool kept = false;
+      if (w == Walk::rejected && synced_ && lined_up >= 1 && pos >= paper_suspect_end_) {
+        const Keep k = keep_in_confirmed_chain(b, m, at_end, lined_up);
+        if (k == Keep::need_more) break;
+        kept = k == Keep::yes;
+      }
+      if (w == Walk::rejected && !kept) {
         paper_suspect_end_ = pos + s;  // rule 3b
         skip(stats_.paper_rejected);
         ++i;

@@ -43,6 +43,9 @@ struct StreamSpec {
   int readings = 100;
   int nan_replies = 0;       ///< paper firmware: NaN replies at the start of each run
   int garbage_every = 0;     ///< garbage (1..2 random bytes) after every k-th reply; 0: none
+  /// Garbage that looks like trouble: half its bytes are header values. false:
+  /// uniform random bytes, as line noise is.
+  bool garbage_like_headers = true;
   int drop_every = 0;        ///< lose one byte of every k-th reply; 0: none
   int extra_replies = 0;     ///< replies appended after the last run (stale device chatter)
   /// Our firmware: calibrations of a moving sensor (stillness 130 LSB, which
@@ -106,7 +109,7 @@ inline Stream make_stream(const StreamSpec& spec) {
       const std::uint32_t k = 1 + rng.below(2);
       for (std::uint32_t i = 0; i < k; ++i) {
         // Garbage that looks like trouble: header values half the time.
-        const std::uint8_t g = (rng.below(2) == 0) ? static_cast<std::uint8_t>(0xA5 + rng.below(5))
+        const std::uint8_t g = (spec.garbage_like_headers && rng.below(2) == 0) ? static_cast<std::uint8_t>(0xA5 + rng.below(5))
                                                    : static_cast<std::uint8_t>(rng.below(256));
         out.bytes.push_back(g);
         ++out.garbage_bytes;

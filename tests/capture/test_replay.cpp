@@ -334,6 +334,52 @@ TEST(Replay, PaperOnlyStreamWithoutPaperFirmwareSaysToUseIt) {
   EXPECT_FALSE(replay_hint(make_stream(ours).bytes, c, s.stats()));
 }
 
+// A recording of the paper's firmware (paper frames only, no CRC) with line
+// noise and lost bytes, replayed: once the alignment is confirmed, the frames
+// that confirmed it are kept too. No value that was not sent, and the share
+// of the intact frames kept (`min_share`; before rule 3d of
+// gyro/frame_decoder.h it was 88 %).
+void noisy_paper_stream_case(bool garbage_like_headers, double min_share) {
+  std::size_t sent_total = 0;
+  std::size_t got_total = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    TempDir tmp;
+    StreamSpec spec;
+    spec.our_firmware = false;
+    spec.runs = {{10, 1}, {100, 1}};
+    spec.readings = 300;
+    spec.garbage_every = 47;  // coprime with drop_every: no reply both loses a byte and has garbage after it
+    spec.drop_every = 101;    // (that would be a changed byte, which no decoder can tell without a CRC)
+    spec.garbage_like_headers = garbage_like_headers;
+    spec.seed = seed;
+    const auto stream = make_stream(spec);
+    const auto r = replay(tmp.path, stream.bytes, config_for(spec));
+    const std::string what = case_name(seed, false);
+    EXPECT_GT(r.stats.decoder.resyncs, 0u) << what;
+    std::vector<double> got;
+    for (auto [n, round] : spec.runs) {
+      const fs::path p = run_log_path(tmp.path, n, round);
+      if (!fs::exists(p)) continue;  // the first run took the second's readings
+      for (const auto& row : read_log(p).rows) got.push_back(row.yaw_deg);
+    }
+    expect_subsequence(got, sent_yaw(stream), what);
+    sent_total += stream.truth.size();
+    got_total += got.size();
+  }
+  EXPECT_GE(static_cast<double>(got_total), min_share * static_cast<double>(sent_total))
+      << got_total << " of " << sent_total << " intact readings replayed";
+}
+
+// Line noise: random bytes. A lost byte costs the damaged frame and the one
+// after it (the bytes read as well as a whole frame and 2 garbage bytes).
+TEST(Replay, NoisyPaperFirmwareStreamKeepsTheConfirmingFrames) { noisy_paper_stream_case(false, 0.98); }
+
+// Garbage made of header values half the time: each such burst reads two ways
+// more often, and the decoder drops rather than guesses.
+TEST(Replay, NoisyPaperFirmwareStreamWithHeaderLikeGarbageLosesOnlyNextToIt) {
+  noisy_paper_stream_case(true, 0.975);
+}
+
 TEST(Replay, PaperFirmwareWithAnotherHeaderByteAndNanWhileCalibrating) {
   TempDir tmp;
   StreamSpec spec;

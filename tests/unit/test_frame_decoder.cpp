@@ -323,8 +323,8 @@ TEST(FrameDecoder, GarbageA5BeforeAPaperReply) {
   std::vector<gyro::DecodedFrame> out;
   const Bytes burst = {0xA5, 0xA5, 0x66, 0x2E};  // yaw 0x2E66 = 0.0998535 deg
   dec.feed(burst, out);
-  EXPECT_TRUE(out.empty());       // the first candidate is refused at once (0x2E is no header)
-  EXPECT_EQ(dec.buffered(), 3u);  // the second waits for the line to go quiet
+  EXPECT_TRUE(out.empty());       // 0x2E is no header: the first candidate's walk breaks at once, but
+  EXPECT_EQ(dec.buffered(), 4u);  // rule 3d waits for what follows; the second waits for the quiet line
   dec.end_of_burst(out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].offset, 1u);

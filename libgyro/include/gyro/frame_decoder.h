@@ -51,12 +51,24 @@
 //     alignment truly ambiguous: the candidate is refused and counted in
 //     `ambiguous`; a strong rival refuses it as paper_rejected. A strong
 //     candidate is refused only by a strong walk 1 or 2 bytes later.
+//  3d. CONFIRMED CHAIN. SYNCED, a paper candidate whose own walk is rejected
+//     is still taken when no lost byte inside it explains the break: the
+//     walks 1 and 2 bytes later (where the next frame starts if it lost 2 or
+//     1 bytes) break within their first frame, and either the next frame
+//     lined up (the break is further on) or the next byte is no header and
+//     a chain of 3 frames (or a weak or strong walk) starts 1 or 2 bytes
+//     after its end (garbage right after it). So the frames that confirmed
+//     the alignment are kept up to the damage, not dropped with it.
 //  4. Until enough bytes are in, nothing is decided (the decoder waits), so
 //     the chunking never changes a decision. end_of_burst() tells the decoder
 //     that the line went quiet: every buffered byte is then decided, a frame
 //     still incomplete is dropped (`truncated`, its bytes skipped one at a
 //     time as in rule 2), and the next byte is taken to start a new reply
 //     (SYNCED). finish() is the same at the end of a stream.
+//
+// What a taken paper frame guarantees: its 3 bytes are in the stream as
+// sent, and right after them comes a header byte, a burst end, or (rule 3d
+// only) a byte that is no header followed within 2 bytes by a header byte.
 //
 // SYNCED means the last decision took a frame (or a burst ended, or nothing
 // was fed yet): the next frame is presumed to start right after it. Any
@@ -80,11 +92,13 @@
 //    reply, that reply is taken). Noise before the reply is handled.
 //  * In a long run of paper frames without end_of_burst(), a frame is handed
 //    out only once kPaperLookahead more frames (and the rivals' walks) have
-//    arrived, and a frame is lost whenever garbage or damage follows within
-//    kPaperLookahead frames (with noise after every 10th frame about 2/3 of
-//    the frames are vouched for; a lost byte costs the damaged frame, up to
-//    kPaperLookahead frames before it and one after). Call end_of_burst() at the end of each
-//    reply window: each reply is then decided at once, on its own.
+//    arrived. Damage costs the damaged frame and about one frame next to it
+//    (rule 3d). Rule 3d reads a byte inserted between a frame's own bytes
+//    like garbage right after the frame (on a serial line a frame's bytes
+//    follow each other back to back, so noise falls between frames or
+//    changes a byte, which no decoder can tell without a CRC). Call
+//    end_of_burst() at the end of each reply
+//    window: each reply is then decided at once, on its own.
 //
 //   gyro::FrameDecoder dec;
 //   std::vector<gyro::DecodedFrame> frames;
