@@ -518,6 +518,7 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
       timeout = std::min(stall_until_s_ - now, 0.01);
     } else if (opt_.speed > 0.0) {
       const double target_wall = static_cast<double>(sim_ns()) / 1e9 / opt_.speed + paused_s_;
+      lag_.add(now, now - target_wall);
       timeout = std::min(target_wall - now, 0.05);
     }
     if (reconnect_at_s_ >= 0.0) timeout = std::min(timeout, std::max(0.0, reconnect_at_s_ - now));
@@ -543,6 +544,8 @@ RigStats Rig::stats() const {
   s.pending_to_pc = to_pc_.size() + adapter_.held_for_pc();
   s.i2c_transactions = mpu_.counters().transactions_acked;
   s.i2c_nacked = mpu_.counters().transactions_nacked;
+  s.max_lag_s = lag_.max_lag_s();
+  s.max_lag_rise_s = lag_.max_rise_s();
   return s;
 }
 
@@ -551,10 +554,11 @@ std::string Rig::stats_line() const {
   return fmt::format(
       "gyro-rig: stats sim_s={:.3f} wall_s={:.3f} speed={:.2f} pc_to_dev={} dev_to_pc={} dropped={} "
       "discarded_by_fault={} garbage={} pending_to_dev={} pending_to_pc={} i2c_transactions={} i2c_nacked={} "
-      "i2c_sda_held={} scl_clocks={}",
+      "i2c_sda_held={} scl_clocks={} max_lag_ms={:.1f} max_lag_rise_ms={:.1f}",
       s.sim_s, s.wall_s, s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0, s.pc_to_dev, s.dev_to_pc, s.dropped,
       s.discarded_by_fault, s.garbage, s.pending_to_dev, s.pending_to_pc, s.i2c_transactions, s.i2c_nacked,
-      s.i2c_sda_held, s.scl_clocks);
+      s.i2c_sda_held, s.scl_clocks, s.max_lag_s * 1e3,
+      s.max_lag_rise_s * 1e3);
 }
 
 }  // namespace gyro::rig

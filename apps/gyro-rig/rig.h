@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "faults.h"
+#include "lag_meter.h"
 #include "gyro/mpu6050.h"
 #include "gyro/result.h"
 #include "pty.h"
@@ -86,6 +87,14 @@ struct RigStats {
   std::uint64_t i2c_nacked = 0;          ///< MPU6050 transactions NACKed (fault)
   std::uint64_t i2c_sda_held = 0;        ///< STARTs refused while the sensor held SDA low
   std::uint64_t scl_clocks = 0;          ///< SCL clocks the firmware gave by hand (bus recovery)
+  /// Paced (--speed > 0): the most the simulated clock fell behind the wall
+  /// clock (a loaded machine), s.
+  double max_lag_s = 0.0;
+  /// Paced: the most that lag grew within LagMeter::kWindowS (15 ms) of wall
+  /// time, s:
+  /// over such a stretch the device's clock moved at most this much less
+  /// than the PC's.
+  double max_lag_rise_s = 0.0;
 };
 
 /// Why run() returned.
@@ -168,6 +177,7 @@ class Rig {
   using Clock = std::chrono::steady_clock;
   Clock::time_point wall_start_;
   double paused_s_ = 0.0;           // wall time spent stalled (pacing shift)
+  LagMeter lag_;                    // RigStats::max_lag_s, max_lag_rise_s
   double stall_start_s_ = 0.0;      // wall time the current stall began
   double stall_until_s_ = -1.0;     // wall time a stall ends (< 0: none)
   double reconnect_at_s_ = -1.0;    // wall time the pty returns (< 0: connected)

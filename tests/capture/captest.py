@@ -7,6 +7,7 @@ on sys.path and `import captest` finds this file. Each script records its
 failed checks in FAILS (one list per process) and ends with finish().
 """
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -146,6 +147,40 @@ class Rig:
         self.p.terminate()
         self.p.wait(timeout=20)
         self.err.close()
+
+    def lag_rise_s(self):
+        """After stop(): the most the rig's simulated clock fell further
+        behind the wall clock within 15 ms (its stats line's
+        max_lag_rise_ms), s; None without one."""
+        with open(self.err.name) as f:
+            for line in f:
+                if line.startswith("gyro-rig: stats ") and " max_lag_rise_ms=" in line:
+                    return float(line.split(" max_lag_rise_ms=")[1].split()[0]) / 1e3
+        return None
+
+
+# The window of the rig's max_lag_rise_ms, s.
+LAG_RISE_WINDOW_S = 0.015
+# Across two rows, the device's clock (t_dev_s) may move less than the PC's
+# (t_s, when each request went out) by what the rig's lag grew and this much
+# more: the USB frame a request waits for, the firmware's loop, the rig's
+# pacing step.
+DEVICE_CLOCK_SLACK_S = 0.003
+
+
+def device_clock_deficits(rows, lag_rise_s):
+    """(r0, dt, ddev) for each pair of rows over which the device clock moved
+    less than the PC's by more than the rig's growing lag explains (at most
+    lag_rise_s per LAG_RISE_WINDOW_S): what a reply taken for a later
+    request looks like (it moves a whole interval less)."""
+    out = []
+    for r0, r1 in zip(rows, rows[1:]):
+        dt = float(r1["t_s"]) - float(r0["t_s"])
+        ddev = float(r1["t_dev_s"]) - float(r0["t_dev_s"])
+        windows = max(1, math.ceil(dt / LAG_RISE_WINDOW_S))
+        if dt - ddev > windows * lag_rise_s + DEVICE_CLOCK_SLACK_S:
+            out.append((r0, dt, ddev))
+    return out
 
 
 def wait_for_rows(path, n, timeout=20):

@@ -7,16 +7,18 @@ round, a few hundred readings.
    window. Whatever the capture does (it cuts the runs as out of step and
    gives up, or completes with many timeouts), it names the link as the
    cause, with the fix; and no late reply is ever taken for a later
-   request: in every log and .partial, across each gap in t_s the device
-   clock moved as much as the PC's (compared only when the machine is not
-   overloaded: then the rig's simulated clock falls behind the wall's).
+   request: in every log and .partial, between any two rows the device
+   clock moved as much as the PC's, give or take what the rig's own lag
+   explains (its stats line's max_lag_rise_ms).
 2. ftdi:16, the paper frame: the late replies are counted and the capture
    says why.
 3. ftdi:1 and ch340, the paper's protocol: every reply arrives in its
-   window (timeouts are only checked when the machine is not overloaded:
-   then the rig itself may answer late).
+   window, unless the rig fell behind the wall clock or the capture sent a
+   request late (its schedule error) by more than a few ms: a loaded
+   machine, not the adapter, then explains a lost reply (said in a note).
 4. The 1 kHz rate stream through each adapter: complete, no lost slot
-   (again unless the machine is overloaded).
+   (unless the rig fell further behind: the adapter model runs on the wall clock,
+   so a rig catching up floods it).
 Prints one line per case with the counters (the table in docs/capture.md).
 """
 import glob
@@ -25,11 +27,19 @@ import subprocess
 import sys
 import tempfile
 
-from captest import Rig, check, finish, read_log, rig_args, summary_count
+from captest import Rig, check, device_clock_deficits, finish, read_log, rig_args, summary_count
+
+# A rig lag growing by up to this within 15 ms, or a request up to this late,
+# leaves each reply in its 10 ms window (a reply takes 1-3 ms to arrive).
+LAG_LIMIT_S = 0.005
 
 
-def busy():
-    return os.getloadavg()[0] > (os.cpu_count() or 1)
+def schedule_error_max_s(err):
+    """The capture's worst |actual - planned| request time, s (its summary)."""
+    for line in err.splitlines():
+        if "schedule error" in line and " max " in line:
+            return float(line.split(" max ")[1].split()[0]) / 1e6
+    return None
 
 
 def capture(exe, tmp, rig, out, *args):
@@ -53,29 +63,15 @@ def counts(err):
     return {k: summary_count(err, k) for k in ("requests", "timeouts", "stale replies")}
 
 
-def no_late_reply_taken(paths, what):
-    """Across every gap in t_s the device clock moved as much as the PC's
-    (a late reply taken for a later request would move it an interval less)."""
+def no_late_reply_taken(paths, what, lag_rise_s):
+    """Between any two rows the device clock moved as much as the PC's, but
+    for the rig's lag (a late reply taken for a later request would move it
+    an interval less)."""
     for path in paths:
         _, header, rows, _ = read_log(path)
-        for r0, r1 in zip(rows, rows[1:]):
-            dt = float(r1["t_s"]) - float(r0["t_s"])
-            ddev = float(r1["t_dev_s"]) - float(r0["t_dev_s"])
-            # A late reply taken for a later request moves the device clock
-            # a whole number of 15 ms intervals less (give or take the USB
-            # frames' 1-2 ms); a rig that fell behind the wall clock for a
-            # moment lags by any amount, and is not what this looks for.
-            lag = dt - ddev
-            k = round(lag / 0.015)
-            if dt > 0.0225 and k >= 1 and abs(lag - 0.015 * k) < 0.003:
-                # Reported, not asserted: the rig paces its simulated clock
-                # to the wall clock and lags by any amount now and then, so
-                # this cannot tell a late reply from a lag. The fake-clock
-                # test SessionOnFtdi16.ExtendedFrameNeverTakesALateReply
-                # asserts the rule itself.
-                print(f"note: {what}: {os.path.basename(path)} at t_s {r0['t_s']}: the device clock moved "
-                      f"{ddev:.4f} s, the PC's {dt:.4f} s (a late reply, or the rig lagging)")
-                return
+        for r0, dt, ddev in device_clock_deficits(rows, lag_rise_s):
+            check(False, f"{what}: {os.path.basename(path)} at t_s {r0['t_s']}: the device clock moved "
+                         f"{ddev:.4f} s, the PC's {dt:.4f} s (the rig's lag grew at most {lag_rise_s * 1e3:.1f} ms per 15 ms)")
 
 
 def main():
@@ -83,21 +79,16 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         # 1. ftdi:16, extended frame.
         rig = Rig(a.rig, tmp, "f16x", "--adapter", "ftdi:16")
-        loaded = busy()
         rc, err = capture(a.capture, tmp, rig, "f16x", "--readings", "200")
-        loaded = loaded or busy()
         rig.stop()
         logs = glob.glob(os.path.join(tmp, "out_f16x", "n10_r1.csv*"))
-        # An overloaded machine slows the rig's simulated clock below the
-        # wall clock (its stats line's speed < 1): then the device clock
-        # lags the PC's across every gap and the comparison says nothing.
         rows = sum(len(read_log(p)[2]) for p in logs)
-        if loaded:
-            print(f"note: load {os.getloadavg()[0]:.1f}: ftdi:16 extended: device vs PC clock not compared")
-        else:
-            no_late_reply_taken(logs, "ftdi:16 extended")
+        rise = rig.lag_rise_s()
+        check(rise is not None, "ftdi:16 extended: the rig's stats line says how much its lag grew")
+        no_late_reply_taken(logs, "ftdi:16 extended", rise or 0.0)
         c = counts(err)
-        print(f"ftdi:16 extended: rc {rc}, {rows} rows in {len(logs)} logs, {c}")
+        print(f"ftdi:16 extended: rc {rc}, {rows} rows in {len(logs)} logs, {c}, rig's lag grew by up to "
+              f"{(rise or 0.0) * 1e3:.1f} ms")
         # Late replies are seen (a reply where no request was sent, or the
         # seq), and either every row taken is on time or the runs are cut
         # and the capture gives up: never a row at the wrong time.
@@ -120,38 +111,40 @@ def main():
         for adapter in ("ftdi:1", "ch340"):
             name = adapter.replace(":", "")
             rig = Rig(a.rig, tmp, name, "--adapter", adapter)
-            loaded = busy()
             rc, err = capture(a.capture, tmp, rig, name, "--readings", "200", "--frame", "paper")
-            loaded = loaded or busy()
             rig.stop()
             check(rc == 0, f"{adapter} paper: the run completes (rc {rc}): {err[-400:]}")
             if rc != 0:
                 continue
             c = counts(err)
-            print(f"{adapter} paper: rc {rc}, {c}" + (" (machine overloaded)" if loaded else ""))
+            rise, late = rig.lag_rise_s() or 0.0, schedule_error_max_s(err) or 0.0
+            print(f"{adapter} paper: rc {rc}, {c}, rig's lag grew by up to {rise * 1e3:.1f} ms, requests late by "
+                  f"up to {late * 1e3:.1f} ms")
             _, _, rows, _ = read_log(os.path.join(tmp, "out_" + name, "n10_r1.csv"))
             check(len(rows) == 200, f"{adapter}: 200 rows, got {len(rows)}")
-            if loaded:
-                print(f"note: load {os.getloadavg()[0]:.1f}: {adapter}: lost replies not checked")
-            check(loaded or c["timeouts"] == 0, f"{adapter} paper: no reply lost: {c}")
+            if rise > LAG_LIMIT_S or late > LAG_LIMIT_S:
+                print(f"note: {adapter}: a loaded machine explains lost replies: not checked")
+            else:
+                check(c["timeouts"] == 0, f"{adapter} paper: no reply lost: {c}")
 
         # 4. The 1 kHz stream through each adapter.
         for adapter in ("ftdi:16", "ftdi:1", "ch340"):
             name = "s" + adapter.replace(":", "")
             rig = Rig(a.rig, tmp, name, "--adapter", adapter)
-            loaded = busy()
             rc, err = stream(a.capture, tmp, rig, name + ".csv")
-            loaded = loaded or busy()
             rig.stop()
+            rise = rig.lag_rise_s() or 0.0
             summary = [x for x in err.splitlines() if " slots (" in x]
-            print(f"{adapter} stream 1 kHz: rc {rc}, {summary[-1] if summary else err[-300:]}")
+            print(f"{adapter} stream 1 kHz: rc {rc}, {summary[-1] if summary else err[-300:]}, rig's lag grew by up "
+                  f"to {rise * 1e3:.1f} ms")
             check(rc == 0, f"{adapter} stream: complete (rc {rc}): {err[-400:]}")
             if rc != 0 or not summary:
                 continue
             lost = int(summary[-1].split(" lost")[0].split()[-1])
-            if loaded:
-                print(f"note: load {os.getloadavg()[0]:.1f}: {adapter} stream: lost slots not checked")
-            check(loaded or lost == 0, f"{adapter} stream: no slot lost ({summary[-1]})")
+            if rise > LAG_LIMIT_S:
+                print(f"note: {adapter} stream: the rig fell further behind: lost slots not checked")
+            else:
+                check(lost == 0, f"{adapter} stream: no slot lost ({summary[-1]})")
     return finish("capture on simulated USB adapters")
 
 

@@ -27,7 +27,7 @@ import tempfile
 import threading
 import time
 
-from captest import Rig, check, finish, read_log, rig_args, summary_count
+from captest import Rig, check, device_clock_deficits, finish, read_log, rig_args, summary_count
 
 
 def capture(exe, tmp, rig, out, *args):
@@ -122,34 +122,28 @@ def main():
             if rc != 0:
                 continue
             stale, timeouts = summary_count(err, "stale replies"), summary_count(err, "timeouts")
-            # The delayed reply times out and then arrives as a stale reply; a
-            # loaded machine may add late replies of its own, each a timeout too.
-            check(stale >= 1 and stale <= timeouts and (timeouts > 1 or stale == 1),
-                  f"late {frame}: the late reply counted once as stale ({stale} stale, {timeouts} timeouts)")
+            stale_bytes = summary_count(err, "stale bytes")
+            # The delayed reply times out and then arrives as a stale reply (in
+            # the next window) or as stale bytes (flushed before the next
+            # request, when that request went out late); a loaded machine may
+            # add late replies of its own, each a timeout too.
+            check((stale >= 1 or stale_bytes >= 3) and stale <= timeouts and (timeouts > 1 or stale == 1),
+                  f"late {frame}: the late reply counted as stale ({stale} stale, {stale_bytes} stale bytes, "
+                  f"{timeouts} timeouts)")
             _, header, rows, _ = read_log(os.path.join(tmp, out, "n10_r1.csv"))
             check(len(rows) == 400, f"late {frame}: 400 rows, got {len(rows)}")
             if frame != "extended":
                 continue
             # A late reply taken for the next request would show as a gap of two
             # intervals in t_s over which the device clock moved only one. A
-            # rig that fell behind the wall clock for a moment (a loaded 2-core
-            # machine) also leaves gaps, with any lag, even a whole interval:
-            # so no single gap proves a mistake. The delayed reply's own gap,
-            # kept right, is one over which both clocks moved alike; the exact
-            # rule (a stale seq is never taken) is Session's unit test
-            # LateExtendedReplyInTheNextWindowIsAStaleReplyByItsSeq.
-            gaps, alike = 0, 0
-            for r0, r1 in zip(rows, rows[1:]):
-                dt = float(r1["t_s"]) - float(r0["t_s"])
-                if dt > 0.0225:
-                    gaps += 1
-                    ddev = float(r1["t_dev_s"]) - float(r0["t_dev_s"])
-                    if abs(dt - ddev) < 0.003:
-                        alike += 1
-                    else:
-                        print(f"note: late extended: across the gap at t_s {r0['t_s']} the device clock moved "
-                              f"{ddev:.4f} s, the PC's {dt:.4f} s")
-            check(alike >= 1, f"late extended: over some gap in t_s ({gaps}) both clocks moved alike")
+            # rig falling further behind the wall clock (a loaded 2-core
+            # machine) also makes the device clock move less, by at most what
+            # its lag grew, which its stats line reports.
+            rise = rig.lag_rise_s() or 0.0
+            for r0, dt, ddev in device_clock_deficits(rows, rise):
+                check(False, f"late extended: at t_s {r0['t_s']} the device clock moved {ddev:.4f} s, the PC's "
+                             f"{dt:.4f} s (the rig's lag grew at most {rise * 1e3:.1f} ms per 15 ms)")
+            gaps = sum(1 for r0, r1 in zip(rows, rows[1:]) if float(r1["t_s"]) - float(r0["t_s"]) > 0.0225)
             check(gaps >= 1, "late extended: the delayed reply left a gap in t_s")
 
         # 4. A sensor holding SDA low during a run.

@@ -10,6 +10,7 @@ endif()
 
 gyro_add_gtest(test_rig_faults SOURCES test_rig_faults.cpp LIBS gyro_rig_core)
 gyro_add_gtest(test_rig_adapter_model SOURCES test_rig_adapter_model.cpp LIBS gyro_rig_core)
+gyro_add_gtest(test_rig_lag_meter SOURCES test_rig_lag_meter.cpp LIBS gyro_rig_core)
 
 if(NOT GYRO_FIRMWARE_ELF)
   message(STATUS "tests/rig: no firmware image, the process-level rig tests are skipped")
