@@ -72,3 +72,11 @@ foreach(case ${GYRO_PREDICTION_CASES})
                    --examples ${PROJECT_SOURCE_DIR}/examples/campaign ${case})
   set_tests_properties(report.prediction.${case} PROPERTIES LABELS "report;process;figures" TIMEOUT 300)
 endforeach()
+
+# gyro-report's outputs on examples/campaign and the paper's rounds, byte for
+# byte against tests/report/golden/ (check_golden.py --update rewrites them
+# after a change meant to alter them).
+add_test(NAME report.golden
+         COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.py --exe $<TARGET_FILE:gyro-report>
+                 --repo ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.golden PROPERTIES LABELS "report;process" TIMEOUT 300)
