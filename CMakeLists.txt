@@ -7,12 +7,16 @@ project(gyro-drift
   DESCRIPTION "Measure and understand the drift of MEMS gyro sensors"
   LANGUAGES C CXX)
 
-option(GYRO_BUILD_APPS "Build gyro-report, gyro-capture and gyro-rig" ON)
+option(GYRO_BUILD_APPS "Build gyro-report, gyro-capture and gyro-rig" ${PROJECT_IS_TOP_LEVEL})
 option(GYRO_BUILD_TESTS "Build the GoogleTest suites and process tests" ${PROJECT_IS_TOP_LEVEL})
 option(GYRO_BUILD_FIRMWARE "Cross-build the AVR firmware when avr-gcc is found" ${PROJECT_IS_TOP_LEVEL})
 option(GYRO_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
 option(GYRO_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-option(GYRO_WERROR "Treat warnings as errors in the project's own targets" ON)
+# Off by default, as fmt does: a newer compiler's new warning must not break
+# a packager's or a parent project's build; the presets and CI turn it on.
+option(GYRO_WERROR "Treat warnings as errors in the project's own targets" OFF)
+option(GYRO_INSTALL "Generate the install rules (libgyro's package, the apps, the deployment files)"
+       ${PROJECT_IS_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -73,6 +73,7 @@ if(GYRO_BUILD_TESTS AND GYRO_FIRMWARE_FOUND)
     COMMAND "${CMAKE_COMMAND}" -DELF=${GYRO_FIRMWARE_ELF} -DAVR_SIZE=${GYRO_AVR_SIZE}
             -DFLASH_LIMIT=30720 -DRAM_LIMIT=1536
             -P "${GYRO_FIRMWARE_DIR}/cmake/check-size.cmake")
+  set_tests_properties(firmware_size PROPERTIES LABELS "firmware")
   # The exported sketch compiles with the Arduino IDE's own builder (Debian's
   # arduino-builder, in scripts/install-deps.sh); skipped without it.
   find_program(GYRO_ARDUINO_BUILDER arduino-builder)
@@ -85,7 +86,7 @@ if(GYRO_BUILD_TESTS AND GYRO_FIRMWARE_FOUND)
               -DSKETCH=${GYRO_FIRMWARE_SKETCH_DIR}/gyro_drift.ino
               -DBUILD_PATH=${CMAKE_BINARY_DIR}/firmware/arduino-builder
               -P "${GYRO_FIRMWARE_DIR}/cmake/arduino-builder-check.cmake")
-    set_tests_properties(firmware_arduino_ide PROPERTIES TIMEOUT 300)
+    set_tests_properties(firmware_arduino_ide PROPERTIES LABELS "firmware" TIMEOUT 300)
   else()
     message(STATUS "gyro firmware: arduino-builder not found, the Arduino IDE check is skipped")
   endif()

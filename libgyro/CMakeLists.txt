@@ -35,31 +35,33 @@ set_source_files_properties(src/allan.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=fast>")
 
 # --- install: headers, library, CMake package, pkg-config ---------------------
-include(CMakePackageConfigHelpers)
-set(GYRO_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/libgyro")
+if(GYRO_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(GYRO_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/libgyro")
 
-install(TARGETS gyro EXPORT libgyroTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/gyro DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT libgyroTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
+  install(TARGETS gyro EXPORT libgyroTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/gyro DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT libgyroTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
 
-configure_package_config_file(
-  "${PROJECT_SOURCE_DIR}/cmake/libgyroConfig.cmake.in"
-  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
-  INSTALL_DESTINATION ${GYRO_CMAKE_DIR})
-write_basic_package_version_file(
-  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
-install(FILES
-  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
-  "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
-  DESTINATION ${GYRO_CMAKE_DIR})
+  configure_package_config_file(
+    "${PROJECT_SOURCE_DIR}/cmake/libgyroConfig.cmake.in"
+    "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
+    INSTALL_DESTINATION ${GYRO_CMAKE_DIR})
+  write_basic_package_version_file(
+    "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+  install(FILES
+    "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfig.cmake"
+    "${CMAKE_CURRENT_BINARY_DIR}/libgyroConfigVersion.cmake"
+    DESTINATION ${GYRO_CMAKE_DIR})
 
-file(RELATIVE_PATH GYRO_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
-configure_file("${PROJECT_SOURCE_DIR}/cmake/libgyro.pc.in"
-               "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc" @ONLY)
-install(FILES "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc"
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  file(RELATIVE_PATH GYRO_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+  configure_file("${PROJECT_SOURCE_DIR}/cmake/libgyro.pc.in"
+                 "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc" @ONLY)
+  install(FILES "${CMAKE_CURRENT_BINARY_DIR}/libgyro.pc"
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

@@ -20,7 +20,7 @@ function(gyro_add_gtest name)
   target_link_libraries(${name} PRIVATE gyro::gyro GTest::gtest_main ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE GYRO_FIXTURES_DIR="${GYRO_FIXTURES_DIR}")
   gyro_target_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
 file(GLOB GYRO_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp")

@@ -37,6 +37,8 @@ target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
 target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads ${CURSES_LIBRARIES})
 gyro_target_warnings(gyro-capture)
 
-install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The systemd unit (naming that binary) and the udev rule.
-include(GyroDeployFiles)
+if(GYRO_INSTALL)
+  install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The systemd unit (naming that binary) and the udev rule.
+  include(GyroDeployFiles)
+endif()

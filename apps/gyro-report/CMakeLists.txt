@@ -15,4 +15,6 @@ add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
 target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 
-install(TARGETS gyro-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(GYRO_INSTALL)
+  install(TARGETS gyro-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

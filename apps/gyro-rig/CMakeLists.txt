@@ -37,7 +37,11 @@ target_compile_definitions(gyro-rig PRIVATE GYRO_RIG_DATA_RELDIR="${GYRO_RIG_DAT
 if(GYRO_FIRMWARE_ELF)
   target_compile_definitions(gyro-rig PRIVATE GYRO_RIG_BUILD_FIRMWARE="${GYRO_FIRMWARE_ELF}")
   add_dependencies(gyro-rig ${GYRO_FIRMWARE_TARGET})
-  install(FILES "${GYRO_FIRMWARE_ELF}" DESTINATION "${GYRO_RIG_DATADIR}")
+  if(GYRO_INSTALL)
+    install(FILES "${GYRO_FIRMWARE_ELF}" DESTINATION "${GYRO_RIG_DATADIR}")
+  endif()
 endif()
-install(TARGETS gyro-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(GYRO_INSTALL)
+  install(TARGETS gyro-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 

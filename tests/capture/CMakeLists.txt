@@ -42,26 +42,26 @@ add_test(NAME capture_replay_cli
           --capture $<TARGET_FILE:gyro-capture>
           --make-stream $<TARGET_FILE:capture_make_stream>
           --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-set_tests_properties(capture_replay_cli PROPERTIES TIMEOUT 120)
+set_tests_properties(capture_replay_cli PROPERTIES LABELS "process" TIMEOUT 120)
 
 # Process-level: the real gyro-capture on a pty with a fake device
 # (fake_device.py): campaign, lock, SIGTERM/SIGKILL, silent device, garbage,
 # the port vanishing.
 add_test(NAME capture_live_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.py --capture $<TARGET_FILE:gyro-capture>)
-set_tests_properties(capture_live_cli PROPERTIES TIMEOUT 180)
+set_tests_properties(capture_live_cli PROPERTIES LABELS "process" TIMEOUT 180)
 
 # Process-level: the files' rules (one campaign per --out directory,
 # --raw-out with --resume keeping the earlier recording).
 add_test(NAME capture_files_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_files_cli.py --capture $<TARGET_FILE:gyro-capture>
           --fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-set_tests_properties(capture_files_cli PROPERTIES TIMEOUT 120)
+set_tests_properties(capture_files_cli PROPERTIES LABELS "process" TIMEOUT 120)
 # Process-level: the USB adapter report on a fake sysfs tree (a latency
 # timer it cannot lower stops the capture before the first run).
 add_test(NAME capture_adapter_cli
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_adapter_cli.py --capture $<TARGET_FILE:gyro-capture>)
-set_tests_properties(capture_adapter_cli PROPERTIES TIMEOUT 120)
+set_tests_properties(capture_adapter_cli PROPERTIES LABELS "process" TIMEOUT 120)
 
 # Against the virtual rig (the real firmware in simavr), when both are built
 # (the asan preset builds no firmware image).
@@ -73,36 +73,36 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
   add_test(NAME capture_rig_campaign
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_campaign.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
-  set_tests_properties(capture_rig_campaign PROPERTIES TIMEOUT 400)
+  set_tests_properties(capture_rig_campaign PROPERTIES LABELS "process;rig" TIMEOUT 400)
   add_test(NAME capture_rig_stillness
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_stillness.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
-  set_tests_properties(capture_rig_stillness PROPERTIES TIMEOUT 180)
+  set_tests_properties(capture_rig_stillness PROPERTIES LABELS "process;rig" TIMEOUT 180)
   # Simulated USB adapters (gyro-rig --adapter): ftdi:16, ftdi:1, ch340.
   add_test(NAME capture_rig_adapters
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_adapters.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
-  set_tests_properties(capture_rig_adapters PROPERTIES TIMEOUT 300)
+  set_tests_properties(capture_rig_adapters PROPERTIES LABELS "process;rig" TIMEOUT 300)
   add_test(NAME capture_stream_cli
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
-  set_tests_properties(capture_stream_cli PROPERTIES TIMEOUT 240)
+  set_tests_properties(capture_stream_cli PROPERTIES LABELS "process;rig" TIMEOUT 240)
 endif()
 
 # The terminal UI in a real terminal (tmux).
 add_test(NAME capture_tui
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_tui.py --capture $<TARGET_FILE:gyro-capture>)
-set_tests_properties(capture_tui PROPERTIES TIMEOUT 120)
+set_tests_properties(capture_tui PROPERTIES LABELS "process" TIMEOUT 120)
 
 # The daemon: JSON lines on a Unix socket, several clients, attach in tmux;
 # the socket's path, mode, --max-clients and a low RLIMIT_NOFILE.
 add_test(NAME capture_daemon
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py --capture $<TARGET_FILE:gyro-capture>)
-set_tests_properties(capture_daemon PROPERTIES TIMEOUT 180)
+set_tests_properties(capture_daemon PROPERTIES LABELS "process" TIMEOUT 180)
 
 # The daemon's clients that stop reading (dropped; never delay SIGTERM or the
 # end of a campaign): waits for the kernel's socket buffers to fill.
 add_test(NAME capture_daemon_stuck
   COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py --capture $<TARGET_FILE:gyro-capture>
           --part stuck)
-set_tests_properties(capture_daemon_stuck PROPERTIES TIMEOUT 180)
+set_tests_properties(capture_daemon_stuck PROPERTIES LABELS "process" TIMEOUT 180)

@@ -1,5 +1,9 @@
 # The installed package works for a consumer project (find_package + link),
 # and its pkg-config file is right.
+if(NOT GYRO_INSTALL)
+  message(STATUS "tests/package: GYRO_INSTALL is off: the installed-package test is skipped")
+  return()
+endif()
 add_test(NAME package.consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -8,5 +12,6 @@ add_test(NAME package.consumer
     -DVERSION=${PROJECT_VERSION}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    -DCXX=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check.cmake)
-set_tests_properties(package.consumer PROPERTIES TIMEOUT 300)
+set_tests_properties(package.consumer PROPERTIES LABELS "process" TIMEOUT 300)

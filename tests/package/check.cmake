@@ -49,6 +49,25 @@ if(NOT pc_include STREQUAL want_include OR NOT EXISTS "${pc_include}/gyro/wire.h
   message(FATAL_ERROR "pkg-config --cflags does not point into the prefix: ${last_output}")
 endif()
 message(STATUS "pkg-config: libgyro ${pc_version}")
+# The .pc file states no -std= (a consumer picks its own, C++20 or later, as
+# with fmt's): the consumer built from it alone, with the static library's
+# private dependencies.
+string(FIND "${last_output}" "-std=" at)
+if(NOT at EQUAL -1)
+  message(FATAL_ERROR "pkg-config --cflags forces a language standard: ${last_output}")
+endif()
+separate_arguments(pc_cflags UNIX_COMMAND "${last_output}")
+run(pkg-config --static --libs libgyro)
+separate_arguments(pc_libs UNIX_COMMAND "${last_output}")
+separate_arguments(extra_cxx UNIX_COMMAND "${CXX_FLAGS}")
+separate_arguments(extra_ld UNIX_COMMAND "${LINKER_FLAGS}")
+if(NOT DEFINED CXX)
+  set(CXX c++)
+endif()
+run(${CXX} -std=c++20 ${extra_cxx} ${pc_cflags} "${SOURCE_DIR}/main.cpp" -o "${WORK_DIR}/consumer_pc" ${extra_ld}
+    ${pc_libs})
+run("${WORK_DIR}/consumer_pc" "${VERSION}")
+message(STATUS "consumer built with pkg-config: ${last_output}")
 
 # The deployment files: when gyro-capture is installed, its systemd unit is
 # too, and names that very binary (the install prefix, not a hard-coded
