@@ -5,7 +5,7 @@
 #     eightanaloginputs (the Nano), -mmcu=atmega328p -DF_CPU=16000000L
 #     -DARDUINO=10819 -DARDUINO_AVR_NANO -DARDUINO_ARCH_AVR;
 #     -DDECIMAL_DIG=__DECIMAL_DIG__ because Debian's core does not compile
-#     with Debian's avr-gcc otherwise (DESIGN.md section 5);
+#     with Debian's avr-gcc otherwise (docs/firmware.md, "Building");
 #   - the sketch from an exported, self-contained sketch folder
 #     (GYRO_SKETCH_DIR: gyro_drift.ino + src/, with src/gyro/wire.h), i.e.
 #     exactly what the IDE would compile: the .ino becomes a .cpp that starts

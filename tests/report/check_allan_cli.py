@@ -6,7 +6,7 @@ Every input is generated here from a seeded generator with known noise
 run log holds, or written as a raw t_s,rate_dps stream), and every expected
 value is computed here independently of the program: the overlapping Allan
 deviation by NIST SP 1065 eq. (11) as allantools' oadev defines it, and the
-closed-form slope of DESIGN.md section 5.
+closed-form slope of docs/design.md, "The closed form of the drift".
 
 Usage: check_allan_cli.py --exe PATH/gyro-report CASE
 """
@@ -52,7 +52,7 @@ def simulate(n, tau0, n_dps_rthz, k_dps_rts, seed):
 
 
 def write_log(name, rates, tau0, gap_after=None, gap_s=10.0):
-    """A run log (DESIGN.md section 2) of the integrated yaw; optionally a time gap."""
+    """A run log (docs/formats.md, "The run log") of the integrated yaw; optionally a time gap."""
     p = path(name)
     x, t = 0.0, 0.0
     with open(p, "w") as f:
@@ -311,7 +311,7 @@ def case_usage():
 
 
 def white_k_slope(n_dps, k_dps, wait_s, readings=4000, dt=0.015):
-    """DESIGN.md section 5 closed form: mean slope of |yaw| (independent bias samples)."""
+    """The closed form of docs/design.md: mean slope of |yaw| (independent bias samples)."""
     ts = [(i + 1) * dt for i in range(readings)]
     mt = sum(ts) / readings
     stt = sum((t - mt) ** 2 for t in ts)

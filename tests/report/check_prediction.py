@@ -9,9 +9,9 @@ key "prediction" and the HTML).
 The predicted numbers are checked against the separate `gyro-report predict
 --json` run with the same N, rounds, readings and Monte Carlo runs (same
 code path, same seed: equal to the last bit), and for sanity against the
-DESIGN.md section 5 closed form for white noise only; the existing JSON keys
-must be unchanged by --predict. Figures: the PNG decodes (check_figures.py's
-decoder), the SVG's <desc> names the "measured" and "predicted (...)"
+closed form for white noise only (docs/design.md, "The closed form of the
+drift"); the existing JSON keys must be unchanged by --predict. Figures:
+the PNG decodes (check_figures.py's decoder), the SVG's <desc> names the "measured" and "predicted (...)"
 series. Standard library only (Debian's /usr/bin/python3). Exit 0 when the
 case passes, otherwise 1 with a message.
 """
@@ -263,8 +263,8 @@ def case_figures_and_html():
 
 
 def write_campaign(folder, interval_ms, ns=(10, 100), rounds=2, rows=400, seed=5):
-    """Run logs (DESIGN.md section 2) of a still gyro read every interval_ms
-    (None: no interval_ms line; a dict N -> value sets it per N): white-noise
+    """Run logs (docs/formats.md, "The run log") of a still gyro read every
+    interval_ms (None: no interval_ms line; a dict N -> value sets it per N): white-noise
     yaw, seeded. Returns the folder."""
     r = random.Random(seed)
     for n in ns:

@@ -1,4 +1,4 @@
-// Tests of gyro/log.h: the run log reader and writer (DESIGN.md section 2).
+// Tests of gyro/log.h: the run log reader and writer (docs/formats.md, the run log).
 // Expected values come from the C library (strtod, snprintf) or are written
 // out by hand, never from the code under test.
 #include <gtest/gtest.h>

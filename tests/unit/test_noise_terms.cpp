@@ -60,7 +60,8 @@ std::vector<double> sensor_rate(std::uint64_t step_ns, std::size_t n) {
 TEST(NoiseTerms, RecoversTheSharedSensorModelsDensity) {
   // One model, three users: the rig's physics at the firmware's DLPF (98 Hz)
   // and output rate (1 kHz), 200 s, must show its configured density as the
-  // angle random walk (the convention DESIGN.md and the prediction use).
+  // angle random walk (the convention of docs/design.md, "The noise of one
+  // sample", which the prediction uses).
   const auto rate = sensor_rate(1'000'000, 200'000);
   auto curve = gyro::allan_from_rate(rate, 0.001);
   ASSERT_TRUE(curve);

@@ -1,6 +1,6 @@
-// test_prediction.cpp: the closed form against DESIGN.md's independent Monte
-// Carlo numbers and against the shared sensor model's Monte Carlo; the
-// order-statistic maximum; the choice of N.
+// test_prediction.cpp: the closed form against the independent white-noise
+// Monte Carlo numbers of docs/design.md and against the shared sensor
+// model's Monte Carlo; the order-statistic maximum; the choice of N.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,8 +16,9 @@ using gyro::DriftProtocol;
 using gyro::NoiseTerms;
 
 TEST(Prediction, ClosedFormReproducesDesignWhiteNoiseNumbers) {
-  // DESIGN.md section 5: a Monte Carlo of the protocol with white noise alone
-  // at 0.005 deg/s/sqrt(Hz) gives these mean slopes (4 significant digits).
+  // docs/design.md, "White noise alone": a Monte Carlo of the protocol with
+  // white noise alone at 0.005 deg/s/sqrt(Hz) gives these mean slopes (4
+  // significant digits).
   const NoiseTerms datasheet = gyro::datasheet_noise_terms();
   const int n[] = {10, 50, 100, 500, 1000};
   const double want[] = {0.0176, 0.0080, 0.0059, 0.0025, 0.0018};

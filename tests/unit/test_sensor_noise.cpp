@@ -115,7 +115,8 @@ TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
 }
 
 TEST(SensorNoise, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
-  // Var(angle after t) = density^2 t, whatever the DLPF (DESIGN.md section 5).
+  // Var(angle after t) = density^2 t, whatever the DLPF (docs/design.md, "The
+  // noise of one sample").
   for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{2}}) {
     std::vector<double> angle;
     for (std::uint64_t seed = 1; seed <= 150; ++seed) {

@@ -17,8 +17,9 @@
 // 0 (+-250 deg/s). 98 Hz is just under the 100 Hz Nyquist limit of the
 // paper's 5 ms bias samples, so the samples are not aliased and the per-sample
 // white noise is the datasheet's 0.005 deg/s/sqrt(Hz) over ~100 Hz (about
-// 0.07 deg/s, DESIGN.md section 5); the 1 kHz output rate is the fastest the
-// integration loop can use. docs/firmware.md explains the choice.
+// 0.07 deg/s; docs/design.md, "The noise of one sample"); the 1 kHz output
+// rate is the fastest the integration loop can use. docs/firmware.md explains
+// the choice.
 //
 // Freestanding C++11, no Arduino headers.
 #ifndef GYRO_FW_MPU6050_H

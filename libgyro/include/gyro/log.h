@@ -1,4 +1,4 @@
-// gyro/log.h: the run log (DESIGN.md section 2), read and written as a stream.
+// gyro/log.h: the run log (docs/formats.md), read and written as a stream.
 //
 // One CSV file per run: `# key: value` metadata lines (`samples` and `round`
 // required, every other key kept and passed on), a header row naming the

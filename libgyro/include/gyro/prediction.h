@@ -15,9 +15,10 @@
 //   Var(yaw(t)) = N^2 t + (Var_bias_white + K^2 T/3) t^2 + K^2 t^3 / 3 + Q^2
 //   E[yaw(t)]   = R (t^2 / 2 + T t / 2)
 //
-// where Var_bias_white = N^2 / T for independent samples (DESIGN.md section
-// 5) or, with the DLPF in the model (dlpf_bandwidth_hz > 0: a first-order
-// filter of equivalent noise bandwidth B, as gyro/sensor_noise.h models it:
+// where Var_bias_white = N^2 / T for independent samples (docs/design.md,
+// "The closed form of the drift") or, with the DLPF in the model
+// (dlpf_bandwidth_hz > 0: a first-order filter of equivalent noise
+// bandwidth B, as gyro/sensor_noise.h models it:
 // sample variance 2 B N^2, correlation rho = exp(-4 B dt) between samples dt
 // apart), the exact variance of the mean of correlated samples,
 //   (2 B N^2 / n^2) (n + 2 sum_{k=1}^{n-1} (n - k) rho^k).

@@ -10,13 +10,13 @@
 //                 + temp_coeff * (temperature(t) - temp_ref)
 //
 // * raw_bias: a constant offset per axis. Defaults from a real MPU6050 kept
-//   still for 655 s (DESIGN.md section 5, sensor-fusion data set 2):
-//   X +4.535, Y +0.047, Z +1.122 deg/s.
+//   still for 655 s (sensor-fusion data set 2; docs/design.md, "A real
+//   MPU6050, kept still"): X +4.535, Y +0.047, Z +1.122 deg/s.
 // * white: rate noise of density noise_density_dps_rthz (datasheet value
 //   0.005 deg/s/sqrt(Hz)) band-limited by the DLPF. The density is taken as
-//   DESIGN.md section 5 takes it, as the angle random walk: integrating the
-//   rate for t seconds gives Var(angle) = density^2 * t, and an average over
-//   T seconds has variance density^2 / T. Through a DLPF of bandwidth B
+//   docs/design.md ("The noise of one sample") takes it, as the angle random
+//   walk: integrating the rate for t seconds gives Var(angle) = density^2 *
+//   t, and an average over T seconds has variance density^2 / T. Through a DLPF of bandwidth B
 //   (its equivalent noise bandwidth) one output sample then has standard
 //   deviation density * sqrt(2 B): 0.070 deg/s at DLPF_CFG = 2 (98 Hz, the
 //   firmware's choice; 5 ms bias samples are nearly independent) and 0.113

@@ -3,8 +3,8 @@
 // <stddef.h>, no exceptions, no dynamic memory, so the Arduino sketch
 // (avr-gcc) includes this very file. docs/protocol.md documents every byte.
 //
-// Paper mode (DESIGN.md section 4, the reference experiment's protocol, on by
-// default and never changed):
+// Paper mode (docs/protocol.md, "Paper mode": the reference experiment's
+// protocol, on by default and never changed):
 //   PC -> device : kRequestPaper (0x52, 'R')
 //   device -> PC : kHeaderPaper (0xA5), lo, hi   -- yaw in degrees, IEEE 754
 //                                                   binary16, little-endian
