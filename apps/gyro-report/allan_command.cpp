@@ -19,6 +19,7 @@
 #include "gyro/allan.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
+#include "gyro/rate_log.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
 #include "report.h"
@@ -140,82 +141,24 @@ Result<void> read_angle_log(const std::string& path, Pooled& out) {
   return {};
 }
 
-/// The value of a "# interval_us: N" metadata line (N > 0), if `l` is one.
-std::optional<double> interval_us_line(std::string_view l) {
-  constexpr std::string_view key = "interval_us:";
-  l.remove_prefix(1);  // '#'
-  while (!l.empty() && l.front() == ' ') l.remove_prefix(1);
-  if (l.substr(0, key.size()) != key) return std::nullopt;
-  l.remove_prefix(key.size());
-  while (!l.empty() && l.front() == ' ') l.remove_prefix(1);
-  while (!l.empty() && l.back() == ' ') l.remove_suffix(1);
-  const auto v = parse_log_number(l);
-  if (!v || !(*v > 0.0)) return std::nullopt;
-  return *v;
-}
-
-/// Reads one rate stream's t_s and rate_dps; t_s goes to `t_s` (this file
-/// only), a "# interval_us: N" line before the header to `interval_us`.
+/// Reads one rate stream's t_s and rate_dps (gyro/rate_log.h's reader); t_s
+/// goes to `t_s` (this file only), its "# interval_us", if any, to
+/// `interval_us`.
 Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps,
-                           std::optional<double>& interval_us) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
-  std::string line;
-  std::size_t line_no = 0, t_col = 0, r_col = 0, columns = 0;
-  bool header = false;
-  LineReader lines(in, path);
+                           std::optional<double>& interval_us, std::vector<std::string>& warnings) {
+  auto reader = RateLogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  interval_us = reader->interval_us();
   for (;;) {
-    auto more = lines.next(line);
-    if (!more) return std::move(more).error();
-    if (!*more) break;
-    line_no = lines.line_no();
-    const std::string_view l = chomp(line);
-    if (l.empty()) continue;
-    if (!header) {
-      if (l.front() == '#') {
-        if (auto v = interval_us_line(l)) interval_us = v;
-        continue;
-      }
-      const auto names = split_csv(l);
-      bool have_t = false, have_r = false;
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        if (names[i] == "t_s") t_col = i, have_t = true;
-        if (names[i] == "rate_dps") r_col = i, have_r = true;
-      }
-      if (!have_t || !have_r) {
-        return make_error(
-            Errc::missing_metadata,
-            fmt::format("{}:{}: a rate stream needs the columns t_s and rate_dps", path, line_no));
-      }
-      columns = names.size();
-      header = true;
-      continue;
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    for (const RateRow& row : *batch) {
+      t_s.push_back(row.t_s);
+      rate_dps.push_back(row.rate_dps);
     }
-    const auto fields = split_csv(l);
-    if (fields.size() != columns) {
-      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, found {}", path, line_no,
-                                                       columns, fields.size()));
-    }
-    const auto t = parse_log_number(fields[t_col]);
-    if (!t) {
-      return make_error(Errc::parse_error,
-                        fmt::format("{}:{}: t_s is {}, not a finite number", path, line_no, quoted_excerpt(fields[t_col])));
-    }
-    const std::string_view rv = fields[r_col];
-    double r = std::numeric_limits<double>::quiet_NaN();
-    if (rv != "nan" && rv != "NaN" && rv != "NAN") {
-      const auto parsed = parse_log_number(rv);
-      if (!parsed) {
-        return make_error(Errc::parse_error,
-                          fmt::format("{}:{}: rate_dps is {}, not a number or nan", path, line_no, quoted_excerpt(rv)));
-      }
-      r = *parsed;
-    }
-    t_s.push_back(*t);
-    rate_dps.push_back(r);
   }
-  if (in.bad()) return make_error(Errc::io_error, fmt::format("{}: read failed", path));
-  if (!header) return make_error(Errc::parse_error, fmt::format("{}: no header row", path));
+  for (const std::string& w : reader->warnings()) warnings.push_back(w);
   return {};
 }
 
@@ -272,7 +215,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
   std::vector<std::vector<double>> rates(files.size());
   std::vector<std::optional<double>> intervals_us(files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i]); !r) return r.error();
+    if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i], p.warnings); !r) return r.error();
   }
   p.rate_tau0_s = median_step(times);
   // The device's interval, when every file states the same one and the

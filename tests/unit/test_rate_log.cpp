@@ -170,4 +170,97 @@ TEST(RateLogWriter, ADiskFullIsAnErrorOnEveryLaterCall) {
   EXPECT_FALSE(w->close());
 }
 
+// --- RateLogReader ---------------------------------------------------------
+
+std::vector<gyro::RateRow> read_all(gyro::RateLogReader& r) {
+  std::vector<gyro::RateRow> rows;
+  for (;;) {
+    auto b = r.next_batch();
+    EXPECT_TRUE(b) << b.error().message;
+    if (!b || b->empty()) break;
+    rows.insert(rows.end(), b->begin(), b->end());
+  }
+  return rows;
+}
+
+TEST(RateLogReader, ReadsBackWhatTheWriterWroteWithLostSlotsAsNan) {
+  const auto path = temp_path("gyro-rate-read-");
+  {
+    auto w = gyro::RateLogWriter::create(path, 5000, 131.0, {{"port", "/dev/ttyUSB0"}});
+    ASSERT_TRUE(w) << w.error().message;
+    RateStreamAssembler a(5000, 131.0);
+    for (const auto& s : feed(a, {{0, 148}, {2, -131}, {3, 7}})) ASSERT_TRUE(w->write(s));
+    ASSERT_TRUE(w->close());
+  }
+  gyro::LogReadOptions tiny;  // block and batch edges too
+  tiny.block_bytes = 64;
+  tiny.batch_rows = 1;
+  for (const auto& options : {gyro::LogReadOptions{}, tiny}) {
+    auto r = gyro::RateLogReader::open(path, options);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r->interval_us(), 5000.0);
+    EXPECT_EQ(r->info().get("port"), "/dev/ttyUSB0");
+    const auto rows = read_all(*r);
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[0].t_s, 0.0);
+    EXPECT_EQ(rows[0].rate_dps, 1.129771);
+    EXPECT_EQ(rows[1].t_s, 0.005);
+    EXPECT_TRUE(std::isnan(rows[1].rate_dps));
+    EXPECT_EQ(rows[2].rate_dps, -1.0);
+    EXPECT_EQ(rows[3].t_s, 0.015);
+    EXPECT_EQ(r->rows_read(), 4u);
+    EXPECT_TRUE(r->warnings().empty());
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(RateLogReader, AnotherLoggersCsvWithCommentsAndOtherColumnsReads) {
+  const std::string text =
+      "# a raw rate stream from another logger\n# interval_us: 20000\nrate_dps,temp_c,t_s\n"
+      "0.5,25.0,0.0\nNaN,25.0,0.02\n-1.25e-3,25.1,0.04\n";
+  auto r = gyro::RateLogReader::from_text("other.csv", text);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->interval_us(), 20000.0);
+  const auto rows = read_all(*r);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].rate_dps, 0.5);
+  EXPECT_TRUE(std::isnan(rows[1].rate_dps));
+  EXPECT_EQ(rows[2].rate_dps, -1.25e-3);
+  EXPECT_EQ(rows[2].t_s, 0.04);
+}
+
+TEST(RateLogReader, TheMagicLineOfAnotherVersionIsRefused) {
+  auto r = gyro::RateLogReader::from_text("v2.csv", "# gyro-drift rate stream v2\nt_s,rate_dps\n0,1\n");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, gyro::Errc::parse_error);
+  EXPECT_EQ(r.error().message.rfind("v2.csv:1: unsupported rate stream version", 0), 0u) << r.error().message;
+}
+
+TEST(RateLogReader, MissingColumnsBadNumbersAndABadIntervalNameWhere) {
+  auto no_rate = gyro::RateLogReader::from_text("a.csv", "# interval_us: 5000\nseq,t_s,yaw_deg\n0,0,0\n");
+  ASSERT_FALSE(no_rate);
+  EXPECT_EQ(no_rate.error().code, gyro::Errc::missing_metadata);
+  EXPECT_NE(no_rate.error().message.find("rate_dps"), std::string::npos) << no_rate.error().message;
+
+  auto r = gyro::RateLogReader::from_text("b.csv", "t_s,rate_dps\n0.0,0.1\n0.01,zz\n");
+  ASSERT_TRUE(r) << r.error().message;
+  auto b = r->next_batch();
+  ASSERT_FALSE(b);
+  EXPECT_EQ(b.error().message.rfind("b.csv:3: column rate_dps", 0), 0u) << b.error().message;
+
+  auto bad_interval = gyro::RateLogReader::from_text("c.csv", "# interval_us: fast\nt_s,rate_dps\n0,1\n");
+  ASSERT_FALSE(bad_interval);
+  EXPECT_EQ(bad_interval.error().code, gyro::Errc::parse_error);
+  EXPECT_NE(bad_interval.error().message.find("interval_us"), std::string::npos) << bad_interval.error().message;
+}
+
+TEST(RateLogReader, ARunLogIsNotARateStream) {
+  // The run log's magic is no key: value line, but a comment here; the missing
+  // column names what is wrong.
+  auto r = gyro::RateLogReader::from_text("run.csv", "# gyro-drift log v1\n# samples: 10\n# round: 1\n"
+                                                     "seq,t_s,yaw_deg\n0,0,0\n");
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("rate_dps"), std::string::npos) << r.error().message;
+}
+
 }  // namespace

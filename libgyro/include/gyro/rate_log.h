@@ -30,22 +30,36 @@
 // ignores a constant). Writes are buffered; the first I/O failure is kept
 // and returned by every later call.
 //
+// RateLogReader reads such a file back, streamed in batches, with the run
+// log's reader (the same rules: gyro/log.h), except that the magic line is
+// checked only when present (another version is an error) and `#` lines that
+// are not `key: value` are comments, so that a rate CSV of another logger
+// with the columns t_s and rate_dps reads too; `nan` in rate_dps is a lost
+// slot (NaN); `# interval_us`, when present, must be a positive number.
+//
 //   gyro::RateStreamAssembler a(5000, 131.0);
 //   auto w = gyro::RateLogWriter::create("still.csv", 5000, 131.0, {{"port", port}});
 //   decoder.feed(bytes, [&](const gyro::DecodedFrame& f) {
 //     if (auto* r = std::get_if<gyro::wire::RateFrame>(&f.frame))
 //       for (const auto& s : a.add(*r)) w->write(s);
 //   });
+//
+//   auto r = gyro::RateLogReader::open("still.csv");
+//   for (auto b = r->next_batch(); b && !b->empty(); b = r->next_batch())
+//     for (const gyro::RateRow& row : *b) use(row.t_s, row.rate_dps);
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "gyro/create_mode.h"
+#include "gyro/log.h"
 #include "gyro/result.h"
 #include "gyro/wire.h"
 
@@ -127,6 +141,51 @@ class RateLogWriter {
   struct Impl;
   explicit RateLogWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
+};
+
+/// One row of a rate stream file.
+struct RateRow {
+  double t_s;       ///< seconds, device time base
+  double rate_dps;  ///< deg/s; NaN for a lost slot
+};
+
+/// Streams the rows of one rate stream file (see the file comment). Move-only.
+class RateLogReader {
+ public:
+  /// Opens `path` and reads its metadata and header row. Fails with
+  /// io_error (cannot open/read), parse_error (malformed metadata or header,
+  /// another version's magic line, an interval_us that is not a positive
+  /// number; with file:line where there is one) or missing_metadata (no
+  /// column t_s or rate_dps).
+  static Result<RateLogReader> open(const std::filesystem::path& path, const LogReadOptions& options = {});
+  /// The same over text in memory (which must outlive the reader); `source`
+  /// names it in messages.
+  static Result<RateLogReader> from_text(std::string source, std::string_view text,
+                                         const LogReadOptions& options = {});
+
+  RateLogReader(RateLogReader&&) noexcept;
+  RateLogReader& operator=(RateLogReader&&) noexcept;
+  ~RateLogReader();
+
+  /// The metadata and columns (samples and round are 0: a stream has none).
+  [[nodiscard]] const LogInfo& info() const noexcept;
+  /// `# interval_us`, when the file gives it.
+  [[nodiscard]] std::optional<double> interval_us() const noexcept { return interval_us_; }
+  /// The next rows; an empty span at the end. The span is valid until the
+  /// next call. Errors as LogReader::next_batch (file:line, the column).
+  Result<std::span<const RateRow>> next_batch();
+  /// Rows handed out so far.
+  [[nodiscard]] std::uint64_t rows_read() const noexcept;
+  /// Warnings so far (a last line without its line end, blank lines).
+  [[nodiscard]] const std::vector<std::string>& warnings() const noexcept;
+
+ private:
+  struct Impl;
+  explicit RateLogReader(std::unique_ptr<Impl> impl);
+  static Result<RateLogReader> checked(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+  std::optional<double> interval_us_;
+  std::vector<RateRow> rows_;
 };
 
 }  // namespace gyro

@@ -1,0 +1,472 @@
+// The project's CSV reader (csv_table_reader.h).
+#include "csv_table_reader.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <system_error>
+
+#include "decimal_parse.h"
+#include "gyro/text_escape.h"
+#include "gyro/text_lines.h"   // kMaxLineBytes, the cap every line reader shares
+#include "text_file_writer.h"  // errno_text
+
+namespace gyro::detail {
+
+const CsvSchema kRunLogSchema{.kind = "log",
+                              .magic = "gyro-drift log v1",
+                              .magic_family = "gyro-drift log v",
+                              .value_column = "yaw_deg",
+                              .value_may_be_nan = false,
+                              .strict_metadata = true,
+                              .required_keys = {"samples", "round"}};
+const CsvSchema kRateStreamSchema{.kind = "rate stream",
+                                  .magic = "gyro-drift rate stream v1",
+                                  .magic_family = "gyro-drift rate stream v",
+                                  .value_column = "rate_dps",
+                                  .value_may_be_nan = true,
+                                  .strict_metadata = false,
+                                  .required_keys = {}};
+
+namespace {
+
+/// Most metadata lines and most columns (keeps the duplicate checks, which
+/// are linear searches, and the memory of a hostile file bounded).
+constexpr std::size_t kMaxNames = 4096;
+
+std::string_view trim_blanks(std::string_view s) noexcept {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+/// Text quoted for a message: printable ASCII as is, other bytes as \xNN,
+/// cut after 60 bytes (gyro/text_escape.h).
+std::string quote_text(std::string_view s) { return quoted_excerpt(s); }
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ',';
+    out += n;
+  }
+  return out;
+}
+
+}  // namespace
+
+CsvTableReader::~CsvTableReader() {
+  if (fd >= 0) ::close(fd);
+}
+
+std::string CsvTableReader::where(std::uint64_t line_no) const {
+  return fmt::format("{}:{}", info.source, line_no);
+}
+
+Error CsvTableReader::fail(Errc code, std::string message) {
+  failure = Error{code, std::move(message)};
+  return *failure;
+}
+
+void CsvTableReader::find_complete_end(std::size_t from) {
+  if (filled > from) {
+    const void* nl = ::memrchr(data + from, '\n', filled - from);
+    if (nl != nullptr) complete_end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+  }
+}
+
+bool CsvTableReader::refill() {
+  if (eof || failure) return false;
+  const std::size_t tail = filled - pos;
+  if (pos > 0 && tail > 0) std::memmove(storage.data(), storage.data() + pos, tail);
+  filled = tail;
+  pos = 0;
+  complete_end = 0;
+  for (;;) {
+    if (filled == storage.size()) {
+      if (storage.size() >= kMaxLineBytes) {
+        fail(Errc::parse_error, fmt::format("{}: line longer than {} bytes", where(line + 1), kMaxLineBytes));
+        return false;
+      }
+      storage.resize(std::min(storage.size() * 2, kMaxLineBytes));
+      data = storage.data();
+    }
+    const ssize_t n = ::read(fd, storage.data() + filled, storage.size() - filled);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(Errc::io_error, fmt::format("{}: read failed: {}", info.source, errno_text(errno)));
+      return false;
+    }
+    if (n == 0) {
+      eof = true;
+      return false;
+    }
+    const std::size_t from = filled;
+    filled += static_cast<std::size_t>(n);
+    find_complete_end(from);
+    if (complete_end > 0) return true;
+  }
+}
+
+void CsvTableReader::finish() {
+  if (finished) return;
+  finished = true;
+  if (filled > complete_end && !truncated) {
+    truncated = true;
+    warnings.push_back(
+        fmt::format("{}: last line has no line end (capture cut short?): dropped", where(line + 1)));
+  }
+  if (blank_lines > 0) {
+    warnings.push_back(fmt::format("{}: {} blank line{} skipped (this is the first)", where(first_blank_line),
+                                   blank_lines, blank_lines == 1 ? "" : "s"));
+  }
+}
+
+void CsvTableReader::note_blank() {
+  if (blank_lines++ == 0) first_blank_line = line;
+}
+
+CsvTableReader::LineStatus CsvTableReader::next_line(std::string_view& out) {
+  while (pos == complete_end) {
+    if (!refill()) {
+      if (failure) return LineStatus::failed;
+      finish();
+      return LineStatus::end;
+    }
+  }
+  const char* s = data + pos;
+  const auto* nl = static_cast<const char*>(std::memchr(s, '\n', complete_end - pos));
+  std::string_view text(s, static_cast<std::size_t>(nl - s));
+  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  pos = static_cast<std::size_t>(nl - data) + 1;
+  ++line;
+  out = text;
+  return LineStatus::ok;
+}
+
+Result<void> CsvTableReader::parse_metadata_line(std::string_view line_text, std::string_view body,
+                                                 std::vector<std::uint64_t>& key_lines) {
+  const std::string_view trimmed = trim_blanks(body);
+  if (trimmed == schema->magic) return {};
+  const std::size_t colon = body.find(':');
+  if (colon == std::string_view::npos) {
+    if (trimmed.starts_with(schema->magic_family)) {
+      return fail(Errc::parse_error,
+                  fmt::format("{}: unsupported {} version {} (this reader reads '# {}')", where(line),
+                              schema->kind, quote_text(line_text), schema->magic));
+    }
+    if (!schema->strict_metadata) return {};  // a comment
+    return fail(Errc::parse_error,
+                fmt::format("{}: expected a '# key: value' metadata line or the header row, got {}",
+                            where(line), quote_text(line_text)));
+  }
+  const std::string_view key = trim_blanks(body.substr(0, colon));
+  const std::string_view value = trim_blanks(body.substr(colon + 1));
+  if (key.empty()) {
+    return fail(Errc::parse_error,
+                fmt::format("{}: metadata line with an empty key: {}", where(line), quote_text(line_text)));
+  }
+  for (std::size_t i = 0; i < info.metadata.size(); ++i) {
+    if (info.metadata[i].first == key) {
+      return fail(Errc::parse_error, fmt::format("{}: duplicate metadata key {} (first given on line {})",
+                                                 where(line), quote_text(key), key_lines[i]));
+    }
+  }
+  if (info.metadata.size() == kMaxNames) {
+    return fail(Errc::parse_error, fmt::format("{}: more than {} metadata lines", where(line), kMaxNames));
+  }
+  info.metadata.emplace_back(std::string(key), std::string(value));
+  key_lines.push_back(line);
+  return {};
+}
+
+Result<void> CsvTableReader::parse_header(std::string_view text) {
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view name =
+        text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
+    if (name.empty()) {
+      return fail(Errc::parse_error, fmt::format("{}: header row: column {} has an empty name (row: {})",
+                                                 where(line), info.columns.size() + 1, quote_text(text)));
+    }
+    if (std::find(info.columns.begin(), info.columns.end(), name) != info.columns.end()) {
+      return fail(Errc::parse_error,
+                  fmt::format("{}: header row: column {} named twice", where(line), quote_text(name)));
+    }
+    if (info.columns.size() == kMaxNames) {
+      return fail(Errc::parse_error,
+                  fmt::format("{}: header row: more than {} columns", where(line), kMaxNames));
+    }
+    info.columns.emplace_back(name);
+    Column kind = Column::ignored;
+    if (name == "t_s") kind = Column::t_s;
+    if (name == schema->value_column) kind = Column::value;
+    if (name == "seq") kind = Column::seq;
+    kinds.push_back(kind);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  standard_layout = kinds == std::vector<Column>{Column::seq, Column::t_s, Column::value};
+  return {};
+}
+
+Result<void> CsvTableReader::read_head() {
+  std::vector<std::uint64_t> key_lines;
+  std::string_view text;
+  for (;;) {
+    const LineStatus status = next_line(text);
+    if (status == LineStatus::failed) return *failure;
+    if (status == LineStatus::end) {
+      return fail(Errc::parse_error,
+                  fmt::format("{}: expected the header row naming the columns (t_s, {}, ...), got the end "
+                              "of the file{}",
+                              where(line + 1), schema->value_column,
+                              truncated ? " (the last line has no line end)" : ""));
+    }
+    if (line == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    if (text.empty()) {
+      note_blank();
+      continue;
+    }
+    if (text.front() == '#') {
+      if (auto r = parse_metadata_line(text, text.substr(1), key_lines); !r) return r;
+      continue;
+    }
+    if (auto r = parse_header(text); !r) return r;
+    break;
+  }
+  const std::uint64_t header_line = line;
+
+  // The required keys, then their values.
+  for (std::size_t k = 0; k < schema->required_keys.size(); ++k) {
+    const std::string_view key = schema->required_keys[k];
+    if (key.empty()) continue;
+    std::size_t i = 0;
+    while (i < info.metadata.size() && info.metadata[i].first != key) ++i;
+    if (i == info.metadata.size()) {
+      return fail(
+          Errc::missing_metadata,
+          fmt::format("{}: header row reached without the required metadata '# {}: N' (an integer >= 1)",
+                      where(header_line), key));
+    }
+    const std::string& value = info.metadata[i].second;
+    int v = 0;
+    const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (value.empty() || !is_digit(value.front()) || r.ec != std::errc{} ||
+        r.ptr != value.data() + value.size() || v < 1) {
+      return fail(Errc::parse_error, fmt::format("{}: metadata '{}': expected an integer >= 1, got {}",
+                                                 where(key_lines[i]), key, quote_text(value)));
+    }
+    (k == 0 ? info.samples : info.round) = v;
+  }
+  for (const auto& [name, kind] :
+       {std::pair{std::string_view("t_s"), Column::t_s}, std::pair{schema->value_column, Column::value}}) {
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+      return fail(Errc::missing_metadata, fmt::format("{}: header row has no column '{}' (its columns: {})",
+                                                      where(header_line), name, join_names(info.columns)));
+    }
+  }
+  return {};
+}
+
+// The common row: every field in its simplest form. False when anything
+// differs (the slow parser then decides). `p` is at a line start inside the
+// complete region [.., end), which ends with '\n', and the line is not blank.
+bool CsvTableReader::parse_row_fast(const char*& p_io, const char* end, LogRow& row) const noexcept {
+  const char* p = p_io;
+  if (standard_layout) {  // `seq,t_s,yaw_deg`, what LogWriter writes: straight-line code
+    std::uint64_t seq = 0;
+    std::size_t seq_digits = 0;
+    p = read_digits(p, end, seq, seq_digits);
+    if (seq_digits == 0 || seq_digits > 19 || *p != ',') return false;
+    p = parse_simple_decimal(p + 1, end, row.t_s);
+    if (p == nullptr || *p != ',') return false;
+    p = parse_simple_decimal(p + 1, end, row.yaw_deg);
+    if (p == nullptr) return false;
+    if (*p == '\r') ++p;  // a '\r' is never the last byte of the region
+    if (*p != '\n') return false;
+    p_io = p + 1;
+    return true;
+  }
+  const std::size_t n = kinds.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    switch (kinds[i]) {
+      case Column::t_s:
+        p = parse_simple_decimal(p, end, row.t_s);
+        if (p == nullptr) return false;
+        break;
+      case Column::value:
+        p = parse_simple_decimal(p, end, row.yaw_deg);
+        if (p == nullptr) return false;
+        break;
+      case Column::seq: {
+        std::uint64_t seq = 0;
+        std::size_t digits = 0;
+        p = read_digits(p, end, seq, digits);
+        if (digits == 0 || digits > 19) return false;
+        break;
+      }
+      case Column::ignored: {
+        const char* start = p;
+        while (*p != ',' && *p != '\n') ++p;
+        if (p != start && p[-1] == '\r' && *p == '\n') --p;
+        break;
+      }
+    }
+    if (i + 1 < n) {
+      if (*p != ',') return false;
+    } else {
+      if (*p == '\r') ++p;
+      if (*p != '\n') return false;
+    }
+    ++p;
+  }
+  p_io = p;
+  return true;
+}
+
+// "nan" (any case, as writers print it) where the schema allows a NaN value.
+bool CsvTableReader::parse_nan_value(std::string_view field) const noexcept {
+  return schema->value_may_be_nan && field.size() == 3 && (field[0] == 'n' || field[0] == 'N') &&
+         (field[1] == 'a' || field[1] == 'A') && (field[2] == 'n' || field[2] == 'N');
+}
+
+// The careful row parser: accepts every valid row, or says what is wrong.
+Result<void> CsvTableReader::parse_row_slow(LogRow& row) {
+  const char* s = data + pos;
+  const auto* nl = static_cast<const char*>(std::memchr(s, '\n', complete_end - pos));
+  std::string_view text(s, static_cast<std::size_t>(nl - s));
+  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  const std::uint64_t line_no = line + 1;
+
+  const std::size_t n = kinds.size();
+  const std::size_t fields = static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
+  if (fields != n) {
+    return fail(Errc::parse_error, fmt::format("{}: expected {} fields ({}), got {}: {}", where(line_no), n,
+                                               join_names(info.columns), fields, quote_text(text)));
+  }
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view field =
+        text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
+    start = comma + 1;
+    switch (kinds[i]) {
+      case Column::t_s:
+      case Column::value: {
+        if (kinds[i] == Column::value && parse_nan_value(field)) {
+          row.yaw_deg = std::numeric_limits<double>::quiet_NaN();
+          break;
+        }
+        const auto v = parse_number_field(field);
+        if (!v) {
+          return fail(Errc::parse_error, fmt::format("{}: column {}: expected a number, got {}",
+                                                     where(line_no), info.columns[i], quote_text(field)));
+        }
+        (kinds[i] == Column::t_s ? row.t_s : row.yaw_deg) = *v;
+        break;
+      }
+      case Column::seq:
+        if (!parse_uint_field(field)) {
+          return fail(Errc::parse_error, fmt::format("{}: column seq: expected an unsigned integer, got {}",
+                                                     where(line_no), quote_text(field)));
+        }
+        break;
+      case Column::ignored:
+        break;
+    }
+  }
+  pos = static_cast<std::size_t>(nl - data) + 1;
+  line = line_no;
+  return {};
+}
+
+Result<std::span<const LogRow>> CsvTableReader::next_batch() {
+  if (failure) return *failure;
+  batch.clear();
+  const std::size_t want = options.batch_rows;
+  while (batch.size() < want) {
+    if (pos == complete_end) {
+      if (!refill()) {
+        if (failure) return *failure;
+        finish();
+        break;
+      }
+      continue;
+    }
+    // Rows of the complete region, as many as fit in the batch.
+    const char* p = data + pos;
+    const char* const region_end = data + complete_end;
+    while (p != region_end && batch.size() < want) {
+      if (*p == '\n' || (*p == '\r' && p[1] == '\n')) {  // a blank line
+        ++line;
+        note_blank();
+        p += *p == '\n' ? 1 : 2;
+        continue;
+      }
+      LogRow row{};
+      if (parse_row_fast(p, region_end, row)) {
+        ++line;
+        batch.push_back(row);
+        continue;
+      }
+      pos = static_cast<std::size_t>(p - data);
+      if (auto r = parse_row_slow(row); !r) return r.error();
+      batch.push_back(row);
+      p = data + pos;
+    }
+    pos = static_cast<std::size_t>(p - data);
+  }
+  rows += batch.size();
+  return std::span<const LogRow>(batch.data(), batch.size());
+}
+
+Result<std::unique_ptr<CsvTableReader>> open_csv_table(const std::filesystem::path& path,
+                                                       const LogReadOptions& options,
+                                                       const CsvSchema& schema) {
+  auto impl = std::make_unique<CsvTableReader>();
+  impl->schema = &schema;
+  impl->info.source = path.string();
+  impl->options = options;
+  impl->options.batch_rows = std::max<std::size_t>(options.batch_rows, 1);
+  impl->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (impl->fd < 0) {
+    const int err = errno;
+    return make_error(Errc::io_error, fmt::format("{}: cannot open: {}", impl->info.source, errno_text(err)));
+  }
+  ::posix_fadvise(impl->fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+  impl->storage.resize(std::clamp<std::size_t>(options.block_bytes, 64, kMaxLineBytes));
+  impl->data = impl->storage.data();
+  impl->batch.reserve(impl->options.batch_rows);
+  if (auto r = impl->read_head(); !r) return r.error();
+  return impl;
+}
+
+Result<std::unique_ptr<CsvTableReader>> csv_table_from_text(std::string source, std::string_view text,
+                                                            const LogReadOptions& options,
+                                                            const CsvSchema& schema) {
+  auto impl = std::make_unique<CsvTableReader>();
+  impl->schema = &schema;
+  impl->info.source = std::move(source);
+  impl->options = options;
+  impl->options.batch_rows = std::max<std::size_t>(options.batch_rows, 1);
+  impl->data = text.data();
+  impl->filled = text.size();
+  impl->eof = true;
+  impl->find_complete_end(0);
+  impl->batch.reserve(std::min<std::size_t>(impl->options.batch_rows, 1u << 16));
+  if (auto r = impl->read_head(); !r) return r.error();
+  return impl;
+}
+
+}  // namespace gyro::detail

@@ -1,0 +1,128 @@
+// csv_table_reader.h (internal): the one reader of the project's CSV files.
+//
+// The run log (gyro/log.h, LogReader) and the rate stream (gyro/rate_log.h,
+// RateLogReader) are the same kind of file: `# key: value` metadata, a
+// header row, one row per sample with t_s and a value column. This reader
+// streams them in blocks (read(2), never the whole file), finds whole lines
+// in the block, takes the common row shape on a fast path and hands anything
+// unusual to a careful parser that accepts the row or names file:line and
+// what is wrong. A CsvSchema says what differs between the two files.
+//
+// Buffer layout: the bytes live in one buffer (the caller's text, or a block
+// read from the file). [pos, complete_end) holds whole lines only (it ends
+// just after a '\n'), [complete_end, filled) is the start of a line whose
+// end has not been read yet. Because every line of the complete region ends
+// with '\n', the row scanner stops at a '\n' at the latest and needs no bound
+// checks.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyro/log.h"
+#include "gyro/result.h"
+
+namespace gyro::detail {
+
+/// What one kind of file requires.
+struct CsvSchema {
+  std::string_view kind;          ///< in messages: "log", "rate stream"
+  std::string_view magic;         ///< its first line without "# ", e.g. "gyro-drift log v1"
+  std::string_view magic_family;  ///< the magic without its version: another version is refused
+  std::string_view value_column;  ///< the column that becomes LogRow::yaw_deg (yaw_deg, rate_dps)
+  bool value_may_be_nan = false;  ///< "nan" in the value column is a NaN (a lost rate slot)
+  /// Every '#' line before the header is `key: value` (the run log); false:
+  /// other '#' lines are comments (rate streams of other loggers have them).
+  bool strict_metadata = true;
+  /// Integer keys (>= 1) the file must have; their values go to info.samples
+  /// and info.round in this order (the run log); empty names: none.
+  std::array<std::string_view, 2> required_keys{};
+};
+
+/// The run log's schema (gyro/log.h).
+extern const CsvSchema kRunLogSchema;
+/// The rate stream's schema (gyro/rate_log.h).
+extern const CsvSchema kRateStreamSchema;
+
+enum class Column : std::uint8_t { ignored, seq, t_s, value };
+
+struct CsvTableReader {
+  const CsvSchema* schema = nullptr;
+  LogInfo info;
+  LogReadOptions options;
+  int fd = -1;                // file logs only
+  std::vector<char> storage;  // file logs: the block buffer
+  const char* data = nullptr;
+  std::size_t pos = 0;
+  std::size_t complete_end = 0;
+  std::size_t filled = 0;
+  bool eof = false;        // nothing more to read into the buffer
+  bool finished = false;   // the end of the log was reached (warnings made)
+  std::uint64_t line = 0;  // lines consumed so far (the last one's number)
+  std::uint64_t rows = 0;
+  std::uint64_t blank_lines = 0;
+  std::uint64_t first_blank_line = 0;
+  bool truncated = false;  // the last line had no '\n' (warned)
+  std::optional<Error> failure;
+  std::vector<Column> kinds;     // per column: what it holds for this schema
+  bool standard_layout = false;  // the columns are exactly seq,t_s,<value>
+  std::vector<LogRow> batch;
+  std::vector<std::string> warnings;
+
+  CsvTableReader() = default;
+  CsvTableReader(const CsvTableReader&) = delete;
+  CsvTableReader& operator=(const CsvTableReader&) = delete;
+  ~CsvTableReader();
+
+  [[nodiscard]] std::string where(std::uint64_t line_no) const;
+
+  Error fail(Errc code, std::string message);
+
+  /// Sets complete_end after the last '\n' in [from, filled).
+  void find_complete_end(std::size_t from);
+
+  /// Called when pos == complete_end: brings in more whole lines. False at
+  /// the end of the log (or on failure, which is then set).
+  bool refill();
+
+  /// At the end of the input: warn about a last line without '\n' and about
+  /// skipped blank lines (once).
+  void finish();
+
+  void note_blank();
+
+  enum class LineStatus { ok, end, failed };
+
+  /// The next whole line without its "\n" or "\r\n" (slow path: metadata and
+  /// header). The view is valid until the next call.
+  LineStatus next_line(std::string_view& out);
+
+  Result<void> read_head();
+  Result<void> parse_metadata_line(std::string_view line_text, std::string_view body,
+                                   std::vector<std::uint64_t>& key_lines);
+  Result<void> parse_header(std::string_view text);
+
+  bool parse_row_fast(const char*& p, const char* end, LogRow& row) const noexcept;
+  bool parse_nan_value(std::string_view field) const noexcept;
+  Result<void> parse_row_slow(LogRow& row);
+  Result<std::span<const LogRow>> next_batch();
+};
+
+/// Opens `path` with `schema` and reads the metadata and header row.
+Result<std::unique_ptr<CsvTableReader>> open_csv_table(const std::filesystem::path& path,
+                                                       const LogReadOptions& options,
+                                                       const CsvSchema& schema);
+/// The same over text in memory (which must outlive the reader).
+Result<std::unique_ptr<CsvTableReader>> csv_table_from_text(std::string source, std::string_view text,
+                                                            const LogReadOptions& options,
+                                                            const CsvSchema& schema);
+
+}  // namespace gyro::detail
