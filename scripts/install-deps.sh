@@ -8,7 +8,7 @@ packages=(
   # host build
   build-essential cmake ninja-build pkg-config
   libboost-dev libeigen3-dev libfmt-dev libcli11-dev googletest libgtest-dev
-  libbenchmark-dev libfast-float-dev
+  libbenchmark-dev libfast-float-dev nlohmann-json3-dev
   # fuzzing and sanitizers (libFuzzer ships in clang's runtime package)
   clang libclang-rt-14-dev
   # firmware: avr-gcc and Debian's Arduino core

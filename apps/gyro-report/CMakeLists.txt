@@ -4,6 +4,8 @@
 # paper's figures (PNG/SVG/PDF) and a self-contained HTML report.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
+# Every JSON gyro-report reads (Debian nlohmann-json3-dev): typed access, errors naming the key.
+find_package(nlohmann_json 3 REQUIRED)
 
 # Figures: plplot's C++ binding and its cairo drivers (Debian libplplot-dev,
 # plplot-driver-cairo); see docs/report.md for the choice.
@@ -12,7 +14,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
                allan_command.cpp recommend_command.cpp subcommand_util.cpp escape.cpp stillness.cpp)
-target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt PkgConfig::PLPLOT)
+target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 
 install(TARGETS gyro-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
