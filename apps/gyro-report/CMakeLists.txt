@@ -13,7 +13,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
-               allan_command.cpp recommend_command.cpp subcommand_util.cpp escape.cpp stillness.cpp)
+               allan_command.cpp recommend_command.cpp subcommand_util.cpp json_input.cpp escape.cpp stillness.cpp)
 target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 

@@ -3,15 +3,14 @@
 // `allan --json` run wrote.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
-#include <CLI/CLI.hpp>
-
+#include "escape.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
-#include "escape.h"
 
 namespace gyro::report {
 
@@ -32,10 +31,13 @@ std::string json_number(double v);
 /// Reads the IEEE 952 terms from the `"noise_terms"` object of a JSON file
 /// that `gyro-report allan --json` wrote (keys quantization_deg,
 /// angle_random_walk_dps_per_sqrt_hz, bias_instability_dps,
-/// rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2; a null or missing key
-/// is 0). Not a general JSON parser: it finds those keys inside that object.
-/// io_error naming the file when it cannot be read; parse_error naming the
-/// file when there is no "noise_terms" object or a value is not a number.
+/// rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2; other keys are ignored).
+/// Every one of the five must be there as a non-negative number (0 for a
+/// term the fit did not resolve, as allan writes it). io_error naming the
+/// file when it cannot be read; parse_error naming the file, and the key as
+/// a JSON pointer (/noise_terms/KEY), when it is not JSON, has no
+/// "noise_terms" object, or a key is missing, not a number (null included)
+/// or negative.
 Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path);
 
 }  // namespace gyro::report

@@ -19,6 +19,17 @@ if(NOT TARGET gyro-report)
   return()
 endif()
 
+# gyro-report's JSON input (apps/gyro-report/json_input.h) and the noise-term
+# reader: written doubles read back bit for bit, missing keys named.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+gyro_add_gtest(test_report_json_input
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_report_json_input.cpp ${PROJECT_SOURCE_DIR}/apps/gyro-report/json_input.cpp
+          ${PROJECT_SOURCE_DIR}/apps/gyro-report/subcommand_util.cpp
+  LIBS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(test_report_json_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/gyro-report)
+
 set(GYRO_REPORT_CASES
   json_campaign json_partial json_target json_file_equals_stdout truncated_warning
   rounds_paper rounds_one_condition text_tables csv_markdown stillness_flag
@@ -51,7 +62,7 @@ endforeach()
 # known noise (seeded, in the script), the ADEV against NIST SP 1065's
 # definition, recommend's answer against the closed form (check_allan_cli.py).
 set(GYRO_ALLAN_CLI_CASES
-  angle_log_terms rate_stream_terms quantisation_terms adev_definition split_at_gap plot errors usage
+  angle_log_terms rate_stream_terms quantisation_terms adev_definition split_at_gap plot errors allan_json_keys usage
   recommend_consistency recommend_from_allan predict help)
 foreach(case ${GYRO_ALLAN_CLI_CASES})
   add_test(NAME report.allan.${case}

@@ -300,6 +300,49 @@ def case_errors():
     check(notjson in p.stderr, f"recommend: bad JSON not named: {p.stderr}")
 
 
+TERM_KEYS = ("quantization_deg", "angle_random_walk_dps_per_sqrt_hz", "bias_instability_dps",
+             "rate_random_walk_dps_per_sqrt_s", "rate_ramp_dps2")
+
+
+def case_allan_json_keys():
+    """--allan-json reads the noise terms as JSON: a missing key, a value
+    that is not a non-negative number, or a file that is not JSON is refused
+    (exit 1) with the file and the key named, never read as 0."""
+    log = write_log("keys.csv", simulate(20000, TAU0, N_TRUE, K_TRUE, 5), TAU0)
+    good = path("good_allan.json")
+    run("allan", log, "--json", good, "-q")
+    with open(good) as f:
+        doc = json.load(f)
+    check(set(TERM_KEYS) <= set(doc["noise_terms"]), f"allan --json noise_terms keys: {sorted(doc['noise_terms'])}")
+    run("recommend", "--max-wait-s", "1", "--allan-json", good, "--mc-runs", "0")
+
+    def refused(name, text, key, *why):
+        bad = path(name)
+        with open(bad, "w") as f:
+            f.write(text)
+        for cmd in (["recommend", "--max-wait-s", "1", "--mc-runs", "0"], ["predict", "--mc-runs", "0"]):
+            p = run(*cmd, "--allan-json", bad, expect=1)
+            check(bad in p.stderr and key in p.stderr, f"{cmd[0]} {name}: file or {key!r} not named: {p.stderr!r}")
+            for w in why:
+                check(w in p.stderr, f"{cmd[0]} {name}: {w!r} not said: {p.stderr!r}")
+
+    for key in TERM_KEYS:
+        d = json.loads(json.dumps(doc))
+        del d["noise_terms"][key]
+        refused(f"no_{key}.json", json.dumps(d), f"/noise_terms/{key}", "missing")
+    d = json.loads(json.dumps(doc))
+    d["noise_terms"]["bias_instability_dps"] = "0.001"
+    refused("string_term.json", json.dumps(d), "/noise_terms/bias_instability_dps", "number")
+    d["noise_terms"]["bias_instability_dps"] = None
+    refused("null_term.json", json.dumps(d), "/noise_terms/bias_instability_dps", "number")
+    d["noise_terms"]["bias_instability_dps"] = -1e-3
+    refused("negative_term.json", json.dumps(d), "/noise_terms/bias_instability_dps", "negative")
+    d = json.loads(json.dumps(doc))
+    d["noise_terms"] = [1, 2, 3]
+    refused("array_terms.json", json.dumps(d), "/noise_terms", "object")
+    refused("truncated.json", json.dumps(doc)[:200], "not valid JSON")
+
+
 def case_usage():
     log = write_log("u.csv", simulate(1000, TAU0, N_TRUE, 0.0, 1), TAU0)
     for args in (["allan"], ["allan", log, "--taus", "weekly"], ["allan", log, "--plot", "x.gif"],

@@ -168,8 +168,9 @@ def case_rounds_and_models():
     with tempfile.TemporaryDirectory() as tmp:
         allan = os.path.join(tmp, "allan.json")
         with open(allan, "w") as f:
-            json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.01,
-                                       "rate_random_walk_dps_per_sqrt_s": 2e-4}}, f)
+            json.dump({"noise_terms": {"quantization_deg": 0, "angle_random_walk_dps_per_sqrt_hz": 0.01,
+                                       "bias_instability_dps": 0, "rate_random_walk_dps_per_sqrt_s": 2e-4,
+                                       "rate_ramp_dps2": 0}}, f)
         pred = report_json("--predict", "--allan-json", allan, *LIGHT_REPORT)["prediction"]
         check(pred["model"] == "Allan fit", f"model {pred['model']!r}")
         ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), *LIGHT_PREDICT)
@@ -178,7 +179,9 @@ def case_rounds_and_models():
         # A rate ramp leaves the closed form without a standard deviation:
         # the mean band then takes the Monte Carlo's, and says so.
         with open(allan, "w") as f:
-            json.dump({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 0.005, "rate_ramp_dps2": 1e-6}}, f)
+            json.dump({"noise_terms": {"quantization_deg": 0, "angle_random_walk_dps_per_sqrt_hz": 0.005,
+                                       "bias_instability_dps": 0, "rate_random_walk_dps_per_sqrt_s": 0,
+                                       "rate_ramp_dps2": 1e-6}}, f)
         pred = report_json("--predict", "--allan-json", allan, *LIGHT_REPORT)["prediction"]
         ref = predict_json("--allan-json", allan, "--readings", str(EXAMPLE_READINGS), *LIGHT_PREDICT)
         for s in pred["slopes"]:
@@ -353,6 +356,15 @@ def case_errors():
         check(rc == 2 and "--predict" in err, f"{args} without --predict: exit {rc}, stderr {err!r}")
     rc, out, err = rt.run(rt.EXAMPLES, "-q", "--predict", "--allan-json", "/nonexistent/allan.json")
     check(rc == 1 and "allan.json" in err and out == "", f"missing Allan JSON: exit {rc}, stderr {err!r}")
+    # A noise term missing from the Allan JSON is refused with its key named, not read as 0.
+    with tempfile.TemporaryDirectory() as tmp:
+        allan = os.path.join(tmp, "allan.json")
+        with open(allan, "w") as f:
+            json.dump({"noise_terms": {"quantization_deg": 0, "angle_random_walk_dps_per_sqrt_hz": 0.01,
+                                       "rate_random_walk_dps_per_sqrt_s": 2e-4, "rate_ramp_dps2": 0}}, f)
+        rc, out, err = rt.run(rt.EXAMPLES, "-q", "--predict", "--allan-json", allan)
+        check(rc == 1 and allan in err and "/noise_terms/bias_instability_dps" in err and out == "",
+              f"Allan JSON without bias_instability_dps: exit {rc}, stderr {err!r}")
     rc, _, err = rt.run(rt.EXAMPLES, "--predict", "--predict-runs", "0")
     check(rc == 2, f"--predict-runs 0: exit {rc}, expected 2")
 
