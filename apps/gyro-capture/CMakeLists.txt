@@ -6,6 +6,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Boost 1.74 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# The daemon's JSON lines and attach's reading of them (Debian nlohmann-json3-dev).
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(gyro_capture_core STATIC
   src/capture_host.cpp
@@ -23,7 +25,7 @@ add_library(gyro_capture_core STATIC
   src/stream_session.cpp
   src/usb_adapter.cpp)
 target_include_directories(gyro_capture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11)
+target_link_libraries(gyro_capture_core PUBLIC gyro::gyro fmt::fmt CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 gyro_target_warnings(gyro_capture_core)
 
 # The Asio edge: the port, the timers, the signals.
@@ -34,7 +36,8 @@ find_package(Curses REQUIRED)
 add_executable(gyro-capture src/main.cpp src/live.cpp src/live_socket.cpp src/attach.cpp src/tui.cpp src/stream_live.cpp)
 target_include_directories(gyro-capture PRIVATE ${CURSES_INCLUDE_DIRS})
 target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
-target_link_libraries(gyro-capture PRIVATE gyro_capture_core Boost::headers Threads::Threads ${CURSES_LIBRARIES})
+target_link_libraries(gyro-capture PRIVATE gyro_capture_core nlohmann_json::nlohmann_json Boost::headers Threads::Threads
+                                           ${CURSES_LIBRARIES})
 gyro_target_warnings(gyro-capture)
 
 install(TARGETS gyro-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -922,6 +922,56 @@ TEST(LiveView, SnapshotJsonRoundTrip) {
   EXPECT_FALSE(snapshot_from_json("{\"phase\":\"x\"} trailing"));
 }
 
+TEST(LiveView, SnapshotJsonMissingOrMistypedKeyIsNamed) {
+  // Setup: a valid line, then the same line with one key removed or retyped.
+  UiSnapshot a;
+  a.title = "t";
+  a.phase = "polling";
+  a.slope_dps = 0.25;
+  a.points = {{0.1, 1.0 / 3.0}, {5e-324, -1.7976931348623157e308}};
+  a.finished.push_back(RunSummary{10, 1, 100, 0.0125, std::nullopt, true});
+  const std::string good = to_json(a);
+  auto ok = snapshot_from_json(good);
+  ASSERT_TRUE(ok) << ok.error().message << "\n" << good;
+  EXPECT_EQ(ok->points, a.points);  // bit for bit: operator== on doubles, awkward values included
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from << " not in " << good;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    return snapshot_from_json(t);
+  };
+  // Act / Check: a missing key is named, not read as 0.
+  auto missing = replaced("\"timeouts\":0,", "");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, Errc::invalid_argument);
+  EXPECT_NE(missing.error().message.find("/timeouts"), std::string::npos) << missing.error().message;
+  EXPECT_NE(missing.error().message.find("missing"), std::string::npos) << missing.error().message;
+  auto text_count = replaced("\"resyncs\":0", "\"resyncs\":\"0\"");
+  ASSERT_FALSE(text_count);
+  EXPECT_NE(text_count.error().message.find("/resyncs"), std::string::npos) << text_count.error().message;
+  auto fraction_count = replaced("\"runs_done\":0", "\"runs_done\":0.5");
+  ASSERT_FALSE(fraction_count);
+  EXPECT_NE(fraction_count.error().message.find("/runs_done"), std::string::npos)
+      << fraction_count.error().message;
+  auto in_finished = replaced("\"completed\":true", "\"completed\":1");
+  ASSERT_FALSE(in_finished);
+  EXPECT_NE(in_finished.error().message.find("/finished/0/completed"), std::string::npos)
+      << in_finished.error().message;
+  auto no_slope = replaced("\"slope_dps\":0.25,", "");
+  ASSERT_FALSE(no_slope);
+  EXPECT_NE(no_slope.error().message.find("/slope_dps"), std::string::npos) << no_slope.error().message;
+  // null stays the "no value yet" of an optional number.
+  auto null_slope = replaced("\"slope_dps\":0.25", "\"slope_dps\":null");
+  ASSERT_TRUE(null_slope) << null_slope.error().message;
+  EXPECT_FALSE(null_slope->slope_dps.has_value());
+  // The daemon's refusal line is still told apart from a bad line.
+  auto refused = snapshot_from_json("{\"error\":\"too many clients\"}");
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, Errc::io_error);
+  EXPECT_EQ(refused.error().message, "the daemon refused: too many clients");
+}
+
 TEST(Options, ParseByte) {
   EXPECT_EQ(parse_byte("0x52"), std::optional<std::uint8_t>(0x52));
   EXPECT_EQ(parse_byte("0XA5"), std::optional<std::uint8_t>(0xA5));

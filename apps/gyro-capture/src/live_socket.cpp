@@ -23,6 +23,7 @@
 #include <deque>
 #include <fstream>
 #include <list>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -258,15 +259,15 @@ struct LiveSocket::Impl {
   }
 
   void refuse(Socket& s) {
-    const std::string text =
+    const std::string why =
         budget < static_cast<std::size_t>(opt.max_clients)
             ? fmt::format(
-                  "{{\"error\":\"too many clients: {} connected (--max-clients {}, lowered by "
-                  "RLIMIT_NOFILE); try again later\"}}\n",
+                  "too many clients: {} connected (--max-clients {}, lowered by RLIMIT_NOFILE); try again "
+                  "later",
                   clients.size(), opt.max_clients)
-            : fmt::format(
-                  "{{\"error\":\"too many clients: {} connected (--max-clients {}); try again later\"}}\n",
-                  clients.size(), opt.max_clients);
+            : fmt::format("too many clients: {} connected (--max-clients {}); try again later",
+                          clients.size(), opt.max_clients);
+    const std::string text = nlohmann::json{{"error", why}}.dump() + "\n";
     (void)send_some(s.native_handle(), text.data(),
                     text.size());  // a new socket's buffer takes one short line
     boost::system::error_code ignored;

@@ -1,5 +1,14 @@
 #include "live_view.h"
 
+#include <fmt/format.h>
+
+#include <climits>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <utility>
+
 #include "gyro/drift.h"
 
 namespace gyro::capture {
@@ -105,7 +114,8 @@ UiSnapshot make_snapshot(const Session& session, const SessionConfig& config, co
     s.campaign_left_s += static_cast<double>(per_run) * interval_s +
                          runs[i].first * config.calibration_interval_us * 1e-6 + 0.1;
   }
-  const double run_fraction = static_cast<double>(st.run_readings) / static_cast<double>(std::max(1, config.readings));
+  const double run_fraction =
+      static_cast<double>(st.run_readings) / static_cast<double>(std::max(1, config.readings));
   s.campaign_fraction =
       st.runs_total > 0
           ? (st.runs_done + (session.phase() == Phase::polling ? run_fraction : 0.0)) / st.runs_total
@@ -121,301 +131,204 @@ UiSnapshot make_snapshot(const Session& session, const SessionConfig& config, co
 
 namespace {
 
-std::string quote(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20) {
-      out += fmt::format("\\u{:04x}", u);
-    } else {
-      out += c;
-    }
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+ordered_json opt_num(const std::optional<double>& v) { return v ? ordered_json(*v) : ordered_json(nullptr); }
+
+/// Typed reads of one JSON object's keys: the first missing or mistyped key
+/// is kept as the error, named by its JSON pointer (e.g. /finished/0/r2).
+class Fields {
+ public:
+  Fields(const json& obj, std::string path, std::string& error)
+      : obj_(obj), path_(std::move(path)), error_(error) {}
+
+  std::string text(const char* key) {
+    const json* v = get(key, "a string", &json::is_string);
+    return v ? v->get<std::string>() : std::string();
   }
-  return out + "\"";
-}
+  bool flag(const char* key) {
+    const json* v = get(key, "true or false", &json::is_boolean);
+    return v && v->get<bool>();
+  }
+  /// A number; null is what to_json writes for NaN or infinity: NaN.
+  double number(const char* key) {
+    const json* v = get(key, "a number or null", [](const json& x) { return x.is_number() || x.is_null(); });
+    return v && v->is_number() ? v->get<double>() : std::numeric_limits<double>::quiet_NaN();
+  }
+  /// A number, or null for "no value" (nullopt).
+  std::optional<double> optional_number(const char* key) {
+    const json* v = get(key, "a number or null", [](const json& x) { return x.is_number() || x.is_null(); });
+    return v && v->is_number() ? std::optional<double>(v->get<double>()) : std::nullopt;
+  }
+  int integer(const char* key) {
+    const json* v = get(key, "an integer", [](const json& x) {
+      if (!x.is_number_integer()) return false;
+      if (x.is_number_unsigned()) return x.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
+      return x.get<std::int64_t>() >= INT_MIN && x.get<std::int64_t>() <= INT_MAX;
+    });
+    return v ? v->get<int>() : 0;
+  }
+  std::uint64_t count(const char* key) {
+    const json* v = get(key, "a non-negative integer", &json::is_number_unsigned);
+    return v ? v->get<std::uint64_t>() : 0;
+  }
+  const json* array(const char* key) { return get(key, "an array", &json::is_array); }
+  std::string path(const char* key) const { return path_ + "/" + key; }
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
-std::string opt_num(const std::optional<double>& v) { return v ? num(*v) : "null"; }
+ private:
+  template <class Pred>
+  const json* get(const char* key, const char* want, Pred ok) {
+    if (!error_.empty()) return nullptr;
+    const auto it = obj_.find(key);
+    if (it == obj_.end()) {
+      error_ = fmt::format("{}: missing", path(key));
+      return nullptr;
+    }
+    if (!std::invoke(ok, *it)) {
+      std::string shown = it->dump(-1, ' ', false, json::error_handler_t::replace);
+      if (shown.size() > 40) shown = shown.substr(0, 37) + "...";
+      error_ = fmt::format("{}: is {}, not {}", path(key), shown, want);
+      return nullptr;
+    }
+    return &*it;
+  }
 
-// A minimal JSON value and parser, for what to_json() writes.
-struct Json {
-  std::variant<std::nullptr_t, bool, double, std::string, std::vector<Json>, std::map<std::string, Json>> v;
+  const json& obj_;
+  std::string path_;
+  std::string& error_;
 };
-
-struct Parser {
-  std::string_view t;
-  std::size_t i = 0;
-  std::string error;
-
-  void ws() {
-    while (i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\n' || t[i] == '\r')) ++i;
-  }
-  bool fail(std::string m) {
-    if (error.empty()) error = fmt::format("at byte {}: {}", i, m);
-    return false;
-  }
-  bool value(Json& out, int depth) {
-    if (depth > 16) return fail("nested too deep");
-    ws();
-    if (i >= t.size()) return fail("unexpected end");
-    const char c = t[i];
-    if (c == '{') {
-      ++i;
-      std::map<std::string, Json> obj;
-      ws();
-      if (i < t.size() && t[i] == '}') {
-        ++i;
-        out.v = std::move(obj);
-        return true;
-      }
-      for (;;) {
-        ws();
-        std::string key;
-        if (!string(key)) return false;
-        ws();
-        if (i >= t.size() || t[i] != ':') return fail("expected ':'");
-        ++i;
-        Json val;
-        if (!value(val, depth + 1)) return false;
-        obj[key] = std::move(val);
-        ws();
-        if (i < t.size() && t[i] == ',') {
-          ++i;
-          continue;
-        }
-        if (i < t.size() && t[i] == '}') {
-          ++i;
-          out.v = std::move(obj);
-          return true;
-        }
-        return fail("expected ',' or '}'");
-      }
-    }
-    if (c == '[') {
-      ++i;
-      std::vector<Json> arr;
-      ws();
-      if (i < t.size() && t[i] == ']') {
-        ++i;
-        out.v = std::move(arr);
-        return true;
-      }
-      for (;;) {
-        Json val;
-        if (!value(val, depth + 1)) return false;
-        arr.push_back(std::move(val));
-        ws();
-        if (i < t.size() && t[i] == ',') {
-          ++i;
-          continue;
-        }
-        if (i < t.size() && t[i] == ']') {
-          ++i;
-          out.v = std::move(arr);
-          return true;
-        }
-        return fail("expected ',' or ']'");
-      }
-    }
-    if (c == '"') {
-      std::string s;
-      if (!string(s)) return false;
-      out.v = std::move(s);
-      return true;
-    }
-    if (t.substr(i, 4) == "true") {
-      i += 4;
-      out.v = true;
-      return true;
-    }
-    if (t.substr(i, 5) == "false") {
-      i += 5;
-      out.v = false;
-      return true;
-    }
-    if (t.substr(i, 4) == "null") {
-      i += 4;
-      out.v = nullptr;
-      return true;
-    }
-    double d = 0;
-    const auto [ptr, ec] = std::from_chars(t.data() + i, t.data() + t.size(), d);
-    if (ec != std::errc{} || ptr == t.data() + i) return fail("expected a value");
-    i = static_cast<std::size_t>(ptr - t.data());
-    out.v = d;
-    return true;
-  }
-  bool string(std::string& out) {
-    if (i >= t.size() || t[i] != '"') return fail("expected a string");
-    ++i;
-    while (i < t.size() && t[i] != '"') {
-      if (t[i] == '\\') {
-        if (i + 1 >= t.size()) return fail("bad escape");
-        const char e = t[i + 1];
-        if (e == 'u') {
-          unsigned code = 0;
-          if (i + 6 > t.size()) return fail("bad \\u escape");
-          const auto [p, ec] = std::from_chars(t.data() + i + 2, t.data() + i + 6, code, 16);
-          if (ec != std::errc{} || p != t.data() + i + 6 || code > 0x7F) return fail("unsupported \\u escape");
-          out += static_cast<char>(code);
-          i += 6;
-        } else {
-          out += e;
-          i += 2;
-        }
-      } else {
-        out += t[i++];
-      }
-    }
-    if (i >= t.size()) return fail("unterminated string");
-    ++i;
-    return true;
-  }
-};
-
-const Json* field(const Json& obj, const char* key) {
-  const auto* m = std::get_if<std::map<std::string, Json>>(&obj.v);
-  if (!m) return nullptr;
-  const auto it = m->find(key);
-  return it == m->end() ? nullptr : &it->second;
-}
-
-double get_num(const Json& obj, const char* key, double fallback = 0) {
-  const Json* f = field(obj, key);
-  const double* d = f ? std::get_if<double>(&f->v) : nullptr;
-  return d ? *d : fallback;
-}
-
-std::optional<double> get_opt(const Json& obj, const char* key) {
-  const Json* f = field(obj, key);
-  const double* d = f ? std::get_if<double>(&f->v) : nullptr;
-  if (d) return *d;
-  return std::nullopt;
-}
-
-std::string get_str(const Json& obj, const char* key) {
-  const Json* f = field(obj, key);
-  const std::string* s = f ? std::get_if<std::string>(&f->v) : nullptr;
-  return s ? *s : std::string();
-}
-
-bool get_bool(const Json& obj, const char* key) {
-  const Json* f = field(obj, key);
-  const bool* b = f ? std::get_if<bool>(&f->v) : nullptr;
-  return b && *b;
-}
-
-const std::vector<Json>* get_arr(const Json& obj, const char* key) {
-  const Json* f = field(obj, key);
-  return f ? std::get_if<std::vector<Json>>(&f->v) : nullptr;
-}
 
 }  // namespace
 
 std::string to_json(const UiSnapshot& s) {
-  std::string out = "{";
-  out += fmt::format(
-      "\"title\":{},\"phase\":{},\"paused\":{},\"prompting\":{},\"run_index\":{},\"runs_total\":{},"
-      "\"runs_done\":{},\"samples\":{},\"round\":{},\"run_readings\":{},\"readings\":{},\"last_t_s\":{},"
-      "\"last_yaw_deg\":{},\"slope_dps\":{},\"replies_per_s\":{},\"timeouts\":{},\"resyncs\":{},"
-      "\"crc_failures\":{},\"invalid\":{},\"stale_bytes\":{},\"stale_replies\":{},"
-      "\"calibrations_rejected\":{},\"disconnects\":{},"
-      "\"run_left_s\":{},"
-      "\"campaign_left_s\":{},\"campaign_fraction\":{}",
-      quote(s.title), quote(s.phase), s.paused, s.prompting, s.run_index, s.runs_total, s.runs_done,
-      s.samples, s.round, s.run_readings, s.readings, num(s.last_t_s), num(s.last_yaw_deg),
-      opt_num(s.slope_dps), s.replies_per_s, s.timeouts, s.resyncs, s.crc_failures, s.invalid, s.stale_bytes,
-      s.stale_replies, s.calibrations_rejected, s.disconnects, num(s.run_left_s), num(s.campaign_left_s),
-      num(s.campaign_fraction));
-  out += ",\"points\":[";
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    out += fmt::format("{}[{},{}]", i ? "," : "", num(s.points[i].first), num(s.points[i].second));
+  // Keys in a fixed order (ordered_json) so that lines diff well.
+  ordered_json j;
+  j["title"] = s.title;
+  j["phase"] = s.phase;
+  j["paused"] = s.paused;
+  j["prompting"] = s.prompting;
+  j["run_index"] = s.run_index;
+  j["runs_total"] = s.runs_total;
+  j["runs_done"] = s.runs_done;
+  j["samples"] = s.samples;
+  j["round"] = s.round;
+  j["run_readings"] = s.run_readings;
+  j["readings"] = s.readings;
+  j["last_t_s"] = s.last_t_s;
+  j["last_yaw_deg"] = s.last_yaw_deg;
+  j["slope_dps"] = opt_num(s.slope_dps);
+  j["replies_per_s"] = s.replies_per_s;
+  j["timeouts"] = s.timeouts;
+  j["resyncs"] = s.resyncs;
+  j["crc_failures"] = s.crc_failures;
+  j["invalid"] = s.invalid;
+  j["stale_bytes"] = s.stale_bytes;
+  j["stale_replies"] = s.stale_replies;
+  j["calibrations_rejected"] = s.calibrations_rejected;
+  j["disconnects"] = s.disconnects;
+  j["run_left_s"] = s.run_left_s;
+  j["campaign_left_s"] = s.campaign_left_s;
+  j["campaign_fraction"] = s.campaign_fraction;
+  ordered_json points = ordered_json::array();
+  for (const auto& [t, yaw] : s.points) points.push_back(ordered_json::array({t, yaw}));
+  j["points"] = std::move(points);
+  ordered_json finished = ordered_json::array();
+  for (const RunSummary& r : s.finished) {
+    finished.push_back(ordered_json{{"samples", r.samples},
+                                    {"round", r.round},
+                                    {"readings", r.readings},
+                                    {"slope_dps", opt_num(r.slope_dps)},
+                                    {"r2", opt_num(r.r2)},
+                                    {"completed", r.completed}});
   }
-  out += "],\"finished\":[";
-  for (std::size_t i = 0; i < s.finished.size(); ++i) {
-    const auto& r = s.finished[i];
-    out += fmt::format("{}{{\"samples\":{},\"round\":{},\"readings\":{},\"slope_dps\":{},\"r2\":{},\"completed\":{}}}",
-                       i ? "," : "", r.samples, r.round, r.readings, opt_num(r.slope_dps), opt_num(r.r2),
-                       r.completed);
-  }
-  out += "],\"notes\":[";
-  for (std::size_t i = 0; i < s.notes.size(); ++i) {
-    if (i) out += ',';  // (appended apart: GCC 12 -O3 warns falsely on "," + std::string)
-    out += quote(s.notes[i]);
-  }
-  out += "]}";
-  return out;
+  j["finished"] = std::move(finished);
+  j["notes"] = s.notes;
+  // A title or note is the user's or the port's bytes: invalid UTF-8 becomes
+  // U+FFFD rather than an exception in the daemon.
+  return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
 }
 
 Result<UiSnapshot> snapshot_from_json(std::string_view text) {
-  Parser p;
-  p.t = text;
-  Json root;
-  if (!p.value(root, 0)) return make_error(Errc::invalid_argument, "snapshot JSON: " + p.error);
-  p.ws();
-  if (p.i != text.size()) return make_error(Errc::invalid_argument, "snapshot JSON: trailing bytes");
-  if (!std::holds_alternative<std::map<std::string, Json>>(root.v) || !field(root, "phase")) {
+  json root;
+  try {
+    root = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    return make_error(Errc::invalid_argument, fmt::format("snapshot JSON: not valid JSON: {}", e.what()));
+  }
+  if (!root.is_object() || !root.contains("phase")) {
     // A daemon that turns a client away says why in one {"error": ...} line.
-    if (const std::string why = get_str(root, "error"); !why.empty()) {
-      return make_error(Errc::io_error, "the daemon refused: " + why);
+    if (root.is_object() && root.contains("error") && root["error"].is_string()) {
+      return make_error(Errc::io_error, "the daemon refused: " + root["error"].get<std::string>());
     }
     return make_error(Errc::invalid_argument, "snapshot JSON: not a gyro-capture state object");
   }
+  std::string error;
+  Fields f(root, "", error);
   UiSnapshot s;
-  s.title = get_str(root, "title");
-  s.phase = get_str(root, "phase");
-  s.paused = get_bool(root, "paused");
-  s.prompting = get_bool(root, "prompting");
-  s.run_index = static_cast<int>(get_num(root, "run_index", -1));
-  s.runs_total = static_cast<int>(get_num(root, "runs_total"));
-  s.runs_done = static_cast<int>(get_num(root, "runs_done"));
-  s.samples = static_cast<int>(get_num(root, "samples"));
-  s.round = static_cast<int>(get_num(root, "round"));
-  s.run_readings = static_cast<std::uint64_t>(get_num(root, "run_readings"));
-  s.readings = static_cast<int>(get_num(root, "readings"));
-  s.last_t_s = get_num(root, "last_t_s");
-  s.last_yaw_deg = get_num(root, "last_yaw_deg");
-  s.slope_dps = get_opt(root, "slope_dps");
-  s.replies_per_s = static_cast<std::uint64_t>(get_num(root, "replies_per_s"));
-  s.timeouts = static_cast<std::uint64_t>(get_num(root, "timeouts"));
-  s.resyncs = static_cast<std::uint64_t>(get_num(root, "resyncs"));
-  s.crc_failures = static_cast<std::uint64_t>(get_num(root, "crc_failures"));
-  s.invalid = static_cast<std::uint64_t>(get_num(root, "invalid"));
-  s.stale_bytes = static_cast<std::uint64_t>(get_num(root, "stale_bytes"));
-  s.stale_replies = static_cast<std::uint64_t>(get_num(root, "stale_replies"));
-  s.calibrations_rejected = static_cast<std::uint64_t>(get_num(root, "calibrations_rejected"));
-  s.disconnects = static_cast<std::uint64_t>(get_num(root, "disconnects"));
-  s.run_left_s = get_num(root, "run_left_s");
-  s.campaign_left_s = get_num(root, "campaign_left_s");
-  s.campaign_fraction = get_num(root, "campaign_fraction");
-  if (const auto* pts = get_arr(root, "points")) {
-    for (const Json& pt : *pts) {
-      const auto* xy = std::get_if<std::vector<Json>>(&pt.v);
-      if (!xy || xy->size() != 2) return make_error(Errc::invalid_argument, "snapshot JSON: a point is not [t, yaw]");
-      const double* x = std::get_if<double>(&(*xy)[0].v);
-      const double* y = std::get_if<double>(&(*xy)[1].v);
-      if (!x || !y) return make_error(Errc::invalid_argument, "snapshot JSON: a point is not numeric");
-      s.points.emplace_back(*x, *y);
+  s.title = f.text("title");
+  s.phase = f.text("phase");
+  s.paused = f.flag("paused");
+  s.prompting = f.flag("prompting");
+  s.run_index = f.integer("run_index");
+  s.runs_total = f.integer("runs_total");
+  s.runs_done = f.integer("runs_done");
+  s.samples = f.integer("samples");
+  s.round = f.integer("round");
+  s.run_readings = f.count("run_readings");
+  s.readings = f.integer("readings");
+  s.last_t_s = f.number("last_t_s");
+  s.last_yaw_deg = f.number("last_yaw_deg");
+  s.slope_dps = f.optional_number("slope_dps");
+  s.replies_per_s = f.count("replies_per_s");
+  s.timeouts = f.count("timeouts");
+  s.resyncs = f.count("resyncs");
+  s.crc_failures = f.count("crc_failures");
+  s.invalid = f.count("invalid");
+  s.stale_bytes = f.count("stale_bytes");
+  s.stale_replies = f.count("stale_replies");
+  s.calibrations_rejected = f.count("calibrations_rejected");
+  s.disconnects = f.count("disconnects");
+  s.run_left_s = f.number("run_left_s");
+  s.campaign_left_s = f.number("campaign_left_s");
+  s.campaign_fraction = f.number("campaign_fraction");
+  const json* points = f.array("points");
+  const json* finished = f.array("finished");
+  const json* notes = f.array("notes");
+  if (!error.empty()) return make_error(Errc::invalid_argument, "snapshot JSON: " + error);
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const json& pt = (*points)[i];
+    const bool pair = pt.is_array() && pt.size() == 2 && (pt[0].is_number() || pt[0].is_null()) &&
+                      (pt[1].is_number() || pt[1].is_null());
+    if (!pair) {
+      return make_error(Errc::invalid_argument, fmt::format("snapshot JSON: /points/{}: is not [t, yaw]", i));
     }
+    auto value = [](const json& v) {
+      return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+    };
+    s.points.emplace_back(value(pt[0]), value(pt[1]));
   }
-  if (const auto* fin = get_arr(root, "finished")) {
-    for (const Json& f : *fin) {
-      RunSummary r;
-      r.samples = static_cast<int>(get_num(f, "samples"));
-      r.round = static_cast<int>(get_num(f, "round"));
-      r.readings = static_cast<std::uint64_t>(get_num(f, "readings"));
-      r.slope_dps = get_opt(f, "slope_dps");
-      r.r2 = get_opt(f, "r2");
-      r.completed = get_bool(f, "completed");
-      s.finished.push_back(r);
+  for (std::size_t i = 0; i < finished->size(); ++i) {
+    const std::string path = fmt::format("/finished/{}", i);
+    if (!(*finished)[i].is_object()) {
+      return make_error(Errc::invalid_argument, fmt::format("snapshot JSON: {}: is not an object", path));
     }
+    Fields g((*finished)[i], path, error);
+    RunSummary r;
+    r.samples = g.integer("samples");
+    r.round = g.integer("round");
+    r.readings = g.count("readings");
+    r.slope_dps = g.optional_number("slope_dps");
+    r.r2 = g.optional_number("r2");
+    r.completed = g.flag("completed");
+    if (!error.empty()) return make_error(Errc::invalid_argument, "snapshot JSON: " + error);
+    s.finished.push_back(r);
   }
-  if (const auto* notes = get_arr(root, "notes")) {
-    for (const Json& n : *notes)
-      if (const auto* str = std::get_if<std::string>(&n.v)) s.notes.push_back(*str);
+  for (std::size_t i = 0; i < notes->size(); ++i) {
+    if (!(*notes)[i].is_string()) {
+      return make_error(Errc::invalid_argument, fmt::format("snapshot JSON: /notes/{}: is not a string", i));
+    }
+    s.notes.push_back((*notes)[i].get<std::string>());
   }
   return s;
 }
