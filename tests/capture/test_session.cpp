@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "live_view.h"
@@ -928,12 +929,19 @@ TEST(LiveView, SnapshotJsonMissingOrMistypedKeyIsNamed) {
   a.title = "t";
   a.phase = "polling";
   a.slope_dps = 0.25;
-  a.points = {{0.1, 1.0 / 3.0}, {5e-324, -1.7976931348623157e308}};
+  a.points = {
+      {0.1, 1.0 / 3.0}, {5e-324, -1.7976931348623157e308}, {-0.0, 2.225073858507201e-308}, {600.0, 1e16}};
   a.finished.push_back(RunSummary{10, 1, 100, 0.0125, std::nullopt, true});
   const std::string good = to_json(a);
   auto ok = snapshot_from_json(good);
   ASSERT_TRUE(ok) << ok.error().message << "\n" << good;
-  EXPECT_EQ(ok->points, a.points);  // bit for bit: operator== on doubles, awkward values included
+  ASSERT_EQ(ok->points.size(), a.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {  // bit for bit (-0.0 included), awkward values all
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(ok->points[i].first),
+              std::bit_cast<std::uint64_t>(a.points[i].first));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(ok->points[i].second),
+              std::bit_cast<std::uint64_t>(a.points[i].second));
+  }
   auto replaced = [&](const std::string& from, const std::string& to) {
     std::string t = good;
     const auto at = t.find(from);
