@@ -4,7 +4,7 @@
 // (`seq,t_s,yaw_deg`, 6 decimals, written by gyro::LogWriter) into a fresh
 // temporary directory, then times, --repeat times each:
 //   read:      gyro::LogReader over the file, every batch touched;
-//   read+fit:  the same, each row's drift error fed to gyro::StreamingLineFit;
+//   read+fit:  gyro::fit_run_log (what gyro-report runs for each log);
 //   raw read:  read(2) in 1 MiB blocks counting '\n' with memchr (the
 //              ceiling: what the disk cache and memory give any parser);
 // and prints MB/s (10^6 bytes) and rows/s of the best and the median pass
@@ -33,9 +33,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gyro/drift.h"
-#include "gyro/fit.h"
 #include "gyro/log.h"
+#include "gyro/run_fit.h"
 
 namespace {
 
@@ -142,42 +141,40 @@ struct Pass {
   bool ok = false;
 };
 
+// read+fit is gyro::fit_run_log, the call gyro-report makes for each log.
 Pass time_read(const fs::path& path, bool fit) {
   Pass p;
   const auto start = Clock::now();
   const double cpu_start = cpu_seconds();
-  auto reader = gyro::LogReader::open(path);
-  if (!reader) {
-    std::fprintf(stderr, "gyro-bench-log: %s\n", reader.error().message.c_str());
-    return p;
-  }
-  gyro::StreamingLineFit line;
-  double sum = 0.0;
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) {
-      std::fprintf(stderr, "gyro-bench-log: %s\n", batch.error().message.c_str());
+  if (fit) {
+    auto result = gyro::fit_run_log(path);
+    if (!result) {
+      std::fprintf(stderr, "gyro-bench-log: %s\n", result.error().message.c_str());
       return p;
     }
-    if (batch->empty()) break;
-    if (fit) {
-      for (const gyro::LogRow& row : *batch) line.add(row.t_s, gyro::drift_error_deg(row.yaw_deg));
-    } else {
+    p.rows = result->line.points;
+    p.checksum = result->line.slope;
+  } else {
+    auto reader = gyro::LogReader::open(path);
+    if (!reader) {
+      std::fprintf(stderr, "gyro-bench-log: %s\n", reader.error().message.c_str());
+      return p;
+    }
+    double sum = 0.0;
+    for (;;) {
+      auto batch = reader->next_batch();
+      if (!batch) {
+        std::fprintf(stderr, "gyro-bench-log: %s\n", batch.error().message.c_str());
+        return p;
+      }
+      if (batch->empty()) break;
       for (const gyro::LogRow& row : *batch) sum += row.yaw_deg;
     }
-  }
-  if (fit) {
-    const auto result = line.result();
-    if (!result) {
-      std::fprintf(stderr, "gyro-bench-log: fit: %s\n", result.error().message.c_str());
-      return p;
-    }
-    sum = result->slope;
+    p.rows = reader->rows_read();
+    p.checksum = sum;
   }
   p.seconds = seconds_since(start);
   p.cpu = cpu_seconds() - cpu_start;
-  p.rows = reader->rows_read();
-  p.checksum = sum;
   p.ok = true;
   return p;
 }

@@ -10,9 +10,8 @@
 #include <optional>
 #include <system_error>
 
-#include "gyro/drift.h"
-#include "gyro/fit.h"
 #include "gyro/log.h"
+#include "gyro/run_fit.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
 #include "report.h"
@@ -105,31 +104,23 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
 
   for (std::size_t i = 0; i < logs.size(); ++i) {
     const std::string source = logs[i].generic_string();
-    auto reader = LogReader::open(logs[i]);
-    if (!reader) return std::move(reader).error();
-    StreamingLineFit fit;
     std::optional<MinMaxDecimator> trace;
     if (traces != nullptr) trace.emplace(kTracePoints);
     show(i, 0, false);
-    for (;;) {
-      auto batch = reader->next_batch();
-      if (!batch) return std::move(batch).error();
-      if (batch->empty()) break;
-      for (const LogRow& row : *batch) fit.add(row.t_s, drift_error_deg(row.yaw_deg, target_deg));
+    RunFitOptions options;
+    options.target_deg = target_deg;
+    options.on_batch = [&](std::span<const LogRow> rows, std::uint64_t rows_so_far) {
       if (trace) {
-        for (const LogRow& row : *batch) trace->add(row.t_s, row.yaw_deg);
+        for (const LogRow& row : rows) trace->add(row.t_s, row.yaw_deg);
       }
-      show(i, reader->rows_read(), false);
-    }
+      show(i, rows_so_far, false);
+    };
+    auto fit = fit_run_log(logs[i], options);
+    if (!fit) return std::move(fit).error();
     if (progress_shown) fmt::print(stderr, "\r\x1b[K");
-    for (const std::string& w : reader->warnings()) diag.note("warning: " + w);
-    auto line = fit.result();
-    if (!line) {
-      return make_error(line.error().code, fmt::format("{}: cannot fit the drift error: {}", source,
-                                                       line.error().message));
-    }
-    const LogInfo& info = reader->info();
-    runs.push_back(RunFit::from_fit(info.samples, info.round, *line, source));
+    for (const std::string& w : fit->warnings) diag.note("warning: " + w);
+    const LogInfo& info = fit->info;
+    runs.push_back(RunFit::from_fit(info.samples, info.round, fit->line, source));
     if (trace) traces->push_back(RunTrace{info.samples, info.round, source, trace->points()});
     if (intervals != nullptr) {
       const auto ms = info.get("interval_ms");
