@@ -11,6 +11,7 @@
 #include "gyro/text_escape.h"
 #include "escape.h"
 #include "report.h"
+#include "subcommand_util.h"
 
 namespace gyro::report {
 namespace {
@@ -22,8 +23,8 @@ std::string fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, dec
 std::string full(double v) { return fmt::format("{}", v); }
 
 std::string coefficients_json(const Coefficients& c) {
-  return fmt::format("{{\"intercept\": {}, \"slope\": {}, \"r2\": {}}}", full(c.intercept_deg), full(c.slope_dps),
-                     full(c.r2));
+  return fmt::format("{{\"intercept\": {}, \"slope\": {}, \"r2\": {}}}", json_number(c.intercept_deg), json_number(c.slope_dps),
+                     json_number(c.r2));
 }
 
 /// A fixed-width text table: the first column left-aligned, the rest right.
@@ -221,12 +222,12 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
       const RunFit& r = cond.runs[j];
       out += fmt::format("        {{\"round\": {}", r.round);
       if (opt.with_sources && r.points) out += fmt::format(", \"points\": {}", *r.points);
-      out += fmt::format(", \"intercept\": {}, \"slope\": {}, \"r2\": {}", full(r.intercept_deg), full(r.slope_dps),
-                         full(r.r2));
+      out += fmt::format(", \"intercept\": {}, \"slope\": {}, \"r2\": {}", json_number(r.intercept_deg), json_number(r.slope_dps),
+                         json_number(r.r2));
       if (opt.with_sources) out += ", \"source\": " + json_quote(r.source);
       if (shows_stillness(opt)) {
         const StillnessVerdict* v = opt.stillness->find(cond.samples, r.round);
-        auto opt_num = [](std::optional<double> x) { return x ? full(*x) : std::string("null"); };
+        auto opt_num = [](std::optional<double> x) { return x ? json_number(*x) : std::string("null"); };
         out += fmt::format(", \"stillness_sd_dps\": {}, \"stillness_ratio\": {}, \"moving_calibration\": {}",
                            opt_num(v ? v->sd_dps : std::nullopt), opt_num(v ? v->ratio : std::nullopt),
                            v && v->flagged ? "true" : "false");
@@ -237,7 +238,7 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
     out += "      \"average\": " + coefficients_json(cond.average) + ",\n";
     out += "      \"standard_error\": " +
            (cond.standard_error ? coefficients_json(*cond.standard_error) : std::string("null")) + ",\n";
-    out += fmt::format("      \"max_slope\": {}}}{}\n", full(cond.max_slope_dps),
+    out += fmt::format("      \"max_slope\": {}}}{}\n", json_number(cond.max_slope_dps),
                        i + 1 < c.conditions.size() ? "," : "");
   }
   out += "  ]";
@@ -246,12 +247,12 @@ std::string format_json(const Campaign& c, const OutputOptions& opt) {
     out += fmt::format(
         ",\n  \"reduction\": {{\"from_samples\": {}, \"to_samples\": {}, \"average_slope_percent\": {}, "
         "\"max_slope_percent\": {}}}",
-        r.from_samples, r.to_samples, full(r.average_slope_percent), full(r.max_slope_percent));
+        r.from_samples, r.to_samples, json_number(r.average_slope_percent), json_number(r.max_slope_percent));
   }
   if (shows_stillness(opt)) {
     out += fmt::format(
         ",\n  \"stillness\": {{\"ratio_threshold\": {}, \"min_samples\": {}, \"rule\": {}, \"flagged\": [",
-        full(kStillnessRatio), kStillnessMinSamples, json_quote(stillness_rule_text()));
+        json_number(kStillnessRatio), kStillnessMinSamples, json_quote(stillness_rule_text()));
     const auto flagged = opt.stillness->flagged();
     for (std::size_t i = 0; i < flagged.size(); ++i) {
       out += fmt::format("{}{{\"samples\": {}, \"round\": {}}}", i ? ", " : "", flagged[i]->samples,

@@ -10,7 +10,12 @@
 
 namespace gyro::report {
 
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); }
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  // fmt's shortest "-0" reads back as the integer 0 in JSON readers: keep the sign.
+  if (v == 0.0 && std::signbit(v)) return "-0.0";
+  return fmt::format("{}", v);
+}
 
 Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
   const std::string name = path.generic_string();

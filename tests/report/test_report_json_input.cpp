@@ -78,12 +78,12 @@ TEST(ReportJsonInput, RandomDoublesReadBackBitForBit) {
   }
 }
 
-TEST(ReportJsonInput, NegativeZeroReadsBackAsZeroOnly) {
-  // json_number writes -0.0 as "-0" (fmt's shortest form, kept for the
-  // report's bytes); JSON readers, nlohmann's and Python's alike, take "-0"
-  // as the integer 0. The value reads back equal, its sign does not.
-  EXPECT_EQ(json_number(-0.0), "-0");
-  EXPECT_EQ(read_back(-0.0), 0.0);
+TEST(ReportJsonInput, NegativeZeroKeepsItsSign) {
+  // fmt's shortest form of -0.0 is "-0", which JSON readers (nlohmann's and
+  // Python's alike) take as the integer 0: json_number writes "-0.0".
+  EXPECT_EQ(json_number(-0.0), "-0.0");
+  EXPECT_EQ(json_number(0.0), "0");
+  EXPECT_TRUE(std::signbit(read_back(-0.0)));
 }
 
 TEST(ReportJsonInput, NonFiniteIsWrittenNullAndRefusedOnRead) {
