@@ -48,8 +48,7 @@
 // are added in order: the same curve for any thread count on a machine; the
 // FMA clones round differently from the baseline in the last bits). A
 // NaN-free rate series is integrated in place the same way, in two parallel
-// passes. 10^7 samples at 20 taus per decade take about 0.35 s of CPU
-// (bench/allan.md).
+// passes. Its speed is measured in bench/allan.md.
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);

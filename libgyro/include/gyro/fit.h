@@ -15,9 +15,8 @@
 // stay accurate when t is large (a run that starts at t = 1e9 s) and when
 // there are many points (1e8): tests/unit/test_fit.cpp (both forms, up to
 // 1e6 points) and tests/report/fit_large.cpp (1e8 streamed points) check
-// slope, intercept and R^2 against exact references in both regimes (1e-9
-// relative at 1e8 points; measured: ~1e-16 on the slope, ~1e-11 on the
-// intercept).
+// slope, intercept and R^2 against exact references in both regimes (to
+// 1e-9 relative at 1e8 points).
 //
 // - fit_line(t, y) takes the whole series (spans of equal length) and reads
 //   it from memory once, in blocks of kFitLineBlock points (32 KB of t and
@@ -30,9 +29,8 @@
 //   memory reads. The means are kept relative to the first block's centre.
 //   The kernel is 4-wide vector code with independent accumulators, also
 //   built for AVX2 on x86-64 and picked at load time (no FMA: both builds
-//   give the same bits). 10^7 points take about as long as a bare sum of
-//   their 160 MB (~12 ms on one core here; bench/peers_allan.py --what
-//   fit). An all-equal t or y gives offsets of exactly 0 in every block, so
+//   give the same bits). It runs about as fast as a bare sum of the same
+//   arrays (bench/allan.md, "fit"). An all-equal t or y gives offsets of exactly 0 in every block, so
 //   a vertical line is detected exactly (rank_deficient) and a flat one has
 //   exactly zero spread.
 // - StreamingLineFit takes points one at a time in O(1) memory, so a long

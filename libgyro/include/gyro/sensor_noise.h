@@ -60,8 +60,7 @@
 // splitmix64), normals come from the Marsaglia polar method and log/exp are
 // computed here with + - * / and sqrt only (IEEE exact), so the same seed
 // gives the same numbers with any compiler, standard library and -march
-// (the sources are compiled with -ffp-contract=off: no fused multiply-adds;
-// checked with GCC 12 and Clang 14, with and without -march=native).
+// (the sources are compiled with -ffp-contract=off: no fused multiply-adds).
 //
 //   gyro::SensorNoise s(gyro::SensorConfig{}, /*seed=*/42);
 //   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
