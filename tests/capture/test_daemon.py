@@ -96,8 +96,13 @@ def clients_and_attach(exe):
                 check("attached to" in screen and re.search(r"readings \d+/400", screen) is not None,
                       "attach shows the daemon's UI")
                 subprocess.run(tmux + ["send-keys", "-t", "t", "q"], check=True)
-                rc = wait_for_file_text(rc_file)
-                check(rc == "0", f"attach leaves with q (exit {rc})")
+                # (A loaded machine under ASan can take seconds to get to the key.)
+                rc = wait_for_file_text(rc_file, timeout_s=30)
+                attach_err = ""
+                if os.path.exists(f"{tmp}/attach.err"):
+                    with open(f"{tmp}/attach.err") as f:
+                        attach_err = f.read()[-600:]
+                check(rc == "0", f"attach leaves with q (exit {rc}): {attach_err}")
                 subprocess.run(tmux + ["kill-server"], capture_output=True)
             check(daemon.poll() is None, "the daemon goes on after the clients leave")
             # The daemon finishes: b sees the final state, then the end of the stream.

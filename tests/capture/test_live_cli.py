@@ -215,7 +215,7 @@ def main():
         dev = Device(tmp, "tty9")
         _, err = p.communicate(timeout=60)
         dev.stop()
-        check(p.returncode == 0 and "reconnected" in err, f"reconnect: the campaign completes (rc {p.returncode}): {err[-400:]}")
+        check(p.returncode == 0 and "reconnected" in err, f"reconnect: the campaign completes (rc {p.returncode}): {err[-3000:]}")
         _, _, first, _ = read_log(os.path.join(tmp, "c9", "n10_r1.csv.partial.1"))
         meta, _, rows, complete = read_log(os.path.join(tmp, "c9", "n10_r1.csv"))
         check(len(first) >= 40, f"reconnect: the cut attempt kept aside ({len(first)} rows)")
