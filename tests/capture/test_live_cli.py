@@ -215,6 +215,10 @@ def main():
         check(wait_for_rows(partial, 40), "capture polling before the unplug")
         dev.p.kill()
         dev.p.wait()
+        # Unplugged, the port's name is gone too (as udev removes
+        # /dev/ttyUSB0); a stale link would name whatever pty another test
+        # opens next under the same number.
+        os.unlink(dev.link)
         time.sleep(1.0)
         dev = Device(tmp, "tty9")
         _, err = p.communicate(timeout=60)

@@ -1,25 +1,24 @@
 // <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode.
-#include <utility>
-
 #include "attach.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <boost/asio/buffers_iterator.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/read_until.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <boost/asio/buffers_iterator.hpp>
 #include <boost/asio/streambuf.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <string_view>
 #include <functional>
 #include <istream>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "live_view.h"
 #include "tui.h"
@@ -37,8 +36,8 @@ int run_attach(const char* socket_path) {
     return 1;
   }
   const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal
-  const bool terminal = term && *term && std::string_view(term) != "dumb" && ::isatty(STDIN_FILENO) &&
-                        ::isatty(STDOUT_FILENO);
+  const bool terminal =
+      term && *term && std::string_view(term) != "dumb" && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
   std::optional<Tui> tui;
   if (terminal) tui.emplace();
   asio::streambuf buf;
@@ -54,8 +53,18 @@ int run_attach(const char* socket_path) {
         io.stop();
         return;
       }
-      std::string text(asio::buffers_begin(buf.data()), asio::buffers_begin(buf.data()) + static_cast<std::ptrdiff_t>(n - 1));
-      buf.consume(n);
+      // Only the newest whole line matters on the screen: a slow terminal (or
+      // a loaded machine) that fell behind the daemon skips the older ones,
+      // so it never lags further behind, and the keys get their turn.
+      std::string_view pending(static_cast<const char*>(buf.data().data()), buf.size());
+      std::size_t start = 0, end = n - 1;
+      for (std::size_t next = pending.find('\n', end + 1); next != std::string_view::npos;
+           next = pending.find('\n', end + 1)) {
+        start = end + 1;
+        end = next;
+      }
+      std::string text(pending.substr(start, end - start));
+      buf.consume(end + 1);
       auto snap = snapshot_from_json(text);
       if (!snap) {
         error = snap.error().message;
@@ -106,8 +115,8 @@ int run_attach(const char* socket_path) {
   if (left) {
     std::fprintf(stderr, "gyro-capture attach: left %s; the daemon goes on\n", socket_path);
   } else if (last) {
-    std::fprintf(stderr, "gyro-capture attach: the daemon ended (%d/%d runs complete, phase %s)\n", last->runs_done,
-                 last->runs_total, last->phase.c_str());
+    std::fprintf(stderr, "gyro-capture attach: the daemon ended (%d/%d runs complete, phase %s)\n",
+                 last->runs_done, last->runs_total, last->phase.c_str());
   } else {
     std::fprintf(stderr, "gyro-capture attach: the daemon closed the connection\n");
   }
