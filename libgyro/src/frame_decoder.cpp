@@ -12,8 +12,8 @@ namespace gyro {
 namespace {
 
 constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
-    wire::kPaperFrameSize, wire::kExtendedFrameSize, wire::kIdentityFrameSize, wire::kCalibrationFrameSize,
-    wire::kAckFrameSize,   wire::kRateFrameSize};
+    wire::kPaperFrameSize,       wire::kExtendedFrameSize, wire::kIdentityFrameSize,
+    wire::kCalibrationFrameSize, wire::kAckFrameSize,      wire::kRateFrameSize};
 
 // The outcome of walking the chain of frames that starts at a position.
 // wire::crc16 (CRC-16/CCITT-FALSE) a byte at a time from a table: the same
@@ -66,6 +66,18 @@ Walk walk(const std::uint8_t* b, std::size_t n, bool at_end, std::size_t* lined_
   return Walk::weak;
 }
 
+// The walk that starts `r` bytes into b[0..m), the rivals' walks (rules 3c
+// and 3d): from past the bytes present it needs more, or, at a burst end,
+// there is no frame there (rejected, nothing lined up).
+Walk walk_from(const std::uint8_t* b, std::size_t m, std::size_t r, bool at_end,
+               std::size_t* lined_up = nullptr) {
+  if (r >= m) {
+    if (lined_up != nullptr) *lined_up = 0;
+    return at_end ? Walk::rejected : Walk::need_more;
+  }
+  return walk(b + r, m - r, at_end, lined_up);
+}
+
 enum class Keep : std::uint8_t { need_more, no, yes };
 
 // Rule 3d: a synced paper frame whose own walk broke after it lined up with
@@ -82,24 +94,16 @@ Keep keep_in_confirmed_chain(const std::uint8_t* b, std::size_t m, bool at_end, 
     if (wire::frame_size(b[wire::kPaperFrameSize]) != 0) return Keep::no;
     bool resumes = false;
     for (const std::size_t r : {std::size_t{4}, std::size_t{5}}) {
-      if (r >= m) {
-        if (!at_end) return Keep::need_more;
-        continue;
-      }
       std::size_t lined_up = 0;
-      const Walk rw = walk(b + r, m - r, at_end, &lined_up);
+      const Walk rw = walk_from(b, m, r, at_end, &lined_up);
       if (rw == Walk::need_more) return Keep::need_more;
       resumes = resumes || rw != Walk::rejected || lined_up >= 3;
     }
     if (!resumes) return Keep::no;
   }
   for (const std::size_t r : {std::size_t{1}, std::size_t{2}}) {
-    if (r >= m) {
-      if (!at_end) return Keep::need_more;
-      continue;
-    }
     std::size_t lined_up = 0;
-    const Walk rw = walk(b + r, m - r, at_end, &lined_up);
+    const Walk rw = walk_from(b, m, r, at_end, &lined_up);
     if (rw == Walk::need_more) return Keep::need_more;
     if (rw != Walk::rejected || lined_up > 1) return Keep::no;
   }
@@ -226,11 +230,7 @@ std::size_t FrameDecoder::run(const std::uint8_t* p, std::size_t n, std::uint64_
       bool rival_strong = false;
       bool rival_weak = false;
       for (const std::size_t r : rivals) {
-        if (r >= m) {  // only when the candidate is weak: m >= 3 * (kPaperLookahead + 1)
-          need_more = need_more || !at_end;
-          continue;
-        }
-        const Walk rw = walk(b + r, m - r, at_end);
+        const Walk rw = walk_from(b, m, r, at_end);
         need_more = need_more || rw == Walk::need_more;
         rival_strong = rival_strong || is_strong(rw);
         rival_weak = rival_weak || rw == Walk::weak;
