@@ -37,17 +37,17 @@ const CsvSchema kRateStreamSchema{.kind = "rate stream",
                                   .strict_metadata = false,
                                   .required_keys = {}};
 
-namespace {
-
-/// Most metadata lines and most columns (keeps the duplicate checks, which
-/// are linear searches, and the memory of a hostile file bounded).
-constexpr std::size_t kMaxNames = 4096;
-
 std::string_view trim_blanks(std::string_view s) noexcept {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
 }
+
+namespace {
+
+/// Most metadata lines and most columns (keeps the duplicate checks, which
+/// are linear searches, and the memory of a hostile file bounded).
+constexpr std::size_t kMaxNames = 4096;
 
 /// Text quoted for a message: printable ASCII as is, other bytes as \xNN,
 /// cut after 60 bytes (gyro/text_escape.h).

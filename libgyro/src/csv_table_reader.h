@@ -47,6 +47,10 @@ struct CsvSchema {
   std::array<std::string_view, 2> required_keys{};
 };
 
+/// The blanks the reader trims around metadata keys and values (' ', '\t'):
+/// what LogWriter refuses to write, since it would not read back.
+std::string_view trim_blanks(std::string_view s) noexcept;
+
 /// The run log's schema (gyro/log.h).
 extern const CsvSchema kRunLogSchema;
 /// The rate stream's schema (gyro/rate_log.h).

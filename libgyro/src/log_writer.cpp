@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 
+#include "csv_table_reader.h"
 #include "gyro/log.h"
 #include "gyro/text_escape.h"
 #include "text_file_writer.h"
@@ -12,15 +13,8 @@
 namespace gyro {
 
 namespace {
-std::string_view trim_blanks(std::string_view s) noexcept {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-std::string quote_text(std::string_view s) { return quoted_excerpt(s); }
-}  // namespace
+using detail::trim_blanks;
 
-namespace {
 bool has_line_end(std::string_view s) noexcept {
   return s.find('\n') != std::string_view::npos || s.find('\r') != std::string_view::npos;
 }
@@ -53,11 +47,11 @@ Result<LogWriter> LogWriter::create(const std::filesystem::path& path, int sampl
       return invalid(
           fmt::format("metadata key {} is not allowed (empty, ':', a line end, surrounding blanks, "
                       "or samples/round)",
-                      quote_text(key)));
+                      quoted_excerpt(key)));
     }
     if (has_line_end(value) || has_surrounding_blanks(value)) {
       return invalid(fmt::format("metadata value of '{}' has a line end or surrounding blanks: {}", key,
-                                 quote_text(value)));
+                                 quoted_excerpt(value)));
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (extra_metadata[j].first == key) return invalid(fmt::format("metadata key '{}' given twice", key));
@@ -72,7 +66,7 @@ Result<LogWriter> LogWriter::create(const std::filesystem::path& path, int sampl
       return invalid(
           fmt::format("column name {} is not allowed (empty, repeated, seq/t_s/yaw_deg, or one of "
                       ",#\" or a line end)",
-                      quote_text(name)));
+                      quoted_excerpt(name)));
     }
   }
 
