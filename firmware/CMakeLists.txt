@@ -7,7 +7,8 @@
 #     -DDECIMAL_DIG=__DECIMAL_DIG__ because Debian's core does not compile
 #     with Debian's avr-gcc otherwise (docs/firmware.md, "Building");
 #   - the sketch from an exported, self-contained sketch folder
-#     (GYRO_SKETCH_DIR: gyro_drift.ino + src/, with src/gyro/wire.h), i.e.
+#     (GYRO_SKETCH_DIR: gyro_drift.ino + src/, with src/gyro/wire.h and
+#     src/gyro/mpu6050_registers.h), i.e.
 #     exactly what the IDE would compile: the .ino becomes a .cpp that starts
 #     with #include <Arduino.h>, and src/ is compiled recursively.
 # Outputs gyro_drift.elf and gyro_drift.hex in the binary directory.
@@ -41,7 +42,7 @@ if(NOT GYRO_SKETCH_DIR)
   set(GYRO_SKETCH_DIR "${CMAKE_CURRENT_BINARY_DIR}/sketch/${GYRO_SKETCH_NAME}")
   execute_process(COMMAND "${CMAKE_COMMAND}"
     -DSKETCH_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${GYRO_SKETCH_NAME}
-    -DWIRE_H=${CMAKE_CURRENT_SOURCE_DIR}/../libgyro/include/gyro/wire.h
+    -DGYRO_INCLUDE=${CMAKE_CURRENT_SOURCE_DIR}/../libgyro/include/gyro
     -DOUT=${GYRO_SKETCH_DIR}
     -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/export-sketch.cmake"
     COMMAND_ERROR_IS_FATAL ANY)

@@ -19,7 +19,8 @@ set(GYRO_FIRMWARE_SKETCH_DIR "${CMAKE_BINARY_DIR}/firmware/sketch/gyro_drift")
 file(GLOB GYRO_FIRMWARE_CORE_SOURCES CONFIGURE_DEPENDS "${GYRO_FIRMWARE_SKETCH_SRC}/src/*.cpp")
 add_library(gyro_firmware_core STATIC ${GYRO_FIRMWARE_CORE_SOURCES})
 target_include_directories(gyro_firmware_core PUBLIC "${GYRO_FIRMWARE_SKETCH_SRC}/src")
-# gyro::gyro provides the include path of gyro/wire.h.
+# gyro::gyro provides the include path of the shared headers (gyro/wire.h,
+# gyro/mpu6050_registers.h).
 target_link_libraries(gyro_firmware_core PUBLIC gyro::gyro)
 gyro_target_warnings(gyro_firmware_core)
 
@@ -27,7 +28,7 @@ gyro_target_warnings(gyro_firmware_core)
 add_custom_target(gyro_firmware_sketch ALL
   COMMAND "${CMAKE_COMMAND}"
           -DSKETCH_DIR=${GYRO_FIRMWARE_SKETCH_SRC}
-          -DWIRE_H=${PROJECT_SOURCE_DIR}/libgyro/include/gyro/wire.h
+          -DGYRO_INCLUDE=${PROJECT_SOURCE_DIR}/libgyro/include/gyro
           -DOUT=${GYRO_FIRMWARE_SKETCH_DIR}
           -P "${GYRO_FIRMWARE_DIR}/cmake/export-sketch.cmake"
   COMMENT "Exporting the Arduino sketch folder to ${GYRO_FIRMWARE_SKETCH_DIR}"

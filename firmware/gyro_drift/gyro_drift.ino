@@ -13,8 +13,8 @@
 // Opening it in the Arduino IDE / arduino-cli: use the exported sketch folder
 // (build/<preset>/firmware/sketch/gyro_drift, made by every build, or
 // `cmake --build --preset dev --target gyro_firmware_sketch`): it adds
-// src/gyro/wire.h, the protocol header shared with the PC side, which lives
-// once in libgyro/include/gyro/wire.h.
+// src/gyro/wire.h and src/gyro/mpu6050_registers.h, the headers shared with
+// the PC side, which live once in libgyro/include/gyro/.
 #include <Wire.h>
 
 #include "board_io.h"

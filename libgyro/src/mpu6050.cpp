@@ -85,8 +85,8 @@ void Mpu6050::latch() noexcept {
   Mpu6050Sample s;
   s.t_ns = physics_.now_ns();
   s.index = latest_.index + 1;
-  const auto fs_sel = static_cast<std::uint8_t>((regs_[reg(Register::gyro_config)] >> 3) & 3u);
-  const auto afs_sel = static_cast<std::uint8_t>((regs_[reg(Register::accel_config)] >> 3) & 3u);
+  const auto fs_sel = static_cast<std::uint8_t>((regs_[reg(Register::gyro_config)] >> kFsSelShift) & 3u);
+  const auto afs_sel = static_cast<std::uint8_t>((regs_[reg(Register::accel_config)] >> kFsSelShift) & 3u);
   s.lsb_per_dps = gyro_lsb_per_dps(fs_sel);
   const double lsb_per_g = accel_lsb_per_g(afs_sel);
   for (int a = 0; a < 3; ++a) {

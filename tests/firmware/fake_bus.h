@@ -31,10 +31,10 @@ namespace gyro::fw::test {
 class RegisterBus : public I2cBus {
  public:
   /// A device at `address` whose WHO_AM_I reads `who_am_i`.
-  explicit RegisterBus(std::uint8_t address = mpu6050::kAddressAd0Low, std::uint8_t who_am_i = 0x68)
+  explicit RegisterBus(std::uint8_t address = kMpu6050Address, std::uint8_t who_am_i = 0x68)
       : address_(address) {
-    regs_[mpu6050::kRegWhoAmI] = who_am_i;
-    regs_[mpu6050::kRegPwrMgmt1] = 0x40;  // SLEEP at power-on
+    regs_[gyro::reg(Register::who_am_i)] = who_am_i;
+    regs_[gyro::reg(Register::pwr_mgmt_1)] = 0x40;  // SLEEP at power-on
   }
 
   bool write_registers(std::uint8_t address, std::uint8_t reg, const std::uint8_t* data,
@@ -43,7 +43,7 @@ class RegisterBus : public I2cBus {
     for (std::uint8_t i = 0; i < n; ++i) {
       const auto r = static_cast<std::uint8_t>((reg + i) & 0x7F);
       writes.emplace_back(r, data[i]);
-      if (r != mpu6050::kRegWhoAmI && !ignore_writes) regs_[r] = data[i];
+      if (r != gyro::reg(Register::who_am_i) && !ignore_writes) regs_[r] = data[i];
     }
     return true;
   }
@@ -51,7 +51,7 @@ class RegisterBus : public I2cBus {
   bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
                       std::uint8_t n) override {
     if (!ok(address)) return false;
-    if (reg == mpu6050::kRegGyroZoutH && n == 2) {
+    if (reg == gyro::reg(Register::gyro_zout_h) && n == 2) {
       ++z_reads;
       std::int16_t z = z_constant;
       if (!z_queue.empty()) {
@@ -149,7 +149,7 @@ class ModelBus : public I2cBus {
     const bool ok = model_.start(address, false) && model_.write_byte(reg) && model_.start(address, true);
     if (ok) {
       for (std::uint8_t i = 0; i < n; ++i) out[i] = model_.read_byte(i + 1 < n);
-      if (reg == mpu6050::kRegGyroZoutH) z_reads.push_back(model_.snapshot());
+      if (reg == gyro::reg(Register::gyro_zout_h)) z_reads.push_back(model_.snapshot());
     }
     model_.stop();
     return ok && model_.responding();

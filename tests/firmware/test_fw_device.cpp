@@ -127,10 +127,10 @@ class FwDevice : public ::testing::Test {
 
 TEST_F(FwDevice, BeginConfiguresTheSensor) {
   dev.begin(now);
-  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03) << "awake, PLL with Z gyro";
-  EXPECT_EQ(bus.reg(mpu6050::kRegConfig), 2) << "DLPF_CFG 2 (98 Hz)";
-  EXPECT_EQ(bus.reg(mpu6050::kRegSmplrtDiv), 0) << "1 kHz output";
-  EXPECT_EQ(bus.reg(mpu6050::kRegGyroConfig), 0) << "+-250 deg/s";
+  EXPECT_EQ(bus.reg(reg(Register::pwr_mgmt_1)), 0x03) << "awake, PLL with Z gyro";
+  EXPECT_EQ(bus.reg(reg(Register::config)), 2) << "DLPF_CFG 2 (98 Hz)";
+  EXPECT_EQ(bus.reg(reg(Register::smplrt_div)), 0) << "1 kHz output";
+  EXPECT_EQ(bus.reg(reg(Register::gyro_config)), 0) << "+-250 deg/s";
   EXPECT_TRUE(dev.calibrating());
   EXPECT_EQ(dev.flags(), w::kFlagCalibrating | w::kFlagUncalibrated);
   EXPECT_TRUE(take().empty()) << "the device speaks only when asked";
@@ -514,7 +514,7 @@ TEST_F(FwDevice, MissingSensorIsReportedNotWaitedFor) {
   bus.z_constant = 50;
   send_calibrate(10, 5000);
   EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
-  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03);
+  EXPECT_EQ(bus.reg(reg(Register::pwr_mgmt_1)), 0x03);
   advance(50000);
   const auto ok = as_calibration(take_one());
   EXPECT_EQ(ok.status, w::kStatusOk);
@@ -539,7 +539,7 @@ TEST_F(FwDevice, SensorHoldingSdaLowIsFreedBeforeTheReinit) {
   EXPECT_EQ(bus.recoveries, 2u);
   EXPECT_EQ(bus.clocks, 5u) << "clocked until SDA was released";
   EXPECT_TRUE(bus.stopped) << "then a STOP";
-  EXPECT_EQ(bus.reg(mpu6050::kRegPwrMgmt1), 0x03) << "re-initialised";
+  EXPECT_EQ(bus.reg(reg(Register::pwr_mgmt_1)), 0x03) << "re-initialised";
   bus.z_constant = 50;
   advance(50000);
   const auto cal = as_calibration(take_one());
@@ -562,7 +562,7 @@ TEST_F(FwDevice, BusStuckAfterNineClocksStaysASensorFault) {
 }
 
 TEST_F(FwDevice, WrongWhoAmIIsASensorFault) {
-  RegisterBus other(mpu6050::kAddressAd0Low, 0x70);  // an MPU6500's id
+  RegisterBus other(kMpu6050Address, 0x70);  // an MPU6500's id
   CaptureOut o;
   Device d(other, o);
   d.begin(now);
@@ -571,7 +571,7 @@ TEST_F(FwDevice, WrongWhoAmIIsASensorFault) {
   const auto frames = o.frames();
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(as_identity(frames[0]).who_am_i, 0x70);
-  EXPECT_EQ(other.reg(mpu6050::kRegPwrMgmt1), 0x40) << "an unknown part is not configured";
+  EXPECT_EQ(other.reg(reg(Register::pwr_mgmt_1)), 0x40) << "an unknown part is not configured";
 }
 
 TEST_F(FwDevice, RegistersThatDoNotReadBackAreASensorFault) {

@@ -15,24 +15,24 @@ bool Mpu6050::write_checked(uint8_t reg, uint8_t value) {
 
 Mpu6050Status Mpu6050::begin(const Mpu6050Config& config) {
   uint8_t id = 0;
-  if (!bus_.read_registers(address_, mpu6050::kRegWhoAmI, &id, 1)) {
+  if (!bus_.read_registers(address_, reg(Register::who_am_i), &id, 1)) {
     who_am_i_ = 0;
     return kMpu6050NoAnswer;
   }
   who_am_i_ = id;
-  if (id != mpu6050::kWhoAmIValue) return kMpu6050WrongId;
+  if (id != kMpu6050WhoAmI) return kMpu6050WrongId;
 
-  const uint8_t pwr = mpu6050::kPwrMgmt1PllZ;
-  if (!bus_.write_registers(address_, mpu6050::kRegPwrMgmt1, &pwr, 1)) return kMpu6050NoAnswer;
+  const uint8_t pwr = kPwrClockPllZ;
+  if (!bus_.write_registers(address_, reg(Register::pwr_mgmt_1), &pwr, 1)) return kMpu6050NoAnswer;
   const uint8_t dlpf = static_cast<uint8_t>(config.dlpf_cfg & 0x07u);
-  const uint8_t fs = static_cast<uint8_t>((config.fs_sel & 0x03u) << mpu6050::kFsSelShift);
-  if (!write_checked(mpu6050::kRegConfig, dlpf) ||
-      !write_checked(mpu6050::kRegSmplrtDiv, config.smplrt_div) ||
-      !write_checked(mpu6050::kRegGyroConfig, fs)) {
+  const uint8_t fs = static_cast<uint8_t>((config.fs_sel & 0x03u) << kFsSelShift);
+  if (!write_checked(reg(Register::config), dlpf) ||
+      !write_checked(reg(Register::smplrt_div), config.smplrt_div) ||
+      !write_checked(reg(Register::gyro_config), fs)) {
     return kMpu6050BadConfig;
   }
   uint8_t back = 0;
-  if (!bus_.read_registers(address_, mpu6050::kRegPwrMgmt1, &back, 1) || back != pwr) {
+  if (!bus_.read_registers(address_, reg(Register::pwr_mgmt_1), &back, 1) || back != pwr) {
     return kMpu6050BadConfig;
   }
   return kMpu6050Ok;
@@ -40,7 +40,7 @@ Mpu6050Status Mpu6050::begin(const Mpu6050Config& config) {
 
 bool Mpu6050::read_gyro_z(int16_t& raw_lsb) {
   uint8_t b[2] = {0, 0};
-  if (!bus_.read_registers(address_, mpu6050::kRegGyroZoutH, b, 2)) return false;
+  if (!bus_.read_registers(address_, reg(Register::gyro_zout_h), b, 2)) return false;
   raw_lsb = int16_from_be(b[0], b[1]);
   return true;
 }

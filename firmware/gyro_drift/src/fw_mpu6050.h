@@ -28,32 +28,10 @@
 #include <stdint.h>
 
 #include "fw_i2c.h"
+#include "gyro/mpu6050_registers.h"
 
 namespace gyro {
 namespace fw {
-namespace mpu6050 {
-
-/// The registers this driver touches (MPU-6000/6050 register map rev 4.2).
-enum Register {
-  kRegSmplrtDiv = 0x19,   ///< sample rate = gyro rate / (1 + SMPLRT_DIV)
-  kRegConfig = 0x1A,      ///< bits 2..0 DLPF_CFG
-  kRegGyroConfig = 0x1B,  ///< bits 4..3 FS_SEL
-  kRegGyroZoutH = 0x47,   ///< GYRO_ZOUT[15:8]; GYRO_ZOUT_L follows at 0x48
-  kRegPwrMgmt1 = 0x6B,    ///< bit 6 SLEEP, bits 2..0 CLKSEL
-  kRegWhoAmI = 0x75,      ///< bits 6..1 of the address: 0x68
-};
-
-/// 7-bit address with AD0 tied low (0x69 with AD0 high).
-const uint8_t kAddressAd0Low = 0x68;
-/// WHO_AM_I of a genuine MPU6050.
-const uint8_t kWhoAmIValue = 0x68;
-/// PWR_MGMT_1 value: SLEEP = 0, CLKSEL = 3 (PLL with Z gyro reference).
-const uint8_t kPwrMgmt1PllZ = 0x03;
-/// FS_SEL occupies bits 4..3 of GYRO_CONFIG.
-const uint8_t kFsSelShift = 3;
-
-}  // namespace mpu6050
-
 /// The sensor settings the firmware writes.
 struct Mpu6050Config {
   uint8_t dlpf_cfg;    ///< 0..6, CONFIG bits 2..0
@@ -77,7 +55,7 @@ enum Mpu6050Status {
 class Mpu6050 {
  public:
   /// A driver for the device at `address` (7-bit) on `bus`. Does no I/O.
-  explicit Mpu6050(I2cBus& bus, uint8_t address = mpu6050::kAddressAd0Low);
+  explicit Mpu6050(I2cBus& bus, uint8_t address = kMpu6050Address);
 
   /// Checks WHO_AM_I, wakes the sensor and writes `config` (see the file
   /// comment). Returns kMpu6050Ok, or which step failed; never blocks beyond

@@ -15,7 +15,7 @@
 //   mpu.stop();
 //   int16_t z_raw = static_cast<int16_t>((hi << 8) | lo);
 //
-// Register semantics (MPU-6000/6050 register map rev. 4.2):
+// Register semantics (the map: gyro/mpu6050_registers.h):
 // * I2C address 0x68 (AD0 low; 0x69 with ad0_high). Other addresses NACK.
 // * Write transaction: the first byte sets the register pointer, each further
 //   byte writes the register at the pointer, which then increments.
@@ -49,51 +49,10 @@
 #include <array>
 #include <cstdint>
 
+#include "gyro/mpu6050_registers.h"
 #include "gyro/sensor_noise.h"
 
 namespace gyro {
-
-/// The MPU6050 registers this model gives meaning to.
-enum class Register : std::uint8_t {
-  smplrt_div = 0x19,    ///< sample rate divider
-  config = 0x1A,        ///< bits 2:0 DLPF_CFG
-  gyro_config = 0x1B,   ///< bits 4:3 FS_SEL
-  accel_config = 0x1C,  ///< bits 4:3 AFS_SEL
-  fifo_en = 0x23,
-  int_pin_cfg = 0x37,
-  int_enable = 0x38,
-  int_status = 0x3A,
-  accel_xout_h = 0x3B,  ///< first of the 14 output bytes
-  accel_xout_l = 0x3C,
-  accel_yout_h = 0x3D,
-  accel_yout_l = 0x3E,
-  accel_zout_h = 0x3F,
-  accel_zout_l = 0x40,
-  temp_out_h = 0x41,
-  temp_out_l = 0x42,
-  gyro_xout_h = 0x43,
-  gyro_xout_l = 0x44,
-  gyro_yout_h = 0x45,
-  gyro_yout_l = 0x46,
-  gyro_zout_h = 0x47,
-  gyro_zout_l = 0x48,   ///< last of the 14 output bytes
-  signal_path_reset = 0x68,
-  user_ctrl = 0x6A,
-  pwr_mgmt_1 = 0x6B,    ///< bit 7 DEVICE_RESET, bit 6 SLEEP
-  pwr_mgmt_2 = 0x6C,
-  who_am_i = 0x75,      ///< reads 0x68
-};
-
-/// The register number of `r`.
-constexpr std::uint8_t reg(Register r) noexcept { return static_cast<std::uint8_t>(r); }
-
-/// The default 7-bit I2C address (AD0 low).
-inline constexpr std::uint8_t kMpu6050Address = 0x68;
-/// What WHO_AM_I reads.
-inline constexpr std::uint8_t kMpu6050WhoAmI = 0x68;
-/// PWR_MGMT_1 bits.
-inline constexpr std::uint8_t kPwrDeviceReset = 0x80;
-inline constexpr std::uint8_t kPwrSleep = 0x40;
 
 /// Gyro sensitivity for FS_SEL 0..3, LSB per deg/s (131, 65.5, 32.8, 16.4).
 double gyro_lsb_per_dps(std::uint8_t fs_sel) noexcept;
