@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # host build
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libboost-dev libeigen3-dev libfmt-dev libcli11-dev googletest libgtest-dev
   libbenchmark-dev libfast-float-dev nlohmann-json3-dev
   # fuzzing and sanitizers (libFuzzer ships in clang's runtime package)

@@ -11,6 +11,16 @@ cd "$(dirname "$0")/.."
 
 scripts/install-deps.sh
 
+# ccache: a machine that ran the tests before recompiles only what changed.
+# Keyed on paths relative to the checkout, so a fresh clone elsewhere hits
+# the cache too; the sloppiness lets it cache the suites' precompiled header
+# (tests/CMakeLists.txt), which is rebuilt, hence new, in every clone.
+if command -v ccache >/dev/null; then
+  export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+fi
+
 step() { printf '\n=== %s ===\n' "$*"; }
 
 step "dev build"
