@@ -183,7 +183,7 @@ struct PaperFloatIntegrator {
   }
 };
 
-TEST(FwModel, FloatVersusIntegerIntegrationOverAnHour) {
+TEST(FwModelSlow, FloatVersusIntegerIntegrationOverAnHour) {
   // One hour of the model's Z output, read every ~1 ms with loop jitter
   // (0.98..1.02 ms), bias from the paper's N = 10 samples 5 ms apart.
   gyro::Mpu6050 model(gyro::SensorConfig{}, 2023);

@@ -3,12 +3,12 @@
 
 # The fit's 1e8-point accuracy check: a unit test, but a binary of its own so
 # that it can carry the "slow" label (several seconds under ASan; ~0.3 s
-# optimised). It still runs in every ctest; `ctest -LE slow` skips it.
+# optimised). The dev preset runs it; the asan preset skips it.
 add_executable(test_fit_large ${CMAKE_CURRENT_SOURCE_DIR}/fit_large.cpp)
 target_link_libraries(test_fit_large PRIVATE gyro::gyro GTest::gtest_main)
 gyro_target_warnings(test_fit_large)
 add_test(NAME FitLarge.HundredMillionStreamedPointsMatchClosedForm COMMAND test_fit_large)
-set_tests_properties(FitLarge.HundredMillionStreamedPointsMatchClosedForm PROPERTIES LABELS "slow;unit" TIMEOUT 600)
+set_tests_properties(FitLarge.HundredMillionStreamedPointsMatchClosedForm PROPERTIES LABELS slow TIMEOUT 600)
 
 # Process-level tests of gyro-report: the built program run on the fixtures
 # in tests/fixtures/ (made by tests/fixtures/generate.py, expected values
@@ -82,6 +82,12 @@ foreach(case ${GYRO_PREDICTION_CASES})
                    --exe $<TARGET_FILE:gyro-report> --fixtures ${GYRO_FIXTURES_DIR}
                    --examples ${PROJECT_SOURCE_DIR}/examples/campaign ${case})
   set_tests_properties(report.prediction.${case} PROPERTIES LABELS "report;process;figures" TIMEOUT 300)
+endforeach()
+# Each of these runs the Monte Carlo of several predictions (30-65 s under
+# ASan, 5-12 s optimised): slow, so the asan preset leaves them to dev;
+# `errors` and `recommend_band` take the same code under ASan in seconds.
+foreach(case json_matches_predict rounds_and_models text_summary figures_and_html reading_interval)
+  set_tests_properties(report.prediction.${case} PROPERTIES LABELS "report;process;figures;slow")
 endforeach()
 
 # gyro-report's outputs on examples/campaign and the paper's rounds, byte for

@@ -22,7 +22,7 @@ target_compile_definitions(test_rig_decoder PRIVATE
   GYRO_RIG_EXE="$<TARGET_FILE:gyro-rig>" GYRO_RIG_FIRMWARE="${GYRO_FIRMWARE_ELF}")
 add_dependencies(test_rig_decoder gyro-rig)
 
-foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Bridge Faults Speed)
+foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Bridge Faults Unpaced)
   add_test(NAME rig_${case}
     COMMAND ${GYRO_PYTHON3} -m unittest -v test_rig.${case}
     WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -31,5 +31,4 @@ foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Brid
     TIMEOUT 300
     LABELS "rig;process")
 endforeach()
-set_tests_properties(rig_Speed PROPERTIES LABELS "rig;process;benchmark" RUN_SERIAL ON)
 set_tests_properties(rig_StillMinute PROPERTIES LABELS "rig;process;slow")

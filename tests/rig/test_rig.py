@@ -448,20 +448,16 @@ class Faults(RigTestCase):
         self.assertFalse(os.path.exists(ctl), "the control FIFO is left behind")
 
 
-class Speed(RigTestCase):
-    def test_sixty_simulated_seconds_unpaced(self):
-        # Runs a minute of simulated time flat out and reports its speed; the
-        # speed itself is a benchmark (bench/rig_speed.sh, bench/rig.md), not
-        # judged here: it depends on the machine and on what else runs.
-        rig = self.start("--speed", "0", "--duration", "60", truth=False)
-        t = time.monotonic()
+class Unpaced(RigTestCase):
+    def test_ten_simulated_seconds_unpaced(self):
+        # Flat out, the rig must still reach its --duration on simulated time
+        # and drop nothing. How fast it gets there is a benchmark
+        # (bench/rig_speed.sh, bench/rig.md), not judged here: it depends on
+        # the machine and on what else runs.
+        rig = self.start("--speed", "0", "--duration", "10", truth=False)
         self.assertEqual(rig.wait(300), 0)
-        wall = time.monotonic() - t
-        self.assertAlmostEqual(rig.stats["sim_s"], 60.0, delta=0.01)
+        self.assertAlmostEqual(rig.stats["sim_s"], 10.0, delta=0.01)
         self.assertEqual(rig.stats["dropped"], 0)
-        print("\ngyro-rig speed: 60 simulated s in %.1f s wall (x%.2f), %.1f s CPU (x%.2f), load %.1f"
-              % (wall, rig.stats["sim_s"] / rig.stats["wall_s"], rig.cpu_s, 60.0 / rig.cpu_s, os.getloadavg()[0]),
-              file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -280,7 +280,7 @@ double mean_slope(int n_samples, int runs) {
 
 }  // namespace
 
-TEST(Mpu6050, PaperProtocolLandsNearThePaperMagnitudes) {
+TEST(Mpu6050Slow, PaperProtocolLandsNearThePaperMagnitudes) {
   // Paper: average slope 0.0198 deg/s at N = 10, 0.0033 at N = 1000 (5 runs
   // each, standard errors 0.014 and 0.001). The model gives 0.0199 and
   // 0.0036 over 200 runs (sd of one run's slope 0.016 and 0.0026); here 40
