@@ -15,20 +15,29 @@ constexpr int kMaxBusyRetries = 50;
 constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
 constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
 constexpr int kMaxRestarts = 3;
-constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles  // device restarts tolerated in one run
+constexpr std::size_t kMaxScheduleSamples =
+    1u << 20;  // schedule errors kept for the percentiles  // device restarts tolerated in one run
 
 double seconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
 
 std::string status_name(std::uint8_t status) {
   switch (status) {
-    case wire::kStatusOk: return "ok";
-    case wire::kStatusUnknownCommand: return "unknown command";
-    case wire::kStatusBadCrc: return "bad CRC";
-    case wire::kStatusTruncated: return "command cut short";
-    case wire::kStatusOutOfRange: return "parameter out of range";
-    case wire::kStatusBusy: return "busy";
-    case wire::kStatusSensorFault: return "sensor fault";
-    default: return fmt::format("status {}", status);
+    case wire::kStatusOk:
+      return "ok";
+    case wire::kStatusUnknownCommand:
+      return "unknown command";
+    case wire::kStatusBadCrc:
+      return "bad CRC";
+    case wire::kStatusTruncated:
+      return "command cut short";
+    case wire::kStatusOutOfRange:
+      return "parameter out of range";
+    case wire::kStatusBusy:
+      return "busy";
+    case wire::kStatusSensorFault:
+      return "sensor fault";
+    default:
+      return fmt::format("status {}", status);
   }
 }
 
@@ -42,15 +51,24 @@ std::string format_ms(Duration d) {
 
 std::string_view phase_name(Phase phase) noexcept {
   switch (phase) {
-    case Phase::idle: return "idle";
-    case Phase::identifying: return "identifying";
-    case Phase::calibrate_ack: return "calibrate-ack";
-    case Phase::calibrating: return "calibrating";
-    case Phase::busy_wait: return "busy-wait";
-    case Phase::prompting: return "prompting";
-    case Phase::polling: return "polling";
-    case Phase::disconnected: return "disconnected";
-    case Phase::finished: return "finished";
+    case Phase::idle:
+      return "idle";
+    case Phase::identifying:
+      return "identifying";
+    case Phase::calibrate_ack:
+      return "calibrate-ack";
+    case Phase::calibrating:
+      return "calibrating";
+    case Phase::busy_wait:
+      return "busy-wait";
+    case Phase::prompting:
+      return "prompting";
+    case Phase::polling:
+      return "polling";
+    case Phase::disconnected:
+      return "disconnected";
+    case Phase::finished:
+      return "finished";
   }
   return "unknown";
 }
@@ -64,7 +82,8 @@ Result<void> validate(const SessionConfig& c) {
   }
   for (int n : c.samples) {
     if (n < wire::kMinSamples || n > wire::kMaxSamples) {
-      return bad(fmt::format("--samples: N must be in {}..{}, got {}", wire::kMinSamples, wire::kMaxSamples, n));
+      return bad(
+          fmt::format("--samples: N must be in {}..{}, got {}", wire::kMinSamples, wire::kMaxSamples, n));
     }
   }
   for (auto [n, r] : c.runs) {
@@ -76,8 +95,8 @@ Result<void> validate(const SessionConfig& c) {
   if (c.interval <= Duration::zero()) return bad("--interval-ms: must be > 0");
   if (c.reply_timeout <= Duration::zero()) return bad("--reply-timeout-ms: must be > 0");
   if (c.reply_timeout > c.interval) {
-    return bad(fmt::format("--reply-timeout-ms ({}) must not exceed --interval-ms ({})", format_ms(c.reply_timeout),
-                           format_ms(c.interval)));
+    return bad(fmt::format("--reply-timeout-ms ({}) must not exceed --interval-ms ({})",
+                           format_ms(c.reply_timeout), format_ms(c.interval)));
   }
   if (c.quiet_gap <= Duration::zero()) return bad("quiet gap must be > 0");
   if (c.command_timeout <= Duration::zero()) return bad("command timeout must be > 0");
@@ -99,7 +118,9 @@ Result<void> validate(const SessionConfig& c) {
   }
   if (c.header_byte != wire::kHeaderPaper) {
     if (!c.paper_firmware) {
-      return bad("--header-byte other than 0xA5 is for a device speaking only the paper protocol: add --paper-firmware");
+      return bad(
+          "--header-byte other than 0xA5 is for a device speaking only the paper protocol: add "
+          "--paper-firmware");
     }
   }
   return {};
@@ -190,13 +211,14 @@ void Session::send_calibrate(Time now) {
     decoder_.reset();
   }
   std::uint8_t cmd[wire::kCalibrateCommandSize];
-  wire::encode_calibrate_command(static_cast<std::uint16_t>(stats_.samples), config_.calibration_interval_us, cmd);
+  wire::encode_calibrate_command(static_cast<std::uint16_t>(stats_.samples), config_.calibration_interval_us,
+                                 cmd);
   host_.send(cmd);
   ++attempts_;
   phase_ = Phase::calibrate_ack;
   phase_deadline_ = now + config_.command_timeout;
-  host_.note(fmt::format("N={} round {}: recalibrating ({} samples, {} us apart)", stats_.samples, stats_.round,
-                         stats_.samples, config_.calibration_interval_us));
+  host_.note(fmt::format("N={} round {}: recalibrating ({} samples, {} us apart)", stats_.samples,
+                         stats_.round, stats_.samples, config_.calibration_interval_us));
 }
 
 void Session::confirm(Time now) {
@@ -270,15 +292,17 @@ bool Session::reject_unsteady_calibration(const wire::CalibrationFrame& cal, Tim
   if (rejections_ > config_.calibration_retries && config_.flush_before_request) {
     std::string sds;
     for (double v : rejected_sd_dps_) sds += fmt::format("{}{:.3f}", sds.empty() ? "" : ", ", v);
-    fail(fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a "
-                     "stillness sd above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, "
-                     "or raise --max-stillness-sd-dps (0: no check)",
-                     stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
+    fail(
+        fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a "
+                    "stillness sd above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, "
+                    "or raise --max-stillness-sd-dps (0: no check)",
+                    stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
     return true;
   }
-  host_.note(fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} "
-                         "deg/s (the sensor moved); retry {} of {}",
-                         stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
+  host_.note(
+      fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} "
+                  "deg/s (the sensor moved); retry {} of {}",
+                  stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
   attempts_ = 0;
   send_calibrate(now);
   return true;
@@ -349,7 +373,8 @@ void Session::send_poll(Time now) {
     schedule_->advance(sent);
     // Listen for the whole slot: a late reply may come any time before the
     // next request (which closes this window first).
-    window_end_ = std::max(sent + config_.reply_timeout, schedule_->deadline() - std::chrono::microseconds(100));
+    window_end_ =
+        std::max(sent + config_.reply_timeout, schedule_->deadline() - std::chrono::microseconds(100));
     return;
   }
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
@@ -464,10 +489,11 @@ void Session::handle_frame(const Frame& frame, Time now) {
       if (const auto* id = std::get_if<wire::IdentityFrame>(&frame)) {
         identity_ = *id;
         extended_ = config_.frame != FrameChoice::paper;
-        host_.note(fmt::format("device: gyro-drift firmware {}.{}.{}, WHO_AM_I 0x{:02X}, N={}, fs_sel {}, "
-                               "dlpf {}; polling with the {} frame",
-                               id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
-                               id->dlpf_cfg, extended_ ? "extended" : "paper"));
+        host_.note(
+            fmt::format("device: gyro-drift firmware {}.{}.{}, WHO_AM_I 0x{:02X}, N={}, fs_sel {}, "
+                        "dlpf {}; polling with the {} frame",
+                        id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
+                        id->dlpf_cfg, extended_ ? "extended" : "paper"));
         if (id->flags & wire::kFlagWatchdogReset) {
           host_.note("device: its last reset was a watchdog reset (the firmware hung for about 1 s)");
         }
@@ -481,7 +507,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
       }
       return;
     case Phase::calibrate_ack:
-      if (const auto* ack = std::get_if<wire::AckFrame>(&frame); ack && ack->command == wire::kCommandCalibrate) {
+      if (const auto* ack = std::get_if<wire::AckFrame>(&frame);
+          ack && ack->command == wire::kCommandCalibrate) {
         if (ack->status == wire::kStatusOk) {
           phase_ = Phase::calibrating;
           const auto wait = std::chrono::microseconds(static_cast<std::int64_t>(stats_.samples) *
@@ -491,8 +518,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
           phase_ = Phase::busy_wait;
           phase_deadline_ = now + kBusyRetry;
         } else {
-          fail(fmt::format("N={} round {}: the device refused to recalibrate: {}", stats_.samples, stats_.round,
-                           status_name(ack->status)));
+          fail(fmt::format("N={} round {}: the device refused to recalibrate: {}", stats_.samples,
+                           stats_.round, status_name(ack->status)));
         }
       } else if (std::holds_alternative<wire::CalibrationFrame>(frame)) {
         // The ack was lost on the line; the report says it all.
@@ -504,10 +531,11 @@ void Session::handle_frame(const Frame& frame, Time now) {
         --rejections_;
         --stats_.calibrations_rejected;
         over_limit_replayed_ = true;
-        host_.note(fmt::format("N={} round {}: the recording polls after that calibration (it was made "
-                               "without the stillness check, or a looser --max-stillness-sd-dps): replayed "
-                               "as recorded",
-                               stats_.samples, stats_.round));
+        host_.note(
+            fmt::format("N={} round {}: the recording polls after that calibration (it was made "
+                        "without the stillness check, or a looser --max-stillness-sd-dps): replayed "
+                        "as recorded",
+                        stats_.samples, stats_.round));
         begin_polling(now);
         if (phase_ == Phase::polling) handle_frame(frame, now);
       } else {
@@ -565,7 +593,9 @@ void Session::handle_frame(const Frame& frame, Time now) {
       }
       return;
     }
-    default: ++stats_.unexpected_frames; return;
+    default:
+      ++stats_.unexpected_frames;
+      return;
   }
 }
 
@@ -681,7 +711,8 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
     if (!std::isfinite(yaw)) {  // NaN: calibrating; inf: out of binary16's range
       ++stats_.invalid_replies;
       // NaN after this run's readings: the board was reset (it calibrates).
-      if (std::isnan(yaw) && have_first_) device_restarted("the device restarted (NaN replies: calibrating)", now);
+      if (std::isnan(yaw) && have_first_)
+        device_restarted("the device restarted (NaN replies: calibrating)", now);
       return;
     }
     yaw_deg = static_cast<double>(yaw);
@@ -722,9 +753,10 @@ void Session::replies_late(Time now) {
   // time: the run is cut and done again, and the campaign gives up after
   // kMaxRestarts with the reason (and the adapter hint, live.cpp).
   ++stats_.out_of_step;
-  device_restarted("a reply came in a window with no request: the device's replies arrive later than the reply "
-                   "window (a USB adapter's latency timer, or a slow link)",
-                   now);
+  device_restarted(
+      "a reply came in a window with no request: the device's replies arrive later than the reply "
+      "window (a USB adapter's latency timer, or a slow link)",
+      now);
 }
 
 void Session::device_restarted(std::string reason, Time now) {
@@ -841,14 +873,16 @@ std::optional<Time> Session::next_deadline() const {
     case Phase::identifying:
     case Phase::calibrate_ack:
     case Phase::calibrating:
-    case Phase::busy_wait: return phase_deadline_;
+    case Phase::busy_wait:
+      return phase_deadline_;
     case Phase::polling: {
       Time t = schedule_->deadline();
       if (window_open_) t = std::min(t, window_end_);
       if (quiet_at_) t = std::min(t, *quiet_at_);
       return t;
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -864,9 +898,10 @@ void Session::on_timer(Time now) {
       if (attempts_ < config_.identify_attempts) {
         send_identify(now);
       } else {
-        fail(fmt::format("no answer to identify after {} attempts: is the device running the gyro-drift firmware "
-                         "(for the paper's firmware use --paper-firmware)?",
-                         attempts_));
+        fail(fmt::format(
+            "no answer to identify after {} attempts: is the device running the gyro-drift firmware "
+            "(for the paper's firmware use --paper-firmware)?",
+            attempts_));
       }
       return;
     case Phase::calibrate_ack:
@@ -874,14 +909,14 @@ void Session::on_timer(Time now) {
       if (attempts_ < kMaxCalibrateAttempts) {
         send_calibrate(now);
       } else {
-        fail(fmt::format("N={} round {}: no answer to the recalibrate command after {} attempts", stats_.samples,
-                         stats_.round, attempts_));
+        fail(fmt::format("N={} round {}: no answer to the recalibrate command after {} attempts",
+                         stats_.samples, stats_.round, attempts_));
       }
       return;
     case Phase::calibrating:
       if (now < phase_deadline_) return;
-      fail(fmt::format("N={} round {}: the device did not report the end of its calibration in time", stats_.samples,
-                       stats_.round));
+      fail(fmt::format("N={} round {}: the device did not report the end of its calibration in time",
+                       stats_.samples, stats_.round));
       return;
     case Phase::busy_wait:
       if (now < phase_deadline_) return;
@@ -900,7 +935,8 @@ void Session::on_timer(Time now) {
       }
       if (now >= schedule_->deadline()) send_poll(now);
       return;
-    default: return;
+    default:
+      return;
   }
 }
 

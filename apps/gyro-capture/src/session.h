@@ -83,18 +83,18 @@ enum class FrameChoice {
 
 /// Everything that defines a campaign.
 struct SessionConfig {
-  std::vector<int> samples{10, 50, 100, 500, 1000};  ///< N of each condition, in order
-  int rounds = 5;                                   ///< runs per N (>= 1)
-  int first_round = 1;                              ///< round number of the first run of each N
-  int readings = 4000;                              ///< readings per run (>= 1)
+  std::vector<int> samples{10, 50, 100, 500, 1000};        ///< N of each condition, in order
+  int rounds = 5;                                          ///< runs per N (>= 1)
+  int first_round = 1;                                     ///< round number of the first run of each N
+  int readings = 4000;                                     ///< readings per run (>= 1)
   Duration interval = std::chrono::milliseconds(15);       ///< poll period
   Duration reply_timeout = std::chrono::milliseconds(10);  ///< reply window after a request
   /// Silence after the last byte that confirms a pending paper frame.
   Duration quiet_gap = std::chrono::milliseconds(2);
-  Duration command_timeout = std::chrono::milliseconds(500);  ///< identify / ack wait
+  Duration command_timeout = std::chrono::milliseconds(500);         ///< identify / ack wait
   std::uint16_t calibration_interval_us = wire::kDefaultIntervalUs;  ///< N samples this far apart
-  std::uint8_t request_byte = wire::kRequestPaper;  ///< the paper request byte
-  std::uint8_t header_byte = wire::kHeaderPaper;    ///< the paper reply header
+  std::uint8_t request_byte = wire::kRequestPaper;                   ///< the paper request byte
+  std::uint8_t header_byte = wire::kHeaderPaper;                     ///< the paper reply header
   bool paper_firmware = false;  ///< device knows only the paper request: poll only, ask the operator
   FrameChoice frame = FrameChoice::automatic;
   int max_consecutive_timeouts = 40;  ///< a run fails after this many missing replies in a row
@@ -131,8 +131,8 @@ struct Reading {
 
 /// What the session knows about a run when it starts.
 struct RunStart {
-  int samples = 0;  ///< N
-  int round = 0;    ///< round number
+  int samples = 0;        ///< N
+  int round = 0;          ///< round number
   bool extended = false;  ///< readings carry t_dev_s
   /// Metadata the session knows (interval_ms, firmware, bias, ...), in
   /// order; the host adds its own (port, baud, started_at).
@@ -192,29 +192,29 @@ enum class Outcome {
 
 /// Counters for the UI, the journal and the tests.
 struct SessionStats {
-  std::uint64_t requests = 0;         ///< poll requests sent (campaign)
-  std::uint64_t readings = 0;         ///< readings written (campaign)
-  std::uint64_t timeouts = 0;         ///< poll requests without a reply (campaign)
-  std::uint64_t invalid_replies = 0;  ///< replies that were no reading (NaN, flags)
+  std::uint64_t requests = 0;           ///< poll requests sent (campaign)
+  std::uint64_t readings = 0;           ///< readings written (campaign)
+  std::uint64_t timeouts = 0;           ///< poll requests without a reply (campaign)
+  std::uint64_t invalid_replies = 0;    ///< replies that were no reading (NaN, flags)
   std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
   std::uint64_t stale_bytes = 0;        ///< bytes that arrived outside a reply window, or flushed
   std::uint64_t stale_replies =
       0;                          ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
   std::uint64_t out_of_step = 0;  ///< runs cut because the device's seq fell behind for good
   std::uint64_t calibrations_rejected = 0;  ///< calibrations too unsteady to use (campaign)
-  std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
-  std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
-  std::uint64_t paused_slots = 0;     ///< poll slots not used while paused
-  int consecutive_timeouts = 0;       ///< in the current run
-  int runs_done = 0;                  ///< runs completed
-  int runs_total = 0;                 ///< runs of this campaign (this invocation)
-  int run_index = -1;                 ///< index into the run list of the current run
-  int samples = 0;                    ///< N of the current run
-  int round = 0;                      ///< round of the current run
-  std::uint64_t run_readings = 0;     ///< readings of the current run
-  double last_t_s = 0;                ///< t_s of the last reading
-  double last_yaw_deg = 0;            ///< yaw of the last reading
-  DecoderCounts decoder;              ///< the decoder's counters
+  std::uint64_t skipped_slots = 0;          ///< poll slots skipped because the host fell behind
+  std::uint64_t disconnects = 0;            ///< times the port went away (link_lost)
+  std::uint64_t paused_slots = 0;           ///< poll slots not used while paused
+  int consecutive_timeouts = 0;             ///< in the current run
+  int runs_done = 0;                        ///< runs completed
+  int runs_total = 0;                       ///< runs of this campaign (this invocation)
+  int run_index = -1;                       ///< index into the run list of the current run
+  int samples = 0;                          ///< N of the current run
+  int round = 0;                            ///< round of the current run
+  std::uint64_t run_readings = 0;           ///< readings of the current run
+  double last_t_s = 0;                      ///< t_s of the last reading
+  double last_yaw_deg = 0;                  ///< yaw of the last reading
+  DecoderCounts decoder;                    ///< the decoder's counters
 };
 
 /// Windows in a row that time out with only stale replies of one lag
@@ -304,7 +304,7 @@ class Session {
   std::vector<std::pair<int, int>> runs_;
   std::vector<Frame> frames_;
   std::vector<std::int64_t> schedule_errors_ns_;  ///< actual - planned of each poll request
-  std::vector<Frame> backlog_;  ///< replies decoded ahead of their request (replay)
+  std::vector<Frame> backlog_;                    ///< replies decoded ahead of their request (replay)
 
   Phase phase_ = Phase::idle;
   Outcome outcome_ = Outcome::running;
@@ -314,9 +314,9 @@ class Session {
   bool extended_ = false;
   std::optional<wire::IdentityFrame> identity_;
   std::optional<wire::CalibrationFrame> calibration_;
-  int rejections_ = 0;                  ///< calibrations rejected for the current run
+  int rejections_ = 0;                   ///< calibrations rejected for the current run
   std::vector<double> rejected_sd_dps_;  ///< their stillness, for the failure message
-  bool over_limit_replayed_ = false;    ///< replay: the recording polled after a rejected calibration
+  bool over_limit_replayed_ = false;     ///< replay: the recording polled after a rejected calibration
 
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
@@ -325,20 +325,20 @@ class Session {
   bool paused_ = false;  ///< device restarts in the current run
   std::optional<PollSchedule> schedule_;
   bool window_open_ = false;
-  Time window_sent_{};      ///< when the open window's request was sent
-  Time window_end_{};       ///< reply timeout of the open window
-  std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
-  std::optional<Frame> held_;     ///< paper reply kept until its window closes (live)
+  Time window_sent_{};                         ///< when the open window's request was sent
+  Time window_end_{};                          ///< reply timeout of the open window
+  std::optional<Time> quiet_at_;               ///< pending end_of_burst after the last byte
+  std::optional<Frame> held_;                  ///< paper reply kept until its window closes (live)
   std::optional<std::uint16_t> expected_seq_;  ///< seq the open window's reply should carry
-  int unanchored_timeouts_ = 0;  ///< windows of this run timed out before its seq was known
-  bool probe_next_ = false;      ///< the next slot sends no request (probe_window_)
-  bool probe_window_ = false;    ///< the open window had no request: a reply in it is late
-  std::uint64_t probe_stale_mark_ = 0;  ///< stats_.stale_bytes when the probe was decided
+  int unanchored_timeouts_ = 0;                ///< windows of this run timed out before its seq was known
+  bool probe_next_ = false;                    ///< the next slot sends no request (probe_window_)
+  bool probe_window_ = false;                  ///< the open window had no request: a reply in it is late
+  std::uint64_t probe_stale_mark_ = 0;         ///< stats_.stale_bytes when the probe was decided
   void replies_late(Time now);
-  std::optional<std::uint16_t> stale_lag_;     ///< lag of this window's stale replies (one lag seen)
-  bool stale_mixed_ = false;                   ///< this window saw stale replies of different lags
-  std::optional<std::uint16_t> streak_lag_;    ///< lag of the windows counted in out_of_step_streak_
-  int out_of_step_streak_ = 0;                 ///< windows in a row timed out with only stale replies
+  std::optional<std::uint16_t> stale_lag_;   ///< lag of this window's stale replies (one lag seen)
+  bool stale_mixed_ = false;                 ///< this window saw stale replies of different lags
+  std::optional<std::uint16_t> streak_lag_;  ///< lag of the windows counted in out_of_step_streak_
+  int out_of_step_streak_ = 0;               ///< windows in a row timed out with only stale replies
   bool have_first_ = false;
   Time first_sent_{};
   std::uint32_t first_t_us_ = 0;
