@@ -21,6 +21,7 @@ add_library(gyro_capture_core STATIC
   src/reply_decoder.cpp
   src/run_files.cpp
   src/session.cpp
+  src/session_config.cpp
   src/stillness.cpp
   src/stream_session.cpp
   src/usb_adapter.cpp)
