@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 
 #include "stillness.h"
 
@@ -16,8 +15,6 @@ constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
 constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
 constexpr int kMaxRestarts = 3;                        // device restarts tolerated in one run
 constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles
-
-double seconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
 
 std::string status_name(std::uint8_t status) {
   switch (status) {
@@ -67,13 +64,23 @@ std::string_view phase_name(Phase phase) noexcept {
 }
 
 Session::Session(SessionConfig config, SessionHost& host)
-    : config_(std::move(config)), host_(host), decoder_(config_.header_byte) {
+    : config_(std::move(config)),
+      host_(host),
+      decoder_(config_.header_byte),
+      window_({.live = config_.flush_before_request,
+               .max_consecutive_timeouts = config_.max_consecutive_timeouts}) {
   runs_ = campaign_runs(config_);
   stats_.runs_total = static_cast<int>(runs_.size());
 }
 
 SessionStats Session::stats() const {
   SessionStats s = stats_;
+  const gyro::PollCounts& w = window_.counts();
+  s.timeouts = w.timeouts;
+  s.invalid_replies = w.invalid_replies;
+  s.stale_replies = w.stale_replies;
+  s.out_of_step = w.out_of_step;
+  s.consecutive_timeouts = w.consecutive_timeouts;
   s.decoder = decoder_.counts();
   if (schedule_) s.skipped_slots = schedule_->skipped() + stats_.skipped_slots;
   return s;
@@ -99,7 +106,7 @@ void Session::start(Time now) {
 
 void Session::send_identify(Time now) {
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   const std::uint8_t cmd = wire::kCommandIdentify;
@@ -138,7 +145,7 @@ void Session::next_run(Time now) {
 
 void Session::send_calibrate(Time now) {
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   std::uint8_t cmd[wire::kCalibrateCommandSize];
@@ -250,9 +257,6 @@ void Session::begin_polling(Time now) {
     return;
   }
   run_open_ = true;
-  have_first_ = false;
-  dev_us_ = 0;
-  stats_.consecutive_timeouts = 0;
   stats_.run_readings = 0;
   if (schedule_) stats_.skipped_slots += schedule_->skipped();
   // Slot 0 is when the run really starts: opening its log (begin_run) may
@@ -261,22 +265,13 @@ void Session::begin_polling(Time now) {
   now = std::max(now, host_.clock().value_or(now));
   schedule_.emplace(now, config_.interval);
   phase_ = Phase::polling;
-  window_open_ = false;
   quiet_at_.reset();
-  held_.reset();
-  // The run's first extended reply teaches the seq (a device that restarted
-  // since the last run counts from 0 again).
-  expected_seq_.reset();
-  unanchored_timeouts_ = 0;
-  probe_next_ = false;
-  probe_window_ = false;
-  streak_lag_.reset();
-  out_of_step_streak_ = 0;
+  window_.begin_run(extended_);
   send_poll(now);
 }
 
 void Session::send_poll(Time now) {
-  if (window_open_) close_window_as_timeout(now);
+  if (window_.is_open()) close_window(now);
   if (phase_ != Phase::polling) return;
   if (paused_) {
     ++stats_.paused_slots;
@@ -284,23 +279,15 @@ void Session::send_poll(Time now) {
     return;
   }
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   quiet_at_.reset();
-  held_.reset();
-  stale_lag_.reset();
-  stale_mixed_ = false;
   const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
   // When the request really leaves: closing the previous window (a row
   // written to disk) may have taken a while since `now`.
   const Time sent = std::max(now, host_.clock().value_or(now));
-  if (probe_next_) {
-    // A window with no request: a reply in it answers an earlier request.
-    probe_next_ = false;
-    probe_window_ = true;
-    window_open_ = true;
-    window_sent_ = sent;
+  if (window_.open(sent) == gyro::PollSlot::probe) {
     schedule_->advance(sent);
     // Listen for the whole slot: a late reply may come any time before the
     // next request (which closes this window first).
@@ -313,8 +300,6 @@ void Session::send_poll(Time now) {
   }
   host_.send(std::span<const std::uint8_t>(&req, 1));
   ++stats_.requests;
-  window_open_ = true;
-  window_sent_ = sent;
   window_end_ = sent + config_.reply_timeout;
   schedule_->advance(sent);
   if (!backlog_.empty()) {
@@ -325,73 +310,27 @@ void Session::send_poll(Time now) {
   }
 }
 
-void Session::close_window_as_timeout(Time now) {
+void Session::close_window(Time now) {
   // The line has been quiet until the window's end: a paper frame that ends
   // the buffered bytes is confirmed by that silence.
   decoder_.end_of_burst(frames_);
   handle_frames(now);
-  if (!window_open_ || phase_ != Phase::polling) return;
-  if (held_) {  // the window's paper reply, kept until now
-    const Frame frame = *held_;
-    held_.reset();
-    take_poll_reply(frame, now);
-    return;
-  }
-  window_open_ = false;
+  if (!window_.is_open() || phase_ != Phase::polling) return;
   quiet_at_.reset();
-  if (probe_window_) {
-    probe_window_ = false;
-    // Bytes flushed or dropped since the probe was decided are a reply to
-    // the request before it: late. Quiet: the reply that taught the seq
-    // was on time.
-    if (stats_.stale_bytes > probe_stale_mark_) replies_late(now);
-    return;
-  }
-  ++stats_.timeouts;
-  ++stats_.consecutive_timeouts;
-  if (!expected_seq_) ++unanchored_timeouts_;
-  // The device counted the reply it sent for this request, even if it never
-  // arrives here (or arrives late: then its seq is older than the next one).
-  if (expected_seq_) expected_seq_ = static_cast<std::uint16_t>(*expected_seq_ + 1u);
-  if (stale_lag_ && !stale_mixed_) {
-    if (streak_lag_ == stale_lag_) {
-      ++out_of_step_streak_;
-    } else {
-      streak_lag_ = stale_lag_;
-      out_of_step_streak_ = 1;
-    }
-  } else {
-    streak_lag_.reset();
-    out_of_step_streak_ = 0;
-  }
-  if (stats_.consecutive_timeouts >= config_.max_consecutive_timeouts) {
-    fail(fmt::format("N={} round {}: the device stopped answering ({} requests in a row without a reply)",
-                     stats_.samples, stats_.round, stats_.consecutive_timeouts));
-    return;
-  }
-  if (out_of_step_streak_ >= kOutOfStepWindows) {
-    ++stats_.out_of_step;
-    const int lag = *streak_lag_;
-    out_of_step_streak_ = 0;
-    device_restarted(
-        fmt::format("the device's replies stay {} behind the requests ({} windows in a row with only "
-                    "stale replies: a request it never got, or replies slower than the interval)",
-                    lag, kOutOfStepWindows),
-        now);
-  }
+  handle_poll_outcome(window_.close(), now);
 }
 
 void Session::on_bytes(std::span<const std::uint8_t> bytes, Time now) {
   if (bytes.empty()) return;
   const bool listening = phase_ == Phase::identifying || phase_ == Phase::calibrate_ack ||
-                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_open_);
+                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_.is_open());
   if (!listening) {
-    stats_.stale_bytes += bytes.size();
+    count_stale_bytes(bytes.size());
     return;
   }
   decoder_.feed(bytes, frames_);
   handle_frames(now);
-  if (phase_ == Phase::polling && window_open_) quiet_at_ = now + config_.quiet_gap;
+  if (phase_ == Phase::polling && window_.is_open()) quiet_at_ = now + config_.quiet_gap;
 }
 
 void Session::handle_frames(Time now) {
@@ -411,7 +350,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
   // for that request.
   const bool poll_frame = extended_ ? std::holds_alternative<wire::ExtendedFrame>(frame)
                                     : std::holds_alternative<wire::PaperFrame>(frame);
-  if (replay && poll_frame && (phase_ == Phase::prompting || (phase_ == Phase::polling && !window_open_))) {
+  if (replay && poll_frame &&
+      (phase_ == Phase::prompting || (phase_ == Phase::polling && !window_.is_open()))) {
     backlog_.push_back(frame);
     return;
   }
@@ -517,11 +457,7 @@ void Session::handle_frame(const Frame& frame, Time now) {
         if (phase_ == Phase::calibrate_ack) handle_frame(frame, now);
         return;
       }
-      if (window_open_) {
-        handle_poll_reply(frame, now);
-      } else {
-        ++stats_.unexpected_frames;
-      }
+      handle_poll_reply(frame, now);
       return;
     }
     default:
@@ -530,139 +466,43 @@ void Session::handle_frame(const Frame& frame, Time now) {
   }
 }
 
-bool Session::stale_by_seq(const wire::ExtendedFrame& ext) {
-  if (!expected_seq_) return false;
-  // Modulo 2^16: 65535 is one before 0, not 65535 after it.
-  const auto ahead = static_cast<std::int16_t>(static_cast<std::uint16_t>(ext.seq - *expected_seq_));
-  if (ahead >= 0) return false;
-  ++stats_.stale_replies;
-  const auto lag = static_cast<std::uint16_t>(*expected_seq_ - ext.seq);
-  if (!stale_lag_) {
-    stale_lag_ = lag;
-  } else if (*stale_lag_ != lag) {
-    stale_mixed_ = true;
-  }
-  return true;
+void Session::handle_poll_reply(const Frame& frame, Time now) {
+  const gyro::PollOutcome out = window_.on_reply(frame);
+  if (!window_.is_open()) quiet_at_.reset();
+  handle_poll_outcome(out, now);
 }
 
-void Session::handle_poll_reply(const Frame& frame, Time now) {
-  if (extended_) {
-    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
-    if (!ext) {
+void Session::handle_poll_outcome(const gyro::PollOutcome& out, Time now) {
+  switch (out.event) {
+    case gyro::PollEvent::reading:
+      write_reading(out.reading, now);
+      return;
+    case gyro::PollEvent::not_a_reply:
       ++stats_.unexpected_frames;
       return;
-    }
-    // A late reply to an earlier request: dropped, the window stays open.
-    // (A reply with a restart or fault flag is never a late one of this run:
-    // the device was calibrated when it answered the run's requests.)
-    const bool alarm =
-        (ext->flags & (wire::kFlagSensorFault | wire::kFlagCalibrating | wire::kFlagUncalibrated)) != 0;
-    if (!alarm && stale_by_seq(*ext)) return;
-    take_poll_reply(frame, now);
-    return;
+    case gyro::PollEvent::stale:
+    case gyro::PollEvent::held:
+    case gyro::PollEvent::invalid:
+    case gyro::PollEvent::probe_next:
+    case gyro::PollEvent::timeout:
+    case gyro::PollEvent::probe_quiet:
+      return;
+    case gyro::PollEvent::device_restarted:
+    case gyro::PollEvent::sensor_fault:
+    case gyro::PollEvent::replies_late:
+    case gyro::PollEvent::out_of_step:
+      // replies_late: how late is not known, so no row of this attempt can
+      // be trusted to its time; the campaign gives up after kMaxRestarts with
+      // the reason (and the adapter hint, live.cpp).
+      device_restarted(out.reason, now);
+      return;
+    case gyro::PollEvent::stopped_answering:
+      fail(fmt::format("N={} round {}: {}", stats_.samples, stats_.round, out.reason));
+      return;
   }
-  if (!std::holds_alternative<wire::PaperFrame>(frame)) {
-    ++stats_.unexpected_frames;
-    return;
-  }
-  if (config_.flush_before_request) {
-    // Live: keep it until the window closes. One request gets one reply, so
-    // a second paper frame in the same window means this one was a late
-    // reply to an earlier request.
-    if (held_) ++stats_.stale_replies;
-    held_ = frame;
-    return;
-  }
-  take_poll_reply(frame, now);
 }
 
-void Session::take_poll_reply(const Frame& frame, Time now) {
-  double yaw_deg = 0;
-  std::optional<std::uint32_t> t_us;
-  if (extended_) {
-    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
-    if (!ext) return;  // (handle_poll_reply checked)
-    const bool anchored = expected_seq_.has_value();
-    expected_seq_ = static_cast<std::uint16_t>(ext->seq + 1u);
-    if (probe_window_) {
-      // A reply where no request was sent: late.
-      probe_window_ = false;
-      ++stats_.stale_replies;
-      replies_late(now);
-      return;
-    }
-    streak_lag_.reset();
-    out_of_step_streak_ = 0;
-    window_open_ = false;
-    quiet_at_.reset();
-    stats_.consecutive_timeouts = 0;
-    if (ext->flags & wire::kFlagSensorFault) {
-      ++stats_.invalid_replies;
-      // An I2C fault (a sensor that stopped answering or holds SDA low): the
-      // run's next attempt recalibrates, and its `C` frees the bus and
-      // re-initialises the sensor; a sensor really gone fails that
-      // calibration.
-      device_restarted("the device reports a sensor fault (I2C)", now);
-      return;
-    }
-    if (ext->flags & (wire::kFlagCalibrating | wire::kFlagUncalibrated)) {
-      ++stats_.invalid_replies;
-      // Calibrating again, or no bias at all, after this run's readings: the
-      // device restarted under us.
-      if (have_first_) {
-        device_restarted((ext->flags & wire::kFlagWatchdogReset)
-                             ? "the device restarted after a watchdog reset (its firmware hung)"
-                             : "the device restarted (calibrating / uncalibrated flag)",
-                         now);
-      }
-      return;
-    }
-    if (ext->flags & wire::kFlagYawSaturated) {
-      ++stats_.invalid_replies;
-      return;
-    }
-    if (!anchored && unanchored_timeouts_ > 0 && config_.flush_before_request) {
-      // The run's first reply came after timed-out windows: it may answer
-      // an earlier request, and a seq learned from it would then put every
-      // row of the run one interval off. Not taken; the next slot sends no
-      // request, and whether a reply comes in it tells which.
-      probe_next_ = true;
-      probe_stale_mark_ = stats_.stale_bytes;
-      return;
-    }
-    yaw_deg = static_cast<double>(ext->yaw_udeg) * 1e-6;
-    t_us = ext->t_us;
-  } else {
-    const auto* paper = std::get_if<wire::PaperFrame>(&frame);
-    if (!paper) return;  // (handle_poll_reply checked)
-    window_open_ = false;
-    quiet_at_.reset();
-    stats_.consecutive_timeouts = 0;
-    const float yaw = wire::float_from_binary16(paper->yaw_binary16);
-    if (!std::isfinite(yaw)) {  // NaN: calibrating; inf: out of binary16's range
-      ++stats_.invalid_replies;
-      // NaN after this run's readings: the board was reset (it calibrates).
-      if (std::isnan(yaw) && have_first_)
-        device_restarted("the device restarted (NaN replies: calibrating)", now);
-      return;
-    }
-    yaw_deg = static_cast<double>(yaw);
-  }
-
-  Reading reading;
-  if (!have_first_) {
-    have_first_ = true;
-    first_sent_ = window_sent_;
-    if (t_us) first_t_us_ = last_t_us_ = *t_us;
-  }
-  if (t_us) {
-    dev_us_ += static_cast<std::uint32_t>(*t_us - last_t_us_);  // modular: right across the wrap
-    last_t_us_ = *t_us;
-    reading.t_dev_s = static_cast<double>(dev_us_) * 1e-6;
-  }
-  reading.seq = stats_.run_readings;
-  reading.t_s = seconds(window_sent_ - first_sent_);
-  reading.yaw_deg = yaw_deg;
+void Session::write_reading(const Reading& reading, Time now) {
   if (auto ok = host_.write_reading(reading); !ok) {
     fail(ok.error().message);
     return;
@@ -678,16 +518,9 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
   }
 }
 
-void Session::replies_late(Time now) {
-  // How late is not known (a seq learned now could still be off by the
-  // replies in flight), so no row of this attempt can be trusted to its
-  // time: the run is cut and done again, and the campaign gives up after
-  // kMaxRestarts with the reason (and the adapter hint, live.cpp).
-  ++stats_.out_of_step;
-  device_restarted(
-      "a reply came in a window with no request: the device's replies arrive later than the reply "
-      "window (a USB adapter's latency timer, or a slow link)",
-      now);
+void Session::count_stale_bytes(std::size_t count) {
+  stats_.stale_bytes += count;
+  window_.on_stale_bytes(count);
 }
 
 void Session::device_restarted(std::string reason, Time now) {
@@ -712,9 +545,8 @@ void Session::device_restarted(std::string reason, Time now) {
 }
 
 void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
-  held_.reset();
   if (!run_open_) return;
   run_open_ = false;
   if (auto ok = host_.end_run(completed, reason); !ok) {
@@ -725,7 +557,7 @@ void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
     ++stats_.runs_done;
     restarts_ = 0;
     host_.note(fmt::format("N={} round {}: complete, {} readings, {} timeouts so far", stats_.samples,
-                           stats_.round, stats_.run_readings, stats_.timeouts));
+                           stats_.round, stats_.run_readings, window_.counts().timeouts));
   }
 }
 
@@ -738,9 +570,8 @@ void Session::fail(std::string message) {
     run_open_ = false;
     (void)host_.end_run(false, message_);
   }
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
-  held_.reset();
 }
 
 void Session::stop(std::string_view reason) {
@@ -757,7 +588,7 @@ void Session::link_lost(std::string_view reason) {
   finish_run(false, std::string(reason), Time{});
   if (phase_ == Phase::finished) return;
   ++stats_.disconnects;
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
   backlog_.clear();
   phase_ = Phase::disconnected;
@@ -808,7 +639,7 @@ std::optional<Time> Session::next_deadline() const {
       return phase_deadline_;
     case Phase::polling: {
       Time t = schedule_->deadline();
-      if (window_open_) t = std::min(t, window_end_);
+      if (window_.is_open()) t = std::min(t, window_end_);
       if (quiet_at_) t = std::min(t, *quiet_at_);
       return t;
     }
@@ -819,7 +650,7 @@ std::optional<Time> Session::next_deadline() const {
 
 bool Session::awaiting_bytes() const noexcept {
   return phase_ == Phase::identifying || phase_ == Phase::calibrate_ack || phase_ == Phase::calibrating ||
-         (phase_ == Phase::polling && window_open_);
+         (phase_ == Phase::polling && window_.is_open());
 }
 
 void Session::on_timer(Time now) {
@@ -860,8 +691,8 @@ void Session::on_timer(Time now) {
         handle_frames(now);
         if (phase_ != Phase::polling) return;
       }
-      if (window_open_ && now >= window_end_) {
-        close_window_as_timeout(now);
+      if (window_.is_open() && now >= window_end_) {
+        close_window(now);
         if (phase_ != Phase::polling) return;
       }
       if (now >= schedule_->deadline()) send_poll(now);

@@ -9,8 +9,11 @@
 //      are skipped;
 //   2. poll: one request every interval on the drift-free PollSchedule,
 //      stale input flushed before each request, each reply decoded by the
-//      ReplyDecoder, a reply window of reply_timeout (a missing reply is a
-//      timeout, counted; max_consecutive_timeouts in a row fail the run);
+//      ReplyDecoder and judged by gyro::PollWindow (gyro/poll_window.h: the
+//      reply window of reply_timeout, late and stale replies, invalid ones,
+//      the readings' t_s and t_dev_s; max_consecutive_timeouts missing
+//      replies in a row fail the run, a device restart or replies that fall
+//      behind cut it and it is done again from its calibration);
 //   3. after `readings` readings the run is complete; the next one starts.
 // A calibration whose stillness (the sd of its N samples) is above the limit
 // (SessionConfig::max_stillness_sd_dps; stillness.h) moved: it is rejected,
@@ -28,35 +31,6 @@
 // flush input, open / write / close the run's log, prompt, note. Tests drive
 // it with a fake clock and a fake host; the Asio edge and the replay driver
 // drive it for real.
-//
-// Readings: seq counts the run's readings from 0; t_s is the time the
-// reading's request was sent, minus that of the run's first reading; yaw_deg
-// from the frame (binary16 exactly, or micro-degrees); t_dev_s (extended
-// frame) is the device clock, unwrapped, minus its value at the first
-// reading. A reply that is no valid reading (NaN while calibrating, a
-// calibrating or sensor-fault flag, infinity) writes no row.
-//
-// Late replies. A reply that arrives after its window has closed must never
-// be taken for a later request's:
-// - extended frame: its seq counts the replies the device sent. The session
-//   expects, in each window, the seq after the last one it accepted plus
-//   one for every window that timed out since (the device counted a reply
-//   that timed out at the PC too); the first reply of a run teaches it.
-//   A reply whose seq is older (a difference modulo 2^16 below 0, so the
-//   wrap at 65536 is no step) is a stale reply: counted, dropped, and the
-//   window stays open for the real one. A newer seq is taken (replies were
-//   lost) and becomes the reference. When the device's count falls behind
-//   the session's and stays there (the same lag in kOutOfStepWindows
-//   windows in a row that timed out with only stale replies: a request the
-//   device never got, or a device slower than the interval), the run is cut
-//   and done again from its calibration: nothing is ever logged at the
-//   wrong time.
-// - paper frame (no seq): bytes still in the input before a request are
-//   flushed (counted as stale bytes), and in live mode a window keeps its
-//   reply until it closes: if a second paper frame arrives in the same
-//   window, the earlier one was a late reply to an earlier request (counted
-//   as a stale reply) and the later one is taken. docs/capture.md says
-//   what remains.
 #pragma once
 
 #include <cstddef>
@@ -68,6 +42,7 @@
 #include <utility>
 #include <vector>
 
+#include "gyro/poll_window.h"
 #include "gyro/result.h"
 #include "reply_decoder.h"
 #include "schedule.h"
@@ -75,13 +50,8 @@
 
 namespace gyro::capture {
 
-/// One reading of a run.
-struct Reading {
-  std::uint64_t seq = 0;          ///< index of the reading in its run, from 0
-  double t_s = 0;                 ///< PC time since the run's first reading, s
-  double yaw_deg = 0;             ///< yaw, degrees
-  std::optional<double> t_dev_s;  ///< device time since the first reading, s (extended frame)
-};
+/// One reading of a run (seq, t_s, yaw_deg, t_dev_s: gyro/poll_window.h).
+using Reading = gyro::PollReading;
 
 /// What the session knows about a run when it starts.
 struct RunStart {
@@ -171,10 +141,6 @@ struct SessionStats {
   DecoderCounts decoder;                    ///< the decoder's counters
 };
 
-/// Windows in a row that time out with only stale replies of one lag
-/// before the run is cut as out of step (see the file comment).
-inline constexpr int kOutOfStepWindows = 8;
-
 /// The campaign state machine.
 class Session {
  public:
@@ -234,17 +200,17 @@ class Session {
 
  private:
   void send_identify(Time now);
-  void begin_condition(Time now);
   void send_calibrate(Time now);
   void begin_polling(Time now);
   void send_poll(Time now);
-  void close_window_as_timeout(Time now);
+  void close_window(Time now);
   void handle_frames(Time now);
   void handle_frame(const Frame& frame, Time now);
   void device_restarted(std::string reason, Time now);
   void handle_poll_reply(const Frame& frame, Time now);
-  void take_poll_reply(const Frame& frame, Time now);
-  bool stale_by_seq(const wire::ExtendedFrame& ext);
+  void handle_poll_outcome(const gyro::PollOutcome& out, Time now);
+  void write_reading(const Reading& reading, Time now);
+  void count_stale_bytes(std::size_t count);
   void finish_run(bool completed, std::string reason, Time now);
   void fail(std::string message);
   void next_run(Time now);
@@ -255,6 +221,7 @@ class Session {
   SessionConfig config_;
   SessionHost& host_;
   ReplyDecoder decoder_;
+  gyro::PollWindow window_;  ///< the poll replies -> readings (and their counters)
   std::vector<std::pair<int, int>> runs_;
   std::vector<Frame> frames_;
   std::vector<std::int64_t> schedule_errors_ns_;  ///< actual - planned of each poll request
@@ -275,29 +242,11 @@ class Session {
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
   int attempts_ = 0;
-  int restarts_ = 0;
-  bool paused_ = false;  ///< device restarts in the current run
+  int restarts_ = 0;     ///< device restarts in the current run
+  bool paused_ = false;  ///< set_paused()
   std::optional<PollSchedule> schedule_;
-  bool window_open_ = false;
-  Time window_sent_{};                         ///< when the open window's request was sent
-  Time window_end_{};                          ///< reply timeout of the open window
-  std::optional<Time> quiet_at_;               ///< pending end_of_burst after the last byte
-  std::optional<Frame> held_;                  ///< paper reply kept until its window closes (live)
-  std::optional<std::uint16_t> expected_seq_;  ///< seq the open window's reply should carry
-  int unanchored_timeouts_ = 0;                ///< windows of this run timed out before its seq was known
-  bool probe_next_ = false;                    ///< the next slot sends no request (probe_window_)
-  bool probe_window_ = false;                  ///< the open window had no request: a reply in it is late
-  std::uint64_t probe_stale_mark_ = 0;         ///< stats_.stale_bytes when the probe was decided
-  void replies_late(Time now);
-  std::optional<std::uint16_t> stale_lag_;   ///< lag of this window's stale replies (one lag seen)
-  bool stale_mixed_ = false;                 ///< this window saw stale replies of different lags
-  std::optional<std::uint16_t> streak_lag_;  ///< lag of the windows counted in out_of_step_streak_
-  int out_of_step_streak_ = 0;               ///< windows in a row timed out with only stale replies
-  bool have_first_ = false;
-  Time first_sent_{};
-  std::uint32_t first_t_us_ = 0;
-  std::uint32_t last_t_us_ = 0;
-  std::uint64_t dev_us_ = 0;  ///< unwrapped device time since the first reading
+  Time window_end_{};             ///< reply timeout of the open window
+  std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
 };
 
 }  // namespace gyro::capture
