@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 
 #include "stillness.h"
 
@@ -14,114 +13,74 @@ constexpr int kMaxCalibrateAttempts = 3;
 constexpr int kMaxBusyRetries = 50;
 constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
 constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
-constexpr int kMaxRestarts = 3;
-constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles  // device restarts tolerated in one run
-
-double seconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
+constexpr int kMaxRestarts = 3;                        // device restarts tolerated in one run
+constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles
 
 std::string status_name(std::uint8_t status) {
   switch (status) {
-    case wire::kStatusOk: return "ok";
-    case wire::kStatusUnknownCommand: return "unknown command";
-    case wire::kStatusBadCrc: return "bad CRC";
-    case wire::kStatusTruncated: return "command cut short";
-    case wire::kStatusOutOfRange: return "parameter out of range";
-    case wire::kStatusBusy: return "busy";
-    case wire::kStatusSensorFault: return "sensor fault";
-    default: return fmt::format("status {}", status);
+    case wire::kStatusOk:
+      return "ok";
+    case wire::kStatusUnknownCommand:
+      return "unknown command";
+    case wire::kStatusBadCrc:
+      return "bad CRC";
+    case wire::kStatusTruncated:
+      return "command cut short";
+    case wire::kStatusOutOfRange:
+      return "parameter out of range";
+    case wire::kStatusBusy:
+      return "busy";
+    case wire::kStatusSensorFault:
+      return "sensor fault";
+    default:
+      return fmt::format("status {}", status);
   }
-}
-
-std::string format_ms(Duration d) {
-  const auto ns = d.count();
-  if (ns % 1000000 == 0) return fmt::format("{}", ns / 1000000);
-  return fmt::format("{:.6g}", static_cast<double>(ns) * 1e-6);
 }
 
 }  // namespace
 
 std::string_view phase_name(Phase phase) noexcept {
   switch (phase) {
-    case Phase::idle: return "idle";
-    case Phase::identifying: return "identifying";
-    case Phase::calibrate_ack: return "calibrate-ack";
-    case Phase::calibrating: return "calibrating";
-    case Phase::busy_wait: return "busy-wait";
-    case Phase::prompting: return "prompting";
-    case Phase::polling: return "polling";
-    case Phase::disconnected: return "disconnected";
-    case Phase::finished: return "finished";
+    case Phase::idle:
+      return "idle";
+    case Phase::identifying:
+      return "identifying";
+    case Phase::calibrate_ack:
+      return "calibrate-ack";
+    case Phase::calibrating:
+      return "calibrating";
+    case Phase::busy_wait:
+      return "busy-wait";
+    case Phase::prompting:
+      return "prompting";
+    case Phase::polling:
+      return "polling";
+    case Phase::disconnected:
+      return "disconnected";
+    case Phase::finished:
+      return "finished";
   }
   return "unknown";
 }
 
-Result<void> validate(const SessionConfig& c) {
-  auto bad = [](std::string m) { return make_error(Errc::invalid_argument, std::move(m)); };
-  if (c.runs.empty()) {
-    if (c.samples.empty()) return bad("--samples: at least one N is needed");
-    if (c.rounds < 1) return bad(fmt::format("--rounds: must be >= 1, got {}", c.rounds));
-    if (c.first_round < 1) return bad(fmt::format("first round must be >= 1, got {}", c.first_round));
-  }
-  for (int n : c.samples) {
-    if (n < wire::kMinSamples || n > wire::kMaxSamples) {
-      return bad(fmt::format("--samples: N must be in {}..{}, got {}", wire::kMinSamples, wire::kMaxSamples, n));
-    }
-  }
-  for (auto [n, r] : c.runs) {
-    if (n < wire::kMinSamples || n > wire::kMaxSamples || r < 1) {
-      return bad(fmt::format("run list: bad run N={} round={}", n, r));
-    }
-  }
-  if (c.readings < 1) return bad(fmt::format("--readings: must be >= 1, got {}", c.readings));
-  if (c.interval <= Duration::zero()) return bad("--interval-ms: must be > 0");
-  if (c.reply_timeout <= Duration::zero()) return bad("--reply-timeout-ms: must be > 0");
-  if (c.reply_timeout > c.interval) {
-    return bad(fmt::format("--reply-timeout-ms ({}) must not exceed --interval-ms ({})", format_ms(c.reply_timeout),
-                           format_ms(c.interval)));
-  }
-  if (c.quiet_gap <= Duration::zero()) return bad("quiet gap must be > 0");
-  if (c.command_timeout <= Duration::zero()) return bad("command timeout must be > 0");
-  if (c.calibration_interval_us < wire::kMinIntervalUs || c.calibration_interval_us > wire::kMaxIntervalUs) {
-    return bad(fmt::format("calibration interval must be in {}..{} us, got {}", wire::kMinIntervalUs,
-                           wire::kMaxIntervalUs, c.calibration_interval_us));
-  }
-  if (c.max_consecutive_timeouts < 1) return bad("--max-timeouts: must be >= 1");
-  if (c.max_stillness_sd_dps && !(*c.max_stillness_sd_dps >= 0.0 && std::isfinite(*c.max_stillness_sd_dps))) {
-    return bad(fmt::format("--max-stillness-sd-dps: must be >= 0 deg/s (0: no check), got {}",
-                           *c.max_stillness_sd_dps));
-  }
-  if (c.calibration_retries < 0) {
-    return bad(fmt::format("--calibration-retries: must be >= 0, got {}", c.calibration_retries));
-  }
-  if (c.identify_attempts < 1) return bad("identify attempts must be >= 1");
-  if (c.paper_firmware && c.frame == FrameChoice::extended) {
-    return bad("--frame extended needs our firmware; the paper's firmware only answers the paper request");
-  }
-  if (c.header_byte != wire::kHeaderPaper) {
-    if (!c.paper_firmware) {
-      return bad("--header-byte other than 0xA5 is for a device speaking only the paper protocol: add --paper-firmware");
-    }
-  }
-  return {};
-}
-
-std::vector<std::pair<int, int>> campaign_runs(const SessionConfig& c) {
-  if (!c.runs.empty()) return c.runs;
-  std::vector<std::pair<int, int>> runs;
-  for (int n : c.samples) {
-    for (int r = 0; r < c.rounds; ++r) runs.emplace_back(n, c.first_round + r);
-  }
-  return runs;
-}
-
 Session::Session(SessionConfig config, SessionHost& host)
-    : config_(std::move(config)), host_(host), decoder_(config_.header_byte) {
+    : config_(std::move(config)),
+      host_(host),
+      decoder_(config_.header_byte),
+      window_({.live = config_.flush_before_request,
+               .max_consecutive_timeouts = config_.max_consecutive_timeouts}) {
   runs_ = campaign_runs(config_);
   stats_.runs_total = static_cast<int>(runs_.size());
 }
 
 SessionStats Session::stats() const {
   SessionStats s = stats_;
+  const gyro::PollCounts& w = window_.counts();
+  s.timeouts = w.timeouts;
+  s.invalid_replies = w.invalid_replies;
+  s.stale_replies = w.stale_replies;
+  s.out_of_step = w.out_of_step;
+  s.consecutive_timeouts = w.consecutive_timeouts;
   s.decoder = decoder_.counts();
   if (schedule_) s.skipped_slots = schedule_->skipped() + stats_.skipped_slots;
   return s;
@@ -147,7 +106,7 @@ void Session::start(Time now) {
 
 void Session::send_identify(Time now) {
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   const std::uint8_t cmd = wire::kCommandIdentify;
@@ -186,17 +145,18 @@ void Session::next_run(Time now) {
 
 void Session::send_calibrate(Time now) {
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   std::uint8_t cmd[wire::kCalibrateCommandSize];
-  wire::encode_calibrate_command(static_cast<std::uint16_t>(stats_.samples), config_.calibration_interval_us, cmd);
+  wire::encode_calibrate_command(static_cast<std::uint16_t>(stats_.samples), config_.calibration_interval_us,
+                                 cmd);
   host_.send(cmd);
   ++attempts_;
   phase_ = Phase::calibrate_ack;
   phase_deadline_ = now + config_.command_timeout;
-  host_.note(fmt::format("N={} round {}: recalibrating ({} samples, {} us apart)", stats_.samples, stats_.round,
-                         stats_.samples, config_.calibration_interval_us));
+  host_.note(fmt::format("N={} round {}: recalibrating ({} samples, {} us apart)", stats_.samples,
+                         stats_.round, stats_.samples, config_.calibration_interval_us));
 }
 
 void Session::confirm(Time now) {
@@ -270,15 +230,17 @@ bool Session::reject_unsteady_calibration(const wire::CalibrationFrame& cal, Tim
   if (rejections_ > config_.calibration_retries && config_.flush_before_request) {
     std::string sds;
     for (double v : rejected_sd_dps_) sds += fmt::format("{}{:.3f}", sds.empty() ? "" : ", ", v);
-    fail(fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a "
-                     "stillness sd above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, "
-                     "or raise --max-stillness-sd-dps (0: no check)",
-                     stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
+    fail(
+        fmt::format("N={} round {}: the sensor never held still: {} calibration{} in a row had a "
+                    "stillness sd above {:.3f} deg/s ({} deg/s); keep the sensor still while it calibrates, "
+                    "or raise --max-stillness-sd-dps (0: no check)",
+                    stats_.samples, stats_.round, rejections_, rejections_ == 1 ? "" : "s", *limit, sds));
     return true;
   }
-  host_.note(fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} "
-                         "deg/s (the sensor moved); retry {} of {}",
-                         stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
+  host_.note(
+      fmt::format("N={} round {}: calibration rejected: stillness sd {:.3f} deg/s is above {:.3f} "
+                  "deg/s (the sensor moved); retry {} of {}",
+                  stats_.samples, stats_.round, sd, *limit, rejections_, config_.calibration_retries));
   attempts_ = 0;
   send_calibrate(now);
   return true;
@@ -295,9 +257,6 @@ void Session::begin_polling(Time now) {
     return;
   }
   run_open_ = true;
-  have_first_ = false;
-  dev_us_ = 0;
-  stats_.consecutive_timeouts = 0;
   stats_.run_readings = 0;
   if (schedule_) stats_.skipped_slots += schedule_->skipped();
   // Slot 0 is when the run really starts: opening its log (begin_run) may
@@ -306,22 +265,13 @@ void Session::begin_polling(Time now) {
   now = std::max(now, host_.clock().value_or(now));
   schedule_.emplace(now, config_.interval);
   phase_ = Phase::polling;
-  window_open_ = false;
   quiet_at_.reset();
-  held_.reset();
-  // The run's first extended reply teaches the seq (a device that restarted
-  // since the last run counts from 0 again).
-  expected_seq_.reset();
-  unanchored_timeouts_ = 0;
-  probe_next_ = false;
-  probe_window_ = false;
-  streak_lag_.reset();
-  out_of_step_streak_ = 0;
+  window_.begin_run(extended_);
   send_poll(now);
 }
 
 void Session::send_poll(Time now) {
-  if (window_open_) close_window_as_timeout(now);
+  if (window_.is_open()) close_window(now);
   if (phase_ != Phase::polling) return;
   if (paused_) {
     ++stats_.paused_slots;
@@ -329,27 +279,20 @@ void Session::send_poll(Time now) {
     return;
   }
   if (config_.flush_before_request) {
-    stats_.stale_bytes += host_.flush_input();
+    count_stale_bytes(host_.flush_input());
     decoder_.reset();
   }
   quiet_at_.reset();
-  held_.reset();
-  stale_lag_.reset();
-  stale_mixed_ = false;
   const std::uint8_t req = extended_ ? wire::kRequestExtended : config_.request_byte;
   // When the request really leaves: closing the previous window (a row
   // written to disk) may have taken a while since `now`.
   const Time sent = std::max(now, host_.clock().value_or(now));
-  if (probe_next_) {
-    // A window with no request: a reply in it answers an earlier request.
-    probe_next_ = false;
-    probe_window_ = true;
-    window_open_ = true;
-    window_sent_ = sent;
+  if (window_.open(sent) == gyro::PollSlot::probe) {
     schedule_->advance(sent);
     // Listen for the whole slot: a late reply may come any time before the
     // next request (which closes this window first).
-    window_end_ = std::max(sent + config_.reply_timeout, schedule_->deadline() - std::chrono::microseconds(100));
+    window_end_ =
+        std::max(sent + config_.reply_timeout, schedule_->deadline() - std::chrono::microseconds(100));
     return;
   }
   if (schedule_errors_ns_.size() < kMaxScheduleSamples) {
@@ -357,8 +300,6 @@ void Session::send_poll(Time now) {
   }
   host_.send(std::span<const std::uint8_t>(&req, 1));
   ++stats_.requests;
-  window_open_ = true;
-  window_sent_ = sent;
   window_end_ = sent + config_.reply_timeout;
   schedule_->advance(sent);
   if (!backlog_.empty()) {
@@ -369,73 +310,27 @@ void Session::send_poll(Time now) {
   }
 }
 
-void Session::close_window_as_timeout(Time now) {
+void Session::close_window(Time now) {
   // The line has been quiet until the window's end: a paper frame that ends
   // the buffered bytes is confirmed by that silence.
   decoder_.end_of_burst(frames_);
   handle_frames(now);
-  if (!window_open_ || phase_ != Phase::polling) return;
-  if (held_) {  // the window's paper reply, kept until now
-    const Frame frame = *held_;
-    held_.reset();
-    take_poll_reply(frame, now);
-    return;
-  }
-  window_open_ = false;
+  if (!window_.is_open() || phase_ != Phase::polling) return;
   quiet_at_.reset();
-  if (probe_window_) {
-    probe_window_ = false;
-    // Bytes flushed or dropped since the probe was decided are a reply to
-    // the request before it: late. Quiet: the reply that taught the seq
-    // was on time.
-    if (stats_.stale_bytes > probe_stale_mark_) replies_late(now);
-    return;
-  }
-  ++stats_.timeouts;
-  ++stats_.consecutive_timeouts;
-  if (!expected_seq_) ++unanchored_timeouts_;
-  // The device counted the reply it sent for this request, even if it never
-  // arrives here (or arrives late: then its seq is older than the next one).
-  if (expected_seq_) expected_seq_ = static_cast<std::uint16_t>(*expected_seq_ + 1u);
-  if (stale_lag_ && !stale_mixed_) {
-    if (streak_lag_ == stale_lag_) {
-      ++out_of_step_streak_;
-    } else {
-      streak_lag_ = stale_lag_;
-      out_of_step_streak_ = 1;
-    }
-  } else {
-    streak_lag_.reset();
-    out_of_step_streak_ = 0;
-  }
-  if (stats_.consecutive_timeouts >= config_.max_consecutive_timeouts) {
-    fail(fmt::format("N={} round {}: the device stopped answering ({} requests in a row without a reply)",
-                     stats_.samples, stats_.round, stats_.consecutive_timeouts));
-    return;
-  }
-  if (out_of_step_streak_ >= kOutOfStepWindows) {
-    ++stats_.out_of_step;
-    const int lag = *streak_lag_;
-    out_of_step_streak_ = 0;
-    device_restarted(
-        fmt::format("the device's replies stay {} behind the requests ({} windows in a row with only "
-                    "stale replies: a request it never got, or replies slower than the interval)",
-                    lag, kOutOfStepWindows),
-        now);
-  }
+  handle_poll_outcome(window_.close(), now);
 }
 
 void Session::on_bytes(std::span<const std::uint8_t> bytes, Time now) {
   if (bytes.empty()) return;
   const bool listening = phase_ == Phase::identifying || phase_ == Phase::calibrate_ack ||
-                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_open_);
+                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_.is_open());
   if (!listening) {
-    stats_.stale_bytes += bytes.size();
+    count_stale_bytes(bytes.size());
     return;
   }
   decoder_.feed(bytes, frames_);
   handle_frames(now);
-  if (phase_ == Phase::polling && window_open_) quiet_at_ = now + config_.quiet_gap;
+  if (phase_ == Phase::polling && window_.is_open()) quiet_at_ = now + config_.quiet_gap;
 }
 
 void Session::handle_frames(Time now) {
@@ -455,7 +350,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
   // for that request.
   const bool poll_frame = extended_ ? std::holds_alternative<wire::ExtendedFrame>(frame)
                                     : std::holds_alternative<wire::PaperFrame>(frame);
-  if (replay && poll_frame && (phase_ == Phase::prompting || (phase_ == Phase::polling && !window_open_))) {
+  if (replay && poll_frame &&
+      (phase_ == Phase::prompting || (phase_ == Phase::polling && !window_.is_open()))) {
     backlog_.push_back(frame);
     return;
   }
@@ -464,10 +360,11 @@ void Session::handle_frame(const Frame& frame, Time now) {
       if (const auto* id = std::get_if<wire::IdentityFrame>(&frame)) {
         identity_ = *id;
         extended_ = config_.frame != FrameChoice::paper;
-        host_.note(fmt::format("device: gyro-drift firmware {}.{}.{}, WHO_AM_I 0x{:02X}, N={}, fs_sel {}, "
-                               "dlpf {}; polling with the {} frame",
-                               id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
-                               id->dlpf_cfg, extended_ ? "extended" : "paper"));
+        host_.note(
+            fmt::format("device: gyro-drift firmware {}.{}.{}, WHO_AM_I 0x{:02X}, N={}, fs_sel {}, "
+                        "dlpf {}; polling with the {} frame",
+                        id->fw_major, id->fw_minor, id->fw_patch, id->who_am_i, id->samples, id->fs_sel,
+                        id->dlpf_cfg, extended_ ? "extended" : "paper"));
         if (id->flags & wire::kFlagWatchdogReset) {
           host_.note("device: its last reset was a watchdog reset (the firmware hung for about 1 s)");
         }
@@ -481,7 +378,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
       }
       return;
     case Phase::calibrate_ack:
-      if (const auto* ack = std::get_if<wire::AckFrame>(&frame); ack && ack->command == wire::kCommandCalibrate) {
+      if (const auto* ack = std::get_if<wire::AckFrame>(&frame);
+          ack && ack->command == wire::kCommandCalibrate) {
         if (ack->status == wire::kStatusOk) {
           phase_ = Phase::calibrating;
           const auto wait = std::chrono::microseconds(static_cast<std::int64_t>(stats_.samples) *
@@ -491,8 +389,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
           phase_ = Phase::busy_wait;
           phase_deadline_ = now + kBusyRetry;
         } else {
-          fail(fmt::format("N={} round {}: the device refused to recalibrate: {}", stats_.samples, stats_.round,
-                           status_name(ack->status)));
+          fail(fmt::format("N={} round {}: the device refused to recalibrate: {}", stats_.samples,
+                           stats_.round, status_name(ack->status)));
         }
       } else if (std::holds_alternative<wire::CalibrationFrame>(frame)) {
         // The ack was lost on the line; the report says it all.
@@ -504,10 +402,11 @@ void Session::handle_frame(const Frame& frame, Time now) {
         --rejections_;
         --stats_.calibrations_rejected;
         over_limit_replayed_ = true;
-        host_.note(fmt::format("N={} round {}: the recording polls after that calibration (it was made "
-                               "without the stillness check, or a looser --max-stillness-sd-dps): replayed "
-                               "as recorded",
-                               stats_.samples, stats_.round));
+        host_.note(
+            fmt::format("N={} round {}: the recording polls after that calibration (it was made "
+                        "without the stillness check, or a looser --max-stillness-sd-dps): replayed "
+                        "as recorded",
+                        stats_.samples, stats_.round));
         begin_polling(now);
         if (phase_ == Phase::polling) handle_frame(frame, now);
       } else {
@@ -558,149 +457,52 @@ void Session::handle_frame(const Frame& frame, Time now) {
         if (phase_ == Phase::calibrate_ack) handle_frame(frame, now);
         return;
       }
-      if (window_open_) {
-        handle_poll_reply(frame, now);
-      } else {
-        ++stats_.unexpected_frames;
-      }
+      handle_poll_reply(frame, now);
       return;
     }
-    default: ++stats_.unexpected_frames; return;
+    default:
+      ++stats_.unexpected_frames;
+      return;
   }
-}
-
-bool Session::stale_by_seq(const wire::ExtendedFrame& ext) {
-  if (!expected_seq_) return false;
-  // Modulo 2^16: 65535 is one before 0, not 65535 after it.
-  const auto ahead = static_cast<std::int16_t>(static_cast<std::uint16_t>(ext.seq - *expected_seq_));
-  if (ahead >= 0) return false;
-  ++stats_.stale_replies;
-  const auto lag = static_cast<std::uint16_t>(*expected_seq_ - ext.seq);
-  if (!stale_lag_) {
-    stale_lag_ = lag;
-  } else if (*stale_lag_ != lag) {
-    stale_mixed_ = true;
-  }
-  return true;
 }
 
 void Session::handle_poll_reply(const Frame& frame, Time now) {
-  if (extended_) {
-    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
-    if (!ext) {
-      ++stats_.unexpected_frames;
-      return;
-    }
-    // A late reply to an earlier request: dropped, the window stays open.
-    // (A reply with a restart or fault flag is never a late one of this run:
-    // the device was calibrated when it answered the run's requests.)
-    const bool alarm =
-        (ext->flags & (wire::kFlagSensorFault | wire::kFlagCalibrating | wire::kFlagUncalibrated)) != 0;
-    if (!alarm && stale_by_seq(*ext)) return;
-    take_poll_reply(frame, now);
-    return;
-  }
-  if (!std::holds_alternative<wire::PaperFrame>(frame)) {
-    ++stats_.unexpected_frames;
-    return;
-  }
-  if (config_.flush_before_request) {
-    // Live: keep it until the window closes. One request gets one reply, so
-    // a second paper frame in the same window means this one was a late
-    // reply to an earlier request.
-    if (held_) ++stats_.stale_replies;
-    held_ = frame;
-    return;
-  }
-  take_poll_reply(frame, now);
+  const gyro::PollOutcome out = window_.on_reply(frame);
+  if (!window_.is_open()) quiet_at_.reset();
+  handle_poll_outcome(out, now);
 }
 
-void Session::take_poll_reply(const Frame& frame, Time now) {
-  double yaw_deg = 0;
-  std::optional<std::uint32_t> t_us;
-  if (extended_) {
-    const auto* ext = std::get_if<wire::ExtendedFrame>(&frame);
-    if (!ext) return;  // (handle_poll_reply checked)
-    const bool anchored = expected_seq_.has_value();
-    expected_seq_ = static_cast<std::uint16_t>(ext->seq + 1u);
-    if (probe_window_) {
-      // A reply where no request was sent: late.
-      probe_window_ = false;
-      ++stats_.stale_replies;
-      replies_late(now);
+void Session::handle_poll_outcome(const gyro::PollOutcome& out, Time now) {
+  switch (out.event) {
+    case gyro::PollEvent::reading:
+      write_reading(out.reading, now);
       return;
-    }
-    streak_lag_.reset();
-    out_of_step_streak_ = 0;
-    window_open_ = false;
-    quiet_at_.reset();
-    stats_.consecutive_timeouts = 0;
-    if (ext->flags & wire::kFlagSensorFault) {
-      ++stats_.invalid_replies;
-      // An I2C fault (a sensor that stopped answering or holds SDA low): the
-      // run's next attempt recalibrates, and its `C` frees the bus and
-      // re-initialises the sensor; a sensor really gone fails that
-      // calibration.
-      device_restarted("the device reports a sensor fault (I2C)", now);
+    case gyro::PollEvent::not_a_reply:
+      ++stats_.unexpected_frames;
       return;
-    }
-    if (ext->flags & (wire::kFlagCalibrating | wire::kFlagUncalibrated)) {
-      ++stats_.invalid_replies;
-      // Calibrating again, or no bias at all, after this run's readings: the
-      // device restarted under us.
-      if (have_first_) {
-        device_restarted((ext->flags & wire::kFlagWatchdogReset)
-                             ? "the device restarted after a watchdog reset (its firmware hung)"
-                             : "the device restarted (calibrating / uncalibrated flag)",
-                         now);
-      }
+    case gyro::PollEvent::stale:
+    case gyro::PollEvent::held:
+    case gyro::PollEvent::invalid:
+    case gyro::PollEvent::probe_next:
+    case gyro::PollEvent::timeout:
+    case gyro::PollEvent::probe_quiet:
       return;
-    }
-    if (ext->flags & wire::kFlagYawSaturated) {
-      ++stats_.invalid_replies;
+    case gyro::PollEvent::device_restarted:
+    case gyro::PollEvent::sensor_fault:
+    case gyro::PollEvent::replies_late:
+    case gyro::PollEvent::out_of_step:
+      // replies_late: how late is not known, so no row of this attempt can
+      // be trusted to its time; the campaign gives up after kMaxRestarts with
+      // the reason (and the adapter hint, live.cpp).
+      device_restarted(out.reason, now);
       return;
-    }
-    if (!anchored && unanchored_timeouts_ > 0 && config_.flush_before_request) {
-      // The run's first reply came after timed-out windows: it may answer
-      // an earlier request, and a seq learned from it would then put every
-      // row of the run one interval off. Not taken; the next slot sends no
-      // request, and whether a reply comes in it tells which.
-      probe_next_ = true;
-      probe_stale_mark_ = stats_.stale_bytes;
+    case gyro::PollEvent::stopped_answering:
+      fail(fmt::format("N={} round {}: {}", stats_.samples, stats_.round, out.reason));
       return;
-    }
-    yaw_deg = static_cast<double>(ext->yaw_udeg) * 1e-6;
-    t_us = ext->t_us;
-  } else {
-    const auto* paper = std::get_if<wire::PaperFrame>(&frame);
-    if (!paper) return;  // (handle_poll_reply checked)
-    window_open_ = false;
-    quiet_at_.reset();
-    stats_.consecutive_timeouts = 0;
-    const float yaw = wire::float_from_binary16(paper->yaw_binary16);
-    if (!std::isfinite(yaw)) {  // NaN: calibrating; inf: out of binary16's range
-      ++stats_.invalid_replies;
-      // NaN after this run's readings: the board was reset (it calibrates).
-      if (std::isnan(yaw) && have_first_) device_restarted("the device restarted (NaN replies: calibrating)", now);
-      return;
-    }
-    yaw_deg = static_cast<double>(yaw);
   }
+}
 
-  Reading reading;
-  if (!have_first_) {
-    have_first_ = true;
-    first_sent_ = window_sent_;
-    if (t_us) first_t_us_ = last_t_us_ = *t_us;
-  }
-  if (t_us) {
-    dev_us_ += static_cast<std::uint32_t>(*t_us - last_t_us_);  // modular: right across the wrap
-    last_t_us_ = *t_us;
-    reading.t_dev_s = static_cast<double>(dev_us_) * 1e-6;
-  }
-  reading.seq = stats_.run_readings;
-  reading.t_s = seconds(window_sent_ - first_sent_);
-  reading.yaw_deg = yaw_deg;
+void Session::write_reading(const Reading& reading, Time now) {
   if (auto ok = host_.write_reading(reading); !ok) {
     fail(ok.error().message);
     return;
@@ -716,15 +518,9 @@ void Session::take_poll_reply(const Frame& frame, Time now) {
   }
 }
 
-void Session::replies_late(Time now) {
-  // How late is not known (a seq learned now could still be off by the
-  // replies in flight), so no row of this attempt can be trusted to its
-  // time: the run is cut and done again, and the campaign gives up after
-  // kMaxRestarts with the reason (and the adapter hint, live.cpp).
-  ++stats_.out_of_step;
-  device_restarted("a reply came in a window with no request: the device's replies arrive later than the reply "
-                   "window (a USB adapter's latency timer, or a slow link)",
-                   now);
+void Session::count_stale_bytes(std::size_t count) {
+  stats_.stale_bytes += count;
+  window_.on_stale_bytes(count);
 }
 
 void Session::device_restarted(std::string reason, Time now) {
@@ -749,9 +545,8 @@ void Session::device_restarted(std::string reason, Time now) {
 }
 
 void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
-  held_.reset();
   if (!run_open_) return;
   run_open_ = false;
   if (auto ok = host_.end_run(completed, reason); !ok) {
@@ -762,7 +557,7 @@ void Session::finish_run(bool completed, std::string reason, Time /*now*/) {
     ++stats_.runs_done;
     restarts_ = 0;
     host_.note(fmt::format("N={} round {}: complete, {} readings, {} timeouts so far", stats_.samples,
-                           stats_.round, stats_.run_readings, stats_.timeouts));
+                           stats_.round, stats_.run_readings, window_.counts().timeouts));
   }
 }
 
@@ -775,9 +570,8 @@ void Session::fail(std::string message) {
     run_open_ = false;
     (void)host_.end_run(false, message_);
   }
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
-  held_.reset();
 }
 
 void Session::stop(std::string_view reason) {
@@ -794,7 +588,7 @@ void Session::link_lost(std::string_view reason) {
   finish_run(false, std::string(reason), Time{});
   if (phase_ == Phase::finished) return;
   ++stats_.disconnects;
-  window_open_ = false;
+  window_.abandon();
   quiet_at_.reset();
   backlog_.clear();
   phase_ = Phase::disconnected;
@@ -841,20 +635,22 @@ std::optional<Time> Session::next_deadline() const {
     case Phase::identifying:
     case Phase::calibrate_ack:
     case Phase::calibrating:
-    case Phase::busy_wait: return phase_deadline_;
+    case Phase::busy_wait:
+      return phase_deadline_;
     case Phase::polling: {
       Time t = schedule_->deadline();
-      if (window_open_) t = std::min(t, window_end_);
+      if (window_.is_open()) t = std::min(t, window_end_);
       if (quiet_at_) t = std::min(t, *quiet_at_);
       return t;
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
 bool Session::awaiting_bytes() const noexcept {
   return phase_ == Phase::identifying || phase_ == Phase::calibrate_ack || phase_ == Phase::calibrating ||
-         (phase_ == Phase::polling && window_open_);
+         (phase_ == Phase::polling && window_.is_open());
 }
 
 void Session::on_timer(Time now) {
@@ -864,9 +660,10 @@ void Session::on_timer(Time now) {
       if (attempts_ < config_.identify_attempts) {
         send_identify(now);
       } else {
-        fail(fmt::format("no answer to identify after {} attempts: is the device running the gyro-drift firmware "
-                         "(for the paper's firmware use --paper-firmware)?",
-                         attempts_));
+        fail(fmt::format(
+            "no answer to identify after {} attempts: is the device running the gyro-drift firmware "
+            "(for the paper's firmware use --paper-firmware)?",
+            attempts_));
       }
       return;
     case Phase::calibrate_ack:
@@ -874,14 +671,14 @@ void Session::on_timer(Time now) {
       if (attempts_ < kMaxCalibrateAttempts) {
         send_calibrate(now);
       } else {
-        fail(fmt::format("N={} round {}: no answer to the recalibrate command after {} attempts", stats_.samples,
-                         stats_.round, attempts_));
+        fail(fmt::format("N={} round {}: no answer to the recalibrate command after {} attempts",
+                         stats_.samples, stats_.round, attempts_));
       }
       return;
     case Phase::calibrating:
       if (now < phase_deadline_) return;
-      fail(fmt::format("N={} round {}: the device did not report the end of its calibration in time", stats_.samples,
-                       stats_.round));
+      fail(fmt::format("N={} round {}: the device did not report the end of its calibration in time",
+                       stats_.samples, stats_.round));
       return;
     case Phase::busy_wait:
       if (now < phase_deadline_) return;
@@ -894,13 +691,14 @@ void Session::on_timer(Time now) {
         handle_frames(now);
         if (phase_ != Phase::polling) return;
       }
-      if (window_open_ && now >= window_end_) {
-        close_window_as_timeout(now);
+      if (window_.is_open() && now >= window_end_) {
+        close_window(now);
         if (phase_ != Phase::polling) return;
       }
       if (now >= schedule_->deadline()) send_poll(now);
       return;
-    default: return;
+    default:
+      return;
   }
 }
 

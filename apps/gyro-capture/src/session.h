@@ -9,8 +9,11 @@
 //      are skipped;
 //   2. poll: one request every interval on the drift-free PollSchedule,
 //      stale input flushed before each request, each reply decoded by the
-//      ReplyDecoder, a reply window of reply_timeout (a missing reply is a
-//      timeout, counted; max_consecutive_timeouts in a row fail the run);
+//      ReplyDecoder and judged by gyro::PollWindow (gyro/poll_window.h: the
+//      reply window of reply_timeout, late and stale replies, invalid ones,
+//      the readings' t_s and t_dev_s; max_consecutive_timeouts missing
+//      replies in a row fail the run, a device restart or replies that fall
+//      behind cut it and it is done again from its calibration);
 //   3. after `readings` readings the run is complete; the next one starts.
 // A calibration whose stillness (the sd of its N samples) is above the limit
 // (SessionConfig::max_stillness_sd_dps; stillness.h) moved: it is rejected,
@@ -28,35 +31,6 @@
 // flush input, open / write / close the run's log, prompt, note. Tests drive
 // it with a fake clock and a fake host; the Asio edge and the replay driver
 // drive it for real.
-//
-// Readings: seq counts the run's readings from 0; t_s is the time the
-// reading's request was sent, minus that of the run's first reading; yaw_deg
-// from the frame (binary16 exactly, or micro-degrees); t_dev_s (extended
-// frame) is the device clock, unwrapped, minus its value at the first
-// reading. A reply that is no valid reading (NaN while calibrating, a
-// calibrating or sensor-fault flag, infinity) writes no row.
-//
-// Late replies. A reply that arrives after its window has closed must never
-// be taken for a later request's:
-// - extended frame: its seq counts the replies the device sent. The session
-//   expects, in each window, the seq after the last one it accepted plus
-//   one for every window that timed out since (the device counted a reply
-//   that timed out at the PC too); the first reply of a run teaches it.
-//   A reply whose seq is older (a difference modulo 2^16 below 0, so the
-//   wrap at 65536 is no step) is a stale reply: counted, dropped, and the
-//   window stays open for the real one. A newer seq is taken (replies were
-//   lost) and becomes the reference. When the device's count falls behind
-//   the session's and stays there (the same lag in kOutOfStepWindows
-//   windows in a row that timed out with only stale replies: a request the
-//   device never got, or a device slower than the interval), the run is cut
-//   and done again from its calibration: nothing is ever logged at the
-//   wrong time.
-// - paper frame (no seq): bytes still in the input before a request are
-//   flushed (counted as stale bytes), and in live mode a window keeps its
-//   reply until it closes: if a second paper frame arrives in the same
-//   window, the earlier one was a late reply to an earlier request (counted
-//   as a stale reply) and the later one is taken. docs/capture.md says
-//   what remains.
 #pragma once
 
 #include <cstddef>
@@ -68,71 +42,21 @@
 #include <utility>
 #include <vector>
 
+#include "gyro/poll_window.h"
 #include "gyro/result.h"
 #include "reply_decoder.h"
 #include "schedule.h"
+#include "session_config.h"
 
 namespace gyro::capture {
 
-/// Which reply frame the poll uses.
-enum class FrameChoice {
-  automatic,  ///< extended when the device answered identify, else paper
-  paper,      ///< always the paper's 3-byte frame (request byte, header byte)
-  extended,   ///< always the extended frame ('X'); needs our firmware
-};
-
-/// Everything that defines a campaign.
-struct SessionConfig {
-  std::vector<int> samples{10, 50, 100, 500, 1000};  ///< N of each condition, in order
-  int rounds = 5;                                   ///< runs per N (>= 1)
-  int first_round = 1;                              ///< round number of the first run of each N
-  int readings = 4000;                              ///< readings per run (>= 1)
-  Duration interval = std::chrono::milliseconds(15);       ///< poll period
-  Duration reply_timeout = std::chrono::milliseconds(10);  ///< reply window after a request
-  /// Silence after the last byte that confirms a pending paper frame.
-  Duration quiet_gap = std::chrono::milliseconds(2);
-  Duration command_timeout = std::chrono::milliseconds(500);  ///< identify / ack wait
-  std::uint16_t calibration_interval_us = wire::kDefaultIntervalUs;  ///< N samples this far apart
-  std::uint8_t request_byte = wire::kRequestPaper;  ///< the paper request byte
-  std::uint8_t header_byte = wire::kHeaderPaper;    ///< the paper reply header
-  bool paper_firmware = false;  ///< device knows only the paper request: poll only, ask the operator
-  FrameChoice frame = FrameChoice::automatic;
-  int max_consecutive_timeouts = 40;  ///< a run fails after this many missing replies in a row
-  /// Identify requests before giving up (8 x 500 ms: a Nano opened over USB
-  /// resets itself through DTR and its bootloader takes 1-2 s).
-  int identify_attempts = 8;
-  /// Flush input and drop half-received bytes before each request (live
-  /// ports). The replay driver turns it off: a recorded stream has no gaps.
-  bool flush_before_request = true;
-  /// Largest stillness sd (deg/s) a calibration may have: nullopt is the
-  /// default, derived from the DLPF setting the device identifies
-  /// (default_max_stillness_sd_dps, stillness.h); 0 turns the check off.
-  std::optional<double> max_stillness_sd_dps;
-  /// Calibrations rejected in a row for a run before it fails (>= 0).
-  int calibration_retries = 3;
-  /// The runs to do, in order; empty means every (N, round) of the campaign.
-  /// --resume fills it with the missing ones.
-  std::vector<std::pair<int, int>> runs;
-};
-
-/// Checks a configuration; invalid_argument names the offending option.
-Result<void> validate(const SessionConfig& config);
-
-/// The runs (samples, round) a configuration asks for, in campaign order.
-std::vector<std::pair<int, int>> campaign_runs(const SessionConfig& config);
-
-/// One reading of a run.
-struct Reading {
-  std::uint64_t seq = 0;          ///< index of the reading in its run, from 0
-  double t_s = 0;                 ///< PC time since the run's first reading, s
-  double yaw_deg = 0;             ///< yaw, degrees
-  std::optional<double> t_dev_s;  ///< device time since the first reading, s (extended frame)
-};
+/// One reading of a run (seq, t_s, yaw_deg, t_dev_s: gyro/poll_window.h).
+using Reading = gyro::PollReading;
 
 /// What the session knows about a run when it starts.
 struct RunStart {
-  int samples = 0;  ///< N
-  int round = 0;    ///< round number
+  int samples = 0;        ///< N
+  int round = 0;          ///< round number
   bool extended = false;  ///< readings carry t_dev_s
   /// Metadata the session knows (interval_ms, firmware, bias, ...), in
   /// order; the host adds its own (port, baud, started_at).
@@ -192,34 +116,30 @@ enum class Outcome {
 
 /// Counters for the UI, the journal and the tests.
 struct SessionStats {
-  std::uint64_t requests = 0;         ///< poll requests sent (campaign)
-  std::uint64_t readings = 0;         ///< readings written (campaign)
-  std::uint64_t timeouts = 0;         ///< poll requests without a reply (campaign)
-  std::uint64_t invalid_replies = 0;  ///< replies that were no reading (NaN, flags)
+  std::uint64_t requests = 0;           ///< poll requests sent (campaign)
+  std::uint64_t readings = 0;           ///< readings written (campaign)
+  std::uint64_t timeouts = 0;           ///< poll requests without a reply (campaign)
+  std::uint64_t invalid_replies = 0;    ///< replies that were no reading (NaN, flags)
   std::uint64_t unexpected_frames = 0;  ///< frames of a kind nobody asked for
   std::uint64_t stale_bytes = 0;        ///< bytes that arrived outside a reply window, or flushed
   std::uint64_t stale_replies =
       0;                          ///< late replies to an earlier request, dropped (seq, or a 2nd paper frame)
   std::uint64_t out_of_step = 0;  ///< runs cut because the device's seq fell behind for good
   std::uint64_t calibrations_rejected = 0;  ///< calibrations too unsteady to use (campaign)
-  std::uint64_t skipped_slots = 0;    ///< poll slots skipped because the host fell behind
-  std::uint64_t disconnects = 0;      ///< times the port went away (link_lost)
-  std::uint64_t paused_slots = 0;     ///< poll slots not used while paused
-  int consecutive_timeouts = 0;       ///< in the current run
-  int runs_done = 0;                  ///< runs completed
-  int runs_total = 0;                 ///< runs of this campaign (this invocation)
-  int run_index = -1;                 ///< index into the run list of the current run
-  int samples = 0;                    ///< N of the current run
-  int round = 0;                      ///< round of the current run
-  std::uint64_t run_readings = 0;     ///< readings of the current run
-  double last_t_s = 0;                ///< t_s of the last reading
-  double last_yaw_deg = 0;            ///< yaw of the last reading
-  DecoderCounts decoder;              ///< the decoder's counters
+  std::uint64_t skipped_slots = 0;          ///< poll slots skipped because the host fell behind
+  std::uint64_t disconnects = 0;            ///< times the port went away (link_lost)
+  std::uint64_t paused_slots = 0;           ///< poll slots not used while paused
+  int consecutive_timeouts = 0;             ///< in the current run
+  int runs_done = 0;                        ///< runs completed
+  int runs_total = 0;                       ///< runs of this campaign (this invocation)
+  int run_index = -1;                       ///< index into the run list of the current run
+  int samples = 0;                          ///< N of the current run
+  int round = 0;                            ///< round of the current run
+  std::uint64_t run_readings = 0;           ///< readings of the current run
+  double last_t_s = 0;                      ///< t_s of the last reading
+  double last_yaw_deg = 0;                  ///< yaw of the last reading
+  DecoderCounts decoder;                    ///< the decoder's counters
 };
-
-/// Windows in a row that time out with only stale replies of one lag
-/// before the run is cut as out of step (see the file comment).
-inline constexpr int kOutOfStepWindows = 8;
 
 /// The campaign state machine.
 class Session {
@@ -280,17 +200,17 @@ class Session {
 
  private:
   void send_identify(Time now);
-  void begin_condition(Time now);
   void send_calibrate(Time now);
   void begin_polling(Time now);
   void send_poll(Time now);
-  void close_window_as_timeout(Time now);
+  void close_window(Time now);
   void handle_frames(Time now);
   void handle_frame(const Frame& frame, Time now);
   void device_restarted(std::string reason, Time now);
   void handle_poll_reply(const Frame& frame, Time now);
-  void take_poll_reply(const Frame& frame, Time now);
-  bool stale_by_seq(const wire::ExtendedFrame& ext);
+  void handle_poll_outcome(const gyro::PollOutcome& out, Time now);
+  void write_reading(const Reading& reading, Time now);
+  void count_stale_bytes(std::size_t count);
   void finish_run(bool completed, std::string reason, Time now);
   void fail(std::string message);
   void next_run(Time now);
@@ -301,10 +221,11 @@ class Session {
   SessionConfig config_;
   SessionHost& host_;
   ReplyDecoder decoder_;
+  gyro::PollWindow window_;  ///< the poll replies -> readings (and their counters)
   std::vector<std::pair<int, int>> runs_;
   std::vector<Frame> frames_;
   std::vector<std::int64_t> schedule_errors_ns_;  ///< actual - planned of each poll request
-  std::vector<Frame> backlog_;  ///< replies decoded ahead of their request (replay)
+  std::vector<Frame> backlog_;                    ///< replies decoded ahead of their request (replay)
 
   Phase phase_ = Phase::idle;
   Outcome outcome_ = Outcome::running;
@@ -314,36 +235,18 @@ class Session {
   bool extended_ = false;
   std::optional<wire::IdentityFrame> identity_;
   std::optional<wire::CalibrationFrame> calibration_;
-  int rejections_ = 0;                  ///< calibrations rejected for the current run
+  int rejections_ = 0;                   ///< calibrations rejected for the current run
   std::vector<double> rejected_sd_dps_;  ///< their stillness, for the failure message
-  bool over_limit_replayed_ = false;    ///< replay: the recording polled after a rejected calibration
+  bool over_limit_replayed_ = false;     ///< replay: the recording polled after a rejected calibration
 
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout
   int attempts_ = 0;
-  int restarts_ = 0;
-  bool paused_ = false;  ///< device restarts in the current run
+  int restarts_ = 0;     ///< device restarts in the current run
+  bool paused_ = false;  ///< set_paused()
   std::optional<PollSchedule> schedule_;
-  bool window_open_ = false;
-  Time window_sent_{};      ///< when the open window's request was sent
-  Time window_end_{};       ///< reply timeout of the open window
+  Time window_end_{};             ///< reply timeout of the open window
   std::optional<Time> quiet_at_;  ///< pending end_of_burst after the last byte
-  std::optional<Frame> held_;     ///< paper reply kept until its window closes (live)
-  std::optional<std::uint16_t> expected_seq_;  ///< seq the open window's reply should carry
-  int unanchored_timeouts_ = 0;  ///< windows of this run timed out before its seq was known
-  bool probe_next_ = false;      ///< the next slot sends no request (probe_window_)
-  bool probe_window_ = false;    ///< the open window had no request: a reply in it is late
-  std::uint64_t probe_stale_mark_ = 0;  ///< stats_.stale_bytes when the probe was decided
-  void replies_late(Time now);
-  std::optional<std::uint16_t> stale_lag_;     ///< lag of this window's stale replies (one lag seen)
-  bool stale_mixed_ = false;                   ///< this window saw stale replies of different lags
-  std::optional<std::uint16_t> streak_lag_;    ///< lag of the windows counted in out_of_step_streak_
-  int out_of_step_streak_ = 0;                 ///< windows in a row timed out with only stale replies
-  bool have_first_ = false;
-  Time first_sent_{};
-  std::uint32_t first_t_us_ = 0;
-  std::uint32_t last_t_us_ = 0;
-  std::uint64_t dev_us_ = 0;  ///< unwrapped device time since the first reading
 };
 
 }  // namespace gyro::capture
