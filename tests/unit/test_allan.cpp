@@ -4,13 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "allan_testdata.h"
+#include "reference_csv.h"
 #include "gyro/allan.h"
 #include "gyro/noise_terms.h"
 
@@ -20,21 +19,7 @@ using gyro::AllanCurve;
 using gyro::AllanOptions;
 using gyro::PowerLawNoise;
 
-std::vector<std::vector<std::string>> read_csv(const std::string& name) {
-  std::ifstream in(std::string(GYRO_FIXTURES_DIR) + "/allan/" + name);
-  EXPECT_TRUE(in.good()) << "missing fixture " << name;
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
+using gyro::testdata::read_reference_csv;
 
 AllanOptions white_rate_ci() {
   AllanOptions o;
@@ -46,7 +31,7 @@ AllanOptions white_rate_ci() {
 void expect_matches_reference(const AllanCurve& curve, const std::string& case_name) {
   std::size_t matched = 0;
   std::size_t expected = 0;
-  for (const auto& row : read_csv("adev_reference.csv")) {
+  for (const auto& row : read_reference_csv("adev_reference.csv")) {
     if (row[0] != case_name) continue;
     ++expected;
     const auto m = std::stoull(row[2]);
@@ -173,53 +158,8 @@ TEST(Allan, NanInTheLastPieceSplitsTheLongSeries) {
   for (const auto& p : curve->points) EXPECT_TRUE(std::isfinite(p.adev_dps)) << "m=" << p.m;
 }
 
-TEST(Allan, Chi2QuantileMatchesScipy) {
-  const auto rows = read_csv("chi2_reference.csv");
-  ASSERT_GT(rows.size(), 90u);
-  for (const auto& row : rows) {
-    const double p = std::stod(row[0]), dof = std::stod(row[1]), want = std::stod(row[2]);
-    auto got = gyro::chi2_quantile(p, dof);
-    ASSERT_TRUE(got) << got.error().message;
-    EXPECT_NEAR(*got / want, 1.0, 1e-9) << "p=" << p << " dof=" << dof;
-  }
-}
-
-TEST(Allan, IncompleteGammaIsContinuousWhereTheMethodChanges) {
-  // Series/continued fraction below a = 1e5, Temme's expansion above.
-  for (double dz : {-3.0, -1.0, 0.0, 0.5, 2.0}) {
-    const double below = 1e5 * (1.0 - 1e-15), above = 1e5 * (1.0 + 1e-15);  // dP/da is ~1e-5
-    const double x = 1e5 + dz * std::sqrt(1e5);
-    EXPECT_NEAR(gyro::regularized_gamma_p(below, x), gyro::regularized_gamma_p(above, x), 1e-12) << "x=" << x;
-  }
-}
-
-TEST(Allan, IncompleteGammaMatchesScipy) {
-  const auto rows = read_csv("gamma_reference.csv");
-  ASSERT_GT(rows.size(), 30u);
-  for (const auto& row : rows) {
-    const double a = std::stod(row[0]), x = std::stod(row[1]), want = std::stod(row[2]);
-    EXPECT_NEAR(gyro::regularized_gamma_p(a, x) / want, 1.0, 1e-12) << "a=" << a << " x=" << x;
-  }
-}
-
-TEST(Allan, Chi2QuantileKnownTableValues) {
-  // Printed tables (e.g. NIST/SEMATECH e-Handbook 1.3.6.7.4).
-  EXPECT_NEAR(*gyro::chi2_quantile(0.95, 1), 3.841, 5e-4);
-  EXPECT_NEAR(*gyro::chi2_quantile(0.05, 10), 3.940, 5e-4);
-  EXPECT_NEAR(*gyro::chi2_quantile(0.99, 30), 50.892, 5e-4);
-  EXPECT_NEAR(*gyro::chi2_quantile(0.5, 2), 2.0 * std::log(2.0), 1e-12);  // exponential median
-}
-
-TEST(Allan, Chi2QuantileRejectsItsDomain) {
-  EXPECT_FALSE(gyro::chi2_quantile(0.0, 3));
-  EXPECT_FALSE(gyro::chi2_quantile(1.0, 3));
-  EXPECT_FALSE(gyro::chi2_quantile(0.5, 0));
-  EXPECT_FALSE(gyro::chi2_quantile(0.5, std::numeric_limits<double>::quiet_NaN()));
-  EXPECT_EQ(gyro::chi2_quantile(0.5, -1).error().code, gyro::Errc::invalid_argument);
-}
-
 TEST(Allan, EdfMatchesAllantoolsEdfSimple) {
-  const auto rows = read_csv("edf_reference.csv");
+  const auto rows = read_reference_csv("edf_reference.csv");
   ASSERT_EQ(rows.size(), 30u);
   for (const auto& row : rows) {
     const auto n = std::stoull(row[0]);

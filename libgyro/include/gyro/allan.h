@@ -35,11 +35,7 @@
 // at every tau) and swamp a fit. The intervals are then:
 //   lo = sigma sqrt(edf / chi2_{(1+c)/2}(edf)),
 //   hi = sigma sqrt(edf / chi2_{(1-c)/2}(edf))     (allantools' confidence_interval)
-// chi2_quantile() is an inverse regularised incomplete gamma function
-// (Halley iterations from a Wilson-Hilferty start; P(a, x) by its series or
-// continued fraction, by Temme's uniform expansion above a = 1e5); the tests
-// hold it to scipy's chi2.ppf and gammainc within 1e-9 and 1e-12 relative,
-// for 0.3 <= dof <= 1.3e7.
+// with chi2_quantile() of gyro/chi_square.h.
 //
 // Speed: the taus are computed together in one blocked pass (each block of
 // the series visited for every m while it is in cache), with an 8-wide
@@ -62,6 +58,7 @@
 #include <string>
 #include <vector>
 
+#include "gyro/chi_square.h"  // chi2_quantile(), which the intervals use
 #include "gyro/result.h"
 
 namespace gyro {
@@ -175,15 +172,6 @@ std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions&
 /// `points` angle points at averaging factor m, noise type `noise` (NIST SP
 /// 1065 Table 5; allantools ci.edf_simple). Returns 0 when n < 2m + 1.
 double allan_edf(std::size_t points, std::uint64_t m, PowerLawNoise noise) noexcept;
-
-/// Quantile of the chi-squared distribution: x with P(chi2_dof <= x) = p.
-/// p in (0, 1), dof > 0 (not necessarily an integer). Fails with
-/// invalid_argument outside that domain.
-Result<double> chi2_quantile(double p, double dof);
-
-/// Regularised lower incomplete gamma P(a, x) = gamma(a, x) / Gamma(a), a > 0,
-/// x >= 0 (returns NaN outside the domain; for internal use and tests).
-double regularized_gamma_p(double a, double x) noexcept;
 
 /// The noise type a local log-log slope of sigma (d ln sigma / d ln tau)
 /// points to: <= -0.75 white_phase, < -0.25 white_rate, < 0.25 flicker_rate,
