@@ -1,4 +1,5 @@
-// The streaming frame decoder (rules in gyro/frame_decoder.h).
+// The streaming frame decoder (its rules, numbered as in these comments: docs/protocol.md, "Decoding the
+// device's bytes").
 #include "gyro/frame_decoder.h"
 
 #include <algorithm>

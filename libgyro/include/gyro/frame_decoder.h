@@ -7,98 +7,17 @@
 // and survives garbage, lost bytes and cut frames: it skips a byte at a time
 // until frames line up again, and counts what it did (FrameDecoderStats).
 //
-// The rules, chosen so that line noise never yields a value that was not sent
-// (and, where the bytes allow two readings, so that the decoder drops rather
-// than guesses):
+// What a taken frame guarantees: a CRC frame's CRC-16 matched; a paper frame
+// (no CRC) has its 3 bytes in the stream as sent, followed by a header byte, a
+// burst end, or (one documented case) a byte that is no header followed
+// within 2 bytes by a header byte. Where the bytes allow two readings, the
+// decoder drops rather than guesses. The rules that give this, and what no
+// decoder can know, are in docs/protocol.md, "Decoding the device's bytes".
 //
-//  1. A byte that is no known header (wire::frame_size() == 0) is skipped.
-//  2. A frame with a CRC (0xA6..0xAA) is taken when its CRC-16 matches. On a
-//     mismatch the decoder counts a CRC failure, skips ONE byte (the frame's
-//     first) and rescans from the next, so a frame hidden inside a corrupt
-//     one is still found.
-//     2b. If the decoder was SYNCED (see below) when that frame failed, its
-//     bytes are SUSPECT: they are likely what is left of a damaged frame,
-//     and its tail could spell "A5 x y" right before the next real frame. A
-//     paper candidate that starts before the failed frame's end is refused
-//     (paper_rejected). CRC frames there are still taken on their CRC, and
-//     taking one ends the suspicion. A CRC frame cut short by a burst end
-//     makes the rest of the burst suspect the same way.
-//  3. A paper frame (0xA5 lo hi) has no CRC, so a candidate is CONFIRMED only
-//     by what follows it. Walk the chain of frames that starts at the
-//     candidate: each next frame must start with a known header; a paper
-//     frame leads to the next link; a CRC frame ends the walk. The walk is
-//       * STRONG when it reaches a CRC frame whose CRC matches, or, at
-//         end_of_burst()/finish(), ends exactly at the last buffered byte (the
-//         line went quiet right after a whole frame);
-//       * REJECTED when a link starts with a non-header byte, a CRC frame in
-//         it fails its CRC, or (at a burst end) it stops inside a frame;
-//       * WEAK when kPaperLookahead paper frames after the candidate all line
-//         up, with no anchor yet (a long run of paper frames).
-//     A rejected candidate is refused: its first byte is skipped
-//     (paper_rejected) and the scan goes on with the next byte.
-//     3b. A refused candidate's other two bytes are suspect for paper
-//     candidates: "A5 lo A5 g1 g2 A5..." reads as a frame and 2 garbage
-//     bytes as well as 2 garbage bytes and the frame "A5 g1 g2", so a
-//     candidate that starts inside a refused one is refused too, unless it
-//     ends exactly at a burst end (a reply ends its window: that is how
-//     "A5 A5 lo hi" is read as a stray 0xA5 and a reply). A candidate refused
-//     only for this reason does not extend the suspicion.
-//     3c. RIVALS. A weak candidate is taken only if no other alignment is
-//     consistent too: the walks that start 1 and 2 bytes later, and 4 and 5
-//     bytes later (a next frame that lost its header), must all be rejected.
-//     When the decoder is SYNCED the +2 alignment (the chain through the hi
-//     bytes, see below) is not counted. A rival walk that is weak makes the
-//     alignment truly ambiguous: the candidate is refused and counted in
-//     `ambiguous`; a strong rival refuses it as paper_rejected. A strong
-//     candidate is refused only by a strong walk 1 or 2 bytes later.
-//  3d. CONFIRMED CHAIN. SYNCED, a paper candidate whose own walk is rejected
-//     is still taken when no lost byte inside it explains the break: the
-//     walks 1 and 2 bytes later (where the next frame starts if it lost 2 or
-//     1 bytes) break within their first frame, and either the next frame
-//     lined up (the break is further on) or the next byte is no header and
-//     a chain of 3 frames (or a weak or strong walk) starts 1 or 2 bytes
-//     after its end (garbage right after it). So the frames that confirmed
-//     the alignment are kept up to the damage, not dropped with it.
-//  4. Until enough bytes are in, nothing is decided (the decoder waits), so
-//     the chunking never changes a decision. end_of_burst() tells the decoder
-//     that the line went quiet: every buffered byte is then decided, a frame
-//     still incomplete is dropped (`truncated`, its bytes skipped one at a
-//     time as in rule 2), and the next byte is taken to start a new reply
-//     (SYNCED). finish() is the same at the end of a stream.
-//
-// What a taken paper frame guarantees: its 3 bytes are in the stream as
-// sent, and right after them comes a header byte, a burst end, or (rule 3d
-// only) a byte that is no header followed within 2 bytes by a header byte.
-//
-// SYNCED means the last decision took a frame (or a burst ended, or nothing
-// was fed yet): the next frame is presumed to start right after it. Any
-// skipped byte ends it (the decoder is then RESYNCHRONISING).
-//
-// Why. A lost byte in a stream of paper frames shifts the chain onto the
-// frames' lo bytes (noise, rarely a header): the walk breaks within a few
-// frames. The dangerous stream is one whose hi bytes are all 0xA5 (a yaw in
-// [-0.0234, -0.0195) deg): the chain through the hi bytes is as consistent as
-// the true one, and only history tells them apart. SYNCED, the hi-byte chain
-// is expected and ignored, while a consistent chain 1 byte later (what one
-// inserted byte or two lost bytes look like) is a rival. RESYNCHRONISING,
-// every alignment is a rival, so such a stream is dropped (`ambiguous`)
-// until the data tells the alignments apart.
-//
-// Costs and limits (what no decoder can know):
-//  * Garbage that is itself a well-formed paper frame ("A5 x y" before a real
-//    frame) is taken; a garbage CRC frame passes with probability 2^-16.
-//  * In a reply window, noise AFTER the reply is read as described in 3b
-//    (the reply is dropped, or, if the bytes also read as noise before a
-//    reply, that reply is taken). Noise before the reply is handled.
-//  * In a long run of paper frames without end_of_burst(), a frame is handed
-//    out only once kPaperLookahead more frames (and the rivals' walks) have
-//    arrived. Damage costs the damaged frame and about one frame next to it
-//    (rule 3d). Rule 3d reads a byte inserted between a frame's own bytes
-//    like garbage right after the frame (on a serial line a frame's bytes
-//    follow each other back to back, so noise falls between frames or
-//    changes a byte, which no decoder can tell without a CRC). Call
-//    end_of_burst() at the end of each reply
-//    window: each reply is then decided at once, on its own.
+// The caller's part: call end_of_burst() when the line has gone quiet (the
+// end of each reply window), so each reply is decided at once, on its own;
+// without it a paper frame is handed out only once kPaperLookahead more
+// frames have arrived. finish() at the end of a stream.
 //
 //   gyro::FrameDecoder dec;
 //   std::vector<gyro::DecodedFrame> frames;
