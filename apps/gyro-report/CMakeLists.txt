@@ -14,7 +14,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
                allan_command.cpp recommend_command.cpp subcommand_util.cpp json_input.cpp escape.cpp stillness.cpp)
-target_link_libraries(gyro-report PRIVATE gyro::gyro CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::PLPLOT)
+target_link_libraries(gyro-report PRIVATE gyro::gyro gyro_apps_exit_code CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::PLPLOT)
 gyro_target_warnings(gyro-report)
 
 if(GYRO_INSTALL)

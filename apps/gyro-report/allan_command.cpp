@@ -521,11 +521,11 @@ int run_allan(int argc, char** argv) {
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   auto usage = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: {}\nRun with --help for more information.\n", m);
-    return kSubExitUsage;
+    return exit_code::usage;
   };
   auto fail = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
-    return kSubExitBadInput;
+    return exit_code::failed;
   };
 
   AllanOptions opt;
@@ -620,7 +620,7 @@ int run_allan(int argc, char** argv) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(plot_path));
   }
   if (auto w = write_output("-", stdout_text); !w) return fail(w.error().message);
-  return kSubExitOk;
+  return exit_code::ok;
 }
 
 }  // namespace gyro::report

@@ -21,18 +21,15 @@
 #include <vector>
 
 #include "allan_command.h"
-#include "gyro/text_escape.h"
 #include "figures.h"
+#include "gyro/text_escape.h"
+#include "gyro_apps/exit_code.h"
 #include "html.h"
 #include "recommend_command.h"
 #include "report.h"
 #include "subcommand_util.h"
 
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitBadInput = 1;
-constexpr int kExitUsage = 2;
 
 constexpr const char* kDescription = R"(gyro-report: drift-error tables from gyro-drift run logs.
 
@@ -220,7 +217,7 @@ int run(int argc, char** argv) {
 
   auto usage = [](const std::string& message) {
     fmt::print(stderr, "gyro-report: {}\nRun with --help for more information.\n", message);
-    return kExitUsage;
+    return gyro::exit_code::usage;
   };
   if (rounds_path.empty() && paths.empty()) return usage("give at least one PATH (or --rounds FILE.csv)");
   if (!rounds_path.empty() && !paths.empty()) return usage("--rounds takes no PATH arguments");
@@ -244,7 +241,7 @@ int run(int argc, char** argv) {
 
   auto fail = [](const gyro::Error& e) {
     fmt::print(stderr, "gyro-report: error: {}\n", gyro::escape_control(e.message));
-    return kExitBadInput;
+    return gyro::exit_code::failed;
   };
 
   std::vector<gyro::RunFit> runs;
@@ -391,7 +388,7 @@ int run(int argc, char** argv) {
     }
   }
   if (auto w = gyro::report::write_output("-", stdout_text); !w) return fail(w.error());
-  return kExitOk;
+  return gyro::exit_code::ok;
 }
 
 }  // namespace
@@ -409,5 +406,5 @@ int main(int argc, char** argv) {
   } catch (...) {
     std::fprintf(stderr, "gyro-report: error: unexpected failure\n");
   }
-  return kExitBadInput;
+  return gyro::exit_code::failed;
 }

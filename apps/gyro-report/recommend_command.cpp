@@ -320,12 +320,12 @@ std::string runs_json(int runs, bool automatic, int rounds) {
 
 int fail(std::string_view cmd, const std::string& m) {
   fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, escape_control(m));
-  return kSubExitBadInput;
+  return exit_code::failed;
 }
 
 int usage(std::string_view cmd, const std::string& m) {
   fmt::print(stderr, "gyro-report {}: {}\nRun with --help for more information.\n", cmd, m);
-  return kSubExitUsage;
+  return exit_code::usage;
 }
 
 Result<std::vector<double>> parse_list(const std::string& text, std::string_view what) {
@@ -356,7 +356,7 @@ int emit(std::string_view cmd, const NoiseOptions& o, const std::string& text, c
     }
   }
   if (auto w = write_output("-", out); !w) return fail(cmd, w.error().message);
-  return kSubExitOk;
+  return exit_code::ok;
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ int parse_command_line(CLI::App& app, int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // app.exit prints the help or the error; it returns 0 for a help request.
-    return app.exit(e) == 0 ? kSubExitOk : kSubExitUsage;
+    return app.exit(e) == 0 ? exit_code::ok : exit_code::usage;
   }
   return -1;
 }

@@ -1,5 +1,5 @@
 // Small helpers shared by gyro-report's subcommands (`allan`, `recommend`,
-// `predict`): JSON numbers, exit codes, and the reader of the noise terms an
+// `predict`): JSON numbers, the command line's exit code, and the reader of the noise terms an
 // `allan --json` run wrote.
 #pragma once
 
@@ -11,17 +11,13 @@
 #include "escape.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
+#include "gyro_apps/exit_code.h"
 
 namespace gyro::report {
 
-/// Exit codes of every gyro-report command.
-inline constexpr int kSubExitOk = 0;        ///< success
-inline constexpr int kSubExitBadInput = 1;  ///< bad input (message on stderr)
-inline constexpr int kSubExitUsage = 2;     ///< usage error
-
 /// Parses a command line (the main command's or a subcommand's). Returns -1
-/// when the command should run, else its exit code: kSubExitOk after
-/// --help / --help-all, kSubExitUsage after a parse error (CLI11 has printed
+/// when the command should run, else its exit code: exit_code::ok after
+/// --help / --help-all, exit_code::usage after a parse error (CLI11 has printed
 /// the message either way).
 int parse_command_line(CLI::App& app, int argc, char** argv);
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "faults.h"
+#include "gyro_apps/exit_code.h"
 #include "rig.h"
 
 namespace {
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
     gyro::RotationSegment seg;
     if (!parse_rotation(r, seg)) {
       fmt::print(stderr, "gyro-rig: --rotate {}: expected START:END:RATE with 0 <= START < END\n", r);
-      return 1;
+      return gyro::exit_code::rig::usage;
     }
     s.rotation.push_back(seg);
   }
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
     opt.adapter = *spec;
   } else {
     fmt::print(stderr, "gyro-rig: {}\n", spec.error().message);
-    return 1;
+    return gyro::exit_code::rig::usage;
   }
   if (!faults_path.empty()) {
     std::ifstream in(faults_path);
@@ -129,14 +130,14 @@ int main(int argc, char** argv) {
     auto sched = gyro::rig::parse_fault_schedule(text.str(), faults_path);
     if (!sched) {
       fmt::print(stderr, "gyro-rig: {}\n", sched.error().message);
-      return 1;
+      return gyro::exit_code::rig::usage;
     }
     opt.faults = std::move(*sched);
   }
   if (opt.firmware.empty()) opt.firmware = default_firmware();
   if (opt.firmware.empty()) {
     fmt::print(stderr, "gyro-rig: no firmware built into this gyro-rig; give --firmware ELF\n");
-    return 2;
+    return gyro::exit_code::rig::firmware_missing;
   }
 
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -151,7 +152,9 @@ int main(int argc, char** argv) {
   auto rig = gyro::rig::Rig::create(opt);
   if (!rig) {
     fmt::print(stderr, "gyro-rig: {}\n", rig.error().message);
-    return rig.error().code == gyro::Errc::not_found || rig.error().code == gyro::Errc::io_error ? 2 : 1;
+    return rig.error().code == gyro::Errc::not_found || rig.error().code == gyro::Errc::io_error
+               ? gyro::exit_code::rig::firmware_missing
+               : gyro::exit_code::rig::usage;
   }
   gyro::rig::Rig& r = **rig;
   fmt::print("gyro-rig: firmware {}\n", opt.firmware);
@@ -161,19 +164,19 @@ int main(int argc, char** argv) {
   fmt::print("gyro-rig: ready\n");
 
   const gyro::rig::RigEnd end = r.run(g_stop);
-  int code = 0;
+  int code = gyro::exit_code::rig::ok;
   switch (end) {
     case gyro::rig::RigEnd::duration:
     case gyro::rig::RigEnd::signal: break;
     case gyro::rig::RigEnd::firmware_done:
       fmt::print(stderr, "gyro-rig: the firmware stopped (sleep with interrupts off)\n");
-      code = 3;
+      code = gyro::exit_code::rig::firmware_stopped;
       break;
     case gyro::rig::RigEnd::firmware_crashed:
       fmt::print(stderr, "gyro-rig: the firmware crashed\n");
-      code = 3;
+      code = gyro::exit_code::rig::firmware_stopped;
       break;
-    case gyro::rig::RigEnd::io_error: code = 4; break;
+    case gyro::rig::RigEnd::io_error: code = gyro::exit_code::rig::io_failure; break;
   }
   fmt::print("{}\n", r.stats_line());
   return code;

@@ -27,7 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 gyro_add_gtest(test_report_json_input
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_report_json_input.cpp ${PROJECT_SOURCE_DIR}/apps/gyro-report/json_input.cpp
           ${PROJECT_SOURCE_DIR}/apps/gyro-report/subcommand_util.cpp
-  LIBS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  LIBS gyro_apps_exit_code CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(test_report_json_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/gyro-report)
 
 set(GYRO_REPORT_CASES

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <utility>
 
+#include "gyro_apps/exit_code.h"
 #include "live_view.h"
 #include "tui.h"
 
@@ -33,7 +34,7 @@ int run_attach(const char* socket_path) {
   sock.connect(asio::local::stream_protocol::endpoint(socket_path), ec);
   if (ec) {
     std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, ec.message().c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal
   const bool terminal =
@@ -110,7 +111,7 @@ int run_attach(const char* socket_path) {
   tui.reset();
   if (!error.empty()) {
     std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, error.c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   if (left) {
     std::fprintf(stderr, "gyro-capture attach: left %s; the daemon goes on\n", socket_path);
@@ -120,7 +121,7 @@ int run_attach(const char* socket_path) {
   } else {
     std::fprintf(stderr, "gyro-capture attach: the daemon closed the connection\n");
   }
-  return 0;
+  return gyro::exit_code::ok;
 }
 
 }  // namespace gyro::capture

@@ -27,6 +27,7 @@
 
 #include "capture_host.h"
 #include "dir_lock.h"
+#include "gyro_apps/exit_code.h"
 #include "live_socket.h"
 #include "options.h"
 #include "port.h"
@@ -116,7 +117,7 @@ class LiveCapture {
     if (!opt_.socket.empty()) {
       if (auto ok = open_socket(); !ok) {
         line(ok.error().message);
-        return 1;
+        return gyro::exit_code::failed;
       }
     }
     start_read();
@@ -156,12 +157,12 @@ class LiveCapture {
     }
     if (port_error_) {
       line(*port_error_);
-      return 1;
+      return gyro::exit_code::failed;
     }
     switch (session_.outcome()) {
-      case Outcome::completed: return 0;
-      case Outcome::stopped: return 3;
-      default: return 1;
+      case Outcome::completed: return gyro::exit_code::ok;
+      case Outcome::stopped: return gyro::exit_code::stopped;
+      default: return gyro::exit_code::failed;
     }
   }
 
@@ -500,12 +501,12 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   // end (dir_lock.h).
   if (auto ok = prepare_out_dir(opt.out); !ok) {
     line(ok.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
   if (!out_lock) {
     line(out_lock.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   if (!out_lock->taken_over().empty()) {
     line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)", out_lock->path().string(),
@@ -514,18 +515,18 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
     line(planned.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   if (planned->empty()) {
     line(fmt::format("every run of the campaign is in {} already", opt.out));
-    return 0;
+    return gyro::exit_code::ok;
   }
   config.runs = *planned;
   config.flush_before_request = true;
   auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
   if (!port) {
     line(port.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   for (const std::string& note : port->notes()) line(note);
   // The USB adapter: ask for low latency, and stop before the first run
@@ -534,7 +535,7 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   line(fmt::format("adapter {}", describe(adapter)));
   if (auto problem = latency_problem(adapter, config.reply_timeout, config.interval)) {
     line(*problem);
-    return 1;
+    return gyro::exit_code::failed;
   }
   std::vector<std::pair<std::string, std::string>> meta{{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}};
   for (auto& kv : adapter_metadata(adapter)) meta.push_back(std::move(kv));
@@ -545,7 +546,7 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
     auto ok = capture->open_raw(opt.raw_out, opt.resume);
     if (!ok) {
       line(ok.error().message);
-      return 1;
+      return gyro::exit_code::failed;
     }
     if (*ok != opt.raw_out) line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
   }

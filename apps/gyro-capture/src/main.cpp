@@ -1,15 +1,13 @@
 // gyro-capture: runs the paper's campaign against a device (or a recorded
 // byte stream) and writes one run log per (N, round). See docs/capture.md.
 //
-// Exit codes: 0 every run of the campaign complete; 1 an error (the message
-// says which); 2 bad command line; 3 stopped before the end (signal, `q`,
-// the end of a replayed stream): the logs written so far are valid and the
-// run cut short keeps its .partial.
-#include <CLI/CLI.hpp>
+// Exit codes: gyro_apps/exit_code.h (ok: every run of the campaign complete;
+// stopped: the logs written so far are valid and the run cut short keeps its
+// .partial).
 #include <fmt/format.h>
-
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -19,10 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "capture_host.h"
-#include "gyro/text_escape.h"
 #include "attach.h"
+#include "capture_host.h"
 #include "dir_lock.h"
+#include "gyro/text_escape.h"
+#include "gyro_apps/exit_code.h"
 #include "live.h"
 #include "options.h"
 #include "replay.h"
@@ -34,11 +33,14 @@ namespace {
 
 using namespace gyro::capture;
 
-int exit_code(const Session& s) {
+int campaign_exit_code(const Session& s) {
   switch (s.outcome()) {
-    case Outcome::completed: return 0;
-    case Outcome::stopped: return 3;
-    default: return 1;
+    case Outcome::completed:
+      return gyro::exit_code::ok;
+    case Outcome::stopped:
+      return gyro::exit_code::stopped;
+    default:
+      return gyro::exit_code::failed;
   }
 }
 
@@ -61,22 +63,22 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   std::ifstream in(opt.replay, std::ios::binary);
   if (!in) {
     std::fprintf(stderr, "gyro-capture: %s: cannot open the replay file\n", gyro::escape_control(opt.replay).c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
     std::fprintf(stderr, "gyro-capture: %s: read error\n", gyro::escape_control(opt.replay).c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   // One campaign per output directory, held until the end (dir_lock.h).
   if (auto ok = prepare_out_dir(opt.out); !ok) {
     std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
   if (!out_lock) {
     std::fprintf(stderr, "gyro-capture: %s\n", out_lock.error().message.c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   if (!out_lock->taken_over().empty()) {
     std::fprintf(stderr, "gyro-capture: %s: took over a stale lock (\"%s\": that process is gone)\n",
@@ -85,11 +87,11 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
     std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(planned.error().message).c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
   if (planned->empty()) {
     std::fprintf(stderr, "gyro-capture: every run of the campaign is in %s already\n", opt.out.c_str());
-    return 0;
+    return gyro::exit_code::ok;
   }
   config.runs = *planned;
   config.flush_before_request = false;
@@ -109,7 +111,7 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
     auto ok = raw.open(opt.raw_out, opt.resume);
     if (!ok) {
       std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
-      return 1;
+      return gyro::exit_code::failed;
     }
     if (*ok != opt.raw_out) {
       std::fprintf(stderr, "gyro-capture: --resume: %s is kept; recording into %s\n", opt.raw_out.c_str(),
@@ -130,9 +132,9 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   if (auto hint = replay_hint(bytes, config, session.stats())) std::fprintf(stderr, "gyro-capture: %s\n", hint->c_str());
   if (raw_error) {
     std::fprintf(stderr, "gyro-capture: %s\n", raw_error->message.c_str());
-    return 1;
+    return gyro::exit_code::failed;
   }
-  return exit_code(session);
+  return campaign_exit_code(session);
 }
 
 }  // namespace
@@ -142,7 +144,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::string_view(argv[1]) == "attach") {
     if (argc != 3) {
       std::fprintf(stderr, "usage: gyro-capture attach SOCKET\n");
-      return 2;
+      return gyro::exit_code::usage;
     }
     return run_attach(argv[2]);
   }
@@ -155,12 +157,12 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     // The message may quote an argument (a file name): shown escaped.
     std::fprintf(stderr, "%s\nRun with --help for more information.\n", gyro::escape_control(e.what()).c_str());
-    return 2;
+    return gyro::exit_code::usage;
   }
   auto config = make_config(opt);
   if (!config) {
     std::fprintf(stderr, "gyro-capture: %s\n", config.error().message.c_str());
-    return 2;
+    return gyro::exit_code::usage;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));
   const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal

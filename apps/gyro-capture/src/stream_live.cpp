@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "file_publish.h"
+#include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"
 #include "stream_session.h"
@@ -143,11 +144,11 @@ class LiveStream {
     if (!session_.message().empty()) line(session_.message());
     if (port_error_) line(*port_error_);
     switch (session_.outcome()) {
-      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return 0;
-      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return 3;
+      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return gyro::exit_code::ok;
+      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return gyro::exit_code::stopped;
       default:
         if (std::filesystem::exists(files_.partial_path())) line(fmt::format("kept {}", files_.partial_path()));
-        return 1;
+        return gyro::exit_code::failed;
     }
   }
 
@@ -256,27 +257,27 @@ int stream_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return rc == 0 ? gyro::exit_code::ok : gyro::exit_code::usage;
   }
   if (auto ok = validate(opt.config); !ok) {
     line(ok.error().message);
-    return 2;
+    return gyro::exit_code::usage;
   }
   if (opt.baud <= 0) {
     line(fmt::format("--baud: must be > 0, got {}", opt.baud));
-    return 2;
+    return gyro::exit_code::usage;
   }
   for (const std::string& p : {opt.out, opt.out + ".partial"}) {
     std::error_code ec;
     if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) {  // a dangling symlink too
       line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
-      return 1;
+      return gyro::exit_code::failed;
     }
   }
   auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
   if (!port) {
     line(port.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   for (const std::string& note : port->notes()) line(note);
   // The stream has no reply window: the adapter is reported, never refused.
