@@ -12,9 +12,27 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
-add_executable(gyro-report main.cpp inputs.cpp outputs.cpp figures.cpp html.cpp
-               allan_command.cpp recommend_command.cpp subcommand_util.cpp json_input.cpp escape.cpp stillness.cpp)
-target_link_libraries(gyro-report PRIVATE gyro::gyro gyro_apps_exit_code CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::PLPLOT)
+# Everything but the command line: the inputs, the outputs, the figures, the
+# subcommands. Unit-tested in tests/report; main.cpp only wires it.
+add_library(gyro_report_core STATIC
+  allan_command.cpp
+  escape.cpp
+  figures.cpp
+  html.cpp
+  inputs.cpp
+  json_input.cpp
+  outputs.cpp
+  recommend_command.cpp
+  report_command.cpp
+  stillness.cpp
+  subcommand_util.cpp)
+target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_exit_code CLI11::CLI11 fmt::fmt
+                                       nlohmann_json::nlohmann_json PRIVATE PkgConfig::PLPLOT)
+gyro_target_warnings(gyro_report_core)
+
+add_executable(gyro-report main.cpp)
+target_link_libraries(gyro-report PRIVATE gyro_report_core)
 gyro_target_warnings(gyro-report)
 
 if(GYRO_INSTALL)

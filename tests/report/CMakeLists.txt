@@ -19,16 +19,16 @@ if(NOT TARGET gyro-report)
   return()
 endif()
 
-# gyro-report's JSON input (apps/gyro-report/json_input.h) and the noise-term
-# reader: written doubles read back bit for bit, missing keys named.
-find_package(CLI11 CONFIG REQUIRED)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-gyro_add_gtest(test_report_json_input
-  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_report_json_input.cpp ${PROJECT_SOURCE_DIR}/apps/gyro-report/json_input.cpp
-          ${PROJECT_SOURCE_DIR}/apps/gyro-report/subcommand_util.cpp
-  LIBS gyro_apps_exit_code CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-target_include_directories(test_report_json_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/gyro-report)
+# Unit tests of gyro_report_core (apps/gyro-report), label unit:
+# - test_report_json_input: the JSON input (json_input.h) and the noise-term
+#   reader: written doubles read back bit for bit, missing keys named;
+# - test_report_inputs: finding and fitting run logs, --rounds, the reading
+#   interval (inputs.cpp);
+# - test_report_outputs: the text, JSON, CSV and Markdown tables (outputs.cpp);
+# - test_report_figures: the data series of the paper's figures (figures.cpp).
+foreach(name test_report_json_input test_report_inputs test_report_outputs test_report_figures)
+  gyro_add_gtest(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp LIBS gyro_report_core)
+endforeach()
 
 set(GYRO_REPORT_CASES
   json_campaign json_partial json_target json_file_equals_stdout truncated_warning
