@@ -36,7 +36,7 @@ find_package(Curses REQUIRED)
 add_executable(gyro-capture src/main.cpp src/live.cpp src/live_socket.cpp src/attach.cpp src/tui.cpp src/stream_live.cpp)
 target_include_directories(gyro-capture PRIVATE ${CURSES_INCLUDE_DIRS})
 target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
-target_link_libraries(gyro-capture PRIVATE gyro_capture_core gyro_apps_exit_code nlohmann_json::nlohmann_json Boost::headers Threads::Threads
+target_link_libraries(gyro-capture PRIVATE gyro_capture_core gyro_apps_common nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                                            ${CURSES_LIBRARIES})
 gyro_target_warnings(gyro-capture)
 

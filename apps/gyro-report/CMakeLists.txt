@@ -27,7 +27,7 @@ add_library(gyro_report_core STATIC
   stillness.cpp
   subcommand_util.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_exit_code CLI11::CLI11 fmt::fmt
+target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_common CLI11::CLI11 fmt::fmt
                                        nlohmann_json::nlohmann_json PRIVATE PkgConfig::PLPLOT)
 gyro_target_warnings(gyro_report_core)
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -480,49 +481,21 @@ Result<PlotFormat> plot_format_of(const std::string& path) {
                     fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
 }
 
-}  // namespace
-
-int run_allan(int argc, char** argv) {
-  CLI::App app{kAllanHelp, "gyro-report allan"};
-  app.get_formatter()->column_width(30);
+/// The options of `gyro-report allan`, as parsed.
+struct AllanArgs {
   std::vector<std::string> files;
   std::string taus = "decade20", json_path, plot_path;
   double gap_factor = 1.5, confidence = AllanOptions{}.confidence;
   bool quiet = false;
-  app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
-  app.add_option("--taus", taus,
-                 "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
-      ->default_val("decade20");
-  app.add_option("--json", json_path, "write the curve and the fitted terms as JSON to FILE, '-' for stdout")
-      ->type_name("FILE|-");
-  app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")
-      ->type_name("FILE");
-  app.add_option("--gap-factor", gap_factor, "a time step outside [tau0/G, tau0*G] splits the series")
-      ->default_val(1.5)
-      ->check(CLI::Range(1.000001, 1e6));
-  app.add_option("--confidence", confidence, "confidence level of the intervals (default one sigma, 0.683)")
-      ->check(CLI::Range(0.01, 0.9999));
   std::string fit_terms = "q,arw,bi,rrw,ramp";
   double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
-  app.add_option(
-         "--fit", fit_terms,
-         "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
-         "rrw (rate random walk), ramp (rate ramp)")
-      ->default_val("q,arw,bi,rrw,ramp");
-  app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
   std::string edf_noise = "auto";
-  app.add_option("--edf-noise", edf_noise,
-                 "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
-                 "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
-      ->default_val("auto");
-  app.add_flag("-q,--quiet", quiet, "no notes on stderr");
-  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
-  auto usage = [](const std::string& m) {
-    fmt::print(stderr, "gyro-report allan: {}\nRun with --help for more information.\n", m);
-    return exit_code::usage;
-  };
+};
+
+int run_allan(const AllanArgs& args) {
+  const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
+               fit_tau_max_s, edf_noise] = args;
+  auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
   auto fail = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
     return exit_code::failed;
@@ -621,6 +594,42 @@ int run_allan(int argc, char** argv) {
   }
   if (auto w = write_output("-", stdout_text); !w) return fail(w.error().message);
   return exit_code::ok;
+}
+
+}  // namespace
+
+apps::Subcommand add_allan_command(CLI::App& parent) {
+  CLI::App& app = subcommand(parent, "allan", kAllanHelp, 30);
+  auto a = std::make_shared<AllanArgs>();
+  auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
+         fit_tau_max_s, edf_noise] = *a;
+  app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
+  app.add_option("--taus", taus,
+                 "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
+      ->default_val("decade20");
+  app.add_option("--json", json_path, "write the curve and the fitted terms as JSON to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")
+      ->type_name("FILE");
+  app.add_option("--gap-factor", gap_factor, "a time step outside [tau0/G, tau0*G] splits the series")
+      ->default_val(1.5)
+      ->check(CLI::Range(1.000001, 1e6));
+  app.add_option("--confidence", confidence, "confidence level of the intervals (default one sigma, 0.683)")
+      ->check(CLI::Range(0.01, 0.9999));
+  app.add_option(
+         "--fit", fit_terms,
+         "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
+         "rrw (rate random walk), ramp (rate ramp)")
+      ->default_val("q,arw,bi,rrw,ramp");
+  app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
+  app.add_option("--edf-noise", edf_noise,
+                 "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
+                 "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
+      ->default_val("auto");
+  app.add_flag("-q,--quiet", quiet, "no notes on stderr");
+  return {&app, [a] { return run_allan(*a); }};
 }
 
 }  // namespace gyro::report

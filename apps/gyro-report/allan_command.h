@@ -12,11 +12,16 @@
 // log-log figure through the report's plplot renderer (figures.h).
 #pragma once
 
+#include <CLI/CLI.hpp>
+
+#include "gyro_apps/command_line.h"
+
 namespace gyro::report {
 
-/// Runs `gyro-report allan ...`: argv[0] is "allan", the rest its options.
-/// Returns the exit code: 0 success, 1 bad input (message on stderr naming
-/// the file), 2 usage error.
-int run_allan(int argc, char** argv);
+/// Adds `allan` to `parent` as a subcommand with its options and --help.
+/// Once `parent` has parsed a command line that chose it, run() runs it and
+/// returns the exit code: exit_code::ok, failed (bad input, the message on
+/// stderr naming the file) or usage (an option value it refuses).
+apps::Subcommand add_allan_command(CLI::App& parent);
 
 }  // namespace gyro::report

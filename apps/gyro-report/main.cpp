@@ -9,12 +9,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
-#include <string_view>
 #include <utility>
 
 #include "allan_command.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "recommend_command.h"
 #include "report_command.h"
@@ -79,16 +80,19 @@ Examples:
   gyro-report examples/campaign --plots out/figures --html out/report.html
   gyro-report --rounds regression_rounds.csv      # the paper's own rounds
 
-Subcommands (each has its own --help):
-  gyro-report allan FILE...   Allan deviation + IEEE 952 noise terms of a still recording
-  gyro-report recommend       the N and sample interval to use for a wait or a target slope
-  gyro-report predict         predicted mean/max slope for the paper's N beside its measurements
+The subcommands below each have their own --help (gyro-report allan --help).
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "gyro-report"};
-  app.get_formatter()->column_width(30);
+  auto formatter = std::make_shared<gyro::report::SubcommandListing>();
+  formatter->column_width(30);
+  app.formatter(formatter);
+  const gyro::apps::Subcommand allan = gyro::report::add_allan_command(app);
+  const gyro::apps::Subcommand recommend = gyro::report::add_recommend_command(app);
+  const gyro::apps::Subcommand predict = gyro::report::add_predict_command(app);
+  app.require_subcommand(0, 1);
 
   gyro::report::ReportRequest req;
   bool quiet = false;
@@ -140,12 +144,11 @@ int run(int argc, char** argv) {
       ->needs(predict_opt);
   app.add_flag("-q,--quiet", quiet, "no notes or progress on stderr (errors are still printed)");
 
-  if (const int rc = gyro::report::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (const int rc = gyro::apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (auto rc = gyro::apps::run_chosen(app, {allan, recommend, predict}, "gyro-report")) return *rc;
 
-  if (auto problem = gyro::report::usage_problem(req)) {
-    fmt::print(stderr, "gyro-report: {}\nRun with --help for more information.\n", *problem);
-    return gyro::exit_code::usage;
-  }
+  if (auto problem = gyro::report::usage_problem(req))
+    return gyro::apps::usage_error("gyro-report", *problem);
 
   gyro::report::Diagnostics diag;
   diag.note = [quiet](const std::string& line) {
@@ -166,11 +169,6 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    if (argc > 1 && std::string_view(argv[1]) == "allan") return gyro::report::run_allan(argc - 1, argv + 1);
-    if (argc > 1 && std::string_view(argv[1]) == "recommend")
-      return gyro::report::run_recommend(argc - 1, argv + 1);
-    if (argc > 1 && std::string_view(argv[1]) == "predict")
-      return gyro::report::run_predict(argc - 1, argv + 1);
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gyro-report: error: %s\n", e.what());

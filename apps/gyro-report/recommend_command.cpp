@@ -324,8 +324,7 @@ int fail(std::string_view cmd, const std::string& m) {
 }
 
 int usage(std::string_view cmd, const std::string& m) {
-  fmt::print(stderr, "gyro-report {}: {}\nRun with --help for more information.\n", cmd, m);
-  return exit_code::usage;
+  return apps::usage_error(fmt::format("gyro-report {}", cmd), m);
 }
 
 Result<std::vector<double>> parse_list(const std::string& text, std::string_view what) {
@@ -359,25 +358,16 @@ int emit(std::string_view cmd, const NoiseOptions& o, const std::string& text, c
   return exit_code::ok;
 }
 
-}  // namespace
-
-int run_recommend(int argc, char** argv) {
-  CLI::App app{std::string(kRecommendHelp) + "\n" + kNoiseHelp, "gyro-report recommend"};
-  app.get_formatter()->column_width(32);
+/// The options of `gyro-report recommend`, as parsed.
+struct RecommendArgs {
   NoiseOptions o;
   std::optional<double> max_wait_s, target_dps;
   std::string intervals = "0.001,0.002,0.005,0.01";
   int max_samples = 100000;
-  app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
-  app.add_option("--intervals", intervals, "candidate sample intervals, s, comma-separated")
-      ->default_val("0.001,0.002,0.005,0.01");
-  app.add_option("--max-samples", max_samples, "largest N considered")
-      ->default_val(100000)
-      ->check(CLI::Range(1, 10000000));
-  add_noise_options(app, o);
-  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+};
+
+int run_recommend(const RecommendArgs& args) {
+  const auto& [o, max_wait_s, target_dps, intervals, max_samples] = args;
   constexpr std::string_view cmd = "recommend";
   if (!max_wait_s && !target_dps) return usage(cmd, "give --max-wait-s, --target-slope-dps or both");
   auto dts = parse_list(intervals, "--intervals");
@@ -505,19 +495,15 @@ int run_recommend(int argc, char** argv) {
   return emit(cmd, o, t, j);
 }
 
-int run_predict(int argc, char** argv) {
-  CLI::App app{std::string(kPredictHelp) + "\n" + kNoiseHelp, "gyro-report predict"};
-  app.get_formatter()->column_width(32);
+/// The options of `gyro-report predict`, as parsed.
+struct PredictArgs {
   NoiseOptions o;
   std::string samples_text = "10,50,100,500,1000";
   double interval_s = 0.005;
-  app.add_option("--samples", samples_text, "the N to predict, comma-separated")
-      ->default_val("10,50,100,500,1000");
-  app.add_option("--interval-s", interval_s, "sample interval of the bias readings, s")
-      ->default_val(0.005)
-      ->check(CLI::Range(0.001, 1.0));
-  add_noise_options(app, o);
-  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+};
+
+int run_predict(const PredictArgs& args) {
+  const auto& [o, samples_text, interval_s] = args;
   constexpr std::string_view cmd = "predict";
   auto ns = parse_list(samples_text, "--samples");
   if (!ns) return usage(cmd, ns.error().message);
@@ -579,6 +565,37 @@ int run_predict(int argc, char** argv) {
   }
   if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
   return emit(cmd, o, t, j);
+}
+
+}  // namespace
+
+apps::Subcommand add_recommend_command(CLI::App& parent) {
+  CLI::App& app = subcommand(parent, "recommend", std::string(kRecommendHelp) + "\n" + kNoiseHelp, 32);
+  auto a = std::make_shared<RecommendArgs>();
+  auto& [o, max_wait_s, target_dps, intervals, max_samples] = *a;
+  app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
+  app.add_option("--intervals", intervals, "candidate sample intervals, s, comma-separated")
+      ->default_val("0.001,0.002,0.005,0.01");
+  app.add_option("--max-samples", max_samples, "largest N considered")
+      ->default_val(100000)
+      ->check(CLI::Range(1, 10000000));
+  add_noise_options(app, o);
+  return {&app, [a] { return run_recommend(*a); }};
+}
+
+apps::Subcommand add_predict_command(CLI::App& parent) {
+  CLI::App& app = subcommand(parent, "predict", std::string(kPredictHelp) + "\n" + kNoiseHelp, 32);
+  auto a = std::make_shared<PredictArgs>();
+  auto& [o, samples_text, interval_s] = *a;
+  app.add_option("--samples", samples_text, "the N to predict, comma-separated")
+      ->default_val("10,50,100,500,1000");
+  app.add_option("--interval-s", interval_s, "sample interval of the bias readings, s")
+      ->default_val(0.005)
+      ->check(CLI::Range(0.001, 1.0));
+  add_noise_options(app, o);
+  return {&app, [a] { return run_predict(*a); }};
 }
 
 Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options,

@@ -15,23 +15,26 @@
 // --predict overlay (Fig. 8 and 9, the summary, the JSON and the HTML).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gyro/result.h"
+#include "gyro_apps/command_line.h"
 
 namespace gyro::report {
 
-/// Runs `gyro-report recommend ...` (argv[0] is "recommend"). Exit code: 0
-/// success, 1 bad input (message on stderr), 2 usage error.
-int run_recommend(int argc, char** argv);
+/// Adds `recommend` to `parent` as a subcommand with its options and
+/// --help; run() runs the parsed subcommand and returns the exit code:
+/// exit_code::ok, failed (bad input, the message on stderr) or usage.
+apps::Subcommand add_recommend_command(CLI::App& parent);
 
-/// Runs `gyro-report predict ...` (argv[0] is "predict"): the predicted mean
-/// and expected maximum slope for a list of N at 5 ms beside the paper's
-/// measured values. Exit codes as run_recommend.
-int run_predict(int argc, char** argv);
+/// Adds `predict` to `parent` as a subcommand: the predicted mean and
+/// expected maximum slope for a list of N at 5 ms beside the paper's
+/// measured values. Exit codes as recommend's.
+apps::Subcommand add_predict_command(CLI::App& parent);
 
 /// The prediction overlaid on the main report (`gyro-report --predict`):
 /// where the noise comes from and how the Monte Carlo runs.

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <memory>
+#include <sstream>
 #include <utility>
 
 #include "json_input.h"
@@ -46,14 +48,21 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
   return t;
 }
 
-int parse_command_line(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // app.exit prints the help or the error; it returns 0 for a help request.
-    return app.exit(e) == 0 ? exit_code::ok : exit_code::usage;
-  }
-  return -1;
+CLI::App& subcommand(CLI::App& parent, const std::string& name, const std::string& help,
+                     std::size_t column_width) {
+  CLI::App* app = parent.add_subcommand(name, help);
+  // Its own formatter: the parent's (shared by default) lists subcommands by one line.
+  auto formatter = std::make_shared<CLI::Formatter>();
+  formatter->column_width(column_width);
+  app->formatter(formatter);
+  return *app;
+}
+
+std::string SubcommandListing::make_subcommand(const CLI::App* sub) const {
+  const std::string& help = sub->get_description();
+  std::stringstream out;
+  CLI::detail::format_help(out, sub->get_name(), help.substr(0, help.find('\n')), get_column_width());
+  return out.str();
 }
 
 }  // namespace gyro::report

@@ -1,9 +1,10 @@
 // Small helpers shared by gyro-report's subcommands (`allan`, `recommend`,
-// `predict`): JSON numbers, the command line's exit code, and the reader of the noise terms an
+// `predict`): their command line, JSON numbers, and the reader of the noise terms an
 // `allan --json` run wrote.
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -11,15 +12,23 @@
 #include "escape.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
-#include "gyro_apps/exit_code.h"
 
 namespace gyro::report {
 
-/// Parses a command line (the main command's or a subcommand's). Returns -1
-/// when the command should run, else its exit code: exit_code::ok after
-/// --help / --help-all, exit_code::usage after a parse error (CLI11 has printed
-/// the message either way).
-int parse_command_line(CLI::App& app, int argc, char** argv);
+/// Adds subcommand `name` to `parent` with `help` as the text atop its
+/// --help (its first line also lists it in the parent's --help, see
+/// SubcommandListing) and a formatter of its own, options `column_width`
+/// wide. The subcommand is owned by `parent`.
+CLI::App& subcommand(CLI::App& parent, const std::string& name, const std::string& help,
+                     std::size_t column_width);
+
+/// The main command's help formatter: lists each subcommand by the first
+/// line of its help ("gyro-report allan: overlapping Allan deviation ..."),
+/// not the whole text its own --help shows.
+class SubcommandListing : public CLI::Formatter {
+ public:
+  std::string make_subcommand(const CLI::App* sub) const override;
+};
 
 /// A JSON number in shortest round-trip form; `null` for NaN or infinity.
 std::string json_number(double v);

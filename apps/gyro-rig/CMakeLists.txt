@@ -27,7 +27,7 @@ endif()
 gyro_target_warnings(gyro_rig_core)
 
 add_executable(gyro-rig main.cpp)
-target_link_libraries(gyro-rig PRIVATE gyro_rig_core gyro_apps_exit_code CLI11::CLI11 fmt::fmt)
+target_link_libraries(gyro-rig PRIVATE gyro_rig_core gyro_apps_common CLI11::CLI11 fmt::fmt)
 gyro_target_warnings(gyro-rig)
 
 # Where an installed gyro-rig finds its firmware, relative to its own binary.

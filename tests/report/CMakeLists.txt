@@ -34,7 +34,7 @@ set(GYRO_REPORT_CASES
   json_campaign json_partial json_target json_file_equals_stdout truncated_warning
   rounds_paper rounds_one_condition text_tables csv_markdown stillness_flag
   error_bad_number error_missing_samples error_missing_yaw error_duplicate error_rounds_bad_number
-  error_missing_path error_empty_dir error_unwritable_output usage_errors help
+  error_missing_path error_empty_dir error_unwritable_output usage_errors usage_error_escaped subcommand_comes_first help
   hostile_input_escaped rounds_line_cap)
 foreach(case ${GYRO_REPORT_CASES})
   add_test(NAME report.${case}

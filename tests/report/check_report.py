@@ -413,6 +413,36 @@ def case_usage_errors():
     expect_error(["campaign", "--json", "-", "--csv", "-"], [], code=2)
 
 
+def case_usage_error_escaped():
+    # A usage error that echoes an argument (a bad option name, a bad value)
+    # shows its terminal controls escaped, as every other message does: the
+    # main command's CLI11 errors and its own checks, and the subcommands'
+    # (--plot-format shows its entry lower-cased: [2j).
+    esc = "\x1b[2J"
+    for args in (["--no-such" + esc, "campaign"], ["campaign", "--decimals", "4" + esc],
+                 ["campaign", "--plots", "out", "--plot-format", "png," + esc],
+                 ["allan", "campaign/n10/z_first.csv", "--taus", esc], ["allan", "--bogus" + esc, "x.csv"],
+                 ["recommend", "--max-wait-s", "1", "--intervals", esc], ["predict", "--samples", esc]):
+        rc, out, err = run_bytes(*args, cwd=rt.FIX)
+        check(rc == 2, f"gyro-report {args!r}: exit {rc}, expected 2; stderr: {err!r}")
+        check(b"\x1b" not in err, f"gyro-report {args!r}: raw ESC on stderr: {err!r}")
+        check(b"\\x1b[2" in err, f"gyro-report {args!r}: the argument is not shown escaped: {err!r}")
+        check(b"Run with --help for more information." in err, f"gyro-report {args!r}: no hint: {err!r}")
+
+
+def case_subcommand_comes_first():
+    # CLI11 finds a subcommand's name anywhere: a PATH or an option of the
+    # main command before it would be dropped silently, so it is refused.
+    for args, sub, given in ((["campaign", "allan", "campaign/n10/z_first.csv"], "allan", "PATH"),
+                             (["--decimals", "3", "predict"], "predict", "--decimals")):
+        err = expect_error(args, [f"'{sub}' is a subcommand", given], code=2)
+        check("Run with --help" in err, f"no hint: {err}")
+    rc, out, err = run("--help")
+    check(rc == 0 and "Subcommands:" in out, f"--help lists no subcommands:\n{out}")
+    for cmd in ("allan", "recommend", "predict"):
+        check(f"gyro-report {cmd}:" in out, f"--help does not list {cmd}:\n{out}")
+
+
 def case_help():
     rc, out, err = run("--help")
     check(rc == 0, f"--help: exit {rc}")

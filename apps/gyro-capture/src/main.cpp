@@ -21,6 +21,7 @@
 #include "capture_host.h"
 #include "dir_lock.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "live.h"
 #include "options.h"
@@ -140,28 +141,25 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string_view(argv[1]) == "stream") return stream_main(argc - 1, argv + 1);
-  if (argc >= 2 && std::string_view(argv[1]) == "attach") {
-    if (argc != 3) {
-      std::fprintf(stderr, "usage: gyro-capture attach SOCKET\n");
-      return gyro::exit_code::usage;
-    }
-    return run_attach(argv[2]);
-  }
   CaptureOptions opt;
   CLI::App app{"gyro-capture: runs the gyro-drift campaign and writes one log per run"};
   add_options(app, opt);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    // The message may quote an argument (a file name): shown escaped.
-    std::fprintf(stderr, "%s\nRun with --help for more information.\n", gyro::escape_control(e.what()).c_str());
-    return gyro::exit_code::usage;
-  }
+  std::string socket_path;
+  CLI::App* attach = app.add_subcommand(
+      "attach", "gyro-capture attach SOCKET: the terminal UI of a running daemon (--daemon --socket SOCKET)");
+  attach->add_option("SOCKET", socket_path, "the daemon's --socket")->required();
+  const gyro::apps::Subcommand stream = add_stream_command(app);
+  // A subcommand needs none of the campaign's options (--port or --replay).
+  for (CLI::App* sub : {attach, stream.command}) CLI::TriggerOff(sub, app.get_option_group("source"));
+  app.require_subcommand(0, 1);
+  if (const int rc = gyro::apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  const gyro::apps::Subcommand attach_ui{attach, [&socket_path] { return run_attach(socket_path.c_str()); }};
+  if (auto rc = gyro::apps::run_chosen(app, {stream, attach_ui}, "gyro-capture")) return *rc;
+
   auto config = make_config(opt);
   if (!config) {
-    std::fprintf(stderr, "gyro-capture: %s\n", config.error().message.c_str());
+    // The message may quote an option's value.
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(config.error().message).c_str());
     return gyro::exit_code::usage;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));

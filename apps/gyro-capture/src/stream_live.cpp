@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -235,30 +236,8 @@ class LiveStream {
   std::optional<std::string> port_error_;
 };
 
-}  // namespace
-
-int stream_main(int argc, char** argv) {
-  StreamOptions opt;
-  CLI::App app{
-      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
-      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)"};
-  app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")->capture_default_str();
-  app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
-  app.add_option("--out", opt.out, "the file to write (FILE.partial until complete; never overwritten)")
-      ->required();
-  app.add_option("--seconds", opt.config.seconds, "length of the recording, device time (warm the sensor up first)")
-      ->capture_default_str();
-  app.add_option("--stream-interval-us", opt.config.interval_us,
-                 "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
-      ->capture_default_str();
-  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
-  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? gyro::exit_code::ok : gyro::exit_code::usage;
-  }
+/// Runs the parsed subcommand (its options checked here first).
+int run_stream(StreamOptions& opt) {
   if (auto ok = validate(opt.config); !ok) {
     line(ok.error().message);
     return gyro::exit_code::usage;
@@ -286,6 +265,33 @@ int stream_main(int argc, char** argv) {
   opt.adapter = adapter_metadata(adapter);
   LiveStream live(opt, std::move(*port));
   return live.run();
+}
+
+}  // namespace
+
+apps::Subcommand add_stream_command(CLI::App& parent) {
+  auto state = std::make_shared<StreamOptions>();
+  StreamOptions& opt = *state;
+  CLI::App& app = *parent.add_subcommand(
+      "stream",
+      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
+      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)");
+  app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")
+      ->capture_default_str();
+  app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
+  app.add_option("--out", opt.out, "the file to write (FILE.partial until complete; never overwritten)")
+      ->required();
+  app.add_option("--seconds", opt.config.seconds,
+                 "length of the recording, device time (warm the sensor up first)")
+      ->capture_default_str();
+  app.add_option("--stream-interval-us", opt.config.interval_us,
+                 "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
+      ->capture_default_str();
+  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")
+      ->capture_default_str();
+  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")
+      ->capture_default_str();
+  return {&app, [state] { return run_stream(*state); }};
 }
 
 }  // namespace gyro::capture

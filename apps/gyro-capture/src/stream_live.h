@@ -6,13 +6,19 @@
 // gone) keeps its .partial with every sample received. An existing FILE is
 // never overwritten.
 //
-// Exit codes as the campaign's: 0 complete, 1 error, 2 bad command line, 3
-// stopped by a signal.
+// Exit codes as the campaign's (gyro_apps/exit_code.h): ok complete, failed,
+// usage, stopped by a signal.
 #pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "gyro_apps/command_line.h"
 
 namespace gyro::capture {
 
-/// Parses the subcommand's options (argv[0] is "stream") and runs it.
-int stream_main(int argc, char** argv);
+/// Adds `stream` to `parent` as a subcommand with its options and --help;
+/// once `parent` has parsed a command line that chose it, run() checks its
+/// options (exit_code::usage) and records.
+apps::Subcommand add_stream_command(CLI::App& parent);
 
 }  // namespace gyro::capture
