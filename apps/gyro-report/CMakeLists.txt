@@ -17,15 +17,17 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 add_library(gyro_report_core STATIC
   allan_command.cpp
   escape.cpp
-  figures.cpp
   html.cpp
   inputs.cpp
   json_input.cpp
   outputs.cpp
+  paper_figures.cpp
+  plot_renderer.cpp
   recommend_command.cpp
   report_command.cpp
   stillness.cpp
-  subcommand_util.cpp)
+  subcommand_util.cpp
+  svg_markup.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_common CLI11::CLI11 fmt::fmt
                                        nlohmann_json::nlohmann_json PRIVATE PkgConfig::PLPLOT)

@@ -16,13 +16,13 @@
 #include <string_view>
 #include <vector>
 
-#include "figures.h"
 #include "gyro/allan.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
+#include "plot_renderer.h"
 #include "report.h"
 #include "subcommand_util.h"
 

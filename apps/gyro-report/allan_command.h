@@ -9,7 +9,7 @@
 // (and each piece between gaps or NaN inside one) is a segment of its own.
 // Output: a text table and the fitted terms on stdout, `--json FILE|-` with
 // the curve and the terms (the names of gyro::describe()), `--plot FILE` a
-// log-log figure through the report's plplot renderer (figures.h).
+// log-log figure through the report's plplot renderer (plot_renderer.h).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -16,7 +16,7 @@ namespace gyro::report {
 struct HtmlFigure {
   std::string stem;     ///< the figure's file stem ("yaw_n10", "average_slope", "max_slope")
   std::string caption;  ///< one sentence under it (plain text; escaped here)
-  std::string svg;      ///< an inline <svg> element (figures.h inline_svg())
+  std::string svg;      ///< an inline <svg> element (svg_markup.h inline_svg())
 };
 
 /// The page: a headline (the reductions), the summary over N with Fig. 8

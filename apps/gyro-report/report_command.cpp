@@ -15,6 +15,7 @@
 
 #include "gyro/text_escape.h"
 #include "html.h"
+#include "svg_markup.h"
 
 namespace gyro::report {
 namespace {

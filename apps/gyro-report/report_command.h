@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "figures.h"
 #include "gyro/campaign.h"
 #include "gyro/result.h"
+#include "paper_figures.h"
 #include "recommend_command.h"
 #include "report.h"
 

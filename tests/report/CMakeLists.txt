@@ -25,7 +25,7 @@ endif()
 # - test_report_inputs: finding and fitting run logs, --rounds, the reading
 #   interval (inputs.cpp);
 # - test_report_outputs: the text, JSON, CSV and Markdown tables (outputs.cpp);
-# - test_report_figures: the data series of the paper's figures (figures.cpp).
+# - test_report_figures: the data series of the paper's figures (paper_figures.cpp).
 foreach(name test_report_json_input test_report_inputs test_report_outputs test_report_figures)
   gyro_add_gtest(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp LIBS gyro_report_core)
 endforeach()

@@ -1,4 +1,4 @@
-// gyro_report_core's figure data (apps/gyro-report/figures.h): the series of
+// gyro_report_core's figure data (apps/gyro-report/paper_figures.h): the series of
 // the paper's Fig. 3-9 built from a small campaign with exact numbers
 // (report_test_campaign.h) and its traces, and the --predict overlay. The
 // data, not the drawing: the SVG/PNG/PDF bytes are report.golden's and
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "figures.h"
+#include "paper_figures.h"
 #include "report_command.h"
 #include "report_test_campaign.h"
 

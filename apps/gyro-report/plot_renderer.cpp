@@ -1,6 +1,6 @@
-// gyro-report's figures (see figures.h): the paper's plots as data, and one
-// plplot/cairo renderer into memory.
-#include "figures.h"
+// gyro-report's plot renderer (see plot_renderer.h): one plplot/cairo
+// renderer into memory for every format, and the figure files.
+#include "plot_renderer.h"
 
 #include <fmt/format.h>
 #include <plstream.h>
@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <map>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -20,6 +19,8 @@
 #include <tuple>
 
 #include "escape.h"
+#include "report.h"
+#include "svg_markup.h"
 
 namespace gyro::report {
 namespace {
@@ -37,24 +38,6 @@ constexpr PLINT kWhite = 0, kBlack = 1, kGrid = 2, kMidGrey = 3, kFirstSeries = 
 constexpr auto kFirstBand = kFirstSeries + static_cast<PLINT>(kSeriesRgb.size());  ///< the palette's tints
 constexpr auto kColours = kFirstBand + static_cast<PLINT>(kSeriesRgb.size());
 constexpr double kBandTint = 0.25;  ///< a band's colour: this much of the series colour, the rest white
-
-/// The paper's figure number for a yaw plot of N, 0 when N is not one of its.
-int paper_yaw_figure(int samples) {
-  switch (samples) {
-    case 10:
-      return 3;
-    case 50:
-      return 4;
-    case 100:
-      return 5;
-    case 500:
-      return 6;
-    case 1000:
-      return 7;
-    default:
-      return 0;
-  }
-}
 
 /// plplot treats '#' as its escape character: double it in text.
 std::string pl_text(std::string_view s) {
@@ -98,199 +81,6 @@ struct MemBuffer {
   std::size_t size = 0;
   ~MemBuffer() { std::free(data); }
 };
-
-}  // namespace
-
-std::string_view format_name(PlotFormat f) noexcept {
-  switch (f) {
-    case PlotFormat::png:
-      return "png";
-    case PlotFormat::svg:
-      return "svg";
-    case PlotFormat::pdf:
-      return "pdf";
-  }
-  return "?";
-}
-
-Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
-  std::vector<PlotFormat> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = list.find(',', start);
-    std::string item(
-        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    for (char& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
-    while (!item.empty() && item.back() == ' ') item.pop_back();
-    std::optional<PlotFormat> f;
-    for (PlotFormat candidate : {PlotFormat::png, PlotFormat::svg, PlotFormat::pdf}) {
-      if (item == format_name(candidate)) f = candidate;
-    }
-    if (!f) {
-      return make_error(
-          Errc::invalid_argument,
-          fmt::format("--plot-format: '{}' is not a format (give png, svg, pdf, comma-separated)", item));
-    }
-    if (std::find(out.begin(), out.end(), *f) != out.end()) {
-      return make_error(Errc::invalid_argument, fmt::format("--plot-format: '{}' given twice", item));
-    }
-    out.push_back(*f);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-std::vector<Figure> campaign_figures(const Campaign& c, const std::vector<RunTrace>& traces) {
-  std::vector<Figure> figures;
-  // Fig. 3-7: yaw against time, one per N, rounds overlaid.
-  std::map<int, std::vector<const RunTrace*>> by_n;
-  for (const RunTrace& t : traces) by_n[t.samples].push_back(&t);
-  for (auto& [n, runs] : by_n) {
-    std::sort(runs.begin(), runs.end(),
-              [](const RunTrace* a, const RunTrace* b) { return a->round < b->round; });
-    Figure fig;
-    fig.stem = fmt::format("yaw_n{}", n);
-    const int number = paper_yaw_figure(n);
-    const std::string paper = number > 0 ? fmt::format(" (paper Fig. {})", number) : std::string();
-    fig.plot.title = fmt::format("Yaw against time, N = {}, {} round{}{}", n, runs.size(),
-                                 runs.size() == 1 ? "" : "s", paper);
-    fig.plot.x_label = "Time since the first reading, t (s)";
-    fig.plot.y_label = "Yaw (deg)";
-    fig.plot.zero_line = true;
-    for (const RunTrace* r : runs) {
-      Series s;
-      s.label = fmt::format("Round {}", r->round);
-      for (const XYPoint& p : r->points) {
-        s.x.push_back(p.x);
-        s.y.push_back(p.y);
-      }
-      fig.plot.series.push_back(std::move(s));
-    }
-    fig.caption = fmt::format(
-        "Integrated yaw of the still sensor against time for N = {} ({} round{}, one line each; at most {} "
-        "points a "
-        "run, min/max kept per bucket so spikes show). The ideal angle is 0 deg (dashed).",
-        n, runs.size(), runs.size() == 1 ? "" : "s", kTracePoints);
-    figures.push_back(std::move(fig));
-  }
-
-  // Fig. 8: average slope with standard-error bars; Fig. 9: maximum slope.
-  // Both on a log N axis ticked at the N measured, y from 0, points
-  // marked and labelled with their values.
-  auto slope_against_n = [](std::string stem, std::string title, std::string y_label) {
-    Figure f;
-    f.stem = std::move(stem);
-    f.plot.title = std::move(title);
-    f.plot.x_label = "Samples for the bias estimate, N (log scale)";
-    f.plot.y_label = std::move(y_label);
-    f.plot.log_x = true;
-    f.plot.x_ticks_at_data = true;
-    f.plot.y_from_zero = true;
-    return f;
-  };
-  auto marked = [](std::string label) {
-    Series se;
-    se.label = std::move(label);
-    se.markers = true;
-    se.values = true;
-    return se;
-  };
-  Figure avg = slope_against_n("average_slope", "Average drift slope against N (paper Fig. 8)",
-                               "Average drift slope (deg/s)");
-  Series a = marked("Average of the rounds +- 1 standard error");
-  bool any_se = false;
-  for (const Condition& cond : c.conditions) {
-    a.x.push_back(cond.samples);
-    a.y.push_back(cond.average.slope_dps);
-    a.y_err.push_back(cond.standard_error ? cond.standard_error->slope_dps : 0.0);
-    any_se = any_se || cond.standard_error.has_value();
-  }
-  if (!any_se) {
-    a.y_err.clear();
-    a.label = "Average of the rounds (one round: no standard error)";
-  }
-  avg.plot.series.push_back(std::move(a));
-  avg.caption =
-      "Average drift slope of the rounds at each N, with error bars of one standard error (sample standard "
-      "deviation / sqrt(rounds)).";
-  figures.push_back(std::move(avg));
-
-  Figure mx = slope_against_n("max_slope", "Maximum drift slope against N (paper Fig. 9)",
-                              "Maximum drift slope (deg/s)");
-  Series m = marked("Largest slope of the rounds");
-  for (const Condition& cond : c.conditions) {
-    m.x.push_back(cond.samples);
-    m.y.push_back(cond.max_slope_dps);
-  }
-  mx.plot.series.push_back(std::move(m));
-  mx.caption = "The largest drift slope among the rounds at each N (the worst run).";
-  figures.push_back(std::move(mx));
-  return figures;
-}
-
-void overlay_prediction(std::vector<Figure>& figures, const PredictionOverlay& p) {
-  for (Figure& fig : figures) {
-    const bool avg = fig.stem == "average_slope", mx = fig.stem == "max_slope";
-    if (!avg && !mx) continue;
-    const std::vector<double>& y = avg ? p.mean_dps : p.expected_max_dps;
-    if (y.empty() || y.size() != p.samples.size()) continue;
-    const std::vector<double>& lo = avg ? p.mean_low_dps : p.max_low_dps;
-    const std::vector<double>& hi = avg ? p.mean_high_dps : p.max_high_dps;
-    const bool band = lo.size() == y.size() && hi.size() == y.size() &&
-                      std::any_of(lo.begin(), lo.end(), [](double v) { return std::isfinite(v); });
-    if (!fig.plot.series.empty()) {
-      Series& measured = fig.plot.series.front();
-      measured.label = avg ? (measured.y_err.empty() ? "measured (mean)" : "measured (mean +- 1 SE)")
-                           : "measured (largest round)";
-      measured.colour = 0;  // its colour without the prediction
-    }
-    fig.plot.legend_inside = true;
-    Series s;
-    const std::string rounds = fmt::format("{} round{}", p.rounds, p.rounds == 1 ? "" : "s");
-    if (avg) {
-      s.label = band ? fmt::format("predicted ({}): mean +- 1 SE of {}", p.model, rounds)
-                     : fmt::format("predicted ({}): mean", p.model);
-    } else {
-      s.label = band ? fmt::format("predicted ({}): max of {}, {:.0f}-{:.0f} % band", p.model, p.rounds,
-                                   100 * p.max_low_probability, 100 * p.max_high_probability)
-                     : fmt::format("predicted ({}): expected max of {}", p.model, p.rounds);
-    }
-    s.colour = 1;
-    s.x = p.samples;
-    s.y = y;
-    s.markers = true;
-    if (band) {
-      s.band = true;
-      s.y_low = lo;
-      s.y_high = hi;
-    }
-    // Behind the measured points: the prediction goes first.
-    fig.plot.series.insert(fig.plot.series.begin(), std::move(s));
-    if (avg) {
-      fig.caption += fmt::format(
-          " The line is the predicted mean slope from the noise model ({}; closed form){}.", p.model,
-          band ? fmt::format("; the shaded band is the mean +- the standard error of an average over {} "
-                             "(the closed form's standard deviation of one run's slope / sqrt({})), the "
-                             "spread the measured average should show",
-                             rounds, p.rounds)
-               : "");
-    } else {
-      fig.caption += fmt::format(
-          " The line is the predicted expected maximum over {} from the noise model ({}; Monte Carlo){}.",
-          rounds, p.model,
-          band ? fmt::format(
-                     "; the shaded band holds the maximum of {} with {:.0f} % probability (its {:.0f} % "
-                     "to {:.0f} % quantiles)",
-                     rounds, 100 * (p.max_high_probability - p.max_low_probability),
-                     100 * p.max_low_probability, 100 * p.max_high_probability)
-               : "");
-    }
-  }
-}
-
-namespace {
 
 /// log10 of v on a log axis (nullopt for v <= 0 or non-finite), v itself on a linear one.
 std::optional<double> axis_value(double v, bool log) {
@@ -677,43 +467,55 @@ void draw(plstream& pls, const Plot& plot, const Layout& lay) {
   }
 }
 
-/// Adds <title> and <desc> right after the root <svg ...> tag.
-Result<std::string> annotate_svg(std::string svg, const Plot& plot, const Layout& lay) {
-  const std::size_t root = svg.find("<svg");
-  std::size_t close = root == std::string::npos ? std::string::npos : svg.find('>', root);
-  if (close == std::string::npos) {
-    return make_error(Errc::io_error,
-                      fmt::format("plot '{}': the SVG driver wrote no <svg> element", plot.title));
-  }
-  std::string desc = "x axis: " + plot.x_label + "; y axis: " + plot.y_label;
-  std::string labels;
-  for (const Series& s : plot.series) {
-    if (!s.label.empty()) labels += (labels.empty() ? "" : ", ") + s.label;
-  }
-  if (!labels.empty()) desc += "; series: " + labels;
-  for (const auto& [name, ticks, log] :
-       {std::tuple{"x", &lay.x_ticks, plot.log_x}, std::tuple{"y", &lay.y_ticks, plot.log_y}}) {
-    if (!log || ticks->empty()) continue;
-    std::string list;
-    for (const Tick& t : *ticks) list += (list.empty() ? "" : ", ") + t.plain_text;
-    desc += fmt::format("; {} axis (log) ticks: {}", name, list);
-  }
-  // cairo sizes the page in pt; in px it opens at the PNG's size (the
-  // viewBox is the same, so only the default display size changes).
-  for (const std::string_view attr : {"width=\"", "height=\""}) {
-    const std::size_t a = svg.find(attr, root);
-    const std::size_t e = a == std::string::npos ? std::string::npos : svg.find('"', a + attr.size());
-    if (e != std::string::npos && e < close && e >= 2 && svg.compare(e - 2, 2, "pt") == 0) {
-      svg.erase(e - 2, 2);
-      close -= 2;
-    }
-  }
-  svg.insert(close + 1,
-             "\n<title>" + xml_escape(plot.title) + "</title>\n<desc>" + xml_escape(desc) + "</desc>");
-  return svg;
+/// The ticks' labels as plain text, for the SVG's <desc>.
+std::vector<std::string> plain_texts(const std::vector<Tick>& ticks) {
+  std::vector<std::string> out;
+  for (const Tick& t : ticks) out.push_back(t.plain_text);
+  return out;
 }
 
 }  // namespace
+
+std::string_view format_name(PlotFormat f) noexcept {
+  switch (f) {
+    case PlotFormat::png:
+      return "png";
+    case PlotFormat::svg:
+      return "svg";
+    case PlotFormat::pdf:
+      return "pdf";
+  }
+  return "?";
+}
+
+Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
+  std::vector<PlotFormat> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = list.find(',', start);
+    std::string item(
+        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    for (char& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    std::optional<PlotFormat> f;
+    for (PlotFormat candidate : {PlotFormat::png, PlotFormat::svg, PlotFormat::pdf}) {
+      if (item == format_name(candidate)) f = candidate;
+    }
+    if (!f) {
+      return make_error(
+          Errc::invalid_argument,
+          fmt::format("--plot-format: '{}' is not a format (give png, svg, pdf, comma-separated)", item));
+    }
+    if (std::find(out.begin(), out.end(), *f) != out.end()) {
+      return make_error(Errc::invalid_argument, fmt::format("--plot-format: '{}' given twice", item));
+    }
+    out.push_back(*f);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
 
 Result<std::string> render(const Plot& plot, PlotFormat f) {
   auto ext = data_extent(plot);
@@ -748,7 +550,8 @@ Result<std::string> render(const Plot& plot, PlotFormat f) {
   if (bytes.empty())
     return make_error(Errc::io_error,
                       fmt::format("plot '{}': the {} driver wrote nothing", plot.title, format_name(f)));
-  if (f == PlotFormat::svg) return annotate_svg(std::move(bytes), plot, lay);
+  if (f == PlotFormat::svg)
+    return annotate_svg(std::move(bytes), plot, plain_texts(lay.x_ticks), plain_texts(lay.y_ticks));
   return bytes;
 }
 
@@ -773,37 +576,6 @@ Result<std::vector<std::filesystem::path>> write_figures(const std::filesystem::
     }
   }
   return written;
-}
-
-std::string inline_svg(std::string_view svg, std::string_view id_prefix) {
-  std::string s(svg);
-  auto replace_all = [&s](std::string_view from, std::string_view to) {
-    std::size_t pos = 0;
-    while ((pos = s.find(from, pos)) != std::string::npos) {
-      s.replace(pos, from.size(), to);
-      pos += to.size();
-    }
-  };
-  if (const std::size_t root = s.find("<svg"); root != std::string::npos) s.erase(0, root);  // the XML prolog
-  replace_all(" xmlns=\"http://www.w3.org/2000/svg\"", "");
-  replace_all(" xmlns:xlink=\"http://www.w3.org/1999/xlink\"", "");
-  replace_all("xlink:href=\"#", "href=\"#");
-  replace_all("id=\"", fmt::format("id=\"{}", id_prefix));
-  replace_all("href=\"#", fmt::format("href=\"#{}", id_prefix));
-  replace_all("url(#", fmt::format("url(#{}", id_prefix));
-  // Size by CSS: drop the root's fixed width/height (in pt), keep the viewBox.
-  const std::size_t close = s.find('>');
-  if (close != std::string::npos) {
-    std::string root = s.substr(0, close);
-    for (std::string_view attr : {" width=\"", " height=\""}) {
-      const std::size_t a = root.find(attr);
-      if (a == std::string::npos) continue;
-      const std::size_t e = root.find('"', a + attr.size());
-      if (e != std::string::npos) root.erase(a, e + 1 - a);
-    }
-    s = root + " role=\"img\"" + s.substr(close);
-  }
-  return s;
 }
 
 }  // namespace gyro::report
