@@ -17,11 +17,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "file_publish.h"
+#include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"
 #include "stream_session.h"
@@ -143,11 +145,11 @@ class LiveStream {
     if (!session_.message().empty()) line(session_.message());
     if (port_error_) line(*port_error_);
     switch (session_.outcome()) {
-      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return 0;
-      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return 3;
+      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return gyro::exit_code::ok;
+      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return gyro::exit_code::stopped;
       default:
         if (std::filesystem::exists(files_.partial_path())) line(fmt::format("kept {}", files_.partial_path()));
-        return 1;
+        return gyro::exit_code::failed;
     }
   }
 
@@ -234,49 +236,27 @@ class LiveStream {
   std::optional<std::string> port_error_;
 };
 
-}  // namespace
-
-int stream_main(int argc, char** argv) {
-  StreamOptions opt;
-  CLI::App app{
-      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
-      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)"};
-  app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")->capture_default_str();
-  app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
-  app.add_option("--out", opt.out, "the file to write (FILE.partial until complete; never overwritten)")
-      ->required();
-  app.add_option("--seconds", opt.config.seconds, "length of the recording, device time (warm the sensor up first)")
-      ->capture_default_str();
-  app.add_option("--stream-interval-us", opt.config.interval_us,
-                 "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
-      ->capture_default_str();
-  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")->capture_default_str();
-  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+/// Runs the parsed subcommand (its options checked here first).
+int run_stream(StreamOptions& opt) {
   if (auto ok = validate(opt.config); !ok) {
     line(ok.error().message);
-    return 2;
+    return gyro::exit_code::usage;
   }
   if (opt.baud <= 0) {
     line(fmt::format("--baud: must be > 0, got {}", opt.baud));
-    return 2;
+    return gyro::exit_code::usage;
   }
   for (const std::string& p : {opt.out, opt.out + ".partial"}) {
     std::error_code ec;
     if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) {  // a dangling symlink too
       line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
-      return 1;
+      return gyro::exit_code::failed;
     }
   }
   auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
   if (!port) {
     line(port.error().message);
-    return 1;
+    return gyro::exit_code::failed;
   }
   for (const std::string& note : port->notes()) line(note);
   // The stream has no reply window: the adapter is reported, never refused.
@@ -285,6 +265,33 @@ int stream_main(int argc, char** argv) {
   opt.adapter = adapter_metadata(adapter);
   LiveStream live(opt, std::move(*port));
   return live.run();
+}
+
+}  // namespace
+
+apps::Subcommand add_stream_command(CLI::App& parent) {
+  auto state = std::make_shared<StreamOptions>();
+  StreamOptions& opt = *state;
+  CLI::App& app = *parent.add_subcommand(
+      "stream",
+      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
+      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)");
+  app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")
+      ->capture_default_str();
+  app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
+  app.add_option("--out", opt.out, "the file to write (FILE.partial until complete; never overwritten)")
+      ->required();
+  app.add_option("--seconds", opt.config.seconds,
+                 "length of the recording, device time (warm the sensor up first)")
+      ->capture_default_str();
+  app.add_option("--stream-interval-us", opt.config.interval_us,
+                 "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
+      ->capture_default_str();
+  app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")
+      ->capture_default_str();
+  app.add_option("--progress-s", opt.progress_s, "seconds between progress lines (0: none)")
+      ->capture_default_str();
+  return {&app, [state] { return run_stream(*state); }};
 }
 
 }  // namespace gyro::capture
