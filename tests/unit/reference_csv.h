@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -16,7 +17,9 @@ namespace gyro::testdata {
 /// The rows of tests/fixtures/allan/<name> after its header, each split at
 /// commas; a missing file fails the calling test and gives no rows.
 inline std::vector<std::vector<std::string>> read_reference_csv(const std::string& name) {
-  std::ifstream in(std::string(GYRO_FIXTURES_DIR) + "/allan/" + name);
+  // (A path, not std::string operator+: GCC 12 at -O2 warns -Warray-bounds
+  // inside libstdc++ on that concatenation, a false positive.)
+  std::ifstream in(std::filesystem::path(GYRO_FIXTURES_DIR) / "allan" / name);
   EXPECT_TRUE(in.good()) << "missing fixture " << name;
   std::vector<std::vector<std::string>> rows;
   std::string line;
