@@ -1,7 +1,7 @@
-// reference_csv.h: reads the reference tables of tests/fixtures/allan/ (made
-// by make_reference.py with scipy and allantools): a header line, then rows
-// of plain comma-separated cells. Shared by test_allan.cpp and
-// test_chi_square.cpp.
+// reference_csv.h: reads the tests' reference tables (tests/fixtures/allan/,
+// made by make_reference.py with scipy and allantools; the paper's tables in
+// tests/fixtures/paper/): a header line, then rows of plain comma-separated
+// cells. Shared by the unit suites that compare against them.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -14,13 +14,11 @@
 
 namespace gyro::testdata {
 
-/// The rows of tests/fixtures/allan/<name> after its header, each split at
+/// The rows of the CSV file at `path` after its header line, each split at
 /// commas; a missing file fails the calling test and gives no rows.
-inline std::vector<std::vector<std::string>> read_reference_csv(const std::string& name) {
-  // (A path, not std::string operator+: GCC 12 at -O2 warns -Warray-bounds
-  // inside libstdc++ on that concatenation, a false positive.)
-  std::ifstream in(std::filesystem::path(GYRO_FIXTURES_DIR) / "allan" / name);
-  EXPECT_TRUE(in.good()) << "missing fixture " << name;
+inline std::vector<std::vector<std::string>> read_csv_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << "cannot open " << path;
   std::vector<std::vector<std::string>> rows;
   std::string line;
   std::getline(in, line);  // header
@@ -32,6 +30,13 @@ inline std::vector<std::vector<std::string>> read_reference_csv(const std::strin
     rows.push_back(cells);
   }
   return rows;
+}
+
+/// read_csv_rows() of tests/fixtures/allan/<name>. (A path, not std::string
+/// operator+: GCC 12 at -O2 warns -Warray-bounds inside libstdc++ on that
+/// concatenation, a false positive.)
+inline std::vector<std::vector<std::string>> read_reference_csv(const std::string& name) {
+  return read_csv_rows(std::filesystem::path(GYRO_FIXTURES_DIR) / "allan" / name);
 }
 
 }  // namespace gyro::testdata

@@ -7,33 +7,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "reference_csv.h"
 
 namespace {
 
 using gyro::Errc;
 
-/// Reads a CSV with a header row into rows of fields.
-std::vector<std::vector<std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << "cannot open " << path;
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    rows.push_back(fields);
-  }
-  return rows;
-}
+using gyro::testdata::read_csv_rows;
 
 TEST(Aggregate, HandComputedSummary) {
   // setup: {1, 2, 3, 4}: mean 2.5, sum of squares 5, sd sqrt(5/3), se sd/2
@@ -116,13 +101,13 @@ TEST(Aggregate, ReductionPercent) {
 TEST(Aggregate, ReproducesThePaperTables) {
   // setup: per-round coefficients grouped by N, and the printed summaries
   std::map<int, std::vector<std::vector<double>>> rounds;  // N -> [intercept, slope, r2] columns
-  for (const auto& row : read_csv(GYRO_FIXTURES_DIR "/paper/regression_rounds.csv")) {
+  for (const auto& row : read_csv_rows(GYRO_FIXTURES_DIR "/paper/regression_rounds.csv")) {
     ASSERT_EQ(row.size(), 5u);
     auto& cols = rounds[std::stoi(row[0])];
     cols.resize(3);
     for (std::size_t c = 0; c < 3; ++c) cols[c].push_back(std::stod(row[2 + c]));
   }
-  const auto summary = read_csv(GYRO_FIXTURES_DIR "/paper/regression_summary.csv");
+  const auto summary = read_csv_rows(GYRO_FIXTURES_DIR "/paper/regression_summary.csv");
   ASSERT_EQ(summary.size(), 10u);
   ASSERT_EQ(rounds.size(), 5u);
   // act / check: every Average and Standard error cell within 0.0001
