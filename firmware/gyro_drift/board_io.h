@@ -24,8 +24,9 @@ namespace board {
 const uint32_t kI2cTimeoutUs = 3000;
 /// I2C clock (the MPU6050 supports 400 kHz fast mode).
 const uint32_t kI2cClockHz = 400000;
-/// UART speed (the paper's 115200 8N1).
-const unsigned long kUartBaud = 115200;
+/// UART speed after reset (the paper's 115200 8N1); the 'B' command
+/// switches to wire::kBaudFast and back (SerialOut::set_baud).
+const unsigned long kUartBaud = gyro::wire::kBaudDefault;
 /// Received bytes handled per loop() pass before poll() runs.
 const uint8_t kMaxBytesPerLoop = 16;
 
@@ -125,6 +126,14 @@ class WireBus : public gyro::fw::I2cBus {
 class SerialOut : public gyro::fw::Output {
  public:
   void write(const uint8_t* data, size_t n) override { Serial.write(data, n); }
+  /// flush() waits until the last byte has left the shift register, so
+  /// what was written goes out at the old baud; begin() keeps the receive
+  /// buffer (it only sets UBRR0, U2X0 and the enables). At 500000 the
+  /// core picks U2X with UBRR0 = 3: exactly 500000 at 16 MHz.
+  void set_baud(uint32_t baud) override {
+    Serial.flush();
+    Serial.begin(baud);
+  }
 };
 
 }  // namespace board

@@ -12,8 +12,8 @@ namespace gyro {
 namespace {
 
 constexpr std::array<std::size_t, kFrameKindCount> kSizes = {
-    wire::kPaperFrameSize,       wire::kExtendedFrameSize, wire::kIdentityFrameSize,
-    wire::kCalibrationFrameSize, wire::kAckFrameSize,      wire::kRateFrameSize};
+    wire::kPaperFrameSize, wire::kExtendedFrameSize, wire::kIdentityFrameSize,    wire::kCalibrationFrameSize,
+    wire::kAckFrameSize,   wire::kRateFrameSize,     wire::kTemperatureFrameSize, wire::kImuFrameSize};
 
 // The outcome of walking the chain of frames that starts at a position.
 // wire::crc16 (CRC-16/CCITT-FALSE) a byte at a time from a table: the same
@@ -127,6 +127,13 @@ Frame decode_frame(const std::uint8_t* b) {
       return wire::AckFrame{b[1], b[2]};
     case wire::kHeaderRate:
       return wire::RateFrame{wire::get_u16(b + 1), wire::get_i16(b + 3)};
+    case wire::kHeaderTemperature:
+      return wire::TemperatureFrame{wire::get_i16(b + 1), wire::get_i16(b + 3), b[5], b[6]};
+    case wire::kHeaderImu:
+      return wire::ImuFrame{wire::get_u16(b + 1),
+                            {wire::get_i16(b + 3), wire::get_i16(b + 5), wire::get_i16(b + 7)},
+                            wire::get_i16(b + 9),
+                            {wire::get_i16(b + 11), wire::get_i16(b + 13), wire::get_i16(b + 15)}};
     default:
       return wire::PaperFrame{wire::get_u16(b + 1)};
   }

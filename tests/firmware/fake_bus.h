@@ -48,8 +48,7 @@ class RegisterBus : public I2cBus {
     return true;
   }
 
-  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
-                      std::uint8_t n) override {
+  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out, std::uint8_t n) override {
     if (!ok(address)) return false;
     if (reg == gyro::reg(Register::gyro_zout_h) && n == 2) {
       ++z_reads;
@@ -84,12 +83,20 @@ class RegisterBus : public I2cBus {
 
   /// The live value of a register.
   [[nodiscard]] std::uint8_t reg(std::uint8_t r) const { return regs_[r & 0x7F]; }
+  /// Sets a register as the sensor would (e.g. an output register).
+  void set_reg(std::uint8_t r, std::uint8_t v) { regs_[r & 0x7F] = v; }
+  /// Sets a big-endian int16 output register pair starting at `r_h`.
+  void set_reg16(std::uint8_t r_h, std::int16_t v) {
+    const auto u = static_cast<std::uint16_t>(v);
+    set_reg(r_h, static_cast<std::uint8_t>(u >> 8));
+    set_reg(static_cast<std::uint8_t>(r_h + 1), static_cast<std::uint8_t>(u & 0xFF));
+  }
 
-  bool responding = true;       ///< false: every transfer fails (missing sensor)
-  bool ignore_writes = false;   ///< true: writes ACKed but not stored (bad part)
-  std::int16_t z_constant = 0;  ///< GYRO_ZOUT when the queue is empty
+  bool responding = true;            ///< false: every transfer fails (missing sensor)
+  bool ignore_writes = false;        ///< true: writes ACKed but not stored (bad part)
+  std::int16_t z_constant = 0;       ///< GYRO_ZOUT when the queue is empty
   std::deque<std::int16_t> z_queue;  ///< GYRO_ZOUT values, one per read
-  std::size_t z_reads = 0;      ///< GYRO_ZOUT reads so far
+  std::size_t z_reads = 0;           ///< GYRO_ZOUT reads so far
   std::vector<std::pair<std::uint8_t, std::uint8_t>> writes;  ///< (register, value)
   std::size_t recoveries = 0;                                 ///< recover() calls
   unsigned clocks = 0;                                        ///< SCL clocks of the last recover()
@@ -144,8 +151,7 @@ class ModelBus : public I2cBus {
     model_.stop();
     return ok;
   }
-  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
-                      std::uint8_t n) override {
+  bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out, std::uint8_t n) override {
     const bool ok = model_.start(address, false) && model_.write_byte(reg) && model_.start(address, true);
     if (ok) {
       for (std::uint8_t i = 0; i < n; ++i) out[i] = model_.read_byte(i + 1 < n);
@@ -177,6 +183,8 @@ class CaptureOut : public Output {
     bytes.insert(bytes.end(), data, data + n);
     ++writes;
   }
+  /// Records the switch: how many bytes had been written before it.
+  void set_baud(std::uint32_t baud) override { baud_switches.emplace_back(baud, bytes.size()); }
   /// Splits `bytes` into frames by header (frame_size); an unknown header or
   /// a short tail ends the split and leaves `rest` non-empty.
   [[nodiscard]] std::vector<std::vector<std::uint8_t>> frames() {
@@ -200,6 +208,7 @@ class CaptureOut : public Output {
   std::vector<std::uint8_t> bytes;
   std::vector<std::uint8_t> rest;
   std::size_t writes = 0;
+  std::vector<std::pair<std::uint32_t, std::size_t>> baud_switches;  ///< (baud, bytes written before it)
 };
 
 }  // namespace gyro::fw::test

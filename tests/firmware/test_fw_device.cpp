@@ -140,8 +140,8 @@ TEST_F(FwDevice, IdentifyReportsVersionSettingsAndSensor) {
   dev.begin(now);
   send({w::kCommandIdentify});
   const auto id = as_identity(take_one());
-  const std::string version = std::to_string(id.fw_major) + "." + std::to_string(id.fw_minor) + "." +
-                              std::to_string(id.fw_patch);
+  const std::string version =
+      std::to_string(id.fw_major) + "." + std::to_string(id.fw_minor) + "." + std::to_string(id.fw_patch);
   EXPECT_EQ(version, GYRO_PROJECT_VERSION) << "fw_version.h must follow the project version";
   EXPECT_EQ(id.samples, w::kDefaultSamples);
   EXPECT_EQ(id.interval_us, w::kDefaultIntervalUs);
@@ -153,7 +153,7 @@ TEST_F(FwDevice, IdentifyReportsVersionSettingsAndSensor) {
 
 TEST_F(FwDevice, BootCalibrationSamplesEvery5msAfterSettlingAndSendsNothing) {
   bus.z_queue = {140, 150, 145, 151, 146, 139, 155, 147, 148, 149};  // sum 1470
-  bus.z_constant = 1000;  // never read during the boot calibration
+  bus.z_constant = 1000;                                             // never read during the boot calibration
   dev.begin(now);
   advance(Device::kStartupSettleUs - 1000);
   EXPECT_EQ(bus.z_reads, 0u) << "no sample while the sensor settles";
@@ -175,7 +175,7 @@ TEST_F(FwDevice, PaperRequestWhileCalibratingIsNaN) {
 }
 
 TEST_F(FwDevice, PaperRequestReturnsTheYawAsBinary16) {
-  boot(131 + 131);  // bias 262 LSB
+  boot(131 + 131);                 // bias 262 LSB
   bus.z_constant = 262 + 131 * 2;  // +2 deg/s relative to the bias
   advance(1000000);
   send({w::kRequestPaper});
@@ -195,8 +195,7 @@ TEST_F(FwDevice, YawFollowsEquationsTwoToFourWithExactBias) {
   advance(2000000, 500);
   // 3 LSB / 131 for the time since the 10th sample ("store the time").
   const std::uint32_t integrated_us = now - (start + kBootLastSampleUs);
-  EXPECT_EQ(dev.integrator().yaw_udeg(),
-            static_cast<std::int32_t>(std::llround(3.0L / 131 * integrated_us)));
+  EXPECT_EQ(dev.integrator().yaw_udeg(), static_cast<std::int32_t>(std::llround(3.0L / 131 * integrated_us)));
 }
 
 // --- extended request -------------------------------------------------------------
@@ -362,7 +361,8 @@ TEST_F(FwDevice, RecalibrateWhileCalibratingIsBusy) {
 
 TEST_F(FwDevice, RecalibrateParametersOutOfRange) {
   boot(0);
-  const std::uint16_t bad[][2] = {{0, 5000}, {10, w::kMinIntervalUs - 1}, {10, w::kMaxIntervalUs + 1}, {10, 0}};
+  const std::uint16_t bad[][2] = {
+      {0, 5000}, {10, w::kMinIntervalUs - 1}, {10, w::kMaxIntervalUs + 1}, {10, 0}};
   for (const auto& p : bad) {
     send_calibrate(p[0], p[1]);
     const auto a = as_ack(take_one());
@@ -398,8 +398,8 @@ TEST_F(FwDevice, PayloadBytesAreNotCommands) {
 
 TEST_F(FwDevice, UnknownBytesAreAnsweredWithTheirValue) {
   boot(0);
-  for (const std::uint8_t b : {std::uint8_t{0x00}, std::uint8_t{0xFF}, std::uint8_t{'r'},
-                               std::uint8_t{w::kHeaderPaper}}) {
+  for (const std::uint8_t b :
+       {std::uint8_t{0x00}, std::uint8_t{0xFF}, std::uint8_t{'r'}, std::uint8_t{w::kHeaderPaper}}) {
     dev.on_byte(b, now);
     const auto a = as_ack(take_one());
     EXPECT_EQ(a.command, b);
@@ -729,6 +729,265 @@ TEST_F(FwDevice, RateStreamEndsOnASensorFault) {
   EXPECT_TRUE(take().empty()) << "the stream ended";
   send_stream(1000);
   EXPECT_EQ(as_ack(take_one()).status, w::kStatusSensorFault) << "cannot start on a faulted sensor";
+}
+
+// --- die temperature ------------------------------------------------------------------
+
+w::TemperatureFrame as_temperature(const Frame& f) {
+  w::TemperatureFrame t{};
+  EXPECT_EQ(f.size(), w::kTemperatureFrameSize);
+  EXPECT_TRUE(w::decode(f.data(), t)) << "not a valid temperature frame";
+  return t;
+}
+
+// Every calibration reads TEMP_OUT once with its bias; 'T' reports it with
+// the temperature now, and which calibration it was.
+TEST_F(FwDevice, CalibrationsReadTheDieTemperatureAndTReportsIt) {
+  const std::uint8_t temp_h = reg(Register::temp_out_h);
+  bus.set_reg16(temp_h, -1700);  // 31.53 deg C
+  dev.begin(now);
+  send({w::kCommandTemperature});
+  auto t = as_temperature(take_one());
+  EXPECT_EQ(t.cal_temp_raw, w::kTempNotRead) << "no calibration done yet";
+  EXPECT_EQ(t.temp_raw, -1700);
+  EXPECT_EQ(t.calibrations, 0);
+  EXPECT_EQ(t.flags, w::kFlagCalibrating | w::kFlagUncalibrated);
+  advance(kBootDoneUs + 1000);
+  EXPECT_TRUE(take().empty()) << "the boot calibration stays silent";
+  bus.set_reg16(temp_h, -1360);  // the die warms: 32.53 deg C
+  send({w::kCommandTemperature});
+  t = as_temperature(take_one());
+  EXPECT_EQ(t.cal_temp_raw, -1700) << "as read with the boot bias";
+  EXPECT_EQ(t.temp_raw, -1360);
+  EXPECT_EQ(t.calibrations, 1);
+  EXPECT_EQ(t.flags, 0);
+
+  send_calibrate(10, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(9 * 5000);  // 9 of the 10 samples
+  EXPECT_TRUE(dev.calibrating());
+  bus.set_reg16(temp_h, 100);  // changes before the last sample: that is the one read
+  advance(5000);
+  const auto frames = take();
+  ASSERT_EQ(frames.size(), 1u) << "the CalibrationFrame alone: its bytes unchanged";
+  EXPECT_EQ(as_calibration(frames[0]).status, w::kStatusOk);
+  bus.set_reg16(temp_h, 200);
+  send({w::kCommandTemperature});
+  t = as_temperature(take_one());
+  EXPECT_EQ(t.cal_temp_raw, 100);
+  EXPECT_EQ(t.temp_raw, 200);
+  EXPECT_EQ(t.calibrations, 2);
+}
+
+TEST_F(FwDevice, TemperatureOfAFaultedSensorIsNotRead) {
+  boot(0);
+  bus.responding = false;
+  send({w::kCommandTemperature});
+  const auto t = as_temperature(take_one());
+  EXPECT_EQ(t.temp_raw, w::kTempNotRead);
+  EXPECT_EQ(t.flags & w::kFlagSensorFault, w::kFlagSensorFault) << "the failed read is a sensor fault";
+  EXPECT_EQ(t.calibrations, 1);
+}
+
+// --- IMU stream ------------------------------------------------------------------------
+
+class FwDeviceImu : public FwDevice {
+ protected:
+  void send_imu(std::uint16_t interval_us) {
+    std::uint8_t cmd[w::kImuStreamCommandSize];
+    w::encode_imu_stream_command(interval_us, cmd);
+    for (auto b : cmd) dev.on_byte(b, now);
+  }
+  // The 7 output registers (accel, temp, gyro) as the fake sensor holds them.
+  void set_outputs(std::int16_t base) {
+    for (int i = 0; i < 7; ++i) {
+      bus.set_reg16(static_cast<std::uint8_t>(reg(Register::accel_xout_h) + 2 * i),
+                    static_cast<std::int16_t>(base * (i + 1) - 1000 * i));
+    }
+  }
+  static w::ImuFrame as_imu(const Frame& f) {
+    w::ImuFrame m{};
+    EXPECT_EQ(f.size(), w::kImuFrameSize);
+    EXPECT_TRUE(w::decode(f.data(), m)) << "not a valid IMU frame";
+    return m;
+  }
+};
+
+TEST_F(FwDeviceImu, EverySlotSendsAllChannelsAsTheRegistersHoldThem) {
+  boot(0);
+  send_imu(2000);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandImuStream);
+  EXPECT_EQ(a.status, w::kStatusOk);
+  EXPECT_EQ(dev.flags(), w::kFlagStreaming);
+  for (std::int16_t k = 0; k < 20; ++k) {
+    set_outputs(static_cast<std::int16_t>(17 * k - 150));
+    advance(1000, 1000);
+    EXPECT_TRUE(take().empty()) << "slot " << k << " is not due yet";
+    advance(1000, 1000);
+    const auto m = as_imu(take_one());  // CRC checked
+    EXPECT_EQ(m.seq, k);
+    const std::int16_t base = static_cast<std::int16_t>(17 * k - 150);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(m.accel[i], base * (i + 1) - 1000 * i) << "accel " << i;
+      EXPECT_EQ(m.gyro[i], base * (i + 5) - 1000 * (i + 4)) << "gyro " << i;
+    }
+    EXPECT_EQ(m.temp_raw, base * 4 - 3000);
+  }
+  // The Z-only stream keeps its own frame, byte for byte.
+  send_stream(1000);
+  EXPECT_EQ(as_ack(take_one()).command, w::kCommandStream);
+  bus.z_constant = 147;
+  advance(1000);
+  const Frame r = take_one();
+  const Frame want = {0xAA, 0x00, 0x00, 0x93, 0x00, 0x7E, 0x30};  // docs/protocol.md's example
+  EXPECT_EQ(r, want) << "'S' replaced the IMU stream";
+}
+
+TEST_F(FwDeviceImu, LateSlotsAreSkippedWithTheirSeqAndStopWorks) {
+  boot(0);
+  send_imu(1000);
+  take();
+  advance(1000, 1000);
+  advance(4000, 4000);  // slots 1..3 late
+  const auto f = take();
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(as_imu(f[0]).seq, 0);
+  EXPECT_EQ(as_imu(f[1]).seq, 4);
+  send_stream(0);  // 'S' 0 stops whichever stream runs
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(5000);
+  EXPECT_TRUE(take().empty());
+  EXPECT_EQ(dev.flags(), 0);
+  send_imu(1000);
+  take();
+  send_imu(0);
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandImuStream);
+  EXPECT_EQ(a.status, w::kStatusOk);
+  advance(5000);
+  EXPECT_TRUE(take().empty());
+}
+
+TEST_F(FwDeviceImu, RefusesBadCommandsAndEndsOnASensorFault) {
+  boot(0);
+  std::uint8_t cmd[w::kImuStreamCommandSize];
+  w::encode_imu_stream_command(1000, cmd);
+  cmd[3] ^= 0x80;
+  for (auto b : cmd) dev.on_byte(b, now);
+  auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandImuStream);
+  EXPECT_EQ(a.status, w::kStatusBadCrc);
+  send_imu(999);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOutOfRange);
+  send({w::kCommandImuStream, 0xE8});
+  advance(w::kCommandTimeoutMs * 1000u + 1000);
+  a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandImuStream);
+  EXPECT_EQ(a.status, w::kStatusTruncated);
+  send_imu(1000);
+  take();
+  advance(2000);
+  EXPECT_EQ(take().size(), 2u);
+  bus.responding = false;
+  advance(1000);
+  a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandImuStream);
+  EXPECT_EQ(a.status, w::kStatusSensorFault);
+  send_imu(1000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusSensorFault);
+}
+
+// --- baud ------------------------------------------------------------------------------
+
+class FwDeviceBaud : public FwDevice {
+ protected:
+  void send_baud(std::uint32_t baud) {
+    std::uint8_t cmd[w::kBaudCommandSize];
+    w::encode_baud_command(baud, cmd);
+    for (auto b : cmd) dev.on_byte(b, now);
+  }
+};
+
+TEST_F(FwDeviceBaud, SwitchIsAcknowledgedAtTheOldBaudFirst) {
+  boot(0);
+  EXPECT_EQ(dev.baud(), w::kBaudDefault);
+  send_baud(w::kBaudFast);
+  ASSERT_EQ(out.baud_switches.size(), 1u);
+  EXPECT_EQ(out.baud_switches[0].first, w::kBaudFast);
+  EXPECT_EQ(out.baud_switches[0].second, w::kAckFrameSize) << "the Ack was written before the switch";
+  const auto a = as_ack(take_one());
+  EXPECT_EQ(a.command, w::kCommandBaud);
+  EXPECT_EQ(a.status, w::kStatusOk);
+  EXPECT_EQ(dev.baud(), w::kBaudFast);
+  send_baud(w::kBaudDefault);  // and back, on request
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  ASSERT_EQ(out.baud_switches.size(), 2u);
+  EXPECT_EQ(out.baud_switches[1].first, w::kBaudDefault);
+  EXPECT_EQ(dev.baud(), w::kBaudDefault);
+}
+
+TEST_F(FwDeviceBaud, RefusesOtherSpeedsAndBadCrcs) {
+  boot(0);
+  for (const std::uint32_t b : {250000u, 1000000u, 9600u, 0u}) {
+    send_baud(b);
+    const auto a = as_ack(take_one());
+    EXPECT_EQ(a.command, w::kCommandBaud);
+    EXPECT_EQ(a.status, w::kStatusOutOfRange) << b;
+  }
+  std::uint8_t cmd[w::kBaudCommandSize];
+  w::encode_baud_command(w::kBaudFast, cmd);
+  cmd[5] ^= 0x01;
+  for (auto x : cmd) dev.on_byte(x, now);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusBadCrc);
+  send({w::kCommandBaud, 0x20, 0xA1});
+  advance(w::kCommandTimeoutMs * 1000u + 1000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusTruncated);
+  EXPECT_TRUE(out.baud_switches.empty());
+  EXPECT_EQ(dev.baud(), w::kBaudDefault);
+}
+
+// At the fast baud, valid commands keep the link; silence (or only
+// unknown bytes and bad CRCs) for kBaudFallbackMs returns it to 115200 and
+// stops the stream.
+TEST_F(FwDeviceBaud, FallsBackWhenNoValidCommandArrives) {
+  boot(0);
+  send_baud(w::kBaudFast);
+  take();
+  std::uint8_t cmd[w::kImuStreamCommandSize];
+  w::encode_imu_stream_command(1000, cmd);
+  for (auto b : cmd) dev.on_byte(b, now);
+  take();
+  const std::uint32_t fallback_us = static_cast<std::uint32_t>(w::kBaudFallbackMs) * 1000u;
+  for (int i = 0; i < 5; ++i) {  // a 'T' every second: 5 s at the fast baud
+    advance(1000000);
+    send({w::kCommandTemperature});
+  }
+  take();
+  EXPECT_EQ(dev.baud(), w::kBaudFast);
+  EXPECT_EQ(out.baud_switches.size(), 1u);
+  // Now only noise: an unknown byte and a 'Z' with a wrong CRC.
+  const std::uint32_t last_valid = now;
+  advance(1000000);
+  send({0x00});
+  send({w::kCommandZero, 0x00});
+  advance(fallback_us - 1000000 - 2000);
+  EXPECT_EQ(dev.baud(), w::kBaudFast) << "not yet";
+  while (dev.baud() == w::kBaudFast && now - last_valid < fallback_us + 5000) advance(1000);
+  EXPECT_EQ(dev.baud(), w::kBaudDefault);
+  EXPECT_GE(now - last_valid, fallback_us);
+  EXPECT_LE(now - last_valid, fallback_us + 1000);
+  ASSERT_EQ(out.baud_switches.size(), 2u);
+  EXPECT_EQ(out.baud_switches[1].first, w::kBaudDefault);
+  EXPECT_EQ(dev.flags() & w::kFlagStreaming, 0) << "the stream stopped";
+  take();
+  advance(5000);
+  EXPECT_TRUE(take().empty());
+  // At 115200 there is no fallback: silence changes nothing.
+  advance(2 * fallback_us, 10000);
+  EXPECT_EQ(out.baud_switches.size(), 2u);
+  send({w::kRequestPaper});
+  EXPECT_EQ(take_one().size(), w::kPaperFrameSize) << "answers at 115200";
 }
 
 // --- time -----------------------------------------------------------------------------

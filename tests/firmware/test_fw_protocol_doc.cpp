@@ -64,7 +64,8 @@ TEST(FwProtocolDoc, EveryExampleIsAWellFormedFrameOrCommand) {
     const std::string text = (*it)[1];
     const auto bytes = parse_hex(text);
     SCOPED_TRACE(text);
-    if (bytes[0] == w::kCommandCalibrate || bytes[0] == w::kCommandStream) {
+    if (bytes[0] == w::kCommandCalibrate || bytes[0] == w::kCommandStream ||
+        bytes[0] == w::kCommandImuStream || bytes[0] == w::kCommandBaud) {
       ASSERT_EQ(bytes.size(), w::command_size(bytes[0]));
       EXPECT_EQ(w::crc8(bytes.data(), bytes.size() - 1), bytes.back()) << "CRC-8";
     } else {
@@ -114,10 +115,13 @@ TEST(FwProtocolDoc, FrameTablesAddUpToTheFrameSizes) {
     EXPECT_EQ(next_offset, size) << "the rows cover the frame";
     ++frames;
   }
-  EXPECT_EQ(frames, 6) << "paper, extended, identity, calibration, ack, rate";
+  EXPECT_EQ(frames, 8) << "paper, extended, identity, calibration, ack, rate, temperature, imu";
   // The tables of the commands with a payload.
-  for (const auto& [title, size] : {std::pair<std::string, std::size_t>{"### Recalibrate `C`", w::kCalibrateCommandSize},
-                                      {"### Rate stream `S`", w::kStreamCommandSize}}) {
+  for (const auto& [title, size] :
+       {std::pair<std::string, std::size_t>{"### Recalibrate `C`", w::kCalibrateCommandSize},
+        {"### Rate stream `S`", w::kStreamCommandSize},
+        {"### IMU stream `M`", w::kImuStreamCommandSize},
+        {"### Baud `B`", w::kBaudCommandSize}}) {
     SCOPED_TRACE(title);
     const std::string cmd = section(doc, title);
     ASSERT_FALSE(cmd.empty());
@@ -131,11 +135,13 @@ TEST(FwProtocolDoc, FrameTablesAddUpToTheFrameSizes) {
 
 TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
   const std::string doc = read_doc();
-  const std::map<std::string, int> statuses = {
-      {"ok", w::kStatusOk},           {"unknown command", w::kStatusUnknownCommand},
-      {"bad CRC", w::kStatusBadCrc},  {"truncated", w::kStatusTruncated},
-      {"out of range", w::kStatusOutOfRange}, {"busy", w::kStatusBusy},
-      {"sensor fault", w::kStatusSensorFault}};
+  const std::map<std::string, int> statuses = {{"ok", w::kStatusOk},
+                                               {"unknown command", w::kStatusUnknownCommand},
+                                               {"bad CRC", w::kStatusBadCrc},
+                                               {"truncated", w::kStatusTruncated},
+                                               {"out of range", w::kStatusOutOfRange},
+                                               {"busy", w::kStatusBusy},
+                                               {"sensor fault", w::kStatusSensorFault}};
   const std::string status_section = section(doc, "## Status codes");
   const std::regex status_row("\\n\\| ([0-9]+) \\| ([a-zA-Z ]+) \\|");
   int found = 0;
@@ -148,12 +154,10 @@ TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
   }
   EXPECT_EQ(found, static_cast<int>(statuses.size()));
 
-  const std::map<std::string, int> flags = {{"calibrating", w::kFlagCalibrating},
-                                            {"sensor fault", w::kFlagSensorFault},
-                                            {"yaw saturated", w::kFlagYawSaturated},
-                                            {"uncalibrated", w::kFlagUncalibrated},
-                                            {"streaming", w::kFlagStreaming},
-                                            {"watchdog reset", w::kFlagWatchdogReset}};
+  const std::map<std::string, int> flags = {
+      {"calibrating", w::kFlagCalibrating},    {"sensor fault", w::kFlagSensorFault},
+      {"yaw saturated", w::kFlagYawSaturated}, {"uncalibrated", w::kFlagUncalibrated},
+      {"streaming", w::kFlagStreaming},        {"watchdog reset", w::kFlagWatchdogReset}};
   const std::string flag_section = section(doc, "## Flags");
   const std::regex flag_row("\\n\\| 0x([0-9A-F]{2}) \\| ([a-z ]+) \\|");
   found = 0;
@@ -170,14 +174,19 @@ TEST(FwProtocolDoc, StatusAndFlagTablesCarryTheHeadersValues) {
 TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
   const std::string doc = read_doc();
   const std::string commands = section(doc, "## Commands (PC -> device)");
-  const std::map<std::uint8_t, std::size_t> expected = {{w::kRequestPaper, 1},    {w::kRequestExtended, 1},
+  const std::map<std::uint8_t, std::size_t> expected = {{w::kRequestPaper, 1},
+                                                        {w::kRequestExtended, 1},
                                                         {w::kCommandIdentify, 1},
                                                         {w::kCommandZero, w::kZeroCommandSize},
                                                         {w::kCommandCalibrate, w::kCalibrateCommandSize},
-                                                        {w::kCommandStream, w::kStreamCommandSize}};
+                                                        {w::kCommandStream, w::kStreamCommandSize},
+                                                        {w::kCommandTemperature, 1},
+                                                        {w::kCommandImuStream, w::kImuStreamCommandSize},
+                                                        {w::kCommandBaud, w::kBaudCommandSize}};
   const std::regex row("\\n\\| `([0-9A-F]{2})` `'(.)'` \\| [a-z ]+ \\| ([0-9]+) \\|");
   int found = 0;
-  for (auto r = std::sregex_iterator(commands.begin(), commands.end(), row); r != std::sregex_iterator(); ++r) {
+  for (auto r = std::sregex_iterator(commands.begin(), commands.end(), row); r != std::sregex_iterator();
+       ++r) {
     const auto byte = static_cast<std::uint8_t>(std::stoul((*r)[1], nullptr, 16));
     EXPECT_EQ(byte, static_cast<std::uint8_t>(std::string((*r)[2])[0])) << "hex and character agree";
     const auto it = expected.find(byte);
@@ -186,7 +195,71 @@ TEST(FwProtocolDoc, CommandTableCarriesTheHeadersBytes) {
     EXPECT_EQ(w::command_size(byte), it->second);
     ++found;
   }
-  EXPECT_EQ(found, 6);
+  EXPECT_EQ(found, 9);
+}
+
+// The temperature examples decode to the values the text gives, with the
+// datasheet's formula; the ImuFrame example's fields are the text's.
+TEST(FwProtocolDoc, TemperatureAndImuExamplesDecodeToTheirValues) {
+  const std::string doc = read_doc();
+  const std::string temp = section(doc, "### TemperatureFrame `AB`");
+  ASSERT_FALSE(temp.empty());
+  EXPECT_NE(temp.find("deg C = raw / 340 + 36.53"), std::string::npos);
+  const auto t = parse_hex("AB 5C F9 B0 FA 02 00 93 20");
+  ASSERT_NE(temp.find("`AB 5C F9 B0 FA 02 00 93 20`"), std::string::npos);
+  w::TemperatureFrame tf{};
+  ASSERT_TRUE(w::decode(t.data(), tf));
+  EXPECT_EQ(tf.cal_temp_raw, -1700);
+  EXPECT_EQ(w::temp_centi_c(tf.cal_temp_raw), 3153) << "31.53 deg C";
+  EXPECT_NE(temp.find("31.53 deg C"), std::string::npos);
+  EXPECT_EQ(w::temp_centi_c(tf.temp_raw), 3253) << "32.53 deg C";
+  EXPECT_NE(temp.find("32.53 deg C"), std::string::npos);
+  EXPECT_EQ(tf.calibrations, 2);
+  EXPECT_EQ(tf.flags, 0);
+  const auto none = parse_hex("AB 00 80 B0 FA 00 09 55 19");
+  ASSERT_NE(temp.find("`AB 00 80 B0 FA 00 09 55 19`"), std::string::npos);
+  ASSERT_TRUE(w::decode(none.data(), tf));
+  EXPECT_EQ(tf.cal_temp_raw, w::kTempNotRead);
+  EXPECT_EQ(tf.flags, w::kFlagCalibrating | w::kFlagUncalibrated);
+
+  const std::string imu = section(doc, "### ImuFrame `AC`");
+  const std::string bytes = "AC 05 00 88 FF 40 00 06 40 5C F9 52 02 06 00 93 00 B4 B4";
+  ASSERT_NE(imu.find("`" + bytes + "`"), std::string::npos);
+  const auto b = parse_hex(bytes);
+  w::ImuFrame f{};
+  ASSERT_TRUE(w::decode(b.data(), f));
+  EXPECT_EQ(f.seq, 5);
+  EXPECT_EQ(f.accel[0], -120);
+  EXPECT_EQ(f.accel[1], 64);
+  EXPECT_EQ(f.accel[2], 16390);
+  EXPECT_EQ(f.temp_raw, -1700);
+  EXPECT_EQ(f.gyro[0], 594);
+  EXPECT_EQ(f.gyro[1], 6);
+  EXPECT_EQ(f.gyro[2], 147);
+  EXPECT_NE(imu.find("accel (-120, 64, 16390)"), std::string::npos);
+  EXPECT_NE(imu.find("gyro (594, 6, 147)"), std::string::npos);
+}
+
+// The baud section names the header's speeds and fallback time, and its
+// examples are the encoder's bytes.
+TEST(FwProtocolDoc, BaudSectionCarriesTheHeadersValues) {
+  const std::string baud = section(read_doc(), "### Baud `B`");
+  ASSERT_FALSE(baud.empty());
+  EXPECT_NE(baud.find(std::to_string(w::kBaudFast)), std::string::npos);
+  EXPECT_NE(baud.find(std::to_string(w::kBaudDefault)), std::string::npos);
+  EXPECT_NE(baud.find(std::to_string(w::kBaudFallbackMs / 1000u) + " s (`kBaudFallbackMs`)"),
+            std::string::npos);
+  for (const std::uint32_t rate : {w::kBaudFast, w::kBaudDefault}) {
+    std::uint8_t cmd[w::kBaudCommandSize];
+    w::encode_baud_command(rate, cmd);
+    char text[32];
+    std::snprintf(text, sizeof text, "`%02X %02X %02X %02X %02X %02X`", cmd[0], cmd[1], cmd[2], cmd[3],
+                  cmd[4], cmd[5]);
+    EXPECT_NE(baud.find(text), std::string::npos) << text;
+  }
+  // U2X at 16 MHz: 16e6 / (8 * (UBRR + 1)) is exact for UBRR = 3.
+  EXPECT_EQ(16000000u % (8u * w::kBaudFast), 0u);
+  EXPECT_NE(baud.find("UBRR0 = " + std::to_string(16000000u / (8u * w::kBaudFast) - 1u)), std::string::npos);
 }
 
 // `Z` carries a CRC-8 like `C` and `S`: the doc's bytes are the encoder's.

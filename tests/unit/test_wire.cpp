@@ -94,6 +94,8 @@ TEST(Wire, FrameSizeTable) {
   EXPECT_EQ(w::frame_size(0xA8), 16u);
   EXPECT_EQ(w::frame_size(0xA9), 5u);
   EXPECT_EQ(w::frame_size(0xAA), 7u);
+  EXPECT_EQ(w::frame_size(0xAB), 9u);
+  EXPECT_EQ(w::frame_size(0xAC), 19u);
   int known = 0;
   std::size_t largest = 0;
   for (int b = 0; b < 256; ++b) {
@@ -101,7 +103,7 @@ TEST(Wire, FrameSizeTable) {
     if (n != 0) ++known;
     if (n > largest) largest = n;
   }
-  EXPECT_EQ(known, 6);
+  EXPECT_EQ(known, 8);
   EXPECT_EQ(largest, w::kMaxFrameSize);
 }
 
@@ -112,6 +114,9 @@ TEST(Wire, CommandSizeTable) {
   EXPECT_EQ(w::command_size('Z'), 2u);  // 'Z' + CRC-8: a stray 'Z' zeroes nothing
   EXPECT_EQ(w::command_size('C'), 6u);
   EXPECT_EQ(w::command_size('S'), 4u);
+  EXPECT_EQ(w::command_size('T'), 1u);
+  EXPECT_EQ(w::command_size('M'), 4u);
+  EXPECT_EQ(w::command_size('B'), 6u);
   int known = 0;
   std::size_t longest = 0;
   for (int b = 0; b < 256; ++b) {
@@ -119,7 +124,7 @@ TEST(Wire, CommandSizeTable) {
     if (n != 0) ++known;
     if (n > longest) longest = n;
   }
-  EXPECT_EQ(known, 6);
+  EXPECT_EQ(known, 9);
   EXPECT_EQ(longest, w::kMaxCommandSize);
   EXPECT_EQ(w::kRequestPaper, 0x52);
   EXPECT_EQ(w::kHeaderPaper, 0xA5);
@@ -303,6 +308,57 @@ TEST(Wire, RateFrameBytes) {
   EXPECT_EQ(out.raw_z, -32768);
 }
 
+TEST(Wire, TemperatureFrameBytes) {
+  std::uint8_t b[w::kTemperatureFrameSize] = {};
+  w::encode(w::TemperatureFrame{-1700, -1360, 2, 0}, b);
+  const std::uint8_t want[7] = {0xAB, 0x5C, 0xF9, 0xB0, 0xFA, 0x02, 0x00};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(b[i], want[i]) << "byte " << i;
+  EXPECT_EQ(w::get_u16(b + 7), crc_reference(want, 7, 16, 0x1021, 0xFFFF));
+  w::TemperatureFrame out{};
+  ASSERT_TRUE(w::decode(b, out));
+  EXPECT_EQ(out.cal_temp_raw, -1700);
+  EXPECT_EQ(out.temp_raw, -1360);
+  EXPECT_EQ(out.calibrations, 2);
+  EXPECT_EQ(out.flags, 0);
+}
+
+TEST(Wire, TemperatureInCentiDegrees) {
+  // deg C = raw / 340 + 36.53, rounded to 0.01 (half away from zero).
+  for (const int raw : {-32768, -12420, -1700, -1, 0, 1, 340, 17000, 32767}) {
+    const double c = raw / 340.0 + 36.53;
+    EXPECT_NEAR(w::temp_centi_c(static_cast<std::int16_t>(raw)), c * 100.0, 0.501) << raw;
+  }
+  EXPECT_EQ(w::temp_centi_c(0), 3653);
+  EXPECT_EQ(w::temp_centi_c(-1700), 3153);
+}
+
+TEST(Wire, ImuFrameBytes) {
+  std::uint8_t b[w::kImuFrameSize] = {};
+  w::encode(w::ImuFrame{5, {-120, 64, 16390}, -1700, {594, 6, 147}}, b);
+  const std::uint8_t want[17] = {0xAC, 0x05, 0x00, 0x88, 0xFF, 0x40, 0x00, 0x06, 0x40,
+                                 0x5C, 0xF9, 0x52, 0x02, 0x06, 0x00, 0x93, 0x00};
+  for (int i = 0; i < 17; ++i) EXPECT_EQ(b[i], want[i]) << "byte " << i;
+  EXPECT_EQ(w::get_u16(b + 17), crc_reference(want, 17, 16, 0x1021, 0xFFFF));
+  w::ImuFrame out{};
+  ASSERT_TRUE(w::decode(b, out));
+  EXPECT_EQ(out.seq, 5);
+  EXPECT_EQ(out.accel[2], 16390);
+  EXPECT_EQ(out.temp_raw, -1700);
+  EXPECT_EQ(out.gyro[0], 594);
+}
+
+TEST(Wire, ImuStreamAndBaudCommandBytes) {
+  std::uint8_t m[w::kImuStreamCommandSize];
+  w::encode_imu_stream_command(1000, m);
+  const std::uint8_t want_m[4] = {0x4D, 0xE8, 0x03, 0xF5};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(m[i], want_m[i]) << "byte " << i;
+  std::uint8_t b[w::kBaudCommandSize];
+  w::encode_baud_command(500000, b);
+  const std::uint8_t want_b[6] = {0x42, 0x20, 0xA1, 0x07, 0x00, 0x8A};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(b[i], want_b[i]) << "byte " << i;
+  EXPECT_EQ(w::crc8(b, 5), crc_reference(b, 5, 8, 0x07, 0x00));
+}
+
 // Every single-bit flip of every CRC frame is caught, and the decoder leaves
 // its output alone.
 template <typename Frame>
@@ -337,12 +393,14 @@ TEST(Wire, FlippedBitFailsTheCrc) {
   expect_every_bit_flip_fails(w::CalibrationFrame{0, 10, 5000, -1234, 5678}, w::kCalibrationFrameSize);
   expect_every_bit_flip_fails(w::AckFrame{'Z', 0}, w::kAckFrameSize);
   expect_every_bit_flip_fails(w::RateFrame{9, -300}, w::kRateFrameSize);
+  expect_every_bit_flip_fails(w::TemperatureFrame{-1700, 12, 3, 0x10}, w::kTemperatureFrameSize);
+  expect_every_bit_flip_fails(w::ImuFrame{9, {-1, 2, 16384}, -1700, {100, -200, 300}}, w::kImuFrameSize);
 }
 
 TEST(Wire, CrcOkRefusesUnknownHeaders) {
   std::uint8_t b[w::kMaxFrameSize] = {0x00};
   EXPECT_FALSE(w::crc_ok(b));
-  b[0] = 0xAB;
+  b[0] = 0xAD;
   EXPECT_FALSE(w::crc_ok(b));
 }
 

@@ -39,7 +39,12 @@ Device::Device(I2cBus& bus, Output& out, const Mpu6050Config& config)
       streaming_(false),
       stream_interval_us_(0),
       next_stream_us_(0),
-      stream_seq_(0) {
+      stream_seq_(0),
+      stream_imu_(false),
+      cal_temp_raw_(wire::kTempNotRead),
+      calibrations_(0),
+      baud_(wire::kBaudDefault),
+      last_valid_us_(0) {
   for (size_t i = 0; i < wire::kMaxCommandSize; ++i) pending_[i] = 0;
 }
 
@@ -56,8 +61,7 @@ void Device::init_sensor() {
 void Device::begin(uint32_t now_us, bool watchdog_reset) {
   watchdog_reset_ = watchdog_reset;
   init_sensor();
-  start_calibration(wire::kDefaultSamples, wire::kDefaultIntervalUs, now_us + kStartupSettleUs,
-                    false);
+  start_calibration(wire::kDefaultSamples, wire::kDefaultIntervalUs, now_us + kStartupSettleUs, false);
 }
 
 uint8_t Device::flags() const {
@@ -113,6 +117,7 @@ void Device::poll(uint32_t now_us) {
     pending_len_ = 0;
     send_ack(command, wire::kStatusTruncated);
   }
+  if (poll_baud_fallback(now_us)) return;
   if (poll_stream(now_us)) return;
 
   if (calibrating_) {
@@ -124,6 +129,15 @@ void Device::poll(uint32_t now_us) {
       return;
     }
     if (bias_.add(raw)) {
+      // The die temperature with the bias (the bias moves with it).
+      int16_t temp = 0;
+      if (!sensor_.read_temperature(temp)) {
+        sensor_fault_ = true;
+        finish_calibration(wire::kStatusSensorFault, now_us);
+        return;
+      }
+      cal_temp_raw_ = temp;
+      ++calibrations_;
       finish_calibration(wire::kStatusOk, now_us);
       return;
     }
@@ -152,17 +166,35 @@ bool Device::poll_stream(uint32_t now_us) {
     next_stream_us_ += stream_interval_us_;
     ++stream_seq_;
   }
-  int16_t raw = 0;
-  if (!sensor_.read_gyro_z(raw)) {
-    sensor_fault_ = true;
-    streaming_ = false;
-    send_ack(wire::kCommandStream, wire::kStatusSensorFault);
-    return true;
+  if (stream_imu_) {
+    int16_t raw[7];
+    if (!sensor_.read_outputs(raw)) {
+      sensor_fault_ = true;
+      streaming_ = false;
+      send_ack(wire::kCommandImuStream, wire::kStatusSensorFault);
+      return true;
+    }
+    wire::ImuFrame f;
+    f.seq = stream_seq_;
+    for (uint8_t i = 0; i < 3; ++i) {
+      f.accel[i] = raw[i];
+      f.gyro[i] = raw[4 + i];
+    }
+    f.temp_raw = raw[3];
+    send_frame(f, wire::kImuFrameSize);
+  } else {
+    int16_t raw = 0;
+    if (!sensor_.read_gyro_z(raw)) {
+      sensor_fault_ = true;
+      streaming_ = false;
+      send_ack(wire::kCommandStream, wire::kStatusSensorFault);
+      return true;
+    }
+    wire::RateFrame f;
+    f.seq = stream_seq_;
+    f.raw_z = raw;
+    send_frame(f, wire::kRateFrameSize);
   }
-  wire::RateFrame f;
-  f.seq = stream_seq_;
-  f.raw_z = raw;
-  send_frame(f, wire::kRateFrameSize);
   ++stream_seq_;
   next_stream_us_ += stream_interval_us_;
   return true;
@@ -183,10 +215,12 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
       ++pending_len_;
       if (pending_len_ == pending_size_) {
         pending_len_ = 0;
-        if (pending_[0] == wire::kCommandStream) {
-          handle_stream_command(now_us);
+        if (pending_[0] == wire::kCommandStream || pending_[0] == wire::kCommandImuStream) {
+          handle_stream_command(pending_[0] == wire::kCommandImuStream, now_us);
         } else if (pending_[0] == wire::kCommandZero) {
-          handle_zero_command();
+          handle_zero_command(now_us);
+        } else if (pending_[0] == wire::kCommandBaud) {
+          handle_baud_command(now_us);
         } else {
           handle_calibrate_command(now_us);
         }
@@ -209,11 +243,55 @@ void Device::on_byte(uint8_t byte, uint32_t now_us) {
 
 void Device::dispatch(uint8_t command, uint32_t now_us) {
   switch (command) {
-    case wire::kRequestPaper: send_paper(); break;
-    case wire::kRequestExtended: send_extended(now_us); break;
-    case wire::kCommandIdentify: send_identity(); break;
-    default: send_unknown_ack(command, now_us); break;
+    case wire::kRequestPaper:
+      send_paper();
+      break;
+    case wire::kRequestExtended:
+      send_extended(now_us);
+      break;
+    case wire::kCommandIdentify:
+      send_identity();
+      break;
+    case wire::kCommandTemperature:
+      send_temperature();
+      break;
+    default:
+      send_unknown_ack(command, now_us);
+      return;
   }
+  note_valid_command(now_us);
+}
+
+// --- baud -----------------------------------------------------------------------
+
+void Device::note_valid_command(uint32_t now_us) { last_valid_us_ = now_us; }
+
+// At the fast baud: back to the default one when the PC has been silent
+// (no valid command) for kBaudFallbackMs; true when it did so.
+bool Device::poll_baud_fallback(uint32_t now_us) {
+  if (baud_ == wire::kBaudDefault) return false;
+  if (now_us - last_valid_us_ <= static_cast<uint32_t>(wire::kBaudFallbackMs) * 1000u) return false;
+  baud_ = wire::kBaudDefault;
+  streaming_ = false;  // its PC is gone; a fast stream would not fit anyway
+  pending_len_ = 0;    // bytes received at the wrong speed mean nothing
+  out_.set_baud(baud_);
+  return true;
+}
+
+void Device::handle_baud_command(uint32_t now_us) {
+  if (wire::crc8(pending_, wire::kBaudCommandSize - 1) != pending_[wire::kBaudCommandSize - 1]) {
+    send_ack(wire::kCommandBaud, wire::kStatusBadCrc);
+    return;
+  }
+  note_valid_command(now_us);
+  const uint32_t baud = wire::get_u32(pending_ + 1);
+  if (baud != wire::kBaudDefault && baud != wire::kBaudFast) {
+    send_ack(wire::kCommandBaud, wire::kStatusOutOfRange);
+    return;
+  }
+  send_ack(wire::kCommandBaud, wire::kStatusOk);  // at the old baud: set_baud() drains it first
+  baud_ = baud;
+  out_.set_baud(baud);
 }
 
 void Device::send_unknown_ack(uint8_t byte, uint32_t now_us) {
@@ -226,22 +304,23 @@ void Device::send_unknown_ack(uint8_t byte, uint32_t now_us) {
   send_ack(byte, wire::kStatusUnknownCommand);
 }
 
-void Device::handle_zero_command() {
+void Device::handle_zero_command(uint32_t now_us) {
   if (wire::crc8(pending_, wire::kZeroCommandSize - 1) != pending_[wire::kZeroCommandSize - 1]) {
     send_ack(wire::kCommandZero, wire::kStatusBadCrc);
     return;
   }
+  note_valid_command(now_us);
   integrator_.zero();
   send_ack(wire::kCommandZero, wire::kStatusOk);
 }
 
 void Device::handle_calibrate_command(uint32_t now_us) {
   const uint8_t command = pending_[0];
-  if (wire::crc8(pending_, wire::kCalibrateCommandSize - 1) !=
-      pending_[wire::kCalibrateCommandSize - 1]) {
+  if (wire::crc8(pending_, wire::kCalibrateCommandSize - 1) != pending_[wire::kCalibrateCommandSize - 1]) {
     send_ack(command, wire::kStatusBadCrc);
     return;
   }
+  note_valid_command(now_us);
   const uint16_t samples = wire::get_u16(pending_ + 1);
   const uint16_t interval_us = wire::get_u16(pending_ + 3);
   if (samples < wire::kMinSamples || interval_us < wire::kMinIntervalUs ||
@@ -259,27 +338,32 @@ void Device::handle_calibrate_command(uint32_t now_us) {
   start_calibration(samples, interval_us, now_us + interval_us, true);
 }
 
-void Device::handle_stream_command(uint32_t now_us) {
+// 'S' and 'M' (same layout).
+static_assert(wire::kStreamCommandSize == wire::kImuStreamCommandSize, "'S' and 'M' share a parser");
+void Device::handle_stream_command(bool imu, uint32_t now_us) {
+  const uint8_t command = pending_[0];
   if (wire::crc8(pending_, wire::kStreamCommandSize - 1) != pending_[wire::kStreamCommandSize - 1]) {
-    send_ack(wire::kCommandStream, wire::kStatusBadCrc);
+    send_ack(command, wire::kStatusBadCrc);
     return;
   }
+  note_valid_command(now_us);
   const uint16_t interval_us = wire::get_u16(pending_ + 1);
   if (interval_us == 0) {
     streaming_ = false;
-    send_ack(wire::kCommandStream, wire::kStatusOk);
+    send_ack(command, wire::kStatusOk);
     return;
   }
   if (interval_us < wire::kMinIntervalUs || interval_us > wire::kMaxIntervalUs) {
-    send_ack(wire::kCommandStream, wire::kStatusOutOfRange);
+    send_ack(command, wire::kStatusOutOfRange);
     return;
   }
   if (sensor_fault_) {
-    send_ack(wire::kCommandStream, wire::kStatusSensorFault);
+    send_ack(command, wire::kStatusSensorFault);
     return;
   }
-  send_ack(wire::kCommandStream, wire::kStatusOk);
+  send_ack(command, wire::kStatusOk);
   streaming_ = true;
+  stream_imu_ = imu;
   stream_interval_us_ = interval_us;
   stream_seq_ = 0;
   next_stream_us_ = now_us + interval_us;
@@ -310,6 +394,23 @@ void Device::send_extended(uint32_t now_us) {
   f.yaw_udeg = integrating ? integrator_.yaw_udeg() : 0;
   f.flags = flags();
   send_frame(f, wire::kExtendedFrameSize);
+}
+
+void Device::send_temperature() {
+  wire::TemperatureFrame f;
+  f.cal_temp_raw = cal_temp_raw_;
+  f.temp_raw = wire::kTempNotRead;
+  if (!sensor_fault_) {
+    int16_t t = 0;
+    if (sensor_.read_temperature(t)) {
+      f.temp_raw = t;
+    } else {
+      sensor_fault_ = true;
+    }
+  }
+  f.calibrations = calibrations_;
+  f.flags = flags();
+  send_frame(f, wire::kTemperatureFrameSize);
 }
 
 void Device::send_identity() {

@@ -61,6 +61,20 @@
 //          command. The stream runs beside everything else (calibration
 //          included) until stopped; a failed read ends it with
 //          Ack('S', kStatusSensorFault).
+//   'T' -> TemperatureFrame: TEMP_OUT read now, TEMP_OUT as read with the
+//          last bias sample of the latest completed calibration (boot or
+//          'C': every calibration reads it once, after its N-th sample), the
+//          number of calibrations completed since reset, flags.
+//   'M' interval crc8 -> as 'S', but each slot burst-reads the 14 output
+//          bytes (accel, TEMP_OUT, gyro) and sends an ImuFrame. One stream
+//          at a time: 'M' replaces a running 'S' stream and 'S' an 'M' one.
+//   'B' baud crc8 -> Ack('B'): kStatusBadCrc, kStatusOutOfRange (not
+//          kBaudDefault or kBaudFast), or kStatusOk, sent at the old baud;
+//          then Output::set_baud() (which drains the Ack first). At
+//          kBaudFast, kBaudFallbackMs without a valid command (a known
+//          command, complete, CRC right) returns the UART to kBaudDefault
+//          and stops a running stream: a PC that lost the link finds the
+//          device at the speed it starts with.
 //   any other byte -> Ack(that byte, kStatusUnknownCommand), at most one
 //          such Ack per kUnknownAckIntervalUs (the others go unanswered), so
 //          a flood of unknown bytes gets back far less than it sends and
@@ -89,6 +103,9 @@ class Output {
  public:
   /// Sends `n` bytes (one whole frame). May block while the UART drains.
   virtual void write(const uint8_t* data, size_t n) = 0;
+  /// Switches the UART to `baud` (8N1) after every byte written so far has
+  /// left the line (so an Ack written before goes out at the old baud).
+  virtual void set_baud(uint32_t baud) = 0;
 
  protected:
   ~Output() {}
@@ -126,16 +143,21 @@ class Device {
   const Integrator& integrator() const { return integrator_; }
   /// The bias estimator of the latest calibration.
   const BiasEstimator& bias() const { return bias_; }
+  /// The UART's baud now (wire::kBaudDefault after reset).
+  uint32_t baud() const { return baud_; }
 
  private:
   void dispatch(uint8_t command, uint32_t now_us);
   void handle_calibrate_command(uint32_t now_us);
-  void handle_stream_command(uint32_t now_us);
-  void handle_zero_command();
+  void handle_stream_command(bool imu, uint32_t now_us);
+  void handle_zero_command(uint32_t now_us);
+  void handle_baud_command(uint32_t now_us);
+  void send_temperature();
+  void note_valid_command(uint32_t now_us);
+  bool poll_baud_fallback(uint32_t now_us);
   void send_unknown_ack(uint8_t byte, uint32_t now_us);
   bool poll_stream(uint32_t now_us);
-  void start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us,
-                         bool report);
+  void start_calibration(uint16_t samples, uint16_t interval_us, uint32_t first_sample_us, bool report);
   void finish_calibration(uint8_t status, uint32_t now_us);
   void init_sensor();
   void send_ack(uint8_t command, uint8_t status);
@@ -184,6 +206,15 @@ class Device {
   uint16_t stream_interval_us_;
   uint32_t next_stream_us_;
   uint16_t stream_seq_;
+  bool stream_imu_;  // the running stream is 'M' (all channels), not 'S'
+
+  // Die temperature with the latest calibration.
+  int16_t cal_temp_raw_;
+  uint8_t calibrations_;
+
+  // Baud switch and its fallback.
+  uint32_t baud_;
+  uint32_t last_valid_us_;
 };
 
 }  // namespace fw

@@ -45,5 +45,19 @@ bool Mpu6050::read_gyro_z(int16_t& raw_lsb) {
   return true;
 }
 
+bool Mpu6050::read_temperature(int16_t& raw_lsb) {
+  uint8_t b[2] = {0, 0};
+  if (!bus_.read_registers(address_, reg(Register::temp_out_h), b, 2)) return false;
+  raw_lsb = int16_from_be(b[0], b[1]);
+  return true;
+}
+
+bool Mpu6050::read_outputs(int16_t raw[7]) {
+  uint8_t b[14];
+  if (!bus_.read_registers(address_, reg(Register::accel_xout_h), b, 14)) return false;
+  for (uint8_t i = 0; i < 7; ++i) raw[i] = int16_from_be(b[2 * i], b[2 * i + 1]);
+  return true;
+}
+
 }  // namespace fw
 }  // namespace gyro

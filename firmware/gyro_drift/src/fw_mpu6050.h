@@ -10,7 +10,8 @@
 //   3. CONFIG (0x1A) = DLPF_CFG, SMPLRT_DIV (0x19), GYRO_CONFIG (0x1B) =
 //      FS_SEL << 3; each written value is read back and compared.
 // Then read_gyro_z() reads GYRO_ZOUT_H/L (0x47, 0x48): a big-endian two's
-// complement int16 in LSB (131 LSB per deg/s at FS_SEL = 0).
+// complement int16 in LSB (131 LSB per deg/s at FS_SEL = 0); read_temperature()
+// TEMP_OUT (0x41, 0x42); read_outputs() all 14 output bytes in one burst.
 //
 // The defaults (kDefaultConfig): DLPF_CFG = 2 (gyro bandwidth 98 Hz, delay
 // 2.8 ms, internal rate 1 kHz), SMPLRT_DIV = 0 (output rate 1 kHz), FS_SEL =
@@ -44,10 +45,10 @@ const Mpu6050Config kDefaultMpu6050Config = {2, 0, 0};
 
 /// Outcome of Mpu6050::begin().
 enum Mpu6050Status {
-  kMpu6050Ok = 0,        ///< found and configured
-  kMpu6050NoAnswer = 1,  ///< an I2C transfer failed (missing sensor, stuck bus)
-  kMpu6050WrongId = 2,   ///< WHO_AM_I answered but is not 0x68
-  kMpu6050BadConfig = 3, ///< a configuration register did not read back
+  kMpu6050Ok = 0,         ///< found and configured
+  kMpu6050NoAnswer = 1,   ///< an I2C transfer failed (missing sensor, stuck bus)
+  kMpu6050WrongId = 2,    ///< WHO_AM_I answered but is not 0x68
+  kMpu6050BadConfig = 3,  ///< a configuration register did not read back
 };
 
 /// The MPU6050 on an I2cBus. Holds no other state than the bus, the address
@@ -65,6 +66,16 @@ class Mpu6050 {
   /// Reads the Z rate into `raw_lsb` (two's complement, LSB; -32768..32767).
   /// False on an I2C failure, leaving `raw_lsb` alone.
   bool read_gyro_z(int16_t& raw_lsb);
+
+  /// Reads TEMP_OUT (0x41, 0x42) into `raw_lsb` (deg C = raw / 340 + 36.53).
+  /// False on an I2C failure, leaving `raw_lsb` alone.
+  bool read_temperature(int16_t& raw_lsb);
+
+  /// Reads the 14 output bytes (ACCEL_XOUT_H 0x3B .. GYRO_ZOUT_L 0x48) in one
+  /// burst, i.e. one sample of every channel, into `raw[7]` in register
+  /// order: accel X, Y, Z, TEMP_OUT, gyro X, Y, Z (LSB). False on an I2C
+  /// failure, leaving `raw` alone.
+  bool read_outputs(int16_t raw[7]);
 
   /// WHO_AM_I as read by the last begin(); 0 when it could not be read.
   uint8_t who_am_i() const { return who_am_i_; }

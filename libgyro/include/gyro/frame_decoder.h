@@ -12,7 +12,7 @@
 // than guesses):
 //
 //  1. A byte that is no known header (wire::frame_size() == 0) is skipped.
-//  2. A frame with a CRC (0xA6..0xAA) is taken when its CRC-16 matches. On a
+//  2. A frame with a CRC (0xA6..0xAC) is taken when its CRC-16 matches. On a
 //     mismatch the decoder counts a CRC failure, skips ONE byte (the frame's
 //     first) and rescans from the next, so a frame hidden inside a corrupt
 //     one is still found.
@@ -121,13 +121,22 @@
 namespace gyro {
 
 /// The kinds of device -> PC frames, in the order of the Frame variant.
-enum class FrameKind : std::uint8_t { paper = 0, extended, identity, calibration, ack, rate };
+enum class FrameKind : std::uint8_t {
+  paper = 0,
+  extended,
+  identity,
+  calibration,
+  ack,
+  rate,
+  temperature,
+  imu
+};
 /// Number of FrameKind values (size of the per-kind counters).
-inline constexpr std::size_t kFrameKindCount = 6;
+inline constexpr std::size_t kFrameKindCount = 8;
 
 /// One decoded frame's fields; the alternative's index is its FrameKind.
 using Frame = std::variant<wire::PaperFrame, wire::ExtendedFrame, wire::IdentityFrame, wire::CalibrationFrame,
-                           wire::AckFrame, wire::RateFrame>;
+                           wire::AckFrame, wire::RateFrame, wire::TemperatureFrame, wire::ImuFrame>;
 
 /// A frame and where it was in the stream.
 struct DecodedFrame {

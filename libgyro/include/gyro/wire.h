@@ -15,7 +15,7 @@
 //   * Every multi-byte value is little-endian and decoded with shifts.
 //   * Commands with a payload end in a CRC-8 over the command byte and the
 //     payload; replies other than the paper frame end in a CRC-16.
-//   * Device -> PC headers are 0xA5..0xAA; a byte that starts no known frame
+//   * Device -> PC headers are 0xA5..0xAC; a byte that starts no known frame
 //     is garbage to a decoder, which skips it and counts a resync.
 //
 //   command                          bytes (PC -> device)             reply
@@ -29,6 +29,12 @@
 //   rate stream          'S' 0x53    1 + interval_us u16 + crc8 = 4   AckFrame now, then a
 //                                    (interval 0 stops the stream)    RateFrame (7) every
 //                                                                     interval_us
+//   temperature          'T' 0x54    1                                TemperatureFrame (9)
+//   IMU stream           'M' 0x4D    1 + interval_us u16 + crc8 = 4   AckFrame now, then an
+//                                    (interval 0 stops the stream)    ImuFrame (19) every
+//                                                                     interval_us
+//   baud                 'B' 0x42    1 + baud u32 + crc8 = 6          AckFrame (at the old
+//                                                                     baud), then the switch
 // A command cut short (its payload not complete within
 // kCommandTimeoutMs of its first byte), a bad CRC-8, an unknown command byte,
 // an out-of-range parameter, or a recalibrate while calibrating is answered
@@ -45,7 +51,7 @@ namespace wire {
 // --- bytes PC -> device -------------------------------------------------------
 
 /// The paper's 1-byte request: answered by a PaperFrame.
-const uint8_t kRequestPaper = 0x52;     // 'R'
+const uint8_t kRequestPaper = 0x52;  // 'R'
 /// Extended request: answered by an ExtendedFrame.
 const uint8_t kRequestExtended = 0x58;  // 'X'
 /// Identify: answered by an IdentityFrame.
@@ -53,7 +59,7 @@ const uint8_t kCommandIdentify = 0x49;  // 'I'
 /// Zero the yaw (Yaw = 0 now, keep the bias): 'Z', crc8 (so that a stray
 /// 'Z' from line noise or a modem probe's "ATZ" never zeroes a running yaw).
 /// Answered by an AckFrame.
-const uint8_t kCommandZero = 0x5A;      // 'Z'
+const uint8_t kCommandZero = 0x5A;  // 'Z'
 /// Size of the whole zero command, CRC included.
 const size_t kZeroCommandSize = 2;
 /// Recalibrate: 'C', samples u16, interval_us u16, crc8. Answered by an
@@ -68,6 +74,31 @@ const size_t kCalibrateCommandSize = 6;
 const uint8_t kCommandStream = 0x53;  // 'S'
 /// Size of the whole rate stream command, CRC included.
 const size_t kStreamCommandSize = 4;
+/// Temperature: answered by a TemperatureFrame (TEMP_OUT now, and as read
+/// with the bias of the latest calibration, boot or 'C').
+const uint8_t kCommandTemperature = 0x54;  // 'T'
+/// IMU stream: 'M', interval_us u16, crc8. Like kCommandStream, but every
+/// slot burst-reads all 14 output bytes (ACCEL_XOUT_H..GYRO_ZOUT_L) and
+/// sends them in an ImuFrame. One stream runs at a time: 'M' replaces a
+/// running 'S' stream and 'S' an 'M' one; interval 0 stops either.
+const uint8_t kCommandImuStream = 0x4D;  // 'M'
+/// Size of the whole IMU stream command, CRC included.
+const size_t kImuStreamCommandSize = 4;
+/// Baud: 'B', baud u32, crc8. kBaudDefault or kBaudFast: answered by
+/// AckFrame(kStatusOk) at the old baud, then the UART switches. At kBaudFast
+/// the device returns to kBaudDefault by itself when no valid command has
+/// arrived for kBaudFallbackMs. Any other value: kStatusOutOfRange.
+const uint8_t kCommandBaud = 0x42;  // 'B'
+/// Size of the whole baud command, CRC included.
+const size_t kBaudCommandSize = 6;
+/// The UART's speed after reset (the paper's).
+const uint32_t kBaudDefault = 115200;
+/// The fast speed: exact on the 16 MHz AVR with U2X (UBRR 3), on an FTDI
+/// FT232R (3 MHz / 6) and a CH340 (docs/protocol.md, "Baud `B`").
+const uint32_t kBaudFast = 500000;
+/// At kBaudFast, the time without a valid command after which the device
+/// falls back to kBaudDefault (a PC that lost the link finds it there).
+const uint16_t kBaudFallbackMs = 3000;
 /// The longest command, for the device's receive buffer.
 const size_t kMaxCommandSize = 6;
 
@@ -78,7 +109,7 @@ const uint16_t kCommandTimeoutMs = 50;
 /// Limits of the recalibrate parameters (inclusive).
 const uint16_t kMinSamples = 1;
 const uint16_t kMaxSamples = 65535;
-const uint16_t kMinIntervalUs = 1000;   // the MPU6050 output rate is 1 kHz at DLPF >= 1
+const uint16_t kMinIntervalUs = 1000;  // the MPU6050 output rate is 1 kHz at DLPF >= 1
 const uint16_t kMaxIntervalUs = 60000;
 /// The paper's defaults: N = 10 samples, 5 ms apart.
 const uint16_t kDefaultSamples = 10;
@@ -98,6 +129,10 @@ const uint8_t kHeaderCalibration = 0xA8;
 const uint8_t kHeaderAck = 0xA9;
 /// Header of a raw rate sample of the rate stream.
 const uint8_t kHeaderRate = 0xAA;
+/// Header of the temperature reply.
+const uint8_t kHeaderTemperature = 0xAB;
+/// Header of a sample of all channels (the IMU stream).
+const uint8_t kHeaderImu = 0xAC;
 
 /// Sizes of the frames, header and CRC included.
 const size_t kPaperFrameSize = 3;
@@ -106,31 +141,44 @@ const size_t kIdentityFrameSize = 14;
 const size_t kCalibrationFrameSize = 16;
 const size_t kAckFrameSize = 5;
 const size_t kRateFrameSize = 7;
+const size_t kTemperatureFrameSize = 9;
+const size_t kImuFrameSize = 19;
 /// The largest frame, for buffers.
-const size_t kMaxFrameSize = 16;
+const size_t kMaxFrameSize = 19;
 
 /// Frame size for a header byte, or 0 when the byte is no known header.
 inline size_t frame_size(uint8_t header) {
   switch (header) {
-    case kHeaderPaper: return kPaperFrameSize;
-    case kHeaderExtended: return kExtendedFrameSize;
-    case kHeaderIdentity: return kIdentityFrameSize;
-    case kHeaderCalibration: return kCalibrationFrameSize;
-    case kHeaderAck: return kAckFrameSize;
-    case kHeaderRate: return kRateFrameSize;
-    default: return 0;
+    case kHeaderPaper:
+      return kPaperFrameSize;
+    case kHeaderExtended:
+      return kExtendedFrameSize;
+    case kHeaderIdentity:
+      return kIdentityFrameSize;
+    case kHeaderCalibration:
+      return kCalibrationFrameSize;
+    case kHeaderAck:
+      return kAckFrameSize;
+    case kHeaderRate:
+      return kRateFrameSize;
+    case kHeaderTemperature:
+      return kTemperatureFrameSize;
+    case kHeaderImu:
+      return kImuFrameSize;
+    default:
+      return 0;
   }
 }
 
 /// Answer codes of an AckFrame and of a CalibrationFrame.
 enum Status {
-  kStatusOk = 0,             ///< done (zero) or accepted (calibrate: started)
-  kStatusUnknownCommand = 1, ///< the command byte is not in this table
-  kStatusBadCrc = 2,         ///< the command's CRC-8 did not match
-  kStatusTruncated = 3,      ///< the payload did not arrive within kCommandTimeoutMs
-  kStatusOutOfRange = 4,     ///< samples or interval outside the limits above
-  kStatusBusy = 5,           ///< a calibration is running; try when it reports
-  kStatusSensorFault = 6,    ///< the MPU6050 is missing or stopped answering on I2C
+  kStatusOk = 0,              ///< done (zero) or accepted (calibrate: started)
+  kStatusUnknownCommand = 1,  ///< the command byte is not in this table
+  kStatusBadCrc = 2,          ///< the command's CRC-8 did not match
+  kStatusTruncated = 3,       ///< the payload did not arrive within kCommandTimeoutMs
+  kStatusOutOfRange = 4,      ///< samples, interval or baud outside the limits above
+  kStatusBusy = 5,            ///< a calibration is running; try when it reports
+  kStatusSensorFault = 6,     ///< the MPU6050 is missing or stopped answering on I2C
 };
 
 /// Bits of the flags byte of ExtendedFrame and IdentityFrame.
@@ -138,7 +186,7 @@ const uint8_t kFlagCalibrating = 0x01;   ///< a bias estimate is running (yaw he
 const uint8_t kFlagSensorFault = 0x02;   ///< WHO_AM_I wrong or I2C not answering
 const uint8_t kFlagYawSaturated = 0x04;  ///< |yaw| exceeded the int32 micro-degree range
 const uint8_t kFlagUncalibrated = 0x08;  ///< no bias estimate has completed yet
-const uint8_t kFlagStreaming = 0x10;     ///< a rate stream is running
+const uint8_t kFlagStreaming = 0x10;     ///< a rate stream ('S' or 'M') is running
 /// The device's last reset was the watchdog's (its loop hung for about 1 s);
 /// set from boot until the next reset. Old decoders ignore the bit.
 const uint8_t kFlagWatchdogReset = 0x20;
@@ -146,12 +194,27 @@ const uint8_t kFlagWatchdogReset = 0x20;
 /// Full-scale codes (MPU6050 GYRO_CONFIG FS_SEL) and their sensitivity.
 /// 0: +-250 deg/s, 131 LSB/(deg/s); 1: 500, 65.5; 2: 1000, 32.8; 3: 2000, 16.4.
 /// Sensitivity x10, as integers: 1310, 655, 328, 164.
+/// TEMP_OUT (LSB) in deg C x 100, rounded to nearest: the datasheet's
+/// TEMP_OUT / 340 + 36.53 in integers (for tests and displays; the PC
+/// computes it in floating point).
+inline int32_t temp_centi_c(int16_t temp_raw) {
+  const int32_t num = static_cast<int32_t>(temp_raw) * 100 + 1242020;  // 3653 * 340
+  return num >= 0 ? (num + 170) / 340 : -((-num + 170) / 340);
+}
+/// TEMP_OUT value meaning "not read" (no calibration yet, or the read failed):
+/// -32768 is -59.8 C, below the part's -40 C.
+const int16_t kTempNotRead = -32768;
+
 inline uint16_t sensitivity_x10(uint8_t fs_sel) {
   switch (fs_sel & 3u) {
-    case 0: return 1310;
-    case 1: return 655;
-    case 2: return 328;
-    default: return 164;
+    case 0:
+      return 1310;
+    case 1:
+      return 655;
+    case 2:
+      return 328;
+    default:
+      return 164;
   }
 }
 
@@ -170,7 +233,8 @@ inline void put_u32(uint8_t* p, uint32_t v) {
 inline void put_i32(uint8_t* p, int32_t v) { put_u32(p, static_cast<uint32_t>(v)); }
 inline void put_i16(uint8_t* p, int16_t v) { put_u16(p, static_cast<uint16_t>(v)); }
 inline uint16_t get_u16(const uint8_t* p) {
-  return static_cast<uint16_t>(static_cast<uint16_t>(p[0]) | static_cast<uint16_t>(static_cast<uint16_t>(p[1]) << 8));
+  return static_cast<uint16_t>(static_cast<uint16_t>(p[0]) |
+                               static_cast<uint16_t>(static_cast<uint16_t>(p[1]) << 8));
 }
 inline uint32_t get_u32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
@@ -195,7 +259,8 @@ inline uint8_t crc8(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     crc = static_cast<uint8_t>(crc ^ data[i]);
     for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x80u) ? static_cast<uint8_t>(static_cast<unsigned>(crc << 1) ^ 0x07u) : static_cast<uint8_t>(crc << 1);
+      crc = (crc & 0x80u) ? static_cast<uint8_t>(static_cast<unsigned>(crc << 1) ^ 0x07u)
+                          : static_cast<uint8_t>(crc << 1);
     }
   }
   return crc;
@@ -245,7 +310,7 @@ inline uint16_t binary16_from_binary32_bits(uint32_t f) {
   }
   if (e < -25) return sign;  // below half of the smallest subnormal: +-0
   // Subnormal: value = man24 * 2^(e-23); unit is 2^-24.
-  man |= 0x800000u;  // implicit bit
+  man |= 0x800000u;                                      // implicit bit
   const uint32_t shift = static_cast<uint32_t>(-e - 1);  // 14..24 dropped bits
   uint32_t half = man >> shift;
   // uint32_t shifts: 1u is 16 bits on the AVR, and shift reaches 24.
@@ -302,10 +367,10 @@ struct PaperFrame {
 /// micros(), wraps), [7..10] yaw_udeg i32 (micro-degrees, saturating),
 /// [11] flags, [12..13] CRC-16 of [0..11].
 struct ExtendedFrame {
-  uint16_t seq;       ///< counts extended replies, wraps at 65536
-  uint32_t t_us;      ///< device time of the last integration step, us (wraps)
-  int32_t yaw_udeg;   ///< yaw in micro-degrees (1e-6 deg)
-  uint8_t flags;      ///< kFlag* bits
+  uint16_t seq;      ///< counts extended replies, wraps at 65536
+  uint32_t t_us;     ///< device time of the last integration step, us (wraps)
+  int32_t yaw_udeg;  ///< yaw in micro-degrees (1e-6 deg)
+  uint8_t flags;     ///< kFlag* bits
 };
 
 /// Identity frame: [0] 0xA7, [1] fw major, [2] fw minor, [3] fw patch,
@@ -356,6 +421,33 @@ struct RateFrame {
   int16_t raw_z;  ///< raw Z rate, LSB
 };
 
+/// Temperature frame (answers 'T'): [0] 0xAB, [1..2] cal_temp_raw i16
+/// (TEMP_OUT read with the last bias sample of the latest completed
+/// calibration, boot or 'C'; kTempNotRead before one completed), [3..4]
+/// temp_raw i16 (TEMP_OUT read for this reply; kTempNotRead when the read
+/// failed), [5] calibrations u8 (completed since reset, the boot one
+/// included; wraps), [6] flags, [7..8] CRC-16 of [0..6].
+/// deg C = raw / 340 + 36.53.
+struct TemperatureFrame {
+  int16_t cal_temp_raw;  ///< TEMP_OUT at the latest calibration, LSB
+  int16_t temp_raw;      ///< TEMP_OUT now, LSB
+  uint8_t calibrations;  ///< calibrations completed since reset
+  uint8_t flags;         ///< kFlag* bits
+};
+
+/// IMU frame (the IMU stream, one per slot): [0] 0xAC, [1..2] seq u16 (as
+/// in RateFrame), then the 14 output registers in their order, each i16 LE:
+/// [3..4] accel_x, [5..6] accel_y, [7..8] accel_z (ACCEL_*OUT, LSB; 16384
+/// per g at AFS_SEL 0), [9..10] temp (TEMP_OUT), [11..12] gyro_x,
+/// [13..14] gyro_y, [15..16] gyro_z (GYRO_*OUT, LSB), [17..18] CRC-16 of
+/// [0..16]. All read in one burst: one sample of the sensor.
+struct ImuFrame {
+  uint16_t seq;      ///< slot number since the stream started (wraps)
+  int16_t accel[3];  ///< ACCEL_XOUT, ACCEL_YOUT, ACCEL_ZOUT, LSB
+  int16_t temp_raw;  ///< TEMP_OUT, LSB
+  int16_t gyro[3];   ///< GYRO_XOUT, GYRO_YOUT, GYRO_ZOUT, LSB
+};
+
 inline void encode(const PaperFrame& f, uint8_t* out) {
   out[0] = kHeaderPaper;
   put_u16(out + 1, f.yaw_binary16);
@@ -401,6 +493,23 @@ inline void encode(const RateFrame& f, uint8_t* out) {
   put_u16(out + 1, f.seq);
   put_i16(out + 3, f.raw_z);
   put_u16(out + 5, crc16(out, 5));
+}
+
+inline void encode(const TemperatureFrame& f, uint8_t* out) {
+  out[0] = kHeaderTemperature;
+  put_i16(out + 1, f.cal_temp_raw);
+  put_i16(out + 3, f.temp_raw);
+  out[5] = f.calibrations;
+  out[6] = f.flags;
+  put_u16(out + 7, crc16(out, 7));
+}
+inline void encode(const ImuFrame& f, uint8_t* out) {
+  out[0] = kHeaderImu;
+  put_u16(out + 1, f.seq);
+  for (int i = 0; i < 3; ++i) put_i16(out + 3 + 2 * i, f.accel[i]);
+  put_i16(out + 9, f.temp_raw);
+  for (int i = 0; i < 3; ++i) put_i16(out + 11 + 2 * i, f.gyro[i]);
+  put_u16(out + 17, crc16(out, 17));
 }
 
 /// True when `in` (frame_size(in[0]) bytes) ends in the right CRC-16.
@@ -462,6 +571,23 @@ inline bool decode(const uint8_t* in, RateFrame& f) {
   return true;
 }
 
+inline bool decode(const uint8_t* in, TemperatureFrame& f) {
+  if (in[0] != kHeaderTemperature || !crc_ok(in)) return false;
+  f.cal_temp_raw = get_i16(in + 1);
+  f.temp_raw = get_i16(in + 3);
+  f.calibrations = in[5];
+  f.flags = in[6];
+  return true;
+}
+inline bool decode(const uint8_t* in, ImuFrame& f) {
+  if (in[0] != kHeaderImu || !crc_ok(in)) return false;
+  f.seq = get_u16(in + 1);
+  for (int i = 0; i < 3; ++i) f.accel[i] = get_i16(in + 3 + 2 * i);
+  f.temp_raw = get_i16(in + 9);
+  for (int i = 0; i < 3; ++i) f.gyro[i] = get_i16(in + 11 + 2 * i);
+  return true;
+}
+
 /// Writes the recalibrate command (kCalibrateCommandSize bytes) into `out`.
 inline void encode_calibrate_command(uint16_t samples, uint16_t interval_us, uint8_t* out) {
   out[0] = kCommandCalibrate;
@@ -484,17 +610,42 @@ inline void encode_stream_command(uint16_t interval_us, uint8_t* out) {
   out[3] = crc8(out, 3);
 }
 
+/// Writes the IMU stream command (kImuStreamCommandSize bytes) into `out`;
+/// interval_us 0 stops the stream.
+inline void encode_imu_stream_command(uint16_t interval_us, uint8_t* out) {
+  out[0] = kCommandImuStream;
+  put_u16(out + 1, interval_us);
+  out[3] = crc8(out, 3);
+}
+
+/// Writes the baud command (kBaudCommandSize bytes) into `out`.
+inline void encode_baud_command(uint32_t baud, uint8_t* out) {
+  out[0] = kCommandBaud;
+  put_u32(out + 1, baud);
+  out[5] = crc8(out, 5);
+}
+
 /// Size of a command for its first byte (1 for the single-byte ones), or 0
 /// for a byte that is no command.
 inline size_t command_size(uint8_t first) {
   switch (first) {
     case kRequestPaper:
     case kRequestExtended:
-    case kCommandIdentify: return 1;
-    case kCommandZero: return kZeroCommandSize;
-    case kCommandCalibrate: return kCalibrateCommandSize;
-    case kCommandStream: return kStreamCommandSize;
-    default: return 0;
+    case kCommandIdentify:
+    case kCommandTemperature:
+      return 1;
+    case kCommandZero:
+      return kZeroCommandSize;
+    case kCommandCalibrate:
+      return kCalibrateCommandSize;
+    case kCommandStream:
+      return kStreamCommandSize;
+    case kCommandImuStream:
+      return kImuStreamCommandSize;
+    case kCommandBaud:
+      return kBaudCommandSize;
+    default:
+      return 0;
   }
 }
 
