@@ -92,6 +92,40 @@ TEST(FwMpu6050, ConfiguresTheSharedModel) {
   EXPECT_NEAR(raw / 131.0, 1.122, 0.5) << "the model's Z offset plus noise";
 }
 
+// The 14-byte burst is one sample of the shared model: every channel of the
+// same snapshot, in register order; TEMP_OUT alone reads the same die.
+TEST(FwMpu6050, BurstReadsOneSampleOfEveryChannel) {
+  gyro::SensorConfig c;
+  c.temp_start_c = 45.0;  // a warm die, so TEMP_OUT is not the default
+  gyro::Mpu6050 model(c, 5);
+  ModelBus bus(model);
+  Mpu6050 drv(bus);
+  ASSERT_EQ(drv.begin(kDefaultMpu6050Config), kMpu6050Ok);
+  for (std::uint64_t t_us = 50000; t_us < 60000; t_us += 1000) {
+    bus.set_time_us(t_us);
+    std::int16_t raw[7] = {};
+    ASSERT_TRUE(drv.read_outputs(raw));
+    const gyro::Mpu6050Sample& s = model.snapshot();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(raw[i], s.accel_raw[static_cast<std::size_t>(i)]) << "accel " << i;
+      EXPECT_EQ(raw[4 + i], s.gyro_raw[static_cast<std::size_t>(i)]) << "gyro " << i;
+    }
+    EXPECT_EQ(raw[3], s.temp_raw);
+    EXPECT_NEAR(raw[2] / 16384.0, 1.0, 0.05) << "gravity on +Z";
+    EXPECT_NEAR(raw[3] / 340.0 + 36.53, 45.0, 0.1) << "the die's temperature";
+    std::int16_t temp = 0;
+    ASSERT_TRUE(drv.read_temperature(temp));
+    EXPECT_EQ(temp, s.temp_raw);
+  }
+  model.set_responding(false);
+  std::int16_t raw[7] = {1, 2, 3, 4, 5, 6, 7};
+  EXPECT_FALSE(drv.read_outputs(raw));
+  EXPECT_EQ(raw[0], 1) << "left alone on a failure";
+  std::int16_t temp = 9;
+  EXPECT_FALSE(drv.read_temperature(temp));
+  EXPECT_EQ(temp, 9);
+}
+
 TEST(FwMpu6050, ModelThatStopsAnsweringFailsTheRead) {
   gyro::Mpu6050 model;
   ModelBus bus(model);
