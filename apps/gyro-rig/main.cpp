@@ -9,9 +9,9 @@
 // Exit codes: 0 after --duration or SIGINT/SIGTERM; 1 bad usage or setup;
 // 2 firmware missing or unreadable; 3 the firmware stopped or crashed; 4 an
 // I/O failure while running. One stats line is printed at every exit.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -82,12 +82,14 @@ int main(int argc, char** argv) {
   app.add_option("--truth", opt.truth_path, "write each new sample the firmware read (CSV) to FILE");
   app.add_option("--faults", faults_path, "fault schedule: lines '<sim_s> <action> [arg]' (docs/rig.md)")
       ->check(CLI::ExistingFile);
-  app.add_option("--adapter", adapter,
-                 "USB-serial chip between the UART and the pty: ideal, ch340, ftdi or ftdi:LATENCY_MS (FT232R, "
-                 "latency timer 1..255 ms, 16 by default) (docs/rig.md)")
+  app.add_option(
+         "--adapter", adapter,
+         "USB-serial chip between the UART and the pty: ideal, ch340, ftdi or ftdi:LATENCY_MS (FT232R, "
+         "latency timer 1..255 ms, 16 by default) (docs/rig.md)")
       ->capture_default_str();
   app.add_option("--control", opt.control_path, "FIFO (created if absent) taking fault commands at run time");
-  auto* sensor = app.add_option_group("Sensor", "the MPU6050 model's physics (defaults: gyro/sensor_noise.h)");
+  auto* sensor =
+      app.add_option_group("Sensor", "the MPU6050 model's physics (defaults: gyro/sensor_noise.h)");
   sensor->add_option("--bias-z", s.raw_bias_dps[2], "constant Z bias, deg/s")->default_val(s.raw_bias_dps[2]);
   sensor->add_option("--noise-density", s.noise_density_dps_rthz, "white rate noise, deg/s/sqrt(Hz)")
       ->default_val(s.noise_density_dps_rthz)
@@ -105,6 +107,26 @@ int main(int argc, char** argv) {
       ->default_val(s.temp_start_c);
   sensor->add_option("--temp-coeff", s.temp_coeff_dps_per_c, "bias per C away from 25.3 C, deg/s/C")
       ->default_val(s.temp_coeff_dps_per_c);
+  sensor->add_option("--temp-ambient", s.temp_ambient_c, "die temperature the warm-up tends to, C")
+      ->default_val(s.temp_ambient_c);
+  sensor->add_option("--temp-tau", s.temp_tau_s, "warm-up time constant, s")
+      ->default_val(s.temp_tau_s)
+      ->check(CLI::PositiveNumber);
+  sensor
+      ->add_option("--accel-noise-density", s.accel_noise_density_g_rthz,
+                   "accelerometer white noise, g/sqrt(Hz) (velocity random walk)")
+      ->default_val(s.accel_noise_density_g_rthz)
+      ->check(CLI::NonNegativeNumber);
+  sensor
+      ->add_option("--accel-bias-instability", s.accel_bias_instability_g,
+                   "accelerometer Gauss-Markov bias sd, g (0: none)")
+      ->default_val(s.accel_bias_instability_g)
+      ->check(CLI::NonNegativeNumber);
+  sensor
+      ->add_option("--accel-bias-tau", s.accel_bias_tau_s,
+                   "accelerometer bias instability correlation time, s")
+      ->default_val(s.accel_bias_tau_s)
+      ->check(CLI::PositiveNumber);
   sensor->add_option("--rotate", rotations, "START:END:RATE  rotate about Z at RATE deg/s (simulated s)");
   CLI11_PARSE(app, argc, argv);
 
@@ -164,7 +186,8 @@ int main(int argc, char** argv) {
   int code = 0;
   switch (end) {
     case gyro::rig::RigEnd::duration:
-    case gyro::rig::RigEnd::signal: break;
+    case gyro::rig::RigEnd::signal:
+      break;
     case gyro::rig::RigEnd::firmware_done:
       fmt::print(stderr, "gyro-rig: the firmware stopped (sleep with interrupts off)\n");
       code = 3;
@@ -173,7 +196,9 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "gyro-rig: the firmware crashed\n");
       code = 3;
       break;
-    case gyro::rig::RigEnd::io_error: code = 4; break;
+    case gyro::rig::RigEnd::io_error:
+      code = 4;
+      break;
   }
   fmt::print("{}\n", r.stats_line());
   return code;

@@ -2,19 +2,19 @@
 #include "rig.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fmt/format.h>
 #include <utility>
 
 namespace gyro::rig {
@@ -24,7 +24,48 @@ namespace {
 constexpr std::uint32_t kCpuHz = 16'000'000;
 constexpr avr_cycle_count_t kSliceCycles = 1600;  // 100 us
 constexpr int kSlicesPerService = 10;             // 1 ms
-constexpr unsigned kMaxInFlight = 16;        // bytes in simavr's 64-byte RX FIFO
+constexpr unsigned kMaxInFlight = 16;             // bytes in simavr's 64-byte RX FIFO
+// How far apart the two ends' bauds may be and still understand each
+// other: an 8N1 receiver resynchronises on every start bit and samples
+// mid-bit, so the 10th bit drifts by 10 x the error; about 3 % is the usual
+// limit of both ends together (115200 on the AVR is 2.1 % fast: 117647).
+constexpr double kBaudTolerance = 0.03;
+
+// The termios speed constant's rate (0: not one of these, e.g. BOTHER).
+std::uint32_t baud_of(speed_t s) {
+  switch (s) {
+    case B9600:
+      return 9600;
+    case B19200:
+      return 19200;
+    case B38400:
+      return 38400;
+    case B57600:
+      return 57600;
+    case B115200:
+      return 115200;
+    case B230400:
+      return 230400;
+    case B460800:
+      return 460800;
+    case B500000:
+      return 500000;
+    case B576000:
+      return 576000;
+    case B921600:
+      return 921600;
+    case B1000000:
+      return 1000000;
+    case B1152000:
+      return 1152000;
+    case B1500000:
+      return 1500000;
+    case B2000000:
+      return 2000000;
+    default:
+      return 0;
+  }
+}
 
 // The rig does its own pacing; simavr's default would usleep() in SLEEP.
 void no_sleep(avr_t*, avr_cycle_count_t) {}
@@ -71,7 +112,8 @@ Rig::Rig(RigOptions options)
     : opt_(std::move(options)),
       mpu_(opt_.sensor, opt_.seed),
       adapter_(opt_.adapter),
-      garbage_rng_(opt_.seed ^ 0x6A09E667F3BCC908ull) {}
+      garbage_rng_(opt_.seed ^ 0x6A09E667F3BCC908ull),
+      garble_rng_(opt_.seed ^ 0xBB67AE8584CAA73Bull) {}
 
 Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   if (!(options.speed >= 0.0) || !std::isfinite(options.speed)) {
@@ -114,8 +156,10 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   // --- TWI: the MPU6050 ---------------------------------------------------------
   r->twi_irq_ = avr_alloc_irq(&r->avr_->irq_pool, 0, 2, kTwiIrqNames);
   avr_irq_register_notify(r->twi_irq_ + TWI_IRQ_OUTPUT, &Rig::on_twi, r.get());
-  avr_connect_irq(r->twi_irq_ + TWI_IRQ_INPUT, avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
-  avr_connect_irq(avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), r->twi_irq_ + TWI_IRQ_OUTPUT);
+  avr_connect_irq(r->twi_irq_ + TWI_IRQ_INPUT,
+                  avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+  avr_connect_irq(avr_io_getirq(r->avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT),
+                  r->twi_irq_ + TWI_IRQ_OUTPUT);
   // The bus lines themselves, for the sda-low fault: DDRC writes (SCL
   // clocks by hand) and SDA's input value.
   avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_IOPORT_GETIRQ('C'), IOPORT_IRQ_DIRECTION_ALL),
@@ -128,10 +172,10 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   avr_ioctl(r->avr_, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
   flags &= ~static_cast<std::uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POOL_SLEEP);
   avr_ioctl(r->avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-  avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), &Rig::on_uart_out,
-                          r.get());
-  avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), &Rig::on_uart_xon,
-                          r.get());
+  avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                          &Rig::on_uart_out, r.get());
+  avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON),
+                          &Rig::on_uart_xon, r.get());
   avr_irq_register_notify(avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF),
                           &Rig::on_uart_xoff, r.get());
   r->uart_in_ = avr_io_getirq(r->avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
@@ -144,9 +188,11 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
   if (!r->opt_.truth_path.empty()) {
     r->truth_ = std::fopen(r->opt_.truth_path.c_str(), "w");
     if (r->truth_ == nullptr) {
-      return make_error(Errc::io_error, fmt::format("--truth {}: {}", r->opt_.truth_path, std::strerror(errno)));
+      return make_error(Errc::io_error,
+                        fmt::format("--truth {}: {}", r->opt_.truth_path, std::strerror(errno)));
     }
-    fmt::print(r->truth_, "# gyro-rig truth v1\n# seed: {}\n# firmware: {}\n", r->opt_.seed, r->opt_.firmware);
+    fmt::print(r->truth_, "# gyro-rig truth v1\n# seed: {}\n# firmware: {}\n", r->opt_.seed,
+               r->opt_.firmware);
     fmt::print(r->truth_, "t_s,index,gyro_z_raw,gyro_z_dps,true_rate_z_dps,bias_z_dps,lsb_per_dps\n");
   }
 
@@ -158,7 +204,8 @@ Result<std::unique_ptr<Rig>> Rig::create(RigOptions options) {
         return make_error(Errc::io_error, fmt::format("--control {}: exists and is not a FIFO", cp));
       }
     } else {
-      if (::mkfifo(cp, 0600) != 0) return make_error(Errc::io_error, fmt::format("mkfifo {}: {}", cp, std::strerror(errno)));
+      if (::mkfifo(cp, 0600) != 0)
+        return make_error(Errc::io_error, fmt::format("mkfifo {}: {}", cp, std::strerror(errno)));
       r->control_created_ = true;
     }
     r->control_fd_ = ::open(cp, O_RDONLY | O_NONBLOCK);
@@ -188,7 +235,9 @@ Rig::~Rig() {
 
 std::uint64_t Rig::sim_ns() const noexcept { return avr_->cycle * 125u / 2u; }  // 62.5 ns a cycle
 
-double Rig::wall_s() const noexcept { return std::chrono::duration<double>(Clock::now() - wall_start_).count(); }
+double Rig::wall_s() const noexcept {
+  return std::chrono::duration<double>(Clock::now() - wall_start_).count();
+}
 
 std::int64_t Rig::wall_ns() const noexcept {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall_start_).count();
@@ -273,6 +322,11 @@ void Rig::on_uart_out(avr_irq_t*, std::uint32_t value, void* param) {
     ++r.st_.discarded_by_fault;
     return;
   }
+  r.update_uart_baud();  // the firmware may have switched since the last slice
+  if (!r.bauds_match()) {
+    value = static_cast<std::uint32_t>(r.garble_rng_.next_u64() & 0xFFu);
+    ++r.st_.baud_garbled;
+  }
   if (r.adapter_.spec().kind == AdapterKind::ideal) {
     r.to_pc_.push_back(static_cast<char>(value & 0xFFu));
   } else {
@@ -284,10 +338,42 @@ void Rig::on_uart_out(avr_irq_t*, std::uint32_t value, void* param) {
   }
 }
 
-void Rig::on_uart_xon(avr_irq_t*, std::uint32_t, void* param) { static_cast<Rig*>(param)->uart_xoff_ = false; }
+void Rig::on_uart_xon(avr_irq_t*, std::uint32_t, void* param) {
+  static_cast<Rig*>(param)->uart_xoff_ = false;
+}
 
 void Rig::on_uart_xoff(avr_irq_t*, std::uint32_t value, void* param) {
   static_cast<Rig*>(param)->uart_xoff_ = value != 0;
+}
+
+// --- baud ------------------------------------------------------------------------------
+
+// The speed the firmware programmed: F_CPU / (8 or 16) / (UBRR0 + 1).
+void Rig::update_uart_baud() {
+  if (!avr_regbit_get(avr_, uart_->rxen) && !avr_regbit_get(avr_, uart_->txen)) return;
+  const unsigned ubrr = avr_regbit_get(avr_, uart_->ubrrl) | (avr_regbit_get(avr_, uart_->ubrrh) << 8u);
+  const unsigned u2x = avr_regbit_get(avr_, uart_->u2x);
+  const auto baud = static_cast<std::uint32_t>(kCpuHz / ((ubrr + 1u) * (u2x != 0 ? 8u : 16u)));
+  if (baud == uart_baud_) return;
+  uart_baud_ = baud;
+  fmt::print("gyro-rig: uart {} baud (UBRR0 {}, U2X0 {}) at sim {:.3f} s\n", baud, ubrr, u2x,
+             static_cast<double>(sim_ns()) / 1e9);
+}
+
+void Rig::update_pc_baud() {
+  if (!pty_.is_open()) return;
+  termios t{};
+  if (::tcgetattr(pty_.master_fd(), &t) != 0) return;
+  const std::uint32_t baud = baud_of(::cfgetospeed(&t));
+  if (baud == pc_baud_) return;
+  pc_baud_ = baud;
+  fmt::print("gyro-rig: pc {} baud at sim {:.3f} s\n", baud, static_cast<double>(sim_ns()) / 1e9);
+}
+
+bool Rig::bauds_match() const noexcept {
+  if (uart_baud_ == 0 || pc_baud_ == 0) return uart_baud_ == pc_baud_ || uart_baud_ == 0;
+  const double a = static_cast<double>(uart_baud_), b = static_cast<double>(pc_baud_);
+  return std::fabs(a - b) <= kBaudTolerance * b;
 }
 
 // --- the bridge ------------------------------------------------------------------------
@@ -337,7 +423,8 @@ void Rig::write_truth() {
 
 void Rig::apply(const FaultCommand& c) {
   const double now = wall_s();
-  fmt::print("gyro-rig: fault {} {} at sim {:.3f} s\n", fault_name(c.kind), c.arg, static_cast<double>(sim_ns()) / 1e9);
+  fmt::print("gyro-rig: fault {} {} at sim {:.3f} s\n", fault_name(c.kind), c.arg,
+             static_cast<double>(sim_ns()) / 1e9);
   switch (c.kind) {
     case FaultKind::disconnect:
       if (pty_.is_open()) {
@@ -365,7 +452,9 @@ void Rig::apply(const FaultCommand& c) {
       mpu_.set_responding(true);
       i2c_on_at_ns_ = 0;
       break;
-    case FaultKind::delay: delay_armed_s_ = c.arg; break;
+    case FaultKind::delay:
+      delay_armed_s_ = c.arg;
+      break;
     case FaultKind::hang:
       if (stop_pc_ == 0) {
         fmt::print(stderr, "gyro-rig: hang: this firmware has no end-of-program loop; ignored\n");
@@ -408,6 +497,7 @@ bool Rig::service_io(double timeout_s) {
   int pty_index = -1, control_index = -1;
   const bool holding = hold_until_s_ >= 0.0;  // a `delay` holds the PC-bound bytes back
   pull_adapter();
+  update_pc_baud();
   if (pty_.is_open()) {
     pty_index = static_cast<int>(n);
     fds[n++] = {pty_.master_fd(), static_cast<short>(POLLIN | (to_pc_.empty() || holding ? 0 : POLLOUT)), 0};
@@ -430,6 +520,11 @@ bool Rig::service_io(double timeout_s) {
       for (;;) {
         const ssize_t got = ::read(pty_.master_fd(), buf, sizeof buf);
         if (got <= 0) break;
+        update_pc_baud();  // the client may have switched since the last service
+        if (!bauds_match()) {
+          std::fill(buf, buf + got, std::uint8_t{0});
+          st_.baud_garbled += static_cast<std::uint64_t>(got);
+        }
         if (adapter_.spec().kind == AdapterKind::ideal) {
           to_dev_.insert(to_dev_.end(), buf, buf + got);
         } else {
@@ -472,6 +567,7 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
         if (state == cpu_Done) return RigEnd::firmware_done;
         if (state == cpu_Crashed) return RigEnd::firmware_crashed;
       }
+      update_uart_baud();
       pull_adapter();
       feed_uart();
     }
@@ -554,11 +650,10 @@ std::string Rig::stats_line() const {
   return fmt::format(
       "gyro-rig: stats sim_s={:.3f} wall_s={:.3f} speed={:.2f} pc_to_dev={} dev_to_pc={} dropped={} "
       "discarded_by_fault={} garbage={} pending_to_dev={} pending_to_pc={} i2c_transactions={} i2c_nacked={} "
-      "i2c_sda_held={} scl_clocks={} max_lag_ms={:.1f} max_lag_rise_ms={:.1f}",
+      "i2c_sda_held={} scl_clocks={} baud_garbled={} max_lag_ms={:.1f} max_lag_rise_ms={:.1f}",
       s.sim_s, s.wall_s, s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0, s.pc_to_dev, s.dev_to_pc, s.dropped,
       s.discarded_by_fault, s.garbage, s.pending_to_dev, s.pending_to_pc, s.i2c_transactions, s.i2c_nacked,
-      s.i2c_sda_held, s.scl_clocks, s.max_lag_s * 1e3,
-      s.max_lag_rise_s * 1e3);
+      s.i2c_sda_held, s.scl_clocks, s.baud_garbled, s.max_lag_s * 1e3, s.max_lag_rise_s * 1e3);
 }
 
 }  // namespace gyro::rig

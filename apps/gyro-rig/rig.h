@@ -21,6 +21,14 @@
 //   bytes) the rig services its descriptors and, at
 //   speed K > 0, sleeps (in ppoll, so a byte from the PC wakes it) until the
 //   wall clock reaches simulated time / K. Speed 0 never sleeps.
+// * Baud: simavr paces the UART at the speed the firmware programs
+//   (UBRR0, U2X0: 11 bit times a byte); the PC's speed is the pty's termios
+//   speed as the client set it (tcgetattr on the master reads the slave's).
+//   While the two differ by more than kBaudTolerance every byte that
+//   crosses is garbled, as on a real line: the AVR receives 0x00 for each
+//   byte from the PC (a slow start bit read at a fast rate), the PC a
+//   pseudo-random byte (from the seed) for each byte of the AVR's. Counted
+//   in RigStats::baud_garbled; each change of either speed is printed.
 // * USB adapter (usb_adapter_model.h, --adapter): between the UART and the
 //   pty, both ways, on the wall clock (the PC's): bytes the firmware sends
 //   wait in the model until the chip would hand them to the PC, bytes from
@@ -50,9 +58,9 @@
 #include <vector>
 
 #include "faults.h"
-#include "lag_meter.h"
 #include "gyro/mpu6050.h"
 #include "gyro/result.h"
+#include "lag_meter.h"
 #include "pty.h"
 #include "usb_adapter_model.h"
 
@@ -60,16 +68,16 @@ namespace gyro::rig {
 
 /// Everything the rig is told on its command line.
 struct RigOptions {
-  std::string firmware;            ///< the ELF to run
-  std::string link;                ///< symlink to the pty ("" for none)
-  double speed = 1.0;              ///< simulated / wall time; 0 = unpaced
-  double duration_s = 0.0;         ///< stop after this simulated time; 0 = never
-  std::uint64_t seed = 1;          ///< the sensor's (and garbage's) seed
-  std::string truth_path;          ///< truth CSV ("" for none)
+  std::string firmware;                ///< the ELF to run
+  std::string link;                    ///< symlink to the pty ("" for none)
+  double speed = 1.0;                  ///< simulated / wall time; 0 = unpaced
+  double duration_s = 0.0;             ///< stop after this simulated time; 0 = never
+  std::uint64_t seed = 1;              ///< the sensor's (and garbage's) seed
+  std::string truth_path;              ///< truth CSV ("" for none)
   std::vector<ScheduledFault> faults;  ///< the fault schedule
-  std::string control_path;        ///< control FIFO ("" for none)
-  SensorConfig sensor;             ///< the sensor's physics
-  AdapterSpec adapter;             ///< the USB-serial chip between UART and pty
+  std::string control_path;            ///< control FIFO ("" for none)
+  SensorConfig sensor;                 ///< the sensor's physics
+  AdapterSpec adapter;                 ///< the USB-serial chip between UART and pty
 };
 
 /// Counters for the stats line.
@@ -87,6 +95,7 @@ struct RigStats {
   std::uint64_t i2c_nacked = 0;          ///< MPU6050 transactions NACKed (fault)
   std::uint64_t i2c_sda_held = 0;        ///< STARTs refused while the sensor held SDA low
   std::uint64_t scl_clocks = 0;          ///< SCL clocks the firmware gave by hand (bus recovery)
+  std::uint64_t baud_garbled = 0;        ///< bytes garbled because the PC's and the UART's bauds differed
   /// Paced (--speed > 0): the most the simulated clock fell behind the wall
   /// clock (a loaded machine), s.
   double max_lag_s = 0.0;
@@ -144,6 +153,9 @@ class Rig {
   void read_control();
   void write_truth();
   void set_sda_external(bool high);
+  void update_uart_baud();
+  void update_pc_baud();
+  [[nodiscard]] bool bauds_match() const noexcept;
 
   RigOptions opt_;
   avr_t* avr_ = nullptr;
@@ -157,10 +169,12 @@ class Rig {
   std::uint8_t portc_ddr_ = 0;    // DDRC as last written
   avr_flashaddr_t stop_pc_ = 0;   // avr-libc's __stop_program loop (the hang fault; 0: none)
   bool uart_xoff_ = false;
+  std::uint32_t uart_baud_ = 0;     // the AVR's UART speed (UBRR0, U2X0); 0 until enabled
+  std::uint32_t pc_baud_ = 115200;  // the pty's speed as the client set it (0: unknown)
 
   Pty pty_;
-  UsbAdapterModel adapter_;  // holds bytes between the UART and the pty (--adapter)
-  std::string to_pc_;               // queued for the pty
+  UsbAdapterModel adapter_;           // holds bytes between the UART and the pty (--adapter)
+  std::string to_pc_;                 // queued for the pty
   std::vector<std::uint8_t> to_dev_;  // queued for the AVR
   std::size_t to_dev_head_ = 0;
 
@@ -174,6 +188,7 @@ class Rig {
 
   std::size_t next_fault_ = 0;
   Rng garbage_rng_;
+  Rng garble_rng_;  // bytes the PC receives at a wrong speed
   using Clock = std::chrono::steady_clock;
   Clock::time_point wall_start_;
   double paused_s_ = 0.0;           // wall time spent stalled (pacing shift)

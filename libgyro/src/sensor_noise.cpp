@@ -56,9 +56,7 @@ std::uint64_t Rng::next_u64() noexcept {
   return result;
 }
 
-double Rng::uniform() noexcept {
-  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
-}
+double Rng::uniform() noexcept { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
 double Rng::normal() noexcept {
   if (has_spare_) {
@@ -106,7 +104,7 @@ double det_exp(double x) noexcept {
   if (std::isnan(x)) return x;
   if (x > 709.78) return std::numeric_limits<double>::infinity();
   if (x < -745.2) return 0.0;
-  const double k = std::floor(x / kLn2 + 0.5);  // floor is exact
+  const double k = std::floor(x / kLn2 + 0.5);     // floor is exact
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;  // |r| <= ~0.35
   double term = 1.0;
   double sum = 1.0;
@@ -121,14 +119,22 @@ double det_exp(double x) noexcept {
 
 double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept {
   switch (dlpf_cfg & 7u) {
-    case 0: return 256.0;
-    case 1: return 188.0;
-    case 2: return 98.0;
-    case 3: return 42.0;
-    case 4: return 20.0;
-    case 5: return 10.0;
-    case 6: return 5.0;
-    default: return 3600.0;
+    case 0:
+      return 256.0;
+    case 1:
+      return 188.0;
+    case 2:
+      return 98.0;
+    case 3:
+      return 42.0;
+    case 4:
+      return 20.0;
+    case 5:
+      return 10.0;
+    case 6:
+      return 5.0;
+    default:
+      return 3600.0;
   }
 }
 
@@ -149,6 +155,8 @@ SensorConfig clamped(SensorConfig c) {
   nonneg(c.bias_instability_dps);
   nonneg(c.rate_random_walk_dps_rts);
   nonneg(c.accel_noise_density_g_rthz);
+  nonneg(c.accel_bias_instability_g);
+  positive(c.accel_bias_tau_s);
   positive(c.bias_tau_s);
   positive(c.temp_tau_s);
   return c;
@@ -177,6 +185,11 @@ SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
       if (0.0 >= seg.start_s && 0.0 < seg.end_s) true_rate_[i] += seg.rate_dps[i];
     }
     filtered_[i] = true_rate_[i] + bias_dps(a) + sigma_out * rng_.normal();
+  }
+  if (config_.accel_bias_instability_g > 0.0) {  // else no draws: the old streams
+    accel_gm_phi_ = det_exp(-dt_slow_s / config_.accel_bias_tau_s);
+    accel_gm_sigma_ = config_.accel_bias_instability_g * std::sqrt(1.0 - accel_gm_phi_ * accel_gm_phi_);
+    for (double& b : accel_instability_) b = config_.accel_bias_instability_g * rng_.normal();
   }
 }
 
@@ -210,6 +223,9 @@ void SensorNoise::step() noexcept {
     for (std::size_t i = 0; i < 3; ++i) {
       instability_[i] = gm_phi_ * instability_[i] + gm_sigma_ * rng_.normal();
       walk_[i] += rw_sigma_ * rng_.normal();
+    }
+    if (config_.accel_bias_instability_g > 0.0) {
+      for (double& b : accel_instability_) b = accel_gm_phi_ * b + accel_gm_sigma_ * rng_.normal();
     }
   }
   const double t_s = static_cast<double>(t_ns) / 1e9;
@@ -261,7 +277,7 @@ double SensorNoise::bias_dps(int axis) const noexcept {
 double SensorNoise::draw_accel_g(int axis) noexcept {
   const auto i = static_cast<std::size_t>(axis % 3);
   const double sigma = white_sd_dps(config_.accel_noise_density_g_rthz, dlpf_cfg_);
-  return config_.gravity_g[i] + sigma * rng_.normal();
+  return config_.gravity_g[i] + accel_instability_[i] + sigma * rng_.normal();
 }
 
 }  // namespace gyro

@@ -22,7 +22,7 @@ target_compile_definitions(test_rig_decoder PRIVATE
   GYRO_RIG_EXE="$<TARGET_FILE:gyro-rig>" GYRO_RIG_FIRMWARE="${GYRO_FIRMWARE_ELF}")
 add_dependencies(test_rig_decoder gyro-rig)
 
-foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Bridge Faults Speed)
+foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Bridge Faults Imu Baud Speed)
   add_test(NAME rig_${case}
     COMMAND ${GYRO_PYTHON3} -m unittest -v test_rig.${case}
     WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")

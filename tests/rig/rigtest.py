@@ -23,7 +23,48 @@ FIRMWARE = os.environ.get("GYRO_FIRMWARE_ELF", "")
 
 # --- the wire protocol, written from docs/protocol.md -----------------------------
 
-HEADERS = {0xA5: 3, 0xA6: 14, 0xA7: 14, 0xA8: 16, 0xA9: 5}
+HEADERS = {0xA5: 3, 0xA6: 14, 0xA7: 14, 0xA8: 16, 0xA9: 5, 0xAA: 7, 0xAB: 9, 0xAC: 19}
+BAUD_DEFAULT = 115200
+BAUD_FAST = 500000
+BAUD_FALLBACK_S = 3.0
+
+
+def temp_c(raw):
+    """TEMP_OUT in deg C (the datasheet's formula)."""
+    return raw / 340.0 + 36.53
+
+
+def stream_command(interval_us):
+    body = bytes([0x53]) + struct.pack("<H", interval_us)
+    return body + bytes([crc8(body)])
+
+
+def imu_stream_command(interval_us):
+    body = bytes([0x4D]) + struct.pack("<H", interval_us)
+    return body + bytes([crc8(body)])
+
+
+def baud_command(baud):
+    body = bytes([0x42]) + struct.pack("<I", baud)
+    return body + bytes([crc8(body)])
+
+
+def scan_frames(data):
+    """The frames with a CRC found in `data` (a header, its length, its
+    CRC-16 right), skipping a byte at a time elsewhere; paper frames are not
+    looked for. Returns (frames, skipped bytes)."""
+    frames, i, skipped = [], 0, 0
+    while i < len(data):
+        n = HEADERS.get(data[i])
+        if n is not None and data[i] != 0xA5 and i + n <= len(data):
+            f = data[i:i + n]
+            if struct.unpack("<H", f[-2:])[0] == crc16(f[:-2]):
+                frames.append(parse(f))
+                i += n
+                continue
+        i += 1
+        skipped += 1
+    return frames, skipped
 
 
 def calibrate_command(samples, interval_us):
@@ -57,6 +98,16 @@ def parse(frame):
                 "bias_sum": bias_sum, "spread_mlsb": spread}
     if h == 0xA9:
         return {"kind": "ack", "command": frame[1], "status": frame[2]}
+    if h == 0xAA:
+        seq, raw_z = struct.unpack("<Hh", frame[1:5])
+        return {"kind": "rate", "seq": seq, "raw_z": raw_z}
+    if h == 0xAB:
+        cal, now, count, flags = struct.unpack("<hhBB", frame[1:7])
+        return {"kind": "temperature", "cal_temp_raw": cal, "temp_raw": now, "calibrations": count,
+                "flags": flags}
+    if h == 0xAC:
+        v = struct.unpack("<H7h", frame[1:17])
+        return {"kind": "imu", "seq": v[0], "accel": v[1:4], "temp_raw": v[4], "gyro": v[5:8]}
     raise AssertionError("unknown header %02x" % h)
 
 
@@ -77,6 +128,10 @@ class Port:
 
     def close(self):
         self.s.close()
+
+    def set_baud(self, baud):
+        """Switches this end of the line (pyserial sets the pty's termios)."""
+        self.s.baudrate = baud
 
     def write(self, data):
         self.s.write(data)

@@ -448,6 +448,204 @@ class Faults(RigTestCase):
         self.assertFalse(os.path.exists(ctl), "the control FIFO is left behind")
 
 
+class Imu(RigTestCase):
+    """Every channel of the model on the wire: the die temperature with the
+    calibration ('T'), and the all-channel stream ('M') at 1 kHz, which
+    only the fast baud carries."""
+
+    def read_imu(self, port, slots, keepalive=True, timeout=60.0):
+        """Reads frames until an ImuFrame with seq >= slots - 1; a 'T' every
+        50 ms of wall time keeps a fast link (its fallback is 3 s of
+        simulated time). Returns (imu frames, temperature frames)."""
+        imu, temps = [], []
+        end = time.monotonic() + timeout
+        next_ping = 0.0
+        while time.monotonic() < end:
+            if keepalive and time.monotonic() >= next_ping:
+                port.write(b"T")
+                next_ping = time.monotonic() + 0.05
+            f = port.read_frame(timeout=5)
+            if f["kind"] == "imu":
+                imu.append(f)
+                if f["seq"] >= slots - 1:
+                    return imu, temps
+            elif f["kind"] == "temperature":
+                temps.append(f)
+            else:
+                self.fail("unexpected frame in the stream: %s" % f)
+        self.fail("the stream did not reach slot %d" % slots)
+
+    def test_all_channels_at_1khz_lose_no_slot_at_500000_baud(self):
+        # A warm-up: 45 C at power-on, towards 25.3 C with tau 20 s. Paced at
+        # 2x: the keep-alive is sent on the PC's clock, the fallback counts
+        # the device's, so unpaced a starved client could miss it.
+        # The accelerometer's noise set on the command line (twice the default).
+        rig = self.start("--speed", "2", "--temp-start", "45", "--temp-tau", "20",
+                         "--accel-noise-density", "0.0008", truth=False)
+        port = rig.open()
+        port.wait_calibrated()
+        t = port.request(b"T")
+        self.assertEqual(t["kind"], "temperature")
+        self.assertEqual(t["calibrations"], 1, "the boot calibration")
+        # The boot calibration ends at about 0.15 s: 45 - 19.7 (1 - exp(-0.15 / 20)).
+        model_c = 25.3 + 19.7 * math.exp(-0.15 / 20)
+        self.assertAlmostEqual(rigtest.temp_c(t["cal_temp_raw"]), model_c, delta=0.05)
+        self.assertLessEqual(t["temp_raw"], t["cal_temp_raw"], "the die cools towards ambient")
+
+        # At 115200 the line carries at most 606 ImuFrames a second: at 1 kHz
+        # slots are skipped (their seq with them).
+        ack = port.request(rigtest.imu_stream_command(1000))
+        self.assertEqual(ack, {"kind": "ack", "command": 0x4D, "status": rigtest.STATUS_OK})
+        slow, _ = self.read_imu(port, 500, keepalive=False)
+        self.assertLess(len(slow), 0.7 * 500, "115200 cannot carry 1 kHz")
+        for a, b in zip(slow, slow[1:]):
+            self.assertGreater(b["seq"], a["seq"])
+        port.write(rigtest.stream_command(0))
+        while port.read_frame()["kind"] != "ack":
+            pass
+        time.sleep(0.05)
+        port.s.reset_input_buffer()
+
+        # Switch: the Ack comes at the old speed, then both ends go to 500000.
+        ack = port.request(rigtest.baud_command(rigtest.BAUD_FAST))
+        self.assertEqual(ack, {"kind": "ack", "command": 0x42, "status": rigtest.STATUS_OK})
+        port.set_baud(rigtest.BAUD_FAST)
+        self.assertEqual(port.request(b"I")["kind"], "identity")
+        ack = port.request(rigtest.imu_stream_command(1000))
+        self.assertEqual(ack["status"], rigtest.STATUS_OK)
+        slots = 3000  # 3 simulated seconds at 1 kHz
+        imu, temps = self.read_imu(port, slots)
+        self.assertEqual([f["seq"] for f in imu], list(range(slots)), "no slot lost")
+        self.assertTrue(temps, "the keep-alive 'T's were answered between the slots")
+        # The model's channels: gravity on +Z (16384 LSB per g; 800 ug/sqrt(Hz)
+        # through 98 Hz: sd 184 LSB), the gyro biases (X +4.535, Y +0.047,
+        # Z +1.122 deg/s at 131 LSB per deg/s; instability 0.5 LSB).
+        mean = lambda xs: sum(xs) / len(xs)
+        for axis, want, tol in ((0, 0, 15), (1, 0, 15), (2, 16384, 15)):
+            self.assertAlmostEqual(mean([f["accel"][axis] for f in imu]), want, delta=tol, msg="accel %d" % axis)
+        for axis, dps in enumerate((4.535, 0.047, 1.122)):
+            self.assertAlmostEqual(mean([f["gyro"][axis] for f in imu]) / LSB_PER_DPS, dps, delta=0.02,
+                                   msg="gyro %d" % axis)
+        sd_az = statistics.pstdev([f["accel"][2] for f in imu])
+        self.assertAlmostEqual(sd_az, 800e-6 * math.sqrt(2 * 98) * 16384, delta=15)
+        # The die temperature in every slot, cooling along the model's curve.
+        first, last = rigtest.temp_c(imu[0]["temp_raw"]), rigtest.temp_c(imu[-1]["temp_raw"])
+        self.assertLess(last, first)
+        self.assertLess(first, model_c)
+        self.assertGreater(last, 25.3 + 19.7 * math.exp(-30 / 20), "a few seconds, not half a minute")
+
+        port.write(rigtest.imu_stream_command(0))
+        while True:
+            f = port.read_frame()
+            if f["kind"] == "ack" and f["command"] == 0x4D:
+                break
+        self.assertEqual(port.request(rigtest.baud_command(rigtest.BAUD_DEFAULT))["status"], rigtest.STATUS_OK)
+        port.set_baud(rigtest.BAUD_DEFAULT)
+        self.assertEqual(port.request(b"I")["kind"], "identity")
+        port.close()
+        rig.stop()
+        self.assert_clean_stats(rig)
+        self.assertEqual(rig.stats["baud_garbled"], 0, "both ends switched together")
+        self.assertTrue(any(l.startswith("gyro-rig: uart 500000 baud") for l in rig.lines), rig.lines)
+
+
+class Baud(RigTestCase):
+    """The link: the switch, the fallback, a cut and a corrupt command, and
+    frames cut and corrupted by a PC at the wrong speed."""
+
+    def wait_line(self, rig, prefix, count=1, timeout=60.0):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if sum(1 for l in list(rig.lines) if l.startswith(prefix)) >= count:
+                return
+            time.sleep(0.02)
+        self.fail("no %d x '%s':\n%s" % (count, prefix, "\n".join(rig.lines)))
+
+    def test_device_falls_back_to_115200_when_the_pc_goes_quiet(self):
+        rig = self.start("--speed", "0", truth=False)
+        port = rig.open()
+        port.wait_calibrated()
+        self.assertEqual(port.request(rigtest.baud_command(rigtest.BAUD_FAST))["status"], rigtest.STATUS_OK)
+        port.set_baud(rigtest.BAUD_FAST)
+        self.assertEqual(port.request(b"I")["kind"], "identity", "the device answers at 500000")
+        # Quiet: 3 simulated seconds later the firmware is back at 115200
+        # (U2X0, UBRR0 16: 117647 baud), its first speed after boot too.
+        self.wait_line(rig, "gyro-rig: uart 117647 baud", count=2)
+        port.s.reset_input_buffer()
+        port.write(b"I")  # at 500000: the device reads 0x00, answers an unknown-byte Ack...
+        raw = port.read_exact(14, timeout=1.0)
+        frames, _ = rigtest.scan_frames(raw)
+        self.assertEqual(frames, [], "...which reaches a PC at 500000 as garbage: %s" % raw.hex())
+        port.set_baud(rigtest.BAUD_DEFAULT)
+        time.sleep(0.1)
+        port.s.reset_input_buffer()
+        self.assertEqual(port.request(b"I")["kind"], "identity", "found again at 115200")
+        port.close()
+        rig.stop()
+        self.assertGreater(rig.stats["baud_garbled"], 0)
+        self.assertEqual(rig.stats["dropped"], 0)
+
+    def test_cut_corrupt_and_unknown_speed_commands_keep_115200(self):
+        rig = self.start("--speed", "0", truth=False)
+        port = rig.open()
+        port.wait_calibrated()
+        cmd = bytearray(rigtest.baud_command(rigtest.BAUD_FAST))
+        cmd[5] ^= 0x01
+        ack = port.request(bytes(cmd))
+        self.assertEqual(ack, {"kind": "ack", "command": 0x42, "status": 2}, "bad CRC-8")
+        port.write(rigtest.baud_command(rigtest.BAUD_FAST)[:3])  # cut midway: 50 ms later, truncated
+        ack = port.read_frame()
+        self.assertEqual(ack, {"kind": "ack", "command": 0x42, "status": 3})
+        ack = port.request(rigtest.baud_command(250000))
+        self.assertEqual(ack, {"kind": "ack", "command": 0x42, "status": 4}, "not a speed of the firmware")
+        self.assertEqual(port.request(b"I")["kind"], "identity", "still at 115200")
+        port.close()
+        rig.stop()
+        self.assertFalse(any(l.startswith("gyro-rig: uart 500000") for l in rig.lines), rig.lines)
+        self.assert_clean_stats(rig)
+        self.assertEqual(rig.stats["baud_garbled"], 0)
+
+    def test_a_pc_at_the_wrong_speed_sees_frames_cut_and_failing_their_crc(self):
+        # Paced, so that the mismatch lasts well under the 3 s fallback.
+        rig = self.start("--speed", "1", truth=False)
+        port = rig.open()
+        port.wait_calibrated()
+        self.assertEqual(port.request(rigtest.baud_command(rigtest.BAUD_FAST))["status"], rigtest.STATUS_OK)
+        port.set_baud(rigtest.BAUD_FAST)
+        self.assertEqual(port.request(rigtest.imu_stream_command(2000))["status"], rigtest.STATUS_OK)
+        time.sleep(0.2)
+        port.write(b"T")  # the last valid command before the mismatch (fallback: 3 s after it)
+        port.set_baud(rigtest.BAUD_DEFAULT)  # mid-stream: the frame on the line is cut
+        time.sleep(0.02)
+        port.s.reset_input_buffer()
+        raw = b""
+        end = time.monotonic() + 1.5  # paced: at most 1.5 simulated s
+        while len(raw) < 19 * 40 and time.monotonic() < end:
+            raw += port.s.read(max(1, port.s.in_waiting))
+        self.assertGreater(len(raw), 19 * 10, "the stream went on")
+        frames, skipped = rigtest.scan_frames(raw)
+        self.assertLessEqual(len(frames), 1, "garbled frames fail their CRC (a chance match at most)")
+        self.assertGreater(skipped, len(raw) - 40)
+        port.set_baud(rigtest.BAUD_FAST)
+        port.write(b"T")
+        time.sleep(0.02)
+        port.s.reset_input_buffer()
+        raw = b""
+        imu = []
+        end = time.monotonic() + 2.0
+        while len(imu) < 20 and time.monotonic() < end:
+            raw += port.s.read(max(1, port.s.in_waiting))
+            imu = [f for f in rigtest.scan_frames(raw)[0] if f["kind"] == "imu"]
+        self.assertGreaterEqual(len(imu), 20, "whole frames again at the right speed")
+        for a, b in zip(imu, imu[1:]):
+            self.assertEqual(b["seq"], a["seq"] + 1)
+        port.write(rigtest.imu_stream_command(0))
+        port.close()
+        rig.stop()
+        self.assertGreater(rig.stats["baud_garbled"], 19 * 10)
+        self.assertEqual(rig.stats["dropped"], 0)
+
+
 class Speed(RigTestCase):
     def test_sixty_simulated_seconds_unpaced(self):
         # Runs a minute of simulated time flat out and reports its speed; the

@@ -1,13 +1,13 @@
 // Tests of gyro/sensor_noise.h: the generator, the deterministic log/exp and
 // the statistics of the sensor physics (white noise at the DLPF bandwidth,
 // bias instability, random walk, temperature, rotation, reproducibility).
-#include "gyro/sensor_noise.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "gyro/sensor_noise.h"
 
 namespace {
 
@@ -38,9 +38,8 @@ TEST(SensorNoise, Splitmix64MatchesPublishedSequence) {
   // Setup: the reference sequence for seed 1234567 (Vigna's splitmix64, as
   // published on Rosetta Code's "Pseudo-random numbers/Splitmix64").
   std::uint64_t state = 1234567;
-  const std::uint64_t expected[] = {6457827717110365317ull, 3203168211198807973ull,
-                                    9817491932198370423ull, 4593380528125082431ull,
-                                    16408922859458223821ull};
+  const std::uint64_t expected[] = {6457827717110365317ull, 3203168211198807973ull, 9817491932198370423ull,
+                                    4593380528125082431ull, 16408922859458223821ull};
   // Act / check
   for (std::uint64_t e : expected) EXPECT_EQ(gyro::Rng::splitmix64(state), e);
 }
@@ -184,6 +183,48 @@ TEST(SensorNoise, BiasInstabilityHasItsConfiguredSpread) {
   const Moments m = moments(b);
   EXPECT_NEAR(m.sd, 0.01, 0.001);
   EXPECT_NEAR(m.mean, 0.0, 5 * 0.01 / std::sqrt(2000.0));
+}
+
+// The accelerometer's bias instability: off by default without a single
+// draw (every seed's streams as before), on it moves the mean of the
+// readings with its configured spread and correlation time.
+TEST(SensorNoise, AccelBiasInstabilityOffDrawsNothing) {
+  gyro::SensorConfig other;
+  other.accel_bias_tau_s = 5.0;  // irrelevant while the instability is 0
+  gyro::SensorNoise a(gyro::SensorConfig{}, 11), b(other, 11);
+  a.set_dlpf(2);
+  b.set_dlpf(2);
+  for (int k = 1; k <= 2000; ++k) {
+    a.advance_to_ns(static_cast<std::uint64_t>(k) * 1'000'000u);
+    b.advance_to_ns(static_cast<std::uint64_t>(k) * 1'000'000u);
+    ASSERT_EQ(a.measured_dps(2), b.measured_dps(2)) << k;
+    ASSERT_EQ(a.draw_accel_g(2), b.draw_accel_g(2)) << k;
+  }
+}
+
+TEST(SensorNoise, AccelBiasInstabilityHasItsConfiguredSpread) {
+  gyro::SensorConfig c = white_only();
+  c.accel_noise_density_g_rthz = 0.0;  // the instability alone
+  c.accel_bias_instability_g = 0.002;
+  c.accel_bias_tau_s = 0.2;
+  std::vector<double> values, steps;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    gyro::SensorNoise n(c, seed);
+    n.set_dlpf(2);                   // 1 kHz internal steps
+    for (int k = 1; k <= 50; ++k) {  // 1 s apart: five correlation times
+      n.advance_to(1.0 * k);
+      const double x = n.draw_accel_g(0);
+      values.push_back(x);
+      n.advance_to(1.0 * k + 0.02);  // two slow ticks later: nearly the same
+      steps.push_back(n.draw_accel_g(0) - x);
+    }
+  }
+  const Moments m = moments(values);
+  EXPECT_NEAR(m.mean, 0.0, 0.0003);
+  EXPECT_NEAR(m.sd, 0.002, 0.0002);
+  // Over 20 ms: sd * sqrt(2 (1 - exp(-0.02 / 0.2))) = 0.00087 g.
+  const double want = 0.002 * std::sqrt(2.0 * (1.0 - std::exp(-0.1)));
+  EXPECT_NEAR(moments(steps).sd, want, 0.1 * want);
 }
 
 TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {

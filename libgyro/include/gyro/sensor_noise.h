@@ -45,7 +45,10 @@
 //   steps, so the step size changes nothing but cost) step every 10 ms.
 // * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
 //   at the same bandwidth (sd = density * sqrt(2 B)), drawn fresh for each
-//   output sample.
+//   output sample, plus (off by default) a Gauss-Markov bias instability per
+//   axis (accel_bias_instability_g, accel_bias_tau_s) stepped with the
+//   gyro's slow processes. Off, it draws nothing: the streams of every seed
+//   are what they were without it.
 //
 // With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
 // (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
@@ -106,9 +109,9 @@ double det_exp(double x) noexcept;
 /// One segment of the commanded rotation: rate_dps on each axis (X, Y, Z)
 /// for start_s <= t < end_s (simulated seconds). Overlapping segments add.
 struct RotationSegment {
-  double start_s = 0.0;                   ///< segment start, s
-  double end_s = 0.0;                     ///< segment end (exclusive), s
-  std::array<double, 3> rate_dps{};       ///< true angular rate, deg/s
+  double start_s = 0.0;              ///< segment start, s
+  double end_s = 0.0;                ///< segment end (exclusive), s
+  std::array<double, 3> rate_dps{};  ///< true angular rate, deg/s
 };
 
 /// Every parameter of the sensor's physics, with the documented defaults
@@ -136,6 +139,11 @@ struct SensorConfig {
   double temp_ref_c = 25.3;
   /// Accelerometer white-noise density, g/sqrt(Hz) (datasheet: 400e-6).
   double accel_noise_density_g_rthz = 400e-6;
+  /// Standard deviation of the accelerometer's Gauss-Markov bias
+  /// instability, g (0: none, and no draws for it).
+  double accel_bias_instability_g = 0.0;
+  /// Correlation time of the accelerometer's bias instability, s (> 0).
+  double accel_bias_tau_s = 30.0;
   /// Gravity as the accelerometer sees it at rest, g (X, Y, Z).
   std::array<double, 3> gravity_g{0.0, 0.0, 1.0};
   /// The commanded rotation (empty: still).
@@ -189,8 +197,9 @@ class SensorNoise {
   [[nodiscard]] double bias_dps(int axis) const noexcept;
   /// Die temperature at the last step, deg C.
   [[nodiscard]] double temperature_c() const noexcept;
-  /// One fresh accelerometer reading of axis 0..2 (gravity + white noise at
-  /// the DLPF bandwidth), g. Draws from the generator (not const).
+  /// One fresh accelerometer reading of axis 0..2 (gravity + bias
+  /// instability + white noise at the DLPF bandwidth), g. Draws from the
+  /// generator (not const).
   double draw_accel_g(int axis) noexcept;
 
   /// The configuration in use.
@@ -205,15 +214,18 @@ class SensorNoise {
   std::uint64_t tick_ = 0;
   std::uint8_t dlpf_cfg_ = 0;
   std::uint64_t ticks_per_step_ = 1;  // 1 (8 kHz) or 8 (1 kHz)
-  double alpha_ = 0.0;     // filter pole
-  double sigma_in_ = 0.0;  // input white-noise sd per tick
-  double gm_phi_ = 0.0;    // Gauss-Markov decay per slow tick
-  double gm_sigma_ = 0.0;  // Gauss-Markov innovation sd per slow tick
-  double rw_sigma_ = 0.0;  // random-walk step sd per slow tick
+  double alpha_ = 0.0;                // filter pole
+  double sigma_in_ = 0.0;             // input white-noise sd per tick
+  double gm_phi_ = 0.0;               // Gauss-Markov decay per slow tick
+  double gm_sigma_ = 0.0;             // Gauss-Markov innovation sd per slow tick
+  double rw_sigma_ = 0.0;             // random-walk step sd per slow tick
   std::array<double, 3> filtered_{};
   std::array<double, 3> instability_{};
   std::array<double, 3> walk_{};
   std::array<double, 3> true_rate_{};
+  double accel_gm_phi_ = 0.0;    // accelerometer Gauss-Markov decay per slow tick
+  double accel_gm_sigma_ = 0.0;  // its innovation sd per slow tick
+  std::array<double, 3> accel_instability_{};
 };
 
 }  // namespace gyro
