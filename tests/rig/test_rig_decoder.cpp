@@ -3,14 +3,13 @@
 // protocol's commands and decode every reply with FrameDecoder. The rig's
 // path and the firmware come from compile definitions (tests/rig/CMakeLists.txt).
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
@@ -280,7 +279,8 @@ TEST(RigDecoder, RateStreamCarriesTheSensorsRawRate) {
   bool stopped = false;
   for (int i = 0; i < 50 && !stopped; ++i) {
     for (const auto& g : c.frames(1, 2.0)) {
-      if (g.kind() == gyro::FrameKind::ack) stopped = std::get<wire::AckFrame>(g.frame).status == wire::kStatusOk;
+      if (g.kind() == gyro::FrameKind::ack)
+        stopped = std::get<wire::AckFrame>(g.frame).status == wire::kStatusOk;
     }
   }
   ASSERT_TRUE(stopped);
@@ -305,5 +305,61 @@ TEST(RigDecoder, RateStreamCarriesTheSensorsRawRate) {
   EXPECT_EQ(papers, requested) << "requests are answered while streaming";
   EXPECT_GE(requested, 5u);
   EXPECT_TRUE(after.empty()) << "a frame after the stop was acknowledged";
+  EXPECT_EQ(c.dec.stats().bytes_skipped, 0u);
+}
+
+TEST(RigDecoder, ImuStreamAndTemperatureDecodeWithLibgyro) {
+  // Setup
+  RigSession session("gyro-rig-imu-");
+  ASSERT_TRUE(session.rig.started());
+  ASSERT_FALSE(session.rig.wait_line("gyro-rig: ready", 20).empty());
+  Client c(session.link);
+  ASSERT_TRUE(c.ok());
+
+  // Act: every channel every 5 ms (a third of the line at 115200), with a
+  // 'T' in the middle of it.
+  std::uint8_t cmd[wire::kImuStreamCommandSize];
+  wire::encode_imu_stream_command(5000, cmd);
+  c.send(cmd, sizeof cmd);
+  std::vector<wire::ImuFrame> imu;
+  std::vector<wire::TemperatureFrame> temps;
+  bool acked = false, asked = false;
+  while (imu.size() < 300) {
+    if (imu.size() == 150 && !asked) {
+      c.send(wire::kCommandTemperature);
+      asked = true;
+    }
+    auto got = c.frames(1, 5.0);
+    ASSERT_FALSE(got.empty()) << "the stream stalled after " << imu.size() << " frames";
+    for (const auto& g : got) {
+      if (const auto* a = std::get_if<wire::AckFrame>(&g.frame)) {
+        acked = a->command == wire::kCommandImuStream && a->status == wire::kStatusOk;
+      } else if (const auto* m = std::get_if<wire::ImuFrame>(&g.frame)) {
+        imu.push_back(*m);
+      } else if (const auto* t = std::get_if<wire::TemperatureFrame>(&g.frame)) {
+        temps.push_back(*t);
+      }
+    }
+  }
+  wire::encode_imu_stream_command(0, cmd);
+  c.send(cmd, sizeof cmd);
+
+  // Check: every slot in order, the model's gravity and Z bias, the die at
+  // its default 25.3 C in the frames and in the 'T' answer.
+  ASSERT_TRUE(acked);
+  for (std::size_t i = 0; i < imu.size(); ++i) ASSERT_EQ(imu[i].seq, i) << "a slot was skipped";
+  double az = 0, gz = 0;
+  for (const auto& m : imu) {
+    az += m.accel[2];
+    gz += m.gyro[2];
+    EXPECT_NEAR(m.temp_raw / 340.0 + 36.53, 25.3, 0.01);
+  }
+  EXPECT_NEAR(az / static_cast<double>(imu.size()) / 16384.0, 1.0, 0.002);
+  EXPECT_NEAR(gz / static_cast<double>(imu.size()) / 131.0, 1.122, 0.03);
+  ASSERT_EQ(temps.size(), 1u);
+  EXPECT_NEAR(temps[0].cal_temp_raw / 340.0 + 36.53, 25.3, 0.01);
+  EXPECT_EQ(temps[0].calibrations, 1);
+  EXPECT_EQ(temps[0].flags, wire::kFlagStreaming);
+  EXPECT_EQ(c.dec.stats().count(gyro::FrameKind::imu), imu.size());
   EXPECT_EQ(c.dec.stats().bytes_skipped, 0u);
 }
