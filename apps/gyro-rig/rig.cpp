@@ -567,7 +567,6 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
         if (state == cpu_Done) return RigEnd::firmware_done;
         if (state == cpu_Crashed) return RigEnd::firmware_crashed;
       }
-      update_uart_baud();
       pull_adapter();
       feed_uart();
     }
@@ -575,6 +574,7 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
     // has sent something (so a reply leaves within one slice).
     if (!stalled && ++slices % kSlicesPerService != 0 && to_pc_.empty() && !adapter_due()) continue;
 
+    update_uart_baud();  // printed within 1 ms of a switch; on_uart_out checks it for every byte
     // Timed faults.
     const std::uint64_t now_ns = sim_ns();
     while (next_fault_ < opt_.faults.size() &&
