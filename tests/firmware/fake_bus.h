@@ -50,6 +50,7 @@ class RegisterBus : public I2cBus {
 
   bool read_registers(std::uint8_t address, std::uint8_t reg, std::uint8_t* out, std::uint8_t n) override {
     if (!ok(address)) return false;
+    if (fail_reads_of >= 0 && reg == fail_reads_of) return false;
     if (reg == gyro::reg(Register::gyro_zout_h) && n == 2) {
       ++z_reads;
       std::int16_t z = z_constant;
@@ -94,6 +95,7 @@ class RegisterBus : public I2cBus {
 
   bool responding = true;            ///< false: every transfer fails (missing sensor)
   bool ignore_writes = false;        ///< true: writes ACKed but not stored (bad part)
+  int fail_reads_of = -1;            ///< a register whose reads fail (-1: none)
   std::int16_t z_constant = 0;       ///< GYRO_ZOUT when the queue is empty
   std::deque<std::int16_t> z_queue;  ///< GYRO_ZOUT values, one per read
   std::size_t z_reads = 0;           ///< GYRO_ZOUT reads so far

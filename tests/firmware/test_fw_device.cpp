@@ -779,6 +779,25 @@ TEST_F(FwDevice, CalibrationsReadTheDieTemperatureAndTReportsIt) {
   EXPECT_EQ(t.calibrations, 2);
 }
 
+// The temperature belongs to the bias: when it cannot be read, the
+// calibration fails as a whole (status 6), as for a failed Z sample.
+TEST_F(FwDevice, CalibrationWhoseTemperatureReadFailsIsASensorFault) {
+  boot(0);
+  bus.fail_reads_of = reg(Register::temp_out_h);
+  send_calibrate(10, 5000);
+  EXPECT_EQ(as_ack(take_one()).status, w::kStatusOk);
+  advance(10 * 5000 + 1000);
+  const auto cal = as_calibration(take_one());
+  EXPECT_EQ(cal.status, w::kStatusSensorFault);
+  EXPECT_EQ(cal.bias_sum, 0);
+  EXPECT_EQ(dev.flags() & (w::kFlagSensorFault | w::kFlagUncalibrated),
+            w::kFlagSensorFault | w::kFlagUncalibrated);
+  send({w::kCommandTemperature});
+  const auto t = as_temperature(take_one());
+  EXPECT_EQ(t.calibrations, 1) << "only the boot calibration completed";
+  EXPECT_EQ(t.temp_raw, w::kTempNotRead);
+}
+
 TEST_F(FwDevice, TemperatureOfAFaultedSensorIsNotRead) {
   boot(0);
   bus.responding = false;
