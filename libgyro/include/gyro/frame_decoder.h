@@ -40,13 +40,22 @@
 namespace gyro {
 
 /// The kinds of device -> PC frames, in the order of the Frame variant.
-enum class FrameKind : std::uint8_t { paper = 0, extended, identity, calibration, ack, rate };
+enum class FrameKind : std::uint8_t {
+  paper = 0,
+  extended,
+  identity,
+  calibration,
+  ack,
+  rate,
+  temperature,
+  imu
+};
 /// Number of FrameKind values (size of the per-kind counters).
-inline constexpr std::size_t kFrameKindCount = 6;
+inline constexpr std::size_t kFrameKindCount = 8;
 
 /// One decoded frame's fields; the alternative's index is its FrameKind.
 using Frame = std::variant<wire::PaperFrame, wire::ExtendedFrame, wire::IdentityFrame, wire::CalibrationFrame,
-                           wire::AckFrame, wire::RateFrame>;
+                           wire::AckFrame, wire::RateFrame, wire::TemperatureFrame, wire::ImuFrame>;
 
 /// A frame and where it was in the stream.
 struct DecodedFrame {
