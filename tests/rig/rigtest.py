@@ -228,6 +228,7 @@ class Rig:
                 self.proc.returncode = os.waitstatus_to_exitcode(status)
                 self.cpu_s = usage.ru_utime + usage.ru_stime
                 break
+            self.run_queue_wait_s = max(self.run_queue_wait_s, self._run_queue_wait_s())
             if time.monotonic() > end:
                 raise subprocess.TimeoutExpired(self.cmd, timeout)
             time.sleep(0.02)
@@ -237,9 +238,26 @@ class Rig:
 
     def stop(self):
         if self.proc.returncode is None:
+            self.run_queue_wait_s = max(self.run_queue_wait_s, self._run_queue_wait_s())
             self.proc.send_signal(signal.SIGTERM)
         rc = self.wait(30)
         return rc
+
+    run_queue_wait_s = 0.0
+    """Set by wait() and stop(): how long the rig's threads were ready to run
+    but waited for a CPU (the kernel's schedstat, read up to 20 ms before the
+    end), s: what a loaded machine took from a paced rig, as opposed to time
+    the rig chose to sleep."""
+
+    def _run_queue_wait_s(self):
+        total = 0
+        try:
+            for task in os.listdir(f"/proc/{self.proc.pid}/task"):
+                with open(f"/proc/{self.proc.pid}/task/{task}/schedstat") as f:
+                    total += int(f.read().split()[1])
+        except (OSError, ValueError, IndexError):
+            pass  # gone already, or no schedstat: nothing explained
+        return total / 1e9
 
     def truth_rows(self):
         rows = []

@@ -55,8 +55,13 @@ class PaperExchange(RigTestCase):
         self.assertGreater(len(set(yaws)), 1, "the yaw never moved")
         self.assert_clean_stats(rig, sent=port.sent, received=port.received)
         self.assertGreater(rig.stats["sim_s"], 2.5)
-        # Paced: simulated time follows the wall clock.
-        self.assertLess(abs(rig.stats["sim_s"] / rig.stats["wall_s"] - 1.0), 0.2)
+        # Paced: simulated time follows the wall clock. Never ahead of it;
+        # behind it only as far as the time the rig waited for a CPU (a
+        # loaded machine) explains, never by its own pacing.
+        sim, wall = rig.stats["sim_s"], rig.stats["wall_s"]
+        self.assertLess(sim / wall, 1.2, "ahead of the wall clock")
+        self.assertLess(wall - sim, 0.2 * wall + rig.run_queue_wait_s,
+                        f"{sim:.2f} simulated s in {wall:.2f} s, {rig.run_queue_wait_s:.2f} s waiting for a CPU")
 
 
 class Identify(RigTestCase):
@@ -246,13 +251,16 @@ class Bridge(RigTestCase):
         # Paced: never ahead of simulated time / K (1 s). The upper bound
         # catches a rig that ignores K: one that paces at 1x sleeps half of
         # its 2 s. A machine too slow or too busy for 2x runs flat out
-        # instead: then the paced run takes no longer than an unpaced one.
+        # instead: then the paced run takes no longer than an unpaced one,
+        # but for the time it waited for a CPU (a loaded machine gives the
+        # two runs different shares).
         self.assertGreaterEqual(rig.stats["wall_s"], 0.99)
         if rig.stats["wall_s"] >= 1.9:
             flat = self.start("--speed", "0", "--duration", "2", truth=False)
             self.assertEqual(flat.wait(60), 0)
-            self.assertLess(rig.stats["wall_s"], 1.25 * flat.stats["wall_s"],
-                            f"paced at 2x took {rig.stats['wall_s']:.2f} s, flat out {flat.stats['wall_s']:.2f} s")
+            self.assertLess(rig.stats["wall_s"], 1.25 * flat.stats["wall_s"] + rig.run_queue_wait_s,
+                            f"paced at 2x took {rig.stats['wall_s']:.2f} s ({rig.run_queue_wait_s:.2f} s of "
+                            f"it waiting for a CPU), flat out {flat.stats['wall_s']:.2f} s")
 
     def test_duration_and_sigint_print_stats(self):
         rig = self.start("--speed", "0", "--duration", "2")
