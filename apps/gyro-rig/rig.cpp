@@ -351,7 +351,11 @@ void Rig::on_uart_xoff(avr_irq_t*, std::uint32_t value, void* param) {
 // The speed the firmware programmed: F_CPU / (8 or 16) / (UBRR0 + 1).
 void Rig::update_uart_baud() {
   if (!avr_regbit_get(avr_, uart_->rxen) && !avr_regbit_get(avr_, uart_->txen)) return;
-  const unsigned ubrr = avr_regbit_get(avr_, uart_->ubrrl) | (avr_regbit_get(avr_, uart_->ubrrh) << 8u);
+  // (uint8_t values: each is widened to unsigned before the shift, so -O0's
+  // -Wsign-conversion sees no int in between.)
+  const unsigned ubrr_low = avr_regbit_get(avr_, uart_->ubrrl);
+  const unsigned ubrr_high = avr_regbit_get(avr_, uart_->ubrrh);
+  const unsigned ubrr = ubrr_low | (ubrr_high << 8u);
   const unsigned u2x = avr_regbit_get(avr_, uart_->u2x);
   const auto baud = static_cast<std::uint32_t>(kCpuHz / ((ubrr + 1u) * (u2x != 0 ? 8u : 16u)));
   if (baud == uart_baud_) return;
