@@ -1,0 +1,169 @@
+// sampling: the time-step statistics of gyro/sampling.h on hand-made
+// timestamp vectors whose answers are counted by hand (dyadic steps, so the
+// differences are exact).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gyro/sampling.h"
+
+namespace {
+
+using gyro::measure_sampling;
+using gyro::SamplingStats;
+using gyro::steps_keep_tau;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// t_0 = 0 and then the given steps.
+std::vector<double> from_steps(const std::vector<double>& steps) {
+  std::vector<double> t{0.0};
+  for (const double d : steps) t.push_back(t.back() + d);
+  return t;
+}
+
+TEST(Sampling, RegularStepsAreOneSegment) {
+  const std::vector<double> t = from_steps(std::vector<double>(200, 0.25));  // 201 timestamps
+  const SamplingStats s = measure_sampling(t, 1.5);
+  EXPECT_EQ(s.timestamps, 201u);
+  EXPECT_EQ(s.steps, 200u);
+  EXPECT_EQ(s.median_step_s, 0.25);
+  EXPECT_EQ(s.p01_step_s, 0.25);
+  EXPECT_EQ(s.p99_step_s, 0.25);
+  EXPECT_EQ(s.window_low_s, 0.25 / 1.5);
+  EXPECT_EQ(s.window_high_s, 0.375);
+  EXPECT_EQ(s.outside_window, 0u);
+  EXPECT_EQ(s.outside_share, 0.0);
+  EXPECT_EQ(s.non_increasing, 0u);
+  EXPECT_EQ(s.segments, 1u);
+  EXPECT_EQ(s.longest_segment_samples, 201u);
+  EXPECT_EQ(s.longest_segment_s, 50.0);
+  EXPECT_EQ(s.gap_factor, 1.5);
+  EXPECT_TRUE(steps_keep_tau(s));
+}
+
+TEST(Sampling, JitterInsideTheWindowKeepsOneSegment) {
+  // 100 steps: 50 of 1.0, 25 of 0.75, 25 of 1.25 (all inside [1/1.5, 1.5]).
+  std::vector<double> steps;
+  for (int i = 0; i < 25; ++i) {
+    steps.push_back(1.0);
+    steps.push_back(0.75);
+    steps.push_back(1.0);
+    steps.push_back(1.25);
+  }
+  const SamplingStats s = measure_sampling(from_steps(steps), 1.5);
+  EXPECT_EQ(s.steps, 100u);
+  EXPECT_EQ(s.median_step_s, 1.0);  // sorted index 50
+  EXPECT_EQ(s.p01_step_s, 0.75);    // index floor(0.99) = 0
+  EXPECT_EQ(s.p99_step_s, 1.25);    // index floor(98.01) = 98
+  EXPECT_EQ(s.accepted_p01_step_s, 0.75);
+  EXPECT_EQ(s.accepted_p99_step_s, 1.25);
+  EXPECT_EQ(s.outside_window, 0u);
+  EXPECT_EQ(s.segments, 1u);
+  EXPECT_EQ(s.longest_segment_samples, 101u);
+  EXPECT_EQ(s.longest_segment_s, 100.0);
+  EXPECT_TRUE(steps_keep_tau(s));
+}
+
+/// Bursts: 4 steps of 0.25 s, then a 4 s pause; 10 bursts (50 steps).
+std::vector<double> bursts() {
+  std::vector<double> steps;
+  for (int b = 0; b < 10; ++b) {
+    for (int i = 0; i < 4; ++i) steps.push_back(0.25);
+    steps.push_back(4.0);
+  }
+  steps.pop_back();  // end on a burst: 49 steps, 9 pauses
+  return from_steps(steps);
+}
+
+TEST(Sampling, BurstsWithPausesSplitIntoShortSegments) {
+  const SamplingStats s = measure_sampling(bursts(), 1.5);
+  EXPECT_EQ(s.timestamps, 50u);
+  EXPECT_EQ(s.steps, 49u);
+  EXPECT_EQ(s.median_step_s, 0.25);
+  EXPECT_EQ(s.p01_step_s, 0.25);
+  EXPECT_EQ(s.p99_step_s, 4.0);  // index floor(0.99 * 48) = 47 of 40 x 0.25, 9 x 4
+  EXPECT_EQ(s.outside_window, 9u);
+  EXPECT_DOUBLE_EQ(s.outside_share, 9.0 / 49.0);
+  EXPECT_EQ(s.segments, 10u);
+  EXPECT_EQ(s.longest_segment_samples, 5u);
+  EXPECT_EQ(s.longest_segment_s, 1.0);
+  // The default window keeps only the 0.25 s steps: tau stays right.
+  EXPECT_EQ(s.accepted_p99_step_s, 0.25);
+  EXPECT_TRUE(steps_keep_tau(s));
+}
+
+TEST(Sampling, AWideGapFactorThatAcceptsThePausesIsRefused) {
+  const SamplingStats s = measure_sampling(bursts(), 1e6);
+  EXPECT_EQ(s.outside_window, 0u);
+  EXPECT_EQ(s.segments, 1u);
+  EXPECT_EQ(s.longest_segment_samples, 50u);
+  EXPECT_EQ(s.longest_segment_s, 46.0);  // 40 x 0.25 + 9 x 4
+  EXPECT_EQ(s.accepted_p01_step_s, 0.25);
+  EXPECT_EQ(s.accepted_p99_step_s, 4.0);
+  EXPECT_FALSE(steps_keep_tau(s));
+  // Just past the bound: 1.5 x median is the last step kept as tau0.
+  std::vector<double> steps(98, 1.0);
+  steps.push_back(1.5);
+  steps.push_back(1.5);
+  EXPECT_TRUE(steps_keep_tau(measure_sampling(from_steps(steps), 2.0)));
+  steps.back() = steps[98] = 1.625;
+  EXPECT_FALSE(steps_keep_tau(measure_sampling(from_steps(steps), 2.0)));
+}
+
+TEST(Sampling, AStepBackwardsIsCountedAndSplits) {
+  // 0, 1, 2, 3, 2.5 (back), 3.5, 4.5
+  const std::vector<double> t{0, 1, 2, 3, 2.5, 3.5, 4.5};
+  const SamplingStats s = measure_sampling(t, 1.5);
+  EXPECT_EQ(s.steps, 6u);
+  EXPECT_EQ(s.non_increasing, 1u);
+  EXPECT_EQ(s.median_step_s, 1.0);  // of the 5 increasing steps
+  EXPECT_EQ(s.outside_window, 1u);
+  EXPECT_DOUBLE_EQ(s.outside_share, 1.0 / 6.0);
+  EXPECT_EQ(s.segments, 2u);
+  EXPECT_EQ(s.longest_segment_samples, 4u);
+  EXPECT_EQ(s.longest_segment_s, 3.0);
+  // A clock that stands still (a repeated timestamp) is non-increasing too.
+  EXPECT_EQ(measure_sampling(std::vector<double>{0, 1, 1, 2}, 1.5).non_increasing, 1u);
+}
+
+TEST(Sampling, NaNTimestampsAreDroppedAndSplit) {
+  const std::vector<double> t{0, 0.5, 1.0, kNaN, 2.0, 2.5, 3.0, 3.5, kNaN};
+  const SamplingStats s = measure_sampling(t, 1.5);
+  EXPECT_EQ(s.non_finite, 2u);
+  EXPECT_EQ(s.timestamps, 7u);
+  EXPECT_EQ(s.steps, 5u);  // none spans the NaN
+  EXPECT_EQ(s.median_step_s, 0.5);
+  EXPECT_EQ(s.outside_window, 0u);
+  EXPECT_EQ(s.segments, 2u);
+  EXPECT_EQ(s.longest_segment_samples, 4u);
+  EXPECT_EQ(s.longest_segment_s, 1.5);
+}
+
+TEST(Sampling, FewerThanTwoTimestampsGiveNoStatistics) {
+  for (const std::vector<double>& t : {std::vector<double>{}, std::vector<double>{3.0},
+                                       std::vector<double>{kNaN}, std::vector<double>{1.0, kNaN, 2.0}}) {
+    const SamplingStats s = measure_sampling(t, 1.5);
+    EXPECT_EQ(s.steps, 0u);
+    EXPECT_TRUE(std::isnan(s.median_step_s));
+    EXPECT_TRUE(std::isnan(s.p01_step_s));
+    EXPECT_TRUE(std::isnan(s.p99_step_s));
+    EXPECT_TRUE(std::isnan(s.window_low_s));
+    EXPECT_EQ(s.outside_share, 0.0);
+    EXPECT_EQ(s.segments, s.timestamps);
+    EXPECT_EQ(s.longest_segment_samples, s.timestamps > 0 ? 1u : 0u);
+    EXPECT_EQ(s.longest_segment_s, 0.0);
+    EXPECT_FALSE(steps_keep_tau(s));
+  }
+  // Only a step backwards: no median, so the step is outside and splits.
+  const SamplingStats back = measure_sampling(std::vector<double>{1.0, 0.0}, 1.5);
+  EXPECT_EQ(back.steps, 1u);
+  EXPECT_EQ(back.non_increasing, 1u);
+  EXPECT_TRUE(std::isnan(back.median_step_s));
+  EXPECT_EQ(back.outside_window, 1u);
+  EXPECT_EQ(back.segments, 2u);
+}
+
+}  // namespace
