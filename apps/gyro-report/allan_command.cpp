@@ -20,6 +20,7 @@
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
+#include "gyro/sampling.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
 #include "plot_renderer.h"
@@ -49,6 +50,17 @@ FILE is either
     median step of t_s). Files from another logger or a simulation work too.
 The kind is told by the header row (rate_dps present = rate stream). Several
 files of one kind are pooled into one curve, each file a segment of its own.
+
+Before any curve, the time steps of t_s are measured and printed on stderr
+(unless -q; in --json under "sampling"): the median step, the 1st and 99th
+percentile, the share outside the gap window [tau0/G, tau0*G], the segments
+the window leaves and the longest one (seconds and samples). Irregular
+timestamps (a logger reading in bursts) fail with that block, the reason and
+the remedy (record with 'gyro-capture stream', or bin the data to a uniform
+grid first), exit 1: when the segments are too short for the curve, and,
+whatever --gap-factor says, when the steps the window accepts stray from tau0
+by more than a factor 1.5 (their 1st or 99th percentile outside
+[tau0/1.5, tau0*1.5]), since every accepted step counts as tau0 exactly.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
 equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
@@ -81,8 +93,10 @@ struct Pooled {
   std::vector<double> t_s;    ///< angle logs only
   std::vector<double> value;  ///< yaw_deg or rate_dps
   std::size_t file_boundaries = 0;
-  std::size_t rate_time_gaps = 0;  ///< rate streams: gaps found here
-  double rate_tau0_s = 0;          ///< rate streams: median step over all files
+  std::size_t rate_time_gaps = 0;   ///< rate streams: gaps found here
+  double rate_tau0_s = 0;           ///< rate streams: median step over all files
+  SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment)
+  SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
   std::vector<std::string> warnings;
 };
 
@@ -210,6 +224,8 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       }
       if (auto r = read_angle_log(files[i], p); !r) return r.error();
     }
+    p.sampling = measure_sampling(p.t_s, gap_factor);
+    p.sampling_at_bound = measure_sampling(p.t_s, kTauStepBound);
     return p;
   }
   std::vector<std::vector<double>> times(files.size());
@@ -219,6 +235,15 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
     if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i], p.warnings); !r) return r.error();
   }
   p.rate_tau0_s = median_step(times);
+  {
+    std::vector<double> all_t;  // the files' t_s, a NaN between two files
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (i > 0) all_t.push_back(kNaN);
+      all_t.insert(all_t.end(), times[i].begin(), times[i].end());
+    }
+    p.sampling = measure_sampling(all_t, gap_factor);
+    p.sampling_at_bound = measure_sampling(all_t, kTauStepBound);
+  }
   // The device's interval, when every file states the same one and the
   // timestamps agree with it (t_s is written with 6 decimals, so its median
   // step is 0.004999999999999 s for 5 ms).
@@ -323,6 +348,63 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
   return s;
 }
 
+/// The time-step block printed before any curve (gyro/sampling.h), lines
+/// ending in '\n'.
+std::string sampling_block(const std::vector<std::string>& files, const SamplingStats& s) {
+  std::string o =
+      fmt::format("gyro-report allan: sampling of t_s in {}:\n", escape_control(files_text(files)));
+  o += fmt::format(
+      "  steps: median {:.6g} s, 1st percentile {:.6g} s, 99th percentile {:.6g} s; {} not increasing\n",
+      s.median_step_s, s.p01_step_s, s.p99_step_s, s.non_increasing);
+  o +=
+      fmt::format("  outside the gap window [{:.6g}, {:.6g}] s (--gap-factor {:.6g}): {:.1f} % of {} steps\n",
+                  s.window_low_s, s.window_high_s, s.gap_factor, 100.0 * s.outside_share, s.steps);
+  o += fmt::format("  segments: {}, the longest {:.6g} s ({} samples)\n", s.segments, s.longest_segment_s,
+                   s.longest_segment_samples);
+  return o;
+}
+
+/// How the time steps split the series (`s`, at its gap factor): one line.
+std::string split_reason(const SamplingStats& s) {
+  return fmt::format(
+      "the time steps split the series into {} segments, the longest {:.6g} s ({} samples): {:.1f} % of the "
+      "steps are outside the gap window [{:.6g}, {:.6g}] s (gap factor {:.6g})",
+      s.segments, s.longest_segment_s, s.longest_segment_samples, 100.0 * s.outside_share, s.window_low_s,
+      s.window_high_s, s.gap_factor);
+}
+
+constexpr std::string_view kIrregularRemedy =
+    "record with 'gyro-capture stream', which numbers every slot, or bin the data to a uniform grid first";
+
+/// Why the segments are too short and what to do, one line each: the
+/// remedy for irregular timestamps when the time steps split the series,
+/// else "record for longer".
+std::string short_data_help(const SamplingStats& s) {
+  if (s.outside_window > 0) {
+    return fmt::format("gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n", split_reason(s),
+                       kIrregularRemedy);
+  }
+  return fmt::format(
+      "gyro-report allan: reason: the longest segment is {:.6g} s ({} samples); the longest tau is a quarter "
+      "of it\n"
+      "gyro-report allan: remedy: record for longer (an hour reaches tau = 15 min)\n",
+      s.longest_segment_s, s.longest_segment_samples);
+}
+
+std::string sampling_json(const SamplingStats& s) {
+  return fmt::format(
+      "{{\"timestamps\": {}, \"non_finite_times\": {}, \"steps\": {}, \"non_increasing\": {}, "
+      "\"median_step_s\": {}, \"p01_step_s\": {}, \"p99_step_s\": {}, \"gap_factor\": {}, "
+      "\"window_low_s\": {}, \"window_high_s\": {}, \"outside_window\": {}, \"outside_share\": {}, "
+      "\"segments\": {}, \"longest_segment_s\": {}, \"longest_segment_samples\": {}, "
+      "\"accepted_p01_step_s\": {}, \"accepted_p99_step_s\": {}}}",
+      s.timestamps, s.non_finite, s.steps, s.non_increasing, json_number(s.median_step_s),
+      json_number(s.p01_step_s), json_number(s.p99_step_s), json_number(s.gap_factor),
+      json_number(s.window_low_s), json_number(s.window_high_s), s.outside_window,
+      json_number(s.outside_share), s.segments, json_number(s.longest_segment_s), s.longest_segment_samples,
+      json_number(s.accepted_p01_step_s), json_number(s.accepted_p99_step_s));
+}
+
 std::string format_text(const std::vector<std::string>& files, const Pooled& p, const AllanCurve& c,
                         const SplitSummary& split, const NoiseFit& fit, double confidence) {
   std::string out;
@@ -370,6 +452,7 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   o += "  \"notes\": [";
   for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
   o += "],\n";
+  o += fmt::format("  \"sampling\": {},\n", sampling_json(p.sampling));
   o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
   auto array = [&](std::string_view name, auto get, bool last = false) {
     o += fmt::format("    \"{}\": [", name);
@@ -559,18 +642,43 @@ int run_allan(const AllanArgs& args) {
   for (const auto& w : pooled->warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
+  // The time steps, before any curve: a failure below always shows them.
+  const SamplingStats& sampling = pooled->sampling;
+  const std::string block = sampling_block(files, sampling);
+  if (!quiet) fmt::print(stderr, "{}", block);
+  auto fail_short = [&](const std::string& m) {
+    if (quiet) fmt::print(stderr, "{}", block);
+    fail(m);
+    fmt::print(stderr, "{}", short_data_help(sampling));
+    return exit_code::failed;
+  };
+  // Steps inside the window count as tau0 exactly: refuse when the ones it
+  // accepts stray too far from tau0 (a wide --gap-factor over bursts).
+  if (std::isfinite(sampling.accepted_p99_step_s) && !steps_keep_tau(sampling)) {
+    if (quiet) fmt::print(stderr, "{}", block);
+    fail(fmt::format(
+        "{}: irregular time steps: the steps the gap window accepts (1st..99th percentile {:.6g} .. "
+        "{:.6g} s) differ from tau0 = {:.6g} s by more than a factor {}, so tau = m * tau0 would be "
+        "wrong; no curve is computed, whatever --gap-factor says",
+        files_text(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
+        kTauStepBound));
+    fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
+               split_reason(pooled->sampling_at_bound), kIrregularRemedy);
+    return exit_code::failed;
+  }
   Result<AllanCurve> curve = pooled->kind == InputKind::angle
                                  ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
                                  : allan_from_rate_in_place(pooled->value, pooled->rate_tau0_s, opt);
-  if (!curve) return fail(fmt::format("{}: not enough data: {}", files_text(files), curve.error().message));
+  if (!curve)
+    return fail_short(fmt::format("{}: not enough data: {}", files_text(files), curve.error().message));
   if (curve->points.empty()) {
-    return fail(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
-                            files_text(files), curve->samples_used));
+    return fail_short(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
+                                  files_text(files), curve->samples_used));
   }
   auto fit = fit_noise_terms(curve->points, fit_opt);
   if (!fit) {
-    return fail(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", files_text(files),
-                            curve->points.size(), fit.error().message));
+    return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}",
+                                  files_text(files), curve->points.size(), fit.error().message));
   }
   const SplitSummary split = summarise_split(*curve, *pooled);
   if (!quiet) {
@@ -611,7 +719,9 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
       ->type_name("FILE|-");
   app.add_option("--plot", plot_path, "write a log-log figure to FILE (.png, .svg or .pdf)")
       ->type_name("FILE");
-  app.add_option("--gap-factor", gap_factor, "a time step outside [tau0/G, tau0*G] splits the series")
+  app.add_option("--gap-factor", gap_factor,
+                 "a time step outside [tau0/G, tau0*G] splits the series (a result over accepted "
+                 "steps beyond tau0 x [1/1.5, 1.5] is refused)")
       ->default_val(1.5)
       ->check(CLI::Range(1.000001, 1e6));
   app.add_option("--confidence", confidence, "confidence level of the intervals (default one sigma, 0.683)")

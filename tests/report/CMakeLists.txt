@@ -63,7 +63,8 @@ endforeach()
 # definition, recommend's answer against the closed form (check_allan_cli.py).
 set(GYRO_ALLAN_CLI_CASES
   angle_log_terms rate_stream_terms quantisation_terms adev_definition split_at_gap plot errors allan_json_keys usage
-  recommend_consistency recommend_from_allan predict help)
+  recommend_consistency recommend_from_allan predict help sampling_regular sampling_bursty_fails
+  sampling_wide_gap_factor_refused)
 foreach(case ${GYRO_ALLAN_CLI_CASES})
   add_test(NAME report.allan.${case}
            COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_allan_cli.py

@@ -453,5 +453,146 @@ def case_help():
         check(cmd in p.stdout, f"main --help does not mention {cmd}")
 
 
+# ------------------------------------------------- sampling (time steps)
+
+def write_timed_rate(name, times, seed):
+    """A rate stream with the given timestamps (6 decimals, as loggers write) and white rate noise."""
+    r = random.Random(seed)
+    p = path(name)
+    with open(p, "w") as f:
+        f.write("t_s,rate_dps\n")
+        for t in times:
+            f.write(f"{t:.6f},{r.gauss(0.0, 0.05)!r}\n")
+    return p
+
+
+def read_times(p):
+    with open(p) as f:
+        return [float(line.split(",")[0]) for line in f if line[0].isdigit()]
+
+
+def bursty_times(rows, seed):
+    """A PC logger reading over USB in bursts: 3..6 steps of 2 ms (+-0.1 ms), then a
+    pause; the pauses are 18 % of the steps: most of 20-50 ms, 4 % of all steps
+    of 50-500 ms (as issue 11's recording)."""
+    r = random.Random(seed)
+    t, out = 0.0, [0.0]
+    while len(out) < rows:
+        for _ in range(r.randint(3, 6)):
+            t += 0.002 + r.uniform(-1e-4, 1e-4)
+            out.append(t)
+        t += r.uniform(0.05, 0.5) if r.random() < 0.04 / 0.18 else r.uniform(0.02, 0.05)
+        out.append(t)
+    return out[:rows]
+
+
+def step_stats(times, g):
+    """Median (the upper one), share of steps outside [median/g, median*g], and the accepted steps."""
+    steps = [b - a for a, b in zip(times, times[1:])]
+    med = sorted(s for s in steps if s > 0)[len([s for s in steps if s > 0]) // 2]
+    outside = [s for s in steps if not med / g <= s <= med * g]
+    accepted = sorted(s for s in steps if med / g <= s <= med * g)
+    return med, len(outside) / len(steps), accepted
+
+
+def sampling_block_lines(stderr):
+    lines = stderr.splitlines()
+    heads = [i for i, l in enumerate(lines) if l.startswith("gyro-report allan: sampling of t_s in")]
+    check(len(heads) == 1, f"not one sampling block on stderr: {stderr!r}")
+    block = lines[heads[0]:heads[0] + 4]
+    check(block[1].startswith("  steps: median") and block[2].startswith("  outside the gap window") and
+          block[3].startswith("  segments:"), f"sampling block: {block}")
+    return block
+
+
+def case_sampling_regular():
+    rates = simulate(20_000, TAU0, N_TRUE, K_TRUE, 21)
+    p = write_rate("regular.csv", rates, TAU0)
+    proc = run("allan", p, "--json", "-")
+    doc = json.loads(proc.stdout)
+    s = doc["sampling"]
+    near(s["median_step_s"], TAU0, 1e-6, "sampling median step")
+    near(s["p01_step_s"], TAU0, 1e-6, "1st percentile step")
+    near(s["p99_step_s"], TAU0, 1e-6, "99th percentile step")
+    check(s["timestamps"] == 20_000 and s["steps"] == 19_999, f"sampling counts: {s}")
+    check(s["segments"] == 1 and s["longest_segment_samples"] == 20_000 and s["outside_share"] == 0 and
+          s["non_increasing"] == 0, f"a regular stream is one segment: {s}")
+    near(s["longest_segment_s"], 19_999 * TAU0, 1e-6, "longest segment in seconds")
+    near(s["window_high_s"], TAU0 * 1.5, 1e-6, "gap window")
+    check(s["gap_factor"] == 1.5, f"gap factor {s['gap_factor']}")
+    block = sampling_block_lines(proc.stderr)
+    check("median 0.02 s" in block[1] and "0.0 % of 19999 steps" in block[2] and
+          "segments: 1, the longest 399.98 s (20000 samples)" in block[3], f"sampling block: {block}")
+    # The block comes before any curve, and -q keeps stderr quiet.
+    check("sampling of t_s" not in run("allan", p, "-q").stderr, "-q printed the sampling block")
+    # A run log: the same statistics from its t_s, a file boundary a segment of its own.
+    log = write_log("regular_log.csv", rates, TAU0, gap_after=10_000)
+    s = allan_json(log, log)["sampling"]
+    near(s["median_step_s"], TAU0, 1e-6, "run log median step")
+    check(s["segments"] == 4 and s["non_finite_times"] == 1 and s["outside_window"] == 2 and
+          s["longest_segment_samples"] == 10_000, f"run log sampling: {s}")
+    # Jitter inside the window (+-30 %): passes, even with a wider --gap-factor.
+    r = random.Random(4)
+    times, t = [], 0.0
+    for _ in range(20_000):
+        times.append(t)
+        t += TAU0 * (1 + r.uniform(-0.3, 0.3))
+    j = write_timed_rate("jitter.csv", times, 5)
+    for g in ("1.5", "3"):
+        doc = allan_json(j, "--gap-factor", g)
+        check(doc["sampling"]["segments"] == 1 and len(doc["curve"]["tau_s"]) > 10, f"jitter, G={g}: {doc['sampling']}")
+
+
+def case_sampling_bursty_fails():
+    p = write_timed_rate("bursty.csv", bursty_times(30_000, 17), 18)
+    med, share, _ = step_stats(read_times(p), 1.5)
+    check(abs(med - 0.002) < 2e-4 and 0.17 < share < 0.19, f"generator: median {med}, share {share}")
+    for quiet in ([], ["-q"]):
+        proc = run("allan", p, *quiet, expect=1)
+        err = proc.stderr
+        check(proc.stdout == "", f"a failed run printed a table: {proc.stdout[:500]}")
+        block = sampling_block_lines(err)
+        check(f"median {med:.6g} s" in block[1], f"block lacks the median {med:.6g}: {block}")
+        check(f"{100 * share:.1f} % of 29999 steps" in block[2], f"block lacks the share {100 * share:.1f} %: {block}")
+        reason = [l for l in err.splitlines() if l.startswith("gyro-report allan: reason:")]
+        remedy = [l for l in err.splitlines() if l.startswith("gyro-report allan: remedy:")]
+        check(len(reason) == 1 and len(remedy) == 1, f"one reason and one remedy line: {err}")
+        check(f"{100 * share:.1f} % of the steps are outside the gap window" in reason[0] and "segments" in reason[0],
+              f"reason: {reason[0]}")
+        check("gyro-capture stream" in remedy[0] and "uniform grid" in remedy[0] and "--resample" not in err,
+              f"remedy: {remedy[0]}")
+        check("not enough data" in err and p in err, f"error line: {err}")
+    check(run("allan", p, "--json", "-", expect=1).stdout == "", "a failed run wrote JSON")
+
+
+def case_sampling_wide_gap_factor_refused():
+    p = write_timed_rate("bursty_wide.csv", bursty_times(30_000, 17), 18)
+    times = read_times(p)
+    _, share, _ = step_stats(times, 1.5)
+    _, _, accepted = step_stats(times, 1e6)
+    p99 = accepted[int(0.99 * (len(accepted) - 1))]
+    for extra in ([], ["--json", "-"], ["-q"]):
+        proc = run("allan", p, "--gap-factor", "1e6", *extra, expect=1)
+        check(proc.stdout == "", f"--gap-factor 1e6 printed a result: {proc.stdout[:500]}")
+        err = proc.stderr
+        sampling_block_lines(err)
+        check("irregular time steps" in err and "whatever --gap-factor says" in err and f"{p99:.6g} s" in err,
+              f"refusal does not say why (accepted 99th percentile {p99:.6g}): {err}")
+        check(f"{100 * share:.1f} % of the steps are outside" in err and "gyro-capture stream" in err,
+              f"refusal lacks the share at the sound window or the remedy: {err}")
+    # Steps of 2.5 tau0 inside a --gap-factor 3 window, 5 % of them: refused too.
+    r = random.Random(6)
+    t, times = 0.0, []
+    for _ in range(20_000):
+        times.append(t)
+        t += TAU0 * (2.5 if r.random() < 0.05 else 1.0)
+    q = write_timed_rate("wide_steps.csv", times, 7)
+    check("irregular time steps" in run("allan", q, "--gap-factor", "3", expect=1).stderr, "2.5 tau0 steps accepted")
+    # --help states the rule.
+    h = " ".join(run("allan", "--help").stdout.split())
+    check("whatever --gap-factor says" in h and "[tau0/1.5, tau0*1.5]" in h and '"sampling"' in h,
+          "allan --help does not state the sampling rule")
+
+
 if __name__ == "__main__":
     sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="allan_cli_"))
