@@ -95,7 +95,7 @@ struct Pooled {
   std::size_t file_boundaries = 0;
   std::size_t rate_time_gaps = 0;   ///< rate streams: gaps found here
   double rate_tau0_s = 0;           ///< rate streams: median step over all files
-  SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment)
+  SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment, no NaN)
   SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
   std::vector<std::string> warnings;
 };
@@ -226,6 +226,8 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
     }
     p.sampling = measure_sampling(p.t_s, gap_factor);
     p.sampling_at_bound = measure_sampling(p.t_s, kTauStepBound);
+    p.sampling.non_finite -= p.file_boundaries;  // our separators are not the files' NaN
+    p.sampling_at_bound.non_finite -= p.file_boundaries;
     return p;
   }
   std::vector<std::vector<double>> times(files.size());
@@ -243,6 +245,8 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
     }
     p.sampling = measure_sampling(all_t, gap_factor);
     p.sampling_at_bound = measure_sampling(all_t, kTauStepBound);
+    p.sampling.non_finite -= times.size() - 1;  // our separators are not the files' NaN
+    p.sampling_at_bound.non_finite -= times.size() - 1;
   }
   // The device's interval, when every file states the same one and the
   // timestamps agree with it (t_s is written with 6 decimals, so its median

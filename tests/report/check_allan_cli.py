@@ -529,7 +529,7 @@ def case_sampling_regular():
     log = write_log("regular_log.csv", rates, TAU0, gap_after=10_000)
     s = allan_json(log, log)["sampling"]
     near(s["median_step_s"], TAU0, 1e-6, "run log median step")
-    check(s["segments"] == 4 and s["non_finite_times"] == 1 and s["outside_window"] == 2 and
+    check(s["segments"] == 4 and s["non_finite_times"] == 0 and s["outside_window"] == 2 and
           s["longest_segment_samples"] == 10_000, f"run log sampling: {s}")
     # Jitter inside the window (+-30 %): passes, even with a wider --gap-factor.
     r = random.Random(4)
