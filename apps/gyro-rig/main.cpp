@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "faults.h"
+#include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "rig.h"
 
@@ -129,7 +130,11 @@ int main(int argc, char** argv) {
       ->default_val(s.accel_bias_tau_s)
       ->check(CLI::PositiveNumber);
   sensor->add_option("--rotate", rotations, "START:END:RATE  rotate about Z at RATE deg/s (simulated s)");
-  CLI11_PARSE(app, argc, argv);
+  // The shared parse (escaped messages, --help on stdout), with the rig's
+  // own code for a usage error: CLI11_PARSE would return CLI11's (105 and up).
+  if (const int rc = gyro::apps::parse_command_line(app, argc, argv); rc >= 0) {
+    return rc == gyro::exit_code::usage ? gyro::exit_code::rig::usage : rc;
+  }
 
   for (const std::string& r : rotations) {
     gyro::RotationSegment seg;

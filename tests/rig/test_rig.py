@@ -6,6 +6,7 @@ import math
 import os
 import signal
 import statistics
+import subprocess
 import sys
 import time
 import unittest
@@ -261,6 +262,21 @@ class Bridge(RigTestCase):
             self.assertLess(rig.stats["wall_s"], 1.25 * flat.stats["wall_s"] + rig.run_queue_wait_s,
                             f"paced at 2x took {rig.stats['wall_s']:.2f} s ({rig.run_queue_wait_s:.2f} s of "
                             f"it waiting for a CPU), flat out {flat.stats['wall_s']:.2f} s")
+
+    def test_bad_command_line_exits_1_with_the_option_escaped(self):
+        # docs/rig.md: exit 1 for bad usage (not CLI11's own codes, 105 and
+        # up), and the message shows a quoted argument's control characters
+        # escaped, as every other message of the project does.
+        for args in (["--no-such-option\x1b[2J"], ["--speed", "fast"]):
+            r = subprocess.run([rigtest.RIG, *args], capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 1, f"{args}: {r.stderr}")
+            self.assertNotIn("\x1b[", r.stderr, "raw control characters in the message")
+            self.assertIn("--help", r.stderr)
+        self.assertIn("\\x1b", subprocess.run([rigtest.RIG, "--no-such-option\x1b[2J"], capture_output=True,
+                                                text=True, timeout=30).stderr)
+        r = subprocess.run([rigtest.RIG, "--help"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 0)
+        self.assertIn("--speed", r.stdout)
 
     def test_duration_and_sigint_print_stats(self):
         rig = self.start("--speed", "0", "--duration", "2")
