@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -177,24 +178,24 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
   return {};
 }
 
-double median_step(const std::vector<std::vector<double>>& times) {
-  std::vector<double> steps;
-  for (const auto& t : times) {
-    for (std::size_t i = 1; i < t.size(); ++i) {
-      const double dt = t[i] - t[i - 1];
-      if (std::isfinite(dt) && dt > 0.0) steps.push_back(dt);
-    }
-  }
-  if (steps.empty()) return 0.0;
-  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-  std::nth_element(steps.begin(), mid, steps.end());
-  return *mid;
-}
-
 std::string files_text(const std::vector<std::string>& files) {
   std::string s;
   for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
   return s;
+}
+
+/// The time steps of `t_s` (the files' timestamps, `separators` NaN put
+/// between files) at the asked gap factor and at kTauStepBound, the window a
+/// refusal reports; measured once when the two are the same (the default).
+void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separators, double gap_factor) {
+  p.sampling = measure_sampling(t_s, gap_factor);
+  p.sampling.non_finite -= separators;  // our separators are not the files' NaN
+  if (gap_factor == kTauStepBound) {
+    p.sampling_at_bound = p.sampling;
+    return;
+  }
+  p.sampling_at_bound = measure_sampling(t_s, kTauStepBound);
+  p.sampling_at_bound.non_finite -= separators;
 }
 
 Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor) {
@@ -224,10 +225,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       }
       if (auto r = read_angle_log(files[i], p); !r) return r.error();
     }
-    p.sampling = measure_sampling(p.t_s, gap_factor);
-    p.sampling_at_bound = measure_sampling(p.t_s, kTauStepBound);
-    p.sampling.non_finite -= p.file_boundaries;  // our separators are not the files' NaN
-    p.sampling_at_bound.non_finite -= p.file_boundaries;
+    measure_steps(p, p.t_s, p.file_boundaries, gap_factor);
     return p;
   }
   std::vector<std::vector<double>> times(files.size());
@@ -236,18 +234,17 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i], p.warnings); !r) return r.error();
   }
-  p.rate_tau0_s = median_step(times);
   {
     std::vector<double> all_t;  // the files' t_s, a NaN between two files
     for (std::size_t i = 0; i < times.size(); ++i) {
       if (i > 0) all_t.push_back(kNaN);
       all_t.insert(all_t.end(), times[i].begin(), times[i].end());
     }
-    p.sampling = measure_sampling(all_t, gap_factor);
-    p.sampling_at_bound = measure_sampling(all_t, kTauStepBound);
-    p.sampling.non_finite -= times.size() - 1;  // our separators are not the files' NaN
-    p.sampling_at_bound.non_finite -= times.size() - 1;
+    measure_steps(p, all_t, times.size() - 1, gap_factor);
   }
+  // tau0: the upper median of the increasing steps within files (NaN when
+  // there is none), the one the sampling statistics hold.
+  p.rate_tau0_s = p.sampling.median_step_s;
   // The device's interval, when every file states the same one and the
   // timestamps agree with it (t_s is written with 6 decimals, so its median
   // step is 0.004999999999999 s for 5 ms).
