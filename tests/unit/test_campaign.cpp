@@ -1,7 +1,6 @@
 // campaign: runs -> conditions sorted by N, runs by round, aggregated; the
 // reduction between the smallest and largest N; duplicates and bad runs.
-#include "gyro/campaign.h"
-
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +8,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "gyro/campaign.h"
 
 namespace {
 
@@ -22,7 +23,7 @@ RunFit run(int samples, int round, double intercept, double slope, double r2, st
   r.intercept_deg = intercept;
   r.slope_dps = slope;
   r.r2 = r2;
-  r.source = source.empty() ? "n" + std::to_string(samples) + "_r" + std::to_string(round) + ".csv" : source;
+  r.source = source.empty() ? fmt::format("n{}_r{}.csv", samples, round) : source;
   return r;
 }
 

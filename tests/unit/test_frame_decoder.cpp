@@ -3,6 +3,7 @@
 // Streams are built from frames whose bytes and stream offsets the test
 // records itself, so every frame the decoder hands out is checked against
 // what was really sent (bytes and position), never against the decoder.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -212,7 +213,7 @@ std::size_t check_only_sent(const Decoded& d, const Stream& s, std::size_t* from
     }
     std::string marks;
     for (const auto& x : s.sent) {
-      if (x.offset + 30 > f.offset && x.offset < f.offset + 30) marks += " " + std::to_string(x.offset);
+      if (x.offset + 30 > f.offset && x.offset < f.offset + 30) marks += fmt::format(" {}", x.offset);
     }
     for (const auto& [b, e] : s.garbage) {
       if (e + 30 > f.offset && b < f.offset + 30) marks += " g" + std::to_string(b) + "-" + std::to_string(e);

@@ -1,6 +1,7 @@
 // Tests of gyro/log.h: the run log reader and writer (docs/formats.md, the run log).
 // Expected values come from the C library (strtod, snprintf) or are written
 // out by hand, never from the code under test.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -419,7 +420,7 @@ TEST(LogTest, BatchBoundariesOfTheDefaultBatch) {
   const std::size_t b = gyro::kLogBatchRows;
   for (const std::size_t n : {std::size_t{0}, std::size_t{1}, b - 1, b, b + 1, 2 * b, 3 * b + 17}) {
     const std::string text = log_text(n);
-    const fs::path p = dir.path() / ("n" + std::to_string(n) + ".csv");
+    const fs::path p = dir.path() / fmt::format("n{}.csv", n);
     write_file(p, text);
     auto f = gyro::LogReader::open(p);
     ASSERT_TRUE(f) << f.error().message;
@@ -608,7 +609,7 @@ TEST(LogTest, ReaderAgreesWithStrtodOnRandomRowsInBothLayouts) {
       const std::string t = random_number(rng);
       const std::string y = random_number(rng);
       expected.emplace_back(std::strtod(t.c_str(), nullptr), std::strtod(y.c_str(), nullptr));
-      text += standard ? std::to_string(i) + "," + t + "," + y : "a" + std::to_string(i) + "," + y + "," + t;
+      text += standard ? fmt::format("{},{},{}", i, t, y) : fmt::format("a{},{},{}", i, y, t);
       text += i % 3 == 0 ? "\r\n" : "\n";
     }
     const fs::path p = dir.path() / "random.csv";
