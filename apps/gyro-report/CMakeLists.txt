@@ -4,7 +4,8 @@
 # paper's figures (PNG/SVG/PDF) and a self-contained HTML report.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
-# Every JSON gyro-report reads (Debian nlohmann-json3-dev): typed access, errors naming the key.
+# Every JSON gyro-report reads and writes (Debian nlohmann-json3-dev): typed
+# access, errors naming the key, documents built as one structure.
 find_package(nlohmann_json 3 REQUIRED)
 
 # Figures: plplot's C++ binding and its cairo drivers (Debian libplplot-dev,
@@ -20,6 +21,7 @@ add_library(gyro_report_core STATIC
   html.cpp
   inputs.cpp
   json_input.cpp
+  json_output.cpp
   outputs.cpp
   paper_figures.cpp
   plot_renderer.cpp

@@ -3,13 +3,14 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <iterator>
 
+#include "escape.h"
 #include "gyro/aggregate.h"
 #include "gyro/text_escape.h"
-#include "escape.h"
+#include "json_output.h"
 #include "report.h"
 #include "subcommand_util.h"
 
@@ -22,9 +23,8 @@ std::string fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, dec
 /// Shortest round-trip form of a double (fmt's "{}").
 std::string full(double v) { return fmt::format("{}", v); }
 
-std::string coefficients_json(const Coefficients& c) {
-  return fmt::format("{{\"intercept\": {}, \"slope\": {}, \"r2\": {}}}", json_number(c.intercept_deg), json_number(c.slope_dps),
-                     json_number(c.r2));
+nlohmann::ordered_json coefficients_json(const Coefficients& c) {
+  return {{"intercept", c.intercept_deg}, {"slope", c.slope_dps}, {"r2", c.r2}};
 }
 
 /// A fixed-width text table: the first column left-aligned, the rest right.
@@ -213,55 +213,60 @@ std::string format_markdown(const Campaign& c, const OutputOptions& opt) {
   return out;
 }
 
-std::string format_json(const Campaign& c, const OutputOptions& opt) {
-  std::string out = "{\n  \"conditions\": [\n";
-  for (std::size_t i = 0; i < c.conditions.size(); ++i) {
-    const Condition& cond = c.conditions[i];
-    out += fmt::format("    {{\"samples\": {},\n      \"runs\": [\n", cond.samples);
-    for (std::size_t j = 0; j < cond.runs.size(); ++j) {
-      const RunFit& r = cond.runs[j];
-      out += fmt::format("        {{\"round\": {}", r.round);
-      if (opt.with_sources && r.points) out += fmt::format(", \"points\": {}", *r.points);
-      out += fmt::format(", \"intercept\": {}, \"slope\": {}, \"r2\": {}", json_number(r.intercept_deg), json_number(r.slope_dps),
-                         json_number(r.r2));
-      if (opt.with_sources) out += ", \"source\": " + json_quote(r.source);
+nlohmann::ordered_json campaign_json(const Campaign& c, const OutputOptions& opt) {
+  using nlohmann::ordered_json;
+  ordered_json conditions = ordered_json::array();
+  for (const Condition& cond : c.conditions) {
+    ordered_json runs = ordered_json::array();
+    for (const RunFit& r : cond.runs) {
+      ordered_json run;
+      run["round"] = r.round;
+      if (opt.with_sources && r.points) run["points"] = *r.points;
+      run["intercept"] = r.intercept_deg;
+      run["slope"] = r.slope_dps;
+      run["r2"] = r.r2;
+      if (opt.with_sources) run["source"] = r.source;
       if (shows_stillness(opt)) {
         const StillnessVerdict* v = opt.stillness->find(cond.samples, r.round);
-        auto opt_num = [](std::optional<double> x) { return x ? json_number(*x) : std::string("null"); };
-        out += fmt::format(", \"stillness_sd_dps\": {}, \"stillness_ratio\": {}, \"moving_calibration\": {}",
-                           opt_num(v ? v->sd_dps : std::nullopt), opt_num(v ? v->ratio : std::nullopt),
-                           v && v->flagged ? "true" : "false");
+        run["stillness_sd_dps"] = json_or_null(v ? v->sd_dps : std::nullopt);
+        run["stillness_ratio"] = json_or_null(v ? v->ratio : std::nullopt);
+        run["moving_calibration"] = v && v->flagged;
       }
-      out += j + 1 < cond.runs.size() ? "},\n" : "}\n";
+      runs.push_back(std::move(run));
     }
-    out += "      ],\n";
-    out += "      \"average\": " + coefficients_json(cond.average) + ",\n";
-    out += "      \"standard_error\": " +
-           (cond.standard_error ? coefficients_json(*cond.standard_error) : std::string("null")) + ",\n";
-    out += fmt::format("      \"max_slope\": {}}}{}\n", json_number(cond.max_slope_dps),
-                       i + 1 < c.conditions.size() ? "," : "");
+    ordered_json condition;
+    condition["samples"] = cond.samples;
+    condition["runs"] = std::move(runs);
+    condition["average"] = coefficients_json(cond.average);
+    condition["standard_error"] =
+        cond.standard_error ? coefficients_json(*cond.standard_error) : ordered_json(nullptr);
+    condition["max_slope"] = cond.max_slope_dps;
+    conditions.push_back(std::move(condition));
   }
-  out += "  ]";
+  ordered_json doc;
+  doc["conditions"] = std::move(conditions);
   if (c.reduction) {
     const Reduction& r = *c.reduction;
-    out += fmt::format(
-        ",\n  \"reduction\": {{\"from_samples\": {}, \"to_samples\": {}, \"average_slope_percent\": {}, "
-        "\"max_slope_percent\": {}}}",
-        r.from_samples, r.to_samples, json_number(r.average_slope_percent), json_number(r.max_slope_percent));
+    doc["reduction"] = {{"from_samples", r.from_samples},
+                        {"to_samples", r.to_samples},
+                        {"average_slope_percent", r.average_slope_percent},
+                        {"max_slope_percent", r.max_slope_percent}};
   }
   if (shows_stillness(opt)) {
-    out += fmt::format(
-        ",\n  \"stillness\": {{\"ratio_threshold\": {}, \"min_samples\": {}, \"rule\": {}, \"flagged\": [",
-        json_number(kStillnessRatio), kStillnessMinSamples, json_quote(stillness_rule_text()));
-    const auto flagged = opt.stillness->flagged();
-    for (std::size_t i = 0; i < flagged.size(); ++i) {
-      out += fmt::format("{}{{\"samples\": {}, \"round\": {}}}", i ? ", " : "", flagged[i]->samples,
-                         flagged[i]->round);
+    ordered_json flagged = ordered_json::array();
+    for (const StillnessVerdict* v : opt.stillness->flagged()) {
+      flagged.push_back({{"samples", v->samples}, {"round", v->round}});
     }
-    out += "]}";
+    doc["stillness"] = {{"ratio_threshold", kStillnessRatio},
+                        {"min_samples", kStillnessMinSamples},
+                        {"rule", stillness_rule_text()},
+                        {"flagged", std::move(flagged)}};
   }
-  out += "\n}\n";
-  return out;
+  return doc;
+}
+
+std::string format_json(const Campaign& c, const OutputOptions& opt) {
+  return json_text(campaign_json(c, opt));
 }
 
 std::string format_csv(const Campaign& c, const OutputOptions& opt) {

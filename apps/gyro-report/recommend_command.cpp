@@ -18,6 +18,7 @@
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
 #include "gyro/text_escape.h"
+#include "json_output.h"
 #include "report.h"
 #include "subcommand_util.h"
 
@@ -184,17 +185,17 @@ std::string terms_text(const NoiseModel& m) {
   return s;
 }
 
-std::string terms_json(const NoiseModel& m) {
+nlohmann::ordered_json terms_json(const NoiseModel& m) {
   const NoiseTermsUserUnits u = user_units(m.terms);
-  return fmt::format(
-      "{{\"source\": {}, \"angle_random_walk_deg_per_sqrt_h\": {}, \"bias_instability_deg_per_h\": {}, "
-      "\"rate_random_walk_deg_per_h_per_sqrt_h\": {}, \"angle_random_walk_dps_per_sqrt_hz\": {}, "
-      "\"bias_instability_dps\": {}, \"rate_random_walk_dps_per_sqrt_s\": {}, \"gauss_markov_sd_dps\": {}, "
-      "\"gauss_markov_tau_s\": {}}}",
-      json_quote(m.source), json_number(u.angle_random_walk_deg_per_sqrt_h),
-      json_number(u.bias_instability_deg_per_h), json_number(u.rate_random_walk_deg_per_h_per_sqrt_h),
-      json_number(m.terms.angle_random_walk_dps_rthz), json_number(m.terms.bias_instability_dps),
-      json_number(m.terms.rate_random_walk_dps_rts), json_number(m.gm.sd_dps), json_number(m.gm.tau_s));
+  return {{"source", m.source},
+          {"angle_random_walk_deg_per_sqrt_h", u.angle_random_walk_deg_per_sqrt_h},
+          {"bias_instability_deg_per_h", u.bias_instability_deg_per_h},
+          {"rate_random_walk_deg_per_h_per_sqrt_h", u.rate_random_walk_deg_per_h_per_sqrt_h},
+          {"angle_random_walk_dps_per_sqrt_hz", m.terms.angle_random_walk_dps_rthz},
+          {"bias_instability_dps", m.terms.bias_instability_dps},
+          {"rate_random_walk_dps_per_sqrt_s", m.terms.rate_random_walk_dps_rts},
+          {"gauss_markov_sd_dps", m.gm.sd_dps},
+          {"gauss_markov_tau_s", m.gm.tau_s}};
 }
 
 DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s) {
@@ -289,33 +290,31 @@ Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int
 }
 
 /// The band keys of one row, for both JSON writers (after the existing keys).
-std::string band_json(const ReportPrediction::Row& r) {
-  auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
-  return fmt::format(
-      "\"closed_form_sd_slope_dps\": {}, \"mean_band_low_slope_dps\": {}, \"mean_band_high_slope_dps\": {}, "
-      "\"mean_band_from\": {}, \"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}, "
-      "\"max_band_low_se_slope_dps\": {}, \"max_band_high_se_slope_dps\": {}",
-      jn(r.closed_form_sd_dps), jn(r.mean_band_low_dps), jn(r.mean_band_high_dps),
-      r.mean_band_from.empty() ? std::string("null") : json_quote(r.mean_band_from), jn(r.max_band_low_dps),
-      jn(r.max_band_high_dps), jn(r.max_band_low_se_dps), jn(r.max_band_high_se_dps));
+void add_band_json(const ReportPrediction::Row& r, nlohmann::ordered_json& row) {
+  row["closed_form_sd_slope_dps"] = json_or_null(r.closed_form_sd_dps);
+  row["mean_band_low_slope_dps"] = json_or_null(r.mean_band_low_dps);
+  row["mean_band_high_slope_dps"] = json_or_null(r.mean_band_high_dps);
+  row["mean_band_from"] =
+      r.mean_band_from.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.mean_band_from);
+  row["max_band_low_slope_dps"] = json_or_null(r.max_band_low_dps);
+  row["max_band_high_slope_dps"] = json_or_null(r.max_band_high_dps);
+  row["max_band_low_se_slope_dps"] = json_or_null(r.max_band_low_se_dps);
+  row["max_band_high_se_slope_dps"] = json_or_null(r.max_band_high_se_dps);
 }
 
 /// The JSON array of the maximum band's probabilities.
-std::string band_probabilities_json() {
-  return fmt::format("[{}, {}]", json_number(kMaxBandLow), json_number(kMaxBandHigh));
-}
+nlohmann::ordered_json band_probabilities_json() { return {kMaxBandLow, kMaxBandHigh}; }
 
 /// The runs and what they give the band's edges, for every output:
 /// "monte_carlo_runs", "monte_carlo_runs_from" and
-/// "max_band_edge_coverage_sd" (null without a Monte Carlo).
-std::string runs_json(int runs, bool automatic, int rounds) {
-  const std::string sd =
-      runs > 0 ? fmt::format("[{}, {}]", json_number(max_band_edge_coverage_sd(rounds, kMaxBandLow, runs)),
-                             json_number(max_band_edge_coverage_sd(rounds, kMaxBandHigh, runs)))
-               : std::string("null");
-  return fmt::format(
-      "\"monte_carlo_runs\": {}, \"monte_carlo_runs_from\": {}, \"max_band_edge_coverage_sd\": {}", runs,
-      json_quote(automatic ? "automatic" : "option"), sd);
+/// "max_band_edge_coverage_sd" (null without a Monte Carlo), added to `doc`.
+void add_runs_json(int runs, bool automatic, int rounds, nlohmann::ordered_json& doc) {
+  doc["monte_carlo_runs"] = runs;
+  doc["monte_carlo_runs_from"] = automatic ? "automatic" : "option";
+  doc["max_band_edge_coverage_sd"] =
+      runs > 0 ? nlohmann::ordered_json{max_band_edge_coverage_sd(rounds, kMaxBandLow, runs),
+                                        max_band_edge_coverage_sd(rounds, kMaxBandHigh, runs)}
+               : nlohmann::ordered_json(nullptr);
 }
 
 int fail(std::string_view cmd, const std::string& m) {
@@ -455,44 +454,47 @@ int run_recommend(const RecommendArgs& args) {
         knee_s * 1e3, bandwidth_hz);
   }
 
-  std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
-  j += fmt::format("  \"max_wait_s\": {},\n  \"target_slope_dps\": {},\n",
-                   max_wait_s ? json_number(*max_wait_s) : "null",
-                   target_dps ? json_number(*target_dps) : "null");
-  j += fmt::format(
-      "  \"recommendation\": {{\"samples\": {}, \"sample_interval_s\": {}, \"wait_s\": {}, "
-      "\"expected_slope_dps\": {}, \"target_reached\": {}, \"best_wait_s\": {}, \"floor_slope_dps\": {}, "
-      "\"approximate\": {}}},\n",
-      rec->samples, json_number(rec->sample_interval_s), json_number(rec->wait_s),
-      json_number(rec->expected_slope_dps), rec->target_reached ? "true" : "false",
-      json_number(rec->best_wait_s), json_number(rec->floor_slope_dps), rec->approximate ? "true" : "false");
+  using nlohmann::ordered_json;
+  ordered_json j;
+  j["noise_terms"] = terms_json(*model);
+  j["max_wait_s"] = json_or_null(max_wait_s);
+  j["target_slope_dps"] = json_or_null(target_dps);
+  j["recommendation"] = {{"samples", rec->samples},
+                         {"sample_interval_s", rec->sample_interval_s},
+                         {"wait_s", rec->wait_s},
+                         {"expected_slope_dps", rec->expected_slope_dps},
+                         {"target_reached", rec->target_reached},
+                         {"best_wait_s", rec->best_wait_s},
+                         {"floor_slope_dps", rec->floor_slope_dps},
+                         {"approximate", rec->approximate}};
   if (*mc) {
-    j += fmt::format(
-        "  \"monte_carlo\": {{\"runs\": {}, \"runs_from\": {}, \"seed\": {}, \"mean_slope_dps\": {}, "
-        "\"sd_slope_dps\": {}, \"rounds\": {}, \"expected_max_slope_dps\": {}, \"max_band_probabilities\": "
-        "{}, "
-        "\"max_band_low_slope_dps\": {}, \"max_band_high_slope_dps\": {}, \"max_band_low_se_slope_dps\": {}, "
-        "\"max_band_high_se_slope_dps\": {}, \"max_band_edge_coverage_sd\": [{}, {}]}},\n",
-        (*mc)->max_band.runs, json_quote(o.mc_runs ? "option" : "automatic"), o.seed,
-        json_number((*mc)->d.mean_dps), json_number((*mc)->d.sd_dps), o.rounds,
-        json_number((*mc)->d.expected_max_dps), band_probabilities_json(),
-        json_number((*mc)->max_band.low_dps), json_number((*mc)->max_band.high_dps),
-        json_number((*mc)->max_band.low_se_dps), json_number((*mc)->max_band.high_se_dps),
-        json_number((*mc)->max_band.low_coverage_sd), json_number((*mc)->max_band.high_coverage_sd));
+    const auto& band = (*mc)->max_band;
+    j["monte_carlo"] = {{"runs", band.runs},
+                        {"runs_from", o.mc_runs ? "option" : "automatic"},
+                        {"seed", o.seed},
+                        {"mean_slope_dps", (*mc)->d.mean_dps},
+                        {"sd_slope_dps", (*mc)->d.sd_dps},
+                        {"rounds", o.rounds},
+                        {"expected_max_slope_dps", (*mc)->d.expected_max_dps},
+                        {"max_band_probabilities", band_probabilities_json()},
+                        {"max_band_low_slope_dps", band.low_dps},
+                        {"max_band_high_slope_dps", band.high_dps},
+                        {"max_band_low_se_slope_dps", band.low_se_dps},
+                        {"max_band_high_se_slope_dps", band.high_se_dps},
+                        {"max_band_edge_coverage_sd", {band.low_coverage_sd, band.high_coverage_sd}}};
   } else {
-    j += "  \"monte_carlo\": null,\n";
+    j["monte_carlo"] = nullptr;
   }
-  j += fmt::format(
-      "  \"dlpf\": {{\"dlpf_cfg\": {}, \"bandwidth_hz\": {}, \"correlated_below_interval_s\": {}}},\n",
-      o.no_dlpf ? std::string("null") : fmt::format("{}", o.dlpf_cfg), json_number(bandwidth_hz),
-      o.no_dlpf ? std::string("null") : json_number(knee_s));
-  j += fmt::format("  \"same_wait\": {{\"wait_s\": {}, \"intervals\": [", json_number(wait_for_table));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    j += fmt::format("{}{{\"sample_interval_s\": {}, \"samples\": {}, \"expected_slope_dps\": {}}}",
-                     i ? ", " : "", json_number(rows[i].dt), rows[i].n, json_number(rows[i].slope));
+  j["dlpf"] = {{"dlpf_cfg", o.no_dlpf ? ordered_json(nullptr) : ordered_json(o.dlpf_cfg)},
+               {"bandwidth_hz", bandwidth_hz},
+               {"correlated_below_interval_s", o.no_dlpf ? ordered_json(nullptr) : ordered_json(knee_s)}};
+  ordered_json same_wait_rows = ordered_json::array();
+  for (const Row& r : rows) {
+    same_wait_rows.push_back(
+        {{"sample_interval_s", r.dt}, {"samples", r.n}, {"expected_slope_dps", r.slope}});
   }
-  j += "]}\n}\n";
-  return emit(cmd, o, t, j);
+  j["same_wait"] = {{"wait_s", wait_for_table}, {"intervals", std::move(same_wait_rows)}};
+  return emit(cmd, o, t, json_text(j));
 }
 
 /// The options of `gyro-report predict`, as parsed.
@@ -519,13 +521,13 @@ int run_predict(const PredictArgs& args) {
       interval_s * 1e3, o.readings, o.reading_interval_s * 1e3, o.dlpf_cfg);
   t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "N", "closed_mean", "mc_mean",
                    fmt::format("mc_max_of_{}", o.rounds), "paper_average", "paper_max");
-  std::string j = "{\n  \"noise_terms\": " + terms_json(*model) + ",\n";
-  j += fmt::format(
-      "  \"sample_interval_s\": {},\n  \"rounds\": {},\n  \"max_band_probabilities\": {},\n  {},\n  "
-      "\"predictions\": "
-      "[\n",
-      json_number(interval_s), o.rounds, band_probabilities_json(),
-      runs_json(o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds), !o.mc_runs, o.rounds));
+  nlohmann::ordered_json j;
+  j["noise_terms"] = terms_json(*model);
+  j["sample_interval_s"] = interval_s;
+  j["rounds"] = o.rounds;
+  j["max_band_probabilities"] = band_probabilities_json();
+  add_runs_json(o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds), !o.mc_runs, o.rounds, j);
+  nlohmann::ordered_json predictions = nlohmann::ordered_json::array();
   bool approximate = false;
   for (std::size_t i = 0; i < ns->size(); ++i) {
     const int n = static_cast<int>((*ns)[i]);
@@ -543,15 +545,17 @@ int run_predict(const PredictArgs& args) {
     const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
     t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(pr->row.closed_form_mean_dps),
                      cell(mc_mean), cell(mc_max), cell(pa), cell(pm));
-    auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
-    j += fmt::format(
-        "    {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": {}, "
-        "\"monte_carlo_expected_max_slope_dps\": {}, \"paper_average_slope_dps\": {}, "
-        "\"paper_max_slope_dps\": {}, {}}}{}\n",
-        n, json_number(pr->row.closed_form_mean_dps), jn(mc_mean), jn(mc_max), jn(pa), jn(pm),
-        band_json(pr->row), i + 1 < ns->size() ? "," : "");
+    nlohmann::ordered_json row = {{"samples", n},
+                                  {"closed_form_mean_slope_dps", pr->row.closed_form_mean_dps},
+                                  {"monte_carlo_mean_slope_dps", json_or_null(mc_mean)},
+                                  {"monte_carlo_expected_max_slope_dps", json_or_null(mc_max)},
+                                  {"paper_average_slope_dps", json_or_null(pa)},
+                                  {"paper_max_slope_dps", json_or_null(pm)}};
+    add_band_json(pr->row, row);
+    predictions.push_back(std::move(row));
   }
-  j += fmt::format("  ],\n  \"closed_form_approximate\": {}\n}}\n", approximate ? "true" : "false");
+  j["predictions"] = std::move(predictions);
+  j["closed_form_approximate"] = approximate;
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
   if (o.mc_runs != 0) {
     const int runs = monte_carlo_runs(o, o.rounds);
@@ -564,7 +568,7 @@ int run_predict(const PredictArgs& args) {
         max_band_edge_coverage_sd(o.rounds, kMaxBandHigh, runs));
   }
   if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
-  return emit(cmd, o, t, j);
+  return emit(cmd, o, t, json_text(j));
 }
 
 }  // namespace
@@ -643,33 +647,32 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
   return out;
 }
 
-std::string prediction_json(const ReportPrediction& p) {
-  auto jn = [](std::optional<double> v) { return v ? json_number(*v) : std::string("null"); };
-  std::string j = fmt::format(
-      "{{\"model\": {}, \"source\": {}, \"rounds\": {}, {}, \"seed\": {}, "
-      "\"sample_interval_s\": {}, \"readings\": {}, \"reading_interval_s\": {}, \"reading_interval_from\": "
-      "{}, "
-      "\"reading_interval_note\": {}, \"closed_form_approximate\": "
-      "{}, \"max_band_probabilities\": {},"
-      "\n    \"slopes\": [",
-      json_quote(p.model), json_quote(p.source), p.rounds,
-      runs_json(p.mc_runs, p.mc_runs_automatic, p.rounds), p.seed, json_number(p.sample_interval_s),
-      p.readings, json_number(p.reading_interval_s),
-      json_quote(p.reading_interval_from_logs ? "logs" : "paper_default"),
-      p.reading_interval_from_logs ? std::string("null") : json_quote(p.reading_interval_note),
-      p.approximate ? "true" : "false",
-      fmt::format("[{}, {}]", json_number(p.max_band_low_probability),
-                  json_number(p.max_band_high_probability)));
-  for (std::size_t i = 0; i < p.rows.size(); ++i) {
-    const ReportPrediction::Row& r = p.rows[i];
-    j += fmt::format(
-        "{}\n      {{\"samples\": {}, \"closed_form_mean_slope_dps\": {}, \"monte_carlo_mean_slope_dps\": "
-        "{}, "
-        "\"monte_carlo_expected_max_slope_dps\": {}, {}}}",
-        i ? "," : "", r.samples, json_number(r.closed_form_mean_dps), jn(r.mc_mean_dps),
-        jn(r.mc_expected_max_dps), band_json(r));
+nlohmann::ordered_json prediction_json(const ReportPrediction& p) {
+  nlohmann::ordered_json j;
+  j["model"] = p.model;
+  j["source"] = p.source;
+  j["rounds"] = p.rounds;
+  add_runs_json(p.mc_runs, p.mc_runs_automatic, p.rounds, j);
+  j["seed"] = p.seed;
+  j["sample_interval_s"] = p.sample_interval_s;
+  j["readings"] = p.readings;
+  j["reading_interval_s"] = p.reading_interval_s;
+  j["reading_interval_from"] = p.reading_interval_from_logs ? "logs" : "paper_default";
+  j["reading_interval_note"] = p.reading_interval_from_logs ? nlohmann::ordered_json(nullptr)
+                                                            : nlohmann::ordered_json(p.reading_interval_note);
+  j["closed_form_approximate"] = p.approximate;
+  j["max_band_probabilities"] = {p.max_band_low_probability, p.max_band_high_probability};
+  nlohmann::ordered_json slopes = nlohmann::ordered_json::array();
+  for (const ReportPrediction::Row& r : p.rows) {
+    nlohmann::ordered_json row = {
+        {"samples", r.samples},
+        {"closed_form_mean_slope_dps", r.closed_form_mean_dps},
+        {"monte_carlo_mean_slope_dps", json_or_null(r.mc_mean_dps)},
+        {"monte_carlo_expected_max_slope_dps", json_or_null(r.mc_expected_max_dps)}};
+    add_band_json(r, row);
+    slopes.push_back(std::move(row));
   }
-  j += "]}";
+  j["slopes"] = std::move(slopes);
   return j;
 }
 

@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -102,7 +103,7 @@ struct ReportPrediction {
 Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& options,
                                             const std::vector<int>& samples);
 
-/// The prediction as a JSON object (one line per row): model, source,
+/// The prediction as a JSON object: model, source,
 /// rounds, monte_carlo_runs, monte_carlo_runs_from ("automatic" or
 /// "option"), max_band_edge_coverage_sd ([low, high] or null), seed, sample_interval_s, readings,
 /// reading_interval_s, reading_interval_from ("logs" or "paper_default"), reading_interval_note (null when
@@ -113,6 +114,6 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
 /// max_band_low_slope_dps, max_band_high_slope_dps, max_band_low_se_slope_dps,
 /// max_band_high_se_slope_dps}] (null where there is
 /// no MC or no sd).
-std::string prediction_json(const ReportPrediction& p);
+nlohmann::ordered_json prediction_json(const ReportPrediction& p);
 
 }  // namespace gyro::report

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -93,7 +94,9 @@ struct OutputOptions {
 
 /// The text report (tables like the paper's, a summary, the reductions).
 std::string format_text(const Campaign& c, const OutputOptions& opt);
-/// The JSON contract of docs/formats.md, full double precision.
+/// The JSON contract of docs/formats.md as a document (doubles kept whole).
+nlohmann::ordered_json campaign_json(const Campaign& c, const OutputOptions& opt);
+/// campaign_json() printed (json_output.h): full double precision.
 std::string format_json(const Campaign& c, const OutputOptions& opt);
 /// One tidy CSV table of the same numbers, full double precision. Columns
 /// samples,statistic,round,intercept_deg,slope_deg_per_s,r2,points,source,

@@ -15,6 +15,7 @@
 
 #include "gyro/text_escape.h"
 #include "html.h"
+#include "json_output.h"
 #include "svg_markup.h"
 
 namespace gyro::report {
@@ -102,12 +103,10 @@ std::string prediction_text(const Campaign& c, const ReportPrediction& p, int d)
   return t;
 }
 
-std::string with_prediction_json(std::string json, const ReportPrediction& p) {
-  const std::size_t end = json.rfind('}');
-  if (end == std::string::npos) return json;
-  std::size_t last = end;
-  while (last > 0 && (json[last - 1] == '\n' || json[last - 1] == ' ')) --last;
-  return json.substr(0, last) + ",\n  \"prediction\": " + prediction_json(p) + "\n}\n";
+std::string report_json(const Campaign& c, const OutputOptions& opt, const ReportPrediction* p) {
+  nlohmann::ordered_json doc = campaign_json(c, opt);
+  if (p) doc["prediction"] = prediction_json(*p);
+  return json_text(doc);
 }
 
 PredictionOverlay prediction_overlay(const ReportPrediction& p) {
@@ -212,8 +211,9 @@ Result<std::string> run_report(const ReportRequest& req, Diagnostics diag) {
       {&req.json_path, &format_json}, {&req.csv_path, &format_csv}, {&req.markdown_path, &format_markdown}};
   for (const auto& [path, format] : outputs) {
     if (path->empty()) continue;
-    std::string text = format(*campaign, opt);
-    if (prediction && path == &req.json_path) text = with_prediction_json(std::move(text), *prediction);
+    std::string text = path == &req.json_path
+                           ? report_json(*campaign, opt, prediction ? &*prediction : nullptr)
+                           : format(*campaign, opt);
     if (*path == "-") {
       stdout_text = std::move(text);
     } else if (auto w = write_output(*path, text); !w) {

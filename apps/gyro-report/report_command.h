@@ -67,9 +67,9 @@ Result<std::string> run_report(const ReportRequest& r, Diagnostics diag);
 /// source, the reading-interval note) is shown escaped.
 std::string prediction_text(const Campaign& c, const ReportPrediction& p, int decimals);
 
-/// `json` (format_json()'s object) with a top-level "prediction" key
-/// (prediction_json()) added last. `json` unchanged when it has no '}'.
-std::string with_prediction_json(std::string json, const ReportPrediction& p);
+/// The report's JSON text: campaign_json() of `c` with a top-level
+/// "prediction" key (prediction_json() of `p`) added last when `p` is given.
+std::string report_json(const Campaign& c, const OutputOptions& opt, const ReportPrediction* p);
 
 /// The prediction as the overlay of Fig. 8 and 9: one entry per row of `p`
 /// (a missing band edge becomes NaN in the mean band; the maximum's line and

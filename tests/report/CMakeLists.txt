@@ -22,11 +22,12 @@ endif()
 # Unit tests of gyro_report_core (apps/gyro-report), label unit:
 # - test_report_json_input: the JSON input (json_input.h) and the noise-term
 #   reader: written doubles read back bit for bit, missing keys named;
+# - test_report_json_output: the JSON printer's layout and exact values (json_output.h);
 # - test_report_inputs: finding and fitting run logs, --rounds, the reading
 #   interval (inputs.cpp);
 # - test_report_outputs: the text, JSON, CSV and Markdown tables (outputs.cpp);
 # - test_report_figures: the data series of the paper's figures (paper_figures.cpp).
-foreach(name test_report_json_input test_report_inputs test_report_outputs test_report_figures)
+foreach(name test_report_json_input test_report_json_output test_report_inputs test_report_outputs test_report_figures)
   gyro_add_gtest(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp LIBS gyro_report_core)
 endforeach()
 

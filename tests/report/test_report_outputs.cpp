@@ -134,20 +134,21 @@ TEST(ReportOutputs, MarkdownTablesWithSourcesAsCodeCells) {
 
 TEST(ReportOutputs, JsonWithThePredictionAddsItLastAndKeepsTheRest) {
   const std::string json = gyro::report::format_json(small_campaign(), OutputOptions{});
+  EXPECT_EQ(gyro::report::report_json(small_campaign(), OutputOptions{}, nullptr), json);
   gyro::report::ReportPrediction p;
   p.model = "datasheet";
   p.rows.push_back({});
   p.rows[0].samples = 10;
   p.rows[0].closed_form_mean_dps = 0.5;
-  const std::string with = gyro::report::with_prediction_json(json, p);
-  const auto j = nlohmann::json::parse(with);
+  const std::string with = gyro::report::report_json(small_campaign(), OutputOptions{}, &p);
+  const auto j = nlohmann::ordered_json::parse(with);
   auto without = j;
   without.erase("prediction");
-  EXPECT_EQ(without, nlohmann::json::parse(json));
-  EXPECT_EQ(j["prediction"], nlohmann::json::parse(gyro::report::prediction_json(p)));
+  EXPECT_EQ(without, nlohmann::ordered_json::parse(json));
+  EXPECT_EQ(j.back(), gyro::report::prediction_json(p));  // added last
   EXPECT_EQ(j["prediction"]["slopes"][0]["closed_form_mean_slope_dps"], 0.5);
+  EXPECT_EQ(j["prediction"]["slopes"][0]["monte_carlo_mean_slope_dps"], nullptr);
   EXPECT_EQ(with.substr(with.size() - 3), "\n}\n");  // the object closes the file
-  EXPECT_EQ(gyro::report::with_prediction_json("no object", p), "no object");
 }
 
 TEST(ReportOutputs, RoundingNoteOnlyWhenRoundedAveragesDisagree) {
