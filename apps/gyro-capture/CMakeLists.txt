@@ -34,7 +34,7 @@ gyro_target_warnings(gyro_capture_core)
 set(CURSES_NEED_WIDE TRUE)
 set(CURSES_NEED_NCURSES TRUE)
 find_package(Curses REQUIRED)
-add_executable(gyro-capture src/main.cpp src/live.cpp src/live_socket.cpp src/attach.cpp src/tui.cpp src/stream_live.cpp)
+add_executable(gyro-capture src/main.cpp src/live.cpp src/live_port.cpp src/live_socket.cpp src/attach.cpp src/tui.cpp src/stream_live.cpp)
 target_include_directories(gyro-capture PRIVATE ${CURSES_INCLUDE_DIRS})
 target_compile_options(gyro-capture PRIVATE ${CURSES_CFLAGS})
 target_link_libraries(gyro-capture PRIVATE gyro_capture_core gyro_apps_common nlohmann_json::nlohmann_json Boost::headers Threads::Threads

@@ -1,33 +1,31 @@
 // <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode
 // (its headers do not compile there without it).
-#include <utility>
-
 #include "live.h"
 
 #include <fmt/format.h>
-#include <termios.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/read_until.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/streambuf.hpp>
-#include <boost/asio/write.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capture_host.h"
 #include "dir_lock.h"
 #include "gyro_apps/exit_code.h"
+#include "live_port.h"
 #include "live_socket.h"
 #include "options.h"
 #include "port.h"
@@ -66,17 +64,14 @@ class LiveCapture {
   LiveCapture(const CaptureOptions& opt, SessionConfig config, LockedPort port, RunFiles& files)
       : opt_(opt),
         config_(std::move(config)),
-        port_(std::move(port)),
-        serial_(io_),
+        port_(io_, opt.port, std::move(port)),
         timer_(io_),
         progress_(io_),
-        reconnect_(io_),
         ui_timer_(io_),
         signals_(io_, SIGINT, SIGTERM),
         stdin_(io_),
         host_(files),
         session_(config_, host_) {
-    serial_.assign(port_->release_fd());
     host_.on_send = [this](std::span<const std::uint8_t> bytes) { send(bytes); };
     host_.on_flush = [this] { return flush_port(); };
     host_.on_clock = [] { return now_time(); };
@@ -96,7 +91,7 @@ class LiveCapture {
   }
 
   Result<std::string> open_raw(const std::string& path, bool keep_existing) {
-    return raw_.open(path, keep_existing);
+    return port_.open_raw(path, keep_existing);
   }
   /// The port's adapter (usb_adapter.h): in the TUI's title, and named when
   /// replies came late.
@@ -112,8 +107,8 @@ class LiveCapture {
       session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM");
       after();
     });
-    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_->device(), opt_.baud,
-                     opt_.out, port_->lock_path()));
+    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_.device(),
+                     opt_.baud, opt_.out, port_.lock_path()));
     if (!opt_.socket.empty()) {
       if (auto ok = open_socket(); !ok) {
         line(ok.error().message);
@@ -136,7 +131,7 @@ class LiveCapture {
                          r.slope_dps ? fmt::format("{:.5f}", *r.slope_dps) : "-", r.completed ? "" : " (cut short)"));
       }
     }
-    (void)raw_.close();
+    (void)port_.close_raw();
     const SessionStats st = session_.stats();
     line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} stale replies, {} resyncs, "
                      "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of "
@@ -168,22 +163,19 @@ class LiveCapture {
 
  private:
   void send(std::span<const std::uint8_t> bytes) {
-    boost::system::error_code ec;
-    asio::write(serial_, asio::buffer(bytes.data(), bytes.size()), ec);
-    if (ec && !port_error_) port_error_ = fmt::format("{}: write failed: {}", opt_.port, ec.message());
+    if (auto error = port_.send(bytes); error && !port_error_) port_error_ = std::move(error);
   }
 
   // The port is read here only, synchronously, when the reactor says it is
-  // readable (async_wait) and before every timer is handed to the session
+  // readable (wait_readable) and before every timer is handed to the session
   // (drain()). So no byte ever waits in a completion handler the session
   // has not seen: a reply that reached the port before its window's timer
   // fired is taken, and a flush (flush_port) sees everything that came
   // before the request it precedes.
   void start_read() {
-    serial_.async_wait(asio::posix::descriptor_base::wait_read, [this](const boost::system::error_code& ec) {
-      if (ec) {
-        if (ec == asio::error::operation_aborted) return;
-        port_failed(ec.message());
+    port_.wait_readable([this](std::optional<std::string> error) {
+      if (error) {
+        port_failed(*error);
         return;
       }
       if (!drain()) return;
@@ -192,62 +184,58 @@ class LiveCapture {
     });
   }
 
-  // Appends what the port holds to `out` without blocking; the error when
-  // the port failed (the bytes read before it are in `out`).
-  std::optional<std::string> read_now(std::vector<std::uint8_t>& out) {
-    return read_available(serial_.native_handle(), out);
-  }
-
-  // Records bytes for --raw-out (a failure stops the campaign).
-  void record(std::span<const std::uint8_t> bytes) {
-    if (bytes.empty()) return;
-    if (auto ok = raw_.append(bytes); !ok && !port_error_) {
-      port_error_ = ok.error().message;
+  // Hands what the port holds to the session (recorded for --raw-out: a
+  // failed recording stops the campaign). False when the port failed.
+  bool drain() {
+    if (!port_.is_open() || session_.phase() == Phase::finished) return true;
+    LivePort::Read r = port_.read_now();
+    if (r.raw_error && !port_error_) {
+      port_error_ = std::move(r.raw_error);
       session_.stop("--raw-out failed");
     }
-  }
-
-  // Hands what the port holds to the session. False when the port failed.
-  bool drain() {
-    if (!serial_.is_open() || session_.phase() == Phase::finished) return true;
-    std::vector<std::uint8_t> bytes;
-    const auto error = read_now(bytes);
-    record(bytes);
-    if (!bytes.empty() && session_.phase() != Phase::finished) session_.on_bytes(bytes, now_time());
-    if (error) {
-      port_failed(*error);
+    if (!r.bytes.empty() && session_.phase() != Phase::finished) session_.on_bytes(r.bytes, now_time());
+    if (r.port_error) {
+      port_failed(*r.port_error);
       return false;
     }
     return true;
   }
 
   // SessionHost::flush_input: what the port holds now is stale (it came
-  // before the request about to be sent): read it (recorded for --raw-out,
-  // counted), then drop what the driver still buffers. Called from inside
-  // the session: a failed port is left to the next read (start_read).
+  // before the request about to be sent). Called from inside the session: a
+  // failed recording stops it at after(), a failed port at the next read.
   std::size_t flush_port() {
-    if (!serial_.is_open()) return 0;
-    std::vector<std::uint8_t> bytes;
-    if (!read_now(bytes)) ::tcflush(serial_.native_handle(), TCIFLUSH);
-    if (auto ok = raw_.append(bytes); !ok && !port_error_) port_error_ = ok.error().message;  // after() stops
-    return bytes.size();
+    std::optional<std::string> raw_error;
+    const std::size_t n = port_.flush_stale(raw_error);
+    if (raw_error && !port_error_) port_error_ = std::move(raw_error);
+    return n;
   }
 
   void port_failed(const std::string& what) {
-    if (session_.phase() == Phase::finished || !serial_.is_open()) {
+    if (session_.phase() == Phase::finished || !port_.is_open()) {
       after();
       return;
     }
     const std::string why = fmt::format("{}: the port is gone ({})", opt_.port, what);
     if (opt_.reconnect_s > 0) {
       line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
-      boost::system::error_code ignored;
-      serial_.close(ignored);
-      port_.reset();  // release the lock file too: the reopen takes it again
+      port_.drop();
       session_.link_lost("port lost");
-      lost_at_ = Clock::now();
-      backoff_ = std::chrono::milliseconds(100);
-      schedule_reconnect();
+      port_.reopen(
+          opt_.reconnect_s, opt_.baud, opt_.lock_dir,
+          [this](double gone_s) {
+            if (session_.phase() == Phase::finished) return;
+            line(fmt::format("reconnected to {} ({}) after {:.1f} s", opt_.port, port_.device(), gone_s));
+            start_read();
+            session_.link_restored(now_time());
+            after();
+          },
+          [this](std::string message) {
+            if (session_.phase() == Phase::finished) return;
+            port_error_ = std::move(message);
+            session_.stop("port lost");
+            after();
+          });
       after();
       return;
     }
@@ -285,42 +273,6 @@ class LiveCapture {
         return;
       }
       session_.on_timer(now_time());
-      after();
-    });
-  }
-
-  void schedule_reconnect() {
-    reconnect_.expires_after(backoff_);
-    reconnect_.async_wait([this](const boost::system::error_code& ec) {
-      if (ec || session_.phase() == Phase::finished) return;
-      auto port = LockedPort::open(opt_.port, opt_.baud, opt_.lock_dir);
-      if (!port) {
-        const auto gone = Clock::now() - lost_at_;
-        if (gone > std::chrono::duration<double>(opt_.reconnect_s)) {
-          port_error_ = fmt::format("{}: gone for more than {} s ({}); giving up", opt_.port, opt_.reconnect_s,
-                                    port.error().message);
-          session_.stop("port lost");
-          after();
-          return;
-        }
-        backoff_ = std::min(backoff_ * 2, std::chrono::milliseconds(2000));
-        schedule_reconnect();
-        return;
-      }
-      (void)request_low_latency(port->fd());  // a replugged adapter starts at its default timer
-      port_.emplace(std::move(*port));
-      boost::system::error_code aec;
-      serial_.assign(port_->release_fd(), aec);
-      if (aec) {
-        port_error_ = fmt::format("{}: {}", opt_.port, aec.message());
-        session_.stop("port error");
-        after();
-        return;
-      }
-      line(fmt::format("reconnected to {} ({}) after {:.1f} s", opt_.port, port_->device(),
-                       std::chrono::duration<double>(Clock::now() - lost_at_).count()));
-      start_read();
-      session_.link_restored(now_time());
       after();
     });
   }
@@ -454,38 +406,32 @@ class LiveCapture {
     boost::system::error_code ec;
     timer_.cancel();
     progress_.cancel();
-    reconnect_.cancel();
     ui_timer_.cancel();
     publish_timer_.cancel();
     close_socket();
     signals_.cancel(ec);
-    serial_.cancel(ec);
+    port_.cancel();
     if (stdin_.is_open()) stdin_.cancel(ec);
     io_.stop();
   }
 
   const CaptureOptions& opt_;
   SessionConfig config_;
-  std::optional<LockedPort> port_;
   asio::io_context io_;
-  asio::posix::stream_descriptor serial_;  // the tty (termios set by LockedPort)
+  LivePort port_;  // after io_: it is built on it
   asio::steady_timer timer_;
   asio::steady_timer progress_;
-  asio::steady_timer reconnect_;
   asio::steady_timer ui_timer_;
   LiveView view_;
   std::string title_;
   asio::steady_timer publish_timer_{io_};
   std::optional<LiveSocket> socket_;
   std::optional<Tui> tui_;
-  Clock::time_point lost_at_{};
-  std::chrono::milliseconds backoff_{100};
   asio::signal_set signals_;
   asio::posix::stream_descriptor stdin_;
   asio::streambuf stdin_buf_;
   CaptureHost host_;
   Session session_;
-  RawRecorder raw_;
   std::optional<std::string> port_error_;
   UsbAdapter adapter_;
   bool armed_ = false;
