@@ -36,6 +36,14 @@ const CsvSchema kRateStreamSchema{.kind = "rate stream",
                                   .value_may_be_nan = true,
                                   .strict_metadata = false,
                                   .required_keys = {}};
+const CsvSchema kForeignSchema{.kind = "recording",
+                               .magic = "",
+                               .magic_family = "",
+                               .value_column = "",
+                               .value_may_be_nan = true,
+                               .strict_metadata = false,
+                               .required_keys = {},
+                               .foreign = true};
 
 std::string_view trim_blanks(std::string_view s) noexcept {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -62,7 +70,49 @@ std::string join_names(const std::vector<std::string>& names) {
   return out;
 }
 
+/// The delimiter of another logger's header row: the most frequent of ','
+/// ';' '\t' (the first of them on a tie), else ' ' (runs of blanks) when the
+/// row has a blank between names, else ',' (a single column).
+char detect_delimiter(std::string_view header) noexcept {
+  char best = 0;
+  std::ptrdiff_t best_count = 0;
+  for (const char c : {',', ';', '\t'}) {
+    const auto n = std::count(header.begin(), header.end(), c);
+    if (n > best_count) {
+      best = c;
+      best_count = n;
+    }
+  }
+  if (best != 0) return best;
+  const std::string_view t = trim_blanks(header);
+  return t.find_first_of(" \t") != std::string_view::npos ? ' ' : ',';
+}
+
 }  // namespace
+
+void CsvTableReader::split_fields(std::string_view text, std::vector<std::string_view>& out) const {
+  out.clear();
+  if (delimiter == ' ') {
+    std::size_t i = 0;
+    for (;;) {
+      while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+      if (i == text.size()) break;
+      const std::size_t start = i;
+      while (i < text.size() && text[i] != ' ' && text[i] != '\t') ++i;
+      out.push_back(text.substr(start, i - start));
+    }
+    if (out.empty()) out.emplace_back();  // a line of blanks: one empty field
+    return;
+  }
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t at = text.find(delimiter, start);
+    std::string_view field = text.substr(start, at == std::string_view::npos ? text.npos : at - start);
+    out.push_back(schema->foreign ? trim_blanks(field) : field);
+    if (at == std::string_view::npos) break;
+    start = at + 1;
+  }
+}
 
 CsvTableReader::~CsvTableReader() {
   if (fd >= 0) ::close(fd);
@@ -155,6 +205,7 @@ CsvTableReader::LineStatus CsvTableReader::next_line(std::string_view& out) {
 
 Result<void> CsvTableReader::parse_metadata_line(std::string_view line_text, std::string_view body,
                                                  std::vector<std::uint64_t>& key_lines) {
+  if (schema->foreign) return {};  // another logger's '#' lines are comments
   const std::string_view trimmed = trim_blanks(body);
   if (trimmed == schema->magic) return {};
   const std::size_t colon = body.find(':');
@@ -190,11 +241,9 @@ Result<void> CsvTableReader::parse_metadata_line(std::string_view line_text, std
 }
 
 Result<void> CsvTableReader::parse_header(std::string_view text) {
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view name =
-        text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
+  if (schema->foreign) delimiter = detect_delimiter(text);
+  split_fields(text, fields);
+  for (const std::string_view name : fields) {
     if (name.empty()) {
       return fail(Errc::parse_error, fmt::format("{}: header row: column {} has an empty name (row: {})",
                                                  where(line), info.columns.size() + 1, quote_text(text)));
@@ -209,12 +258,12 @@ Result<void> CsvTableReader::parse_header(std::string_view text) {
     }
     info.columns.emplace_back(name);
     Column kind = Column::ignored;
-    if (name == "t_s") kind = Column::t_s;
-    if (name == schema->value_column) kind = Column::value;
-    if (name == "seq") kind = Column::seq;
+    if (!schema->foreign) {
+      if (name == "t_s") kind = Column::t_s;
+      if (name == schema->value_column) kind = Column::value;
+      if (name == "seq") kind = Column::seq;
+    }
     kinds.push_back(kind);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
   standard_layout = kinds == std::vector<Column>{Column::seq, Column::t_s, Column::value};
   return {};
@@ -226,6 +275,11 @@ Result<void> CsvTableReader::read_head() {
   for (;;) {
     const LineStatus status = next_line(text);
     if (status == LineStatus::failed) return *failure;
+    if (status == LineStatus::end && schema->foreign) {
+      return fail(Errc::parse_error,
+                  fmt::format("{}: expected the header row naming the columns, got the end of the file{}",
+                              where(line + 1), truncated ? " (the last line has no line end)" : ""));
+    }
     if (status == LineStatus::end) {
       return fail(Errc::parse_error,
                   fmt::format("{}: expected the header row naming the columns (t_s, {}, ...), got the end "
@@ -269,6 +323,7 @@ Result<void> CsvTableReader::read_head() {
     }
     (k == 0 ? info.samples : info.round) = v;
   }
+  if (schema->foreign) return {};  // the caller checks the columns it asked for
   for (const auto& [name, kind] :
        {std::pair{std::string_view("t_s"), Column::t_s}, std::pair{schema->value_column, Column::value}}) {
     if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
@@ -350,17 +405,13 @@ Result<void> CsvTableReader::parse_row_slow(LogRow& row) {
   const std::uint64_t line_no = line + 1;
 
   const std::size_t n = kinds.size();
-  const std::size_t fields = static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
-  if (fields != n) {
+  split_fields(text, fields);
+  if (fields.size() != n) {
     return fail(Errc::parse_error, fmt::format("{}: expected {} fields ({}), got {}: {}", where(line_no), n,
-                                               join_names(info.columns), fields, quote_text(text)));
+                                               join_names(info.columns), fields.size(), quote_text(text)));
   }
-  std::size_t start = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view field =
-        text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
-    start = comma + 1;
+    const std::string_view field = fields[i];
     switch (kinds[i]) {
       case Column::t_s:
       case Column::value: {

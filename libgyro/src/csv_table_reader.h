@@ -45,6 +45,11 @@ struct CsvSchema {
   /// Integer keys (>= 1) the file must have; their values go to info.samples
   /// and info.round in this order (the run log); empty names: none.
   std::array<std::string_view, 2> required_keys{};
+  /// Another logger's recording (gyro/recording_reader.h): the delimiter is
+  /// detected from the header row, every '#' line is a comment, names and
+  /// fields are trimmed of blanks, and no column is required here (the
+  /// caller checks the ones it was asked for). value_column is then empty.
+  bool foreign = false;
 };
 
 /// The blanks the reader trims around metadata keys and values (' ', '\t'):
@@ -55,6 +60,9 @@ std::string_view trim_blanks(std::string_view s) noexcept;
 extern const CsvSchema kRunLogSchema;
 /// The rate stream's schema (gyro/rate_log.h).
 extern const CsvSchema kRateStreamSchema;
+/// Another logger's recording (gyro/recording_reader.h); also what
+/// recording_kind() reads the header row with.
+extern const CsvSchema kForeignSchema;
 
 enum class Column : std::uint8_t { ignored, seq, t_s, value };
 
@@ -76,8 +84,10 @@ struct CsvTableReader {
   std::uint64_t first_blank_line = 0;
   bool truncated = false;  // the last line had no '\n' (warned)
   std::optional<Error> failure;
-  std::vector<Column> kinds;     // per column: what it holds for this schema
-  bool standard_layout = false;  // the columns are exactly seq,t_s,<value>
+  std::vector<Column> kinds;             // per column: what it holds for this schema
+  bool standard_layout = false;          // the columns are exactly seq,t_s,<value>
+  char delimiter = ',';                  // ',' ';' '\t', or ' ' for runs of blanks (foreign only)
+  std::vector<std::string_view> fields;  // split_fields' output, reused (slow paths only)
   std::vector<LogRow> batch;
   std::vector<std::string> warnings;
 
@@ -87,6 +97,12 @@ struct CsvTableReader {
   ~CsvTableReader();
 
   [[nodiscard]] std::string where(std::uint64_t line_no) const;
+
+  /// The project's one CSV field splitter: `text` (a line without its line
+  /// end) into `out` at `delimiter` (no quoting: no file we read has any);
+  /// with ' ', at runs of blanks, leading and trailing ones ignored. Foreign
+  /// files: every field trimmed of blanks.
+  void split_fields(std::string_view text, std::vector<std::string_view>& out) const;
 
   Error fail(Errc code, std::string message);
 
