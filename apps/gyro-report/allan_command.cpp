@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -21,6 +20,7 @@
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
+#include "gyro/recording_reader.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
@@ -52,6 +52,25 @@ FILE is either
 The kind is told by the header row (rate_dps present = rate stream). Several
 files of one kind are pooled into one curve, each file a segment of its own.
 
+Another logger's recording (an Arduino or phone logger, a ROS dump): name its
+columns and units, and every FILE is read as one (any of these options
+switches to it; the others then take their defaults):
+  --time-column NAME   the time column (default t_s); its timestamps may
+                       count from any epoch (a Unix time): the first one is
+                       subtracted before anything is rounded
+  --time-unit U        s, ms, us or ns (default s)
+  --rate-column NAMES  one or more rate columns, comma-separated (gx,gy,gz):
+                       a table, a set of terms and a curve per column
+  --rate-unit U        deg/s, rad/s or lsb:SCALE with SCALE in LSB per deg/s
+                       (lsb:131 for an MPU6050 at +-250 deg/s; default deg/s)
+The header row is required; '#' lines are comments; the delimiter is found in
+the header row (comma, semicolon, tab or runs of blanks); 'nan' is a lost
+sample. A column that is not there, a field that is not a number, a row with
+the wrong number of fields and a clock that steps backwards are errors naming
+file:line. With several rate columns, --json holds the shared members at the
+top and one object per column under "columns" (docs/allan.md). The time
+steps below are those of the --time-column.
+
 Before any curve, the time steps of t_s are measured and printed on stderr
 (unless -q; in --json under "sampling"): the median step, the 1st and 99th
 percentile, the share outside the gap window [tau0/G, tau0*G], the segments
@@ -81,6 +100,7 @@ by the extension).
 
 Examples:
   gyro-report allan still.csv
+  gyro-report allan imu.csv --time-column stamp --time-unit ns --rate-column gx,gy,gz --rate-unit lsb:131
   gyro-report allan still.csv --json allan.json --plot allan.svg
   gyro-report allan rate.csv --taus octave --json -
 
@@ -91,8 +111,13 @@ enum class InputKind { angle, rate };
 /// Everything read from the files, pooled (NaN separators between files).
 struct Pooled {
   InputKind kind = InputKind::angle;
-  std::vector<double> t_s;    ///< angle logs only
-  std::vector<double> value;  ///< yaw_deg or rate_dps
+  std::vector<double> t_s;  ///< angle logs only
+  /// yaw_deg (one), or the rate in deg/s of each rate column (rate_dps, or
+  /// the --rate-column ones of another logger's recording).
+  std::vector<std::vector<double>> values;
+  /// Another logger's recording: the columns and units asked for (else our
+  /// own run logs or rate streams).
+  std::optional<RecordingLayout> layout;
   std::size_t file_boundaries = 0;
   std::size_t rate_time_gaps = 0;   ///< rate streams: gaps found here
   double rate_tau0_s = 0;           ///< rate streams: median step over all files
@@ -100,45 +125,6 @@ struct Pooled {
   SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
   std::vector<std::string> warnings;
 };
-
-/// Splits a CSV line (no quoting: our files have none) into fields.
-std::vector<std::string_view> split_csv(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(
-        line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-std::string_view chomp(std::string_view s) {
-  while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
-  return s;
-}
-
-/// The header row (first line that is neither blank nor '#'), to tell the kind.
-Result<InputKind> sniff(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", path));
-  std::string line;
-  LineReader lines(in, path);
-  for (;;) {
-    auto more = lines.next(line);
-    if (!more) return std::move(more).error();
-    if (!*more) break;
-    const std::string_view l = chomp(line);
-    if (l.empty() || l.front() == '#') continue;
-    for (std::string_view f : split_csv(l)) {
-      if (f == "rate_dps") return InputKind::rate;
-    }
-    return InputKind::angle;
-  }
-  return make_error(Errc::parse_error, fmt::format("{}: no header row (empty file?)", path));
-}
 
 /// Appends one run log's t_s and yaw_deg (streamed in batches).
 Result<void> read_angle_log(const std::string& path, Pooled& out) {
@@ -150,7 +136,7 @@ Result<void> read_angle_log(const std::string& path, Pooled& out) {
     if (batch->empty()) break;
     for (const LogRow& row : *batch) {
       out.t_s.push_back(row.t_s);
-      out.value.push_back(row.yaw_deg);
+      out.values[0].push_back(row.yaw_deg);
     }
   }
   for (const std::string& w : reader->warnings()) out.warnings.push_back(w);
@@ -178,6 +164,26 @@ Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, st
   return {};
 }
 
+/// Reads one recording of another logger (gyro/recording_reader.h): its
+/// time to `t_s`, each rate column to `rates[k]` (this file only).
+Result<void> read_recording(const std::string& path, const RecordingLayout& layout, std::vector<double>& t_s,
+                            std::vector<std::vector<double>>& rates, std::vector<std::string>& warnings) {
+  auto reader = RecordingReader::open(path, layout);
+  if (!reader) return std::move(reader).error();
+  rates.assign(layout.rate_columns.size(), {});
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->rows() == 0) break;
+    t_s.insert(t_s.end(), batch->t_s.begin(), batch->t_s.end());
+    for (std::size_t k = 0; k < batch->columns; ++k) {
+      for (std::size_t i = 0; i < batch->rows(); ++i) rates[k].push_back(batch->rate_dps(i, k));
+    }
+  }
+  for (const std::string& w : reader->warnings()) warnings.push_back(w);
+  return {};
+}
+
 std::string files_text(const std::vector<std::string>& files) {
   std::string s;
   for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
@@ -198,41 +204,64 @@ void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separator
   p.sampling_at_bound.non_finite -= separators;
 }
 
-Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor) {
+Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor,
+                           const std::optional<RecordingLayout>& layout) {
   Pooled p;
-  std::vector<InputKind> kinds;
-  for (const std::string& f : files) {
-    auto k = sniff(f);
-    if (!k) return std::move(k).error();
-    kinds.push_back(*k);
-  }
-  for (std::size_t i = 1; i < kinds.size(); ++i) {
-    if (kinds[i] != kinds[0]) {
-      return make_error(Errc::invalid_argument,
-                        fmt::format("{} is a {} but {} is a {}: give files of one kind", files[i],
-                                    kinds[i] == InputKind::rate ? "rate stream" : "run log", files[0],
-                                    kinds[0] == InputKind::rate ? "rate stream" : "run log"));
-    }
-  }
-  p.kind = kinds.front();
+  p.layout = layout;
+  std::vector<bool> other;  // per file: neither of our formats (its read fails: say what to do)
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (!layout) {
+    std::vector<InputKind> kinds;
+    for (const std::string& f : files) {
+      auto k = recording_kind(f);
+      if (!k) return std::move(k).error();
+      kinds.push_back(*k == RecordingKind::rate_stream ? InputKind::rate : InputKind::angle);
+      other.push_back(*k == RecordingKind::other);
+    }
+    for (std::size_t i = 1; i < kinds.size(); ++i) {
+      if (kinds[i] != kinds[0]) {
+        return make_error(Errc::invalid_argument,
+                          fmt::format("{} is a {} but {} is a {}: give files of one kind", files[i],
+                                      kinds[i] == InputKind::rate ? "rate stream" : "run log", files[0],
+                                      kinds[0] == InputKind::rate ? "rate stream" : "run log"));
+      }
+    }
+    p.kind = kinds.front();
+  } else {
+    p.kind = InputKind::rate;
+  }
   if (p.kind == InputKind::angle) {
+    p.values.resize(1);
     for (std::size_t i = 0; i < files.size(); ++i) {
       if (i > 0) {  // a NaN ends the previous file's segment
         p.t_s.push_back(kNaN);
-        p.value.push_back(kNaN);
+        p.values[0].push_back(kNaN);
         ++p.file_boundaries;
       }
-      if (auto r = read_angle_log(files[i], p); !r) return r.error();
+      if (auto r = read_angle_log(files[i], p); !r) {
+        if (!other[i]) return r.error();
+        return make_error(
+            r.error().code,
+            r.error().message +
+                "; this is neither a run log (yaw_deg) nor a rate stream (rate_dps): for another "
+                "logger's recording name its columns with --time-column and --rate-column (and "
+                "their units with --time-unit and --rate-unit)");
+      }
     }
     measure_steps(p, p.t_s, p.file_boundaries, gap_factor);
     return p;
   }
   std::vector<std::vector<double>> times(files.size());
-  std::vector<std::vector<double>> rates(files.size());
+  std::vector<std::vector<std::vector<double>>> rates(files.size());  // file, column, sample
   std::vector<std::optional<double>> intervals_us(files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (auto r = read_rate_csv(files[i], times[i], rates[i], intervals_us[i], p.warnings); !r) return r.error();
+    if (layout) {
+      if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
+    } else {
+      rates[i].resize(1);
+      if (auto r = read_rate_csv(files[i], times[i], rates[i][0], intervals_us[i], p.warnings); !r)
+        return r.error();
+    }
   }
   {
     std::vector<double> all_t;  // the files' t_s, a NaN between two files
@@ -248,9 +277,10 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
   // The device's interval, when every file states the same one and the
   // timestamps agree with it (t_s is written with 6 decimals, so its median
   // step is 0.004999999999999 s for 5 ms).
-  const bool same_interval =
-      intervals_us[0] && std::all_of(intervals_us.begin(), intervals_us.end(),
-                                     [&](const std::optional<double>& v) { return v && *v == *intervals_us[0]; });
+  const bool same_interval = intervals_us[0] && std::all_of(intervals_us.begin(), intervals_us.end(),
+                                                            [&](const std::optional<double>& v) {
+                                                              return v && *v == *intervals_us[0];
+                                                            });
   if (same_interval && std::fabs(*intervals_us[0] * 1e-6 - p.rate_tau0_s) <= 1e-3 * p.rate_tau0_s) {
     p.rate_tau0_s = *intervals_us[0] * 1e-6;
   }
@@ -259,20 +289,23 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
         Errc::too_few_points,
         fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
   }
+  // The same time gaps split every column: the gaps are counted once.
+  const std::size_t columns = rates[0].size();
+  p.values.resize(columns);
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (i > 0) {
-      p.value.push_back(kNaN);
+      for (auto& v : p.values) v.push_back(kNaN);
       ++p.file_boundaries;
     }
-    for (std::size_t j = 0; j < rates[i].size(); ++j) {
+    for (std::size_t j = 0; j < times[i].size(); ++j) {
       if (j > 0) {
         const double dt = times[i][j] - times[i][j - 1];
         if (!(dt >= p.rate_tau0_s / gap_factor && dt <= p.rate_tau0_s * gap_factor)) {
-          p.value.push_back(kNaN);  // a time gap: end the segment here
+          for (auto& v : p.values) v.push_back(kNaN);  // a time gap: end the segment here
           ++p.rate_time_gaps;
         }
       }
-      p.value.push_back(rates[i][j]);
+      for (std::size_t k = 0; k < columns; ++k) p.values[k].push_back(rates[i][k][j]);
     }
   }
   return p;
@@ -351,9 +384,10 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
 
 /// The time-step block printed before any curve (gyro/sampling.h), lines
 /// ending in '\n'.
-std::string sampling_block(const std::vector<std::string>& files, const SamplingStats& s) {
-  std::string o =
-      fmt::format("gyro-report allan: sampling of t_s in {}:\n", escape_control(files_text(files)));
+std::string sampling_block(const std::vector<std::string>& files, std::string_view time_column,
+                           const SamplingStats& s) {
+  std::string o = fmt::format("gyro-report allan: sampling of {} in {}:\n", escape_control(time_column),
+                              escape_control(files_text(files)));
   o += fmt::format(
       "  steps: median {:.6g} s, 1st percentile {:.6g} s, 99th percentile {:.6g} s; {} not increasing\n",
       s.median_step_s, s.p01_step_s, s.p99_step_s, s.non_increasing);
@@ -406,13 +440,33 @@ std::string sampling_json(const SamplingStats& s) {
       json_number(s.accepted_p01_step_s), json_number(s.accepted_p99_step_s));
 }
 
-std::string format_text(const std::vector<std::string>& files, const Pooled& p, const AllanCurve& c,
-                        const SplitSummary& split, const NoiseFit& fit, double confidence) {
+/// One rate column's (or the yaw angle's) curve and terms.
+struct ColumnResult {
+  std::string name;  ///< the column of another logger's recording (empty: our own formats)
+  AllanCurve curve;
+  SplitSummary split;
+  NoiseFit fit;
+};
+
+std::string format_text(const std::vector<std::string>& files, const Pooled& p, const ColumnResult& r,
+                        double confidence) {
+  const AllanCurve& c = r.curve;
+  const SplitSummary& split = r.split;
+  const NoiseFit& fit = r.fit;
   std::string out;
-  out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
-  out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
-                     p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
-                     c.samples_used, c.segments);
+  if (p.layout) {
+    out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", files_text(files), r.name);
+    out += fmt::format(
+        "input: rate column {} ({}; time column {} in {}), tau0 = {:.6g} s, {} samples used, {} "
+        "segment(s)\n",
+        r.name, rate_unit_name(p.layout->rate_unit), p.layout->time_column,
+        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, c.segments);
+  } else {
+    out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
+    out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
+                       p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
+                       c.samples_used, c.segments);
+  }
   for (const auto& n : split.notes) out += "note: " + n + "\n";
   out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
                      fmt::format("ci_low({:.0f}%)", confidence * 100),
@@ -436,14 +490,11 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   return out;
 }
 
-std::string format_json(const std::vector<std::string>& files, const Pooled& p, const AllanCurve& c,
-                        const SplitSummary& split, const NoiseFit& fit, const AllanOptions& opt,
-                        std::string_view taus) {
-  std::string o = "{\n  \"files\": [";
-  for (std::size_t i = 0; i < files.size(); ++i) o += (i ? ", " : "") + json_quote(files[i]);
-  o += "],\n";
-  o += fmt::format("  \"input\": {},\n", json_quote(p.kind == InputKind::angle ? "angle" : "rate"));
-  o += fmt::format("  \"tau0_s\": {},\n  \"samples_used\": {},\n", json_number(c.tau0_s), c.samples_used);
+/// The JSON members of one curve before "sampling": samples_used, split,
+/// notes (two-space indent, each line ending in ",\n").
+std::string json_column_head(const ColumnResult& r) {
+  const SplitSummary& split = r.split;
+  std::string o = fmt::format("  \"samples_used\": {},\n", r.curve.samples_used);
   o += fmt::format(
       "  \"split\": {{\"split\": {}, \"segments\": {}, \"time_gaps\": {}, \"non_finite\": {}, "
       "\"file_boundaries\": {}, "
@@ -453,8 +504,15 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   o += "  \"notes\": [";
   for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
   o += "],\n";
-  o += fmt::format("  \"sampling\": {},\n", sampling_json(p.sampling));
-  o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
+  return o;
+}
+
+/// The JSON members of one curve after "confidence": curve, noise_terms,
+/// noise_terms_labelled, fit (two-space indent, the last without a comma).
+std::string json_column_tail(const ColumnResult& r) {
+  const AllanCurve& c = r.curve;
+  const NoiseFit& fit = r.fit;
+  std::string o;
   auto array = [&](std::string_view name, auto get, bool last = false) {
     o += fmt::format("    \"{}\": [", name);
     for (std::size_t i = 0; i < c.points.size(); ++i) o += (i ? ", " : "") + get(c.points[i]);
@@ -496,26 +554,61 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   o += "},\n    \"standard_error_units\": {";
   for (std::size_t i = 0; i < 5; ++i)
     o += fmt::format("{}\"{}\": \"{}\"", i ? ", " : "", kTermKeys[i], kTermSiUnits[i]);
-  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n}}\n",
+  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n",
                    json_number(fit.reduced_chi2), fit.points_used);
   return o;
 }
 
-/// The log-log figure: the curve with its confidence intervals as bars, the
-/// fitted model and each resolved term alone, on log axes (decades 10^k).
-Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
-  Plot plot;
-  plot.title = "Allan deviation (overlapping) and the fitted IEEE 952 terms";
-  plot.x_label = "Averaging time tau (s)";
-  plot.y_label = "Allan deviation sigma(tau) (deg/s)";
-  plot.log_x = true;
-  plot.log_y = true;
+/// `text`'s lines (each ending in '\n') indented by `by` more.
+std::string indented(std::string_view text, std::string_view by) {
+  std::string o;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t nl = text.find('\n', start);
+    o += by;
+    o += text.substr(start, nl - start + 1);
+    start = nl + 1;
+  }
+  return o;
+}
+
+/// One curve: the layout allan has always written. Several rate columns:
+/// what they share at the top (files, input, tau0_s, sampling, taus,
+/// confidence), "rate_columns" (their order) and "columns", one object per
+/// column named by it holding that column's members of the one-curve
+/// layout (samples_used, split, notes, curve, noise_terms,
+/// noise_terms_labelled, fit).
+std::string format_json(const std::vector<std::string>& files, const Pooled& p,
+                        const std::vector<ColumnResult>& results, const AllanOptions& opt,
+                        std::string_view taus) {
+  std::string o = "{\n  \"files\": [";
+  for (std::size_t i = 0; i < files.size(); ++i) o += (i ? ", " : "") + json_quote(files[i]);
+  o += "],\n";
+  o += fmt::format("  \"input\": {},\n", json_quote(p.kind == InputKind::angle ? "angle" : "rate"));
+  o += fmt::format("  \"tau0_s\": {},\n", json_number(results.front().curve.tau0_s));
+  const bool one = results.size() == 1;
+  if (one) o += json_column_head(results.front());
+  o += fmt::format("  \"sampling\": {},\n", sampling_json(p.sampling));
+  o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
+  if (one) return o + json_column_tail(results.front()) + "}\n";
+  o += "  \"rate_columns\": [";
+  for (std::size_t k = 0; k < results.size(); ++k) o += (k ? ", " : "") + json_quote(results[k].name);
+  o += "],\n  \"columns\": {\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    o += fmt::format("    {}: {{\n", json_quote(results[k].name));
+    o += indented(json_column_head(results[k]) + json_column_tail(results[k]), "    ");
+    o += k + 1 < results.size() ? "    },\n" : "    }\n";
+  }
+  return o + "  }\n}\n";
+}
+
+/// The data points (with their confidence intervals as bars) and the fitted
+/// model of one curve.
+std::pair<Series, Series> curve_series(const AllanCurve& c, const NoiseFit& fit) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Series data, model;
-  data.label = fmt::format("ADEV ({:.0f}% CI)", confidence * 100);
   data.markers = true;
   data.line = false;
-  model.label = "fit";
   for (const AllanPoint& p : c.points) {
     if (!(p.adev_dps > 0.0) || !(p.tau_s > 0.0)) continue;
     data.x.push_back(p.tau_s);
@@ -529,6 +622,36 @@ Plot allan_plot(const AllanCurve& c, const NoiseFit& fit, double confidence) {
       model.y.push_back(m);
     }
   }
+  return {std::move(data), std::move(model)};
+}
+
+/// The log-log figure: the curve with its confidence intervals as bars, the
+/// fitted model and each resolved term alone, on log axes (decades 10^k).
+/// Several rate columns: each column's curve and fitted model in a colour
+/// of its own, named by the column (the terms alone would crowd it).
+Plot allan_plot(const std::vector<ColumnResult>& results, double confidence) {
+  Plot plot;
+  plot.title = "Allan deviation (overlapping) and the fitted IEEE 952 terms";
+  plot.x_label = "Averaging time tau (s)";
+  plot.y_label = "Allan deviation sigma(tau) (deg/s)";
+  plot.log_x = true;
+  plot.log_y = true;
+  if (results.size() > 1) {
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      auto [data, model] = curve_series(results[k].curve, results[k].fit);
+      data.label = fmt::format("{} ADEV ({:.0f}% CI)", results[k].name, confidence * 100);
+      model.label = fmt::format("{} fit", results[k].name);
+      data.colour = model.colour = static_cast<int>(k);
+      plot.series.push_back(std::move(data));
+      if (!model.x.empty()) plot.series.push_back(std::move(model));
+    }
+    return plot;
+  }
+  const AllanCurve& c = results.front().curve;
+  const NoiseFit& fit = results.front().fit;
+  auto [data, model] = curve_series(c, fit);
+  data.label = fmt::format("ADEV ({:.0f}% CI)", confidence * 100);
+  model.label = "fit";
   plot.series.push_back(std::move(data));
   if (!model.x.empty()) plot.series.push_back(std::move(model));
   // Short legend names (the legend box is narrow); the caption and docs spell them out.
@@ -574,11 +697,61 @@ struct AllanArgs {
   std::string fit_terms = "q,arw,bi,rrw,ramp";
   double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
   std::string edf_noise = "auto";
+  /// Another logger's recording: given, any of these reads every file as one
+  /// (gyro/recording_reader.h); empty: not given.
+  std::string time_column, time_unit, rate_column, rate_unit;
 };
+
+/// The layout the --time-column, --time-unit, --rate-column and --rate-unit
+/// options ask for (nullopt when none is given: our own formats), or what
+/// is wrong with them.
+Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
+  if (a.time_column.empty() && a.time_unit.empty() && a.rate_column.empty() && a.rate_unit.empty()) {
+    return std::optional<RecordingLayout>{};
+  }
+  RecordingLayout layout;
+  if (!a.time_column.empty()) layout.time_column = a.time_column;
+  if (!a.time_unit.empty()) {
+    auto u = parse_time_unit(a.time_unit);
+    if (!u) return make_error(Errc::invalid_argument, "--time-unit: " + u.error().message);
+    layout.time_unit = *u;
+  }
+  if (!a.rate_column.empty()) {
+    layout.rate_columns.clear();
+    std::string_view rest = a.rate_column;
+    for (;;) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view name = rest.substr(0, comma);
+      if (name.empty()) {
+        return make_error(
+            Errc::invalid_argument,
+            fmt::format("--rate-column: empty column name in '{}' (NAME[,NAME...])", a.rate_column));
+      }
+      if (std::find(layout.rate_columns.begin(), layout.rate_columns.end(), name) !=
+          layout.rate_columns.end()) {
+        return make_error(Errc::invalid_argument, fmt::format("--rate-column: '{}' given twice", name));
+      }
+      layout.rate_columns.emplace_back(name);
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+  }
+  if (std::find(layout.rate_columns.begin(), layout.rate_columns.end(), layout.time_column) !=
+      layout.rate_columns.end()) {
+    return make_error(Errc::invalid_argument,
+                      fmt::format("--rate-column: '{}' is the time column", layout.time_column));
+  }
+  if (!a.rate_unit.empty()) {
+    auto u = parse_rate_unit(a.rate_unit);
+    if (!u) return make_error(Errc::invalid_argument, "--rate-unit: " + u.error().message);
+    layout.rate_unit = *u;
+  }
+  return std::optional<RecordingLayout>{std::move(layout)};
+}
 
 int run_allan(const AllanArgs& args) {
   const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-               fit_tau_max_s, edf_noise] = args;
+               fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit] = args;
   auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
   auto fail = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
@@ -621,12 +794,14 @@ int run_allan(const AllanArgs& args) {
   if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
   if (edf_noise != "auto") {
     constexpr std::array<PowerLawNoise, 4> kTypes{PowerLawNoise::white_phase, PowerLawNoise::white_rate,
-                                                  PowerLawNoise::flicker_rate, PowerLawNoise::random_walk_rate};
+                                                  PowerLawNoise::flicker_rate,
+                                                  PowerLawNoise::random_walk_rate};
     const auto it = std::find_if(kTypes.begin(), kTypes.end(),
                                  [&](PowerLawNoise n) { return noise_name(n) == edf_noise; });
     if (it == kTypes.end()) {
       return usage(fmt::format(
-          "--edf-noise: '{}' is not auto, white_phase, white_rate, flicker_rate or random_walk_rate", edf_noise));
+          "--edf-noise: '{}' is not auto, white_phase, white_rate, flicker_rate or random_walk_rate",
+          edf_noise));
     }
     opt.auto_noise = false;
     opt.noise = *it;
@@ -638,14 +813,17 @@ int run_allan(const AllanArgs& args) {
     plot_format = *f;
   }
 
-  auto pooled = read_inputs(files, gap_factor);
+  auto layout = recording_layout(args);
+  if (!layout) return usage(layout.error().message);
+  auto pooled = read_inputs(files, gap_factor, *layout);
   if (!pooled) return fail(pooled.error().message);
   for (const auto& w : pooled->warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
   // The time steps, before any curve: a failure below always shows them.
   const SamplingStats& sampling = pooled->sampling;
-  const std::string block = sampling_block(files, sampling);
+  const std::string block =
+      sampling_block(files, pooled->layout ? pooled->layout->time_column : std::string("t_s"), sampling);
   if (!quiet) fmt::print(stderr, "{}", block);
   auto fail_short = [&](const std::string& m) {
     if (quiet) fmt::print(stderr, "{}", block);
@@ -667,28 +845,51 @@ int run_allan(const AllanArgs& args) {
                split_reason(pooled->sampling_at_bound), kIrregularRemedy);
     return exit_code::failed;
   }
-  Result<AllanCurve> curve = pooled->kind == InputKind::angle
-                                 ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
-                                 : allan_from_rate_in_place(pooled->value, pooled->rate_tau0_s, opt);
-  if (!curve)
-    return fail_short(fmt::format("{}: not enough data: {}", files_text(files), curve.error().message));
-  if (curve->points.empty()) {
-    return fail_short(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
-                                  files_text(files), curve->samples_used));
+  // One curve and one set of terms per rate column (the yaw angle: one).
+  std::vector<ColumnResult> results;
+  for (std::size_t k = 0; k < pooled->values.size(); ++k) {
+    ColumnResult r;
+    if (pooled->layout) r.name = pooled->layout->rate_columns[k];
+    // Which column failed, when there are several.
+    const std::string what = pooled->values.size() > 1
+                                 ? fmt::format("{} (column {})", files_text(files), r.name)
+                                 : files_text(files);
+    Result<AllanCurve> curve = pooled->kind == InputKind::angle
+                                   ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
+                                   : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
+    if (!curve) return fail_short(fmt::format("{}: not enough data: {}", what, curve.error().message));
+    if (curve->points.empty()) {
+      return fail_short(
+          fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)", what,
+                      curve->samples_used));
+    }
+    auto fit = fit_noise_terms(curve->points, fit_opt);
+    if (!fit) {
+      return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
+                                    curve->points.size(), fit.error().message));
+    }
+    r.split = summarise_split(*curve, *pooled);
+    r.curve = std::move(*curve);
+    r.fit = std::move(*fit);
+    results.push_back(std::move(r));
   }
-  auto fit = fit_noise_terms(curve->points, fit_opt);
-  if (!fit) {
-    return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}",
-                                  files_text(files), curve->points.size(), fit.error().message));
-  }
-  const SplitSummary split = summarise_split(*curve, *pooled);
   if (!quiet) {
-    for (const auto& n : split.notes) fmt::print(stderr, "gyro-report allan: note: {}\n", escape_control(n));
+    // The splits come from the time steps, the same for every column, except
+    // NaN values: each column's notes once, named when there are several.
+    for (const ColumnResult& r : results) {
+      for (const auto& n : r.split.notes) {
+        fmt::print(stderr, "gyro-report allan: note: {}{}\n", r.name.empty() ? "" : "column " + r.name + ": ",
+                   escape_control(n));
+      }
+    }
   }
 
-  std::string stdout_text = format_text(files, *pooled, *curve, split, *fit, opt.confidence);
+  std::string stdout_text;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    stdout_text += (k ? "\n" : "") + format_text(files, *pooled, results[k], opt.confidence);
+  }
   if (!json_path.empty()) {
-    std::string json = format_json(files, *pooled, *curve, split, *fit, opt, taus);
+    std::string json = format_json(files, *pooled, results, opt, taus);
     if (json_path == "-") {
       stdout_text = std::move(json);
     } else if (auto w = write_output(json_path, json); !w) {
@@ -696,7 +897,7 @@ int run_allan(const AllanArgs& args) {
     }
   }
   if (plot_format) {
-    auto bytes = render(allan_plot(*curve, *fit, opt.confidence), *plot_format);
+    auto bytes = render(allan_plot(results, opt.confidence), *plot_format);
     if (!bytes) return fail(bytes.error().message);
     if (auto w = write_output(plot_path, *bytes); !w) return fail(w.error().message);
     if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(plot_path));
@@ -711,8 +912,11 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "allan", kAllanHelp, 30);
   auto a = std::make_shared<AllanArgs>();
   auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-         fit_tau_max_s, edf_noise] = *a;
-  app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
+         fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit] = *a;
+  app.add_option("FILE", files,
+                 "run logs (yaw) or rate streams (t_s,rate_dps), one kind; or another logger's recordings "
+                 "(--time-column, --rate-column)")
+      ->required();
   app.add_option("--taus", taus,
                  "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
       ->default_val("decade20");
@@ -739,6 +943,20 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
                  "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
                  "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
       ->default_val("auto");
+  app.add_option("--time-column", time_column,
+                 "another logger's recording: the time column's name in its header row (default t_s)")
+      ->type_name("NAME");
+  app.add_option("--time-unit", time_unit,
+                 "the time column's unit: s, ms, us or ns (default s), counted from any epoch")
+      ->type_name("s|ms|us|ns");
+  app.add_option("--rate-column", rate_column,
+                 "the rate column(s), comma-separated: one curve and one set of terms per column (default "
+                 "rate_dps)")
+      ->type_name("NAME[,NAME...]");
+  app.add_option("--rate-unit", rate_unit,
+                 "the rate columns' unit: deg/s, rad/s or lsb:SCALE, SCALE in LSB per deg/s, e.g. lsb:131 "
+                 "(default deg/s)")
+      ->type_name("deg/s|rad/s|lsb:SCALE");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
   return {&app, [a] { return run_allan(*a); }};
 }
