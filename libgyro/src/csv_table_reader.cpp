@@ -288,6 +288,7 @@ Result<void> CsvTableReader::read_head() {
                               truncated ? " (the last line has no line end)" : ""));
     }
     if (line == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    if (schema->foreign) text = trim_blanks(text);  // " # note" is a comment, "  " a blank line
     if (text.empty()) {
       note_blank();
       continue;

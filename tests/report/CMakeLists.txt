@@ -72,6 +72,20 @@ foreach(case ${GYRO_ALLAN_CLI_CASES})
   set_tests_properties(report.allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report allan on recordings of other loggers (--time-column, --time-unit,
+# --rate-column, --rate-unit): delimiters, time units and epochs, rate units
+# and several rate columns against the deg/s file of the same samples and the
+# white-noise closed form; the errors name file:line (check_recordings.py).
+set(GYRO_RECORDING_CASES
+  semicolon tab whitespace time_ms time_us time_ns_unix_epoch rad_per_s lsb_131 three_columns
+  missing_column backwards_clock non_numeric wrong_field_count options)
+foreach(case ${GYRO_RECORDING_CASES})
+  add_test(NAME report.recordings.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_recordings.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.recordings.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
+
 # gyro-report --predict: the noise model's prediction on Fig. 8/9, the text
 # summary, the JSON ("prediction", equal to 'gyro-report predict --json') and
 # the HTML (check_prediction.py).

@@ -98,11 +98,11 @@ TEST(RecordingReader, TheDelimiterIsFoundInTheHeaderRow) {
 }
 
 TEST(RecordingReader, CommentsAnywhereAndBlankLinesWithAWarning) {
-  auto r =
-      RecordingReader::from_text("rec.csv",
-                                 "# logger v2: a note\n# note: twice\n\ntime,rate\n# mid comment\n0,1\n\n"
-                                 "  # indented comment\n1,2\n",
-                                 layout("time", {"rate"}));
+  auto r = RecordingReader::from_text(
+      "rec.csv",
+      "# logger v2: a note\n# note: twice\n\n  # indented\n \t\ntime,rate\n# mid comment\n0,1\n\n"
+      "  # indented comment\n1,2\n",
+      layout("time", {"rate"}));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->info().metadata.empty());
   EXPECT_EQ(r->info().columns, (std::vector<std::string>{"time", "rate"}));
@@ -110,7 +110,7 @@ TEST(RecordingReader, CommentsAnywhereAndBlankLinesWithAWarning) {
   EXPECT_EQ(t.t, (std::vector<double>{0, 1}));
   EXPECT_EQ(t.rate[0], (std::vector<double>{1, 2}));
   ASSERT_EQ(r->warnings().size(), 1u);
-  EXPECT_NE(r->warnings()[0].find("rec.csv:3: 2 blank lines"), std::string::npos) << r->warnings()[0];
+  EXPECT_NE(r->warnings()[0].find("rec.csv:3: 3 blank lines"), std::string::npos) << r->warnings()[0];
 }
 
 TEST(RecordingReader, RateColumnsComeInTheLayoutsOrderWithNanAsLost) {
