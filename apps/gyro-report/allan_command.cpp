@@ -23,7 +23,6 @@
 #include "gyro/recording_reader.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
-#include "gyro/text_lines.h"
 #include "plot_renderer.h"
 #include "report.h"
 #include "subcommand_util.h"
@@ -564,7 +563,7 @@ std::string indented(std::string_view text, std::string_view by) {
   std::string o;
   std::size_t start = 0;
   while (start < text.size()) {
-    const std::size_t nl = text.find('\n', start);
+    const std::size_t nl = std::min(text.find('\n', start), text.size() - 1);
     o += by;
     o += text.substr(start, nl - start + 1);
     start = nl + 1;
