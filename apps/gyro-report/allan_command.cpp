@@ -21,6 +21,7 @@
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
+#include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
 #include "gyro/text_lines.h"
@@ -57,11 +58,26 @@ Before any curve, the time steps of t_s are measured and printed on stderr
 percentile, the share outside the gap window [tau0/G, tau0*G], the segments
 the window leaves and the longest one (seconds and samples). Irregular
 timestamps (a logger reading in bursts) fail with that block, the reason and
-the remedy (record with 'gyro-capture stream', or bin the data to a uniform
-grid first), exit 1: when the segments are too short for the curve, and,
-whatever --gap-factor says, when the steps the window accepts stray from tau0
-by more than a factor 1.5 (their 1st or 99th percentile outside
-[tau0/1.5, tau0*1.5]), since every accepted step counts as tau0 exactly.
+the remedy (bin the data with '--resample S', S suggested from the steps, or
+record with 'gyro-capture stream'), exit 1: when the segments are too short
+for the curve, and, whatever --gap-factor says, when the steps the window
+accepts stray from tau0 by more than a factor 1.5 (their 1st or 99th
+percentile outside [tau0/1.5, tau0*1.5]), since every accepted step counts as
+tau0 exactly.
+
+--resample S puts the series on a uniform grid of S seconds from the first
+timestamp (each file its own grid) before the curve, and tau0 = S: a rate
+stream's samples are averaged per bin (a NaN sample does not count; an empty
+bin is a gap that splits the series, never filled), a run log's yaw is
+interpolated linearly at the grid times inside steps of at most S (a longer
+step is a gap). The refusal of irregular steps then does not apply. The
+output says S, the bins, the empty bins and the mean samples per bin (in
+--json under "resample"); the sampling block still shows the raw steps.
+Choose S above the longest regular step (the 99th percentile); the curve's
+first taus then show the logger's sampling (a bin mean of k samples is a
+boxcar average), not only the sensor: read the terms from a few S up
+(docs/allan.md, "Resampling"). S must be a positive, finite number of
+seconds.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
 equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
@@ -83,6 +99,7 @@ Examples:
   gyro-report allan still.csv
   gyro-report allan still.csv --json allan.json --plot allan.svg
   gyro-report allan rate.csv --taus octave --json -
+  gyro-report allan pc_logger.csv --resample 0.2
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
@@ -91,13 +108,14 @@ enum class InputKind { angle, rate };
 /// Everything read from the files, pooled (NaN separators between files).
 struct Pooled {
   InputKind kind = InputKind::angle;
-  std::vector<double> t_s;    ///< angle logs only
+  std::vector<double> t_s;    ///< angle logs; rate streams too when resampling (aligned with value)
   std::vector<double> value;  ///< yaw_deg or rate_dps
   std::size_t file_boundaries = 0;
   std::size_t rate_time_gaps = 0;   ///< rate streams: gaps found here
   double rate_tau0_s = 0;           ///< rate streams: median step over all files
   SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment, no NaN)
   SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
+  std::optional<ResampleStats> resample;  ///< --resample: what the bins were
   std::vector<std::string> warnings;
 };
 
@@ -198,7 +216,9 @@ void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separator
   p.sampling_at_bound.non_finite -= separators;
 }
 
-Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor) {
+/// `keep_rate_times` (--resample): a rate stream's t_s is kept in `t_s`,
+/// aligned with `value`, which time gaps then do not split.
+Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor, bool keep_rate_times) {
   Pooled p;
   std::vector<InputKind> kinds;
   for (const std::string& f : files) {
@@ -241,6 +261,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       all_t.insert(all_t.end(), times[i].begin(), times[i].end());
     }
     measure_steps(p, all_t, times.size() - 1, gap_factor);
+    if (keep_rate_times) p.t_s = std::move(all_t);
   }
   // tau0: the upper median of the increasing steps within files (NaN when
   // there is none), the one the sampling statistics hold.
@@ -265,7 +286,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       ++p.file_boundaries;
     }
     for (std::size_t j = 0; j < rates[i].size(); ++j) {
-      if (j > 0) {
+      if (j > 0 && !keep_rate_times) {
         const double dt = times[i][j] - times[i][j - 1];
         if (!(dt >= p.rate_tau0_s / gap_factor && dt <= p.rate_tau0_s * gap_factor)) {
           p.value.push_back(kNaN);  // a time gap: end the segment here
@@ -321,7 +342,12 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
   s.segments = c.segments;
   s.file_boundaries = p.file_boundaries;
   s.short_segments = c.short_segments;
-  if (p.kind == InputKind::angle) {
+  if (p.resample) {
+    // The NaN entries of the bins: runs of empty bins, and restarts at the
+    // file boundaries (or where a file's clock went back or was NaN).
+    const std::size_t restarts = p.resample->grids > 0 ? p.resample->grids - 1 : 0;
+    s.time_gaps = p.resample->gaps + (restarts > p.file_boundaries ? restarts - p.file_boundaries : 0);
+  } else if (p.kind == InputKind::angle) {
     s.time_gaps = c.time_gaps;
     s.non_finite = c.non_finite >= p.file_boundaries ? c.non_finite - p.file_boundaries : 0;
   } else {
@@ -374,8 +400,30 @@ std::string split_reason(const SamplingStats& s) {
       s.window_high_s, s.gap_factor);
 }
 
-constexpr std::string_view kIrregularRemedy =
-    "record with 'gyro-capture stream', which numbers every slot, or bin the data to a uniform grid first";
+/// The --resample S to suggest: the first 1, 2, 5 x 10^k at least 1.5 times
+/// the 99th percentile step (the longest step of the logger's regular
+/// pattern, with a margin), so that only the rarer, longer pauses can leave
+/// a bin empty. NaN without steps.
+double suggested_bin_s(const SamplingStats& s) {
+  const double want = 1.5 * s.p99_step_s;
+  if (!(want > 0.0) || !std::isfinite(want)) return std::numeric_limits<double>::quiet_NaN();
+  const double decade = std::pow(10.0, std::floor(std::log10(want)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= want * (1.0 - 1e-9)) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+/// What to type for irregular timestamps: one line.
+std::string irregular_remedy(const SamplingStats& s) {
+  const double bin = suggested_bin_s(s);
+  const std::string bins = std::isfinite(bin) ? fmt::format("{:.3g}", bin) : std::string("S");
+  return fmt::format(
+      "bin the data to a uniform grid with '--resample {}' (bins of {} s, at least 1.5 times the 99th "
+      "percentile step of {:.6g} s; docs/allan.md says when binning is sound), or record with 'gyro-capture "
+      "stream', which numbers every slot",
+      bins, bins, s.p99_step_s);
+}
 
 /// Why the segments are too short and what to do, one line each: the
 /// remedy for irregular timestamps when the time steps split the series,
@@ -383,13 +431,44 @@ constexpr std::string_view kIrregularRemedy =
 std::string short_data_help(const SamplingStats& s) {
   if (s.outside_window > 0) {
     return fmt::format("gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n", split_reason(s),
-                       kIrregularRemedy);
+                       irregular_remedy(s));
   }
   return fmt::format(
       "gyro-report allan: reason: the longest segment is {:.6g} s ({} samples); the longest tau is a quarter "
       "of it\n"
       "gyro-report allan: remedy: record for longer (an hour reaches tau = 15 min)\n",
       s.longest_segment_s, s.longest_segment_samples);
+}
+
+/// The bins --resample made, one line (no newline).
+std::string resample_line(const ResampleStats& r) {
+  return fmt::format(
+      "resampled to bins of {:.6g} s (tau0): {} bins, {} empty ({} gap(s), never filled), mean {:.4g} "
+      "samples per bin, {} NaN sample(s) not counted",
+      r.bin_s, r.bins, r.empty_bins, r.gaps, r.mean_samples_per_bin, r.dropped);
+}
+
+/// Why resampled data is still too short and what to do, one line each.
+std::string short_resampled_help(const ResampleStats& r, const SamplingStats& s) {
+  std::string o = fmt::format("gyro-report allan: reason: {}\n", resample_line(r));
+  if (r.gaps > 0) {
+    return o +
+           fmt::format(
+               "gyro-report allan: remedy: longer bins (a pause longer than S can leave a bin empty, which "
+               "splits the series; the 99th percentile step is {:.6g} s), or record for longer\n",
+               s.p99_step_s);
+  }
+  return o +
+         "gyro-report allan: remedy: shorter bins (the curve needs a few dozen bins at least), or record for "
+         "longer\n";
+}
+
+std::string resample_json(const ResampleStats& r) {
+  return fmt::format(
+      "{{\"bin_s\": {}, \"bins\": {}, \"empty_bins\": {}, \"gaps\": {}, \"grids\": {}, \"samples\": {}, "
+      "\"dropped\": {}, \"mean_samples_per_bin\": {}}}",
+      json_number(r.bin_s), r.bins, r.empty_bins, r.gaps, r.grids, r.samples, r.dropped,
+      json_number(r.mean_samples_per_bin));
 }
 
 std::string sampling_json(const SamplingStats& s) {
@@ -410,9 +489,10 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
                         const SplitSummary& split, const NoiseFit& fit, double confidence) {
   std::string out;
   out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
-  out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
+  out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
                      p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
-                     c.samples_used, c.segments);
+                     c.samples_used, p.resample ? "bins" : "samples", c.segments);
+  if (p.resample) out += resample_line(*p.resample) + "\n";
   for (const auto& n : split.notes) out += "note: " + n + "\n";
   out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
                      fmt::format("ci_low({:.0f}%)", confidence * 100),
@@ -454,6 +534,7 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p, 
   for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
   o += "],\n";
   o += fmt::format("  \"sampling\": {},\n", sampling_json(p.sampling));
+  o += fmt::format("  \"resample\": {},\n", p.resample ? resample_json(*p.resample) : std::string("null"));
   o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
   auto array = [&](std::string_view name, auto get, bool last = false) {
     o += fmt::format("    \"{}\": [", name);
@@ -574,11 +655,12 @@ struct AllanArgs {
   std::string fit_terms = "q,arw,bi,rrw,ramp";
   double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
   std::string edf_noise = "auto";
+  std::optional<std::string> resample;  ///< --resample S, as given
 };
 
 int run_allan(const AllanArgs& args) {
   const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-               fit_tau_max_s, edf_noise] = args;
+               fit_tau_max_s, edf_noise, resample] = args;
   auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
   auto fail = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
@@ -631,6 +713,15 @@ int run_allan(const AllanArgs& args) {
     opt.auto_noise = false;
     opt.noise = *it;
   }
+  std::optional<double> resample_s;
+  if (resample) {
+    resample_s = parse_log_number(*resample);
+    if (!resample_s || !(*resample_s > 0.0)) {
+      return usage(fmt::format(
+          "--resample: the bin length S must be a positive, finite number of seconds (e.g. 0.2), got '{}'",
+          escape_control(*resample)));
+    }
+  }
   std::optional<PlotFormat> plot_format;
   if (!plot_path.empty()) {
     auto f = plot_format_of(plot_path);
@@ -638,7 +729,7 @@ int run_allan(const AllanArgs& args) {
     plot_format = *f;
   }
 
-  auto pooled = read_inputs(files, gap_factor);
+  auto pooled = read_inputs(files, gap_factor, resample_s.has_value());
   if (!pooled) return fail(pooled.error().message);
   for (const auto& w : pooled->warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
@@ -650,12 +741,26 @@ int run_allan(const AllanArgs& args) {
   auto fail_short = [&](const std::string& m) {
     if (quiet) fmt::print(stderr, "{}", block);
     fail(m);
-    fmt::print(stderr, "{}", short_data_help(sampling));
+    fmt::print(
+        stderr, "{}",
+        pooled->resample ? short_resampled_help(*pooled->resample, sampling) : short_data_help(sampling));
     return exit_code::failed;
   };
+  // --resample: the series becomes the bins (tau0 = S), a regular grid.
+  std::optional<ResampledSeries> bins;
+  if (resample_s) {
+    auto r = pooled->kind == InputKind::angle ? resample_angle(pooled->t_s, pooled->value, *resample_s)
+                                              : resample_rate(pooled->t_s, pooled->value, *resample_s);
+    if (!r) return fail(fmt::format("{}: {}", files_text(files), r.error().message));
+    r->stats.dropped -= std::min(r->stats.dropped, pooled->file_boundaries);  // our separators
+    pooled->resample = r->stats;
+    bins = std::move(*r);
+    if (!quiet) fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins->stats));
+  }
   // Steps inside the window count as tau0 exactly: refuse when the ones it
   // accepts stray too far from tau0 (a wide --gap-factor over bursts).
-  if (std::isfinite(sampling.accepted_p99_step_s) && !steps_keep_tau(sampling)) {
+  // Resampled bins are on a regular grid whatever the steps were.
+  if (!bins && std::isfinite(sampling.accepted_p99_step_s) && !steps_keep_tau(sampling)) {
     if (quiet) fmt::print(stderr, "{}", block);
     fail(fmt::format(
         "{}: irregular time steps: the steps the gap window accepts (1st..99th percentile {:.6g} .. "
@@ -664,12 +769,14 @@ int run_allan(const AllanArgs& args) {
         files_text(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
         kTauStepBound));
     fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
-               split_reason(pooled->sampling_at_bound), kIrregularRemedy);
+               split_reason(pooled->sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
-  Result<AllanCurve> curve = pooled->kind == InputKind::angle
-                                 ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
-                                 : allan_from_rate_in_place(pooled->value, pooled->rate_tau0_s, opt);
+  Result<AllanCurve> curve =
+      bins ? (pooled->kind == InputKind::angle ? allan_from_angle(bins->value, *resample_s, opt)
+                                               : allan_from_rate_in_place(bins->value, *resample_s, opt))
+      : pooled->kind == InputKind::angle ? allan_from_timed_angle(pooled->t_s, pooled->value, opt)
+                                         : allan_from_rate_in_place(pooled->value, pooled->rate_tau0_s, opt);
   if (!curve)
     return fail_short(fmt::format("{}: not enough data: {}", files_text(files), curve.error().message));
   if (curve->points.empty()) {
@@ -711,7 +818,7 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "allan", kAllanHelp, 30);
   auto a = std::make_shared<AllanArgs>();
   auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-         fit_tau_max_s, edf_noise] = *a;
+         fit_tau_max_s, edf_noise, resample] = *a;
   app.add_option("FILE", files, "run logs (yaw) or rate streams (t_s,rate_dps), one kind")->required();
   app.add_option("--taus", taus,
                  "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")
@@ -739,6 +846,12 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
                  "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
                  "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
       ->default_val("auto");
+  app.add_option_function<std::string>(
+         "--resample", [a](const std::string& v) { a->resample = v; },
+         "average the rate into bins of S seconds on a uniform grid from the first timestamp (a yaw log: "
+         "the angle interpolated at the grid times) before the curve; tau0 = S; an empty bin splits "
+         "the series; for irregular timestamps")
+      ->type_name("S");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
   return {&app, [a] { return run_allan(*a); }};
 }

@@ -98,3 +98,18 @@ add_test(NAME report.golden
          COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.py --exe $<TARGET_FILE:gyro-report>
                  --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(report.golden PROPERTIES LABELS "report;process" TIMEOUT 300)
+
+# gyro-report allan --resample: a PC logger's bursty recording (issue 11's
+# statistics, generated seeded in the script) refused with the remedy, then
+# binned, its curve and ARW against a plain-Python reference on the same
+# bins; the same sensor read regularly and in bursts; yaw logs; bad S
+# (check_resample.py).
+set(GYRO_RESAMPLE_CASES
+  bursty_fails_naming_resample bursty_resampled_matches_reference fixture_pair angle_log_resampled
+  nan_samples_not_counted bad_bin_lengths help)
+foreach(case ${GYRO_RESAMPLE_CASES})
+  add_test(NAME report.resample.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_resample.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.resample.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()

@@ -559,7 +559,7 @@ def case_sampling_bursty_fails():
         check(len(reason) == 1 and len(remedy) == 1, f"one reason and one remedy line: {err}")
         check(f"{100 * share:.1f} % of the steps are outside the gap window" in reason[0] and "segments" in reason[0],
               f"reason: {reason[0]}")
-        check("gyro-capture stream" in remedy[0] and "uniform grid" in remedy[0] and "--resample" not in err,
+        check("gyro-capture stream" in remedy[0] and "uniform grid" in remedy[0] and "'--resample " in remedy[0],
               f"remedy: {remedy[0]}")
         check("not enough data" in err and p in err, f"error line: {err}")
     check(run("allan", p, "--json", "-", expect=1).stdout == "", "a failed run wrote JSON")
