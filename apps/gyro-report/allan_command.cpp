@@ -444,8 +444,11 @@ std::string short_data_help(const SamplingStats& s) {
 std::string resample_line(const ResampleStats& r) {
   return fmt::format(
       "resampled to bins of {:.6g} s (tau0): {} bins, {} empty ({} gap(s), never filled), mean {:.4g} "
-      "samples per bin, {} NaN sample(s) not counted",
-      r.bin_s, r.bins, r.empty_bins, r.gaps, r.mean_samples_per_bin, r.dropped);
+      "samples per bin{}, {} NaN sample(s) not counted",
+      r.bin_s, r.bins, r.empty_bins, r.gaps, r.mean_samples_per_bin,
+      std::isfinite(r.white_noise_factor) ? fmt::format(" (white-noise factor {:.3g})", r.white_noise_factor)
+                                          : std::string(),
+      r.dropped);
 }
 
 /// Why resampled data is still too short and what to do, one line each.
@@ -466,9 +469,9 @@ std::string short_resampled_help(const ResampleStats& r, const SamplingStats& s)
 std::string resample_json(const ResampleStats& r) {
   return fmt::format(
       "{{\"bin_s\": {}, \"bins\": {}, \"empty_bins\": {}, \"gaps\": {}, \"grids\": {}, \"samples\": {}, "
-      "\"dropped\": {}, \"mean_samples_per_bin\": {}}}",
+      "\"dropped\": {}, \"mean_samples_per_bin\": {}, \"white_noise_factor\": {}}}",
       json_number(r.bin_s), r.bins, r.empty_bins, r.gaps, r.grids, r.samples, r.dropped,
-      json_number(r.mean_samples_per_bin));
+      json_number(r.mean_samples_per_bin), json_number(r.white_noise_factor));
 }
 
 std::string sampling_json(const SamplingStats& s) {

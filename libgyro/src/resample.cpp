@@ -53,7 +53,10 @@ class Builder {
     }
     push(value, count, t);
     ++out_.stats.bins;
-    if (count > 0) ++nonempty_;
+    if (count > 0) {
+      ++nonempty_;
+      inverse_counts_ += 1.0 / static_cast<double>(count);
+    }
     run_open_ = false;
   }
 
@@ -88,10 +91,14 @@ class Builder {
   void counted() { ++out_.stats.samples; }
   void dropped() { ++out_.stats.dropped; }
 
-  ResampledSeries finish() && {
+  /// The statistics' means; `rate`: the white-noise factor too (the angle
+  /// entries' counts are added after the bins, so it would not hold).
+  ResampledSeries finish(bool rate) && {
     if (nonempty_ > 0) {
-      out_.stats.mean_samples_per_bin =
-          static_cast<double>(out_.stats.samples) / static_cast<double>(nonempty_);
+      const double n = static_cast<double>(nonempty_);
+      out_.stats.mean_samples_per_bin = static_cast<double>(out_.stats.samples) / n;
+      if (rate)
+        out_.stats.white_noise_factor = std::sqrt(inverse_counts_ / n * out_.stats.mean_samples_per_bin);
     }
     return std::move(out_);
   }
@@ -109,8 +116,9 @@ class Builder {
   }
 
   ResampledSeries out_;
-  std::size_t nonempty_ = 0;  // entries holding at least one sample
-  bool run_open_ = false;     // the last entry is a run of empty bins
+  std::size_t nonempty_ = 0;   // entries holding at least one sample
+  double inverse_counts_ = 0;  // sum of 1/k over the bins binned with k >= 1 (rate input)
+  bool run_open_ = false;      // the last entry is a run of empty bins
 };
 
 /// How near an edge (in bins) a time counts as on it: decimal timestamps and
@@ -200,7 +208,7 @@ Result<ResampledSeries> resample_rate(std::span<const double> t_s, std::span<con
     b.counted();
   }
   if (in_grid) close_bin();
-  return std::move(b).finish();
+  return std::move(b).finish(true);
 }
 
 Result<ResampledSeries> resample_angle(std::span<const double> t_s, std::span<const double> angle_deg,
@@ -262,7 +270,7 @@ Result<ResampledSeries> resample_angle(std::span<const double> t_s, std::span<co
     left_x = x;
     have_left = true;
   }
-  return std::move(b).finish();
+  return std::move(b).finish(false);
 }
 
 }  // namespace gyro

@@ -264,6 +264,8 @@ def case_bursty_resampled_matches_reference():
     check(r["bin_s"] == s and r["bins"] == len(counts) and r["empty_bins"] == len(counts) - len(nonempty),
           f"resample block {r}: expected {len(counts)} bins, {len(counts) - len(nonempty)} empty")
     near(r["mean_samples_per_bin"], sum(nonempty) / len(nonempty), 1e-12, "mean samples per bin")
+    factor = math.sqrt(sum(1 / c for c in nonempty) / len(nonempty) * sum(nonempty) / len(nonempty))
+    near(r["white_noise_factor"], factor, 1e-12, "white-noise factor sqrt(mean(1/k) mean(k))")
     check(doc["tau0_s"] == s, f"tau0 {doc['tau0_s']} is not S = {s}")
     check(abs(doc["sampling"]["median_step_s"] - 0.002) < 2e-4, f"the sampling block is not the raw steps: "
           f"{doc['sampling']}")
@@ -286,18 +288,23 @@ def case_fixture_pair():
     burst_t = bursty_times(ROWS, 23)
     mean_step = burst_t[-1] / (len(burst_t) - 1)
     regular_t = [k * mean_step for k in range(len(burst_t))]  # the same reads per second, evenly
-    bursty = write_rate_csv("pair_bursty.csv", burst_t, still_rates(len(burst_t), 24))
-    regular = write_rate_csv("pair_regular.csv", regular_t, still_rates(len(regular_t), 25))
+    reads = still_rates(len(burst_t), 24)  # the sensor's reads, the same for both loggers
+    bursty = write_rate_csv("pair_bursty.csv", burst_t, reads)
+    regular = write_rate_csv("pair_regular.csv", regular_t, reads)
     s = 0.5  # at the longest pause: no bin is empty
-    arw = {}
+    arw, factor = {}, {}
     for name, p in (("bursty", bursty), ("regular", regular)):
         doc = allan_json(p, "--resample", str(s), "--fit", "arw", "--fit-tau-min", str(2 * s))
         check(doc["resample"]["empty_bins"] == 0 and doc["split"]["segments"] == 1, f"{name}: {doc['resample']}")
         arw[name] = doc["noise_terms"]["angle_random_walk_dps_per_sqrt_hz"]
+        factor[name] = doc["resample"]["white_noise_factor"]
         # The regular logger's N is one read's noise times sqrt(its step).
         if name == "regular":
             near(arw[name], SIGMA_DPS * math.sqrt(mean_step), 0.10, "regular: N = sigma sqrt(step)")
     near(arw["bursty"], arw["regular"], 0.10, "ARW of the bursty recording vs the regular one")
+    # What the difference is made of: the bursty bins' spread of counts.
+    near(arw["bursty"] / arw["regular"], factor["bursty"] / factor["regular"], 0.05,
+         "ARW ratio vs the white-noise factors' ratio")
 
 
 def case_angle_log_resampled():
@@ -312,8 +319,8 @@ def case_angle_log_resampled():
     grid = ref_angle_grid(ts, xs, s)
     empty = sum(v is None for v in grid)
     r = doc["resample"]
-    check(r["bins"] == len(grid) and r["empty_bins"] == empty and empty > 0, f"resample {r}: the reference has "
-          f"{len(grid)} grid times, {empty} gaps")
+    check(r["bins"] == len(grid) and r["empty_bins"] == empty and empty > 0 and r["white_noise_factor"] is None,
+          f"resample {r}: the reference has {len(grid)} grid times, {empty} gaps")
     check_against_reference(doc, [seg for seg in segments(grid) if len(seg) >= 3], s, "yaw log")
     # Two files: each its own grid, a file boundary between them.
     doc2 = allan_json(p, p, "--resample", str(s))

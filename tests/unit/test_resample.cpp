@@ -47,6 +47,18 @@ TEST(Resample, RateBinsAreTheMeansOfTheirSamplesWithCounts) {
   EXPECT_EQ(r->stats.samples, 6u);
   EXPECT_EQ(r->stats.dropped, 0u);
   EXPECT_EQ(r->stats.mean_samples_per_bin, 2.0);
+  EXPECT_EQ(r->stats.white_noise_factor, 1.0);  // every bin holds 2
+}
+
+TEST(Resample, TheWhiteNoiseFactorComesFromTheCountsPerBin) {
+  // Counts 1 and 3: mean(1/k) = (1 + 1/3) / 2 = 2/3, mean(k) = 2: sqrt(4/3).
+  auto r = resample_rate(std::vector<double>{0.0, 1.0, 1.25, 1.5}, std::vector<double>{1, 2, 3, 4}, 1.0);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->count, (Counts{1, 3}));
+  EXPECT_DOUBLE_EQ(r->stats.white_noise_factor, std::sqrt(4.0 / 3.0));
+  auto a = resample_angle(std::vector<double>{0.0, 1.0}, std::vector<double>{1, 2}, 1.0);
+  ASSERT_TRUE(a);
+  EXPECT_TRUE(std::isnan(a->stats.white_noise_factor));  // interpolation is not a bin mean
 }
 
 TEST(Resample, TheGridStartsAtTheFirstTimestamp) {

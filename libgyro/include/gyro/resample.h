@@ -38,6 +38,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -55,6 +56,13 @@ struct ResampleStats {
   std::size_t samples = 0;     ///< samples counted into bins (finite time and value)
   std::size_t dropped = 0;     ///< samples not counted: NaN/inf value or time
   double mean_samples_per_bin = 0;  ///< samples / bins holding at least one; 0 when none does
+  /// Rate input: sqrt(mean(1/k) * mean(k)) over the bins holding k >= 1
+  /// samples; 1 when every bin holds as many. With independent samples of
+  /// noise sigma a bin's mean has variance sigma^2 / k, so white rate noise
+  /// (the angle random walk) reads this factor higher than from a logger
+  /// taking the same samples per second evenly. NaN for angle input or
+  /// without a sample.
+  double white_noise_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A resampled series: entry i is one bin (value, count, t_s its grid time)
