@@ -71,13 +71,15 @@ stream's samples are averaged per bin (a NaN sample does not count; an empty
 bin is a gap that splits the series, never filled), a run log's yaw is
 interpolated linearly at the grid times inside steps of at most S (a longer
 step is a gap). The refusal of irregular steps then does not apply. The
-output says S, the bins, the empty bins and the mean samples per bin (in
---json under "resample"); the sampling block still shows the raw steps.
-Choose S above the longest regular step (the 99th percentile); the curve's
-first taus then show the logger's sampling (a bin mean of k samples is a
-boxcar average), not only the sensor: read the terms from a few S up
-(docs/allan.md, "Resampling"). S must be a positive, finite number of
-seconds.
+output says S, the bins, the empty bins, the mean samples per bin and the
+white-noise factor sqrt(mean(1/k) mean(k)) of the counts k (in --json under
+"resample"); the sampling block still shows the raw steps. Choose S above
+the longest regular step (the remedy suggests 1.5 times the 99th
+percentile); the curve's first taus then show the logger's sampling (a bin
+mean of k samples is a boxcar average), not only the sensor, and the angle
+random walk reads the white-noise factor higher than an even logger at the
+same rate would: read the terms from a few S up (docs/allan.md, "Resampling
+irregular timestamps"). S must be a positive, finite number of seconds.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
 equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
