@@ -760,7 +760,17 @@ int run_allan(const AllanArgs& args) {
     r->stats.dropped -= std::min(r->stats.dropped, pooled->file_boundaries);  // our separators
     pooled->resample = r->stats;
     bins = std::move(*r);
-    if (!quiet) fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins->stats));
+    if (!quiet) {
+      fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins->stats));
+      if (*resample_s <= sampling.p99_step_s) {
+        fmt::print(
+            stderr,
+            "gyro-report allan: warning: bins of {:.6g} s are not longer than the 99th percentile step "
+            "({:.6g} s): regular steps leave bins empty or nearly, and the curve shows the logger's "
+            "pattern more than the sensor (try --resample {:.3g})\n",
+            *resample_s, sampling.p99_step_s, suggested_bin_s(sampling));
+      }
+    }
   }
   // Steps inside the window count as tau0 exactly: refuse when the ones it
   // accepts stray too far from tau0 (a wide --gap-factor over bursts).

@@ -353,6 +353,11 @@ def case_bad_bin_lengths():
     # Positive but absurdly small: bad input (too many bins), exit 1, the file named.
     proc = run("allan", p, "--resample", "1e-300", expect=1)
     check(p in proc.stderr and "longer bin length" in proc.stderr, proc.stderr)
+    # Not longer than the regular steps (0.01 s here): a warning that says what to try.
+    proc = rt.run("allan", p, "--resample", "0.005")
+    check("warning: bins of 0.005 s are not longer than the 99th percentile step" in proc.stderr and
+          "try --resample 0.02" in proc.stderr, f"--resample 0.005 on 10 ms steps: {proc.stderr}")
+    check("warning" not in run("allan", p, "--resample", "0.02").stderr, "a warning for bins of 2 steps")
     # Longer than the recording: one bin, not enough data, and what to do.
     proc = run("allan", p, "--resample", "100", expect=1)
     check("not enough data" in proc.stderr and "remedy: longer bins" not in proc.stderr and
