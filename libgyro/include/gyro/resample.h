@@ -4,12 +4,12 @@
 //
 // Rate input: the samples are averaged into bins of S seconds on a grid
 // from the first timestamp (bin k holds the samples with t0 + k S <= t <
-// t0 + (k+1) S, a time within a billionth of a bin, or the rounding of
-// the timestamps, below an edge counting as on it: 0.3 / 0.1 is
-// 2.9999999999999996 in doubles); each bin is the plain mean of the samples inside it, and
-// its count is kept. An empty bin is a gap: NaN, which splits the series
-// downstream; nothing is interpolated. A NaN rate (a lost slot) does not
-// count, so a bin of lost slots only is empty too.
+// t0 + (k+1) S; a time within a billionth of a bin, or the rounding of the
+// timestamps, below an edge counts as on it: 0.3 / 0.1 is
+// 2.9999999999999996 in doubles). Each bin is the plain mean of the samples
+// inside it, and its count is kept. An empty bin is a gap: NaN, which splits
+// the series downstream; nothing is interpolated. A NaN rate (a lost slot)
+// does not count, so a bin of lost slots only is empty too.
 //
 // Angle input (a yaw log): the angle at the grid times t0 + k S by linear
 // interpolation between the two samples around each grid time. A gap for
