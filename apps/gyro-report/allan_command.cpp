@@ -21,8 +21,10 @@
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
 #include "gyro/recording_reader.h"
+#include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
+#include "json_output.h"
 #include "plot_renderer.h"
 #include "report.h"
 #include "subcommand_util.h"
@@ -75,11 +77,28 @@ Before any curve, the time steps of t_s are measured and printed on stderr
 percentile, the share outside the gap window [tau0/G, tau0*G], the segments
 the window leaves and the longest one (seconds and samples). Irregular
 timestamps (a logger reading in bursts) fail with that block, the reason and
-the remedy (record with 'gyro-capture stream', or bin the data to a uniform
-grid first), exit 1: when the segments are too short for the curve, and,
-whatever --gap-factor says, when the steps the window accepts stray from tau0
-by more than a factor 1.5 (their 1st or 99th percentile outside
-[tau0/1.5, tau0*1.5]), since every accepted step counts as tau0 exactly.
+the remedy (bin the data with '--resample S', S suggested from the steps, or
+record with 'gyro-capture stream'), exit 1: when the segments are too short
+for the curve, and, whatever --gap-factor says, when the steps the window
+accepts stray from tau0 by more than a factor 1.5 (their 1st or 99th
+percentile outside [tau0/1.5, tau0*1.5]), since every accepted step counts as
+tau0 exactly.
+
+--resample S puts the series on a uniform grid of S seconds from the first
+timestamp (each file its own grid) before the curve, and tau0 = S: a rate
+stream's samples are averaged per bin (a NaN sample does not count; an empty
+bin is a gap that splits the series, never filled), a run log's yaw is
+interpolated linearly at the grid times inside steps of at most S (a longer
+step is a gap). The refusal of irregular steps then does not apply. The
+output says S, the bins, the empty bins, the mean samples per bin and the
+white-noise factor sqrt(mean(1/k) mean(k)) of the counts k (in --json under
+"resample"); the sampling block still shows the raw steps. Choose S above
+the longest regular step (the remedy suggests 1.5 times the 99th
+percentile); the curve's first taus then show the logger's sampling (a bin
+mean of k samples is a boxcar average), not only the sensor, and the angle
+random walk reads the white-noise factor higher than an even logger at the
+same rate would: read the terms from a few S up (docs/allan.md, "Resampling
+irregular timestamps"). S must be a positive, finite number of seconds.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
 equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
@@ -102,6 +121,7 @@ Examples:
   gyro-report allan imu.csv --time-column stamp --time-unit ns --rate-column gx,gy,gz --rate-unit lsb:131
   gyro-report allan still.csv --json allan.json --plot allan.svg
   gyro-report allan rate.csv --taus octave --json -
+  gyro-report allan pc_logger.csv --resample 0.2
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
@@ -110,7 +130,7 @@ enum class InputKind { angle, rate };
 /// Everything read from the files, pooled (NaN separators between files).
 struct Pooled {
   InputKind kind = InputKind::angle;
-  std::vector<double> t_s;  ///< angle logs only
+  std::vector<double> t_s;  ///< angle logs; rate streams too when resampling (aligned with values)
   /// yaw_deg (one), or the rate in deg/s of each rate column (rate_dps, or
   /// the --rate-column ones of another logger's recording).
   std::vector<std::vector<double>> values;
@@ -122,6 +142,7 @@ struct Pooled {
   double rate_tau0_s = 0;           ///< rate streams: median step over all files
   SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment, no NaN)
   SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
+  std::optional<ResampleStats> resample;  ///< --resample: what the bins were
   std::vector<std::string> warnings;
 };
 
@@ -203,8 +224,10 @@ void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separator
   p.sampling_at_bound.non_finite -= separators;
 }
 
+/// `keep_rate_times` (--resample): a rate stream's t_s is kept in `t_s`,
+/// aligned with `values`, which time gaps then do not split.
 Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor,
-                           const std::optional<RecordingLayout>& layout) {
+                           const std::optional<RecordingLayout>& layout, bool keep_rate_times) {
   Pooled p;
   p.layout = layout;
   std::vector<bool> other;  // per file: neither of our formats (its read fails: say what to do)
@@ -269,6 +292,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       all_t.insert(all_t.end(), times[i].begin(), times[i].end());
     }
     measure_steps(p, all_t, times.size() - 1, gap_factor);
+    if (keep_rate_times) p.t_s = std::move(all_t);
   }
   // tau0: the upper median of the increasing steps within files (NaN when
   // there is none), the one the sampling statistics hold.
@@ -297,7 +321,7 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       ++p.file_boundaries;
     }
     for (std::size_t j = 0; j < times[i].size(); ++j) {
-      if (j > 0) {
+      if (j > 0 && !keep_rate_times) {
         const double dt = times[i][j] - times[i][j - 1];
         if (!(dt >= p.rate_tau0_s / gap_factor && dt <= p.rate_tau0_s * gap_factor)) {
           for (auto& v : p.values) v.push_back(kNaN);  // a time gap: end the segment here
@@ -353,7 +377,12 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
   s.segments = c.segments;
   s.file_boundaries = p.file_boundaries;
   s.short_segments = c.short_segments;
-  if (p.kind == InputKind::angle) {
+  if (p.resample) {
+    // The NaN entries of the bins: runs of empty bins, and restarts at the
+    // file boundaries (or where a file's clock went back or was NaN).
+    const std::size_t restarts = p.resample->grids > 0 ? p.resample->grids - 1 : 0;
+    s.time_gaps = p.resample->gaps + (restarts > p.file_boundaries ? restarts - p.file_boundaries : 0);
+  } else if (p.kind == InputKind::angle) {
     s.time_gaps = c.time_gaps;
     s.non_finite = c.non_finite >= p.file_boundaries ? c.non_finite - p.file_boundaries : 0;
   } else {
@@ -407,8 +436,30 @@ std::string split_reason(const SamplingStats& s) {
       s.window_high_s, s.gap_factor);
 }
 
-constexpr std::string_view kIrregularRemedy =
-    "record with 'gyro-capture stream', which numbers every slot, or bin the data to a uniform grid first";
+/// The --resample S to suggest: the first 1, 2, 5 x 10^k at least 1.5 times
+/// the 99th percentile step (the longest step of the logger's regular
+/// pattern, with a margin), so that only the rarer, longer pauses can leave
+/// a bin empty. NaN without steps.
+double suggested_bin_s(const SamplingStats& s) {
+  const double want = 1.5 * s.p99_step_s;
+  if (!(want > 0.0) || !std::isfinite(want)) return std::numeric_limits<double>::quiet_NaN();
+  const double decade = std::pow(10.0, std::floor(std::log10(want)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= want * (1.0 - 1e-9)) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+/// What to type for irregular timestamps: one line.
+std::string irregular_remedy(const SamplingStats& s) {
+  const double bin = suggested_bin_s(s);
+  const std::string bins = std::isfinite(bin) ? fmt::format("{:.3g}", bin) : std::string("S");
+  return fmt::format(
+      "bin the data to a uniform grid with '--resample {}' (bins of {} s, at least 1.5 times the 99th "
+      "percentile step of {:.6g} s; docs/allan.md says when binning is sound), or record with 'gyro-capture "
+      "stream', which numbers every slot",
+      bins, bins, s.p99_step_s);
+}
 
 /// Why the segments are too short and what to do, one line each: the
 /// remedy for irregular timestamps when the time steps split the series,
@@ -416,7 +467,7 @@ constexpr std::string_view kIrregularRemedy =
 std::string short_data_help(const SamplingStats& s) {
   if (s.outside_window > 0) {
     return fmt::format("gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n", split_reason(s),
-                       kIrregularRemedy);
+                       irregular_remedy(s));
   }
   return fmt::format(
       "gyro-report allan: reason: the longest segment is {:.6g} s ({} samples); the longest tau is a quarter "
@@ -425,18 +476,62 @@ std::string short_data_help(const SamplingStats& s) {
       s.longest_segment_s, s.longest_segment_samples);
 }
 
-std::string sampling_json(const SamplingStats& s) {
+/// The bins --resample made, one line (no newline).
+std::string resample_line(const ResampleStats& r) {
   return fmt::format(
-      "{{\"timestamps\": {}, \"non_finite_times\": {}, \"steps\": {}, \"non_increasing\": {}, "
-      "\"median_step_s\": {}, \"p01_step_s\": {}, \"p99_step_s\": {}, \"gap_factor\": {}, "
-      "\"window_low_s\": {}, \"window_high_s\": {}, \"outside_window\": {}, \"outside_share\": {}, "
-      "\"segments\": {}, \"longest_segment_s\": {}, \"longest_segment_samples\": {}, "
-      "\"accepted_p01_step_s\": {}, \"accepted_p99_step_s\": {}}}",
-      s.timestamps, s.non_finite, s.steps, s.non_increasing, json_number(s.median_step_s),
-      json_number(s.p01_step_s), json_number(s.p99_step_s), json_number(s.gap_factor),
-      json_number(s.window_low_s), json_number(s.window_high_s), s.outside_window,
-      json_number(s.outside_share), s.segments, json_number(s.longest_segment_s), s.longest_segment_samples,
-      json_number(s.accepted_p01_step_s), json_number(s.accepted_p99_step_s));
+      "resampled to bins of {:.6g} s (tau0): {} bins, {} empty ({} gap(s), never filled), mean {:.4g} "
+      "samples per bin{}, {} NaN sample(s) not counted",
+      r.bin_s, r.bins, r.empty_bins, r.gaps, r.mean_samples_per_bin,
+      std::isfinite(r.white_noise_factor) ? fmt::format(" (white-noise factor {:.3g})", r.white_noise_factor)
+                                          : std::string(),
+      r.dropped);
+}
+
+/// Why resampled data is still too short and what to do, one line each.
+std::string short_resampled_help(const ResampleStats& r, const SamplingStats& s) {
+  std::string o = fmt::format("gyro-report allan: reason: {}\n", resample_line(r));
+  if (r.gaps > 0) {
+    return o +
+           fmt::format(
+               "gyro-report allan: remedy: longer bins (a pause longer than S can leave a bin empty, which "
+               "splits the series; the 99th percentile step is {:.6g} s), or record for longer\n",
+               s.p99_step_s);
+  }
+  return o +
+         "gyro-report allan: remedy: shorter bins (the curve needs a few dozen bins at least), or record for "
+         "longer\n";
+}
+
+nlohmann::ordered_json resample_json(const ResampleStats& r) {
+  return {{"bin_s", r.bin_s},
+          {"bins", r.bins},
+          {"empty_bins", r.empty_bins},
+          {"gaps", r.gaps},
+          {"grids", r.grids},
+          {"samples", r.samples},
+          {"dropped", r.dropped},
+          {"mean_samples_per_bin", r.mean_samples_per_bin},
+          {"white_noise_factor", r.white_noise_factor}};
+}
+
+nlohmann::ordered_json sampling_json(const SamplingStats& s) {
+  return {{"timestamps", s.timestamps},
+          {"non_finite_times", s.non_finite},
+          {"steps", s.steps},
+          {"non_increasing", s.non_increasing},
+          {"median_step_s", s.median_step_s},
+          {"p01_step_s", s.p01_step_s},
+          {"p99_step_s", s.p99_step_s},
+          {"gap_factor", s.gap_factor},
+          {"window_low_s", s.window_low_s},
+          {"window_high_s", s.window_high_s},
+          {"outside_window", s.outside_window},
+          {"outside_share", s.outside_share},
+          {"segments", s.segments},
+          {"longest_segment_s", s.longest_segment_s},
+          {"longest_segment_samples", s.longest_segment_samples},
+          {"accepted_p01_step_s", s.accepted_p01_step_s},
+          {"accepted_p99_step_s", s.accepted_p99_step_s}};
 }
 
 /// One rate column's (or the yaw angle's) curve and terms.
@@ -453,19 +548,21 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   const SplitSummary& split = r.split;
   const NoiseFit& fit = r.fit;
   std::string out;
+  const std::string_view used = p.resample ? "bins" : "samples";
   if (p.layout) {
     out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", files_text(files), r.name);
     out += fmt::format(
-        "input: rate column {} ({}; time column {} in {}), tau0 = {:.6g} s, {} samples used, {} "
+        "input: rate column {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
         "segment(s)\n",
         r.name, rate_unit_name(p.layout->rate_unit), p.layout->time_column,
-        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, c.segments);
+        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used, c.segments);
   } else {
     out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
-    out += fmt::format("input: {}, tau0 = {:.6g} s, {} samples used, {} segment(s)\n",
+    out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
                        p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
-                       c.samples_used, c.segments);
+                       c.samples_used, used, c.segments);
   }
+  if (p.resample) out += resample_line(*p.resample) + "\n";
   for (const auto& n : split.notes) out += "note: " + n + "\n";
   out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
                      fmt::format("ci_low({:.0f}%)", confidence * 100),
@@ -489,116 +586,106 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   return out;
 }
 
-/// The JSON members of one curve before "sampling": samples_used, split,
-/// notes (two-space indent, each line ending in ",\n").
-std::string json_column_head(const ColumnResult& r) {
+/// The JSON members of one curve that come before "sampling": samples_used,
+/// split, notes.
+void add_column_head(const ColumnResult& r, nlohmann::ordered_json& o) {
   const SplitSummary& split = r.split;
-  std::string o = fmt::format("  \"samples_used\": {},\n", r.curve.samples_used);
-  o += fmt::format(
-      "  \"split\": {{\"split\": {}, \"segments\": {}, \"time_gaps\": {}, \"non_finite\": {}, "
-      "\"file_boundaries\": {}, "
-      "\"short_segments\": {}}},\n",
-      split.notes.empty() ? "false" : "true", split.segments, split.time_gaps, split.non_finite,
-      split.file_boundaries, split.short_segments);
-  o += "  \"notes\": [";
-  for (std::size_t i = 0; i < split.notes.size(); ++i) o += (i ? ", " : "") + json_quote(split.notes[i]);
-  o += "],\n";
-  return o;
+  o["samples_used"] = r.curve.samples_used;
+  o["split"] = {{"split", !split.notes.empty()},
+                {"segments", split.segments},
+                {"time_gaps", split.time_gaps},
+                {"non_finite", split.non_finite},
+                {"file_boundaries", split.file_boundaries},
+                {"short_segments", split.short_segments}};
+  o["notes"] = split.notes;
 }
 
 /// The JSON members of one curve after "confidence": curve, noise_terms,
-/// noise_terms_labelled, fit (two-space indent, the last without a comma).
-std::string json_column_tail(const ColumnResult& r) {
+/// noise_terms_labelled, fit.
+void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
+  using nlohmann::ordered_json;
   const AllanCurve& c = r.curve;
   const NoiseFit& fit = r.fit;
-  std::string o;
-  auto array = [&](std::string_view name, auto get, bool last = false) {
-    o += fmt::format("    \"{}\": [", name);
-    for (std::size_t i = 0; i < c.points.size(); ++i) o += (i ? ", " : "") + get(c.points[i]);
-    o += last ? "]\n" : "],\n";
+  ordered_json curve;
+  auto array = [&](const char* name, auto get) {
+    ordered_json a = ordered_json::array();
+    for (const AllanPoint& q : c.points) a.push_back(get(q));
+    curve[name] = std::move(a);
   };
-  o += "  \"curve\": {\n";
-  array("tau_s", [](const AllanPoint& q) { return json_number(q.tau_s); });
-  array("m", [](const AllanPoint& q) { return fmt::format("{}", q.m); });
-  array("adev_dps", [](const AllanPoint& q) { return json_number(q.adev_dps); });
-  array("ci_low_dps", [](const AllanPoint& q) { return json_number(q.ci_low_dps); });
-  array("ci_high_dps", [](const AllanPoint& q) { return json_number(q.ci_high_dps); });
-  array("edf", [](const AllanPoint& q) { return json_number(q.edf); });
-  array("terms", [](const AllanPoint& q) { return fmt::format("{}", q.terms); });
-  array(
-      "noise", [](const AllanPoint& q) { return json_quote(noise_name(q.noise)); }, true);
-  o += "  },\n";
+  array("tau_s", [](const AllanPoint& q) { return q.tau_s; });
+  array("m", [](const AllanPoint& q) { return q.m; });
+  array("adev_dps", [](const AllanPoint& q) { return q.adev_dps; });
+  array("ci_low_dps", [](const AllanPoint& q) { return q.ci_low_dps; });
+  array("ci_high_dps", [](const AllanPoint& q) { return q.ci_high_dps; });
+  array("edf", [](const AllanPoint& q) { return q.edf; });
+  array("terms", [](const AllanPoint& q) { return q.terms; });
+  array("noise", [](const AllanPoint& q) { return std::string(noise_name(q.noise)); });
+  o["curve"] = std::move(curve);
   const auto described = describe(fit.terms);
-  o += "  \"noise_terms\": {\n";
-  for (std::size_t i = 0; i < described.size(); ++i) {
-    o += fmt::format("    {}: {}{}\n", json_quote(described[i].name), json_number(described[i].value),
-                     i + 1 < described.size() ? "," : "");
+  ordered_json terms = ordered_json::object();
+  ordered_json labelled = ordered_json::array();
+  for (const LabelledValue& v : described) {
+    terms[v.name] = v.value;
+    labelled.push_back({{"name", v.name},
+                        {"label", v.label},
+                        {"value", v.value},
+                        {"unit", v.unit},
+                        {"resolved", fit.resolved[static_cast<std::size_t>(term_of(v.name))]}});
   }
-  o += "  },\n  \"noise_terms_labelled\": [\n";
-  for (std::size_t i = 0; i < described.size(); ++i) {
-    const LabelledValue& v = described[i];
-    o += fmt::format("    {{\"name\": {}, \"label\": {}, \"value\": {}, \"unit\": {}, \"resolved\": {}}}{}\n",
-                     json_quote(v.name), json_quote(v.label), json_number(v.value), json_quote(v.unit),
-                     fit.resolved[static_cast<std::size_t>(term_of(v.name))] ? "true" : "false",
-                     i + 1 < described.size() ? "," : "");
-  }
-  o += "  ],\n  \"fit\": {\n    \"resolved\": {";
+  o["noise_terms"] = std::move(terms);
+  o["noise_terms_labelled"] = std::move(labelled);
+  ordered_json resolved = ordered_json::object();
+  ordered_json standard_error = ordered_json::object();
+  ordered_json units = ordered_json::object();
   for (std::size_t i = 0; i < 5; ++i) {
-    o += fmt::format("{}\"{}\": {}", i ? ", " : "", kTermKeys[i], fit.resolved[i] ? "true" : "false");
+    const std::string key(kTermKeys[i]);
+    resolved[key] = static_cast<bool>(fit.resolved[i]);
+    standard_error[key] = fit.standard_error[i];
+    units[key] = kTermSiUnits[i];
   }
-  o += "},\n    \"standard_error\": {";
-  for (std::size_t i = 0; i < 5; ++i) {
-    o += fmt::format("{}\"{}\": {}", i ? ", " : "", kTermKeys[i], json_number(fit.standard_error[i]));
-  }
-  o += "},\n    \"standard_error_units\": {";
-  for (std::size_t i = 0; i < 5; ++i)
-    o += fmt::format("{}\"{}\": \"{}\"", i ? ", " : "", kTermKeys[i], kTermSiUnits[i]);
-  o += fmt::format("}},\n    \"reduced_chi2\": {},\n    \"points_used\": {}\n  }}\n",
-                   json_number(fit.reduced_chi2), fit.points_used);
-  return o;
-}
-
-/// `text`'s lines (each ending in '\n') indented by `by` more.
-std::string indented(std::string_view text, std::string_view by) {
-  std::string o;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t nl = std::min(text.find('\n', start), text.size() - 1);
-    o += by;
-    o += text.substr(start, nl - start + 1);
-    start = nl + 1;
-  }
-  return o;
+  o["fit"] = {{"resolved", std::move(resolved)},
+              {"standard_error", std::move(standard_error)},
+              {"standard_error_units", std::move(units)},
+              {"reduced_chi2", fit.reduced_chi2},
+              {"points_used", fit.points_used}};
 }
 
 /// One curve: the layout allan has always written. Several rate columns:
-/// what they share at the top (files, input, tau0_s, sampling, taus,
-/// confidence), "rate_columns" (their order) and "columns", one object per
-/// column named by it holding that column's members of the one-curve
+/// what they share at the top (files, input, tau0_s, sampling, resample,
+/// taus, confidence), "rate_columns" (their order) and "columns", one object
+/// per column named by it holding that column's members of the one-curve
 /// layout (samples_used, split, notes, curve, noise_terms,
 /// noise_terms_labelled, fit).
 std::string format_json(const std::vector<std::string>& files, const Pooled& p,
                         const std::vector<ColumnResult>& results, const AllanOptions& opt,
                         std::string_view taus) {
-  std::string o = "{\n  \"files\": [";
-  for (std::size_t i = 0; i < files.size(); ++i) o += (i ? ", " : "") + json_quote(files[i]);
-  o += "],\n";
-  o += fmt::format("  \"input\": {},\n", json_quote(p.kind == InputKind::angle ? "angle" : "rate"));
-  o += fmt::format("  \"tau0_s\": {},\n", json_number(results.front().curve.tau0_s));
+  using nlohmann::ordered_json;
+  ordered_json o;
+  o["files"] = files;
+  o["input"] = p.kind == InputKind::angle ? "angle" : "rate";
+  o["tau0_s"] = results.front().curve.tau0_s;
   const bool one = results.size() == 1;
-  if (one) o += json_column_head(results.front());
-  o += fmt::format("  \"sampling\": {},\n", sampling_json(p.sampling));
-  o += fmt::format("  \"taus\": {},\n  \"confidence\": {},\n", json_quote(taus), json_number(opt.confidence));
-  if (one) return o + json_column_tail(results.front()) + "}\n";
-  o += "  \"rate_columns\": [";
-  for (std::size_t k = 0; k < results.size(); ++k) o += (k ? ", " : "") + json_quote(results[k].name);
-  o += "],\n  \"columns\": {\n";
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    o += fmt::format("    {}: {{\n", json_quote(results[k].name));
-    o += indented(json_column_head(results[k]) + json_column_tail(results[k]), "    ");
-    o += k + 1 < results.size() ? "    },\n" : "    }\n";
+  if (one) add_column_head(results.front(), o);
+  o["sampling"] = sampling_json(p.sampling);
+  o["resample"] = p.resample ? resample_json(*p.resample) : ordered_json(nullptr);
+  o["taus"] = std::string(taus);
+  o["confidence"] = opt.confidence;
+  if (one) {
+    add_column_tail(results.front(), o);
+    return json_text(o);
   }
-  return o + "  }\n}\n";
+  ordered_json names = ordered_json::array();
+  ordered_json columns = ordered_json::object();
+  for (const ColumnResult& r : results) {
+    names.push_back(r.name);
+    ordered_json c;
+    add_column_head(r, c);
+    add_column_tail(r, c);
+    columns[r.name] = std::move(c);
+  }
+  o["rate_columns"] = std::move(names);
+  o["columns"] = std::move(columns);
+  return json_text(o);
 }
 
 /// The data points (with their confidence intervals as bars) and the fitted
@@ -699,6 +786,7 @@ struct AllanArgs {
   /// Another logger's recording: given, any of these reads every file as one
   /// (gyro/recording_reader.h); empty: not given.
   std::string time_column, time_unit, rate_column, rate_unit;
+  std::optional<std::string> resample;  ///< --resample S, as given
 };
 
 /// The layout the --time-column, --time-unit, --rate-column and --rate-unit
@@ -750,7 +838,7 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
 
 int run_allan(const AllanArgs& args) {
   const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-               fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit] = args;
+               fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = args;
   auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
   auto fail = [](const std::string& m) {
     fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
@@ -805,6 +893,15 @@ int run_allan(const AllanArgs& args) {
     opt.auto_noise = false;
     opt.noise = *it;
   }
+  std::optional<double> resample_s;
+  if (resample) {
+    resample_s = parse_log_number(*resample);
+    if (!resample_s || !(*resample_s > 0.0)) {
+      return usage(fmt::format(
+          "--resample: the bin length S must be a positive, finite number of seconds (e.g. 0.2), got '{}'",
+          escape_control(*resample)));
+    }
+  }
   std::optional<PlotFormat> plot_format;
   if (!plot_path.empty()) {
     auto f = plot_format_of(plot_path);
@@ -814,7 +911,7 @@ int run_allan(const AllanArgs& args) {
 
   auto layout = recording_layout(args);
   if (!layout) return usage(layout.error().message);
-  auto pooled = read_inputs(files, gap_factor, *layout);
+  auto pooled = read_inputs(files, gap_factor, *layout, resample_s.has_value());
   if (!pooled) return fail(pooled.error().message);
   for (const auto& w : pooled->warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
@@ -827,12 +924,40 @@ int run_allan(const AllanArgs& args) {
   auto fail_short = [&](const std::string& m) {
     if (quiet) fmt::print(stderr, "{}", block);
     fail(m);
-    fmt::print(stderr, "{}", short_data_help(sampling));
+    fmt::print(
+        stderr, "{}",
+        pooled->resample ? short_resampled_help(*pooled->resample, sampling) : short_data_help(sampling));
     return exit_code::failed;
   };
+  // --resample: the series becomes the bins (tau0 = S), a regular grid.
+  // Every column on the same timestamps, so the same grid; the statistics
+  // shown are the first column's (they differ only where a column has NaN).
+  std::vector<ResampledSeries> bins;
+  if (resample_s) {
+    for (const std::vector<double>& column : pooled->values) {
+      auto r = pooled->kind == InputKind::angle ? resample_angle(pooled->t_s, column, *resample_s)
+                                                : resample_rate(pooled->t_s, column, *resample_s);
+      if (!r) return fail(fmt::format("{}: {}", files_text(files), r.error().message));
+      r->stats.dropped -= std::min(r->stats.dropped, pooled->file_boundaries);  // our separators
+      bins.push_back(std::move(*r));
+    }
+    pooled->resample = bins.front().stats;
+    if (!quiet) {
+      fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins.front().stats));
+      if (*resample_s <= sampling.p99_step_s) {
+        fmt::print(
+            stderr,
+            "gyro-report allan: warning: bins of {:.6g} s are not longer than the 99th percentile step "
+            "({:.6g} s): regular steps leave bins empty or nearly, and the curve shows the logger's "
+            "pattern more than the sensor (try --resample {:.3g})\n",
+            *resample_s, sampling.p99_step_s, suggested_bin_s(sampling));
+      }
+    }
+  }
   // Steps inside the window count as tau0 exactly: refuse when the ones it
   // accepts stray too far from tau0 (a wide --gap-factor over bursts).
-  if (std::isfinite(sampling.accepted_p99_step_s) && !steps_keep_tau(sampling)) {
+  // Resampled bins are on a regular grid whatever the steps were.
+  if (bins.empty() && std::isfinite(sampling.accepted_p99_step_s) && !steps_keep_tau(sampling)) {
     if (quiet) fmt::print(stderr, "{}", block);
     fail(fmt::format(
         "{}: irregular time steps: the steps the gap window accepts (1st..99th percentile {:.6g} .. "
@@ -841,7 +966,7 @@ int run_allan(const AllanArgs& args) {
         files_text(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
         kTauStepBound));
     fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
-               split_reason(pooled->sampling_at_bound), kIrregularRemedy);
+               split_reason(pooled->sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
   // One curve and one set of terms per rate column (the yaw angle: one).
@@ -853,9 +978,11 @@ int run_allan(const AllanArgs& args) {
     const std::string what = pooled->values.size() > 1
                                  ? fmt::format("{} (column {})", files_text(files), r.name)
                                  : files_text(files);
-    Result<AllanCurve> curve = pooled->kind == InputKind::angle
-                                   ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
-                                   : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
+    Result<AllanCurve> curve =
+        !bins.empty() ? (pooled->kind == InputKind::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
+                                                          : allan_from_rate_in_place(bins[k].value, *resample_s, opt))
+        : pooled->kind == InputKind::angle ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
+                                           : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
     if (!curve) return fail_short(fmt::format("{}: not enough data: {}", what, curve.error().message));
     if (curve->points.empty()) {
       return fail_short(
@@ -911,7 +1038,7 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "allan", kAllanHelp, 30);
   auto a = std::make_shared<AllanArgs>();
   auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-         fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit] = *a;
+         fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = *a;
   app.add_option("FILE", files,
                  "run logs (yaw) or rate streams (t_s,rate_dps), one kind; or another logger's recordings "
                  "(--time-column, --rate-column)")
@@ -956,6 +1083,12 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
                  "the rate columns' unit: deg/s, rad/s or lsb:SCALE, SCALE in LSB per deg/s, e.g. lsb:131 "
                  "(default deg/s)")
       ->type_name("deg/s|rad/s|lsb:SCALE");
+  app.add_option_function<std::string>(
+         "--resample", [a](const std::string& v) { a->resample = v; },
+         "average the rate into bins of S seconds on a uniform grid from the first timestamp (a yaw log: "
+         "the angle interpolated at the grid times) before the curve; tau0 = S; an empty bin splits "
+         "the series; for irregular timestamps")
+      ->type_name("S");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
   return {&app, [a] { return run_allan(*a); }};
 }

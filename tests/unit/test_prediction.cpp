@@ -311,7 +311,7 @@ TEST(Prediction, MaxOfRoundsQuantileRejectsBadInput) {
 
 namespace {
 
-// Coverage of the report's bands (issue 16): campaigns of `rounds` runs are
+// Coverage of the report's bands: campaigns of `rounds` runs are
 // simulated from the model itself and the bands must hold what they claim.
 // The model: white rate noise through the firmware's DLPF, the closed form's
 // Gaussian yaw, yaw(t) = e t + N W(t), e ~ N(0, bias_error_sd^2), sampled
