@@ -26,6 +26,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 include(GNUInstallDirs)
 include(GyroWarnings)
+include(GyroPython)
 
 # Directory the tests find their recorded inputs in (a compile definition).
 set(GYRO_FIXTURES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures")
@@ -49,6 +50,10 @@ endif()
 
 if(GYRO_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+
+if(GYRO_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(GYRO_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")

@@ -19,6 +19,8 @@ packages=(
   libncurses-dev libplplot-dev plplot-driver-cairo
   # process-level tests: an independent serial client, a real terminal
   python3 python3-serial tmux chromium
+  # the Python module gyrodrift (python/) and its tests
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-dask python3-distributed
 )
 
 missing=()

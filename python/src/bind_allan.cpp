@@ -1,0 +1,347 @@
+// Bindings of the Allan deviation and the noise terms (gyro/allan.h,
+// gyro/noise_terms.h). The dict shapes are those of `gyro-report allan
+// --json` (docs/allan.md): "curve", "split", "noise_terms", "fit".
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "bindings.h"
+#include "convert.h"
+#include "gyro/allan.h"
+#include "gyro/noise_terms.h"
+
+namespace gyrodrift {
+namespace {
+
+constexpr std::array<std::string_view, 5> kTermKeys{"quantization", "angle_random_walk", "bias_instability",
+                                                    "rate_random_walk", "rate_ramp"};
+constexpr std::array<std::string_view, 5> kTermSiUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
+                                                       "deg/s^2"};
+
+std::string_view noise_name(gyro::PowerLawNoise n) {
+  switch (n) {
+    case gyro::PowerLawNoise::white_phase:
+      return "white_phase";
+    case gyro::PowerLawNoise::flicker_phase:
+      return "flicker_phase";
+    case gyro::PowerLawNoise::white_rate:
+      return "white_rate";
+    case gyro::PowerLawNoise::flicker_rate:
+      return "flicker_rate";
+    case gyro::PowerLawNoise::random_walk_rate:
+      return "random_walk_rate";
+  }
+  return "unknown";
+}
+
+gyro::AllanOptions allan_options(const std::string& taus, double max_m_fraction, double confidence,
+                                 const std::string& noise, double gap_factor, unsigned threads) {
+  gyro::AllanOptions opt;
+  if (taus == "octave") {
+    opt.spacing = gyro::TauSpacing::octave;
+  } else if (taus == "all") {
+    opt.spacing = gyro::TauSpacing::all;
+  } else if (taus.starts_with("decade")) {
+    const std::string_view k(taus.data() + 6, taus.size() - 6);
+    int per = 0;
+    auto [end, ec] = std::from_chars(k.data(), k.data() + k.size(), per);
+    if (ec != std::errc{} || end != k.data() + k.size() || per < 1 || per > 1000)
+      raise_invalid("taus: '" + taus + "' is not decadeK with K in 1..1000 (e.g. decade20)");
+    opt.spacing = gyro::TauSpacing::per_decade;
+    opt.per_decade = per;
+  } else {
+    raise_invalid("taus: '" + taus + "' is not decade20, decadeK, octave or all");
+  }
+  opt.max_m_fraction = max_m_fraction;
+  opt.confidence = confidence;
+  opt.gap_factor = gap_factor;
+  opt.threads = threads;
+  if (noise == "auto") {
+    opt.auto_noise = true;
+  } else {
+    opt.auto_noise = false;
+    constexpr std::array<gyro::PowerLawNoise, 5> kTypes{
+        gyro::PowerLawNoise::white_phase, gyro::PowerLawNoise::flicker_phase, gyro::PowerLawNoise::white_rate,
+        gyro::PowerLawNoise::flicker_rate, gyro::PowerLawNoise::random_walk_rate};
+    bool found = false;
+    for (gyro::PowerLawNoise t : kTypes) {
+      if (noise_name(t) == noise) {
+        opt.noise = t;
+        found = true;
+      }
+    }
+    if (!found)
+      raise_invalid(
+          "noise: '" + noise +
+          "' is not auto, white_phase, flicker_phase, white_rate, flicker_rate or random_walk_rate");
+  }
+  return opt;
+}
+
+py::dict curve_dict(gyro::AllanCurve&& c) {
+  const std::size_t n = c.points.size();
+  std::vector<double> tau(n), adev(n), lo(n), hi(n), edf(n);
+  std::vector<std::uint64_t> m(n), terms(n);
+  py::list noise;
+  for (std::size_t i = 0; i < n; ++i) {
+    const gyro::AllanPoint& p = c.points[i];
+    tau[i] = p.tau_s;
+    m[i] = p.m;
+    adev[i] = p.adev_dps;
+    lo[i] = p.ci_low_dps;
+    hi[i] = p.ci_high_dps;
+    edf[i] = p.edf;
+    terms[i] = p.terms;
+    noise.append(py::str(std::string(noise_name(p.noise))));
+  }
+  py::dict curve;
+  curve["tau_s"] = to_numpy(std::move(tau));
+  curve["m"] = to_numpy(std::move(m));
+  curve["adev_dps"] = to_numpy(std::move(adev));
+  curve["ci_low_dps"] = to_numpy(std::move(lo));
+  curve["ci_high_dps"] = to_numpy(std::move(hi));
+  curve["edf"] = to_numpy(std::move(edf));
+  curve["terms"] = to_numpy(std::move(terms));
+  curve["noise"] = noise;
+  py::dict split;
+  split["split"] = c.split();
+  split["segments"] = c.segments;
+  split["time_gaps"] = c.time_gaps;
+  split["non_finite"] = c.non_finite;
+  split["short_segments"] = c.short_segments;
+  py::list notes;
+  for (const std::string& s : c.notes) notes.append(to_str(s));
+  py::dict d;
+  d["tau0_s"] = c.tau0_s;
+  d["samples_used"] = c.samples_used;
+  d["split"] = split;
+  d["notes"] = notes;
+  d["curve"] = curve;
+  return d;
+}
+
+py::dict allan(py::handle rate_obj, double tau0_s, const std::string& taus, double max_m_fraction,
+               double confidence, const std::string& noise, unsigned threads, bool overwrite) {
+  const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, 1.5, threads);
+  DoubleArray rate(rate_obj, "rate");
+  if (overwrite && rate.borrowed() && !rate.writable())
+    raise_invalid("rate: overwrite=True needs a writable array (this one is read-only)");
+  gyro::Result<gyro::AllanCurve> curve = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    // A converted copy is ours to overwrite, so it is integrated in place:
+    // one conversion, no second array. The caller's own buffer only with
+    // overwrite=True; otherwise libgyro integrates into a working copy.
+    if (overwrite || !rate.borrowed()) {
+      curve = gyro::allan_from_rate_in_place(rate.mutable_span(), tau0_s, opt);
+    } else {
+      curve = gyro::allan_from_rate(rate.span(), tau0_s, opt);
+    }
+  }
+  if (!curve) raise(curve.error());
+  return curve_dict(std::move(*curve));
+}
+
+py::dict allan_phase(py::handle angle_obj, double tau0_s, const std::string& taus, double max_m_fraction,
+                     double confidence, const std::string& noise, unsigned threads) {
+  const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, 1.5, threads);
+  DoubleArray angle(angle_obj, "angle");
+  gyro::Result<gyro::AllanCurve> curve = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    curve = gyro::allan_from_angle(angle.span(), tau0_s, opt);
+  }
+  if (!curve) raise(curve.error());
+  return curve_dict(std::move(*curve));
+}
+
+py::dict allan_timed(py::handle t_obj, py::handle angle_obj, const std::string& taus, double max_m_fraction,
+                     double confidence, const std::string& noise, double gap_factor, unsigned threads) {
+  const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, gap_factor, threads);
+  DoubleArray t(t_obj, "t_s");
+  DoubleArray angle(angle_obj, "yaw_deg");
+  gyro::Result<gyro::AllanCurve> curve = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    curve = gyro::allan_from_timed_angle(t.span(), angle.span(), opt);
+  }
+  if (!curve) raise(curve.error());
+  return curve_dict(std::move(*curve));
+}
+
+py::dict noise_terms(py::handle curve_obj, py::object fit_terms, double tau_min_s, double tau_max_s,
+                     bool use_edf) {
+  // allan()'s whole result, or its "curve", or any mapping with tau_s and adev_dps (edf optional).
+  py::object curve = py::reinterpret_borrow<py::object>(curve_obj);
+  if (py::hasattr(curve, "keys") && curve.contains("curve")) curve = curve["curve"];
+  if (!py::hasattr(curve, "keys") || !curve.contains("tau_s") || !curve.contains("adev_dps"))
+    raise_invalid("curve: expected allan()'s result or a mapping with tau_s and adev_dps (and edf)");
+  DoubleArray tau(curve["tau_s"], "curve['tau_s']");
+  DoubleArray adev(curve["adev_dps"], "curve['adev_dps']");
+  std::vector<double> no_edf;
+  std::optional<DoubleArray> edf;
+  if (curve.contains("edf") && !curve["edf"].is_none()) edf.emplace(curve["edf"], "curve['edf']");
+  gyro::NoiseFitOptions opt;
+  opt.tau_min_s = tau_min_s;
+  opt.tau_max_s = tau_max_s;
+  opt.use_edf = use_edf;
+  if (!fit_terms.is_none()) {
+    opt.fit = {false, false, false, false, false};
+    for (py::handle h : fit_terms) {
+      const std::string name = py::str(h);
+      bool found = false;
+      for (std::size_t i = 0; i < kTermKeys.size(); ++i) {
+        if (kTermKeys[i] == name) {
+          opt.fit[i] = true;
+          found = true;
+        }
+      }
+      if (!found)
+        raise_invalid(
+            "fit: '" + name +
+            "' is not quantization, angle_random_walk, bias_instability, rate_random_walk or rate_ramp");
+    }
+  }
+  auto fit = gyro::fit_noise_terms(tau.span(), adev.span(),
+                                   edf ? edf->span() : std::span<const double>(no_edf), opt);
+  if (!fit) raise(fit.error());
+  const auto described = gyro::describe(fit->terms);
+  auto term_of = [](std::string_view name) -> std::size_t {
+    if (name.starts_with("quantization")) return 0;
+    if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density") return 1;
+    if (name.starts_with("bias_instability")) return 2;
+    if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk") return 3;
+    return 4;
+  };
+  py::dict values;
+  py::list labelled;
+  for (const gyro::LabelledValue& v : described) {
+    values[py::str(std::string(v.name))] = v.value;
+    py::dict l;
+    l["name"] = std::string(v.name);
+    l["label"] = std::string(v.label);
+    l["value"] = v.value;
+    l["unit"] = std::string(v.unit);
+    l["resolved"] = static_cast<bool>(fit->resolved[term_of(v.name)]);
+    labelled.append(l);
+  }
+  py::dict resolved, se, se_units;
+  for (std::size_t i = 0; i < 5; ++i) {
+    const py::str key(std::string(kTermKeys[i]));
+    resolved[key] = static_cast<bool>(fit->resolved[i]);
+    se[key] = fit->standard_error[i];
+    se_units[key] = std::string(kTermSiUnits[i]);
+  }
+  py::dict fd;
+  fd["resolved"] = resolved;
+  fd["standard_error"] = se;
+  fd["standard_error_units"] = se_units;
+  fd["reduced_chi2"] = fit->reduced_chi2;
+  fd["points_used"] = fit->points_used;
+  py::dict d;
+  d["noise_terms"] = values;
+  d["noise_terms_labelled"] = labelled;
+  d["fit"] = fd;
+  return d;
+}
+
+constexpr const char* kAllanOptionsDoc = R"(
+Options (keywords): ``taus`` "decade20" (20 log-spaced taus per decade;
+"decadeK" for K), "octave" or "all"; ``max_m_fraction`` (largest m as a
+fraction of the longest segment, in (0, 0.5], default 0.25);
+``confidence`` of the intervals (default one sigma, 0.6827); ``noise``
+"auto" (the EDF's noise type identified from the curve) or one of
+white_phase, flicker_phase, white_rate, flicker_rate, random_walk_rate;
+``threads`` (0: one per hardware thread; the curve is the same, bit for
+bit, for any count). The GIL is released while it computes.
+
+Returns the dict of ``gyro-report allan --json`` (docs/allan.md):
+``tau0_s``, ``samples_used``, ``split`` (split, segments, time_gaps,
+non_finite, short_segments), ``notes`` and ``curve``: numpy arrays
+``tau_s``, ``m``, ``adev_dps``, ``ci_low_dps``, ``ci_high_dps``, ``edf``,
+``terms`` and the list ``noise`` (the noise type each EDF assumed).
+
+NaN and infinite values are not errors: each ends a segment, the
+segments are pooled, and ``split`` says so.)";
+
+}  // namespace
+
+void bind_allan(py::module_& m) {
+  using py::arg;
+  const std::string allan_doc =
+      std::string(R"(Overlapping Allan deviation of a rate series (deg/s) sampled every tau0_s s.
+
+The rate is integrated to angle as allantools' frequency2phase does, then
+the overlapping estimator of NIST SP 1065 (allantools' oadev) is applied;
+the result is in deg/s, with chi-squared confidence intervals and EDFs.
+
+Memory: a C-contiguous float64 array is read where it is, without a copy
+of the input; the integral needs one working array of the same size,
+which libgyro allocates. With ``overwrite=True`` (a writable array) the
+integral is written over the caller's array instead (no allocation; its
+content afterwards is unspecified). Any other input (a list, float32,
+a strided view) is converted once to a new float64 array, which is then
+integrated in place: still one array, never two.
+
+Raises InvalidArgument (tau0_s not > 0, bad options, not numbers, not
+1-D), TooFewPoints (no stretch of 2 finite samples).)") +
+      kAllanOptionsDoc;
+  m.def("allan", &allan, arg("rate"), arg("tau0_s"), py::kw_only(), arg("taus") = "decade20",
+        arg("max_m_fraction") = 0.25, arg("confidence") = 0.6826894921370859, arg("noise") = "auto",
+        arg("threads") = 0u, arg("overwrite") = false, allan_doc.c_str());
+  const std::string phase_doc =
+      std::string(R"(Overlapping Allan deviation of an angle series (deg) sampled every tau0_s s.
+
+The same estimator as allan() on phase data (e.g. a still yaw log); the
+result is in deg/s. A C-contiguous float64 array is read in place (no copy
+and no working array); any other input is converted once.
+
+Raises InvalidArgument, TooFewPoints (no stretch of 3 finite points).)") +
+      kAllanOptionsDoc;
+  m.def("allan_phase", &allan_phase, arg("angle"), arg("tau0_s"), py::kw_only(), arg("taus") = "decade20",
+        arg("max_m_fraction") = 0.25, arg("confidence") = 0.6826894921370859, arg("noise") = "auto",
+        arg("threads") = 0u, phase_doc.c_str());
+  const std::string timed_doc =
+      std::string(R"(Allan deviation of a timestamped angle series (t_s increasing, yaw_deg).
+
+tau0 is the median step; a step outside [tau0/gap_factor, tau0*gap_factor]
+(default 1.5), a non-increasing or non-finite time, or a non-finite angle
+ends a segment. E.g. ``log = read_log(p); allan_timed(log["t_s"], log["yaw_deg"])``.
+
+Raises InvalidArgument (lengths differ, bad options), TooFewPoints.)") +
+      kAllanOptionsDoc;
+  m.def("allan_timed", &allan_timed, arg("t_s"), arg("yaw_deg"), py::kw_only(), arg("taus") = "decade20",
+        arg("max_m_fraction") = 0.25, arg("confidence") = 0.6826894921370859, arg("noise") = "auto",
+        arg("gap_factor") = 1.5, arg("threads") = 0u, timed_doc.c_str());
+  m.def("noise_terms", &noise_terms, arg("curve"), py::kw_only(), arg("fit") = py::none(),
+        arg("tau_min_s") = 0.0, arg("tau_max_s") = std::numeric_limits<double>::infinity(),
+        arg("use_edf") = true,
+        R"(The IEEE Std 952 noise terms fitted to an Allan curve.
+
+``curve`` is allan()'s result (or its "curve", or a mapping with tau_s,
+adev_dps and optionally edf). Keywords: ``fit``, the terms to fit (default
+all five: quantization, angle_random_walk, bias_instability,
+rate_random_walk, rate_ramp); ``tau_min_s``/``tau_max_s``, the tau window;
+``use_edf``, weight each point by its EDF.
+
+Returns the dict of ``gyro-report allan --json``: ``noise_terms`` (the
+same names: quantization_deg, angle_random_walk_dps_per_sqrt_hz,
+bias_instability_dps, rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2,
+angle_random_walk_deg_per_sqrt_h, bias_instability_deg_per_h,
+rate_random_walk_deg_per_h_per_sqrt_h, quantization_arcsec,
+rate_ramp_deg_per_h2, gyroscope_noise_density, gyroscope_random_walk),
+``noise_terms_labelled`` (name, label, value, unit, resolved) and ``fit``
+(resolved, standard_error, standard_error_units, reduced_chi2,
+points_used). A term the data cannot resolve is 0 with resolved False.
+
+Raises TooFewPoints, InvalidArgument (a tau or deviation not > 0, no term
+selected), RankDeficient (the points cannot separate the terms).)");
+}
+
+}  // namespace gyrodrift

@@ -1,0 +1,311 @@
+// Bindings of the run log, the rate stream, the line fit and the campaign
+// (gyro/log.h, gyro/rate_log.h, gyro/fit.h, gyro/run_fit.h,
+// gyro/aggregate.h, gyro/campaign.h).
+#include <pybind11/stl/filesystem.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.h"
+#include "convert.h"
+#include "gyro/aggregate.h"
+#include "gyro/campaign.h"
+#include "gyro/fit.h"
+#include "gyro/log.h"
+#include "gyro/rate_log.h"
+#include "gyro/run_fit.h"
+
+namespace gyrodrift {
+namespace {
+
+py::dict metadata_dict(const gyro::LogInfo& info) {
+  py::dict d;  // insertion-ordered: file order
+  for (const auto& [key, value] : info.metadata) d[to_str(key)] = to_str(value);
+  return d;
+}
+
+py::list str_list(const std::vector<std::string>& items) {
+  py::list l;
+  for (const std::string& s : items) l.append(to_str(s));
+  return l;
+}
+
+/// The rows of a reader, gathered into two vectors without the GIL.
+template <typename Reader, typename Row, typename Get>
+gyro::Result<void> gather(Reader& reader, std::vector<double>& t, std::vector<double>& v, Get get) {
+  for (;;) {
+    auto batch = reader.next_batch();
+    if (!batch) return batch.error();
+    if (batch->empty()) return {};
+    for (const Row& row : *batch) {
+      t.push_back(row.t_s);
+      v.push_back(get(row));
+    }
+  }
+}
+
+py::dict read_log(const std::filesystem::path& path) {
+  auto reader = gyro::LogReader::open(path);
+  if (!reader) raise(reader.error());
+  std::vector<double> t, yaw;
+  gyro::Result<void> read;
+  {
+    py::gil_scoped_release unlocked;
+    read = gather<gyro::LogReader, gyro::LogRow>(*reader, t, yaw,
+                                                 [](const gyro::LogRow& r) { return r.yaw_deg; });
+  }
+  if (!read) raise(read.error());
+  const gyro::LogInfo& info = reader->info();
+  py::dict d;
+  d["source"] = to_str(info.source);
+  d["samples"] = info.samples;
+  d["round"] = info.round;
+  d["metadata"] = metadata_dict(info);
+  d["columns"] = str_list(info.columns);
+  d["warnings"] = str_list(reader->warnings());
+  d["t_s"] = to_numpy(std::move(t));
+  d["yaw_deg"] = to_numpy(std::move(yaw));
+  return d;
+}
+
+py::dict read_rate_stream(const std::filesystem::path& path) {
+  auto reader = gyro::RateLogReader::open(path);
+  if (!reader) raise(reader.error());
+  std::vector<double> t, rate;
+  gyro::Result<void> read;
+  {
+    py::gil_scoped_release unlocked;
+    read = gather<gyro::RateLogReader, gyro::RateRow>(*reader, t, rate,
+                                                      [](const gyro::RateRow& r) { return r.rate_dps; });
+  }
+  if (!read) raise(read.error());
+  const gyro::LogInfo& info = reader->info();
+  py::dict d;
+  d["source"] = to_str(info.source);
+  d["metadata"] = metadata_dict(info);
+  d["columns"] = str_list(info.columns);
+  d["warnings"] = str_list(reader->warnings());
+  if (auto us = reader->interval_us()) {
+    d["interval_us"] = *us;
+  } else {
+    d["interval_us"] = py::none();
+  }
+  d["t_s"] = to_numpy(std::move(t));
+  d["rate_dps"] = to_numpy(std::move(rate));
+  return d;
+}
+
+py::dict line_dict(const gyro::LinearFit& f) {
+  py::dict d;
+  d["intercept"] = f.intercept;
+  d["slope"] = f.slope;
+  d["r2"] = f.r2;
+  d["points"] = f.points;
+  return d;
+}
+
+py::dict fit_line(py::handle t_obj, py::handle y_obj) {
+  DoubleArray t(t_obj, "t");
+  DoubleArray y(y_obj, "y");
+  gyro::Result<gyro::LinearFit> fit = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    fit = gyro::fit_line(t.span(), y.span());
+  }
+  if (!fit) raise(fit.error());
+  return line_dict(*fit);
+}
+
+py::dict fit_run(const std::filesystem::path& path, double target_deg) {
+  gyro::RunFitOptions opt;
+  opt.target_deg = target_deg;
+  gyro::Result<gyro::RunLogFit> fit = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    fit = gyro::fit_run_log(path, opt);
+  }
+  if (!fit) raise(fit.error());
+  py::dict d = line_dict(fit->line);
+  d["samples"] = fit->info.samples;
+  d["round"] = fit->info.round;
+  d["source"] = to_str(fit->info.source);
+  d["metadata"] = metadata_dict(fit->info);
+  d["warnings"] = str_list(fit->warnings);
+  return d;
+}
+
+/// A run from a mapping with samples, round, intercept, slope, r2 and
+/// optionally points and source (what fit_run returns).
+gyro::RunFit run_from(py::handle item, std::size_t index) {
+  if (!py::isinstance<py::dict>(item) && !py::hasattr(item, "keys"))
+    raise_invalid("runs[" + std::to_string(index) + "]: expected a mapping like fit_run's result, got " +
+                  std::string(py::str(py::type::of(item).attr("__name__"))));
+  auto need = [&](const char* key) -> py::object {
+    if (!item.contains(key))
+      raise_invalid("runs[" + std::to_string(index) + "]: missing key '" + key +
+                    "' (needs samples, round, intercept, slope, r2)");
+    return item[key];
+  };
+  gyro::RunFit r;
+  try {
+    r.samples = need("samples").cast<int>();
+    r.round = need("round").cast<int>();
+    r.intercept_deg = need("intercept").cast<double>();
+    r.slope_dps = need("slope").cast<double>();
+    r.r2 = need("r2").cast<double>();
+    if (item.contains("points") && !item["points"].is_none()) r.points = item["points"].cast<std::uint64_t>();
+  } catch (py::cast_error&) {
+    raise_invalid("runs[" + std::to_string(index) +
+                  "]: samples and round must be integers, intercept, slope and r2 numbers");
+  }
+  if (item.contains("source") && !item["source"].is_none()) {
+    r.source = py::str(item["source"]).cast<std::string>();
+  } else {
+    r.source = "runs[" + std::to_string(index) + "]";
+  }
+  return r;
+}
+
+py::dict coefficients_dict(const gyro::Coefficients& c) {
+  py::dict d;
+  d["intercept"] = c.intercept_deg;
+  d["slope"] = c.slope_dps;
+  d["r2"] = c.r2;
+  return d;
+}
+
+py::dict aggregate(py::iterable runs_obj) {
+  std::vector<gyro::RunFit> runs;
+  std::set<std::string> labels;  // sources made up for runs without one: not in the output
+  for (py::handle item : runs_obj) {
+    const bool has_source = item.contains("source") && !item["source"].is_none();
+    runs.push_back(run_from(item, runs.size()));
+    if (!has_source) labels.insert(runs.back().source);
+  }
+  auto campaign = gyro::build_campaign(runs);
+  if (!campaign) raise(campaign.error());
+  // The JSON contract of docs/formats.md: the same keys, the same nesting.
+  py::list conditions;
+  for (const gyro::Condition& c : campaign->conditions) {
+    py::dict cd;
+    cd["samples"] = c.samples;
+    py::list rl;
+    for (const gyro::RunFit& r : c.runs) {
+      py::dict rd;
+      rd["round"] = r.round;
+      if (r.points) rd["points"] = *r.points;
+      rd["intercept"] = r.intercept_deg;
+      rd["slope"] = r.slope_dps;
+      rd["r2"] = r.r2;
+      if (!labels.contains(r.source)) rd["source"] = to_str(r.source);
+      rl.append(rd);
+    }
+    cd["runs"] = rl;
+    cd["average"] = coefficients_dict(c.average);
+    if (c.standard_error) {
+      cd["standard_error"] = coefficients_dict(*c.standard_error);
+    } else {
+      cd["standard_error"] = py::none();
+    }
+    cd["max_slope"] = c.max_slope_dps;
+    conditions.append(cd);
+  }
+  py::dict d;
+  d["conditions"] = conditions;
+  if (campaign->reduction) {
+    py::dict red;
+    red["from_samples"] = campaign->reduction->from_samples;
+    red["to_samples"] = campaign->reduction->to_samples;
+    red["average_slope_percent"] = campaign->reduction->average_slope_percent;
+    red["max_slope_percent"] = campaign->reduction->max_slope_percent;
+    d["reduction"] = red;
+  }
+  return d;
+}
+
+py::dict summarize(py::handle values_obj) {
+  DoubleArray values(values_obj, "values");
+  auto s = gyro::summarize(values.span());
+  if (!s) raise(s.error());
+  py::dict d;
+  d["count"] = s->count;
+  d["mean"] = s->mean;
+  d["sample_sd"] = s->sample_sd ? py::object(py::float_(*s->sample_sd)) : py::none();
+  d["standard_error"] = s->standard_error ? py::object(py::float_(*s->standard_error)) : py::none();
+  d["min"] = s->min;
+  d["max"] = s->max;
+  return d;
+}
+
+}  // namespace
+
+void bind_logs(py::module_& m) {
+  m.def("read_log", &read_log, py::arg("path"),
+        R"(Reads a run log (docs/formats.md) into numpy arrays.
+
+Returns a dict: ``t_s`` and ``yaw_deg`` (float64 arrays, one value per row),
+``samples`` and ``round`` (ints), ``metadata`` (every ``# key: value`` line,
+in file order, values as strings), ``columns`` (the header row),
+``warnings`` (e.g. a last line cut short, dropped; each naming file:line)
+and ``source`` (the path as given). Columns other than t_s and yaw_deg are
+not read (libgyro's reader ignores them).
+
+Raises IoError (cannot open), ParseError (file:line, the column and what
+was found), MissingMetadata (no samples/round, no t_s/yaw_deg column).)");
+  m.def("read_rate_stream", &read_rate_stream, py::arg("path"),
+        R"(Reads a rate stream file (``gyro-capture stream``; or another logger's
+CSV with the columns t_s and rate_dps) into numpy arrays.
+
+Returns a dict: ``t_s``, ``rate_dps`` (float64 arrays; NaN marks a lost
+slot), ``interval_us`` (float, or None when the file does not say),
+``metadata``, ``columns``, ``warnings``, ``source``.
+
+Raises IoError, ParseError (file:line), MissingMetadata (no t_s or rate_dps).)");
+  m.def("fit_line", &fit_line, py::arg("t"), py::arg("y"),
+        R"(Ordinary least squares of y on t: ``y ~ intercept + slope * t``.
+
+t and y are 1-D arrays of the same length (a C-contiguous float64 array is
+read in place; anything else is converted once to float64). Returns a
+dict ``intercept``, ``slope``, ``r2`` (1 when every y is equal) and
+``points``. libgyro's blocked, centred two-pass sums: accurate with large t
+and many points.
+
+Raises TooFewPoints (< 2 points), RankDeficient (every t equal),
+InvalidArgument (lengths differ, a NaN or infinite value, not numbers, not 1-D).)");
+  m.def("fit_run", &fit_run, py::arg("path"), py::arg("target_deg") = 0.0,
+        R"(The drift fit of one run log, as gyro-report makes it.
+
+Streams the log (O(1) memory, the GIL released) and fits the drift error
+``|yaw_deg - target_deg|`` against t_s. Returns a dict with ``samples``,
+``round``, ``intercept`` (deg), ``slope`` (deg/s), ``r2``, ``points``,
+``source``, ``metadata`` and ``warnings``: what aggregate() takes.
+
+Raises as read_log, and TooFewPoints for a log with fewer than 2 rows.)");
+  m.def("aggregate", &aggregate, py::arg("runs"),
+        R"(Groups runs by N and aggregates them: the paper's Tables 3-7.
+
+``runs`` is an iterable of mappings with ``samples``, ``round``,
+``intercept``, ``slope``, ``r2`` and optionally ``points`` and ``source``
+(fit_run's results). Returns the structure of gyro-report's JSON report
+(docs/formats.md): ``conditions`` sorted by N, each with ``samples``,
+``runs`` (sorted by round), ``average`` and ``standard_error`` (None with
+one run) of intercept, slope and r2, and ``max_slope``; and ``reduction``
+(from_samples, to_samples, average_slope_percent, max_slope_percent),
+absent with one condition.
+
+Raises TooFewPoints (no runs), InvalidArgument (samples or round < 1, a
+non-finite coefficient, a missing key), DuplicateRun (two runs with the
+same samples and round; the message names both sources).)");
+  m.def("summarize", &summarize, py::arg("values"),
+        R"(count, mean, sample_sd (n - 1), standard_error, min and max of a
+1-D array (sample_sd and standard_error are None for one value).
+
+Raises TooFewPoints (empty), InvalidArgument (NaN or infinite values).)");
+}
+
+}  // namespace gyrodrift

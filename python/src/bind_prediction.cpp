@@ -1,0 +1,218 @@
+// Bindings of the drift prediction and the choice of N (gyro/prediction.h).
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.h"
+#include "convert.h"
+#include "gyro/prediction.h"
+
+namespace gyrodrift {
+namespace {
+
+/// Noise terms from None (the datasheet's), noise_terms()'s result, or a
+/// mapping with its SI names (a missing name is 0).
+gyro::NoiseTerms terms_from(py::handle obj) {
+  if (obj.is_none()) return gyro::datasheet_noise_terms();
+  py::object m = py::reinterpret_borrow<py::object>(obj);
+  if (!py::hasattr(m, "keys"))
+    raise_invalid("terms: expected None (the datasheet's), noise_terms()'s result or a mapping of SI names");
+  if (m.contains("noise_terms")) m = m["noise_terms"];
+  static const char* const kKeys[] = {"quantization_deg", "angle_random_walk_dps_per_sqrt_hz",
+                                      "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
+                                      "rate_ramp_dps2"};
+  bool any = false;
+  for (const char* k : kKeys) any = any || m.contains(k);
+  if (!any)
+    raise_invalid(
+        "terms: none of quantization_deg, angle_random_walk_dps_per_sqrt_hz, bias_instability_dps, "
+        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2 is given");
+  auto get = [&](const char* k) -> double {
+    if (!m.contains(k)) return 0.0;
+    try {
+      return m[k].cast<double>();
+    } catch (py::cast_error&) {
+      raise_invalid(std::string("terms['") + k + "']: not a number");
+    }
+  };
+  gyro::NoiseTerms t;
+  t.quantization_deg = get(kKeys[0]);
+  t.angle_random_walk_dps_rthz = get(kKeys[1]);
+  t.bias_instability_dps = get(kKeys[2]);
+  t.rate_random_walk_dps_rts = get(kKeys[3]);
+  t.rate_ramp_dps2 = get(kKeys[4]);
+  return t;
+}
+
+gyro::DriftProtocol protocol_of(int samples, double sample_interval_s, int readings,
+                                double reading_interval_s, int rounds, double dlpf_bandwidth_hz) {
+  gyro::DriftProtocol p;
+  p.samples = samples;
+  p.sample_interval_s = sample_interval_s;
+  p.readings = readings;
+  p.reading_interval_s = reading_interval_s;
+  p.rounds = rounds;
+  p.dlpf_bandwidth_hz = dlpf_bandwidth_hz;
+  return p;
+}
+
+py::dict predict(py::handle terms, int samples, double sample_interval_s, int readings,
+                 double reading_interval_s, int rounds, double dlpf_bandwidth_hz, bool with_sd,
+                 double gauss_markov_sd_dps, double gauss_markov_tau_s) {
+  const gyro::NoiseTerms t = terms_from(terms);
+  const gyro::DriftProtocol p =
+      protocol_of(samples, sample_interval_s, readings, reading_interval_s, rounds, dlpf_bandwidth_hz);
+  const gyro::GaussMarkovBias gm{gauss_markov_sd_dps, gauss_markov_tau_s};
+  gyro::Result<gyro::SlopeMoments> r = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    r = gyro::predict_slope_closed_form(t, p, with_sd, gm);
+  }
+  if (!r) raise(r.error());
+  py::dict d;
+  d["samples"] = samples;
+  d["closed_form_mean_slope_dps"] = r->mean_dps;
+  d["closed_form_sd_slope_dps"] = r->sd_dps ? py::object(py::float_(*r->sd_dps)) : py::none();
+  d["bias_error_sd_dps"] = r->bias_error_sd_dps;
+  d["closed_form_approximate"] = r->approximate;
+  return d;
+}
+
+py::array_t<double> sample_slopes(py::handle terms, int samples, int runs, std::uint64_t seed,
+                                  double sample_interval_s, int readings, double reading_interval_s,
+                                  double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
+                                  double gauss_markov_tau_s) {
+  const gyro::NoiseTerms t = terms_from(terms);
+  const gyro::DriftProtocol p =
+      protocol_of(samples, sample_interval_s, readings, reading_interval_s, 1, dlpf_bandwidth_hz);
+  gyro::Result<std::vector<double>> r = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    r = gyro::sample_slopes(t, p, runs, seed, {gauss_markov_sd_dps, gauss_markov_tau_s});
+  }
+  if (!r) raise(r.error());
+  return to_numpy(std::move(*r));
+}
+
+double expected_max_of_rounds(py::handle slopes, int rounds) {
+  DoubleArray s(slopes, "slopes");
+  std::vector<double> v(s.span().begin(), s.span().end());
+  auto r = gyro::expected_max_of_rounds(v, rounds);
+  if (!r) raise(r.error());
+  return *r;
+}
+
+py::dict max_of_rounds_band(py::handle slopes, int rounds, double p_low, double p_high) {
+  DoubleArray s(slopes, "slopes");
+  std::vector<double> v(s.span().begin(), s.span().end());
+  auto r = gyro::max_of_rounds_band(v, rounds, p_low, p_high);
+  if (!r) raise(r.error());
+  py::dict d;
+  d["low_dps"] = r->low_dps;
+  d["high_dps"] = r->high_dps;
+  d["low_se_dps"] = r->low_se_dps;
+  d["high_se_dps"] = r->high_se_dps;
+  d["low_coverage_sd"] = r->low_coverage_sd;
+  d["high_coverage_sd"] = r->high_coverage_sd;
+  d["runs"] = r->runs;
+  return d;
+}
+
+py::dict recommend(py::handle terms, std::optional<double> max_wait_s, std::optional<double> target_slope_dps,
+                   std::vector<double> sample_intervals_s, int max_samples, int readings,
+                   double reading_interval_s, double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
+                   double gauss_markov_tau_s) {
+  gyro::RecommendRequest req;
+  req.max_wait_s = max_wait_s;
+  req.target_slope_dps = target_slope_dps;
+  req.sample_intervals_s = std::move(sample_intervals_s);
+  req.max_samples = max_samples;
+  req.protocol.readings = readings;
+  req.protocol.reading_interval_s = reading_interval_s;
+  req.protocol.dlpf_bandwidth_hz = dlpf_bandwidth_hz;
+  req.gauss_markov = {gauss_markov_sd_dps, gauss_markov_tau_s};
+  const gyro::NoiseTerms t = terms_from(terms);
+  gyro::Result<gyro::Recommendation> r = gyro::make_error(gyro::Errc::invalid_argument, "");
+  {
+    py::gil_scoped_release unlocked;
+    r = gyro::recommend_protocol(t, req);
+  }
+  if (!r) raise(r.error());
+  py::dict d;
+  d["samples"] = r->samples;
+  d["sample_interval_s"] = r->sample_interval_s;
+  d["wait_s"] = r->wait_s;
+  d["expected_slope_dps"] = r->expected_slope_dps;
+  d["target_reached"] = r->target_reached;
+  d["best_wait_s"] = r->best_wait_s;
+  d["floor_slope_dps"] = r->floor_slope_dps;
+  d["approximate"] = r->approximate;
+  return d;
+}
+
+}  // namespace
+
+void bind_prediction(py::module_& m) {
+  using py::arg;
+  m.def("predict", &predict, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
+        arg("sample_interval_s") = 0.005, arg("readings") = 4000, arg("reading_interval_s") = 0.015,
+        arg("rounds") = 5, arg("dlpf_bandwidth_hz") = 0.0, arg("with_sd") = false,
+        arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
+        R"(The drift slope the paper's protocol should measure (closed form).
+
+``terms``: None (the datasheet's white noise, 0.005 deg/s/sqrt(Hz)),
+noise_terms()'s result, or a mapping with its SI names (a missing one is
+0). ``samples`` is N; the protocol keywords default to the paper's Table 2
+(bias samples 5 ms apart, 4000 readings 15 ms apart, 5 rounds, no DLPF).
+``with_sd`` also computes the slope's standard deviation (O(readings^2)).
+A Gauss-Markov bias (sd, correlation time) can be added on top.
+
+Returns ``samples``, ``closed_form_mean_slope_dps``,
+``closed_form_sd_slope_dps`` (None unless with_sd, or with a rate ramp),
+``bias_error_sd_dps`` and ``closed_form_approximate`` (True with bias
+instability B > 0). The same numbers as gyro-report predict's closed form.
+
+Raises InvalidArgument (protocol out of its domain, negative terms).)");
+  m.def("sample_slopes", &sample_slopes, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
+        arg("runs") = 1079, arg("seed") = 1, arg("sample_interval_s") = 0.005, arg("readings") = 4000,
+        arg("reading_interval_s") = 0.015, arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = 0.0,
+        arg("gauss_markov_tau_s") = 0.0,
+        R"(Draws of one run's slope (deg/s) from the closed form's Gaussian model:
+a float64 array of ``runs`` values, run r from the generator seeded seed + r
+(reproducible everywhere). What gyro-report predict's Monte Carlo uses.
+
+Raises InvalidArgument.)");
+  m.def("expected_max_of_rounds", &expected_max_of_rounds, arg("slopes"), arg("rounds"),
+        R"(E[max of ``rounds`` draws without replacement] from the runs ``slopes``, deg/s.
+
+Raises InvalidArgument (rounds < 1, fewer finite slopes than rounds).)");
+  m.def("max_of_rounds_band", &max_of_rounds_band, arg("slopes"), arg("rounds"), arg("p_low") = 0.1,
+        arg("p_high") = 0.9,
+        R"(The band of the maximum over ``rounds`` runs from simulated ``slopes``:
+``low_dps``/``high_dps`` (its p_low/p_high quantiles), their Monte Carlo
+standard errors, coverage sd and ``runs``.
+
+Raises InvalidArgument.)");
+  m.def("max_band_runs", &gyro::max_band_runs, arg("rounds"), arg("p_low") = 0.1, arg("p_high") = 0.9,
+        arg("coverage_sd") = 0.02, "The runs a band of the maximum over ``rounds`` runs needs (1079 for 5).");
+  m.def("recommend", &recommend, arg("terms") = py::none(), py::kw_only(), arg("max_wait_s") = py::none(),
+        arg("target_slope_dps") = py::none(),
+        arg("sample_intervals_s") = std::vector<double>{0.001, 0.002, 0.005, 0.010},
+        arg("max_samples") = 100000, arg("readings") = 4000, arg("reading_interval_s") = 0.015,
+        arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
+        R"(The N and the sample interval to choose (libgyro's recommend_protocol).
+
+With only ``max_wait_s``: the smallest expected slope within the wait; with
+``target_slope_dps``: the shortest wait that reaches it (within max_wait_s
+if given). ``terms`` as in predict(). Returns ``samples``,
+``sample_interval_s``, ``wait_s``, ``expected_slope_dps``,
+``target_reached``, ``best_wait_s`` (sqrt(3) N / K; inf when K = 0),
+``floor_slope_dps`` and ``approximate``.
+
+Raises InvalidArgument (neither max_wait_s nor target_slope_dps, bad values).)");
+}
+
+}  // namespace gyrodrift

@@ -1,0 +1,67 @@
+// python/src/convert.h: what every binding of the gyrodrift module shares:
+// gyro::Error -> a gyrodrift.Error subclass, numpy arrays <-> spans, and
+// the dict shapes of libgyro's structs.
+//
+// The caller's contract: every function here is called with the GIL held.
+//
+//   auto t = gyrodrift::as_doubles(obj, "t");      // a 1-D float64 view or one converted copy
+//   auto fit = gyro::fit_line(t.span(), y.span());
+//   if (!fit) gyrodrift::raise(fit.error());       // never returns
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyro/result.h"
+
+namespace gyrodrift {
+
+namespace py = pybind11;
+
+/// Raises the gyrodrift.Error subclass of `e.code` (gyrodrift._errors)
+/// carrying the code and the message. Never returns.
+[[noreturn]] void raise(const gyro::Error& e);
+
+/// Raises gyrodrift.InvalidArgument with `message`. Never returns.
+[[noreturn]] void raise_invalid(std::string message);
+
+/// A 1-D float64 array over a Python object: the object's own buffer when
+/// it already is a C-contiguous float64 numpy array (no copy), else one
+/// converted copy (numpy's `asarray(obj, dtype=float64)`, made contiguous).
+/// Anything that is not numbers, or has more than one dimension, raises
+/// gyrodrift.InvalidArgument naming `what`.
+class DoubleArray {
+ public:
+  DoubleArray(py::handle obj, std::string_view what);
+  [[nodiscard]] std::span<const double> span() const noexcept { return {data_, size_}; }
+  /// True when the caller's buffer itself is read (no conversion was made).
+  [[nodiscard]] bool borrowed() const noexcept { return borrowed_; }
+  /// A writable view (only valid when the array is not borrowed, or when
+  /// the caller's array is writable and the caller asked for it).
+  [[nodiscard]] std::span<double> mutable_span() noexcept { return {const_cast<double*>(data_), size_}; }
+  [[nodiscard]] bool writable() const noexcept { return writable_; }
+
+ private:
+  py::array_t<double> array_;
+  const double* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool borrowed_ = false;
+  bool writable_ = false;
+};
+
+/// A numpy array that takes over `values` (no copy: the vector moves into a
+/// capsule that the array owns).
+py::array_t<double> to_numpy(std::vector<double>&& values);
+/// The same for unsigned counts.
+py::array_t<std::uint64_t> to_numpy(std::vector<std::uint64_t>&& values);
+
+/// A Python str from text that may not be valid UTF-8 (file names, log
+/// text): invalid bytes become U+FFFD instead of raising.
+py::str to_str(std::string_view text);
+
+}  // namespace gyrodrift

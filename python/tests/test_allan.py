@@ -1,0 +1,166 @@
+"""allan, allan_phase, allan_timed and noise_terms: against the committed
+allantools reference (tests/fixtures/allan), gyro-report allan's JSON, and
+allantools itself where it is installed."""
+import csv
+import math
+
+import numpy as np
+import pytest
+
+import gyrodrift
+from conftest import FIXTURES, angle_series, rate_series
+
+TAU0 = 0.005
+N = 20000
+
+
+def reference(case):
+    with open(FIXTURES / "allan" / "adev_reference.csv") as f:
+        return [r for r in csv.DictReader(f) if r["case"] == case]
+
+
+@pytest.fixture(scope="module")
+def rate():
+    return rate_series(N, 42, 0.07, 2e-4)
+
+
+@pytest.fixture(scope="module")
+def angle():
+    return angle_series(N, 7, 1e-3, 0.005 / math.sqrt(TAU0), TAU0)
+
+
+def check_against(curve, rows):
+    by_m = {int(m): i for i, m in enumerate(curve["curve"]["m"])}
+    assert len(rows) > 50
+    for r in rows:
+        i = by_m[int(r["m"])]
+        assert math.isclose(curve["curve"]["tau_s"][i], float(r["tau_s"]), rel_tol=1e-12)
+        assert math.isclose(curve["curve"]["adev_dps"][i], float(r["adev"]), rel_tol=1e-9), r["m"]
+        assert curve["curve"]["terms"][i] == int(r["terms"])
+        assert math.isclose(curve["curve"]["edf"][i], float(r["edf_white_rate"]), rel_tol=1e-12)
+        assert math.isclose(curve["curve"]["ci_low_dps"][i], float(r["ci_low"]), rel_tol=1e-8)
+        assert math.isclose(curve["curve"]["ci_high_dps"][i], float(r["ci_high"]), rel_tol=1e-8)
+
+
+def test_allan_of_a_rate_equals_the_allantools_reference(rate):
+    c = gyrodrift.allan(rate, TAU0, noise="white_rate")
+    assert c["tau0_s"] == TAU0 and c["samples_used"] == N and not c["split"]["split"]
+    check_against(c, reference("rate"))
+
+
+def test_allan_phase_of_an_angle_equals_the_allantools_reference(angle):
+    check_against(gyrodrift.allan_phase(angle, TAU0, noise="white_rate"), reference("angle"))
+
+
+def test_allan_reads_the_callers_array_and_leaves_it_alone(rate):
+    x = rate.copy()
+    a = gyrodrift.allan(x, TAU0)
+    np.testing.assert_array_equal(x, rate)
+    # Converted inputs (a strided view, float32 -> float64 exactly, a list) give the same curve.
+    wide = np.stack([rate, rate], axis=1)
+    b = gyrodrift.allan(wide[:, 1], TAU0)
+    np.testing.assert_array_equal(a["curve"]["adev_dps"], b["curve"]["adev_dps"])
+    c = gyrodrift.allan(list(rate), TAU0)
+    np.testing.assert_array_equal(a["curve"]["adev_dps"], c["curve"]["adev_dps"])
+
+
+def test_allan_overwrite_integrates_in_the_callers_array(rate):
+    x = rate.copy()
+    a = gyrodrift.allan(rate, TAU0)
+    b = gyrodrift.allan(x, TAU0, overwrite=True)
+    np.testing.assert_array_equal(a["curve"]["adev_dps"], b["curve"]["adev_dps"])
+    assert not np.array_equal(x, rate), "overwrite=True should have used the array as its work space"
+    ro = rate.copy()
+    ro.setflags(write=False)
+    with pytest.raises(gyrodrift.InvalidArgument, match="writable"):
+        gyrodrift.allan(ro, TAU0, overwrite=True)
+
+
+def test_allan_is_the_same_for_any_thread_count(rate):
+    a = gyrodrift.allan(rate, TAU0, threads=1)
+    b = gyrodrift.allan(rate, TAU0, threads=3)
+    np.testing.assert_array_equal(a["curve"]["adev_dps"], b["curve"]["adev_dps"])
+
+
+def test_nan_splits_the_series_and_is_reported(rate):
+    x = rate.copy()
+    x[5000] = np.nan
+    c = gyrodrift.allan(x, TAU0)
+    assert c["split"] == {"split": True, "segments": 2, "time_gaps": 0, "non_finite": 1, "short_segments": 0}
+    assert c["samples_used"] == N - 1 and c["notes"]
+
+
+def test_taus_options():
+    x = rate_series(4000, 3, 0.07, 0.0)
+    assert list(gyrodrift.allan(x, TAU0, taus="octave")["curve"]["m"]) == [1, 2, 4, 8, 16, 32, 64, 128, 256, 512]
+    assert len(gyrodrift.allan(x, TAU0, taus="decade5")["curve"]["m"]) < len(gyrodrift.allan(x, TAU0)["curve"]["m"])
+    with pytest.raises(gyrodrift.InvalidArgument, match="decade20, decadeK, octave or all"):
+        gyrodrift.allan(x, TAU0, taus="weekly")
+    with pytest.raises(gyrodrift.InvalidArgument, match="not auto"):
+        gyrodrift.allan(x, TAU0, noise="pink")
+    with pytest.raises(gyrodrift.InvalidArgument):
+        gyrodrift.allan(x, -1.0)
+
+
+def test_allan_timed_of_a_regular_log_equals_allan_phase(angle):
+    t = np.arange(N) * TAU0
+    a = gyrodrift.allan_timed(t, angle)
+    b = gyrodrift.allan_phase(angle, TAU0)
+    assert math.isclose(a["tau0_s"], TAU0, rel_tol=1e-12)
+    np.testing.assert_allclose(a["curve"]["adev_dps"], b["curve"]["adev_dps"], rtol=1e-12)
+
+
+def write_rate_stream(path, values, interval_us=5000):
+    with open(path, "w") as f:
+        f.write(f"# gyro-drift rate stream v1\n# interval_us: {interval_us}\n# sensitivity_lsb_per_dps: 131\n")
+        f.write("seq,t_s,rate_dps,raw_lsb\n")
+        for i, v in enumerate(values):
+            f.write(f"{i},{i * interval_us / 1e6:.6f},{v:.6f},{round(v * 131)}\n")
+
+
+def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
+    path = tmp_path / "still.csv"
+    write_rate_stream(path, rate_series(N, 11, 0.07, 2e-4))
+    want = gyro_report("allan", path)
+    s = gyrodrift.read_rate_stream(path)
+    got = gyrodrift.allan(s["rate_dps"], want["tau0_s"])
+    for key in ("tau_s", "m", "adev_dps", "ci_low_dps", "ci_high_dps", "edf", "terms"):
+        np.testing.assert_array_equal(got["curve"][key], want["curve"][key], err_msg=key)
+    assert got["curve"]["noise"] == want["curve"]["noise"]
+    terms = gyrodrift.noise_terms(got)
+    assert terms["noise_terms"] == want["noise_terms"]
+    assert terms["noise_terms_labelled"] == want["noise_terms_labelled"]
+    assert terms["fit"] == want["fit"]
+
+
+def test_noise_terms_find_the_white_noise_they_were_given():
+    # White rate noise of sd 0.07 deg/s per 5 ms sample: N = 0.07 * sqrt(0.005).
+    x = rate_series(100_000, 5, 0.07, 0.0)
+    t = gyrodrift.noise_terms(gyrodrift.allan(x, TAU0), fit=["quantization", "angle_random_walk",
+                                                           "bias_instability"])
+    n = t["noise_terms"]["angle_random_walk_dps_per_sqrt_hz"]
+    assert math.isclose(n, 0.07 * math.sqrt(TAU0), rel_tol=0.05)
+    assert t["noise_terms"]["angle_random_walk_deg_per_sqrt_h"] == n * 60
+    assert t["fit"]["resolved"]["angle_random_walk"] is True
+    assert t["noise_terms"]["rate_random_walk_dps_per_sqrt_s"] == 0.0
+    with pytest.raises(gyrodrift.InvalidArgument, match="not quantization"):
+        gyrodrift.noise_terms(gyrodrift.allan(x, TAU0), fit=["flicker"])
+    with pytest.raises(gyrodrift.InvalidArgument, match="tau_s and adev_dps"):
+        gyrodrift.noise_terms({"foo": 1})
+
+
+def test_against_allantools_where_it_is_installed(rate):
+    try:
+        import allantools
+    except ImportError:
+        pytest.skip("allantools is not installed (not in Debian; pip install allantools to run this "
+                    "cross-check); the committed reference tests/fixtures/allan/adev_reference.csv was checked instead")
+    c = gyrodrift.allan(rate, TAU0)
+    taus, adev, _, ns = allantools.oadev(rate, rate=1 / TAU0, data_type="freq", taus=c["curve"]["tau_s"])
+    np.testing.assert_allclose(taus, c["curve"]["tau_s"], rtol=1e-12)
+    np.testing.assert_allclose(c["curve"]["adev_dps"], adev, rtol=1e-9)
+    np.testing.assert_array_equal(c["curve"]["terms"], ns)
+    pt, padev, _, _ = allantools.oadev(np.cumsum(rate) * TAU0, rate=1 / TAU0, data_type="phase",
+                                       taus=c["curve"]["tau_s"])
+    p = gyrodrift.allan_phase(np.cumsum(rate) * TAU0, TAU0)
+    np.testing.assert_allclose(p["curve"]["adev_dps"], padev[:len(p["curve"]["adev_dps"])], rtol=1e-9)
