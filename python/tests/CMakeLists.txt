@@ -9,7 +9,7 @@ if(TARGET gyro-report)
 endif()
 
 # One ctest test per file, so that CI runs them two at a time and a failure names its area.
-foreach(area logs fit allan prediction frames errors)
+foreach(area logs fit allan prediction frames errors dask)
   add_test(NAME python_${area}
            COMMAND ${GYRO_PYTHON3} -m pytest -q -p no:cacheprovider -rs
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${area}.py)
