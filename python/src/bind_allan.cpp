@@ -126,7 +126,7 @@ py::dict curve_dict(gyro::AllanCurve&& c) {
   return d;
 }
 
-py::dict allan(py::handle rate_obj, double tau0_s, const std::string& taus, double max_m_fraction,
+py::dict allan(py::object rate_obj, double tau0_s, const std::string& taus, double max_m_fraction,
                double confidence, const std::string& noise, unsigned threads, bool overwrite) {
   const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, 1.5, threads);
   DoubleArray rate(rate_obj, "rate");
@@ -148,7 +148,7 @@ py::dict allan(py::handle rate_obj, double tau0_s, const std::string& taus, doub
   return curve_dict(std::move(*curve));
 }
 
-py::dict allan_phase(py::handle angle_obj, double tau0_s, const std::string& taus, double max_m_fraction,
+py::dict allan_phase(py::object angle_obj, double tau0_s, const std::string& taus, double max_m_fraction,
                      double confidence, const std::string& noise, unsigned threads) {
   const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, 1.5, threads);
   DoubleArray angle(angle_obj, "angle");
@@ -161,7 +161,7 @@ py::dict allan_phase(py::handle angle_obj, double tau0_s, const std::string& tau
   return curve_dict(std::move(*curve));
 }
 
-py::dict allan_timed(py::handle t_obj, py::handle angle_obj, const std::string& taus, double max_m_fraction,
+py::dict allan_timed(py::object t_obj, py::object angle_obj, const std::string& taus, double max_m_fraction,
                      double confidence, const std::string& noise, double gap_factor, unsigned threads) {
   const gyro::AllanOptions opt = allan_options(taus, max_m_fraction, confidence, noise, gap_factor, threads);
   DoubleArray t(t_obj, "t_s");
@@ -175,7 +175,7 @@ py::dict allan_timed(py::handle t_obj, py::handle angle_obj, const std::string& 
   return curve_dict(std::move(*curve));
 }
 
-py::dict noise_terms(py::handle curve_obj, py::object fit_terms, double tau_min_s, double tau_max_s,
+py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_s, double tau_max_s,
                      bool use_edf) {
   // allan()'s whole result, or its "curve", or any mapping with tau_s and adev_dps (edf optional).
   py::object curve = py::reinterpret_borrow<py::object>(curve_obj);

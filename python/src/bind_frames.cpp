@@ -121,7 +121,7 @@ py::dict stats_dict(const gyro::FrameDecoderStats& s) {
   return d;
 }
 
-py::list decode(py::handle data) {
+py::list decode(py::object data) {
   std::string storage;
   const auto bytes = span_of(bytes_of(data), storage);
   gyro::FrameDecoder dec;
@@ -152,7 +152,7 @@ finish() at the end of the stream; each returns the frames it decided.
       .def(py::init<>())
       .def(
           "feed",
-          [](gyro::FrameDecoder& d, py::handle data) {
+          [](gyro::FrameDecoder& d, py::object data) {
             std::string storage;
             const auto bytes = span_of(bytes_of(data), storage);
             std::vector<gyro::DecodedFrame> frames;

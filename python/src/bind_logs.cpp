@@ -109,7 +109,7 @@ py::dict line_dict(const gyro::LinearFit& f) {
   return d;
 }
 
-py::dict fit_line(py::handle t_obj, py::handle y_obj) {
+py::dict fit_line(py::object t_obj, py::object y_obj) {
   DoubleArray t(t_obj, "t");
   DoubleArray y(y_obj, "y");
   gyro::Result<gyro::LinearFit> fit = gyro::make_error(gyro::Errc::invalid_argument, "");
@@ -228,7 +228,7 @@ py::dict aggregate(py::iterable runs_obj) {
   return d;
 }
 
-py::dict summarize(py::handle values_obj) {
+py::dict summarize(py::object values_obj) {
   DoubleArray values(values_obj, "values");
   auto s = gyro::summarize(values.span());
   if (!s) raise(s.error());

@@ -59,7 +59,7 @@ gyro::DriftProtocol protocol_of(int samples, double sample_interval_s, int readi
   return p;
 }
 
-py::dict predict(py::handle terms, int samples, double sample_interval_s, int readings,
+py::dict predict(py::object terms, int samples, double sample_interval_s, int readings,
                  double reading_interval_s, int rounds, double dlpf_bandwidth_hz, bool with_sd,
                  double gauss_markov_sd_dps, double gauss_markov_tau_s) {
   const gyro::NoiseTerms t = terms_from(terms);
@@ -81,7 +81,7 @@ py::dict predict(py::handle terms, int samples, double sample_interval_s, int re
   return d;
 }
 
-py::array_t<double> sample_slopes(py::handle terms, int samples, int runs, std::uint64_t seed,
+py::array_t<double> sample_slopes(py::object terms, int samples, int runs, std::uint64_t seed,
                                   double sample_interval_s, int readings, double reading_interval_s,
                                   double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
                                   double gauss_markov_tau_s) {
@@ -97,7 +97,7 @@ py::array_t<double> sample_slopes(py::handle terms, int samples, int runs, std::
   return to_numpy(std::move(*r));
 }
 
-double expected_max_of_rounds(py::handle slopes, int rounds) {
+double expected_max_of_rounds(py::object slopes, int rounds) {
   DoubleArray s(slopes, "slopes");
   std::vector<double> v(s.span().begin(), s.span().end());
   auto r = gyro::expected_max_of_rounds(v, rounds);
@@ -105,7 +105,7 @@ double expected_max_of_rounds(py::handle slopes, int rounds) {
   return *r;
 }
 
-py::dict max_of_rounds_band(py::handle slopes, int rounds, double p_low, double p_high) {
+py::dict max_of_rounds_band(py::object slopes, int rounds, double p_low, double p_high) {
   DoubleArray s(slopes, "slopes");
   std::vector<double> v(s.span().begin(), s.span().end());
   auto r = gyro::max_of_rounds_band(v, rounds, p_low, p_high);
@@ -121,7 +121,7 @@ py::dict max_of_rounds_band(py::handle slopes, int rounds, double p_low, double 
   return d;
 }
 
-py::dict recommend(py::handle terms, std::optional<double> max_wait_s, std::optional<double> target_slope_dps,
+py::dict recommend(py::object terms, std::optional<double> max_wait_s, std::optional<double> target_slope_dps,
                    std::vector<double> sample_intervals_s, int max_samples, int readings,
                    double reading_interval_s, double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
                    double gauss_markov_tau_s) {

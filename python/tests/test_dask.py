@@ -61,3 +61,11 @@ def test_a_bad_log_raises_its_error_on_the_client(logs, tmp_path):
     dup.write_text("# samples: 10\n# round: 1\nt_s,yaw_deg\n0,0\n0.015,0.001\n")
     with pytest.raises(gyrodrift.DuplicateRun):
         gyrodrift.dask.campaign_report([logs / "n10", dup])
+
+
+def test_a_dask_dataframe_column_of_paths(logs):
+    dd = pytest.importorskip("dask.dataframe", reason="dask.dataframe needs pandas, which is not installed")
+    import pandas as pd
+    paths = gyrodrift.collect_logs(logs / "n50") + gyrodrift.collect_logs(logs / "n500")
+    column = dd.from_pandas(pd.DataFrame({"path": paths}), npartitions=4)["path"]
+    assert gyrodrift.dask.campaign_report(column) == gyrodrift.campaign_report(paths)
