@@ -8,7 +8,7 @@
 #     with Debian's avr-gcc otherwise (docs/firmware.md, "Building");
 #   - the sketch from an exported, self-contained sketch folder
 #     (GYRO_SKETCH_DIR: gyro_drift.ino + src/, with src/gyro/wire.h and
-#     src/gyro/mpu6050_registers.h), i.e.
+#     src/gyro/mpu6050_registers.h and src/gyro/yaw_integrator.h), i.e.
 #     exactly what the IDE would compile: the .ino becomes a .cpp that starts
 #     with #include <Arduino.h>, and src/ is compiled recursively.
 # Outputs gyro_drift.elf and gyro_drift.hex in the binary directory.

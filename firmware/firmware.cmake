@@ -20,7 +20,7 @@ file(GLOB GYRO_FIRMWARE_CORE_SOURCES CONFIGURE_DEPENDS "${GYRO_FIRMWARE_SKETCH_S
 add_library(gyro_firmware_core STATIC ${GYRO_FIRMWARE_CORE_SOURCES})
 target_include_directories(gyro_firmware_core PUBLIC "${GYRO_FIRMWARE_SKETCH_SRC}/src")
 # gyro::gyro provides the include path of the shared headers (gyro/wire.h,
-# gyro/mpu6050_registers.h).
+# gyro/mpu6050_registers.h, gyro/yaw_integrator.h).
 target_link_libraries(gyro_firmware_core PUBLIC gyro::gyro)
 gyro_target_warnings(gyro_firmware_core)
 

@@ -2,7 +2,8 @@
 # Arduino IDE / arduino-cli open) from the sources in git:
 #   <OUT>/gyro_drift.ino, <OUT>/src/*     copied from firmware/gyro_drift/
 #   <OUT>/src/gyro/<shared header>        copied from libgyro/include/gyro/
-# The shared headers (the wire protocol, the MPU6050 register map) are
+# The shared headers (the wire protocol, the MPU6050 register map, the yaw
+# integrator) are
 # included as "gyro/wire.h" with quotes, which the compiler finds next to the
 # including file in the export and through -I libgyro/include in the host
 # build, so each lives once in git.
@@ -18,7 +19,7 @@ foreach(var SKETCH_DIR GYRO_INCLUDE OUT)
 endforeach()
 
 file(GLOB_RECURSE sources RELATIVE "${SKETCH_DIR}" "${SKETCH_DIR}/*")
-set(shared_headers wire.h mpu6050_registers.h)
+set(shared_headers wire.h mpu6050_registers.h yaw_integrator.h)
 set(wanted "")
 foreach(header ${shared_headers})
   list(APPEND wanted "src/gyro/${header}")
