@@ -24,6 +24,7 @@ add_library(gyro_report_core STATIC
   paper_figures.cpp
   plot_renderer.cpp
   recommend_command.cpp
+  replay_protocol_command.cpp
   report_command.cpp
   stillness.cpp
   subcommand_util.cpp

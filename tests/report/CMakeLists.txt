@@ -72,6 +72,20 @@ foreach(case ${GYRO_ALLAN_CLI_CASES})
   set_tests_properties(report.allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report replay-protocol: generated still rate streams (seeded, in the
+# script), the replayed mean slope against predict's closed form, the SE
+# against 1/sqrt(runs), gaps, errors (check_replay_protocol.py).
+set(GYRO_REPLAY_PROTOCOL_CASES
+  mean_slope_within_2_se_of_the_closed_form standard_error_shrinks_as_one_over_sqrt_runs
+  gaps_and_lost_slots_skip_windows_and_are_counted calibration_interval_off_the_step_is_an_error
+  record_too_short_for_an_n_says_so irregular_timestamps_and_usage)
+foreach(case ${GYRO_REPLAY_PROTOCOL_CASES})
+  add_test(NAME report.replay_protocol.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_protocol.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.replay_protocol.${case} PROPERTIES LABELS "report;process" TIMEOUT 300)
+endforeach()
+
 # gyro-report --predict: the noise model's prediction on Fig. 8/9, the text
 # summary, the JSON ("prediction", equal to 'gyro-report predict --json') and
 # the HTML (check_prediction.py).

@@ -1,0 +1,336 @@
+// replay_protocol_command.cpp: see replay_protocol_command.h.
+#include "replay_protocol_command.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "escape.h"
+#include "gyro/campaign.h"
+#include "gyro/log.h"
+#include "gyro/rate_log.h"
+#include "gyro/sampling.h"
+#include "gyro/text_escape.h"
+#include "gyro_apps/exit_code.h"
+#include "report.h"
+#include "subcommand_util.h"
+
+namespace gyro::report {
+
+namespace {
+
+constexpr const char* kHelp =
+    R"(gyro-report replay-protocol: the paper's campaign run on a still rate recording.
+
+Record the raw rate of a still sensor once (gyro-capture stream: an hour at
+1 kHz), then run the paper's protocol on the recording itself, many times
+over. Each virtual run takes N samples --calibration-interval-ms apart as
+its bias (their exact integer sum, as the firmware's), integrates every
+later sample with the firmware's own integer accumulator (the integrator
+the firmware compiles, gyro/yaw_integrator.h), reads the yaw --readings
+times --interval-ms apart from the end of the calibration on, converted as
+the frame does (--frame extended: micro-degrees, what gyro-capture reads
+from this firmware; paper: binary16), and fits |yaw| against time as a live
+run's log is fitted. Windows follow each other without overlap
+(independent runs; --overlap half: twice the runs, neighbours sharing half
+their samples, so the standard error is no longer that of independent
+runs). A window holding a lost slot (a NaN rate) or a gap in the timestamps
+is skipped and counted, never bridged; windows never span two files.
+
+Input: the firmware's rate stream (docs/formats.md), or any CSV with the
+columns t_s and rate_dps on a regular grid (the step: '# interval_us:' or
+the median step; a row off the grid is an error: resample it first, e.g.
+'gyro-report allan --resample'). Rates become LSB at
+'# sensitivity_lsb_per_dps:' (default 131, FS_SEL 0). The calibration
+interval must be a multiple of the step (the error lists the possible ones).
+
+Printed: the paper's tables, one per N (a row a run: intercept, slope, R^2,
+the run's source = file and window), Average, Standard error and maximum
+rows, the summary over N and the reductions; then per N the windows, the
+skipped ones, and the maximum over R rounds (--rounds, the paper's 5): the
+largest slope of each group of R consecutive runs, their mean +- standard
+error (what a live campaign of R rounds shows as its maximum). An N whose
+run is longer than the record says so and has no table. --json writes the
+campaign JSON of docs/formats.md under "report" with the replay's part
+under "replay".
+
+Examples:
+  gyro-capture stream --port /dev/ttyUSB0 --stream-interval-us 1000 --seconds 3600 --out still.csv
+  gyro-report replay-protocol still.csv
+  gyro-report replay-protocol still.csv --samples 10,100,1000 --json replay.json)";
+
+Error bad(std::string m) { return Error{Errc::invalid_argument, std::move(m)}; }
+
+/// FS_SEL of a sensitivity (LSB per deg/s), if it is one of the four.
+std::optional<std::uint8_t> fs_sel_of(double lsb_per_dps) {
+  const double table[] = {131.0, 65.5, 32.8, 16.4};
+  for (std::uint8_t i = 0; i < 4; ++i)
+    if (std::fabs(lsb_per_dps - table[i]) <= 0.01) return i;
+  return std::nullopt;
+}
+
+Result<void> feed(RateSeriesBuilder& b, double t, double rate) { return b.add(t, rate); }
+
+std::string yaw_name(ReplayYaw y) { return y == ReplayYaw::binary16 ? "paper" : "extended"; }
+
+std::string replay_text(const ReplayResult& r, const std::vector<RateSeries>& series, const ReplayProtocol& p,
+                        int decimals) {
+  std::string t = "\nreplay:";
+  for (const RateSeries& s : series) {
+    t += fmt::format("\n  {}: {} slots of {:g} ms ({:.1f} s), {} lost, {} in gaps", escape_control(s.source),
+                     s.raw_lsb.size(), s.step_us / 1000.0,
+                     static_cast<double>(s.raw_lsb.size()) * s.step_us * 1e-6, s.lost_slots, s.gap_slots);
+  }
+  t += fmt::format("\n  protocol: N samples {:g} ms apart, {} readings {:g} ms apart, {} frame, overlap {}\n",
+                   p.calibration_interval_us / 1000.0, p.readings, p.reading_interval_us / 1000.0,
+                   yaw_name(p.yaw), p.overlap == ReplayOverlap::half ? "half" : "none");
+  t += fmt::format("{:>8} {:>10} {:>8} {:>8} {:>6} {:>8} {:>24}\n", "N", "window_s", "windows", "skipped",
+                   "runs", "groups", fmt::format("max_over_{}_rounds", p.rounds));
+  for (const ReplayCondition& c : r.conditions) {
+    std::string max = "-";
+    if (c.max_over_rounds_mean_dps) {
+      max = fmt::format("{:.{}f}", *c.max_over_rounds_mean_dps, decimals);
+      if (c.max_over_rounds_se_dps) max += fmt::format(" +- {:.{}f}", *c.max_over_rounds_se_dps, decimals);
+    }
+    t += fmt::format("{:>8} {:>10.3f} {:>8} {:>8} {:>6} {:>8} {:>24}\n", c.samples, c.window_s, c.windows,
+                     c.skipped_windows, c.runs.size(), c.groups.size(), max);
+  }
+  for (const ReplayCondition& c : r.conditions)
+    if (!c.too_short.empty()) t += "  " + c.too_short + "\n";
+  t += "slopes in deg/s; skipped: windows holding a lost slot or a gap\n";
+  return t;
+}
+
+std::string replay_json(const ReplayResult& r, const std::vector<RateSeries>& series,
+                        const ReplayProtocol& p) {
+  auto jopt = [](const std::optional<double>& v) { return v ? json_number(*v) : std::string("null"); };
+  std::string j = "{\n  \"files\": [";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const RateSeries& s = series[i];
+    j += fmt::format(
+        "{}\n    {{\"file\": {}, \"step_us\": {}, \"slots\": {}, \"lost_slots\": {}, \"gap_slots\": {}}}",
+        i ? "," : "", json_quote(s.source), s.step_us, s.raw_lsb.size(), s.lost_slots, s.gap_slots);
+  }
+  j += fmt::format(
+      "],\n  \"protocol\": {{\"samples\": [{}], \"readings\": {}, \"reading_interval_s\": {}, "
+      "\"calibration_interval_s\": {}, \"overlap\": {}, \"frame\": {}, \"rounds\": {}}},\n  \"conditions\": "
+      "[",
+      fmt::join(p.samples, ", "), p.readings, json_number(p.reading_interval_us * 1e-6),
+      json_number(p.calibration_interval_us * 1e-6),
+      json_quote(p.overlap == ReplayOverlap::half ? "half" : "none"), json_quote(yaw_name(p.yaw)), p.rounds);
+  for (std::size_t i = 0; i < r.conditions.size(); ++i) {
+    const ReplayCondition& c = r.conditions[i];
+    std::string maxima;
+    for (std::size_t g = 0; g < c.groups.size(); ++g)
+      maxima += (g ? ", " : "") + json_number(c.groups[g].max_slope_dps);
+    std::string starts;
+    for (std::size_t k = 0; k < c.run_start_s.size(); ++k)
+      starts += (k ? ", " : "") + json_number(c.run_start_s[k]);
+    j += fmt::format(
+        "{}\n    {{\"samples\": {}, \"window_s\": {}, \"windows\": {}, \"skipped_windows\": {}, \"runs\": "
+        "{}, "
+        "\"run_start_s\": [{}], \"max_over_rounds\": {{\"rounds\": {}, \"groups\": {}, \"mean_slope_dps\": "
+        "{}, "
+        "\"standard_error_slope_dps\": {}, \"group_max_slope_dps\": [{}]}}, \"too_short\": {}}}",
+        i ? "," : "", c.samples, json_number(c.window_s), c.windows, c.skipped_windows, c.runs.size(), starts,
+        p.rounds, c.groups.size(), jopt(c.max_over_rounds_mean_dps), jopt(c.max_over_rounds_se_dps), maxima,
+        c.too_short.empty() ? std::string("null") : json_quote(c.too_short));
+  }
+  j += "]\n}";
+  return j;
+}
+
+Result<std::uint32_t> whole_us(double ms, std::string_view what) {
+  const double us = ms * 1000.0;
+  if (!(us >= 1.0) || us > 4.0e9 || std::fabs(us - std::nearbyint(us)) > 1e-6)
+    return bad(fmt::format("{}: {} ms is not a positive whole number of microseconds", what, ms));
+  return static_cast<std::uint32_t>(std::nearbyint(us));
+}
+
+struct Args {
+  ReplayRequest req;
+  std::string samples = "10,50,100,500,1000";
+  double interval_ms = 15.0;
+  double calibration_interval_ms = 5.0;
+  std::string overlap = "none";
+  std::string frame = "extended";
+  bool quiet = false;
+};
+
+int run_command(const Args& a) {
+  constexpr std::string_view cmd = "replay-protocol";
+  auto usage = [&](const std::string& m) { return apps::usage_error(fmt::format("gyro-report {}", cmd), m); };
+  ReplayRequest req = a.req;
+  req.protocol.samples.clear();
+  std::size_t start = 0;
+  while (start <= a.samples.size()) {
+    const std::size_t comma = a.samples.find(',', start);
+    const std::string_view item = std::string_view(a.samples).substr(
+        start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto v = parse_log_number(item);
+    if (!v || *v != std::floor(*v) || *v < 1 || *v > 65535)
+      return usage(fmt::format("--samples: '{}' is not a whole N in 1..65535", item));
+    req.protocol.samples.push_back(static_cast<int>(*v));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  auto ri = whole_us(a.interval_ms, "--interval-ms");
+  if (!ri) return usage(ri.error().message);
+  auto ci = whole_us(a.calibration_interval_ms, "--calibration-interval-ms");
+  if (!ci) return usage(ci.error().message);
+  req.protocol.reading_interval_us = *ri;
+  req.protocol.calibration_interval_us = *ci;
+  req.protocol.overlap = a.overlap == "half" ? ReplayOverlap::half : ReplayOverlap::none;
+  req.protocol.yaw = a.frame == "paper" ? ReplayYaw::binary16 : ReplayYaw::micro_degrees;
+  const bool quiet = a.quiet;
+  auto text = run_replay_protocol(req, [quiet](const std::string& line) {
+    if (!quiet) fmt::print(stderr, "gyro-report replay-protocol: {}\n", escape_control(line));
+  });
+  if (!text) {
+    fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, escape_control(text.error().message));
+    return exit_code::failed;
+  }
+  if (auto w = write_output("-", *text); !w) {
+    fmt::print(stderr, "gyro-report {}: error: {}\n", cmd, escape_control(w.error().message));
+    return exit_code::failed;
+  }
+  return exit_code::ok;
+}
+
+}  // namespace
+
+Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint8_t& fs_sel) {
+  auto reader = RateLogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  const std::string source = path.string();
+  double lsb_per_dps = 131.0;
+  if (auto s = reader->info().get("sensitivity_lsb_per_dps")) {
+    const auto v = parse_log_number(*s);
+    if (!v || !fs_sel_of(*v))
+      return bad(
+          fmt::format("{}: sensitivity_lsb_per_dps '{}' is none of FS_SEL 0..3's (131, 65.5, 32.8, "
+                      "16.4): the firmware's integrator needs one of them",
+                      source, *s));
+    lsb_per_dps = *v;
+  }
+  fs_sel = *fs_sel_of(lsb_per_dps);
+  std::optional<std::uint32_t> step_us;
+  if (auto iv = reader->interval_us()) step_us = static_cast<std::uint32_t>(std::llround(*iv));
+  std::vector<double> t_buf, rate_buf;  // held only while the step is unknown
+  std::optional<RateSeriesBuilder> b;
+  if (step_us) b.emplace(source, *step_us, lsb_per_dps);
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    for (const RateRow& row : *batch) {
+      if (b) {
+        if (auto r = feed(*b, row.t_s, row.rate_dps); !r) return std::move(r).error();
+      } else {
+        t_buf.push_back(row.t_s);
+        rate_buf.push_back(row.rate_dps);
+      }
+    }
+  }
+  if (!b) {
+    const SamplingStats st = measure_sampling(t_buf, 2.0);
+    if (!(st.median_step_s > 0) || st.median_step_s * 1e6 > 4.0e9)
+      return bad(fmt::format("{}: fewer than 2 increasing timestamps: no step to replay on", source));
+    b.emplace(source, static_cast<std::uint32_t>(std::max(1.0, std::nearbyint(st.median_step_s * 1e6))),
+              lsb_per_dps);
+    for (std::size_t i = 0; i < t_buf.size(); ++i)
+      if (auto r = feed(*b, t_buf[i], rate_buf[i]); !r) return std::move(r).error();
+  }
+  if (b->rows() == 0) return bad(fmt::format("{}: no rows", source));
+  return b->finish();
+}
+
+Result<std::string> run_replay_protocol(const ReplayRequest& req,
+                                        const std::function<void(const std::string&)>& note) {
+  if (req.paths.empty()) return bad("no recording given: replay-protocol FILE...");
+  std::vector<RateSeries> series;
+  ReplayProtocol protocol = req.protocol;
+  for (std::size_t i = 0; i < req.paths.size(); ++i) {
+    std::uint8_t fs = 0;
+    auto s = load_rate_series(req.paths[i], fs);
+    if (!s) return std::move(s).error();
+    if (i > 0 && fs != protocol.fs_sel)
+      return bad(fmt::format("{}: another sensitivity than {}; replay recordings of one FS_SEL together",
+                             req.paths[i], req.paths[0]));
+    protocol.fs_sel = fs;
+    series.push_back(std::move(*s));
+  }
+  auto r = replay_protocol(series, protocol);
+  if (!r) return std::move(r).error();
+  std::vector<RunFit> runs;
+  for (const ReplayCondition& c : r->conditions) {
+    if (!c.too_short.empty())
+      note(c.too_short);
+    else if (c.runs.empty())
+      note(fmt::format("N = {}: every one of its {} windows holds a lost slot or a gap: no run", c.samples,
+                       c.windows));
+    runs.insert(runs.end(), c.runs.begin(), c.runs.end());
+  }
+  if (runs.empty()) return bad("no N has a run: the record is too short or every window holds a gap");
+  auto campaign = build_campaign(std::move(runs));
+  if (!campaign) return std::move(campaign).error();
+  OutputOptions opt;
+  opt.decimals = req.decimals;
+  std::string text = format_text(*campaign, opt) + replay_text(*r, series, protocol, req.decimals);
+  const std::string json = "{\n\"replay\": " + replay_json(*r, series, protocol) +
+                           ",\n\"report\": " + format_json(*campaign, opt) + "}\n";
+  const std::pair<const std::string*, std::string> outputs[] = {
+      {&req.json_path, json}, {&req.markdown_path, format_markdown(*campaign, opt)}};
+  for (const auto& [path, out] : outputs) {
+    if (path->empty()) continue;
+    if (*path == "-") {
+      text = out;
+    } else if (auto w = write_output(*path, out); !w) {
+      return std::move(w).error();
+    }
+  }
+  return text;
+}
+
+apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
+  CLI::App& app = subcommand(parent, "replay-protocol", kHelp, 34);
+  auto a = std::make_shared<Args>();
+  app.add_option("FILE", a->req.paths, "rate recordings (gyro-capture stream, or CSV with t_s,rate_dps)")
+      ->required();
+  app.add_option("--samples", a->samples, "the N to replay, comma-separated")->capture_default_str();
+  app.add_option("--readings", a->req.protocol.readings, "yaw readings per run")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 100000000));
+  app.add_option("--interval-ms", a->interval_ms, "spacing of the readings, ms")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--calibration-interval-ms", a->calibration_interval_ms,
+                 "spacing of the N calibration samples, ms (a multiple of the recording's step)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--overlap", a->overlap, "windows: none (independent runs) or half")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "half"}));
+  app.add_option("--frame", a->frame, "yaw conversion: extended (micro-degrees) or paper (binary16)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"extended", "paper"}));
+  app.add_option("--rounds", a->req.protocol.rounds, "R of the maximum over R rounds")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--target-deg", a->req.protocol.target_deg, "the angle the sensor should report, deg")
+      ->capture_default_str();
+  app.add_option("--json", a->req.json_path, "write the JSON (replay + report) to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--markdown", a->req.markdown_path, "write the tables as Markdown to FILE, '-' for stdout")
+      ->type_name("FILE|-");
+  app.add_option("--decimals", a->req.decimals, "decimals in the text tables")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 17));
+  app.add_flag("-q,--quiet", a->quiet, "no notes on stderr (errors are still printed)");
+  return {&app, [a] { return run_command(*a); }};
+}
+
+}  // namespace gyro::report

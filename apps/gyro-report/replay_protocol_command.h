@@ -1,0 +1,57 @@
+// gyro-report replay-protocol: the paper's campaign run on one still
+// recording of the raw rate, many times over (gyro/protocol_replay.h).
+//
+// Each recording (the firmware's rate stream, or any CSV with t_s and
+// rate_dps on a regular grid) becomes a RateSeries (load_rate_series); the
+// protocol is replayed on every window; the runs go into the campaign's
+// tables (format_text / format_json, as the main report prints them: each
+// run's source names the file and the window) with the replay's own part
+// beside them: windows, skipped windows, the maximum over groups of R runs,
+// N too long for the record.
+//
+//   ReplayRequest req;  req.paths = {"still.csv"};
+//   auto text = run_replay_protocol(req, notes);  // the tables, or an error
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gyro/protocol_replay.h"
+#include "gyro/result.h"
+#include "gyro_apps/command_line.h"
+
+namespace gyro::report {
+
+/// Adds `replay-protocol` to `parent` with its options and --help; run()
+/// returns exit_code::ok, failed (bad input, the message on stderr) or usage.
+apps::Subcommand add_replay_protocol_command(CLI::App& parent);
+
+/// Reads the rate recording at `path` into a series: the step is its
+/// `# interval_us` when given, else the median step of its timestamps
+/// (rounded to 1 us); the sensitivity its `# sensitivity_lsb_per_dps`, else
+/// 131 (FS_SEL 0). Fails with the reader's errors (file:line), or
+/// invalid_argument naming the file: no rows, irregular timestamps (resample
+/// first), a sensitivity that is none of FS_SEL 0..3's (131, 65.5, 32.8,
+/// 16.4). `fs_sel` receives the FS_SEL of the sensitivity.
+Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint8_t& fs_sel);
+
+/// What the command was asked.
+struct ReplayRequest {
+  std::vector<std::string> paths;  ///< recordings, in order
+  ReplayProtocol protocol;         ///< samples, readings, intervals, overlap, frame, rounds
+  std::string json_path;           ///< --json FILE|- (empty: none)
+  std::string markdown_path;       ///< --markdown FILE|- (empty: none)
+  int decimals = 4;                ///< decimals of the text tables
+};
+
+/// Loads, replays and formats. Returns the text for stdout (the tables, or
+/// the JSON / Markdown where its path is '-'); writes the files asked for.
+/// `note` receives lines for stderr (the N too long for the record). Fails
+/// as load_rate_series and replay_protocol, or when no N has a run.
+Result<std::string> run_replay_protocol(const ReplayRequest& req,
+                                        const std::function<void(const std::string&)>& note);
+
+}  // namespace gyro::report

@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Process-level tests of `gyro-report replay-protocol`.
+
+Every recording is generated here from a seeded generator: a still sensor
+with white rate noise of density N (deg/s/sqrt(Hz)) and a constant bias,
+quantised to the firmware's int16 LSB at 131 LSB per deg/s, written as the
+firmware's rate stream (docs/formats.md). At a 5 ms step with the
+calibration samples 5 ms apart, each sample is an independent average of
+the white noise over its slot, exactly the closed form's model without the
+DLPF, so `gyro-report predict --no-dlpf` (the closed form of
+gyro/prediction.h, datasheet N = 0.005) is the truth the replayed mean slope
+per N must meet within 2 standard errors; the standard error times
+sqrt(runs) must stay near the closed form's sd of one run, on a record and
+on its first quarter (the SE shrinks as 1/sqrt(runs)). The windows, the
+skipped ones, the errors and the record too short for an N are computed
+here independently of the program.
+
+Usage: check_replay_protocol.py --exe PATH/gyro-report CASE
+"""
+import json
+import math
+import os
+import random
+import sys
+
+import reporttest as rt
+from reporttest import check
+
+STEP_US = 5000
+LSB = 131.0
+DENSITY = 0.005  # deg/s/sqrt(Hz): the datasheet's, what predict's default terms are
+READINGS = 1000
+INTERVAL_MS = 15
+SAMPLES = (10, 100, 1000)
+
+
+def path(name):
+    return os.path.join(rt.TMP, name)
+
+
+def run(*args, expect=0):
+    p = rt.run(*args)
+    check(p.returncode == expect, f"{' '.join(args)}: exit {p.returncode}, expected {expect}\n"
+          f"stdout: {p.stdout[:2000]}\nstderr: {p.stderr[:2000]}")
+    return p
+
+
+def still_raw(slots, seed, step_us=STEP_US, bias_dps=0.4):
+    """Raw LSB of a still white-noise sensor: per-sample sd N / sqrt(step)."""
+    r = random.Random(seed)
+    sd = DENSITY / math.sqrt(step_us * 1e-6)
+    return [int(round((bias_dps + r.gauss(0.0, sd)) * LSB)) for _ in range(slots)]
+
+
+def write_stream(name, raw, step_us=STEP_US, drop=(), lost=()):
+    """The firmware's rate stream; slots in `drop` have no row (a gap),
+    slots in `lost` a NaN rate (a lost frame)."""
+    p = path(name)
+    with open(p, "w") as f:
+        f.write(f"# gyro-drift rate stream v1\n# interval_us: {step_us}\n# sensitivity_lsb_per_dps: 131\n")
+        f.write("seq,t_s,rate_dps,raw_lsb\n")
+        for i, v in enumerate(raw):
+            if i in drop:
+                continue
+            t = i * step_us * 1e-6
+            if i in lost:
+                f.write(f"{i},{t:.6f},nan,nan\n")
+            else:
+                f.write(f"{i},{t:.6f},{v / LSB:.6f},{v}\n")
+    return p
+
+
+def window_slots(n, readings=READINGS, interval_ms=INTERVAL_MS, cal_ms=5, step_us=STEP_US):
+    return (n - 1) * (cal_ms * 1000 // step_us) + 1 + (readings - 1) * interval_ms * 1000 // step_us
+
+
+def replay_json(*args):
+    out = run("replay-protocol", *args, "--json", "-").stdout
+    return json.loads(out)
+
+
+def closed_form():
+    """{N: (mean, sd)} from `gyro-report predict`'s closed form."""
+    out = run("predict", "--samples", ",".join(map(str, SAMPLES)), "--no-dlpf", "--readings", str(READINGS),
+              "--reading-interval-s", str(INTERVAL_MS / 1000), "--mc-runs", "0", "--json", "-").stdout
+    j = json.loads(out)
+    return {p["samples"]: (p["closed_form_mean_slope_dps"], p["closed_form_sd_slope_dps"]) for p in j["predictions"]}
+
+
+def per_n(j):
+    """{N: (runs, mean slope, SE)} from the replay's JSON."""
+    out = {}
+    for c in j["report"]["conditions"]:
+        slopes = [r["slope"] for r in c["runs"]]
+        se = c["standard_error"]["slope"] if c["standard_error"] else None
+        out[c["samples"]] = (len(slopes), c["average"]["slope"], se)
+    return out
+
+
+def long_record(name, runs_at_largest_n, seed):
+    slots = runs_at_largest_n * window_slots(max(SAMPLES))
+    return write_stream(name, still_raw(slots, seed)), slots
+
+
+def case_mean_slope_within_2_se_of_the_closed_form():
+    p, _ = long_record("long.csv", 64, 4)
+    cf = closed_form()
+    j = replay_json(p, "--samples", ",".join(map(str, SAMPLES)), "--readings", str(READINGS))
+    got = per_n(j)
+    for n in SAMPLES:
+        runs, mean, se = got[n]
+        check(runs >= 64, f"N = {n}: {runs} runs, expected at least 64")
+        check(abs(mean - cf[n][0]) <= 2 * se,
+              f"N = {n}: replayed mean {mean:.6g} +- {se:.3g} is not within 2 SE of the closed form {cf[n][0]:.6g}")
+    # The run sources say the file and the window; every window of the
+    # largest N was replayed (no gap in this record).
+    c = next(c for c in j["replay"]["conditions"] if c["samples"] == max(SAMPLES))
+    check(c["windows"] == 64 and c["skipped_windows"] == 0, f"windows: {c}")
+    cond = next(c for c in j["report"]["conditions"] if c["samples"] == max(SAMPLES))
+    check(cond["runs"][2]["source"].startswith(p + ": window 3 (t = "), f"source: {cond['runs'][2]['source']}")
+    # The paper's shapes: the text tables have Average and Standard error rows.
+    text = run("replay-protocol", p, "--samples", "10,1000", "--readings", str(READINGS)).stdout
+    for word in ("Average", "Standard error", "max_over_5_rounds", "reduction"):
+        check(word.lower() in text.lower(), f"the text lacks {word!r}:\n{text[:3000]}")
+
+
+def case_standard_error_shrinks_as_one_over_sqrt_runs():
+    raw = still_raw(64 * window_slots(max(SAMPLES)), 7)
+    whole = write_stream("whole.csv", raw)
+    quarter = write_stream("quarter.csv", raw[:len(raw) // 4])
+    cf = closed_form()
+    args = ("--samples", ",".join(map(str, SAMPLES)), "--readings", str(READINGS))
+    w, q = per_n(replay_json(whole, *args)), per_n(replay_json(quarter, *args))
+    for n in SAMPLES:
+        sd = cf[n][1]
+        for label, (runs, _, se) in (("whole", w[n]), ("quarter", q[n])):
+            check(abs(se * math.sqrt(runs) / sd - 1) < 0.4,
+                  f"N = {n}, {label} ({runs} runs): SE {se:.4g} * sqrt(runs) is not within 40 % of the "
+                  f"closed form's sd {sd:.4g}")
+        ratio = q[n][2] / w[n][2]
+        expect = math.sqrt(w[n][0] / q[n][0])
+        check(abs(ratio / expect - 1) < 0.5, f"N = {n}: SE ratio quarter/whole {ratio:.3g}, expected ~{expect:.3g}")
+
+
+def case_gaps_and_lost_slots_skip_windows_and_are_counted():
+    n = 100
+    ws = window_slots(n, readings=200)
+    raw = still_raw(10 * ws, 3)
+    drop = set(range(2 * ws + 5, 2 * ws + 9))  # a gap in window 3
+    lost = {5 * ws + ws // 2, 5 * ws + ws // 2 + 1, 7 * ws}  # window 6 twice, window 8 once
+    p = write_stream("gappy.csv", raw, drop=drop, lost=lost)
+    j = replay_json(p, "--samples", str(n), "--readings", "200")
+    c = j["replay"]["conditions"][0]
+    check(c["windows"] == 10 and c["skipped_windows"] == 3 and c["runs"] == 7, f"windows: {c}")
+    f = j["replay"]["files"][0]
+    check(f["gap_slots"] == 4 and f["lost_slots"] == 3, f"file counts: {f}")
+    sources = [r["source"] for r in j["report"]["conditions"][0]["runs"]]
+    windows = [int(s.split(": window ")[1].split(" ")[0]) for s in sources]
+    check(windows == [1, 2, 4, 5, 7, 9, 10], f"replayed windows {windows}")
+    text = run("replay-protocol", p, "--samples", str(n), "--readings", "200").stdout
+    check("skipped" in text, f"the text does not say skipped:\n{text}")
+    # Half overlap: windows every half window, the gap's neighbours skipped too.
+    jh = replay_json(p, "--samples", str(n), "--readings", "200", "--overlap", "half")
+    ch = jh["replay"]["conditions"][0]
+    half = (ws + 1) // 2
+    starts = range(0, 10 * ws - ws + 1, half)
+    bad = sorted(drop | lost)
+    expect_skipped = sum(1 for s in starts if any(s <= b < s + ws for b in bad))
+    check(ch["windows"] == len(starts) and ch["skipped_windows"] == expect_skipped,
+          f"half overlap: {ch['windows']} windows / {ch['skipped_windows']} skipped, "
+          f"expected {len(starts)} / {expect_skipped}")
+
+
+def case_calibration_interval_off_the_step_is_an_error():
+    p = write_stream("two_ms.csv", still_raw(5000, 1, step_us=2000), step_us=2000)
+    e = run("replay-protocol", p, "--samples", "10", "--readings", "100", expect=1).stderr
+    check("--calibration-interval-ms 5" in e and "not a multiple of the recording's step (2 ms)" in e
+          and "possible: 2, 4, 6, 8, 10, 12, ... 60 ms" in e, f"the error does not say what to do: {e}")
+    run("replay-protocol", p, "--samples", "10", "--readings", "100", "--calibration-interval-ms", "4")
+    e = run("replay-protocol", p, "--calibration-interval-ms", "4.0005", expect=2).stderr
+    check("whole number of microseconds" in e, e)
+
+
+def case_record_too_short_for_an_n_says_so():
+    p = write_stream("short.csv", still_raw(window_slots(10, readings=200) * 3, 5))
+    proc = run("replay-protocol", p, "--samples", "10,2000", "--readings", "200", "--json", "-")
+    j = json.loads(proc.stdout)
+    by_n = {c["samples"]: c for c in j["replay"]["conditions"]}
+    check(by_n[10]["runs"] == 3 and by_n[10]["too_short"] is None, f"N = 10: {by_n[10]}")
+    check(by_n[2000]["runs"] == 0 and "N = 2000: the record" in by_n[2000]["too_short"]
+          and "shorter than one run" in by_n[2000]["too_short"], f"N = 2000: {by_n[2000]}")
+    check("N = 2000: the record" in proc.stderr, f"stderr does not say it: {proc.stderr}")
+    check([c["samples"] for c in j["report"]["conditions"]] == [10], "the tables hold an N without runs")
+    e = run("replay-protocol", p, "--samples", "2000", "--readings", "200", expect=1).stderr
+    check("no N has a run" in e, e)
+
+
+def case_irregular_timestamps_and_usage():
+    p = path("irregular.csv")
+    with open(p, "w") as f:
+        f.write("t_s,rate_dps\n0,0.1\n0.001,0.1\n0.0025,0.1\n0.003,0.1\n")
+    e = run("replay-protocol", p, expect=1).stderr
+    check("off the 1 ms grid" in e and "--resample" in e, e)
+    run("replay-protocol", expect=2)
+    run("replay-protocol", p, "--overlap", "third", expect=2)
+    h = " ".join(run("replay-protocol", "--help").stdout.split())
+    for opt in ("--samples", "--readings", "--interval-ms", "--calibration-interval-ms", "--overlap", "--frame",
+                "--rounds", "--json"):
+        check(opt in h, f"--help lacks {opt}")
+    check("replay-protocol" in run("--help").stdout, "the main --help does not list replay-protocol")
+
+
+if __name__ == "__main__":
+    sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="replay_protocol_"))
