@@ -15,7 +15,11 @@
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
+#include "paper_figures.h"
+#include "plot_renderer.h"
+#include "recommend_command.h"
 #include "report.h"
+#include "report_command.h"
 #include "subcommand_util.h"
 
 namespace gyro::report {
@@ -57,10 +61,23 @@ run is longer than the record says so and has no table. --json writes the
 campaign JSON of docs/formats.md under "report" with the replay's part
 under "replay".
 
+--predict adds what 'gyro-report predict' expects for the same protocol
+(N, calibration interval, readings, reading interval, R) from --allan-json
+FILE (the noise terms 'gyro-report allan FILE --json' fitted on this very
+recording: the model judged against the data), --rig-model, or else the
+datasheet: a table after the summary and "prediction" in the JSON. --plots
+DIR writes average_slope (Fig. 8: the replayed mean +- standard error
+against N, in the predicted band of a mean over as many runs) and max_slope
+(Fig. 9: the mean of the groups' maxima, in the predicted 10-90 % band of
+the maximum over R rounds), in each format of --plot-format; it implies
+--predict.
+
 Examples:
   gyro-capture stream --port /dev/ttyUSB0 --stream-interval-us 1000 --seconds 3600 --out still.csv
   gyro-report replay-protocol still.csv
-  gyro-report replay-protocol still.csv --samples 10,100,1000 --json replay.json)";
+  gyro-report replay-protocol still.csv --samples 10,100,1000 --json replay.json
+  gyro-report allan still.csv --json fit.json
+  gyro-report replay-protocol still.csv --allan-json fit.json --plots figures)";
 
 Error bad(std::string m) { return Error{Errc::invalid_argument, std::move(m)}; }
 
@@ -141,6 +158,60 @@ std::string replay_json(const ReplayResult& r, const std::vector<RateSeries>& se
   }
   j += "]\n}";
   return j;
+}
+
+/// The campaign Fig. 9 shows: each N's maximum the mean of its groups'
+/// maxima (the maximum over R rounds; all runs' maximum when there is no
+/// whole group).
+Campaign with_max_over_rounds(Campaign c, const ReplayResult& r) {
+  for (Condition& cond : c.conditions)
+    for (const ReplayCondition& rc : r.conditions)
+      if (rc.samples == cond.samples && rc.max_over_rounds_mean_dps)
+        cond.max_slope_dps = *rc.max_over_rounds_mean_dps;
+  return c;
+}
+
+/// The prediction as `gyro-report predict` computes it for this protocol.
+Result<ReportPrediction> predict_replay(const ReplayRequest& req, const ReplayProtocol& p,
+                                        const Campaign& c) {
+  ReportPredictionOptions po;
+  po.allan_json = req.allan_json;
+  po.rig_model = req.rig_model;
+  po.rounds = p.rounds;
+  po.seed = req.seed;
+  po.sample_interval_s = p.calibration_interval_us * 1e-6;
+  po.readings = p.readings;
+  po.reading_interval_s = p.reading_interval_us * 1e-6;
+  po.reading_interval_from_logs = true;  // the protocol replayed, not a default
+  std::vector<int> ns;
+  for (const Condition& cond : c.conditions) ns.push_back(cond.samples);
+  return predict_for_report(po, ns);
+}
+
+/// Fig. 8 and 9 with the prediction: on Fig. 8 the band of a mean over as
+/// many runs as each N has (mean +- sd / sqrt(runs)), on Fig. 9 the band of
+/// the maximum over R rounds.
+std::vector<Figure> replay_figures(const Campaign& c, const ReplayResult& r, const ReportPrediction& pred) {
+  std::vector<Figure> figs = campaign_figures(with_max_over_rounds(c, r), {});
+  PredictionOverlay mean = prediction_overlay(pred);
+  mean.expected_max_dps.clear();  // Fig. 9 gets its own overlay below
+  std::size_t fewest = 0;
+  for (std::size_t i = 0; i < pred.rows.size() && i < c.conditions.size(); ++i) {
+    const auto& row = pred.rows[i];
+    const std::size_t runs = c.conditions[i].runs.size();
+    fewest = i == 0 ? runs : std::min(fewest, runs);
+    if (row.closed_form_sd_dps) {
+      const double half = *row.closed_form_sd_dps / std::sqrt(static_cast<double>(runs));
+      mean.mean_low_dps[i] = row.closed_form_mean_dps - half;
+      mean.mean_high_dps[i] = row.closed_form_mean_dps + half;
+    }
+  }
+  mean.rounds = static_cast<int>(fewest);
+  overlay_prediction(figs, mean);
+  PredictionOverlay max = prediction_overlay(pred);
+  max.mean_dps.clear();  // Fig. 8 has its band already
+  overlay_prediction(figs, max);
+  return figs;
 }
 
 Result<std::uint32_t> whole_us(double ms, std::string_view what) {
@@ -279,9 +350,30 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
   if (!campaign) return std::move(campaign).error();
   OutputOptions opt;
   opt.decimals = req.decimals;
+  std::vector<PlotFormat> formats;
+  if (!req.plots_dir.empty()) {
+    auto f = parse_plot_formats(req.plot_formats);
+    if (!f) return std::move(f).error();
+    formats = std::move(*f);
+  }
+  std::optional<ReportPrediction> prediction;
+  if (req.predict || !req.plots_dir.empty()) {
+    auto pr = predict_replay(req, protocol, *campaign);
+    if (!pr) return std::move(pr).error();
+    prediction = std::move(*pr);
+  }
   std::string text = format_text(*campaign, opt) + replay_text(*r, series, protocol, req.decimals);
-  const std::string json = "{\n\"replay\": " + replay_json(*r, series, protocol) +
-                           ",\n\"report\": " + format_json(*campaign, opt) + "}\n";
+  if (prediction)
+    text += "\n" + prediction_text(with_max_over_rounds(*campaign, *r), *prediction, req.decimals);
+  std::string json =
+      "{\n\"replay\": " + replay_json(*r, series, protocol) + ",\n\"report\": " + format_json(*campaign, opt);
+  if (prediction) json += ",\n\"prediction\": " + prediction_json(*prediction);
+  json += "}\n";
+  if (!req.plots_dir.empty()) {
+    auto written = write_figures(req.plots_dir, replay_figures(*campaign, *r, *prediction), formats);
+    if (!written) return std::move(written).error();
+    note(fmt::format("wrote {} figure files into {}", written->size(), req.plots_dir));
+  }
   const std::pair<const std::string*, std::string> outputs[] = {
       {&req.json_path, json}, {&req.markdown_path, format_markdown(*campaign, opt)}};
   for (const auto& [path, out] : outputs) {
@@ -329,6 +421,23 @@ apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
   app.add_option("--decimals", a->req.decimals, "decimals in the text tables")
       ->capture_default_str()
       ->check(CLI::Range(0, 17));
+  auto* predict =
+      app.add_flag("--predict", a->req.predict,
+                   "the slopes 'gyro-report predict' expects for this protocol, beside the replayed ones");
+  app.add_option("--allan-json", a->req.allan_json,
+                 "--predict, --plots: noise terms from 'gyro-report allan --json' FILE (of this recording)")
+      ->type_name("FILE");
+  app.add_flag("--rig-model", a->req.rig_model, "--predict, --plots: the virtual rig's sensor model");
+  app.add_option("--seed", a->req.seed, "--predict, --plots: Monte Carlo seed (run r uses seed + r)")
+      ->capture_default_str();
+  auto* plots = app.add_option("--plots", a->req.plots_dir,
+                               "write Fig. 8 and 9 (replayed slopes with the prediction's bands) into DIR")
+                    ->type_name("DIR");
+  app.add_option("--plot-format", a->req.plot_formats,
+                 "figure formats for --plots, comma-separated: png, svg, pdf")
+      ->capture_default_str()
+      ->needs(plots);
+  (void)predict;
   app.add_flag("-q,--quiet", a->quiet, "no notes on stderr (errors are still printed)");
   return {&app, [a] { return run_command(*a); }};
 }

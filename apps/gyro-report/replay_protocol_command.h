@@ -45,6 +45,17 @@ struct ReplayRequest {
   std::string json_path;           ///< --json FILE|- (empty: none)
   std::string markdown_path;       ///< --markdown FILE|- (empty: none)
   int decimals = 4;                ///< decimals of the text tables
+  /// --predict: the prediction of `gyro-report predict` for the same
+  /// protocol beside the replayed slopes (text, JSON "prediction", figures).
+  bool predict = false;
+  std::string allan_json;  ///< its noise terms from `gyro-report allan --json` (empty: not used)
+  bool rig_model = false;  ///< the virtual rig's sensor model (else, without allan_json, the datasheet)
+  std::uint64_t seed = 1;  ///< its Monte Carlo seed
+  /// --plots DIR: Fig. 8 (replayed mean +- SE against N) and Fig. 9 (the
+  /// mean maximum over groups of R runs), with the prediction's bands;
+  /// implies predict. Empty: no figures.
+  std::string plots_dir;
+  std::string plot_formats = "png,svg,pdf";  ///< --plot-format LIST
 };
 
 /// Loads, replays and formats. Returns the text for stdout (the tables, or

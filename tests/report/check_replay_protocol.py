@@ -195,6 +195,28 @@ def case_record_too_short_for_an_n_says_so():
     check("no N has a run" in e, e)
 
 
+def case_figures_with_the_predict_band_from_the_recordings_fit():
+    p = write_stream("fig.csv", still_raw(20 * window_slots(100, readings=400), 12))
+    fit = path("fit.json")
+    run("allan", p, "--json", fit)
+    figs = path("figs")
+    args = ("--samples", "10,100", "--readings", "400", "--allan-json", fit)
+    proc = run("replay-protocol", p, *args, "--plots", figs, "--plot-format", "svg", "--json", "-")
+    j = json.loads(proc.stdout)
+    pred = j["prediction"]
+    check(pred["model"] == "Allan fit" and [r["samples"] for r in pred["slopes"]] == [10, 100],
+          f"prediction: {pred}")
+    check(pred["readings"] == 400 and abs(pred["reading_interval_s"] - 0.015) < 1e-12
+          and abs(pred["sample_interval_s"] - 0.005) < 1e-12, f"the prediction is not of the replayed protocol: {pred}")
+    for stem in ("average_slope", "max_slope"):
+        svg = open(os.path.join(figs, stem + ".svg")).read()
+        check("<svg" in svg and len(svg) > 1000, f"{stem}.svg is no figure")
+    check("wrote 2 figure files" in proc.stderr, proc.stderr)
+    # The text's prediction table compares the maximum over R rounds.
+    text = run("replay-protocol", p, *args, "--predict").stdout
+    check("predicted_max_of_5" in text, text[-2000:])
+
+
 def case_irregular_timestamps_and_usage():
     p = path("irregular.csv")
     with open(p, "w") as f:
