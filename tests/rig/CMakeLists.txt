@@ -32,3 +32,11 @@ foreach(case PaperExchange Identify ExtendedFrame Recalibration StillMinute Brid
     LABELS "rig;process")
 endforeach()
 set_tests_properties(rig_StillMinute PROPERTIES LABELS "rig;process;slow")
+# gyro-report replay-protocol on the truth log against a live run (test_rig_replay.py).
+add_test(NAME rig_ReplayProtocol
+  COMMAND ${GYRO_PYTHON3} -m unittest -v test_rig_replay.ReplayProtocol
+  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
+set_tests_properties(rig_ReplayProtocol PROPERTIES
+  ENVIRONMENT "GYRO_RIG=$<TARGET_FILE:gyro-rig>;GYRO_FIRMWARE_ELF=${GYRO_FIRMWARE_ELF};GYRO_REPORT=$<TARGET_FILE:gyro-report>;PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300
+  LABELS "rig;process")
