@@ -110,11 +110,17 @@ Result<void> RateSeriesBuilder::add(double t_s, double rate_dps) {
   if (rows_ == 0) series_.t0_s = t_s;
   const double pos = (t_s - series_.t0_s) / step_s_;
   const double slot_d = std::nearbyint(pos);
-  if (std::fabs(pos - slot_d) > 0.25 || slot_d < 0 || slot_d > 1e10) {
+  if (std::fabs(pos - slot_d) > 0.25 || slot_d < 0) {
     return bad(
         fmt::format("{}: row {}: t_s = {} s is {:.2f} steps off the {} grid of the recording (irregular "
                     "timestamps); resample it first ('gyro-report allan --resample'), then replay the result",
                     series_.source, row, t_s, pos - slot_d, ms_text(series_.step_us)));
+  }
+  if (slot_d >= static_cast<double>(kMaxRateSeriesSlots)) {
+    return bad(
+        fmt::format("{}: row {}: t_s = {} s is slot {:.0f} of the {} grid, beyond the {} slots a series "
+                    "holds (a clock jump?); split the recording into files at the jump",
+                    series_.source, row, t_s, slot_d, ms_text(series_.step_us), kMaxRateSeriesSlots));
   }
   const auto slot = static_cast<std::uint64_t>(slot_d);
   const std::uint64_t next = series_.raw_lsb.size();

@@ -271,6 +271,9 @@ TEST(ProtocolReplay, BadInputsAreErrorsThatSayWhat) {
   auto back = b.add(0.001, 0.1);
   ASSERT_FALSE(back);
   EXPECT_NE(back.error().message.find("not after the previous row"), std::string::npos);
+  auto jump = b.add(1e7, 0.1);  // 1e10 slots later: a clock jump, not a gap to allocate
+  ASSERT_FALSE(jump);
+  EXPECT_NE(jump.error().message.find("split the recording"), std::string::npos) << jump.error().message;
   auto big = b.add(0.002, 300.0);  // 39300 LSB
   ASSERT_FALSE(big);
   EXPECT_NE(big.error().message.find("int16"), std::string::npos);

@@ -53,6 +53,9 @@ struct RateSeries {
   std::uint64_t gap_slots = 0;        ///< slots no row fell on (gaps in the timestamps)
 };
 
+/// The most slots one series holds (3 bytes each: 805 MB, 74 h at 1 kHz).
+inline constexpr std::uint64_t kMaxRateSeriesSlots = std::uint64_t{1} << 28;
+
 /// Builds a RateSeries from rows (t_s, rate_dps) in recording order. A row
 /// belongs to the slot round((t - t_first) / step); the slots between two
 /// rows are gap slots; a NaN rate is a lost slot.
@@ -66,7 +69,8 @@ class RateSeriesBuilder {
   /// Adds the next row. Fails with invalid_argument naming the source, the
   /// row and what to do when t_s is not finite, lies more than a quarter
   /// step off the slot grid (irregular timestamps: resample the recording),
-  /// is not after the previous row's slot, or when the rate is infinite or
+  /// is not after the previous row's slot, falls at or beyond
+  /// kMaxRateSeriesSlots (a clock jump), or when the rate is infinite or
   /// beyond the int16 range at this sensitivity.
   Result<void> add(double t_s, double rate_dps);
 
