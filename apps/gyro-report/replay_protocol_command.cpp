@@ -89,8 +89,6 @@ std::optional<std::uint8_t> fs_sel_of(double lsb_per_dps) {
   return std::nullopt;
 }
 
-Result<void> feed(RateSeriesBuilder& b, double t, double rate) { return b.add(t, rate); }
-
 std::string yaw_name(ReplayYaw y) { return y == ReplayYaw::binary16 ? "paper" : "extended"; }
 
 std::string replay_text(const ReplayResult& r, const std::vector<RateSeries>& series, const ReplayProtocol& p,
@@ -299,7 +297,7 @@ Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint
     if (batch->empty()) break;
     for (const RateRow& row : *batch) {
       if (b) {
-        if (auto r = feed(*b, row.t_s, row.rate_dps); !r) return std::move(r).error();
+        if (auto r = b->add(row.t_s, row.rate_dps); !r) return std::move(r).error();
       } else {
         t_buf.push_back(row.t_s);
         rate_buf.push_back(row.rate_dps);
@@ -313,7 +311,7 @@ Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint
     b.emplace(source, static_cast<std::uint32_t>(std::max(1.0, std::nearbyint(st.median_step_s * 1e6))),
               lsb_per_dps);
     for (std::size_t i = 0; i < t_buf.size(); ++i)
-      if (auto r = feed(*b, t_buf[i], rate_buf[i]); !r) return std::move(r).error();
+      if (auto r = b->add(t_buf[i], rate_buf[i]); !r) return std::move(r).error();
   }
   if (b->rows() == 0) return bad(fmt::format("{}: no rows", source));
   return b->finish();
@@ -421,9 +419,8 @@ apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
   app.add_option("--decimals", a->req.decimals, "decimals in the text tables")
       ->capture_default_str()
       ->check(CLI::Range(0, 17));
-  auto* predict =
-      app.add_flag("--predict", a->req.predict,
-                   "the slopes 'gyro-report predict' expects for this protocol, beside the replayed ones");
+  app.add_flag("--predict", a->req.predict,
+               "the slopes 'gyro-report predict' expects for this protocol, beside the replayed ones");
   app.add_option("--allan-json", a->req.allan_json,
                  "--predict, --plots: noise terms from 'gyro-report allan --json' FILE (of this recording)")
       ->type_name("FILE");
@@ -437,7 +434,6 @@ apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
                  "figure formats for --plots, comma-separated: png, svg, pdf")
       ->capture_default_str()
       ->needs(plots);
-  (void)predict;
   app.add_flag("-q,--quiet", a->quiet, "no notes on stderr (errors are still printed)");
   return {&app, [a] { return run_command(*a); }};
 }
