@@ -87,6 +87,11 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
   set_tests_properties(capture_stream_cli PROPERTIES LABELS "process;rig" TIMEOUT 240)
+  # --channels: the IMU stream (M) into its file.
+  add_test(NAME capture_rig_imu_stream
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_imu_stream.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
+  set_tests_properties(capture_rig_imu_stream PROPERTIES LABELS "process;rig" TIMEOUT 180)
 endif()
 
 # The terminal UI in a real terminal (tmux).

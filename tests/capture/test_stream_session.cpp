@@ -33,6 +33,12 @@ class FakeStreamHost : public StreamHost {
     samples.push_back(s);
     return {};
   }
+  Result<void> write(const ImuSample& s) override {
+    if (fail_write_at && imu_samples.size() == *fail_write_at)
+      return make_error(Errc::io_error, "runs/imu.csv.partial: write failed: No space left on device");
+    imu_samples.push_back(s);
+    return {};
+  }
   Result<void> end(bool c, std::string_view) override {
     ++ends;
     completed = c;
@@ -42,6 +48,7 @@ class FakeStreamHost : public StreamHost {
 
   std::vector<Bytes> sent;
   std::vector<RateSample> samples;
+  std::vector<ImuSample> imu_samples;
   std::vector<std::string> notes;
   StreamStart start{};
   int begins = 0, ends = 0;
@@ -59,10 +66,23 @@ Bytes identity(std::uint8_t flags = 0, std::uint8_t fs_sel = 0) {
   return bytes_of(w::IdentityFrame{0, 1, 0, 10, 5000, fs_sel, 2, 0x68, flags}, w::kIdentityFrameSize);
 }
 Bytes ack(std::uint8_t status) { return bytes_of(w::AckFrame{w::kCommandStream, status}, w::kAckFrameSize); }
-Bytes rate(std::uint16_t seq, std::int16_t raw) { return bytes_of(w::RateFrame{seq, raw}, w::kRateFrameSize); }
+Bytes rate(std::uint16_t seq, std::int16_t raw) {
+  return bytes_of(w::RateFrame{seq, raw}, w::kRateFrameSize);
+}
 Bytes stream_command(std::uint16_t interval_us) {
   Bytes b(w::kStreamCommandSize);
   w::encode_stream_command(interval_us, b.data());
+  return b;
+}
+Bytes imu_ack(std::uint8_t status) {
+  return bytes_of(w::AckFrame{w::kCommandImuStream, status}, w::kAckFrameSize);
+}
+Bytes imu(std::uint16_t seq, std::int16_t gz) {
+  return bytes_of(w::ImuFrame{seq, {-120, 65, 16390}, -1700, {594, 6, gz}}, w::kImuFrameSize);
+}
+Bytes imu_stream_command(std::uint16_t interval_us) {
+  Bytes b(w::kImuStreamCommandSize);
+  w::encode_imu_stream_command(interval_us, b.data());
   return b;
 }
 
@@ -235,6 +255,65 @@ TEST_F(StreamSessionTest, AWriteFailureFailsWithTheFilesMessage) {
   EXPECT_EQ(host.samples.size(), 5u);
 }
 
+TEST_F(StreamSessionTest, OtherChannelsThanGzAloneRecordTheImuStream) {
+  config.channels = *ImuChannels::parse("gx,gy,gz,ax,ay,az,temp");
+  config.interval_us = 1000;  // 1000 slots in the second
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.start.channels, ImuChannels::all()) << "the host opens an IMU file";
+  ASSERT_EQ(host.sent.size(), 2u);
+  EXPECT_EQ(host.sent[1], imu_stream_command(1000)) << "M, not S";
+  feed(ack(w::kStatusOk));  // an Ack for S does not start an M stream
+  EXPECT_EQ(session->phase(), StreamPhase::starting);
+  feed(imu(9, 1));  // an older stream's frame before the ack
+  feed(imu_ack(w::kStatusOk));
+  ASSERT_EQ(session->phase(), StreamPhase::streaming);
+  for (std::uint16_t k = 0; k < 1000; ++k) {
+    if (k == 500) feed(rate(k, 1));      // a RateFrame is no slot of an IMU stream
+    if (k == 700 || k == 701) continue;  // lost
+    feed(imu(k, static_cast<std::int16_t>(k)));
+  }
+  ASSERT_EQ(host.imu_samples.size(), 1000u);
+  EXPECT_TRUE(host.samples.empty());
+  EXPECT_EQ(host.imu_samples[0].raw[static_cast<std::size_t>(ImuChannel::ay)], 65);
+  EXPECT_EQ(host.imu_samples[999].raw[static_cast<std::size_t>(ImuChannel::gz)], 999);
+  EXPECT_TRUE(host.imu_samples[700].lost);
+  EXPECT_EQ(session->stats().lost, 2u);
+  EXPECT_EQ(session->stats().received, 998u);
+  EXPECT_EQ(host.sent.back(), imu_stream_command(0)) << "the IMU stream is stopped";
+  feed(ack(w::kStatusOk));
+  EXPECT_EQ(session->phase(), StreamPhase::stopping) << "only the Ack for M ends it";
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_TRUE(host.completed);
+}
+
+TEST_F(StreamSessionTest, OneOtherChannelIsAnImuStreamTooAndItsFaultFails) {
+  config.channels = *ImuChannels::parse("temp");
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.sent.back(), imu_stream_command(config.interval_us));
+  feed(imu_ack(w::kStatusOk));
+  feed(imu(0, 1));
+  feed(ack(w::kStatusSensorFault));  // S's: not this stream
+  EXPECT_EQ(session->phase(), StreamPhase::streaming);
+  feed(imu_ack(w::kStatusSensorFault));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("sensor fault"), std::string::npos) << session->message();
+}
+
+TEST_F(StreamSessionTest, ARefusedImuStreamNamesIt) {
+  config.channels = ImuChannels::all();
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(imu_ack(w::kStatusUnknownCommand));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("refused the IMU stream"), std::string::npos) << session->message();
+}
+
 TEST(StreamConfig, ValidateNamesTheOption) {
   StreamConfig c;
   c.interval_us = 999;
@@ -246,7 +325,13 @@ TEST(StreamConfig, ValidateNamesTheOption) {
   r = validate(c);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("--seconds"), std::string::npos);
+  c = StreamConfig{};
+  c.channels = ImuChannels();
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--channels"), std::string::npos);
   EXPECT_TRUE(validate(StreamConfig{}));
+  EXPECT_FALSE(StreamConfig{}.imu()) << "gz alone by default: the rate stream";
 }
 
 }  // namespace

@@ -1,13 +1,11 @@
 // <utility> before any Boost.Asio header: Boost 1.74 + GCC 12 in C++20 mode
 // (its headers do not compile there without it).
-#include <utility>
-
 #include "stream_live.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -20,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "file_publish.h"
@@ -42,6 +41,7 @@ struct StreamOptions {
   std::string out;
   std::string lock_dir = "/run/lock";
   double progress_s = 1.0;
+  std::string channels = "gz";  ///< --channels, parsed into config.channels
   StreamConfig config;
 };
 
@@ -51,7 +51,9 @@ void line(std::string_view text) {
 }
 
 Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
-Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
+Clock::time_point to_clock(Time t) {
+  return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t));
+}
 
 /// The file side: FILE.partial through RateLogWriter (created exclusively,
 /// fsynced every second), published as FILE when complete, never over a
@@ -71,33 +73,45 @@ class StreamFiles : public StreamHost {
     meta.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
     meta.emplace_back("dlpf_cfg", fmt::format("{}", id.dlpf_cfg));
     meta.emplace_back("started_at", utc_now_iso8601());
-    auto w = RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps, meta, CreateMode::exclusive);
-    if (!w) return w.error();
-    if (auto ok = w->flush(true); !ok) return ok;
+    if (s.channels == StreamConfig{}.channels) {
+      auto w =
+          RateLogWriter::create(partial_path(), s.interval_us, s.lsb_per_dps, meta, CreateMode::exclusive);
+      if (!w) return w.error();
+      writer_.emplace(std::move(*w));
+    } else {
+      auto w = ImuLogWriter::create(partial_path(), s.interval_us, s.channels, ImuScale{s.lsb_per_dps}, meta,
+                                    CreateMode::exclusive);
+      if (!w) return w.error();
+      imu_writer_.emplace(std::move(*w));
+    }
+    if (auto ok = flush(true); !ok) return ok;
     if (auto ok = sync_directory(std::filesystem::path(opt_.out).parent_path()); !ok) return ok;
-    writer_.emplace(std::move(*w));
     sync_.emplace(0, kSyncAge, SyncPolicy::Clock::now());
     return {};
   }
   Result<void> write(const RateSample& sample) override {
     if (auto ok = writer_->write(sample); !ok) return ok;
-    const auto now = SyncPolicy::Clock::now();
-    if (!sync_->row_written(now)) return {};
-    if (auto ok = writer_->flush(true); !ok) return ok;
-    sync_->synced(now);
-    return {};
+    return synced_now_and_then();
+  }
+  Result<void> write(const ImuSample& sample) override {
+    if (auto ok = imu_writer_->write(sample); !ok) return ok;
+    return synced_now_and_then();
   }
   Result<void> end(bool completed, std::string_view) override {
-    if (!writer_) return {};
+    if (!writer_ && !imu_writer_) return {};
     // fsync before the rename, and for a recording cut short too.
-    Result<void> synced = writer_->flush(true);
-    if (auto ok = writer_->close(); !ok) return ok;
+    Result<void> synced = flush(true);
+    if (auto ok = writer_ ? writer_->close() : imu_writer_->close(); !ok) return ok;
     if (!synced) return synced;
     if (!completed) return {};
     return publish_no_replace(partial_path(), opt_.out);
   }
   void note(std::string_view text) override { line(text); }
-  Result<void> flush() { return writer_ ? writer_->flush() : Result<void>{}; }
+  Result<void> flush(bool durable = false) {
+    if (writer_) return writer_->flush(durable);
+    if (imu_writer_) return imu_writer_->flush(durable);
+    return {};
+  }
   [[nodiscard]] std::string partial_path() const { return opt_.out + ".partial"; }
 
  private:
@@ -105,9 +119,18 @@ class StreamFiles : public StreamHost {
   // stream has many rows a second: no row limit, unlike a run log).
   static constexpr std::chrono::seconds kSyncAge{1};
 
+  Result<void> synced_now_and_then() {
+    const auto now = SyncPolicy::Clock::now();
+    if (!sync_->row_written(now)) return {};
+    if (auto ok = flush(true); !ok) return ok;
+    sync_->synced(now);
+    return {};
+  }
+
   const StreamOptions& opt_;
   std::function<void(std::span<const std::uint8_t>)> send_;
-  std::optional<RateLogWriter> writer_;
+  std::optional<RateLogWriter> writer_;     // channels gz alone
+  std::optional<ImuLogWriter> imu_writer_;  // any other channel set
   std::optional<SyncPolicy> sync_;
 };
 
@@ -131,8 +154,10 @@ class LiveStream {
       session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM", now_time());
       after();
     });
-    line(fmt::format("recording the rate stream of {} ({}) at {} baud into {}; lock {}", opt_.port,
-                     port_.device(), opt_.baud, opt_.out, port_.lock_path()));
+    line(fmt::format("recording the {} of {} ({}) at {} baud into {}; lock {}",
+                     opt_.config.imu() ? fmt::format("IMU stream ({})", opt_.config.channels.list())
+                                       : std::string("rate stream"),
+                     opt_.port, port_.device(), opt_.baud, opt_.out, port_.lock_path()));
     start_read();
     arm_progress();
     session_.start(now_time());
@@ -145,10 +170,15 @@ class LiveStream {
     if (!session_.message().empty()) line(session_.message());
     if (port_error_) line(*port_error_);
     switch (session_.outcome()) {
-      case StreamOutcome::completed: line(fmt::format("wrote {}", opt_.out)); return gyro::exit_code::ok;
-      case StreamOutcome::stopped: line(fmt::format("kept {}", files_.partial_path())); return gyro::exit_code::stopped;
+      case StreamOutcome::completed:
+        line(fmt::format("wrote {}", opt_.out));
+        return gyro::exit_code::ok;
+      case StreamOutcome::stopped:
+        line(fmt::format("kept {}", files_.partial_path()));
+        return gyro::exit_code::stopped;
       default:
-        if (std::filesystem::exists(files_.partial_path())) line(fmt::format("kept {}", files_.partial_path()));
+        if (std::filesystem::exists(files_.partial_path()))
+          line(fmt::format("kept {}", files_.partial_path()));
         return gyro::exit_code::failed;
     }
   }
@@ -238,6 +268,12 @@ class LiveStream {
 
 /// Runs the parsed subcommand (its options checked here first).
 int run_stream(StreamOptions& opt) {
+  auto channels = ImuChannels::parse(opt.channels);
+  if (!channels) {
+    line(fmt::format("--channels: {}", channels.error().message));
+    return gyro::exit_code::usage;
+  }
+  opt.config.channels = *channels;
   if (auto ok = validate(opt.config); !ok) {
     line(ok.error().message);
     return gyro::exit_code::usage;
@@ -274,8 +310,9 @@ apps::Subcommand add_stream_command(CLI::App& parent) {
   StreamOptions& opt = *state;
   CLI::App& app = *parent.add_subcommand(
       "stream",
-      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval) from a still "
-      "sensor into a CSV that `gyro-report allan` reads (docs/capture.md, docs/allan.md)");
+      "gyro-capture stream: records the firmware's raw rate stream (GYRO_ZOUT every interval), or with "
+      "--channels any channels of the sensor, from a still sensor into a CSV that `gyro-report allan` reads "
+      "(docs/capture.md, docs/allan.md)");
   app.add_option("--port", opt.port, "serial port of the device (or the virtual rig's --link)")
       ->capture_default_str();
   app.add_option("--baud", opt.baud, "serial speed")->capture_default_str();
@@ -286,6 +323,13 @@ apps::Subcommand add_stream_command(CLI::App& parent) {
       ->capture_default_str();
   app.add_option("--stream-interval-us", opt.config.interval_us,
                  "time between samples, 1000..60000 us (1 ms fills 61 % of 115200 baud)")
+      ->capture_default_str();
+  app.add_option(
+         "--channels", opt.channels,
+         "channels to record, comma-separated, from gx,gy,gz,ax,ay,az,temp (one column each, in that "
+         "order: deg/s, g, deg C). gz alone is the rate stream file (command S, 7 bytes a slot); any "
+         "other set is an IMU stream file (command M, 19 bytes a slot: at 115200 baud 2 ms or slower, "
+         "1 ms needs --stream-baud 500000)")
       ->capture_default_str();
   app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")
       ->capture_default_str();

@@ -10,14 +10,22 @@ namespace {
 
 std::string status_text(std::uint8_t status) {
   switch (status) {
-    case wire::kStatusOk: return "ok";
-    case wire::kStatusUnknownCommand: return "unknown command (firmware without a rate stream?)";
-    case wire::kStatusBadCrc: return "bad CRC";
-    case wire::kStatusTruncated: return "truncated";
-    case wire::kStatusOutOfRange: return "interval out of range";
-    case wire::kStatusBusy: return "busy";
-    case wire::kStatusSensorFault: return "sensor fault (the MPU6050 does not answer on I2C)";
-    default: return fmt::format("status {}", status);
+    case wire::kStatusOk:
+      return "ok";
+    case wire::kStatusUnknownCommand:
+      return "unknown command (firmware without a rate stream?)";
+    case wire::kStatusBadCrc:
+      return "bad CRC";
+    case wire::kStatusTruncated:
+      return "truncated";
+    case wire::kStatusOutOfRange:
+      return "interval out of range";
+    case wire::kStatusBusy:
+      return "busy";
+    case wire::kStatusSensorFault:
+      return "sensor fault (the MPU6050 does not answer on I2C)";
+    default:
+      return fmt::format("status {}", status);
   }
 }
 
@@ -25,13 +33,14 @@ std::string status_text(std::uint8_t status) {
 
 Result<void> validate(const StreamConfig& c) {
   if (c.interval_us < wire::kMinIntervalUs || c.interval_us > wire::kMaxIntervalUs)
-    return make_error(Errc::invalid_argument, fmt::format("--stream-interval-us must be in {}..{}, got {}",
-                                                          wire::kMinIntervalUs, wire::kMaxIntervalUs,
-                                                          c.interval_us));
+    return make_error(Errc::invalid_argument,
+                      fmt::format("--stream-interval-us must be in {}..{}, got {}", wire::kMinIntervalUs,
+                                  wire::kMaxIntervalUs, c.interval_us));
   if (!(c.seconds > 0.0) || !std::isfinite(c.seconds) || c.seconds > 1e7)
-    return make_error(Errc::invalid_argument, fmt::format("--seconds must be in (0, 1e7], got {}", c.seconds));
-  if (c.identify_attempts < 1)
-    return make_error(Errc::invalid_argument, "identify_attempts must be >= 1");
+    return make_error(Errc::invalid_argument,
+                      fmt::format("--seconds must be in (0, 1e7], got {}", c.seconds));
+  if (c.channels.empty()) return make_error(Errc::invalid_argument, "--channels: give at least one channel");
+  if (c.identify_attempts < 1) return make_error(Errc::invalid_argument, "identify_attempts must be >= 1");
   if (c.command_timeout <= Duration::zero() || c.silence_limit <= Duration::zero())
     return make_error(Errc::invalid_argument, "timeouts must be > 0");
   return {};
@@ -52,9 +61,18 @@ void StreamSession::send_identify(Time now) {
   deadline_ = now + config_.command_timeout;
 }
 
+std::uint8_t StreamSession::stream_command_byte() const noexcept {
+  return config_.imu() ? wire::kCommandImuStream : wire::kCommandStream;
+}
+
 void StreamSession::send_stream_command(std::uint16_t interval_us, Time now) {
+  static_assert(wire::kStreamCommandSize == wire::kImuStreamCommandSize);
   std::uint8_t cmd[wire::kStreamCommandSize];
-  wire::encode_stream_command(interval_us, cmd);
+  if (config_.imu()) {
+    wire::encode_imu_stream_command(interval_us, cmd);
+  } else {
+    wire::encode_stream_command(interval_us, cmd);
+  }
   host_.send(cmd);
   deadline_ = now + config_.command_timeout;
 }
@@ -77,23 +95,30 @@ void StreamSession::on_frame(const DecodedFrame& f, Time now) {
         s.interval_us = config_.interval_us;
         s.lsb_per_dps = static_cast<double>(wire::sensitivity_x10(id->fs_sel)) / 10.0;
         s.identity = *id;
-        assembler_.emplace(config_.interval_us, s.lsb_per_dps);
+        s.channels = config_.channels;
+        if (config_.imu()) {
+          imu_assembler_.emplace(config_.interval_us);
+        } else {
+          assembler_.emplace(config_.interval_us, s.lsb_per_dps);
+        }
         if (auto ok = host_.begin(s); !ok) {
           fail(ok.error().message);
           return;
         }
         begun_ = true;
-        host_.note(fmt::format("firmware {}.{}.{}, FS_SEL {} ({} LSB per deg/s): streaming every {} us for {} s",
-                               id->fw_major, id->fw_minor, id->fw_patch, id->fs_sel, s.lsb_per_dps,
-                               config_.interval_us, config_.seconds));
+        host_.note(
+            fmt::format("firmware {}.{}.{}, FS_SEL {} ({} LSB per deg/s): streaming {} every {} us for {} s",
+                        id->fw_major, id->fw_minor, id->fw_patch, id->fs_sel, s.lsb_per_dps,
+                        config_.channels.list(), config_.interval_us, config_.seconds));
         phase_ = StreamPhase::starting;
         send_stream_command(config_.interval_us, now);
       }
       return;
     case StreamPhase::starting:
-      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == wire::kCommandStream) {
+      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == stream_command_byte()) {
         if (a->status != wire::kStatusOk) {
-          fail(fmt::format("the device refused the rate stream: {}", status_text(a->status)));
+          fail(fmt::format("the device refused the {} stream: {}", config_.imu() ? "IMU" : "rate",
+                           status_text(a->status)));
           return;
         }
         phase_ = StreamPhase::streaming;
@@ -102,20 +127,34 @@ void StreamSession::on_frame(const DecodedFrame& f, Time now) {
       }
       return;  // rate frames before the ack are an older stream's
     case StreamPhase::streaming:
-      if (const auto* r = std::get_if<wire::RateFrame>(&f.frame)) {
+      if (const auto* r = std::get_if<wire::RateFrame>(&f.frame); r && !config_.imu()) {
         take(*r, now);
+      } else if (const auto* m = std::get_if<wire::ImuFrame>(&f.frame); m && config_.imu()) {
+        take(*m, now);
       } else if (const auto* a = std::get_if<wire::AckFrame>(&f.frame);
-                 a && a->command == wire::kCommandStream && a->status == wire::kStatusSensorFault) {
+                 a && a->command == stream_command_byte() && a->status == wire::kStatusSensorFault) {
         fail(fmt::format("the stream ended after {} slots: {}", slots_, status_text(a->status)));
       }
       return;
     case StreamPhase::stopping:
-      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == wire::kCommandStream) {
+      if (const auto* a = std::get_if<wire::AckFrame>(&f.frame); a && a->command == stream_command_byte()) {
         finish(StreamOutcome::completed, {});
       }
       return;  // frames after the last slot are not recorded
-    case StreamPhase::finished: return;
+    case StreamPhase::finished:
+      return;
   }
+}
+
+template <typename Sample>
+bool StreamSession::put(const Sample& s) {
+  if (auto ok = host_.write(s); !ok) {
+    fail(ok.error().message);
+    return false;
+  }
+  ++slots_;
+  if (s.lost) ++lost_;
+  return true;
 }
 
 void StreamSession::take(const wire::RateFrame& r, Time now) {
@@ -123,13 +162,22 @@ void StreamSession::take(const wire::RateFrame& r, Time now) {
   deadline_ = now + config_.silence_limit;
   for (const RateSample& s : assembler_->add(r)) {
     if (s.seq >= target_) break;
-    if (auto ok = host_.write(s); !ok) {
-      fail(ok.error().message);
-      return;
-    }
-    ++slots_;
-    if (s.lost) ++lost_;
+    if (!put(s)) return;
   }
+  after_slots(now);
+}
+
+void StreamSession::take(const wire::ImuFrame& m, Time now) {
+  last_frame_ = now;
+  deadline_ = now + config_.silence_limit;
+  for (const ImuSample& s : imu_assembler_->add(m)) {
+    if (s.seq >= target_) break;
+    if (!put(s)) return;
+  }
+  after_slots(now);
+}
+
+void StreamSession::after_slots(Time now) {
   if (slots_ >= target_) {
     phase_ = StreamPhase::stopping;
     send_stream_command(0, now);
@@ -148,17 +196,23 @@ void StreamSession::on_timer(Time now) {
       send_identify(now);
       return;
     case StreamPhase::starting:
-      fail("the device did not answer the rate stream command (firmware without a rate stream?)");
+      fail(config_.imu()
+               ? "the device did not answer the IMU stream command (firmware without 'M'? record gz "
+                 "alone with the rate stream)"
+               : "the device did not answer the rate stream command (firmware without a rate stream?)");
       return;
     case StreamPhase::streaming:
-      fail(fmt::format("the device stopped streaming: no rate frame for {} ms after {} slots",
-                       std::chrono::duration_cast<std::chrono::milliseconds>(config_.silence_limit).count(), slots_));
+      fail(fmt::format("the device stopped streaming: no {} frame for {} ms after {} slots",
+                       config_.imu() ? "IMU" : "rate",
+                       std::chrono::duration_cast<std::chrono::milliseconds>(config_.silence_limit).count(),
+                       slots_));
       return;
     case StreamPhase::stopping:
       host_.note("the device did not acknowledge the end of the stream; the recording is complete anyway");
       finish(StreamOutcome::completed, {});
       return;
-    case StreamPhase::finished: return;
+    case StreamPhase::finished:
+      return;
   }
 }
 
@@ -177,13 +231,15 @@ void StreamSession::finish(StreamOutcome outcome, std::string message) {
   message_ = std::move(message);
   deadline_.reset();
   if (outcome == StreamOutcome::failed && was_streaming) {
-    // Leave the device quiet for whoever opens the port next.
+    // Leave the device quiet for whoever opens the port next (interval 0
+    // of either command stops whichever stream runs).
     std::uint8_t cmd[wire::kStreamCommandSize];
     wire::encode_stream_command(0, cmd);
     host_.send(cmd);
   }
   if (begun_) {
-    if (auto ok = host_.end(outcome == StreamOutcome::completed, message_); !ok && outcome_ == StreamOutcome::completed) {
+    if (auto ok = host_.end(outcome == StreamOutcome::completed, message_);
+        !ok && outcome_ == StreamOutcome::completed) {
       outcome_ = StreamOutcome::failed;
       message_ = ok.error().message;
     }
@@ -200,6 +256,10 @@ StreamStats StreamSession::stats() const {
   if (assembler_) {
     s.received = assembler_->received();
     s.stale = assembler_->stale();
+  }
+  if (imu_assembler_) {
+    s.received = imu_assembler_->received();
+    s.stale = imu_assembler_->stale();
   }
   s.decoder = decoder_.stats();
   return s;

@@ -6,18 +6,22 @@
 //      bootloader takes 1-2 s): the IdentityFrame gives the firmware version
 //      and FS_SEL, hence the sensitivity (131 LSB per deg/s at FS_SEL 0); a
 //      device that reports a sensor fault is refused with that message;
-//   2. start the stream ('S' interval crc8) and wait for its AckFrame (a
-//      refusal names the status); RateFrames that arrive before the ack
-//      belong to an older stream and are ignored;
-//   3. record: every RateFrame goes through gyro::RateStreamAssembler (slot
-//      numbers unwrapped, lost slots as NaN rows, stale frames dropped) to the
-//      host, until `seconds` worth of slots are accounted for;
-//   4. stop the stream ('S' 0) and wait for its ack (or the command timeout),
-//      then the run ends complete.
-// It fails with a message when the device stops streaming (no RateFrame for
-// `silence_limit`), when it reports a sensor fault (Ack 'S' status 6), or when
-// identify or the start is never answered. stop() (a signal, the operator)
-// sends 'S' 0 and ends the run as not complete, so the file stays .partial.
+//   2. start the stream and wait for its AckFrame (a refusal names the
+//      status): GYRO_ZOUT alone ('S' interval crc8, RateFrames) when the
+//      channels are gz alone, else every channel ('M' interval crc8,
+//      ImuFrames, of which the host keeps the chosen channels); frames that
+//      arrive before the ack belong to an older stream and are ignored;
+//   3. record: every frame goes through gyro::RateStreamAssembler or
+//      gyro::ImuStreamAssembler (slot numbers unwrapped, lost slots as NaN
+//      rows, stale frames dropped) to the host, until `seconds` worth of
+//      slots are accounted for;
+//   4. stop the stream ('S' 0 or 'M' 0) and wait for its ack (or the command
+//      timeout), then the run ends complete.
+// It fails with a message when the device stops streaming (no stream frame
+// for `silence_limit`), when it reports a sensor fault (Ack 'S' or 'M' status
+// 6), or when identify or the start is never answered. stop() (a signal, the
+// operator) stops the stream and ends the run as not complete, so the file
+// stays .partial.
 //
 // Driven like Session (session.h): start(now), on_bytes(bytes, now),
 // on_timer(now) when next_deadline() is reached, stop(reason, now). It acts
@@ -33,6 +37,7 @@
 #include <vector>
 
 #include "gyro/frame_decoder.h"
+#include "gyro/imu_log.h"
 #include "gyro/rate_log.h"
 #include "gyro/result.h"
 #include "schedule.h"
@@ -45,8 +50,14 @@ struct StreamConfig {
   double seconds = 600;              ///< length of the recording (device time), > 0
   Duration command_timeout = std::chrono::milliseconds(500);  ///< identify / ack wait
   int identify_attempts = 8;                                  ///< identify requests before giving up
-  /// The stream has stopped when no RateFrame arrives for this long.
+  /// The stream has stopped when no stream frame arrives for this long.
   Duration silence_limit = std::chrono::seconds(1);
+  /// The channels to record (not empty): gz alone is the rate stream ('S'),
+  /// any other set the IMU stream ('M').
+  ImuChannels channels = ImuChannels().with(ImuChannel::gz);
+
+  /// Whether the channels need the IMU stream.
+  [[nodiscard]] bool imu() const noexcept { return channels != ImuChannels().with(ImuChannel::gz); }
 };
 
 /// Checks a configuration; invalid_argument names the offending option.
@@ -57,6 +68,9 @@ struct StreamStart {
   std::uint16_t interval_us = 0;
   double lsb_per_dps = 0;  ///< from FS_SEL
   wire::IdentityFrame identity{};
+  /// The channels; an IMU stream file (gyro/imu_log.h) unless gz alone (a
+  /// rate stream file, gyro/rate_log.h).
+  ImuChannels channels;
 };
 
 /// The side effects of a StreamSession.
@@ -64,7 +78,10 @@ class StreamHost {
  public:
   virtual void send(std::span<const std::uint8_t> bytes) = 0;
   virtual Result<void> begin(const StreamStart& start) = 0;
+  /// A slot of the rate stream (channels gz alone).
   virtual Result<void> write(const RateSample& sample) = 0;
+  /// A slot of the IMU stream (any other channel set).
+  virtual Result<void> write(const ImuSample& sample) = 0;
   /// The recording ended; `completed` false keeps it partial.
   virtual Result<void> end(bool completed, std::string_view reason) = 0;
   virtual void note(std::string_view text) = 0;
@@ -82,9 +99,9 @@ enum class StreamOutcome { none, completed, stopped, failed };
 struct StreamStats {
   std::uint64_t slots = 0;     ///< slots written (received + lost)
   std::uint64_t target = 0;    ///< slots the recording needs
-  std::uint64_t received = 0;  ///< RateFrames taken
+  std::uint64_t received = 0;  ///< stream frames taken
   std::uint64_t lost = 0;      ///< slots written as lost (their frame never arrived)
-  std::uint64_t stale = 0;     ///< RateFrames behind the expected slot
+  std::uint64_t stale = 0;     ///< stream frames behind the expected slot
   FrameDecoderStats decoder;   ///< resyncs, CRC failures, ...
 };
 
@@ -111,6 +128,12 @@ class StreamSession {
   void send_identify(Time now);
   void send_stream_command(std::uint16_t interval_us, Time now);
   void take(const wire::RateFrame& r, Time now);
+  void take(const wire::ImuFrame& m, Time now);
+  /// Writes one slot (false when the session failed); counts it.
+  template <typename Sample>
+  bool put(const Sample& s);
+  void after_slots(Time now);
+  [[nodiscard]] std::uint8_t stream_command_byte() const noexcept;
   void finish(StreamOutcome outcome, std::string message);
   void fail(std::string message);
 
@@ -118,6 +141,7 @@ class StreamSession {
   StreamHost& host_;
   FrameDecoder decoder_;
   std::optional<RateStreamAssembler> assembler_;
+  std::optional<ImuStreamAssembler> imu_assembler_;
   StreamPhase phase_ = StreamPhase::identifying;
   StreamOutcome outcome_ = StreamOutcome::none;
   std::string message_;
