@@ -6,7 +6,11 @@ against the virtual rig (the real firmware in simavr).
    file (docs/formats.md) with one column per channel and its unit, every
    slot, the model's gravity on +Z, its gyro biases and a die temperature.
 2. Some channels (`temp,gx`): only those columns, in the fixed order.
-3. Bad --channels: a command-line error (2) naming the item.
+3. Every channel at 1 kHz with --stream-baud 500000 for 3 simulated
+   seconds: no lost slot, the file's baud is 500000, keep-alive requests
+   went out, the rig saw the firmware switch to 500000 and back to 115200
+   at the end (so a recording right after at 115200 works at once).
+4. Bad --channels and --stream-baud: a command-line error (2) naming them.
 """
 import os
 import subprocess
@@ -71,10 +75,43 @@ def main():
                 check(header == ["seq", "t_s", "gx_dps", "temp_c"] and meta.get("channels") == "gx,temp",
                       f"the chosen columns in the fixed order ({header}, {meta.get('channels')})")
                 check(len(rows) == 500 and all(r["gx_dps"] != "nan" for r in rows), f"500 slots ({len(rows)})")
+
+            # 3. 1 kHz, every channel, at 500000 baud.
+            p = subprocess.run(stream_cmd(a.capture, rig, tmp, "fast.csv", "--seconds", "3", "--channels",
+                                          "gx,gy,gz,ax,ay,az,temp", "--stream-interval-us", "1000",
+                                          "--stream-baud", "500000"),
+                               stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120)
+            check(p.returncode == 0, f"1 kHz at 500000 baud completes (rc {p.returncode}: {p.stderr[-600:]})")
+            if p.returncode == 0:
+                meta, header, rows, _ = read_log(os.path.join(tmp, "fast.csv"))
+                check(header == ["seq", "t_s"] + ALL and meta.get("baud") == "500000"
+                      and meta.get("interval_us") == "1000", f"every channel, baud 500000 in the file ({meta})")
+                check(len(rows) == 3000 and [int(r["seq"]) for r in rows] == list(range(3000)),
+                      f"3000 slots of 1 ms, in order ({len(rows)})")
+                check(all(r[c] != "nan" for r in rows for c in ALL), "no slot lost at 1 kHz")
+                check("3000 of 3000 slots" in p.stderr and " 0 lost" in p.stderr, "the summary line")
+                check("the link is at 500000 baud" in p.stderr and "keep-alive" in p.stderr,
+                      "the switch and the keep-alives are reported")
+                check(p.stderr.rstrip().split("port at ")[-1].startswith("115200 baud"),
+                      "the device acknowledged the switch back, the port followed")
+            with open(rig.err.name) as f:
+                rig_log = f.read()
+            check("uart 500000 baud" in rig_log, "the firmware switched to 500000")
+            check(rig_log.rstrip().split("gyro-rig: uart ")[-1].startswith("117647 baud"),
+                  "and back to 115200 at the end")
+            p = subprocess.run(stream_cmd(a.capture, rig, tmp, "after.csv", "--seconds", "0.5"),
+                               stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=60)
+            check(p.returncode == 0, f"a recording at 115200 right after works (rc {p.returncode}: {p.stderr[-300:]})")
         finally:
             rig.stop()
 
-        # 3. Bad channel lists.
+        # 4. Bad options.
+        for args, word in ((["--stream-baud", "250000"], "--stream-baud"),
+                           (["--stream-baud", "500000", "--baud", "57600"], "--baud must be 115200")):
+            p = subprocess.run([a.capture, "stream", "--port", "/nonexistent", "--out", os.path.join(tmp, "x.csv"),
+                                *args], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=30)
+            check(p.returncode == 2 and word in p.stderr,
+                  f"{' '.join(args)} is refused naming '{word}' (rc {p.returncode}: {p.stderr.strip()})")
         for bad, word in (("gz,wz", "wz"), ("gz,gz", "twice"), ("", "empty")):
             p = subprocess.run([a.capture, "stream", "--port", "/nonexistent", "--out", os.path.join(tmp, "x.csv"),
                                 "--channels", bad], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
@@ -84,6 +121,7 @@ def main():
         h = subprocess.run([a.capture, "stream", "--help"], stdout=subprocess.PIPE, text=True, timeout=30)
         check(h.returncode == 0 and "--channels" in h.stdout and "gx,gy,gz,ax,ay,az,temp" in h.stdout,
               "stream --help explains --channels")
+        check("--stream-baud" in h.stdout and "500000" in h.stdout, "stream --help explains --stream-baud")
     return finish("test_rig_imu_stream")
 
 

@@ -4,6 +4,7 @@
 // it fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ using Bytes = std::vector<std::uint8_t>;
 class FakeStreamHost : public StreamHost {
  public:
   void send(std::span<const std::uint8_t> bytes) override { sent.emplace_back(bytes.begin(), bytes.end()); }
+  Result<void> set_baud(std::uint32_t baud) override {
+    if (fail_set_baud) return make_error(Errc::io_error, "tcsetattr: Invalid argument");
+    bauds.push_back(baud);
+    return {};
+  }
   Result<void> begin(const StreamStart& s) override {
     ++begins;
     start = s;
@@ -54,6 +60,8 @@ class FakeStreamHost : public StreamHost {
   int begins = 0, ends = 0;
   bool completed = false;
   std::optional<std::size_t> fail_write_at;
+  std::vector<std::uint32_t> bauds;  // the port's switches, in order
+  bool fail_set_baud = false;
 };
 
 template <typename Frame>
@@ -79,6 +87,19 @@ Bytes imu_ack(std::uint8_t status) {
 }
 Bytes imu(std::uint16_t seq, std::int16_t gz) {
   return bytes_of(w::ImuFrame{seq, {-120, 65, 16390}, -1700, {594, 6, gz}}, w::kImuFrameSize);
+}
+Bytes baud_ack(std::uint8_t status) {
+  return bytes_of(w::AckFrame{w::kCommandBaud, status}, w::kAckFrameSize);
+}
+Bytes temperature() { return bytes_of(w::TemperatureFrame{-1700, -1360, 1, 0}, w::kTemperatureFrameSize); }
+Bytes baud_command(std::uint32_t baud) {
+  Bytes b(w::kBaudCommandSize);
+  w::encode_baud_command(baud, b.data());
+  return b;
+}
+const Bytes kTemperatureRequest{w::kCommandTemperature};
+std::size_t count(const std::vector<Bytes>& sent, const Bytes& b) {
+  return static_cast<std::size_t>(std::count(sent.begin(), sent.end(), b));
 }
 Bytes imu_stream_command(std::uint16_t interval_us) {
   Bytes b(w::kImuStreamCommandSize);
@@ -314,6 +335,159 @@ TEST_F(StreamSessionTest, ARefusedImuStreamNamesIt) {
   EXPECT_NE(session->message().find("refused the IMU stream"), std::string::npos) << session->message();
 }
 
+// --- the fast baud ---------------------------------------------------------
+
+class FastStreamTest : public StreamSessionTest {
+ protected:
+  FastStreamTest() {
+    config.channels = ImuChannels::all();
+    config.interval_us = 1000;
+    config.seconds = 3.0;
+    config.stream_baud = w::kBaudFast;
+  }
+  // Identify, switch, confirm, start: streaming at 500000.
+  void start_fast() {
+    session.emplace(config, host);
+    session->start(now);
+    feed(identity());
+    ASSERT_EQ(host.sent.back(), baud_command(w::kBaudFast)) << "B 500000 right after identify";
+    EXPECT_TRUE(host.bauds.empty()) << "the port waits for the Ack";
+    feed(baud_ack(w::kStatusOk));
+    ASSERT_EQ(host.bauds, std::vector<std::uint32_t>{w::kBaudFast});
+    EXPECT_EQ(host.sent.back(), kTemperatureRequest) << "the new speed is proven with a T";
+    EXPECT_EQ(host.begins, 0) << "no file before the link is proven";
+    feed(temperature());
+    EXPECT_EQ(host.start.switched_baud, w::kBaudFast);
+    EXPECT_EQ(host.sent.back(), imu_stream_command(1000));
+    feed(imu_ack(w::kStatusOk));
+    ASSERT_EQ(session->phase(), StreamPhase::streaming);
+  }
+};
+
+TEST_F(FastStreamTest, SwitchesAfterIdentifyKeepsTheLinkAliveAndSwitchesBackAtTheEnd) {
+  start_fast();
+  const std::size_t sent_before = host.sent.size();
+  for (std::uint16_t k = 0; k < 3000; ++k) {
+    now += milliseconds(1);
+    session->on_timer(now);
+    feed(imu(k, 1));
+    if (k == 1500) feed(temperature());  // a keep-alive's answer: not a slot
+  }
+  ASSERT_EQ(host.imu_samples.size(), 3000u);
+  EXPECT_EQ(session->stats().lost, 0u);
+  const std::vector<Bytes> during(host.sent.begin() + static_cast<std::ptrdiff_t>(sent_before),
+                                  host.sent.end());
+  // A T at 1, 2 and 3 s of the PC's clock (the last one just before the
+  // 3000th slot), never two for the same second.
+  EXPECT_EQ(count(during, kTemperatureRequest), 3u);
+  EXPECT_EQ(session->stats().keepalives, 3u);
+  EXPECT_EQ(host.sent.back(), imu_stream_command(0));
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->phase(), StreamPhase::restoring);
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+  EXPECT_EQ(host.bauds.size(), 1u) << "the port stays fast until the device acks";
+  feed(baud_ack(w::kStatusOk));
+  EXPECT_EQ(host.bauds, (std::vector<std::uint32_t>{w::kBaudFast, w::kBaudDefault}));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_TRUE(host.completed);
+}
+
+TEST_F(FastStreamTest, TheKeepAliveFollowsTheDevicesClockWhenItRunsAheadOfThePcs) {
+  // A rig running faster than the wall clock: 1 s of slots in no PC time.
+  start_fast();
+  for (std::uint16_t k = 0; k < 1000; ++k) feed(imu(k, 1));
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest);
+  EXPECT_EQ(session->stats().keepalives, 1u);
+}
+
+TEST_F(FastStreamTest, TheKeepAliveFollowsThePcsClockWhenTheDeviceIsSlow) {
+  config.silence_limit = std::chrono::seconds(2);
+  start_fast();
+  feed(imu(0, 1));
+  ASSERT_TRUE(session->next_deadline());
+  EXPECT_EQ(*session->next_deadline(), now + config.keepalive)
+      << "the keep-alive comes before the silence limit";
+  tick(config.keepalive);
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest);
+  EXPECT_EQ(session->phase(), StreamPhase::streaming);
+}
+
+TEST_F(FastStreamTest, NoAckForTheSwitchFailsWithThePortLeftAt115200) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("no acknowledgement of the switch to 500000 baud"), std::string::npos)
+      << session->message();
+  EXPECT_NE(session->message().find("--stream-baud"), std::string::npos) << session->message();
+  EXPECT_TRUE(host.bauds.empty());
+  EXPECT_EQ(host.begins, 0);
+}
+
+TEST_F(FastStreamTest, ARefusedSwitchFailsNamingWhy) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOutOfRange));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("refused the switch to 500000 baud"), std::string::npos)
+      << session->message();
+  EXPECT_TRUE(host.bauds.empty());
+}
+
+TEST_F(FastStreamTest, NoAnswerAtTheNewSpeedIsRetriedThenThePortGoesBackTo115200) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  feed(rate(3, 1));  // garbage that decodes: not the answer wanted
+  for (int i = 1; i < config.confirm_attempts; ++i) tick(config.command_timeout);
+  EXPECT_EQ(count(host.sent, kTemperatureRequest), static_cast<std::size_t>(config.confirm_attempts));
+  EXPECT_EQ(session->phase(), StreamPhase::confirming);
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("did not answer at that speed"), std::string::npos) << session->message();
+  EXPECT_NE(session->message().find("back at 115200 baud"), std::string::npos) << session->message();
+  EXPECT_EQ(host.bauds, (std::vector<std::uint32_t>{w::kBaudFast, w::kBaudDefault}));
+  EXPECT_EQ(host.begins, 0);
+}
+
+TEST_F(FastStreamTest, APortThatCannotSwitchFailsAndIsPutBack) {
+  host.fail_set_baud = true;
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("cannot switch the port to 500000 baud"), std::string::npos)
+      << session->message();
+}
+
+TEST_F(FastStreamTest, AStopAtTheFastBaudAsksTheDeviceBackTo115200) {
+  start_fast();
+  for (std::uint16_t k = 0; k < 10; ++k) feed(imu(k, 1));
+  session->stop("SIGTERM", now);
+  EXPECT_EQ(session->outcome(), StreamOutcome::stopped);
+  ASSERT_GE(host.sent.size(), 2u);
+  EXPECT_EQ(host.sent[host.sent.size() - 2], imu_stream_command(0));
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+}
+
+TEST_F(FastStreamTest, WithoutStreamBaudNothingIsSwitched) {
+  config.stream_baud = 0;
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.sent.back(), imu_stream_command(1000));
+  feed(imu_ack(w::kStatusOk));
+  for (std::uint16_t k = 0; k < 3000; ++k) feed(imu(k, 1));
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_EQ(count(host.sent, kTemperatureRequest), 0u);
+  EXPECT_TRUE(host.bauds.empty());
+}
+
 TEST(StreamConfig, ValidateNamesTheOption) {
   StreamConfig c;
   c.interval_us = 999;
@@ -332,6 +506,13 @@ TEST(StreamConfig, ValidateNamesTheOption) {
   EXPECT_NE(r.error().message.find("--channels"), std::string::npos);
   EXPECT_TRUE(validate(StreamConfig{}));
   EXPECT_FALSE(StreamConfig{}.imu()) << "gz alone by default: the rate stream";
+  c = StreamConfig{};
+  c.stream_baud = 250000;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--stream-baud"), std::string::npos);
+  c.stream_baud = w::kBaudFast;
+  EXPECT_TRUE(validate(c));
 }
 
 }  // namespace

@@ -135,6 +135,20 @@ void LockedPort::close_all() noexcept {
   lock_.reset();
 }
 
+Result<void> set_port_baud(int fd, int baud) {
+  speed_t speed{};
+  if (!baud_constant(baud, speed))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("{} baud: not a rate this system's termios knows", baud));
+  termios tio{};
+  if (::tcgetattr(fd, &tio) != 0)
+    return make_error(Errc::io_error, fmt::format("tcgetattr: {}", std::strerror(errno)));
+  if (::cfsetispeed(&tio, speed) != 0 || ::cfsetospeed(&tio, speed) != 0 ||
+      ::tcsetattr(fd, TCSADRAIN, &tio) != 0)
+    return make_error(Errc::io_error, fmt::format("cannot set {} baud: {}", baud, std::strerror(errno)));
+  return {};
+}
+
 std::optional<std::string> read_available(int fd, std::vector<std::uint8_t>& out) {
   std::array<std::uint8_t, 4096> buf{};
   for (;;) {

@@ -67,6 +67,12 @@ class LockedPort {
   std::string lock_path_;
 };
 
+/// Switches an open tty (a LockedPort's, or the descriptor it handed over)
+/// to `baud` (a termios rate, as for open()), in and out, once what was
+/// written has left (TCSADRAIN); the other settings stay. invalid_argument
+/// for a rate termios does not know, io_error naming the call that failed.
+Result<void> set_port_baud(int fd, int baud);
+
 /// Appends everything a non-blocking descriptor holds now to `out` (reads
 /// until EAGAIN, retrying EINTR). Returns nullopt when the port is still
 /// fine, else why it failed ("end of file", the errno text); the bytes read

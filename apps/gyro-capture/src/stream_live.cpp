@@ -42,6 +42,7 @@ struct StreamOptions {
   std::string lock_dir = "/run/lock";
   double progress_s = 1.0;
   std::string channels = "gz";  ///< --channels, parsed into config.channels
+  int stream_baud = 0;          ///< --stream-baud (0 or 115200: no switch)
   StreamConfig config;
 };
 
@@ -60,14 +61,18 @@ Clock::time_point to_clock(Time t) {
 /// file there (file_publish.h).
 class StreamFiles : public StreamHost {
  public:
-  StreamFiles(const StreamOptions& opt, std::function<void(std::span<const std::uint8_t>)> send)
-      : opt_(opt), send_(std::move(send)) {}
+  StreamFiles(const StreamOptions& opt, std::function<void(std::span<const std::uint8_t>)> send,
+              std::function<Result<void>(std::uint32_t)> set_baud)
+      : opt_(opt), send_(std::move(send)), set_baud_(std::move(set_baud)) {}
 
   void send(std::span<const std::uint8_t> bytes) override { send_(bytes); }
+  Result<void> set_baud(std::uint32_t baud) override { return set_baud_(baud); }
   Result<void> begin(const StreamStart& s) override {
     const wire::IdentityFrame& id = s.identity;
+    // The link's speed while the slots came (the fast one after a switch).
+    const std::uint32_t baud = s.switched_baud != 0 ? s.switched_baud : static_cast<std::uint32_t>(opt_.baud);
     std::vector<std::pair<std::string, std::string>> meta{{"port", opt_.port},
-                                                          {"baud", fmt::format("{}", opt_.baud)}};
+                                                          {"baud", fmt::format("{}", baud)}};
     meta.insert(meta.end(), opt_.adapter.begin(), opt_.adapter.end());
     meta.emplace_back("firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch));
     meta.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
@@ -129,6 +134,7 @@ class StreamFiles : public StreamHost {
 
   const StreamOptions& opt_;
   std::function<void(std::span<const std::uint8_t>)> send_;
+  std::function<Result<void>(std::uint32_t)> set_baud_;
   std::optional<RateLogWriter> writer_;     // channels gz alone
   std::optional<ImuLogWriter> imu_writer_;  // any other channel set
   std::optional<SyncPolicy> sync_;
@@ -143,7 +149,9 @@ class LiveStream {
         timer_(io_),
         progress_(io_),
         signals_(io_, SIGINT, SIGTERM),
-        files_(opt_, [this](std::span<const std::uint8_t> b) { send(b); }),
+        files_(
+            opt_, [this](std::span<const std::uint8_t> b) { send(b); },
+            [this](std::uint32_t baud) { return set_baud(baud); }),
         session_(opt_.config, files_) {
     serial_.assign(port_.release_fd());
   }
@@ -167,6 +175,8 @@ class LiveStream {
     line(fmt::format("{} of {} slots ({:.1f} s), {} received, {} lost, {} stale, {} resyncs, {} CRC failures",
                      st.slots, st.target, static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6,
                      st.received, st.lost, st.stale, st.decoder.resyncs, st.decoder.crc_failures));
+    if (opt_.config.stream_baud != 0)
+      line(fmt::format("{} keep-alive requests at the stream baud", st.keepalives));
     if (!session_.message().empty()) line(session_.message());
     if (port_error_) line(*port_error_);
     switch (session_.outcome()) {
@@ -188,6 +198,12 @@ class LiveStream {
     boost::system::error_code ec;
     asio::write(serial_, asio::buffer(bytes.data(), bytes.size()), ec);
     if (ec && !port_error_) port_error_ = fmt::format("{}: write failed: {}", opt_.port, ec.message());
+  }
+
+  Result<void> set_baud(std::uint32_t baud) {
+    auto ok = set_port_baud(serial_.native_handle(), static_cast<int>(baud));
+    if (ok) line(fmt::format("{}: port at {} baud", opt_.port, baud));
+    return ok;
   }
 
   void start_read() {
@@ -274,6 +290,21 @@ int run_stream(StreamOptions& opt) {
     return gyro::exit_code::usage;
   }
   opt.config.channels = *channels;
+  if (opt.stream_baud == static_cast<int>(wire::kBaudDefault)) opt.stream_baud = 0;  // no switch
+  if (opt.stream_baud != 0) {
+    if (opt.stream_baud != static_cast<int>(wire::kBaudFast)) {
+      line(fmt::format("--stream-baud: must be {} (or {}: no switch), got {}", wire::kBaudFast,
+                       wire::kBaudDefault, opt.stream_baud));
+      return gyro::exit_code::usage;
+    }
+    if (opt.baud != static_cast<int>(wire::kBaudDefault)) {
+      line(fmt::format(
+          "--stream-baud: the switch starts from the device's {} baud, so --baud must be {} (got {})",
+          wire::kBaudDefault, wire::kBaudDefault, opt.baud));
+      return gyro::exit_code::usage;
+    }
+    opt.config.stream_baud = static_cast<std::uint32_t>(opt.stream_baud);
+  }
   if (auto ok = validate(opt.config); !ok) {
     line(ok.error().message);
     return gyro::exit_code::usage;
@@ -330,6 +361,13 @@ apps::Subcommand add_stream_command(CLI::App& parent) {
          "order: deg/s, g, deg C). gz alone is the rate stream file (command S, 7 bytes a slot); any "
          "other set is an IMU stream file (command M, 19 bytes a slot: at 115200 baud 2 ms or slower, "
          "1 ms needs --stream-baud 500000)")
+      ->capture_default_str();
+  app.add_option(
+         "--stream-baud", opt.stream_baud,
+         "switch the link to 500000 baud for the stream (command B; --baud must be 115200): the device "
+         "acks at 115200, both ends switch, a T every second keeps the link (the device falls back to "
+         "115200 after 3 s without a command), and 115200 is restored at the end. No acknowledgement "
+         "or no answer at 500000: exit 1, the port back at 115200. Default 0: no switch")
       ->capture_default_str();
   app.add_option("--lock-dir", opt.lock_dir, "directory of the port's lock file (LCK..<name>)")
       ->capture_default_str();

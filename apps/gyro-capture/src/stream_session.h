@@ -17,6 +17,18 @@
 //      slots are accounted for;
 //   4. stop the stream ('S' 0 or 'M' 0) and wait for its ack (or the command
 //      timeout), then the run ends complete.
+// With `stream_baud` (wire::kBaudFast), between 1 and 2 the link is switched
+// (docs/protocol.md, "Baud `B`"): 'B' 500000 at the port's 115200, its
+// AckFrame comes at the old speed, then the host switches its port
+// (StreamHost::set_baud) and the device must answer a 'T' at the new one
+// (retried: bytes that cross while the two ends differ are garbled). No Ack,
+// a refusal, or no answer at the new speed fail the recording with the
+// reason, the port back at 115200 (the device, if it switched, falls back by
+// itself after wire::kBaudFallbackMs without a valid command). While fast,
+// a 'T' goes out every `keepalive` of the PC's clock and every `keepalive`
+// worth of slots (the device's clock: a rig running faster than the wall
+// clock must not reach the fallback), and after the stop 'B' 115200 puts
+// both ends back (not waited for when the recording failed or was stopped).
 // It fails with a message when the device stops streaming (no stream frame
 // for `silence_limit`), when it reports a sensor fault (Ack 'S' or 'M' status
 // 6), or when identify or the start is never answered. stop() (a signal, the
@@ -56,6 +68,15 @@ struct StreamConfig {
   /// any other set the IMU stream ('M').
   ImuChannels channels = ImuChannels().with(ImuChannel::gz);
 
+  /// The link's speed for the stream: 0 none (the port's speed throughout),
+  /// or wire::kBaudFast (the port must be at wire::kBaudDefault).
+  std::uint32_t stream_baud = 0;
+  /// At the stream baud, the longest time without a command to the device
+  /// (well inside wire::kBaudFallbackMs).
+  Duration keepalive = std::chrono::seconds(1);
+  /// 'T's sent at the new speed before the switch is given up.
+  int confirm_attempts = 4;
+
   /// Whether the channels need the IMU stream.
   [[nodiscard]] bool imu() const noexcept { return channels != ImuChannels().with(ImuChannel::gz); }
 };
@@ -71,12 +92,16 @@ struct StreamStart {
   /// The channels; an IMU stream file (gyro/imu_log.h) unless gz alone (a
   /// rate stream file, gyro/rate_log.h).
   ImuChannels channels;
+  /// The link's speed during the stream when it was switched (0: the port's).
+  std::uint32_t switched_baud = 0;
 };
 
 /// The side effects of a StreamSession.
 class StreamHost {
  public:
   virtual void send(std::span<const std::uint8_t> bytes) = 0;
+  /// Switches the port to `baud` (bytes already sent go at the old speed).
+  virtual Result<void> set_baud(std::uint32_t baud) = 0;
   virtual Result<void> begin(const StreamStart& start) = 0;
   /// A slot of the rate stream (channels gz alone).
   virtual Result<void> write(const RateSample& sample) = 0;
@@ -91,18 +116,28 @@ class StreamHost {
 };
 
 /// Where the recording is.
-enum class StreamPhase { identifying, starting, streaming, stopping, finished };
+enum class StreamPhase {
+  identifying,
+  switching,   ///< 'B' sent, waiting for its Ack at the old speed
+  confirming,  ///< port switched, waiting for an answer at the new speed
+  starting,
+  streaming,
+  stopping,
+  restoring,  ///< 'B' 115200 sent after the stop, waiting for its Ack
+  finished
+};
 /// How it ended.
 enum class StreamOutcome { none, completed, stopped, failed };
 
 /// Counters for progress lines and the summary.
 struct StreamStats {
-  std::uint64_t slots = 0;     ///< slots written (received + lost)
-  std::uint64_t target = 0;    ///< slots the recording needs
-  std::uint64_t received = 0;  ///< stream frames taken
-  std::uint64_t lost = 0;      ///< slots written as lost (their frame never arrived)
-  std::uint64_t stale = 0;     ///< stream frames behind the expected slot
-  FrameDecoderStats decoder;   ///< resyncs, CRC failures, ...
+  std::uint64_t slots = 0;       ///< slots written (received + lost)
+  std::uint64_t target = 0;      ///< slots the recording needs
+  std::uint64_t received = 0;    ///< stream frames taken
+  std::uint64_t lost = 0;        ///< slots written as lost (their frame never arrived)
+  std::uint64_t stale = 0;       ///< stream frames behind the expected slot
+  std::uint64_t keepalives = 0;  ///< 'T's sent to keep the fast link
+  FrameDecoderStats decoder;     ///< resyncs, CRC failures, ...
 };
 
 class StreamSession {
@@ -126,6 +161,18 @@ class StreamSession {
  private:
   void on_frame(const DecodedFrame& f, Time now);
   void send_identify(Time now);
+  void send_baud(std::uint32_t baud, Time now);
+  void send_keepalive(Time now);
+  /// The next keep-alive: `keepalive` from now, or that much of slots.
+  void arm_keepalive(Time now);
+  void send_confirm(Time now);
+  void begin_and_start(Time now);
+  /// The stream's stop was acknowledged (or timed out): restore the baud, or finish.
+  void after_stop(Time now);
+  /// Puts the port back at wire::kBaudDefault (a failure is a note).
+  void back_to_default();
+  /// Puts the port back at wire::kBaudDefault, failing with `message`.
+  void fail_back_to_default(std::string message);
   void send_stream_command(std::uint16_t interval_us, Time now);
   void take(const wire::RateFrame& r, Time now);
   void take(const wire::ImuFrame& m, Time now);
@@ -152,6 +199,13 @@ class StreamSession {
   std::uint64_t lost_ = 0;
   std::uint64_t target_ = 0;
   Time last_frame_{};
+  wire::IdentityFrame identity_{};
+  double lsb_per_dps_ = 0;
+  int confirm_sent_ = 0;
+  bool fast_ = false;  // both ends at config_.stream_baud
+  std::optional<Time> keepalive_at_;
+  std::uint64_t keepalive_slot_ = 0;
+  std::uint64_t keepalives_ = 0;
 };
 
 }  // namespace gyro::capture
