@@ -474,6 +474,28 @@ TEST_F(FastStreamTest, AStopAtTheFastBaudAsksTheDeviceBackTo115200) {
   EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
 }
 
+TEST_F(FastStreamTest, AStopWhileTheNewSpeedIsBeingProvenAsksTheDeviceBackToo) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  ASSERT_EQ(session->phase(), StreamPhase::confirming);
+  session->stop("SIGINT", now);
+  EXPECT_EQ(session->outcome(), StreamOutcome::stopped);
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+}
+
+TEST_F(FastStreamTest, AFailureAfterThePortWentBackSendsNoMoreBaudCommands) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  for (int i = 0; i < config.confirm_attempts; ++i) tick(config.command_timeout);
+  ASSERT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest) << "nothing after the last try";
+  EXPECT_EQ(count(host.sent, baud_command(w::kBaudDefault)), 0u);
+}
+
 TEST_F(FastStreamTest, WithoutStreamBaudNothingIsSwitched) {
   config.stream_baud = 0;
   session.emplace(config, host);

@@ -147,6 +147,7 @@ void StreamSession::on_frame(const DecodedFrame& f, Time now) {
               fmt::format("cannot switch the port to {} baud: {}", config_.stream_baud, ok.error().message));
           return;
         }
+        port_fast_ = true;
         // The Ack's last stop bit has left the device before it switched:
         // from here on both ends are meant to be at the new speed. A 'T'
         // proves it (bytes that crossed while they differed are garbage).
@@ -289,6 +290,7 @@ void StreamSession::after_stop(Time now) {
 
 void StreamSession::back_to_default() {
   fast_ = false;
+  port_fast_ = false;
   if (auto ok = host_.set_baud(wire::kBaudDefault); !ok)
     host_.note(
         fmt::format("cannot put the port back at {} baud: {}", wire::kBaudDefault, ok.error().message));
@@ -296,6 +298,7 @@ void StreamSession::back_to_default() {
 
 void StreamSession::fail_back_to_default(std::string message) {
   fast_ = false;
+  port_fast_ = false;
   if (auto ok = host_.set_baud(wire::kBaudDefault); !ok) {
     message += fmt::format("; the port could not be put back at {} baud either: {}", wire::kBaudDefault,
                            ok.error().message);
@@ -389,7 +392,7 @@ void StreamSession::finish(StreamOutcome outcome, std::string message) {
     wire::encode_stream_command(0, cmd);
     host_.send(cmd);
   }
-  if (fast_) {
+  if (port_fast_) {
     // Failed or stopped at the fast baud: ask the device back to 115200 now
     // rather than leave the next program 3 s of garbage (not waited for).
     std::uint8_t cmd[wire::kBaudCommandSize];

@@ -202,7 +202,8 @@ class StreamSession {
   wire::IdentityFrame identity_{};
   double lsb_per_dps_ = 0;
   int confirm_sent_ = 0;
-  bool fast_ = false;  // both ends at config_.stream_baud
+  bool fast_ = false;       // both ends at config_.stream_baud (proven)
+  bool port_fast_ = false;  // the port at config_.stream_baud
   std::optional<Time> keepalive_at_;
   std::uint64_t keepalive_slot_ = 0;
   std::uint64_t keepalives_ = 0;
