@@ -436,6 +436,16 @@ TEST_F(FastStreamTest, ARefusedSwitchFailsNamingWhy) {
   EXPECT_TRUE(host.bauds.empty());
 }
 
+TEST_F(FastStreamTest, AFirmwareWithoutTheBaudCommandIsNamed) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusUnknownCommand));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("a firmware without B"), std::string::npos) << session->message();
+  EXPECT_NE(session->message().find("stays at 115200 baud"), std::string::npos) << session->message();
+}
+
 TEST_F(FastStreamTest, NoAnswerAtTheNewSpeedIsRetriedThenThePortGoesBackTo115200) {
   session.emplace(config, host);
   session->start(now);

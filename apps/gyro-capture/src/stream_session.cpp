@@ -138,7 +138,9 @@ void StreamSession::on_frame(const DecodedFrame& f, Time now) {
                           "without --stream-baud",
                           config_.stream_baud,
                           a->status == wire::kStatusOutOfRange ? std::string("a baud it does not make")
-                                                               : status_text(a->status),
+                          : a->status == wire::kStatusUnknownCommand
+                              ? std::string("unknown command: a firmware without B")
+                              : status_text(a->status),
                           wire::kBaudDefault));
           return;
         }
