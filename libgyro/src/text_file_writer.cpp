@@ -100,6 +100,24 @@ Result<void> TextFileWriter::flush(bool durable) {
   return {};
 }
 
+Result<void> TextFileWriter::write_at(std::uint64_t offset, std::string_view bytes) {
+  if (auto bad = unusable()) return *bad;
+  if (!push()) return *failure_;
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n =
+        ::pwrite(fd_, bytes.data() + done, bytes.size() - done, static_cast<off_t>(offset + done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      failure_ =
+          Error{Errc::io_error, fmt::format("{}: write failed: {}", path_.string(), errno_text(errno))};
+      return *failure_;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
 Result<void> TextFileWriter::close() {
   if (closed_) {
     if (failure_) return *failure_;

@@ -6,9 +6,11 @@
 // it, so a writer never reports success after losing data. Not installed.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "gyro/create_mode.h"
 #include "gyro/result.h"
@@ -39,6 +41,10 @@ class TextFileWriter {
   Result<void> push_if_full();
   /// Writes the buffer out now (and fsync when `durable`).
   Result<void> flush(bool durable);
+  /// Writes the buffer out, then overwrites `bytes.size()` bytes of the file
+  /// at `offset` (which must lie within what has been written), leaving the
+  /// file's end where it was. The same failure rules as every write.
+  Result<void> write_at(std::uint64_t offset, std::string_view bytes);
   /// Writes the buffer out and closes; the same outcome on a second call.
   Result<void> close();
   /// An error if the writer has failed or was closed (for a write).

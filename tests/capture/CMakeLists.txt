@@ -11,6 +11,8 @@ target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_D
 gyro_add_gtest(test_capture_port_lock SOURCES test_port_lock.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
+gyro_add_gtest(test_capture_session_temperature SOURCES test_session_temperature.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_session_temperature PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The run logs on disk: no-replace publish, no symlink followed, the fsyncs
 # (fsync() is interposed in this executable).

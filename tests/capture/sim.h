@@ -29,6 +29,7 @@ struct RecordedRun {
   std::vector<Reading> readings;
   std::optional<bool> completed;
   std::string reason;
+  std::vector<std::pair<std::string, std::string>> filled;  ///< fill_run_metadata, in order
 };
 
 /// Records everything the session asks of the host.
@@ -51,7 +52,7 @@ class FakeHost : public SessionHost {
     if (device) device(bytes);
   }
   Result<void> begin_run(const RunStart& run) override {
-    runs.push_back(RecordedRun{run, {}, std::nullopt, {}});
+    runs.push_back(RecordedRun{run, {}, std::nullopt, {}, {}});
     return {};
   }
   Result<void> write_reading(const Reading& r) override {
@@ -59,6 +60,10 @@ class FakeHost : public SessionHost {
       return make_error(Errc::io_error, "runs/x.csv.partial: No space left on device");
     }
     runs.back().readings.push_back(r);
+    return {};
+  }
+  Result<void> fill_run_metadata(std::string_view key, std::string_view value) override {
+    runs.back().filled.emplace_back(key, value);
     return {};
   }
   Result<void> end_run(bool completed, std::string_view reason) override {
@@ -101,6 +106,12 @@ class FakeDevice {
   /// MPU6050 at its DLPF, unless a test makes the sensor move.
   std::function<std::uint32_t(int)> spread_mlsb = [](int) { return 9000u; };
   int calibrations = 0;        ///< calibration reports sent
+  /// 'T': answered with a TemperatureFrame (TEMP_OUT at calibration k is
+  /// -1700 - k, now -1360 - temperatures), or, when false, as the firmware
+  /// before 'T' did (an unknown-command AckFrame); silent when `temp_silent`.
+  bool knows_temperature = true;
+  bool temp_silent = false;
+  int temperatures = 0;  ///< 'T's answered
   std::uint8_t header = wire::kHeaderPaper;
   std::uint8_t identity_flags = 0;  ///< flags of the IdentityFrame
   /// Flags of poll k's extended reply (a sensor fault, a restart).
@@ -167,7 +178,19 @@ class FakeDevice {
       return;
     }
     if (paper_only) return;
-    if (c == wire::kCommandIdentify) {
+    if (c == wire::kCommandTemperature) {
+      if (temp_silent) return;
+      if (!knows_temperature) {
+        wire::encode(wire::AckFrame{c, wire::kStatusUnknownCommand}, f);
+        reply(wire::kAckFrameSize);
+        return;
+      }
+      const auto cal = static_cast<std::int16_t>(calibrations > 0 ? -1700 - (calibrations - 1) : wire::kTempNotRead);
+      wire::encode(wire::TemperatureFrame{cal, static_cast<std::int16_t>(-1360 - temperatures++),
+                                          static_cast<std::uint8_t>(calibrations + 1), 0},
+                   f);
+      reply(wire::kTemperatureFrameSize);
+    } else if (c == wire::kCommandIdentify) {
       wire::encode(wire::IdentityFrame{1, 0, 0, 10, 5000, 0, 1, 0x68, identity_flags}, f);
       reply(wire::kIdentityFrameSize);
     } else if (c == wire::kCommandCalibrate && bytes.size() == wire::kCalibrateCommandSize) {

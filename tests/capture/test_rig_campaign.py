@@ -2,7 +2,7 @@
 """gyro-capture against the virtual rig (the real firmware in simavr).
 
 1. A small campaign (N = 10, 100, 1000; 2 rounds; 400 readings): six logs
-   with 400 rows and their metadata, the firmware's N changed between runs
+   with 400 rows and their metadata (the die temperatures of each run too), the firmware's N changed between runs
    (its calibration report says so), and gyro-report reads them.
 2. Faults through the rig's control FIFO during a run: garbage bytes
    (resynced and counted, the run completes), a stall (timeouts counted,
@@ -59,6 +59,12 @@ def main():
                 check(meta.get("firmware", "").startswith("gyro-drift "), f"N={n} r={r}: firmware identity")
                 check(header[-1] == "t_dev_s", f"N={n} r={r}: t_dev_s column")
                 biases[(n, r)] = float(meta["bias_dps"])
+                # The die temperature at the run's calibration and after its
+                # last reading (the 'T' after the run): the rig's default die
+                # sits at the ambient 25.3 C.
+                temps = [meta.get("temp_c_start", ""), meta.get("temp_c_end", "")]
+                check(all(t.replace(".", "", 1).lstrip("-").isdigit() and abs(float(t) - 25.3) < 3 for t in temps),
+                      f"N={n} r={r}: temp_c_start and temp_c_end near 25.3 C ({temps})")
                 t_dev = [float(x["t_dev_s"]) for x in rows]
                 check(all(b > a_ for a_, b in zip(t_dev, t_dev[1:])), f"N={n} r={r}: device time increases")
         # The rig's default Z bias is about +1.12 deg/s; larger N, a tighter estimate.

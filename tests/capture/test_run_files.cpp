@@ -189,3 +189,32 @@ TEST(RunFiles, CutShortRunIsFsynced) {
 
 }  // namespace
 }  // namespace gyro::capture
+
+namespace gyro::capture {
+namespace {
+
+TEST(RunFiles, ReservedTemperaturesAreFilledInPlaceBeforeThePublish) {
+  TempDir tmp;
+  RunFiles files(tmp.path, {{"port", "test"}});
+  RunStart run = run_10_1();
+  run.reserved = {{"temp_c_start", "unknown", 8}, {"temp_c_end", "unknown", 8}};
+  ASSERT_TRUE(files.begin(run));
+  for (std::uint64_t k = 0; k < 5; ++k) ASSERT_TRUE(files.write(reading(k)));
+  EXPECT_NE(read_file(tmp.path / "n10_r1.csv.partial").find("# temp_c_end: unknown \n"), std::string::npos)
+      << "a .partial cut here says unknown";
+  ASSERT_TRUE(files.fill("temp_c_start", "31.53"));
+  ASSERT_TRUE(files.fill("temp_c_end", "30.97"));
+  EXPECT_FALSE(files.fill("bias_dps", "1")) << "only a reserved key";
+  ASSERT_TRUE(files.end(true));
+  auto r = LogReader::open(tmp.path / "n10_r1.csv");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->info().get("temp_c_start"), "31.53");
+  EXPECT_EQ(r->info().get("temp_c_end"), "30.97");
+  auto rows = r->next_batch();
+  ASSERT_TRUE(rows);
+  EXPECT_EQ(rows->size(), 5u);
+  EXPECT_FALSE(files.fill("temp_c_end", "1")) << "no log open";
+}
+
+}  // namespace
+}  // namespace gyro::capture

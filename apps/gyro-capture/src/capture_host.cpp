@@ -82,6 +82,10 @@ Result<void> CaptureHost::begin_run(const RunStart& run) {
   return {};
 }
 
+Result<void> CaptureHost::fill_run_metadata(std::string_view key, std::string_view value) {
+  return files_.fill(key, value);
+}
+
 Result<void> CaptureHost::end_run(bool completed, std::string_view reason) {
   const auto partial = files_.current();
   auto ok = files_.end(completed);

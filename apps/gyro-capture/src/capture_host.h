@@ -69,6 +69,7 @@ class CaptureHost : public SessionHost {
     if (ok && on_reading) on_reading(reading);
     return ok;
   }
+  Result<void> fill_run_metadata(std::string_view key, std::string_view value) override;
   Result<void> end_run(bool completed, std::string_view reason) override;
   void prompt(std::string_view text) override {
     if (on_prompt) on_prompt(text);

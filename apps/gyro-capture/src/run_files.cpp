@@ -107,7 +107,8 @@ Result<void> RunFiles::begin(const RunStart& run) {
   extended_ = run.extended;
   // exclusive: whatever appeared at the name since move_aside (a symlink
   // planted there) is refused, never followed or truncated.
-  auto writer = LogWriter::create(partial_, run.samples, run.round, meta, columns, CreateMode::exclusive);
+  auto writer =
+      LogWriter::create(partial_, run.samples, run.round, meta, columns, CreateMode::exclusive, run.reserved);
   if (!writer) return std::move(writer).error();
   if (auto ok = writer->flush(true); !ok) return ok;
   if (auto ok = sync_directory(dir_); !ok) return ok;
@@ -127,6 +128,11 @@ Result<void> RunFiles::write(const Reading& reading) {
   if (auto ok = writer_->flush(durable); !ok) return ok;
   if (durable) sync_->synced(now);
   return {};
+}
+
+Result<void> RunFiles::fill(std::string_view key, std::string_view value) {
+  if (!writer_) return make_error(Errc::invalid_argument, "no run log is open");
+  return writer_->fill_reserved(key, value);
 }
 
 Result<void> RunFiles::end(bool completed) {

@@ -77,6 +77,10 @@ class RunFiles {
   /// the final name exists (made by another process), a failed fsync or
   /// rename; the .partial stays then.
   Result<void> end(bool completed);
+  /// Fills a reserved entry of the open log (RunStart::reserved,
+  /// gyro::LogWriter::fill_reserved). invalid_argument when no log is open
+  /// or the key was not reserved; io_error as write().
+  Result<void> fill(std::string_view key, std::string_view value);
 
   /// The path being written, if a run is open.
   [[nodiscard]] std::optional<std::filesystem::path> current() const;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "gyro/imu_log.h"
 #include "stillness.h"
 
 namespace gyro::capture {
@@ -15,6 +16,15 @@ constexpr Duration kBusyRetry = std::chrono::milliseconds(200);
 constexpr Duration kCalibrationMargin = std::chrono::seconds(2);
 constexpr int kMaxRestarts = 3;                        // device restarts tolerated in one run
 constexpr std::size_t kMaxScheduleSamples = 1u << 20;  // schedule errors kept for the percentiles
+// The run's die temperatures: "unknown" until the T after the run, room for
+// "-40.00".."85.00" (the part's range) and more.
+constexpr std::size_t kTempWidth = 8;
+constexpr std::string_view kTempUnknown = "unknown";
+
+std::string temp_text(std::int16_t raw) {
+  if (raw == wire::kTempNotRead) return std::string(kTempUnknown);
+  return fmt::format("{:.2f}", gyro::temp_c(raw));
+}
 
 std::string status_name(std::uint8_t status) {
   switch (status) {
@@ -55,6 +65,8 @@ std::string_view phase_name(Phase phase) noexcept {
       return "prompting";
     case Phase::polling:
       return "polling";
+    case Phase::temperature:
+      return "temperature";
     case Phase::disconnected:
       return "disconnected";
     case Phase::finished:
@@ -252,6 +264,10 @@ void Session::begin_polling(Time now) {
   run.round = stats_.round;
   run.extended = extended_;
   run.metadata = run_metadata();
+  if (!config_.paper_firmware && config_.flush_before_request) {  // live, our firmware
+    run.reserved.push_back({"temp_c_start", std::string(kTempUnknown), kTempWidth});
+    run.reserved.push_back({"temp_c_end", std::string(kTempUnknown), kTempWidth});
+  }
   if (auto ok = host_.begin_run(run); !ok) {
     fail(ok.error().message);
     return;
@@ -323,7 +339,8 @@ void Session::close_window(Time now) {
 void Session::on_bytes(std::span<const std::uint8_t> bytes, Time now) {
   if (bytes.empty()) return;
   const bool listening = phase_ == Phase::identifying || phase_ == Phase::calibrate_ack ||
-                         phase_ == Phase::calibrating || (phase_ == Phase::polling && window_.is_open());
+                         phase_ == Phase::calibrating || phase_ == Phase::temperature ||
+                         (phase_ == Phase::polling && window_.is_open());
   if (!listening) {
     count_stale_bytes(bytes.size());
     return;
@@ -355,6 +372,8 @@ void Session::handle_frame(const Frame& frame, Time now) {
     backlog_.push_back(frame);
     return;
   }
+  // A recording's answers to the 'T' after each run: not replayed.
+  if (replay && std::holds_alternative<wire::TemperatureFrame>(frame)) return;
   switch (phase_) {
     case Phase::identifying:
       if (const auto* id = std::get_if<wire::IdentityFrame>(&frame)) {
@@ -460,6 +479,20 @@ void Session::handle_frame(const Frame& frame, Time now) {
       handle_poll_reply(frame, now);
       return;
     }
+    case Phase::temperature:
+      if (const auto* t = std::get_if<wire::TemperatureFrame>(&frame)) {
+        complete_run(t, now);
+      } else if (const auto* ack = std::get_if<wire::AckFrame>(&frame);
+                 ack && ack->command == wire::kCommandTemperature) {
+        temperature_unsupported_ = true;
+        host_.note(
+            "the firmware does not know 'T' (the die temperature): the logs' temp_c_start and "
+            "temp_c_end stay unknown");
+        complete_run(nullptr, now);
+      } else {
+        ++stats_.unexpected_frames;  // a late poll reply
+      }
+      return;
     default:
       ++stats_.unexpected_frames;
       return;
@@ -511,11 +544,40 @@ void Session::write_reading(const Reading& reading, Time now) {
   ++stats_.readings;
   stats_.last_t_s = reading.t_s;
   stats_.last_yaw_deg = reading.yaw_deg;
-  if (stats_.run_readings >= static_cast<std::uint64_t>(config_.readings)) {
-    finish_run(true, {}, now);
-    if (phase_ == Phase::finished) return;
-    next_run(now);
+  if (stats_.run_readings >= static_cast<std::uint64_t>(config_.readings)) run_readings_done(now);
+}
+
+void Session::run_readings_done(Time now) {
+  const bool live = config_.flush_before_request;
+  if (config_.paper_firmware || !live || temperature_unsupported_) {
+    complete_run(nullptr, now);
+    return;
   }
+  window_.abandon();
+  quiet_at_.reset();
+  count_stale_bytes(host_.flush_input());
+  decoder_.reset();
+  const std::uint8_t cmd = wire::kCommandTemperature;
+  host_.send(std::span<const std::uint8_t>(&cmd, 1));
+  phase_ = Phase::temperature;
+  phase_deadline_ = now + config_.command_timeout;
+}
+
+void Session::complete_run(const wire::TemperatureFrame* t, Time now) {
+  if (t && run_open_) {
+    // cal_temp_raw: read with the last sample of this run's calibration,
+    // where its t_s 0 is; temp_raw: now, after its last reading.
+    for (const auto& [key, raw] :
+         {std::pair{"temp_c_start", t->cal_temp_raw}, std::pair{"temp_c_end", t->temp_raw}}) {
+      if (auto ok = host_.fill_run_metadata(key, temp_text(raw)); !ok) {
+        fail(ok.error().message);
+        return;
+      }
+    }
+  }
+  finish_run(true, {}, now);
+  if (phase_ == Phase::finished) return;
+  next_run(now);
 }
 
 void Session::count_stale_bytes(std::size_t count) {
@@ -576,7 +638,8 @@ void Session::fail(std::string message) {
 
 void Session::stop(std::string_view reason) {
   if (phase_ == Phase::finished) return;
-  finish_run(false, std::string(reason), Time{});
+  // Waiting for the temperature, the run has all its readings: complete.
+  finish_run(phase_ == Phase::temperature, std::string(reason), Time{});
   if (phase_ == Phase::finished) return;  // closing failed
   phase_ = Phase::finished;
   outcome_ = Outcome::stopped;
@@ -585,7 +648,10 @@ void Session::stop(std::string_view reason) {
 
 void Session::link_lost(std::string_view reason) {
   if (phase_ == Phase::finished || phase_ == Phase::disconnected || phase_ == Phase::idle) return;
-  finish_run(false, std::string(reason), Time{});
+  // Waiting for the temperature, the run has all its readings: complete, and
+  // the campaign goes on with the next run when the port is back.
+  run_done_at_link_lost_ = phase_ == Phase::temperature;
+  finish_run(run_done_at_link_lost_, std::string(reason), Time{});
   if (phase_ == Phase::finished) return;
   ++stats_.disconnects;
   window_.abandon();
@@ -601,7 +667,8 @@ void Session::link_restored(Time now) {
                          stats_.samples, stats_.round));
   // The interrupted run (or the one about to start) is done again from its
   // calibration; a board that was reset or replugged is identified anew.
-  if (stats_.run_index >= 0) --stats_.run_index;
+  if (stats_.run_index >= 0 && !run_done_at_link_lost_) --stats_.run_index;
+  run_done_at_link_lost_ = false;
   if (config_.paper_firmware) {
     next_run(now);
   } else {
@@ -636,6 +703,7 @@ std::optional<Time> Session::next_deadline() const {
     case Phase::calibrate_ack:
     case Phase::calibrating:
     case Phase::busy_wait:
+    case Phase::temperature:
       return phase_deadline_;
     case Phase::polling: {
       Time t = schedule_->deadline();
@@ -650,7 +718,7 @@ std::optional<Time> Session::next_deadline() const {
 
 bool Session::awaiting_bytes() const noexcept {
   return phase_ == Phase::identifying || phase_ == Phase::calibrate_ack || phase_ == Phase::calibrating ||
-         (phase_ == Phase::polling && window_.is_open());
+         phase_ == Phase::temperature || (phase_ == Phase::polling && window_.is_open());
 }
 
 void Session::on_timer(Time now) {
@@ -683,6 +751,14 @@ void Session::on_timer(Time now) {
     case Phase::busy_wait:
       if (now < phase_deadline_) return;
       send_calibrate(now);
+      return;
+    case Phase::temperature:
+      if (now < phase_deadline_) return;
+      host_.note(
+          fmt::format("N={} round {}: no answer to 'T' (the die temperature): temp_c_start and "
+                      "temp_c_end stay unknown",
+                      stats_.samples, stats_.round));
+      complete_run(nullptr, now);
       return;
     case Phase::polling:
       if (quiet_at_ && now >= *quiet_at_) {

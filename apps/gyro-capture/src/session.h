@@ -14,7 +14,14 @@
 //      the readings' t_s and t_dev_s; max_consecutive_timeouts missing
 //      replies in a row fail the run, a device restart or replies that fall
 //      behind cut it and it is done again from its calibration);
-//   3. after `readings` readings the run is complete; the next one starts.
+//   3. after `readings` readings (our firmware, live) the die temperature is
+//      asked ('T'): the TemperatureFrame's TEMP_OUT at the run's calibration
+//      and now fill the log's temp_c_start and temp_c_end (reserved when the
+//      log was opened, "unknown" until then; no answer within
+//      command_timeout, or a firmware without 'T', leaves them "unknown");
+//      then the run is complete and the next one starts. A replay asks
+//      nothing (a recording's TemperatureFrames are skipped) and the paper's
+//      firmware has no 'T': their logs have neither key.
 // A calibration whose stillness (the sd of its N samples) is above the limit
 // (SessionConfig::max_stillness_sd_dps; stillness.h) moved: it is rejected,
 // counted, and the device recalibrates, up to calibration_retries times;
@@ -42,6 +49,7 @@
 #include <utility>
 #include <vector>
 
+#include "gyro/log.h"
 #include "gyro/poll_window.h"
 #include "gyro/result.h"
 #include "reply_decoder.h"
@@ -61,6 +69,10 @@ struct RunStart {
   /// Metadata the session knows (interval_ms, firmware, bias, ...), in
   /// order; the host adds its own (port, baud, started_at).
   std::vector<std::pair<std::string, std::string>> metadata;
+  /// Metadata known only at the end of the run (temp_c_start, temp_c_end),
+  /// written with their initial value and filled by
+  /// SessionHost::fill_run_metadata() before end_run().
+  std::vector<gyro::ReservedMetadata> reserved;
 };
 
 /// The outside world, as the session sees it.
@@ -76,6 +88,14 @@ class SessionHost {
   virtual Result<void> begin_run(const RunStart& run) = 0;
   /// Append a reading to the open log. An error fails the campaign.
   virtual Result<void> write_reading(const Reading& reading) = 0;
+  /// A reserved entry of the open run's log (RunStart::reserved) is known:
+  /// `value` fits its width. An error fails the campaign. The default does
+  /// nothing (hosts without files).
+  virtual Result<void> fill_run_metadata(std::string_view key, std::string_view value) {
+    (void)key;
+    (void)value;
+    return {};
+  }
   /// The run ends: close the log; `completed` says whether it has all its
   /// readings (then it gets its final name) or was cut short (`reason`).
   virtual Result<void> end_run(bool completed, std::string_view reason) = 0;
@@ -99,6 +119,7 @@ enum class Phase {
   busy_wait,      ///< the device said busy; resending soon
   prompting,      ///< waiting for the operator's confirm()
   polling,        ///< the run's readings
+  temperature,    ///< the run's readings are in; waiting for the TemperatureFrame
   disconnected,   ///< the port is gone; waiting for link_restored()
   finished,       ///< done (see outcome())
 };
@@ -212,6 +233,11 @@ class Session {
   void write_reading(const Reading& reading, Time now);
   void count_stale_bytes(std::size_t count);
   void finish_run(bool completed, std::string reason, Time now);
+  /// The run has its readings: ask the temperature (live, our firmware) or
+  /// complete it now.
+  void run_readings_done(Time now);
+  /// Fills the temperatures (when known) and completes the run.
+  void complete_run(const wire::TemperatureFrame* t, Time now);
   void fail(std::string message);
   void next_run(Time now);
   std::vector<std::pair<std::string, std::string>> run_metadata() const;
@@ -235,9 +261,11 @@ class Session {
   bool extended_ = false;
   std::optional<wire::IdentityFrame> identity_;
   std::optional<wire::CalibrationFrame> calibration_;
-  int rejections_ = 0;                   ///< calibrations rejected for the current run
-  std::vector<double> rejected_sd_dps_;  ///< their stillness, for the failure message
-  bool over_limit_replayed_ = false;     ///< replay: the recording polled after a rejected calibration
+  int rejections_ = 0;                    ///< calibrations rejected for the current run
+  std::vector<double> rejected_sd_dps_;   ///< their stillness, for the failure message
+  bool over_limit_replayed_ = false;      ///< replay: the recording polled after a rejected calibration
+  bool temperature_unsupported_ = false;  ///< the firmware answered 'T' as an unknown command
+  bool run_done_at_link_lost_ = false;    ///< link_lost() came while asking the temperature
 
   // Timers.
   Time phase_deadline_{};  ///< identify / ack / calibration / busy timeout

@@ -48,6 +48,10 @@
 // ends or surrounding blanks, column names with ',' '#' '"', NaN or
 // infinite values. A full disk is an io_error from write_row (when the
 // buffer goes out), flush or close.
+// A value known only at the end (ReservedMetadata: the run's die
+// temperatures) is written with an initial value and blanks to a fixed
+// width, then overwritten in place (fill_reserved): the log keeps its
+// leading metadata, and a log cut short keeps the initial value.
 //
 // Speed: the file is read with read(2) in blocks (1 MiB by default, never
 // the whole file), lines are found in the block, and numbers of the common
@@ -177,6 +181,17 @@ class LogReader {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A metadata entry whose value is known only when the log is finished (the
+/// die temperature at the end of a run): written with `initial` (e.g.
+/// "unknown") and blanks up to `width`, and overwritten in place by
+/// LogWriter::fill_reserved() before the log is published. The reader trims
+/// the blanks, so every reader sees `initial` or the value filled in.
+struct ReservedMetadata {
+  std::string key;        ///< the rules of a metadata key
+  std::string initial;    ///< non-empty, no line end or surrounding blanks, at most `width` bytes
+  std::size_t width = 0;  ///< 1..64 bytes
+};
+
 /// Writes one log, row by row, with buffered I/O. Move-only; the destructor
 /// closes the file (errors at that point are lost: call close()).
 class LogWriter {
@@ -191,10 +206,20 @@ class LogWriter {
   /// a line end or surrounding blanks, which the reader would trim; a column
   /// name that is empty, repeated, one of seq/t_s/yaw_deg, or has one of
   /// `,#"` or a line end) or io_error (cannot create the file).
+  /// `reserved` entries follow `extra_metadata` (same key rules, no key
+  /// twice across both; invalid_argument for a bad initial or width).
   static Result<LogWriter> create(const std::filesystem::path& path, int samples, int round,
                                   const std::vector<std::pair<std::string, std::string>>& extra_metadata = {},
                                   const std::vector<std::string>& extra_columns = {},
-                                  CreateMode mode = CreateMode::truncate);
+                                  CreateMode mode = CreateMode::truncate,
+                                  const std::vector<ReservedMetadata>& reserved = {});
+
+  /// Overwrites the value of the reserved entry `key` in the file with
+  /// `value` (blank-padded to its width; rows written so far are pushed out
+  /// first). invalid_argument: no such reserved key, or a value that is
+  /// empty, longer than the width, or has a line end or surrounding blanks.
+  /// io_error as write_row, after which every call fails the same way.
+  Result<void> fill_reserved(std::string_view key, std::string_view value);
 
   LogWriter(LogWriter&&) noexcept;
   LogWriter& operator=(LogWriter&&) noexcept;
