@@ -11,6 +11,8 @@ target_include_directories(test_capture_session PRIVATE ${CMAKE_CURRENT_SOURCE_D
 gyro_add_gtest(test_capture_port_lock SOURCES test_port_lock.cpp LIBS gyro_capture_core)
 
 gyro_add_gtest(test_capture_stream_session SOURCES test_stream_session.cpp LIBS gyro_capture_core)
+gyro_add_gtest(test_capture_session_temperature SOURCES test_session_temperature.cpp LIBS gyro_capture_core)
+target_include_directories(test_capture_session_temperature PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The run logs on disk: no-replace publish, no symlink followed, the fsyncs
 # (fsync() is interposed in this executable).
@@ -87,6 +89,11 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_stream_cli.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
   set_tests_properties(capture_stream_cli PROPERTIES LABELS "process;rig" TIMEOUT 240)
+  # --channels: the IMU stream (M) into its file.
+  add_test(NAME capture_rig_imu_stream
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_imu_stream.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
+  set_tests_properties(capture_rig_imu_stream PROPERTIES LABELS "process;rig" TIMEOUT 180)
 endif()
 
 # The terminal UI in a real terminal (tmux).

@@ -4,6 +4,7 @@
 // it fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ using Bytes = std::vector<std::uint8_t>;
 class FakeStreamHost : public StreamHost {
  public:
   void send(std::span<const std::uint8_t> bytes) override { sent.emplace_back(bytes.begin(), bytes.end()); }
+  Result<void> set_baud(std::uint32_t baud) override {
+    if (fail_set_baud) return make_error(Errc::io_error, "tcsetattr: Invalid argument");
+    bauds.push_back(baud);
+    return {};
+  }
   Result<void> begin(const StreamStart& s) override {
     ++begins;
     start = s;
@@ -33,6 +39,12 @@ class FakeStreamHost : public StreamHost {
     samples.push_back(s);
     return {};
   }
+  Result<void> write(const ImuSample& s) override {
+    if (fail_write_at && imu_samples.size() == *fail_write_at)
+      return make_error(Errc::io_error, "runs/imu.csv.partial: write failed: No space left on device");
+    imu_samples.push_back(s);
+    return {};
+  }
   Result<void> end(bool c, std::string_view) override {
     ++ends;
     completed = c;
@@ -42,11 +54,14 @@ class FakeStreamHost : public StreamHost {
 
   std::vector<Bytes> sent;
   std::vector<RateSample> samples;
+  std::vector<ImuSample> imu_samples;
   std::vector<std::string> notes;
   StreamStart start{};
   int begins = 0, ends = 0;
   bool completed = false;
   std::optional<std::size_t> fail_write_at;
+  std::vector<std::uint32_t> bauds;  // the port's switches, in order
+  bool fail_set_baud = false;
 };
 
 template <typename Frame>
@@ -59,10 +74,36 @@ Bytes identity(std::uint8_t flags = 0, std::uint8_t fs_sel = 0) {
   return bytes_of(w::IdentityFrame{0, 1, 0, 10, 5000, fs_sel, 2, 0x68, flags}, w::kIdentityFrameSize);
 }
 Bytes ack(std::uint8_t status) { return bytes_of(w::AckFrame{w::kCommandStream, status}, w::kAckFrameSize); }
-Bytes rate(std::uint16_t seq, std::int16_t raw) { return bytes_of(w::RateFrame{seq, raw}, w::kRateFrameSize); }
+Bytes rate(std::uint16_t seq, std::int16_t raw) {
+  return bytes_of(w::RateFrame{seq, raw}, w::kRateFrameSize);
+}
 Bytes stream_command(std::uint16_t interval_us) {
   Bytes b(w::kStreamCommandSize);
   w::encode_stream_command(interval_us, b.data());
+  return b;
+}
+Bytes imu_ack(std::uint8_t status) {
+  return bytes_of(w::AckFrame{w::kCommandImuStream, status}, w::kAckFrameSize);
+}
+Bytes imu(std::uint16_t seq, std::int16_t gz) {
+  return bytes_of(w::ImuFrame{seq, {-120, 65, 16390}, -1700, {594, 6, gz}}, w::kImuFrameSize);
+}
+Bytes baud_ack(std::uint8_t status) {
+  return bytes_of(w::AckFrame{w::kCommandBaud, status}, w::kAckFrameSize);
+}
+Bytes temperature() { return bytes_of(w::TemperatureFrame{-1700, -1360, 1, 0}, w::kTemperatureFrameSize); }
+Bytes baud_command(std::uint32_t baud) {
+  Bytes b(w::kBaudCommandSize);
+  w::encode_baud_command(baud, b.data());
+  return b;
+}
+const Bytes kTemperatureRequest{w::kCommandTemperature};
+std::size_t count(const std::vector<Bytes>& sent, const Bytes& b) {
+  return static_cast<std::size_t>(std::count(sent.begin(), sent.end(), b));
+}
+Bytes imu_stream_command(std::uint16_t interval_us) {
+  Bytes b(w::kImuStreamCommandSize);
+  w::encode_imu_stream_command(interval_us, b.data());
   return b;
 }
 
@@ -235,6 +276,250 @@ TEST_F(StreamSessionTest, AWriteFailureFailsWithTheFilesMessage) {
   EXPECT_EQ(host.samples.size(), 5u);
 }
 
+TEST_F(StreamSessionTest, OtherChannelsThanGzAloneRecordTheImuStream) {
+  config.channels = *ImuChannels::parse("gx,gy,gz,ax,ay,az,temp");
+  config.interval_us = 1000;  // 1000 slots in the second
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.start.channels, ImuChannels::all()) << "the host opens an IMU file";
+  ASSERT_EQ(host.sent.size(), 2u);
+  EXPECT_EQ(host.sent[1], imu_stream_command(1000)) << "M, not S";
+  feed(ack(w::kStatusOk));  // an Ack for S does not start an M stream
+  EXPECT_EQ(session->phase(), StreamPhase::starting);
+  feed(imu(9, 1));  // an older stream's frame before the ack
+  feed(imu_ack(w::kStatusOk));
+  ASSERT_EQ(session->phase(), StreamPhase::streaming);
+  for (std::uint16_t k = 0; k < 1000; ++k) {
+    if (k == 500) feed(rate(k, 1));      // a RateFrame is no slot of an IMU stream
+    if (k == 700 || k == 701) continue;  // lost
+    feed(imu(k, static_cast<std::int16_t>(k)));
+  }
+  ASSERT_EQ(host.imu_samples.size(), 1000u);
+  EXPECT_TRUE(host.samples.empty());
+  EXPECT_EQ(host.imu_samples[0].raw[static_cast<std::size_t>(ImuChannel::ay)], 65);
+  EXPECT_EQ(host.imu_samples[999].raw[static_cast<std::size_t>(ImuChannel::gz)], 999);
+  EXPECT_TRUE(host.imu_samples[700].lost);
+  EXPECT_EQ(session->stats().lost, 2u);
+  EXPECT_EQ(session->stats().received, 998u);
+  EXPECT_EQ(host.sent.back(), imu_stream_command(0)) << "the IMU stream is stopped";
+  feed(ack(w::kStatusOk));
+  EXPECT_EQ(session->phase(), StreamPhase::stopping) << "only the Ack for M ends it";
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_TRUE(host.completed);
+}
+
+TEST_F(StreamSessionTest, OneOtherChannelIsAnImuStreamTooAndItsFaultFails) {
+  config.channels = *ImuChannels::parse("temp");
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.sent.back(), imu_stream_command(config.interval_us));
+  feed(imu_ack(w::kStatusOk));
+  feed(imu(0, 1));
+  feed(ack(w::kStatusSensorFault));  // S's: not this stream
+  EXPECT_EQ(session->phase(), StreamPhase::streaming);
+  feed(imu_ack(w::kStatusSensorFault));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("sensor fault"), std::string::npos) << session->message();
+}
+
+TEST_F(StreamSessionTest, ARefusedImuStreamNamesIt) {
+  config.channels = ImuChannels::all();
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(imu_ack(w::kStatusUnknownCommand));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("refused the IMU stream"), std::string::npos) << session->message();
+}
+
+// --- the fast baud ---------------------------------------------------------
+
+class FastStreamTest : public StreamSessionTest {
+ protected:
+  FastStreamTest() {
+    config.channels = ImuChannels::all();
+    config.interval_us = 1000;
+    config.seconds = 3.0;
+    config.stream_baud = w::kBaudFast;
+  }
+  // Identify, switch, confirm, start: streaming at 500000.
+  void start_fast() {
+    session.emplace(config, host);
+    session->start(now);
+    feed(identity());
+    ASSERT_EQ(host.sent.back(), baud_command(w::kBaudFast)) << "B 500000 right after identify";
+    EXPECT_TRUE(host.bauds.empty()) << "the port waits for the Ack";
+    feed(baud_ack(w::kStatusOk));
+    ASSERT_EQ(host.bauds, std::vector<std::uint32_t>{w::kBaudFast});
+    EXPECT_EQ(host.sent.back(), kTemperatureRequest) << "the new speed is proven with a T";
+    EXPECT_EQ(host.begins, 0) << "no file before the link is proven";
+    feed(temperature());
+    EXPECT_EQ(host.start.switched_baud, w::kBaudFast);
+    EXPECT_EQ(host.sent.back(), imu_stream_command(1000));
+    feed(imu_ack(w::kStatusOk));
+    ASSERT_EQ(session->phase(), StreamPhase::streaming);
+  }
+};
+
+TEST_F(FastStreamTest, SwitchesAfterIdentifyKeepsTheLinkAliveAndSwitchesBackAtTheEnd) {
+  start_fast();
+  const std::size_t sent_before = host.sent.size();
+  for (std::uint16_t k = 0; k < 3000; ++k) {
+    now += milliseconds(1);
+    session->on_timer(now);
+    feed(imu(k, 1));
+    if (k == 1500) feed(temperature());  // a keep-alive's answer: not a slot
+  }
+  ASSERT_EQ(host.imu_samples.size(), 3000u);
+  EXPECT_EQ(session->stats().lost, 0u);
+  const std::vector<Bytes> during(host.sent.begin() + static_cast<std::ptrdiff_t>(sent_before),
+                                  host.sent.end());
+  // A T at 1, 2 and 3 s of the PC's clock (the last one just before the
+  // 3000th slot), never two for the same second.
+  EXPECT_EQ(count(during, kTemperatureRequest), 3u);
+  EXPECT_EQ(session->stats().keepalives, 3u);
+  EXPECT_EQ(host.sent.back(), imu_stream_command(0));
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->phase(), StreamPhase::restoring);
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+  EXPECT_EQ(host.bauds.size(), 1u) << "the port stays fast until the device acks";
+  feed(baud_ack(w::kStatusOk));
+  EXPECT_EQ(host.bauds, (std::vector<std::uint32_t>{w::kBaudFast, w::kBaudDefault}));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_TRUE(host.completed);
+}
+
+TEST_F(FastStreamTest, TheKeepAliveFollowsTheDevicesClockWhenItRunsAheadOfThePcs) {
+  // A rig running faster than the wall clock: 1 s of slots in no PC time.
+  start_fast();
+  for (std::uint16_t k = 0; k < 1000; ++k) feed(imu(k, 1));
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest);
+  EXPECT_EQ(session->stats().keepalives, 1u);
+}
+
+TEST_F(FastStreamTest, TheKeepAliveFollowsThePcsClockWhenTheDeviceIsSlow) {
+  config.silence_limit = std::chrono::seconds(2);
+  start_fast();
+  feed(imu(0, 1));
+  ASSERT_TRUE(session->next_deadline());
+  EXPECT_EQ(*session->next_deadline(), now + config.keepalive)
+      << "the keep-alive comes before the silence limit";
+  tick(config.keepalive);
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest);
+  EXPECT_EQ(session->phase(), StreamPhase::streaming);
+}
+
+TEST_F(FastStreamTest, NoAckForTheSwitchFailsWithThePortLeftAt115200) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("no acknowledgement of the switch to 500000 baud"), std::string::npos)
+      << session->message();
+  EXPECT_NE(session->message().find("--stream-baud"), std::string::npos) << session->message();
+  EXPECT_TRUE(host.bauds.empty());
+  EXPECT_EQ(host.begins, 0);
+}
+
+TEST_F(FastStreamTest, ARefusedSwitchFailsNamingWhy) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOutOfRange));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("refused the switch to 500000 baud"), std::string::npos)
+      << session->message();
+  EXPECT_TRUE(host.bauds.empty());
+}
+
+TEST_F(FastStreamTest, AFirmwareWithoutTheBaudCommandIsNamed) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusUnknownCommand));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("a firmware without B"), std::string::npos) << session->message();
+  EXPECT_NE(session->message().find("stays at 115200 baud"), std::string::npos) << session->message();
+}
+
+TEST_F(FastStreamTest, NoAnswerAtTheNewSpeedIsRetriedThenThePortGoesBackTo115200) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  feed(rate(3, 1));  // garbage that decodes: not the answer wanted
+  for (int i = 1; i < config.confirm_attempts; ++i) tick(config.command_timeout);
+  EXPECT_EQ(count(host.sent, kTemperatureRequest), static_cast<std::size_t>(config.confirm_attempts));
+  EXPECT_EQ(session->phase(), StreamPhase::confirming);
+  tick(config.command_timeout);
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("did not answer at that speed"), std::string::npos) << session->message();
+  EXPECT_NE(session->message().find("back at 115200 baud"), std::string::npos) << session->message();
+  EXPECT_EQ(host.bauds, (std::vector<std::uint32_t>{w::kBaudFast, w::kBaudDefault}));
+  EXPECT_EQ(host.begins, 0);
+}
+
+TEST_F(FastStreamTest, APortThatCannotSwitchFailsAndIsPutBack) {
+  host.fail_set_baud = true;
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_NE(session->message().find("cannot switch the port to 500000 baud"), std::string::npos)
+      << session->message();
+}
+
+TEST_F(FastStreamTest, AStopAtTheFastBaudAsksTheDeviceBackTo115200) {
+  start_fast();
+  for (std::uint16_t k = 0; k < 10; ++k) feed(imu(k, 1));
+  session->stop("SIGTERM", now);
+  EXPECT_EQ(session->outcome(), StreamOutcome::stopped);
+  ASSERT_GE(host.sent.size(), 2u);
+  EXPECT_EQ(host.sent[host.sent.size() - 2], imu_stream_command(0));
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+}
+
+TEST_F(FastStreamTest, AStopWhileTheNewSpeedIsBeingProvenAsksTheDeviceBackToo) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  ASSERT_EQ(session->phase(), StreamPhase::confirming);
+  session->stop("SIGINT", now);
+  EXPECT_EQ(session->outcome(), StreamOutcome::stopped);
+  EXPECT_EQ(host.sent.back(), baud_command(w::kBaudDefault));
+}
+
+TEST_F(FastStreamTest, AFailureAfterThePortWentBackSendsNoMoreBaudCommands) {
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  feed(baud_ack(w::kStatusOk));
+  for (int i = 0; i < config.confirm_attempts; ++i) tick(config.command_timeout);
+  ASSERT_EQ(session->outcome(), StreamOutcome::failed);
+  EXPECT_EQ(host.sent.back(), kTemperatureRequest) << "nothing after the last try";
+  EXPECT_EQ(count(host.sent, baud_command(w::kBaudDefault)), 0u);
+}
+
+TEST_F(FastStreamTest, WithoutStreamBaudNothingIsSwitched) {
+  config.stream_baud = 0;
+  session.emplace(config, host);
+  session->start(now);
+  feed(identity());
+  EXPECT_EQ(host.sent.back(), imu_stream_command(1000));
+  feed(imu_ack(w::kStatusOk));
+  for (std::uint16_t k = 0; k < 3000; ++k) feed(imu(k, 1));
+  feed(imu_ack(w::kStatusOk));
+  EXPECT_EQ(session->outcome(), StreamOutcome::completed);
+  EXPECT_EQ(count(host.sent, kTemperatureRequest), 0u);
+  EXPECT_TRUE(host.bauds.empty());
+}
+
 TEST(StreamConfig, ValidateNamesTheOption) {
   StreamConfig c;
   c.interval_us = 999;
@@ -246,7 +531,20 @@ TEST(StreamConfig, ValidateNamesTheOption) {
   r = validate(c);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("--seconds"), std::string::npos);
+  c = StreamConfig{};
+  c.channels = ImuChannels();
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--channels"), std::string::npos);
   EXPECT_TRUE(validate(StreamConfig{}));
+  EXPECT_FALSE(StreamConfig{}.imu()) << "gz alone by default: the rate stream";
+  c = StreamConfig{};
+  c.stream_baud = 250000;
+  r = validate(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("--stream-baud"), std::string::npos);
+  c.stream_baud = w::kBaudFast;
+  EXPECT_TRUE(validate(c));
 }
 
 }  // namespace
