@@ -20,7 +20,7 @@ __version__: str
 libgyro_version: str
 
 def read_log(path: _Path) -> _Dict:
-    """metadata dict + t_s and yaw_deg float64 arrays of a run log."""
+    """metadata dict + t_s and yaw_deg float64 arrays of a run log; other_columns: {name: array}."""
 def read_rate_stream(path: _Path) -> _Dict:
     """metadata dict + t_s and rate_dps float64 arrays (NaN: lost slot); interval_us or None."""
 def fit_line(t: _Array, y: _Array) -> _Dict:

@@ -18,6 +18,7 @@
 #include "gyro/fit.h"
 #include "gyro/log.h"
 #include "gyro/rate_log.h"
+#include "gyro/recording_reader.h"
 #include "gyro/run_fit.h"
 
 namespace gyrodrift {
@@ -49,6 +50,53 @@ gyro::Result<void> gather(Reader& reader, std::vector<double>& t, std::vector<do
   }
 }
 
+/// The log's columns other than t_s and yaw_deg (seq, t_dev_s, ...), read
+/// with libgyro's recording reader (LogReader reads only those two): one
+/// array per name, in header order. A column that is not all numbers, or a
+/// row count that differs from LogReader's, leaves them out with a warning
+/// (the log itself is good).
+py::dict other_columns(const std::filesystem::path& path, const gyro::LogInfo& info, std::size_t rows,
+                       py::list& warnings) {
+  gyro::RecordingLayout layout;
+  layout.rate_columns.clear();
+  for (const std::string& c : info.columns) {
+    if (c != "t_s" && c != "yaw_deg") layout.rate_columns.push_back(c);
+  }
+  py::dict out;
+  if (layout.rate_columns.empty()) return out;
+  std::vector<std::vector<double>> values(layout.rate_columns.size());
+  gyro::Result<void> read;
+  {
+    py::gil_scoped_release unlocked;
+    auto reader = gyro::RecordingReader::open(path, layout);
+    if (!reader) {
+      read = reader.error();
+    } else {
+      for (;;) {
+        auto batch = reader->next_batch();
+        if (!batch) {
+          read = batch.error();
+          break;
+        }
+        if (batch->rows() == 0) break;
+        for (std::size_t k = 0; k < batch->columns; ++k) {
+          for (std::size_t i = 0; i < batch->rows(); ++i) values[k].push_back(batch->rate_dps(i, k));
+        }
+      }
+    }
+  }
+  if (!read) {
+    warnings.append(to_str("other columns not read: " + read.error().message));
+    return out;
+  }
+  if (values.front().size() != rows) {
+    warnings.append(to_str("other columns not read: their rows do not line up with t_s and yaw_deg"));
+    return out;
+  }
+  for (std::size_t k = 0; k < values.size(); ++k) out[to_str(layout.rate_columns[k])] = to_numpy(std::move(values[k]));
+  return out;
+}
+
 py::dict read_log(const std::filesystem::path& path) {
   auto reader = gyro::LogReader::open(path);
   if (!reader) raise(reader.error());
@@ -67,7 +115,9 @@ py::dict read_log(const std::filesystem::path& path) {
   d["round"] = info.round;
   d["metadata"] = metadata_dict(info);
   d["columns"] = str_list(info.columns);
-  d["warnings"] = str_list(reader->warnings());
+  py::list warnings = str_list(reader->warnings());
+  d["other_columns"] = other_columns(path, info, t.size(), warnings);
+  d["warnings"] = warnings;
   d["t_s"] = to_numpy(std::move(t));
   d["yaw_deg"] = to_numpy(std::move(yaw));
   return d;
@@ -251,9 +301,11 @@ void bind_logs(py::module_& m) {
 Returns a dict: ``t_s`` and ``yaw_deg`` (float64 arrays, one value per row),
 ``samples`` and ``round`` (ints), ``metadata`` (every ``# key: value`` line,
 in file order, values as strings), ``columns`` (the header row),
-``warnings`` (e.g. a last line cut short, dropped; each naming file:line)
-and ``source`` (the path as given). Columns other than t_s and yaw_deg are
-not read (libgyro's reader ignores them).
+``warnings`` (e.g. a last line cut short, dropped; each naming file:line),
+``source`` (the path as given) and ``other_columns``: a dict of float64
+arrays, one per other column of the header (``seq``, ``t_dev_s``, ...), in
+header order (left out, with a warning, when such a column is not all
+numbers).
 
 Raises IoError (cannot open), ParseError (file:line, the column and what
 was found), MissingMetadata (no samples/round, no t_s/yaw_deg column).)");

@@ -49,6 +49,8 @@ def test_read_log_gives_every_row_and_the_metadata():
     assert list(log["metadata"]) == ["samples", "round"]
     assert log["metadata"]["samples"] == "10"
     assert log["columns"] == ["seq", "t_s", "yaw_deg"]
+    assert list(log["other_columns"]) == ["seq"]
+    np.testing.assert_array_equal(log["other_columns"]["seq"], parse_csv_columns(path, ["seq"])["seq"])
     assert log["warnings"] == []
     assert log["source"] == str(path)
 
@@ -62,6 +64,22 @@ def test_read_log_keeps_extra_metadata_in_order(tmp_path):
                                              ("interval_ms", "15")]
     assert log["columns"] == ["t_s", "yaw_deg", "temp"]
     np.testing.assert_array_equal(log["yaw_deg"], [0.5, 0.25])
+    np.testing.assert_array_equal(log["other_columns"]["temp"], [20.0, 21.0])
+
+
+def test_read_log_leaves_out_other_columns_that_are_not_numbers_with_a_warning(tmp_path):
+    p = tmp_path / "x.csv"
+    p.write_text("# samples: 5\n# round: 2\nt_s,yaw_deg,note\n0,0.5,ok\n0.015,0.25,late\n")
+    log = gyrodrift.read_log(str(p))
+    np.testing.assert_array_equal(log["yaw_deg"], [0.5, 0.25])
+    assert log["other_columns"] == {}
+    assert len(log["warnings"]) == 1 and "other columns not read" in log["warnings"][0]
+    assert "x.csv:" in log["warnings"][0]
+
+
+def test_read_log_of_a_cut_log_keeps_other_columns_in_line():
+    log = gyrodrift.read_log(FIXTURES / "truncated" / "run.csv")
+    assert len(log["other_columns"]["seq"]) == len(log["t_s"]) == 499
 
 
 def test_read_log_of_a_cut_log_warns_with_file_and_line():
