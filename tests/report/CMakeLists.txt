@@ -128,3 +128,23 @@ foreach(case ${GYRO_RESAMPLE_CASES})
                    --exe $<TARGET_FILE:gyro-report> ${case})
   set_tests_properties(report.resample.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
+
+# gyro-report allan on the shapes other loggers write, made by make_recording
+# (libgyro's sensor model, seeded, read at the logger's times): regular,
+# jitter, bursts, dropped runs, a clock stepping back; units and delimiters;
+# three columns in bursts. The curve and the angle random walk against the
+# white-noise closed form of the model's stated noise and a plain-Python ADEV
+# of the same file (check_logger_shapes.py).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(report_make_recording ${CMAKE_CURRENT_SOURCE_DIR}/make_recording.cpp)
+target_link_libraries(report_make_recording PRIVATE gyro::gyro CLI11::CLI11)
+gyro_target_warnings(report_make_recording)
+set(GYRO_LOGGER_SHAPE_CASES
+  regular jitter_accepted bursts_resampled drops_split backstep_names_line rad_per_s_semicolon
+  lsb_tab_ns_epoch space_ms three_columns_bursts)
+foreach(case ${GYRO_LOGGER_SHAPE_CASES})
+  add_test(NAME report.shapes.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_logger_shapes.py
+                   --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
+  set_tests_properties(report.shapes.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
