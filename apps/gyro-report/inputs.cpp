@@ -3,17 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <system_error>
 
 #include "gyro/log.h"
+#include "gyro/rounds_reader.h"
 #include "gyro/run_fit.h"
-#include "gyro/text_escape.h"
-#include "gyro/text_lines.h"
 #include "report.h"
 
 namespace gyro::report {
@@ -34,7 +30,8 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
     const std::string name = p.filename().string();
     if (ends_with(name, ".partial")) {
       if (!include_partial) {
-        diag.note(fmt::format("note: skipping {} (a run cut short; --include-partial reads it)", p.generic_string()));
+        diag.note(fmt::format("note: skipping {} (a run cut short; --include-partial reads it)",
+                              p.generic_string()));
         return;
       }
       logs.push_back(p);
@@ -55,7 +52,8 @@ Result<std::vector<fs::path>> collect_logs(const std::vector<std::string>& paths
       for (; !ec && it != end; it.increment(ec)) {
         if (it->is_regular_file(ec)) found.push_back(it->path());
       }
-      if (ec) return make_error(Errc::io_error, fmt::format("{}: cannot read directory: {}", arg, ec.message()));
+      if (ec)
+        return make_error(Errc::io_error, fmt::format("{}: cannot read directory: {}", arg, ec.message()));
       std::sort(found.begin(), found.end());
       for (const auto& f : found) take(f);
     } else if (ends_with(p.filename().string(), ".partial")) {
@@ -136,7 +134,8 @@ Result<std::vector<RunFit>> fit_logs(const std::vector<fs::path>& logs, double t
     if (!ec) bytes_done += size;
   }
   if (progress_shown) {
-    fmt::print(stderr, "\r\x1b[Kread {} logs ({:.0f} MB)\n", logs.size(), static_cast<double>(bytes_done) / 1e6);
+    fmt::print(stderr, "\r\x1b[Kread {} logs ({:.0f} MB)\n", logs.size(),
+               static_cast<double>(bytes_done) / 1e6);
   }
   return runs;
 }
@@ -192,108 +191,6 @@ ReadingIntervalChoice choose_reading_interval(const std::vector<RunInterval>& ru
   return c;
 }
 
-namespace {
-
-std::vector<std::string> split_fields(std::string_view line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    std::string_view f = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
-    while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
-    out.emplace_back(f);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-template <typename T>
-bool parse_whole(const std::string& s, T& out) {
-  const char* first = s.data();
-  const char* last = s.data() + s.size();
-  if (first != last && *first == '+') ++first;  // from_chars does not take a leading '+'
-  const auto [ptr, ec] = std::from_chars(first, last, out);
-  return ec == std::errc() && ptr == last && first != last;
-}
-
-}  // namespace
-
-Result<std::vector<RunFit>> read_rounds(const fs::path& path) {
-  const std::string name = path.generic_string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(Errc::io_error, fmt::format("{}: cannot open", name));
-  std::string line;
-  std::size_t line_no = 0;
-  LineReader lines(in, name);
-  // The next line into `line` (false at the end), or the reader's error.
-  std::optional<Error> read_error;
-  auto next = [&] {
-    auto more = lines.next(line);
-    if (!more) {
-      read_error = more.error();
-      return false;
-    }
-    line_no = lines.line_no();
-    return *more;
-  };
-  // header
-  std::vector<std::string> header;
-  while (next()) {
-    if (line.empty() || line.front() == '#') continue;
-    header = split_fields(line);
-    break;
-  }
-  if (read_error) return *read_error;
-  if (header.empty()) {
-    return make_error(Errc::parse_error,
-                      fmt::format("{}:{}: expected a header row (samples,round,intercept_deg,slope_deg_per_s,r2), "
-                                  "got the end of the file",
-                                  name, line_no + 1));
-  }
-  static constexpr std::string_view kColumns[] = {"samples", "round", "intercept_deg", "slope_deg_per_s", "r2"};
-  std::size_t col[5];
-  for (std::size_t k = 0; k < 5; ++k) {
-    const auto it = std::find(header.begin(), header.end(), kColumns[k]);
-    if (it == header.end()) {
-      return make_error(Errc::missing_metadata,
-                        fmt::format("{}:{}: header row has no column '{}' (needs samples, round, intercept_deg, "
-                                    "slope_deg_per_s, r2)",
-                                    name, line_no, kColumns[k]));
-    }
-    col[k] = static_cast<std::size_t>(it - header.begin());
-  }
-  std::vector<RunFit> runs;
-  while (next()) {
-    if (line.empty() || line.front() == '#') continue;
-    const auto fields = split_fields(line);
-    if (fields.size() != header.size()) {
-      return make_error(Errc::parse_error, fmt::format("{}:{}: expected {} fields, got {}: {}", name, line_no,
-                                                       header.size(), fields.size(), quoted_excerpt(line)));
-    }
-    RunFit r;
-    r.source = fmt::format("{}:{}", name, line_no);
-    int* ints[2] = {&r.samples, &r.round};
-    for (std::size_t k = 0; k < 2; ++k) {
-      if (!parse_whole(fields[col[k]], *ints[k]) || *ints[k] < 1) {
-        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected an integer >= 1, got {}", name,
-                                                         line_no, kColumns[k], quoted_excerpt(fields[col[k]])));
-      }
-    }
-    double* reals[3] = {&r.intercept_deg, &r.slope_dps, &r.r2};
-    for (std::size_t k = 2; k < 5; ++k) {
-      if (!parse_whole(fields[col[k]], *reals[k - 2]) || !std::isfinite(*reals[k - 2])) {
-        return make_error(Errc::parse_error, fmt::format("{}:{}: column {}: expected a number, got {}", name,
-                                                         line_no, kColumns[k], quoted_excerpt(fields[col[k]])));
-      }
-    }
-    runs.push_back(std::move(r));
-  }
-  if (read_error) return *read_error;
-  if (in.bad()) return make_error(Errc::io_error, fmt::format("{}: read failed", name));
-  if (runs.empty()) return make_error(Errc::too_few_points, fmt::format("{}: no rounds after the header row", name));
-  return runs;
-}
+Result<std::vector<RunFit>> read_rounds(const fs::path& path) { return gyro::read_rounds(path); }
 
 }  // namespace gyro::report

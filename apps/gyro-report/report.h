@@ -79,8 +79,8 @@ struct ReadingIntervalChoice {
 ReadingIntervalChoice choose_reading_interval(const std::vector<RunInterval>& runs, double step_s = 0.001);
 
 /// Reads per-round coefficients from a CSV with the columns samples, round,
-/// intercept_deg, slope_deg_per_s, r2 (any order, more columns ignored).
-/// Errors name file:line.
+/// intercept_deg, slope_deg_per_s, r2 (any order, more columns ignored):
+/// libgyro's gyro::read_rounds (gyro/rounds_reader.h). Errors name file:line.
 Result<std::vector<RunFit>> read_rounds(const std::filesystem::path& path);
 
 /// How to print.

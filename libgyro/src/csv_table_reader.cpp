@@ -90,7 +90,7 @@ char detect_delimiter(std::string_view header) noexcept {
 
 }  // namespace
 
-void CsvTableReader::split_fields(std::string_view text, std::vector<std::string_view>& out) const {
+void split_csv_fields(std::string_view text, char delimiter, bool trim, std::vector<std::string_view>& out) {
   out.clear();
   if (delimiter == ' ') {
     std::size_t i = 0;
@@ -108,10 +108,14 @@ void CsvTableReader::split_fields(std::string_view text, std::vector<std::string
   for (;;) {
     const std::size_t at = text.find(delimiter, start);
     std::string_view field = text.substr(start, at == std::string_view::npos ? text.npos : at - start);
-    out.push_back(schema->foreign ? trim_blanks(field) : field);
+    out.push_back(trim ? trim_blanks(field) : field);
     if (at == std::string_view::npos) break;
     start = at + 1;
   }
+}
+
+void CsvTableReader::split_fields(std::string_view text, std::vector<std::string_view>& out) const {
+  split_csv_fields(text, delimiter, schema->foreign, out);
 }
 
 CsvTableReader::~CsvTableReader() {

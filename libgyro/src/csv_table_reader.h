@@ -56,6 +56,13 @@ struct CsvSchema {
 /// what LogWriter refuses to write, since it would not read back.
 std::string_view trim_blanks(std::string_view s) noexcept;
 
+/// The project's one CSV field splitter: `text` (a line without its line
+/// end) into `out` (cleared first; views into `text`) at `delimiter` (no
+/// quoting: no file we read has any); with ' ', at runs of blanks, leading
+/// and trailing ones ignored. `trim`: every field trimmed of blanks. Used by
+/// CsvTableReader and by the rounds table (gyro/rounds_reader.h).
+void split_csv_fields(std::string_view text, char delimiter, bool trim, std::vector<std::string_view>& out);
+
 /// The run log's schema (gyro/log.h).
 extern const CsvSchema kRunLogSchema;
 /// The rate stream's schema (gyro/rate_log.h).
@@ -98,10 +105,8 @@ struct CsvTableReader {
 
   [[nodiscard]] std::string where(std::uint64_t line_no) const;
 
-  /// The project's one CSV field splitter: `text` (a line without its line
-  /// end) into `out` at `delimiter` (no quoting: no file we read has any);
-  /// with ' ', at runs of blanks, leading and trailing ones ignored. Foreign
-  /// files: every field trimmed of blanks.
+  /// split_csv_fields at this file's delimiter; foreign files: every field
+  /// trimmed of blanks.
   void split_fields(std::string_view text, std::vector<std::string_view>& out) const;
 
   Error fail(Errc code, std::string message);
