@@ -24,6 +24,7 @@
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/comma_list.h"
 #include "json_output.h"
 #include "plot_renderer.h"
 #include "report.h"
@@ -805,10 +806,7 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
   }
   if (!a.rate_column.empty()) {
     layout.rate_columns.clear();
-    std::string_view rest = a.rate_column;
-    for (;;) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view name = rest.substr(0, comma);
+    for (const std::string_view name : apps::split_comma_list(a.rate_column)) {
       if (name.empty()) {
         return make_error(
             Errc::invalid_argument,
@@ -819,8 +817,6 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
         return make_error(Errc::invalid_argument, fmt::format("--rate-column: '{}' given twice", name));
       }
       layout.rate_columns.emplace_back(name);
-      if (comma == std::string_view::npos) break;
-      rest.remove_prefix(comma + 1);
     }
   }
   if (std::find(layout.rate_columns.begin(), layout.rate_columns.end(), layout.time_column) !=
@@ -864,19 +860,12 @@ int run_allan(const AllanArgs& args) {
   fit_opt.fit = {false, false, false, false, false};
   fit_opt.tau_min_s = fit_tau_min_s;
   fit_opt.tau_max_s = fit_tau_max_s;
-  {
-    std::string_view rest = fit_terms;
-    for (;;) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view item = rest.substr(0, comma);
-      constexpr std::array<std::string_view, 5> kShort{"q", "arw", "bi", "rrw", "ramp"};
-      const auto it = std::find(kShort.begin(), kShort.end(), item);
-      if (it == kShort.end())
-        return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
-      fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
-      if (comma == std::string_view::npos) break;
-      rest.remove_prefix(comma + 1);
-    }
+  for (const std::string_view item : apps::split_comma_list(fit_terms)) {
+    constexpr std::array<std::string_view, 5> kShort{"q", "arw", "bi", "rrw", "ramp"};
+    const auto it = std::find(kShort.begin(), kShort.end(), item);
+    if (it == kShort.end())
+      return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
+    fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
   }
   if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
   if (edf_noise != "auto") {

@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "escape.h"
+#include "gyro_apps/comma_list.h"
 #include "report.h"
 #include "svg_markup.h"
 
@@ -490,11 +491,8 @@ std::string_view format_name(PlotFormat f) noexcept {
 
 Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
   std::vector<PlotFormat> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = list.find(',', start);
-    std::string item(
-        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+  for (const std::string_view raw : apps::split_comma_list(list)) {
+    std::string item(raw);
     for (char& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     while (!item.empty() && item.front() == ' ') item.erase(item.begin());
     while (!item.empty() && item.back() == ' ') item.pop_back();
@@ -511,8 +509,6 @@ Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
       return make_error(Errc::invalid_argument, fmt::format("--plot-format: '{}' given twice", item));
     }
     out.push_back(*f);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
   return out;
 }

@@ -18,6 +18,7 @@
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/comma_list.h"
 #include "json_output.h"
 #include "report.h"
 #include "subcommand_util.h"
@@ -328,17 +329,11 @@ int usage(std::string_view cmd, const std::string& m) {
 
 Result<std::vector<double>> parse_list(const std::string& text, std::string_view what) {
   std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string_view item : apps::split_comma_list(text)) {
     const auto v = parse_log_number(item);
     if (!v || !(*v > 0.0))
       return make_error(Errc::invalid_argument, fmt::format("{}: '{}' is not a positive number", what, item));
     out.push_back(*v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return out;
 }

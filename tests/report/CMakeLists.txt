@@ -30,6 +30,9 @@ endif()
 foreach(name test_report_json_input test_report_json_output test_report_inputs test_report_outputs test_report_figures)
   gyro_add_gtest(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp LIBS gyro_report_core)
 endforeach()
+# - test_apps_comma_list: the apps' comma-list splitter (gyro_apps/comma_list.h)
+#   and --plot-format on top of it.
+gyro_add_gtest(test_apps_comma_list SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_comma_list.cpp LIBS gyro_report_core)
 
 set(GYRO_REPORT_CASES
   json_campaign json_partial json_target json_file_equals_stdout truncated_warning
