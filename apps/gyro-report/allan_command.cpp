@@ -451,6 +451,13 @@ double suggested_bin_s(const SamplingStats& s) {
   return 10.0 * decade;
 }
 
+/// More than 1 % of the steps outside the gap window, and the longest
+/// segment holds less than a tenth of the timestamps: irregular steps, not a
+/// few lost slots or pauses, decide how far the curve goes.
+bool fragmented(const SamplingStats& s) {
+  return s.outside_share > 0.01 && s.longest_segment_samples * 10 < s.timestamps;
+}
+
 /// What to type for irregular timestamps: one line.
 std::string irregular_remedy(const SamplingStats& s) {
   const double bin = suggested_bin_s(s);
@@ -957,6 +964,17 @@ int run_allan(const AllanArgs& args) {
     fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
                split_reason(pooled->sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
+  }
+  // Accepted steps that keep tau right can still cut the record into pieces
+  // too short for the long taus (a jittery logger whose steps cross the
+  // window's edge): the curve is then right but short, and its last points
+  // are few; say so, with the remedy, rather than let it pass as the record.
+  if (bins.empty() && fragmented(sampling) && !quiet) {
+    fmt::print(stderr,
+               "gyro-report allan: warning: irregular time steps cut the series short: {}; the curve "
+               "stops at the longest segment and its long-tau end (a bias instability read there) is "
+               "not the whole record's\ngyro-report allan: remedy: {}\n",
+               split_reason(sampling), irregular_remedy(sampling));
   }
   // One curve and one set of terms per rate column (the yaw angle: one).
   std::vector<ColumnResult> results;

@@ -158,7 +158,7 @@ add_executable(report_make_recording ${CMAKE_CURRENT_SOURCE_DIR}/make_recording.
 target_link_libraries(report_make_recording PRIVATE gyro::gyro CLI11::CLI11)
 gyro_target_warnings(report_make_recording)
 set(GYRO_LOGGER_SHAPE_CASES
-  regular jitter_accepted bursts_resampled drops_split backstep_names_line rad_per_s_semicolon
+  regular jitter_accepted jitter_wide_warns bursts_resampled drops_split backstep_names_line rad_per_s_semicolon
   lsb_tab_ns_epoch space_ms three_columns_bursts)
 foreach(case ${GYRO_LOGGER_SHAPE_CASES})
   add_test(NAME report.shapes.${case}

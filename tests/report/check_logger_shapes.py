@@ -214,6 +214,23 @@ def case_jitter_accepted():
           f"jitter: the sampling block {s}")
 
 
+def case_jitter_wide_warns():
+    """Steps of 5 ms +- 60 %: the accepted ones keep tau right, but steps across the window's edges cut
+    the record into thousands of short segments. The curve is computed (it is right where it goes), and
+    a warning says that it stops short, with the --resample remedy; the jitter of +- 20 % has none."""
+    p, _ = make("wide.csv", "--shape", "jitter", "--jitter", "0.6", "--seconds", "120", "--seed", "6")
+    proc = rt.run("allan", p, "--time-column", "t", "--rate-column", "gx", "--fit", "arw")
+    check(proc.returncode == 0, f"wide jitter: exit {proc.returncode}\n{proc.stderr[:2000]}")
+    warn = [l for l in proc.stderr.splitlines() if "irregular time steps cut the series short" in l]
+    check(len(warn) == 1 and "segments" in warn[0], f"wide jitter: no warning\n{proc.stderr[:3000]}")
+    check("remedy: bin the data to a uniform grid with '--resample" in proc.stderr,
+          f"wide jitter: no --resample remedy\n{proc.stderr[:3000]}")
+    p, _ = make("narrow.csv", "--shape", "jitter", "--jitter", "0.2", "--seconds", "120", "--seed", "6")
+    proc = rt.run("allan", p, "--time-column", "t", "--rate-column", "gx", "--fit", "arw")
+    check(proc.returncode == 0 and "cut the series short" not in proc.stderr,
+          f"narrow jitter: exit {proc.returncode}, a warning it should not have\n{proc.stderr[:3000]}")
+
+
 def case_bursts_resampled():
     """The issue's PC logger (655 s of bursts and pauses) with the remedy's S and the default fit."""
     p, _ = make("bursts.csv", "--shape", "bursts", "--seconds", "655", "--seed", "5")
