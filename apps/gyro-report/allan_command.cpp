@@ -965,17 +965,6 @@ int run_allan(const AllanArgs& args) {
                split_reason(pooled->sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
-  // Accepted steps that keep tau right can still cut the record into pieces
-  // too short for the long taus (a jittery logger whose steps cross the
-  // window's edge): the curve is then right but short, and its last points
-  // are few; say so, with the remedy, rather than let it pass as the record.
-  if (bins.empty() && fragmented(sampling) && !quiet) {
-    fmt::print(stderr,
-               "gyro-report allan: warning: irregular time steps cut the series short: {}; the curve "
-               "stops at the longest segment and its long-tau end (a bias instability read there) is "
-               "not the whole record's\ngyro-report allan: remedy: {}\n",
-               split_reason(sampling), irregular_remedy(sampling));
-  }
   // One curve and one set of terms per rate column (the yaw angle: one).
   std::vector<ColumnResult> results;
   for (std::size_t k = 0; k < pooled->values.size(); ++k) {
@@ -1005,6 +994,18 @@ int run_allan(const AllanArgs& args) {
     r.curve = std::move(*curve);
     r.fit = std::move(*fit);
     results.push_back(std::move(r));
+  }
+  // Accepted steps that keep tau right can still cut the record into pieces
+  // too short for the long taus (a jittery logger whose steps cross the
+  // window's edge): the curve is then right but short, and its last points
+  // are few; say so, with the remedy, rather than let it pass as the record
+  // (after the curve: when it cannot be computed, the failure says it all).
+  if (bins.empty() && fragmented(sampling) && !quiet) {
+    fmt::print(stderr,
+               "gyro-report allan: warning: irregular time steps cut the series short: {}; the curve "
+               "stops at the longest segment and its long-tau end (a bias instability read there) is "
+               "not the whole record's\ngyro-report allan: remedy: {}\n",
+               split_reason(sampling), irregular_remedy(sampling));
   }
   if (!quiet) {
     // The splits come from the time steps, the same for every column, except
