@@ -9,12 +9,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <optional>
 
 #include "csv_table_reader.h"
 #include "decimal_parse.h"
+#include "gyro/imu_log.h"  // kImuLogMagic
 #include "gyro/text_escape.h"
 
 namespace gyro {
@@ -427,17 +429,58 @@ Result<RecordingBatch> RecordingReader::next_batch() { return impl_->next_batch(
 std::uint64_t RecordingReader::rows_read() const noexcept { return impl_->table->rows; }
 const std::vector<std::string>& RecordingReader::warnings() const noexcept { return impl_->table->warnings; }
 
-Result<RecordingKind> recording_kind(const std::filesystem::path& path) {
+namespace {
+
+/// The IMU stream's magic family: a first line starting with it and naming
+/// another version is refused rather than read as another logger's file.
+constexpr std::string_view kImuMagicFamily = "# gyro-drift imu stream v";
+
+/// The first line of `path` (at most `limit` bytes, without a UTF-8 BOM,
+/// its line end and trailing blanks): enough to compare with a magic line.
+std::string first_line(const std::filesystem::path& path, std::size_t limit) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(limit, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(limit));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.starts_with("\xEF\xBB\xBF")) head.erase(0, 3);
+  head.resize(std::min(head.find('\n'), head.size()));
+  while (!head.empty() && (head.back() == '\r' || head.back() == ' ' || head.back() == '\t')) head.pop_back();
+  return head;
+}
+
+}  // namespace
+
+Result<RecordingHead> read_recording_head(const std::filesystem::path& path) {
   LogReadOptions options;
   options.block_bytes = std::size_t{1} << 16;  // the head only
   options.batch_rows = 1;
   auto table = detail::open_csv_table(path, options, detail::kForeignSchema);
   if (!table) return std::move(table).error();
-  const auto& names = (*table)->info.columns;
-  auto has = [&](std::string_view n) { return std::find(names.begin(), names.end(), n) != names.end(); };
-  if (has("rate_dps")) return RecordingKind::rate_stream;
-  if (has("yaw_deg")) return RecordingKind::run_log;
-  return RecordingKind::other;
+  RecordingHead head;
+  head.columns = (*table)->info.columns;
+  auto has = [&](std::string_view n) {
+    return std::find(head.columns.begin(), head.columns.end(), n) != head.columns.end();
+  };
+  // The magic is on line 1 (what ImuLogWriter writes); a longer line is not it.
+  const std::string line1 = first_line(path, 256);
+  if (line1 == kImuLogMagic) {
+    head.kind = RecordingKind::imu_stream;
+  } else if (line1.starts_with(kImuMagicFamily)) {
+    return make_error(Errc::parse_error,
+                      fmt::format("{}:1: unsupported imu stream version {} (this reader reads '{}')",
+                                  path.string(), quoted_excerpt(line1), kImuLogMagic));
+  } else if (has("rate_dps")) {
+    head.kind = RecordingKind::rate_stream;
+  } else if (has("yaw_deg")) {
+    head.kind = RecordingKind::run_log;
+  }
+  return head;
+}
+
+Result<RecordingKind> recording_kind(const std::filesystem::path& path) {
+  auto head = read_recording_head(path);
+  if (!head) return std::move(head).error();
+  return head->kind;
 }
 
 }  // namespace gyro

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gyro/imu_log.h"
 #include "gyro/recording_reader.h"
 
 namespace {
@@ -282,6 +283,51 @@ TEST(RecordingReader, TheKindOfAFileIsToldByItsHeaderRow) {
   auto missing = gyro::recording_kind(dir / "no-such-recording.csv");
   ASSERT_FALSE(missing);
   EXPECT_EQ(missing.error().code, gyro::Errc::io_error);
+}
+
+TEST(RecordingReader, AnImuStreamIsToldByItsMagicLineAndGivesItsColumns) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto pid = std::to_string(::getpid());
+  auto head_of = [&](const std::string& name, const std::string& text) {
+    const auto p = dir / (name + pid + ".csv");
+    std::ofstream(p, std::ios::binary) << text;
+    auto h = gyro::read_recording_head(p);
+    std::filesystem::remove(p);
+    return h;
+  };
+  const std::string meta = "# interval_us: 1000\n# channels: gx,gy,gz,temp\n";
+  auto imu = head_of("kind-imu",
+                     std::string(gyro::kImuLogMagic) + "\n" + meta + "seq,t_s,gx_dps,gy_dps,gz_dps,temp_c\n");
+  ASSERT_TRUE(imu) << imu.error().message;
+  EXPECT_EQ(imu->kind, gyro::RecordingKind::imu_stream);
+  EXPECT_EQ(imu->columns, (std::vector<std::string>{"seq", "t_s", "gx_dps", "gy_dps", "gz_dps", "temp_c"}));
+  // CRLF line ends and a BOM, as an editor may leave them: still ours.
+  auto crlf = head_of("kind-imu-crlf", "\xEF\xBB\xBF# gyro-drift imu stream v1\r\nseq,t_s,gz_dps\r\n");
+  ASSERT_TRUE(crlf) << crlf.error().message;
+  EXPECT_EQ(crlf->kind, gyro::RecordingKind::imu_stream);
+  // Another version is refused, naming file:1 and the version read here.
+  auto v2 = head_of("kind-imu-v2", "# gyro-drift imu stream v2\nseq,t_s,gx_dps\n");
+  ASSERT_FALSE(v2);
+  EXPECT_EQ(v2.error().code, gyro::Errc::parse_error);
+  EXPECT_NE(v2.error().message.find("kind-imu-v2" + pid + ".csv:1: unsupported imu stream version"),
+            std::string::npos)
+      << v2.error().message;
+  EXPECT_NE(v2.error().message.find("'# gyro-drift imu stream v1'"), std::string::npos) << v2.error().message;
+  // The magic anywhere but line 1 is a comment; the columns decide.
+  auto late = head_of("kind-imu-late", "# note\n# gyro-drift imu stream v1\nt_s,gx_dps\n");
+  ASSERT_TRUE(late) << late.error().message;
+  EXPECT_EQ(late->kind, gyro::RecordingKind::other);
+  // The IMU magic is checked before the columns: a rate_dps column does not make it a rate stream.
+  auto both = head_of("kind-imu-rate", "# gyro-drift imu stream v1\nseq,t_s,rate_dps\n");
+  ASSERT_TRUE(both) << both.error().message;
+  EXPECT_EQ(both->kind, gyro::RecordingKind::imu_stream);
+  // recording_kind agrees.
+  const auto p = dir / ("kind-imu-k" + pid + ".csv");
+  std::ofstream(p, std::ios::binary) << "# gyro-drift imu stream v1\nseq,t_s,gz_dps\n";
+  auto k = gyro::recording_kind(p);
+  std::filesystem::remove(p);
+  ASSERT_TRUE(k) << k.error().message;
+  EXPECT_EQ(*k, gyro::RecordingKind::imu_stream);
 }
 
 }  // namespace

@@ -134,16 +134,31 @@ class RecordingReader {
   std::unique_ptr<Impl> impl_;
 };
 
-/// What a CSV file is, told by its header row.
+/// What a CSV file is, told by its first line and its header row.
 enum class RecordingKind : std::uint8_t {
   run_log,      ///< has a yaw_deg column (gyro/log.h)
   rate_stream,  ///< has a rate_dps column (gyro/rate_log.h; checked first)
   other,        ///< neither: another logger's recording (read it with a RecordingReader)
+  /// Opens with the IMU stream's magic line (gyro/imu_log.h, kImuLogMagic;
+  /// checked before the columns): its channel columns (gx_dps, ..., ax_g,
+  /// ..., temp_c) and t_s are read with a RecordingReader.
+  imu_stream,
+};
+
+/// A file's kind and the names of its header row.
+struct RecordingHead {
+  RecordingKind kind = RecordingKind::other;
+  std::vector<std::string> columns;  ///< the header row's names, in order
 };
 
 /// Reads `path` up to its header row (the delimiter detected, '#' lines
 /// skipped) and tells its kind. io_error (cannot open/read) or parse_error
-/// (no header row, a malformed one; file:line).
+/// (no header row, a malformed one; file:line; a first line naming another
+/// version of the IMU stream, "# gyro-drift imu stream v2": file:1 and the
+/// version this reader reads).
+Result<RecordingHead> read_recording_head(const std::filesystem::path& path);
+
+/// read_recording_head(path)'s kind.
 Result<RecordingKind> recording_kind(const std::filesystem::path& path);
 
 }  // namespace gyro
