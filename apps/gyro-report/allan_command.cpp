@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gyro/allan.h"
+#include "gyro/imu_log.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
@@ -50,9 +51,17 @@ FILE is either
     splits the series). That is what 'gyro-capture stream' records from the
     firmware's raw rate stream (docs/formats.md); its '# interval_us: N'
     line, when every file has the same one, is tau0 exactly (else the
-    median step of t_s). Files from another logger or a simulation work too.
-The kind is told by the header row (rate_dps present = rate stream). Several
-files of one kind are pooled into one curve, each file a segment of its own.
+    median step of t_s). Files from another logger or a simulation work too;
+  - an IMU stream ('gyro-capture stream --channels gx,gy,gz,...', first line
+    '# gyro-drift imu stream v1', docs/formats.md): every gyro column it has
+    (gx_dps, gy_dps, gz_dps, deg/s) against t_s, a table, terms and curve
+    per axis as several --rate-column give, then each term's mean over the
+    axes; with a temp_c column, the die temperature over the record (first,
+    last, min, max, mean; lost slots skipped). --rate-column picks among its
+    columns. The accelerometer columns (ax_g, ...) are not analysed yet.
+The kind is told by the first line (the IMU stream's) and the header row
+(rate_dps present = rate stream). Several files of one kind are pooled into
+one curve, each file a segment of its own.
 
 Another logger's recording (an Arduino or phone logger, a ROS dump): name its
 columns and units, and every FILE is read as one (any of these options
@@ -128,6 +137,29 @@ Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
 enum class InputKind { angle, rate };
 
+/// The die temperature over the record (an IMU stream's temp_c, every file
+/// in order; lost slots skipped).
+struct TemperatureSummary {
+  std::string column;
+  double first_c = 0, last_c = 0, min_c = 0, max_c = 0, sum_c = 0;
+  std::uint64_t samples = 0;  ///< finite values
+  std::uint64_t lost = 0;     ///< NaN values skipped
+
+  void add(double v) {
+    if (!std::isfinite(v)) {
+      ++lost;
+      return;
+    }
+    if (samples == 0) first_c = min_c = max_c = v;
+    last_c = v;
+    min_c = std::min(min_c, v);
+    max_c = std::max(max_c, v);
+    sum_c += v;
+    ++samples;
+  }
+  [[nodiscard]] double mean_c() const { return sum_c / static_cast<double>(samples); }
+};
+
 /// Everything read from the files, pooled (NaN separators between files).
 struct Pooled {
   InputKind kind = InputKind::angle;
@@ -145,6 +177,12 @@ struct Pooled {
   SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
   std::optional<ResampleStats> resample;  ///< --resample: what the bins were
   std::vector<std::string> warnings;
+  bool imu = false;  ///< every file is an IMU stream (gyro/imu_log.h)
+  /// IMU streams read for their gyro columns: the first file's accelerometer
+  /// columns, which are not analysed ("ax_g, ay_g"; empty: none).
+  std::string accel_columns;
+  /// IMU streams with a temp_c column: the die temperature over the record.
+  std::optional<TemperatureSummary> temperature;
 };
 
 /// Appends one run log's t_s and yaw_deg (streamed in batches).
@@ -205,6 +243,49 @@ Result<void> read_recording(const std::string& path, const RecordingLayout& layo
   return {};
 }
 
+/// Adds the `column` of one IMU stream to `out` (its own read: the column
+/// is deg C, whatever unit the rate columns are read in).
+Result<void> read_temperature(const std::string& path, const RecordingLayout& rates,
+                              const std::string& column, TemperatureSummary& out) {
+  RecordingLayout layout;
+  layout.time_column = rates.time_column;
+  layout.time_unit = rates.time_unit;
+  layout.rate_columns = {column};
+  auto reader = RecordingReader::open(path, layout);
+  if (!reader) return std::move(reader).error();
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->rows() == 0) break;
+    for (std::size_t i = 0; i < batch->rows(); ++i) out.add(batch->rate_dps(i, 0));
+  }
+  return {};
+}
+
+/// An IMU stream's gyro columns (gx_dps, gy_dps, gz_dps, those it has, in
+/// its order) against t_s, in deg/s; an error when it has none.
+Result<RecordingLayout> imu_gyro_layout(const std::string& path, const RecordingHead& head) {
+  RecordingLayout layout;
+  layout.rate_columns.clear();
+  for (const std::string& c : head.columns) {
+    for (const ImuChannel g : {ImuChannel::gx, ImuChannel::gy, ImuChannel::gz}) {
+      if (c == column_name(g)) layout.rate_columns.push_back(c);
+    }
+  }
+  if (layout.rate_columns.empty()) {
+    std::string names;
+    for (const std::string& c : head.columns) names += (names.empty() ? "" : ", ") + c;
+    return make_error(
+        Errc::missing_metadata,
+        fmt::format("{}: an IMU stream without a gyro column (its columns: {}): allan needs gx_dps, "
+                    "gy_dps or gz_dps; record with 'gyro-capture stream --channels gx,gy,gz,...' "
+                    "(the accelerometer columns are not analysed yet), or name a column with "
+                    "--rate-column",
+                    path, names));
+  }
+  return layout;
+}
+
 std::string files_text(const std::vector<std::string>& files) {
   std::string s;
   for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
@@ -228,30 +309,59 @@ void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separator
 /// `keep_rate_times` (--resample): a rate stream's t_s is kept in `t_s`,
 /// aligned with `values`, which time gaps then do not split.
 Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor,
-                           const std::optional<RecordingLayout>& layout, bool keep_rate_times) {
+                           const std::optional<RecordingLayout>& asked, bool keep_rate_times) {
   Pooled p;
-  p.layout = layout;
+  std::optional<RecordingLayout> layout = asked;
   std::vector<bool> other;  // per file: neither of our formats (its read fails: say what to do)
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<RecordingHead> heads;
+  for (const std::string& f : files) {
+    auto h = read_recording_head(f);
+    if (!h) return std::move(h).error();
+    heads.push_back(std::move(*h));
+  }
+  const bool all_imu = std::all_of(
+      heads.begin(), heads.end(), [](const RecordingHead& h) { return h.kind == RecordingKind::imu_stream; });
   if (!layout) {
-    std::vector<InputKind> kinds;
-    for (const std::string& f : files) {
-      auto k = recording_kind(f);
-      if (!k) return std::move(k).error();
-      kinds.push_back(*k == RecordingKind::rate_stream ? InputKind::rate : InputKind::angle);
-      other.push_back(*k == RecordingKind::other);
-    }
-    for (std::size_t i = 1; i < kinds.size(); ++i) {
-      if (kinds[i] != kinds[0]) {
+    // Another logger's file is read as a run log (its read then says what to type).
+    auto group = [](RecordingKind k) { return k == RecordingKind::other ? RecordingKind::run_log : k; };
+    auto name = [](RecordingKind k) {
+      return k == RecordingKind::imu_stream    ? "an IMU stream"
+             : k == RecordingKind::rate_stream ? "a rate stream"
+                                               : "a run log";
+    };
+    for (std::size_t i = 1; i < heads.size(); ++i) {
+      if (group(heads[i].kind) != group(heads[0].kind)) {
         return make_error(Errc::invalid_argument,
-                          fmt::format("{} is a {} but {} is a {}: give files of one kind", files[i],
-                                      kinds[i] == InputKind::rate ? "rate stream" : "run log", files[0],
-                                      kinds[0] == InputKind::rate ? "rate stream" : "run log"));
+                          fmt::format("{} is {} but {} is {}: give files of one kind", files[i],
+                                      name(group(heads[i].kind)), files[0], name(group(heads[0].kind))));
       }
     }
-    p.kind = kinds.front();
-  } else {
-    p.kind = InputKind::rate;
+    for (const RecordingHead& h : heads) other.push_back(h.kind == RecordingKind::other);
+    if (all_imu) {
+      auto l = imu_gyro_layout(files.front(), heads.front());
+      if (!l) return std::move(l).error();
+      layout = std::move(*l);
+      for (const std::string& c : heads.front().columns) {
+        for (const ImuChannel a : {ImuChannel::ax, ImuChannel::ay, ImuChannel::az}) {
+          if (c == column_name(a)) p.accel_columns += (p.accel_columns.empty() ? "" : ", ") + c;
+        }
+      }
+    } else {
+      p.kind = heads.front().kind == RecordingKind::rate_stream ? InputKind::rate : InputKind::angle;
+    }
+  }
+  if (layout) p.kind = InputKind::rate;
+  p.layout = layout;
+  p.imu = all_imu;
+  if (all_imu) {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const auto& cols = heads[i].columns;
+      const std::string column(column_name(ImuChannel::temp));
+      if (std::find(cols.begin(), cols.end(), column) == cols.end()) continue;
+      if (!p.temperature) p.temperature.emplace().column = column;
+      if (auto r = read_temperature(files[i], *layout, column, *p.temperature); !r) return r.error();
+    }
   }
   if (p.kind == InputKind::angle) {
     p.values.resize(1);
@@ -560,10 +670,11 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   if (p.layout) {
     out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", files_text(files), r.name);
     out += fmt::format(
-        "input: rate column {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
+        "input: {} {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
         "segment(s)\n",
-        r.name, rate_unit_name(p.layout->rate_unit), p.layout->time_column,
-        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used, c.segments);
+        p.imu ? "IMU stream, column" : "rate column", r.name, rate_unit_name(p.layout->rate_unit),
+        p.layout->time_column, time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used,
+        c.segments);
   } else {
     out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
     out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
@@ -592,6 +703,74 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   out +=
       "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
   return out;
+}
+
+/// Each term's mean over the columns (the axes of an IMU stream), in
+/// describe()'s order; a term not resolved on a column counts there as the
+/// 0 its fit gives, and `unresolved_on` names those columns.
+struct MeanTerm {
+  LabelledValue value;
+  std::vector<std::string> unresolved_on;
+};
+
+std::vector<MeanTerm> mean_over_axes(const std::vector<ColumnResult>& results) {
+  std::vector<MeanTerm> mean;
+  for (const LabelledValue& v : describe(results.front().fit.terms)) mean.push_back({v, {}});
+  for (MeanTerm& m : mean) m.value.value = 0.0;
+  for (const ColumnResult& r : results) {
+    const auto described = describe(r.fit.terms);
+    for (std::size_t i = 0; i < mean.size(); ++i) {
+      mean[i].value.value += described[i].value / static_cast<double>(results.size());
+      if (!r.fit.resolved[static_cast<std::size_t>(term_of(described[i].name))])
+        mean[i].unresolved_on.push_back(r.name);
+    }
+  }
+  return mean;
+}
+
+/// The mean of each term over the axes, after the per-axis tables.
+std::string format_mean_text(const std::vector<ColumnResult>& results) {
+  std::string names;
+  for (const ColumnResult& r : results) names += (names.empty() ? "" : ", ") + r.name;
+  std::string out = fmt::format("\nIEEE 952 noise terms, mean over the axes ({}):\n", names);
+  for (const MeanTerm& m : mean_over_axes(results)) {
+    const LabelledValue& v = m.value;
+    std::string note;
+    if (m.unresolved_on.size() == results.size()) {
+      note = " (not resolved on any axis)";
+    } else if (!m.unresolved_on.empty()) {
+      std::string on;
+      for (const std::string& n : m.unresolved_on) on += (on.empty() ? "" : ", ") + n;
+      note = fmt::format(" (not resolved on {}: 0 there)", on);
+    }
+    out += fmt::format("  {:<58} {:.6g} {}{}\n", v.label, v.value, v.unit, note);
+    if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
+  }
+  return out;
+}
+
+/// The die temperature over the record, one line.
+std::string format_temperature_text(const TemperatureSummary& t) {
+  if (t.samples == 0) {
+    return fmt::format("\ndie temperature ({}) over the record: no sample ({} lost)\n", t.column, t.lost);
+  }
+  return fmt::format(
+      "\ndie temperature ({}) over the record: first {:.4f} C, last {:.4f} C, min {:.4f} C, max {:.4f} C, "
+      "mean {:.4f} C ({} samples, {} lost skipped)\n",
+      t.column, t.first_c, t.last_c, t.min_c, t.max_c, t.mean_c(), t.samples, t.lost);
+}
+
+nlohmann::ordered_json temperature_json(const TemperatureSummary& t) {
+  using nlohmann::ordered_json;
+  auto value = [&](double v) { return t.samples > 0 ? ordered_json(v) : ordered_json(nullptr); };
+  return {{"column", t.column},
+          {"first_c", value(t.first_c)},
+          {"last_c", value(t.last_c)},
+          {"min_c", value(t.min_c)},
+          {"max_c", value(t.max_c)},
+          {"mean_c", t.samples > 0 ? ordered_json(t.mean_c()) : ordered_json(nullptr)},
+          {"samples", t.samples},
+          {"lost", t.lost}};
 }
 
 /// The JSON members of one curve that come before "sampling": samples_used,
@@ -678,8 +857,13 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
   o["resample"] = p.resample ? resample_json(*p.resample) : ordered_json(nullptr);
   o["taus"] = std::string(taus);
   o["confidence"] = opt.confidence;
+  // An IMU stream: the die temperature (null without a temp_c column).
+  auto add_temperature = [&] {
+    if (p.imu) o["temperature"] = p.temperature ? temperature_json(*p.temperature) : ordered_json(nullptr);
+  };
   if (one) {
     add_column_tail(results.front(), o);
+    add_temperature();
     return json_text(o);
   }
   ordered_json names = ordered_json::array();
@@ -693,6 +877,12 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
   }
   o["rate_columns"] = std::move(names);
   o["columns"] = std::move(columns);
+  if (p.imu) {
+    ordered_json mean = ordered_json::object();
+    for (const MeanTerm& m : mean_over_axes(results)) mean[m.value.name] = m.value.value;
+    o["mean_over_axes"] = std::move(mean);
+  }
+  add_temperature();
   return json_text(o);
 }
 
@@ -912,6 +1102,12 @@ int run_allan(const AllanArgs& args) {
   for (const auto& w : pooled->warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
+  if (!pooled->accel_columns.empty() && !quiet) {
+    fmt::print(
+        stderr,
+        "gyro-report allan: note: the accelerometer columns ({}) are not analysed (not supported yet)\n",
+        pooled->accel_columns);
+  }
   // The time steps, before any curve: a failure below always shows them.
   const SamplingStats& sampling = pooled->sampling;
   const std::string block =
@@ -986,10 +1182,12 @@ int run_allan(const AllanArgs& args) {
                                  ? fmt::format("{} (column {})", files_text(files), r.name)
                                  : files_text(files);
     Result<AllanCurve> curve =
-        !bins.empty() ? (pooled->kind == InputKind::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
-                                                          : allan_from_rate_in_place(bins[k].value, *resample_s, opt))
-        : pooled->kind == InputKind::angle ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
-                                           : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
+        !bins.empty()
+            ? (pooled->kind == InputKind::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
+                                                : allan_from_rate_in_place(bins[k].value, *resample_s, opt))
+        : pooled->kind == InputKind::angle
+            ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
+            : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
     if (!curve) return fail_short(fmt::format("{}: not enough data: {}", what, curve.error().message));
     if (curve->points.empty()) {
       return fail_short(
@@ -1021,6 +1219,8 @@ int run_allan(const AllanArgs& args) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     stdout_text += (k ? "\n" : "") + format_text(files, *pooled, results[k], opt.confidence);
   }
+  if (pooled->imu && results.size() > 1) stdout_text += format_mean_text(results);
+  if (pooled->temperature) stdout_text += format_temperature_text(*pooled->temperature);
   if (!json_path.empty()) {
     std::string json = format_json(files, *pooled, results, opt, taus);
     if (json_path == "-") {
@@ -1047,8 +1247,8 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
          fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = *a;
   app.add_option("FILE", files,
-                 "run logs (yaw) or rate streams (t_s,rate_dps), one kind; or another logger's recordings "
-                 "(--time-column, --rate-column)")
+                 "run logs (yaw), rate streams (t_s,rate_dps) or IMU streams (every gyro axis), one kind; or "
+                 "another logger's recordings (--time-column, --rate-column)")
       ->required();
   app.add_option("--taus", taus,
                  "tau spacing: decade20 (20 per decade; decadeK for K per decade), octave or all")

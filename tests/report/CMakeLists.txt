@@ -90,6 +90,17 @@ foreach(case ${GYRO_RECORDING_CASES})
   set_tests_properties(report.recordings.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report allan on an IMU stream (gyro/imu_log.h): every gyro axis, each
+# term's mean over the axes, the die temperature; generated seeded files
+# against the white-noise closed form (check_imu_allan.py).
+set(GYRO_IMU_ALLAN_CASES three_axes rate_column_picks no_temperature errors)
+foreach(case ${GYRO_IMU_ALLAN_CASES})
+  add_test(NAME report.imu_allan.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_imu_allan.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.imu_allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
+
 # gyro-report replay-protocol: generated still rate streams (seeded, in the
 # script), the replayed mean slope against predict's closed form, the SE
 # against 1/sqrt(runs), gaps, errors (check_replay_protocol.py).
