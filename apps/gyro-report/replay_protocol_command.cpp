@@ -12,6 +12,8 @@
 #include "gyro/campaign.h"
 #include "gyro/log.h"
 #include "gyro/rate_log.h"
+#include "gyro/recording_reader.h"
+#include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
@@ -47,10 +49,17 @@ is skipped and counted, never bridged; windows never span two files.
 
 Input: the firmware's rate stream (docs/formats.md), or any CSV with the
 columns t_s and rate_dps on a regular grid (the step: '# interval_us:' or
-the median step; a row off the grid is an error: resample it first, e.g.
-'gyro-report allan --resample'). Rates become LSB at
-'# sensitivity_lsb_per_dps:' (default 131, FS_SEL 0). The calibration
-interval must be a multiple of the step (the error lists the possible ones).
+the median step; a row off the grid is an error: resample it, --resample).
+Rates become LSB at '# sensitivity_lsb_per_dps:' (default 131, FS_SEL 0).
+Another logger's recording, as allan reads it: --time-column NAME (default
+t_s, any epoch), --time-unit s|ms|us|ns, --rate-column NAME (one column
+here) and --rate-unit deg/s|rad/s|lsb:SCALE (the sensitivity is SCALE, one
+of FS_SEL 0..3's, else 131); any of them reads every FILE so. --resample S
+(seconds, whole microseconds) averages the rate into bins of S on a uniform
+grid from each file's first timestamp (gyro/resample.h, as allan
+--resample): the bins are the slots, an empty bin a gap slot, never filled.
+The calibration interval must be a multiple of the step (the error lists
+the possible ones).
 
 Printed: the paper's tables, one per N (a row a run: intercept, slope, R^2,
 the run's source = file and window), Average, Standard error and maximum
@@ -78,7 +87,9 @@ Examples:
   gyro-report replay-protocol still.csv
   gyro-report replay-protocol still.csv --samples 10,100,1000 --json replay.json
   gyro-report allan still.csv --json fit.json
-  gyro-report replay-protocol still.csv --allan-json fit.json --plots figures)";
+  gyro-report replay-protocol still.csv --allan-json fit.json --plots figures
+  gyro-report replay-protocol imu.csv --time-column stamp --time-unit ms --rate-column gz --rate-unit rad/s
+  gyro-report replay-protocol pc_logger.csv --resample 0.005 --calibration-interval-ms 5)";
 
 Error bad(std::string m) { return Error{Errc::invalid_argument, std::move(m)}; }
 
@@ -92,12 +103,13 @@ std::optional<std::uint8_t> fs_sel_of(double lsb_per_dps) {
 
 std::string yaw_name(ReplayYaw y) { return y == ReplayYaw::binary16 ? "paper" : "extended"; }
 
+/// `resampled`: the slots are --resample's bins.
 std::string replay_text(const ReplayResult& r, const std::vector<RateSeries>& series, const ReplayProtocol& p,
-                        int decimals) {
+                        bool resampled, int decimals) {
   std::string t = "\nreplay:";
   for (const RateSeries& s : series) {
-    t += fmt::format("\n  {}: {} slots of {:g} ms ({:.1f} s), {} lost, {} in gaps", escape_control(s.source),
-                     s.raw_lsb.size(), s.step_us / 1000.0,
+    t += fmt::format("\n  {}: {} {} of {:g} ms ({:.1f} s), {} lost, {} in gaps", escape_control(s.source),
+                     s.raw_lsb.size(), resampled ? "slots (--resample bins)" : "slots", s.step_us / 1000.0,
                      static_cast<double>(s.raw_lsb.size()) * s.step_us * 1e-6, s.lost_slots, s.gap_slots);
   }
   t += fmt::format("\n  protocol: N samples {:g} ms apart, {} readings {:g} ms apart, {} frame, overlap {}\n",
@@ -121,7 +133,7 @@ std::string replay_text(const ReplayResult& r, const std::vector<RateSeries>& se
 }
 
 nlohmann::ordered_json replay_json(const ReplayResult& r, const std::vector<RateSeries>& series,
-                                   const ReplayProtocol& p) {
+                                   const ReplayProtocol& p, bool resampled) {
   using nlohmann::ordered_json;
   ordered_json files = ordered_json::array();
   for (const RateSeries& s : series) {
@@ -129,7 +141,8 @@ nlohmann::ordered_json replay_json(const ReplayResult& r, const std::vector<Rate
                      {"step_us", s.step_us},
                      {"slots", s.raw_lsb.size()},
                      {"lost_slots", s.lost_slots},
-                     {"gap_slots", s.gap_slots}});
+                     {"gap_slots", s.gap_slots},
+                     {"resample_s", resampled ? ordered_json(s.step_us * 1e-6) : ordered_json(nullptr)}});
   }
   ordered_json conditions = ordered_json::array();
   for (const ReplayCondition& c : r.conditions) {
@@ -231,7 +244,58 @@ struct Args {
   std::string overlap = "none";
   std::string frame = "extended";
   bool quiet = false;
+  /// Another logger's recording: any of these given reads every file as one.
+  std::string time_column, time_unit, rate_column, rate_unit;
+  std::optional<std::string> resample;  ///< --resample S, as given
 };
+
+/// The layout --time-column, --time-unit, --rate-column and --rate-unit ask
+/// for (nullopt when none is given), or what is wrong with them (allan's
+/// messages; one rate column here).
+Result<std::optional<RecordingLayout>> recording_layout(const Args& a) {
+  if (a.time_column.empty() && a.time_unit.empty() && a.rate_column.empty() && a.rate_unit.empty())
+    return std::optional<RecordingLayout>{};
+  RecordingLayout layout;
+  if (!a.time_column.empty()) layout.time_column = a.time_column;
+  if (!a.time_unit.empty()) {
+    auto u = parse_time_unit(a.time_unit);
+    if (!u) return bad("--time-unit: " + u.error().message);
+    layout.time_unit = *u;
+  }
+  if (!a.rate_column.empty()) {
+    if (a.rate_column.find(',') != std::string::npos)
+      return bad(
+          fmt::format("--rate-column: '{}': replay-protocol replays one rate column (NAME); run it once "
+                      "per column",
+                      a.rate_column));
+    layout.rate_columns = {a.rate_column};
+  }
+  if (layout.rate_columns.front() == layout.time_column)
+    return bad(fmt::format("--rate-column: '{}' is the time column", layout.time_column));
+  if (!a.rate_unit.empty()) {
+    auto u = parse_rate_unit(a.rate_unit);
+    if (!u) return bad("--rate-unit: " + u.error().message);
+    layout.rate_unit = *u;
+  }
+  return std::optional<RecordingLayout>{std::move(layout)};
+}
+
+/// --resample S as whole microseconds (the series' step), or what is wrong.
+Result<std::optional<std::uint32_t>> resample_us(const std::optional<std::string>& text) {
+  if (!text) return std::optional<std::uint32_t>{};
+  const auto s = parse_log_number(*text);
+  if (!s || !(*s > 0.0))
+    return bad(fmt::format(
+        "--resample: the bin length S must be a positive, finite number of seconds (e.g. 0.2), got '{}'",
+        escape_control(*text)));
+  const double us = *s * 1e6;
+  if (us < 1.0 || us > 60.0e6 || std::fabs(us - std::nearbyint(us)) > 1e-6 * std::max(1.0, us))
+    return bad(
+        fmt::format("--resample: {} s is not a whole number of microseconds in 1 us..60 s (the replay's "
+                    "slots are whole microseconds)",
+                    escape_control(*text)));
+  return std::optional<std::uint32_t>{static_cast<std::uint32_t>(std::nearbyint(us))};
+}
 
 int run_command(const Args& a) {
   constexpr std::string_view cmd = "replay-protocol";
@@ -258,6 +322,12 @@ int run_command(const Args& a) {
   req.protocol.calibration_interval_us = *ci;
   req.protocol.overlap = a.overlap == "half" ? ReplayOverlap::half : ReplayOverlap::none;
   req.protocol.yaw = a.frame == "paper" ? ReplayYaw::binary16 : ReplayYaw::micro_degrees;
+  auto layout = recording_layout(a);
+  if (!layout) return usage(layout.error().message);
+  req.input.layout = std::move(*layout);
+  auto bin_us = resample_us(a.resample);
+  if (!bin_us) return usage(bin_us.error().message);
+  req.input.resample_us = *bin_us;
   const bool quiet = a.quiet;
   auto text = run_replay_protocol(req, [quiet](const std::string& line) {
     if (!quiet) fmt::print(stderr, "gyro-report replay-protocol: {}\n", escape_control(line));
@@ -275,40 +345,93 @@ int run_command(const Args& a) {
 
 }  // namespace
 
-Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint8_t& fs_sel) {
-  auto reader = RateLogReader::open(path);
-  if (!reader) return std::move(reader).error();
+Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
+                                    std::uint8_t& fs_sel) {
   const std::string source = path.string();
   double lsb_per_dps = 131.0;
-  if (auto s = reader->info().get("sensitivity_lsb_per_dps")) {
-    const auto v = parse_log_number(*s);
-    if (!v || !fs_sel_of(*v))
-      return bad(
-          fmt::format("{}: sensitivity_lsb_per_dps '{}' is none of FS_SEL 0..3's (131, 65.5, 32.8, "
-                      "16.4): the firmware's integrator needs one of them",
-                      source, *s));
-    lsb_per_dps = *v;
-  }
-  fs_sel = *fs_sel_of(lsb_per_dps);
-  std::optional<std::uint32_t> step_us;
-  if (auto iv = reader->interval_us()) step_us = static_cast<std::uint32_t>(std::llround(*iv));
-  std::vector<double> t_buf, rate_buf;  // held only while the step is unknown
-  std::optional<RateSeriesBuilder> b;
-  if (step_us) b.emplace(source, *step_us, lsb_per_dps);
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->empty()) break;
-    for (const RateRow& row : *batch) {
-      if (b) {
-        if (auto r = b->add(row.t_s, row.rate_dps); !r) return std::move(r).error();
-      } else {
-        t_buf.push_back(row.t_s);
-        rate_buf.push_back(row.rate_dps);
-      }
+  std::optional<RateLogReader> rate_reader;
+  std::optional<RecordingReader> recording_reader;
+  if (input.layout) {
+    auto r = RecordingReader::open(path, *input.layout);
+    if (!r) return std::move(r).error();
+    recording_reader.emplace(std::move(*r));
+    if (input.layout->rate_unit.kind == RateUnit::Kind::lsb) {
+      lsb_per_dps = input.layout->rate_unit.lsb_per_dps;
+      if (!fs_sel_of(lsb_per_dps))
+        return bad(
+            fmt::format("{}: --rate-unit {} is none of FS_SEL 0..3's sensitivities (131, 65.5, 32.8, "
+                        "16.4): the firmware's integrator needs one of them",
+                        source, rate_unit_name(input.layout->rate_unit)));
+    }
+  } else {
+    auto r = RateLogReader::open(path);
+    if (!r) {
+      Error e = std::move(r).error();
+      if (e.code == Errc::missing_metadata)
+        e.message +=
+            "; for another logger's recording name its columns with --time-column and --rate-column (and "
+            "their units with --time-unit and --rate-unit)";
+      return e;
+    }
+    rate_reader.emplace(std::move(*r));
+    if (auto s = rate_reader->info().get("sensitivity_lsb_per_dps")) {
+      const auto v = parse_log_number(*s);
+      if (!v || !fs_sel_of(*v))
+        return bad(
+            fmt::format("{}: sensitivity_lsb_per_dps '{}' is none of FS_SEL 0..3's (131, 65.5, 32.8, "
+                        "16.4): the firmware's integrator needs one of them",
+                        source, *s));
+      lsb_per_dps = *v;
     }
   }
-  if (!b) {
+  fs_sel = *fs_sel_of(lsb_per_dps);
+  std::optional<double> interval_us = rate_reader ? rate_reader->interval_us() : std::nullopt;
+  std::optional<std::uint32_t> step_us = input.resample_us;
+  if (!step_us && interval_us) step_us = static_cast<std::uint32_t>(std::llround(*interval_us));
+  // The rows go straight into the series when its step is known and the
+  // rows are its slots; else they are held (the median step, the bins).
+  const bool direct = step_us && !input.resample_us;
+  std::vector<double> t_buf, rate_buf;
+  std::optional<RateSeriesBuilder> b;
+  if (direct) b.emplace(source, *step_us, lsb_per_dps);
+  auto take = [&](double t, double rate) -> Result<void> {
+    if (b) return b->add(t, rate);
+    t_buf.push_back(t);
+    rate_buf.push_back(rate);
+    return {};
+  };
+  for (;;) {
+    if (rate_reader) {
+      auto batch = rate_reader->next_batch();
+      if (!batch) return std::move(batch).error();
+      if (batch->empty()) break;
+      for (const RateRow& row : *batch)
+        if (auto r = take(row.t_s, row.rate_dps); !r) return std::move(r).error();
+    } else {
+      auto batch = recording_reader->next_batch();
+      if (!batch) return std::move(batch).error();
+      if (batch->rows() == 0) break;
+      for (std::size_t i = 0; i < batch->rows(); ++i)
+        if (auto r = take(batch->t_s[i], batch->rate_dps(i, 0)); !r) return std::move(r).error();
+    }
+  }
+  if (input.resample_us) {
+    if (t_buf.empty()) return bad(fmt::format("{}: no rows", source));
+    const double bin_s = *input.resample_us * 1e-6;
+    auto bins = resample_rate(t_buf, rate_buf, bin_s);
+    if (!bins) return bad(fmt::format("{}: {}", source, bins.error().message));
+    if (bins->stats.grids > 1)
+      return bad(
+          fmt::format("{}: a timestamp that is not finite or goes backwards restarts the --resample grid: "
+                      "split the file there",
+                      source));
+    b.emplace(source, *input.resample_us, lsb_per_dps);
+    // A run of empty bins is one NaN entry: left out, its bins are gap slots.
+    for (std::size_t i = 0; i < bins->value.size(); ++i) {
+      if (bins->count[i] == 0 || !std::isfinite(bins->value[i])) continue;
+      if (auto r = b->add(bins->t_s[i], bins->value[i]); !r) return std::move(r).error();
+    }
+  } else if (!b) {
     const SamplingStats st = measure_sampling(t_buf, 2.0);
     if (!(st.median_step_s > 0) || st.median_step_s * 1e6 > 4.0e9)
       return bad(fmt::format("{}: fewer than 2 increasing timestamps: no step to replay on", source));
@@ -328,7 +451,7 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
   ReplayProtocol protocol = req.protocol;
   for (std::size_t i = 0; i < req.paths.size(); ++i) {
     std::uint8_t fs = 0;
-    auto s = load_rate_series(req.paths[i], fs);
+    auto s = load_rate_series(req.paths[i], req.input, fs);
     if (!s) return std::move(s).error();
     if (i > 0 && fs != protocol.fs_sel)
       return bad(fmt::format("{}: another sensitivity than {}; replay recordings of one FS_SEL together",
@@ -364,11 +487,11 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
     if (!pr) return std::move(pr).error();
     prediction = std::move(*pr);
   }
-  std::string text = format_text(*campaign, opt) + replay_text(*r, series, protocol, req.decimals);
+  std::string text = format_text(*campaign, opt) + replay_text(*r, series, protocol, req.input.resample_us.has_value(), req.decimals);
   if (prediction)
     text += "\n" + prediction_text(with_max_over_rounds(*campaign, *r), *prediction, req.decimals);
   nlohmann::ordered_json doc;
-  doc["replay"] = replay_json(*r, series, protocol);
+  doc["replay"] = replay_json(*r, series, protocol, req.input.resample_us.has_value());
   doc["report"] = campaign_json(*campaign, opt);
   if (prediction) doc["prediction"] = prediction_json(*prediction);
   const std::string json = json_text(doc);
@@ -393,7 +516,9 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
 apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "replay-protocol", kHelp, 34);
   auto a = std::make_shared<Args>();
-  app.add_option("FILE", a->req.paths, "rate recordings (gyro-capture stream, or CSV with t_s,rate_dps)")
+  app.add_option("FILE", a->req.paths,
+                 "rate recordings (gyro-capture stream, CSV with t_s,rate_dps, or another logger's with "
+                 "--time-column, --rate-column)")
       ->required();
   app.add_option("--samples", a->samples, "the N to replay, comma-separated")->capture_default_str();
   app.add_option("--readings", a->req.protocol.readings, "yaw readings per run")
@@ -439,6 +564,22 @@ apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
                  "figure formats for --plots, comma-separated: png, svg, pdf")
       ->capture_default_str()
       ->needs(plots);
+  app.add_option("--time-column", a->time_column,
+                 "another logger's recording: the time column's name in its header row (default t_s)")
+      ->type_name("NAME");
+  app.add_option("--time-unit", a->time_unit,
+                 "the time column's unit: s, ms, us or ns (default s), counted from any epoch")
+      ->type_name("s|ms|us|ns");
+  app.add_option("--rate-column", a->rate_column, "the one rate column to replay (default rate_dps)")
+      ->type_name("NAME");
+  app.add_option("--rate-unit", a->rate_unit,
+                 "the rate column's unit: deg/s, rad/s or lsb:SCALE, SCALE in LSB per deg/s (default deg/s)")
+      ->type_name("deg/s|rad/s|lsb:SCALE");
+  app.add_option_function<std::string>(
+         "--resample", [a](const std::string& v) { a->resample = v; },
+         "average the rate into bins of S seconds (whole microseconds) on a uniform grid from each file's "
+         "first timestamp: the bins are the slots, an empty bin a gap; for irregular timestamps")
+      ->type_name("S");
   app.add_flag("-q,--quiet", a->quiet, "no notes on stderr (errors are still printed)");
   return {&app, [a] { return run_command(*a); }};
 }

@@ -1,8 +1,9 @@
 // gyro-report replay-protocol: the paper's campaign run on one still
 // recording of the raw rate, many times over (gyro/protocol_replay.h).
 //
-// Each recording (the firmware's rate stream, or any CSV with t_s and
-// rate_dps on a regular grid) becomes a RateSeries (load_rate_series); the
+// Each recording (the firmware's rate stream, a CSV with t_s and rate_dps,
+// or another logger's recording, on a regular grid or resampled onto one)
+// becomes a RateSeries (load_rate_series); the
 // protocol is replayed on every window; the runs go into the campaign's
 // tables (format_text / format_json, as the main report prints them: each
 // run's source names the file and the window) with the replay's own part
@@ -16,10 +17,12 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gyro/protocol_replay.h"
+#include "gyro/recording_reader.h"
 #include "gyro/result.h"
 #include "gyro_apps/command_line.h"
 
@@ -29,18 +32,34 @@ namespace gyro::report {
 /// returns exit_code::ok, failed (bad input, the message on stderr) or usage.
 apps::Subcommand add_replay_protocol_command(CLI::App& parent);
 
-/// Reads the rate recording at `path` into a series: the step is its
-/// `# interval_us` when given, else the median step of its timestamps
-/// (rounded to 1 us); the sensitivity its `# sensitivity_lsb_per_dps`, else
-/// 131 (FS_SEL 0). Fails with the reader's errors (file:line), or
-/// invalid_argument naming the file: no rows, irregular timestamps (resample
-/// first), a sensitivity that is none of FS_SEL 0..3's (131, 65.5, 32.8,
-/// 16.4). `fs_sel` receives the FS_SEL of the sensitivity.
-Result<RateSeries> load_rate_series(const std::filesystem::path& path, std::uint8_t& fs_sel);
+/// How the recordings are read.
+struct RateInput {
+  /// Another logger's recording (gyro/recording_reader.h): its time column
+  /// and unit, exactly one rate column and its unit. nullopt: the
+  /// firmware's rate stream or a CSV with t_s and rate_dps (gyro/rate_log.h).
+  std::optional<RecordingLayout> layout;
+  /// --resample: the rates averaged into bins of this many us (> 0) on a
+  /// grid from the file's first timestamp (gyro/resample.h), the bins the
+  /// slots; an empty bin is a gap slot. nullopt: the rows are the slots.
+  std::optional<std::uint32_t> resample_us;
+};
+
+/// Reads the rate recording at `path` into a series. Without resampling the
+/// step is its `# interval_us` when given, else the median step of its
+/// timestamps (rounded to 1 us). The sensitivity is its
+/// `# sensitivity_lsb_per_dps` (our formats) or the SCALE of `--rate-unit
+/// lsb:SCALE` (another logger's), else 131 (FS_SEL 0). Fails with the
+/// reader's errors (file:line), or invalid_argument naming the file: no
+/// rows, irregular timestamps (resample first), a sensitivity that is none
+/// of FS_SEL 0..3's (131, 65.5, 32.8, 16.4), timestamps that restart a
+/// resampling grid. `fs_sel` receives the FS_SEL of the sensitivity.
+Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
+                                    std::uint8_t& fs_sel);
 
 /// What the command was asked.
 struct ReplayRequest {
   std::vector<std::string> paths;  ///< recordings, in order
+  RateInput input;                 ///< how they are read
   ReplayProtocol protocol;         ///< samples, readings, intervals, overlap, frame, rounds
   std::string json_path;           ///< --json FILE|- (empty: none)
   std::string markdown_path;       ///< --markdown FILE|- (empty: none)

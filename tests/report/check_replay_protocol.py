@@ -217,6 +217,116 @@ def case_figures_with_the_predict_band_from_the_recordings_fit():
     check("predicted_max_of_5" in text, text[-2000:])
 
 
+def foreign_pair(raw, drop=(), lost=()):
+    """The same samples as a t_s,rate_dps CSV and as another logger's
+    recording: semicolons, a Unix time in ms, the rate in rad/s in a
+    second rate column gz beside gx."""
+    plain, foreign = path("plain.csv"), path("foreign.csv")
+    epoch_ms = 1700000000000
+    with open(plain, "w") as f, open(foreign, "w") as g:
+        f.write("t_s,rate_dps\n")
+        g.write("# logger export\nstamp_ms;gx;gz\n")
+        for i, v in enumerate(raw):
+            if i in drop:
+                continue
+            ms = i * STEP_US // 1000
+            if i in lost:
+                f.write(f"{ms / 1000:.6f},nan\n")
+                g.write(f"{epoch_ms + ms};0.01;nan\n")
+            else:
+                f.write(f"{ms / 1000:.6f},{v / LSB:.6f}\n")
+                g.write(f"{epoch_ms + ms};0.01;{v / LSB * math.pi / 180!r}\n")
+    return plain, foreign
+
+
+FOREIGN = ("--time-column", "stamp_ms", "--time-unit", "ms", "--rate-column", "gz", "--rate-unit", "rad/s")
+
+
+def case_foreign_csv_replays_as_the_equivalent_t_s_rate_dps_file():
+    ws = window_slots(100, readings=200)
+    raw = still_raw(10 * ws, 31)
+    drop = set(range(3 * ws + 2, 3 * ws + 6))
+    lost = {6 * ws + 7}
+    plain, foreign = foreign_pair(raw, drop, lost)
+    args = ("--samples", "10,100", "--readings", "200")
+    jp = replay_json(plain, *args)
+    jf = replay_json(foreign, *args, *FOREIGN)
+    check([c["windows"] for c in jf["replay"]["conditions"]] == [c["windows"] for c in jp["replay"]["conditions"]]
+          and [c["skipped_windows"] for c in jf["replay"]["conditions"]]
+          == [c["skipped_windows"] for c in jp["replay"]["conditions"]], f"windows differ: {jf['replay']}")
+    ff, fp = jf["replay"]["files"][0], jp["replay"]["files"][0]
+    check((ff["step_us"], ff["slots"], ff["gap_slots"], ff["lost_slots"]) == (5000, len(raw), 4, 1)
+          and (fp["step_us"], fp["slots"], fp["gap_slots"], fp["lost_slots"]) == (5000, len(raw), 4, 1),
+          f"files: {ff} / {fp}")
+    check(ff["resample_s"] is None, f"not resampled: {ff}")
+    for cp, cf in zip(jp["report"]["conditions"], jf["report"]["conditions"]):
+        check(len(cp["runs"]) == len(cf["runs"]) > 0, f"N = {cp['samples']}: runs differ")
+        for rp, rf in zip(cp["runs"], cf["runs"]):
+            check((rp["slope"], rp["intercept"]) == (rf["slope"], rf["intercept"]),
+                  f"N = {cp['samples']}: {rp} != {rf}")
+            check(rf["source"].startswith(foreign + ": window "), rf["source"])
+    # Errors as allan gives them.
+    e = run("replay-protocol", foreign, *FOREIGN[:4], "--rate-column", "gx,gz", expect=2).stderr
+    check("--rate-column" in e and "one rate column" in e, e)
+    e = run("replay-protocol", foreign, *FOREIGN[:4], "--rate-column", "yaw", expect=1).stderr
+    check(foreign in e and "yaw" in e and "gz" in e, f"the missing column's error does not name the columns: {e}")
+    e = run("replay-protocol", foreign, "--time-column", "stamp_ms", "--time-unit", "h", expect=2).stderr
+    check("--time-unit" in e, e)
+    e = run("replay-protocol", foreign, *FOREIGN[:6], "--rate-unit", "furlong", expect=2).stderr
+    check("--rate-unit" in e, e)
+    e = run("replay-protocol", foreign, *FOREIGN[:6], "--rate-unit", "lsb:100", expect=1).stderr
+    check("FS_SEL" in e, e)
+    e = run("replay-protocol", foreign, expect=1).stderr
+    check("--time-column" in e and "--rate-column" in e, f"no hint for another logger's file: {e}")
+
+
+def bursty(n_bins, empty, seed, bin_s=STEP_US * 1e-6):
+    """A logger reading in bursts: bins of bin_s from the first timestamp,
+    bin k holding 3 samples at 0, 1.9 and 4.1 ms into it (none for k in
+    `empty`), their rates v - 0.9, v + 0.2, v + 0.7 LSB: each alone rounds
+    off v, their mean is v. Returns the file and each bin's v (None: empty)."""
+    r = random.Random(seed)
+    sd = DENSITY / math.sqrt(bin_s)
+    p = path("bursty.csv")
+    want = []
+    with open(p, "w") as f:
+        f.write("t_s,rate_dps\n")
+        for k in range(n_bins):
+            if k in empty:
+                want.append(None)
+                continue
+            v = int(round((0.3 + r.gauss(0.0, sd)) * LSB))
+            want.append(v)
+            for off, d in ((0.0, -0.9), (0.0019, 0.2), (0.0041, 0.7)):
+                f.write(f"{k * bin_s + off:.7f},{(v + d) / LSB!r}\n")
+    return p, want
+
+
+def case_bursty_recording_with_resample_replays_on_the_bins():
+    n = 100
+    ws = window_slots(n, readings=200)
+    empty = {2 * ws + 10, 2 * ws + 11, 5 * ws + 3, 8 * ws - 1}  # windows 3, 6 and 8
+    p, want = bursty(10 * ws, empty, 41)
+    args = ("--samples", str(n), "--readings", "200")
+    e = run("replay-protocol", p, *args, expect=1).stderr
+    check("--resample" in e, f"irregular timestamps without --resample: {e}")
+    j = replay_json(p, *args, "--resample", "0.005")
+    f = j["replay"]["files"][0]
+    check((f["step_us"], f["slots"], f["gap_slots"], f["lost_slots"], f["resample_s"])
+          == (5000, 10 * ws, len(empty), 0, 0.005), f"the bins: {f}")
+    c = j["replay"]["conditions"][0]
+    check(c["windows"] == 10 and c["skipped_windows"] == 3 and c["runs"] == 7, f"windows: {c}")
+    # The same runs as the regular stream of the bins' means, the empty bins dropped rows.
+    stream = write_stream("bins.csv", [v or 0 for v in want], drop=empty)
+    js = replay_json(stream, *args)
+    got = [(r["slope"], r["intercept"]) for r in j["report"]["conditions"][0]["runs"]]
+    expect = [(r["slope"], r["intercept"]) for r in js["report"]["conditions"][0]["runs"]]
+    check(got == expect, f"the resampled runs are not the bins' runs:\n{got}\n{expect}")
+    for bad_s in ("0", "-1", "x", "0.0000005"):
+        e = run("replay-protocol", p, *args, "--resample", bad_s, expect=2).stderr
+        check("--resample" in e, e)
+
+
 def case_irregular_timestamps_and_usage():
     p = path("irregular.csv")
     with open(p, "w") as f:
@@ -227,7 +337,7 @@ def case_irregular_timestamps_and_usage():
     run("replay-protocol", p, "--overlap", "third", expect=2)
     h = " ".join(run("replay-protocol", "--help").stdout.split())
     for opt in ("--samples", "--readings", "--interval-ms", "--calibration-interval-ms", "--overlap", "--frame",
-                "--rounds", "--json"):
+                "--rounds", "--json", "--time-column", "--time-unit", "--rate-column", "--rate-unit", "--resample"):
         check(opt in h, f"--help lacks {opt}")
     check("replay-protocol" in run("--help").stdout, "the main --help does not list replay-protocol")
 
