@@ -25,6 +25,7 @@ add_library(gyro_report_core STATIC
   outputs.cpp
   paper_figures.cpp
   plot_renderer.cpp
+  rate_noise_fit.cpp
   recommend_command.cpp
   replay_protocol_command.cpp
   report_command.cpp

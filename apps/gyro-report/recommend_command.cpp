@@ -614,8 +614,13 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
   o.reading_interval_s = options.reading_interval_s;
   auto model = noise_model(o);
   if (!model) return std::move(model).error();
+  const bool fitted_here = o.allan_json.empty() && !o.rig_model && options.fitted_terms;
+  if (fitted_here) {  // what --allan-json of the same fit reads
+    model->terms = *options.fitted_terms;
+    model->source = "fitted (" + options.fitted_from + ")";
+  }
   ReportPrediction out;
-  out.model = !o.allan_json.empty() ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";
+  out.model = !o.allan_json.empty() || fitted_here ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";
   out.source = model->source;
   out.rounds = o.rounds;
   out.mc_runs = o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "gyro/noise_terms.h"
 #include "gyro/result.h"
 #include "gyro_apps/command_line.h"
 
@@ -42,7 +43,11 @@ apps::Subcommand add_predict_command(CLI::App& parent);
 struct ReportPredictionOptions {
   std::string allan_json;  ///< noise terms from `gyro-report allan --json` (empty: not used)
   bool rig_model = false;  ///< the virtual rig's sensor model (else the datasheet)
-  int rounds = 5;          ///< rounds for the expected maximum (>= 1)
+  /// Terms fitted here, as allan_json would hold them (used when allan_json
+  /// is empty and rig_model false); the source then says "fitted (fitted_from)".
+  std::optional<NoiseTerms> fitted_terms;
+  std::string fitted_from;  ///< what fitted_terms were fitted to (the recordings)
+  int rounds = 5;           ///< rounds for the expected maximum (>= 1)
   /// Monte Carlo runs per N (unset: gyro::max_band_runs(rounds), enough for
   /// the band of the maximum; 0: no expected maximum and no band).
   std::optional<int> mc_runs;

@@ -72,22 +72,23 @@ campaign JSON of docs/formats.md under "report" with the replay's part
 under "replay".
 
 --predict adds what 'gyro-report predict' expects for the same protocol
-(N, calibration interval, readings, reading interval, R) from --allan-json
-FILE (the noise terms 'gyro-report allan FILE --json' fitted on this very
-recording: the model judged against the data), --rig-model, or else the
-datasheet: a table after the summary and "prediction" in the JSON. --plots
-DIR writes average_slope (Fig. 8: the replayed mean +- standard error
-against N, in the predicted band of a mean over as many runs) and max_slope
-(Fig. 9: the mean of the groups' maxima, in the predicted 10-90 % band of
-the maximum over R rounds), in each format of --plot-format; it implies
---predict.
+(N, calibration interval, readings, reading interval, R) from the noise
+terms fitted to these very recordings (the model judged against the data):
+by default allan's fit, computed here as 'gyro-report allan FILE... --json'
+with its defaults would (the same columns, units and --resample), its
+source saying fitted (FILE...); or from --allan-json FILE (the terms of
+another allan run), or --rig-model: a table after the summary and
+"prediction" in the JSON. --plots DIR writes average_slope (Fig. 8: the
+replayed mean +- standard error against N, in the predicted band of a mean
+over as many runs) and max_slope (Fig. 9: the mean of the groups' maxima,
+in the predicted 10-90 % band of the maximum over R rounds), in each format
+of --plot-format; it implies --predict.
 
 Examples:
   gyro-capture stream --port /dev/ttyUSB0 --stream-interval-us 1000 --seconds 3600 --out still.csv
   gyro-report replay-protocol still.csv
   gyro-report replay-protocol still.csv --samples 10,100,1000 --json replay.json
-  gyro-report allan still.csv --json fit.json
-  gyro-report replay-protocol still.csv --allan-json fit.json --plots figures
+  gyro-report replay-protocol still.csv --plots figures
   gyro-report replay-protocol imu.csv --time-column stamp --time-unit ms --rate-column gz --rate-unit rad/s
   gyro-report replay-protocol pc_logger.csv --resample 0.005 --calibration-interval-ms 5)";
 
@@ -99,6 +100,13 @@ std::optional<std::uint8_t> fs_sel_of(double lsb_per_dps) {
   for (std::uint8_t i = 0; i < 4; ++i)
     if (std::fabs(lsb_per_dps - table[i]) <= 0.01) return i;
   return std::nullopt;
+}
+
+/// The files as allan lists them: "a.csv, b.csv".
+std::string files_text(const std::vector<std::string>& files) {
+  std::string s;
+  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
+  return s;
 }
 
 std::string yaw_name(ReplayYaw y) { return y == ReplayYaw::binary16 ? "paper" : "extended"; }
@@ -186,12 +194,18 @@ Campaign with_max_over_rounds(Campaign c, const ReplayResult& r) {
   return c;
 }
 
-/// The prediction as `gyro-report predict` computes it for this protocol.
-Result<ReportPrediction> predict_replay(const ReplayRequest& req, const ReplayProtocol& p,
-                                        const Campaign& c) {
+/// The prediction as `gyro-report predict` computes it for this protocol;
+/// `fitted` the terms fitted to the recordings (null: --allan-json,
+/// --rig-model).
+Result<ReportPrediction> predict_replay(const ReplayRequest& req, const ReplayProtocol& p, const Campaign& c,
+                                        const NoiseTerms* fitted) {
   ReportPredictionOptions po;
   po.allan_json = req.allan_json;
   po.rig_model = req.rig_model;
+  if (fitted) {
+    po.fitted_terms = *fitted;
+    po.fitted_from = files_text(req.paths);
+  }
   po.rounds = p.rounds;
   po.seed = req.seed;
   po.sample_interval_s = p.calibration_interval_us * 1e-6;
@@ -346,7 +360,7 @@ int run_command(const Args& a) {
 }  // namespace
 
 Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
-                                    std::uint8_t& fs_sel) {
+                                    std::uint8_t& fs_sel, RateRows* rows) {
   const std::string source = path.string();
   double lsb_per_dps = 131.0;
   std::optional<RateLogReader> rate_reader;
@@ -386,6 +400,10 @@ Result<RateSeries> load_rate_series(const std::filesystem::path& path, const Rat
   }
   fs_sel = *fs_sel_of(lsb_per_dps);
   std::optional<double> interval_us = rate_reader ? rate_reader->interval_us() : std::nullopt;
+  if (rows) {
+    *rows = RateRows{};
+    rows->interval_us = interval_us;
+  }
   std::optional<std::uint32_t> step_us = input.resample_us;
   if (!step_us && interval_us) step_us = static_cast<std::uint32_t>(std::llround(*interval_us));
   // The rows go straight into the series when its step is known and the
@@ -395,6 +413,10 @@ Result<RateSeries> load_rate_series(const std::filesystem::path& path, const Rat
   std::optional<RateSeriesBuilder> b;
   if (direct) b.emplace(source, *step_us, lsb_per_dps);
   auto take = [&](double t, double rate) -> Result<void> {
+    if (rows) {
+      rows->t_s.push_back(t);
+      rows->rate_dps.push_back(rate);
+    }
     if (b) return b->add(t, rate);
     t_buf.push_back(t);
     rate_buf.push_back(rate);
@@ -449,9 +471,12 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
   if (req.paths.empty()) return bad("no recording given: replay-protocol FILE...");
   std::vector<RateSeries> series;
   ReplayProtocol protocol = req.protocol;
+  // The prediction's terms fitted here unless given: the rows kept for it.
+  const bool fit_here = (req.predict || !req.plots_dir.empty()) && req.allan_json.empty() && !req.rig_model;
+  std::vector<RateRows> rows(fit_here ? req.paths.size() : 0);
   for (std::size_t i = 0; i < req.paths.size(); ++i) {
     std::uint8_t fs = 0;
-    auto s = load_rate_series(req.paths[i], req.input, fs);
+    auto s = load_rate_series(req.paths[i], req.input, fs, fit_here ? &rows[i] : nullptr);
     if (!s) return std::move(s).error();
     if (i > 0 && fs != protocol.fs_sel)
       return bad(fmt::format("{}: another sensitivity than {}; replay recordings of one FS_SEL together",
@@ -483,7 +508,16 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
   }
   std::optional<ReportPrediction> prediction;
   if (req.predict || !req.plots_dir.empty()) {
-    auto pr = predict_replay(req, protocol, *campaign);
+    std::optional<NoiseFit> fit;
+    if (fit_here) {
+      const std::optional<double> bin_s =
+          req.input.resample_us ? std::optional<double>(*req.input.resample_us * 1e-6) : std::nullopt;
+      auto f = fit_rate_noise(rows, bin_s, files_text(req.paths));
+      if (!f) return std::move(f).error();
+      fit = std::move(*f);
+      rows.clear();
+    }
+    auto pr = predict_replay(req, protocol, *campaign, fit ? &fit->terms : nullptr);
     if (!pr) return std::move(pr).error();
     prediction = std::move(*pr);
   }
@@ -551,8 +585,10 @@ apps::Subcommand add_replay_protocol_command(CLI::App& parent) {
       ->check(CLI::Range(0, 17));
   app.add_flag("--predict", a->req.predict,
                "the slopes 'gyro-report predict' expects for this protocol, beside the replayed ones");
-  app.add_option("--allan-json", a->req.allan_json,
-                 "--predict, --plots: noise terms from 'gyro-report allan --json' FILE (of this recording)")
+  app.add_option(
+         "--allan-json", a->req.allan_json,
+         "--predict, --plots: noise terms from 'gyro-report allan --json' FILE (default: fitted here to "
+         "the recordings, as allan fits them)")
       ->type_name("FILE");
   app.add_flag("--rig-model", a->req.rig_model, "--predict, --plots: the virtual rig's sensor model");
   app.add_option("--seed", a->req.seed, "--predict, --plots: Monte Carlo seed (run r uses seed + r)")

@@ -25,6 +25,7 @@
 #include "gyro/recording_reader.h"
 #include "gyro/result.h"
 #include "gyro_apps/command_line.h"
+#include "rate_noise_fit.h"
 
 namespace gyro::report {
 
@@ -52,9 +53,10 @@ struct RateInput {
 /// reader's errors (file:line), or invalid_argument naming the file: no
 /// rows, irregular timestamps (resample first), a sensitivity that is none
 /// of FS_SEL 0..3's (131, 65.5, 32.8, 16.4), timestamps that restart a
-/// resampling grid. `fs_sel` receives the FS_SEL of the sensitivity.
+/// resampling grid. `fs_sel` receives the FS_SEL of the sensitivity; `rows`,
+/// when not null, the rows as read (for the noise fit).
 Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
-                                    std::uint8_t& fs_sel);
+                                    std::uint8_t& fs_sel, RateRows* rows = nullptr);
 
 /// What the command was asked.
 struct ReplayRequest {
@@ -67,8 +69,12 @@ struct ReplayRequest {
   /// --predict: the prediction of `gyro-report predict` for the same
   /// protocol beside the replayed slopes (text, JSON "prediction", figures).
   bool predict = false;
-  std::string allan_json;  ///< its noise terms from `gyro-report allan --json` (empty: not used)
-  bool rig_model = false;  ///< the virtual rig's sensor model (else, without allan_json, the datasheet)
+  /// Its noise terms from `gyro-report allan --json` (empty: not used).
+  std::string allan_json;
+  /// The virtual rig's sensor model. Without it and allan_json: the terms
+  /// allan fits to the recordings themselves (rate_noise_fit.h), read as
+  /// `input` says (resampled alike).
+  bool rig_model = false;
   std::uint64_t seed = 1;  ///< its Monte Carlo seed
   /// --plots DIR: Fig. 8 (replayed mean +- SE against N) and Fig. 9 (the
   /// mean maximum over groups of R runs), with the prediction's bands;

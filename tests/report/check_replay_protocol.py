@@ -217,6 +217,64 @@ def case_figures_with_the_predict_band_from_the_recordings_fit():
     check("predicted_max_of_5" in text, text[-2000:])
 
 
+def same_numbers(a, b, where="prediction", skip=("source",)):
+    """a and b equal, numbers within 1e-12 relative, keys in `skip` left out."""
+    if isinstance(a, dict):
+        check(isinstance(b, dict) and set(a) == set(b), f"{where}: keys {sorted(a)} != {sorted(b)}")
+        for k in a:
+            if k not in skip:
+                same_numbers(a[k], b[k], f"{where}.{k}", skip)
+    elif isinstance(a, list):
+        check(isinstance(b, list) and len(a) == len(b), f"{where}: lengths differ: {a} / {b}")
+        for i, (x, y) in enumerate(zip(a, b)):
+            same_numbers(x, y, f"{where}[{i}]", skip)
+    elif isinstance(a, float) or isinstance(b, float):
+        check(isinstance(a, (int, float)) and isinstance(b, (int, float))
+              and abs(a - b) <= 1e-12 * max(abs(a), abs(b)), f"{where}: {a!r} != {b!r}")
+    else:
+        check(a == b, f"{where}: {a!r} != {b!r}")
+
+
+def predict_json(files, *args):
+    return replay_json(*files, "--samples", "10,100", "--readings", "400", "--predict", *args)["prediction"]
+
+
+def check_fit_is_allans(files, replay_args=(), allan_args=(), name="fit"):
+    """replay-protocol --predict without a model predicts from the terms
+    'gyro-report allan FILE... --json' fits: the same prediction as with
+    --allan-json of allan's JSON, its source the recordings."""
+    fit = path(name + ".json")
+    run("allan", *files, *allan_args, "--json", fit)
+    own = predict_json(files, *replay_args)
+    given = predict_json(files, *replay_args, "--allan-json", fit)
+    check(own["model"] == "Allan fit" and own["source"] == f"fitted ({', '.join(files)})",
+          f"the default prediction is not from the recordings' fit: {own['model']} / {own['source']}")
+    check(given["source"] == f"fitted ({fit})", given["source"])
+    same_numbers(own, given)
+    return own
+
+
+def case_predict_defaults_to_the_recordings_own_fit():
+    ws = window_slots(100, readings=400)
+    a = write_stream("own_a.csv", still_raw(12 * ws, 21))
+    b = write_stream("own_b.csv", still_raw(8 * ws, 22), lost={500, 501})
+    own = check_fit_is_allans([a])
+    check_fit_is_allans([a, b], name="fit_ab")
+    # The model is the recording's, not the datasheet's.
+    sheet = predict_json([a], "--rig-model")
+    check(sheet["model"] == "rig model", sheet["model"])
+    check(own["slopes"][0]["closed_form_mean_slope_dps"] != sheet["slopes"][0]["closed_form_mean_slope_dps"],
+          "the fitted prediction equals the rig model's")
+    text = run("replay-protocol", a, "--samples", "10,100", "--readings", "400", "--predict").stdout
+    check(f"fitted ({a})" in text, f"the text does not say where the terms come from:\n{text[-2500:]}")
+    # --plots without a model: the figures from the same fit.
+    figs = path("own_figs")
+    proc = run("replay-protocol", a, "--samples", "10,100", "--readings", "400", "--plots", figs,
+               "--plot-format", "svg", "--json", "-")
+    same_numbers(json.loads(proc.stdout)["prediction"], own, skip=())
+    check(os.path.exists(os.path.join(figs, "average_slope.svg")), "no Fig. 8")
+
+
 def foreign_pair(raw, drop=(), lost=()):
     """The same samples as a t_s,rate_dps CSV and as another logger's
     recording: semicolons, a Unix time in ms, the rate in rad/s in a
@@ -265,6 +323,8 @@ def case_foreign_csv_replays_as_the_equivalent_t_s_rate_dps_file():
             check((rp["slope"], rp["intercept"]) == (rf["slope"], rf["intercept"]),
                   f"N = {cp['samples']}: {rp} != {rf}")
             check(rf["source"].startswith(foreign + ": window "), rf["source"])
+    # The prediction from the foreign file's own fit is allan's with the same options.
+    check_fit_is_allans([foreign], FOREIGN, FOREIGN, name="fit_foreign")
     # Errors as allan gives them.
     e = run("replay-protocol", foreign, *FOREIGN[:4], "--rate-column", "gx,gz", expect=2).stderr
     check("--rate-column" in e and "one rate column" in e, e)
@@ -322,6 +382,8 @@ def case_bursty_recording_with_resample_replays_on_the_bins():
     got = [(r["slope"], r["intercept"]) for r in j["report"]["conditions"][0]["runs"]]
     expect = [(r["slope"], r["intercept"]) for r in js["report"]["conditions"][0]["runs"]]
     check(got == expect, f"the resampled runs are not the bins' runs:\n{got}\n{expect}")
+    # The prediction's fit is allan --resample's.
+    check_fit_is_allans([p], ("--resample", "0.005"), ("--resample", "0.005"), name="fit_bursty")
     for bad_s in ("0", "-1", "x", "0.0000005"):
         e = run("replay-protocol", p, *args, "--resample", bad_s, expect=2).stderr
         check("--resample" in e, e)
