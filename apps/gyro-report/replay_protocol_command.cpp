@@ -513,7 +513,11 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
       const std::optional<double> bin_s =
           req.input.resample_us ? std::optional<double>(*req.input.resample_us * 1e-6) : std::nullopt;
       auto f = fit_rate_noise(rows, bin_s, files_text(req.paths));
-      if (!f) return std::move(f).error();
+      if (!f) {
+        Error e = std::move(f).error();
+        e.message += "; for the prediction give the terms with --allan-json FILE, or --rig-model";
+        return e;
+      }
       fit = std::move(*f);
       rows.clear();
     }
@@ -521,7 +525,8 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
     if (!pr) return std::move(pr).error();
     prediction = std::move(*pr);
   }
-  std::string text = format_text(*campaign, opt) + replay_text(*r, series, protocol, req.input.resample_us.has_value(), req.decimals);
+  std::string text = format_text(*campaign, opt) +
+                     replay_text(*r, series, protocol, req.input.resample_us.has_value(), req.decimals);
   if (prediction)
     text += "\n" + prediction_text(with_max_over_rounds(*campaign, *r), *prediction, req.decimals);
   nlohmann::ordered_json doc;

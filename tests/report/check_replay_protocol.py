@@ -273,6 +273,12 @@ def case_predict_defaults_to_the_recordings_own_fit():
                "--plot-format", "svg", "--json", "-")
     same_numbers(json.loads(proc.stdout)["prediction"], own, skip=())
     check(os.path.exists(os.path.join(figs, "average_slope.svg")), "no Fig. 8")
+    # A record with runs but too short for the fit says so and what to give instead.
+    tiny = write_stream("tiny.csv", still_raw(6, 23))
+    tiny_args = ("--samples", "1", "--readings", "2", "--interval-ms", "5")
+    e = run("replay-protocol", tiny, *tiny_args, "--predict", expect=1).stderr
+    check(tiny in e and "noise fit" in e and "--allan-json" in e and "--rig-model" in e, e)
+    run("replay-protocol", tiny, *tiny_args, "--predict", "--rig-model")
 
 
 def foreign_pair(raw, drop=(), lost=()):
