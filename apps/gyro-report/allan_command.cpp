@@ -21,6 +21,7 @@
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/rate_log.h"
+#include "gyro/rate_series.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
@@ -406,18 +407,9 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
     if (keep_rate_times) p.t_s = std::move(all_t);
   }
   // tau0: the upper median of the increasing steps within files (NaN when
-  // there is none), the one the sampling statistics hold.
-  p.rate_tau0_s = p.sampling.median_step_s;
-  // The device's interval, when every file states the same one and the
-  // timestamps agree with it (t_s is written with 6 decimals, so its median
-  // step is 0.004999999999999 s for 5 ms).
-  const bool same_interval = intervals_us[0] && std::all_of(intervals_us.begin(), intervals_us.end(),
-                                                            [&](const std::optional<double>& v) {
-                                                              return v && *v == *intervals_us[0];
-                                                            });
-  if (same_interval && std::fabs(*intervals_us[0] * 1e-6 - p.rate_tau0_s) <= 1e-3 * p.rate_tau0_s) {
-    p.rate_tau0_s = *intervals_us[0] * 1e-6;
-  }
+  // there is none), the one the sampling statistics hold, or the device's
+  // stated interval (gyro/rate_series.h).
+  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
   if (!(p.rate_tau0_s > 0.0)) {
     return make_error(
         Errc::too_few_points,
@@ -431,15 +423,14 @@ Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_fac
       for (auto& v : p.values) v.push_back(kNaN);
       ++p.file_boundaries;
     }
-    for (std::size_t j = 0; j < times[i].size(); ++j) {
-      if (j > 0 && !keep_rate_times) {
-        const double dt = times[i][j] - times[i][j - 1];
-        if (!(dt >= p.rate_tau0_s / gap_factor && dt <= p.rate_tau0_s * gap_factor)) {
-          for (auto& v : p.values) v.push_back(kNaN);  // a time gap: end the segment here
-          ++p.rate_time_gaps;
-        }
+    for (std::size_t k = 0; k < columns; ++k) {
+      if (keep_rate_times) {  // --resample: the bins, not the steps, make the gaps
+        p.values[k].insert(p.values[k].end(), rates[i][k].begin(), rates[i][k].end());
+        continue;
       }
-      for (std::size_t k = 0; k < columns; ++k) p.values[k].push_back(rates[i][k][j]);
+      const std::size_t gaps =
+          append_split_at_gaps(times[i], rates[i][k], p.rate_tau0_s, gap_factor, p.values[k]);
+      if (k == 0) p.rate_time_gaps += gaps;
     }
   }
   return p;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "gyro/allan.h"
+#include "gyro/rate_series.h"
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
 
@@ -61,27 +62,14 @@ Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<d
     return fit_curve(allan_from_rate_in_place(bins->value, *resample_s, opt), what);
   }
   const SamplingStats sampling = measure_sampling(all_t, opt.gap_factor);
-  double tau0_s = sampling.median_step_s;
-  // The device's interval when every file states the same one and the
-  // timestamps agree with it (t_s has 6 decimals: 0.004999999999999 s).
-  const std::optional<double>& first = files[0].interval_us;
-  const bool same = first && std::all_of(files.begin(), files.end(), [&](const RateRows& f) {
-                      return f.interval_us && *f.interval_us == *first;
-                    });
-  if (same && std::fabs(*first * 1e-6 - tau0_s) <= 1e-3 * tau0_s) tau0_s = *first * 1e-6;
+  std::vector<std::optional<double>> intervals_us;
+  for (const RateRows& f : files) intervals_us.push_back(f.interval_us);
+  const double tau0_s = rate_tau0_s(sampling.median_step_s, intervals_us);
   if (!(tau0_s > 0.0))
     return fail(Errc::too_few_points, "not enough data: need at least 2 increasing timestamps");
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (i > 0) values.push_back(kNaN);
-    const RateRows& f = files[i];
-    for (std::size_t j = 0; j < f.t_s.size(); ++j) {
-      if (j > 0) {
-        const double dt = f.t_s[j] - f.t_s[j - 1];
-        if (!(dt >= tau0_s / opt.gap_factor && dt <= tau0_s * opt.gap_factor))
-          values.push_back(kNaN);  // a time gap ends the segment here
-      }
-      values.push_back(f.rate_dps[j]);
-    }
+    (void)append_split_at_gaps(files[i].t_s, files[i].rate_dps, tau0_s, opt.gap_factor, values);
   }
   return fit_curve(allan_from_rate_in_place(values, tau0_s, opt), what);
 }
