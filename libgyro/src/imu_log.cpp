@@ -8,6 +8,7 @@
 #include <iterator>
 #include <limits>
 
+#include "metadata_check.h"
 #include "text_file_writer.h"
 
 namespace gyro {
@@ -143,19 +144,7 @@ Result<ImuLogWriter> ImuLogWriter::create(
   if (!positive(scale.lsb_per_g))
     return invalid(
         fmt::format("the accelerometer sensitivity must be > 0 LSB per g, got {}", scale.lsb_per_g));
-  auto has_line_end = [](const std::string& x) { return x.find_first_of("\r\n") != std::string::npos; };
-  for (std::size_t i = 0; i < extra_metadata.size(); ++i) {
-    const auto& [key, value] = extra_metadata[i];
-    if (key.empty() || key.find(':') != std::string::npos || has_line_end(key) ||
-        std::find(kWriterKeys.begin(), kWriterKeys.end(), key) != kWriterKeys.end())
-      return invalid(
-          fmt::format("metadata key '{}' is not allowed (empty, ':', a line end, or a key the "
-                      "writer sets)",
-                      key));
-    if (has_line_end(value)) return invalid(fmt::format("metadata value of '{}' has a line end", key));
-    for (std::size_t j = 0; j < i; ++j)
-      if (extra_metadata[j].first == key) return invalid(fmt::format("metadata key '{}' given twice", key));
-  }
+  if (auto ok = detail::check_extra_metadata(extra_metadata, kWriterKeys); !ok) return ok.error();
   auto file = detail::TextFileWriter::create(path, mode);
   if (!file) return file.error();
   auto impl = std::make_unique<Impl>(std::move(*file), channels.channels(), scale);

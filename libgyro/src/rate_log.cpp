@@ -3,10 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
 
+#include "metadata_check.h"
 #include "text_file_writer.h"
 
 namespace gyro {
@@ -62,18 +64,8 @@ Result<RateLogWriter> RateLogWriter::create(
   if (interval_us == 0) return invalid("a rate stream needs an interval > 0 us");
   if (!(lsb_per_dps > 0.0) || !std::isfinite(lsb_per_dps))
     return invalid(fmt::format("the sensitivity must be > 0 LSB per deg/s, got {}", lsb_per_dps));
-  auto has_line_end = [](const std::string& x) { return x.find_first_of("\r\n") != std::string::npos; };
-  for (std::size_t i = 0; i < extra_metadata.size(); ++i) {
-    const auto& [key, value] = extra_metadata[i];
-    if (key.empty() || key.find(':') != std::string::npos || has_line_end(key) || key == "interval_us" ||
-        key == "sensitivity_lsb_per_dps")
-      return invalid(fmt::format("metadata key '{}' is not allowed (empty, ':', a line end, or a key the "
-                                 "writer sets)",
-                                 key));
-    if (has_line_end(value)) return invalid(fmt::format("metadata value of '{}' has a line end", key));
-    for (std::size_t j = 0; j < i; ++j)
-      if (extra_metadata[j].first == key) return invalid(fmt::format("metadata key '{}' given twice", key));
-  }
+  static constexpr std::array<std::string_view, 2> kWriterKeys{"interval_us", "sensitivity_lsb_per_dps"};
+  if (auto ok = detail::check_extra_metadata(extra_metadata, kWriterKeys); !ok) return ok.error();
   auto file = detail::TextFileWriter::create(path, mode);
   if (!file) return file.error();
   auto impl = std::make_unique<Impl>(std::move(*file));

@@ -6,6 +6,7 @@ import json
 import math
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -38,55 +39,9 @@ def load_json(name):
         return json.load(f)
 
 
-MASK = (1 << 64) - 1
-
-
-class SplitMix:
-    """splitmix64 + Box-Muller, as tests/fixtures/allan/make_reference.py."""
-
-    def __init__(self, seed):
-        self.state = seed & MASK
-
-    def next(self):
-        self.state = (self.state + 0x9E3779B97F4A7C15) & MASK
-        z = self.state
-        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
-        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
-        return z ^ (z >> 31)
-
-    def uniform(self):
-        return ((self.next() >> 11) + 0.5) * 2.0**-53
-
-    def normal(self):
-        u1 = self.uniform()
-        u2 = self.uniform()
-        return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
-
-
-def rate_series(n, seed, white, walk):
-    """The reference's "rate" case: white rate noise + a random walk of the rate."""
-    g = SplitMix(seed)
-    out = []
-    rw = 0.0
-    for _ in range(n):
-        w = g.normal()
-        v = g.normal()
-        out.append(1.1 + white * w + rw)
-        rw += walk * v
-    return np.array(out)
-
-
-def angle_series(n, seed, white_angle, white_rate, tau0):
-    """The reference's "angle" case: white angle noise on an integrated white rate."""
-    g = SplitMix(seed)
-    out = []
-    integral = 0.0
-    for _ in range(n):
-        a = g.normal()
-        r = g.normal()
-        out.append(white_angle * a + integral)
-        integral += white_rate * r * tau0
-    return np.array(out)
+# The generator and the series are the Allan references' own (tests/fixtures/allan).
+sys.path.insert(0, str(FIXTURES / "allan"))
+from reference_series import SplitMix, angle_series, rate_series  # noqa: E402,F401
 
 
 def write_log(path, samples, rnd, t, yaw, extra_meta=()):
