@@ -19,7 +19,7 @@ from ._errors import (DuplicateRun, Error, InvalidArgument, IoError, MissingMeta
                       ParseError, ProtocolError, RankDeficient, TooFewPoints)
 from ._gyrodrift import (Decoder, aggregate, allan, allan_phase, allan_timed, decode,
                          expected_max_of_rounds, fit_line, fit_run, libgyro_version, max_band_runs,
-                         max_of_rounds_band, noise_terms, predict, read_log, read_rate_stream,
+                         max_of_rounds_band, noise_terms, predict, read_log, read_rate_stream, read_recording,
                          recommend, sample_slopes, summarize)
 
 __version__ = libgyro_version
@@ -27,7 +27,7 @@ __version__ = libgyro_version
 __all__ = [
     "Error", "InvalidArgument", "TooFewPoints", "RankDeficient", "ParseError", "MissingMetadata",
     "DuplicateRun", "IoError", "ProtocolError", "NotFound",
-    "read_log", "read_rate_stream", "fit_line", "fit_run", "aggregate", "summarize",
+    "read_log", "read_rate_stream", "read_recording", "fit_line", "fit_run", "aggregate", "summarize",
     "collect_logs", "campaign_report", "allan", "allan_phase", "allan_timed", "noise_terms",
     "predict", "sample_slopes", "expected_max_of_rounds", "max_of_rounds_band", "max_band_runs",
     "recommend", "decode", "Decoder", "to_pandas",

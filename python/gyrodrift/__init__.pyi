@@ -23,6 +23,9 @@ def read_log(path: _Path) -> _Dict:
     """metadata dict + t_s and yaw_deg float64 arrays of a run log; other_columns: {name: array}."""
 def read_rate_stream(path: _Path) -> _Dict:
     """metadata dict + t_s and rate_dps float64 arrays (NaN: lost slot); interval_us or None."""
+def read_recording(path: _Path, rate_columns: Sequence[str], time_column: str = ..., time_unit: str = ...,
+                   rate_unit: str = ...) -> _Dict:
+    """Another logger's CSV: t_s (s since the first stamp) and rate_dps {column: float64 array, deg/s}."""
 def fit_line(t: _Array, y: _Array) -> _Dict:
     """intercept, slope, r2, points of y on t by least squares."""
 def fit_run(path: _Path, target_deg: float = ...) -> _Dict:

@@ -1,6 +1,7 @@
 // Bindings of the run log, the rate stream, the line fit and the campaign
 // (gyro/log.h, gyro/rate_log.h, gyro/fit.h, gyro/run_fit.h,
 // gyro/aggregate.h, gyro/campaign.h).
+#include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include <cmath>
@@ -50,6 +51,21 @@ gyro::Result<void> gather(Reader& reader, std::vector<double>& t, std::vector<do
   }
 }
 
+/// Every batch of a recording reader into `t` (when given) and one vector
+/// per rate column, without the GIL held by the caller.
+gyro::Result<void> gather_recording(gyro::RecordingReader& reader, std::vector<double>* t,
+                                    std::vector<std::vector<double>>& values) {
+  for (;;) {
+    auto batch = reader.next_batch();
+    if (!batch) return batch.error();
+    if (batch->rows() == 0) return {};
+    if (t) t->insert(t->end(), batch->t_s.begin(), batch->t_s.end());
+    for (std::size_t k = 0; k < batch->columns; ++k) {
+      for (std::size_t i = 0; i < batch->rows(); ++i) values[k].push_back(batch->rate_dps(i, k));
+    }
+  }
+}
+
 /// The log's columns other than t_s and yaw_deg (seq, t_dev_s, ...), read
 /// with libgyro's recording reader (LogReader reads only those two): one
 /// array per name, in header order. A column that is not all numbers, or a
@@ -69,21 +85,7 @@ py::dict other_columns(const std::filesystem::path& path, const gyro::LogInfo& i
   {
     py::gil_scoped_release unlocked;
     auto reader = gyro::RecordingReader::open(path, layout);
-    if (!reader) {
-      read = reader.error();
-    } else {
-      for (;;) {
-        auto batch = reader->next_batch();
-        if (!batch) {
-          read = batch.error();
-          break;
-        }
-        if (batch->rows() == 0) break;
-        for (std::size_t k = 0; k < batch->columns; ++k) {
-          for (std::size_t i = 0; i < batch->rows(); ++i) values[k].push_back(batch->rate_dps(i, k));
-        }
-      }
-    }
+    read = reader ? gather_recording(*reader, nullptr, values) : gyro::Result<void>(reader.error());
   }
   if (!read) {
     warnings.append(to_str("other columns not read: " + read.error().message));
@@ -120,6 +122,40 @@ py::dict read_log(const std::filesystem::path& path) {
   d["warnings"] = warnings;
   d["t_s"] = to_numpy(std::move(t));
   d["yaw_deg"] = to_numpy(std::move(yaw));
+  return d;
+}
+
+py::dict read_recording(const std::filesystem::path& path, const std::vector<std::string>& rate_columns,
+                        const std::string& time_column, const std::string& time_unit,
+                        const std::string& rate_unit) {
+  gyro::RecordingLayout layout;
+  layout.time_column = time_column;
+  layout.rate_columns = rate_columns;
+  auto tu = gyro::parse_time_unit(time_unit);
+  if (!tu) raise(tu.error());
+  layout.time_unit = *tu;
+  auto ru = gyro::parse_rate_unit(rate_unit);
+  if (!ru) raise(ru.error());
+  layout.rate_unit = *ru;
+  auto reader = gyro::RecordingReader::open(path, layout);
+  if (!reader) raise(reader.error());
+  std::vector<double> t;
+  std::vector<std::vector<double>> values(layout.rate_columns.size());
+  gyro::Result<void> read;
+  {
+    py::gil_scoped_release unlocked;
+    read = gather_recording(*reader, &t, values);
+  }
+  if (!read) raise(read.error());
+  py::dict d;
+  d["source"] = to_str(reader->info().source);
+  d["columns"] = str_list(reader->info().columns);
+  d["warnings"] = str_list(reader->warnings());
+  d["t_s"] = to_numpy(std::move(t));
+  py::dict rates;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    rates[to_str(layout.rate_columns[k])] = to_numpy(std::move(values[k]));
+  d["rate_dps"] = rates;
   return d;
 }
 
@@ -318,6 +354,27 @@ slot), ``interval_us`` (float, or None when the file does not say),
 ``metadata``, ``columns``, ``warnings``, ``source``.
 
 Raises IoError, ParseError (file:line), MissingMetadata (no t_s or rate_dps).)");
+  m.def("read_recording", &read_recording, py::arg("path"), py::arg("rate_columns"),
+        py::arg("time_column") = "t_s", py::arg("time_unit") = "s", py::arg("rate_unit") = "deg/s",
+        R"(Reads another logger's recording (an Arduino logger, a phone app, a ROS
+dump) as ``gyro-report allan --time-column ... --rate-column ...`` does, with
+libgyro's reader (gyro/recording_reader.h): a header row, ``#`` comments,
+the delimiter found in the header (comma, semicolon, tab or blanks).
+
+rate_columns: the rate columns' names (a list); time_column its name;
+time_unit ``s``, ``ms``, ``us`` or ``ns`` (from any epoch: the first stamp is
+subtracted before rounding, so Unix ns stay exact); rate_unit ``deg/s``,
+``rad/s`` or ``lsb:SCALE`` (LSB per deg/s, e.g. ``lsb:131``).
+
+Returns a dict: ``t_s`` (float64, seconds since the first stamp),
+``rate_dps`` (a dict of float64 arrays in deg/s, one per rate column, in the
+order asked; NaN for ``nan``), ``columns`` (the header row), ``warnings``,
+``source``.
+
+Raises InvalidArgument (a bad unit, no rate column, a name twice),
+IoError, MissingMetadata (file:1: a column that is not there, naming the
+columns that are), ParseError (file:line: a field that is not a number, a
+clock stepping backwards).)");
   m.def("fit_line", &fit_line, py::arg("t"), py::arg("y"),
         R"(Ordinary least squares of y on t: ``y ~ intercept + slope * t``.
 

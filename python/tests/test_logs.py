@@ -196,3 +196,31 @@ def test_to_pandas_when_pandas_is_installed():
     assert list(df.columns) == ["t_s", "yaw_deg"] and len(df) == len(log["t_s"])
     assert df.attrs["metadata"]["samples"] == "10"
     assert isinstance(df, pd.DataFrame)
+
+
+def test_read_recording_reads_another_loggers_columns_in_their_units(tmp_path):
+    p = tmp_path / "phone.csv"
+    # Semicolons, a Unix time in ns (more digits than a double holds), rad/s.
+    p.write_text("# exported by some app\nstamp;gx;gy\n"
+                 "1700000000000000000;0.1;nan\n1700000000005000000;-0.2;0.3\n1700000000010000001;0;1\n")
+    r = gyrodrift.read_recording(p, ["gx", "gy"], time_column="stamp", time_unit="ns", rate_unit="rad/s")
+    assert r["columns"] == ["stamp", "gx", "gy"]
+    assert r["t_s"].tolist() == [0.0, 0.005, 0.010000001]  # exact steps: the epoch subtracted first
+    deg = 180.0 / math.pi
+    np.testing.assert_allclose(r["rate_dps"]["gx"], [0.1 * deg, -0.2 * deg, 0.0], rtol=1e-15)
+    assert math.isnan(r["rate_dps"]["gy"][0]) and r["rate_dps"]["gy"][2] == pytest.approx(deg, rel=1e-15)
+    counts = gyrodrift.read_recording(p, ["gy"], time_column="stamp", time_unit="ns", rate_unit="lsb:131")
+    assert counts["rate_dps"]["gy"][1] == pytest.approx(0.3 / 131, rel=1e-15)
+
+
+def test_read_recording_errors_name_the_columns_and_the_line(tmp_path):
+    p = tmp_path / "log.csv"
+    p.write_text("t,gx\n0,1\n0.01,2\n0.005,3\n")
+    with pytest.raises(gyrodrift.MissingMetadata) as e:
+        gyrodrift.read_recording(p, ["gz"], time_column="t")
+    assert "log.csv:1" in str(e.value) and "'gz'" in str(e.value) and "t, gx" in str(e.value)
+    with pytest.raises(gyrodrift.ParseError) as e:
+        gyrodrift.read_recording(p, ["gx"], time_column="t")
+    assert "log.csv:4" in str(e.value) and "backwards" in str(e.value)
+    with pytest.raises(gyrodrift.InvalidArgument):
+        gyrodrift.read_recording(p, ["gx"], time_column="t", rate_unit="furlongs")
