@@ -1,7 +1,7 @@
 // gyro-bench-protocol-replay: the paper's protocol replayed on an hour of a
 // still sensor at 1 kHz (3.6e6 slots), the paper's five N, 4000 readings
 // 15 ms apart, calibration samples 5 ms apart (gyro::replay_protocol, what
-// `gyro-report replay-protocol` runs after reading the file). The issue's
+// `gyro-report replay-protocol` runs after reading the file). The
 // target: the whole replay in under a second. bench/protocol_replay.md
 // records the numbers.
 //

@@ -144,7 +144,7 @@ add_test(NAME report.golden
                  --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(report.golden PROPERTIES LABELS "report;process" TIMEOUT 300)
 
-# gyro-report allan --resample: a PC logger's bursty recording (issue 11's
+# gyro-report allan --resample: a PC logger's bursty recording (a real one's
 # statistics, generated seeded in the script) refused with the remedy, then
 # binned, its curve and ARW against a plain-Python reference on the same
 # bins; the same sensor read regularly and in bursts; yaw logs; bad S

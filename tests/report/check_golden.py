@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """gyro-report's outputs, byte for byte, against committed golden files.
 
-The guard for moving code around (issue: every data stage into libgyro,
+The guard for moving code around (every data stage moved into libgyro,
 behaviour unchanged): the report of examples/campaign (tables, --json,
 --csv, --markdown, --html, the SVG figures, --predict) and of the paper's
 rounds (tests/fixtures/paper/regression_rounds.csv) must not change by one

@@ -232,7 +232,7 @@ def case_jitter_wide_warns():
 
 
 def case_bursts_resampled():
-    """The issue's PC logger (655 s of bursts and pauses) with the remedy's S and the default fit."""
+    """A PC logger (655 s of bursts and pauses) with the remedy's S and the default fit."""
     p, _ = make("bursts.csv", "--shape", "bursts", "--seconds", "655", "--seed", "5")
     ts, _, _ = read_back(p)
     med, over20, over50, longest = cr.step_shares(ts)
