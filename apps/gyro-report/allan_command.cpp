@@ -17,14 +17,12 @@
 #include <vector>
 
 #include "gyro/allan.h"
-#include "gyro/imu_log.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
-#include "gyro/rate_log.h"
-#include "gyro/rate_series.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
+#include "gyro/still_series.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/comma_list.h"
 #include "json_output.h"
@@ -136,304 +134,16 @@ Examples:
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
-enum class InputKind { angle, rate };
-
-/// The die temperature over the record (an IMU stream's temp_c, every file
-/// in order; lost slots skipped).
-struct TemperatureSummary {
-  std::string column;
-  double first_c = 0, last_c = 0, min_c = 0, max_c = 0, sum_c = 0;
-  std::uint64_t samples = 0;  ///< finite values
-  std::uint64_t lost = 0;     ///< NaN values skipped
-
-  void add(double v) {
-    if (!std::isfinite(v)) {
-      ++lost;
-      return;
-    }
-    if (samples == 0) first_c = min_c = max_c = v;
-    last_c = v;
-    min_c = std::min(min_c, v);
-    max_c = std::max(max_c, v);
-    sum_c += v;
-    ++samples;
-  }
-  [[nodiscard]] double mean_c() const { return sum_c / static_cast<double>(samples); }
+/// The series read from the files (gyro/still_series.h) and, with
+/// --resample, what the bins were.
+struct Pooled : StillSeries {
+  std::optional<ResampleStats> resample;
 };
-
-/// Everything read from the files, pooled (NaN separators between files).
-struct Pooled {
-  InputKind kind = InputKind::angle;
-  std::vector<double> t_s;  ///< angle logs; rate streams too when resampling (aligned with values)
-  /// yaw_deg (one), or the rate in deg/s of each rate column (rate_dps, or
-  /// the --rate-column ones of another logger's recording).
-  std::vector<std::vector<double>> values;
-  /// Another logger's recording: the columns and units asked for (else our
-  /// own run logs or rate streams).
-  std::optional<RecordingLayout> layout;
-  std::size_t file_boundaries = 0;
-  std::size_t rate_time_gaps = 0;   ///< rate streams: gaps found here
-  double rate_tau0_s = 0;           ///< rate streams: median step over all files
-  SamplingStats sampling;           ///< the time steps of all files (a file boundary ends a segment, no NaN)
-  SamplingStats sampling_at_bound;  ///< the same at gap factor kTauStepBound (the widest sound window)
-  std::optional<ResampleStats> resample;  ///< --resample: what the bins were
-  std::vector<std::string> warnings;
-  bool imu = false;  ///< every file is an IMU stream (gyro/imu_log.h)
-  /// IMU streams read for their gyro columns: the first file's accelerometer
-  /// columns, which are not analysed ("ax_g, ay_g"; empty: none).
-  std::string accel_columns;
-  /// IMU streams with a temp_c column: the die temperature over the record.
-  std::optional<TemperatureSummary> temperature;
-};
-
-/// Appends one run log's t_s and yaw_deg (streamed in batches).
-Result<void> read_angle_log(const std::string& path, Pooled& out) {
-  auto reader = LogReader::open(path);
-  if (!reader) return std::move(reader).error();
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->empty()) break;
-    for (const LogRow& row : *batch) {
-      out.t_s.push_back(row.t_s);
-      out.values[0].push_back(row.yaw_deg);
-    }
-  }
-  for (const std::string& w : reader->warnings()) out.warnings.push_back(w);
-  return {};
-}
-
-/// Reads one rate stream's t_s and rate_dps (gyro/rate_log.h's reader); t_s
-/// goes to `t_s` (this file only), its "# interval_us", if any, to
-/// `interval_us`.
-Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps,
-                           std::optional<double>& interval_us, std::vector<std::string>& warnings) {
-  auto reader = RateLogReader::open(path);
-  if (!reader) return std::move(reader).error();
-  interval_us = reader->interval_us();
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->empty()) break;
-    for (const RateRow& row : *batch) {
-      t_s.push_back(row.t_s);
-      rate_dps.push_back(row.rate_dps);
-    }
-  }
-  for (const std::string& w : reader->warnings()) warnings.push_back(w);
-  return {};
-}
-
-/// Reads one recording of another logger (gyro/recording_reader.h): its
-/// time to `t_s`, each rate column to `rates[k]` (this file only).
-Result<void> read_recording(const std::string& path, const RecordingLayout& layout, std::vector<double>& t_s,
-                            std::vector<std::vector<double>>& rates, std::vector<std::string>& warnings) {
-  auto reader = RecordingReader::open(path, layout);
-  if (!reader) return std::move(reader).error();
-  rates.assign(layout.rate_columns.size(), {});
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->rows() == 0) break;
-    t_s.insert(t_s.end(), batch->t_s.begin(), batch->t_s.end());
-    for (std::size_t k = 0; k < batch->columns; ++k) {
-      for (std::size_t i = 0; i < batch->rows(); ++i) rates[k].push_back(batch->rate_dps(i, k));
-    }
-  }
-  for (const std::string& w : reader->warnings()) warnings.push_back(w);
-  return {};
-}
-
-/// Adds the `column` of one IMU stream to `out` (its own read: the column
-/// is deg C, whatever unit the rate columns are read in).
-Result<void> read_temperature(const std::string& path, const RecordingLayout& rates,
-                              const std::string& column, TemperatureSummary& out) {
-  RecordingLayout layout;
-  layout.time_column = rates.time_column;
-  layout.time_unit = rates.time_unit;
-  layout.rate_columns = {column};
-  auto reader = RecordingReader::open(path, layout);
-  if (!reader) return std::move(reader).error();
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->rows() == 0) break;
-    for (std::size_t i = 0; i < batch->rows(); ++i) out.add(batch->rate_dps(i, 0));
-  }
-  return {};
-}
-
-/// An IMU stream's gyro columns (gx_dps, gy_dps, gz_dps, those it has, in
-/// its order) against t_s, in deg/s; an error when it has none.
-Result<RecordingLayout> imu_gyro_layout(const std::string& path, const RecordingHead& head) {
-  RecordingLayout layout;
-  layout.rate_columns.clear();
-  for (const std::string& c : head.columns) {
-    for (const ImuChannel g : {ImuChannel::gx, ImuChannel::gy, ImuChannel::gz}) {
-      if (c == column_name(g)) layout.rate_columns.push_back(c);
-    }
-  }
-  if (layout.rate_columns.empty()) {
-    std::string names;
-    for (const std::string& c : head.columns) names += (names.empty() ? "" : ", ") + c;
-    return make_error(
-        Errc::missing_metadata,
-        fmt::format("{}: an IMU stream without a gyro column (its columns: {}): allan needs gx_dps, "
-                    "gy_dps or gz_dps; record with 'gyro-capture stream --channels gx,gy,gz,...' "
-                    "(the accelerometer columns are not analysed yet), or name a column with "
-                    "--rate-column",
-                    path, names));
-  }
-  return layout;
-}
 
 std::string files_text(const std::vector<std::string>& files) {
   std::string s;
   for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
   return s;
-}
-
-/// The time steps of `t_s` (the files' timestamps, `separators` NaN put
-/// between files) at the asked gap factor and at kTauStepBound, the window a
-/// refusal reports; measured once when the two are the same (the default).
-void measure_steps(Pooled& p, std::span<const double> t_s, std::size_t separators, double gap_factor) {
-  p.sampling = measure_sampling(t_s, gap_factor);
-  p.sampling.non_finite -= separators;  // our separators are not the files' NaN
-  if (gap_factor == kTauStepBound) {
-    p.sampling_at_bound = p.sampling;
-    return;
-  }
-  p.sampling_at_bound = measure_sampling(t_s, kTauStepBound);
-  p.sampling_at_bound.non_finite -= separators;
-}
-
-/// `keep_rate_times` (--resample): a rate stream's t_s is kept in `t_s`,
-/// aligned with `values`, which time gaps then do not split.
-Result<Pooled> read_inputs(const std::vector<std::string>& files, double gap_factor,
-                           const std::optional<RecordingLayout>& asked, bool keep_rate_times) {
-  Pooled p;
-  std::optional<RecordingLayout> layout = asked;
-  std::vector<bool> other;  // per file: neither of our formats (its read fails: say what to do)
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::vector<RecordingHead> heads;
-  for (const std::string& f : files) {
-    auto h = read_recording_head(f);
-    if (!h) return std::move(h).error();
-    heads.push_back(std::move(*h));
-  }
-  const bool all_imu = std::all_of(
-      heads.begin(), heads.end(), [](const RecordingHead& h) { return h.kind == RecordingKind::imu_stream; });
-  if (!layout) {
-    // Another logger's file is read as a run log (its read then says what to type).
-    auto group = [](RecordingKind k) { return k == RecordingKind::other ? RecordingKind::run_log : k; };
-    auto name = [](RecordingKind k) {
-      return k == RecordingKind::imu_stream    ? "an IMU stream"
-             : k == RecordingKind::rate_stream ? "a rate stream"
-                                               : "a run log";
-    };
-    for (std::size_t i = 1; i < heads.size(); ++i) {
-      if (group(heads[i].kind) != group(heads[0].kind)) {
-        return make_error(Errc::invalid_argument,
-                          fmt::format("{} is {} but {} is {}: give files of one kind", files[i],
-                                      name(group(heads[i].kind)), files[0], name(group(heads[0].kind))));
-      }
-    }
-    for (const RecordingHead& h : heads) other.push_back(h.kind == RecordingKind::other);
-    if (all_imu) {
-      auto l = imu_gyro_layout(files.front(), heads.front());
-      if (!l) return std::move(l).error();
-      layout = std::move(*l);
-      for (const std::string& c : heads.front().columns) {
-        for (const ImuChannel a : {ImuChannel::ax, ImuChannel::ay, ImuChannel::az}) {
-          if (c == column_name(a)) p.accel_columns += (p.accel_columns.empty() ? "" : ", ") + c;
-        }
-      }
-    } else {
-      p.kind = heads.front().kind == RecordingKind::rate_stream ? InputKind::rate : InputKind::angle;
-    }
-  }
-  if (layout) p.kind = InputKind::rate;
-  p.layout = layout;
-  p.imu = all_imu;
-  if (all_imu) {
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      const auto& cols = heads[i].columns;
-      const std::string column(column_name(ImuChannel::temp));
-      if (std::find(cols.begin(), cols.end(), column) == cols.end()) continue;
-      if (!p.temperature) p.temperature.emplace().column = column;
-      if (auto r = read_temperature(files[i], *layout, column, *p.temperature); !r) return r.error();
-    }
-  }
-  if (p.kind == InputKind::angle) {
-    p.values.resize(1);
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (i > 0) {  // a NaN ends the previous file's segment
-        p.t_s.push_back(kNaN);
-        p.values[0].push_back(kNaN);
-        ++p.file_boundaries;
-      }
-      if (auto r = read_angle_log(files[i], p); !r) {
-        if (!other[i]) return r.error();
-        return make_error(
-            r.error().code,
-            r.error().message +
-                "; this is neither a run log (yaw_deg) nor a rate stream (rate_dps): for another "
-                "logger's recording name its columns with --time-column and --rate-column (and "
-                "their units with --time-unit and --rate-unit)");
-      }
-    }
-    measure_steps(p, p.t_s, p.file_boundaries, gap_factor);
-    return p;
-  }
-  std::vector<std::vector<double>> times(files.size());
-  std::vector<std::vector<std::vector<double>>> rates(files.size());  // file, column, sample
-  std::vector<std::optional<double>> intervals_us(files.size());
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (layout) {
-      if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
-    } else {
-      rates[i].resize(1);
-      if (auto r = read_rate_csv(files[i], times[i], rates[i][0], intervals_us[i], p.warnings); !r)
-        return r.error();
-    }
-  }
-  {
-    std::vector<double> all_t;  // the files' t_s, a NaN between two files
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      if (i > 0) all_t.push_back(kNaN);
-      all_t.insert(all_t.end(), times[i].begin(), times[i].end());
-    }
-    measure_steps(p, all_t, times.size() - 1, gap_factor);
-    if (keep_rate_times) p.t_s = std::move(all_t);
-  }
-  // tau0: the upper median of the increasing steps within files (NaN when
-  // there is none), the one the sampling statistics hold, or the device's
-  // stated interval (gyro/rate_series.h).
-  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
-  if (!(p.rate_tau0_s > 0.0)) {
-    return make_error(
-        Errc::too_few_points,
-        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
-  }
-  // The same time gaps split every column: the gaps are counted once.
-  const std::size_t columns = rates[0].size();
-  p.values.resize(columns);
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (i > 0) {
-      for (auto& v : p.values) v.push_back(kNaN);
-      ++p.file_boundaries;
-    }
-    for (std::size_t k = 0; k < columns; ++k) {
-      if (keep_rate_times) {  // --resample: the bins, not the steps, make the gaps
-        p.values[k].insert(p.values[k].end(), rates[i][k].begin(), rates[i][k].end());
-        continue;
-      }
-      const std::size_t gaps =
-          append_split_at_gaps(times[i], rates[i][k], p.rate_tau0_s, gap_factor, p.values[k]);
-      if (k == 0) p.rate_time_gaps += gaps;
-    }
-  }
-  return p;
 }
 
 std::string_view noise_name(PowerLawNoise n) {
@@ -484,7 +194,7 @@ SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
     // file boundaries (or where a file's clock went back or was NaN).
     const std::size_t restarts = p.resample->grids > 0 ? p.resample->grids - 1 : 0;
     s.time_gaps = p.resample->gaps + (restarts > p.file_boundaries ? restarts - p.file_boundaries : 0);
-  } else if (p.kind == InputKind::angle) {
+  } else if (p.kind == StillInput::angle) {
     s.time_gaps = c.time_gaps;
     s.non_finite = c.non_finite >= p.file_boundaries ? c.non_finite - p.file_boundaries : 0;
   } else {
@@ -669,7 +379,7 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   } else {
     out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
     out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
-                       p.kind == InputKind::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
+                       p.kind == StillInput::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
                        c.samples_used, used, c.segments);
   }
   if (p.resample) out += resample_line(*p.resample) + "\n";
@@ -840,7 +550,7 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
   using nlohmann::ordered_json;
   ordered_json o;
   o["files"] = files;
-  o["input"] = p.kind == InputKind::angle ? "angle" : "rate";
+  o["input"] = p.kind == StillInput::angle ? "angle" : "rate";
   o["tau0_s"] = results.front().curve.tau0_s;
   const bool one = results.size() == 1;
   if (one) add_column_head(results.front(), o);
@@ -1088,28 +798,33 @@ int run_allan(const AllanArgs& args) {
 
   auto layout = recording_layout(args);
   if (!layout) return usage(layout.error().message);
-  auto pooled = read_inputs(files, gap_factor, *layout, resample_s.has_value());
-  if (!pooled) return fail(pooled.error().message);
-  for (const auto& w : pooled->warnings) {
+  StillSeriesOptions read_opt;
+  read_opt.gap_factor = gap_factor;
+  read_opt.layout = *layout;
+  read_opt.keep_rate_times = resample_s.has_value();
+  auto series = read_still_series(files, read_opt);
+  if (!series) return fail(series.error().message);
+  Pooled pooled{std::move(*series), std::nullopt};
+  for (const auto& w : pooled.warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
-  if (!pooled->accel_columns.empty() && !quiet) {
+  if (!pooled.accel_columns.empty() && !quiet) {
     fmt::print(
         stderr,
         "gyro-report allan: note: the accelerometer columns ({}) are not analysed (not supported yet)\n",
-        pooled->accel_columns);
+        pooled.accel_columns);
   }
   // The time steps, before any curve: a failure below always shows them.
-  const SamplingStats& sampling = pooled->sampling;
+  const SamplingStats& sampling = pooled.sampling;
   const std::string block =
-      sampling_block(files, pooled->layout ? pooled->layout->time_column : std::string("t_s"), sampling);
+      sampling_block(files, pooled.layout ? pooled.layout->time_column : std::string("t_s"), sampling);
   if (!quiet) fmt::print(stderr, "{}", block);
   auto fail_short = [&](const std::string& m) {
     if (quiet) fmt::print(stderr, "{}", block);
     fail(m);
     fmt::print(
         stderr, "{}",
-        pooled->resample ? short_resampled_help(*pooled->resample, sampling) : short_data_help(sampling));
+        pooled.resample ? short_resampled_help(*pooled.resample, sampling) : short_data_help(sampling));
     return exit_code::failed;
   };
   // --resample: the series becomes the bins (tau0 = S), a regular grid.
@@ -1117,14 +832,14 @@ int run_allan(const AllanArgs& args) {
   // shown are the first column's (they differ only where a column has NaN).
   std::vector<ResampledSeries> bins;
   if (resample_s) {
-    for (const std::vector<double>& column : pooled->values) {
-      auto r = pooled->kind == InputKind::angle ? resample_angle(pooled->t_s, column, *resample_s)
-                                                : resample_rate(pooled->t_s, column, *resample_s);
+    for (const std::vector<double>& column : pooled.values) {
+      auto r = pooled.kind == StillInput::angle ? resample_angle(pooled.t_s, column, *resample_s)
+                                                : resample_rate(pooled.t_s, column, *resample_s);
       if (!r) return fail(fmt::format("{}: {}", files_text(files), r.error().message));
-      r->stats.dropped -= std::min(r->stats.dropped, pooled->file_boundaries);  // our separators
+      r->stats.dropped -= std::min(r->stats.dropped, pooled.file_boundaries);  // our separators
       bins.push_back(std::move(*r));
     }
-    pooled->resample = bins.front().stats;
+    pooled.resample = bins.front().stats;
     if (!quiet) {
       fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins.front().stats));
       if (*resample_s <= sampling.p99_step_s) {
@@ -1149,25 +864,25 @@ int run_allan(const AllanArgs& args) {
         files_text(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
         kTauStepBound));
     fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
-               split_reason(pooled->sampling_at_bound), irregular_remedy(sampling));
+               split_reason(pooled.sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
   // One curve and one set of terms per rate column (the yaw angle: one).
   std::vector<ColumnResult> results;
-  for (std::size_t k = 0; k < pooled->values.size(); ++k) {
+  for (std::size_t k = 0; k < pooled.values.size(); ++k) {
     ColumnResult r;
-    if (pooled->layout) r.name = pooled->layout->rate_columns[k];
+    if (pooled.layout) r.name = pooled.layout->rate_columns[k];
     // Which column failed, when there are several.
-    const std::string what = pooled->values.size() > 1
+    const std::string what = pooled.values.size() > 1
                                  ? fmt::format("{} (column {})", files_text(files), r.name)
                                  : files_text(files);
     Result<AllanCurve> curve =
         !bins.empty()
-            ? (pooled->kind == InputKind::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
+            ? (pooled.kind == StillInput::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
                                                 : allan_from_rate_in_place(bins[k].value, *resample_s, opt))
-        : pooled->kind == InputKind::angle
-            ? allan_from_timed_angle(pooled->t_s, pooled->values[k], opt)
-            : allan_from_rate_in_place(pooled->values[k], pooled->rate_tau0_s, opt);
+        : pooled.kind == StillInput::angle
+            ? allan_from_timed_angle(pooled.t_s, pooled.values[k], opt)
+            : allan_from_rate_in_place(pooled.values[k], pooled.rate_tau0_s, opt);
     if (!curve) return fail_short(fmt::format("{}: not enough data: {}", what, curve.error().message));
     if (curve->points.empty()) {
       return fail_short(
@@ -1179,7 +894,7 @@ int run_allan(const AllanArgs& args) {
       return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
                                     curve->points.size(), fit.error().message));
     }
-    r.split = summarise_split(*curve, *pooled);
+    r.split = summarise_split(*curve, pooled);
     r.curve = std::move(*curve);
     r.fit = std::move(*fit);
     results.push_back(std::move(r));
@@ -1209,12 +924,12 @@ int run_allan(const AllanArgs& args) {
 
   std::string stdout_text;
   for (std::size_t k = 0; k < results.size(); ++k) {
-    stdout_text += (k ? "\n" : "") + format_text(files, *pooled, results[k], opt.confidence);
+    stdout_text += (k ? "\n" : "") + format_text(files, pooled, results[k], opt.confidence);
   }
-  if (pooled->imu && results.size() > 1) stdout_text += format_mean_text(results);
-  if (pooled->temperature) stdout_text += format_temperature_text(*pooled->temperature);
+  if (pooled.imu && results.size() > 1) stdout_text += format_mean_text(results);
+  if (pooled.temperature) stdout_text += format_temperature_text(*pooled.temperature);
   if (!json_path.empty()) {
-    std::string json = format_json(files, *pooled, results, opt, taus);
+    std::string json = format_json(files, pooled, results, opt, taus);
     if (json_path == "-") {
       stdout_text = std::move(json);
     } else if (auto w = write_output(json_path, json); !w) {

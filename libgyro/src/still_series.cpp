@@ -1,0 +1,288 @@
+// still_series: the files of a still recording pooled into the series the
+// Allan deviation takes (see gyro/still_series.h).
+#include "gyro/still_series.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gyro/imu_log.h"
+#include "gyro/log.h"
+#include "gyro/rate_log.h"
+#include "gyro/rate_series.h"
+
+namespace gyro {
+
+void TemperatureSummary::add(double v) noexcept {
+  if (!std::isfinite(v)) {
+    ++lost;
+    return;
+  }
+  if (samples == 0) first_c = min_c = max_c = v;
+  last_c = v;
+  min_c = std::min(min_c, v);
+  max_c = std::max(max_c, v);
+  sum_c += v;
+  ++samples;
+}
+
+namespace {
+
+/// Appends one run log's t_s and yaw_deg (streamed in batches).
+Result<void> read_angle_log(const std::string& path, StillSeries& out) {
+  auto reader = LogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    for (const LogRow& row : *batch) {
+      out.t_s.push_back(row.t_s);
+      out.values[0].push_back(row.yaw_deg);
+    }
+  }
+  for (const std::string& w : reader->warnings()) out.warnings.push_back(w);
+  return {};
+}
+
+/// Reads one rate stream's t_s and rate_dps (gyro/rate_log.h's reader); t_s
+/// goes to `t_s` (this file only), its "# interval_us", if any, to
+/// `interval_us`.
+Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps,
+                           std::optional<double>& interval_us, std::vector<std::string>& warnings) {
+  auto reader = RateLogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  interval_us = reader->interval_us();
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    for (const RateRow& row : *batch) {
+      t_s.push_back(row.t_s);
+      rate_dps.push_back(row.rate_dps);
+    }
+  }
+  for (const std::string& w : reader->warnings()) warnings.push_back(w);
+  return {};
+}
+
+/// Reads one recording of another logger (gyro/recording_reader.h): its
+/// time to `t_s`, each rate column to `rates[k]` (this file only).
+Result<void> read_recording(const std::string& path, const RecordingLayout& layout, std::vector<double>& t_s,
+                            std::vector<std::vector<double>>& rates, std::vector<std::string>& warnings) {
+  auto reader = RecordingReader::open(path, layout);
+  if (!reader) return std::move(reader).error();
+  rates.assign(layout.rate_columns.size(), {});
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->rows() == 0) break;
+    t_s.insert(t_s.end(), batch->t_s.begin(), batch->t_s.end());
+    for (std::size_t k = 0; k < batch->columns; ++k) {
+      for (std::size_t i = 0; i < batch->rows(); ++i) rates[k].push_back(batch->rate_dps(i, k));
+    }
+  }
+  for (const std::string& w : reader->warnings()) warnings.push_back(w);
+  return {};
+}
+
+/// Adds the `column` of one IMU stream to `out` (its own read: the column
+/// is deg C, whatever unit the rate columns are read in).
+Result<void> read_temperature(const std::string& path, const RecordingLayout& rates,
+                              const std::string& column, TemperatureSummary& out) {
+  RecordingLayout layout;
+  layout.time_column = rates.time_column;
+  layout.time_unit = rates.time_unit;
+  layout.rate_columns = {column};
+  auto reader = RecordingReader::open(path, layout);
+  if (!reader) return std::move(reader).error();
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->rows() == 0) break;
+    for (std::size_t i = 0; i < batch->rows(); ++i) out.add(batch->rate_dps(i, 0));
+  }
+  return {};
+}
+
+/// An IMU stream's gyro columns (gx_dps, gy_dps, gz_dps, those it has, in
+/// its order) against t_s, in deg/s; an error when it has none.
+Result<RecordingLayout> imu_gyro_layout(const std::string& path, const RecordingHead& head) {
+  RecordingLayout layout;
+  layout.rate_columns.clear();
+  for (const std::string& c : head.columns) {
+    for (const ImuChannel g : {ImuChannel::gx, ImuChannel::gy, ImuChannel::gz}) {
+      if (c == column_name(g)) layout.rate_columns.push_back(c);
+    }
+  }
+  if (layout.rate_columns.empty()) {
+    std::string names;
+    for (const std::string& c : head.columns) names += (names.empty() ? "" : ", ") + c;
+    return make_error(
+        Errc::missing_metadata,
+        fmt::format("{}: an IMU stream without a gyro column (its columns: {}): allan needs gx_dps, "
+                    "gy_dps or gz_dps; record with 'gyro-capture stream --channels gx,gy,gz,...' "
+                    "(the accelerometer columns are not analysed yet), or name a column with "
+                    "--rate-column",
+                    path, names));
+  }
+  return layout;
+}
+
+std::string files_text(std::span<const std::string> files) {
+  std::string s;
+  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
+  return s;
+}
+
+/// The time steps of `t_s` (the files' timestamps, `separators` NaN put
+/// between files) at the asked gap factor and at kTauStepBound, the window a
+/// refusal reports; measured once when the two are the same (the default).
+void measure_steps(StillSeries& p, std::span<const double> t_s, std::size_t separators, double gap_factor) {
+  p.sampling = measure_sampling(t_s, gap_factor);
+  p.sampling.non_finite -= separators;  // our separators are not the files' NaN
+  if (gap_factor == kTauStepBound) {
+    p.sampling_at_bound = p.sampling;
+    return;
+  }
+  p.sampling_at_bound = measure_sampling(t_s, kTauStepBound);
+  p.sampling_at_bound.non_finite -= separators;
+}
+
+}  // namespace
+
+Result<StillSeries> read_still_series(std::span<const std::string> files, const StillSeriesOptions& options) {
+  const double gap_factor = options.gap_factor;
+  const bool keep_rate_times = options.keep_rate_times;
+  if (files.empty()) return make_error(Errc::invalid_argument, "no file to read");
+  StillSeries p;
+  std::optional<RecordingLayout> layout = options.layout;
+  std::vector<bool> other;  // per file: neither of our formats (its read fails: say what to do)
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<RecordingHead> heads;
+  for (const std::string& f : files) {
+    auto h = read_recording_head(f);
+    if (!h) return std::move(h).error();
+    heads.push_back(std::move(*h));
+  }
+  const bool all_imu = std::all_of(
+      heads.begin(), heads.end(), [](const RecordingHead& h) { return h.kind == RecordingKind::imu_stream; });
+  if (!layout) {
+    // Another logger's file is read as a run log (its read then says what to type).
+    auto group = [](RecordingKind k) { return k == RecordingKind::other ? RecordingKind::run_log : k; };
+    auto name = [](RecordingKind k) {
+      return k == RecordingKind::imu_stream    ? "an IMU stream"
+             : k == RecordingKind::rate_stream ? "a rate stream"
+                                               : "a run log";
+    };
+    for (std::size_t i = 1; i < heads.size(); ++i) {
+      if (group(heads[i].kind) != group(heads[0].kind)) {
+        return make_error(Errc::invalid_argument,
+                          fmt::format("{} is {} but {} is {}: give files of one kind", files[i],
+                                      name(group(heads[i].kind)), files[0], name(group(heads[0].kind))));
+      }
+    }
+    for (const RecordingHead& h : heads) other.push_back(h.kind == RecordingKind::other);
+    if (all_imu) {
+      auto l = imu_gyro_layout(files.front(), heads.front());
+      if (!l) return std::move(l).error();
+      layout = std::move(*l);
+      for (const std::string& c : heads.front().columns) {
+        for (const ImuChannel a : {ImuChannel::ax, ImuChannel::ay, ImuChannel::az}) {
+          if (c == column_name(a)) p.accel_columns += (p.accel_columns.empty() ? "" : ", ") + c;
+        }
+      }
+    } else {
+      p.kind = heads.front().kind == RecordingKind::rate_stream ? StillInput::rate : StillInput::angle;
+    }
+  }
+  if (layout) p.kind = StillInput::rate;
+  p.layout = layout;
+  p.imu = all_imu;
+  if (all_imu) {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const auto& cols = heads[i].columns;
+      const std::string column(column_name(ImuChannel::temp));
+      if (std::find(cols.begin(), cols.end(), column) == cols.end()) continue;
+      if (!p.temperature) p.temperature.emplace().column = column;
+      if (auto r = read_temperature(files[i], *layout, column, *p.temperature); !r) return r.error();
+    }
+  }
+  if (p.kind == StillInput::angle) {
+    p.values.resize(1);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (i > 0) {  // a NaN ends the previous file's segment
+        p.t_s.push_back(kNaN);
+        p.values[0].push_back(kNaN);
+        ++p.file_boundaries;
+      }
+      if (auto r = read_angle_log(files[i], p); !r) {
+        if (!other[i]) return r.error();
+        return make_error(
+            r.error().code,
+            r.error().message +
+                "; this is neither a run log (yaw_deg) nor a rate stream (rate_dps): for another "
+                "logger's recording name its columns with --time-column and --rate-column (and "
+                "their units with --time-unit and --rate-unit)");
+      }
+    }
+    measure_steps(p, p.t_s, p.file_boundaries, gap_factor);
+    return p;
+  }
+  std::vector<std::vector<double>> times(files.size());
+  std::vector<std::vector<std::vector<double>>> rates(files.size());  // file, column, sample
+  std::vector<std::optional<double>> intervals_us(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (layout) {
+      if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
+    } else {
+      rates[i].resize(1);
+      if (auto r = read_rate_csv(files[i], times[i], rates[i][0], intervals_us[i], p.warnings); !r)
+        return r.error();
+    }
+  }
+  {
+    std::vector<double> all_t;  // the files' t_s, a NaN between two files
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (i > 0) all_t.push_back(kNaN);
+      all_t.insert(all_t.end(), times[i].begin(), times[i].end());
+    }
+    measure_steps(p, all_t, times.size() - 1, gap_factor);
+    if (keep_rate_times) p.t_s = std::move(all_t);
+  }
+  // tau0: the upper median of the increasing steps within files (NaN when
+  // there is none), the one the sampling statistics hold, or the device's
+  // stated interval (gyro/rate_series.h).
+  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
+  if (!(p.rate_tau0_s > 0.0)) {
+    return make_error(
+        Errc::too_few_points,
+        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
+  }
+  // The same time gaps split every column: the gaps are counted once.
+  const std::size_t columns = rates[0].size();
+  p.values.resize(columns);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i > 0) {
+      for (auto& v : p.values) v.push_back(kNaN);
+      ++p.file_boundaries;
+    }
+    for (std::size_t k = 0; k < columns; ++k) {
+      if (keep_rate_times) {  // resampled later: the bins, not the steps, make the gaps
+        p.values[k].insert(p.values[k].end(), rates[i][k].begin(), rates[i][k].end());
+        continue;
+      }
+      const std::size_t gaps =
+          append_split_at_gaps(times[i], rates[i][k], p.rate_tau0_s, gap_factor, p.values[k]);
+      if (k == 0) p.rate_time_gaps += gaps;
+    }
+  }
+  return p;
+}
+
+}  // namespace gyro
