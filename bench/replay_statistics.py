@@ -63,8 +63,9 @@ def main():
             pairs = [(hr[i] - m) * (hr[i + 1] - m) for hr in hours for i in range(len(hr) - 1)]
             lag1 = st.fmean(pairs) / st.pvariance(s)
             spread = st.stdev(hour_ratio) if len(hours) > 1 else float("nan")
-            print(f"{overlap:7} {n:5d} {len(s):5d}  {m:.5f}  {cf[n][0]:.5f}  {(m - cf[n][0]) / (sd / math.sqrt(len(s))):+5.2f}"
-                  f"  {sd / cf[n][1]:.3f}  {st.fmean(hour_ratio):10.3f}  {spread:6.3f}  {k:8.2f}  {lag1:+.3f}")
+            z = (m - cf[n][0]) / (sd / math.sqrt(len(s)))
+            print(f"{overlap:7} {n:5d} {len(s):5d}  {m:.5f}  {cf[n][0]:.5f}  {z:+5.2f}  {sd / cf[n][1]:.3f}"
+                  f"  {st.fmean(hour_ratio):10.3f}  {spread:6.3f}  {k:8.2f}  {lag1:+.3f}")
 
 
 if __name__ == "__main__":

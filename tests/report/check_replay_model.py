@@ -24,10 +24,10 @@ Checks, per N:
   shares the whole's first half: with n1 runs in the half, n2 in the rest,
   Var(ln(s_half / s_whole)) = (n2 / n)^2 (k - 1) (1/n1 + 1/n2) / 4. k is the
   whole's sample kurtosis, at least 3 (the slopes are near a folded normal,
-  k ~ 3-4.5 in 330-run experiments). 3.5 standard deviations: a two-sided
-  chance failure of 5e-4 per check, 0.3 % for the six. A SE that did not
-  shrink as 1/sqrt(runs) (sd / runs, or sd alone) is off by a factor of
-  7 or more, far outside.
+  k = 3-4.5 over 440-944 runs in bench/replay_statistics.py). 3.5 standard
+  deviations: a two-sided chance failure of 5e-4 per check, 0.3 % for the
+  six. A SE that did not shrink as 1/sqrt(runs) (sd / runs, or sd alone) is
+  off by a factor of 7 or more, far outside.
 
 Usage: check_replay_model.py --exe PATH/gyro-report --make-recording PATH CASE
 """
