@@ -182,10 +182,12 @@ endforeach()
 # gyro-report replay-protocol on an hour of the rig's sensor model (make_recording,
 # the model's defaults at DLPF_CFG 2, 1 kHz): the mean slope per N within 2 SE
 # of predict --rig-model's closed form, SE x sqrt(runs) its sd on the record and
-# its half (check_replay_model.py).
+# its half (check_replay_model.py). Labelled slow: an hour of samples through
+# the model is minutes under ASan, and report.replay_protocol covers the same
+# code paths there.
 add_test(NAME report.replay_model.model_defaults_mean_and_standard_error
          COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_model.py
                  --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording>
                  model_defaults_mean_and_standard_error)
 set_tests_properties(report.replay_model.model_defaults_mean_and_standard_error
-                     PROPERTIES LABELS "report;process" TIMEOUT 300)
+                     PROPERTIES LABELS "report;process;slow" TIMEOUT 300)
