@@ -1,25 +1,17 @@
 """decode and Decoder on frames encoded here from docs/protocol.md's layout
 (an encoder independent of libgyro's), with garbage and any chunking."""
 import struct
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import gyrodrift
 
-
-def crc16(data):
-    """CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF)."""
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
-
-
-def with_crc(body):
-    return body + struct.pack("<H", crc16(body))
+# The checksums written from docs/protocol.md, shared with the rig tests.
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "rig"))
+from wirecrc import crc16, with_crc  # noqa: E402
 
 
 def paper(yaw):

@@ -26,11 +26,7 @@ import tty
 
 # The checksums: one definition, next to the rig tests' protocol client.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "rig"))
-from wirecrc import crc16, crc8  # noqa: E402
-
-
-def with_crc(body):
-    return body + struct.pack("<H", crc16(body))
+from wirecrc import crc8, with_crc  # noqa: E402
 
 
 def main():
