@@ -31,7 +31,8 @@ add_library(gyro_report_core STATIC
   report_command.cpp
   stillness.cpp
   subcommand_util.cpp
-  svg_markup.cpp)
+  svg_markup.cpp
+  temp_command.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_common CLI11::CLI11 fmt::fmt
                                        nlohmann_json::nlohmann_json PRIVATE PkgConfig::PLPLOT)

@@ -21,6 +21,7 @@
 #include "replay_protocol_command.h"
 #include "report_command.h"
 #include "subcommand_util.h"
+#include "temp_command.h"
 
 namespace {
 
@@ -94,6 +95,7 @@ int run(int argc, char** argv) {
   const gyro::apps::Subcommand recommend = gyro::report::add_recommend_command(app);
   const gyro::apps::Subcommand predict = gyro::report::add_predict_command(app);
   const gyro::apps::Subcommand replay = gyro::report::add_replay_protocol_command(app);
+  const gyro::apps::Subcommand temp = gyro::report::add_temp_command(app);
   app.require_subcommand(0, 1);
 
   gyro::report::ReportRequest req;
@@ -147,7 +149,8 @@ int run(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no notes or progress on stderr (errors are still printed)");
 
   if (const int rc = gyro::apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
-  if (auto rc = gyro::apps::run_chosen(app, {allan, recommend, predict, replay}, "gyro-report")) return *rc;
+  if (auto rc = gyro::apps::run_chosen(app, {allan, recommend, predict, replay, temp}, "gyro-report"))
+    return *rc;
 
   if (auto problem = gyro::report::usage_problem(req))
     return gyro::apps::usage_error("gyro-report", *problem);

@@ -17,7 +17,9 @@
 #include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
+#include "gyro/temperature_record.h"
 #include "gyro/text_escape.h"
+#include "gyro/warm_up.h"
 #include "gyro_apps/comma_list.h"
 #include "json_output.h"
 #include "report.h"
@@ -58,6 +60,17 @@ wait past which waiting longer stops helping (rate random walk K undoes what
 white noise N averages away); the floor slope with an unlimited wait; and
 for the same wait, the slope at each candidate interval with the interval
 below which more samples stop helping (the DLPF's correlation).
+
+--warmup FILE (an IMU stream with temp_c, 'gyro-capture stream --channels
+gx,gy,gz,temp', started at power-on) adds how long to wait after power-on
+before calibrating: the die temperature in bins of --warmup-bin-s seconds,
+the warm-up curve T = T_final + A exp(-t/tau) fitted to them, and the wait
+tau ln(|A| / tol) after which the curve stays within --warmup-tolerance-c
+(tol) of T_final. 0 when every bin is within tol of the last (settled); a
+wait past the record's end is said to be extrapolated; a record showing no
+bend towards a final value gives no wait (record longer). Counted from the
+record's first row: the time before it adds to the wait. --warmup alone
+gives only that (no noise terms needed). docs/temperature.md.
 )";
 
 constexpr const char* kPredictHelp = R"(gyro-report predict: the slope the paper's protocol should measure.
@@ -358,12 +371,91 @@ struct RecommendArgs {
   std::optional<double> max_wait_s, target_dps;
   std::string intervals = "0.001,0.002,0.005,0.01";
   int max_samples = 100000;
+  std::string warmup;  ///< --warmup FILE (empty: none)
+  WarmUpOptions warm_up;
 };
 
+/// The warm-up part of recommend: its text lines and its JSON object.
+struct WarmUpAnswer {
+  std::string text;
+  nlohmann::ordered_json json;
+};
+
+Result<WarmUpAnswer> warm_up_answer(const std::string& path, const WarmUpOptions& opt) {
+  auto rec = read_temperature_record(path);
+  if (!rec) return std::move(rec).error();
+  auto w = fit_warm_up(rec->t_s, rec->temp_c, opt);
+  if (!w) return make_error(w.error().code, fmt::format("{}: {}", path, w.error().message));
+  WarmUpAnswer a;
+  a.text = fmt::format(
+      "warm-up ({}, {} bins of {:g} s over {:.1f} s): T = {:.3f} {} {:.3f} exp(-t / {:.4g} s) C, rms {:.3g} "
+      "C\n",
+      path, w->bins, opt.bin_s, w->record_s, w->final_c, w->amplitude_c < 0 ? "-" : "+",
+      std::fabs(w->amplitude_c), w->tau_s, w->residual_rms_c);
+  if (w->settled_from_start) {
+    a.text += fmt::format(
+        "wait after power-on before calibrating: 0 s: the die stayed within {:g} C of its last value over "
+        "the "
+        "whole record (settled before it began, or it never moved)\n",
+        opt.tolerance_c);
+  } else if (!w->settling_seen) {
+    a.text += fmt::format(
+        "wait after power-on before calibrating: unknown: the temperature moves all through the record with "
+        "no "
+        "bend towards a final value; record longer (several time constants of the warm-up)\n");
+  } else {
+    a.text += fmt::format(
+        "wait after power-on before calibrating: {:.4g} s (from then on the die stays within {:g} C of its "
+        "final "
+        "{:.3f} C; counted from the record's first row)\n",
+        w->wait_s, opt.tolerance_c, w->final_c);
+    if (!w->within_record) {
+      a.text += fmt::format(
+          "  extrapolated: the record ends at {:.1f} s, before that; record at least {:.0f} s to see it\n",
+          w->record_s, std::ceil(w->wait_s));
+    }
+  }
+  if (w->residual_rms_c > opt.tolerance_c) {
+    a.text +=
+        fmt::format("  the curve fits the record poorly (rms {:.3g} C > the tolerance): the wait is rough\n",
+                    w->residual_rms_c);
+  }
+  a.json = {{"file", path},
+            {"rule",
+             "tau ln(|A| / tolerance_c) of T = T_final + A exp(-t/tau) fitted to the bins; 0 if settled "
+             "from the start; null if no settling is seen"},
+            {"bin_s", opt.bin_s},
+            {"tolerance_c", opt.tolerance_c},
+            {"wait_s", w->wait_s},
+            {"within_record", w->within_record},
+            {"settling_seen", w->settling_seen},
+            {"settled_from_start", w->settled_from_start},
+            {"final_temp_c", w->final_c},
+            {"amplitude_c", w->amplitude_c},
+            {"tau_s", w->tau_s},
+            {"residual_rms_c", w->residual_rms_c},
+            {"bins", w->bins},
+            {"record_s", w->record_s}};
+  return a;
+}
+
 int run_recommend(const RecommendArgs& args) {
-  const auto& [o, max_wait_s, target_dps, intervals, max_samples] = args;
+  const auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up] = args;
   constexpr std::string_view cmd = "recommend";
-  if (!max_wait_s && !target_dps) return usage(cmd, "give --max-wait-s, --target-slope-dps or both");
+  if (!max_wait_s && !target_dps && warmup.empty()) {
+    return usage(cmd, "give --max-wait-s, --target-slope-dps, --warmup FILE or several of them");
+  }
+  std::optional<WarmUpAnswer> warm;
+  if (!warmup.empty()) {
+    auto w = warm_up_answer(warmup, warm_up);
+    if (!w) return fail(cmd, w.error().message);
+    warm = std::move(*w);
+  }
+  if (!max_wait_s && !target_dps) {  // the warm-up alone
+    nlohmann::ordered_json j;
+    j["warm_up"] = warm->json;
+    return emit(cmd, o, warm->text, json_text(j));
+  }
   auto dts = parse_list(intervals, "--intervals");
   if (!dts) return usage(cmd, dts.error().message);
   auto model = noise_model(o);
@@ -489,6 +581,10 @@ int run_recommend(const RecommendArgs& args) {
         {{"sample_interval_s", r.dt}, {"samples", r.n}, {"expected_slope_dps", r.slope}});
   }
   j["same_wait"] = {{"wait_s", wait_for_table}, {"intervals", std::move(same_wait_rows)}};
+  if (warm) {
+    t += "\n" + warm->text;
+    j["warm_up"] = warm->json;
+  }
   return emit(cmd, o, t, json_text(j));
 }
 
@@ -571,7 +667,7 @@ int run_predict(const PredictArgs& args) {
 apps::Subcommand add_recommend_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "recommend", std::string(kRecommendHelp) + "\n" + kNoiseHelp, 32);
   auto a = std::make_shared<RecommendArgs>();
-  auto& [o, max_wait_s, target_dps, intervals, max_samples] = *a;
+  auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up] = *a;
   app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
@@ -580,6 +676,16 @@ apps::Subcommand add_recommend_command(CLI::App& parent) {
   app.add_option("--max-samples", max_samples, "largest N considered")
       ->default_val(100000)
       ->check(CLI::Range(1, 10000000));
+  app.add_option("--warmup", warmup,
+                 "IMU stream (with temp_c) from power-on: how long to wait before calibrating")
+      ->type_name("FILE");
+  app.add_option("--warmup-tolerance-c", warm_up.tolerance_c,
+                 "--warmup: settled once the die stays within this of its final temperature, deg C")
+      ->default_val(0.5)
+      ->check(CLI::PositiveNumber);
+  app.add_option("--warmup-bin-s", warm_up.bin_s, "--warmup: bin length of the temperature, s")
+      ->default_val(1.0)
+      ->check(CLI::PositiveNumber);
   add_noise_options(app, o);
   return {&app, [a] { return run_recommend(*a); }};
 }
