@@ -94,6 +94,12 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_imu_stream.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
   set_tests_properties(capture_rig_imu_stream PROPERTIES LABELS "process;rig" TIMEOUT 180)
+  # A sped-up warm-up recorded as an IMU stream: gyro-report temp recovers the
+  # rig's --temp-coeff, recommend --warmup its wait.
+  add_test(NAME capture_rig_warmup
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_warmup.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
+  set_tests_properties(capture_rig_warmup PROPERTIES LABELS "process;rig" TIMEOUT 240)
 endif()
 
 # The terminal UI in a real terminal (tmux).
