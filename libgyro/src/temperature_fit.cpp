@@ -44,7 +44,16 @@ Result<std::vector<TimeBin>> bin_by_time(std::span<const double> t_s, std::span<
     const double temp = temp_c[i];
     const double rate = with_rate ? rate_dps[i] : 0.0;
     if (!std::isfinite(temp) || !std::isfinite(rate)) continue;
-    const auto index = static_cast<std::size_t>(std::floor((t - t0) / bin_s));
+    const double at = std::floor((t - t0) / bin_s);
+    // 2^53: beyond it bins are not told apart (and a size_t may not hold it).
+    if (!(at >= 0.0) || at >= 9007199254740992.0 ||
+        (current != std::numeric_limits<std::size_t>::max() && static_cast<std::size_t>(at) < current)) {
+      return make_error(Errc::invalid_argument,
+                        fmt::format("row {}: t_s {} goes backwards or is too far from the first row's {} for "
+                                    "bins of {:g} s",
+                                    i, t, t0, bin_s));
+    }
+    const auto index = static_cast<std::size_t>(at);
     if (index != current) {
       close();
       current = index;

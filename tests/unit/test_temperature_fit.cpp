@@ -192,6 +192,11 @@ TEST(TemperatureFit, TooFewBinsAndBadOptionsAreErrors) {
   opt.min_range_c = -1.0;
   EXPECT_EQ(gyro::fit_temperature_coefficient(s.t, s.temp, s.rate, opt).error().code,
             gyro::Errc::invalid_argument);
+  const std::vector<double> back{0.0, 2.0, 1.0}, three{30.0, 31.0, 32.0};
+  auto backwards = gyro::bin_by_time(back, three, three, 0.5);
+  ASSERT_FALSE(backwards);
+  EXPECT_NE(backwards.error().message.find("goes backwards"), std::string::npos) << backwards.error().message;
+  EXPECT_FALSE(gyro::bin_by_time(back, three, three, 1e-300));  // no bin index fits
   const std::vector<double> shorter(s.t.begin(), s.t.end() - 1);
   EXPECT_EQ(gyro::bin_by_time(shorter, s.temp, s.rate, 1.0).error().code, gyro::Errc::invalid_argument);
 }
