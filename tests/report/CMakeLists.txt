@@ -101,6 +101,17 @@ foreach(case ${GYRO_IMU_ALLAN_CASES})
   set_tests_properties(report.imu_allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report temp and recommend --warmup (docs/temperature.md): generated
+# IMU streams of a cooling die with a known coefficient per axis
+# (check_temperature.py).
+set(GYRO_TEMPERATURE_CASES coefficient_per_axis small_range_warns_instead_of_a_number recommend_warmup_wait errors)
+foreach(case ${GYRO_TEMPERATURE_CASES})
+  add_test(NAME report.temperature.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_temperature.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.temperature.${case} PROPERTIES LABELS "report;process" TIMEOUT 120)
+endforeach()
+
 # gyro-report replay-protocol: generated still rate streams (seeded, in the
 # script), the replayed mean slope against predict's closed form, the SE
 # against 1/sqrt(runs), gaps, errors (check_replay_protocol.py).
@@ -177,15 +188,4 @@ foreach(case ${GYRO_LOGGER_SHAPE_CASES})
            COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_logger_shapes.py
                    --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
   set_tests_properties(report.shapes.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
-endforeach()
-
-# gyro-report temp and recommend --warmup (docs/temperature.md): generated
-# IMU streams of a cooling die with a known coefficient per axis
-# (check_temperature.py).
-set(GYRO_TEMPERATURE_CASES coefficient_per_axis small_range_warns_instead_of_a_number recommend_warmup_wait errors)
-foreach(case ${GYRO_TEMPERATURE_CASES})
-  add_test(NAME report.temperature.${case}
-           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_temperature.py
-                   --exe $<TARGET_FILE:gyro-report> ${case})
-  set_tests_properties(report.temperature.${case} PROPERTIES LABELS "report;process" TIMEOUT 120)
 endforeach()
