@@ -69,8 +69,11 @@ tau ln(|A| / tol) after which the curve stays within --warmup-tolerance-c
 (tol) of T_final. 0 when every bin is within tol of the last (settled); a
 wait past the record's end is said to be extrapolated; a record showing no
 bend towards a final value gives no wait (record longer). Counted from the
-record's first row: the time before it adds to the wait. --warmup alone
-gives only that (no noise terms needed). docs/temperature.md.
+record's first row: the time before it adds to the wait. With
+--warmup-bias-tolerance-dps instead, tol is that bias tolerance over the
+largest |k| the record's axes give (gyro-report temp's fit, bins of
+--warmup-bin-s). --warmup alone gives only that (no noise terms needed).
+docs/temperature.md.
 )";
 
 constexpr const char* kPredictHelp = R"(gyro-report predict: the slope the paper's protocol should measure.
@@ -373,6 +376,7 @@ struct RecommendArgs {
   int max_samples = 100000;
   std::string warmup;  ///< --warmup FILE (empty: none)
   WarmUpOptions warm_up;
+  std::optional<double> warmup_bias_tolerance_dps;  ///< --warmup-bias-tolerance-dps (else tolerance_c)
 };
 
 /// The warm-up part of recommend: its text lines and its JSON object.
@@ -381,10 +385,20 @@ struct WarmUpAnswer {
   nlohmann::ordered_json json;
 };
 
-Result<WarmUpAnswer> warm_up_answer(const std::string& path, const WarmUpOptions& opt) {
+Result<WarmUpAnswer> warm_up_answer(const std::string& path, WarmUpOptions opt,
+                                    std::optional<double> bias_tolerance_dps) {
   auto rec = read_temperature_record(path);
   if (!rec) return std::move(rec).error();
-  auto w = fit_warm_up(rec->t_s, rec->temp_c, opt);
+  std::optional<BiasWarmUp> bias;
+  if (bias_tolerance_dps) {
+    TemperatureFitOptions fit;
+    fit.bin_s = opt.bin_s;
+    auto b = fit_warm_up_for_bias(*rec, *bias_tolerance_dps, opt, fit);
+    if (!b) return std::move(b).error();
+    bias = std::move(*b);
+    opt.tolerance_c = bias->tolerance_c;
+  }
+  auto w = bias ? Result<WarmUp>(bias->warm_up) : fit_warm_up(rec->t_s, rec->temp_c, opt);
   if (!w) return make_error(w.error().code, fmt::format("{}: {}", path, w.error().message));
   WarmUpAnswer a;
   a.text = fmt::format(
@@ -392,6 +406,12 @@ Result<WarmUpAnswer> warm_up_answer(const std::string& path, const WarmUpOptions
       "C\n",
       path, w->bins, opt.bin_s, w->record_s, w->final_c, w->amplitude_c < 0 ? "-" : "+",
       std::fabs(w->amplitude_c), w->tau_s, w->residual_rms_c);
+  if (bias) {
+    a.text += fmt::format(
+        "tolerance: a bias within {:g} deg/s is {:.3g} C at k = {:.4g} deg/s per deg C ({}, the largest |k| "
+        "fitted on the record)\n",
+        *bias_tolerance_dps, bias->tolerance_c, bias->coeff_dps_per_c, bias->axis);
+  }
   if (w->settled_from_start) {
     a.text += fmt::format(
         "wait after power-on before calibrating: 0 s: the die stayed within {:g} C of its last value over "
@@ -405,9 +425,8 @@ Result<WarmUpAnswer> warm_up_answer(const std::string& path, const WarmUpOptions
         "bend towards a final value; record longer (several time constants of the warm-up)\n");
   } else {
     a.text += fmt::format(
-        "wait after power-on before calibrating: {:.4g} s (from then on the die stays within {:g} C of its "
-        "final "
-        "{:.3f} C; counted from the record's first row)\n",
+        "wait after power-on before calibrating: {:.4g} s (from then on the die stays within {:.3g} C of "
+        "its final {:.3f} C; counted from the record's first row)\n",
         w->wait_s, opt.tolerance_c, w->final_c);
     if (!w->within_record) {
       a.text += fmt::format(
@@ -435,19 +454,23 @@ Result<WarmUpAnswer> warm_up_answer(const std::string& path, const WarmUpOptions
             {"tau_s", w->tau_s},
             {"residual_rms_c", w->residual_rms_c},
             {"bins", w->bins},
-            {"record_s", w->record_s}};
+            {"record_s", w->record_s},
+            {"bias_tolerance_dps", json_or_null(bias_tolerance_dps)},
+            {"bias_axis", bias ? nlohmann::ordered_json(bias->axis) : nlohmann::ordered_json(nullptr)},
+            {"bias_coefficient_dps_per_c",
+             bias ? nlohmann::ordered_json(bias->coeff_dps_per_c) : nlohmann::ordered_json(nullptr)}};
   return a;
 }
 
 int run_recommend(const RecommendArgs& args) {
-  const auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up] = args;
+  const auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up, bias_tolerance] = args;
   constexpr std::string_view cmd = "recommend";
   if (!max_wait_s && !target_dps && warmup.empty()) {
     return usage(cmd, "give --max-wait-s, --target-slope-dps, --warmup FILE or several of them");
   }
   std::optional<WarmUpAnswer> warm;
   if (!warmup.empty()) {
-    auto w = warm_up_answer(warmup, warm_up);
+    auto w = warm_up_answer(warmup, warm_up, bias_tolerance);
     if (!w) return fail(cmd, w.error().message);
     warm = std::move(*w);
   }
@@ -667,7 +690,7 @@ int run_predict(const PredictArgs& args) {
 apps::Subcommand add_recommend_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "recommend", std::string(kRecommendHelp) + "\n" + kNoiseHelp, 32);
   auto a = std::make_shared<RecommendArgs>();
-  auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up] = *a;
+  auto& [o, max_wait_s, target_dps, intervals, max_samples, warmup, warm_up, bias_tolerance] = *a;
   app.add_option("--max-wait-s", max_wait_s, "longest still wait for the bias, s")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-slope-dps", target_dps, "drift slope to reach, deg/s")->check(CLI::PositiveNumber);
@@ -679,10 +702,17 @@ apps::Subcommand add_recommend_command(CLI::App& parent) {
   app.add_option("--warmup", warmup,
                  "IMU stream (with temp_c) from power-on: how long to wait before calibrating")
       ->type_name("FILE");
-  app.add_option("--warmup-tolerance-c", warm_up.tolerance_c,
-                 "--warmup: settled once the die stays within this of its final temperature, deg C")
-      ->default_val(0.5)
-      ->check(CLI::PositiveNumber);
+  auto* tol_c =
+      app.add_option("--warmup-tolerance-c", warm_up.tolerance_c,
+                     "--warmup: settled once the die stays within this of its final temperature, deg C")
+          ->default_val(0.5)
+          ->check(CLI::PositiveNumber);
+  app.add_option(
+         "--warmup-bias-tolerance-dps", bias_tolerance,
+         "--warmup: settled once the bias stays within this, deg/s (the temperature tolerance is this "
+         "over the record's largest fitted |k|)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(tol_c);
   app.add_option("--warmup-bin-s", warm_up.bin_s, "--warmup: bin length of the temperature, s")
       ->default_val(1.0)
       ->check(CLI::PositiveNumber);

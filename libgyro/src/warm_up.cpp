@@ -139,4 +139,47 @@ Result<WarmUp> fit_warm_up(std::span<const double> t_s, std::span<const double> 
   return w;
 }
 
+Result<BiasWarmUp> fit_warm_up_for_bias(const TemperatureRecord& record, double bias_tolerance_dps,
+                                        const WarmUpOptions& options, const TemperatureFitOptions& fit) {
+  if (!(bias_tolerance_dps > 0.0) || !std::isfinite(bias_tolerance_dps)) {
+    return make_error(Errc::invalid_argument,
+                      fmt::format("bias tolerance {} deg/s is not a positive number", bias_tolerance_dps));
+  }
+  if (record.axes.empty()) {
+    return make_error(
+        Errc::invalid_argument,
+        fmt::format("{}: no gyro column: a bias tolerance needs the rates (gx_dps, gy_dps, gz_dps)",
+                    record.source));
+  }
+  BiasWarmUp out;
+  double range_c = 0;
+  for (std::size_t k = 0; k < record.axes.size(); ++k) {
+    auto f = fit_temperature_coefficient(record.t_s, record.temp_c, record.rate_dps[k], fit);
+    if (!f)
+      return make_error(f.error().code,
+                        fmt::format("{}: {}: {}", record.source, record.axes[k], f.error().message));
+    range_c = f->range_c();
+    if (f->resolved && (out.axis.empty() || std::fabs(f->coeff_dps_per_c) > std::fabs(out.coeff_dps_per_c))) {
+      out.axis = record.axes[k];
+      out.coeff_dps_per_c = f->coeff_dps_per_c;
+    }
+  }
+  if (out.axis.empty()) {
+    return make_error(
+        Errc::not_found,
+        fmt::format("{}: no axis has a resolved temperature coefficient (the die covered {:.3g} C, "
+                    "at least {:g} C needed): give a temperature tolerance instead",
+                    record.source, range_c, fit.min_range_c));
+  }
+  // k = 0: the bias ignores the die, any temperature is within tolerance
+  // (the largest finite tolerance makes fit_warm_up's wait 0).
+  out.tolerance_c = bias_tolerance_dps / std::fabs(out.coeff_dps_per_c);
+  WarmUpOptions o = options;
+  o.tolerance_c = std::isfinite(out.tolerance_c) ? out.tolerance_c : std::numeric_limits<double>::max();
+  auto w = fit_warm_up(record.t_s, record.temp_c, o);
+  if (!w) return make_error(w.error().code, fmt::format("{}: {}", record.source, w.error().message));
+  out.warm_up = *w;
+  return out;
+}
+
 }  // namespace gyro

@@ -14,7 +14,8 @@ record's own first temperature); then:
    10 %, over a range of several deg C, with an R^2 near 1.
 2. `gyro-report recommend --warmup` waits tau ln(|T0 - ambient| / tol)
    after the record's first row (T0 its first temperature, tau and the
-   ambient the rig's): the die is then within the tolerance for good.
+   ambient the rig's): the die is then within the tolerance for good; a
+   bias tolerance of 0.015 deg/s is that 0.5 C at the rig's coefficient.
 """
 import json
 import math
@@ -81,6 +82,13 @@ def main():
             check(abs(w["tau_s"] - TAU_S) < 0.1 and abs(w["final_temp_c"] - T_AMBIENT) < 0.05 and w["within_record"],
                   f"the rig's curve: tau {w['tau_s']:.3f} s, final {w['final_temp_c']:.3f} C, within the record")
             # From that wait on, every recorded temperature is within the tolerance.
+            # A bias tolerance of 0.015 deg/s over the rig's 0.03 deg/s per deg C is 0.5 C: the same wait.
+            r = subprocess.run([a.report, "recommend", "--warmup", out, "--warmup-bin-s", "0.25",
+                                "--warmup-bias-tolerance-dps", "0.015", "--json", "-"],
+                               capture_output=True, text=True, timeout=60)
+            wb = json.loads(r.stdout)["warm_up"] if r.returncode == 0 else {}
+            check(r.returncode == 0 and abs(wb["tolerance_c"] - 0.5) < 0.05 and abs(wb["wait_s"] - want) < 0.4,
+                  f"--warmup-bias-tolerance-dps 0.015: 0.5 C and the same wait (rc {r.returncode}: {wb or r.stderr})")
             late = [float(x["temp_c"]) for x in rows if x["temp_c"] != "nan" and float(x["t_s"]) >= w["wait_s"]]
             # (at the wait itself it is 0.5 C off: one TEMP_OUT LSB, 1/340 C, of slack)
             worst = max((abs(v - w["final_temp_c"]) for v in late), default=99.0)

@@ -131,6 +131,15 @@ def case_recommend_warmup_wait():
     # A tighter tolerance: tau ln(5) longer.
     w2 = json.loads(run("recommend", "--warmup", f, "--warmup-tolerance-c", "0.1", "--json", "-").stdout)["warm_up"]
     check(abs(w2["wait_s"] - w["wait_s"] - TAU_S * math.log(5)) < 0.3, f"0.1 C waits tau ln 5 longer ({w2['wait_s']})")
+    # A bias tolerance: 0.015 deg/s over gx's k of 0.03 (the largest |k|) is 0.5 C.
+    wb = json.loads(run("recommend", "--warmup", f, "--warmup-bias-tolerance-dps", "0.015", "--json", "-").stdout)
+    wb = wb["warm_up"]
+    check(wb["bias_axis"] == "gx_dps" and abs(wb["bias_coefficient_dps_per_c"] - 0.03) < 0.001
+          and abs(wb["tolerance_c"] - 0.5) < 0.02 and abs(wb["wait_s"] - w["wait_s"]) < 0.3,
+          f"--warmup-bias-tolerance-dps 0.015: gx's k, 0.5 C, the same wait ({wb})")
+    check(w["bias_tolerance_dps"] is None and w["bias_axis"] is None, "null bias keys without it")
+    p = run("recommend", "--warmup", f, "--warmup-bias-tolerance-dps", "0.01", "--warmup-tolerance-c", "1", expect=2)
+    check("excludes" in p.stderr, f"both tolerances at once are a usage error:\n{p.stderr}")
     # Beside the noise answer.
     j = json.loads(run("recommend", "--max-wait-s", "1", "--mc-runs", "0", "--warmup", f, "--json", "-").stdout)
     check("recommendation" in j and "warm_up" in j and abs(j["warm_up"]["wait_s"] - w["wait_s"]) < 1e-12,
@@ -143,6 +152,9 @@ def case_recommend_warmup_wait():
     h = write_imu("flat.csv", 20.0, temp=lambda t: 30.0)
     w = json.loads(run("recommend", "--warmup", h, "--json", "-").stdout)["warm_up"]
     check(w["wait_s"] == 0 and w["settled_from_start"], f"settled from the start: 0 s ({w['wait_s']})")
+    p = run("recommend", "--warmup", h, "--warmup-bias-tolerance-dps", "0.01", expect=1)
+    check(h in p.stderr and "no axis has a resolved temperature coefficient" in p.stderr,
+          f"a bias tolerance without a coefficient says so:\n{p.stderr}")
     # No option at all is a usage error naming --warmup.
     p = run("recommend", expect=2)
     check("--warmup" in p.stderr, f"the usage error names --warmup:\n{p.stderr}")

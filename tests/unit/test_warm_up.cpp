@@ -2,7 +2,8 @@
 // die temperature (gyro/warm_up.h): an exponential recovered with its time
 // constant and the wait tau ln(|A|/tol), warming and cooling, a record that
 // ends before the die settles (extrapolated), one with no settling in it (a
-// straight line: unknown), one settled from the start, NaN rows, errors.
+// straight line: unknown), one settled from the start, NaN rows, errors; the
+// wait for a bias tolerance through the record's largest fitted coefficient.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "gyro/sensor_noise.h"
+#include "gyro/temperature_record.h"
 #include "gyro/warm_up.h"
 
 namespace {
@@ -123,6 +125,55 @@ TEST(WarmUp, TooShortARecordAndBadOptionsAreErrors) {
   opt.tolerance_c = 0.5;
   opt.bin_s = -1.0;
   EXPECT_EQ(gyro::fit_warm_up(r.t, r.temp, opt).error().code, gyro::Errc::invalid_argument);
+}
+
+/// A record of `r`'s temperature with two axes of coefficients k1, k2.
+gyro::TemperatureRecord with_rates(const Record& r, double k1, double k2) {
+  gyro::TemperatureRecord rec;
+  rec.source = "synthetic.csv";
+  rec.t_s = r.t;
+  rec.temp_c = r.temp;
+  rec.axes = {"gx_dps", "gy_dps"};
+  rec.rate_dps.assign(2, {});
+  for (const double T : r.temp) {
+    rec.rate_dps[0].push_back(4.5 + k1 * T);
+    rec.rate_dps[1].push_back(0.1 + k2 * T);
+  }
+  return rec;
+}
+
+TEST(WarmUp, ABiasToleranceIsATemperatureToleranceOverTheLargestCoefficient) {
+  const Record r = curve(25.3, 19.7, 5.0, 60.0);
+  gyro::TemperatureFitOptions fit;
+  fit.bin_s = 1.0;
+  // |k| 0.04 on Y beats 0.01 on X: 0.02 deg/s of bias is 0.5 C.
+  auto b = gyro::fit_warm_up_for_bias(with_rates(r, 0.01, -0.04), 0.02, gyro::WarmUpOptions{}, fit);
+  ASSERT_TRUE(b) << b.error().message;
+  EXPECT_EQ(b->axis, "gy_dps");
+  EXPECT_NEAR(b->coeff_dps_per_c, -0.04, 1e-9);
+  EXPECT_NEAR(b->tolerance_c, 0.5, 1e-6);
+  auto w = gyro::fit_warm_up(r.t, r.temp, gyro::WarmUpOptions{});
+  ASSERT_TRUE(w);
+  EXPECT_NEAR(b->warm_up.wait_s, w->wait_s, 1e-6);
+  // A bias that ignores the die: nothing moves it, no wait.
+  auto zero = gyro::fit_warm_up_for_bias(with_rates(r, 0.0, 0.0), 0.02, gyro::WarmUpOptions{}, fit);
+  ASSERT_TRUE(zero) << zero.error().message;
+  EXPECT_EQ(zero->warm_up.wait_s, 0.0);
+  // A die that barely moves: no coefficient resolved to turn the tolerance into.
+  const Record flat = curve(25.3, 0.3, 5.0, 60.0);
+  auto none = gyro::fit_warm_up_for_bias(with_rates(flat, 0.01, 0.02), 0.02, gyro::WarmUpOptions{}, fit);
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, gyro::Errc::not_found);
+  EXPECT_NE(none.error().message.find("temperature tolerance instead"), std::string::npos)
+      << none.error().message;
+  EXPECT_EQ(
+      gyro::fit_warm_up_for_bias(with_rates(r, 0.01, 0.0), 0.0, gyro::WarmUpOptions{}, fit).error().code,
+      gyro::Errc::invalid_argument);
+  gyro::TemperatureRecord no_axes = with_rates(r, 0.01, 0.0);
+  no_axes.axes.clear();
+  no_axes.rate_dps.clear();
+  EXPECT_EQ(gyro::fit_warm_up_for_bias(no_axes, 0.02, gyro::WarmUpOptions{}, fit).error().code,
+            gyro::Errc::invalid_argument);
 }
 
 }  // namespace

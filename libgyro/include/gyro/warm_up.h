@@ -25,14 +25,20 @@
 // its last bin has settled from its start (`settled_from_start`) and the
 // wait is 0, whatever the curve (a flat record's fit is noise).
 //
+// With a tolerance on the bias instead (fit_warm_up_for_bias), the
+// temperature tolerance is that over the largest fitted |k| of the axes.
+//
 //   auto w = gyro::fit_warm_up(rec.t_s, rec.temp_c, gyro::WarmUpOptions{});
 //   if (w) fmt::print("wait {:.0f} s after power-on\n", w->wait_s);
 #pragma once
 
 #include <cstddef>
 #include <span>
+#include <string>
 
 #include "gyro/result.h"
+#include "gyro/temperature_fit.h"
+#include "gyro/temperature_record.h"
 
 namespace gyro {
 
@@ -64,5 +70,27 @@ struct WarmUp {
 /// invalid_argument for a bad bin length or tolerance, or lengths that differ.
 Result<WarmUp> fit_warm_up(std::span<const double> t_s, std::span<const double> temp_c,
                            const WarmUpOptions& options);
+
+/// The wait with a tolerance on the bias instead of the temperature: each
+/// gyro axis's coefficient k is fitted on the same record
+/// (fit_temperature_coefficient with `fit`), and the temperature tolerance
+/// is bias_tolerance_dps / |k| of the axis with the largest resolved |k|
+/// (the bias of every axis then stays within bias_tolerance_dps).
+struct BiasWarmUp {
+  WarmUp warm_up;              ///< fit_warm_up at that temperature tolerance
+  std::string axis;            ///< the axis with the largest |k| ("gx_dps", ...)
+  double coeff_dps_per_c = 0;  ///< its k
+  double tolerance_c = 0;      ///< bias_tolerance_dps / |k| (+inf when k = 0)
+};
+
+/// fit_warm_up of `record` at the temperature tolerance its fitted
+/// coefficients give for `bias_tolerance_dps` (> 0); `options.tolerance_c`
+/// is ignored. Errors: invalid_argument (a bias tolerance not > 0, no gyro
+/// column), the fits' errors (too few bins), not_found when no axis's
+/// coefficient is resolved (the message gives the range and says to give a
+/// temperature tolerance instead). A largest k of exactly 0 makes the
+/// tolerance infinite and the wait 0.
+Result<BiasWarmUp> fit_warm_up_for_bias(const TemperatureRecord& record, double bias_tolerance_dps,
+                                        const WarmUpOptions& options, const TemperatureFitOptions& fit);
 
 }  // namespace gyro
