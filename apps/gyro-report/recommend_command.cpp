@@ -402,8 +402,8 @@ Result<WarmUpAnswer> warm_up_answer(const std::string& path, WarmUpOptions opt,
   if (!w) return make_error(w.error().code, fmt::format("{}: {}", path, w.error().message));
   WarmUpAnswer a;
   a.text = fmt::format(
-      "warm-up ({}, {} bins of {:g} s over {:.1f} s): T = {:.3f} {} {:.3f} exp(-t / {:.4g} s) C, rms {:.3g} "
-      "C\n",
+      "warm-up ({}, {} bins of {:g} s over {:.1f} s): T = {:.3f} {} {:.3f} exp(-t / {:.4g} s) C, "
+      "rms {:.3g} C\n",
       path, w->bins, opt.bin_s, w->record_s, w->final_c, w->amplitude_c < 0 ? "-" : "+",
       std::fabs(w->amplitude_c), w->tau_s, w->residual_rms_c);
   if (bias) {
@@ -414,15 +414,13 @@ Result<WarmUpAnswer> warm_up_answer(const std::string& path, WarmUpOptions opt,
   }
   if (w->settled_from_start) {
     a.text += fmt::format(
-        "wait after power-on before calibrating: 0 s: the die stayed within {:g} C of its last value over "
-        "the "
-        "whole record (settled before it began, or it never moved)\n",
+        "wait after power-on before calibrating: 0 s: the die stayed within {:.3g} C of its last value "
+        "over the whole record (settled before it began, or it never moved)\n",
         opt.tolerance_c);
   } else if (!w->settling_seen) {
     a.text += fmt::format(
-        "wait after power-on before calibrating: unknown: the temperature moves all through the record with "
-        "no "
-        "bend towards a final value; record longer (several time constants of the warm-up)\n");
+        "wait after power-on before calibrating: unknown: the temperature moves all through the record "
+        "with no bend towards a final value; record longer (several time constants of the warm-up)\n");
   } else {
     a.text += fmt::format(
         "wait after power-on before calibrating: {:.4g} s (from then on the die stays within {:.3g} C of "
@@ -699,23 +697,27 @@ apps::Subcommand add_recommend_command(CLI::App& parent) {
   app.add_option("--max-samples", max_samples, "largest N considered")
       ->default_val(100000)
       ->check(CLI::Range(1, 10000000));
-  app.add_option("--warmup", warmup,
-                 "IMU stream (with temp_c) from power-on: how long to wait before calibrating")
-      ->type_name("FILE");
+  auto* warmup_opt =
+      app.add_option("--warmup", warmup,
+                     "IMU stream (with temp_c) from power-on: how long to wait before calibrating")
+          ->type_name("FILE");
   auto* tol_c =
       app.add_option("--warmup-tolerance-c", warm_up.tolerance_c,
                      "--warmup: settled once the die stays within this of its final temperature, deg C")
           ->default_val(0.5)
-          ->check(CLI::PositiveNumber);
+          ->check(CLI::PositiveNumber)
+          ->needs(warmup_opt);
   app.add_option(
          "--warmup-bias-tolerance-dps", bias_tolerance,
          "--warmup: settled once the bias stays within this, deg/s (the temperature tolerance is this "
          "over the record's largest fitted |k|)")
       ->check(CLI::PositiveNumber)
-      ->excludes(tol_c);
+      ->excludes(tol_c)
+      ->needs(warmup_opt);
   app.add_option("--warmup-bin-s", warm_up.bin_s, "--warmup: bin length of the temperature, s")
       ->default_val(1.0)
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->needs(warmup_opt);
   add_noise_options(app, o);
   return {&app, [a] { return run_recommend(*a); }};
 }

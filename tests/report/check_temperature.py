@@ -155,6 +155,8 @@ def case_recommend_warmup_wait():
     p = run("recommend", "--warmup", h, "--warmup-bias-tolerance-dps", "0.01", expect=1)
     check(h in p.stderr and "no axis has a resolved temperature coefficient" in p.stderr,
           f"a bias tolerance without a coefficient says so:\n{p.stderr}")
+    p = run("recommend", "--max-wait-s", "1", "--warmup-tolerance-c", "0.2", expect=2)
+    check("--warmup" in p.stderr, f"a --warmup- option without --warmup is a usage error:\n{p.stderr}")
     # No option at all is a usage error naming --warmup.
     p = run("recommend", expect=2)
     check("--warmup" in p.stderr, f"the usage error names --warmup:\n{p.stderr}")
