@@ -129,6 +129,11 @@ int main(int argc, char** argv) {
                    "accelerometer bias instability correlation time, s")
       ->default_val(s.accel_bias_tau_s)
       ->check(CLI::PositiveNumber);
+  sensor
+      ->add_option("--accel-random-walk", s.accel_random_walk_g_rts,
+                   "accelerometer bias random walk, g/sqrt(s) (0: none)")
+      ->default_val(s.accel_random_walk_g_rts)
+      ->check(CLI::NonNegativeNumber);
   sensor->add_option("--rotate", rotations, "START:END:RATE  rotate about Z at RATE deg/s (simulated s)");
   // The shared parse (escaped messages, --help on stdout), with the rig's
   // own code for a usage error: CLI11_PARSE would return CLI11's (105 and up).
@@ -204,7 +209,9 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "gyro-rig: the firmware crashed\n");
       code = gyro::exit_code::rig::firmware_stopped;
       break;
-    case gyro::rig::RigEnd::io_error: code = gyro::exit_code::rig::io_failure; break;
+    case gyro::rig::RigEnd::io_error:
+      code = gyro::exit_code::rig::io_failure;
+      break;
   }
   fmt::print("{}\n", r.stats_line());
   return code;

@@ -156,6 +156,7 @@ SensorConfig clamped(SensorConfig c) {
   nonneg(c.rate_random_walk_dps_rts);
   nonneg(c.accel_noise_density_g_rthz);
   nonneg(c.accel_bias_instability_g);
+  nonneg(c.accel_random_walk_g_rts);
   positive(c.accel_bias_tau_s);
   positive(c.bias_tau_s);
   positive(c.temp_tau_s);
@@ -191,6 +192,7 @@ SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
     accel_gm_sigma_ = config_.accel_bias_instability_g * std::sqrt(1.0 - accel_gm_phi_ * accel_gm_phi_);
     for (double& b : accel_instability_) b = config_.accel_bias_instability_g * rng_.normal();
   }
+  accel_rw_sigma_ = config_.accel_random_walk_g_rts * std::sqrt(dt_slow_s);
 }
 
 void SensorNoise::update_filter_constants() noexcept {
@@ -226,6 +228,9 @@ void SensorNoise::step() noexcept {
     }
     if (config_.accel_bias_instability_g > 0.0) {
       for (double& b : accel_instability_) b = accel_gm_phi_ * b + accel_gm_sigma_ * rng_.normal();
+    }
+    if (config_.accel_random_walk_g_rts > 0.0) {
+      for (double& w : accel_walk_) w += accel_rw_sigma_ * rng_.normal();
     }
   }
   const double t_s = static_cast<double>(t_ns) / 1e9;
@@ -277,7 +282,21 @@ double SensorNoise::bias_dps(int axis) const noexcept {
 double SensorNoise::draw_accel_g(int axis) noexcept {
   const auto i = static_cast<std::size_t>(axis % 3);
   const double sigma = white_sd_dps(config_.accel_noise_density_g_rthz, dlpf_cfg_);
-  return config_.gravity_g[i] + accel_instability_[i] + sigma * rng_.normal();
+  // The DLPF's output (a first-order low-pass of equivalent noise bandwidth
+  // B: correlation time 1 / (4 B)) sampled now: an exact step over the time
+  // since this axis's last sample, from the stationary state at the first.
+  const double e = rng_.normal();
+  const std::uint64_t now = now_ns();
+  if (!accel_read_[i]) {
+    accel_noise_[i] = sigma * e;
+    accel_read_[i] = true;
+  } else {
+    const double dt_s = static_cast<double>(now - accel_read_ns_[i]) * 1e-9;
+    const double phi = det_exp(-dt_s * 4.0 * dlpf_bandwidth_hz(dlpf_cfg_));
+    accel_noise_[i] = phi * accel_noise_[i] + sigma * std::sqrt(1.0 - phi * phi) * e;
+  }
+  accel_read_ns_[i] = now;
+  return config_.gravity_g[i] + accel_instability_[i] + accel_walk_[i] + accel_noise_[i];
 }
 
 }  // namespace gyro

@@ -227,6 +227,51 @@ TEST(SensorNoise, AccelBiasInstabilityHasItsConfiguredSpread) {
   EXPECT_NEAR(moments(steps).sd, want, 0.1 * want);
 }
 
+// The accelerometer's white noise goes through the DLPF as the gyro's: the
+// mean of a second of samples has sd density / sqrt(1 s) whatever the read
+// rate well above the DLPF's bandwidth (a fresh independent draw per sample,
+// as before, read 0.44 times the density at 1 kHz with the 98 Hz DLPF;
+// slower reads alias the noise above their Nyquist frequency, as the real
+// part's do: 1.14 times the density at 5 ms).
+TEST(SensorNoise, AccelNoiseDensityHoldsAtFastReadRates) {
+  gyro::SensorConfig c = white_only();
+  c.accel_noise_density_g_rthz = 400e-6;
+  for (const std::uint64_t step_us : {1000u, 2000u}) {
+    gyro::SensorNoise n(c, 3);
+    n.set_dlpf(2);
+    std::vector<double> means;
+    const std::uint64_t per_block = 1'000'000u / step_us;
+    std::uint64_t t_us = 0;
+    for (int b = 0; b < 400; ++b) {
+      double sum = 0;
+      for (std::uint64_t k = 0; k < per_block; ++k) {
+        t_us += step_us;
+        n.advance_to_ns(t_us * 1000u);
+        sum += n.draw_accel_g(1);
+      }
+      means.push_back(sum / static_cast<double>(per_block));
+    }
+    EXPECT_NEAR(moments(means).sd, 400e-6, 40e-6) << step_us;
+  }
+}
+
+TEST(SensorNoise, AccelRandomWalkGrowsWithSqrtTime) {
+  gyro::SensorConfig c = white_only();
+  c.accel_noise_density_g_rthz = 0.0;
+  c.accel_random_walk_g_rts = 2e-5;
+  gyro::SensorNoise n(c, 9);
+  n.set_dlpf(2);
+  std::vector<double> steps;
+  double last = n.draw_accel_g(0);
+  for (int k = 1; k <= 2000; ++k) {
+    n.advance_to(1.0 * k);
+    const double x = n.draw_accel_g(0);
+    steps.push_back(x - last);
+    last = x;
+  }
+  EXPECT_NEAR(moments(steps).sd, 2e-5, 2e-6);
+}
+
 TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
   gyro::SensorConfig c;
   c.noise_density_dps_rthz = 0.0;

@@ -44,11 +44,17 @@
 //   rate). The slow processes (instability, random walk; exact discrete
 //   steps, so the step size changes nothing but cost) step every 10 ms.
 // * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
-//   at the same bandwidth (sd = density * sqrt(2 B)), drawn fresh for each
-//   output sample, plus (off by default) a Gauss-Markov bias instability per
-//   axis (accel_bias_instability_g, accel_bias_tau_s) stepped with the
-//   gyro's slow processes. Off, it draws nothing: the streams of every seed
-//   are what they were without it.
+//   through the same DLPF (sd = density * sqrt(2 B)): one draw per output
+//   sample, the first-order low-pass (correlation time 1 / (4 B)) advanced
+//   exactly over the time since the axis's last sample, so that the density
+//   at low frequencies (the velocity random walk an Allan fit reads) is
+//   accel_noise_density_g_rthz at any sample rate well above 2 B (a slower
+//   one aliases the noise above its Nyquist frequency, as the real part's
+//   reads do: 1.14 times the density at 5 ms with B = 98 Hz); plus (off by default) a
+//   Gauss-Markov bias instability per axis (accel_bias_instability_g,
+//   accel_bias_tau_s) and a bias random walk (accel_random_walk_g_rts),
+//   both stepped with the gyro's slow processes. Off, they draw nothing:
+//   the streams of every seed are what they were without them.
 //
 // With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
 // (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
@@ -144,6 +150,9 @@ struct SensorConfig {
   double accel_bias_instability_g = 0.0;
   /// Correlation time of the accelerometer's bias instability, s (> 0).
   double accel_bias_tau_s = 30.0;
+  /// Accelerometer bias random walk, g/sqrt(s) (= g/s/sqrt(Hz)); 0: none,
+  /// and no draws for it.
+  double accel_random_walk_g_rts = 0.0;
   /// Gravity as the accelerometer sees it at rest, g (X, Y, Z).
   std::array<double, 3> gravity_g{0.0, 0.0, 1.0};
   /// The commanded rotation (empty: still).
@@ -197,9 +206,10 @@ class SensorNoise {
   [[nodiscard]] double bias_dps(int axis) const noexcept;
   /// Die temperature at the last step, deg C.
   [[nodiscard]] double temperature_c() const noexcept;
-  /// One fresh accelerometer reading of axis 0..2 (gravity + bias
-  /// instability + white noise at the DLPF bandwidth), g. Draws from the
-  /// generator (not const).
+  /// One accelerometer sample of axis 0..2 at the last step (gravity + bias
+  /// instability + bias random walk + the DLPF's output of white noise,
+  /// correlated with the axis's previous sample by the time between them),
+  /// g. Draws one normal from the generator (not const).
   double draw_accel_g(int axis) noexcept;
 
   /// The configuration in use.
@@ -226,6 +236,11 @@ class SensorNoise {
   double accel_gm_phi_ = 0.0;    // accelerometer Gauss-Markov decay per slow tick
   double accel_gm_sigma_ = 0.0;  // its innovation sd per slow tick
   std::array<double, 3> accel_instability_{};
+  double accel_rw_sigma_ = 0.0;  // accelerometer random-walk step sd per slow tick
+  std::array<double, 3> accel_walk_{};
+  std::array<double, 3> accel_noise_{};           // the DLPF's output at the last sample
+  std::array<std::uint64_t, 3> accel_read_ns_{};  // when it was
+  std::array<bool, 3> accel_read_{};              // a sample was drawn
 };
 
 }  // namespace gyro
