@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "allan_imu.h"
+#include "gyro/accel_noise_terms.h"
 #include "gyro/allan.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
@@ -57,7 +59,11 @@ FILE is either
     per axis as several --rate-column give, then each term's mean over the
     axes; with a temp_c column, the die temperature over the record (first,
     last, min, max, mean; lost slots skipped). --rate-column picks among its
-    columns. The accelerometer columns (ax_g, ...) are not analysed yet.
+    columns. Its accelerometer columns (ax_g, ay_g, az_g, in g) get the
+    same curve and fit, their terms in the units users quote (velocity
+    random walk in m/s/sqrt(h) and ug/sqrt(Hz), bias instability in ug,
+    acceleration random walk in m/s^3/sqrt(Hz) = m/s^2/sqrt(s), with
+    g0 = 9.80665 m/s^2) and their own mean over the axes.
 The kind is told by the first line (the IMU stream's) and the header row
 (rate_dps present = rate stream). Several files of one kind are pooled into
 one curve, each file a segment of its own.
@@ -123,7 +129,22 @@ edf) and the terms under "noise_terms" (e.g. angle_random_walk_deg_per_sqrt_h,
 bias_instability_deg_per_h, rate_random_walk_deg_per_h_per_sqrt_h);
 'gyro-report recommend --allan-json FILE' reads it. --plot FILE draws the
 curve, its intervals and the fitted lines on log-log axes (PNG, SVG or PDF
-by the extension).
+by the extension); with accelerometer columns too, FILE is the gyro
+figure and FILE-accel.EXT (allan-accel.svg for allan.svg) the accelerometer
+figure, a curve per axis each.
+
+--kalibr FILE.yaml (an IMU stream with gyro and accelerometer columns)
+writes Kalibr's imu.yaml: accelerometer_noise_density (m/s^2/sqrt(Hz)),
+accelerometer_random_walk (m/s^3/sqrt(Hz)), gyroscope_noise_density
+(rad/s/sqrt(Hz)), gyroscope_random_walk (rad/s^2/sqrt(Hz)), update_rate (Hz,
+1 / tau0) and rostopic (--kalibr-rostopic, default /imu0). Each value is the
+worst axis's (the largest), or with --kalibr-axes mean the mean over the
+axes; the file's comments say which. A term the fit does not resolve (a
+random walk the record is too short to show) is written as the upper bound
+its curve allows, marked as one in the comment, never as 0. Nothing is
+inflated: Kalibr users commonly multiply the noise densities by about 5 to
+10 and the random walks by about 10 for a real calibration run's vibration
+and unmodelled effects; the file says so and leaves that to you.
 
 Examples:
   gyro-report allan still.csv
@@ -131,6 +152,7 @@ Examples:
   gyro-report allan still.csv --json allan.json --plot allan.svg
   gyro-report allan rate.csv --taus octave --json -
   gyro-report allan pc_logger.csv --resample 0.2
+  gyro-report allan imu.csv --plot allan.svg --kalibr imu.yaml --kalibr-rostopic /imu0
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
@@ -355,7 +377,8 @@ nlohmann::ordered_json sampling_json(const SamplingStats& s) {
 
 /// One rate column's (or the yaw angle's) curve and terms.
 struct ColumnResult {
-  std::string name;  ///< the column of another logger's recording (empty: our own formats)
+  std::string name;    ///< the column of another logger's recording (empty: our own formats)
+  bool accel = false;  ///< an IMU stream's accelerometer column (in g, allan_imu.h)
   AllanCurve curve;
   SplitSummary split;
   NoiseFit fit;
@@ -373,9 +396,9 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
     out += fmt::format(
         "input: {} {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
         "segment(s)\n",
-        p.imu ? "IMU stream, column" : "rate column", r.name, rate_unit_name(p.layout->rate_unit),
-        p.layout->time_column, time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used,
-        c.segments);
+        p.imu ? "IMU stream, column" : "rate column", r.name,
+        r.accel ? "g" : rate_unit_name(p.layout->rate_unit), p.layout->time_column,
+        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used, c.segments);
   } else {
     out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
     out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
@@ -384,8 +407,8 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   }
   if (p.resample) out += resample_line(*p.resample) + "\n";
   for (const auto& n : split.notes) out += "note: " + n + "\n";
-  out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m", "adev_dps",
-                     fmt::format("ci_low({:.0f}%)", confidence * 100),
+  out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m",
+                     r.accel ? "adev_g" : "adev_dps", fmt::format("ci_low({:.0f}%)", confidence * 100),
                      fmt::format("ci_high({:.0f}%)", confidence * 100), "edf", "noise (for the EDF)");
   for (const AllanPoint& pt : c.points) {
     out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m,
@@ -393,6 +416,7 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   }
   out += fmt::format("\nIEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
+  if (r.accel) return out + accel_terms_text(fit);
   for (const LabelledValue& v : describe(fit.terms)) {
     const auto idx = static_cast<std::size_t>(term_of(v.name));
     std::string value = fit.resolved[idx]
@@ -406,22 +430,30 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   return out;
 }
 
-/// Each term's mean over the columns (the axes of an IMU stream), in
-/// describe()'s order; a term not resolved on a column counts there as the
-/// 0 its fit gives, and `unresolved_on` names those columns.
+/// Each term's mean over the gyro columns (the axes of an IMU stream; the
+/// accelerometer's have their own, allan_imu.h), in describe()'s order; a
+/// term not resolved on a column counts there as the 0 its fit gives, and
+/// `unresolved_on` names those columns.
 struct MeanTerm {
   LabelledValue value;
   std::vector<std::string> unresolved_on;
 };
 
+std::size_t gyro_count(const std::vector<ColumnResult>& results) {
+  return static_cast<std::size_t>(
+      std::count_if(results.begin(), results.end(), [](const ColumnResult& r) { return !r.accel; }));
+}
+
 std::vector<MeanTerm> mean_over_axes(const std::vector<ColumnResult>& results) {
   std::vector<MeanTerm> mean;
   for (const LabelledValue& v : describe(results.front().fit.terms)) mean.push_back({v, {}});
   for (MeanTerm& m : mean) m.value.value = 0.0;
+  const auto n = static_cast<double>(gyro_count(results));
   for (const ColumnResult& r : results) {
+    if (r.accel) continue;
     const auto described = describe(r.fit.terms);
     for (std::size_t i = 0; i < mean.size(); ++i) {
-      mean[i].value.value += described[i].value / static_cast<double>(results.size());
+      mean[i].value.value += described[i].value / n;
       if (!r.fit.resolved[static_cast<std::size_t>(term_of(described[i].name))])
         mean[i].unresolved_on.push_back(r.name);
     }
@@ -432,12 +464,13 @@ std::vector<MeanTerm> mean_over_axes(const std::vector<ColumnResult>& results) {
 /// The mean of each term over the axes, after the per-axis tables.
 std::string format_mean_text(const std::vector<ColumnResult>& results) {
   std::string names;
-  for (const ColumnResult& r : results) names += (names.empty() ? "" : ", ") + r.name;
+  for (const ColumnResult& r : results)
+    if (!r.accel) names += (names.empty() ? "" : ", ") + r.name;
   std::string out = fmt::format("\nIEEE 952 noise terms, mean over the axes ({}):\n", names);
   for (const MeanTerm& m : mean_over_axes(results)) {
     const LabelledValue& v = m.value;
     std::string note;
-    if (m.unresolved_on.size() == results.size()) {
+    if (m.unresolved_on.size() == gyro_count(results)) {
       note = " (not resolved on any axis)";
     } else if (!m.unresolved_on.empty()) {
       std::string on;
@@ -495,16 +528,17 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   const AllanCurve& c = r.curve;
   const NoiseFit& fit = r.fit;
   ordered_json curve;
-  auto array = [&](const char* name, auto get) {
+  auto array = [&](const std::string& name, auto get) {
     ordered_json a = ordered_json::array();
     for (const AllanPoint& q : c.points) a.push_back(get(q));
     curve[name] = std::move(a);
   };
+  const std::string unit = r.accel ? "g" : "dps";  // an accel column's curve is in g
   array("tau_s", [](const AllanPoint& q) { return q.tau_s; });
   array("m", [](const AllanPoint& q) { return q.m; });
-  array("adev_dps", [](const AllanPoint& q) { return q.adev_dps; });
-  array("ci_low_dps", [](const AllanPoint& q) { return q.ci_low_dps; });
-  array("ci_high_dps", [](const AllanPoint& q) { return q.ci_high_dps; });
+  array("adev_" + unit, [](const AllanPoint& q) { return q.adev_dps; });
+  array("ci_low_" + unit, [](const AllanPoint& q) { return q.ci_low_dps; });
+  array("ci_high_" + unit, [](const AllanPoint& q) { return q.ci_high_dps; });
   array("edf", [](const AllanPoint& q) { return q.edf; });
   array("terms", [](const AllanPoint& q) { return q.terms; });
   array("noise", [](const AllanPoint& q) { return std::string(noise_name(q.noise)); });
@@ -522,6 +556,7 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   }
   o["noise_terms"] = std::move(terms);
   o["noise_terms_labelled"] = std::move(labelled);
+  if (r.accel) add_accel_terms_json(fit, o);  // the accelerometer's names and units, in place
   ordered_json resolved = ordered_json::object();
   ordered_json standard_error = ordered_json::object();
   ordered_json units = ordered_json::object();
@@ -529,13 +564,21 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
     const std::string key(kTermKeys[i]);
     resolved[key] = static_cast<bool>(fit.resolved[i]);
     standard_error[key] = fit.standard_error[i];
-    units[key] = kTermSiUnits[i];
+    units[key] = r.accel ? accel_term_unit(static_cast<NoiseTerm>(i)) : kTermSiUnits[i];
   }
   o["fit"] = {{"resolved", std::move(resolved)},
               {"standard_error", std::move(standard_error)},
               {"standard_error_units", std::move(units)},
               {"reduced_chi2", fit.reduced_chi2},
               {"points_used", fit.points_used}};
+}
+
+/// The accel (or, `accel` false, the gyro) columns as allan_imu.h takes them.
+std::vector<AxisFit> accel_axes(const std::vector<ColumnResult>& results, bool accel = true) {
+  std::vector<AxisFit> out;
+  for (const ColumnResult& r : results)
+    if (r.accel == accel) out.push_back({r.name, &r.curve, &r.fit});
+  return out;
 }
 
 /// One curve: the layout allan has always written. Several rate columns:
@@ -578,10 +621,16 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
   }
   o["rate_columns"] = std::move(names);
   o["columns"] = std::move(columns);
-  if (p.imu) {
+  if (p.imu && gyro_count(results) > 0) {
     ordered_json mean = ordered_json::object();
     for (const MeanTerm& m : mean_over_axes(results)) mean[m.value.name] = m.value.value;
     o["mean_over_axes"] = std::move(mean);
+  }
+  if (const auto accel = accel_axes(results); !accel.empty()) {  // allan_imu.h
+    ordered_json list = ordered_json::array();
+    for (const AxisFit& a : accel) list.push_back(a.name);
+    o["accel_columns"] = std::move(list);
+    o["accel_mean_over_axes"] = accel_mean_json(accel);
   }
   add_temperature();
   return json_text(o);
@@ -730,7 +779,7 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
   return std::optional<RecordingLayout>{std::move(layout)};
 }
 
-int run_allan(const AllanArgs& args) {
+int run_allan(const AllanArgs& args, const AllanImuArgs& imu) {
   const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
                fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = args;
   auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
@@ -802,17 +851,12 @@ int run_allan(const AllanArgs& args) {
   read_opt.gap_factor = gap_factor;
   read_opt.layout = *layout;
   read_opt.keep_rate_times = resample_s.has_value();
+  read_opt.imu_accel = true;  // an IMU stream's accelerometer columns too (allan_imu.h)
   auto series = read_still_series(files, read_opt);
   if (!series) return fail(series.error().message);
   Pooled pooled{std::move(*series), std::nullopt};
   for (const auto& w : pooled.warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
-  }
-  if (!pooled.accel_columns.empty() && !quiet) {
-    fmt::print(
-        stderr,
-        "gyro-report allan: note: the accelerometer columns ({}) are not analysed (not supported yet)\n",
-        pooled.accel_columns);
   }
   // The time steps, before any curve: a failure below always shows them.
   const SamplingStats& sampling = pooled.sampling;
@@ -872,6 +916,7 @@ int run_allan(const AllanArgs& args) {
   for (std::size_t k = 0; k < pooled.values.size(); ++k) {
     ColumnResult r;
     if (pooled.layout) r.name = pooled.layout->rate_columns[k];
+    r.accel = pooled.imu && is_accel_column(r.name);
     // Which column failed, when there are several.
     const std::string what = pooled.values.size() > 1
                                  ? fmt::format("{} (column {})", files_text(files), r.name)
@@ -926,8 +971,23 @@ int run_allan(const AllanArgs& args) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     stdout_text += (k ? "\n" : "") + format_text(files, pooled, results[k], opt.confidence);
   }
-  if (pooled.imu && results.size() > 1) stdout_text += format_mean_text(results);
+  if (pooled.imu && gyro_count(results) > 1) stdout_text += format_mean_text(results);
+  const std::vector<AxisFit> accel = accel_axes(results);
+  if (accel.size() > 1) stdout_text += accel_mean_text(accel);
   if (pooled.temperature) stdout_text += format_temperature_text(*pooled.temperature);
+  // Kalibr's imu.yaml, before any file is written (a refusal writes none).
+  std::string kalibr;
+  if (!imu.kalibr_path.empty()) {
+    auto y = kalibr_yaml(accel_axes(results, false), accel, results.front().curve.tau0_s, imu.rostopic,
+                         imu.axes == "mean" ? KalibrAxes::mean : KalibrAxes::worst, files_text(files));
+    if (!y) {
+      return fail(
+          fmt::format("--kalibr {}: {}; record every channel with 'gyro-capture stream --channels "
+                      "gx,gy,gz,ax,ay,az,temp'",
+                      imu.kalibr_path, y.error().message));
+    }
+    kalibr = std::move(*y);
+  }
   if (!json_path.empty()) {
     std::string json = format_json(files, pooled, results, opt, taus);
     if (json_path == "-") {
@@ -937,10 +997,26 @@ int run_allan(const AllanArgs& args) {
     }
   }
   if (plot_format) {
-    auto bytes = render(allan_plot(results, opt.confidence), *plot_format);
-    if (!bytes) return fail(bytes.error().message);
-    if (auto w = write_output(plot_path, *bytes); !w) return fail(w.error().message);
-    if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(plot_path));
+    // A gyro figure and an accelerometer figure, each a curve per axis.
+    std::vector<ColumnResult> gyro_columns, accel_columns;
+    for (const ColumnResult& r : results) (r.accel ? accel_columns : gyro_columns).push_back(r);
+    std::vector<std::pair<std::string, Plot>> figures;
+    if (!gyro_columns.empty()) figures.emplace_back(plot_path, allan_plot(gyro_columns, opt.confidence));
+    if (!accel_columns.empty()) {
+      Plot p = allan_plot(accel_columns, opt.confidence);
+      make_accel_figure(p);
+      figures.emplace_back(gyro_columns.empty() ? plot_path : accel_plot_path(plot_path), std::move(p));
+    }
+    for (const auto& [path, plot] : figures) {
+      auto bytes = render(plot, *plot_format);
+      if (!bytes) return fail(bytes.error().message);
+      if (auto w = write_output(path, *bytes); !w) return fail(w.error().message);
+      if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(path));
+    }
+  }
+  if (!imu.kalibr_path.empty()) {
+    if (auto w = write_output(imu.kalibr_path, kalibr); !w) return fail(w.error().message);
+    if (!quiet) fmt::print(stderr, "gyro-report allan: wrote Kalibr's {}\n", escape_control(imu.kalibr_path));
   }
   if (auto w = write_output("-", stdout_text); !w) return fail(w.error().message);
   return exit_code::ok;
@@ -1004,7 +1080,9 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
          "the series; for irregular timestamps")
       ->type_name("S");
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
-  return {&app, [a] { return run_allan(*a); }};
+  auto imu = std::make_shared<AllanImuArgs>();
+  add_allan_imu_options(app, *imu);
+  return {&app, [a, imu] { return run_allan(*a, *imu); }};
 }
 
 }  // namespace gyro::report

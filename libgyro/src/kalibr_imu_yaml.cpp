@@ -59,9 +59,7 @@ Result<KalibrValue> combine(std::span<const KalibrAxis> axes, NoiseTerm term, do
       if (v[k].value > v[worst].value) worst = k;
     out.value = v[worst].value * factor;
     out.upper_bound = v[worst].bound;
-    out.how = fmt::format("the worst axis, {}{}", axes[worst].column,
-                          v[worst].bound ? " (an upper bound: the fit did not resolve it there)" : "");
-    if (!v[worst].bound && !bounds.empty()) out.how += bound_text;
+    out.how = fmt::format("the worst axis, {}{}", axes[worst].column, bound_text);
   } else {
     double sum = 0;
     std::string names;
@@ -76,15 +74,21 @@ Result<KalibrValue> combine(std::span<const KalibrAxis> axes, NoiseTerm term, do
   return out;
 }
 
-bool bad_topic(const std::string& t) {
-  if (t.empty()) return true;
-  return std::any_of(t.begin(), t.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return u <= 0x20 || u == 0x7f || c == '#' || c == '"' || c == '\'' || c == ':';
-  });
-}
-
 }  // namespace
+
+Result<void> check_kalibr_rostopic(std::string_view t) {
+  const bool bad = t.empty() || std::any_of(t.begin(), t.end(), [](char c) {
+                     const auto u = static_cast<unsigned char>(c);
+                     return u <= 0x20 || u == 0x7f || c == '#' || c == '"' || c == '\'' || c == ':';
+                   });
+  if (!bad) return {};
+  std::string shown;
+  for (const char c : t) shown += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  return make_error(Errc::invalid_argument,
+                    fmt::format("rostopic '{}' must be a non-empty topic name without blanks, quotes, ':' or "
+                                "'#' (e.g. /imu0)",
+                                shown));
+}
 
 double term_upper_bound(std::span<const AllanPoint> curve, NoiseTerm term) noexcept {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -111,11 +115,8 @@ Result<KalibrImu> kalibr_imu(const KalibrInput& in) {
     return make_error(Errc::invalid_argument,
                       fmt::format("kalibr: update rate {} Hz (must be > 0)", in.update_rate_hz));
   }
-  if (bad_topic(in.rostopic)) {
-    return make_error(Errc::invalid_argument,
-                      fmt::format("kalibr: rostopic '{}' must be a non-empty topic name without blanks, "
-                                  "quotes, ':' or '#' (e.g. /imu0)",
-                                  in.rostopic));
+  if (auto t = check_kalibr_rostopic(in.rostopic); !t) {
+    return make_error(Errc::invalid_argument, "kalibr: " + t.error().message);
   }
   constexpr double kDegToRad = std::numbers::pi / 180.0;
   KalibrImu k;

@@ -127,7 +127,7 @@ Result<RecordingLayout> imu_gyro_layout(const std::string& path, const Recording
         Errc::missing_metadata,
         fmt::format("{}: an IMU stream without a gyro column (its columns: {}): allan needs gx_dps, "
                     "gy_dps or gz_dps; record with 'gyro-capture stream --channels gx,gy,gz,...' "
-                    "(the accelerometer columns are not analysed yet), or name a column with "
+                    "(allan analyses the accelerometer columns beside them), or name a column with "
                     "--rate-column",
                     path, names));
   }
@@ -194,7 +194,9 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
       layout = std::move(*l);
       for (const std::string& c : heads.front().columns) {
         for (const ImuChannel a : {ImuChannel::ax, ImuChannel::ay, ImuChannel::az}) {
-          if (c == column_name(a)) p.accel_columns += (p.accel_columns.empty() ? "" : ", ") + c;
+          if (c != column_name(a)) continue;
+          p.accel_columns += (p.accel_columns.empty() ? "" : ", ") + c;
+          if (options.imu_accel) layout->rate_columns.push_back(c);
         }
       }
     } else {

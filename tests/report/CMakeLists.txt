@@ -101,6 +101,17 @@ foreach(case ${GYRO_IMU_ALLAN_CASES})
   set_tests_properties(report.imu_allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report allan on an IMU stream's accelerometer columns: their terms
+# in the units users quote, the accelerometer figure, Kalibr's imu.yaml
+# (check_imu_accel.py; random_walk on libgyro's sensor model).
+set(GYRO_IMU_ACCEL_CASES accel_terms figures kalibr random_walk errors)
+foreach(case ${GYRO_IMU_ACCEL_CASES})
+  add_test(NAME report.imu_accel.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_imu_accel.py
+                   --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
+  set_tests_properties(report.imu_accel.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
+
 # gyro-report replay-protocol: generated still rate streams (seeded, in the
 # script), the replayed mean slope against predict's closed form, the SE
 # against 1/sqrt(runs), gaps, errors (check_replay_protocol.py).

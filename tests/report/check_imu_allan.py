@@ -4,7 +4,8 @@
 "IMU streams"; docs/formats.md, "The IMU stream").
 
 Every file is written here: seeded white rate noise of a known density N
-(deg/s/sqrt(Hz)) per gyro axis, accelerometer columns (not analysed), a
+(deg/s/sqrt(Hz)) per gyro axis, accelerometer columns (analysed beside the
+gyro's, their terms checked in check_imu_accel.py), a
 temp_c ramp and a few lost slots (nan rows). With no column options allan
 must take every gyro column: a table, terms and curve per axis, each axis's
 angle random walk and curve against the closed form of white rate noise
@@ -113,8 +114,10 @@ def case_three_axes():
     p = write_imu("imu.csv")
     doc = allan_json(p, "--fit", "arw")
     axes = list(DENSITIES)
-    check(doc.get("rate_columns") == axes, f"rate_columns: {doc.get('rate_columns')}")
-    check(sorted(doc["columns"]) == axes, f"columns: {sorted(doc['columns'])}")
+    accel = ["ax_g", "ay_g", "az_g"]
+    check(doc.get("rate_columns") == axes + accel, f"rate_columns: {doc.get('rate_columns')}")
+    check(list(doc["columns"]) == axes + accel, f"columns: {list(doc['columns'])}")
+    check(doc.get("accel_columns") == accel, f"accel_columns: {doc.get('accel_columns')}")
     check(abs(doc["tau0_s"] / TAU0 - 1) < 1e-9, f"tau0 {doc['tau0_s']}")
     for name, n in DENSITIES.items():
         check_axis(doc["columns"][name], name, n)
@@ -132,8 +135,7 @@ def case_three_axes():
     # The text: a table per axis, then the mean lines, then the temperature.
     proc = run("allan", p, "--fit", "arw")
     out = proc.stdout
-    check("accelerometer columns (ax_g, ay_g, az_g) are not analysed" in proc.stderr,
-          f"no note on the accelerometer columns: {proc.stderr[-1500:]}")
+    check("not analysed" not in proc.stderr, f"a note that something is not analysed: {proc.stderr[-1500:]}")
     arws = []
     for name, n in DENSITIES.items():
         head = f"Allan deviation (overlapping) of {p}, column {name}\n"
@@ -144,7 +146,7 @@ def case_three_axes():
         line = next(li for li in block.splitlines() if li.strip().startswith("angle random walk N (white"))
         arws.append(float(line.split()[-2]))
         near(arws[-1], n, 0.08, f"{name}: ARW in the text")
-    check(out.count("IEEE 952 noise terms fitted") == 3, "not three sets of terms")
+    check(out.count("IEEE 952 noise terms fitted") == 6, "not six sets of terms (three gyro, three accel axes)")
     mean_head = "IEEE 952 noise terms, mean over the axes (gx_dps, gy_dps, gz_dps):\n"
     check(out.count(mean_head) == 1, f"no mean block:\n{out[-3000:]}")
     tail = out[out.index(mean_head):]
@@ -165,10 +167,12 @@ def case_three_axes():
             f"({t['samples']} samples, {t['lost']} lost skipped)")
     check(want in tail, f"no temperature line {want!r}:\n{tail[-800:]}")
 
-    # One figure, a curve per axis.
+    # The gyro figure, a curve per gyro axis (the accelerometer's: check_imu_accel.py).
     svg = path("imu.svg")
     run("allan", p, "--fit", "arw", "--plot", svg, "-q")
     cf.check_svg(svg, [f"{a} ADEV (68% CI)" for a in axes] + [f"{a} fit" for a in axes])
+    with open(svg) as f:
+        check("ax_g" not in f.read(), "an accelerometer curve in the gyro figure")
 
 
 def case_rate_column_picks():

@@ -23,6 +23,11 @@
 //
 // It prints one line: the rows written and, for backstep, the line (1-based,
 // as gyro-report counts) whose time is earlier than the one before.
+//
+// --imu-stream instead writes what 'gyro-capture stream --channels
+// gx,gy,gz,ax,ay,az' records (gyro/imu_log.h: the magic line, interval_us =
+// 1e6 / --rate, seq,t_s,gx_dps,...,az_g), regular reads of the model's gyro
+// and accelerometer (--accel-noise-density, --accel-random-walk, ...).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdint>
@@ -113,6 +118,39 @@ std::vector<std::string> split_names(const std::string& s) {
   }
 }
 
+// The IMU stream of the model read every 1/rate_hz s for `seconds`.
+int write_imu_stream(const std::string& out, const gyro::SensorConfig& config, std::uint64_t seed, int dlpf,
+                     double seconds, double rate_hz) {
+  const auto step_us = static_cast<std::uint64_t>(std::llround(1e6 / rate_hz));
+  const auto rows = static_cast<std::uint64_t>(std::llround(seconds * rate_hz));
+  gyro::SensorNoise sensor(config, seed);
+  sensor.set_dlpf(static_cast<std::uint8_t>(dlpf));
+  std::FILE* f = std::fopen(out.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "make_recording: cannot write %s\n", out.c_str());
+    return 1;
+  }
+  std::fprintf(
+      f,
+      "# gyro-drift imu stream v1\n# interval_us: %llu\n# channels: gx,gy,gz,ax,ay,az\n"
+      "# sensitivity_lsb_per_dps: 131\n# sensitivity_lsb_per_g: 16384\n# source: make_recording, seed "
+      "%llu\nseq,t_s,gx_dps,gy_dps,gz_dps,ax_g,ay_g,az_g\n",
+      static_cast<unsigned long long>(step_us), static_cast<unsigned long long>(seed));
+  for (std::uint64_t k = 0; k < rows; ++k) {
+    sensor.advance_to_ns(k * step_us * 1000u);
+    std::fprintf(f, "%llu,%.6f", static_cast<unsigned long long>(k), static_cast<double>(k * step_us) * 1e-6);
+    for (int a = 0; a < 3; ++a) std::fprintf(f, ",%.9g", sensor.measured_dps(a));
+    for (int a = 0; a < 3; ++a) std::fprintf(f, ",%.9g", sensor.draw_accel_g(a));
+    std::fprintf(f, "\n");
+  }
+  if (std::fclose(f) != 0) {
+    std::fprintf(stderr, "make_recording: cannot write %s\n", out.c_str());
+    return 1;
+  }
+  std::printf("make_recording: %llu rows\n", static_cast<unsigned long long>(rows));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,6 +161,7 @@ int main(int argc, char** argv) {
   int drops = 3, drop_length = 40;
   std::uint64_t seed = 1;
   int dlpf = 7;
+  bool imu_stream = false;
   gyro::SensorConfig config;
   CLI::App app{"make_recording: a still gyro (libgyro's sensor model) as another logger writes it"};
   app.add_option("--out", out, "the file to write")->required();
@@ -151,7 +190,16 @@ int main(int argc, char** argv) {
   app.add_option("--rate-random-walk", config.rate_random_walk_dps_rts, "rate random walk, deg/s/sqrt(s)");
   app.add_option("--dlpf", dlpf, "DLPF_CFG 0..7 (7: 3600 Hz, reads 1 ms apart independent)")
       ->check(CLI::Range(0, 7));
+  app.add_flag("--imu-stream", imu_stream,
+               "write an IMU stream of every gyro and accelerometer axis instead");
+  app.add_option("--accel-noise-density", config.accel_noise_density_g_rthz,
+                 "accelerometer white noise, g/sqrt(Hz)");
+  app.add_option("--accel-bias-instability", config.accel_bias_instability_g,
+                 "accelerometer Gauss-Markov bias sd, g");
+  app.add_option("--accel-random-walk", config.accel_random_walk_g_rts,
+                 "accelerometer bias random walk, g/sqrt(s)");
   CLI11_PARSE(app, argc, argv);
+  if (imu_stream) return write_imu_stream(out, config, seed, dlpf, seconds, rate_hz);
 
   Unit unit;
   if (!parse_time_unit(time_unit, unit)) {

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gyro/allan.h"
@@ -91,6 +92,11 @@ struct KalibrImu {
 /// or ci_high * sqrt(3 / tau). In the curve's unit; NaN for an empty curve
 /// or another term.
 double term_upper_bound(std::span<const AllanPoint> curve, NoiseTerm term) noexcept;
+
+/// Whether `topic` can be written as the rostopic: non-empty, no blank,
+/// control character, quote, ':' or '#' (which YAML would read otherwise).
+/// invalid_argument saying so.
+Result<void> check_kalibr_rostopic(std::string_view topic);
 
 /// The four values, converted (deg -> rad, g -> m/s^2 with g0 =
 /// 9.80665). invalid_argument: no gyro or no accel axis, update_rate_hz not

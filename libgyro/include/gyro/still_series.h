@@ -54,6 +54,10 @@ struct StillSeriesOptions {
   /// Rate data to be resampled: t_s is kept (aligned with values) and time
   /// gaps do not split the values (the empty bins will).
   bool keep_rate_times = false;
+  /// IMU streams read without a layout: the accelerometer columns (ax_g,
+  /// ay_g, az_g, in g) too, after the gyro columns in `values` and in
+  /// layout->rate_columns (false: the gyro columns alone).
+  bool imu_accel = false;
 };
 
 /// Everything read from the files, pooled (a NaN separator between files).
@@ -76,8 +80,8 @@ struct StillSeries {
   SamplingStats sampling_at_bound;    ///< the same at kTauStepBound (the widest sound window)
   std::vector<std::string> warnings;  ///< the readers' warnings, in file order
   bool imu = false;                   ///< every file is an IMU stream
-  /// IMU streams: the first file's accelerometer columns, which are not
-  /// analysed ("ax_g, ay_g"; empty: none).
+  /// IMU streams: the first file's accelerometer columns ("ax_g, ay_g";
+  /// empty: none), read into `values` only with imu_accel.
   std::string accel_columns;
   /// IMU streams with a temp_c column: the die temperature over the record.
   std::optional<TemperatureSummary> temperature;
