@@ -94,6 +94,12 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
     COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_imu_stream.py
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
   set_tests_properties(capture_rig_imu_stream PROPERTIES LABELS "process;rig" TIMEOUT 180)
+  # The IMU stream at 1 kHz into gyro-report allan --kalibr: the model's
+  # gyro and accelerometer noise densities recovered, the imu.yaml.
+  add_test(NAME capture_rig_imu_allan
+    COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_imu_allan.py
+            --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
+  set_tests_properties(capture_rig_imu_allan PROPERTIES LABELS "process;rig" TIMEOUT 300)
 endif()
 
 # The terminal UI in a real terminal (tmux).
