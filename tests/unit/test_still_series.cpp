@@ -181,6 +181,32 @@ TEST_F(StillSeriesTest, AnImuStreamGivesItsGyroColumnsAndTheDieTemperature) {
       << none.error().message;
 }
 
+// imu_accel: the accelerometer columns too, after the gyro's, in g.
+TEST_F(StillSeriesTest, AnImuStreamGivesItsAccelColumnsWhenAsked) {
+  const std::string head =
+      "# gyro-drift imu stream v1\n# interval_us: 1000\n# channels: gz,ax,az\n"
+      "# sensitivity_lsb_per_dps: 131\n# sensitivity_lsb_per_g: 16384\nseq,t_s,gz_dps,ax_g,az_g\n";
+  const std::string a =
+      write("imu_acc.csv", head + "0,0.000,4,0.25,1.0\n1,0.001,5,nan,0.75\n2,0.002,6,0.5,1.25\n");
+  const std::vector<std::string> files{a};
+  StillSeriesOptions opt;
+  opt.imu_accel = true;
+  auto s = gyro::read_still_series(files, opt);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s->layout);
+  EXPECT_EQ(s->layout->rate_columns, (std::vector<std::string>{"gz_dps", "ax_g", "az_g"}));
+  EXPECT_EQ(s->accel_columns, "ax_g, az_g");
+  ASSERT_EQ(s->values.size(), 3u);
+  EXPECT_EQ(text_of(s->values[0]), text_of({4, 5, 6}));
+  EXPECT_EQ(text_of(s->values[1]), text_of({0.25, NAN, 0.5}));
+  EXPECT_EQ(text_of(s->values[2]), text_of({1.0, 0.75, 1.25}));
+  // Not asked: the gyro columns alone, as before.
+  auto g = gyro::read_still_series(files, StillSeriesOptions{});
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->layout->rate_columns, (std::vector<std::string>{"gz_dps"}));
+  EXPECT_EQ(g->values.size(), 1u);
+}
+
 TEST_F(StillSeriesTest, FilesOfDifferentKindsAreRefusedNamingBoth) {
   const std::string log = write("run.csv", kRunLogHead + "0,0.0,1\n1,0.1,2\n");
   const std::string rate = write("rate.csv", kRateHead + "0,0.000,1,0\n1,0.005,2,0\n");
