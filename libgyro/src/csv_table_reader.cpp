@@ -142,6 +142,7 @@ bool CsvTableReader::refill() {
   if (eof || failure) return false;
   const std::size_t tail = filled - pos;
   if (pos > 0 && tail > 0) std::memmove(storage.data(), storage.data() + pos, tail);
+  dropped += pos;
   filled = tail;
   pos = 0;
   complete_end = 0;
@@ -270,6 +271,9 @@ Result<void> CsvTableReader::parse_header(std::string_view text) {
     kinds.push_back(kind);
   }
   standard_layout = kinds == std::vector<Column>{Column::seq, Column::t_s, Column::value};
+  rate_layout = !schema->foreign && schema->value_may_be_nan && info.columns.size() == 4 &&
+                kinds == std::vector<Column>{Column::seq, Column::t_s, Column::value, Column::ignored} &&
+                info.columns[3] == "raw_lsb";
   return {};
 }
 
@@ -354,6 +358,29 @@ bool CsvTableReader::parse_row_fast(const char*& p_io, const char* end, LogRow& 
     p = parse_simple_decimal(p + 1, end, row.yaw_deg);
     if (p == nullptr) return false;
     if (*p == '\r') ++p;  // a '\r' is never the last byte of the region
+    if (*p != '\n') return false;
+    p_io = p + 1;
+    return true;
+  }
+  if (rate_layout) {  // `seq,t_s,rate_dps,raw_lsb`, what RateLogWriter writes
+    std::uint64_t seq = 0;
+    std::size_t seq_digits = 0;
+    p = read_digits(p, end, seq, seq_digits);
+    if (seq_digits == 0 || seq_digits > 19 || *p != ',') return false;
+    p = parse_simple_decimal(p + 1, end, row.t_s);
+    if (p == nullptr || *p != ',') return false;
+    ++p;
+    if (p[0] == 'n' && p[1] == 'a' && p[2] == 'n' && p[3] == ',') {  // a lost slot, as the writer puts it
+      row.yaw_deg = std::numeric_limits<double>::quiet_NaN();
+      p += 3;
+    } else {
+      p = parse_simple_decimal(p, end, row.yaw_deg);
+      if (p == nullptr || *p != ',') return false;
+    }
+    // raw_lsb is not read: any text up to the line end, as the generic path
+    // takes an ignored column (no ',' in it).
+    ++p;
+    while (*p != ',' && *p != '\n') ++p;
     if (*p != '\n') return false;
     p_io = p + 1;
     return true;

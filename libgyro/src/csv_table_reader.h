@@ -83,9 +83,10 @@ struct CsvTableReader {
   std::size_t pos = 0;
   std::size_t complete_end = 0;
   std::size_t filled = 0;
-  bool eof = false;        // nothing more to read into the buffer
-  bool finished = false;   // the end of the log was reached (warnings made)
-  std::uint64_t line = 0;  // lines consumed so far (the last one's number)
+  std::uint64_t dropped = 0;  // bytes moved out of the buffer by refill (before data)
+  bool eof = false;           // nothing more to read into the buffer
+  bool finished = false;      // the end of the log was reached (warnings made)
+  std::uint64_t line = 0;     // lines consumed so far (the last one's number)
   std::uint64_t rows = 0;
   std::uint64_t blank_lines = 0;
   std::uint64_t first_blank_line = 0;
@@ -93,6 +94,7 @@ struct CsvTableReader {
   std::optional<Error> failure;
   std::vector<Column> kinds;             // per column: what it holds for this schema
   bool standard_layout = false;          // the columns are exactly seq,t_s,<value>
+  bool rate_layout = false;              // exactly seq,t_s,rate_dps,raw_lsb (what RateLogWriter writes)
   char delimiter = ',';                  // ',' ';' '\t', or ' ' for runs of blanks (foreign only)
   std::vector<std::string_view> fields;  // split_fields' output, reused (slow paths only)
   std::vector<LogRow> batch;
@@ -139,6 +141,9 @@ struct CsvTableReader {
   bool parse_nan_value(std::string_view field) const noexcept;
   Result<void> parse_row_slow(LogRow& row);
   Result<std::span<const LogRow>> next_batch();
+  /// Bytes consumed so far: the lines read (metadata, header, rows), not
+  /// those still buffered.
+  [[nodiscard]] std::uint64_t bytes_consumed() const noexcept { return dropped + pos; }
 };
 
 /// Opens `path` with `schema` and reads the metadata and header row.

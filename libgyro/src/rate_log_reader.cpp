@@ -58,6 +58,7 @@ Result<std::span<const RateRow>> RateLogReader::next_batch() {
 }
 
 std::uint64_t RateLogReader::rows_read() const noexcept { return impl_->table->rows; }
+std::uint64_t RateLogReader::bytes_read() const noexcept { return impl_->table->bytes_consumed(); }
 const std::vector<std::string>& RateLogReader::warnings() const noexcept { return impl_->table->warnings; }
 
 }  // namespace gyro

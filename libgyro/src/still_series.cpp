@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <span>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "gyro/imu_log.h"
@@ -47,27 +50,6 @@ Result<void> read_angle_log(const std::string& path, StillSeries& out) {
     }
   }
   for (const std::string& w : reader->warnings()) out.warnings.push_back(w);
-  return {};
-}
-
-/// Reads one rate stream's t_s and rate_dps (gyro/rate_log.h's reader); t_s
-/// goes to `t_s` (this file only), its "# interval_us", if any, to
-/// `interval_us`.
-Result<void> read_rate_csv(const std::string& path, std::vector<double>& t_s, std::vector<double>& rate_dps,
-                           std::optional<double>& interval_us, std::vector<std::string>& warnings) {
-  auto reader = RateLogReader::open(path);
-  if (!reader) return std::move(reader).error();
-  interval_us = reader->interval_us();
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->empty()) break;
-    for (const RateRow& row : *batch) {
-      t_s.push_back(row.t_s);
-      rate_dps.push_back(row.rate_dps);
-    }
-  }
-  for (const std::string& w : reader->warnings()) warnings.push_back(w);
   return {};
 }
 
@@ -154,6 +136,92 @@ void measure_steps(StillSeries& p, std::span<const double> t_s, std::size_t sepa
   p.sampling_at_bound.non_finite -= separators;
 }
 
+/// Appends one rate stream's t_s and rate_dps (gyro/rate_log.h's reader)
+/// to `t_s` and `rate_dps`; its "# interval_us", if any, goes to
+/// `interval_us`. `bytes_left` (this file's size and the later files') sizes
+/// the arrays after the first batch, so that they never grow by a copy: a
+/// reserved but unwritten capacity costs no memory.
+Result<void> read_rate_csv(const std::string& path, std::uintmax_t bytes_left, std::vector<double>& t_s,
+                           std::vector<double>& rate_dps, std::optional<double>& interval_us,
+                           std::vector<std::string>& warnings) {
+  auto reader = RateLogReader::open(path);
+  if (!reader) return std::move(reader).error();
+  interval_us = reader->interval_us();
+  bool sized = false;
+  for (;;) {
+    auto batch = reader->next_batch();
+    if (!batch) return std::move(batch).error();
+    if (batch->empty()) break;
+    if (!sized) {
+      sized = true;
+      // The rows to come at this batch's bytes per row, one eighth more.
+      const double per_row =
+          static_cast<double>(reader->bytes_read()) / static_cast<double>(reader->rows_read());
+      const auto left = static_cast<double>(bytes_left) - static_cast<double>(reader->bytes_read());
+      const auto rows =
+          t_s.size() + batch->size() + static_cast<std::size_t>(std::max(0.0, left / per_row * 1.125)) + 64;
+      t_s.reserve(rows);
+      rate_dps.reserve(rows);
+    }
+    for (const RateRow& row : *batch) {
+      t_s.push_back(row.t_s);
+      rate_dps.push_back(row.rate_dps);
+    }
+  }
+  for (const std::string& w : reader->warnings()) warnings.push_back(w);
+  return {};
+}
+
+/// The sizes of `files` from `first` on (0 for one that cannot be told: its
+/// read then says why).
+std::uintmax_t bytes_from(std::span<const std::string> files, std::size_t first) {
+  std::uintmax_t sum = 0;
+  for (std::size_t i = first; i < files.size(); ++i) {
+    std::error_code ec;
+    const std::uintmax_t n = std::filesystem::file_size(files[i], ec);
+    if (!ec) sum += n;
+  }
+  return sum;
+}
+
+/// Our rate streams into `p`: every file read straight into the pooled t_s
+/// and rate (a NaN in both between files), the time steps measured, tau0
+/// found and the gaps split in place, so the process holds the two arrays
+/// and nothing else of their size (t_s is freed unless kept).
+Result<void> read_rate_streams(std::span<const std::string> files, const StillSeriesOptions& options,
+                               StillSeries& p) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> all_t;  // the files' t_s, a NaN between two files
+  p.values.assign(1, {});
+  std::vector<double>& rate = p.values[0];
+  std::vector<std::optional<double>> intervals_us(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i > 0) {
+      all_t.push_back(kNaN);
+      rate.push_back(kNaN);
+    }
+    if (auto r = read_rate_csv(files[i], bytes_from(files, i), all_t, rate, intervals_us[i], p.warnings); !r)
+      return r.error();
+  }
+  measure_steps(p, all_t, files.size() - 1, options.gap_factor);
+  // tau0: the upper median of the increasing steps within files (NaN when
+  // there is none), the one the sampling statistics hold, or the device's
+  // stated interval (gyro/rate_series.h).
+  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
+  if (!(p.rate_tau0_s > 0.0)) {
+    return make_error(
+        Errc::too_few_points,
+        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
+  }
+  p.file_boundaries = files.size() - 1;
+  if (options.keep_rate_times) {  // resampled later: the bins, not the steps, make the gaps
+    p.t_s = std::move(all_t);
+    return {};
+  }
+  p.rate_time_gaps = split_pooled_at_gaps(all_t, rate, p.rate_tau0_s, options.gap_factor);
+  return {};
+}
+
 }  // namespace
 
 Result<StillSeries> read_still_series(std::span<const std::string> files, const StillSeriesOptions& options) {
@@ -234,17 +302,15 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
     measure_steps(p, p.t_s, p.file_boundaries, gap_factor);
     return p;
   }
+  if (!layout) {  // our rate streams
+    if (auto r = read_rate_streams(files, options, p); !r) return r.error();
+    return p;
+  }
   std::vector<std::vector<double>> times(files.size());
   std::vector<std::vector<std::vector<double>>> rates(files.size());  // file, column, sample
-  std::vector<std::optional<double>> intervals_us(files.size());
+  std::vector<std::optional<double>> intervals_us(files.size());      // other loggers state none
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (layout) {
-      if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
-    } else {
-      rates[i].resize(1);
-      if (auto r = read_rate_csv(files[i], times[i], rates[i][0], intervals_us[i], p.warnings); !r)
-        return r.error();
-    }
+    if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
   }
   {
     std::vector<double> all_t;  // the files' t_s, a NaN between two files

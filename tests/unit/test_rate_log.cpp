@@ -110,7 +110,8 @@ TEST(RateStreamAssembler, FramesBehindTheExpectedSlotAreStale) {
 TEST(RateLogWriter, WritesTheFormatWithLostSlotsAsNan) {
   const auto path = temp_path("gyro-rate-log-");
   {
-    auto w = gyro::RateLogWriter::create(path, 5000, 131.0, {{"port", "/dev/ttyUSB0"}, {"firmware", "0.1.0"}});
+    auto w =
+        gyro::RateLogWriter::create(path, 5000, 131.0, {{"port", "/dev/ttyUSB0"}, {"firmware", "0.1.0"}});
     ASSERT_TRUE(w) << w.error().message;
     RateStreamAssembler a(5000, 131.0);
     for (const auto& s : feed(a, {{0, 148}, {2, -131}})) ASSERT_TRUE(w->write(s));
@@ -251,16 +252,75 @@ TEST(RateLogReader, MissingColumnsBadNumbersAndABadIntervalNameWhere) {
   auto bad_interval = gyro::RateLogReader::from_text("c.csv", "# interval_us: fast\nt_s,rate_dps\n0,1\n");
   ASSERT_FALSE(bad_interval);
   EXPECT_EQ(bad_interval.error().code, gyro::Errc::parse_error);
-  EXPECT_NE(bad_interval.error().message.find("interval_us"), std::string::npos) << bad_interval.error().message;
+  EXPECT_NE(bad_interval.error().message.find("interval_us"), std::string::npos)
+      << bad_interval.error().message;
 }
 
 TEST(RateLogReader, ARunLogIsNotARateStream) {
   // The run log's magic is no key: value line, but a comment here; the missing
   // column names what is wrong.
-  auto r = gyro::RateLogReader::from_text("run.csv", "# gyro-drift log v1\n# samples: 10\n# round: 1\n"
-                                                     "seq,t_s,yaw_deg\n0,0,0\n");
+  auto r = gyro::RateLogReader::from_text("run.csv",
+                                          "# gyro-drift log v1\n# samples: 10\n# round: 1\n"
+                                          "seq,t_s,yaw_deg\n0,0,0\n");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("rate_dps"), std::string::npos) << r.error().message;
+}
+
+/// Every row of a rate stream read from `text`, or the first error's message.
+std::string read_all(const std::string& text, std::vector<gyro::RateRow>& rows) {
+  auto r = gyro::RateLogReader::from_text("x.csv", text);
+  if (!r) return r.error().message;
+  for (;;) {
+    auto b = r->next_batch();
+    if (!b) return b.error().message;
+    if (b->empty()) return "";
+    rows.insert(rows.end(), b->begin(), b->end());
+  }
+}
+
+TEST(RateLogReader, TheWritersLayoutReadsAsTheSameRowsInAnyColumnOrder) {
+  // The writer's own column order has a straight-line row parser; the same
+  // rows with the columns swapped take the general one. Both must agree, on
+  // the rows the writer puts (lost slots) and on the ones it never does.
+  const std::vector<std::vector<std::string>> rows{{"0", "0.000000", "1.145038", "150"},
+                                                   {"1", "0.005000", "nan", "nan"},
+                                                   {"2", "0.010000", "NaN", "nan"},
+                                                   {"3", "0.015000", "-0.5e-1", "-7"},
+                                                   {"4", "0.020000", "2.5", ""},
+                                                   {"5", "0.025000", "3.25", "12\r"},
+                                                   {"6", "6.25e-2", "1", "x"}};
+  std::string ours = "# gyro-drift rate stream v1\nseq,t_s,rate_dps,raw_lsb\n";
+  std::string swapped = "# gyro-drift rate stream v1\nseq,raw_lsb,rate_dps,t_s\n";
+  for (const auto& f : rows) {
+    ours += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "\n";
+    const std::string cr = f[3].ends_with('\r') ? "\r" : "";
+    const std::string raw = cr.empty() ? f[3] : f[3].substr(0, f[3].size() - 1);
+    swapped += f[0] + "," + raw + "," + f[2] + "," + f[1] + cr + "\n";
+  }
+  std::vector<gyro::RateRow> a, b;
+  ASSERT_EQ(read_all(ours, a), "");
+  ASSERT_EQ(read_all(swapped, b), "");
+  ASSERT_EQ(a.size(), rows.size());
+  ASSERT_EQ(b.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(a[i].t_s, b[i].t_s) << i;
+    if (std::isnan(b[i].rate_dps)) {
+      EXPECT_TRUE(std::isnan(a[i].rate_dps)) << i;
+    } else {
+      EXPECT_EQ(a[i].rate_dps, b[i].rate_dps) << i;
+    }
+  }
+  EXPECT_TRUE(std::isnan(a[1].rate_dps));
+  EXPECT_EQ(a[3].rate_dps, -0.05);
+  EXPECT_EQ(a[6].t_s, 0.0625);
+  // A bad field still names file:line and the column, on either path.
+  std::vector<gyro::RateRow> c;
+  EXPECT_EQ(read_all("seq,t_s,rate_dps,raw_lsb\n0,0.0,1.0,1\n1,0.005,nanx,2\n", c)
+                .rfind("x.csv:3: column rate_dps", 0),
+            0u);
+  EXPECT_EQ(read_all("seq,t_s,rate_dps,raw_lsb\n0,0.0,1.0,1\n1,0.005,1.0\n", c)
+                .rfind("x.csv:3: expected 4 fields", 0),
+            0u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "gyro/rate_series.h"
@@ -12,6 +13,7 @@ namespace {
 
 using gyro::append_split_at_gaps;
 using gyro::rate_tau0_s;
+using gyro::split_pooled_at_gaps;
 
 TEST(RateSeries, Tau0IsTheStatedIntervalOnlyWhenEveryFileStatesItAndTheStepsAgree) {
   const double median = 0.004999999999999;
@@ -53,6 +55,48 @@ TEST(RateSeries, TheWindowEdgesAreInsideIt) {
   ASSERT_EQ(out.size(), 5u);
   EXPECT_EQ(out[2], 3.0);
   EXPECT_TRUE(std::isnan(out[3]));
+}
+
+TEST(RateSeries, SplittingPooledFilesInPlaceIsAppendingEachFileWithANaNBetween) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> pick(0, 99);
+  std::vector<std::vector<double>> times(3), rates(3);
+  for (std::size_t f = 0; f < 3; ++f) {
+    double t = 100.0 * static_cast<double>(f);
+    for (int k = 0; k < 1000; ++k) {
+      const int c = pick(rng);  // a few steps too long, too short or backwards
+      t += c == 0 ? 0.05 : c == 1 ? 0.0001 : c == 2 ? -0.01 : 0.005;
+      times[f].push_back(t);
+      rates[f].push_back(static_cast<double>(k) + 0.25 * static_cast<double>(f));
+    }
+  }
+  times[1].resize(1);  // a file of one sample
+  rates[1].resize(1);
+  std::vector<double> want, pooled_t, pooled_rate;
+  std::size_t want_gaps = 0;
+  for (std::size_t f = 0; f < 3; ++f) {
+    if (f > 0) {
+      want.push_back(NAN);
+      pooled_t.push_back(NAN);
+      pooled_rate.push_back(NAN);
+    }
+    want_gaps += append_split_at_gaps(times[f], rates[f], 0.005, 1.5, want);
+    pooled_t.insert(pooled_t.end(), times[f].begin(), times[f].end());
+    pooled_rate.insert(pooled_rate.end(), rates[f].begin(), rates[f].end());
+  }
+  ASSERT_GT(want_gaps, 10u);
+  EXPECT_EQ(split_pooled_at_gaps(pooled_t, pooled_rate, 0.005, 1.5), want_gaps);
+  ASSERT_EQ(pooled_rate.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    if (std::isnan(want[i])) {
+      EXPECT_TRUE(std::isnan(pooled_rate[i])) << i;
+    } else {
+      EXPECT_EQ(pooled_rate[i], want[i]) << i;
+    }
+  }
+  std::vector<double> none{1.0, 2.0};  // no gap: untouched
+  EXPECT_EQ(split_pooled_at_gaps(std::vector<double>{0.0, 0.005}, none, 0.005, 1.5), 0u);
+  EXPECT_EQ(none, (std::vector<double>{1.0, 2.0}));
 }
 
 }  // namespace

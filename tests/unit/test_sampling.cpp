@@ -3,8 +3,11 @@
 // differences are exact).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "gyro/sampling.h"
@@ -164,6 +167,56 @@ TEST(Sampling, FewerThanTwoTimestampsGiveNoStatistics) {
   EXPECT_TRUE(std::isnan(back.median_step_s));
   EXPECT_EQ(back.outside_window, 1u);
   EXPECT_EQ(back.segments, 2u);
+}
+
+/// The rank statistics by their definition (every step sorted), to check
+/// measure_sampling, which counts the distinct steps of a regular clock
+/// instead of keeping them all.
+struct RankStats {
+  double median, p01, p99, accepted_p01, accepted_p99;
+};
+RankStats by_sorting(const std::vector<double>& t, double gap_factor) {
+  std::vector<double> inc;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (std::isfinite(t[i]) && std::isfinite(t[i - 1]) && t[i] > t[i - 1]) inc.push_back(t[i] - t[i - 1]);
+  }
+  std::sort(inc.begin(), inc.end());
+  auto rank = [](const std::vector<double>& v, double q) {
+    return v[static_cast<std::size_t>(std::floor(q * static_cast<double>(v.size() - 1)))];
+  };
+  RankStats r{inc[inc.size() / 2], rank(inc, 0.01), rank(inc, 0.99), 0, 0};
+  std::vector<double> acc;
+  for (const double d : inc) {
+    if (d >= r.median / gap_factor && d <= r.median * gap_factor) acc.push_back(d);
+  }
+  r.accepted_p01 = rank(acc, 0.01);
+  r.accepted_p99 = rank(acc, 0.99);
+  return r;
+}
+
+TEST(Sampling, RankStatisticsAreThoseOfEveryStepSortedFewOrManyDistinctSteps) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.4, 0.4);
+  for (const bool few : {true, false}) {
+    // few: a 5 ms clock written with 6 decimals (tens of distinct doubles,
+    // from the rounding of t), with pauses and a NaN; many: every step its own.
+    std::vector<double> t;
+    for (int k = 0; k < 200000; ++k) {
+      const double ideal = k * 0.005 + (k > 150000 ? 0.5 : 0.0) + (few ? 0.0 : 0.005 * jitter(rng) * 0.2);
+      t.push_back(few ? std::round(ideal * 1e6) / 1e6 : ideal);
+      if (k % 50000 == 49999) t.push_back(kNaN);
+    }
+    for (const double g : {1.5, 1.0001, 3.0}) {
+      const SamplingStats s = measure_sampling(t, g);
+      const RankStats want = by_sorting(t, g);
+      EXPECT_EQ(s.median_step_s, want.median) << few << " " << g;
+      EXPECT_EQ(s.p01_step_s, want.p01) << few << " " << g;
+      EXPECT_EQ(s.p99_step_s, want.p99) << few << " " << g;
+      EXPECT_EQ(s.accepted_p01_step_s, want.accepted_p01) << few << " " << g;
+      EXPECT_EQ(s.accepted_p99_step_s, want.accepted_p99) << few << " " << g;
+      EXPECT_EQ(s.non_finite, 4u);
+    }
+  }
 }
 
 }  // namespace

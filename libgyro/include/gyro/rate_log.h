@@ -176,6 +176,9 @@ class RateLogReader {
   Result<std::span<const RateRow>> next_batch();
   /// Rows handed out so far.
   [[nodiscard]] std::uint64_t rows_read() const noexcept;
+  /// Bytes of the input read so far (metadata, header and the rows handed
+  /// out): with the file's size, an estimate of the rows still to come.
+  [[nodiscard]] std::uint64_t bytes_read() const noexcept;
   /// Warnings so far (a last line without its line end, blank lines).
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept;
 
