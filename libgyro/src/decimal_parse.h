@@ -4,8 +4,10 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string_view>
 
@@ -34,6 +36,28 @@ inline const char* read_digits(const char* p, const char* end, std::uint64_t& m,
   return p;
 }
 
+/// The 6 bytes at p as a decimal number, when they are all digits (SWAR: the
+/// bytes as one 64-bit word, as fast_float does 8 digits). Reads the 8
+/// bytes at p: the caller makes sure they are there.
+inline bool read_six_digits(const char* p, std::uint64_t& out) noexcept {
+  std::uint64_t chunk = 0;
+  std::memcpy(&chunk, p, sizeof chunk);
+  if constexpr (std::endian::native != std::endian::little) return false;  // the scalar loop then
+  // The 6 bytes with two '0' above them: 8 digits, or not.
+  const std::uint64_t eight = (chunk & 0x0000FFFFFFFFFFFFull) | 0x3030000000000000ull;
+  if (((eight & 0xF0F0F0F0F0F0F0F0ull) | (((eight + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) !=
+      0x3333333333333333ull) {
+    return false;
+  }
+  // Little endian: the first digit is the lowest byte; shifted up by two
+  // bytes, the two zero digits lead.
+  std::uint64_t v = (eight - 0x3030303030303030ull) << 16;
+  v = ((v & 0x0F0F0F0F0F0F0F0Full) * 2561) >> 8;
+  v = ((v & 0x00FF00FF00FF00FFull) * 6553601) >> 16;
+  out = ((v & 0x0000FFFF0000FFFFull) * 42949672960001ull) >> 32;
+  return true;
+}
+
 /// The hand fast path: `-?digits(.digits)?` with at most 19 digits and a
 /// mantissa <= 2^53 (so m and 10^k are exact doubles and one division is
 /// correctly rounded: Clinger's exact case). Returns the end of the number,
@@ -51,7 +75,16 @@ inline const char* parse_simple_decimal(const char* p, const char* end, double& 
   if (int_digits == 0) return nullptr;
   std::size_t frac_digits = 0;
   if (p != end && *p == '.') {
-    p = read_digits(p + 1, end, m, frac_digits);
+    std::uint64_t six = 0;
+    if (end - p > 8 && read_six_digits(p + 1, six) && !is_digit(p[7])) {
+      // The writers' fixed 6 decimals: one step, not a digit at a time
+      // (m * 10 + d is a chain of dependent multiplies).
+      m = m * 1000000u + six;
+      frac_digits = 6;
+      p += 7;
+    } else {
+      p = read_digits(p + 1, end, m, frac_digits);
+    }
     if (frac_digits == 0) return nullptr;
   }
   if (int_digits + frac_digits > 19 || m > kTwoTo53) return nullptr;
