@@ -16,6 +16,14 @@ namespace gyro::detail {
 inline constexpr std::array<double, 23> kPow10 = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+// The row parsers call the number parser three times a row: it must be
+// inlined there (grown by the 6-digit step, GCC stopped doing so).
+#if defined(__GNUC__)
+#define GYRO_DECIMAL_INLINE [[gnu::always_inline]] inline
+#else
+#define GYRO_DECIMAL_INLINE inline
+#endif
+
 inline constexpr std::uint64_t kTwoTo53 = std::uint64_t{1} << 53;
 
 inline unsigned digit_value(char c) noexcept {
@@ -39,7 +47,7 @@ inline const char* read_digits(const char* p, const char* end, std::uint64_t& m,
 /// The 6 bytes at p as a decimal number, when they are all digits (SWAR: the
 /// bytes as one 64-bit word, as fast_float does 8 digits). Reads the 8
 /// bytes at p: the caller makes sure they are there.
-inline bool read_six_digits(const char* p, std::uint64_t& out) noexcept {
+GYRO_DECIMAL_INLINE bool read_six_digits(const char* p, std::uint64_t& out) noexcept {
   std::uint64_t chunk = 0;
   std::memcpy(&chunk, p, sizeof chunk);
   if constexpr (std::endian::native != std::endian::little) return false;  // the scalar loop then
@@ -63,7 +71,7 @@ inline bool read_six_digits(const char* p, std::uint64_t& out) noexcept {
 /// correctly rounded: Clinger's exact case). Returns the end of the number,
 /// or nullptr when the text in [p, end) does not start with that form (the
 /// caller then falls back).
-inline const char* parse_simple_decimal(const char* p, const char* end, double& out) noexcept {
+GYRO_DECIMAL_INLINE const char* parse_simple_decimal(const char* p, const char* end, double& out) noexcept {
   bool negative = false;
   if (p != end && *p == '-') {
     negative = true;

@@ -32,23 +32,21 @@ class StepCounts {
   bool add(double v) {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &v, sizeof bits);
-    if (bits == last_bits_) {  // a regular clock repeats its step
-      ++counts_[last_slot_].second;
-      return true;
-    }
+    // No test for a repeat of the last step: a clock's steps alternate among
+    // a few values, so that branch would mostly be mispredicted; the first
+    // probe nearly always hits.
     std::size_t i = (bits * 0x9E3779B97F4A7C15ull) >> (64 - kSlotBits);
     for (;;) {
       const std::uint32_t slot = slots_[i];
       if (slot == 0) {
         if (counts_.size() == kMaxDistinct) return false;
         counts_.emplace_back(v, 1);
+        keys_.push_back(bits);
         slots_[i] = static_cast<std::uint32_t>(counts_.size());
-        remember(bits, counts_.size() - 1);
         return true;
       }
-      if (std::memcmp(&counts_[slot - 1].first, &v, sizeof v) == 0) {
+      if (keys_[slot - 1] == bits) {
         ++counts_[slot - 1].second;
-        remember(bits, slot - 1);
         return true;
       }
       i = (i + 1) & (kSlots - 1);
@@ -65,15 +63,10 @@ class StepCounts {
  private:
   static constexpr unsigned kSlotBits = 13;  // twice kMaxDistinct: short probes
   static constexpr std::size_t kSlots = std::size_t{1} << kSlotBits;
-  void remember(std::uint64_t bits, std::size_t slot) {
-    last_bits_ = bits;
-    last_slot_ = slot;
-  }
   std::vector<std::uint32_t> slots_ =
       std::vector<std::uint32_t>(kSlots, 0);  // index + 1 into counts_, 0: empty
   std::vector<std::pair<double, std::size_t>> counts_;
-  std::uint64_t last_bits_ = ~std::uint64_t{0};  // a NaN pattern: never a step
-  std::size_t last_slot_ = 0;
+  std::vector<std::uint64_t> keys_;  // the bits of counts_[k].first
 };
 
 /// The value of rank `k` (0-based) among counted values (sorted by value).
