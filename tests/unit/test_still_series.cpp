@@ -7,11 +7,16 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "gyro/rate_series.h"
 #include "gyro/still_series.h"
 
 namespace {
@@ -247,6 +252,48 @@ TEST_F(StillSeriesTest, TooFewTimestampsNoFileAndAMissingFileAreErrors) {
   auto absent = gyro::read_still_series(missing, StillSeriesOptions{});
   ASSERT_FALSE(absent);
   EXPECT_NE(absent.error().message.find("absent.csv"), std::string::npos) << absent.error().message;
+}
+
+TEST_F(StillSeriesTest, LongRateStreamsArePooledAsEachFileSplitOnItsOwn) {
+  // Several batches a file, later files with rows half as long as the
+  // first file's (the arrays are sized from the first file's bytes per row,
+  // so they must grow), gaps and lost slots: the series read while reading
+  // is each file split on its own (append_split_at_gaps) with a NaN between.
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> pick(0, 999);
+  std::vector<std::string> files;
+  std::vector<double> want;
+  std::size_t want_gaps = 0;
+  for (int f = 0; f < 3; ++f) {
+    std::string text = kRateHead;
+    std::vector<double> t, r;
+    std::int64_t us = 0;
+    for (int k = 0; k < 9000 + 3000 * f; ++k) {
+      const int c = pick(rng);
+      us += c == 0 ? 40000 : 5000;
+      const bool lost = c == 1;
+      char time[32], row[160];
+      std::snprintf(time, sizeof time, "%lld.%06lld", static_cast<long long>(us / 1000000),
+                    static_cast<long long>(us % 1000000));
+      std::snprintf(row, sizeof row, "%d,%s,%s,%d%s\n", k, time,
+                    lost ? "nan" : (f == 2 ? "1234.567891" : "0.500000"), k,
+                    f == 0 ? "0000000000000000000000000000000000000000" : "");
+      text += row;
+      t.push_back(std::strtod(time, nullptr));  // what the reader gives (LogTest checks it against strtod)
+      r.push_back(lost ? NAN : (f == 2 ? 1234.567891 : 0.5));
+    }
+    if (f > 0) want.push_back(NAN);
+    want_gaps += gyro::append_split_at_gaps(t, r, 0.005, 1.5, want);
+    files.push_back(write("long" + std::to_string(f) + ".csv", text));
+  }
+  auto s = gyro::read_still_series(files, StillSeriesOptions{});
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->rate_tau0_s, 0.005);
+  EXPECT_EQ(s->file_boundaries, 2u);
+  ASSERT_GT(want_gaps, 10u);
+  EXPECT_EQ(s->rate_time_gaps, want_gaps);
+  EXPECT_TRUE(s->t_s.empty());
+  EXPECT_EQ(text_of(s->values[0]), text_of(want));
 }
 
 }  // namespace

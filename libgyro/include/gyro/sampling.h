@@ -58,7 +58,9 @@ struct SamplingStats {
 /// window of `gap_factor` (> 1; a value <= 1 or NaN leaves every step outside).
 /// Never fails: fewer than 2 finite timestamps give steps = 0, NaN median and
 /// percentiles, outside_share 0, and segments = the finite timestamps (0 or
-/// 1 each between NaN), each 1 sample and 0 s long.
+/// 1 each between NaN), each 1 sample and 0 s long. Keeps no copy of the
+/// steps while they take at most 4096 distinct values (a regular clock);
+/// beyond that, a copy of the increasing and of the accepted steps.
 SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor);
 
 /// True when the steps the window accepts keep tau = m * tau0 right: their

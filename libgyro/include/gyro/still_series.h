@@ -89,7 +89,9 @@ struct StillSeries {
 /// a gyro column, a file of neither of our formats without a layout, rate
 /// data with fewer than 2 increasing timestamps. The remedies name the
 /// options of `gyro-report allan` (--time-column, --rate-column, ...), the
-/// program whose users read them.
+/// program whose users read them. Memory: our rate streams are read
+/// straight into the pooled series (sized from the files, the gaps marked in
+/// place), so at most t_s and the rate, 2 x 8 bytes a sample, are held.
 Result<StillSeries> read_still_series(std::span<const std::string> files, const StillSeriesOptions& options);
 
 }  // namespace gyro
