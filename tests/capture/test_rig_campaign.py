@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """gyro-capture against the virtual rig (the real firmware in simavr).
 
-1. A small campaign (N = 10, 100, 1000; 2 rounds; 400 readings): six logs
-   with 400 rows and their metadata (the die temperatures of each run too), the firmware's N changed between runs
+1. A small campaign (N = 10, 100, 1000; 2 rounds; 100 readings): six logs
+   with 100 rows and their metadata (the die temperatures of each run too), the firmware's N changed between runs
    (its calibration report says so), and gyro-report reads them.
 2. Faults through the rig's control FIFO during a run: garbage bytes
    (resynced and counted, the run completes), a stall (timeouts counted,
@@ -18,6 +18,10 @@
    capture reports the sensor fault, cuts the run and does it again; the
    firmware's `C` clocks the bus free and re-initialises the sensor, and the
    campaign completes.
+
+Each fault is injected once the run's .partial holds enough rows (not after
+a fixed sleep), so it lands inside the run however slow the machine is, and
+the runs are only as long as that needs.
 """
 import json
 import os
@@ -25,9 +29,8 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 
-from captest import Rig, check, device_clock_deficits, finish, read_log, rig_args, summary_count
+from captest import Rig, check, device_clock_deficits, finish, read_log, rig_args, summary_count, wait_for_rows
 
 
 def capture(exe, tmp, rig, out, *args):
@@ -36,13 +39,20 @@ def capture(exe, tmp, rig, out, *args):
     return p.returncode, p.stderr
 
 
+def partial_of(tmp, out):
+    """The .partial of the one run (N = 10, round 1) of the campaign in out."""
+    return os.path.join(tmp, out, "n10_r1.csv.partial")
+
+
 def main():
     a = rig_args()
     with tempfile.TemporaryDirectory() as tmp:
-        # 1. The small campaign.
+        # 1. The small campaign. (100 readings: 1.5 s per run; what is checked
+        # is each run's log, metadata and calibration, not its length. The
+        # bias comes from the calibration's N samples, not the readings.)
         rig = Rig(a.rig, tmp, "rig1")
         rc, err = capture(a.capture, tmp, rig, "runs", "--samples", "10,100,1000", "--rounds", "2",
-                          "--readings", "400")
+                          "--readings", "100")
         rig.stop()
         check(rc == 0, f"campaign on the rig completes (rc {rc}): {err[-500:]}")
         biases = {}
@@ -53,7 +63,7 @@ def main():
                     check(False, f"{path} exists")
                     continue
                 meta, header, rows, _ = read_log(path)
-                check(len(rows) == 400, f"N={n} r={r}: 400 rows, got {len(rows)}")
+                check(len(rows) == 100, f"N={n} r={r}: 100 rows, got {len(rows)}")
                 check(meta.get("samples") == str(n) and meta.get("round") == str(r), f"N={n} r={r}: samples/round")
                 check(meta.get("device_samples") == str(n), f"N={n} r={r}: the firmware calibrated with N={n}")
                 check(meta.get("firmware", "").startswith("gyro-drift "), f"N={n} r={r}: firmware identity")
@@ -77,23 +87,23 @@ def main():
                 rep = json.loads(p.stdout)
                 conds = rep["conditions"]
                 check([c["samples"] for c in conds] == [10, 100, 1000], "report: three conditions")
-                check(all(len(c["runs"]) == 2 and all(r["points"] == 400 for r in c["runs"]) for c in conds),
-                      "report: two runs of 400 points each")
+                check(all(len(c["runs"]) == 2 and all(r["points"] == 100 for r in c["runs"]) for c in conds),
+                      "report: two runs of 100 points each")
 
-        # 2. Faults during a run.
+        # 2. Faults during a run: garbage after 40 rows, a stall after 80, a
+        # disconnect after 130 of 300 (the cut attempt then has more than
+        # 130 rows, the run done again all 300).
         rig = Rig(a.rig, tmp, "rig2")
 
         def inject():
-            time.sleep(2.0)
-            rig.fault("garbage 40")
-            time.sleep(1.0)
-            rig.fault("stall 0.3")
-            time.sleep(1.5)
-            rig.fault("disconnect 1")
+            for rows, fault in ((40, "garbage 40"), (80, "stall 0.3"), (130, "disconnect 1")):
+                if not wait_for_rows(partial_of(tmp, "faults"), rows, timeout=60):
+                    return  # the run never got there: the checks below say what went wrong
+                rig.fault(fault)
 
         t = threading.Thread(target=inject)
         t.start()
-        rc, err = capture(a.capture, tmp, rig, "faults", "--samples", "10", "--rounds", "1", "--readings", "500",
+        rc, err = capture(a.capture, tmp, rig, "faults", "--samples", "10", "--rounds", "1", "--readings", "300",
                           "--reconnect-s", "15")
         t.join()
         rig.stop()
@@ -105,22 +115,22 @@ def main():
         check(summary_count(err, "timeouts") > 0, "faults: the stall's missing replies counted as timeouts")
         check("reconnected" in err, "faults: reconnected after the disconnect")
         meta, _, rows, _ = read_log(os.path.join(tmp, "faults", "n10_r1.csv"))
-        check(len(rows) == 500 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
+        check(len(rows) == 300 and float(rows[0]["t_s"]) == 0.0, "faults: the run done again whole after the gap")
         aside = os.path.join(tmp, "faults", "n10_r1.csv.partial.1")
         check(os.path.exists(aside), "faults: the cut attempt kept aside as .partial.1")
 
-        # 3. A late reply.
+        # 3. A late reply, after 60 rows of 200.
         for frame in ("extended", "paper"):
             rig = Rig(a.rig, tmp, "rig3" + frame)
+            out = "late_" + frame
 
             def late():
-                time.sleep(2.5)
-                rig.fault("delay 0.02")
+                if wait_for_rows(partial_of(tmp, out), 60, timeout=60):
+                    rig.fault("delay 0.02")
 
             t = threading.Thread(target=late)
             t.start()
-            out = "late_" + frame
-            rc, err = capture(a.capture, tmp, rig, out, "--samples", "10", "--rounds", "1", "--readings", "400",
+            rc, err = capture(a.capture, tmp, rig, out, "--samples", "10", "--rounds", "1", "--readings", "200",
                               "--frame", frame)
             t.join()
             rig.stop()
@@ -137,7 +147,7 @@ def main():
                   f"late {frame}: the late reply counted as stale ({stale} stale, {stale_bytes} stale bytes, "
                   f"{timeouts} timeouts)")
             _, header, rows, _ = read_log(os.path.join(tmp, out, "n10_r1.csv"))
-            check(len(rows) == 400, f"late {frame}: 400 rows, got {len(rows)}")
+            check(len(rows) == 200, f"late {frame}: 200 rows, got {len(rows)}")
             if frame != "extended":
                 continue
             # A late reply taken for the next request would show as a gap of two
@@ -152,16 +162,16 @@ def main():
             gaps = sum(1 for r0, r1 in zip(rows, rows[1:]) if float(r1["t_s"]) - float(r0["t_s"]) > 0.0225)
             check(gaps >= 1, "late extended: the delayed reply left a gap in t_s")
 
-        # 4. A sensor holding SDA low during a run.
+        # 4. A sensor holding SDA low during a run, after 60 rows of 200.
         rig = Rig(a.rig, tmp, "rig4")
 
         def hold_sda():
-            time.sleep(2.5)
-            rig.fault("sda-low 5")
+            if wait_for_rows(partial_of(tmp, "i2c"), 60, timeout=60):
+                rig.fault("sda-low 5")
 
         t = threading.Thread(target=hold_sda)
         t.start()
-        rc, err = capture(a.capture, tmp, rig, "i2c", "--samples", "10", "--rounds", "1", "--readings", "300")
+        rc, err = capture(a.capture, tmp, rig, "i2c", "--samples", "10", "--rounds", "1", "--readings", "200")
         t.join()
         rig.stop()
         check(rc == 0, f"sda-low: the campaign goes on and completes (rc {rc}): {err[-600:]}")
@@ -170,7 +180,7 @@ def main():
             rig_out = f.read()
         check("gyro-rig: SDA released after 5 SCL clocks" in rig_out, "sda-low: the firmware clocked the bus free")
         _, _, rows, _ = read_log(os.path.join(tmp, "i2c", "n10_r1.csv"))
-        check(len(rows) == 300, f"sda-low: the run done again whole, 300 rows, got {len(rows)}")
+        check(len(rows) == 200, f"sda-low: the run done again whole, 200 rows, got {len(rows)}")
         check(os.path.exists(os.path.join(tmp, "i2c", "n10_r1.csv.partial.1")),
               "sda-low: the cut attempt kept aside as .partial.1")
     return finish("capture on the rig")
