@@ -57,11 +57,12 @@ def clients_and_attach(exe):
         sock_path = os.path.join(tmp, "capture.sock")
         daemon = subprocess.Popen([exe, "--daemon", "--socket", sock_path, "--port", link, "--out",
                                    os.path.join(tmp, "runs"), "--lock-dir", tmp, "--samples", "10", "--rounds", "2",
-                                   "--readings", "400", "--progress-s", "1"], stdin=subprocess.DEVNULL,
+                                   "--readings", "250", "--progress-s", "1"], stdin=subprocess.DEVNULL,
                                   stderr=subprocess.PIPE, text=True)
         wait_for_path(sock_path)
         try:
-            # Two clients at once.
+            # Two clients at once. (250 readings a run: 3.75 s, time enough
+            # for attach to show the UI under ASan before the campaign ends.)
             a = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
             a.connect(sock_path)
             b = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -90,10 +91,10 @@ def clients_and_attach(exe):
                 while time.time() < end:
                     screen = subprocess.run(tmux + ["capture-pane", "-p", "-t", "t"], capture_output=True,
                                             text=True).stdout
-                    if re.search(r"readings \d+/400", screen):
+                    if re.search(r"readings \d+/250", screen):
                         break
                     time.sleep(0.2)
-                check("attached to" in screen and re.search(r"readings \d+/400", screen) is not None,
+                check("attached to" in screen and re.search(r"readings \d+/250", screen) is not None,
                       "attach shows the daemon's UI")
                 subprocess.run(tmux + ["send-keys", "-t", "t", "q"], check=True)
                 # (A loaded machine under ASan can take seconds to get to the key.)
@@ -438,10 +439,12 @@ def max_clients(exe):
         rc, err = end_daemon(dev, p, sig=signal.SIGTERM)
         check(rc == 3 and err.count("accept failed") == 1, f"EMFILE: said once (rc {rc}): {err.strip()[-300:]}")
 
-        # 40 descriptors and 40 clients: the capture opens its next run's file anyway.
+        # 40 descriptors and 40 clients: the capture opens its next run's file
+        # anyway. (The flood stays connected until run 2 is complete, so run
+        # 2's files are opened under it however short the runs: 100 readings.)
         limit = 40
         path = os.path.join(tmp, "nofile.sock")
-        dev, p = start_daemon(exe, tmp, "nf", path, readings=300, rounds=3,
+        dev, p = start_daemon(exe, tmp, "nf", path, readings=100, rounds=3,
                               preexec=lambda: resource.setrlimit(resource.RLIMIT_NOFILE, (limit, limit)))
         wait_for_path(path)
         flood = [connect(path) for _ in range(40)]
@@ -463,7 +466,7 @@ def max_clients(exe):
         rc, err = end_daemon(dev, p, timeout=60)
         rows = [len(read_log(os.path.join(runs, f"n10_r{r}.csv"))[2]) if os.path.exists(
             os.path.join(runs, f"n10_r{r}.csv")) else 0 for r in (1, 2, 3)]
-        check(rc == 0 and rows == [300, 300, 300], f"the capture completes with every row (rc {rc}, rows {rows}): "
+        check(rc == 0 and rows == [100, 100, 100], f"the capture completes with every row (rc {rc}, rows {rows}): "
               f"{err.strip()[-300:]}")
 
 
