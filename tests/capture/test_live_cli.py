@@ -99,8 +99,9 @@ def main():
         # 3a. Refused instances never touch the holder's lock: a second and a
         # third capture (root here, as in CI) are refused, the lock file keeps
         # its inode, and the holder's campaign completes with every row.
+        # (200 readings: 3 s, the two refused captures take well under 1 s.)
         dev = Device(tmp, "tty3a")
-        holder = capture(exe, tmp, dev.link, "c3a", "--samples", "10", "--rounds", "1", "--readings", "400",
+        holder = capture(exe, tmp, dev.link, "c3a", "--samples", "10", "--rounds", "1", "--readings", "200",
                          wait=False)
         lock = os.path.join(tmp, "LCK.." + os.path.realpath(dev.link)[5:].replace("/", "_"))
         check(wait_for_rows(os.path.join(tmp, "c3a", "n10_r1.csv.partial"), 10), "holder is polling")
@@ -116,7 +117,7 @@ def main():
         sent = dev.stop()
         check(holder.returncode == 0, f"the holder completes (rc {holder.returncode}): {err[-300:]}")
         _, _, rows, complete = read_log(os.path.join(tmp, "c3a", "n10_r1.csv"))
-        check(complete and len(rows) == 400, f"the holder's run has every row ({len(rows)} of 400)")
+        check(complete and len(rows) == 200, f"the holder's run has every row ({len(rows)} of 200)")
         check(subsequence([float(r["yaw_deg"]) for r in rows], sent), "the holder's rows are the device's values")
 
         # 3b. The UUCP convention: a lock file with a live pid and no flock
@@ -182,8 +183,9 @@ def main():
         check(25 <= len(rows) <= 40, f"silent device: the readings before the silence kept, got {len(rows)}")
 
         # 7. Garbage on the line: resynced, counted, never a wrong value.
+        # (Garbage every 7 replies: 100 readings see about 14 of it.)
         dev = Device(tmp, "tty7", "--garbage-every", "7")
-        rc, err = capture(exe, tmp, dev.link, "c7", "--samples", "10", "--rounds", "1", "--readings", "200",
+        rc, err = capture(exe, tmp, dev.link, "c7", "--samples", "10", "--rounds", "1", "--readings", "100",
                           "--frame", "paper")
         sent = dev.stop()
         check(rc == 0, f"garbage: campaign completes (rc {rc})")
@@ -208,8 +210,9 @@ def main():
 
         # 9. The port vanishes and comes back (a new pty behind the same link):
         # the capture reconnects and runs the cut run again, in a log of its own.
+        # (Unplugged after 40 rows of 120.)
         dev = Device(tmp, "tty9")
-        p = capture(exe, tmp, dev.link, "c9", "--samples", "10", "--rounds", "1", "--readings", "200",
+        p = capture(exe, tmp, dev.link, "c9", "--samples", "10", "--rounds", "1", "--readings", "120",
                     "--reconnect-s", "20", wait=False)
         partial = os.path.join(tmp, "c9", "n10_r1.csv.partial")
         check(wait_for_rows(partial, 40), "capture polling before the unplug")
@@ -227,7 +230,7 @@ def main():
         _, _, first, _ = read_log(os.path.join(tmp, "c9", "n10_r1.csv.partial.1"))
         meta, _, rows, complete = read_log(os.path.join(tmp, "c9", "n10_r1.csv"))
         check(len(first) >= 40, f"reconnect: the cut attempt kept aside ({len(first)} rows)")
-        check(complete and len(rows) == 200 and float(rows[0]["t_s"]) == 0.0, "reconnect: the run done again whole")
+        check(complete and len(rows) == 120 and float(rows[0]["t_s"]) == 0.0, "reconnect: the run done again whole")
     return finish("capture live CLI")
 
 
