@@ -41,8 +41,32 @@ SVG_NS = "{http://www.w3.org/2000/svg}"
 
 # --- PNG ----------------------------------------------------------------------
 
+# Decoded PNGs by (path, inode, size, mtime): a script that checks one file
+# more than once (check_png, then its colours) decodes it once.
+_PNG_CACHE = {}
+
+
 def decode_png(path):
-    """Returns (width, height, rows) with rows a list of bytes, RGB(A) 8-bit."""
+    """Returns (width, height, bpp, rows) with rows a list of bytes, RGB(A) 8-bit."""
+    st = os.stat(path)
+    key = (os.path.abspath(path), st.st_ino, st.st_size, st.st_mtime_ns)
+    if key not in _PNG_CACHE:
+        _PNG_CACHE[key] = _decode_png(path)
+    width, height, bpp, rows = _PNG_CACHE[key]
+    return width, height, bpp, list(rows)
+
+
+def _add_bytes(x, y):
+    """x + y mod 256 in each byte of two equal-length byte strings (as one
+    big-integer add with the carries between bytes cut off)."""
+    n = len(x)
+    a, b = int.from_bytes(x, "little"), int.from_bytes(y, "little")
+    low7 = int.from_bytes(b"\x7f" * n, "little")
+    high = int.from_bytes(b"\x80" * n, "little")
+    return bytearray((((a & low7) + (b & low7)) ^ ((a ^ b) & high)).to_bytes(n, "little"))
+
+
+def _decode_png(path):
     with open(path, "rb") as f:
         data = f.read()
     check(data[:8] == b"\x89PNG\r\n\x1a\n", f"{path}: not a PNG signature")
@@ -69,27 +93,32 @@ def decode_png(path):
     stride = width * bpp
     check(len(raw) == height * (stride + 1), f"{path}: image data has {len(raw)} bytes, expected "
           f"{height * (stride + 1)}")
+    # The five row filters (PNG spec 9.2), one loop per filter type.
     rows, prev = [], bytearray(stride)
     for y in range(height):
         ftype = raw[y * (stride + 1)]
         line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b = prev[i]
-            c = prev[i - bpp] if i >= bpp else 0
-            if ftype == 1:
-                line[i] = (line[i] + a) & 255
-            elif ftype == 2:
-                line[i] = (line[i] + b) & 255
-            elif ftype == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif ftype == 4:
+        if ftype == 1:  # Sub
+            for i in range(bpp, stride):
+                line[i] = (line[i] + line[i - bpp]) & 255
+        elif ftype == 2:  # Up
+            line = _add_bytes(line, prev)
+        elif ftype == 3:  # Average
+            for i in range(stride):
+                a = line[i - bpp] if i >= bpp else 0
+                line[i] = (line[i] + (a + prev[i]) // 2) & 255
+        elif ftype == 4:  # Paeth
+            for i in range(stride):
+                b = prev[i]
+                if i >= bpp:
+                    a, c = line[i - bpp], prev[i - bpp]
+                else:
+                    a = c = 0
                 p = a + b - c
                 pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-                line[i] = (line[i] + pred) & 255
-            else:
-                check(ftype == 0, f"{path}: unknown filter {ftype} on row {y}")
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else (b if pb <= pc else c))) & 255
+        else:
+            check(ftype == 0, f"{path}: unknown filter {ftype} on row {y}")
         rows.append(bytes(line))
         prev = line
     return width, height, bpp, rows
