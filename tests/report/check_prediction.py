@@ -94,12 +94,13 @@ def check_bands(pred, ref, what):
 def tinted_pixels(path, rgb, tol=3):
     """The fraction of (sampled) pixels of colour rgb, within tol per channel."""
     width, height, bpp, rows = cf.decode_png(path)
+    r0, g0, b0 = rgb
     hits = total = 0
     for y in range(0, height, 2):
         row = rows[y]
-        for x in range(0, width, 2):
+        for i in range(0, width * bpp, 2 * bpp):
             total += 1
-            if all(abs(row[x * bpp + c] - rgb[c]) <= tol for c in range(3)):
+            if abs(row[i] - r0) <= tol and abs(row[i + 1] - g0) <= tol and abs(row[i + 2] - b0) <= tol:
                 hits += 1
     return hits / total
 
