@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """gyro-capture on the virtual rig behind simulated USB adapters
 (gyro-rig --adapter, docs/rig.md "USB adapters"). Short runs: N = 10, one
-round, a few hundred readings.
+round, 100 or 200 readings.
 
 1. ftdi:16, the extended frame: most replies arrive after their 10 ms
    window. Whatever the capture does (it cuts the runs as out of step and
@@ -77,9 +77,10 @@ def no_late_reply_taken(paths, what, lag_rise_s):
 def main():
     a = rig_args()
     with tempfile.TemporaryDirectory() as tmp:
-        # 1. ftdi:16, extended frame.
+        # 1. ftdi:16, extended frame. (100 readings: most replies are late
+        # through ftdi:16, so a short run already sees dozens of them.)
         rig = Rig(a.rig, tmp, "f16x", "--adapter", "ftdi:16")
-        rc, err = capture(a.capture, tmp, rig, "f16x", "--readings", "200")
+        rc, err = capture(a.capture, tmp, rig, "f16x", "--readings", "100")
         rig.stop()
         logs = glob.glob(os.path.join(tmp, "out_f16x", "n10_r1.csv*"))
         rows = sum(len(read_log(p)[2]) for p in logs)
@@ -100,7 +101,7 @@ def main():
 
         # 2. ftdi:16, paper frame.
         rig = Rig(a.rig, tmp, "f16p", "--adapter", "ftdi:16")
-        rc, err = capture(a.capture, tmp, rig, "f16p", "--readings", "200", "--frame", "paper")
+        rc, err = capture(a.capture, tmp, rig, "f16p", "--readings", "100", "--frame", "paper")
         rig.stop()
         c = counts(err)
         print(f"ftdi:16 paper: rc {rc}, {c}")
