@@ -484,6 +484,10 @@ def stuck_clients(exe):
         dropped = connect(path_b)  # never reads: the daemon drops it
         try:
             check(wait_full([never, stalled]), "the two stopped clients' socket buffers are full")
+            # Another client of b that stops reading: connected now, its
+            # buffer fills while a's exit and the drop below are checked; it
+            # is dropped only ~5 s after it is full, long after b's end.
+            late = connect(path_b)
             t0 = time.monotonic()
             pa.send_signal(signal.SIGTERM)
             got = read_to_eof(stalled, timeout=10)
@@ -507,7 +511,6 @@ def stuck_clients(exe):
             check(ok, "the one that never read: whole lines only")
 
             check(hung_up(dropped, timeout=40), "a client that never reads is dropped once its queue is full")
-            late = connect(path_b)
             check(wait_full([late]), "another stopped client's buffer is full")
             t0 = time.monotonic()
             dev_b.terminate()  # the port vanishes (--reconnect-s 0): the campaign ends
