@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gyro/frame_decoder.h"
+#include "sanitizer_scale.h"
 
 namespace w = gyro::wire;
 
@@ -884,7 +885,9 @@ TEST(FrameDecoder, StationaryStreamWithAGlitchDropsRatherThanGuesses) {
 TEST(FrameDecoder, MegabytesInOneCallOrInPieces) {
   std::mt19937_64 rng(77);
   Stream s;
-  while (s.data.size() < (4u << 20)) {
+  // 4 MiB; 1 MiB under ASan (still ten times the largest random piece).
+  const std::size_t size = gyro::testdata::sanitizer_scaled(std::size_t{4} << 20, 4);
+  while (s.data.size() < size) {
     s.frame(random_frame(rng, kAllKinds));
     if (rng() % 50 == 0) s.junk(random_garbage(rng, 20));
   }

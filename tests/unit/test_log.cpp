@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gyro/log.h"
+#include "sanitizer_scale.h"
 
 namespace {
 
@@ -552,7 +553,9 @@ TEST(LogTest, NumberParserAgreesWithStrtodOnAMillionRandomDecimals) {
     return s;
   };
   std::size_t mismatches = 0;
-  for (int i = 0; i < 1'000'000; ++i) {
+  // A tenth under ASan: about 10,000 of each shape still reach every path.
+  const std::size_t count = gyro::testdata::sanitizer_scaled(1'000'000, 10);
+  for (std::size_t i = 0; i < count; ++i) {
     std::string s;
     if (rng() % 2) s += '-';
     const int shape = static_cast<int>(rng() % 10);
