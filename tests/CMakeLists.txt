@@ -30,7 +30,9 @@ target_precompile_headers(gyro_test_pch PRIVATE
 # build time). A suite whose name ends in "Slow" (TEST(Mpu6050Slow, ...)) is
 # labelled slow instead of unit: a long Monte Carlo or simulated hours, so
 # `ctest -L unit` stays a matter of seconds, and the asan preset skips them
-# (ASan makes them minutes long; dev runs them).
+# (ASan makes them minutes long; dev runs them). A test that is slow under
+# ASan only for the size of its random input keeps running there, smaller
+# (unit/sanitizer_scale.h; dev keeps the full size).
 function(gyro_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
