@@ -9,6 +9,9 @@
 //   --write FILE  write the generated series there and exit (for the peers)
 //   --what adev-octave|adev-decade|fit|all   run one part only (default all)
 //   --threads T   the ADEV's AllanOptions::threads (default 0: one per hardware thread)
+//   --input in-place|const   the ADEV through allan_from_rate_in_place (the buffer
+//                 becomes the angle; default) or allan_from_rate (const input,
+//                 straight from the rate)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -16,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -98,6 +102,7 @@ int main(int argc, char** argv) {
   std::size_t n = 10'000'000;
   std::string data, write, what = "all";
   unsigned threads = 0;
+  bool const_input = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
@@ -111,9 +116,14 @@ int main(int argc, char** argv) {
       what = next();
     else if (a == "--threads")
       threads = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--input" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "in-place" || std::string(argv[i + 1]) == "const"))
+      const_input = next() == "const";
     else {
-      std::fprintf(stderr,
-                   "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART] [--threads T]\n");
+      std::fprintf(
+          stderr,
+          "usage: gyro-bench-allan [--samples N] [--data FILE] [--write FILE] [--what PART] [--threads T]\n"
+          "                         [--input in-place|const]\n");
       return 2;
     }
   }
@@ -146,14 +156,16 @@ int main(int argc, char** argv) {
     double cpu = 0;
     const double s = seconds(
         [&] {
-          auto c = gyro::allan_from_rate_in_place(rate, tau0, o);  // the buffer becomes the angle
+          // In place, the buffer becomes the angle; const, it is only read.
+          auto c = const_input ? gyro::allan_from_rate(std::span<const double>(rate), tau0, o)
+                               : gyro::allan_from_rate_in_place(rate, tau0, o);
           ok = static_cast<bool>(c);
           if (ok) points = c->points.size();
         },
         &cpu);
     if (!ok) return 1;
-    std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu threads=%u peak_rss_mib=%.1f\n", name, s, cpu,
-                points, threads, peak_rss_mib());
+    std::printf("%s seconds=%.4f cpu_seconds=%.4f taus=%zu threads=%u input=%s peak_rss_mib=%.1f\n", name, s,
+                cpu, points, threads, const_input ? "const" : "in-place", peak_rss_mib());
     return 0;
   };
   if (what == "adev-octave" || what == "all")

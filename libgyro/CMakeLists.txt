@@ -30,8 +30,8 @@ gyro_target_warnings(gyro)
 set_source_files_properties(src/sensor_noise.cpp src/mpu6050.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 # The Allan deviation's kernel clones for FMA targets fuse d * d + acc (see
-# adev_kernel.cpp); the baseline build has no FMA, so nothing else changes.
-set_source_files_properties(src/adev_kernel.cpp PROPERTIES
+# adev_simd.h); the baseline build has no FMA, so nothing else changes.
+set_source_files_properties(src/adev_kernel.cpp src/adev_rate_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=fast>")
 
 # --- install: headers, library, CMake package, pkg-config ---------------------

@@ -5,28 +5,14 @@
 #include <algorithm>
 #include <cstring>
 
+#include "adev_simd.h"
 #include "parallel_for.h"
 
 namespace gyro::detail {
 namespace {
 
 // The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 8-wide
-// vectors (GCC/Clang vector extension, two independent accumulators). On
-// x86-64 it is also compiled for x86-64-v3 (AVX2 + FMA) and x86-64-v4
-// (AVX-512) and picked at load time (ifunc), since the project's flags
-// target baseline x86-64; adev_kernel.cpp is compiled with -ffp-contract=fast, so
-// those clones fuse d * d + acc (the baseline has no FMA and is unchanged).
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define GYRO_ALLAN_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-#endif
-#ifndef GYRO_ALLAN_CLONES
-#define GYRO_ALLAN_CLONES
-#endif
-
-typedef double v8d __attribute__((vector_size(64)));  // NOLINT: GNU vector extension
-
+// vectors with two independent accumulators (and the clones of adev_simd.h).
 GYRO_ALLAN_CLONES
 double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
   const double* p1 = p + m;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "adev_kernel.h"
+#include "adev_rate_kernel.h"
 #include "allan_noise_id.h"
 #include "gyro/chi_square.h"
 #include "parallel_for.h"
@@ -17,12 +18,12 @@
 namespace gyro {
 namespace {
 
+using detail::identify_noise;
 using detail::parallel_for;
 using detail::phase_points;
 using detail::Pooled;
 using detail::Segment;
 using detail::thread_count;
-using detail::identify_noise;
 
 Result<void> check_options(const AllanOptions& o) {
   if (o.spacing == TauSpacing::per_decade && (o.per_decade < 1 || o.per_decade > 1000))
@@ -91,9 +92,10 @@ std::string split_note(const AllanCurve& c) {
 }
 
 /// The shared core: segments of phase (or rate already integrated in place,
-/// implicit_zero) inside `base`.
+/// implicit_zero) inside `base`; with rate_direct, segments of rate taken as
+/// they are (adev_rate_kernel.h; implicit_zero must be set too).
 Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool implicit_zero, double tau0_s,
-                           const AllanOptions& options, AllanCurve curve) {
+                           const AllanOptions& options, AllanCurve curve, bool rate_direct = false) {
   curve.tau0_s = tau0_s;
   const std::size_t min_points = 3;
   std::vector<Segment> used;
@@ -120,7 +122,10 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
     return make_error(Errc::too_few_points, fmt::format("{} points allow no averaging time", longest));
 
   std::vector<Pooled> pooled(factors.size());
-  pool_segments(base, used, factors, implicit_zero, options.threads, pooled);
+  if (rate_direct)
+    detail::pool_rate_segments(base, used, factors, tau0_s, options.threads, pooled);
+  else
+    pool_segments(base, used, factors, implicit_zero, options.threads, pooled);
   curve.points.reserve(factors.size());
   for (std::size_t j = 0; j < factors.size(); ++j) {
     if (pooled[j].terms == 0) continue;
@@ -281,6 +286,25 @@ bool integrate_finite_in_place(std::span<double> v, double tau0_s, unsigned thre
   return true;
 }
 
+/// The finite segments of a rate series, read only: one parallel pass of
+/// piece sums when every value is finite (the common case), else the serial
+/// split at each non-finite value.
+std::vector<Segment> finite_segments(std::span<const double> v, unsigned threads, std::size_t& non_finite) {
+  const std::size_t n = v.size();
+  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  std::vector<PieceScan> scans(pieces);
+  parallel_for(pieces, thread_count(threads, pieces / 4), [&](std::size_t q) {
+    scans[q] = scan_piece(v.data() + q * kPiece, std::min(kPiece, n - q * kPiece));
+  });
+  double total = 0;
+  for (const PieceScan& sc : scans) {
+    if (!sc.finite) return split_finite(v, non_finite);
+    total += sc.sum;
+  }
+  if (n == 0) return {};
+  return {Segment{0, n, total}};
+}
+
 }  // namespace
 
 std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions& options) {
@@ -330,8 +354,10 @@ Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0
                                    const AllanOptions& options) {
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
-  std::vector<double> copy(rate_dps.begin(), rate_dps.end());
-  return allan_from_rate_in_place(copy, tau0_s, options);
+  // Straight from the rate (adev_rate_kernel.h): no working copy of the input.
+  AllanCurve curve;
+  std::vector<Segment> segs = finite_segments(rate_dps, options.threads, curve.non_finite);
+  return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve), true);
 }
 
 Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double tau0_s,

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "allan_testdata.h"
-#include "reference_csv.h"
 #include "gyro/allan.h"
 #include "gyro/noise_terms.h"
+#include "reference_csv.h"
 
 namespace {
 
@@ -67,16 +67,6 @@ TEST(Allan, AngleSeriesMatchesAllantoolsOadevPhase) {
   expect_matches_reference(*curve, "angle");
 }
 
-TEST(Allan, InPlaceEqualsCopying) {
-  auto rate = gyro::testdata::rate_series(5000, 3, 0.07, 1e-4);
-  auto copy = gyro::allan_from_rate(rate, 0.01);
-  auto in_place = gyro::allan_from_rate_in_place(rate, 0.01);
-  ASSERT_TRUE(copy && in_place);
-  ASSERT_EQ(copy->points.size(), in_place->points.size());
-  for (std::size_t i = 0; i < copy->points.size(); ++i)
-    EXPECT_EQ(copy->points[i].adev_dps, in_place->points[i].adev_dps);
-}
-
 /// The overlapping ADEV of a rate series by the textbook formula, in long
 /// double: integrate (mean removed, x_0 = 0), then sum the squared second
 /// differences of each m directly. The reference for series long enough to
@@ -100,6 +90,100 @@ std::vector<long double> direct_oadev(const std::vector<double>& rate, double ta
     out.push_back(std::sqrt(sum / (2.0L * static_cast<long double>(terms))) / tau);
   }
   return out;
+}
+
+/// A flicker-like rate (bias instability): 1.1 deg/s plus five AR(1)
+/// processes whose time constants are a decade apart and whose variances are
+/// equal, a sum whose PSD is close to 1/f over those decades, plus white.
+std::vector<double> flicker_like_series(std::size_t n, std::uint64_t seed) {
+  gyro::testdata::SplitMix g(seed);
+  double state[5] = {0, 0, 0, 0, 0};
+  std::vector<double> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double v = 1.1 + 0.01 * g.normal();
+    double tc = 3.0;
+    for (double& s : state) {
+      const double a = std::exp(-1.0 / tc);
+      s = a * s + std::sqrt(1.0 - a * a) * 0.02 * g.normal();
+      v += s;
+      tc *= 10.0;
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+/// allan_from_rate (const input, straight from the rate) against the phase
+/// kernel of allan_from_rate_in_place on a copy: the same taus, terms, noise
+/// types and EDF, the deviations and intervals equal to rounding.
+void expect_const_matches_in_place(const std::vector<double>& rate, const AllanOptions& o,
+                                   const std::string& what) {
+  auto direct = gyro::allan_from_rate(rate, 0.005, o);
+  auto copy = rate;
+  auto phase = gyro::allan_from_rate_in_place(copy, 0.005, o);
+  ASSERT_TRUE(direct && phase) << what;
+  EXPECT_EQ(direct->segments, phase->segments) << what;
+  EXPECT_EQ(direct->samples_used, phase->samples_used) << what;
+  EXPECT_EQ(direct->non_finite, phase->non_finite) << what;
+  EXPECT_EQ(direct->notes, phase->notes) << what;
+  ASSERT_EQ(direct->points.size(), phase->points.size()) << what;
+  ASSERT_GT(direct->points.size(), 10u) << what;
+  for (std::size_t i = 0; i < phase->points.size(); ++i) {
+    const auto& d = direct->points[i];
+    const auto& p = phase->points[i];
+    EXPECT_EQ(d.m, p.m) << what;
+    EXPECT_EQ(d.tau_s, p.tau_s) << what;
+    EXPECT_EQ(d.terms, p.terms) << what << " m=" << p.m;
+    EXPECT_EQ(d.noise, p.noise) << what << " m=" << p.m;
+    EXPECT_EQ(d.edf, p.edf) << what << " m=" << p.m;
+    EXPECT_NEAR(d.adev_dps / p.adev_dps, 1.0, 1e-9) << what << " m=" << p.m;
+    EXPECT_NEAR(d.ci_low_dps / p.ci_low_dps, 1.0, 1e-9) << what << " m=" << p.m;
+    EXPECT_NEAR(d.ci_high_dps / p.ci_high_dps, 1.0, 1e-9) << what << " m=" << p.m;
+  }
+}
+
+TEST(Allan, ConstRateAgreesWithThePhaseKernel) {
+  AllanOptions all;
+  all.spacing = gyro::TauSpacing::all;  // every m, including those between the kernels' block sizes
+  AllanOptions decade;                  // 20 per decade, noise types identified from the curve
+  expect_const_matches_in_place(gyro::testdata::rate_series(3000, 3, 0.07, 0.0), all, "white, every m");
+  expect_const_matches_in_place(gyro::testdata::rate_series(50000, 4, 0.07, 0.0), decade, "white");
+  expect_const_matches_in_place(gyro::testdata::rate_series(50000, 5, 0.0, 1e-3), decade, "random walk");
+  expect_const_matches_in_place(gyro::testdata::rate_series(50000, 6, 0.07, 1e-4), decade, "white + walk");
+  expect_const_matches_in_place(flicker_like_series(50000, 7), decade, "flicker-like");
+  auto offset = gyro::testdata::rate_series(50000, 8, 0.01, 0.0);
+  for (double& v : offset) v += 20.0;
+  expect_const_matches_in_place(offset, decade, "white on 20 deg/s");
+  // Segments (NaN) of lengths that leave partial blocks and checkpoints.
+  auto split = gyro::testdata::rate_series(40000, 9, 0.07, 1e-4);
+  split[3] = std::numeric_limits<double>::quiet_NaN();
+  split[12345] = std::numeric_limits<double>::infinity();
+  split[12346] = std::numeric_limits<double>::quiet_NaN();
+  expect_const_matches_in_place(split, decade, "split at NaN");
+}
+
+TEST(Allan, ConstRateKeepsALargeOffsetOutOfTheSums) {
+  // On 250 deg/s the phase kernel's angle is ~10^4 times its second
+  // differences and it loses ~1e-9; straight from the rate, neighbours are
+  // subtracted first and the offset cancels exactly.
+  auto rate = gyro::testdata::rate_series(50000, 8, 0.01, 0.0);
+  for (double& v : rate) v += 250.0;
+  auto curve = gyro::allan_from_rate(rate, 0.005);
+  ASSERT_TRUE(curve) << curve.error().message;
+  std::vector<std::uint64_t> ms;
+  for (const auto& p : curve->points) ms.push_back(p.m);
+  const auto ref = direct_oadev(rate, 0.005, ms);
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    EXPECT_NEAR(curve->points[i].adev_dps / static_cast<double>(ref[i]), 1.0, 1e-13) << "m=" << ms[i];
+}
+
+TEST(Allan, ConstRateAgreesWithThePhaseKernelOnLongSeries) {
+  // Several work chunks (131072 terms) and m with 2m across them.
+  AllanOptions octave;
+  octave.spacing = gyro::TauSpacing::octave;
+  expect_const_matches_in_place(gyro::testdata::rate_series(300001, 10, 0.07, 1e-4), octave, "long");
+  expect_const_matches_in_place(flicker_like_series(300001, 11), octave, "long flicker-like");
 }
 
 // 5 groups of 4 pieces, a partial group, two chunks, and taus whose 2m

@@ -44,7 +44,14 @@
 // are added in order: the same curve for any thread count on a machine; the
 // FMA clones round differently from the baseline in the last bits). A
 // NaN-free rate series is integrated in place the same way, in two parallel
-// passes. Its speed is measured in bench/allan.md.
+// passes. A const rate series (allan_from_rate) is not integrated at all:
+// each second difference is tau0 (W_{i+m} - W_i) with W the m-sample window
+// sums of the rate, advanced one sample at a time (four factors side by side
+// in 8-wide vectors) and restarted every 2048 terms from checkpoints of the
+// running sum (one per 128 samples, under 1 % of the input), so no working
+// copy of the input is made; it agrees with the in-place curve to rounding
+// (~1e-12 relative, not bit for bit), and on a rate with a large offset it
+// is the more exact of the two. Their speed is measured in bench/allan.md.
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
@@ -135,16 +142,18 @@ struct AllanCurve {
 };
 
 /// Allan deviation of a rate series (deg/s) sampled every `tau0_s` seconds.
-/// NaN/inf values are dropped and split the series. Fails with
+/// NaN/inf values are dropped and split the series. The input is only read:
+/// besides the curve, the memory used is under 1 % of the input's size (the
+/// checkpoints). Fails with
 /// invalid_argument (tau0_s not finite and > 0, bad options) or
 /// too_few_points (no segment with at least 2 finite samples).
 Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0_s,
                                    const AllanOptions& options = {});
 
-/// The same without a copy of the input: `rate_dps` is overwritten with its
-/// integral (the angle, deg, less x_0 = 0) so that peak memory stays at the
-/// input's size. After the call the buffer's content is unspecified. Same
-/// failures as allan_from_rate.
+/// The same through the phase: `rate_dps` is overwritten with its integral
+/// (the angle, deg, less x_0 = 0) and the phase kernel is applied, which is
+/// ~1.3-1.5x faster than allan_from_rate (bench/allan.md). After the call the
+/// buffer's content is unspecified. Same failures as allan_from_rate.
 Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double tau0_s,
                                             const AllanOptions& options = {});
 
