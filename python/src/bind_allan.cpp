@@ -135,10 +135,11 @@ py::dict allan(py::object rate_obj, double tau0_s, const std::string& taus, doub
   gyro::Result<gyro::AllanCurve> curve = gyro::make_error(gyro::Errc::invalid_argument, "");
   {
     py::gil_scoped_release unlocked;
-    // A converted copy is ours to overwrite, so it is integrated in place:
-    // one conversion, no second array. The caller's own buffer only with
-    // overwrite=True; otherwise libgyro integrates into a working copy.
-    if (overwrite || !rate.borrowed()) {
+    // Without overwrite, libgyro reads the rate as it is (no work array of
+    // its size), the caller's array or the one converted copy alike, so the
+    // curve does not depend on how the values were passed. With overwrite,
+    // the caller's buffer becomes the integral (the phase kernel, faster).
+    if (overwrite) {
       curve = gyro::allan_from_rate_in_place(rate.mutable_span(), tau0_s, opt);
     } else {
       curve = gyro::allan_from_rate(rate.span(), tau0_s, opt);
@@ -277,17 +278,18 @@ void bind_allan(py::module_& m) {
   const std::string allan_doc =
       std::string(R"(Overlapping Allan deviation of a rate series (deg/s) sampled every tau0_s s.
 
-The rate is integrated to angle as allantools' frequency2phase does, then
-the overlapping estimator of NIST SP 1065 (allantools' oadev) is applied;
-the result is in deg/s, with chi-squared confidence intervals and EDFs.
+The overlapping estimator of NIST SP 1065 (allantools' oadev on the rate
+integrated as its frequency2phase does), taken straight from the rate's
+m-sample window sums; the result is in deg/s, with chi-squared confidence
+intervals and EDFs.
 
-Memory: a C-contiguous float64 array is read where it is, without a copy
-of the input; the integral needs one working array of the same size,
-which libgyro allocates. With ``overwrite=True`` (a writable array) the
-integral is written over the caller's array instead (no allocation; its
-content afterwards is unspecified). Any other input (a list, float32,
-a strided view) is converted once to a new float64 array, which is then
-integrated in place: still one array, never two.
+Memory: a C-contiguous float64 array is read where it is, and nothing of
+its size is allocated (libgyro keeps one checkpoint per 128 samples). Any
+other input (a list, float32, a strided view) is converted once to a new
+float64 array, read the same way. With ``overwrite=True`` (a writable
+array) the rate is integrated to angle in the array itself and the phase
+kernel is used instead: ~1.3-1.5x faster, its content afterwards
+unspecified; the two curves agree to ~1e-12 relative, not bit for bit.
 
 Raises InvalidArgument (tau0_s not > 0, bad options, not numbers, not
 1-D), TooFewPoints (no stretch of 2 finite samples).)") +

@@ -64,11 +64,21 @@ def test_allan_reads_the_callers_array_and_leaves_it_alone(rate):
     np.testing.assert_array_equal(a["curve"]["adev_dps"], c["curve"]["adev_dps"])
 
 
+def expect_same_curve_to_rounding(a, b):
+    """The curve straight from the rate against the phase kernel's: the same
+    taus, terms, noise types and EDF, the deviations to rounding."""
+    for key in ("tau_s", "m", "edf", "terms"):
+        np.testing.assert_array_equal(a["curve"][key], b["curve"][key], err_msg=key)
+    assert a["curve"]["noise"] == b["curve"]["noise"]
+    for key in ("adev_dps", "ci_low_dps", "ci_high_dps"):
+        np.testing.assert_allclose(a["curve"][key], b["curve"][key], rtol=1e-9, atol=0, err_msg=key)
+
+
 def test_allan_overwrite_integrates_in_the_callers_array(rate):
     x = rate.copy()
     a = gyrodrift.allan(rate, TAU0)
     b = gyrodrift.allan(x, TAU0, overwrite=True)
-    np.testing.assert_array_equal(a["curve"]["adev_dps"], b["curve"]["adev_dps"])
+    expect_same_curve_to_rounding(a, b)
     assert not np.array_equal(x, rate), "overwrite=True should have used the array as its work space"
     ro = rate.copy()
     ro.setflags(write=False)
@@ -123,7 +133,10 @@ def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
     write_rate_stream(path, rate_series(N, 11, 0.07, 2e-4))
     want = gyro_report("allan", path)
     s = gyrodrift.read_rate_stream(path)
-    got = gyrodrift.allan(s["rate_dps"], want["tau0_s"])
+    # gyro-report integrates its own buffer in place, as overwrite=True does:
+    # exactly its numbers. Read as it is (the default), to rounding.
+    expect_same_curve_to_rounding(gyrodrift.allan(s["rate_dps"], want["tau0_s"]), want)
+    got = gyrodrift.allan(s["rate_dps"].copy(), want["tau0_s"], overwrite=True)
     for key in ("tau_s", "m", "adev_dps", "ci_low_dps", "ci_high_dps", "edf", "terms"):
         np.testing.assert_array_equal(got["curve"][key], want["curve"][key], err_msg=key)
     assert got["curve"]["noise"] == want["curve"]["noise"]
