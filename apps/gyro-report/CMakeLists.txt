@@ -29,7 +29,6 @@ add_library(gyro_report_core STATIC
   recommend_command.cpp
   replay_protocol_command.cpp
   report_command.cpp
-  stillness.cpp
   subcommand_util.cpp
   svg_markup.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

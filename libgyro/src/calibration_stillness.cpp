@@ -1,11 +1,12 @@
-#include "stillness.h"
+// Calibration stillness per run against its condition (gyro/calibration_stillness.h).
+#include "gyro/calibration_stillness.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-namespace gyro::report {
+namespace gyro {
 
 namespace {
 
@@ -85,4 +86,4 @@ std::string stillness_rule_text() {
       kStillnessRatio, kStillnessMinSamples);
 }
 
-}  // namespace gyro::report
+}  // namespace gyro
