@@ -37,12 +37,16 @@ def paths_bag(paths, npartitions=None):
 
 def _fit(path, target_deg):
     fit = gyrodrift.fit_run(path, target_deg)
-    del fit["metadata"]  # not needed by the reduction: less to send back
+    # Of the metadata the reduction needs only the calibration stillness
+    # (the report's stillness keys): less to send back.
+    metadata = fit.pop("metadata")
+    if "stillness_sd_dps" in metadata:
+        fit["metadata"] = {"stillness_sd_dps": metadata["stillness_sd_dps"]}
     return fit
 
 
 def fit_bag(paths, target_deg=0.0, npartitions=None):
-    """A bag of fit_run results (without their metadata), one per log."""
+    """A bag of fit_run results (of their metadata only the stillness), one per log."""
     return paths_bag(paths, npartitions).map(_fit, target_deg)
 
 
@@ -72,4 +76,13 @@ def campaign_report(paths, target_deg=0.0, npartitions=None):
         # from those two conditions' runs, as the single process makes it.
         ends = [dict(r, samples=c["samples"]) for c in (conditions[0], conditions[-1]) for r in c["runs"]]
         report["reduction"] = gyrodrift.aggregate(ends)["reduction"]
+    if any("stillness_sd_dps" in r for c in conditions for r in c["runs"]):
+        # Each run is judged against its own N only, as the conditions were
+        # aggregated; the keys go on every run and the summary is of all.
+        for c in conditions:
+            for r in c["runs"]:
+                if "stillness_sd_dps" not in r:
+                    r.update(stillness_sd_dps=None, stillness_ratio=None, moving_calibration=False)
+        runs = [dict(r, samples=c["samples"]) for c in conditions for r in c["runs"]]
+        report["stillness"] = gyrodrift.aggregate(runs)["stillness"]
     return report

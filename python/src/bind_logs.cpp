@@ -15,6 +15,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "gyro/aggregate.h"
+#include "gyro/calibration_stillness.h"
 #include "gyro/campaign.h"
 #include "gyro/fit.h"
 #include "gyro/log.h"
@@ -95,7 +96,8 @@ py::dict other_columns(const std::filesystem::path& path, const gyro::LogInfo& i
     warnings.append(to_str("other columns not read: their rows do not line up with t_s and yaw_deg"));
     return out;
   }
-  for (std::size_t k = 0; k < values.size(); ++k) out[to_str(layout.rate_columns[k])] = to_numpy(std::move(values[k]));
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out[to_str(layout.rate_columns[k])] = to_numpy(std::move(values[k]));
   return out;
 }
 
@@ -265,16 +267,46 @@ py::dict coefficients_dict(const gyro::Coefficients& c) {
   return d;
 }
 
+/// A run's calibration stillness as gyro-report reads it: its own
+/// "stillness_sd_dps" (a number or None), else its metadata's
+/// `# stillness_sd_dps:` (fit_run's "metadata"); none when neither is a number.
+std::optional<double> stillness_of(py::handle item, std::size_t index) {
+  if (item.contains("stillness_sd_dps")) {
+    const py::object v = item["stillness_sd_dps"];
+    if (v.is_none()) return std::nullopt;
+    try {
+      return v.cast<double>();
+    } catch (py::cast_error&) {
+      raise_invalid("runs[" + std::to_string(index) + "]: stillness_sd_dps must be a number or None");
+    }
+  }
+  if (item.contains("metadata")) {
+    const py::object md = item["metadata"];
+    if (py::hasattr(md, "get")) {
+      const py::object v = md.attr("get")("stillness_sd_dps");
+      if (py::isinstance<py::str>(v)) return gyro::parse_log_number(v.cast<std::string>());
+    }
+  }
+  return std::nullopt;
+}
+
 py::dict aggregate(py::iterable runs_obj) {
   std::vector<gyro::RunFit> runs;
+  std::vector<gyro::RunStillness> stillness;
   std::set<std::string> labels;  // sources made up for runs without one: not in the output
   for (py::handle item : runs_obj) {
     const bool has_source = item.contains("source") && !item["source"].is_none();
     runs.push_back(run_from(item, runs.size()));
     if (!has_source) labels.insert(runs.back().source);
+    const gyro::RunFit& r = runs.back();
+    stillness.push_back(
+        gyro::RunStillness{r.samples, r.round, r.source, stillness_of(item, runs.size() - 1)});
   }
   auto campaign = gyro::build_campaign(runs);
   if (!campaign) raise(campaign.error());
+  // gyro-report's stillness keys, only when some run has a stillness.
+  const gyro::StillnessReview review = gyro::review_stillness(stillness);
+  auto or_none = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); };
   // The JSON contract of docs/formats.md: the same keys, the same nesting.
   py::list conditions;
   for (const gyro::Condition& c : campaign->conditions) {
@@ -289,6 +321,12 @@ py::dict aggregate(py::iterable runs_obj) {
       rd["slope"] = r.slope_dps;
       rd["r2"] = r.r2;
       if (!labels.contains(r.source)) rd["source"] = to_str(r.source);
+      if (review.any_stillness) {
+        const gyro::StillnessVerdict* v = review.find(c.samples, r.round);
+        rd["stillness_sd_dps"] = or_none(v ? v->sd_dps : std::nullopt);
+        rd["stillness_ratio"] = or_none(v ? v->ratio : std::nullopt);
+        rd["moving_calibration"] = v != nullptr && v->flagged;
+      }
       rl.append(rd);
     }
     cd["runs"] = rl;
@@ -310,6 +348,26 @@ py::dict aggregate(py::iterable runs_obj) {
     red["average_slope_percent"] = campaign->reduction->average_slope_percent;
     red["max_slope_percent"] = campaign->reduction->max_slope_percent;
     d["reduction"] = red;
+  }
+  if (review.any_stillness) {
+    py::list flagged;
+    for (const gyro::StillnessVerdict* v : review.flagged()) {
+      py::dict f;
+      f["samples"] = v->samples;
+      f["round"] = v->round;
+      flagged.append(f);
+    }
+    py::dict st;
+    // As gyro-report's JSON writes it: a whole number as an integer (3, not 3.0).
+    if (std::floor(gyro::kStillnessRatio) == gyro::kStillnessRatio) {
+      st["ratio_threshold"] = static_cast<long>(gyro::kStillnessRatio);
+    } else {
+      st["ratio_threshold"] = gyro::kStillnessRatio;
+    }
+    st["min_samples"] = gyro::kStillnessMinSamples;
+    st["rule"] = gyro::stillness_rule_text();
+    st["flagged"] = flagged;
+    d["stillness"] = st;
   }
   return d;
 }
@@ -405,7 +463,13 @@ Raises as read_log, and TooFewPoints for a log with fewer than 2 rows.)");
 ``runs`` (sorted by round), ``average`` and ``standard_error`` (None with
 one run) of intercept, slope and r2, and ``max_slope``; and ``reduction``
 (from_samples, to_samples, average_slope_percent, max_slope_percent),
-absent with one condition.
+absent with one condition. When some run has a calibration stillness (its
+``stillness_sd_dps``, or its metadata's, as fit_run gives it), every run
+also has ``stillness_sd_dps``, ``stillness_ratio`` and
+``moving_calibration`` and there is a ``stillness`` dict (ratio_threshold,
+min_samples, rule, flagged), as in gyro-report's JSON: a run whose
+stillness is >= 3 x the median of its N's other runs is flagged, never
+dropped.
 
 Raises TooFewPoints (no runs), InvalidArgument (samples or round < 1, a
 non-finite coefficient, a missing key), DuplicateRun (two runs with the

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import gyrodrift
-from conftest import write_log
+from conftest import FIXTURES, write_log
 
 distributed = pytest.importorskip("distributed", reason="python3-distributed is not installed")
 import gyrodrift.dask  # noqa: E402  (needs dask)
@@ -50,6 +50,18 @@ def test_the_default_scheduler_and_a_bag_of_paths(logs):
     paths = gyrodrift.collect_logs(logs / "n10") + gyrodrift.collect_logs(logs / "n1000")
     got = gyrodrift.dask.campaign_report(db.from_sequence(paths, npartitions=3))
     assert got == gyrodrift.campaign_report(paths)
+
+
+def test_the_stillness_keys_are_the_single_process_ones(logs):
+    # The stillness fixtures (N = 10 and 100, one moved calibration) and the
+    # generated N = 50 logs, which have no stillness: their runs get the keys
+    # too, as null.
+    paths = gyrodrift.collect_logs(FIXTURES / "stillness") + gyrodrift.collect_logs(logs / "n50")
+    want = gyrodrift.campaign_report(paths)
+    assert want["stillness"]["flagged"] == [{"samples": 100, "round": 3}]
+    n50 = [c for c in want["conditions"] if c["samples"] == 50][0]
+    assert n50["runs"][0]["stillness_sd_dps"] is None and not n50["runs"][0]["moving_calibration"]
+    assert gyrodrift.dask.campaign_report(paths, npartitions=3) == want
 
 
 def test_a_bad_log_raises_its_error_on_the_client(logs, tmp_path):

@@ -158,6 +158,36 @@ def test_aggregate_of_fit_runs_is_gyro_report_json_exactly(gyro_report):
     close_tree(relative_sources(got, FIXTURES), relative_sources(want, FIXTURES), rel=0)
 
 
+def test_campaign_report_with_a_moving_calibration_has_gyro_reports_stillness_keys(gyro_report):
+    # tests/fixtures/stillness: N = 100 round 3 calibrated while the sensor moved.
+    want = gyro_report(FIXTURES / "stillness")
+    got = gyrodrift.campaign_report(FIXTURES / "stillness")
+    assert "stillness" in want and want["stillness"]["flagged"] == [{"samples": 100, "round": 3}]
+    close_tree(relative_sources(got, FIXTURES), relative_sources(want, FIXTURES), rel=0)
+    moved = [r for c in got["conditions"] if c["samples"] == 100 for r in c["runs"] if r["round"] == 3][0]
+    assert moved["moving_calibration"] and moved["stillness_ratio"] >= 3
+
+
+def test_aggregate_takes_a_given_stillness_and_has_no_stillness_keys_without_one():
+    runs = [{"samples": 20, "round": r, "intercept": 0.0, "slope": 0.001 * r, "r2": 0.9,
+             "stillness_sd_dps": sd} for r, sd in enumerate([0.07, 0.08, 0.5, None], start=1)]
+    got = gyrodrift.aggregate(runs)
+    rows = got["conditions"][0]["runs"]
+    assert [r["moving_calibration"] for r in rows] == [False, False, True, False]
+    # Run 3 against the median of the others that have one: (0.07 + 0.08) / 2.
+    assert math.isclose(rows[2]["stillness_ratio"], 0.5 / 0.075, rel_tol=1e-15)
+    assert rows[3]["stillness_sd_dps"] is None and rows[3]["stillness_ratio"] is None
+    assert got["stillness"]["flagged"] == [{"samples": 20, "round": 3}]
+    assert got["stillness"]["ratio_threshold"] == 3 and got["stillness"]["min_samples"] == 10
+    assert "3 x the median" in got["stillness"]["rule"]
+    for r in runs:
+        del r["stillness_sd_dps"]
+    plain = gyrodrift.aggregate(runs)
+    assert "stillness" not in plain and "moving_calibration" not in plain["conditions"][0]["runs"][0]
+    with pytest.raises(gyrodrift.InvalidArgument, match="stillness_sd_dps must be a number"):
+        gyrodrift.aggregate([dict(runs[0], stillness_sd_dps="still")])
+
+
 def test_aggregate_of_given_coefficients_has_no_points_or_source():
     runs = [{"samples": 10, "round": r, "intercept": 0.01 * r, "slope": s, "r2": 0.99}
             for r, s in enumerate([0.0048, 0.0074, 0.0092, 0.0755, 0.0020], start=1)]
