@@ -30,7 +30,6 @@ add_library(gyro_report_core STATIC
   recommend_command.cpp
   replay_protocol_command.cpp
   report_command.cpp
-  stillness.cpp
   subcommand_util.cpp
   svg_markup.cpp
   temp_command.cpp)
