@@ -1,0 +1,207 @@
+// test_filter_bend.cpp: the tau below which the DLPF bends the Allan curve
+// (gyro/filter_bend.h) against the exact ADEV of the sensor model's filter
+// as a stream samples it, and against long series through the model
+// (SensorNoise) at every DLPF setting; the check that tells a fit of a bent
+// curve without the filter's bandwidth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "gyro/allan.h"
+#include "gyro/filter_bend.h"
+#include "gyro/noise_terms.h"
+#include "gyro/sensor_noise.h"
+
+namespace {
+
+using gyro::NoiseTerm;
+
+std::size_t idx(NoiseTerm t) { return static_cast<std::size_t>(t); }
+
+/// The model's filter as gyro/sensor_noise.h runs it: y += (1 - a)(x - y)
+/// at the gyro's internal rate, a = exp(-2 pi corner / fs), corner 2B/pi.
+struct ModelFilter {
+  double bandwidth_hz;
+  double internal_hz;
+  [[nodiscard]] double alpha() const {
+    return std::exp(-2.0 * std::numbers::pi * (2.0 * bandwidth_hz / std::numbers::pi) / internal_hz);
+  }
+};
+
+ModelFilter model_filter(std::uint8_t cfg) {
+  return {gyro::dlpf_bandwidth_hz(cfg), (cfg == 0 || cfg == 7) ? 8000.0 : 1000.0};
+}
+
+/// The exact Allan variance of an AR(1) series (autocorrelation phi^|j|,
+/// unit variance) averaged over m samples, written out from its definition:
+/// Var(mean of m) - Cov(two adjacent means).
+double ar1_avar(double phi, std::uint64_t m) {
+  const auto md = static_cast<double>(m);
+  double v = md, c = 0.0, p = 1.0;
+  for (std::uint64_t j = 1; j < 2 * m; ++j) {
+    p *= phi;
+    const auto jd = static_cast<double>(j);
+    if (j < m) v += 2.0 * (md - jd) * p;
+    c += (md - std::abs(md - jd)) * p;
+  }
+  return (v - c) / (md * md);
+}
+
+TEST(FilterBend, TimeConstantAndTheBoundScaleAsOneOverTheBandwidth) {
+  EXPECT_DOUBLE_EQ(gyro::first_order_time_constant_s(98.0), 1.0 / 392.0);
+  // Setup: the bound at 2 % for the firmware's 98 Hz (docs/allan.md).
+  const double b98 = gyro::filter_bend_tau_s(98.0);
+  EXPECT_NEAR(b98, 0.0966, 0.0005);
+  EXPECT_NEAR(gyro::filter_bend_tau_s(9.8), 10.0 * b98, 1e-9);
+  // At the bound the ratio is 1 - tolerance; the asymptote 1 - 3T/(4 tau) is close.
+  EXPECT_NEAR(gyro::filtered_white_adev_ratio(b98, 98.0), 0.98, 1e-9);
+  EXPECT_NEAR(1.0 - 3.0 / (4.0 * 392.0 * b98), 0.98, 0.001);
+  EXPECT_TRUE(std::isnan(gyro::filter_bend_tau_s(0.0)));
+  EXPECT_TRUE(std::isnan(gyro::filter_bend_tau_s(98.0, 1.5)));
+  EXPECT_TRUE(std::isnan(gyro::filtered_white_adev_ratio(-1.0, 98.0)));
+  // Flat start: for tau << T the ratio is sqrt(tau / 3T).
+  const double t = gyro::first_order_time_constant_s(98.0);
+  EXPECT_NEAR(gyro::filtered_white_adev_ratio(1e-6 * t, 98.0), std::sqrt(1e-6 / 3.0), 1e-8);
+}
+
+TEST(FilterBend, BoundHoldsForTheModelsFilterAsAStreamSamplesItAtEveryDlpfSetting) {
+  // For every DLPF_CFG and stream interval 1, 2 and 5 ms: the exact ADEV of
+  // the model's discrete filter read every tau0 is within 2 % of its own
+  // white asymptote (s^2 L / m, L = sum of the autocorrelation) at every tau
+  // from the bound up, and where the bound is above tau0 the continuous form
+  // has bent more than 2 % at half the bound (the bound is not loose).
+  for (std::uint8_t cfg = 0; cfg < 8; ++cfg) {
+    const ModelFilter f = model_filter(cfg);
+    const double bound = gyro::filter_bend_tau_s(f.bandwidth_hz);
+    for (const double tau0 : {0.001, 0.002, 0.005}) {
+      const auto k = static_cast<int>(std::lround(tau0 * f.internal_hz));
+      const double phi = std::pow(f.alpha(), k);
+      const double l = (1.0 + phi) / (1.0 - phi);
+      const auto m0 = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(bound / tau0 - 1e-9)));
+      for (const std::uint64_t m : {m0, m0 + 1, m0 + 3, 2 * m0, 5 * m0, 20 * m0}) {
+        const double ratio = std::sqrt(ar1_avar(phi, m) / (l / static_cast<double>(m)));
+        EXPECT_GE(ratio, 1.0 - gyro::kFilterBendTolerance - 1e-3)
+            << "DLPF_CFG " << int(cfg) << ", tau0 " << tau0 << ", m " << m;
+        EXPECT_LE(ratio, 1.0 + 1e-9);
+      }
+      // The white level of the samples: the point-sampling factor.
+      const double sd2 = 2.0 * f.bandwidth_hz;  // sample variance per N^2 (gyro::white_sd_dps)
+      EXPECT_NEAR(std::sqrt(sd2 * tau0 * l), gyro::point_sampled_white_factor(f.bandwidth_hz, tau0), 0.01)
+          << "DLPF_CFG " << int(cfg) << ", tau0 " << tau0;
+    }
+    EXPECT_LT(gyro::filtered_white_adev_ratio(0.5 * bound, f.bandwidth_hz), 1.0 - gyro::kFilterBendTolerance);
+  }
+  EXPECT_NEAR(gyro::point_sampled_white_factor(98.0, 0.005), 1.141, 0.002);
+}
+
+/// `seconds` of the default model's Z axis read every tau0 through DLPF_CFG `cfg`.
+std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, std::uint64_t seed) {
+  gyro::SensorNoise s(gyro::SensorConfig{}, seed);
+  s.set_dlpf(cfg);
+  const auto n = static_cast<std::size_t>(seconds / tau0);
+  const auto step_ns = static_cast<std::uint64_t>(std::llround(tau0 * 1e9));
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.advance_to_ns((i + 1) * step_ns);
+    out[i] = s.measured_dps(2);
+  }
+  return out;
+}
+
+TEST(FilterBend, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevelAboveTheBound) {
+  // Setup: the default sensor model (white noise, the Gauss-Markov bias,
+  // the rate random walk) through each DLPF, read every 1 ms, 600 s (longer
+  // where the bound is high). Where the white level at the bound stands 3
+  // times above the bias instability (DLPF_CFG 0, 1, 2, 7), the taus above
+  // the bound show it; below that (42 Hz and slower) the bound falls where
+  // the instability already hides the white noise, and no window reads N
+  // (docs/allan.md).
+  const gyro::SensorConfig model;
+  const double tau0 = 0.001;
+  int checked = 0;
+  for (std::uint8_t cfg = 0; cfg < 8; ++cfg) {
+    const double bw = gyro::dlpf_bandwidth_hz(cfg);
+    const double bound = gyro::filter_bend_tau_s(bw);
+    const double want = model.noise_density_dps_rthz * gyro::point_sampled_white_factor(bw, tau0);
+    const auto rate = model_stream(cfg, tau0, std::max(600.0, 300.0 * bound), 100 + cfg);
+    auto curve = gyro::allan_from_rate(rate, tau0);
+    ASSERT_TRUE(curve);
+    // Act: fit from the bound up.
+    gyro::NoiseFitOptions opt;
+    opt.tau_min_s = bound;
+    auto fit = gyro::fit_noise_terms(curve->points, opt);
+    ASSERT_TRUE(fit) << fit.error().message;
+    // Check: the check passes; N within 5 % of the samples' white level
+    // where the window can see it.
+    EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, opt).reliable) << "DLPF_CFG " << int(cfg);
+    if (want / std::sqrt(bound) > 3.0 * model.bias_instability_dps) {
+      ++checked;
+      EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05) << "DLPF_CFG " << int(cfg);
+    }
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+TEST(FilterBend, TheDefaultModelAt1msGivesItsTermsAboveTheBoundAndAMarkBelowIt) {
+  // Setup: the rig's default sensor (white 0.005, Gauss-Markov bias 0.004
+  // deg/s over 30 s, rate random walk) behind the firmware's 98 Hz, 120 s at
+  // 1 ms: the recording.
+  const auto rate = model_stream(2, 0.001, 120.0, 7);
+  auto curve = gyro::allan_from_rate(rate, 0.001);
+  ASSERT_TRUE(curve);
+  // Act: the fit over every tau, and from the bound up.
+  gyro::NoiseFitOptions all;
+  auto bent = gyro::fit_noise_terms(curve->points, all);
+  ASSERT_TRUE(bent);
+  gyro::NoiseFitOptions above;
+  above.tau_min_s = gyro::filter_bend_tau_s(98.0);
+  auto fit = gyro::fit_noise_terms(curve->points, above);
+  ASSERT_TRUE(fit);
+  // Check: over every tau the check marks the terms (the flat start read
+  // as a floor); from the bound up N is within 5 %, B within a factor 2 of
+  // the model's instability or not resolved, and the check passes.
+  const gyro::FitCheck bad = gyro::check_short_tau_end(curve->points, *bent, all);
+  EXPECT_FALSE(bad.reliable);
+  EXPECT_NE(bad.reason.find("short-tau end"), std::string::npos) << bad.reason;
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / (0.005 * gyro::point_sampled_white_factor(98.0, 0.001)),
+              1.0, 0.05);
+  if (fit->resolved[idx(NoiseTerm::bias_instability)]) {
+    EXPECT_GT(fit->terms.bias_instability_dps, 0.002);
+    EXPECT_LT(fit->terms.bias_instability_dps, 0.008);
+  }
+  EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, above).reliable);
+}
+
+TEST(FilterBend, CheckMarksAHighReducedChi2AndPassesAGoodFit) {
+  // Setup: an exact white-noise curve with tight intervals, and a fit of
+  // other terms; the check's thresholds.
+  std::vector<gyro::AllanPoint> pts;
+  for (int i = 0; i < 30; ++i) {
+    gyro::AllanPoint p;
+    p.tau_s = 0.01 * std::pow(10.0, i / 10.0);
+    p.m = static_cast<std::uint64_t>(i + 1);
+    p.adev_dps = 0.005 / std::sqrt(p.tau_s);
+    p.edf = 1e4;
+    pts.push_back(p);
+  }
+  gyro::NoiseFit good;
+  good.terms.angle_random_walk_dps_rthz = 0.005;
+  good.reduced_chi2 = 1.1;
+  EXPECT_TRUE(gyro::check_short_tau_end(pts, good, {}).reliable);
+  EXPECT_NEAR(gyro::check_short_tau_end(pts, good, {}).curve_slope, -0.5, 1e-9);
+  gyro::NoiseFit poor = good;
+  poor.reduced_chi2 = 300.0;
+  const gyro::FitCheck c = gyro::check_short_tau_end(pts, poor, {});
+  EXPECT_FALSE(c.reliable);
+  EXPECT_NE(c.reason.find("reduced chi^2 of the fit is 300"), std::string::npos) << c.reason;
+  // A flat model against a falling curve is not the filter's signature.
+  gyro::NoiseFit floor = good;
+  floor.terms.bias_instability_dps = 1.0;
+  EXPECT_TRUE(gyro::check_short_tau_end(pts, floor, {}).reliable);
+}
+
+}  // namespace
