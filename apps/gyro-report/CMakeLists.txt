@@ -17,6 +17,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 # subcommands. Unit-tested in tests/report; main.cpp only wires it.
 add_library(gyro_report_core STATIC
   allan_command.cpp
+  allan_fit_window.cpp
   escape.cpp
   html.cpp
   inputs.cpp

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "allan_fit_window.h"
 #include "gyro/allan.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
@@ -108,6 +109,18 @@ mean of k samples is a boxcar average), not only the sensor, and the angle
 random walk reads the white-noise factor higher than an even logger at the
 same rate would: read the terms from a few S up (docs/allan.md, "Resampling
 irregular timestamps"). S must be a positive, finite number of seconds.
+
+The sensor's low-pass filter (its DLPF) makes the Allan deviation flat
+below a few times its time constant, which no IEEE 952 term describes. When
+the files state the filter ('# dlpf_bandwidth_hz: B' or '# dlpf_cfg: N', as
+'gyro-capture stream' writes), or --bandwidth-hz B gives it, the fit leaves
+out the taus below 9.47/B s (where the filtered curve is more than 2 % below
+N/sqrt(tau); docs/allan.md) and says so. Without it, a fit whose curve's
+short-tau end falls less steeply than the fitted terms say, or whose reduced
+chi^2 is above 20, gets one warning line with the remedy, and its terms are
+marked unreliable in the text and the JSON ("fit": "reliable": false,
+"unreliable_reason"). The fit report states the taus it used, its reduced
+chi^2 and each term's standard error.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
 equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
@@ -359,6 +372,7 @@ struct ColumnResult {
   AllanCurve curve;
   SplitSummary split;
   NoiseFit fit;
+  FitReport report;  ///< the taus used, the filter, whether the terms hold (allan_fit_window.h)
 };
 
 std::string format_text(const std::vector<std::string>& files, const Pooled& p, const ColumnResult& r,
@@ -391,14 +405,21 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
     out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m,
                        pt.adev_dps, pt.ci_low_dps, pt.ci_high_dps, pt.edf, noise_name(pt.noise));
   }
-  out += fmt::format("\nIEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
+  // What the fit used and how well it holds, before the terms (their
+  // block stays one line per term).
+  out += "\n" + fit_window_text(r.report) + "\n" + standard_errors_text(fit) + "\n";
+  if (!r.report.check.reliable) out += "UNRELIABLE: " + r.report.check.reason + "\n";
+  out += fmt::format("IEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
   for (const LabelledValue& v : describe(fit.terms)) {
     const auto idx = static_cast<std::size_t>(term_of(v.name));
     std::string value = fit.resolved[idx]
                             ? fmt::format("{:.6g} {}", v.value, v.unit)
                             : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
-    out += fmt::format("  {:<58} {}\n", v.label, value);
+    const std::string label = fit.resolved[idx] && !r.report.check.reliable
+                                  ? "(unreliable) " + std::string(v.label)
+                                  : std::string(v.label);
+    out += fmt::format("  {:<58} {}\n", label, value);
     if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
   }
   out +=
@@ -536,6 +557,7 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
               {"standard_error_units", std::move(units)},
               {"reduced_chi2", fit.reduced_chi2},
               {"points_used", fit.points_used}};
+  o["fit"].update(fit_report_json(r.report));
 }
 
 /// One curve: the layout allan has always written. Several rate columns:
@@ -730,7 +752,7 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
   return std::optional<RecordingLayout>{std::move(layout)};
 }
 
-int run_allan(const AllanArgs& args) {
+int run_allan(const AllanArgs& args, const FilterArgs& filter_args) {
   const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
                fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = args;
   auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
@@ -867,6 +889,15 @@ int run_allan(const AllanArgs& args) {
                split_reason(pooled.sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
+  // The sensor's filter: the fit starts where it stops bending the curve.
+  auto filter_read = fit_filter(files, filter_args);
+  if (!filter_read) return fail(filter_read.error().message);
+  const FitFilter& filter = *filter_read;
+  fit_opt.tau_min_s = fit_tau_min(filter, fit_opt.tau_min_s);
+  if (!quiet) {
+    for (const std::string& n : filter.notes)
+      fmt::print(stderr, "gyro-report allan: note: {}\n", escape_control(n));
+  }
   // One curve and one set of terms per rate column (the yaw angle: one).
   std::vector<ColumnResult> results;
   for (std::size_t k = 0; k < pooled.values.size(); ++k) {
@@ -890,6 +921,13 @@ int run_allan(const AllanArgs& args) {
                       curve->samples_used));
     }
     auto fit = fit_noise_terms(curve->points, fit_opt);
+    if (!fit && filter.bandwidth_hz) {
+      return fail_short(fmt::format(
+          "{}: not enough data to fit the noise terms above tau = {:.3g} s, where the {:g} Hz low-pass ({}) "
+          "stops bending the curve ({} taus in all): {}",
+          what, filter.bend_tau_s, *filter.bandwidth_hz, filter.from, curve->points.size(),
+          fit.error().message));
+    }
     if (!fit) {
       return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
                                     curve->points.size(), fit.error().message));
@@ -897,6 +935,7 @@ int run_allan(const AllanArgs& args) {
     r.split = summarise_split(*curve, pooled);
     r.curve = std::move(*curve);
     r.fit = std::move(*fit);
+    r.report = fit_report(r.curve, r.fit, fit_opt, filter);
     results.push_back(std::move(r));
   }
   // Accepted steps that keep tau right can still cut the record into pieces
@@ -910,6 +949,13 @@ int run_allan(const AllanArgs& args) {
                "stops at the longest segment and its long-tau end (a bias instability read there) is "
                "not the whole record's\ngyro-report allan: remedy: {}\n",
                split_reason(sampling), irregular_remedy(sampling));
+  }
+  for (const ColumnResult& r : results) {
+    if (!r.report.check.reliable) {
+      fmt::print(stderr, "gyro-report allan: warning: {}{}\n",
+                 r.name.empty() ? "" : "column " + r.name + ": ",
+                 escape_control(unreliable_warning(r.report)));
+    }
   }
   if (!quiet) {
     // The splits come from the time steps, the same for every column, except
@@ -951,6 +997,7 @@ int run_allan(const AllanArgs& args) {
 apps::Subcommand add_allan_command(CLI::App& parent) {
   CLI::App& app = subcommand(parent, "allan", kAllanHelp, 30);
   auto a = std::make_shared<AllanArgs>();
+  auto filter = std::make_shared<FilterArgs>();
   auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
          fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = *a;
   app.add_option("FILE", files,
@@ -1003,8 +1050,9 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
          "the angle interpolated at the grid times) before the curve; tau0 = S; an empty bin splits "
          "the series; for irregular timestamps")
       ->type_name("S");
+  add_filter_options(app, filter);
   app.add_flag("-q,--quiet", quiet, "no notes on stderr");
-  return {&app, [a] { return run_allan(*a); }};
+  return {&app, [a, filter] { return run_allan(*a, *filter); }};
 }
 
 }  // namespace gyro::report

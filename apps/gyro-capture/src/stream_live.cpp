@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "file_publish.h"
+#include "gyro/sensor_noise.h"
 #include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"
@@ -77,6 +78,8 @@ class StreamFiles : public StreamHost {
     meta.emplace_back("firmware", fmt::format("{}.{}.{}", id.fw_major, id.fw_minor, id.fw_patch));
     meta.emplace_back("fs_sel", fmt::format("{}", id.fs_sel));
     meta.emplace_back("dlpf_cfg", fmt::format("{}", id.dlpf_cfg));
+    // The filter that bends the short taus of the Allan curve (gyro/stream_filter.h).
+    meta.emplace_back("dlpf_bandwidth_hz", fmt::format("{}", dlpf_bandwidth_hz(id.dlpf_cfg)));
     meta.emplace_back("started_at", utc_now_iso8601());
     if (s.channels == StreamConfig{}.channels) {
       auto w =

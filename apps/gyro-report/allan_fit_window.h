@@ -1,0 +1,85 @@
+// allan_fit_window.h: gyro-report allan's fit window against the sensor's
+// low-pass filter, and what the fit report says about it.
+//
+// The filter comes from the files' `# dlpf_bandwidth_hz:` / `# dlpf_cfg:`
+// lines (gyro/stream_filter.h) or from --bandwidth-hz; the fit then starts
+// where that filter no longer bends the curve (gyro/filter_bend.h). Without
+// it, check_short_tau_end() judges the fit, and the report marks terms it
+// cannot trust (docs/allan.md, "The sensor's filter").
+//
+//   auto filter = fit_filter(files, *args);
+//   fit_opt.tau_min_s = fit_tau_min(*filter, fit_opt.tau_min_s);
+//   FitReport rep = fit_report(curve, fit, fit_opt, *filter);
+//   if (!rep.check.reliable) warn(unreliable_warning(rep));
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gyro/allan.h"
+#include "gyro/filter_bend.h"
+#include "gyro/noise_terms.h"
+#include "gyro/result.h"
+
+namespace gyro::report {
+
+/// allan's options about the filter.
+struct FilterArgs {
+  std::optional<double> bandwidth_hz;  ///< --bandwidth-hz, as given (> 0)
+};
+
+/// Adds --bandwidth-hz to `app`, writing into `*args`.
+void add_filter_options(CLI::App& app, const std::shared_ptr<FilterArgs>& args);
+
+/// The filter the fit window accounts for.
+struct FitFilter {
+  std::optional<double> bandwidth_hz;  ///< unset: nothing says what it was
+  std::string from;                ///< where it came from ("--bandwidth-hz", "the file header (dlpf_cfg 2)")
+  double bend_tau_s = 0;           ///< filter_bend_tau_s(bandwidth), 0 when unset
+  std::vector<std::string> notes;  ///< files that state another filter, or none
+};
+
+/// The filter of `files` (the lowest bandwidth any states: the widest bend)
+/// unless --bandwidth-hz gives one. Fails with the file:line of a malformed
+/// `# dlpf_...` line, or a file that cannot be read.
+Result<FitFilter> fit_filter(std::span<const std::string> files, const FilterArgs& args);
+
+/// The fit's tau_min: the user's, raised to the filter's bend.
+double fit_tau_min(const FitFilter& filter, double user_tau_min_s) noexcept;
+
+/// What the fit report states beside the terms.
+struct FitReport {
+  FitFilter filter;
+  FitCheck check;
+  double tau_first_s = 0, tau_last_s = 0;  ///< the taus the fit used (0 with none)
+  std::size_t points = 0;
+  double reduced_chi2 = 0;
+  std::size_t taus_below_bend = 0;  ///< curve points the filter's bend left out
+};
+
+/// The report of `fit` over `curve`, fitted with `options`.
+FitReport fit_report(const AllanCurve& curve, const NoiseFit& fit, const NoiseFitOptions& options,
+                     const FitFilter& filter);
+
+/// One line (no newline): the taus used, the reduced chi^2, the filter.
+std::string fit_window_text(const FitReport& r);
+
+/// The one-line warning for unreliable terms, with the remedy (no newline,
+/// no program prefix).
+std::string unreliable_warning(const FitReport& r);
+
+/// One line (no newline): each resolved term's standard error in deg/s
+/// units ("standard errors: N +- 7.5e-05 deg/s/sqrt(Hz), ...").
+std::string standard_errors_text(const NoiseFit& fit);
+
+/// The members added to the JSON's "fit": tau_min_s, tau_max_s,
+/// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s, from),
+/// reliable, unreliable_reason (null when reliable).
+nlohmann::ordered_json fit_report_json(const FitReport& r);
+
+}  // namespace gyro::report
