@@ -178,3 +178,15 @@ foreach(case ${GYRO_LOGGER_SHAPE_CASES})
                    --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
   set_tests_properties(report.shapes.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
+
+# gyro-report allan on fast streams of a filtered sensor: the fit above the
+# DLPF's bend when the stream's header or --bandwidth-hz states the filter,
+# the unreliable mark without it (check_filter_bend.py, make_recording at
+# DLPF_CFG 2 read every 1 ms).
+set(GYRO_FILTER_BEND_CASES no_filter_info bandwidth_option stream_header unfiltered_quiet errors)
+foreach(case ${GYRO_FILTER_BEND_CASES})
+  add_test(NAME report.filter_bend.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_filter_bend.py
+                   --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
+  set_tests_properties(report.filter_bend.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,181 @@
+#!/usr/bin/python3
+"""gyro-report allan on fast streams of a filtered sensor (docs/allan.md,
+"The sensor's filter").
+
+The recordings come from tests/report/make_recording.cpp: libgyro's sensor
+model with its defaults (white 0.005 deg/s/sqrt(Hz), a Gauss-Markov bias of
+sd 0.004 deg/s over 30 s, a rate random walk) behind the DLPF, read every
+1 ms for 120 s. At DLPF_CFG 2 (98 Hz) the curve is flat below ~10 ms.
+
+Cases:
+  no_filter_info   another logger's file (no '# dlpf_' line): one warning
+                   line naming the remedies (--fit-tau-min, --bandwidth-hz),
+                   the terms marked unreliable in the text and the JSON
+                   ("reliable": false, a reason).
+  bandwidth_option the same file with --bandwidth-hz 98: the fit leaves out
+                   the taus below 9.47/98 s and says so; the angle random
+                   walk within 5 % of the model's white level (0.005 times
+                   the point-sampling factor sqrt(x coth x), x = 2 B tau0),
+                   the bias instability not the filtered floor (at most twice
+                   the model's 0.004, or not resolved); no warning.
+  stream_header    the same samples as a rate stream whose header states
+                   '# dlpf_cfg: 2' and '# dlpf_bandwidth_hz: 98' (what
+                   gyro-capture stream writes): the same as --bandwidth-hz,
+                   with default options; a header with only dlpf_cfg too.
+  unfiltered_quiet a DLPF_CFG 7 recording read every 5 ms (independent
+                   reads): reliable, no warning, all taus fitted.
+  errors           a bad '# dlpf_bandwidth_hz' line fails at file:line
+                   (exit 1); --bandwidth-hz 0 is a usage error (exit 2).
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import reporttest as rt
+from reporttest import check
+
+MAKE = None  # make_recording (--make-recording)
+N = 0.005  # the model's white rate noise, deg/s/sqrt(Hz)
+B_MODEL = 0.004  # the model's bias instability, deg/s
+COLUMNS = ["--time-column", "t", "--rate-column", "gz"]
+
+
+def path(name):
+    return os.path.join(rt.TMP, name)
+
+
+def make(name, *args):
+    p = path(name)
+    proc = subprocess.run([MAKE, "--out", p, "--shape", "regular", "--columns", "gz", *args], capture_output=True,
+                          text=True, timeout=120)
+    check(proc.returncode == 0, f"make_recording {' '.join(args)}: exit {proc.returncode}: {proc.stderr}")
+    return p
+
+
+def fast_98hz():
+    """120 s at 1 ms through the firmware's DLPF_CFG 2."""
+    return make("fast.csv", "--rate", "1000", "--seconds", "120", "--dlpf", "2", "--seed", "3")
+
+
+def white_level(bandwidth_hz, tau0_s):
+    """The white level of the filter's output read every tau0: N sqrt(x coth x), x = 2 B tau0."""
+    x = 2 * bandwidth_hz * tau0_s
+    return N * math.sqrt(x / math.tanh(x))
+
+
+def allan_json(*args):
+    out, err = rt.run_ok("allan", *args, "--json", "-")
+    return json.loads(out), err
+
+
+def check_right_terms(doc, what):
+    fit = doc["fit"]
+    check(fit["reliable"] is True and fit["unreliable_reason"] is None, f"{what}: marked unreliable: {fit}")
+    check(fit["filter"] is not None and fit["filter"]["bandwidth_hz"] == 98, f"{what}: filter {fit['filter']}")
+    bend = fit["filter"]["bend_tau_s"]
+    check(abs(bend - 9.47 / 98) < 0.001, f"{what}: the bend {bend} s, not 9.47/98")
+    check(fit["tau_min_s"] >= bend and min(t for t in doc["curve"]["tau_s"]) < bend,
+          f"{what}: the fit starts at {fit['tau_min_s']} s, the bend is {bend} s")
+    below = sum(1 for t in doc["curve"]["tau_s"] if t < bend)
+    check(fit["taus_below_filter_bend"] == below and fit["points_used"] == len(doc["curve"]["tau_s"]) - below,
+          f"{what}: {fit['taus_below_filter_bend']} taus left out, {fit['points_used']} used, {below} below")
+    n = doc["noise_terms"]["angle_random_walk_dps_per_sqrt_hz"]
+    want = white_level(98, 0.001)
+    check(abs(n / want - 1) < 0.05, f"{what}: ARW {n} not within 5 % of the model's {want}")
+    b = doc["noise_terms"]["bias_instability_dps"]
+    check(not fit["resolved"]["bias_instability"] or b <= 2 * B_MODEL,
+          f"{what}: bias instability {b} above twice the model's {B_MODEL}")
+    for k in ("quantization", "angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp"):
+        se = fit["standard_error"][k]
+        check(fit["resolved"][k] == (se > 0), f"{what}: standard error of {k}: {se}")
+
+
+def case_no_filter_info():
+    p = fast_98hz()
+    doc, err = allan_json(p, *COLUMNS)
+    fit = doc["fit"]
+    check(fit["reliable"] is False and "short-tau end" in (fit["unreliable_reason"] or ""),
+          f"not marked unreliable: {fit}")
+    check(fit["filter"] is None and fit["tau_min_s"] == doc["curve"]["tau_s"][0], f"a filter or window: {fit}")
+    warnings = [li for li in err.splitlines() if "warning" in li and "unreliable" in li]
+    check(len(warnings) == 1, f"not one warning line: {err}")
+    check("--fit-tau-min" in warnings[0] and "--bandwidth-hz" in warnings[0], f"no remedy: {warnings[0]}")
+    # The failure this guards against: a floor several times the model's.
+    check(doc["noise_terms"]["bias_instability_dps"] > 2 * B_MODEL, "the filtered fit no longer shows the floor")
+    out, err_q = rt.run_ok("allan", p, *COLUMNS, "-q")
+    check("UNRELIABLE: the curve's short-tau end" in out, f"no mark in the text:\n{out}")
+    lines = [li for li in out.splitlines() if "bias instability B" in li and "not resolved" not in li]
+    check(lines and all(li.strip().startswith("(unreliable)") for li in lines), f"bias lines unmarked: {lines}")
+    check("unreliable" in err_q, "-q hides the warning")
+
+
+def case_bandwidth_option():
+    doc, err = allan_json(fast_98hz(), *COLUMNS, "--bandwidth-hz", "98")
+    check_right_terms(doc, "--bandwidth-hz 98")
+    check("unreliable" not in err, f"a warning: {err}")
+    out, _ = rt.run_ok("allan", fast_98hz(), *COLUMNS, "--bandwidth-hz", "98", "-q")
+    check("the 98 Hz low-pass (--bandwidth-hz) bends the curve below 0.0966 s" in out, f"the window:\n{out}")
+    check("fit: standard errors: " in out and "N +- " in out, f"no standard errors:\n{out}")
+
+
+def as_rate_stream(src, dst, meta):
+    """The rows of make_recording's file as gyro-capture's rate stream, with `meta` lines."""
+    with open(src) as f:
+        rows = [li.strip().split(",") for li in f if li[0].isdigit()]
+    with open(dst, "w") as f:
+        f.write("# gyro-drift rate stream v1\n# interval_us: 1000\n# sensitivity_lsb_per_dps: 131\n")
+        for k, v in meta:
+            f.write(f"# {k}: {v}\n")
+        f.write("seq,t_s,rate_dps\n")
+        for i, (t, r) in enumerate(rows):
+            f.write(f"{i},{t},{r}\n")
+    return dst
+
+
+def case_stream_header():
+    src = fast_98hz()
+    p = as_rate_stream(src, path("still.csv"), [("port", "/dev/ttyUSB0"), ("dlpf_cfg", "2"),
+                                                ("dlpf_bandwidth_hz", "98")])
+    doc, err = allan_json(p)
+    check_right_terms(doc, "stream header")
+    check(doc["fit"]["filter"]["from"] == "the file header, dlpf_cfg 2", f"from: {doc['fit']['filter']}")
+    check("unreliable" not in err, f"a warning: {err}")
+    old = as_rate_stream(src, path("old.csv"), [("dlpf_cfg", "2")])
+    doc, _ = allan_json(old)
+    check_right_terms(doc, "dlpf_cfg only")
+
+
+def case_unfiltered_quiet():
+    p = make("slow.csv", "--rate", "200", "--seconds", "300", "--dlpf", "7", "--seed", "4")
+    doc, err = allan_json(p, *COLUMNS)
+    check(doc["fit"]["reliable"] is True, f"independent reads marked unreliable: {doc['fit']}")
+    check("unreliable" not in err, f"a warning: {err}")
+    check(doc["fit"]["tau_min_s"] == doc["curve"]["tau_s"][0], "taus left out without a filter")
+
+
+def case_errors():
+    src = make("short.csv", "--rate", "1000", "--seconds", "5", "--dlpf", "2", "--seed", "5")
+    p = as_rate_stream(src, path("bad.csv"), [("dlpf_bandwidth_hz", "fast")])
+    rc, _, err = rt.run("allan", p)
+    check(rc == 1 and "bad.csv:4: dlpf_bandwidth_hz 'fast'" in err, f"rc {rc}: {err}")
+    p = as_rate_stream(src, path("badcfg.csv"), [("dlpf_cfg", "9")])
+    rc, _, err = rt.run("allan", p)
+    check(rc == 1 and "badcfg.csv:4: dlpf_cfg '9' is not an integer 0..7" in err, f"rc {rc}: {err}")
+    rc, _, err = rt.run("allan", src, *COLUMNS, "--bandwidth-hz", "0")
+    check(rc == 2 and "--bandwidth-hz" in err, f"rc {rc}: {err}")
+    rc, out, _ = rt.run("allan", "--help")
+    check(rc == 0 and "--bandwidth-hz" in out, "--help has no --bandwidth-hz")
+
+
+if __name__ == "__main__":
+    argv = sys.argv[1:]
+    if "--make-recording" in argv:
+        i = argv.index("--make-recording")
+        MAKE = os.path.abspath(argv[i + 1])
+        del sys.argv[i + 1:i + 3]
+    if MAKE is None:
+        print("check_filter_bend.py: --make-recording PATH is required", file=sys.stderr)
+        sys.exit(2)
+    sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="filter_bend_"))
