@@ -70,6 +70,9 @@ FitReport fit_report(const AllanCurve& curve, const NoiseFit& fit, const NoiseFi
   r.check = check_short_tau_end(curve.points, fit, options);
   r.points = fit.points_used;
   r.reduced_chi2 = fit.reduced_chi2;
+  r.tau0_s = curve.tau0_s;
+  if (filter.bandwidth_hz)
+    r.white_level_factor = point_sampled_white_factor(*filter.bandwidth_hz, curve.tau0_s);
   for (const AllanPoint& p : curve.points) {
     if (p.tau_s < filter.bend_tau_s) ++r.taus_below_bend;
     if (p.tau_s < options.tau_min_s || p.tau_s > options.tau_max_s) continue;
@@ -85,6 +88,11 @@ std::string fit_window_text(const FitReport& r) {
   if (r.filter.bandwidth_hz) {
     s += fmt::format("; the {:g} Hz low-pass ({}) bends the curve below {:.3g} s: {} tau(s) there left out",
                      *r.filter.bandwidth_hz, r.filter.from, r.filter.bend_tau_s, r.taus_below_bend);
+    // Read every tau0 without averaging, the filter's output aliases.
+    if (r.white_level_factor > 1.005) {
+      s += fmt::format("; read every {:.3g} s, its white noise shows {:.3g} times the sensor's density in N",
+                       r.tau0_s, r.white_level_factor);
+    }
   } else {
     s += "; no filter stated (--bandwidth-hz)";
   }
@@ -122,6 +130,7 @@ nlohmann::ordered_json fit_report_json(const FitReport& r) {
   o["taus_below_filter_bend"] = r.taus_below_bend;
   o["filter"] = r.filter.bandwidth_hz ? ordered_json{{"bandwidth_hz", *r.filter.bandwidth_hz},
                                                      {"bend_tau_s", r.filter.bend_tau_s},
+                                                     {"white_level_factor", r.white_level_factor},
                                                      {"from", r.filter.from}}
                                       : ordered_json(nullptr);
   o["reliable"] = r.check.reliable;

@@ -60,6 +60,10 @@ struct FitReport {
   std::size_t points = 0;
   double reduced_chi2 = 0;
   std::size_t taus_below_bend = 0;  ///< curve points the filter's bend left out
+  double tau0_s = 0;                ///< the curve's sample period
+  /// With a filter: the white level of its output read every tau0 over the
+  /// sensor's density (point_sampled_white_factor); 1 without.
+  double white_level_factor = 1;
 };
 
 /// The report of `fit` over `curve`, fitted with `options`.
@@ -78,7 +82,8 @@ std::string unreliable_warning(const FitReport& r);
 std::string standard_errors_text(const NoiseFit& fit);
 
 /// The members added to the JSON's "fit": tau_min_s, tau_max_s,
-/// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s, from),
+/// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s,
+/// white_level_factor, from),
 /// reliable, unreliable_reason (null when reliable).
 nlohmann::ordered_json fit_report_json(const FitReport& r);
 
