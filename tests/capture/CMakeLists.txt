@@ -95,12 +95,13 @@ if(TARGET gyro-rig AND GYRO_FIRMWARE_FOUND)
             --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig>)
   set_tests_properties(capture_rig_imu_stream PROPERTIES LABELS "process;rig" TIMEOUT 180)
   # The rate stream at 1, 2 and 5 ms, then allan with its defaults: the fit
-  # above the DLPF's bend, from the file's header (issue 17).
+  # above the DLPF's bend, from the file's header (issue 17). 3 x 30 simulated s:
+  # minutes of wall time on a loaded machine, so labelled slow.
   if(TARGET gyro-report)
     add_test(NAME capture_rig_stream_allan
       COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rig_stream_allan.py
               --capture $<TARGET_FILE:gyro-capture> --rig $<TARGET_FILE:gyro-rig> ${_capture_report_arg})
-    set_tests_properties(capture_rig_stream_allan PROPERTIES LABELS "process;rig" TIMEOUT 900)
+    set_tests_properties(capture_rig_stream_allan PROPERTIES LABELS "process;rig;slow" TIMEOUT 900)
   endif()
 endif()
 

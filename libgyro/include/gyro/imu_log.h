@@ -20,6 +20,8 @@
 //   # temp_lsb_per_c: 340
 //   # temp_offset_c: 36.53
 //   # port: /dev/ttyUSB0            (any further key: value lines)
+//   # dlpf_cfg: 2                   (gyro-capture stream: the sensor's low-pass,
+//   # dlpf_bandwidth_hz: 98          read by gyro/stream_filter.h)
 //   seq,t_s,gx_dps,gy_dps,gz_dps,ax_g,ay_g,az_g,temp_c
 //   0,0.000000,4.534351,0.045802,1.122137,-0.007324,0.003906,1.000366,31.530000
 //   1,0.001000,nan,nan,nan,nan,nan,nan,nan      (a lost slot)

@@ -22,6 +22,8 @@
 //   # interval_us: 5000
 //   # sensitivity_lsb_per_dps: 131
 //   # port: /dev/ttyUSB0            (any further key: value lines)
+//   # dlpf_cfg: 2                   (gyro-capture stream: the sensor's low-pass,
+//   # dlpf_bandwidth_hz: 98          read by gyro/stream_filter.h)
 //   seq,t_s,rate_dps,raw_lsb
 //   0,0.000000,1.129771,148
 //   1,0.005000,nan,nan              (a lost slot)
