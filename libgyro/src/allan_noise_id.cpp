@@ -2,6 +2,7 @@
 // (gyro/allan.h: noise_from_adev_slope, allan_edf; allan_noise_id.h).
 #include "allan_noise_id.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gyro {
@@ -79,8 +80,56 @@ PowerLawNoise noise_from_adev_slope(double slope) noexcept {
   return PowerLawNoise::random_walk_rate;
 }
 
+namespace {
+
+/// Greenhall's generalized autocovariance sw(t) of the phase integral
+/// (Greenhall 2004 eq. 7) for discrete phase samples (F = infinity: index
+/// alpha + 2, alpha the rate PSD exponent): 0 white rate, -1 flicker, -2
+/// random walk.
+double greenhall_sw(double t, int alpha) {
+  const double a = std::abs(t);
+  switch (alpha + 2) {
+    case 2:
+      return -a;
+    case 1:
+      return t == 0.0 ? 0.0 : t * t * std::log(a);
+    default:  // 0
+      return a * a * a;
+  }
+}
+
+/// The Allan variance's filter applied to sw (eq. 9, d = 2): 1 -4 6 -4 1.
+double greenhall_sz(double t, int alpha) {
+  return 6.0 * greenhall_sw(t, alpha) - 4.0 * greenhall_sw(t - 1.0, alpha) -
+         4.0 * greenhall_sw(t + 1.0, alpha) + greenhall_sw(t - 2.0, alpha) + greenhall_sw(t + 2.0, alpha);
+}
+
+/// The EDF of the overlapping ADEV at m = 1 from n phase points by
+/// Greenhall's BasicSum (eqs. 10 and 13, S = 1: M = n - 2 second differences,
+/// J = min(M, 3)): exact for sampled data (white rate noise: M^2 / (1.5 M -
+/// 0.5)). NIST SP 1065's Table 5 has 2(N-2)/(2.3N-4.9) for flicker rate
+/// noise at m = 1, under 1 whatever N is.
+double greenhall_edf_m1(double n, int alpha) {
+  const double big_m = n - 2.0;
+  const double j_max = std::min(big_m, 3.0);
+  const double z0 = greenhall_sz(0.0, alpha);
+  double sum = z0 * z0 + (1.0 - j_max / big_m) * std::pow(greenhall_sz(j_max, alpha), 2);
+  for (int j = 1; j < static_cast<int>(j_max); ++j) {
+    sum += 2.0 * (1.0 - j / big_m) * std::pow(greenhall_sz(j, alpha), 2);
+  }
+  return z0 * z0 * big_m / sum;
+}
+
+}  // namespace
+
 double allan_edf(std::size_t points, std::uint64_t m_int, PowerLawNoise noise) noexcept {
   if (m_int == 0 || points < 2 * m_int + 1) return 0.0;
+  // m = 1 (the first point of every curve): Greenhall's exact sum for
+  // flicker and random-walk rate noise, which Table 5 gets wrong there (white
+  // rate noise keeps its formula: within 1e-4 of the exact sum from 10^4 points).
+  if (m_int == 1 && (noise == PowerLawNoise::flicker_rate || noise == PowerLawNoise::random_walk_rate)) {
+    return greenhall_edf_m1(static_cast<double>(points), static_cast<int>(noise));
+  }
   const double n = static_cast<double>(points);
   const double m = static_cast<double>(m_int);
   double edf = 0;

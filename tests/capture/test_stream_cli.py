@@ -4,7 +4,8 @@ unpaced: about 4x real time).
 
 1. 30 s of the raw rate stream at 5 ms: a complete file with every slot, the
    metadata, no lost slot, and `gyro-report allan` on it finds the rig's
-   angle random walk (0.005 deg/s/sqrt(Hz), DLPF 98 Hz) within 15 %.
+   angle random walk (0.005 deg/s/sqrt(Hz), DLPF 98 Hz, as read every 5 ms:
+   times 1.141) within 15 %.
 2. SIGTERM in the middle: exit 3, the .partial keeps every row received, no
    final file; a second recording into the same --out is refused (nothing is
    overwritten).
@@ -16,6 +17,7 @@ unpaced: about 4x real time).
 4. Bad options: an interval out of range is a command-line error (2).
 """
 import json
+import math
 import os
 import signal
 import subprocess
@@ -71,8 +73,14 @@ def main():
                 if r.returncode == 0:
                     terms = json.loads(r.stdout).get("noise_terms", {})
                     n = terms.get("angle_random_walk_dps_per_sqrt_hz")
-                    check(n is not None and abs(n - 0.005) < 0.15 * 0.005,
-                          f"the rig's angle random walk, 0.005 deg/s/sqrt(Hz) within 15 % ({n})")
+                    # Read every 5 ms, the 98 Hz filter's noise aliases: the white
+                    # level is 0.005 sqrt(x coth x), x = 2 B tau0 (docs/allan.md,
+                    # "The sensor's filter"), which allan now fits above the bend.
+                    x = 2 * 98 * 0.005
+                    want = 0.005 * math.sqrt(x / math.tanh(x))
+                    check(n is not None and abs(n - want) < 0.15 * want,
+                          f"the rig's angle random walk as read every 5 ms, {want:.5f} deg/s/sqrt(Hz) within "
+                          f"15 % ({n})")
 
             # 2. SIGTERM in the middle.
             p, _ = start_and_wait_for_progress(stream_cmd(a.capture, rig, tmp, "cut.csv", "--seconds", "600"))

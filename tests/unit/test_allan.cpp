@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "allan_testdata.h"
-#include "reference_csv.h"
 #include "gyro/allan.h"
 #include "gyro/noise_terms.h"
+#include "reference_csv.h"
 
 namespace {
 
@@ -165,6 +165,9 @@ TEST(Allan, EdfMatchesAllantoolsEdfSimple) {
     const auto n = std::stoull(row[0]);
     const auto m = std::stoull(row[1]);
     const auto alpha = static_cast<PowerLawNoise>(std::stoi(row[2]));
+    // m = 1 of flicker and random-walk rate noise takes Greenhall's exact
+    // sum (test_allan_edf_m1.cpp).
+    if (m == 1 && std::stoi(row[2]) < 0) continue;
     EXPECT_NEAR(gyro::allan_edf(n, m, alpha) / std::stod(row[3]), 1.0, 1e-12)
         << "n=" << n << " m=" << m << " alpha=" << row[2];
   }

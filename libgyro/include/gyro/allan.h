@@ -170,7 +170,10 @@ std::vector<std::uint64_t> allan_factors(std::size_t points, const AllanOptions&
 
 /// Equivalent degrees of freedom of one overlapping-ADEV estimate from
 /// `points` angle points at averaging factor m, noise type `noise` (NIST SP
-/// 1065 Table 5; allantools ci.edf_simple). Returns 0 when n < 2m + 1.
+/// 1065 Table 5; allantools ci.edf_simple), except at m = 1 for flicker and
+/// random-walk rate noise: Greenhall's exact BasicSum for sampled data
+/// (Table 5's flicker entry there, 2(N-2)/(2.3N-4.9), is below 1 for any N).
+/// Returns 0 when n < 2m + 1.
 double allan_edf(std::size_t points, std::uint64_t m, PowerLawNoise noise) noexcept;
 
 /// The noise type a local log-log slope of sigma (d ln sigma / d ln tau)
