@@ -130,7 +130,13 @@ def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
     terms = gyrodrift.noise_terms(got)
     assert terms["noise_terms"] == want["noise_terms"]
     assert terms["noise_terms_labelled"] == want["noise_terms_labelled"]
-    assert terms["fit"] == want["fit"]
+    # allan's fit report (the taus used, the sensor's filter, the unreliable
+    # mark: apps/gyro-report/allan_fit_window.h) is the program's, not the
+    # module's: the fit itself must be the same.
+    report = {"tau_min_s", "tau_max_s", "taus_below_filter_bend", "filter", "reliable", "unreliable_reason"}
+    assert set(want["fit"]) - set(terms["fit"]) == report
+    assert terms["fit"] == {k: v for k, v in want["fit"].items() if k not in report}
+    assert want["fit"]["reliable"] is True and want["fit"]["filter"] is None
 
 
 def test_noise_terms_find_the_white_noise_they_were_given():
