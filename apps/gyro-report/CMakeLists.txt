@@ -18,6 +18,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 add_library(gyro_report_core STATIC
   allan_command.cpp
   allan_fit_window.cpp
+  allan_imu.cpp
   escape.cpp
   html.cpp
   inputs.cpp
@@ -32,7 +33,8 @@ add_library(gyro_report_core STATIC
   report_command.cpp
   stillness.cpp
   subcommand_util.cpp
-  svg_markup.cpp)
+  svg_markup.cpp
+  temp_command.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gyro_report_core PUBLIC gyro::gyro gyro_apps_common CLI11::CLI11 fmt::fmt
                                        nlohmann_json::nlohmann_json PRIVATE PkgConfig::PLPLOT)

@@ -101,6 +101,31 @@ foreach(case ${GYRO_IMU_ALLAN_CASES})
   set_tests_properties(report.imu_allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report temp and recommend --warmup (docs/temperature.md): generated
+# IMU streams of a cooling die with a known coefficient per axis
+# (check_temperature.py).
+set(GYRO_TEMPERATURE_CASES coefficient_per_axis small_range_warns_instead_of_a_number recommend_warmup_wait errors)
+foreach(case ${GYRO_TEMPERATURE_CASES})
+  add_test(NAME report.temperature.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_temperature.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.temperature.${case} PROPERTIES LABELS "report;process" TIMEOUT 120)
+endforeach()
+
+# gyro-report allan on an IMU stream's accelerometer columns: their terms
+# in the units users quote, the accelerometer figure, Kalibr's imu.yaml
+# (check_imu_accel.py; random_walk on libgyro's sensor model).
+set(GYRO_IMU_ACCEL_CASES accel_terms figures kalibr random_walk errors)
+foreach(case ${GYRO_IMU_ACCEL_CASES})
+  add_test(NAME report.imu_accel.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_imu_accel.py
+                   --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
+  set_tests_properties(report.imu_accel.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
+endforeach()
+# Two hours of the model's samples: minutes at -O0, so not in the ASan run
+# (the same code paths run there in the other imu_accel cases).
+set_tests_properties(report.imu_accel.random_walk PROPERTIES LABELS "report;process;allan;slow")
+
 # gyro-report replay-protocol: generated still rate streams (seeded, in the
 # script), the replayed mean slope against predict's closed form, the SE
 # against 1/sqrt(runs), gaps, errors (check_replay_protocol.py).
@@ -190,3 +215,16 @@ foreach(case ${GYRO_FILTER_BEND_CASES})
                    --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording> ${case})
   set_tests_properties(report.filter_bend.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
+
+# gyro-report replay-protocol on an hour of the rig's sensor model (make_recording,
+# the model's defaults at DLPF_CFG 2, 1 kHz): the mean slope per N within 2 SE
+# of predict --rig-model's closed form, SE x sqrt(runs) its sd on the record and
+# its half (check_replay_model.py). Labelled slow: an hour of samples through
+# the model is minutes under ASan, and report.replay_protocol covers the same
+# code paths there.
+add_test(NAME report.replay_model.model_defaults_mean_and_standard_error
+         COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_model.py
+                 --exe $<TARGET_FILE:gyro-report> --make-recording $<TARGET_FILE:report_make_recording>
+                 model_defaults_mean_and_standard_error)
+set_tests_properties(report.replay_model.model_defaults_mean_and_standard_error
+                     PROPERTIES LABELS "report;process;slow" TIMEOUT 300)
