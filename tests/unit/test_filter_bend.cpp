@@ -112,7 +112,10 @@ std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, 
   return out;
 }
 
-TEST(FilterBend, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevelAboveTheBound) {
+// Slow: ten minutes or more of the model at 1 kHz for each of the eight
+// settings, about 50 s under ASan (which skips the Slow suites; the
+// shorter FilterBend tests run the same code there).
+TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevelAboveTheBound) {
   // Setup: the default sensor model (white noise, the Gauss-Markov bias,
   // the rate random walk) through each DLPF, read every 1 ms, 600 s (longer
   // where the bound is high). Where the white level at the bound stands 3

@@ -608,7 +608,10 @@ TEST(LogTest, ReaderAgreesWithStrtodOnRandomRowsInBothLayouts) {
     std::string text = "# samples: 3\n# round: 1\n";
     text += standard ? "seq,t_s,yaw_deg\n" : "x,yaw_deg,t_s\n";
     std::vector<std::pair<double, double>> expected;  // t, yaw
-    for (std::size_t i = 0; i < 200'000; ++i) {
+    // 200,000 rows span many 4 KiB blocks and 1000-row batches; a tenth
+    // still does under ASan.
+    const std::size_t rows = gyro::testdata::sanitizer_scaled(200'000, 10);
+    for (std::size_t i = 0; i < rows; ++i) {
       const std::string t = random_number(rng);
       const std::string y = random_number(rng);
       expected.emplace_back(std::strtod(t.c_str(), nullptr), std::strtod(y.c_str(), nullptr));
