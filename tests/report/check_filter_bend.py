@@ -170,12 +170,5 @@ def case_errors():
 
 
 if __name__ == "__main__":
-    argv = sys.argv[1:]
-    if "--make-recording" in argv:
-        i = argv.index("--make-recording")
-        MAKE = os.path.abspath(argv[i + 1])
-        del sys.argv[i + 1:i + 3]
-    if MAKE is None:
-        print("check_filter_bend.py: --make-recording PATH is required", file=sys.stderr)
-        sys.exit(2)
+    MAKE = rt.take_path_option("--make-recording", "check_filter_bend.py")
     sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="filter_bend_"))

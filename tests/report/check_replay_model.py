@@ -144,11 +144,5 @@ def case_model_defaults_mean_and_standard_error():
 
 
 if __name__ == "__main__":
-    argv = sys.argv[1:]
-    if "--make-recording" not in argv:
-        print("check_replay_model.py: --make-recording PATH is required", file=sys.stderr)
-        sys.exit(2)
-    i = argv.index("--make-recording")
-    MAKE = os.path.abspath(argv[i + 1])
-    del sys.argv[i + 1:i + 3]
+    MAKE = rt.take_path_option("--make-recording", "check_replay_model.py")
     sys.exit(rt.main(__doc__, globals(), timeout_s=300, tmp_prefix="replay_model_"))

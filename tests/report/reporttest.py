@@ -62,6 +62,20 @@ def run_ok(*args, **kw):
     return out, err
 
 
+def take_path_option(flag, script):
+    """Removes `flag PATH` from sys.argv (an option main() does not parse,
+    e.g. --make-recording) and returns PATH made absolute; without it, says
+    so on stderr and exits 2."""
+    argv = sys.argv
+    if flag not in argv[1:] or argv.index(flag) + 1 >= len(argv):
+        print(f"{script}: {flag} PATH is required", file=sys.stderr)
+        sys.exit(2)
+    i = argv.index(flag)
+    path = os.path.abspath(argv[i + 1])
+    del argv[i:i + 2]
+    return path
+
+
 def main(doc, namespace, folders=(), run_in_fixtures=False, timeout_s=120, tmp_prefix=None):
     """The case runner: `namespace` is the script's globals() (its case_*
     functions), `folders` the folder options it takes besides --exe
