@@ -134,6 +134,7 @@ set(GYRO_REPLAY_PROTOCOL_CASES
   gaps_and_lost_slots_skip_windows_and_are_counted calibration_interval_off_the_step_is_an_error
   record_too_short_for_an_n_says_so figures_with_the_predict_band_from_the_recordings_fit
   irregular_timestamps_and_usage predict_defaults_to_the_recordings_own_fit
+  predict_fit_starts_at_the_filter_bend_as_allans
   foreign_csv_replays_as_the_equivalent_t_s_rate_dps_file bursty_recording_with_resample_replays_on_the_bins)
 foreach(case ${GYRO_REPLAY_PROTOCOL_CASES})
   add_test(NAME report.replay_protocol.${case}

@@ -52,12 +52,15 @@ def still_raw(slots, seed, step_us=STEP_US, bias_dps=0.4):
     return [int(round((bias_dps + r.gauss(0.0, sd)) * LSB)) for _ in range(slots)]
 
 
-def write_stream(name, raw, step_us=STEP_US, drop=(), lost=()):
+def write_stream(name, raw, step_us=STEP_US, drop=(), lost=(), header=()):
     """The firmware's rate stream; slots in `drop` have no row (a gap),
-    slots in `lost` a NaN rate (a lost frame)."""
+    slots in `lost` a NaN rate (a lost frame); `header` more (key, value)
+    lines."""
     p = path(name)
     with open(p, "w") as f:
         f.write(f"# gyro-drift rate stream v1\n# interval_us: {step_us}\n# sensitivity_lsb_per_dps: 131\n")
+        for k, v in header:
+            f.write(f"# {k}: {v}\n")
         f.write("seq,t_s,rate_dps,raw_lsb\n")
         for i, v in enumerate(raw):
             if i in drop:
@@ -279,6 +282,18 @@ def case_predict_defaults_to_the_recordings_own_fit():
     e = run("replay-protocol", tiny, *tiny_args, "--predict", expect=1).stderr
     check(tiny in e and "noise fit" in e and "--allan-json" in e and "--rig-model" in e, e)
     run("replay-protocol", tiny, *tiny_args, "--predict", "--rig-model")
+
+
+def case_predict_fit_starts_at_the_filter_bend_as_allans():
+    # A stream that states a 5 Hz DLPF (DLPF_CFG 6): allan fits only above
+    # its bend (9.47/5 = 1.9 s), and so does the prediction's own fit.
+    ws = window_slots(100, readings=400)
+    a = write_stream("dlpf6.csv", still_raw(12 * ws, 24), header=[("dlpf_cfg", "6"), ("dlpf_bandwidth_hz", "5")])
+    fit = path("dlpf6_fit.json")
+    run("allan", a, "--json", fit)
+    with open(fit) as f:
+        check(json.load(f)["fit"]["tau_min_s"] > 1.8, "allan did not start its fit at the filter's bend")
+    check_fit_is_allans([a], name="fit_dlpf6")
 
 
 def foreign_pair(raw, drop=(), lost=()):
