@@ -26,14 +26,17 @@ constexpr std::size_t kChunk = 64 * kBlock;
 /// sum_{i<n} (y_i - c), four partial sums.
 double sum_minus(const double* y, std::size_t n, double c) {
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
+  // The whole quads, then the tail from n4: written with two bounds, since
+  // GCC 12 at -O3 warns (-Waggressive-loop-optimizations) on a tail loop
+  // that continues the quads' counter once n is a constant.
+  const std::size_t n4 = n - n % 4;
+  for (std::size_t i = 0; i < n4; i += 4) {
     a0 += y[i] - c;
     a1 += y[i + 1] - c;
     a2 += y[i + 2] - c;
     a3 += y[i + 3] - c;
   }
-  for (; i < n; ++i) a0 += y[i] - c;
+  for (std::size_t i = n4; i < n; ++i) a0 += y[i] - c;
   return (a0 + a1) + (a2 + a3);
 }
 
