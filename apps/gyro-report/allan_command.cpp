@@ -659,8 +659,9 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
 }
 
 /// The data points (with their confidence intervals as bars) and the fitted
-/// model of one curve.
-std::pair<Series, Series> curve_series(const AllanCurve& c, const NoiseFit& fit) {
+/// model of one curve (its white term shaped by `white` when the fit was).
+std::pair<Series, Series> curve_series(const AllanCurve& c, const NoiseFit& fit,
+                                       const WhiteNoiseFilter& white) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Series data, model;
   data.markers = true;
@@ -672,7 +673,7 @@ std::pair<Series, Series> curve_series(const AllanCurve& c, const NoiseFit& fit)
     const bool ci = p.ci_low_dps > 0.0 && p.ci_high_dps > 0.0;
     data.y_low.push_back(ci ? p.ci_low_dps : kNaN);
     data.y_high.push_back(ci ? p.ci_high_dps : kNaN);
-    const double m = noise_model_adev(fit.terms, p.tau_s);
+    const double m = noise_model_adev(fit.terms, p.tau_s, white);
     if (m > 0.0) {
       model.x.push_back(p.tau_s);
       model.y.push_back(m);
@@ -694,7 +695,7 @@ Plot allan_plot(const std::vector<ColumnResult>& results, double confidence) {
   plot.log_y = true;
   if (results.size() > 1) {
     for (std::size_t k = 0; k < results.size(); ++k) {
-      auto [data, model] = curve_series(results[k].curve, results[k].fit);
+      auto [data, model] = curve_series(results[k].curve, results[k].fit, results[k].report.white_filter);
       data.label = fmt::format("{} ADEV ({:.0f}% CI)", results[k].name, confidence * 100);
       model.label = fmt::format("{} fit", results[k].name);
       data.colour = model.colour = static_cast<int>(k);
@@ -705,7 +706,7 @@ Plot allan_plot(const std::vector<ColumnResult>& results, double confidence) {
   }
   const AllanCurve& c = results.front().curve;
   const NoiseFit& fit = results.front().fit;
-  auto [data, model] = curve_series(c, fit);
+  auto [data, model] = curve_series(c, fit, results.front().report.white_filter);
   data.label = fmt::format("ADEV ({:.0f}% CI)", confidence * 100);
   model.label = "fit";
   plot.series.push_back(std::move(data));
@@ -933,11 +934,13 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
                split_reason(pooled.sampling_at_bound), irregular_remedy(sampling));
     return exit_code::failed;
   }
-  // The sensor's filter: the fit starts where it stops bending the curve.
+  // The sensor's filter: the fit gives the white term its shape, or starts
+  // where it stops bending the curve.
   auto filter_read = fit_filter(files, filter_args);
   if (!filter_read) return fail(filter_read.error().message);
   const FitFilter& filter = *filter_read;
-  fit_opt.tau_min_s = fit_tau_min(filter, fit_opt.tau_min_s);
+  const BelowBend below_bend =
+      bins.empty() && pooled.kind != StillInput::angle ? BelowBend::shaped : BelowBend::left_out;
   if (!quiet) {
     for (const std::string& n : filter.notes)
       fmt::print(stderr, "gyro-report allan: note: {}\n", escape_control(n));
@@ -965,8 +968,9 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
           fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)", what,
                       curve->samples_used));
     }
-    auto fit = fit_noise_terms(curve->points, fit_opt);
-    if (!fit && filter.bandwidth_hz) {
+    const NoiseFitOptions col_opt = fit_options_for_filter(filter, curve->tau0_s, below_bend, fit_opt);
+    auto fit = fit_noise_terms(curve->points, col_opt);
+    if (!fit && filter.bandwidth_hz && below_bend == BelowBend::left_out) {
       return fail_short(fmt::format(
           "{}: not enough data to fit the noise terms above tau = {:.3g} s, where the {:g} Hz low-pass ({}) "
           "stops bending the curve ({} taus in all): {}",
@@ -980,7 +984,7 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
     r.split = summarise_split(*curve, pooled);
     r.curve = std::move(*curve);
     r.fit = std::move(*fit);
-    r.report = fit_report(r.curve, r.fit, fit_opt, filter);
+    r.report = fit_report(r.curve, r.fit, col_opt, filter);
     results.push_back(std::move(r));
   }
   // Accepted steps that keep tau right can still cut the record into pieces

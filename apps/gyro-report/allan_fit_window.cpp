@@ -59,8 +59,15 @@ Result<FitFilter> fit_filter(std::span<const std::string> files, const FilterArg
   return f;
 }
 
-double fit_tau_min(const FitFilter& filter, double user_tau_min_s) noexcept {
-  return std::max(user_tau_min_s, filter.bend_tau_s);
+NoiseFitOptions fit_options_for_filter(const FitFilter& filter, double tau0_s, BelowBend below,
+                                       NoiseFitOptions base) noexcept {
+  if (!filter.bandwidth_hz) return base;
+  if (below == BelowBend::shaped) {
+    base.white_filter = {*filter.bandwidth_hz, tau0_s};
+  } else {
+    base.tau_min_s = std::max(base.tau_min_s, filter.bend_tau_s);
+  }
+  return base;
 }
 
 FitReport fit_report(const AllanCurve& curve, const NoiseFit& fit, const NoiseFitOptions& options,
@@ -71,6 +78,7 @@ FitReport fit_report(const AllanCurve& curve, const NoiseFit& fit, const NoiseFi
   r.points = fit.points_used;
   r.reduced_chi2 = fit.reduced_chi2;
   r.tau0_s = curve.tau0_s;
+  r.white_filter = options.white_filter;
   if (filter.bandwidth_hz)
     r.white_level_factor = point_sampled_white_factor(*filter.bandwidth_hz, curve.tau0_s);
   for (const AllanPoint& p : curve.points) {
@@ -86,8 +94,10 @@ std::string fit_window_text(const FitReport& r) {
   std::string s = fmt::format("fit: over tau {:.4g} .. {:.4g} s ({} points), reduced chi^2 {:.3g}",
                               r.tau_first_s, r.tau_last_s, r.points, r.reduced_chi2);
   if (r.filter.bandwidth_hz) {
-    s += fmt::format("; the {:g} Hz low-pass ({}) bends the curve below {:.3g} s: {} tau(s) there left out",
-                     *r.filter.bandwidth_hz, r.filter.from, r.filter.bend_tau_s, r.taus_below_bend);
+    s += fmt::format(
+        "; the {:g} Hz low-pass ({}) bends the curve below {:.3g} s: {} tau(s) there {}",
+        *r.filter.bandwidth_hz, r.filter.from, r.filter.bend_tau_s, r.taus_below_bend,
+        r.white_filter.known() ? "fitted with the filter's shape of the white noise" : "left out");
     // Read every tau0 without averaging, the filter's output aliases.
     if (r.white_level_factor > 1.005) {
       s += fmt::format("; read every {:.3g} s, its white noise shows {:.3g} times the sensor's density in N",
@@ -128,11 +138,14 @@ nlohmann::ordered_json fit_report_json(const FitReport& r) {
   o["tau_min_s"] = r.tau_first_s;
   o["tau_max_s"] = r.tau_last_s;
   o["taus_below_filter_bend"] = r.taus_below_bend;
-  o["filter"] = r.filter.bandwidth_hz ? ordered_json{{"bandwidth_hz", *r.filter.bandwidth_hz},
-                                                     {"bend_tau_s", r.filter.bend_tau_s},
-                                                     {"white_level_factor", r.white_level_factor},
-                                                     {"from", r.filter.from}}
-                                      : ordered_json(nullptr);
+  o["filter"] =
+      r.filter.bandwidth_hz
+          ? ordered_json{{"bandwidth_hz", *r.filter.bandwidth_hz},
+                         {"bend_tau_s", r.filter.bend_tau_s},
+                         {"white_level_factor", r.white_level_factor},
+                         {"below_bend", r.white_filter.known() ? "filtered_white_shape" : "left_out"},
+                         {"from", r.filter.from}}
+          : ordered_json(nullptr);
   o["reliable"] = r.check.reliable;
   o["unreliable_reason"] = r.check.reliable ? ordered_json(nullptr) : ordered_json(r.check.reason);
   return o;

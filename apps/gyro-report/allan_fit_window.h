@@ -2,13 +2,16 @@
 // low-pass filter, and what the fit report says about it.
 //
 // The filter comes from the files' `# dlpf_bandwidth_hz:` / `# dlpf_cfg:`
-// lines (gyro/stream_filter.h) or from --bandwidth-hz; the fit then starts
-// where that filter no longer bends the curve (gyro/filter_bend.h). Without
-// it, check_short_tau_end() judges the fit, and the report marks terms it
+// lines (gyro/stream_filter.h) or from --bandwidth-hz. On rates read every
+// tau0 the fit then gives the white term the filter's shape
+// (NoiseFitOptions::white_filter) over every tau; on averaged bins or an
+// angle, whose shape below the bend differs, it starts where the filter no
+// longer bends the curve (gyro/filter_bend.h). Without a filter,
+// check_short_tau_end() judges the fit, and the report marks terms it
 // cannot trust (docs/allan.md, "The sensor's filter").
 //
 //   auto filter = fit_filter(files, *args);
-//   fit_opt.tau_min_s = fit_tau_min(*filter, fit_opt.tau_min_s);
+//   fit_opt = fit_options_for_filter(*filter, curve->tau0_s, BelowBend::shaped, fit_opt);
 //   FitReport rep = fit_report(curve, fit, fit_opt, *filter);
 //   if (!rep.check.reliable) warn(unreliable_warning(rep));
 #pragma once
@@ -49,8 +52,20 @@ struct FitFilter {
 /// `# dlpf_...` line, or a file that cannot be read.
 Result<FitFilter> fit_filter(std::span<const std::string> files, const FilterArgs& args);
 
-/// The fit's tau_min: the user's, raised to the filter's bend.
-double fit_tau_min(const FitFilter& filter, double user_tau_min_s) noexcept;
+/// How a fit treats the taus below the filter's bend.
+enum class BelowBend {
+  /// The white term takes the filter's shape there (rates read every tau0,
+  /// the shape sampled_filtered_white_avar_shape() is exact for).
+  shaped,
+  /// They are left out (averaged bins, angles: another shape there).
+  left_out,
+};
+
+/// `base` with the filter applied: for `shaped`, white_filter set to the
+/// bandwidth and `tau0_s`; for `left_out`, tau_min_s raised to the bend.
+/// `base` unchanged without a bandwidth.
+NoiseFitOptions fit_options_for_filter(const FitFilter& filter, double tau0_s, BelowBend below,
+                                       NoiseFitOptions base) noexcept;
 
 /// What the fit report states beside the terms.
 struct FitReport {
@@ -59,7 +74,10 @@ struct FitReport {
   double tau_first_s = 0, tau_last_s = 0;  ///< the taus the fit used (0 with none)
   std::size_t points = 0;
   double reduced_chi2 = 0;
-  std::size_t taus_below_bend = 0;  ///< curve points the filter's bend left out
+  std::size_t taus_below_bend = 0;  ///< curve points below the filter's bend
+  /// The white term's filter in the fit (known(): the taus below the bend
+  /// fitted with its shape, not left out).
+  WhiteNoiseFilter white_filter;
   double tau0_s = 0;                ///< the curve's sample period
   /// With a filter: the white level of its output read every tau0 over the
   /// sensor's density (point_sampled_white_factor); 1 without.
@@ -83,7 +101,7 @@ std::string standard_errors_text(const NoiseFit& fit);
 
 /// The members added to the JSON's "fit": tau_min_s, tau_max_s,
 /// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s,
-/// white_level_factor, from),
+/// white_level_factor, below_bend: "filtered_white_shape" or "left_out", from),
 /// reliable, unreliable_reason (null when reliable).
 nlohmann::ordered_json fit_report_json(const FitReport& r);
 

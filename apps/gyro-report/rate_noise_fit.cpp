@@ -16,9 +16,10 @@ namespace gyro::report {
 
 namespace {
 
-/// The terms of `curve` as allan fits them (every term, the taus >=
-/// tau_min_s), or why not.
-Result<NoiseFit> fit_curve(Result<AllanCurve> curve, double tau_min_s, std::string_view what) {
+/// The terms of `curve` as allan fits them (every term, `filter` taken as
+/// `below` says), or why not.
+Result<NoiseFit> fit_curve(Result<AllanCurve> curve, const FitFilter& filter, BelowBend below,
+                           std::string_view what) {
   auto fail = [&](Errc code, const std::string& m) {
     return make_error(code, fmt::format("{}: {}", what, m));
   };
@@ -29,8 +30,7 @@ Result<NoiseFit> fit_curve(Result<AllanCurve> curve, double tau_min_s, std::stri
         fmt::format("not enough data for the noise fit: no tau fits in the longest segment ({} samples "
                     "used)",
                     curve->samples_used));
-  NoiseFitOptions fit_opt;
-  fit_opt.tau_min_s = tau_min_s;
+  const NoiseFitOptions fit_opt = fit_options_for_filter(filter, curve->tau0_s, below, {});
   auto fit = fit_noise_terms(curve->points, fit_opt);
   if (!fit)
     return fail(fit.error().code, fmt::format("not enough data to fit the noise terms ({} taus): {}",
@@ -41,7 +41,7 @@ Result<NoiseFit> fit_curve(Result<AllanCurve> curve, double tau_min_s, std::stri
 }  // namespace
 
 Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<double> resample_s,
-                                double fit_tau_min_s, std::string_view what) {
+                                const FitFilter& filter, std::string_view what) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const AllanOptions opt;  // allan's defaults: decade20, gap factor 1.5, one sigma, auto noise
   auto fail = [&](Errc code, const std::string& m) {
@@ -62,7 +62,8 @@ Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<d
     }
     auto bins = resample_rate(all_t, values, *resample_s);
     if (!bins) return fail(bins.error().code, bins.error().message);
-    return fit_curve(allan_from_rate_in_place(bins->value, *resample_s, opt), fit_tau_min_s, what);
+    return fit_curve(allan_from_rate_in_place(bins->value, *resample_s, opt), filter, BelowBend::left_out,
+                     what);
   }
   const SamplingStats sampling = measure_sampling(all_t, opt.gap_factor);
   std::vector<std::optional<double>> intervals_us;
@@ -74,7 +75,7 @@ Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<d
     if (i > 0) values.push_back(kNaN);
     (void)append_split_at_gaps(files[i].t_s, files[i].rate_dps, tau0_s, opt.gap_factor, values);
   }
-  return fit_curve(allan_from_rate_in_place(values, tau0_s, opt), fit_tau_min_s, what);
+  return fit_curve(allan_from_rate_in_place(values, tau0_s, opt), filter, BelowBend::shaped, what);
 }
 
 }  // namespace gyro::report

@@ -3,14 +3,14 @@
 // column; optionally its --resample S): the overlapping Allan deviation
 // (gyro/allan.h, 20 taus per decade, gap factor 1.5, one-sigma intervals,
 // the EDF's noise type from the curve) and fit_noise_terms (gyro/noise_terms.h,
-// all five terms over every tau from tau_min_s up: allan's fit window above
-// the sensor's filter, allan_fit_window.h). `replay-protocol --predict` uses it for
+// all five terms, the sensor's filter taken as allan takes it,
+// allan_fit_window.h). `replay-protocol --predict` uses it for
 // the prediction from the recording's own noise, so that its terms are those
 // `--allan-json` of allan's JSON of the same files would give.
 //
 //   std::vector<RateRows> files(1);
 //   files[0].t_s = ...; files[0].rate_dps = ...; files[0].interval_us = 1000;
-//   auto fit = fit_rate_noise(files, std::nullopt, 0.0, "still.csv");
+//   auto fit = fit_rate_noise(files, std::nullopt, FitFilter{}, "still.csv");
 //   if (fit) use(fit->terms.angle_random_walk_dps_rthz);
 #pragma once
 
@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "allan_fit_window.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
 
@@ -39,12 +40,14 @@ struct RateRows {
 /// all state the same one and it agrees with the median within 0.1 %; a
 /// step outside [tau0/1.5, tau0*1.5] splits the series. With `resample_s`
 /// (> 0): the rates averaged into bins of S seconds (gyro/resample.h; an
-/// empty bin splits the series), tau0 = S. The fit takes the taus >=
-/// `fit_tau_min_s` (0: all; allan's fit_tau_min() of the files' filter). Fails with too_few_points or
+/// empty bin splits the series), tau0 = S. The fit treats the files'
+/// `filter` as allan does (fit_options_for_filter(): the white term shaped
+/// by it on the rates read every tau0, the taus below its bend left out on
+/// bins). Fails with too_few_points or
 /// invalid_argument, the message starting with `what` (the files, for the
 /// user): fewer than 2 increasing timestamps, no tau in the longest segment,
 /// a curve too short for the fit.
 Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<double> resample_s,
-                                double fit_tau_min_s, std::string_view what);
+                                const FitFilter& filter, std::string_view what);
 
 }  // namespace gyro::report

@@ -513,10 +513,10 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
     if (fit_here) {
       const std::optional<double> bin_s =
           req.input.resample_us ? std::optional<double>(*req.input.resample_us * 1e-6) : std::nullopt;
-      // The fit window allan takes: above the bend of the filter the files state.
+      // The filter the files state, taken as allan takes it.
       auto filter = fit_filter(req.paths, FilterArgs{});
       if (!filter) return std::move(filter).error();
-      auto f = fit_rate_noise(rows, bin_s, fit_tau_min(*filter, 0.0), files_text(req.paths));
+      auto f = fit_rate_noise(rows, bin_s, *filter, files_text(req.paths));
       if (!f) {
         Error e = std::move(f).error();
         e.message += "; for the prediction give the terms with --allan-json FILE, or --rig-model";

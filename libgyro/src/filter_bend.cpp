@@ -71,6 +71,21 @@ double point_sampled_white_factor(double bandwidth_hz, double tau0_s) noexcept {
   return std::sqrt(x / std::tanh(x));
 }
 
+double sampled_filtered_white_avar_shape(double tau_s, double bandwidth_hz, double tau0_s) noexcept {
+  if (!positive(tau_s) || !positive(bandwidth_hz) || !positive(tau0_s)) return kNaN;
+  // The means of m samples of an AR(1) series (autocorrelation r^|j|):
+  // Var - Cov of neighbours = [m (1+r)/(1-r) - r (1-r^m)(3-r^m)/(1-r)^2] / m^2
+  // in units of the samples' variance, over the asymptote (1+r) / ((1-r) m):
+  // 1 - r (1 - r^m)(3 - r^m) / (m (1 - r)(1 + r)), with expm1 keeping the
+  // differences exact for r near 1 (tau0 << T).
+  const double d = tau0_s / first_order_time_constant_s(bandwidth_hz);
+  const double m = tau_s / tau0_s;
+  const double r = std::exp(-d), rm = std::exp(-m * d);
+  const double one_minus_r = -std::expm1(-d), one_minus_rm = -std::expm1(-m * d);
+  if (one_minus_r == 0.0) return kNaN;  // no usable tau0
+  return 1.0 - r * one_minus_rm * (3.0 - rm) / (m * one_minus_r * (1.0 + r));
+}
+
 FitCheck check_short_tau_end(std::span<const AllanPoint> curve, const NoiseFit& fit,
                              const NoiseFitOptions& options, const FitCheckOptions& check) {
   FitCheck out;
@@ -82,7 +97,7 @@ FitCheck check_short_tau_end(std::span<const AllanPoint> curve, const NoiseFit& 
     if (!tau.empty() && p.tau_s > 4.0 * tau.front() && tau.size() >= 3) break;
     tau.push_back(p.tau_s);
     adev.push_back(p.adev_dps);
-    model.push_back(noise_model_adev(fit.terms, p.tau_s));
+    model.push_back(noise_model_adev(fit.terms, p.tau_s, options.white_filter));
   }
   std::vector<std::string> why;
   bool model_ok = true;

@@ -10,18 +10,21 @@
 #include <numbers>
 #include <vector>
 
+#include "gyro/filter_bend.h"
+
 namespace gyro {
 namespace {
 
 constexpr double kFlicker = 2.0 * std::numbers::ln2 / std::numbers::pi;
 
 /// Basis of sigma^2 for the squared coefficients (Q^2, N^2, B^2, K^2, R^2).
-double basis(int j, double tau) {
+double basis(int j, double tau, const WhiteNoiseFilter& filter) {
   switch (j) {
     case 0:
       return 3.0 / (tau * tau);
     case 1:
-      return 1.0 / tau;
+      return filter.known() ? sampled_filtered_white_avar_shape(tau, filter.bandwidth_hz, filter.tau0_s) / tau
+                            : 1.0 / tau;
     case 2:
       return kFlicker;
     case 3:
@@ -86,17 +89,21 @@ bool nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Eigen::VectorXd& x
 
 }  // namespace
 
+bool WhiteNoiseFilter::known() const noexcept {
+  return std::isfinite(bandwidth_hz) && bandwidth_hz > 0.0 && std::isfinite(tau0_s) && tau0_s > 0.0;
+}
+
 double noise_term_adev(const NoiseTerms& terms, NoiseTerm term, double tau_s) noexcept {
   if (!(tau_s > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   const int j = static_cast<int>(term);
-  return std::sqrt(coefficients(terms)[static_cast<std::size_t>(j)] * basis(j, tau_s));
+  return std::sqrt(coefficients(terms)[static_cast<std::size_t>(j)] * basis(j, tau_s, {}));
 }
 
-double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept {
+double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseFilter& filter) noexcept {
   if (!(tau_s > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   const auto c = coefficients(terms);
   double v = 0;
-  for (int j = 0; j < 5; ++j) v += c[static_cast<std::size_t>(j)] * basis(j, tau_s);
+  for (int j = 0; j < 5; ++j) v += c[static_cast<std::size_t>(j)] * basis(j, tau_s, filter);
   return std::sqrt(v);
 }
 
@@ -130,7 +137,8 @@ Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const 
   Eigen::VectorXd y(rows), nu(rows);
   for (Eigen::Index r = 0; r < rows; ++r) {
     const std::size_t i = use[static_cast<std::size_t>(r)];
-    for (Eigen::Index c = 0; c < ncol; ++c) f(r, c) = basis(cols[static_cast<std::size_t>(c)], tau_s[i]);
+    for (Eigen::Index c = 0; c < ncol; ++c)
+      f(r, c) = basis(cols[static_cast<std::size_t>(c)], tau_s[i], options.white_filter);
     y(r) = adev_dps[i] * adev_dps[i];
     nu(r) = (options.use_edf && !edf.empty() && edf[i] > 0.0 && std::isfinite(edf[i])) ? edf[i] : 2.0;
   }

@@ -51,7 +51,8 @@ def allan_timed(t_s: _Array, yaw_deg: _Array, *, taus: str = ..., max_m_fraction
                 confidence: float = ..., noise: str = ..., gap_factor: float = ..., threads: int = ...) -> _Dict:
     """Allan deviation of a timestamped angle series (tau0 = the median step)."""
 def noise_terms(curve: Mapping[str, Any], *, fit: Optional[Sequence[str]] = ..., tau_min_s: float = ...,
-                tau_max_s: float = ..., use_edf: bool = ...) -> _Dict:
+                tau_max_s: float = ..., use_edf: bool = ..., bandwidth_hz: float = ...,
+                tau0_s: float = ...) -> _Dict:
     """IEEE 952 terms: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
 
 def predict(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, sample_interval_s: float = ...,

@@ -177,9 +177,13 @@ py::dict allan_timed(py::object t_obj, py::object angle_obj, const std::string& 
 }
 
 py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_s, double tau_max_s,
-                     bool use_edf) {
+                     bool use_edf, double bandwidth_hz, double tau0_s) {
   // allan()'s whole result, or its "curve", or any mapping with tau_s and adev_dps (edf optional).
   py::object curve = py::reinterpret_borrow<py::object>(curve_obj);
+  // The filter's shape of the white term needs the samples' period: given,
+  // or allan()'s tau0_s.
+  if (bandwidth_hz != 0.0 && tau0_s == 0.0 && py::hasattr(curve, "keys") && curve.contains("tau0_s"))
+    tau0_s = py::cast<double>(curve["tau0_s"]);
   if (py::hasattr(curve, "keys") && curve.contains("curve")) curve = curve["curve"];
   if (!py::hasattr(curve, "keys") || !curve.contains("tau_s") || !curve.contains("adev_dps"))
     raise_invalid("curve: expected allan()'s result or a mapping with tau_s and adev_dps (and edf)");
@@ -192,6 +196,13 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
   opt.tau_min_s = tau_min_s;
   opt.tau_max_s = tau_max_s;
   opt.use_edf = use_edf;
+  if (bandwidth_hz != 0.0) {
+    opt.white_filter = {bandwidth_hz, tau0_s};
+    if (!opt.white_filter.known())
+      raise_invalid(
+          "bandwidth_hz " + std::to_string(bandwidth_hz) + " with tau0_s " + std::to_string(tau0_s) +
+          ": both must be > 0 (tau0_s: the samples' period, or allan()'s whole result that holds it)");
+  }
   if (!fit_terms.is_none()) {
     opt.fit = {false, false, false, false, false};
     for (py::handle h : fit_terms) {
@@ -323,14 +334,19 @@ Raises InvalidArgument (lengths differ, bad options), TooFewPoints.)") +
         arg("gap_factor") = 1.5, arg("threads") = 0u, timed_doc.c_str());
   m.def("noise_terms", &noise_terms, arg("curve"), py::kw_only(), arg("fit") = py::none(),
         arg("tau_min_s") = 0.0, arg("tau_max_s") = std::numeric_limits<double>::infinity(),
-        arg("use_edf") = true,
+        arg("use_edf") = true, arg("bandwidth_hz") = 0.0, arg("tau0_s") = 0.0,
         R"(The IEEE Std 952 noise terms fitted to an Allan curve.
 
 ``curve`` is allan()'s result (or its "curve", or a mapping with tau_s,
 adev_dps and optionally edf). Keywords: ``fit``, the terms to fit (default
 all five: quantization, angle_random_walk, bias_instability,
 rate_random_walk, rate_ramp); ``tau_min_s``/``tau_max_s``, the tau window;
-``use_edf``, weight each point by its EDF.
+``use_edf``, weight each point by its EDF; ``bandwidth_hz``, the sensor's
+first-order low-pass (e.g. 98 for an MPU6050 at DLPF_CFG 2), which gives
+the white term the shape of the filtered series read every ``tau0_s``
+(default: allan()'s tau0_s, when ``curve`` is its whole result), as
+``gyro-report allan`` does for a stream that states its filter
+(docs/allan.md, "The sensor's filter"); 0, no filter.
 
 Returns the dict of ``gyro-report allan --json``: ``noise_terms`` (the
 same names: quantization_deg, angle_random_walk_dps_per_sqrt_hz,

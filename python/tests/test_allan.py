@@ -120,9 +120,11 @@ def test_allan_timed_of_a_regular_log_equals_allan_phase(angle):
     np.testing.assert_allclose(a["curve"]["adev_dps"], b["curve"]["adev_dps"], rtol=1e-12)
 
 
-def write_rate_stream(path, values, interval_us=5000):
+def write_rate_stream(path, values, interval_us=5000, meta=()):
     with open(path, "w") as f:
         f.write(f"# gyro-drift rate stream v1\n# interval_us: {interval_us}\n# sensitivity_lsb_per_dps: 131\n")
+        for k, v in meta:
+            f.write(f"# {k}: {v}\n")
         f.write("seq,t_s,rate_dps,raw_lsb\n")
         for i, v in enumerate(values):
             f.write(f"{i},{i * interval_us / 1e6:.6f},{v:.6f},{round(v * 131)}\n")
@@ -150,6 +152,38 @@ def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
     assert set(want["fit"]) - set(terms["fit"]) == report
     assert terms["fit"] == {k: v for k, v in want["fit"].items() if k not in report}
     assert want["fit"]["reliable"] is True and want["fit"]["filter"] is None
+
+
+def filtered_series(n, seed, bandwidth_hz, tau0_s, density):
+    """White rate noise of `density` through a first-order low-pass of
+    equivalent noise bandwidth B, read every tau0 (an AR(1) series)."""
+    r = math.exp(-4 * bandwidth_hz * tau0_s)
+    sd = density * math.sqrt(2 * bandwidth_hz)
+    e = np.random.default_rng(seed).standard_normal(n) * sd * math.sqrt(1 - r * r)
+    x = np.empty(n)
+    x[0] = sd * np.random.default_rng(seed + 1).standard_normal()
+    for i in range(1, n):
+        x[i] = r * x[i - 1] + e[i]
+    return x
+
+
+def test_noise_terms_with_the_filter_equal_gyro_report_allan_on_a_stream_stating_it(tmp_path, gyro_report):
+    # 60 s at 1 ms behind a 20 Hz filter: the stream's header states it.
+    path = tmp_path / "filtered.csv"
+    write_rate_stream(path, filtered_series(60_000, 3, 20.0, 0.001, 0.005), interval_us=1000,
+                      meta=[("dlpf_cfg", "4"), ("dlpf_bandwidth_hz", "20")])
+    want = gyro_report("allan", path)
+    assert want["fit"]["filter"]["below_bend"] == "filtered_white_shape"
+    s = gyrodrift.read_rate_stream(path)
+    got = gyrodrift.noise_terms(gyrodrift.allan(s["rate_dps"].copy(), 0.001, overwrite=True), bandwidth_hz=20.0)
+    assert got["noise_terms"] == want["noise_terms"]
+    # The white level of the samples (x coth x at x = 2 B tau0 = 0.04: 1.0003).
+    n = got["noise_terms"]["angle_random_walk_dps_per_sqrt_hz"]
+    assert math.isclose(n, 0.005, rel_tol=0.05)
+    plain = gyrodrift.noise_terms(gyrodrift.allan(s["rate_dps"], 0.001))
+    assert plain["noise_terms"] != got["noise_terms"]
+    with pytest.raises(gyrodrift.InvalidArgument, match="bandwidth_hz"):
+        gyrodrift.noise_terms({"tau_s": [1.0, 2.0], "adev_dps": [1.0, 0.7]}, bandwidth_hz=20.0)
 
 
 def test_noise_terms_find_the_white_noise_they_were_given():

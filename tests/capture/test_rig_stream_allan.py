@@ -8,12 +8,12 @@ the firmware's DLPF_CFG 2 (98 Hz), a Gauss-Markov bias of sd 0.004 deg/s.
 For each interval, 30 simulated seconds:
 - the file's header states the filter ('# dlpf_cfg: 2',
   '# dlpf_bandwidth_hz: 98') and allan takes it from there;
-- the fit leaves out the taus below 9.47/98 s, says how many, and its terms
-  are not marked unreliable;
+- the fit takes every tau, the white term with the filter's shape below
+  9.47/98 s (it says how many taus lie there), and its terms are not marked
+  unreliable;
 - the angle random walk is the model's white level as the stream samples it
   (0.005 sqrt(x coth x), x = 2 B tau0: 1.006, 1.025 and 1.141 times 0.005),
-  within 5 % at 1 ms (30000 samples) and 10 % at 2 and 5 ms (15000 and 6000
-  samples: the estimate's own scatter over the taus above 0.1 s is 3-4 %);
+  within 5 % at each interval;
 - the bias instability is not the filtered floor: not resolved, or at most
   twice the model's 0.004 deg/s.
 """
@@ -43,7 +43,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         rig = Rig(a.rig, tmp, "rig", "--speed", "0", "--seed", "5")
         try:
-            for interval_us, tol in ((1000, 0.05), (2000, 0.10), (5000, 0.10)):
+            for interval_us, tol in ((1000, 0.05), (2000, 0.05), (5000, 0.05)):
                 out = os.path.join(tmp, f"s{interval_us}.csv")
                 p = subprocess.run([a.capture, "stream", "--port", rig.link, "--out", out, "--lock-dir", tmp,
                                     "--seconds", "30", "--stream-interval-us", str(interval_us)],
@@ -67,9 +67,11 @@ def main():
                 check(fit["reliable"] is True and "unreliable" not in r.stderr,
                       f"{what}: marked unreliable ({fit['unreliable_reason']})")
                 below = sum(1 for t in doc["curve"]["tau_s"] if t < 9.47 / 98)
-                check(fit["taus_below_filter_bend"] == below and fit["tau_min_s"] >= 9.47 / 98 - 1e-3,
-                      f"{what}: {fit['taus_below_filter_bend']} taus left out, {below} below the bend, "
-                      f"the fit from {fit['tau_min_s']} s")
+                check(fit["taus_below_filter_bend"] == below and fit["filter"]["below_bend"] == "filtered_white_shape"
+                      and fit["tau_min_s"] == doc["curve"]["tau_s"][0]
+                      and fit["points_used"] == len(doc["curve"]["tau_s"]),
+                      f"{what}: {fit['taus_below_filter_bend']} taus below the bend ({below}), fitted "
+                      f"{fit['filter']['below_bend']}, the fit from {fit['tau_min_s']} s over {fit['points_used']}")
                 n, want = terms["angle_random_walk_dps_per_sqrt_hz"], white_level(98, interval_us / 1e6)
                 check(abs(n / want - 1) < tol, f"{what}: ARW {n:.5f} within {tol:.0%} of the model's {want:.5f}")
                 b = terms["bias_instability_dps"]

@@ -75,7 +75,7 @@ def main():
                     n = terms.get("angle_random_walk_dps_per_sqrt_hz")
                     # Read every 5 ms, the 98 Hz filter's noise aliases: the white
                     # level is 0.005 sqrt(x coth x), x = 2 B tau0 (docs/allan.md,
-                    # "The sensor's filter"), which allan now fits above the bend.
+                    # "The sensor's filter"), which allan fits with the filter's shape.
                     x = 2 * 98 * 0.005
                     want = 0.005 * math.sqrt(x / math.tanh(x))
                     check(n is not None and abs(n - want) < 0.15 * want,

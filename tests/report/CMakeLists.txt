@@ -134,7 +134,7 @@ set(GYRO_REPLAY_PROTOCOL_CASES
   gaps_and_lost_slots_skip_windows_and_are_counted calibration_interval_off_the_step_is_an_error
   record_too_short_for_an_n_says_so figures_with_the_predict_band_from_the_recordings_fit
   irregular_timestamps_and_usage predict_defaults_to_the_recordings_own_fit
-  predict_fit_starts_at_the_filter_bend_as_allans
+  predict_fit_takes_the_filter_as_allans
   foreign_csv_replays_as_the_equivalent_t_s_rate_dps_file bursty_recording_with_resample_replays_on_the_bins)
 foreach(case ${GYRO_REPLAY_PROTOCOL_CASES})
   add_test(NAME report.replay_protocol.${case}
@@ -205,11 +205,11 @@ foreach(case ${GYRO_LOGGER_SHAPE_CASES})
   set_tests_properties(report.shapes.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
-# gyro-report allan on fast streams of a filtered sensor: the fit above the
-# DLPF's bend when the stream's header or --bandwidth-hz states the filter,
-# the unreliable mark without it (check_filter_bend.py, make_recording at
-# DLPF_CFG 2 read every 1 ms).
-set(GYRO_FILTER_BEND_CASES no_filter_info bandwidth_option stream_header unfiltered_quiet errors)
+# gyro-report allan on fast streams of a filtered sensor: the white term with
+# the DLPF's shape when the stream's header or --bandwidth-hz states the
+# filter, the unreliable mark without it (check_filter_bend.py, make_recording
+# at DLPF_CFG 2..6 read every 1 ms).
+set(GYRO_FILTER_BEND_CASES no_filter_info bandwidth_option stream_header slow_filters unfiltered_quiet errors)
 foreach(case ${GYRO_FILTER_BEND_CASES})
   add_test(NAME report.filter_bend.${case}
            COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_filter_bend.py

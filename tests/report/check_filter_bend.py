@@ -12,8 +12,9 @@ Cases:
                    line naming the remedies (--fit-tau-min, --bandwidth-hz),
                    the terms marked unreliable in the text and the JSON
                    ("reliable": false, a reason).
-  bandwidth_option the same file with --bandwidth-hz 98: the fit leaves out
-                   the taus below 9.47/98 s and says so; the angle random
+  bandwidth_option the same file with --bandwidth-hz 98: the fit takes every
+                   tau, the white term with the filter's shape below
+                   9.47/98 s, and says so; the angle random
                    walk within 5 % of the model's white level (0.005 times
                    the point-sampling factor sqrt(x coth x), x = 2 B tau0),
                    the bias instability not the filtered floor (at most twice
@@ -22,6 +23,11 @@ Cases:
                    '# dlpf_cfg: 2' and '# dlpf_bandwidth_hz: 98' (what
                    gyro-capture stream writes): the same as --bandwidth-hz,
                    with default options; a header with only dlpf_cfg too.
+  slow_filters     streams stating DLPF_CFG 3..6 (42 .. 5 Hz), 120 s at 1 ms:
+                   the angle random walk within 5 %, the bias instability
+                   at most twice the model's or not resolved; with
+                   --resample (averaged bins, another shape below the
+                   bend) the taus below it are left out.
   unfiltered_quiet a DLPF_CFG 7 recording read every 5 ms (independent
                    reads): reliable, no warning, all taus fitted.
   errors           a bad '# dlpf_bandwidth_hz' line fails at file:line
@@ -70,19 +76,21 @@ def allan_json(*args):
     return json.loads(out), err
 
 
-def check_right_terms(doc, what):
+def check_right_terms(doc, what, bandwidth_hz=98):
     fit = doc["fit"]
     check(fit["reliable"] is True and fit["unreliable_reason"] is None, f"{what}: marked unreliable: {fit}")
-    check(fit["filter"] is not None and fit["filter"]["bandwidth_hz"] == 98, f"{what}: filter {fit['filter']}")
+    check(fit["filter"] is not None and fit["filter"]["bandwidth_hz"] == bandwidth_hz,
+          f"{what}: filter {fit['filter']}")
     bend = fit["filter"]["bend_tau_s"]
-    check(abs(bend - 9.47 / 98) < 0.001, f"{what}: the bend {bend} s, not 9.47/98")
-    check(fit["tau_min_s"] >= bend and min(t for t in doc["curve"]["tau_s"]) < bend,
-          f"{what}: the fit starts at {fit['tau_min_s']} s, the bend is {bend} s")
-    below = sum(1 for t in doc["curve"]["tau_s"] if t < bend)
-    check(fit["taus_below_filter_bend"] == below and fit["points_used"] == len(doc["curve"]["tau_s"]) - below,
-          f"{what}: {fit['taus_below_filter_bend']} taus left out, {fit['points_used']} used, {below} below")
+    check(abs(bend - 9.47 / bandwidth_hz) < 0.01 * bend, f"{what}: the bend {bend} s, not 9.47/{bandwidth_hz}")
+    taus = doc["curve"]["tau_s"]
+    check(fit["filter"]["below_bend"] == "filtered_white_shape" and fit["tau_min_s"] == taus[0] < bend,
+          f"{what}: the fit starts at {fit['tau_min_s']} s ({fit['filter']['below_bend']}), the bend is {bend} s")
+    below = sum(1 for t in taus if t < bend)
+    check(fit["taus_below_filter_bend"] == below and fit["points_used"] == len(taus),
+          f"{what}: {fit['taus_below_filter_bend']} taus below the bend ({below}), {fit['points_used']} used")
     n = doc["noise_terms"]["angle_random_walk_dps_per_sqrt_hz"]
-    want = white_level(98, 0.001)
+    want = white_level(bandwidth_hz, 0.001)
     check(abs(n / want - 1) < 0.05, f"{what}: ARW {n} not within 5 % of the model's {want}")
     b = doc["noise_terms"]["bias_instability_dps"]
     check(not fit["resolved"]["bias_instability"] or b <= 2 * B_MODEL,
@@ -116,7 +124,8 @@ def case_bandwidth_option():
     check_right_terms(doc, "--bandwidth-hz 98")
     check("unreliable" not in err, f"a warning: {err}")
     out, _ = rt.run_ok("allan", fast_98hz(), *COLUMNS, "--bandwidth-hz", "98", "-q")
-    check("the 98 Hz low-pass (--bandwidth-hz) bends the curve below 0.0966 s" in out, f"the window:\n{out}")
+    check("the 98 Hz low-pass (--bandwidth-hz) bends the curve below 0.0966 s: " in out
+          and " tau(s) there fitted with the filter's shape of the white noise" in out, f"the window:\n{out}")
     check("fit: standard errors: " in out and "N +- " in out, f"no standard errors:\n{out}")
 
 
@@ -145,6 +154,22 @@ def case_stream_header():
     old = as_rate_stream(src, path("old.csv"), [("dlpf_cfg", "2")])
     doc, _ = allan_json(old)
     check_right_terms(doc, "dlpf_cfg only")
+
+
+def case_slow_filters():
+    bandwidth = {3: 42, 4: 20, 5: 10, 6: 5}
+    for cfg, bw in bandwidth.items():
+        src = make(f"slow{cfg}.csv", "--rate", "1000", "--seconds", "120", "--dlpf", str(cfg), "--seed", str(10 + cfg))
+        p = as_rate_stream(src, path(f"slow{cfg}_stream.csv"), [("dlpf_cfg", str(cfg)), ("dlpf_bandwidth_hz", str(bw))])
+        doc, err = allan_json(p)
+        check_right_terms(doc, f"DLPF_CFG {cfg}", bandwidth_hz=bw)
+        check("unreliable" not in err, f"DLPF_CFG {cfg}: a warning: {err}")
+    # Averaged bins are not the point-sampled series the shape is exact for:
+    # the taus below the bend are left out there.
+    doc, _ = allan_json(path("slow3_stream.csv"), "--resample", "0.002")
+    fit = doc["fit"]
+    check(fit["filter"]["below_bend"] == "left_out" and fit["tau_min_s"] >= fit["filter"]["bend_tau_s"],
+          f"--resample: {fit}")
 
 
 def case_unfiltered_quiet():

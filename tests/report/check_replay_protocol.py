@@ -284,15 +284,18 @@ def case_predict_defaults_to_the_recordings_own_fit():
     run("replay-protocol", tiny, *tiny_args, "--predict", "--rig-model")
 
 
-def case_predict_fit_starts_at_the_filter_bend_as_allans():
-    # A stream that states a 5 Hz DLPF (DLPF_CFG 6): allan fits only above
-    # its bend (9.47/5 = 1.9 s), and so does the prediction's own fit.
+def case_predict_fit_takes_the_filter_as_allans():
+    # A stream that states a 5 Hz DLPF (DLPF_CFG 6): allan fits its white
+    # term with the filter's shape below the bend (9.47/5 = 1.9 s), and so
+    # does the prediction's own fit.
     ws = window_slots(100, readings=400)
     a = write_stream("dlpf6.csv", still_raw(12 * ws, 24), header=[("dlpf_cfg", "6"), ("dlpf_bandwidth_hz", "5")])
     fit = path("dlpf6_fit.json")
     run("allan", a, "--json", fit)
     with open(fit) as f:
-        check(json.load(f)["fit"]["tau_min_s"] > 1.8, "allan did not start its fit at the filter's bend")
+        filt = json.load(f)["fit"]["filter"]
+        check(filt is not None and filt["bandwidth_hz"] == 5 and filt["below_bend"] == "filtered_white_shape",
+              f"allan did not fit with the filter's shape: {filt}")
     check_fit_is_allans([a], name="fit_dlpf6")
 
 

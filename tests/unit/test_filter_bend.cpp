@@ -112,20 +112,53 @@ std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, 
   return out;
 }
 
+TEST(FilterBend, SampledShapeIsTheExactAvarOfTheModelsFilterReadEveryTau0) {
+  // For every DLPF_CFG at 1, 2 and 5 ms and m from 1 up: the closed form
+  // of the sampled filter's Allan variance over its white asymptote equals
+  // the AR(1) series' variance summed from the definition; for tau0 << T it
+  // is the continuous form's ratio squared; above the bend it is within
+  // 2 % of 1 (in ADEV).
+  for (std::uint8_t cfg = 0; cfg < 8; ++cfg) {
+    const ModelFilter f = model_filter(cfg);
+    for (const double tau0 : {0.001, 0.002, 0.005}) {
+      const auto k = static_cast<int>(std::lround(tau0 * f.internal_hz));
+      const double phi = std::pow(f.alpha(), k);
+      const double l = (1.0 + phi) / (1.0 - phi);
+      for (const std::uint64_t m : {1U, 2U, 3U, 10U, 37U, 200U, 5000U}) {
+        const double tau = static_cast<double>(m) * tau0;
+        const double want = ar1_avar(phi, m) / (l / static_cast<double>(m));
+        EXPECT_NEAR(gyro::sampled_filtered_white_avar_shape(tau, f.bandwidth_hz, tau0), want,
+                    1e-9 * want + 1e-12)
+            << "DLPF_CFG " << int(cfg) << ", tau0 " << tau0 << ", m " << m;
+      }
+      const double bound = gyro::filter_bend_tau_s(f.bandwidth_hz);
+      if (bound > tau0) {
+        EXPECT_GT(std::sqrt(gyro::sampled_filtered_white_avar_shape(std::ceil(bound / tau0) * tau0,
+                                                                    f.bandwidth_hz, tau0)),
+                  0.98 - 1e-3);
+      }
+    }
+  }
+  // tau0 << T: the continuous form (98 Hz, T = 2.55 ms, read every 1 us).
+  for (const double tau : {0.001, 0.01, 0.1}) {
+    EXPECT_NEAR(gyro::sampled_filtered_white_avar_shape(tau, 98.0, 1e-6),
+                std::pow(gyro::filtered_white_adev_ratio(tau, 98.0), 2), 1e-3);
+  }
+  // Independent reads (tau0 >> T): 1 at every tau.
+  EXPECT_NEAR(gyro::sampled_filtered_white_avar_shape(0.5, 3600.0, 0.5), 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(gyro::sampled_filtered_white_avar_shape(0.1, 0.0, 0.001)));
+  EXPECT_TRUE(std::isnan(gyro::sampled_filtered_white_avar_shape(0.1, 98.0, -1.0)));
+}
+
 // Slow: ten minutes or more of the model at 1 kHz for each of the eight
 // settings, about 50 s under ASan (which skips the Slow suites; the
 // shorter FilterBend tests run the same code there).
-TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevelAboveTheBound) {
+TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevel) {
   // Setup: the default sensor model (white noise, the Gauss-Markov bias,
   // the rate random walk) through each DLPF, read every 1 ms, 600 s (longer
-  // where the bound is high). Where the white level at the bound stands 3
-  // times above the bias instability (DLPF_CFG 0, 1, 2, 7), the taus above
-  // the bound show it; below that (42 Hz and slower) the bound falls where
-  // the instability already hides the white noise, and no window reads N
-  // (docs/allan.md).
+  // where the bound is high).
   const gyro::SensorConfig model;
   const double tau0 = 0.001;
-  int checked = 0;
   for (std::uint8_t cfg = 0; cfg < 8; ++cfg) {
     const double bw = gyro::dlpf_bandwidth_hz(cfg);
     const double bound = gyro::filter_bend_tau_s(bw);
@@ -133,20 +166,28 @@ TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevelAboveTheBoun
     const auto rate = model_stream(cfg, tau0, std::max(600.0, 300.0 * bound), 100 + cfg);
     auto curve = gyro::allan_from_rate(rate, tau0);
     ASSERT_TRUE(curve);
-    // Act: fit from the bound up.
-    gyro::NoiseFitOptions opt;
-    opt.tau_min_s = bound;
-    auto fit = gyro::fit_noise_terms(curve->points, opt);
+    // Act: the fit over every tau with the filter's shape of the white
+    // term, and the fit from the bound up.
+    gyro::NoiseFitOptions shaped;
+    shaped.white_filter = {bw, tau0};
+    auto fit = gyro::fit_noise_terms(curve->points, shaped);
     ASSERT_TRUE(fit) << fit.error().message;
-    // Check: the check passes; N within 5 % of the samples' white level
-    // where the window can see it.
-    EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, opt).reliable) << "DLPF_CFG " << int(cfg);
+    gyro::NoiseFitOptions above;
+    above.tau_min_s = bound;
+    auto above_fit = gyro::fit_noise_terms(curve->points, above);
+    ASSERT_TRUE(above_fit) << above_fit.error().message;
+    // Check: the shaped fit passes the check and gives N within 5 % of the
+    // samples' white level at every setting; from the bound up that holds
+    // only where the white level at the bound stands 3 times above the
+    // bias instability (DLPF_CFG 0, 1, 2, 7): at 42 Hz and slower the bound
+    // falls where the instability already hides the white noise
+    // (docs/allan.md).
+    EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, shaped).reliable) << "DLPF_CFG " << int(cfg);
+    EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05) << "DLPF_CFG " << int(cfg);
     if (want / std::sqrt(bound) > 3.0 * model.bias_instability_dps) {
-      ++checked;
-      EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05) << "DLPF_CFG " << int(cfg);
+      EXPECT_NEAR(above_fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05) << "DLPF_CFG " << int(cfg);
     }
   }
-  EXPECT_EQ(checked, 4);
 }
 
 TEST(FilterBend, TheDefaultModelAt1msGivesItsTermsAboveTheBoundAndAMarkBelowIt) {
@@ -177,6 +218,37 @@ TEST(FilterBend, TheDefaultModelAt1msGivesItsTermsAboveTheBoundAndAMarkBelowIt) 
     EXPECT_LT(fit->terms.bias_instability_dps, 0.008);
   }
   EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, above).reliable);
+}
+
+TEST(FilterBend, ASlowFilterNeedsTheShapedWhiteTermNotTheBound) {
+  // Setup: 120 s of the default model at 1 ms behind the 10 Hz DLPF
+  // (DLPF_CFG 5, bound 0.95 s, where the 0.004 deg/s instability already
+  // rivals the white noise).
+  const double bw = gyro::dlpf_bandwidth_hz(5);
+  const double want = 0.005 * gyro::point_sampled_white_factor(bw, 0.001);
+  const auto rate = model_stream(5, 0.001, 120.0, 105);
+  auto curve = gyro::allan_from_rate(rate, 0.001);
+  ASSERT_TRUE(curve);
+  // Act: from the bound up, and over every tau with the shaped white term.
+  gyro::NoiseFitOptions above;
+  above.tau_min_s = gyro::filter_bend_tau_s(bw);
+  auto bound_fit = gyro::fit_noise_terms(curve->points, above);
+  gyro::NoiseFitOptions shaped;
+  shaped.white_filter = {bw, 0.001};
+  auto fit = gyro::fit_noise_terms(curve->points, shaped);
+  ASSERT_TRUE(bound_fit);
+  ASSERT_TRUE(fit);
+  // Check: the bound's window misses N by more than 10 %; the shaped fit
+  // reads it within 5 % and passes the check; the model line bends with it.
+  EXPECT_GT(std::abs(bound_fit->terms.angle_random_walk_dps_rthz / want - 1.0), 0.10);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05);
+  EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, shaped).reliable);
+  gyro::NoiseTerms white;
+  white.angle_random_walk_dps_rthz = want;
+  EXPECT_NEAR(gyro::noise_model_adev(white, 0.001, shaped.white_filter),
+              want / std::sqrt(0.001) * std::sqrt(gyro::sampled_filtered_white_avar_shape(0.001, bw, 0.001)),
+              1e-12);
+  EXPECT_NEAR(gyro::noise_model_adev(white, 100.0, shaped.white_filter), want / 10.0, 1e-4 * want);
 }
 
 TEST(FilterBend, CheckMarksAHighReducedChi2AndPassesAGoodFit) {

@@ -61,6 +61,15 @@ double filter_bend_tau_s(double bandwidth_hz, double tolerance = kFilterBendTole
 /// for tau0 << T; 1.14 for 98 Hz read every 5 ms). NaN for bad arguments.
 double point_sampled_white_factor(double bandwidth_hz, double tau0_s) noexcept;
 
+/// The Allan variance of the filter's white output read every tau0_s, at
+/// tau_s (a multiple of tau0_s, >= tau0_s), over its long-tau asymptote
+/// W^2 / tau (W = N point_sampled_white_factor(bandwidth_hz, tau0_s)): the
+/// exact value for the sampled series (an AR(1) series, autocorrelation
+/// e^(-tau0/T) per sample; docs/allan.md), in (0, 1], rising to 1 above
+/// the bend. 1 for tau0 >> T (independent samples); NaN for arguments not
+/// > 0 and finite.
+double sampled_filtered_white_avar_shape(double tau_s, double bandwidth_hz, double tau0_s) noexcept;
+
 /// Thresholds of check_short_tau_end().
 struct FitCheckOptions {
   /// The curve's short-tau end may fall this much less steeply (in log-log

@@ -70,8 +70,23 @@ enum class NoiseTerm : int {
   rate_ramp
 };
 
-/// The model's Allan deviation at tau_s > 0 (deg/s); NaN for tau_s <= 0.
-double noise_model_adev(const NoiseTerms& terms, double tau_s) noexcept;
+/// The low-pass in front of the white rate noise, when the fit knows it: a
+/// first-order filter of equivalent noise bandwidth `bandwidth_hz`, its
+/// output read every `tau0_s` (gyro/filter_bend.h). Below the filter's bend
+/// the white term's Allan variance is then N^2 / tau times
+/// sampled_filtered_white_avar_shape() instead of N^2 / tau, so the fit
+/// reads N (the samples' white level, as above the bend) from the bent
+/// taus too. Both 0 (the default): no filter.
+struct WhiteNoiseFilter {
+  double bandwidth_hz = 0;  ///< > 0 and finite when known, Hz
+  double tau0_s = 0;        ///< > 0 and finite when known, s
+  /// Both are set and usable.
+  [[nodiscard]] bool known() const noexcept;
+};
+
+/// The model's Allan deviation at tau_s > 0 (deg/s), its white term shaped
+/// by `filter` when known; NaN for tau_s <= 0.
+double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseFilter& filter = {}) noexcept;
 
 /// The model's contribution of one term alone at tau_s (deg/s), for plotting
 /// the fitted lines.
@@ -86,6 +101,8 @@ struct NoiseFitOptions {
   /// Weight by each point's EDF (when given and > 0); otherwise every point
   /// has the same relative weight (1 / model^2).
   bool use_edf = true;
+  /// The white noise's filter (unknown by default: the plain N^2 / tau).
+  WhiteNoiseFilter white_filter;
 };
 
 /// The fitted terms and how well they are known.
