@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +14,7 @@
 
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
+#include "gyro/predicted_table.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
 #include "gyro/temperature_record.h"
@@ -88,17 +88,6 @@ standard error of a --rounds average, and the 10 % / 90 % quantiles of the
 maximum over --rounds runs (docs/allan.md), with the Monte Carlo standard
 error of each edge.
 )";
-
-/// The paper's measured average and maximum slope (deg/s) by N (Tables 3-7).
-struct PaperRow {
-  int samples;
-  double average_dps, max_dps;
-};
-constexpr std::array<PaperRow, 5> kPaper{{{10, 0.0198, 0.0755},
-                                          {50, 0.0193, 0.0307},
-                                          {100, 0.0072, 0.0196},
-                                          {500, 0.0053, 0.0104},
-                                          {1000, 0.0033, 0.0070}}};
 
 /// The noise options both commands take.
 struct NoiseOptions {
@@ -226,84 +215,14 @@ DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s)
   return p;
 }
 
-/// The Monte Carlo: draws of one run's slope from the closed form's model
-/// (gyro::sample_slopes), summarised, with the band of the maximum.
-struct MonteCarlo {
-  SlopeDistribution d;
-  MaxBand max_band;
-};
-
-/// The runs the Monte Carlo uses for `rounds`: the option, or enough for the
-/// band of the maximum (never fewer than the rounds and 2).
-int monte_carlo_runs(const NoiseOptions& o, int rounds) {
-  return std::max({o.mc_runs.value_or(max_band_runs(rounds)), rounds, 2});
-}
-
-Result<std::optional<MonteCarlo>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
-                                              const DriftProtocol& p);
-
-/// One N's predicted slopes: the closed-form mean and the Monte Carlo (what
-/// `predict` prints and the main report's --predict overlays).
-struct PredictedRow {
-  ReportPrediction::Row row;
-  bool approximate = false;
-};
-
-/// The quantiles of the maximum over the rounds that bound its band.
-constexpr double kMaxBandLow = 0.1, kMaxBandHigh = 0.9;
-
-Result<std::optional<MonteCarlo>> monte_carlo(const NoiseOptions& o, const NoiseModel& m,
-                                              const DriftProtocol& p) {
-  if (o.mc_runs == 0) return std::optional<MonteCarlo>();
-  auto slopes = sample_slopes(m.terms, p, monte_carlo_runs(o, p.rounds), o.seed, m.gm);
-  if (!slopes) return std::move(slopes).error();
-  MonteCarlo mc;
-  const double n = static_cast<double>(slopes->size());
-  double sum = 0, ss = 0;
-  for (double v : *slopes) sum += v;
-  mc.d.mean_dps = sum / n;
-  for (double v : *slopes) ss += (v - mc.d.mean_dps) * (v - mc.d.mean_dps);
-  mc.d.sd_dps = std::sqrt(ss / (n - 1.0));
-  mc.d.standard_error_dps = mc.d.sd_dps / std::sqrt(n);
-  auto emax = expected_max_of_rounds(*slopes, p.rounds);
-  if (!emax) return std::move(emax).error();
-  mc.d.expected_max_dps = *emax;
-  auto band = max_of_rounds_band(*slopes, p.rounds, kMaxBandLow, kMaxBandHigh);
-  if (!band) return std::move(band).error();
-  mc.max_band = *band;
-  mc.d.slopes_dps = std::move(*slopes);
-  return std::optional<MonteCarlo>(std::move(mc));
-}
-
-Result<PredictedRow> predict_row(const NoiseOptions& o, const NoiseModel& m, int samples, double interval_s) {
-  const DriftProtocol p = protocol_of(o, samples, interval_s);
-  auto cf = predict_slope_closed_form(m.terms, p, /*with_sd=*/true, m.gm);
-  if (!cf) return std::move(cf).error();
-  auto mc = monte_carlo(o, m, p);
-  if (!mc) return std::move(mc).error();
-  PredictedRow r;
-  r.row.samples = samples;
-  r.row.closed_form_mean_dps = cf->mean_dps;
-  r.row.closed_form_sd_dps = cf->sd_dps;
-  r.approximate = cf->approximate;
-  if (*mc) {
-    r.row.mc_mean_dps = (*mc)->d.mean_dps;
-    r.row.mc_expected_max_dps = (*mc)->d.expected_max_dps;
-    r.row.max_band_low_dps = (*mc)->max_band.low_dps;
-    r.row.max_band_high_dps = (*mc)->max_band.high_dps;
-    r.row.max_band_low_se_dps = (*mc)->max_band.low_se_dps;
-    r.row.max_band_high_se_dps = (*mc)->max_band.high_se_dps;
-  }
-  // The average of `rounds` runs: the mean +- one standard error.
-  const std::optional<double> sd =
-      cf->sd_dps ? cf->sd_dps : (*mc ? std::optional<double>((*mc)->d.sd_dps) : std::nullopt);
-  if (sd) {
-    const double se = *sd / std::sqrt(static_cast<double>(p.rounds));
-    r.row.mean_band_low_dps = cf->mean_dps - se;
-    r.row.mean_band_high_dps = cf->mean_dps + se;
-    r.row.mean_band_from = cf->sd_dps ? "closed_form" : "monte_carlo";
-  }
-  return r;
+/// What libgyro's predicted table takes from the options and the model, at `interval_s`.
+PredictionOptions prediction_options(const NoiseOptions& o, const NoiseModel& m, double interval_s) {
+  PredictionOptions p;
+  p.protocol = protocol_of(o, 1, interval_s);
+  p.gauss_markov = m.gm;
+  p.mc_runs = o.mc_runs;
+  p.seed = o.seed;
+  return p;
 }
 
 /// The band keys of one row, for both JSON writers (after the existing keys).
@@ -311,8 +230,9 @@ void add_band_json(const ReportPrediction::Row& r, nlohmann::ordered_json& row) 
   row["closed_form_sd_slope_dps"] = json_or_null(r.closed_form_sd_dps);
   row["mean_band_low_slope_dps"] = json_or_null(r.mean_band_low_dps);
   row["mean_band_high_slope_dps"] = json_or_null(r.mean_band_high_dps);
-  row["mean_band_from"] =
-      r.mean_band_from.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.mean_band_from);
+  row["mean_band_from"] = r.mean_band_from == MeanBandFrom::none
+                              ? nlohmann::ordered_json(nullptr)
+                              : nlohmann::ordered_json(mean_band_from_name(r.mean_band_from));
   row["max_band_low_slope_dps"] = json_or_null(r.max_band_low_dps);
   row["max_band_high_slope_dps"] = json_or_null(r.max_band_high_dps);
   row["max_band_low_se_slope_dps"] = json_or_null(r.max_band_low_se_dps);
@@ -320,7 +240,7 @@ void add_band_json(const ReportPrediction::Row& r, nlohmann::ordered_json& row) 
 }
 
 /// The JSON array of the maximum band's probabilities.
-nlohmann::ordered_json band_probabilities_json() { return {kMaxBandLow, kMaxBandHigh}; }
+nlohmann::ordered_json band_probabilities_json() { return {kMaxBandLowProbability, kMaxBandHighProbability}; }
 
 /// The runs and what they give the band's edges, for every output:
 /// "monte_carlo_runs", "monte_carlo_runs_from" and
@@ -329,8 +249,8 @@ void add_runs_json(int runs, bool automatic, int rounds, nlohmann::ordered_json&
   doc["monte_carlo_runs"] = runs;
   doc["monte_carlo_runs_from"] = automatic ? "automatic" : "option";
   doc["max_band_edge_coverage_sd"] =
-      runs > 0 ? nlohmann::ordered_json{max_band_edge_coverage_sd(rounds, kMaxBandLow, runs),
-                                        max_band_edge_coverage_sd(rounds, kMaxBandHigh, runs)}
+      runs > 0 ? nlohmann::ordered_json{max_band_edge_coverage_sd(rounds, kMaxBandLowProbability, runs),
+                                        max_band_edge_coverage_sd(rounds, kMaxBandHighProbability, runs)}
                : nlohmann::ordered_json(nullptr);
 }
 
@@ -492,8 +412,12 @@ int run_recommend(const RecommendArgs& args) {
   auto rec = recommend_protocol(model->terms, req);
   if (!rec) return fail(cmd, rec.error().message);
   const DriftProtocol chosen = protocol_of(o, rec->samples, rec->sample_interval_s);
-  auto mc = monte_carlo(o, *model, chosen);
-  if (!mc) return fail(cmd, mc.error().message);
+  std::optional<SlopeMonteCarlo> mc;
+  if (const int runs = prediction_runs(o.mc_runs, chosen.rounds); runs > 0) {
+    auto m = monte_carlo_slopes(model->terms, chosen, runs, o.seed, model->gm);
+    if (!m) return fail(cmd, m.error().message);
+    mc = std::move(*m);
+  }
 
   // The same wait at every candidate interval: where more samples stop helping.
   const double bandwidth_hz = chosen.dlpf_bandwidth_hz;
@@ -521,14 +445,14 @@ int run_recommend(const RecommendArgs& args) {
                    rec->sample_interval_s * 1e3, rec->wait_s);
   t += fmt::format("expected drift slope: {:.4g} deg/s mean (closed form{})\n", rec->expected_slope_dps,
                    rec->approximate ? ", approximate: bias instability as a random constant" : "");
-  if (*mc) {
-    const MaxBand& b = (*mc)->max_band;
+  if (mc) {
+    const MaxBand& b = mc->max_band;
     t += fmt::format(
         "  Monte Carlo ({} runs{}): mean {:.4g} deg/s, expected maximum over {} rounds {:.4g} deg/s\n"
         "  the maximum over {} rounds falls in {:.4g}..{:.4g} deg/s with 80 % probability (its 10 % and 90 % "
         "quantiles; edges +- {:.2g} / {:.2g} deg/s, their coverage +- {:.3f} / {:.3f}, 1 sd)\n",
-        b.runs, o.mc_runs ? ", --mc-runs" : ", enough for that band", (*mc)->d.mean_dps, o.rounds,
-        (*mc)->d.expected_max_dps, o.rounds, b.low_dps, b.high_dps, b.low_se_dps, b.high_se_dps,
+        b.runs, o.mc_runs ? ", --mc-runs" : ", enough for that band", mc->distribution.mean_dps, o.rounds,
+        mc->distribution.expected_max_dps, o.rounds, b.low_dps, b.high_dps, b.low_se_dps, b.high_se_dps,
         b.low_coverage_sd, b.high_coverage_sd);
   }
   if (target_dps) {
@@ -575,15 +499,15 @@ int run_recommend(const RecommendArgs& args) {
                          {"best_wait_s", rec->best_wait_s},
                          {"floor_slope_dps", rec->floor_slope_dps},
                          {"approximate", rec->approximate}};
-  if (*mc) {
-    const auto& band = (*mc)->max_band;
+  if (mc) {
+    const auto& band = mc->max_band;
     j["monte_carlo"] = {{"runs", band.runs},
                         {"runs_from", o.mc_runs ? "option" : "automatic"},
                         {"seed", o.seed},
-                        {"mean_slope_dps", (*mc)->d.mean_dps},
-                        {"sd_slope_dps", (*mc)->d.sd_dps},
+                        {"mean_slope_dps", mc->distribution.mean_dps},
+                        {"sd_slope_dps", mc->distribution.sd_dps},
                         {"rounds", o.rounds},
-                        {"expected_max_slope_dps", (*mc)->d.expected_max_dps},
+                        {"expected_max_slope_dps", mc->distribution.expected_max_dps},
                         {"max_band_probabilities", band_probabilities_json()},
                         {"max_band_low_slope_dps", band.low_dps},
                         {"max_band_high_slope_dps", band.high_dps},
@@ -626,6 +550,10 @@ int run_predict(const PredictArgs& args) {
   }
   auto model = noise_model(o);
   if (!model) return fail(cmd, model.error().message);
+  std::vector<int> samples;
+  for (double n : *ns) samples.push_back(static_cast<int>(n));
+  auto table = predict_table(model->terms, samples, prediction_options(o, *model, interval_s));
+  if (!table) return fail(cmd, table.error().message);
 
   std::string t = terms_text(*model);
   t += fmt::format(
@@ -638,48 +566,34 @@ int run_predict(const PredictArgs& args) {
   j["sample_interval_s"] = interval_s;
   j["rounds"] = o.rounds;
   j["max_band_probabilities"] = band_probabilities_json();
-  add_runs_json(o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds), !o.mc_runs, o.rounds, j);
+  add_runs_json(table->mc_runs, table->mc_runs_automatic, o.rounds, j);
   nlohmann::ordered_json predictions = nlohmann::ordered_json::array();
-  bool approximate = false;
-  for (std::size_t i = 0; i < ns->size(); ++i) {
-    const int n = static_cast<int>((*ns)[i]);
-    auto pr = predict_row(o, *model, n, interval_s);
-    if (!pr) return fail(cmd, pr.error().message);
-    approximate = approximate || pr->approximate;
-    const PaperRow* paper = nullptr;
-    for (const PaperRow& r : kPaper) {
-      if (r.samples == n && std::fabs(interval_s - 0.005) < 1e-12) paper = &r;
-    }
-    auto cell = [](std::optional<double> v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
-    const std::optional<double> mc_mean = pr->row.mc_mean_dps;
-    const std::optional<double> mc_max = pr->row.mc_expected_max_dps;
-    const std::optional<double> pa = paper ? std::optional<double>(paper->average_dps) : std::nullopt;
-    const std::optional<double> pm = paper ? std::optional<double>(paper->max_dps) : std::nullopt;
-    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", n, cell(pr->row.closed_form_mean_dps),
-                     cell(mc_mean), cell(mc_max), cell(pa), cell(pm));
-    nlohmann::ordered_json row = {{"samples", n},
-                                  {"closed_form_mean_slope_dps", pr->row.closed_form_mean_dps},
-                                  {"monte_carlo_mean_slope_dps", json_or_null(mc_mean)},
-                                  {"monte_carlo_expected_max_slope_dps", json_or_null(mc_max)},
-                                  {"paper_average_slope_dps", json_or_null(pa)},
-                                  {"paper_max_slope_dps", json_or_null(pm)}};
-    add_band_json(pr->row, row);
+  auto cell = [](std::optional<double> v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
+  for (const PredictedSlopes& r : table->rows) {
+    t += fmt::format("{:>8} {:>14} {:>14} {:>14} {:>14} {:>14}\n", r.samples, cell(r.closed_form_mean_dps),
+                     cell(r.mc_mean_dps), cell(r.mc_expected_max_dps), cell(r.paper_average_dps),
+                     cell(r.paper_max_dps));
+    nlohmann::ordered_json row = {{"samples", r.samples},
+                                  {"closed_form_mean_slope_dps", r.closed_form_mean_dps},
+                                  {"monte_carlo_mean_slope_dps", json_or_null(r.mc_mean_dps)},
+                                  {"monte_carlo_expected_max_slope_dps", json_or_null(r.mc_expected_max_dps)},
+                                  {"paper_average_slope_dps", json_or_null(r.paper_average_dps)},
+                                  {"paper_max_slope_dps", json_or_null(r.paper_max_dps)}};
+    add_band_json(r, row);
     predictions.push_back(std::move(row));
   }
   j["predictions"] = std::move(predictions);
-  j["closed_form_approximate"] = approximate;
+  j["closed_form_approximate"] = table->approximate;
   t += "slopes in deg/s; the paper's values are its Tables 3-7 (5 rounds each, at 5 ms)\n";
-  if (o.mc_runs != 0) {
-    const int runs = monte_carlo_runs(o, o.rounds);
+  if (table->mc_runs > 0) {
     t += fmt::format(
         "Monte Carlo: {} runs of the closed form's model{} (seed {}); the 10-90 % band of the maximum over "
         "{} "
         "(--json) then holds it with 80 % +- {:.3f} / {:.3f} at its edges (1 sd)\n",
-        runs, o.mc_runs ? " (--mc-runs)" : ", enough for that band", o.seed, o.rounds,
-        max_band_edge_coverage_sd(o.rounds, kMaxBandLow, runs),
-        max_band_edge_coverage_sd(o.rounds, kMaxBandHigh, runs));
+        table->mc_runs, o.mc_runs ? " (--mc-runs)" : ", enough for that band", o.seed, o.rounds,
+        table->max_band_low_coverage_sd, table->max_band_high_coverage_sd);
   }
-  if (approximate) t += "closed form approximate: bias instability taken as a random constant\n";
+  if (table->approximate) t += "closed form approximate: bias instability taken as a random constant\n";
   return emit(cmd, o, t, json_text(j));
 }
 
@@ -757,31 +671,26 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
     model->terms = *options.fitted_terms;
     model->source = "fitted (" + options.fitted_from + ")";
   }
+  auto table = predict_table(model->terms, samples, prediction_options(o, *model, options.sample_interval_s));
+  if (!table) return std::move(table).error();
   ReportPrediction out;
   out.model = !o.allan_json.empty() || fitted_here ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";
   out.source = model->source;
-  out.rounds = o.rounds;
-  out.mc_runs = o.mc_runs == 0 ? 0 : monte_carlo_runs(o, o.rounds);
-  out.mc_runs_automatic = !o.mc_runs;
-  if (out.mc_runs > 0) {
-    out.max_band_low_coverage_sd = max_band_edge_coverage_sd(o.rounds, kMaxBandLow, out.mc_runs);
-    out.max_band_high_coverage_sd = max_band_edge_coverage_sd(o.rounds, kMaxBandHigh, out.mc_runs);
-  }
+  out.rounds = table->rounds;
+  out.mc_runs = table->mc_runs;
+  out.mc_runs_automatic = table->mc_runs_automatic;
+  out.max_band_low_coverage_sd = table->max_band_low_coverage_sd;
+  out.max_band_high_coverage_sd = table->max_band_high_coverage_sd;
   out.seed = o.seed;
   out.sample_interval_s = options.sample_interval_s;
   out.readings = o.readings;
   out.reading_interval_s = o.reading_interval_s;
   out.reading_interval_from_logs = options.reading_interval_from_logs;
   out.reading_interval_note = options.reading_interval_note;
-  out.max_band_low_probability = kMaxBandLow;
-  out.max_band_high_probability = kMaxBandHigh;
-  for (int n : samples) {
-    if (n < 1) return make_error(Errc::invalid_argument, fmt::format("prediction: N = {} is not >= 1", n));
-    auto pr = predict_row(o, *model, n, options.sample_interval_s);
-    if (!pr) return std::move(pr).error();
-    out.approximate = out.approximate || pr->approximate;
-    out.rows.push_back(pr->row);
-  }
+  out.max_band_low_probability = kMaxBandLowProbability;
+  out.max_band_high_probability = kMaxBandHighProbability;
+  out.approximate = table->approximate;
+  out.rows = std::move(table->rows);
   return out;
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "gyro/noise_terms.h"
+#include "gyro/predicted_table.h"
 #include "gyro/result.h"
 #include "gyro_apps/command_line.h"
 
@@ -80,26 +81,11 @@ struct ReportPrediction {
   bool approximate = false;                 ///< the closed form was approximate (bias instability)
   double max_band_low_probability = 0.1;    ///< the quantile of the maximum's band's lower edge
   double max_band_high_probability = 0.9;   ///< and of its upper edge
-  /// One N's prediction. The mean band is where the average of `rounds`
-  /// runs is expected: mean +- sd / sqrt(rounds), sd the closed form's
-  /// standard deviation of one run's slope (the Monte Carlo's when the
-  /// closed form has none, i.e. with a rate ramp). The maximum's band holds
-  /// the maximum over `rounds` runs between its max_band_*_probability
-  /// quantiles (gyro::max_of_rounds_quantile on the Monte Carlo's runs).
-  struct Row {
-    int samples = 0;                            ///< N
-    double closed_form_mean_dps = 0;            ///< closed-form mean slope, deg/s
-    std::optional<double> closed_form_sd_dps;   ///< closed-form sd of one run's slope, deg/s
-    std::optional<double> mc_mean_dps;          ///< Monte Carlo mean slope, deg/s (absent: no MC)
-    std::optional<double> mc_expected_max_dps;  ///< Monte Carlo E[max over rounds], deg/s
-    std::optional<double> mean_band_low_dps;    ///< mean - sd / sqrt(rounds), deg/s (absent: no sd)
-    std::optional<double> mean_band_high_dps;   ///< mean + sd / sqrt(rounds), deg/s
-    std::string mean_band_from;                 ///< "closed_form" or "monte_carlo" (empty: no band)
-    std::optional<double> max_band_low_dps;   ///< low quantile of the max over rounds, deg/s (absent: no MC)
-    std::optional<double> max_band_high_dps;  ///< high quantile of the max over rounds, deg/s
-    std::optional<double> max_band_low_se_dps;   ///< Monte Carlo standard error of the low edge, deg/s
-    std::optional<double> max_band_high_se_dps;  ///< and of the high edge, deg/s
-  };
+  /// One N's prediction (gyro/predicted_table.h): the closed-form mean and
+  /// sd, the Monte Carlo, the mean band (mean +- sd / sqrt(rounds)) and the
+  /// maximum's band between its max_band_*_probability quantiles. The
+  /// paper's columns are left out of the report's outputs.
+  using Row = PredictedSlopes;
   std::vector<Row> rows;  ///< one per N asked, in that order
 };
 
