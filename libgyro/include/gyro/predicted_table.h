@@ -66,8 +66,8 @@ struct PredictionOptions {
   /// it the mean band takes the Monte Carlo's sd, or is absent.
   bool closed_form_sd = true;
   /// Monte Carlo runs per row: unset = as many as the band of the maximum
-  /// needs (max_band_runs(rounds)); 0 = no Monte Carlo; else at least this
-  /// (never fewer than the rounds and 2). Negative: invalid_argument.
+  /// needs (max_band_runs(rounds)); 0 = no Monte Carlo; else this many
+  /// (but never fewer than the rounds and 2). Negative: invalid_argument.
   std::optional<int> mc_runs;
   std::uint64_t seed = 1;  ///< run r of every row uses seed + r
 };
