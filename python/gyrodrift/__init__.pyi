@@ -2,7 +2,7 @@
 # and the helpers of __init__.py). The dict shapes are documented in each
 # function's docstring and in docs/python.md.
 import os
-from typing import Any, Iterable, Mapping, Optional, Sequence, Union
+from typing import Any, Iterable, Mapping, Optional, Sequence, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -54,11 +54,24 @@ def noise_terms(curve: Mapping[str, Any], *, fit: Optional[Sequence[str]] = ...,
                 tau_max_s: float = ..., use_edf: bool = ...) -> _Dict:
     """IEEE 952 terms: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
 
+@overload
 def predict(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, sample_interval_s: float = ...,
             readings: int = ..., reading_interval_s: float = ..., rounds: int = ...,
-            dlpf_bandwidth_hz: float = ..., with_sd: bool = ..., gauss_markov_sd_dps: float = ...,
-            gauss_markov_tau_s: float = ...) -> _Dict:
-    """Closed-form drift slope of the paper's protocol for N = samples."""
+            dlpf_bandwidth_hz: float = ..., with_sd: bool = ..., mc_runs: Optional[int] = ..., seed: int = ...,
+            gauss_markov_sd_dps: float = ..., gauss_markov_tau_s: float = ...) -> _Dict:
+    """gyro-report predict's row for N = samples: closed form, Monte Carlo, bands, the paper's values."""
+@overload
+def predict(terms: Optional[Mapping[str, Any]], samples: Iterable[int], *, sample_interval_s: float = ...,
+            readings: int = ..., reading_interval_s: float = ..., rounds: int = ...,
+            dlpf_bandwidth_hz: float = ..., with_sd: bool = ..., mc_runs: Optional[int] = ..., seed: int = ...,
+            gauss_markov_sd_dps: float = ..., gauss_markov_tau_s: float = ...) -> list[_Dict]:
+    """gyro-report predict's rows, one dict per N in samples (in order)."""
+@overload
+def predict(*, samples: Iterable[int], sample_interval_s: float = ..., readings: int = ...,
+            reading_interval_s: float = ..., rounds: int = ..., dlpf_bandwidth_hz: float = ..., with_sd: bool = ...,
+            mc_runs: Optional[int] = ..., seed: int = ..., gauss_markov_sd_dps: float = ...,
+            gauss_markov_tau_s: float = ...) -> list[_Dict]:
+    """The same with the datasheet's terms."""
 def sample_slopes(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, runs: int = ...,
                   seed: int = ..., sample_interval_s: float = ..., readings: int = ...,
                   reading_interval_s: float = ..., dlpf_bandwidth_hz: float = ...,

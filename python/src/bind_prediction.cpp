@@ -1,6 +1,7 @@
 // Bindings of the drift prediction and the choice of N (gyro/prediction.h).
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -8,6 +9,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "gyro/predicted_table.h"
 #include "gyro/prediction.h"
 
 namespace gyrodrift {
@@ -59,26 +61,86 @@ gyro::DriftProtocol protocol_of(int samples, double sample_interval_s, int readi
   return p;
 }
 
-py::dict predict(py::object terms, int samples, double sample_interval_s, int readings,
-                 double reading_interval_s, int rounds, double dlpf_bandwidth_hz, bool with_sd,
-                 double gauss_markov_sd_dps, double gauss_markov_tau_s) {
+std::string type_name(py::handle obj) { return py::str(py::type::handle_of(obj).attr("__name__")); }
+
+/// One N from a Python int (or anything with __index__, e.g. numpy.int64;
+/// not a bool, a float or a str). `what` names it in the error.
+int n_from(py::handle obj, const std::string& what) {
+  if (PyBool_Check(obj.ptr()) || PyFloat_Check(obj.ptr()) || !PyIndex_Check(obj.ptr()))
+    raise_invalid(what + ": expected a whole N (an int), got " + type_name(obj));
+  const long long v = PyNumber_AsSsize_t(obj.ptr(), nullptr);  // saturates instead of overflowing
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    raise_invalid(what + ": not a whole number");
+  }
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    raise_invalid(what + ": " + std::to_string(v) + " is out of range");
+  return static_cast<int>(v);
+}
+
+/// One N's columns: the keys of a row of `gyro-report predict --json`
+/// (in its order), then what the closed form and the Monte Carlo add.
+py::dict row_dict(const gyro::PredictedSlopes& r, const gyro::PredictedTable& t) {
+  auto opt = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); };
+  py::dict d;
+  d["samples"] = r.samples;
+  d["closed_form_mean_slope_dps"] = r.closed_form_mean_dps;
+  d["monte_carlo_mean_slope_dps"] = opt(r.mc_mean_dps);
+  d["monte_carlo_expected_max_slope_dps"] = opt(r.mc_expected_max_dps);
+  d["paper_average_slope_dps"] = opt(r.paper_average_dps);
+  d["paper_max_slope_dps"] = opt(r.paper_max_dps);
+  d["closed_form_sd_slope_dps"] = opt(r.closed_form_sd_dps);
+  d["mean_band_low_slope_dps"] = opt(r.mean_band_low_dps);
+  d["mean_band_high_slope_dps"] = opt(r.mean_band_high_dps);
+  d["mean_band_from"] = r.mean_band_from == gyro::MeanBandFrom::none
+                            ? py::object(py::none())
+                            : py::object(py::str(std::string(gyro::mean_band_from_name(r.mean_band_from))));
+  d["max_band_low_slope_dps"] = opt(r.max_band_low_dps);
+  d["max_band_high_slope_dps"] = opt(r.max_band_high_dps);
+  d["max_band_low_se_slope_dps"] = opt(r.max_band_low_se_dps);
+  d["max_band_high_se_slope_dps"] = opt(r.max_band_high_se_dps);
+  d["bias_error_sd_dps"] = r.bias_error_sd_dps;
+  d["closed_form_approximate"] = r.approximate;
+  d["monte_carlo_runs"] = t.mc_runs;
+  d["max_band_edge_coverage_sd"] =
+      t.mc_runs > 0 ? py::object(py::make_tuple(t.max_band_low_coverage_sd, t.max_band_high_coverage_sd))
+                    : py::object(py::none());
+  return d;
+}
+
+py::object predict(py::object terms, py::object samples, double sample_interval_s, int readings,
+                   double reading_interval_s, int rounds, double dlpf_bandwidth_hz, bool with_sd,
+                   std::optional<int> mc_runs, std::uint64_t seed, double gauss_markov_sd_dps,
+                   double gauss_markov_tau_s) {
   const gyro::NoiseTerms t = terms_from(terms);
-  const gyro::DriftProtocol p =
-      protocol_of(samples, sample_interval_s, readings, reading_interval_s, rounds, dlpf_bandwidth_hz);
-  const gyro::GaussMarkovBias gm{gauss_markov_sd_dps, gauss_markov_tau_s};
-  gyro::Result<gyro::SlopeMoments> r = gyro::make_error(gyro::Errc::invalid_argument, "");
+  // One N gives its dict; a sequence of N the list of theirs.
+  const bool text = py::isinstance<py::str>(samples) || py::isinstance<py::bytes>(samples);
+  const bool iterable = py::isinstance<py::iterable>(samples);  // a numpy array has __index__ too
+  const bool one = !text && !iterable && PyIndex_Check(samples.ptr());
+  std::vector<int> ns;
+  if (one) {
+    ns.push_back(n_from(samples, "samples"));
+  } else if (text || !iterable) {
+    raise_invalid("samples: expected an int N or a sequence of them, got " + type_name(samples));
+  } else {
+    for (py::handle item : samples) ns.push_back(n_from(item, "samples[" + std::to_string(ns.size()) + "]"));
+  }
+  gyro::PredictionOptions o;
+  o.protocol = protocol_of(1, sample_interval_s, readings, reading_interval_s, rounds, dlpf_bandwidth_hz);
+  o.gauss_markov = {gauss_markov_sd_dps, gauss_markov_tau_s};
+  o.closed_form_sd = with_sd;
+  o.mc_runs = mc_runs;
+  o.seed = seed;
+  gyro::Result<gyro::PredictedTable> r = gyro::make_error(gyro::Errc::invalid_argument, "");
   {
     py::gil_scoped_release unlocked;
-    r = gyro::predict_slope_closed_form(t, p, with_sd, gm);
+    r = gyro::predict_table(t, ns, o);
   }
   if (!r) raise(r.error());
-  py::dict d;
-  d["samples"] = samples;
-  d["closed_form_mean_slope_dps"] = r->mean_dps;
-  d["closed_form_sd_slope_dps"] = r->sd_dps ? py::object(py::float_(*r->sd_dps)) : py::none();
-  d["bias_error_sd_dps"] = r->bias_error_sd_dps;
-  d["closed_form_approximate"] = r->approximate;
-  return d;
+  if (one) return row_dict(r->rows.front(), *r);
+  py::list rows;
+  for (const gyro::PredictedSlopes& row : r->rows) rows.append(row_dict(row, *r));
+  return rows;
 }
 
 py::array_t<double> sample_slopes(py::object terms, int samples, int runs, std::uint64_t seed,
@@ -159,23 +221,44 @@ void bind_prediction(py::module_& m) {
   using py::arg;
   m.def("predict", &predict, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
         arg("sample_interval_s") = 0.005, arg("readings") = 4000, arg("reading_interval_s") = 0.015,
-        arg("rounds") = 5, arg("dlpf_bandwidth_hz") = 0.0, arg("with_sd") = false,
-        arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
-        R"(The drift slope the paper's protocol should measure (closed form).
+        arg("rounds") = 5, arg("dlpf_bandwidth_hz") = 0.0, arg("with_sd") = false, arg("mc_runs") = 0,
+        arg("seed") = 1, arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
+        R"(The drift slope the paper's protocol should measure: gyro-report predict's rows.
 
 ``terms``: None (the datasheet's white noise, 0.005 deg/s/sqrt(Hz)),
 noise_terms()'s result, or a mapping with its SI names (a missing one is
-0). ``samples`` is N; the protocol keywords default to the paper's Table 2
+0). ``samples`` is N (an int: one dict) or a sequence of N (a list of
+dicts, in that order). The protocol keywords default to the paper's Table 2
 (bias samples 5 ms apart, 4000 readings 15 ms apart, 5 rounds, no DLPF).
-``with_sd`` also computes the slope's standard deviation (O(readings^2)).
-A Gauss-Markov bias (sd, correlation time) can be added on top.
+``with_sd`` also computes the closed form's standard deviation of one
+run's slope (O(readings^2)). ``mc_runs``: 0 (the default) no Monte Carlo;
+None as many runs as the band of the maximum over ``rounds`` needs
+(max_band_runs(rounds), what gyro-report predict takes by default); else
+that many (but never fewer than the rounds and 2); run r of every N
+uses ``seed`` + r. A Gauss-Markov bias (sd, correlation time) can be added
+on top of the terms.
 
-Returns ``samples``, ``closed_form_mean_slope_dps``,
-``closed_form_sd_slope_dps`` (None unless with_sd, or with a rate ramp),
-``bias_error_sd_dps`` and ``closed_form_approximate`` (True with bias
-instability B > 0). The same numbers as gyro-report predict's closed form.
+Each dict has the keys of a row of ``gyro-report predict --json``:
+``samples``, ``closed_form_mean_slope_dps``, ``monte_carlo_mean_slope_dps``,
+``monte_carlo_expected_max_slope_dps``, ``paper_average_slope_dps`` and
+``paper_max_slope_dps`` (the paper's Tables 3-7, only for its N 10, 50,
+100, 500, 1000 at 5 ms), ``closed_form_sd_slope_dps``, the band of the
+average of ``rounds`` runs ``mean_band_low_slope_dps`` /
+``mean_band_high_slope_dps`` (mean -+ sd / sqrt(rounds)) with
+``mean_band_from`` ("closed_form" or "monte_carlo": whose sd),
+the band of the maximum over ``rounds`` runs ``max_band_low_slope_dps`` /
+``max_band_high_slope_dps`` (its 10 % and 90 % quantiles) and their Monte
+Carlo standard errors ``max_band_low_se_slope_dps`` /
+``max_band_high_se_slope_dps``; None where there is no such number (no
+Monte Carlo, no sd, not the paper's N). Then ``bias_error_sd_dps``,
+``closed_form_approximate`` (True with bias instability B > 0),
+``monte_carlo_runs`` (0: none) and ``max_band_edge_coverage_sd`` ((low,
+high), the sd of each edge's 10 % / 90 % coverage, or None). The same
+numbers as gyro-report predict --json on the same options (it has
+with_sd=True; --dlpf-cfg sets dlpf_bandwidth_hz, --no-dlpf is 0).
 
-Raises InvalidArgument (protocol out of its domain, negative terms).)");
+Raises InvalidArgument (an N < 1 or not an int, rounds < 1, mc_runs < 0,
+protocol out of its domain, negative terms).)");
   m.def("sample_slopes", &sample_slopes, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
         arg("runs") = 1079, arg("seed") = 1, arg("sample_interval_s") = 0.005, arg("readings") = 4000,
         arg("reading_interval_s") = 0.015, arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = 0.0,

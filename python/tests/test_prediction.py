@@ -1,5 +1,6 @@
-"""predict, sample_slopes, the maximum's band and recommend against
-gyro-report predict / recommend (the same libgyro functions behind them)."""
+"""predict (every column of gyro-report predict --json, per N),
+sample_slopes, the maximum's band and recommend against gyro-report
+predict / recommend (the same libgyro functions behind them)."""
 import math
 
 import numpy as np
@@ -53,6 +54,89 @@ def test_predict_datasheet_value_and_errors():
         gyrodrift.predict(samples=0)
     with pytest.raises(gyrodrift.InvalidArgument, match="none of"):
         gyrodrift.predict({"arw": 1.0}, 10)
+
+
+# The columns of a row of `gyro-report predict --json`, all of which predict() gives per N.
+ROW_KEYS = ("samples", "closed_form_mean_slope_dps", "monte_carlo_mean_slope_dps",
+            "monte_carlo_expected_max_slope_dps", "paper_average_slope_dps", "paper_max_slope_dps",
+            "closed_form_sd_slope_dps", "mean_band_low_slope_dps", "mean_band_high_slope_dps", "mean_band_from",
+            "max_band_low_slope_dps", "max_band_high_slope_dps", "max_band_low_se_slope_dps",
+            "max_band_high_se_slope_dps")
+
+
+def assert_rows_equal(got, want):
+    assert isinstance(got, list) and len(got) == len(want["predictions"])
+    for g, w in zip(got, want["predictions"]):
+        assert list(w) == list(ROW_KEYS), "gyro-report predict's row changed its keys"
+        for k in ROW_KEYS:
+            assert g[k] == w[k], (w["samples"], k, g[k], w[k])
+        assert g["closed_form_approximate"] is want["closed_form_approximate"]
+        assert g["monte_carlo_runs"] == want["monte_carlo_runs"]
+        cov = want["max_band_edge_coverage_sd"]
+        assert g["max_band_edge_coverage_sd"] == (None if cov is None else tuple(cov))
+
+
+def test_predict_table_equals_gyro_report_predict_json(gyro_report):
+    # Every column, the Monte Carlo ones included, on the same options: exactly equal.
+    want = gyro_report("predict", "--samples", "10,20,100", "--mc-runs", "200", "--seed", "3", "--rounds", "4",
+                       "--readings", "800", "--no-dlpf")
+    got = gyrodrift.predict(None, [10, 20, 100], readings=800, rounds=4, with_sd=True, mc_runs=200, seed=3)
+    assert_rows_equal(got, want)
+    assert got[0]["paper_average_slope_dps"] == 0.0198 and got[1]["paper_average_slope_dps"] is None
+    assert all(r["mean_band_from"] == "closed_form" for r in got)
+
+
+def test_predict_rig_model_with_the_dlpf_and_automatic_runs_equals_gyro_report(gyro_report):
+    # gyro-report's defaults: DLPF_CFG 2 and as many runs as the band needs;
+    # the rig model's Gauss-Markov bias given as it states it in its JSON.
+    bandwidth = gyro_report("recommend", "--max-wait-s", "1", "--mc-runs", "0")["dlpf"]["bandwidth_hz"]
+    want = gyro_report("predict", "--rig-model", "--samples", "10,50,200", "--readings", "400", "--rounds", "3",
+                       "--interval-s", "0.002")
+    terms = want["noise_terms"]
+    got = gyrodrift.predict(want, [10, 50, 200], sample_interval_s=0.002, readings=400, rounds=3, with_sd=True,
+                            mc_runs=None, dlpf_bandwidth_hz=bandwidth,
+                            gauss_markov_sd_dps=terms["gauss_markov_sd_dps"],
+                            gauss_markov_tau_s=terms["gauss_markov_tau_s"])
+    assert want["monte_carlo_runs"] == gyrodrift.max_band_runs(3) and want["monte_carlo_runs_from"] == "automatic"
+    assert_rows_equal(got, want)
+    assert all(r["paper_average_slope_dps"] is None for r in got)  # not the paper's 5 ms
+
+
+def test_predict_bands_paper_columns_and_seed():
+    rows = gyrodrift.predict(None, [10, 11, 50, 100, 500, 1000, 2000], readings=400, rounds=3, with_sd=True)
+    paper = {10: (0.0198, 0.0755), 50: (0.0193, 0.0307), 100: (0.0072, 0.0196), 500: (0.0053, 0.0104),
+             1000: (0.0033, 0.0070)}
+    for r in rows:
+        want = paper.get(r["samples"], (None, None))
+        assert (r["paper_average_slope_dps"], r["paper_max_slope_dps"]) == want, r["samples"]
+        se = r["closed_form_sd_slope_dps"] / math.sqrt(3)
+        assert r["mean_band_low_slope_dps"] == pytest.approx(r["closed_form_mean_slope_dps"] - se, rel=1e-14)
+        assert r["mean_band_high_slope_dps"] == pytest.approx(r["closed_form_mean_slope_dps"] + se, rel=1e-14)
+        assert r["monte_carlo_mean_slope_dps"] is None and r["monte_carlo_runs"] == 0
+    # Without the closed form's sd the band takes the Monte Carlo's; the draws are the seed's.
+    a = gyrodrift.predict(None, 10, readings=400, mc_runs=100, seed=5)
+    assert a["mean_band_from"] == "monte_carlo"
+    slopes = gyrodrift.sample_slopes(None, 10, runs=100, seed=5, readings=400)
+    se = slopes.std(ddof=1) / math.sqrt(5)
+    assert a["mean_band_low_slope_dps"] == pytest.approx(a["closed_form_mean_slope_dps"] - se, rel=1e-12)
+    assert a["monte_carlo_expected_max_slope_dps"] == gyrodrift.expected_max_of_rounds(slopes, 5)
+    assert gyrodrift.predict(None, 10, readings=400, mc_runs=100, seed=5) == a
+    assert gyrodrift.predict(None, 10, readings=400, mc_runs=100, seed=6)["monte_carlo_mean_slope_dps"] != \
+        a["monte_carlo_mean_slope_dps"]
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"samples": [10, 0]}, "N = 0"),
+    ({"samples": 10, "mc_runs": -1}, "Monte Carlo runs"),
+    ({"samples": 10, "rounds": 0}, "rounds"),
+    ({"samples": "10"}, "samples: expected an int N or a sequence"),
+    ({"samples": [10, 2.5]}, r"samples\[1\]: expected a whole N"),
+    ({"samples": 10, "readings": 1}, "readings"),
+])
+def test_predict_bad_arguments_raise_invalid_argument(kwargs, match):
+    with pytest.raises(gyrodrift.InvalidArgument, match=match) as e:
+        gyrodrift.predict(None, **kwargs)
+    assert isinstance(e.value, gyrodrift.Error) and e.value.code == "invalid_argument"
 
 
 def test_recommend_equals_gyro_report_recommend(gyro_report):
