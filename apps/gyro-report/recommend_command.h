@@ -6,10 +6,11 @@
 // --json` wrote), or the datasheet (white noise 0.005 deg/s/sqrt(Hz) only),
 // or the virtual rig's sensor model (`--rig-model`), with any of
 // `--arw/--bias-instability/--rrw` (deg/sqrt(h), deg/h, deg/h/sqrt(h))
-// overriding one term. The mean slope is the closed form; the expected
-// maximum over the rounds and its band are a seeded Monte Carlo of the closed
-// form's model (gyro::sample_slopes) with as many runs as the band needs
-// (gyro::max_band_runs) unless --mc-runs / --predict-runs say otherwise.
+// overriding one term. The rows (closed-form mean, the seeded Monte Carlo's
+// expected maximum over the rounds and its band, with as many runs as the
+// band needs unless --mc-runs / --predict-runs say otherwise, and the
+// paper's values) are libgyro's gyro::predict_table (gyro/predicted_table.h);
+// the commands here parse the options, choose the noise terms and print.
 //
 // predict_for_report() is predict's computation for the main report's
 // --predict overlay (Fig. 8 and 9, the summary, the JSON and the HTML).
