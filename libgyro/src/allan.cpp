@@ -138,24 +138,12 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
   }
 
   // Noise type per tau (given, or from the local slope), EDF, interval.
-  const std::size_t np = curve.points.size();
+  for (const Segment& s : used) curve.segment_points.push_back(phase_points(s, implicit_zero));
+  curve.confidence = options.confidence;
   if (options.auto_noise) identify_noise(curve.points);
-  for (std::size_t i = 0; i < np; ++i) {
-    AllanPoint& pt = curve.points[i];
+  for (AllanPoint& pt : curve.points) {
     if (!options.auto_noise) pt.noise = options.noise;
-    double edf = 0;
-    for (const Segment& s : used) edf += allan_edf(phase_points(s, implicit_zero), pt.m, pt.noise);
-    pt.edf = edf;
-    const double tail = std::min(options.confidence, 1.0 - options.confidence) / 2.0;
-    auto chi_lo = chi2_quantile(tail, edf);
-    auto chi_hi = chi2_quantile(1.0 - tail, edf);
-    if (!chi_lo || !chi_hi || !(*chi_lo > 0.0)) {
-      pt.ci_low_dps = 0.0;
-      pt.ci_high_dps = std::numeric_limits<double>::infinity();
-    } else {
-      pt.ci_low_dps = pt.adev_dps * std::sqrt(edf / *chi_hi);
-      pt.ci_high_dps = pt.adev_dps * std::sqrt(edf / *chi_lo);
-    }
+    detail::set_edf_and_interval(pt, curve.segment_points, curve.confidence);
   }
   if (curve.split()) curve.notes.push_back(split_note(curve));
   if (curve.short_segments > 0)

@@ -1,9 +1,12 @@
-// Power-law noise types and equivalent degrees of freedom of an Allan curve
-// (gyro/allan.h: noise_from_adev_slope, allan_edf; allan_noise_id.h).
+// Power-law noise types, equivalent degrees of freedom and intervals of an
+// Allan curve (gyro/allan.h: noise_from_adev_slope, allan_edf; allan_noise_id.h).
 #include "allan_noise_id.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "gyro/chi_square.h"
 
 namespace gyro {
 namespace {
@@ -70,6 +73,23 @@ void detail::identify_noise(std::vector<AllanPoint>& pts) {
       past_phase = true;
     else if (past_phase)
       p.noise = PowerLawNoise::white_rate;
+  }
+}
+
+void detail::set_edf_and_interval(AllanPoint& pt, std::span<const std::size_t> segment_points,
+                                  double confidence) {
+  double edf = 0;
+  for (const std::size_t n : segment_points) edf += allan_edf(n, pt.m, pt.noise);
+  pt.edf = edf;
+  const double tail = std::min(confidence, 1.0 - confidence) / 2.0;
+  auto chi_lo = chi2_quantile(tail, edf);
+  auto chi_hi = chi2_quantile(1.0 - tail, edf);
+  if (!chi_lo || !chi_hi || !(*chi_lo > 0.0)) {
+    pt.ci_low_dps = 0.0;
+    pt.ci_high_dps = std::numeric_limits<double>::infinity();
+  } else {
+    pt.ci_low_dps = pt.adev_dps * std::sqrt(edf / *chi_hi);
+    pt.ci_high_dps = pt.adev_dps * std::sqrt(edf / *chi_lo);
   }
 }
 

@@ -139,6 +139,11 @@ struct AllanCurve {
   [[nodiscard]] bool split() const noexcept { return segments > 1 || non_finite > 0 || time_gaps > 0; }
   /// Human-readable notes on the splitting ("split into 3 segments at 2 NaN and 1 time gap").
   std::vector<std::string> notes;
+  /// Angle points of each segment used, in input order: a point's EDF is
+  /// allan_edf summed over them, which is what a later change of its noise
+  /// type recomputes it from (gyro/allan_noise_from_fit.h).
+  std::vector<std::size_t> segment_points;
+  double confidence = 0;  ///< confidence level of the intervals (AllanOptions::confidence)
 };
 
 /// Allan deviation of a rate series (deg/s) sampled every `tau0_s` seconds.
