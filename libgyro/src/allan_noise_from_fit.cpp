@@ -1,0 +1,75 @@
+// The noise type of each Allan point from the fitted terms (see
+// gyro/allan_noise_from_fit.h).
+#include "gyro/allan_noise_from_fit.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+
+#include "allan_noise_id.h"
+
+namespace gyro {
+
+PowerLawNoise noise_of_term(NoiseTerm term) noexcept {
+  switch (term) {
+    case NoiseTerm::quantization:
+      return PowerLawNoise::white_phase;
+    case NoiseTerm::angle_random_walk:
+      return PowerLawNoise::white_rate;
+    case NoiseTerm::bias_instability:
+      return PowerLawNoise::flicker_rate;
+    case NoiseTerm::rate_random_walk:
+    case NoiseTerm::rate_ramp:
+      break;
+  }
+  return PowerLawNoise::random_walk_rate;
+}
+
+std::optional<NoiseTerm> dominant_term(const NoiseTerms& terms, double tau_s) noexcept {
+  if (!(std::isfinite(tau_s) && tau_s > 0.0)) return std::nullopt;
+  std::optional<NoiseTerm> best;
+  double best_var = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto term = static_cast<NoiseTerm>(k);
+    const double a = noise_term_adev(terms, term, tau_s);
+    // Strictly greater: a tie keeps the shorter term.
+    if (std::isfinite(a) && a * a > best_var) {
+      best_var = a * a;
+      best = term;
+    }
+  }
+  return best;
+}
+
+Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms) {
+  if (curve.segment_points.empty())
+    return make_error(
+        Errc::invalid_argument,
+        "the curve has no segment sizes to compute EDFs from (make it with allan_from_rate or a "
+        "peer)");
+  if (!(curve.confidence > 0.0 && curve.confidence < 1.0))
+    return make_error(Errc::invalid_argument,
+                      fmt::format("the curve's confidence must be in (0, 1), got {}", curve.confidence));
+  const std::array<double, 5> values{terms.quantization_deg, terms.angle_random_walk_dps_rthz,
+                                     terms.bias_instability_dps, terms.rate_random_walk_dps_rts,
+                                     terms.rate_ramp_dps2};
+  bool any = false;
+  for (const double v : values) {
+    if (!(std::isfinite(v) && v >= 0.0))
+      return make_error(Errc::invalid_argument,
+                        fmt::format("noise terms must be finite and >= 0, got {}", v));
+    any = any || v > 0.0;
+  }
+  if (!any)
+    return make_error(Errc::invalid_argument, "every noise term is 0: the fit says nothing about the noise");
+  for (AllanPoint& pt : curve.points) {
+    // tau > 0 on every curve point and some term > 0, so there is a term;
+    // a point without one (a hand-made tau of 0) keeps its type.
+    if (const auto term = dominant_term(terms, pt.tau_s)) pt.noise = noise_of_term(*term);
+    detail::set_edf_and_interval(pt, curve.segment_points, curve.confidence);
+  }
+  return {};
+}
+
+}  // namespace gyro
