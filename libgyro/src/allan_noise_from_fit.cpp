@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -42,7 +43,8 @@ std::optional<NoiseTerm> dominant_term(const NoiseTerms& terms, double tau_s) no
   return best;
 }
 
-Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms) {
+Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
+                                const NoiseFitOptions& fit_options) {
   if (curve.segment_points.empty())
     return make_error(
         Errc::invalid_argument,
@@ -63,10 +65,21 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms) {
   }
   if (!any)
     return make_error(Errc::invalid_argument, "every noise term is 0: the fit says nothing about the noise");
+  // The fit's window: its first and last tau (fit_noise_terms' selection).
+  double first = 0, last = 0;
+  for (const AllanPoint& pt : curve.points) {
+    if (!(pt.tau_s >= fit_options.tau_min_s && pt.tau_s <= fit_options.tau_max_s)) continue;
+    if (first == 0) first = pt.tau_s;
+    last = pt.tau_s;
+  }
+  if (!(first > 0.0))
+    return make_error(Errc::invalid_argument, fmt::format("no curve tau in the fit's window {} .. {} s",
+                                                          fit_options.tau_min_s, fit_options.tau_max_s));
   for (AllanPoint& pt : curve.points) {
-    // tau > 0 on every curve point and some term > 0, so there is a term;
-    // a point without one (a hand-made tau of 0) keeps its type.
-    if (const auto term = dominant_term(terms, pt.tau_s)) pt.noise = noise_of_term(*term);
+    // Outside the window the nearest fitted tau's type (see the header).
+    // Some term > 0, so there is one at any tau > 0.
+    if (const auto term = dominant_term(terms, std::clamp(pt.tau_s, first, last)))
+      pt.noise = noise_of_term(*term);
     detail::set_edf_and_interval(pt, curve.segment_points, curve.confidence);
   }
   return {};

@@ -44,6 +44,7 @@ gyro::AllanCurve model_curve(const NoiseTerms& terms, std::size_t points) {
   for (double m = 1; m <= 1e11; m *= 1.4) {
     gyro::AllanPoint p;
     p.m = static_cast<std::uint64_t>(std::llround(m));
+    if (!c.points.empty() && c.points.back().m == p.m) continue;
     p.tau_s = static_cast<double>(p.m) * c.tau0_s;
     p.adev_dps = gyro::noise_model_adev(terms, p.tau_s);
     p.terms = points > 2 * p.m ? points - 2 * p.m : 0;
@@ -159,34 +160,71 @@ std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, 
 
 TEST(AllanNoiseFromFit, TheFlatFilteredShortEndIsWhiteRateNotFlicker) {
   // Setup: the rig's default sensor behind the firmware's 98 Hz DLPF read
-  // every 1 ms for 120 s (the recording): below the filter's bend
-  // the curve is flat, and its slope types those taus flicker rate.
-  const auto rate = model_stream(2, 0.001, 120.0, 7);
-  auto curve = gyro::allan_from_rate(rate, 0.001);
-  ASSERT_TRUE(curve);
+  // every 1 ms for 120 s (the recording), two seeds: below the
+  // filter's bend the curve is flat, and its slope types those taus flicker
+  // rate. With seed 3 the fit above the bend also resolves a small
+  // quantisation term, which extrapolated below 16 ms would claim the flat
+  // taus as white phase.
   const double bend = gyro::filter_bend_tau_s(gyro::dlpf_bandwidth_hz(2));
-  std::size_t flicker_by_slope = 0;
-  for (const gyro::AllanPoint& p : curve->points)
-    if (p.tau_s < bend && p.noise == PowerLawNoise::flicker_rate) ++flicker_by_slope;
-  EXPECT_GT(flicker_by_slope, 0u) << "the slope no longer misreads the flat end (the test's premise)";
-  gyro::NoiseFitOptions fit_opt;
-  fit_opt.tau_min_s = bend;
-  auto fit = gyro::fit_noise_terms(curve->points, fit_opt);
-  ASSERT_TRUE(fit);
-  // Act.
-  ASSERT_TRUE(gyro::set_noise_from_fit(*curve, fit->terms));
-  // Check: every tau below the bend (outside the fit window) is white rate,
-  // the angle random walk dominating the model there, with white rate's EDF.
-  std::size_t below = 0;
-  for (const gyro::AllanPoint& p : curve->points) {
-    if (p.tau_s >= bend) break;
-    ++below;
-    EXPECT_EQ(p.noise, PowerLawNoise::white_rate) << "tau " << p.tau_s;
-    EXPECT_DOUBLE_EQ(p.edf, gyro::allan_edf(curve->segment_points[0], p.m, PowerLawNoise::white_rate));
-    EXPECT_LT(p.ci_low_dps, p.adev_dps);
-    EXPECT_GT(p.ci_high_dps, p.adev_dps);
+  bool quantization_seen = false;
+  for (const std::uint64_t seed : {3u, 7u}) {
+    const auto rate = model_stream(2, 0.001, 120.0, seed);
+    auto curve = gyro::allan_from_rate(rate, 0.001);
+    ASSERT_TRUE(curve);
+    std::size_t flicker_by_slope = 0;
+    for (const gyro::AllanPoint& p : curve->points)
+      if (p.tau_s < bend && p.noise == PowerLawNoise::flicker_rate) ++flicker_by_slope;
+    EXPECT_GT(flicker_by_slope, 0u) << "the slope no longer misreads the flat end (the test's premise)";
+    gyro::NoiseFitOptions fit_opt;
+    fit_opt.tau_min_s = bend;
+    auto fit = gyro::fit_noise_terms(curve->points, fit_opt);
+    ASSERT_TRUE(fit);
+    quantization_seen = quantization_seen || fit->terms.quantization_deg > 0.0;
+    // Act.
+    ASSERT_TRUE(gyro::set_noise_from_fit(*curve, fit->terms, fit_opt));
+    // Check: every tau below the bend (outside the fit window) is white
+    // rate, the angle random walk dominating the model at the window's
+    // start, with white rate's EDF.
+    std::size_t below = 0;
+    for (const gyro::AllanPoint& p : curve->points) {
+      if (p.tau_s >= bend) break;
+      ++below;
+      EXPECT_EQ(p.noise, PowerLawNoise::white_rate) << "seed " << seed << ", tau " << p.tau_s;
+      EXPECT_DOUBLE_EQ(p.edf, gyro::allan_edf(curve->segment_points[0], p.m, PowerLawNoise::white_rate));
+      EXPECT_LT(p.ci_low_dps, p.adev_dps);
+      EXPECT_GT(p.ci_high_dps, p.adev_dps);
+    }
+    EXPECT_GT(below, 10u);
   }
-  EXPECT_GT(below, 10u);
+  EXPECT_TRUE(quantization_seen) << "no seed resolves quantisation above the bend (the test's premise)";
+}
+
+TEST(AllanNoiseFromFit, OutsideTheFitWindowTheNearestFittedTausTypeHolds) {
+  // Setup: the model curve of five terms, fitted (say) over 0.01 .. 1000 s
+  // only: quantisation dominates the model below 3e-4 s, the rate random
+  // walk above 1.19e3 s, both outside the window.
+  const NoiseTerms terms = separated_terms();
+  gyro::AllanCurve whole = model_curve(terms, std::size_t{1} << 40);
+  gyro::AllanCurve windowed = whole;
+  gyro::NoiseFitOptions window;
+  window.tau_min_s = 0.01;
+  window.tau_max_s = 1000;
+  // Act.
+  ASSERT_TRUE(gyro::set_noise_from_fit(whole, terms));
+  ASSERT_TRUE(gyro::set_noise_from_fit(windowed, terms, window));
+  // Check: without a window the model's own type everywhere; with it,
+  // below the window the angle random walk's (the type at its first tau),
+  // above it the bias instability's (at its last), inside the model's.
+  for (std::size_t i = 0; i < whole.points.size(); ++i) {
+    const double tau = whole.points[i].tau_s;
+    const PowerLawNoise want = tau < window.tau_min_s   ? PowerLawNoise::white_rate
+                               : tau > window.tau_max_s ? PowerLawNoise::flicker_rate
+                                                        : whole.points[i].noise;
+    EXPECT_EQ(windowed.points[i].noise, want) << "tau " << tau;
+    EXPECT_DOUBLE_EQ(windowed.points[i].edf, gyro::allan_edf(std::size_t{1} << 40, whole.points[i].m, want));
+  }
+  EXPECT_EQ(whole.points.front().noise, PowerLawNoise::white_phase);
+  EXPECT_EQ(whole.points.back().noise, PowerLawNoise::random_walk_rate);
 }
 
 TEST(AllanNoiseFromFit, BadInputFailsAndLeavesTheCurveAlone) {
@@ -213,6 +251,12 @@ TEST(AllanNoiseFromFit, BadInputFailsAndLeavesTheCurveAlone) {
   EXPECT_FALSE(gyro::set_noise_from_fit(c, neg));
   neg.bias_instability_dps = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(gyro::set_noise_from_fit(c, neg));
+  gyro::NoiseFitOptions empty_window;
+  empty_window.tau_min_s = 2.1e-4;
+  empty_window.tau_max_s = 2.9e-4;  // between the taus 2e-4 and 3e-4 s
+  r = gyro::set_noise_from_fit(c, terms, empty_window);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("window"), std::string::npos) << r.error().message;
   EXPECT_TRUE(same(c, good));
 }
 

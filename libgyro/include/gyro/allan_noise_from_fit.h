@@ -21,13 +21,20 @@
 //
 // The terms' slopes (-1, -1/2, 0, +1/2, +1) increase in that order, so the
 // dominant term never goes back to a shorter one as tau grows: no lone
-// types, white phase only at the short end. Points outside the fit's tau
-// window take the model's extrapolation; below a filter's bend that is the
-// angle random walk, white rate, which is what filtered white noise is.
+// types, white phase only at the short end.
+//
+// Points outside the fit's tau window (below a filter's bend, or outside
+// --fit-tau-min/max) take the type of the nearest fitted tau: the model is
+// only known inside the window, and extrapolated it misleads, e.g. a small
+// quantisation term resolved above a 98 Hz filter's bend (0.1 s), grown as
+// 1/tau^2, outweighs the angle random walk below 16 ms, where the curve is
+// flat. So below a bend the type is the one at the window's first tau,
+// normally the angle random walk: white rate, which is what filtered white
+// noise is (the filter changes the level and shape, not the kind of noise).
 //
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.001);
 //   auto fit = gyro::fit_noise_terms(curve->points, fit_options);
-//   if (auto r = gyro::set_noise_from_fit(*curve, fit->terms); !r) return fail(r.error());
+//   if (auto r = gyro::set_noise_from_fit(*curve, fit->terms, fit_options); !r) return fail(r.error());
 //   // curve->points[i].noise, .edf, .ci_low_dps, .ci_high_dps now follow the fit
 #pragma once
 
@@ -47,13 +54,18 @@ PowerLawNoise noise_of_term(NoiseTerm term) noexcept;
 /// or no term is finite and > 0.
 std::optional<NoiseTerm> dominant_term(const NoiseTerms& terms, double tau_s) noexcept;
 
-/// Sets every point's noise to noise_of_term(dominant_term(terms, tau)), and
-/// recomputes its edf (allan_edf summed over curve.segment_points) and its
-/// interval at curve.confidence, as allan_from_rate() computes them.
-/// `curve` must come from allan_from_rate() or a peer (segment_points and
-/// confidence filled in). Fails with invalid_argument, the curve unchanged,
-/// when segment_points is empty, confidence is not in (0, 1), a term is
+/// Sets every point's noise to noise_of_term(dominant_term(terms, tau)), tau
+/// clamped to the fit's window (the first and last curve taus inside
+/// `fit_options`' [tau_min_s, tau_max_s], the points fit_noise_terms used;
+/// its other members are not read), and recomputes the point's edf
+/// (allan_edf summed over curve.segment_points) and its interval at
+/// curve.confidence, as allan_from_rate() computes them. `terms` should be
+/// the fit to this curve over that window, `curve` from allan_from_rate() or
+/// a peer (segment_points and confidence filled in). Fails with
+/// invalid_argument, the curve unchanged, when segment_points is empty,
+/// confidence is not in (0, 1), no point lies in the window, a term is
 /// negative or not finite, or every term is 0.
-Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms);
+Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
+                                const NoiseFitOptions& fit_options = {});
 
 }  // namespace gyro
