@@ -20,6 +20,7 @@
 #include "allan_imu.h"
 #include "gyro/accel_noise_terms.h"
 #include "gyro/allan.h"
+#include "gyro/allan_noise_from_fit.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/recording_reader.h"
@@ -129,7 +130,8 @@ marked unreliable in the text and the JSON ("fit": "reliable": false,
 chi^2 and each term's standard error.
 
 Output: a table (tau, the Allan deviation, its confidence interval from the
-equivalent degrees of freedom, EDF and the noise type the EDF assumed) and
+equivalent degrees of freedom, EDF and the noise type the EDF assumed: the
+fitted term that dominates that tau, unless --edf-noise gives one) and
 the IEEE 952 terms fitted to the curve, in deg/s units and in the units
 users quote (deg/sqrt(h), deg/h, deg/h/sqrt(h), and Kalibr's rad units).
 Bias instability (the flat floor of the curve, deg/h) is not a random walk:
@@ -395,7 +397,8 @@ struct ColumnResult {
   AllanCurve curve;
   SplitSummary split;
   NoiseFit fit;
-  FitReport report;  ///< the taus used, the filter, whether the terms hold (allan_fit_window.h)
+  FitReport report;             ///< the taus used, the filter, whether the terms hold (allan_fit_window.h)
+  bool noise_from_fit = false;  ///< the noise column from the fitted terms (not --edf-noise)
 };
 
 std::string format_text(const std::vector<std::string>& files, const Pooled& p, const ColumnResult& r,
@@ -431,6 +434,10 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   // What the fit used and how well it holds, before the terms (their
   // block stays one line per term).
   out += "\n" + fit_window_text(r.report) + "\n" + standard_errors_text(fit) + "\n";
+  if (r.noise_from_fit)
+    out +=
+        "fit: the noise column is the fitted term that dominates each tau (outside the fitted taus, the "
+        "nearest one's)\n";
   if (!r.report.check.reliable) out += "UNRELIABLE: " + r.report.check.reason + "\n";
   out += fmt::format("IEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
@@ -977,6 +984,13 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
       return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
                                     curve->points.size(), fit.error().message));
     }
+    // The noise column (each EDF's assumption) from the fitted model, unless
+    // --edf-noise fixed it; the terms stay those of this fit (docs/allan.md).
+    if (opt.auto_noise) {
+      if (auto typed = set_noise_from_fit(*curve, fit->terms, fit_opt); !typed)
+        return fail_short(fmt::format("{}: the noise types from the fit: {}", what, typed.error().message));
+      r.noise_from_fit = true;
+    }
     r.split = summarise_split(*curve, pooled);
     r.curve = std::move(*curve);
     r.fit = std::move(*fit);
@@ -1104,7 +1118,8 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
   app.add_option("--edf-noise", edf_noise,
                  "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
-                 "(from the curve's local slope), white_phase, white_rate, flicker_rate, random_walk_rate")
+                 "(the fit weighs by the curve's local slope; the column then shows the fitted term that "
+                 "dominates each tau), white_phase, white_rate, flicker_rate, random_walk_rate")
       ->default_val("auto");
   app.add_option("--time-column", time_column,
                  "another logger's recording: the time column's name in its header row (default t_s)")

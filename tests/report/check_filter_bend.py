@@ -11,13 +11,18 @@ Cases:
   no_filter_info   another logger's file (no '# dlpf_' line): one warning
                    line naming the remedies (--fit-tau-min, --bandwidth-hz),
                    the terms marked unreliable in the text and the JSON
-                   ("reliable": false, a reason).
+                   ("reliable": false, a reason); the noise column follows
+                   those terms.
   bandwidth_option the same file with --bandwidth-hz 98: the fit leaves out
                    the taus below 9.47/98 s and says so; the angle random
                    walk within 5 % of the model's white level (0.005 times
                    the point-sampling factor sqrt(x coth x), x = 2 B tau0),
                    the bias instability not the filtered floor (at most twice
-                   the model's 0.004, or not resolved); no warning.
+                   the model's 0.004, or not resolved); no warning. The
+                   noise column (the EDF's assumption) is the fitted term
+                   dominating each tau: white_rate below the bend, where the
+                   curve is flat and its slope said flicker_rate, with white
+                   rate's EDF; the text says where the column comes from.
   stream_header    the same samples as a rate stream whose header states
                    '# dlpf_cfg: 2' and '# dlpf_bandwidth_hz: 98' (what
                    gyro-capture stream writes): the same as --bandwidth-hz,
@@ -70,6 +75,38 @@ def allan_json(*args):
     return json.loads(out), err
 
 
+# Each IEEE 952 term's Allan variance at tau (docs/allan.md section 3) and
+# the noise type it is (libgyro's gyro/allan_noise_from_fit.h).
+TERMS = [("quantization_deg", lambda v, t: 3 * v * v / (t * t), "white_phase"),
+         ("angle_random_walk_dps_per_sqrt_hz", lambda v, t: v * v / t, "white_rate"),
+         ("bias_instability_dps", lambda v, t: 2 * math.log(2) / math.pi * v * v, "flicker_rate"),
+         ("rate_random_walk_dps_per_sqrt_s", lambda v, t: v * v * t / 3, "random_walk_rate"),
+         ("rate_ramp_dps2", lambda v, t: v * v * t * t / 2, "random_walk_rate")]
+
+
+def dominant(doc, tau):
+    """The noise type of the fitted term with the most variance at tau
+    (clamped to the taus the fit used: outside them the nearest fitted
+    tau's type holds), and whether it leads the next by more than 1e-6 (not
+    a tie)."""
+    tau = min(max(tau, doc["fit"]["tau_min_s"]), doc["fit"]["tau_max_s"])
+    var = sorted(((f(doc["noise_terms"][k], tau), name) for k, f, name in TERMS), reverse=True)
+    return var[0][1], var[0][0] > var[1][0] * (1 + 1e-6)
+
+
+def white_rate_edf(n, m):
+    """NIST SP 1065 Table 5's EDF of white rate noise, n phase points (libgyro's allan_edf)."""
+    return (3 * (n - 1) / (2 * m) - 2 * (n - 2) / n) * (4 * m * m / (4 * m * m + 5))
+
+
+def check_noise_from_fit(doc, what):
+    """The JSON curve's noise column is the dominant fitted term at every tau."""
+    c = doc["curve"]
+    for tau, noise in zip(c["tau_s"], c["noise"]):
+        want, clear = dominant(doc, tau)
+        check(not clear or noise == want, f"{what}: noise at tau {tau} is {noise}, the fitted terms say {want}")
+
+
 def check_right_terms(doc, what):
     fit = doc["fit"]
     check(fit["reliable"] is True and fit["unreliable_reason"] is None, f"{what}: marked unreliable: {fit}")
@@ -109,6 +146,7 @@ def case_no_filter_info():
     lines = [li for li in out.splitlines() if "bias instability B" in li and "not resolved" not in li]
     check(lines and all(li.strip().startswith("(unreliable)") for li in lines), f"bias lines unmarked: {lines}")
     check("unreliable" in err_q, "-q hides the warning")
+    check_noise_from_fit(doc, "no filter information")
 
 
 def case_bandwidth_option():
@@ -118,6 +156,27 @@ def case_bandwidth_option():
     out, _ = rt.run_ok("allan", fast_98hz(), *COLUMNS, "--bandwidth-hz", "98", "-q")
     check("the 98 Hz low-pass (--bandwidth-hz) bends the curve below 0.0966 s" in out, f"the window:\n{out}")
     check("fit: standard errors: " in out and "N +- " in out, f"no standard errors:\n{out}")
+    # The noise column: the fitted model's, so the flat filtered taus below
+    # the bend (outside the fit: the type at its first tau, where the angle
+    # random walk dominates) are white rate noise, not the flicker their
+    # slope suggests; nor white phase, though this fit resolves a small
+    # quantisation term that would outgrow N below 16 ms.
+    check_noise_from_fit(doc, "--bandwidth-hz 98")
+    c = doc["curve"]
+    bend = doc["fit"]["filter"]["bend_tau_s"]
+    below = [(t, m, noise, edf) for t, m, noise, edf in zip(c["tau_s"], c["m"], c["noise"], c["edf"]) if t < bend]
+    check(len(below) > 10 and dominant(doc, bend)[0] == "white_rate",
+          f"the angle random walk does not dominate the model at the fit's start: {doc['noise_terms']}")
+    n = doc["samples_used"] + 1  # one segment of rate samples: that many angle points
+    for t, m, noise, edf in below:
+        check(noise == "white_rate", f"tau {t} below the bend is {noise}, not white_rate")
+        check(abs(edf / white_rate_edf(n, m) - 1) < 1e-9, f"tau {t}: EDF {edf}, white rate's {white_rate_edf(n, m)}")
+    check("fit: the noise column is the fitted term that dominates each tau" in out, f"no source line:\n{out}")
+    # --edf-noise TYPE keeps the type it names at every tau, and no source line.
+    out, _ = rt.run_ok("allan", fast_98hz(), *COLUMNS, "--bandwidth-hz", "98", "-q", "--edf-noise", "flicker_rate")
+    rows = [li.split() for li in out.splitlines() if li[:1] == " " and li.split()[:1] and li.split()[0][0].isdigit()]
+    check(rows and all(r[-1] == "flicker_rate" for r in rows), f"--edf-noise flicker_rate not kept:\n{out}")
+    check("the noise column is the fitted term" not in out, f"a source line with --edf-noise:\n{out}")
 
 
 def as_rate_stream(src, dst, meta):
