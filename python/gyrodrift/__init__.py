@@ -19,8 +19,8 @@ from ._errors import (DuplicateRun, Error, InvalidArgument, IoError, MissingMeta
                       ParseError, ProtocolError, RankDeficient, TooFewPoints)
 from ._gyrodrift import (Decoder, aggregate, allan, allan_phase, allan_timed, decode,
                          expected_max_of_rounds, fit_line, fit_run, libgyro_version, max_band_runs,
-                         max_of_rounds_band, noise_terms, predict, read_log, read_rate_stream, read_recording,
-                         recommend, sample_slopes, summarize)
+                         max_of_rounds_band, noise_from_fit, noise_terms, predict, read_log, read_rate_stream,
+                         read_recording, recommend, sample_slopes, summarize)
 
 __version__ = libgyro_version
 
@@ -28,7 +28,7 @@ __all__ = [
     "Error", "InvalidArgument", "TooFewPoints", "RankDeficient", "ParseError", "MissingMetadata",
     "DuplicateRun", "IoError", "ProtocolError", "NotFound",
     "read_log", "read_rate_stream", "read_recording", "fit_line", "fit_run", "aggregate", "summarize",
-    "collect_logs", "campaign_report", "allan", "allan_phase", "allan_timed", "noise_terms",
+    "collect_logs", "campaign_report", "allan", "allan_phase", "allan_timed", "noise_terms", "noise_from_fit",
     "predict", "sample_slopes", "expected_max_of_rounds", "max_of_rounds_band", "max_band_runs",
     "recommend", "decode", "Decoder", "to_pandas",
 ]

@@ -53,6 +53,9 @@ def allan_timed(t_s: _Array, yaw_deg: _Array, *, taus: str = ..., max_m_fraction
 def noise_terms(curve: Mapping[str, Any], *, fit: Optional[Sequence[str]] = ..., tau_min_s: float = ...,
                 tau_max_s: float = ..., use_edf: bool = ...) -> _Dict:
     """IEEE 952 terms: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
+def noise_from_fit(result: Mapping[str, Any], terms: Mapping[str, Any], *, tau_min_s: float = ...,
+                   tau_max_s: float = ...) -> _Dict:
+    """allan()'s result with each point's noise type, EDF and interval from the fitted terms' dominant one."""
 
 def predict(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, sample_interval_s: float = ...,
             readings: int = ..., reading_interval_s: float = ..., rounds: int = ...,

@@ -1,6 +1,8 @@
 // Bindings of the Allan deviation and the noise terms (gyro/allan.h,
-// gyro/noise_terms.h). The dict shapes are those of `gyro-report allan
-// --json` (docs/allan.md): "curve", "split", "noise_terms", "fit".
+// gyro/noise_terms.h, gyro/allan_noise_from_fit.h). The dict shapes are
+// those of `gyro-report allan --json` (docs/allan.md): "curve", "split",
+// "noise_terms", "fit"; allan()'s result also keeps "confidence" and
+// "segment_points", which noise_from_fit() recomputes the EDFs from.
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -14,6 +16,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "gyro/allan.h"
+#include "gyro/allan_noise_from_fit.h"
 #include "gyro/noise_terms.h"
 
 namespace gyrodrift {
@@ -117,12 +120,16 @@ py::dict curve_dict(gyro::AllanCurve&& c) {
   split["short_segments"] = c.short_segments;
   py::list notes;
   for (const std::string& s : c.notes) notes.append(to_str(s));
+  py::list segment_points;
+  for (const std::size_t p : c.segment_points) segment_points.append(p);
   py::dict d;
   d["tau0_s"] = c.tau0_s;
   d["samples_used"] = c.samples_used;
+  d["confidence"] = c.confidence;
   d["split"] = split;
   d["notes"] = notes;
   d["curve"] = curve;
+  d["segment_points"] = segment_points;
   return d;
 }
 
@@ -252,18 +259,81 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
   return d;
 }
 
+/// allan()'s result with its curve's noise types, EDFs and intervals from
+/// the fitted terms (gyro::set_noise_from_fit); a new dict, the input kept.
+py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s, double tau_max_s) {
+  if (!result.contains("curve") || !result.contains("segment_points") || !result.contains("confidence"))
+    raise_invalid("result: expected allan()'s result (with curve, segment_points and confidence)");
+  py::object curve_in = result["curve"];
+  py::object terms = py::reinterpret_borrow<py::object>(terms_obj);
+  if (py::hasattr(terms, "keys") && terms.contains("noise_terms")) terms = terms["noise_terms"];
+  constexpr std::array<std::string_view, 5> kKeys{"quantization_deg", "angle_random_walk_dps_per_sqrt_hz",
+                                                  "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
+                                                  "rate_ramp_dps2"};
+  std::array<double, 5> v{};
+  for (std::size_t i = 0; i < kKeys.size(); ++i) {
+    const py::str key(std::string(kKeys[i]));
+    if (!py::hasattr(terms, "keys") || !terms.contains(key))
+      raise_invalid("terms: expected noise_terms()'s result or its \"noise_terms\" (no " +
+                    std::string(kKeys[i]) + ")");
+    v[i] = py::cast<double>(terms[key]);
+  }
+  const gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4]};
+  DoubleArray tau(curve_in["tau_s"], "curve['tau_s']");
+  DoubleArray m(curve_in["m"], "curve['m']");
+  DoubleArray adev(curve_in["adev_dps"], "curve['adev_dps']");
+  if (m.span().size() != tau.span().size() || adev.span().size() != tau.span().size())
+    raise_invalid("curve: tau_s, m and adev_dps differ in length");
+  gyro::AllanCurve c;
+  c.confidence = py::cast<double>(result["confidence"]);
+  for (py::handle h : result["segment_points"]) c.segment_points.push_back(py::cast<std::size_t>(h));
+  for (std::size_t i = 0; i < tau.span().size(); ++i) {
+    gyro::AllanPoint p;
+    p.tau_s = tau.span()[i];
+    p.m = static_cast<std::uint64_t>(m.span()[i]);
+    p.adev_dps = adev.span()[i];
+    c.points.push_back(p);
+  }
+  gyro::NoiseFitOptions window;
+  window.tau_min_s = tau_min_s;
+  window.tau_max_s = tau_max_s;
+  if (auto r = gyro::set_noise_from_fit(c, t, window); !r) raise(r.error());
+  const std::size_t n = c.points.size();
+  std::vector<double> lo(n), hi(n), edf(n);
+  py::list noise;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[i] = c.points[i].ci_low_dps;
+    hi[i] = c.points[i].ci_high_dps;
+    edf[i] = c.points[i].edf;
+    noise.append(py::str(std::string(noise_name(c.points[i].noise))));
+  }
+  py::dict curve;
+  for (auto item : py::reinterpret_borrow<py::dict>(curve_in)) curve[item.first] = item.second;
+  curve["ci_low_dps"] = to_numpy(std::move(lo));
+  curve["ci_high_dps"] = to_numpy(std::move(hi));
+  curve["edf"] = to_numpy(std::move(edf));
+  curve["noise"] = noise;
+  py::dict d;
+  for (auto item : result) d[item.first] = item.second;
+  d["curve"] = curve;
+  return d;
+}
+
 constexpr const char* kAllanOptionsDoc = R"(
 Options (keywords): ``taus`` "decade20" (20 log-spaced taus per decade;
 "decadeK" for K), "octave" or "all"; ``max_m_fraction`` (largest m as a
 fraction of the longest segment, in (0, 0.5], default 0.25);
 ``confidence`` of the intervals (default one sigma, 0.6827); ``noise``
-"auto" (the EDF's noise type identified from the curve) or one of
+"auto" (the EDF's noise type identified from the curve's local slope;
+noise_from_fit() retypes it from the fitted terms) or one of
 white_phase, flicker_phase, white_rate, flicker_rate, random_walk_rate;
 ``threads`` (0: one per hardware thread; the curve is the same, bit for
 bit, for any count). The GIL is released while it computes.
 
 Returns the dict of ``gyro-report allan --json`` (docs/allan.md):
-``tau0_s``, ``samples_used``, ``split`` (split, segments, time_gaps,
+``tau0_s``, ``samples_used``, ``confidence``, ``segment_points`` (the
+angle points of each segment used, which noise_from_fit() recomputes
+the EDFs from), ``split`` (split, segments, time_gaps,
 non_finite, short_segments), ``notes`` and ``curve``: numpy arrays
 ``tau_s``, ``m``, ``adev_dps``, ``ci_low_dps``, ``ci_high_dps``, ``edf``,
 ``terms`` and the list ``noise`` (the noise type each EDF assumed).
@@ -344,6 +414,25 @@ points_used). A term the data cannot resolve is 0 with resolved False.
 
 Raises TooFewPoints, InvalidArgument (a tau or deviation not > 0, no term
 selected), RankDeficient (the points cannot separate the terms).)");
+  m.def("noise_from_fit", &noise_from_fit, arg("result"), arg("terms"), py::kw_only(), arg("tau_min_s") = 0.0,
+        arg("tau_max_s") = std::numeric_limits<double>::infinity(),
+        R"(allan()'s result with each point's noise type from the fitted terms.
+
+What ``gyro-report allan`` does after its fit (docs/allan.md, "The noise
+column"): each point takes the type of the term that contributes most to
+the fitted model's Allan variance at its tau (quantization white_phase,
+angle random walk white_rate, bias instability flicker_rate, rate random
+walk and rate ramp random_walk_rate), tau clamped to the taus the fit used
+(``tau_min_s``, ``tau_max_s``: give the ones given to noise_terms()), and
+its ``edf``, ``ci_low_dps`` and ``ci_high_dps`` are recomputed as allan()
+computes them. ``terms`` is noise_terms()'s result or its "noise_terms".
+Returns a new dict (``result`` is not changed); the terms are not refitted.
+
+    curve = allan(rate, 0.001)
+    curve = noise_from_fit(curve, noise_terms(curve, tau_min_s=0.1), tau_min_s=0.1)
+
+Raises InvalidArgument (not allan()'s result, a term missing, negative or
+every term 0, no tau in the window).)");
 }
 
 }  // namespace gyrodrift

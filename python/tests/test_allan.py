@@ -1,4 +1,4 @@
-"""allan, allan_phase, allan_timed and noise_terms: against the committed
+"""allan, allan_phase, allan_timed, noise_terms and noise_from_fit: against the committed
 allantools reference (tests/fixtures/allan), gyro-report allan's JSON, and
 allantools itself where it is installed."""
 import csv
@@ -134,13 +134,17 @@ def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
     want = gyro_report("allan", path)
     s = gyrodrift.read_rate_stream(path)
     # gyro-report integrates its own buffer in place, as overwrite=True does:
-    # exactly its numbers. Read as it is (the default), to rounding.
-    expect_same_curve_to_rounding(gyrodrift.allan(s["rate_dps"], want["tau0_s"]), want)
-    got = gyrodrift.allan(s["rate_dps"].copy(), want["tau0_s"], overwrite=True)
+    # exactly its numbers. Read as it is (the default), to rounding. Its
+    # noise column (and so EDF and interval) is the fitted terms': allan()
+    # then noise_terms() then noise_from_fit().
+    read_as_is = gyrodrift.allan(s["rate_dps"], want["tau0_s"])
+    expect_same_curve_to_rounding(gyrodrift.noise_from_fit(read_as_is, gyrodrift.noise_terms(read_as_is)), want)
+    slope_typed = gyrodrift.allan(s["rate_dps"].copy(), want["tau0_s"], overwrite=True)
+    terms = gyrodrift.noise_terms(slope_typed)
+    got = gyrodrift.noise_from_fit(slope_typed, terms)
     for key in ("tau_s", "m", "adev_dps", "ci_low_dps", "ci_high_dps", "edf", "terms"):
         np.testing.assert_array_equal(got["curve"][key], want["curve"][key], err_msg=key)
     assert got["curve"]["noise"] == want["curve"]["noise"]
-    terms = gyrodrift.noise_terms(got)
     assert terms["noise_terms"] == want["noise_terms"]
     assert terms["noise_terms_labelled"] == want["noise_terms_labelled"]
     # allan's fit report (the taus used, the sensor's filter, the unreliable
@@ -150,6 +154,39 @@ def test_allan_and_noise_terms_equal_gyro_report_allan(tmp_path, gyro_report):
     assert set(want["fit"]) - set(terms["fit"]) == report
     assert terms["fit"] == {k: v for k, v in want["fit"].items() if k not in report}
     assert want["fit"]["reliable"] is True and want["fit"]["filter"] is None
+
+
+def test_noise_from_fit_types_each_tau_by_the_dominant_term_with_allans_edf(rate):
+    # Setup: the white-plus-walk series cut by a NaN into two segments, its
+    # slope-typed curve, and terms whose angle random walk dominates up to
+    # 2.1 s and rate random walk beyond (tau clamped to a window 0.05 .. 8 s).
+    x = rate.copy()
+    x[7000] = np.nan
+    c = gyrodrift.allan(x, TAU0, confidence=0.9)
+    assert c["confidence"] == 0.9 and len(c["segment_points"]) == 2 and sum(c["segment_points"]) == N + 1
+    terms = {"quantization_deg": 0.0, "angle_random_walk_dps_per_sqrt_hz": 0.005, "bias_instability_dps": 0.0,
+             "rate_random_walk_dps_per_sqrt_s": 0.005 * math.sqrt(3) / 2.1, "rate_ramp_dps2": 0.0}
+    before = {k: (v.copy() if hasattr(v, "copy") else v) for k, v in c["curve"].items()}
+    # Act.
+    got = gyrodrift.noise_from_fit(c, {"noise_terms": terms}, tau_min_s=0.05, tau_max_s=8)
+    # Check: white_rate up to the crossing at sqrt(3) N / K = 2.1 s, random walk
+    # above; each EDF and interval that of allan() with that type fixed; the
+    # input untouched.
+    fixed = {t: gyrodrift.allan(x, TAU0, confidence=0.9, noise=t)["curve"] for t in ("white_rate", "random_walk_rate")}
+    for i, tau in enumerate(got["curve"]["tau_s"]):
+        want = "white_rate" if min(max(tau, 0.05), 8) < 2.1 else "random_walk_rate"
+        assert got["curve"]["noise"][i] == want, tau
+        for key in ("edf", "ci_low_dps", "ci_high_dps"):
+            assert got["curve"][key][i] == fixed[want][key][i], (key, tau)
+    assert "random_walk_rate" in got["curve"]["noise"] and got["curve"]["tau_s"][-1] > 8
+    np.testing.assert_array_equal(c["curve"]["edf"], before["edf"])
+    assert c["curve"]["noise"] == before["noise"]
+    with pytest.raises(gyrodrift.InvalidArgument, match="segment_points"):
+        gyrodrift.noise_from_fit(c["curve"], terms)
+    with pytest.raises(gyrodrift.InvalidArgument, match="rate_ramp_dps2"):
+        gyrodrift.noise_from_fit(c, {k: v for k, v in terms.items() if k != "rate_ramp_dps2"})
+    with pytest.raises(gyrodrift.InvalidArgument, match="every noise term is 0"):
+        gyrodrift.noise_from_fit(c, dict.fromkeys(terms, 0.0))
 
 
 def test_noise_terms_find_the_white_noise_they_were_given():
