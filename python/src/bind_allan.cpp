@@ -288,9 +288,13 @@ py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s,
   c.confidence = py::cast<double>(result["confidence"]);
   for (py::handle h : result["segment_points"]) c.segment_points.push_back(py::cast<std::size_t>(h));
   for (std::size_t i = 0; i < tau.span().size(); ++i) {
+    const double mi = m.span()[i];
+    if (!(mi >= 1.0 && mi <= 9.0e15 && mi == std::floor(mi)))
+      raise_invalid("curve['m']: " + std::to_string(mi) + " at index " + std::to_string(i) +
+                    " is not a whole averaging factor >= 1");
     gyro::AllanPoint p;
     p.tau_s = tau.span()[i];
-    p.m = static_cast<std::uint64_t>(m.span()[i]);
+    p.m = static_cast<std::uint64_t>(mi);
     p.adev_dps = adev.span()[i];
     c.points.push_back(p);
   }

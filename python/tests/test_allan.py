@@ -187,6 +187,9 @@ def test_noise_from_fit_types_each_tau_by_the_dominant_term_with_allans_edf(rate
         gyrodrift.noise_from_fit(c, {k: v for k, v in terms.items() if k != "rate_ramp_dps2"})
     with pytest.raises(gyrodrift.InvalidArgument, match="every noise term is 0"):
         gyrodrift.noise_from_fit(c, dict.fromkeys(terms, 0.0))
+    bad_m = {**c, "curve": {**c["curve"], "m": c["curve"]["m"] * 0.5}}
+    with pytest.raises(gyrodrift.InvalidArgument, match="averaging factor"):
+        gyrodrift.noise_from_fit(bad_m, terms)
 
 
 def test_noise_terms_find_the_white_noise_they_were_given():
