@@ -76,9 +76,11 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
     return make_error(Errc::invalid_argument, fmt::format("no curve tau in the fit's window {} .. {} s",
                                                           fit_options.tau_min_s, fit_options.tau_max_s));
   for (AllanPoint& pt : curve.points) {
-    // Outside the window the nearest fitted tau's type (see the header).
+    // Outside the window the nearest fitted tau's type (see the header);
+    // min/max rather than std::clamp, which a curve not in tau order would
+    // give first > last.
     // Some term > 0, so there is one at any tau > 0.
-    if (const auto term = dominant_term(terms, std::clamp(pt.tau_s, first, last)))
+    if (const auto term = dominant_term(terms, std::min(std::max(pt.tau_s, first), last)))
       pt.noise = noise_of_term(*term);
     detail::set_edf_and_interval(pt, curve.segment_points, curve.confidence);
   }
