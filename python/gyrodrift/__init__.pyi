@@ -54,6 +54,9 @@ def noise_terms(curve: Mapping[str, Any], *, fit: Optional[Sequence[str]] = ...,
                 tau_max_s: float = ..., use_edf: bool = ..., bandwidth_hz: float = ...,
                 tau0_s: float = ...) -> _Dict:
     """IEEE 952 terms: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
+def noise_from_fit(result: Mapping[str, Any], terms: Mapping[str, Any], *, tau_min_s: float = ...,
+                   tau_max_s: float = ...) -> _Dict:
+    """allan()'s result with each point's noise type, EDF and interval from the fitted terms' dominant one."""
 
 @overload
 def predict(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, sample_interval_s: float = ...,
