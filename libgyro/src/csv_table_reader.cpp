@@ -12,12 +12,14 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <system_error>
 
 #include "decimal_parse.h"
 #include "gyro/text_escape.h"
-#include "gyro/text_lines.h"   // kMaxLineBytes, the cap every line reader shares
+#include "gyro/text_lines.h"  // kMaxLineBytes, the cap every line reader shares
+#include "parallel_for.h"
 #include "text_file_writer.h"  // errno_text
 
 namespace gyro::detail {
@@ -429,21 +431,19 @@ bool CsvTableReader::parse_nan_value(std::string_view field) const noexcept {
 }
 
 // The careful row parser: accepts every valid row, or says what is wrong.
-Result<void> CsvTableReader::parse_row_slow(LogRow& row) {
-  const char* s = data + pos;
-  const auto* nl = static_cast<const char*>(std::memchr(s, '\n', complete_end - pos));
-  std::string_view text(s, static_cast<std::size_t>(nl - s));
-  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-  const std::uint64_t line_no = line + 1;
-
+bool CsvTableReader::parse_row_text(std::string_view text, std::vector<std::string_view>& fields_out,
+                                    LogRow& row, std::uint64_t line_no, std::string* message) const {
   const std::size_t n = kinds.size();
-  split_fields(text, fields);
-  if (fields.size() != n) {
-    return fail(Errc::parse_error, fmt::format("{}: expected {} fields ({}), got {}: {}", where(line_no), n,
-                                               join_names(info.columns), fields.size(), quote_text(text)));
+  split_fields(text, fields_out);
+  if (fields_out.size() != n) {
+    if (message != nullptr) {
+      *message = fmt::format("{}: expected {} fields ({}), got {}: {}", where(line_no), n,
+                             join_names(info.columns), fields_out.size(), quote_text(text));
+    }
+    return false;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string_view field = fields[i];
+    const std::string_view field = fields_out[i];
     switch (kinds[i]) {
       case Column::t_s:
       case Column::value: {
@@ -453,62 +453,210 @@ Result<void> CsvTableReader::parse_row_slow(LogRow& row) {
         }
         const auto v = parse_number_field(field);
         if (!v) {
-          return fail(Errc::parse_error, fmt::format("{}: column {}: expected a number, got {}",
-                                                     where(line_no), info.columns[i], quote_text(field)));
+          if (message != nullptr) {
+            *message = fmt::format("{}: column {}: expected a number, got {}", where(line_no),
+                                   info.columns[i], quote_text(field));
+          }
+          return false;
         }
         (kinds[i] == Column::t_s ? row.t_s : row.yaw_deg) = *v;
         break;
       }
       case Column::seq:
         if (!parse_uint_field(field)) {
-          return fail(Errc::parse_error, fmt::format("{}: column seq: expected an unsigned integer, got {}",
-                                                     where(line_no), quote_text(field)));
+          if (message != nullptr) {
+            *message = fmt::format("{}: column seq: expected an unsigned integer, got {}", where(line_no),
+                                   quote_text(field));
+          }
+          return false;
         }
         break;
       case Column::ignored:
         break;
     }
   }
-  pos = static_cast<std::size_t>(nl - data) + 1;
-  line = line_no;
-  return {};
+  return true;
+}
+
+namespace {
+
+/// The line at p (inside a region of whole lines) without its line end, and
+/// the start of the next line.
+std::string_view line_at(const char* p, const char* end, const char*& next) noexcept {
+  const auto* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+  std::string_view text(p, static_cast<std::size_t>(nl - p));
+  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  next = nl + 1;
+  return text;
+}
+
+/// Bytes of whole lines one part of a round takes at most (bounds the rows
+/// parsed ahead, and keeps a part's row ends within 32 bits).
+constexpr std::size_t kMaxPartBytes = std::size_t{4} << 20;
+
+}  // namespace
+
+std::vector<std::size_t> cut_at_line_ends(std::string_view text, std::size_t parts) {
+  std::vector<std::size_t> cuts;
+  std::size_t prev = 0;
+  for (std::size_t k = 1; k < parts; ++k) {
+    // The line end at or after the even share's last byte.
+    const std::size_t target = std::max(prev, text.size() / parts * k + text.size() % parts * k / parts);
+    const std::size_t from = target > prev ? target - 1 : prev;
+    const std::size_t nl = text.find('\n', from);
+    if (nl == std::string_view::npos || nl + 1 >= text.size()) break;
+    prev = nl + 1;
+    cuts.push_back(prev);
+  }
+  return cuts;
+}
+
+void CsvTableReader::parse_part(RowPart& part) const {
+  const char* const base = data + part.begin;
+  const char* const end = data + part.end;
+  const char* p = base;
+  while (p != end) {
+    if (*p == '\n' || (*p == '\r' && p[1] == '\n')) {  // a blank line
+      ++part.lines;
+      if (part.blank_lines++ == 0) part.first_blank = part.lines;
+      p += *p == '\n' ? 1 : 2;
+      continue;
+    }
+    LogRow row{};
+    if (!parse_row_fast(p, end, row)) {
+      const char* next = nullptr;
+      const std::string_view text = line_at(p, end, next);
+      if (!parse_row_text(text, part.fields, row, 0, nullptr)) {
+        part.failed = true;
+        part.fail_at = static_cast<std::size_t>(p - data);
+        return;
+      }
+      p = next;
+    }
+    ++part.lines;
+    part.rows.push_back(row);
+    part.row_ends.push_back(static_cast<std::uint32_t>(p - base));
+  }
+}
+
+bool CsvTableReader::parse_round() {
+  if (pos == complete_end && !refill()) return false;
+  // Whole lines from pos, at most threads parts of kMaxPartBytes.
+  std::size_t end = complete_end;
+  const std::size_t most = kMaxPartBytes * threads;
+  if (end - pos > most) {
+    const auto* nl = static_cast<const char*>(std::memchr(data + pos + most - 1, '\n', end - pos - most + 1));
+    end = static_cast<std::size_t>(nl - data) + 1;
+  }
+  const std::string_view region(data + pos, end - pos);
+  const std::size_t want_parts =
+      std::clamp<std::size_t>(region.size() / std::max<std::size_t>(options.part_min_bytes, 1), 1, threads);
+  const std::vector<std::size_t> cuts = cut_at_line_ends(region, want_parts);
+  parts_used = cuts.size() + 1;
+  if (parts.size() < parts_used) parts.resize(parts_used);
+  for (std::size_t k = 0; k < parts_used; ++k) {
+    RowPart& part = parts[k];
+    part.begin = pos + (k == 0 ? 0 : cuts[k - 1]);
+    part.end = pos + (k + 1 < parts_used ? cuts[k] : region.size());
+    part.base = dropped + part.begin;
+    part.rows.clear();
+    part.row_ends.clear();
+    part.lines = part.blank_lines = part.first_blank = 0;
+    part.failed = false;
+    // About the rows the part holds (rows of 16 bytes or more), so that it
+    // seldom grows; the capacity is kept from round to round.
+    const std::size_t guess = (part.end - part.begin) / 16 + 16;
+    if (part.rows.capacity() < guess) {
+      part.rows.reserve(guess);
+      part.row_ends.reserve(guess);
+    }
+  }
+  if (parts_used == 1) {
+    parse_part(parts[0]);
+  } else {
+    std::vector<std::exception_ptr> thrown(parts_used);
+    parallel_for(parts_used, static_cast<unsigned>(parts_used), [&](std::size_t k) {
+      try {
+        parse_part(parts[k]);
+      } catch (...) {
+        thrown[k] = std::current_exception();
+      }
+    });
+    for (const auto& e : thrown) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+  // Folded in order: each part's line numbers follow the parts before it;
+  // the first part with a bad row ends the round (later parts are dropped).
+  for (std::size_t k = 0; k < parts_used; ++k) {
+    RowPart& part = parts[k];
+    if (part.blank_lines > 0) {
+      if (blank_lines == 0) first_blank_line = line + part.first_blank;
+      blank_lines += part.blank_lines;
+    }
+    line += part.lines;
+    if (part.failed) {
+      const char* next = nullptr;
+      const std::string_view text = line_at(data + part.fail_at, data + part.end, next);
+      std::string message;
+      LogRow row{};
+      parse_row_text(text, part.fields, row, line + 1, &message);
+      pending = Error{Errc::parse_error, std::move(message)};
+      parts_used = k + 1;
+      break;
+    }
+  }
+  pos = end;
+  part_index = 0;
+  part_row = 0;
+  return true;
 }
 
 Result<std::span<const LogRow>> CsvTableReader::next_batch() {
   if (failure) return *failure;
-  batch.clear();
   const std::size_t want = options.batch_rows;
-  while (batch.size() < want) {
-    if (pos == complete_end) {
-      if (!refill()) {
-        if (failure) return *failure;
-        finish();
-        break;
-      }
-      continue;
+  // A whole batch inside one part: handed out where it is.
+  if (part_index < parts_used && parts[part_index].rows.size() - part_row >= want) {
+    RowPart& part = parts[part_index];
+    const std::span<const LogRow> out(part.rows.data() + part_row, want);
+    part_row += want;
+    consumed = part.base + part.row_ends[part_row - 1];
+    if (part_row == part.rows.size()) {
+      ++part_index;
+      part_row = 0;
     }
-    // Rows of the complete region, as many as fit in the batch.
-    const char* p = data + pos;
-    const char* const region_end = data + complete_end;
-    while (p != region_end && batch.size() < want) {
-      if (*p == '\n' || (*p == '\r' && p[1] == '\n')) {  // a blank line
-        ++line;
-        note_blank();
-        p += *p == '\n' ? 1 : 2;
-        continue;
+    rows += want;
+    return out;
+  }
+  batch.clear();
+  for (;;) {
+    while (part_index < parts_used && batch.size() < want) {
+      RowPart& part = parts[part_index];
+      const std::size_t n = std::min(want - batch.size(), part.rows.size() - part_row);
+      if (n > 0) {
+        batch.insert(batch.end(), part.rows.begin() + static_cast<std::ptrdiff_t>(part_row),
+                     part.rows.begin() + static_cast<std::ptrdiff_t>(part_row + n));
+        part_row += n;
+        consumed = part.base + part.row_ends[part_row - 1];
       }
-      LogRow row{};
-      if (parse_row_fast(p, region_end, row)) {
-        ++line;
-        batch.push_back(row);
-        continue;
+      if (part_row == part.rows.size()) {
+        ++part_index;
+        part_row = 0;
       }
-      pos = static_cast<std::size_t>(p - data);
-      if (auto r = parse_row_slow(row); !r) return r.error();
-      batch.push_back(row);
-      p = data + pos;
     }
-    pos = static_cast<std::size_t>(p - data);
+    if (batch.size() == want) break;
+    // The rows before a bad one are not handed out in its batch.
+    if (pending) {
+      failure = std::move(pending);
+      pending.reset();
+      return *failure;
+    }
+    if (!parse_round()) {
+      if (failure) return *failure;
+      finish();
+      consumed = dropped + pos;
+      break;
+    }
   }
   rows += batch.size();
   return std::span<const LogRow>(batch.data(), batch.size());
@@ -531,7 +679,9 @@ Result<std::unique_ptr<CsvTableReader>> open_csv_table(const std::filesystem::pa
   impl->storage.resize(std::clamp<std::size_t>(options.block_bytes, 64, kMaxLineBytes));
   impl->data = impl->storage.data();
   impl->batch.reserve(impl->options.batch_rows);
+  impl->threads = thread_count(options.threads, std::numeric_limits<std::size_t>::max());
   if (auto r = impl->read_head(); !r) return r.error();
+  impl->consumed = impl->dropped + impl->pos;
   return impl;
 }
 
@@ -548,7 +698,9 @@ Result<std::unique_ptr<CsvTableReader>> csv_table_from_text(std::string source, 
   impl->eof = true;
   impl->find_complete_end(0);
   impl->batch.reserve(std::min<std::size_t>(impl->options.batch_rows, 1u << 16));
+  impl->threads = thread_count(options.threads, std::numeric_limits<std::size_t>::max());
   if (auto r = impl->read_head(); !r) return r.error();
+  impl->consumed = impl->dropped + impl->pos;
   return impl;
 }
 

@@ -73,6 +73,29 @@ extern const CsvSchema kForeignSchema;
 
 enum class Column : std::uint8_t { ignored, seq, t_s, value };
 
+/// One part of the buffered text, whole lines [begin, end), parsed on its
+/// own thread (CsvTableReader::parse_part): its rows, and what the reader
+/// folds into its counts once the parts before it are known.
+struct RowPart {
+  std::size_t begin = 0;  ///< offsets in the buffer; end is just after a '\n'
+  std::size_t end = 0;
+  std::uint64_t base = 0;               ///< the input offset of begin (bytes_consumed's measure)
+  std::vector<LogRow> rows;             ///< in order
+  std::vector<std::uint32_t> row_ends;  ///< per row: the end of its line, from begin
+  std::uint64_t lines = 0;              ///< lines parsed (the failing one not counted)
+  std::uint64_t blank_lines = 0;
+  std::uint64_t first_blank = 0;  ///< its line number within the part (1-based)
+  bool failed = false;            ///< a row no parser accepts, at fail_at (buffer offset)
+  std::size_t fail_at = 0;
+  std::vector<std::string_view> fields;  ///< the careful parser's scratch
+};
+
+/// Where to cut [0, text.size()) into at most `parts` parts of whole lines:
+/// the ends of every part but the last (each just after a '\n', a cut that
+/// falls inside a line moved to its end, every part non-empty). `text` ends
+/// with '\n'. Fewer cuts when the lines run out.
+std::vector<std::size_t> cut_at_line_ends(std::string_view text, std::size_t parts);
+
 struct CsvTableReader {
   const CsvSchema* schema = nullptr;
   LogInfo info;
@@ -97,8 +120,15 @@ struct CsvTableReader {
   bool rate_layout = false;              // exactly seq,t_s,rate_dps,raw_lsb (what RateLogWriter writes)
   char delimiter = ',';                  // ',' ';' '\t', or ' ' for runs of blanks (foreign only)
   std::vector<std::string_view> fields;  // split_fields' output, reused (slow paths only)
-  std::vector<LogRow> batch;
+  std::vector<LogRow> batch;             // a batch put together from the end of one part and the next
   std::vector<std::string> warnings;
+  unsigned threads = 1;        // the parts per round (options.threads resolved)
+  std::vector<RowPart> parts;  // the round's parts, parts_used of them valid
+  std::size_t parts_used = 0;
+  std::size_t part_index = 0;  // the next rows to hand out: parts[part_index].rows[part_row]
+  std::size_t part_row = 0;
+  std::optional<Error> pending;  // the round's first bad row: returned when its batch is due
+  std::uint64_t consumed = 0;    // bytes_consumed(): up to the last row handed out
 
   CsvTableReader() = default;
   CsvTableReader(const CsvTableReader&) = delete;
@@ -139,11 +169,23 @@ struct CsvTableReader {
 
   bool parse_row_fast(const char*& p, const char* end, LogRow& row) const noexcept;
   bool parse_nan_value(std::string_view field) const noexcept;
-  Result<void> parse_row_slow(LogRow& row);
+  /// The careful row parser over one line `text` (without its line end):
+  /// true and `row`, or false and, when `message` is given, what is wrong
+  /// at `line_no`. Thread-safe (`fields` is the caller's scratch).
+  bool parse_row_text(std::string_view text, std::vector<std::string_view>& fields, LogRow& row,
+                      std::uint64_t line_no, std::string* message) const;
+  /// Parses the part's lines into its rows, up to the first bad one.
+  /// Thread-safe: reads the buffer and the schema only.
+  void parse_part(RowPart& part) const;
+  /// The next round: whole lines from pos (refilled when needed), cut into
+  /// parts, parsed side by side, folded in order (lines, blank lines, the
+  /// first bad row into `pending`). False at the end of the input or on a
+  /// read failure (then set).
+  bool parse_round();
   Result<std::span<const LogRow>> next_batch();
-  /// Bytes consumed so far: the lines read (metadata, header, rows), not
-  /// those still buffered.
-  [[nodiscard]] std::uint64_t bytes_consumed() const noexcept { return dropped + pos; }
+  /// Bytes consumed so far: the lines read (metadata, header, the rows
+  /// handed out), not those still buffered or parsed ahead.
+  [[nodiscard]] std::uint64_t bytes_consumed() const noexcept { return consumed; }
 };
 
 /// Opens `path` with `schema` and reads the metadata and header row.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -200,7 +201,8 @@ TEST(LogTest, MalformedTimeNamesItsLine) {
 }
 
 TEST(LogTest, NumbersThatAreNotFiniteOrHaveBlanksAreErrors) {
-  for (const std::string bad : {"nan", "inf", "-inf", "1e400", " 1.0", "1.0 ", "+1.0", "", "0x10", "1e", "--1"}) {
+  for (const std::string bad :
+       {"nan", "inf", "-inf", "1e400", " 1.0", "1.0 ", "+1.0", "", "0x10", "1e", "--1"}) {
     const auto e = error_of(kHead + "0,0.5,0\n1," + bad + ",0\n");
     ASSERT_TRUE(e) << "'" << bad << "'";
     EXPECT_EQ(e->code, gyro::Errc::parse_error);
@@ -282,8 +284,9 @@ TEST(LogTest, DuplicateMetadataKey) {
 TEST(LogTest, HashLinesThatAreNotMetadata) {
   const auto plain = error_of("# samples: 1\n# a plain comment\n# round: 1\nt_s,yaw_deg\n");
   ASSERT_TRUE(plain);
-  EXPECT_EQ(plain->message,
-            "runs/a.csv:2: expected a '# key: value' metadata line or the header row, got '# a plain comment'");
+  EXPECT_EQ(
+      plain->message,
+      "runs/a.csv:2: expected a '# key: value' metadata line or the header row, got '# a plain comment'");
   const auto version = error_of("# gyro-drift log v2\n# samples: 1\n# round: 1\nt_s,yaw_deg\n");
   ASSERT_TRUE(version);
   EXPECT_EQ(version->message.rfind("runs/a.csv:1: unsupported log version", 0), 0u) << version->message;
@@ -382,7 +385,8 @@ TEST(LogTest, CrLfAndByteOrderMarkReadLikeLf) {
 }
 
 TEST(LogTest, BlankLinesAreSkippedWithOneWarning) {
-  auto r = gyro::LogReader::from_text("runs/a.csv", "# samples: 1\n\n# round: 1\nt_s,yaw_deg\n0,0\n\r\n1,1\n\n");
+  auto r =
+      gyro::LogReader::from_text("runs/a.csv", "# samples: 1\n\n# round: 1\nt_s,yaw_deg\n0,0\n\r\n1,1\n\n");
   ASSERT_TRUE(r) << r.error().message;
   const ReadAll all = read_all(*r);
   ASSERT_FALSE(all.error) << all.error->message;
@@ -484,7 +488,8 @@ TEST(LogTest, FileSizesExactlyAtTheDefaultBlockBoundary) {
     const bool truncated = size % 16 != 0;
     const std::string tail = truncated ? "7" : "";
     const std::size_t pad = size - fixed.size() - body.size() - tail.size();
-    const std::string text = "# samples: 1\n# round: 1\n# pad: " + std::string(pad, 'p') + "\nt_s,yaw_deg\n" + body + tail;
+    const std::string text =
+        "# samples: 1\n# round: 1\n# pad: " + std::string(pad, 'p') + "\nt_s,yaw_deg\n" + body + tail;
     ASSERT_EQ(text.size(), size);
     const fs::path p = dir.path() / "block.csv";
     write_file(p, text);
@@ -542,6 +547,196 @@ std::optional<double> strtod_whole(const std::string& s) {
   return v;
 }
 
+// --- parts parsed side by side (LogReadOptions::threads) ----------------------------------
+
+/// Rows of 23 bytes ("0003,0003.000000,2.500000"), kHead's 4 lines before
+/// them (row i is line i + 5); the rows in `bad` have "2.5000x0" as yaw_deg,
+/// of the same length, so that where the parts are cut does not move.
+std::string fixed_rows(std::size_t rows, const std::vector<std::size_t>& bad = {}) {
+  std::string s = kHead;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool is_bad = std::find(bad.begin(), bad.end(), i) != bad.end();
+    s += fmt::format("{:04},{:04}.000000,{}\n", i, i, is_bad ? "2.5000x0" : "2.500000");
+  }
+  return s;
+}
+
+/// The options that cut every round into `threads` parts, however short.
+gyro::LogReadOptions in_parts(unsigned threads, std::size_t batch_rows = 4096,
+                              std::size_t block_bytes = 1 << 20) {
+  return {.block_bytes = block_bytes, .batch_rows = batch_rows, .threads = threads, .part_min_bytes = 1};
+}
+
+TEST(LogTest, PartsGiveTheRowsOfOneThreadAtEveryCut) {
+  // 700 rows with CRLF, an exponent (the careful parser) and a truncated
+  // tail, in rounds of 64..4096 bytes cut into 2 or 3 parts, so that cuts
+  // fall inside lines (moved to their ends), at the careful rows and at the
+  // tail: the same rows and the same warning as on one thread.
+  TempDir dir;
+  const std::size_t n = 700;
+  std::string text = log_text(n);
+  text += "700,700.25,-7e2\r\n701,701.25,-701.5\n702,70";
+  const fs::path p = dir.path() / "run.csv";
+  write_file(p, text);
+  for (const unsigned threads : {2u, 3u}) {
+    for (const std::size_t block : std::initializer_list<std::size_t>{64, 77, 100, 4096}) {
+      for (const std::size_t batch : std::initializer_list<std::size_t>{1, 3, 4096}) {
+        auto f = gyro::LogReader::open(p, in_parts(threads, batch, block));
+        ASSERT_TRUE(f) << f.error().message;
+        const ReadAll all = read_all(*f);
+        ASSERT_FALSE(all.error) << all.error->message;
+        ASSERT_EQ(all.rows.size(), n + 2) << threads << " " << block << " " << batch;
+        std::vector<gyro::LogRow> head(all.rows.begin(), all.rows.begin() + n);
+        expect_rows(head, n);
+        EXPECT_EQ(all.rows[n].yaw_deg, -700.0);
+        EXPECT_EQ(all.rows[n + 1].t_s, 701.25);
+        ASSERT_EQ(f->warnings().size(), 1u);
+        EXPECT_EQ(f->warnings()[0], p.string() + ":" + std::to_string(n + 7) +
+                                        ": last line has no line end (capture cut short?): dropped");
+      }
+    }
+  }
+  auto m = gyro::LogReader::from_text(p.string(), text, in_parts(2, 64));
+  ASSERT_TRUE(m);
+  const ReadAll all = read_all(*m);
+  ASSERT_FALSE(all.error) << all.error->message;
+  EXPECT_EQ(all.rows.size(), n + 2);
+  EXPECT_EQ(m->warnings().size(), 1u);
+}
+
+TEST(LogTest, ABadRowAtTheStartOfTheSecondPartNamesItsLine) {
+  // Five rows in two parts: the even share ends inside row 2 (byte 57 of
+  // 115), so the cut moves to its end and the second part starts at row 3,
+  // line 8.
+  const std::string text = fixed_rows(5, {3});
+  for (const std::size_t batch : std::initializer_list<std::size_t>{1, 2, 3, 4096}) {
+    auto r = gyro::LogReader::from_text("runs/a.csv", text, in_parts(2, batch));
+    ASSERT_TRUE(r);
+    const ReadAll all = read_all(*r);
+    ASSERT_TRUE(all.error);
+    EXPECT_EQ(all.error->message, "runs/a.csv:8: column yaw_deg: expected a number, got '2.5000x0'");
+    // The rows of the batches before the bad row's batch, as on one thread.
+    EXPECT_EQ(all.rows.size(), 3 / batch * batch) << batch;
+    auto again = r->next_batch();
+    ASSERT_FALSE(again);
+    EXPECT_EQ(again.error().message, all.error->message);
+  }
+}
+
+TEST(LogTest, ABadRowInEveryPlaceAndInBothPartsNamesTheFirst) {
+  const std::size_t n = 9;
+  for (std::size_t first = 0; first < n; ++first) {
+    for (std::size_t second = first; second < n; ++second) {
+      const std::string text = fixed_rows(n, {first, second});
+      const std::string want =
+          fmt::format("runs/a.csv:{}: column yaw_deg: expected a number, got '2.5000x0'", first + 5);
+      for (const unsigned threads : {1u, 2u, 3u}) {
+        for (const std::size_t batch : std::initializer_list<std::size_t>{1, 4, 4096}) {
+          auto r = gyro::LogReader::from_text("runs/a.csv", text, in_parts(threads, batch));
+          ASSERT_TRUE(r);
+          const ReadAll all = read_all(*r);
+          ASSERT_TRUE(all.error);
+          ASSERT_EQ(all.error->message, want) << first << " " << second << " " << threads << " " << batch;
+          ASSERT_EQ(all.rows.size(), first / batch * batch) << first << " " << threads << " " << batch;
+        }
+      }
+    }
+  }
+}
+
+TEST(LogTest, PartsCountBlankLinesAndLineNumbersAcrossTheCut) {
+  // Blank lines (LF and CRLF) in both parts: one warning naming the first;
+  // an error after them counts them.
+  const std::string rows = "0,0,0\n1,1,1\n\n2,2,2\n\r\n3,3,3\n4,4,4\n\n5,5,5\n";
+  // The texts outlive their readers.
+  const std::string spread = kHead + "\n" + rows;
+  const std::string then_bad = kHead + rows + "x,6,6\n";
+  const std::string leading = kHead + "\n\n\n0,0,0\n1,1,1\n2,2,2\n";
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    auto r = gyro::LogReader::from_text("runs/a.csv", spread, in_parts(threads));
+    ASSERT_TRUE(r);
+    const ReadAll all = read_all(*r);
+    ASSERT_FALSE(all.error) << all.error->message;
+    ASSERT_EQ(all.rows.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(all.rows[i].t_s, static_cast<double>(i));
+    ASSERT_EQ(r->warnings().size(), 1u);
+    // kHead's 4 lines, then the blank line 5 (in the head) and 3 more.
+    EXPECT_EQ(r->warnings()[0], "runs/a.csv:5: 4 blank lines skipped (this is the first)");
+    auto late = gyro::LogReader::from_text("runs/a.csv", then_bad, in_parts(threads));
+    ASSERT_TRUE(late);
+    const ReadAll bad = read_all(*late);
+    ASSERT_TRUE(bad.error);
+    EXPECT_EQ(bad.error->message, "runs/a.csv:14: column seq: expected an unsigned integer, got 'x'");
+    // Only blank lines in the first part: the first blank line is in it.
+    auto blanks = gyro::LogReader::from_text("runs/a.csv", leading, in_parts(threads));
+    ASSERT_TRUE(blanks);
+    ASSERT_FALSE(read_all(*blanks).error);
+    ASSERT_EQ(blanks->warnings().size(), 1u);
+    EXPECT_EQ(blanks->warnings()[0], "runs/a.csv:5: 3 blank lines skipped (this is the first)");
+  }
+}
+
+TEST(LogTest, PartsOfFilesWithZeroOneAndTwoRows) {
+  TempDir dir;
+  for (const std::size_t n : {0u, 1u, 2u}) {
+    const std::string text = fixed_rows(n);
+    const fs::path p = dir.path() / "small.csv";
+    write_file(p, text);
+    for (const unsigned threads : {2u, 3u}) {
+      auto f = gyro::LogReader::open(p, in_parts(threads, 4096, 64));
+      ASSERT_TRUE(f) << f.error().message;
+      auto m = gyro::LogReader::from_text(p.string(), text, in_parts(threads));
+      ASSERT_TRUE(m) << m.error().message;
+      for (gyro::LogReader* r : {&*f, &*m}) {
+        const ReadAll all = read_all(*r);
+        ASSERT_FALSE(all.error) << all.error->message;
+        ASSERT_EQ(all.rows.size(), n) << threads;
+        for (std::size_t i = 0; i < n; ++i) {
+          EXPECT_EQ(all.rows[i].t_s, static_cast<double>(i));
+          EXPECT_EQ(all.rows[i].yaw_deg, 2.5);
+        }
+        EXPECT_TRUE(r->warnings().empty());
+        EXPECT_EQ(r->rows_read(), n);
+      }
+    }
+  }
+}
+
+TEST(LogTest, PartsReadCrLfLikeLf) {
+  std::string crlf;
+  for (const char c : fixed_rows(40, {})) {
+    if (c == '\n') crlf += '\r';
+    crlf += c;
+  }
+  for (const unsigned threads : {2u, 3u}) {
+    auto r = gyro::LogReader::from_text("mem", crlf, in_parts(threads, 7));
+    ASSERT_TRUE(r);
+    const ReadAll all = read_all(*r);
+    ASSERT_FALSE(all.error) << all.error->message;
+    ASSERT_EQ(all.rows.size(), 40u);
+    for (std::size_t i = 0; i < 40; ++i) ASSERT_EQ(all.rows[i].t_s, static_cast<double>(i));
+    EXPECT_TRUE(r->warnings().empty());
+  }
+}
+
+TEST(LogTest, ManyRowsInTheDefaultPartsReadAsOnOneThread) {
+  // Large enough for the default part size (64 KiB): 40000 rows, 2 parts
+  // per 1 MiB block, a bad row late in the file.
+  TempDir dir;
+  const std::size_t n = 40000;
+  const fs::path p = dir.path() / "run.csv";
+  write_file(p, log_text(n) + "40000,1,x\n");
+  for (const unsigned threads : {1u, 2u}) {
+    auto f = gyro::LogReader::open(p, {.threads = threads});
+    ASSERT_TRUE(f);
+    const ReadAll all = read_all(*f);
+    ASSERT_TRUE(all.error);
+    EXPECT_EQ(all.error->message, p.string() + ":40005: column yaw_deg: expected a number, got 'x'");
+    std::vector<gyro::LogRow> head(all.rows.begin(), all.rows.end());
+    expect_rows(head, n / 4096 * 4096);
+  }
+}
+
 TEST(LogTest, NumberParserAgreesWithStrtodOnAMillionRandomDecimals) {
   std::mt19937_64 rng(20261213);
   const auto digits = [&](std::size_t n, bool nonzero_first) {
@@ -592,10 +787,18 @@ std::string random_number(std::mt19937_64& rng) {
     return d;
   };
   switch (rng() % 4) {
-    case 0: s += digits(1 + rng() % 7) + "." + digits(6); break;             // what LogWriter writes
-    case 1: s += digits(1 + rng() % 12) + "." + digits(1 + rng() % 12); break;  // up to 24 digits
-    case 2: s += digits(1 + rng() % 20); break;                               // integers
-    default: s += digits(1 + rng() % 3) + "." + digits(rng() % 5) + "e-" + std::to_string(rng() % 30); break;
+    case 0:
+      s += digits(1 + rng() % 7) + "." + digits(6);
+      break;  // what LogWriter writes
+    case 1:
+      s += digits(1 + rng() % 12) + "." + digits(1 + rng() % 12);
+      break;  // up to 24 digits
+    case 2:
+      s += digits(1 + rng() % 20);
+      break;  // integers
+    default:
+      s += digits(1 + rng() % 3) + "." + digits(rng() % 5) + "e-" + std::to_string(rng() % 30);
+      break;
   }
   if (s == "-" || s.back() == '.') s += '0';
   return s;
@@ -637,8 +840,10 @@ TEST(LogTest, ReaderAgreesWithStrtodOnRandomRowsInBothLayouts) {
 }
 
 TEST(LogTest, NumberParserRejectsWhatIsNotAPlainFiniteDecimal) {
-  for (const std::string bad : {"", "-", ".", "+1", " 1", "1 ", "1e", "1e+", "0x1p3", "nan", "inf", "infinity",
-                                "1e400", "-1e309", "1..2", "1.2.3", "1,2", "\xEF\xBB\xBF" "1"}) {
+  for (const std::string bad : {"", "-", ".", "+1", " 1", "1 ", "1e", "1e+", "0x1p3", "nan", "inf",
+                                "infinity", "1e400", "-1e309", "1..2", "1.2.3", "1,2",
+                                "\xEF\xBB\xBF"
+                                "1"}) {
     EXPECT_FALSE(gyro::parse_log_number(bad).has_value()) << "'" << bad << "'";
   }
   EXPECT_EQ(gyro::parse_log_number("-0.000000").value(), 0.0);
@@ -656,9 +861,9 @@ TEST(LogTest, WriterRejectsInvalidArguments) {
   using Meta = std::vector<std::pair<std::string, std::string>>;
   EXPECT_EQ(gyro::LogWriter::create(p, 0, 1).error().code, gyro::Errc::invalid_argument);
   EXPECT_EQ(gyro::LogWriter::create(p, 1, 0).error().code, gyro::Errc::invalid_argument);
-  for (const Meta& bad : {Meta{{"a:b", "1"}}, Meta{{"", "1"}}, Meta{{"k", "x\ny"}}, Meta{{"k\n", "1"}},
-                          Meta{{"samples", "3"}}, Meta{{"round", "3"}}, Meta{{"k", "1"}, {"k", "2"}},
-                          Meta{{" k", "1"}}, Meta{{"k", "1 "}}}) {
+  for (const Meta& bad :
+       {Meta{{"a:b", "1"}}, Meta{{"", "1"}}, Meta{{"k", "x\ny"}}, Meta{{"k\n", "1"}}, Meta{{"samples", "3"}},
+        Meta{{"round", "3"}}, Meta{{"k", "1"}, {"k", "2"}}, Meta{{" k", "1"}}, Meta{{"k", "1 "}}}) {
     auto w = gyro::LogWriter::create(p, 1, 1, bad);
     ASSERT_FALSE(w) << bad[0].first;
     EXPECT_EQ(w.error().code, gyro::Errc::invalid_argument);
@@ -679,7 +884,9 @@ TEST(LogTest, WriterRejectsInvalidArguments) {
   ASSERT_TRUE(w->close());
   ASSERT_TRUE(w->close());
   EXPECT_EQ(w->write_row(1, 0.0, 1.0, one).error().code, gyro::Errc::io_error);
-  EXPECT_EQ(read_file(p), "# gyro-drift log v1\n# samples: 1\n# round: 1\nseq,t_s,yaw_deg,x\n0,0.000000,1.000000,1.000000\n");
+  EXPECT_EQ(
+      read_file(p),
+      "# gyro-drift log v1\n# samples: 1\n# round: 1\nseq,t_s,yaw_deg,x\n0,0.000000,1.000000,1.000000\n");
 }
 
 TEST(LogTest, WriterCannotCreateIsIoError) {
@@ -751,7 +958,8 @@ TEST(LogTest, DurableFlushReachesTheFile) {
   ASSERT_TRUE(w);
   ASSERT_TRUE(w->write_row(7, 1.0, 2.0));
   ASSERT_TRUE(w->flush(true));
-  EXPECT_EQ(read_file(p), "# gyro-drift log v1\n# samples: 2\n# round: 3\nseq,t_s,yaw_deg\n7,1.000000,2.000000\n");
+  EXPECT_EQ(read_file(p),
+            "# gyro-drift log v1\n# samples: 2\n# round: 3\nseq,t_s,yaw_deg\n7,1.000000,2.000000\n");
   ASSERT_TRUE(w->close());
 }
 

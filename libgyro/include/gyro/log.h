@@ -124,6 +124,15 @@ struct LogReadOptions {
   std::size_t block_bytes = std::size_t{1} << 20;
   /// Most rows per next_batch() (values below 1 are taken as 1).
   std::size_t batch_rows = kLogBatchRows;
+  /// Threads that parse the rows (0: one per hardware thread). The text read
+  /// is cut at line ends into that many parts, parsed side by side and
+  /// handed out in order: rows, errors (the first bad line) and warnings are
+  /// the same for every count.
+  unsigned threads = 0;
+  /// Fewest bytes of rows a thread gets: text shorter than twice this is
+  /// parsed on one thread (starting one costs more). Values below 1 are
+  /// taken as 1 (tests: every few lines its own part).
+  std::size_t part_min_bytes = std::size_t{64} << 10;
 };
 
 /// Parses the whole of `text` as a finite decimal number the way the log
