@@ -18,8 +18,8 @@
 
 #include "decimal_parse.h"
 #include "gyro/text_escape.h"
-#include "gyro/text_lines.h"  // kMaxLineBytes, the cap every line reader shares
-#include "parallel_for.h"
+#include "gyro/text_lines.h"   // kMaxLineBytes, the cap every line reader shares
+#include "parallel_for.h"      // thread_count
 #include "text_file_writer.h"  // errno_text
 
 namespace gyro::detail {
@@ -490,9 +490,12 @@ std::string_view line_at(const char* p, const char* end, const char*& next) noex
   return text;
 }
 
-/// Bytes of whole lines one part of a round takes at most (bounds the rows
+/// Bytes of whole lines a round takes at most per thread (bounds the rows
 /// parsed ahead, and keeps a part's row ends within 32 bits).
-constexpr std::size_t kMaxPartBytes = std::size_t{4} << 20;
+constexpr std::size_t kRoundBytesPerThread = std::size_t{4} << 20;
+/// Parts per thread in a round: a thread that the machine's other work
+/// holds up leaves its later parts to the others.
+constexpr std::size_t kPartsPerThread = 4;
 
 }  // namespace
 
@@ -541,16 +544,17 @@ void CsvTableReader::parse_part(RowPart& part) const {
 
 bool CsvTableReader::parse_round() {
   if (pos == complete_end && !refill()) return false;
-  // Whole lines from pos, at most threads parts of kMaxPartBytes.
+  // Whole lines from pos, at most kRoundBytesPerThread per thread.
   std::size_t end = complete_end;
-  const std::size_t most = kMaxPartBytes * threads;
+  const std::size_t most = kRoundBytesPerThread * threads;
   if (end - pos > most) {
     const auto* nl = static_cast<const char*>(std::memchr(data + pos + most - 1, '\n', end - pos - most + 1));
     end = static_cast<std::size_t>(nl - data) + 1;
   }
   const std::string_view region(data + pos, end - pos);
   const std::size_t want_parts =
-      std::clamp<std::size_t>(region.size() / std::max<std::size_t>(options.part_min_bytes, 1), 1, threads);
+      std::clamp<std::size_t>(region.size() / std::max<std::size_t>(options.part_min_bytes, 1), 1,
+                              threads == 1 ? 1 : threads * kPartsPerThread);
   const std::vector<std::size_t> cuts = cut_at_line_ends(region, want_parts);
   parts_used = cuts.size() + 1;
   if (parts.size() < parts_used) parts.resize(parts_used);
@@ -575,7 +579,8 @@ bool CsvTableReader::parse_round() {
     parse_part(parts[0]);
   } else {
     std::vector<std::exception_ptr> thrown(parts_used);
-    parallel_for(parts_used, static_cast<unsigned>(parts_used), [&](std::size_t k) {
+    if (!workers) workers = std::make_unique<PartWorkers>(threads - 1);
+    workers->run(parts_used, [&](std::size_t k) noexcept {
       try {
         parse_part(parts[k]);
       } catch (...) {

@@ -29,6 +29,7 @@
 
 #include "gyro/log.h"
 #include "gyro/result.h"
+#include "part_workers.h"
 
 namespace gyro::detail {
 
@@ -127,8 +128,9 @@ struct CsvTableReader {
   std::size_t parts_used = 0;
   std::size_t part_index = 0;  // the next rows to hand out: parts[part_index].rows[part_row]
   std::size_t part_row = 0;
-  std::optional<Error> pending;  // the round's first bad row: returned when its batch is due
-  std::uint64_t consumed = 0;    // bytes_consumed(): up to the last row handed out
+  std::optional<Error> pending;          // the round's first bad row: returned when its batch is due
+  std::uint64_t consumed = 0;            // bytes_consumed(): up to the last row handed out
+  std::unique_ptr<PartWorkers> workers;  // started at the first round of more than one part
 
   CsvTableReader() = default;
   CsvTableReader(const CsvTableReader&) = delete;

@@ -561,10 +561,14 @@ std::string fixed_rows(std::size_t rows, const std::vector<std::size_t>& bad = {
   return s;
 }
 
-/// The options that cut every round into `threads` parts, however short.
+/// The options that cut every round into parts of `part_min_bytes` or more
+/// (up to 4 per thread), however short.
 gyro::LogReadOptions in_parts(unsigned threads, std::size_t batch_rows = 4096,
-                              std::size_t block_bytes = 1 << 20) {
-  return {.block_bytes = block_bytes, .batch_rows = batch_rows, .threads = threads, .part_min_bytes = 1};
+                              std::size_t block_bytes = 1 << 20, std::size_t part_min_bytes = 1) {
+  return {.block_bytes = block_bytes,
+          .batch_rows = batch_rows,
+          .threads = threads,
+          .part_min_bytes = part_min_bytes};
 }
 
 TEST(LogTest, PartsGiveTheRowsOfOneThreadAtEveryCut) {
@@ -605,12 +609,12 @@ TEST(LogTest, PartsGiveTheRowsOfOneThreadAtEveryCut) {
 }
 
 TEST(LogTest, ABadRowAtTheStartOfTheSecondPartNamesItsLine) {
-  // Five rows in two parts: the even share ends inside row 2 (byte 57 of
-  // 115), so the cut moves to its end and the second part starts at row 3,
-  // line 8.
+  // Five rows in two parts (115 bytes, parts of 50 or more): the even share
+  // ends inside row 2 (byte 57), so the cut moves to its end and the second
+  // part starts at row 3, line 8.
   const std::string text = fixed_rows(5, {3});
   for (const std::size_t batch : std::initializer_list<std::size_t>{1, 2, 3, 4096}) {
-    auto r = gyro::LogReader::from_text("runs/a.csv", text, in_parts(2, batch));
+    auto r = gyro::LogReader::from_text("runs/a.csv", text, in_parts(2, batch, 1 << 20, 50));
     ASSERT_TRUE(r);
     const ReadAll all = read_all(*r);
     ASSERT_TRUE(all.error);

@@ -125,13 +125,14 @@ struct LogReadOptions {
   /// Most rows per next_batch() (values below 1 are taken as 1).
   std::size_t batch_rows = kLogBatchRows;
   /// Threads that parse the rows (0: one per hardware thread). The text read
-  /// is cut at line ends into that many parts, parsed side by side and
-  /// handed out in order: rows, errors (the first bad line) and warnings are
-  /// the same for every count.
+  /// is cut at line ends into parts (up to 4 a thread, at most 4 MiB a
+  /// thread ahead of the rows handed out), parsed side by side and handed
+  /// out in order: rows, errors (the first bad line) and warnings are the
+  /// same for every count.
   unsigned threads = 0;
-  /// Fewest bytes of rows a thread gets: text shorter than twice this is
+  /// Fewest bytes of rows a part gets: text shorter than twice this is
   /// parsed on one thread (starting one costs more). Values below 1 are
-  /// taken as 1 (tests: every few lines its own part).
+  /// taken as 1 (tests: every line or so its own part).
   std::size_t part_min_bytes = std::size_t{64} << 10;
 };
 
