@@ -324,3 +324,49 @@ TEST(RateLogReader, TheWritersLayoutReadsAsTheSameRowsInAnyColumnOrder) {
 }
 
 }  // namespace
+
+TEST(RateLogReader, PartsOnTwoThreadsGiveTheRowsLostSlotsAndBytesOfOne) {
+  // Rows of the writer's layout with lost slots, read in parts of a few
+  // rows: the same rows as on one thread, and bytes_read() after each batch
+  // counts up to the last row handed out (what the series' reserve uses).
+  const std::string head = "# gyro-drift rate stream v1\n# interval_us: 5000\nseq,t_s,rate_dps,raw_lsb\n";
+  std::string text = head;
+  std::vector<std::size_t> row_end;  // bytes up to the end of each row
+  for (int i = 0; i < 50; ++i) {
+    char buf[64];
+    if (i % 7 == 3) {
+      std::snprintf(buf, sizeof buf, "%d,%d.%06d,nan,nan\n", i, i / 200, i % 200 * 5000);
+    } else {
+      std::snprintf(buf, sizeof buf, "%d,%d.%06d,%d.250000,%d\n", i, i / 200, i % 200 * 5000, i, i);
+    }
+    text += buf;
+    row_end.push_back(text.size());
+  }
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    gyro::LogReadOptions options;
+    options.batch_rows = 4;
+    options.threads = threads;
+    options.part_min_bytes = 1;
+    auto r = gyro::RateLogReader::from_text("rate.csv", text, options);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r->bytes_read(), head.size());
+    std::size_t n = 0;
+    for (;;) {
+      auto batch = r->next_batch();
+      ASSERT_TRUE(batch) << batch.error().message;
+      if (batch->empty()) break;
+      for (const auto& row : *batch) {
+        if (n % 7 == 3) {
+          EXPECT_TRUE(std::isnan(row.rate_dps)) << n;
+        } else {
+          EXPECT_EQ(row.rate_dps, static_cast<double>(n) + 0.25) << n;
+        }
+        EXPECT_EQ(row.t_s, static_cast<double>(n * 5000) / 1e6) << n;  // as the text rounds
+        ++n;
+      }
+      EXPECT_EQ(r->bytes_read(), row_end[n - 1]) << threads << " " << n;
+    }
+    EXPECT_EQ(n, 50u);
+    EXPECT_EQ(r->bytes_read(), text.size());
+  }
+}
