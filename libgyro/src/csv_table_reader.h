@@ -8,6 +8,11 @@
 // unusual to a careful parser that accepts the row or names file:line and
 // what is wrong. A CsvSchema says what differs between the two files.
 //
+// Rows (next_batch) are parsed in rounds: the whole lines of a block cut at
+// line ends into parts (RowPart), parsed side by side by PartWorkers, then
+// folded in order, so that line numbers, blank lines and the first bad row
+// are those of one thread; the batches are handed out of the parts' rows.
+//
 // Buffer layout: the bytes live in one buffer (the caller's text, or a block
 // read from the file). [pos, complete_end) holds whole lines only (it ends
 // just after a '\n'), [complete_end, filled) is the start of a line whose
