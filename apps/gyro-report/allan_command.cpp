@@ -441,7 +441,7 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   if (!r.report.check.reliable) out += "UNRELIABLE: " + r.report.check.reason + "\n";
   out += fmt::format("IEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
-  if (r.accel) return out + accel_terms_text(fit);
+  if (r.accel) return out + accel_terms_text(fit, r.report.check.reliable);
   for (const LabelledValue& v : describe(fit.terms)) {
     const auto idx = static_cast<std::size_t>(term_of(v.name));
     std::string value = fit.resolved[idx]
@@ -455,6 +455,14 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   }
   out +=
       "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
+  return out;
+}
+
+/// The accel (or, `accel` false, the gyro) columns as allan_imu.h takes them.
+std::vector<AxisFit> accel_axes(const std::vector<ColumnResult>& results, bool accel = true) {
+  std::vector<AxisFit> out;
+  for (const ColumnResult& r : results)
+    if (r.accel == accel) out.push_back({r.name, &r.curve, &r.fit, r.report.check.reliable});
   return out;
 }
 
@@ -495,8 +503,13 @@ std::string format_mean_text(const std::vector<ColumnResult>& results) {
   for (const ColumnResult& r : results)
     if (!r.accel) names += (names.empty() ? "" : ", ") + r.name;
   std::string out = fmt::format("\nIEEE 952 noise terms, mean over the axes ({}):\n", names);
+  const std::vector<AxisFit> gyro = accel_axes(results, false);
+  out += unreliable_mean_line(gyro);
   for (const MeanTerm& m : mean_over_axes(results)) {
     const LabelledValue& v = m.value;
+    const std::string label = mean_takes_unreliable(gyro, term_of(v.name))
+                                  ? "(unreliable) " + std::string(v.label)
+                                  : std::string(v.label);
     std::string note;
     if (m.unresolved_on.size() == gyro_count(results)) {
       note = " (not resolved on any axis)";
@@ -505,7 +518,7 @@ std::string format_mean_text(const std::vector<ColumnResult>& results) {
       for (const std::string& n : m.unresolved_on) on += (on.empty() ? "" : ", ") + n;
       note = fmt::format(" (not resolved on {}: 0 there)", on);
     }
-    out += fmt::format("  {:<58} {:.6g} {}{}\n", v.label, v.value, v.unit, note);
+    out += fmt::format("  {:<58} {:.6g} {}{}\n", label, v.value, v.unit, note);
     if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
   }
   return out;
@@ -602,14 +615,6 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   o["fit"].update(fit_report_json(r.report));
 }
 
-/// The accel (or, `accel` false, the gyro) columns as allan_imu.h takes them.
-std::vector<AxisFit> accel_axes(const std::vector<ColumnResult>& results, bool accel = true) {
-  std::vector<AxisFit> out;
-  for (const ColumnResult& r : results)
-    if (r.accel == accel) out.push_back({r.name, &r.curve, &r.fit});
-  return out;
-}
-
 /// One curve: the layout allan has always written. Several rate columns:
 /// what they share at the top (files, input, tau0_s, sampling, resample,
 /// taus, confidence), "rate_columns" (their order) and "columns", one object
@@ -654,12 +659,14 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
     ordered_json mean = ordered_json::object();
     for (const MeanTerm& m : mean_over_axes(results)) mean[m.value.name] = m.value.value;
     o["mean_over_axes"] = std::move(mean);
+    o["mean_over_axes_unreliable_on"] = unreliable_axes_json(accel_axes(results, false));
   }
   if (const auto accel = accel_axes(results); !accel.empty()) {  // allan_imu.h
     ordered_json list = ordered_json::array();
     for (const AxisFit& a : accel) list.push_back(a.name);
     o["accel_columns"] = std::move(list);
     o["accel_mean_over_axes"] = accel_mean_json(accel);
+    o["accel_mean_over_axes_unreliable_on"] = unreliable_axes_json(accel);
   }
   add_temperature();
   return json_text(o);

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "gyro/accel_noise_terms.h"
@@ -33,14 +34,16 @@ bool is_accel_column(std::string_view name) noexcept {
   return name == "ax_g" || name == "ay_g" || name == "az_g";
 }
 
-std::string accel_terms_text(const NoiseFit& fit) {
+std::string accel_terms_text(const NoiseFit& fit, bool reliable) {
   std::string out;
   for (const TermValue& t : describe_accel(fit.terms)) {
     const LabelledValue& v = t.value;
     const bool resolved = fit.resolved[static_cast<std::size_t>(t.term)];
     std::string value = resolved ? fmt::format("{:.6g} {}", v.value, v.unit)
                                  : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
-    out += fmt::format("  {:<58} {}\n", v.label, value);
+    const std::string label =
+        resolved && !reliable ? "(unreliable) " + std::string(v.label) : std::string(v.label);
+    out += fmt::format("  {:<58} {}\n", label, value);
     if (v.name == "accel_ramp_g_per_s") out += "  in the units users quote (g0 = 9.80665 m/s^2):\n";
   }
   out +=
@@ -71,12 +74,40 @@ std::vector<Mean> means(std::span<const AxisFit> axes) {
 
 }  // namespace
 
+nlohmann::ordered_json unreliable_axes_json(std::span<const AxisFit> axes) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const AxisFit& a : axes)
+    if (!a.reliable) list.push_back(a.name);
+  return list;
+}
+
+std::string unreliable_mean_line(std::span<const AxisFit> axes) {
+  std::string on;
+  for (const AxisFit& a : axes)
+    if (!a.reliable) on += fmt::format("{}{}", on.empty() ? "" : ", ", a.name);
+  if (on.empty()) return {};
+  return fmt::format(
+      "UNRELIABLE: the terms of {} are unreliable (see that axis's fit), and so is every mean "
+      "that takes one of them\n",
+      on);
+}
+
+bool mean_takes_unreliable(std::span<const AxisFit> axes, NoiseTerm term) noexcept {
+  return std::any_of(axes.begin(), axes.end(), [&](const AxisFit& a) {
+    return !a.reliable && a.fit->resolved[static_cast<std::size_t>(term)];
+  });
+}
+
 std::string accel_mean_text(std::span<const AxisFit> axes) {
   std::string names;
   for (const AxisFit& a : axes) names += fmt::format("{}{}", names.empty() ? "" : ", ", a.name);
   std::string out = fmt::format("\nIEEE 952 accelerometer noise terms, mean over the axes ({}):\n", names);
+  out += unreliable_mean_line(axes);
   for (const Mean& m : means(axes)) {
     const LabelledValue& v = m.value.value;
+    const std::string label = mean_takes_unreliable(axes, m.value.term)
+                                  ? "(unreliable) " + std::string(v.label)
+                                  : std::string(v.label);
     std::string note;
     if (m.unresolved_on.size() == axes.size()) {
       note = " (not resolved on any axis)";
@@ -85,7 +116,7 @@ std::string accel_mean_text(std::span<const AxisFit> axes) {
       for (std::string_view n : m.unresolved_on) on += fmt::format("{}{}", on.empty() ? "" : ", ", n);
       note = fmt::format(" (not resolved on {}: 0 there)", on);
     }
-    out += fmt::format("  {:<58} {:.6g} {}{}\n", v.label, v.value, v.unit, note);
+    out += fmt::format("  {:<58} {:.6g} {}{}\n", label, v.value, v.unit, note);
     if (v.name == "accel_ramp_g_per_s") out += "  in the units users quote (g0 = 9.80665 m/s^2):\n";
   }
   return out;

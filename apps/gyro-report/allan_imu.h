@@ -34,23 +34,41 @@ struct AllanImuArgs {
 /// Adds --kalibr, --kalibr-rostopic and --kalibr-axes to allan's `app`.
 void add_allan_imu_options(CLI::App& app, AllanImuArgs& args);
 
-/// One analysed column: its name, curve and fit (both outliving the view).
+/// One analysed column: its name, curve and fit (both outliving the view),
+/// and whether the fit's check passed (allan_fit_window.h).
 struct AxisFit {
   std::string_view name;
   const AllanCurve* curve = nullptr;
   const NoiseFit* fit = nullptr;
+  bool reliable = true;
 };
 
 /// True for an IMU stream's accelerometer columns: ax_g, ay_g, az_g.
 [[nodiscard]] bool is_accel_column(std::string_view name) noexcept;
 
 /// The fitted term lines of one accel column (after the "IEEE 952 noise
-/// terms fitted ..." line), each ending in '\n'; an unresolved term says so.
-std::string accel_terms_text(const NoiseFit& fit);
+/// terms fitted ..." line), each ending in '\n'; an unresolved term says so,
+/// and with `reliable` false each resolved term's label starts
+/// "(unreliable) ", as a gyro column's does.
+std::string accel_terms_text(const NoiseFit& fit, bool reliable = true);
 
 /// Each accel term's mean over `axes` (at least one), a block of lines
-/// starting with an empty one.
+/// starting with an empty one. Axes whose fit is unreliable are named in an
+/// "UNRELIABLE" line, and a mean that takes a term from one is marked
+/// "(unreliable)", so no mark is lost in the mean.
 std::string accel_mean_text(std::span<const AxisFit> axes);
+
+/// The names of `axes` whose fit is unreliable, for the mean's JSON
+/// ("..._unreliable_on").
+nlohmann::ordered_json unreliable_axes_json(std::span<const AxisFit> axes);
+
+/// The line naming the unreliable axes of a mean (ending in '\n'), empty
+/// when every axis is reliable.
+std::string unreliable_mean_line(std::span<const AxisFit> axes);
+
+/// Whether the mean of a term over `axes` takes a resolved value from an
+/// unreliable axis (index by NoiseTerm).
+[[nodiscard]] bool mean_takes_unreliable(std::span<const AxisFit> axes, NoiseTerm term) noexcept;
 
 /// The members "noise_terms" and "noise_terms_labelled" of one accel
 /// column (describe_accel()'s names), set in `o`.

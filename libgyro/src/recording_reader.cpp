@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -448,6 +449,24 @@ std::string first_line(const std::filesystem::path& path, std::size_t limit) {
   return head;
 }
 
+/// The value of `# key: value` among the leading '#' lines of `path` (its
+/// first 64 KiB; blanks trimmed), if any: an IMU stream's own metadata, which
+/// the foreign-table reader takes for comments.
+std::optional<std::string> leading_metadata(const std::filesystem::path& path, std::string_view key) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (std::size_t read = 0; read < (std::size_t{1} << 16) && std::getline(in, line);
+       read += line.size() + 1) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.starts_with('#')) break;
+    const std::string_view body = detail::trim_blanks(std::string_view(line).substr(1));
+    const auto colon = body.find(':');
+    if (colon == std::string_view::npos || detail::trim_blanks(body.substr(0, colon)) != key) continue;
+    return std::string(detail::trim_blanks(body.substr(colon + 1)));
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Result<RecordingHead> read_recording_head(const std::filesystem::path& path) {
@@ -465,6 +484,17 @@ Result<RecordingHead> read_recording_head(const std::filesystem::path& path) {
   const std::string line1 = first_line(path, 256);
   if (line1 == kImuLogMagic) {
     head.kind = RecordingKind::imu_stream;
+    // The device's slot period: exact, where the 6-decimal timestamps' median
+    // step is not (gyro/rate_series.h).
+    if (const auto v = leading_metadata(path, "interval_us")) {
+      std::uint64_t us = 0;
+      const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), us);
+      if (ec != std::errc{} || end != v->data() + v->size() || us == 0)
+        return make_error(Errc::parse_error,
+                          fmt::format("{}: interval_us {} is not a positive integer of microseconds",
+                                      path.string(), quoted_excerpt(*v)));
+      head.interval_us = static_cast<double>(us);
+    }
   } else if (line1.starts_with(kImuMagicFamily)) {
     return make_error(Errc::parse_error,
                       fmt::format("{}:1: unsupported imu stream version {} (this reader reads '{}')",

@@ -311,6 +311,9 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
   std::vector<std::vector<double>> times(files.size());
   std::vector<std::vector<std::vector<double>>> rates(files.size());  // file, column, sample
   std::vector<std::optional<double>> intervals_us(files.size());      // other loggers state none
+  if (all_imu) {
+    for (std::size_t i = 0; i < files.size(); ++i) intervals_us[i] = heads[i].interval_us;
+  }
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
   }

@@ -33,6 +33,12 @@ Cases:
                    at most twice the model's or not resolved; with
                    --resample (averaged bins, another shape below the
                    bend) the taus below it are left out.
+  imu_means        an IMU stream (gyro and accelerometer axes) at 1 ms behind
+                   98 Hz: without filter information every axis's terms and
+                   both means over the axes are marked (text: an
+                   UNRELIABLE line naming the axes, "(unreliable)" labels;
+                   JSON: "..._unreliable_on" lists), the accel axes' terms
+                   too; with the header's filter lines none is.
   unfiltered_quiet a DLPF_CFG 7 recording read every 5 ms (independent
                    reads): reliable, no warning, all taus fitted.
   errors           a bad '# dlpf_bandwidth_hz' line fails at file:line
@@ -229,6 +235,53 @@ def case_slow_filters():
     fit = doc["fit"]
     check(fit["filter"]["below_bend"] == "left_out" and fit["tau_min_s"] >= fit["filter"]["bend_tau_s"],
           f"--resample: {fit}")
+
+
+def case_imu_means():
+    p = path("imu.csv")
+    proc = subprocess.run([MAKE, "--out", p, "--imu-stream", "--rate", "1000", "--seconds", "20", "--dlpf", "2",
+                           "--seed", "3"], capture_output=True, text=True, timeout=120)
+    check(proc.returncode == 0, f"make_recording --imu-stream: {proc.stderr}")
+    gyro, accel = ["gx_dps", "gy_dps", "gz_dps"], ["ax_g", "ay_g", "az_g"]
+
+    def blocks(out):
+        """The lines of the two mean blocks and of the accel axes' term blocks."""
+        mean, axes, where = [], [], None
+        for li in out.splitlines():
+            if "mean over the axes" in li:
+                where = mean
+            elif li.startswith("IEEE 952 noise terms fitted") or li.startswith("die temperature"):
+                where = None
+            elif li.startswith("IEEE 952 accelerometer noise terms fitted"):
+                where = axes
+            if where is not None:
+                where.append(li)
+        return mean, axes
+
+    doc, _ = allan_json(p)
+    check(doc["mean_over_axes_unreliable_on"] == gyro and doc["accel_mean_over_axes_unreliable_on"] == accel,
+          f"unreliable axes: {doc.get('mean_over_axes_unreliable_on')}, {doc.get('accel_mean_over_axes_unreliable_on')}")
+    out, _ = rt.run_ok("allan", p, "-q")
+    mean, _ = blocks(out)
+    check(f"UNRELIABLE: the terms of {', '.join(gyro)} are unreliable" in out
+          and f"UNRELIABLE: the terms of {', '.join(accel)} are unreliable" in out, f"no UNRELIABLE line:\n{out}")
+    valued = [li for li in mean if li.startswith("  ") and "not resolved on any axis" not in li
+              and "in the units" not in li and "(bias instability is" not in li]
+    check(valued and all(li.strip().startswith("(unreliable)") for li in valued), f"mean lines unmarked: {valued}")
+    accel_terms = [li for li in out.splitlines() if li.startswith("  velocity random walk N")
+                   or li.startswith("  (unreliable) velocity random walk N")]
+    check(accel_terms and all("(unreliable)" in li for li in accel_terms), f"accel terms unmarked: {accel_terms}")
+    # The same stream stating its filter: reliable, no mark.
+    with open(p) as f:
+        lines = f.readlines()
+    stated = path("imu_stated.csv")
+    with open(stated, "w") as f:
+        f.writelines(lines[:2] + ["# dlpf_cfg: 2\n", "# dlpf_bandwidth_hz: 98\n"] + lines[2:])
+    doc, err = allan_json(stated)
+    check(doc["mean_over_axes_unreliable_on"] == [] and doc["accel_mean_over_axes_unreliable_on"] == [],
+          f"stated filter: unreliable axes {doc['mean_over_axes_unreliable_on']}")
+    out, _ = rt.run_ok("allan", stated, "-q")
+    check("UNRELIABLE" not in out and "(unreliable)" not in out, f"marks with the filter stated:\n{out}")
 
 
 def case_unfiltered_quiet():

@@ -118,7 +118,9 @@ def case_three_axes():
     check(doc.get("rate_columns") == axes + accel, f"rate_columns: {doc.get('rate_columns')}")
     check(list(doc["columns"]) == axes + accel, f"columns: {list(doc['columns'])}")
     check(doc.get("accel_columns") == accel, f"accel_columns: {doc.get('accel_columns')}")
-    check(abs(doc["tau0_s"] / TAU0 - 1) < 1e-9, f"tau0 {doc['tau0_s']}")
+    # tau0 is the stream's '# interval_us', exact (the 6-decimal timestamps'
+    # median step is 1e-16 off).
+    check(doc["tau0_s"] == TAU0, f"tau0 {doc['tau0_s']!r}, not the stated interval {TAU0}")
     for name, n in DENSITIES.items():
         check_axis(doc["columns"][name], name, n)
     # The mean over the axes: every key of noise_terms, the mean of the three.
@@ -222,6 +224,12 @@ def case_errors():
     accel = write_imu("accel_only.csv", columns=("ax_g", "ay_g", "az_g", "temp_c"), rows=100)
     fails(accel, ["FILE: an IMU stream without a gyro column", "its columns: seq, t_s, ax_g, ay_g, az_g, temp_c",
                   "--channels gx,gy,gz"])
+    bad = write_imu("bad_interval.csv", rows=100)
+    with open(bad) as f:
+        text = f.read().replace(f"# interval_us: {int(TAU0 * 1e6)}", "# interval_us: fast")
+    with open(bad, "w") as f:
+        f.write(text)
+    fails(bad, ["FILE: interval_us 'fast' is not a positive integer of microseconds"])
     imu = write_imu("imu_short.csv", rows=100)
     rate = path("rate_short.csv")
     with open(rate, "w") as f:

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -149,13 +150,17 @@ enum class RecordingKind : std::uint8_t {
 struct RecordingHead {
   RecordingKind kind = RecordingKind::other;
   std::vector<std::string> columns;  ///< the header row's names, in order
+  /// An IMU stream's `# interval_us` (> 0), the device's exact slot period;
+  /// unset for other kinds (a rate stream's reader reads its own).
+  std::optional<double> interval_us;
 };
 
 /// Reads `path` up to its header row (the delimiter detected, '#' lines
 /// skipped) and tells its kind. io_error (cannot open/read) or parse_error
 /// (no header row, a malformed one; file:line; a first line naming another
 /// version of the IMU stream, "# gyro-drift imu stream v2": file:1 and the
-/// version this reader reads).
+/// version this reader reads; an IMU stream's interval_us that is not a
+/// positive integer).
 Result<RecordingHead> read_recording_head(const std::filesystem::path& path);
 
 /// read_recording_head(path)'s kind.
