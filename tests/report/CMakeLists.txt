@@ -27,12 +27,13 @@ endif()
 #   interval (inputs.cpp);
 # - test_report_outputs: the text, JSON, CSV and Markdown tables (outputs.cpp);
 # - test_report_figures: the data series of the paper's figures (paper_figures.cpp).
-foreach(name test_report_json_input test_report_json_output test_report_inputs test_report_outputs test_report_figures)
-  gyro_add_gtest(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp LIBS gyro_report_core)
-endforeach()
 # - test_apps_comma_list: the apps' comma-list splitter (gyro_apps/comma_list.h)
 #   and --plot-format on top of it.
-gyro_add_gtest(test_apps_comma_list SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_comma_list.cpp LIBS gyro_report_core)
+# All in one executable, test_report (each file's name is still a target).
+gyro_add_gtest_group(test_report
+  SOURCES test_report_json_input.cpp test_report_json_output.cpp test_report_inputs.cpp test_report_outputs.cpp
+          test_report_figures.cpp test_apps_comma_list.cpp
+  LIBS gyro_report_core)
 
 set(GYRO_REPORT_CASES
   json_campaign json_partial json_target json_file_equals_stdout truncated_warning

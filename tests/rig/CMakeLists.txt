@@ -8,9 +8,10 @@ if(NOT TARGET gyro-rig)
   return()
 endif()
 
-gyro_add_gtest(test_rig_faults SOURCES test_rig_faults.cpp LIBS gyro_rig_core)
-gyro_add_gtest(test_rig_adapter_model SOURCES test_rig_adapter_model.cpp LIBS gyro_rig_core)
-gyro_add_gtest(test_rig_lag_meter SOURCES test_rig_lag_meter.cpp LIBS gyro_rig_core)
+# The fault parser, the USB adapter models and the lag meter: one executable
+# test_rig (each file's name is still a target).
+gyro_add_gtest_group(test_rig
+  SOURCES test_rig_faults.cpp test_rig_adapter_model.cpp test_rig_lag_meter.cpp LIBS gyro_rig_core)
 
 if(NOT GYRO_FIRMWARE_ELF)
   message(STATUS "tests/rig: no firmware image, the process-level rig tests are skipped")
