@@ -15,6 +15,7 @@
 #include "gyro/noise_terms.h"
 #include "gyro/sensor_noise.h"
 #include "gyro/stream_filter.h"
+#include "sensor_model_stream.h"
 
 namespace {
 
@@ -144,19 +145,7 @@ TEST(AllanNoiseFromFit, EdfAndIntervalAreAllansOwnForTheTypeOverEverySegment) {
   EXPECT_EQ(seen.size(), 4u);
 }
 
-/// `seconds` of the default sensor model's Z axis read every tau0 through DLPF_CFG `cfg`.
-std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, std::uint64_t seed) {
-  gyro::SensorNoise s(gyro::SensorConfig{}, seed);
-  s.set_dlpf(cfg);
-  const auto n = static_cast<std::size_t>(seconds / tau0);
-  const auto step_ns = static_cast<std::uint64_t>(std::llround(tau0 * 1e9));
-  std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    s.advance_to_ns((i + 1) * step_ns);
-    out[i] = s.measured_dps(2);
-  }
-  return out;
-}
+using gyro_test::model_stream;
 
 TEST(AllanNoiseFromFit, TheFlatFilteredShortEndIsWhiteRateNotFlicker) {
   // Setup: the rig's default sensor behind the firmware's 98 Hz DLPF read

@@ -15,6 +15,7 @@
 #include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
 #include "gyro/sensor_noise.h"
+#include "sensor_model_stream.h"
 
 namespace {
 
@@ -98,19 +99,7 @@ TEST(FilterBend, BoundHoldsForTheModelsFilterAsAStreamSamplesItAtEveryDlpfSettin
   EXPECT_NEAR(gyro::point_sampled_white_factor(98.0, 0.005), 1.141, 0.002);
 }
 
-/// `seconds` of the default model's Z axis read every tau0 through DLPF_CFG `cfg`.
-std::vector<double> model_stream(std::uint8_t cfg, double tau0, double seconds, std::uint64_t seed) {
-  gyro::SensorNoise s(gyro::SensorConfig{}, seed);
-  s.set_dlpf(cfg);
-  const auto n = static_cast<std::size_t>(seconds / tau0);
-  const auto step_ns = static_cast<std::uint64_t>(std::llround(tau0 * 1e9));
-  std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    s.advance_to_ns((i + 1) * step_ns);
-    out[i] = s.measured_dps(2);
-  }
-  return out;
-}
+using gyro_test::model_stream;
 
 TEST(FilterBend, SampledShapeIsTheExactAvarOfTheModelsFilterReadEveryTau0) {
   // For every DLPF_CFG at 1, 2 and 5 ms and m from 1 up: the closed form

@@ -412,6 +412,10 @@ std::string log_text(std::size_t rows) {
   return s;
 }
 
+/// log_text(700) with a CRLF row and an exponent row (the careful parser)
+/// on top and a truncated tail.
+std::string awkward_log_text() { return log_text(700) + "700,700.25,-7e2\r\n701,701.25,-701.5\n702,70"; }
+
 void expect_rows(const std::vector<gyro::LogRow>& rows, std::size_t n) {
   ASSERT_EQ(rows.size(), n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -448,8 +452,7 @@ TEST(LogTest, SmallBlocksAndBatchesSplitLinesEverywhere) {
   TempDir dir;
   const std::size_t n = 700;
   // A truncated tail, CRLF rows and an exponent row (the slow path) on top.
-  std::string text = log_text(n);
-  text += "700,700.25,-7e2\r\n701,701.25,-701.5\n702,70";
+  const std::string text = awkward_log_text();
   const fs::path p = dir.path() / "run.csv";
   write_file(p, text);
   for (const std::size_t block : std::initializer_list<std::size_t>{64, 65, 77, 100, 128, 4096}) {
@@ -578,8 +581,7 @@ TEST(LogTest, PartsGiveTheRowsOfOneThreadAtEveryCut) {
   // tail: the same rows and the same warning as on one thread.
   TempDir dir;
   const std::size_t n = 700;
-  std::string text = log_text(n);
-  text += "700,700.25,-7e2\r\n701,701.25,-701.5\n702,70";
+  const std::string text = awkward_log_text();
   const fs::path p = dir.path() / "run.csv";
   write_file(p, text);
   for (const unsigned threads : {2u, 3u}) {
