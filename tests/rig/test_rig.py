@@ -148,7 +148,11 @@ class StillMinute(RigTestCase):
         first = port.wait_calibrated()
         cal_bias = None
         frames = []
-        deadline = time.monotonic() + 100
+        # The rig ends itself after 70 simulated s (--duration), which ends
+        # the loop; the wall deadline only guards a hang, so it leaves a
+        # loaded machine (the rig at half speed) the time it needs, inside
+        # ctest's 300 s.
+        deadline = time.monotonic() + 250
         while time.monotonic() < deadline:
             try:
                 f = port.request(b"X", timeout=1.0)
