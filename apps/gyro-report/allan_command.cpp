@@ -120,9 +120,11 @@ irregular timestamps"). S must be a positive, finite number of seconds.
 The sensor's low-pass filter (its DLPF) makes the Allan deviation flat
 below a few times its time constant, which no IEEE 952 term describes. When
 the files state the filter ('# dlpf_bandwidth_hz: B' or '# dlpf_cfg: N', as
-'gyro-capture stream' writes), or --bandwidth-hz B gives it, the fit leaves
-out the taus below 9.47/B s (where the filtered curve is more than 2 % below
-N/sqrt(tau); docs/allan.md) and says so. Without it, a fit whose curve's
+'gyro-capture stream' writes), or --bandwidth-hz B gives it, the fit gives
+the white noise the shape of a first-order filter of that bandwidth below
+9.47/B s (where the filtered curve is more than 2 % below N/sqrt(tau);
+docs/allan.md), or on --resample bins leaves those taus out, and says so.
+Without it, a fit whose curve's
 short-tau end falls less steeply than the fitted terms say, or whose reduced
 chi^2 is above 20, gets one warning line with the remedy, and its terms are
 marked unreliable in the text and the JSON ("fit": "reliable": false,

@@ -15,8 +15,10 @@ void add_filter_options(CLI::App& app, const std::shared_ptr<FilterArgs>& args) 
   app.add_option_function<double>(
          "--bandwidth-hz", [args](double v) { args->bandwidth_hz = v; },
          "the sensor's low-pass bandwidth, Hz (e.g. 98 for an MPU6050 at DLPF_CFG 2), for files that do not "
-         "state it: the fit leaves out the taus below 9.47/HZ s, which the filter bends (our streams' "
-         "'# dlpf_bandwidth_hz' line does this by itself)")
+         "state it: below 9.47/HZ s, where the filter bends the curve, the fit gives the white noise the "
+         "filter's "
+         "shape (on --resample bins it leaves those taus out); our streams' "
+         "'# dlpf_bandwidth_hz' line does this by itself")
       ->type_name("HZ")
       ->check(CLI::PositiveNumber);
 }
