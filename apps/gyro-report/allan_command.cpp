@@ -139,7 +139,9 @@ users quote (deg/sqrt(h), deg/h, deg/h/sqrt(h), and Kalibr's rad units).
 Bias instability (the flat floor of the curve, deg/h) is not a random walk:
 the two random walks are the angle random walk (white rate noise, the -1/2
 slope) and the rate random walk (the +1/2 slope). A term the data cannot
-see is printed as "not resolved" (its value 0).
+see is printed as "not resolved" (its value 0): one the fit puts at 0, and
+one that leads the model at no tau whose point has 20 degrees of freedom
+(the fit is then redone without it).
 
 --json FILE|- writes the curve (tau_s, adev_dps, ci_low_dps, ci_high_dps,
 edf) and the terms under "noise_terms" (e.g. angle_random_walk_deg_per_sqrt_h,
@@ -446,9 +448,7 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   if (r.accel) return out + accel_terms_text(fit, r.report.check.reliable);
   for (const LabelledValue& v : describe(fit.terms)) {
     const auto idx = static_cast<std::size_t>(term_of(v.name));
-    std::string value = fit.resolved[idx]
-                            ? fmt::format("{:.6g} {}", v.value, v.unit)
-                            : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
+    const std::string value = term_value_text(fit, term_of(v.name), v.value, v.unit);
     const std::string label = fit.resolved[idx] && !r.report.check.reliable
                                   ? "(unreliable) " + std::string(v.label)
                                   : std::string(v.label);
@@ -601,15 +601,18 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   o["noise_terms_labelled"] = std::move(labelled);
   if (r.accel) add_accel_terms_json(fit, o);  // the accelerometer's names and units, in place
   ordered_json resolved = ordered_json::object();
+  ordered_json not_leading = ordered_json::object();
   ordered_json standard_error = ordered_json::object();
   ordered_json units = ordered_json::object();
   for (std::size_t i = 0; i < 5; ++i) {
     const std::string key(kTermKeys[i]);
     resolved[key] = static_cast<bool>(fit.resolved[i]);
+    not_leading[key] = static_cast<bool>(fit.not_leading[i]);
     standard_error[key] = fit.standard_error[i];
     units[key] = r.accel ? accel_term_unit(static_cast<NoiseTerm>(i)) : kTermSiUnits[i];
   }
   o["fit"] = {{"resolved", std::move(resolved)},
+              {"not_leading", std::move(not_leading)},
               {"standard_error", std::move(standard_error)},
               {"standard_error_units", std::move(units)},
               {"reduced_chi2", fit.reduced_chi2},

@@ -123,6 +123,16 @@ std::string unreliable_warning(const FitReport& r) {
   return fmt::format("the noise terms are unreliable: {}; remedy: {}", r.check.reason, remedy);
 }
 
+std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, std::string_view unit) {
+  const auto i = static_cast<std::size_t>(term);
+  if (fit.resolved[i]) return fmt::format("{:.6g} {}", value, unit);
+  if (fit.not_leading[i])
+    return fmt::format(
+        "not resolved (0 {}: it leads the model at no tau with {:g} or more degrees of freedom)", unit,
+        NoiseFitOptions{}.lead_min_edf);
+  return fmt::format("not resolved (0 {}: below what the data can see)", unit);
+}
+
 std::string standard_errors_text(const NoiseFit& fit) {
   constexpr std::array<const char*, 5> kName{"Q", "N", "B", "K", "R"};
   constexpr std::array<const char*, 5> kUnit{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)", "deg/s^2"};

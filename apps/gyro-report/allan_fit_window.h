@@ -22,6 +22,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gyro/allan.h"
@@ -94,6 +95,12 @@ std::string fit_window_text(const FitReport& r);
 /// The one-line warning for unreliable terms, with the remedy (no newline,
 /// no program prefix).
 std::string unreliable_warning(const FitReport& r);
+
+/// The value column of one term's line (no newline): "7.5e-05 deg/s" when
+/// resolved, else "not resolved (0 UNIT: ...)" saying why (at the bound 0,
+/// or, NoiseFit::not_leading, leading the model at no tau known well
+/// enough, the text naming the default lead_min_edf).
+std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, std::string_view unit);
 
 /// One line (no newline): each resolved term's standard error in deg/s
 /// units ("standard errors: N +- 7.5e-05 deg/s/sqrt(Hz), ...").

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "allan_fit_window.h"
 #include "gyro/accel_noise_terms.h"
 
 namespace gyro::report {
@@ -39,8 +40,7 @@ std::string accel_terms_text(const NoiseFit& fit, bool reliable) {
   for (const TermValue& t : describe_accel(fit.terms)) {
     const LabelledValue& v = t.value;
     const bool resolved = fit.resolved[static_cast<std::size_t>(t.term)];
-    std::string value = resolved ? fmt::format("{:.6g} {}", v.value, v.unit)
-                                 : fmt::format("not resolved (0 {}: below what the data can see)", v.unit);
+    const std::string value = term_value_text(fit, t.term, v.value, v.unit);
     const std::string label =
         resolved && !reliable ? "(unreliable) " + std::string(v.label) : std::string(v.label);
     out += fmt::format("  {:<58} {}\n", label, value);

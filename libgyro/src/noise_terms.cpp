@@ -107,8 +107,12 @@ double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseF
   return std::sqrt(v);
 }
 
-Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
-                                 std::span<const double> edf, const NoiseFitOptions& options) {
+namespace {
+
+/// One fit of the selected terms (the file comment's least squares), with no
+/// dominance rule.
+Result<NoiseFit> fit_selected_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
+                                    std::span<const double> edf, const NoiseFitOptions& options) {
   if (tau_s.size() != adev_dps.size() || (!edf.empty() && edf.size() != tau_s.size()))
     return make_error(Errc::invalid_argument, fmt::format("noise fit: {} taus, {} deviations, {} EDFs",
                                                           tau_s.size(), adev_dps.size(), edf.size()));
@@ -218,6 +222,69 @@ Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const 
     }
   }
   return out;
+}
+
+/// The resolved term that leads the model at none of the fitted taus known
+/// well enough (EDF >= lead_min_edf; every fitted tau when none is, or
+/// without EDFs) and, of those, the one that comes least close to leading;
+/// -1 when every resolved term leads somewhere, or only one is left.
+int weakest_unshown_term(const NoiseFit& fit, std::span<const double> tau_s, std::span<const double> edf,
+                         const NoiseFitOptions& options) {
+  const auto in_window = [&](std::size_t i) {
+    return tau_s[i] >= options.tau_min_s && tau_s[i] <= options.tau_max_s;
+  };
+  const bool weigh = options.use_edf && !edf.empty();
+  bool any_known = false;
+  for (std::size_t i = 0; i < tau_s.size() && weigh; ++i)
+    any_known = any_known || (in_window(i) && edf[i] >= options.lead_min_edf);
+  const auto counts = [&](std::size_t i) {
+    return in_window(i) && (!any_known || edf[i] >= options.lead_min_edf);
+  };
+  const auto c = coefficients(fit.terms);
+  int weakest = -1;
+  int left = 0;
+  double weakest_share = 1.0;  // a term's best ratio to the largest other term; < 1: never leads
+  for (int j = 0; j < 5; ++j) {
+    if (!fit.resolved[static_cast<std::size_t>(j)]) continue;
+    ++left;
+    double share = 0.0;
+    for (std::size_t i = 0; i < tau_s.size(); ++i) {
+      if (!counts(i)) continue;
+      double others = 0.0;
+      for (int k = 0; k < 5; ++k)
+        if (k != j)
+          others =
+              std::max(others, c[static_cast<std::size_t>(k)] * basis(k, tau_s[i], options.white_filter));
+      const double own = c[static_cast<std::size_t>(j)] * basis(j, tau_s[i], options.white_filter);
+      share = std::max(share, others > 0.0 ? own / others : std::numeric_limits<double>::infinity());
+    }
+    if (share < weakest_share) {
+      weakest_share = share;
+      weakest = j;
+    }
+  }
+  return left > 1 ? weakest : -1;
+}
+
+}  // namespace
+
+Result<NoiseFit> fit_noise_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
+                                 std::span<const double> edf, const NoiseFitOptions& options) {
+  NoiseFitOptions round = options;
+  std::array<bool, 5> not_leading{};
+  for (;;) {
+    Result<NoiseFit> fit = fit_selected_terms(tau_s, adev_dps, edf, round);
+    if (!fit || !options.leading_terms_only) return fit;
+    const int drop = weakest_unshown_term(*fit, tau_s, edf, round);
+    if (drop < 0) {
+      fit->not_leading = not_leading;
+      return fit;
+    }
+    // Refit without it: its share of the curve goes back to the terms that
+    // the data do show, rather than staying as a small, unfounded value.
+    round.fit[static_cast<std::size_t>(drop)] = false;
+    not_leading[static_cast<std::size_t>(drop)] = true;
+  }
 }
 
 Result<NoiseFit> fit_noise_terms(std::span<const AllanPoint> points, const NoiseFitOptions& options) {

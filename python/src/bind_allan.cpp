@@ -184,7 +184,7 @@ py::dict allan_timed(py::object t_obj, py::object angle_obj, const std::string& 
 }
 
 py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_s, double tau_max_s,
-                     bool use_edf, double bandwidth_hz, double tau0_s) {
+                     bool use_edf, double bandwidth_hz, double tau0_s, bool leading_terms_only) {
   // allan()'s whole result, or its "curve", or any mapping with tau_s and adev_dps (edf optional).
   py::object curve = py::reinterpret_borrow<py::object>(curve_obj);
   // The filter's shape of the white term needs the samples' period: given,
@@ -203,6 +203,7 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
   opt.tau_min_s = tau_min_s;
   opt.tau_max_s = tau_max_s;
   opt.use_edf = use_edf;
+  opt.leading_terms_only = leading_terms_only;
   if (bandwidth_hz != 0.0) {
     opt.white_filter = {bandwidth_hz, tau0_s};
     if (!opt.white_filter.known())
@@ -250,15 +251,17 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
     l["resolved"] = static_cast<bool>(fit->resolved[term_of(v.name)]);
     labelled.append(l);
   }
-  py::dict resolved, se, se_units;
+  py::dict resolved, not_leading, se, se_units;
   for (std::size_t i = 0; i < 5; ++i) {
     const py::str key(std::string(kTermKeys[i]));
     resolved[key] = static_cast<bool>(fit->resolved[i]);
+    not_leading[key] = static_cast<bool>(fit->not_leading[i]);
     se[key] = fit->standard_error[i];
     se_units[key] = std::string(kTermSiUnits[i]);
   }
   py::dict fd;
   fd["resolved"] = resolved;
+  fd["not_leading"] = not_leading;
   fd["standard_error"] = se;
   fd["standard_error_units"] = se_units;
   fd["reduced_chi2"] = fit->reduced_chi2;
@@ -409,6 +412,7 @@ Raises InvalidArgument (lengths differ, bad options), TooFewPoints.)") +
   m.def("noise_terms", &noise_terms, arg("curve"), py::kw_only(), arg("fit") = py::none(),
         arg("tau_min_s") = 0.0, arg("tau_max_s") = std::numeric_limits<double>::infinity(),
         arg("use_edf") = true, arg("bandwidth_hz") = 0.0, arg("tau0_s") = 0.0,
+        arg("leading_terms_only") = true,
         R"(The IEEE Std 952 noise terms fitted to an Allan curve.
 
 ``curve`` is allan()'s result (or its "curve", or a mapping with tau_s,
@@ -420,7 +424,10 @@ first-order low-pass (e.g. 98 for an MPU6050 at DLPF_CFG 2), which gives
 the white term the shape of the filtered series read every ``tau0_s``
 (default: allan()'s tau0_s, when ``curve`` is its whole result), as
 ``gyro-report allan`` does for a stream that states its filter
-(docs/allan.md, "The sensor's filter"); 0, no filter.
+(docs/allan.md, "The sensor's filter"); 0, no filter;
+``leading_terms_only``, drop a term that leads the model at no fitted tau
+with 20 degrees of freedom or more, and refit (False: keep every term above
+0).
 
 Returns the dict of ``gyro-report allan --json``: ``noise_terms`` (the
 same names: quantization_deg, angle_random_walk_dps_per_sqrt_hz,
@@ -429,8 +436,10 @@ angle_random_walk_deg_per_sqrt_h, bias_instability_deg_per_h,
 rate_random_walk_deg_per_h_per_sqrt_h, quantization_arcsec,
 rate_ramp_deg_per_h2, gyroscope_noise_density, gyroscope_random_walk),
 ``noise_terms_labelled`` (name, label, value, unit, resolved) and ``fit``
-(resolved, standard_error, standard_error_units, reduced_chi2,
-points_used). A term the data cannot resolve is 0 with resolved False.
+(resolved, not_leading, standard_error, standard_error_units, reduced_chi2,
+points_used). A term the data cannot resolve is 0 with resolved False;
+not_leading True says it was dropped: it leads the model at no fitted tau
+known well enough (the fit is then redone without it).
 
 Raises TooFewPoints, InvalidArgument (a tau or deviation not > 0, no term
 selected), RankDeficient (the points cannot separate the terms).)");

@@ -257,3 +257,19 @@ def test_against_allantools_where_it_is_installed(rate):
                                        taus=c["curve"]["tau_s"])
     p = gyrodrift.allan_phase(np.cumsum(rate) * TAU0, TAU0)
     np.testing.assert_allclose(p["curve"]["adev_dps"], padev[:len(p["curve"]["adev_dps"])], rtol=1e-9)
+
+
+def test_noise_terms_drop_a_term_that_leads_nowhere_unless_told_not_to():
+    # White noise and a floor that would lead only above 0.78 s, fitted
+    # up to 0.1 s: the floor leads at no tau there.
+    tau = np.logspace(-3, -1, 21)
+    b = 0.0085
+    curve = {"tau_s": tau, "adev_dps": np.sqrt(0.005**2 / tau + 2 * math.log(2) / math.pi * b * b)}
+    fit = ["angle_random_walk", "bias_instability"]
+    got = gyrodrift.noise_terms(curve, fit=fit)
+    assert got["fit"]["not_leading"]["bias_instability"] is True
+    assert got["fit"]["resolved"]["bias_instability"] is False
+    assert got["noise_terms"]["bias_instability_dps"] == 0
+    kept = gyrodrift.noise_terms(curve, fit=fit, leading_terms_only=False)
+    assert kept["fit"]["not_leading"]["bias_instability"] is False
+    assert kept["noise_terms"]["bias_instability_dps"] == pytest.approx(b, rel=1e-6)

@@ -14,8 +14,8 @@ For each interval, 30 simulated seconds:
 - the angle random walk is the model's white level as the stream samples it
   (0.005 sqrt(x coth x), x = 2 B tau0: 1.006, 1.025 and 1.141 times 0.005),
   within 5 % at each interval;
-- the bias instability is not the filtered floor: not resolved, or at most
-  twice the model's 0.004 deg/s.
+- the bias instability is not the filtered floor: not resolved, or within a
+  factor of 2 of the model's 0.004 deg/s.
 """
 import json
 import math
@@ -75,8 +75,8 @@ def main():
                 n, want = terms["angle_random_walk_dps_per_sqrt_hz"], white_level(98, interval_us / 1e6)
                 check(abs(n / want - 1) < tol, f"{what}: ARW {n:.5f} within {tol:.0%} of the model's {want:.5f}")
                 b = terms["bias_instability_dps"]
-                check(not fit["resolved"]["bias_instability"] or b <= 2 * B_MODEL,
-                      f"{what}: bias instability {b:.5f} at most twice the model's {B_MODEL}")
+                check(not fit["resolved"]["bias_instability"] or B_MODEL / 2 <= b <= 2 * B_MODEL,
+                      f"{what}: bias instability {b:.5f} within a factor of 2 of the model's {B_MODEL}")
         finally:
             rig.stop()
     return finish("test_rig_stream_allan")

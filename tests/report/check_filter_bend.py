@@ -18,8 +18,9 @@ Cases:
                    9.47/98 s, and says so; the angle random
                    walk within 5 % of the model's white level (0.005 times
                    the point-sampling factor sqrt(x coth x), x = 2 B tau0),
-                   the bias instability not the filtered floor (at most twice
-                   the model's 0.004, or not resolved); no warning. The
+                   the bias instability not the filtered floor (within a
+                   factor of 2 of the model's 0.004, or not resolved); no
+                   warning. The
                    noise column (the EDF's assumption) is the fitted term
                    dominating each tau: white_rate below the bend, where the
                    curve is flat and its slope said flicker_rate, with white
@@ -28,9 +29,10 @@ Cases:
                    '# dlpf_cfg: 2' and '# dlpf_bandwidth_hz: 98' (what
                    gyro-capture stream writes): the same as --bandwidth-hz,
                    with default options; a header with only dlpf_cfg too.
-  slow_filters     streams stating DLPF_CFG 3..6 (42 .. 5 Hz), 120 s at 1 ms:
-                   the angle random walk within 5 %, the bias instability
-                   at most twice the model's or not resolved; with
+  slow_filters     streams stating DLPF_CFG 3..6 (42 .. 5 Hz), 120 s at 1 ms,
+                   two seeds each: the angle random walk within 5 %, the
+                   bias instability within a factor of 2 of the model's or
+                   not resolved; with
                    --resample (averaged bins, another shape below the
                    bend) the taus below it are left out.
   imu_means        an IMU stream (gyro and accelerometer axes) at 1 ms behind
@@ -136,8 +138,8 @@ def check_right_terms(doc, what, bandwidth_hz=98):
     want = white_level(bandwidth_hz, 0.001)
     check(abs(n / want - 1) < 0.05, f"{what}: ARW {n} not within 5 % of the model's {want}")
     b = doc["noise_terms"]["bias_instability_dps"]
-    check(not fit["resolved"]["bias_instability"] or b <= 2 * B_MODEL,
-          f"{what}: bias instability {b} above twice the model's {B_MODEL}")
+    check(not fit["resolved"]["bias_instability"] or B_MODEL / 2 <= b <= 2 * B_MODEL,
+          f"{what}: bias instability {b} not within a factor of 2 of the model's {B_MODEL}")
     for k in ("quantization", "angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp"):
         se = fit["standard_error"][k]
         check(fit["resolved"][k] == (se > 0), f"{what}: standard error of {k}: {se}")
@@ -223,12 +225,14 @@ def case_stream_header():
 
 def case_slow_filters():
     bandwidth = {3: 42, 4: 20, 5: 10, 6: 5}
-    for cfg, bw in bandwidth.items():
-        src = make(f"slow{cfg}.csv", "--rate", "1000", "--seconds", "120", "--dlpf", str(cfg), "--seed", str(10 + cfg))
+    # Seed 7 at DLPF_CFG 5 and 6: a least squares alone resolved a bias
+    # instability of 0.0009 and 0.0003 deg/s, leading the model nowhere.
+    for (cfg, bw), seed in ((c, s) for c in bandwidth.items() for s in (10 + c[0], 7)):
+        src = make(f"slow{cfg}.csv", "--rate", "1000", "--seconds", "120", "--dlpf", str(cfg), "--seed", str(seed))
         p = as_rate_stream(src, path(f"slow{cfg}_stream.csv"), [("dlpf_cfg", str(cfg)), ("dlpf_bandwidth_hz", str(bw))])
         doc, err = allan_json(p)
-        check_right_terms(doc, f"DLPF_CFG {cfg}", bandwidth_hz=bw)
-        check("unreliable" not in err, f"DLPF_CFG {cfg}: a warning: {err}")
+        check_right_terms(doc, f"DLPF_CFG {cfg}, seed {seed}", bandwidth_hz=bw)
+        check("unreliable" not in err, f"DLPF_CFG {cfg}, seed {seed}: a warning: {err}")
     # Averaged bins are not the point-sampled series the shape is exact for:
     # the taus below the bend are left out there.
     doc, _ = allan_json(path("slow3_stream.csv"), "--resample", "0.002")

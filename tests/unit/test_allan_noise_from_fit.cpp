@@ -166,6 +166,7 @@ TEST(AllanNoiseFromFit, TheFlatFilteredShortEndIsWhiteRateNotFlicker) {
     EXPECT_GT(flicker_by_slope, 0u) << "the slope no longer misreads the flat end (the test's premise)";
     gyro::NoiseFitOptions fit_opt;
     fit_opt.tau_min_s = bend;
+    fit_opt.leading_terms_only = false;  // keep the small quantisation term that leads nowhere
     auto fit = gyro::fit_noise_terms(curve->points, fit_opt);
     ASSERT_TRUE(fit);
     quantization_seen = quantization_seen || fit->terms.quantization_deg > 0.0;

@@ -176,6 +176,38 @@ TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevel) {
     if (want / std::sqrt(bound) > 3.0 * model.bias_instability_dps) {
       EXPECT_NEAR(above_fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05) << "DLPF_CFG " << int(cfg);
     }
+    // The bias instability within a factor of 2 of the model's, or not
+    // resolved (ten minutes show the bias's bump as a rise: docs/allan.md).
+    if (fit->resolved[idx(NoiseTerm::bias_instability)]) {
+      EXPECT_GE(fit->terms.bias_instability_dps, model.bias_instability_dps / 2) << "DLPF_CFG " << int(cfg);
+      EXPECT_LE(fit->terms.bias_instability_dps, model.bias_instability_dps * 2) << "DLPF_CFG " << int(cfg);
+    }
+  }
+}
+
+TEST(FilterBendSlow, AnHourBehindTheFirmwaresFilterResolvesTheBiasInstability) {
+  // Setup: an hour of the default model behind DLPF_CFG 2 (98 Hz), read
+  // every 1 ms, two seeds: long enough that the bias's bump (its Allan
+  // deviation peaks at 57 s) is seen at taus of many degrees of freedom.
+  const gyro::SensorConfig model;
+  const double bw = gyro::dlpf_bandwidth_hz(2);
+  for (const std::uint64_t seed : {21U, 22U}) {
+    const auto rate = model_stream(2, 0.001, 3600.0, seed);
+    auto curve = gyro::allan_from_rate(rate, 0.001);
+    ASSERT_TRUE(curve);
+    // Act: allan's default fit of such a stream.
+    gyro::NoiseFitOptions shaped;
+    shaped.white_filter = {bw, 0.001};
+    auto fit = gyro::fit_noise_terms(curve->points, shaped);
+    ASSERT_TRUE(fit) << fit.error().message;
+    // Check: B is resolved, within a factor of 2 of the model's; N within 5 %.
+    EXPECT_TRUE(fit->resolved[idx(NoiseTerm::bias_instability)]) << "seed " << seed;
+    EXPECT_GE(fit->terms.bias_instability_dps, model.bias_instability_dps / 2) << "seed " << seed;
+    EXPECT_LE(fit->terms.bias_instability_dps, model.bias_instability_dps * 2) << "seed " << seed;
+    EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz /
+                    (model.noise_density_dps_rthz * gyro::point_sampled_white_factor(bw, 0.001)),
+                1.0, 0.05)
+        << "seed " << seed;
   }
 }
 
@@ -227,9 +259,9 @@ TEST(FilterBend, ASlowFilterNeedsTheShapedWhiteTermNotTheBound) {
   auto fit = gyro::fit_noise_terms(curve->points, shaped);
   ASSERT_TRUE(bound_fit);
   ASSERT_TRUE(fit);
-  // Check: the bound's window misses N by more than 10 %; the shaped fit
+  // Check: the bound's window misses N by more than the 5 % asked; the shaped fit
   // reads it within 5 % and passes the check; the model line bends with it.
-  EXPECT_GT(std::abs(bound_fit->terms.angle_random_walk_dps_rthz / want - 1.0), 0.10);
+  EXPECT_GT(std::abs(bound_fit->terms.angle_random_walk_dps_rthz / want - 1.0), 0.05);
   EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / want, 1.0, 0.05);
   EXPECT_TRUE(gyro::check_short_tau_end(curve->points, *fit, shaped).reliable);
   gyro::NoiseTerms white;

@@ -2,6 +2,7 @@
 // generated series and from exact model curves; the unit conversions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -120,7 +121,11 @@ TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
     tau.push_back(std::pow(10.0, lt));
     dev.push_back(gyro::noise_model_adev(truth, tau.back()));
   }
-  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  // The rate ramp leads the model only above 3.3e5 s, past these taus: the
+  // least squares alone must still find it.
+  gyro::NoiseFitOptions every_term;
+  every_term.leading_terms_only = false;
+  auto fit = gyro::fit_noise_terms(tau, dev, {}, every_term);
   ASSERT_TRUE(fit) << fit.error().message;
   EXPECT_NEAR(fit->terms.quantization_deg / truth.quantization_deg, 1.0, 1e-6);
   EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / truth.angle_random_walk_dps_rthz, 1.0, 1e-6);
@@ -128,6 +133,116 @@ TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
   EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / truth.rate_random_walk_dps_rts, 1.0, 1e-6);
   EXPECT_NEAR(fit->terms.rate_ramp_dps2 / truth.rate_ramp_dps2, 1.0, 1e-6);
   for (bool r : fit->resolved) EXPECT_TRUE(r);
+}
+
+TEST(NoiseTerms, ATermThatLeadsAtNoTauIsNotResolvedAndTheRestRefitted) {
+  // Setup: the exact curve of four terms and a rate ramp that would lead
+  // only above 3.3e7 s, fitted over 1e-3 .. 1e5 s.
+  NoiseTerms truth;
+  truth.quantization_deg = 1e-4;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.bias_instability_dps = 0.004;
+  truth.rate_random_walk_dps_rts = 5e-5;
+  truth.rate_ramp_dps2 = 1e-8;
+  std::vector<double> tau, dev;
+  for (double lt = -3; lt <= 5.0; lt += 0.05) {
+    tau.push_back(std::pow(10.0, lt));
+    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
+  }
+  // Act: the default fit.
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  // Check: the ramp is dropped, not kept as a small value, and says why;
+  // the terms that lead somewhere stay, close to the truth (the ramp's
+  // share of the curve, at most 0.6 % of the variance at 1e5 s, goes to
+  // the random walk).
+  const auto ramp = static_cast<std::size_t>(NoiseTerm::rate_ramp);
+  EXPECT_FALSE(fit->resolved[ramp]);
+  EXPECT_TRUE(fit->not_leading[ramp]);
+  EXPECT_EQ(fit->terms.rate_ramp_dps2, 0.0);
+  EXPECT_EQ(fit->standard_error[ramp], 0.0);
+  for (std::size_t j = 0; j < 4; ++j) {
+    EXPECT_TRUE(fit->resolved[j]) << j;
+    EXPECT_FALSE(fit->not_leading[j]) << j;
+  }
+  EXPECT_NEAR(fit->terms.quantization_deg / truth.quantization_deg, 1.0, 1e-3);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / truth.angle_random_walk_dps_rthz, 1.0, 1e-3);
+  EXPECT_NEAR(fit->terms.bias_instability_dps / truth.bias_instability_dps, 1.0, 1e-3);
+  EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / truth.rate_random_walk_dps_rts, 1.0, 1e-2);
+
+  // A ramp of 1e-7 deg/s^2, which leads above 3.3e5 s, over taus to 1e7 s:
+  // it is kept.
+  truth.rate_ramp_dps2 = 1e-7;
+  for (double lt = 5.05; lt <= 7.0; lt += 0.05) tau.push_back(std::pow(10.0, lt));
+  dev.resize(tau.size());
+  for (std::size_t i = 0; i < tau.size(); ++i) dev[i] = gyro::noise_model_adev(truth, tau[i]);
+  fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[ramp]);
+  EXPECT_FALSE(fit->not_leading[ramp]);
+  EXPECT_NEAR(fit->terms.rate_ramp_dps2 / truth.rate_ramp_dps2, 1.0, 1e-6);
+}
+
+TEST(NoiseTerms, ATermMustLeadAtATauOfTheWindowWithEnoughDegreesOfFreedom) {
+  // Setup: white noise and a flat floor that leads above 0.78 s only.
+  NoiseTerms truth;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.bias_instability_dps = 0.0085;
+  std::vector<double> tau, dev;
+  for (double lt = -3; lt <= 2.0; lt += 0.1) {
+    tau.push_back(std::pow(10.0, lt));
+    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
+  }
+  const auto flat = static_cast<std::size_t>(NoiseTerm::bias_instability);
+  gyro::NoiseFitOptions opt;
+  opt.fit = {false, true, true, false, false};
+  // Act, check: over every tau the floor leads above 0.78 s and stays.
+  auto fit = gyro::fit_noise_terms(tau, dev, {}, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[flat]);
+  EXPECT_NEAR(fit->terms.bias_instability_dps / truth.bias_instability_dps, 1.0, 1e-6);
+  // Below 0.1 s it leads nowhere: not resolved, and the white noise alone
+  // is fitted (its value within the floor's share of those taus).
+  opt.tau_max_s = 0.1;
+  fit = gyro::fit_noise_terms(tau, dev, {}, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_FALSE(fit->resolved[flat]);
+  EXPECT_TRUE(fit->not_leading[flat]);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / truth.angle_random_walk_dps_rthz, 1.0, 0.05);
+  // With the rule off, it is kept.
+  opt.leading_terms_only = false;
+  fit = gyro::fit_noise_terms(tau, dev, {}, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[flat]);
+  EXPECT_FALSE(fit->not_leading[flat]);
+
+  // Over every tau again, with EDFs: where the floor leads (above 0.78 s)
+  // the points have 19 degrees of freedom, the rest many: not shown.
+  opt = {};
+  opt.fit = {false, true, true, false, false};
+  std::vector<double> edf;
+  for (const double t : tau) edf.push_back(t > 0.78 ? 19.0 : 1e4);
+  fit = gyro::fit_noise_terms(tau, dev, edf, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->not_leading[flat]);
+  EXPECT_TRUE(fit->resolved[static_cast<std::size_t>(NoiseTerm::angle_random_walk)]);
+  // With 20 at one of them it is.
+  edf.back() = 20.0;
+  fit = gyro::fit_noise_terms(tau, dev, edf, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[flat]);
+  EXPECT_NEAR(fit->terms.bias_instability_dps / truth.bias_instability_dps, 1.0, 1e-6);
+  // When no point has 20, every point counts; the last term is always kept.
+  std::fill(edf.begin(), edf.end(), 5.0);
+  fit = gyro::fit_noise_terms(tau, dev, edf, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[flat]);
+  opt.tau_max_s = 0.1;
+  opt.fit = {false, false, true, false, false};
+  fit = gyro::fit_noise_terms(tau, dev, edf, opt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->resolved[flat]);
+  EXPECT_FALSE(fit->not_leading[flat]);
 }
 
 TEST(NoiseTerms, NegativeCoefficientsAreClampedNotReported) {

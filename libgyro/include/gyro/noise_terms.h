@@ -17,7 +17,10 @@
 // rounds (iteratively reweighted, so that a point that happens to fall low
 // is not trusted more than its neighbours). A term whose coefficient is at
 // the bound 0 is "not resolved": the data say it is below what they can see
-// (its value is 0 and `resolved` says so). Standard errors come from the
+// (its value is 0 and `resolved` says so). So is, by default, a term that
+// leads the model at no fitted tau whose point has 20 degrees of freedom
+// (`not_leading`): the fit is then redone without it
+// (NoiseFitOptions::leading_terms_only). Standard errors come from the
 // active set's covariance scaled by the reduced chi-squared when > 1; they
 // are approximate, since overlapping ADEV values at neighbouring taus are
 // correlated.
@@ -103,13 +106,33 @@ struct NoiseFitOptions {
   bool use_edf = true;
   /// The white noise's filter (unknown by default: the plain N^2 / tau).
   WhiteNoiseFilter white_filter;
+  /// Keep only the terms the curve shows: a fitted term must lead the model
+  /// (have the largest Allan variance of the terms) at one fitted tau at
+  /// least whose point has an EDF of `lead_min_edf` or more. One that does
+  /// not is not resolved (NoiseFit::not_leading) and the fit is redone
+  /// without it, one such term at a time (the last term is always kept).
+  /// Such a term is a small correction the curve cannot tell from the
+  /// leading terms' shape error, or a shape seen only where the curve is
+  /// a few degrees of freedom: e.g. a bias instability under a filtered
+  /// white noise ten times the true one, or the start of a correlated
+  /// bias's bump in a record a few correlation times long read as a floor
+  /// or a random walk. false: every term above 0 is kept.
+  bool leading_terms_only = true;
+  /// The EDF a point needs to show a term (see leading_terms_only): at 20
+  /// its Allan deviation is known to about 16 % (1 / sqrt(2 EDF)). Without
+  /// EDFs (use_edf false, none given), or when no fitted point has this
+  /// many, every fitted tau counts.
+  double lead_min_edf = 20.0;
 };
 
 /// The fitted terms and how well they are known.
 struct NoiseFit {
   NoiseTerms terms;                        ///< fitted values (0 when not resolved)
   std::array<double, 5> standard_error{};  ///< of each term, in its own unit (0 when not resolved)
-  std::array<bool, 5> resolved{};          ///< coefficient > 0 (index by NoiseTerm)
+  std::array<bool, 5> resolved{};          ///< coefficient > 0 and leading somewhere (index by NoiseTerm)
+  /// Not resolved because it led the model at no fitted tau known well
+  /// enough (NoiseFitOptions::leading_terms_only).
+  std::array<bool, 5> not_leading{};
   double reduced_chi2 = 0;                 ///< weighted residual sum / (points - resolved terms)
   std::size_t points_used = 0;             ///< curve points inside the tau window
 };
