@@ -58,9 +58,8 @@ def terms(doc, leading):
             v["rate_random_walk_dps_per_sqrt_s"] if r["rate_random_walk"] else None)
 
 
-def run(job):
-    doc = curve(*job)
-    return job, terms(doc, False), terms(doc, True)
+def recorded(job):
+    return job, curve(*job)
 
 
 jobs = [(c, 0.001, s, seed) for c in range(8) for s in (30, 120, 600) for seed in (3, 7, 11)]
@@ -77,8 +76,11 @@ def show(x):
 
 groups = {}
 print("DLPF_CFG tau0_s seconds seed | B, K without the rule | B, K with it")
+# The recordings and allan on two threads; the refits on this one (the
+# module's calls hold the interpreter's lock).
 with cf.ThreadPoolExecutor(2) as ex:
-    for (cfg, tau0, s, seed), off, on in ex.map(run, jobs):
+    for (cfg, tau0, s, seed), doc in ex.map(recorded, jobs):
+        off, on = terms(doc, False), terms(doc, True)
         print(f"{cfg} {tau0:5} {s:>4} {seed:>2} | {show(off[0])} {show(off[1])} | {show(on[0])} {show(on[1])}",
               flush=True)
         g = groups.setdefault((cfg, s), {"off": [], "on": [], "runs": 0})
