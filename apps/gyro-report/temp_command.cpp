@@ -35,13 +35,15 @@ axis the least-squares line rate = a + k * T over the bins: printed are k in
 deg/s per deg C with its standard error, R^2, the bins' temperature range
 and the number of bins. When the bins span less than --min-range-c the
 axis is not resolved: no k is printed (a warning says why) instead of a
-plausible wrong number. The standard error assumes independent bins (a bias
-random walk makes it a lower bound). docs/temperature.md.
+plausible wrong number. The standard error allows for bins that a bias
+instability or random walk correlates: the independent bins' se times
+sqrt(F), F from the residuals' and the temperatures' autocorrelations
+(docs/temperature.md).
 
 --json writes {"bin_s", "min_range_c", "files": [{"file", "rows",
 "lost_rows", "duration_s", "axes": [{"axis", "resolved",
-"coefficient_dps_per_c", "coefficient_se_dps_per_c", "intercept_dps", "r2",
-"temp_min_c", "temp_max_c", "temp_range_c", "bins", "bins_dropped",
+"coefficient_dps_per_c", "coefficient_se_dps_per_c", "se_inflation",
+"intercept_dps", "r2", "temp_min_c", "temp_max_c", "temp_range_c", "bins", "bins_dropped",
 "rows", "warning"}]}]} (null where not resolved).
 
 Exit status: 0 success (unresolved axes included), 1 bad input (message on
@@ -102,6 +104,7 @@ int run_temp(const TempArgs& a) {
                       {"resolved", f->resolved},
                       {"coefficient_dps_per_c", f->coeff_dps_per_c},
                       {"coefficient_se_dps_per_c", f->coeff_se_dps_per_c},
+                      {"se_inflation", f->se_inflation},
                       {"intercept_dps", f->intercept_dps},
                       {"r2", f->r2},
                       {"temp_min_c", f->temp_min_c},
@@ -122,7 +125,7 @@ int run_temp(const TempArgs& a) {
                      {"duration_s", duration_s},
                      {"axes", std::move(axes)}});
   }
-  text += "k: deg/s per deg C (rate = a + k T, least squares over the bins); se assumes independent bins\n";
+  text += "k: deg/s per deg C (rate = a + k T, least squares over the bins); se allows for correlated bins\n";
   ordered_json doc;
   doc["bin_s"] = a.fit.bin_s;
   doc["min_range_c"] = a.fit.min_range_c;

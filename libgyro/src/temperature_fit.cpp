@@ -76,6 +76,41 @@ Result<std::vector<TimeBin>> bin_by_time(std::span<const double> t_s, std::span<
   return kept;
 }
 
+namespace {
+
+/// How much correlated bins widen the slope's variance over the independent
+/// bins' formula: 1 + 2 sum_k r_e(k) r_T(k), r_e and r_T the lag-k
+/// autocorrelations of the residuals and of the centred temperatures (the
+/// variance of sum dT_i e_i / S_TT when both series are stationary). The
+/// sum stops before the first lag where r_e is no longer positive (past it
+/// the estimates are noise) and at n / 4; it is at least 1.
+double slope_variance_inflation(const std::vector<TimeBin>& bins, double mt, double mr, double k) {
+  const std::size_t n = bins.size();
+  std::vector<double> e(n), d(n);
+  double see = 0, sdd = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = bins[i].temp_c - mt;
+    e[i] = (bins[i].rate_dps - mr) - k * d[i];
+    see += e[i] * e[i];
+    sdd += d[i] * d[i];
+  }
+  if (!(see > 0.0) || !(sdd > 0.0)) return 1.0;
+  double inflation = 1.0;
+  for (std::size_t lag = 1; lag <= n / 4; ++lag) {
+    double ce = 0, cd = 0;
+    for (std::size_t i = lag; i < n; ++i) {
+      ce += e[i] * e[i - lag];
+      cd += d[i] * d[i - lag];
+    }
+    const double re = ce / see;
+    if (!(re > 0.0)) break;
+    inflation += 2.0 * re * (cd / sdd);
+  }
+  return std::max(1.0, inflation);
+}
+
+}  // namespace
+
 Result<TemperatureFit> fit_temperature_coefficient(std::span<const double> t_s,
                                                    std::span<const double> temp_c,
                                                    std::span<const double> rate_dps,
@@ -117,7 +152,7 @@ Result<TemperatureFit> fit_temperature_coefficient(std::span<const double> t_s,
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   f.resolved = f.range_c() > 0.0 && stt > 0.0 && f.range_c() >= options.min_range_c;
   if (!f.resolved) {
-    f.coeff_dps_per_c = f.coeff_se_dps_per_c = f.intercept_dps = f.r2 = kNaN;
+    f.coeff_dps_per_c = f.coeff_se_dps_per_c = f.intercept_dps = f.r2 = f.se_inflation = kNaN;
     return f;
   }
   f.coeff_dps_per_c = str / stt;
@@ -128,7 +163,8 @@ Result<TemperatureFit> fit_temperature_coefficient(std::span<const double> t_s,
     ss_res += e * e;
   }
   f.r2 = srr > 0.0 ? std::clamp(1.0 - ss_res / srr, 0.0, 1.0) : 1.0;
-  f.coeff_se_dps_per_c = std::sqrt(ss_res / (n - 2.0) / stt);
+  f.se_inflation = slope_variance_inflation(*bins, mt, mr, f.coeff_dps_per_c);
+  f.coeff_se_dps_per_c = std::sqrt(ss_res / (n - 2.0) / stt * f.se_inflation);
   return f;
 }
 

@@ -82,6 +82,48 @@ TEST(TemperatureFit, NoiseGivesTheCoefficientWithinItsStandardErrorAndR2BelowOne
   EXPECT_GE(within_2se, 16);
 }
 
+TEST(TemperatureFit, ACorrelatedBiasWidensTheStandardErrorToTheScatterOfK) {
+  // Setup: 400 hours in 10 s bins (one row each): a die warming up from 35
+  // to 30 C (tau 300 s), k = 0.004 deg/s per C, a Gauss-Markov bias of sd
+  // 0.004 deg/s over 30 s (the rig's; neighbouring bins correlate by
+  // exp(-1/3)) and the bins' white noise (0.005 deg/s/sqrt(Hz) over 10 s).
+  constexpr double k = 0.004, bin = 10.0, gm_sd = 0.004;
+  const double phi = std::exp(-bin / 30.0);
+  const double white = 0.005 / std::sqrt(bin);
+  gyro::TemperatureFitOptions opt;
+  opt.bin_s = bin;
+  int covered = 0;
+  double sum_k = 0, sum_k2 = 0, sum_se = 0;
+  constexpr int kRuns = 400;
+  for (int run = 0; run < kRuns; ++run) {
+    gyro::Rng rng(static_cast<std::uint64_t>(1000 + run));
+    double gm = gm_sd * rng.normal();
+    std::vector<double> t, temp, rate;
+    for (int i = 0; i < 360; ++i) {
+      t.push_back(bin * i);
+      temp.push_back(30.0 + 5.0 * std::exp(-t.back() / 300.0));
+      gm = phi * gm + gm_sd * std::sqrt(1.0 - phi * phi) * rng.normal();
+      rate.push_back(0.5 + k * temp.back() + gm + white * rng.normal());
+    }
+    // Act.
+    auto f = gyro::fit_temperature_coefficient(t, temp, rate, opt);
+    ASSERT_TRUE(f) << f.error().message;
+    ASSERT_TRUE(f->resolved);
+    if (std::fabs(f->coeff_dps_per_c - k) < 1.96 * f->coeff_se_dps_per_c) ++covered;
+    sum_k += f->coeff_dps_per_c;
+    sum_k2 += f->coeff_dps_per_c * f->coeff_dps_per_c;
+    sum_se += f->coeff_se_dps_per_c;
+  }
+  // Check: the se is the scatter of k over the runs (within 25 %), and
+  // +-1.96 se holds k in about 95 % of them (binomial sd 1.1 %). A se that
+  // took the bins as independent covered about half.
+  const double mean_k = sum_k / kRuns;
+  const double sd_k = std::sqrt((sum_k2 - kRuns * mean_k * mean_k) / (kRuns - 1));
+  EXPECT_NEAR(sum_se / kRuns / sd_k, 1.0, 0.25);
+  EXPECT_GE(covered, static_cast<int>(0.91 * kRuns));
+  EXPECT_LE(covered, static_cast<int>(0.99 * kRuns));
+}
+
 TEST(TemperatureFit, NoDependenceGivesAnR2NearZero) {
   const Synthetic s = cooling(0.0, 0.07, 60.0);
   gyro::TemperatureFitOptions opt;

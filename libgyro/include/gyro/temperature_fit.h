@@ -11,12 +11,16 @@
 // last bin, a stretch of lost slots) is dropped, so every point weighs about
 // the same. The line is then ordinary least squares over the bins:
 //
-//   k = S_Tr / S_TT,   se(k) = sqrt(SS_res / (n - 2) / S_TT),
+//   k = S_Tr / S_TT,   se(k) = sqrt(SS_res / (n - 2) / S_TT * F),
 //   R^2 = 1 - SS_res / SS_tot          (n bins, S_* centred sums)
 //
-// The standard error assumes independent bin residuals; a rate random walk
-// or bias instability correlates neighbouring bins, so it is a lower bound
-// then. A die that moved by less than min_range_c over the bins says nothing
+// A bias instability or a rate random walk correlates neighbouring bins,
+// and the independent bins' se (F = 1) is then too small: on the rig's
+// 30 s Gauss-Markov bias in 10 s bins, half the scatter of k. F widens it
+// by the residuals' and the temperatures' autocorrelations,
+// F = 1 + 2 sum_k r_e(k) r_T(k) (k = 1 up to the residuals' first lag of no
+// positive correlation, at most n / 4; F >= 1): the variance of a slope
+// over correlated points. A die that moved by less than min_range_c over the bins says nothing
 // about k (the noise of the bin means is then of the order of k * range): the
 // fit is marked unresolved and k, its se and R^2 are NaN rather than a
 // plausible wrong number.
@@ -67,6 +71,9 @@ struct TemperatureFit {
   double coeff_se_dps_per_c = 0;  ///< its standard error (NaN when not resolved)
   double intercept_dps = 0;       ///< a, the rate at 0 deg C (NaN when not resolved)
   double r2 = 0;                  ///< R^2 of the line over the bins (NaN when not resolved; 1 if SS_tot = 0)
+  /// F, the factor correlated bins put on the slope's variance (>= 1; NaN
+  /// when not resolved): coeff_se is sqrt(F) times the independent bins'.
+  double se_inflation = 1;
   double temp_min_c = 0;          ///< the coolest bin's mean temperature
   double temp_max_c = 0;          ///< the warmest bin's
   std::size_t bins = 0;           ///< bins fitted
