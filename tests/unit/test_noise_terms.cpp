@@ -109,18 +109,35 @@ TEST(NoiseTerms, RecoversQuantisationFromWhiteAngleNoise) {
   EXPECT_EQ(fit->terms.rate_random_walk_dps_rts, 0.0);  // not fitted
 }
 
+/// Every term, of sizes that each lead the model somewhere in 1e-3 .. 1e5 s
+/// but the rate ramp (`ramp`, deg/s^2).
+NoiseTerms five_terms(double ramp) {
+  NoiseTerms t;
+  t.quantization_deg = 1e-4;
+  t.angle_random_walk_dps_rthz = 0.005;
+  t.bias_instability_dps = 0.004;
+  t.rate_random_walk_dps_rts = 5e-5;
+  t.rate_ramp_dps2 = ramp;
+  return t;
+}
+
+/// Taus 20 a decade from 10^lo to 10^hi s.
+std::vector<double> log_taus(int lo, int hi) {
+  std::vector<double> tau;
+  for (int i = 0; i <= 20 * (hi - lo); ++i) tau.push_back(std::pow(10.0, lo + i / 20.0));
+  return tau;
+}
+
+/// The model's exact Allan deviation at each tau.
+std::vector<double> model_curve(const NoiseTerms& terms, const std::vector<double>& tau) {
+  std::vector<double> dev;
+  for (const double t : tau) dev.push_back(gyro::noise_model_adev(terms, t));
+  return dev;
+}
+
 TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
-  NoiseTerms truth;
-  truth.quantization_deg = 1e-4;
-  truth.angle_random_walk_dps_rthz = 0.005;
-  truth.bias_instability_dps = 0.004;
-  truth.rate_random_walk_dps_rts = 5e-5;
-  truth.rate_ramp_dps2 = 1e-7;
-  std::vector<double> tau, dev;
-  for (double lt = -3; lt <= 5.0; lt += 0.05) {
-    tau.push_back(std::pow(10.0, lt));
-    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
-  }
+  const NoiseTerms truth = five_terms(1e-7);
+  std::vector<double> tau = log_taus(-3, 5), dev = model_curve(truth, tau);
   // The rate ramp leads the model only above 3.3e5 s, past these taus: the
   // least squares alone must still find it.
   gyro::NoiseFitOptions every_term;
@@ -138,17 +155,8 @@ TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
 TEST(NoiseTerms, ATermThatLeadsAtNoTauIsNotResolvedAndTheRestRefitted) {
   // Setup: the exact curve of four terms and a rate ramp that would lead
   // only above 3.3e7 s, fitted over 1e-3 .. 1e5 s.
-  NoiseTerms truth;
-  truth.quantization_deg = 1e-4;
-  truth.angle_random_walk_dps_rthz = 0.005;
-  truth.bias_instability_dps = 0.004;
-  truth.rate_random_walk_dps_rts = 5e-5;
-  truth.rate_ramp_dps2 = 1e-8;
-  std::vector<double> tau, dev;
-  for (double lt = -3; lt <= 5.0; lt += 0.05) {
-    tau.push_back(std::pow(10.0, lt));
-    dev.push_back(gyro::noise_model_adev(truth, tau.back()));
-  }
+  NoiseTerms truth = five_terms(1e-8);
+  std::vector<double> tau = log_taus(-3, 5), dev = model_curve(truth, tau);
   // Act: the default fit.
   auto fit = gyro::fit_noise_terms(tau, dev, {});
   ASSERT_TRUE(fit) << fit.error().message;
@@ -173,9 +181,8 @@ TEST(NoiseTerms, ATermThatLeadsAtNoTauIsNotResolvedAndTheRestRefitted) {
   // A ramp of 1e-7 deg/s^2, which leads above 3.3e5 s, over taus to 1e7 s:
   // it is kept.
   truth.rate_ramp_dps2 = 1e-7;
-  for (double lt = 5.05; lt <= 7.0; lt += 0.05) tau.push_back(std::pow(10.0, lt));
-  dev.resize(tau.size());
-  for (std::size_t i = 0; i < tau.size(); ++i) dev[i] = gyro::noise_model_adev(truth, tau[i]);
+  tau = log_taus(-3, 7);
+  dev = model_curve(truth, tau);
   fit = gyro::fit_noise_terms(tau, dev, {});
   ASSERT_TRUE(fit) << fit.error().message;
   EXPECT_TRUE(fit->resolved[ramp]);
