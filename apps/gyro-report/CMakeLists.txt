@@ -19,6 +19,7 @@ add_library(gyro_report_core STATIC
   allan_command.cpp
   allan_fit_window.cpp
   allan_imu.cpp
+  allan_term_text.cpp
   escape.cpp
   html.cpp
   inputs.cpp

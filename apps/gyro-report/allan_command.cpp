@@ -203,17 +203,6 @@ std::string_view noise_name(PowerLawNoise n) {
   return "unknown";
 }
 
-/// Which fitted term a describe() name belongs to.
-NoiseTerm term_of(std::string_view name) {
-  if (name.starts_with("quantization")) return NoiseTerm::quantization;
-  if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density")
-    return NoiseTerm::angle_random_walk;
-  if (name.starts_with("bias_instability")) return NoiseTerm::bias_instability;
-  if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk")
-    return NoiseTerm::rate_random_walk;
-  return NoiseTerm::rate_ramp;
-}
-
 constexpr std::array<std::string_view, 5> kTermKeys{"quantization", "angle_random_walk", "bias_instability",
                                                     "rate_random_walk", "rate_ramp"};
 constexpr std::array<std::string_view, 5> kTermSiUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
@@ -445,19 +434,8 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   if (!r.report.check.reliable) out += "UNRELIABLE: " + r.report.check.reason + "\n";
   out += fmt::format("IEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
                      fit.points_used, fit.reduced_chi2);
-  if (r.accel) return out + accel_terms_text(fit, r.report.check.reliable);
-  for (const LabelledValue& v : describe(fit.terms)) {
-    const auto idx = static_cast<std::size_t>(term_of(v.name));
-    const std::string value = term_value_text(fit, term_of(v.name), v.value, v.unit);
-    const std::string label = fit.resolved[idx] && !r.report.check.reliable
-                                  ? "(unreliable) " + std::string(v.label)
-                                  : std::string(v.label);
-    out += fmt::format("  {:<58} {}\n", label, value);
-    if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
-  }
-  out +=
-      "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
-  return out;
+  return out +
+         axis_terms_text(fit, r.report.check.reliable, r.accel ? accel_term_table() : gyro_term_table());
 }
 
 /// The accel (or, `accel` false, the gyro) columns as allan_imu.h takes them.
@@ -468,62 +446,9 @@ std::vector<AxisFit> accel_axes(const std::vector<ColumnResult>& results, bool a
   return out;
 }
 
-/// Each term's mean over the gyro columns (the axes of an IMU stream; the
-/// accelerometer's have their own, allan_imu.h), in describe()'s order; a
-/// term not resolved on a column counts there as the 0 its fit gives, and
-/// `unresolved_on` names those columns.
-struct MeanTerm {
-  LabelledValue value;
-  std::vector<std::string> unresolved_on;
-};
-
 std::size_t gyro_count(const std::vector<ColumnResult>& results) {
   return static_cast<std::size_t>(
       std::count_if(results.begin(), results.end(), [](const ColumnResult& r) { return !r.accel; }));
-}
-
-std::vector<MeanTerm> mean_over_axes(const std::vector<ColumnResult>& results) {
-  std::vector<MeanTerm> mean;
-  for (const LabelledValue& v : describe(results.front().fit.terms)) mean.push_back({v, {}});
-  for (MeanTerm& m : mean) m.value.value = 0.0;
-  const auto n = static_cast<double>(gyro_count(results));
-  for (const ColumnResult& r : results) {
-    if (r.accel) continue;
-    const auto described = describe(r.fit.terms);
-    for (std::size_t i = 0; i < mean.size(); ++i) {
-      mean[i].value.value += described[i].value / n;
-      if (!r.fit.resolved[static_cast<std::size_t>(term_of(described[i].name))])
-        mean[i].unresolved_on.push_back(r.name);
-    }
-  }
-  return mean;
-}
-
-/// The mean of each term over the axes, after the per-axis tables.
-std::string format_mean_text(const std::vector<ColumnResult>& results) {
-  std::string names;
-  for (const ColumnResult& r : results)
-    if (!r.accel) names += (names.empty() ? "" : ", ") + r.name;
-  std::string out = fmt::format("\nIEEE 952 noise terms, mean over the axes ({}):\n", names);
-  const std::vector<AxisFit> gyro = accel_axes(results, false);
-  out += unreliable_mean_line(gyro);
-  for (const MeanTerm& m : mean_over_axes(results)) {
-    const LabelledValue& v = m.value;
-    const std::string label = mean_takes_unreliable(gyro, term_of(v.name))
-                                  ? "(unreliable) " + std::string(v.label)
-                                  : std::string(v.label);
-    std::string note;
-    if (m.unresolved_on.size() == gyro_count(results)) {
-      note = " (not resolved on any axis)";
-    } else if (!m.unresolved_on.empty()) {
-      std::string on;
-      for (const std::string& n : m.unresolved_on) on += (on.empty() ? "" : ", ") + n;
-      note = fmt::format(" (not resolved on {}: 0 there)", on);
-    }
-    out += fmt::format("  {:<58} {:.6g} {}{}\n", label, v.value, v.unit, note);
-    if (v.name == "rate_ramp_dps2") out += "  in the units users quote:\n";
-  }
-  return out;
 }
 
 /// The die temperature over the record, one line.
@@ -586,20 +511,7 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   array("terms", [](const AllanPoint& q) { return q.terms; });
   array("noise", [](const AllanPoint& q) { return std::string(noise_name(q.noise)); });
   o["curve"] = std::move(curve);
-  const auto described = describe(fit.terms);
-  ordered_json terms = ordered_json::object();
-  ordered_json labelled = ordered_json::array();
-  for (const LabelledValue& v : described) {
-    terms[v.name] = v.value;
-    labelled.push_back({{"name", v.name},
-                        {"label", v.label},
-                        {"value", v.value},
-                        {"unit", v.unit},
-                        {"resolved", fit.resolved[static_cast<std::size_t>(term_of(v.name))]}});
-  }
-  o["noise_terms"] = std::move(terms);
-  o["noise_terms_labelled"] = std::move(labelled);
-  if (r.accel) add_accel_terms_json(fit, o);  // the accelerometer's names and units, in place
+  add_terms_json(fit, r.accel ? accel_term_table() : gyro_term_table(), o);
   ordered_json resolved = ordered_json::object();
   ordered_json not_leading = ordered_json::object();
   ordered_json standard_error = ordered_json::object();
@@ -661,16 +573,15 @@ std::string format_json(const std::vector<std::string>& files, const Pooled& p,
   o["rate_columns"] = std::move(names);
   o["columns"] = std::move(columns);
   if (p.imu && gyro_count(results) > 0) {
-    ordered_json mean = ordered_json::object();
-    for (const MeanTerm& m : mean_over_axes(results)) mean[m.value.name] = m.value.value;
-    o["mean_over_axes"] = std::move(mean);
-    o["mean_over_axes_unreliable_on"] = unreliable_axes_json(accel_axes(results, false));
+    const std::vector<AxisFit> gyro = accel_axes(results, false);
+    o["mean_over_axes"] = mean_terms_json(gyro, gyro_term_table());
+    o["mean_over_axes_unreliable_on"] = unreliable_axes_json(gyro);
   }
   if (const auto accel = accel_axes(results); !accel.empty()) {  // allan_imu.h
     ordered_json list = ordered_json::array();
     for (const AxisFit& a : accel) list.push_back(a.name);
     o["accel_columns"] = std::move(list);
-    o["accel_mean_over_axes"] = accel_mean_json(accel);
+    o["accel_mean_over_axes"] = mean_terms_json(accel, accel_term_table());
     o["accel_mean_over_axes_unreliable_on"] = unreliable_axes_json(accel);
   }
   add_temperature();
@@ -1047,9 +958,11 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
   for (std::size_t k = 0; k < results.size(); ++k) {
     stdout_text += (k ? "\n" : "") + format_text(files, pooled, results[k], opt.confidence);
   }
-  if (pooled.imu && gyro_count(results) > 1) stdout_text += format_mean_text(results);
+  if (pooled.imu && gyro_count(results) > 1)
+    stdout_text += mean_terms_text(accel_axes(results, false), "noise terms", gyro_term_table());
   const std::vector<AxisFit> accel = accel_axes(results);
-  if (accel.size() > 1) stdout_text += accel_mean_text(accel);
+  if (accel.size() > 1)
+    stdout_text += mean_terms_text(accel, "accelerometer noise terms", accel_term_table());
   if (pooled.temperature) stdout_text += format_temperature_text(*pooled.temperature);
   // Kalibr's imu.yaml, before any file is written (a refusal writes none).
   std::string kalibr;
