@@ -19,7 +19,6 @@ endif()
 # target link fmt (FMT_SHARED) whether or not the suite prints with it.
 add_library(gyro_test_pch OBJECT "${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cpp")
 target_link_libraries(gyro_test_pch PRIVATE gyro::gyro GTest::gtest fmt::fmt)
-target_compile_definitions(gyro_test_pch PRIVATE GYRO_FIXTURES_DIR="${GYRO_FIXTURES_DIR}")
 gyro_target_warnings(gyro_test_pch)
 target_precompile_headers(gyro_test_pch PRIVATE
   <gtest/gtest.h> <fmt/format.h> <algorithm> <cmath> <cstdint> <filesystem> <fstream> <map> <optional>
@@ -38,7 +37,6 @@ function(gyro_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE gyro::gyro GTest::gtest_main fmt::fmt ${ARG_LIBS})
-  target_compile_definitions(${name} PRIVATE GYRO_FIXTURES_DIR="${GYRO_FIXTURES_DIR}")
   target_precompile_headers(${name} REUSE_FROM gyro_test_pch)
   gyro_target_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow.*"
@@ -77,6 +75,14 @@ file(GLOB GYRO_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/te
 foreach(src ${GYRO_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   gyro_add_gtest(${name} SOURCES ${src})
+endforeach()
+
+# The suites that read tests/fixtures get its absolute path, and only they:
+# ccache makes path options such as -I relative to CCACHE_BASEDIR, but hashes
+# a -D value as written, so on every suite (and the precompiled header) the
+# path made a checkout at another place miss the cache for every test file.
+foreach(name test_aggregate test_allan test_campaign test_chi_square)
+  target_compile_definitions(${name} PRIVATE GYRO_FIXTURES_DIR="${GYRO_FIXTURES_DIR}")
 endforeach()
 
 foreach(area report firmware rig capture package)
