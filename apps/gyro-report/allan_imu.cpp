@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <vector>
 
-#include "allan_fit_window.h"
 #include "gyro/accel_noise_terms.h"
 
 namespace gyro::report {

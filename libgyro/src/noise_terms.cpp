@@ -109,8 +109,8 @@ double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseF
 
 namespace {
 
-/// One fit of the selected terms (the file comment's least squares), with no
-/// dominance rule.
+/// One fit of the selected terms (the file comment's least squares), without
+/// the leading-term rule.
 Result<NoiseFit> fit_selected_terms(std::span<const double> tau_s, std::span<const double> adev_dps,
                                     std::span<const double> edf, const NoiseFitOptions& options) {
   if (tau_s.size() != adev_dps.size() || (!edf.empty() && edf.size() != tau_s.size()))

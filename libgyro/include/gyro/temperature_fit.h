@@ -20,7 +20,9 @@
 // by the residuals' and the temperatures' autocorrelations,
 // F = 1 + 2 sum_k r_e(k) r_T(k) (k = 1 up to the residuals' first lag of no
 // positive correlation, at most n / 4; F >= 1): the variance of a slope
-// over correlated points. A die that moved by less than min_range_c over the bins says nothing
+// over correlated points.
+//
+// A die that moved by less than min_range_c over the bins says nothing
 // about k (the noise of the bin means is then of the order of k * range): the
 // fit is marked unresolved and k, its se and R^2 are NaN rather than a
 // plausible wrong number.
