@@ -22,6 +22,7 @@
 #include "gyro/allan.h"
 #include "gyro/allan_noise_from_fit.h"
 #include "gyro/log.h"
+#include "gyro/noise_term_names.h"
 #include "gyro/noise_terms.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
@@ -202,11 +203,6 @@ std::string_view noise_name(PowerLawNoise n) {
   }
   return "unknown";
 }
-
-constexpr std::array<std::string_view, 5> kTermKeys{"quantization", "angle_random_walk", "bias_instability",
-                                                    "rate_random_walk", "rate_ramp"};
-constexpr std::array<std::string_view, 5> kTermSiUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
-                                                       "deg/s^2"};
 
 /// What the split notes say, with our file boundaries told apart.
 struct SplitSummary {
@@ -517,11 +513,12 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   ordered_json standard_error = ordered_json::object();
   ordered_json units = ordered_json::object();
   for (std::size_t i = 0; i < 5; ++i) {
-    const std::string key(kTermKeys[i]);
+    const auto term = static_cast<NoiseTerm>(i);
+    const std::string key(noise_term_key(term));
     resolved[key] = static_cast<bool>(fit.resolved[i]);
     not_leading[key] = static_cast<bool>(fit.not_leading[i]);
     standard_error[key] = fit.standard_error[i];
-    units[key] = r.accel ? accel_term_unit(static_cast<NoiseTerm>(i)) : kTermSiUnits[i];
+    units[key] = r.accel ? accel_term_unit(term) : noise_term_unit(term);
   }
   o["fit"] = {{"resolved", std::move(resolved)},
               {"not_leading", std::move(not_leading)},

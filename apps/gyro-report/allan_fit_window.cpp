@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "gyro/noise_term_names.h"
 #include "gyro/stream_filter.h"
 
 namespace gyro::report {
@@ -135,11 +136,11 @@ std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, s
 
 std::string standard_errors_text(const NoiseFit& fit) {
   constexpr std::array<const char*, 5> kName{"Q", "N", "B", "K", "R"};
-  constexpr std::array<const char*, 5> kUnit{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)", "deg/s^2"};
   std::string s;
   for (std::size_t i = 0; i < 5; ++i) {
     if (!fit.resolved[i]) continue;
-    s += fmt::format("{}{} +- {:.2g} {}", s.empty() ? "" : ", ", kName[i], fit.standard_error[i], kUnit[i]);
+    s += fmt::format("{}{} +- {:.2g} {}", s.empty() ? "" : ", ", kName[i], fit.standard_error[i],
+                     noise_term_unit(static_cast<NoiseTerm>(i)));
   }
   return "fit: standard errors: " + (s.empty() ? std::string("none (no term resolved)") : s);
 }

@@ -6,13 +6,14 @@
 #include <algorithm>
 
 #include "allan_fit_window.h"
+#include "gyro/noise_term_names.h"
 
 namespace gyro::report {
 namespace {
 
 std::vector<TermValue> describe_gyro(const NoiseTerms& terms) {
   std::vector<TermValue> out;
-  for (const LabelledValue& v : describe(terms)) out.push_back({v, gyro_term_of(v.name)});
+  for (const LabelledValue& v : describe(terms)) out.push_back({v, noise_term_of(v.name)});
   return out;
 }
 
@@ -30,16 +31,6 @@ const TermTable& accel_term_table() noexcept {
   static const TermTable table{&describe_accel, "accel_ramp_g_per_s",
                                "  in the units users quote (g0 = 9.80665 m/s^2):\n"};
   return table;
-}
-
-NoiseTerm gyro_term_of(std::string_view name) noexcept {
-  if (name.starts_with("quantization")) return NoiseTerm::quantization;
-  if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density")
-    return NoiseTerm::angle_random_walk;
-  if (name.starts_with("bias_instability")) return NoiseTerm::bias_instability;
-  if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk")
-    return NoiseTerm::rate_random_walk;
-  return NoiseTerm::rate_ramp;
 }
 
 std::string axis_terms_text(const NoiseFit& fit, bool reliable, const TermTable& table) {

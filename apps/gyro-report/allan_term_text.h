@@ -42,9 +42,6 @@ struct TermTable {
 /// The accelerometer's: gyro::describe_accel() (g units).
 [[nodiscard]] const TermTable& accel_term_table() noexcept;
 
-/// Which fitted term a gyro::describe() name belongs to.
-[[nodiscard]] NoiseTerm gyro_term_of(std::string_view name) noexcept;
-
 /// The term lines of one column (after the "IEEE 952 noise terms fitted
 /// ..." line), each ending in '\n': an unresolved term says why
 /// (term_value_text), and with `reliable` false each resolved term's label

@@ -17,15 +17,11 @@
 #include "convert.h"
 #include "gyro/allan.h"
 #include "gyro/allan_noise_from_fit.h"
+#include "gyro/noise_term_names.h"
 #include "gyro/noise_terms.h"
 
 namespace gyrodrift {
 namespace {
-
-constexpr std::array<std::string_view, 5> kTermKeys{"quantization", "angle_random_walk", "bias_instability",
-                                                    "rate_random_walk", "rate_ramp"};
-constexpr std::array<std::string_view, 5> kTermSiUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
-                                                       "deg/s^2"};
 
 std::string_view noise_name(gyro::PowerLawNoise n) {
   switch (n) {
@@ -216,8 +212,8 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
     for (py::handle h : fit_terms) {
       const std::string name = py::str(h);
       bool found = false;
-      for (std::size_t i = 0; i < kTermKeys.size(); ++i) {
-        if (kTermKeys[i] == name) {
+      for (std::size_t i = 0; i < opt.fit.size(); ++i) {
+        if (gyro::noise_term_key(static_cast<gyro::NoiseTerm>(i)) == name) {
           opt.fit[i] = true;
           found = true;
         }
@@ -232,13 +228,6 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
                                    edf ? edf->span() : std::span<const double>(no_edf), opt);
   if (!fit) raise(fit.error());
   const auto described = gyro::describe(fit->terms);
-  auto term_of = [](std::string_view name) -> std::size_t {
-    if (name.starts_with("quantization")) return 0;
-    if (name.starts_with("angle_random_walk") || name == "gyroscope_noise_density") return 1;
-    if (name.starts_with("bias_instability")) return 2;
-    if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk") return 3;
-    return 4;
-  };
   py::dict values;
   py::list labelled;
   for (const gyro::LabelledValue& v : described) {
@@ -248,16 +237,17 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
     l["label"] = std::string(v.label);
     l["value"] = v.value;
     l["unit"] = std::string(v.unit);
-    l["resolved"] = static_cast<bool>(fit->resolved[term_of(v.name)]);
+    l["resolved"] = static_cast<bool>(fit->resolved[static_cast<std::size_t>(gyro::noise_term_of(v.name))]);
     labelled.append(l);
   }
   py::dict resolved, not_leading, se, se_units;
   for (std::size_t i = 0; i < 5; ++i) {
-    const py::str key(std::string(kTermKeys[i]));
+    const auto term = static_cast<gyro::NoiseTerm>(i);
+    const py::str key(std::string(gyro::noise_term_key(term)));
     resolved[key] = static_cast<bool>(fit->resolved[i]);
     not_leading[key] = static_cast<bool>(fit->not_leading[i]);
     se[key] = fit->standard_error[i];
-    se_units[key] = std::string(kTermSiUnits[i]);
+    se_units[key] = std::string(gyro::noise_term_unit(term));
   }
   py::dict fd;
   fd["resolved"] = resolved;

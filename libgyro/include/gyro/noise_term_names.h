@@ -1,0 +1,29 @@
+// gyro/noise_term_names.h: the names programs give the five IEEE 952 terms
+// of gyro/noise_terms.h: each term's stable key (the JSON's "resolved",
+// "standard_error" members), its unit in that header's deg and s units, and
+// the term a describe() name belongs to. The accelerometer's units are in
+// gyro/accel_noise_terms.h.
+//
+//   for (int i = 0; i < 5; ++i) json["resolved"][noise_term_key(NoiseTerm(i))] = fit.resolved[i];
+//   for (const LabelledValue& v : describe(terms)) use(noise_term_of(v.name));
+#pragma once
+
+#include <string_view>
+
+#include "gyro/noise_terms.h"
+
+namespace gyro {
+
+/// "quantization", "angle_random_walk", "bias_instability",
+/// "rate_random_walk" or "rate_ramp".
+[[nodiscard]] std::string_view noise_term_key(NoiseTerm term) noexcept;
+
+/// The term's unit here: "deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)"
+/// or "deg/s^2".
+[[nodiscard]] std::string_view noise_term_unit(NoiseTerm term) noexcept;
+
+/// The term a describe() name belongs to (its unit variants and Kalibr
+/// names included); rate_ramp for a name that is none of the others.
+[[nodiscard]] NoiseTerm noise_term_of(std::string_view describe_name) noexcept;
+
+}  // namespace gyro
