@@ -422,7 +422,8 @@ std::string format_text(const std::vector<std::string>& files, const Pooled& p, 
   }
   // What the fit used and how well it holds, before the terms (their
   // block stays one line per term).
-  out += "\n" + fit_window_text(r.report) + "\n" + standard_errors_text(fit) + "\n";
+  out += "\n" + fit_window_text(r.report) + "\n" +
+         standard_errors_text(fit, r.accel ? accel_term_unit : noise_term_unit) + "\n";
   if (r.noise_from_fit)
     out +=
         "fit: the noise column is the fitted term that dominates each tau (outside the fitted taus, the "

@@ -134,13 +134,13 @@ std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, s
   return fmt::format("not resolved (0 {}: below what the data can see)", unit);
 }
 
-std::string standard_errors_text(const NoiseFit& fit) {
+std::string standard_errors_text(const NoiseFit& fit, std::string_view (*unit)(NoiseTerm)) {
   constexpr std::array<const char*, 5> kName{"Q", "N", "B", "K", "R"};
   std::string s;
   for (std::size_t i = 0; i < 5; ++i) {
     if (!fit.resolved[i]) continue;
     s += fmt::format("{}{} +- {:.2g} {}", s.empty() ? "" : ", ", kName[i], fit.standard_error[i],
-                     noise_term_unit(static_cast<NoiseTerm>(i)));
+                     unit(static_cast<NoiseTerm>(i)));
   }
   return "fit: standard errors: " + (s.empty() ? std::string("none (no term resolved)") : s);
 }

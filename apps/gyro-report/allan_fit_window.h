@@ -102,9 +102,10 @@ std::string unreliable_warning(const FitReport& r);
 /// enough, the text naming the default lead_min_edf).
 std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, std::string_view unit);
 
-/// One line (no newline): each resolved term's standard error in deg/s
-/// units ("standard errors: N +- 7.5e-05 deg/s/sqrt(Hz), ...").
-std::string standard_errors_text(const NoiseFit& fit);
+/// One line (no newline): each resolved term's standard error in the
+/// column's units, `unit` (noise_term_unit for a gyro, accel_term_unit for
+/// an accelerometer): "standard errors: N +- 7.5e-05 deg/s/sqrt(Hz), ...".
+std::string standard_errors_text(const NoiseFit& fit, std::string_view (*unit)(NoiseTerm));
 
 /// The members added to the JSON's "fit": tau_min_s, tau_max_s,
 /// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s,

@@ -191,6 +191,9 @@ def case_accel_terms():
              rel=1e-5)
         for words in ("m/s/sqrt(h)", "bias instability B", "acceleration random walk K", "m/s^3/sqrt(Hz)"):
             check(words in block, f"{a}: no {words!r} in its block")
+        # Its standard errors in the column's own units, as the JSON's.
+        se = next(li for li in block.splitlines() if li.startswith("fit: standard errors:"))
+        check("N +- " in se and " g/sqrt(Hz)" in se and "deg" not in se, f"{a}: standard errors {se!r}")
     check("IEEE 952 accelerometer noise terms, mean over the axes (ax_g, ay_g, az_g):" in out, "no accel mean")
     check("IEEE 952 noise terms, mean over the axes (gx_dps, gy_dps, gz_dps):" in out, "no gyro mean")
 
