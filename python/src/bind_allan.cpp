@@ -282,7 +282,7 @@ py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s,
                     std::string(kKeys[i]) + ")");
     v[i] = py::cast<double>(terms[key]);
   }
-  const gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4]};
+  const gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4], {}};
   DoubleArray tau(curve_in["tau_s"], "curve['tau_s']");
   DoubleArray m(curve_in["m"], "curve['m']");
   DoubleArray adev(curve_in["adev_dps"], "curve['adev_dps']");

@@ -55,13 +55,28 @@
 
 namespace gyro {
 
-/// The five IEEE 952 terms, in deg and s units (see the file comment).
+/// A first-order Gauss-Markov bias (the bias instability of
+/// gyro/sensor_noise.h): stationary sd and correlation time, beyond IEEE
+/// 952. Its Allan variance is
+///   (2 sd^2 T / tau) (1 - (T / (2 tau)) (3 - 4 e^{-tau/T} + e^{-2 tau/T})),
+/// a bump that rises as a rate random walk of K^2 = 2 sd^2 / T below T and
+/// falls as a white noise of N^2 = 2 sd^2 T above it, peaking at 0.62 sd
+/// near tau = 1.89 T. Gaussian, so the prediction's closed form takes it
+/// exactly (Cov(g(s), g(u)) = sd^2 e^{-|s-u|/T}).
+struct GaussMarkovBias {
+  double sd_dps = 0;  ///< stationary standard deviation, deg/s (0: none)
+  double tau_s = 0;   ///< correlation time, s (> 0 when sd_dps > 0)
+};
+
+/// The five IEEE 952 terms, in deg and s units (see the file comment), and
+/// a Gauss-Markov bias beside them.
 struct NoiseTerms {
   double quantization_deg = 0;            ///< Q, deg
   double angle_random_walk_dps_rthz = 0;  ///< N, deg/s/sqrt(Hz) (= deg/sqrt(s))
   double bias_instability_dps = 0;        ///< B, deg/s
   double rate_random_walk_dps_rts = 0;    ///< K, deg/s/sqrt(s) (= deg/s^2/sqrt(Hz))
   double rate_ramp_dps2 = 0;              ///< R, deg/s^2
+  GaussMarkovBias gauss_markov;           ///< a correlated bias (none by default)
 };
 
 /// Index of each term in arrays of five (fit masks, standard errors).

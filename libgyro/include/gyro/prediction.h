@@ -83,15 +83,6 @@ struct DriftProtocol {
   double dlpf_bandwidth_hz = 0.0;
 };
 
-/// A first-order Gauss-Markov bias (the bias instability of
-/// gyro/sensor_noise.h): stationary sd and correlation time. Gaussian, so
-/// the closed form takes it exactly (Cov(g(s), g(u)) = sd^2 e^{-|s-u|/tau};
-/// the calibration average is taken as continuous over the wait).
-struct GaussMarkovBias {
-  double sd_dps = 0;  ///< stationary standard deviation, deg/s (0: none)
-  double tau_s = 0;   ///< correlation time, s (> 0 when sd_dps > 0)
-};
-
 /// The closed form's inputs that describe a sensor configuration exactly
 /// (up to quantisation and the discrete calibration samples).
 struct ClosedFormInputs {
