@@ -1,15 +1,15 @@
 #!/usr/bin/python3
-"""The bias instability and rate random walk that `gyro-report allan` fits
-to the rig's sensor model, with and without the rule that a term must lead
-the model where the curve is known (docs/allan.md, section 3). Write-up:
+"""The bias instability, rate random walk and Gauss-Markov bias that
+`gyro-report allan` fits to the rig's sensor model, by default and with the
+IEEE 952 terms alone (docs/allan.md, section 3). Write-up:
 bench/noise_fit.md.
 
 For each run: tests/report's make_recording writes the default model
 (white 0.005 deg/s/sqrt(Hz), a Gauss-Markov bias of sd 0.004 deg/s over
 30 s, K 5e-5) behind a DLPF setting, with a '# dlpf_cfg' line; allan --json
 reads it as a user would; the Python module then refits allan's curve with
-leading_terms_only off and on. Prints one line per run (B and K, '-' where
-not resolved) and the range of B per group.
+the IEEE terms alone and with every term (the default). Prints one line per
+run ('-' where not resolved) and the ranges per group.
 
 Usage: bench/noise_fit_sweep.py [BUILD_DIR] [--long]
   BUILD_DIR  default build/dev (needs report_make_recording, gyro-report
@@ -49,13 +49,20 @@ def curve(cfg, tau0, seconds, seed):
     return json.loads(r.stdout)
 
 
-def terms(doc, leading):
+IEEE = ["quantization", "angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp"]
+
+
+def terms(doc, gauss_markov):
+    """B, K, and the Gauss-Markov sd and T (None where not resolved) of the
+    default fit, or of the IEEE terms alone."""
     flt = doc["fit"]["filter"]
     t = gyrodrift.noise_terms(doc["curve"], bandwidth_hz=flt["bandwidth_hz"] if flt else 0.0,
-                              tau0_s=doc["tau0_s"], leading_terms_only=leading)
+                              tau0_s=doc["tau0_s"], fit=IEEE + ["gauss_markov"] if gauss_markov else IEEE)
     r, v = t["fit"]["resolved"], t["noise_terms"]
+    gm = r["gauss_markov"]
     return (v["bias_instability_dps"] if r["bias_instability"] else None,
-            v["rate_random_walk_dps_per_sqrt_s"] if r["rate_random_walk"] else None)
+            v["rate_random_walk_dps_per_sqrt_s"] if r["rate_random_walk"] else None,
+            v["gauss_markov_sd_dps"] if gm else None, v["gauss_markov_tau_s"] if gm else None)
 
 
 def recorded(job):
@@ -70,26 +77,29 @@ if "--long" in sys.argv:
     jobs += [(2, 0.005, 3600, 23), (2, 0.002, 3600, 24), (7, 0.001, 1800, 25), (0, 0.001, 1800, 26)]
 
 
-def show(x):
-    return "   -   " if x is None else f"{x:.5f}"
+def show(x, f="{:.5f}"):
+    return "   -   " if x is None else f.format(x)
 
 
 groups = {}
-print("DLPF_CFG tau0_s seconds seed | B, K without the rule | B, K with it")
+print("DLPF_CFG tau0_s seconds seed | IEEE terms: B, K | default: B, K, Gauss-Markov sd, T")
 # The recordings and allan on two threads; the refits on this one (the
 # module's calls hold the interpreter's lock).
 with cf.ThreadPoolExecutor(2) as ex:
     for (cfg, tau0, s, seed), doc in ex.map(recorded, jobs):
-        off, on = terms(doc, False), terms(doc, True)
-        print(f"{cfg} {tau0:5} {s:>4} {seed:>2} | {show(off[0])} {show(off[1])} | {show(on[0])} {show(on[1])}",
-              flush=True)
-        g = groups.setdefault((cfg, s), {"off": [], "on": [], "runs": 0})
+        ieee, full = terms(doc, False), terms(doc, True)
+        print(f"{cfg} {tau0:5} {s:>4} {seed:>2} | {show(ieee[0])} {show(ieee[1])} | {show(full[0])} "
+              f"{show(full[1])} {show(full[2])} {show(full[3], '{:.1f}')}", flush=True)
+        g = groups.setdefault((cfg, s), {"b_ieee": [], "k_ieee": [], "b": [], "k": [], "sd": [], "t": [],
+                                         "runs": 0})
         g["runs"] += 1
-        for key, b in (("off", off[0]), ("on", on[0])):
-            if b is not None:
-                g[key].append(b)
-print("\nDLPF_CFG seconds runs | B resolved without the rule (range) | with it")
+        for key, x in zip(("b_ieee", "k_ieee", "b", "k", "sd", "t"), ieee + full):
+            if x is not None:
+                g[key].append(x)
+print("\nDLPF_CFG seconds runs | IEEE terms: B resolved (range), K (range) | default: B, K, sd, T")
 for (cfg, s), g in sorted(groups.items(), key=lambda kv: (kv[0][1], kv[0][0])):
-    rng = lambda v: f"{len(v)} ({min(v):.5f}-{max(v):.5f})" if v else "0"  # noqa: E731
-    print(f"{cfg} {s:>4} {g['runs']} | {rng(g['off'])} | {rng(g['on'])}")
+    def rng(v, f="{:.5f}"):
+        return f"{len(v)} ({f.format(min(v))}-{f.format(max(v))})" if v else "0"
+    print(f"{cfg} {s:>4} {g['runs']} | {rng(g['b_ieee'])} {rng(g['k_ieee'], '{:.1e}')} | {rng(g['b'])} "
+          f"{rng(g['k'], '{:.1e}')} {rng(g['sd'])} {rng(g['t'], '{:.0f}')}")
 os.rmdir(TMP)

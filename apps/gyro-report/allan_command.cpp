@@ -513,7 +513,7 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
   ordered_json not_leading = ordered_json::object();
   ordered_json standard_error = ordered_json::object();
   ordered_json units = ordered_json::object();
-  for (std::size_t i = 0; i < 5; ++i) {
+  for (std::size_t i = 0; i < kNoiseTermCount; ++i) {
     const auto term = static_cast<NoiseTerm>(i);
     const std::string key(noise_term_key(term));
     resolved[key] = static_cast<bool>(fit.resolved[i]);
@@ -526,7 +526,8 @@ void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
               {"standard_error", std::move(standard_error)},
               {"standard_error_units", std::move(units)},
               {"reduced_chi2", fit.reduced_chi2},
-              {"points_used", fit.points_used}};
+              {"points_used", fit.points_used},
+              {"gauss_markov", gauss_markov_fit_json(fit)}};
   o["fit"].update(fit_report_json(r.report));
 }
 
@@ -640,13 +641,14 @@ Plot allan_plot(const std::vector<ColumnResult>& results, double confidence) {
   plot.series.push_back(std::move(data));
   if (!model.x.empty()) plot.series.push_back(std::move(model));
   // Short legend names (the legend box is narrow); the caption and docs spell them out.
-  constexpr std::array<std::string_view, 5> kNames{"Q", "ARW N", "BI B", "RRW K", "ramp R"};
+  constexpr std::array<std::string_view, kNoiseTermCount> kNames{"Q",     "ARW N",  "BI B",
+                                                                 "RRW K", "ramp R", "GM bias"};
   // Term lines are clipped to a decade below the data so the axis stays on the data.
   double lowest = std::numeric_limits<double>::infinity();
   for (const AllanPoint& p : c.points) {
     if (p.adev_dps > 0.0) lowest = std::min(lowest, p.adev_dps);
   }
-  for (std::size_t k = 0; k < 5; ++k) {
+  for (std::size_t k = 0; k < kNoiseTermCount; ++k) {
     if (!fit.resolved[k]) continue;
     Series s;
     s.label = std::string(kNames[k]);
@@ -679,7 +681,7 @@ struct AllanArgs {
   std::string taus = "decade20", json_path, plot_path;
   double gap_factor = 1.5, confidence = AllanOptions{}.confidence;
   bool quiet = false;
-  std::string fit_terms = "q,arw,bi,rrw,ramp";
+  std::string fit_terms = "q,arw,bi,rrw,ramp,gm";
   double fit_tau_min_s = 0.0, fit_tau_max_s = std::numeric_limits<double>::infinity();
   std::string edf_noise = "auto";
   /// Another logger's recording: given, any of these reads every file as one
@@ -755,14 +757,14 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
     return usage(fmt::format("--taus: '{}' is not decade20, decadeK, octave or all", taus));
   }
   NoiseFitOptions fit_opt;
-  fit_opt.fit = {false, false, false, false, false};
+  fit_opt.fit = {};
   fit_opt.tau_min_s = fit_tau_min_s;
   fit_opt.tau_max_s = fit_tau_max_s;
   for (const std::string_view item : apps::split_comma_list(fit_terms)) {
-    constexpr std::array<std::string_view, 5> kShort{"q", "arw", "bi", "rrw", "ramp"};
+    constexpr std::array<std::string_view, kNoiseTermCount> kShort{"q", "arw", "bi", "rrw", "ramp", "gm"};
     const auto it = std::find(kShort.begin(), kShort.end(), item);
     if (it == kShort.end())
-      return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp", item));
+      return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp, gm", item));
     fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
   }
   if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
@@ -1038,8 +1040,8 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   app.add_option(
          "--fit", fit_terms,
          "terms to fit, comma-separated: q (quantisation), arw (angle random walk), bi (bias instability), "
-         "rrw (rate random walk), ramp (rate ramp)")
-      ->default_val("q,arw,bi,rrw,ramp");
+         "rrw (rate random walk), ramp (rate ramp), gm (a Gauss-Markov bias: its sd and correlation time)")
+      ->default_val("q,arw,bi,rrw,ramp,gm");
   app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);

@@ -127,6 +127,8 @@ std::string unreliable_warning(const FitReport& r) {
 std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, std::string_view unit) {
   const auto i = static_cast<std::size_t>(term);
   if (fit.resolved[i]) return fmt::format("{:.6g} {}", value, unit);
+  if (term == NoiseTerm::gauss_markov && !fit.gauss_markov_left_out.empty())
+    return fmt::format("not resolved (0 {}: {})", unit, fit.gauss_markov_left_out);
   if (fit.not_leading[i])
     return fmt::format(
         "not resolved (0 {}: it leads the model at no tau with {:g} or more degrees of freedom)", unit,
@@ -135,14 +137,19 @@ std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, s
 }
 
 std::string standard_errors_text(const NoiseFit& fit, std::string_view (*unit)(NoiseTerm)) {
-  constexpr std::array<const char*, 5> kName{"Q", "N", "B", "K", "R"};
+  constexpr std::array<const char*, kNoiseTermCount> kName{"Q", "N", "B", "K", "R", "Gauss-Markov sd"};
   std::string s;
-  for (std::size_t i = 0; i < 5; ++i) {
+  for (std::size_t i = 0; i < kNoiseTermCount; ++i) {
     if (!fit.resolved[i]) continue;
     s += fmt::format("{}{} +- {:.2g} {}", s.empty() ? "" : ", ", kName[i], fit.standard_error[i],
                      unit(static_cast<NoiseTerm>(i)));
   }
   return "fit: standard errors: " + (s.empty() ? std::string("none (no term resolved)") : s);
+}
+
+nlohmann::ordered_json gauss_markov_fit_json(const NoiseFit& fit) {
+  return {{"left_out", fit.gauss_markov_left_out.empty() ? nlohmann::ordered_json(nullptr)
+                                                         : nlohmann::ordered_json(fit.gauss_markov_left_out)}};
 }
 
 nlohmann::ordered_json fit_report_json(const FitReport& r) {

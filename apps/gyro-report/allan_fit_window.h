@@ -99,13 +99,18 @@ std::string unreliable_warning(const FitReport& r);
 /// The value column of one term's line (no newline): "7.5e-05 deg/s" when
 /// resolved, else "not resolved (0 UNIT: ...)" saying why (at the bound 0,
 /// or, NoiseFit::not_leading, leading the model at no tau known well
-/// enough, the text naming the default lead_min_edf).
+/// enough, the text naming the default lead_min_edf, or the Gauss-Markov
+/// bias's NoiseFit::gauss_markov_left_out).
 std::string term_value_text(const NoiseFit& fit, NoiseTerm term, double value, std::string_view unit);
 
 /// One line (no newline): each resolved term's standard error in the
 /// column's units, `unit` (noise_term_unit for a gyro, accel_term_unit for
 /// an accelerometer): "standard errors: N +- 7.5e-05 deg/s/sqrt(Hz), ...".
 std::string standard_errors_text(const NoiseFit& fit, std::string_view (*unit)(NoiseTerm));
+
+/// The JSON's "fit"."gauss_markov": left_out (NoiseFit::gauss_markov_left_out,
+/// or null).
+nlohmann::ordered_json gauss_markov_fit_json(const NoiseFit& fit);
 
 /// The members added to the JSON's "fit": tau_min_s, tau_max_s,
 /// taus_below_filter_bend, filter (null or bandwidth_hz, bend_tau_s,

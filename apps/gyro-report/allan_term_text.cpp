@@ -18,17 +18,18 @@ std::vector<TermValue> describe_gyro(const NoiseTerms& terms) {
 }
 
 constexpr std::string_view kFloorNote =
-    "  (bias instability is the curve's flat floor, not a random walk; Kalibr has no bias instability)\n";
+    "  (bias instability is the curve's flat floor, not a random walk; a Gauss-Markov bias is the bump of a "
+    "bias\n   that wanders over its correlation time T; Kalibr has neither)\n";
 
 }  // namespace
 
 const TermTable& gyro_term_table() noexcept {
-  static const TermTable table{&describe_gyro, "rate_ramp_dps2", "  in the units users quote:\n"};
+  static const TermTable table{&describe_gyro, "gauss_markov_tau_s", "  in the units users quote:\n"};
   return table;
 }
 
 const TermTable& accel_term_table() noexcept {
-  static const TermTable table{&describe_accel, "accel_ramp_g_per_s",
+  static const TermTable table{&describe_accel, "gauss_markov_tau_s",
                                "  in the units users quote (g0 = 9.80665 m/s^2):\n"};
   return table;
 }

@@ -13,6 +13,7 @@ AccelTermsUserUnits accel_user_units(const NoiseTerms& t) noexcept {
   u.velocity_random_walk_ug_per_sqrt_hz = n * 1e6;
   u.bias_instability_ug = b * 1e6;
   u.bias_instability_m_per_s2 = b * kStandardGravity;
+  u.gauss_markov_sd_ug = t.gauss_markov.sd_dps * 1e6;
   u.accel_random_walk_m_per_s3_per_sqrt_hz = k * kStandardGravity;
   u.kalibr_accelerometer_noise_density = n * kStandardGravity;
   u.kalibr_accelerometer_random_walk = k * kStandardGravity;
@@ -31,6 +32,8 @@ std::string_view accel_term_unit(NoiseTerm term) noexcept {
       return "g/sqrt(s)";
     case NoiseTerm::rate_ramp:
       return "g/s";
+    case NoiseTerm::gauss_markov:
+      return "g";
   }
   return "";
 }
@@ -50,6 +53,11 @@ std::vector<TermValue> describe_accel(const NoiseTerms& t) {
         t.rate_random_walk_dps_rts, "g/sqrt(s)"},
        T::rate_random_walk},
       {{"accel_ramp_g_per_s", "acceleration ramp R", t.rate_ramp_dps2, "g/s"}, T::rate_ramp},
+      {{"gauss_markov_sd_g", "Gauss-Markov bias sd (a correlated bias, beyond IEEE 952)", t.gauss_markov.sd_dps,
+        "g"},
+       T::gauss_markov},
+      {{"gauss_markov_tau_s", "Gauss-Markov bias correlation time T", t.gauss_markov.tau_s, "s"},
+       T::gauss_markov},
       {{"velocity_random_walk_m_per_s_per_sqrt_h", "velocity random walk N",
         u.velocity_random_walk_m_per_s_per_sqrt_h, "m/s/sqrt(h)"},
        T::angle_random_walk},
@@ -59,6 +67,7 @@ std::vector<TermValue> describe_accel(const NoiseTerms& t) {
       {{"bias_instability_ug", "bias instability B", u.bias_instability_ug, "ug"}, T::bias_instability},
       {{"bias_instability_m_per_s2", "bias instability B", u.bias_instability_m_per_s2, "m/s^2"},
        T::bias_instability},
+      {{"gauss_markov_sd_ug", "Gauss-Markov bias sd", u.gauss_markov_sd_ug, "ug"}, T::gauss_markov},
       {{"accel_random_walk_m_per_s3_per_sqrt_hz", "acceleration random walk K",
         u.accel_random_walk_m_per_s3_per_sqrt_hz, "m/s^3/sqrt(Hz) (= m/s^2/sqrt(s))"},
        T::rate_random_walk},

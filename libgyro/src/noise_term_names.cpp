@@ -8,10 +8,10 @@
 namespace gyro {
 namespace {
 
-constexpr std::array<std::string_view, 5> kKeys{"quantization", "angle_random_walk", "bias_instability",
-                                                "rate_random_walk", "rate_ramp"};
-constexpr std::array<std::string_view, 5> kUnits{"deg", "deg/s/sqrt(Hz)", "deg/s", "deg/s/sqrt(s)",
-                                                 "deg/s^2"};
+constexpr std::array<std::string_view, kNoiseTermCount> kKeys{
+    "quantization", "angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp", "gauss_markov"};
+constexpr std::array<std::string_view, kNoiseTermCount> kUnits{"deg",           "deg/s/sqrt(Hz)", "deg/s",
+                                                               "deg/s/sqrt(s)", "deg/s^2",        "deg/s"};
 
 }  // namespace
 
@@ -26,6 +26,7 @@ NoiseTerm noise_term_of(std::string_view name) noexcept {
   if (name.starts_with("bias_instability")) return NoiseTerm::bias_instability;
   if (name.starts_with("rate_random_walk") || name == "gyroscope_random_walk")
     return NoiseTerm::rate_random_walk;
+  if (name.starts_with("gauss_markov")) return NoiseTerm::gauss_markov;
   return NoiseTerm::rate_ramp;
 }
 

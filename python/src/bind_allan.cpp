@@ -208,7 +208,7 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
           ": both must be > 0 (tau0_s: the samples' period, or allan()'s whole result that holds it)");
   }
   if (!fit_terms.is_none()) {
-    opt.fit = {false, false, false, false, false};
+    opt.fit = {};
     for (py::handle h : fit_terms) {
       const std::string name = py::str(h);
       bool found = false;
@@ -221,7 +221,8 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
       if (!found)
         raise_invalid(
             "fit: '" + name +
-            "' is not quantization, angle_random_walk, bias_instability, rate_random_walk or rate_ramp");
+            "' is not quantization, angle_random_walk, bias_instability, rate_random_walk, rate_ramp or "
+            "gauss_markov");
     }
   }
   auto fit = gyro::fit_noise_terms(tau.span(), adev.span(),
@@ -241,7 +242,7 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
     labelled.append(l);
   }
   py::dict resolved, not_leading, se, se_units;
-  for (std::size_t i = 0; i < 5; ++i) {
+  for (std::size_t i = 0; i < gyro::kNoiseTermCount; ++i) {
     const auto term = static_cast<gyro::NoiseTerm>(i);
     const py::str key(std::string(gyro::noise_term_key(term)));
     resolved[key] = static_cast<bool>(fit->resolved[i]);
@@ -256,6 +257,10 @@ py::dict noise_terms(py::object curve_obj, py::object fit_terms, double tau_min_
   fd["standard_error_units"] = se_units;
   fd["reduced_chi2"] = fit->reduced_chi2;
   fd["points_used"] = fit->points_used;
+  py::dict gm;
+  gm["left_out"] = fit->gauss_markov_left_out.empty() ? py::object(py::none())
+                                                      : py::object(py::str(fit->gauss_markov_left_out));
+  fd["gauss_markov"] = gm;
   py::dict d;
   d["noise_terms"] = values;
   d["noise_terms_labelled"] = labelled;
@@ -282,7 +287,11 @@ py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s,
                     std::string(kKeys[i]) + ")");
     v[i] = py::cast<double>(terms[key]);
   }
-  const gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4], {}};
+  gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4], {}};
+  // Optional: a fit from before the Gauss-Markov term has none.
+  if (terms.contains("gauss_markov_sd_dps") && terms.contains("gauss_markov_tau_s"))
+    t.gauss_markov = {py::cast<double>(terms["gauss_markov_sd_dps"]),
+                      py::cast<double>(terms["gauss_markov_tau_s"])};
   DoubleArray tau(curve_in["tau_s"], "curve['tau_s']");
   DoubleArray m(curve_in["m"], "curve['m']");
   DoubleArray adev(curve_in["adev_dps"], "curve['adev_dps']");
@@ -407,8 +416,9 @@ Raises InvalidArgument (lengths differ, bad options), TooFewPoints.)") +
 
 ``curve`` is allan()'s result (or its "curve", or a mapping with tau_s,
 adev_dps and optionally edf). Keywords: ``fit``, the terms to fit (default
-all five: quantization, angle_random_walk, bias_instability,
-rate_random_walk, rate_ramp); ``tau_min_s``/``tau_max_s``, the tau window;
+all six: quantization, angle_random_walk, bias_instability,
+rate_random_walk, rate_ramp and gauss_markov, a Gauss-Markov bias whose
+correlation time is scanned over the curve, docs/allan.md); ``tau_min_s``/``tau_max_s``, the tau window;
 ``use_edf``, weight each point by its EDF; ``bandwidth_hz``, the sensor's
 first-order low-pass (e.g. 98 for an MPU6050 at DLPF_CFG 2), which gives
 the white term the shape of the filtered series read every ``tau0_s``
@@ -424,10 +434,12 @@ same names: quantization_deg, angle_random_walk_dps_per_sqrt_hz,
 bias_instability_dps, rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2,
 angle_random_walk_deg_per_sqrt_h, bias_instability_deg_per_h,
 rate_random_walk_deg_per_h_per_sqrt_h, quantization_arcsec,
-rate_ramp_deg_per_h2, gyroscope_noise_density, gyroscope_random_walk),
+rate_ramp_deg_per_h2, gauss_markov_sd_dps, gauss_markov_tau_s,
+gauss_markov_sd_deg_per_h, gyroscope_noise_density, gyroscope_random_walk),
 ``noise_terms_labelled`` (name, label, value, unit, resolved) and ``fit``
 (resolved, not_leading, standard_error, standard_error_units, reduced_chi2,
-points_used). A term the data cannot resolve is 0 with resolved False;
+points_used, gauss_markov: {left_out: why the Gauss-Markov bias was left
+out, or None}). A term the data cannot resolve is 0 with resolved False;
 not_leading True says it was dropped: it leads the model at no fitted tau
 known well enough (the fit is then redone without it).
 

@@ -41,8 +41,10 @@ TEST(AccelNoiseTerms, ZeroStaysZero) {
 }
 
 TEST(AccelNoiseTerms, DescribeNamesUnitsAndTerms) {
-  const auto d = gyro::describe_accel(terms());
-  ASSERT_EQ(d.size(), 12u);
+  gyro::NoiseTerms t = terms();
+  t.gauss_markov = {3e-5, 40.0};
+  const auto d = gyro::describe_accel(t);
+  ASSERT_EQ(d.size(), 15u);
   auto find = [&](std::string_view name) -> const gyro::TermValue* {
     for (const auto& v : d)
       if (v.value.name == name) return &v;
@@ -67,6 +69,9 @@ TEST(AccelNoiseTerms, DescribeNamesUnitsAndTerms) {
            Want{"accelerometer_random_walk", "m/s^3/sqrt(Hz)", 9.80665e-5, gyro::NoiseTerm::rate_random_walk},
            Want{"quantization_g_s", "g s", 2e-6, gyro::NoiseTerm::quantization},
            Want{"accel_ramp_g_per_s", "g/s", 3e-7, gyro::NoiseTerm::rate_ramp},
+           Want{"gauss_markov_sd_g", "g", 3e-5, gyro::NoiseTerm::gauss_markov},
+           Want{"gauss_markov_sd_ug", "ug", 30.0, gyro::NoiseTerm::gauss_markov},
+           Want{"gauss_markov_tau_s", "s", 40.0, gyro::NoiseTerm::gauss_markov},
        }) {
     const gyro::TermValue* v = find(w.name);
     ASSERT_NE(v, nullptr) << w.name;

@@ -185,7 +185,7 @@ TEST(FilterBendSlow, ModelSeriesAtEveryDlpfSettingFitTheirWhiteLevel) {
   }
 }
 
-TEST(FilterBendSlow, AnHourBehindTheFirmwaresFilterResolvesTheBiasInstability) {
+TEST(FilterBendSlow, AnHourBehindTheFirmwaresFilterResolvesTheGaussMarkovBias) {
   // Setup: an hour of the default model behind DLPF_CFG 2 (98 Hz), read
   // every 1 ms, two seeds: long enough that the bias's bump (its Allan
   // deviation peaks at 57 s) is seen at taus of many degrees of freedom.
@@ -200,10 +200,16 @@ TEST(FilterBendSlow, AnHourBehindTheFirmwaresFilterResolvesTheBiasInstability) {
     shaped.white_filter = {bw, 0.001};
     auto fit = gyro::fit_noise_terms(curve->points, shaped);
     ASSERT_TRUE(fit) << fit.error().message;
-    // Check: B is resolved, within a factor of 2 of the model's; N within 5 %.
-    EXPECT_TRUE(fit->resolved[idx(NoiseTerm::bias_instability)]) << "seed " << seed;
-    EXPECT_GE(fit->terms.bias_instability_dps, model.bias_instability_dps / 2) << "seed " << seed;
-    EXPECT_LE(fit->terms.bias_instability_dps, model.bias_instability_dps * 2) << "seed " << seed;
+    // Check: the bump is the model's Gauss-Markov bias (sd within 30 %, T
+    // within a factor of 2), not a flicker floor and a random walk (the
+    // plain IEEE fit gave B ~ 0.5 sd and K 10 times the model's); N within 5 %.
+    const gyro::GaussMarkovBias& gm = fit->terms.gauss_markov;
+    EXPECT_TRUE(fit->resolved[idx(NoiseTerm::gauss_markov)]) << "seed " << seed;
+    EXPECT_NEAR(gm.sd_dps / model.bias_instability_dps, 1.0, 0.3) << "seed " << seed;
+    EXPECT_GE(gm.tau_s, model.bias_tau_s / 2) << "seed " << seed;
+    EXPECT_LE(gm.tau_s, model.bias_tau_s * 2) << "seed " << seed;
+    EXPECT_FALSE(fit->resolved[idx(NoiseTerm::bias_instability)]) << "seed " << seed;
+    EXPECT_LE(fit->terms.rate_random_walk_dps_rts, 2 * model.rate_random_walk_dps_rts) << "seed " << seed;
     EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz /
                     (model.noise_density_dps_rthz * gyro::point_sampled_white_factor(bw, 0.001)),
                 1.0, 0.05)

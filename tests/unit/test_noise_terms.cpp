@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "allan_testdata.h"
+#include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_noise.h"
@@ -149,7 +150,10 @@ TEST(NoiseTerms, RecoversAllFiveTermsFromAnExactModelCurve) {
   EXPECT_NEAR(fit->terms.bias_instability_dps / truth.bias_instability_dps, 1.0, 1e-6);
   EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / truth.rate_random_walk_dps_rts, 1.0, 1e-6);
   EXPECT_NEAR(fit->terms.rate_ramp_dps2 / truth.rate_ramp_dps2, 1.0, 1e-6);
-  for (bool r : fit->resolved) EXPECT_TRUE(r);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_TRUE(fit->resolved[i]) << i;
+  // An exact IEEE curve has no bump: no Gauss-Markov bias is found in it.
+  EXPECT_FALSE(fit->resolved[static_cast<std::size_t>(NoiseTerm::gauss_markov)]);
+  EXPECT_EQ(fit->terms.gauss_markov.sd_dps, 0.0);
 }
 
 TEST(NoiseTerms, ATermThatLeadsAtNoTauIsNotResolvedAndTheRestRefitted) {
@@ -345,6 +349,93 @@ TEST(NoiseTerms, ModelAdevAddsTheTermsInQuadrature) {
   EXPECT_DOUBLE_EQ(k, 1e-4 * std::sqrt(4.0 / 3.0));
   EXPECT_DOUBLE_EQ(gyro::noise_model_adev(t, tau), std::sqrt(n * n + k * k));
   EXPECT_TRUE(std::isnan(gyro::noise_model_adev(t, 0.0)));
+}
+
+TEST(NoiseTerms, TheGaussMarkovBumpIsAFirstOrderFiltersOutput) {
+  // A Gauss-Markov bias of sd s and time T is white noise of density
+  // sqrt(2 s^2 T) through a first-order low-pass of time constant T
+  // (bandwidth 1 / (4 T)): the filtered-white closed form, derived apart
+  // (gyro/filter_bend.h), read every T * 1e-9 s, must give the same curve.
+  NoiseTerms gm;
+  gm.gauss_markov = {0.004, 30.0};
+  const double density2 = 2.0 * 0.004 * 0.004 * 30.0;
+  for (const double tau : {1e-4, 0.03, 1.0, 30.0, 56.7, 300.0, 1e5}) {
+    const double want =
+        std::sqrt(density2 / tau * gyro::sampled_filtered_white_avar_shape(tau, 1.0 / (4.0 * 30.0), 30e-9));
+    EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, tau) / want, 1.0, 1e-4) << tau;
+  }
+  // Its limits: a rate random walk of K^2 = 2 s^2 / T below T, a white
+  // noise of N^2 = 2 s^2 T above it, and a peak of 0.6174 s at 1.893 T.
+  EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1e-3),
+              std::sqrt(2.0 * 0.004 * 0.004 / 30.0 * 1e-3 / 3.0), 1e-6 * 0.004);
+  EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1e6), std::sqrt(density2 / 1e6), 1e-4 * 0.004);
+  EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1.893 * 30.0) / 0.004, 0.6174, 1e-4);
+}
+
+TEST(NoiseTerms, AGaussMarkovBumpIsFittedAsOneNotAsAFloorAndARandomWalk) {
+  // Setup: the exact curve of the rig's white noise and Gauss-Markov bias,
+  // 1e-2 .. 1e4 s.
+  NoiseTerms truth;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.gauss_markov = {0.004, 30.0};
+  const std::vector<double> tau = log_taus(-2, 4), dev = model_curve(truth, tau);
+  // Act: the default fit, and the IEEE terms alone.
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  gyro::NoiseFitOptions ieee;
+  ieee.fit[static_cast<std::size_t>(NoiseTerm::gauss_markov)] = false;
+  auto plain = gyro::fit_noise_terms(tau, dev, {}, ieee);
+  ASSERT_TRUE(plain) << plain.error().message;
+  // Check: the bias's sd and T (T from a grid of 16 per decade refined by a
+  // parabola: within 2 %); no flicker floor, no random walk.
+  const auto gm = static_cast<std::size_t>(NoiseTerm::gauss_markov);
+  EXPECT_TRUE(fit->resolved[gm]);
+  EXPECT_NEAR(fit->terms.gauss_markov.sd_dps / 0.004, 1.0, 0.01);
+  EXPECT_NEAR(fit->terms.gauss_markov.tau_s / 30.0, 1.0, 0.02);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / 0.005, 1.0, 0.01);
+  EXPECT_FALSE(fit->resolved[static_cast<std::size_t>(NoiseTerm::bias_instability)]);
+  EXPECT_FALSE(fit->resolved[static_cast<std::size_t>(NoiseTerm::rate_random_walk)]);
+  EXPECT_TRUE(fit->gauss_markov_left_out.empty());
+  // The IEEE terms alone read the bump as B ~ half the sd and a K the
+  // truth does not have.
+  EXPECT_LT(plain->terms.bias_instability_dps, 0.7 * 0.004);
+  EXPECT_GT(plain->reduced_chi2, 10.0 * std::max(fit->reduced_chi2, 1e-6));
+}
+
+TEST(NoiseTerms, ARiseThatNeverTurnsIsARandomWalkNotAGaussMarkovBias) {
+  // Setup: white noise and a rate random walk, no bump, 1e-2 .. 1e4 s.
+  NoiseTerms truth;
+  truth.angle_random_walk_dps_rthz = 0.005;
+  truth.rate_random_walk_dps_rts = 5e-4;
+  const std::vector<double> tau = log_taus(-2, 4), dev = model_curve(truth, tau);
+  // Act: the default fit.
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  // Check: K and N as they are; no Gauss-Markov bias.
+  EXPECT_FALSE(fit->resolved[static_cast<std::size_t>(NoiseTerm::gauss_markov)]);
+  EXPECT_NEAR(fit->terms.rate_random_walk_dps_rts / 5e-4, 1.0, 1e-3);
+  EXPECT_NEAR(fit->terms.angle_random_walk_dps_rthz / 0.005, 1.0, 1e-3);
+}
+
+TEST(NoiseTerms, AFiltersBendIsNoGaussMarkovBias) {
+  // Setup: white noise through a 20 Hz first-order low-pass read every
+  // 1 ms (a filtered white noise is a Gauss-Markov process), and a bias
+  // instability floor, 1e-3 .. 1e3 s; the fit is not told of the filter.
+  const double bw = 20.0, tau0 = 0.001;
+  NoiseTerms floor_only;
+  floor_only.bias_instability_dps = 0.004;
+  std::vector<double> tau = log_taus(-3, 3), dev;
+  for (const double t : tau)
+    dev.push_back(std::sqrt(0.005 * 0.005 / t * gyro::sampled_filtered_white_avar_shape(t, bw, tau0) +
+                            std::pow(gyro::noise_model_adev(floor_only, t), 2)));
+  // Act: the default fit, without the filter.
+  auto fit = gyro::fit_noise_terms(tau, dev, {});
+  ASSERT_TRUE(fit) << fit.error().message;
+  // Check: the filter's bump is not called a bias: it is left out, and
+  // says why (the white noise leads nowhere below it).
+  EXPECT_FALSE(fit->resolved[static_cast<std::size_t>(NoiseTerm::gauss_markov)]);
+  EXPECT_NE(fit->gauss_markov_left_out.find("filter"), std::string::npos) << fit->gauss_markov_left_out;
+  EXPECT_GT(fit->terms.angle_random_walk_dps_rthz, 0.0);
 }
 
 }  // namespace

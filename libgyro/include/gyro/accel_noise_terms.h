@@ -1,5 +1,5 @@
-// gyro/accel_noise_terms.h: the IEEE Std 952 terms of an accelerometer axis
-// and the units people quote them in.
+// gyro/accel_noise_terms.h: the IEEE Std 952 terms and the Gauss-Markov
+// bias of an accelerometer axis and the units people quote them in.
 //
 // The fit is the gyro's (gyro/noise_terms.h, fit_noise_terms) run on an
 // accelerometer column in g instead of deg/s: the Allan deviation is then
@@ -12,12 +12,14 @@
 //   bias_instability_dps        B, bias instability        g
 //   rate_random_walk_dps_rts    K, acceleration random walk g/sqrt(s) (= g/s/sqrt(Hz))
 //   rate_ramp_dps2              R, acceleration ramp        g/s
+//   gauss_markov.sd_dps         Gauss-Markov bias sd        g (its tau_s in s)
 //
 // accel_user_units() converts with standard gravity g0 = 9.80665 m/s^2
 // (exact, CGPM 1901) and 1 ug = 1e-6 g:
 //   velocity random walk  m/s/sqrt(h)    = N * g0 * 60
 //                         ug/sqrt(Hz)    = N * 1e6
 //   bias instability      ug             = B * 1e6;   m/s^2 = B * g0
+//   Gauss-Markov bias sd  ug             = sd * 1e6
 //   acceleration random walk m/s^3/sqrt(Hz) = K * g0  (the same unit as
 //                         m/s^2/sqrt(s), i.e. m/s^2.5: the random walk of
 //                         the bias, as Kalibr's accelerometer_random_walk)
@@ -46,6 +48,7 @@ struct AccelTermsUserUnits {
   double velocity_random_walk_ug_per_sqrt_hz = 0;      ///< N * 1e6
   double bias_instability_ug = 0;                      ///< B * 1e6
   double bias_instability_m_per_s2 = 0;                ///< B * g0
+  double gauss_markov_sd_ug = 0;                       ///< Gauss-Markov sd * 1e6
   double accel_random_walk_m_per_s3_per_sqrt_hz = 0;   ///< K * g0
   double kalibr_accelerometer_noise_density = 0;       ///< N * g0, m/s^2/sqrt(Hz)
   double kalibr_accelerometer_random_walk = 0;         ///< K * g0, m/s^3/sqrt(Hz)
@@ -62,8 +65,8 @@ struct TermValue {
   NoiseTerm term;
 };
 
-/// Every accelerometer term in every unit above, in a fixed order: the five
-/// fitted terms in g units, then the user units, then the two Kalibr names
+/// Every accelerometer term in every unit above, in a fixed order: the six
+/// fitted terms in g units (and the Gauss-Markov T in s), then the user units, then the two Kalibr names
 /// (accelerometer_noise_density, accelerometer_random_walk). The machine
 /// names (JSON keys) include velocity_random_walk_ug_per_sqrt_hz,
 /// velocity_random_walk_m_per_s_per_sqrt_h, bias_instability_ug and

@@ -1,6 +1,7 @@
 // gyro/allan_noise_from_fit.h: the noise type of each Allan point (the
 // assumption its EDF and confidence interval rest on) taken from the IEEE
-// 952 terms fitted to the curve, instead of the curve's own local slope.
+// 952 terms and the Gauss-Markov bias fitted to the curve, instead of the
+// curve's own local slope.
 //
 // allan_from_rate() and its peers type each point from the smoothed local
 // log-log slope (AllanOptions::auto_noise). Where something other than the
@@ -17,11 +18,13 @@
 //   rate ramp R -> random_walk_rate (a deterministic drift has no power-law
 //   EDF; random walk is the type its slope +1 maps to in
 //   noise_from_adev_slope, and the one with the fewest degrees of freedom,
-//   so the widest interval).
+//   so the widest interval). The Gauss-Markov bias takes the type of its
+//   own local slope at tau (gauss_markov_noise): random walk rate on its
+//   rise, flicker at its peak, white rate on its fall.
 //
-// The terms' slopes (-1, -1/2, 0, +1/2, +1) increase in that order, so the
-// dominant term never goes back to a shorter one as tau grows: no lone
-// types, white phase only at the short end.
+// The IEEE terms' slopes (-1, -1/2, 0, +1/2, +1) increase in that order, so
+// among them the dominant term never goes back to a shorter one as tau
+// grows: no lone types, white phase only at the short end.
 //
 // Points outside the fit's tau window (below a filter's bend, or outside
 // --fit-tau-min/max) take the type of the nearest fitted tau: the model is
@@ -46,15 +49,24 @@
 
 namespace gyro {
 
-/// The power-law noise type a term is (see the file comment for the rate ramp).
+/// The power-law noise type an IEEE term is (see the file comment for the
+/// rate ramp); for the Gauss-Markov bias, its peak's (flicker rate: use
+/// gauss_markov_noise at a tau).
 PowerLawNoise noise_of_term(NoiseTerm term) noexcept;
+
+/// The type of a Gauss-Markov bias of correlation time t_s at tau_s, from
+/// its Allan variance's local log-log slope mu: random_walk_rate for
+/// mu > 1/2, white_rate for mu < -1/2, flicker_rate between (and for
+/// arguments not finite and > 0).
+PowerLawNoise gauss_markov_noise(double tau_s, double t_s) noexcept;
 
 /// The term contributing most to the model's Allan variance at tau_s (the
 /// shorter term on an exact tie); nullopt when tau_s is not finite and > 0,
 /// or no term is finite and > 0.
 std::optional<NoiseTerm> dominant_term(const NoiseTerms& terms, double tau_s) noexcept;
 
-/// Sets every point's noise to noise_of_term(dominant_term(terms, tau)), tau
+/// Sets every point's noise to noise_of_term(dominant_term(terms, tau)) (or
+/// gauss_markov_noise where the Gauss-Markov bias dominates), tau
 /// clamped to the fit's window (the first and last curve taus inside
 /// `fit_options`' [tau_min_s, tau_max_s], the points fit_noise_terms used;
 /// its other members are not read), and recomputes the point's edf

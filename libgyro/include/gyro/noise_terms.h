@@ -1,5 +1,6 @@
-// gyro/noise_terms.h: the IEEE Std 952 noise terms of a gyro, fitted to an
-// Allan deviation curve, and the units people quote them in.
+// gyro/noise_terms.h: the IEEE Std 952 noise terms of a gyro and a
+// Gauss-Markov bias, fitted to an Allan deviation curve, and the units
+// people quote them in.
 //
 // The model (IEEE 952-1997 annex C; sigma in deg/s, tau in s):
 //
@@ -8,9 +9,17 @@
 //                + (2 ln 2 / pi) B^2      bias instability     B, deg/s
 //                + K^2 tau / 3            rate random walk     K, deg/s/sqrt(s) = deg/s^2/sqrt(Hz)
 //                + R^2 tau^2 / 2          rate ramp            R, deg/s^2
+//                + s^2 g_T(tau)           Gauss-Markov bias    s, deg/s over T, s
 //
-// The fit is linear in the squared coefficients c = (Q^2, N^2, B^2, K^2, R^2),
-// which must be >= 0: a non-negative weighted least squares on sigma^2
+// The last is beyond IEEE 952 (GaussMarkovBias below): a bias that wanders
+// with a correlation time T, a bump in the curve about a decade wide. The
+// rig's sensor model has one, many MEMS parts look like it, and inertial
+// filters model the bias that way. Without it, the fit splits the bump
+// between B (about half the sd) and a K many times the true one.
+//
+// At each T the fit is linear in the squared coefficients
+// c = (Q^2, N^2, B^2, K^2, R^2, s^2), which must be >= 0: a non-negative
+// weighted least squares on sigma^2
 // (Lawson-Hanson active set, columns scaled to unit norm). A sigma^2
 // estimate with EDF nu has variance ~ 2 sigma^4 / nu, so each point is
 // weighted by nu / (2 model^2), the model being re-evaluated for three
@@ -25,9 +34,9 @@
 // are approximate, since overlapping ADEV values at neighbouring taus are
 // correlated.
 //
-// The bias instability term is the flat part of the curve; for a first-order
-// Gauss-Markov bias (the rig's model) the curve is not exactly this
-// shape, and B is then the best flat level in the least-squares sense.
+// The bias instability term is the flat part of the curve, over decades; a
+// bump that only the Gauss-Markov term fits is its sd and T instead, and B
+// is then not resolved (it leads nowhere).
 //
 // Units users know (user_units()): ARW in deg/sqrt(h) (= N * 60), bias
 // instability in deg/h (= B * 3600), rate random walk in deg/h/sqrt(h)
@@ -79,14 +88,19 @@ struct NoiseTerms {
   GaussMarkovBias gauss_markov;           ///< a correlated bias (none by default)
 };
 
-/// Index of each term in arrays of five (fit masks, standard errors).
+/// Index of each term in arrays of kNoiseTermCount (fit masks, standard
+/// errors): the five IEEE 952 terms, then the Gauss-Markov bias (its sd).
 enum class NoiseTerm : int {
   quantization = 0,
   angle_random_walk,
   bias_instability,
   rate_random_walk,
-  rate_ramp
+  rate_ramp,
+  gauss_markov
 };
+
+/// How many NoiseTerm values there are.
+inline constexpr std::size_t kNoiseTermCount = 6;
 
 /// The low-pass in front of the white rate noise, when the fit knows it: a
 /// first-order filter of equivalent noise bandwidth `bandwidth_hz`, its
@@ -113,7 +127,10 @@ double noise_term_adev(const NoiseTerms& terms, NoiseTerm term, double tau_s) no
 /// Options of the fit.
 struct NoiseFitOptions {
   /// Which terms to fit (index by NoiseTerm); an unfitted term stays 0.
-  std::array<bool, 5> fit{true, true, true, true, true};
+  /// The Gauss-Markov bias is fitted with its correlation time T scanned
+  /// over the fitted taus (see fit_noise_terms); it is left out, silently,
+  /// where the curve has too few points for it.
+  std::array<bool, kNoiseTermCount> fit{true, true, true, true, true, true};
   double tau_min_s = 0;                                        ///< points with tau below are ignored, s
   double tau_max_s = std::numeric_limits<double>::infinity();  ///< points with tau above are ignored, s
   /// Weight by each point's EDF (when given and > 0); otherwise every point
@@ -143,16 +160,34 @@ struct NoiseFitOptions {
 /// The fitted terms and how well they are known.
 struct NoiseFit {
   NoiseTerms terms;                        ///< fitted values (0 when not resolved)
-  std::array<double, 5> standard_error{};  ///< of each term, in its own unit (0 when not resolved)
-  std::array<bool, 5> resolved{};          ///< coefficient > 0 and leading somewhere (index by NoiseTerm)
+  /// Of each term, in its own unit (0 when not resolved); the Gauss-Markov
+  /// sd's is at its fitted T.
+  std::array<double, kNoiseTermCount> standard_error{};
+  /// Coefficient > 0 and leading somewhere (index by NoiseTerm).
+  std::array<bool, kNoiseTermCount> resolved{};
   /// Not resolved because it led the model at no fitted tau known well
   /// enough (NoiseFitOptions::leading_terms_only).
-  std::array<bool, 5> not_leading{};
+  std::array<bool, kNoiseTermCount> not_leading{};
+  /// Why the Gauss-Markov bias was left out, when selected and the fit
+  /// alone would have kept it (empty otherwise; its zero coefficient and
+  /// not_leading say the rest): its best T lay at the end of the scanned
+  /// range (the curve shows a rise or a fall, not a bump: a rate random
+  /// walk or a white noise, which the IEEE terms then take), the model did
+  /// not fall by 10 % after the bump's peak within the fitted taus (a knee
+  /// the record is too short to tell from a rate random walk), or the white
+  /// noise led at no fitted tau below T (the curve's short-tau end is then
+  /// a filter's bend, not a bias rising above the white noise).
+  std::string gauss_markov_left_out;
+
   double reduced_chi2 = 0;                 ///< weighted residual sum / (points - resolved terms)
   std::size_t points_used = 0;             ///< curve points inside the tau window
 };
 
 /// Fits the terms to an Allan curve (tau_s, adev_dps, edf of each point).
+/// With the Gauss-Markov bias selected, T is scanned on a log grid (16 per
+/// decade, refined around the best) from the smallest fitted tau to a third
+/// of the largest, so that the bump's peak (1.89 T) and its fall are inside
+/// the curve; the T of the smallest weighted residual sum is kept.
 /// Fails with too_few_points (fewer than 2 usable points, or fewer points
 /// than terms to fit), invalid_argument (non-positive or non-finite tau or
 /// adev, no term selected, spans of unequal length), rank_deficient (the
@@ -170,6 +205,7 @@ struct NoiseTermsUserUnits {
   double rate_random_walk_deg_per_h_per_sqrt_h = 0;  ///< K * 3600^1.5
   double quantization_arcsec = 0;                    ///< Q * 3600
   double rate_ramp_deg_per_h2 = 0;                   ///< R * 3600^2
+  double gauss_markov_sd_deg_per_h = 0;              ///< Gauss-Markov sd * 3600
   double kalibr_gyroscope_noise_density = 0;         ///< N * pi/180, rad/s/sqrt(Hz)
   double kalibr_gyroscope_random_walk = 0;           ///< K * pi/180, rad/s^2/sqrt(Hz)
 };
