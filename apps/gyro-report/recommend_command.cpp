@@ -138,11 +138,12 @@ void add_noise_options(CLI::App& app, NoiseOptions& o) {
       ->type_name("FILE|-");
 }
 
-/// The terms and the Gauss-Markov bias (what the closed form and the Monte Carlo take).
+/// The terms, their Gauss-Markov bias included (what the closed form and the Monte Carlo take).
 struct NoiseModel {
   NoiseTerms terms;
-  GaussMarkovBias gm;  ///< exact Gauss-Markov bias (rig model only)
   std::string source;  ///< where the terms came from
+  /// What terms.gauss_markov is, for the text (when its sd is > 0).
+  std::string gm_note;
 };
 
 Result<NoiseModel> noise_model(const NoiseOptions& o) {
@@ -156,8 +157,8 @@ Result<NoiseModel> noise_model(const NoiseOptions& o) {
   } else if (o.rig_model) {
     const ClosedFormInputs in = closed_form_inputs(SensorConfig{}, cfg);
     m.terms = in.terms;
-    m.gm = in.gauss_markov;
     m.source = "the virtual rig's sensor model";
+    m.gm_note = "exact in the model";
   } else {
     m.terms = datasheet_noise_terms();
     m.source = "datasheet (white noise only)";
@@ -166,7 +167,7 @@ Result<NoiseModel> noise_model(const NoiseOptions& o) {
   if (o.arw_deg_rth) m.terms.angle_random_walk_dps_rthz = *o.arw_deg_rth / 60.0;
   if (o.bi_deg_h) {
     m.terms.bias_instability_dps = *o.bi_deg_h / 3600.0;
-    m.gm = {};  // the given B replaces the rig's Gauss-Markov process
+    m.terms.gauss_markov = {};  // the given B replaces the model's Gauss-Markov process
   }
   if (o.rrw_deg_h_rth) m.terms.rate_random_walk_dps_rts = *o.rrw_deg_h_rth / std::pow(3600.0, 1.5);
   if (overridden) m.source += ", with terms given on the command line";
@@ -178,10 +179,9 @@ std::string terms_text(const NoiseModel& m) {
   std::string s = fmt::format("noise terms: {}\n", m.source);
   s += fmt::format("  angle random walk N    {:.6g} deg/sqrt(h)  ({:.6g} deg/s/sqrt(Hz))\n",
                    u.angle_random_walk_deg_per_sqrt_h, m.terms.angle_random_walk_dps_rthz);
-  if (m.gm.sd_dps > 0.0) {
-    s += fmt::format(
-        "  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s (exact in the model)\n",
-        m.gm.sd_dps, m.gm.tau_s);
+  if (const GaussMarkovBias& gm = m.terms.gauss_markov; gm.sd_dps > 0.0) {
+    s += fmt::format("  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s ({})\n", gm.sd_dps,
+                     gm.tau_s, m.gm_note);
   } else {
     s += fmt::format("  bias instability B     {:.6g} deg/h  (flicker floor, not a random walk)\n",
                      u.bias_instability_deg_per_h);
@@ -200,8 +200,8 @@ nlohmann::ordered_json terms_json(const NoiseModel& m) {
           {"angle_random_walk_dps_per_sqrt_hz", m.terms.angle_random_walk_dps_rthz},
           {"bias_instability_dps", m.terms.bias_instability_dps},
           {"rate_random_walk_dps_per_sqrt_s", m.terms.rate_random_walk_dps_rts},
-          {"gauss_markov_sd_dps", m.gm.sd_dps},
-          {"gauss_markov_tau_s", m.gm.tau_s}};
+          {"gauss_markov_sd_dps", m.terms.gauss_markov.sd_dps},
+          {"gauss_markov_tau_s", m.terms.gauss_markov.tau_s}};
 }
 
 DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s) {
@@ -215,11 +215,10 @@ DriftProtocol protocol_of(const NoiseOptions& o, int samples, double interval_s)
   return p;
 }
 
-/// What libgyro's predicted table takes from the options and the model, at `interval_s`.
-PredictionOptions prediction_options(const NoiseOptions& o, const NoiseModel& m, double interval_s) {
+/// What libgyro's predicted table takes from the options, at `interval_s` (the model is all in the terms).
+PredictionOptions prediction_options(const NoiseOptions& o, double interval_s) {
   PredictionOptions p;
   p.protocol = protocol_of(o, 1, interval_s);
-  p.gauss_markov = m.gm;
   p.mc_runs = o.mc_runs;
   p.seed = o.seed;
   return p;
@@ -408,13 +407,12 @@ int run_recommend(const RecommendArgs& args) {
   req.sample_intervals_s = *dts;
   req.max_samples = max_samples;
   req.protocol = protocol_of(o, 1, dts->front());
-  req.gauss_markov = model->gm;
   auto rec = recommend_protocol(model->terms, req);
   if (!rec) return fail(cmd, rec.error().message);
   const DriftProtocol chosen = protocol_of(o, rec->samples, rec->sample_interval_s);
   std::optional<SlopeMonteCarlo> mc;
   if (const int runs = prediction_runs(o.mc_runs, chosen.rounds); runs > 0) {
-    auto m = monte_carlo_slopes(model->terms, chosen, runs, o.seed, model->gm);
+    auto m = monte_carlo_slopes(model->terms, chosen, runs, o.seed);
     if (!m) return fail(cmd, m.error().message);
     mc = std::move(*m);
   }
@@ -432,7 +430,7 @@ int run_recommend(const RecommendArgs& args) {
   for (double dt : *dts) {
     const int n = static_cast<int>(std::floor(wait_for_table / dt + 1e-9));
     if (n < 1) continue;
-    auto s = predict_slope_closed_form(model->terms, protocol_of(o, n, dt), false, model->gm);
+    auto s = predict_slope_closed_form(model->terms, protocol_of(o, n, dt), false);
     if (!s) return fail(cmd, s.error().message);
     rows.push_back({dt, n, s->mean_dps});
   }
@@ -552,7 +550,7 @@ int run_predict(const PredictArgs& args) {
   if (!model) return fail(cmd, model.error().message);
   std::vector<int> samples;
   for (double n : *ns) samples.push_back(static_cast<int>(n));
-  auto table = predict_table(model->terms, samples, prediction_options(o, *model, interval_s));
+  auto table = predict_table(model->terms, samples, prediction_options(o, interval_s));
   if (!table) return fail(cmd, table.error().message);
 
   std::string t = terms_text(*model);
@@ -671,7 +669,7 @@ Result<ReportPrediction> predict_for_report(const ReportPredictionOptions& optio
     model->terms = *options.fitted_terms;
     model->source = "fitted (" + options.fitted_from + ")";
   }
-  auto table = predict_table(model->terms, samples, prediction_options(o, *model, options.sample_interval_s));
+  auto table = predict_table(model->terms, samples, prediction_options(o, options.sample_interval_s));
   if (!table) return std::move(table).error();
   ReportPrediction out;
   out.model = !o.allan_json.empty() || fitted_here ? "Allan fit" : o.rig_model ? "rig model" : "datasheet";

@@ -48,13 +48,13 @@ int prediction_runs(std::optional<int> mc_runs, int rounds) noexcept {
 }
 
 Result<SlopeMonteCarlo> monte_carlo_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
-                                           std::uint64_t seed, const GaussMarkovBias& gm) {
+                                           std::uint64_t seed) {
   if (runs < std::max(protocol.rounds, 2)) {
     return make_error(
         Errc::invalid_argument,
         fmt::format("Monte Carlo: {} runs; at least the rounds ({}) and 2 needed", runs, protocol.rounds));
   }
-  auto slopes = sample_slopes(terms, protocol, runs, seed, gm);
+  auto slopes = sample_slopes(terms, protocol, runs, seed);
   if (!slopes) return std::move(slopes).error();
   SlopeMonteCarlo mc;
   // Summed in run order, so the numbers do not depend on anything but the seed.
@@ -94,11 +94,11 @@ Result<PredictedSlopes> predict_slopes(const NoiseTerms& terms, int samples,
   if (auto ok = check_options(options); !ok) return std::move(ok).error();
   DriftProtocol p = options.protocol;
   p.samples = samples;
-  auto cf = predict_slope_closed_form(terms, p, options.closed_form_sd, options.gauss_markov);
+  auto cf = predict_slope_closed_form(terms, p, options.closed_form_sd);
   if (!cf) return std::move(cf).error();
   std::optional<SlopeMonteCarlo> mc;
   if (const int runs = prediction_runs(options.mc_runs, p.rounds); runs > 0) {
-    auto m = monte_carlo_slopes(terms, p, runs, options.seed, options.gauss_markov);
+    auto m = monte_carlo_slopes(terms, p, runs, options.seed);
     if (!m) return std::move(m).error();
     mc = std::move(*m);
   }

@@ -23,6 +23,9 @@ Result<void> check_terms(const NoiseTerms& t) {
   for (double v : {t.quantization_deg, t.angle_random_walk_dps_rthz, t.bias_instability_dps,
                    t.rate_random_walk_dps_rts, t.rate_ramp_dps2})
     if (!finite_nonneg(v)) return make_error(Errc::invalid_argument, "noise terms must be finite and >= 0");
+  const GaussMarkovBias& gm = t.gauss_markov;
+  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
+    return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
   return {};
 }
 
@@ -100,8 +103,9 @@ struct YawModel {
   }
 };
 
-YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p, const GaussMarkovBias& gm = {}) {
+YawModel make_model(const NoiseTerms& terms, const DriftProtocol& p) {
   YawModel m;
+  const GaussMarkovBias& gm = terms.gauss_markov;
   const double n = terms.angle_random_walk_dps_rthz;
   const double k = terms.rate_random_walk_dps_rts;
   const double b = terms.bias_instability_dps;
@@ -199,12 +203,10 @@ NoiseTerms datasheet_noise_terms() noexcept {
 }
 
 Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
-                                               bool with_sd, const GaussMarkovBias& gm) {
+                                               bool with_sd) {
   if (auto r = check_terms(terms); !r) return r.error();
   if (auto r = check_protocol(protocol); !r) return r.error();
-  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
-    return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
-  const YawModel model = make_model(terms, protocol, gm);
+  const YawModel model = make_model(terms, protocol);
   const std::vector<double> c = slope_weights(protocol.readings, protocol.reading_interval_s);
   SlopeMoments out;
   out.mean_dps = mean_slope(model, protocol, c);
@@ -247,8 +249,8 @@ ClosedFormInputs closed_form_inputs(const SensorConfig& sensor, std::uint8_t dlp
   ClosedFormInputs in;
   in.terms.angle_random_walk_dps_rthz = sensor.noise_density_dps_rthz;
   in.terms.rate_random_walk_dps_rts = sensor.rate_random_walk_dps_rts;
-  in.gauss_markov.sd_dps = sensor.bias_instability_dps;
-  in.gauss_markov.tau_s = sensor.bias_tau_s;
+  in.terms.gauss_markov.sd_dps = sensor.bias_instability_dps;
+  in.terms.gauss_markov.tau_s = sensor.bias_tau_s;
   in.dlpf_bandwidth_hz = dlpf_bandwidth_hz(dlpf_cfg);
   return in;
 }
@@ -256,8 +258,13 @@ ClosedFormInputs closed_form_inputs(const SensorConfig& sensor, std::uint8_t dlp
 SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base, double bias_tau_s) {
   base.noise_density_dps_rthz = terms.angle_random_walk_dps_rthz;
   base.rate_random_walk_dps_rts = terms.rate_random_walk_dps_rts;
-  base.bias_instability_dps = 1.52 * terms.bias_instability_dps;
-  base.bias_tau_s = bias_tau_s;
+  if (terms.gauss_markov.sd_dps > 0.0) {  // the process itself, not one matched to a flicker floor
+    base.bias_instability_dps = terms.gauss_markov.sd_dps;
+    base.bias_tau_s = terms.gauss_markov.tau_s;
+  } else {
+    base.bias_instability_dps = 1.52 * terms.bias_instability_dps;
+    base.bias_tau_s = bias_tau_s;
+  }
   return base;
 }
 
@@ -341,13 +348,11 @@ Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int
 }
 
 Result<std::vector<double>> sample_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
-                                          std::uint64_t seed, const GaussMarkovBias& gm) {
+                                          std::uint64_t seed) {
   if (auto r = check_terms(terms); !r) return r.error();
   if (auto r = check_protocol(protocol); !r) return r.error();
-  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
-    return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
   if (runs < 1) return make_error(Errc::invalid_argument, fmt::format("runs must be >= 1, got {}", runs));
-  const YawModel m = make_model(terms, protocol, gm);
+  const YawModel m = make_model(terms, protocol);
   const double dt = protocol.reading_interval_s;
   const std::vector<double> c = slope_weights(protocol.readings, dt);
   const double sd_e = std::sqrt(m.var_e);
@@ -475,10 +480,6 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
   for (double dt : req.sample_intervals_s)
     if (!(std::isfinite(dt) && dt > 0.0))
       return make_error(Errc::invalid_argument, "recommend: bad interval");
-  if (!finite_nonneg(req.gauss_markov.sd_dps) ||
-      (req.gauss_markov.sd_dps > 0.0 &&
-       !(std::isfinite(req.gauss_markov.tau_s) && req.gauss_markov.tau_s > 0.0)))
-    return make_error(Errc::invalid_argument, "recommend: Gauss-Markov bias needs sd >= 0 and tau_s > 0");
   DriftProtocol base = req.protocol;
   base.samples = 1;
   base.sample_interval_s = req.sample_intervals_s.front();
@@ -489,7 +490,7 @@ Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const Recomme
     DriftProtocol p = base;
     p.samples = n;
     p.sample_interval_s = dt;
-    return mean_slope(make_model(terms, p, req.gauss_markov), p, c);
+    return mean_slope(make_model(terms, p), p, c);
   };
 
   const double k = terms.rate_random_walk_dps_rts;

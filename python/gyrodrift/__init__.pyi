@@ -62,24 +62,25 @@ def noise_from_fit(result: Mapping[str, Any], terms: Mapping[str, Any], *, tau_m
 def predict(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, sample_interval_s: float = ...,
             readings: int = ..., reading_interval_s: float = ..., rounds: int = ...,
             dlpf_bandwidth_hz: float = ..., with_sd: bool = ..., mc_runs: Optional[int] = ..., seed: int = ...,
-            gauss_markov_sd_dps: float = ..., gauss_markov_tau_s: float = ...) -> _Dict:
+            gauss_markov_sd_dps: Optional[float] = ..., gauss_markov_tau_s: Optional[float] = ...) -> _Dict:
     """gyro-report predict's row for N = samples: closed form, Monte Carlo, bands, the paper's values."""
 @overload
 def predict(terms: Optional[Mapping[str, Any]], samples: Iterable[int], *, sample_interval_s: float = ...,
             readings: int = ..., reading_interval_s: float = ..., rounds: int = ...,
             dlpf_bandwidth_hz: float = ..., with_sd: bool = ..., mc_runs: Optional[int] = ..., seed: int = ...,
-            gauss_markov_sd_dps: float = ..., gauss_markov_tau_s: float = ...) -> list[_Dict]:
+            gauss_markov_sd_dps: Optional[float] = ..., gauss_markov_tau_s: Optional[float] = ...) -> list[_Dict]:
     """gyro-report predict's rows, one dict per N in samples (in order)."""
 @overload
 def predict(*, samples: Iterable[int], sample_interval_s: float = ..., readings: int = ...,
             reading_interval_s: float = ..., rounds: int = ..., dlpf_bandwidth_hz: float = ..., with_sd: bool = ...,
-            mc_runs: Optional[int] = ..., seed: int = ..., gauss_markov_sd_dps: float = ...,
-            gauss_markov_tau_s: float = ...) -> list[_Dict]:
+            mc_runs: Optional[int] = ..., seed: int = ..., gauss_markov_sd_dps: Optional[float] = ...,
+            gauss_markov_tau_s: Optional[float] = ...) -> list[_Dict]:
     """The same with the datasheet's terms."""
 def sample_slopes(terms: Optional[Mapping[str, Any]] = ..., samples: int = ..., *, runs: int = ...,
                   seed: int = ..., sample_interval_s: float = ..., readings: int = ...,
                   reading_interval_s: float = ..., dlpf_bandwidth_hz: float = ...,
-                  gauss_markov_sd_dps: float = ..., gauss_markov_tau_s: float = ...) -> npt.NDArray[np.float64]:
+                  gauss_markov_sd_dps: Optional[float] = ...,
+                  gauss_markov_tau_s: Optional[float] = ...) -> npt.NDArray[np.float64]:
     """Draws of one run's slope from the closed form's Gaussian model (seeded)."""
 def expected_max_of_rounds(slopes: _Array, rounds: int) -> float:
     """E[max of rounds draws without replacement] from slopes."""
@@ -90,8 +91,8 @@ def max_band_runs(rounds: int, p_low: float = ..., p_high: float = ..., coverage
 def recommend(terms: Optional[Mapping[str, Any]] = ..., *, max_wait_s: Optional[float] = ...,
               target_slope_dps: Optional[float] = ..., sample_intervals_s: Sequence[float] = ...,
               max_samples: int = ..., readings: int = ..., reading_interval_s: float = ...,
-              dlpf_bandwidth_hz: float = ..., gauss_markov_sd_dps: float = ...,
-              gauss_markov_tau_s: float = ...) -> _Dict:
+              dlpf_bandwidth_hz: float = ..., gauss_markov_sd_dps: Optional[float] = ...,
+              gauss_markov_tau_s: Optional[float] = ...) -> _Dict:
     """The N and sample interval to choose for a wait or a target slope."""
 
 def decode(data: Union[bytes, bytearray, memoryview]) -> list[_Dict]:

@@ -15,23 +15,25 @@
 namespace gyrodrift {
 namespace {
 
-/// Noise terms from None (the datasheet's), noise_terms()'s result, or a
-/// mapping with its SI names (a missing name is 0).
-gyro::NoiseTerms terms_from(py::handle obj) {
+/// The terms `obj` states, the gauss_markov keywords aside (see terms_from).
+gyro::NoiseTerms terms_from_mapping(py::handle obj) {
   if (obj.is_none()) return gyro::datasheet_noise_terms();
   py::object m = py::reinterpret_borrow<py::object>(obj);
   if (!py::hasattr(m, "keys"))
     raise_invalid("terms: expected None (the datasheet's), noise_terms()'s result or a mapping of SI names");
   if (m.contains("noise_terms")) m = m["noise_terms"];
-  static const char* const kKeys[] = {"quantization_deg", "angle_random_walk_dps_per_sqrt_hz",
+  // The five IEEE terms, then the Gauss-Markov bias as allan --json and
+  // predict --json name it (what noise_terms()'s dict carries).
+  static const char* const kKeys[] = {"quantization_deg",     "angle_random_walk_dps_per_sqrt_hz",
                                       "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
-                                      "rate_ramp_dps2"};
+                                      "rate_ramp_dps2",       "gauss_markov_sd_dps",
+                                      "gauss_markov_tau_s"};
   bool any = false;
   for (const char* k : kKeys) any = any || m.contains(k);
   if (!any)
     raise_invalid(
         "terms: none of quantization_deg, angle_random_walk_dps_per_sqrt_hz, bias_instability_dps, "
-        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2 is given");
+        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2, gauss_markov_sd_dps, gauss_markov_tau_s is given");
   auto get = [&](const char* k) -> double {
     if (!m.contains(k)) return 0.0;
     try {
@@ -46,6 +48,20 @@ gyro::NoiseTerms terms_from(py::handle obj) {
   t.bias_instability_dps = get(kKeys[2]);
   t.rate_random_walk_dps_rts = get(kKeys[3]);
   t.rate_ramp_dps2 = get(kKeys[4]);
+  t.gauss_markov.sd_dps = get(kKeys[5]);
+  t.gauss_markov.tau_s = get(kKeys[6]);
+  return t;
+}
+
+/// Noise terms from None (the datasheet's), noise_terms()'s result, or a
+/// mapping with its SI names and the Gauss-Markov bias's two keys (a
+/// missing name is 0); then the gauss_markov_* keywords, when given (not
+/// None), replace what the terms say.
+gyro::NoiseTerms terms_from(py::handle obj, std::optional<double> gm_sd_dps = std::nullopt,
+                            std::optional<double> gm_tau_s = std::nullopt) {
+  gyro::NoiseTerms t = terms_from_mapping(obj);
+  if (gm_sd_dps) t.gauss_markov.sd_dps = *gm_sd_dps;
+  if (gm_tau_s) t.gauss_markov.tau_s = *gm_tau_s;
   return t;
 }
 
@@ -110,9 +126,9 @@ py::dict row_dict(const gyro::PredictedSlopes& r, const gyro::PredictedTable& t)
 
 py::object predict(py::object terms, py::object samples, double sample_interval_s, int readings,
                    double reading_interval_s, int rounds, double dlpf_bandwidth_hz, bool with_sd,
-                   std::optional<int> mc_runs, std::uint64_t seed, double gauss_markov_sd_dps,
-                   double gauss_markov_tau_s) {
-  const gyro::NoiseTerms t = terms_from(terms);
+                   std::optional<int> mc_runs, std::uint64_t seed, std::optional<double> gauss_markov_sd_dps,
+                   std::optional<double> gauss_markov_tau_s) {
+  const gyro::NoiseTerms t = terms_from(terms, gauss_markov_sd_dps, gauss_markov_tau_s);
   // One N gives its dict; a sequence of N the list of theirs.
   const bool text = py::isinstance<py::str>(samples) || py::isinstance<py::bytes>(samples);
   const bool iterable = py::isinstance<py::iterable>(samples);  // a numpy array has __index__ too
@@ -127,7 +143,6 @@ py::object predict(py::object terms, py::object samples, double sample_interval_
   }
   gyro::PredictionOptions o;
   o.protocol = protocol_of(1, sample_interval_s, readings, reading_interval_s, rounds, dlpf_bandwidth_hz);
-  o.gauss_markov = {gauss_markov_sd_dps, gauss_markov_tau_s};
   o.closed_form_sd = with_sd;
   o.mc_runs = mc_runs;
   o.seed = seed;
@@ -145,15 +160,15 @@ py::object predict(py::object terms, py::object samples, double sample_interval_
 
 py::array_t<double> sample_slopes(py::object terms, int samples, int runs, std::uint64_t seed,
                                   double sample_interval_s, int readings, double reading_interval_s,
-                                  double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
-                                  double gauss_markov_tau_s) {
-  const gyro::NoiseTerms t = terms_from(terms);
+                                  double dlpf_bandwidth_hz, std::optional<double> gauss_markov_sd_dps,
+                                  std::optional<double> gauss_markov_tau_s) {
+  const gyro::NoiseTerms t = terms_from(terms, gauss_markov_sd_dps, gauss_markov_tau_s);
   const gyro::DriftProtocol p =
       protocol_of(samples, sample_interval_s, readings, reading_interval_s, 1, dlpf_bandwidth_hz);
   gyro::Result<std::vector<double>> r = gyro::make_error(gyro::Errc::invalid_argument, "");
   {
     py::gil_scoped_release unlocked;
-    r = gyro::sample_slopes(t, p, runs, seed, {gauss_markov_sd_dps, gauss_markov_tau_s});
+    r = gyro::sample_slopes(t, p, runs, seed);
   }
   if (!r) raise(r.error());
   return to_numpy(std::move(*r));
@@ -185,8 +200,8 @@ py::dict max_of_rounds_band(py::object slopes, int rounds, double p_low, double 
 
 py::dict recommend(py::object terms, std::optional<double> max_wait_s, std::optional<double> target_slope_dps,
                    std::vector<double> sample_intervals_s, int max_samples, int readings,
-                   double reading_interval_s, double dlpf_bandwidth_hz, double gauss_markov_sd_dps,
-                   double gauss_markov_tau_s) {
+                   double reading_interval_s, double dlpf_bandwidth_hz,
+                   std::optional<double> gauss_markov_sd_dps, std::optional<double> gauss_markov_tau_s) {
   gyro::RecommendRequest req;
   req.max_wait_s = max_wait_s;
   req.target_slope_dps = target_slope_dps;
@@ -195,8 +210,7 @@ py::dict recommend(py::object terms, std::optional<double> max_wait_s, std::opti
   req.protocol.readings = readings;
   req.protocol.reading_interval_s = reading_interval_s;
   req.protocol.dlpf_bandwidth_hz = dlpf_bandwidth_hz;
-  req.gauss_markov = {gauss_markov_sd_dps, gauss_markov_tau_s};
-  const gyro::NoiseTerms t = terms_from(terms);
+  const gyro::NoiseTerms t = terms_from(terms, gauss_markov_sd_dps, gauss_markov_tau_s);
   gyro::Result<gyro::Recommendation> r = gyro::make_error(gyro::Errc::invalid_argument, "");
   {
     py::gil_scoped_release unlocked;
@@ -222,12 +236,15 @@ void bind_prediction(py::module_& m) {
   m.def("predict", &predict, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
         arg("sample_interval_s") = 0.005, arg("readings") = 4000, arg("reading_interval_s") = 0.015,
         arg("rounds") = 5, arg("dlpf_bandwidth_hz") = 0.0, arg("with_sd") = false, arg("mc_runs") = 0,
-        arg("seed") = 1, arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
+        arg("seed") = 1, arg("gauss_markov_sd_dps") = py::none(), arg("gauss_markov_tau_s") = py::none(),
         R"(The drift slope the paper's protocol should measure: gyro-report predict's rows.
 
 ``terms``: None (the datasheet's white noise, 0.005 deg/s/sqrt(Hz)),
 noise_terms()'s result, or a mapping with its SI names (a missing one is
-0). ``samples`` is N (an int: one dict) or a sequence of N (a list of
+0), a Gauss-Markov bias among them as ``gauss_markov_sd_dps`` (deg/s) and
+``gauss_markov_tau_s`` (its correlation time, s), the keys of allan --json
+and predict --json (so predict --json's whole document works too).
+``samples`` is N (an int: one dict) or a sequence of N (a list of
 dicts, in that order). The protocol keywords default to the paper's Table 2
 (bias samples 5 ms apart, 4000 readings 15 ms apart, 5 rounds, no DLPF).
 ``with_sd`` also computes the closed form's standard deviation of one
@@ -235,8 +252,9 @@ run's slope (O(readings^2)). ``mc_runs``: 0 (the default) no Monte Carlo;
 None as many runs as the band of the maximum over ``rounds`` needs
 (max_band_runs(rounds), what gyro-report predict takes by default); else
 that many (but never fewer than the rounds and 2); run r of every N
-uses ``seed`` + r. A Gauss-Markov bias (sd, correlation time) can be added
-on top of the terms.
+uses ``seed`` + r. The keywords ``gauss_markov_sd_dps`` and
+``gauss_markov_tau_s``, when given (not None), replace the terms' own
+values of the Gauss-Markov bias (e.g. 0.0 to take it out).
 
 Each dict has the keys of a row of ``gyro-report predict --json``:
 ``samples``, ``closed_form_mean_slope_dps``, ``monte_carlo_mean_slope_dps``,
@@ -258,14 +276,16 @@ numbers as gyro-report predict --json on the same options (it has
 with_sd=True; --dlpf-cfg sets dlpf_bandwidth_hz, --no-dlpf is 0).
 
 Raises InvalidArgument (an N < 1 or not an int, rounds < 1, mc_runs < 0,
-protocol out of its domain, negative terms).)");
+protocol out of its domain, negative or non-finite terms, a Gauss-Markov
+sd > 0 without a correlation time > 0).)");
   m.def("sample_slopes", &sample_slopes, arg("terms") = py::none(), arg("samples") = 100, py::kw_only(),
         arg("runs") = 1079, arg("seed") = 1, arg("sample_interval_s") = 0.005, arg("readings") = 4000,
-        arg("reading_interval_s") = 0.015, arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = 0.0,
-        arg("gauss_markov_tau_s") = 0.0,
+        arg("reading_interval_s") = 0.015, arg("dlpf_bandwidth_hz") = 0.0,
+        arg("gauss_markov_sd_dps") = py::none(), arg("gauss_markov_tau_s") = py::none(),
         R"(Draws of one run's slope (deg/s) from the closed form's Gaussian model:
 a float64 array of ``runs`` values, run r from the generator seeded seed + r
 (reproducible everywhere). What gyro-report predict's Monte Carlo uses.
+``terms`` and the gauss_markov keywords as in predict().
 
 Raises InvalidArgument.)");
   m.def("expected_max_of_rounds", &expected_max_of_rounds, arg("slopes"), arg("rounds"),
@@ -285,12 +305,13 @@ Raises InvalidArgument.)");
         arg("target_slope_dps") = py::none(),
         arg("sample_intervals_s") = std::vector<double>{0.001, 0.002, 0.005, 0.010},
         arg("max_samples") = 100000, arg("readings") = 4000, arg("reading_interval_s") = 0.015,
-        arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = 0.0, arg("gauss_markov_tau_s") = 0.0,
+        arg("dlpf_bandwidth_hz") = 0.0, arg("gauss_markov_sd_dps") = py::none(),
+        arg("gauss_markov_tau_s") = py::none(),
         R"(The N and the sample interval to choose (libgyro's recommend_protocol).
 
 With only ``max_wait_s``: the smallest expected slope within the wait; with
 ``target_slope_dps``: the shortest wait that reaches it (within max_wait_s
-if given). ``terms`` as in predict(). Returns ``samples``,
+if given). ``terms`` and the gauss_markov keywords as in predict(). Returns ``samples``,
 ``sample_interval_s``, ``wait_s``, ``expected_slope_dps``,
 ``target_reached``, ``best_wait_s`` (sqrt(3) N / K; inf when K = 0),
 ``floor_slope_dps`` and ``approximate``.

@@ -88,18 +88,61 @@ def test_predict_table_equals_gyro_report_predict_json(gyro_report):
 
 def test_predict_rig_model_with_the_dlpf_and_automatic_runs_equals_gyro_report(gyro_report):
     # gyro-report's defaults: DLPF_CFG 2 and as many runs as the band needs;
-    # the rig model's Gauss-Markov bias given as it states it in its JSON.
+    # the rig model's Gauss-Markov bias read from its JSON's noise_terms.
     bandwidth = gyro_report("recommend", "--max-wait-s", "1", "--mc-runs", "0")["dlpf"]["bandwidth_hz"]
     want = gyro_report("predict", "--rig-model", "--samples", "10,50,200", "--readings", "400", "--rounds", "3",
                        "--interval-s", "0.002")
     terms = want["noise_terms"]
-    got = gyrodrift.predict(want, [10, 50, 200], sample_interval_s=0.002, readings=400, rounds=3, with_sd=True,
-                            mc_runs=None, dlpf_bandwidth_hz=bandwidth,
-                            gauss_markov_sd_dps=terms["gauss_markov_sd_dps"],
-                            gauss_markov_tau_s=terms["gauss_markov_tau_s"])
+    assert terms["gauss_markov_sd_dps"] > 0 and terms["gauss_markov_tau_s"] > 0
+    options = dict(sample_interval_s=0.002, readings=400, rounds=3, with_sd=True, mc_runs=None,
+                   dlpf_bandwidth_hz=bandwidth)
+    got = gyrodrift.predict(want, [10, 50, 200], **options)
     assert want["monte_carlo_runs"] == gyrodrift.max_band_runs(3) and want["monte_carlo_runs_from"] == "automatic"
     assert_rows_equal(got, want)
     assert all(r["paper_average_slope_dps"] is None for r in got)  # not the paper's 5 ms
+    # The keywords given as the JSON has them change nothing; given 0 they take the bias out.
+    assert gyrodrift.predict(want, [10, 50, 200], gauss_markov_sd_dps=terms["gauss_markov_sd_dps"],
+                             gauss_markov_tau_s=terms["gauss_markov_tau_s"], **options) == got
+    without = gyrodrift.predict(want, [10, 50, 200], gauss_markov_sd_dps=0.0, **options)
+    assert all(w["closed_form_mean_slope_dps"] < g["closed_form_mean_slope_dps"] for w, g in zip(without, got))
+
+
+def test_a_gauss_markov_bias_in_the_terms_dict():
+    # The keys noise_terms()'s "noise_terms" dict (and allan --json) carry:
+    # the same numbers as the keywords, for predict, sample_slopes and recommend.
+    base = {"angle_random_walk_dps_per_sqrt_hz": 0.005}
+    gm = dict(base, gauss_markov_sd_dps=0.01, gauss_markov_tau_s=2.0)
+    kw = dict(gauss_markov_sd_dps=0.01, gauss_markov_tau_s=2.0)
+    row = gyrodrift.predict(gm, 100, readings=400, with_sd=True, mc_runs=50)
+    assert row == gyrodrift.predict(base, 100, readings=400, with_sd=True, mc_runs=50, **kw)
+    plain = gyrodrift.predict(base, 100, readings=400, with_sd=True, mc_runs=50)
+    assert row["closed_form_mean_slope_dps"] > 1.2 * plain["closed_form_mean_slope_dps"]
+    assert row["closed_form_approximate"] is False  # exact, unlike a bias instability B
+    assert np.array_equal(gyrodrift.sample_slopes(gm, 100, runs=20, readings=400),
+                          gyrodrift.sample_slopes(base, 100, runs=20, readings=400, **kw))
+    assert gyrodrift.recommend(gm, max_wait_s=2, readings=400) == \
+        gyrodrift.recommend(base, max_wait_s=2, readings=400, **kw)
+    # Inside a noise_terms() result, and alone (the other terms 0).
+    assert gyrodrift.predict({"noise_terms": gm}, 100, readings=400) == gyrodrift.predict(gm, 100, readings=400)
+    only = gyrodrift.predict({"gauss_markov_sd_dps": 0.01, "gauss_markov_tau_s": 2.0}, 100, readings=400)
+    assert only["closed_form_mean_slope_dps"] > 0
+
+
+@pytest.mark.parametrize("terms, match", [
+    ({"angle_random_walk_dps_per_sqrt_hz": 0.005, "gauss_markov_sd_dps": 0.01}, "Gauss-Markov"),
+    ({"gauss_markov_sd_dps": 0.01, "gauss_markov_tau_s": -1.0}, "Gauss-Markov"),
+    ({"gauss_markov_sd_dps": -0.01, "gauss_markov_tau_s": 2.0}, "Gauss-Markov"),
+    ({"gauss_markov_sd_dps": float("nan"), "gauss_markov_tau_s": 2.0}, "Gauss-Markov"),
+    ({"gauss_markov_sd_dps": "0.01", "gauss_markov_tau_s": 2.0}, r"terms\['gauss_markov_sd_dps'\]: not a number"),
+])
+def test_a_bad_gauss_markov_bias_raises_invalid_argument(terms, match):
+    for call in (lambda: gyrodrift.predict(terms, 10, readings=50),
+                 lambda: gyrodrift.sample_slopes(terms, 10, runs=5, readings=50),
+                 lambda: gyrodrift.recommend(terms, max_wait_s=1, readings=50)):
+        with pytest.raises(gyrodrift.InvalidArgument, match=match):
+            call()
+    with pytest.raises(gyrodrift.InvalidArgument, match="Gauss-Markov"):
+        gyrodrift.predict(None, 10, readings=50, gauss_markov_sd_dps=0.01)  # the keyword alone, no tau
 
 
 def test_predict_bands_paper_columns_and_seed():

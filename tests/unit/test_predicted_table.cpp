@@ -222,6 +222,30 @@ TEST(PredictedTable, ApproximateWhenSomeRowIs) {
   EXPECT_FALSE(exact->approximate);
 }
 
+TEST(PredictedTable, TakesTheGaussMarkovBiasFromTheTerms) {
+  // A bias process in terms.gauss_markov, its correlation time a third of
+  // the 6 s run: the row is the closed form and the sampler of those terms
+  // (nothing else carries it), and clearly above the same terms without it.
+  gyro::NoiseTerms gm = gyro::datasheet_noise_terms();
+  gm.gauss_markov = {0.01, 2.0};
+  const PredictionOptions o = short_options(300);
+  auto with = gyro::predict_slopes(gm, 100, o);
+  auto without = gyro::predict_slopes(gyro::datasheet_noise_terms(), 100, o);
+  ASSERT_TRUE(with && without) << (with ? without.error().message : with.error().message);
+  gyro::DriftProtocol p = o.protocol;
+  p.samples = 100;
+  auto cf = gyro::predict_slope_closed_form(gm, p, true);
+  auto mc = gyro::monte_carlo_slopes(gm, p, 300, o.seed);
+  ASSERT_TRUE(cf && mc);
+  EXPECT_EQ(with->closed_form_mean_dps, cf->mean_dps);
+  EXPECT_EQ(with->closed_form_sd_dps, cf->sd_dps);
+  EXPECT_EQ(with->mc_mean_dps, mc->distribution.mean_dps);
+  EXPECT_EQ(with->max_band_high_dps, mc->max_band.high_dps);
+  EXPECT_FALSE(with->approximate);
+  EXPECT_GT(with->closed_form_mean_dps, 1.2 * without->closed_form_mean_dps);
+  EXPECT_GT(*with->max_band_high_dps, 1.2 * *without->max_band_high_dps);
+}
+
 TEST(PredictedTable, BadInputIsAnErrorNotNumbers) {
   const gyro::NoiseTerms terms = gyro::datasheet_noise_terms();
   auto expect_invalid = [](const auto& r, const char* what) {
@@ -251,9 +275,9 @@ TEST(PredictedTable, BadInputIsAnErrorNotNumbers) {
   gyro::NoiseTerms negative = terms;
   negative.angle_random_walk_dps_rthz = -0.005;
   expect_invalid(gyro::predict_slopes(negative, 10, short_options(0)), "negative term");
-  PredictionOptions bad_gm = short_options(20);
+  gyro::NoiseTerms bad_gm = terms;
   bad_gm.gauss_markov = {0.004, 0.0};  // an sd without a correlation time
-  expect_invalid(gyro::predict_slopes(terms, 10, bad_gm), "Gauss-Markov without tau");
+  expect_invalid(gyro::predict_slopes(bad_gm, 10, short_options(20)), "Gauss-Markov without tau");
 
   gyro::DriftProtocol p;
   p.readings = 100;

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "gyro/prediction.h"
@@ -210,7 +212,9 @@ TEST(Prediction, ClosedFormOfTheRigDefaultsMatchesItsMonteCarlo) {
   p.samples = 1000;
   p.readings = 2000;
   p.dlpf_bandwidth_hz = in.dlpf_bandwidth_hz;
-  auto cf = gyro::predict_slope_closed_form(in.terms, p, true, in.gauss_markov);
+  EXPECT_EQ(in.terms.gauss_markov.sd_dps, cfg.bias_instability_dps);
+  EXPECT_EQ(in.terms.gauss_markov.tau_s, cfg.bias_tau_s);
+  auto cf = gyro::predict_slope_closed_form(in.terms, p, true);
   ASSERT_TRUE(cf && cf->sd_dps) << (cf ? "" : cf.error().message);
   EXPECT_FALSE(cf->approximate);
   gyro::MonteCarloOptions mc;
@@ -220,7 +224,9 @@ TEST(Prediction, ClosedFormOfTheRigDefaultsMatchesItsMonteCarlo) {
   ASSERT_TRUE(sim);
   EXPECT_NEAR(sim->mean_dps, cf->mean_dps, 3.5 * *cf->sd_dps / std::sqrt(40.0) + 0.03 * cf->mean_dps);
   // And without the Gauss-Markov part the prediction is clearly lower: it is the floor.
-  auto white = gyro::predict_slope_closed_form(in.terms, p);
+  gyro::NoiseTerms no_gm = in.terms;
+  no_gm.gauss_markov = {};
+  auto white = gyro::predict_slope_closed_form(no_gm, p);
   ASSERT_TRUE(white);
   EXPECT_LT(white->mean_dps, 0.8 * cf->mean_dps);
 }
@@ -231,14 +237,82 @@ TEST(Prediction, GaussMarkovClosedFormAgreesWithItsLimits) {
   gyro::DriftProtocol p;
   p.samples = 1000;
   const double sd = 0.01, tau = 1e6;
-  gyro::NoiseTerms none;
+  gyro::NoiseTerms only_gm;
+  only_gm.gauss_markov = {sd, tau};
   gyro::NoiseTerms rrw;
   rrw.rate_random_walk_dps_rts = sd * std::sqrt(2.0 / tau);
-  auto gm = gyro::predict_slope_closed_form(none, p, false, {sd, tau});
+  auto gm = gyro::predict_slope_closed_form(only_gm, p);
   auto rw = gyro::predict_slope_closed_form(rrw, p);
   ASSERT_TRUE(gm && rw);
   EXPECT_NEAR(gm->mean_dps / rw->mean_dps, 1.0, 0.01);
-  EXPECT_FALSE(gyro::predict_slope_closed_form(none, p, false, {0.01, 0.0}));
+  // E|yaw(t)| takes it too: at the end of the run, the random walk's.
+  auto e_gm = gyro::expected_abs_yaw_deg(only_gm, p, 60.0);
+  auto e_rw = gyro::expected_abs_yaw_deg(rrw, p, 60.0);
+  ASSERT_TRUE(e_gm && e_rw);
+  EXPECT_NEAR(*e_gm / *e_rw, 1.0, 0.01);
+}
+
+TEST(Prediction, AGaussMarkovBiasOutOfItsDomainIsRefusedEverywhere) {
+  // terms.gauss_markov is checked as the five terms are: by every function
+  // that takes the terms, never read as no bias.
+  gyro::DriftProtocol p;
+  p.readings = 50;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const gyro::GaussMarkovBias bad[] = {{0.01, 0.0},   {0.01, -1.0},
+                                       {-0.01, 30.0}, {nan, 30.0},
+                                       {0.01, nan},   {std::numeric_limits<double>::infinity(), 30.0}};
+  for (const gyro::GaussMarkovBias& gm : bad) {
+    NoiseTerms t = gyro::datasheet_noise_terms();
+    t.gauss_markov = gm;
+    const std::string what = "sd " + std::to_string(gm.sd_dps) + " tau " + std::to_string(gm.tau_s);
+    auto cf = gyro::predict_slope_closed_form(t, p);
+    ASSERT_FALSE(cf) << what;
+    EXPECT_EQ(cf.error().code, gyro::Errc::invalid_argument) << what;
+    EXPECT_NE(cf.error().message.find("Gauss-Markov"), std::string::npos) << cf.error().message;
+    EXPECT_FALSE(gyro::sample_slopes(t, p, 5, 1)) << what;
+    EXPECT_FALSE(gyro::expected_abs_yaw_deg(t, p, 1.0)) << what;
+    gyro::RecommendRequest req;
+    req.max_wait_s = 1.0;
+    EXPECT_FALSE(gyro::recommend_protocol(t, req)) << what;
+  }
+  // No sd: the correlation time does not matter (no bias at all).
+  NoiseTerms no_sd = gyro::datasheet_noise_terms();
+  no_sd.gauss_markov = {0.0, 0.0};
+  EXPECT_TRUE(gyro::predict_slope_closed_form(no_sd, p));
+}
+
+TEST(Prediction, RecommendTakesTheTermsGaussMarkovBias) {
+  // A bias process decorrelating within the 6 s run raises the expected
+  // slope at any wait, and with it the floor: the recommendation sees it
+  // through the terms alone.
+  NoiseTerms gm = gyro::datasheet_noise_terms();
+  gm.gauss_markov = {0.01, 2.0};
+  gyro::RecommendRequest req;
+  req.max_wait_s = 2.0;
+  req.protocol.readings = 400;
+  auto with = gyro::recommend_protocol(gm, req);
+  auto without = gyro::recommend_protocol(gyro::datasheet_noise_terms(), req);
+  ASSERT_TRUE(with && without);
+  EXPECT_GT(with->expected_slope_dps, 1.2 * without->expected_slope_dps);
+  EXPECT_GT(with->floor_slope_dps, without->floor_slope_dps);
+  EXPECT_FALSE(with->approximate) << "a Gauss-Markov bias is exact, not the flicker approximation";
+}
+
+TEST(Prediction, SensorConfigFromTermsKeepsTheirGaussMarkovBias) {
+  // closed_form_inputs and back: the sensor's bias process as it is; without
+  // one, B becomes a process matched to its flicker floor.
+  gyro::SensorConfig cfg;
+  cfg.bias_instability_dps = 0.003;
+  cfg.bias_tau_s = 12.0;
+  const gyro::SensorConfig back = gyro::sensor_config_from_terms(gyro::closed_form_inputs(cfg, 2).terms);
+  EXPECT_EQ(back.bias_instability_dps, 0.003);
+  EXPECT_EQ(back.bias_tau_s, 12.0);
+  EXPECT_EQ(back.noise_density_dps_rthz, cfg.noise_density_dps_rthz);
+  NoiseTerms flicker;
+  flicker.bias_instability_dps = 0.001;
+  const gyro::SensorConfig from_b = gyro::sensor_config_from_terms(flicker, {}, 40.0);
+  EXPECT_DOUBLE_EQ(from_b.bias_instability_dps, 0.00152);
+  EXPECT_EQ(from_b.bias_tau_s, 40.0);
 }
 
 TEST(Prediction, MaxOfRoundsQuantileIsTheRootQuantileOfOneRun) {
@@ -420,20 +494,18 @@ TEST(PredictionSampler, MatchesTheClosedFormMeanAndSd) {
   struct Case {
     const char* name;
     NoiseTerms terms;
-    gyro::GaussMarkovBias gm;
     int samples;
   };
-  const Case cases[] = {{"datasheet", gyro::datasheet_noise_terms(), {}, 10},
-                        {"rig", rig.terms, rig.gauss_markov, 1000},
-                        {"ramp", ramp, {}, 100}};
+  const Case cases[] = {
+      {"datasheet", gyro::datasheet_noise_terms(), 10}, {"rig", rig.terms, 1000}, {"ramp", ramp, 100}};
   const int runs = 3000;
   for (const Case& c : cases) {
     DriftProtocol p;
     p.samples = c.samples;
     p.readings = 400;
     p.dlpf_bandwidth_hz = rig.dlpf_bandwidth_hz;
-    auto cf = gyro::predict_slope_closed_form(c.terms, p, true, c.gm);
-    auto s = gyro::sample_slopes(c.terms, p, runs, 5, c.gm);
+    auto cf = gyro::predict_slope_closed_form(c.terms, p, true);
+    auto s = gyro::sample_slopes(c.terms, p, runs, 5);
     ASSERT_TRUE(cf && s) << c.name;
     double sum = 0, ss = 0;
     for (double v : *s) sum += v;
@@ -458,7 +530,9 @@ TEST(PredictionSampler, IsReproducibleAndRejectsBadInput) {
   ASSERT_TRUE(c);
   EXPECT_EQ((*a)[1], (*c)[0]) << "run r uses seed + r";
   EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 0, 1));
-  EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 5, 1, {0.01, 0.0}));
+  NoiseTerms gm_without_tau = gyro::datasheet_noise_terms();
+  gm_without_tau.gauss_markov = {0.01, 0.0};
+  EXPECT_FALSE(gyro::sample_slopes(gm_without_tau, p, 5, 1));
   p.samples = 0;
   EXPECT_FALSE(gyro::sample_slopes(gyro::datasheet_noise_terms(), p, 5, 1));
 }

@@ -61,7 +61,6 @@ struct PredictionOptions {
   /// Sample interval, readings, reading interval, rounds and DLPF of every
   /// row (its `samples` is ignored: each row has its own N).
   DriftProtocol protocol;
-  GaussMarkovBias gauss_markov;  ///< a Gauss-Markov bias on top of the terms (none by default)
   /// The closed form's sd of one run's slope (O(readings^2) per row); without
   /// it the mean band takes the Monte Carlo's sd, or is absent.
   bool closed_form_sd = true;
@@ -84,11 +83,11 @@ struct SlopeMonteCarlo {
   MaxBand max_band;                ///< between kMaxBand{Low,High}Probability
 };
 
-/// `runs` draws of sample_slopes(terms, protocol, runs, seed, gm),
-/// summarised. Fails with invalid_argument (as sample_slopes, or runs below
-/// max(protocol.rounds, 2)).
+/// `runs` draws of sample_slopes(terms, protocol, runs, seed) (its
+/// Gauss-Markov bias terms.gauss_markov included), summarised. Fails with
+/// invalid_argument (as sample_slopes, or runs below max(protocol.rounds, 2)).
 Result<SlopeMonteCarlo> monte_carlo_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
-                                           std::uint64_t seed, const GaussMarkovBias& gm = {});
+                                           std::uint64_t seed);
 
 /// Where a row's mean band takes its sd from.
 enum class MeanBandFrom {
@@ -124,9 +123,10 @@ struct PredictedSlopes {
   std::optional<double> paper_max_dps;         ///< and its measured maximum
 };
 
-/// The predicted slopes for N = `samples` under `terms` and `options`.
-/// Fails with invalid_argument: samples < 1, rounds < 1, mc_runs < 0, or the closed
-/// form's or the Monte Carlo's own domain (terms, protocol, gauss_markov).
+/// The predicted slopes for N = `samples` under `terms` (their Gauss-Markov
+/// bias terms.gauss_markov included) and `options`. Fails with
+/// invalid_argument: samples < 1, rounds < 1, mc_runs < 0, or the closed
+/// form's or the Monte Carlo's own domain (terms, terms.gauss_markov, protocol).
 Result<PredictedSlopes> predict_slopes(const NoiseTerms& terms, int samples,
                                        const PredictionOptions& options);
 

@@ -35,8 +35,10 @@
 // instability B (flicker) has no Gaussian closed form here; it is treated as
 // a random constant rate error of variance (4 ln 2 / pi) B^2 (twice the
 // Allan variance floor), and `approximate` is then set. A first-order
-// Gauss-Markov bias (GaussMarkovBias, what gyro/sensor_noise.h simulates) is
-// Gaussian and enters exactly; closed_form_inputs() maps a SensorConfig. The expected
+// Gauss-Markov bias (NoiseTerms::gauss_markov: what gyro/sensor_noise.h
+// simulates, or what an Allan fit found) is Gaussian and enters exactly, on
+// top of the other terms (B included, when both are given);
+// closed_form_inputs() maps a SensorConfig. The expected
 // maximum over `rounds` runs needs the slope's distribution (not Gaussian:
 // near half-normal when the bias error dominates), so it comes from the
 // Monte Carlo.
@@ -86,8 +88,9 @@ struct DriftProtocol {
 /// The closed form's inputs that describe a sensor configuration exactly
 /// (up to quantisation and the discrete calibration samples).
 struct ClosedFormInputs {
-  NoiseTerms terms;              ///< N and K of the sensor (Q, B, R zero)
-  GaussMarkovBias gauss_markov;  ///< its bias instability process
+  /// N, K and the bias instability process (terms.gauss_markov) of the
+  /// sensor; Q, B and R zero.
+  NoiseTerms terms;
   double dlpf_bandwidth_hz = 0;  ///< of the DLPF setting asked for, Hz
 };
 
@@ -104,14 +107,16 @@ struct SlopeMoments {
 };
 
 /// Closed-form mean (and, with `with_sd`, standard deviation: O(readings^2))
-/// of the drift slope, optionally with a Gauss-Markov bias `gm` on top of
-/// the terms. Fails with invalid_argument (protocol out of its domain,
-/// negative or non-finite terms, gm.sd_dps > 0 with tau_s <= 0).
+/// of the drift slope, the Gauss-Markov bias terms.gauss_markov (if any) on
+/// top of the other terms. Fails with invalid_argument (protocol out of its
+/// domain, negative or non-finite terms, terms.gauss_markov.sd_dps > 0 with
+/// tau_s <= 0).
 Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
-                                               bool with_sd = false, const GaussMarkovBias& gm = {});
+                                               bool with_sd = false);
 
-/// E|yaw(t)| under the closed form's model, deg, for t_s >= 0 (the curve the
-/// slope is fitted to; useful to plot against Fig. 3-7).
+/// E|yaw(t)| under the closed form's model (terms.gauss_markov included),
+/// deg, for t_s >= 0 (the curve the slope is fitted to; useful to plot
+/// against Fig. 3-7). Fails as predict_slope_closed_form, or t_s < 0.
 Result<double> expected_abs_yaw_deg(const NoiseTerms& terms, const DriftProtocol& protocol, double t_s);
 
 /// Options of the Monte Carlo.
@@ -151,18 +156,19 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
 Result<double> max_of_rounds_quantile(const std::vector<double>& slopes_dps, int rounds, double probability);
 
 /// Draws of one run's slope from the closed form's own Gaussian model (the
-/// model predict_slope_closed_form takes the mean of, with `gm` on top),
+/// model predict_slope_closed_form takes the mean of),
 /// sampled exactly at the reading times: the constant rate error after
 /// calibration, the white noise's angle random walk, the rate random walk
-/// and the Gauss-Markov bias (each by its exact discrete step), Q on each
+/// and terms.gauss_markov (each by its exact discrete step), Q on each
 /// reading and the rate ramp's mean. No quantisation and no integration step:
 /// a few normals per reading, about 100 times cheaper than
 /// predict_slope_monte_carlo, so the thousands of runs a band of the maximum
 /// over many rounds needs take seconds. Run r uses the generator
 /// gyro::Rng(seed + r): reproducible on every platform. Fails with
-/// invalid_argument (terms, protocol or gm out of domain, runs < 1).
+/// invalid_argument (terms, their Gauss-Markov bias included, or protocol
+/// out of domain, runs < 1).
 Result<std::vector<double>> sample_slopes(const NoiseTerms& terms, const DriftProtocol& protocol, int runs,
-                                          std::uint64_t seed, const GaussMarkovBias& gm = {});
+                                          std::uint64_t seed);
 
 /// E[max of `rounds` draws without replacement] from the runs `slopes_dps`
 /// (order statistics; every run counts), deg/s. Needs rounds >= 1 and at
@@ -204,8 +210,11 @@ Result<MaxBand> max_of_rounds_band(const std::vector<double>& slopes_dps, int ro
 /// rate random walk K; bias instability B as the Gauss-Markov process of
 /// gyro/sensor_noise.h with correlation time `bias_tau_s` and sd 1.52 B (a
 /// Gauss-Markov ADEV peaks at 0.437 sd, which the flicker floor 0.664 B
-/// matches). Q and R have no counterpart there and are ignored (quantisation
-/// comes from the int16 output). Other fields are taken from `base`.
+/// matches). A Gauss-Markov bias in the terms (terms.gauss_markov.sd_dps > 0)
+/// is the sensor's bias process as it is instead (its sd and tau_s; B and
+/// `bias_tau_s` are then unused: the model has one such process). Q and R
+/// have no counterpart there and are ignored (quantisation comes from the
+/// int16 output). Other fields are taken from `base`.
 SensorConfig sensor_config_from_terms(const NoiseTerms& terms, SensorConfig base = {},
                                       double bias_tau_s = 30.0);
 
@@ -218,9 +227,8 @@ struct RecommendRequest {
   std::optional<double> target_slope_dps;  ///< slope to reach, deg/s
   /// Candidate sample intervals, s (e.g. the sensor's output periods).
   std::vector<double> sample_intervals_s{0.001, 0.002, 0.005, 0.010};
-  int max_samples = 100000;      ///< largest N considered
-  DriftProtocol protocol;        ///< readings, reading interval, DLPF (samples/interval are chosen)
-  GaussMarkovBias gauss_markov;  ///< a Gauss-Markov bias on top of the terms (none by default)
+  int max_samples = 100000;  ///< largest N considered
+  DriftProtocol protocol;    ///< readings, reading interval, DLPF (samples/interval are chosen)
 };
 
 /// The choice and why.
@@ -242,8 +250,9 @@ struct Recommendation {
 /// Chooses N and the sample interval: with only max_wait_s, the smallest
 /// expected slope within the wait (a tie goes to fewer samples); with a
 /// target, the shortest wait that reaches it (within max_wait_s if given;
-/// else the best possible, with target_reached false). Fails with invalid_argument (neither given, or
-/// bad values).
+/// else the best possible, with target_reached false). terms.gauss_markov
+/// counts as in predict_slope_closed_form. Fails with invalid_argument
+/// (neither given, or bad values: terms as predict_slope_closed_form).
 Result<Recommendation> recommend_protocol(const NoiseTerms& terms, const RecommendRequest& request);
 
 }  // namespace gyro
