@@ -38,6 +38,9 @@ Result<nlohmann::json> read_json_file(const std::filesystem::path& path) {
     // e.byte is 1-based; what() carries nlohmann's own description.
     return make_error(Errc::parse_error,
                       fmt::format("{}: not valid JSON (at byte {}): {}", name, e.byte, e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double (e.g. 1e999): nlohmann's "number overflow".
+    return make_error(Errc::parse_error, fmt::format("{}: not valid JSON here: {}", name, e.what()));
   }
 }
 

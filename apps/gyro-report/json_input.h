@@ -19,7 +19,8 @@ namespace gyro::report {
 
 /// Parses the whole file at `path` as one JSON value. io_error naming the
 /// file when it cannot be opened or read; parse_error naming the file and
-/// the parser's byte position when it is not valid JSON.
+/// the parser's byte position when it is not valid JSON (and naming the
+/// file when a number in it is beyond a double, e.g. 1e999).
 Result<nlohmann::json> read_json_file(const std::filesystem::path& path);
 
 /// Checks that `pointer` (a JSON pointer such as "/noise_terms") names an

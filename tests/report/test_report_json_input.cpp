@@ -155,6 +155,18 @@ TEST_F(ReportJsonFile, MissingNoiseTermIsAnErrorNamingFileAndKey) {
       << t.error().message;
 }
 
+TEST_F(ReportJsonFile, NumberBeyondADoubleIsAParseErrorNamingTheFile) {
+  // nlohmann refuses 1e999 with an out_of_range exception, not a parse
+  // error: it must still come back as an error that names the file.
+  const auto p = write("huge.json", R"({"noise_terms": {"angle_random_walk_dps_per_sqrt_hz": 1e999}})");
+  auto t = read_json_file(p);
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.error().code, gyro::Errc::parse_error);
+  EXPECT_NE(t.error().message.find(p.generic_string() + ": not valid JSON"), std::string::npos)
+      << t.error().message;
+  EXPECT_NE(t.error().message.find("1e999"), std::string::npos) << t.error().message;
+}
+
 TEST_F(ReportJsonFile, InvalidJsonAndUnreadableFileAreNamed) {
   const auto bad = write("bad.json", "{\"noise_terms\": {\"quantization_deg\": 0,");
   auto t = read_json_file(bad);
