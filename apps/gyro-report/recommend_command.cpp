@@ -34,8 +34,12 @@ else --rig-model (the virtual rig's sensor: white 0.005 deg/s/sqrt(Hz), a
 Gauss-Markov bias instability of 0.004 deg/s over 30 s, rate random walk
 5e-5 deg/s/sqrt(s)), else the datasheet (white noise 0.005 deg/s/sqrt(Hz)
 only). --arw (deg/sqrt(h)), --bias-instability (deg/h) and --rrw
-(deg/h/sqrt(h)) override one term of any of them. Bias instability enters
+(deg/h/sqrt(h)) override one term of any of them. Bias instability B enters
 the closed form as a random constant (approximate; said so in the output).
+A Gauss-Markov bias (the rig model's, or the one an --allan-json file
+states as gauss_markov_sd_dps and gauss_markov_tau_s in its noise_terms;
+a file without them has none) enters exactly; --bias-instability replaces
+it by the B given.
 The Monte Carlo draws runs from the closed form's own model, exactly at the
 reading times; by default as many as the 10-90 % band of the maximum over
 --rounds needs (each edge's coverage within 0.02, 1 sd: 1079 runs for 5
@@ -154,6 +158,7 @@ Result<NoiseModel> noise_model(const NoiseOptions& o) {
     if (!t) return std::move(t).error();
     m.terms = *t;
     m.source = "fitted (" + o.allan_json + ")";
+    m.gm_note = "fitted to the Allan curve; the closed form is exact for it";
   } else if (o.rig_model) {
     const ClosedFormInputs in = closed_form_inputs(SensorConfig{}, cfg);
     m.terms = in.terms;
@@ -179,10 +184,12 @@ std::string terms_text(const NoiseModel& m) {
   std::string s = fmt::format("noise terms: {}\n", m.source);
   s += fmt::format("  angle random walk N    {:.6g} deg/sqrt(h)  ({:.6g} deg/s/sqrt(Hz))\n",
                    u.angle_random_walk_deg_per_sqrt_h, m.terms.angle_random_walk_dps_rthz);
-  if (const GaussMarkovBias& gm = m.terms.gauss_markov; gm.sd_dps > 0.0) {
+  const GaussMarkovBias& gm = m.terms.gauss_markov;
+  if (gm.sd_dps > 0.0) {
     s += fmt::format("  bias instability       Gauss-Markov, sd {:.6g} deg/s over {:.6g} s ({})\n", gm.sd_dps,
                      gm.tau_s, m.gm_note);
-  } else {
+  }
+  if (!(gm.sd_dps > 0.0) || m.terms.bias_instability_dps > 0.0) {  // both when a fit gives both
     s += fmt::format("  bias instability B     {:.6g} deg/h  (flicker floor, not a random walk)\n",
                      u.bias_instability_deg_per_h);
   }

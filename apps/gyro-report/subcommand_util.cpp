@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "json_input.h"
@@ -44,6 +45,33 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
                                     pointer, json_number(*v)));
     }
     *dst = *v;
+  }
+  // The Gauss-Markov bias: optional (files written before allan fitted it
+  // have neither key: no such bias), but never read as none when wrong.
+  const nlohmann::json& terms = doc->at("noise_terms");
+  for (auto [key, dst] : {std::pair<std::string_view, double*>{"gauss_markov_sd_dps", &t.gauss_markov.sd_dps},
+                          {"gauss_markov_tau_s", &t.gauss_markov.tau_s}}) {
+    if (!terms.contains(key)) continue;
+    const std::string pointer = fmt::format("/noise_terms/{}", key);
+    auto v = json_number_at(*doc, pointer, name);
+    if (!v) return refuse(std::move(v).error());
+    if (!(std::isfinite(*v) && *v >= 0.0)) {
+      return make_error(
+          Errc::parse_error,
+          fmt::format("{}: {}: is {}, not a finite non-negative number (0: no Gauss-Markov bias)", name,
+                      pointer, json_number(*v)));
+    }
+    *dst = *v;
+  }
+  if (t.gauss_markov.sd_dps > 0.0 && !(t.gauss_markov.tau_s > 0.0)) {
+    return make_error(
+        Errc::parse_error,
+        fmt::format(
+            "{}: /noise_terms/gauss_markov_tau_s: is {}, but gauss_markov_sd_dps is {}: a "
+            "Gauss-Markov bias needs its correlation time (> 0 s)",
+            name,
+            terms.contains("gauss_markov_tau_s") ? json_number(t.gauss_markov.tau_s) : std::string("missing"),
+            json_number(t.gauss_markov.sd_dps)));
   }
   return t;
 }

@@ -38,11 +38,16 @@ std::string json_number(double v);
 /// angle_random_walk_dps_per_sqrt_hz, bias_instability_dps,
 /// rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2; other keys are ignored).
 /// Every one of the five must be there as a non-negative number (0 for a
-/// term the fit did not resolve, as allan writes it). io_error naming the
-/// file when it cannot be read; parse_error naming the file, and the key as
-/// a JSON pointer (/noise_terms/KEY), when it is not JSON, has no
-/// "noise_terms" object, or a key is missing, not a number (null included)
-/// or negative.
+/// term the fit did not resolve, as allan writes it). The Gauss-Markov bias
+/// (NoiseTerms::gauss_markov) comes from the optional keys
+/// gauss_markov_sd_dps and gauss_markov_tau_s (a missing one is 0: files
+/// from before allan fitted it have neither, and mean no such bias).
+/// io_error naming the file when it cannot be read; parse_error naming the
+/// file, and the key as a JSON pointer (/noise_terms/KEY), when it is not
+/// JSON, has no "noise_terms" object, or a key is missing (one of the
+/// five), not a number (null included) or negative, a Gauss-Markov key is
+/// not finite, or gauss_markov_sd_dps > 0 comes without a
+/// gauss_markov_tau_s > 0.
 Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path);
 
 }  // namespace gyro::report

@@ -77,6 +77,18 @@ foreach(case ${GYRO_ALLAN_CLI_CASES})
   set_tests_properties(report.allan.${case} PROPERTIES LABELS "report;process;allan" TIMEOUT 300)
 endforeach()
 
+# gyro-report predict / recommend --allan-json with a fitted Gauss-Markov bias
+# in the file's noise_terms, and an older file without it
+# (check_predict_gauss_markov.py).
+set(GYRO_PREDICT_GM_CASES fitted_bias_enters_the_prediction rig_terms_in_a_file_give_the_rig_model
+  old_file_without_the_keys bad_gauss_markov_key_is_refused help)
+foreach(case ${GYRO_PREDICT_GM_CASES})
+  add_test(NAME report.predict_gauss_markov.${case}
+           COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_predict_gauss_markov.py
+                   --exe $<TARGET_FILE:gyro-report> ${case})
+  set_tests_properties(report.predict_gauss_markov.${case} PROPERTIES LABELS "report;process" TIMEOUT 300)
+endforeach()
+
 # gyro-report allan on recordings of other loggers (--time-column, --time-unit,
 # --rate-column, --rate-unit): delimiters, time units and epochs, rate units
 # and several rate columns against the deg/s file of the same samples and the

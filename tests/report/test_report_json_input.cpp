@@ -167,6 +167,62 @@ TEST_F(ReportJsonFile, NumberBeyondADoubleIsAParseErrorNamingTheFile) {
   EXPECT_NE(t.error().message.find("1e999"), std::string::npos) << t.error().message;
 }
 
+/// An allan --json "noise_terms" object: the five terms, then `extra` (", KEY: VALUE" pairs).
+std::string allan_terms_json(const std::string& extra) {
+  return R"({"noise_terms": {"quantization_deg": 0, "angle_random_walk_dps_per_sqrt_hz": 0.005,
+    "bias_instability_dps": 0.001, "rate_random_walk_dps_per_sqrt_s": 5e-5, "rate_ramp_dps2": 0)" +
+         extra + "}}\n";
+}
+
+TEST_F(ReportJsonFile, GaussMarkovBiasIsReadExactlyAndIsNoneWithoutItsKeys) {
+  // A fitted bias enters the terms bit for bit; a file from before allan
+  // fitted it (neither key) means no such bias, as does sd 0.
+  const double sd = 1.0 / 3.0, tau = 0.1;
+  auto t = read_allan_json_terms(
+      write("gm.json", allan_terms_json(", \"gauss_markov_sd_dps\": " + json_number(sd) +
+                                        ", \"gauss_markov_tau_s\": " + json_number(tau))));
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  EXPECT_EQ(bits(t->gauss_markov.sd_dps), bits(sd));
+  EXPECT_EQ(bits(t->gauss_markov.tau_s), bits(tau));
+  EXPECT_EQ(t->bias_instability_dps, 0.001);
+  auto old = read_allan_json_terms(write("old.json", allan_terms_json("")));
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->gauss_markov.sd_dps, 0.0);
+  EXPECT_EQ(old->gauss_markov.tau_s, 0.0);
+  EXPECT_EQ(old->angle_random_walk_dps_rthz, 0.005);
+  auto zero = read_allan_json_terms(
+      write("zero.json", allan_terms_json(R"(, "gauss_markov_sd_dps": 0, "gauss_markov_tau_s": 0)")));
+  ASSERT_TRUE(zero.ok()) << zero.error().message;
+  EXPECT_EQ(zero->gauss_markov.sd_dps, 0.0);
+}
+
+TEST_F(ReportJsonFile, BadGaussMarkovKeyIsAnErrorNamingFileAndKey) {
+  struct Case {
+    const char* extra;
+    const char* key;
+    const char* why;
+  };
+  const Case cases[] = {
+      {R"(, "gauss_markov_sd_dps": -0.004, "gauss_markov_tau_s": 30)", "gauss_markov_sd_dps", "non-negative"},
+      {R"(, "gauss_markov_sd_dps": 0.004, "gauss_markov_tau_s": -30)", "gauss_markov_tau_s", "non-negative"},
+      {R"(, "gauss_markov_sd_dps": null, "gauss_markov_tau_s": 30)", "gauss_markov_sd_dps", "null"},
+      {R"(, "gauss_markov_sd_dps": 0.004, "gauss_markov_tau_s": "30")", "gauss_markov_tau_s", "not a number"},
+      {R"(, "gauss_markov_sd_dps": 0.004, "gauss_markov_tau_s": 0)", "gauss_markov_tau_s",
+       "correlation time"},
+      {R"(, "gauss_markov_sd_dps": 0.004)", "gauss_markov_tau_s", "missing"},
+  };
+  int i = 0;
+  for (const Case& c : cases) {
+    const auto p = write("bad" + std::to_string(i++) + ".json", allan_terms_json(c.extra));
+    auto t = read_allan_json_terms(p);
+    ASSERT_FALSE(t.ok()) << c.extra;
+    EXPECT_EQ(t.error().code, gyro::Errc::parse_error) << c.extra;
+    const std::string& m = t.error().message;
+    EXPECT_NE(m.find(p.generic_string() + ": /noise_terms/" + c.key), std::string::npos) << m;
+    EXPECT_NE(m.find(c.why), std::string::npos) << m;
+  }
+}
+
 TEST_F(ReportJsonFile, InvalidJsonAndUnreadableFileAreNamed) {
   const auto bad = write("bad.json", "{\"noise_terms\": {\"quantization_deg\": 0,");
   auto t = read_json_file(bad);
