@@ -93,7 +93,7 @@ with cf.ThreadPoolExecutor(2) as ex:
         g = groups.setdefault((cfg, s), {"b_ieee": [], "k_ieee": [], "b": [], "k": [], "sd": [], "t": [],
                                          "runs": 0})
         g["runs"] += 1
-        for key, x in zip(("b_ieee", "k_ieee", "b", "k", "sd", "t"), ieee + full):
+        for key, x in zip(("b_ieee", "k_ieee", "b", "k", "sd", "t"), ieee[:2] + full):
             if x is not None:
                 g[key].append(x)
 print("\nDLPF_CFG seconds runs | IEEE terms: B resolved (range), K (range) | default: B, K, sd, T")

@@ -273,3 +273,21 @@ def test_noise_terms_drop_a_term_that_leads_nowhere_unless_told_not_to():
     kept = gyrodrift.noise_terms(curve, fit=fit, leading_terms_only=False)
     assert kept["fit"]["not_leading"]["bias_instability"] is False
     assert kept["noise_terms"]["bias_instability_dps"] == pytest.approx(b, rel=1e-6)
+
+
+def test_noise_terms_fit_a_gauss_markov_bump_as_one():
+    # The exact curve of white noise and a Gauss-Markov bias (sd 0.004 deg/s
+    # over 30 s; docs/allan.md, section 3), 1e-2 .. 1e4 s.
+    tau = np.logspace(-2, 4, 121)
+    x = tau / 30.0
+    gm = 2 * 0.004**2 * 30.0 / tau * (1 - (3 - 4 * np.exp(-x) + np.exp(-2 * x)) / (2 * x))
+    curve = {"tau_s": tau, "adev_dps": np.sqrt(0.005**2 / tau + gm)}
+    t = gyrodrift.noise_terms(curve)
+    assert t["fit"]["resolved"]["gauss_markov"] and t["fit"]["gauss_markov"]["left_out"] is None
+    assert t["noise_terms"]["gauss_markov_sd_dps"] == pytest.approx(0.004, rel=0.01)
+    assert t["noise_terms"]["gauss_markov_tau_s"] == pytest.approx(30.0, rel=0.02)
+    assert not t["fit"]["resolved"]["bias_instability"]
+    ieee = gyrodrift.noise_terms(curve, fit=["quantization", "angle_random_walk", "bias_instability",
+                                             "rate_random_walk", "rate_ramp"])
+    assert not ieee["fit"]["resolved"]["gauss_markov"]
+    assert ieee["noise_terms"]["bias_instability_dps"] < 0.7 * 0.004

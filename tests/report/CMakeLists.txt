@@ -222,8 +222,8 @@ endforeach()
 # the DLPF's shape when the stream's header or --bandwidth-hz states the
 # filter, the unreliable mark without it (check_filter_bend.py, make_recording
 # at DLPF_CFG 2..6 read every 1 ms).
-set(GYRO_FILTER_BEND_CASES no_filter_info bandwidth_option stream_header slow_filters imu_means unfiltered_quiet
-                           errors)
+set(GYRO_FILTER_BEND_CASES no_filter_info bandwidth_option stream_header slow_filters gauss_markov_bias imu_means
+                           unfiltered_quiet errors)
 foreach(case ${GYRO_FILTER_BEND_CASES})
   add_test(NAME report.filter_bend.${case}
            COMMAND ${GYRO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_filter_bend.py

@@ -35,6 +35,12 @@ Cases:
                    not resolved; with
                    --resample (averaged bins, another shape below the
                    bend) the taus below it are left out.
+  gauss_markov_bias half an hour behind DLPF_CFG 4 at 5 ms: the default fit
+                   finds the model's Gauss-Markov bias (sd within 30 %, T
+                   15-60 s), no flicker floor and no inflated K beside it,
+                   in the JSON and the text; the IEEE terms alone
+                   (--fit q,arw,bi,rrw,ramp) give a B under 0.7 times the
+                   sd and a reduced chi^2 5 times the default's.
   imu_means        an IMU stream (gyro and accelerometer axes) at 1 ms behind
                    98 Hz: without filter information every axis's terms and
                    both means over the axes are marked (text: an
@@ -239,6 +245,34 @@ def case_slow_filters():
     fit = doc["fit"]
     check(fit["filter"]["below_bend"] == "left_out" and fit["tau_min_s"] >= fit["filter"]["bend_tau_s"],
           f"--resample: {fit}")
+
+
+def case_gauss_markov_bias():
+    # Half an hour behind DLPF_CFG 4 (20 Hz), read every 5 ms: the IEEE
+    # terms alone read the bias's bump as a B of about half its sd (and, in
+    # other records, a K many times the model's); the default fit reads it
+    # as the Gauss-Markov bias it is.
+    src = make("gm.csv", "--rate", "200", "--seconds", "1800", "--dlpf", "4", "--seed", "21")
+    p = as_rate_stream(src, path("gm_stream.csv"), [("dlpf_cfg", "4"), ("dlpf_bandwidth_hz", "20")])
+    doc, err = allan_json(p)
+    fit, terms = doc["fit"], doc["noise_terms"]
+    check(fit["resolved"]["gauss_markov"] and fit["gauss_markov"]["left_out"] is None, f"not resolved: {fit}")
+    sd, t = terms["gauss_markov_sd_dps"], terms["gauss_markov_tau_s"]
+    check(abs(sd / B_MODEL - 1) <= 0.3, f"Gauss-Markov sd {sd}, the model's {B_MODEL}")
+    check(15 <= t <= 60, f"Gauss-Markov T {t} s, the model's 30 s")
+    check(not fit["resolved"]["bias_instability"], f"a flicker floor beside the bias: {terms}")
+    check(not fit["resolved"]["rate_random_walk"] or terms["rate_random_walk_dps_per_sqrt_s"] <= 1e-4,
+          f"K {terms['rate_random_walk_dps_per_sqrt_s']}, the model's 5e-5")
+    check(abs(terms["angle_random_walk_dps_per_sqrt_hz"] / white_level(20, 0.005) - 1) <= 0.05,
+          f"N {terms['angle_random_walk_dps_per_sqrt_hz']}")
+    check("unreliable" not in err, f"a warning: {err}")
+    ieee, _ = allan_json(p, "--fit", "q,arw,bi,rrw,ramp")
+    b, chi2 = ieee["noise_terms"]["bias_instability_dps"], ieee["fit"]["reduced_chi2"]
+    check(b <= 0.7 * B_MODEL and chi2 >= 5 * fit["reduced_chi2"],
+          f"the IEEE terms alone: B {b}, reduced chi^2 {chi2} (the default's {fit['reduced_chi2']})")
+    text, _ = rt.run_ok("allan", p)
+    line = next((x for x in text.splitlines() if "Gauss-Markov bias correlation time" in x), "")
+    check(line.rstrip().endswith(" s") and "not resolved" not in line, f"text: {line!r}")
 
 
 def case_imu_means():
