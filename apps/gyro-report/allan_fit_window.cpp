@@ -148,8 +148,9 @@ std::string standard_errors_text(const NoiseFit& fit, std::string_view (*unit)(N
 }
 
 nlohmann::ordered_json gauss_markov_fit_json(const NoiseFit& fit) {
-  return {{"left_out", fit.gauss_markov_left_out.empty() ? nlohmann::ordered_json(nullptr)
-                                                         : nlohmann::ordered_json(fit.gauss_markov_left_out)}};
+  return {{"left_out", fit.gauss_markov_left_out.empty()
+                           ? nlohmann::ordered_json(nullptr)
+                           : nlohmann::ordered_json(fit.gauss_markov_left_out)}};
 }
 
 nlohmann::ordered_json fit_report_json(const FitReport& r) {

@@ -70,8 +70,9 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
     return make_error(Errc::invalid_argument,
                       fmt::format("the curve's confidence must be in (0, 1), got {}", curve.confidence));
   const std::array<double, kNoiseTermCount> values{
-      terms.quantization_deg,       terms.angle_random_walk_dps_rthz, terms.bias_instability_dps,
-      terms.rate_random_walk_dps_rts, terms.rate_ramp_dps2,           terms.gauss_markov.sd_dps};
+      terms.quantization_deg,     terms.angle_random_walk_dps_rthz,
+      terms.bias_instability_dps, terms.rate_random_walk_dps_rts,
+      terms.rate_ramp_dps2,       terms.gauss_markov.sd_dps};
   bool any = false;
   for (const double v : values) {
     if (!(std::isfinite(v) && v >= 0.0))
@@ -81,10 +82,11 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
   }
   if (!any)
     return make_error(Errc::invalid_argument, "every noise term is 0: the fit says nothing about the noise");
-  if (terms.gauss_markov.sd_dps > 0.0 && !(std::isfinite(terms.gauss_markov.tau_s) && terms.gauss_markov.tau_s > 0.0))
-    return make_error(Errc::invalid_argument,
-                      fmt::format("a Gauss-Markov bias needs a correlation time > 0, got {} s",
-                                  terms.gauss_markov.tau_s));
+  if (terms.gauss_markov.sd_dps > 0.0 &&
+      !(std::isfinite(terms.gauss_markov.tau_s) && terms.gauss_markov.tau_s > 0.0))
+    return make_error(
+        Errc::invalid_argument,
+        fmt::format("a Gauss-Markov bias needs a correlation time > 0, got {} s", terms.gauss_markov.tau_s));
   // The fit's window: its first and last tau (fit_noise_terms' selection).
   double first = 0, last = 0;
   for (const AllanPoint& pt : curve.points) {

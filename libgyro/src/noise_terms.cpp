@@ -280,8 +280,8 @@ int weakest_unshown_term(const NoiseFit& fit, std::span<const double> tau_s, std
       double others = 0.0;
       for (int k = 0; k < kTerms; ++k)
         if (k != j)
-          others = std::max(others, c[static_cast<std::size_t>(k)] *
-                                        basis(k, tau_s[i], options.white_filter, gm_tau));
+          others = std::max(
+              others, c[static_cast<std::size_t>(k)] * basis(k, tau_s[i], options.white_filter, gm_tau));
       const double own = c[static_cast<std::size_t>(j)] * basis(j, tau_s[i], options.white_filter, gm_tau);
       share = std::max(share, others > 0.0 ? own / others : std::numeric_limits<double>::infinity());
     }
@@ -304,7 +304,8 @@ bool white_leads_below(const NoiseFit& fit, std::span<const double> tau_s, const
     const double white = c[kWhite] * basis(kWhite, tau, options.white_filter, t);
     bool leads = white > 0.0;
     for (int k = 0; k < kTerms && leads; ++k)
-      if (k != kWhite) leads = c[static_cast<std::size_t>(k)] * basis(k, tau, options.white_filter, t) < white;
+      if (k != kWhite)
+        leads = c[static_cast<std::size_t>(k)] * basis(k, tau, options.white_filter, t) < white;
     if (leads) return true;
   }
   return false;
@@ -315,7 +316,8 @@ bool white_leads_below(const NoiseFit& fit, std::span<const double> tau_s, const
 /// or more below its value at the peak. A bump is a rise and a fall; a
 /// record too short to show the fall has seen a knee, which a bias of a
 /// shorter T and a rate random walk fit as well as the true one.
-bool model_falls_after_peak(const NoiseFit& fit, std::span<const double> tau_s, const NoiseFitOptions& options) {
+bool model_falls_after_peak(const NoiseFit& fit, std::span<const double> tau_s,
+                            const NoiseFitOptions& options) {
   const double peak = 1.893 * fit.terms.gauss_markov.tau_s;
   const double at_peak = noise_model_adev(fit.terms, peak, options.white_filter);
   for (const double tau : tau_s)
@@ -386,11 +388,13 @@ Result<NoiseFit> fit_scanning_gauss_markov(std::span<const double> tau_s, std::s
     }
   }
   if (!model_falls_after_peak(*best, tau_s, options))
-    return leave_out("the curve does not fall after its peak within the fitted taus: a rise that may never "
-                     "turn, which the record is too short to tell from a rate random walk");
+    return leave_out(
+        "the curve does not fall after its peak within the fitted taus: a rise that may never "
+        "turn, which the record is too short to tell from a rate random walk");
   if (!white_leads_below(*best, tau_s, options))
-    return leave_out("the white noise leads at no fitted tau below its correlation time: a filter's bend, not "
-                     "a bias");
+    return leave_out(
+        "the white noise leads at no fitted tau below its correlation time: a filter's bend, not "
+        "a bias");
 
   return std::move(*best);
 }

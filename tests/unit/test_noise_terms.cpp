@@ -368,7 +368,8 @@ TEST(NoiseTerms, TheGaussMarkovBumpIsAFirstOrderFiltersOutput) {
   // noise of N^2 = 2 s^2 T above it, and a peak of 0.6174 s at 1.893 T.
   EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1e-3),
               std::sqrt(2.0 * 0.004 * 0.004 / 30.0 * 1e-3 / 3.0), 1e-6 * 0.004);
-  EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1e6), std::sqrt(density2 / 1e6), 1e-4 * 0.004);
+  EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1e6), std::sqrt(density2 / 1e6),
+              1e-4 * 0.004);
   EXPECT_NEAR(gyro::noise_term_adev(gm, NoiseTerm::gauss_markov, 1.893 * 30.0) / 0.004, 0.6174, 1e-4);
 }
 

@@ -4,7 +4,8 @@
 // the term a describe() name belongs to. The accelerometer's units are in
 // gyro/accel_noise_terms.h.
 //
-//   for (std::size_t i = 0; i < kNoiseTermCount; ++i) json["resolved"][noise_term_key(NoiseTerm(i))] = fit.resolved[i];
+//   for (std::size_t i = 0; i < kNoiseTermCount; ++i)
+//     json["resolved"][noise_term_key(NoiseTerm(i))] = fit.resolved[i];
 //   for (const LabelledValue& v : describe(terms)) use(noise_term_of(v.name));
 #pragma once
 
