@@ -18,6 +18,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 add_library(gyro_report_core STATIC
   allan_command.cpp
   allan_fit_window.cpp
+  allan_sampling_text.cpp
   allan_imu.cpp
   allan_term_text.cpp
   escape.cpp
