@@ -31,37 +31,33 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
   };
   if (auto obj = json_require_object(*doc, "/noise_terms", name); !obj) return refuse(obj.error());
   NoiseTerms t;
-  for (auto [key, dst] : {std::pair<std::string_view, double*>{"quantization_deg", &t.quantization_deg},
-                          {"angle_random_walk_dps_per_sqrt_hz", &t.angle_random_walk_dps_rthz},
-                          {"bias_instability_dps", &t.bias_instability_dps},
-                          {"rate_random_walk_dps_per_sqrt_s", &t.rate_random_walk_dps_rts},
-                          {"rate_ramp_dps2", &t.rate_ramp_dps2}}) {
-    const std::string pointer = fmt::format("/noise_terms/{}", key);
-    auto v = json_number_at(*doc, pointer, name);
-    if (!v) return refuse(std::move(v).error());
-    if (*v < 0.0) {
-      return make_error(Errc::parse_error,
-                        fmt::format("{}: {}: is {}, negative (a noise term is a non-negative number)", name,
-                                    pointer, json_number(*v)));
-    }
-    *dst = *v;
-  }
-  // The Gauss-Markov bias: optional (files written before allan fitted it
-  // have neither key: no such bias), but never read as none when wrong.
+  // The five IEEE terms must be there; the Gauss-Markov bias's two keys are
+  // optional (files written before allan fitted it have neither: no such
+  // bias), but never read as none when wrong.
+  struct Key {
+    std::string_view name;
+    double* dst;
+    bool required;
+  };
   const nlohmann::json& terms = doc->at("noise_terms");
-  for (auto [key, dst] : {std::pair<std::string_view, double*>{"gauss_markov_sd_dps", &t.gauss_markov.sd_dps},
-                          {"gauss_markov_tau_s", &t.gauss_markov.tau_s}}) {
-    if (!terms.contains(key)) continue;
-    const std::string pointer = fmt::format("/noise_terms/{}", key);
+  for (const Key& k : {Key{"quantization_deg", &t.quantization_deg, true},
+                       Key{"angle_random_walk_dps_per_sqrt_hz", &t.angle_random_walk_dps_rthz, true},
+                       Key{"bias_instability_dps", &t.bias_instability_dps, true},
+                       Key{"rate_random_walk_dps_per_sqrt_s", &t.rate_random_walk_dps_rts, true},
+                       Key{"rate_ramp_dps2", &t.rate_ramp_dps2, true},
+                       Key{"gauss_markov_sd_dps", &t.gauss_markov.sd_dps, false},
+                       Key{"gauss_markov_tau_s", &t.gauss_markov.tau_s, false}}) {
+    if (!k.required && !terms.contains(k.name)) continue;
+    const std::string pointer = fmt::format("/noise_terms/{}", k.name);
     auto v = json_number_at(*doc, pointer, name);
     if (!v) return refuse(std::move(v).error());
     if (!(std::isfinite(*v) && *v >= 0.0)) {
       return make_error(
           Errc::parse_error,
-          fmt::format("{}: {}: is {}, not a finite non-negative number (0: no Gauss-Markov bias)", name,
+          fmt::format("{}: {}: is {}, not a non-negative number (a noise term is finite and >= 0)", name,
                       pointer, json_number(*v)));
     }
-    *dst = *v;
+    *k.dst = *v;
   }
   if (t.gauss_markov.sd_dps > 0.0 && !(t.gauss_markov.tau_s > 0.0)) {
     return make_error(
