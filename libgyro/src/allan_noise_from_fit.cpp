@@ -82,8 +82,7 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
   }
   if (!any)
     return make_error(Errc::invalid_argument, "every noise term is 0: the fit says nothing about the noise");
-  if (terms.gauss_markov.sd_dps > 0.0 &&
-      !(std::isfinite(terms.gauss_markov.tau_s) && terms.gauss_markov.tau_s > 0.0))
+  if (!terms.gauss_markov.valid())
     return make_error(
         Errc::invalid_argument,
         fmt::format("a Gauss-Markov bias needs a correlation time > 0, got {} s", terms.gauss_markov.tau_s));

@@ -109,6 +109,10 @@ bool nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, Eigen::VectorXd& x
 
 }  // namespace
 
+bool GaussMarkovBias::valid() const noexcept {
+  return std::isfinite(sd_dps) && sd_dps >= 0.0 && (sd_dps == 0.0 || (std::isfinite(tau_s) && tau_s > 0.0));
+}
+
 bool WhiteNoiseFilter::known() const noexcept {
   return std::isfinite(bandwidth_hz) && bandwidth_hz > 0.0 && std::isfinite(tau0_s) && tau0_s > 0.0;
 }

@@ -23,8 +23,7 @@ Result<void> check_terms(const NoiseTerms& t) {
   for (double v : {t.quantization_deg, t.angle_random_walk_dps_rthz, t.bias_instability_dps,
                    t.rate_random_walk_dps_rts, t.rate_ramp_dps2})
     if (!finite_nonneg(v)) return make_error(Errc::invalid_argument, "noise terms must be finite and >= 0");
-  const GaussMarkovBias& gm = t.gauss_markov;
-  if (!finite_nonneg(gm.sd_dps) || (gm.sd_dps > 0.0 && !(std::isfinite(gm.tau_s) && gm.tau_s > 0.0)))
+  if (!t.gauss_markov.valid())
     return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
   return {};
 }

@@ -75,6 +75,8 @@ namespace gyro {
 struct GaussMarkovBias {
   double sd_dps = 0;  ///< stationary standard deviation, deg/s (0: none)
   double tau_s = 0;   ///< correlation time, s (> 0 when sd_dps > 0)
+  /// sd_dps finite and >= 0, and tau_s finite and > 0 when sd_dps > 0.
+  [[nodiscard]] bool valid() const noexcept;
 };
 
 /// The five IEEE 952 terms, in deg and s units (see the file comment), and
