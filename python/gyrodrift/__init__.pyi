@@ -53,7 +53,7 @@ def allan_timed(t_s: _Array, yaw_deg: _Array, *, taus: str = ..., max_m_fraction
 def noise_terms(curve: Mapping[str, Any], *, fit: Optional[Sequence[str]] = ..., tau_min_s: float = ...,
                 tau_max_s: float = ..., use_edf: bool = ..., bandwidth_hz: float = ...,
                 tau0_s: float = ..., leading_terms_only: bool = ...) -> _Dict:
-    """IEEE 952 terms: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
+    """IEEE 952 terms and a Gauss-Markov bias: noise_terms, noise_terms_labelled, fit (the names of gyro-report allan's JSON)."""
 def noise_from_fit(result: Mapping[str, Any], terms: Mapping[str, Any], *, tau_min_s: float = ...,
                    tau_max_s: float = ...) -> _Dict:
     """allan()'s result with each point's noise type, EDF and interval from the fitted terms' dominant one."""
