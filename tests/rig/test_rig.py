@@ -251,21 +251,23 @@ class Bridge(RigTestCase):
         pb.close()
 
     def test_speed_k_paces_k_times_faster(self):
-        rig = self.start("--speed", "2", "--duration", "2", truth=False)
+        rig = self.start("--speed", "2", "--duration", "3", truth=False)
         self.assertEqual(rig.wait(60), 0)
-        # Paced: never ahead of simulated time / K (1 s). The upper bound
-        # catches a rig that ignores K: one that paces at 1x sleeps half of
-        # its 2 s. A machine too slow or too busy for 2x runs flat out
-        # instead: then the paced run takes no longer than an unpaced one,
-        # but for the time it waited for a CPU (a loaded machine gives the
-        # two runs different shares).
-        self.assertGreaterEqual(rig.stats["wall_s"], 0.99)
-        if rig.stats["wall_s"] >= 1.9:
-            flat = self.start("--speed", "0", "--duration", "2", truth=False)
-            self.assertEqual(flat.wait(60), 0)
-            self.assertLess(rig.stats["wall_s"], 1.25 * flat.stats["wall_s"] + rig.run_queue_wait_s,
-                            f"paced at 2x took {rig.stats['wall_s']:.2f} s ({rig.run_queue_wait_s:.2f} s of "
-                            f"it waiting for a CPU), flat out {flat.stats['wall_s']:.2f} s")
+        wall = rig.stats["wall_s"]
+        # Paced: never ahead of simulated time / K (1.5 s).
+        self.assertGreaterEqual(wall, 1.49)
+        # Never slower on purpose. The wall time the rig was neither running
+        # (its CPU time) nor waiting for a CPU (the kernel's run queue) is
+        # time it chose to sleep, and a rig paced at K sleeps only while the
+        # wall clock is short of simulated time / K: at most 1.5 s here. One
+        # that ignores K (paces at 1x) sleeps 3 s less its work. Timing-free
+        # on a loaded machine: load adds CPU and queue time, never sleep
+        # (timing the paced run against a flat-out one was not: the two got
+        # different shares of a busy machine).
+        slept = wall - rig.cpu_s - rig.run_queue_wait_s
+        self.assertLess(slept, 1.5 + 0.15,
+                        f"paced at 2x: {wall:.2f} s, {rig.cpu_s:.2f} s of it on a CPU and "
+                        f"{rig.run_queue_wait_s:.2f} s waiting for one, so {slept:.2f} s asleep")
 
     def test_bad_command_line_exits_1_with_the_option_escaped(self):
         # docs/rig.md: exit 1 for bad usage (not CLI11's own codes, 105 and
