@@ -4,7 +4,6 @@
 // "noise_terms", "fit"; allan()'s result also keeps "confidence" and
 // "segment_points", which noise_from_fit() recomputes the EDFs from.
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -17,46 +16,17 @@
 #include "convert.h"
 #include "gyro/allan.h"
 #include "gyro/allan_noise_from_fit.h"
+#include "gyro/allan_option_names.h"
 #include "gyro/noise_term_names.h"
 #include "gyro/noise_terms.h"
 
 namespace gyrodrift {
 namespace {
 
-std::string_view noise_name(gyro::PowerLawNoise n) {
-  switch (n) {
-    case gyro::PowerLawNoise::white_phase:
-      return "white_phase";
-    case gyro::PowerLawNoise::flicker_phase:
-      return "flicker_phase";
-    case gyro::PowerLawNoise::white_rate:
-      return "white_rate";
-    case gyro::PowerLawNoise::flicker_rate:
-      return "flicker_rate";
-    case gyro::PowerLawNoise::random_walk_rate:
-      return "random_walk_rate";
-  }
-  return "unknown";
-}
-
 gyro::AllanOptions allan_options(const std::string& taus, double max_m_fraction, double confidence,
                                  const std::string& noise, double gap_factor, unsigned threads) {
   gyro::AllanOptions opt;
-  if (taus == "octave") {
-    opt.spacing = gyro::TauSpacing::octave;
-  } else if (taus == "all") {
-    opt.spacing = gyro::TauSpacing::all;
-  } else if (taus.starts_with("decade")) {
-    const std::string_view k(taus.data() + 6, taus.size() - 6);
-    int per = 0;
-    auto [end, ec] = std::from_chars(k.data(), k.data() + k.size(), per);
-    if (ec != std::errc{} || end != k.data() + k.size() || per < 1 || per > 1000)
-      raise_invalid("taus: '" + taus + "' is not decadeK with K in 1..1000 (e.g. decade20)");
-    opt.spacing = gyro::TauSpacing::per_decade;
-    opt.per_decade = per;
-  } else {
-    raise_invalid("taus: '" + taus + "' is not decade20, decadeK, octave or all");
-  }
+  if (auto r = gyro::set_tau_spacing(taus, opt); !r) raise_invalid("taus: " + r.error().message);
   opt.max_m_fraction = max_m_fraction;
   opt.confidence = confidence;
   opt.gap_factor = gap_factor;
@@ -65,20 +35,12 @@ gyro::AllanOptions allan_options(const std::string& taus, double max_m_fraction,
     opt.auto_noise = true;
   } else {
     opt.auto_noise = false;
-    constexpr std::array<gyro::PowerLawNoise, 5> kTypes{
-        gyro::PowerLawNoise::white_phase, gyro::PowerLawNoise::flicker_phase, gyro::PowerLawNoise::white_rate,
-        gyro::PowerLawNoise::flicker_rate, gyro::PowerLawNoise::random_walk_rate};
-    bool found = false;
-    for (gyro::PowerLawNoise t : kTypes) {
-      if (noise_name(t) == noise) {
-        opt.noise = t;
-        found = true;
-      }
-    }
-    if (!found)
+    const auto type = gyro::parse_power_law_noise(noise);
+    if (!type)
       raise_invalid(
           "noise: '" + noise +
           "' is not auto, white_phase, flicker_phase, white_rate, flicker_rate or random_walk_rate");
+    opt.noise = *type;
   }
   return opt;
 }
@@ -97,7 +59,7 @@ py::dict curve_dict(gyro::AllanCurve&& c) {
     hi[i] = p.ci_high_dps;
     edf[i] = p.edf;
     terms[i] = p.terms;
-    noise.append(py::str(std::string(noise_name(p.noise))));
+    noise.append(py::str(std::string(gyro::power_law_noise_name(p.noise))));
   }
   py::dict curve;
   curve["tau_s"] = to_numpy(std::move(tau));
@@ -322,7 +284,7 @@ py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s,
     lo[i] = c.points[i].ci_low_dps;
     hi[i] = c.points[i].ci_high_dps;
     edf[i] = c.points[i].edf;
-    noise.append(py::str(std::string(noise_name(c.points[i].noise))));
+    noise.append(py::str(std::string(gyro::power_law_noise_name(c.points[i].noise))));
   }
   py::dict curve;
   for (auto item : py::reinterpret_borrow<py::dict>(curve_in)) curve[item.first] = item.second;
