@@ -16,11 +16,15 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 # Everything but the command line: the inputs, the outputs, the figures, the
 # subcommands. Unit-tested in tests/report; main.cpp only wires it.
 add_library(gyro_report_core STATIC
+  allan_column.cpp
   allan_command.cpp
   allan_fit_window.cpp
   allan_sampling_text.cpp
   allan_imu.cpp
+  allan_json.cpp
+  allan_plot.cpp
   allan_term_text.cpp
+  allan_text.cpp
   escape.cpp
   html.cpp
   inputs.cpp

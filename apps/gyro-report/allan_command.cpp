@@ -16,14 +16,17 @@
 #include <string_view>
 #include <vector>
 
+#include "allan_column.h"
 #include "allan_fit_window.h"
 #include "allan_imu.h"
+#include "allan_json.h"
+#include "allan_plot.h"
 #include "allan_sampling_text.h"
-#include "gyro/accel_noise_terms.h"
+#include "allan_text.h"
 #include "gyro/allan.h"
 #include "gyro/allan_noise_from_fit.h"
+#include "gyro/allan_option_names.h"
 #include "gyro/log.h"
-#include "gyro/noise_term_names.h"
 #include "gyro/noise_terms.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
@@ -31,7 +34,6 @@
 #include "gyro/still_series.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/comma_list.h"
-#include "json_output.h"
 #include "plot_renderer.h"
 #include "report.h"
 #include "subcommand_util.h"
@@ -177,391 +179,6 @@ Examples:
 
 Exit status: 0 success, 1 bad input (message on stderr), 2 usage error.)";
 
-/// The series read from the files (gyro/still_series.h) and, with
-/// --resample, what the bins were.
-struct Pooled : StillSeries {
-  std::optional<ResampleStats> resample;
-};
-
-std::string files_text(const std::vector<std::string>& files) {
-  std::string s;
-  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
-  return s;
-}
-
-std::string_view noise_name(PowerLawNoise n) {
-  switch (n) {
-    case PowerLawNoise::white_phase:
-      return "white_phase";
-    case PowerLawNoise::flicker_phase:
-      return "flicker_phase";
-    case PowerLawNoise::white_rate:
-      return "white_rate";
-    case PowerLawNoise::flicker_rate:
-      return "flicker_rate";
-    case PowerLawNoise::random_walk_rate:
-      return "random_walk_rate";
-  }
-  return "unknown";
-}
-
-/// What the split notes say, with our file boundaries told apart.
-struct SplitSummary {
-  std::size_t segments = 0, file_boundaries = 0, time_gaps = 0, non_finite = 0, short_segments = 0;
-  std::vector<std::string> notes;
-};
-
-SplitSummary summarise_split(const AllanCurve& c, const Pooled& p) {
-  SplitSummary s;
-  s.segments = c.segments;
-  s.file_boundaries = p.file_boundaries;
-  s.short_segments = c.short_segments;
-  if (p.resample) {
-    // The NaN entries of the bins: runs of empty bins, and restarts at the
-    // file boundaries (or where a file's clock went back or was NaN).
-    const std::size_t restarts = p.resample->grids > 0 ? p.resample->grids - 1 : 0;
-    s.time_gaps = p.resample->gaps + (restarts > p.file_boundaries ? restarts - p.file_boundaries : 0);
-  } else if (p.kind == StillInput::angle) {
-    s.time_gaps = c.time_gaps;
-    s.non_finite = c.non_finite >= p.file_boundaries ? c.non_finite - p.file_boundaries : 0;
-  } else {
-    s.time_gaps = p.rate_time_gaps;
-    const std::size_t separators = p.file_boundaries + p.rate_time_gaps;
-    s.non_finite = c.non_finite >= separators ? c.non_finite - separators : 0;
-  }
-  if (s.time_gaps > 0 || s.non_finite > 0 || s.file_boundaries > 0) {
-    std::vector<std::string> why;
-    if (s.time_gaps > 0) why.push_back(fmt::format("{} time gap(s)", s.time_gaps));
-    if (s.non_finite > 0) why.push_back(fmt::format("{} NaN value(s), dropped", s.non_finite));
-    if (s.file_boundaries > 0) why.push_back(fmt::format("{} file boundary(ies)", s.file_boundaries));
-    std::string text;
-    for (std::size_t i = 0; i < why.size(); ++i)
-      text += (i == 0 ? "" : i + 1 == why.size() ? " and " : ", ") + why[i];
-    s.notes.push_back(
-        fmt::format("the series was split into {} segment(s) at {}; each segment is used on its "
-                    "own and the results pooled (nothing spans a gap)",
-                    c.segments, text));
-  }
-  if (c.short_segments > 0) {
-    s.notes.push_back(
-        fmt::format("{} segment(s) too short to use (fewer than 3 points) were ignored", c.short_segments));
-  }
-  return s;
-}
-
-/// The time-step block printed before any curve (gyro/sampling.h), lines
-/// ending in '\n'.
-std::string sampling_block(const std::vector<std::string>& files, std::string_view time_column,
-                           const SamplingStats& s) {
-  std::string o = fmt::format("gyro-report allan: sampling of {} in {}:\n", escape_control(time_column),
-                              escape_control(files_text(files)));
-  o += fmt::format(
-      "  steps: median {:.6g} s, 1st percentile {:.6g} s, 99th percentile {:.6g} s; {} not increasing\n",
-      s.median_step_s, s.p01_step_s, s.p99_step_s, s.non_increasing);
-  o +=
-      fmt::format("  outside the gap window [{:.6g}, {:.6g}] s (--gap-factor {:.6g}): {:.1f} % of {} steps\n",
-                  s.window_low_s, s.window_high_s, s.gap_factor, 100.0 * s.outside_share, s.steps);
-  o += fmt::format("  segments: {}, the longest {:.6g} s ({} samples)\n", s.segments, s.longest_segment_s,
-                   s.longest_segment_samples);
-  return o;
-}
-
-/// One rate column's (or the yaw angle's) curve and terms.
-struct ColumnResult {
-  std::string name;    ///< the column of another logger's recording (empty: our own formats)
-  bool accel = false;  ///< an IMU stream's accelerometer column (in g, allan_imu.h)
-  AllanCurve curve;
-  SplitSummary split;
-  NoiseFit fit;
-  FitReport report;             ///< the taus used, the filter, whether the terms hold (allan_fit_window.h)
-  bool noise_from_fit = false;  ///< the noise column from the fitted terms (not --edf-noise)
-};
-
-std::string format_text(const std::vector<std::string>& files, const Pooled& p, const ColumnResult& r,
-                        double confidence) {
-  const AllanCurve& c = r.curve;
-  const SplitSummary& split = r.split;
-  const NoiseFit& fit = r.fit;
-  std::string out;
-  const std::string_view used = p.resample ? "bins" : "samples";
-  if (p.layout) {
-    out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", files_text(files), r.name);
-    out += fmt::format(
-        "input: {} {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
-        "segment(s)\n",
-        p.imu ? "IMU stream, column" : "rate column", r.name,
-        r.accel ? "g" : rate_unit_name(p.layout->rate_unit), p.layout->time_column,
-        time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used, c.segments);
-  } else {
-    out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
-    out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
-                       p.kind == StillInput::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
-                       c.samples_used, used, c.segments);
-  }
-  if (p.resample) out += resample_line(*p.resample) + "\n";
-  for (const auto& n : split.notes) out += "note: " + n + "\n";
-  out += fmt::format("\n{:>12} {:>10} {:>13} {:>13} {:>13} {:>10}  {}\n", "tau_s", "m",
-                     r.accel ? "adev_g" : "adev_dps", fmt::format("ci_low({:.0f}%)", confidence * 100),
-                     fmt::format("ci_high({:.0f}%)", confidence * 100), "edf", "noise (for the EDF)");
-  for (const AllanPoint& pt : c.points) {
-    out += fmt::format("{:>12.6g} {:>10} {:>13.6g} {:>13.6g} {:>13.6g} {:>10.4g}  {}\n", pt.tau_s, pt.m,
-                       pt.adev_dps, pt.ci_low_dps, pt.ci_high_dps, pt.edf, noise_name(pt.noise));
-  }
-  // What the fit used and how well it holds, before the terms (their
-  // block stays one line per term).
-  out += "\n" + fit_window_text(r.report) + "\n" +
-         standard_errors_text(fit, r.accel ? accel_term_unit : noise_term_unit) + "\n";
-  if (r.noise_from_fit)
-    out +=
-        "fit: the noise column is the fitted term that dominates each tau (outside the fitted taus, the "
-        "nearest one's)\n";
-  if (!r.report.check.reliable) out += "UNRELIABLE: " + r.report.check.reason + "\n";
-  out += fmt::format("IEEE 952 noise terms fitted to the curve ({} points, reduced chi^2 {:.3g}):\n",
-                     fit.points_used, fit.reduced_chi2);
-  return out +
-         axis_terms_text(fit, r.report.check.reliable, r.accel ? accel_term_table() : gyro_term_table());
-}
-
-/// The accel (or, `accel` false, the gyro) columns as allan_imu.h takes them.
-std::vector<AxisFit> accel_axes(const std::vector<ColumnResult>& results, bool accel = true) {
-  std::vector<AxisFit> out;
-  for (const ColumnResult& r : results)
-    if (r.accel == accel) out.push_back({r.name, &r.curve, &r.fit, r.report.check.reliable});
-  return out;
-}
-
-std::size_t gyro_count(const std::vector<ColumnResult>& results) {
-  return static_cast<std::size_t>(
-      std::count_if(results.begin(), results.end(), [](const ColumnResult& r) { return !r.accel; }));
-}
-
-/// The die temperature over the record, one line.
-std::string format_temperature_text(const TemperatureSummary& t) {
-  if (t.samples == 0) {
-    return fmt::format("\ndie temperature ({}) over the record: no sample ({} lost)\n", t.column, t.lost);
-  }
-  return fmt::format(
-      "\ndie temperature ({}) over the record: first {:.4f} C, last {:.4f} C, min {:.4f} C, max {:.4f} C, "
-      "mean {:.4f} C ({} samples, {} lost skipped)\n",
-      t.column, t.first_c, t.last_c, t.min_c, t.max_c, t.mean_c(), t.samples, t.lost);
-}
-
-nlohmann::ordered_json temperature_json(const TemperatureSummary& t) {
-  using nlohmann::ordered_json;
-  auto value = [&](double v) { return t.samples > 0 ? ordered_json(v) : ordered_json(nullptr); };
-  return {{"column", t.column},
-          {"first_c", value(t.first_c)},
-          {"last_c", value(t.last_c)},
-          {"min_c", value(t.min_c)},
-          {"max_c", value(t.max_c)},
-          {"mean_c", t.samples > 0 ? ordered_json(t.mean_c()) : ordered_json(nullptr)},
-          {"samples", t.samples},
-          {"lost", t.lost}};
-}
-
-/// The JSON members of one curve that come before "sampling": samples_used,
-/// split, notes.
-void add_column_head(const ColumnResult& r, nlohmann::ordered_json& o) {
-  const SplitSummary& split = r.split;
-  o["samples_used"] = r.curve.samples_used;
-  o["split"] = {{"split", !split.notes.empty()},
-                {"segments", split.segments},
-                {"time_gaps", split.time_gaps},
-                {"non_finite", split.non_finite},
-                {"file_boundaries", split.file_boundaries},
-                {"short_segments", split.short_segments}};
-  o["notes"] = split.notes;
-}
-
-/// The JSON members of one curve after "confidence": curve, noise_terms,
-/// noise_terms_labelled, fit.
-void add_column_tail(const ColumnResult& r, nlohmann::ordered_json& o) {
-  using nlohmann::ordered_json;
-  const AllanCurve& c = r.curve;
-  const NoiseFit& fit = r.fit;
-  ordered_json curve;
-  auto array = [&](const std::string& name, auto get) {
-    ordered_json a = ordered_json::array();
-    for (const AllanPoint& q : c.points) a.push_back(get(q));
-    curve[name] = std::move(a);
-  };
-  const std::string unit = r.accel ? "g" : "dps";  // an accel column's curve is in g
-  array("tau_s", [](const AllanPoint& q) { return q.tau_s; });
-  array("m", [](const AllanPoint& q) { return q.m; });
-  array("adev_" + unit, [](const AllanPoint& q) { return q.adev_dps; });
-  array("ci_low_" + unit, [](const AllanPoint& q) { return q.ci_low_dps; });
-  array("ci_high_" + unit, [](const AllanPoint& q) { return q.ci_high_dps; });
-  array("edf", [](const AllanPoint& q) { return q.edf; });
-  array("terms", [](const AllanPoint& q) { return q.terms; });
-  array("noise", [](const AllanPoint& q) { return std::string(noise_name(q.noise)); });
-  o["curve"] = std::move(curve);
-  add_terms_json(fit, r.accel ? accel_term_table() : gyro_term_table(), o);
-  ordered_json resolved = ordered_json::object();
-  ordered_json not_leading = ordered_json::object();
-  ordered_json standard_error = ordered_json::object();
-  ordered_json units = ordered_json::object();
-  for (std::size_t i = 0; i < kNoiseTermCount; ++i) {
-    const auto term = static_cast<NoiseTerm>(i);
-    const std::string key(noise_term_key(term));
-    resolved[key] = static_cast<bool>(fit.resolved[i]);
-    not_leading[key] = static_cast<bool>(fit.not_leading[i]);
-    standard_error[key] = fit.standard_error[i];
-    units[key] = r.accel ? accel_term_unit(term) : noise_term_unit(term);
-  }
-  o["fit"] = {{"resolved", std::move(resolved)},
-              {"not_leading", std::move(not_leading)},
-              {"standard_error", std::move(standard_error)},
-              {"standard_error_units", std::move(units)},
-              {"reduced_chi2", fit.reduced_chi2},
-              {"points_used", fit.points_used},
-              {"gauss_markov", gauss_markov_fit_json(fit)}};
-  o["fit"].update(fit_report_json(r.report));
-}
-
-/// One curve: the layout allan has always written. Several rate columns:
-/// what they share at the top (files, input, tau0_s, sampling, resample,
-/// taus, confidence), "rate_columns" (their order) and "columns", one object
-/// per column named by it holding that column's members of the one-curve
-/// layout (samples_used, split, notes, curve, noise_terms,
-/// noise_terms_labelled, fit).
-std::string format_json(const std::vector<std::string>& files, const Pooled& p,
-                        const std::vector<ColumnResult>& results, const AllanOptions& opt,
-                        std::string_view taus) {
-  using nlohmann::ordered_json;
-  ordered_json o;
-  o["files"] = files;
-  o["input"] = p.kind == StillInput::angle ? "angle" : "rate";
-  o["tau0_s"] = results.front().curve.tau0_s;
-  const bool one = results.size() == 1;
-  if (one) add_column_head(results.front(), o);
-  o["sampling"] = sampling_json(p.sampling);
-  o["resample"] = p.resample ? resample_json(*p.resample) : ordered_json(nullptr);
-  o["taus"] = std::string(taus);
-  o["confidence"] = opt.confidence;
-  // An IMU stream: the die temperature (null without a temp_c column).
-  auto add_temperature = [&] {
-    if (p.imu) o["temperature"] = p.temperature ? temperature_json(*p.temperature) : ordered_json(nullptr);
-  };
-  if (one) {
-    add_column_tail(results.front(), o);
-    add_temperature();
-    return json_text(o);
-  }
-  ordered_json names = ordered_json::array();
-  ordered_json columns = ordered_json::object();
-  for (const ColumnResult& r : results) {
-    names.push_back(r.name);
-    ordered_json c;
-    add_column_head(r, c);
-    add_column_tail(r, c);
-    columns[r.name] = std::move(c);
-  }
-  o["rate_columns"] = std::move(names);
-  o["columns"] = std::move(columns);
-  if (p.imu && gyro_count(results) > 0) {
-    const std::vector<AxisFit> gyro = accel_axes(results, false);
-    o["mean_over_axes"] = mean_terms_json(gyro, gyro_term_table());
-    o["mean_over_axes_unreliable_on"] = unreliable_axes_json(gyro);
-  }
-  if (const auto accel = accel_axes(results); !accel.empty()) {  // allan_imu.h
-    ordered_json list = ordered_json::array();
-    for (const AxisFit& a : accel) list.push_back(a.name);
-    o["accel_columns"] = std::move(list);
-    o["accel_mean_over_axes"] = mean_terms_json(accel, accel_term_table());
-    o["accel_mean_over_axes_unreliable_on"] = unreliable_axes_json(accel);
-  }
-  add_temperature();
-  return json_text(o);
-}
-
-/// The data points (with their confidence intervals as bars) and the fitted
-/// model of one curve (its white term shaped by `white` when the fit was).
-std::pair<Series, Series> curve_series(const AllanCurve& c, const NoiseFit& fit,
-                                       const WhiteNoiseFilter& white) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  Series data, model;
-  data.markers = true;
-  data.line = false;
-  for (const AllanPoint& p : c.points) {
-    if (!(p.adev_dps > 0.0) || !(p.tau_s > 0.0)) continue;
-    data.x.push_back(p.tau_s);
-    data.y.push_back(p.adev_dps);
-    const bool ci = p.ci_low_dps > 0.0 && p.ci_high_dps > 0.0;
-    data.y_low.push_back(ci ? p.ci_low_dps : kNaN);
-    data.y_high.push_back(ci ? p.ci_high_dps : kNaN);
-    const double m = noise_model_adev(fit.terms, p.tau_s, white);
-    if (m > 0.0) {
-      model.x.push_back(p.tau_s);
-      model.y.push_back(m);
-    }
-  }
-  return {std::move(data), std::move(model)};
-}
-
-/// The log-log figure: the curve with its confidence intervals as bars, the
-/// fitted model and each resolved term alone, on log axes (decades 10^k).
-/// Several rate columns: each column's curve and fitted model in a colour
-/// of its own, named by the column (the terms alone would crowd it).
-Plot allan_plot(const std::vector<ColumnResult>& results, double confidence) {
-  Plot plot;
-  plot.title = "Allan deviation (overlapping) and the fitted IEEE 952 terms";
-  plot.x_label = "Averaging time tau (s)";
-  plot.y_label = "Allan deviation sigma(tau) (deg/s)";
-  plot.log_x = true;
-  plot.log_y = true;
-  if (results.size() > 1) {
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      auto [data, model] = curve_series(results[k].curve, results[k].fit, results[k].report.white_filter);
-      data.label = fmt::format("{} ADEV ({:.0f}% CI)", results[k].name, confidence * 100);
-      model.label = fmt::format("{} fit", results[k].name);
-      data.colour = model.colour = static_cast<int>(k);
-      plot.series.push_back(std::move(data));
-      if (!model.x.empty()) plot.series.push_back(std::move(model));
-    }
-    return plot;
-  }
-  const AllanCurve& c = results.front().curve;
-  const NoiseFit& fit = results.front().fit;
-  auto [data, model] = curve_series(c, fit, results.front().report.white_filter);
-  data.label = fmt::format("ADEV ({:.0f}% CI)", confidence * 100);
-  model.label = "fit";
-  plot.series.push_back(std::move(data));
-  if (!model.x.empty()) plot.series.push_back(std::move(model));
-  // Short legend names (the legend box is narrow); the caption and docs spell them out.
-  constexpr std::array<std::string_view, kNoiseTermCount> kNames{"Q",     "ARW N",  "BI B",
-                                                                 "RRW K", "ramp R", "GM bias"};
-  // Term lines are clipped to a decade below the data so the axis stays on the data.
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const AllanPoint& p : c.points) {
-    if (p.adev_dps > 0.0) lowest = std::min(lowest, p.adev_dps);
-  }
-  for (std::size_t k = 0; k < kNoiseTermCount; ++k) {
-    if (!fit.resolved[k]) continue;
-    Series s;
-    s.label = std::string(kNames[k]);
-    for (const AllanPoint& p : c.points) {
-      const double v = noise_term_adev(fit.terms, static_cast<NoiseTerm>(k), p.tau_s);
-      if (v > 0.1 * lowest && p.tau_s > 0.0) {
-        s.x.push_back(p.tau_s);
-        s.y.push_back(v);
-      }
-    }
-    if (!s.x.empty()) plot.series.push_back(std::move(s));
-  }
-  return plot;
-}
-
-Result<PlotFormat> plot_format_of(const std::string& path) {
-  const auto dot = path.rfind('.');
-  std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext == "png") return PlotFormat::png;
-  if (ext == "svg") return PlotFormat::svg;
-  if (ext == "pdf") return PlotFormat::pdf;
-  return make_error(Errc::invalid_argument,
-                    fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
-}
-
 /// The options of `gyro-report allan`, as parsed.
 struct AllanArgs {
   std::vector<std::string> files;
@@ -619,82 +236,160 @@ Result<std::optional<RecordingLayout>> recording_layout(const AllanArgs& a) {
   return std::optional<RecordingLayout>{std::move(layout)};
 }
 
-int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& filter_args) {
-  const auto& [files, taus, json_path, plot_path, gap_factor, confidence, quiet, fit_terms, fit_tau_min_s,
-               fit_tau_max_s, edf_noise, time_column, time_unit, rate_column, rate_unit, resample] = args;
-  auto usage = [](const std::string& m) { return apps::usage_error("gyro-report allan", m); };
-  auto fail = [](const std::string& m) {
-    fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
-    return exit_code::failed;
-  };
-
+/// What the options ask for, checked.
+struct AllanSettings {
   AllanOptions opt;
-  opt.confidence = confidence;
-  opt.gap_factor = gap_factor;
-  if (taus == "octave") {
-    opt.spacing = TauSpacing::octave;
-  } else if (taus == "all") {
-    opt.spacing = TauSpacing::all;
-  } else if (taus.starts_with("decade")) {
-    const auto k = parse_log_number(std::string_view(taus).substr(6));
-    if (!k || *k != std::floor(*k) || *k < 1 || *k > 1000) return usage("--taus: decadeK needs K in 1..1000");
-    opt.spacing = TauSpacing::per_decade;
-    opt.per_decade = static_cast<int>(*k);
-  } else {
-    return usage(fmt::format("--taus: '{}' is not decade20, decadeK, octave or all", taus));
-  }
   NoiseFitOptions fit_opt;
-  fit_opt.fit = {};
-  fit_opt.tau_min_s = fit_tau_min_s;
-  fit_opt.tau_max_s = fit_tau_max_s;
-  for (const std::string_view item : apps::split_comma_list(fit_terms)) {
+  std::optional<double> resample_s;  ///< --resample S
+  std::optional<PlotFormat> plot_format;
+  StillSeriesOptions read_opt;
+};
+
+/// The settings of `a`, or the usage error's message.
+Result<AllanSettings> allan_settings(const AllanArgs& a) {
+  auto usage = [](std::string m) { return make_error(Errc::invalid_argument, std::move(m)); };
+  AllanSettings s;
+  s.opt.confidence = a.confidence;
+  s.opt.gap_factor = a.gap_factor;
+  if (auto spacing = set_tau_spacing(a.taus, s.opt); !spacing)
+    return usage("--taus: " + spacing.error().message);
+  s.fit_opt.fit = {};
+  s.fit_opt.tau_min_s = a.fit_tau_min_s;
+  s.fit_opt.tau_max_s = a.fit_tau_max_s;
+  for (const std::string_view item : apps::split_comma_list(a.fit_terms)) {
     constexpr std::array<std::string_view, kNoiseTermCount> kShort{"q", "arw", "bi", "rrw", "ramp", "gm"};
     const auto it = std::find(kShort.begin(), kShort.end(), item);
     if (it == kShort.end())
       return usage(fmt::format("--fit: '{}' is not one of q, arw, bi, rrw, ramp, gm", item));
-    fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
+    s.fit_opt.fit[static_cast<std::size_t>(it - kShort.begin())] = true;
   }
-  if (!(fit_tau_max_s > fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
-  if (edf_noise != "auto") {
-    constexpr std::array<PowerLawNoise, 4> kTypes{PowerLawNoise::white_phase, PowerLawNoise::white_rate,
-                                                  PowerLawNoise::flicker_rate,
-                                                  PowerLawNoise::random_walk_rate};
-    const auto it = std::find_if(kTypes.begin(), kTypes.end(),
-                                 [&](PowerLawNoise n) { return noise_name(n) == edf_noise; });
-    if (it == kTypes.end()) {
+  if (!(a.fit_tau_max_s > a.fit_tau_min_s)) return usage("--fit-tau-max must be above --fit-tau-min");
+  if (a.edf_noise != "auto") {
+    const auto type = parse_power_law_noise(a.edf_noise);
+    if (!type) {
       return usage(fmt::format(
-          "--edf-noise: '{}' is not auto, white_phase, white_rate, flicker_rate or random_walk_rate",
-          edf_noise));
+          "--edf-noise: '{}' is not auto, white_phase, flicker_phase, white_rate, flicker_rate or "
+          "random_walk_rate",
+          a.edf_noise));
     }
-    opt.auto_noise = false;
-    opt.noise = *it;
+    s.opt.auto_noise = false;
+    s.opt.noise = *type;
   }
-  std::optional<double> resample_s;
-  if (resample) {
-    resample_s = parse_log_number(*resample);
-    if (!resample_s || !(*resample_s > 0.0)) {
+  if (a.resample) {
+    s.resample_s = parse_log_number(*a.resample);
+    if (!s.resample_s || !(*s.resample_s > 0.0)) {
       return usage(fmt::format(
           "--resample: the bin length S must be a positive, finite number of seconds (e.g. 0.2), got '{}'",
-          escape_control(*resample)));
+          escape_control(*a.resample)));
     }
   }
-  std::optional<PlotFormat> plot_format;
-  if (!plot_path.empty()) {
-    auto f = plot_format_of(plot_path);
+  if (!a.plot_path.empty()) {
+    auto f = plot_format_of_path(a.plot_path);
     if (!f) return usage(f.error().message);
-    plot_format = *f;
+    s.plot_format = *f;
   }
-
-  auto layout = recording_layout(args);
+  auto layout = recording_layout(a);
   if (!layout) return usage(layout.error().message);
-  StillSeriesOptions read_opt;
-  read_opt.gap_factor = gap_factor;
-  read_opt.layout = *layout;
-  read_opt.keep_rate_times = resample_s.has_value();
-  read_opt.imu_accel = true;  // an IMU stream's accelerometer columns too (allan_imu.h)
-  auto series = read_still_series(files, read_opt);
+  s.read_opt.gap_factor = a.gap_factor;
+  s.read_opt.layout = *layout;
+  s.read_opt.keep_rate_times = s.resample_s.has_value();
+  s.read_opt.imu_accel = true;  // an IMU stream's accelerometer columns too (allan_imu.h)
+  return s;
+}
+
+/// The series as --resample's bins (tau0 = S), one per column. Every column
+/// has the same timestamps, so the same grid; pooled.resample becomes the
+/// first column's statistics (they differ only where a column has NaN).
+Result<std::vector<ResampledSeries>> resample_columns(const std::vector<std::string>& files,
+                                                      PooledSeries& pooled, double bin_s) {
+  std::vector<ResampledSeries> bins;
+  for (const std::vector<double>& column : pooled.values) {
+    auto r = pooled.kind == StillInput::angle ? resample_angle(pooled.t_s, column, bin_s)
+                                              : resample_rate(pooled.t_s, column, bin_s);
+    if (!r) return make_error(r.error().code, fmt::format("{}: {}", files_text(files), r.error().message));
+    r->stats.dropped -= std::min(r->stats.dropped, pooled.file_boundaries);  // our separators
+    bins.push_back(std::move(*r));
+  }
+  pooled.resample = bins.front().stats;
+  return bins;
+}
+
+/// One curve and one set of terms per rate column (the yaw angle: one), from
+/// the bins when there are any; the error says which column and why (not
+/// enough data for a curve or a fit). The rate values (the bins' with
+/// --resample) are used up: the curve is computed in their place.
+Result<std::vector<ColumnResult>> fit_columns(const std::vector<std::string>& files, PooledSeries& pooled,
+                                              std::vector<ResampledSeries>& bins,
+                                              const AllanSettings& settings, const FitFilter& filter,
+                                              BelowBend below_bend) {
+  const AllanOptions& opt = settings.opt;
+  auto short_of = [](std::string m) { return make_error(Errc::too_few_points, std::move(m)); };
+  std::vector<ColumnResult> results;
+  for (std::size_t k = 0; k < pooled.values.size(); ++k) {
+    ColumnResult r;
+    if (pooled.layout) r.name = pooled.layout->rate_columns[k];
+    r.accel = pooled.imu && is_accel_column(r.name);
+    // Which column failed, when there are several.
+    const std::string what = pooled.values.size() > 1
+                                 ? fmt::format("{} (column {})", files_text(files), r.name)
+                                 : files_text(files);
+    std::vector<double>& values = pooled.values[k];
+    Result<AllanCurve> curve =
+        !bins.empty()                      ? (pooled.kind == StillInput::angle
+                                                  ? allan_from_angle(bins[k].value, *settings.resample_s, opt)
+                                                  : allan_from_rate_in_place(bins[k].value, *settings.resample_s, opt))
+        : pooled.kind == StillInput::angle ? allan_from_timed_angle(pooled.t_s, values, opt)
+                                           : allan_from_rate_in_place(values, pooled.rate_tau0_s, opt);
+    if (!curve) return short_of(fmt::format("{}: not enough data: {}", what, curve.error().message));
+    if (curve->points.empty()) {
+      return short_of(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",
+                                  what, curve->samples_used));
+    }
+    const NoiseFitOptions col_opt =
+        fit_options_for_filter(filter, curve->tau0_s, below_bend, settings.fit_opt);
+    auto fit = fit_noise_terms(curve->points, col_opt);
+    if (!fit && filter.bandwidth_hz && below_bend == BelowBend::left_out) {
+      return short_of(fmt::format(
+          "{}: not enough data to fit the noise terms above tau = {:.3g} s, where the {:g} Hz low-pass ({}) "
+          "stops bending the curve ({} taus in all): {}",
+          what, filter.bend_tau_s, *filter.bandwidth_hz, filter.from, curve->points.size(),
+          fit.error().message));
+    }
+    if (!fit) {
+      return short_of(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
+                                  curve->points.size(), fit.error().message));
+    }
+    // The noise column (each EDF's assumption) from the fitted model, unless
+    // --edf-noise fixed it; the terms stay those of this fit (docs/allan.md).
+    if (opt.auto_noise) {
+      if (auto typed = set_noise_from_fit(*curve, fit->terms, col_opt); !typed)
+        return short_of(fmt::format("{}: the noise types from the fit: {}", what, typed.error().message));
+      r.noise_from_fit = true;
+    }
+    r.split = summarise_split(*curve, pooled);
+    r.curve = std::move(*curve);
+    r.fit = std::move(*fit);
+    r.report = fit_report(r.curve, r.fit, col_opt, filter);
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& filter_args) {
+  const std::vector<std::string>& files = args.files;
+  const bool quiet = args.quiet;
+  auto fail = [](const std::string& m) {
+    fmt::print(stderr, "gyro-report allan: error: {}\n", escape_control(m));
+    return exit_code::failed;
+  };
+  auto settings = allan_settings(args);
+  if (!settings) return apps::usage_error("gyro-report allan", settings.error().message);
+  const AllanOptions& opt = settings->opt;
+  const std::optional<double>& resample_s = settings->resample_s;
+
+  auto series = read_still_series(files, settings->read_opt);
   if (!series) return fail(series.error().message);
-  Pooled pooled{std::move(*series), std::nullopt};
+  PooledSeries pooled{std::move(*series), std::nullopt};
   for (const auto& w : pooled.warnings) {
     if (!quiet) fmt::print(stderr, "gyro-report allan: warning: {}\n", escape_control(w));
   }
@@ -711,21 +406,14 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
         pooled.resample ? short_resampled_help(*pooled.resample, sampling) : short_data_help(sampling));
     return exit_code::failed;
   };
-  // --resample: the series becomes the bins (tau0 = S), a regular grid.
-  // Every column on the same timestamps, so the same grid; the statistics
-  // shown are the first column's (they differ only where a column has NaN).
+  // --resample: the series becomes the bins, a regular grid.
   std::vector<ResampledSeries> bins;
   if (resample_s) {
-    for (const std::vector<double>& column : pooled.values) {
-      auto r = pooled.kind == StillInput::angle ? resample_angle(pooled.t_s, column, *resample_s)
-                                                : resample_rate(pooled.t_s, column, *resample_s);
-      if (!r) return fail(fmt::format("{}: {}", files_text(files), r.error().message));
-      r->stats.dropped -= std::min(r->stats.dropped, pooled.file_boundaries);  // our separators
-      bins.push_back(std::move(*r));
-    }
-    pooled.resample = bins.front().stats;
+    auto r = resample_columns(files, pooled, *resample_s);
+    if (!r) return fail(r.error().message);
+    bins = std::move(*r);
     if (!quiet) {
-      fmt::print(stderr, "gyro-report allan: {}\n", resample_line(bins.front().stats));
+      fmt::print(stderr, "gyro-report allan: {}\n", resample_line(*pooled.resample));
       if (*resample_s <= sampling.p99_step_s) {
         fmt::print(
             stderr,
@@ -762,55 +450,9 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
     for (const std::string& n : filter.notes)
       fmt::print(stderr, "gyro-report allan: note: {}\n", escape_control(n));
   }
-  // One curve and one set of terms per rate column (the yaw angle: one).
-  std::vector<ColumnResult> results;
-  for (std::size_t k = 0; k < pooled.values.size(); ++k) {
-    ColumnResult r;
-    if (pooled.layout) r.name = pooled.layout->rate_columns[k];
-    r.accel = pooled.imu && is_accel_column(r.name);
-    // Which column failed, when there are several.
-    const std::string what = pooled.values.size() > 1
-                                 ? fmt::format("{} (column {})", files_text(files), r.name)
-                                 : files_text(files);
-    Result<AllanCurve> curve =
-        !bins.empty()
-            ? (pooled.kind == StillInput::angle ? allan_from_angle(bins[k].value, *resample_s, opt)
-                                                : allan_from_rate_in_place(bins[k].value, *resample_s, opt))
-        : pooled.kind == StillInput::angle
-            ? allan_from_timed_angle(pooled.t_s, pooled.values[k], opt)
-            : allan_from_rate_in_place(pooled.values[k], pooled.rate_tau0_s, opt);
-    if (!curve) return fail_short(fmt::format("{}: not enough data: {}", what, curve.error().message));
-    if (curve->points.empty()) {
-      return fail_short(
-          fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)", what,
-                      curve->samples_used));
-    }
-    const NoiseFitOptions col_opt = fit_options_for_filter(filter, curve->tau0_s, below_bend, fit_opt);
-    auto fit = fit_noise_terms(curve->points, col_opt);
-    if (!fit && filter.bandwidth_hz && below_bend == BelowBend::left_out) {
-      return fail_short(fmt::format(
-          "{}: not enough data to fit the noise terms above tau = {:.3g} s, where the {:g} Hz low-pass ({}) "
-          "stops bending the curve ({} taus in all): {}",
-          what, filter.bend_tau_s, *filter.bandwidth_hz, filter.from, curve->points.size(),
-          fit.error().message));
-    }
-    if (!fit) {
-      return fail_short(fmt::format("{}: not enough data to fit the noise terms ({} taus): {}", what,
-                                    curve->points.size(), fit.error().message));
-    }
-    // The noise column (each EDF's assumption) from the fitted model, unless
-    // --edf-noise fixed it; the terms stay those of this fit (docs/allan.md).
-    if (opt.auto_noise) {
-      if (auto typed = set_noise_from_fit(*curve, fit->terms, col_opt); !typed)
-        return fail_short(fmt::format("{}: the noise types from the fit: {}", what, typed.error().message));
-      r.noise_from_fit = true;
-    }
-    r.split = summarise_split(*curve, pooled);
-    r.curve = std::move(*curve);
-    r.fit = std::move(*fit);
-    r.report = fit_report(r.curve, r.fit, col_opt, filter);
-    results.push_back(std::move(r));
-  }
+  auto fitted = fit_columns(files, pooled, bins, *settings, filter, below_bend);
+  if (!fitted) return fail_short(fitted.error().message);
+  const std::vector<ColumnResult>& results = *fitted;
   // Accepted steps that keep tau right can still cut the record into pieces
   // too short for the long taus (a jittery logger whose steps cross the
   // window's edge): the curve is then right but short, and its last points
@@ -841,20 +483,11 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
     }
   }
 
-  std::string stdout_text;
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    stdout_text += (k ? "\n" : "") + format_text(files, pooled, results[k], opt.confidence);
-  }
-  if (pooled.imu && gyro_count(results) > 1)
-    stdout_text += mean_terms_text(accel_axes(results, false), "noise terms", gyro_term_table());
-  const std::vector<AxisFit> accel = accel_axes(results);
-  if (accel.size() > 1)
-    stdout_text += mean_terms_text(accel, "accelerometer noise terms", accel_term_table());
-  if (pooled.temperature) stdout_text += format_temperature_text(*pooled.temperature);
+  std::string stdout_text = allan_text(files, pooled, results, opt.confidence);
   // Kalibr's imu.yaml, before any file is written (a refusal writes none).
   std::string kalibr;
   if (!imu.kalibr_path.empty()) {
-    auto y = kalibr_yaml(accel_axes(results, false), accel, results.front().curve.tau0_s, imu.rostopic,
+    auto y = kalibr_yaml(gyro_axes(results), accel_axes(results), results.front().curve.tau0_s, imu.rostopic,
                          imu.axes == "mean" ? KalibrAxes::mean : KalibrAxes::worst, files_text(files));
     if (!y) {
       return fail(
@@ -864,27 +497,17 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
     }
     kalibr = std::move(*y);
   }
-  if (!json_path.empty()) {
-    std::string json = format_json(files, pooled, results, opt, taus);
+  if (const std::string& json_path = args.json_path; !json_path.empty()) {
+    std::string json = allan_json(files, pooled, results, opt, args.taus);
     if (json_path == "-") {
       stdout_text = std::move(json);
     } else if (auto w = write_output(json_path, json); !w) {
       return fail(w.error().message);
     }
   }
-  if (plot_format) {
-    // A gyro figure and an accelerometer figure, each a curve per axis.
-    std::vector<ColumnResult> gyro_columns, accel_columns;
-    for (const ColumnResult& r : results) (r.accel ? accel_columns : gyro_columns).push_back(r);
-    std::vector<std::pair<std::string, Plot>> figures;
-    if (!gyro_columns.empty()) figures.emplace_back(plot_path, allan_plot(gyro_columns, opt.confidence));
-    if (!accel_columns.empty()) {
-      Plot p = allan_plot(accel_columns, opt.confidence);
-      make_accel_figure(p);
-      figures.emplace_back(gyro_columns.empty() ? plot_path : accel_plot_path(plot_path), std::move(p));
-    }
-    for (const auto& [path, plot] : figures) {
-      auto bytes = render(plot, *plot_format);
+  if (settings->plot_format) {
+    for (const auto& [path, plot] : allan_figures(results, args.plot_path, opt.confidence)) {
+      auto bytes = render(plot, *settings->plot_format);
       if (!bytes) return fail(bytes.error().message);
       if (auto w = write_output(path, *bytes); !w) return fail(w.error().message);
       if (!quiet) fmt::print(stderr, "gyro-report allan: wrote the figure {}\n", escape_control(path));
@@ -932,10 +555,11 @@ apps::Subcommand add_allan_command(CLI::App& parent) {
   app.add_option("--fit-tau-min", fit_tau_min_s, "fit only taus >= this, s (e.g. above the DLPF's time)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--fit-tau-max", fit_tau_max_s, "fit only taus <= this, s")->check(CLI::PositiveNumber);
-  app.add_option("--edf-noise", edf_noise,
-                 "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
-                 "(the fit weighs by the curve's local slope; the column then shows the fitted term that "
-                 "dominates each tau), white_phase, white_rate, flicker_rate, random_walk_rate")
+  app.add_option(
+         "--edf-noise", edf_noise,
+         "noise type the EDF (and so the intervals and the fit's weights) assumes at every tau: auto "
+         "(the fit weighs by the curve's local slope; the column then shows the fitted term that "
+         "dominates each tau), white_phase, flicker_phase, white_rate, flicker_rate, random_walk_rate")
       ->default_val("auto");
   app.add_option("--time-column", time_column,
                  "another logger's recording: the time column's name in its header row (default t_s)")

@@ -28,12 +28,15 @@ endif()
 # - test_report_outputs: the text, JSON, CSV and Markdown tables (outputs.cpp);
 # - test_report_figures: the data series of the paper's figures (paper_figures.cpp).
 # - test_allan_sampling_text: allan's words about the sampling (allan_sampling_text.cpp);
+# - test_allan_outputs: allan's JSON layouts, figures and texts from its results
+#   (allan_column.cpp, allan_json.cpp, allan_plot.cpp, allan_text.cpp);
 # - test_apps_comma_list: the apps' comma-list splitter (gyro_apps/comma_list.h)
 #   and --plot-format on top of it.
 # All in one executable, test_report (each file's name is still a target).
 gyro_add_gtest_group(test_report
   SOURCES test_report_json_input.cpp test_report_json_output.cpp test_report_inputs.cpp test_report_outputs.cpp
           test_report_figures.cpp test_apps_comma_list.cpp test_allan_sampling_text.cpp
+          test_allan_outputs.cpp
   LIBS gyro_report_core)
 
 # gyro_report_cases(<prefix> SCRIPT <file> LABELS <label>... TIMEOUT <s> [SKIP_RETURN_CODE <n>]
