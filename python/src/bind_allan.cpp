@@ -236,24 +236,9 @@ py::dict noise_from_fit(py::dict result, py::object terms_obj, double tau_min_s,
   if (!result.contains("curve") || !result.contains("segment_points") || !result.contains("confidence"))
     raise_invalid("result: expected allan()'s result (with curve, segment_points and confidence)");
   py::object curve_in = result["curve"];
-  py::object terms = py::reinterpret_borrow<py::object>(terms_obj);
-  if (py::hasattr(terms, "keys") && terms.contains("noise_terms")) terms = terms["noise_terms"];
-  constexpr std::array<std::string_view, 5> kKeys{"quantization_deg", "angle_random_walk_dps_per_sqrt_hz",
-                                                  "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
-                                                  "rate_ramp_dps2"};
-  std::array<double, 5> v{};
-  for (std::size_t i = 0; i < kKeys.size(); ++i) {
-    const py::str key(std::string(kKeys[i]));
-    if (!py::hasattr(terms, "keys") || !terms.contains(key))
-      raise_invalid("terms: expected noise_terms()'s result or its \"noise_terms\" (no " +
-                    std::string(kKeys[i]) + ")");
-    v[i] = py::cast<double>(terms[key]);
-  }
-  gyro::NoiseTerms t{v[0], v[1], v[2], v[3], v[4], {}};
-  // Optional: a fit from before the Gauss-Markov term has none.
-  if (terms.contains("gauss_markov_sd_dps") && terms.contains("gauss_markov_tau_s"))
-    t.gauss_markov = {py::cast<double>(terms["gauss_markov_sd_dps"]),
-                      py::cast<double>(terms["gauss_markov_tau_s"])};
+  // A missing Gauss-Markov key reads as 0: a fit from before that term has
+  // none; a bias with its sd alone is refused by set_noise_from_fit.
+  const gyro::NoiseTerms t = noise_terms_from_mapping(terms_obj, MissingTerm::error);
   DoubleArray tau(curve_in["tau_s"], "curve['tau_s']");
   DoubleArray m(curve_in["m"], "curve['m']");
   DoubleArray adev(curve_in["adev_dps"], "curve['adev_dps']");
@@ -418,14 +403,16 @@ angle random walk white_rate, bias instability flicker_rate, rate random
 walk and rate ramp random_walk_rate), tau clamped to the taus the fit used
 (``tau_min_s``, ``tau_max_s``: give the ones given to noise_terms()), and
 its ``edf``, ``ci_low_dps`` and ``ci_high_dps`` are recomputed as allan()
-computes them. ``terms`` is noise_terms()'s result or its "noise_terms".
+computes them. ``terms`` is noise_terms()'s result or its "noise_terms":
+the five IEEE terms are required; a missing Gauss-Markov key is 0 (a fit
+from before that term), and its sd without a correlation time raises.
 Returns a new dict (``result`` is not changed); the terms are not refitted.
 
     curve = allan(rate, 0.001)
     curve = noise_from_fit(curve, noise_terms(curve, tau_min_s=0.1), tau_min_s=0.1)
 
-Raises InvalidArgument (not allan()'s result, a term missing, negative or
-every term 0, no tau in the window).)");
+Raises InvalidArgument (not allan()'s result, a term missing, not a number,
+negative or every term 0, no tau in the window).)");
 }
 
 }  // namespace gyrodrift

@@ -15,51 +15,14 @@
 namespace gyrodrift {
 namespace {
 
-/// The terms `obj` states, the gauss_markov keywords aside (see terms_from).
-gyro::NoiseTerms terms_from_mapping(py::handle obj) {
-  if (obj.is_none()) return gyro::datasheet_noise_terms();
-  py::object m = py::reinterpret_borrow<py::object>(obj);
-  if (!py::hasattr(m, "keys"))
-    raise_invalid("terms: expected None (the datasheet's), noise_terms()'s result or a mapping of SI names");
-  if (m.contains("noise_terms")) m = m["noise_terms"];
-  // The five IEEE terms, then the Gauss-Markov bias as allan --json and
-  // predict --json name it (what noise_terms()'s dict carries).
-  static const char* const kKeys[] = {"quantization_deg",     "angle_random_walk_dps_per_sqrt_hz",
-                                      "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
-                                      "rate_ramp_dps2",       "gauss_markov_sd_dps",
-                                      "gauss_markov_tau_s"};
-  bool any = false;
-  for (const char* k : kKeys) any = any || m.contains(k);
-  if (!any)
-    raise_invalid(
-        "terms: none of quantization_deg, angle_random_walk_dps_per_sqrt_hz, bias_instability_dps, "
-        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2, gauss_markov_sd_dps, gauss_markov_tau_s is given");
-  auto get = [&](const char* k) -> double {
-    if (!m.contains(k)) return 0.0;
-    try {
-      return m[k].cast<double>();
-    } catch (py::cast_error&) {
-      raise_invalid(std::string("terms['") + k + "']: not a number");
-    }
-  };
-  gyro::NoiseTerms t;
-  t.quantization_deg = get(kKeys[0]);
-  t.angle_random_walk_dps_rthz = get(kKeys[1]);
-  t.bias_instability_dps = get(kKeys[2]);
-  t.rate_random_walk_dps_rts = get(kKeys[3]);
-  t.rate_ramp_dps2 = get(kKeys[4]);
-  t.gauss_markov.sd_dps = get(kKeys[5]);
-  t.gauss_markov.tau_s = get(kKeys[6]);
-  return t;
-}
-
 /// Noise terms from None (the datasheet's), noise_terms()'s result, or a
 /// mapping with its SI names and the Gauss-Markov bias's two keys (a
-/// missing name is 0); then the gauss_markov_* keywords, when given (not
+/// missing name is 0; convert.h); then the gauss_markov_* keywords, when given (not
 /// None), replace what the terms say.
 gyro::NoiseTerms terms_from(py::handle obj, std::optional<double> gm_sd_dps = std::nullopt,
                             std::optional<double> gm_tau_s = std::nullopt) {
-  gyro::NoiseTerms t = terms_from_mapping(obj);
+  gyro::NoiseTerms t =
+      obj.is_none() ? gyro::datasheet_noise_terms() : noise_terms_from_mapping(obj, MissingTerm::zero);
   if (gm_sd_dps) t.gauss_markov.sd_dps = *gm_sd_dps;
   if (gm_tau_s) t.gauss_markov.tau_s = *gm_tau_s;
   return t;

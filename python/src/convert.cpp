@@ -3,6 +3,7 @@
 
 #include <Python.h>
 
+#include <array>
 #include <utility>
 
 namespace gyrodrift {
@@ -69,6 +70,43 @@ py::array_t<T> vector_to_numpy(std::vector<T>&& values) {
 py::array_t<double> to_numpy(std::vector<double>&& values) { return vector_to_numpy(std::move(values)); }
 py::array_t<std::uint64_t> to_numpy(std::vector<std::uint64_t>&& values) {
   return vector_to_numpy(std::move(values));
+}
+
+gyro::NoiseTerms noise_terms_from_mapping(py::handle obj, MissingTerm missing) {
+  py::object m = py::reinterpret_borrow<py::object>(obj);
+  if (!py::hasattr(m, "keys"))
+    raise_invalid("terms: expected noise_terms()'s result or a mapping of the terms' SI names");
+  if (m.contains("noise_terms")) m = m["noise_terms"];
+  if (!py::hasattr(m, "keys"))
+    raise_invalid("terms['noise_terms']: expected a mapping of the terms' SI names");
+  // The five IEEE terms, then the Gauss-Markov bias, as allan --json names them.
+  static constexpr std::array<const char*, 7> kKeys{
+      "quantization_deg",     "angle_random_walk_dps_per_sqrt_hz",
+      "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
+      "rate_ramp_dps2",       "gauss_markov_sd_dps",
+      "gauss_markov_tau_s"};
+  constexpr std::size_t kIeee = 5;
+  std::array<double, kKeys.size()> v{};
+  bool any = false;
+  for (std::size_t i = 0; i < kKeys.size(); ++i) {
+    if (!m.contains(kKeys[i])) {
+      if (missing == MissingTerm::error && i < kIeee)
+        raise_invalid(std::string("terms: expected noise_terms()'s result or its \"noise_terms\" (no ") +
+                      kKeys[i] + ")");
+      continue;
+    }
+    any = true;
+    try {
+      v[i] = m[kKeys[i]].cast<double>();
+    } catch (py::cast_error&) {
+      raise_invalid(std::string("terms['") + kKeys[i] + "']: not a number");
+    }
+  }
+  if (!any)
+    raise_invalid(
+        "terms: none of quantization_deg, angle_random_walk_dps_per_sqrt_hz, bias_instability_dps, "
+        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2, gauss_markov_sd_dps, gauss_markov_tau_s is given");
+  return {v[0], v[1], v[2], v[3], v[4], {v[5], v[6]}};
 }
 
 py::str to_str(std::string_view text) {

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gyro/noise_terms.h"
 #include "gyro/result.h"
 
 namespace gyrodrift {
@@ -59,6 +60,24 @@ class DoubleArray {
 py::array_t<double> to_numpy(std::vector<double>&& values);
 /// The same for unsigned counts.
 py::array_t<std::uint64_t> to_numpy(std::vector<std::uint64_t>&& values);
+
+/// How noise_terms_from_mapping() reads a term the mapping does not have.
+enum class MissingTerm {
+  zero,   ///< as 0, so a mapping may name only the terms it knows (some must be there)
+  error,  ///< an error, for the five IEEE terms (a fit's result has them all)
+};
+
+/// The noise terms in `obj`: noise_terms()'s result (its "noise_terms") or a
+/// mapping with the SI names of `gyro-report allan --json`
+/// (quantization_deg, angle_random_walk_dps_per_sqrt_hz,
+/// bias_instability_dps, rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2)
+/// and the Gauss-Markov bias's gauss_markov_sd_dps and gauss_markov_tau_s
+/// (missing: 0, whatever `missing` says, as in a fit from before that term).
+/// Raises InvalidArgument for anything else, naming the key: not a mapping,
+/// a value that is not a number, with MissingTerm::error a missing IEEE
+/// term, with MissingTerm::zero none of the seven keys. The values are not
+/// checked (the libgyro call that takes them does).
+gyro::NoiseTerms noise_terms_from_mapping(py::handle obj, MissingTerm missing);
 
 /// A Python str from text that may not be valid UTF-8 (file names, log
 /// text): invalid bytes become U+FFFD instead of raising.

@@ -226,6 +226,26 @@ def test_noise_from_fit_types_each_tau_by_the_dominant_term_with_allans_edf(rate
         gyrodrift.noise_from_fit(bad_m, terms)
 
 
+def test_noise_from_fit_reads_the_terms_as_predict_does(rate):
+    # One reader for both (convert.h): a value that is not a number is named;
+    # a Gauss-Markov key missing is 0, so its sd alone is a bias with no
+    # correlation time and raises, never a bias silently dropped.
+    c = gyrodrift.allan(rate, TAU0)
+    terms = {"quantization_deg": 0.0, "angle_random_walk_dps_per_sqrt_hz": 0.005, "bias_instability_dps": 0.0,
+             "rate_random_walk_dps_per_sqrt_s": 0.005 * math.sqrt(3) / 2.1, "rate_ramp_dps2": 0.0}
+    plain = gyrodrift.noise_from_fit(c, terms)
+    assert gyrodrift.noise_from_fit(c, {**terms, "gauss_markov_tau_s": 30.0})["curve"]["noise"] == \
+        plain["curve"]["noise"]
+    with pytest.raises(gyrodrift.InvalidArgument, match="Gauss-Markov"):
+        gyrodrift.noise_from_fit(c, {**terms, "gauss_markov_sd_dps": 0.004})
+    assert gyrodrift.noise_from_fit(c, {**terms, "gauss_markov_sd_dps": 0.004, "gauss_markov_tau_s": 30.0})
+    for key in ("bias_instability_dps", "gauss_markov_tau_s"):
+        with pytest.raises(gyrodrift.InvalidArgument, match=rf"terms\['{key}'\]: not a number"):
+            gyrodrift.noise_from_fit(c, {**terms, "gauss_markov_sd_dps": 0.004, key: "fast"})
+    with pytest.raises(gyrodrift.InvalidArgument, match="mapping"):
+        gyrodrift.noise_from_fit(c, [0.1, 0.2])
+
+
 def test_noise_terms_find_the_white_noise_they_were_given():
     # White rate noise of sd 0.07 deg/s per 5 ms sample: N = 0.07 * sqrt(0.005).
     x = rate_series(100_000, 5, 0.07, 0.0)
