@@ -17,14 +17,14 @@ namespace {
 
 nlohmann::ordered_json temperature_json(const TemperatureSummary& t) {
   using nlohmann::ordered_json;
-  auto value = [&](double v) { return t.samples > 0 ? ordered_json(v) : ordered_json(nullptr); };
+  auto value = [&](double v) { return t.readings > 0 ? ordered_json(v) : ordered_json(nullptr); };
   return {{"column", t.column},
           {"first_c", value(t.first_c)},
           {"last_c", value(t.last_c)},
           {"min_c", value(t.min_c)},
           {"max_c", value(t.max_c)},
-          {"mean_c", t.samples > 0 ? ordered_json(t.mean_c()) : ordered_json(nullptr)},
-          {"samples", t.samples},
+          {"mean_c", t.readings > 0 ? ordered_json(t.mean_c()) : ordered_json(nullptr)},
+          {"samples", t.readings},
           {"lost", t.lost}};
 }
 

@@ -96,7 +96,7 @@ nlohmann::ordered_json resample_json(const ResampleStats& r) {
           {"empty_bins", r.empty_bins},
           {"gaps", r.gaps},
           {"grids", r.grids},
-          {"samples", r.samples},
+          {"samples", r.binned},
           {"dropped", r.dropped},
           {"mean_samples_per_bin", r.mean_samples_per_bin},
           {"white_noise_factor", r.white_noise_factor}};

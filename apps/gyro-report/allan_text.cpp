@@ -75,13 +75,13 @@ std::string column_text(const std::vector<std::string>& files, const PooledSerie
 }
 
 std::string temperature_text(const TemperatureSummary& t) {
-  if (t.samples == 0) {
+  if (t.readings == 0) {
     return fmt::format("\ndie temperature ({}) over the record: no sample ({} lost)\n", t.column, t.lost);
   }
   return fmt::format(
       "\ndie temperature ({}) over the record: first {:.4f} C, last {:.4f} C, min {:.4f} C, max {:.4f} C, "
       "mean {:.4f} C ({} samples, {} lost skipped)\n",
-      t.column, t.first_c, t.last_c, t.min_c, t.max_c, t.mean_c(), t.samples, t.lost);
+      t.column, t.first_c, t.last_c, t.min_c, t.max_c, t.mean_c(), t.readings, t.lost);
 }
 
 std::string allan_text(const std::vector<std::string>& files, const PooledSeries& p,

@@ -88,7 +88,7 @@ class Builder {
     run_open_ = false;
   }
 
-  void counted() { ++out_.stats.samples; }
+  void counted() { ++out_.stats.binned; }
   void dropped() { ++out_.stats.dropped; }
 
   /// The statistics' means; `rate`: the white-noise factor too (the angle
@@ -96,7 +96,7 @@ class Builder {
   ResampledSeries finish(bool rate) && {
     if (nonempty_ > 0) {
       const double n = static_cast<double>(nonempty_);
-      out_.stats.mean_samples_per_bin = static_cast<double>(out_.stats.samples) / n;
+      out_.stats.mean_samples_per_bin = static_cast<double>(out_.stats.binned) / n;
       if (rate)
         out_.stats.white_noise_factor = std::sqrt(inverse_counts_ / n * out_.stats.mean_samples_per_bin);
     }

@@ -26,12 +26,12 @@ void TemperatureSummary::add(double v) noexcept {
     ++lost;
     return;
   }
-  if (samples == 0) first_c = min_c = max_c = v;
+  if (readings == 0) first_c = min_c = max_c = v;
   last_c = v;
   min_c = std::min(min_c, v);
   max_c = std::max(max_c, v);
   sum_c += v;
-  ++samples;
+  ++readings;
 }
 
 namespace {

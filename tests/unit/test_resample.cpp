@@ -44,7 +44,7 @@ TEST(Resample, RateBinsAreTheMeansOfTheirSamplesWithCounts) {
   EXPECT_EQ(r->stats.empty_bins, 0u);
   EXPECT_EQ(r->stats.gaps, 0u);
   EXPECT_EQ(r->stats.grids, 1u);
-  EXPECT_EQ(r->stats.samples, 6u);
+  EXPECT_EQ(r->stats.binned, 6u);
   EXPECT_EQ(r->stats.dropped, 0u);
   EXPECT_EQ(r->stats.mean_samples_per_bin, 2.0);
   EXPECT_EQ(r->stats.white_noise_factor, 1.0);  // every bin holds 2
@@ -104,7 +104,7 @@ TEST(Resample, NaNSamplesDoNotCountAndABinOfThemIsEmpty) {
   ASSERT_TRUE(r);
   EXPECT_EQ(values(*r), (std::vector<double>{1, -999, 6}));
   EXPECT_EQ(r->count, (Counts{1, 0, 2}));
-  EXPECT_EQ(r->stats.samples, 3u);
+  EXPECT_EQ(r->stats.binned, 3u);
   EXPECT_EQ(r->stats.dropped, 3u);
   EXPECT_EQ(r->stats.empty_bins, 1u);
   EXPECT_EQ(r->stats.mean_samples_per_bin, 1.5);

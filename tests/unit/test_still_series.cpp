@@ -166,7 +166,7 @@ TEST_F(StillSeriesTest, AnImuStreamGivesItsGyroColumnsAndTheDieTemperature) {
   ASSERT_TRUE(s->temperature);
   const gyro::TemperatureSummary& t = *s->temperature;
   EXPECT_EQ(t.column, "temp_c");
-  EXPECT_EQ(t.samples, 3u);
+  EXPECT_EQ(t.readings, 3u);
   EXPECT_EQ(t.lost, 1u);
   EXPECT_EQ(t.first_c, 30.0);
   EXPECT_EQ(t.last_c, 29.5);

@@ -53,9 +53,9 @@ struct ResampleStats {
   std::size_t empty_bins = 0;  ///< bins that are gaps (rate: no sample; angle: grid time left NaN)
   std::size_t gaps = 0;        ///< runs of empty bins (each one NaN entry in the output)
   std::size_t grids = 0;       ///< grids started (1 + restarts at a non-finite or backward timestamp)
-  std::size_t samples = 0;     ///< samples counted into bins (finite time and value)
+  std::size_t binned = 0;      ///< samples counted into bins (finite time and value; the JSON's "samples")
   std::size_t dropped = 0;     ///< samples not counted: NaN/inf value or time
-  double mean_samples_per_bin = 0;  ///< samples / bins holding at least one; 0 when none does
+  double mean_samples_per_bin = 0;  ///< binned / bins holding at least one; 0 when none does
   /// Rate input: sqrt(mean(1/k) * mean(k)) over the bins holding k >= 1
   /// samples; 1 when every bin holds as many. With independent samples of
   /// noise sigma a bin's mean has variance sigma^2 / k, so white rate noise

@@ -35,13 +35,13 @@ enum class StillInput : std::uint8_t { angle, rate };
 struct TemperatureSummary {
   std::string column;
   double first_c = 0, last_c = 0, min_c = 0, max_c = 0, sum_c = 0;
-  std::uint64_t samples = 0;  ///< finite values
-  std::uint64_t lost = 0;     ///< NaN values skipped
+  std::uint64_t readings = 0;  ///< finite values (the JSON's "samples")
+  std::uint64_t lost = 0;      ///< NaN values skipped
 
   /// Counts `v`: a finite one into the summary, a NaN as lost.
   void add(double v) noexcept;
-  /// The mean of the finite values; only meaningful when samples > 0.
-  [[nodiscard]] double mean_c() const noexcept { return sum_c / static_cast<double>(samples); }
+  /// The mean of the finite values; only meaningful when readings > 0.
+  [[nodiscard]] double mean_c() const noexcept { return sum_c / static_cast<double>(readings); }
 };
 
 /// How read_still_series() reads the files.
