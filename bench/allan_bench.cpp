@@ -25,7 +25,7 @@
 
 #include "gyro/allan.h"
 #include "gyro/fit.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "gyro/protocol_replay.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 int main(int argc, char** argv) {
   double seconds = 3600;

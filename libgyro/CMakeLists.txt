@@ -26,8 +26,8 @@ target_link_libraries(gyro PRIVATE Eigen3::Eigen fmt::fmt FastFloat::fast_float 
 target_compile_definitions(gyro PRIVATE GYRO_VERSION_STRING="${PROJECT_VERSION}")
 gyro_target_warnings(gyro)
 # The sensor model must give the same numbers for a seed with every compiler
-# and -march (gyro/sensor_noise.h): no fused multiply-adds in its sources.
-set_source_files_properties(src/sensor_noise.cpp src/mpu6050.cpp PROPERTIES
+# and -march (gyro/sensor_model.h): no fused multiply-adds in its sources.
+set_source_files_properties(src/sensor_model.cpp src/mpu6050.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 # The Allan deviation's kernel clones for FMA targets fuse d * d + acc (see
 # adev_simd.h); the baseline build has no FMA, so nothing else changes.

@@ -16,7 +16,7 @@
 #include "gyro/noise_terms.h"
 #include "gyro/predicted_table.h"
 #include "gyro/prediction.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro/temperature_record.h"
 #include "gyro/text_escape.h"
 #include "gyro/warm_up.h"

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--control", opt.control_path, "FIFO (created if absent) taking fault commands at run time");
   auto* sensor =
-      app.add_option_group("Sensor", "the MPU6050 model's physics (defaults: gyro/sensor_noise.h)");
+      app.add_option_group("Sensor", "the MPU6050 model's physics (defaults: gyro/sensor_model.h)");
   sensor->add_option("--bias-z", s.raw_bias_dps[2], "constant Z bias, deg/s")->default_val(s.raw_bias_dps[2]);
   sensor->add_option("--noise-density", s.noise_density_dps_rthz, "white rate noise, deg/s/sqrt(Hz)")
       ->default_val(s.noise_density_dps_rthz)

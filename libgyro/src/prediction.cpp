@@ -294,7 +294,7 @@ Result<SlopeDistribution> predict_slope_monte_carlo(const SensorConfig& sensor, 
   SlopeDistribution out;
   out.slopes_dps.reserve(static_cast<std::size_t>(options.runs));
   for (int run = 0; run < options.runs; ++run) {
-    SensorNoise s(sensor, options.seed + static_cast<std::uint64_t>(run));
+    SensorModel s(sensor, options.seed + static_cast<std::uint64_t>(run));
     s.set_dlpf(options.dlpf_cfg);
     auto raw = [&](std::uint64_t t_ns) {
       s.advance_to_ns(t_ns);

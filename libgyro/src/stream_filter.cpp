@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "gyro/log.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fw_bias.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro::fw {
 namespace {

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "fw_integrator.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro::fw {
 namespace {

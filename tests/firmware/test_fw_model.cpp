@@ -1,5 +1,5 @@
 // Tests of the firmware core against the shared MPU6050 model
-// (gyro/mpu6050.h + gyro/sensor_noise.h: the same model the virtual rig and
+// (gyro/mpu6050.h + gyro/sensor_model.h: the same model the virtual rig and
 // the report's Monte Carlo use): the bias estimate is within statistical
 // error of the model's bias, the spread is the model's noise, the yaw follows
 // the model's truth; and the measured answer to the paper's future-work
@@ -17,7 +17,7 @@
 #include "fw_integrator.h"
 #include "fw_mpu6050.h"
 #include "gyro/mpu6050.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro/wire.h"
 
 namespace gyro::fw {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Process-level tests of `gyro-report allan` on recordings made from the
-shared sensor model (libgyro's gyro/sensor_noise.h) in the shapes other
+shared sensor model (libgyro's gyro/sensor_model.h) in the shapes other
 loggers write.
 
 tests/report/make_recording.cpp runs the model (seeded, white rate noise
@@ -14,7 +14,7 @@ The expected values come from two references computed here, neither from
 libgyro:
 - the closed form of the model's stated parameters: at DLPF_CFG 7 (3600 Hz,
   the default of the generator) one read is white noise of standard
-  deviation sigma = N sqrt(2 B) (gyro/sensor_noise.h), reads 1 ms or more
+  deviation sigma = N sqrt(2 B) (gyro/sensor_model.h), reads 1 ms or more
   apart are independent (the filter forgets in 0.07 ms), and an LSB count
   adds q^2 / 12. A bin mean of k reads then has variance sigma^2 / k, so the
   expected Allan variance at m bins is the sum of sigma^2 / k over the 2m
@@ -41,7 +41,7 @@ from reporttest import check
 
 MAKE = None  # make_recording (--make-recording)
 N = 0.005  # the model's white rate noise, deg/s/sqrt(Hz) (its default)
-B_DLPF7 = 3600.0  # the DLPF bandwidth at DLPF_CFG 7, Hz (gyro/sensor_noise.h)
+B_DLPF7 = 3600.0  # the DLPF bandwidth at DLPF_CFG 7, Hz (gyro/sensor_model.h)
 SIGMA = N * math.sqrt(2 * B_DLPF7)  # one read, deg/s
 WHITE_ONLY = ["--noise-density", str(N), "--bias-instability", "0", "--rate-random-walk", "0"]
 DELIMS = {",": ",", ";": ";", "tab": "\t", "space": " "}

@@ -3,7 +3,7 @@
 against `gyro-report predict --rig-model`'s closed form.
 
 make_recording (tests/report/make_recording.cpp) runs libgyro's sensor model
-(gyro/sensor_noise.h) with its defaults (white noise 0.005 deg/s/sqrt(Hz),
+(gyro/sensor_model.h) with its defaults (white noise 0.005 deg/s/sqrt(Hz),
 Gauss-Markov bias 0.004 deg/s over 30 s, rate random walk 5e-5) at the
 firmware's DLPF_CFG 2, Z axis, read every 1 ms and written as int16 LSB at
 131 LSB per deg/s: the 1 kHz stream the virtual rig records, an hour long

@@ -1,6 +1,6 @@
 // make_recording: a still gyro's recording as another logger would write
 // it, for gyro-report allan's process tests (check_logger_shapes.py). The
-// rate comes from libgyro's sensor model (gyro/sensor_noise.h), seeded, on
+// rate comes from libgyro's sensor model (gyro/sensor_model.h), seeded, on
 // its fine base step (the model's internal tick, 125 us); the logger reads
 // the model's output at its own times, in one of these shapes:
 //   regular   every 1/--rate s
@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace {
 
@@ -123,7 +123,7 @@ int write_imu_stream(const std::string& out, const gyro::SensorConfig& config, s
                      double seconds, double rate_hz) {
   const auto step_us = static_cast<std::uint64_t>(std::llround(1e6 / rate_hz));
   const auto rows = static_cast<std::uint64_t>(std::llround(seconds * rate_hz));
-  gyro::SensorNoise sensor(config, seed);
+  gyro::SensorModel sensor(config, seed);
   sensor.set_dlpf(static_cast<std::uint8_t>(dlpf));
   std::FILE* f = std::fopen(out.c_str(), "w");
   if (!f) {
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   const std::size_t back_at = shape == "backstep" ? t.size() / 2 : t.size();
   const auto back_us = static_cast<std::int64_t>(std::llround(backstep_s * 1e6));
 
-  gyro::SensorNoise sensor(config, seed);
+  gyro::SensorModel sensor(config, seed);
   sensor.set_dlpf(static_cast<std::uint8_t>(dlpf));
   std::FILE* f = std::fopen(out.c_str(), "w");
   if (!f) {

@@ -3,7 +3,7 @@
 // (which repeats it bit for bit in Python, so the fixtures hold only reference
 // results, not data). splitmix64 + Box-Muller: simple, seeded, identical on
 // every standard library. Test data only; the sensor's noise model is
-// gyro/sensor_noise.h.
+// gyro/sensor_model.h.
 #pragma once
 
 #include <cmath>

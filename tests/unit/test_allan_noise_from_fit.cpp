@@ -13,7 +13,7 @@
 #include "gyro/allan_noise_from_fit.h"
 #include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro/stream_filter.h"
 #include "sensor_model_stream.h"
 

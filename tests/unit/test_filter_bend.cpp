@@ -1,7 +1,7 @@
 // test_filter_bend.cpp: the tau below which the DLPF bends the Allan curve
 // (gyro/filter_bend.h) against the exact ADEV of the sensor model's filter
 // as a stream samples it, and against long series through the model
-// (SensorNoise) at every DLPF setting; the check that tells a fit of a bent
+// (SensorModel) at every DLPF setting; the check that tells a fit of a bent
 // curve without the filter's bandwidth.
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include "gyro/allan.h"
 #include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "sensor_model_stream.h"
 
 namespace {
@@ -23,7 +23,7 @@ using gyro::NoiseTerm;
 
 std::size_t idx(NoiseTerm t) { return static_cast<std::size_t>(t); }
 
-/// The model's filter as gyro/sensor_noise.h runs it: y += (1 - a)(x - y)
+/// The model's filter as gyro/sensor_model.h runs it: y += (1 - a)(x - y)
 /// at the gyro's internal rate, a = exp(-2 pi corner / fs), corner 2B/pi.
 struct ModelFilter {
   double bandwidth_hz;

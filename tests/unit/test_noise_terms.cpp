@@ -12,7 +12,7 @@
 #include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace {
 
@@ -48,7 +48,7 @@ std::vector<double> sensor_rate(std::uint64_t step_ns, std::size_t n) {
   gyro::SensorConfig cfg;
   cfg.bias_instability_dps = 0.0;
   cfg.rate_random_walk_dps_rts = 0.0;
-  gyro::SensorNoise s(cfg, 5);
+  gyro::SensorModel s(cfg, 5);
   s.set_dlpf(2);
   std::vector<double> rate;
   rate.reserve(n);

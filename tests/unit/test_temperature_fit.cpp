@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro/temperature_fit.h"
 #include "gyro/temperature_record.h"
 

@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro/temperature_record.h"
 #include "gyro/warm_up.h"
 

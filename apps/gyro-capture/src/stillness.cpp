@@ -1,6 +1,6 @@
 #include "stillness.h"
 
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro::capture {
 

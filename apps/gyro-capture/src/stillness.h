@@ -20,7 +20,7 @@ inline constexpr double kStillnessNoiseFactor = 4.0;
 
 /// The standard deviation one still MPU6050 sample has at DLPF_CFG
 /// `dlpf_cfg` (0..7), deg/s: the datasheet's rate-noise density through the
-/// DLPF's bandwidth (gyro/sensor_noise.h, white_sd_dps).
+/// DLPF's bandwidth (gyro/sensor_model.h, white_sd_dps).
 double expected_still_sd_dps(std::uint8_t dlpf_cfg) noexcept;
 
 /// The default --max-stillness-sd-dps for a sensor at `dlpf_cfg`:

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "file_publish.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 #include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"

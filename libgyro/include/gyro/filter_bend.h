@@ -1,7 +1,7 @@
 // gyro/filter_bend.h: where a sensor's low-pass filter bends the Allan
 // curve of its white rate noise, and whether a noise fit read a bent curve.
 //
-// A MEMS gyro's DLPF (the MPU6050's, gyro/sensor_noise.h: a first-order
+// A MEMS gyro's DLPF (the MPU6050's, gyro/sensor_model.h: a first-order
 // low-pass whose equivalent noise bandwidth is B Hz, time constant
 // T = 1 / (4 B)) filters the white rate noise. The Allan variance of
 // first-order-filtered white noise of density N (docs/allan.md, "The

@@ -1,6 +1,6 @@
 // gyro/mpu6050.h: a simulated MPU6050 on an I2C bus, the register file the
 // firmware and the common Arduino libraries use, driven by the seeded physics
-// of gyro/sensor_noise.h. Pure: no clock, no I/O, no simavr. The virtual rig
+// of gyro/sensor_model.h. Pure: no clock, no I/O, no simavr. The virtual rig
 // drives it from simavr's TWI IRQs, the firmware's host tests from a fake
 // bus, the report's Monte Carlo directly -- all through the same calls:
 //
@@ -50,7 +50,7 @@
 #include <cstdint>
 
 #include "gyro/mpu6050_registers.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro {
 
@@ -123,7 +123,7 @@ class Mpu6050 {
   /// The sample the current (or last) read transaction's snapshot holds.
   [[nodiscard]] const Mpu6050Sample& snapshot() const noexcept { return snapshot_sample_; }
   /// The physics (read-only).
-  [[nodiscard]] const SensorNoise& physics() const noexcept { return physics_; }
+  [[nodiscard]] const SensorModel& physics() const noexcept { return physics_; }
   /// Bus counters.
   [[nodiscard]] const Mpu6050Counters& counters() const noexcept { return counters_; }
   /// Sample period in force, ns (gyro output rate / (1 + SMPLRT_DIV)).
@@ -147,7 +147,7 @@ class Mpu6050 {
 
   enum class Mode : std::uint8_t { idle, write_first, write_data, read };
 
-  SensorNoise physics_;
+  SensorModel physics_;
   std::array<std::uint8_t, 128> regs_{};
   std::array<std::uint8_t, 14> shadow_{};  // burst snapshot of 0x3B..0x48
   Mpu6050Sample latest_{};

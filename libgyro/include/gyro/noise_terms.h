@@ -65,7 +65,7 @@
 namespace gyro {
 
 /// A first-order Gauss-Markov bias (the bias instability of
-/// gyro/sensor_noise.h): stationary sd and correlation time, beyond IEEE
+/// gyro/sensor_model.h): stationary sd and correlation time, beyond IEEE
 /// 952. Its Allan variance is
 ///   (2 sd^2 T / tau) (1 - (T / (2 tau)) (3 - 4 e^{-tau/T} + e^{-2 tau/T})),
 /// a bump that rises as a rate random walk of K^2 = 2 sd^2 / T below T and

@@ -18,7 +18,7 @@
 // where Var_bias_white = N^2 / T for independent samples (docs/design.md,
 // "The closed form of the drift") or, with the DLPF in the model
 // (dlpf_bandwidth_hz > 0: a first-order filter of equivalent noise
-// bandwidth B, as gyro/sensor_noise.h models it:
+// bandwidth B, as gyro/sensor_model.h models it:
 // sample variance 2 B N^2, correlation rho = exp(-4 B dt) between samples dt
 // apart), the exact variance of the mean of correlated samples,
 //   (2 B N^2 / n^2) (n + 2 sum_{k=1}^{n-1} (n - k) rho^k).
@@ -35,7 +35,7 @@
 // instability B (flicker) has no Gaussian closed form here; it is treated as
 // a random constant rate error of variance (4 ln 2 / pi) B^2 (twice the
 // Allan variance floor), and `approximate` is then set. A first-order
-// Gauss-Markov bias (NoiseTerms::gauss_markov: what gyro/sensor_noise.h
+// Gauss-Markov bias (NoiseTerms::gauss_markov: what gyro/sensor_model.h
 // simulates, or what an Allan fit found) is Gaussian and enters exactly, on
 // top of the other terms (B included, when both are given);
 // closed_form_inputs() maps a SensorConfig. The expected
@@ -44,7 +44,7 @@
 // Monte Carlo.
 //
 // Monte Carlo (predict_slope_monte_carlo): the shared sensor physics
-// (gyro::SensorNoise, the same model the virtual rig and the firmware tests
+// (gyro::SensorModel, the same model the virtual rig and the firmware tests
 // use), seeded, with int16 quantisation at the configured full scale, run
 // through the protocol as the firmware does it: a settle time, the bias from
 // quantised raw samples, then integration of (raw - bias) every
@@ -69,7 +69,7 @@
 
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace gyro {
 
@@ -208,7 +208,7 @@ Result<MaxBand> max_of_rounds_band(const std::vector<double>& slopes_dps, int ro
 
 /// A sensor configuration whose physics has these terms: white density N,
 /// rate random walk K; bias instability B as the Gauss-Markov process of
-/// gyro/sensor_noise.h with correlation time `bias_tau_s` and sd 1.52 B (a
+/// gyro/sensor_model.h with correlation time `bias_tau_s` and sd 1.52 B (a
 /// Gauss-Markov ADEV peaks at 0.437 sd, which the flicker floor 0.664 B
 /// matches). A Gauss-Markov bias in the terms (terms.gauss_markov.sd_dps > 0)
 /// is the sensor's bias process as it is instead (its sd and tau_s; B and

@@ -1,4 +1,4 @@
-// Tests of gyro/sensor_noise.h: the generator, the deterministic log/exp and
+// Tests of gyro/sensor_model.h: the generator, the deterministic log/exp and
 // the statistics of the sensor physics (white noise at the DLPF bandwidth,
 // bias instability, random walk, temperature, rotation, reproducibility).
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gyro/sensor_noise.h"
+#include "gyro/sensor_model.h"
 
 namespace {
 
@@ -34,7 +34,7 @@ gyro::SensorConfig white_only() {
 
 }  // namespace
 
-TEST(SensorNoise, Splitmix64MatchesPublishedSequence) {
+TEST(SensorModel, Splitmix64MatchesPublishedSequence) {
   // Setup: the reference sequence for seed 1234567 (Vigna's splitmix64, as
   // published on Rosetta Code's "Pseudo-random numbers/Splitmix64").
   std::uint64_t state = 1234567;
@@ -44,7 +44,7 @@ TEST(SensorNoise, Splitmix64MatchesPublishedSequence) {
   for (std::uint64_t e : expected) EXPECT_EQ(gyro::Rng::splitmix64(state), e);
 }
 
-TEST(SensorNoise, RngIsReproducibleBySeed) {
+TEST(SensorModel, RngIsReproducibleBySeed) {
   gyro::Rng a(42), b(42), c(43);
   bool differs = false;
   for (int i = 0; i < 1000; ++i) {
@@ -55,7 +55,7 @@ TEST(SensorNoise, RngIsReproducibleBySeed) {
   EXPECT_TRUE(differs);
 }
 
-TEST(SensorNoise, UniformAndNormalHaveTheRightMoments) {
+TEST(SensorModel, UniformAndNormalHaveTheRightMoments) {
   gyro::Rng rng(7);
   const int n = 200000;
   std::vector<double> u, z;
@@ -76,7 +76,7 @@ TEST(SensorNoise, UniformAndNormalHaveTheRightMoments) {
   EXPECT_NEAR(static_cast<double>(tails) / n, 0.05, 0.003);
 }
 
-TEST(SensorNoise, DeterministicLogAndExpMatchTheLibrary) {
+TEST(SensorModel, DeterministicLogAndExpMatchTheLibrary) {
   for (double x = 1e-300; x < 1e300; x *= 1.7) {
     EXPECT_NEAR(gyro::det_log(x), std::log(x), 4e-16 * std::fabs(std::log(x)) + 1e-300) << x;
   }
@@ -90,11 +90,11 @@ TEST(SensorNoise, DeterministicLogAndExpMatchTheLibrary) {
   EXPECT_EQ(gyro::det_exp(-1000.0), 0.0);
 }
 
-TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
+TEST(SensorModel, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
   // Setup: no slow processes; samples far apart compared with the filter's
   // time constant, so they are independent.
   for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{3}}) {
-    gyro::SensorNoise s(white_only(), 11);
+    gyro::SensorModel s(white_only(), 11);
     s.set_dlpf(cfg);
     const double bw = gyro::dlpf_bandwidth_hz(cfg);
     const std::uint64_t step_ns = cfg == 0 ? 5'000'000 : 25'000'000;  // >= 4 filter time constants
@@ -113,17 +113,17 @@ TEST(SensorNoise, WhiteNoiseSdIsDensityTimesSqrtBandwidth) {
   }
 }
 
-TEST(SensorNoise, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
+TEST(SensorModel, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
   // Var(angle after t) = density^2 t, whatever the DLPF (docs/design.md, "The
   // noise of one sample").
   for (std::uint8_t cfg : {std::uint8_t{0}, std::uint8_t{2}}) {
     std::vector<double> angle;
     for (std::uint64_t seed = 1; seed <= 150; ++seed) {
-      gyro::SensorNoise s(white_only(), seed);
+      gyro::SensorModel s(white_only(), seed);
       s.set_dlpf(cfg);
       double a = 0.0;
       for (std::uint64_t k = 1; k <= 4000; ++k) {  // 0.5 s
-        s.advance_to_ns(k * gyro::SensorNoise::kTickNs);
+        s.advance_to_ns(k * gyro::SensorModel::kTickNs);
         a += (s.measured_dps(2) - 1.122) * 125e-6;
       }
       angle.push_back(a);
@@ -134,15 +134,15 @@ TEST(SensorNoise, IntegratedWhiteNoiseIsAnAngleRandomWalkOfTheDensity) {
   }
 }
 
-TEST(SensorNoise, FilterLimitsTheBandwidth) {
+TEST(SensorModel, FilterLimitsTheBandwidth) {
   // Consecutive 125 us steps at DLPF 6 (5 Hz) are almost equal; at DLPF 7
   // (3600 Hz) they are nearly independent.
   auto lag1_corr = [](std::uint8_t cfg) {
-    gyro::SensorNoise s(white_only(), 5);
+    gyro::SensorModel s(white_only(), 5);
     s.set_dlpf(cfg);
     std::vector<double> v;
     for (int i = 1; i <= 20000; ++i) {
-      s.advance_to_ns(static_cast<std::uint64_t>(i) * gyro::SensorNoise::kTickNs);
+      s.advance_to_ns(static_cast<std::uint64_t>(i) * gyro::SensorModel::kTickNs);
       v.push_back(s.measured_dps(0));
     }
     const Moments m = moments(v);
@@ -154,8 +154,8 @@ TEST(SensorNoise, FilterLimitsTheBandwidth) {
   EXPECT_LT(lag1_corr(7), 0.2);
 }
 
-TEST(SensorNoise, SameSeedSameSensorDifferentSeedDifferent) {
-  gyro::SensorNoise a(gyro::SensorConfig{}, 99), b(gyro::SensorConfig{}, 99), c(gyro::SensorConfig{}, 100);
+TEST(SensorModel, SameSeedSameSensorDifferentSeedDifferent) {
+  gyro::SensorModel a(gyro::SensorConfig{}, 99), b(gyro::SensorConfig{}, 99), c(gyro::SensorConfig{}, 100);
   bool differs = false;
   for (int i = 1; i <= 2000; ++i) {
     const auto t = static_cast<std::uint64_t>(i) * 1'000'000u;
@@ -168,13 +168,13 @@ TEST(SensorNoise, SameSeedSameSensorDifferentSeedDifferent) {
   EXPECT_TRUE(differs);
 }
 
-TEST(SensorNoise, BiasInstabilityHasItsConfiguredSpread) {
+TEST(SensorModel, BiasInstabilityHasItsConfiguredSpread) {
   gyro::SensorConfig c;
   c.noise_density_dps_rthz = 0.0;
   c.rate_random_walk_dps_rts = 0.0;
   c.bias_instability_dps = 0.01;
   c.bias_tau_s = 0.05;
-  gyro::SensorNoise s(c, 3);
+  gyro::SensorModel s(c, 3);
   std::vector<double> b;
   for (int i = 1; i <= 2000; ++i) {  // 0.25 s apart: 5 tau, independent
     s.advance_to_ns(static_cast<std::uint64_t>(i) * 250'000'000u);
@@ -188,10 +188,10 @@ TEST(SensorNoise, BiasInstabilityHasItsConfiguredSpread) {
 // The accelerometer's bias instability: off by default without a single
 // draw (every seed's streams as before), on it moves the mean of the
 // readings with its configured spread and correlation time.
-TEST(SensorNoise, AccelBiasInstabilityOffDrawsNothing) {
+TEST(SensorModel, AccelBiasInstabilityOffDrawsNothing) {
   gyro::SensorConfig other;
   other.accel_bias_tau_s = 5.0;  // irrelevant while the instability is 0
-  gyro::SensorNoise a(gyro::SensorConfig{}, 11), b(other, 11);
+  gyro::SensorModel a(gyro::SensorConfig{}, 11), b(other, 11);
   a.set_dlpf(2);
   b.set_dlpf(2);
   for (int k = 1; k <= 2000; ++k) {
@@ -202,14 +202,14 @@ TEST(SensorNoise, AccelBiasInstabilityOffDrawsNothing) {
   }
 }
 
-TEST(SensorNoise, AccelBiasInstabilityHasItsConfiguredSpread) {
+TEST(SensorModel, AccelBiasInstabilityHasItsConfiguredSpread) {
   gyro::SensorConfig c = white_only();
   c.accel_noise_density_g_rthz = 0.0;  // the instability alone
   c.accel_bias_instability_g = 0.002;
   c.accel_bias_tau_s = 0.2;
   std::vector<double> values, steps;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    gyro::SensorNoise n(c, seed);
+    gyro::SensorModel n(c, seed);
     n.set_dlpf(2);                   // 1 kHz internal steps
     for (int k = 1; k <= 50; ++k) {  // 1 s apart: five correlation times
       n.advance_to(1.0 * k);
@@ -233,11 +233,11 @@ TEST(SensorNoise, AccelBiasInstabilityHasItsConfiguredSpread) {
 // as before, read 0.44 times the density at 1 kHz with the 98 Hz DLPF;
 // slower reads alias the noise above their Nyquist frequency, as the real
 // part's do: 1.14 times the density at 5 ms).
-TEST(SensorNoise, AccelNoiseDensityHoldsAtFastReadRates) {
+TEST(SensorModel, AccelNoiseDensityHoldsAtFastReadRates) {
   gyro::SensorConfig c = white_only();
   c.accel_noise_density_g_rthz = 400e-6;
   for (const std::uint64_t step_us : {1000u, 2000u}) {
-    gyro::SensorNoise n(c, 3);
+    gyro::SensorModel n(c, 3);
     n.set_dlpf(2);
     std::vector<double> means;
     const std::uint64_t per_block = 1'000'000u / step_us;
@@ -255,11 +255,11 @@ TEST(SensorNoise, AccelNoiseDensityHoldsAtFastReadRates) {
   }
 }
 
-TEST(SensorNoise, AccelRandomWalkGrowsWithSqrtTime) {
+TEST(SensorModel, AccelRandomWalkGrowsWithSqrtTime) {
   gyro::SensorConfig c = white_only();
   c.accel_noise_density_g_rthz = 0.0;
   c.accel_random_walk_g_rts = 2e-5;
-  gyro::SensorNoise n(c, 9);
+  gyro::SensorModel n(c, 9);
   n.set_dlpf(2);
   std::vector<double> steps;
   double last = n.draw_accel_g(0);
@@ -272,14 +272,14 @@ TEST(SensorNoise, AccelRandomWalkGrowsWithSqrtTime) {
   EXPECT_NEAR(moments(steps).sd, 2e-5, 2e-6);
 }
 
-TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
+TEST(SensorModel, RateRandomWalkGrowsWithSqrtTime) {
   gyro::SensorConfig c;
   c.noise_density_dps_rthz = 0.0;
   c.bias_instability_dps = 0.0;
   c.rate_random_walk_dps_rts = 1e-3;
   std::vector<double> end;
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
-    gyro::SensorNoise s(c, seed);
+    gyro::SensorModel s(c, seed);
     s.advance_to(1.0);
     end.push_back(s.bias_dps(2) - 1.122);
   }
@@ -287,7 +287,7 @@ TEST(SensorNoise, RateRandomWalkGrowsWithSqrtTime) {
   EXPECT_NEAR(moments(end).sd, 1e-3, 0.2e-3);
 }
 
-TEST(SensorNoise, TemperatureWarmUpMovesTheBias) {
+TEST(SensorModel, TemperatureWarmUpMovesTheBias) {
   gyro::SensorConfig c = white_only();
   c.noise_density_dps_rthz = 0.0;
   c.temp_start_c = 35.0;
@@ -295,7 +295,7 @@ TEST(SensorNoise, TemperatureWarmUpMovesTheBias) {
   c.temp_ref_c = 25.0;
   c.temp_tau_s = 2.0;
   c.temp_coeff_dps_per_c = 0.01;
-  gyro::SensorNoise s(c, 1);
+  gyro::SensorModel s(c, 1);
   EXPECT_NEAR(s.temperature_c(), 35.0, 1e-9);
   EXPECT_NEAR(s.bias_dps(2), 1.122 + 0.1, 1e-9);
   s.advance_to(2.0);
@@ -305,14 +305,14 @@ TEST(SensorNoise, TemperatureWarmUpMovesTheBias) {
   EXPECT_NEAR(s.measured_dps(2), 1.122, 1e-6);
 }
 
-TEST(SensorNoise, RotationProfileIsMeasured) {
+TEST(SensorModel, RotationProfileIsMeasured) {
   gyro::SensorConfig c = white_only();
   c.rotation.push_back({1.0, 2.0, {0.0, 0.0, 90.0}});
-  gyro::SensorNoise s(c, 1);
+  gyro::SensorModel s(c, 1);
   // Integrate the measured rate over 3 s at the internal rate: the bias
   // contributes 1.122 * 3 deg, the rotation 90 deg.
   double angle = 0.0;
-  for (std::uint64_t t = gyro::SensorNoise::kTickNs; t <= 3'000'000'000u; t += gyro::SensorNoise::kTickNs) {
+  for (std::uint64_t t = gyro::SensorModel::kTickNs; t <= 3'000'000'000u; t += gyro::SensorModel::kTickNs) {
     s.advance_to_ns(t);
     angle += s.measured_dps(2) * 125e-6;
     if (t == 1'500'000'000u) {
@@ -323,12 +323,12 @@ TEST(SensorNoise, RotationProfileIsMeasured) {
   EXPECT_NEAR(angle, 90.0 + 3 * 1.122, 0.02);
 }
 
-TEST(SensorNoise, BadParametersAreClamped) {
+TEST(SensorModel, BadParametersAreClamped) {
   gyro::SensorConfig c;
   c.noise_density_dps_rthz = -1.0;
   c.bias_tau_s = 0.0;
   c.bias_instability_dps = NAN;
-  gyro::SensorNoise s(c, 1);
+  gyro::SensorModel s(c, 1);
   s.advance_to(0.1);
   EXPECT_TRUE(std::isfinite(s.measured_dps(2)));
   EXPECT_EQ(s.config().noise_density_dps_rthz, 0.0);

@@ -1,4 +1,4 @@
-// gyro/sensor_noise.h: the physics of a simulated MPU6050, seeded and
+// gyro/sensor_model.h: the physics of a simulated MPU6050, seeded and
 // reproducible. One model, three users: the virtual rig (apps/gyro-rig), the
 // firmware's host tests and the report's Monte Carlo prediction. Pure: no
 // clock, no I/O; time is simulated time handed in by the caller.
@@ -71,7 +71,7 @@
 // gives the same numbers with any compiler, standard library and -march
 // (the sources are compiled with -ffp-contract=off: no fused multiply-adds).
 //
-//   gyro::SensorNoise s(gyro::SensorConfig{}, /*seed=*/42);
+//   gyro::SensorModel s(gyro::SensorConfig{}, /*seed=*/42);
 //   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
 //   double z_dps = s.measured_dps(2);    // DLPF output, deg/s
 #pragma once
@@ -171,7 +171,7 @@ double white_sd_dps(double density_dps_rthz, std::uint8_t dlpf_cfg) noexcept;
 /// moves forward in ticks of 125 us; the DLPF takes one step every tick (8 kHz,
 /// DLPF_CFG 0 and 7) or every 8 ticks (1 kHz, the others). Copyable (a copy
 /// continues the same random sequence).
-class SensorNoise {
+class SensorModel {
  public:
   /// The internal rate's period, ns (8 kHz).
   static constexpr std::uint64_t kTickNs = 125'000;
@@ -181,7 +181,7 @@ class SensorNoise {
   /// A sensor with `config` and `seed`, at t = 0, DLPF_CFG = 0. Parameters
   /// outside their domain (negative noise, tau <= 0) are clamped to the
   /// nearest valid value (0 noise, tau = 1e-3 s).
-  SensorNoise(SensorConfig config, std::uint64_t seed);
+  SensorModel(SensorConfig config, std::uint64_t seed);
 
   /// Sets the DLPF configuration (CONFIG.DLPF_CFG, 0..7); takes effect from
   /// the next internal step.

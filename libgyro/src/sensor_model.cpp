@@ -1,5 +1,5 @@
-// gyro/sensor_noise.cpp: the MPU6050 physics (see the header for the model).
-#include "gyro/sensor_noise.h"
+// gyro/sensor_model.cpp: the MPU6050 physics (see the header for the model).
+#include "gyro/sensor_model.h"
 
 #include <cmath>
 #include <limits>
@@ -115,7 +115,7 @@ double det_exp(double x) noexcept {
   return std::ldexp(sum, static_cast<int>(k));  // exact scaling
 }
 
-// --- SensorNoise ---------------------------------------------------------------
+// --- SensorModel ---------------------------------------------------------------
 
 double dlpf_bandwidth_hz(std::uint8_t dlpf_cfg) noexcept {
   switch (dlpf_cfg & 7u) {
@@ -165,7 +165,7 @@ SensorConfig clamped(SensorConfig c) {
 
 }  // namespace
 
-SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
+SensorModel::SensorModel(SensorConfig config, std::uint64_t seed)
     : config_(clamped(std::move(config))), rng_(seed) {
   const double dt_slow_s = static_cast<double>(kSlowTickNs) * 1e-9;
   gm_phi_ = det_exp(-dt_slow_s / config_.bias_tau_s);
@@ -195,7 +195,7 @@ SensorNoise::SensorNoise(SensorConfig config, std::uint64_t seed)
   accel_rw_sigma_ = config_.accel_random_walk_g_rts * std::sqrt(dt_slow_s);
 }
 
-void SensorNoise::update_filter_constants() noexcept {
+void SensorModel::update_filter_constants() noexcept {
   // A first-order low-pass whose equivalent noise bandwidth (pi/2 times its
   // corner) is the DLPF bandwidth B: corner 2B/pi. Fed with white noise of
   // two-sided density Nd^2, its output has variance Nd^2 * 2B and its
@@ -211,12 +211,12 @@ void SensorNoise::update_filter_constants() noexcept {
   sigma_in_ = sigma_out * std::sqrt((1.0 + alpha_) / (1.0 - alpha_));
 }
 
-void SensorNoise::set_dlpf(std::uint8_t dlpf_cfg) noexcept {
+void SensorModel::set_dlpf(std::uint8_t dlpf_cfg) noexcept {
   dlpf_cfg_ = static_cast<std::uint8_t>(dlpf_cfg & 7u);
   update_filter_constants();
 }
 
-void SensorNoise::step() noexcept {
+void SensorModel::step() noexcept {
   ++tick_;
   const std::uint64_t t_ns = tick_ * kTickNs;
   const bool slow = t_ns % kSlowTickNs == 0;
@@ -246,31 +246,31 @@ void SensorNoise::step() noexcept {
   }
 }
 
-void SensorNoise::advance_to_ns(std::uint64_t t_ns) noexcept {
+void SensorModel::advance_to_ns(std::uint64_t t_ns) noexcept {
   const std::uint64_t target_tick = t_ns / kTickNs;
   while (tick_ < target_tick) step();
 }
 
-void SensorNoise::advance_to(double t_s) noexcept {
+void SensorModel::advance_to(double t_s) noexcept {
   if (!(t_s > 0.0)) return;
   advance_to_ns(static_cast<std::uint64_t>(std::llround(t_s * 1e9)));
 }
 
-double SensorNoise::measured_dps(int axis) const noexcept {
+double SensorModel::measured_dps(int axis) const noexcept {
   return filtered_[static_cast<std::size_t>(axis % 3)];
 }
 
-double SensorNoise::true_rate_dps(int axis) const noexcept {
+double SensorModel::true_rate_dps(int axis) const noexcept {
   return true_rate_[static_cast<std::size_t>(axis % 3)];
 }
 
-double SensorNoise::temperature_c() const noexcept {
+double SensorModel::temperature_c() const noexcept {
   const double t_s = static_cast<double>(now_ns()) / 1e9;
   return config_.temp_ambient_c +
          (config_.temp_start_c - config_.temp_ambient_c) * det_exp(-t_s / config_.temp_tau_s);
 }
 
-double SensorNoise::bias_dps(int axis) const noexcept {
+double SensorModel::bias_dps(int axis) const noexcept {
   const auto i = static_cast<std::size_t>(axis % 3);
   double b = config_.raw_bias_dps[i] + instability_[i] + walk_[i];
   if (config_.temp_coeff_dps_per_c != 0.0) {
@@ -279,7 +279,7 @@ double SensorNoise::bias_dps(int axis) const noexcept {
   return b;
 }
 
-double SensorNoise::draw_accel_g(int axis) noexcept {
+double SensorModel::draw_accel_g(int axis) noexcept {
   const auto i = static_cast<std::size_t>(axis % 3);
   const double sigma = white_sd_dps(config_.accel_noise_density_g_rthz, dlpf_cfg_);
   // The DLPF's output (a first-order low-pass of equivalent noise bandwidth
