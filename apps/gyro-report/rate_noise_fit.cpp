@@ -3,14 +3,10 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
+#include <vector>
 
 #include "gyro/allan.h"
-#include "gyro/rate_series.h"
 #include "gyro/resample.h"
-#include "gyro/sampling.h"
 
 namespace gyro::report {
 
@@ -40,42 +36,22 @@ Result<NoiseFit> fit_curve(Result<AllanCurve> curve, const FitFilter& filter, Be
 
 }  // namespace
 
-Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<double> resample_s,
+Result<NoiseFit> fit_rate_noise(std::span<const RateRecording> files, std::optional<double> resample_s,
                                 const FitFilter& filter, std::string_view what) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const AllanOptions opt;  // allan's defaults: decade20, gap factor 1.5, one sigma, auto noise
-  auto fail = [&](Errc code, const std::string& m) {
-    return make_error(code, fmt::format("{}: {}", what, m));
-  };
-  if (files.empty()) return fail(Errc::invalid_argument, "no recording");
-  // The files' timestamps and rates, one NaN between two files (it ends a
-  // segment, as allan pools them).
-  std::vector<double> all_t, values;
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (i > 0) all_t.push_back(kNaN);
-    all_t.insert(all_t.end(), files[i].t_s.begin(), files[i].t_s.end());
-  }
+  StillSeriesOptions pool_opt;
+  pool_opt.gap_factor = opt.gap_factor;
+  pool_opt.keep_rate_times = resample_s.has_value();
+  auto series = pool_rate_recordings(files, pool_opt, what);
+  if (!series) return std::move(series).error();
+  std::vector<double>& rate = series->values[0];
   if (resample_s) {
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (i > 0) values.push_back(kNaN);
-      values.insert(values.end(), files[i].rate_dps.begin(), files[i].rate_dps.end());
-    }
-    auto bins = resample_rate(all_t, values, *resample_s);
-    if (!bins) return fail(bins.error().code, bins.error().message);
+    auto bins = resample_rate(series->t_s, rate, *resample_s);
+    if (!bins) return make_error(bins.error().code, fmt::format("{}: {}", what, bins.error().message));
     return fit_curve(allan_from_rate_in_place(bins->value, *resample_s, opt), filter, BelowBend::left_out,
                      what);
   }
-  const SamplingStats sampling = measure_sampling(all_t, opt.gap_factor);
-  std::vector<std::optional<double>> intervals_us;
-  for (const RateRows& f : files) intervals_us.push_back(f.interval_us);
-  const double tau0_s = rate_tau0_s(sampling.median_step_s, intervals_us);
-  if (!(tau0_s > 0.0))
-    return fail(Errc::too_few_points, "not enough data: need at least 2 increasing timestamps");
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (i > 0) values.push_back(kNaN);
-    (void)append_split_at_gaps(files[i].t_s, files[i].rate_dps, tau0_s, opt.gap_factor, values);
-  }
-  return fit_curve(allan_from_rate_in_place(values, tau0_s, opt), filter, BelowBend::shaped, what);
+  return fit_curve(allan_from_rate_in_place(rate, series->rate_tau0_s, opt), filter, BelowBend::shaped, what);
 }
 
 }  // namespace gyro::report

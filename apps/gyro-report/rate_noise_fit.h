@@ -8,7 +8,7 @@
 // the prediction from the recording's own noise, so that its terms are those
 // `--allan-json` of allan's JSON of the same files would give.
 //
-//   std::vector<RateRows> files(1);
+//   std::vector<RateRecording> files(1);  // gyro/still_series.h
 //   files[0].t_s = ...; files[0].rate_dps = ...; files[0].interval_us = 1000;
 //   auto fit = fit_rate_noise(files, std::nullopt, FitFilter{}, "still.csv");
 //   if (fit) use(fit->terms.angle_random_walk_dps_rthz);
@@ -17,25 +17,17 @@
 #include <optional>
 #include <span>
 #include <string_view>
-#include <vector>
 
 #include "allan_fit_window.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
+#include "gyro/still_series.h"
 
 namespace gyro::report {
 
-/// One recording's rows as read: t_s (seconds, in recording order) and the
-/// rate (deg/s; NaN for a lost sample), of equal length, and the file's
-/// `# interval_us` when it states one.
-struct RateRows {
-  std::vector<double> t_s;
-  std::vector<double> rate_dps;
-  std::optional<double> interval_us;
-};
-
-/// The terms allan fits to `files` pooled (each file a segment of its own;
-/// see the file comment). Without `resample_s`: tau0 is the median step of
+/// The terms allan fits to `files` pooled as allan pools rate streams
+/// (gyro/still_series.h's pool_rate_recordings: each file a segment of its
+/// own; see the file comment). Without `resample_s`: tau0 is the median step of
 /// the files' timestamps, or the files' common `# interval_us` when they
 /// all state the same one and it agrees with the median within 0.1 %; a
 /// step outside [tau0/1.5, tau0*1.5] splits the series. With `resample_s`
@@ -47,7 +39,7 @@ struct RateRows {
 /// invalid_argument, the message starting with `what` (the files, for the
 /// user): fewer than 2 increasing timestamps, no tau in the longest segment,
 /// a curve too short for the fit.
-Result<NoiseFit> fit_rate_noise(std::span<const RateRows> files, std::optional<double> resample_s,
+Result<NoiseFit> fit_rate_noise(std::span<const RateRecording> files, std::optional<double> resample_s,
                                 const FitFilter& filter, std::string_view what);
 
 }  // namespace gyro::report

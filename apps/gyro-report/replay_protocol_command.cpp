@@ -361,7 +361,7 @@ int run_command(const Args& a) {
 }  // namespace
 
 Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
-                                    std::uint8_t& fs_sel, RateRows* rows) {
+                                    std::uint8_t& fs_sel, RateRecording* rows) {
   const std::string source = path.string();
   double lsb_per_dps = 131.0;
   std::optional<RateLogReader> rate_reader;
@@ -402,7 +402,7 @@ Result<RateSeries> load_rate_series(const std::filesystem::path& path, const Rat
   fs_sel = *fs_sel_of(lsb_per_dps);
   std::optional<double> interval_us = rate_reader ? rate_reader->interval_us() : std::nullopt;
   if (rows) {
-    *rows = RateRows{};
+    *rows = RateRecording{};
     rows->interval_us = interval_us;
   }
   std::optional<std::uint32_t> step_us = input.resample_us;
@@ -474,7 +474,7 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
   ReplayProtocol protocol = req.protocol;
   // The prediction's terms fitted here unless given: the rows kept for it.
   const bool fit_here = (req.predict || !req.plots_dir.empty()) && req.allan_json.empty() && !req.rig_model;
-  std::vector<RateRows> rows(fit_here ? req.paths.size() : 0);
+  std::vector<RateRecording> rows(fit_here ? req.paths.size() : 0);
   for (std::size_t i = 0; i < req.paths.size(); ++i) {
     std::uint8_t fs = 0;
     auto s = load_rate_series(req.paths[i], req.input, fs, fit_here ? &rows[i] : nullptr);

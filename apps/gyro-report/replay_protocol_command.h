@@ -56,7 +56,7 @@ struct RateInput {
 /// resampling grid. `fs_sel` receives the FS_SEL of the sensitivity; `rows`,
 /// when not null, the rows as read (for the noise fit).
 Result<RateSeries> load_rate_series(const std::filesystem::path& path, const RateInput& input,
-                                    std::uint8_t& fs_sel, RateRows* rows = nullptr);
+                                    std::uint8_t& fs_sel, RateRecording* rows = nullptr);
 
 /// What the command was asked.
 struct ReplayRequest {

@@ -184,6 +184,31 @@ std::uintmax_t bytes_from(std::span<const std::string> files, std::size_t first)
   return sum;
 }
 
+/// The tail of pooling rate recordings into `p`, whose values[0] holds the
+/// pooled rate: the time steps of `all_t` (the pooled t_s, a NaN between
+/// two of the `count` recordings) measured, tau0 found (`source` names the
+/// recordings when there is none) and the gaps split in place, or t_s kept.
+Result<void> finish_pooled_rates(StillSeries& p, std::vector<double>& all_t,
+                                 std::span<const std::optional<double>> intervals_us, std::size_t count,
+                                 const StillSeriesOptions& options, std::string_view source) {
+  measure_steps(p, all_t, count - 1, options.gap_factor);
+  // tau0: the upper median of the increasing steps within files (NaN when
+  // there is none), the one the sampling statistics hold, or the device's
+  // stated interval (gyro/rate_series.h).
+  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
+  if (!(p.rate_tau0_s > 0.0)) {
+    return make_error(Errc::too_few_points,
+                      fmt::format("{}: not enough data: need at least 2 increasing timestamps", source));
+  }
+  p.file_boundaries = count - 1;
+  if (options.keep_rate_times) {  // resampled later: the bins, not the steps, make the gaps
+    p.t_s = std::move(all_t);
+    return {};
+  }
+  p.rate_time_gaps = split_pooled_at_gaps(all_t, p.values[0], p.rate_tau0_s, options.gap_factor);
+  return {};
+}
+
 /// Our rate streams into `p`: every file read straight into the pooled t_s
 /// and rate (a NaN in both between files), the time steps measured, tau0
 /// found and the gaps split in place, so the process holds the two arrays
@@ -203,23 +228,7 @@ Result<void> read_rate_streams(std::span<const std::string> files, const StillSe
     if (auto r = read_rate_csv(files[i], bytes_from(files, i), all_t, rate, intervals_us[i], p.warnings); !r)
       return r.error();
   }
-  measure_steps(p, all_t, files.size() - 1, options.gap_factor);
-  // tau0: the upper median of the increasing steps within files (NaN when
-  // there is none), the one the sampling statistics hold, or the device's
-  // stated interval (gyro/rate_series.h).
-  p.rate_tau0_s = rate_tau0_s(p.sampling.median_step_s, intervals_us);
-  if (!(p.rate_tau0_s > 0.0)) {
-    return make_error(
-        Errc::too_few_points,
-        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
-  }
-  p.file_boundaries = files.size() - 1;
-  if (options.keep_rate_times) {  // resampled later: the bins, not the steps, make the gaps
-    p.t_s = std::move(all_t);
-    return {};
-  }
-  p.rate_time_gaps = split_pooled_at_gaps(all_t, rate, p.rate_tau0_s, options.gap_factor);
-  return {};
+  return finish_pooled_rates(p, all_t, intervals_us, files.size(), options, files_text(files));
 }
 
 }  // namespace
@@ -353,6 +362,35 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
       if (k == 0) p.rate_time_gaps += gaps;
     }
   }
+  return p;
+}
+
+Result<StillSeries> pool_rate_recordings(std::span<const RateRecording> recordings,
+                                         const StillSeriesOptions& options, std::string_view source) {
+  if (recordings.empty()) return make_error(Errc::invalid_argument, fmt::format("{}: no recording", source));
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  StillSeries p;
+  p.kind = StillInput::rate;
+  p.values.assign(1, {});
+  std::vector<double>& rate = p.values[0];
+  std::vector<double> all_t;
+  std::vector<std::optional<double>> intervals_us;
+  for (std::size_t i = 0; i < recordings.size(); ++i) {
+    const RateRecording& r = recordings[i];
+    if (r.t_s.size() != r.rate_dps.size()) {
+      return make_error(Errc::invalid_argument, fmt::format("{}: recording {} has {} timestamps but {} rates",
+                                                            source, i + 1, r.t_s.size(), r.rate_dps.size()));
+    }
+    if (i > 0) {
+      all_t.push_back(kNaN);
+      rate.push_back(kNaN);
+    }
+    all_t.insert(all_t.end(), r.t_s.begin(), r.t_s.end());
+    rate.insert(rate.end(), r.rate_dps.begin(), r.rate_dps.end());
+    intervals_us.push_back(r.interval_us);
+  }
+  if (auto f = finish_pooled_rates(p, all_t, intervals_us, recordings.size(), options, source); !f)
+    return f.error();
   return p;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -288,6 +289,7 @@ TEST_F(StillSeriesTest, LongRateStreamsArePooledAsEachFileSplitOnItsOwn) {
   std::mt19937_64 rng(3);
   std::uniform_int_distribution<int> pick(0, 999);
   std::vector<std::string> files;
+  std::vector<gyro::RateRecording> recordings;
   std::vector<double> want;
   std::size_t want_gaps = 0;
   for (int f = 0; f < 3; ++f) {
@@ -309,6 +311,7 @@ TEST_F(StillSeriesTest, LongRateStreamsArePooledAsEachFileSplitOnItsOwn) {
       r.push_back(lost ? NAN : (f == 2 ? 1234.567891 : 0.5));
     }
     if (f > 0) want.push_back(NAN);
+    recordings.push_back({t, r, 5000.0});
     want_gaps += gyro::append_split_at_gaps(t, r, 0.005, 1.5, want);
     files.push_back(write("long" + std::to_string(f) + ".csv", text));
   }
@@ -320,6 +323,47 @@ TEST_F(StillSeriesTest, LongRateStreamsArePooledAsEachFileSplitOnItsOwn) {
   EXPECT_EQ(s->rate_time_gaps, want_gaps);
   EXPECT_TRUE(s->t_s.empty());
   EXPECT_EQ(text_of(s->values[0]), text_of(want));
+
+  // The same rows already in memory pool to the same series, steps and tau0.
+  auto m = gyro::pool_rate_recordings(recordings, StillSeriesOptions{}, "rows");
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->kind, StillInput::rate);
+  EXPECT_EQ(m->rate_tau0_s, s->rate_tau0_s);
+  EXPECT_EQ(m->file_boundaries, s->file_boundaries);
+  EXPECT_EQ(m->rate_time_gaps, s->rate_time_gaps);
+  EXPECT_EQ(text_of(m->values[0]), text_of(s->values[0]));
+  EXPECT_EQ(m->sampling.median_step_s, s->sampling.median_step_s);
+  EXPECT_EQ(m->sampling.non_finite, s->sampling.non_finite);
+  EXPECT_EQ(m->sampling.segments, s->sampling.segments);
+  EXPECT_EQ(m->sampling.p99_step_s, s->sampling.p99_step_s);
+}
+
+TEST(StillSeriesInMemory, KeepsTheTimesWhenAskedAndRefusesWhatItCannotPool) {
+  const std::vector<gyro::RateRecording> two{{{0.0, 0.01, 0.02}, {1.0, 2.0, 3.0}, std::nullopt},
+                                             {{5.0, 5.01}, {4.0, NAN}, std::nullopt}};
+  StillSeriesOptions keep;
+  keep.keep_rate_times = true;
+  auto k = gyro::pool_rate_recordings(two, keep, "two");
+  ASSERT_TRUE(k) << k.error().message;
+  EXPECT_EQ(text_of(k->t_s), text_of({0.0, 0.01, 0.02, NAN, 5.0, 5.01}));
+  EXPECT_EQ(text_of(k->values[0]), text_of({1.0, 2.0, 3.0, NAN, 4.0, NAN}));
+  EXPECT_EQ(k->sampling.non_finite, 0u);  // the separator is ours
+  EXPECT_NEAR(k->rate_tau0_s, 0.01, 1e-15);
+
+  auto none = gyro::pool_rate_recordings({}, StillSeriesOptions{}, "nothing");
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, gyro::Errc::invalid_argument);
+  EXPECT_EQ(none.error().message, "nothing: no recording");
+  const std::vector<gyro::RateRecording> uneven{{{0.0, 0.01}, {1.0}, std::nullopt}};
+  auto u = gyro::pool_rate_recordings(uneven, StillSeriesOptions{}, "uneven.csv");
+  ASSERT_FALSE(u);
+  EXPECT_NE(u.error().message.find("uneven.csv: recording 1 has 2 timestamps but 1 rates"), std::string::npos)
+      << u.error().message;
+  const std::vector<gyro::RateRecording> one_row{{{0.0}, {1.0}, std::nullopt}};
+  auto o = gyro::pool_rate_recordings(one_row, StillSeriesOptions{}, "short.csv");
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().code, gyro::Errc::too_few_points);
+  EXPECT_EQ(o.error().message, "short.csv: not enough data: need at least 2 increasing timestamps");
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gyro/recording_reader.h"
@@ -97,5 +98,24 @@ struct StillSeries {
 /// straight into the pooled series (sized from the files, the gaps marked in
 /// place), so at most t_s and the rate, 2 x 8 bytes a sample, are held.
 Result<StillSeries> read_still_series(std::span<const std::string> files, const StillSeriesOptions& options);
+
+/// One rate recording already in memory: its timestamps (seconds, in
+/// recording order) and rates (deg/s, NaN for a lost sample), of equal
+/// length, and the `# interval_us` it states, if any.
+struct RateRecording {
+  std::vector<double> t_s;
+  std::vector<double> rate_dps;
+  std::optional<double> interval_us;
+};
+
+/// The in-memory entry: `recordings` pooled as read_still_series() pools
+/// our rate streams (a NaN between two, the time steps measured at
+/// options.gap_factor, tau0 from them or the stated intervals, the time gaps
+/// marked, or t_s kept with options.keep_rate_times; layout and imu_accel
+/// are not used). Errors start with `source` (what the user calls the
+/// recordings): none given or lengths that differ (invalid_argument), fewer
+/// than 2 increasing timestamps (too_few_points). The rows are copied.
+Result<StillSeries> pool_rate_recordings(std::span<const RateRecording> recordings,
+                                         const StillSeriesOptions& options, std::string_view source);
 
 }  // namespace gyro
