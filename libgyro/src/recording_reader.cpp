@@ -143,7 +143,8 @@ struct RecordingReader::Impl {
   RecordingLayout layout;
   std::vector<int> roles;  // per column of the header: kTime, kIgnored or the rate index
   std::size_t time_index = 0;
-  std::size_t columns = 0;  // rate columns
+  std::size_t columns = 0;       // rate columns and plain columns
+  std::size_t rate_columns = 0;  // the first ones, converted from rate_unit
   double units_per_second = 1;
   bool have_origin = false;
   Stamp origin;
@@ -165,17 +166,20 @@ Result<void> RecordingReader::Impl::bind() {
   if (layout.rate_columns.empty()) {
     return make_error(Errc::invalid_argument, fmt::format("{}: no rate column asked for", source));
   }
-  for (std::size_t k = 0; k < layout.rate_columns.size(); ++k) {
-    const std::string& c = layout.rate_columns[k];
+  std::vector<std::string> wanted = layout.rate_columns;  // the rate columns, then the plain ones
+  wanted.insert(wanted.end(), layout.plain_columns.begin(), layout.plain_columns.end());
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const std::string& c = wanted[k];
     if (c == layout.time_column) {
       return make_error(Errc::invalid_argument,
                         fmt::format("{}: column {} asked for as both the time and a rate column", source,
                                     quoted_excerpt(c)));
     }
-    if (std::find(layout.rate_columns.begin(), layout.rate_columns.begin() + static_cast<std::ptrdiff_t>(k),
-                  c) != layout.rate_columns.begin() + static_cast<std::ptrdiff_t>(k)) {
+    if (std::find(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(k), c) !=
+        wanted.begin() + static_cast<std::ptrdiff_t>(k)) {
       return make_error(Errc::invalid_argument,
-                        fmt::format("{}: rate column {} asked for twice", source, quoted_excerpt(c)));
+                        fmt::format("{}: {} column {} asked for twice", source,
+                                    k < layout.rate_columns.size() ? "rate" : "plain", quoted_excerpt(c)));
     }
   }
   roles.assign(names.size(), kIgnored);
@@ -191,10 +195,11 @@ Result<void> RecordingReader::Impl::bind() {
     return {};
   };
   if (auto r = find(layout.time_column, kTime); !r) return r;
-  for (std::size_t k = 0; k < layout.rate_columns.size(); ++k) {
-    if (auto r = find(layout.rate_columns[k], static_cast<int>(k)); !r) return r;
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    if (auto r = find(wanted[k], static_cast<int>(k)); !r) return r;
   }
-  columns = layout.rate_columns.size();
+  columns = wanted.size();
+  rate_columns = layout.rate_columns.size();
   constexpr double kPerSecond[] = {1.0, 1e3, 1e6, 1e9};
   units_per_second = kPerSecond[static_cast<std::size_t>(layout.time_unit)];
   const std::size_t want = table->options.batch_rows;
@@ -298,11 +303,13 @@ Result<bool> RecordingReader::Impl::parse_slow(Stamp& t, double* raw) {
       }
       const auto v = detail::parse_number_field(field);
       if (!v) {
+        const std::string what = static_cast<std::size_t>(role) < rate_columns
+                                     ? "a rate in " + rate_unit_name(layout.rate_unit)
+                                     : std::string("a number");
         return tb.fail(Errc::parse_error,
-                       fmt::format("{}: column {}: expected a rate in {} (a number, or nan for a lost "
+                       fmt::format("{}: column {}: expected {} (a number, or nan for a lost "
                                    "sample), got {}",
-                                   tb.where(line_no), names[i], rate_unit_name(layout.rate_unit),
-                                   quoted_excerpt(field)));
+                                   tb.where(line_no), names[i], what, quoted_excerpt(field)));
       }
       raw[role] = *v;
     }
@@ -338,10 +345,10 @@ Result<void> RecordingReader::Impl::accept(const Stamp& t, double* raw, std::siz
     case RateUnit::Kind::deg_per_s:
       break;
     case RateUnit::Kind::rad_per_s:
-      for (std::size_t k = 0; k < columns; ++k) out[k] = raw[k] * (180.0 / std::numbers::pi);
+      for (std::size_t k = 0; k < rate_columns; ++k) out[k] = raw[k] * (180.0 / std::numbers::pi);
       break;
     case RateUnit::Kind::lsb:
-      for (std::size_t k = 0; k < columns; ++k) out[k] = raw[k] / layout.rate_unit.lsb_per_dps;
+      for (std::size_t k = 0; k < rate_columns; ++k) out[k] = raw[k] / layout.rate_unit.lsb_per_dps;
       break;
   }
   return {};

@@ -53,42 +53,34 @@ Result<void> read_angle_log(const std::string& path, StillSeries& out) {
   return {};
 }
 
-/// Reads one recording of another logger (gyro/recording_reader.h): its
-/// time to `t_s`, each rate column to `rates[k]` (this file only).
-Result<void> read_recording(const std::string& path, const RecordingLayout& layout, std::vector<double>& t_s,
-                            std::vector<std::vector<double>>& rates, std::vector<std::string>& warnings) {
+/// Reads one recording of another logger or an IMU stream
+/// (gyro/recording_reader.h): its time to `t_s`, each rate column to
+/// `rates[k]` (this file only), and with `temperature` its column of that
+/// name into the summary.
+Result<void> read_recording(const std::string& path, const RecordingLayout& rate_layout,
+                            std::vector<double>& t_s, std::vector<std::vector<double>>& rates,
+                            std::vector<std::string>& warnings, TemperatureSummary* temperature) {
+  RecordingLayout layout = rate_layout;
+  // The die temperature in the same read: a plain column, in deg C whatever
+  // unit the rates are read in.
+  if (temperature) layout.plain_columns = {temperature->column};
   auto reader = RecordingReader::open(path, layout);
   if (!reader) return std::move(reader).error();
-  rates.assign(layout.rate_columns.size(), {});
+  const std::size_t columns = layout.rate_columns.size();
+  rates.assign(columns, {});
   for (;;) {
     auto batch = reader->next_batch();
     if (!batch) return std::move(batch).error();
     if (batch->rows() == 0) break;
     t_s.insert(t_s.end(), batch->t_s.begin(), batch->t_s.end());
-    for (std::size_t k = 0; k < batch->columns; ++k) {
+    for (std::size_t k = 0; k < columns; ++k) {
       for (std::size_t i = 0; i < batch->rows(); ++i) rates[k].push_back(batch->rate_dps(i, k));
+    }
+    if (temperature) {
+      for (std::size_t i = 0; i < batch->rows(); ++i) temperature->add(batch->rate_dps(i, columns));
     }
   }
   for (const std::string& w : reader->warnings()) warnings.push_back(w);
-  return {};
-}
-
-/// Adds the `column` of one IMU stream to `out` (its own read: the column
-/// is deg C, whatever unit the rate columns are read in).
-Result<void> read_temperature(const std::string& path, const RecordingLayout& rates,
-                              const std::string& column, TemperatureSummary& out) {
-  RecordingLayout layout;
-  layout.time_column = rates.time_column;
-  layout.time_unit = rates.time_unit;
-  layout.rate_columns = {column};
-  auto reader = RecordingReader::open(path, layout);
-  if (!reader) return std::move(reader).error();
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->rows() == 0) break;
-    for (std::size_t i = 0; i < batch->rows(); ++i) out.add(batch->rate_dps(i, 0));
-  }
   return {};
 }
 
@@ -283,13 +275,15 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
   if (layout) p.kind = StillInput::rate;
   p.layout = layout;
   p.imu = all_imu;
+  // An IMU stream's files with a temp_c column: the die temperature, read
+  // with the rates.
+  std::vector<bool> with_temperature(files.size(), false);
   if (all_imu) {
+    const std::string column(column_name(ImuChannel::temp));
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& cols = heads[i].columns;
-      const std::string column(column_name(ImuChannel::temp));
-      if (std::find(cols.begin(), cols.end(), column) == cols.end()) continue;
-      if (!p.temperature) p.temperature.emplace().column = column;
-      if (auto r = read_temperature(files[i], *layout, column, *p.temperature); !r) return r.error();
+      with_temperature[i] = std::find(cols.begin(), cols.end(), column) != cols.end();
+      if (with_temperature[i] && !p.temperature) p.temperature.emplace().column = column;
     }
   }
   if (p.kind == StillInput::angle) {
@@ -324,7 +318,9 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
     for (std::size_t i = 0; i < files.size(); ++i) intervals_us[i] = heads[i].interval_us;
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings); !r) return r.error();
+    TemperatureSummary* temperature = with_temperature[i] ? &*p.temperature : nullptr;
+    if (auto r = read_recording(files[i], *layout, times[i], rates[i], p.warnings, temperature); !r)
+      return r.error();
   }
   {
     std::vector<double> all_t;  // the files' t_s, a NaN between two files

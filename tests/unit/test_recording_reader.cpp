@@ -155,6 +155,36 @@ TEST(RecordingReader, RateUnitsBecomeDegreesPerSecond) {
   EXPECT_EQ(lsb.rate[0], (std::vector<double>{1.0, -2.0, 7.0 / 131.0}));
 }
 
+TEST(RecordingReader, PlainColumnsComeAfterTheRatesAsReadWhateverTheRateUnit) {
+  // An IMU stream's die temperature beside rates in rad/s and LSB: one read.
+  for (const char* unit : {"rad/s", "lsb:131"}) {
+    RecordingLayout l = layout("t", {"gz", "gx"}, TimeUnit::s, unit);
+    l.plain_columns = {"temp"};
+    const Table t = read_text("t,gx,temp,gz\n0,131,25.5,262\n1,nan,nan,-131\n", l);
+    ASSERT_EQ(t.rate.size(), 3u) << unit;
+    const double to_dps = std::string(unit) == "rad/s" ? 180.0 / std::numbers::pi : 1.0 / 131.0;
+    EXPECT_DOUBLE_EQ(t.rate[0][0], 262 * to_dps) << unit;
+    EXPECT_DOUBLE_EQ(t.rate[1][0], 131 * to_dps) << unit;
+    EXPECT_EQ(t.rate[2][0], 25.5) << unit;  // as read
+    EXPECT_TRUE(std::isnan(t.rate[2][1])) << unit;
+  }
+  RecordingLayout l = layout("t", {"gx"});
+  l.plain_columns = {"temp"};
+  EXPECT_EQ(row_error("t,gx,temp\n0,1,hot\n", l),
+            "rec.csv:2: column temp: expected a number (a number, or nan for a lost sample), got 'hot'");
+  for (const std::vector<std::string>& plain :
+       std::vector<std::vector<std::string>>{{"gx"}, {"t"}, {"temp", "temp"}}) {
+    l.plain_columns = plain;
+    auto r = RecordingReader::from_text("rec.csv", "t,gx,temp\n0,1,2\n", l);
+    ASSERT_FALSE(r) << plain.front();
+    EXPECT_EQ(r.error().code, gyro::Errc::invalid_argument) << r.error().message;
+  }
+  l.plain_columns = {"humidity"};
+  auto missing = RecordingReader::from_text("rec.csv", "t,gx,temp\n0,1,2\n", l);
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, gyro::Errc::missing_metadata);
+}
+
 TEST(RecordingReader, UnitsParseOrSayWhatIsAccepted) {
   EXPECT_EQ(*gyro::parse_time_unit("ns"), TimeUnit::ns);
   EXPECT_EQ(*gyro::parse_time_unit("ms"), TimeUnit::ms);

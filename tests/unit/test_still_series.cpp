@@ -175,6 +175,19 @@ TEST_F(StillSeriesTest, AnImuStreamGivesItsGyroColumnsAndTheDieTemperature) {
   EXPECT_EQ(t.max_c, 31.5);
   EXPECT_DOUBLE_EQ(t.mean_c(), 91.0 / 3.0);
 
+  // A rate unit given for the gyro columns is not the temperature's: it
+  // stays in deg C, read with them.
+  StillSeriesOptions rad;
+  rad.layout.emplace();
+  rad.layout->rate_columns = {"gz_dps"};
+  rad.layout->rate_unit = *gyro::parse_rate_unit("rad/s");
+  auto r = gyro::read_still_series(files, rad);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_DOUBLE_EQ(r->values[0][0], 4 * 180.0 / M_PI);
+  ASSERT_TRUE(r->temperature);
+  EXPECT_EQ(r->temperature->readings, 3u);
+  EXPECT_EQ(r->temperature->max_c, 31.5);
+
   // Without a gyro column there is nothing to analyse: say so.
   const std::string accel = write("imu_accel.csv",
                                   "# gyro-drift imu stream v1\n# interval_us: 1000\n# channels: ax\n"

@@ -76,17 +76,22 @@ struct RecordingLayout {
   TimeUnit time_unit = TimeUnit::s;
   std::vector<std::string> rate_columns{"rate_dps"};  ///< at least one, each once, not the time column
   RateUnit rate_unit{};
+  /// Columns read as they are, not in rate_unit (an IMU stream's die
+  /// temperature beside its rates): after the rate columns in each row of a
+  /// batch; none of them a rate or the time column, each once.
+  std::vector<std::string> plain_columns;
 };
 
 /// One batch of rows. The spans are valid until the next next_batch().
 struct RecordingBatch {
   std::span<const double> t_s;  ///< seconds since the file's first timestamp, never decreasing
-  /// Row-major: rows() x columns values, deg/s; NaN for a lost sample.
+  /// Row-major: rows() x columns values, deg/s (a plain column's as read);
+  /// NaN for a lost sample.
   std::span<const double> rates_dps;
-  std::size_t columns = 0;  ///< the layout's rate columns, in its order
+  std::size_t columns = 0;  ///< the layout's rate columns, in its order, then its plain columns
 
   [[nodiscard]] std::size_t rows() const noexcept { return t_s.size(); }
-  /// Row `row` (< rows()), rate column `column` (< columns).
+  /// Row `row` (< rows()), column `column` (< columns).
   [[nodiscard]] double rate_dps(std::size_t row, std::size_t column) const noexcept {
     return rates_dps[row * columns + column];
   }
