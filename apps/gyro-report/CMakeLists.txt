@@ -25,6 +25,7 @@ add_library(gyro_report_core STATIC
   allan_plot.cpp
   allan_term_text.cpp
   allan_text.cpp
+  cli_subcommand.cpp
   escape.cpp
   html.cpp
   inputs.cpp
@@ -37,7 +38,6 @@ add_library(gyro_report_core STATIC
   recommend_command.cpp
   replay_protocol_command.cpp
   report_command.cpp
-  subcommand_util.cpp
   svg_markup.cpp
   temp_command.cpp)
 target_include_directories(gyro_report_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

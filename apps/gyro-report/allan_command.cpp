@@ -23,6 +23,7 @@
 #include "allan_plot.h"
 #include "allan_sampling_text.h"
 #include "allan_text.h"
+#include "cli_subcommand.h"
 #include "gyro/allan.h"
 #include "gyro/allan_noise_from_fit.h"
 #include "gyro/allan_option_names.h"
@@ -34,9 +35,9 @@
 #include "gyro/still_series.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/comma_list.h"
+#include "gyro_apps/command_line.h"
 #include "plot_renderer.h"
 #include "report.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
 namespace {

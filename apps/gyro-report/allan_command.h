@@ -12,9 +12,7 @@
 // log-log figure through the report's plplot renderer (plot_renderer.h).
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include "gyro_apps/command_line.h"
+#include "gyro_apps/subcommand.h"
 
 namespace gyro::report {
 

@@ -16,7 +16,6 @@
 //   if (!rep.check.reliable) warn(unreliable_warning(rep));
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -29,6 +28,10 @@
 #include "gyro/filter_bend.h"
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace gyro::report {
 

@@ -10,7 +10,6 @@
 //   auto yaml = kalibr_yaml(gyro_axes, accel_axes, tau0_s, "/imu0", KalibrAxes::worst, files);
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -22,6 +21,10 @@
 #include "gyro/noise_terms.h"
 #include "gyro/result.h"
 #include "plot_renderer.h"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace gyro::report {
 

@@ -3,12 +3,20 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string>
 
 #include "escape.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  // fmt's shortest "-0" reads back as the integer 0 in JSON readers: keep the sign.
+  if (v == 0.0 && std::signbit(v)) return "-0.0";
+  return fmt::format("{}", v);
+}
+
 namespace {
 
 using nlohmann::ordered_json;

@@ -28,6 +28,9 @@ namespace gyro::report {
 /// escaped as json_quote does (escape.h); keys print in insertion order.
 std::string json_text(const nlohmann::ordered_json& doc);
 
+/// A JSON number in shortest round-trip form; `null` for NaN or infinity.
+std::string json_number(double v);
+
 /// A value that is null when `v` is empty (an optional term or band edge).
 nlohmann::ordered_json json_or_null(const std::optional<double>& v);
 

@@ -14,13 +14,13 @@
 #include <utility>
 
 #include "allan_command.h"
+#include "cli_subcommand.h"
 #include "gyro/text_escape.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "recommend_command.h"
 #include "replay_protocol_command.h"
 #include "report_command.h"
-#include "subcommand_util.h"
 #include "temp_command.h"
 
 namespace {

@@ -12,7 +12,6 @@
 #include "gyro/text_escape.h"
 #include "json_output.h"
 #include "report.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
 namespace {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_subcommand.h"
 #include "gyro/log.h"
 #include "gyro/noise_terms.h"
 #include "gyro/predicted_table.h"
@@ -21,9 +22,10 @@
 #include "gyro/text_escape.h"
 #include "gyro/warm_up.h"
 #include "gyro_apps/comma_list.h"
+#include "gyro_apps/command_line.h"
+#include "json_input.h"
 #include "json_output.h"
 #include "report.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
 namespace {

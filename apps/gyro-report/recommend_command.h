@@ -16,7 +16,6 @@
 // --predict overlay (Fig. 8 and 9, the summary, the JSON and the HTML).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,7 +25,7 @@
 #include "gyro/noise_terms.h"
 #include "gyro/predicted_table.h"
 #include "gyro/result.h"
-#include "gyro_apps/command_line.h"
+#include "gyro_apps/subcommand.h"
 
 namespace gyro::report {
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "allan_fit_window.h"
+#include "cli_subcommand.h"
 #include "escape.h"
 #include "gyro/campaign.h"
 #include "gyro/log.h"
@@ -17,6 +18,7 @@
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "json_output.h"
 #include "paper_figures.h"
@@ -24,7 +26,6 @@
 #include "recommend_command.h"
 #include "report.h"
 #include "report_command.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
 

@@ -14,7 +14,6 @@
 //   auto text = run_replay_protocol(req, notes);  // the tables, or an error
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -24,7 +23,7 @@
 #include "gyro/protocol_replay.h"
 #include "gyro/recording_reader.h"
 #include "gyro/result.h"
-#include "gyro_apps/command_line.h"
+#include "gyro_apps/subcommand.h"
 #include "rate_noise_fit.h"
 
 namespace gyro::report {

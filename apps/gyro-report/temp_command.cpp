@@ -12,12 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "cli_subcommand.h"
 #include "gyro/temperature_fit.h"
 #include "gyro/temperature_record.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/command_line.h"
 #include "json_output.h"
 #include "report.h"
-#include "subcommand_util.h"
 
 namespace gyro::report {
 namespace {

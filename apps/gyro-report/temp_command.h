@@ -3,9 +3,7 @@
 // the command line, the text table and the JSON).
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include "gyro_apps/command_line.h"
+#include "gyro_apps/subcommand.h"
 
 namespace gyro::report {
 

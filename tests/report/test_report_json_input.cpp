@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "json_input.h"
-#include "subcommand_util.h"
+#include "json_output.h"
 
 namespace {
 

@@ -23,6 +23,7 @@
 
 #include "file_publish.h"
 #include "gyro/sensor_model.h"
+#include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"

@@ -10,9 +10,7 @@
 // usage, stopped by a signal.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include "gyro_apps/command_line.h"
+#include "gyro_apps/subcommand.h"
 
 namespace gyro::capture {
 

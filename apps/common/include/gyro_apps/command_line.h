@@ -19,15 +19,9 @@
 
 #include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
+#include "gyro_apps/subcommand.h"
 
 namespace gyro::apps {
-
-/// A subcommand added to an app: the CLI11 subcommand (its options bound to
-/// state the adder keeps) and what runs it once the command line is parsed.
-struct Subcommand {
-  CLI::App* command = nullptr;  ///< owned by the parent app
-  std::function<int()> run;     ///< runs the parsed subcommand; returns its exit code
-};
 
 /// Parses `argv` into `app` (and its subcommands). Returns -1 when the
 /// command should run, else the exit code: exit_code::ok after --help or
