@@ -87,7 +87,7 @@ FitReport fit_report(const AllanCurve& curve, const NoiseFit& fit, const NoiseFi
     r.white_level_factor = point_sampled_white_factor(*filter.bandwidth_hz, curve.tau0_s);
   for (const AllanPoint& p : curve.points) {
     if (p.tau_s < filter.bend_tau_s) ++r.taus_below_bend;
-    if (p.tau_s < options.tau_min_s || p.tau_s > options.tau_max_s) continue;
+    if (!options.in_window(p.tau_s)) continue;
     if (r.tau_first_s == 0) r.tau_first_s = p.tau_s;
     r.tau_last_s = p.tau_s;
   }

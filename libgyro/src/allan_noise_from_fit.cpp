@@ -69,12 +69,8 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
   if (!(curve.confidence > 0.0 && curve.confidence < 1.0))
     return make_error(Errc::invalid_argument,
                       fmt::format("the curve's confidence must be in (0, 1), got {}", curve.confidence));
-  const std::array<double, kNoiseTermCount> values{
-      terms.quantization_deg,     terms.angle_random_walk_dps_rthz,
-      terms.bias_instability_dps, terms.rate_random_walk_dps_rts,
-      terms.rate_ramp_dps2,       terms.gauss_markov.sd_dps};
   bool any = false;
-  for (const double v : values) {
+  for (const double v : noise_term_values(terms)) {
     if (!(std::isfinite(v) && v >= 0.0))
       return make_error(Errc::invalid_argument,
                         fmt::format("noise terms must be finite and >= 0, got {}", v));
@@ -89,7 +85,7 @@ Result<void> set_noise_from_fit(AllanCurve& curve, const NoiseTerms& terms,
   // The fit's window: its first and last tau (fit_noise_terms' selection).
   double first = 0, last = 0;
   for (const AllanPoint& pt : curve.points) {
-    if (!(pt.tau_s >= fit_options.tau_min_s && pt.tau_s <= fit_options.tau_max_s)) continue;
+    if (!fit_options.in_window(pt.tau_s)) continue;
     if (first == 0) first = pt.tau_s;
     last = pt.tau_s;
   }

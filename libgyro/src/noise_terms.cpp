@@ -15,6 +15,12 @@
 #include "gyro/filter_bend.h"
 
 namespace gyro {
+std::array<double, kNoiseTermCount> noise_term_values(const NoiseTerms& t) noexcept {
+  return {t.quantization_deg,     t.angle_random_walk_dps_rthz,
+          t.bias_instability_dps, t.rate_random_walk_dps_rts,
+          t.rate_ramp_dps2,       t.gauss_markov.sd_dps};
+}
+
 namespace {
 
 constexpr double kFlicker = 2.0 * std::numbers::ln2 / std::numbers::pi;
@@ -53,12 +59,9 @@ double basis(int j, double tau, const WhiteNoiseFilter& filter, double gm_tau_s)
 }
 
 std::array<double, kNoiseTermCount> coefficients(const NoiseTerms& t) {
-  return {t.quantization_deg * t.quantization_deg,
-          t.angle_random_walk_dps_rthz * t.angle_random_walk_dps_rthz,
-          t.bias_instability_dps * t.bias_instability_dps,
-          t.rate_random_walk_dps_rts * t.rate_random_walk_dps_rts,
-          t.rate_ramp_dps2 * t.rate_ramp_dps2,
-          t.gauss_markov.sd_dps * t.gauss_markov.sd_dps};
+  std::array<double, kNoiseTermCount> c = noise_term_values(t);
+  for (double& v : c) v *= v;
+  return c;
 }
 
 /// Lawson-Hanson non-negative least squares: min |A x - b|, x >= 0.
@@ -135,13 +138,6 @@ double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseF
 
 namespace {
 
-/// True for a tau inside the fit's window [tau_min_s, tau_max_s]: the taus
-/// every step of the fit (the points, the scan, the leading-term rule, the
-/// bump's checks) looks at.
-bool in_fit_window(double tau, const NoiseFitOptions& options) noexcept {
-  return tau >= options.tau_min_s && tau <= options.tau_max_s;
-}
-
 /// One fit of the selected terms (the file comment's least squares), the
 /// Gauss-Markov bias (when selected) at correlation time gm_tau_s, without
 /// the leading-term rule. `ss`: the weighted residual sum.
@@ -163,7 +159,7 @@ Result<NoiseFit> fit_selected_terms(std::span<const double> tau_s, std::span<con
           Errc::invalid_argument,
           fmt::format("noise fit: point {} has tau {} s and deviation {} deg/s (both must be > 0)", i,
                       tau_s[i], adev_dps[i]));
-    if (in_fit_window(tau_s[i], options)) use.push_back(i);
+    if (options.in_window(tau_s[i])) use.push_back(i);
   }
   if (use.size() < 2 || use.size() < cols.size())
     return make_error(
@@ -267,7 +263,7 @@ Result<NoiseFit> fit_selected_terms(std::span<const double> tau_s, std::span<con
 /// -1 when every resolved term leads somewhere, or only one is left.
 int weakest_unshown_term(const NoiseFit& fit, std::span<const double> tau_s, std::span<const double> edf,
                          const NoiseFitOptions& options) {
-  const auto in_window = [&](std::size_t i) { return in_fit_window(tau_s[i], options); };
+  const auto in_window = [&](std::size_t i) { return options.in_window(tau_s[i]); };
   const bool weigh = options.use_edf && !edf.empty();
   bool any_known = false;
   for (std::size_t i = 0; i < tau_s.size() && weigh; ++i)
@@ -309,7 +305,7 @@ bool white_leads_below(const NoiseFit& fit, std::span<const double> tau_s, const
   const double t = fit.terms.gauss_markov.tau_s;
   constexpr int kWhite = static_cast<int>(NoiseTerm::angle_random_walk);
   for (const double tau : tau_s) {
-    if (!(in_fit_window(tau, options) && tau < t)) continue;
+    if (!(options.in_window(tau) && tau < t)) continue;
     const double white = c[kWhite] * basis(kWhite, tau, options.white_filter, t);
     bool leads = white > 0.0;
     for (int k = 0; k < kTerms && leads; ++k)
@@ -330,7 +326,7 @@ bool model_falls_after_peak(const NoiseFit& fit, std::span<const double> tau_s,
   const double peak = 1.893 * fit.terms.gauss_markov.tau_s;
   const double at_peak = noise_model_adev(fit.terms, peak, options.white_filter);
   for (const double tau : tau_s)
-    if (tau > peak && in_fit_window(tau, options) &&
+    if (tau > peak && options.in_window(tau) &&
         noise_model_adev(fit.terms, tau, options.white_filter) <= 0.9 * at_peak)
       return true;
   return false;
@@ -348,7 +344,7 @@ Result<NoiseFit> fit_scanning_gauss_markov(std::span<const double> tau_s, std::s
   if (!options.fit[g]) return fit_selected_terms(tau_s, adev_dps, edf, without, 0.0, ss);
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (std::size_t i = 0; i < tau_s.size() && i < adev_dps.size(); ++i)
-    if (std::isfinite(tau_s[i]) && tau_s[i] > 0.0 && in_fit_window(tau_s[i], options)) {
+    if (std::isfinite(tau_s[i]) && tau_s[i] > 0.0 && options.in_window(tau_s[i])) {
       lo = std::min(lo, tau_s[i]);
       hi = std::max(hi, tau_s[i]);
     }

@@ -20,9 +20,11 @@ constexpr double kPi = std::numbers::pi;
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
 Result<void> check_terms(const NoiseTerms& t) {
-  for (double v : {t.quantization_deg, t.angle_random_walk_dps_rthz, t.bias_instability_dps,
-                   t.rate_random_walk_dps_rts, t.rate_ramp_dps2})
-    if (!finite_nonneg(v)) return make_error(Errc::invalid_argument, "noise terms must be finite and >= 0");
+  // The five IEEE terms; the Gauss-Markov sd has its own message below.
+  const auto values = noise_term_values(t);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(NoiseTerm::gauss_markov); ++k)
+    if (!finite_nonneg(values[k]))
+      return make_error(Errc::invalid_argument, "noise terms must be finite and >= 0");
   if (!t.gauss_markov.valid())
     return make_error(Errc::invalid_argument, "Gauss-Markov bias: sd must be >= 0 and tau_s > 0");
   return {};

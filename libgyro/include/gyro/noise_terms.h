@@ -104,6 +104,12 @@ enum class NoiseTerm : int {
 /// How many NoiseTerm values there are.
 inline constexpr std::size_t kNoiseTermCount = 6;
 
+/// Each term's value in NoiseTerm order, in its own unit: quantization_deg,
+/// angle_random_walk_dps_rthz, bias_instability_dps,
+/// rate_random_walk_dps_rts, rate_ramp_dps2 and the Gauss-Markov sd_dps
+/// (its tau_s is not a term's value).
+[[nodiscard]] std::array<double, kNoiseTermCount> noise_term_values(const NoiseTerms& terms) noexcept;
+
 /// The low-pass in front of the white rate noise, when the fit knows it: a
 /// first-order filter of equivalent noise bandwidth `bandwidth_hz`, its
 /// output read every `tau0_s` (gyro/filter_bend.h). Below the filter's bend
@@ -135,6 +141,10 @@ struct NoiseFitOptions {
   std::array<bool, kNoiseTermCount> fit{true, true, true, true, true, true};
   double tau_min_s = 0;                                        ///< points with tau below are ignored, s
   double tau_max_s = std::numeric_limits<double>::infinity();  ///< points with tau above are ignored, s
+  /// True for a tau in [tau_min_s, tau_max_s]: the taus the fit looks at.
+  [[nodiscard]] bool in_window(double tau_s) const noexcept {
+    return tau_s >= tau_min_s && tau_s <= tau_max_s;
+  }
   /// Weight by each point's EDF (when given and > 0); otherwise every point
   /// has the same relative weight (1 / model^2).
   bool use_edf = true;
