@@ -18,6 +18,7 @@
 #include "gyro/resample.h"
 #include "gyro/sampling.h"
 #include "gyro/text_escape.h"
+#include "gyro_apps/comma_list.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "json_output.h"
@@ -318,17 +319,11 @@ int run_command(const Args& a) {
   auto usage = [&](const std::string& m) { return apps::usage_error(fmt::format("gyro-report {}", cmd), m); };
   ReplayRequest req = a.req;
   req.protocol.samples.clear();
-  std::size_t start = 0;
-  while (start <= a.samples.size()) {
-    const std::size_t comma = a.samples.find(',', start);
-    const std::string_view item = std::string_view(a.samples).substr(
-        start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string_view item : apps::split_comma_list(a.samples)) {
     const auto v = parse_log_number(item);
     if (!v || *v != std::floor(*v) || *v < 1 || *v > 65535)
       return usage(fmt::format("--samples: '{}' is not a whole N in 1..65535", item));
     req.protocol.samples.push_back(static_cast<int>(*v));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   auto ri = whole_us(a.interval_ms, "--interval-ms");
   if (!ri) return usage(ri.error().message);
