@@ -16,7 +16,8 @@ endif()
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
-add_library(gyro_rig_core STATIC rig.cpp pty.cpp faults.cpp usb_adapter_model.cpp lag_meter.cpp)
+add_library(gyro_rig_core STATIC rig.cpp pty.cpp faults.cpp usb_adapter_model.cpp lag_meter.cpp
+                                 rotation_option.cpp)
 target_include_directories(gyro_rig_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(gyro_rig_core SYSTEM PUBLIC ${SIMAVR_INCLUDE_DIRS})
 if(GYRO_LIBSIMAVR_STATIC AND GYRO_LIBZ)

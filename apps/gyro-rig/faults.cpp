@@ -1,10 +1,15 @@
 // faults.cpp: parsing of fault commands and schedules (see faults.h).
 #include "faults.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace gyro::rig {
 
@@ -123,6 +128,17 @@ Result<std::vector<ScheduledFault>> parse_fault_schedule(std::string_view text, 
   std::stable_sort(out.begin(), out.end(),
                    [](const ScheduledFault& a, const ScheduledFault& b) { return a.at_s < b.at_s; });
   return out;
+}
+
+Result<std::vector<ScheduledFault>> read_fault_schedule(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) {
+    return make_error(Errc::io_error,
+                      fmt::format("{}: cannot read the fault schedule: {}", path, std::strerror(errno)));
+  }
+  return parse_fault_schedule(text.str(), path);
 }
 
 }  // namespace gyro::rig

@@ -71,4 +71,9 @@ Result<FaultCommand> parse_fault_command(std::string_view line);
 /// (stable). parse_error naming `source`:line on a bad line.
 Result<std::vector<ScheduledFault>> parse_fault_schedule(std::string_view text, const std::string& source);
 
+/// Reads the schedule file at `path` and parses it as parse_fault_schedule()
+/// does (`path` names it in the messages). io_error naming the file when it
+/// cannot be opened or read, never an empty schedule.
+Result<std::vector<ScheduledFault>> read_fault_schedule(const std::string& path);
+
 }  // namespace gyro::rig

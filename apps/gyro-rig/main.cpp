@@ -15,8 +15,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -25,6 +23,7 @@
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "rig.h"
+#include "rotation_option.h"
 
 namespace {
 
@@ -46,20 +45,6 @@ std::string default_firmware() {
 #else
   return {};
 #endif
-}
-
-bool parse_rotation(const std::string& text, gyro::RotationSegment& seg) {
-  double a = 0, b = 0, r = 0;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  in >> a >> c1 >> b >> c2 >> r;
-  if (!in || c1 != ':' || c2 != ':' || !(b > a) || a < 0) return false;
-  in >> std::ws;
-  if (!in.eof()) return false;
-  seg.start_s = a;
-  seg.end_s = b;
-  seg.rate_dps = {0.0, 0.0, r};
-  return true;
 }
 
 }  // namespace
@@ -141,29 +126,25 @@ int main(int argc, char** argv) {
     return rc == gyro::exit_code::usage ? gyro::exit_code::rig::usage : rc;
   }
 
+  // Usage errors after the parse: escaped, with the pointer to --help, and
+  // the rig's own exit code.
+  auto usage = [](const std::string& m) {
+    gyro::apps::usage_error("gyro-rig", m);
+    return gyro::exit_code::rig::usage;
+  };
   for (const std::string& r : rotations) {
-    gyro::RotationSegment seg;
-    if (!parse_rotation(r, seg)) {
-      fmt::print(stderr, "gyro-rig: --rotate {}: expected START:END:RATE with 0 <= START < END\n", r);
-      return gyro::exit_code::rig::usage;
-    }
-    s.rotation.push_back(seg);
+    auto seg = gyro::rig::parse_rotation(r);
+    if (!seg) return usage(seg.error().message);
+    s.rotation.push_back(*seg);
   }
   if (auto spec = gyro::rig::parse_adapter(adapter); spec) {
     opt.adapter = *spec;
   } else {
-    fmt::print(stderr, "gyro-rig: {}\n", spec.error().message);
-    return gyro::exit_code::rig::usage;
+    return usage(spec.error().message);
   }
   if (!faults_path.empty()) {
-    std::ifstream in(faults_path);
-    std::stringstream text;
-    text << in.rdbuf();
-    auto sched = gyro::rig::parse_fault_schedule(text.str(), faults_path);
-    if (!sched) {
-      fmt::print(stderr, "gyro-rig: {}\n", sched.error().message);
-      return gyro::exit_code::rig::usage;
-    }
+    auto sched = gyro::rig::read_fault_schedule(faults_path);
+    if (!sched) return usage(sched.error().message);
     opt.faults = std::move(*sched);
   }
   if (opt.firmware.empty()) opt.firmware = default_firmware();

@@ -8,10 +8,11 @@ if(NOT TARGET gyro-rig)
   return()
 endif()
 
-# The fault parser, the USB adapter models and the lag meter: one executable
-# test_rig (each file's name is still a target).
+# The fault parser, the USB adapter models, the lag meter and --rotate: one
+# executable test_rig (each file's name is still a target).
 gyro_add_gtest_group(test_rig
-  SOURCES test_rig_faults.cpp test_rig_adapter_model.cpp test_rig_lag_meter.cpp LIBS gyro_rig_core)
+  SOURCES test_rig_faults.cpp test_rig_adapter_model.cpp test_rig_lag_meter.cpp test_rig_rotation_option.cpp
+  LIBS gyro_rig_core)
 
 if(NOT GYRO_FIRMWARE_ELF)
   message(STATUS "tests/rig: no firmware image, the process-level rig tests are skipped")

@@ -273,7 +273,8 @@ class Bridge(RigTestCase):
         # docs/rig.md: exit 1 for bad usage (not CLI11's own codes, 105 and
         # up), and the message shows a quoted argument's control characters
         # escaped, as every other message of the project does.
-        for args in (["--no-such-option\x1b[2J"], ["--speed", "fast"]):
+        for args in (["--no-such-option\x1b[2J"], ["--speed", "fast"], ["--rotate", "5:1:10\x1b[2J"],
+                     ["--adapter", "pl2303\x1b[2J"]):
             r = subprocess.run([rigtest.RIG, *args], capture_output=True, text=True, timeout=30)
             self.assertEqual(r.returncode, 1, f"{args}: {r.stderr}")
             self.assertNotIn("\x1b[", r.stderr, "raw control characters in the message")

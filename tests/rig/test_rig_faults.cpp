@@ -80,3 +80,12 @@ TEST(RigFaults, ScheduleErrorsNameFileAndLine) {
   ASSERT_FALSE(t);
   EXPECT_NE(t.error().message.find("g.txt:2"), std::string::npos) << t.error().message;
 }
+
+TEST(RigFaults, AScheduleFileThatCannotBeReadIsAnErrorNotAnEmptySchedule) {
+  auto r = gyro::rig::read_fault_schedule("/nonexistent/faults.txt");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, gyro::Errc::io_error);
+  EXPECT_NE(r.error().message.find("/nonexistent/faults.txt: cannot read the fault schedule"),
+            std::string::npos)
+      << r.error().message;
+}
