@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "faults.h"
+#include "gyro/text_escape.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "rig.h"
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
 
   auto rig = gyro::rig::Rig::create(opt);
   if (!rig) {
-    fmt::print(stderr, "gyro-rig: {}\n", rig.error().message);
+    fmt::print(stderr, "gyro-rig: {}\n", gyro::escape_control(rig.error().message));
     return rig.error().code == gyro::Errc::not_found || rig.error().code == gyro::Errc::io_error
                ? gyro::exit_code::rig::firmware_missing
                : gyro::exit_code::rig::usage;

@@ -17,6 +17,8 @@
 #include <cstring>
 #include <utility>
 
+#include "gyro/text_escape.h"
+
 namespace gyro::rig {
 
 namespace {
@@ -490,7 +492,7 @@ void Rig::read_control() {
     if (c) {
       apply(*c);
     } else {
-      fmt::print(stderr, "gyro-rig: control: {}\n", c.error().message);
+      fmt::print(stderr, "gyro-rig: control: {}\n", escape_control(c.error().message));
     }
   }
 }
@@ -603,7 +605,7 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
     if (reconnect_at_s_ >= 0.0 && now >= reconnect_at_s_) {
       auto p = Pty::open(opt_.link);
       if (!p) {
-        fmt::print(stderr, "gyro-rig: reconnect: {}\n", p.error().message);
+        fmt::print(stderr, "gyro-rig: reconnect: {}\n", escape_control(p.error().message));
         return RigEnd::io_error;
       }
       pty_ = std::move(*p);

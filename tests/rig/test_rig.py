@@ -284,6 +284,12 @@ class Bridge(RigTestCase):
         r = subprocess.run([rigtest.RIG, "--help"], capture_output=True, text=True, timeout=30)
         self.assertEqual(r.returncode, 0)
         self.assertIn("--speed", r.stdout)
+        # A firmware path that is not there: exit 2, the path shown escaped.
+        r = subprocess.run([rigtest.RIG, "--firmware", "/nonexistent/\x1b[2Jfw.elf", "--speed", "0",
+                            "--duration", "1"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertNotIn("\x1b[", r.stderr, "raw control characters in the message")
+        self.assertIn("\\x1b[2Jfw.elf", r.stderr)
 
     def test_duration_and_sigint_print_stats(self):
         rig = self.start("--speed", "0", "--duration", "2")
