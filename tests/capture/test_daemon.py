@@ -537,6 +537,30 @@ def stuck_clients(exe):
                     dev.wait(timeout=10)
 
 
+def attach_escapes_what_the_socket_says(exe):
+    """Whatever listens on the socket may be a neighbour's program: attach
+    prints its refusal and the socket's path with control characters escaped,
+    never raw to the terminal."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "live\x1b[2J.sock")
+        srv = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        srv.bind(path)
+        srv.listen(1)
+        proc = subprocess.Popen([exe, "attach", path], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        srv.settimeout(10)
+        conn, _ = srv.accept()
+        conn.sendall(b'{"error": "go away \\u001b[2J\\u001b]0;owned\\u0007"}\n')
+        conn.close()
+        srv.close()
+        out, err = proc.communicate(timeout=30)
+        check(proc.returncode == 1, f"attach to a refusing socket: exit 1 (rc {proc.returncode}): {err!r}")
+        check("\x1b" not in err and "\x07" not in err and "\x1b" not in out,
+              f"attach: no raw control characters from the socket: {err!r}")
+        check("the daemon refused: go away \\x1b[2J" in err and "live\\x1b[2J.sock" in err,
+              f"attach: the refusal and the path shown escaped: {err!r}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--capture", required=True)
@@ -547,6 +571,7 @@ def main():
         socket_paths(a.capture)
         socket_mode(a.capture)
         max_clients(a.capture)
+        attach_escapes_what_the_socket_says(a.capture)
     else:
         stuck_clients(a.capture)
     return finish(f"capture daemon ({a.part})")

@@ -134,6 +134,11 @@ def main():
         open(blocker, "w").close()
         rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--out", blocker, "--frame", "paper")
         check(rc == 1 and "blocker" in err, f"unwritable output (rc {rc}): {err}")
+        # 7b. The same under a name with terminal controls: echoed escaped.
+        blocker = os.path.join(tmp, "block\x1b[2Jer")
+        open(blocker, "w").close()
+        rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--out", blocker, "--frame", "paper")
+        check(rc == 1 and "\x1b" not in err and "block\\x1b[2Jer" in err, f"escaped output path (rc {rc}): {err!r}")
         # 8. The disk full (for --raw-out, /dev/full): a clear error, exit 1.
         rc, err = run(a.capture, "--replay", f"{fx}/clean_paper.bin", "--out", os.path.join(tmp, "full"),
                       "--samples", "10,100", "--rounds", "2", "--readings", "100", "--frame", "paper",

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <utility>
 
+#include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
 #include "live_view.h"
 #include "tui.h"
@@ -28,12 +29,15 @@ namespace gyro::capture {
 
 int run_attach(const char* socket_path) {
   namespace asio = boost::asio;
+  // What reaches the terminal from the socket, or names it, is escaped: the
+  // listener may be a neighbour's program, the path anything.
+  const std::string shown_path = escape_control(socket_path);
   asio::io_context io;
   asio::local::stream_protocol::socket sock(io);
   boost::system::error_code ec;
   sock.connect(asio::local::stream_protocol::endpoint(socket_path), ec);
   if (ec) {
-    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, ec.message().c_str());
+    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", shown_path.c_str(), ec.message().c_str());
     return gyro::exit_code::failed;
   }
   const char* term = std::getenv("TERM");  // initscr() exits the process on an unknown terminal
@@ -81,9 +85,9 @@ int run_attach(const char* socket_path) {
         std::printf(
             "run %d/%d N=%d round %d [%s]: %llu/%d readings, yaw %.4f deg, %llu timeouts, %llu stale "
             "replies, %llu resyncs\n",
-            last->run_index + 1, last->runs_total, last->samples, last->round, last->phase.c_str(),
-            static_cast<unsigned long long>(last->run_readings), last->readings, last->last_yaw_deg,
-            static_cast<unsigned long long>(last->timeouts),
+            last->run_index + 1, last->runs_total, last->samples, last->round,
+            escape_control(last->phase).c_str(), static_cast<unsigned long long>(last->run_readings),
+            last->readings, last->last_yaw_deg, static_cast<unsigned long long>(last->timeouts),
             static_cast<unsigned long long>(last->stale_replies),
             static_cast<unsigned long long>(last->resyncs));
         std::fflush(stdout);
@@ -110,14 +114,14 @@ int run_attach(const char* socket_path) {
   io.run();
   tui.reset();
   if (!error.empty()) {
-    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", socket_path, error.c_str());
+    std::fprintf(stderr, "gyro-capture attach: %s: %s\n", shown_path.c_str(), escape_control(error).c_str());
     return gyro::exit_code::failed;
   }
   if (left) {
-    std::fprintf(stderr, "gyro-capture attach: left %s; the daemon goes on\n", socket_path);
+    std::fprintf(stderr, "gyro-capture attach: left %s; the daemon goes on\n", shown_path.c_str());
   } else if (last) {
     std::fprintf(stderr, "gyro-capture attach: the daemon ended (%d/%d runs complete, phase %s)\n",
-                 last->runs_done, last->runs_total, last->phase.c_str());
+                 last->runs_done, last->runs_total, escape_control(last->phase).c_str());
   } else {
     std::fprintf(stderr, "gyro-capture attach: the daemon closed the connection\n");
   }

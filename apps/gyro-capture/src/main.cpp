@@ -73,17 +73,18 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   }
   // One campaign per output directory, held until the end (dir_lock.h).
   if (auto ok = prepare_out_dir(opt.out); !ok) {
-    std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(ok.error().message).c_str());
     return gyro::exit_code::failed;
   }
   auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
   if (!out_lock) {
-    std::fprintf(stderr, "gyro-capture: %s\n", out_lock.error().message.c_str());
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(out_lock.error().message).c_str());
     return gyro::exit_code::failed;
   }
   if (!out_lock->taken_over().empty()) {
     std::fprintf(stderr, "gyro-capture: %s: took over a stale lock (\"%s\": that process is gone)\n",
-                 out_lock->path().c_str(), out_lock->taken_over().c_str());
+                 gyro::escape_control(out_lock->path().string()).c_str(),
+                 gyro::escape_control(out_lock->taken_over()).c_str());
   }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
@@ -91,7 +92,8 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
     return gyro::exit_code::failed;
   }
   if (planned->empty()) {
-    std::fprintf(stderr, "gyro-capture: every run of the campaign is in %s already\n", opt.out.c_str());
+    std::fprintf(stderr, "gyro-capture: every run of the campaign is in %s already\n",
+                 gyro::escape_control(opt.out).c_str());
     return gyro::exit_code::ok;
   }
   config.runs = *planned;
@@ -104,19 +106,19 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
     std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(text).c_str());  // notes name files
   };
   host.on_prompt = [](std::string_view text) {
-    std::fprintf(stderr, "gyro-capture: %.*s -- replay: taken as confirmed\n", static_cast<int>(text.size()),
-                 text.data());
+    std::fprintf(stderr, "gyro-capture: %s -- replay: taken as confirmed\n",
+                 gyro::escape_control(text).c_str());
   };
   RawRecorder raw;
   if (!opt.raw_out.empty()) {
     auto ok = raw.open(opt.raw_out, opt.resume);
     if (!ok) {
-      std::fprintf(stderr, "gyro-capture: %s\n", ok.error().message.c_str());
+      std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(ok.error().message).c_str());
       return gyro::exit_code::failed;
     }
     if (*ok != opt.raw_out) {
-      std::fprintf(stderr, "gyro-capture: --resume: %s is kept; recording into %s\n", opt.raw_out.c_str(),
-                   ok->c_str());
+      std::fprintf(stderr, "gyro-capture: --resume: %s is kept; recording into %s\n",
+                   gyro::escape_control(opt.raw_out).c_str(), gyro::escape_control(*ok).c_str());
     }
   }
   Session session(config, host);
@@ -130,9 +132,10 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   });
   if (auto ok = raw.close(); !ok && !raw_error) raw_error = ok.error();
   print_summary(session);
-  if (auto hint = replay_hint(bytes, config, session.stats())) std::fprintf(stderr, "gyro-capture: %s\n", hint->c_str());
+  if (auto hint = replay_hint(bytes, config, session.stats()))
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(*hint).c_str());
   if (raw_error) {
-    std::fprintf(stderr, "gyro-capture: %s\n", raw_error->message.c_str());
+    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(raw_error->message).c_str());
     return gyro::exit_code::failed;
   }
   return campaign_exit_code(session);
