@@ -139,6 +139,14 @@ def main():
                              text=True, timeout=30)
         check(bad.returncode == 2 and "--stream-interval-us" in bad.stderr,
               f"an interval out of range is refused (rc {bad.returncode}: {bad.stderr.strip()})")
+        # 5. A port path with terminal controls, for a campaign and a stream:
+        # the message shows it escaped, never raw.
+        for cmd in ([a.capture, "--daemon", "--out", os.path.join(tmp, "esc")],
+                    [a.capture, "stream", "--out", os.path.join(tmp, "esc.csv")]):
+            r = subprocess.run(cmd + ["--port", "/nonexistent/\x1b[2Jtty"], stdin=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True, timeout=30)
+            check(r.returncode != 0 and "\x1b" not in r.stderr and "/nonexistent/\\x1b[2Jtty" in r.stderr,
+                  f"{cmd[1]}: a port path shown escaped (rc {r.returncode}): {r.stderr!r}")
         help_ = subprocess.run([a.capture, "stream", "--help"], stdout=subprocess.PIPE, text=True, timeout=30)
         check(help_.returncode == 0 and "--seconds" in help_.stdout and "gyro-report allan" in help_.stdout,
               "stream --help explains the subcommand")

@@ -24,6 +24,7 @@
 
 #include "capture_host.h"
 #include "dir_lock.h"
+#include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
 #include "live_port.h"
 #include "live_socket.h"
@@ -42,8 +43,11 @@ using Clock = std::chrono::steady_clock;
 Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
 Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
 
+// One line on stderr (the daemon's journal, a headless run's log). Escaped
+// here, whatever the caller put in: paths, port names and the device's or a
+// file's words must not reach a terminal raw (escaping twice changes nothing).
 void line(std::string_view text) {
-  std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data());
+  std::fprintf(stderr, "gyro-capture: %s\n", escape_control(text).c_str());
   std::fflush(stderr);
 }
 

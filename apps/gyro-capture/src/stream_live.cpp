@@ -23,6 +23,7 @@
 
 #include "file_publish.h"
 #include "gyro/sensor_model.h"
+#include "gyro/text_escape.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "port.h"
@@ -48,8 +49,11 @@ struct StreamOptions {
   StreamConfig config;
 };
 
+// One line on stderr (the daemon's journal, a headless run's log). Escaped
+// here, whatever the caller put in: paths, port names and the device's or a
+// file's words must not reach a terminal raw (escaping twice changes nothing).
 void line(std::string_view text) {
-  std::fprintf(stderr, "gyro-capture: %.*s\n", static_cast<int>(text.size()), text.data());
+  std::fprintf(stderr, "gyro-capture: %s\n", escape_control(text).c_str());
   std::fflush(stderr);
 }
 
