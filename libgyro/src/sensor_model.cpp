@@ -1,4 +1,4 @@
-// gyro/sensor_model.cpp: the MPU6050 physics (see the header for the model).
+// gyro/sensor_model.cpp: the MPU6050 physics (docs/design.md, "What the model simulates").
 #include "gyro/sensor_model.h"
 
 #include <cmath>

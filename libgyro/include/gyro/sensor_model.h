@@ -3,73 +3,16 @@
 // firmware's host tests and the report's Monte Carlo prediction. Pure: no
 // clock, no I/O; time is simulated time handed in by the caller.
 //
-// What the sensor measures on each gyro axis (deg/s), before quantisation:
+// Each gyro axis measures, before quantisation (deg/s):
 //
 //   measured(t) = DLPF[ true_rate(t) + bias(t) + white(t) ]
 //   bias(t)     = raw_bias + instability(t) + random_walk(t)
 //                 + temp_coeff * (temperature(t) - temp_ref)
 //
-// * raw_bias: a constant offset per axis. Defaults from a real MPU6050 kept
-//   still for 655 s (sensor-fusion data set 2; docs/design.md, "A real
-//   MPU6050, kept still"): X +4.535, Y +0.047, Z +1.122 deg/s.
-// * white: rate noise of density noise_density_dps_rthz (datasheet value
-//   0.005 deg/s/sqrt(Hz)) band-limited by the DLPF. The density is taken as
-//   docs/design.md ("The noise of one sample") takes it, as the angle random
-//   walk: integrating the rate for t seconds gives Var(angle) = density^2 *
-//   t, and an average over T seconds has variance density^2 / T. Through a DLPF of bandwidth B
-//   (its equivalent noise bandwidth) one output sample then has standard
-//   deviation density * sqrt(2 B): 0.070 deg/s at DLPF_CFG = 2 (98 Hz, the
-//   firmware's choice; 5 ms bias samples are nearly independent) and 0.113
-//   deg/s at the power-on DLPF_CFG = 0 (256 Hz), which is exactly the real
-//   part's measured 0.113. (The datasheet's "total RMS noise" line, 0.05
-//   deg/s at 100 Hz, reads the density one-sided; it is sqrt(2) lower than
-//   both the real part and the paper's N = 10 result.)
-// * instability: a first-order Gauss-Markov process per axis (standard
-//   deviation bias_instability_dps, correlation time bias_tau_s). It is the
-//   floor the paper sees at large N: the bias during a run differs from the
-//   one averaged at calibration. Default 0.004 deg/s (14 deg/h, inside the
-//   10-20 deg/h quoted for MPU6050-class parts) with tau 30 s.
-// * random_walk: rate random walk, rate_random_walk_dps_rts deg/s/sqrt(s).
-//   Default 5e-5: over the real part's 655 s it moves the rate by ~1e-3
-//   deg/s, the order of its measured trend (-2.5e-6 deg/s per s).
-// * temperature: temp_ambient_c + (temp_start_c - temp_ambient_c) *
-//   exp(-t / temp_tau_s) (a warm-up); bias coefficient temp_coeff_dps_per_c.
-//   Default: constant 25.3 C and coefficient 0 (no temperature drift).
-// * true_rate: the commanded rotation profile, a list of segments of
-//   constant rate (empty by default: the sensor never moves).
-// * DLPF: a first-order low-pass whose equivalent noise bandwidth is the
-//   bandwidth of DLPF_CFG (256, 188, 98, 42, 20, 10, 5 Hz for 0..6; 3600 Hz
-//   for 7), i.e. its corner is 2B/pi, run at the gyro's internal rate: 8 kHz
-//   for DLPF_CFG 0 and 7, 1 kHz otherwise (the datasheet's gyroscope output
-//   rate). The slow processes (instability, random walk; exact discrete
-//   steps, so the step size changes nothing but cost) step every 10 ms.
-// * accelerometer: gravity on +Z (1 g) plus white noise of 400 ug/sqrt(Hz)
-//   through the same DLPF (sd = density * sqrt(2 B)): one draw per output
-//   sample, the first-order low-pass (correlation time 1 / (4 B)) advanced
-//   exactly over the time since the axis's last sample, so that the density
-//   at low frequencies (the velocity random walk an Allan fit reads) is
-//   accel_noise_density_g_rthz at any sample rate well above 2 B (a slower
-//   one aliases the noise above its Nyquist frequency, as the real part's
-//   reads do: 1.14 times the density at 5 ms with B = 98 Hz); plus (off by default) a
-//   Gauss-Markov bias instability per axis (accel_bias_instability_g,
-//   accel_bias_tau_s) and a bias random walk (accel_random_walk_g_rts),
-//   both stepped with the gyro's slow processes. Off, they draw nothing:
-//   the streams of every seed are what they were without them.
-//
-// With these defaults and the firmware's DLPF_CFG = 2, the paper's protocol
-// (bias from N samples 5 ms apart, then 4000 readings 15 ms apart, slope of
-// |yaw|) gives mean slopes of 0.0199, 0.0095, 0.0071, 0.0038 and 0.0036
-// deg/s for N = 10, 50, 100, 500, 1000 (200 runs each; sd of one run's
-// slope about 0.8 times its mean); the paper has 0.0198, 0.0193, 0.0072,
-// 0.0053, 0.0033 from 5 runs each. White noise alone would give 0.0018 at
-// N = 1000: the instability is the floor. tests/unit/test_mpu6050.cpp runs
-// that Monte Carlo through the registers.
-//
-// Reproducibility: the generator is our own (xoshiro256** seeded through
-// splitmix64), normals come from the Marsaglia polar method and log/exp are
-// computed here with + - * / and sqrt only (IEEE exact), so the same seed
-// gives the same numbers with any compiler, standard library and -march
-// (the sources are compiled with -ffp-contract=off: no fused multiply-adds).
+// and the accelerometer gravity on +Z plus its own noise through the same
+// DLPF. docs/design.md ("What the model simulates") says what each term is,
+// its default and where the default comes from. The same seed gives the
+// same numbers with any compiler, standard library and -march.
 //
 //   gyro::SensorModel s(gyro::SensorConfig{}, /*seed=*/42);
 //   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
