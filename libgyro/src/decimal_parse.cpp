@@ -1,4 +1,9 @@
-// The log readers' number parsing (decimal_parse.h).
+// The log readers' number parsing (decimal_parse.h). The reader finds the
+// lines in blocks read with read(2); numbers of the common `-?digits.digits`
+// form (at most 19 digits) are converted exactly by hand (Clinger's exact
+// case: a mantissa <= 2^53 divided by a power of ten <= 1e22, one correctly
+// rounded IEEE division); anything else goes to fast_float, which is exact
+// too. bench/ measures it.
 #include "decimal_parse.h"
 
 #include <fast_float/fast_float.h>

@@ -1,64 +1,10 @@
-// gyro/log.h: the run log (docs/formats.md), read and written as a stream.
-//
-// One CSV file per run: `# key: value` metadata lines (`samples` and `round`
-// required, every other key kept and passed on), a header row naming the
-// columns (`t_s` and `yaw_deg` required, `seq` written by gyro-capture, any
-// other column ignored by readers), then one row per reading:
-//
-//   # gyro-drift log v1
-//   # samples: 100
-//   # round: 3
-//   # interval_ms: 15
-//   seq,t_s,yaw_deg
-//   0,0.000000,0.000000
-//
-// Reading never holds the whole file: LogReader hands out rows in batches.
-// A last line without '\n' (a capture cut short) is dropped with a warning;
-// anything else malformed is an Error whose message names file:line and what
-// was expected there.
-//
-// The reader's decisions on what the contract leaves open:
-// - Line ends: '\n'; a '\r' just before it is dropped too, so a log saved
-//   by a spreadsheet with "\r\n" reads the same. A UTF-8 byte order mark at
-//   the very start of the file is skipped for the same reason.
-// - The magic line `# gyro-drift log v1` is accepted anywhere among the
-//   metadata (LogWriter writes it first) and is not required. Another
-//   version (`# gyro-drift log v2`) is a parse_error. Every other `#` line
-//   before the header row must be `# key: value` (key non-empty, no ':' in
-//   it; both trimmed of blanks): a `#` line of any other form, a duplicate
-//   key, a `samples` or `round` value that is not an integer in
-//   [1, INT_MAX] are parse_errors.
-// - Blank lines (empty, or only "\r") anywhere are skipped, as pandas does,
-//   and never silently: at the end of the log one warning names the first
-//   one's line and how many there were.
-// - The header row's names are taken as written (no trimming); an empty or
-//   a duplicate name is a parse_error. At most 4096 metadata lines and 4096
-//   columns (more is a parse_error: no real log comes near).
-// - In a row: exactly as many fields as the header has columns; t_s and
-//   yaw_deg are finite decimal numbers ("-1.25", "3", "1.5E-05"; no blanks,
-//   no '+', no nan/inf); seq, when present, is an unsigned integer; other
-//   columns are not looked at. The first bad field is a parse_error naming
-//   file:line, the column and what was found.
-// - Reading stops at the first error: later next_batch() calls repeat it.
-//
-// Writing: LogWriter writes exactly the form above (the magic line first,
-// then samples, round, the extra keys in order, the header row and one row
-// per reading with 6 decimals), buffered, and refuses what its own reader
-// or pandas `read_csv(comment='#')` would misread: keys or values with line
-// ends or surrounding blanks, column names with ',' '#' '"', NaN or
-// infinite values. A full disk is an io_error from write_row (when the
-// buffer goes out), flush or close.
-// A value known only at the end (ReservedMetadata: the run's die
-// temperatures) is written with an initial value and blanks to a fixed
-// width, then overwritten in place (fill_reserved): the log keeps its
-// leading metadata, and a log cut short keeps the initial value.
-//
-// Speed: the file is read with read(2) in blocks (1 MiB by default, never
-// the whole file), lines are found in the block, and numbers of the common
-// `-?digits.digits` form (at most 19 digits) are converted exactly by hand
-// (Clinger's exact case: mantissa <= 2^53 divided by a power of ten <=
-// 1e22, one correctly rounded IEEE division); anything else goes to
-// fast_float, which is exact too. bench/ measures it.
+// gyro/log.h: the run log (docs/formats.md, "The run log"), read and
+// written as a stream. LogReader hands out rows in batches, never holding
+// the whole file; a last line without '\n' (a capture cut short) is dropped
+// with a warning, anything else malformed is an Error naming file:line and
+// what was expected there (the reader's exact rules: docs/formats.md, "What
+// the run log reader accepts"). LogWriter writes that form and refuses what
+// a reader would misread.
 //
 //   auto reader = gyro::LogReader::open("runs/n10_r1.csv");
 //   if (!reader) return fail(reader.error());
@@ -204,6 +150,17 @@ struct ReservedMetadata {
 
 /// Writes one log, row by row, with buffered I/O. Move-only; the destructor
 /// closes the file (errors at that point are lost: call close()).
+/// It writes exactly the form of docs/formats.md (the magic line first,
+/// then samples, round, the extra keys in order, the header row and one row
+/// per reading with 6 decimals), buffered, and refuses what its own reader
+/// or pandas `read_csv(comment='#')` would misread: keys or values with line
+/// ends or surrounding blanks, column names with ',' '#' '"', NaN or
+/// infinite values. A full disk is an io_error from write_row (when the
+/// buffer goes out), flush or close.
+/// A value known only at the end (ReservedMetadata: the run's die
+/// temperatures) is written with an initial value and blanks to a fixed
+/// width, then overwritten in place (fill_reserved): the log keeps its
+/// leading metadata, and a log cut short keeps the initial value.
 class LogWriter {
  public:
   /// Creates `path` (truncating it, or with CreateMode::exclusive failing

@@ -8,54 +8,13 @@
 // (t_i = i * reading_interval_s, i = 1..readings); the measured drift slope
 // is the least-squares slope of |yaw| against t.
 //
-// Closed form (predict_slope_closed_form). With white rate noise N
-// (deg/s/sqrt(Hz), the angle random walk: Var(angle) = N^2 t), rate random
-// walk K and rate ramp R the yaw is Gaussian:
-//
-//   Var(yaw(t)) = N^2 t + (Var_bias_white + K^2 T/3) t^2 + K^2 t^3 / 3 + Q^2
-//   E[yaw(t)]   = R (t^2 / 2 + T t / 2)
-//
-// where Var_bias_white = N^2 / T for independent samples (docs/design.md,
-// "The closed form of the drift") or, with the DLPF in the model
-// (dlpf_bandwidth_hz > 0: a first-order filter of equivalent noise
-// bandwidth B, as gyro/sensor_model.h models it:
-// sample variance 2 B N^2, correlation rho = exp(-4 B dt) between samples dt
-// apart), the exact variance of the mean of correlated samples,
-//   (2 B N^2 / n^2) (n + 2 sum_{k=1}^{n-1} (n - k) rho^k).
-// That is the answer to the paper's question of a shorter sample interval:
-// once dt is shorter than about 1/(4B), more samples in the same wait no
-// longer help; the wait T does. Q (deg) enters as white noise on each yaw
-// reading.
-// E|yaw| is the folded normal mean (sqrt(2/pi) sd when R = 0). The slope is
-// a LINEAR functional of |yaw|, slope = sum_i c_i |yaw(t_i)| with
-// c_i = (t_i - mean t) / S_tt, so E[slope] = sum_i c_i E|yaw(t_i)| is exact
-// (not an approximation) for a Gaussian yaw. Its standard deviation is exact
-// too (R = 0): Cov(|X|, |Y|) of a centred Gaussian pair with correlation r is
-// (2/pi) sx sy (sqrt(1 - r^2) + r asin r - 1). What is approximate: bias
-// instability B (flicker) has no Gaussian closed form here; it is treated as
-// a random constant rate error of variance (4 ln 2 / pi) B^2 (twice the
-// Allan variance floor), and `approximate` is then set. A first-order
-// Gauss-Markov bias (NoiseTerms::gauss_markov: what gyro/sensor_model.h
-// simulates, or what an Allan fit found) is Gaussian and enters exactly, on
-// top of the other terms (B included, when both are given);
-// closed_form_inputs() maps a SensorConfig. The expected
-// maximum over `rounds` runs needs the slope's distribution (not Gaussian:
-// near half-normal when the bias error dominates), so it comes from the
-// Monte Carlo.
-//
-// Monte Carlo (predict_slope_monte_carlo): the shared sensor physics
-// (gyro::SensorModel, the same model the virtual rig and the firmware tests
-// use), seeded, with int16 quantisation at the configured full scale, run
-// through the protocol as the firmware does it: a settle time, the bias from
-// quantised raw samples, then integration of (raw - bias) every
-// integration_step_s, |yaw| taken every reading_interval_s. Every run r uses
-// seed + r, so the result is reproducible. The expected maximum over
-// `rounds` runs is the exact expectation of the maximum of `rounds` draws
-// without replacement from the simulated runs (order statistics), which uses
-// every run, not just groups of five. max_of_rounds_quantile() gives the
-// spread of that maximum: the maximum of `rounds` independent runs is below
-// x with probability F(x)^rounds (F the distribution of one run's slope), so
-// its q quantile is F's q^(1/rounds) quantile, read off the sorted runs.
+// Two answers: the closed form (predict_slope_closed_form: the yaw is
+// Gaussian under white noise, random walks, a rate ramp, quantisation and a
+// Gauss-Markov bias; bias instability only approximately) and the Monte
+// Carlo (predict_slope_monte_carlo: gyro::SensorModel run through the
+// protocol as the firmware does it, for the maximum over rounds). How each
+// is computed, and which parts are exact: docs/design.md, "How the
+// prediction computes it".
 //
 //   gyro::NoiseTerms datasheet;                      // or a fit
 //   datasheet.angle_random_walk_dps_rthz = 0.005;
