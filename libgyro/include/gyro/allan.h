@@ -37,21 +37,9 @@
 //   hi = sigma sqrt(edf / chi2_{(1-c)/2}(edf))     (allantools' confidence_interval)
 // with chi2_quantile() of gyro/chi_square.h.
 //
-// Speed: the taus are computed together in one blocked pass (each block of
-// the series visited for every m while it is in cache), with an 8-wide
-// kernel (and x86-64-v3 and -v4 clones: AVX2 + FMA, AVX-512), the series cut
-// into fixed chunks that AllanOptions::threads threads share (the chunk sums
-// are added in order: the same curve for any thread count on a machine; the
-// FMA clones round differently from the baseline in the last bits). A
-// NaN-free rate series is integrated in place the same way, in two parallel
-// passes. A const rate series (allan_from_rate) is not integrated at all:
-// each second difference is tau0 (W_{i+m} - W_i) with W the m-sample window
-// sums of the rate, advanced one sample at a time (four factors side by side
-// in 8-wide vectors) and restarted every 2048 terms from checkpoints of the
-// running sum (one per 128 samples, under 1 % of the input), so no working
-// copy of the input is made; it agrees with the in-place curve to rounding
-// (~1e-12 relative, not bit for bit), and on a rate with a large offset it
-// is the more exact of the two. Their speed is measured in bench/allan.md.
+// The curve is the same for any thread count on one machine (across CPUs
+// the AVX2 and AVX-512 kernels round differently in the last bits). How it
+// is computed fast is said in allan.cpp; bench/allan.md measures it.
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
@@ -157,8 +145,9 @@ Result<AllanCurve> allan_from_rate(std::span<const double> rate_dps, double tau0
 
 /// The same through the phase: `rate_dps` is overwritten with its integral
 /// (the angle, deg, less x_0 = 0) and the phase kernel is applied, which is
-/// ~1.3-1.5x faster than allan_from_rate (bench/allan.md). After the call the
-/// buffer's content is unspecified. Same failures as allan_from_rate.
+/// faster than allan_from_rate (bench/allan.md); the curves agree to rounding
+/// (about 1e-12 relative), not bit for bit. After the call the buffer's
+/// content is unspecified. Same failures as allan_from_rate.
 Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double tau0_s,
                                             const AllanOptions& options = {});
 
