@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <limits>
 #include <string_view>
 #include <utility>
@@ -112,11 +111,9 @@ std::vector<std::pair<std::string, Plot>> allan_figures(const std::vector<Column
 
 Result<PlotFormat> plot_format_of_path(const std::string& path) {
   const auto dot = path.rfind('.');
-  std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext == "png") return PlotFormat::png;
-  if (ext == "svg") return PlotFormat::svg;
-  if (ext == "pdf") return PlotFormat::pdf;
+  if (dot != std::string::npos) {
+    if (const auto f = plot_format_named(std::string_view(path).substr(dot + 1))) return *f;
+  }
   return make_error(Errc::invalid_argument,
                     fmt::format("--plot {}: the file name must end in .png, .svg or .pdf", path));
 }

@@ -489,6 +489,17 @@ std::string_view format_name(PlotFormat f) noexcept {
   return "?";
 }
 
+std::optional<PlotFormat> plot_format_named(std::string_view name) noexcept {
+  for (const PlotFormat f : {PlotFormat::png, PlotFormat::svg, PlotFormat::pdf}) {
+    const std::string_view want = format_name(f);
+    if (name.size() == want.size() && std::equal(name.begin(), name.end(), want.begin(), [](char a, char b) {
+          return std::tolower(static_cast<unsigned char>(a)) == static_cast<unsigned char>(b);
+        }))
+      return f;
+  }
+  return std::nullopt;
+}
+
 Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
   std::vector<PlotFormat> out;
   for (const std::string_view raw : apps::split_comma_list(list)) {
@@ -496,10 +507,7 @@ Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
     for (char& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     while (!item.empty() && item.front() == ' ') item.erase(item.begin());
     while (!item.empty() && item.back() == ' ') item.pop_back();
-    std::optional<PlotFormat> f;
-    for (PlotFormat candidate : {PlotFormat::png, PlotFormat::svg, PlotFormat::pdf}) {
-      if (item == format_name(candidate)) f = candidate;
-    }
+    const std::optional<PlotFormat> f = plot_format_named(item);
     if (!f) {
       return make_error(
           Errc::invalid_argument,

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,10 @@ enum class PlotFormat { png, svg, pdf };
 
 /// "png", "svg" or "pdf" (also the file extension).
 std::string_view format_name(PlotFormat f) noexcept;
+
+/// The format format_name() calls `name`, in any case ("SVG"); nullopt for
+/// anything else (no blanks are trimmed).
+std::optional<PlotFormat> plot_format_named(std::string_view name) noexcept;
 
 /// Parses a comma-separated list of formats ("png,svg,pdf", any order and
 /// case, no repeats). invalid_argument naming the bad entry.

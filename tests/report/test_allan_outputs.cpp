@@ -130,6 +130,8 @@ TEST(AllanPlot, TheFormatIsTheExtensionsInAnyCase) {
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("--plot a.gif"), std::string::npos) << bad.error().message;
   EXPECT_FALSE(gyro::report::plot_format_of_path("svg"));
+  EXPECT_FALSE(gyro::report::plot_format_of_path("a.svgz"));
+  EXPECT_FALSE(gyro::report::plot_format_of_path("a."));
 }
 
 TEST(AllanColumn, TheSplitCountsNeitherFileBoundariesNorMarkedGapsAsNaN) {
