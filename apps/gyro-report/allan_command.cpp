@@ -268,10 +268,7 @@ Result<AllanSettings> allan_settings(const AllanArgs& a) {
   if (a.edf_noise != "auto") {
     const auto type = parse_power_law_noise(a.edf_noise);
     if (!type) {
-      return usage(fmt::format(
-          "--edf-noise: '{}' is not auto, white_phase, flicker_phase, white_rate, flicker_rate or "
-          "random_walk_rate",
-          a.edf_noise));
+      return usage(fmt::format("--edf-noise: '{}' is not auto, {}", a.edf_noise, power_law_noise_choices()));
     }
     s.opt.auto_noise = false;
     s.opt.noise = *type;
@@ -334,13 +331,15 @@ Result<std::vector<ColumnResult>> fit_columns(const std::vector<std::string>& fi
     const std::string what = pooled.values.size() > 1
                                  ? fmt::format("{} (column {})", files_text(files), r.name)
                                  : files_text(files);
-    std::vector<double>& values = pooled.values[k];
+    // The bins are on a grid of tau0 = S; the values read are timed (an
+    // angle) or at the rate series' tau0.
+    const bool binned = !bins.empty();
+    std::vector<double>& values = binned ? bins[k].value : pooled.values[k];
     Result<AllanCurve> curve =
-        !bins.empty()                      ? (pooled.kind == StillInput::angle
-                                                  ? allan_from_angle(bins[k].value, *settings.resample_s, opt)
-                                                  : allan_from_rate_in_place(bins[k].value, *settings.resample_s, opt))
-        : pooled.kind == StillInput::angle ? allan_from_timed_angle(pooled.t_s, values, opt)
-                                           : allan_from_rate_in_place(values, pooled.rate_tau0_s, opt);
+        pooled.kind != StillInput::angle
+            ? allan_from_rate_in_place(values, binned ? *settings.resample_s : pooled.rate_tau0_s, opt)
+        : binned ? allan_from_angle(values, *settings.resample_s, opt)
+                 : allan_from_timed_angle(pooled.t_s, values, opt);
     if (!curve) return short_of(fmt::format("{}: not enough data: {}", what, curve.error().message));
     if (curve->points.empty()) {
       return short_of(fmt::format("{}: not enough data: no tau fits in the longest segment ({} samples used)",

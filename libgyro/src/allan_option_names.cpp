@@ -31,6 +31,15 @@ std::string_view power_law_noise_name(PowerLawNoise n) noexcept {
   return "unknown";
 }
 
+std::string power_law_noise_choices() {
+  std::string s;
+  for (std::size_t i = 0; i < kNoiseTypes.size(); ++i) {
+    s += i == 0 ? "" : i + 1 == kNoiseTypes.size() ? " or " : ", ";
+    s += power_law_noise_name(kNoiseTypes[i]);
+  }
+  return s;
+}
+
 std::optional<PowerLawNoise> parse_power_law_noise(std::string_view name) noexcept {
   for (const PowerLawNoise n : kNoiseTypes) {
     if (power_law_noise_name(n) == name) return n;

@@ -36,10 +36,7 @@ gyro::AllanOptions allan_options(const std::string& taus, double max_m_fraction,
   } else {
     opt.auto_noise = false;
     const auto type = gyro::parse_power_law_noise(noise);
-    if (!type)
-      raise_invalid(
-          "noise: '" + noise +
-          "' is not auto, white_phase, flicker_phase, white_rate, flicker_rate or random_walk_rate");
+    if (!type) raise_invalid("noise: '" + noise + "' is not auto, " + gyro::power_law_noise_choices());
     opt.noise = *type;
   }
   return opt;

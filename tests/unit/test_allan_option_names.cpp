@@ -26,6 +26,8 @@ TEST(AllanOptionNames, EveryNoiseTypeReadsBackFromItsName) {
   EXPECT_FALSE(gyro::parse_power_law_noise("pink").has_value());
   EXPECT_FALSE(gyro::parse_power_law_noise("unknown").has_value());
   EXPECT_FALSE(gyro::parse_power_law_noise("").has_value());
+  EXPECT_EQ(gyro::power_law_noise_choices(),
+            "white_phase, flicker_phase, white_rate, flicker_rate or random_walk_rate");
 }
 
 TEST(AllanOptionNames, TauSpacingsSetTheOptions) {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "gyro/allan.h"
@@ -21,6 +22,10 @@ namespace gyro {
 /// "random_walk_rate" (NIST SP 1065's names); "unknown" for a value outside
 /// the enum.
 [[nodiscard]] std::string_view power_law_noise_name(PowerLawNoise n) noexcept;
+
+/// Every type's name for a message: "white_phase, flicker_phase,
+/// white_rate, flicker_rate or random_walk_rate".
+[[nodiscard]] std::string power_law_noise_choices();
 
 /// The type power_law_noise_name() names `name`, exactly (case matters), or
 /// nullopt.
