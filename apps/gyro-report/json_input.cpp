@@ -3,10 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <string>
 
+#include "gyro/noise_term_names.h"
 #include "json_output.h"
 
 namespace gyro::report {
@@ -83,25 +85,16 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
     return e;
   };
   if (auto obj = json_require_object(*doc, "/noise_terms", name); !obj) return refuse(obj.error());
-  NoiseTerms t;
   // The five IEEE terms must be there; the Gauss-Markov bias's two keys are
   // optional (files written before allan fitted it have neither: no such
   // bias), but never read as none when wrong.
-  struct Key {
-    std::string_view name;
-    double* dst;
-    bool required;
-  };
+  constexpr std::size_t kIeee = static_cast<std::size_t>(NoiseTerm::gauss_markov);
+  std::array<double, kNoiseTermFieldNames.size()> fields{};
   const nlohmann::json& terms = doc->at("noise_terms");
-  for (const Key& k : {Key{"quantization_deg", &t.quantization_deg, true},
-                       Key{"angle_random_walk_dps_per_sqrt_hz", &t.angle_random_walk_dps_rthz, true},
-                       Key{"bias_instability_dps", &t.bias_instability_dps, true},
-                       Key{"rate_random_walk_dps_per_sqrt_s", &t.rate_random_walk_dps_rts, true},
-                       Key{"rate_ramp_dps2", &t.rate_ramp_dps2, true},
-                       Key{"gauss_markov_sd_dps", &t.gauss_markov.sd_dps, false},
-                       Key{"gauss_markov_tau_s", &t.gauss_markov.tau_s, false}}) {
-    if (!k.required && !terms.contains(k.name)) continue;
-    const std::string pointer = fmt::format("/noise_terms/{}", k.name);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string_view key = kNoiseTermFieldNames[i];
+    if (i >= kIeee && !terms.contains(key)) continue;
+    const std::string pointer = fmt::format("/noise_terms/{}", key);
     auto v = json_number_at(*doc, pointer, name);
     if (!v) return refuse(std::move(v).error());
     if (!(std::isfinite(*v) && *v >= 0.0)) {
@@ -110,8 +103,9 @@ Result<NoiseTerms> read_allan_json_terms(const std::filesystem::path& path) {
           fmt::format("{}: {}: is {}, not a non-negative number (a noise term is finite and >= 0)", name,
                       pointer, json_number(*v)));
     }
-    *k.dst = *v;
+    fields[i] = *v;
   }
+  const NoiseTerms t = noise_terms_from_fields(fields);
   if (t.gauss_markov.sd_dps > 0.0 && !(t.gauss_markov.tau_s > 0.0)) {
     return make_error(
         Errc::parse_error,

@@ -15,6 +15,10 @@ constexpr std::array<std::string_view, kNoiseTermCount> kUnits{"deg",           
 
 }  // namespace
 
+NoiseTerms noise_terms_from_fields(const std::array<double, kNoiseTermCount + 1>& v) noexcept {
+  return {v[0], v[1], v[2], v[3], v[4], {v[5], v[6]}};
+}
+
 std::string_view noise_term_key(NoiseTerm term) noexcept { return kKeys[static_cast<std::size_t>(term)]; }
 
 std::string_view noise_term_unit(NoiseTerm term) noexcept { return kUnits[static_cast<std::size_t>(term)]; }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gyro/filter_bend.h"
+#include "gyro/noise_term_names.h"
 
 namespace gyro {
 std::array<double, kNoiseTermCount> noise_term_values(const NoiseTerms& t) noexcept {
@@ -461,17 +462,17 @@ NoiseTermsUserUnits user_units(const NoiseTerms& t) noexcept {
 std::vector<LabelledValue> describe(const NoiseTerms& t) {
   const NoiseTermsUserUnits u = user_units(t);
   return {
-      {"quantization_deg", "quantisation noise Q", t.quantization_deg, "deg"},
-      {"angle_random_walk_dps_per_sqrt_hz", "angle random walk N (white rate noise density)",
+      {kNoiseTermFieldNames[0], "quantisation noise Q", t.quantization_deg, "deg"},
+      {kNoiseTermFieldNames[1], "angle random walk N (white rate noise density)",
        t.angle_random_walk_dps_rthz, "deg/s/sqrt(Hz)"},
-      {"bias_instability_dps", "bias instability B (flicker floor, not a random walk)",
+      {kNoiseTermFieldNames[2], "bias instability B (flicker floor, not a random walk)",
        t.bias_instability_dps, "deg/s"},
-      {"rate_random_walk_dps_per_sqrt_s", "rate random walk K (random walk of the bias)",
-       t.rate_random_walk_dps_rts, "deg/s/sqrt(s)"},
-      {"rate_ramp_dps2", "rate ramp R", t.rate_ramp_dps2, "deg/s^2"},
-      {"gauss_markov_sd_dps", "Gauss-Markov bias sd (a correlated bias, beyond IEEE 952)",
+      {kNoiseTermFieldNames[3], "rate random walk K (random walk of the bias)", t.rate_random_walk_dps_rts,
+       "deg/s/sqrt(s)"},
+      {kNoiseTermFieldNames[4], "rate ramp R", t.rate_ramp_dps2, "deg/s^2"},
+      {kNoiseTermFieldNames[5], "Gauss-Markov bias sd (a correlated bias, beyond IEEE 952)",
        t.gauss_markov.sd_dps, "deg/s"},
-      {"gauss_markov_tau_s", "Gauss-Markov bias correlation time T", t.gauss_markov.tau_s, "s"},
+      {kNoiseTermFieldNames[6], "Gauss-Markov bias correlation time T", t.gauss_markov.tau_s, "s"},
       {"angle_random_walk_deg_per_sqrt_h", "angle random walk N", u.angle_random_walk_deg_per_sqrt_h,
        "deg/sqrt(h)"},
       {"bias_instability_deg_per_h", "bias instability B", u.bias_instability_deg_per_h, "deg/h"},

@@ -4,7 +4,10 @@
 #include <Python.h>
 
 #include <array>
+#include <string>
 #include <utility>
+
+#include "gyro/noise_term_names.h"
 
 namespace gyrodrift {
 
@@ -80,33 +83,27 @@ gyro::NoiseTerms noise_terms_from_mapping(py::handle obj, MissingTerm missing) {
   if (!py::hasattr(m, "keys"))
     raise_invalid("terms['noise_terms']: expected a mapping of the terms' SI names");
   // The five IEEE terms, then the Gauss-Markov bias, as allan --json names them.
-  static constexpr std::array<const char*, 7> kKeys{
-      "quantization_deg",     "angle_random_walk_dps_per_sqrt_hz",
-      "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
-      "rate_ramp_dps2",       "gauss_markov_sd_dps",
-      "gauss_markov_tau_s"};
-  constexpr std::size_t kIeee = 5;
-  std::array<double, kKeys.size()> v{};
+  constexpr std::size_t kIeee = static_cast<std::size_t>(gyro::NoiseTerm::gauss_markov);
+  std::array<double, gyro::kNoiseTermFieldNames.size()> v{};
   bool any = false;
-  for (std::size_t i = 0; i < kKeys.size(); ++i) {
-    if (!m.contains(kKeys[i])) {
+  std::string names;  // for the message when none is given
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string key(gyro::kNoiseTermFieldNames[i]);
+    names += (i == 0 ? "" : ", ") + key;
+    if (!m.contains(key)) {
       if (missing == MissingTerm::error && i < kIeee)
-        raise_invalid(std::string("terms: expected noise_terms()'s result or its \"noise_terms\" (no ") +
-                      kKeys[i] + ")");
+        raise_invalid("terms: expected noise_terms()'s result or its \"noise_terms\" (no " + key + ")");
       continue;
     }
     any = true;
     try {
-      v[i] = m[kKeys[i]].cast<double>();
+      v[i] = m[py::str(key)].cast<double>();
     } catch (py::cast_error&) {
-      raise_invalid(std::string("terms['") + kKeys[i] + "']: not a number");
+      raise_invalid("terms['" + key + "']: not a number");
     }
   }
-  if (!any)
-    raise_invalid(
-        "terms: none of quantization_deg, angle_random_walk_dps_per_sqrt_hz, bias_instability_dps, "
-        "rate_random_walk_dps_per_sqrt_s, rate_ramp_dps2, gauss_markov_sd_dps, gauss_markov_tau_s is given");
-  return {v[0], v[1], v[2], v[3], v[4], {v[5], v[6]}};
+  if (!any) raise_invalid("terms: none of " + names + " is given");
+  return gyro::noise_terms_from_fields(v);
 }
 
 py::str to_str(std::string_view text) {

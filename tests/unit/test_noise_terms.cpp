@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "allan_testdata.h"
 #include "gyro/filter_bend.h"
+#include "gyro/noise_term_names.h"
 #include "gyro/noise_terms.h"
 #include "gyro/prediction.h"
 #include "gyro/sensor_model.h"
@@ -440,3 +442,17 @@ TEST(NoiseTerms, AFiltersBendIsNoGaussMarkovBias) {
 }
 
 }  // namespace
+
+TEST(NoiseTerms, TheFieldNamesAreDescribesAndReadBackIntoTheTerms) {
+  gyro::NoiseTerms t{0.1, 0.2, 0.3, 0.4, 0.5, {0.6, 7.0}};
+  const auto d = gyro::describe(t);
+  const std::array<double, gyro::kNoiseTermCount + 1> fields{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 7.0};
+  for (std::size_t i = 0; i < gyro::kNoiseTermFieldNames.size(); ++i) {
+    ASSERT_GT(d.size(), i);
+    EXPECT_EQ(d[i].name, gyro::kNoiseTermFieldNames[i]) << i;
+    EXPECT_EQ(d[i].value, fields[i]) << i;
+  }
+  const gyro::NoiseTerms back = gyro::noise_terms_from_fields(fields);
+  EXPECT_EQ(gyro::noise_term_values(back), gyro::noise_term_values(t));
+  EXPECT_EQ(back.gauss_markov.tau_s, 7.0);
+}

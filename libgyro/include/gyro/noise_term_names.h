@@ -9,11 +9,25 @@
 //   for (const LabelledValue& v : describe(terms)) use(noise_term_of(v.name));
 #pragma once
 
+#include <array>
 #include <string_view>
 
 #include "gyro/noise_terms.h"
 
 namespace gyro {
+
+/// The names that hold the terms in this header's units, in describe() and
+/// in `gyro-report allan --json`'s "noise_terms": each term's in NoiseTerm
+/// order (the Gauss-Markov bias's sd last of them), then the bias's
+/// correlation time. Readers of a terms mapping take these keys.
+inline constexpr std::array<std::string_view, kNoiseTermCount + 1> kNoiseTermFieldNames{
+    "quantization_deg",     "angle_random_walk_dps_per_sqrt_hz",
+    "bias_instability_dps", "rate_random_walk_dps_per_sqrt_s",
+    "rate_ramp_dps2",       "gauss_markov_sd_dps",
+    "gauss_markov_tau_s"};
+
+/// The terms from values in kNoiseTermFieldNames' order.
+[[nodiscard]] NoiseTerms noise_terms_from_fields(const std::array<double, kNoiseTermCount + 1>& v) noexcept;
 
 /// "quantization", "angle_random_walk", "bias_instability",
 /// "rate_random_walk", "rate_ramp" or "gauss_markov".
