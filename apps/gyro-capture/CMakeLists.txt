@@ -22,6 +22,7 @@ add_library(gyro_capture_core STATIC
   src/run_files.cpp
   src/session.cpp
   src/session_config.cpp
+  src/stderr_line.cpp
   src/stillness.cpp
   src/stream_session.cpp
   src/usb_adapter.cpp)

@@ -24,13 +24,13 @@
 
 #include "capture_host.h"
 #include "dir_lock.h"
-#include "gyro/text_escape.h"
 #include "gyro_apps/exit_code.h"
 #include "live_port.h"
 #include "live_socket.h"
 #include "options.h"
 #include "port.h"
 #include "run_files.h"
+#include "stderr_line.h"
 #include "tui.h"
 #include "usb_adapter.h"
 
@@ -42,14 +42,6 @@ using Clock = std::chrono::steady_clock;
 
 Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
 Clock::time_point to_clock(Time t) { return Clock::time_point(std::chrono::duration_cast<Clock::duration>(t)); }
-
-// One line on stderr (the daemon's journal, a headless run's log). Escaped
-// here, whatever the caller put in: paths, port names and the device's or a
-// file's words must not reach a terminal raw (escaping twice changes nothing).
-void line(std::string_view text) {
-  std::fprintf(stderr, "gyro-capture: %s\n", escape_control(text).c_str());
-  std::fflush(stderr);
-}
 
 std::string progress_line(const Session& s, const SessionConfig& c) {
   const SessionStats st = s.stats();
@@ -83,7 +75,7 @@ class LiveCapture {
       if (tui_) {
         view_.note(text);
       } else {
-        line(text);
+        stderr_line(text);
       }
     };
     host_.on_prompt = [this](std::string_view text) { prompt(text); };
@@ -107,15 +99,16 @@ class LiveCapture {
   int run() {
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
       if (ec) return;
-      line(fmt::format("{}: stopping; the current run keeps its .partial", signo == SIGINT ? "SIGINT" : "SIGTERM"));
+      stderr_line(fmt::format("{}: stopping; the current run keeps its .partial",
+                              signo == SIGINT ? "SIGINT" : "SIGTERM"));
       session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM");
       after();
     });
-    line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_.device(),
-                     opt_.baud, opt_.out, port_.lock_path()));
+    stderr_line(fmt::format("capturing from {} ({}) at {} baud into {}; lock {}", opt_.port, port_.device(),
+                            opt_.baud, opt_.out, port_.lock_path()));
     if (!opt_.socket.empty()) {
       if (auto ok = open_socket(); !ok) {
-        line(ok.error().message);
+        stderr_line(ok.error().message);
         return gyro::exit_code::failed;
       }
     }
@@ -131,31 +124,34 @@ class LiveCapture {
     if (tui_) {
       tui_.reset();  // give the terminal back before the summary
       for (const auto& r : view_.finished()) {
-        line(fmt::format("N={} round {}: {} readings, slope {} deg/s{}", r.samples, r.round, r.readings,
-                         r.slope_dps ? fmt::format("{:.5f}", *r.slope_dps) : "-", r.completed ? "" : " (cut short)"));
+        stderr_line(fmt::format("N={} round {}: {} readings, slope {} deg/s{}", r.samples, r.round,
+                                r.readings, r.slope_dps ? fmt::format("{:.5f}", *r.slope_dps) : "-",
+                                r.completed ? "" : " (cut short)"));
       }
     }
     (void)port_.close_raw();
     const SessionStats st = session_.stats();
-    line(fmt::format("{}/{} runs complete, {} readings, {} requests, {} timeouts, {} stale replies, {} resyncs, "
-                     "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of "
-                     "step, {} calibrations rejected",
-                     st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.stale_replies,
-                     st.decoder.resyncs, st.decoder.crc_failures, st.invalid_replies, st.stale_bytes,
-                     st.skipped_slots, st.out_of_step, st.calibrations_rejected));
+    stderr_line(fmt::format(
+        "{}/{} runs complete, {} readings, {} requests, {} timeouts, {} stale replies, {} resyncs, "
+        "{} CRC failures, {} invalid replies, {} stale bytes, {} skipped slots, {} runs out of "
+        "step, {} calibrations rejected",
+        st.runs_done, st.runs_total, st.readings, st.requests, st.timeouts, st.stale_replies,
+        st.decoder.resyncs, st.decoder.crc_failures, st.invalid_replies, st.stale_bytes, st.skipped_slots,
+        st.out_of_step, st.calibrations_rejected));
     if (const auto p50 = session_.schedule_error(0.5)) {
-      line(fmt::format("schedule error |actual - planned| over {} requests: p50 {:.1f} us, p99 {:.1f} us, max "
-                       "{:.1f} us",
-                       st.requests, static_cast<double>(p50->count()) * 1e-3,
-                       static_cast<double>(session_.schedule_error(0.99)->count()) * 1e-3,
-                       static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
+      stderr_line(
+          fmt::format("schedule error |actual - planned| over {} requests: p50 {:.1f} us, p99 {:.1f} us, max "
+                      "{:.1f} us",
+                      st.requests, static_cast<double>(p50->count()) * 1e-3,
+                      static_cast<double>(session_.schedule_error(0.99)->count()) * 1e-3,
+                      static_cast<double>(session_.schedule_error(1.0)->count()) * 1e-3));
     }
-    if (!session_.message().empty()) line(session_.message());
+    if (!session_.message().empty()) stderr_line(session_.message());
     if (auto hint = late_replies_hint(adapter_, {st.requests, st.timeouts, st.stale_replies, st.out_of_step, st.stale_bytes})) {
-      line(*hint);
+      stderr_line(*hint);
     }
     if (port_error_) {
-      line(*port_error_);
+      stderr_line(*port_error_);
       return gyro::exit_code::failed;
     }
     switch (session_.outcome()) {
@@ -222,14 +218,15 @@ class LiveCapture {
     }
     const std::string why = fmt::format("{}: the port is gone ({})", opt_.port, what);
     if (opt_.reconnect_s > 0) {
-      line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
+      stderr_line(fmt::format("{}; reconnecting for up to {} s", why, opt_.reconnect_s));
       port_.drop();
       session_.link_lost("port lost");
       port_.reopen(
           opt_.reconnect_s, opt_.baud, opt_.lock_dir,
           [this](double gone_s) {
             if (session_.phase() == Phase::finished) return;
-            line(fmt::format("reconnected to {} ({}) after {:.1f} s", opt_.port, port_.device(), gone_s));
+            stderr_line(
+                fmt::format("reconnected to {} ({}) after {:.1f} s", opt_.port, port_.device(), gone_s));
             start_read();
             session_.link_restored(now_time());
             after();
@@ -286,7 +283,7 @@ class LiveCapture {
     progress_.expires_after(std::chrono::milliseconds(static_cast<long>(opt_.progress_s * 1000)));
     progress_.async_wait([this](const boost::system::error_code& ec) {
       if (ec || session_.phase() == Phase::finished) return;
-      line(progress_line(session_, config_));
+      stderr_line(progress_line(session_, config_));
       arm_progress();
     });
   }
@@ -329,15 +326,15 @@ class LiveCapture {
           if (tui_) {
             view_.note(text);
           } else {
-            line(text);
+            stderr_line(text);
           }
         });
     if (auto ok = socket_->open(); !ok) {
       socket_.reset();
       return ok;
     }
-    line(fmt::format("publishing the live state as JSON lines on {} (mode {:04o}, at most {} clients)", opt_.socket,
-                     parse_mode(opt_.socket_mode).value_or(0660), opt_.max_clients));
+    stderr_line(fmt::format("publishing the live state as JSON lines on {} (mode {:04o}, at most {} clients)",
+                            opt_.socket, parse_mode(opt_.socket_mode).value_or(0660), opt_.max_clients));
     arm_publish();
     return {};
   }
@@ -372,16 +369,16 @@ class LiveCapture {
       }
       return;
     }
-    line(text);
+    stderr_line(text);
     if (opt_.no_prompt) {
-      line("--no-prompt: taken as confirmed");
+      stderr_line("--no-prompt: taken as confirmed");
       asio::post(io_, [this] {
         session_.confirm(now_time());
         after();
       });
       return;
     }
-    line("press Enter when ready");
+    stderr_line("press Enter when ready");
     if (!stdin_.is_open()) {
       const int fd = ::dup(STDIN_FILENO);
       if (fd < 0) {
@@ -450,41 +447,41 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   // One campaign per output directory, whatever its port, held until the
   // end (dir_lock.h).
   if (auto ok = prepare_out_dir(opt.out); !ok) {
-    line(ok.error().message);
+    stderr_line(ok.error().message);
     return gyro::exit_code::failed;
   }
   auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
   if (!out_lock) {
-    line(out_lock.error().message);
+    stderr_line(out_lock.error().message);
     return gyro::exit_code::failed;
   }
   if (!out_lock->taken_over().empty()) {
-    line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)", out_lock->path().string(),
-                     out_lock->taken_over()));
+    stderr_line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)",
+                            out_lock->path().string(), out_lock->taken_over()));
   }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
-    line(planned.error().message);
+    stderr_line(planned.error().message);
     return gyro::exit_code::failed;
   }
   if (planned->empty()) {
-    line(fmt::format("every run of the campaign is in {} already", opt.out));
+    stderr_line(fmt::format("every run of the campaign is in {} already", opt.out));
     return gyro::exit_code::ok;
   }
   config.runs = *planned;
   config.flush_before_request = true;
   auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
   if (!port) {
-    line(port.error().message);
+    stderr_line(port.error().message);
     return gyro::exit_code::failed;
   }
-  for (const std::string& note : port->notes()) line(note);
+  for (const std::string& note : port->notes()) stderr_line(note);
   // The USB adapter: ask for low latency, and stop before the first run
   // when its latency timer would still make replies miss their window.
   const UsbAdapter adapter = probe_usb_adapter(port->device(), sysfs_root(), request_low_latency(port->fd()));
-  line(fmt::format("adapter {}", describe(adapter)));
+  stderr_line(fmt::format("adapter {}", describe(adapter)));
   if (auto problem = latency_problem(adapter, config.reply_timeout, config.interval)) {
-    line(*problem);
+    stderr_line(*problem);
     return gyro::exit_code::failed;
   }
   std::vector<std::pair<std::string, std::string>> meta{{"port", opt.port}, {"baud", fmt::format("{}", opt.baud)}};
@@ -495,10 +492,11 @@ int run_live(const CaptureOptions& opt, SessionConfig config) {
   if (!opt.raw_out.empty()) {
     auto ok = capture->open_raw(opt.raw_out, opt.resume);
     if (!ok) {
-      line(ok.error().message);
+      stderr_line(ok.error().message);
       return gyro::exit_code::failed;
     }
-    if (*ok != opt.raw_out) line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
+    if (*ok != opt.raw_out)
+      stderr_line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
   }
   return capture->run();
 }

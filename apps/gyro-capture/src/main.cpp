@@ -20,7 +20,6 @@
 #include "attach.h"
 #include "capture_host.h"
 #include "dir_lock.h"
-#include "gyro/text_escape.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "live.h"
@@ -28,6 +27,7 @@
 #include "replay.h"
 #include "run_files.h"
 #include "session.h"
+#include "stderr_line.h"
 #include "stream_live.h"
 
 namespace {
@@ -57,43 +57,41 @@ void print_summary(const Session& s) {
       static_cast<unsigned long long>(st.decoder.crc_failures),
       static_cast<unsigned long long>(st.invalid_replies), static_cast<unsigned long long>(st.stale_bytes),
       static_cast<unsigned long long>(st.calibrations_rejected));
-  if (!s.message().empty()) std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(s.message()).c_str());
+  if (!s.message().empty()) stderr_line(s.message());
 }
 
 int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   std::ifstream in(opt.replay, std::ios::binary);
   if (!in) {
-    std::fprintf(stderr, "gyro-capture: %s: cannot open the replay file\n", gyro::escape_control(opt.replay).c_str());
+    stderr_line(fmt::format("{}: cannot open the replay file", opt.replay));
     return gyro::exit_code::failed;
   }
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
-    std::fprintf(stderr, "gyro-capture: %s: read error\n", gyro::escape_control(opt.replay).c_str());
+    stderr_line(fmt::format("{}: read error", opt.replay));
     return gyro::exit_code::failed;
   }
   // One campaign per output directory, held until the end (dir_lock.h).
   if (auto ok = prepare_out_dir(opt.out); !ok) {
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(ok.error().message).c_str());
+    stderr_line(ok.error().message);
     return gyro::exit_code::failed;
   }
   auto out_lock = DirLock::acquire(opt.out, "gyro-capture");
   if (!out_lock) {
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(out_lock.error().message).c_str());
+    stderr_line(out_lock.error().message);
     return gyro::exit_code::failed;
   }
   if (!out_lock->taken_over().empty()) {
-    std::fprintf(stderr, "gyro-capture: %s: took over a stale lock (\"%s\": that process is gone)\n",
-                 gyro::escape_control(out_lock->path().string()).c_str(),
-                 gyro::escape_control(out_lock->taken_over()).c_str());
+    stderr_line(fmt::format("{}: took over a stale lock (\"{}\": that process is gone)",
+                            out_lock->path().string(), out_lock->taken_over()));
   }
   auto planned = plan_runs(opt.out, campaign_runs(config), opt.resume);
   if (!planned) {
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(planned.error().message).c_str());
+    stderr_line(planned.error().message);
     return gyro::exit_code::failed;
   }
   if (planned->empty()) {
-    std::fprintf(stderr, "gyro-capture: every run of the campaign is in %s already\n",
-                 gyro::escape_control(opt.out).c_str());
+    stderr_line(fmt::format("every run of the campaign is in {} already", opt.out));
     return gyro::exit_code::ok;
   }
   config.runs = *planned;
@@ -102,24 +100,19 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   RunFiles files(opt.out, {{"port", fmt::format("replay:{}", opt.replay)},
                            {"baud", fmt::format("{}", opt.baud)}});
   CaptureHost host(files);
-  host.on_note = [](std::string_view text) {
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(text).c_str());  // notes name files
-  };
+  host.on_note = [](std::string_view text) { stderr_line(text); };
   host.on_prompt = [](std::string_view text) {
-    std::fprintf(stderr, "gyro-capture: %s -- replay: taken as confirmed\n",
-                 gyro::escape_control(text).c_str());
+    stderr_line(fmt::format("{} -- replay: taken as confirmed", text));
   };
   RawRecorder raw;
   if (!opt.raw_out.empty()) {
     auto ok = raw.open(opt.raw_out, opt.resume);
     if (!ok) {
-      std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(ok.error().message).c_str());
+      stderr_line(ok.error().message);
       return gyro::exit_code::failed;
     }
-    if (*ok != opt.raw_out) {
-      std::fprintf(stderr, "gyro-capture: --resume: %s is kept; recording into %s\n",
-                   gyro::escape_control(opt.raw_out).c_str(), gyro::escape_control(*ok).c_str());
-    }
+    if (*ok != opt.raw_out)
+      stderr_line(fmt::format("--resume: {} is kept; recording into {}", opt.raw_out, *ok));
   }
   Session session(config, host);
   std::optional<gyro::Error> raw_error;
@@ -132,10 +125,9 @@ int run_replay_main(const CaptureOptions& opt, SessionConfig config) {
   });
   if (auto ok = raw.close(); !ok && !raw_error) raw_error = ok.error();
   print_summary(session);
-  if (auto hint = replay_hint(bytes, config, session.stats()))
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(*hint).c_str());
+  if (auto hint = replay_hint(bytes, config, session.stats())) stderr_line(*hint);
   if (raw_error) {
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(raw_error->message).c_str());
+    stderr_line(raw_error->message);
     return gyro::exit_code::failed;
   }
   return campaign_exit_code(session);
@@ -162,7 +154,7 @@ int main(int argc, char** argv) {
   auto config = make_config(opt);
   if (!config) {
     // The message may quote an option's value.
-    std::fprintf(stderr, "gyro-capture: %s\n", gyro::escape_control(config.error().message).c_str());
+    stderr_line(config.error().message);
     return gyro::exit_code::usage;
   }
   if (!opt.replay.empty()) return run_replay_main(opt, std::move(*config));

@@ -23,11 +23,11 @@
 
 #include "file_publish.h"
 #include "gyro/sensor_model.h"
-#include "gyro/text_escape.h"
 #include "gyro_apps/command_line.h"
 #include "gyro_apps/exit_code.h"
 #include "port.h"
 #include "run_files.h"
+#include "stderr_line.h"
 #include "stream_session.h"
 #include "usb_adapter.h"
 
@@ -48,14 +48,6 @@ struct StreamOptions {
   int stream_baud = 0;          ///< --stream-baud (0 or 115200: no switch)
   StreamConfig config;
 };
-
-// One line on stderr (the daemon's journal, a headless run's log). Escaped
-// here, whatever the caller put in: paths, port names and the device's or a
-// file's words must not reach a terminal raw (escaping twice changes nothing).
-void line(std::string_view text) {
-  std::fprintf(stderr, "gyro-capture: %s\n", escape_control(text).c_str());
-  std::fflush(stderr);
-}
 
 Time now_time() { return std::chrono::duration_cast<Time>(Clock::now().time_since_epoch()); }
 Clock::time_point to_clock(Time t) {
@@ -119,7 +111,7 @@ class StreamFiles : public StreamHost {
     if (!completed) return {};
     return publish_no_replace(partial_path(), opt_.out);
   }
-  void note(std::string_view text) override { line(text); }
+  void note(std::string_view text) override { stderr_line(text); }
   Result<void> flush(bool durable = false) {
     if (writer_) return writer_->flush(durable);
     if (imu_writer_) return imu_writer_->flush(durable);
@@ -170,33 +162,34 @@ class LiveStream {
       session_.stop(signo == SIGINT ? "SIGINT" : "SIGTERM", now_time());
       after();
     });
-    line(fmt::format("recording the {} of {} ({}) at {} baud into {}; lock {}",
-                     opt_.config.imu() ? fmt::format("IMU stream ({})", opt_.config.channels.list())
-                                       : std::string("rate stream"),
-                     opt_.port, port_.device(), opt_.baud, opt_.out, port_.lock_path()));
+    stderr_line(fmt::format("recording the {} of {} ({}) at {} baud into {}; lock {}",
+                            opt_.config.imu() ? fmt::format("IMU stream ({})", opt_.config.channels.list())
+                                              : std::string("rate stream"),
+                            opt_.port, port_.device(), opt_.baud, opt_.out, port_.lock_path()));
     start_read();
     arm_progress();
     session_.start(now_time());
     after();
     io_.run();
     const StreamStats st = session_.stats();
-    line(fmt::format("{} of {} slots ({:.1f} s), {} received, {} lost, {} stale, {} resyncs, {} CRC failures",
-                     st.slots, st.target, static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6,
-                     st.received, st.lost, st.stale, st.decoder.resyncs, st.decoder.crc_failures));
+    stderr_line(
+        fmt::format("{} of {} slots ({:.1f} s), {} received, {} lost, {} stale, {} resyncs, {} CRC failures",
+                    st.slots, st.target, static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6,
+                    st.received, st.lost, st.stale, st.decoder.resyncs, st.decoder.crc_failures));
     if (opt_.config.stream_baud != 0)
-      line(fmt::format("{} keep-alive requests at the stream baud", st.keepalives));
-    if (!session_.message().empty()) line(session_.message());
-    if (port_error_) line(*port_error_);
+      stderr_line(fmt::format("{} keep-alive requests at the stream baud", st.keepalives));
+    if (!session_.message().empty()) stderr_line(session_.message());
+    if (port_error_) stderr_line(*port_error_);
     switch (session_.outcome()) {
       case StreamOutcome::completed:
-        line(fmt::format("wrote {}", opt_.out));
+        stderr_line(fmt::format("wrote {}", opt_.out));
         return gyro::exit_code::ok;
       case StreamOutcome::stopped:
-        line(fmt::format("kept {}", files_.partial_path()));
+        stderr_line(fmt::format("kept {}", files_.partial_path()));
         return gyro::exit_code::stopped;
       default:
         if (std::filesystem::exists(files_.partial_path()))
-          line(fmt::format("kept {}", files_.partial_path()));
+          stderr_line(fmt::format("kept {}", files_.partial_path()));
         return gyro::exit_code::failed;
     }
   }
@@ -210,7 +203,7 @@ class LiveStream {
 
   Result<void> set_baud(std::uint32_t baud) {
     auto ok = set_port_baud(serial_.native_handle(), static_cast<int>(baud));
-    if (ok) line(fmt::format("{}: port at {} baud", opt_.port, baud));
+    if (ok) stderr_line(fmt::format("{}: port at {} baud", opt_.port, baud));
     return ok;
   }
 
@@ -270,9 +263,9 @@ class LiveStream {
       }
       if (opt_.progress_s > 0) {
         const StreamStats st = session_.stats();
-        line(fmt::format("stream: {:.1f} of {:.1f} s ({} slots), {} lost, {} stale, {} resyncs",
-                         static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6, opt_.config.seconds,
-                         st.slots, st.lost, st.stale, st.decoder.resyncs));
+        stderr_line(fmt::format("stream: {:.1f} of {:.1f} s ({} slots), {} lost, {} stale, {} resyncs",
+                                static_cast<double>(st.slots) * opt_.config.interval_us * 1e-6,
+                                opt_.config.seconds, st.slots, st.lost, st.stale, st.decoder.resyncs));
       }
       arm_progress();
     });
@@ -294,19 +287,19 @@ class LiveStream {
 int run_stream(StreamOptions& opt) {
   auto channels = ImuChannels::parse(opt.channels);
   if (!channels) {
-    line(fmt::format("--channels: {}", channels.error().message));
+    stderr_line(fmt::format("--channels: {}", channels.error().message));
     return gyro::exit_code::usage;
   }
   opt.config.channels = *channels;
   if (opt.stream_baud == static_cast<int>(wire::kBaudDefault)) opt.stream_baud = 0;  // no switch
   if (opt.stream_baud != 0) {
     if (opt.stream_baud != static_cast<int>(wire::kBaudFast)) {
-      line(fmt::format("--stream-baud: must be {} (or {}: no switch), got {}", wire::kBaudFast,
-                       wire::kBaudDefault, opt.stream_baud));
+      stderr_line(fmt::format("--stream-baud: must be {} (or {}: no switch), got {}", wire::kBaudFast,
+                              wire::kBaudDefault, opt.stream_baud));
       return gyro::exit_code::usage;
     }
     if (opt.baud != static_cast<int>(wire::kBaudDefault)) {
-      line(fmt::format(
+      stderr_line(fmt::format(
           "--stream-baud: the switch starts from the device's {} baud, so --baud must be {} (got {})",
           wire::kBaudDefault, wire::kBaudDefault, opt.baud));
       return gyro::exit_code::usage;
@@ -314,29 +307,29 @@ int run_stream(StreamOptions& opt) {
     opt.config.stream_baud = static_cast<std::uint32_t>(opt.stream_baud);
   }
   if (auto ok = validate(opt.config); !ok) {
-    line(ok.error().message);
+    stderr_line(ok.error().message);
     return gyro::exit_code::usage;
   }
   if (opt.baud <= 0) {
-    line(fmt::format("--baud: must be > 0, got {}", opt.baud));
+    stderr_line(fmt::format("--baud: must be > 0, got {}", opt.baud));
     return gyro::exit_code::usage;
   }
   for (const std::string& p : {opt.out, opt.out + ".partial"}) {
     std::error_code ec;
     if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) {  // a dangling symlink too
-      line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
+      stderr_line(fmt::format("{} exists already: choose another --out (nothing is overwritten)", p));
       return gyro::exit_code::failed;
     }
   }
   auto port = LockedPort::open(opt.port, opt.baud, opt.lock_dir);
   if (!port) {
-    line(port.error().message);
+    stderr_line(port.error().message);
     return gyro::exit_code::failed;
   }
-  for (const std::string& note : port->notes()) line(note);
+  for (const std::string& note : port->notes()) stderr_line(note);
   // The stream has no reply window: the adapter is reported, never refused.
   const UsbAdapter adapter = probe_usb_adapter(port->device(), sysfs_root(), request_low_latency(port->fd()));
-  line(fmt::format("adapter {}", describe(adapter)));
+  stderr_line(fmt::format("adapter {}", describe(adapter)));
   opt.adapter = adapter_metadata(adapter);
   LiveStream live(opt, std::move(*port));
   return live.run();
