@@ -13,7 +13,9 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <ranges>
 #include <system_error>
 
 #include "decimal_parse.h"
@@ -542,7 +544,7 @@ void CsvTableReader::parse_part(RowPart& part) const {
   }
 }
 
-bool CsvTableReader::parse_round() {
+bool CsvTableReader::parse_round(const std::function<void()>& beside) {
   if (pos == complete_end && !refill()) return false;
   // Whole lines from pos, at most kRoundBytesPerThread per thread.
   std::size_t end = complete_end;
@@ -576,17 +578,21 @@ bool CsvTableReader::parse_round() {
     }
   }
   if (parts_used == 1) {
+    if (beside) beside();
     parse_part(parts[0]);
   } else {
     std::vector<std::exception_ptr> thrown(parts_used);
     if (!workers) workers = std::make_unique<PartWorkers>(threads - 1);
-    workers->run(parts_used, [&](std::size_t k) noexcept {
-      try {
-        parse_part(parts[k]);
-      } catch (...) {
-        thrown[k] = std::current_exception();
-      }
-    });
+    workers->run(
+        parts_used,
+        [&](std::size_t k) noexcept {
+          try {
+            parse_part(parts[k]);
+          } catch (...) {
+            thrown[k] = std::current_exception();
+          }
+        },
+        beside);
     for (const auto& e : thrown) {
       if (e) std::rethrow_exception(e);
     }
@@ -665,6 +671,57 @@ Result<std::span<const LogRow>> CsvTableReader::next_batch() {
   }
   rows += batch.size();
   return std::span<const LogRow>(batch.data(), batch.size());
+}
+
+void CsvTableReader::append_part_rows(const RowPart& part, std::size_t from, std::vector<double>& t_s,
+                                      std::vector<double>& values) {
+  if (from == part.rows.size()) return;
+  const auto rows_left = std::span(part.rows).subspan(from);
+  // One pass per column, no zero fill: insert() sizes the vector from the
+  // views' length and copies into the new room.
+  const auto times = rows_left | std::views::transform(&LogRow::t_s);
+  const auto vals = rows_left | std::views::transform(&LogRow::yaw_deg);
+  t_s.insert(t_s.end(), times.begin(), times.end());
+  values.insert(values.end(), vals.begin(), vals.end());
+  rows += rows_left.size();
+  consumed = part.base + part.row_ends.back();
+}
+
+Result<void> CsvTableReader::append_rest(std::vector<double>& t_s, std::vector<double>& values) {
+  if (failure) return *failure;
+  // The rows parsed but not handed out yet.
+  for (; part_index < parts_used; ++part_index, part_row = 0)
+    append_part_rows(parts[part_index], part_row, t_s, values);
+  // Each round's rows are appended while the next round is parsed (they
+  // are in `ready`, the parts move on to new text): the copy costs the
+  // parsing helpers no time.
+  std::vector<RowPart> ready;
+  std::size_t ready_used = 0;
+  auto append_ready = [&] {
+    for (std::size_t k = 0; k < ready_used; ++k) append_part_rows(ready[k], 0, t_s, values);
+    ready_used = 0;
+  };
+  parts_used = 0;
+  for (;;) {
+    // The round just parsed (none the first time) becomes `ready`.
+    std::swap(parts, ready);
+    ready_used = parts_used;
+    parts_used = 0;
+    if (pending) {
+      append_ready();
+      failure = std::move(pending);
+      pending.reset();
+      return *failure;
+    }
+    const bool more = parse_round(append_ready);
+    append_ready();  // when the round had no text to parse
+    if (!more) break;
+  }
+  part_index = part_row = 0;
+  if (failure) return *failure;
+  finish();
+  consumed = dropped + pos;
+  return {};
 }
 
 Result<std::unique_ptr<CsvTableReader>> open_csv_table(const std::filesystem::path& path,

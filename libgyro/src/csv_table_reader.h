@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -188,8 +189,17 @@ struct CsvTableReader {
   /// parts, parsed side by side, folded in order (lines, blank lines, the
   /// first bad row into `pending`). False at the end of the input or on a
   /// read failure (then set).
-  bool parse_round();
+  bool parse_round(const std::function<void()>& beside = {});
   Result<std::span<const LogRow>> next_batch();
+  /// Appends every row not handed out yet, to the end of the input: t_s to
+  /// `t_s`, the value column to `values`. The same rows, counts, warnings
+  /// and errors as next_batch() to the end; on an error the rows before the
+  /// bad one are appended. Each round's rows are copied while the next one
+  /// is parsed.
+  Result<void> append_rest(std::vector<double>& t_s, std::vector<double>& values);
+  /// Appends part.rows[from...] (see append_rest) and counts them handed out.
+  void append_part_rows(const RowPart& part, std::size_t from, std::vector<double>& t_s,
+                        std::vector<double>& values);
   /// Bytes consumed so far: the lines read (metadata, header, the rows
   /// handed out), not those still buffered or parsed ahead.
   [[nodiscard]] std::uint64_t bytes_consumed() const noexcept { return consumed; }

@@ -45,8 +45,12 @@ class PartWorkers {
 
   /// Calls work(k) for every k in [0, items), on this thread and the
   /// helpers; returns when every call has returned. `work` must not throw
-  /// and writes only item k's outputs.
-  void run(std::size_t items, const std::function<void(std::size_t)>& work) {
+  /// and writes only item k's outputs. `beside`, when given, runs first on
+  /// this thread while the helpers take items (work that needs none of
+  /// them, e.g. handing out the previous round's results); this thread
+  /// then takes the items left.
+  void run(std::size_t items, const std::function<void(std::size_t)>& work,
+           const std::function<void()>& beside = {}) {
     auto round = std::make_shared<Round>();
     round->items = items;
     round->work = &work;
@@ -58,6 +62,7 @@ class PartWorkers {
       }
       start_.notify_all();
     }
+    if (beside) beside();
     drain(*round);
     std::unique_lock lock(round->mutex);
     round->finished.wait(lock, [&] { return round->done.load(std::memory_order_acquire) == round->items; });

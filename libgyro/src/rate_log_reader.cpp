@@ -57,6 +57,10 @@ Result<std::span<const RateRow>> RateLogReader::next_batch() {
   return std::span<const RateRow>(rows_.data(), rows_.size());
 }
 
+Result<void> RateLogReader::append_rest(std::vector<double>& t_s, std::vector<double>& rate_dps) {
+  return impl_->table->append_rest(t_s, rate_dps);
+}
+
 std::uint64_t RateLogReader::rows_read() const noexcept { return impl_->table->rows; }
 std::uint64_t RateLogReader::bytes_read() const noexcept { return impl_->table->bytes_consumed(); }
 const std::vector<std::string>& RateLogReader::warnings() const noexcept { return impl_->table->warnings; }

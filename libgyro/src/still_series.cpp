@@ -139,27 +139,24 @@ Result<void> read_rate_csv(const std::string& path, std::uintmax_t bytes_left, s
   auto reader = RateLogReader::open(path);
   if (!reader) return std::move(reader).error();
   interval_us = reader->interval_us();
-  bool sized = false;
-  for (;;) {
-    auto batch = reader->next_batch();
-    if (!batch) return std::move(batch).error();
-    if (batch->empty()) break;
-    if (!sized) {
-      sized = true;
-      // The rows to come at this batch's bytes per row, one eighth more.
-      const double per_row =
-          static_cast<double>(reader->bytes_read()) / static_cast<double>(reader->rows_read());
-      const auto left = static_cast<double>(bytes_left) - static_cast<double>(reader->bytes_read());
-      const auto rows =
-          t_s.size() + batch->size() + static_cast<std::size_t>(std::max(0.0, left / per_row * 1.125)) + 64;
-      t_s.reserve(rows);
-      rate_dps.reserve(rows);
-    }
+  // The first batch gives the bytes per row.
+  auto batch = reader->next_batch();
+  if (!batch) return std::move(batch).error();
+  if (!batch->empty()) {
+    // The rows to come at this batch's bytes per row, one eighth more.
+    const double per_row =
+        static_cast<double>(reader->bytes_read()) / static_cast<double>(reader->rows_read());
+    const auto left = static_cast<double>(bytes_left) - static_cast<double>(reader->bytes_read());
+    const auto rows =
+        t_s.size() + batch->size() + static_cast<std::size_t>(std::max(0.0, left / per_row * 1.125)) + 64;
+    t_s.reserve(rows);
+    rate_dps.reserve(rows);
     for (const RateRow& row : *batch) {
       t_s.push_back(row.t_s);
       rate_dps.push_back(row.rate_dps);
     }
   }
+  if (auto r = reader->append_rest(t_s, rate_dps); !r) return r.error();
   for (const std::string& w : reader->warnings()) warnings.push_back(w);
   return {};
 }

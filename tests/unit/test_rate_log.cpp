@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -368,5 +369,112 @@ TEST(RateLogReader, PartsOnTwoThreadsGiveTheRowsLostSlotsAndBytesOfOne) {
     }
     EXPECT_EQ(n, 50u);
     EXPECT_EQ(r->bytes_read(), text.size());
+  }
+}
+
+namespace {
+
+/// Every row's t_s and rate_dps through next_batch(), in two columns.
+void batches_to_columns(gyro::RateLogReader& r, std::vector<double>& t, std::vector<double>& v,
+                        std::string& error) {
+  for (;;) {
+    auto batch = r.next_batch();
+    if (!batch) {
+      error = batch.error().message;
+      return;
+    }
+    if (batch->empty()) return;
+    for (const auto& row : *batch) {
+      t.push_back(row.t_s);
+      v.push_back(row.rate_dps);
+    }
+  }
+}
+
+/// Same bits, so that NaN equals NaN.
+bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST(RateLogReader, AppendRestGivesTheRowsCountsAndWarningsOfTheBatches) {
+  // Many rounds of a few parts (tiny blocks and parts), on one to three
+  // threads, with lost slots, a blank line, a comment and a last line
+  // without its line end: append_rest() after k batches gives what the
+  // batches to the end give.
+  std::string text = "# gyro-drift rate stream v1\n# interval_us: 5000\nseq,t_s,rate_dps,raw_lsb\n";
+  for (int i = 0; i < 300; ++i) {
+    char buf[64];
+    if (i % 11 == 5) {
+      std::snprintf(buf, sizeof buf, "%d,%d.%06d,nan,nan\n", i, i / 200, i % 200 * 5000);
+    } else {
+      std::snprintf(buf, sizeof buf, "%d,%d.%06d,%d.125000,%d\n", i, i / 200, i % 200 * 5000, i % 37, i);
+    }
+    text += buf;
+    if (i == 100) text += "\n";
+  }
+  text += "300,1.500000,0.5,65";  // no line end: dropped with a warning
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    for (const std::size_t first_batches : {0u, 1u, 7u}) {
+      gyro::LogReadOptions options;
+      options.batch_rows = 5;
+      options.threads = threads;
+      options.part_min_bytes = 40;
+      auto ref = gyro::RateLogReader::from_text("rate.csv", text, options);
+      auto r = gyro::RateLogReader::from_text("rate.csv", text, options);
+      ASSERT_TRUE(ref && r);
+      std::vector<double> t_ref, v_ref, t, v;
+      std::string error;
+      batches_to_columns(*ref, t_ref, v_ref, error);
+      ASSERT_EQ(error, "");
+      for (std::size_t b = 0; b < first_batches; ++b) {
+        auto batch = r->next_batch();
+        ASSERT_TRUE(batch);
+        for (const auto& row : *batch) {
+          t.push_back(row.t_s);
+          v.push_back(row.rate_dps);
+        }
+      }
+      const auto rest = r->append_rest(t, v);
+      ASSERT_TRUE(rest) << rest.error().message;
+      EXPECT_EQ(t.size(), 300u);
+      EXPECT_TRUE(same_values(t, t_ref)) << threads << " " << first_batches;
+      EXPECT_TRUE(same_values(v, v_ref)) << threads << " " << first_batches;
+      EXPECT_EQ(r->rows_read(), 300u);
+      EXPECT_EQ(r->bytes_read(), ref->bytes_read());
+      EXPECT_EQ(r->warnings(), ref->warnings());
+      ASSERT_EQ(r->warnings().size(), 2u);  // the blank line and the cut last line
+      auto after = r->next_batch();
+      ASSERT_TRUE(after);
+      EXPECT_TRUE(after->empty());
+    }
+  }
+}
+
+TEST(RateLogReader, AppendRestNamesTheFirstBadRowAsTheBatchesDo) {
+  std::string text = "t_s,rate_dps\n";
+  for (int i = 0; i < 200; ++i) text += std::to_string(i) + ".5,1.25\n";
+  text += "200.5,fast\n201.5,1\n";
+  for (const unsigned threads : {1u, 2u}) {
+    gyro::LogReadOptions options;
+    options.threads = threads;
+    options.part_min_bytes = 30;
+    auto ref = gyro::RateLogReader::from_text("bad.csv", text, options);
+    auto r = gyro::RateLogReader::from_text("bad.csv", text, options);
+    ASSERT_TRUE(ref && r);
+    std::vector<double> t, v;
+    std::string expected;
+    batches_to_columns(*ref, t, v, expected);
+    ASSERT_EQ(expected.rfind("bad.csv:202: column rate_dps", 0), 0u) << expected;
+    t.clear();
+    v.clear();
+    const auto rest = r->append_rest(t, v);
+    ASSERT_FALSE(rest);
+    EXPECT_EQ(rest.error().message, expected);
+    EXPECT_LE(t.size(), 200u);  // at most the rows before the bad one
+    auto again = r->next_batch();
+    ASSERT_FALSE(again);
+    EXPECT_EQ(again.error().message, expected);
   }
 }

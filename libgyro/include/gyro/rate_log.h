@@ -176,6 +176,12 @@ class RateLogReader {
   /// The next rows; an empty span at the end. The span is valid until the
   /// next call. Errors as LogReader::next_batch (file:line, the column).
   Result<std::span<const RateRow>> next_batch();
+  /// Appends every row not handed out yet, to the end of the file: t_s to
+  /// `t_s` and rate_dps to `rate_dps`, what next_batch() to the end would
+  /// give, without the batches' copies (the faster way to read a whole
+  /// stream). Errors as next_batch(); the rows before a bad one may have
+  /// been appended. Afterwards next_batch() gives an empty span.
+  Result<void> append_rest(std::vector<double>& t_s, std::vector<double>& rate_dps);
   /// Rows handed out so far.
   [[nodiscard]] std::uint64_t rows_read() const noexcept;
   /// Bytes of the input read so far (metadata, header and the rows handed
