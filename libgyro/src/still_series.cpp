@@ -18,6 +18,7 @@
 #include "gyro/log.h"
 #include "gyro/rate_log.h"
 #include "gyro/rate_series.h"
+#include "huge_pages.h"
 
 namespace gyro {
 
@@ -151,6 +152,8 @@ Result<void> read_rate_csv(const std::string& path, std::uintmax_t bytes_left, s
         t_s.size() + batch->size() + static_cast<std::size_t>(std::max(0.0, left / per_row * 1.125)) + 64;
     t_s.reserve(rows);
     rate_dps.reserve(rows);
+    detail::advise_huge_pages(t_s.data(), t_s.capacity() * sizeof(double));
+    detail::advise_huge_pages(rate_dps.data(), rate_dps.capacity() * sizeof(double));
     for (const RateRow& row : *batch) {
       t_s.push_back(row.t_s);
       rate_dps.push_back(row.rate_dps);
