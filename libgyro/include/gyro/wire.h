@@ -1,44 +1,15 @@
 // gyro/wire.h: the wire protocol between the PC and the gyro firmware, for
-// both sides. Freestanding C++11: no standard library beyond <stdint.h> and
-// <stddef.h>, no exceptions, no dynamic memory, so the Arduino sketch
-// (avr-gcc) includes this very file. docs/protocol.md documents every byte.
+// both sides: the command and header bytes, each frame's struct, encoder and
+// decoder, and the two CRCs. Freestanding C++11: no standard library beyond
+// <stdint.h> and <stddef.h>, no exceptions, no dynamic memory, so the Arduino
+// sketch (avr-gcc) includes this very file.
 //
-// Paper mode (docs/protocol.md, "Paper mode": the reference experiment's
-// protocol, on by default and never changed):
-//   PC -> device : kRequestPaper (0x52, 'R')
-//   device -> PC : kHeaderPaper (0xA5), lo, hi   -- yaw in degrees, IEEE 754
-//                                                   binary16, little-endian
-// While the device calibrates it answers the paper request with a NaN yaw
-// (kBinary16QuietNaN), so a reply never stalls.
+//   uint8_t cmd[gyro::wire::kStreamCommandSize];
+//   gyro::wire::encode_stream_command(5000, cmd);  // a RateFrame every 5 ms
+//   gyro::wire::RateFrame f;
+//   if (gyro::wire::decode(in, f)) use(f.raw_z);   // `in`: one whole frame
 //
-// Extensions (everything beyond the paper):
-//   * Every multi-byte value is little-endian and decoded with shifts.
-//   * Commands with a payload end in a CRC-8 over the command byte and the
-//     payload; replies other than the paper frame end in a CRC-16.
-//   * Device -> PC headers are 0xA5..0xAC; a byte that starts no known frame
-//     is garbage to a decoder, which skips it and counts a resync.
-//
-//   command                          bytes (PC -> device)             reply
-//   paper request        'R' 0x52    1                                PaperFrame (3)
-//   extended request     'X' 0x58    1                                ExtendedFrame (14)
-//   identify             'I' 0x49    1                                IdentityFrame (14)
-//   zero yaw             'Z' 0x5A    1 + crc8 = 2                     AckFrame (5)
-//   recalibrate          'C' 0x43    1 + N u16 + interval_us u16      AckFrame now, then
-//                                    + crc8  = 6                      CalibrationFrame (16)
-//                                                                     when done
-//   rate stream          'S' 0x53    1 + interval_us u16 + crc8 = 4   AckFrame now, then a
-//                                    (interval 0 stops the stream)    RateFrame (7) every
-//                                                                     interval_us
-//   temperature          'T' 0x54    1                                TemperatureFrame (9)
-//   IMU stream           'M' 0x4D    1 + interval_us u16 + crc8 = 4   AckFrame now, then an
-//                                    (interval 0 stops the stream)    ImuFrame (19) every
-//                                                                     interval_us
-//   baud                 'B' 0x42    1 + baud u32 + crc8 = 6          AckFrame (at the old
-//                                                                     baud), then the switch
-// A command cut short (its payload not complete within
-// kCommandTimeoutMs of its first byte), a bad CRC-8, an unknown command byte,
-// an out-of-range parameter, or a recalibrate while calibrating is answered
-// with an AckFrame whose status says which (Status below).
+// Every byte, command and rule of the protocol: docs/protocol.md.
 #ifndef GYRO_WIRE_H
 #define GYRO_WIRE_H
 
