@@ -270,6 +270,9 @@ void StreamingLineFit::carry_in(Moments m, int level) noexcept {
   }
 }
 
+// add() (inline in gyro/fit.h) is a handful of multiply-adds with no
+// division; the merges come here, once every kBlockSize points, so a
+// streamed point costs little next to parsing a CSV row.
 void StreamingLineFit::flush_block() noexcept {
   flushed_n_ += block_n_;
   carry_in(block_moments(), 0);

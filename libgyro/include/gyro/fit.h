@@ -1,57 +1,8 @@
 // gyro/fit.h: ordinary least squares of y on t (a straight line), in one
-// batch or streamed one point at a time.
-//
-// The paper fits, per run, the drift error (deg) against time (s):
-//
-//   y ~ intercept + slope * t        minimising SS_res = sum (y - fit)^2
-//   R^2 = 1 - SS_res / SS_tot        SS_tot = sum (y - mean y)^2
-//
-// Both forms work with centred moments (sums of t - mean t and y - mean y)
-// of blocks of points, with means kept relative to an origin at the start
-// of the series (its first point, or fit_line's first block's centre), and
-// combine the blocks pairwise, like a binary counter, with the update of
-// Chan, Golub and LeVeque (counts, means and centred sums of two sets give
-// those of their union), so rounding grows with log(n), not with n. They
-// stay accurate when t is large (a run that starts at t = 1e9 s) and when
-// there are many points (1e8): tests/unit/test_fit.cpp (both forms, up to
-// 1e6 points) and tests/report/fit_large.cpp (1e8 streamed points) check
-// slope, intercept and R^2 against exact references in both regimes (to
-// 1e-9 relative at 1e8 points).
-//
-// - fit_line(t, y) takes the whole series (spans of equal length) and reads
-//   it from memory once, in blocks of kFitLineBlock points (32 KB of t and
-//   y, which stay in cache): a first pass sums the offsets from the block's
-//   first point, giving its centre = first point + mean offset; a second
-//   pass, from cache, sums the deviations from that centre, their squares
-//   and products (the corrected two-pass form, exact whatever the centre).
-//   One sweep runs the second pass of a block beside the first pass of the
-//   next (prefetched 2 KB ahead), so that the arithmetic hides under the
-//   memory reads. The means are kept relative to the first block's centre.
-//   The kernel is 4-wide vector code with independent accumulators, also
-//   built for AVX2 on x86-64 and picked at load time (no FMA: both builds
-//   give the same bits). It runs about as fast as a bare sum of the same
-//   arrays (bench/allan.md, "fit"). An all-equal t or y gives offsets of exactly 0 in every block, so
-//   a vertical line is detected exactly (rank_deficient) and a flat one has
-//   exactly zero spread.
-// - StreamingLineFit takes points one at a time in O(1) memory, so a long
-//   log never has to be held: points are gathered in small blocks (one-pass
-//   sums of offsets from the block's first point, exact enough for a block
-//   of a few hundred points), which enter the same carry tree. Two streaming
-//   fits can be merged too (e.g. one per thread). Its add() is a handful of
-//   multiply-adds with no division (a merge every 256 points), cheap next to
-//   parsing a CSV row.
-//
-// Failure cases (an Error, never a garbage number):
-// - fewer than 2 points: Errc::too_few_points;
-// - all t equal (a vertical line, the design matrix has rank 1):
-//   Errc::rank_deficient;
-// - a NaN or infinite value among the points (or sums that overflow):
-//   Errc::invalid_argument;
-// - spans of different lengths: Errc::invalid_argument.
-//
-// R^2 when SS_tot = 0 (every y equal): the flat line fits with no residual
-// at all, so R^2 = 1 (nothing is left unexplained). This is a decision, not
-// a limit of the formula (which would give 0/0); it is tested.
+// batch (fit_line) or streamed one point at a time (StreamingLineFit). The
+// paper fits, per run, the drift error (deg) against time (s). Rounding grows
+// with log(n), so the fit stays accurate for a large t (1e9 s) and for many
+// points (1e8); how: docs/design.md, "How the line fit computes it".
 //
 //   gyro::StreamingLineFit f;
 //   for (auto [t_s, e_deg] : points) f.add(t_s, e_deg);
@@ -75,14 +26,16 @@ struct LinearFit {
   std::uint64_t points;  ///< number of (t, y) points fitted
 };
 
-/// Points per block of fit_line (see above): each block is read from memory
-/// once and centred on its own mean in cache. Public so that tests can aim
+/// Points per block of fit_line (32 KB of t and y): each block is read from
+/// memory once and centred on its own mean in cache. Public so that tests can aim
 /// at its boundaries.
 inline constexpr std::size_t kFitLineBlock = 2048;
 
-/// Fits y on t by ordinary least squares. `t` and `y` are the same length.
-/// Fails with too_few_points (< 2 points), rank_deficient (all t equal),
-/// invalid_argument (lengths differ, or a value is NaN/infinite).
+/// Fits y on t by ordinary least squares, minimising sum (y - fit)^2. `t`
+/// and `y` are the same length. Fails with too_few_points (< 2 points),
+/// rank_deficient (all t equal: a vertical line, detected exactly),
+/// invalid_argument (lengths differ, a value is NaN/infinite, or the sums
+/// overflow); never returns a garbage number.
 [[nodiscard]] Result<LinearFit> fit_line(std::span<const double> t, std::span<const double> y);
 
 /// The same fit with the points pushed one at a time, in O(1) memory
@@ -104,7 +57,7 @@ class StreamingLineFit {
   }
 
   /// Adds every point of another streaming fit (as if its points had been
-  /// added here, in any order).
+  /// added here, in any order), e.g. to join one fit per thread.
   void merge(const StreamingLineFit& other) noexcept;
 
   /// Number of points added so far.
