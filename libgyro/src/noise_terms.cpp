@@ -1,5 +1,5 @@
 // IEEE 952 terms by non-negative, iteratively reweighted least squares on
-// sigma^2 (see gyro/noise_terms.h).
+// sigma^2 (the method: docs/allan.md, section 3, "How the terms are fitted").
 #include "gyro/noise_terms.h"
 
 #include <fmt/format.h>

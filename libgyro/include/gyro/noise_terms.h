@@ -1,49 +1,8 @@
-// gyro/noise_terms.h: the IEEE Std 952 noise terms of a gyro and a
-// Gauss-Markov bias, fitted to an Allan deviation curve, and the units
-// people quote them in.
-//
-// The model (IEEE 952-1997 annex C; sigma in deg/s, tau in s):
-//
-//   sigma^2(tau) = 3 Q^2 / tau^2          quantisation         Q, deg
-//                + N^2 / tau              angle random walk    N, deg/s/sqrt(Hz) = deg/sqrt(s)
-//                + (2 ln 2 / pi) B^2      bias instability     B, deg/s
-//                + K^2 tau / 3            rate random walk     K, deg/s/sqrt(s) = deg/s^2/sqrt(Hz)
-//                + R^2 tau^2 / 2          rate ramp            R, deg/s^2
-//                + s^2 g_T(tau)           Gauss-Markov bias    s, deg/s over T, s
-//
-// The last is beyond IEEE 952 (GaussMarkovBias below): a bias that wanders
-// with a correlation time T, a bump in the curve about a decade wide. The
-// rig's sensor model has one, many MEMS parts look like it, and inertial
-// filters model the bias that way. Without it, the fit splits the bump
-// between B (about half the sd) and a K many times the true one.
-//
-// At each T the fit is linear in the squared coefficients
-// c = (Q^2, N^2, B^2, K^2, R^2, s^2), which must be >= 0: a non-negative
-// weighted least squares on sigma^2
-// (Lawson-Hanson active set, columns scaled to unit norm). A sigma^2
-// estimate with EDF nu has variance ~ 2 sigma^4 / nu, so each point is
-// weighted by nu / (2 model^2), the model being re-evaluated for three
-// rounds (iteratively reweighted, so that a point that happens to fall low
-// is not trusted more than its neighbours). A term whose coefficient is at
-// the bound 0 is "not resolved": the data say it is below what they can see
-// (its value is 0 and `resolved` says so). So is, by default, a term that
-// leads the model at no fitted tau whose point has 20 degrees of freedom
-// (`not_leading`): the fit is then redone without it
-// (NoiseFitOptions::leading_terms_only). Standard errors come from the
-// active set's covariance scaled by the reduced chi-squared when > 1; they
-// are approximate, since overlapping ADEV values at neighbouring taus are
-// correlated.
-//
-// The bias instability term is the flat part of the curve, over decades; a
-// bump that only the Gauss-Markov term fits is its sd and T instead, and B
-// is then not resolved (it leads nowhere).
-//
-// Units users know (user_units()): ARW in deg/sqrt(h) (= N * 60), bias
-// instability in deg/h (= B * 3600), rate random walk in deg/h/sqrt(h)
-// (= K * 3600^1.5), and the Kalibr imu.yaml names in rad units:
-// gyroscope_noise_density (rad/s/sqrt(Hz), from N) and
-// gyroscope_random_walk (rad/s^2/sqrt(Hz), from K). Bias instability is not
-// a Kalibr parameter, and is never called a random walk here.
+// gyro/noise_terms.h: the IEEE Std 952 noise terms of a gyro (quantisation,
+// angle random walk, bias instability, rate random walk, rate ramp) and a
+// Gauss-Markov bias, fitted to an Allan deviation curve, and the units people
+// quote them in. The model, the units and how the fit works: docs/allan.md,
+// section 3, "What the terms mean".
 //
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005);
 //   auto fit = gyro::fit_noise_terms(curve->points);
@@ -79,8 +38,8 @@ struct GaussMarkovBias {
   [[nodiscard]] bool valid() const noexcept;
 };
 
-/// The five IEEE 952 terms, in deg and s units (see the file comment), and
-/// a Gauss-Markov bias beside them.
+/// The five IEEE 952 terms, in deg and s units (the model at
+/// noise_model_adev), and a Gauss-Markov bias beside them.
 struct NoiseTerms {
   double quantization_deg = 0;            ///< Q, deg
   double angle_random_walk_dps_rthz = 0;  ///< N, deg/s/sqrt(Hz) (= deg/sqrt(s))
@@ -125,7 +84,10 @@ struct WhiteNoiseFilter {
 };
 
 /// The model's Allan deviation at tau_s > 0 (deg/s), its white term shaped
-/// by `filter` when known; NaN for tau_s <= 0.
+/// by `filter` when known; NaN for tau_s <= 0. The model (IEEE 952-1997
+/// annex C, plus the Gauss-Markov bias; sigma in deg/s, tau in s):
+///   sigma^2(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2
+///                + K^2 tau / 3 + R^2 tau^2 / 2 + s^2 g_T(tau).
 double noise_model_adev(const NoiseTerms& terms, double tau_s, const WhiteNoiseFilter& filter = {}) noexcept;
 
 /// The model's contribution of one term alone at tau_s (deg/s), for plotting
@@ -195,7 +157,10 @@ struct NoiseFit {
   std::size_t points_used = 0;             ///< curve points inside the tau window
 };
 
-/// Fits the terms to an Allan curve (tau_s, adev_dps, edf of each point).
+/// Fits the terms to an Allan curve (tau_s, adev_dps, edf of each point), by
+/// non-negative weighted least squares on sigma^2 (docs/allan.md, section 3).
+/// A term whose coefficient ends at 0 is not resolved (value 0). The
+/// standard errors are approximate (neighbouring taus are correlated).
 /// With the Gauss-Markov bias selected, T is scanned on a log grid (16 per
 /// decade, refined around the best) from the smallest fitted tau to a third
 /// of the largest, so that the bump's peak (1.89 T) and its fall are inside
