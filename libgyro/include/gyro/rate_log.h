@@ -1,43 +1,8 @@
-// gyro/rate_log.h: the firmware's raw rate stream, from frames to a file
-// that `gyro-report allan` reads.
-//
-// The device sends one wire::RateFrame per slot of its stream (the 'S'
-// command, docs/protocol.md): a u16 seq that numbers the slot since the
-// stream started (a slot the device could not sample in time is skipped
-// with its number) and the raw Z rate in LSB. RateStreamAssembler turns the
-// frames into samples on the device's time base: it unwraps seq (mod 2^16),
-// so slot k is at t_s = k * interval (seconds since the first slot), and
-// every slot that did not arrive (skipped by the device, or its frame lost
-// on the line) becomes a sample marked lost, with a NaN rate, so that no
-// gap is hidden and the Allan deviation splits there. A frame whose seq is
-// behind the expected one (a duplicate, or a stray frame of a stream that was
-// restarted) is dropped and counted: a jump forward of 2^15 slots or more
-// cannot be told from that, so the PC must restart a stream that has been
-// silent that long (at 1 ms, 33 s).
-//
-// RateLogWriter writes the samples as CSV, the file format of a rate
-// stream (docs/formats.md), with the same metadata style as the run log:
-//
-//   # gyro-drift rate stream v1
-//   # interval_us: 5000
-//   # sensitivity_lsb_per_dps: 131
-//   # port: /dev/ttyUSB0            (any further key: value lines)
-//   # dlpf_cfg: 2                   (gyro-capture stream: the sensor's low-pass,
-//   # dlpf_bandwidth_hz: 98          read by gyro/stream_filter.h)
-//   seq,t_s,rate_dps,raw_lsb
-//   0,0.000000,1.129771,148
-//   1,0.005000,nan,nan              (a lost slot)
-//
-// `rate_dps` = raw_lsb / sensitivity, no bias removed (the Allan deviation
-// ignores a constant). Writes are buffered; the first I/O failure is kept
-// and returned by every later call.
-//
-// RateLogReader reads such a file back, streamed in batches, with the run
-// log's reader (the same rules: gyro/log.h), except that the magic line is
-// checked only when present (another version is an error) and `#` lines that
-// are not `key: value` are comments, so that a rate CSV of another logger
-// with the columns t_s and rate_dps reads too; `nan` in rate_dps is a lost
-// slot (NaN); `# interval_us`, when present, must be a positive number.
+// gyro/rate_log.h: the firmware's raw rate stream ('S'), from frames to a
+// file that `gyro-report allan` reads: RateStreamAssembler (frames ->
+// samples, lost slots kept), RateLogWriter (samples -> CSV), RateLogReader
+// (such a CSV, or another logger's with t_s and rate_dps, back in batches).
+// The file format: docs/formats.md, "The rate stream".
 //
 //   gyro::RateStreamAssembler a(5000, 131.0);
 //   auto w = gyro::RateLogWriter::create("still.csv", 5000, 131.0, {{"port", port}});
@@ -79,7 +44,11 @@ struct RateSample {
   bool lost = false;         ///< the slot's frame never arrived
 };
 
-/// Frames -> samples (see the file comment). Not thread-safe.
+/// Frames -> samples on the device's time base: seq is unwrapped (mod
+/// 2^16), so slot k is at t_s = k * interval (seconds since the first slot),
+/// and every slot that did not arrive (skipped by the device, or its frame
+/// lost on the line) becomes a lost sample with a NaN rate, so that no gap
+/// is hidden and the Allan deviation splits there. Not thread-safe.
 class RateStreamAssembler {
  public:
   /// A stream of `interval_us` (> 0) slots at `lsb_per_dps` (> 0, e.g. 131
@@ -88,7 +57,10 @@ class RateStreamAssembler {
 
   /// The samples one frame brings, in order: a lost sample for each slot
   /// skipped before it, then its own. Empty for a frame behind the expected
-  /// seq (counted in stale()).
+  /// seq (a duplicate, or a stray frame of a restarted stream; counted in
+  /// stale()). A jump forward of 2^15 slots or more cannot be told from
+  /// that, so restart a stream that has been silent that long (at 1 ms,
+  /// 33 s).
   std::vector<RateSample> add(const wire::RateFrame& frame);
 
   /// Frames taken.
@@ -109,7 +81,7 @@ class RateStreamAssembler {
   std::uint64_t stale_ = 0;
 };
 
-/// Writes a rate stream file (see the file comment).
+/// Writes a rate stream file (docs/formats.md, "The rate stream"), buffered.
 class RateLogWriter {
  public:
   /// Creates `path` (truncating it, or with CreateMode::exclusive failing
@@ -151,7 +123,9 @@ struct RateRow {
   double rate_dps;  ///< deg/s; NaN for a lost slot
 };
 
-/// Streams the rows of one rate stream file (see the file comment). Move-only.
+/// Streams the rows of one rate stream file, with the run log's reader and
+/// its rules (gyro/log.h) except where docs/formats.md, "The rate stream",
+/// says otherwise. Move-only.
 class RateLogReader {
  public:
   /// Opens `path` and reads its metadata and header row. Fails with
