@@ -1,5 +1,5 @@
 // Overlapping Allan deviation with pooled segments and chi-squared intervals
-// (see gyro/allan.h for the definitions).
+// (the definitions: docs/allan.md, "How the curve is computed").
 //
 // How it is fast: the taus are computed together in one blocked pass (each block of
 // the series visited for every m while it is in cache), with an 8-wide

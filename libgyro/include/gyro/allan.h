@@ -1,45 +1,8 @@
-// gyro/allan.h: overlapping Allan deviation of a still gyro recording, with
-// confidence intervals, that gaps and NaN never poison.
-//
-// The Allan deviation sigma(tau) says how much the average rate over tau
-// seconds wanders from one tau-window to the next. It is computed here from
-// "phase" data, the angle x_k (deg) sampled every tau0 seconds, as the
-// overlapping estimator of NIST SP 1065 eq. (11) (the one allantools' oadev
-// uses):
-//
-//   sigma^2(m tau0) = sum_{i=0}^{n-2m-1} (x_{i+2m} - 2 x_{i+m} + x_i)^2
-//                     / (2 (m tau0)^2 (n - 2m))
-//
-// where n is the number of angle points. A rate series y_k (deg/s) is first
-// integrated to angle exactly as allantools' frequency2phase does (mean
-// removed, x_0 = 0, x_k = tau0 * sum_{j<k} y_j), so n = samples + 1. The
-// result is in deg/s for both inputs. Each tau costs one O(n) pass.
-//
-// Gaps and NaN: a non-finite value ends a segment (it is dropped), and with
-// timestamps, a step dt that is not within `gap_factor` of the nominal tau0
-// (or not increasing) does too. Each segment contributes its own squared
-// second differences and its own degrees of freedom; the segments are
-// combined by pooling (sums of squares and counts add, EDFs add). The result
-// says how many segments there were and why it split.
-//
-// Confidence intervals: chi-squared with the equivalent degrees of freedom
-// (EDF) of NIST SP 1065 Table 5 ("simple" formulas, allantools'
-// ci.edf_simple) for the power-law noise type alpha at that tau, either
-// given or identified from the curve: the slope of a weighted least-squares
-// line of ln sigma on ln tau over a factor 4 either side of the tau (each
-// point weighted by its independent tau-length intervals, terms / m), a lone
-// type between two agreeing neighbours takes theirs, and white phase noise
-// is accepted only at the short end (the slope of a sum of power-law noises
-// never decreases with tau, and -1 is the steepest), so that a chance steep
-// slope at the noisy longest taus cannot claim white phase's EDF (about n/2
-// at every tau) and swamp a fit. The intervals are then:
-//   lo = sigma sqrt(edf / chi2_{(1+c)/2}(edf)),
-//   hi = sigma sqrt(edf / chi2_{(1-c)/2}(edf))     (allantools' confidence_interval)
-// with chi2_quantile() of gyro/chi_square.h.
-//
-// The curve is the same for any thread count on one machine (across CPUs
-// the AVX2 and AVX-512 kernels round differently in the last bits). How it
-// is computed fast is said in allan.cpp; bench/allan.md measures it.
+// gyro/allan.h: overlapping Allan deviation of a still gyro recording (a
+// rate, an angle or a timestamped angle series), with confidence intervals,
+// that gaps and NaN never poison: they split the series into segments, which
+// are pooled. The estimator (NIST SP 1065 eq. (11), allantools' oadev), the
+// segments and the intervals: docs/allan.md, "How the curve is computed".
 //
 //   gyro::AllanOptions opt;              // 20 taus per decade
 //   auto curve = gyro::allan_from_rate(rate_dps, 0.005, opt);
@@ -90,7 +53,8 @@ struct AllanOptions {
   double confidence = 0.6826894921370859;
   /// When true, each tau's EDF noise type is identified from the curve (its
   /// smoothed local log-log slope, no lone jumps, white phase only at the
-  /// short end; see the file comment); when false, `noise` is used for every tau.
+  /// short end; docs/allan.md, "How the curve is computed"); when false,
+  /// `noise` is used for every tau.
   bool auto_noise = true;
   PowerLawNoise noise = PowerLawNoise::white_rate;  ///< used when !auto_noise
   /// Timestamped input only: a step dt outside [tau0/gap_factor, tau0*gap_factor]
@@ -98,7 +62,8 @@ struct AllanOptions {
   double gap_factor = 1.5;
   /// Threads to compute with: 0 = one per hardware thread. The series is cut
   /// into fixed chunks whose sums are added in order, so the curve is the
-  /// same, bit for bit, for every thread count.
+  /// same, bit for bit, for every thread count on one machine (across CPUs
+  /// the AVX2 and AVX-512 kernels round differently in the last bits).
   unsigned threads = 0;
 };
 
@@ -134,8 +99,9 @@ struct AllanCurve {
   double confidence = 0;  ///< confidence level of the intervals (AllanOptions::confidence)
 };
 
-/// Allan deviation of a rate series (deg/s) sampled every `tau0_s` seconds.
-/// NaN/inf values are dropped and split the series. The input is only read:
+/// Allan deviation of a rate series (deg/s) sampled every `tau0_s` seconds,
+/// integrated to an angle first (mean removed, as allantools'
+/// frequency2phase). NaN/inf values are dropped and split the series. The input is only read:
 /// besides the curve, the memory used is under 1 % of the input's size (the
 /// checkpoints). Fails with
 /// invalid_argument (tau0_s not finite and > 0, bad options) or
