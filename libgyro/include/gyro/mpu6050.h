@@ -15,35 +15,8 @@
 //   mpu.stop();
 //   int16_t z_raw = static_cast<int16_t>((hi << 8) | lo);
 //
-// Register semantics (the map: gyro/mpu6050_registers.h):
-// * I2C address 0x68 (AD0 low; 0x69 with ad0_high). Other addresses NACK.
-// * Write transaction: the first byte sets the register pointer, each further
-//   byte writes the register at the pointer, which then increments.
-//   Read transaction: each byte reads the register at the pointer, which then
-//   increments (wrapping 0x7F -> 0x00).
-// * Power-on / reset values: every register 0 except PWR_MGMT_1 = 0x40
-//   (SLEEP) and WHO_AM_I = 0x68. Writing PWR_MGMT_1 with bit 7
-//   (DEVICE_RESET) restores them (the bit reads back 0).
-// * While SLEEP is set the output registers hold their last values (all 0
-//   after power-on). Awake, they are refreshed at the sample rate:
-//   gyro output rate (8 kHz when DLPF_CFG is 0 or 7, else 1 kHz) divided by
-//   (1 + SMPLRT_DIV).
-// * GYRO_CONFIG.FS_SEL (bits 4:3): +-250/500/1000/2000 deg/s, 131/65.5/32.8/
-//   16.4 LSB per deg/s. ACCEL_CONFIG.AFS_SEL (bits 4:3): +-2/4/8/16 g,
-//   16384/8192/4096/2048 LSB per g. Outputs are rounded to nearest and
-//   saturate at the int16 range.
-// * Outputs are big-endian (high byte at the lower address). TEMP_OUT =
-//   (T - 36.53) * 340.
-// * Burst consistency: a read transaction sees the 14 output bytes
-//   (0x3B..0x48) as they were when it started (the real part's shadow
-//   registers), so a multi-byte read never mixes two samples.
-// * WHO_AM_I, INT_STATUS and the output registers are read-only (writes are
-//   ACKed and ignored). INT_STATUS.DATA_RDY (bit 0) is set by each new
-//   sample and cleared by reading INT_STATUS. Other registers store what is
-//   written (CONFIG also sets the physics' DLPF; CONFIG and SMPLRT_DIV
-//   restart the sample clock).
-// * Fault injection: set_responding(false) makes the device NACK its address
-//   (and any byte of a transaction in progress) until set_responding(true).
+// The register semantics are on each declaration below (the register map:
+// gyro/mpu6050_registers.h).
 #pragma once
 
 #include <array>
@@ -54,9 +27,11 @@
 
 namespace gyro {
 
-/// Gyro sensitivity for FS_SEL 0..3, LSB per deg/s (131, 65.5, 32.8, 16.4).
+/// Gyro sensitivity for FS_SEL 0..3 (+-250/500/1000/2000 deg/s), LSB per
+/// deg/s (131, 65.5, 32.8, 16.4).
 double gyro_lsb_per_dps(std::uint8_t fs_sel) noexcept;
-/// Accelerometer sensitivity for AFS_SEL 0..3, LSB per g.
+/// Accelerometer sensitivity for AFS_SEL 0..3 (+-2/4/8/16 g), LSB per g
+/// (16384, 8192, 4096, 2048).
 double accel_lsb_per_g(std::uint8_t afs_sel) noexcept;
 /// Rounds to nearest (ties away from zero) and saturates to int16.
 std::int16_t quantise_int16(double lsb) noexcept;
@@ -84,32 +59,49 @@ struct Mpu6050Counters {
   std::uint64_t burst_reads = 0;          ///< read transactions (snapshots taken)
 };
 
-/// The simulated device. Not thread-safe; copyable.
+/// The simulated device. Not thread-safe; copyable. Its outputs are
+/// big-endian (high byte at the lower address), rounded to nearest and
+/// saturated at the int16 range (quantise_int16); FS_SEL and AFS_SEL (bits
+/// 4:3 of GYRO_CONFIG and ACCEL_CONFIG) set their sensitivity;
+/// TEMP_OUT = (T - 36.53) * 340. WHO_AM_I, INT_STATUS and the output
+/// registers are read-only (writes are ACKed and ignored); the other
+/// registers store what is written (CONFIG also sets the physics' DLPF;
+/// CONFIG and SMPLRT_DIV restart the sample clock).
 class Mpu6050 {
  public:
   /// A device at power-on (t = 0, asleep) with physics `config` and `seed`;
-  /// `ad0_high` moves it to address 0x69.
+  /// `ad0_high` moves it to address 0x69. Power-on values: every register 0
+  /// except PWR_MGMT_1 = 0x40 (SLEEP) and WHO_AM_I = 0x68; writing
+  /// PWR_MGMT_1 with bit 7 (DEVICE_RESET) restores them (the bit reads
+  /// back 0).
   explicit Mpu6050(SensorConfig config = {}, std::uint64_t seed = 1, bool ad0_high = false);
 
   // --- time -------------------------------------------------------------------
   /// Advances simulated time to t_ns, latching every output sample due on the
-  /// way. An earlier time than now is ignored.
+  /// way (one every sample_period_ns() while awake; asleep, the outputs hold
+  /// their last values, all 0 after power-on). Each new sample sets
+  /// INT_STATUS.DATA_RDY (bit 0). An earlier time than now is ignored.
   void advance_to_ns(std::uint64_t t_ns) noexcept;
   /// advance_to_ns for seconds (negative: 0).
   void advance_to(double t_s) noexcept;
 
   // --- I2C transactions (the bus master's view) -------------------------------
   /// START (or repeated START) with a 7-bit address and the direction; true
-  /// when the device ACKs (our address and responding). A read start takes
-  /// the burst snapshot of the output registers.
+  /// when the device ACKs (our address and responding; other addresses
+  /// NACK). A read start takes the burst snapshot of the 14 output bytes
+  /// (0x3B..0x48) as they are now, like the real part's shadow registers,
+  /// so that a multi-byte read never mixes two samples.
   bool start(std::uint8_t address7, bool read) noexcept;
-  /// A byte written by the master in a write transaction; true = ACK. False
-  /// when no write transaction of ours is open or the device stopped
-  /// responding.
+  /// A byte written by the master in a write transaction; true = ACK. The
+  /// first byte sets the register pointer; each further byte writes the
+  /// register at the pointer, which then increments. False when no write
+  /// transaction of ours is open or the device stopped responding.
   bool write_byte(std::uint8_t value) noexcept;
-  /// The next byte of a read transaction; `master_ack` is the master's ACK
-  /// after it (false on the last byte). Returns 0xFF (the idle bus) when no
-  /// read transaction of ours is open or the device stopped responding.
+  /// The next byte of a read transaction: the register at the pointer, which
+  /// then increments (wrapping 0x7F -> 0x00); reading INT_STATUS clears
+  /// DATA_RDY. `master_ack` is the master's ACK after it (false on the last
+  /// byte). Returns 0xFF (the idle bus) when no read transaction of ours is
+  /// open or the device stopped responding.
   std::uint8_t read_byte(bool master_ack) noexcept;
   /// STOP: ends the transaction.
   void stop() noexcept;
@@ -126,13 +118,15 @@ class Mpu6050 {
   [[nodiscard]] const SensorModel& physics() const noexcept { return physics_; }
   /// Bus counters.
   [[nodiscard]] const Mpu6050Counters& counters() const noexcept { return counters_; }
-  /// Sample period in force, ns (gyro output rate / (1 + SMPLRT_DIV)).
+  /// Sample period in force, ns: the gyro output rate (8 kHz when DLPF_CFG
+  /// is 0 or 7, else 1 kHz) divided by (1 + SMPLRT_DIV).
   [[nodiscard]] std::uint64_t sample_period_ns() const noexcept;
   /// True while PWR_MGMT_1.SLEEP is set.
   [[nodiscard]] bool asleep() const noexcept;
 
   // --- fault injection ----------------------------------------------------------
-  /// false: the device stops answering (NACKs everything) until set true.
+  /// false: the device stops answering (NACKs its address and any byte of a
+  /// transaction in progress) until set true.
   void set_responding(bool responding) noexcept { responding_ = responding; }
   [[nodiscard]] bool responding() const noexcept { return responding_; }
 
