@@ -1,36 +1,8 @@
-// gyro/imu_log.h: the firmware's IMU stream (every channel of the MPU6050),
-// from frames to a file, beside the Z-only rate stream of gyro/rate_log.h.
-//
-// The device sends one wire::ImuFrame per slot of its IMU stream (the 'M'
-// command, docs/protocol.md): a u16 seq and the 14 output registers (accel
-// X/Y/Z, TEMP_OUT, gyro X/Y/Z) in LSB. ImuStreamAssembler turns the frames
-// into samples on the device's time base with RateStreamAssembler's rules
-// (seq unwrapped, a slot that never arrived is a lost sample, a frame behind
-// the expected seq is stale and dropped).
-//
-// ImuLogWriter writes the channels the caller chose (ImuChannels, always in
-// the order gx,gy,gz,ax,ay,az,temp) as CSV, one column per channel named with
-// its unit (docs/formats.md, "The IMU stream"):
-//
-//   # gyro-drift imu stream v1
-//   # interval_us: 1000
-//   # channels: gx,gy,gz,ax,ay,az,temp
-//   # sensitivity_lsb_per_dps: 131
-//   # sensitivity_lsb_per_g: 16384
-//   # temp_lsb_per_c: 340
-//   # temp_offset_c: 36.53
-//   # port: /dev/ttyUSB0            (any further key: value lines)
-//   # dlpf_cfg: 2                   (gyro-capture stream: the sensor's low-pass,
-//   # dlpf_bandwidth_hz: 98          read by gyro/stream_filter.h)
-//   seq,t_s,gx_dps,gy_dps,gz_dps,ax_g,ay_g,az_g,temp_c
-//   0,0.000000,4.534351,0.045802,1.122137,-0.007324,0.003906,1.000366,31.530000
-//   1,0.001000,nan,nan,nan,nan,nan,nan,nan      (a lost slot)
-//
-// Values are the raw registers scaled, no bias removed: deg/s = raw /
-// sensitivity_lsb_per_dps, g = raw / sensitivity_lsb_per_g, deg C = raw /
-// temp_lsb_per_c + temp_offset_c; written with 6 decimals, enough to give
-// the raw value back by rounding. Writes are buffered; the first I/O failure
-// is kept and returned by every later call.
+// gyro/imu_log.h: the firmware's IMU stream ('M': every channel of the
+// MPU6050 in one wire::ImuFrame a slot), from frames to a file, beside the
+// Z-only rate stream of gyro/rate_log.h: ImuStreamAssembler (frames ->
+// samples), ImuLogWriter (the chosen channels as CSV, one column per channel
+// named with its unit). The file format: docs/formats.md, "The IMU stream".
 //
 //   auto ch = gyro::ImuChannels::parse("gx,gy,gz,temp");
 //   gyro::ImuStreamAssembler a(1000);
@@ -127,7 +99,9 @@ struct ImuSample {
   [[nodiscard]] double value(ImuChannel c, const ImuScale& scale) const noexcept;
 };
 
-/// Frames -> samples, with RateStreamAssembler's rules. Not thread-safe.
+/// Frames -> samples on the device's time base, with RateStreamAssembler's
+/// rules (seq unwrapped, a slot that never arrived is a lost sample, a frame
+/// behind the expected seq is stale and dropped). Not thread-safe.
 class ImuStreamAssembler {
  public:
   /// A stream of `interval_us` (> 0) slots.
@@ -146,7 +120,7 @@ class ImuStreamAssembler {
   RateStreamAssembler slots_;  // the seq bookkeeping (its rate is ignored)
 };
 
-/// Writes an IMU stream file (see the file comment).
+/// Writes an IMU stream file (docs/formats.md, "The IMU stream"), buffered.
 class ImuLogWriter {
  public:
   /// Creates `path` (truncating it, or with CreateMode::exclusive failing
@@ -165,8 +139,9 @@ class ImuLogWriter {
   ImuLogWriter& operator=(ImuLogWriter&&) noexcept;
   ~ImuLogWriter();
 
-  /// Appends a row: seq, t_s (6 decimals), then each chosen channel (6
-  /// decimals; nan in every column for a lost slot). io_error on a failed
+  /// Appends a row: seq, t_s (6 decimals), then each chosen channel in its
+  /// unit, no bias removed (ImuSample::value; 6 decimals, enough to give the
+  /// raw value back by rounding; nan in every column for a lost slot). io_error on a failed
   /// write, after which every call fails the same way.
   Result<void> write(const ImuSample& sample);
   /// Pushes buffered rows to the operating system (and fsync when `durable`).
