@@ -1,4 +1,7 @@
-// Irregular timestamps onto a uniform grid (see gyro/resample.h).
+// Irregular timestamps onto a uniform grid (see gyro/resample.h): one pass
+// over the input, O(n), with no allocation per sample (the output is
+// reserved from the first and last timestamps and otherwise grows
+// geometrically).
 #include "gyro/resample.h"
 
 #include <fmt/format.h>

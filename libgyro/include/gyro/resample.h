@@ -1,40 +1,14 @@
 // gyro/resample.h: an irregularly timed recording (a logger reading in
 // bursts) put on a uniform time grid, so that the Allan deviation's
-// tau = m * tau0 holds with tau0 = the bin length S.
-//
-// Rate input: the samples are averaged into bins of S seconds on a grid
-// from the first timestamp (bin k holds the samples with t0 + k S <= t <
-// t0 + (k+1) S; a time within a billionth of a bin, or the rounding of the
-// timestamps, below an edge counts as on it: 0.3 / 0.1 is
-// 2.9999999999999996 in doubles). Each bin is the plain mean of the samples
-// inside it, and its count is kept. An empty bin is a gap: NaN, which splits
-// the series downstream; nothing is interpolated. A NaN rate (a lost slot)
-// does not count, so a bin of lost slots only is empty too.
-//
-// Angle input (a yaw log): the angle at the grid times t0 + k S by linear
-// interpolation between the two samples around each grid time. A gap for
-// angle input is a step between two adjacent samples longer than S, a NaN
-// angle, or a grid restart (below): a grid time inside one is NaN, since a
-// line across a pause would invent the rate there. A grid time equal to a
-// sample's time takes that sample. So bins longer than the longest regular
-// step leave only the pauses as gaps, as with rate input.
-//
-// Both: a non-finite timestamp (the separator between two pooled files) or
-// a timestamp going backwards (for angle input: not increasing) ends the
-// grid; the next finite timestamp starts a new one, and one NaN entry marks
-// the restart. A run of consecutive empty bins is one NaN entry (the Allan
-// deviation splits the same way at one NaN or many), so the output never
-// has more than about twice the input's entries, however long the pauses.
-// A rate grid ends with the bin of its last counted sample, an angle grid
-// with its last grid time at or before its last timestamp.
+// tau = m * tau0 holds with tau0 = the bin length S. Rate samples are
+// averaged into bins, an angle is interpolated at the grid times, and a gap
+// stays a gap (NaN), never filled. When binning is sound and how to read the
+// curve: docs/allan.md, "Resampling irregular timestamps".
 //
 //   auto r = gyro::resample_rate(t_s, rate_dps, 0.2);
 //   if (!r) return fail(r.error());
 //   print(r->stats.bins, r->stats.empty_bins, r->stats.mean_samples_per_bin);
 //   auto curve = gyro::allan_from_rate_in_place(r->value, 0.2);
-//
-// One pass over the input, O(n), no allocation per sample (the output grows
-// geometrically, reserved from the first and last timestamps).
 #pragma once
 
 #include <cstddef>
@@ -67,7 +41,13 @@ struct ResampleStats {
 
 /// A resampled series: entry i is one bin (value, count, t_s its grid time)
 /// or a NaN entry (a run of empty bins: count 0 and t_s the first empty
-/// bin's time; or a grid restart: count 0 and t_s NaN).
+/// bin's time; or a grid restart: count 0 and t_s NaN). A non-finite
+/// timestamp (the separator between two pooled files) or one going
+/// backwards (for angle input: not increasing) ends a grid; the next finite
+/// timestamp starts a new one. A run of empty bins is one NaN entry, since
+/// the Allan deviation splits the same way at one NaN or many, so the output
+/// never has more than about twice the input's entries, however long the
+/// pauses.
 struct ResampledSeries {
   std::vector<double> value;       ///< rate: bin mean (deg/s); angle: interpolated angle (deg); NaN = gap
   std::vector<std::size_t> count;  ///< samples with t in [t_s, t_s + S) (for a run: in its bins)
@@ -76,7 +56,14 @@ struct ResampledSeries {
 };
 
 /// Rate samples (deg/s) at the times `t_s` (seconds, in recording order)
-/// averaged into bins of `bin_s` seconds (see the file comment). Fails with
+/// averaged into bins of `bin_s` = S seconds on a grid from the first
+/// timestamp t0: bin k holds the samples with t0 + k S <= t < t0 + (k+1) S
+/// (a time within a billionth of a bin, or the rounding of the timestamps,
+/// below an edge counts as on it: 0.3 / 0.1 is 2.9999999999999996 in
+/// doubles). Each bin is the plain mean of its samples, and its count is
+/// kept. A NaN rate (a lost slot) does not count; a bin without a counted
+/// sample is a gap (NaN), nothing is interpolated. A grid ends with the bin
+/// of its last counted sample. Fails with
 /// invalid_argument when the sizes differ, `bin_s` is not finite and > 0, or
 /// a grid would need more than 2^52 bins (S far too small for the span). An
 /// input with no finite timestamp gives an empty series (grids = 0).
@@ -84,8 +71,12 @@ Result<ResampledSeries> resample_rate(std::span<const double> t_s, std::span<con
                                       double bin_s);
 
 /// Angle samples (deg) at the times `t_s` interpolated linearly at the grid
-/// times t0 + k S, k >= 0, up to the last timestamp of each grid (see the
-/// file comment for the gaps). Same failures as resample_rate.
+/// times t0 + k S, k >= 0, between the two samples around each, up to the
+/// last timestamp of each grid; a grid time equal to a sample's time takes
+/// that sample. A grid time inside a gap is NaN (a line across a pause would
+/// invent the rate there): a gap is a step between two adjacent samples
+/// longer than S, a NaN angle, or a grid restart. Same failures as
+/// resample_rate.
 Result<ResampledSeries> resample_angle(std::span<const double> t_s, std::span<const double> angle_deg,
                                        double bin_s);
 
