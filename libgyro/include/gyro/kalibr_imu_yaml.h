@@ -1,28 +1,8 @@
 // gyro/kalibr_imu_yaml.h: Kalibr's IMU configuration (imu.yaml) from the
 // IEEE 952 terms of every gyro and accelerometer axis (gyro/noise_terms.h,
-// gyro/accel_noise_terms.h).
-//
-// Kalibr reads four noise values per IMU, the same on every axis, in SI
-// units, and the rate and topic of its messages:
-//   accelerometer_noise_density  m/s^2/sqrt(Hz)   from N of the accel axes (g0 * N)
-//   accelerometer_random_walk    m/s^3/sqrt(Hz)   from K of the accel axes (g0 * K)
-//   gyroscope_noise_density      rad/s/sqrt(Hz)   from N of the gyro axes (pi/180 * N)
-//   gyroscope_random_walk        rad/s^2/sqrt(Hz) from K of the gyro axes (pi/180 * K)
-//   update_rate                  Hz               1 / the stream's interval
-//   rostopic                     the IMU topic of the bag (e.g. /imu0)
-// Per value, the axes are combined as asked: the worst axis (the largest
-// value, the default: Kalibr then trusts no axis more than it deserves) or
-// their mean.
-//
-// A term the fit did not resolve (0: below what the curve can see; usually
-// the random walk of a short record) is not written as 0, which would tell
-// Kalibr the bias never moves: the axis's value is then the upper bound
-// term_upper_bound() reads from its curve, and the file's comment says so.
-//
-// Nothing is inflated: the file holds what the record measured, and its
-// comment says that Kalibr users commonly multiply the noise densities (and
-// the random walks) by up to about 10 for the vibration and unmodelled
-// effects of a real calibration run (docs/allan.md, "Kalibr's imu.yaml").
+// gyro/accel_noise_terms.h): the four noise values in SI units, the update
+// rate and the topic. The keys, the axes rule and the upper bounds:
+// docs/allan.md, "Kalibr's imu.yaml".
 //
 //   gyro::KalibrInput in;
 //   in.gyro = {{"gx_dps", fit_gx, curve_gx.points}, ...};
@@ -53,7 +33,8 @@ struct KalibrAxis {
   std::vector<AllanPoint> curve;  ///< adev (and ci_high) in the same unit
 };
 
-/// How the axes become one value.
+/// How the axes become one value: the worst axis (the largest value, the
+/// default: Kalibr then trusts no axis more than it deserves) or their mean.
 enum class KalibrAxes : std::uint8_t { worst, mean };
 
 /// What kalibr_imu() takes.
@@ -75,7 +56,11 @@ struct KalibrValue {
   bool upper_bound = false;  ///< on at least one axis used
 };
 
-/// The values of an imu.yaml.
+/// The values of an imu.yaml: accelerometer_noise_density (m/s^2/sqrt(Hz),
+/// from the accel axes' N), accelerometer_random_walk (m/s^3/sqrt(Hz), their
+/// K), gyroscope_noise_density (rad/s/sqrt(Hz), the gyro axes' N),
+/// gyroscope_random_walk (rad/s^2/sqrt(Hz), their K), update_rate (Hz,
+/// 1 / the stream's interval) and rostopic (e.g. /imu0).
 struct KalibrImu {
   KalibrValue accelerometer_noise_density, accelerometer_random_walk;
   KalibrValue gyroscope_noise_density, gyroscope_random_walk;
@@ -99,13 +84,17 @@ double term_upper_bound(std::span<const AllanPoint> curve, NoiseTerm term) noexc
 Result<void> check_kalibr_rostopic(std::string_view topic);
 
 /// The four values, converted (deg -> rad, g -> m/s^2 with g0 =
-/// 9.80665). invalid_argument: no gyro or no accel axis, update_rate_hz not
-/// > 0, a bad rostopic, or a term neither resolved nor bounded (an empty
-/// curve).
+/// 9.80665), the axes combined as `input.axes` says. A term the fit did not
+/// resolve on an axis (usually the random walk of a short record) is not
+/// taken as 0, which would tell Kalibr the bias never moves: that axis's
+/// value is then its term_upper_bound(), and `how` says so.
+/// invalid_argument: no gyro or no accel axis, update_rate_hz not > 0, a bad
+/// rostopic, or a term neither resolved nor bounded (an empty curve).
 Result<KalibrImu> kalibr_imu(const KalibrInput& input);
 
 /// The file's text: Kalibr's keys, each with its unit, and the comment
 /// (source, the axes rule, the upper bounds, the inflation users apply).
+/// Nothing is inflated: the values are what the record measured.
 /// Numbers in %.10g, enough to read back the values.
 std::string kalibr_imu_yaml(const KalibrImu& imu);
 
