@@ -1,31 +1,9 @@
 // gyro/temperature_fit.h: a gyro axis's rate against the die temperature,
-// the coefficient k in deg/s per deg C of rate = a + k * T.
-//
-// Raw samples are far too noisy to fit one by one (0.07 deg/s of white noise
-// per sample against a bias that moves by hundredths of a deg/s per deg C),
-// so the record is first cut into bins of time: bin i holds the rows with
-// t0 + i * bin_s <= t_s < t0 + (i + 1) * bin_s (t0 the first row's time).
-// Each bin gives the mean rate and the mean temperature of its rows whose
-// rate and temperature are both finite (a lost slot's NaN row is skipped); a
-// bin with fewer such rows than half the fullest bin's (the record's cut
-// last bin, a stretch of lost slots) is dropped, so every point weighs about
-// the same. The line is then ordinary least squares over the bins:
-//
-//   k = S_Tr / S_TT,   se(k) = sqrt(SS_res / (n - 2) / S_TT * F),
-//   R^2 = 1 - SS_res / SS_tot          (n bins, S_* centred sums)
-//
-// A bias instability or a rate random walk correlates neighbouring bins,
-// and the independent bins' se (F = 1) is then too small: on the rig's
-// 30 s Gauss-Markov bias in 10 s bins, half the scatter of k. F widens it
-// by the residuals' and the temperatures' autocorrelations,
-// F = 1 + 2 sum_k r_e(k) r_T(k) (k = 1 up to the residuals' first lag of no
-// positive correlation, at most n / 4; F >= 1): the variance of a slope
-// over correlated points.
-//
-// A die that moved by less than min_range_c over the bins says nothing
-// about k (the noise of the bin means is then of the order of k * range): the
-// fit is marked unresolved and k, its se and R^2 are NaN rather than a
-// plausible wrong number.
+// the coefficient k in deg/s per deg C of rate = a + k * T, fitted by least
+// squares over bins of time (single samples are far too noisy), with a
+// standard error that allows for correlated bins. The binning, the line and
+// its standard error: docs/temperature.md, "`gyro-report temp`: the
+// coefficient".
 //
 //   gyro::TemperatureFitOptions opt;  // 10 s bins, at least 1 deg C covered
 //   auto f = gyro::fit_temperature_coefficient(rec.t_s, rec.temp_c, rec.rate_dps[0], opt);
@@ -49,12 +27,16 @@ struct TimeBin {
   std::size_t rows = 0;  ///< usable rows (temperature, and rate if given, finite)
 };
 
-/// The bins of time of a record (see the file comment). `t_s` and `temp_c`
+/// The bins of time of a record: bin i holds the rows with
+/// t0 + i * bin_s <= t_s < t0 + (i + 1) * bin_s (t0 the first row's time),
+/// and gives the means of its usable rows. `t_s` and `temp_c`
 /// have the same length and `rate_dps` that length too, or is empty (the
 /// temperature alone: a row is usable when its temperature is finite).
 /// `bin_s` > 0 and finite; t_s never decreasing (NaN times are skipped).
 /// Bins with no usable row or fewer than half the fullest bin's are left
-/// out; `dropped`, when not null, receives how many non-empty ones were.
+/// out (the record's cut last bin, a stretch of lost slots), so that every
+/// bin weighs about the same; `dropped`, when not null, receives how many
+/// non-empty ones were.
 /// invalid_argument on lengths that differ or a bad bin_s.
 Result<std::vector<TimeBin>> bin_by_time(std::span<const double> t_s, std::span<const double> temp_c,
                                          std::span<const double> rate_dps, double bin_s,
@@ -85,8 +67,11 @@ struct TemperatureFit {
   [[nodiscard]] double range_c() const noexcept { return temp_max_c - temp_min_c; }
 };
 
-/// Fits one axis (see the file comment). The spans as bin_by_time's, rate
-/// not empty. too_few_points when fewer than 3 bins remain (the message
+/// Fits one axis: k = S_Tr / S_TT over the bins, its standard error widened
+/// by F for correlated bins (docs/temperature.md, "The line"). A range
+/// below min_range_c says nothing about k: the fit is then not resolved,
+/// with NaN rather than a plausible wrong number. The spans as
+/// bin_by_time's, rate not empty. too_few_points when fewer than 3 bins remain (the message
 /// gives the bins and the bin length: record longer or bin shorter);
 /// invalid_argument as bin_by_time, or min_range_c negative or NaN.
 Result<TemperatureFit> fit_temperature_coefficient(std::span<const double> t_s,
