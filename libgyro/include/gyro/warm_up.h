@@ -1,32 +1,9 @@
 // gyro/warm_up.h: how long to wait after power-on before calibrating, from
-// the warm-up curve of the die temperature in a record started at power-on.
-//
-// The MPU6050's bias follows its die temperature, which moves most in the
-// first minutes after power-on (the die warms, or cools towards the air).
-// A calibration taken while it still moves is stale a minute later. The
-// rule: the record's temperature is cut into bins of time (gyro/
-// temperature_fit.h, bin_by_time, the temperature alone), a warm-up curve
-//
-//   T(t) = T_final + A * exp(-t / tau)        (t from the record's first row)
-//
-// is fitted to the bins' means by least squares (T_final and A linear for a
-// given tau; tau by a log-spaced scan from a quarter bin to 1000 records
-// long, refined by golden-section search), and the wait is the time after
-// which the curve stays within `tolerance_c` of T_final:
-//
-//   wait = tau * ln(|A| / tolerance_c)        (0 when |A| <= tolerance_c)
-//
-// Fitting the curve, not reading the last bin, lets a record that ends
-// before the die has quite settled still say where it settles; a wait past
-// the record's end is marked as extrapolated. A curve that is a straight line
-// within the record (tau at the top of the scan) shows no settling at all:
-// `settling_seen` is false and the wait is NaN (unknown: record longer).
-// First of all, though: a record whose every bin is within `tolerance_c` of
-// its last bin has settled from its start (`settled_from_start`) and the
-// wait is 0, whatever the curve (a flat record's fit is noise).
-//
-// With a tolerance on the bias instead (fit_warm_up_for_bias), the
-// temperature tolerance is that over the largest fitted |k| of the axes.
+// the warm-up curve of the die temperature in a record started at power-on:
+// T(t) = T_final + A * exp(-t / tau) fitted to bins of the temperature, and
+// the time after which it stays within a tolerance of T_final. The rule:
+// docs/temperature.md, "`gyro-report recommend --warmup`: the wait after
+// power-on".
 //
 //   auto w = gyro::fit_warm_up(rec.t_s, rec.temp_c, gyro::WarmUpOptions{});
 //   if (w) fmt::print("wait {:.0f} s after power-on\n", w->wait_s);
@@ -65,8 +42,15 @@ struct WarmUp {
 };
 
 /// Fits the warm-up of the record `t_s`, `temp_c` (same length; NaN rows
-/// skipped). too_few_points with fewer than 4 bins (the message gives the
-/// bins and bin length: record longer, or give shorter bins);
+/// skipped): T(t) = T_final + A * exp(-t / tau), t from the record's first
+/// row, by least squares over bin_by_time's bins of the temperature alone.
+/// The wait is tau * ln(|A| / tolerance_c), read off the curve rather than
+/// the last bin, so that a record that ends before the die has quite settled
+/// still says where it settles (within_record false past its end); 0 when
+/// every bin is within tolerance_c of the last one (a flat record's fit is
+/// noise); NaN when the record shows no bend (settling_seen false).
+/// too_few_points with fewer than 4 bins (the message gives the bins and bin
+/// length: record longer, or give shorter bins);
 /// invalid_argument for a bad bin length or tolerance, or lengths that differ.
 Result<WarmUp> fit_warm_up(std::span<const double> t_s, std::span<const double> temp_c,
                            const WarmUpOptions& options);
