@@ -1,25 +1,9 @@
 // gyro/recording_reader.h: still recordings written by other loggers
 // (Arduino serial loggers, phone apps, ROS topic dumps, flight-controller
 // logs): a time column and one or more rate columns of a CSV file, named by
-// the caller, in the units the caller states.
-//
-// The file: `#` comment lines anywhere (skipped), blank lines skipped (one
-// warning), then a header row naming the columns (required), then one row
-// per sample with as many fields as the header has names. The delimiter is
-// detected from the header row: the most frequent of ',' ';' and tab, else
-// runs of blanks (spaces and tabs, leading and trailing ones ignored). Names
-// and fields are trimmed of blanks; there is no quoting. It is read with the
-// project's CSV reader (the one LogReader and RateLogReader use: block
-// reads, never the whole file, the same exact number parser).
-//
-// The time column counts in s, ms, us or ns from any epoch: the first
-// timestamp is subtracted before anything is rounded, so a Unix time in ns
-// (~1.7e18, more digits than a double holds) gives steps exact to the ns,
-// and `1700000000.123456` s keeps its microseconds. t_s out is seconds since
-// the file's first timestamp. A timestamp earlier than the one before is an
-// error (the clock stepped backwards). Rate values are converted to deg/s
-// from deg/s, rad/s or LSB at a scale in LSB per deg/s (131 for an MPU6050
-// at +-250 deg/s); `nan` (any case) is a lost sample (NaN out).
+// the caller, in the units the caller states. The file's rules (comments,
+// the delimiter, timestamps from any epoch, units): docs/allan.md,
+// "Recordings of other loggers".
 //
 //   gyro::RecordingLayout layout;
 //   layout.time_column = "timestamp";
@@ -73,8 +57,14 @@ std::string rate_unit_name(const RateUnit& unit);
 /// our rate stream (gyro/rate_log.h).
 struct RecordingLayout {
   std::string time_column = "t_s";
+  /// The time column counts in this unit from any epoch: the first timestamp
+  /// is subtracted before anything is rounded, so a Unix time in ns (~1.7e18,
+  /// more digits than a double holds) gives steps exact to the ns, and
+  /// `1700000000.123456` s keeps its microseconds.
   TimeUnit time_unit = TimeUnit::s;
   std::vector<std::string> rate_columns{"rate_dps"};  ///< at least one, each once, not the time column
+  /// The rate columns' unit (converted to deg/s); `nan` (any case) in a rate
+  /// column is a lost sample (NaN out).
   RateUnit rate_unit{};
   /// Columns read as they are, not in rate_unit (an IMU stream's die
   /// temperature beside its rates): after the rate columns in each row of a
@@ -97,7 +87,10 @@ struct RecordingBatch {
   }
 };
 
-/// Streams the rows of one recording (see the file comment). Move-only.
+/// Streams the rows of one recording with the project's CSV reader (the one
+/// LogReader and RateLogReader use: block reads, never the whole file, the
+/// same exact number parser). `#` lines anywhere are comments, blank lines
+/// are skipped (one warning); a header row is required. Move-only.
 class RecordingReader {
  public:
   /// Opens `path` and reads up to its header row. Fails with
