@@ -144,7 +144,7 @@ Result<LinearFit> fit_from_moments(std::uint64_t n, double mean_t, double mean_y
   fit.slope = m_ty / m_tt;
   fit.intercept = mean_y - fit.slope * mean_t;
   if (m_yy <= 0.0) {
-    fit.r2 = 1.0;  // every y equal: the flat line leaves no residual (documented in fit.h)
+    fit.r2 = 1.0;  // every y equal: the flat line leaves no residual (LinearFit::r2's contract)
   } else {
     // R^2 = 1 - SS_res/SS_tot = m_ty^2 / (m_tt m_yy), written so nothing overflows.
     fit.r2 = std::clamp((m_ty / m_tt) * (m_ty / m_yy), 0.0, 1.0);

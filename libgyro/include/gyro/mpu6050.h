@@ -1,8 +1,8 @@
 // gyro/mpu6050.h: a simulated MPU6050 on an I2C bus, the register file the
 // firmware and the common Arduino libraries use, driven by the seeded physics
 // of gyro/sensor_model.h. Pure: no clock, no I/O, no simavr. The virtual rig
-// drives it from simavr's TWI IRQs, the firmware's host tests from a fake
-// bus, the report's Monte Carlo directly -- all through the same calls:
+// drives it from simavr's TWI IRQs and the firmware's host tests from a fake
+// bus, both through the same calls:
 //
 //   gyro::Mpu6050 mpu(gyro::SensorConfig{}, /*seed=*/1);
 //   mpu.advance_to(0.1);                        // simulated seconds
