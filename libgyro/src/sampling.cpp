@@ -8,6 +8,16 @@
 #include <utility>
 #include <vector>
 
+#include "parallel_for.h"
+
+// The tally's per-step call: GCC kept it out of line, and the call then
+// spilled the loop's state on every step.
+#if defined(__GNUC__)
+#define GYRO_SAMPLING_INLINE [[gnu::always_inline]] inline
+#else
+#define GYRO_SAMPLING_INLINE inline
+#endif
+
 namespace gyro {
 namespace {
 
@@ -29,7 +39,8 @@ class StepCounts {
  public:
   static constexpr std::size_t kMaxDistinct = 4096;
 
-  bool add(double v) {
+  /// Counts `v` `n` times; false when it is new and the table is full.
+  GYRO_SAMPLING_INLINE bool add(double v, std::size_t n = 1) {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &v, sizeof bits);
     // No test for a repeat of the last step: a clock's steps alternate among
@@ -40,17 +51,25 @@ class StepCounts {
       const std::uint32_t slot = slots_[i];
       if (slot == 0) {
         if (counts_.size() == kMaxDistinct) return false;
-        counts_.emplace_back(v, 1);
+        counts_.emplace_back(v, n);
         keys_.push_back(bits);
         slots_[i] = static_cast<std::uint32_t>(counts_.size());
         return true;
       }
       if (keys_[slot - 1] == bits) {
-        ++counts_[slot - 1].second;
+        counts_[slot - 1].second += n;
         return true;
       }
       i = (i + 1) & (kSlots - 1);
     }
+  }
+
+  /// Adds every count of `other`; false when the values do not fit.
+  bool merge(const StepCounts& other) {
+    for (const auto& [v, n] : other.counts_) {
+      if (!add(v, n)) return false;
+    }
+    return true;
   }
 
   /// The (value, count) pairs in increasing value; the counts sum to n.
@@ -86,13 +105,88 @@ double percentile(const std::vector<std::pair<double, std::size_t>>& counts, std
   return value_at(counts, static_cast<std::size_t>(std::floor(q * static_cast<double>(n - 1))));
 }
 
+/// The first pass over t_s[begin, end): the counts of SamplingStats it
+/// makes, and its increasing steps counted by value (`counted` false when
+/// they take too many values: the counts are then incomplete). A step
+/// belongs to the chunk of its later timestamp, so that chunks tally apart
+/// and add up.
+struct StepTally {
+  std::size_t timestamps = 0, non_finite = 0, steps = 0, non_increasing = 0;
+  StepCounts counts;
+  bool counted = true;
+
+  /// Adds a later chunk's tally; false when the steps no longer fit.
+  bool merge(const StepTally& later) {
+    timestamps += later.timestamps;
+    non_finite += later.non_finite;
+    steps += later.steps;
+    non_increasing += later.non_increasing;
+    counted = counted && later.counted && counts.merge(later.counts);
+    return counted;
+  }
+};
+
+StepTally tally_steps(std::span<const double> t_s, std::size_t begin, std::size_t end) {
+  StepTally out;
+  // Counters in locals: as members they were stored on every sample.
+  std::size_t timestamps = 0, non_finite = 0, steps = 0, non_increasing = 0;
+  bool have_prev = begin > 0 && std::isfinite(t_s[begin - 1]);
+  double prev = begin > 0 ? t_s[begin - 1] : 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double t = t_s[i];
+    if (!std::isfinite(t)) {
+      ++non_finite;
+      have_prev = false;
+      continue;
+    }
+    ++timestamps;
+    if (have_prev) {
+      ++steps;
+      if (t > prev) {
+        if (!out.counts.add(t - prev)) {
+          out.counted = false;
+          return out;
+        }
+      } else {
+        ++non_increasing;
+      }
+    }
+    prev = t;
+    have_prev = true;
+  }
+  out.timestamps = timestamps;
+  out.non_finite = non_finite;
+  out.steps = steps;
+  out.non_increasing = non_increasing;
+  return out;
+}
+
+/// Timestamps per chunk of the first pass, which the hardware threads share.
+constexpr std::size_t kTallyChunk = std::size_t{1} << 20;
+
+/// The first pass over all of t_s, in chunks on the hardware threads (the
+/// counts do not depend on how it is cut).
+StepTally tally_all_steps(std::span<const double> t_s) {
+  const std::size_t chunks = std::max<std::size_t>(1, (t_s.size() + kTallyChunk - 1) / kTallyChunk);
+  if (chunks == 1) return tally_steps(t_s, 0, t_s.size());
+  std::vector<StepTally> tallies(chunks);
+  detail::parallel_for(chunks, detail::thread_count(0, chunks), [&](std::size_t c) {
+    tallies[c] = tally_steps(t_s, c * kTallyChunk, std::min(t_s.size(), (c + 1) * kTallyChunk));
+  });
+  for (std::size_t c = 1; c < chunks; ++c) {
+    if (!tallies[0].merge(tallies[c])) break;
+  }
+  return std::move(tallies[0]);
+}
+
 }  // namespace
 
 SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
   SamplingStats s;
   s.gap_factor = gap_factor;
   // First pass: the increasing steps, for the median and the percentiles:
-  // counted while they take few distinct values, else every one kept.
+  // counted while they take few distinct values (tally_all_steps), else
+  // every one kept (this serial pass).
   auto first_pass = [&](auto&& take) {
     s.timestamps = s.non_finite = s.steps = s.non_increasing = 0;
     bool have_prev = false;
@@ -117,13 +211,17 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
     }
     return true;
   };
-  StepCounts counter;
-  const bool counted = first_pass([&](double dt) { return counter.add(dt); });
+  const StepTally tally = tally_all_steps(t_s);
+  const bool counted = tally.counted;
   std::vector<double> increasing;
   std::vector<std::pair<double, std::size_t>> counts;
   std::size_t n_increasing = 0;
   if (counted) {
-    counts = counter.sorted();
+    s.timestamps = tally.timestamps;
+    s.non_finite = tally.non_finite;
+    s.steps = tally.steps;
+    s.non_increasing = tally.non_increasing;
+    counts = tally.counts.sorted();
     for (const auto& vc : counts) n_increasing += vc.second;
   } else {
     first_pass([&](double dt) {
@@ -160,12 +258,16 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
   double prev = 0;
   double first = 0;
   std::size_t run = 0;
+  // In locals, not in `s`: see tally_steps.
+  const double low = s.window_low_s, high = s.window_high_s;
+  std::size_t outside = 0, segments = 0, longest = 0;
+  double longest_s = 0;
   auto close_run = [&] {
     if (run == 0) return;
-    ++s.segments;
-    if (run > s.longest_segment_samples) {
-      s.longest_segment_samples = run;
-      s.longest_segment_s = prev - first;
+    ++segments;
+    if (run > longest) {
+      longest = run;
+      longest_s = prev - first;
     }
     run = 0;
   };
@@ -178,10 +280,10 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
     if (have_prev) {
       const double dt = t - prev;
       // NaN bounds (no median, or G <= 1) leave every step outside.
-      if (dt >= s.window_low_s && dt <= s.window_high_s) {
+      if (dt >= low && dt <= high) {
         if (!counted) accepted.push_back(dt);
       } else {
-        ++s.outside_window;
+        ++outside;
         close_run();
       }
     }
@@ -191,6 +293,10 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
     have_prev = true;
   }
   close_run();
+  s.outside_window = outside;
+  s.segments = segments;
+  s.longest_segment_samples = longest;
+  s.longest_segment_s = longest_s;
   if (s.steps > 0) s.outside_share = static_cast<double>(s.outside_window) / static_cast<double>(s.steps);
   if (counted) {
     std::vector<std::pair<double, std::size_t>> inside;

@@ -219,4 +219,59 @@ TEST(Sampling, RankStatisticsAreThoseOfEveryStepSortedFewOrManyDistinctSteps) {
   }
 }
 
+TEST(Sampling, ALongSeriesCountsAsOneWhereverItIsCut) {
+  // Over 3 * 2^20 timestamps (the first pass shares chunks of 2^20 among
+  // threads): a NaN on each side of the first cut, a step back across the
+  // second, a repeated timestamp and a pause. Every count is the one a
+  // single walk over the series gives.
+  constexpr std::size_t kCut = std::size_t{1} << 20;
+  std::vector<double> t;
+  for (std::size_t k = 0; k < 3 * kCut + 1000; ++k)
+    t.push_back(std::round(static_cast<double>(k) * 5000.0) / 1e6);
+  t[kCut - 1] = kNaN;
+  t[kCut] = kNaN;
+  t[2 * kCut] = t[2 * kCut - 1] - 0.001;                              // back across the cut
+  t[2 * kCut + 10] = t[2 * kCut + 9];                                 // the clock stands still
+  for (std::size_t k = 3 * kCut - 5; k < t.size(); ++k) t[k] += 2.0;  // a pause just before the last cut
+  std::size_t timestamps = 0, non_finite = 0, steps = 0, non_increasing = 0, outside = 0, segments = 0,
+              longest = 0, run = 0;
+  const SamplingStats s = measure_sampling(t, 1.5);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i])) {
+      ++non_finite;
+      segments += run > 0;
+      longest = std::max(longest, run);
+      run = 0;
+      continue;
+    }
+    ++timestamps;
+    if (i > 0 && std::isfinite(t[i - 1])) {
+      ++steps;
+      const double dt = t[i] - t[i - 1];
+      non_increasing += !(dt > 0);
+      if (!(dt >= s.window_low_s && dt <= s.window_high_s)) {
+        ++outside;
+        segments += run > 0;
+        longest = std::max(longest, run);
+        run = 0;
+      }
+    }
+    ++run;
+  }
+  segments += run > 0;
+  longest = std::max(longest, run);
+  EXPECT_NEAR(s.median_step_s, 0.005, 1e-9);
+  EXPECT_EQ(s.timestamps, timestamps);
+  EXPECT_EQ(s.non_finite, non_finite);
+  EXPECT_EQ(s.non_finite, 2u);
+  EXPECT_EQ(s.steps, steps);
+  EXPECT_EQ(s.non_increasing, non_increasing);
+  EXPECT_EQ(s.non_increasing, 2u);
+  EXPECT_EQ(s.outside_window, outside);
+  EXPECT_EQ(s.outside_window, 5u);  // back, the step after it, standing, after it, the pause
+  EXPECT_EQ(s.segments, segments);
+  EXPECT_EQ(s.segments, 7u);
+  EXPECT_EQ(s.longest_segment_samples, longest);
+}
+
 }  // namespace
