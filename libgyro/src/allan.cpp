@@ -171,9 +171,13 @@ Result<AllanCurve> compute(const double* base, std::vector<Segment> segs, bool i
 /// (allantools' frequency2phase, less its leading 0.) The running sum is cut
 /// into four stretches summed side by side (four independent dependency
 /// chains), then each stretch gets the totals before it: the same plain
-/// double sums, about four times faster than one chain.
-void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, double tau0_s) {
-  for (const Segment& s : segs) {
+/// double sums, about four times faster than one chain. The segments are
+/// shared among `threads` threads (each is integrated on its own, so the
+/// result does not depend on their number).
+void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, double tau0_s,
+                        unsigned threads) {
+  parallel_for(segs.size(), thread_count(threads, segs.size()), [&](std::size_t i) {
+    const Segment& s = segs[i];
     double* p = v.data() + s.begin;
     const std::size_t n = s.size;
     const double mean = s.sum / static_cast<double>(n);
@@ -194,7 +198,7 @@ void integrate_in_place(std::span<double> v, const std::vector<Segment>& segs, d
       for (std::size_t k = start[c]; k < start[c + 1]; ++k) p[k] = (p[k] + offset) * tau0_s;
       offset += run[c];
     }
-  }
+  });
 }
 
 /// The rate series is integrated in pieces of this many samples, shared
@@ -346,10 +350,10 @@ Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double t
   AllanCurve curve;
   std::vector<Segment> segs(1);
   if (!integrate_finite_in_place(rate_dps, tau0_s, options.threads, segs[0])) {
-    // NaN or inf inside: split into segments and integrate each (serially).
+    // NaN or inf inside: split into segments and integrate each.
     // A rate segment of one sample still gives 2 phase points: too short.
     segs = split_finite(rate_dps, curve.non_finite);
-    integrate_in_place(rate_dps, segs, tau0_s);
+    integrate_in_place(rate_dps, segs, tau0_s, options.threads);
   }
   return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
 }

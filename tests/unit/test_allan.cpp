@@ -229,6 +229,10 @@ TEST(Allan, ThreadCountDoesNotChangeTheCurve) {
   };
   run([&](const AllanOptions& o) { return gyro::allan_from_rate(rate, 0.005, o); });
   run([&](const AllanOptions& o) { return gyro::allan_from_rate(with_nan, 0.005, o); });
+  run([&](const AllanOptions& o) {  // its segments integrated on the threads
+    auto copy = with_nan;
+    return gyro::allan_from_rate_in_place(copy, 0.005, o);
+  });
   run([&](const AllanOptions& o) { return gyro::allan_from_angle(angle, 0.005, o); });
 }
 
