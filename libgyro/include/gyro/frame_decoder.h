@@ -1,23 +1,10 @@
 // gyro/frame_decoder.h: bytes from the device -> frames, as a stream.
 //
-// FrameDecoder takes the bytes a serial port delivers, in chunks of any size
-// (one byte at a time or megabytes: the frames and the statistics are the
-// same for every chunking), and hands out the frames of gyro/wire.h that it
-// can vouch for. It keeps O(1) memory (kBufferSize bytes), never allocates,
-// and survives garbage, lost bytes and cut frames: it skips a byte at a time
-// until frames line up again, and counts what it did (FrameDecoderStats).
-//
-// What a taken frame guarantees: a CRC frame's CRC-16 matched; a paper frame
-// (no CRC) has its 3 bytes in the stream as sent, followed by a header byte, a
-// burst end, or (one documented case) a byte that is no header followed
-// within 2 bytes by a header byte. Where the bytes allow two readings, the
-// decoder drops rather than guesses. The rules that give this, and what no
-// decoder can know, are in docs/protocol.md, "Decoding the device's bytes".
-//
-// The caller's part: call end_of_burst() when the line has gone quiet (the
-// end of each reply window), so each reply is decided at once, on its own;
-// without it a paper frame is handed out only once kPaperLookahead more
-// frames have arrived. finish() at the end of a stream.
+// FrameDecoder takes the bytes a serial port delivers, in chunks of any size,
+// and hands out the frames of gyro/wire.h it can vouch for; it skips garbage,
+// lost bytes and cut frames, and counts what it did (FrameDecoderStats). The
+// rules, what a taken frame guarantees and what no decoder can know:
+// docs/protocol.md, "Decoding the device's bytes".
 //
 //   gyro::FrameDecoder dec;
 //   std::vector<gyro::DecodedFrame> frames;
@@ -102,8 +89,11 @@ struct FrameDecoderStats {
   }
 };
 
-/// The streaming decoder (rules in the comment at the top of this header).
-/// Cheap to copy; no allocation. Not thread-safe (one decoder per port).
+/// The streaming decoder (its rules: docs/protocol.md, "Decoding the
+/// device's bytes"; the rule numbers below are that list's). The frames and
+/// the statistics are the same for every chunking of the input. Fixed memory
+/// (kBufferSize bytes), cheap to copy; no allocation. Not thread-safe (one
+/// decoder per port).
 class FrameDecoder {
  public:
   /// Paper frames that must line up after a paper candidate before it can be
@@ -127,7 +117,10 @@ class FrameDecoder {
   void feed(std::span<const std::uint8_t> bytes, std::vector<DecodedFrame>& out);
 
   /// The line went quiet (a reply window ended): decides every buffered byte
-  /// as described in rule 4 and empties the buffer.
+  /// as described in rule 4 and empties the buffer. Call it at the end of
+  /// each reply window, so each reply is decided at once, on its own; without
+  /// it a paper frame is handed out only once kPaperLookahead more frames
+  /// have arrived.
   template <typename F>
   void end_of_burst(F&& on_frame) {
     burst_impl(make_sink(on_frame));
@@ -135,7 +128,8 @@ class FrameDecoder {
   /// The same, appending the frames to `out`.
   void end_of_burst(std::vector<DecodedFrame>& out);
 
-  /// End of the stream: the same as end_of_burst().
+  /// End of the stream (call it once the last bytes are fed): the same as
+  /// end_of_burst().
   template <typename F>
   void finish(F&& on_frame) {
     burst_impl(make_sink(on_frame));
