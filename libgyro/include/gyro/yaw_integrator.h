@@ -1,31 +1,10 @@
 // gyro/yaw_integrator.h: the firmware's yaw integrator, the paper's
-// equations (2)-(4) in fixed point, for both sides. Freestanding C++11 (only
-// <stdint.h> and gyro/wire.h), so the Arduino sketch compiles this very file
-// (exported into its src/gyro/, as gyro/wire.h) and libgyro's protocol
-// replay (gyro/protocol_replay.h) integrates a recorded rate stream with the
-// same arithmetic: a replayed run differs from a live one only by the
-// samples it saw.
-//   (2) Z_calib(n) = Z_raw(n) - Z_bias          (deg/s after / 131)
-//   (3) dt(n) = t_now(n) - t_prev(n)            (first pass: the time stored
-//                                                when the bias was done)
-//   (4) Yaw(n) = Yaw(n-1) + Z_calib(n) * dt(n), Yaw(0) = 0
-// With bias_sum = sum of the N bias samples, the integrator accumulates
-//   acc += (raw * N - bias_sum) * dt_us          (int64, units LSB * us / N)
-// which is N times the exact integral of (raw - bias) in LSB * us: no
-// floating-point rounding ever accumulates (the paper's future-work remark).
-// The yaw is converted only when a frame is sent:
-//   yaw_udeg = acc * 10 / (N * sensitivity_x10)   (rounded to nearest)
-//   yaw_deg  = the same as a float, for the paper's binary16 frame.
-// With FS_SEL = 0 the divisor is N * 131 (131 LSB per deg/s).
-//
-// Ranges: raw * N and bias_sum lie in (-2^31, 2^31), so their difference
-// needs int64; a step is at most kMaxStepUs = 2^30 us long (a longer gap is
-// clamped and flagged: the loop steps about every millisecond, so it only
-// happens when the device stalled), so one increment is below 2^62, and acc
-// is held within +-kAccLimit = 2^61 (saturated() then stays true until the
-// next reset() or zero()). The int32 micro-degree yaw saturates at +-2147
-// degrees (also saturated()). dt uses unsigned 32-bit subtraction, correct
-// across the 71.6-minute wrap of micros().
+// equations (2)-(4) in exact int64 fixed point, for both sides. Freestanding
+// C++11 (only <stdint.h> and gyro/wire.h), so the Arduino sketch compiles this
+// very file (exported into its src/gyro/, as gyro/wire.h) and libgyro's
+// protocol replay (gyro/protocol_replay.h) integrates a recorded rate stream
+// with the same arithmetic. The arithmetic and its ranges: docs/firmware.md,
+// "What the firmware computes".
 //
 //   gyro::YawIntegrator in;
 //   in.reset(bias_sum, N, t_done_us, 0);      // after the N-th bias sample
@@ -40,12 +19,17 @@
 
 namespace gyro {
 
-/// Fixed-point yaw integrator; see the file comment. Never fails.
+/// Fixed-point yaw integrator: acc += (raw * N - bias_sum) * dt_us in int64,
+/// N times the exact integral of (raw - bias) in LSB * us, so no rounding
+/// accumulates; the yaw is converted only when asked. Never fails.
 class YawIntegrator {
  public:
-  /// The longest step integrated as is (us); longer gaps are clamped to it.
+  /// The longest step integrated as is (us); longer gaps are clamped to it
+  /// and set saturated() (the loop steps about every millisecond, so only a
+  /// stalled device gets there).
   static constexpr uint32_t kMaxStepUs = static_cast<uint32_t>(1) << 30;
-  /// |acc| is held at or below this (LSB * us * N).
+  /// |acc| is held at or below this (LSB * us * N); reaching it sets
+  /// saturated().
   static constexpr int64_t kAccLimit = static_cast<int64_t>(1) << 61;
 
   /// An integrator at yaw 0 with bias 0 over N = 1, time 0, FS_SEL 0.
@@ -60,7 +44,8 @@ class YawIntegrator {
 
   /// Starts from Yaw(0) = 0 with a bias of `bias_sum` / `samples` LSB
   /// (samples 1..65535; 0 is treated as 1), the time `t0_us` (micros()) as
-  /// t_prev, and the sensitivity of `fs_sel` (0..3, gyro/wire.h).
+  /// t_prev, and the sensitivity of `fs_sel` (0..3, gyro/wire.h). Clears
+  /// saturated().
   void reset(int32_t bias_sum, uint16_t samples, uint32_t t0_us, uint8_t fs_sel) {
     acc_ = 0;
     bias_sum_ = bias_sum;
@@ -103,8 +88,9 @@ class YawIntegrator {
   /// The accumulator: N * integral of (raw - bias) dt, in LSB * us.
   int64_t accumulator() const { return acc_; }
 
-  /// Yaw in micro-degrees, rounded to nearest (ties away from zero),
-  /// saturated to +-INT32_MAX.
+  /// Yaw in micro-degrees, acc * 10 / (N * sensitivity_x10) (acc / (131 N)
+  /// at FS_SEL 0), rounded to nearest (ties away from zero), saturated to
+  /// +-INT32_MAX (+-2147 deg).
   int32_t yaw_udeg() const {
     const bool negative = acc_ < 0;
     const uint64_t mag = static_cast<uint64_t>(negative ? -acc_ : acc_);
@@ -125,8 +111,8 @@ class YawIntegrator {
     return static_cast<float>(acc_) / denom;
   }
 
-  /// True when acc hit kAccLimit, a step was clamped, or |yaw| exceeds the
-  /// int32 micro-degree range.
+  /// True when acc hit kAccLimit or a step was clamped (both until the next
+  /// reset() or zero()), or while |yaw| exceeds the int32 micro-degree range.
   bool saturated() const {
     if (clamped_) return true;
     const uint64_t mag = static_cast<uint64_t>(acc_ < 0 ? -acc_ : acc_);
