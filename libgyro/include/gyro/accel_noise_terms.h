@@ -2,29 +2,10 @@
 // bias of an accelerometer axis and the units people quote them in.
 //
 // The fit is the gyro's (gyro/noise_terms.h, fit_noise_terms) run on an
-// accelerometer column in g instead of deg/s: the Allan deviation is then
-// in g and each NoiseTerms member holds the accelerometer's term in g units
-// (the member names keep the gyro's words; the units below are what they
-// hold):
-//
-//   quantization_deg            Q, velocity quantisation   g s
-//   angle_random_walk_dps_rthz  N, velocity random walk    g/sqrt(Hz) (= g sqrt(s))
-//   bias_instability_dps        B, bias instability        g
-//   rate_random_walk_dps_rts    K, acceleration random walk g/sqrt(s) (= g/s/sqrt(Hz))
-//   rate_ramp_dps2              R, acceleration ramp        g/s
-//   gauss_markov.sd_dps         Gauss-Markov bias sd        g (its tau_s in s)
-//
-// accel_user_units() converts with standard gravity g0 = 9.80665 m/s^2
-// (exact, CGPM 1901) and 1 ug = 1e-6 g:
-//   velocity random walk  m/s/sqrt(h)    = N * g0 * 60
-//                         ug/sqrt(Hz)    = N * 1e6
-//   bias instability      ug             = B * 1e6;   m/s^2 = B * g0
-//   Gauss-Markov bias sd  ug             = sd * 1e6
-//   acceleration random walk m/s^3/sqrt(Hz) = K * g0  (the same unit as
-//                         m/s^2/sqrt(s), i.e. m/s^2.5: the random walk of
-//                         the bias, as Kalibr's accelerometer_random_walk)
-//   Kalibr                accelerometer_noise_density m/s^2/sqrt(Hz) = N * g0
-//                         accelerometer_random_walk   m/s^3/sqrt(Hz) = K * g0
+// accelerometer column in g: each NoiseTerms member then holds the
+// accelerometer's term in g units (the member names keep the gyro's words;
+// accel_user_units() says which is which). The terms and their units:
+// docs/allan.md, "The accelerometer".
 //
 //   auto fit = gyro::fit_noise_terms(curve_of_ax_g.points);
 //   for (const gyro::TermValue& v : gyro::describe_accel(fit->terms))
@@ -38,11 +19,12 @@
 
 namespace gyro {
 
-/// Standard gravity, m/s^2 (exact by definition): the g of the IMU stream.
+/// Standard gravity g0, m/s^2 (exact by definition, CGPM 1901): the g of the
+/// IMU stream.
 inline constexpr double kStandardGravity = 9.80665;
 
-/// An accelerometer axis's terms in the units users quote (see the file
-/// comment for each factor).
+/// An accelerometer axis's terms in the units users quote (each member's
+/// factor beside it; g0 = kStandardGravity, 1 ug = 1e-6 g).
 struct AccelTermsUserUnits {
   double velocity_random_walk_m_per_s_per_sqrt_h = 0;  ///< N * g0 * 60
   double velocity_random_walk_ug_per_sqrt_hz = 0;      ///< N * 1e6
@@ -55,7 +37,14 @@ struct AccelTermsUserUnits {
 };
 
 /// Converts terms fitted to a column in g (exact factors; any value, no
-/// check: a term not resolved is 0 and stays 0).
+/// check: a term not resolved is 0 and stays 0). The members of `terms_g`
+/// hold, in g units:
+///   quantization_deg            Q, velocity quantisation    g s
+///   angle_random_walk_dps_rthz  N, velocity random walk     g/sqrt(Hz) (= g sqrt(s))
+///   bias_instability_dps        B, bias instability         g
+///   rate_random_walk_dps_rts    K, acceleration random walk g/sqrt(s) (= g/s/sqrt(Hz))
+///   rate_ramp_dps2              R, acceleration ramp        g/s
+///   gauss_markov.sd_dps         Gauss-Markov bias sd        g (its tau_s in s)
 AccelTermsUserUnits accel_user_units(const NoiseTerms& terms_g) noexcept;
 
 /// One labelled value and the fitted term it comes from (to tell whether
@@ -74,7 +63,8 @@ struct TermValue {
 std::vector<TermValue> describe_accel(const NoiseTerms& terms_g);
 
 /// The unit each fitted term of an accelerometer axis is in (index by
-/// NoiseTerm): "g s", "g/sqrt(Hz)", "g", "g/sqrt(s)", "g/s".
+/// NoiseTerm): "g s", "g/sqrt(Hz)", "g", "g/sqrt(s)", "g/s", and "g" for the
+/// Gauss-Markov sd.
 std::string_view accel_term_unit(NoiseTerm term) noexcept;
 
 }  // namespace gyro
