@@ -1,27 +1,9 @@
 // gyro/protocol_replay.h: the paper's campaign replayed on one still
-// recording of the raw rate (gyro-report replay-protocol, docs/report.md).
-//
-// A recording is a regular series of raw Z samples (int16 LSB, one slot
-// every step_us), some slots missing (a lost frame, a NaN row, a gap in the
-// timestamps). A virtual run over a window of the series does what the
-// firmware and gyro-capture do live:
-//   - calibration: N samples calibration_interval_us apart (every M-th slot,
-//     M = calibration_interval_us / step_us, a whole number), their exact
-//     int32 sum the bias (fw_bias.cpp's equation (1));
-//   - integration: from the N-th sample on, every slot is one step of the
-//     firmware's integrator (gyro/yaw_integrator.h, the same file the
-//     firmware compiles): acc += (raw * N - bias_sum) * dt_us;
-//   - readings k = 0..K-1 at k * reading_interval_us after the calibration's
-//     end, each the yaw of every step at or before that time, converted as
-//     the frame does (extended: micro-degrees; paper: binary32 -> binary16);
-//   - the run's fit: |yaw| against t_s = k * reading_interval (the live log's
-//     t_s, from the run's first reading), least squares (gyro/fit.h).
-// Windows tile each series from its first slot, one after the other
-// (overlap none: independent runs) or half a window apart (overlap half);
-// a window holding a missing slot is skipped and counted, never bridged.
-// Windows never span two series. The runs of one N, in series then time
-// order, are numbered 1, 2, ... as rounds; groups of `rounds` consecutive
-// runs give the paper's "maximum over the rounds", one value a group.
+// recording of the raw rate (gyro-report replay-protocol). Each window of the
+// recording is one virtual run, calibrated, integrated with the firmware's
+// own integrator, read and fitted as the firmware and gyro-capture do live.
+// What a run does, how the windows tile the recording and the maximum over
+// the rounds: docs/replay-protocol.md.
 //
 //   gyro::RateSeriesBuilder b("still.csv", 1000, 131.0);
 //   for (row : rows) if (auto r = b.add(row.t_s, row.rate_dps); !r) return fail(r.error());
@@ -42,7 +24,8 @@
 
 namespace gyro {
 
-/// A regular series of raw rate samples (see the file comment).
+/// A regular series of raw Z samples (int16 LSB, one slot every step_us),
+/// some slots missing (a lost frame, a NaN row, a gap in the timestamps).
 struct RateSeries {
   std::string source;                 ///< the file it came from, for run sources and messages
   std::uint32_t step_us = 0;          ///< spacing of the slots, us (> 0)
@@ -148,7 +131,17 @@ struct ReplayResult {
 /// kMaxIntervalUs), ascending; empty for step 0 or a step above 60000 us.
 std::vector<std::uint32_t> possible_calibration_intervals_us(std::uint32_t step_us);
 
-/// Replays `protocol` on every series (see the file comment). Fails with
+/// Replays `protocol` on every series, each window a run as the firmware and
+/// gyro-capture do it live: calibration on every M-th slot (M =
+/// calibration_interval_us / step_us), every slot from the N-th sample on one
+/// step of gyro/yaw_integrator.h, readings k = 0..K-1 at k *
+/// reading_interval_us after the calibration's end, |yaw - target_deg|
+/// fitted against t_s = k * reading_interval (gyro/fit.h). Windows tile each
+/// series from its first slot (`protocol.overlap`) and never span two series;
+/// a window holding a missing slot is skipped and counted, never bridged.
+/// The runs of one N, in series then time order, are rounds 1, 2, ...;
+/// groups of `rounds` consecutive runs give the maximum over the rounds
+/// (docs/replay-protocol.md). Fails with
 /// invalid_argument: no series, series of different steps, a protocol out
 /// of its domain (N outside 1..65535 or repeated, readings < 2, rounds < 1,
 /// fs_sel > 3, a zero interval), or a calibration interval that is not a
