@@ -1,28 +1,13 @@
 // gyro/filter_bend.h: where a sensor's low-pass filter bends the Allan
 // curve of its white rate noise, and whether a noise fit read a bent curve.
 //
-// A MEMS gyro's DLPF (the MPU6050's, gyro/sensor_model.h: a first-order
-// low-pass whose equivalent noise bandwidth is B Hz, time constant
-// T = 1 / (4 B)) filters the white rate noise. The Allan variance of
-// first-order-filtered white noise of density N (docs/allan.md, "The
-// sensor's filter") is
+// Below a few times the filter's time constant the curve of white noise is
+// flat, a shape no IEEE 952 term has: a fit that starts at
+// filter_bend_tau_s() reads N and B right, and check_short_tau_end() tells,
+// without the filter's bandwidth, a fit that did not. The closed forms:
+// docs/allan.md, "The sensor's filter".
 //
-//   sigma^2(tau) = N^2 / tau * [1 - (T / (2 tau)) (3 - 4 e^(-tau/T) + e^(-2 tau/T))]
-//
-// flat for tau << T and N / sqrt(tau) only for tau >> T: the IEEE 952 model
-// has no such shape, and a fit over the bent taus takes the flat part for a
-// bias-instability floor. filter_bend_tau_s() is the tau above which the
-// filtered curve is within a tolerance (2 %) of N / sqrt(tau); a fit that
-// starts there reads N and B right. Point-sampling the filter's output
-// every tau0 (a stream reading a register) aliases its noise above the
-// Nyquist rate: the white level of the samples is N times
-// point_sampled_white_factor(B, tau0), 1 for tau0 << T.
-//
-// Without the filter's bandwidth, check_short_tau_end() tells a fit whose
-// short-tau end the curve does not follow (a filtered curve, flatter than
-// the fitted terms say) or whose reduced chi^2 is far above 1.
-//
-//   const double tau_min = gyro::filter_bend_tau_s(gyro::dlpf_bandwidth_hz(2));  // 0.0966 s
+//   const double tau_min = gyro::filter_bend_tau_s(98.0);  // DLPF_CFG 2: 0.0966 s
 //   opt.tau_min_s = std::max(opt.tau_min_s, tau_min);
 //   auto fit = gyro::fit_noise_terms(curve->points, opt);
 //   gyro::FitCheck check = gyro::check_short_tau_end(curve->points, *fit, opt);
@@ -47,17 +32,20 @@ inline constexpr double kFilterBendTolerance = 0.02;
 double first_order_time_constant_s(double bandwidth_hz) noexcept;
 
 /// The ADEV of first-order-filtered white noise over the unfiltered one,
-/// N / sqrt(tau), at tau_s > 0 (the closed form of the file comment; in
-/// (0, 1), rising to 1). NaN for tau_s or bandwidth_hz not > 0 and finite.
+/// N / sqrt(tau), at tau_s > 0: sqrt(1 - (T / (2 tau)) (3 - 4 e^(-tau/T) +
+/// e^(-2 tau/T))), T = first_order_time_constant_s(bandwidth_hz); in (0, 1),
+/// rising to 1. NaN for tau_s or bandwidth_hz not > 0 and finite.
 double filtered_white_adev_ratio(double tau_s, double bandwidth_hz) noexcept;
 
 /// The tau (s) above which the filtered ADEV is within `tolerance` (in
-/// (0, 1)) of N / sqrt(tau): about 9.47 / B at 2 % (0.0966 s at 98 Hz). NaN
-/// for a bandwidth or tolerance out of range.
+/// (0, 1)) of N / sqrt(tau): about 9.47 / B at 2 % (0.0966 s at 98 Hz), where
+/// a fit of the IEEE 952 terms may start. NaN for a bandwidth or tolerance
+/// out of range.
 double filter_bend_tau_s(double bandwidth_hz, double tolerance = kFilterBendTolerance) noexcept;
 
 /// The white level of the filter's output read every tau0_s (> 0) seconds
-/// over the filter's own N: sqrt(x coth x), x = tau0 / (2 T) = 2 B tau0 (1
+/// (point-sampled, so its noise above the Nyquist rate aliases) over the
+/// filter's own N: sqrt(x coth x), x = tau0 / (2 T) = 2 B tau0 (1
 /// for tau0 << T; 1.14 for 98 Hz read every 5 ms). NaN for bad arguments.
 double point_sampled_white_factor(double bandwidth_hz, double tau0_s) noexcept;
 
