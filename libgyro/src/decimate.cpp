@@ -18,6 +18,9 @@ void MinMaxDecimator::add(double x, double y) {
     return;
   }
   const Kept k{count_++, {x, y}};
+  // A full last bucket opens a new one; at the limit the buckets merge in
+  // pairs first (compact), so the width doubles only when the count would
+  // pass max_buckets_, and each add() is O(1) amortised.
   if (buckets_.empty() || buckets_.back().size == width_) {
     if (buckets_.size() == max_buckets_) compact();
     buckets_.push_back(Bucket{k, k, k, k, 1});
@@ -32,7 +35,10 @@ void MinMaxDecimator::add(double x, double y) {
 
 void MinMaxDecimator::compact() {
   // Called only when every bucket is full and their count (even) is at the
-  // limit: pairs merge into full buckets of twice the width.
+  // limit: pairs merge into full buckets of twice the width. The merge is
+  // exact (the first of the pair's first, the last of its last, the min of
+  // the two minima, the max of the two maxima), so after n points the
+  // buckets are those of M4 at width_ whatever the order of the doublings.
   std::size_t out = 0;
   for (std::size_t i = 0; i + 1 < buckets_.size(); i += 2) {
     const Bucket& a = buckets_[i];

@@ -3,25 +3,8 @@
 // A run log has thousands to millions of readings; a figure a few hundred
 // pixels wide. MinMaxDecimator takes the points one at a time (it never holds
 // the stream) and keeps at most `max_points` of them, chosen so that a line
-// through what it keeps looks like a line through everything (the M4 rule of
-// Jugel et al., "M4: A Visualization-Oriented Time Series Data Aggregation",
-// VLDB 2014): the stream is cut into consecutive buckets of `width` points,
-// and of each bucket it keeps the first, the last, the smallest-y and the
-// largest-y point (ties: the earliest). A single-reading spike is therefore
-// never lost, and the global first, last, minimum and maximum are always kept.
-//
-// The length of the stream is not known in advance. The width starts at 1
-// (every point kept) and doubles whenever the bucket count would pass
-// max_points / 4: adjacent bucket pairs merge, which is exact (the first of
-// the pair's first, the last of the pair's last, the min of the two minima,
-// the max of the two maxima). So after n points the result is exactly the M4
-// reduction of the stream with buckets of width() points, whatever the order
-// of the doublings; memory is O(max_points), each add() O(1) amortised.
-//
-// Buckets count points (not x units): for readings at a steady interval, as
-// a run log's are, that is the same as cutting the time axis evenly.
-//
-// Non-finite points (NaN, inf) are skipped and counted, never kept.
+// through what it keeps looks like a line through everything (the M4 rule;
+// why and how: docs/design.md, "How the plot traces are thinned").
 //
 //   gyro::MinMaxDecimator d(2000);
 //   for (const gyro::LogRow& r : batch) d.add(r.t_s, r.yaw_deg);
@@ -40,7 +23,8 @@ struct XYPoint {
   double y;  ///< ordinate (e.g. degrees)
 };
 
-/// Streaming min/max (M4) decimation. Never fails.
+/// Streaming min/max (M4) decimation: O(max_points) memory whatever the
+/// stream's length, each add() O(1) amortised. Never fails.
 class MinMaxDecimator {
  public:
   /// Keeps at most `max_points` points (values below 8 are taken as 8; the
@@ -51,16 +35,21 @@ class MinMaxDecimator {
   /// (counted by skipped()).
   void add(double x, double y);
 
-  /// The kept points in stream order, each bucket's first/min/max/last
-  /// (a point kept for several roles appears once). At most max_points();
-  /// every point when count() <= max_points() / 4.
+  /// The kept points in stream order: the stream cut into consecutive
+  /// buckets of width() finite points, each bucket's first, last,
+  /// smallest-y and largest-y point (ties: the earliest; a point kept for
+  /// several roles appears once). So a single-reading spike is never lost,
+  /// and the first, last, minimum and maximum of the stream are always kept.
+  /// At most max_points(); every point when count() <= max_points() / 4.
   [[nodiscard]] std::vector<XYPoint> points() const;
 
   /// Finite points added so far.
   [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
   /// Non-finite points skipped so far.
   [[nodiscard]] std::uint64_t skipped() const noexcept { return skipped_; }
-  /// Points per bucket now (a power of two; the last bucket may hold fewer).
+  /// Points per bucket now (a power of two: 1 at first, doubled whenever the
+  /// bucket count would pass max_points() / 4; the last bucket may hold
+  /// fewer). Buckets count points, not x units.
   [[nodiscard]] std::uint64_t width() const noexcept { return width_; }
   /// The most points points() returns.
   [[nodiscard]] std::size_t max_points() const noexcept { return max_buckets_ * 4; }
