@@ -1,19 +1,9 @@
 // gyro/campaign.h: runs grouped into conditions, aggregated as the paper's
 // Tables 3-7, and the reduction between the smallest and the largest N.
 //
-// A campaign is a set of runs. Each run has the N its bias estimate used
-// (`samples`), its round number and its fitted drift line (intercept, slope,
-// R^2). build_campaign():
-//   1. checks every run (samples >= 1, round >= 1, finite coefficients) and
-//      that no two runs share (samples, round) -- Errc::duplicate_run, the
-//      message naming both sources;
-//   2. groups the runs into conditions by samples, sorted by samples, and
-//      sorts each condition's runs by round (never by file name);
-//   3. per condition: the average and the standard error (sample sd / sqrt n)
-//      of intercept, slope and R^2 -- the standard error is absent with one
-//      run -- and the maximum slope;
-//   4. the reduction in percent of the average slope and of the maximum slope
-//      from the smallest N to the largest N, absent with one condition.
+// A campaign is a set of runs, each with the N its bias estimate used
+// (`samples`), its round number and its fitted drift line; build_campaign()
+// checks them, groups them by N and aggregates each condition.
 //
 //   std::vector<gyro::RunFit> runs = ...;           // from logs or a rounds CSV
 //   auto c = gyro::build_campaign(std::move(runs));
@@ -76,7 +66,10 @@ struct Campaign {
   std::optional<Reduction> reduction;  ///< absent with a single condition
 };
 
-/// Groups and aggregates `runs`. Fails with too_few_points (no runs),
+/// Checks every run, groups the runs into conditions by samples (sorted by
+/// samples), sorts each condition's runs by round (never by file name), and
+/// aggregates each condition (Condition) and the reduction from the smallest
+/// to the largest N (Reduction). Fails with too_few_points (no runs),
 /// invalid_argument (samples or round < 1, a non-finite coefficient, or a
 /// reduction from an average or maximum slope of 0; the message names the
 /// run's source), duplicate_run (two runs with the same samples and round;
