@@ -37,6 +37,8 @@ double binary16_to_double(std::uint16_t h) noexcept {
   return std::bit_cast<double>(bits);
 }
 
+// Rounds straight from the double's 53-bit significand, never through
+// float, which would round twice.
 std::uint16_t binary16_from_double(double x) noexcept {
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
   const auto sign = static_cast<std::uint16_t>((bits >> 48) & 0x8000u);

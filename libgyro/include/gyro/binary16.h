@@ -2,24 +2,11 @@
 //
 // The paper's device sends its yaw as a binary16 (1 sign bit, 5 exponent bits
 // with bias 15, 10 fraction bits): the host turns those 16 bits into a double
-// and, for tests and the virtual rig, a double into 16 bits.
+// and, for tests and the virtual rig, a double into 16 bits. The firmware's
+// float versions (freestanding, on binary32 bit patterns) are in gyro/wire.h.
 //
-//   * binary16_to_double is exact for all 65536 patterns: +-0, the
-//     subnormals (multiples of 2^-24), the normals up to 65504, +-inf, and NaN
-//     (a quiet NaN of the same sign; the payload is kept in the top fraction
-//     bits of the double).
-//   * binary16_from_double rounds to nearest, ties to even, straight from the
-//     double's 53-bit significand (never through float, which would round
-//     twice), and does what IEEE 754 does at the ends: |x| >= 65520 (half-way
-//     between 65504 and the next step, 65536) gives +-inf, |x| <= 2^-25 gives
-//     +-0 (2^-25 itself is a tie and goes to the even 0), anything in between
-//     is the nearest subnormal or normal. The sign of zero is kept. Every NaN
-//     gives the quiet NaN 0x7E00 with the sign kept (as wire.h's float version).
-//
-// Neither function can fail. The firmware's float versions (on binary32 bit
-// patterns, freestanding) are in gyro/wire.h; for every float f,
-// wire::binary16_from_float(f) == binary16_from_double(double(f)), because
-// float -> double is exact (the tests check it).
+//   double yaw = gyro::binary16_to_double(0x3400);      // 0.25
+//   std::uint16_t h = gyro::binary16_from_double(-1.5);  // 0xBE00
 #pragma once
 
 #include <cstdint>
@@ -27,12 +14,19 @@
 namespace gyro {
 
 /// The binary16 bit pattern `h` as a double, exactly (every pattern is a
-/// double). NaN patterns give a quiet NaN of the same sign. Never fails.
+/// double: +-0, the subnormals (multiples of 2^-24), the normals up to
+/// 65504, +-inf). NaN patterns give a quiet NaN of the same sign, the
+/// payload kept in the top fraction bits. Never fails.
 double binary16_to_double(std::uint16_t h) noexcept;
 
-/// The binary16 pattern nearest to `x` (ties to even). |x| >= 65520 gives
-/// +-inf (0x7C00 / 0xFC00), tiny values +-0 or a subnormal, NaN the quiet
-/// NaN 0x7E00 with the sign of `x` (payload dropped). Never fails.
+/// The binary16 pattern nearest to `x` (ties to even), as IEEE 754 does at
+/// the ends: |x| >= 65520 (half-way between 65504 and the next step, 65536)
+/// gives +-inf (0x7C00 / 0xFC00), |x| <= 2^-25 gives +-0 (2^-25 itself is a
+/// tie and goes to the even 0), anything in between the nearest subnormal or
+/// normal; the sign of zero is kept. NaN gives the quiet NaN 0x7E00 with the
+/// sign of `x` (payload dropped), as wire.h's float version. For every float
+/// f, wire::binary16_from_float(f) == binary16_from_double(double(f)) (float
+/// -> double is exact). Never fails.
 std::uint16_t binary16_from_double(double x) noexcept;
 
 /// Largest finite binary16 value (pattern 0x7BFF).
