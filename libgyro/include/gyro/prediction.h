@@ -1,20 +1,11 @@
 // gyro/prediction.h: what drift slope the paper's protocol should measure,
 // given the gyro's noise, and which N (and sample interval) to choose.
 //
-// The protocol (DriftProtocol, defaults = the paper's Table 2): the bias is
-// the mean of `samples` readings `sample_interval_s` apart (a wait of
-// T = samples * sample_interval_s); then the bias-corrected rate is
-// integrated and `readings` yaw values are taken `reading_interval_s` apart
-// (t_i = i * reading_interval_s, i = 1..readings); the measured drift slope
-// is the least-squares slope of |yaw| against t.
-//
-// Two answers: the closed form (predict_slope_closed_form: the yaw is
-// Gaussian under white noise, random walks, a rate ramp, quantisation and a
-// Gauss-Markov bias; bias instability only approximately) and the Monte
-// Carlo (predict_slope_monte_carlo: gyro::SensorModel run through the
-// protocol as the firmware does it, for the maximum over rounds). How each
-// is computed, and which parts are exact: docs/design.md, "How the
-// prediction computes it".
+// Two answers: the closed form (predict_slope_closed_form; bias instability
+// only approximately) and the Monte Carlo (predict_slope_monte_carlo:
+// gyro::SensorModel run through the protocol as the firmware does it, for
+// the maximum over rounds). How each is computed, and which parts are exact:
+// docs/design.md, "How the prediction computes it".
 //
 //   gyro::NoiseTerms datasheet;                      // or a fit
 //   datasheet.angle_random_walk_dps_rthz = 0.005;
@@ -32,7 +23,12 @@
 
 namespace gyro {
 
-/// The paper's measurement protocol (Table 2 defaults).
+/// The paper's measurement protocol (Table 2 defaults): the bias is the mean
+/// of `samples` readings `sample_interval_s` apart (a wait of T = samples *
+/// sample_interval_s); then the bias-corrected rate is integrated and
+/// `readings` yaw values are taken `reading_interval_s` apart (t_i = i *
+/// reading_interval_s, i = 1..readings); the measured drift slope is the
+/// least-squares slope of |yaw| against t.
 struct DriftProtocol {
   int samples = 100;                  ///< N, readings averaged for the bias (>= 1)
   double sample_interval_s = 0.005;   ///< spacing of the bias readings, s (> 0)
@@ -67,9 +63,11 @@ struct SlopeMoments {
 
 /// Closed-form mean (and, with `with_sd`, standard deviation: O(readings^2))
 /// of the drift slope, the Gauss-Markov bias terms.gauss_markov (if any) on
-/// top of the other terms. Fails with invalid_argument (protocol out of its
-/// domain, negative or non-finite terms, terms.gauss_markov.sd_dps > 0 with
-/// tau_s <= 0).
+/// top of the other terms. Exact for the Gaussian yaw of white noise, random
+/// walks, a rate ramp, quantisation and a Gauss-Markov bias; bias
+/// instability B only approximately (SlopeMoments::approximate). Fails with
+/// invalid_argument (protocol out of its domain, negative or non-finite
+/// terms, terms.gauss_markov.sd_dps > 0 with tau_s <= 0).
 Result<SlopeMoments> predict_slope_closed_form(const NoiseTerms& terms, const DriftProtocol& protocol,
                                                bool with_sd = false);
 
