@@ -1,18 +1,8 @@
 // gyro/predicted_table.h: the rows of `gyro-report predict` (and of the
 // report's --predict overlay, and of gyrodrift.predict): for each N, the
-// drift slope the paper's protocol should measure, beside what the paper
-// measured.
-//
-// One row (predict_slopes) puts together the pieces of gyro/prediction.h:
-// the closed-form mean and sd of one run's slope; a seeded Monte Carlo of the
-// closed form's own model (sample_slopes) for the mean and the expected
-// maximum over `rounds` runs; the band where the average of `rounds` runs is
-// expected (mean +- sd / sqrt(rounds)); the band that holds the maximum over
-// `rounds` runs with 80 % probability (its 10 % and 90 % quantiles, each edge
-// with its Monte Carlo standard error); and the paper's measured average and
-// maximum slope (Tables 3-7) when N and the sample interval are the paper's.
-// predict_table does that for a list of N with the same Monte Carlo runs for
-// every row, and says how accurate the band's edges are.
+// drift slope the paper's protocol should measure, the bands where the
+// average and the maximum over the rounds are expected, and what the paper
+// measured. Each row puts together the pieces of gyro/prediction.h.
 //
 //   gyro::PredictionOptions o;                 // the paper's protocol, 1079 runs, seed 1
 //   o.protocol.dlpf_bandwidth_hz = gyro::dlpf_bandwidth_hz(2);
@@ -124,7 +114,14 @@ struct PredictedSlopes {
 };
 
 /// The predicted slopes for N = `samples` under `terms` (their Gauss-Markov
-/// bias terms.gauss_markov included) and `options`. Fails with
+/// bias terms.gauss_markov included) and `options`: the closed-form mean and
+/// sd of one run's slope; a seeded Monte Carlo of the closed form's own model
+/// (sample_slopes) for the mean and the expected maximum over `rounds` runs;
+/// the band where the average of `rounds` runs is expected (mean +- sd /
+/// sqrt(rounds)); the band that holds the maximum over `rounds` runs with
+/// 80 % probability (its 10 % and 90 % quantiles, each edge with its Monte
+/// Carlo standard error); and the paper's measured average and maximum slope
+/// (Tables 3-7) when N and the sample interval are the paper's. Fails with
 /// invalid_argument: samples < 1, rounds < 1, mc_runs < 0, or the closed
 /// form's or the Monte Carlo's own domain (terms, terms.gauss_markov, protocol).
 Result<PredictedSlopes> predict_slopes(const NoiseTerms& terms, int samples,
@@ -141,7 +138,9 @@ struct PredictedTable {
   std::vector<PredictedSlopes> rows;  ///< one per N asked, in that order
 };
 
-/// The rows for every N in `samples` (in order; none is an empty table).
+/// The rows for every N in `samples` (in order; none is an empty table),
+/// each with the same Monte Carlo runs, and how accurate the band's edges
+/// are (PredictedTable::max_band_low_coverage_sd, max_band_high_coverage_sd).
 /// Fails with invalid_argument for rounds < 1 or mc_runs < 0 (even with no
 /// N), else with the first failing row's error (as predict_slopes; its
 /// message names the N when it is the N that is wrong).
