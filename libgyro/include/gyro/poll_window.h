@@ -1,17 +1,7 @@
 // gyro/poll_window.h: the poll path's reply window (the arrow frames ->
 // samples of a polling campaign): one decoded reply in, one reading or a
-// counted reason out.
-//
-// A campaign sends one request per slot and listens for its reply until the
-// window's reply timeout. PollWindow decides, for each frame decoded in the
-// window, whether it is the request's reading, a late reply to an earlier
-// request, no reading at all, or a sign that the run can no longer be trusted
-// (the device restarted, a sensor fault, replies that come later than their
-// windows); and, when the caller closes the window, whether it timed out. It
-// owns the extended frame's seq reference, the out-of-step streak, the
-// device-clock unwrap and the yaw conversion. It touches no port and no clock:
-// the caller says when each window opens and closes. What the rules mean for
-// a user: docs/capture.md, "Late replies".
+// counted reason out (PollEvent), and whether the window timed out. What the
+// rules mean for a user: docs/capture.md, "Late replies".
 //
 //   gyro::PollWindow window({.live = true, .max_consecutive_timeouts = 40});
 //   window.begin_run(/*extended=*/true);
@@ -98,7 +88,15 @@ struct PollCounts {
   int consecutive_timeouts = 0;   ///< in the current run (begin_run resets it)
 };
 
-/// The reply window of a polling run.
+/// The reply window of a polling run. A campaign sends one request per slot
+/// and listens for its reply until the window's reply timeout; PollWindow
+/// decides, for each frame decoded in the window, whether it is the
+/// request's reading, a late reply to an earlier request, no reading at all,
+/// or a sign that the run can no longer be trusted (the device restarted, a
+/// sensor fault, replies that come later than their windows). It owns the
+/// extended frame's seq reference, the out-of-step streak, the device-clock
+/// unwrap and the yaw conversion. It touches no port and no clock: the
+/// caller says when each window opens and closes.
 class PollWindow {
  public:
   explicit PollWindow(PollWindowConfig config = {}) noexcept;
