@@ -23,6 +23,8 @@ Result<void> check(std::span<const double> values, std::size_t min_count, const 
   return {};
 }
 
+// Two passes: the mean of the deviations from a first mean corrects it, so
+// values with a large common offset keep their spread.
 double mean_unchecked(std::span<const double> values) {
   double sum = 0.0;
   for (double v : values) sum += v;

@@ -1,22 +1,11 @@
 // gyro/aggregate.h: statistics over runs (the paper's Average and Standard
-// error rows) and the reduction in percent between two conditions.
-//
-// For values x_1..x_n (e.g. the slopes of the 5 runs at one N):
-//   mean               = sum x / n
-//   sample_sd          = sqrt(sum (x - mean)^2 / (n - 1))       (needs n >= 2)
-//   standard_error     = sample_sd / sqrt(n)                      (needs n >= 2)
-//   min, max
-// and between two values (e.g. the average slope at N=10 and at N=1000):
-//   reduction_percent(from, to) = (from - to) / from * 100
-//
-// All functions check their input: empty input or n < 2 where the formula
-// needs it is Errc::too_few_points; a NaN or infinite value, or a reduction
-// from 0, is Errc::invalid_argument. Means use two passes so that values
-// with a large common offset keep their spread.
+// error rows) and the reduction in percent between two conditions. Every
+// function checks its input: empty or too few values, a NaN or infinite
+// value, a reduction from 0 fail (each declaration says how).
 //
 //   std::vector<double> slopes{0.0048, 0.0074, 0.0092, 0.0755, 0.0020};
 //   auto s = gyro::summarize(slopes);            // s->mean = 0.01978
-//   auto se = s->standard_error;                 // 0.01396 (optional: absent with n = 1)
+//   auto se = s->standard_error;                 // 0.01398 (optional: absent with n = 1)
 //   auto red = gyro::reduction_percent(0.01978, 0.00332);  // 83.2 %
 #pragma once
 
@@ -38,7 +27,8 @@ struct Summary {
   double max = 0.0;                       ///< largest value
 };
 
-/// The mean. too_few_points when empty, invalid_argument on a NaN/infinite value.
+/// The mean, sum x / n. too_few_points when empty, invalid_argument on a
+/// NaN/infinite value.
 [[nodiscard]] Result<double> mean(std::span<const double> values);
 
 /// The sample standard deviation (divisor n - 1). too_few_points when n < 2,
