@@ -1,22 +1,11 @@
 // gyro/stream_filter.h: the low-pass filter a stream file says its sensor
-// had, read from the file's `# key: value` lines.
-//
-// gyro-capture stream writes, from the device's IdentityFrame, into the
-// header of the rate stream and the IMU stream (docs/formats.md):
-//
-//   # dlpf_cfg: 2
-//   # dlpf_bandwidth_hz: 98
-//
-// `dlpf_bandwidth_hz` is the filter's equivalent noise bandwidth (the
-// MPU6050 DLPF's, gyro::dlpf_bandwidth_hz()); a file with only `dlpf_cfg`
-// (written before the bandwidth line) gets the bandwidth from it. Any file
-// with these lines among its leading `#` lines counts, so another logger can
-// state its filter too. `gyro-report allan` fits only above the tau where
-// that filter bends the curve (gyro/filter_bend.h).
+// had, read from the file's `# dlpf_cfg:` and `# dlpf_bandwidth_hz:` lines
+// (docs/formats.md, "The rate stream"), so that a noise fit can take the
+// shape that filter gives the Allan curve (gyro/filter_bend.h).
 //
 //   auto f = gyro::read_stream_filter("still.csv");
 //   if (!f) return fail(f.error());
-//   if (*f) tau_min = gyro::filter_bend_tau_s((*f)->bandwidth_hz);
+//   if (*f) use((*f)->bandwidth_hz);   // Hz, e.g. for gyro::filter_bend_tau_s()
 #pragma once
 
 #include <cstdint>
@@ -35,7 +24,9 @@ struct StreamFilter {
 };
 
 /// Reads the `#` lines before the first other line of `path` (blank lines
-/// skipped) for `dlpf_bandwidth_hz` and `dlpf_cfg`. Returns nullopt when
+/// skipped) for `dlpf_bandwidth_hz` and `dlpf_cfg`, from any file (another
+/// logger can state its filter too). A file with only `dlpf_cfg` gets that
+/// setting's bandwidth (gyro::dlpf_bandwidth_hz()). Returns nullopt when
 /// neither is there. Fails with io_error (cannot open/read) or parse_error
 /// (file:line: a bandwidth that is not a positive finite number, a dlpf_cfg
 /// that is not an integer 0..7).
