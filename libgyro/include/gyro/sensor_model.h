@@ -1,18 +1,9 @@
 // gyro/sensor_model.h: the physics of a simulated MPU6050, seeded and
 // reproducible. One model, three users: the virtual rig (apps/gyro-rig), the
 // firmware's host tests and the report's Monte Carlo prediction. Pure: no
-// clock, no I/O; time is simulated time handed in by the caller.
-//
-// Each gyro axis measures, before quantisation (deg/s):
-//
-//   measured(t) = DLPF[ true_rate(t) + bias(t) + white(t) ]
-//   bias(t)     = raw_bias + instability(t) + random_walk(t)
-//                 + temp_coeff * (temperature(t) - temp_ref)
-//
-// and the accelerometer gravity on +Z plus its own noise through the same
-// DLPF. docs/design.md ("What the model simulates") says what each term is,
-// its default and where the default comes from. The same seed gives the
-// same numbers with any compiler, standard library and -march.
+// clock, no I/O; time is simulated time handed in by the caller. What it
+// simulates, each term's default and where the default comes from:
+// docs/design.md, "What the model simulates".
 //
 //   gyro::SensorModel s(gyro::SensorConfig{}, /*seed=*/42);
 //   s.advance_to_ns(5'000'000);          // 5 ms of simulated time
@@ -64,7 +55,8 @@ struct RotationSegment {
 };
 
 /// Every parameter of the sensor's physics, with the documented defaults
-/// (see the header comment for why each default is what it is).
+/// (why each default is what it is: docs/design.md, "What the model
+/// simulates").
 struct SensorConfig {
   /// Constant zero-rate offset per axis (X, Y, Z), deg/s.
   std::array<double, 3> raw_bias_dps{4.535, 0.047, 1.122};
@@ -112,8 +104,9 @@ double white_sd_dps(double density_dps_rthz, std::uint8_t dlpf_cfg) noexcept;
 
 /// The sensor's physical state over simulated time. Time starts at 0 and only
 /// moves forward in ticks of 125 us; the DLPF takes one step every tick (8 kHz,
-/// DLPF_CFG 0 and 7) or every 8 ticks (1 kHz, the others). Copyable (a copy
-/// continues the same random sequence).
+/// DLPF_CFG 0 and 7) or every 8 ticks (1 kHz, the others). The same seed
+/// gives the same numbers with any compiler, standard library and -march.
+/// Copyable (a copy continues the same random sequence).
 class SensorModel {
  public:
   /// The internal rate's period, ns (8 kHz).
