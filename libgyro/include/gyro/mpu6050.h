@@ -15,8 +15,7 @@
 //   mpu.stop();
 //   int16_t z_raw = static_cast<int16_t>((hi << 8) | lo);
 //
-// The register semantics are on each declaration below (the register map:
-// gyro/mpu6050_registers.h).
+// Register semantics: on each declaration (the map: gyro/mpu6050_registers.h).
 #pragma once
 
 #include <array>
