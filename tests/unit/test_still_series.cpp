@@ -91,6 +91,25 @@ TEST_F(StillSeriesTest, ARateStreamHasTheStatedIntervalAsTau0AndAGapMarked) {
   EXPECT_EQ(s->sampling.outside_window, 1u);
 }
 
+TEST_F(StillSeriesTest, AStepInsideTheMeasuredWindowButNotTau0sIsAGap) {
+  // The stated 5004 us is within 0.1 % of the 5 ms median, so it is tau0,
+  // and its window starts at 3.336 ms: the 3.335 ms step is inside the
+  // window the sampling measured around the median (3.333 ms on) but is a
+  // gap of the split.
+  const std::string rate =
+      write("rate5004.csv",
+            "# gyro-drift rate stream v1\n# interval_us: 5004\nseq,t_s,rate_dps,raw_lsb\n"
+            "0,0.000000,1,0\n1,0.005000,2,0\n2,0.010000,3,0\n3,0.013335,4,0\n"
+            "4,0.018335,5,0\n5,0.023335,6,0\n6,0.028335,7,0\n");
+  const std::vector<std::string> files{rate};
+  auto s = gyro::read_still_series(files, StillSeriesOptions{});
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->rate_tau0_s, 0.005004);
+  EXPECT_EQ(s->sampling.outside_window, 0u);
+  EXPECT_EQ(s->rate_time_gaps, 1u);
+  EXPECT_EQ(text_of(s->values[0]), text_of({1, 2, 3, NAN, 4, 5, 6, 7}));
+}
+
 TEST_F(StillSeriesTest, TwoFilesArePooledWithOneSeparatorNotCountedAsTheFilesNaN) {
   const std::string a = write("a.csv", kRateHead + "0,0.000,1,0\n1,0.005,2,0\n2,0.010,3,0\n");
   const std::string b = write("b.csv", kRateHead + "0,0.000,4,0\n1,0.005,nan,nan\n2,0.010,6,0\n");
