@@ -367,10 +367,18 @@ bool CsvTableReader::parse_row_fast(const char*& p_io, const char* end, LogRow& 
     return true;
   }
   if (rate_layout) {  // `seq,t_s,rate_dps,raw_lsb`, what RateLogWriter writes
-    std::uint64_t seq = 0;
-    std::size_t seq_digits = 0;
-    p = read_digits(p, end, seq, seq_digits);
-    if (seq_digits == 0 || seq_digits > 19 || *p != ',') return false;
+    // seq is only checked (digits), and raw_lsb skipped: 8 bytes at a time
+    // where 8 are left before the part's end, since their lengths change
+    // from row to row.
+    if (end - p >= 8 && leading_digits8(p) < 8) {
+      p += leading_digits8(p);
+      if (p == p_io || *p != ',') return false;
+    } else {
+      std::uint64_t seq = 0;
+      std::size_t seq_digits = 0;
+      p = read_digits(p, end, seq, seq_digits);
+      if (seq_digits == 0 || seq_digits > 19 || *p != ',') return false;
+    }
     p = parse_simple_decimal(p + 1, end, row.t_s);
     if (p == nullptr || *p != ',') return false;
     ++p;
@@ -384,8 +392,14 @@ bool CsvTableReader::parse_row_fast(const char*& p_io, const char* end, LogRow& 
     // raw_lsb is not read: any text up to the line end, as the generic path
     // takes an ignored column (no ',' in it).
     ++p;
-    while (*p != ',' && *p != '\n') ++p;
-    if (*p != '\n') return false;
+    if (end - p >= 8 && find_byte8(p, '\n') < 8) {
+      const unsigned nl = find_byte8(p, '\n');
+      if (find_byte8(p, ',') < nl) return false;
+      p += nl;
+    } else {
+      while (*p != ',' && *p != '\n') ++p;
+      if (*p != '\n') return false;
+    }
     p_io = p + 1;
     return true;
   }

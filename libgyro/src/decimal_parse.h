@@ -66,17 +66,50 @@ GYRO_DECIMAL_INLINE bool read_six_digits(const char* p, std::uint64_t& out) noex
   return true;
 }
 
+/// How many of the 8 bytes at p, from the first, are ASCII digits (8 when
+/// all are): one test for a field whose length varies from row to row, where
+/// a loop's exit would be mispredicted. Reads the 8 bytes at p: the caller
+/// makes sure they are there.
+GYRO_DECIMAL_INLINE unsigned leading_digits8(const char* p) noexcept {
+  if constexpr (std::endian::native != std::endian::little) {
+    unsigned k = 0;
+    while (k < 8 && is_digit(p[k])) ++k;
+    return k;
+  }
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, sizeof w);
+  // Digits become 0..9; a byte sets its high bit when it is 10 or more (a
+  // carry out of a byte only follows a non-digit, so the first one is exact).
+  const std::uint64_t x = w ^ 0x3030303030303030ull;
+  const std::uint64_t other = ((x + 0x7676767676767676ull) | x) & 0x8080808080808080ull;
+  return other == 0 ? 8u : static_cast<unsigned>(std::countr_zero(other)) >> 3;
+}
+
+/// The index of the first byte equal to `c` among the 8 at p, or 8. Reads
+/// the 8 bytes at p: the caller makes sure they are there.
+GYRO_DECIMAL_INLINE unsigned find_byte8(const char* p, char c) noexcept {
+  if constexpr (std::endian::native != std::endian::little) {
+    unsigned k = 0;
+    while (k < 8 && p[k] != c) ++k;
+    return k;
+  }
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, sizeof w);
+  const std::uint64_t x = w ^ (0x0101010101010101ull * static_cast<unsigned char>(c));
+  // The zero bytes of x (a borrow marks bytes after the first zero only).
+  const std::uint64_t zero = (x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull;
+  return zero == 0 ? 8u : static_cast<unsigned>(std::countr_zero(zero)) >> 3;
+}
+
 /// The hand fast path: `-?digits(.digits)?` with at most 19 digits and a
 /// mantissa <= 2^53 (so m and 10^k are exact doubles and one division is
 /// correctly rounded: Clinger's exact case). Returns the end of the number,
 /// or nullptr when the text in [p, end) does not start with that form (the
 /// caller then falls back).
 GYRO_DECIMAL_INLINE const char* parse_simple_decimal(const char* p, const char* end, double& out) noexcept {
-  bool negative = false;
-  if (p != end && *p == '-') {
-    negative = true;
-    ++p;
-  }
+  // The sign without a branch: a rate's sign changes from row to row.
+  const bool negative = p != end && *p == '-';
+  p += negative ? 1 : 0;
   std::uint64_t m = 0;
   std::size_t int_digits = 0;
   p = read_digits(p, end, m, int_digits);

@@ -289,7 +289,12 @@ TEST(RateLogReader, TheWritersLayoutReadsAsTheSameRowsInAnyColumnOrder) {
                                                    {"3", "0.015000", "-0.5e-1", "-7"},
                                                    {"4", "0.020000", "2.5", ""},
                                                    {"5", "0.025000", "3.25", "12\r"},
-                                                   {"6", "6.25e-2", "1", "x"}};
+                                                   {"6", "6.25e-2", "1", "x"},
+                                                   // seq and raw_lsb of every length about 8
+                                                   {"1234567", "0.035000", "-1.5", "-32768"},
+                                                   {"12345678", "0.040000", "1.5", "12345678"},
+                                                   {"123456789", "0.045000", "-0.25", "123456789"},
+                                                   {"123456789012", "0.050000", "0", "abcdefghijk"}};
   std::string ours = "# gyro-drift rate stream v1\nseq,t_s,rate_dps,raw_lsb\n";
   std::string swapped = "# gyro-drift rate stream v1\nseq,raw_lsb,rate_dps,t_s\n";
   for (const auto& f : rows) {
@@ -321,6 +326,12 @@ TEST(RateLogReader, TheWritersLayoutReadsAsTheSameRowsInAnyColumnOrder) {
             0u);
   EXPECT_EQ(read_all("seq,t_s,rate_dps,raw_lsb\n0,0.0,1.0,1\n1,0.005,1.0\n", c)
                 .rfind("x.csv:3: expected 4 fields", 0),
+            0u);
+  EXPECT_EQ(read_all("seq,t_s,rate_dps,raw_lsb\n0,0.0,1.0,1\n1,0.005,1.0,2,3\n2,0.010,1.0,1\n", c)
+                .rfind("x.csv:3: expected 4 fields", 0),
+            0u);
+  EXPECT_EQ(read_all("seq,t_s,rate_dps,raw_lsb\n0,0.0,1.0,1\n12a,0.005,1.0,2\n2,0.010,1.0,1\n", c)
+                .rfind("x.csv:3: column seq", 0),
             0u);
 }
 
