@@ -1,4 +1,4 @@
-// The Allan deviation's kernel (adev_kernel.h): 8-wide vectors, blocks that
+// The Allan deviation's kernel (adev_kernel.h): 4-wide vectors, blocks that
 // stay in cache across the factors, chunks shared among threads.
 #include "adev_kernel.h"
 
@@ -11,32 +11,47 @@
 namespace gyro::detail {
 namespace {
 
-// The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2 in 8-wide
-// vectors with two independent accumulators (and the clones of adev_simd.h).
+// The kernel sum_{k=0}^{count-1} (p[k+2m] - 2 p[k+m] + p[k])^2, 16 terms a
+// step in four 4-wide accumulators (and the clones of adev_simd.h). Term k
+// goes to partial sum k mod 16, and the partial sums are added as
+// ((T0 + T1) + (T2 + T3)) + ((T4 + T5) + (T6 + T7)) with T_j = s_j + s_{j+8}:
+// the sums of the 8-wide version this replaces, bit for bit. (GCC kept
+// that version's 8-wide vectors on the stack on AVX2 machines, at twice
+// the time.)
 GYRO_ALLAN_CLONES
 double second_difference_sum(const double* p, std::size_t count, std::size_t m) {
   const double* p1 = p + m;
   const double* p2 = p + 2 * m;
   // Named accumulators, not an array: an array indexed in an inner loop was
   // kept in memory, and every add then waited on a store.
-  v8d acc0 = {0, 0, 0, 0, 0, 0, 0, 0}, acc1 = acc0;
-  const v8d two = {2, 2, 2, 2, 2, 2, 2, 2};
-  auto add = [&](v8d& acc, std::size_t k) {
-    v8d x0, x1, x2;
+  v4d acc0 = {0, 0, 0, 0}, acc1 = acc0, acc2 = acc0, acc3 = acc0;
+  const v4d two = {2, 2, 2, 2};
+  std::size_t k = 0;
+  for (; k + 16 <= count; k += 16) {
+    v4d x0, x1, x2, d;
     std::memcpy(&x0, p + k, sizeof x0);
     std::memcpy(&x1, p1 + k, sizeof x1);
     std::memcpy(&x2, p2 + k, sizeof x2);
-    const v8d d = (x2 + x0) - two * x1;
-    acc += d * d;
-  };
-  std::size_t k = 0;
-  for (; k + 16 <= count; k += 16) {
-    add(acc0, k);
-    add(acc1, k + 8);
+    d = (x2 + x0) - two * x1;
+    acc0 += d * d;
+    std::memcpy(&x0, p + k + 4, sizeof x0);
+    std::memcpy(&x1, p1 + k + 4, sizeof x1);
+    std::memcpy(&x2, p2 + k + 4, sizeof x2);
+    d = (x2 + x0) - two * x1;
+    acc1 += d * d;
+    std::memcpy(&x0, p + k + 8, sizeof x0);
+    std::memcpy(&x1, p1 + k + 8, sizeof x1);
+    std::memcpy(&x2, p2 + k + 8, sizeof x2);
+    d = (x2 + x0) - two * x1;
+    acc2 += d * d;
+    std::memcpy(&x0, p + k + 12, sizeof x0);
+    std::memcpy(&x1, p1 + k + 12, sizeof x1);
+    std::memcpy(&x2, p2 + k + 12, sizeof x2);
+    d = (x2 + x0) - two * x1;
+    acc3 += d * d;
   }
-  const v8d total = acc0 + acc1;
-  double sum =
-      ((total[0] + total[1]) + (total[2] + total[3])) + ((total[4] + total[5]) + (total[6] + total[7]));
+  const v4d low = acc0 + acc2, high = acc1 + acc3;  // T0..T3, T4..T7
+  double sum = ((low[0] + low[1]) + (low[2] + low[3])) + ((high[0] + high[1]) + (high[2] + high[3]));
   for (; k < count; ++k) {
     const double d = (p2[k] + p[k]) - 2.0 * p1[k];
     sum += d * d;
