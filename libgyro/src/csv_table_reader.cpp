@@ -534,10 +534,13 @@ void CsvTableReader::parse_part(RowPart& part) const {
   const char* const base = data + part.begin;
   const char* const end = data + part.end;
   const char* p = base;
+  // The line count in a local: as a member it was stored on every row.
+  std::uint64_t lines = 0;
+  const char* last_row_end = base;
   while (p != end) {
     if (*p == '\n' || (*p == '\r' && p[1] == '\n')) {  // a blank line
-      ++part.lines;
-      if (part.blank_lines++ == 0) part.first_blank = part.lines;
+      ++lines;
+      if (part.blank_lines++ == 0) part.first_blank = lines;
       p += *p == '\n' ? 1 : 2;
       continue;
     }
@@ -548,14 +551,17 @@ void CsvTableReader::parse_part(RowPart& part) const {
       if (!parse_row_text(text, part.fields, row, 0, nullptr)) {
         part.failed = true;
         part.fail_at = static_cast<std::size_t>(p - data);
-        return;
+        break;
       }
       p = next;
     }
-    ++part.lines;
+    ++lines;
     part.rows.push_back(row);
-    part.row_ends.push_back(static_cast<std::uint32_t>(p - base));
+    if (keep_row_ends) part.row_ends.push_back(static_cast<std::uint32_t>(p - base));
+    last_row_end = p;
   }
+  part.lines = lines;
+  part.last_row_end = static_cast<std::uint32_t>(last_row_end - base);
 }
 
 bool CsvTableReader::parse_round(const std::function<void()>& beside) {
@@ -698,7 +704,7 @@ void CsvTableReader::append_part_rows(const RowPart& part, std::size_t from, std
   t_s.insert(t_s.end(), times.begin(), times.end());
   values.insert(values.end(), vals.begin(), vals.end());
   rows += rows_left.size();
-  consumed = part.base + part.row_ends.back();
+  consumed = part.base + part.last_row_end;
 }
 
 Result<void> CsvTableReader::append_rest(std::vector<double>& t_s, std::vector<double>& values) {
@@ -711,6 +717,7 @@ Result<void> CsvTableReader::append_rest(std::vector<double>& t_s, std::vector<d
   // parsing helpers no time.
   std::vector<RowPart> ready;
   std::size_t ready_used = 0;
+  keep_row_ends = false;  // each part's rows are handed out whole
   auto append_ready = [&] {
     for (std::size_t k = 0; k < ready_used; ++k) append_part_rows(ready[k], 0, t_s, values);
     ready_used = 0;

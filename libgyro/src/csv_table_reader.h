@@ -88,7 +88,8 @@ struct RowPart {
   std::size_t end = 0;
   std::uint64_t base = 0;               ///< the input offset of begin (bytes_consumed's measure)
   std::vector<LogRow> rows;             ///< in order
-  std::vector<std::uint32_t> row_ends;  ///< per row: the end of its line, from begin
+  std::vector<std::uint32_t> row_ends;  ///< per row: the end of its line, from begin (keep_row_ends)
+  std::uint32_t last_row_end = 0;       ///< the end of the last row's line, from begin
   std::uint64_t lines = 0;              ///< lines parsed (the failing one not counted)
   std::uint64_t blank_lines = 0;
   std::uint64_t first_blank = 0;  ///< its line number within the part (1-based)
@@ -137,6 +138,7 @@ struct CsvTableReader {
   std::optional<Error> pending;          // the round's first bad row: returned when its batch is due
   std::uint64_t consumed = 0;            // bytes_consumed(): up to the last row handed out
   std::unique_ptr<PartWorkers> workers;  // started at the first round of more than one part
+  bool keep_row_ends = true;             // false once append_rest hands out whole parts
 
   CsvTableReader() = default;
   CsvTableReader(const CsvTableReader&) = delete;
