@@ -234,10 +234,15 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
     // The median is the upper one (index n/2, as gyro/allan.h's tau0), not
     // floor(0.5 (n - 1)): take it by its own rank.
     if (counted) {
+      s.min_step_s = counts.front().first;
+      s.max_step_s = counts.back().first;
       s.median_step_s = value_at(counts, n_increasing / 2);
       s.p01_step_s = percentile(counts, n_increasing, 0.01);
       s.p99_step_s = percentile(counts, n_increasing, 0.99);
     } else {
+      const auto [lowest, highest] = std::minmax_element(increasing.begin(), increasing.end());
+      s.min_step_s = *lowest;
+      s.max_step_s = *highest;
       auto mid = increasing.begin() + static_cast<std::ptrdiff_t>(increasing.size() / 2);
       std::nth_element(increasing.begin(), mid, increasing.end());
       s.median_step_s = *mid;

@@ -197,12 +197,12 @@ Result<void> finish_pooled_rates(StillSeries& p, std::vector<double>& all_t,
     p.t_s = std::move(all_t);
     return {};
   }
-  // Every step inside the measured window, and that window inside the
-  // split's: no step is a gap (a device clock's stream), so the pass that
+  // Every step increasing and the smallest and largest inside the split's
+  // window: no step is a gap (a device clock's stream), so the pass that
   // looks for them is not needed.
   const SamplingStats& s = p.sampling;
   const double low = p.rate_tau0_s / options.gap_factor, high = p.rate_tau0_s * options.gap_factor;
-  if (s.outside_window == 0 && s.window_low_s >= low && s.window_high_s <= high) return {};
+  if (s.non_increasing == 0 && s.min_step_s >= low && s.max_step_s <= high) return {};
   p.rate_time_gaps = split_pooled_at_gaps(all_t, p.values[0], p.rate_tau0_s, options.gap_factor);
   return {};
 }

@@ -173,7 +173,7 @@ TEST(Sampling, FewerThanTwoTimestampsGiveNoStatistics) {
 /// measure_sampling, which counts the distinct steps of a regular clock
 /// instead of keeping them all.
 struct RankStats {
-  double median, p01, p99, accepted_p01, accepted_p99;
+  double median, p01, p99, accepted_p01, accepted_p99, min, max;
 };
 RankStats by_sorting(const std::vector<double>& t, double gap_factor) {
   std::vector<double> inc;
@@ -184,7 +184,7 @@ RankStats by_sorting(const std::vector<double>& t, double gap_factor) {
   auto rank = [](const std::vector<double>& v, double q) {
     return v[static_cast<std::size_t>(std::floor(q * static_cast<double>(v.size() - 1)))];
   };
-  RankStats r{inc[inc.size() / 2], rank(inc, 0.01), rank(inc, 0.99), 0, 0};
+  RankStats r{inc[inc.size() / 2], rank(inc, 0.01), rank(inc, 0.99), 0, 0, inc.front(), inc.back()};
   std::vector<double> acc;
   for (const double d : inc) {
     if (d >= r.median / gap_factor && d <= r.median * gap_factor) acc.push_back(d);
@@ -214,6 +214,8 @@ TEST(Sampling, RankStatisticsAreThoseOfEveryStepSortedFewOrManyDistinctSteps) {
       EXPECT_EQ(s.p99_step_s, want.p99) << few << " " << g;
       EXPECT_EQ(s.accepted_p01_step_s, want.accepted_p01) << few << " " << g;
       EXPECT_EQ(s.accepted_p99_step_s, want.accepted_p99) << few << " " << g;
+      EXPECT_EQ(s.min_step_s, want.min) << few << " " << g;
+      EXPECT_EQ(s.max_step_s, want.max) << few << " " << g;
       EXPECT_EQ(s.non_finite, 4u);
     }
   }

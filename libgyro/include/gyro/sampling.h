@@ -43,6 +43,8 @@ struct SamplingStats {
   /// nearest rank, index floor(q * (count - 1)) of the sorted steps). NaN
   /// when there is no increasing step.
   double median_step_s = kNoStep, p01_step_s = kNoStep, p99_step_s = kNoStep;
+  /// The smallest and the largest increasing step; NaN when there is none.
+  double min_step_s = kNoStep, max_step_s = kNoStep;
   double window_low_s = kNoStep, window_high_s = kNoStep;  ///< [median/G, median*G]; NaN without a median
   std::size_t outside_window = 0;  ///< steps outside the window (non-increasing ones included)
   double outside_share = 0;        ///< outside_window / steps; 0 without steps
