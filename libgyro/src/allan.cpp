@@ -62,40 +62,6 @@ Result<void> check_tau0(double tau0_s) {
   return {};
 }
 
-/// Splits at non-finite values (counting them) and sums each segment, in
-/// one pass: four values at a time while all four are finite (x - x is 0
-/// exactly for finite x, NaN otherwise), four partial sums.
-std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_finite) {
-  std::vector<Segment> segs;
-  const std::size_t n = v.size();
-  const double* p = v.data();
-  std::size_t i = 0;
-  while (i < n) {
-    if (!std::isfinite(p[i])) {
-      ++non_finite;
-      ++i;
-      continue;
-    }
-    Segment cur;
-    cur.begin = i;
-    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-    while (i + 4 <= n) {
-      const double x0 = p[i], x1 = p[i + 1], x2 = p[i + 2], x3 = p[i + 3];
-      if (!(((x0 - x0) + (x1 - x1)) + ((x2 - x2) + (x3 - x3)) == 0.0)) break;
-      a0 += x0;
-      a1 += x1;
-      a2 += x2;
-      a3 += x3;
-      i += 4;
-    }
-    while (i < n && std::isfinite(p[i])) a0 += p[i++];
-    cur.size = i - cur.begin;
-    cur.sum = (a0 + a1) + (a2 + a3);
-    segs.push_back(cur);
-  }
-  return segs;
-}
-
 std::string split_note(const AllanCurve& c) {
   std::string why;
   if (c.non_finite > 0) why += fmt::format("{} non-finite value(s)", c.non_finite);
@@ -230,6 +196,54 @@ PieceScan scan_piece(const double* p, std::size_t n) {
   return {(a0 + a1) + (a2 + a3), check == 0.0};
 }
 
+/// The sum of a segment of finite values: four values at a time, four
+/// partial sums, the rest added to the first ((a0 + a1) + (a2 + a3)), the
+/// order a serial split at every non-finite value used to add them in.
+double segment_sum(const double* p, std::size_t n) {
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    a0 += p[i];
+    a1 += p[i + 1];
+    a2 += p[i + 2];
+    a3 += p[i + 3];
+  }
+  for (; i < n; ++i) a0 += p[i];
+  return (a0 + a1) + (a2 + a3);
+}
+
+/// Splits at non-finite values (counting them) and sums each segment, on
+/// `threads` threads: the pieces are scanned for non-finite values side by
+/// side, then the segments between them summed side by side. Each sum is
+/// segment_sum's over the segment alone, so nothing depends on the thread
+/// count.
+std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_finite, unsigned threads) {
+  const double* p = v.data();
+  const std::size_t n = v.size();
+  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  std::vector<std::vector<std::size_t>> bad(pieces);  // per piece: where its non-finite values are
+  parallel_for(pieces, thread_count(threads, pieces / 4), [&](std::size_t q) {
+    const std::size_t begin = q * kPiece, end = std::min(n, begin + kPiece);
+    if (scan_piece(p + begin, end - begin).finite) return;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!std::isfinite(p[i])) bad[q].push_back(i);
+    }
+  });
+  std::vector<Segment> segs;
+  std::size_t begin = 0;
+  for (const auto& places : bad) {
+    for (const std::size_t i : places) {
+      ++non_finite;
+      if (i > begin) segs.push_back(Segment{begin, i - begin, 0});
+      begin = i + 1;
+    }
+  }
+  if (n > begin) segs.push_back(Segment{begin, n - begin, 0});
+  parallel_for(segs.size(), thread_count(threads, segs.size()),
+               [&](std::size_t k) { segs[k].sum = segment_sum(p + segs[k].begin, segs[k].size); });
+  return segs;
+}
+
 /// One chain of the running sum: x_k = tau0 * (run + sum_{j<=k} (y_j - mean)).
 void integrate_run(double* p, std::size_t n, double run, double mean, double tau0_s) {
   for (std::size_t k = 0; k < n; ++k) {
@@ -295,8 +309,8 @@ bool integrate_finite_in_place(std::span<double> v, double tau0_s, unsigned thre
 }
 
 /// The finite segments of a rate series, read only: one parallel pass of
-/// piece sums when every value is finite (the common case), else the serial
-/// split at each non-finite value.
+/// piece sums when every value is finite (the common case), else the split
+/// at each non-finite value (split_finite).
 std::vector<Segment> finite_segments(std::span<const double> v, unsigned threads, std::size_t& non_finite) {
   const std::size_t n = v.size();
   const std::size_t pieces = (n + kPiece - 1) / kPiece;
@@ -306,7 +320,7 @@ std::vector<Segment> finite_segments(std::span<const double> v, unsigned threads
   });
   double total = 0;
   for (const PieceScan& sc : scans) {
-    if (!sc.finite) return split_finite(v, non_finite);
+    if (!sc.finite) return split_finite(v, non_finite, threads);
     total += sc.sum;
   }
   if (n == 0) return {};
@@ -352,7 +366,7 @@ Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double t
   if (!integrate_finite_in_place(rate_dps, tau0_s, options.threads, segs[0])) {
     // NaN or inf inside: split into segments and integrate each.
     // A rate segment of one sample still gives 2 phase points: too short.
-    segs = split_finite(rate_dps, curve.non_finite);
+    segs = split_finite(rate_dps, curve.non_finite, options.threads);
     integrate_in_place(rate_dps, segs, tau0_s, options.threads);
   }
   return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
@@ -373,7 +387,7 @@ Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double ta
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;
-  std::vector<Segment> segs = split_finite(angle_deg, curve.non_finite);
+  std::vector<Segment> segs = split_finite(angle_deg, curve.non_finite, options.threads);
   return compute(angle_deg.data(), std::move(segs), false, tau0_s, options, std::move(curve));
 }
 

@@ -394,6 +394,53 @@ TEST(Allan, NanSplitsAndPoolsInsteadOfPoisoning) {
   }
 }
 
+TEST(Allan, NonFiniteValuesAtPieceEdgesSplitTheRateWhereTheyAre) {
+  // The split scans pieces of 16384 values side by side: NaN and inf at the
+  // first value, on both sides of a piece edge, next to each other and at the
+  // last value give the segments between them, on any thread count.
+  constexpr std::size_t kPiece = 16384;
+  auto rate = gyro::testdata::rate_series(3 * kPiece + 100, 21, 0.07, 0.0);
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (const std::size_t i : {std::size_t{0}, kPiece - 1, kPiece, kPiece + 1, rate.size() - 1})
+    rate[i] = kNaN;
+  rate[40000] = std::numeric_limits<double>::infinity();
+  const std::vector<std::vector<double>> parts{{rate.begin() + 1, rate.begin() + kPiece - 1},
+                                               {rate.begin() + kPiece + 2, rate.begin() + 40000},
+                                               {rate.begin() + 40001, rate.end() - 1}};
+  AllanOptions o;
+  o.spacing = gyro::TauSpacing::octave;
+  std::vector<double> first;
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    o.threads = threads;
+    auto copy = rate;
+    auto whole = gyro::allan_from_rate_in_place(copy, 0.005, o);
+    ASSERT_TRUE(whole) << whole.error().message;
+    EXPECT_EQ(whole->non_finite, 6u);
+    EXPECT_EQ(whole->segments, 3u);
+    std::vector<double> adev;
+    for (const auto& p : whole->points) adev.push_back(p.adev_dps);
+    if (first.empty()) first = adev;
+    EXPECT_EQ(adev, first) << threads << " threads";
+    for (const auto& p : whole->points) {
+      double num = 0, den = 0;  // pooled: sigma^2 * terms adds over the segments
+      std::size_t found = 0;    // a short part's own curve stops at a smaller m
+      for (const auto& part : parts) {
+        auto c = gyro::allan_from_rate(part, 0.005, o);
+        ASSERT_TRUE(c) << c.error().message;
+        for (const auto& q : c->points)
+          if (q.m == p.m) {
+            num += q.adev_dps * q.adev_dps * static_cast<double>(q.terms);
+            den += static_cast<double>(q.terms);
+            ++found;
+          }
+      }
+      if (found < parts.size()) continue;
+      EXPECT_EQ(static_cast<double>(p.terms), den) << "m=" << p.m;
+      EXPECT_NEAR(p.adev_dps, std::sqrt(num / den), 1e-12 * p.adev_dps) << "m=" << p.m;
+    }
+  }
+}
+
 TEST(Allan, TimedAngleSplitsAtGapsAndTakesTheMedianStep) {
   auto angle = gyro::testdata::angle_series(4000, 21, 0.0, 0.07, 0.015);
   std::vector<double> t(angle.size());
