@@ -324,7 +324,10 @@ TEST(RigDecoder, ImuStreamAndTemperatureDecodeWithLibgyro) {
   std::vector<wire::ImuFrame> imu;
   std::vector<wire::TemperatureFrame> temps;
   bool acked = false, asked = false;
-  while (imu.size() < 300) {
+  // Until 300 frames and the 'T' answer (or 5000 frames without it): the
+  // rig may stream many slots before it reads the 'T' byte on a loaded
+  // machine (a full parallel test run once had no answer within 150).
+  while (imu.size() < 300 || (temps.empty() && imu.size() < 5000)) {
     if (imu.size() == 150 && !asked) {
       c.send(wire::kCommandTemperature);
       asked = true;
