@@ -142,14 +142,54 @@ void CsvTableReader::find_complete_end(std::size_t from) {
   }
 }
 
+void CsvTableReader::read_ahead(std::size_t round_end) {
+  const std::size_t tail = filled - complete_end;
+  // Only when the round takes every whole line, and the rest is short: the
+  // other cases take refill()'s own path.
+  if (fd < 0 || eof || failure || ahead.ready || round_end != complete_end || tail > storage.size() / 2)
+    return;
+  if (ahead.bytes.size() != storage.size()) ahead.bytes.resize(storage.size());
+  std::memcpy(ahead.bytes.data(), data + complete_end, tail);
+  ahead.tail = ahead.filled = tail;
+  ahead.error = 0;
+  ahead.ready = true;
+  for (;;) {
+    const ssize_t n = ::read(fd, ahead.bytes.data() + tail, ahead.bytes.size() - tail);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) ahead.error = errno;
+    if (n > 0) ahead.filled += static_cast<std::size_t>(n);
+    return;
+  }
+}
+
 bool CsvTableReader::refill() {
   if (eof || failure) return false;
-  const std::size_t tail = filled - pos;
-  if (pos > 0 && tail > 0) std::memmove(storage.data(), storage.data() + pos, tail);
-  dropped += pos;
-  filled = tail;
-  pos = 0;
-  complete_end = 0;
+  if (ahead.ready) {  // read beside the last round: its tail, then one read's bytes
+    ahead.ready = false;
+    dropped += pos;  // pos == complete_end: the tail read_ahead copied starts there
+    storage.swap(ahead.bytes);
+    data = storage.data();
+    filled = ahead.filled;
+    pos = 0;
+    complete_end = 0;
+    if (ahead.error != 0) {
+      fail(Errc::io_error, fmt::format("{}: read failed: {}", info.source, errno_text(ahead.error)));
+      return false;
+    }
+    if (filled == ahead.tail) {  // the read returned 0
+      eof = true;
+      return false;
+    }
+    find_complete_end(ahead.tail);
+    if (complete_end > 0) return true;
+  } else {
+    const std::size_t tail = filled - pos;
+    if (pos > 0 && tail > 0) std::memmove(storage.data(), storage.data() + pos, tail);
+    dropped += pos;
+    filled = tail;
+    pos = 0;
+    complete_end = 0;
+  }
   for (;;) {
     if (filled == storage.size()) {
       if (storage.size() >= kMaxLineBytes) {
@@ -597,8 +637,14 @@ bool CsvTableReader::parse_round(const std::function<void()>& beside) {
       part.row_ends.reserve(guess);
     }
   }
-  if (parts_used == 1) {
+  // Beside the parts: the next block read (the parts read only [pos, end)),
+  // and the caller's own work.
+  const std::function<void()> beside_parts = [&] {
+    read_ahead(end);
     if (beside) beside();
+  };
+  if (parts_used == 1) {
+    beside_parts();
     parse_part(parts[0]);
   } else {
     std::vector<std::exception_ptr> thrown(parts_used);
@@ -612,7 +658,7 @@ bool CsvTableReader::parse_round(const std::function<void()>& beside) {
             thrown[k] = std::current_exception();
           }
         },
-        beside);
+        beside_parts);
     for (const auto& e : thrown) {
       if (e) std::rethrow_exception(e);
     }

@@ -139,6 +139,15 @@ struct CsvTableReader {
   std::uint64_t consumed = 0;            // bytes_consumed(): up to the last row handed out
   std::unique_ptr<PartWorkers> workers;  // started at the first round of more than one part
   bool keep_row_ends = true;             // false once append_rest hands out whole parts
+  /// File logs: the next block, read beside a round's parsing (read_ahead),
+  /// taken by the next refill().
+  struct ReadAhead {
+    std::vector<char> bytes;  // the tail of the buffer, then what one read returned
+    std::size_t tail = 0;     // the tail's length
+    std::size_t filled = 0;   // bytes in `bytes`: tail == filled after a read of 0 (the end)
+    int error = 0;            // the read's errno (reported by refill(), where the read was due)
+    bool ready = false;
+  } ahead;
 
   CsvTableReader() = default;
   CsvTableReader(const CsvTableReader&) = delete;
@@ -159,6 +168,10 @@ struct CsvTableReader {
   /// Called when pos == complete_end: brings in more whole lines. False at
   /// the end of the log (or on failure, which is then set).
   bool refill();
+  /// Beside a round that ends at `round_end`: when that is complete_end,
+  /// reads the next block into `ahead` (after a copy of the tail), so that
+  /// refill() finds it there. Reads nothing the round's parts read.
+  void read_ahead(std::size_t round_end);
 
   /// At the end of the input: warn about a last line without '\n' and about
   /// skipped blank lines (once).

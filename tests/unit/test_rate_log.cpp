@@ -489,3 +489,56 @@ TEST(RateLogReader, AppendRestNamesTheFirstBadRowAsTheBatchesDo) {
     EXPECT_EQ(again.error().message, expected);
   }
 }
+
+TEST(RateLogReader, AFileReadAheadOfItsRoundsGivesTheRowsOfTheText) {
+  // A file is read a block ahead while a round is parsed. Small blocks
+  // (many reads), a row longer than half a block (no read ahead there: the
+  // buffer grows), a blank line and a cut last line: the same rows, counts
+  // and warnings as the text in memory, on one to three threads.
+  std::string text = "# gyro-drift rate stream v1\n# interval_us: 5000\nseq,t_s,rate_dps,raw_lsb\n";
+  for (int i = 0; i < 3000; ++i) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%d,%d.%06d,%d.5,%d", i, i / 200, i % 200 * 5000, i % 13 - 6, i);
+    text += buf;
+    if (i == 1500) text += std::string(700, '7');  // a raw_lsb of 700 digits
+    text += "\n";
+    if (i == 2200) text += "\n";
+  }
+  text += "3000,15.000000,1.5,1";  // no line end
+  const auto path = temp_path("gyro-rate-ahead-");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    for (const bool whole : {true, false}) {
+      gyro::LogReadOptions options;
+      options.block_bytes = 1024;
+      options.batch_rows = 7;
+      options.threads = threads;
+      options.part_min_bytes = 64;
+      auto file = gyro::RateLogReader::open(path, options);
+      auto mem = gyro::RateLogReader::from_text(path.string(), text, options);
+      ASSERT_TRUE(file && mem);
+      std::vector<double> t_ref, v_ref, t, v;
+      std::string error;
+      batches_to_columns(*mem, t_ref, v_ref, error);
+      ASSERT_EQ(error, "");
+      if (whole) {
+        const auto r = file->append_rest(t, v);
+        ASSERT_TRUE(r) << r.error().message;
+      } else {
+        batches_to_columns(*file, t, v, error);
+        ASSERT_EQ(error, "");
+      }
+      EXPECT_EQ(t.size(), 3000u);
+      EXPECT_TRUE(same_values(t, t_ref)) << threads << " " << whole;
+      EXPECT_TRUE(same_values(v, v_ref)) << threads << " " << whole;
+      EXPECT_EQ(file->rows_read(), 3000u);
+      EXPECT_EQ(file->bytes_read(), mem->bytes_read());
+      EXPECT_EQ(file->warnings(), mem->warnings());
+      EXPECT_EQ(file->warnings().size(), 2u);
+    }
+  }
+  std::filesystem::remove(path);
+}
