@@ -16,12 +16,6 @@ std::vector<AxisFit> axes_of_kind(const std::vector<ColumnResult>& results, bool
 
 }  // namespace
 
-std::string files_text(const std::vector<std::string>& files) {
-  std::string s;
-  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
-  return s;
-}
-
 SplitSummary summarise_split(const AllanCurve& c, const PooledSeries& p) {
   SplitSummary s;
   s.segments = c.segments;

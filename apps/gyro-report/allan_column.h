@@ -29,9 +29,6 @@ struct PooledSeries : StillSeries {
   std::optional<ResampleStats> resample;
 };
 
-/// The files as one text: "a.csv, b.csv".
-[[nodiscard]] std::string files_text(const std::vector<std::string>& files);
-
 /// What the split notes say, with our file boundaries told apart.
 struct SplitSummary {
   std::size_t segments = 0, file_boundaries = 0, time_gaps = 0, non_finite = 0, short_segments = 0;

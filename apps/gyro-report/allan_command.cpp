@@ -28,6 +28,7 @@
 #include "gyro/allan_noise_from_fit.h"
 #include "gyro/allan_option_names.h"
 #include "gyro/log.h"
+#include "gyro/name_list.h"
 #include "gyro/noise_terms.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
@@ -304,7 +305,7 @@ Result<std::vector<ResampledSeries>> resample_columns(const std::vector<std::str
   for (const std::vector<double>& column : pooled.values) {
     auto r = pooled.kind == StillInput::angle ? resample_angle(pooled.t_s, column, bin_s)
                                               : resample_rate(pooled.t_s, column, bin_s);
-    if (!r) return make_error(r.error().code, fmt::format("{}: {}", files_text(files), r.error().message));
+    if (!r) return make_error(r.error().code, fmt::format("{}: {}", name_list(files), r.error().message));
     r->stats.dropped -= std::min(r->stats.dropped, pooled.file_boundaries);  // our separators
     bins.push_back(std::move(*r));
   }
@@ -328,9 +329,8 @@ Result<std::vector<ColumnResult>> fit_columns(const std::vector<std::string>& fi
     if (pooled.layout) r.name = pooled.layout->rate_columns[k];
     r.accel = pooled.imu && is_accel_column(r.name);
     // Which column failed, when there are several.
-    const std::string what = pooled.values.size() > 1
-                                 ? fmt::format("{} (column {})", files_text(files), r.name)
-                                 : files_text(files);
+    const std::string what =
+        pooled.values.size() > 1 ? fmt::format("{} (column {})", name_list(files), r.name) : name_list(files);
     // The bins are on a grid of tau0 = S; the values read are timed (an
     // angle) or at the rate series' tau0.
     const bool binned = !bins.empty();
@@ -433,7 +433,7 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
         "{}: irregular time steps: the steps the gap window accepts (1st..99th percentile {:.6g} .. "
         "{:.6g} s) differ from tau0 = {:.6g} s by more than a factor {}, so tau = m * tau0 would be "
         "wrong; no curve is computed, whatever --gap-factor says",
-        files_text(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
+        name_list(files), sampling.accepted_p01_step_s, sampling.accepted_p99_step_s, sampling.median_step_s,
         kTauStepBound));
     fmt::print(stderr, "gyro-report allan: reason: {}\ngyro-report allan: remedy: {}\n",
                split_reason(pooled.sampling_at_bound), irregular_remedy(sampling));
@@ -488,7 +488,7 @@ int run_allan(const AllanArgs& args, const AllanImuArgs& imu, const FilterArgs& 
   std::string kalibr;
   if (!imu.kalibr_path.empty()) {
     auto y = kalibr_yaml(gyro_axes(results), accel_axes(results), results.front().curve.tau0_s, imu.rostopic,
-                         imu.axes == "mean" ? KalibrAxes::mean : KalibrAxes::worst, files_text(files));
+                         imu.axes == "mean" ? KalibrAxes::mean : KalibrAxes::worst, name_list(files));
     if (!y) {
       return fail(
           fmt::format("--kalibr {}: {}; record every channel with 'gyro-capture stream --channels "

@@ -8,6 +8,7 @@
 #include "allan_term_text.h"
 #include "gyro/accel_noise_terms.h"
 #include "gyro/allan_option_names.h"
+#include "gyro/name_list.h"
 #include "gyro/noise_term_names.h"
 #include "gyro/recording_reader.h"
 #include "gyro/text_escape.h"
@@ -17,7 +18,7 @@ namespace gyro::report {
 std::string sampling_block(const std::vector<std::string>& files, std::string_view time_column,
                            const SamplingStats& s) {
   std::string o = fmt::format("gyro-report allan: sampling of {} in {}:\n", escape_control(time_column),
-                              escape_control(files_text(files)));
+                              escape_control(name_list(files)));
   o += fmt::format(
       "  steps: median {:.6g} s, 1st percentile {:.6g} s, 99th percentile {:.6g} s; {} not increasing\n",
       s.median_step_s, s.p01_step_s, s.p99_step_s, s.non_increasing);
@@ -37,7 +38,7 @@ std::string column_text(const std::vector<std::string>& files, const PooledSerie
   std::string out;
   const std::string_view used = p.resample ? "bins" : "samples";
   if (p.layout) {
-    out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", files_text(files), r.name);
+    out += fmt::format("Allan deviation (overlapping) of {}, column {}\n", name_list(files), r.name);
     out += fmt::format(
         "input: {} {} ({}; time column {} in {}), tau0 = {:.6g} s, {} {} used, {} "
         "segment(s)\n",
@@ -45,7 +46,7 @@ std::string column_text(const std::vector<std::string>& files, const PooledSerie
         r.accel ? "g" : rate_unit_name(p.layout->rate_unit), p.layout->time_column,
         time_unit_name(p.layout->time_unit), c.tau0_s, c.samples_used, used, c.segments);
   } else {
-    out += fmt::format("Allan deviation (overlapping) of {}\n", files_text(files));
+    out += fmt::format("Allan deviation (overlapping) of {}\n", name_list(files));
     out += fmt::format("input: {}, tau0 = {:.6g} s, {} {} used, {} segment(s)\n",
                        p.kind == StillInput::angle ? "yaw angle (run log)" : "rate stream", c.tau0_s,
                        c.samples_used, used, c.segments);

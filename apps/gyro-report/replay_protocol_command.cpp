@@ -13,6 +13,7 @@
 #include "escape.h"
 #include "gyro/campaign.h"
 #include "gyro/log.h"
+#include "gyro/name_list.h"
 #include "gyro/rate_log.h"
 #include "gyro/recording_reader.h"
 #include "gyro/resample.h"
@@ -103,13 +104,6 @@ std::optional<std::uint8_t> fs_sel_of(double lsb_per_dps) {
   for (std::uint8_t i = 0; i < 4; ++i)
     if (std::fabs(lsb_per_dps - table[i]) <= 0.01) return i;
   return std::nullopt;
-}
-
-/// The files as allan lists them: "a.csv, b.csv".
-std::string files_text(const std::vector<std::string>& files) {
-  std::string s;
-  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
-  return s;
 }
 
 std::string yaw_name(ReplayYaw y) { return y == ReplayYaw::binary16 ? "paper" : "extended"; }
@@ -207,7 +201,7 @@ Result<ReportPrediction> predict_replay(const ReplayRequest& req, const ReplayPr
   po.rig_model = req.rig_model;
   if (fitted) {
     po.fitted_terms = *fitted;
-    po.fitted_from = files_text(req.paths);
+    po.fitted_from = name_list(req.paths);
   }
   po.rounds = p.rounds;
   po.seed = req.seed;
@@ -512,7 +506,7 @@ Result<std::string> run_replay_protocol(const ReplayRequest& req,
       // The filter the files state, taken as allan takes it.
       auto filter = fit_filter(req.paths, FilterArgs{});
       if (!filter) return std::move(filter).error();
-      auto f = fit_rate_noise(rows, bin_s, *filter, files_text(req.paths));
+      auto f = fit_rate_noise(rows, bin_s, *filter, name_list(req.paths));
       if (!f) {
         Error e = std::move(f).error();
         e.message += "; for the prediction give the terms with --allan-json FILE, or --rig-model";

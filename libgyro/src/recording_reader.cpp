@@ -18,6 +18,7 @@
 #include "csv_table_reader.h"
 #include "decimal_parse.h"
 #include "gyro/imu_log.h"  // kImuLogMagic
+#include "gyro/name_list.h"
 #include "gyro/text_escape.h"
 
 namespace gyro {
@@ -78,12 +79,6 @@ bool is_nan_text(std::string_view f) noexcept {
 }
 
 constexpr bool is_blank(char c) noexcept { return c == ' ' || c == '\t'; }
-
-std::string join_comma(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
 
 /// A column's role in a row: a rate column's index (>= 0) or one of these.
 constexpr int kIgnored = -1;
@@ -188,7 +183,7 @@ Result<void> RecordingReader::Impl::bind() {
     if (it == names.end()) {
       return table->fail(Errc::missing_metadata,
                          fmt::format("{}: the header row has no column {} (its columns: {})",
-                                     table->where(table->line), quoted_excerpt(name), join_comma(names)));
+                                     table->where(table->line), quoted_excerpt(name), name_list(names)));
     }
     roles[static_cast<std::size_t>(it - names.begin())] = role;
     if (role == kTime) time_index = static_cast<std::size_t>(it - names.begin());
@@ -281,7 +276,7 @@ Result<bool> RecordingReader::Impl::parse_slow(Stamp& t, double* raw) {
   if (tb.fields.size() != roles.size()) {
     return tb.fail(Errc::parse_error,
                    fmt::format("{}: expected {} fields ({}), got {}: {}", tb.where(line_no), roles.size(),
-                               join_comma(names), tb.fields.size(), quoted_excerpt(text)));
+                               name_list(names), tb.fields.size(), quoted_excerpt(text)));
   }
   for (std::size_t i = 0; i < roles.size(); ++i) {
     const int role = roles[i];

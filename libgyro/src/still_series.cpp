@@ -16,6 +16,7 @@
 
 #include "gyro/imu_log.h"
 #include "gyro/log.h"
+#include "gyro/name_list.h"
 #include "gyro/rate_log.h"
 #include "gyro/rate_series.h"
 #include "huge_pages.h"
@@ -107,12 +108,6 @@ Result<RecordingLayout> imu_gyro_layout(const std::string& path, const Recording
                     path, names));
   }
   return layout;
-}
-
-std::string files_text(std::span<const std::string> files) {
-  std::string s;
-  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
-  return s;
 }
 
 /// The time steps of `t_s` (the files' timestamps, `separators` NaN put
@@ -226,7 +221,7 @@ Result<void> read_rate_streams(std::span<const std::string> files, const StillSe
     if (auto r = read_rate_csv(files[i], bytes_from(files, i), all_t, rate, intervals_us[i], p.warnings); !r)
       return r.error();
   }
-  return finish_pooled_rates(p, all_t, intervals_us, files.size(), options, files_text(files));
+  return finish_pooled_rates(p, all_t, intervals_us, files.size(), options, name_list(files));
 }
 
 }  // namespace
@@ -344,7 +339,7 @@ Result<StillSeries> read_still_series(std::span<const std::string> files, const 
   if (!(p.rate_tau0_s > 0.0)) {
     return make_error(
         Errc::too_few_points,
-        fmt::format("{}: not enough data: need at least 2 increasing timestamps", files_text(files)));
+        fmt::format("{}: not enough data: need at least 2 increasing timestamps", name_list(files)));
   }
   // The same time gaps split every column: the gaps are counted once.
   const std::size_t columns = rates[0].size();
