@@ -8,6 +8,7 @@
 #include <iterator>
 #include <limits>
 
+#include "csv_table_reader.h"  // split_csv_fields
 #include "metadata_check.h"
 #include "text_file_writer.h"
 
@@ -35,11 +36,9 @@ std::string_view column_name(ImuChannel c) noexcept { return kColumns[static_cas
 
 Result<ImuChannels> ImuChannels::parse(std::string_view list) {
   ImuChannels set;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = list.find(',', start);
-    const std::string_view item =
-        list.substr(start, comma == std::string_view::npos ? list.npos : comma - start);
+  std::vector<std::string_view> items;
+  detail::split_csv_fields(list, ',', false, items);  // the library's one field splitter
+  for (const std::string_view item : items) {
     if (item.empty())
       return make_error(
           Errc::invalid_argument,
@@ -55,8 +54,6 @@ Result<ImuChannels> ImuChannels::parse(std::string_view list) {
       return make_error(Errc::invalid_argument,
                         fmt::format("channel list '{}': '{}' given twice", list, item));
     set = set.with(c);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
   return set;
 }
