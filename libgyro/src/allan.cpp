@@ -2,13 +2,14 @@
 // (the definitions: docs/allan.md, "How the curve is computed").
 //
 // How it is fast: the taus are computed together in one blocked pass (each block of
-// the series visited for every m while it is in cache), with an 8-wide
+// the series visited for every m while it is in cache), with a 4-wide
 // kernel (and x86-64-v3 and -v4 clones: AVX2 + FMA, AVX-512), the series cut
 // into fixed chunks that AllanOptions::threads threads share (the chunk sums
 // are added in order: the same curve for any thread count on a machine; the
 // FMA clones round differently from the baseline in the last bits). A
 // NaN-free rate series is integrated in place the same way, in two parallel
-// passes. A const rate series (allan_from_rate) is not integrated at all:
+// passes; one with NaNs is split at them and its segments integrated on the
+// threads. A const rate series (allan_from_rate) is not integrated at all:
 // each second difference is tau0 (W_{i+m} - W_i) with W the m-sample window
 // sums of the rate, advanced one sample at a time (four factors side by side
 // in 8-wide vectors) and restarted every 2048 terms from checkpoints of the

@@ -11,7 +11,9 @@
 // Rows (next_batch) are parsed in rounds: the whole lines of a block cut at
 // line ends into parts (RowPart), parsed side by side by PartWorkers, then
 // folded in order, so that line numbers, blank lines and the first bad row
-// are those of one thread; the batches are handed out of the parts' rows.
+// are those of one thread; the batches are handed out of the parts' rows
+// (or, by append_rest, whole parts into the caller's columns). Beside the
+// parts, the reading thread reads the next block into a second buffer.
 //
 // Buffer layout: the bytes live in one buffer (the caller's text, or a block
 // read from the file). [pos, complete_end) holds whole lines only (it ends
