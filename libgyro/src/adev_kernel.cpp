@@ -26,29 +26,22 @@ double second_difference_sum(const double* p, std::size_t count, std::size_t m) 
   // kept in memory, and every add then waited on a store.
   v4d acc0 = {0, 0, 0, 0}, acc1 = acc0, acc2 = acc0, acc3 = acc0;
   const v4d two = {2, 2, 2, 2};
-  std::size_t k = 0;
-  for (; k + 16 <= count; k += 16) {
-    v4d x0, x1, x2, d;
+  // One vector of terms into `acc` (a lambda by reference, inlined: a vector
+  // argument or result would change the baseline's ABI).
+  auto add = [&](v4d& acc, std::size_t k) {
+    v4d x0, x1, x2;
     std::memcpy(&x0, p + k, sizeof x0);
     std::memcpy(&x1, p1 + k, sizeof x1);
     std::memcpy(&x2, p2 + k, sizeof x2);
-    d = (x2 + x0) - two * x1;
-    acc0 += d * d;
-    std::memcpy(&x0, p + k + 4, sizeof x0);
-    std::memcpy(&x1, p1 + k + 4, sizeof x1);
-    std::memcpy(&x2, p2 + k + 4, sizeof x2);
-    d = (x2 + x0) - two * x1;
-    acc1 += d * d;
-    std::memcpy(&x0, p + k + 8, sizeof x0);
-    std::memcpy(&x1, p1 + k + 8, sizeof x1);
-    std::memcpy(&x2, p2 + k + 8, sizeof x2);
-    d = (x2 + x0) - two * x1;
-    acc2 += d * d;
-    std::memcpy(&x0, p + k + 12, sizeof x0);
-    std::memcpy(&x1, p1 + k + 12, sizeof x1);
-    std::memcpy(&x2, p2 + k + 12, sizeof x2);
-    d = (x2 + x0) - two * x1;
-    acc3 += d * d;
+    const v4d d = (x2 + x0) - two * x1;
+    acc += d * d;
+  };
+  std::size_t k = 0;
+  for (; k + 16 <= count; k += 16) {
+    add(acc0, k);
+    add(acc1, k + 4);
+    add(acc2, k + 8);
+    add(acc3, k + 12);
   }
   const v4d low = acc0 + acc2, high = acc1 + acc3;  // T0..T3, T4..T7
   double sum = ((low[0] + low[1]) + (low[2] + low[3])) + ((high[0] + high[1]) + (high[2] + high[3]));
