@@ -247,6 +247,10 @@ std::int64_t Rig::wall_ns() const noexcept {
 
 // --- simavr callbacks ----------------------------------------------------------------
 
+// The model hangs on simavr's TWI IRQs the way simavr's i2c_eeprom part
+// does. Each bus message first advances it to the AVR's simulated time
+// (cycle / 16 MHz), so the sensor's sample clock and noise follow simulated
+// time exactly.
 void Rig::on_twi(avr_irq_t*, std::uint32_t value, void* param) {
   Rig& r = *static_cast<Rig*>(param);
   avr_twi_msg_irq_t v;
@@ -289,6 +293,9 @@ constexpr std::uint8_t kSdaBit = 1u << 4;  // PC4 = A4
 constexpr std::uint8_t kSclBit = 1u << 5;  // PC5 = A5
 }  // namespace
 
+// The firmware's bus recovery drives the pins as open-drain lines, so SCL
+// (PC5) released -- DDRC bit 5 going from 1 to 0 -- is a rising clock edge.
+// After the sda-low fault's count of them the sensor lets go of SDA.
 void Rig::on_portc_ddr(avr_irq_t*, std::uint32_t value, void* param) {
   Rig& r = *static_cast<Rig*>(param);
   const auto ddr = static_cast<std::uint8_t>(value & 0xFFu);
@@ -305,8 +312,8 @@ void Rig::on_portc_ddr(avr_irq_t*, std::uint32_t value, void* param) {
   }
 }
 
-// What SDA reads while the AVR does not drive it: low while the sensor holds
-// it, else the pull-up.
+// What SDA reads while the AVR does not drive it (simavr's "external" pin
+// value of PC4): low while the sensor holds it, else the pull-up.
 void Rig::set_sda_external(bool high) {
   avr_ioport_external_t ext{};
   ext.name = 'C';
@@ -318,6 +325,9 @@ void Rig::set_sda_external(bool high) {
   }
 }
 
+// Every byte the firmware writes to UDR0 (UART_IRQ_OUTPUT) is queued for the
+// pty; a full pty keeps it queued, nothing is dropped. At a wrong speed the
+// PC gets a pseudo-random byte (from the seed) instead, as on a real line.
 void Rig::on_uart_out(avr_irq_t*, std::uint32_t value, void* param) {
   Rig& r = *static_cast<Rig*>(param);
   if (!r.pty_.is_open()) {
@@ -366,6 +376,8 @@ void Rig::update_uart_baud() {
              static_cast<double>(sim_ns()) / 1e9);
 }
 
+// The PC's speed is the pty's termios speed as the client set it:
+// tcgetattr on the master reads the slave's.
 void Rig::update_pc_baud() {
   if (!pty_.is_open()) return;
   termios t{};
@@ -403,6 +415,11 @@ bool Rig::adapter_due() const noexcept {
   return (pc && *pc <= now) || (dev && *dev <= now);
 }
 
+// A byte goes to the AVR's receiver only when it can take it: receiver
+// enabled (RXEN0; simavr silently drops bytes before Serial.begin), not
+// XOFF, and fewer than kMaxInFlight bytes in simavr's 64-byte input FIFO
+// (it overwrites when full). Each hand-over is checked: the FIFO must grow
+// by one, else the byte counts as dropped.
 void Rig::feed_uart() {
   while (to_dev_head_ < to_dev_.size()) {
     if (!avr_regbit_get(avr_, uart_->rxen) || uart_xoff_) return;
@@ -527,6 +544,8 @@ bool Rig::service_io(double timeout_s) {
         const ssize_t got = ::read(pty_.master_fd(), buf, sizeof buf);
         if (got <= 0) break;
         update_pc_baud();  // the client may have switched since the last service
+        // At a wrong speed the AVR gets 0x00 for each byte (a slow start bit
+        // read at a fast rate), as on a real line.
         if (!bauds_match()) {
           std::fill(buf, buf + got, std::uint8_t{0});
           st_.baud_garbled += static_cast<std::uint64_t>(got);
@@ -614,7 +633,9 @@ RigEnd Rig::run(const volatile std::sig_atomic_t& stop) {
     }
 
     // How long to wait: until the wall clock catches up with simulated time
-    // (paced), until a stall or disconnect ends, or not at all.
+    // (paced: simulated time / speed), until a stall or disconnect ends, or
+    // not at all (speed 0 never sleeps). The wait is a ppoll, so a byte from
+    // the PC wakes it.
     double timeout = 0.0;
     if (stall_until_s_ >= 0.0) {
       timeout = std::min(stall_until_s_ - now, 0.01);

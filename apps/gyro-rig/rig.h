@@ -1,46 +1,14 @@
 // rig.h: the virtual rig -- the real firmware ELF running in simavr
 // (ATmega328P at 16 MHz), the shared MPU6050 model (gyro/mpu6050.h) on its
-// TWI bus at 0x68, and UART0 bridged to a pseudo-terminal by our own bridge.
+// TWI bus at 0x68, and UART0 bridged to a pseudo-terminal by our own bridge,
+// through a USB adapter model (usb_adapter_model.h) and with faults
+// (faults.h). How the pieces meet (TWI, the UART both ways, time, baud, the
+// held SDA): docs/rig.md, "How it works", "USB adapters" and "Faults".
 //
-// How the pieces meet:
-// * TWI: the model hangs on simavr's TWI IRQs the way simavr's i2c_eeprom
-//   part does. Every bus message first advances the model to the AVR's
-//   simulated time (cycle / 16 MHz), so the sensor's sample clock and noise
-//   follow simulated time exactly.
-// * UART0 -> PC: every byte the firmware writes to UDR0 (UART_IRQ_OUTPUT)
-//   is queued and written to the pty master; a full pty keeps it queued,
-//   nothing is dropped.
-// * PC -> UART0: bytes read from the pty wait in a queue and are handed to
-//   the AVR's receiver only when it can take them: receiver enabled (RXEN0;
-//   simavr silently drops bytes before Serial.begin), not XOFF, and fewer
-//   than kMaxInFlight bytes in simavr's 64-byte input FIFO (it overwrites
-//   when full). Each hand-over is checked (FIFO grew by one) and a byte
-//   simavr did not take is counted as dropped.
-// * Time: the simulation runs in slices of 100 us of simulated time; every
-//   1 ms of simulated time (and after any slice in which the firmware sent
-//   bytes) the rig services its descriptors and, at
-//   speed K > 0, sleeps (in ppoll, so a byte from the PC wakes it) until the
-//   wall clock reaches simulated time / K. Speed 0 never sleeps.
-// * Baud: simavr paces the UART at the speed the firmware programs
-//   (UBRR0, U2X0: 11 bit times a byte); the PC's speed is the pty's termios
-//   speed as the client set it (tcgetattr on the master reads the slave's).
-//   While the two differ by more than kBaudTolerance every byte that
-//   crosses is garbled, as on a real line: the AVR receives 0x00 for each
-//   byte from the PC (a slow start bit read at a fast rate), the PC a
-//   pseudo-random byte (from the seed) for each byte of the AVR's. Counted
-//   in RigStats::baud_garbled; each change of either speed is printed.
-// * USB adapter (usb_adapter_model.h, --adapter): between the UART and the
-//   pty, both ways, on the wall clock (the PC's): bytes the firmware sends
-//   wait in the model until the chip would hand them to the PC, bytes from
-//   the PC until the USB frame that carries them. `ideal` passes them at once.
-// * Faults (faults.h): from a schedule in simulated time and from a control
-//   FIFO.
-// * SDA held low (the sda-low fault): the sensor answers no START, and
-//   port C's pin 4 (SDA, A4) reads low while an input (simavr's "external"
-//   pin value). The firmware's bus recovery drives the pins itself, as
-//   open-drain lines: SCL (PC5) released is DDRC bit 5 going from 1 to 0,
-//   which the rig counts as a rising clock edge; after the fault's count of
-//   clocks the sensor lets go of SDA.
+//   auto rig = gyro::rig::Rig::create(options);   // Result<unique_ptr<Rig>>
+//   fmt::print("gyro-rig: pty {}\n", (*rig)->pty_path());
+//   gyro::rig::RigEnd end = (*rig)->run(g_stop);   // until duration, signal, end
+//   fmt::print("{}\n", (*rig)->stats_line());
 #pragma once
 
 #include <simavr/avr_ioport.h>
