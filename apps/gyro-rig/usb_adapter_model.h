@@ -1,24 +1,8 @@
 // usb_adapter_model.h: when a USB-serial adapter hands the device's bytes to
 // the PC, and the PC's to the device -- the timing of the chip between the
-// AVR's UART and the pty, for gyro-rig --adapter.
-//
-// A Nano's serial port is a USB chip, not a wire. Three models (docs/rig.md,
-// "USB adapters", says where the numbers come from):
-//   ideal  a byte is the PC's the moment the UART has it (the rig's pty as
-//          it always was);
-//   ftdi:L an FT232R: received bytes wait in the chip until 62 are waiting
-//          (one 64-byte USB packet less its 2 status bytes: sent at once) or
-//          its latency timer of L ms expires (sends what is waiting, maybe
-//          nothing); every packet sent restarts the timer. L = 16 is the
-//          Linux default, 1 what ASYNC_LOW_LATENCY sets;
-//   ch340  a CH340: what the chip holds goes out in the next 1 ms USB frame,
-//          at most one 32-byte packet a frame.
-// Both chips hand the PC's bytes to their UART only at the next USB frame
-// (one OUT packet a frame: 64 bytes FTDI, 32 CH340).
-//
-// Pure logic: the caller passes the clock (ns on any monotonic timeline
-// starting at 0; USB frames fall on its whole milliseconds) and calls in
-// time order.
+// AVR's UART and the pty, for gyro-rig --adapter: `ideal`, `ftdi:L` (an
+// FT232R, latency timer L ms) or `ch340`. Pure logic, on the caller's clock.
+// The models and where their numbers come from: docs/rig.md, "USB adapters".
 //
 //   UsbAdapterModel a(*parse_adapter("ftdi:16"));
 //   a.from_device(0xA5, now_ns);                 // the UART received a byte
@@ -60,7 +44,9 @@ inline constexpr std::size_t kFtdiPacketData = 62;
 inline constexpr std::size_t kCh340Packet = 32;
 inline constexpr std::int64_t kUsbFrameNs = 1'000'000;  ///< full-speed USB frame
 
-/// The chip's two directions. Calls must come with non-decreasing `now_ns`.
+/// The chip's two directions. The caller passes the clock: `now_ns` on any
+/// monotonic timeline starting at 0 (USB frames fall on its whole
+/// milliseconds), non-decreasing from call to call.
 class UsbAdapterModel {
  public:
   explicit UsbAdapterModel(AdapterSpec spec = {});
