@@ -521,6 +521,9 @@ Result<std::vector<PlotFormat>> parse_plot_formats(std::string_view list) {
   return out;
 }
 
+// plplot calls exit() on internal errors, so it is kept away from them: it
+// gets only finite data and non-empty ranges (data_extent() checks first),
+// and its own memory stream, never a file name.
 Result<std::string> render(const Plot& plot, PlotFormat f) {
   auto ext = data_extent(plot);
   if (!ext) return std::move(ext).error();
@@ -537,6 +540,7 @@ Result<std::string> render(const Plot& plot, PlotFormat f) {
     pls.setopt("text_anti_aliasing", "2");
     pls.setopt("graphics_anti_aliasing", "2");
     pls.init();
+    // plplot's default is a black page with red lines: every colour is set.
     pls.scmap0n(kColours);
     pls.scol0(kWhite, 255, 255, 255);
     pls.scol0(kBlack, 0, 0, 0);
@@ -554,6 +558,8 @@ Result<std::string> render(const Plot& plot, PlotFormat f) {
   if (bytes.empty())
     return make_error(Errc::io_error,
                       fmt::format("plot '{}': the {} driver wrote nothing", plot.title, format_name(f)));
+  // cairo's SVG draws text as glyph paths: a <title> and a <desc> make the
+  // figure readable to screen readers and searches.
   if (f == PlotFormat::svg)
     return annotate_svg(std::move(bytes), plot, plain_texts(lay.x_ticks), plain_texts(lay.y_ticks));
   return bytes;

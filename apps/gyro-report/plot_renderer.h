@@ -1,29 +1,14 @@
 // gyro-report's plot renderer: a figure as plain data (a Plot: a title,
 // axis labels with units, series of points with optional error bars or a
-// band and a legend label) drawn by plplot's cairo drivers (pngcairo,
-// svgcairo, pdfcairo), one renderer for all formats. paper_figures.h builds
-// the paper's figures as Plots; allan_command.cpp its Allan plot.
+// band and a legend label) drawn by plplot's cairo drivers into PNG, SVG or
+// PDF, one renderer for all formats. paper_figures.h builds the paper's
+// figures as Plots; allan_command.cpp its Allan plot. How the figures look
+// and why plplot: docs/report.md.
 //
 //   Plot p;
 //   p.title = "Drift";  p.x_label = "Time t (s)";  p.y_label = "Yaw (deg)";
 //   p.series.push_back({.label = "round 1", .x = {0, 1, 2}, .y = {0, 0.1, 0.3}});
 //   auto svg = render(p, PlotFormat::svg);  // the bytes of a whole SVG file
-//
-// Axes are linear or logarithmic (Plot::log_x, log_y). A log axis takes the
-// data in its natural unit; the renderer plots log10 values, ticks the
-// decades labelled 10^k (plplot's superscript) with minor ticks at 2..9 x
-// 10^k, and drops values <= 0. Fig. 8/9's N axis is a log axis labelled at
-// every N instead (x_ticks_at_data).
-// render() draws one Plot in one format into memory: a white page 1000 x 680
-// (pixels for PNG and SVG, points for PDF), black axes, a light grid and the
-// Okabe-Ito colour-blind-safe palette (plplot's default is a black page with
-// red lines); a band is a light tint of its series' colour. Text is drawn by
-// pango through cairo (DejaVu Sans on Debian), so every format looks the
-// same; cairo's SVG draws glyphs as paths, so render() adds a <title> and a
-// <desc> (svg_markup.h) to every SVG for screen readers and searches.
-//
-// plplot calls exit() on internal errors; the renderer keeps it away from
-// them (finite data, non-empty ranges, its own memory stream, no file names).
 #pragma once
 
 #include <filesystem>
@@ -95,7 +80,9 @@ struct Figure {
 };
 
 /// Draws `plot` as a complete file in format `f` (the bytes of the PNG, SVG
-/// or PDF). invalid_argument for a plot with no finite point (on a log axis:
+/// or PDF), in memory: a white page 1000 x 680 (pixels for PNG and SVG,
+/// points for PDF) in the Okabe-Ito palette; every SVG also gets a <title>
+/// and a <desc> (svg_markup.h) for screen readers. invalid_argument for a plot with no finite point (on a log axis:
 /// no positive one), mismatched series lengths, or both y_err and
 /// y_low/y_high on one series; io_error if the in-memory stream cannot be
 /// made.
