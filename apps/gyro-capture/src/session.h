@@ -1,43 +1,16 @@
-// session.h: the capture campaign as a sans-IO state machine.
+// session.h: the capture campaign as a sans-IO state machine: the paper's
+// protocol for each N and round (identify, recalibrate, poll, ask the die
+// temperature), as docs/capture.md, "What it does, per run", describes it.
+// It touches no port, file or clock and acts through a SessionHost (send,
+// flush input, the run's log, prompt, note). Tests drive it with a fake
+// clock and host; the Asio edge and the replay driver drive it for real.
 //
-// The paper's protocol, for each N in `samples` and each round 1..rounds:
-//   1. (our firmware) ask the device to recalibrate with N samples
-//      ('C' N interval_us crc8), wait for its AckFrame, then for its
-//      CalibrationFrame (the bias and the stillness it measured);
-//      (--paper-firmware) ask the operator to reset the board with N and
-//      confirm; the device answers NaN while it calibrates, those replies
-//      are skipped;
-//   2. poll: one request every interval on the drift-free PollSchedule,
-//      stale input flushed before each request, each reply decoded by the
-//      ReplyDecoder and judged by gyro::PollWindow (gyro/poll_window.h: the
-//      reply window of reply_timeout, late and stale replies, invalid ones,
-//      the readings' t_s and t_dev_s; max_consecutive_timeouts missing
-//      replies in a row fail the run, a device restart or replies that fall
-//      behind cut it and it is done again from its calibration);
-//   3. after `readings` readings (our firmware, live) the die temperature is
-//      asked ('T'): the TemperatureFrame's TEMP_OUT at the run's calibration
-//      and now fill the log's temp_c_start and temp_c_end (reserved when the
-//      log was opened, "unknown" until then; no answer within
-//      command_timeout, or a firmware without 'T', leaves them "unknown");
-//      then the run is complete and the next one starts. A replay asks
-//      nothing (a recording's TemperatureFrames are skipped) and the paper's
-//      firmware has no 'T': their logs have neither key.
-// A calibration whose stillness (the sd of its N samples) is above the limit
-// (SessionConfig::max_stillness_sd_dps; stillness.h) moved: it is rejected,
-// counted, and the device recalibrates, up to calibration_retries times;
-// then the run fails ("the sensor never held still"). The paper's firmware
-// reports no stillness: nothing is checked (noted once).
-// Before the first run (our firmware) the device is identified ('I'); its
-// IdentityFrame names the firmware in the logs' metadata and, with
-// FrameChoice::automatic, selects the extended frame (a t_dev_s column).
-//
-// The machine touches no port, file or clock. It is driven by three calls:
-// start(now), on_bytes(bytes, now) and on_timer(now) (call it when
-// next_deadline() is reached), plus confirm() for the operator and stop()
-// for a signal or the `q` key. It acts through a SessionHost: send bytes,
-// flush input, open / write / close the run's log, prompt, note. Tests drive
-// it with a fake clock and a fake host; the Asio edge and the replay driver
-// drive it for real.
+//   Session s(config, host);      // config passed validate()
+//   s.start(now);
+//   s.on_bytes(bytes, now);       // whenever the device sends
+//   s.on_timer(now);              // when next_deadline() has come
+//   s.confirm(now);               // the operator did what prompt() asked
+//   if (s.phase() == Phase::finished) use(s.outcome(), s.message());
 #pragma once
 
 #include <cstddef>
