@@ -1,43 +1,18 @@
 // stream_session.h: recording the firmware's raw rate stream, as a sans-IO
 // state machine (the `gyro-capture stream` subcommand; the Allan deviation
-// of the sensor itself, docs/allan.md).
+// of the sensor itself, docs/allan.md). It identifies the device, starts the
+// stream ('S', or 'M' for other channels than gz), hands every slot to the
+// host and stops the stream; with `stream_baud` it switches the link first.
+// The steps and their failures: docs/capture.md, "The raw rate stream".
 //
-//   1. identify ('I', retried: a Nano opened over USB resets and its
-//      bootloader takes 1-2 s): the IdentityFrame gives the firmware version
-//      and FS_SEL, hence the sensitivity (131 LSB per deg/s at FS_SEL 0); a
-//      device that reports a sensor fault is refused with that message;
-//   2. start the stream and wait for its AckFrame (a refusal names the
-//      status): GYRO_ZOUT alone ('S' interval crc8, RateFrames) when the
-//      channels are gz alone, else every channel ('M' interval crc8,
-//      ImuFrames, of which the host keeps the chosen channels); frames that
-//      arrive before the ack belong to an older stream and are ignored;
-//   3. record: every frame goes through gyro::RateStreamAssembler or
-//      gyro::ImuStreamAssembler (slot numbers unwrapped, lost slots as NaN
-//      rows, stale frames dropped) to the host, until `seconds` worth of
-//      slots are accounted for;
-//   4. stop the stream ('S' 0 or 'M' 0) and wait for its ack (or the command
-//      timeout), then the run ends complete.
-// With `stream_baud` (wire::kBaudFast), between 1 and 2 the link is switched
-// (docs/protocol.md, "Baud `B`"): 'B' 500000 at the port's 115200, its
-// AckFrame comes at the old speed, then the host switches its port
-// (StreamHost::set_baud) and the device must answer a 'T' at the new one
-// (retried: bytes that cross while the two ends differ are garbled). No Ack,
-// a refusal, or no answer at the new speed fail the recording with the
-// reason, the port back at 115200 (the device, if it switched, falls back by
-// itself after wire::kBaudFallbackMs without a valid command). While fast,
-// a 'T' goes out every `keepalive` of the PC's clock and every `keepalive`
-// worth of slots (the device's clock: a rig running faster than the wall
-// clock must not reach the fallback), and after the stop 'B' 115200 puts
-// both ends back (not waited for when the recording failed or was stopped).
-// It fails with a message when the device stops streaming (no stream frame
-// for `silence_limit`), when it reports a sensor fault (Ack 'S' or 'M' status
-// 6), or when identify or the start is never answered. stop() (a signal, the
-// operator) stops the stream and ends the run as not complete, so the file
-// stays .partial.
+// Driven like Session (session.h); it acts through a StreamHost (send
+// bytes, begin / write / end the file, note):
 //
-// Driven like Session (session.h): start(now), on_bytes(bytes, now),
-// on_timer(now) when next_deadline() is reached, stop(reason, now). It acts
-// through a StreamHost: send bytes, begin / write / end the file, note.
+//   StreamSession s(config, host);   // config passed validate()
+//   s.start(now);
+//   s.on_bytes(bytes, now);          // whenever the device sends
+//   s.on_timer(now);                 // when next_deadline() has come
+//   if (s.phase() == StreamPhase::finished) use(s.outcome(), s.message());
 #pragma once
 
 #include <cstdint>
@@ -140,6 +115,12 @@ struct StreamStats {
   FrameDecoderStats decoder;     ///< resyncs, CRC failures, ...
 };
 
+/// The recording. It ends completed once `seconds` worth of slots (lost
+/// ones too) are written and the stream's stop (and, when switched, the
+/// link's return to 115200) is acknowledged or timed out; failed, with the reason in message(), when identify, the start or
+/// the switch of the link is never answered or refused, the device reports
+/// a sensor fault (Ack status 6), or no stream frame comes for
+/// `silence_limit`; stopped after stop().
 class StreamSession {
  public:
   StreamSession(StreamConfig config, StreamHost& host);
