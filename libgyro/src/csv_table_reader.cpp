@@ -15,7 +15,6 @@
 #include <exception>
 #include <functional>
 #include <limits>
-#include <ranges>
 #include <system_error>
 
 #include "decimal_parse.h"
@@ -743,12 +742,11 @@ void CsvTableReader::append_part_rows(const RowPart& part, std::size_t from, std
                                       std::vector<double>& values) {
   if (from == part.rows.size()) return;
   const auto rows_left = std::span(part.rows).subspan(from);
-  // One pass per column, no zero fill: insert() sizes the vector from the
-  // views' length and copies into the new room.
-  const auto times = rows_left | std::views::transform(&LogRow::t_s);
-  const auto vals = rows_left | std::views::transform(&LogRow::yaw_deg);
-  t_s.insert(t_s.end(), times.begin(), times.end());
-  values.insert(values.end(), vals.begin(), vals.end());
+  // One pass per column, no zero fill first (the callers reserve what they
+  // expect). Not ranges' transform views: Clang 14 rejects them with GCC
+  // 12's library.
+  for (const LogRow& r : rows_left) t_s.push_back(r.t_s);
+  for (const LogRow& r : rows_left) values.push_back(r.yaw_deg);
   rows += rows_left.size();
   consumed = part.base + part.last_row_end;
 }
