@@ -324,11 +324,11 @@ TEST(RigDecoder, ImuStreamAndTemperatureDecodeWithLibgyro) {
   std::vector<wire::ImuFrame> imu;
   std::vector<wire::TemperatureFrame> temps;
   bool acked = false, asked = false;
-  // Until 300 frames and the 'T' answer (or 5000 frames without it): the
-  // rig may stream many slots before it reads the 'T' byte on a loaded
-  // machine (a full parallel test run once had no answer within 150).
+  // Until 300 frames and the 'T' answer (or 5000 frames without it). 'T'
+  // goes once 150 frames are in: a read may bring a dozen frames at once on
+  // a loaded machine, so the count can step over 150.
   while (imu.size() < 300 || (temps.empty() && imu.size() < 5000)) {
-    if (imu.size() == 150 && !asked) {
+    if (imu.size() >= 150 && !asked) {
       c.send(wire::kCommandTemperature);
       asked = true;
     }
@@ -359,6 +359,14 @@ TEST(RigDecoder, ImuStreamAndTemperatureDecodeWithLibgyro) {
   }
   EXPECT_NEAR(az / static_cast<double>(imu.size()) / 16384.0, 1.0, 0.002);
   EXPECT_NEAR(gz / static_cast<double>(imu.size()) / 131.0, 1.122, 0.03);
+  if (temps.size() != 1u) {  // what each side saw, to tell a lost byte from a lost frame
+    const auto& st = c.dec.stats();
+    const std::size_t sent = c.sent, received = c.received;
+    session.rig.stop();
+    ADD_FAILURE() << "decoder: skipped " << st.bytes_skipped << " truncated " << st.truncated << " crc "
+                  << st.crc_failures << " acks " << st.count(gyro::FrameKind::ack) << "; sent " << sent
+                  << " received " << received << "; " << session.rig.wait_line("gyro-rig: stats", 10);
+  }
   ASSERT_EQ(temps.size(), 1u);
   EXPECT_NEAR(temps[0].cal_temp_raw / 340.0 + 36.53, 25.3, 0.01);
   EXPECT_EQ(temps[0].calibrations, 1);
