@@ -85,6 +85,9 @@ foreach(name test_aggregate test_allan test_campaign test_chi_square)
   target_compile_definitions(${name} PRIVATE GYRO_FIXTURES_DIR="${GYRO_FIXTURES_DIR}")
 endforeach()
 
+# The one suite of a libgyro internal (the reader's part workers).
+target_include_directories(test_part_workers PRIVATE "${PROJECT_SOURCE_DIR}/libgyro/src")
+
 foreach(area report firmware rig capture package)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})

@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -48,7 +49,8 @@ class PartWorkers {
   /// and writes only item k's outputs. `beside`, when given, runs first on
   /// this thread while the helpers take items (work that needs none of
   /// them, e.g. handing out the previous round's results); this thread
-  /// then takes the items left.
+  /// then takes the items left. What `beside` throws is rethrown once every
+  /// item is done (the helpers use `work` until then).
   void run(std::size_t items, const std::function<void(std::size_t)>& work,
            const std::function<void()>& beside = {}) {
     auto round = std::make_shared<Round>();
@@ -62,10 +64,20 @@ class PartWorkers {
       }
       start_.notify_all();
     }
-    if (beside) beside();
+    std::exception_ptr beside_failed;
+    if (beside) {
+      try {
+        beside();
+      } catch (...) {
+        beside_failed = std::current_exception();
+      }
+    }
     drain(*round);
-    std::unique_lock lock(round->mutex);
-    round->finished.wait(lock, [&] { return round->done.load(std::memory_order_acquire) == round->items; });
+    {
+      std::unique_lock lock(round->mutex);
+      round->finished.wait(lock, [&] { return round->done.load(std::memory_order_acquire) == round->items; });
+    }
+    if (beside_failed) std::rethrow_exception(beside_failed);
   }
 
  private:
