@@ -197,36 +197,33 @@ PieceScan scan_piece(const double* p, std::size_t n) {
   return {(a0 + a1) + (a2 + a3), check == 0.0};
 }
 
-/// The sum of a segment of finite values: four values at a time, four
-/// partial sums, the rest added to the first ((a0 + a1) + (a2 + a3)), the
-/// order a serial split at every non-finite value used to add them in.
-double segment_sum(const double* p, std::size_t n) {
-  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    a0 += p[i];
-    a1 += p[i + 1];
-    a2 += p[i + 2];
-    a3 += p[i + 3];
-  }
-  for (; i < n; ++i) a0 += p[i];
-  return (a0 + a1) + (a2 + a3);
+/// Every piece's scan (scan_piece), the pieces shared among `threads`
+/// threads: what the split and the in-place integration both start from.
+std::vector<PieceScan> scan_pieces(std::span<const double> v, unsigned threads) {
+  const std::size_t n = v.size();
+  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  std::vector<PieceScan> scans(pieces);
+  parallel_for(pieces, thread_count(threads, pieces / 4), [&](std::size_t q) {
+    scans[q] = scan_piece(v.data() + q * kPiece, std::min(kPiece, n - q * kPiece));
+  });
+  return scans;
 }
 
 /// Splits at non-finite values (counting them) and sums each segment, on
-/// `threads` threads: the pieces are scanned for non-finite values side by
-/// side, then the segments between them summed side by side. Each sum is
-/// segment_sum's over the segment alone, so nothing depends on the thread
-/// count.
-std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_finite, unsigned threads) {
+/// `threads` threads: the pieces `scans` (scan_pieces of `v`) found not
+/// finite are searched for their non-finite values side by side, then the
+/// segments between them summed side by side. Each sum is scan_piece's over
+/// the segment alone (the order a serial walk used to add them in), so
+/// nothing depends on the thread count.
+std::vector<Segment> split_finite(std::span<const double> v, const std::vector<PieceScan>& scans,
+                                  std::size_t& non_finite, unsigned threads) {
   const double* p = v.data();
   const std::size_t n = v.size();
-  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  const std::size_t pieces = scans.size();
   std::vector<std::vector<std::size_t>> bad(pieces);  // per piece: where its non-finite values are
   parallel_for(pieces, thread_count(threads, pieces / 4), [&](std::size_t q) {
-    const std::size_t begin = q * kPiece, end = std::min(n, begin + kPiece);
-    if (scan_piece(p + begin, end - begin).finite) return;
-    for (std::size_t i = begin; i < end; ++i) {
+    if (scans[q].finite) return;
+    for (std::size_t i = q * kPiece; i < std::min(n, (q + 1) * kPiece); ++i) {
       if (!std::isfinite(p[i])) bad[q].push_back(i);
     }
   });
@@ -241,7 +238,7 @@ std::vector<Segment> split_finite(std::span<const double> v, std::size_t& non_fi
   }
   if (n > begin) segs.push_back(Segment{begin, n - begin, 0});
   parallel_for(segs.size(), thread_count(threads, segs.size()),
-               [&](std::size_t k) { segs[k].sum = segment_sum(p + segs[k].begin, segs[k].size); });
+               [&](std::size_t k) { segs[k].sum = scan_piece(p + segs[k].begin, segs[k].size).sum; });
   return segs;
 }
 
@@ -258,16 +255,15 @@ void integrate_run(double* p, std::size_t n, double run, double mean, double tau
 /// the pieces before it as its start, each piece's running sum, four pieces
 /// side by side (four independent dependency chains). Pieces and their
 /// order are fixed, so the result does not depend on the thread count.
-/// Returns false, with the buffer untouched, when a value is not finite
-/// (the caller then splits the series into segments).
-bool integrate_finite_in_place(std::span<double> v, double tau0_s, unsigned threads, Segment& whole) {
+/// `scans` are scan_pieces of `v`. Returns false, with the buffer
+/// untouched, when a value is not finite (the caller then splits the series
+/// into segments).
+bool integrate_finite_in_place(std::span<double> v, const std::vector<PieceScan>& scans, double tau0_s,
+                               unsigned threads, Segment& whole) {
   double* p = v.data();
   const std::size_t n = v.size();
-  const std::size_t pieces = (n + kPiece - 1) / kPiece;
+  const std::size_t pieces = scans.size();
   auto piece_len = [&](std::size_t q) { return std::min(kPiece, n - q * kPiece); };
-  std::vector<PieceScan> scans(pieces);
-  parallel_for(pieces, thread_count(threads, pieces / 4),
-               [&](std::size_t q) { scans[q] = scan_piece(p + q * kPiece, piece_len(q)); });
   double total = 0;
   for (const PieceScan& sc : scans) {
     if (!sc.finite) return false;
@@ -313,19 +309,14 @@ bool integrate_finite_in_place(std::span<double> v, double tau0_s, unsigned thre
 /// piece sums when every value is finite (the common case), else the split
 /// at each non-finite value (split_finite).
 std::vector<Segment> finite_segments(std::span<const double> v, unsigned threads, std::size_t& non_finite) {
-  const std::size_t n = v.size();
-  const std::size_t pieces = (n + kPiece - 1) / kPiece;
-  std::vector<PieceScan> scans(pieces);
-  parallel_for(pieces, thread_count(threads, pieces / 4), [&](std::size_t q) {
-    scans[q] = scan_piece(v.data() + q * kPiece, std::min(kPiece, n - q * kPiece));
-  });
+  const std::vector<PieceScan> scans = scan_pieces(v, threads);
   double total = 0;
   for (const PieceScan& sc : scans) {
-    if (!sc.finite) return split_finite(v, non_finite, threads);
+    if (!sc.finite) return split_finite(v, scans, non_finite, threads);
     total += sc.sum;
   }
-  if (n == 0) return {};
-  return {Segment{0, n, total}};
+  if (v.empty()) return {};
+  return {Segment{0, v.size(), total}};
 }
 
 }  // namespace
@@ -364,10 +355,11 @@ Result<AllanCurve> allan_from_rate_in_place(std::span<double> rate_dps, double t
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;
   std::vector<Segment> segs(1);
-  if (!integrate_finite_in_place(rate_dps, tau0_s, options.threads, segs[0])) {
+  const std::vector<PieceScan> scans = scan_pieces(rate_dps, options.threads);
+  if (!integrate_finite_in_place(rate_dps, scans, tau0_s, options.threads, segs[0])) {
     // NaN or inf inside: split into segments and integrate each.
     // A rate segment of one sample still gives 2 phase points: too short.
-    segs = split_finite(rate_dps, curve.non_finite, options.threads);
+    segs = split_finite(rate_dps, scans, curve.non_finite, options.threads);
     integrate_in_place(rate_dps, segs, tau0_s, options.threads);
   }
   return compute(rate_dps.data(), std::move(segs), true, tau0_s, options, std::move(curve));
@@ -388,7 +380,8 @@ Result<AllanCurve> allan_from_angle(std::span<const double> angle_deg, double ta
   if (auto r = check_tau0(tau0_s); !r) return r.error();
   if (auto r = check_options(options); !r) return r.error();
   AllanCurve curve;
-  std::vector<Segment> segs = split_finite(angle_deg, curve.non_finite, options.threads);
+  std::vector<Segment> segs =
+      split_finite(angle_deg, scan_pieces(angle_deg, options.threads), curve.non_finite, options.threads);
   return compute(angle_deg.data(), std::move(segs), false, tau0_s, options, std::move(curve));
 }
 
