@@ -105,29 +105,20 @@ double percentile(const std::vector<std::pair<double, std::size_t>>& counts, std
   return value_at(counts, static_cast<std::size_t>(std::floor(q * static_cast<double>(n - 1))));
 }
 
-/// The first pass over t_s[begin, end): the counts of SamplingStats it
-/// makes, and its increasing steps counted by value (`counted` false when
-/// they take too many values: the counts are then incomplete). A step
-/// belongs to the chunk of its later timestamp, so that chunks tally apart
-/// and add up.
-struct StepTally {
+/// The counts of SamplingStats that a walk over t_s[begin, end) makes (a
+/// step belongs to the walk of its later timestamp, so that walks over
+/// adjacent ranges add up); `complete` false when `take` refused an
+/// increasing step (the walk stops there, its counts incomplete).
+struct StepWalk {
   std::size_t timestamps = 0, non_finite = 0, steps = 0, non_increasing = 0;
-  StepCounts counts;
-  bool counted = true;
-
-  /// Adds a later chunk's tally; false when the steps no longer fit.
-  bool merge(const StepTally& later) {
-    timestamps += later.timestamps;
-    non_finite += later.non_finite;
-    steps += later.steps;
-    non_increasing += later.non_increasing;
-    counted = counted && later.counted && counts.merge(later.counts);
-    return counted;
-  }
+  bool complete = true;
 };
 
-StepTally tally_steps(std::span<const double> t_s, std::size_t begin, std::size_t end) {
-  StepTally out;
+/// Walks t_s[begin, end), handing each increasing step to `take` (which
+/// returns false to stop the walk).
+template <typename Take>
+StepWalk walk_steps(std::span<const double> t_s, std::size_t begin, std::size_t end, Take&& take) {
+  StepWalk out;
   // Counters in locals: as members they were stored on every sample.
   std::size_t timestamps = 0, non_finite = 0, steps = 0, non_increasing = 0;
   bool have_prev = begin > 0 && std::isfinite(t_s[begin - 1]);
@@ -143,8 +134,8 @@ StepTally tally_steps(std::span<const double> t_s, std::size_t begin, std::size_
     if (have_prev) {
       ++steps;
       if (t > prev) {
-        if (!out.counts.add(t - prev)) {
-          out.counted = false;
+        if (!take(t - prev)) {
+          out.complete = false;
           return out;
         }
       } else {
@@ -158,6 +149,29 @@ StepTally tally_steps(std::span<const double> t_s, std::size_t begin, std::size_
   out.non_finite = non_finite;
   out.steps = steps;
   out.non_increasing = non_increasing;
+  return out;
+}
+
+/// The first pass over a chunk of t_s: its walk, its increasing steps
+/// counted by value (the walk incomplete when they take too many values).
+struct StepTally {
+  StepWalk walk;
+  StepCounts counts;
+
+  /// Adds a later chunk's tally; false when the steps no longer fit.
+  bool merge(const StepTally& later) {
+    walk.timestamps += later.walk.timestamps;
+    walk.non_finite += later.walk.non_finite;
+    walk.steps += later.walk.steps;
+    walk.non_increasing += later.walk.non_increasing;
+    walk.complete = walk.complete && later.walk.complete && counts.merge(later.counts);
+    return walk.complete;
+  }
+};
+
+StepTally tally_steps(std::span<const double> t_s, std::size_t begin, std::size_t end) {
+  StepTally out;
+  out.walk = walk_steps(t_s, begin, end, [&](double dt) { return out.counts.add(dt); });
   return out;
 }
 
@@ -186,50 +200,25 @@ SamplingStats measure_sampling(std::span<const double> t_s, double gap_factor) {
   s.gap_factor = gap_factor;
   // First pass: the increasing steps, for the median and the percentiles:
   // counted while they take few distinct values (tally_all_steps), else
-  // every one kept (this serial pass).
-  auto first_pass = [&](auto&& take) {
-    s.timestamps = s.non_finite = s.steps = s.non_increasing = 0;
-    bool have_prev = false;
-    double prev = 0;
-    for (const double t : t_s) {
-      if (!std::isfinite(t)) {
-        ++s.non_finite;
-        have_prev = false;
-        continue;
-      }
-      ++s.timestamps;
-      if (have_prev) {
-        ++s.steps;
-        if (t > prev) {
-          if (!take(t - prev)) return false;
-        } else {
-          ++s.non_increasing;
-        }
-      }
-      prev = t;
-      have_prev = true;
-    }
-    return true;
-  };
-  const StepTally tally = tally_all_steps(t_s);
-  const bool counted = tally.counted;
+  // every one kept (a serial walk).
+  StepTally tally = tally_all_steps(t_s);
+  const bool counted = tally.walk.complete;
   std::vector<double> increasing;
   std::vector<std::pair<double, std::size_t>> counts;
-  std::size_t n_increasing = 0;
   if (counted) {
-    s.timestamps = tally.timestamps;
-    s.non_finite = tally.non_finite;
-    s.steps = tally.steps;
-    s.non_increasing = tally.non_increasing;
     counts = tally.counts.sorted();
-    for (const auto& vc : counts) n_increasing += vc.second;
   } else {
-    first_pass([&](double dt) {
+    tally.walk = walk_steps(t_s, 0, t_s.size(), [&](double dt) {
       increasing.push_back(dt);
       return true;
     });
-    n_increasing = increasing.size();
   }
+  s.timestamps = tally.walk.timestamps;
+  s.non_finite = tally.walk.non_finite;
+  s.steps = tally.walk.steps;
+  s.non_increasing = tally.walk.non_increasing;
+  std::size_t n_increasing = increasing.size();
+  for (const auto& vc : counts) n_increasing += vc.second;
   if (n_increasing > 0) {
     // The median is the upper one (index n/2, as gyro/allan.h's tau0), not
     // floor(0.5 (n - 1)): take it by its own rank.
